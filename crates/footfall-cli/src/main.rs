@@ -1,0 +1,2 @@
+//! The footfall command line.
+fn main() {}

@@ -1,0 +1,269 @@
+//! The bridge: a row of rigid planks, each held near its rest pose by linear and angular
+//! spring-dampers. Planks are the "body 2" of Eq 2: they take the opposite of every leg
+//! impulse and carry the feet that stand on them.
+
+use glam::{DQuat, DVec2, DVec3};
+
+use crate::body::{quat_from_heading, rotation_vector_from_quat, RigidBody};
+use crate::error::{check_positive, check_range, ParamError};
+use crate::terrain::heading_dir_xz;
+
+/// Parameters of a bridge of planks laid along `heading_rad` from `start_xz`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BridgeParams {
+    /// (x, z) of the near edge of the first plank, m.
+    pub start_xz: DVec2,
+    /// Heading of the crossing direction, rad (0 = +Z).
+    pub heading_rad: f64,
+    /// Height of the plank tops at rest, m.
+    pub deck_height_m: f64,
+    /// Number of planks.
+    pub plank_count: usize,
+    /// Plank size along the crossing, m.
+    pub plank_depth_m: f64,
+    /// Gap between planks, m.
+    pub gap_m: f64,
+    /// Plank size across the crossing (the bridge's width), m.
+    pub width_m: f64,
+    /// Plank thickness, m.
+    pub thickness_m: f64,
+    /// Mass of one plank, kg.
+    pub plank_mass_kg: f64,
+    /// Natural frequency of a plank's linear spring with `design_load_kg` standing on it, Hz.
+    pub linear_frequency_hz: f64,
+    /// Damping ratio of the linear spring, non-dimensional.
+    pub linear_damping_ratio: f64,
+    /// Natural frequency of a plank's angular spring (plank alone), Hz.
+    pub angular_frequency_hz: f64,
+    /// Damping ratio of the angular spring, non-dimensional.
+    pub angular_damping_ratio: f64,
+    /// Load the linear spring is tuned for (a character standing on one plank), kg.
+    pub design_load_kg: f64,
+}
+
+impl Default for BridgeParams {
+    fn default() -> Self {
+        Self {
+            start_xz: DVec2::new(0.0, 2.0),
+            heading_rad: 0.0,
+            deck_height_m: 0.0,
+            plank_count: 14,
+            plank_depth_m: 0.25,
+            gap_m: 0.03,
+            width_m: 1.2,
+            thickness_m: 0.05,
+            plank_mass_kg: 6.0,
+            linear_frequency_hz: 3.0,
+            linear_damping_ratio: 0.5,
+            angular_frequency_hz: 3.0,
+            angular_damping_ratio: 0.7,
+            design_load_kg: 70.0,
+        }
+    }
+}
+
+impl BridgeParams {
+    /// Checks every field.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        check_range("world.bridge.start_x", self.start_xz.x, -1e5, 1e5)?;
+        check_range("world.bridge.start_z", self.start_xz.y, -1e5, 1e5)?;
+        check_range("world.bridge.heading_rad", self.heading_rad, -10.0, 10.0)?;
+        check_range("world.bridge.deck_height_m", self.deck_height_m, -1e4, 1e4)?;
+        check_range(
+            "world.bridge.plank_count",
+            self.plank_count as f64,
+            1.0,
+            1.0e6,
+        )?;
+        check_positive("world.bridge.plank_depth_m", self.plank_depth_m, 10.0)?;
+        check_range("world.bridge.gap_m", self.gap_m, 0.0, 1.0)?;
+        check_positive("world.bridge.width_m", self.width_m, 100.0)?;
+        check_positive("world.bridge.thickness_m", self.thickness_m, 1.0)?;
+        check_positive("world.bridge.plank_mass_kg", self.plank_mass_kg, 1.0e4)?;
+        check_range(
+            "world.bridge.linear_frequency_hz",
+            self.linear_frequency_hz,
+            0.1,
+            50.0,
+        )?;
+        check_range(
+            "world.bridge.linear_damping_ratio",
+            self.linear_damping_ratio,
+            0.0,
+            10.0,
+        )?;
+        check_range(
+            "world.bridge.angular_frequency_hz",
+            self.angular_frequency_hz,
+            0.1,
+            50.0,
+        )?;
+        check_range(
+            "world.bridge.angular_damping_ratio",
+            self.angular_damping_ratio,
+            0.0,
+            10.0,
+        )?;
+        check_range(
+            "world.bridge.design_load_kg",
+            self.design_load_kg,
+            0.0,
+            1.0e4,
+        )?;
+        Ok(())
+    }
+
+    /// Distance from one plank's near edge to the next's, m.
+    pub fn pitch_m(&self) -> f64 {
+        self.plank_depth_m + self.gap_m
+    }
+
+    /// Length of the whole deck, m.
+    pub fn length_m(&self) -> f64 {
+        self.plank_count as f64 * self.pitch_m() - self.gap_m
+    }
+}
+
+/// One plank: its rigid body and its rest pose.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Plank {
+    /// The plank's rigid body (world frame).
+    pub body: RigidBody,
+    /// Rest position of the plank's CoM, m.
+    pub rest_pos: DVec3,
+    /// Rest orientation.
+    pub rest_orientation: DQuat,
+}
+
+/// The bridge at run time.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Bridge {
+    /// Its parameters.
+    pub params: BridgeParams,
+    /// The planks, in crossing order.
+    pub planks: Vec<Plank>,
+    /// Half extents of a plank in its own frame (x across, y up, z along), m.
+    pub half_extents_m: DVec3,
+    linear_stiffness: f64,
+    linear_damping: f64,
+    angular_stiffness: DVec3,
+    angular_damping: DVec3,
+}
+
+impl Bridge {
+    /// Builds the planks at rest.
+    pub fn new(params: BridgeParams) -> Result<Self, ParamError> {
+        params.validate()?;
+        let half = DVec3::new(
+            0.5 * params.width_m,
+            0.5 * params.thickness_m,
+            0.5 * params.plank_depth_m,
+        );
+        let m = params.plank_mass_kg;
+        let inertia = DVec3::new(
+            m / 3.0 * (half.y * half.y + half.z * half.z),
+            m / 3.0 * (half.x * half.x + half.z * half.z),
+            m / 3.0 * (half.x * half.x + half.y * half.y),
+        );
+        let dir = heading_dir_xz(params.heading_rad);
+        let rot = quat_from_heading(params.heading_rad);
+        let planks = (0..params.plank_count)
+            .map(|i| {
+                let s = i as f64 * params.pitch_m() + half.z;
+                let xz = params.start_xz + dir * s;
+                let pos = DVec3::new(xz.x, params.deck_height_m - half.y, xz.y);
+                let mut body = RigidBody::new(m, inertia, pos);
+                body.orientation = rot;
+                Plank {
+                    body,
+                    rest_pos: pos,
+                    rest_orientation: rot,
+                }
+            })
+            .collect();
+        let loaded = m + params.design_load_kg;
+        let w = 2.0 * core::f64::consts::PI * params.linear_frequency_hz;
+        let wa = 2.0 * core::f64::consts::PI * params.angular_frequency_hz;
+        Ok(Self {
+            linear_stiffness: loaded * w * w,
+            linear_damping: 2.0 * params.linear_damping_ratio * loaded * w,
+            angular_stiffness: inertia * (wa * wa),
+            angular_damping: inertia * (2.0 * params.angular_damping_ratio * wa),
+            params,
+            planks,
+            half_extents_m: half,
+        })
+    }
+
+    /// The plank whose top face contains world (x, z), if any: found by index from the
+    /// distance along the bridge, so a query costs O(1) whatever the number of planks.
+    pub fn plank_at(&self, x: f64, z: f64) -> Option<usize> {
+        let dir = heading_dir_xz(self.params.heading_rad);
+        let rel = DVec2::new(x, z) - self.params.start_xz;
+        let s = rel.dot(dir);
+        if s < 0.0 {
+            return None;
+        }
+        let i = libm::floor(s / self.params.pitch_m()) as usize;
+        let lo = i.saturating_sub(1);
+        let hi = (i + 1).min(self.planks.len().checked_sub(1)?);
+        (lo..=hi).find(|&k| self.contains(k, x, z))
+    }
+
+    /// Whether world (x, z) lies over plank `k`'s top face in its current pose.
+    fn contains(&self, k: usize, x: f64, z: f64) -> bool {
+        let body = &self.planks[k].body;
+        let local = body.orientation.inverse() * (DVec3::new(x, body.pos.y, z) - body.pos);
+        local.x.abs() <= self.half_extents_m.x && local.z.abs() <= self.half_extents_m.z
+    }
+
+    /// Height (m) and unit normal of plank `k`'s top face above world (x, z).
+    pub fn top_surface(&self, k: usize, x: f64, z: f64) -> (f64, DVec3) {
+        let body = &self.planks[k].body;
+        let n = body.orientation * DVec3::Y;
+        let top_center = body.pos + n * self.half_extents_m.y;
+        // Plane n . (p - c) = 0 solved for y.
+        let y = top_center.y - (n.x * (x - top_center.x) + n.z * (z - top_center.z)) / n.y;
+        (y, n)
+    }
+
+    /// Advances the planks by `dt_s` under gravity `g` and their springs, with implicit
+    /// (backward Euler) spring-dampers so that stiff springs stay stable at any step.
+    pub fn integrate(&mut self, dt_s: f64, g: f64) {
+        let m = self.params.plank_mass_kg;
+        let (k, c) = (self.linear_stiffness, self.linear_damping);
+        for plank in &mut self.planks {
+            let b = &mut plank.body;
+            // Linear: m dv = dt (-k (x + dt v') - c v' - m g); solved for v'.
+            let x = b.pos - plank.rest_pos;
+            let f_explicit = -k * x - DVec3::Y * (m * g);
+            b.vel = (b.vel * m + dt_s * f_explicit) / (m + dt_s * c + dt_s * dt_s * k);
+            b.pos += b.vel * dt_s;
+            // Angular: the same per body axis, on the rotation vector from the rest pose.
+            let err_world =
+                rotation_vector_from_quat(b.orientation * plank.rest_orientation.inverse());
+            let r = b.rotation();
+            let err = r.transpose() * err_world;
+            let w = r.transpose() * b.ang_vel;
+            let inertia = DVec3::new(
+                1.0 / b.inv_inertia_body.x,
+                1.0 / b.inv_inertia_body.y,
+                1.0 / b.inv_inertia_body.z,
+            );
+            let (ka, ca) = (self.angular_stiffness, self.angular_damping);
+            let w_new = (w * inertia - dt_s * ka * err) / (inertia + dt_s * ca + dt_s * dt_s * ka);
+            b.ang_vel = r * w_new;
+            b.orientation = (crate::body::quat_from_rotation_vector(b.ang_vel * dt_s)
+                * b.orientation)
+                .normalize();
+        }
+    }
+
+    /// Largest displacement of any plank from its rest position, m.
+    pub fn max_displacement_m(&self) -> f64 {
+        self.planks
+            .iter()
+            .map(|p| (p.body.pos - p.rest_pos).length())
+            .fold(0.0, f64::max)
+    }
+}

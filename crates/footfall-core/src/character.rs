@@ -1,0 +1,1578 @@
+//! One character: its state (plain data) and its step, a sequence of named stages:
+//!
+//! 1. `follow_supports`: stance feet ride on the body under them (bridge planks).
+//! 2. `desired_motion`: the command (velocity, path, heading) gives a velocity and heading.
+//! 3. `apply_external_forces`: gravity, pushes, pulls, random pushes, the rope.
+//! 4. `update_gait`: touchdown of the swing foot, push-off, lift-off, the decision to step.
+//! 5. `apply_stance_controls`: the bounded ankle (centre of pressure) force and upright torque.
+//! 6. `solve_legs` (rigid impulse legs, Eq 2-5) or `integrate_spring_legs` (Eq 1), with the
+//!    Coulomb cone and slipping (Eq 3-4).
+//! 7. `move_feet`: the swing foot's arc toward the re-planned foothold (Eq 7, Eq 8); feet in
+//!    flight follow the body's rotation.
+//! 8. `detect_contacts_and_falls`: lift-off, landing, falls.
+//!
+//! Frames: world, +Y up; the body frame has +X to the character's left, +Y up, +Z forward.
+
+use glam::{DVec2, DVec3};
+
+use crate::body::{quat_from_heading, rotation_vector_from_quat, RigidBody};
+use crate::bridge::Bridge;
+use crate::disturb::{DragBox, Pull, Push, RandomPushState, RandomPushes, Rope};
+use crate::leg::{knee_bias_velocity, spring_damper_gains, spring_damper_leg_force};
+use crate::params::{CharacterParams, LegModel};
+use crate::planner::{
+    pendulum_frequency, pull_bias_offset, steady_gait_offsets, step_distance_eq7,
+};
+use crate::solver::{coulomb_clamp, inverse_effective_mass, solve_two_contact_lcp};
+use crate::support::SupportPolygon;
+use crate::terrain::{heading_dir_xz, Terrain};
+
+/// Left or right.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Side {
+    /// The character's left (+X of the body frame).
+    Left = 0,
+    /// The character's right (-X of the body frame).
+    Right = 1,
+}
+
+impl Side {
+    /// Both sides, left first.
+    pub const BOTH: [Side; 2] = [Side::Left, Side::Right];
+
+    /// The other side.
+    pub fn other(self) -> Side {
+        match self {
+            Side::Left => Side::Right,
+            Side::Right => Side::Left,
+        }
+    }
+
+    /// +1 for left, -1 for right (sign along the body's +X).
+    pub fn sign(self) -> f64 {
+        match self {
+            Side::Left => 1.0,
+            Side::Right => -1.0,
+        }
+    }
+
+    /// Index 0 (left) or 1 (right).
+    pub fn index(self) -> usize {
+        self as usize
+    }
+}
+
+/// What a foot is doing.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FootContact {
+    /// On a surface, carrying load through its leg.
+    Stance,
+    /// In the air on its way to a planned foothold (kinematic arc).
+    Swing,
+    /// In the air with the whole body ballistic; the foot keeps its pose in the body frame.
+    Flight,
+}
+
+/// The body a foot stands on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum SupportBody {
+    /// The static terrain.
+    Ground,
+    /// Plank `i` of the bridge.
+    Plank(usize),
+}
+
+/// One foot's state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Foot {
+    /// Contact point of the foot, world frame, m.
+    pub pos_world: DVec3,
+    /// Stance, swing or flight.
+    pub contact: FootContact,
+    /// True while the stance foot slides (outside the friction cone).
+    pub slipping: bool,
+    /// What it stands on (meaningful in stance).
+    pub support: SupportBody,
+    /// Contact point in the support body's frame (stance on a plank), m.
+    pub anchor_local: DVec3,
+    /// Upward unit normal of the surface under the foot, world frame.
+    pub surface_normal: DVec3,
+    /// Heading of the foot (toe direction about +Y), rad.
+    pub yaw_rad: f64,
+    /// Hip-to-foot distance, m.
+    pub leg_length_m: f64,
+    /// Length the stance leg is driven toward (rest, or less to yield down a step), m.
+    pub leg_target_length_m: f64,
+    /// Impulse the ground delivered through this foot in the last step, N s, world.
+    pub impulse_n_s: DVec3,
+    /// Where the swing started, world, m.
+    pub swing_start: DVec3,
+    /// The planned foothold, world, m (re-planned every frame of the swing).
+    pub swing_target: DVec3,
+    /// Time since lift-off, s.
+    pub swing_time_s: f64,
+    /// Foot position relative to its hip in the body frame, kept during flight, m.
+    pub flight_offset_body: DVec3,
+    /// Total distance slid while slipping, m.
+    pub slip_distance_m: f64,
+}
+
+impl Foot {
+    fn new(pos_world: DVec3, yaw_rad: f64, leg_rest_length_m: f64) -> Self {
+        Self {
+            pos_world,
+            contact: FootContact::Stance,
+            slipping: false,
+            support: SupportBody::Ground,
+            anchor_local: pos_world,
+            surface_normal: DVec3::Y,
+            yaw_rad,
+            leg_length_m: leg_rest_length_m,
+            leg_target_length_m: leg_rest_length_m,
+            impulse_n_s: DVec3::ZERO,
+            swing_start: pos_world,
+            swing_target: pos_world,
+            swing_time_s: 0.0,
+            flight_offset_body: DVec3::new(0.0, -leg_rest_length_m, 0.0),
+            slip_distance_m: 0.0,
+        }
+    }
+}
+
+/// The support phase of the gait.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum GaitPhase {
+    /// Both feet down, balancing in place (double support).
+    Standing,
+    /// One foot down, the other swinging (single support).
+    Stepping {
+        /// The swinging foot.
+        swing: Side,
+    },
+    /// No foot down: ballistic.
+    Flight,
+}
+
+/// What the character is asked to do.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Command {
+    /// Stand balanced; step only to recover.
+    Stand,
+    /// Walk at a horizontal velocity (m/s, world); heading follows it.
+    Velocity {
+        /// Desired horizontal velocity, m/s.
+        velocity_mps: DVec3,
+    },
+    /// Follow waypoints (x, z used) at `speed_mps`, stop within `goal_radius_m` of the last,
+    /// and stand.
+    Path {
+        /// Waypoints, world, m.
+        waypoints: Vec<DVec3>,
+        /// Cruise speed, m/s.
+        speed_mps: f64,
+        /// Distance to the last waypoint at which the goal counts as reached, m.
+        goal_radius_m: f64,
+    },
+    /// Turn on the spot to `heading_rad` and stand.
+    Face {
+        /// Target heading, rad (0 = +Z).
+        heading_rad: f64,
+    },
+}
+
+/// A footstep event.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FootstepEvent {
+    /// Simulation time of the event, s.
+    pub time_s: f64,
+    /// Index of the character in its world.
+    pub character: usize,
+    /// Which foot.
+    pub foot: Side,
+    /// Touchdown or lift-off.
+    pub kind: FootstepKind,
+    /// Foot position, world, m.
+    pub pos_world: DVec3,
+    /// The body under the foot.
+    pub support: SupportBody,
+}
+
+/// Kinds of footstep event.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FootstepKind {
+    /// The foot lands and takes load.
+    Touchdown,
+    /// The foot leaves its support.
+    LiftOff,
+}
+
+/// Initial conditions of a character.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CharacterInit {
+    /// Ground point (x, z) under the CoM at start; y is found from the terrain, m.
+    pub position_xz: DVec2,
+    /// Initial heading, rad (0 = +Z).
+    pub heading_rad: f64,
+    /// Leg length at start as a fraction of rest (below 1: bent knees), in [0.6, 1].
+    pub leg_length_fraction: f64,
+    /// Height of the feet above the ground at start, m (above 0: thrown, in flight).
+    pub drop_height_m: f64,
+    /// Initial CoM velocity, world, m/s.
+    pub velocity_mps: DVec3,
+    /// Initial angular velocity, world, rad/s (oriented body).
+    pub angular_velocity_rps: DVec3,
+}
+
+impl Default for CharacterInit {
+    fn default() -> Self {
+        Self {
+            position_xz: DVec2::ZERO,
+            heading_rad: 0.0,
+            leg_length_fraction: 1.0,
+            drop_height_m: 0.0,
+            velocity_mps: DVec3::ZERO,
+            angular_velocity_rps: DVec3::ZERO,
+        }
+    }
+}
+
+/// The character's state: plain data a host can read, copy, hash or roll back.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CharacterState {
+    /// The body (CoM, velocity, orientation, angular velocity).
+    pub body: RigidBody,
+    /// Left and right foot.
+    pub feet: [Foot; 2],
+    /// Support phase.
+    pub phase: GaitPhase,
+    /// Heading the character is steering to, rad.
+    pub heading_rad: f64,
+    /// Touchdowns so far.
+    pub steps: u32,
+    /// Times a stance foot started slipping.
+    pub slips: u32,
+    /// Time of the fall, s, once fallen.
+    pub fall_time_s: Option<f64>,
+    /// Whether the path's goal was reached.
+    pub goal_reached: bool,
+    /// Next waypoint index of a path command.
+    pub path_index: usize,
+    /// Largest leg force so far, in body weights.
+    pub peak_leg_force_body_weights: f64,
+    /// Low-passed sustained external force (pulls, rope) the planner compensates, N.
+    pub sustained_force_n: DVec3,
+    /// Total impulse delivered by pushes so far, N s.
+    pub push_impulse_delivered_n_s: DVec3,
+    /// Total impulse of the rope and pulls so far, N s.
+    pub pull_impulse_delivered_n_s: DVec3,
+    /// Desired velocity of the last step, m/s.
+    pub desired_velocity_mps: DVec3,
+}
+
+/// A character: constant parameters, its command and disturbances, and its state.
+#[derive(Debug, Clone)]
+pub struct Character {
+    /// Constant parameters.
+    pub params: CharacterParams,
+    /// Current command.
+    pub command: Command,
+    /// State.
+    pub state: CharacterState,
+    pub(crate) pushes: Vec<Push>,
+    pub(crate) pulls: Vec<Pull>,
+    pub(crate) random_pushes: Option<RandomPushState>,
+    pub(crate) rope: Option<Rope>,
+    pub(crate) inertia_body: DVec3,
+}
+
+/// Read-only view of the world a character steps in.
+pub(crate) struct StepContext<'a> {
+    pub dt_s: f64,
+    pub g: f64,
+    pub time_s: f64,
+    pub character_index: usize,
+    pub terrain: &'a Terrain,
+    pub bridge: Option<&'a Bridge>,
+    pub boxes: &'a [DragBox],
+}
+
+/// What a character's step hands back to the world: impulses on shared bodies and events.
+/// Fixed-size so the step allocates nothing.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct StepOutput {
+    /// (plank, linear impulse N s, world point, angular impulse N m s).
+    pub plank_impulses: [(usize, DVec3, DVec3, DVec3); 8],
+    pub plank_impulse_count: usize,
+    pub events: [Option<FootstepEvent>; 4],
+    /// Force of the rope on its box, N.
+    pub box_force: Option<(usize, DVec3)>,
+}
+
+impl StepOutput {
+    fn push_event(&mut self, e: FootstepEvent) {
+        if let Some(slot) = self.events.iter_mut().find(|s| s.is_none()) {
+            *slot = Some(e);
+        }
+    }
+}
+
+/// A sampled surface point.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct SurfacePoint {
+    pub height_m: f64,
+    pub normal: DVec3,
+    pub body: SupportBody,
+}
+
+/// Highest surface under world (x, z): a bridge plank if one covers it, else the terrain.
+pub(crate) fn surface_at(
+    terrain: &Terrain,
+    bridge: Option<&Bridge>,
+    planks: Option<&[RigidBody; 2]>,
+    x: f64,
+    z: f64,
+) -> SurfacePoint {
+    let _ = planks;
+    let (h, n) = terrain.sample(x, z);
+    let mut best = SurfacePoint {
+        height_m: h,
+        normal: n,
+        body: SupportBody::Ground,
+    };
+    if let Some(b) = bridge {
+        if let Some(k) = b.plank_at(x, z) {
+            let (hp, np) = b.top_surface(k, x, z);
+            if hp > best.height_m {
+                best = SurfacePoint {
+                    height_m: hp,
+                    normal: np,
+                    body: SupportBody::Plank(k),
+                };
+            }
+        }
+    }
+    best
+}
+
+/// Local copies of the (at most two) bodies the feet stand on, with the ground static.
+struct Supports {
+    ids: [Option<usize>; 2],
+    bodies: [RigidBody; 2],
+}
+
+impl Supports {
+    fn new() -> Self {
+        Self {
+            ids: [None; 2],
+            bodies: [RigidBody::STATIC; 2],
+        }
+    }
+
+    /// The slot of `support`, fetching the plank from the bridge on first use.
+    fn slot(&mut self, support: SupportBody, bridge: Option<&Bridge>) -> Option<usize> {
+        let SupportBody::Plank(k) = support else {
+            return None;
+        };
+        if let Some(i) = self.ids.iter().position(|id| *id == Some(k)) {
+            return Some(i);
+        }
+        let i = self.ids.iter().position(|id| id.is_none())?;
+        self.ids[i] = Some(k);
+        self.bodies[i] = bridge.map_or(RigidBody::STATIC, |b| b.planks[k].body);
+        Some(i)
+    }
+
+    fn body(&self, slot: Option<usize>) -> RigidBody {
+        slot.map_or(RigidBody::STATIC, |i| self.bodies[i])
+    }
+}
+
+fn horizontal(v: DVec3) -> DVec3 {
+    DVec3::new(v.x, 0.0, v.z)
+}
+
+fn xz(v: DVec3) -> DVec2 {
+    DVec2::new(v.x, v.z)
+}
+
+fn wrap_angle(a: f64) -> f64 {
+    let two_pi = 2.0 * core::f64::consts::PI;
+    let mut a = a % two_pi;
+    if a > core::f64::consts::PI {
+        a -= two_pi;
+    } else if a < -core::f64::consts::PI {
+        a += two_pi;
+    }
+    a
+}
+
+fn heading_of(v: DVec3) -> f64 {
+    libm::atan2(v.x, v.z)
+}
+
+/// Leg geometry of one foot at this instant.
+#[derive(Clone, Copy)]
+struct LegGeometry {
+    hip: DVec3,
+    n: DVec3,
+    length: f64,
+}
+
+impl Character {
+    /// Builds a character standing (or dropped) at `init` on the given world surface.
+    pub(crate) fn new(
+        params: CharacterParams,
+        init: CharacterInit,
+        terrain: &Terrain,
+        bridge: Option<&Bridge>,
+    ) -> Self {
+        let inertia_body = if params.oriented_body {
+            params.inertia_body_kgm2()
+        } else {
+            DVec3::ZERO
+        };
+        let hip_half = if params.oriented_body {
+            params.hip_half_width_m
+        } else {
+            0.0
+        };
+        let heading = init.heading_rad;
+        let rot = quat_from_heading(heading);
+        let leg = params.leg_rest_length_m * init.leg_length_fraction;
+        let lateral = rot * DVec3::X;
+        let mut feet = [Foot::new(DVec3::ZERO, heading, params.leg_rest_length_m); 2];
+        let mut ground_top = f64::NEG_INFINITY;
+        for side in Side::BOTH {
+            let off = lateral * (side.sign() * 0.5 * params.step_width_m.max(2.0 * hip_half));
+            let p = DVec3::new(init.position_xz.x, 0.0, init.position_xz.y) + off;
+            let s = surface_at(terrain, bridge, None, p.x, p.z);
+            ground_top = ground_top.max(s.height_m);
+            let f = &mut feet[side.index()];
+            f.pos_world = DVec3::new(p.x, s.height_m, p.z);
+            f.surface_normal = s.normal;
+            f.support = s.body;
+        }
+        // Hips sit level at `leg` above the higher foot.
+        let half_width = 0.5 * params.step_width_m.max(2.0 * hip_half);
+        let vertical = (leg * leg - (half_width - hip_half).powi(2))
+            .max(0.0)
+            .sqrt();
+        let com = DVec3::new(
+            init.position_xz.x,
+            ground_top + vertical + init.drop_height_m,
+            init.position_xz.y,
+        );
+        let mut body = RigidBody::new(params.mass_kg, inertia_body, com);
+        body.orientation = rot;
+        body.vel = init.velocity_mps;
+        if params.oriented_body {
+            body.ang_vel = init.angular_velocity_rps;
+        }
+        let airborne = init.drop_height_m > 1e-6;
+        for side in Side::BOTH {
+            let f = &mut feet[side.index()];
+            f.pos_world.y = ground_top.min(f.pos_world.y.max(ground_top));
+            if airborne {
+                f.pos_world.y += init.drop_height_m;
+                f.contact = FootContact::Flight;
+                let hip = com + rot * DVec3::new(side.sign() * hip_half, 0.0, 0.0);
+                f.flight_offset_body = rot.inverse() * (f.pos_world - hip);
+            } else if let SupportBody::Plank(k) = f.support {
+                let pb = bridge.expect("plank support implies a bridge").planks[k].body;
+                f.anchor_local = pb.orientation.inverse() * (f.pos_world - pb.pos);
+            } else {
+                f.anchor_local = f.pos_world;
+            }
+            f.swing_start = f.pos_world;
+            f.swing_target = f.pos_world;
+        }
+        let mut state = CharacterState {
+            body,
+            feet,
+            phase: if airborne {
+                GaitPhase::Flight
+            } else {
+                GaitPhase::Standing
+            },
+            heading_rad: heading,
+            steps: 0,
+            slips: 0,
+            fall_time_s: None,
+            goal_reached: false,
+            path_index: 0,
+            peak_leg_force_body_weights: 0.0,
+            sustained_force_n: DVec3::ZERO,
+            push_impulse_delivered_n_s: DVec3::ZERO,
+            pull_impulse_delivered_n_s: DVec3::ZERO,
+            desired_velocity_mps: DVec3::ZERO,
+        };
+        for side in Side::BOTH {
+            let hip = hip_world(&state.body, hip_half, side);
+            state.feet[side.index()].leg_length_m =
+                (hip - state.feet[side.index()].pos_world).length();
+        }
+        Self {
+            params,
+            command: Command::Stand,
+            state,
+            pushes: Vec::new(),
+            pulls: Vec::new(),
+            random_pushes: None,
+            rope: None,
+            inertia_body,
+        }
+    }
+
+    /// Lateral offset of the hips from the CoM in the body frame, m.
+    pub fn hip_half_width_m(&self) -> f64 {
+        if self.params.oriented_body {
+            self.params.hip_half_width_m
+        } else {
+            0.0
+        }
+    }
+
+    /// World position of a hip, m.
+    pub fn hip_pos_world(&self, side: Side) -> DVec3 {
+        hip_world(&self.state.body, self.hip_half_width_m(), side)
+    }
+
+    /// Whether the character has fallen.
+    pub fn fallen(&self) -> bool {
+        self.state.fall_time_s.is_some()
+    }
+
+    pub(crate) fn add_random_pushes(&mut self, p: RandomPushes) {
+        self.random_pushes = Some(RandomPushState::new(p));
+    }
+
+    /// The per-step update. See the module docs for the stages.
+    pub(crate) fn step(&mut self, ctx: &StepContext) -> StepOutput {
+        let mut out = StepOutput::default();
+        if self.fallen() {
+            self.step_fallen(ctx);
+            return out;
+        }
+        let mut supports = Supports::new();
+        self.follow_supports(ctx, &mut supports);
+        let (v_cmd, heading_target) = self.desired_motion();
+        self.state.desired_velocity_mps = v_cmd;
+        self.apply_external_forces(ctx, &mut out);
+        self.update_gait(ctx, v_cmd, heading_target, &mut supports, &mut out);
+        let ankle = self.apply_stance_controls(ctx, v_cmd, heading_target, &mut supports, &mut out);
+        match self.params.leg_model {
+            LegModel::Impulse {
+                restitution,
+                knee_bias_rate_per_s,
+            } => {
+                self.solve_legs(
+                    ctx,
+                    restitution,
+                    knee_bias_rate_per_s,
+                    ankle,
+                    &mut supports,
+                    &mut out,
+                );
+                let b = &mut self.state.body;
+                b.pos += b.vel * ctx.dt_s;
+                b.integrate_rotation(ctx.dt_s);
+            }
+            LegModel::SpringDamper {
+                frequency_hz,
+                damping_ratio,
+            } => {
+                self.integrate_spring_legs(
+                    ctx,
+                    frequency_hz,
+                    damping_ratio,
+                    ankle,
+                    &mut supports,
+                    &mut out,
+                );
+            }
+        }
+        self.move_feet(ctx, v_cmd);
+        self.detect_contacts_and_falls(ctx, &mut supports, &mut out);
+        out
+    }
+
+    /// Stage 1: a stance foot on a plank keeps its contact point fixed in the plank's frame.
+    fn follow_supports(&mut self, ctx: &StepContext, supports: &mut Supports) {
+        for f in &mut self.state.feet {
+            if f.contact != FootContact::Stance {
+                continue;
+            }
+            if let SupportBody::Plank(_) = f.support {
+                let slot = supports.slot(f.support, ctx.bridge);
+                let pb = supports.body(slot);
+                f.pos_world = pb.pos + pb.orientation * f.anchor_local;
+                f.surface_normal = pb.orientation * DVec3::Y;
+            }
+        }
+    }
+
+    /// Stage 2: the commanded horizontal velocity (m/s) and heading (rad).
+    fn desired_motion(&mut self) -> (DVec3, f64) {
+        let s = &mut self.state;
+        let com = horizontal(s.body.pos);
+        let max_speed = self.params.max_speed_mps;
+        match &self.command {
+            Command::Stand => (DVec3::ZERO, s.heading_rad),
+            Command::Face { heading_rad } => (DVec3::ZERO, *heading_rad),
+            Command::Velocity { velocity_mps } => {
+                let mut v = horizontal(*velocity_mps);
+                if v.length() > max_speed {
+                    v = v.normalize() * max_speed;
+                }
+                let heading = if v.length() > 0.05 {
+                    heading_of(v)
+                } else {
+                    s.heading_rad
+                };
+                (v, heading)
+            }
+            Command::Path {
+                waypoints,
+                speed_mps,
+                goal_radius_m,
+            } => {
+                if waypoints.is_empty() || s.goal_reached {
+                    return (DVec3::ZERO, s.heading_rad);
+                }
+                let last = waypoints.len() - 1;
+                while s.path_index < last
+                    && (horizontal(waypoints[s.path_index]) - com).length() < 0.5
+                {
+                    s.path_index += 1;
+                }
+                let to = horizontal(waypoints[s.path_index]) - com;
+                let dist = to.length();
+                if s.path_index == last && dist < *goal_radius_m {
+                    s.goal_reached = true;
+                    return (DVec3::ZERO, s.heading_rad);
+                }
+                let mut speed = speed_mps.min(max_speed);
+                if s.path_index == last {
+                    // Slow down on the approach so the last step lands near the goal.
+                    speed = speed.min(0.8 * dist);
+                }
+                let dir = to / dist.max(1e-9);
+                (dir * speed, heading_of(dir))
+            }
+        }
+    }
+
+    /// Stage 3: gravity and the external forces of this step, as impulses.
+    fn apply_external_forces(&mut self, ctx: &StepContext, out: &mut StepOutput) {
+        let (t0, t1) = (ctx.time_s, ctx.time_s + ctx.dt_s);
+        let s = &mut self.state;
+        let m = self.params.mass_kg;
+        s.body.vel.y -= ctx.g * ctx.dt_s;
+        // Pushes at a point on the body.
+        for p in &self.pushes {
+            let j = p.impulse_in(t0, t1);
+            if j != DVec3::ZERO {
+                let at = s.body.pos + s.body.orientation * p.point_body_m;
+                s.body.apply_impulse_at(j, at);
+                s.push_impulse_delivered_n_s += j;
+            }
+        }
+        if let Some(rp) = &mut self.random_pushes {
+            if let Some(f) = rp.force_in(t0, t1) {
+                let j = f * ctx.dt_s;
+                s.body.vel += j / m;
+                s.push_impulse_delivered_n_s += j;
+            }
+        }
+        // Sustained loads: pulls and the rope.
+        let mut sustained = DVec3::ZERO;
+        for p in &self.pulls {
+            let j = p.impulse_in(t0, t1);
+            sustained += j / ctx.dt_s;
+        }
+        if let Some(rope) = &self.rope {
+            if let Some(b) = ctx.boxes.get(rope.box_id) {
+                let top = b.pos + DVec3::Y * b.half_extents_m.y;
+                let f = rope.force_on_character(s.body.pos, s.body.vel, top, b.vel);
+                sustained += f;
+                out.box_force = Some((rope.box_id, -f));
+            }
+        }
+        s.body.vel += sustained * (ctx.dt_s / m);
+        s.pull_impulse_delivered_n_s += sustained * ctx.dt_s;
+        // First-order low-pass (time constant 0.3 s) of the sustained load for Eq 8.
+        let alpha = ctx.dt_s / (0.3 + ctx.dt_s);
+        s.sustained_force_n += (sustained - s.sustained_force_n) * alpha;
+    }
+
+    fn hip(&self, side: Side) -> DVec3 {
+        self.hip_pos_world(side)
+    }
+
+    fn stance_sides(&self) -> ([Side; 2], usize) {
+        let mut sides = [Side::Left; 2];
+        let mut n = 0;
+        for side in Side::BOTH {
+            if self.state.feet[side.index()].contact == FootContact::Stance {
+                sides[n] = side;
+                n += 1;
+            }
+        }
+        (sides, n)
+    }
+
+    /// Support polygon of the stance feet.
+    fn support_polygon(&self) -> SupportPolygon {
+        let (sides, n) = self.stance_sides();
+        let mut feet = [(DVec2::ZERO, DVec2::Y); 2];
+        for i in 0..n {
+            let f = &self.state.feet[sides[i].index()];
+            feet[i] = (xz(f.pos_world), heading_dir_xz(f.yaw_rad));
+        }
+        SupportPolygon::from_feet(
+            &feet[..n],
+            self.params.foot_length_m,
+            self.params.foot_width_m,
+        )
+    }
+
+    /// CoM height above the mean stance foot height, m.
+    fn height_above_support(&self) -> f64 {
+        let (sides, n) = self.stance_sides();
+        if n == 0 {
+            return self.params.leg_rest_length_m;
+        }
+        let y = (0..n)
+            .map(|i| self.state.feet[sides[i].index()].pos_world.y)
+            .sum::<f64>()
+            / n as f64;
+        (self.state.body.pos.y - y).max(0.1)
+    }
+
+    /// Capture point by Eq 7 (s = 0): the CoM ground projection plus d along the velocity.
+    fn capture_point(&self, g: f64) -> DVec3 {
+        let v = horizontal(self.state.body.vel);
+        let speed = v.length();
+        let d = step_distance_eq7(speed, self.height_above_support(), g);
+        let dir = if speed > 1e-12 {
+            v / speed
+        } else {
+            DVec3::ZERO
+        };
+        horizontal(self.state.body.pos) + dir * d
+    }
+
+    /// Stage 4: touchdown, push-off, lift-off, and whether to start a step.
+    fn update_gait(
+        &mut self,
+        ctx: &StepContext,
+        v_cmd: DVec3,
+        heading_target: f64,
+        supports: &mut Supports,
+        out: &mut StepOutput,
+    ) {
+        self.state.heading_rad = heading_target;
+        match self.state.phase {
+            GaitPhase::Flight => {}
+            GaitPhase::Stepping { swing } => {
+                let f = self.state.feet[swing.index()];
+                if f.swing_time_s + 1e-9 >= self.params.swing_duration_s {
+                    if let Some(target) = self.reachable_foothold(ctx, swing) {
+                        self.touch_down(ctx, swing, target, out);
+                        let trailing = swing.other();
+                        if self.state.feet[trailing.index()].contact == FootContact::Stance {
+                            self.push_off(trailing, swing, v_cmd, supports, ctx, out);
+                            if self.needs_step(ctx, v_cmd, heading_target) {
+                                self.lift_off(ctx, trailing, out);
+                            } else {
+                                self.state.phase = GaitPhase::Standing;
+                            }
+                        } else {
+                            self.state.phase = GaitPhase::Stepping { swing: trailing };
+                        }
+                    }
+                }
+            }
+            GaitPhase::Standing => {
+                if self.needs_step(ctx, v_cmd, heading_target) {
+                    let side = self.choose_swing_foot(ctx, v_cmd, heading_target);
+                    self.lift_off(ctx, side, out);
+                }
+            }
+        }
+    }
+
+    /// Whether balance or the command needs a step from the current support.
+    fn needs_step(&self, ctx: &StepContext, v_cmd: DVec3, heading_target: f64) -> bool {
+        if v_cmd.length() > 0.05 {
+            return true;
+        }
+        let poly = self.support_polygon();
+        let xi = self.capture_point(ctx.g);
+        if poly.signed_distance(xz(xi)) > 0.0 {
+            return true;
+        }
+        let feet_yaw = 0.5
+            * (self.state.feet[0].yaw_rad
+                + self.state.feet[0].yaw_rad
+                + wrap_angle(self.state.feet[1].yaw_rad - self.state.feet[0].yaw_rad));
+        wrap_angle(heading_target - feet_yaw).abs() > 0.3
+    }
+
+    /// From double support: the foot on the side the capture point moves to, or the one
+    /// behind it, or the one on the side of the turn.
+    fn choose_swing_foot(&self, ctx: &StepContext, v_cmd: DVec3, heading_target: f64) -> Side {
+        let left = quat_from_heading(self.state.heading_rad) * DVec3::X;
+        let mid = 0.5 * (self.state.feet[0].pos_world + self.state.feet[1].pos_world);
+        let xi = self.capture_point(ctx.g) + v_cmd * 0.2;
+        let lateral = (xi - horizontal(mid)).dot(left);
+        let turn = wrap_angle(heading_target - self.state.feet[0].yaw_rad);
+        if lateral.abs() > 0.03 {
+            if lateral > 0.0 {
+                Side::Left
+            } else {
+                Side::Right
+            }
+        } else if turn.abs() > 0.3 {
+            if turn > 0.0 {
+                // Positive heading turns toward +X (left).
+                Side::Left
+            } else {
+                Side::Right
+            }
+        } else {
+            // Step with the foot farther from the capture point.
+            let d = |s: Side| (horizontal(self.state.feet[s.index()].pos_world) - xi).length();
+            if d(Side::Left) >= d(Side::Right) {
+                Side::Left
+            } else {
+                Side::Right
+            }
+        }
+    }
+
+    fn lift_off(&mut self, ctx: &StepContext, side: Side, out: &mut StepOutput) {
+        let f = &mut self.state.feet[side.index()];
+        f.contact = FootContact::Swing;
+        f.slipping = false;
+        f.swing_start = f.pos_world;
+        f.swing_target = f.pos_world;
+        f.swing_time_s = 0.0;
+        f.impulse_n_s = DVec3::ZERO;
+        out.push_event(FootstepEvent {
+            time_s: ctx.time_s,
+            character: ctx.character_index,
+            foot: side,
+            kind: FootstepKind::LiftOff,
+            pos_world: f.pos_world,
+            support: f.support,
+        });
+        self.state.phase = GaitPhase::Stepping { swing: side };
+    }
+
+    /// The swing foot's planned foothold (world, on the surface) if a leg of rest length
+    /// reaches it from the hip, pulled back toward the hip if it is too far out; `None` to
+    /// keep swinging (the ground is still out of reach, e.g. a step down).
+    fn reachable_foothold(&self, ctx: &StepContext, side: Side) -> Option<DVec3> {
+        let l = self.params.leg_rest_length_m;
+        let hip = self.hip(side) + self.state.body.vel * ctx.dt_s;
+        let mut target = self.state.feet[side.index()].swing_target;
+        for _ in 0..8 {
+            target.y = surface_at(ctx.terrain, ctx.bridge, None, target.x, target.z).height_m;
+            let d = hip - target;
+            let drop = d.y;
+            if drop <= 0.0 || drop >= l {
+                return None;
+            }
+            if d.length() <= l {
+                return Some(target);
+            }
+            // Too far: move the target toward the hip's ground point onto the reach circle.
+            let reach = (l * l - drop * drop).sqrt();
+            let dh = horizontal(target) - horizontal(hip);
+            let new_h = horizontal(hip) + dh * (reach * 0.999 / dh.length().max(1e-12));
+            target = DVec3::new(new_h.x, target.y, new_h.z);
+        }
+        None
+    }
+
+    fn touch_down(&mut self, ctx: &StepContext, side: Side, target: DVec3, out: &mut StepOutput) {
+        let l = self.params.leg_rest_length_m;
+        let s = surface_at(ctx.terrain, ctx.bridge, None, target.x, target.z);
+        let yaw = self.state.heading_rad;
+        let f = &mut self.state.feet[side.index()];
+        f.pos_world = DVec3::new(target.x, s.height_m, target.z);
+        f.contact = FootContact::Stance;
+        f.slipping = false;
+        f.support = s.body;
+        f.surface_normal = s.normal;
+        f.yaw_rad = yaw;
+        f.leg_target_length_m = l;
+        f.swing_time_s = 0.0;
+        f.anchor_local = match (s.body, ctx.bridge) {
+            (SupportBody::Plank(k), Some(b)) => {
+                let pb = b.planks[k].body;
+                pb.orientation.inverse() * (f.pos_world - pb.pos)
+            }
+            _ => f.pos_world,
+        };
+        self.state.steps += 1;
+        out.push_event(FootstepEvent {
+            time_s: ctx.time_s,
+            character: ctx.character_index,
+            foot: side,
+            kind: FootstepKind::Touchdown,
+            pos_world: f.pos_world,
+            support: f.support,
+        });
+    }
+
+    /// Push-off along the trailing leg just before the leading leg takes the load (Kuo
+    /// 2002): sized so that, after the leading leg removes the velocity along itself, the
+    /// horizontal speed along the command equals the commanded speed.
+    fn push_off(
+        &mut self,
+        trailing: Side,
+        leading: Side,
+        v_cmd: DVec3,
+        supports: &mut Supports,
+        ctx: &StepContext,
+        out: &mut StepOutput,
+    ) {
+        let speed_cmd = v_cmd.length();
+        if !self.params.push_off_enabled || speed_cmd < 0.05 {
+            return;
+        }
+        let c = v_cmd / speed_cmd;
+        let m = self.params.mass_kg;
+        let lead = self.leg_geometry(leading);
+        let trail = self.leg_geometry(trailing);
+        let v = self.state.body.vel;
+        // v' = P v + (u/m) P n_t with P the projection off the leading leg.
+        let project = |w: DVec3| w - lead.n * w.dot(lead.n);
+        let gain = c.dot(project(trail.n));
+        if gain <= 1e-3 {
+            return;
+        }
+        let speed_after_collision = c.dot(project(v));
+        let cap = self.params.max_leg_force_body_weights * m * ctx.g * ctx.dt_s;
+        let u = (m * (speed_cmd - speed_after_collision) / gain).clamp(0.0, cap);
+        if u <= 0.0 {
+            return;
+        }
+        let p = trail.n * u;
+        let foot = self.state.feet[trailing.index()];
+        self.state.body.apply_impulse_at(p, trail.hip);
+        let slot = supports.slot(foot.support, ctx.bridge);
+        if let Some(i) = slot {
+            supports.bodies[i].apply_impulse_at(-p, foot.pos_world);
+            record_plank_impulse(out, supports.ids[i], -p, foot.pos_world, DVec3::ZERO);
+        }
+        self.note_leg_force(u, ctx);
+    }
+
+    fn note_leg_force(&mut self, impulse: f64, ctx: &StepContext) {
+        let bw = impulse / (self.params.mass_kg * ctx.g * ctx.dt_s);
+        if bw > self.state.peak_leg_force_body_weights {
+            self.state.peak_leg_force_body_weights = bw;
+        }
+    }
+
+    fn leg_geometry(&self, side: Side) -> LegGeometry {
+        let hip = self.hip(side);
+        let d = hip - self.state.feet[side.index()].pos_world;
+        let length = d.length();
+        LegGeometry {
+            hip,
+            n: if length > 1e-12 { d / length } else { DVec3::Y },
+            length,
+        }
+    }
+
+    /// Stage 5: the ankle's horizontal force (centre of pressure inside the support) and
+    /// the bounded upright torque, with their reactions on the supports. Returns the ankle
+    /// impulse per stance foot for the friction test.
+    fn apply_stance_controls(
+        &mut self,
+        ctx: &StepContext,
+        v_cmd: DVec3,
+        heading_target: f64,
+        supports: &mut Supports,
+        out: &mut StepOutput,
+    ) -> [DVec3; 2] {
+        let mut ankle = [DVec3::ZERO; 2];
+        let (sides, n) = self.stance_sides();
+        if n == 0 {
+            return ankle;
+        }
+        let m = self.params.mass_kg;
+        let h = self.height_above_support();
+        let omega = pendulum_frequency(ctx.g, h);
+        let poly = self.support_polygon();
+        let x = xz(self.state.body.pos);
+        let v = xz(self.state.body.vel);
+        // Where the legs' own force acts from: the mean contact point.
+        let contact = (0..n)
+            .map(|i| xz(self.state.feet[sides[i].index()].pos_world))
+            .sum::<DVec2>()
+            / n as f64;
+        let p_des = if n == 2 && v_cmd.length() < 0.05 {
+            // Standing: capture-point feedback toward the middle of the feet.
+            let xi = x + v / omega;
+            let k = 4.0;
+            contact + (xi - contact) * (1.0 + k / omega)
+        } else {
+            // Walking: shift the centre of pressure to steer the speed toward the command.
+            let k_v = 1.5;
+            contact - (xz(v_cmd) - v) * (k_v / (omega * omega))
+        };
+        let p = poly.clamp(p_des);
+        let force = (contact - p) * (m * omega * omega);
+        let impulse = DVec3::new(force.x, 0.0, force.y) * ctx.dt_s;
+        self.state.body.vel += impulse / m;
+        for i in 0..n {
+            ankle[sides[i].index()] = impulse / n as f64;
+        }
+        // Upright torque toward level with the commanded heading, bounded.
+        if self.params.oriented_body {
+            let b = &self.state.body;
+            let target = quat_from_heading(heading_target);
+            let err = rotation_vector_from_quat(target * b.orientation.inverse());
+            let inertia = b.inertia_world();
+            let mut torque = inertia
+                * (err * self.params.upright_stiffness_per_s2
+                    - b.ang_vel * self.params.upright_damping_per_s);
+            let max = self.params.max_upright_torque_nm;
+            if torque.length() > max {
+                torque = torque.normalize() * max;
+            }
+            let l = torque * ctx.dt_s;
+            self.state.body.apply_angular_impulse(l);
+            for i in 0..n {
+                let foot = self.state.feet[sides[i].index()];
+                if let Some(k) = supports.slot(foot.support, ctx.bridge) {
+                    supports.bodies[k].apply_angular_impulse(-l / n as f64);
+                    record_plank_impulse(
+                        out,
+                        supports.ids[k],
+                        DVec3::ZERO,
+                        foot.pos_world,
+                        -l / n as f64,
+                    );
+                }
+            }
+        }
+        // The ankle's reaction on plank supports.
+        for i in 0..n {
+            let foot = self.state.feet[sides[i].index()];
+            let a = ankle[sides[i].index()];
+            if let Some(k) = supports.slot(foot.support, ctx.bridge) {
+                supports.bodies[k].apply_impulse_at(-a, foot.pos_world);
+                record_plank_impulse(out, supports.ids[k], -a, foot.pos_world, DVec3::ZERO);
+            }
+        }
+        ankle
+    }
+
+    /// Stage 6 (rigid legs): the leg constraints of Eq 2 with restitution and the Eq 5 bias,
+    /// solved together (exact two-contact LCP), then the Coulomb cone at each foot (Eq 3-4).
+    fn solve_legs(
+        &mut self,
+        ctx: &StepContext,
+        restitution: f64,
+        knee_bias_rate_per_s: f64,
+        ankle: [DVec3; 2],
+        supports: &mut Supports,
+        out: &mut StepOutput,
+    ) {
+        let (sides, n) = self.stance_sides();
+        if n == 0 {
+            return;
+        }
+        let l_rest = self.params.leg_rest_length_m;
+        let body = self.state.body;
+        let inv_i1 = body.inv_inertia_world();
+        let mut geo = [self.leg_geometry(sides[0]); 2];
+        let mut slots = [None; 2];
+        let mut v = [0.0; 2];
+        let mut target = [0.0; 2];
+        let mut active = [false; 2];
+        for i in 0..n {
+            let side = sides[i];
+            geo[i] = self.leg_geometry(side);
+            let foot = self.state.feet[side.index()];
+            slots[i] = supports.slot(foot.support, ctx.bridge);
+            let b2 = supports.body(slots[i]);
+            v[i] = (body.velocity_at(geo[i].hip) - b2.velocity_at(foot.pos_world)).dot(geo[i].n);
+            // Eq 5 bias toward the target length (rest, or shorter to yield down a step).
+            let l_target = foot.leg_target_length_m;
+            let mut t = knee_bias_velocity(l_target, geo[i].length, knee_bias_rate_per_s);
+            if geo[i].length > l_target {
+                t = -knee_bias_rate_per_s * (geo[i].length - l_target);
+            }
+            if v[i] < 0.0 {
+                t = t.max(-restitution * v[i]);
+            }
+            target[i] = t;
+            active[i] = geo[i].length <= l_rest * 1.001;
+        }
+        // Eq 2 denominators and the coupling through shared bodies.
+        let mut k = [[0.0; 2]; 2];
+        for i in 0..n {
+            for j in 0..n {
+                let (gi, gj) = (geo[i], geo[j]);
+                let (r1i, r1j) = (gi.hip - body.pos, gj.hip - body.pos);
+                let fi = self.state.feet[sides[i].index()].pos_world;
+                let fj = self.state.feet[sides[j].index()].pos_world;
+                if i == j {
+                    let b2 = supports.body(slots[i]);
+                    k[i][i] = inverse_effective_mass(
+                        body.inv_mass,
+                        &inv_i1,
+                        r1i,
+                        b2.inv_mass,
+                        &b2.inv_inertia_world(),
+                        fi - b2.pos,
+                        gi.n,
+                    );
+                } else {
+                    let mut kij =
+                        gi.n.dot(gj.n * body.inv_mass + (inv_i1 * r1j.cross(gj.n)).cross(r1i));
+                    if slots[i].is_some() && slots[i] == slots[j] {
+                        let b2 = supports.body(slots[i]);
+                        let inv_i2 = b2.inv_inertia_world();
+                        kij += gi.n.dot(
+                            gj.n * b2.inv_mass
+                                + (inv_i2 * (fj - b2.pos).cross(gj.n)).cross(fi - b2.pos),
+                        );
+                    }
+                    k[i][j] = kij;
+                }
+            }
+        }
+        let lambda = match (n, active[0], active[1]) {
+            (2, true, true) => solve_two_contact_lcp(k, v, target),
+            (_, true, _) => [((target[0] - v[0]) / k[0][0]).max(0.0), 0.0],
+            (2, false, true) => [0.0, ((target[1] - v[1]) / k[1][1]).max(0.0)],
+            _ => [0.0, 0.0],
+        };
+        let cap = self.params.max_leg_force_body_weights * self.params.mass_kg * ctx.g * ctx.dt_s;
+        for i in 0..n {
+            let side = sides[i];
+            let lam = lambda[i].min(cap);
+            self.note_leg_force(lam, ctx);
+            let foot = self.state.feet[side.index()];
+            // The whole impulse the ground must give this foot: leg plus ankle share.
+            let wanted = geo[i].n * lam + ankle[side.index()];
+            let (given, slip) = coulomb_clamp(
+                wanted,
+                foot.surface_normal,
+                self.params.friction_coefficient,
+            );
+            let leg_part = given - ankle[side.index()];
+            self.state.body.apply_impulse_at(leg_part, geo[i].hip);
+            if let Some(s) = slots[i] {
+                supports.bodies[s].apply_impulse_at(-leg_part, foot.pos_world);
+                record_plank_impulse(out, supports.ids[s], -leg_part, foot.pos_world, DVec3::ZERO);
+            }
+            let f = &mut self.state.feet[side.index()];
+            f.impulse_n_s = given;
+            if slip && !f.slipping {
+                self.state.slips += 1;
+            }
+            f.slipping = slip;
+            if slip {
+                // The foot slides in the direction the leg pushes it, at the rate that keeps
+                // the leg's length rate at its target.
+                let p_n = wanted.dot(foot.surface_normal);
+                let p_t = wanted - foot.surface_normal * p_n;
+                let s_dir = -p_t.normalize_or_zero();
+                let b2 = supports.body(slots[i]);
+                let rate = (self.state.body.velocity_at(geo[i].hip)
+                    - b2.velocity_at(foot.pos_world))
+                .dot(geo[i].n)
+                    - target[i];
+                let denom = s_dir.dot(geo[i].n);
+                if rate < 0.0 && denom < -1e-6 {
+                    let sigma = (rate / denom).min(5.0);
+                    let delta = s_dir * (sigma * ctx.dt_s);
+                    let f = &mut self.state.feet[side.index()];
+                    f.pos_world += delta;
+                    f.slip_distance_m += delta.length();
+                }
+            }
+        }
+    }
+
+    /// Stage 6 (spring-damper legs): Eq 1 integrated with velocity Verlet over sub-steps,
+    /// gravity included, the Coulomb cone at each foot.
+    fn integrate_spring_legs(
+        &mut self,
+        ctx: &StepContext,
+        frequency_hz: f64,
+        damping_ratio: f64,
+        ankle: [DVec3; 2],
+        supports: &mut Supports,
+        out: &mut StepOutput,
+    ) {
+        let _ = ankle;
+        const SUBSTEPS: usize = 8;
+        let h = ctx.dt_s / SUBSTEPS as f64;
+        let (k_s, k_d) = spring_damper_gains(self.params.mass_kg, frequency_hz, damping_ratio);
+        // Gravity was applied for the whole step in stage 3; spread it over the sub-steps
+        // instead so the scheme stays symplectic.
+        self.state.body.vel.y += ctx.g * ctx.dt_s;
+        let mut total = [DVec3::ZERO; 2];
+        let mut forces = self.spring_forces(ctx, k_s, k_d, supports);
+        for _ in 0..SUBSTEPS {
+            self.kick(ctx, &forces, 0.5 * h, supports, out, &mut total);
+            let b = &mut self.state.body;
+            b.pos += b.vel * h;
+            b.integrate_rotation(h);
+            forces = self.spring_forces(ctx, k_s, k_d, supports);
+            self.kick(ctx, &forces, 0.5 * h, supports, out, &mut total);
+        }
+        for side in Side::BOTH {
+            self.state.feet[side.index()].impulse_n_s = total[side.index()];
+            self.note_leg_force(total[side.index()].length(), ctx);
+        }
+    }
+
+    /// Eq 1 force per stance foot (N, world, along the leg, on the body), after the cone.
+    fn spring_forces(
+        &mut self,
+        ctx: &StepContext,
+        k_s: f64,
+        k_d: f64,
+        supports: &mut Supports,
+    ) -> [(DVec3, bool); 2] {
+        let mut f = [(DVec3::ZERO, false); 2];
+        let cap = self.params.max_leg_force_body_weights * self.params.mass_kg * ctx.g;
+        for side in Side::BOTH {
+            let foot = self.state.feet[side.index()];
+            if foot.contact != FootContact::Stance {
+                continue;
+            }
+            let g = self.leg_geometry(side);
+            let slot = supports.slot(foot.support, ctx.bridge);
+            let b2 = supports.body(slot);
+            let v_rel =
+                (self.state.body.velocity_at(g.hip) - b2.velocity_at(foot.pos_world)).dot(g.n);
+            let mag = spring_damper_leg_force(g.length, foot.leg_target_length_m, v_rel, k_s, k_d)
+                .min(cap);
+            f[side.index()] = coulomb_clamp(
+                g.n * mag,
+                foot.surface_normal,
+                self.params.friction_coefficient,
+            );
+        }
+        f
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn kick(
+        &mut self,
+        ctx: &StepContext,
+        forces: &[(DVec3, bool); 2],
+        h: f64,
+        supports: &mut Supports,
+        out: &mut StepOutput,
+        total: &mut [DVec3; 2],
+    ) {
+        self.state.body.vel.y -= ctx.g * h;
+        for side in Side::BOTH {
+            let (force, slip) = forces[side.index()];
+            if force == DVec3::ZERO {
+                continue;
+            }
+            let hip = self.hip(side);
+            let foot = self.state.feet[side.index()];
+            let j = force * h;
+            self.state.body.apply_impulse_at(j, hip);
+            total[side.index()] += j;
+            if let Some(s) = supports.slot(foot.support, ctx.bridge) {
+                supports.bodies[s].apply_impulse_at(-j, foot.pos_world);
+                record_plank_impulse(out, supports.ids[s], -j, foot.pos_world, DVec3::ZERO);
+            }
+            let f = &mut self.state.feet[side.index()];
+            if slip && !f.slipping {
+                self.state.slips += 1;
+            }
+            f.slipping = slip;
+            if slip {
+                // A slipping spring foot slides with the hip's tangential velocity.
+                let v_hip = self.state.body.velocity_at(hip);
+                let n = f.surface_normal;
+                let v_t = v_hip - n * v_hip.dot(n);
+                let delta = v_t * h;
+                f.pos_world += delta;
+                f.slip_distance_m += delta.length();
+            }
+        }
+    }
+
+    /// Stage 7: swing foot toward its re-planned foothold; flight feet follow the body.
+    fn move_feet(&mut self, ctx: &StepContext, v_cmd: DVec3) {
+        let rot = self.state.body.orientation;
+        for side in Side::BOTH {
+            let hip = self.hip(side);
+            match self.state.feet[side.index()].contact {
+                FootContact::Stance => {}
+                FootContact::Flight => {
+                    let f = &mut self.state.feet[side.index()];
+                    f.pos_world = hip + rot * f.flight_offset_body;
+                }
+                FootContact::Swing => {
+                    let target = self.plan_foothold(ctx, side, v_cmd);
+                    let clearance = self.params.swing_clearance_m;
+                    let duration = self.params.swing_duration_s;
+                    let f = &mut self.state.feet[side.index()];
+                    f.swing_target = target;
+                    f.swing_time_s += ctx.dt_s;
+                    let tau = (f.swing_time_s / duration).min(1.0);
+                    let s = tau * tau * (3.0 - 2.0 * tau);
+                    let start = f.swing_start;
+                    let mut p = start + (target - start) * s;
+                    // Lift over the highest terrain between the footholds.
+                    let mut top = start.y.max(target.y);
+                    for k in 1..8 {
+                        let q = start + (target - start) * (k as f64 / 8.0);
+                        top = top.max(surface_at(ctx.terrain, ctx.bridge, None, q.x, q.z).height_m);
+                    }
+                    let base = start.y + (target.y - start.y) * s;
+                    p.y = base + 4.0 * tau * (1.0 - tau) * (top - base.min(top) + clearance);
+                    let here = surface_at(ctx.terrain, ctx.bridge, None, p.x, p.z).height_m;
+                    if tau < 1.0 {
+                        p.y = p.y.max(here + 0.01);
+                    }
+                    // A swing foot never hangs farther than the leg reaches.
+                    let d = p - hip;
+                    let l = self.params.leg_rest_length_m;
+                    if d.length() > l {
+                        p = hip + d * (l / d.length());
+                    }
+                    f.pos_world = p;
+                }
+            }
+            let f = &mut self.state.feet[side.index()];
+            f.leg_length_m = (hip - f.pos_world).length();
+        }
+    }
+
+    /// The foothold for the swing foot (Eq 7, Eq 8, speed and width offsets, clamps).
+    pub(crate) fn plan_foothold(&self, ctx: &StepContext, side: Side, v_cmd: DVec3) -> DVec3 {
+        let p = &self.params;
+        let stance_side = side.other();
+        let stance = self.state.feet[stance_side.index()];
+        let body = &self.state.body;
+        let h = (body.pos.y - stance.pos_world.y).max(0.2);
+        let omega = pendulum_frequency(ctx.g, h);
+        let swing = self.state.feet[side.index()];
+        let t_rem = (p.swing_duration_s - swing.swing_time_s).max(0.0);
+        // Predict the CoM at touchdown with the pendulum about the stance foot.
+        let x0 = horizontal(body.pos - stance.pos_world);
+        let v0 = horizontal(body.vel);
+        let (c, s) = (libm::cosh(omega * t_rem), libm::sinh(omega * t_rem));
+        let x_td = x0 * c + v0 * (s / omega);
+        let v_td = x0 * (omega * s) + v0 * c;
+        let com_td = horizontal(stance.pos_world) + x_td;
+        // Eq 7 with the height change s of the new foothold (one fixed-point pass).
+        let speed = v_td.length();
+        let dir = if speed > 1e-9 {
+            v_td / speed
+        } else {
+            DVec3::ZERO
+        };
+        let guess = com_td + dir * step_distance_eq7(speed, h, ctx.g);
+        let s_rise = surface_at(ctx.terrain, ctx.bridge, None, guess.x, guess.z).height_m
+            - stance.pos_world.y;
+        let d = step_distance_eq7(speed, h - s_rise, ctx.g);
+        let xi = com_td + dir * d;
+        // Speed and width offsets (capture-point offsets of a steady gait).
+        let heading = self.state.heading_rad;
+        let left = quat_from_heading(heading) * DVec3::X;
+        let speed_cmd = v_cmd.length();
+        let fwd = if speed_cmd > 1e-9 {
+            v_cmd / speed_cmd
+        } else {
+            quat_from_heading(heading) * DVec3::Z
+        };
+        let (b_f, b_l) = steady_gait_offsets(
+            speed_cmd * p.swing_duration_s,
+            p.step_width_m,
+            p.swing_duration_s,
+            omega,
+        );
+        let mut target = xi - fwd * b_f + left * (side.sign() * b_l);
+        // Eq 8: the push/pull bias.
+        if p.pull_bias_enabled {
+            target += pull_bias_offset(
+                self.state.sustained_force_n,
+                p.mass_kg * ctx.g,
+                p.pull_bias_gain_m,
+            );
+        }
+        // No crossing over: keep the swing foot on its own side of the stance foot.
+        let rel = target - horizontal(stance.pos_world);
+        let lateral = rel.dot(left) * side.sign();
+        let min_gap = 0.5 * p.step_width_m.min(0.2).max(p.foot_width_m + 0.02);
+        if lateral < min_gap {
+            target += left * (side.sign() * (min_gap - lateral));
+        }
+        // Maximum step length from the stance foot.
+        let rel = target - horizontal(stance.pos_world);
+        if rel.length() > p.max_step_length_m {
+            target = horizontal(stance.pos_world) + rel * (p.max_step_length_m / rel.length());
+        }
+        let y = surface_at(ctx.terrain, ctx.bridge, None, target.x, target.z).height_m;
+        DVec3::new(target.x, y, target.z)
+    }
+
+    /// Stage 8: lift-off of over-extended legs, landing of feet in flight, falls.
+    fn detect_contacts_and_falls(
+        &mut self,
+        ctx: &StepContext,
+        supports: &mut Supports,
+        out: &mut StepOutput,
+    ) {
+        let l = self.params.leg_rest_length_m;
+        let _ = supports;
+        let rot = self.state.body.orientation;
+        // Stance legs pulled past their length leave the ground (the body is flying).
+        for side in Side::BOTH {
+            let hip = self.hip(side);
+            let f = &mut self.state.feet[side.index()];
+            if f.contact == FootContact::Stance && f.leg_length_m > l * 1.01 {
+                f.contact = FootContact::Flight;
+                f.slipping = false;
+                let d = f.pos_world - hip;
+                let d = if d.length() > l {
+                    d * (l / d.length())
+                } else {
+                    d
+                };
+                f.flight_offset_body = rot.inverse() * d;
+                out.push_event(FootstepEvent {
+                    time_s: ctx.time_s,
+                    character: ctx.character_index,
+                    foot: side,
+                    kind: FootstepKind::LiftOff,
+                    pos_world: f.pos_world,
+                    support: f.support,
+                });
+            }
+        }
+        let (_, n_stance) = self.stance_sides();
+        if n_stance == 0 && self.state.phase != GaitPhase::Flight {
+            // Both feet off: the whole body is ballistic; a swinging foot freezes in pose.
+            for side in Side::BOTH {
+                let hip = self.hip(side);
+                let f = &mut self.state.feet[side.index()];
+                if f.contact == FootContact::Swing {
+                    f.contact = FootContact::Flight;
+                    f.flight_offset_body = rot.inverse() * (f.pos_world - hip);
+                }
+            }
+            self.state.phase = GaitPhase::Flight;
+        }
+        // Landing from flight.
+        if self.state.phase == GaitPhase::Flight {
+            let mut landed = [false; 2];
+            for side in Side::BOTH {
+                let f = self.state.feet[side.index()];
+                if f.contact != FootContact::Flight {
+                    continue;
+                }
+                let s = surface_at(ctx.terrain, ctx.bridge, None, f.pos_world.x, f.pos_world.z);
+                if f.pos_world.y <= s.height_m {
+                    self.touch_down(ctx, side, f.pos_world, out);
+                    landed[side.index()] = true;
+                }
+            }
+            match landed {
+                [true, true] => self.state.phase = GaitPhase::Standing,
+                [true, false] | [false, true] => {
+                    let other = if landed[0] { Side::Right } else { Side::Left };
+                    let f = &mut self.state.feet[other.index()];
+                    f.contact = FootContact::Swing;
+                    f.swing_start = f.pos_world;
+                    f.swing_time_s = 0.5 * self.params.swing_duration_s;
+                    self.state.phase = GaitPhase::Stepping { swing: other };
+                }
+                _ => {}
+            }
+        }
+        // Falls: CoM too low over the surface, body tilted over, or dropping freely.
+        let b = &self.state.body;
+        let ground = surface_at(ctx.terrain, ctx.bridge, None, b.pos.x, b.pos.z).height_m;
+        let up = b.orientation * DVec3::Y;
+        let tilt = libm::acos(up.y.clamp(-1.0, 1.0));
+        let too_low = b.pos.y - ground < self.params.fall_height_fraction * l;
+        let tilted = self.params.oriented_body && tilt > self.params.fall_tilt_rad;
+        let dropping = b.vel.y < -6.0;
+        if too_low || tilted || dropping {
+            self.state.fall_time_s = Some(ctx.time_s + ctx.dt_s);
+        }
+    }
+
+    /// After a fall the body drops to the ground and lies still; the state stays finite.
+    fn step_fallen(&mut self, ctx: &StepContext) {
+        let b = &mut self.state.body;
+        let ground = ctx.terrain.height(b.pos.x, b.pos.z).max(
+            ctx.bridge
+                .and_then(|br| {
+                    br.plank_at(b.pos.x, b.pos.z)
+                        .map(|k| br.top_surface(k, b.pos.x, b.pos.z).0)
+                })
+                .unwrap_or(f64::NEG_INFINITY),
+        );
+        let rest = ground + 0.15;
+        if b.pos.y > rest {
+            b.vel.y -= ctx.g * ctx.dt_s;
+            b.vel.x *= 0.98;
+            b.vel.z *= 0.98;
+            b.pos += b.vel * ctx.dt_s;
+            b.integrate_rotation(ctx.dt_s);
+        }
+        if b.pos.y <= rest {
+            b.pos.y = rest;
+            b.vel = DVec3::ZERO;
+            b.ang_vel = DVec3::ZERO;
+        }
+        for f in &mut self.state.feet {
+            f.slipping = false;
+            if f.contact != FootContact::Stance {
+                let g = ctx.terrain.height(f.pos_world.x, f.pos_world.z);
+                f.pos_world.y = f.pos_world.y.max(g);
+            }
+        }
+    }
+}
+
+fn hip_world(body: &RigidBody, hip_half_width_m: f64, side: Side) -> DVec3 {
+    body.pos + body.orientation * DVec3::new(side.sign() * hip_half_width_m, 0.0, 0.0)
+}
+
+fn record_plank_impulse(
+    out: &mut StepOutput,
+    id: Option<usize>,
+    linear: DVec3,
+    at: DVec3,
+    angular: DVec3,
+) {
+    let Some(k) = id else { return };
+    if out.plank_impulse_count < out.plank_impulses.len() {
+        out.plank_impulses[out.plank_impulse_count] = (k, linear, at, angular);
+        out.plank_impulse_count += 1;
+    } else {
+        // Merge into the last slot of the same plank (the angular part keeps the total
+        // momentum; the lever arm of the linear part is approximated at its first point).
+        for slot in out.plank_impulses.iter_mut().rev() {
+            if slot.0 == k {
+                slot.3 += (at - slot.2).cross(linear) + angular;
+                slot.1 += linear;
+                return;
+            }
+        }
+    }
+}

@@ -1,0 +1,223 @@
+//! The two-body impulse solver: Eq 2 (scalar impulse), Eq 3 (velocity update), Eq 4 (friction
+//! tangent), the Coulomb cone at the foot, and the exact two-leg LCP for double support.
+//!
+//! Symbols (everything in the world frame): body 1 is the character's body, body 2 what the
+//! foot stands on; `r1` from body 1's CoM to the leg attachment (hip), `r2` from body 2's CoM
+//! to the foot contact, `n` the unit constraint normal (foot -> hip for a leg), `v_r` the
+//! relative normal velocity `(v1(hip) - v2(foot)) . n` in m/s, impulses in N s.
+
+use glam::{DMat3, DVec3};
+
+use crate::body::RigidBody;
+
+/// Eq 2's denominator K (1/kg): the inverse effective mass of a contact along `n`,
+/// `1/m1 + 1/m2 + n . ((I1^-1 (r1 x n)) x r1) + n . ((I2^-1 (r2 x n)) x r2)`, with
+/// `I^-1` the world-frame inverse inertia tensors.
+pub fn inverse_effective_mass(
+    inv_mass_1: f64,
+    inv_inertia_1: &DMat3,
+    r1: DVec3,
+    inv_mass_2: f64,
+    inv_inertia_2: &DMat3,
+    r2: DVec3,
+    n: DVec3,
+) -> f64 {
+    inv_mass_1
+        + inv_mass_2
+        + n.dot((*inv_inertia_1 * r1.cross(n)).cross(r1))
+        + n.dot((*inv_inertia_2 * r2.cross(n)).cross(r2))
+}
+
+/// Eq 2: scalar impulse `j = -(1 + e) v_r / K` (N s) that leaves the relative normal velocity
+/// at `-e v_r`. `v_r` in m/s, `e` non-dimensional, `k` the Eq 2 denominator in 1/kg.
+pub fn collision_impulse(v_r: f64, restitution: f64, k: f64) -> f64 {
+    -(1.0 + restitution) * v_r / k
+}
+
+/// Eq 3: applies impulse `p` (N s, world) to body 1 at its world point `at_1` and the
+/// opposite impulse to body 2 at `at_2`, so momentum is conserved.
+pub fn apply_pair_impulse(
+    body_1: &mut RigidBody,
+    at_1: DVec3,
+    body_2: &mut RigidBody,
+    at_2: DVec3,
+    p: DVec3,
+) {
+    body_1.apply_impulse_at(p, at_1);
+    body_2.apply_impulse_at(-p, at_2);
+}
+
+/// Eq 4: unit tangent `t = ((n x v_r) x n) / |...|` of the relative velocity `v_r` (m/s,
+/// world) in the contact plane of normal `n`, or `None` when there is no tangential motion.
+/// Friction on body 1 acts along `-t` (it opposes the sliding).
+pub fn friction_tangent(n: DVec3, v_r: DVec3) -> Option<DVec3> {
+    let t = n.cross(v_r).cross(n);
+    let len = t.length();
+    (len > 1e-12).then(|| t / len)
+}
+
+/// The Coulomb cone at the foot. `p` is the impulse the ground would have to deliver to the
+/// leg (N s, world), `ground_normal` the unit surface normal, `mu` the friction coefficient.
+/// Returns the impulse actually transmitted and whether the foot slips: inside the cone
+/// (`|p_t| <= mu p_n`) it is `p` unchanged; outside, the tangential part is clamped to the
+/// cone edge, `mu p_n` along `p_t`; with `p_n <= 0` nothing is transmitted.
+pub fn coulomb_clamp(p: DVec3, ground_normal: DVec3, mu: f64) -> (DVec3, bool) {
+    let p_n = p.dot(ground_normal);
+    if p_n <= 0.0 {
+        return (DVec3::ZERO, false);
+    }
+    let p_t = p - p_n * ground_normal;
+    let t_len = p_t.length();
+    let limit = mu * p_n;
+    if t_len <= limit {
+        (p, false)
+    } else {
+        (p_n * ground_normal + p_t * (limit / t_len), true)
+    }
+}
+
+/// Solves the unilateral two-constraint LCP exactly: find `lambda >= 0` with
+/// `w = v + K lambda >= target` and `lambda_i (w_i - target_i) = 0`, by enumerating the four
+/// active sets. `k` is the symmetric 2x2 matrix of Eq 2 denominators and couplings (1/kg),
+/// `v` the relative normal velocities (m/s), `target` the desired ones (m/s). The arithmetic
+/// is symmetric in the two rows, so the leg order does not change the result.
+pub fn solve_two_contact_lcp(k: [[f64; 2]; 2], v: [f64; 2], target: [f64; 2]) -> [f64; 2] {
+    let b = [target[0] - v[0], target[1] - v[1]];
+    // Both constraints active: K lambda = b (Cramer's rule).
+    let det = k[0][0] * k[1][1] - k[0][1] * k[1][0];
+    if det.abs() > 1e-12 * (k[0][0] * k[1][1]).abs().max(1e-300) {
+        let l0 = (b[0] * k[1][1] - k[0][1] * b[1]) / det;
+        let l1 = (b[1] * k[0][0] - k[1][0] * b[0]) / det;
+        if l0 >= 0.0 && l1 >= 0.0 {
+            return [l0, l1];
+        }
+    }
+    // Only one active: the other must then be satisfied on its own.
+    let single = |i: usize| -> Option<[f64; 2]> {
+        let j = 1 - i;
+        if k[i][i] <= 0.0 {
+            return None;
+        }
+        let li = b[i] / k[i][i];
+        if li < 0.0 {
+            return None;
+        }
+        let wj = v[j] + k[j][i] * li;
+        (wj >= target[j] - 1e-12).then(|| {
+            let mut out = [0.0; 2];
+            out[i] = li;
+            out
+        })
+    };
+    let s0 = single(0);
+    let s1 = single(1);
+    match (s0, s1) {
+        (Some(a), Some(c)) => {
+            // Both single-contact solutions are admissible only in degenerate cases; take the
+            // one with the smaller total impulse, breaking ties symmetrically.
+            if a[0] + a[1] <= c[0] + c[1] {
+                a
+            } else {
+                c
+            }
+        }
+        (Some(a), None) => a,
+        (None, Some(c)) => c,
+        (None, None) => [0.0, 0.0],
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn pair() -> (RigidBody, RigidBody) {
+        let mut a = RigidBody::new(70.0, DVec3::new(4.0, 1.0, 4.5), DVec3::new(0.0, 1.0, 0.0));
+        a.vel = DVec3::new(0.3, -1.0, 0.2);
+        a.ang_vel = DVec3::new(0.1, 0.2, -0.3);
+        let mut b = RigidBody::new(5.0, DVec3::new(0.2, 0.4, 0.3), DVec3::new(0.1, 0.0, 0.05));
+        b.vel = DVec3::new(-0.1, 0.2, 0.0);
+        (a, b)
+    }
+
+    fn impulse_between(a: &RigidBody, b: &RigidBody, e: f64) -> (DVec3, DVec3, DVec3) {
+        let hip = a.pos + DVec3::new(0.1, -0.05, 0.02);
+        let foot = b.pos + DVec3::new(0.02, 0.05, 0.0);
+        let n = (hip - foot).normalize();
+        let (r1, r2) = (hip - a.pos, foot - b.pos);
+        let k = inverse_effective_mass(
+            a.inv_mass,
+            &a.inv_inertia_world(),
+            r1,
+            b.inv_mass,
+            &b.inv_inertia_world(),
+            r2,
+            n,
+        );
+        let v_r = (a.velocity_at(hip) - b.velocity_at(foot)).dot(n);
+        let j = collision_impulse(v_r, e, k);
+        (j * n, hip, foot)
+    }
+
+    #[test]
+    fn impulse_conserves_linear_and_angular_momentum() {
+        let (mut a, mut b) = pair();
+        let p0 = a.linear_momentum() + b.linear_momentum();
+        let l0 = a.angular_momentum_about_origin() + b.angular_momentum_about_origin();
+        let (p, hip, foot) = impulse_between(&a, &b, 0.0);
+        apply_pair_impulse(&mut a, hip, &mut b, foot, p);
+        let p1 = a.linear_momentum() + b.linear_momentum();
+        let l1 = a.angular_momentum_about_origin() + b.angular_momentum_about_origin();
+        assert!((p1 - p0).length() / p0.length() <= 1e-9, "{p0} {p1}");
+        assert!((l1 - l0).length() / l0.length() <= 1e-9, "{l0} {l1}");
+    }
+
+    #[test]
+    fn restitution_zero_stops_and_one_reverses_normal_velocity() {
+        for e in [0.0, 1.0] {
+            let (mut a, mut b) = pair();
+            let hip = a.pos + DVec3::new(0.1, -0.05, 0.02);
+            let foot = b.pos + DVec3::new(0.02, 0.05, 0.0);
+            let n = (hip - foot).normalize();
+            let before = (a.velocity_at(hip) - b.velocity_at(foot)).dot(n);
+            assert!(before < 0.0);
+            let (p, hip, foot) = impulse_between(&a, &b, e);
+            apply_pair_impulse(&mut a, hip, &mut b, foot, p);
+            let after = (a.velocity_at(hip) - b.velocity_at(foot)).dot(n);
+            assert!(
+                (after + e * before).abs() < 1e-12,
+                "e={e}: {before} -> {after}"
+            );
+        }
+    }
+
+    #[test]
+    fn friction_tangent_opposes_nothing_without_slip() {
+        assert!(friction_tangent(DVec3::Y, DVec3::new(0.0, -2.0, 0.0)).is_none());
+        let t = friction_tangent(DVec3::Y, DVec3::new(3.0, -2.0, 0.0)).unwrap();
+        assert!((t - DVec3::X).length() < 1e-12);
+    }
+
+    #[test]
+    fn coulomb_clamp_keeps_inside_and_clamps_outside() {
+        let n = DVec3::Y;
+        let (p, slip) = coulomb_clamp(DVec3::new(0.5, 1.0, 0.0), n, 0.6);
+        assert!(!slip && (p - DVec3::new(0.5, 1.0, 0.0)).length() < 1e-15);
+        let (p, slip) = coulomb_clamp(DVec3::new(0.9, 1.0, 0.0), n, 0.6);
+        assert!(slip && (p.x - 0.6).abs() < 1e-12 && (p.y - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn two_contact_lcp_is_symmetric_in_leg_order() {
+        let k = [[0.03, 0.012], [0.012, 0.025]];
+        let l = solve_two_contact_lcp(k, [-0.5, -0.2], [0.0, 0.05]);
+        let swapped =
+            solve_two_contact_lcp([[0.025, 0.012], [0.012, 0.03]], [-0.2, -0.5], [0.05, 0.0]);
+        assert!((l[0] - swapped[1]).abs() < 1e-12 && (l[1] - swapped[0]).abs() < 1e-12);
+        // Complementarity holds.
+        let w0 = -0.5 + k[0][0] * l[0] + k[0][1] * l[1];
+        let w1 = -0.2 + k[1][0] * l[0] + k[1][1] * l[1];
+        assert!(w0 >= -1e-12 && w1 >= 0.05 - 1e-12);
+        assert!(l[0] * w0.abs() < 1e-12 || l[0] == 0.0 || w0.abs() < 1e-12);
+    }
+}

@@ -1,0 +1,142 @@
+//! The support region: the convex hull of the stance feet's soles (each a rectangle of the
+//! foot's length and width about its contact point), in the horizontal (x, z) plane.
+//! Fixed-size, allocation-free: at most two feet of four corners.
+
+use glam::DVec2;
+
+/// A convex polygon of at most 8 vertices, counter-clockwise, in (x, z).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SupportPolygon {
+    points: [DVec2; 8],
+    len: usize,
+}
+
+fn cross(o: DVec2, a: DVec2, b: DVec2) -> f64 {
+    (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x)
+}
+
+impl SupportPolygon {
+    /// The hull of the soles of the given feet: centre (x, z), heading direction (unit, x z),
+    /// length and width in m.
+    pub fn from_feet(feet: &[(DVec2, DVec2)], length_m: f64, width_m: f64) -> Self {
+        let mut corners = [DVec2::ZERO; 8];
+        let mut n = 0;
+        for &(c, fwd) in feet.iter().take(2) {
+            let side = DVec2::new(fwd.y, -fwd.x);
+            for (a, b) in [(1.0, 1.0), (1.0, -1.0), (-1.0, -1.0), (-1.0, 1.0)] {
+                corners[n] = c + fwd * (a * 0.5 * length_m) + side * (b * 0.5 * width_m);
+                n += 1;
+            }
+        }
+        Self::hull(&mut corners[..n])
+    }
+
+    /// Andrew's monotone chain on a small fixed set of points.
+    fn hull(pts: &mut [DVec2]) -> Self {
+        pts.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+        let mut out = [DVec2::ZERO; 8];
+        let mut k = 0usize;
+        let mut buf = [DVec2::ZERO; 17];
+        for &p in pts.iter() {
+            while k >= 2 && cross(buf[k - 2], buf[k - 1], p) <= 0.0 {
+                k -= 1;
+            }
+            buf[k] = p;
+            k += 1;
+        }
+        let lower = k + 1;
+        for &p in pts.iter().rev().skip(1) {
+            while k >= lower && cross(buf[k - 2], buf[k - 1], p) <= 0.0 {
+                k -= 1;
+            }
+            buf[k] = p;
+            k += 1;
+        }
+        let len = k.saturating_sub(1).clamp(0, 8);
+        out[..len].copy_from_slice(&buf[..len]);
+        Self { points: out, len }
+    }
+
+    /// The polygon's vertices, counter-clockwise.
+    pub fn points(&self) -> &[DVec2] {
+        &self.points[..self.len]
+    }
+
+    /// Signed distance from `p` to the boundary: negative inside, positive outside, m.
+    pub fn signed_distance(&self, p: DVec2) -> f64 {
+        let pts = self.points();
+        if pts.len() < 3 {
+            return pts.first().map_or(f64::INFINITY, |q| (p - *q).length());
+        }
+        let mut inside = true;
+        let mut best = f64::INFINITY;
+        for i in 0..pts.len() {
+            let (a, b) = (pts[i], pts[(i + 1) % pts.len()]);
+            if cross(a, b, p) < 0.0 {
+                inside = false;
+            }
+            best = best.min(distance_to_segment(p, a, b));
+        }
+        if inside {
+            -best
+        } else {
+            best
+        }
+    }
+
+    /// The point of the polygon closest to `p` (`p` itself when inside).
+    pub fn clamp(&self, p: DVec2) -> DVec2 {
+        let pts = self.points();
+        if pts.is_empty() || self.signed_distance(p) <= 0.0 {
+            return p;
+        }
+        let mut best = pts[0];
+        let mut best_d = f64::INFINITY;
+        for i in 0..pts.len() {
+            let (a, b) = (pts[i], pts[(i + 1) % pts.len()]);
+            let q = closest_on_segment(p, a, b);
+            let d = (q - p).length_squared();
+            if d < best_d {
+                best_d = d;
+                best = q;
+            }
+        }
+        best
+    }
+
+    /// Centroid of the vertices.
+    pub fn center(&self) -> DVec2 {
+        let pts = self.points();
+        pts.iter().copied().sum::<DVec2>() / pts.len().max(1) as f64
+    }
+}
+
+fn closest_on_segment(p: DVec2, a: DVec2, b: DVec2) -> DVec2 {
+    let ab = b - a;
+    let t = ((p - a).dot(ab) / ab.length_squared().max(1e-300)).clamp(0.0, 1.0);
+    a + ab * t
+}
+
+fn distance_to_segment(p: DVec2, a: DVec2, b: DVec2) -> f64 {
+    (p - closest_on_segment(p, a, b)).length()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn two_feet_make_a_hull_containing_the_midpoint() {
+        let fwd = DVec2::new(0.0, 1.0);
+        let poly = SupportPolygon::from_feet(
+            &[(DVec2::new(0.1, 0.0), fwd), (DVec2::new(-0.1, 0.0), fwd)],
+            0.2,
+            0.08,
+        );
+        assert_eq!(poly.points().len(), 4);
+        assert!((poly.signed_distance(DVec2::ZERO) + 0.1).abs() < 1e-12);
+        assert!((poly.signed_distance(DVec2::new(0.0, 0.3)) - 0.2).abs() < 1e-12);
+        let c = poly.clamp(DVec2::new(0.0, 0.3));
+        assert!((c - DVec2::new(0.0, 0.1)).length() < 1e-12);
+    }
+}
