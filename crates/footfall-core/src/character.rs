@@ -267,6 +267,8 @@ pub struct CharacterState {
     pub pull_impulse_delivered_n_s: DVec3,
     /// Desired velocity of the last step, m/s.
     pub desired_velocity_mps: DVec3,
+    /// Integral of the speed error along the command, m (the planner's integral action).
+    pub speed_error_integral_m: f64,
 }
 
 /// A character: constant parameters, its command and disturbances, and its state.
@@ -505,6 +507,7 @@ impl Character {
             push_impulse_delivered_n_s: DVec3::ZERO,
             pull_impulse_delivered_n_s: DVec3::ZERO,
             desired_velocity_mps: DVec3::ZERO,
+            speed_error_integral_m: 0.0,
         };
         for side in Side::BOTH {
             let hip = hip_world(&state.body, hip_half, side);
@@ -557,6 +560,7 @@ impl Character {
         self.follow_supports(ctx, &mut supports);
         let (v_cmd, heading_target) = self.desired_motion();
         self.state.desired_velocity_mps = v_cmd;
+        let v_cmd = self.speed_with_integral_action(ctx, v_cmd);
         self.apply_external_forces(ctx, &mut out);
         self.update_gait(ctx, v_cmd, heading_target, &mut supports, &mut out);
         let ankle = self.apply_stance_controls(ctx, v_cmd, heading_target, &mut supports, &mut out);
@@ -660,6 +664,28 @@ impl Character {
                 (dir * speed, heading_of(dir))
             }
         }
+    }
+
+    /// The commanded velocity corrected by the integral of the speed error along it, so the
+    /// mean speed converges to the command whatever the losses of the gait (gain 0.5 /s,
+    /// correction bounded to 0.3 m/s). Reset when the command stops.
+    fn speed_with_integral_action(&mut self, ctx: &StepContext, v_cmd: DVec3) -> DVec3 {
+        let gain_per_s: f64 = std::env::var("KI")
+            .map(|v| v.parse().unwrap())
+            .unwrap_or(0.5);
+        const MAX_CORRECTION_MPS: f64 = 0.3;
+        let speed = v_cmd.length();
+        let s = &mut self.state;
+        if speed < 0.05 || s.phase == GaitPhase::Flight {
+            s.speed_error_integral_m = 0.0;
+            return v_cmd;
+        }
+        let c = v_cmd / speed;
+        let error = speed - horizontal(s.body.vel).dot(c);
+        let limit = MAX_CORRECTION_MPS / gain_per_s;
+        s.speed_error_integral_m =
+            (s.speed_error_integral_m + error * ctx.dt_s).clamp(-limit, limit);
+        c * (speed + gain_per_s * s.speed_error_integral_m).max(0.0)
     }
 
     /// Stage 3: gravity and the external forces of this step, as impulses.
@@ -776,8 +802,12 @@ impl Character {
             GaitPhase::Flight => {}
             GaitPhase::Stepping { swing } => {
                 let f = self.state.feet[swing.index()];
-                if f.swing_time_s + 1e-9 >= self.params.swing_duration_s {
-                    if let Some(target) = self.reachable_foothold(ctx, swing) {
+                let t_nominal = self.params.swing_duration_s;
+                if f.swing_time_s + 1e-9 >= t_nominal {
+                    // Land where planned once the leg reaches; after half a swing more, land
+                    // as close as the leg reaches.
+                    let late = f.swing_time_s + 1e-9 >= 1.5 * t_nominal;
+                    if let Some(target) = self.reachable_foothold(ctx, swing, late) {
                         self.touch_down(ctx, swing, target, out);
                         let trailing = swing.other();
                         if self.state.feet[trailing.index()].contact == FootContact::Stance {
@@ -809,7 +839,7 @@ impl Character {
         }
         let poly = self.support_polygon();
         let xi = self.capture_point(ctx.g);
-        if poly.signed_distance(xz(xi)) > 0.0 {
+        if poly.signed_distance(xz(xi)) > -self.params.step_trigger_margin_m {
             return true;
         }
         let feet_yaw = 0.5
@@ -873,7 +903,12 @@ impl Character {
     /// The swing foot's planned foothold (world, on the surface) if a leg of rest length
     /// reaches it from the hip, pulled back toward the hip if it is too far out; `None` to
     /// keep swinging (the ground is still out of reach, e.g. a step down).
-    fn reachable_foothold(&self, ctx: &StepContext, side: Side) -> Option<DVec3> {
+    fn reachable_foothold(
+        &self,
+        ctx: &StepContext,
+        side: Side,
+        allow_clamp: bool,
+    ) -> Option<DVec3> {
         let l = self.params.leg_rest_length_m;
         let hip = self.hip(side) + self.state.body.vel * ctx.dt_s;
         let mut target = self.state.feet[side.index()].swing_target;
@@ -886,6 +921,9 @@ impl Character {
             }
             if d.length() <= l {
                 return Some(target);
+            }
+            if !allow_clamp {
+                return None;
             }
             // Too far: move the target toward the hip's ground point onto the reach circle.
             let reach = (l * l - drop * drop).sqrt();
@@ -947,22 +985,37 @@ impl Character {
         let m = self.params.mass_kg;
         let lead = self.leg_geometry(leading);
         let trail = self.leg_geometry(trailing);
+        // Push in the sagittal plane of the command only, so the push-off does not disturb
+        // the sideways balance the foot placement keeps.
+        let side_axis = DVec3::Y.cross(c).normalize_or_zero();
+        let push_dir = (trail.n - side_axis * trail.n.dot(side_axis)).normalize_or_zero();
         let v = self.state.body.vel;
-        // v' = P v + (u/m) P n_t with P the projection off the leading leg.
+        // v' = P v + (u/m) P n with P the projection off the leading leg.
         let project = |w: DVec3| w - lead.n * w.dot(lead.n);
-        let gain = c.dot(project(trail.n));
-        if gain <= 1e-3 {
+        let gain = c.dot(project(push_dir));
+        // With the legs nearly together the push would be a jump, not a push-off.
+        if gain <= 0.1 {
             return;
         }
         let speed_after_collision = c.dot(project(v));
-        let cap = self.params.max_leg_force_body_weights * m * ctx.g * ctx.dt_s;
-        let u = (m * (speed_cmd - speed_after_collision) / gain).clamp(0.0, cap);
+        let cap = (self.params.max_leg_force_body_weights * m * ctx.g * ctx.dt_s)
+            .min(0.5 * m * speed_cmd);
+        // Replace the collision loss (keep the speed through the swap), plus a share of the
+        // error to the command.
+        let speed_before = c.dot(v);
+        let share: f64 = std::env::var("SHARE")
+            .map(|v| v.parse().unwrap())
+            .unwrap_or(0.3);
+        let speed_target = speed_before + share * (speed_cmd - speed_before);
+        let u = (m * (speed_target - speed_after_collision) / gain).clamp(0.0, cap);
         if u <= 0.0 {
             return;
         }
-        let p = trail.n * u;
+        let p = push_dir * u;
         let foot = self.state.feet[trailing.index()];
-        self.state.body.apply_impulse_at(p, trail.hip);
+        // Through the CoM: the hip and ankle torques that go with a push-off keep it from
+        // yawing the pelvis (the push-off is the controller's, not a leg constraint).
+        self.state.body.vel += p / m;
         let slot = supports.slot(foot.support, ctx.bridge);
         if let Some(i) = slot {
             supports.bodies[i].apply_impulse_at(-p, foot.pos_world);
@@ -1023,8 +1076,12 @@ impl Character {
             contact + (xi - contact) * (1.0 + k / omega)
         } else {
             // Walking: shift the centre of pressure to steer the speed toward the command.
-            let k_v = 1.5;
-            contact - (xz(v_cmd) - v) * (k_v / (omega * omega))
+            // Along the command only: the sideways sway of walking is left to the footholds.
+            let k_v: f64 = std::env::var("KV")
+                .map(|v| v.parse().unwrap())
+                .unwrap_or(1.5);
+            let c = xz(v_cmd).normalize_or_zero();
+            contact - c * ((xz(v_cmd) - v).dot(c) * (k_v / (omega * omega)))
         };
         let p = poly.clamp(p_des);
         let force = (contact - p) * (m * omega * omega);
@@ -1369,13 +1426,17 @@ impl Character {
         let omega = pendulum_frequency(ctx.g, h);
         let swing = self.state.feet[side.index()];
         let t_rem = (p.swing_duration_s - swing.swing_time_s).max(0.0);
-        // Predict the CoM at touchdown with the pendulum about the stance foot.
-        let x0 = horizontal(body.pos - stance.pos_world);
+        // The stance leg pushes along foot -> hip, so its pendulum is the stance hip about
+        // the stance foot. Predict it at touchdown.
+        let stance_hip = self.hip(stance_side);
+        let x0 = horizontal(stance_hip - stance.pos_world);
         let v0 = horizontal(body.vel);
         let (c, s) = (libm::cosh(omega * t_rem), libm::sinh(omega * t_rem));
         let x_td = x0 * c + v0 * (s / omega);
         let v_td = x0 * (omega * s) + v0 * c;
-        let com_td = horizontal(stance.pos_world) + x_td;
+        // The swing hip at touchdown keeps its offset from the stance hip (the body is held
+        // level by the upright torque).
+        let hip_td = horizontal(stance.pos_world) + x_td + horizontal(self.hip(side) - stance_hip);
         // Eq 7 with the height change s of the new foothold (one fixed-point pass).
         let speed = v_td.length();
         let dir = if speed > 1e-9 {
@@ -1383,27 +1444,32 @@ impl Character {
         } else {
             DVec3::ZERO
         };
-        let guess = com_td + dir * step_distance_eq7(speed, h, ctx.g);
+        let guess = hip_td + dir * step_distance_eq7(speed, h, ctx.g);
         let s_rise = surface_at(ctx.terrain, ctx.bridge, None, guess.x, guess.z).height_m
             - stance.pos_world.y;
         let d = step_distance_eq7(speed, h - s_rise, ctx.g);
-        let xi = com_td + dir * d;
-        // Speed and width offsets (capture-point offsets of a steady gait).
+        // Capture point of the swing leg's pendulum.
+        let xi = hip_td + dir * d;
         let heading = self.state.heading_rad;
         let left = quat_from_heading(heading) * DVec3::X;
         let speed_cmd = v_cmd.length();
-        let fwd = if speed_cmd > 1e-9 {
-            v_cmd / speed_cmd
+        let mut target = if speed_cmd > 0.05 {
+            // Walking: short of the capture point by the offsets of a steady gait, so the
+            // body moves on past the foot at the commanded speed. The hips already stand
+            // apart, so only the remaining width swings the body sideways.
+            let fwd = v_cmd / speed_cmd;
+            let width = (p.step_width_m - 2.0 * self.hip_half_width_m()).max(0.0);
+            let (b_f, b_l) = steady_gait_offsets(
+                speed_cmd * p.swing_duration_s,
+                width,
+                p.swing_duration_s,
+                omega,
+            );
+            xi - fwd * b_f + left * (side.sign() * b_l)
         } else {
-            quat_from_heading(heading) * DVec3::Z
+            // Stopping: land on the capture point, which brings the body to rest over it.
+            xi
         };
-        let (b_f, b_l) = steady_gait_offsets(
-            speed_cmd * p.swing_duration_s,
-            p.step_width_m,
-            p.swing_duration_s,
-            omega,
-        );
-        let mut target = xi - fwd * b_f + left * (side.sign() * b_l);
         // Eq 8: the push/pull bias.
         if p.pull_bias_enabled {
             target += pull_bias_offset(
@@ -1438,29 +1504,41 @@ impl Character {
         let l = self.params.leg_rest_length_m;
         let _ = supports;
         let rot = self.state.body.orientation;
-        // Stance legs pulled past their length leave the ground (the body is flying).
+        // Stance legs pulled past their length leave the ground: with the other leg still
+        // carrying the body the foot starts a swing, with no leg carrying it the body flies.
+        let over: [bool; 2] = Side::BOTH.map(|side| {
+            let f = &self.state.feet[side.index()];
+            f.contact == FootContact::Stance && f.leg_length_m > l * 1.01
+        });
         for side in Side::BOTH {
+            if !over[side.index()] {
+                continue;
+            }
+            let other = self.state.feet[side.other().index()];
+            let other_holds = other.contact == FootContact::Stance && !over[side.other().index()];
+            if other_holds {
+                self.lift_off(ctx, side, out);
+                continue;
+            }
             let hip = self.hip(side);
             let f = &mut self.state.feet[side.index()];
-            if f.contact == FootContact::Stance && f.leg_length_m > l * 1.01 {
-                f.contact = FootContact::Flight;
-                f.slipping = false;
-                let d = f.pos_world - hip;
-                let d = if d.length() > l {
-                    d * (l / d.length())
-                } else {
-                    d
-                };
-                f.flight_offset_body = rot.inverse() * d;
-                out.push_event(FootstepEvent {
-                    time_s: ctx.time_s,
-                    character: ctx.character_index,
-                    foot: side,
-                    kind: FootstepKind::LiftOff,
-                    pos_world: f.pos_world,
-                    support: f.support,
-                });
-            }
+            f.contact = FootContact::Flight;
+            f.slipping = false;
+            let d = f.pos_world - hip;
+            let d = if d.length() > l {
+                d * (l / d.length())
+            } else {
+                d
+            };
+            f.flight_offset_body = rot.inverse() * d;
+            out.push_event(FootstepEvent {
+                time_s: ctx.time_s,
+                character: ctx.character_index,
+                foot: side,
+                kind: FootstepKind::LiftOff,
+                pos_world: f.pos_world,
+                support: f.support,
+            });
         }
         let (_, n_stance) = self.stance_sides();
         if n_stance == 0 && self.state.phase != GaitPhase::Flight {

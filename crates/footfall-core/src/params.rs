@@ -95,6 +95,9 @@ pub struct CharacterParams {
     pub fall_tilt_rad: f64,
     /// Maximum walking speed the planner will command, m/s.
     pub max_speed_mps: f64,
+    /// Standing, a step starts when the capture point comes within this distance of the
+    /// support polygon's edge (people step before the ankle is at its limit), m.
+    pub step_trigger_margin_m: f64,
 }
 
 impl Default for CharacterParams {
@@ -117,12 +120,13 @@ impl Default for CharacterParams {
             pull_bias_gain_m: 0.4,
             push_off_enabled: true,
             max_leg_force_body_weights: 10.0,
-            upright_stiffness_per_s2: 100.0,
-            upright_damping_per_s: 20.0,
+            upright_stiffness_per_s2: 400.0,
+            upright_damping_per_s: 40.0,
             max_upright_torque_nm: 400.0,
             fall_height_fraction: 0.5,
             fall_tilt_rad: 1.0,
             max_speed_mps: 3.0,
+            step_trigger_margin_m: 0.03,
         }
     }
 }
@@ -239,6 +243,12 @@ impl CharacterParams {
         )?;
         check_range("character.fall_tilt_rad", self.fall_tilt_rad, 0.05, 3.2)?;
         check_range("character.max_speed_mps", self.max_speed_mps, 0.0, 20.0)?;
+        check_range(
+            "character.step_trigger_margin_m",
+            self.step_trigger_margin_m,
+            -0.5,
+            0.5,
+        )?;
         Ok(())
     }
 
