@@ -181,15 +181,21 @@ fn main() {
             id,
             Command::Path {
                 waypoints: vec![DVec3::new(0.0, 0.0, 8.0)],
-                speed_mps: 0.8,
+                speed_mps: std::env::var("SPEED")
+                    .map(|v| v.parse().unwrap())
+                    .unwrap_or(0.8),
                 goal_radius_m: 0.3,
             },
         )
         .unwrap();
-        for k in 0..15 {
-            w.step_n(100).unwrap();
-            report(&w, id, &format!("stairs {k}"));
+        for _ in 0..2000 {
+            w.step().unwrap();
+            trace_events(&w, id);
+            if w.state(id).unwrap().fall_time_s.is_some() {
+                break;
+            }
         }
+        report(&w, id, "stairs");
     }
     if all || which == "slope" {
         let t = Terrain {
@@ -218,10 +224,14 @@ fn main() {
             },
         )
         .unwrap();
-        for k in 0..20 {
-            w.step_n(100).unwrap();
-            report(&w, id, &format!("slope {k}"));
+        for _ in 0..2000 {
+            w.step().unwrap();
+            trace_events(&w, id);
+            if w.state(id).unwrap().fall_time_s.is_some() {
+                break;
+            }
         }
+        report(&w, id, "slope");
     }
     if all || which == "bridge" {
         let t = Terrain {
@@ -370,5 +380,29 @@ pub fn trace_walk(spring: bool, secs: u64) {
             println!("fell {:?}", w.state(id).unwrap().fall_time_s);
             break;
         }
+    }
+}
+
+fn trace_events(w: &World, id: usize) {
+    if std::env::var("EV").is_err() {
+        return;
+    }
+    if let (Ok(a), Ok(b)) = (std::env::var("T0"), std::env::var("T1")) {
+        let (a, b): (f64, f64) = (a.parse().unwrap(), b.parse().unwrap());
+        if w.time_s() >= a && w.time_s() <= b {
+            let s = w.state(id).unwrap();
+            let f = &s.feet;
+            println!("  {:.2} com=({:.3},{:.3}) v=({:.2},{:.2}) L {:?} ({:.3},{:.3},{:.3}) l={:.3} lt={:.3} tgt=({:.3},{:.3}) R {:?} ({:.3},{:.3},{:.3}) l={:.3} lt={:.3} tgt=({:.3},{:.3}) lim={:.2}", w.time_s(), s.body.pos.y, s.body.pos.z, s.body.vel.y, s.body.vel.z,
+              f[0].contact, f[0].pos_world.x, f[0].pos_world.y, f[0].pos_world.z, f[0].leg_length_m, f[0].leg_target_length_m, f[0].swing_target.y, f[0].swing_target.z,
+              f[1].contact, f[1].pos_world.x, f[1].pos_world.y, f[1].pos_world.z, f[1].leg_length_m, f[1].leg_target_length_m, f[1].swing_target.y, f[1].swing_target.z, s.speed_limit_mps);
+        }
+    }
+    for e in w.events() {
+        let s = w.state(id).unwrap();
+        if e.kind != FootstepKind::Touchdown {
+            continue;
+        }
+        println!("t={:.2} {:?} foot=({:.3},{:.3},{:.3}) com=({:.3},{:.3},{:.3}) v=({:.2},{:.2},{:.2}) w=({:.2},{:.2},{:.2}) l=({:.3},{:.3})", e.time_s, e.foot, e.pos_world.x, e.pos_world.y, e.pos_world.z,
+            s.body.pos.x, s.body.pos.y, s.body.pos.z, s.body.vel.x, s.body.vel.y, s.body.vel.z, s.body.ang_vel.x, s.body.ang_vel.y, s.body.ang_vel.z, s.feet[0].leg_length_m, s.feet[1].leg_length_m);
     }
 }

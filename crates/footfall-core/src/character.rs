@@ -111,6 +111,9 @@ pub struct Foot {
     pub swing_target: DVec3,
     /// Time since lift-off, s.
     pub swing_time_s: f64,
+    /// Planned duration of this swing, s (shortened when the terrain holds the foothold
+    /// short, so quick steps keep up with the body).
+    pub swing_duration_s: f64,
     /// Foot position relative to its hip in the body frame, kept during flight, m.
     pub flight_offset_body: DVec3,
     /// Total distance slid while slipping, m.
@@ -133,6 +136,7 @@ impl Foot {
             swing_start: pos_world,
             swing_target: pos_world,
             swing_time_s: 0.0,
+            swing_duration_s: 0.45,
             flight_offset_body: DVec3::new(0.0, -leg_rest_length_m, 0.0),
             slip_distance_m: 0.0,
         }
@@ -269,6 +273,8 @@ pub struct CharacterState {
     pub desired_velocity_mps: DVec3,
     /// Integral of the speed error along the command, m (the planner's integral action).
     pub speed_error_integral_m: f64,
+    /// Speed the terrain allows with the footholds it leaves, m/s.
+    pub speed_limit_mps: f64,
 }
 
 /// A character: constant parameters, its command and disturbances, and its state.
@@ -508,6 +514,7 @@ impl Character {
             pull_impulse_delivered_n_s: DVec3::ZERO,
             desired_velocity_mps: DVec3::ZERO,
             speed_error_integral_m: 0.0,
+            speed_limit_mps: params.max_speed_mps,
         };
         for side in Side::BOTH {
             let hip = hip_world(&state.body, hip_half, side);
@@ -674,13 +681,13 @@ impl Character {
             .map(|v| v.parse().unwrap())
             .unwrap_or(0.5);
         const MAX_CORRECTION_MPS: f64 = 0.3;
-        let speed = v_cmd.length();
         let s = &mut self.state;
+        let speed = v_cmd.length().min(s.speed_limit_mps);
         if speed < 0.05 || s.phase == GaitPhase::Flight {
             s.speed_error_integral_m = 0.0;
             return v_cmd;
         }
-        let c = v_cmd / speed;
+        let c = v_cmd.normalize();
         let error = speed - horizontal(s.body.vel).dot(c);
         let limit = MAX_CORRECTION_MPS / gain_per_s;
         s.speed_error_integral_m =
@@ -802,7 +809,7 @@ impl Character {
             GaitPhase::Flight => {}
             GaitPhase::Stepping { swing } => {
                 let f = self.state.feet[swing.index()];
-                let t_nominal = self.params.swing_duration_s;
+                let t_nominal = f.swing_duration_s;
                 if f.swing_time_s + 1e-9 >= t_nominal {
                     // Land where planned once the leg reaches; after half a swing more, land
                     // as close as the leg reaches.
@@ -888,6 +895,7 @@ impl Character {
         f.swing_start = f.pos_world;
         f.swing_target = f.pos_world;
         f.swing_time_s = 0.0;
+        f.swing_duration_s = self.params.swing_duration_s;
         f.impulse_n_s = DVec3::ZERO;
         out.push_event(FootstepEvent {
             time_s: ctx.time_s,
@@ -1167,7 +1175,9 @@ impl Character {
             if geo[i].length > l_target {
                 t = -knee_bias_rate_per_s * (geo[i].length - l_target);
             }
-            if v[i] < 0.0 {
+            // Restitution acts on impacts only (like Box2D's restitution threshold), so a
+            // resting or yielding leg is not pushed back up.
+            if restitution > 0.0 && v[i] < -RESTITUTION_THRESHOLD_MPS {
                 t = t.max(-restitution * v[i]);
             }
             target[i] = t;
@@ -1380,10 +1390,27 @@ impl Character {
                     f.pos_world = hip + rot * f.flight_offset_body;
                 }
                 FootContact::Swing => {
-                    let target = self.plan_foothold(ctx, side, v_cmd);
+                    let (target, limited) = self.plan_foothold(ctx, side, v_cmd);
+                    // A foothold held short by the terrain caps the speed the gait may push
+                    // for, so the body does not outrun its feet (stairs).
+                    let stance_pos = self.state.feet[side.other().index()].pos_world;
+                    let quick = QUICK_STEP_FRACTION * self.params.swing_duration_s;
+                    self.state.speed_limit_mps = if limited {
+                        ((horizontal(target) - horizontal(stance_pos)).length() / quick).max(0.2)
+                    } else {
+                        self.params.max_speed_mps
+                    };
+                    if limited {
+                        let f = &mut self.state.feet[side.index()];
+                        f.swing_duration_s = f.swing_duration_s.min(quick);
+                    }
+                    // Going down: the stance knee yields by the drop so the swing leg reaches.
+                    let stance = &mut self.state.feet[side.other().index()];
+                    let drop = (stance.pos_world.y - target.y).clamp(0.0, 0.4);
+                    stance.leg_target_length_m = self.params.leg_rest_length_m - drop;
                     let clearance = self.params.swing_clearance_m;
-                    let duration = self.params.swing_duration_s;
                     let f = &mut self.state.feet[side.index()];
+                    let duration = f.swing_duration_s;
                     f.swing_target = target;
                     f.swing_time_s += ctx.dt_s;
                     let tau = (f.swing_time_s / duration).min(1.0);
@@ -1417,7 +1444,12 @@ impl Character {
     }
 
     /// The foothold for the swing foot (Eq 7, Eq 8, speed and width offsets, clamps).
-    pub(crate) fn plan_foothold(&self, ctx: &StepContext, side: Side, v_cmd: DVec3) -> DVec3 {
+    pub(crate) fn plan_foothold(
+        &self,
+        ctx: &StepContext,
+        side: Side,
+        v_cmd: DVec3,
+    ) -> (DVec3, bool) {
         let p = &self.params;
         let stance_side = side.other();
         let stance = self.state.feet[stance_side.index()];
@@ -1425,7 +1457,7 @@ impl Character {
         let h = (body.pos.y - stance.pos_world.y).max(0.2);
         let omega = pendulum_frequency(ctx.g, h);
         let swing = self.state.feet[side.index()];
-        let t_rem = (p.swing_duration_s - swing.swing_time_s).max(0.0);
+        let t_rem = (swing.swing_duration_s - swing.swing_time_s).max(0.0);
         // The stance leg pushes along foot -> hip, so its pendulum is the stance hip about
         // the stance foot. Predict it at touchdown.
         let stance_hip = self.hip(stance_side);
@@ -1490,8 +1522,37 @@ impl Character {
         if rel.length() > p.max_step_length_m {
             target = horizontal(stance.pos_world) + rel * (p.max_step_length_m / rel.length());
         }
+        // A foothold more than a step's height above or below the stance foot is out of
+        // reach: take the farthest point toward it that is within reach.
+        let max_rise = p.max_step_height_m;
+        let from = horizontal(stance.pos_world);
+        let height_ok = |q: DVec3| {
+            let (sx, sz) = ctx.terrain.snap_foothold(q.x, q.z);
+            let y = surface_at(ctx.terrain, ctx.bridge, None, sx, sz).height_m;
+            (y - stance.pos_world.y).abs() <= max_rise
+        };
+        let mut limited = false;
+        if !height_ok(target) {
+            limited = true;
+            let to = target;
+            target = from + (to - from) * 0.05;
+            for k in (1..=16).rev() {
+                let q = from + (to - from) * (k as f64 / 16.0);
+                if height_ok(q) {
+                    target = q;
+                    break;
+                }
+            }
+        }
+        // On stairs, the middle of a tread; a foothold pulled back caps the speed too.
+        let (sx, sz) = ctx.terrain.snap_foothold(target.x, target.z);
+        let snapped = DVec3::new(sx, 0.0, sz);
+        if (snapped - target).dot(target - from) < -0.02 {
+            limited = true;
+        }
+        target = snapped;
         let y = surface_at(ctx.terrain, ctx.bridge, None, target.x, target.z).height_m;
-        DVec3::new(target.x, y, target.z)
+        (DVec3::new(target.x, y, target.z), limited)
     }
 
     /// Stage 8: lift-off of over-extended legs, landing of feet in flight, falls.
@@ -1582,7 +1643,15 @@ impl Character {
         }
         // Falls: CoM too low over the surface, body tilted over, or dropping freely.
         let b = &self.state.body;
-        let ground = surface_at(ctx.terrain, ctx.bridge, None, b.pos.x, b.pos.z).height_m;
+        // Height over what carries it: the stance feet, or the surface below in the air.
+        let (sides, n) = self.stance_sides();
+        let ground = if n > 0 {
+            (0..n)
+                .map(|i| self.state.feet[sides[i].index()].pos_world.y)
+                .fold(f64::NEG_INFINITY, f64::max)
+        } else {
+            surface_at(ctx.terrain, ctx.bridge, None, b.pos.x, b.pos.z).height_m
+        };
         let up = b.orientation * DVec3::Y;
         let tilt = libm::acos(up.y.clamp(-1.0, 1.0));
         let too_low = b.pos.y - ground < self.params.fall_height_fraction * l;
@@ -1626,6 +1695,12 @@ impl Character {
         }
     }
 }
+
+/// Approach speed along the leg above which restitution applies, m/s.
+const RESTITUTION_THRESHOLD_MPS: f64 = 0.2;
+
+/// A swing held short by the terrain lasts this fraction of the nominal swing.
+const QUICK_STEP_FRACTION: f64 = 0.6;
 
 fn hip_world(body: &RigidBody, hip_half_width_m: f64, side: Side) -> DVec3 {
     body.pos + body.orientation * DVec3::new(side.sign() * hip_half_width_m, 0.0, 0.0)

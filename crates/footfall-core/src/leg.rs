@@ -27,9 +27,14 @@ pub fn spring_damper_leg_force(x: f64, l: f64, v_rel_along_leg: f64, k_s: f64, k
 /// aims for, `k_b (l_rest - l_actual)`, with `k_b` in 1/s. Multiplied by the constraint's
 /// effective mass it is the paper's extra impulse `(l_rest - l_actual) k_p` (there with `k_p`
 /// read as a rate, "typically 0.1 to 5"). Zero when the leg is not shorter than rest.
+/// The rate is capped at [`MAX_KNEE_EXTENSION_SPEED_MPS`] so a deeply bent leg (a high
+/// stair) straightens at a human pace instead of launching the body.
 pub fn knee_bias_velocity(l_rest: f64, l_actual: f64, knee_bias_rate_per_s: f64) -> f64 {
-    (knee_bias_rate_per_s * (l_rest - l_actual)).max(0.0)
+    (knee_bias_rate_per_s * (l_rest - l_actual)).clamp(0.0, MAX_KNEE_EXTENSION_SPEED_MPS)
 }
+
+/// Cap on the knee-straightening speed of Eq 5's bias, m/s.
+pub const MAX_KNEE_EXTENSION_SPEED_MPS: f64 = 0.6;
 
 #[cfg(test)]
 mod tests {

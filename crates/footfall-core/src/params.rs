@@ -72,6 +72,8 @@ pub struct CharacterParams {
     pub swing_duration_s: f64,
     /// Maximum horizontal distance of a foothold from the stance foot, m.
     pub max_step_length_m: f64,
+    /// Largest height difference between the stance foot and a new foothold, m.
+    pub max_step_height_m: f64,
     /// Apex clearance of the swing foot above the terrain between footholds, m.
     pub swing_clearance_m: f64,
     /// Eq 8: add the push/pull bias to the step distance.
@@ -116,6 +118,7 @@ impl Default for CharacterParams {
             swing_duration_s: 0.45,
             max_step_length_m: 0.9,
             swing_clearance_m: 0.08,
+            max_step_height_m: 0.2,
             pull_bias_enabled: true,
             pull_bias_gain_m: 0.4,
             push_off_enabled: true,

@@ -328,6 +328,45 @@ impl Terrain {
         self.sample(x, z).0
     }
 
+    /// Moves a foothold at world (x, z) onto the middle of a stair tread when it falls on a
+    /// staircase, so the whole sole rests on one tread (the rest of the terrain is left as
+    /// it is). Returns the adjusted (x, z).
+    pub fn snap_foothold(&self, x: f64, z: f64) -> (f64, f64) {
+        let p = DVec2::new(x, z);
+        for piece in &self.pieces {
+            if let TerrainPiece::Stairs {
+                start_xz,
+                heading_rad,
+                run_m,
+                steps_up,
+                top_length_m,
+                steps_down,
+                ..
+            } = piece
+            {
+                let dir = heading_dir_xz(*heading_rad);
+                let s = (p - *start_xz).dot(dir);
+                let up_len = *steps_up as f64 * run_m;
+                let down_start = up_len + top_length_m;
+                let down_end = down_start + *steps_down as f64 * run_m;
+                let tread_start = if s >= 0.0 && s < up_len {
+                    Some(0.0)
+                } else if s >= down_start && s < down_end {
+                    Some(down_start)
+                } else {
+                    None
+                };
+                if let Some(origin) = tread_start {
+                    let k = libm::floor((s - origin) / run_m);
+                    let centre = origin + (k + 0.5) * run_m;
+                    let q = p + dir * (centre - s);
+                    return (q.x, q.y);
+                }
+            }
+        }
+        (x, z)
+    }
+
     /// Checks every piece.
     pub fn validate(&self) -> Result<(), ParamError> {
         self.pieces
