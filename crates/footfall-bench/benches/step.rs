@@ -1,0 +1,96 @@
+//! Criterion benchmarks of one character-step of footfall.
+//!
+//! Groups:
+//! - `character_step/*`: one character walking on flat ground (impulse and spring-damper
+//!   legs), one world step per iteration, so the time is the cost of one character-step.
+//!   Every bench steps clones of a warmed-up snapshot, restored (untimed) every
+//!   `RESTART_EVERY_STEPS` steps, so all timed steps are of the steady walking cycle.
+//! - `bridge/*`: one character crossing bridges of 10 and 1000 planks, 96 world steps per
+//!   iteration (from the same snapshot each time); the cost should not grow with the
+//!   bridge's length.
+//! - `crowd/*`: N = 1 .. 100,000 walkers stepped in parallel with rayon, one world step per
+//!   iteration; throughput in character-steps per second. Set `FOOTFALL_BENCH_MAX_CROWD`
+//!   to cap N (default 100000).
+//!
+//! Run: `CARGO_TARGET_DIR=/tmp/target-bench cargo bench -p footfall-bench --bench step`.
+
+#![allow(missing_docs)] // criterion_group! defines an undocumented function.
+
+use std::time::Duration;
+
+use criterion::{black_box, criterion_group, criterion_main, BatchSize, Criterion, Throughput};
+use footfall_bench::scenes::{self, Legs};
+use footfall_bench::step_clones;
+
+fn character_step(c: &mut Criterion) {
+    let mut g = c.benchmark_group("character_step");
+    g.throughput(Throughput::Elements(1));
+    for (name, legs) in [
+        ("impulse_flat", Legs::Impulse),
+        ("spring_damper_flat", Legs::SpringDamper),
+    ] {
+        let world = scenes::warmed_up(scenes::walking_crowd(1, legs));
+        g.bench_function(name, |b| b.iter_custom(|iters| step_clones(&world, iters)));
+    }
+    g.finish();
+}
+
+fn bridge(c: &mut Criterion) {
+    const STEPS: u64 = scenes::BRIDGE_TIMED_STEPS;
+    let mut g = c.benchmark_group("bridge");
+    g.throughput(Throughput::Elements(STEPS));
+    for planks in [10usize, 1000] {
+        let mut start = scenes::bridge_walk(planks);
+        start.step_n(50).expect("steps");
+        g.bench_function(format!("{planks}_planks_96_steps"), |b| {
+            b.iter_batched_ref(
+                || start.clone(),
+                |w| {
+                    w.step_n(STEPS).expect("steps");
+                    black_box(&*w);
+                },
+                BatchSize::LargeInput,
+            )
+        });
+    }
+    g.finish();
+}
+
+fn crowd(c: &mut Criterion) {
+    let max: usize = std::env::var("FOOTFALL_BENCH_MAX_CROWD")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(100_000);
+    let mut g = c.benchmark_group("crowd");
+    for n in [1usize, 10, 100, 1000, 10_000, 100_000] {
+        if n > max {
+            continue;
+        }
+        // Keep the run time sane: fewer samples and a shorter window for big crowds.
+        if n >= 10_000 {
+            g.sample_size(10);
+            g.warm_up_time(Duration::from_millis(500));
+            g.measurement_time(Duration::from_secs(if n >= 100_000 { 8 } else { 3 }));
+        } else {
+            g.sample_size(30);
+            g.warm_up_time(Duration::from_millis(500));
+            g.measurement_time(Duration::from_secs(2));
+        }
+        g.throughput(Throughput::Elements(n as u64));
+        let world = scenes::warmed_up(scenes::walking_crowd(n, Legs::Impulse));
+        g.bench_function(format!("impulse_{n}"), |b| {
+            b.iter_custom(|iters| step_clones(&world, iters))
+        });
+    }
+    g.finish();
+}
+
+criterion_group! {
+    // (the macro defines `benches`)
+    name = benches;
+    config = Criterion::default()
+        .warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(2));
+    targets = character_step, bridge, crowd
+}
+criterion_main!(benches);

@@ -1,0 +1,434 @@
+//! # footfall-bench
+//!
+//! Measures what one character-step of footfall costs: the library behind `footfall bench`
+//! (and the standalone `footfall-bench` binary), the worlds the criterion benchmarks step
+//! ([`scenes`]), and the helpers the determinism and no-allocation tests use.
+//!
+//! ```no_run
+//! use footfall_bench::{run, BenchOptions};
+//! let report = run(&BenchOptions::default());
+//! println!("{report}");
+//! ```
+//!
+//! Speed is only ever measured here, never asserted: the tests of this crate check that
+//! results do not depend on the thread count and that a step allocates nothing.
+
+use std::fmt;
+use std::time::{Duration, Instant};
+
+use footfall_core::World;
+
+pub mod scenes;
+
+use scenes::Legs;
+
+/// What [`run`] measures and for how long.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BenchOptions {
+    /// Size of the crowd for the throughput figures (the target is 10,000 at 100 Hz).
+    pub characters: usize,
+    /// Wall-clock time spent timing each figure, s (after the warm-up).
+    pub seconds_per_figure: f64,
+    /// Threads for the "all cores" figures; `None` uses every available core.
+    pub threads: Option<usize>,
+    /// Plank counts of the bridge figures (cost must not grow with the bridge's length).
+    pub bridge_planks: Vec<usize>,
+}
+
+impl Default for BenchOptions {
+    fn default() -> Self {
+        Self {
+            characters: 10_000,
+            seconds_per_figure: 1.0,
+            threads: None,
+            bridge_planks: vec![10, 1000],
+        }
+    }
+}
+
+impl BenchOptions {
+    /// A fast configuration for tests and smoke runs (small crowd, short timing).
+    pub fn quick() -> Self {
+        Self {
+            characters: 200,
+            seconds_per_figure: 0.05,
+            threads: None,
+            bridge_planks: vec![10, 100],
+        }
+    }
+}
+
+/// One measured configuration.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Figure {
+    /// What was stepped, e.g. "core, impulse legs".
+    pub name: String,
+    /// Characters in the world.
+    pub characters: usize,
+    /// Threads of the rayon pool the world stepped in.
+    pub threads: usize,
+    /// World steps timed.
+    pub world_steps: u64,
+    /// Wall-clock time of those steps, s.
+    pub elapsed_s: f64,
+    /// Step rate of the simulation, Hz (1 / dt).
+    pub step_rate_hz: f64,
+    /// Most characters found fallen at the end of a timed stretch (0 for an honest figure:
+    /// a fallen character is cheap to step).
+    pub fallen: usize,
+}
+
+impl Figure {
+    /// Character-steps timed.
+    pub fn character_steps(&self) -> f64 {
+        self.world_steps as f64 * self.characters as f64
+    }
+
+    /// Wall-clock nanoseconds per character-step (divide by nothing else: with several
+    /// threads this is the machine's throughput, not one core's).
+    pub fn ns_per_character_step(&self) -> f64 {
+        self.elapsed_s * 1e9 / self.character_steps()
+    }
+
+    /// Nanoseconds of one core per character-step (wall time x threads / character-steps).
+    pub fn core_ns_per_character_step(&self) -> f64 {
+        self.ns_per_character_step() * self.threads as f64
+    }
+
+    /// Character-steps per second per core.
+    pub fn character_steps_per_s_per_core(&self) -> f64 {
+        1e9 / self.core_ns_per_character_step()
+    }
+
+    /// Characters that this configuration steps in real time at `step_rate_hz`, with its
+    /// threads (one core when `threads == 1`).
+    pub fn realtime_characters(&self) -> f64 {
+        1e9 / self.ns_per_character_step() / self.step_rate_hz
+    }
+
+    /// Wall-clock microseconds per world step.
+    pub fn us_per_world_step(&self) -> f64 {
+        self.elapsed_s * 1e6 / self.world_steps as f64
+    }
+}
+
+/// Facts about the machine a report was measured on.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MachineInfo {
+    /// CPU model name (from /proc/cpuinfo), or "unknown".
+    pub cpu: String,
+    /// Logical cores available to this process.
+    pub cores: usize,
+    /// Whether this was an optimised build (debug figures are meaningless).
+    pub optimised: bool,
+}
+
+impl MachineInfo {
+    /// Reads the machine's description.
+    pub fn detect() -> Self {
+        let cpu = std::fs::read_to_string("/proc/cpuinfo")
+            .ok()
+            .and_then(|s| {
+                s.lines()
+                    .find(|l| l.starts_with("model name"))
+                    .and_then(|l| l.split(':').nth(1))
+                    .map(|m| m.trim().to_string())
+            })
+            .unwrap_or_else(|| "unknown".to_string());
+        Self {
+            cpu,
+            cores: std::thread::available_parallelism().map_or(1, |n| n.get()),
+            optimised: !cfg!(debug_assertions),
+        }
+    }
+}
+
+/// The result of [`run`]: one [`Figure`] per configuration, printed as a table by `Display`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BenchReport {
+    /// The machine.
+    pub machine: MachineInfo,
+    /// Crowd figures (core alone, by leg model and thread count).
+    pub figures: Vec<Figure>,
+    /// Bridge figures: one character crossing bridges of different lengths.
+    pub bridge: Vec<Figure>,
+}
+
+impl BenchReport {
+    /// The figure with this name and thread count, if measured.
+    pub fn figure(&self, name: &str, threads: usize) -> Option<&Figure> {
+        self.figures
+            .iter()
+            .find(|f| f.name == name && f.threads == threads)
+    }
+
+    /// The report as a JSON object (for scripts such as `bench/compare_mujoco.py`).
+    pub fn to_json(&self) -> String {
+        let fig = |f: &Figure| {
+            format!(
+                "{{\"name\":{},\"characters\":{},\"threads\":{},\"world_steps\":{},\
+                 \"elapsed_s\":{},\"step_rate_hz\":{},\"ns_per_character_step\":{},\
+                 \"core_ns_per_character_step\":{},\"character_steps_per_s_per_core\":{},\
+                 \"realtime_characters\":{},\"us_per_world_step\":{},\"fallen\":{}}}",
+                json_str(&f.name),
+                f.characters,
+                f.threads,
+                f.world_steps,
+                f.elapsed_s,
+                f.step_rate_hz,
+                f.ns_per_character_step(),
+                f.core_ns_per_character_step(),
+                f.character_steps_per_s_per_core(),
+                f.realtime_characters(),
+                f.us_per_world_step(),
+                f.fallen,
+            )
+        };
+        let list = |v: &[Figure]| v.iter().map(fig).collect::<Vec<_>>().join(",");
+        format!(
+            "{{\"machine\":{{\"cpu\":{},\"cores\":{},\"optimised\":{}}},\"figures\":[{}],\"bridge\":[{}]}}",
+            json_str(&self.machine.cpu),
+            self.machine.cores,
+            self.machine.optimised,
+            list(&self.figures),
+            list(&self.bridge),
+        )
+    }
+}
+
+fn json_str(s: &str) -> String {
+    let mut out = String::with_capacity(s.len() + 2);
+    out.push('"');
+    for c in s.chars() {
+        match c {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            c if (c as u32) < 0x20 => out.push_str(&format!("\\u{:04x}", c as u32)),
+            c => out.push(c),
+        }
+    }
+    out.push('"');
+    out
+}
+
+impl fmt::Display for BenchReport {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let m = &self.machine;
+        writeln!(f, "footfall bench on {} ({} cores)", m.cpu, m.cores)?;
+        if !m.optimised {
+            writeln!(
+                f,
+                "WARNING: debug build; figures are meaningless (use --release)"
+            )?;
+        }
+        writeln!(
+            f,
+            "{:<28} {:>7} {:>3} {:>12} {:>12} {:>16} {:>14}",
+            "configuration",
+            "chars",
+            "thr",
+            "ns/char-step",
+            "core-ns/step",
+            "char-steps/s/core",
+            "realtime chars"
+        )?;
+        for x in self.figures.iter().chain(&self.bridge) {
+            if x.fallen > 0 {
+                writeln!(
+                    f,
+                    "WARNING: {} ({} characters): {} fell while timed; that figure is too low",
+                    x.name, x.characters, x.fallen
+                )?;
+            }
+        }
+        for x in &self.figures {
+            writeln!(
+                f,
+                "{:<28} {:>7} {:>3} {:>12.1} {:>12.1} {:>16.3e} {:>14.0}",
+                x.name,
+                x.characters,
+                x.threads,
+                x.ns_per_character_step(),
+                x.core_ns_per_character_step(),
+                x.character_steps_per_s_per_core(),
+                x.realtime_characters(),
+            )?;
+        }
+        writeln!(
+            f,
+            "(realtime chars: characters stepped in real time at {:.0} Hz with that many threads)",
+            self.figures.first().map_or(100.0, |x| x.step_rate_hz)
+        )?;
+        if !self.bridge.is_empty() {
+            writeln!(f, "bridge (1 character crossing, 1 thread):")?;
+            writeln!(f, "{:<28} {:>14}", "planks", "us/world-step")?;
+            for x in &self.bridge {
+                writeln!(f, "{:<28} {:>14.3}", x.name, x.us_per_world_step())?;
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A rayon pool of `threads` threads (panics only if the OS refuses to start threads).
+pub fn pool(threads: usize) -> rayon::ThreadPool {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .expect("rayon thread pool")
+}
+
+/// Characters stepped from one snapshot before it is restored: 10 s of simulated walking.
+/// Restoring keeps every timed step in the steady walking cycle (a world stepped for
+/// millions of steps walks kilometres away from its start, and a walker that falls would
+/// make the rest of the run cheap and meaningless).
+pub const RESTART_EVERY_STEPS: u64 = 1000;
+
+/// What [`time_from`] measured.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Timing {
+    /// World steps timed.
+    pub steps: u64,
+    /// Wall-clock time of those steps (restoring the snapshot is not included).
+    pub elapsed: Duration,
+    /// Most characters found fallen at the end of any stretch from the snapshot.
+    pub fallen: usize,
+}
+
+/// Steps clones of `snapshot` in `pool` for at least `seconds` of stepping time and at
+/// least `min_steps` steps, restoring the snapshot every [`RESTART_EVERY_STEPS`] steps
+/// (untimed).
+pub fn time_from(
+    snapshot: &World,
+    pool: &rayon::ThreadPool,
+    seconds: f64,
+    min_steps: u64,
+) -> Timing {
+    let budget = Duration::from_secs_f64(seconds);
+    pool.install(|| {
+        let mut t = Timing {
+            steps: 0,
+            elapsed: Duration::ZERO,
+            fallen: 0,
+        };
+        loop {
+            let mut world = snapshot.clone();
+            let mut stretch = 0;
+            let start = Instant::now();
+            while stretch < RESTART_EVERY_STEPS
+                && (t.steps < min_steps || start.elapsed() + t.elapsed < budget)
+            {
+                // Batches of steps so the clock is read rarely.
+                for _ in 0..8 {
+                    world.step().expect("benchmark world steps without error");
+                }
+                stretch += 8;
+                t.steps += 8;
+            }
+            t.elapsed += start.elapsed();
+            t.fallen = t
+                .fallen
+                .max(world.characters().iter().filter(|c| c.fallen()).count());
+            if t.elapsed >= budget && t.steps >= min_steps {
+                return t;
+            }
+        }
+    })
+}
+
+/// Times `steps` world steps of clones of `snapshot` on the current rayon pool, restoring the
+/// snapshot (untimed) every [`RESTART_EVERY_STEPS`] steps: criterion's `iter_custom` body.
+pub fn step_clones(snapshot: &World, steps: u64) -> Duration {
+    let mut elapsed = Duration::ZERO;
+    let mut left = steps;
+    while left > 0 {
+        let stretch = left.min(RESTART_EVERY_STEPS);
+        let mut world = snapshot.clone();
+        let start = Instant::now();
+        for _ in 0..stretch {
+            world.step().expect("benchmark world steps without error");
+        }
+        elapsed += start.elapsed();
+        std::hint::black_box(&world);
+        left -= stretch;
+    }
+    elapsed
+}
+
+fn measure(
+    name: &str,
+    snapshot: &World,
+    pool: &rayon::ThreadPool,
+    threads: usize,
+    seconds: f64,
+) -> Figure {
+    let t = time_from(snapshot, pool, seconds, 8);
+    Figure {
+        name: name.to_string(),
+        characters: snapshot.character_count(),
+        threads,
+        world_steps: t.steps,
+        elapsed_s: t.elapsed.as_secs_f64(),
+        step_rate_hz: 1.0 / snapshot.dt_s(),
+        fallen: t.fallen,
+    }
+}
+
+/// Runs the benchmark report: the core alone with impulse and spring-damper legs, for one
+/// character and for a crowd of `opts.characters` on one thread and on all threads, and
+/// one character crossing bridges of `opts.bridge_planks` planks.
+pub fn run(opts: &BenchOptions) -> BenchReport {
+    let machine = MachineInfo::detect();
+    let threads = opts.threads.unwrap_or(machine.cores).max(1);
+    let one = pool(1);
+    let all = pool(threads);
+    let secs = opts.seconds_per_figure;
+    let n = opts.characters.max(1);
+    let mut figures = Vec::new();
+    for (legs, label) in [
+        (Legs::Impulse, "core, impulse legs"),
+        (Legs::SpringDamper, "core, spring-damper legs"),
+    ] {
+        let w = scenes::warmed_up(scenes::walking_crowd(1, legs));
+        figures.push(measure(label, &w, &one, 1, secs));
+        let crowd = scenes::warmed_up(scenes::walking_crowd(n, legs));
+        figures.push(measure(label, &crowd, &one, 1, secs));
+        if threads > 1 {
+            figures.push(measure(label, &crowd, &all, threads, secs));
+        }
+    }
+    let bridge = opts
+        .bridge_planks
+        .iter()
+        .map(|&planks| {
+            // A short warm-up and short stretches keep the character on even the shortest
+            // bridge while timed.
+            let mut w = scenes::bridge_walk(planks);
+            w.step_n(50).expect("bridge world steps");
+            let mut total = Duration::ZERO;
+            let mut steps = 0;
+            let mut fallen = 0;
+            let budget = Duration::from_secs_f64(secs);
+            while total < budget {
+                let t = time_from(&w, &one, 0.0, scenes::BRIDGE_TIMED_STEPS);
+                total += t.elapsed;
+                steps += t.steps;
+                fallen = fallen.max(t.fallen);
+            }
+            Figure {
+                name: format!("{planks} planks"),
+                characters: 1,
+                threads: 1,
+                world_steps: steps,
+                elapsed_s: total.as_secs_f64(),
+                step_rate_hz: 1.0 / w.dt_s(),
+                fallen,
+            }
+        })
+        .collect();
+    BenchReport {
+        machine,
+        figures,
+        bridge,
+    }
+}
