@@ -281,13 +281,15 @@ fn main() {
         )
         .unwrap();
         let mut maxd: f64 = 0.0;
-        for k in 0..15 {
-            for _ in 0..100 {
-                w.step().unwrap();
-                maxd = maxd.max(w.bridge().unwrap().max_displacement_m());
+        for _ in 0..1500 {
+            w.step().unwrap();
+            maxd = maxd.max(w.bridge().unwrap().max_displacement_m());
+            trace_events(&w, id);
+            if w.state(id).unwrap().fall_time_s.is_some() {
+                break;
             }
-            report(&w, id, &format!("bridge {k}"));
         }
+        report(&w, id, "bridge");
         println!("  max plank displacement {:.4}", maxd);
     }
     if all || which == "flight" {

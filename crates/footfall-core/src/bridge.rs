@@ -33,7 +33,7 @@ pub struct BridgeParams {
     pub linear_frequency_hz: f64,
     /// Damping ratio of the linear spring, non-dimensional.
     pub linear_damping_ratio: f64,
-    /// Natural frequency of a plank's angular spring (plank alone), Hz.
+    /// Natural frequency of a plank's angular spring with `design_load_kg` at its edge, Hz.
     pub angular_frequency_hz: f64,
     /// Damping ratio of the angular spring, non-dimensional.
     pub angular_damping_ratio: f64,
@@ -184,11 +184,20 @@ impl Bridge {
         let loaded = m + params.design_load_kg;
         let w = 2.0 * core::f64::consts::PI * params.linear_frequency_hz;
         let wa = 2.0 * core::f64::consts::PI * params.angular_frequency_hz;
+        // The angular springs carry the design load standing at the plank's edge: its
+        // moment of inertia about each axis adds to the plank's.
+        let load = params.design_load_kg;
+        let loaded_inertia = inertia
+            + DVec3::new(
+                load * (half.y * half.y + half.z * half.z),
+                load * (half.x * half.x + half.z * half.z),
+                load * (half.x * half.x + half.y * half.y),
+            );
         Ok(Self {
             linear_stiffness: loaded * w * w,
             linear_damping: 2.0 * params.linear_damping_ratio * loaded * w,
-            angular_stiffness: inertia * (wa * wa),
-            angular_damping: inertia * (2.0 * params.angular_damping_ratio * wa),
+            angular_stiffness: loaded_inertia * (wa * wa),
+            angular_damping: loaded_inertia * (2.0 * params.angular_damping_ratio * wa),
             params,
             planks,
             half_extents_m: half,
@@ -257,6 +266,38 @@ impl Bridge {
                 * b.orientation)
                 .normalize();
         }
+    }
+
+    /// Plank `k` as the character's contact solver must see it during a step of `dt_s`:
+    /// the springs are integrated implicitly, so an impulse P applied now changes the
+    /// plank's end-of-step velocity by `P / (m + dt c + dt^2 k)` (and likewise about each
+    /// axis). The returned body carries those implicit masses and the velocity the plank
+    /// will have at the end of the step without any contact, so that the leg impulse holds
+    /// the body against the spring, not against the plank's bare mass.
+    pub fn contact_body(&self, k: usize, dt_s: f64, g: f64) -> RigidBody {
+        let plank = &self.planks[k];
+        let mut b = plank.body;
+        let m = self.params.plank_mass_kg;
+        let (ks, cs) = (self.linear_stiffness, self.linear_damping);
+        let denom = m + dt_s * cs + dt_s * dt_s * ks;
+        let x = b.pos - plank.rest_pos;
+        let f_explicit = -ks * x - DVec3::Y * (m * g);
+        b.vel = (b.vel * m + dt_s * f_explicit) / denom;
+        b.inv_mass = 1.0 / denom;
+        let r = b.rotation();
+        let inertia = DVec3::new(
+            1.0 / plank.body.inv_inertia_body.x,
+            1.0 / plank.body.inv_inertia_body.y,
+            1.0 / plank.body.inv_inertia_body.z,
+        );
+        let (ka, ca) = (self.angular_stiffness, self.angular_damping);
+        let err = r.transpose()
+            * rotation_vector_from_quat(b.orientation * plank.rest_orientation.inverse());
+        let w = r.transpose() * b.ang_vel;
+        let denom_a = inertia + dt_s * ca + dt_s * dt_s * ka;
+        b.ang_vel = r * ((w * inertia - dt_s * ka * err) / denom_a);
+        b.inv_inertia_body = DVec3::ONE / denom_a;
+        b
     }
 
     /// Largest displacement of any plank from its rest position, m.

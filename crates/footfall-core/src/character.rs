@@ -376,8 +376,9 @@ impl Supports {
         }
     }
 
-    /// The slot of `support`, fetching the plank from the bridge on first use.
-    fn slot(&mut self, support: SupportBody, bridge: Option<&Bridge>) -> Option<usize> {
+    /// The slot of `support`, fetching the plank from the bridge on first use (as the
+    /// contact solver must see it: see [`Bridge::contact_body`]).
+    fn slot(&mut self, support: SupportBody, ctx: &StepContext) -> Option<usize> {
         let SupportBody::Plank(k) = support else {
             return None;
         };
@@ -386,7 +387,9 @@ impl Supports {
         }
         let i = self.ids.iter().position(|id| id.is_none())?;
         self.ids[i] = Some(k);
-        self.bodies[i] = bridge.map_or(RigidBody::STATIC, |b| b.planks[k].body);
+        self.bodies[i] = ctx
+            .bridge
+            .map_or(RigidBody::STATIC, |b| b.contact_body(k, ctx.dt_s, ctx.g));
         Some(i)
     }
 
@@ -614,7 +617,7 @@ impl Character {
                 continue;
             }
             if let SupportBody::Plank(_) = f.support {
-                let slot = supports.slot(f.support, ctx.bridge);
+                let slot = supports.slot(f.support, ctx);
                 let pb = supports.body(slot);
                 f.pos_world = pb.pos + pb.orientation * f.anchor_local;
                 f.surface_normal = pb.orientation * DVec3::Y;
@@ -1024,7 +1027,7 @@ impl Character {
         // Through the CoM: the hip and ankle torques that go with a push-off keep it from
         // yawing the pelvis (the push-off is the controller's, not a leg constraint).
         self.state.body.vel += p / m;
-        let slot = supports.slot(foot.support, ctx.bridge);
+        let slot = supports.slot(foot.support, ctx);
         if let Some(i) = slot {
             supports.bodies[i].apply_impulse_at(-p, foot.pos_world);
             record_plank_impulse(out, supports.ids[i], -p, foot.pos_world, DVec3::ZERO);
@@ -1115,7 +1118,7 @@ impl Character {
             self.state.body.apply_angular_impulse(l);
             for i in 0..n {
                 let foot = self.state.feet[sides[i].index()];
-                if let Some(k) = supports.slot(foot.support, ctx.bridge) {
+                if let Some(k) = supports.slot(foot.support, ctx) {
                     supports.bodies[k].apply_angular_impulse(-l / n as f64);
                     record_plank_impulse(
                         out,
@@ -1131,7 +1134,7 @@ impl Character {
         for i in 0..n {
             let foot = self.state.feet[sides[i].index()];
             let a = ankle[sides[i].index()];
-            if let Some(k) = supports.slot(foot.support, ctx.bridge) {
+            if let Some(k) = supports.slot(foot.support, ctx) {
                 supports.bodies[k].apply_impulse_at(-a, foot.pos_world);
                 record_plank_impulse(out, supports.ids[k], -a, foot.pos_world, DVec3::ZERO);
             }
@@ -1166,7 +1169,7 @@ impl Character {
             let side = sides[i];
             geo[i] = self.leg_geometry(side);
             let foot = self.state.feet[side.index()];
-            slots[i] = supports.slot(foot.support, ctx.bridge);
+            slots[i] = supports.slot(foot.support, ctx);
             let b2 = supports.body(slots[i]);
             v[i] = (body.velocity_at(geo[i].hip) - b2.velocity_at(foot.pos_world)).dot(geo[i].n);
             // Eq 5 bias toward the target length (rest, or shorter to yield down a step).
@@ -1321,7 +1324,7 @@ impl Character {
                 continue;
             }
             let g = self.leg_geometry(side);
-            let slot = supports.slot(foot.support, ctx.bridge);
+            let slot = supports.slot(foot.support, ctx);
             let b2 = supports.body(slot);
             let v_rel =
                 (self.state.body.velocity_at(g.hip) - b2.velocity_at(foot.pos_world)).dot(g.n);
@@ -1357,7 +1360,7 @@ impl Character {
             let j = force * h;
             self.state.body.apply_impulse_at(j, hip);
             total[side.index()] += j;
-            if let Some(s) = supports.slot(foot.support, ctx.bridge) {
+            if let Some(s) = supports.slot(foot.support, ctx) {
                 supports.bodies[s].apply_impulse_at(-j, foot.pos_world);
                 record_plank_impulse(out, supports.ids[s], -j, foot.pos_world, DVec3::ZERO);
             }
