@@ -1,0 +1,58 @@
+//! Errors of the exporters.
+
+use std::fmt;
+
+use crate::pose::PoseError;
+
+/// Why an export failed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ExportError {
+    /// The recording has no frame.
+    EmptyRecording,
+    /// A frame could not be posed (non-finite data).
+    Pose {
+        /// Index of the frame in the recording.
+        frame: usize,
+        /// What was wrong with it.
+        error: PoseError,
+    },
+    /// The recording's frame time (`dt_s * stride`) is not a positive finite number.
+    InvalidFrameTime,
+}
+
+impl fmt::Display for ExportError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            ExportError::EmptyRecording => write!(f, "the recording has no frame to export"),
+            ExportError::Pose { frame, error } => write!(f, "frame {frame}: {error}"),
+            ExportError::InvalidFrameTime => {
+                write!(f, "frame time dt_s * stride must be positive and finite")
+            }
+        }
+    }
+}
+
+impl std::error::Error for ExportError {}
+
+/// Poses every frame of a recording, naming the first bad frame.
+pub(crate) fn poses_of(
+    recording: &crate::record::Recording,
+    style: &crate::pose::PoseStyle,
+) -> Result<Vec<crate::pose::Pose>, ExportError> {
+    if recording.frames.is_empty() {
+        return Err(ExportError::EmptyRecording);
+    }
+    let t = recording.frame_time_s();
+    if !(t.is_finite() && t > 0.0) {
+        return Err(ExportError::InvalidFrameTime);
+    }
+    recording
+        .frames
+        .iter()
+        .enumerate()
+        .map(|(i, f)| {
+            crate::pose::pose_from_frame(&recording.skeleton, f, style)
+                .map_err(|error| ExportError::Pose { frame: i, error })
+        })
+        .collect()
+}

@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Validates footfall's glTF export with the Khronos glTF-Validator: builds and runs the
+# footfall-anim example `export_scenes` (walk, stairs, bridge) into a temporary folder, then
+# runs tools/validators/validate-gltf.mjs on every .glb. Fails on any validator error or
+# warning, and loudly if node or npm is missing.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+validators="$root/tools/validators"
+
+for tool in node npm cargo; do
+  if ! command -v "$tool" >/dev/null 2>&1; then
+    echo "error: scripts/test-gltf.sh needs '$tool' on PATH (node and npm: apt-get install nodejs npm)" >&2
+    exit 1
+  fi
+done
+
+# The validator comes from the lock file.
+if [ ! -d "$validators/node_modules/gltf-validator" ]; then
+  echo "test-gltf: installing the glTF validator (npm ci)"
+  (cd "$validators" && npm ci --no-audit --no-fund)
+fi
+
+out="$(mktemp -d "${TMPDIR:-/tmp}/footfall-gltf.XXXXXX")"
+trap 'rm -rf "$out"' EXIT
+
+echo "test-gltf: exporting scenes into $out"
+(cd "$root" && cargo run --quiet -p footfall-anim --example export_scenes -- "$out")
+
+shopt -s nullglob
+files=("$out"/*.glb)
+if [ "${#files[@]}" -lt 3 ]; then
+  echo "error: expected 3 .glb files from export_scenes, found ${#files[@]}" >&2
+  exit 1
+fi
+node "$validators/validate-gltf.mjs" "${files[@]}"
