@@ -294,17 +294,22 @@ fn main() {
     }
     if all || which == "flight" {
         let mut w = world(Terrain::flat());
+        let env = |k: &str, d: f64| std::env::var(k).map(|v| v.parse().unwrap()).unwrap_or(d);
         let init = CharacterInit {
-            drop_height_m: 0.5,
-            velocity_mps: DVec3::new(0.0, 2.0, 1.0),
-            angular_velocity_rps: DVec3::new(0.5, 4.0, 0.2),
+            drop_height_m: env("DROP", 0.3),
+            velocity_mps: DVec3::new(0.0, env("VY", 1.5), env("VZ", 1.0)),
+            angular_velocity_rps: DVec3::new(0.0, env("WY", 3.0), 0.0),
             ..Default::default()
         };
         let id = w.add_character(CharacterParams::default(), init).unwrap();
-        for k in 0..30 {
-            w.step_n(10).unwrap();
-            report(&w, id, &format!("flight {k}"));
+        for _ in 0..1000 {
+            w.step().unwrap();
+            trace_events(&w, id);
+            if w.state(id).unwrap().fall_time_s.is_some() {
+                break;
+            }
         }
+        report(&w, id, "flight");
     }
 }
 

@@ -290,7 +290,6 @@ pub struct Character {
     pub(crate) pulls: Vec<Pull>,
     pub(crate) random_pushes: Option<RandomPushState>,
     pub(crate) rope: Option<Rope>,
-    pub(crate) inertia_body: DVec3,
 }
 
 /// Read-only view of the world a character steps in.
@@ -532,7 +531,6 @@ impl Character {
             pulls: Vec::new(),
             random_pushes: None,
             rope: None,
-            inertia_body,
         }
     }
 
@@ -680,9 +678,7 @@ impl Character {
     /// mean speed converges to the command whatever the losses of the gait (gain 0.5 /s,
     /// correction bounded to 0.3 m/s). Reset when the command stops.
     fn speed_with_integral_action(&mut self, ctx: &StepContext, v_cmd: DVec3) -> DVec3 {
-        let gain_per_s: f64 = std::env::var("KI")
-            .map(|v| v.parse().unwrap())
-            .unwrap_or(0.5);
+        let gain_per_s = SPEED_INTEGRAL_GAIN_PER_S;
         const MAX_CORRECTION_MPS: f64 = 0.3;
         let s = &mut self.state;
         let speed = v_cmd.length().min(s.speed_limit_mps);
@@ -1014,10 +1010,7 @@ impl Character {
         // Replace the collision loss (keep the speed through the swap), plus a share of the
         // error to the command.
         let speed_before = c.dot(v);
-        let share: f64 = std::env::var("SHARE")
-            .map(|v| v.parse().unwrap())
-            .unwrap_or(0.3);
-        let speed_target = speed_before + share * (speed_cmd - speed_before);
+        let speed_target = speed_before + PUSH_OFF_ERROR_SHARE * (speed_cmd - speed_before);
         let u = (m * (speed_target - speed_after_collision) / gain).clamp(0.0, cap);
         if u <= 0.0 {
             return;
@@ -1088,9 +1081,7 @@ impl Character {
         } else {
             // Walking: shift the centre of pressure to steer the speed toward the command.
             // Along the command only: the sideways sway of walking is left to the footholds.
-            let k_v: f64 = std::env::var("KV")
-                .map(|v| v.parse().unwrap())
-                .unwrap_or(1.5);
+            let k_v = ANKLE_SPEED_GAIN_PER_S;
             let c = xz(v_cmd).normalize_or_zero();
             contact - c * ((xz(v_cmd) - v).dot(c) * (k_v / (omega * omega)))
         };
@@ -1698,6 +1689,15 @@ impl Character {
         }
     }
 }
+
+/// Gain of the integral action on the speed error, 1/s.
+const SPEED_INTEGRAL_GAIN_PER_S: f64 = 0.5;
+/// Share of the speed error to the command that one push-off corrects (the rest is left to
+/// later steps: correcting it all at once makes the gait limp, alternating long and short
+/// steps).
+const PUSH_OFF_ERROR_SHARE: f64 = 0.3;
+/// Gain of the ankle's speed control while walking, 1/s.
+const ANKLE_SPEED_GAIN_PER_S: f64 = 1.5;
 
 /// Approach speed along the leg above which restitution applies, m/s.
 const RESTITUTION_THRESHOLD_MPS: f64 = 0.2;
