@@ -57,7 +57,7 @@ struct BinBuilder {
 impl BinBuilder {
     /// Appends a 4-byte aligned buffer view; returns its index.
     fn view(&mut self, data: &[u8], target: Option<u32>) -> usize {
-        while self.bytes.len() % 4 != 0 {
+        while self.bytes.len() & 3 != 0 {
             self.bytes.push(0);
         }
         let mut v = json!({"buffer": 0, "byteOffset": self.bytes.len(), "byteLength": data.len()});
@@ -623,7 +623,7 @@ pub fn to_glb_with(
         let q = continuous_quats(recording.planks.iter().map(|f| plank_at(f).orientation));
         animate(bin.floats(&q, 4, "VEC4", false, None), node, "rotation");
     }
-    while bin.bytes.len() % 4 != 0 {
+    while bin.bytes.len() & 3 != 0 {
         bin.bytes.push(0);
     }
 
