@@ -1,0 +1,165 @@
+// A character drawn as the model sees it: the pendulum body (an oriented box around the
+// CoM), its two legs as lines from hip to foot contact, the feet, the planned foothold.
+import * as THREE from "three";
+import type { CharacterInfo, CharacterState, Vec3 } from "./sim";
+
+const COLORS = {
+  stance: 0x4cd07d,
+  swing: 0x5aa9ff,
+  flight: 0xd0d0d0,
+  slipping: 0xff4d4d,
+};
+
+function lerp3(a: Vec3, b: Vec3, t: number): THREE.Vector3 {
+  return new THREE.Vector3(a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t, a[2] + (b[2] - a[2]) * t);
+}
+
+export class CharacterView {
+  readonly group = new THREE.Group();
+  /** Meshes the pointer grabs to push. */
+  readonly grabbables: THREE.Object3D[] = [];
+  private body: THREE.Mesh;
+  private head: THREE.Mesh;
+  private com: THREE.Mesh;
+  private legs: THREE.LineSegments;
+  private legColors: THREE.BufferAttribute;
+  private feet: THREE.Mesh[] = [];
+  private foothold: THREE.Mesh;
+  private bodyMat: THREE.MeshStandardMaterial;
+  private readonly hue: number;
+  /** Interpolated CoM of the last update. */
+  readonly comPos = new THREE.Vector3();
+
+  constructor(info: CharacterInfo, index: number) {
+    this.group.name = `character-${index}`;
+    const hue = (0.58 + index * 0.17) % 1;
+    this.hue = hue;
+    this.bodyMat = new THREE.MeshStandardMaterial({
+      color: new THREE.Color().setHSL(hue, 0.45, 0.55),
+      roughness: 0.6,
+    });
+    const h = info.bodyHeight;
+    this.body = new THREE.Mesh(new THREE.BoxGeometry(0.35, h, 0.2), this.bodyMat);
+    this.body.castShadow = true;
+    this.head = new THREE.Mesh(new THREE.SphereGeometry(0.11, 20, 14), this.bodyMat);
+    this.head.position.y = h / 2 + 0.14;
+    this.head.castShadow = true;
+    // A nose on the head shows the facing (+Z of the body frame).
+    const nose = new THREE.Mesh(new THREE.ConeGeometry(0.035, 0.08, 10), this.bodyMat);
+    nose.rotation.x = Math.PI / 2;
+    nose.position.set(0, 0, 0.12);
+    this.head.add(nose);
+    this.body.add(this.head);
+    this.com = new THREE.Mesh(
+      new THREE.SphereGeometry(0.05, 12, 8),
+      new THREE.MeshBasicMaterial({ color: 0xffd34d, depthTest: false }),
+    );
+    this.com.renderOrder = 2;
+    this.group.add(this.body, this.com);
+
+    const g = new THREE.BufferGeometry();
+    g.setAttribute("position", new THREE.BufferAttribute(new Float32Array(12), 3));
+    this.legColors = new THREE.BufferAttribute(new Float32Array(12), 3);
+    g.setAttribute("color", this.legColors);
+    this.legs = new THREE.LineSegments(g, new THREE.LineBasicMaterial({ vertexColors: true }));
+    this.legs.frustumCulled = false;
+    this.group.add(this.legs);
+
+    for (let k = 0; k < 2; k++) {
+      const foot = new THREE.Mesh(
+        new THREE.BoxGeometry(info.footWidth, 0.04, info.footLength),
+        new THREE.MeshStandardMaterial({ color: 0x30343a, roughness: 0.7 }),
+      );
+      foot.castShadow = true;
+      this.feet.push(foot);
+      this.group.add(foot);
+    }
+    this.foothold = new THREE.Mesh(
+      new THREE.RingGeometry(0.06, 0.09, 24).rotateX(-Math.PI / 2),
+      new THREE.MeshBasicMaterial({ color: 0x5aa9ff, transparent: true, opacity: 0.8 }),
+    );
+    this.group.add(this.foothold);
+    this.grabbables.push(this.body, this.head);
+    for (const m of this.grabbables) m.userData.character = index;
+  }
+
+  update(a: CharacterState, b: CharacterState, t: number): void {
+    const com = lerp3(a.com, b.com, t);
+    this.comPos.copy(com);
+    const q = new THREE.Quaternion()
+      .set(...a.orientation)
+      .slerp(new THREE.Quaternion().set(...b.orientation), t);
+    this.body.position.copy(com);
+    this.body.quaternion.copy(q);
+    this.com.position.copy(com);
+    this.bodyMat.color.setHSL(this.hue, b.fallTime !== null ? 0.08 : 0.45, 0.55);
+
+    const pos = this.legs.geometry.attributes.position as THREE.BufferAttribute;
+    for (let k = 0; k < 2; k++) {
+      const fa = a.feet[k];
+      const fb = b.feet[k];
+      const hip = lerp3(fa.hip, fb.hip, t);
+      const foot = lerp3(fa.pos, fb.pos, t);
+      pos.setXYZ(2 * k, hip.x, hip.y, hip.z);
+      pos.setXYZ(2 * k + 1, foot.x, foot.y, foot.z);
+      const c = new THREE.Color(fb.slipping ? COLORS.slipping : COLORS[fb.contact]);
+      this.legColors.setXYZ(2 * k, c.r, c.g, c.b);
+      this.legColors.setXYZ(2 * k + 1, c.r, c.g, c.b);
+      const m = this.feet[k];
+      m.position.set(foot.x, foot.y + 0.02, foot.z);
+      m.rotation.set(0, fb.yaw, 0);
+    }
+    pos.needsUpdate = true;
+    this.legColors.needsUpdate = true;
+    if (b.foothold) {
+      this.foothold.visible = true;
+      this.foothold.position.set(b.foothold[0], b.foothold[1] + 0.005, b.foothold[2]);
+    } else {
+      this.foothold.visible = false;
+    }
+  }
+
+  dispose(): void {
+    this.group.traverse((o) => {
+      if (o instanceof THREE.Mesh || o instanceof THREE.LineSegments) o.geometry.dispose();
+    });
+  }
+}
+
+/** Footprints left at touchdowns (the most recent `max`). */
+export class Footprints {
+  readonly group = new THREE.Group();
+  private next = 0;
+  private readonly marks: THREE.Mesh[] = [];
+
+  constructor(
+    private readonly footLength: number,
+    private readonly footWidth: number,
+    private readonly max = 160,
+  ) {}
+
+  add(pos: Vec3, yaw: number, foot: 0 | 1): void {
+    let m = this.marks[this.next];
+    if (!m) {
+      m = new THREE.Mesh(
+        new THREE.PlaneGeometry(this.footWidth, this.footLength).rotateX(-Math.PI / 2),
+        new THREE.MeshBasicMaterial({ color: 0x222222, transparent: true, opacity: 0.45, depthWrite: false }),
+      );
+      this.marks.push(m);
+      this.group.add(m);
+    }
+    (m.material as THREE.MeshBasicMaterial).color.setHex(foot === 0 ? 0x3a2a1a : 0x1a2a3a);
+    m.position.set(pos[0], pos[1] + 0.004, pos[2]);
+    m.rotation.set(0, yaw, 0);
+    this.next = (this.next + 1) % this.max;
+  }
+
+  clear(): void {
+    for (const m of this.marks) {
+      m.geometry.dispose();
+      this.group.remove(m);
+    }
+    this.marks.length = 0;
+    this.next = 0;
+  }
+}

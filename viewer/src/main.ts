@@ -1,0 +1,535 @@
+// The interactive viewer: the footfall core (WebAssembly) stepped at its fixed dt with an
+// accumulator, drawn with three.js with interpolation between the last two steps.
+import * as THREE from "three";
+import { OrbitControls } from "three/examples/jsm/controls/OrbitControls.js";
+import { Footfall, Sim, type WorldState, type CharacterParams, type Vec3 } from "./sim";
+import { buildTerrain, Bodies } from "./world-view";
+import { CharacterView, Footprints } from "./character-view";
+import { SpeedPlot } from "./plot";
+
+/** Largest number of fixed steps per rendered frame (beyond it the simulation slows down). */
+const MAX_STEPS_PER_FRAME = 12;
+/** Impulse per metre of drag, N s / m, and its cap, N s. */
+const DRAG_IMPULSE_PER_M = 60;
+const MAX_DRAG_IMPULSE = 140;
+/** Pushes act over this long, s. */
+const PUSH_DURATION = 0.1;
+const WALK_SPEED = 1.2;
+const RUN_SPEED = 2.0;
+
+const $ = <T extends HTMLElement>(id: string): T => {
+  const e = document.getElementById(id);
+  if (!e) throw new Error(`#${id} missing`);
+  return e as T;
+};
+
+interface DebugCharacter {
+  com: Vec3;
+  vel: Vec3;
+  steps: number;
+  slips: number;
+  fallen: boolean;
+  phase: number;
+}
+
+/** What the read-only debug hook `window.footfall` returns. */
+interface DebugState {
+  scenario: string;
+  time: number;
+  stepIndex: number;
+  paused: boolean;
+  error: string | null;
+  touchdowns: number;
+  pushes: number;
+  characters: DebugCharacter[];
+}
+
+declare global {
+  interface Window {
+    footfall?: {
+      ready: boolean;
+      scenarios: string[];
+      state(): DebugState;
+      /** Screen (client) coordinates of a character's CoM. */
+      screenPos(id: number): { x: number; y: number };
+      /** Screen (client) coordinates of a world point. */
+      project(p: Vec3): { x: number; y: number };
+    };
+  }
+}
+
+class App {
+  private readonly renderer: THREE.WebGLRenderer;
+  private readonly scene = new THREE.Scene();
+  private readonly camera: THREE.PerspectiveCamera;
+  private readonly controls: OrbitControls;
+  private readonly plot: SpeedPlot;
+  private readonly raycaster = new THREE.Raycaster();
+  private readonly sun: THREE.DirectionalLight;
+
+  private sim!: Sim;
+  private prev!: WorldState;
+  private cur!: WorldState;
+  private worldGroup = new THREE.Group();
+  private terrain = new THREE.Group();
+  private bodies!: Bodies;
+  private views: CharacterView[] = [];
+  private footprints!: Footprints;
+  private target = new THREE.Mesh(
+    new THREE.RingGeometry(0.18, 0.25, 32).rotateX(-Math.PI / 2),
+    new THREE.MeshBasicMaterial({ color: 0xffd34d }),
+  );
+  private arrow = new THREE.ArrowHelper(new THREE.Vector3(1, 0, 0), new THREE.Vector3(), 1, 0xff6a3d, 0.2, 0.12);
+
+  private acc = 0;
+  private last = performance.now();
+  private paused = false;
+  private timeScale = 1;
+  private selected = 0;
+  private touchdowns = 0;
+  private pushes = 0;
+  private error: string | null = null;
+  private keys = new Set<string>();
+  private keyDriven = false;
+  private drag: { id: number; plane: THREE.Plane; start: THREE.Vector3; now: THREE.Vector3 } | null = null;
+  private down: { x: number; y: number; t: number } | null = null;
+
+  constructor(
+    private readonly ff: Footfall,
+    private scenario: string,
+  ) {
+    const view = $("view");
+    this.renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
+    this.renderer.setPixelRatio(Math.min(window.devicePixelRatio, 2));
+    this.renderer.shadowMap.enabled = true;
+    this.renderer.shadowMap.type = THREE.PCFShadowMap;
+    view.appendChild(this.renderer.domElement);
+    this.camera = new THREE.PerspectiveCamera(50, 1, 0.05, 400);
+    this.camera.position.set(4, 3, -4);
+    this.scene.background = new THREE.Color(0xaec6d8);
+    this.scene.fog = new THREE.Fog(0xaec6d8, 25, 60);
+    this.scene.add(new THREE.HemisphereLight(0xdfefff, 0x4a4438, 1.6));
+    this.sun = new THREE.DirectionalLight(0xffffff, 2.0);
+    this.sun.castShadow = true;
+    this.sun.shadow.mapSize.set(2048, 2048);
+    const sc = this.sun.shadow.camera;
+    sc.left = sc.bottom = -8;
+    sc.right = sc.top = 8;
+    sc.far = 40;
+    this.scene.add(this.sun, this.sun.target, this.worldGroup);
+    this.target.visible = false;
+    this.arrow.visible = false;
+    this.scene.add(this.target, this.arrow);
+
+    // Our pointer handler runs before OrbitControls' (capture phase, registered first).
+    const el = this.renderer.domElement;
+    el.addEventListener("pointerdown", (e) => this.onPointerDown(e), { capture: true });
+    this.controls = new OrbitControls(this.camera, el);
+    this.controls.enableDamping = true;
+    this.controls.maxPolarAngle = Math.PI * 0.49;
+    this.controls.minDistance = 1.5;
+    this.controls.maxDistance = 40;
+    window.addEventListener("pointermove", (e) => this.onPointerMove(e));
+    window.addEventListener("pointerup", (e) => this.onPointerUp(e));
+    window.addEventListener("keydown", (e) => this.onKey(e, true));
+    window.addEventListener("keyup", (e) => this.onKey(e, false));
+    window.addEventListener("blur", () => {
+      this.keys.clear();
+      this.applyKeys();
+    });
+    window.addEventListener("resize", () => this.resize());
+    this.plot = new SpeedPlot($<HTMLCanvasElement>("plot"));
+    this.setupPanel();
+    this.load(scenario);
+    this.resize();
+    requestAnimationFrame((t) => this.frame(t));
+  }
+
+  // ---- scenario lifecycle ----
+
+  private load(name: string): void {
+    this.sim?.free();
+    this.views.forEach((v) => v.dispose());
+    this.worldGroup.clear();
+    this.scenario = name;
+    this.sim = this.ff.builtin(name);
+    this.cur = this.sim.state();
+    this.prev = this.cur;
+    this.acc = 0;
+    this.touchdowns = 0;
+    this.pushes = 0;
+    this.error = null;
+    this.selected = 0;
+    this.keyDriven = false;
+    this.target.visible = false;
+    const info = this.sim.info;
+    const c0 = this.cur.characters[0];
+    const focus = new THREE.Vector3(...(c0 ? c0.com : ([0, 0, 0] as Vec3)));
+    this.terrain = buildTerrain(this.sim, info, focus);
+    this.bodies = new Bodies(info, this.cur);
+    this.views = info.characters.map((ci, i) => new CharacterView(ci, i));
+    const ci0 = info.characters[0];
+    this.footprints = new Footprints(ci0?.footLength ?? 0.2, Math.max(ci0?.footWidth ?? 0.08, 0.06));
+    this.worldGroup.add(this.terrain, this.bodies.group, this.footprints.group, ...this.views.map((v) => v.group));
+    this.controls.target.copy(focus);
+    this.camera.position.copy(focus).add(new THREE.Vector3(3.5, 2.2, -4.5));
+    this.plot.clear();
+    this.syncPanelFromSim();
+    $("status").textContent = "";
+    const sel = $<HTMLSelectElement>("scenario");
+    sel.value = name;
+  }
+
+  private setupPanel(): void {
+    const sel = $<HTMLSelectElement>("scenario");
+    for (const n of this.ff.builtinNames()) sel.add(new Option(n, n));
+    sel.addEventListener("change", () => this.load(sel.value));
+    $("reset").addEventListener("click", () => this.load(this.scenario));
+    $("pause").addEventListener("click", () => this.togglePause());
+    $("step").addEventListener("click", () => this.singleStep());
+    const ts = $<HTMLSelectElement>("timescale");
+    ts.addEventListener("change", () => (this.timeScale = Number(ts.value)));
+    $("randompush").addEventListener("click", () => this.randomPush());
+    for (const id of ["friction", "restitution", "kneebias"]) {
+      $(id).addEventListener("input", () => this.applyParams());
+    }
+    for (const id of ["bias"]) $(id).addEventListener("change", () => this.applyParams());
+    for (const r of document.querySelectorAll<HTMLInputElement>("input[name=leg]")) {
+      r.addEventListener("change", () => this.applyParams());
+    }
+    for (const id of ["pullx", "pullz"]) $(id).addEventListener("input", () => this.applyPull());
+  }
+
+  private syncPanelFromSim(): void {
+    if (this.cur.characters.length === 0) return;
+    const p = this.sim.params(this.selected);
+    $<HTMLInputElement>("friction").value = String(p.friction);
+    $<HTMLInputElement>("restitution").value = String(p.restitution);
+    $<HTMLInputElement>("kneebias").value = String(p.kneeBiasRate);
+    $<HTMLInputElement>("bias").checked = p.pullBias;
+    for (const r of document.querySelectorAll<HTMLInputElement>("input[name=leg]")) {
+      r.checked = r.value === (p.spring ? "spring" : "impulse");
+    }
+    $<HTMLInputElement>("pullx").value = "0";
+    $<HTMLInputElement>("pullz").value = "0";
+    this.showSliderValues();
+  }
+
+  private showSliderValues(): void {
+    for (const id of ["friction", "restitution", "kneebias", "pullx", "pullz"]) {
+      $(`${id}-out`).textContent = $<HTMLInputElement>(id).value;
+    }
+    const spring = document.querySelector<HTMLInputElement>("input[name=leg][value=spring]")?.checked ?? false;
+    $<HTMLInputElement>("restitution").disabled = spring;
+    $<HTMLInputElement>("kneebias").disabled = spring;
+  }
+
+  private applyParams(): void {
+    this.showSliderValues();
+    const p: CharacterParams = {
+      spring: document.querySelector<HTMLInputElement>("input[name=leg][value=spring]")?.checked ?? false,
+      restitution: Number($<HTMLInputElement>("restitution").value),
+      kneeBiasRate: Number($<HTMLInputElement>("kneebias").value),
+      friction: Number($<HTMLInputElement>("friction").value),
+      pullBias: $<HTMLInputElement>("bias").checked,
+    };
+    for (let id = 0; id < this.cur.characters.length; id++) this.guard(() => this.sim.setParams(id, p));
+  }
+
+  private applyPull(): void {
+    this.showSliderValues();
+    const f: Vec3 = [Number($<HTMLInputElement>("pullx").value), 0, Number($<HTMLInputElement>("pullz").value)];
+    this.guard(() => this.sim.setPull(this.selected, f));
+  }
+
+  private guard(f: () => void): void {
+    try {
+      f();
+    } catch (e) {
+      $("status").textContent = String(e instanceof Error ? e.message : e);
+    }
+  }
+
+  private togglePause(): void {
+    this.paused = !this.paused;
+    $("pause").textContent = this.paused ? "Play" : "Pause";
+  }
+
+  private singleStep(): void {
+    if (!this.paused) this.togglePause();
+    this.advance(1);
+    this.acc = 0;
+  }
+
+  private randomPush(): void {
+    if (this.cur.characters.length === 0) return;
+    const a = Math.random() * 2 * Math.PI;
+    const j = 40 + Math.random() * 50;
+    const f = j / PUSH_DURATION;
+    this.push(this.selected, [Math.sin(a) * f, 0, Math.cos(a) * f]);
+  }
+
+  private push(id: number, force: Vec3): void {
+    this.guard(() => {
+      this.sim.push(id, force, PUSH_DURATION);
+      this.pushes++;
+    });
+  }
+
+  // ---- simulation ----
+
+  private advance(n: number): void {
+    if (n <= 0 || this.error) return;
+    if (n > 1) this.sim.step(n - 1);
+    this.prev = n > 1 ? this.sim.state() : this.cur;
+    this.sim.step(1);
+    this.cur = this.sim.state();
+    for (const e of this.sim.events()) {
+      if (e.kind !== "touchdown") continue;
+      this.touchdowns++;
+      const yaw = this.cur.characters[e.character]?.feet[e.foot].yaw ?? 0;
+      this.footprints.add(e.pos, yaw, e.foot);
+    }
+    if (this.cur.stopped) {
+      this.error = this.sim.error();
+      $("status").textContent = `simulation stopped: ${this.error ?? "error"}`;
+    }
+    const c = this.cur.characters[this.selected];
+    if (c) this.plot.add(this.cur.time, Math.hypot(c.vel[0], c.vel[2]), Math.hypot(c.desiredVel[0], c.desiredVel[2]));
+  }
+
+  private frame(now: number): void {
+    const dtReal = Math.min((now - this.last) / 1000, 0.1);
+    this.last = now;
+    const dt = this.cur.dt;
+    if (!this.paused) {
+      this.acc += dtReal * this.timeScale;
+      let n = Math.floor(this.acc / dt);
+      this.acc -= n * dt;
+      if (n > MAX_STEPS_PER_FRAME) n = MAX_STEPS_PER_FRAME;
+      this.advance(n);
+    }
+    const alpha = this.paused ? 1 : Math.min(this.acc / dt, 1);
+    this.draw(alpha);
+    requestAnimationFrame((t) => this.frame(t));
+  }
+
+  private draw(alpha: number): void {
+    this.bodies.update(this.prev, this.cur, alpha);
+    this.views.forEach((v, i) => {
+      const a = this.prev.characters[i] ?? this.cur.characters[i];
+      v.update(a, this.cur.characters[i], alpha);
+    });
+    const sel = this.views[this.selected];
+    if (sel) {
+      // Follow the selected character, keeping the user's orbit offset.
+      const goal = sel.comPos.clone();
+      const delta = goal.sub(this.controls.target).multiplyScalar(0.08);
+      this.controls.target.add(delta);
+      this.camera.position.add(delta);
+      this.sun.position.copy(sel.comPos).add(new THREE.Vector3(4, 9, -3));
+      this.sun.target.position.copy(sel.comPos);
+    }
+    if (this.drag) {
+      const d = this.drag.now.clone().sub(this.drag.start);
+      d.y = 0;
+      const len = d.length();
+      this.arrow.visible = len > 0.02;
+      if (len > 0.02) {
+        this.arrow.position.copy(sel?.comPos ?? this.drag.start);
+        this.arrow.setDirection(d.clone().normalize());
+        this.arrow.setLength(Math.min(len, MAX_DRAG_IMPULSE / DRAG_IMPULSE_PER_M), 0.2, 0.12);
+      }
+    } else {
+      this.arrow.visible = false;
+    }
+    const c = this.cur.characters[this.selected];
+    if (c?.goalReached) this.target.visible = false;
+    this.controls.update();
+    this.renderer.render(this.scene, this.camera);
+    this.plot.draw();
+    this.readout();
+  }
+
+  private readout(): void {
+    const c = this.cur.characters[this.selected];
+    const falls = this.cur.characters.filter((x) => x.fallTime !== null).length;
+    $("r-time").textContent = `${this.cur.time.toFixed(2)} s (step ${this.cur.stepIndex})`;
+    $("r-speed").textContent = c ? `${Math.hypot(c.vel[0], c.vel[2]).toFixed(2)} m/s` : "-";
+    $("r-steps").textContent = c ? String(c.steps) : "-";
+    $("r-slips").textContent = c ? String(c.slips) : "-";
+    $("r-falls").textContent = `${falls} of ${this.cur.characters.length}`;
+    $("r-phase").textContent = c ? ["standing", "stepping (left swings)", "stepping (right swings)", "flight"][c.phase] ?? "?" : "-";
+  }
+
+  private resize(): void {
+    const view = $("view");
+    const w = Math.max(view.clientWidth, 1);
+    const h = Math.max(view.clientHeight, 1);
+    this.renderer.setSize(w, h, false);
+    this.camera.aspect = w / h;
+    this.camera.updateProjectionMatrix();
+  }
+
+  // ---- pointer and keys ----
+
+  private ndc(e: { clientX: number; clientY: number }): THREE.Vector2 {
+    const r = this.renderer.domElement.getBoundingClientRect();
+    return new THREE.Vector2(((e.clientX - r.left) / r.width) * 2 - 1, -((e.clientY - r.top) / r.height) * 2 + 1);
+  }
+
+  private onPointerDown(e: PointerEvent): void {
+    if (e.button !== 0) return;
+    this.raycaster.setFromCamera(this.ndc(e), this.camera);
+    const grabbables = this.views.flatMap((v) => v.grabbables);
+    const hit = this.raycaster.intersectObjects(grabbables, false)[0];
+    if (hit) {
+      const id = hit.object.userData.character as number;
+      this.selected = id;
+      const com = this.views[id].comPos;
+      const plane = new THREE.Plane(new THREE.Vector3(0, 1, 0), -com.y);
+      const p = new THREE.Vector3();
+      if (this.raycaster.ray.intersectPlane(plane, p)) {
+        this.drag = { id, plane, start: p.clone(), now: p.clone() };
+        e.stopImmediatePropagation();
+        e.preventDefault();
+        return;
+      }
+    }
+    this.down = { x: e.clientX, y: e.clientY, t: performance.now() };
+  }
+
+  private onPointerMove(e: PointerEvent): void {
+    if (!this.drag) return;
+    this.raycaster.setFromCamera(this.ndc(e), this.camera);
+    this.raycaster.ray.intersectPlane(this.drag.plane, this.drag.now);
+  }
+
+  private onPointerUp(e: PointerEvent): void {
+    if (this.drag) {
+      const d = this.drag.now.clone().sub(this.drag.start);
+      d.y = 0;
+      const j = Math.min(d.length() * DRAG_IMPULSE_PER_M, MAX_DRAG_IMPULSE);
+      if (j > 1) {
+        const f = d.normalize().multiplyScalar(j / PUSH_DURATION);
+        this.push(this.drag.id, [f.x, 0, f.z]);
+      }
+      this.drag = null;
+      return;
+    }
+    const down = this.down;
+    this.down = null;
+    if (!down || Math.hypot(e.clientX - down.x, e.clientY - down.y) > 5 || performance.now() - down.t > 600) return;
+    // A click on the ground: walk there.
+    this.raycaster.setFromCamera(this.ndc(e), this.camera);
+    const hit = this.raycaster.intersectObjects([this.terrain, ...this.bodies.pickables()], true)[0];
+    if (!hit || this.cur.characters.length === 0) return;
+    const p = hit.point;
+    this.guard(() => {
+      this.sim.setPath(this.selected, p.x, p.z, WALK_SPEED);
+      this.keyDriven = false;
+      this.target.position.set(p.x, p.y + 0.01, p.z);
+      this.target.visible = true;
+    });
+  }
+
+  private onKey(e: KeyboardEvent, down: boolean): void {
+    if (e.target instanceof HTMLInputElement || e.target instanceof HTMLSelectElement) {
+      if (e.key !== " ") return;
+    }
+    const k = e.key.toLowerCase();
+    if (down && k === " ") {
+      this.togglePause();
+      e.preventDefault();
+      return;
+    }
+    if (down && k === ".") return this.singleStep();
+    if (down && k === "r") return this.load(this.scenario);
+    const steer = ["w", "a", "s", "d", "arrowup", "arrowdown", "arrowleft", "arrowright", "shift"];
+    if (!steer.includes(k)) return;
+    e.preventDefault();
+    if (down) this.keys.add(k);
+    else this.keys.delete(k);
+    this.applyKeys();
+  }
+
+  private applyKeys(): void {
+    if (this.cur.characters.length === 0) return;
+    const k = this.keys;
+    const fwd = (k.has("w") || k.has("arrowup") ? 1 : 0) - (k.has("s") || k.has("arrowdown") ? 1 : 0);
+    const right = (k.has("d") || k.has("arrowright") ? 1 : 0) - (k.has("a") || k.has("arrowleft") ? 1 : 0);
+    if (fwd === 0 && right === 0) {
+      if (this.keyDriven) this.guard(() => this.sim.stand(this.selected));
+      this.keyDriven = false;
+      return;
+    }
+    // Relative to the camera's horizontal view direction.
+    const f = new THREE.Vector3();
+    this.camera.getWorldDirection(f);
+    f.y = 0;
+    f.normalize();
+    const r = new THREE.Vector3().crossVectors(f, new THREE.Vector3(0, 1, 0));
+    const v = f.multiplyScalar(fwd).add(r.multiplyScalar(right)).normalize();
+    const speed = k.has("shift") ? RUN_SPEED : WALK_SPEED;
+    this.guard(() => this.sim.setVelocity(this.selected, v.x * speed, v.z * speed));
+    this.keyDriven = true;
+    this.target.visible = false;
+  }
+
+  // ---- debug hook (read-only, for tests) ----
+
+  debugState(): DebugState {
+    return {
+      scenario: this.scenario,
+      time: this.cur.time,
+      stepIndex: this.cur.stepIndex,
+      paused: this.paused,
+      error: this.error,
+      touchdowns: this.touchdowns,
+      pushes: this.pushes,
+      characters: this.cur.characters.map((c) => ({
+        com: [...c.com] as Vec3,
+        vel: [...c.vel] as Vec3,
+        steps: c.steps,
+        slips: c.slips,
+        fallen: c.fallTime !== null,
+        phase: c.phase,
+      })),
+    };
+  }
+
+  project(p: Vec3): { x: number; y: number } {
+    const v = new THREE.Vector3(...p).project(this.camera);
+    const r = this.renderer.domElement.getBoundingClientRect();
+    return { x: r.left + ((v.x + 1) / 2) * r.width, y: r.top + ((1 - v.y) / 2) * r.height };
+  }
+
+  screenPos(id: number): { x: number; y: number } {
+    const v = this.views[id];
+    if (!v) throw new Error(`no character ${id}`);
+    const c = v.comPos;
+    return this.project([c.x, c.y, c.z]);
+  }
+}
+
+async function main(): Promise<void> {
+  const ff = await Footfall.fromUrl("footfall.wasm");
+  const names = ff.builtinNames();
+  const want = new URLSearchParams(location.search).get("scenario");
+  const first = want && names.includes(want) ? want : names[0];
+  if (!first) throw new Error("no built-in scenarios");
+  const app = new App(ff, first);
+  window.footfall = Object.freeze({
+    ready: true,
+    scenarios: [...names],
+    state: () => app.debugState(),
+    screenPos: (id: number) => app.screenPos(id),
+    project: (p: Vec3) => app.project(p),
+  });
+}
+
+main().catch((e: unknown) => {
+  const s = document.getElementById("status");
+  if (s) s.textContent = `failed to start: ${String(e)}`;
+  console.error(e);
+});

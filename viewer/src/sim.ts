@@ -1,0 +1,569 @@
+// The footfall core compiled to WebAssembly, behind the plain C ABI of crates/footfall-wasm.
+// This file mirrors the buffer layouts of crates/footfall-wasm/src/lib.rs (LAYOUT_VERSION)
+// and is used by the viewer in the browser and by the digest test under Node.
+
+export const LAYOUT_VERSION = 1;
+const STATE_HEADER = 8;
+const CHAR_STRIDE = 64;
+const FOOT_OFFSET = 13;
+const FOOT_STRIDE = 15;
+const PLANK_STRIDE = 7;
+const BOX_STRIDE = 6;
+const EVENT_STRIDE = 8;
+
+interface Exports {
+  memory: WebAssembly.Memory;
+  ff_layout_version(): number;
+  ff_input(len: number): number;
+  ff_text_ptr(): number;
+  ff_text_len(): number;
+  ff_builtin_names(): number;
+  ff_new_builtin(len: number): number;
+  ff_new_toml(len: number): number;
+  ff_free(h: number): void;
+  ff_step(h: number, n: number): number;
+  ff_error(h: number): number;
+  ff_digest(h: number): bigint;
+  ff_state(h: number): number;
+  ff_state_len(h: number): number;
+  ff_info(h: number): number;
+  ff_info_len(h: number): number;
+  ff_events(h: number): number;
+  ff_events_len(h: number): number;
+  ff_heights(h: number, x0: number, z0: number, cell: number, nx: number, nz: number): number;
+  ff_set_velocity(h: number, id: number, vx: number, vz: number): number;
+  ff_set_path(h: number, id: number, x: number, z: number, speed: number): number;
+  ff_stand(h: number, id: number): number;
+  ff_push(
+    h: number,
+    id: number,
+    fx: number,
+    fy: number,
+    fz: number,
+    duration: number,
+    px: number,
+    py: number,
+    pz: number,
+  ): number;
+  ff_set_pull(h: number, id: number, fx: number, fy: number, fz: number): number;
+  ff_set_params(
+    h: number,
+    id: number,
+    spring: number,
+    restitution: number,
+    kneeBias: number,
+    friction: number,
+    pullBias: number,
+  ): number;
+  ff_params(h: number, id: number): number;
+  ff_step_count(h: number): number;
+  ff_scratch_len(h: number): number;
+  ff_skeleton(h: number, id: number): number;
+  ff_pose(h: number, id: number): number;
+}
+
+export type Vec3 = [number, number, number];
+export type Quat = [number, number, number, number];
+
+/** Foot contact: stance, swing or flight. */
+export type Contact = "stance" | "swing" | "flight";
+const CONTACTS: Contact[] = ["stance", "swing", "flight"];
+
+export interface FootState {
+  pos: Vec3;
+  hip: Vec3;
+  contact: Contact;
+  slipping: boolean;
+  /** -1: the ground; k: plank k. */
+  support: number;
+  yaw: number;
+  legLength: number;
+  normal: Vec3;
+  /** Magnitude of the impulse through the foot in the last step, N s. */
+  impulse: number;
+}
+
+export interface CharacterState {
+  com: Vec3;
+  vel: Vec3;
+  /** Body to world, (x, y, z, w). */
+  orientation: Quat;
+  angVel: Vec3;
+  feet: [FootState, FootState];
+  /** 0 standing, 1 stepping (left swings), 2 stepping (right swings), 3 flight. */
+  phase: number;
+  heading: number;
+  legRestLength: number;
+  steps: number;
+  slips: number;
+  /** Fall time, s, or null while upright. */
+  fallTime: number | null;
+  /** Planned foothold of the swing foot, if swinging. */
+  foothold: Vec3 | null;
+  desiredVel: Vec3;
+  goalReached: boolean;
+}
+
+export interface PlankState {
+  pos: Vec3;
+  orientation: Quat;
+}
+
+export interface BoxState {
+  pos: Vec3;
+  halfExtents: Vec3;
+}
+
+export interface WorldState {
+  time: number;
+  stepIndex: number;
+  dt: number;
+  /** True once the simulation stopped on an error (see Sim.error()). */
+  stopped: boolean;
+  characters: CharacterState[];
+  planks: PlankState[];
+  boxes: BoxState[];
+}
+
+export interface FootstepEvent {
+  time: number;
+  character: number;
+  foot: 0 | 1;
+  kind: "touchdown" | "liftoff";
+  pos: Vec3;
+  support: number;
+}
+
+export type TerrainPiece =
+  | { kind: "flat"; height: number }
+  | { kind: "block"; minX: number; minZ: number; maxX: number; maxZ: number; top: number }
+  | {
+      kind: "ramp";
+      startX: number;
+      startZ: number;
+      heading: number;
+      angle: number;
+      up: number;
+      top: number;
+      down: number;
+    }
+  | {
+      kind: "stairs";
+      startX: number;
+      startZ: number;
+      heading: number;
+      rise: number;
+      run: number;
+      stepsUp: number;
+      top: number;
+      stepsDown: number;
+    }
+  | { kind: "hills"; amplitude: number; wavelength: number; offset: number }
+  | { kind: "grid"; originX: number; originZ: number; cell: number; nx: number; nz: number; heights: number[] }
+  | { kind: "unknown" };
+
+export interface CharacterInfo {
+  mass: number;
+  legRestLength: number;
+  hipHalfWidth: number;
+  bodyHeight: number;
+  footLength: number;
+  footWidth: number;
+  orientedBody: boolean;
+  maxSpeed: number;
+}
+
+export interface WorldInfo {
+  dt: number;
+  gravity: number;
+  plankHalfExtents: Vec3;
+  plankCount: number;
+  boxCount: number;
+  characters: CharacterInfo[];
+  terrain: TerrainPiece[];
+}
+
+/** A character's skeleton (footfall_anim::Skeleton::humanoid). */
+export interface SkeletonInfo {
+  names: string[];
+  /** Parent joint, -1 for the root. */
+  parents: number[];
+  /** Display radius of each joint's bone, m. */
+  radii: number[];
+  /** End-site offset of a leaf joint (in its own frame), or null. */
+  endSites: (Vec3 | null)[];
+}
+
+/** World transforms of every joint: positions (3 each) and rotations (x, y, z, w; 4 each). */
+export interface PoseState {
+  positions: Float64Array;
+  rotations: Float64Array;
+}
+
+export interface CharacterParams {
+  spring: boolean;
+  restitution: number;
+  kneeBiasRate: number;
+  friction: number;
+  pullBias: boolean;
+}
+
+const v3 = (b: Float64Array, i: number): Vec3 => [b[i], b[i + 1], b[i + 2]];
+
+/** The loaded WebAssembly module. */
+export class Footfall {
+  readonly ex: Exports;
+
+  private constructor(instance: WebAssembly.Instance) {
+    this.ex = instance.exports as unknown as Exports;
+    const v = this.ex.ff_layout_version();
+    if (v !== LAYOUT_VERSION) {
+      throw new Error(`footfall.wasm layout ${v}, viewer expects ${LAYOUT_VERSION}`);
+    }
+  }
+
+  /** Instantiates the module from its bytes (Node, or a fetched ArrayBuffer). */
+  static async fromBytes(bytes: BufferSource): Promise<Footfall> {
+    const { instance } = await WebAssembly.instantiate(bytes, {});
+    return new Footfall(instance);
+  }
+
+  /** Fetches and instantiates the module (browser). */
+  static async fromUrl(url: string): Promise<Footfall> {
+    const res = await fetch(url);
+    if (!res.ok) throw new Error(`fetch ${url}: ${res.status}`);
+    return Footfall.fromBytes(await res.arrayBuffer());
+  }
+
+  /** The text buffer as a string. */
+  text(): string {
+    const p = this.ex.ff_text_ptr();
+    const n = this.ex.ff_text_len();
+    return new TextDecoder().decode(new Uint8Array(this.ex.memory.buffer, p, n));
+  }
+
+  private input(s: string): number {
+    const bytes = new TextEncoder().encode(s);
+    const p = this.ex.ff_input(bytes.length);
+    new Uint8Array(this.ex.memory.buffer, p, bytes.length).set(bytes);
+    return bytes.length;
+  }
+
+  /** Names of the built-in scenarios. */
+  builtinNames(): string[] {
+    this.ex.ff_builtin_names();
+    return this.text()
+      .split("\n")
+      .filter((s) => s.length > 0);
+  }
+
+  /** A simulation of a built-in scenario. */
+  builtin(name: string): Sim {
+    const h = this.ex.ff_new_builtin(this.input(name));
+    if (h === 0) throw new Error(`scenario ${name}: ${this.text()}`);
+    return new Sim(this, h, name);
+  }
+
+  /** A simulation of a scenario given as TOML text. */
+  fromToml(text: string, name = "custom"): Sim {
+    const h = this.ex.ff_new_toml(this.input(text));
+    if (h === 0) throw new Error(`scenario: ${this.text()}`);
+    return new Sim(this, h, name);
+  }
+
+  f64(ptr: number, len: number): Float64Array {
+    // Copy: the view is invalidated when the memory grows.
+    return new Float64Array(this.ex.memory.buffer, ptr, len).slice();
+  }
+}
+
+/** One simulation (a handle into the module). */
+export class Sim {
+  readonly info: WorldInfo;
+
+  constructor(
+    private readonly ff: Footfall,
+    private handle: number,
+    readonly name: string,
+  ) {
+    this.info = this.readInfo();
+  }
+
+  private get ex(): Exports {
+    return this.ff.ex;
+  }
+
+  private check(rc: number): void {
+    if (rc !== 0) throw new Error(this.ff.text());
+  }
+
+  /** Frees the simulation. */
+  free(): void {
+    if (this.handle !== 0) this.ex.ff_free(this.handle);
+    this.handle = 0;
+  }
+
+  /** Steps up to n fixed steps; returns how many were taken. */
+  step(n = 1): number {
+    return this.ex.ff_step(this.handle, n);
+  }
+
+  /** The scenario's length in steps. */
+  stepCount(): number {
+    return this.ex.ff_step_count(this.handle);
+  }
+
+  /** Character id's skeleton, or null if it has none. */
+  skeleton(id: number): SkeletonInfo | null {
+    const p = this.ex.ff_skeleton(this.handle, id);
+    const b = this.ff.f64(p, this.ex.ff_scratch_len(this.handle));
+    const names = this.ff.text().split("\n");
+    const n = b.length / 6;
+    if (n === 0) return null;
+    const info: SkeletonInfo = { names, parents: [], radii: [], endSites: [] };
+    for (let j = 0; j < n; j++) {
+      info.parents.push(b[6 * j]);
+      info.radii.push(b[6 * j + 1]);
+      info.endSites.push(b[6 * j + 2] !== 0 ? v3(b, 6 * j + 3) : null);
+    }
+    return info;
+  }
+
+  /** Character id's current pose (footfall_anim::pose_from_frame), or null. */
+  pose(id: number): PoseState | null {
+    const p = this.ex.ff_pose(this.handle, id);
+    const b = this.ff.f64(p, this.ex.ff_scratch_len(this.handle));
+    const n = b.length / 7;
+    if (n === 0) return null;
+    const positions = new Float64Array(3 * n);
+    const rotations = new Float64Array(4 * n);
+    for (let j = 0; j < n; j++) {
+      positions.set(b.subarray(7 * j, 7 * j + 3), 3 * j);
+      rotations.set(b.subarray(7 * j + 3, 7 * j + 7), 4 * j);
+    }
+    return { positions, rotations };
+  }
+
+  /** The error that stopped the simulation, or null. */
+  error(): string | null {
+    return this.ex.ff_error(this.handle) > 0 ? this.ff.text() : null;
+  }
+
+  /** footfall_core::world_digest as 16 hex digits. */
+  digest(): string {
+    return BigInt.asUintN(64, this.ex.ff_digest(this.handle)).toString(16).padStart(16, "0");
+  }
+
+  /** The current state. */
+  state(): WorldState {
+    const p = this.ex.ff_state(this.handle);
+    const b = this.ff.f64(p, this.ex.ff_state_len(this.handle));
+    const nc = b[2];
+    const np = b[3];
+    const nb = b[4];
+    const characters: CharacterState[] = [];
+    let o = STATE_HEADER;
+    for (let c = 0; c < nc; c++, o += CHAR_STRIDE) {
+      const foot = (k: number): FootState => {
+        const f = o + FOOT_OFFSET + k * FOOT_STRIDE;
+        return {
+          pos: v3(b, f),
+          hip: v3(b, f + 3),
+          contact: CONTACTS[b[f + 6]] ?? "flight",
+          slipping: b[f + 7] !== 0,
+          support: b[f + 8],
+          yaw: b[f + 9],
+          legLength: b[f + 10],
+          normal: v3(b, f + 11),
+          impulse: b[f + 14],
+        };
+      };
+      const q = o + FOOT_OFFSET + 2 * FOOT_STRIDE;
+      characters.push({
+        com: v3(b, o),
+        vel: v3(b, o + 3),
+        orientation: [b[o + 6], b[o + 7], b[o + 8], b[o + 9]],
+        angVel: v3(b, o + 10),
+        feet: [foot(0), foot(1)],
+        phase: b[q],
+        heading: b[q + 1],
+        legRestLength: b[q + 2],
+        steps: b[q + 3],
+        slips: b[q + 4],
+        fallTime: b[q + 5] >= 0 ? b[q + 5] : null,
+        foothold: b[q + 9] !== 0 ? v3(b, q + 6) : null,
+        desiredVel: v3(b, q + 10),
+        goalReached: b[q + 13] !== 0,
+      });
+    }
+    const planks: PlankState[] = [];
+    for (let i = 0; i < np; i++, o += PLANK_STRIDE) {
+      planks.push({ pos: v3(b, o), orientation: [b[o + 3], b[o + 4], b[o + 5], b[o + 6]] });
+    }
+    const boxes: BoxState[] = [];
+    for (let i = 0; i < nb; i++, o += BOX_STRIDE) {
+      boxes.push({ pos: v3(b, o), halfExtents: v3(b, o + 3) });
+    }
+    return { time: b[0], stepIndex: b[1], dt: b[5], stopped: b[6] !== 0, characters, planks, boxes };
+  }
+
+  /** Footstep events since the last call. */
+  events(): FootstepEvent[] {
+    const p = this.ex.ff_events(this.handle);
+    const b = this.ff.f64(p, this.ex.ff_scratch_len(this.handle));
+    const out: FootstepEvent[] = [];
+    for (let o = 0; o + EVENT_STRIDE <= b.length; o += EVENT_STRIDE) {
+      out.push({
+        time: b[o],
+        character: b[o + 1],
+        foot: b[o + 2] === 0 ? 0 : 1,
+        kind: b[o + 3] === 0 ? "touchdown" : "liftoff",
+        pos: v3(b, o + 4),
+        support: b[o + 7],
+      });
+    }
+    return out;
+  }
+
+  /** Terrain heights (no bridge) on a grid, x fastest. */
+  heights(x0: number, z0: number, cell: number, nx: number, nz: number): Float64Array {
+    const p = this.ex.ff_heights(this.handle, x0, z0, cell, nx, nz);
+    return this.ff.f64(p, this.ex.ff_scratch_len(this.handle));
+  }
+
+  /** Walk at (vx, vz) m/s; (0, 0) stands. */
+  setVelocity(id: number, vx: number, vz: number): void {
+    this.check(this.ex.ff_set_velocity(this.handle, id, vx, vz));
+  }
+
+  /** Walk to the ground point (x, z). */
+  setPath(id: number, x: number, z: number, speed: number): void {
+    this.check(this.ex.ff_set_path(this.handle, id, x, z, speed));
+  }
+
+  /** Stand. */
+  stand(id: number): void {
+    this.check(this.ex.ff_stand(this.handle, id));
+  }
+
+  /** Push from now: force (N, world) for duration s at a point in the body frame. */
+  push(id: number, force: Vec3, duration: number, pointBody: Vec3 = [0, 0, 0]): void {
+    this.check(
+      this.ex.ff_push(this.handle, id, force[0], force[1], force[2], duration, ...pointBody),
+    );
+  }
+
+  /** A constant pull (N, world) from now; zero removes it. */
+  setPull(id: number, force: Vec3): void {
+    this.check(this.ex.ff_set_pull(this.handle, id, force[0], force[1], force[2]));
+  }
+
+  /** The interactive parameters of a character. */
+  params(id: number): CharacterParams {
+    const p = this.ex.ff_params(this.handle, id);
+    if (p === 0) throw new Error(`no character ${id}`);
+    const b = this.ff.f64(p, 5);
+    return { spring: b[0] !== 0, restitution: b[1], kneeBiasRate: b[2], friction: b[3], pullBias: b[4] !== 0 };
+  }
+
+  /** Sets the interactive parameters (validated by the core; throws on error). */
+  setParams(id: number, p: CharacterParams): void {
+    this.check(
+      this.ex.ff_set_params(
+        this.handle,
+        id,
+        p.spring ? 1 : 0,
+        p.restitution,
+        p.kneeBiasRate,
+        p.friction,
+        p.pullBias ? 1 : 0,
+      ),
+    );
+  }
+
+  private readInfo(): WorldInfo {
+    const p = this.ex.ff_info(this.handle);
+    const b = this.ff.f64(p, this.ex.ff_info_len(this.handle));
+    const pieceCount = b[3];
+    const nc = b[9];
+    let o = 10;
+    const characters: CharacterInfo[] = [];
+    for (let c = 0; c < nc; c++, o += 8) {
+      characters.push({
+        mass: b[o],
+        legRestLength: b[o + 1],
+        hipHalfWidth: b[o + 2],
+        bodyHeight: b[o + 3],
+        footLength: b[o + 4],
+        footWidth: b[o + 5],
+        orientedBody: b[o + 6] !== 0,
+        maxSpeed: b[o + 7],
+      });
+    }
+    const terrain: TerrainPiece[] = [];
+    for (let i = 0; i < pieceCount; i++) {
+      const kind = b[o];
+      const n = b[o + 1];
+      const a = Array.from(b.subarray(o + 2, o + 2 + n));
+      o += 2 + n;
+      switch (kind) {
+        case 0:
+          terrain.push({ kind: "flat", height: a[0] });
+          break;
+        case 1:
+          terrain.push({ kind: "block", minX: a[0], minZ: a[1], maxX: a[2], maxZ: a[3], top: a[4] });
+          break;
+        case 2:
+          terrain.push({
+            kind: "ramp",
+            startX: a[0],
+            startZ: a[1],
+            heading: a[2],
+            angle: a[3],
+            up: a[4],
+            top: a[5],
+            down: a[6],
+          });
+          break;
+        case 3:
+          terrain.push({
+            kind: "stairs",
+            startX: a[0],
+            startZ: a[1],
+            heading: a[2],
+            rise: a[3],
+            run: a[4],
+            stepsUp: a[5],
+            top: a[6],
+            stepsDown: a[7],
+          });
+          break;
+        case 4:
+          terrain.push({ kind: "hills", amplitude: a[0], wavelength: a[1], offset: a[2] });
+          break;
+        case 5:
+          terrain.push({
+            kind: "grid",
+            originX: a[0],
+            originZ: a[1],
+            cell: a[2],
+            nx: a[3],
+            nz: a[4],
+            heights: a.slice(5),
+          });
+          break;
+        default:
+          terrain.push({ kind: "unknown" });
+      }
+    }
+    return {
+      dt: b[1],
+      gravity: b[2],
+      plankCount: b[4],
+      boxCount: b[5],
+      plankHalfExtents: v3(b, 6),
+      characters,
+      terrain,
+    };
+  }
+}
