@@ -22,6 +22,10 @@ fn report(w: &World, id: usize, label: &str) {
 fn main() {
     let which = std::env::args().nth(1).unwrap_or_else(|| "all".into());
     let all = which == "all";
+    if which == "more" {
+        more();
+        return;
+    }
     if which == "tracewalk" {
         trace_walk(
             std::env::var("SPRING").is_ok(),
@@ -411,5 +415,158 @@ fn trace_events(w: &World, id: usize) {
         }
         println!("t={:.2} {:?} foot=({:.3},{:.3},{:.3}) com=({:.3},{:.3},{:.3}) v=({:.2},{:.2},{:.2}) w=({:.2},{:.2},{:.2}) l=({:.3},{:.3})", e.time_s, e.foot, e.pos_world.x, e.pos_world.y, e.pos_world.z,
             s.body.pos.x, s.body.pos.y, s.body.pos.z, s.body.vel.x, s.body.vel.y, s.body.vel.z, s.body.ang_vel.x, s.body.ang_vel.y, s.body.ang_vel.z, s.feet[0].leg_length_m, s.feet[1].leg_length_m);
+    }
+}
+
+/// More scenes: ice, box, bent knee, turn, hills.
+pub fn more() {
+    // Ice: walking on low friction.
+    for mu in [0.05, 0.1, 0.2] {
+        let mut w = World::new(WorldParams::default()).unwrap();
+        let p = CharacterParams {
+            friction_coefficient: mu,
+            ..Default::default()
+        };
+        let id = w.add_character(p, CharacterInit::default()).unwrap();
+        w.set_command(
+            id,
+            Command::Velocity {
+                velocity_mps: DVec3::new(0.0, 0.0, 0.8),
+            },
+        )
+        .unwrap();
+        w.step_n(1000).unwrap();
+        report(&w, id, &format!("ice mu={mu}"));
+    }
+    // Drag a box.
+    {
+        let mut w = World::new(WorldParams {
+            boxes: vec![DragBox {
+                pos: DVec3::new(0.0, 0.0, -1.5),
+                vel: DVec3::ZERO,
+                mass_kg: 20.0,
+                friction_coefficient: 0.4,
+                half_extents_m: DVec3::splat(0.25),
+            }],
+            ..Default::default()
+        })
+        .unwrap();
+        let id = w
+            .add_character(CharacterParams::default(), CharacterInit::default())
+            .unwrap();
+        w.attach_rope(
+            id,
+            Rope {
+                box_id: 0,
+                length_m: 1.2,
+                stiffness_n_per_m: 2000.0,
+                damping_n_s_per_m: 200.0,
+            },
+        )
+        .unwrap();
+        w.set_command(
+            id,
+            Command::Velocity {
+                velocity_mps: DVec3::new(0.0, 0.0, 0.8),
+            },
+        )
+        .unwrap();
+        w.step_n(1000).unwrap();
+        report(&w, id, "box");
+        println!("  box at {:?}", w.boxes()[0].pos);
+    }
+    // Bent knee.
+    {
+        let mut w = World::new(WorldParams::default()).unwrap();
+        let id = w
+            .add_character(
+                CharacterParams::default(),
+                CharacterInit {
+                    leg_length_fraction: 0.8,
+                    ..Default::default()
+                },
+            )
+            .unwrap();
+        for k in 0..5 {
+            w.step_n(20).unwrap();
+            report(&w, id, &format!("bent {k}"));
+        }
+    }
+    // Turn on the spot.
+    {
+        let mut w = World::new(WorldParams::default()).unwrap();
+        let id = w
+            .add_character(CharacterParams::default(), CharacterInit::default())
+            .unwrap();
+        w.set_command(id, Command::Face { heading_rad: 1.5 })
+            .unwrap();
+        w.step_n(600).unwrap();
+        report(&w, id, "turn");
+        let s = w.state(id).unwrap();
+        println!(
+            "  yaw feet {:.2} {:.2}",
+            s.feet[0].yaw_rad, s.feet[1].yaw_rad
+        );
+    }
+    // Hills path.
+    {
+        let mut w = World::new(WorldParams {
+            terrain: Terrain {
+                pieces: vec![TerrainPiece::Hills {
+                    amplitude_m: 0.15,
+                    wavelength_m: 6.0,
+                    offset_m: 0.0,
+                }],
+            },
+            ..Default::default()
+        })
+        .unwrap();
+        let id = w
+            .add_character(CharacterParams::default(), CharacterInit::default())
+            .unwrap();
+        let wps = if std::env::var("STRAIGHT").is_ok() {
+            vec![DVec3::new(0.0, 0.0, 14.0)]
+        } else {
+            vec![
+                DVec3::new(2.0, 0.0, 4.0),
+                DVec3::new(-1.0, 0.0, 8.0),
+                DVec3::new(3.0, 0.0, 12.0),
+            ]
+        };
+        let amp: f64 = std::env::var("AMP")
+            .map(|v| v.parse().unwrap())
+            .unwrap_or(0.15);
+        w = World::new(WorldParams {
+            terrain: Terrain {
+                pieces: vec![TerrainPiece::Hills {
+                    amplitude_m: amp,
+                    wavelength_m: 6.0,
+                    offset_m: 0.0,
+                }],
+            },
+            ..Default::default()
+        })
+        .unwrap();
+        let id = w
+            .add_character(CharacterParams::default(), CharacterInit::default())
+            .unwrap();
+        w.set_command(
+            id,
+            Command::Path {
+                waypoints: wps,
+                speed_mps: 0.8,
+                goal_radius_m: 0.3,
+            },
+        )
+        .unwrap();
+        for _ in 0..3000 {
+            w.step().unwrap();
+            trace_events(&w, id);
+            if w.state(id).unwrap().fall_time_s.is_some() {
+                break;
+            }
+        }
+        report(&w, id, "hills");
+        println!("  goal {}", w.state(id).unwrap().goal_reached);
     }
 }

@@ -567,6 +567,7 @@ impl Character {
         let mut supports = Supports::new();
         self.follow_supports(ctx, &mut supports);
         let (v_cmd, heading_target) = self.desired_motion();
+        let (v_cmd, heading_target) = self.limit_turn_rate(ctx, v_cmd, heading_target);
         self.state.desired_velocity_mps = v_cmd;
         let v_cmd = self.speed_with_integral_action(ctx, v_cmd);
         self.apply_external_forces(ctx, &mut out);
@@ -672,6 +673,29 @@ impl Character {
                 (dir * speed, heading_of(dir))
             }
         }
+    }
+
+    /// Turns the steering heading toward the commanded one at most at the turn rate, and
+    /// points the commanded velocity along it: a path's corner becomes an arc of steps.
+    fn limit_turn_rate(
+        &mut self,
+        ctx: &StepContext,
+        v_cmd: DVec3,
+        heading_target: f64,
+    ) -> (DVec3, f64) {
+        let current = self.state.heading_rad;
+        let max_turn = self.params.turn_rate_rps * ctx.dt_s;
+        let turn = wrap_angle(heading_target - current).clamp(-max_turn, max_turn);
+        let heading = wrap_angle(current + turn);
+        let speed = v_cmd.length();
+        if speed < 1e-9 {
+            return (v_cmd, heading);
+        }
+        // Slow down in proportion to how far the heading still has to turn.
+        let left_to_turn = wrap_angle(heading_target - heading).abs();
+        let speed = speed * (1.0 - left_to_turn / core::f64::consts::PI).max(0.0);
+        let dir = heading_dir_xz(heading);
+        (DVec3::new(dir.x, 0.0, dir.y) * speed, heading)
     }
 
     /// The commanded velocity corrected by the integral of the speed error along it, so the
@@ -852,7 +876,7 @@ impl Character {
             * (self.state.feet[0].yaw_rad
                 + self.state.feet[0].yaw_rad
                 + wrap_angle(self.state.feet[1].yaw_rad - self.state.feet[0].yaw_rad));
-        wrap_angle(heading_target - feet_yaw).abs() > 0.3
+        wrap_angle(heading_target - feet_yaw).abs() > 0.2
     }
 
     /// From double support: the foot on the side the capture point moves to, or the one
@@ -1384,7 +1408,8 @@ impl Character {
                     f.pos_world = hip + rot * f.flight_offset_body;
                 }
                 FootContact::Swing => {
-                    let (target, limited) = self.plan_foothold(ctx, side, v_cmd);
+                    let plan = self.plan_foothold(ctx, side, v_cmd);
+                    let (target, limited) = (plan.pos_world, plan.held_short_by_terrain);
                     // A foothold held short by the terrain caps the speed the gait may push
                     // for, so the body does not outrun its feet (stairs).
                     let stance_pos = self.state.feet[side.other().index()].pos_world;
@@ -1394,7 +1419,7 @@ impl Character {
                     } else {
                         self.params.max_speed_mps
                     };
-                    if limited {
+                    if limited || plan.urgent {
                         let f = &mut self.state.feet[side.index()];
                         f.swing_duration_s = f.swing_duration_s.min(quick);
                     }
@@ -1438,12 +1463,7 @@ impl Character {
     }
 
     /// The foothold for the swing foot (Eq 7, Eq 8, speed and width offsets, clamps).
-    pub(crate) fn plan_foothold(
-        &self,
-        ctx: &StepContext,
-        side: Side,
-        v_cmd: DVec3,
-    ) -> (DVec3, bool) {
+    pub(crate) fn plan_foothold(&self, ctx: &StepContext, side: Side, v_cmd: DVec3) -> Foothold {
         let p = &self.params;
         let stance_side = side.other();
         let stance = self.state.feet[stance_side.index()];
@@ -1511,8 +1531,9 @@ impl Character {
         if lateral < min_gap {
             target += left * (side.sign() * (min_gap - lateral));
         }
-        // Maximum step length from the stance foot.
+        // Maximum step length from the stance foot; a capture point near it is urgent.
         let rel = target - horizontal(stance.pos_world);
+        let urgent = rel.length() > URGENT_STEP_FRACTION * p.max_step_length_m;
         if rel.length() > p.max_step_length_m {
             target = horizontal(stance.pos_world) + rel * (p.max_step_length_m / rel.length());
         }
@@ -1546,7 +1567,11 @@ impl Character {
         }
         target = snapped;
         let y = surface_at(ctx.terrain, ctx.bridge, None, target.x, target.z).height_m;
-        (DVec3::new(target.x, y, target.z), limited)
+        Foothold {
+            pos_world: DVec3::new(target.x, y, target.z),
+            held_short_by_terrain: limited,
+            urgent,
+        }
     }
 
     /// Stage 8: lift-off of over-extended legs, landing of feet in flight, falls.
@@ -1701,6 +1726,20 @@ const ANKLE_SPEED_GAIN_PER_S: f64 = 1.5;
 
 /// Approach speed along the leg above which restitution applies, m/s.
 const RESTITUTION_THRESHOLD_MPS: f64 = 0.2;
+
+/// A planned foothold: where, and why it may need a quick step.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Foothold {
+    /// Position on the surface, world, m.
+    pub pos_world: DVec3,
+    /// The terrain held the foothold short of the plan (stairs, a step too high).
+    pub held_short_by_terrain: bool,
+    /// The capture point runs away: the foothold is near the maximum step length.
+    pub urgent: bool,
+}
+
+/// A foothold farther than this fraction of the maximum step length is urgent.
+const URGENT_STEP_FRACTION: f64 = 0.7;
 
 /// A swing held short by the terrain lasts this fraction of the nominal swing.
 const QUICK_STEP_FRACTION: f64 = 0.6;

@@ -95,6 +95,8 @@ pub struct CharacterParams {
     pub fall_height_fraction: f64,
     /// A fall is declared when the body's up axis tilts past this angle, rad (oriented body).
     pub fall_tilt_rad: f64,
+    /// Largest rate at which the steering heading turns, rad/s.
+    pub turn_rate_rps: f64,
     /// Maximum walking speed the planner will command, m/s.
     pub max_speed_mps: f64,
     /// Standing, a step starts when the capture point comes within this distance of the
@@ -129,6 +131,7 @@ impl Default for CharacterParams {
             fall_height_fraction: 0.5,
             fall_tilt_rad: 1.0,
             max_speed_mps: 3.0,
+            turn_rate_rps: 0.8,
             step_trigger_margin_m: 0.03,
         }
     }
@@ -246,6 +249,7 @@ impl CharacterParams {
         )?;
         check_range("character.fall_tilt_rad", self.fall_tilt_rad, 0.05, 3.2)?;
         check_range("character.max_speed_mps", self.max_speed_mps, 0.0, 20.0)?;
+        check_range("character.turn_rate_rps", self.turn_rate_rps, 0.01, 50.0)?;
         check_range(
             "character.step_trigger_margin_m",
             self.step_trigger_margin_m,
