@@ -1,0 +1,64 @@
+#!/usr/bin/env bash
+# Runs every check of `make test` and ends with one summary line "N passed, N failed" that
+# counts individual tests (cargo's and node's) plus each lint/validator stage as one test.
+# A stage that cannot run (a missing tool it failed to install) counts as failed, never as
+# skipped.
+set -uo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$root"
+logs="$(mktemp -d "${TMPDIR:-/tmp}/footfall-test.XXXXXX")"
+passed=0
+failed=0
+failed_stages=()
+
+# Adds the counts a runner printed in its log to the totals.
+count_tests() {
+  local log=$1 p f
+  # cargo: "test result: ok. 13 passed; 0 failed; ..."
+  p=$(grep -Eo 'test result: [a-zA-Z]+\. [0-9]+ passed; [0-9]+ failed' "$log" | awk '{s+=$4} END {print s+0}')
+  f=$(grep -Eo 'test result: [a-zA-Z]+\. [0-9]+ passed; [0-9]+ failed' "$log" | awk '{s+=$6} END {print s+0}')
+  # node --test: "# pass 4" / "# fail 0"
+  p=$((p + $(grep -Eo '^# pass [0-9]+' "$log" | awk '{s+=$3} END {print s+0}')))
+  f=$((f + $(grep -Eo '^# fail [0-9]+' "$log" | awk '{s+=$3} END {print s+0}')))
+  passed=$((passed + p))
+  failed=$((failed + f))
+}
+
+# Runs one stage; a stage with no test counts of its own counts as one test.
+stage() {
+  local name=$1 counted=$2
+  shift 2
+  local log="$logs/$name.log"
+  echo "=== $name: $*"
+  local before_p=$passed before_f=$failed
+  "$@" 2>&1 | tee "$log"
+  local rc=${PIPESTATUS[0]}
+  if [ "$counted" = counted ]; then
+    count_tests "$log"
+  fi
+  if [ "$rc" -ne 0 ]; then
+    failed_stages+=("$name")
+    # A failing stage with no failing test of its own (a build error) still counts.
+    if [ "$failed" -eq "$before_f" ]; then failed=$((failed + 1)); fi
+  elif [ "$counted" != counted ] || [ "$passed" -eq "$before_p" ]; then
+    passed=$((passed + 1))
+  fi
+}
+
+stage fmt plain cargo fmt --all --check
+stage clippy plain cargo clippy --workspace --all-targets -- -D warnings
+stage clippy-wasm plain cargo clippy -p footfall-wasm -p footfall-core -p footfall-scenes -p footfall-anim --target wasm32-unknown-unknown --no-default-features -- -D warnings
+stage rustdoc plain env RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps
+stage cargo-test counted cargo test --workspace --release
+for s in scripts/test-gltf.sh scripts/test-viewer.sh scripts/test-cli.sh; do
+  if [ -x "$s" ]; then
+    stage "$(basename "$s" .sh)" counted "$s"
+  fi
+done
+
+echo
+if [ ${#failed_stages[@]} -gt 0 ]; then
+  echo "failed stages: ${failed_stages[*]}"
+fi
+echo "$passed passed, $failed failed"
+[ "$failed" -eq 0 ] && [ "$passed" -gt 0 ]
