@@ -1,0 +1,285 @@
+//! `footfall sweep`: how hard a push the character survives, per direction, from standing and
+//! from walking. Every (mode, direction, impulse) case is its own scenario, run on all cores;
+//! the largest impulse recovered per direction (every smaller one recovered too) is reported
+//! as a table, `sweep.json`, `sweep.csv` and a polar plot (SVG and PNG).
+
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::output::StagedDir;
+use crate::plot::{svg_to_png, Series};
+use crate::CliError;
+
+/// Options of `footfall sweep`.
+#[derive(Debug, Clone, Args)]
+pub struct SweepArgs {
+    /// Output directory.
+    #[arg(long, default_value = "out/sweep")]
+    pub out: PathBuf,
+    /// Number of push directions, evenly spaced around the character.
+    #[arg(long, default_value_t = 8)]
+    pub directions: u32,
+    /// Largest impulse tried, N s.
+    #[arg(long, default_value_t = 120.0)]
+    pub max_impulse_n_s: f64,
+    /// Impulse increment, N s.
+    #[arg(long, default_value_t = 10.0)]
+    pub impulse_step_n_s: f64,
+    /// Push duration, s (the force is impulse / duration).
+    #[arg(long, default_value_t = 0.1)]
+    pub push_duration_s: f64,
+    /// Walking speed of the walking mode, m/s.
+    #[arg(long, default_value_t = 1.0)]
+    pub walk_speed_mps: f64,
+    /// Simulated time after the push in which the character must not fall, s.
+    #[arg(long, default_value_t = 4.0)]
+    pub settle_after_push_s: f64,
+}
+
+/// One simulated case.
+#[derive(Debug, Clone, Serialize)]
+pub struct SweepCase {
+    /// `standing` or `walking`.
+    pub mode: &'static str,
+    /// Push direction relative to the character's heading (0 = forward, 90 = its left), deg.
+    pub direction_deg: f64,
+    /// Impulse magnitude, N s.
+    pub impulse_n_s: f64,
+    /// Whether it stayed up.
+    pub recovered: bool,
+    /// Fall time, s.
+    pub fall_time_s: Option<f64>,
+    /// Steps taken.
+    pub steps: u32,
+    /// Recovery time after the push, s.
+    pub recovery_time_s: Option<f64>,
+}
+
+/// The largest impulse survived in one direction.
+#[derive(Debug, Clone, Serialize)]
+pub struct SweepLimit {
+    /// `standing` or `walking`.
+    pub mode: &'static str,
+    /// Direction, deg.
+    pub direction_deg: f64,
+    /// Largest impulse such that it and every smaller one tried were recovered from, N s.
+    pub max_recovered_impulse_n_s: f64,
+}
+
+/// `sweep.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct SweepResult {
+    /// Push duration, s.
+    pub push_duration_s: f64,
+    /// Leg force cap of the character, body weights (the core's default).
+    pub max_leg_force_body_weights: f64,
+    /// Every case.
+    pub cases: Vec<SweepCase>,
+    /// The limits per mode and direction.
+    pub limits: Vec<SweepLimit>,
+}
+
+fn scenario_text(mode: &str, direction_rad: f64, impulse_n_s: f64, a: &SweepArgs) -> String {
+    let push_start_s = if mode == "walking" { 3.0 } else { 1.0 };
+    let force = impulse_n_s / a.push_duration_s;
+    // Heading 0 faces +Z; the direction is measured from the heading toward +X.
+    let (fx, fz) = (force * direction_rad.sin(), force * direction_rad.cos());
+    let command = if mode == "walking" {
+        format!(
+            "velocity = {{ velocity_mps = [0.0, 0.0, {}] }}",
+            a.walk_speed_mps
+        )
+    } else {
+        "stand = {}".to_string()
+    };
+    format!(
+        r#"schema_version = 1
+name = "sweep"
+duration_s = {duration}
+dt_s = 0.01
+output_stride = 10
+[[characters]]
+name = "subject"
+[[characters.commands]]
+{command}
+[[characters.pushes]]
+force_n = [{fx}, 0.0, {fz}]
+start_s = {push_start_s}
+duration_s = {dur}
+"#,
+        duration = push_start_s + a.push_duration_s + a.settle_after_push_s,
+        dur = a.push_duration_s,
+    )
+}
+
+/// Runs the sweep and writes its outputs.
+pub fn sweep(a: &SweepArgs) -> Result<(), CliError> {
+    if a.directions == 0 || a.directions > 360 {
+        return Err(CliError::usage(format!(
+            "--directions = {}: allowed 1 to 360",
+            a.directions
+        )));
+    }
+    if !(a.impulse_step_n_s.is_finite() && a.impulse_step_n_s > 0.0) {
+        return Err(CliError::usage(format!(
+            "--impulse-step-n-s = {}: allowed a finite number > 0",
+            a.impulse_step_n_s
+        )));
+    }
+    if !(a.max_impulse_n_s.is_finite()
+        && a.max_impulse_n_s >= a.impulse_step_n_s
+        && a.max_impulse_n_s / a.impulse_step_n_s <= 1000.0)
+    {
+        return Err(CliError::usage(format!(
+            "--max-impulse-n-s = {}: allowed a finite number from the step ({}) to 1000 steps",
+            a.max_impulse_n_s, a.impulse_step_n_s
+        )));
+    }
+    let magnitudes: Vec<f64> = (1..=((a.max_impulse_n_s / a.impulse_step_n_s + 1e-9).floor()
+        as usize))
+        .map(|k| k as f64 * a.impulse_step_n_s)
+        .collect();
+    let mut jobs = Vec::new();
+    for mode in ["standing", "walking"] {
+        for d in 0..a.directions {
+            let deg = 360.0 * d as f64 / a.directions as f64;
+            for &m in &magnitudes {
+                jobs.push((mode, deg, m));
+            }
+        }
+    }
+    // Check one case first: bad options become one clear error, not one per case.
+    footfall_scenes::parse(&scenario_text("walking", 0.0, magnitudes[0], a), "sweep")?;
+    let staged = StagedDir::create(&a.out)?;
+    let bar = ProgressBar::new(jobs.len() as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} cases {elapsed} (eta {eta})")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let cases: Vec<Result<SweepCase, CliError>> = jobs
+        .par_iter()
+        .map(|&(mode, deg, impulse)| {
+            let text = scenario_text(mode, deg.to_radians(), impulse, a);
+            let scenario = footfall_scenes::parse(&text, "sweep")?;
+            let report = footfall_scenes::run(&scenario, &mut footfall_scenes::NoObserver)?;
+            bar.inc(1);
+            let c = &report.characters[0];
+            Ok(SweepCase {
+                mode,
+                direction_deg: deg,
+                impulse_n_s: impulse,
+                recovered: !c.fell && report.error.is_none(),
+                fall_time_s: c.fall_time_s,
+                steps: c.steps,
+                recovery_time_s: c.pushes.first().and_then(|p| p.recovery_time_s),
+            })
+        })
+        .collect();
+    bar.finish_and_clear();
+    let cases: Vec<SweepCase> = cases.into_iter().collect::<Result<_, _>>()?;
+
+    let mut limits = Vec::new();
+    for mode in ["standing", "walking"] {
+        for d in 0..a.directions {
+            let deg = 360.0 * d as f64 / a.directions as f64;
+            let limit = cases
+                .iter()
+                .filter(|c| c.mode == mode && c.direction_deg == deg)
+                .take_while(|c| c.recovered)
+                .map(|c| c.impulse_n_s)
+                .fold(0.0, f64::max);
+            limits.push(SweepLimit {
+                mode,
+                direction_deg: deg,
+                max_recovered_impulse_n_s: limit,
+            });
+        }
+    }
+    let result = SweepResult {
+        push_duration_s: a.push_duration_s,
+        max_leg_force_body_weights: footfall_core::CharacterParams::default()
+            .max_leg_force_body_weights,
+        cases,
+        limits,
+    };
+
+    // Table.
+    let mut table = String::new();
+    let _ = writeln!(
+        table,
+        "largest impulse recovered (N s), push of {} s, leg force cap {} body weights",
+        a.push_duration_s, result.max_leg_force_body_weights
+    );
+    let _ = writeln!(
+        table,
+        "{:>10} {:>10} {:>10}",
+        "dir (deg)", "standing", "walking"
+    );
+    for d in 0..a.directions as usize {
+        let s = &result.limits[d];
+        let w = &result.limits[a.directions as usize + d];
+        let _ = writeln!(
+            table,
+            "{:>10.1} {:>10.1} {:>10.1}",
+            s.direction_deg, s.max_recovered_impulse_n_s, w.max_recovered_impulse_n_s
+        );
+    }
+    print!("{table}");
+
+    let series: Vec<Series> = ["standing", "walking"]
+        .iter()
+        .enumerate()
+        .map(|(i, mode)| {
+            Series::line(
+                *mode,
+                result
+                    .limits
+                    .iter()
+                    .filter(|l| l.mode == *mode)
+                    .map(|l| (l.direction_deg.to_radians(), l.max_recovered_impulse_n_s))
+                    .collect(),
+                i,
+            )
+        })
+        .collect();
+    let svg = crate::report::sweep_polar_svg(
+        &format!(
+            "Largest push recovered ({} s push, cap {} BW)",
+            a.push_duration_s, result.max_leg_force_body_weights
+        ),
+        &series,
+    );
+    let png = svg_to_png(&svg).map_err(|e| CliError::Failed(format!("polar plot: {e}")))?;
+    let mut csv = String::from(
+        "mode,direction_deg,impulse_n_s,recovered,fall_time_s,steps,recovery_time_s\n",
+    );
+    for c in &result.cases {
+        let _ = writeln!(
+            csv,
+            "{},{},{},{},{},{},{}",
+            c.mode,
+            c.direction_deg,
+            c.impulse_n_s,
+            c.recovered,
+            c.fall_time_s.map_or(String::new(), |t| t.to_string()),
+            c.steps,
+            c.recovery_time_s.map_or(String::new(), |t| t.to_string())
+        );
+    }
+    staged.write(
+        "sweep.json",
+        serde_json::to_string_pretty(&result).map_err(|e| CliError::Failed(e.to_string()))?,
+    )?;
+    staged.write("sweep.csv", csv)?;
+    staged.write("table.txt", &table)?;
+    staged.write("polar.svg", svg)?;
+    staged.write("polar.png", png)?;
+    let dir = staged.commit()?;
+    println!("-> {}", dir.join("polar.svg").display());
+    Ok(())
+}
