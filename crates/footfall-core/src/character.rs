@@ -464,9 +464,8 @@ impl Character {
         }
         // Hips sit level at `leg` above the higher foot.
         let half_width = 0.5 * params.step_width_m.max(2.0 * hip_half);
-        let vertical = (leg * leg - (half_width - hip_half).powi(2))
-            .max(0.0)
-            .sqrt();
+        let gap = half_width - hip_half;
+        let vertical = (leg * leg - gap * gap).max(0.0).sqrt();
         let com = DVec3::new(
             init.position_xz.x,
             ground_top + vertical + init.drop_height_m,
@@ -1131,8 +1130,8 @@ impl Character {
             }
             let l = torque * ctx.dt_s;
             self.state.body.apply_angular_impulse(l);
-            for i in 0..n {
-                let foot = self.state.feet[sides[i].index()];
+            for side in &sides[..n] {
+                let foot = self.state.feet[side.index()];
                 if let Some(k) = supports.slot(foot.support, ctx) {
                     supports.bodies[k].apply_angular_impulse(-l / n as f64);
                     record_plank_impulse(

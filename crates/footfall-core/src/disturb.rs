@@ -53,7 +53,7 @@ impl Pull {
     pub fn validate(&self) -> Result<(), ParamError> {
         check_vec("pull.force_n", self.force_n, 1.0e5)?;
         check_range("pull.start_s", self.start_s, 0.0, 1.0e7)?;
-        if !(self.end_s >= self.start_s) {
+        if self.end_s.is_nan() || self.end_s < self.start_s {
             return Err(ParamError::new("pull.end_s", self.end_s, ">= start_s"));
         }
         Ok(())
