@@ -1,0 +1,147 @@
+//! Determinism as a tested contract (after Box2D's `test_determinism.c`): a golden digest of
+//! the state after N steps of fixed scenes, the same on 1 thread and on many.
+//!
+//! When a deliberate change of the model moves these digests, re-run with `--nocapture`,
+//! check the scenes still behave (tests/model.rs) and paste the new values.
+
+use footfall_core::*;
+use glam::{DVec2, DVec3};
+
+fn walking(world: &mut World, n: usize, speed: f64) {
+    for i in 0..n {
+        let x = (i % 10) as f64 * 1.5;
+        let z = (i / 10) as f64 * 2.0;
+        let id = world
+            .add_character(
+                CharacterParams::default(),
+                CharacterInit {
+                    position_xz: DVec2::new(x, z),
+                    ..Default::default()
+                },
+            )
+            .unwrap();
+        world
+            .set_command(
+                id,
+                Command::Velocity {
+                    velocity_mps: DVec3::new(0.0, 0.0, speed),
+                },
+            )
+            .unwrap();
+    }
+}
+
+fn walk_scene() -> World {
+    let mut w = World::new(WorldParams::default()).unwrap();
+    walking(&mut w, 1, 1.0);
+    w
+}
+
+fn bridge_scene() -> World {
+    let bridge = BridgeParams::default();
+    let far = bridge.start_xz.y + bridge.length_m();
+    let mut w = World::new(WorldParams {
+        terrain: Terrain {
+            pieces: vec![
+                TerrainPiece::Flat { height_m: -2.0 },
+                TerrainPiece::Block {
+                    min_xz: DVec2::new(-5.0, -5.0),
+                    max_xz: DVec2::new(5.0, bridge.start_xz.y),
+                    top_m: 0.0,
+                },
+                TerrainPiece::Block {
+                    min_xz: DVec2::new(-5.0, far),
+                    max_xz: DVec2::new(5.0, far + 6.0),
+                    top_m: 0.0,
+                },
+            ],
+        },
+        bridge: Some(bridge),
+        ..Default::default()
+    })
+    .unwrap();
+    let id = w
+        .add_character(CharacterParams::default(), CharacterInit::default())
+        .unwrap();
+    w.set_random_pushes(
+        id,
+        RandomPushes {
+            seed: 11,
+            start_s: 0.5,
+            end_s: 10.0,
+            min_interval_s: 0.7,
+            max_interval_s: 1.5,
+            min_force_n: 300.0,
+            max_force_n: 1200.0,
+        },
+    )
+    .unwrap();
+    w.set_command(
+        id,
+        Command::Path {
+            waypoints: vec![DVec3::new(0.0, 0.0, far + 1.5)],
+            speed_mps: 0.8,
+            goal_radius_m: 0.3,
+        },
+    )
+    .unwrap();
+    w
+}
+
+fn crowd_scene() -> World {
+    let mut w = World::new(WorldParams::default()).unwrap();
+    walking(&mut w, 200, 1.0);
+    w
+}
+
+fn digest_after(mut w: World, steps: u64) -> u64 {
+    w.step_n(steps).unwrap();
+    world_digest(&w)
+}
+
+fn in_pool<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap()
+        .install(f)
+}
+
+#[test]
+fn golden_digests_of_fixed_scenes() {
+    let got = [
+        ("walk", digest_after(walk_scene(), 1000)),
+        ("bridge", digest_after(bridge_scene(), 1000)),
+        ("crowd", digest_after(crowd_scene(), 300)),
+    ];
+    for (name, d) in got {
+        println!("{name}: {d:#018x}");
+    }
+    let golden = [
+        ("walk", GOLDEN_WALK),
+        ("bridge", GOLDEN_BRIDGE),
+        ("crowd", GOLDEN_CROWD),
+    ];
+    for ((name, d), (_, g)) in got.iter().zip(golden) {
+        assert_eq!(*d, g, "{name}: digest {d:#018x}, golden {g:#018x}");
+    }
+}
+
+#[test]
+fn one_thread_and_many_threads_give_the_same_bits() {
+    let one = in_pool(1, || digest_after(crowd_scene(), 200));
+    let many = in_pool(4, || digest_after(crowd_scene(), 200));
+    assert_eq!(one, many);
+}
+
+#[test]
+fn the_same_scene_twice_gives_the_same_bits() {
+    assert_eq!(
+        digest_after(bridge_scene(), 500),
+        digest_after(bridge_scene(), 500)
+    );
+}
+
+const GOLDEN_WALK: u64 = 0xe2a2_0dec_6bc1_7727;
+const GOLDEN_BRIDGE: u64 = 0x385f_94a1_2c07_84af;
+const GOLDEN_CROWD: u64 = 0x4b61_729e_b4d8_747f;
