@@ -81,6 +81,10 @@ pub struct CharacterMetrics {
     pub cruise_speed_mps: f64,
     /// Standard deviation of the horizontal speed after the settle time, m/s.
     pub cruise_speed_std_mps: f64,
+    /// Standard deviation, over the steps after the settle time, of the mean horizontal speed
+    /// between consecutive touchdowns, m/s: the step-to-step speeding up and slowing down
+    /// (the pendulum's swing within one step does not count). 0 with fewer than two steps.
+    pub step_speed_std_mps: f64,
     /// The settle time the cruise statistics start at, s.
     pub settle_s: f64,
     /// Whether the path's goal was reached.
@@ -228,6 +232,9 @@ struct Tracker {
     velocity_window: std::collections::VecDeque<DVec3>,
     next_command: usize,
     trace: CharacterTrace,
+    interval_speed_sum: f64,
+    interval_samples: u64,
+    step_mean_speeds: Vec<f64>,
 }
 
 /// Runs a built scene to its end (or to the first divergence) and checks its expectations.
@@ -272,7 +279,30 @@ pub fn run_scene(mut scene: Scene, observer: &mut dyn Observer) -> RunReport {
                     .collect(),
                 velocity_window: std::collections::VecDeque::with_capacity(window_len + 1),
                 next_command: c.commands.iter().take_while(|t| t.at_s <= 0.0).count(),
-                trace: CharacterTrace::default(),
+                trace: CharacterTrace {
+                    // The feet standing at the start are the first footprints.
+                    footprints: scene
+                        .world
+                        .frame(c.id)
+                        .map(|f| {
+                            f.feet
+                                .iter()
+                                .zip(["left", "right"])
+                                .filter(|(foot, _)| foot.contact == FootContact::Stance)
+                                .map(|(foot, side)| Footprint {
+                                    time_s: 0.0,
+                                    foot: side,
+                                    pos_m: foot.pos_world.to_array(),
+                                    on_plank: foot.support != footfall_core::SupportBody::Ground,
+                                })
+                                .collect()
+                        })
+                        .unwrap_or_default(),
+                    ..CharacterTrace::default()
+                },
+                interval_speed_sum: 0.0,
+                interval_samples: 0,
+                step_mean_speeds: Vec::new(),
             }
         })
         .collect();
@@ -347,7 +377,15 @@ pub fn run_scene(mut scene: Scene, observer: &mut dyn Observer) -> RunReport {
                 continue;
             }
             if let Some(t) = scene.characters.iter().position(|c| c.id == ev.character) {
-                trackers[t].trace.footprints.push(Footprint {
+                let tr = &mut trackers[t];
+                if tr.interval_samples > 0 && ev.time_s > scene.characters[t].expectations.settle_s
+                {
+                    tr.step_mean_speeds
+                        .push(tr.interval_speed_sum / tr.interval_samples as f64);
+                }
+                tr.interval_speed_sum = 0.0;
+                tr.interval_samples = 0;
+                tr.trace.footprints.push(Footprint {
                     time_s: ev.time_s,
                     foot: if ev.foot == Side::Left {
                         "left"
@@ -372,6 +410,8 @@ pub fn run_scene(mut scene: Scene, observer: &mut dyn Observer) -> RunReport {
             t.prev_xz = xz;
             let v = horizontal(s.body.vel);
             let speed = v.length();
+            t.interval_speed_sum += speed;
+            t.interval_samples += 1;
             if t1 > c.expectations.settle_s {
                 t.speed_sum += speed;
                 t.speed_sq_sum += speed * speed;
@@ -473,6 +513,7 @@ pub fn run_scene(mut scene: Scene, observer: &mut dyn Observer) -> RunReport {
                 },
                 cruise_speed_mps: mean,
                 cruise_speed_std_mps: var.sqrt(),
+                step_speed_std_mps: std_dev(&t.step_mean_speeds),
                 settle_s: c.expectations.settle_s,
                 goal_reached: s.goal_reached,
                 peak_leg_force_body_weights: s.peak_leg_force_body_weights,
@@ -512,6 +553,16 @@ pub fn run_scene(mut scene: Scene, observer: &mut dyn Observer) -> RunReport {
         plank_time_s,
         plank_displacement_m,
     }
+}
+
+/// Population standard deviation; 0 for fewer than two values.
+fn std_dev(values: &[f64]) -> f64 {
+    if values.len() < 2 {
+        return 0.0;
+    }
+    let n = values.len() as f64;
+    let mean = values.iter().sum::<f64>() / n;
+    (values.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / n).sqrt()
 }
 
 /// Whether a command asks the character to stand (so recovery means standing still).
@@ -635,16 +686,24 @@ fn check(
                 m.cruise_speed_std_mps <= s,
             );
         }
+        if let Some(s) = e.max_step_speed_std_mps {
+            push(
+                "max_step_speed_std_mps",
+                format!("step-to-step speed std <= {s} m/s after {} s", e.settle_s),
+                format!("{:.3} m/s", m.step_speed_std_mps),
+                m.step_speed_std_mps <= s,
+            );
+        }
         if let Some(k) = e.steadier_than {
             let other = &metrics[k];
             push(
                 "steadier_than",
                 format!(
-                    "speed std below {:?}'s ({:.3} m/s)",
-                    other.name, other.cruise_speed_std_mps
+                    "step-to-step speed std below {:?}'s ({:.3} m/s)",
+                    other.name, other.step_speed_std_mps
                 ),
-                format!("{:.3} m/s", m.cruise_speed_std_mps),
-                m.cruise_speed_std_mps < other.cruise_speed_std_mps,
+                format!("{:.3} m/s", m.step_speed_std_mps),
+                m.step_speed_std_mps < other.step_speed_std_mps,
             );
         }
         if let Some(limit) = e.max_recovery_s {

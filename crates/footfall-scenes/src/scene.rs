@@ -79,7 +79,10 @@ pub struct Expectations {
     pub cruise_speed: Option<SpeedTarget>,
     /// Standard deviation of the horizontal speed after `settle_s` at most this, m/s.
     pub max_speed_std_mps: Option<f64>,
-    /// Index of a character whose speed after `settle_s` must vary more than this one's.
+    /// Step-to-step speed standard deviation after `settle_s` at most this, m/s.
+    pub max_step_speed_std_mps: Option<f64>,
+    /// Index of a character whose step-to-step speed after `settle_s` must vary more than
+    /// this one's.
     pub steadier_than: Option<usize>,
     /// Every push recovered within this time after it ends, s.
     pub max_recovery_s: Option<f64>,
@@ -1274,6 +1277,12 @@ fn expectations(
             .unwrap_or(2.0f64.min(duration_s * 0.5)),
         cruise_speed,
         max_speed_std_mps: num(&e.max_speed_std_mps, "max_speed_std_mps", 0.0, 20.0)?,
+        max_step_speed_std_mps: num(
+            &e.max_step_speed_std_mps,
+            "max_step_speed_std_mps",
+            0.0,
+            20.0,
+        )?,
         steadier_than,
         max_recovery_s: num(&e.max_recovery_s, "max_recovery_s", 0.0, 1.0e5)?,
         min_final_leg_length_fraction: num(

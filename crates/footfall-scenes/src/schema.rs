@@ -435,7 +435,10 @@ pub struct ExpectToml {
     pub cruise_speed: Option<Spanned<SpeedToml>>,
     /// Standard deviation of the horizontal speed after `settle_s` at most this, m/s.
     pub max_speed_std_mps: OptNum,
-    /// The speed after `settle_s` varies less than that of the named character.
+    /// Standard deviation over the steps after `settle_s` of the mean speed of each step at
+    /// most this, m/s (step-to-step speeding up and slowing down).
+    pub max_step_speed_std_mps: OptNum,
+    /// The step-to-step speed after `settle_s` varies less than that of the named character.
     pub steadier_than: Option<Spanned<String>>,
     /// Every push is recovered from within this time after it ends, s.
     pub max_recovery_s: OptNum,
