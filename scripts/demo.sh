@@ -1,0 +1,12 @@
+#!/usr/bin/env bash
+# `make demo`: runs every built-in scenario into out/ (with out/index.html), then serves the
+# browser viewer on 127.0.0.1:PORT until interrupted.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+port="${1:-8080}"
+cd "$root"
+bin="${CARGO_TARGET_DIR:-target}/release/footfall"
+echo "demo: running the built-in scenarios into out/"
+"$bin" demo --out out
+echo "demo: open $root/out/index.html for the reports"
+exec scripts/serve-viewer.sh "$port"
