@@ -595,3 +595,144 @@ fn invalid_parameters_are_rejected_with_a_typed_error_naming_the_field() {
         .is_err());
     assert_eq!(w.state(id).unwrap(), &before, "state unchanged");
 }
+
+#[test]
+fn turns_on_the_spot_and_stands_facing_the_new_heading() {
+    let mut w = flat();
+    let id = standing(&mut w, CharacterParams::default());
+    let start = w.state(id).unwrap().body.pos;
+    w.set_command(id, Command::Face { heading_rad: 1.5 })
+        .unwrap();
+    w.step_n(600).unwrap();
+    let s = w.state(id).unwrap();
+    assert!(s.steps >= 2, "{} steps", s.steps);
+    assert_eq!(s.phase, GaitPhase::Standing);
+    let moved = (s.body.pos - start).length();
+    assert!(moved < 0.3, "moved {moved} m: not on the spot");
+    let yaw = body::rotation_vector_from_quat(s.body.orientation).y;
+    assert!((yaw - 1.5).abs() < 0.05, "body yaw {yaw}");
+    for f in &s.feet {
+        assert!((f.yaw_rad - 1.5).abs() < 0.6, "foot yaw {}", f.yaw_rad);
+    }
+}
+
+#[test]
+fn follows_a_path_with_corners_over_hills_and_stands_at_the_goal() {
+    let mut w = World::new(WorldParams {
+        terrain: Terrain {
+            pieces: vec![TerrainPiece::Hills {
+                amplitude_m: 0.15,
+                wavelength_m: 6.0,
+                offset_m: 0.0,
+            }],
+        },
+        ..Default::default()
+    })
+    .unwrap();
+    let id = standing(&mut w, CharacterParams::default());
+    let goal = DVec3::new(3.0, 0.0, 12.0);
+    w.set_command(
+        id,
+        Command::Path {
+            waypoints: vec![DVec3::new(2.0, 0.0, 4.0), DVec3::new(-1.0, 0.0, 8.0), goal],
+            speed_mps: 0.8,
+            goal_radius_m: 0.3,
+        },
+    )
+    .unwrap();
+    w.step_n(3000).unwrap();
+    let s = w.state(id).unwrap();
+    assert!(s.fall_time_s.is_none(), "fell at {:?}", s.fall_time_s);
+    assert!(s.goal_reached);
+    assert_eq!(s.phase, GaitPhase::Standing);
+    let miss = DVec2::new(s.body.pos.x - goal.x, s.body.pos.z - goal.z).length();
+    assert!(miss < 0.5, "stopped {miss} m from the goal");
+}
+
+#[test]
+fn drags_a_box_on_a_rope_against_ground_friction() {
+    let mut w = World::new(WorldParams {
+        boxes: vec![DragBox {
+            pos: DVec3::new(0.0, 0.0, -1.5),
+            vel: DVec3::ZERO,
+            mass_kg: 20.0,
+            friction_coefficient: 0.4,
+            half_extents_m: DVec3::splat(0.25),
+        }],
+        ..Default::default()
+    })
+    .unwrap();
+    let id = standing(&mut w, CharacterParams::default());
+    w.attach_rope(
+        id,
+        Rope {
+            box_id: 0,
+            length_m: 1.2,
+            stiffness_n_per_m: 2000.0,
+            damping_n_s_per_m: 200.0,
+        },
+    )
+    .unwrap();
+    walk(&mut w, id, 0.8);
+    w.step_n(1000).unwrap();
+    let s = w.state(id).unwrap();
+    let b = w.boxes()[0];
+    assert!(s.fall_time_s.is_none());
+    // The box followed: it stays about a rope's length behind.
+    let gap = s.body.pos.z - b.pos.z;
+    assert!(
+        b.pos.z > 4.0 && gap > 1.0 && gap < 1.6,
+        "box at {}, gap {gap}",
+        b.pos.z
+    );
+    // Sliding friction mu m g = 78 N is what the rope carried on average: the pull impulse
+    // over the 10 s is of that order (it is backwards, against the walk).
+    let mean_pull = -s.pull_impulse_delivered_n_s.z / 10.0;
+    assert!(
+        mean_pull > 50.0 && mean_pull < 110.0,
+        "mean rope pull {mean_pull} N"
+    );
+    // The sustained load the planner sees is the rope's pull.
+    assert!(s.sustained_force_n.z < -40.0);
+}
+
+#[test]
+fn walking_on_ice_slips_and_the_slips_are_counted_and_visible() {
+    let mut w = flat();
+    let id = standing(
+        &mut w,
+        CharacterParams {
+            friction_coefficient: 0.1,
+            ..Default::default()
+        },
+    );
+    walk(&mut w, id, 0.8);
+    w.step_n(1000).unwrap();
+    let s = w.state(id).unwrap();
+    let slid: f64 = s.feet.iter().map(|f| f.slip_distance_m).sum();
+    assert!(s.slips >= 5, "{} slips", s.slips);
+    assert!(slid > 0.01, "slid {slid} m");
+    assert!(s.fall_time_s.is_none());
+}
+
+#[test]
+fn a_bent_knee_straightens_at_the_eq5_rate() {
+    let mut w = flat();
+    let id = w
+        .add_character(
+            CharacterParams::default(),
+            CharacterInit {
+                leg_length_fraction: 0.9,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+    // Initially the legs lengthen at k_b (l_rest - l) = 5 /s x 0.1 m = 0.5 m/s.
+    w.step().unwrap();
+    let v0 = w.state(id).unwrap().body.vel.y;
+    assert!((v0 - 0.5).abs() < 0.05, "initial straightening speed {v0}");
+    w.step_n(150).unwrap();
+    let s = w.state(id).unwrap();
+    assert!(s.feet.iter().all(|f| (f.leg_length_m - 1.0).abs() < 0.01));
+    assert_eq!(s.steps, 0);
+}
