@@ -8,6 +8,9 @@
 //! - `bridge/*`: one character crossing bridges of 10 and 1000 planks, 96 world steps per
 //!   iteration (from the same snapshot each time); the cost should not grow with the
 //!   bridge's length.
+//! - `pose/*`: pose synthesis of one frame (`footfall_anim::pose_from_frame`) and a
+//!   character-step plus its pose. `export/*`: BVH and GLB export of a 500-frame recording;
+//!   throughput in frames, so the time per element is the export cost per frame.
 //! - `crowd/*`: N = 1 .. 100,000 walkers stepped in parallel with rayon, one world step per
 //!   iteration; throughput in character-steps per second. Set `FOOTFALL_BENCH_MAX_CROWD`
 //!   to cap N (default 100000).
@@ -20,7 +23,7 @@ use std::time::Duration;
 
 use criterion::{black_box, criterion_group, criterion_main, BatchSize, Criterion, Throughput};
 use footfall_bench::scenes::{self, Legs};
-use footfall_bench::step_clones;
+use footfall_bench::{step_clones, step_clones_with, Posing, Work};
 
 fn character_step(c: &mut Criterion) {
     let mut g = c.benchmark_group("character_step");
@@ -40,8 +43,7 @@ fn bridge(c: &mut Criterion) {
     let mut g = c.benchmark_group("bridge");
     g.throughput(Throughput::Elements(STEPS));
     for planks in [10usize, 1000] {
-        let mut start = scenes::bridge_walk(planks);
-        start.step_n(50).expect("steps");
+        let start = scenes::bridge_walk(planks);
         g.bench_function(format!("{planks}_planks_96_steps"), |b| {
             b.iter_batched_ref(
                 || start.clone(),
@@ -53,6 +55,38 @@ fn bridge(c: &mut Criterion) {
             )
         });
     }
+    g.finish();
+}
+
+fn pose_and_export(c: &mut Criterion) {
+    use footfall_anim::{pose_from_frame, record_steps, to_bvh, to_glb, BvhOptions, WorldGeometry};
+    let posing = Posing::default();
+    let world = scenes::warmed_up(scenes::walking_crowd(1, Legs::Impulse));
+    let frame = world.frame(0).expect("character 0");
+    let mut g = c.benchmark_group("pose");
+    g.throughput(Throughput::Elements(1));
+    g.bench_function("pose_from_frame", |b| {
+        b.iter(|| pose_from_frame(&posing.skeleton, black_box(&frame), &posing.style))
+    });
+    g.bench_function("step_plus_pose_impulse_1", |b| {
+        b.iter_custom(|iters| step_clones_with(&world, iters, Work::WithPose(&posing)))
+    });
+    g.finish();
+
+    // Exports of a 5 s recording (500 frames at 100 Hz), per frame.
+    const FRAMES: u64 = 500;
+    let mut w = world.clone();
+    let recording = record_steps(&mut w, 0, FRAMES - 1, 1).expect("records");
+    let geometry = WorldGeometry::from_world(&w);
+    let mut g = c.benchmark_group("export");
+    g.throughput(Throughput::Elements(recording.frame_count() as u64));
+    g.sample_size(20);
+    g.bench_function("bvh_500_frames", |b| {
+        b.iter(|| to_bvh(black_box(&recording), BvhOptions::default()).expect("bvh"))
+    });
+    g.bench_function("glb_500_frames", |b| {
+        b.iter(|| to_glb(black_box(&recording), &geometry).expect("glb"))
+    });
     g.finish();
 }
 
@@ -91,6 +125,6 @@ criterion_group! {
     config = Criterion::default()
         .warm_up_time(Duration::from_millis(500))
         .measurement_time(Duration::from_secs(2));
-    targets = character_step, bridge, crowd
+    targets = character_step, bridge, pose_and_export, crowd
 }
 criterion_main!(benches);

@@ -2,41 +2,46 @@
 //! that count instructions (callgrind) rather than time:
 //!
 //! ```text
-//! valgrind --tool=callgrind --toggle-collect='*World::step' \
+//! valgrind --tool=callgrind --toggle-collect='footfall_core::world::World::step' \
 //!     target/release/examples/profile_step walk 1 impulse 1000
 //! ```
 //!
-//! Arguments: `walk N impulse|spring STEPS` or `bridge PLANKS STEPS`. Prints the world
-//! digest so that the work cannot be optimised away.
+//! Arguments: `walk N impulse|spring|pose STEPS` (`pose`: impulse legs, and every frame
+//! posed by footfall-anim) or `bridge PLANKS STEPS`. Prints the world digest, so that the
+//! work cannot be optimised away, and how many characters fell.
 
 use footfall_bench::scenes::{self, Legs};
+use footfall_bench::{step_work, Posing, Work};
 use footfall_core::world_digest;
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let arg = |i: usize| -> &str { args.get(i).map_or("", |s| s.as_str()) };
-    let (mut world, steps) = match arg(0) {
+    let posing = Posing::default();
+    let (mut world, steps, work) = match arg(0) {
         "walk" => {
             let n: usize = arg(1).parse().expect("N");
-            let legs = match arg(2) {
-                "spring" => Legs::SpringDamper,
-                _ => Legs::Impulse,
+            let (legs, work) = match arg(2) {
+                "spring" => (Legs::SpringDamper, Work::Core),
+                "pose" => (Legs::Impulse, Work::WithPose(&posing)),
+                _ => (Legs::Impulse, Work::Core),
             };
-            (scenes::warmed_up(scenes::walking_crowd(n, legs)), arg(3))
+            let w = scenes::warmed_up(scenes::walking_crowd(n, legs));
+            (w, arg(3), work)
         }
         "bridge" => {
             let planks: usize = arg(1).parse().expect("PLANKS");
-            let mut w = scenes::bridge_walk(planks);
-            w.step_n(50).expect("steps");
-            (w, arg(2))
+            (scenes::bridge_walk(planks), arg(2), Work::Core)
         }
         _ => {
-            eprintln!("usage: profile_step walk N impulse|spring STEPS | bridge PLANKS STEPS");
+            eprintln!("usage: profile_step walk N impulse|spring|pose STEPS | bridge PLANKS STEPS");
             std::process::exit(2);
         }
     };
     let steps: u64 = steps.parse().expect("STEPS");
-    world.step_n(steps).expect("steps");
+    for _ in 0..steps {
+        step_work(&mut world, work);
+    }
     let fallen = world.characters().iter().filter(|c| c.fallen()).count();
     println!(
         "{:016x} after {steps} steps: {fallen} of {} characters fallen",

@@ -22,12 +22,20 @@ pub mod scenes;
 
 use scenes::Legs;
 
+/// Name of the figures of the core alone with impulse legs.
+pub const FIG_CORE_IMPULSE: &str = "core, impulse legs";
+/// Name of the figures of the core alone with spring-damper legs.
+pub const FIG_CORE_SPRING: &str = "core, spring-damper legs";
+/// Name of the figures of the core plus pose synthesis, impulse legs.
+pub const FIG_POSE_IMPULSE: &str = "core + pose, impulse legs";
+
 /// What [`run`] measures and for how long.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BenchOptions {
     /// Size of the crowd for the throughput figures (the target is 10,000 at 100 Hz).
     pub characters: usize,
-    /// Wall-clock time spent timing each figure, s (after the warm-up).
+    /// Wall-clock time spent timing each figure, s (after the warm-up), split into
+    /// [`ROUNDS`] rounds of which the fastest is reported.
     pub seconds_per_figure: f64,
     /// Threads for the "all cores" figures; `None` uses every available core.
     pub threads: Option<usize>,
@@ -304,6 +312,65 @@ pub fn time_from(
     seconds: f64,
     min_steps: u64,
 ) -> Timing {
+    time_work_from(snapshot, pool, seconds, min_steps, Work::Core)
+}
+
+/// What one timed step does.
+#[derive(Debug, Clone, Copy)]
+pub enum Work<'a> {
+    /// `World::step` alone.
+    Core,
+    /// `World::step`, then every character's frame posed by `pose_from_frame` (in
+    /// parallel from 64 characters, like the core).
+    WithPose(&'a Posing),
+}
+
+/// A skeleton and pose style for [`Work::WithPose`].
+#[derive(Debug, Clone)]
+pub struct Posing {
+    /// The skeleton posed for every character (the default humanoid for 1 m legs).
+    pub skeleton: footfall_anim::Skeleton,
+    /// Style of the pose.
+    pub style: footfall_anim::PoseStyle,
+}
+
+impl Default for Posing {
+    fn default() -> Self {
+        Self {
+            skeleton: footfall_anim::Skeleton::humanoid(1.0).expect("default humanoid"),
+            style: footfall_anim::PoseStyle::default(),
+        }
+    }
+}
+
+/// Steps `world` once and, for [`Work::WithPose`], poses every character.
+pub fn step_work(world: &mut World, work: Work<'_>) {
+    world.step().expect("benchmark world steps without error");
+    if let Work::WithPose(p) = work {
+        let pose_one = |id: usize| {
+            let frame = world.frame(id).expect("character id");
+            let pose = footfall_anim::pose_from_frame(&p.skeleton, &frame, &p.style)
+                .expect("a walking character's frame poses");
+            std::hint::black_box(pose);
+        };
+        let n = world.character_count();
+        if n >= 64 {
+            use rayon::prelude::*;
+            (0..n).into_par_iter().with_min_len(32).for_each(pose_one);
+        } else {
+            (0..n).for_each(pose_one);
+        }
+    }
+}
+
+/// [`time_from`] for any [`Work`].
+pub fn time_work_from(
+    snapshot: &World,
+    pool: &rayon::ThreadPool,
+    seconds: f64,
+    min_steps: u64,
+    work: Work<'_>,
+) -> Timing {
     let budget = Duration::from_secs_f64(seconds);
     pool.install(|| {
         let mut t = Timing {
@@ -320,7 +387,7 @@ pub fn time_from(
             {
                 // Batches of steps so the clock is read rarely.
                 for _ in 0..8 {
-                    world.step().expect("benchmark world steps without error");
+                    step_work(&mut world, work);
                 }
                 stretch += 8;
                 t.steps += 8;
@@ -339,6 +406,11 @@ pub fn time_from(
 /// Times `steps` world steps of clones of `snapshot` on the current rayon pool, restoring the
 /// snapshot (untimed) every [`RESTART_EVERY_STEPS`] steps: criterion's `iter_custom` body.
 pub fn step_clones(snapshot: &World, steps: u64) -> Duration {
+    step_clones_with(snapshot, steps, Work::Core)
+}
+
+/// [`step_clones`] for any [`Work`].
+pub fn step_clones_with(snapshot: &World, steps: u64, work: Work<'_>) -> Duration {
     let mut elapsed = Duration::ZERO;
     let mut left = steps;
     while left > 0 {
@@ -346,7 +418,7 @@ pub fn step_clones(snapshot: &World, steps: u64) -> Duration {
         let mut world = snapshot.clone();
         let start = Instant::now();
         for _ in 0..stretch {
-            world.step().expect("benchmark world steps without error");
+            step_work(&mut world, work);
         }
         elapsed += start.elapsed();
         std::hint::black_box(&world);
@@ -355,14 +427,25 @@ pub fn step_clones(snapshot: &World, steps: u64) -> Duration {
     elapsed
 }
 
+/// Rounds each figure's time is split into; a figure is its fastest round.
+pub const ROUNDS: usize = 5;
+
 fn measure(
     name: &str,
     snapshot: &World,
     pool: &rayon::ThreadPool,
     threads: usize,
     seconds: f64,
+    work: Work<'_>,
 ) -> Figure {
-    let t = time_from(snapshot, pool, seconds, 8);
+    // Best of rounds: on a shared machine the other tenants only ever slow a round down.
+    let t = (0..ROUNDS)
+        .map(|_| time_work_from(snapshot, pool, seconds / ROUNDS as f64, 8, work))
+        .min_by(|a, b| {
+            let per = |t: &Timing| t.elapsed.as_secs_f64() / t.steps as f64;
+            per(a).total_cmp(&per(b))
+        })
+        .expect("at least one round");
     Figure {
         name: name.to_string(),
         characters: snapshot.character_count(),
@@ -374,9 +457,10 @@ fn measure(
     }
 }
 
-/// Runs the benchmark report: the core alone with impulse and spring-damper legs, for one
-/// character and for a crowd of `opts.characters` on one thread and on all threads, and
-/// one character crossing bridges of `opts.bridge_planks` planks.
+/// Runs the benchmark report: the core alone with impulse and spring-damper legs, and the
+/// core plus full-body pose synthesis (impulse legs), each for one character and for a
+/// crowd of `opts.characters` on one thread and on all threads; then one character
+/// crossing bridges of `opts.bridge_planks` planks.
 pub fn run(opts: &BenchOptions) -> BenchReport {
     let machine = MachineInfo::detect();
     let threads = opts.threads.unwrap_or(machine.cores).max(1);
@@ -385,16 +469,18 @@ pub fn run(opts: &BenchOptions) -> BenchReport {
     let secs = opts.seconds_per_figure;
     let n = opts.characters.max(1);
     let mut figures = Vec::new();
-    for (legs, label) in [
-        (Legs::Impulse, "core, impulse legs"),
-        (Legs::SpringDamper, "core, spring-damper legs"),
+    let posing = Posing::default();
+    for (legs, label, work) in [
+        (Legs::Impulse, FIG_CORE_IMPULSE, Work::Core),
+        (Legs::SpringDamper, FIG_CORE_SPRING, Work::Core),
+        (Legs::Impulse, FIG_POSE_IMPULSE, Work::WithPose(&posing)),
     ] {
         let w = scenes::warmed_up(scenes::walking_crowd(1, legs));
-        figures.push(measure(label, &w, &one, 1, secs));
+        figures.push(measure(label, &w, &one, 1, secs, work));
         let crowd = scenes::warmed_up(scenes::walking_crowd(n, legs));
-        figures.push(measure(label, &crowd, &one, 1, secs));
+        figures.push(measure(label, &crowd, &one, 1, secs, work));
         if threads > 1 {
-            figures.push(measure(label, &crowd, &all, threads, secs));
+            figures.push(measure(label, &crowd, &all, threads, secs, work));
         }
     }
     let bridge = opts
@@ -403,8 +489,7 @@ pub fn run(opts: &BenchOptions) -> BenchReport {
         .map(|&planks| {
             // A short warm-up and short stretches keep the character on even the shortest
             // bridge while timed.
-            let mut w = scenes::bridge_walk(planks);
-            w.step_n(50).expect("bridge world steps");
+            let w = scenes::bridge_walk(planks);
             let mut total = Duration::ZERO;
             let mut steps = 0;
             let mut fallen = 0;

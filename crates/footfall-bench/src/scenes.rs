@@ -1,12 +1,13 @@
-//! The worlds the benchmarks step. Until `footfall-scenes` provides built-in scenes these
-//! are defined here, once, and shared by the criterion benches, the `footfall bench` report,
-//! the tests and the WASM probe (which has its own copy of [`walking_crowd`]'s layout, kept
-//! in step with it by a digest test).
+//! The worlds the benchmarks step, built from the built-in scenarios of `footfall-scenes`
+//! (scenes are defined once and shared): the walkers are the `walk_path` scenario's
+//! character, the bridge is the `bridge` scenario with its plank count changed. The
+//! criterion benches, the `footfall bench` report, the tests and the profiling example all
+//! use these functions. The WASM probe (`wasm-probe/`, which cannot depend on this crate)
+//! repeats the crowd's layout with default parameters; its script checks the digests agree
+//! between WASM and native.
 
 use footfall_core::glam::{DVec2, DVec3};
-use footfall_core::{
-    BridgeParams, CharacterInit, CharacterParams, Command, LegModel, World, WorldParams,
-};
+use footfall_core::{CharacterInit, CharacterParams, Command, LegModel, World, WorldParams};
 
 /// Walking speed of every benchmark character, m/s (a human walk).
 pub const WALK_SPEED_MPS: f64 = 1.3;
@@ -14,10 +15,11 @@ pub const WALK_SPEED_MPS: f64 = 1.3;
 pub const CROWD_SPACING_M: f64 = 3.0;
 /// Steps taken before timing starts, so the gait is in its steady cycle (2 s at 100 Hz).
 pub const WARM_UP_STEPS: u64 = 200;
-
-/// Steps timed from one bridge snapshot (taken 50 steps after the start): 1.46 s in all,
-/// about 1.9 m of walking, so the character stays on a 10-plank (2.8 m) bridge.
+/// Steps timed from one bridge snapshot (taken 50 steps after the start): 0.96 s, about
+/// 1.2 m of walking, so the character stays on the bridge.
 pub const BRIDGE_TIMED_STEPS: u64 = 96;
+/// Plank count of the built-in `bridge` scenario (replaced to make longer bridges).
+const BUILTIN_BRIDGE_PLANKS: &str = "plank_count = 14";
 
 /// Which leg model the walkers use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -28,13 +30,22 @@ pub enum Legs {
     SpringDamper,
 }
 
-impl Legs {
-    fn model(self) -> LegModel {
-        match self {
-            Legs::Impulse => LegModel::IMPULSE_DEFAULT,
-            Legs::SpringDamper => LegModel::SPRING_DEFAULT,
-        }
+/// The character of the built-in `walk_path` scenario, with the leg model swapped for
+/// [`Legs::SpringDamper`] (at the core's default spring).
+pub fn walker_params(legs: Legs) -> CharacterParams {
+    let scene = footfall_scenes::builtin("walk_path")
+        .and_then(|s| s.build())
+        .expect("the built-in walk_path scenario builds");
+    let mut params = scene
+        .world
+        .character(0)
+        .expect("walk_path has a character")
+        .params
+        .clone();
+    if legs == Legs::SpringDamper {
+        params.leg_model = LegModel::SPRING_DEFAULT;
     }
+    params
 }
 
 /// Grid position of character `i` of a crowd of `n`: a square grid `CROWD_SPACING_M` apart.
@@ -44,14 +55,11 @@ pub fn crowd_position(i: usize, n: usize) -> DVec2 {
     DVec2::new(col as f64, row as f64) * CROWD_SPACING_M
 }
 
-/// A flat world of `n` characters on a grid, each walking forward (+Z) at
+/// A flat world of `n` [`walker_params`] characters on a grid, each walking forward (+Z) at
 /// [`WALK_SPEED_MPS`], not yet warmed up.
 pub fn walking_crowd(n: usize, legs: Legs) -> World {
     let mut world = World::new(WorldParams::default()).expect("default world is valid");
-    let params = CharacterParams {
-        leg_model: legs.model(),
-        ..CharacterParams::default()
-    };
+    let params = walker_params(legs);
     for i in 0..n {
         let init = CharacterInit {
             position_xz: crowd_position(i, n),
@@ -72,37 +80,21 @@ pub fn walking_crowd(n: usize, legs: Legs) -> World {
     world
 }
 
-/// A world with a bridge of `planks` planks (default plank size) and one character standing
-/// on its first plank, walking across at [`WALK_SPEED_MPS`]. With the default plank pitch
-/// (0.28 m) a 10-plank bridge is 2.8 m long: about 2 s of walking.
+/// The built-in `bridge` scenario's world at time 0 with `planks` planks instead of its
+/// 14 (its crosser, random pushes and banks unchanged), after 50 steps so the crosser is
+/// on the planks.
 pub fn bridge_walk(planks: usize) -> World {
-    let bridge = BridgeParams {
-        plank_count: planks,
-        ..BridgeParams::default()
-    };
-    let start = bridge.start_xz;
-    let params = WorldParams {
-        bridge: Some(bridge),
-        ..WorldParams::default()
-    };
-    let mut world = World::new(params).expect("bridge world is valid");
-    let id = world
-        .add_character(
-            CharacterParams::default(),
-            CharacterInit {
-                position_xz: start + DVec2::new(0.0, 0.15),
-                ..CharacterInit::default()
-            },
-        )
-        .expect("bridge character is valid");
-    world
-        .set_command(
-            id,
-            Command::Velocity {
-                velocity_mps: DVec3::new(0.0, 0.0, WALK_SPEED_MPS),
-            },
-        )
-        .expect("bridge command is valid");
+    let text = footfall_scenes::builtin_text("bridge").expect("a built-in bridge scenario");
+    assert!(
+        text.contains(BUILTIN_BRIDGE_PLANKS),
+        "the bridge scenario changed: update BUILTIN_BRIDGE_PLANKS"
+    );
+    let text = text.replace(BUILTIN_BRIDGE_PLANKS, &format!("plank_count = {planks}"));
+    let mut world = footfall_scenes::parse(&text, &format!("builtin:bridge ({planks} planks)"))
+        .and_then(|s| s.build())
+        .expect("the bridge scenario builds with any plank count")
+        .world;
+    world.step_n(50).expect("bridge world steps");
     world
 }
 
