@@ -64,6 +64,8 @@ pub struct Chart {
     pub series: Vec<Series>,
     /// Same scale on both axes (maps).
     pub equal_aspect: bool,
+    /// Values grow to the left (a top view with +Z up on the page has +X on the left).
+    pub x_reversed: bool,
     /// Width and height of the image, px.
     pub size_px: (f64, f64),
 }
@@ -81,6 +83,7 @@ impl Chart {
             y_label: y_label.into(),
             series: Vec::new(),
             equal_aspect: false,
+            x_reversed: false,
             size_px: (720.0, 400.0),
         }
     }
@@ -134,7 +137,11 @@ impl Chart {
         }
         let xs = ticks(x0, x1, 8);
         let ys = ticks(y0, y1, 6);
-        let px = |x: f64| left + (x - x0) / (x1 - x0) * pw;
+        let reversed = self.x_reversed;
+        let px = |x: f64| {
+            let f = (x - x0) / (x1 - x0);
+            left + if reversed { 1.0 - f } else { f } * pw
+        };
         let py = |y: f64| top + ph - (y - y0) / (y1 - y0) * ph;
         let mut s = svg_header(w, h);
         let _ = writeln!(
@@ -296,11 +303,11 @@ impl Chart {
     }
 }
 
-/// A polar chart: one closed curve per series of (angle rad, radius) points. Angle 0 points up
-/// (the character's forward, +Z) and angles grow clockwise toward +X (its left, seen from above
-/// with +X to the right).
+/// A polar chart: one closed curve per series of (angle rad, radius) points, seen from above.
+/// Angle 0 points up (the character's forward, +Z) and angles grow counter-clockwise toward
+/// +X (its left, which is on the left of the page seen from above).
 pub fn polar_svg(title: &str, radius_label: &str, series: &[Series]) -> String {
-    let (w, h) = (620.0, 620.0);
+    let (w, h) = (680.0, 640.0);
     let (cx, cy, r_px) = (w / 2.0, h / 2.0 + 10.0, 230.0);
     let r_max = series
         .iter()
@@ -336,7 +343,7 @@ pub fn polar_svg(title: &str, radius_label: &str, series: &[Series]) -> String {
     for k in 0..8 {
         let a = k as f64 * std::f64::consts::FRAC_PI_4;
         let (x, y) = to_xy(a, r_top);
-        let (lx, ly) = to_xy(a, r_top * 1.12);
+        let (lx, ly) = to_xy(a, r_top * 1.14);
         let name = [
             "forward",
             "45",

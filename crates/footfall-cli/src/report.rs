@@ -73,10 +73,11 @@ pub fn plots(report: &RunReport) -> Vec<Plot> {
 
     let mut map = Chart::new(
         format!("{}: top view", report.scenario),
-        "x (m)",
+        "x (m; +X, the character's left, is drawn on the left: seen from above)",
         "z (m, forward)",
     );
     map.equal_aspect = true;
+    map.x_reversed = true;
     map.size_px = (720.0, 560.0);
     for (i, t) in report.traces.iter().enumerate() {
         map.series.push(Series::line(
