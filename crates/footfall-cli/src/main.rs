@@ -6,6 +6,7 @@
 //! - `footfall demo [--out DIR]`: every built-in into DIR with an index.html.
 //! - `footfall sweep [--out DIR]`: push magnitudes x directions, standing and walking, on all
 //!   cores; the largest impulse recovered per direction as a table and a polar plot.
+//! - `footfall bench [--quick] [--json]`: the cost of a character step (footfall-bench).
 //!
 //! Exit codes: 0 success, 1 a stated expectation failed (or the simulation diverged),
 //! 2 a malformed or invalid scenario, a missing file, an unwritable output, or bad arguments.
@@ -62,6 +63,74 @@ enum CommandLine {
     },
     /// Sweep push impulses x directions from standing and from walking.
     Sweep(sweep::SweepArgs),
+    /// Measure the cost of a character step (footfall-bench's report).
+    Bench(BenchArgs),
+}
+
+/// Options of `footfall bench` (see `footfall_bench::BenchOptions`).
+#[derive(Debug, Clone, clap::Args)]
+struct BenchArgs {
+    /// Crowd size of the throughput figures.
+    #[arg(long)]
+    characters: Option<usize>,
+    /// Wall-clock seconds spent timing each figure, in (0, 600].
+    #[arg(long)]
+    seconds: Option<f64>,
+    /// Threads of the "all cores" figures (default: every core).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Plank counts of the bridge figures, comma-separated.
+    #[arg(long, value_delimiter = ',')]
+    planks: Option<Vec<usize>>,
+    /// A fast, small configuration (smoke runs).
+    #[arg(long)]
+    quick: bool,
+    /// Print the report as JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+fn bench(a: &BenchArgs) -> Result<(), CliError> {
+    let mut opts = if a.quick {
+        footfall_bench::BenchOptions::quick()
+    } else {
+        footfall_bench::BenchOptions::default()
+    };
+    if let Some(n) = a.characters {
+        if n == 0 {
+            return Err(CliError::usage("--characters = 0: allowed at least 1"));
+        }
+        opts.characters = n;
+    }
+    if let Some(s) = a.seconds {
+        if !(s.is_finite() && s > 0.0 && s <= 600.0) {
+            return Err(CliError::usage(format!(
+                "--seconds = {s}: allowed in (0, 600]"
+            )));
+        }
+        opts.seconds_per_figure = s;
+    }
+    if let Some(t) = a.threads {
+        if t == 0 {
+            return Err(CliError::usage("--threads = 0: allowed at least 1"));
+        }
+        opts.threads = Some(t);
+    }
+    if let Some(p) = &a.planks {
+        if p.is_empty() || p.contains(&0) {
+            return Err(CliError::usage(
+                "--planks: allowed plank counts of at least 1",
+            ));
+        }
+        opts.bridge_planks = p.clone();
+    }
+    let report = footfall_bench::run(&opts);
+    if a.json {
+        println!("{}", report.to_json());
+    } else {
+        println!("{report}");
+    }
+    Ok(())
 }
 
 /// A failure of the command, with the exit code it maps to.
@@ -144,6 +213,7 @@ fn main() -> ExitCode {
         CommandLine::Run { scenario, out } => run_command(&scenario, out),
         CommandLine::Demo { out } => demo(&out),
         CommandLine::Sweep(args) => sweep::sweep(&args),
+        CommandLine::Bench(args) => bench(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
