@@ -109,3 +109,51 @@ pub fn parse(text: &str, source_name: &str) -> Result<Scenario, ScenarioError> {
     scenario.build()?;
     Ok(scenario)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_builtin_parses_under_its_own_name() {
+        for name in builtin_names() {
+            let s = builtin(name).unwrap_or_else(|e| panic!("{e}"));
+            assert_eq!(s.name, name);
+            assert!(!s.description.is_empty(), "{name} has no description");
+        }
+    }
+
+    #[test]
+    fn range_error_carries_kind_location_field_value_and_range() {
+        let text = builtin_text("stand")
+            .unwrap()
+            .replace("mass_kg = 70.0", "mass_kg = 0.0");
+        let e = parse(&text, "x.toml").unwrap_err();
+        assert_eq!(e.kind, ScenarioErrorKind::Invalid);
+        let line = text.lines().position(|l| l.starts_with("mass_kg")).unwrap() + 1;
+        assert_eq!(e.location, Some(Location { line, column: 11 }));
+        assert_eq!(e.field.as_deref(), Some("characters[0].mass_kg"));
+        assert_eq!(e.value.as_deref(), Some("0"));
+        assert_eq!(e.allowed.as_deref(), Some("finite, in (0, 10000]"));
+    }
+
+    #[test]
+    fn unknown_builtin_is_its_own_kind() {
+        let e = builtin("nope").unwrap_err();
+        assert_eq!(e.kind, ScenarioErrorKind::UnknownScenario);
+        assert!(e.to_string().contains("stand"));
+    }
+
+    #[test]
+    fn syntax_and_schema_errors_are_told_apart() {
+        let e = parse("schema_version = \n", "a.toml").unwrap_err();
+        assert_eq!(e.kind, ScenarioErrorKind::Syntax);
+        let e = parse(
+            "schema_version = 1\nduration_s = 1.0\nbogus = 1\n",
+            "a.toml",
+        )
+        .unwrap_err();
+        assert_eq!(e.kind, ScenarioErrorKind::Schema);
+        assert_eq!(e.location, Some(Location { line: 3, column: 1 }));
+    }
+}
