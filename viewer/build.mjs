@@ -16,7 +16,7 @@ const repo = resolve(here, "..");
 const dist = join(here, "dist");
 
 async function buildPlayer() {
-  const out = join(repo, "crates/footfall-cli/assets/report-player.js");
+  const out = process.env.FOOTFALL_PLAYER_OUT ?? join(repo, "crates/footfall-cli/assets/report-player.js");
   mkdirSync(dirname(out), { recursive: true });
   await build({
     entryPoints: [join(here, "src/report-player.ts")],

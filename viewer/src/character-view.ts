@@ -1,7 +1,7 @@
 // A character drawn as the model sees it: the pendulum body (an oriented box around the
 // CoM), its two legs as lines from hip to foot contact, the feet, the planned foothold.
 import * as THREE from "three";
-import type { CharacterInfo, CharacterState, Vec3 } from "./sim";
+import type { CharacterInfo, CharacterState, PoseState, SkeletonInfo, Vec3 } from "./sim";
 
 const COLORS = {
   stance: 0x4cd07d,
@@ -12,6 +12,78 @@ const COLORS = {
 
 function lerp3(a: Vec3, b: Vec3, t: number): THREE.Vector3 {
   return new THREE.Vector3(a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t, a[2] + (b[2] - a[2]) * t);
+}
+
+const UP = new THREE.Vector3(0, 1, 0);
+const unitCylinder = new THREE.CylinderGeometry(1, 1, 1, 12);
+const unitSphere = new THREE.SphereGeometry(1, 16, 10);
+
+/** The body of footfall_anim's skeleton: a sphere per joint and a cylinder per bone, posed
+ * from the world transforms of pose_from_frame (interpolated between two steps). */
+class SkeletonBody {
+  readonly group = new THREE.Group();
+  readonly meshes: THREE.Mesh[] = [];
+  private joints: THREE.Mesh[] = [];
+  private bones: { mesh: THREE.Mesh; from: number; to: number | null; end: THREE.Vector3 | null }[] = [];
+  private pos: THREE.Vector3[] = [];
+  private rot: THREE.Quaternion[] = [];
+
+  constructor(
+    private readonly info: SkeletonInfo,
+    mat: THREE.Material,
+    jointMat: THREE.Material,
+  ) {
+    const n = info.parents.length;
+    for (let j = 0; j < n; j++) {
+      const r = info.radii[j];
+      const m = new THREE.Mesh(unitSphere, jointMat);
+      m.scale.setScalar(r * 1.05);
+      m.castShadow = true;
+      this.joints.push(m);
+      this.pos.push(new THREE.Vector3());
+      this.rot.push(new THREE.Quaternion());
+      const p = info.parents[j];
+      if (p >= 0) this.bones.push({ mesh: new THREE.Mesh(unitCylinder, mat), from: p, to: j, end: null });
+      const e = info.endSites[j];
+      if (e) this.bones.push({ mesh: new THREE.Mesh(unitCylinder, mat), from: j, to: null, end: new THREE.Vector3(...e) });
+    }
+    for (const b of this.bones) b.mesh.castShadow = true;
+    this.meshes.push(...this.joints, ...this.bones.map((b) => b.mesh));
+    this.group.add(...this.meshes);
+  }
+
+  update(a: PoseState, b: PoseState, t: number): void {
+    const qa = new THREE.Quaternion();
+    const qb = new THREE.Quaternion();
+    for (let j = 0; j < this.joints.length; j++) {
+      const i3 = 3 * j;
+      const i4 = 4 * j;
+      this.pos[j].set(
+        a.positions[i3] + (b.positions[i3] - a.positions[i3]) * t,
+        a.positions[i3 + 1] + (b.positions[i3 + 1] - a.positions[i3 + 1]) * t,
+        a.positions[i3 + 2] + (b.positions[i3 + 2] - a.positions[i3 + 2]) * t,
+      );
+      qa.set(a.rotations[i4], a.rotations[i4 + 1], a.rotations[i4 + 2], a.rotations[i4 + 3]);
+      qb.set(b.rotations[i4], b.rotations[i4 + 1], b.rotations[i4 + 2], b.rotations[i4 + 3]);
+      this.rot[j].slerpQuaternions(qa, qb, t);
+      this.joints[j].position.copy(this.pos[j]);
+    }
+    const dir = new THREE.Vector3();
+    const to = new THREE.Vector3();
+    for (const bone of this.bones) {
+      const from = this.pos[bone.from];
+      if (bone.to !== null) to.copy(this.pos[bone.to]);
+      else to.copy(bone.end ?? new THREE.Vector3()).applyQuaternion(this.rot[bone.from]).add(from);
+      dir.subVectors(to, from);
+      const len = dir.length();
+      const r = this.info.radii[bone.from] * 0.8;
+      bone.mesh.visible = len > 1e-4;
+      if (!bone.mesh.visible) continue;
+      bone.mesh.position.addVectors(from, to).multiplyScalar(0.5);
+      bone.mesh.quaternion.setFromUnitVectors(UP, dir.divideScalar(len));
+      bone.mesh.scale.set(r, len, r);
+    }
+  }
 }
 
 export class CharacterView {
@@ -29,6 +101,7 @@ export class CharacterView {
   private readonly hue: number;
   /** Interpolated CoM of the last update. */
   readonly comPos = new THREE.Vector3();
+  private skeleton: SkeletonBody | null = null;
 
   constructor(info: CharacterInfo, index: number) {
     this.group.name = `character-${index}`;
@@ -81,6 +154,28 @@ export class CharacterView {
     this.group.add(this.foothold);
     this.grabbables.push(this.body, this.head);
     for (const m of this.grabbables) m.userData.character = index;
+  }
+
+  /** Draws footfall_anim's posed skeleton as the body (the pendulum's legs stay drawn as
+   * lines over it, the box body and feet hide). */
+  setSkeleton(info: SkeletonInfo, index: number): void {
+    const jointMat = new THREE.MeshStandardMaterial({ color: 0x2f3540, roughness: 0.6 });
+    this.skeleton = new SkeletonBody(info, this.bodyMat, jointMat);
+    this.group.add(this.skeleton.group);
+    this.body.visible = false;
+    for (const f of this.feet) f.visible = false;
+    this.grabbables.length = 0;
+    this.grabbables.push(...this.skeleton.meshes);
+    for (const m of this.grabbables) m.userData.character = index;
+    // Legs as lines drawn over the body.
+    (this.legs.material as THREE.LineBasicMaterial).depthTest = false;
+    this.legs.renderOrder = 3;
+  }
+
+  /** Poses the skeleton body (no-op without one). */
+  updatePose(a: PoseState | null, b: PoseState | null, t: number): void {
+    if (!this.skeleton || !b) return;
+    this.skeleton.update(a ?? b, b, t);
   }
 
   update(a: CharacterState, b: CharacterState, t: number): void {

@@ -2,13 +2,13 @@
 // accumulator, drawn with three.js with interpolation between the last two steps.
 import * as THREE from "three";
 import { OrbitControls } from "three/examples/jsm/controls/OrbitControls.js";
-import { Footfall, Sim, type WorldState, type CharacterParams, type Vec3 } from "./sim";
+import { Footfall, Sim, type WorldState, type CharacterParams, type PoseState, type Vec3 } from "./sim";
 import { buildTerrain, Bodies } from "./world-view";
 import { CharacterView, Footprints } from "./character-view";
 import { SpeedPlot } from "./plot";
 
 /** Largest number of fixed steps per rendered frame (beyond it the simulation slows down). */
-const MAX_STEPS_PER_FRAME = 12;
+const MAX_STEPS_PER_FRAME = 25;
 /** Impulse per metre of drag, N s / m, and its cap, N s. */
 const DRAG_IMPULSE_PER_M = 60;
 const MAX_DRAG_IMPULSE = 140;
@@ -70,6 +70,8 @@ class App {
   private sim!: Sim;
   private prev!: WorldState;
   private cur!: WorldState;
+  private prevPoses: (PoseState | null)[] = [];
+  private curPoses: (PoseState | null)[] = [];
   private worldGroup = new THREE.Group();
   private terrain = new THREE.Group();
   private bodies!: Bodies;
@@ -111,7 +113,7 @@ class App {
     this.scene.add(new THREE.HemisphereLight(0xdfefff, 0x4a4438, 1.6));
     this.sun = new THREE.DirectionalLight(0xffffff, 2.0);
     this.sun.castShadow = true;
-    this.sun.shadow.mapSize.set(2048, 2048);
+    this.sun.shadow.mapSize.set(1024, 1024);
     const sc = this.sun.shadow.camera;
     sc.left = sc.bottom = -8;
     sc.right = sc.top = 8;
@@ -167,7 +169,14 @@ class App {
     const focus = new THREE.Vector3(...(c0 ? c0.com : ([0, 0, 0] as Vec3)));
     this.terrain = buildTerrain(this.sim, info, focus);
     this.bodies = new Bodies(info, this.cur);
-    this.views = info.characters.map((ci, i) => new CharacterView(ci, i));
+    this.views = info.characters.map((ci, i) => {
+      const v = new CharacterView(ci, i);
+      const sk = this.sim.skeleton(i);
+      if (sk) v.setSkeleton(sk, i);
+      return v;
+    });
+    this.curPoses = this.poses();
+    this.prevPoses = this.curPoses;
     const ci0 = info.characters[0];
     this.footprints = new Footprints(ci0?.footLength ?? 0.2, Math.max(ci0?.footWidth ?? 0.08, 0.06));
     this.worldGroup.add(this.terrain, this.bodies.group, this.footprints.group, ...this.views.map((v) => v.group));
@@ -282,8 +291,10 @@ class App {
     if (n <= 0 || this.error) return;
     if (n > 1) this.sim.step(n - 1);
     this.prev = n > 1 ? this.sim.state() : this.cur;
+    this.prevPoses = n > 1 ? this.poses() : this.curPoses;
     this.sim.step(1);
     this.cur = this.sim.state();
+    this.curPoses = this.poses();
     for (const e of this.sim.events()) {
       if (e.kind !== "touchdown") continue;
       this.touchdowns++;
@@ -296,6 +307,10 @@ class App {
     }
     const c = this.cur.characters[this.selected];
     if (c) this.plot.add(this.cur.time, Math.hypot(c.vel[0], c.vel[2]), Math.hypot(c.desiredVel[0], c.desiredVel[2]));
+  }
+
+  private poses(): (PoseState | null)[] {
+    return this.cur.characters.map((_, i) => this.sim.pose(i));
   }
 
   private frame(now: number): void {
@@ -319,6 +334,7 @@ class App {
     this.views.forEach((v, i) => {
       const a = this.prev.characters[i] ?? this.cur.characters[i];
       v.update(a, this.cur.characters[i], alpha);
+      v.updatePose(this.prevPoses[i] ?? null, this.curPoses[i] ?? null, alpha);
     });
     const sel = this.views[this.selected];
     if (sel) {

@@ -90,7 +90,7 @@ function addFlat(group: THREE.Group, height: number, focus: THREE.Vector3): void
   m.position.set(focus.x, height, focus.z);
   m.receiveShadow = true;
   group.add(m);
-  const grid = new THREE.GridHelper(2 * EXTENT, 2 * EXTENT, 0x56604f, 0x5d6856);
+  const grid = new THREE.GridHelper(2 * EXTENT, 2 * EXTENT, 0x4f5848, 0x616d59);
   grid.position.set(Math.round(focus.x), height + 0.002, Math.round(focus.z));
   group.add(grid);
 }

@@ -240,10 +240,16 @@ pub extern "C" fn ff_pose(h: u32, id: u32) -> *const f64 {
 /// Samples terrain heights on a grid (see `Sim::sample_heights`); returns the start of
 /// `nx * nz` values in the event buffer (this discards undrained event output, not events).
 #[no_mangle]
-pub extern "C" fn ff_heights(h: u32, x0: f64, z0: f64, cell_m: f64, nx: u32, nz: u32) -> *const f64 {
+pub extern "C" fn ff_heights(
+    h: u32,
+    x0: f64,
+    z0: f64,
+    cell_m: f64,
+    nx: u32,
+    nz: u32,
+) -> *const f64 {
     let (nx, nz) = (nx.min(4096), nz.min(4096));
-    with_sim(h, |s| s.sample_heights(x0, z0, cell_m, nx, nz).as_ptr())
-        .unwrap_or(std::ptr::null())
+    with_sim(h, |s| s.sample_heights(x0, z0, cell_m, nx, nz).as_ptr()).unwrap_or(std::ptr::null())
 }
 
 /// Commands character `id` to walk at (vx, vz) m/s (both zero: stand).

@@ -30,8 +30,17 @@ fn sim_matches_the_scenes_runner_on_every_builtin() {
             let (step, digest) = frames.0[k];
             let now = sim.world().step_index();
             sim.step((step - now) as u32);
-            assert_eq!(sim.world().step_index(), step, "{name}: stopped early: {:?}", sim.error());
-            assert_eq!(sim.digest(), digest, "{name}: digest differs at step {step}");
+            assert_eq!(
+                sim.world().step_index(),
+                step,
+                "{name}: stopped early: {:?}",
+                sim.error()
+            );
+            assert_eq!(
+                sim.digest(),
+                digest,
+                "{name}: digest differs at step {step}"
+            );
         }
     }
 }
@@ -58,15 +67,26 @@ fn host_commands_replace_the_scenarios_and_pushes_make_steps() {
     let mut sim = Sim::from_scene(builtin("stand").unwrap().build().unwrap());
     sim.step(100);
     let steps0 = sim.world().frame(0).unwrap().steps;
-    sim.push(0, footfall_core::glam::DVec3::new(350.0, 0.0, 0.0), 0.1, Default::default())
-        .unwrap();
+    sim.push(
+        0,
+        footfall_core::glam::DVec3::new(350.0, 0.0, 0.0),
+        0.1,
+        Default::default(),
+    )
+    .unwrap();
     sim.step(150);
-    assert!(sim.world().frame(0).unwrap().steps > steps0, "a 35 N s push makes a step");
+    assert!(
+        sim.world().frame(0).unwrap().steps > steps0,
+        "a 35 N s push makes a step"
+    );
     let mut sim = Sim::from_scene(builtin("stand").unwrap().build().unwrap());
     sim.step(10);
     sim.set_path(0, 0.0, 3.0, 1.0).unwrap();
     sim.step(600);
     let z = sim.world().frame(0).unwrap().com_pos_world.z;
     assert!(z > 1.5, "walked toward the clicked point: z = {z}");
-    assert!(sim.set_params(0, false, 2.0, 5.0, 0.8, true).is_err(), "e > 1 is rejected");
+    assert!(
+        sim.set_params(0, false, 2.0, 5.0, 0.8, true).is_err(),
+        "e > 1 is rejected"
+    );
 }

@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# Tests of the viewer (issue 5), run by `make test`. Installs what it needs on a fresh
+# Debian machine (as root): Chromium from apt when /usr/bin/chromium is missing, the viewer's
+# npm packages with `npm ci`, the wasm32 rustup target. Fails loudly; never skips.
+#
+#  1. the wasm crate's native tests (the wrapper adds nothing to the model; buffer layout)
+#  2. WASM under Node versus native: the same trajectory digest for every built-in scenario
+#  3. TypeScript type check (strict), and the committed report player is its source's build
+#  4. the static server: loopback only, no path outside its root
+#  5. headless Chromium on the served viewer: no console errors, walking, drag-push step,
+#     click-to-walk, keys, every scenario, a non-blank screenshot (viewer/test-results/)
+#
+# Respects CARGO_TARGET_DIR (default target/).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+fail() { echo "test-viewer: FAILED: $*" >&2; exit 1; }
+
+if [ ! -x /usr/bin/chromium ]; then
+  echo "test-viewer: installing Debian's chromium"
+  apt-get update
+  DEBIAN_FRONTEND=noninteractive apt-get install -y chromium
+fi
+[ -x /usr/bin/chromium ] || fail "/usr/bin/chromium missing after install"
+command -v node >/dev/null || fail "node not found"
+[ -x scripts/setup-rust.sh ] && scripts/setup-rust.sh
+
+echo "== viewer build (wasm + bundle)"
+viewer/build.sh
+
+echo "== footfall-wasm native tests"
+cargo test --release -p footfall-wasm
+
+echo "== WASM (Node) versus native digests"
+tmp="$(mktemp -d)"
+trap 'rm -rf "$tmp"' EXIT
+cargo run --release -q -p footfall-wasm --example native_digest >"$tmp/native.txt"
+node viewer/test/digest.mjs "$tmp/native.txt" >"$tmp/wasm.txt"
+n=$(wc -l <"$tmp/native.txt")
+[ "$n" -gt 0 ] || fail "no native digests"
+if ! diff -u "$tmp/native.txt" "$tmp/wasm.txt"; then
+  fail "WASM and native trajectories differ (above: scenario, step, digest)"
+fi
+echo "digests: $n scenarios identical in WASM and native:"
+sed 's/^/  /' "$tmp/native.txt"
+
+cd viewer
+echo "== TypeScript (tsc --noEmit, strict)"
+npx tsc --noEmit
+echo "== report player is reproducible from viewer/src/report-player.ts"
+FOOTFALL_PLAYER_OUT="$tmp/report-player.js" node build.mjs --player
+cmp "$tmp/report-player.js" ../crates/footfall-cli/assets/report-player.js \
+  || fail "crates/footfall-cli/assets/report-player.js is stale: run 'npm run build:player' in viewer/ and commit it"
+
+echo "== server and browser tests (node --test)"
+node --test test/server.test.mjs test/report-player.test.mjs test/viewer.test.mjs
