@@ -67,6 +67,9 @@ impl RigidBody {
 
     /// Inverse inertia tensor in the world frame, `R I_body^-1 R^T`, 1/(kg m^2).
     pub fn inv_inertia_world(&self) -> DMat3 {
+        if self.inv_inertia_body == DVec3::ZERO {
+            return DMat3::ZERO;
+        }
         let r = self.rotation();
         r * DMat3::from_diagonal(self.inv_inertia_body) * r.transpose()
     }
@@ -111,6 +114,29 @@ impl RigidBody {
             + 0.5 * self.ang_vel.dot(self.inertia_world() * self.ang_vel)
     }
 
+    /// `I_world^-1 v` for a world vector `v`, computed as `R (I_body^-1 (R^T v))` with
+    /// quaternion rotations (cheaper than building the matrix), 1/(kg m^2) times `v`.
+    pub fn apply_inv_inertia(&self, v: DVec3) -> DVec3 {
+        if self.inv_inertia_body == DVec3::ZERO {
+            return DVec3::ZERO;
+        }
+        self.orientation * (self.inv_inertia_body * (self.orientation.inverse() * v))
+    }
+
+    /// `I_world v` for a world vector `v` (zero on axes without inertia), kg m^2 times `v`.
+    pub fn apply_inertia(&self, v: DVec3) -> DVec3 {
+        if self.inv_inertia_body == DVec3::ZERO {
+            return DVec3::ZERO;
+        }
+        let inv = |i: f64| if i > 0.0 { 1.0 / i } else { 0.0 };
+        let ib = DVec3::new(
+            inv(self.inv_inertia_body.x),
+            inv(self.inv_inertia_body.y),
+            inv(self.inv_inertia_body.z),
+        );
+        self.orientation * (ib * (self.orientation.inverse() * v))
+    }
+
     /// Applies impulse `p` (N s) at world point `at`: Eq 3 with the paper's typo fixed,
     /// `v += P / m`, `w += I^-1 (r x P)`.
     pub fn apply_impulse_at(&mut self, p: DVec3, at: DVec3) {
@@ -118,7 +144,7 @@ impl RigidBody {
             return;
         }
         self.vel += p * self.inv_mass;
-        self.ang_vel += self.inv_inertia_world() * (at - self.pos).cross(p);
+        self.ang_vel += self.apply_inv_inertia((at - self.pos).cross(p));
     }
 
     /// Applies an angular impulse `l` (N m s).
@@ -126,7 +152,7 @@ impl RigidBody {
         if self.inv_mass == 0.0 {
             return;
         }
-        self.ang_vel += self.inv_inertia_world() * l;
+        self.ang_vel += self.apply_inv_inertia(l);
     }
 
     /// Advances the orientation and, for a torque-free body, the angular velocity over `dt_s`,
@@ -136,14 +162,14 @@ impl RigidBody {
         if self.inv_inertia_body == DVec3::ZERO {
             return;
         }
-        let l_world = self.inertia_world() * self.ang_vel;
+        let l_world = self.apply_inertia(self.ang_vel);
         // Midpoint rule on the orientation: rotate by w at the half step.
         let half = quat_from_rotation_vector(self.ang_vel * (0.5 * dt_s)) * self.orientation;
         let mut mid = *self;
         mid.orientation = half.normalize();
-        let w_mid = mid.inv_inertia_world() * l_world;
+        let w_mid = mid.apply_inv_inertia(l_world);
         self.orientation = (quat_from_rotation_vector(w_mid * dt_s) * self.orientation).normalize();
-        self.ang_vel = self.inv_inertia_world() * l_world;
+        self.ang_vel = self.apply_inv_inertia(l_world);
     }
 
     /// True when every number of the state is finite.
@@ -161,6 +187,19 @@ pub fn quat_from_rotation_vector(v: DVec3) -> DQuat {
     let angle = v.length();
     if angle < 1e-12 {
         return DQuat::from_xyzw(0.5 * v.x, 0.5 * v.y, 0.5 * v.z, 1.0).normalize();
+    }
+    if angle < 0.05 {
+        // Series of sin(h)/angle and cos(h), h = angle/2: the first omitted terms are below
+        // 1e-13 here, and plain arithmetic is as portable as libm and ten times cheaper.
+        let h2 = 0.25 * angle * angle;
+        let s_over_angle = 0.5 * (1.0 - h2 / 6.0 * (1.0 - h2 / 20.0));
+        let c = 1.0 - 0.5 * h2 * (1.0 - h2 / 12.0 * (1.0 - h2 / 30.0));
+        return DQuat::from_xyzw(
+            v.x * s_over_angle,
+            v.y * s_over_angle,
+            v.z * s_over_angle,
+            c,
+        );
     }
     let axis = v / angle;
     let (s, c) = (libm::sin(0.5 * angle), libm::cos(0.5 * angle));
@@ -198,6 +237,18 @@ mod tests {
         }
         let l1 = b.inertia_world() * b.ang_vel;
         assert!((l1 - l0).length() / l0.length() < 1e-9);
+    }
+
+    #[test]
+    fn small_angle_series_matches_the_exact_rotation() {
+        for angle in [1e-6, 1e-3, 0.01, 0.049] {
+            let v = DVec3::new(0.6, -0.48, 0.64) * angle;
+            let q = quat_from_rotation_vector(v);
+            let axis = v / angle;
+            let (s, c) = ((0.5 * angle).sin(), (0.5 * angle).cos());
+            let exact = DQuat::from_xyzw(axis.x * s, axis.y * s, axis.z * s, c);
+            assert!((q - exact).length() < 1e-14, "{angle}: {q} vs {exact}");
+        }
     }
 
     #[test]

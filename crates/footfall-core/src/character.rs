@@ -15,7 +15,7 @@
 
 use glam::{DVec2, DVec3};
 
-use crate::body::{quat_from_heading, rotation_vector_from_quat, RigidBody};
+use crate::body::{quat_from_heading, RigidBody};
 use crate::bridge::Bridge;
 use crate::disturb::{DragBox, Pull, Push, RandomPushState, RandomPushes, Rope};
 use crate::leg::{knee_bias_velocity, spring_damper_gains, spring_damper_leg_force};
@@ -99,6 +99,8 @@ pub struct Foot {
     pub surface_normal: DVec3,
     /// Heading of the foot (toe direction about +Y), rad.
     pub yaw_rad: f64,
+    /// Unit toe direction in (x, z), kept with `yaw_rad` (saves the trigonometry per step).
+    pub toe_dir_xz: DVec2,
     /// Hip-to-foot distance, m.
     pub leg_length_m: f64,
     /// Length the stance leg is driven toward (rest, or less to yield down a step), m.
@@ -114,6 +116,10 @@ pub struct Foot {
     /// Planned duration of this swing, s (shortened when the terrain holds the foothold
     /// short, so quick steps keep up with the body).
     pub swing_duration_s: f64,
+    /// Highest surface between lift-off and the foothold `clearance_for_target`, m.
+    pub clearance_top_m: f64,
+    /// The foothold `clearance_top_m` was sampled for, world, m.
+    pub clearance_for_target: DVec3,
     /// Foot position relative to its hip in the body frame, kept during flight, m.
     pub flight_offset_body: DVec3,
     /// Total distance slid while slipping, m.
@@ -130,6 +136,7 @@ impl Foot {
             anchor_local: pos_world,
             surface_normal: DVec3::Y,
             yaw_rad,
+            toe_dir_xz: heading_dir_xz(yaw_rad),
             leg_length_m: leg_rest_length_m,
             leg_target_length_m: leg_rest_length_m,
             impulse_n_s: DVec3::ZERO,
@@ -137,6 +144,8 @@ impl Foot {
             swing_target: pos_world,
             swing_time_s: 0.0,
             swing_duration_s: 0.45,
+            clearance_top_m: pos_world.y,
+            clearance_for_target: DVec3::splat(f64::INFINITY),
             flight_offset_body: DVec3::new(0.0, -leg_rest_length_m, 0.0),
             slip_distance_m: 0.0,
         }
@@ -290,6 +299,8 @@ pub struct Character {
     pub(crate) pulls: Vec<Pull>,
     pub(crate) random_pushes: Option<RandomPushState>,
     pub(crate) rope: Option<Rope>,
+    /// `cos(params.fall_tilt_rad)`, kept with the parameters.
+    pub(crate) fall_tilt_cos: f64,
 }
 
 /// Read-only view of the world a character steps in.
@@ -316,6 +327,13 @@ pub(crate) struct StepOutput {
 }
 
 impl StepOutput {
+    /// Empties the output for the next step (counts only: the arrays are overwritten).
+    pub fn clear(&mut self) {
+        self.plank_impulse_count = 0;
+        self.events = [None; 4];
+        self.box_force = None;
+    }
+
     fn push_event(&mut self, e: FootstepEvent) {
         if let Some(slot) = self.events.iter_mut().find(|s| s.is_none()) {
             *slot = Some(e);
@@ -405,12 +423,17 @@ fn xz(v: DVec3) -> DVec2 {
     DVec2::new(v.x, v.z)
 }
 
+/// The angle `a` (rad) wrapped into [-pi, pi].
 fn wrap_angle(a: f64) -> f64 {
-    let two_pi = 2.0 * core::f64::consts::PI;
+    use core::f64::consts::PI;
+    if (-PI..=PI).contains(&a) {
+        return a;
+    }
+    let two_pi = 2.0 * PI;
     let mut a = a % two_pi;
-    if a > core::f64::consts::PI {
+    if a > PI {
         a -= two_pi;
-    } else if a < -core::f64::consts::PI {
+    } else if a < -PI {
         a += two_pi;
     }
     a
@@ -522,6 +545,7 @@ impl Character {
             state.feet[side.index()].leg_length_m =
                 (hip - state.feet[side.index()].pos_world).length();
         }
+        let fall_tilt_cos = libm::cos(params.fall_tilt_rad);
         Self {
             params,
             command: Command::Stand,
@@ -530,6 +554,7 @@ impl Character {
             pulls: Vec::new(),
             random_pushes: None,
             rope: None,
+            fall_tilt_cos,
         }
     }
 
@@ -557,11 +582,11 @@ impl Character {
     }
 
     /// The per-step update. See the module docs for the stages.
-    pub(crate) fn step(&mut self, ctx: &StepContext) -> StepOutput {
-        let mut out = StepOutput::default();
+    pub(crate) fn step(&mut self, ctx: &StepContext, out: &mut StepOutput) {
+        out.clear();
         if self.fallen() {
             self.step_fallen(ctx);
-            return out;
+            return;
         }
         let mut supports = Supports::new();
         self.follow_supports(ctx, &mut supports);
@@ -569,9 +594,9 @@ impl Character {
         let (v_cmd, heading_target) = self.limit_turn_rate(ctx, v_cmd, heading_target);
         self.state.desired_velocity_mps = v_cmd;
         let v_cmd = self.speed_with_integral_action(ctx, v_cmd);
-        self.apply_external_forces(ctx, &mut out);
-        self.update_gait(ctx, v_cmd, heading_target, &mut supports, &mut out);
-        let ankle = self.apply_stance_controls(ctx, v_cmd, heading_target, &mut supports, &mut out);
+        self.apply_external_forces(ctx, out);
+        self.update_gait(ctx, v_cmd, heading_target, &mut supports, out);
+        let ankle = self.apply_stance_controls(ctx, v_cmd, heading_target, &mut supports, out);
         match self.params.leg_model {
             LegModel::Impulse {
                 restitution,
@@ -583,7 +608,7 @@ impl Character {
                     knee_bias_rate_per_s,
                     ankle,
                     &mut supports,
-                    &mut out,
+                    out,
                 );
                 let b = &mut self.state.body;
                 b.pos += b.vel * ctx.dt_s;
@@ -599,13 +624,12 @@ impl Character {
                     damping_ratio,
                     ankle,
                     &mut supports,
-                    &mut out,
+                    out,
                 );
             }
         }
         self.move_feet(ctx, v_cmd);
-        self.detect_contacts_and_falls(ctx, &mut supports, &mut out);
-        out
+        self.detect_contacts_and_falls(ctx, &mut supports, out);
     }
 
     /// Stage 1: a stance foot on a plank keeps its contact point fixed in the plank's frame.
@@ -782,7 +806,7 @@ impl Character {
         let mut feet = [(DVec2::ZERO, DVec2::Y); 2];
         for i in 0..n {
             let f = &self.state.feet[sides[i].index()];
-            feet[i] = (xz(f.pos_world), heading_dir_xz(f.yaw_rad));
+            feet[i] = (xz(f.pos_world), f.toe_dir_xz);
         }
         SupportPolygon::from_feet(
             &feet[..n],
@@ -918,6 +942,7 @@ impl Character {
         f.swing_target = f.pos_world;
         f.swing_time_s = 0.0;
         f.swing_duration_s = self.params.swing_duration_s;
+        f.clearance_for_target = DVec3::splat(f64::INFINITY);
         f.impulse_n_s = DVec3::ZERO;
         out.push_event(FootstepEvent {
             time_s: ctx.time_s,
@@ -975,6 +1000,7 @@ impl Character {
         f.support = s.body;
         f.surface_normal = s.normal;
         f.yaw_rad = yaw;
+        f.toe_dir_xz = heading_dir_xz(yaw);
         f.leg_target_length_m = l;
         f.swing_time_s = 0.0;
         f.anchor_local = match (s.body, ctx.bridge) {
@@ -1119,11 +1145,15 @@ impl Character {
         if self.params.oriented_body {
             let b = &self.state.body;
             let target = quat_from_heading(heading_target);
-            let err = rotation_vector_from_quat(target * b.orientation.inverse());
-            let inertia = b.inertia_world();
-            let mut torque = inertia
-                * (err * self.params.upright_stiffness_per_s2
-                    - b.ang_vel * self.params.upright_damping_per_s);
+            // Orientation error as 2 sin(angle/2) times the axis: the rotation vector for
+            // small errors, monotonic up to half a turn, and no trigonometry.
+            let q_err = target * b.orientation.inverse();
+            let q_err = if q_err.w < 0.0 { -q_err } else { q_err };
+            let err = DVec3::new(q_err.x, q_err.y, q_err.z) * 2.0;
+            let mut torque = b.apply_inertia(
+                err * self.params.upright_stiffness_per_s2
+                    - b.ang_vel * self.params.upright_damping_per_s,
+            );
             let max = self.params.max_upright_torque_nm;
             if torque.length() > max {
                 torque = torque.normalize() * max;
@@ -1435,12 +1465,19 @@ impl Character {
                     let s = tau * tau * (3.0 - 2.0 * tau);
                     let start = f.swing_start;
                     let mut p = start + (target - start) * s;
-                    // Lift over the highest terrain between the footholds.
-                    let mut top = start.y.max(target.y);
-                    for k in 1..8 {
-                        let q = start + (target - start) * (k as f64 / 8.0);
-                        top = top.max(surface_at(ctx.terrain, ctx.bridge, None, q.x, q.z).height_m);
+                    // Lift over the highest terrain between the footholds (sampled again
+                    // only when the foothold has moved by more than 2 cm).
+                    if (target - f.clearance_for_target).length_squared() > 4e-4 {
+                        let mut top = start.y.max(target.y);
+                        for k in 1..8 {
+                            let q = start + (target - start) * (k as f64 / 8.0);
+                            top = top
+                                .max(surface_at(ctx.terrain, ctx.bridge, None, q.x, q.z).height_m);
+                        }
+                        f.clearance_top_m = top;
+                        f.clearance_for_target = target;
                     }
+                    let top = f.clearance_top_m.max(start.y.max(target.y));
                     let base = start.y + (target.y - start.y) * s;
                     p.y = base + 4.0 * tau * (1.0 - tau) * (top - base.min(top) + clearance);
                     let here = surface_at(ctx.terrain, ctx.bridge, None, p.x, p.z).height_m;
@@ -1476,7 +1513,8 @@ impl Character {
         let stance_hip = self.hip(stance_side);
         let x0 = horizontal(stance_hip - stance.pos_world);
         let v0 = horizontal(body.vel);
-        let (c, s) = (libm::cosh(omega * t_rem), libm::sinh(omega * t_rem));
+        let e = libm::exp(omega * t_rem);
+        let (c, s) = (0.5 * (e + 1.0 / e), 0.5 * (e - 1.0 / e));
         let x_td = x0 * c + v0 * (s / omega);
         let v_td = x0 * (omega * s) + v0 * c;
         // The swing hip at touchdown keeps its offset from the stance hip (the body is held
@@ -1671,9 +1709,8 @@ impl Character {
             surface_at(ctx.terrain, ctx.bridge, None, b.pos.x, b.pos.z).height_m
         };
         let up = b.orientation * DVec3::Y;
-        let tilt = libm::acos(up.y.clamp(-1.0, 1.0));
         let too_low = b.pos.y - ground < self.params.fall_height_fraction * l;
-        let tilted = self.params.oriented_body && tilt > self.params.fall_tilt_rad;
+        let tilted = self.params.oriented_body && up.y < self.fall_tilt_cos;
         let dropping = b.vel.y < -6.0;
         if too_low || tilted || dropping {
             self.state.fall_time_s = Some(ctx.time_s + ctx.dt_s);

@@ -9,6 +9,8 @@ use glam::DVec2;
 pub struct SupportPolygon {
     points: [DVec2; 8],
     len: usize,
+    /// For a single sole: its centre, toe direction and half extents, for the fast paths.
+    rectangle: Option<(DVec2, DVec2, f64, f64)>,
 }
 
 fn cross(o: DVec2, a: DVec2, b: DVec2) -> f64 {
@@ -19,6 +21,31 @@ impl SupportPolygon {
     /// The hull of the soles of the given feet: centre (x, z), heading direction (unit, x z),
     /// length and width in m.
     pub fn from_feet(feet: &[(DVec2, DVec2)], length_m: f64, width_m: f64) -> Self {
+        if let [(c, fwd)] = feet {
+            // One sole is its own hull: its corners, counter-clockwise.
+            let side = DVec2::new(fwd.y, -fwd.x);
+            let (hl, hw) = (0.5 * length_m, 0.5 * width_m);
+            let mut points = [DVec2::ZERO; 8];
+            points[0] = *c - *fwd * hl - side * hw;
+            points[1] = *c - *fwd * hl + side * hw;
+            points[2] = *c + *fwd * hl + side * hw;
+            points[3] = *c + *fwd * hl - side * hw;
+            let rectangle = Some((*c, *fwd, hl, hw));
+            let poly = Self {
+                points,
+                len: 4,
+                rectangle,
+            };
+            if poly.is_counter_clockwise() {
+                return poly;
+            }
+            points.swap(1, 3);
+            return Self {
+                points,
+                len: 4,
+                rectangle,
+            };
+        }
         let mut corners = [DVec2::ZERO; 8];
         let mut n = 0;
         for &(c, fwd) in feet.iter().take(2) {
@@ -54,7 +81,16 @@ impl SupportPolygon {
         }
         let len = k.saturating_sub(1).clamp(0, 8);
         out[..len].copy_from_slice(&buf[..len]);
-        Self { points: out, len }
+        Self {
+            points: out,
+            len,
+            rectangle: None,
+        }
+    }
+
+    fn is_counter_clockwise(&self) -> bool {
+        let p = self.points();
+        p.len() < 3 || cross(p[0], p[1], p[2]) > 0.0
     }
 
     /// The polygon's vertices, counter-clockwise.
@@ -64,6 +100,13 @@ impl SupportPolygon {
 
     /// Signed distance from `p` to the boundary: negative inside, positive outside, m.
     pub fn signed_distance(&self, p: DVec2) -> f64 {
+        if let Some((c, fwd, hl, hw)) = self.rectangle {
+            // In the sole's own frame: a box distance.
+            let d = p - c;
+            let local = DVec2::new(d.dot(fwd).abs() - hl, d.perp_dot(fwd).abs() - hw);
+            let outside = local.max(DVec2::ZERO).length();
+            return outside + local.x.max(local.y).min(0.0);
+        }
         let pts = self.points();
         if pts.len() < 3 {
             return pts.first().map_or(f64::INFINITY, |q| (p - *q).length());
@@ -86,6 +129,11 @@ impl SupportPolygon {
 
     /// The point of the polygon closest to `p` (`p` itself when inside).
     pub fn clamp(&self, p: DVec2) -> DVec2 {
+        if let Some((c, fwd, hl, hw)) = self.rectangle {
+            let side = DVec2::new(fwd.y, -fwd.x);
+            let d = p - c;
+            return c + fwd * d.dot(fwd).clamp(-hl, hl) + side * d.dot(side).clamp(-hw, hw);
+        }
         let pts = self.points();
         if pts.is_empty() || self.signed_distance(p) <= 0.0 {
             return p;
@@ -134,6 +182,24 @@ mod tests {
             0.08,
         );
         assert_eq!(poly.points().len(), 4);
+        let one = SupportPolygon::from_feet(&[(DVec2::new(0.1, 0.0), fwd)], 0.2, 0.08);
+        assert!(one.signed_distance(DVec2::new(0.1, 0.05)) < 0.0);
+        assert!((one.signed_distance(DVec2::new(0.1, 0.2)) - 0.1).abs() < 1e-12);
+        assert!(one.is_counter_clockwise());
+        // The fast paths agree with the general polygon code.
+        let general = SupportPolygon {
+            rectangle: None,
+            ..one
+        };
+        for q in [
+            DVec2::new(0.1, 0.05),
+            DVec2::new(0.3, 0.3),
+            DVec2::new(-0.2, 0.0),
+            DVec2::new(0.12, -0.11),
+        ] {
+            assert!((one.signed_distance(q) - general.signed_distance(q)).abs() < 1e-12);
+            assert!((one.clamp(q) - general.clamp(q)).length() < 1e-12);
+        }
         assert!((poly.signed_distance(DVec2::ZERO) + 0.1).abs() < 1e-12);
         assert!((poly.signed_distance(DVec2::new(0.0, 0.3)) - 0.2).abs() < 1e-12);
         let c = poly.clamp(DVec2::new(0.0, 0.3));

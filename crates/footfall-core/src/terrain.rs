@@ -308,8 +308,10 @@ impl Terrain {
     /// Height (m) and upward unit normal of the terrain at world (x, z).
     /// Where no piece covers the point the terrain is a bottomless void at -1e3 m.
     pub fn sample(&self, x: f64, z: f64) -> (f64, DVec3) {
-        if self.pieces.is_empty() {
-            return (0.0, DVec3::Y);
+        match self.pieces.as_slice() {
+            [] => return (0.0, DVec3::Y),
+            [TerrainPiece::Flat { height_m }] => return (*height_m, DVec3::Y),
+            _ => {}
         }
         let p = DVec2::new(x, z);
         let mut best = (-1.0e3, DVec3::Y);

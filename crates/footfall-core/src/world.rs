@@ -229,6 +229,7 @@ impl World {
             )
             .into());
         }
+        c.fall_tilt_cos = libm::cos(params.fall_tilt_rad);
         c.params = params;
         Ok(())
     }
@@ -249,7 +250,7 @@ impl World {
                 bridge,
                 boxes,
             };
-            *out = c.step(&ctx);
+            c.step(&ctx, out);
         };
         #[cfg(feature = "parallel")]
         {

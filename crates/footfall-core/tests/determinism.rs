@@ -142,6 +142,6 @@ fn the_same_scene_twice_gives_the_same_bits() {
     );
 }
 
-const GOLDEN_WALK: u64 = 0xe2a2_0dec_6bc1_7727;
-const GOLDEN_BRIDGE: u64 = 0x385f_94a1_2c07_84af;
-const GOLDEN_CROWD: u64 = 0x4b61_729e_b4d8_747f;
+const GOLDEN_WALK: u64 = 0x7488_b986_adc0_d2cd;
+const GOLDEN_BRIDGE: u64 = 0xba0c_9cf0_33b0_6587;
+const GOLDEN_CROWD: u64 = 0x2429_ca67_c9f0_6e02;
