@@ -7,6 +7,12 @@ port="${1:-8080}"
 cd "$root"
 bin="${CARGO_TARGET_DIR:-target}/release/footfall"
 echo "demo: running the built-in scenarios into out/"
-"$bin" demo --out out
+status=0
+"$bin" demo --out out || status=$?
+if [ "$status" -eq 1 ]; then
+  echo "demo: some scenario missed a stated expectation (see out/index.html); serving the viewer anyway" >&2
+elif [ "$status" -ne 0 ]; then
+  exit "$status"
+fi
 echo "demo: open $root/out/index.html for the reports"
 exec scripts/serve-viewer.sh "$port"
