@@ -252,7 +252,8 @@ impl World {
             };
             c.step(&ctx, out);
         };
-        #[cfg(feature = "parallel")]
+        // WebAssembly has no threads here: step in order there.
+        #[cfg(all(feature = "parallel", not(target_arch = "wasm32")))]
         {
             use rayon::prelude::*;
             if self.characters.len() >= 64 {
@@ -270,7 +271,7 @@ impl World {
                     .for_each(run);
             }
         }
-        #[cfg(not(feature = "parallel"))]
+        #[cfg(not(all(feature = "parallel", not(target_arch = "wasm32"))))]
         self.characters
             .iter_mut()
             .zip(self.outputs.iter_mut())
