@@ -736,3 +736,52 @@ fn a_bent_knee_straightens_at_the_eq5_rate() {
     assert!(s.feet.iter().all(|f| (f.leg_length_m - 1.0).abs() < 0.01));
     assert_eq!(s.steps, 0);
 }
+
+#[test]
+fn restitution_above_zero_bounces_on_landing() {
+    for (e, bounces) in [(0.0, false), (0.8, true)] {
+        let mut w = flat();
+        let params = CharacterParams {
+            oriented_body: false,
+            leg_model: LegModel::Impulse {
+                restitution: e,
+                knee_bias_rate_per_s: 5.0,
+            },
+            // A rigid bounce happens in one step: lift the plausibility cap on leg forces.
+            max_leg_force_body_weights: 1000.0,
+            ..Default::default()
+        };
+        let id = w
+            .add_character(
+                params,
+                CharacterInit {
+                    drop_height_m: 0.3,
+                    ..Default::default()
+                },
+            )
+            .unwrap();
+        let mut impact = 0.0;
+        let mut rebound: f64 = 0.0;
+        for _ in 0..60 {
+            let before = w.state(id).unwrap().body.vel.y;
+            w.step().unwrap();
+            let s = w.state(id).unwrap();
+            if s.steps > 0 && impact == 0.0 {
+                impact = before;
+            }
+            if s.steps > 0 {
+                rebound = rebound.max(s.body.vel.y);
+            }
+        }
+        // Falling 0.3 m: about 2.4 m/s at impact.
+        assert!(impact < -2.0, "impact {impact}");
+        if bounces {
+            assert!(
+                (rebound / -impact - e).abs() < 0.1,
+                "e = {e}: {rebound} after {impact}"
+            );
+        } else {
+            assert!(rebound < 0.6, "e = 0 should not bounce: rebound {rebound}");
+        }
+    }
+}
