@@ -7,7 +7,9 @@
 //! between WASM and native.
 
 use footfall_core::glam::{DVec2, DVec3};
-use footfall_core::{CharacterInit, CharacterParams, Command, LegModel, World, WorldParams};
+use footfall_core::{
+    CharacterInit, CharacterParams, Command, FootContact, LegModel, SupportBody, World, WorldParams,
+};
 
 /// Walking speed of every benchmark character, m/s (a human walk).
 pub const WALK_SPEED_MPS: f64 = 1.3;
@@ -15,8 +17,9 @@ pub const WALK_SPEED_MPS: f64 = 1.3;
 pub const CROWD_SPACING_M: f64 = 3.0;
 /// Steps taken before timing starts, so the gait is in its steady cycle (2 s at 100 Hz).
 pub const WARM_UP_STEPS: u64 = 200;
-/// Steps timed from one bridge snapshot (taken 50 steps after the start): 0.96 s, about
-/// 1.2 m of walking, so the character stays on the bridge.
+/// Steps timed from one bridge snapshot (taken when the crosser first stands on a plank):
+/// 0.96 s, under 1 m of walking at the scenario's 0.8 m/s, so even a 10-plank (2.8 m)
+/// bridge carries the crosser throughout.
 pub const BRIDGE_TIMED_STEPS: u64 = 96;
 /// Plank count of the built-in `bridge` scenario (replaced to make longer bridges).
 const BUILTIN_BRIDGE_PLANKS: &str = "plank_count = 14";
@@ -80,9 +83,9 @@ pub fn walking_crowd(n: usize, legs: Legs) -> World {
     world
 }
 
-/// The built-in `bridge` scenario's world at time 0 with `planks` planks instead of its
-/// 14 (its crosser, random pushes and banks unchanged), after 50 steps so the crosser is
-/// on the planks.
+/// The built-in `bridge` scenario's world with `planks` planks instead of its 14 (its
+/// crosser, path, random pushes and banks unchanged), stepped until the crosser first
+/// stands on a plank (about 2.5 s: it starts on the near bank).
 pub fn bridge_walk(planks: usize) -> World {
     let text = footfall_scenes::builtin_text("bridge").expect("a built-in bridge scenario");
     assert!(
@@ -94,8 +97,19 @@ pub fn bridge_walk(planks: usize) -> World {
         .and_then(|s| s.build())
         .expect("the bridge scenario builds with any plank count")
         .world;
-    world.step_n(50).expect("bridge world steps");
-    world
+    let on_plank =
+        |w: &World| {
+            w.characters()[0].state.feet.iter().any(|f| {
+                matches!(f.support, SupportBody::Plank(_)) && f.contact == FootContact::Stance
+            })
+        };
+    for _ in 0..2000 {
+        if on_plank(&world) {
+            return world;
+        }
+        world.step().expect("bridge world steps");
+    }
+    panic!("the bridge scenario's crosser never reached the planks");
 }
 
 /// Steps `world` through [`WARM_UP_STEPS`] and returns it.

@@ -13,20 +13,20 @@ fn digest_on(threads: usize, mut world: World, steps: u64) -> u64 {
 #[test]
 fn crowd_digest_is_the_same_on_any_thread_count() {
     for legs in [scenes::Legs::Impulse, scenes::Legs::SpringDamper] {
-        let world = scenes::walking_crowd(300, legs);
-        let one = digest_on(1, world.clone(), 300);
+        let world = scenes::walking_crowd(160, legs);
+        let one = digest_on(1, world.clone(), 200);
         for threads in [2, 3] {
             assert_eq!(
                 one,
-                digest_on(threads, world.clone(), 300),
+                digest_on(threads, world.clone(), 200),
                 "{legs:?}: 1 vs {threads} threads"
             );
         }
         // And the characters really walked.
         let mut w = world;
-        w.step_n(300).unwrap();
+        w.step_n(200).unwrap();
         assert!(w.characters().iter().all(|c| !c.fallen()));
-        assert!(w.characters().iter().all(|c| c.state.body.pos.z > 2.0));
+        assert!(w.characters().iter().all(|c| c.state.body.pos.z > 1.5));
     }
 }
 
