@@ -7,7 +7,7 @@
 // ($CARGO_TARGET_DIR or ../target)/wasm32-unknown-unknown/release/footfall_wasm.wasm;
 // scripts/serve-viewer.sh and scripts/test-viewer.sh build it first.
 import { build } from "esbuild";
-import { copyFileSync, mkdirSync, statSync } from "node:fs";
+import { copyFileSync, existsSync, mkdirSync, statSync } from "node:fs";
 import { dirname, join, resolve } from "node:path";
 import { fileURLToPath } from "node:url";
 
@@ -40,6 +40,9 @@ async function buildViewer() {
     : join(repo, "target");
   const wasm =
     process.env.FOOTFALL_WASM ?? join(targetDir, "wasm32-unknown-unknown/release/footfall_wasm.wasm");
+  if (!existsSync(wasm)) {
+    throw new Error(`${wasm} is missing: build it with viewer/build.sh (or set FOOTFALL_WASM)`);
+  }
   copyFileSync(wasm, join(dist, "footfall.wasm"));
   await build({
     entryPoints: [join(here, "src/main.ts")],

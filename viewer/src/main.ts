@@ -41,6 +41,9 @@ interface DebugState {
   error: string | null;
   touchdowns: number;
   pushes: number;
+  timeScale: number;
+  /** The selected character's interactive parameters. */
+  params: CharacterParams | null;
   characters: DebugCharacter[];
 }
 
@@ -314,7 +317,7 @@ class App {
   }
 
   private frame(now: number): void {
-    const dtReal = Math.min((now - this.last) / 1000, 0.1);
+    const dtReal = Math.min((now - this.last) / 1000, MAX_STEPS_PER_FRAME * this.cur.dt);
     this.last = now;
     const dt = this.cur.dt;
     if (!this.paused) {
@@ -503,6 +506,8 @@ class App {
       error: this.error,
       touchdowns: this.touchdowns,
       pushes: this.pushes,
+      timeScale: this.timeScale,
+      params: this.cur.characters.length > 0 ? this.sim.params(this.selected) : null,
       characters: this.cur.characters.map((c) => ({
         com: [...c.com] as Vec3,
         vel: [...c.vel] as Vec3,

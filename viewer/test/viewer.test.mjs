@@ -164,3 +164,57 @@ test("every built-in scenario loads and runs from the picker", async () => {
   assert.deepEqual(errors, []);
   await page.close();
 });
+
+test("pause, single step, slow motion, reset, and the model controls", async () => {
+  const { page, errors, state, until } = await open("walk_path");
+  await until(0.5);
+  await page.click("#pause");
+  const p0 = await state();
+  assert.equal(p0.paused, true);
+  await page.waitForTimeout(400);
+  const p1 = await state();
+  assert.equal(p1.stepIndex, p0.stepIndex, "paused: no step");
+  await page.click("#step");
+  await page.click("#step");
+  assert.equal((await state()).stepIndex, p0.stepIndex + 2, "two single steps");
+  await page.click("#pause");
+  await page.selectOption("#timescale", "0.25");
+  assert.equal((await state()).timeScale, 0.25);
+  // Spring-damper leg, friction, restitution, knee bias, Eq 8 bias and pull reach the core.
+  await page.check("input[name=leg][value=spring]");
+  let s = await state();
+  assert.equal(s.params.spring, true);
+  await page.check("input[name=leg][value=impulse]");
+  await page.locator("#friction").fill("1.2");
+  await page.locator("#restitution").fill("0.2");
+  await page.locator("#kneebias").fill("8");
+  await page.uncheck("#bias");
+  await page.locator("#pullx").fill("60");
+  s = await state();
+  assert.deepEqual(
+    { spring: s.params.spring, friction: s.params.friction, e: s.params.restitution, kb: s.params.kneeBiasRate, bias: s.params.pullBias },
+    { spring: false, friction: 1.2, e: 0.2, kb: 8, bias: false },
+  );
+  const t = s.time;
+  await until(t + 0.3);
+  assert.equal((await state()).error, null);
+  await page.click("#reset");
+  s = await state();
+  assert.ok(s.time < t, `reset to the start: ${s.time}`);
+  assert.equal(s.params.friction, 0.8, "reset restores the scenario's parameters");
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test("the random push button pushes", async () => {
+  const { page, errors, state, until } = await open("stand");
+  await until(0.5);
+  await page.click("#randompush");
+  const s = await state();
+  assert.equal(s.pushes, 1);
+  await until(s.time + 0.5);
+  const c = (await state()).characters[0];
+  assert.ok(Math.hypot(c.vel[0], c.vel[2]) > 0.05 || c.steps > 0, "it moved");
+  assert.deepEqual(errors, []);
+  await page.close();
+});
