@@ -32,6 +32,9 @@ struct Run {
     travel_m: f64,
     /// Mean forward speed over the last half of the run, m/s.
     mean_speed_mps: f64,
+    /// Length (m) and duration (s) of the last step: forward distance and time between the
+    /// last two touchdowns.
+    last_step: (f64, f64),
 }
 
 impl Run {
@@ -91,6 +94,7 @@ fn run(dt: f64, seconds: f64, command: Command, push: Option<Push>) -> Run {
     let start = w.state(id).unwrap().body.pos;
     let n = (seconds / dt).round() as u64;
     let mut z_half = start.z;
+    let mut touchdowns: Vec<(f64, f64)> = Vec::new();
     for k in 0..n {
         if let Err(e) = w.step() {
             panic!("dt {dt}: step {k} failed: {e}");
@@ -98,6 +102,12 @@ fn run(dt: f64, seconds: f64, command: Command, push: Option<Push>) -> Run {
         if let Some(what) = first_non_finite(&w) {
             panic!("dt {dt}: non-finite at step {k}: {what}");
         }
+        touchdowns.extend(
+            w.events()
+                .iter()
+                .filter(|e| e.kind == FootstepKind::Touchdown)
+                .map(|e| (e.pos_world.z, e.time_s)),
+        );
         if k + 1 == n / 2 {
             z_half = w.state(id).unwrap().body.pos.z;
         }
@@ -109,6 +119,10 @@ fn run(dt: f64, seconds: f64, command: Command, push: Option<Push>) -> Run {
         steps: s.steps,
         travel_m: DVec3::new(d.x, 0.0, d.z).length(),
         mean_speed_mps: (s.body.pos.z - z_half) / (seconds - (n / 2) as f64 * dt),
+        last_step: match touchdowns[..] {
+            [.., a, b] => (b.0 - a.0, b.1 - a.1),
+            _ => (0.0, 0.0),
+        },
     }
 }
 
@@ -132,10 +146,10 @@ fn every_accepted_time_step_stays_finite_and_the_stable_range_is_tabled() {
     let mut table = String::new();
     let _ = writeln!(
         table,
-        "| dt (s) | stand 5 s | walk 1 m/s, 10 s | mean speed, last 5 s | push 300 N x 0.1 s | \
-         steps after the push | stable |"
+        "| dt (s) | stand 5 s | walk 1 m/s, 10 s | mean speed, last 5 s | last step | \
+         push 300 N x 0.1 s | steps after the push | stable |"
     );
-    let _ = writeln!(table, "|---|---|---|---|---|---|---|");
+    let _ = writeln!(table, "|---|---|---|---|---|---|---|---|");
     let mut stable = Vec::new();
     for (label, dt) in STEPS {
         let stand = run(dt, 5.0, Command::Stand, None);
@@ -148,12 +162,15 @@ fn every_accepted_time_step_stays_finite_and_the_stable_range_is_tabled() {
         stable.push((label, ok));
         let _ = writeln!(
             table,
-            "| {label} | {} (drift {:.1} mm) | {} ({} steps) | {:.3} m/s | {} | {} | {} |",
+            "| {label} | {} (drift {:.1} mm) | {} ({} steps) | {:.3} m/s | {:.2} m in {:.2} s | \
+             {} | {} | {} |",
             stand.cell(),
             stand.travel_m * 1e3,
             walk.cell(),
             walk.steps,
             walk.mean_speed_mps,
+            walk.last_step.0,
+            walk.last_step.1,
             push.cell(),
             push.steps,
             if ok { "yes" } else { "**no**" }
