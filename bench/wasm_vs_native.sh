@@ -13,15 +13,18 @@ cargo build --quiet --release --manifest-path $probe/Cargo.toml --target wasm32-
 cargo build --quiet --release --manifest-path $probe/Cargo.toml --bin native
 wasm=$CARGO_TARGET_DIR/wasm32-unknown-unknown/release/footfall_wasm_probe.wasm
 native_json=$("$CARGO_TARGET_DIR/release/native" "$N" "$STEPS" "$ROUNDS")
+# The same crowd through footfall-bench's own scenes, for the digest (same bits expected).
+bench_digest=$(CARGO_TARGET_DIR=${CARGO_TARGET_DIR%/wasm-probe} cargo run --quiet --release -p footfall-bench --example profile_step -- walk "$N" impulse "$STEPS" | cut -d' ' -f1)
 wasm_json=$(node bench/wasm_probe.mjs "$wasm" "$N" "$STEPS" "$ROUNDS")
-python3 - "$native_json" "$wasm_json" <<'PY'
+python3 - "$native_json" "$wasm_json" "$bench_digest" <<'PY'
 import json, sys
-n, w = json.loads(sys.argv[1]), json.loads(sys.argv[2])
+n, w, b = json.loads(sys.argv[1]), json.loads(sys.argv[2]), sys.argv[3]
 print(f"WASM vs native, {n['characters']} characters x {n['steps']} steps (best of rounds):")
 print(f"{'':10} {'ns/char-step':>14} {'median':>10} {'digest':>18} fallen")
 for r in (n, w):
     print(f"{r['side']:10} {r['best_ns_per_char_step']:14.1f} {r['median_ns_per_char_step']:10.1f} {r['digest']:>18} {r['fallen']}")
 print(f"wasm / native = {w['best_ns_per_char_step'] / n['best_ns_per_char_step']:.2f}x (best), "
       f"{w['median_ns_per_char_step'] / n['median_ns_per_char_step']:.2f}x (median); "
-      f"digests {'agree' if n['digest'] == w['digest'] else 'DIFFER'}")
+      f"digests {'agree' if n['digest'] == w['digest'] else 'DIFFER'}; "
+      f"footfall-bench's scenes give {b} ({'same' if b == n['digest'] else 'DIFFERENT'})")
 PY

@@ -1,6 +1,7 @@
 //! A C-ABI probe over footfall-core for timing the step in WebAssembly: `probe_init(n)`
-//! builds the benchmark crowd (the same layout as `footfall_bench::scenes::walking_crowd`:
-//! `n` impulse-leg walkers on a 3 m grid at 1.3 m/s, warmed up for 200 steps),
+//! builds the benchmark crowd (as `footfall_bench::scenes::walking_crowd(n, Impulse)` does:
+//! `n` walkers with the built-in `walk_path` scenario's character on a 3 m grid at 1.3 m/s,
+//! warmed up for 200 steps, so the digest equals `profile_step walk N impulse K`'s),
 //! `probe_step(k)` steps it, `probe_digest()` returns `world_digest`. The native binary
 //! (`src/bin/native.rs`) calls the same functions, so both sides run identical code.
 #![allow(unsafe_code)] // `#[no_mangle]` exports.
@@ -19,6 +20,14 @@ thread_local! {
 pub extern "C" fn probe_init(n: u32) -> u32 {
     let n = n.max(1) as usize;
     let mut world = World::new(WorldParams::default()).expect("default world");
+    let params: CharacterParams = footfall_scenes::builtin("walk_path")
+        .and_then(|s| s.build())
+        .expect("walk_path builds")
+        .world
+        .character(0)
+        .expect("walk_path has a character")
+        .params
+        .clone();
     let side = (n as f64).sqrt().ceil().max(1.0) as usize;
     for i in 0..n {
         let (row, col) = (i / side, i % side);
@@ -27,7 +36,7 @@ pub extern "C" fn probe_init(n: u32) -> u32 {
             ..CharacterInit::default()
         };
         let id = world
-            .add_character(CharacterParams::default(), init)
+            .add_character(params.clone(), init)
             .expect("character");
         world
             .set_command(
