@@ -44,6 +44,10 @@ fi
 echo "digests: $n scenarios identical in WASM and native:"
 sed 's/^/  /' "$tmp/native.txt"
 
+echo "== a report GLB from footfall-anim for the report player test"
+export FOOTFALL_REPORT_GLB="$tmp/bridge.glb"
+cargo run --release -q -p footfall-wasm --example report_glb -- bridge 4 "$FOOTFALL_REPORT_GLB"
+
 cd viewer
 echo "== TypeScript (tsc --noEmit, strict)"
 npx tsc --noEmit

@@ -1,6 +1,7 @@
 // A character drawn as the model sees it: the pendulum body (an oriented box around the
 // CoM), its two legs as lines from hip to foot contact, the feet, the planned foothold.
 import * as THREE from "three";
+import { GLTFLoader } from "three/examples/jsm/loaders/GLTFLoader.js";
 import type { CharacterInfo, CharacterState, PoseState, SkeletonInfo, Vec3 } from "./sim";
 
 const COLORS = {
@@ -86,6 +87,66 @@ class SkeletonBody {
   }
 }
 
+/** footfall-anim's skinned body (the GLB a CLI report shows), its bones driven by the
+ * pose's local rotations and root translation (interpolated between two steps). */
+class SkinnedBody {
+  readonly group = new THREE.Group();
+  /** Bone of each skeleton joint (by name), or null if the GLB lacks it. */
+  private bones: (THREE.Object3D | null)[] = [];
+  private root: THREE.Object3D | null = null;
+
+  static load(glb: Uint8Array, names: string[]): Promise<SkinnedBody> {
+    return new Promise((ok, fail) => {
+      const buf = glb.buffer.slice(glb.byteOffset, glb.byteOffset + glb.byteLength) as ArrayBuffer;
+      try {
+        new GLTFLoader().parse(buf, "", (gltf) => ok(new SkinnedBody(gltf.scene, names)), fail);
+      } catch (e) {
+        fail(e);
+      }
+    });
+  }
+
+  private constructor(scene: THREE.Group, names: string[]) {
+    let mesh: THREE.SkinnedMesh | null = null;
+    scene.traverse((o) => {
+      if (!mesh && o instanceof THREE.SkinnedMesh) mesh = o;
+    });
+    const body = mesh as THREE.SkinnedMesh | null;
+    if (!body) throw new Error("the body GLB has no skinned mesh");
+    const byName = new Map(body.skeleton.bones.map((b) => [b.name, b] as const));
+    this.bones = names.map((n) => byName.get(n) ?? null);
+    this.root = this.bones[0] ?? null;
+    // Keep the character only: the exporter's ground goes, the viewer draws the world.
+    for (const child of [...scene.children]) {
+      let keep = child === body;
+      child.traverse((o) => {
+        if (o === body || o instanceof THREE.Bone) keep = true;
+      });
+      if (!keep) scene.remove(child);
+    }
+    body.frustumCulled = false;
+    body.castShadow = true;
+    this.group.add(scene);
+  }
+
+  update(a: PoseState, b: PoseState, t: number): void {
+    const qa = new THREE.Quaternion();
+    const qb = new THREE.Quaternion();
+    this.bones.forEach((bone, j) => {
+      if (!bone) return;
+      const i = 4 * j;
+      qa.set(a.localRotations[i], a.localRotations[i + 1], a.localRotations[i + 2], a.localRotations[i + 3]);
+      qb.set(b.localRotations[i], b.localRotations[i + 1], b.localRotations[i + 2], b.localRotations[i + 3]);
+      bone.quaternion.slerpQuaternions(qa, qb, t);
+    });
+    this.root?.position.set(
+      a.root[0] + (b.root[0] - a.root[0]) * t,
+      a.root[1] + (b.root[1] - a.root[1]) * t,
+      a.root[2] + (b.root[2] - a.root[2]) * t,
+    );
+  }
+}
+
 export class CharacterView {
   readonly group = new THREE.Group();
   /** Meshes the pointer grabs to push. */
@@ -102,6 +163,7 @@ export class CharacterView {
   /** Interpolated CoM of the last update. */
   readonly comPos = new THREE.Vector3();
   private skeleton: SkeletonBody | null = null;
+  private skinned: SkinnedBody | null = null;
 
   constructor(info: CharacterInfo, index: number) {
     this.group.name = `character-${index}`;
@@ -172,10 +234,29 @@ export class CharacterView {
     this.legs.renderOrder = 3;
   }
 
-  /** Poses the skeleton body (no-op without one). */
+  /** Replaces the drawn skeleton by the skinned body of `glb` (its joints named as in
+   * `info`); the skeleton's meshes stay as invisible pick targets. */
+  async setSkinnedBody(glb: Uint8Array, info: SkeletonInfo): Promise<void> {
+    const body = await SkinnedBody.load(glb, info.names);
+    this.skinned = body;
+    this.group.add(body.group);
+    const hidden = new THREE.MeshBasicMaterial({ visible: false });
+    for (const m of this.skeleton?.meshes ?? []) {
+      m.material = hidden;
+      m.castShadow = false;
+    }
+  }
+
+  /** Whether the skinned body is drawn. */
+  hasSkinnedBody(): boolean {
+    return this.skinned !== null;
+  }
+
+  /** Poses the skeleton and skinned bodies (no-op without them). */
   updatePose(a: PoseState | null, b: PoseState | null, t: number): void {
-    if (!this.skeleton || !b) return;
-    this.skeleton.update(a ?? b, b, t);
+    if (!b) return;
+    this.skeleton?.update(a ?? b, b, t);
+    this.skinned?.update(a ?? b, b, t);
   }
 
   update(a: CharacterState, b: CharacterState, t: number): void {

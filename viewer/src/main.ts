@@ -42,6 +42,8 @@ interface DebugState {
   touchdowns: number;
   pushes: number;
   timeScale: number;
+  /** Characters drawn with the skinned body. */
+  skinned: number;
   /** The selected character's interactive parameters. */
   params: CharacterParams | null;
   characters: DebugCharacter[];
@@ -175,7 +177,17 @@ class App {
     this.views = info.characters.map((ci, i) => {
       const v = new CharacterView(ci, i);
       const sk = this.sim.skeleton(i);
-      if (sk) v.setSkeleton(sk, i);
+      if (sk) {
+        v.setSkeleton(sk, i);
+        const glb = this.sim.bodyGlb(i);
+        const sim = this.sim;
+        if (glb) {
+          v.setSkinnedBody(glb, sk).catch((e: unknown) => {
+            // The posed skeleton stays drawn.
+            if (this.sim === sim) $("status").textContent = `skinned body unavailable: ${String(e)}`;
+          });
+        }
+      }
       return v;
     });
     this.curPoses = this.poses();
@@ -507,6 +519,7 @@ class App {
       touchdowns: this.touchdowns,
       pushes: this.pushes,
       timeScale: this.timeScale,
+      skinned: this.views.filter((v) => v.hasSkinnedBody()).length,
       params: this.cur.characters.length > 0 ? this.sim.params(this.selected) : null,
       characters: this.cur.characters.map((c) => ({
         com: [...c.com] as Vec3,

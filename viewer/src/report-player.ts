@@ -58,6 +58,9 @@ function play(container: HTMLElement, glbBase64: string): PlayerHandle {
   let mixer: THREE.AnimationMixer | null = null;
   let clips: THREE.AnimationClip[] = [];
   let paused = false;
+  /** The skinned body's root bone, followed by the camera. */
+  let follow: THREE.Object3D | null = null;
+  const followPos = new THREE.Vector3();
   let disposed = false;
   let frame = 0;
 
@@ -76,6 +79,12 @@ function play(container: HTMLElement, glbBase64: string): PlayerHandle {
     if (disposed) return;
     const dt = clock.getDelta();
     if (mixer && !paused) mixer.update(Math.min(dt, 0.1));
+    if (follow) {
+      follow.getWorldPosition(followPos);
+      const delta = followPos.sub(controls.target).multiplyScalar(0.1);
+      controls.target.add(delta);
+      camera.position.add(delta);
+    }
     controls.update();
     renderer.render(scene, camera);
     frame = requestAnimationFrame(loop);
@@ -119,7 +128,14 @@ function play(container: HTMLElement, glbBase64: string): PlayerHandle {
           mixer = new THREE.AnimationMixer(root);
           for (const clip of clips) mixer.clipAction(clip).setLoop(THREE.LoopRepeat, Infinity).play();
         }
-        frameCamera(root, camera, controls);
+        let body: THREE.SkinnedMesh | null = null;
+        root.traverse((o) => {
+          if (!body && o instanceof THREE.SkinnedMesh) body = o;
+        });
+        const bones = (body as THREE.SkinnedMesh | null)?.skeleton.bones ?? [];
+        follow = bones.find((b) => !(b.parent instanceof THREE.Bone)) ?? bones[0] ?? null;
+        if (mixer) mixer.update(0);
+        frameCamera(root, follow, camera, controls);
         resolveReady();
       },
       fail,
@@ -150,7 +166,24 @@ function play(container: HTMLElement, glbBase64: string): PlayerHandle {
 }
 
 /** Points the camera at the scene from the side and behind, at a distance that shows it. */
-function frameCamera(root: THREE.Object3D, camera: THREE.PerspectiveCamera, controls: OrbitControls): void {
+function frameCamera(
+  root: THREE.Object3D,
+  follow: THREE.Object3D | null,
+  camera: THREE.PerspectiveCamera,
+  controls: OrbitControls,
+): void {
+  root.updateMatrixWorld(true);
+  if (follow) {
+    // The character at a distance that shows it whole with some of the world around it.
+    const c = follow.getWorldPosition(new THREE.Vector3());
+    const dist = 2.2 / Math.sin((camera.fov * Math.PI) / 360);
+    controls.target.copy(c);
+    camera.position.copy(c).add(new THREE.Vector3(0.7, 0.35, -0.6).normalize().multiplyScalar(dist));
+    camera.near = 0.05;
+    camera.far = 2000;
+    camera.updateProjectionMatrix();
+    return;
+  }
   const box = new THREE.Box3().setFromObject(root);
   if (box.isEmpty()) {
     camera.position.set(4, 3, -5);

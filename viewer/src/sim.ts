@@ -2,7 +2,7 @@
 // This file mirrors the buffer layouts of crates/footfall-wasm/src/lib.rs (LAYOUT_VERSION)
 // and is used by the viewer in the browser and by the digest test under Node.
 
-export const LAYOUT_VERSION = 1;
+export const LAYOUT_VERSION = 2;
 const STATE_HEADER = 8;
 const CHAR_STRIDE = 64;
 const FOOT_OFFSET = 13;
@@ -60,6 +60,8 @@ interface Exports {
   ff_scratch_len(h: number): number;
   ff_skeleton(h: number, id: number): number;
   ff_pose(h: number, id: number): number;
+  ff_body_glb(h: number, id: number): number;
+  ff_bytes_len(): number;
 }
 
 export type Vec3 = [number, number, number];
@@ -194,10 +196,13 @@ export interface SkeletonInfo {
   endSites: (Vec3 | null)[];
 }
 
-/** World transforms of every joint: positions (3 each) and rotations (x, y, z, w; 4 each). */
+/** A pose (footfall_anim::Pose): every joint's world position (3 each), world rotation and
+ * rotation in its parent's frame (x, y, z, w; 4 each), and the root's world translation. */
 export interface PoseState {
+  root: Vec3;
   positions: Float64Array;
   rotations: Float64Array;
+  localRotations: Float64Array;
 }
 
 export interface CharacterParams {
@@ -333,15 +338,25 @@ export class Sim {
   pose(id: number): PoseState | null {
     const p = this.ex.ff_pose(this.handle, id);
     const b = this.ff.f64(p, this.ex.ff_scratch_len(this.handle));
-    const n = b.length / 7;
-    if (n === 0) return null;
+    const n = (b.length - 3) / 11;
+    if (!(n > 0)) return null;
     const positions = new Float64Array(3 * n);
     const rotations = new Float64Array(4 * n);
+    const localRotations = new Float64Array(4 * n);
     for (let j = 0; j < n; j++) {
-      positions.set(b.subarray(7 * j, 7 * j + 3), 3 * j);
-      rotations.set(b.subarray(7 * j + 3, 7 * j + 7), 4 * j);
+      const o = 3 + 11 * j;
+      positions.set(b.subarray(o, o + 3), 3 * j);
+      rotations.set(b.subarray(o + 3, o + 7), 4 * j);
+      localRotations.set(b.subarray(o + 7, o + 11), 4 * j);
     }
-    return { positions, rotations };
+    return { root: v3(b, 0), positions, rotations, localRotations };
+  }
+
+  /** Character id's skinned body as GLB bytes (footfall_anim::to_glb), or null. */
+  bodyGlb(id: number): Uint8Array | null {
+    const p = this.ex.ff_body_glb(this.handle, id);
+    if (p === 0) return null;
+    return new Uint8Array(this.ex.memory.buffer, p, this.ex.ff_bytes_len()).slice();
   }
 
   /** The error that stopped the simulation, or null. */

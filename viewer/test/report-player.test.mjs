@@ -2,7 +2,7 @@
 // from file:// (no ES modules, no fetch), FootfallPlayer.play(container, glbBase64).
 import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
-import { mkdirSync, mkdtempSync, rmSync, statSync, writeFileSync } from "node:fs";
+import { mkdirSync, mkdtempSync, readFileSync, rmSync, statSync, writeFileSync } from "node:fs";
 import { tmpdir } from "node:os";
 import { dirname, join, resolve } from "node:path";
 import { fileURLToPath, pathToFileURL } from "node:url";
@@ -74,6 +74,29 @@ test("plays a skinned GLB from file:// in a loop with no console errors", async 
     return sq / n - (sum / n) ** 2;
   });
   assert.ok(stats > 50, `canvas luminance variance ${stats}`);
+  assert.deepEqual(errors, []);
+  await p.close();
+});
+
+test("plays the GLB footfall-anim exports for a report (skinned body, bridge, clip)", async () => {
+  // scripts/test-viewer.sh writes it with the report_glb example of crates/footfall-wasm.
+  const path = process.env.FOOTFALL_REPORT_GLB;
+  assert.ok(path, "FOOTFALL_REPORT_GLB is not set: run scripts/test-viewer.sh");
+  const p = await chrome.context.newPage();
+  const errors = [];
+  p.on("console", (m) => m.type() === "error" && errors.push(m.text()));
+  p.on("pageerror", (e) => errors.push(e.message));
+  await p.goto(page(readFileSync(path).toString("base64")));
+  await p.waitForFunction(() => window.loaded || window.loadError, null, { timeout: 60000 });
+  assert.equal(await p.evaluate(() => window.loadError ?? null), null);
+  assert.ok((await p.evaluate(() => window.handle.clipNames())).length >= 1, "an animation clip");
+  const duration = await p.evaluate(() => window.handle.duration());
+  assert.ok(duration > 1, `clip of ${duration} s`);
+  const t0 = await p.evaluate(() => window.handle.time());
+  await p.waitForFunction((t0) => window.handle.time() > t0 + 0.3, t0, { timeout: 30000 });
+  const a = await p.screenshot({ path: join(results, "report-player-bridge.png") });
+  await p.waitForTimeout(300);
+  assert.notDeepEqual(a, await p.screenshot(), "the body moves");
   assert.deepEqual(errors, []);
   await p.close();
 });

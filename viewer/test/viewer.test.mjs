@@ -60,6 +60,7 @@ test("walk_path: no console errors, the CoM moves along the path, steps are take
   assert.ok(c1.steps >= 3, `${c1.steps} steps`);
   assert.ok(s1.touchdowns >= 3, `${s1.touchdowns} touchdown events`);
   assert.equal(s1.error, null);
+  assert.equal(s1.skinned, 1, "drawn with footfall-anim's skinned body");
   await page.screenshot({ path: join(results, "viewer.png") });
   assert.deepEqual(errors, []);
   await page.close();

@@ -25,6 +25,7 @@ thread_local! {
     static INPUT: RefCell<Vec<u8>> = const { RefCell::new(Vec::new()) };
     static TEXT: RefCell<Vec<u8>> = const { RefCell::new(Vec::new()) };
     static SCRATCH: RefCell<Vec<f64>> = const { RefCell::new(Vec::new()) };
+    static BYTES: RefCell<Vec<u8>> = const { RefCell::new(Vec::new()) };
 }
 
 fn set_text(s: &str) -> u32 {
@@ -235,6 +236,32 @@ pub extern "C" fn ff_skeleton(h: u32, id: u32) -> *const f64 {
 #[no_mangle]
 pub extern "C" fn ff_pose(h: u32, id: u32) -> *const f64 {
     with_sim(h, |s| s.pose(id as usize).as_ptr()).unwrap_or(std::ptr::null())
+}
+
+/// Character `id`'s skinned body as a GLB (see `Sim::body_glb`) into the byte buffer;
+/// returns its start (length: [`ff_bytes_len`]), or null with the error in the text buffer.
+#[no_mangle]
+pub extern "C" fn ff_body_glb(h: u32, id: u32) -> *const u8 {
+    match with_sim(h, |s| s.body_glb(id as usize)) {
+        Some(Ok(glb)) => BYTES.with_borrow_mut(|b| {
+            *b = glb;
+            b.as_ptr()
+        }),
+        Some(Err(e)) => {
+            set_text(&e);
+            std::ptr::null()
+        }
+        None => {
+            set_text("unknown simulation handle");
+            std::ptr::null()
+        }
+    }
+}
+
+/// Length of the byte buffer, bytes.
+#[no_mangle]
+pub extern "C" fn ff_bytes_len() -> u32 {
+    BYTES.with_borrow(|b| b.len() as u32)
 }
 
 /// Samples terrain heights on a grid (see `Sim::sample_heights`); returns the start of

@@ -16,7 +16,7 @@
 pub mod ffi;
 pub mod scenario;
 
-use footfall_anim::{pose_from_frame, PoseStyle, Skeleton};
+use footfall_anim::{pose_from_frame, to_glb, PoseStyle, Recorder, Skeleton, WorldGeometry};
 use footfall_core::glam::DVec3;
 use footfall_core::{
     Command, FootContact, FootstepEvent, FootstepKind, GaitPhase, LegModel, Pull, Push,
@@ -25,7 +25,7 @@ use footfall_core::{
 use footfall_scenes::{Scene, TimedCommand};
 
 /// Version of the buffer layouts below; bump on any change.
-pub const LAYOUT_VERSION: u32 = 1;
+pub const LAYOUT_VERSION: u32 = 2;
 
 /// Length of the state header: time, step index, counts, dt.
 pub const STATE_HEADER: usize = 8;
@@ -47,8 +47,10 @@ pub const BOX_STRIDE: usize = 6;
 /// f64 values per joint in the skeleton buffer: parent (-1: root), display radius, end site
 /// valid, end site offset (3).
 pub const JOINT_INFO_STRIDE: usize = 6;
-/// f64 values per joint in the pose buffer: world position (3), world rotation (x, y, z, w).
-pub const JOINT_POSE_STRIDE: usize = 7;
+/// f64 values per joint in the pose buffer (after the root's world translation, 3 values):
+/// world position (3), world rotation (x, y, z, w), rotation in the parent's frame (x, y,
+/// z, w; the root's in the world), as in `footfall_anim::Pose`.
+pub const JOINT_POSE_STRIDE: usize = 11;
 /// f64 values per footstep event: time, character, foot, kind, position (3), support.
 pub const EVENT_STRIDE: usize = 8;
 /// Keep at most this many undrained events (the oldest are dropped).
@@ -470,20 +472,37 @@ impl Sim {
     }
 
     /// The current pose of character `id` (`footfall_anim::pose_from_frame`, default style)
-    /// into the event buffer (reused as scratch): [`JOINT_POSE_STRIDE`] values per joint;
-    /// empty if it has no skeleton or the frame cannot be posed.
+    /// into the event buffer (reused as scratch): the root's world translation, then
+    /// [`JOINT_POSE_STRIDE`] values per joint; empty if it has no skeleton or the frame cannot
+    /// be posed.
     pub fn pose(&mut self, id: usize) -> &[f64] {
         self.event_buf.clear();
         let (Some(Some(sk)), Some(frame)) = (self.skeletons.get(id), self.world.frame(id)) else {
             return &self.event_buf;
         };
         if let Ok(pose) = pose_from_frame(sk, &frame, &PoseStyle::default()) {
-            for t in &pose.world {
+            push3(&mut self.event_buf, pose.root_translation_world_m);
+            for (t, q) in pose.world.iter().zip(&pose.local_rotations) {
                 push3(&mut self.event_buf, t.translation_m);
                 self.event_buf.extend_from_slice(&t.rotation.to_array());
+                self.event_buf.extend_from_slice(&q.to_array());
             }
         }
         &self.event_buf
+    }
+
+    /// Character `id`'s skinned body as a GLB (`footfall_anim::to_glb` of a one-frame
+    /// recording, no world): the same mesh and joint nodes (named by the skeleton's joints) a
+    /// CLI report shows, for the host to pose with [`Sim::pose`]'s local rotations and root
+    /// translation.
+    pub fn body_glb(&self, id: usize) -> Result<Vec<u8>, String> {
+        let recorder = Recorder::new(&self.world, id, 1).map_err(|e| e.to_string())?;
+        // The world is the viewer's to draw: flat ground only (the host drops its mesh).
+        let geometry = WorldGeometry {
+            terrain: footfall_core::Terrain::default(),
+            plank_half_extents_m: None,
+        };
+        to_glb(&recorder.finish(), &geometry).map_err(|e| e.to_string())
     }
 
     /// Walk at a horizontal velocity (m/s); zero means stand.

@@ -90,3 +90,17 @@ fn host_commands_replace_the_scenarios_and_pushes_make_steps() {
         "e > 1 is rejected"
     );
 }
+
+#[test]
+fn body_glb_and_pose_agree_on_the_joints() {
+    let mut sim = Sim::from_scene(builtin("walk_path").unwrap().build().unwrap());
+    sim.step(50);
+    let glb = sim.body_glb(0).unwrap();
+    assert_eq!(&glb[..4], b"glTF");
+    let joints = sim.skeleton_info(0).len() / footfall_wasm::JOINT_INFO_STRIDE;
+    assert!(joints > 10);
+    let pose = sim.pose(0).to_vec();
+    assert_eq!(pose.len(), 3 + joints * footfall_wasm::JOINT_POSE_STRIDE);
+    // The root's world translation is the hips joint's world position.
+    assert_eq!(&pose[..3], &pose[3..6]);
+}
