@@ -1781,7 +1781,15 @@ const URGENT_STEP_FRACTION: f64 = 0.7;
 const QUICK_STEP_FRACTION: f64 = 0.6;
 
 fn hip_world(body: &RigidBody, hip_half_width_m: f64, side: Side) -> DVec3 {
-    body.pos + body.orientation * DVec3::new(side.sign() * hip_half_width_m, 0.0, 0.0)
+    // The body's +X axis is the rotation matrix's first column (cheaper than rotating a
+    // vector by the quaternion).
+    let q = body.orientation;
+    let x_axis = DVec3::new(
+        1.0 - 2.0 * (q.y * q.y + q.z * q.z),
+        2.0 * (q.x * q.y + q.w * q.z),
+        2.0 * (q.x * q.z - q.w * q.y),
+    );
+    body.pos + x_axis * (side.sign() * hip_half_width_m)
 }
 
 fn record_plank_impulse(

@@ -142,6 +142,6 @@ fn the_same_scene_twice_gives_the_same_bits() {
     );
 }
 
-const GOLDEN_WALK: u64 = 0x7488_b986_adc0_d2cd;
-const GOLDEN_BRIDGE: u64 = 0xba0c_9cf0_33b0_6587;
-const GOLDEN_CROWD: u64 = 0x2429_ca67_c9f0_6e02;
+const GOLDEN_WALK: u64 = 0xac6f_c940_51ff_0e65;
+const GOLDEN_BRIDGE: u64 = 0xb6bf_3077_c500_c686;
+const GOLDEN_CROWD: u64 = 0x655e_7ffe_e796_0892;

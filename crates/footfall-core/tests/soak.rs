@@ -8,7 +8,8 @@
 //! impulse band are printed and written to `$CARGO_TARGET_TMPDIR/soak-counts.txt`, and
 //! checked for plausibility: small pushes are recovered, the largest mostly are not.
 //!
-//! `FOOTFALL_SOAK_CASES=N` changes the number of cases (default 10,000).
+//! `FOOTFALL_SOAK_CASES=N` changes the number of cases (default 10,000 with `--release`,
+//! 1,000 in an unoptimised build).
 
 use std::fmt::Write as _;
 
@@ -396,7 +397,12 @@ fn ten_thousand_random_pushes_never_diverge_and_small_ones_are_recovered() {
     let n: u64 = std::env::var("FOOTFALL_SOAK_CASES")
         .ok()
         .and_then(|v| v.parse().ok())
-        .unwrap_or(10_000);
+        // An unoptimised build steps about 20 times slower: it runs a tenth of the cases.
+        .unwrap_or(if cfg!(debug_assertions) {
+            1_000
+        } else {
+            10_000
+        });
     let cases: Vec<Case> = (0..n).map(Case::from_seed).collect();
     let started = std::time::Instant::now();
     let results: Vec<Result<Outcome, String>> = cases.par_iter().map(|&c| run(c)).collect();
