@@ -132,13 +132,27 @@ impl ScenarioError {
 
     /// Converts a TOML parse or schema error, locating it and naming the field it is in.
     pub(crate) fn from_toml(source_name: &str, text: &str, err: &toml::de::Error) -> Self {
-        let message = err.message().trim().replace('\n', "; ");
+        let mut message = err.message().trim().replace('\n', "; ");
+        let span = err.span();
+        if message.is_empty() {
+            // The parser gives no words for some syntax errors (a control character, a bare
+            // carriage return): say what is at the place.
+            let mut at = span
+                .as_ref()
+                .map_or(text.len(), |s| s.start.min(text.len()));
+            while !text.is_char_boundary(at) {
+                at -= 1;
+            }
+            message = match text.get(at..).and_then(|t| t.chars().next()) {
+                Some(c) => format!("invalid TOML: unexpected character {c:?}"),
+                None => "invalid TOML: unexpected end of the text".to_string(),
+            };
+        }
         let kind = if is_schema_message(&message) {
             ScenarioErrorKind::Schema
         } else {
             ScenarioErrorKind::Syntax
         };
-        let span = err.span();
         let field = span
             .as_ref()
             .and_then(|s| field_path_at(text, s.start))

@@ -763,8 +763,22 @@ impl Scenario {
         let num = |spans: &mut Spans, name: &str, v: &OptNum, default: f64| {
             opt(spans, &format!("character.{name}"), &p(name), v, default)
         };
+        let (impulse_e, impulse_kb) = match LegModel::IMPULSE_DEFAULT {
+            LegModel::Impulse {
+                restitution,
+                knee_bias_rate_per_s,
+            } => (restitution, knee_bias_rate_per_s),
+            LegModel::SpringDamper { .. } => (0.0, 5.0),
+        };
+        let (spring_f, spring_zeta) = match LegModel::SPRING_DEFAULT {
+            LegModel::SpringDamper {
+                frequency_hz,
+                damping_ratio,
+            } => (frequency_hz, damping_ratio),
+            LegModel::Impulse { .. } => (3.0, 0.3),
+        };
         let leg_model = match c.leg.as_ref() {
-            None => LegModel::IMPULSE_DEFAULT,
+            None => d.leg_model,
             Some(LegToml::Impulse {
                 restitution,
                 knee_bias_rate_per_s,
@@ -774,14 +788,14 @@ impl Scenario {
                     "character.leg.restitution",
                     &p("leg.impulse.restitution"),
                     restitution,
-                    0.0,
+                    impulse_e,
                 ),
                 knee_bias_rate_per_s: opt(
                     &mut spans,
                     "character.leg.knee_bias_rate_per_s",
                     &p("leg.impulse.knee_bias_rate_per_s"),
                     knee_bias_rate_per_s,
-                    5.0,
+                    impulse_kb,
                 ),
             },
             Some(LegToml::SpringDamper {
@@ -793,14 +807,14 @@ impl Scenario {
                     "character.leg.frequency_hz",
                     &p("leg.spring_damper.frequency_hz"),
                     frequency_hz,
-                    3.0,
+                    spring_f,
                 ),
                 damping_ratio: opt(
                     &mut spans,
                     "character.leg.damping_ratio",
                     &p("leg.spring_damper.damping_ratio"),
                     damping_ratio,
-                    0.3,
+                    spring_zeta,
                 ),
             },
         };
@@ -852,6 +866,12 @@ impl Scenario {
                 &c.max_step_length_m,
                 d.max_step_length_m,
             ),
+            max_step_height_m: num(
+                &mut spans,
+                "max_step_height_m",
+                &c.max_step_height_m,
+                d.max_step_height_m,
+            ),
             swing_clearance_m: num(
                 &mut spans,
                 "swing_clearance_m",
@@ -902,15 +922,28 @@ impl Scenario {
                 &c.fall_tilt_rad,
                 d.fall_tilt_rad,
             ),
+            turn_rate_rps: num(
+                &mut spans,
+                "turn_rate_rps",
+                &c.turn_rate_rps,
+                d.turn_rate_rps,
+            ),
             max_speed_mps: num(
                 &mut spans,
                 "max_speed_mps",
                 &c.max_speed_mps,
                 d.max_speed_mps,
             ),
-            // Fields the scenario format does not expose keep the core's defaults.
-            ..d.clone()
+            step_trigger_margin_m: num(
+                &mut spans,
+                "step_trigger_margin_m",
+                &c.step_trigger_margin_m,
+                d.step_trigger_margin_m,
+            ),
+            // No `..Default::default()`: a field added to the core must be added here (and to
+            // `CharacterToml`) or this does not compile.
         };
+        let leg_rest_length_m = params.leg_rest_length_m;
         let s = &c.start;
         let di = CharacterInit::default();
         let position_xz = match &s.position_xz_m {
@@ -962,6 +995,11 @@ impl Scenario {
         let id = world
             .add_character(params, init)
             .map_err(|e| ctx.param(&spans, e))?;
+        // The core's `validate` does not check this one (yet): a NaN would silently disable
+        // the height limit of the foothold. Checked after the core accepted the leg length.
+        if let Some(n) = &c.max_step_height_m {
+            ctx.range(n, &p("max_step_height_m"), 0.0, leg_rest_length_m)?;
+        }
 
         // Commands: each is checked by the world now, so a late one cannot fail mid-run.
         let mut commands = Vec::with_capacity(c.commands.len());

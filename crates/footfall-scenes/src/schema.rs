@@ -186,58 +186,74 @@ pub struct BoxToml {
 }
 
 /// A `[[characters]]` entry.
+///
+/// Every field of `footfall_core::CharacterParams` has a key here of the same name (the leg
+/// model is the `leg` table); each is optional and defaults to `CharacterParams::default()`.
+/// The allowed ranges are the core's (`CharacterParams::validate`); a value outside is
+/// reported at its line and column.
 #[derive(Debug, Clone, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct CharacterToml {
     /// Name, unique in the scenario (default `character N`).
     pub name: Option<String>,
-    /// Body mass, kg (default 70).
+    /// Body mass m, kg (default 70; (0, 10000]).
     pub mass_kg: OptNum,
-    /// Leg rest length, m (default 1).
+    /// Leg rest length from hip to foot contact, m (default 1; [0.1, 10]).
     pub leg_rest_length_m: OptNum,
     /// Leg model: `[characters.leg.impulse]` or `[characters.leg.spring_damper]`
     /// (default: impulse with e = 0 and knee bias 5 /s).
     pub leg: Option<LegToml>,
-    /// Coulomb friction at the foot (default 0.8).
+    /// Coulomb friction coefficient at the foot (default 0.8; [0, 10]).
     pub friction_coefficient: OptNum,
     /// Eq 8 push/pull bias on the step distance (default true).
     pub pull_bias_enabled: Option<bool>,
-    /// Eq 8 gain k_p, m (default 0.4).
+    /// Eq 8 gain k_p, m per unit of beta (default 0.4; [0, 5]).
     pub pull_bias_gain_m: OptNum,
-    /// Oriented rigid body instead of the point mass (default true).
+    /// Oriented rigid body (true) or the paper's point mass (false) (default true).
     pub oriented_body: Option<bool>,
-    /// Hip offset from the CoM, m.
+    /// Lateral offset of each hip from the CoM, m (default 0.1; [0, leg_rest_length_m / 2]).
     pub hip_half_width_m: OptNum,
-    /// Body height for the inertia, m.
+    /// Height of the box the body inertia is computed from, m (default 0.8; (0, 5]).
     pub body_height_m: OptNum,
-    /// Foot length heel to toe, m.
+    /// Foot (sole) length heel to toe, m (default 0.2; [0, leg_rest_length_m]).
     pub foot_length_m: OptNum,
-    /// Foot width, m.
+    /// Foot (sole) width, m (default 0.08; [0, 1]).
     pub foot_width_m: OptNum,
-    /// Lateral distance between the feet while walking, m.
+    /// Nominal lateral distance between the feet while walking, m (default 0.2;
+    /// [0, leg_rest_length_m]).
     pub step_width_m: OptNum,
-    /// Swing duration, s.
+    /// Swing duration of one step, s (default 0.45; [0.1, 2]).
     pub swing_duration_s: OptNum,
-    /// Maximum reach of a step, m.
+    /// Largest horizontal distance of a foothold from the stance foot, m (default 0.9;
+    /// [0.05, 2 leg_rest_length_m]).
     pub max_step_length_m: OptNum,
-    /// Swing foot clearance, m.
+    /// Largest height difference between the stance foot and a new foothold, m (default 0.2;
+    /// [0, leg_rest_length_m]).
+    pub max_step_height_m: OptNum,
+    /// Apex clearance of the swing foot above the terrain, m (default 0.08; [0, 1]).
     pub swing_clearance_m: OptNum,
-    /// Push-off along the trailing leg at touchdown.
+    /// Push-off along the trailing leg at touchdown (default true).
     pub push_off_enabled: Option<bool>,
-    /// Cap on any leg force, body weights.
+    /// Cap on the magnitude of any leg force, body weights (default 10; (0, 1000]).
     pub max_leg_force_body_weights: OptNum,
-    /// Upright torque stiffness, 1/s^2.
+    /// Stiffness of the bounded upright torque, 1/s^2 (default 400; [0, 10000]).
     pub upright_stiffness_per_s2: OptNum,
-    /// Upright torque damping, 1/s.
+    /// Damping of the upright torque, 1/s (default 40; [0, 1000]).
     pub upright_damping_per_s: OptNum,
-    /// Upright torque bound, N m.
+    /// Bound on the upright torque, N m (default 400; [0, 100000]).
     pub max_upright_torque_nm: OptNum,
-    /// Fall when the CoM is below this fraction of the leg length.
+    /// A fall is declared when the CoM is lower than this fraction of the leg rest length
+    /// above the terrain (default 0.5; [0, 0.95]).
     pub fall_height_fraction: OptNum,
-    /// Fall when the body tilts past this angle, rad.
+    /// A fall is declared when the body tilts past this angle, rad (default 1; [0.05, 3.2]).
     pub fall_tilt_rad: OptNum,
-    /// Speed limit of the planner, m/s.
+    /// Largest rate at which the steering heading turns, rad/s (default 0.8; [0.01, 50]).
+    pub turn_rate_rps: OptNum,
+    /// Maximum walking speed the planner commands, m/s (default 3; [0, 20]).
     pub max_speed_mps: OptNum,
+    /// Standing, a step starts when the capture point comes within this distance of the
+    /// support polygon's edge, m (default 0.03; [-0.5, 0.5]).
+    pub step_trigger_margin_m: OptNum,
     /// Initial conditions.
     #[serde(default)]
     pub start: StartToml,
