@@ -116,7 +116,21 @@ enum Mutation {
     Duplicate { at: usize },
     /// Swap two tokens.
     Swap { a: usize, b: usize },
+    /// Insert one of [`BLOCKS`] after the k-th `{` (reaches nestings random words rarely
+    /// build, such as a joint inside an End Site).
+    InsertBlock { brace: usize, block: usize },
 }
+
+/// Pieces of hierarchy, valid in some blocks and not in others.
+const BLOCKS: [&str; 7] = [
+    "JOINT Extra { OFFSET 0 1 0 CHANNELS 3 Zrotation Xrotation Yrotation End Site { OFFSET 0 1 0 } }",
+    "End Site { OFFSET 0 0 0 }",
+    "CHANNELS 3 Zrotation Xrotation Yrotation",
+    "CHANNELS 0",
+    "OFFSET 1 2 3",
+    "ROOT Other {",
+    "}",
+];
 
 fn mutation() -> impl Strategy<Value = Mutation> {
     let at = any::<prop::sample::Index>();
@@ -142,6 +156,8 @@ fn mutation() -> impl Strategy<Value = Mutation> {
             a: a.index(usize::MAX),
             b: b.index(usize::MAX)
         }),
+        (0usize..64, 0..BLOCKS.len())
+            .prop_map(|(brace, block)| Mutation::InsertBlock { brace, block }),
     ]
 }
 
@@ -172,6 +188,14 @@ fn apply_mutation(tokens: &mut Vec<String>, m: &Mutation) {
             tokens.insert(at % len, t);
         }
         Mutation::Swap { a, b } => tokens.swap(a % len, b % len),
+        Mutation::InsertBlock { brace, block } => {
+            let braces: Vec<usize> = (0..len).filter(|&i| tokens[i] == "{").collect();
+            if !braces.is_empty() {
+                let at = braces[brace % braces.len()] + 1;
+                let words = BLOCKS[block].split_whitespace().map(str::to_string);
+                tokens.splice(at..at, words);
+            }
+        }
     }
 }
 

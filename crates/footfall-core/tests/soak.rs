@@ -397,7 +397,7 @@ fn ten_thousand_random_pushes_never_diverge_and_small_ones_are_recovered() {
     let n: u64 = std::env::var("FOOTFALL_SOAK_CASES")
         .ok()
         .and_then(|v| v.parse().ok())
-        // An unoptimised build steps about 20 times slower: it runs a tenth of the cases.
+        // An unoptimised build steps over ten times slower: it runs a tenth of the cases.
         .unwrap_or(if cfg!(debug_assertions) {
             1_000
         } else {
