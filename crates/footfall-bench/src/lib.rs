@@ -84,6 +84,11 @@ pub struct Figure {
     /// Most characters found fallen at the end of a timed stretch (0 for an honest figure:
     /// a fallen character is cheap to step).
     pub fallen: usize,
+    /// On-CPU time of the process's threads during the timed steps, s (0 if unknown).
+    pub cpu_s: f64,
+    /// Time the process's threads waited for a core during the timed steps, s: how much
+    /// other tenants slowed the wall-clock figure.
+    pub waiting_s: f64,
 }
 
 impl Figure {
@@ -114,6 +119,23 @@ impl Figure {
         1e9 / self.ns_per_character_step() / self.step_rate_hz
     }
 
+    /// On-CPU nanoseconds per character-step (all threads): what a character-step costs a
+    /// core when the core is not shared, the load-independent figure (`None` if unknown).
+    /// With several threads it includes rayon's idle spinning.
+    pub fn cpu_ns_per_character_step(&self) -> Option<f64> {
+        (self.cpu_s > 0.0).then(|| self.cpu_s * 1e9 / self.character_steps())
+    }
+
+    /// Share of the threads' time spent waiting for a core, % (0 if unknown).
+    pub fn wait_percent(&self) -> f64 {
+        let total = self.cpu_s + self.waiting_s;
+        if total > 0.0 {
+            100.0 * self.waiting_s / total
+        } else {
+            0.0
+        }
+    }
+
     /// Wall-clock microseconds per world step.
     pub fn us_per_world_step(&self) -> f64 {
         self.elapsed_s * 1e6 / self.world_steps as f64
@@ -129,6 +151,9 @@ pub struct MachineInfo {
     pub cores: usize,
     /// Whether this was an optimised build (debug figures are meaningless).
     pub optimised: bool,
+    /// The 1-minute load average when the run started (from /proc/loadavg), if known: above
+    /// zero, other processes shared the cores and the figures are lower than the machine's.
+    pub load_average: Option<f64>,
 }
 
 impl MachineInfo {
@@ -143,10 +168,14 @@ impl MachineInfo {
                     .map(|m| m.trim().to_string())
             })
             .unwrap_or_else(|| "unknown".to_string());
+        let load_average = std::fs::read_to_string("/proc/loadavg")
+            .ok()
+            .and_then(|s| s.split_whitespace().next().and_then(|l| l.parse().ok()));
         Self {
             cpu,
             cores: std::thread::available_parallelism().map_or(1, |n| n.get()),
             optimised: !cfg!(debug_assertions),
+            load_average,
         }
     }
 }
@@ -170,6 +199,20 @@ impl BenchReport {
             .find(|f| f.name == name && f.threads == threads)
     }
 
+    /// Characters that would run in real time on all of this machine's cores if they were
+    /// not shared: cores x 1e9 / (on-CPU ns per character-step of the 1-thread crowd figure
+    /// `name`) / step rate. An estimate (it assumes perfect parallel scaling, which the
+    /// core's rayon stepping nearly gives for big crowds); `None` without CPU times.
+    pub fn unshared_realtime_estimate(&self, name: &str) -> Option<f64> {
+        let f = self
+            .figures
+            .iter()
+            .filter(|f| f.name == name && f.threads == 1)
+            .max_by_key(|f| f.characters)?;
+        let cpu = f.cpu_ns_per_character_step()?;
+        Some(self.machine.cores as f64 * 1e9 / cpu / f.step_rate_hz)
+    }
+
     /// The report as a JSON object (for scripts such as `bench/compare_mujoco.py`).
     pub fn to_json(&self) -> String {
         let fig = |f: &Figure| {
@@ -177,7 +220,7 @@ impl BenchReport {
                 "{{\"name\":{},\"characters\":{},\"threads\":{},\"world_steps\":{},\
                  \"elapsed_s\":{},\"step_rate_hz\":{},\"ns_per_character_step\":{},\
                  \"core_ns_per_character_step\":{},\"character_steps_per_s_per_core\":{},\
-                 \"realtime_characters\":{},\"us_per_world_step\":{},\"fallen\":{}}}",
+                 \"realtime_characters\":{},\"us_per_world_step\":{},\"fallen\":{},\"cpu_s\":{},\"waiting_s\":{},\"cpu_ns_per_character_step\":{}}}",
                 json_str(&f.name),
                 f.characters,
                 f.threads,
@@ -190,14 +233,21 @@ impl BenchReport {
                 f.realtime_characters(),
                 f.us_per_world_step(),
                 f.fallen,
+                f.cpu_s,
+                f.waiting_s,
+                f.cpu_ns_per_character_step()
+                    .map_or("null".to_string(), |c| c.to_string()),
             )
         };
         let list = |v: &[Figure]| v.iter().map(fig).collect::<Vec<_>>().join(",");
         format!(
-            "{{\"machine\":{{\"cpu\":{},\"cores\":{},\"optimised\":{}}},\"figures\":[{}],\"bridge\":[{}]}}",
+            "{{\"machine\":{{\"cpu\":{},\"cores\":{},\"optimised\":{},\"load_average\":{}}},\"figures\":[{}],\"bridge\":[{}]}}",
             json_str(&self.machine.cpu),
             self.machine.cores,
             self.machine.optimised,
+            self.machine
+                .load_average
+                .map_or("null".to_string(), |l| l.to_string()),
             list(&self.figures),
             list(&self.bridge),
         )
@@ -222,7 +272,11 @@ fn json_str(s: &str) -> String {
 impl fmt::Display for BenchReport {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let m = &self.machine;
-        writeln!(f, "footfall bench on {} ({} cores)", m.cpu, m.cores)?;
+        write!(f, "footfall bench on {} ({} cores)", m.cpu, m.cores)?;
+        match m.load_average {
+            Some(l) => writeln!(f, ", load average {l:.2} at start")?,
+            None => writeln!(f)?,
+        }
         if !m.optimised {
             writeln!(
                 f,
@@ -231,14 +285,16 @@ impl fmt::Display for BenchReport {
         }
         writeln!(
             f,
-            "{:<28} {:>7} {:>3} {:>12} {:>12} {:>16} {:>14}",
+            "{:<26} {:>6} {:>3} {:>12} {:>12} {:>17} {:>14} {:>11} {:>6}",
             "configuration",
             "chars",
             "thr",
             "ns/char-step",
             "core-ns/step",
             "char-steps/s/core",
-            "realtime chars"
+            "realtime chars",
+            "cpu-ns/step",
+            "wait%"
         )?;
         for x in self.figures.iter().chain(&self.bridge) {
             if x.fallen > 0 {
@@ -252,7 +308,7 @@ impl fmt::Display for BenchReport {
         for x in &self.figures {
             writeln!(
                 f,
-                "{:<28} {:>7} {:>3} {:>12.1} {:>12.1} {:>16.3e} {:>14.0}",
+                "{:<26} {:>6} {:>3} {:>12.1} {:>12.1} {:>17.3e} {:>14.0} {:>11} {:>6.0}",
                 x.name,
                 x.characters,
                 x.threads,
@@ -260,18 +316,45 @@ impl fmt::Display for BenchReport {
                 x.core_ns_per_character_step(),
                 x.character_steps_per_s_per_core(),
                 x.realtime_characters(),
+                x.cpu_ns_per_character_step()
+                    .map_or("-".to_string(), |c| format!("{c:.1}")),
+                x.wait_percent(),
             )?;
         }
         writeln!(
             f,
-            "(realtime chars: characters stepped in real time at {:.0} Hz with that many threads)",
+            "ns/char-step: wall clock; core-ns: x threads; realtime chars: stepped in real time at \
+             {:.0} Hz with that many threads; cpu-ns: on-CPU time; wait%: time runnable but \
+             waiting for a core (other tenants)",
             self.figures.first().map_or(100.0, |x| x.step_rate_hz)
         )?;
+        for name in [FIG_CORE_IMPULSE, FIG_POSE_IMPULSE] {
+            if let Some(est) = self.unshared_realtime_estimate(name) {
+                writeln!(
+                    f,
+                    "unshared estimate, {name}: {est:.0} characters in real time on {} cores \
+                     (from the 1-thread crowd's cpu-ns)",
+                    m.cores
+                )?;
+            }
+        }
         if !self.bridge.is_empty() {
             writeln!(f, "bridge (1 character crossing, 1 thread):")?;
-            writeln!(f, "{:<28} {:>14}", "planks", "us/world-step")?;
+            writeln!(
+                f,
+                "{:<26} {:>14} {:>17} {:>6}",
+                "planks", "us/world-step", "cpu-us/world-step", "wait%"
+            )?;
             for x in &self.bridge {
-                writeln!(f, "{:<28} {:>14.3}", x.name, x.us_per_world_step())?;
+                writeln!(
+                    f,
+                    "{:<26} {:>14.3} {:>17} {:>6.0}",
+                    x.name,
+                    x.us_per_world_step(),
+                    x.cpu_ns_per_character_step()
+                        .map_or("-".to_string(), |c| format!("{:.3}", c / 1e3)),
+                    x.wait_percent(),
+                )?;
             }
         }
         Ok(())
@@ -301,6 +384,48 @@ pub struct Timing {
     pub elapsed: Duration,
     /// Most characters found fallen at the end of any stretch from the snapshot.
     pub fallen: usize,
+    /// On-CPU time of all the process's threads during those steps (from
+    /// /proc/self/task/*/schedstat; zero where that is not available).
+    pub cpu: Duration,
+    /// Time the process's threads were runnable but waiting for a core (other tenants).
+    pub waiting: Duration,
+}
+
+/// On-CPU time of all threads of this process so far, ns (`clock_gettime` with
+/// `CLOCK_PROCESS_CPUTIME_ID`, exact to the moment of the call), and the time they spent
+/// runnable but waiting for a core, ns (`/proc/self/task/*/schedstat`, Linux only; the
+/// kernel updates it at scheduler ticks, so it is approximate over short intervals).
+pub fn process_cpu_and_wait_ns() -> (u64, u64) {
+    (process_cpu_ns(), process_wait_ns())
+}
+
+#[allow(unsafe_code)] // One libc call with a local out-parameter.
+fn process_cpu_ns() -> u64 {
+    let mut ts = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: `ts` is a valid, writable timespec for the duration of the call.
+    let rc = unsafe { libc::clock_gettime(libc::CLOCK_PROCESS_CPUTIME_ID, &mut ts) };
+    if rc != 0 {
+        return 0;
+    }
+    ts.tv_sec as u64 * 1_000_000_000 + ts.tv_nsec as u64
+}
+
+fn process_wait_ns() -> u64 {
+    let Ok(tasks) = std::fs::read_dir("/proc/self/task") else {
+        return 0;
+    };
+    tasks
+        .flatten()
+        .filter_map(|t| std::fs::read_to_string(t.path().join("schedstat")).ok())
+        .filter_map(|s| {
+            s.split_whitespace()
+                .nth(1)
+                .and_then(|w| w.parse::<u64>().ok())
+        })
+        .sum()
 }
 
 /// Steps clones of `snapshot` in `pool` for at least `seconds` of stepping time and at
@@ -377,10 +502,13 @@ pub fn time_work_from(
             steps: 0,
             elapsed: Duration::ZERO,
             fallen: 0,
+            cpu: Duration::ZERO,
+            waiting: Duration::ZERO,
         };
         loop {
             let mut world = snapshot.clone();
             let mut stretch = 0;
+            let (cpu0, wait0) = process_cpu_and_wait_ns();
             let start = Instant::now();
             while stretch < RESTART_EVERY_STEPS
                 && (t.steps < min_steps || start.elapsed() + t.elapsed < budget)
@@ -393,6 +521,9 @@ pub fn time_work_from(
                 t.steps += 8;
             }
             t.elapsed += start.elapsed();
+            let (cpu1, wait1) = process_cpu_and_wait_ns();
+            t.cpu += Duration::from_nanos(cpu1.saturating_sub(cpu0));
+            t.waiting += Duration::from_nanos(wait1.saturating_sub(wait0));
             t.fallen = t
                 .fallen
                 .max(world.characters().iter().filter(|c| c.fallen()).count());
@@ -454,6 +585,8 @@ fn measure(
         elapsed_s: t.elapsed.as_secs_f64(),
         step_rate_hz: 1.0 / snapshot.dt_s(),
         fallen: t.fallen,
+        cpu_s: t.cpu.as_secs_f64(),
+        waiting_s: t.waiting.as_secs_f64(),
     }
 }
 
@@ -493,12 +626,15 @@ pub fn run(opts: &BenchOptions) -> BenchReport {
             let mut total = Duration::ZERO;
             let mut steps = 0;
             let mut fallen = 0;
+            let (mut cpu, mut waiting) = (Duration::ZERO, Duration::ZERO);
             let budget = Duration::from_secs_f64(secs);
             while total < budget {
                 let t = time_from(&w, &one, 0.0, scenes::BRIDGE_TIMED_STEPS);
                 total += t.elapsed;
                 steps += t.steps;
                 fallen = fallen.max(t.fallen);
+                cpu += t.cpu;
+                waiting += t.waiting;
             }
             Figure {
                 name: format!("{planks} planks"),
@@ -508,6 +644,8 @@ pub fn run(opts: &BenchOptions) -> BenchReport {
                 elapsed_s: total.as_secs_f64(),
                 step_rate_hz: 1.0 / w.dt_s(),
                 fallen,
+                cpu_s: cpu.as_secs_f64(),
+                waiting_s: waiting.as_secs_f64(),
             }
         })
         .collect();
