@@ -5,7 +5,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 command -v node >/dev/null || { echo "error: node not found" >&2; exit 1; }
-if ! rustup target list --installed 2>/dev/null | grep -q wasm32-unknown-unknown; then
+if command -v rustup >/dev/null && ! rustup target list --installed | grep -q wasm32-unknown-unknown; then
   rustup target add wasm32-unknown-unknown
 fi
 # No debug info in the .wasm (the workspace's release profile keeps it for native profiling).
