@@ -39,18 +39,21 @@ def time_mujoco(threads, seconds, nstep=2000):
     # A persistent pool for the threaded case, so thread start-up is not timed.
     kw = {} if threads == 1 else {"persistent_pool": True}
     rollout.rollout(model, data_arg, init, nstep=nstep, **kw)  # warm-up (and pool start)
-    rates = []
+    rates, cpu_rates = [], []
     start = time.perf_counter()
     while time.perf_counter() - start < seconds or len(rates) < 3:
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         rollout.rollout(model, data_arg, init, nstep=nstep, **kw)
         rates.append(nbatch * nstep / (time.perf_counter() - t))
+        cpu_rates.append(nbatch * nstep / max(time.process_time() - c, 1e-9))
     if threads > 1:
         rollout.shutdown_persistent_pool()
     return {
         "threads": threads,
         "dt_s": model.opt.timestep,
         "best_steps_per_s": max(rates),
+        # Steps per on-CPU second of all threads: per core, whatever else the machine runs.
+        "cpu_steps_per_s": max(cpu_rates),
         "median_steps_per_s": statistics.median(rates),
         "rounds": len(rates),
         "nv": model.nv,
@@ -85,24 +88,32 @@ def main():
         if f["name"] != "core, impulse legs":
             continue
         sps_core = f["character_steps_per_s_per_core"]
+        cpu_sps = 1e9 / f["cpu_ns_per_character_step"] if f.get("cpu_ns_per_character_step") else float("nan")
         rows.append((f"footfall IIP walker ({f['characters']} chars, {f['threads']} thr)",
                      f["threads"], 1.0 / f["step_rate_hz"], sps_core,
-                     sps_core / f["step_rate_hz"], f["realtime_characters"], f["fallen"]))
+                     sps_core / f["step_rate_hz"], f["realtime_characters"], f["fallen"],
+                     cpu_sps, cpu_sps / f["step_rate_hz"]))
     for mj in [mj1, mjn]:
         if mj is None:
             continue
         sps_core = mj["best_steps_per_s"] / mj["threads"]
         rows.append((f"MuJoCo humanoid (rollout, {mj['threads']} thr)", mj["threads"], mj["dt_s"],
-                     sps_core, sps_core * mj["dt_s"], mj["best_steps_per_s"] * mj["dt_s"], None))
-    hdr = f"{'system':<42} {'dt (s)':>7} {'steps/s/core':>13} {'realtime chars/core':>20} {'realtime chars, all thr':>24}"
+                     sps_core, sps_core * mj["dt_s"], mj["best_steps_per_s"] * mj["dt_s"], None,
+                     mj["cpu_steps_per_s"], mj["cpu_steps_per_s"] * mj["dt_s"]))
+    hdr = (f"{'system':<42} {'dt (s)':>7} {'steps/s/core':>13} {'realtime chars/core':>20} "
+           f"{'realtime chars, all thr':>24} {'cpu steps/s':>12} {'cpu realtime/core':>18}")
     print(hdr)
     print("-" * len(hdr))
-    for name, _thr, dt, sps, rt_core, rt_all, fallen in rows:
+    for name, _thr, dt, sps, rt_core, rt_all, fallen, cpu_sps, cpu_rt in rows:
         note = "" if not fallen else f"  ({fallen} fell: figure too low)"
-        print(f"{name:<42} {dt:7.3f} {sps:13.4g} {rt_core:20.1f} {rt_all:24.1f}{note}")
+        print(f"{name:<42} {dt:7.3f} {sps:13.4g} {rt_core:20.1f} {rt_all:24.1f} {cpu_sps:12.4g} {cpu_rt:18.1f}{note}")
+    print("(wall-clock columns: best round; cpu columns: per on-CPU second of all threads, i.e. "
+          "per core whatever else the machine runs)")
     ours = next(r for r in rows if r[0].startswith("footfall") and r[1] == 1 and "(1 chars" not in r[0])
     theirs = next(r for r in rows if r[0].startswith("MuJoCo") and r[1] == 1)
-    print(f"\nper core, characters in real time: footfall / MuJoCo = {ours[4] / theirs[4]:.0f}x "
+    print(f"load average at start: {ff['machine'].get('load_average')}")
+    print(f"\nper core, characters in real time: footfall / MuJoCo = {ours[4] / theirs[4]:.0f}x wall, "
+          f"{ours[8] / theirs[8]:.0f}x cpu "
           f"(MuJoCo: best of {mj1['rounds']} rounds of 2 x 2000-step rollouts; median "
           f"{mj1['median_steps_per_s']:.4g} steps/s)")
     print("note: MuJoCo's humanoid runs with zero control (it falls and lies in contact); "
