@@ -6,8 +6,9 @@
 #  1. the wasm crate's native tests (the wrapper adds nothing to the model; buffer layout)
 #  2. WASM under Node versus native: the same trajectory digest for every built-in scenario
 #  3. TypeScript type check (strict), and the committed report player is its source's build
-#  4. the static server: loopback only, no path outside its root
-#  5. headless Chromium on the served viewer: no console errors, walking, drag-push step,
+#  4. the .wasm through its TypeScript wrapper under Node (TOML scenarios, ABI errors)
+#  5. the static server: loopback only, no path outside its root
+#  6. headless Chromium on the served viewer: no console errors, walking, drag-push step,
 #     click-to-walk, keys, every scenario, a non-blank screenshot (viewer/test-results/)
 #
 # Respects CARGO_TARGET_DIR (default target/).
@@ -57,4 +58,4 @@ cmp "$tmp/report-player.js" ../crates/footfall-cli/assets/report-player.js \
   || fail "crates/footfall-cli/assets/report-player.js is stale: run 'npm run build:player' in viewer/ and commit it"
 
 echo "== server and browser tests (node --test)"
-node --test test/server.test.mjs test/report-player.test.mjs test/viewer.test.mjs
+node --test test/wasm.test.mjs test/server.test.mjs test/report-player.test.mjs test/viewer.test.mjs

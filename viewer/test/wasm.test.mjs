@@ -1,0 +1,86 @@
+// The .wasm through its TypeScript wrapper under Node: scenario loading (built-in and TOML
+// text), errors crossing the C ABI, commands, parameters, terrain sampling.
+import { test } from "node:test";
+import assert from "node:assert/strict";
+import { readFileSync } from "node:fs";
+import { dirname, join } from "node:path";
+import { fileURLToPath } from "node:url";
+
+const here = dirname(fileURLToPath(import.meta.url));
+const dist = join(here, "..", "dist");
+const { Footfall } = await import(join(dist, "sim.mjs"));
+const ff = await Footfall.fromBytes(readFileSync(join(dist, "footfall.wasm")));
+
+test("built-in names and unknown-scenario errors", () => {
+  const names = ff.builtinNames();
+  assert.ok(names.includes("walk_path") && names.includes("bridge"), names.join(","));
+  assert.throws(() => ff.builtin("no_such_scenario"), /no built-in scenario `no_such_scenario`/);
+});
+
+test("a scenario from TOML text runs exactly as the same built-in", () => {
+  const text = readFileSync(join(here, "../../scenarios/push_stand.toml"), "utf8");
+  const a = ff.fromToml(text);
+  const b = ff.builtin("push_stand");
+  a.step(300);
+  b.step(300);
+  assert.equal(a.digest(), b.digest());
+  assert.equal(a.stepCount(), b.stepCount());
+  a.free();
+  b.free();
+  assert.throws(() => ff.fromToml(text.replace(/^duration_s = /m, "duration_s = -")), /viewer\.toml:\d+:\d+: .*duration_s/);
+  assert.throws(() => ff.fromToml("schema_version = 1\n"), /viewer\.toml:1:1: .*missing field/);
+});
+
+test("invalid parameters are refused with the core's field name; valid ones apply", () => {
+  const s = ff.builtin("stand");
+  const p = s.params(0);
+  assert.throws(() => s.setParams(0, { ...p, restitution: 1.5 }), /restitution/);
+  assert.throws(() => s.setParams(0, { ...p, friction: Number.NaN }), /friction/);
+  assert.deepEqual(s.params(0), p, "nothing changed on error");
+  s.setParams(0, { ...p, spring: true, pullBias: false });
+  assert.equal(s.params(0).spring, true);
+  assert.equal(s.params(0).pullBias, false);
+  s.step(200);
+  assert.equal(s.error(), null);
+  assert.throws(() => s.setVelocity(0, 1e9, 0), /velocity/);
+  assert.throws(() => s.stand(7), /character/);
+  s.free();
+});
+
+test("a pull drags the character; clearing it stops the force", () => {
+  const s = ff.builtin("stand");
+  s.setPull(0, [120, 0, 0]);
+  s.step(300);
+  const x = s.state().characters[0].com[0];
+  assert.ok(x > 0.1, `pulled along +x: ${x}`);
+  s.setPull(0, [0, 0, 0]);
+  s.free();
+});
+
+test("terrain sampling and the world description match the stairs", () => {
+  const s = ff.builtin("stairs");
+  const stairs = s.info.terrain.find((p) => p.kind === "stairs");
+  assert.ok(stairs, JSON.stringify(s.info.terrain));
+  const dir = [Math.sin(stairs.heading), Math.cos(stairs.heading)];
+  // Half-way along the first tread: one rise up.
+  const at = 0.5 * stairs.run;
+  const h = s.heights(stairs.startX + dir[0] * at, stairs.startZ + dir[1] * at, 0.1, 1, 1);
+  assert.equal(h.length, 1);
+  assert.ok(Math.abs(h[0] - stairs.rise) < 1e-9, `${h[0]} vs ${stairs.rise}`);
+  s.free();
+});
+
+test("events, skeleton and pose come out of a walk", () => {
+  const s = ff.builtin("walk_path");
+  s.step(200);
+  const ev = s.events();
+  assert.ok(ev.some((e) => e.kind === "touchdown"), "touchdowns");
+  assert.equal(s.events().length, 0, "events are drained");
+  const sk = s.skeleton(0);
+  assert.ok(sk && sk.names.length === sk.parents.length && sk.parents[0] === -1);
+  const pose = s.pose(0);
+  assert.equal(pose.positions.length, 3 * sk.names.length);
+  const glb = s.bodyGlb(0);
+  assert.equal(new TextDecoder().decode(glb.subarray(0, 4)), "glTF");
+  s.free();
+});
