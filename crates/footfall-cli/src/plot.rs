@@ -121,10 +121,15 @@ impl Chart {
             y0 -= 0.5;
             y1 += 0.5;
         }
-        // A little headroom on y.
+        // A little headroom on y; on maps on x too, so dots at the edge are not cut.
         let pad = 0.05 * (y1 - y0);
         y0 -= pad;
         y1 += pad;
+        if self.equal_aspect {
+            let pad = 0.05 * (x1 - x0);
+            x0 -= pad;
+            x1 += pad;
+        }
         if self.equal_aspect {
             let sx = (x1 - x0) / pw;
             let sy = (y1 - y0) / ph;
@@ -143,6 +148,50 @@ impl Chart {
             left + if reversed { 1.0 - f } else { f } * pw
         };
         let py = |y: f64| top + ph - (y - y0) / (y1 - y0) * ph;
+        // Legend: inside the plot in the first corner (top right, top left, bottom right,
+        // bottom left) that no data crosses; below the axis label, outside, if every corner
+        // has data (the image grows by the legend's height).
+        let labelled: Vec<&Series> = self.series.iter().filter(|s| !s.label.is_empty()).collect();
+        let lw = 12.0
+            + 7.0
+                * labelled
+                    .iter()
+                    .map(|s| s.label.chars().count())
+                    .max()
+                    .unwrap_or(0) as f64
+            + 30.0;
+        let lh = 8.0 + 18.0 * labelled.len() as f64;
+        let corners = [
+            (left + pw - lw - 8.0, top + 8.0),
+            (left + 8.0, top + 8.0),
+            (left + pw - lw - 8.0, top + ph - lh - 8.0),
+            (left + 8.0, top + ph - lh - 8.0),
+        ];
+        let fits = lw + 16.0 <= pw && lh + 16.0 <= ph;
+        let inside = corners.iter().copied().find(|&(lx, ly)| {
+            fits && !self.series.iter().any(|series| {
+                let pts: Vec<(f64, f64)> = series
+                    .points
+                    .iter()
+                    .filter(|(x, y)| x.is_finite() && y.is_finite())
+                    .map(|&(x, y)| (px(x), py(y)))
+                    .collect();
+                let rect = (lx - 4.0, ly - 4.0, lx + lw + 4.0, ly + lh + 4.0);
+                match series.style {
+                    SeriesStyle::Dots => pts.iter().any(|&p| point_in_rect(p, rect, 4.0)),
+                    SeriesStyle::Line | SeriesStyle::Dashed => {
+                        pts.iter().any(|&p| point_in_rect(p, rect, 1.0))
+                            || pts.windows(2).any(|w| segment_hits_rect(w[0], w[1], rect))
+                    }
+                }
+            })
+        });
+        let (legend_xy, h) = match inside {
+            _ if labelled.is_empty() => ((0.0, 0.0), h),
+            Some(xy) => (xy, h),
+            None => ((left, h - 4.0), h + lh + 8.0),
+        };
+        let label_y = top + ph + 41.0;
         let mut s = svg_header(w, h);
         let _ = writeln!(
             s,
@@ -179,7 +228,7 @@ impl Chart {
             s,
             r#"<text x="{:.1}" y="{:.1}" font-size="13" text-anchor="middle">{}</text>"#,
             left + pw / 2.0,
-            h - 14.0,
+            label_y,
             esc(&self.x_label)
         );
         let _ = writeln!(
@@ -243,23 +292,11 @@ impl Chart {
             }
         }
         s.push_str("</g>\n");
-        // Legend, top right inside the plot.
-        let labelled: Vec<&Series> = self.series.iter().filter(|s| !s.label.is_empty()).collect();
         if !labelled.is_empty() {
-            let lw = 12.0
-                + 7.0
-                    * labelled
-                        .iter()
-                        .map(|s| s.label.chars().count())
-                        .max()
-                        .unwrap_or(0) as f64
-                + 30.0;
-            let lx = left + pw - lw - 8.0;
-            let ly = top + 8.0;
+            let (lx, ly) = legend_xy;
             let _ = writeln!(
                 s,
-                r##"<rect x="{lx:.1}" y="{ly:.1}" width="{lw:.1}" height="{:.1}" fill="#ffffff" fill-opacity="0.85" stroke="#999"/>"##,
-                8.0 + 18.0 * labelled.len() as f64
+                r##"<rect x="{lx:.1}" y="{ly:.1}" width="{lw:.1}" height="{lh:.1}" fill="#ffffff" fill-opacity="0.85" stroke="#999"/>"##
             );
             for (i, series) in labelled.iter().enumerate() {
                 let y = ly + 16.0 + 18.0 * i as f64;
@@ -317,9 +354,10 @@ pub fn polar_svg(title: &str, radius_label: &str, series: &[Series]) -> String {
         .max(1e-9);
     let rings = ticks(0.0, r_max, 5);
     let r_top = rings.last().copied().unwrap_or(r_max).max(r_max);
+    // Seen from above with forward up, +X (the character's left) is on the left of the page.
     let to_xy = |a: f64, r: f64| {
         (
-            cx + r / r_top * r_px * a.sin(),
+            cx - r / r_top * r_px * a.sin(),
             cy - r / r_top * r_px * a.cos(),
         )
     };
@@ -404,6 +442,40 @@ pub fn polar_svg(title: &str, radius_label: &str, series: &[Series]) -> String {
     s
 }
 
+/// Whether pixel point `p` is within `pad` of the rectangle `(x0, y0, x1, y1)`.
+fn point_in_rect(p: (f64, f64), r: (f64, f64, f64, f64), pad: f64) -> bool {
+    p.0 >= r.0 - pad && p.0 <= r.2 + pad && p.1 >= r.1 - pad && p.1 <= r.3 + pad
+}
+
+/// Whether the segment `a`-`b` crosses the rectangle `(x0, y0, x1, y1)` (Liang-Barsky).
+fn segment_hits_rect(a: (f64, f64), b: (f64, f64), r: (f64, f64, f64, f64)) -> bool {
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    for (p, q) in [
+        (-dx, a.0 - r.0),
+        (dx, r.2 - a.0),
+        (-dy, a.1 - r.1),
+        (dy, r.3 - a.1),
+    ] {
+        if p == 0.0 {
+            if q < 0.0 {
+                return false;
+            }
+        } else {
+            let t = q / p;
+            if p < 0.0 {
+                t0 = t0.max(t);
+            } else {
+                t1 = t1.min(t);
+            }
+            if t0 > t1 {
+                return false;
+            }
+        }
+    }
+    true
+}
+
 fn svg_header(w: f64, h: f64) -> String {
     format!(
         r##"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="DejaVu Sans, sans-serif">
@@ -486,6 +558,87 @@ mod tests {
             .all(|(a, b)| (a - b).abs() < 1e-12));
         let t = ticks(-3.2, 7.9, 6);
         assert!(t[0] >= -3.2 && *t.last().unwrap() <= 7.9 && t.len() >= 4);
+    }
+
+    /// The legend box of a chart's SVG: (x, y) of its top-left corner, px.
+    fn legend_xy(svg: &str) -> (f64, f64) {
+        let line = svg
+            .lines()
+            .find(|l| l.contains("fill-opacity=\"0.85\""))
+            .expect("a legend");
+        let attr = |name: &str| -> f64 {
+            let at = line.find(&format!(" {name}=\"")).unwrap() + name.len() + 3;
+            line[at..].split('"').next().unwrap().parse().unwrap()
+        };
+        (attr("x"), attr("y"))
+    }
+
+    /// The height attribute of an SVG document's root, px.
+    fn svg_height(svg: &str) -> f64 {
+        let at = svg.find(" height=\"").unwrap() + 9;
+        svg[at..].split('"').next().unwrap().parse().unwrap()
+    }
+
+    #[test]
+    fn legend_takes_a_corner_no_data_crosses() {
+        // A diagonal crosses the top-right and bottom-left corners: top-left is free.
+        let mut c = Chart::new("rise", "t (s)", "v (m/s)");
+        c.series
+            .push(Series::line("rise", vec![(0.0, 0.0), (1.0, 1.0)], 0));
+        let svg = c.to_svg();
+        let (x, y) = legend_xy(&svg);
+        assert!(x < 200.0 && y < 100.0, "legend at ({x}, {y})");
+        assert_eq!(svg_height(&svg), 400.0);
+    }
+
+    #[test]
+    fn legend_goes_below_the_plot_when_data_crosses_every_corner() {
+        // A path along the bottom, up the right side and back along the top (a walk forward
+        // and back in the top view) crosses all four corners.
+        let mut c = Chart::new("map", "x (m)", "z (m)");
+        c.series.push(Series::line(
+            "path",
+            vec![(0.0, 0.0), (10.0, 0.0), (10.0, 10.0), (0.0, 10.0)],
+            0,
+        ));
+        let svg = c.to_svg();
+        let (_, y) = legend_xy(&svg);
+        assert!(y > 400.0 - 55.0, "legend at y = {y} is inside the plot");
+        assert!(svg_height(&svg) > 400.0, "the image did not grow");
+    }
+
+    #[test]
+    fn polar_plot_draws_the_characters_left_on_the_left_as_seen_from_above() {
+        // One point at 90 degrees (toward +X, the character's left), radius 1.
+        let svg = polar_svg(
+            "t",
+            "r",
+            &[Series::line(
+                "s",
+                vec![(std::f64::consts::FRAC_PI_2, 1.0)],
+                0,
+            )],
+        );
+        let dot = svg
+            .lines()
+            .find(|l| l.starts_with("<circle cx=") && l.contains("r=\"3.5\""))
+            .unwrap();
+        let cx: f64 = dot.split('"').nth(1).unwrap().parse().unwrap();
+        assert!(
+            cx < 340.0 - 100.0,
+            "the +X point is drawn at x = {cx}, right of the centre"
+        );
+        let label = svg.lines().find(|l| l.contains(">left (+X)<")).unwrap();
+        let lx: f64 = label
+            .split("text x=\"")
+            .nth(1)
+            .unwrap()
+            .split('"')
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap();
+        assert!(lx < 340.0, "the left label is at x = {lx}");
     }
 
     #[test]

@@ -24,8 +24,9 @@ pub struct SweepArgs {
     /// Number of push directions, evenly spaced around the character.
     #[arg(long, default_value_t = 8)]
     pub directions: u32,
-    /// Largest impulse tried, N s.
-    #[arg(long, default_value_t = 120.0)]
+    /// Largest impulse tried, N s (above what the default character recovers from in every
+    /// direction, so each limit is measured rather than the top of the grid).
+    #[arg(long, default_value_t = 400.0)]
     pub max_impulse_n_s: f64,
     /// Impulse increment, N s.
     #[arg(long, default_value_t = 10.0)]
@@ -39,6 +40,18 @@ pub struct SweepArgs {
     /// Simulated time after the push in which the character must not fall, s.
     #[arg(long, default_value_t = 4.0)]
     pub settle_after_push_s: f64,
+    /// Cap on any leg force, body weights (default: the core's, 10). The limits depend on it:
+    /// a push along a stance leg is held by the leg up to the cap.
+    #[arg(long)]
+    pub max_leg_force_body_weights: Option<f64>,
+}
+
+impl SweepArgs {
+    /// The leg force cap the sweep's character uses, body weights.
+    pub fn leg_force_cap(&self) -> f64 {
+        self.max_leg_force_body_weights
+            .unwrap_or(footfall_core::CharacterParams::default().max_leg_force_body_weights)
+    }
 }
 
 /// One simulated case.
@@ -69,6 +82,8 @@ pub struct SweepLimit {
     pub direction_deg: f64,
     /// Largest impulse such that it and every smaller one tried were recovered from, N s.
     pub max_recovered_impulse_n_s: f64,
+    /// Every impulse tried was recovered from: the limit is at least the largest tried.
+    pub at_top_of_grid: bool,
 }
 
 /// `sweep.json`.
@@ -76,8 +91,10 @@ pub struct SweepLimit {
 pub struct SweepResult {
     /// Push duration, s.
     pub push_duration_s: f64,
-    /// Leg force cap of the character, body weights (the core's default).
+    /// Leg force cap of the character, body weights.
     pub max_leg_force_body_weights: f64,
+    /// Largest impulse tried, N s.
+    pub max_impulse_n_s: f64,
     /// Every case.
     pub cases: Vec<SweepCase>,
     /// The limits per mode and direction.
@@ -105,6 +122,7 @@ dt_s = 0.01
 output_stride = 10
 [[characters]]
 name = "subject"
+max_leg_force_body_weights = {cap}
 [[characters.commands]]
 {command}
 [[characters.pushes]]
@@ -114,6 +132,7 @@ duration_s = {dur}
 "#,
         duration = push_start_s + a.push_duration_s + a.settle_after_push_s,
         dur = a.push_duration_s,
+        cap = a.leg_force_cap(),
     )
 }
 
@@ -187,9 +206,12 @@ pub fn sweep(a: &SweepArgs) -> Result<(), CliError> {
     for mode in ["standing", "walking"] {
         for d in 0..a.directions {
             let deg = 360.0 * d as f64 / a.directions as f64;
-            let limit = cases
+            let these: Vec<&SweepCase> = cases
                 .iter()
                 .filter(|c| c.mode == mode && c.direction_deg == deg)
+                .collect();
+            let limit = these
+                .iter()
                 .take_while(|c| c.recovered)
                 .map(|c| c.impulse_n_s)
                 .fold(0.0, f64::max);
@@ -197,13 +219,14 @@ pub fn sweep(a: &SweepArgs) -> Result<(), CliError> {
                 mode,
                 direction_deg: deg,
                 max_recovered_impulse_n_s: limit,
+                at_top_of_grid: these.iter().all(|c| c.recovered),
             });
         }
     }
     let result = SweepResult {
         push_duration_s: a.push_duration_s,
-        max_leg_force_body_weights: footfall_core::CharacterParams::default()
-            .max_leg_force_body_weights,
+        max_leg_force_body_weights: a.leg_force_cap(),
+        max_impulse_n_s: magnitudes.last().copied().unwrap_or(0.0),
         cases,
         limits,
     };
@@ -223,10 +246,25 @@ pub fn sweep(a: &SweepArgs) -> Result<(), CliError> {
     for d in 0..a.directions as usize {
         let s = &result.limits[d];
         let w = &result.limits[a.directions as usize + d];
+        let cell = |l: &SweepLimit| {
+            format!(
+                "{}{:.1}",
+                if l.at_top_of_grid { ">=" } else { "" },
+                l.max_recovered_impulse_n_s
+            )
+        };
         let _ = writeln!(
             table,
-            "{:>10.1} {:>10.1} {:>10.1}",
-            s.direction_deg, s.max_recovered_impulse_n_s, w.max_recovered_impulse_n_s
+            "{:>10.1} {:>10} {:>10}",
+            s.direction_deg,
+            cell(s),
+            cell(w)
+        );
+    }
+    if result.limits.iter().any(|l| l.at_top_of_grid) {
+        let _ = writeln!(
+            table,
+            ">= : every impulse tried was recovered from (raise --max-impulse-n-s)"
         );
     }
     print!("{table}");
