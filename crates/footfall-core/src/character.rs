@@ -1568,9 +1568,15 @@ impl Character {
         if lateral < min_gap {
             target += left * (side.sign() * (min_gap - lateral));
         }
-        // Maximum step length from the stance foot; a capture point near it is urgent.
+        // Urgent: the swing hip's capture point *now* (Eq 7, no prediction) is already near
+        // the longest step; then the swing is shortened.
+        let v_now = horizontal(body.vel);
+        let xi_now = horizontal(self.hip(side))
+            + v_now.normalize_or_zero() * step_distance_eq7(v_now.length(), h, ctx.g);
+        let urgent = (xi_now - horizontal(stance.pos_world)).length()
+            > URGENT_STEP_FRACTION * p.max_step_length_m;
+        // Maximum step length from the stance foot.
         let rel = target - horizontal(stance.pos_world);
-        let urgent = rel.length() > URGENT_STEP_FRACTION * p.max_step_length_m;
         if rel.length() > p.max_step_length_m {
             target = horizontal(stance.pos_world) + rel * (p.max_step_length_m / rel.length());
         }
@@ -1775,7 +1781,7 @@ pub(crate) struct Foothold {
 }
 
 /// A foothold farther than this fraction of the maximum step length is urgent.
-const URGENT_STEP_FRACTION: f64 = 0.7;
+const URGENT_STEP_FRACTION: f64 = 0.85;
 
 /// A swing held short by the terrain lasts this fraction of the nominal swing.
 const QUICK_STEP_FRACTION: f64 = 0.6;

@@ -142,6 +142,6 @@ fn the_same_scene_twice_gives_the_same_bits() {
     );
 }
 
-const GOLDEN_WALK: u64 = 0xac6f_c940_51ff_0e65;
-const GOLDEN_BRIDGE: u64 = 0xb6bf_3077_c500_c686;
-const GOLDEN_CROWD: u64 = 0x655e_7ffe_e796_0892;
+const GOLDEN_WALK: u64 = 0x5355_a953_3b07_1407;
+const GOLDEN_BRIDGE: u64 = 0xa834_290c_bd8d_83aa;
+const GOLDEN_CROWD: u64 = 0x7b81_d20c_1cb1_62d3;

@@ -785,3 +785,27 @@ fn restitution_above_zero_bounces_on_landing() {
         }
     }
 }
+
+/// Regression: the quick-step trigger once fired on every flat step at dt = 0.01 s, so the
+/// walk ran at 0.28 s steps (214 steps/min). Flat walking uses the nominal swing.
+#[test]
+fn regression_flat_walking_uses_the_nominal_swing_not_quick_steps() {
+    let mut w = flat();
+    let id = standing(&mut w, CharacterParams::default());
+    walk(&mut w, id, 1.0);
+    w.step_n(300).unwrap();
+    let mut touchdowns = Vec::new();
+    for _ in 0..500 {
+        w.step().unwrap();
+        for e in w.events() {
+            if e.kind == FootstepKind::Touchdown {
+                touchdowns.push((e.time_s, e.pos_world.z));
+            }
+        }
+    }
+    let n = touchdowns.len() - 1;
+    let period = (touchdowns[n].0 - touchdowns[0].0) / n as f64;
+    let length = (touchdowns[n].1 - touchdowns[0].1) / n as f64;
+    assert!((period - 0.45).abs() < 0.03, "step period {period} s");
+    assert!((length - 0.45).abs() < 0.05, "step length {length} m");
+}
