@@ -21,7 +21,8 @@ use crate::terrain::Terrain;
 /// Parameters of a world.
 #[derive(Debug, Clone, PartialEq)]
 pub struct WorldParams {
-    /// Fixed time step, s. Stable range: see `docs/model.md` (1/1000 to 1/30 s is accepted).
+    /// Fixed time step, s, accepted in [1/1000, 1/30] (the range `docs/reliability.md` shows
+    /// stable; outside it the world is refused with a `ParamError`).
     pub dt_s: f64,
     /// Gravity magnitude, m/s^2 (acts along -Y).
     pub gravity_mps2: f64,
