@@ -251,6 +251,12 @@ impl CharacterParams {
         check_range("character.max_speed_mps", self.max_speed_mps, 0.0, 20.0)?;
         check_range("character.turn_rate_rps", self.turn_rate_rps, 0.01, 50.0)?;
         check_range(
+            "character.max_step_height_m",
+            self.max_step_height_m,
+            0.0,
+            0.5 * self.leg_rest_length_m,
+        )?;
+        check_range(
             "character.step_trigger_margin_m",
             self.step_trigger_margin_m,
             -0.5,
@@ -272,5 +278,80 @@ impl CharacterParams {
             m * (w * w + d * d),
             m * (h * h + w * w),
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every number of the parameters, by name, with a setter: a NaN in any of them must be
+    /// refused and named.
+    type Setter = fn(&mut CharacterParams, f64);
+
+    fn numeric_fields() -> Vec<(&'static str, Setter)> {
+        vec![
+            ("character.mass_kg", |p, v| p.mass_kg = v),
+            ("character.leg_rest_length_m", |p, v| {
+                p.leg_rest_length_m = v
+            }),
+            ("character.friction_coefficient", |p, v| {
+                p.friction_coefficient = v
+            }),
+            ("character.hip_half_width_m", |p, v| p.hip_half_width_m = v),
+            ("character.body_height_m", |p, v| p.body_height_m = v),
+            ("character.foot_length_m", |p, v| p.foot_length_m = v),
+            ("character.foot_width_m", |p, v| p.foot_width_m = v),
+            ("character.step_width_m", |p, v| p.step_width_m = v),
+            ("character.swing_duration_s", |p, v| p.swing_duration_s = v),
+            ("character.max_step_length_m", |p, v| {
+                p.max_step_length_m = v
+            }),
+            ("character.swing_clearance_m", |p, v| {
+                p.swing_clearance_m = v
+            }),
+            ("character.max_step_height_m", |p, v| {
+                p.max_step_height_m = v
+            }),
+            ("character.pull_bias_gain_m", |p, v| p.pull_bias_gain_m = v),
+            ("character.max_leg_force_body_weights", |p, v| {
+                p.max_leg_force_body_weights = v
+            }),
+            ("character.upright_stiffness_per_s2", |p, v| {
+                p.upright_stiffness_per_s2 = v
+            }),
+            ("character.upright_damping_per_s", |p, v| {
+                p.upright_damping_per_s = v
+            }),
+            ("character.max_upright_torque_nm", |p, v| {
+                p.max_upright_torque_nm = v
+            }),
+            ("character.fall_height_fraction", |p, v| {
+                p.fall_height_fraction = v
+            }),
+            ("character.fall_tilt_rad", |p, v| p.fall_tilt_rad = v),
+            ("character.max_speed_mps", |p, v| p.max_speed_mps = v),
+            ("character.turn_rate_rps", |p, v| p.turn_rate_rps = v),
+            ("character.step_trigger_margin_m", |p, v| {
+                p.step_trigger_margin_m = v
+            }),
+        ]
+    }
+
+    #[test]
+    fn defaults_are_valid() {
+        assert!(CharacterParams::default().validate().is_ok());
+    }
+
+    #[test]
+    fn nan_and_infinities_in_any_number_are_refused_and_named() {
+        for (name, set) in numeric_fields() {
+            for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                let mut p = CharacterParams::default();
+                set(&mut p, bad);
+                let err = p.validate().expect_err(name);
+                assert_eq!(err.field, name, "{bad} in {name}");
+            }
+        }
     }
 }
