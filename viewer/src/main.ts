@@ -100,6 +100,8 @@ class App {
   private keyDriven = false;
   private drag: { id: number; plane: THREE.Plane; start: THREE.Vector3; now: THREE.Vector3 } | null = null;
   private down: { x: number; y: number; t: number } | null = null;
+  /** The last push, drawn as an arrow at the CoM for a moment (wall-clock ms). */
+  private lastPush: { id: number; dir: THREE.Vector3; length: number; until: number } | null = null;
 
   constructor(
     private readonly ff: Footfall,
@@ -169,6 +171,7 @@ class App {
     this.selected = 0;
     this.keyDriven = false;
     this.target.visible = false;
+    this.lastPush = null;
     const info = this.sim.info;
     const c0 = this.cur.characters[0];
     const focus = new THREE.Vector3(...(c0 ? c0.com : ([0, 0, 0] as Vec3)));
@@ -297,6 +300,9 @@ class App {
     this.guard(() => {
       this.sim.push(id, force, PUSH_DURATION);
       this.pushes++;
+      const d = new THREE.Vector3(...force);
+      const impulse = d.length() * PUSH_DURATION;
+      this.lastPush = { id, dir: d.normalize(), length: 0.3 + impulse / DRAG_IMPULSE_PER_M, until: performance.now() + 700 };
     });
   }
 
@@ -371,8 +377,15 @@ class App {
         this.arrow.setDirection(d.clone().normalize());
         this.arrow.setLength(Math.min(len, MAX_DRAG_IMPULSE / DRAG_IMPULSE_PER_M), 0.2, 0.12);
       }
+    } else if (this.lastPush && performance.now() < this.lastPush.until && this.views[this.lastPush.id]) {
+      const p = this.lastPush;
+      this.arrow.visible = true;
+      this.arrow.position.copy(this.views[p.id].comPos).addScaledVector(p.dir, -p.length);
+      this.arrow.setDirection(p.dir);
+      this.arrow.setLength(p.length, 0.2, 0.12);
     } else {
       this.arrow.visible = false;
+      this.lastPush = null;
     }
     const c = this.cur.characters[this.selected];
     if (c?.goalReached) this.target.visible = false;
