@@ -92,6 +92,9 @@ function addFlat(group: THREE.Group, height: number, focus: THREE.Vector3): void
   group.add(m);
   const grid = new THREE.GridHelper(2 * EXTENT, 2 * EXTENT, 0x4f5848, 0x616d59);
   grid.position.set(Math.round(focus.x), height + 0.002, Math.round(focus.z));
+  // Lines are hit within a 1 m threshold: the grid must not catch the clicks meant for the
+  // ground under it.
+  grid.raycast = () => {};
   group.add(grid);
 }
 

@@ -135,16 +135,18 @@ test("stand: a click on the ground walks there, keys steer", async () => {
   const s1 = await state();
   const d0 = horizontal(s0.characters[0].com, goal);
   const d1 = horizontal(s1.characters[0].com, goal);
-  assert.ok(d1 < d0 - 1.0, `closer to the clicked point: ${d0.toFixed(2)} -> ${d1.toFixed(2)} m`);
+  // Walks to the clicked ground point and stops there (goal radius 0.3 m).
+  assert.ok(d1 < 0.5, `reached the clicked point: ${d0.toFixed(2)} -> ${d1.toFixed(2)} m`);
 
   // Hold W: walk along the camera's horizontal view direction.
   const t0 = (await state()).time;
   const before = (await state()).characters[0].com;
   await page.keyboard.down("w");
-  await until(t0 + 2.0);
+  await until(t0 + 3.5);
   await page.keyboard.up("w");
   const afterW = (await state()).characters[0].com;
-  assert.ok(horizontal(afterW, before) > 0.8, `W walked ${horizontal(afterW, before).toFixed(2)} m`);
+  // From standing at 1.2 m/s: the first step starts it, then it cruises.
+  assert.ok(horizontal(afterW, before) > 1.5, `W walked ${horizontal(afterW, before).toFixed(2)} m`);
   assert.deepEqual(errors, []);
   await page.close();
 });
