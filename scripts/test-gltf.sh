@@ -24,7 +24,7 @@ out="$(mktemp -d "${TMPDIR:-/tmp}/footfall-gltf.XXXXXX")"
 trap 'rm -rf "$out"' EXIT
 
 echo "test-gltf: exporting scenes into $out"
-(cd "$root" && cargo run --quiet -p footfall-anim --example export_scenes -- "$out")
+(cd "$root" && cargo run --release --quiet -p footfall-anim --example export_scenes -- "$out")
 
 shopt -s nullglob
 files=("$out"/*.glb)
