@@ -572,6 +572,12 @@ impl Character {
         hip_world(&self.state.body, self.hip_half_width_m(), side)
     }
 
+    /// The rope tying the character to a box, if any (hosts draw it from the CoM to the
+    /// box's top).
+    pub fn rope(&self) -> Option<&Rope> {
+        self.rope.as_ref()
+    }
+
     /// Whether the character has fallen.
     pub fn fallen(&self) -> bool {
         self.state.fall_time_s.is_some()
