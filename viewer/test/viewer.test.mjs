@@ -138,10 +138,14 @@ test("stand: a click on the ground walks there, keys steer", async () => {
   // Walks to the clicked ground point and stops there (goal radius 0.3 m).
   assert.ok(d1 < 0.5, `reached the clicked point: ${d0.toFixed(2)} -> ${d1.toFixed(2)} m`);
 
-  // Hold W: walk along the camera's horizontal view direction.
+  // Hold W: walk along the camera's horizontal view direction. The key goes down while the
+  // simulation is paused, so a slow (loaded) browser cannot let simulated time run before
+  // the key is seen.
+  await page.click("#pause");
+  await page.keyboard.down("w");
   const t0 = (await state()).time;
   const before = (await state()).characters[0].com;
-  await page.keyboard.down("w");
+  await page.click("#pause");
   await until(t0 + 3.5);
   await page.keyboard.up("w");
   const afterW = (await state()).characters[0].com;
