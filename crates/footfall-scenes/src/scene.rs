@@ -995,11 +995,6 @@ impl Scenario {
         let id = world
             .add_character(params, init)
             .map_err(|e| ctx.param(&spans, e))?;
-        // The core's `validate` does not check this one (yet): a NaN would silently disable
-        // the height limit of the foothold. Checked after the core accepted the leg length.
-        if let Some(n) = &c.max_step_height_m {
-            ctx.range(n, &p("max_step_height_m"), 0.0, leg_rest_length_m)?;
-        }
 
         // Commands: each is checked by the world now, so a late one cannot fail mid-run.
         let mut commands = Vec::with_capacity(c.commands.len());

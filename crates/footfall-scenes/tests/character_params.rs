@@ -271,11 +271,11 @@ fn a_bad_value_of_any_numeric_param_is_located_at_its_value() {
 }
 
 #[test]
-fn a_step_height_above_the_leg_is_rejected() {
+fn a_step_height_above_half_the_leg_is_rejected() {
     let (text, location) = with_value("max_step_height_m", "1.2");
     let e = parse(&text, "bad.toml").unwrap_err();
     assert_eq!(e.location, Some(location));
-    assert_eq!(e.allowed.as_deref(), Some("finite, in [0, 1.1]"));
+    assert_eq!(e.allowed.as_deref(), Some("finite, in [0, 0.55]"));
 }
 
 #[test]
