@@ -943,7 +943,6 @@ impl Scenario {
             // No `..Default::default()`: a field added to the core must be added here (and to
             // `CharacterToml`) or this does not compile.
         };
-        let leg_rest_length_m = params.leg_rest_length_m;
         let s = &c.start;
         let di = CharacterInit::default();
         let position_xz = match &s.position_xz_m {
