@@ -63,9 +63,11 @@ fn scenes() -> Result<Vec<(&'static str, World, usize)>, String> {
         },
         0.0,
     )?;
+    let bridge_params = BridgeParams::default();
     let (bridge, bridge_id) = walking_world(
         WorldParams {
-            bridge: Some(BridgeParams::default()),
+            terrain: bridge_params.ravine_terrain(2.0, 4.0, 6.0),
+            bridge: Some(bridge_params),
             ..WorldParams::default()
         },
         0.5,

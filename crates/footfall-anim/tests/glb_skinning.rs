@@ -114,8 +114,11 @@ impl Glb {
 
 #[test]
 fn glb_joints_follow_the_pose_and_the_skin_binds_the_mesh_to_them() {
+    // Over a ravine, so the feet stand on the planks (not on ground at deck height).
+    let bridge = BridgeParams::default();
     let mut world = World::new(WorldParams {
-        bridge: Some(BridgeParams::default()),
+        terrain: bridge.ravine_terrain(2.0, 4.0, 6.0),
+        bridge: Some(bridge),
         ..WorldParams::default()
     })
     .unwrap();

@@ -6,7 +6,12 @@ use glam::{DQuat, DVec2, DVec3};
 
 use crate::body::{quat_from_heading, rotation_vector_from_quat, RigidBody};
 use crate::error::{check_positive, check_range, ParamError};
-use crate::terrain::heading_dir_xz;
+use crate::terrain::{heading_dir_xz, Terrain, TerrainPiece};
+
+/// Below this speed (m/s, and rad/s for rotation) a plank may sleep.
+const SLEEP_SPEED_MPS: f64 = 1e-5;
+/// A plank sleeps only within this distance of its equilibrium, m.
+const SLEEP_DISTANCE_M: f64 = 1e-6;
 
 /// Parameters of a bridge of planks laid along `heading_rad` from `start_xz`.
 #[derive(Debug, Clone, PartialEq)]
@@ -113,6 +118,42 @@ impl BridgeParams {
         Ok(())
     }
 
+    /// The terrain a bridge spans: platforms at deck height for `platform_length_m` before
+    /// and after the deck, `width_m` wide, and a floor `depth_m` below the deck elsewhere.
+    /// The platforms are axis-aligned boxes around the bridge's ends (exact for bridges
+    /// along an axis).
+    pub fn ravine_terrain(&self, depth_m: f64, platform_length_m: f64, width_m: f64) -> Terrain {
+        let dir = heading_dir_xz(self.heading_rad);
+        let side = DVec2::new(dir.y, -dir.x) * (0.5 * width_m);
+        let near = self.start_xz;
+        let far = self.start_xz + dir * self.length_m();
+        let block = |a: DVec2, b: DVec2| {
+            let corners = [a + side, a - side, b + side, b - side];
+            let min = corners
+                .iter()
+                .copied()
+                .fold(DVec2::splat(f64::INFINITY), DVec2::min);
+            let max = corners
+                .iter()
+                .copied()
+                .fold(DVec2::splat(f64::NEG_INFINITY), DVec2::max);
+            TerrainPiece::Block {
+                min_xz: min,
+                max_xz: max,
+                top_m: self.deck_height_m,
+            }
+        };
+        Terrain {
+            pieces: vec![
+                TerrainPiece::Flat {
+                    height_m: self.deck_height_m - depth_m,
+                },
+                block(near - dir * platform_length_m, near),
+                block(far, far + dir * platform_length_m),
+            ],
+        }
+    }
+
     /// Distance from one plank's near edge to the next's, m.
     pub fn pitch_m(&self) -> f64 {
         self.plank_depth_m + self.gap_m
@@ -133,6 +174,9 @@ pub struct Plank {
     pub rest_pos: DVec3,
     /// Rest orientation.
     pub rest_orientation: DQuat,
+    /// Whether the plank moves. A plank at rest under gravity sleeps (it is not integrated)
+    /// until an impulse wakes it, so an idle bridge costs nothing per step.
+    pub awake: bool,
 }
 
 /// The bridge at run time.
@@ -151,8 +195,8 @@ pub struct Bridge {
 }
 
 impl Bridge {
-    /// Builds the planks at rest.
-    pub fn new(params: BridgeParams) -> Result<Self, ParamError> {
+    /// Builds the planks at rest under gravity `gravity_mps2` (m/s^2).
+    pub fn new(params: BridgeParams, gravity_mps2: f64) -> Result<Self, ParamError> {
         params.validate()?;
         let half = DVec3::new(
             0.5 * params.width_m,
@@ -178,6 +222,7 @@ impl Bridge {
                     body,
                     rest_pos: pos,
                     rest_orientation: rot,
+                    awake: false,
                 }
             })
             .collect();
@@ -193,6 +238,12 @@ impl Bridge {
                 load * (half.x * half.x + half.z * half.z),
                 load * (half.x * half.x + half.y * half.y),
             );
+        // Each plank starts asleep where its own weight holds it against its spring.
+        let sag = DVec3::Y * (m * gravity_mps2 / (loaded * w * w));
+        let mut planks: Vec<Plank> = planks;
+        for p in &mut planks {
+            p.body.pos = p.rest_pos - sag;
+        }
         Ok(Self {
             linear_stiffness: loaded * w * w,
             linear_damping: 2.0 * params.linear_damping_ratio * loaded * w,
@@ -241,7 +292,8 @@ impl Bridge {
     pub fn integrate(&mut self, dt_s: f64, g: f64) {
         let m = self.params.plank_mass_kg;
         let (k, c) = (self.linear_stiffness, self.linear_damping);
-        for plank in &mut self.planks {
+        let sag = DVec3::Y * (m * g / k);
+        for plank in self.planks.iter_mut().filter(|p| p.awake) {
             let b = &mut plank.body;
             // Linear: m dv = dt (-k (x + dt v') - c v' - m g); solved for v'.
             let x = b.pos - plank.rest_pos;
@@ -265,7 +317,27 @@ impl Bridge {
             b.orientation = (crate::body::quat_from_rotation_vector(b.ang_vel * dt_s)
                 * b.orientation)
                 .normalize();
+            // Back at rest under its weight: sleep, exactly at the equilibrium.
+            let still = b.vel.length_squared() < SLEEP_SPEED_MPS * SLEEP_SPEED_MPS
+                && b.ang_vel.length_squared() < SLEEP_SPEED_MPS * SLEEP_SPEED_MPS;
+            let home = plank.rest_pos - sag;
+            if still && (b.pos - home).length_squared() < SLEEP_DISTANCE_M * SLEEP_DISTANCE_M {
+                b.pos = home;
+                b.orientation = plank.rest_orientation;
+                b.vel = DVec3::ZERO;
+                b.ang_vel = DVec3::ZERO;
+                plank.awake = false;
+            }
         }
+    }
+
+    /// Applies an impulse (N s) at a world point and an angular impulse (N m s) to plank
+    /// `k`, waking it.
+    pub fn apply_impulse(&mut self, k: usize, linear: DVec3, at: DVec3, angular: DVec3) {
+        let plank = &mut self.planks[k];
+        plank.awake = true;
+        plank.body.apply_impulse_at(linear, at);
+        plank.body.apply_angular_impulse(angular);
     }
 
     /// Plank `k` as the character's contact solver must see it during a step of `dt_s`:
@@ -306,5 +378,38 @@ impl Bridge {
             .iter()
             .map(|p| (p.body.pos - p.rest_pos).length())
             .fold(0.0, f64::max)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_ravine_has_platforms_at_both_ends_and_a_drop_between() {
+        let b = BridgeParams::default();
+        let t = b.ravine_terrain(2.0, 3.0, 10.0);
+        let mid = b.start_xz.y + 0.5 * b.length_m();
+        assert_eq!(t.height(0.0, b.start_xz.y - 1.0), 0.0);
+        assert_eq!(t.height(0.0, mid), -2.0);
+        assert_eq!(t.height(0.0, b.start_xz.y + b.length_m() + 1.0), 0.0);
+        assert_eq!(t.height(0.0, b.start_xz.y + b.length_m() + 4.0), -2.0);
+    }
+
+    #[test]
+    fn planks_sleep_at_their_weight_equilibrium_and_an_impulse_wakes_one() {
+        let mut b = Bridge::new(BridgeParams::default(), 9.8).unwrap();
+        assert!(b.planks.iter().all(|p| !p.awake));
+        let before = b.planks[3].body;
+        b.integrate(0.01, 9.8);
+        assert_eq!(b.planks[3].body, before, "a sleeping plank does not move");
+        b.apply_impulse(3, DVec3::new(0.0, -5.0, 0.0), before.pos, DVec3::ZERO);
+        assert!(b.planks[3].awake && !b.planks[2].awake);
+        for _ in 0..2000 {
+            b.integrate(0.01, 9.8);
+        }
+        // It oscillates, settles and falls asleep again exactly at home.
+        assert!(!b.planks[3].awake);
+        assert_eq!(b.planks[3].body.pos, before.pos);
     }
 }

@@ -87,7 +87,10 @@ impl World {
     /// Builds a world; invalid parameters are rejected with a [`ParamError`].
     pub fn new(params: WorldParams) -> Result<Self, ParamError> {
         params.validate()?;
-        let bridge = params.bridge.map(Bridge::new).transpose()?;
+        let bridge = params
+            .bridge
+            .map(|b| Bridge::new(b, params.gravity_mps2))
+            .transpose()?;
         Ok(Self {
             dt_s: params.dt_s,
             gravity_mps2: params.gravity_mps2,
@@ -285,9 +288,7 @@ impl World {
         for out in &self.outputs {
             if let Some(b) = self.bridge.as_mut() {
                 for &(k, p, at, l) in &out.plank_impulses[..out.plank_impulse_count] {
-                    let body = &mut b.planks[k].body;
-                    body.apply_impulse_at(p, at);
-                    body.apply_angular_impulse(l);
+                    b.apply_impulse(k, p, at, l);
                 }
             }
             if let Some((k, f)) = out.box_force {
@@ -326,7 +327,7 @@ impl World {
             }
         }
         if let Some(b) = &self.bridge {
-            if let Some(k) = b.planks.iter().position(|p| !p.body.is_finite()) {
+            if let Some(k) = b.planks.iter().position(|p| p.awake && !p.body.is_finite()) {
                 return Err(SimError::Diverged {
                     step: self.step_index - 1,
                     what: format!("plank {k}"),

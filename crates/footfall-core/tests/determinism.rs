@@ -41,21 +41,7 @@ fn bridge_scene() -> World {
     let bridge = BridgeParams::default();
     let far = bridge.start_xz.y + bridge.length_m();
     let mut w = World::new(WorldParams {
-        terrain: Terrain {
-            pieces: vec![
-                TerrainPiece::Flat { height_m: -2.0 },
-                TerrainPiece::Block {
-                    min_xz: DVec2::new(-5.0, -5.0),
-                    max_xz: DVec2::new(5.0, bridge.start_xz.y),
-                    top_m: 0.0,
-                },
-                TerrainPiece::Block {
-                    min_xz: DVec2::new(-5.0, far),
-                    max_xz: DVec2::new(5.0, far + 6.0),
-                    top_m: 0.0,
-                },
-            ],
-        },
+        terrain: bridge.ravine_terrain(2.0, 6.0, 10.0),
         bridge: Some(bridge),
         ..Default::default()
     })
@@ -143,5 +129,5 @@ fn the_same_scene_twice_gives_the_same_bits() {
 }
 
 const GOLDEN_WALK: u64 = 0x5355_a953_3b07_1407;
-const GOLDEN_BRIDGE: u64 = 0xa834_290c_bd8d_83aa;
+const GOLDEN_BRIDGE: u64 = 0xf902_e248_d2ed_ed4e;
 const GOLDEN_CROWD: u64 = 0x7b81_d20c_1cb1_62d3;

@@ -269,21 +269,7 @@ fn crosses_a_bridge_of_fourteen_planks_under_random_pushes_and_moves_the_planks(
     let bridge = BridgeParams::default();
     let far = bridge.start_xz.y + bridge.length_m();
     let mut w = World::new(WorldParams {
-        terrain: Terrain {
-            pieces: vec![
-                TerrainPiece::Flat { height_m: -2.0 },
-                TerrainPiece::Block {
-                    min_xz: DVec2::new(-5.0, -5.0),
-                    max_xz: DVec2::new(5.0, bridge.start_xz.y),
-                    top_m: 0.0,
-                },
-                TerrainPiece::Block {
-                    min_xz: DVec2::new(-5.0, far),
-                    max_xz: DVec2::new(5.0, far + 6.0),
-                    top_m: 0.0,
-                },
-            ],
-        },
+        terrain: bridge.ravine_terrain(2.0, 6.0, 10.0),
         bridge: Some(bridge),
         ..Default::default()
     })
@@ -808,4 +794,55 @@ fn regression_flat_walking_uses_the_nominal_swing_not_quick_steps() {
     let length = (touchdowns[n].1 - touchdowns[0].1) / n as f64;
     assert!((period - 0.45).abs() < 0.03, "step period {period} s");
     assert!((length - 0.45).abs() < 0.05, "step length {length} m");
+}
+
+#[test]
+fn an_idle_bridge_sleeps_and_only_the_planks_stepped_on_wake() {
+    let bridge = BridgeParams {
+        plank_count: 1000,
+        ..Default::default()
+    };
+    let mut w = World::new(WorldParams {
+        terrain: Terrain {
+            pieces: vec![
+                TerrainPiece::Flat { height_m: -2.0 },
+                TerrainPiece::Block {
+                    min_xz: DVec2::new(-5.0, -5.0),
+                    max_xz: DVec2::new(5.0, bridge.start_xz.y),
+                    top_m: 0.0,
+                },
+            ],
+        },
+        bridge: Some(bridge),
+        ..Default::default()
+    })
+    .unwrap();
+    // The character walks onto the first planks from the ground before the bridge.
+    let id = standing(&mut w, CharacterParams::default());
+    walk(&mut w, id, 1.0);
+    w.step_n(400).unwrap();
+    let awake = w.planks().iter().filter(|p| p.awake).count();
+    let touched: std::collections::BTreeSet<usize> = w
+        .planks()
+        .iter()
+        .enumerate()
+        .filter(|(_, p)| p.awake)
+        .map(|(k, _)| k)
+        .collect();
+    assert!(awake > 0, "the walker woke no plank");
+    assert!(awake <= 12, "{awake} planks awake: {touched:?}");
+    assert!(
+        touched.iter().all(|&k| k < 20),
+        "far planks woke: {touched:?}"
+    );
+    // A plank at rest sits exactly where its weight holds it.
+    let p = &w.planks()[999];
+    assert!(!p.awake && p.body.vel == DVec3::ZERO);
+    assert!(
+        (p.rest_pos.y
+            - p.body.pos.y
+            - 6.0 * 9.8 / (76.0 * (2.0 * std::f64::consts::PI * 3.0).powi(2)))
+        .abs()
+            < 1e-12
+    );
 }
