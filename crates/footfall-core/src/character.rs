@@ -334,6 +334,18 @@ impl StepOutput {
         self.box_force = None;
     }
 
+    /// Records a footstep event of `foot` (on `side`) at this step's time.
+    fn push_footstep(&mut self, ctx: &StepContext, side: Side, kind: FootstepKind, foot: &Foot) {
+        self.push_event(FootstepEvent {
+            time_s: ctx.time_s,
+            character: ctx.character_index,
+            foot: side,
+            kind,
+            pos_world: foot.pos_world,
+            support: foot.support,
+        });
+    }
+
     fn push_event(&mut self, e: FootstepEvent) {
         if let Some(slot) = self.events.iter_mut().find(|s| s.is_none()) {
             *slot = Some(e);
@@ -950,14 +962,7 @@ impl Character {
         f.swing_duration_s = self.params.swing_duration_s;
         f.clearance_for_target = DVec3::splat(f64::INFINITY);
         f.impulse_n_s = DVec3::ZERO;
-        out.push_event(FootstepEvent {
-            time_s: ctx.time_s,
-            character: ctx.character_index,
-            foot: side,
-            kind: FootstepKind::LiftOff,
-            pos_world: f.pos_world,
-            support: f.support,
-        });
+        out.push_footstep(ctx, side, FootstepKind::LiftOff, f);
         self.state.phase = GaitPhase::Stepping { swing: side };
     }
 
@@ -1017,14 +1022,7 @@ impl Character {
             _ => f.pos_world,
         };
         self.state.steps += 1;
-        out.push_event(FootstepEvent {
-            time_s: ctx.time_s,
-            character: ctx.character_index,
-            foot: side,
-            kind: FootstepKind::Touchdown,
-            pos_world: f.pos_world,
-            support: f.support,
-        });
+        out.push_footstep(ctx, side, FootstepKind::Touchdown, f);
     }
 
     /// Push-off along the trailing leg just before the leading leg takes the load (Kuo
@@ -1660,14 +1658,7 @@ impl Character {
                 d
             };
             f.flight_offset_body = rot.inverse() * d;
-            out.push_event(FootstepEvent {
-                time_s: ctx.time_s,
-                character: ctx.character_index,
-                foot: side,
-                kind: FootstepKind::LiftOff,
-                pos_world: f.pos_world,
-                support: f.support,
-            });
+            out.push_footstep(ctx, side, FootstepKind::LiftOff, f);
         }
         let (_, n_stance) = self.stance_sides();
         if n_stance == 0 && self.state.phase != GaitPhase::Flight {
