@@ -1577,8 +1577,11 @@ impl Character {
         let v_now = horizontal(body.vel);
         let xi_now = horizontal(self.hip(side))
             + v_now.normalize_or_zero() * step_distance_eq7(v_now.length(), h, ctx.g);
-        let urgent = (xi_now - horizontal(stance.pos_world)).length()
+        // Or, on open ground, the body moves well off the commanded velocity (a push while
+        // walking). On stairs the quick steps follow from the treads instead.
+        let far = (xi_now - horizontal(stance.pos_world)).length()
             > URGENT_STEP_FRACTION * p.max_step_length_m;
+        let off_speed = (v_now - v_cmd).length() > URGENT_SPEED_ERROR_MPS;
         // Maximum step length from the stance foot.
         let rel = target - horizontal(stance.pos_world);
         if rel.length() > p.max_step_length_m {
@@ -1608,6 +1611,7 @@ impl Character {
         }
         // On stairs, the middle of a tread; a foothold pulled back caps the speed too.
         let (sx, sz) = ctx.terrain.snap_foothold(target.x, target.z);
+        let on_stairs = (sx, sz) != (target.x, target.z);
         let snapped = DVec3::new(sx, 0.0, sz);
         if (snapped - target).dot(target - from) < -0.02 {
             limited = true;
@@ -1617,7 +1621,7 @@ impl Character {
         Foothold {
             pos_world: DVec3::new(target.x, y, target.z),
             held_short_by_terrain: limited,
-            urgent,
+            urgent: far || (off_speed && !limited && !on_stairs),
         }
     }
 
@@ -1776,6 +1780,10 @@ pub(crate) struct Foothold {
     /// The capture point runs away: the foothold is near the maximum step length.
     pub urgent: bool,
 }
+
+/// A speed error (m/s) that calls for quick steps: well above the gait's own oscillation
+/// (about 0.15 m/s at 1 m/s).
+const URGENT_SPEED_ERROR_MPS: f64 = 0.4;
 
 /// A foothold farther than this fraction of the maximum step length is urgent.
 const URGENT_STEP_FRACTION: f64 = 0.85;

@@ -128,6 +128,6 @@ fn the_same_scene_twice_gives_the_same_bits() {
     );
 }
 
-const GOLDEN_WALK: u64 = 0x5355_a953_3b07_1407;
-const GOLDEN_BRIDGE: u64 = 0xf902_e248_d2ed_ed4e;
-const GOLDEN_CROWD: u64 = 0x7b81_d20c_1cb1_62d3;
+const GOLDEN_WALK: u64 = 0xaca9_962e_db78_ce93;
+const GOLDEN_BRIDGE: u64 = 0x0e91_7e38_32bd_d463;
+const GOLDEN_CROWD: u64 = 0x4d20_00c0_8fb4_1a90;
