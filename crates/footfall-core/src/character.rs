@@ -365,11 +365,9 @@ pub(crate) struct SurfacePoint {
 pub(crate) fn surface_at(
     terrain: &Terrain,
     bridge: Option<&Bridge>,
-    planks: Option<&[RigidBody; 2]>,
     x: f64,
     z: f64,
 ) -> SurfacePoint {
-    let _ = planks;
     let (h, n) = terrain.sample(x, z);
     let mut best = SurfacePoint {
         height_m: h,
@@ -490,7 +488,7 @@ impl Character {
         for side in Side::BOTH {
             let off = lateral * (side.sign() * 0.5 * params.step_width_m.max(2.0 * hip_half));
             let p = DVec3::new(init.position_xz.x, 0.0, init.position_xz.y) + off;
-            let s = surface_at(terrain, bridge, None, p.x, p.z);
+            let s = surface_at(terrain, bridge, p.x, p.z);
             ground_top = ground_top.max(s.height_m);
             let f = &mut feet[side.index()];
             f.pos_world = DVec3::new(p.x, s.height_m, p.z);
@@ -636,18 +634,13 @@ impl Character {
                 frequency_hz,
                 damping_ratio,
             } => {
-                self.integrate_spring_legs(
-                    ctx,
-                    frequency_hz,
-                    damping_ratio,
-                    ankle,
-                    &mut supports,
-                    out,
-                );
+                // The ankle's share is already in the body's velocity; the spring feet test
+                // the cone with the leg force alone.
+                self.integrate_spring_legs(ctx, frequency_hz, damping_ratio, &mut supports, out);
             }
         }
         self.move_feet(ctx, v_cmd);
-        self.detect_contacts_and_falls(ctx, &mut supports, out);
+        self.detect_contacts_and_falls(ctx, out);
     }
 
     /// Stage 1: a stance foot on a plank keeps its contact point fixed in the plank's frame.
@@ -775,7 +768,7 @@ impl Character {
             }
         }
         if let Some(rp) = &mut self.random_pushes {
-            if let Some(f) = rp.force_in(t0, t1) {
+            if let Some(f) = rp.force_in(t1) {
                 let j = f * ctx.dt_s;
                 s.body.vel += j / m;
                 s.push_impulse_delivered_n_s += j;
@@ -979,7 +972,7 @@ impl Character {
         let hip = self.hip(side) + self.state.body.vel * ctx.dt_s;
         let mut target = self.state.feet[side.index()].swing_target;
         for _ in 0..8 {
-            target.y = surface_at(ctx.terrain, ctx.bridge, None, target.x, target.z).height_m;
+            target.y = surface_at(ctx.terrain, ctx.bridge, target.x, target.z).height_m;
             let d = hip - target;
             let drop = d.y;
             if drop <= 0.0 || drop >= l {
@@ -1002,7 +995,7 @@ impl Character {
 
     fn touch_down(&mut self, ctx: &StepContext, side: Side, target: DVec3, out: &mut StepOutput) {
         let l = self.params.leg_rest_length_m;
-        let s = surface_at(ctx.terrain, ctx.bridge, None, target.x, target.z);
+        let s = surface_at(ctx.terrain, ctx.bridge, target.x, target.z);
         let yaw = self.state.heading_rad;
         let f = &mut self.state.feet[side.index()];
         f.pos_world = DVec3::new(target.x, s.height_m, target.z);
@@ -1329,11 +1322,9 @@ impl Character {
         ctx: &StepContext,
         frequency_hz: f64,
         damping_ratio: f64,
-        ankle: [DVec3; 2],
         supports: &mut Supports,
         out: &mut StepOutput,
     ) {
-        let _ = ankle;
         const SUBSTEPS: usize = 8;
         let h = ctx.dt_s / SUBSTEPS as f64;
         let (k_s, k_d) = spring_damper_gains(self.params.mass_kg, frequency_hz, damping_ratio);
@@ -1475,8 +1466,7 @@ impl Character {
                         let mut top = start.y.max(target.y);
                         for k in 1..8 {
                             let q = start + (target - start) * (k as f64 / 8.0);
-                            top = top
-                                .max(surface_at(ctx.terrain, ctx.bridge, None, q.x, q.z).height_m);
+                            top = top.max(surface_at(ctx.terrain, ctx.bridge, q.x, q.z).height_m);
                         }
                         f.clearance_top_m = top;
                         f.clearance_for_target = target;
@@ -1484,7 +1474,7 @@ impl Character {
                     let top = f.clearance_top_m.max(start.y.max(target.y));
                     let base = start.y + (target.y - start.y) * s;
                     p.y = base + 4.0 * tau * (1.0 - tau) * (top - base.min(top) + clearance);
-                    let here = surface_at(ctx.terrain, ctx.bridge, None, p.x, p.z).height_m;
+                    let here = surface_at(ctx.terrain, ctx.bridge, p.x, p.z).height_m;
                     if tau < 1.0 {
                         p.y = p.y.max(here + 0.01);
                     }
@@ -1532,8 +1522,8 @@ impl Character {
             DVec3::ZERO
         };
         let guess = hip_td + dir * step_distance_eq7(speed, h, ctx.g);
-        let s_rise = surface_at(ctx.terrain, ctx.bridge, None, guess.x, guess.z).height_m
-            - stance.pos_world.y;
+        let s_rise =
+            surface_at(ctx.terrain, ctx.bridge, guess.x, guess.z).height_m - stance.pos_world.y;
         let d = step_distance_eq7(speed, h - s_rise, ctx.g);
         // Capture point of the swing leg's pendulum.
         let xi = hip_td + dir * d;
@@ -1593,7 +1583,7 @@ impl Character {
         let from = horizontal(stance.pos_world);
         let height_ok = |q: DVec3| {
             let (sx, sz) = ctx.terrain.snap_foothold(q.x, q.z);
-            let y = surface_at(ctx.terrain, ctx.bridge, None, sx, sz).height_m;
+            let y = surface_at(ctx.terrain, ctx.bridge, sx, sz).height_m;
             (y - stance.pos_world.y).abs() <= max_rise
         };
         let mut limited = false;
@@ -1617,7 +1607,7 @@ impl Character {
             limited = true;
         }
         target = snapped;
-        let y = surface_at(ctx.terrain, ctx.bridge, None, target.x, target.z).height_m;
+        let y = surface_at(ctx.terrain, ctx.bridge, target.x, target.z).height_m;
         Foothold {
             pos_world: DVec3::new(target.x, y, target.z),
             held_short_by_terrain: limited,
@@ -1626,14 +1616,8 @@ impl Character {
     }
 
     /// Stage 8: lift-off of over-extended legs, landing of feet in flight, falls.
-    fn detect_contacts_and_falls(
-        &mut self,
-        ctx: &StepContext,
-        supports: &mut Supports,
-        out: &mut StepOutput,
-    ) {
+    fn detect_contacts_and_falls(&mut self, ctx: &StepContext, out: &mut StepOutput) {
         let l = self.params.leg_rest_length_m;
-        let _ = supports;
         let rot = self.state.body.orientation;
         // Stance legs pulled past their length leave the ground: with the other leg still
         // carrying the body the foot starts a swing, with no leg carrying it the body flies.
@@ -1685,7 +1669,7 @@ impl Character {
                 if f.contact != FootContact::Flight {
                     continue;
                 }
-                let s = surface_at(ctx.terrain, ctx.bridge, None, f.pos_world.x, f.pos_world.z);
+                let s = surface_at(ctx.terrain, ctx.bridge, f.pos_world.x, f.pos_world.z);
                 if f.pos_world.y <= s.height_m {
                     self.touch_down(ctx, side, f.pos_world, out);
                     landed[side.index()] = true;
@@ -1713,7 +1697,7 @@ impl Character {
                 .map(|i| self.state.feet[sides[i].index()].pos_world.y)
                 .fold(f64::NEG_INFINITY, f64::max)
         } else {
-            surface_at(ctx.terrain, ctx.bridge, None, b.pos.x, b.pos.z).height_m
+            surface_at(ctx.terrain, ctx.bridge, b.pos.x, b.pos.z).height_m
         };
         let up = b.orientation * DVec3::Y;
         let too_low = b.pos.y - ground < self.params.fall_height_fraction * l;

@@ -133,12 +133,11 @@ impl RandomPushState {
         }
     }
 
-    /// The force (N) of a push falling in [t0, t1), if one does.
-    pub fn force_in(&mut self, t0: f64, t1: f64) -> Option<DVec3> {
+    /// The force (N) of a push due before `t1` (the end of this step), if one is.
+    pub fn force_in(&mut self, t1: f64) -> Option<DVec3> {
         if self.next_time_s >= t1 || self.next_time_s > self.params.end_s {
             return None;
         }
-        let _ = t0;
         let p = self.params;
         let angle = self.rng.range(0.0, 2.0 * core::f64::consts::PI);
         let magnitude = self.rng.range(p.min_force_n, p.max_force_n);

@@ -411,7 +411,7 @@ impl World {
 
     /// Height (m) and unit normal of the highest surface (terrain or plank) at (x, z).
     pub fn surface(&self, x: f64, z: f64) -> (f64, DVec3) {
-        let s = surface_at(&self.terrain, self.bridge.as_ref(), None, x, z);
+        let s = surface_at(&self.terrain, self.bridge.as_ref(), x, z);
         (s.height_m, s.normal)
     }
 
