@@ -55,6 +55,8 @@ pub use csv::{to_csv, CSV_HEADER};
 pub use error::ExportError;
 pub use gltf::{to_glb, to_glb_with, GlbOptions};
 pub use ik::{IkError, TwoBoneIkJob, TwoBoneIkOutput};
-pub use pose::{pose_from_frame, JointTransform, LegIkReport, Pose, PoseError, PoseStyle};
+pub use pose::{
+    pose_from_frame, pose_into, JointTransform, LegIkReport, Pose, PoseError, PoseStyle,
+};
 pub use record::{record_steps, PlankPose, RecordError, Recorder, Recording, WorldGeometry};
 pub use skeleton::{HumanoidJoints, RawJoint, RawSkeleton, Skeleton, SkeletonError, MAX_JOINTS};

@@ -178,6 +178,31 @@ pub fn pose_from_frame(
     frame: &CharacterFrame,
     style: &PoseStyle,
 ) -> Result<Pose, PoseError> {
+    let mut pose = Pose {
+        local_rotations: Vec::new(),
+        root_translation_world_m: DVec3::ZERO,
+        world: Vec::new(),
+        legs: [LegIkReport {
+            ankle_target_world_m: DVec3::ZERO,
+            reach_error_m: 0.0,
+            knee_interior_angle_rad: core::f64::consts::PI,
+            clamped: false,
+        }; 2],
+        ik_clamped_count: 0,
+    };
+    pose_into(skeleton, frame, style, &mut pose)?;
+    Ok(pose)
+}
+
+/// [`pose_from_frame`] into an existing pose, reusing its buffers: no allocation once the
+/// pose has held this skeleton (for hosts that pose every frame). On error the pose's joint
+/// lists are left empty.
+pub fn pose_into(
+    skeleton: &Skeleton,
+    frame: &CharacterFrame,
+    style: &PoseStyle,
+    pose: &mut Pose,
+) -> Result<(), PoseError> {
     let body = check_frame(frame)?;
     let h = *skeleton.humanoid_joints();
     let n = skeleton.joint_count();
@@ -203,14 +228,18 @@ pub fn pose_from_frame(
     let head_world = body.slerp(level, style.head_level_weight.clamp(0.0, 1.0));
     let neck_world = body.slerp(head_world, 0.5);
 
-    let mut local = vec![DQuat::IDENTITY; n];
-    let mut world = vec![
+    let mut local = core::mem::take(&mut pose.local_rotations);
+    local.clear();
+    local.resize(n, DQuat::IDENTITY);
+    let mut world = core::mem::take(&mut pose.world);
+    world.clear();
+    world.resize(
+        n,
         JointTransform {
             translation_m: frame.com_pos_world,
             rotation: body,
-        };
-        n
-    ];
+        },
+    );
     let mut legs = [LegIkReport {
         ankle_target_world_m: DVec3::ZERO,
         reach_error_m: 0.0,
@@ -290,13 +319,14 @@ pub fn pose_from_frame(
         };
     }
     let ik_clamped_count = legs.iter().filter(|l| l.clamped).count() as u32;
-    Ok(Pose {
+    *pose = Pose {
         local_rotations: local,
         root_translation_world_m: frame.com_pos_world,
         world,
         legs,
         ik_clamped_count,
-    })
+    };
+    Ok(())
 }
 
 impl Pose {
@@ -323,6 +353,20 @@ impl Pose {
 
 #[cfg(test)]
 mod tests {
+
+    #[test]
+    fn pose_into_matches_pose_from_frame_and_reuses_its_buffers() {
+        let (skeleton, frame) = (Skeleton::humanoid(1.0).unwrap(), standing_frame(0.95));
+        let style = PoseStyle::default();
+        let fresh = pose_from_frame(&skeleton, &frame, &style).unwrap();
+        let mut reused = pose_from_frame(&skeleton, &frame, &style).unwrap();
+        let (a, b) = (reused.local_rotations.as_ptr(), reused.world.as_ptr());
+        pose_into(&skeleton, &frame, &style, &mut reused).unwrap();
+        assert_eq!(reused.local_rotations, fresh.local_rotations);
+        assert_eq!(reused.world, fresh.world);
+        assert_eq!(reused.local_rotations.as_ptr(), a, "no new allocation");
+        assert_eq!(reused.world.as_ptr(), b, "no new allocation");
+    }
     use super::*;
     use footfall_core::{FootContact, FootFrame, GaitPhase, SupportBody};
 

@@ -445,8 +445,8 @@ pub fn time_from(
 pub enum Work<'a> {
     /// `World::step` alone.
     Core,
-    /// `World::step`, then every character's frame posed by `pose_from_frame` (in
-    /// parallel from 64 characters, like the core).
+    /// `World::step`, then every character's frame posed by `pose_into` into a reused
+    /// per-thread pose (in parallel from 64 characters, like the core).
     WithPose(&'a Posing),
 }
 
@@ -472,11 +472,28 @@ impl Default for Posing {
 pub fn step_work(world: &mut World, work: Work<'_>) {
     world.step().expect("benchmark world steps without error");
     if let Work::WithPose(p) = work {
+        thread_local! {
+            // One pose buffer per thread, reused frame after frame (`pose_into`): posing
+            // allocates nothing once warm, as a host posing every frame would do it.
+            static POSE: std::cell::RefCell<Option<footfall_anim::Pose>> =
+                const { std::cell::RefCell::new(None) };
+        }
         let pose_one = |id: usize| {
             let frame = world.frame(id).expect("character id");
-            let pose = footfall_anim::pose_from_frame(&p.skeleton, &frame, &p.style)
-                .expect("a walking character's frame poses");
-            std::hint::black_box(pose);
+            POSE.with(|cell| {
+                let mut slot = cell.borrow_mut();
+                match slot.as_mut() {
+                    Some(pose) => footfall_anim::pose_into(&p.skeleton, &frame, &p.style, pose)
+                        .expect("a walking character's frame poses"),
+                    None => {
+                        *slot = Some(
+                            footfall_anim::pose_from_frame(&p.skeleton, &frame, &p.style)
+                                .expect("a walking character's frame poses"),
+                        )
+                    }
+                }
+                std::hint::black_box(slot.as_ref());
+            });
         };
         let n = world.character_count();
         if n >= 64 {
