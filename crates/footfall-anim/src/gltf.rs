@@ -383,7 +383,7 @@ fn step_boxes(terrain: &Terrain, area: (f64, f64, f64, f64)) -> Option<MeshData>
                 top_length_m,
                 steps_down,
             } => {
-                let dir = glam::DVec2::new(libm::sin(*heading_rad), libm::cos(*heading_rad));
+                let dir = footfall_core::terrain::heading_dir_xz(*heading_rad);
                 let lateral = glam::DVec2::new(dir.y, -dir.x);
                 // Sideways the stairs are infinite: draw them across the area.
                 let corners = [(x0, z0), (x1, z0), (x0, z1), (x1, z1)];
