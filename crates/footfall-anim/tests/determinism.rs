@@ -6,8 +6,11 @@ use footfall_core::{BridgeParams, CharacterInit, CharacterParams, Command, World
 
 /// A walk onto the bridge (planks animate too), exported as (BVH, GLB, CSV).
 fn export_bridge_walk() -> (String, Vec<u8>, String) {
+    // Over a ravine, so the feet stand on the planks (not on ground at deck height).
+    let bridge = BridgeParams::default();
     let mut world = World::new(WorldParams {
-        bridge: Some(BridgeParams::default()),
+        terrain: bridge.ravine_terrain(2.0, 4.0, 6.0),
+        bridge: Some(bridge),
         ..WorldParams::default()
     })
     .unwrap();

@@ -214,23 +214,8 @@ fn huge_pushes_within_the_bounds_fall_with_a_reported_time_and_stay_finite() {
 #[test]
 fn a_fall_off_the_bridge_is_reported_and_the_planks_stay_finite() {
     let bridge = BridgeParams::default();
-    let far = bridge.start_xz.y + bridge.length_m();
     let w = World::new(WorldParams {
-        terrain: Terrain {
-            pieces: vec![
-                TerrainPiece::Flat { height_m: -2.0 },
-                TerrainPiece::Block {
-                    min_xz: DVec2::new(-5.0, -5.0),
-                    max_xz: DVec2::new(5.0, bridge.start_xz.y),
-                    top_m: 0.0,
-                },
-                TerrainPiece::Block {
-                    min_xz: DVec2::new(-5.0, far),
-                    max_xz: DVec2::new(5.0, far + 6.0),
-                    top_m: 0.0,
-                },
-            ],
-        },
+        terrain: bridge.ravine_terrain(2.0, 7.0, 10.0),
         bridge: Some(bridge),
         ..Default::default()
     })

@@ -128,26 +128,11 @@ fn stairs() -> Terrain {
     }
 }
 
-/// The bridge of `tests/model.rs`: blocks as platforms at both ends, the ground 2 m below.
+/// The bridge of `tests/model.rs`: platforms at both ends, the ground 2 m below.
 fn bridge_world_params() -> WorldParams {
     let bridge = BridgeParams::default();
-    let far = bridge.start_xz.y + bridge.length_m();
     WorldParams {
-        terrain: Terrain {
-            pieces: vec![
-                TerrainPiece::Flat { height_m: -2.0 },
-                TerrainPiece::Block {
-                    min_xz: DVec2::new(-5.0, -5.0),
-                    max_xz: DVec2::new(5.0, bridge.start_xz.y),
-                    top_m: 0.0,
-                },
-                TerrainPiece::Block {
-                    min_xz: DVec2::new(-5.0, far),
-                    max_xz: DVec2::new(5.0, far + 6.0),
-                    top_m: 0.0,
-                },
-            ],
-        },
+        terrain: bridge.ravine_terrain(2.0, 7.0, 10.0),
         bridge: Some(bridge),
         ..Default::default()
     }
