@@ -125,6 +125,7 @@ fn walking_holds_the_commanded_speed_within_five_percent() {
         );
         walk(&mut w, id, 1.0);
         let (mean, _) = mean_speed_over(&mut w, id, 3.0, 10.0);
+        println!("{leg:?}: mean speed over 10 s {mean:.3} m/s");
         assert!((mean - 1.0).abs() <= 0.05, "{leg:?}: mean speed {mean}");
         assert!(w.state(id).unwrap().fall_time_s.is_none());
     }
