@@ -65,25 +65,25 @@ impl RigidBody {
         DMat3::from_quat(self.orientation)
     }
 
+    /// The rotation-dependent quantities at the current orientation (see [`BodyFrame`]).
+    pub fn frame(&self) -> BodyFrame {
+        BodyFrame::new(self.rotation(), self.inv_inertia_body)
+    }
+
     /// Inverse inertia tensor in the world frame, `R I_body^-1 R^T`, 1/(kg m^2).
     pub fn inv_inertia_world(&self) -> DMat3 {
         if self.inv_inertia_body == DVec3::ZERO {
             return DMat3::ZERO;
         }
-        let r = self.rotation();
-        r * DMat3::from_diagonal(self.inv_inertia_body) * r.transpose()
+        self.frame().inv_inertia_world
     }
 
     /// Inertia tensor in the world frame `R I_body R^T` (zero on axes with no inertia).
     pub fn inertia_world(&self) -> DMat3 {
-        let inv = |i: f64| if i > 0.0 { 1.0 / i } else { 0.0 };
-        let r = self.rotation();
-        let ib = DVec3::new(
-            inv(self.inv_inertia_body.x),
-            inv(self.inv_inertia_body.y),
-            inv(self.inv_inertia_body.z),
-        );
-        r * DMat3::from_diagonal(ib) * r.transpose()
+        let f = self.frame();
+        let r = f.rotation;
+        let ib = f.inertia_body;
+        DMat3::from_cols(r.x_axis * ib.x, r.y_axis * ib.y, r.z_axis * ib.z) * r.transpose()
     }
 
     /// Velocity of the material point at world position `p`, m/s: `v + w x (p - x)`.
@@ -114,13 +114,12 @@ impl RigidBody {
             + 0.5 * self.ang_vel.dot(self.inertia_world() * self.ang_vel)
     }
 
-    /// `I_world^-1 v` for a world vector `v`, computed as `R (I_body^-1 (R^T v))` with
-    /// quaternion rotations (cheaper than building the matrix), 1/(kg m^2) times `v`.
+    /// `I_world^-1 v` for a world vector `v`, 1/(kg m^2) times `v`.
     pub fn apply_inv_inertia(&self, v: DVec3) -> DVec3 {
         if self.inv_inertia_body == DVec3::ZERO {
             return DVec3::ZERO;
         }
-        self.orientation * (self.inv_inertia_body * (self.orientation.inverse() * v))
+        self.frame().inv_inertia_world * v
     }
 
     /// `I_world v` for a world vector `v` (zero on axes without inertia), kg m^2 times `v`.
@@ -128,13 +127,7 @@ impl RigidBody {
         if self.inv_inertia_body == DVec3::ZERO {
             return DVec3::ZERO;
         }
-        let inv = |i: f64| if i > 0.0 { 1.0 / i } else { 0.0 };
-        let ib = DVec3::new(
-            inv(self.inv_inertia_body.x),
-            inv(self.inv_inertia_body.y),
-            inv(self.inv_inertia_body.z),
-        );
-        self.orientation * (ib * (self.orientation.inverse() * v))
+        self.frame().apply_inertia(v)
     }
 
     /// Applies impulse `p` (N s) at world point `at`: Eq 3 with the paper's typo fixed,
@@ -143,8 +136,18 @@ impl RigidBody {
         if self.inv_mass == 0.0 {
             return;
         }
+        let frame = self.frame();
+        self.apply_impulse_at_in(p, at, &frame);
+    }
+
+    /// [`Self::apply_impulse_at`] with the body's [`BodyFrame`] already at hand (it must be
+    /// the frame of the current orientation).
+    pub fn apply_impulse_at_in(&mut self, p: DVec3, at: DVec3, frame: &BodyFrame) {
+        if self.inv_mass == 0.0 {
+            return;
+        }
         self.vel += p * self.inv_mass;
-        self.ang_vel += self.apply_inv_inertia((at - self.pos).cross(p));
+        self.ang_vel += frame.inv_inertia_world * (at - self.pos).cross(p);
     }
 
     /// Applies an angular impulse `l` (N m s).
@@ -152,24 +155,47 @@ impl RigidBody {
         if self.inv_mass == 0.0 {
             return;
         }
-        self.ang_vel += self.apply_inv_inertia(l);
+        let frame = self.frame();
+        self.apply_angular_impulse_in(l, &frame);
+    }
+
+    /// [`Self::apply_angular_impulse`] with the body's current [`BodyFrame`] at hand.
+    pub fn apply_angular_impulse_in(&mut self, l: DVec3, frame: &BodyFrame) {
+        if self.inv_mass == 0.0 {
+            return;
+        }
+        self.ang_vel += frame.inv_inertia_world * l;
     }
 
     /// Advances the orientation and, for a torque-free body, the angular velocity over `dt_s`,
     /// keeping the world angular momentum `L = I_world w` (this integrates the gyroscopic term
     /// `-w x (I w)` exactly in the sense that L is unchanged).
     pub fn integrate_rotation(&mut self, dt_s: f64) {
+        let frame = self.frame();
+        self.integrate_rotation_in(dt_s, &frame);
+    }
+
+    /// [`Self::integrate_rotation`] from the body's current [`BodyFrame`]; returns the frame
+    /// of the new orientation.
+    pub fn integrate_rotation_in(&mut self, dt_s: f64, frame: &BodyFrame) -> BodyFrame {
         if self.inv_inertia_body == DVec3::ZERO {
-            return;
+            return *frame;
         }
-        let l_world = self.apply_inertia(self.ang_vel);
-        // Midpoint rule on the orientation: rotate by w at the half step.
-        let half = quat_from_rotation_vector(self.ang_vel * (0.5 * dt_s)) * self.orientation;
-        let mut mid = *self;
-        mid.orientation = half.normalize();
-        let w_mid = mid.apply_inv_inertia(l_world);
-        self.orientation = (quat_from_rotation_vector(w_mid * dt_s) * self.orientation).normalize();
-        self.ang_vel = self.apply_inv_inertia(l_world);
+        let l_world = frame.apply_inertia(self.ang_vel);
+        // Midpoint rule on the orientation: rotate by w at the half step. Torque-free,
+        // d(I w)/dt = 0 gives dw/dt = -I^-1 (w x L), so w(t + dt/2) to first order, which
+        // keeps the scheme second order.
+        let w_mid =
+            self.ang_vel - frame.inv_inertia_world * self.ang_vel.cross(l_world) * (0.5 * dt_s);
+        self.orientation = renormalize(quat_from_rotation_vector(w_mid * dt_s) * self.orientation);
+        // The new angular velocity carries the same world angular momentum.
+        let new_frame = BodyFrame::with_inertia(
+            DMat3::from_quat(self.orientation),
+            self.inv_inertia_body,
+            frame.inertia_body,
+        );
+        self.ang_vel = new_frame.inv_inertia_world * l_world;
+        new_frame
     }
 
     /// True when every number of the state is finite.
@@ -181,19 +207,81 @@ impl RigidBody {
     }
 }
 
+/// `q` scaled back to unit length. A product of unit quaternions is unit up to rounding, so
+/// one Newton step for `1/sqrt(|q|^2)` (error below `|1 - |q|^2|^2`) replaces the square root
+/// and the division; a quaternion farther from unit is normalized exactly.
+pub fn renormalize(q: DQuat) -> DQuat {
+    let n2 = q.length_squared();
+    if (n2 - 1.0).abs() < 1e-6 {
+        q * (1.5 - 0.5 * n2)
+    } else {
+        q.normalize()
+    }
+}
+
+/// A world vector `v` in the body frame of rotation `r` (body -> world): `R^T v`.
+fn to_body(r: &DMat3, v: DVec3) -> DVec3 {
+    DVec3::new(r.x_axis.dot(v), r.y_axis.dot(v), r.z_axis.dot(v))
+}
+
+/// The rotation-dependent quantities of a body at one orientation. A step's impulses change
+/// only velocities, so the character computes its body's frame once per orientation and
+/// applies every impulse through it instead of rotating each vector by the quaternion.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BodyFrame {
+    /// Rotation matrix body -> world.
+    pub rotation: DMat3,
+    /// Inverse inertia tensor in the world frame, `R I_body^-1 R^T`, 1/(kg m^2).
+    pub inv_inertia_world: DMat3,
+    /// Principal moments of inertia in the body frame, kg m^2 (0 on axes without inertia).
+    pub inertia_body: DVec3,
+}
+
+impl BodyFrame {
+    /// The frame of rotation `rotation` for a body of inverse principal inertia
+    /// `inv_inertia_body` (1/(kg m^2), body frame).
+    pub fn new(rotation: DMat3, inv_inertia_body: DVec3) -> Self {
+        let inv = |i: f64| if i > 0.0 { 1.0 / i } else { 0.0 };
+        let inertia_body = DVec3::new(
+            inv(inv_inertia_body.x),
+            inv(inv_inertia_body.y),
+            inv(inv_inertia_body.z),
+        );
+        Self::with_inertia(rotation, inv_inertia_body, inertia_body)
+    }
+
+    fn with_inertia(rotation: DMat3, inv_inertia_body: DVec3, inertia_body: DVec3) -> Self {
+        let r = rotation;
+        let d = inv_inertia_body;
+        Self {
+            rotation,
+            inv_inertia_world: DMat3::from_cols(r.x_axis * d.x, r.y_axis * d.y, r.z_axis * d.z)
+                * r.transpose(),
+            inertia_body,
+        }
+    }
+
+    /// `I_world v` for a world vector `v`, `R (I_body (R^T v))`, kg m^2 times `v`.
+    pub fn apply_inertia(&self, v: DVec3) -> DVec3 {
+        self.rotation * (self.inertia_body * to_body(&self.rotation, v))
+    }
+}
+
 /// Quaternion of a rotation by the rotation vector `v` (axis times angle, rad), via `libm` so
 /// the result is the same on every platform.
 pub fn quat_from_rotation_vector(v: DVec3) -> DQuat {
-    let angle = v.length();
-    if angle < 1e-12 {
-        return DQuat::from_xyzw(0.5 * v.x, 0.5 * v.y, 0.5 * v.z, 1.0).normalize();
+    let angle_sq = v.length_squared();
+    if angle_sq < 1e-24 {
+        // sin(h)/angle = 1/2 and cos(h) = 1 to far below rounding (|q|^2 - 1 < 1e-24).
+        return DQuat::from_xyzw(0.5 * v.x, 0.5 * v.y, 0.5 * v.z, 1.0);
     }
-    if angle < 0.05 {
-        // Series of sin(h)/angle and cos(h), h = angle/2: the first omitted terms are below
-        // 1e-13 here, and plain arithmetic is as portable as libm and ten times cheaper.
-        let h2 = 0.25 * angle * angle;
-        let s_over_angle = 0.5 * (1.0 - h2 / 6.0 * (1.0 - h2 / 20.0));
-        let c = 1.0 - 0.5 * h2 * (1.0 - h2 / 12.0 * (1.0 - h2 / 30.0));
+    if angle_sq < 0.05 * 0.05 {
+        // Series of sin(h)/angle and cos(h), h = angle/2, for angles below 0.05 rad: the
+        // first omitted terms are below 1e-13 here, and plain arithmetic (no square root,
+        // no division) is as portable as libm and ten times cheaper.
+        let h2 = 0.25 * angle_sq;
+        let s_over_angle = 0.5 * (1.0 - h2 * (1.0 / 6.0) * (1.0 - h2 * (1.0 / 20.0)));
+        let c = 1.0 - 0.5 * h2 * (1.0 - h2 * (1.0 / 12.0) * (1.0 - h2 * (1.0 / 30.0)));
         return DQuat::from_xyzw(
             v.x * s_over_angle,
             v.y * s_over_angle,
@@ -201,6 +289,7 @@ pub fn quat_from_rotation_vector(v: DVec3) -> DQuat {
             c,
         );
     }
+    let angle = angle_sq.sqrt();
     let axis = v / angle;
     let (s, c) = (libm::sin(0.5 * angle), libm::cos(0.5 * angle));
     DQuat::from_xyzw(axis.x * s, axis.y * s, axis.z * s, c)

@@ -13,9 +13,9 @@
 //!
 //! Frames: world, +Y up; the body frame has +X to the character's left, +Y up, +Z forward.
 
-use glam::{DVec2, DVec3};
+use glam::{DMat3, DQuat, DVec2, DVec3};
 
-use crate::body::{quat_from_heading, RigidBody};
+use crate::body::{quat_from_heading, BodyFrame, RigidBody};
 use crate::bridge::Bridge;
 use crate::disturb::{DragBox, Pull, Push, RandomPushState, RandomPushes, Rope};
 use crate::leg::{knee_bias_velocity, spring_damper_gains, spring_damper_leg_force};
@@ -126,7 +126,28 @@ pub struct Foot {
     pub slip_distance_m: f64,
 }
 
+/// The fields of a stance foot the contact solver reads (a small copy instead of the
+/// whole [`Foot`]).
+#[derive(Clone, Copy)]
+struct FootContactView {
+    contact: FootContact,
+    pos_world: DVec3,
+    surface_normal: DVec3,
+    support: SupportBody,
+    leg_target_length_m: f64,
+}
+
 impl Foot {
+    fn contact_view(&self) -> FootContactView {
+        FootContactView {
+            contact: self.contact,
+            pos_world: self.pos_world,
+            surface_normal: self.surface_normal,
+            support: self.support,
+            leg_target_length_m: self.leg_target_length_m,
+        }
+    }
+
     fn new(pos_world: DVec3, yaw_rad: f64, leg_rest_length_m: f64) -> Self {
         Self {
             pos_world,
@@ -301,6 +322,38 @@ pub struct Character {
     pub(crate) rope: Option<Rope>,
     /// `cos(params.fall_tilt_rad)`, kept with the parameters.
     pub(crate) fall_tilt_cos: f64,
+    /// The body's rotation and world inertia at its current orientation, refreshed at the
+    /// start of each step and when the orientation is integrated (valid only inside a step).
+    pub(crate) body_frame: BodyFrame,
+    /// The trigonometry of the last heading used (recomputed only when the heading moves).
+    pub(crate) heading_memo: HeadingFrame,
+    /// The last velocity command and its heading (rad), so `atan2` runs only when it changes.
+    pub(crate) command_heading_memo: (DVec3, f64),
+}
+
+/// The directions of one heading (rad about +Y from +Z), computed once per heading value.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct HeadingFrame {
+    /// The heading, rad.
+    pub heading_rad: f64,
+    /// Rotation about +Y by the heading.
+    pub quat: DQuat,
+    /// Forward direction (x, z) of the heading.
+    pub dir_xz: DVec2,
+    /// The heading's left (+X at heading 0), world.
+    pub left: DVec3,
+}
+
+impl HeadingFrame {
+    fn of(heading_rad: f64) -> Self {
+        let quat = quat_from_heading(heading_rad);
+        Self {
+            heading_rad,
+            quat,
+            dir_xz: heading_dir_xz(heading_rad),
+            left: quat * DVec3::X,
+        }
+    }
 }
 
 /// Read-only view of the world a character steps in.
@@ -565,6 +618,9 @@ impl Character {
             random_pushes: None,
             rope: None,
             fall_tilt_cos,
+            body_frame: BodyFrame::new(DMat3::IDENTITY, DVec3::ZERO),
+            heading_memo: HeadingFrame::of(heading),
+            command_heading_memo: (DVec3::ZERO, 0.0),
         }
     }
 
@@ -604,6 +660,7 @@ impl Character {
             self.step_fallen(ctx);
             return;
         }
+        self.body_frame = self.state.body.frame();
         let mut supports = Supports::new();
         self.follow_supports(ctx, &mut supports);
         let (v_cmd, heading_target) = self.desired_motion();
@@ -628,7 +685,7 @@ impl Character {
                 );
                 let b = &mut self.state.body;
                 b.pos += b.vel * ctx.dt_s;
-                b.integrate_rotation(ctx.dt_s);
+                self.body_frame = b.integrate_rotation_in(ctx.dt_s, &self.body_frame);
             }
             LegModel::SpringDamper {
                 frequency_hz,
@@ -668,11 +725,14 @@ impl Character {
             Command::Face { heading_rad } => (DVec3::ZERO, *heading_rad),
             Command::Velocity { velocity_mps } => {
                 let mut v = horizontal(*velocity_mps);
-                if v.length() > max_speed {
+                if v.length_squared() > max_speed * max_speed {
                     v = v.normalize() * max_speed;
                 }
-                let heading = if v.length() > 0.05 {
-                    heading_of(v)
+                let heading = if v.length_squared() > 0.05 * 0.05 {
+                    if self.command_heading_memo.0 != v {
+                        self.command_heading_memo = (v, heading_of(v));
+                    }
+                    self.command_heading_memo.1
                 } else {
                     s.heading_rad
                 };
@@ -721,14 +781,14 @@ impl Character {
         let max_turn = self.params.turn_rate_rps * ctx.dt_s;
         let turn = wrap_angle(heading_target - current).clamp(-max_turn, max_turn);
         let heading = wrap_angle(current + turn);
+        let dir = self.remember_heading(heading).dir_xz;
         let speed = v_cmd.length();
         if speed < 1e-9 {
             return (v_cmd, heading);
         }
         // Slow down in proportion to how far the heading still has to turn.
         let left_to_turn = wrap_angle(heading_target - heading).abs();
-        let speed = speed * (1.0 - left_to_turn / core::f64::consts::PI).max(0.0);
-        let dir = heading_dir_xz(heading);
+        let speed = speed * (1.0 - left_to_turn * core::f64::consts::FRAC_1_PI).max(0.0);
         (DVec3::new(dir.x, 0.0, dir.y) * speed, heading)
     }
 
@@ -793,6 +853,21 @@ impl Character {
         // First-order low-pass (time constant 0.3 s) of the sustained load for Eq 8.
         let alpha = ctx.dt_s / (0.3 + ctx.dt_s);
         s.sustained_force_n += (sustained - s.sustained_force_n) * alpha;
+    }
+
+    /// The directions of `heading_rad`, from the memo when it holds that heading.
+    fn heading_frame(&self, heading_rad: f64) -> HeadingFrame {
+        if self.heading_memo.heading_rad.to_bits() == heading_rad.to_bits() {
+            self.heading_memo
+        } else {
+            HeadingFrame::of(heading_rad)
+        }
+    }
+
+    /// [`Self::heading_frame`], keeping the result in the memo.
+    fn remember_heading(&mut self, heading_rad: f64) -> HeadingFrame {
+        self.heading_memo = self.heading_frame(heading_rad);
+        self.heading_memo
     }
 
     fn hip(&self, side: Side) -> DVec3 {
@@ -865,7 +940,7 @@ impl Character {
         match self.state.phase {
             GaitPhase::Flight => {}
             GaitPhase::Stepping { swing } => {
-                let f = self.state.feet[swing.index()];
+                let f = &self.state.feet[swing.index()];
                 let t_nominal = f.swing_duration_s;
                 if f.swing_time_s + 1e-9 >= t_nominal {
                     // Land where planned once the leg reaches; after half a swing more, land
@@ -916,7 +991,7 @@ impl Character {
     /// From double support: the foot on the side the capture point moves to, or the one
     /// behind it, or the one on the side of the turn.
     fn choose_swing_foot(&self, ctx: &StepContext, v_cmd: DVec3, heading_target: f64) -> Side {
-        let left = quat_from_heading(self.state.heading_rad) * DVec3::X;
+        let left = self.heading_frame(self.state.heading_rad).left;
         let mid = 0.5 * (self.state.feet[0].pos_world + self.state.feet[1].pos_world);
         let xi = self.capture_point(ctx.g) + v_cmd * 0.2;
         let lateral = (xi - horizontal(mid)).dot(left);
@@ -997,6 +1072,7 @@ impl Character {
         let l = self.params.leg_rest_length_m;
         let s = surface_at(ctx.terrain, ctx.bridge, target.x, target.z);
         let yaw = self.state.heading_rad;
+        let toe_dir_xz = self.heading_frame(yaw).dir_xz;
         let f = &mut self.state.feet[side.index()];
         f.pos_world = DVec3::new(target.x, s.height_m, target.z);
         f.contact = FootContact::Stance;
@@ -1004,7 +1080,7 @@ impl Character {
         f.support = s.body;
         f.surface_normal = s.normal;
         f.yaw_rad = yaw;
-        f.toe_dir_xz = heading_dir_xz(yaw);
+        f.toe_dir_xz = toe_dir_xz;
         f.leg_target_length_m = l;
         f.swing_time_s = 0.0;
         f.anchor_local = match (s.body, ctx.bridge) {
@@ -1141,13 +1217,13 @@ impl Character {
         // Upright torque toward level with the commanded heading, bounded.
         if self.params.oriented_body {
             let b = &self.state.body;
-            let target = quat_from_heading(heading_target);
+            let target = self.heading_frame(heading_target).quat;
             // Orientation error as 2 sin(angle/2) times the axis: the rotation vector for
             // small errors, monotonic up to half a turn, and no trigonometry.
             let q_err = target * b.orientation.inverse();
             let q_err = if q_err.w < 0.0 { -q_err } else { q_err };
             let err = DVec3::new(q_err.x, q_err.y, q_err.z) * 2.0;
-            let mut torque = b.apply_inertia(
+            let mut torque = self.body_frame.apply_inertia(
                 err * self.params.upright_stiffness_per_s2
                     - b.ang_vel * self.params.upright_damping_per_s,
             );
@@ -1156,9 +1232,11 @@ impl Character {
                 torque = torque.normalize() * max;
             }
             let l = torque * ctx.dt_s;
-            self.state.body.apply_angular_impulse(l);
+            self.state
+                .body
+                .apply_angular_impulse_in(l, &self.body_frame);
             for side in &sides[..n] {
-                let foot = self.state.feet[side.index()];
+                let foot = self.state.feet[side.index()].contact_view();
                 if let Some(k) = supports.slot(foot.support, ctx) {
                     supports.bodies[k].apply_angular_impulse(-l / n as f64);
                     record_plank_impulse(
@@ -1173,7 +1251,7 @@ impl Character {
         }
         // The ankle's reaction on plank supports.
         for i in 0..n {
-            let foot = self.state.feet[sides[i].index()];
+            let foot = self.state.feet[sides[i].index()].contact_view();
             let a = ankle[sides[i].index()];
             if let Some(k) = supports.slot(foot.support, ctx) {
                 supports.bodies[k].apply_impulse_at(-a, foot.pos_world);
@@ -1200,7 +1278,7 @@ impl Character {
         }
         let l_rest = self.params.leg_rest_length_m;
         let body = self.state.body;
-        let inv_i1 = body.inv_inertia_world();
+        let inv_i1 = self.body_frame.inv_inertia_world;
         let mut geo = [self.leg_geometry(sides[0]); 2];
         let mut slots = [None; 2];
         let mut v = [0.0; 2];
@@ -1209,7 +1287,7 @@ impl Character {
         for i in 0..n {
             let side = sides[i];
             geo[i] = self.leg_geometry(side);
-            let foot = self.state.feet[side.index()];
+            let foot = self.state.feet[side.index()].contact_view();
             slots[i] = supports.slot(foot.support, ctx);
             let b2 = supports.body(slots[i]);
             v[i] = (body.velocity_at(geo[i].hip) - b2.velocity_at(foot.pos_world)).dot(geo[i].n);
@@ -1272,7 +1350,7 @@ impl Character {
             let side = sides[i];
             let lam = lambda[i].min(cap);
             self.note_leg_force(lam, ctx);
-            let foot = self.state.feet[side.index()];
+            let foot = self.state.feet[side.index()].contact_view();
             // The whole impulse the ground must give this foot: leg plus ankle share.
             let wanted = geo[i].n * lam + ankle[side.index()];
             let (given, slip) = coulomb_clamp(
@@ -1281,7 +1359,9 @@ impl Character {
                 self.params.friction_coefficient,
             );
             let leg_part = given - ankle[side.index()];
-            self.state.body.apply_impulse_at(leg_part, geo[i].hip);
+            self.state
+                .body
+                .apply_impulse_at_in(leg_part, geo[i].hip, &self.body_frame);
             if let Some(s) = slots[i] {
                 supports.bodies[s].apply_impulse_at(-leg_part, foot.pos_world);
                 record_plank_impulse(out, supports.ids[s], -leg_part, foot.pos_world, DVec3::ZERO);
@@ -1337,7 +1417,7 @@ impl Character {
             self.kick(ctx, &forces, 0.5 * h, supports, out, &mut total);
             let b = &mut self.state.body;
             b.pos += b.vel * h;
-            b.integrate_rotation(h);
+            self.body_frame = b.integrate_rotation_in(h, &self.body_frame);
             forces = self.spring_forces(ctx, k_s, k_d, supports);
             self.kick(ctx, &forces, 0.5 * h, supports, out, &mut total);
         }
@@ -1358,7 +1438,7 @@ impl Character {
         let mut f = [(DVec3::ZERO, false); 2];
         let cap = self.params.max_leg_force_body_weights * self.params.mass_kg * ctx.g;
         for side in Side::BOTH {
-            let foot = self.state.feet[side.index()];
+            let foot = self.state.feet[side.index()].contact_view();
             if foot.contact != FootContact::Stance {
                 continue;
             }
@@ -1395,9 +1475,11 @@ impl Character {
                 continue;
             }
             let hip = self.hip(side);
-            let foot = self.state.feet[side.index()];
+            let foot = self.state.feet[side.index()].contact_view();
             let j = force * h;
-            self.state.body.apply_impulse_at(j, hip);
+            self.state
+                .body
+                .apply_impulse_at_in(j, hip, &self.body_frame);
             total[side.index()] += j;
             if let Some(s) = supports.slot(foot.support, ctx) {
                 supports.bodies[s].apply_impulse_at(-j, foot.pos_world);
@@ -1496,11 +1578,11 @@ impl Character {
     pub(crate) fn plan_foothold(&self, ctx: &StepContext, side: Side, v_cmd: DVec3) -> Foothold {
         let p = &self.params;
         let stance_side = side.other();
-        let stance = self.state.feet[stance_side.index()];
+        let stance = &self.state.feet[stance_side.index()];
         let body = &self.state.body;
         let h = (body.pos.y - stance.pos_world.y).max(0.2);
         let omega = pendulum_frequency(ctx.g, h);
-        let swing = self.state.feet[side.index()];
+        let swing = &self.state.feet[side.index()];
         let t_rem = (swing.swing_duration_s - swing.swing_time_s).max(0.0);
         // The stance leg pushes along foot -> hip, so its pendulum is the stance hip about
         // the stance foot. Predict it at touchdown.
@@ -1528,7 +1610,7 @@ impl Character {
         // Capture point of the swing leg's pendulum.
         let xi = hip_td + dir * d;
         let heading = self.state.heading_rad;
-        let left = quat_from_heading(heading) * DVec3::X;
+        let left = self.heading_frame(heading).left;
         let speed_cmd = v_cmd.length();
         let mut target = if speed_cmd > 0.05 {
             // Walking: short of the capture point by the offsets of a steady gait, so the

@@ -128,6 +128,6 @@ fn the_same_scene_twice_gives_the_same_bits() {
     );
 }
 
-const GOLDEN_WALK: u64 = 0xaca9_962e_db78_ce93;
-const GOLDEN_BRIDGE: u64 = 0x0e91_7e38_32bd_d463;
-const GOLDEN_CROWD: u64 = 0x4d20_00c0_8fb4_1a90;
+const GOLDEN_WALK: u64 = 0xa05c_95fe_ea88_0ab5;
+const GOLDEN_BRIDGE: u64 = 0xab70_d905_74a6_253a;
+const GOLDEN_CROWD: u64 = 0x9cde_dcc2_cb5b_afeb;
