@@ -66,8 +66,9 @@ impl RigidBody {
     }
 
     /// The rotation-dependent quantities at the current orientation (see [`BodyFrame`]).
+    #[inline]
     pub fn frame(&self) -> BodyFrame {
-        BodyFrame::new(self.rotation(), self.inv_inertia_body)
+        BodyFrame::new(self.orientation, self.inv_inertia_body)
     }
 
     /// Inverse inertia tensor in the world frame, `R I_body^-1 R^T`, 1/(kg m^2).
@@ -171,16 +172,17 @@ impl RigidBody {
     /// keeping the world angular momentum `L = I_world w` (this integrates the gyroscopic term
     /// `-w x (I w)` exactly in the sense that L is unchanged).
     pub fn integrate_rotation(&mut self, dt_s: f64) {
-        let frame = self.frame();
-        self.integrate_rotation_in(dt_s, &frame);
+        let mut frame = self.frame();
+        self.integrate_rotation_in(dt_s, &mut frame);
     }
 
-    /// [`Self::integrate_rotation`] from the body's current [`BodyFrame`]; returns the frame
-    /// of the new orientation.
-    pub fn integrate_rotation_in(&mut self, dt_s: f64, frame: &BodyFrame) -> BodyFrame {
+    /// [`Self::integrate_rotation`] from the body's current [`BodyFrame`], which it then
+    /// updates to the new orientation.
+    pub fn integrate_rotation_in(&mut self, dt_s: f64, frame: &mut BodyFrame) {
         if self.inv_inertia_body == DVec3::ZERO {
-            return *frame;
+            return;
         }
+        let inv_i = self.inv_inertia_body;
         let l_world = frame.apply_inertia(self.ang_vel);
         // Midpoint rule on the orientation: rotate by w at the half step. Torque-free,
         // d(I w)/dt = 0 gives dw/dt = -I^-1 (w x L), so w(t + dt/2) to first order, which
@@ -189,13 +191,8 @@ impl RigidBody {
             self.ang_vel - frame.inv_inertia_world * self.ang_vel.cross(l_world) * (0.5 * dt_s);
         self.orientation = renormalize(quat_from_rotation_vector(w_mid * dt_s) * self.orientation);
         // The new angular velocity carries the same world angular momentum.
-        let new_frame = BodyFrame::with_inertia(
-            DMat3::from_quat(self.orientation),
-            self.inv_inertia_body,
-            frame.inertia_body,
-        );
-        self.ang_vel = new_frame.inv_inertia_world * l_world;
-        new_frame
+        *frame = BodyFrame::with_inertia(self.orientation, inv_i, frame.inertia_body);
+        self.ang_vel = frame.inv_inertia_world * l_world;
     }
 
     /// True when every number of the state is finite.
@@ -229,6 +226,10 @@ fn to_body(r: &DMat3, v: DVec3) -> DVec3 {
 /// applies every impulse through it instead of rotating each vector by the quaternion.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BodyFrame {
+    /// The orientation this frame is of (body -> world).
+    pub orientation: DQuat,
+    /// The body's inverse principal inertia it was built with, 1/(kg m^2), body frame.
+    pub inv_inertia_body: DVec3,
     /// Rotation matrix body -> world.
     pub rotation: DMat3,
     /// Inverse inertia tensor in the world frame, `R I_body^-1 R^T`, 1/(kg m^2).
@@ -238,27 +239,36 @@ pub struct BodyFrame {
 }
 
 impl BodyFrame {
-    /// The frame of rotation `rotation` for a body of inverse principal inertia
-    /// `inv_inertia_body` (1/(kg m^2), body frame).
-    pub fn new(rotation: DMat3, inv_inertia_body: DVec3) -> Self {
+    /// The frame of orientation `orientation` (unit quaternion, body -> world) for a body of
+    /// inverse principal inertia `inv_inertia_body` (1/(kg m^2), body frame).
+    #[inline]
+    pub fn new(orientation: DQuat, inv_inertia_body: DVec3) -> Self {
         let inv = |i: f64| if i > 0.0 { 1.0 / i } else { 0.0 };
         let inertia_body = DVec3::new(
             inv(inv_inertia_body.x),
             inv(inv_inertia_body.y),
             inv(inv_inertia_body.z),
         );
-        Self::with_inertia(rotation, inv_inertia_body, inertia_body)
+        Self::with_inertia(orientation, inv_inertia_body, inertia_body)
     }
 
-    fn with_inertia(rotation: DMat3, inv_inertia_body: DVec3, inertia_body: DVec3) -> Self {
-        let r = rotation;
+    #[inline]
+    fn with_inertia(orientation: DQuat, inv_inertia_body: DVec3, inertia_body: DVec3) -> Self {
+        let r = DMat3::from_quat(orientation);
         let d = inv_inertia_body;
         Self {
-            rotation,
+            orientation,
+            inv_inertia_body,
+            rotation: r,
             inv_inertia_world: DMat3::from_cols(r.x_axis * d.x, r.y_axis * d.y, r.z_axis * d.z)
                 * r.transpose(),
             inertia_body,
         }
+    }
+
+    /// Whether this is the frame of `body` as it is now (same orientation and inertia).
+    pub fn is_frame_of(&self, body: &RigidBody) -> bool {
+        self.orientation == body.orientation && self.inv_inertia_body == body.inv_inertia_body
     }
 
     /// `I_world v` for a world vector `v`, `R (I_body (R^T v))`, kg m^2 times `v`.

@@ -13,7 +13,7 @@
 //!
 //! Frames: world, +Y up; the body frame has +X to the character's left, +Y up, +Z forward.
 
-use glam::{DMat3, DQuat, DVec2, DVec3};
+use glam::{DQuat, DVec2, DVec3};
 
 use crate::body::{quat_from_heading, BodyFrame, RigidBody};
 use crate::bridge::Bridge;
@@ -21,7 +21,8 @@ use crate::disturb::{DragBox, Pull, Push, RandomPushState, RandomPushes, Rope};
 use crate::leg::{knee_bias_velocity, spring_damper_gains, spring_damper_leg_force};
 use crate::params::{CharacterParams, LegModel};
 use crate::planner::{
-    pendulum_frequency, pull_bias_offset, steady_gait_offsets, step_distance_eq7,
+    pendulum_frequency, pendulum_frequency_squared, pull_bias_offset, steady_gait_offsets,
+    step_offset_eq7,
 };
 use crate::solver::{coulomb_clamp, inverse_effective_mass, solve_two_contact_lcp};
 use crate::support::SupportPolygon;
@@ -360,6 +361,8 @@ impl HeadingFrame {
 pub(crate) struct StepContext<'a> {
     pub dt_s: f64,
     pub g: f64,
+    /// `1 / g`, s^2/m.
+    pub inv_g: f64,
     pub time_s: f64,
     pub character_index: usize,
     pub terrain: &'a Terrain,
@@ -442,6 +445,9 @@ pub(crate) fn surface_at(
     best
 }
 
+/// The ground as a support: static.
+static STATIC_SUPPORT: RigidBody = RigidBody::STATIC;
+
 /// Local copies of the (at most two) bodies the feet stand on, with the ground static.
 struct Supports {
     ids: [Option<usize>; 2],
@@ -473,8 +479,8 @@ impl Supports {
         Some(i)
     }
 
-    fn body(&self, slot: Option<usize>) -> RigidBody {
-        slot.map_or(RigidBody::STATIC, |i| self.bodies[i])
+    fn body(&self, slot: Option<usize>) -> &RigidBody {
+        slot.map_or(&STATIC_SUPPORT, |i| &self.bodies[i])
     }
 }
 
@@ -618,7 +624,7 @@ impl Character {
             random_pushes: None,
             rope: None,
             fall_tilt_cos,
-            body_frame: BodyFrame::new(DMat3::IDENTITY, DVec3::ZERO),
+            body_frame: BodyFrame::new(DQuat::IDENTITY, DVec3::ZERO),
             heading_memo: HeadingFrame::of(heading),
             command_heading_memo: (DVec3::ZERO, 0.0),
         }
@@ -660,7 +666,10 @@ impl Character {
             self.step_fallen(ctx);
             return;
         }
-        self.body_frame = self.state.body.frame();
+        // The frame the last step ended with, unless the state was changed since.
+        if !self.body_frame.is_frame_of(&self.state.body) {
+            self.body_frame = self.state.body.frame();
+        }
         let mut supports = Supports::new();
         self.follow_supports(ctx, &mut supports);
         let (v_cmd, heading_target) = self.desired_motion();
@@ -685,7 +694,7 @@ impl Character {
                 );
                 let b = &mut self.state.body;
                 b.pos += b.vel * ctx.dt_s;
-                self.body_frame = b.integrate_rotation_in(ctx.dt_s, &self.body_frame);
+                b.integrate_rotation_in(ctx.dt_s, &mut self.body_frame);
             }
             LegModel::SpringDamper {
                 frequency_hz,
@@ -917,14 +926,8 @@ impl Character {
     /// Capture point by Eq 7 (s = 0): the CoM ground projection plus d along the velocity.
     fn capture_point(&self, g: f64) -> DVec3 {
         let v = horizontal(self.state.body.vel);
-        let speed = v.length();
-        let d = step_distance_eq7(speed, self.height_above_support(), g);
-        let dir = if speed > 1e-12 {
-            v / speed
-        } else {
-            DVec3::ZERO
-        };
-        horizontal(self.state.body.pos) + dir * d
+        horizontal(self.state.body.pos)
+            + step_offset_eq7(v, self.height_above_support(), g, 1.0 / g)
     }
 
     /// Stage 4: touchdown, push-off, lift-off, and whether to start a step.
@@ -1151,9 +1154,10 @@ impl Character {
     }
 
     fn note_leg_force(&mut self, impulse: f64, ctx: &StepContext) {
-        let bw = impulse / (self.params.mass_kg * ctx.g * ctx.dt_s);
-        if bw > self.state.peak_leg_force_body_weights {
-            self.state.peak_leg_force_body_weights = bw;
+        // Compared as impulses; the division only for a new peak.
+        let weight_impulse = self.params.mass_kg * ctx.g * ctx.dt_s;
+        if impulse > self.state.peak_leg_force_body_weights * weight_impulse {
+            self.state.peak_leg_force_body_weights = impulse / weight_impulse;
         }
     }
 
@@ -1186,33 +1190,36 @@ impl Character {
         }
         let m = self.params.mass_kg;
         let h = self.height_above_support();
-        let omega = pendulum_frequency(ctx.g, h);
+        let omega_sq = pendulum_frequency_squared(ctx.g, h);
         let poly = self.support_polygon();
         let x = xz(self.state.body.pos);
         let v = xz(self.state.body.vel);
+        let share = if n == 2 { 0.5 } else { 1.0 };
         // Where the legs' own force acts from: the mean contact point.
         let contact = (0..n)
             .map(|i| xz(self.state.feet[sides[i].index()].pos_world))
             .sum::<DVec2>()
-            / n as f64;
-        let p_des = if n == 2 && v_cmd.length() < 0.05 {
+            * share;
+        let p_des = if n == 2 && v_cmd.length_squared() < 0.05 * 0.05 {
             // Standing: capture-point feedback toward the middle of the feet.
+            let omega = omega_sq.sqrt();
             let xi = x + v / omega;
             let k = 4.0;
             contact + (xi - contact) * (1.0 + k / omega)
         } else {
             // Walking: shift the centre of pressure to steer the speed toward the command.
             // Along the command only: the sideways sway of walking is left to the footholds.
+            // (1/omega^2 = h/g.)
             let k_v = ANKLE_SPEED_GAIN_PER_S;
             let c = xz(v_cmd).normalize_or_zero();
-            contact - c * ((xz(v_cmd) - v).dot(c) * (k_v / (omega * omega)))
+            contact - c * ((xz(v_cmd) - v).dot(c) * (k_v * h.max(0.05) * ctx.inv_g))
         };
         let p = poly.clamp(p_des);
-        let force = (contact - p) * (m * omega * omega);
+        let force = (contact - p) * (m * omega_sq);
         let impulse = DVec3::new(force.x, 0.0, force.y) * ctx.dt_s;
-        self.state.body.vel += impulse / m;
+        self.state.body.vel += impulse * self.state.body.inv_mass;
         for i in 0..n {
-            ankle[sides[i].index()] = impulse / n as f64;
+            ankle[sides[i].index()] = impulse * share;
         }
         // Upright torque toward level with the commanded heading, bounded.
         if self.params.oriented_body {
@@ -1228,8 +1235,9 @@ impl Character {
                     - b.ang_vel * self.params.upright_damping_per_s,
             );
             let max = self.params.max_upright_torque_nm;
-            if torque.length() > max {
-                torque = torque.normalize() * max;
+            let torque_sq = torque.length_squared();
+            if torque_sq > max * max {
+                torque *= max / torque_sq.sqrt();
             }
             let l = torque * ctx.dt_s;
             self.state
@@ -1417,7 +1425,7 @@ impl Character {
             self.kick(ctx, &forces, 0.5 * h, supports, out, &mut total);
             let b = &mut self.state.body;
             b.pos += b.vel * h;
-            self.body_frame = b.integrate_rotation_in(h, &self.body_frame);
+            b.integrate_rotation_in(h, &mut self.body_frame);
             forces = self.spring_forces(ctx, k_s, k_d, supports);
             self.kick(ctx, &forces, 0.5 * h, supports, out, &mut total);
         }
@@ -1563,8 +1571,9 @@ impl Character {
                     // A swing foot never hangs farther than the leg reaches.
                     let d = p - hip;
                     let l = self.params.leg_rest_length_m;
-                    if d.length() > l {
-                        p = hip + d * (l / d.length());
+                    let d_sq = d.length_squared();
+                    if d_sq > l * l {
+                        p = hip + d * (l / d_sq.sqrt());
                     }
                     f.pos_world = p;
                 }
@@ -1590,25 +1599,20 @@ impl Character {
         let x0 = horizontal(stance_hip - stance.pos_world);
         let v0 = horizontal(body.vel);
         let e = libm::exp(omega * t_rem);
-        let (c, s) = (0.5 * (e + 1.0 / e), 0.5 * (e - 1.0 / e));
-        let x_td = x0 * c + v0 * (s / omega);
+        let inv_e = 1.0 / e;
+        let (c, s) = (0.5 * (e + inv_e), 0.5 * (e - inv_e));
+        // 1/omega = omega h / g.
+        let x_td = x0 * c + v0 * (s * omega * h.max(0.05) * ctx.inv_g);
         let v_td = x0 * (omega * s) + v0 * c;
         // The swing hip at touchdown keeps its offset from the stance hip (the body is held
         // level by the upright torque).
         let hip_td = horizontal(stance.pos_world) + x_td + horizontal(self.hip(side) - stance_hip);
         // Eq 7 with the height change s of the new foothold (one fixed-point pass).
-        let speed = v_td.length();
-        let dir = if speed > 1e-9 {
-            v_td / speed
-        } else {
-            DVec3::ZERO
-        };
-        let guess = hip_td + dir * step_distance_eq7(speed, h, ctx.g);
+        let guess = hip_td + step_offset_eq7(v_td, h, ctx.g, ctx.inv_g);
         let s_rise =
             surface_at(ctx.terrain, ctx.bridge, guess.x, guess.z).height_m - stance.pos_world.y;
-        let d = step_distance_eq7(speed, h - s_rise, ctx.g);
         // Capture point of the swing leg's pendulum.
-        let xi = hip_td + dir * d;
+        let xi = hip_td + step_offset_eq7(v_td, h - s_rise, ctx.g, ctx.inv_g);
         let heading = self.state.heading_rad;
         let left = self.heading_frame(heading).left;
         let speed_cmd = v_cmd.length();
@@ -1647,17 +1651,18 @@ impl Character {
         // Urgent: the swing hip's capture point *now* (Eq 7, no prediction) is already near
         // the longest step; then the swing is shortened.
         let v_now = horizontal(body.vel);
-        let xi_now = horizontal(self.hip(side))
-            + v_now.normalize_or_zero() * step_distance_eq7(v_now.length(), h, ctx.g);
+        let xi_now = horizontal(self.hip(side)) + step_offset_eq7(v_now, h, ctx.g, ctx.inv_g);
         // Or, on open ground, the body moves well off the commanded velocity (a push while
         // walking). On stairs the quick steps follow from the treads instead.
-        let far = (xi_now - horizontal(stance.pos_world)).length()
-            > URGENT_STEP_FRACTION * p.max_step_length_m;
-        let off_speed = (v_now - v_cmd).length() > URGENT_SPEED_ERROR_MPS;
+        let far_m = URGENT_STEP_FRACTION * p.max_step_length_m;
+        let far = (xi_now - horizontal(stance.pos_world)).length_squared() > far_m * far_m;
+        let off_speed =
+            (v_now - v_cmd).length_squared() > URGENT_SPEED_ERROR_MPS * URGENT_SPEED_ERROR_MPS;
         // Maximum step length from the stance foot.
         let rel = target - horizontal(stance.pos_world);
-        if rel.length() > p.max_step_length_m {
-            target = horizontal(stance.pos_world) + rel * (p.max_step_length_m / rel.length());
+        let rel_sq = rel.length_squared();
+        if rel_sq > p.max_step_length_m * p.max_step_length_m {
+            target = horizontal(stance.pos_world) + rel * (p.max_step_length_m / rel_sq.sqrt());
         }
         // A foothold more than a step's height above or below the stance foot is out of
         // reach: take the farthest point toward it that is within reach.

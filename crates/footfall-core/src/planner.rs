@@ -16,6 +16,15 @@ pub fn step_distance_eq7(v: f64, h_minus_s: f64, g: f64) -> f64 {
     v.abs() / (2.0 * g) * inner.sqrt()
 }
 
+/// Eq 7 as a horizontal vector: the step `d` (m) along the horizontal velocity `v` (m/s,
+/// world), i.e. `v / |v| * step_distance_eq7(|v|, h_minus_s, g)`, computed as
+/// `v / (2 g) * sqrt(|v|^2 + 4 g (h - s))` without normalizing `v` (zero for `v = 0`).
+/// `inv_g` is `1 / g` (s^2/m).
+pub fn step_offset_eq7(v: DVec3, h_minus_s: f64, g: f64, inv_g: f64) -> DVec3 {
+    let inner = v.length_squared() + 4.0 * g * h_minus_s.max(0.0);
+    v * (0.5 * inv_g * inner.sqrt())
+}
+
 /// Eq 8: the bias beta (non-dimensional) that a sustained external force needs,
 /// `beta = (b . F_p) / ((u . a) |F_g|)`.
 ///
@@ -42,7 +51,12 @@ pub fn pull_bias_offset(sustained_force_n: DVec3, weight_n: f64, gain_m: f64) ->
 /// Linear inverted pendulum frequency `w = sqrt(g / h)`, 1/s, for CoM height `h_m` above the
 /// support and gravity `g`.
 pub fn pendulum_frequency(g: f64, h_m: f64) -> f64 {
-    (g / h_m.max(0.05)).sqrt()
+    pendulum_frequency_squared(g, h_m).sqrt()
+}
+
+/// The square of [`pendulum_frequency`], `g / h` (1/s^2), without the square root.
+pub fn pendulum_frequency_squared(g: f64, h_m: f64) -> f64 {
+    g / h_m.max(0.05)
 }
 
 /// Capture-point offsets for steady walking (after Englsberger et al. 2015): placing the foot
@@ -85,6 +99,20 @@ mod tests {
             let lhs = 0.5 * v * v + 9.8 * hs;
             let rhs = 9.8 * (hs * hs + d * d).sqrt();
             assert!((lhs - rhs).abs() < 1e-9, "{lhs} vs {rhs}");
+        }
+    }
+
+    #[test]
+    fn eq7_vector_form_is_the_distance_along_the_velocity() {
+        for (v, hs) in [
+            (DVec3::new(0.3, 0.0, 1.1), 0.95),
+            (DVec3::new(-2.0, 0.0, 0.4), 1.2),
+            (DVec3::ZERO, 1.0),
+        ] {
+            let d = step_distance_eq7(v.length(), hs, 9.8);
+            let want = v.normalize_or_zero() * d;
+            let got = step_offset_eq7(v, hs, 9.8, 1.0 / 9.8);
+            assert!((got - want).length() < 1e-12, "{got} vs {want}");
         }
     }
 

@@ -240,7 +240,12 @@ impl World {
 
     /// Advances the world by one fixed step.
     pub fn step(&mut self) -> Result<(), SimError> {
-        let ctx_base = (self.dt_s, self.gravity_mps2, self.time_s);
+        let ctx_base = (
+            self.dt_s,
+            self.gravity_mps2,
+            self.time_s,
+            1.0 / self.gravity_mps2,
+        );
         let terrain = &self.terrain;
         let bridge = self.bridge.as_ref();
         let boxes = &self.boxes[..];
@@ -248,6 +253,7 @@ impl World {
             let ctx = StepContext {
                 dt_s: ctx_base.0,
                 g: ctx_base.1,
+                inv_g: ctx_base.3,
                 time_s: ctx_base.2,
                 character_index: i,
                 terrain,

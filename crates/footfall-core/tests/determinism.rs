@@ -128,6 +128,6 @@ fn the_same_scene_twice_gives_the_same_bits() {
     );
 }
 
-const GOLDEN_WALK: u64 = 0xa05c_95fe_ea88_0ab5;
-const GOLDEN_BRIDGE: u64 = 0xab70_d905_74a6_253a;
-const GOLDEN_CROWD: u64 = 0x9cde_dcc2_cb5b_afeb;
+const GOLDEN_WALK: u64 = 0x5cf0_a3ba_77ef_9f1f;
+const GOLDEN_BRIDGE: u64 = 0x7c45_6cbb_1c55_8504;
+const GOLDEN_CROWD: u64 = 0x878b_d263_5ae1_4ff3;
