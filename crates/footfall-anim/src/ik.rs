@@ -113,45 +113,104 @@ impl TwoBoneIkJob {
     pub fn run(&self) -> Result<TwoBoneIkOutput, IkError> {
         self.validate()?;
         let (u, l) = (self.upper_length_m, self.lower_length_m);
-        let to_target = self.target_pos_world_m - self.start_pos_world_m;
-        let distance = to_target.length();
-
-        // Axis from start to target; a target on the start joint has none: hang the limb
-        // straight down (world -Y), or perpendicular to the pole if the pole is vertical.
-        let axis = if distance > TINY_M {
-            to_target / distance
-        } else {
-            let down = DVec3::NEG_Y;
-            let pole = self.pole_dir_world.normalize_or_zero();
-            if pole.dot(down).abs() < 0.999 {
-                down
-            } else {
-                perpendicular_toward(pole, DVec3::NEG_Y)
-            }
-        };
-
-        // Clamp the distance into the reachable range (with a hair of margin at zero so the
-        // knee position stays defined).
-        let min_reach = (u - l).abs();
-        let max_reach = u + l;
-        let tolerance = 1.0e-9 * max_reach;
-        let clamped = distance > max_reach + tolerance || distance < min_reach - tolerance;
-        let d = distance.clamp(min_reach.max(TINY_M), max_reach);
-
-        // Law of cosines: middle joint at `a` along the axis, `h` off it toward the pole.
-        let a = (u * u - l * l + d * d) / (2.0 * d);
-        let h = (u * u - a * a).max(0.0).sqrt();
-        let bend_dir = perpendicular_toward(axis, self.pole_dir_world);
-        let mid = self.start_pos_world_m + axis * a + bend_dir * h;
-        let end = self.start_pos_world_m + axis * d;
-        let cos_mid = ((u * u + l * l - d * d) / (2.0 * u * l)).clamp(-1.0, 1.0);
+        let s = solve_two_bone(
+            self.start_pos_world_m,
+            self.target_pos_world_m,
+            self.pole_dir_world,
+            u,
+            l,
+        );
+        // Middle joint `along_m` along the axis and `off_axis_m` off it, end at the reach.
         Ok(TwoBoneIkOutput {
-            mid_pos_world_m: mid,
-            end_pos_world_m: end,
-            mid_interior_angle_rad: libm::acos(cos_mid),
-            bend_dir_world: bend_dir,
-            clamped,
+            mid_pos_world_m: s.mid_pos_world_m(self.start_pos_world_m),
+            end_pos_world_m: s.end_pos_world_m(self.start_pos_world_m),
+            mid_interior_angle_rad: libm::acos(s.cos_mid),
+            bend_dir_world: s.bend_dir_world,
+            clamped: s.clamped,
         })
+    }
+}
+
+/// The two-bone solution in its plane, before the joints are placed: what
+/// [`TwoBoneIkJob::run`] and the pose share.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct TwoBoneSolution {
+    /// Unit start-to-target axis (a fallback direction for a target on the start joint).
+    pub axis_world: DVec3,
+    /// Unit bend direction, perpendicular to the axis.
+    pub bend_dir_world: DVec3,
+    /// Middle joint's distance along the axis from the start joint, m (law of cosines).
+    pub along_m: f64,
+    /// Middle joint's distance off the axis, toward the bend direction, m (>= 0).
+    pub off_axis_m: f64,
+    /// Start-to-end distance reached (the target distance clamped into reach), m.
+    pub reach_m: f64,
+    /// Cosine of the interior angle at the middle joint, in [-1, 1].
+    pub cos_mid: f64,
+    /// The target was out of reach and was clamped.
+    pub clamped: bool,
+}
+
+impl TwoBoneSolution {
+    /// Middle joint position for the start joint at `start`.
+    #[inline]
+    pub fn mid_pos_world_m(&self, start: DVec3) -> DVec3 {
+        start + self.axis_world * self.along_m + self.bend_dir_world * self.off_axis_m
+    }
+
+    /// End joint position reached for the start joint at `start`.
+    #[inline]
+    pub fn end_pos_world_m(&self, start: DVec3) -> DVec3 {
+        start + self.axis_world * self.reach_m
+    }
+}
+
+/// The law-of-cosines solve of [`TwoBoneIkJob::run`] without input validation (the caller
+/// guarantees finite positions and pole and positive lengths `u`, `l`).
+#[inline]
+pub(crate) fn solve_two_bone(
+    start: DVec3,
+    target: DVec3,
+    pole: DVec3,
+    u: f64,
+    l: f64,
+) -> TwoBoneSolution {
+    let to_target = target - start;
+    let distance = to_target.length();
+
+    // Axis from start to target; a target on the start joint has none: hang the limb
+    // straight down (world -Y), or perpendicular to the pole if the pole is vertical.
+    let axis = if distance > TINY_M {
+        to_target / distance
+    } else {
+        let down = DVec3::NEG_Y;
+        let pole = pole.normalize_or_zero();
+        if pole.dot(down).abs() < 0.999 {
+            down
+        } else {
+            perpendicular_toward(pole, DVec3::NEG_Y)
+        }
+    };
+
+    // Clamp the distance into the reachable range (with a hair of margin at zero so the
+    // knee position stays defined).
+    let min_reach = (u - l).abs();
+    let max_reach = u + l;
+    let tolerance = 1.0e-9 * max_reach;
+    let clamped = distance > max_reach + tolerance || distance < min_reach - tolerance;
+    let d = distance.clamp(min_reach.max(TINY_M), max_reach);
+
+    // Law of cosines: middle joint at `a` along the axis, `h` off it toward the pole.
+    let a = (u * u - l * l + d * d) / (2.0 * d);
+    let h = (u * u - a * a).max(0.0).sqrt();
+    TwoBoneSolution {
+        axis_world: axis,
+        bend_dir_world: perpendicular_toward(axis, pole),
+        along_m: a,
+        off_axis_m: h,
+        reach_m: d,
+        cos_mid: ((u * u + l * l - d * d) / (2.0 * u * l)).clamp(-1.0, 1.0),
+        clamped,
     }
 }
 

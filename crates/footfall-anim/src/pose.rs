@@ -3,7 +3,7 @@
 //!
 //! - Pelvis (`Hips`): at the CoM, rotated by the body orientation (the core's hips sit at CoM
 //!   height, offset sideways).
-//! - Legs: analytic two-bone IK ([`TwoBoneIkJob`]) from each hip joint to an ankle target
+//! - Legs: analytic two-bone IK ([`TwoBoneIkJob`](crate::TwoBoneIkJob)) from each hip joint to an ankle target
 //!   above the core's foot contact point; the knee bends toward the foot's forward, so a leg
 //!   shorter than rest shows as a bent knee. Unreachable targets are clamped and reported.
 //! - Feet: sole aligned to the surface normal, toe along the foot's yaw (swing feet as the
@@ -19,8 +19,8 @@ use std::fmt;
 use footfall_core::CharacterFrame;
 use glam::{DMat3, DQuat, DVec3};
 
-use crate::ik::{perpendicular_toward, IkError, TwoBoneIkJob};
-use crate::skeleton::Skeleton;
+use crate::ik::{perpendicular_toward, solve_two_bone, IkError, TwoBoneSolution};
+use crate::skeleton::{HumanoidJoints, Skeleton};
 
 /// Style of the parts of the pose the simulation does not determine.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -120,28 +120,208 @@ fn aim_frame(aim: DVec3, pole: DVec3) -> DMat3 {
 }
 
 /// Rotation taking a bone from its rest direction `rest_aim` (rest pole: forward, +Z) to
-/// `aim` with its pole toward `pole`.
+/// `aim` with its pole toward `pole`. The general form, for the rare legs the plane form of
+/// [`leg_rotations`] does not cover.
 fn bone_rotation(rest_aim: DVec3, aim: DVec3, pole: DVec3) -> DQuat {
     let rest = aim_frame(rest_aim, DVec3::Z);
     let target = aim_frame(aim, pole);
     DQuat::from_mat3(&(target * rest.transpose())).normalize()
 }
 
-/// Foot orientation: sole normal `up`, toe toward heading `yaw_rad` (0 = +Z) made tangent.
-fn foot_rotation(up: DVec3, yaw_rad: f64) -> DQuat {
-    let n = up.normalize_or(DVec3::Y);
-    let toe = perpendicular_toward(n, DVec3::new(libm::sin(yaw_rad), 0.0, libm::cos(yaw_rad)));
-    DQuat::from_mat3(&DMat3::from_cols(n.cross(toe), n, toe)).normalize()
+/// Unit quaternion of the rotation whose matrix has the orthonormal columns `x`, `y`, `z`.
+#[inline]
+fn quat_from_axes(x: DVec3, y: DVec3, z: DVec3) -> DQuat {
+    DQuat::from_mat3(&DMat3::from_cols(x, y, z))
 }
 
-/// Heading (rad about +Y, 0 = +Z) of the body's forward axis; `fallback_rad` when the body
-/// points straight up or down.
-fn body_yaw_rad(orientation: DQuat, fallback_rad: f64) -> f64 {
-    let fwd = orientation * DVec3::Z;
-    if fwd.x * fwd.x + fwd.z * fwd.z > 1.0e-12 {
-        libm::atan2(fwd.x, fwd.z)
+/// Rotation about the frame's third axis whose half angle has sine and cosine proportional
+/// to `sin_part` and `cos_part` (not both zero).
+#[inline]
+fn half_angle_z(sin_part: f64, cos_part: f64) -> DQuat {
+    let r = 1.0 / (sin_part * sin_part + cos_part * cos_part).sqrt();
+    DQuat::from_xyzw(0.0, 0.0, sin_part * r, cos_part * r)
+}
+
+/// The joint a skeleton's joint is for the pose, and so how its rotation is found.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Role {
+    /// The pelvis (`Hips`): at the CoM, with the body orientation.
+    Root,
+    /// Identity local rotation under a joint that turns exactly with the body (the spine,
+    /// chest, clavicles, and any extra joint hung on them).
+    BodyRigid,
+    /// Identity local rotation under any other joint (toes, hands, extra joints).
+    Follow,
+    /// Halfway between chest and head.
+    Neck,
+    /// Level head.
+    Head,
+    /// Thigh (hip joint) of a side: leg IK.
+    Thigh(usize),
+    /// Shin (knee joint) of a side: leg IK.
+    Shin(usize),
+    /// Foot (ankle joint) of a side: on the surface normal and the foot's yaw.
+    Foot(usize),
+    /// Upper arm of a side: swings against the opposite leg.
+    Arm(usize),
+    /// Forearm of a side: elbow bend.
+    ForeArm(usize),
+}
+
+/// One joint of the pose plan.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct PlanJoint {
+    /// Parent joint index (0 for the root, unused).
+    parent: usize,
+    /// Rest translation in the parent's local space, m.
+    offset_m: DVec3,
+    /// What the pose does with it.
+    role: Role,
+}
+
+/// The constants of one leg.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct LegPlan {
+    /// Hip joint in the pelvis frame (the thigh joint's rest offset), m.
+    hip_offset_m: DVec3,
+    /// Rest offsets of the knee (thigh bone) and ankle (shin bone), m.
+    thigh_rest_m: DVec3,
+    shin_rest_m: DVec3,
+    /// Thigh and shin lengths, m.
+    thigh_m: f64,
+    shin_m: f64,
+    /// Height of the sole point below the ankle along the foot's up axis, m (`y` of
+    /// [`Skeleton::sole_offset_foot_local_m`], <= 0).
+    sole_y_m: f64,
+    /// Inverse of the rest frame of the thigh and of the shin (aim along the bone, pole
+    /// toward +Z; see [`bone_rotation`]).
+    thigh_rest_inv: DQuat,
+    shin_rest_inv: DQuat,
+}
+
+/// The pose's per-skeleton tables, built once with the [`Skeleton`]: each joint's role,
+/// parent and rest offset in joint order, and the legs' lengths and rest rotations.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct PosePlan {
+    joints: Vec<PlanJoint>,
+    legs: [LegPlan; 2],
+    /// Side whose hip joint comes first in joint order (whose IK error is reported first).
+    first_leg: usize,
+}
+
+impl PosePlan {
+    /// Tables for a skeleton whose humanoid joints `h` have been checked (joints in
+    /// depth-first order, every humanoid joint under the parent the pose expects, non-zero
+    /// leg bones).
+    pub(crate) fn new(parents: &[Option<usize>], offsets: &[DVec3], h: &HumanoidJoints) -> Self {
+        // Roles of the driven joints; every other joint keeps its rest (identity) rotation.
+        let mut roles = vec![Role::Follow; parents.len()];
+        roles[h.hips] = Role::Root;
+        roles[h.neck] = Role::Neck;
+        roles[h.head] = Role::Head;
+        for s in 0..2 {
+            roles[h.up_leg[s]] = Role::Thigh(s);
+            roles[h.leg[s]] = Role::Shin(s);
+            roles[h.foot[s]] = Role::Foot(s);
+            roles[h.arm[s]] = Role::Arm(s);
+            roles[h.fore_arm[s]] = Role::ForeArm(s);
+        }
+        // Undriven joints whose parent turns with the body turn with it too (parents come
+        // first, so one pass settles every chain).
+        for j in 0..parents.len() {
+            if let (Role::Follow, Some(p)) = (roles[j], parents[j]) {
+                if matches!(roles[p], Role::Root | Role::BodyRigid) {
+                    roles[j] = Role::BodyRigid;
+                }
+            }
+        }
+        let joints = (0..parents.len())
+            .map(|j| PlanJoint {
+                parent: parents[j].unwrap_or(0),
+                offset_m: offsets[j],
+                role: roles[j],
+            })
+            .collect();
+        let rest_inv = |rest_aim: DVec3| {
+            let r = aim_frame(rest_aim, DVec3::Z);
+            DQuat::from_mat3(&r).normalize().conjugate()
+        };
+        let legs = [0, 1].map(|s| {
+            let (thigh, shin) = (offsets[h.leg[s]], offsets[h.foot[s]]);
+            LegPlan {
+                hip_offset_m: offsets[h.up_leg[s]],
+                thigh_rest_m: thigh,
+                shin_rest_m: shin,
+                thigh_m: thigh.length(),
+                shin_m: shin.length(),
+                sole_y_m: offsets[h.toe_base[s]].y.min(0.0),
+                thigh_rest_inv: rest_inv(thigh),
+                shin_rest_inv: rest_inv(shin),
+            }
+        });
+        Self {
+            joints,
+            legs,
+            first_leg: usize::from(h.up_leg[1] < h.up_leg[0]),
+        }
+    }
+}
+
+/// World rotations of the thigh and the shin of a solved leg. In the plane of the
+/// hip-to-ankle `axis` and the bend direction the thigh is turned by `alpha` from the axis
+/// toward the bend and the shin by `-beta`, with `cos alpha = a / u` and `cos beta = (d - a)
+/// / l`: each bone's rotation is the plane's frame, a turn about the plane normal by that
+/// angle (its half angle from the sine and cosine by `tan(x / 2) = sin x / (1 + cos x)`,
+/// no trigonometric call), and the bone's inverse rest frame. This equals [`bone_rotation`]
+/// whenever the knee lies ahead of the hip and the ankle ahead of the knee along the axis
+/// (checked, with a margin); other legs (folded almost flat) take [`bone_rotation`].
+fn leg_rotations(leg: &LegPlan, ik: &TwoBoneSolution, hip: DVec3, knee: DVec3) -> [DQuat; 2] {
+    let (u, l) = (leg.thigh_m, leg.shin_m);
+    let (a, h) = (ik.along_m, ik.off_axis_m);
+    let b = ik.reach_m - a;
+    if a > 1.0e-4 * u && b > 1.0e-4 * l {
+        // The plane's frame: axis, bend direction, and their normal.
+        let (axis, bend) = (ik.axis_world, ik.bend_dir_world);
+        let plane = quat_from_axes(axis, bend, axis.cross(bend));
+        let thigh = plane * half_angle_z(h, u + a) * leg.thigh_rest_inv;
+        let shin = plane * half_angle_z(-h, l + b) * leg.shin_rest_inv;
+        [thigh, shin]
     } else {
-        fallback_rad
+        let ankle = ik.end_pos_world_m(hip);
+        [
+            bone_rotation(leg.thigh_rest_m, knee - hip, ik.bend_dir_world),
+            bone_rotation(leg.shin_rest_m, ankle - knee, ik.bend_dir_world),
+        ]
+    }
+}
+
+/// Foot orientation and its toe direction: sole normal `up`, toe toward heading
+/// (`sin_yaw`, `cos_yaw`) (0 = +Z) made tangent. Returns (rotation, unit normal, unit toe).
+#[inline]
+fn foot_frame(up: DVec3, sin_yaw: f64, cos_yaw: f64) -> (DQuat, DVec3, DVec3) {
+    let n = up.normalize_or(DVec3::Y);
+    let toe = perpendicular_toward(n, DVec3::new(sin_yaw, 0.0, cos_yaw));
+    (quat_from_axes(n.cross(toe), n, toe), n, toe)
+}
+
+/// The level head's rotation: the body's heading about +Y, from its forward axis `fwd`
+/// (world) without a trigonometric call: with `c + i s` the unit heading, the half-angle
+/// rotation is proportional to `(s, 1 + c)`, or for headings beyond +-90 degrees, where
+/// `1 + c` loses precision, to `(sign(s) (1 - c), |s|)`. `fallback_rad` when the body
+/// points straight up or down.
+fn level_rotation(fwd: DVec3, fallback_rad: f64) -> DQuat {
+    let r2 = fwd.x * fwd.x + fwd.z * fwd.z;
+    if r2 > 1.0e-12 {
+        let r = r2.sqrt();
+        let (s, w) = if fwd.z >= 0.0 {
+            (fwd.x, r + fwd.z)
+        } else {
+            ((r - fwd.z).copysign(fwd.x), fwd.x.abs())
+        };
+        let k = 1.0 / (s * s + w * w).sqrt();
+        DQuat::from_xyzw(0.0, s * k, 0.0, w * k)
+    } else {
+        DQuat::from_rotation_y(fallback_rad)
     }
 }
 
@@ -203,129 +383,198 @@ pub fn pose_into(
     style: &PoseStyle,
     pose: &mut Pose,
 ) -> Result<(), PoseError> {
+    let result = pose_into_buffers(skeleton, frame, style, pose);
+    if result.is_err() {
+        pose.local_rotations.clear();
+        pose.world.clear();
+    }
+    result
+}
+
+/// The body of [`pose_into`]. Everything that does not depend on the joint order is
+/// computed first (feet, legs, head, arms), then one pass over the joints in their
+/// (parents-first) order places each joint from its parent. The rotations are built
+/// algebraically (frames from orthonormal axes, half angles from sines and cosines); the
+/// trigonometric calls left are those of angles given as angles: the feet's yaws, the legs'
+/// pitches that swing the arms, the style's angles, and the knee angles of the IK reports.
+fn pose_into_buffers(
+    skeleton: &Skeleton,
+    frame: &CharacterFrame,
+    style: &PoseStyle,
+    pose: &mut Pose,
+) -> Result<(), PoseError> {
     let body = check_frame(frame)?;
-    let h = *skeleton.humanoid_joints();
-    let n = skeleton.joint_count();
-    let offsets = skeleton.rest_offsets_m();
-    let parents = skeleton.parents();
+    let plan = skeleton.pose_plan();
+    let com = frame.com_pos_world;
+    // The body rotation as a matrix: most joints and every body-frame vector use it.
+    let body_m = DMat3::from_quat(body);
 
-    // Foot orientations and ankle targets: the sole point under the ankle sits on the
-    // core's contact point.
-    let foot_rot =
-        [0, 1].map(|s| foot_rotation(frame.feet[s].surface_normal, frame.feet[s].yaw_rad));
-    let ankle_target = [0, 1]
-        .map(|s| frame.feet[s].pos_world - foot_rot[s] * skeleton.sole_offset_foot_local_m(s));
+    // Foot orientations (two feet with the same yaw share its sine and cosine) and ankle
+    // targets: the sole point under the ankle sits on the core's contact point.
+    let yaw = [frame.feet[0].yaw_rad, frame.feet[1].yaw_rad];
+    let sc0 = libm::sincos(yaw[0]);
+    let sc1 = if yaw[1] == yaw[0] {
+        sc0
+    } else {
+        libm::sincos(yaw[1])
+    };
+    let feet = [
+        foot_frame(frame.feet[0].surface_normal, sc0.0, sc0.1),
+        foot_frame(frame.feet[1].surface_normal, sc1.0, sc1.1),
+    ];
+    let ankle_target = [0, 1].map(|s| frame.feet[s].pos_world - feet[s].1 * plan.legs[s].sole_y_m);
 
-    // Leg pitch in the body frame (foot ahead of the hip > 0), for the arm swing.
-    let hip_body = [0, 1].map(|s| offsets[h.up_leg[s]]);
-    let leg_pitch = [0, 1].map(|s| {
-        let rel = body.inverse() * (frame.feet[s].pos_world - frame.com_pos_world) - hip_body[s];
-        libm::atan2(rel.z, (-rel.y).max(1.0e-6))
-    });
+    // Hip joints (children of the pelvis); their IK inputs must be finite (they are unless
+    // the coordinates overflow), checked in joint order like the job's validation.
+    let hip = [0, 1].map(|s| com + body_m * plan.legs[s].hip_offset_m);
+    for s in [plan.first_leg, 1 - plan.first_leg] {
+        if !hip[s].is_finite() {
+            return Err(IkError::NonFinite("start_pos_world_m").into());
+        }
+        if !ankle_target[s].is_finite() {
+            return Err(IkError::NonFinite("target_pos_world_m").into());
+        }
+    }
 
-    // The level head: body yaw only, blended toward the chest by the style weight.
-    let level = DQuat::from_rotation_y(body_yaw_rad(body, frame.heading_rad));
-    let head_world = body.slerp(level, style.head_level_weight.clamp(0.0, 1.0));
-    let neck_world = body.slerp(head_world, 0.5);
-
-    let mut local = core::mem::take(&mut pose.local_rotations);
-    local.clear();
-    local.resize(n, DQuat::IDENTITY);
-    let mut world = core::mem::take(&mut pose.world);
-    world.clear();
-    world.resize(
-        n,
-        JointTransform {
-            translation_m: frame.com_pos_world,
-            rotation: body,
-        },
-    );
+    // Leg IK from each hip joint to its ankle target, knee toward the toes; the knee and
+    // ankle positions and the thigh and shin rotations follow from the solution.
     let mut legs = [LegIkReport {
         ankle_target_world_m: DVec3::ZERO,
         reach_error_m: 0.0,
         knee_interior_angle_rad: core::f64::consts::PI,
         clamped: false,
     }; 2];
-    let mut knee_and_ankle = [(DVec3::ZERO, DVec3::ZERO, DVec3::Z); 2];
+    let mut knee = [DVec3::ZERO; 2];
+    let mut ankle = [DVec3::ZERO; 2];
+    let mut bones = [[DQuat::IDENTITY; 2]; 2];
+    for s in 0..2 {
+        let leg = &plan.legs[s];
+        let ik = solve_two_bone(hip[s], ankle_target[s], feet[s].2, leg.thigh_m, leg.shin_m);
+        knee[s] = ik.mid_pos_world_m(hip[s]);
+        ankle[s] = ik.end_pos_world_m(hip[s]);
+        legs[s] = LegIkReport {
+            ankle_target_world_m: ankle_target[s],
+            reach_error_m: (ankle[s] - ankle_target[s]).length(),
+            knee_interior_angle_rad: libm::acos(ik.cos_mid),
+            clamped: ik.clamped,
+        };
+        bones[s] = leg_rotations(leg, &ik, hip[s], knee[s]);
+    }
 
-    // Forward kinematics in depth-first order: each joint's parent is already posed, so a
-    // joint whose world rotation is prescribed gets local = parent^-1 * world.
-    for j in 0..n {
-        let (parent_pos, parent_rot) = match parents[j] {
-            Some(p) => (world[p].translation_m, world[p].rotation),
-            None => (frame.com_pos_world, DQuat::IDENTITY),
-        };
-        let pos = if parents[j].is_some() {
-            parent_pos + parent_rot * offsets[j]
+    // The level head: body yaw only, blended toward the chest by the style weight (fully
+    // level by default: no slerp). The neck is halfway between the chest (the body) and the
+    // head: the normalised sum of the two on the same hemisphere is their slerp at 1/2.
+    let level = level_rotation(body_m.z_axis, frame.heading_rad);
+    let weight = style.head_level_weight.clamp(0.0, 1.0);
+    let head_q = if weight == 1.0 {
+        if body.dot(level) < 0.0 {
+            -level
         } else {
-            frame.com_pos_world
-        };
-        let side = |joints: [usize; 2]| joints.iter().position(|&k| k == j);
-        let world_rot: Option<DQuat> = if j == h.hips {
-            Some(body)
-        } else if j == h.neck {
-            Some(neck_world)
-        } else if j == h.head {
-            Some(head_world)
-        } else if let Some(s) = side(h.up_leg) {
-            // Leg IK from this hip joint to the ankle target, knee toward the toes.
-            let pole = foot_rot[s] * DVec3::Z;
-            let ik = TwoBoneIkJob {
-                start_pos_world_m: pos,
-                target_pos_world_m: ankle_target[s],
-                pole_dir_world: pole,
-                upper_length_m: offsets[h.leg[s]].length(),
-                lower_length_m: offsets[h.foot[s]].length(),
-            }
-            .run()?;
-            legs[s] = LegIkReport {
-                ankle_target_world_m: ankle_target[s],
-                reach_error_m: (ik.end_pos_world_m - ankle_target[s]).length(),
-                knee_interior_angle_rad: ik.mid_interior_angle_rad,
-                clamped: ik.clamped,
-            };
-            knee_and_ankle[s] = (ik.mid_pos_world_m, ik.end_pos_world_m, ik.bend_dir_world);
-            Some(bone_rotation(
-                offsets[h.leg[s]],
-                ik.mid_pos_world_m - pos,
-                ik.bend_dir_world,
-            ))
-        } else if let Some(s) = side(h.leg) {
-            // Shin from the knee to the ankle reached, in the same bend plane.
-            let (knee, ankle, bend) = knee_and_ankle[s];
-            Some(bone_rotation(offsets[h.foot[s]], ankle - knee, bend))
-        } else if let Some(s) = side(h.foot) {
-            Some(foot_rot[s])
-        } else if let Some(s) = side(h.arm) {
-            // Upper arm swings against the opposite leg, held slightly out.
-            let out = if s == 0 { 1.0 } else { -1.0 } * style.arm_abduction_rad;
-            let pitch = style.arm_swing_gain * leg_pitch[1 - s];
-            local[j] = DQuat::from_rotation_z(out) * DQuat::from_rotation_x(-pitch);
-            None
-        } else if let Some(s) = side(h.fore_arm) {
-            // Elbow bends more as the arm swings forward.
-            let pitch = style.arm_swing_gain * leg_pitch[1 - s];
-            local[j] = DQuat::from_rotation_x(-(style.elbow_bend_rad + 0.5 * pitch.max(0.0)));
-            None
-        } else {
-            None
-        };
-        if let Some(r) = world_rot {
-            local[j] = (parent_rot.inverse() * r).normalize();
+            level
         }
+    } else {
+        body.slerp(level, weight)
+    };
+    let neck_q = if body.dot(head_q) < 0.0 {
+        (body - head_q).normalize()
+    } else {
+        (body + head_q).normalize()
+    };
+
+    // Arms: each upper arm pitches against the opposite leg (foot ahead of the hip in the
+    // body frame > 0), held slightly out; the elbow bends more as the arm swings forward.
+    // Local rotations Rz(out) Rx(-pitch) and Rx(-(elbow + pitch / 2)) from the half angles'
+    // sines and cosines (the forearm's by the half-angle and angle-sum formulas).
+    let (sin_out, cos_out) = libm::sincos(style.arm_abduction_rad * 0.5);
+    let (sin_elbow, cos_elbow) = libm::sincos(-style.elbow_bend_rad * 0.5);
+    let mut arm_local = [DQuat::IDENTITY; 2];
+    let mut fore_local = [DQuat::IDENTITY; 2];
+    for s in 0..2 {
+        let o = 1 - s;
+        let rel = body_m.transpose() * (frame.feet[o].pos_world - com) - plan.legs[o].hip_offset_m;
+        let pitch = style.arm_swing_gain * libm::atan2(rel.z, (-rel.y).max(1.0e-6));
+        // sin and cos of -pitch / 2.
+        let (sp, cp) = libm::sincos(-pitch * 0.5);
+        let sz = if s == 0 { sin_out } else { -sin_out };
+        arm_local[s] = DQuat::from_xyzw(cos_out * sp, sz * sp, sz * cp, cos_out * cp);
+        let bend = pitch.max(0.0);
+        let (sf, cf) = if bend == 0.0 {
+            (sin_elbow, cos_elbow)
+        } else if bend < 3.0 {
+            // sin and cos of -pitch / 4, then of -elbow / 2 - pitch / 4.
+            let cq = ((1.0 + cp) * 0.5).sqrt();
+            let sq = sp / (2.0 * cq);
+            (
+                sin_elbow * cq + cos_elbow * sq,
+                cos_elbow * cq - sin_elbow * sq,
+            )
+        } else {
+            libm::sincos(-(style.elbow_bend_rad + 0.5 * bend) * 0.5)
+        };
+        fore_local[s] = DQuat::from_xyzw(sf, 0.0, 0.0, cf);
+    }
+
+    // The joint lists, resized only when the skeleton changed.
+    let n = plan.joints.len();
+    let rest = JointTransform {
+        translation_m: com,
+        rotation: body,
+    };
+    pose.world.resize(n, rest);
+    pose.local_rotations.resize(n, DQuat::IDENTITY);
+    let world = &mut pose.world[..n];
+    let local = &mut pose.local_rotations[..n];
+
+    // Forward kinematics in joint order: each joint's parent is already placed. A joint
+    // whose world rotation is prescribed gets local = parent^-1 * world, one whose local
+    // rotation is prescribed gets world = parent * local.
+    for (j, pj) in plan.joints.iter().enumerate() {
+        let parent = world[pj.parent];
+        let (pos, rot, loc) = match pj.role {
+            Role::Root => (com, body, body),
+            Role::BodyRigid => (
+                parent.translation_m + body_m * pj.offset_m,
+                body,
+                DQuat::IDENTITY,
+            ),
+            Role::Follow => (
+                parent.translation_m + parent.rotation * pj.offset_m,
+                parent.rotation,
+                DQuat::IDENTITY,
+            ),
+            Role::Neck => (
+                parent.translation_m + body_m * pj.offset_m,
+                neck_q,
+                body.conjugate() * neck_q,
+            ),
+            Role::Head => (
+                parent.translation_m + parent.rotation * pj.offset_m,
+                head_q,
+                parent.rotation.conjugate() * head_q,
+            ),
+            Role::Thigh(s) => (hip[s], bones[s][0], body.conjugate() * bones[s][0]),
+            Role::Shin(s) => (knee[s], bones[s][1], bones[s][0].conjugate() * bones[s][1]),
+            Role::Foot(s) => (ankle[s], feet[s].0, bones[s][1].conjugate() * feet[s].0),
+            Role::Arm(s) => (
+                parent.translation_m + body_m * pj.offset_m,
+                body * arm_local[s],
+                arm_local[s],
+            ),
+            Role::ForeArm(s) => (
+                parent.translation_m + parent.rotation * pj.offset_m,
+                parent.rotation * fore_local[s],
+                fore_local[s],
+            ),
+        };
         world[j] = JointTransform {
             translation_m: pos,
-            rotation: (parent_rot * local[j]).normalize(),
+            rotation: rot,
         };
+        local[j] = loc;
     }
-    let ik_clamped_count = legs.iter().filter(|l| l.clamped).count() as u32;
-    *pose = Pose {
-        local_rotations: local,
-        root_translation_world_m: frame.com_pos_world,
-        world,
-        legs,
-        ik_clamped_count,
-    };
+    pose.root_translation_world_m = com;
+    pose.ik_clamped_count = legs.iter().filter(|l| l.clamped).count() as u32;
+    pose.legs = legs;
     Ok(())
 }
 

@@ -12,6 +12,8 @@ use std::fmt;
 use glam::DVec3;
 use serde::{Deserialize, Serialize};
 
+use crate::pose::PosePlan;
+
 /// Largest number of joints a skeleton may have (the glTF export stores joint indices as u16).
 pub const MAX_JOINTS: usize = 1024;
 
@@ -260,6 +262,9 @@ pub struct Skeleton {
     display_radii_m: Vec<f64>,
     end_sites_m: Vec<Option<DVec3>>,
     humanoid: HumanoidJoints,
+    /// The pose's per-skeleton tables (joint roles, bone lengths, rest rotations), derived
+    /// from the fields above once, when the skeleton is built.
+    pose_plan: PosePlan,
 }
 
 /// The joint names the humanoid pose requires, with the parent each must have.
@@ -394,6 +399,7 @@ impl Skeleton {
                 }
             }
         }
+        let pose_plan = PosePlan::new(&parents, &offsets, &humanoid);
         Ok(Self {
             names,
             parents,
@@ -401,6 +407,7 @@ impl Skeleton {
             display_radii_m: radii,
             end_sites_m: ends,
             humanoid,
+            pose_plan,
         })
     }
 
@@ -457,6 +464,11 @@ impl Skeleton {
     /// The humanoid joints' indices.
     pub fn humanoid_joints(&self) -> &HumanoidJoints {
         &self.humanoid
+    }
+
+    /// The pose's precomputed tables for this skeleton.
+    pub(crate) fn pose_plan(&self) -> &PosePlan {
+        &self.pose_plan
     }
 
     /// Children of joint `j`, in order.
