@@ -24,7 +24,7 @@ use crate::planner::{
     pendulum_frequency, pendulum_frequency_squared, pull_bias_offset, steady_gait_offsets,
     step_offset_eq7,
 };
-use crate::solver::{coulomb_clamp, inverse_effective_mass, solve_two_contact_lcp};
+use crate::solver::{coulomb_clamp, inverse_effective_mass_of_body, solve_two_contact_lcp};
 use crate::support::SupportPolygon;
 use crate::terrain::{heading_dir_xz, Terrain};
 
@@ -449,16 +449,17 @@ pub(crate) fn surface_at(
 static STATIC_SUPPORT: RigidBody = RigidBody::STATIC;
 
 /// Local copies of the (at most two) bodies the feet stand on, with the ground static.
+/// A slot holds a body once its plank is fetched (empty slots cost no copying per step).
 struct Supports {
     ids: [Option<usize>; 2],
-    bodies: [RigidBody; 2],
+    bodies: [Option<RigidBody>; 2],
 }
 
 impl Supports {
     fn new() -> Self {
         Self {
             ids: [None; 2],
-            bodies: [RigidBody::STATIC; 2],
+            bodies: [None, None],
         }
     }
 
@@ -473,14 +474,22 @@ impl Supports {
         }
         let i = self.ids.iter().position(|id| id.is_none())?;
         self.ids[i] = Some(k);
-        self.bodies[i] = ctx
-            .bridge
-            .map_or(RigidBody::STATIC, |b| b.contact_body(k, ctx.dt_s, ctx.g));
+        self.bodies[i] = Some(
+            ctx.bridge
+                .map_or(RigidBody::STATIC, |b| b.contact_body(k, ctx.dt_s, ctx.g)),
+        );
         Some(i)
     }
 
+    /// The body in `slot`, or the static ground.
     fn body(&self, slot: Option<usize>) -> &RigidBody {
-        slot.map_or(&STATIC_SUPPORT, |i| &self.bodies[i])
+        slot.and_then(|i| self.bodies[i].as_ref())
+            .unwrap_or(&STATIC_SUPPORT)
+    }
+
+    /// The body in slot `i` (a slot from [`Self::slot`]), to apply an impulse to.
+    fn body_mut(&mut self, i: usize) -> &mut RigidBody {
+        self.bodies[i].get_or_insert(RigidBody::STATIC)
     }
 }
 
@@ -512,12 +521,33 @@ fn heading_of(v: DVec3) -> f64 {
     libm::atan2(v.x, v.z)
 }
 
+/// The commanded horizontal velocity of this step with its speed and direction, computed
+/// once (the stages all need them; square roots are the step's slowest arithmetic).
+#[derive(Clone, Copy)]
+struct Desired {
+    /// Velocity, m/s, world, horizontal.
+    vel: DVec3,
+    /// Its length, m/s.
+    speed: f64,
+    /// Its direction (unit), or zero when the speed is zero.
+    dir: DVec3,
+}
+
 /// Leg geometry of one foot at this instant.
 #[derive(Clone, Copy)]
 struct LegGeometry {
     hip: DVec3,
     n: DVec3,
     length: f64,
+}
+
+impl LegGeometry {
+    /// Placeholder for an unused slot.
+    const NONE: LegGeometry = LegGeometry {
+        hip: DVec3::ZERO,
+        n: DVec3::Y,
+        length: 0.0,
+    };
 }
 
 impl Character {
@@ -674,7 +704,7 @@ impl Character {
         self.follow_supports(ctx, &mut supports);
         let (v_cmd, heading_target) = self.desired_motion();
         let (v_cmd, heading_target) = self.limit_turn_rate(ctx, v_cmd, heading_target);
-        self.state.desired_velocity_mps = v_cmd;
+        self.state.desired_velocity_mps = v_cmd.vel;
         let v_cmd = self.speed_with_integral_action(ctx, v_cmd);
         self.apply_external_forces(ctx, out);
         self.update_gait(ctx, v_cmd, heading_target, &mut supports, out);
@@ -785,7 +815,7 @@ impl Character {
         ctx: &StepContext,
         v_cmd: DVec3,
         heading_target: f64,
-    ) -> (DVec3, f64) {
+    ) -> (Desired, f64) {
         let current = self.state.heading_rad;
         let max_turn = self.params.turn_rate_rps * ctx.dt_s;
         let turn = wrap_angle(heading_target - current).clamp(-max_turn, max_turn);
@@ -793,32 +823,48 @@ impl Character {
         let dir = self.remember_heading(heading).dir_xz;
         let speed = v_cmd.length();
         if speed < 1e-9 {
-            return (v_cmd, heading);
+            let still = Desired {
+                vel: v_cmd,
+                speed,
+                dir: DVec3::ZERO,
+            };
+            return (still, heading);
         }
         // Slow down in proportion to how far the heading still has to turn.
         let left_to_turn = wrap_angle(heading_target - heading).abs();
         let speed = speed * (1.0 - left_to_turn * core::f64::consts::FRAC_1_PI).max(0.0);
-        (DVec3::new(dir.x, 0.0, dir.y) * speed, heading)
+        let dir = DVec3::new(dir.x, 0.0, dir.y);
+        let desired = Desired {
+            vel: dir * speed,
+            speed,
+            dir: if speed > 0.0 { dir } else { DVec3::ZERO },
+        };
+        (desired, heading)
     }
 
     /// The commanded velocity corrected by the integral of the speed error along it, so the
     /// mean speed converges to the command whatever the losses of the gait (gain 0.5 /s,
     /// correction bounded to 0.3 m/s). Reset when the command stops.
-    fn speed_with_integral_action(&mut self, ctx: &StepContext, v_cmd: DVec3) -> DVec3 {
+    fn speed_with_integral_action(&mut self, ctx: &StepContext, v_cmd: Desired) -> Desired {
         let gain_per_s = SPEED_INTEGRAL_GAIN_PER_S;
         const MAX_CORRECTION_MPS: f64 = 0.3;
         let s = &mut self.state;
-        let speed = v_cmd.length().min(s.speed_limit_mps);
+        let speed = v_cmd.speed.min(s.speed_limit_mps);
         if speed < 0.05 || s.phase == GaitPhase::Flight {
             s.speed_error_integral_m = 0.0;
             return v_cmd;
         }
-        let c = v_cmd.normalize();
+        let c = v_cmd.dir;
         let error = speed - horizontal(s.body.vel).dot(c);
         let limit = MAX_CORRECTION_MPS / gain_per_s;
         s.speed_error_integral_m =
             (s.speed_error_integral_m + error * ctx.dt_s).clamp(-limit, limit);
-        c * (speed + gain_per_s * s.speed_error_integral_m).max(0.0)
+        let corrected = (speed + gain_per_s * s.speed_error_integral_m).max(0.0);
+        Desired {
+            vel: c * corrected,
+            speed: corrected,
+            dir: if corrected > 0.0 { c } else { DVec3::ZERO },
+        }
     }
 
     /// Stage 3: gravity and the external forces of this step, as impulses.
@@ -879,8 +925,11 @@ impl Character {
         self.heading_memo
     }
 
+    /// A hip's world position inside a step: the body's +X axis from the step's
+    /// [`BodyFrame`] (valid from the start of the step on).
     fn hip(&self, side: Side) -> DVec3 {
-        self.hip_pos_world(side)
+        self.state.body.pos
+            + self.body_frame.rotation.x_axis * (side.sign() * self.hip_half_width_m())
     }
 
     fn stance_sides(&self) -> ([Side; 2], usize) {
@@ -934,7 +983,7 @@ impl Character {
     fn update_gait(
         &mut self,
         ctx: &StepContext,
-        v_cmd: DVec3,
+        v_cmd: Desired,
         heading_target: f64,
         supports: &mut Supports,
         out: &mut StepOutput,
@@ -975,8 +1024,8 @@ impl Character {
     }
 
     /// Whether balance or the command needs a step from the current support.
-    fn needs_step(&self, ctx: &StepContext, v_cmd: DVec3, heading_target: f64) -> bool {
-        if v_cmd.length() > 0.05 {
+    fn needs_step(&self, ctx: &StepContext, v_cmd: Desired, heading_target: f64) -> bool {
+        if v_cmd.speed > 0.05 {
             return true;
         }
         let poly = self.support_polygon();
@@ -993,10 +1042,10 @@ impl Character {
 
     /// From double support: the foot on the side the capture point moves to, or the one
     /// behind it, or the one on the side of the turn.
-    fn choose_swing_foot(&self, ctx: &StepContext, v_cmd: DVec3, heading_target: f64) -> Side {
+    fn choose_swing_foot(&self, ctx: &StepContext, v_cmd: Desired, heading_target: f64) -> Side {
         let left = self.heading_frame(self.state.heading_rad).left;
         let mid = 0.5 * (self.state.feet[0].pos_world + self.state.feet[1].pos_world);
-        let xi = self.capture_point(ctx.g) + v_cmd * 0.2;
+        let xi = self.capture_point(ctx.g) + v_cmd.vel * 0.2;
         let lateral = (xi - horizontal(mid)).dot(left);
         let turn = wrap_angle(heading_target - self.state.feet[0].yaw_rad);
         if lateral.abs() > 0.03 {
@@ -1104,16 +1153,16 @@ impl Character {
         &mut self,
         trailing: Side,
         leading: Side,
-        v_cmd: DVec3,
+        v_cmd: Desired,
         supports: &mut Supports,
         ctx: &StepContext,
         out: &mut StepOutput,
     ) {
-        let speed_cmd = v_cmd.length();
+        let speed_cmd = v_cmd.speed;
         if !self.params.push_off_enabled || speed_cmd < 0.05 {
             return;
         }
-        let c = v_cmd / speed_cmd;
+        let c = v_cmd.dir;
         let m = self.params.mass_kg;
         let lead = self.leg_geometry(leading);
         let trail = self.leg_geometry(trailing);
@@ -1147,7 +1196,7 @@ impl Character {
         self.state.body.vel += p / m;
         let slot = supports.slot(foot.support, ctx);
         if let Some(i) = slot {
-            supports.bodies[i].apply_impulse_at(-p, foot.pos_world);
+            supports.body_mut(i).apply_impulse_at(-p, foot.pos_world);
             record_plank_impulse(out, supports.ids[i], -p, foot.pos_world, DVec3::ZERO);
         }
         self.note_leg_force(u, ctx);
@@ -1178,7 +1227,7 @@ impl Character {
     fn apply_stance_controls(
         &mut self,
         ctx: &StepContext,
-        v_cmd: DVec3,
+        v_cmd: Desired,
         heading_target: f64,
         supports: &mut Supports,
         out: &mut StepOutput,
@@ -1200,7 +1249,7 @@ impl Character {
             .map(|i| xz(self.state.feet[sides[i].index()].pos_world))
             .sum::<DVec2>()
             * share;
-        let p_des = if n == 2 && v_cmd.length_squared() < 0.05 * 0.05 {
+        let p_des = if n == 2 && v_cmd.speed < 0.05 {
             // Standing: capture-point feedback toward the middle of the feet.
             let omega = omega_sq.sqrt();
             let xi = x + v / omega;
@@ -1211,8 +1260,8 @@ impl Character {
             // Along the command only: the sideways sway of walking is left to the footholds.
             // (1/omega^2 = h/g.)
             let k_v = ANKLE_SPEED_GAIN_PER_S;
-            let c = xz(v_cmd).normalize_or_zero();
-            contact - c * ((xz(v_cmd) - v).dot(c) * (k_v * h.max(0.05) * ctx.inv_g))
+            let c = xz(v_cmd.dir);
+            contact - c * ((xz(v_cmd.vel) - v).dot(c) * (k_v * h.max(0.05) * ctx.inv_g))
         };
         let p = poly.clamp(p_des);
         let force = (contact - p) * (m * omega_sq);
@@ -1246,7 +1295,7 @@ impl Character {
             for side in &sides[..n] {
                 let foot = self.state.feet[side.index()].contact_view();
                 if let Some(k) = supports.slot(foot.support, ctx) {
-                    supports.bodies[k].apply_angular_impulse(-l / n as f64);
+                    supports.body_mut(k).apply_angular_impulse(-l / n as f64);
                     record_plank_impulse(
                         out,
                         supports.ids[k],
@@ -1262,7 +1311,7 @@ impl Character {
             let foot = self.state.feet[sides[i].index()].contact_view();
             let a = ankle[sides[i].index()];
             if let Some(k) = supports.slot(foot.support, ctx) {
-                supports.bodies[k].apply_impulse_at(-a, foot.pos_world);
+                supports.body_mut(k).apply_impulse_at(-a, foot.pos_world);
                 record_plank_impulse(out, supports.ids[k], -a, foot.pos_world, DVec3::ZERO);
             }
         }
@@ -1285,9 +1334,9 @@ impl Character {
             return;
         }
         let l_rest = self.params.leg_rest_length_m;
-        let body = self.state.body;
+        let body = &self.state.body;
         let inv_i1 = self.body_frame.inv_inertia_world;
-        let mut geo = [self.leg_geometry(sides[0]); 2];
+        let mut geo = [LegGeometry::NONE; 2];
         let mut slots = [None; 2];
         let mut v = [0.0; 2];
         let mut target = [0.0; 2];
@@ -1322,16 +1371,17 @@ impl Character {
                 let fi = self.state.feet[sides[i].index()].pos_world;
                 let fj = self.state.feet[sides[j].index()].pos_world;
                 if i == j {
-                    let b2 = supports.body(slots[i]);
-                    k[i][i] = inverse_effective_mass(
-                        body.inv_mass,
-                        &inv_i1,
-                        r1i,
-                        b2.inv_mass,
-                        &b2.inv_inertia_world(),
-                        fi - b2.pos,
-                        gi.n,
-                    );
+                    // The ground (no slot) is static and adds nothing.
+                    k[i][i] = inverse_effective_mass_of_body(body.inv_mass, &inv_i1, r1i, gi.n);
+                    if slots[i].is_some() {
+                        let b2 = supports.body(slots[i]);
+                        k[i][i] += inverse_effective_mass_of_body(
+                            b2.inv_mass,
+                            &b2.inv_inertia_world(),
+                            fi - b2.pos,
+                            gi.n,
+                        );
+                    }
                 } else {
                     let mut kij =
                         gi.n.dot(gj.n * body.inv_mass + (inv_i1 * r1j.cross(gj.n)).cross(r1i));
@@ -1371,7 +1421,9 @@ impl Character {
                 .body
                 .apply_impulse_at_in(leg_part, geo[i].hip, &self.body_frame);
             if let Some(s) = slots[i] {
-                supports.bodies[s].apply_impulse_at(-leg_part, foot.pos_world);
+                supports
+                    .body_mut(s)
+                    .apply_impulse_at(-leg_part, foot.pos_world);
                 record_plank_impulse(out, supports.ids[s], -leg_part, foot.pos_world, DVec3::ZERO);
             }
             let f = &mut self.state.feet[side.index()];
@@ -1490,7 +1542,7 @@ impl Character {
                 .apply_impulse_at_in(j, hip, &self.body_frame);
             total[side.index()] += j;
             if let Some(s) = supports.slot(foot.support, ctx) {
-                supports.bodies[s].apply_impulse_at(-j, foot.pos_world);
+                supports.body_mut(s).apply_impulse_at(-j, foot.pos_world);
                 record_plank_impulse(out, supports.ids[s], -j, foot.pos_world, DVec3::ZERO);
             }
             let f = &mut self.state.feet[side.index()];
@@ -1511,7 +1563,7 @@ impl Character {
     }
 
     /// Stage 7: swing foot toward its re-planned foothold; flight feet follow the body.
-    fn move_feet(&mut self, ctx: &StepContext, v_cmd: DVec3) {
+    fn move_feet(&mut self, ctx: &StepContext, v_cmd: Desired) {
         let rot = self.state.body.orientation;
         for side in Side::BOTH {
             let hip = self.hip(side);
@@ -1554,9 +1606,16 @@ impl Character {
                     // only when the foothold has moved by more than 2 cm).
                     if (target - f.clearance_for_target).length_squared() > 4e-4 {
                         let mut top = start.y.max(target.y);
-                        for k in 1..8 {
-                            let q = start + (target - start) * (k as f64 / 8.0);
-                            top = top.max(surface_at(ctx.terrain, ctx.bridge, q.x, q.z).height_m);
+                        match (ctx.bridge, ctx.terrain.flat_height()) {
+                            // One plane: every sample would be its height.
+                            (None, Some(h)) => top = top.max(h),
+                            _ => {
+                                for k in 1..8 {
+                                    let q = start + (target - start) * (k as f64 / 8.0);
+                                    let y = surface_at(ctx.terrain, ctx.bridge, q.x, q.z).height_m;
+                                    top = top.max(y);
+                                }
+                            }
                         }
                         f.clearance_top_m = top;
                         f.clearance_for_target = target;
@@ -1584,7 +1643,7 @@ impl Character {
     }
 
     /// The foothold for the swing foot (Eq 7, Eq 8, speed and width offsets, clamps).
-    pub(crate) fn plan_foothold(&self, ctx: &StepContext, side: Side, v_cmd: DVec3) -> Foothold {
+    fn plan_foothold(&self, ctx: &StepContext, side: Side, v_cmd: Desired) -> Foothold {
         let p = &self.params;
         let stance_side = side.other();
         let stance = &self.state.feet[stance_side.index()];
@@ -1606,7 +1665,8 @@ impl Character {
         let v_td = x0 * (omega * s) + v0 * c;
         // The swing hip at touchdown keeps its offset from the stance hip (the body is held
         // level by the upright torque).
-        let hip_td = horizontal(stance.pos_world) + x_td + horizontal(self.hip(side) - stance_hip);
+        let swing_hip = self.hip(side);
+        let hip_td = horizontal(stance.pos_world) + x_td + horizontal(swing_hip - stance_hip);
         // Eq 7 with the height change s of the new foothold (one fixed-point pass).
         let guess = hip_td + step_offset_eq7(v_td, h, ctx.g, ctx.inv_g);
         let s_rise =
@@ -1615,12 +1675,12 @@ impl Character {
         let xi = hip_td + step_offset_eq7(v_td, h - s_rise, ctx.g, ctx.inv_g);
         let heading = self.state.heading_rad;
         let left = self.heading_frame(heading).left;
-        let speed_cmd = v_cmd.length();
+        let speed_cmd = v_cmd.speed;
         let mut target = if speed_cmd > 0.05 {
             // Walking: short of the capture point by the offsets of a steady gait, so the
             // body moves on past the foot at the commanded speed. The hips already stand
             // apart, so only the remaining width swings the body sideways.
-            let fwd = v_cmd / speed_cmd;
+            let fwd = v_cmd.dir;
             let width = (p.step_width_m - 2.0 * self.hip_half_width_m()).max(0.0);
             let (b_f, b_l) = steady_gait_offsets(
                 speed_cmd * p.swing_duration_s,
@@ -1651,13 +1711,13 @@ impl Character {
         // Urgent: the swing hip's capture point *now* (Eq 7, no prediction) is already near
         // the longest step; then the swing is shortened.
         let v_now = horizontal(body.vel);
-        let xi_now = horizontal(self.hip(side)) + step_offset_eq7(v_now, h, ctx.g, ctx.inv_g);
+        let xi_now = horizontal(swing_hip) + step_offset_eq7(v_now, h, ctx.g, ctx.inv_g);
         // Or, on open ground, the body moves well off the commanded velocity (a push while
         // walking). On stairs the quick steps follow from the treads instead.
         let far_m = URGENT_STEP_FRACTION * p.max_step_length_m;
         let far = (xi_now - horizontal(stance.pos_world)).length_squared() > far_m * far_m;
         let off_speed =
-            (v_now - v_cmd).length_squared() > URGENT_SPEED_ERROR_MPS * URGENT_SPEED_ERROR_MPS;
+            (v_now - v_cmd.vel).length_squared() > URGENT_SPEED_ERROR_MPS * URGENT_SPEED_ERROR_MPS;
         // Maximum step length from the stance foot.
         let rel = target - horizontal(stance.pos_world);
         let rel_sq = rel.length_squared();
@@ -1786,7 +1846,7 @@ impl Character {
         } else {
             surface_at(ctx.terrain, ctx.bridge, b.pos.x, b.pos.z).height_m
         };
-        let up = b.orientation * DVec3::Y;
+        let up = self.body_frame.rotation.y_axis;
         let too_low = b.pos.y - ground < self.params.fall_height_fraction * l;
         let tilted = self.params.oriented_body && up.y < self.fall_tilt_cos;
         let dropping = b.vel.y < -6.0;

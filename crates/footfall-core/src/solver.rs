@@ -12,7 +12,8 @@ use crate::body::RigidBody;
 
 /// Eq 2's denominator K (1/kg): the inverse effective mass of a contact along `n`,
 /// `1/m1 + 1/m2 + n . ((I1^-1 (r1 x n)) x r1) + n . ((I2^-1 (r2 x n)) x r2)`, with
-/// `I^-1` the world-frame inverse inertia tensors.
+/// `I^-1` the world-frame inverse inertia tensors; the sum of one
+/// [`inverse_effective_mass_of_body`] per body.
 pub fn inverse_effective_mass(
     inv_mass_1: f64,
     inv_inertia_1: &DMat3,
@@ -22,10 +23,23 @@ pub fn inverse_effective_mass(
     r2: DVec3,
     n: DVec3,
 ) -> f64 {
-    inv_mass_1
-        + inv_mass_2
-        + n.dot((*inv_inertia_1 * r1.cross(n)).cross(r1))
-        + n.dot((*inv_inertia_2 * r2.cross(n)).cross(r2))
+    inverse_effective_mass_of_body(inv_mass_1, inv_inertia_1, r1, n)
+        + inverse_effective_mass_of_body(inv_mass_2, inv_inertia_2, r2, n)
+}
+
+/// One body's share of Eq 2's denominator (1/kg): `1/m + n . ((I^-1 (r x n)) x r)`, computed
+/// as `1/m + (r x n) . I^-1 (r x n)` (the same scalar triple product, one cross product
+/// fewer). `r` from the body's CoM to the contact point (m, world), `n` the unit normal,
+/// `inv_inertia` the world-frame inverse inertia tensor (1/(kg m^2)). A static body (the
+/// ground) contributes 0.
+pub fn inverse_effective_mass_of_body(
+    inv_mass: f64,
+    inv_inertia: &DMat3,
+    r: DVec3,
+    n: DVec3,
+) -> f64 {
+    let arm = r.cross(n);
+    inv_mass + arm.dot(*inv_inertia * arm)
 }
 
 /// Eq 2: scalar impulse `j = -(1 + e) v_r / K` (N s) that leaves the relative normal velocity
@@ -67,12 +81,12 @@ pub fn coulomb_clamp(p: DVec3, ground_normal: DVec3, mu: f64) -> (DVec3, bool) {
         return (DVec3::ZERO, false);
     }
     let p_t = p - p_n * ground_normal;
-    let t_len = p_t.length();
+    let t_sq = p_t.length_squared();
     let limit = mu * p_n;
-    if t_len <= limit {
+    if t_sq <= limit * limit {
         (p, false)
     } else {
-        (p_n * ground_normal + p_t * (limit / t_len), true)
+        (p_n * ground_normal + p_t * (limit / t_sq.sqrt()), true)
     }
 }
 

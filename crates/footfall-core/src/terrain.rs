@@ -325,6 +325,16 @@ impl Terrain {
         best
     }
 
+    /// The height (m) when the terrain is one flat plane everywhere (no pieces, or a single
+    /// `Flat` piece), so callers can skip sampling it.
+    pub fn flat_height(&self) -> Option<f64> {
+        match self.pieces.as_slice() {
+            [] => Some(0.0),
+            [TerrainPiece::Flat { height_m }] => Some(*height_m),
+            _ => None,
+        }
+    }
+
     /// Height of the terrain at world (x, z), m.
     pub fn height(&self, x: f64, z: f64) -> f64 {
         self.sample(x, z).0

@@ -128,6 +128,6 @@ fn the_same_scene_twice_gives_the_same_bits() {
     );
 }
 
-const GOLDEN_WALK: u64 = 0x5cf0_a3ba_77ef_9f1f;
-const GOLDEN_BRIDGE: u64 = 0x7c45_6cbb_1c55_8504;
-const GOLDEN_CROWD: u64 = 0x878b_d263_5ae1_4ff3;
+const GOLDEN_WALK: u64 = 0xb6d3_a664_ae57_bd21;
+const GOLDEN_BRIDGE: u64 = 0x91f2_c97d_581f_d825;
+const GOLDEN_CROWD: u64 = 0xe2fa_58a8_d13e_a767;
