@@ -307,12 +307,18 @@ impl Terrain {
 
     /// Height (m) and upward unit normal of the terrain at world (x, z).
     /// Where no piece covers the point the terrain is a bottomless void at -1e3 m.
+    #[inline]
     pub fn sample(&self, x: f64, z: f64) -> (f64, DVec3) {
+        // Flat ground answers without looking at the point (inlined at the call sites).
         match self.pieces.as_slice() {
-            [] => return (0.0, DVec3::Y),
-            [TerrainPiece::Flat { height_m }] => return (*height_m, DVec3::Y),
-            _ => {}
+            [] => (0.0, DVec3::Y),
+            [TerrainPiece::Flat { height_m }] => (*height_m, DVec3::Y),
+            _ => self.sample_pieces(x, z),
         }
+    }
+
+    /// [`Self::sample`] over every piece: the highest present at (x, z).
+    fn sample_pieces(&self, x: f64, z: f64) -> (f64, DVec3) {
         let p = DVec2::new(x, z);
         let mut best = (-1.0e3, DVec3::Y);
         for piece in &self.pieces {
@@ -327,6 +333,7 @@ impl Terrain {
 
     /// The height (m) when the terrain is one flat plane everywhere (no pieces, or a single
     /// `Flat` piece), so callers can skip sampling it.
+    #[inline]
     pub fn flat_height(&self) -> Option<f64> {
         match self.pieces.as_slice() {
             [] => Some(0.0),
@@ -343,7 +350,16 @@ impl Terrain {
     /// Moves a foothold at world (x, z) onto the middle of a stair tread when it falls on a
     /// staircase, so the whole sole rests on one tread (the rest of the terrain is left as
     /// it is). Returns the adjusted (x, z).
+    #[inline]
     pub fn snap_foothold(&self, x: f64, z: f64) -> (f64, f64) {
+        if self.flat_height().is_some() {
+            return (x, z);
+        }
+        self.snap_foothold_to_stairs(x, z)
+    }
+
+    /// [`Self::snap_foothold`] over every piece.
+    fn snap_foothold_to_stairs(&self, x: f64, z: f64) -> (f64, f64) {
         let p = DVec2::new(x, z);
         for piece in &self.pieces {
             if let TerrainPiece::Stairs {

@@ -323,7 +323,7 @@ impl World {
         for (i, c) in self.characters.iter().enumerate() {
             let b = &c.state.body;
             if !b.is_finite()
-                || b.vel.length() > 200.0
+                || b.vel.length_squared() > 200.0 * 200.0
                 || c.state.feet.iter().any(|f| !f.pos_world.is_finite())
             {
                 return Err(SimError::Diverged {
