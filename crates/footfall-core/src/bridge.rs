@@ -175,7 +175,8 @@ pub struct Plank {
     /// Rest orientation.
     pub rest_orientation: DQuat,
     /// Whether the plank moves. A plank at rest under gravity sleeps (it is not integrated)
-    /// until an impulse wakes it, so an idle bridge costs nothing per step.
+    /// until an impulse wakes it, so an idle bridge costs nothing per step. Kept by the
+    /// bridge with its list of awake planks: wake a plank through [`Bridge::apply_impulse`].
     pub awake: bool,
 }
 
@@ -192,6 +193,9 @@ pub struct Bridge {
     linear_damping: f64,
     angular_stiffness: DVec3,
     angular_damping: DVec3,
+    /// Indices of the awake planks, ascending (capacity for all planks, so waking one never
+    /// allocates): a step costs per awake plank, not per plank of the bridge.
+    awake_planks: Vec<usize>,
 }
 
 impl Bridge {
@@ -249,6 +253,7 @@ impl Bridge {
             linear_damping: 2.0 * params.linear_damping_ratio * loaded * w,
             angular_stiffness: loaded_inertia * (wa * wa),
             angular_damping: loaded_inertia * (2.0 * params.angular_damping_ratio * wa),
+            awake_planks: Vec::with_capacity(params.plank_count),
             params,
             planks,
             half_extents_m: half,
@@ -293,7 +298,10 @@ impl Bridge {
         let m = self.params.plank_mass_kg;
         let (k, c) = (self.linear_stiffness, self.linear_damping);
         let sag = DVec3::Y * (m * g / k);
-        for plank in self.planks.iter_mut().filter(|p| p.awake) {
+        // The awake planks in index order; those that fall asleep leave the list.
+        let mut awake = core::mem::take(&mut self.awake_planks);
+        awake.retain(|&index| {
+            let plank = &mut self.planks[index];
             let b = &mut plank.body;
             // Linear: m dv = dt (-k (x + dt v') - c v' - m g); solved for v'.
             let x = b.pos - plank.rest_pos;
@@ -328,14 +336,26 @@ impl Bridge {
                 b.ang_vel = DVec3::ZERO;
                 plank.awake = false;
             }
-        }
+            plank.awake
+        });
+        self.awake_planks = awake;
+    }
+
+    /// Indices of the planks that are awake (moving), ascending.
+    pub fn awake_planks(&self) -> &[usize] {
+        &self.awake_planks
     }
 
     /// Applies an impulse (N s) at a world point and an angular impulse (N m s) to plank
     /// `k`, waking it.
     pub fn apply_impulse(&mut self, k: usize, linear: DVec3, at: DVec3, angular: DVec3) {
+        if !self.planks[k].awake {
+            self.planks[k].awake = true;
+            if let Err(slot) = self.awake_planks.binary_search(&k) {
+                self.awake_planks.insert(slot, k);
+            }
+        }
         let plank = &mut self.planks[k];
-        plank.awake = true;
         plank.body.apply_impulse_at(linear, at);
         plank.body.apply_angular_impulse(angular);
     }
@@ -405,11 +425,24 @@ mod tests {
         assert_eq!(b.planks[3].body, before, "a sleeping plank does not move");
         b.apply_impulse(3, DVec3::new(0.0, -5.0, 0.0), before.pos, DVec3::ZERO);
         assert!(b.planks[3].awake && !b.planks[2].awake);
+        b.apply_impulse(
+            1,
+            DVec3::new(0.0, -1.0, 0.0),
+            b.planks[1].body.pos,
+            DVec3::ZERO,
+        );
+        b.apply_impulse(3, DVec3::new(0.0, -1.0, 0.0), before.pos, DVec3::ZERO);
+        assert_eq!(
+            b.awake_planks(),
+            &[1, 3],
+            "listed once each, in index order"
+        );
         for _ in 0..2000 {
             b.integrate(0.01, 9.8);
         }
         // It oscillates, settles and falls asleep again exactly at home.
         assert!(!b.planks[3].awake);
+        assert!(b.awake_planks().is_empty());
         assert_eq!(b.planks[3].body.pos, before.pos);
     }
 }

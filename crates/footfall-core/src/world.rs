@@ -333,7 +333,8 @@ impl World {
             }
         }
         if let Some(b) = &self.bridge {
-            if let Some(k) = b.planks.iter().position(|p| p.awake && !p.body.is_finite()) {
+            let mut awake = b.awake_planks().iter();
+            if let Some(&k) = awake.find(|&&k| !b.planks[k].body.is_finite()) {
                 return Err(SimError::Diverged {
                     step: self.step_index - 1,
                     what: format!("plank {k}"),
