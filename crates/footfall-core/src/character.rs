@@ -1472,14 +1472,17 @@ impl Character {
         // instead so the scheme stays symplectic.
         self.state.body.vel.y += ctx.g * ctx.dt_s;
         let mut total = [DVec3::ZERO; 2];
-        let mut forces = self.spring_forces(ctx, k_s, k_d, supports);
-        for _ in 0..SUBSTEPS {
-            self.kick(ctx, &forces, 0.5 * h, supports, out, &mut total);
+        // Velocity Verlet (kick, drift, kick) with the half kicks between two drifts merged
+        // into one: the same scheme, one force application fewer per sub-step.
+        let forces = self.spring_forces(ctx, k_s, k_d, supports);
+        self.kick(ctx, &forces, 0.5 * h, supports, out, &mut total);
+        for i in 0..SUBSTEPS {
             let b = &mut self.state.body;
             b.pos += b.vel * h;
             b.integrate_rotation_in(h, &mut self.body_frame);
-            forces = self.spring_forces(ctx, k_s, k_d, supports);
-            self.kick(ctx, &forces, 0.5 * h, supports, out, &mut total);
+            let forces = self.spring_forces(ctx, k_s, k_d, supports);
+            let kick_s = if i + 1 == SUBSTEPS { 0.5 * h } else { h };
+            self.kick(ctx, &forces, kick_s, supports, out, &mut total);
         }
         for side in Side::BOTH {
             self.state.feet[side.index()].impulse_n_s = total[side.index()];
