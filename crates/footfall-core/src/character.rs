@@ -328,8 +328,23 @@ pub struct Character {
     pub(crate) body_frame: BodyFrame,
     /// The trigonometry of the last heading used (recomputed only when the heading moves).
     pub(crate) heading_memo: HeadingFrame,
-    /// The last velocity command and its heading (rad), so `atan2` runs only when it changes.
-    pub(crate) command_heading_memo: (DVec3, f64),
+    /// The last velocity command's speed and heading, worked out when the command changes.
+    pub(crate) command_memo: CommandMemo,
+}
+
+/// A velocity command with its clamped velocity, speed and heading.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct CommandMemo {
+    /// The command as given, m/s.
+    pub velocity_mps: DVec3,
+    /// The speed limit it was clamped with, m/s.
+    pub max_speed_mps: f64,
+    /// Horizontal and clamped to the speed limit, m/s.
+    pub clamped_mps: DVec3,
+    /// Its length, m/s.
+    pub speed_mps: f64,
+    /// Its heading (rad), when it is fast enough to have one.
+    pub heading_rad: Option<f64>,
 }
 
 /// The directions of one heading (rad about +Y from +Z), computed once per heading value.
@@ -656,7 +671,13 @@ impl Character {
             fall_tilt_cos,
             body_frame: BodyFrame::new(DQuat::IDENTITY, DVec3::ZERO),
             heading_memo: HeadingFrame::of(heading),
-            command_heading_memo: (DVec3::ZERO, 0.0),
+            command_memo: CommandMemo {
+                velocity_mps: DVec3::NAN,
+                max_speed_mps: f64::NAN,
+                clamped_mps: DVec3::ZERO,
+                speed_mps: 0.0,
+                heading_rad: None,
+            },
         }
     }
 
@@ -702,8 +723,8 @@ impl Character {
         }
         let mut supports = Supports::new();
         self.follow_supports(ctx, &mut supports);
-        let (v_cmd, heading_target) = self.desired_motion();
-        let (v_cmd, heading_target) = self.limit_turn_rate(ctx, v_cmd, heading_target);
+        let (v_cmd, speed_cmd, heading_target) = self.desired_motion();
+        let (v_cmd, heading_target) = self.limit_turn_rate(ctx, v_cmd, speed_cmd, heading_target);
         self.state.desired_velocity_mps = v_cmd.vel;
         let v_cmd = self.speed_with_integral_action(ctx, v_cmd);
         self.apply_external_forces(ctx, out);
@@ -755,27 +776,32 @@ impl Character {
     }
 
     /// Stage 2: the commanded horizontal velocity (m/s) and heading (rad).
-    fn desired_motion(&mut self) -> (DVec3, f64) {
+    fn desired_motion(&mut self) -> (DVec3, f64, f64) {
         let s = &mut self.state;
         let com = horizontal(s.body.pos);
         let max_speed = self.params.max_speed_mps;
         match &self.command {
-            Command::Stand => (DVec3::ZERO, s.heading_rad),
-            Command::Face { heading_rad } => (DVec3::ZERO, *heading_rad),
+            Command::Stand => (DVec3::ZERO, 0.0, s.heading_rad),
+            Command::Face { heading_rad } => (DVec3::ZERO, 0.0, *heading_rad),
             Command::Velocity { velocity_mps } => {
-                let mut v = horizontal(*velocity_mps);
-                if v.length_squared() > max_speed * max_speed {
-                    v = v.normalize() * max_speed;
-                }
-                let heading = if v.length_squared() > 0.05 * 0.05 {
-                    if self.command_heading_memo.0 != v {
-                        self.command_heading_memo = (v, heading_of(v));
+                // Speed and heading of a command are worked out once per command.
+                let memo = &mut self.command_memo;
+                if memo.velocity_mps != *velocity_mps || memo.max_speed_mps != max_speed {
+                    let mut v = horizontal(*velocity_mps);
+                    if v.length_squared() > max_speed * max_speed {
+                        v = v.normalize() * max_speed;
                     }
-                    self.command_heading_memo.1
-                } else {
-                    s.heading_rad
-                };
-                (v, heading)
+                    let speed = v.length();
+                    *memo = CommandMemo {
+                        velocity_mps: *velocity_mps,
+                        max_speed_mps: max_speed,
+                        clamped_mps: v,
+                        speed_mps: speed,
+                        heading_rad: (speed > 0.05).then(|| heading_of(v)),
+                    };
+                }
+                let heading = memo.heading_rad.unwrap_or(s.heading_rad);
+                (memo.clamped_mps, memo.speed_mps, heading)
             }
             Command::Path {
                 waypoints,
@@ -783,11 +809,11 @@ impl Character {
                 goal_radius_m,
             } => {
                 if waypoints.is_empty() || s.goal_reached {
-                    return (DVec3::ZERO, s.heading_rad);
+                    return (DVec3::ZERO, 0.0, s.heading_rad);
                 }
                 let last = waypoints.len() - 1;
                 while s.path_index < last
-                    && (horizontal(waypoints[s.path_index]) - com).length() < 0.5
+                    && (horizontal(waypoints[s.path_index]) - com).length_squared() < 0.5 * 0.5
                 {
                     s.path_index += 1;
                 }
@@ -795,15 +821,16 @@ impl Character {
                 let dist = to.length();
                 if s.path_index == last && dist < *goal_radius_m {
                     s.goal_reached = true;
-                    return (DVec3::ZERO, s.heading_rad);
+                    return (DVec3::ZERO, 0.0, s.heading_rad);
                 }
                 let mut speed = speed_mps.min(max_speed);
                 if s.path_index == last {
                     // Slow down on the approach so the last step lands near the goal.
                     speed = speed.min(0.8 * dist);
                 }
-                let dir = to / dist.max(1e-9);
-                (dir * speed, heading_of(dir))
+                // On the waypoint itself the direction shrinks to nothing.
+                let scale = dist / dist.max(1e-9);
+                (to * (speed / dist.max(1e-9)), speed * scale, heading_of(to))
             }
         }
     }
@@ -814,6 +841,7 @@ impl Character {
         &mut self,
         ctx: &StepContext,
         v_cmd: DVec3,
+        speed: f64,
         heading_target: f64,
     ) -> (Desired, f64) {
         let current = self.state.heading_rad;
@@ -821,7 +849,6 @@ impl Character {
         let turn = wrap_angle(heading_target - current).clamp(-max_turn, max_turn);
         let heading = wrap_angle(current + turn);
         let dir = self.remember_heading(heading).dir_xz;
-        let speed = v_cmd.length();
         if speed < 1e-9 {
             let still = Desired {
                 vel: v_cmd,
@@ -965,10 +992,11 @@ impl Character {
         if n == 0 {
             return self.params.leg_rest_length_m;
         }
-        let y = (0..n)
-            .map(|i| self.state.feet[sides[i].index()].pos_world.y)
-            .sum::<f64>()
-            / n as f64;
+        let y = if n == 2 {
+            0.5 * (self.state.feet[0].pos_world.y + self.state.feet[1].pos_world.y)
+        } else {
+            self.state.feet[sides[0].index()].pos_world.y
+        };
         (self.state.body.pos.y - y).max(0.1)
     }
 

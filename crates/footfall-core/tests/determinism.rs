@@ -129,5 +129,5 @@ fn the_same_scene_twice_gives_the_same_bits() {
 }
 
 const GOLDEN_WALK: u64 = 0xb6d3_a664_ae57_bd21;
-const GOLDEN_BRIDGE: u64 = 0x91f2_c97d_581f_d825;
+const GOLDEN_BRIDGE: u64 = 0x28d2_7191_4d58_3b64;
 const GOLDEN_CROWD: u64 = 0xe2fa_58a8_d13e_a767;
