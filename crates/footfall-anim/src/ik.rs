@@ -73,16 +73,32 @@ impl std::error::Error for IkError {}
 
 /// A unit vector perpendicular to `axis` (unit), as close to `pole` as possible; falls back
 /// to world -Z, then +X, when the pole is (anti)parallel to the axis or zero.
+#[inline]
 pub(crate) fn perpendicular_toward(axis: DVec3, pole: DVec3) -> DVec3 {
-    for candidate in [pole, DVec3::NEG_Z, DVec3::X] {
-        let p = candidate - axis * axis.dot(candidate);
-        let len = p.length();
-        if len > 1.0e-6 * candidate.length().max(TINY_M) && len > TINY_M {
-            return p / len;
-        }
+    // The pole made perpendicular (the usual case, inlined), else the fallbacks.
+    perpendicular_candidate(axis, pole).unwrap_or_else(|| perpendicular_fallback(axis))
+}
+
+/// `candidate` made perpendicular to `axis` and normalised, unless it is (almost) parallel.
+#[inline(always)]
+fn perpendicular_candidate(axis: DVec3, candidate: DVec3) -> Option<DVec3> {
+    let p = candidate - axis * axis.dot(candidate);
+    let len = p.length();
+    if len > 1.0e-6 * candidate.length().max(TINY_M) && len > TINY_M {
+        Some(p / len)
+    } else {
+        None
     }
-    // Unreachable for a unit axis (-Z and +X cannot both be parallel to it).
-    DVec3::Y
+}
+
+/// [`perpendicular_toward`] for a pole (anti)parallel to the axis or zero.
+#[cold]
+#[inline(never)]
+fn perpendicular_fallback(axis: DVec3) -> DVec3 {
+    // Unreachable for a unit axis (-Z and +X cannot both be parallel to it): +Y.
+    perpendicular_candidate(axis, DVec3::NEG_Z)
+        .or_else(|| perpendicular_candidate(axis, DVec3::X))
+        .unwrap_or(DVec3::Y)
 }
 
 impl TwoBoneIkJob {

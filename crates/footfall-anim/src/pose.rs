@@ -134,12 +134,47 @@ fn quat_from_axes(x: DVec3, y: DVec3, z: DVec3) -> DQuat {
     DQuat::from_mat3(&DMat3::from_cols(x, y, z))
 }
 
-/// Rotation about the frame's third axis whose half angle has sine and cosine proportional
-/// to `sin_part` and `cos_part` (not both zero).
+/// `v` rotated by the unit quaternion `q`, as `v + w t + q x t` with `t = 2 q x v` (fewer
+/// operations than glam's `q * v`; equal to it up to rounding).
+#[inline(always)]
+fn rotate(q: DQuat, v: DVec3) -> DVec3 {
+    let b = DVec3::new(q.x, q.y, q.z);
+    let t = b.cross(v) * 2.0;
+    v + t * q.w + b.cross(t)
+}
+
+/// `q * (0, 0, s, c)`: `q` times a rotation about z with half-angle sine `s`, cosine `c`
+/// (the quaternion product with the zero terms left out).
 #[inline]
-fn half_angle_z(sin_part: f64, cos_part: f64) -> DQuat {
-    let r = 1.0 / (sin_part * sin_part + cos_part * cos_part).sqrt();
-    DQuat::from_xyzw(0.0, 0.0, sin_part * r, cos_part * r)
+fn mul_z(q: DQuat, s: f64, c: f64) -> DQuat {
+    DQuat::from_xyzw(
+        q.x * c + q.y * s,
+        q.y * c - q.x * s,
+        q.w * s + q.z * c,
+        q.w * c - q.z * s,
+    )
+}
+
+/// `q * (0, s, 0, c)`: `q` times a rotation about y (see [`mul_z`]).
+#[inline]
+fn mul_y(q: DQuat, s: f64, c: f64) -> DQuat {
+    DQuat::from_xyzw(
+        q.x * c - q.z * s,
+        q.w * s + q.y * c,
+        q.x * s + q.z * c,
+        q.w * c - q.y * s,
+    )
+}
+
+/// `q * (s, 0, 0, c)`: `q` times a rotation about x (see [`mul_z`]).
+#[inline]
+fn mul_x(q: DQuat, s: f64, c: f64) -> DQuat {
+    DQuat::from_xyzw(
+        q.w * s + q.x * c,
+        q.y * c + q.z * s,
+        q.z * c - q.y * s,
+        q.w * c - q.x * s,
+    )
 }
 
 /// The joint a skeleton's joint is for the pose, and so how its rotation is found.
@@ -197,6 +232,11 @@ struct LegPlan {
     /// toward +Z; see [`bone_rotation`]).
     thigh_rest_inv: DQuat,
     shin_rest_inv: DQuat,
+    /// The thigh and the shin have the same rest frame (they point the same way at rest, as
+    /// in the default humanoid): the knee's local rotation is then a turn about `knee_axis`.
+    same_rest: bool,
+    /// The rest frame's third axis (the bend plane's normal at rest), unit.
+    knee_axis: DVec3,
 }
 
 /// The pose's per-skeleton tables, built once with the [`Skeleton`]: each joint's role,
@@ -207,6 +247,8 @@ pub(crate) struct PosePlan {
     legs: [LegPlan; 2],
     /// Side whose hip joint comes first in joint order (whose IK error is reported first).
     first_leg: usize,
+    /// The joints are laid out as in the default humanoid ([`STANDARD_LAYOUT`]).
+    standard: bool,
 }
 
 impl PosePlan {
@@ -235,19 +277,18 @@ impl PosePlan {
                 }
             }
         }
-        let joints = (0..parents.len())
+        let joints: Vec<PlanJoint> = (0..parents.len())
             .map(|j| PlanJoint {
                 parent: parents[j].unwrap_or(0),
                 offset_m: offsets[j],
                 role: roles[j],
             })
             .collect();
-        let rest_inv = |rest_aim: DVec3| {
-            let r = aim_frame(rest_aim, DVec3::Z);
-            DQuat::from_mat3(&r).normalize().conjugate()
-        };
+        let rest_frame = |rest_aim: DVec3| aim_frame(rest_aim, DVec3::Z);
+        let rest_inv = |r: &DMat3| DQuat::from_mat3(r).normalize().conjugate();
         let legs = [0, 1].map(|s| {
             let (thigh, shin) = (offsets[h.leg[s]], offsets[h.foot[s]]);
+            let (thigh_frame, shin_frame) = (rest_frame(thigh), rest_frame(shin));
             LegPlan {
                 hip_offset_m: offsets[h.up_leg[s]],
                 thigh_rest_m: thigh,
@@ -255,27 +296,37 @@ impl PosePlan {
                 thigh_m: thigh.length(),
                 shin_m: shin.length(),
                 sole_y_m: offsets[h.toe_base[s]].y.min(0.0),
-                thigh_rest_inv: rest_inv(thigh),
-                shin_rest_inv: rest_inv(shin),
+                thigh_rest_inv: rest_inv(&thigh_frame),
+                shin_rest_inv: rest_inv(&shin_frame),
+                same_rest: thigh_frame == shin_frame,
+                knee_axis: shin_frame.z_axis,
             }
         });
+        let standard = joints.len() == STANDARD_JOINTS
+            && joints
+                .iter()
+                .zip(STANDARD_LAYOUT)
+                .all(|(j, (role, parent))| j.role == role && j.parent == parent);
         Self {
             joints,
             legs,
             first_leg: usize::from(h.up_leg[1] < h.up_leg[0]),
+            standard,
         }
     }
 }
 
-/// World rotations of the thigh and the shin of a solved leg. In the plane of the
+/// Rotations of a solved leg: [thigh world, shin world, shin local]. In the plane of the
 /// hip-to-ankle `axis` and the bend direction the thigh is turned by `alpha` from the axis
 /// toward the bend and the shin by `-beta`, with `cos alpha = a / u` and `cos beta = (d - a)
-/// / l`: each bone's rotation is the plane's frame, a turn about the plane normal by that
-/// angle (its half angle from the sine and cosine by `tan(x / 2) = sin x / (1 + cos x)`,
-/// no trigonometric call), and the bone's inverse rest frame. This equals [`bone_rotation`]
-/// whenever the knee lies ahead of the hip and the ankle ahead of the knee along the axis
-/// (checked, with a margin); other legs (folded almost flat) take [`bone_rotation`].
-fn leg_rotations(leg: &LegPlan, ik: &TwoBoneSolution, hip: DVec3, knee: DVec3) -> [DQuat; 2] {
+/// / l`: each bone's world rotation is the plane's frame, a turn about the plane normal by
+/// that angle (its half angle from the sine and cosine by `tan(x / 2) = sin x / (1 + cos x)`,
+/// no trigonometric call), and the bone's inverse rest frame. With equal rest frames the
+/// knee's local rotation is a turn by `-(alpha + beta)` about the rest plane normal (half
+/// angles added by the angle-sum formulas). This equals [`bone_rotation`] whenever the knee
+/// lies ahead of the hip and the ankle ahead of the knee along the axis (checked, with a
+/// margin); other legs (folded almost flat) take [`bone_rotation`].
+fn leg_rotations(leg: &LegPlan, ik: &TwoBoneSolution, hip: DVec3, knee: DVec3) -> [DQuat; 3] {
     let (u, l) = (leg.thigh_m, leg.shin_m);
     let (a, h) = (ik.along_m, ik.off_axis_m);
     let b = ik.reach_m - a;
@@ -283,21 +334,33 @@ fn leg_rotations(leg: &LegPlan, ik: &TwoBoneSolution, hip: DVec3, knee: DVec3) -
         // The plane's frame: axis, bend direction, and their normal.
         let (axis, bend) = (ik.axis_world, ik.bend_dir_world);
         let plane = quat_from_axes(axis, bend, axis.cross(bend));
-        let thigh = plane * half_angle_z(h, u + a) * leg.thigh_rest_inv;
-        let shin = plane * half_angle_z(-h, l + b) * leg.shin_rest_inv;
-        [thigh, shin]
+        // Half angles of alpha and beta: (sin, cos) proportional to (h, u + a), (h, l + b).
+        let ka = 1.0 / (h * h + (u + a) * (u + a)).sqrt();
+        let (sa, ca) = (h * ka, (u + a) * ka);
+        let kb = 1.0 / (h * h + (l + b) * (l + b)).sqrt();
+        let (sb, cb) = (h * kb, (l + b) * kb);
+        let thigh = mul_z(plane, sa, ca) * leg.thigh_rest_inv;
+        if leg.same_rest {
+            // sin and cos of (alpha + beta) / 2.
+            let (sg, cg) = (sa * cb + ca * sb, ca * cb - sa * sb);
+            let k = leg.knee_axis * -sg;
+            let knee_local = DQuat::from_xyzw(k.x, k.y, k.z, cg);
+            [thigh, thigh * knee_local, knee_local]
+        } else {
+            let shin = mul_z(plane, -sb, cb) * leg.shin_rest_inv;
+            [thigh, shin, thigh.conjugate() * shin]
+        }
     } else {
         let ankle = ik.end_pos_world_m(hip);
-        [
-            bone_rotation(leg.thigh_rest_m, knee - hip, ik.bend_dir_world),
-            bone_rotation(leg.shin_rest_m, ankle - knee, ik.bend_dir_world),
-        ]
+        let thigh = bone_rotation(leg.thigh_rest_m, knee - hip, ik.bend_dir_world);
+        let shin = bone_rotation(leg.shin_rest_m, ankle - knee, ik.bend_dir_world);
+        [thigh, shin, thigh.conjugate() * shin]
     }
 }
 
 /// Foot orientation and its toe direction: sole normal `up`, toe toward heading
 /// (`sin_yaw`, `cos_yaw`) (0 = +Z) made tangent. Returns (rotation, unit normal, unit toe).
-#[inline]
+#[inline(always)]
 fn foot_frame(up: DVec3, sin_yaw: f64, cos_yaw: f64) -> (DQuat, DVec3, DVec3) {
     let n = up.normalize_or(DVec3::Y);
     let toe = perpendicular_toward(n, DVec3::new(sin_yaw, 0.0, cos_yaw));
@@ -391,6 +454,138 @@ pub fn pose_into(
     result
 }
 
+/// What the joint pass needs, computed before it: the body, the head and neck, the legs'
+/// positions and rotations, the arms' local rotations.
+struct Drivers {
+    com: DVec3,
+    body: DQuat,
+    body_m: DMat3,
+    neck_q: DQuat,
+    neck_local: DQuat,
+    head_q: DQuat,
+    hip: [DVec3; 2],
+    knee: [DVec3; 2],
+    ankle: [DVec3; 2],
+    /// Per side: [thigh world, shin world, shin local].
+    bones: [[DQuat; 3]; 2],
+    foot: [DQuat; 2],
+    arm_local: [DQuat; 2],
+    fore_local: [DQuat; 2],
+}
+
+/// Joint count of the default humanoid ([`crate::RawSkeleton::humanoid`]).
+const STANDARD_JOINTS: usize = 21;
+
+/// The default humanoid's joints in order: role and parent index.
+const STANDARD_LAYOUT: [(Role, usize); STANDARD_JOINTS] = [
+    (Role::Root, 0),
+    (Role::BodyRigid, 0),
+    (Role::BodyRigid, 1),
+    (Role::Neck, 2),
+    (Role::Head, 3),
+    (Role::BodyRigid, 2),
+    (Role::Arm(0), 5),
+    (Role::ForeArm(0), 6),
+    (Role::Follow, 7),
+    (Role::BodyRigid, 2),
+    (Role::Arm(1), 9),
+    (Role::ForeArm(1), 10),
+    (Role::Follow, 11),
+    (Role::Thigh(0), 0),
+    (Role::Shin(0), 13),
+    (Role::Foot(0), 14),
+    (Role::Follow, 15),
+    (Role::Thigh(1), 0),
+    (Role::Shin(1), 17),
+    (Role::Foot(1), 18),
+    (Role::Follow, 19),
+];
+
+impl Drivers {
+    /// World transform and local rotation of a joint of `role` under `parent` (already
+    /// placed) at rest offset `offset`. A joint whose world rotation is prescribed gets
+    /// local = parent^-1 * world, one whose local rotation is prescribed gets world =
+    /// parent * local.
+    #[inline(always)]
+    fn place(&self, role: Role, parent: &JointTransform, offset: DVec3) -> (JointTransform, DQuat) {
+        let at = |pos: DVec3, rot: DQuat| JointTransform {
+            translation_m: pos,
+            rotation: rot,
+        };
+        match role {
+            Role::Root => (at(self.com, self.body), self.body),
+            Role::BodyRigid => (
+                at(parent.translation_m + self.body_m * offset, self.body),
+                DQuat::IDENTITY,
+            ),
+            Role::Follow => (
+                at(
+                    parent.translation_m + rotate(parent.rotation, offset),
+                    parent.rotation,
+                ),
+                DQuat::IDENTITY,
+            ),
+            Role::Neck => (
+                at(parent.translation_m + self.body_m * offset, self.neck_q),
+                self.neck_local,
+            ),
+            Role::Head => (
+                at(
+                    parent.translation_m + rotate(parent.rotation, offset),
+                    self.head_q,
+                ),
+                self.neck_local,
+            ),
+            Role::Thigh(s) => (
+                at(self.hip[s], self.bones[s][0]),
+                self.body.conjugate() * self.bones[s][0],
+            ),
+            Role::Shin(s) => (at(self.knee[s], self.bones[s][1]), self.bones[s][2]),
+            Role::Foot(s) => (
+                at(self.ankle[s], self.foot[s]),
+                self.bones[s][1].conjugate() * self.foot[s],
+            ),
+            Role::Arm(s) => (
+                at(
+                    parent.translation_m + self.body_m * offset,
+                    self.body * self.arm_local[s],
+                ),
+                self.arm_local[s],
+            ),
+            Role::ForeArm(s) => {
+                let f = self.fore_local[s];
+                (
+                    at(
+                        parent.translation_m + rotate(parent.rotation, offset),
+                        mul_x(parent.rotation, f.x, f.w),
+                    ),
+                    f,
+                )
+            }
+        }
+    }
+
+    /// [`Self::place`] for every joint of the default humanoid's layout
+    /// ([`STANDARD_LAYOUT`]), unrolled: roles and parents are constants.
+    #[inline(always)]
+    fn place_standard(
+        &self,
+        joints: &[PlanJoint; STANDARD_JOINTS],
+        world: &mut [JointTransform; STANDARD_JOINTS],
+        local: &mut [DQuat; STANDARD_JOINTS],
+    ) {
+        macro_rules! place {
+            ($($j:literal)*) => {$(
+                let (role, parent) = STANDARD_LAYOUT[$j];
+                let (t, q) = self.place(role, &world[parent], joints[$j].offset_m);
+                world[$j] = t;
+                local[$j] = q;
+            )*};
+        }
+        place!(0 1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20);
+    }
+}
+
 /// The body of [`pose_into`]. Everything that does not depend on the joint order is
 /// computed first (feet, legs, head, arms), then one pass over the joints in their
 /// (parents-first) order places each joint from its parent. The rotations are built
@@ -422,11 +617,17 @@ fn pose_into_buffers(
         foot_frame(frame.feet[0].surface_normal, sc0.0, sc0.1),
         foot_frame(frame.feet[1].surface_normal, sc1.0, sc1.1),
     ];
-    let ankle_target = [0, 1].map(|s| frame.feet[s].pos_world - feet[s].1 * plan.legs[s].sole_y_m);
+    let ankle_target = [
+        frame.feet[0].pos_world - feet[0].1 * plan.legs[0].sole_y_m,
+        frame.feet[1].pos_world - feet[1].1 * plan.legs[1].sole_y_m,
+    ];
 
     // Hip joints (children of the pelvis); their IK inputs must be finite (they are unless
     // the coordinates overflow), checked in joint order like the job's validation.
-    let hip = [0, 1].map(|s| com + body_m * plan.legs[s].hip_offset_m);
+    let hip = [
+        com + body_m * plan.legs[0].hip_offset_m,
+        com + body_m * plan.legs[1].hip_offset_m,
+    ];
     for s in [plan.first_leg, 1 - plan.first_leg] {
         if !hip[s].is_finite() {
             return Err(IkError::NonFinite("start_pos_world_m").into());
@@ -446,7 +647,7 @@ fn pose_into_buffers(
     }; 2];
     let mut knee = [DVec3::ZERO; 2];
     let mut ankle = [DVec3::ZERO; 2];
-    let mut bones = [[DQuat::IDENTITY; 2]; 2];
+    let mut bones = [[DQuat::IDENTITY; 3]; 2];
     for s in 0..2 {
         let leg = &plan.legs[s];
         let ik = solve_two_bone(hip[s], ankle_target[s], feet[s].2, leg.thigh_m, leg.shin_m);
@@ -466,15 +667,26 @@ fn pose_into_buffers(
     // head: the normalised sum of the two on the same hemisphere is their slerp at 1/2.
     let level = level_rotation(body_m.z_axis, frame.heading_rad);
     let weight = style.head_level_weight.clamp(0.0, 1.0);
-    let head_q = if weight == 1.0 {
-        if body.dot(level) < 0.0 {
-            -level
-        } else {
-            level
-        }
+    let (head_q, mut chest_to_head) = if weight == 1.0 {
+        // The head is the level rotation (y only); on the body's hemisphere, as slerp has it.
+        let head = if body.dot(level) < 0.0 { -level } else { level };
+        (head, mul_y(body.conjugate(), head.y, head.w))
     } else {
-        body.slerp(level, weight)
+        let head = body.slerp(level, weight);
+        (head, body.conjugate() * head)
     };
+    // The neck's local rotation is the half of the chest-to-head rotation m (normalise 1 + m
+    // with m on the identity's hemisphere), and so is the head's local rotation.
+    if chest_to_head.w < 0.0 {
+        chest_to_head = -chest_to_head;
+    }
+    let neck_local = DQuat::from_xyzw(
+        chest_to_head.x,
+        chest_to_head.y,
+        chest_to_head.z,
+        1.0 + chest_to_head.w,
+    )
+    .normalize();
     let neck_q = if body.dot(head_q) < 0.0 {
         (body - head_q).normalize()
     } else {
@@ -516,61 +728,56 @@ fn pose_into_buffers(
 
     // The joint lists, resized only when the skeleton changed.
     let n = plan.joints.len();
-    let rest = JointTransform {
-        translation_m: com,
-        rotation: body,
-    };
-    pose.world.resize(n, rest);
-    pose.local_rotations.resize(n, DQuat::IDENTITY);
+    if pose.world.len() != n {
+        let rest = JointTransform {
+            translation_m: com,
+            rotation: body,
+        };
+        pose.world.resize(n, rest);
+    }
+    if pose.local_rotations.len() != n {
+        pose.local_rotations.resize(n, DQuat::IDENTITY);
+    }
     let world = &mut pose.world[..n];
     let local = &mut pose.local_rotations[..n];
 
-    // Forward kinematics in joint order: each joint's parent is already placed. A joint
-    // whose world rotation is prescribed gets local = parent^-1 * world, one whose local
-    // rotation is prescribed gets world = parent * local.
-    for (j, pj) in plan.joints.iter().enumerate() {
-        let parent = world[pj.parent];
-        let (pos, rot, loc) = match pj.role {
-            Role::Root => (com, body, body),
-            Role::BodyRigid => (
-                parent.translation_m + body_m * pj.offset_m,
-                body,
-                DQuat::IDENTITY,
-            ),
-            Role::Follow => (
-                parent.translation_m + parent.rotation * pj.offset_m,
-                parent.rotation,
-                DQuat::IDENTITY,
-            ),
-            Role::Neck => (
-                parent.translation_m + body_m * pj.offset_m,
-                neck_q,
-                body.conjugate() * neck_q,
-            ),
-            Role::Head => (
-                parent.translation_m + parent.rotation * pj.offset_m,
-                head_q,
-                parent.rotation.conjugate() * head_q,
-            ),
-            Role::Thigh(s) => (hip[s], bones[s][0], body.conjugate() * bones[s][0]),
-            Role::Shin(s) => (knee[s], bones[s][1], bones[s][0].conjugate() * bones[s][1]),
-            Role::Foot(s) => (ankle[s], feet[s].0, bones[s][1].conjugate() * feet[s].0),
-            Role::Arm(s) => (
-                parent.translation_m + body_m * pj.offset_m,
-                body * arm_local[s],
-                arm_local[s],
-            ),
-            Role::ForeArm(s) => (
-                parent.translation_m + parent.rotation * pj.offset_m,
-                parent.rotation * fore_local[s],
-                fore_local[s],
-            ),
+    // Forward kinematics in joint order: each joint's parent is already placed. The default
+    // humanoid's layout is placed by straight-line code (joint indices known), any other
+    // skeleton by the loop over its table.
+    let drivers = Drivers {
+        com,
+        body,
+        body_m,
+        neck_q,
+        neck_local,
+        head_q,
+        hip,
+        knee,
+        ankle,
+        bones,
+        foot: [feet[0].0, feet[1].0],
+        arm_local,
+        fore_local,
+    };
+    let placed = plan.standard
+        && match (
+            <&mut [JointTransform; STANDARD_JOINTS]>::try_from(&mut *world),
+            <&mut [DQuat; STANDARD_JOINTS]>::try_from(&mut *local),
+            <&[PlanJoint; STANDARD_JOINTS]>::try_from(&plan.joints[..]),
+        ) {
+            (Ok(w), Ok(l), Ok(pj)) => {
+                drivers.place_standard(pj, w, l);
+                true
+            }
+            // Unreachable: a standard plan has the standard joint count.
+            _ => false,
         };
-        world[j] = JointTransform {
-            translation_m: pos,
-            rotation: rot,
-        };
-        local[j] = loc;
+    if !placed {
+        for (j, pj) in plan.joints.iter().enumerate() {
+            let (t, q) = drivers.place(pj.role, &world[pj.parent], pj.offset_m);
+            world[j] = t;
+            local[j] = q;
+        }
     }
     pose.root_translation_world_m = com;
     pose.ik_clamped_count = legs.iter().filter(|l| l.clamped).count() as u32;
@@ -756,6 +963,17 @@ mod tests {
             hand_z(0),
             hand_z(1)
         );
+    }
+
+    #[test]
+    fn the_default_humanoid_takes_the_unrolled_joint_pass() {
+        for leg in [1.0, 0.5, 1.7] {
+            assert!(Skeleton::humanoid(leg).unwrap().pose_plan().standard);
+        }
+        // Another joint order is posed by the table loop.
+        let mut raw = crate::RawSkeleton::humanoid(1.0);
+        raw.root.children.reverse();
+        assert!(!Skeleton::build(&raw).unwrap().pose_plan().standard);
     }
 
     #[test]
