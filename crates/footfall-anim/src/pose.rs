@@ -298,7 +298,8 @@ impl PosePlan {
                 sole_y_m: offsets[h.toe_base[s]].y.min(0.0),
                 thigh_rest_inv: rest_inv(&thigh_frame),
                 shin_rest_inv: rest_inv(&shin_frame),
-                same_rest: thigh_frame == shin_frame,
+                // Equal up to the rounding of normalising the two offsets.
+                same_rest: thigh_frame.abs_diff_eq(shin_frame, 1.0e-14),
                 knee_axis: shin_frame.z_axis,
             }
         });
@@ -456,21 +457,22 @@ pub fn pose_into(
 
 /// What the joint pass needs, computed before it: the body, the head and neck, the legs'
 /// positions and rotations, the arms' local rotations.
-struct Drivers {
+/// (By reference where the values already sit in arrays, so that building it copies little.)
+struct Drivers<'a> {
     com: DVec3,
     body: DQuat,
-    body_m: DMat3,
+    body_m: &'a DMat3,
     neck_q: DQuat,
     neck_local: DQuat,
     head_q: DQuat,
-    hip: [DVec3; 2],
-    knee: [DVec3; 2],
-    ankle: [DVec3; 2],
+    hip: &'a [DVec3; 2],
+    knee: &'a [DVec3; 2],
+    ankle: &'a [DVec3; 2],
     /// Per side: [thigh world, shin world, shin local].
-    bones: [[DQuat; 3]; 2],
-    foot: [DQuat; 2],
-    arm_local: [DQuat; 2],
-    fore_local: [DQuat; 2],
+    bones: &'a [[DQuat; 3]; 2],
+    foot: &'a [DQuat; 2],
+    arm_local: &'a [DQuat; 2],
+    fore_local: &'a [DQuat; 2],
 }
 
 /// Joint count of the default humanoid ([`crate::RawSkeleton::humanoid`]).
@@ -501,7 +503,7 @@ const STANDARD_LAYOUT: [(Role, usize); STANDARD_JOINTS] = [
     (Role::Follow, 19),
 ];
 
-impl Drivers {
+impl Drivers<'_> {
     /// World transform and local rotation of a joint of `role` under `parent` (already
     /// placed) at rest offset `offset`. A joint whose world rotation is prescribed gets
     /// local = parent^-1 * world, one whose local rotation is prescribed gets world =
@@ -515,7 +517,7 @@ impl Drivers {
         match role {
             Role::Root => (at(self.com, self.body), self.body),
             Role::BodyRigid => (
-                at(parent.translation_m + self.body_m * offset, self.body),
+                at(parent.translation_m + *self.body_m * offset, self.body),
                 DQuat::IDENTITY,
             ),
             Role::Follow => (
@@ -526,7 +528,7 @@ impl Drivers {
                 DQuat::IDENTITY,
             ),
             Role::Neck => (
-                at(parent.translation_m + self.body_m * offset, self.neck_q),
+                at(parent.translation_m + *self.body_m * offset, self.neck_q),
                 self.neck_local,
             ),
             Role::Head => (
@@ -547,7 +549,7 @@ impl Drivers {
             ),
             Role::Arm(s) => (
                 at(
-                    parent.translation_m + self.body_m * offset,
+                    parent.translation_m + *self.body_m * offset,
                     self.body * self.arm_local[s],
                 ),
                 self.arm_local[s],
@@ -639,12 +641,6 @@ fn pose_into_buffers(
 
     // Leg IK from each hip joint to its ankle target, knee toward the toes; the knee and
     // ankle positions and the thigh and shin rotations follow from the solution.
-    let mut legs = [LegIkReport {
-        ankle_target_world_m: DVec3::ZERO,
-        reach_error_m: 0.0,
-        knee_interior_angle_rad: core::f64::consts::PI,
-        clamped: false,
-    }; 2];
     let mut knee = [DVec3::ZERO; 2];
     let mut ankle = [DVec3::ZERO; 2];
     let mut bones = [[DQuat::IDENTITY; 3]; 2];
@@ -653,7 +649,7 @@ fn pose_into_buffers(
         let ik = solve_two_bone(hip[s], ankle_target[s], feet[s].2, leg.thigh_m, leg.shin_m);
         knee[s] = ik.mid_pos_world_m(hip[s]);
         ankle[s] = ik.end_pos_world_m(hip[s]);
-        legs[s] = LegIkReport {
+        pose.legs[s] = LegIkReport {
             ankle_target_world_m: ankle_target[s],
             reach_error_m: (ankle[s] - ankle_target[s]).length(),
             knee_interior_angle_rad: libm::acos(ik.cos_mid),
@@ -661,6 +657,7 @@ fn pose_into_buffers(
         };
         bones[s] = leg_rotations(leg, &ik, hip[s], knee[s]);
     }
+    pose.ik_clamped_count = u32::from(pose.legs[0].clamped) + u32::from(pose.legs[1].clamped);
 
     // The level head: body yaw only, blended toward the chest by the style weight (fully
     // level by default: no slerp). The neck is halfway between the chest (the body) and the
@@ -744,20 +741,21 @@ fn pose_into_buffers(
     // Forward kinematics in joint order: each joint's parent is already placed. The default
     // humanoid's layout is placed by straight-line code (joint indices known), any other
     // skeleton by the loop over its table.
+    let foot = [feet[0].0, feet[1].0];
     let drivers = Drivers {
         com,
         body,
-        body_m,
+        body_m: &body_m,
         neck_q,
         neck_local,
         head_q,
-        hip,
-        knee,
-        ankle,
-        bones,
-        foot: [feet[0].0, feet[1].0],
-        arm_local,
-        fore_local,
+        hip: &hip,
+        knee: &knee,
+        ankle: &ankle,
+        bones: &bones,
+        foot: &foot,
+        arm_local: &arm_local,
+        fore_local: &fore_local,
     };
     let placed = plan.standard
         && match (
@@ -780,8 +778,6 @@ fn pose_into_buffers(
         }
     }
     pose.root_translation_world_m = com;
-    pose.ik_clamped_count = legs.iter().filter(|l| l.clamped).count() as u32;
-    pose.legs = legs;
     Ok(())
 }
 
@@ -967,8 +963,11 @@ mod tests {
 
     #[test]
     fn the_default_humanoid_takes_the_unrolled_joint_pass() {
-        for leg in [1.0, 0.5, 1.7] {
-            assert!(Skeleton::humanoid(leg).unwrap().pose_plan().standard);
+        for leg in [1.0, 0.5, 1.7, 0.83] {
+            let plan = Skeleton::humanoid(leg).unwrap().pose_plan().clone();
+            assert!(plan.standard);
+            // Straight thigh and shin at rest: the knee turns about the rest plane normal.
+            assert!(plan.legs.iter().all(|l| l.same_rest));
         }
         // Another joint order is posed by the table loop.
         let mut raw = crate::RawSkeleton::humanoid(1.0);
