@@ -197,6 +197,9 @@ enum Role {
     Shin(usize),
     /// Foot (ankle joint) of a side: on the surface normal and the foot's yaw.
     Foot(usize),
+    /// Identity local rotation under the foot of a side (the toes): placed by the foot's
+    /// axes, which the foot's rotation is built from.
+    FootChild(usize),
     /// Upper arm of a side: swings against the opposite leg.
     Arm(usize),
     /// Forearm of a side: elbow bend.
@@ -269,11 +272,13 @@ impl PosePlan {
             roles[h.fore_arm[s]] = Role::ForeArm(s);
         }
         // Undriven joints whose parent turns with the body turn with it too (parents come
-        // first, so one pass settles every chain).
+        // first, so one pass settles every chain); those under a foot take its axes.
         for j in 0..parents.len() {
             if let (Role::Follow, Some(p)) = (roles[j], parents[j]) {
-                if matches!(roles[p], Role::Root | Role::BodyRigid) {
-                    roles[j] = Role::BodyRigid;
+                match roles[p] {
+                    Role::Root | Role::BodyRigid => roles[j] = Role::BodyRigid,
+                    Role::Foot(s) => roles[j] = Role::FootChild(s),
+                    _ => {}
                 }
             }
         }
@@ -359,13 +364,15 @@ fn leg_rotations(leg: &LegPlan, ik: &TwoBoneSolution, hip: DVec3, knee: DVec3) -
     }
 }
 
-/// Foot orientation and its toe direction: sole normal `up`, toe toward heading
-/// (`sin_yaw`, `cos_yaw`) (0 = +Z) made tangent. Returns (rotation, unit normal, unit toe).
+/// Foot orientation: sole normal `up`, toe toward heading (`sin_yaw`, `cos_yaw`) (0 = +Z)
+/// made tangent. Returns the rotation and its axes as a matrix (side, unit normal, unit
+/// toe).
 #[inline(always)]
-fn foot_frame(up: DVec3, sin_yaw: f64, cos_yaw: f64) -> (DQuat, DVec3, DVec3) {
+fn foot_frame(up: DVec3, sin_yaw: f64, cos_yaw: f64) -> (DQuat, DMat3) {
     let n = up.normalize_or(DVec3::Y);
     let toe = perpendicular_toward(n, DVec3::new(sin_yaw, 0.0, cos_yaw));
-    (quat_from_axes(n.cross(toe), n, toe), n, toe)
+    let axes = DMat3::from_cols(n.cross(toe), n, toe);
+    (DQuat::from_mat3(&axes), axes)
 }
 
 /// The level head's rotation: the body's heading about +Y, from its forward axis `fwd`
@@ -471,6 +478,8 @@ struct Drivers<'a> {
     /// Per side: [thigh world, shin world, shin local].
     bones: &'a [[DQuat; 3]; 2],
     foot: &'a [DQuat; 2],
+    /// The feet's rotations as matrices (their axes).
+    foot_m: &'a [DMat3; 2],
     arm_local: &'a [DQuat; 2],
     fore_local: &'a [DQuat; 2],
 }
@@ -496,11 +505,11 @@ const STANDARD_LAYOUT: [(Role, usize); STANDARD_JOINTS] = [
     (Role::Thigh(0), 0),
     (Role::Shin(0), 13),
     (Role::Foot(0), 14),
-    (Role::Follow, 15),
+    (Role::FootChild(0), 15),
     (Role::Thigh(1), 0),
     (Role::Shin(1), 17),
     (Role::Foot(1), 18),
-    (Role::Follow, 19),
+    (Role::FootChild(1), 19),
 ];
 
 impl Drivers<'_> {
@@ -546,6 +555,10 @@ impl Drivers<'_> {
             Role::Foot(s) => (
                 at(self.ankle[s], self.foot[s]),
                 self.bones[s][1].conjugate() * self.foot[s],
+            ),
+            Role::FootChild(s) => (
+                at(self.ankle[s] + self.foot_m[s] * offset, self.foot[s]),
+                DQuat::IDENTITY,
             ),
             Role::Arm(s) => (
                 at(
@@ -620,8 +633,8 @@ fn pose_into_buffers(
         foot_frame(frame.feet[1].surface_normal, sc1.0, sc1.1),
     ];
     let ankle_target = [
-        frame.feet[0].pos_world - feet[0].1 * plan.legs[0].sole_y_m,
-        frame.feet[1].pos_world - feet[1].1 * plan.legs[1].sole_y_m,
+        frame.feet[0].pos_world - feet[0].1.y_axis * plan.legs[0].sole_y_m,
+        frame.feet[1].pos_world - feet[1].1.y_axis * plan.legs[1].sole_y_m,
     ];
 
     // Hip joints (children of the pelvis); their IK inputs must be finite (they are unless
@@ -630,12 +643,16 @@ fn pose_into_buffers(
         com + body_m * plan.legs[0].hip_offset_m,
         com + body_m * plan.legs[1].hip_offset_m,
     ];
-    for s in [plan.first_leg, 1 - plan.first_leg] {
-        if !hip[s].is_finite() {
-            return Err(IkError::NonFinite("start_pos_world_m").into());
-        }
-        if !ankle_target[s].is_finite() {
-            return Err(IkError::NonFinite("target_pos_world_m").into());
+    // (One sum is checked first: finite unless one of them is not, or the sum overflows.)
+    let sum = hip[0] + hip[1] + ankle_target[0] + ankle_target[1];
+    if !sum.is_finite() {
+        for s in [plan.first_leg, 1 - plan.first_leg] {
+            if !hip[s].is_finite() {
+                return Err(IkError::NonFinite("start_pos_world_m").into());
+            }
+            if !ankle_target[s].is_finite() {
+                return Err(IkError::NonFinite("target_pos_world_m").into());
+            }
         }
     }
 
@@ -646,7 +663,8 @@ fn pose_into_buffers(
     let mut bones = [[DQuat::IDENTITY; 3]; 2];
     for s in 0..2 {
         let leg = &plan.legs[s];
-        let ik = solve_two_bone(hip[s], ankle_target[s], feet[s].2, leg.thigh_m, leg.shin_m);
+        let toe = feet[s].1.z_axis;
+        let ik = solve_two_bone(hip[s], ankle_target[s], toe, leg.thigh_m, leg.shin_m);
         knee[s] = ik.mid_pos_world_m(hip[s]);
         ankle[s] = ik.end_pos_world_m(hip[s]);
         pose.legs[s] = LegIkReport {
@@ -701,7 +719,8 @@ fn pose_into_buffers(
     for s in 0..2 {
         let o = 1 - s;
         let rel = body_m.transpose() * (frame.feet[o].pos_world - com) - plan.legs[o].hip_offset_m;
-        let pitch = style.arm_swing_gain * libm::atan2(rel.z, (-rel.y).max(1.0e-6));
+        // atan2(z, x) with x > 0 is atan(z / x) (libm's atan2 computes just that).
+        let pitch = style.arm_swing_gain * libm::atan(rel.z / (-rel.y).max(1.0e-6));
         // sin and cos of -pitch / 2.
         let (sp, cp) = libm::sincos(-pitch * 0.5);
         let sz = if s == 0 { sin_out } else { -sin_out };
@@ -742,6 +761,7 @@ fn pose_into_buffers(
     // humanoid's layout is placed by straight-line code (joint indices known), any other
     // skeleton by the loop over its table.
     let foot = [feet[0].0, feet[1].0];
+    let foot_m = [feet[0].1, feet[1].1];
     let drivers = Drivers {
         com,
         body,
@@ -754,6 +774,7 @@ fn pose_into_buffers(
         ankle: &ankle,
         bones: &bones,
         foot: &foot,
+        foot_m: &foot_m,
         arm_local: &arm_local,
         fore_local: &fore_local,
     };
