@@ -128,13 +128,12 @@ impl TwoBoneIkJob {
     /// joint aims the limb down the pole's perpendicular; the output is always finite.
     pub fn run(&self) -> Result<TwoBoneIkOutput, IkError> {
         self.validate()?;
-        let (u, l) = (self.upper_length_m, self.lower_length_m);
+        let limb = TwoBoneLengths::new(self.upper_length_m, self.lower_length_m);
         let s = solve_two_bone(
             self.start_pos_world_m,
             self.target_pos_world_m,
             self.pole_dir_world,
-            u,
-            l,
+            &limb,
         );
         // Middle joint `along_m` along the axis and `off_axis_m` off it, end at the reach.
         Ok(TwoBoneIkOutput {
@@ -181,15 +180,49 @@ impl TwoBoneSolution {
     }
 }
 
+/// The constants of a two-bone limb that [`solve_two_bone`] uses, from its bone lengths
+/// (computed once per limb by the pose, per call by [`TwoBoneIkJob::run`]; the same
+/// operations either way).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct TwoBoneLengths {
+    /// Upper bone length `u`, m.
+    pub upper_m: f64,
+    /// `u^2 - l^2`, m^2.
+    uu_minus_ll: f64,
+    /// `u^2 + l^2`, m^2.
+    uu_plus_ll: f64,
+    /// `2 u l`, m^2.
+    two_ul: f64,
+    /// Reach range `[|u - l|, u + l]`, m, and the tolerance of the clamped flag.
+    min_reach_m: f64,
+    max_reach_m: f64,
+    tolerance_m: f64,
+}
+
+impl TwoBoneLengths {
+    /// Constants of a limb with upper length `u` and lower length `l` (positive), m.
+    pub fn new(u: f64, l: f64) -> Self {
+        let max_reach_m = u + l;
+        Self {
+            upper_m: u,
+            uu_minus_ll: u * u - l * l,
+            uu_plus_ll: u * u + l * l,
+            two_ul: 2.0 * u * l,
+            min_reach_m: (u - l).abs(),
+            max_reach_m,
+            tolerance_m: 1.0e-9 * max_reach_m,
+        }
+    }
+}
+
 /// The law-of-cosines solve of [`TwoBoneIkJob::run`] without input validation (the caller
-/// guarantees finite positions and pole and positive lengths `u`, `l`).
+/// guarantees finite positions and pole and positive lengths).
 #[inline]
 pub(crate) fn solve_two_bone(
     start: DVec3,
     target: DVec3,
     pole: DVec3,
-    u: f64,
-    l: f64,
+    limb: &TwoBoneLengths,
 ) -> TwoBoneSolution {
     let to_target = target - start;
     let distance = to_target.length();
@@ -210,14 +243,14 @@ pub(crate) fn solve_two_bone(
 
     // Clamp the distance into the reachable range (with a hair of margin at zero so the
     // knee position stays defined).
-    let min_reach = (u - l).abs();
-    let max_reach = u + l;
-    let tolerance = 1.0e-9 * max_reach;
-    let clamped = distance > max_reach + tolerance || distance < min_reach - tolerance;
+    let (min_reach, max_reach) = (limb.min_reach_m, limb.max_reach_m);
+    let clamped =
+        distance > max_reach + limb.tolerance_m || distance < min_reach - limb.tolerance_m;
     let d = distance.clamp(min_reach.max(TINY_M), max_reach);
 
     // Law of cosines: middle joint at `a` along the axis, `h` off it toward the pole.
-    let a = (u * u - l * l + d * d) / (2.0 * d);
+    let u = limb.upper_m;
+    let a = (limb.uu_minus_ll + d * d) / (2.0 * d);
     let h = (u * u - a * a).max(0.0).sqrt();
     TwoBoneSolution {
         axis_world: axis,
@@ -225,7 +258,7 @@ pub(crate) fn solve_two_bone(
         along_m: a,
         off_axis_m: h,
         reach_m: d,
-        cos_mid: ((u * u + l * l - d * d) / (2.0 * u * l)).clamp(-1.0, 1.0),
+        cos_mid: ((limb.uu_plus_ll - d * d) / limb.two_ul).clamp(-1.0, 1.0),
         clamped,
     }
 }

@@ -19,7 +19,7 @@ use std::fmt;
 use footfall_core::CharacterFrame;
 use glam::{DMat3, DQuat, DVec3};
 
-use crate::ik::{perpendicular_toward, solve_two_bone, IkError, TwoBoneSolution};
+use crate::ik::{perpendicular_toward, solve_two_bone, IkError, TwoBoneLengths, TwoBoneSolution};
 use crate::skeleton::{HumanoidJoints, Skeleton};
 
 /// Style of the parts of the pose the simulation does not determine.
@@ -225,9 +225,10 @@ struct LegPlan {
     /// Rest offsets of the knee (thigh bone) and ankle (shin bone), m.
     thigh_rest_m: DVec3,
     shin_rest_m: DVec3,
-    /// Thigh and shin lengths, m.
+    /// Thigh and shin lengths, m, and the IK's constants from them.
     thigh_m: f64,
     shin_m: f64,
+    limb: TwoBoneLengths,
     /// Height of the sole point below the ankle along the foot's up axis, m (`y` of
     /// [`Skeleton::sole_offset_foot_local_m`], <= 0).
     sole_y_m: f64,
@@ -300,6 +301,7 @@ impl PosePlan {
                 shin_rest_m: shin,
                 thigh_m: thigh.length(),
                 shin_m: shin.length(),
+                limb: TwoBoneLengths::new(thigh.length(), shin.length()),
                 sole_y_m: offsets[h.toe_base[s]].y.min(0.0),
                 thigh_rest_inv: rest_inv(&thigh_frame),
                 shin_rest_inv: rest_inv(&shin_frame),
@@ -395,6 +397,27 @@ fn level_rotation(fwd: DVec3, fallback_rad: f64) -> DQuat {
         DQuat::from_rotation_y(fallback_rad)
     }
 }
+
+/// `libm::sincos` of a half angle of the style, with those of the default style
+/// ([`PoseStyle::default`]: arms held out 0.08 rad, elbows bent 0.25 rad) precomputed: the
+/// style comes with every call, and these are the only trigonometric calls of the pose that
+/// depend on nothing of the frame. The constants are libm's own results, bit for bit
+/// (checked by a test).
+#[inline]
+fn style_sincos(half_angle_rad: f64) -> (f64, f64) {
+    if half_angle_rad == DEFAULT_HALF_ABDUCTION.0 {
+        (DEFAULT_HALF_ABDUCTION.1, DEFAULT_HALF_ABDUCTION.2)
+    } else if half_angle_rad == DEFAULT_HALF_ELBOW.0 {
+        (DEFAULT_HALF_ELBOW.1, DEFAULT_HALF_ELBOW.2)
+    } else {
+        libm::sincos(half_angle_rad)
+    }
+}
+
+/// Half the default arm abduction (0.08 / 2 rad), and its `libm::sincos`.
+const DEFAULT_HALF_ABDUCTION: (f64, f64, f64) = (0.04, 0.03998933418663416, 0.9992001066609779);
+/// Minus half the default elbow bend (-0.25 / 2 rad), and its `libm::sincos`.
+const DEFAULT_HALF_ELBOW: (f64, f64, f64) = (-0.125, -0.12467473338522769, 0.992197667229329);
 
 fn check_frame(frame: &CharacterFrame) -> Result<DQuat, PoseError> {
     let bad = PoseError::NonFiniteFrame;
@@ -628,13 +651,12 @@ fn pose_into_buffers(
     } else {
         libm::sincos(yaw[1])
     };
-    let feet = [
-        foot_frame(frame.feet[0].surface_normal, sc0.0, sc0.1),
-        foot_frame(frame.feet[1].surface_normal, sc1.0, sc1.1),
-    ];
+    let (foot0, axes0) = foot_frame(frame.feet[0].surface_normal, sc0.0, sc0.1);
+    let (foot1, axes1) = foot_frame(frame.feet[1].surface_normal, sc1.0, sc1.1);
+    let (foot, foot_m) = ([foot0, foot1], [axes0, axes1]);
     let ankle_target = [
-        frame.feet[0].pos_world - feet[0].1.y_axis * plan.legs[0].sole_y_m,
-        frame.feet[1].pos_world - feet[1].1.y_axis * plan.legs[1].sole_y_m,
+        frame.feet[0].pos_world - axes0.y_axis * plan.legs[0].sole_y_m,
+        frame.feet[1].pos_world - axes1.y_axis * plan.legs[1].sole_y_m,
     ];
 
     // Hip joints (children of the pelvis); their IK inputs must be finite (they are unless
@@ -663,8 +685,8 @@ fn pose_into_buffers(
     let mut bones = [[DQuat::IDENTITY; 3]; 2];
     for s in 0..2 {
         let leg = &plan.legs[s];
-        let toe = feet[s].1.z_axis;
-        let ik = solve_two_bone(hip[s], ankle_target[s], toe, leg.thigh_m, leg.shin_m);
+        let toe = foot_m[s].z_axis;
+        let ik = solve_two_bone(hip[s], ankle_target[s], toe, &leg.limb);
         knee[s] = ik.mid_pos_world_m(hip[s]);
         ankle[s] = ik.end_pos_world_m(hip[s]);
         pose.legs[s] = LegIkReport {
@@ -712,8 +734,8 @@ fn pose_into_buffers(
     // body frame > 0), held slightly out; the elbow bends more as the arm swings forward.
     // Local rotations Rz(out) Rx(-pitch) and Rx(-(elbow + pitch / 2)) from the half angles'
     // sines and cosines (the forearm's by the half-angle and angle-sum formulas).
-    let (sin_out, cos_out) = libm::sincos(style.arm_abduction_rad * 0.5);
-    let (sin_elbow, cos_elbow) = libm::sincos(-style.elbow_bend_rad * 0.5);
+    let (sin_out, cos_out) = style_sincos(style.arm_abduction_rad * 0.5);
+    let (sin_elbow, cos_elbow) = style_sincos(-style.elbow_bend_rad * 0.5);
     let mut arm_local = [DQuat::IDENTITY; 2];
     let mut fore_local = [DQuat::IDENTITY; 2];
     for s in 0..2 {
@@ -760,8 +782,6 @@ fn pose_into_buffers(
     // Forward kinematics in joint order: each joint's parent is already placed. The default
     // humanoid's layout is placed by straight-line code (joint indices known), any other
     // skeleton by the loop over its table.
-    let foot = [feet[0].0, feet[1].0];
-    let foot_m = [feet[0].1, feet[1].1];
     let drivers = Drivers {
         com,
         body,
@@ -994,6 +1014,19 @@ mod tests {
         let mut raw = crate::RawSkeleton::humanoid(1.0);
         raw.root.children.reverse();
         assert!(!Skeleton::build(&raw).unwrap().pose_plan().standard);
+    }
+
+    #[test]
+    fn the_default_style_trigonometry_is_libms_bit_for_bit() {
+        let d = PoseStyle::default();
+        assert_eq!(DEFAULT_HALF_ABDUCTION.0, d.arm_abduction_rad * 0.5);
+        assert_eq!(DEFAULT_HALF_ELBOW.0, -d.elbow_bend_rad * 0.5);
+        for (x, s, c) in [DEFAULT_HALF_ABDUCTION, DEFAULT_HALF_ELBOW] {
+            let (ls, lc) = libm::sincos(x);
+            assert_eq!((s.to_bits(), c.to_bits()), (ls.to_bits(), lc.to_bits()));
+            assert_eq!(style_sincos(x), (ls, lc));
+        }
+        assert_eq!(style_sincos(0.3), libm::sincos(0.3));
     }
 
     #[test]
