@@ -79,6 +79,19 @@ pub(crate) fn perpendicular_toward(axis: DVec3, pole: DVec3) -> DVec3 {
     perpendicular_candidate(axis, pole).unwrap_or_else(|| perpendicular_fallback(axis))
 }
 
+/// [`perpendicular_toward`] for a unit `pole` (its length taken as 1 in the parallel test,
+/// which saves computing it).
+#[inline]
+pub(crate) fn perpendicular_toward_unit(axis: DVec3, pole: DVec3) -> DVec3 {
+    let p = pole - axis * axis.dot(pole);
+    let len = p.length();
+    if len > 1.0e-6 {
+        p / len
+    } else {
+        perpendicular_fallback(axis)
+    }
+}
+
 /// `candidate` made perpendicular to `axis` and normalised, unless it is (almost) parallel.
 #[inline(always)]
 fn perpendicular_candidate(axis: DVec3, candidate: DVec3) -> Option<DVec3> {
@@ -133,6 +146,7 @@ impl TwoBoneIkJob {
             self.start_pos_world_m,
             self.target_pos_world_m,
             self.pole_dir_world,
+            false,
             &limb,
         );
         // Middle joint `along_m` along the axis and `off_axis_m` off it, end at the reach.
@@ -216,12 +230,14 @@ impl TwoBoneLengths {
 }
 
 /// The law-of-cosines solve of [`TwoBoneIkJob::run`] without input validation (the caller
-/// guarantees finite positions and pole and positive lengths).
+/// guarantees finite positions and pole and positive lengths); `unit_pole`: the pole is a
+/// unit vector (see [`perpendicular_toward_unit`]).
 #[inline]
 pub(crate) fn solve_two_bone(
     start: DVec3,
     target: DVec3,
     pole: DVec3,
+    unit_pole: bool,
     limb: &TwoBoneLengths,
 ) -> TwoBoneSolution {
     let to_target = target - start;
@@ -254,7 +270,11 @@ pub(crate) fn solve_two_bone(
     let h = (u * u - a * a).max(0.0).sqrt();
     TwoBoneSolution {
         axis_world: axis,
-        bend_dir_world: perpendicular_toward(axis, pole),
+        bend_dir_world: if unit_pole {
+            perpendicular_toward_unit(axis, pole)
+        } else {
+            perpendicular_toward(axis, pole)
+        },
         along_m: a,
         off_axis_m: h,
         reach_m: d,

@@ -19,7 +19,10 @@ use std::fmt;
 use footfall_core::CharacterFrame;
 use glam::{DMat3, DQuat, DVec3};
 
-use crate::ik::{perpendicular_toward, solve_two_bone, IkError, TwoBoneLengths, TwoBoneSolution};
+use crate::ik::{
+    perpendicular_toward, perpendicular_toward_unit, solve_two_bone, IkError, TwoBoneLengths,
+    TwoBoneSolution,
+};
 use crate::skeleton::{HumanoidJoints, Skeleton};
 
 /// Style of the parts of the pose the simulation does not determine.
@@ -372,7 +375,8 @@ fn leg_rotations(leg: &LegPlan, ik: &TwoBoneSolution, hip: DVec3, knee: DVec3) -
 #[inline(always)]
 fn foot_frame(up: DVec3, sin_yaw: f64, cos_yaw: f64) -> (DQuat, DMat3) {
     let n = up.normalize_or(DVec3::Y);
-    let toe = perpendicular_toward(n, DVec3::new(sin_yaw, 0.0, cos_yaw));
+    // (The heading direction is a unit vector.)
+    let toe = perpendicular_toward_unit(n, DVec3::new(sin_yaw, 0.0, cos_yaw));
     let axes = DMat3::from_cols(n.cross(toe), n, toe);
     (DQuat::from_mat3(&axes), axes)
 }
@@ -651,12 +655,13 @@ fn pose_into_buffers(
     } else {
         libm::sincos(yaw[1])
     };
-    let (foot0, axes0) = foot_frame(frame.feet[0].surface_normal, sc0.0, sc0.1);
-    let (foot1, axes1) = foot_frame(frame.feet[1].surface_normal, sc1.0, sc1.1);
-    let (foot, foot_m) = ([foot0, foot1], [axes0, axes1]);
+    let mut foot = [DQuat::IDENTITY; 2];
+    let mut foot_m = [DMat3::IDENTITY; 2];
+    (foot[0], foot_m[0]) = foot_frame(frame.feet[0].surface_normal, sc0.0, sc0.1);
+    (foot[1], foot_m[1]) = foot_frame(frame.feet[1].surface_normal, sc1.0, sc1.1);
     let ankle_target = [
-        frame.feet[0].pos_world - axes0.y_axis * plan.legs[0].sole_y_m,
-        frame.feet[1].pos_world - axes1.y_axis * plan.legs[1].sole_y_m,
+        frame.feet[0].pos_world - foot_m[0].y_axis * plan.legs[0].sole_y_m,
+        frame.feet[1].pos_world - foot_m[1].y_axis * plan.legs[1].sole_y_m,
     ];
 
     // Hip joints (children of the pelvis); their IK inputs must be finite (they are unless
@@ -686,7 +691,8 @@ fn pose_into_buffers(
     for s in 0..2 {
         let leg = &plan.legs[s];
         let toe = foot_m[s].z_axis;
-        let ik = solve_two_bone(hip[s], ankle_target[s], toe, &leg.limb);
+        // The toe direction (the pole) is a unit vector.
+        let ik = solve_two_bone(hip[s], ankle_target[s], toe, true, &leg.limb);
         knee[s] = ik.mid_pos_world_m(hip[s]);
         ankle[s] = ik.end_pos_world_m(hip[s]);
         pose.legs[s] = LegIkReport {
