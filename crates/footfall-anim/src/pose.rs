@@ -423,7 +423,29 @@ const DEFAULT_HALF_ABDUCTION: (f64, f64, f64) = (0.04, 0.03998933418663416, 0.99
 /// Minus half the default elbow bend (-0.25 / 2 rad), and its `libm::sincos`.
 const DEFAULT_HALF_ELBOW: (f64, f64, f64) = (-0.125, -0.12467473338522769, 0.992197667229329);
 
+/// The frame's orientation, normalised, or why the frame cannot be posed.
 fn check_frame(frame: &CharacterFrame) -> Result<DQuat, PoseError> {
+    // One sum of every number the pose reads is finite unless one of them is not (or the sum
+    // overflows): only then are they checked one by one, to name the field.
+    let q = frame.orientation;
+    let [f0, f1] = &frame.feet;
+    let sum = frame.com_pos_world.element_sum()
+        + (q.x + q.y + q.z + q.w)
+        + frame.heading_rad
+        + (f0.pos_world.element_sum() + f0.surface_normal.element_sum() + f0.yaw_rad)
+        + (f1.pos_world.element_sum() + f1.surface_normal.element_sum() + f1.yaw_rad);
+    if !sum.is_finite() {
+        check_frame_fields(frame)?;
+    }
+    if q.length_squared() < 1.0e-12 {
+        return Err(PoseError::NonFiniteFrame("orientation"));
+    }
+    Ok(q.normalize())
+}
+
+/// The first non-finite field of the frame, in the order [`check_frame`] reports them.
+#[cold]
+fn check_frame_fields(frame: &CharacterFrame) -> Result<(), PoseError> {
     let bad = PoseError::NonFiniteFrame;
     if !frame.com_pos_world.is_finite() {
         return Err(bad("com_pos_world"));
@@ -446,7 +468,7 @@ fn check_frame(frame: &CharacterFrame) -> Result<DQuat, PoseError> {
             return Err(bad("feet.yaw_rad"));
         }
     }
-    Ok(q.normalize())
+    Ok(())
 }
 
 /// Poses `skeleton` for one frame of the core. Stateless and deterministic: the same frame
@@ -1033,6 +1055,49 @@ mod tests {
             assert_eq!(style_sincos(x), (ls, lc));
         }
         assert_eq!(style_sincos(0.3), libm::sincos(0.3));
+    }
+
+    #[test]
+    fn each_non_finite_field_is_named_and_huge_finite_frames_are_no_error() {
+        let skeleton = Skeleton::humanoid(1.0).unwrap();
+        let style = PoseStyle::default();
+        type Spoil = fn(&mut CharacterFrame);
+        let cases: [(&str, Spoil); 7] = [
+            ("com_pos_world", |f| f.com_pos_world.y = f64::INFINITY),
+            ("orientation", |f| f.orientation.w = f64::NAN),
+            ("orientation", |f| {
+                f.orientation = DQuat::from_xyzw(0.0, 0.0, 0.0, 1e-7)
+            }),
+            ("heading_rad", |f| f.heading_rad = f64::NEG_INFINITY),
+            ("feet.pos_world", |f| f.feet[1].pos_world.z = f64::NAN),
+            ("feet.surface_normal", |f| {
+                f.feet[0].surface_normal.x = f64::INFINITY
+            }),
+            ("feet.yaw_rad", |f| f.feet[1].yaw_rad = f64::NAN),
+        ];
+        for (field, spoil) in cases {
+            let mut frame = standing_frame(0.95);
+            spoil(&mut frame);
+            let mut pose = pose_from_frame(&skeleton, &standing_frame(0.9), &style).unwrap();
+            assert_eq!(
+                pose_into(&skeleton, &frame, &style, &mut pose),
+                Err(PoseError::NonFiniteFrame(field))
+            );
+            assert!(pose.world.is_empty() && pose.local_rotations.is_empty());
+        }
+        // A zero orientation is reported before a later non-finite field.
+        let mut frame = standing_frame(0.95);
+        frame.orientation = DQuat::from_xyzw(0.0, 0.0, 0.0, 0.0);
+        frame.heading_rad = f64::NAN;
+        assert_eq!(
+            pose_from_frame(&skeleton, &frame, &style),
+            Err(PoseError::NonFiniteFrame("orientation"))
+        );
+        // Finite numbers whose sum overflows are no error.
+        let mut frame = standing_frame(0.95);
+        frame.heading_rad = f64::MAX;
+        frame.feet[0].yaw_rad = f64::MAX;
+        assert!(pose_from_frame(&skeleton, &frame, &style).is_ok());
     }
 
     #[test]
