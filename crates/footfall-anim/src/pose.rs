@@ -244,6 +244,9 @@ struct LegPlan {
     same_rest: bool,
     /// The rest frame's third axis (the bend plane's normal at rest), unit.
     knee_axis: DVec3,
+    /// `Some(+-1)` when `knee_axis` is `+-X` up to rounding (legs resting in the sagittal plane, as in the
+    /// default humanoid): the knee's local rotation is then about x only.
+    knee_axis_x: Option<f64>,
 }
 
 /// The pose's per-skeleton tables, built once with the [`Skeleton`]: each joint's role,
@@ -311,6 +314,9 @@ impl PosePlan {
                 // Equal up to the rounding of normalising the two offsets.
                 same_rest: thigh_frame.abs_diff_eq(shin_frame, 1.0e-14),
                 knee_axis: shin_frame.z_axis,
+                knee_axis_x: [1.0, -1.0]
+                    .into_iter()
+                    .find(|&sign| shin_frame.z_axis.abs_diff_eq(DVec3::X * sign, 1.0e-14)),
             }
         });
         let standard = joints.len() == STANDARD_JOINTS
@@ -356,7 +362,12 @@ fn leg_rotations(leg: &LegPlan, ik: &TwoBoneSolution, hip: DVec3, knee: DVec3) -
             let (sg, cg) = (sa * cb + ca * sb, ca * cb - sa * sb);
             let k = leg.knee_axis * -sg;
             let knee_local = DQuat::from_xyzw(k.x, k.y, k.z, cg);
-            [thigh, thigh * knee_local, knee_local]
+            let shin = match leg.knee_axis_x {
+                // The product with a rotation about x only.
+                Some(sign) => mul_x(thigh, -sg * sign, cg),
+                None => thigh * knee_local,
+            };
+            [thigh, shin, knee_local]
         } else {
             let shin = mul_z(plane, -sb, cb) * leg.shin_rest_inv;
             [thigh, shin, thigh.conjugate() * shin]
@@ -1035,8 +1046,11 @@ mod tests {
         for leg in [1.0, 0.5, 1.7, 0.83] {
             let plan = Skeleton::humanoid(leg).unwrap().pose_plan().clone();
             assert!(plan.standard);
-            // Straight thigh and shin at rest: the knee turns about the rest plane normal.
-            assert!(plan.legs.iter().all(|l| l.same_rest));
+            // Straight thigh and shin at rest: the knee turns about the rest plane normal, -x.
+            assert!(plan
+                .legs
+                .iter()
+                .all(|l| l.same_rest && l.knee_axis_x == Some(-1.0)));
         }
         // Another joint order is posed by the table loop.
         let mut raw = crate::RawSkeleton::humanoid(1.0);
