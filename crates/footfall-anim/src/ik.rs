@@ -232,7 +232,7 @@ impl TwoBoneLengths {
 /// The law-of-cosines solve of [`TwoBoneIkJob::run`] without input validation (the caller
 /// guarantees finite positions and pole and positive lengths); `unit_pole`: the pole is a
 /// unit vector (see [`perpendicular_toward_unit`]).
-#[inline]
+#[inline(always)]
 pub(crate) fn solve_two_bone(
     start: DVec3,
     target: DVec3,

@@ -541,6 +541,8 @@ struct Drivers<'a> {
     /// The feet's rotations as matrices (their axes).
     foot_m: &'a [DMat3; 2],
     arm_local: &'a [DQuat; 2],
+    /// The upper arms' world rotations (their parents turn with the body).
+    arm_world: &'a [DQuat; 2],
     fore_local: &'a [DQuat; 2],
 }
 
@@ -623,7 +625,7 @@ impl Drivers<'_> {
             Role::Arm(s) => (
                 at(
                     parent.translation_m + *self.body_m * offset,
-                    self.body * self.arm_local[s],
+                    self.arm_world[s],
                 ),
                 self.arm_local[s],
             ),
@@ -776,6 +778,7 @@ fn pose_into_buffers(
     let (sin_out, cos_out) = style_sincos(style.arm_abduction_rad * 0.5);
     let (sin_elbow, cos_elbow) = style_sincos(-style.elbow_bend_rad * 0.5);
     let mut arm_local = [DQuat::IDENTITY; 2];
+    let mut arm_world = [DQuat::IDENTITY; 2];
     let mut fore_local = [DQuat::IDENTITY; 2];
     for s in 0..2 {
         let o = 1 - s;
@@ -786,6 +789,8 @@ fn pose_into_buffers(
         let (sp, cp) = libm::sincos(-pitch * 0.5);
         let sz = if s == 0 { sin_out } else { -sin_out };
         arm_local[s] = DQuat::from_xyzw(cos_out * sp, sz * sp, sz * cp, cos_out * cp);
+        // body * Rz(out) * Rx(-pitch), as two single-axis products.
+        arm_world[s] = mul_x(mul_z(body, sz, cos_out), sp, cp);
         let bend = pitch.max(0.0);
         let (sf, cf) = if bend == 0.0 {
             (sin_elbow, cos_elbow)
@@ -835,6 +840,7 @@ fn pose_into_buffers(
         foot: &foot,
         foot_m: &foot_m,
         arm_local: &arm_local,
+        arm_world: &arm_world,
         fore_local: &fore_local,
     };
     let placed = plan.standard
