@@ -3,9 +3,10 @@
 //!
 //! - Pelvis (`Hips`): at the CoM, rotated by the body orientation (the core's hips sit at CoM
 //!   height, offset sideways).
-//! - Legs: analytic two-bone IK ([`TwoBoneIkJob`](crate::TwoBoneIkJob)) from each hip joint to an ankle target
-//!   above the core's foot contact point; the knee bends toward the foot's forward, so a leg
-//!   shorter than rest shows as a bent knee. Unreachable targets are clamped and reported.
+//! - Legs: analytic two-bone IK ([`TwoBoneIkJob`](crate::TwoBoneIkJob)) from each hip joint
+//!   to an ankle target above the core's foot contact point; the knee bends toward the foot's
+//!   forward, so a leg shorter than rest shows as a bent knee. Unreachable targets are
+//!   clamped and reported.
 //! - Feet: sole aligned to the surface normal, toe along the foot's yaw (swing feet as the
 //!   core gives them; it already lifts them).
 //! - Torso: `Spine` and `Chest` follow the pelvis (the body orientation).
@@ -13,6 +14,17 @@
 //! - Head: kept level (body yaw only), the neck halfway between chest and head.
 //!
 //! Every output transform is world space (the model space of the character is the world).
+//!
+//! Cost: what depends only on the skeleton (joint roles, rest offsets, bone lengths, the
+//! legs' rest rotations and IK constants) is a table (`PosePlan`) built once with the skeleton.
+//! Per frame the rotations are built algebraically (quaternions from orthonormal axes, half
+//! angles from sines and cosines, single-axis products) and every joint is placed in one
+//! pass in joint order, unrolled for the default humanoid's layout; the only trigonometric
+//! calls left are for angles the frame or style gives as angles (the feet's yaws, the legs'
+//! pitches that swing the arms, the style's angles) and the IK reports' knee angles. The
+//! result is the same as the straightforward construction (matrices, slerps, axis-angle
+//! rotations) up to rounding: `tests/pose_reference.rs` keeps that construction and checks
+//! every joint against it to 1e-9.
 
 use std::fmt;
 
@@ -188,7 +200,7 @@ enum Role {
     /// Identity local rotation under a joint that turns exactly with the body (the spine,
     /// chest, clavicles, and any extra joint hung on them).
     BodyRigid,
-    /// Identity local rotation under any other joint (toes, hands, extra joints).
+    /// Identity local rotation under any other joint (hands, extra joints).
     Follow,
     /// Halfway between chest and head.
     Neck,
@@ -244,8 +256,8 @@ struct LegPlan {
     same_rest: bool,
     /// The rest frame's third axis (the bend plane's normal at rest), unit.
     knee_axis: DVec3,
-    /// `Some(+-1)` when `knee_axis` is `+-X` up to rounding (legs resting in the sagittal plane, as in the
-    /// default humanoid): the knee's local rotation is then about x only.
+    /// `Some(+-1)` when `knee_axis` is `+-X` up to rounding (legs resting in the sagittal
+    /// plane, as in the default humanoid): the knee's local rotation is then about x only.
     knee_axis_x: Option<f64>,
 }
 
