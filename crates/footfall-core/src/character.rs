@@ -25,7 +25,7 @@ use crate::planner::{
     step_offset_eq7,
 };
 use crate::solver::{coulomb_clamp, inverse_effective_mass_of_body, solve_two_contact_lcp};
-use crate::support::SupportPolygon;
+use crate::support::{clamp_to_sole, SupportPolygon};
 use crate::terrain::{heading_dir_xz, Terrain};
 
 /// Left or right.
@@ -378,6 +378,9 @@ pub(crate) struct StepContext<'a> {
     pub g: f64,
     /// `1 / g`, s^2/m.
     pub inv_g: f64,
+    /// Weight of this step's load in its low-pass of time constant
+    /// [`LOAD_FILTER_TIME_CONSTANT_S`]: `dt / (tau + dt)`.
+    pub load_filter_alpha: f64,
     pub time_s: f64,
     pub character_index: usize,
     pub terrain: &'a Terrain,
@@ -930,11 +933,12 @@ impl Character {
                 out.box_force = Some((rope.box_id, -f));
             }
         }
-        s.body.vel += sustained * (ctx.dt_s / m);
-        s.pull_impulse_delivered_n_s += sustained * ctx.dt_s;
+        if sustained != DVec3::ZERO {
+            s.body.vel += sustained * (ctx.dt_s * s.body.inv_mass);
+            s.pull_impulse_delivered_n_s += sustained * ctx.dt_s;
+        }
         // First-order low-pass (time constant 0.3 s) of the sustained load for Eq 8.
-        let alpha = ctx.dt_s / (0.3 + ctx.dt_s);
-        s.sustained_force_n += (sustained - s.sustained_force_n) * alpha;
+        s.sustained_force_n += (sustained - s.sustained_force_n) * ctx.load_filter_alpha;
     }
 
     /// The directions of `heading_rad`, from the memo when it holds that heading.
@@ -1268,7 +1272,6 @@ impl Character {
         let m = self.params.mass_kg;
         let h = self.height_above_support();
         let omega_sq = pendulum_frequency_squared(ctx.g, h);
-        let poly = self.support_polygon();
         let x = xz(self.state.body.pos);
         let v = xz(self.state.body.vel);
         let share = if n == 2 { 0.5 } else { 1.0 };
@@ -1291,7 +1294,23 @@ impl Character {
             let c = xz(v_cmd.dir);
             contact - c * ((xz(v_cmd.vel) - v).dot(c) * (k_v * h.max(0.05) * ctx.inv_g))
         };
-        let p = poly.clamp(p_des);
+        // The centre of pressure stays inside the support: one sole, or the hull of both.
+        let p = if n == 1 {
+            let f = &self.state.feet[sides[0].index()];
+            let (half_length, half_width) = (
+                0.5 * self.params.foot_length_m,
+                0.5 * self.params.foot_width_m,
+            );
+            clamp_to_sole(
+                p_des,
+                xz(f.pos_world),
+                f.toe_dir_xz,
+                half_length,
+                half_width,
+            )
+        } else {
+            self.support_polygon().clamp(p_des)
+        };
         let force = (contact - p) * (m * omega_sq);
         let impulse = DVec3::new(force.x, 0.0, force.y) * ctx.dt_s;
         self.state.body.vel += impulse * self.state.body.inv_mass;
@@ -1374,8 +1393,12 @@ impl Character {
             geo[i] = self.leg_geometry(side);
             let foot = self.state.feet[side.index()].contact_view();
             slots[i] = supports.slot(foot.support, ctx);
-            let b2 = supports.body(slots[i]);
-            v[i] = (body.velocity_at(geo[i].hip) - b2.velocity_at(foot.pos_world)).dot(geo[i].n);
+            // The ground (no slot) does not move.
+            let v_support = match slots[i] {
+                Some(_) => supports.body(slots[i]).velocity_at(foot.pos_world),
+                None => DVec3::ZERO,
+            };
+            v[i] = (body.velocity_at(geo[i].hip) - v_support).dot(geo[i].n);
             // Eq 5 bias toward the target length (rest, or shorter to yield down a step).
             let l_target = foot.leg_target_length_m;
             let mut t = knee_bias_velocity(l_target, geo[i].length, knee_bias_rate_per_s);
@@ -1952,6 +1975,9 @@ const URGENT_STEP_FRACTION: f64 = 0.85;
 
 /// A swing held short by the terrain lasts this fraction of the nominal swing.
 const QUICK_STEP_FRACTION: f64 = 0.6;
+
+/// Time constant of the low-pass of the sustained external load that feeds Eq 8, s.
+pub(crate) const LOAD_FILTER_TIME_CONSTANT_S: f64 = 0.3;
 
 fn hip_world(body: &RigidBody, hip_half_width_m: f64, side: Side) -> DVec3 {
     // The body's +X axis is the rotation matrix's first column (cheaper than rotating a

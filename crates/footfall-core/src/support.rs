@@ -13,6 +13,24 @@ pub struct SupportPolygon {
     rectangle: Option<(DVec2, DVec2, f64, f64)>,
 }
 
+/// The point of one sole nearest to `p` (itself when inside): the sole is the rectangle of
+/// centre `centre`, unit toe direction `toe_dir` and half length / half width `half_length_m`,
+/// `half_width_m` (m), all in (x, z). What [`SupportPolygon::clamp`] does for a single foot,
+/// without building the polygon.
+pub fn clamp_to_sole(
+    p: DVec2,
+    centre: DVec2,
+    toe_dir: DVec2,
+    half_length_m: f64,
+    half_width_m: f64,
+) -> DVec2 {
+    let side = DVec2::new(toe_dir.y, -toe_dir.x);
+    let d = p - centre;
+    centre
+        + toe_dir * d.dot(toe_dir).clamp(-half_length_m, half_length_m)
+        + side * d.dot(side).clamp(-half_width_m, half_width_m)
+}
+
 fn cross(o: DVec2, a: DVec2, b: DVec2) -> f64 {
     (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x)
 }
@@ -130,9 +148,7 @@ impl SupportPolygon {
     /// The point of the polygon closest to `p` (`p` itself when inside).
     pub fn clamp(&self, p: DVec2) -> DVec2 {
         if let Some((c, fwd, hl, hw)) = self.rectangle {
-            let side = DVec2::new(fwd.y, -fwd.x);
-            let d = p - c;
-            return c + fwd * d.dot(fwd).clamp(-hl, hl) + side * d.dot(side).clamp(-hw, hw);
+            return clamp_to_sole(p, c, fwd, hl, hw);
         }
         let pts = self.points();
         if pts.is_empty() || self.signed_distance(p) <= 0.0 {

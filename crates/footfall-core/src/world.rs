@@ -10,7 +10,7 @@ use glam::DVec3;
 use crate::bridge::{Bridge, BridgeParams, Plank};
 use crate::character::{
     surface_at, Character, CharacterInit, CharacterState, Command, FootstepEvent, StepContext,
-    StepOutput,
+    StepOutput, LOAD_FILTER_TIME_CONSTANT_S,
 };
 use crate::disturb::{DragBox, Pull, Push, RandomPushes, Rope};
 use crate::error::{check_range, ParamError, SimError};
@@ -245,6 +245,7 @@ impl World {
             self.gravity_mps2,
             self.time_s,
             1.0 / self.gravity_mps2,
+            self.dt_s / (LOAD_FILTER_TIME_CONSTANT_S + self.dt_s),
         );
         let terrain = &self.terrain;
         let bridge = self.bridge.as_ref();
@@ -254,6 +255,7 @@ impl World {
                 dt_s: ctx_base.0,
                 g: ctx_base.1,
                 inv_g: ctx_base.3,
+                load_filter_alpha: ctx_base.4,
                 time_s: ctx_base.2,
                 character_index: i,
                 terrain,
