@@ -390,22 +390,49 @@ pub(crate) struct StepContext<'a> {
 
 /// What a character's step hands back to the world: impulses on shared bodies and events.
 /// Fixed-size so the step allocates nothing.
-#[derive(Debug, Clone, Copy, Default)]
+#[derive(Debug, Clone, Copy)]
 pub(crate) struct StepOutput {
     /// (plank, linear impulse N s, world point, angular impulse N m s).
     pub plank_impulses: [(usize, DVec3, DVec3, DVec3); 8],
     pub plank_impulse_count: usize,
-    pub events: [Option<FootstepEvent>; 4],
+    /// The first `event_count` are this step's events (the rest is stale).
+    pub events: [FootstepEvent; 4],
+    pub event_count: usize,
     /// Force of the rope on its box, N.
     pub box_force: Option<(usize, DVec3)>,
+}
+
+impl Default for StepOutput {
+    fn default() -> Self {
+        let unused = FootstepEvent {
+            time_s: 0.0,
+            character: 0,
+            foot: Side::Left,
+            kind: FootstepKind::Touchdown,
+            pos_world: DVec3::ZERO,
+            support: SupportBody::Ground,
+        };
+        Self {
+            plank_impulses: [(0, DVec3::ZERO, DVec3::ZERO, DVec3::ZERO); 8],
+            plank_impulse_count: 0,
+            events: [unused; 4],
+            event_count: 0,
+            box_force: None,
+        }
+    }
 }
 
 impl StepOutput {
     /// Empties the output for the next step (counts only: the arrays are overwritten).
     pub fn clear(&mut self) {
         self.plank_impulse_count = 0;
-        self.events = [None; 4];
+        self.event_count = 0;
         self.box_force = None;
+    }
+
+    /// This step's footstep events.
+    pub fn events(&self) -> &[FootstepEvent] {
+        &self.events[..self.event_count]
     }
 
     /// Records a footstep event of `foot` (on `side`) at this step's time.
@@ -421,8 +448,9 @@ impl StepOutput {
     }
 
     fn push_event(&mut self, e: FootstepEvent) {
-        if let Some(slot) = self.events.iter_mut().find(|s| s.is_none()) {
-            *slot = Some(e);
+        if self.event_count < self.events.len() {
+            self.events[self.event_count] = e;
+            self.event_count += 1;
         }
     }
 }

@@ -302,7 +302,7 @@ impl World {
             if let Some((k, f)) = out.box_force {
                 self.box_forces[k] += f;
             }
-            self.events.extend(out.events.iter().flatten().copied());
+            self.events.extend_from_slice(out.events());
         }
         if let Some(b) = self.bridge.as_mut() {
             b.integrate(self.dt_s, self.gravity_mps2);
