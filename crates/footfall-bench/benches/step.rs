@@ -31,6 +31,7 @@ fn character_step(c: &mut Criterion) {
     for (name, legs) in [
         ("impulse_flat", Legs::Impulse),
         ("spring_damper_flat", Legs::SpringDamper),
+        ("impulse_point_mass_flat", Legs::ImpulsePointMass),
     ] {
         let world = scenes::warmed_up(scenes::walking_crowd(1, legs));
         g.bench_function(name, |b| b.iter_custom(|iters| step_clones(&world, iters)));

@@ -28,6 +28,8 @@ pub const FIG_CORE_IMPULSE: &str = "core, impulse legs";
 pub const FIG_CORE_SPRING: &str = "core, spring-damper legs";
 /// Name of the figures of the core plus pose synthesis, impulse legs.
 pub const FIG_POSE_IMPULSE: &str = "core + pose, impulse legs";
+/// Name of the figures of the core alone with impulse legs on the paper's point mass.
+pub const FIG_CORE_POINT_MASS: &str = "core, impulse, point mass";
 
 /// What [`run`] measures and for how long.
 #[derive(Debug, Clone, PartialEq)]
@@ -624,6 +626,7 @@ pub fn run(opts: &BenchOptions) -> BenchReport {
         (Legs::Impulse, FIG_CORE_IMPULSE, Work::Core),
         (Legs::SpringDamper, FIG_CORE_SPRING, Work::Core),
         (Legs::Impulse, FIG_POSE_IMPULSE, Work::WithPose(&posing)),
+        (Legs::ImpulsePointMass, FIG_CORE_POINT_MASS, Work::Core),
     ] {
         let w = scenes::warmed_up(scenes::walking_crowd(1, legs));
         figures.push(measure(label, &w, &one, 1, secs, work));

@@ -31,10 +31,14 @@ pub enum Legs {
     Impulse,
     /// Spring-damper (SLIP) legs (Eq 1), 8 sub-steps per step.
     SpringDamper,
+    /// Impulse legs on the paper's point-mass pendulum (`oriented_body: false`: no body
+    /// rotation, no upright torque).
+    ImpulsePointMass,
 }
 
 /// The character of the built-in `walk_path` scenario, with the leg model swapped for
-/// [`Legs::SpringDamper`] (at the core's default spring).
+/// [`Legs::SpringDamper`] (at the core's default spring), or reduced to the point mass for
+/// [`Legs::ImpulsePointMass`].
 pub fn walker_params(legs: Legs) -> CharacterParams {
     let scene = footfall_scenes::builtin("walk_path")
         .and_then(|s| s.build())
@@ -45,8 +49,10 @@ pub fn walker_params(legs: Legs) -> CharacterParams {
         .expect("walk_path has a character")
         .params
         .clone();
-    if legs == Legs::SpringDamper {
-        params.leg_model = LegModel::SPRING_DEFAULT;
+    match legs {
+        Legs::Impulse => {}
+        Legs::SpringDamper => params.leg_model = LegModel::SPRING_DEFAULT,
+        Legs::ImpulsePointMass => params.oriented_body = false,
     }
     params
 }

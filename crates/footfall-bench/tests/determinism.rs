@@ -12,7 +12,11 @@ fn digest_on(threads: usize, mut world: World, steps: u64) -> u64 {
 
 #[test]
 fn crowd_digest_is_the_same_on_any_thread_count() {
-    for legs in [scenes::Legs::Impulse, scenes::Legs::SpringDamper] {
+    for legs in [
+        scenes::Legs::Impulse,
+        scenes::Legs::SpringDamper,
+        scenes::Legs::ImpulsePointMass,
+    ] {
         let world = scenes::walking_crowd(160, legs);
         let one = digest_on(1, world.clone(), 200);
         for threads in [2, 3] {

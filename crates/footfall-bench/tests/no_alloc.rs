@@ -78,6 +78,10 @@ fn stepping_a_walking_world_allocates_nothing() {
             "spring, 50",
             scenes::walking_crowd(50, scenes::Legs::SpringDamper),
         ),
+        (
+            "point mass, 50",
+            scenes::walking_crowd(50, scenes::Legs::ImpulsePointMass),
+        ),
         ("bridge", scenes::bridge_walk(40)),
     ] {
         let mut w = world;

@@ -3,7 +3,8 @@
 //! table name every figure. No timing is asserted.
 
 use footfall_bench::{
-    run, scenes, BenchOptions, FIG_CORE_IMPULSE, FIG_CORE_SPRING, FIG_POSE_IMPULSE,
+    run, scenes, BenchOptions, FIG_CORE_IMPULSE, FIG_CORE_POINT_MASS, FIG_CORE_SPRING,
+    FIG_POSE_IMPULSE,
 };
 
 #[test]
@@ -15,7 +16,12 @@ fn quick_report_has_every_figure_and_nobody_falls() {
         bridge_planks: vec![10, 30],
     };
     let report = run(&opts);
-    for name in [FIG_CORE_IMPULSE, FIG_CORE_SPRING, FIG_POSE_IMPULSE] {
+    for name in [
+        FIG_CORE_IMPULSE,
+        FIG_CORE_SPRING,
+        FIG_POSE_IMPULSE,
+        FIG_CORE_POINT_MASS,
+    ] {
         for threads in [1, 2] {
             let f = report.figure(name, threads).expect("figure measured");
             assert!(f.world_steps > 0 && f.elapsed_s > 0.0);
