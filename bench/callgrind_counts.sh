@@ -18,6 +18,7 @@ per_step() { # label, divisor, K, args-before-K...
 echo "callgrind instruction counts, $(git rev-parse --short HEAD), $(rustc --version)"
 per_step "impulse walker, 1 character (per char-step)" 1 2000 walk 1 impulse
 per_step "spring-damper walker, 1 (per char-step)" 1 1000 walk 1 spring
+per_step "impulse walker, point mass, 1 (per char-step)" 1 2000 walk 1 point
 per_step "impulse walker + pose, 1 (per char-step)" 1 1000 walk 1 pose
 if [ "${1:-}" != quick ]; then
   for n in 10 100 1000; do

@@ -6,8 +6,9 @@
 //!     target/release/examples/profile_step walk 1 impulse 1000
 //! ```
 //!
-//! Arguments: `walk N impulse|spring|pose STEPS` (`pose`: impulse legs, and every frame
-//! posed by footfall-anim) or `bridge PLANKS STEPS`. Prints the world digest, so that the
+//! Arguments: `walk N impulse|spring|point|pose STEPS` (`point`: impulse legs on the
+//! point-mass pendulum; `pose`: impulse legs, and every frame posed by footfall-anim) or
+//! `bridge PLANKS STEPS`. Prints the world digest, so that the
 //! work cannot be optimised away, and how many characters fell.
 
 use footfall_bench::scenes::{self, Legs};
@@ -23,6 +24,7 @@ fn main() {
             let n: usize = arg(1).parse().expect("N");
             let (legs, work) = match arg(2) {
                 "spring" => (Legs::SpringDamper, Work::Core),
+                "point" => (Legs::ImpulsePointMass, Work::Core),
                 "pose" => (Legs::Impulse, Work::WithPose(&posing)),
                 _ => (Legs::Impulse, Work::Core),
             };
@@ -34,7 +36,9 @@ fn main() {
             (scenes::bridge_walk(planks), arg(2), Work::Core)
         }
         _ => {
-            eprintln!("usage: profile_step walk N impulse|spring|pose STEPS | bridge PLANKS STEPS");
+            eprintln!(
+                "usage: profile_step walk N impulse|spring|point|pose STEPS | bridge PLANKS STEPS"
+            );
             std::process::exit(2);
         }
     };
