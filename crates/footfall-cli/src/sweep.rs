@@ -1,7 +1,10 @@
 //! `footfall sweep`: how hard a push the character survives, per direction, from standing and
-//! from walking. Every (mode, direction, impulse) case is its own scenario, run on all cores;
-//! the largest impulse recovered per direction (every smaller one recovered too) is reported
-//! as a table, `sweep.json`, `sweep.csv` and a polar plot (SVG and PNG).
+//! from walking. Every (mode, direction, push time, impulse) case is its own scenario, run on
+//! all cores. Walking is pushed at several times spread over one stride (two steps), since
+//! what a push does depends on which foot is down; a direction's walking limit is the
+//! smallest over those times (the weakest moment of the gait), and the largest is reported
+//! too. The largest impulse recovered (every smaller one recovered too) is reported as a
+//! table, `sweep.json`, `sweep.csv` and a polar plot (SVG and PNG).
 
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -37,6 +40,10 @@ pub struct SweepArgs {
     /// Walking speed of the walking mode, m/s.
     #[arg(long, default_value_t = 1.0)]
     pub walk_speed_mps: f64,
+    /// Push times of the walking mode, spread evenly over one stride (two swings of the
+    /// character's swing duration) from 3 s on.
+    #[arg(long, default_value_t = 6)]
+    pub walk_push_times: u32,
     /// Simulated time after the push in which the character must not fall, s.
     #[arg(long, default_value_t = 4.0)]
     pub settle_after_push_s: f64,
@@ -61,6 +68,8 @@ pub struct SweepCase {
     pub mode: &'static str,
     /// Push direction relative to the character's heading (0 = forward, 90 = its left), deg.
     pub direction_deg: f64,
+    /// When the push starts, s.
+    pub push_start_s: f64,
     /// Impulse magnitude, N s.
     pub impulse_n_s: f64,
     /// Whether it stayed up.
@@ -73,16 +82,33 @@ pub struct SweepCase {
     pub recovery_time_s: Option<f64>,
 }
 
-/// The largest impulse survived in one direction.
+/// The largest impulse survived in one direction, at every push time.
 #[derive(Debug, Clone, Serialize)]
 pub struct SweepLimit {
     /// `standing` or `walking`.
     pub mode: &'static str,
     /// Direction, deg.
     pub direction_deg: f64,
+    /// Largest impulse such that it and every smaller one tried were recovered from at every
+    /// push time, N s (the smallest of the per-time limits).
+    pub max_recovered_impulse_n_s: f64,
+    /// Every impulse tried was recovered from at every push time: the limit is at least the
+    /// largest tried.
+    pub at_top_of_grid: bool,
+    /// The largest of the per-time limits, N s (the strongest moment of the gait).
+    pub best_push_time_limit_n_s: f64,
+    /// The limit at each push time.
+    pub push_times: Vec<PushTimeLimit>,
+}
+
+/// The limit of one direction at one push time.
+#[derive(Debug, Clone, Serialize)]
+pub struct PushTimeLimit {
+    /// When the push starts, s.
+    pub push_start_s: f64,
     /// Largest impulse such that it and every smaller one tried were recovered from, N s.
     pub max_recovered_impulse_n_s: f64,
-    /// Every impulse tried was recovered from: the limit is at least the largest tried.
+    /// Every impulse tried was recovered from.
     pub at_top_of_grid: bool,
 }
 
@@ -101,8 +127,26 @@ pub struct SweepResult {
     pub limits: Vec<SweepLimit>,
 }
 
-fn scenario_text(mode: &str, direction_rad: f64, impulse_n_s: f64, a: &SweepArgs) -> String {
-    let push_start_s = if mode == "walking" { 3.0 } else { 1.0 };
+/// The push start times of a mode, s: 1 s standing; walking, `walk_push_times` times over
+/// one stride from 3 s (by then the gait is in its steady cycle).
+fn push_times(mode: &str, a: &SweepArgs) -> Vec<f64> {
+    if mode != "walking" {
+        return vec![1.0];
+    }
+    let stride_s = 2.0 * footfall_core::CharacterParams::default().swing_duration_s;
+    let n = a.walk_push_times;
+    (0..n)
+        .map(|k| 3.0 + stride_s * k as f64 / n as f64)
+        .collect()
+}
+
+fn scenario_text(
+    mode: &str,
+    direction_rad: f64,
+    push_start_s: f64,
+    impulse_n_s: f64,
+    a: &SweepArgs,
+) -> String {
     let force = impulse_n_s / a.push_duration_s;
     // Heading 0 faces +Z; the direction is measured from the heading toward +X.
     let (fx, fz) = (force * direction_rad.sin(), force * direction_rad.cos());
@@ -144,6 +188,12 @@ pub fn sweep(a: &SweepArgs) -> Result<(), CliError> {
             a.directions
         )));
     }
+    if a.walk_push_times == 0 || a.walk_push_times > 100 {
+        return Err(CliError::usage(format!(
+            "--walk-push-times = {}: allowed 1 to 100",
+            a.walk_push_times
+        )));
+    }
     if !(a.impulse_step_n_s.is_finite() && a.impulse_step_n_s > 0.0) {
         return Err(CliError::usage(format!(
             "--impulse-step-n-s = {}: allowed a finite number > 0",
@@ -167,13 +217,18 @@ pub fn sweep(a: &SweepArgs) -> Result<(), CliError> {
     for mode in ["standing", "walking"] {
         for d in 0..a.directions {
             let deg = 360.0 * d as f64 / a.directions as f64;
-            for &m in &magnitudes {
-                jobs.push((mode, deg, m));
+            for t in push_times(mode, a) {
+                for &m in &magnitudes {
+                    jobs.push((mode, deg, t, m));
+                }
             }
         }
     }
     // Check one case first: bad options become one clear error, not one per case.
-    footfall_scenes::parse(&scenario_text("walking", 0.0, magnitudes[0], a), "sweep")?;
+    footfall_scenes::parse(
+        &scenario_text("walking", 0.0, 3.0, magnitudes[0], a),
+        "sweep",
+    )?;
     let staged = StagedDir::create(&a.out)?;
     let bar = ProgressBar::new(jobs.len() as u64);
     bar.set_style(
@@ -182,8 +237,8 @@ pub fn sweep(a: &SweepArgs) -> Result<(), CliError> {
     );
     let cases: Vec<Result<SweepCase, CliError>> = jobs
         .par_iter()
-        .map(|&(mode, deg, impulse)| {
-            let text = scenario_text(mode, deg.to_radians(), impulse, a);
+        .map(|&(mode, deg, push_start_s, impulse)| {
+            let text = scenario_text(mode, deg.to_radians(), push_start_s, impulse, a);
             let scenario = footfall_scenes::parse(&text, "sweep")?;
             let report = footfall_scenes::run(&scenario, &mut footfall_scenes::NoObserver)?;
             bar.inc(1);
@@ -191,6 +246,7 @@ pub fn sweep(a: &SweepArgs) -> Result<(), CliError> {
             Ok(SweepCase {
                 mode,
                 direction_deg: deg,
+                push_start_s,
                 impulse_n_s: impulse,
                 recovered: !c.fell && report.error.is_none(),
                 fall_time_s: c.fall_time_s,
@@ -206,20 +262,34 @@ pub fn sweep(a: &SweepArgs) -> Result<(), CliError> {
     for mode in ["standing", "walking"] {
         for d in 0..a.directions {
             let deg = 360.0 * d as f64 / a.directions as f64;
-            let these: Vec<&SweepCase> = cases
-                .iter()
-                .filter(|c| c.mode == mode && c.direction_deg == deg)
+            let per_time: Vec<PushTimeLimit> = push_times(mode, a)
+                .into_iter()
+                .map(|t| {
+                    // The cases of this time, by increasing impulse (the job order).
+                    let these: Vec<&SweepCase> = cases
+                        .iter()
+                        .filter(|c| c.mode == mode && c.direction_deg == deg)
+                        .filter(|c| c.push_start_s == t)
+                        .collect();
+                    PushTimeLimit {
+                        push_start_s: t,
+                        max_recovered_impulse_n_s: these
+                            .iter()
+                            .take_while(|c| c.recovered)
+                            .map(|c| c.impulse_n_s)
+                            .fold(0.0, f64::max),
+                        at_top_of_grid: these.iter().all(|c| c.recovered),
+                    }
+                })
                 .collect();
-            let limit = these
-                .iter()
-                .take_while(|c| c.recovered)
-                .map(|c| c.impulse_n_s)
-                .fold(0.0, f64::max);
+            let values = per_time.iter().map(|l| l.max_recovered_impulse_n_s);
             limits.push(SweepLimit {
                 mode,
                 direction_deg: deg,
-                max_recovered_impulse_n_s: limit,
-                at_top_of_grid: these.iter().all(|c| c.recovered),
+                max_recovered_impulse_n_s: values.clone().fold(f64::INFINITY, f64::min),
+                at_top_of_grid: per_time.iter().all(|l| l.at_top_of_grid),
+                best_push_time_limit_n_s: values.fold(0.0, f64::max),
+                push_times: per_time,
             });
         }
     }
@@ -240,8 +310,8 @@ pub fn sweep(a: &SweepArgs) -> Result<(), CliError> {
     );
     let _ = writeln!(
         table,
-        "{:>10} {:>10} {:>10}",
-        "dir (deg)", "standing", "walking"
+        "{:>10} {:>10} {:>10} {:>10}",
+        "dir (deg)", "standing", "walking", "(best)"
     );
     for d in 0..a.directions as usize {
         let s = &result.limits[d];
@@ -253,14 +323,30 @@ pub fn sweep(a: &SweepArgs) -> Result<(), CliError> {
                 l.max_recovered_impulse_n_s
             )
         };
+        let best = |l: &SweepLimit| {
+            let top = l.push_times.iter().any(|p| {
+                p.at_top_of_grid && p.max_recovered_impulse_n_s == l.best_push_time_limit_n_s
+            });
+            format!(
+                "{}{:.1}",
+                if top { ">=" } else { "" },
+                l.best_push_time_limit_n_s
+            )
+        };
         let _ = writeln!(
             table,
-            "{:>10.1} {:>10} {:>10}",
+            "{:>10.1} {:>10} {:>10} {:>10}",
             s.direction_deg,
             cell(s),
-            cell(w)
+            cell(w),
+            best(w)
         );
     }
+    let _ = writeln!(
+        table,
+        "walking: the weakest of {} push times over one stride; (best): the strongest",
+        a.walk_push_times
+    );
     if result.limits.iter().any(|l| l.at_top_of_grid) {
         let _ = writeln!(
             table,
@@ -269,22 +355,26 @@ pub fn sweep(a: &SweepArgs) -> Result<(), CliError> {
     }
     print!("{table}");
 
-    let series: Vec<Series> = ["standing", "walking"]
-        .iter()
-        .enumerate()
-        .map(|(i, mode)| {
-            Series::line(
-                *mode,
-                result
-                    .limits
-                    .iter()
-                    .filter(|l| l.mode == *mode)
-                    .map(|l| (l.direction_deg.to_radians(), l.max_recovered_impulse_n_s))
-                    .collect(),
-                i,
-            )
-        })
-        .collect();
+    let curve = |mode: &str, best: bool| -> Vec<(f64, f64)> {
+        result
+            .limits
+            .iter()
+            .filter(|l| l.mode == mode)
+            .map(|l| {
+                let v = if best {
+                    l.best_push_time_limit_n_s
+                } else {
+                    l.max_recovered_impulse_n_s
+                };
+                (l.direction_deg.to_radians(), v)
+            })
+            .collect()
+    };
+    let series = vec![
+        Series::line("standing", curve("standing", false), 0),
+        Series::line("walking (weakest push time)", curve("walking", false), 1),
+        Series::line("walking (strongest push time)", curve("walking", true), 2),
+    ];
     let svg = crate::report::sweep_polar_svg(
         &format!(
             "Largest push recovered ({} s push, cap {} BW)",
@@ -294,14 +384,15 @@ pub fn sweep(a: &SweepArgs) -> Result<(), CliError> {
     );
     let png = svg_to_png(&svg).map_err(|e| CliError::Failed(format!("polar plot: {e}")))?;
     let mut csv = String::from(
-        "mode,direction_deg,impulse_n_s,recovered,fall_time_s,steps,recovery_time_s\n",
+        "mode,direction_deg,push_start_s,impulse_n_s,recovered,fall_time_s,steps,recovery_time_s\n",
     );
     for c in &result.cases {
         let _ = writeln!(
             csv,
-            "{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{}",
             c.mode,
             c.direction_deg,
+            c.push_start_s,
             c.impulse_n_s,
             c.recovered,
             c.fall_time_s.map_or(String::new(), |t| t.to_string()),
