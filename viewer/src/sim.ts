@@ -2,11 +2,12 @@
 // This file mirrors the buffer layouts of crates/footfall-wasm/src/lib.rs (LAYOUT_VERSION)
 // and is used by the viewer in the browser and by the digest test under Node.
 
-export const LAYOUT_VERSION = 2;
+export const LAYOUT_VERSION = 3;
 const STATE_HEADER = 8;
 const CHAR_STRIDE = 64;
 const FOOT_OFFSET = 13;
 const FOOT_STRIDE = 15;
+const ROPE_OFFSET = FOOT_OFFSET + 2 * FOOT_STRIDE + 14;
 const PLANK_STRIDE = 7;
 const BOX_STRIDE = 6;
 const EVENT_STRIDE = 8;
@@ -85,6 +86,18 @@ export interface FootState {
   impulse: number;
 }
 
+/** A rope tying a character to a box: from the character's CoM to `end`, the point where the
+ * core attaches it to the box (bottom centre raised by the half height). */
+export interface RopeState {
+  box: number;
+  /** Rest length, m. */
+  length: number;
+  /** Tension at the current state, N; 0 while slack. */
+  tension: number;
+  /** The box end, world. */
+  end: Vec3;
+}
+
 export interface CharacterState {
   com: Vec3;
   vel: Vec3;
@@ -104,6 +117,8 @@ export interface CharacterState {
   foothold: Vec3 | null;
   desiredVel: Vec3;
   goalReached: boolean;
+  /** The rope to a box, or null. */
+  rope: RopeState | null;
 }
 
 export interface PlankState {
@@ -393,6 +408,8 @@ export class Sim {
           impulse: b[f + 14],
         };
       };
+      const rope = (r: number): RopeState | null =>
+        b[r] >= 0 ? { box: b[r], length: b[r + 1], tension: b[r + 2], end: v3(b, r + 3) } : null;
       const q = o + FOOT_OFFSET + 2 * FOOT_STRIDE;
       characters.push({
         com: v3(b, o),
@@ -409,6 +426,7 @@ export class Sim {
         foothold: b[q + 9] !== 0 ? v3(b, q + 6) : null,
         desiredVel: v3(b, q + 10),
         goalReached: b[q + 13] !== 0,
+        rope: rope(o + ROPE_OFFSET),
       });
     }
     const planks: PlankState[] = [];

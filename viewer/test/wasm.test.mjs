@@ -1,5 +1,5 @@
 // The .wasm through its TypeScript wrapper under Node: scenario loading (built-in and TOML
-// text), errors crossing the C ABI, commands, parameters, terrain sampling.
+// text), errors crossing the C ABI, commands, parameters, terrain sampling, the rope.
 import { test } from "node:test";
 import assert from "node:assert/strict";
 import { readFileSync } from "node:fs";
@@ -83,4 +83,27 @@ test("events, skeleton and pose come out of a walk", () => {
   const glb = s.bodyGlb(0);
   assert.equal(new TextDecoder().decode(glb.subarray(0, 4)), "glTF");
   s.free();
+});
+
+test("the state carries the rope: drag_box's to its box, none without one", () => {
+  const s = ff.builtin("drag_box");
+  s.step(200);
+  const st = s.state();
+  const r = st.characters[0].rope;
+  assert.ok(r, "drag_box has a rope");
+  assert.equal(r.box, 0);
+  assert.equal(r.length, 1.2);
+  const b = st.boxes[0];
+  // The core's attachment: the box's bottom centre raised by its half height.
+  assert.deepEqual(r.end, [b.pos[0], b.pos[1] + b.halfExtents[1], b.pos[2]]);
+  assert.ok(r.tension > 0, `dragging the box: taut (${r.tension} N)`);
+  const d = Math.hypot(...st.characters[0].com.map((v, i) => v - r.end[i]));
+  assert.ok(d > r.length, `taut: ${d} m > ${r.length} m`);
+  // The goal-reached flag before the rope still reads (the record did not shift).
+  assert.equal(st.characters[0].goalReached, false);
+  s.free();
+  const w = ff.builtin("walk_path");
+  w.step(10);
+  assert.equal(w.state().characters[0].rope, null);
+  w.free();
 });

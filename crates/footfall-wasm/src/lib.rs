@@ -25,14 +25,15 @@ use footfall_core::{
 use footfall_scenes::{Scene, TimedCommand};
 
 /// Version of the buffer layouts below; bump on any change.
-pub const LAYOUT_VERSION: u32 = 2;
+pub const LAYOUT_VERSION: u32 = 3;
 
 /// Length of the state header: time, step index, counts, dt.
 pub const STATE_HEADER: usize = 8;
 /// f64 values per character in the state buffer: CoM (3), velocity (3), orientation (x, y,
 /// z, w), angular velocity (3), two feet, phase (0 standing, 1/2 stepping with the left/right
 /// foot swinging, 3 flight), heading, leg rest length, steps, slips, fall time (-1: upright),
-/// planned foothold (3) and its validity, desired velocity (3), goal reached; zero-padded.
+/// planned foothold (3) and its validity, desired velocity (3), goal reached, the rope
+/// ([`ROPE_OFFSET`]); zero-padded.
 pub const CHAR_STRIDE: usize = 64;
 /// Offset of the left foot inside a character record (the right one follows at +FOOT_STRIDE).
 pub const FOOT_OFFSET: usize = 13;
@@ -40,6 +41,16 @@ pub const FOOT_OFFSET: usize = 13;
 /// (0 stance, 1 swing, 2 flight), slipping, support (-1 ground, k plank k), yaw, leg length,
 /// surface normal (3), magnitude of the last step's impulse through the foot.
 pub const FOOT_STRIDE: usize = 15;
+/// Offset of the rope inside a character record ([`ROPE_LEN`] values): the box index (-1: no
+/// rope; the other values are then 0), the rest length (m), the tension at the current state
+/// (N; 0 while slack: `Rope::force_on_character` of the CoM and the box end with their
+/// velocities), and the box end (3, world). The rope runs from the character's CoM (the
+/// record's first 3 values) to the box end, which is where the core attaches it:
+/// `box.pos + Y * half_extents.y` (the box's bottom centre raised by its half height).
+pub const ROPE_OFFSET: usize = FOOT_OFFSET + 2 * FOOT_STRIDE + 14;
+/// f64 values of the rope inside a character record.
+pub const ROPE_LEN: usize = 6;
+const _: () = assert!(ROPE_OFFSET + ROPE_LEN <= CHAR_STRIDE);
 /// f64 values per plank in the state buffer: position (3), orientation quaternion (x, y, z, w).
 pub const PLANK_STRIDE: usize = 7;
 /// f64 values per box in the state buffer: bottom-centre position (3), half extents (3).
@@ -269,6 +280,22 @@ impl Sim {
             }
             push3(b, c.state.desired_velocity_mps);
             b.push(if c.state.goal_reached { 1.0 } else { 0.0 });
+            debug_assert_eq!(b.len(), start + ROPE_OFFSET);
+            // The rope as the core's `apply_external_forces` sees it: CoM to box end.
+            match c.rope().and_then(|r| Some((r, w.boxes().get(r.box_id)?))) {
+                Some((rope, x)) => {
+                    let end = x.pos + DVec3::Y * x.half_extents_m.y;
+                    let tension = rope
+                        .force_on_character(f.com_pos_world, f.com_vel_world, end, x.vel)
+                        .length();
+                    b.extend_from_slice(&[rope.box_id as f64, rope.length_m, tension]);
+                    push3(b, end);
+                }
+                None => {
+                    b.push(-1.0);
+                    b.extend_from_slice(&[0.0; ROPE_LEN - 1]);
+                }
+            }
             debug_assert!(b.len() <= start + CHAR_STRIDE);
             b.resize(start + CHAR_STRIDE, 0.0);
         }

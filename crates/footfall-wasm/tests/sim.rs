@@ -2,9 +2,13 @@
 //! digest of the scenes runner (the CLI's path) at the same step, and the state buffer holds
 //! what the core's frame says at the documented offsets.
 
+use footfall_core::glam::DVec3;
 use footfall_core::world_digest;
 use footfall_scenes::{builtin, builtin_names, run_scene, Observer};
-use footfall_wasm::{Sim, CHAR_STRIDE, FOOT_OFFSET, FOOT_STRIDE, STATE_HEADER};
+use footfall_wasm::{
+    Sim, BOX_STRIDE, CHAR_STRIDE, FOOT_OFFSET, FOOT_STRIDE, LAYOUT_VERSION, PLANK_STRIDE, ROPE_LEN,
+    ROPE_OFFSET, STATE_HEADER,
+};
 
 struct Frames(Vec<(u64, u64)>);
 
@@ -60,6 +64,61 @@ fn state_buffer_offsets_match_the_frame() {
     assert_eq!(b[q + 3], f.steps as f64);
     assert_eq!(b[q + 4], f.slips as f64);
     assert!(b.len() >= o + CHAR_STRIDE);
+}
+
+#[test]
+fn state_buffer_carries_the_rope_where_the_core_attaches_it() {
+    // drag_box: one character tied to box 0 by a 1.2 m rope, dragging it (taut).
+    let mut sim = Sim::from_scene(builtin("drag_box").unwrap().build().unwrap());
+    sim.step(300);
+    assert_eq!(sim.error(), None);
+    let w = sim.world();
+    let f = w.frame(0).unwrap();
+    let rope = *w.character(0).unwrap().rope().expect("drag_box has a rope");
+    let x = w.boxes()[rope.box_id];
+    let end = x.pos + DVec3::Y * x.half_extents_m.y;
+    let tension = rope
+        .force_on_character(f.com_pos_world, f.com_vel_world, end, x.vel)
+        .length();
+    let b = sim.write_state().to_vec();
+    assert_eq!(b[7], LAYOUT_VERSION as f64);
+    let (nc, np, nb) = (b[2] as usize, b[3] as usize, b[4] as usize);
+    assert_eq!((nc, nb), (1, 1));
+    assert_eq!(
+        b.len(),
+        STATE_HEADER + nc * CHAR_STRIDE + np * PLANK_STRIDE + nb * BOX_STRIDE
+    );
+    let r = STATE_HEADER + ROPE_OFFSET;
+    assert_eq!(b[r], 0.0, "box index");
+    assert_eq!(b[r + 1], 1.2, "rest length");
+    assert_eq!(b[r + 2], tension);
+    assert!(
+        tension > 0.0,
+        "dragging the box, the rope is taut: {tension} N"
+    );
+    assert_eq!(&b[r + 3..r + 6], &end.to_array(), "box end");
+    // The box end is the box record's bottom centre raised by its half height.
+    let bx = STATE_HEADER + nc * CHAR_STRIDE + np * PLANK_STRIDE;
+    assert_eq!(b[r + 3], b[bx]);
+    assert_eq!(b[r + 4], b[bx + 1] + b[bx + 4]);
+    assert_eq!(b[r + 5], b[bx + 2]);
+
+    // walk_path: no rope: -1, then zeros.
+    let mut sim = Sim::from_scene(builtin("walk_path").unwrap().build().unwrap());
+    sim.step(50);
+    let b = sim.write_state().to_vec();
+    let r = STATE_HEADER + ROPE_OFFSET;
+    assert_eq!(b[r], -1.0);
+    assert_eq!(&b[r + 1..r + ROPE_LEN], &[0.0; ROPE_LEN - 1]);
+    // The rope follows the desired velocity and the goal-reached flag.
+    let c = sim.world().character(0).unwrap();
+    assert_eq!(
+        &b[r - 4..r - 1],
+        &c.state.desired_velocity_mps.to_array(),
+        "desired velocity just before the rope"
+    );
+    assert_eq!(b[r - 1], if c.state.goal_reached { 1.0 } else { 0.0 });
+    assert_eq!(b.len(), STATE_HEADER + CHAR_STRIDE);
 }
 
 #[test]
