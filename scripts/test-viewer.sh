@@ -9,7 +9,8 @@
 #  4. the .wasm through its TypeScript wrapper under Node (TOML scenarios, ABI errors)
 #  5. the static server: loopback only, no path outside its root
 #  6. headless Chromium on the served viewer: no console errors, walking, drag-push step,
-#     click-to-walk, keys, every scenario, a non-blank screenshot (viewer/test-results/)
+#     click-to-walk, keys, every scenario, a non-blank screenshot (viewer/test-results/),
+#     drag_box's rope between the CoM and the box, footprints riding on the bridge's planks
 #
 # Respects CARGO_TARGET_DIR (default target/).
 set -euo pipefail

@@ -2,7 +2,7 @@
 // CoM), its two legs as lines from hip to foot contact, the feet, the planned foothold.
 import * as THREE from "three";
 import { GLTFLoader } from "three/examples/jsm/loaders/GLTFLoader.js";
-import type { CharacterInfo, CharacterState, PoseState, SkeletonInfo, Vec3 } from "./sim";
+import type { CharacterInfo, CharacterState, PlankState, PoseState, SkeletonInfo, Vec3 } from "./sim";
 
 const COLORS = {
   stance: 0x4cd07d,
@@ -302,40 +302,93 @@ export class CharacterView {
   }
 }
 
-/** Footprints left at touchdowns (the most recent `max`). */
+/** A footprint as the test hook reports it. */
+export interface FootprintInfo {
+  /** Serial number (touchdowns drawn since the scenario loaded). */
+  id: number;
+  /** -1 the ground, k plank k. */
+  support: number;
+  /** Position in the support's frame (the world for the ground). */
+  local: Vec3;
+  /** Position in the world as drawn. */
+  world: Vec3;
+}
+
+const noRaycast = (): void => {};
+
+/** Footprints left at touchdowns (the most recent `max`). A footprint on plank k is a child of
+ * that plank's mesh, placed in the plank's frame as it was when the foot touched down (where
+ * the core anchors the foot), so it rides with the plank. */
 export class Footprints {
   readonly group = new THREE.Group();
   private next = 0;
-  private readonly marks: THREE.Mesh[] = [];
+  private count = 0;
+  private readonly marks: { mesh: THREE.Mesh; id: number; support: number }[] = [];
 
   constructor(
     private readonly footLength: number,
     private readonly footWidth: number,
+    /** The plank meshes, posed every frame (see Bodies). */
+    private readonly planks: readonly THREE.Object3D[] = [],
     private readonly max = 160,
   ) {}
 
-  add(pos: Vec3, yaw: number, foot: 0 | 1): void {
-    let m = this.marks[this.next];
-    if (!m) {
-      m = new THREE.Mesh(
+  /** A footprint at `pos` (world) facing `yaw`; `support` -1 the ground, k plank k, whose
+   * pose `plank` is the one it had when the foot touched down. */
+  add(pos: Vec3, yaw: number, foot: 0 | 1, support = -1, plank?: PlankState): void {
+    let mark = this.marks[this.next];
+    if (!mark) {
+      const mesh = new THREE.Mesh(
         new THREE.PlaneGeometry(this.footWidth, this.footLength).rotateX(-Math.PI / 2),
         new THREE.MeshBasicMaterial({ color: 0x222222, transparent: true, opacity: 0.45, depthWrite: false }),
       );
-      this.marks.push(m);
-      this.group.add(m);
+      // Clicks go to the ground or the plank under it.
+      mesh.raycast = noRaycast;
+      mark = { mesh, id: 0, support: -1 };
+      this.marks.push(mark);
     }
+    const m = mark.mesh;
     (m.material as THREE.MeshBasicMaterial).color.setHex(foot === 0 ? 0x3a2a1a : 0x1a2a3a);
-    m.position.set(pos[0], pos[1] + 0.004, pos[2]);
-    m.rotation.set(0, yaw, 0);
+    const yawQ = new THREE.Quaternion().setFromAxisAngle(UP, yaw);
+    const mesh = support >= 0 && plank ? this.planks[support] : undefined;
+    if (mesh && plank) {
+      // Into the plank's frame: local = q^-1 (pos - p), then lifted off its top face.
+      const inv = new THREE.Quaternion(...plank.orientation).invert();
+      m.position.set(pos[0] - plank.pos[0], pos[1] - plank.pos[1], pos[2] - plank.pos[2]).applyQuaternion(inv);
+      m.position.y += 0.004;
+      m.quaternion.multiplyQuaternions(inv, yawQ);
+      mesh.add(m);
+      mark.support = support;
+    } else {
+      m.position.set(pos[0], pos[1] + 0.004, pos[2]);
+      m.quaternion.copy(yawQ);
+      this.group.add(m);
+      mark.support = -1;
+    }
+    mark.id = this.count++;
     this.next = (this.next + 1) % this.max;
+  }
+
+  /** The footprints, oldest first. */
+  info(): FootprintInfo[] {
+    const out: FootprintInfo[] = [];
+    const w = new THREE.Vector3();
+    for (let i = 0; i < this.marks.length; i++) {
+      const mark = this.marks[(this.next + i) % this.marks.length];
+      mark.mesh.getWorldPosition(w);
+      const p = mark.mesh.position;
+      out.push({ id: mark.id, support: mark.support, local: [p.x, p.y, p.z], world: [w.x, w.y, w.z] });
+    }
+    return out;
   }
 
   clear(): void {
     for (const m of this.marks) {
-      m.geometry.dispose();
-      this.group.remove(m);
+      m.mesh.geometry.dispose();
+      m.mesh.removeFromParent();
     }
     this.marks.length = 0;
     this.next = 0;
+    this.count = 0;
   }
 }

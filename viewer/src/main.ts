@@ -2,9 +2,9 @@
 // accumulator, drawn with three.js with interpolation between the last two steps.
 import * as THREE from "three";
 import { OrbitControls } from "three/examples/jsm/controls/OrbitControls.js";
-import { Footfall, Sim, type WorldState, type CharacterParams, type PoseState, type Vec3 } from "./sim";
-import { buildTerrain, Bodies } from "./world-view";
-import { CharacterView, Footprints } from "./character-view";
+import { Footfall, Sim, type WorldState, type CharacterParams, type FootstepEvent, type PoseState, type Vec3 } from "./sim";
+import { buildTerrain, Bodies, Ropes, type RopeInfo } from "./world-view";
+import { CharacterView, Footprints, type FootprintInfo } from "./character-view";
 import { SpeedPlot } from "./plot";
 
 /** Largest number of fixed steps per rendered frame (beyond it the simulation slows down). */
@@ -47,6 +47,17 @@ interface DebugState {
   /** The selected character's interactive parameters. */
   params: CharacterParams | null;
   characters: DebugCharacter[];
+  /** The boxes (bottom centre, half extents), current step. */
+  boxes: { pos: Vec3; halfExtents: Vec3 }[];
+}
+
+/** What the drawn scene holds, as drawn (interpolated) in the last frame. */
+interface DebugScene {
+  ropes: RopeInfo[];
+  footprints: FootprintInfo[];
+  /** The drawn plank poses and the planks' half extents. */
+  planks: { pos: Vec3; quaternion: [number, number, number, number] }[];
+  plankHalfExtents: Vec3;
 }
 
 declare global {
@@ -59,6 +70,8 @@ declare global {
       screenPos(id: number): { x: number; y: number };
       /** Screen (client) coordinates of a world point. */
       project(p: Vec3): { x: number; y: number };
+      /** Ropes, footprints and planks as drawn. */
+      scene(): DebugScene;
     };
   }
 }
@@ -80,6 +93,7 @@ class App {
   private worldGroup = new THREE.Group();
   private terrain = new THREE.Group();
   private bodies!: Bodies;
+  private ropes!: Ropes;
   private views: CharacterView[] = [];
   private footprints!: Footprints;
   private target = new THREE.Mesh(
@@ -159,6 +173,7 @@ class App {
   private load(name: string): void {
     this.sim?.free();
     this.views.forEach((v) => v.dispose());
+    this.ropes?.dispose();
     this.worldGroup.clear();
     this.scenario = name;
     this.sim = this.ff.builtin(name);
@@ -177,6 +192,7 @@ class App {
     const focus = new THREE.Vector3(...(c0 ? c0.com : ([0, 0, 0] as Vec3)));
     this.terrain = buildTerrain(this.sim, info, focus);
     this.bodies = new Bodies(info, this.cur);
+    this.ropes = new Ropes(this.cur);
     this.views = info.characters.map((ci, i) => {
       const v = new CharacterView(ci, i);
       const sk = this.sim.skeleton(i);
@@ -196,8 +212,18 @@ class App {
     this.curPoses = this.poses();
     this.prevPoses = this.curPoses;
     const ci0 = info.characters[0];
-    this.footprints = new Footprints(ci0?.footLength ?? 0.2, Math.max(ci0?.footWidth ?? 0.08, 0.06));
-    this.worldGroup.add(this.terrain, this.bodies.group, this.footprints.group, ...this.views.map((v) => v.group));
+    this.footprints = new Footprints(
+      ci0?.footLength ?? 0.2,
+      Math.max(ci0?.footWidth ?? 0.08, 0.06),
+      this.bodies.plankMeshes(),
+    );
+    this.worldGroup.add(
+      this.terrain,
+      this.bodies.group,
+      this.ropes.group,
+      this.footprints.group,
+      ...this.views.map((v) => v.group),
+    );
     this.controls.target.copy(focus);
     this.camera.position.copy(focus).add(new THREE.Vector3(3.5, 2.2, -4.5));
     this.plot.clear();
@@ -310,24 +336,42 @@ class App {
 
   private advance(n: number): void {
     if (n <= 0 || this.error) return;
-    if (n > 1) this.sim.step(n - 1);
-    this.prev = n > 1 ? this.sim.state() : this.cur;
-    this.prevPoses = n > 1 ? this.poses() : this.curPoses;
+    // With planks, one step at a time: a footprint on a plank goes into that plank's frame
+    // as it was before the step of the touchdown (the pose the core anchors the foot in).
+    const stride = this.cur.planks.length > 0 ? 1 : Math.max(n - 1, 1);
+    let before = this.cur;
+    let beforePoses = this.curPoses;
+    for (let left = n; left > 1; ) {
+      const k = Math.min(stride, left - 1);
+      this.sim.step(k);
+      left -= k;
+      const s = this.sim.state();
+      this.footprintsFrom(this.sim.events(), before, s);
+      before = s;
+      if (left === 1) beforePoses = this.poses();
+    }
+    this.prev = before;
+    this.prevPoses = beforePoses;
     this.sim.step(1);
     this.cur = this.sim.state();
     this.curPoses = this.poses();
-    for (const e of this.sim.events()) {
-      if (e.kind !== "touchdown") continue;
-      this.touchdowns++;
-      const yaw = this.cur.characters[e.character]?.feet[e.foot].yaw ?? 0;
-      this.footprints.add(e.pos, yaw, e.foot);
-    }
+    this.footprintsFrom(this.sim.events(), before, this.cur);
     if (this.cur.stopped) {
       this.error = this.sim.error();
       $("status").textContent = `simulation stopped: ${this.error ?? "error"}`;
     }
     const c = this.cur.characters[this.selected];
     if (c) this.plot.add(this.cur.time, Math.hypot(c.vel[0], c.vel[2]), Math.hypot(c.desiredVel[0], c.desiredVel[2]));
+  }
+
+  /** Footprints of the touchdowns among `events`, stepped from `before` to `after`. */
+  private footprintsFrom(events: FootstepEvent[], before: WorldState, after: WorldState): void {
+    for (const e of events) {
+      if (e.kind !== "touchdown") continue;
+      this.touchdowns++;
+      const yaw = after.characters[e.character]?.feet[e.foot].yaw ?? 0;
+      this.footprints.add(e.pos, yaw, e.foot, e.support, before.planks[e.support]);
+    }
   }
 
   private poses(): (PoseState | null)[] {
@@ -352,6 +396,7 @@ class App {
 
   private draw(alpha: number): void {
     this.bodies.update(this.prev, this.cur, alpha);
+    this.ropes.update(this.prev, this.cur, alpha);
     this.views.forEach((v, i) => {
       const a = this.prev.characters[i] ?? this.cur.characters[i];
       v.update(a, this.cur.characters[i], alpha);
@@ -542,6 +587,19 @@ class App {
         fallen: c.fallTime !== null,
         phase: c.phase,
       })),
+      boxes: this.cur.boxes.map((b) => ({ pos: [...b.pos] as Vec3, halfExtents: [...b.halfExtents] as Vec3 })),
+    };
+  }
+
+  debugScene(): DebugScene {
+    return {
+      ropes: this.ropes.info(this.cur),
+      footprints: this.footprints.info(),
+      planks: this.bodies.plankMeshes().map((m) => ({
+        pos: [m.position.x, m.position.y, m.position.z] as Vec3,
+        quaternion: [m.quaternion.x, m.quaternion.y, m.quaternion.z, m.quaternion.w] as [number, number, number, number],
+      })),
+      plankHalfExtents: [...this.sim.info.plankHalfExtents] as Vec3,
     };
   }
 
@@ -572,6 +630,7 @@ async function main(): Promise<void> {
     state: () => app.debugState(),
     screenPos: (id: number) => app.screenPos(id),
     project: (p: Vec3) => app.project(p),
+    scene: () => app.debugScene(),
   });
 }
 

@@ -1,6 +1,6 @@
 // three.js objects for the static terrain, the bridge's planks and the boxes.
 import * as THREE from "three";
-import type { Sim, WorldInfo, WorldState, TerrainPiece, PlankState, BoxState } from "./sim";
+import type { Sim, WorldInfo, WorldState, TerrainPiece, PlankState, BoxState, Vec3 } from "./sim";
 
 /** Half-size of the drawn extent of infinite pieces (flat ground, ramps, stairs), m. */
 const EXTENT = 40;
@@ -223,6 +223,11 @@ export class Bodies {
     return this.planks;
   }
 
+  /** The plank meshes, in plank order (posed by update; footprints ride on them). */
+  plankMeshes(): readonly THREE.Object3D[] {
+    return this.planks;
+  }
+
   update(prev: WorldState, cur: WorldState, alpha: number): void {
     const qa = new THREE.Quaternion();
     const qb = new THREE.Quaternion();
@@ -240,5 +245,106 @@ export class Bodies {
       m.position.set(...a.pos).lerp(new THREE.Vector3(...b.pos), alpha);
       m.position.y += b.halfExtents[1];
     });
+  }
+}
+
+/** Points of a drawn rope (a straight line when taut, a sag when slack). */
+const ROPE_POINTS = 17;
+const ROPE_TAUT = 0x2b1a0c;
+const ROPE_SLACK = 0xc8a46a;
+
+/** A rope as the test hook reports it (as drawn). */
+export interface RopeInfo {
+  character: number;
+  box: number;
+  /** The character's end (its interpolated CoM) and the box's end. */
+  from: Vec3;
+  to: Vec3;
+  taut: boolean;
+  tension: number;
+  color: number;
+}
+
+/** The ropes tying characters to boxes: a line from the character's CoM to the point where the
+ * core attaches the rope to the box (both interpolated as the bodies are), dark and straight
+ * while taut, light and sagging to its rest length while slack. */
+export class Ropes {
+  readonly group = new THREE.Group();
+  private lines: (THREE.Line | null)[] = [];
+  private taut: boolean[] = [];
+
+  constructor(state: WorldState) {
+    this.lines = state.characters.map((c, i) => {
+      if (!c.rope) return null;
+      const g = new THREE.BufferGeometry();
+      g.setAttribute("position", new THREE.BufferAttribute(new Float32Array(3 * ROPE_POINTS), 3));
+      const line = new THREE.Line(g, new THREE.LineBasicMaterial({ color: ROPE_TAUT }));
+      line.name = `rope-${i}`;
+      line.frustumCulled = false;
+      line.raycast = () => {};
+      this.group.add(line);
+      return line;
+    });
+    this.taut = this.lines.map(() => false);
+  }
+
+  update(prev: WorldState, cur: WorldState, alpha: number): void {
+    const from = new THREE.Vector3();
+    const to = new THREE.Vector3();
+    const p = new THREE.Vector3();
+    this.lines.forEach((line, i) => {
+      if (!line) return;
+      const b = cur.characters[i];
+      const a = prev.characters[i] ?? b;
+      const rb = b?.rope;
+      line.visible = !!rb;
+      if (!b || !rb) return;
+      const ra = a.rope ?? rb;
+      from.set(...a.com).lerp(p.set(...b.com), alpha);
+      to.set(...ra.end).lerp(p.set(...rb.end), alpha);
+      const taut = rb.tension > 0;
+      this.taut[i] = taut;
+      (line.material as THREE.LineBasicMaterial).color.setHex(taut ? ROPE_TAUT : ROPE_SLACK);
+      // Slack: a parabola hanging so its length is about the rest length
+      // (length of a shallow parabola: d + 8 s^2 / (3 d)).
+      const d = from.distanceTo(to);
+      const sag = !taut && d > 1e-6 && d < rb.length ? Math.sqrt((3 * d * (rb.length - d)) / 8) : 0;
+      const pos = line.geometry.attributes.position as THREE.BufferAttribute;
+      for (let k = 0; k < ROPE_POINTS; k++) {
+        const u = k / (ROPE_POINTS - 1);
+        p.lerpVectors(from, to, u);
+        p.y -= 4 * sag * u * (1 - u);
+        pos.setXYZ(k, p.x, p.y, p.z);
+      }
+      // The ends exactly (not through the lerp's rounding).
+      pos.setXYZ(0, from.x, from.y, from.z);
+      pos.setXYZ(ROPE_POINTS - 1, to.x, to.y, to.z);
+      pos.needsUpdate = true;
+    });
+  }
+
+  /** The drawn ropes. */
+  info(cur: WorldState): RopeInfo[] {
+    const out: RopeInfo[] = [];
+    this.lines.forEach((line, i) => {
+      const r = cur.characters[i]?.rope;
+      if (!line || !line.visible || !r) return;
+      const pos = line.geometry.attributes.position as THREE.BufferAttribute;
+      const n = ROPE_POINTS - 1;
+      out.push({
+        character: i,
+        box: r.box,
+        from: [pos.getX(0), pos.getY(0), pos.getZ(0)],
+        to: [pos.getX(n), pos.getY(n), pos.getZ(n)],
+        taut: this.taut[i],
+        tension: r.tension,
+        color: (line.material as THREE.LineBasicMaterial).color.getHex(),
+      });
+    });
+    return out;
+  }
+
+  dispose(): void {
+    for (const l of this.lines) l?.geometry.dispose();
   }
 }

@@ -1,6 +1,7 @@
 // The viewer in a real headless Chromium (Debian's), served by the project's own server:
 // no console errors, the character walks, a drag-push makes it step, a click makes it walk
-// there, keys steer it, every built-in scenario loads, and the screenshot is not blank.
+// there, keys steer it, every built-in scenario loads, the screenshot is not blank, the rope
+// of drag_box is drawn between the character and the box, and footprints ride on the planks.
 import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
 import { mkdirSync, readFileSync } from "node:fs";
@@ -40,8 +41,35 @@ async function open(scenario) {
   /** Waits until simulated time passes t (the page runs in real time, slower if rendering is). */
   const until = (t) =>
     page.waitForFunction((t) => window.footfall.state().time >= t, t, { timeout: 120000, polling: 100 });
-  return { page, errors, state, until };
+  const scene = () => page.evaluate(() => window.footfall.scene());
+  /** Waits until the page has drawn at least one frame since now (the app draws first in a
+   * frame: its callback was queued by the previous one). */
+  const drawn = () => page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+  return { page, errors, state, until, scene, drawn };
 }
+
+/** Asserts |a - b| <= tol componentwise. */
+function near(a, b, tol, what) {
+  assert.equal(a.length, b.length, what);
+  for (let i = 0; i < a.length; i++) {
+    assert.ok(Math.abs(a[i] - b[i]) <= tol, `${what}: [${a.join(", ")}] vs [${b.join(", ")}] (tolerance ${tol})`);
+  }
+}
+
+/** q v q^-1 for a unit quaternion q = [x, y, z, w]. */
+function rotate(q, v) {
+  const [x, y, z, w] = q;
+  // t = 2 (q.xyz x v); v' = v + w t + q.xyz x t
+  const t = [2 * (y * v[2] - z * v[1]), 2 * (z * v[0] - x * v[2]), 2 * (x * v[1] - y * v[0])];
+  return [
+    v[0] + w * t[0] + (y * t[2] - z * t[1]),
+    v[1] + w * t[1] + (z * t[0] - x * t[2]),
+    v[2] + w * t[2] + (x * t[1] - y * t[0]),
+  ];
+}
+
+/** A plank pose applied to a point of its frame. */
+const onPlank = (plank, local) => rotate(plank.quaternion, local).map((v, i) => v + plank.pos[i]);
 
 const horizontal = (a, b) => Math.hypot(a[0] - b[0], a[2] - b[2]);
 
@@ -222,6 +250,92 @@ test("the random push button pushes", async () => {
   await until(s.time + 0.5);
   const c = (await state()).characters[0];
   assert.ok(Math.hypot(c.vel[0], c.vel[2]) > 0.05 || c.steps > 0, "it moved");
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test("drag_box: the rope runs from the character's CoM to the box's attachment, dark while taut", async () => {
+  const { page, errors, state, until, scene, drawn } = await open("drag_box");
+  let tautSeen = 0;
+  for (const t of [0.5, 1.5, 3.0]) {
+    await until(t);
+    // Paused, the frame drawn is the current step (no interpolation left).
+    await page.click("#pause");
+    await drawn();
+    const s = await state();
+    const { ropes } = await scene();
+    assert.equal(ropes.length, 1, JSON.stringify(ropes));
+    const r = ropes[0];
+    assert.equal(r.character, 0);
+    assert.equal(r.box, 0);
+    near(r.from, s.characters[0].com, 1e-4, `t=${s.time}: the rope's character end is the CoM`);
+    // Where the core attaches it: the box's bottom centre raised by its half height.
+    const b = s.boxes[r.box];
+    near(r.to, [b.pos[0], b.pos[1] + b.halfExtents[1], b.pos[2]], 1e-4, `t=${s.time}: the rope's box end`);
+    assert.equal(r.taut, r.tension > 0);
+    assert.equal(r.color, r.taut ? 0x2b1a0c : 0xc8a46a, "dark when taut, light when slack");
+    if (r.taut) {
+      tautSeen++;
+      const d = Math.hypot(...r.from.map((v, i) => v - r.to[i]));
+      assert.ok(d > 1.2, `taut: stretched beyond its 1.2 m rest length (${d.toFixed(3)} m)`);
+    }
+    await page.click("#pause");
+  }
+  // Dragging a 20 kg box (about 98 N of friction): taut at some of the samples.
+  assert.ok(tautSeen > 0, "the rope was taut at none of the samples");
+  assert.deepEqual(errors, []);
+  await page.close();
+
+  // A scenario without a rope draws none.
+  const other = await open("walk_path");
+  await other.until(0.2);
+  assert.deepEqual((await other.scene()).ropes, []);
+  assert.deepEqual(other.errors, []);
+  await other.page.close();
+});
+
+test("bridge: a footprint on a plank rides with the plank, one on the ground stays", async () => {
+  const { page, errors, state, until, scene, drawn } = await open("bridge");
+  await page.waitForFunction(() => window.footfall.scene().footprints.some((f) => f.support >= 0), null, {
+    timeout: 120000,
+    polling: 100,
+  });
+  await page.click("#pause");
+  await drawn();
+  const a = await scene();
+  const h = a.plankHalfExtents;
+  const onPlanks = a.footprints.filter((f) => f.support >= 0);
+  const onGround = a.footprints.filter((f) => f.support < 0);
+  assert.ok(onPlanks.length > 0 && onGround.length > 0, `${onPlanks.length} on planks, ${onGround.length} on the ground`);
+  for (const f of onPlanks) {
+    // Drawn at the plank's pose applied to its position in the plank's frame...
+    near(f.world, onPlank(a.planks[f.support], f.local), 1e-6, `footprint ${f.id} on plank ${f.support}`);
+    // ... which is on the plank's top face (lifted 4 mm): the frame of the plank as it was
+    // when the foot touched down (a later pose is off by up to millimetres).
+    assert.ok(Math.abs(f.local[1] - (h[1] + 0.004)) < 1e-6, `footprint ${f.id}: local y ${f.local[1]}, top ${h[1]}`);
+    assert.ok(Math.abs(f.local[0]) <= h[0] && Math.abs(f.local[2]) <= h[2], `footprint ${f.id} on the plank: ${f.local}`);
+  }
+  for (const f of onGround) near(f.world, f.local, 0, `footprint ${f.id} on the ground`);
+
+  // Let the planks move (the walker goes on, the planks it left spring back), then compare.
+  const t = (await state()).time;
+  await page.click("#pause");
+  await until(t + 0.6);
+  await page.click("#pause");
+  await drawn();
+  const b = await scene();
+  const byId = new Map(b.footprints.map((f) => [f.id, f]));
+  let moved = 0;
+  for (const fa of onPlanks) {
+    const fb = byId.get(fa.id);
+    assert.ok(fb, `footprint ${fa.id} still drawn`);
+    assert.equal(fb.support, fa.support);
+    assert.deepEqual(fb.local, fa.local, `footprint ${fa.id} keeps its place on the plank`);
+    near(fb.world, onPlank(b.planks[fb.support], fb.local), 1e-6, `footprint ${fb.id} follows plank ${fb.support}`);
+    moved = Math.max(moved, Math.hypot(...fb.world.map((v, i) => v - fa.world[i])));
+  }
+  assert.ok(moved > 1e-4, `a footprint on a plank moved with it: ${moved} m`);
+  for (const fa of onGround) near(byId.get(fa.id).world, fa.world, 0, `footprint ${fa.id} on the ground stays`);
   assert.deepEqual(errors, []);
   await page.close();
 });
