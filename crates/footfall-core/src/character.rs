@@ -727,7 +727,7 @@ impl Character {
     }
 
     /// The rope tying the character to a box, if any (hosts draw it from the CoM to the
-    /// box's top).
+    /// box's centre, `pos + Y * half_extents_m.y`, where the rope acts).
     pub fn rope(&self) -> Option<&Rope> {
         self.rope.as_ref()
     }
@@ -955,8 +955,10 @@ impl Character {
         }
         if let Some(rope) = &self.rope {
             if let Some(b) = ctx.boxes.get(rope.box_id) {
-                let top = b.pos + DVec3::Y * b.half_extents_m.y;
-                let f = rope.force_on_character(s.body.pos, s.body.vel, top, b.vel);
+                // At the box's centre (its `pos` is the bottom centre): the rope pulls the
+                // box through its centre of mass, so the sliding box takes no moment.
+                let attach = b.pos + DVec3::Y * b.half_extents_m.y;
+                let f = rope.force_on_character(s.body.pos, s.body.vel, attach, b.vel);
                 sustained += f;
                 out.box_force = Some((rope.box_id, -f));
             }
