@@ -907,7 +907,14 @@ impl Character {
         let gain_per_s = SPEED_INTEGRAL_GAIN_PER_S;
         const MAX_CORRECTION_MPS: f64 = 0.3;
         let s = &mut self.state;
-        let speed = v_cmd.speed.min(s.speed_limit_mps);
+        // On and near stairs, at most one tread per swing: the gait cannot climb faster than
+        // it finds treads (a faster command made it outrun its feet and fall).
+        let com = s.body.pos;
+        let stairs_limit = ctx
+            .terrain
+            .stairs_run_near(com.x, com.z, STAIRS_SLOW_DOWN_MARGIN_M)
+            .map_or(f64::INFINITY, |run| run / self.params.swing_duration_s);
+        let speed = v_cmd.speed.min(s.speed_limit_mps).min(stairs_limit);
         if speed < 0.05 || s.phase == GaitPhase::Flight {
             s.speed_error_integral_m = 0.0;
             return v_cmd;
@@ -2005,6 +2012,10 @@ const URGENT_STEP_FRACTION: f64 = 0.85;
 
 /// A swing held short by the terrain lasts this fraction of the nominal swing.
 const QUICK_STEP_FRACTION: f64 = 0.6;
+
+/// How far before a staircase (and after it) the commanded speed is held to one tread per
+/// swing, m: enough for two steps to slow down from a brisk walk.
+const STAIRS_SLOW_DOWN_MARGIN_M: f64 = 1.5;
 
 /// Time constant of the low-pass of the sustained external load that feeds Eq 8, s.
 pub(crate) const LOAD_FILTER_TIME_CONSTANT_S: f64 = 0.3;

@@ -358,6 +358,37 @@ impl Terrain {
         self.snap_foothold_to_stairs(x, z)
     }
 
+    /// The tread depth (m) of the shallowest staircase whose flight, extended by `margin_m`
+    /// before its first and after its last tread along its climbing direction, contains world
+    /// (x, z); `None` away from every staircase (and at once on flat ground).
+    #[inline]
+    pub fn stairs_run_near(&self, x: f64, z: f64, margin_m: f64) -> Option<f64> {
+        if self.flat_height().is_some() {
+            return None;
+        }
+        let p = DVec2::new(x, z);
+        let mut shallowest: Option<f64> = None;
+        for piece in &self.pieces {
+            if let TerrainPiece::Stairs {
+                start_xz,
+                heading_rad,
+                run_m,
+                steps_up,
+                top_length_m,
+                steps_down,
+                ..
+            } = piece
+            {
+                let s = (p - *start_xz).dot(heading_dir_xz(*heading_rad));
+                let end = (*steps_up + *steps_down) as f64 * run_m + top_length_m;
+                if s >= -margin_m && s <= end + margin_m {
+                    shallowest = Some(shallowest.map_or(*run_m, |r| r.min(*run_m)));
+                }
+            }
+        }
+        shallowest
+    }
+
     /// [`Self::snap_foothold`] over every piece.
     fn snap_foothold_to_stairs(&self, x: f64, z: f64) -> (f64, f64) {
         let p = DVec2::new(x, z);
@@ -407,6 +438,36 @@ impl Terrain {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn stairs_are_found_near_their_flight_and_not_elsewhere() {
+        let t = Terrain {
+            pieces: vec![
+                TerrainPiece::Flat { height_m: 0.0 },
+                TerrainPiece::Stairs {
+                    start_xz: DVec2::new(0.0, 2.0),
+                    heading_rad: 0.0,
+                    rise_m: 0.15,
+                    run_m: 0.3,
+                    steps_up: 5,
+                    top_length_m: 1.0,
+                    steps_down: 5,
+                },
+            ],
+        };
+        // The flight spans z = 2 .. 6 (5 + 5 treads of 0.3 m and a 1 m landing).
+        for (z, want) in [
+            (0.4, None),
+            (0.6, Some(0.3)),
+            (3.0, Some(0.3)),
+            (7.4, Some(0.3)),
+            (7.6, None),
+        ] {
+            assert_eq!(t.stairs_run_near(5.0, z, 1.5), want, "z = {z}");
+        }
+        let flat = Terrain::default();
+        assert_eq!(flat.stairs_run_near(0.0, 3.0, 1.5), None);
+    }
 
     #[test]
     fn stairs_rise_one_step_per_run_and_come_down() {
