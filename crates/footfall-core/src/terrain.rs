@@ -439,13 +439,13 @@ impl Terrain {
 mod tests {
     use super::*;
 
-    #[test]
-    fn stairs_are_found_near_their_flight_and_not_elsewhere() {
-        let t = Terrain {
+    /// Five steps of 0.15 x 0.3 m up from z = `start_z`, a 1 m landing, five steps down.
+    fn five_steps_up_and_down(start_z: f64) -> Terrain {
+        Terrain {
             pieces: vec![
                 TerrainPiece::Flat { height_m: 0.0 },
                 TerrainPiece::Stairs {
-                    start_xz: DVec2::new(0.0, 2.0),
+                    start_xz: DVec2::new(0.0, start_z),
                     heading_rad: 0.0,
                     rise_m: 0.15,
                     run_m: 0.3,
@@ -454,7 +454,12 @@ mod tests {
                     steps_down: 5,
                 },
             ],
-        };
+        }
+    }
+
+    #[test]
+    fn stairs_are_found_near_their_flight_and_not_elsewhere() {
+        let t = five_steps_up_and_down(2.0);
         // The flight spans z = 2 .. 6 (5 + 5 treads of 0.3 m and a 1 m landing).
         for (z, want) in [
             (0.4, None),
@@ -471,20 +476,7 @@ mod tests {
 
     #[test]
     fn stairs_rise_one_step_per_run_and_come_down() {
-        let t = Terrain {
-            pieces: vec![
-                TerrainPiece::Flat { height_m: 0.0 },
-                TerrainPiece::Stairs {
-                    start_xz: DVec2::new(0.0, 1.0),
-                    heading_rad: 0.0,
-                    rise_m: 0.15,
-                    run_m: 0.3,
-                    steps_up: 5,
-                    top_length_m: 1.0,
-                    steps_down: 5,
-                },
-            ],
-        };
+        let t = five_steps_up_and_down(1.0);
         assert_eq!(t.height(0.0, 0.5), 0.0);
         assert!((t.height(0.0, 1.1) - 0.15).abs() < 1e-12);
         assert!((t.height(0.0, 2.45) - 0.75).abs() < 1e-12);
