@@ -82,9 +82,7 @@ impl RigidBody {
     /// Inertia tensor in the world frame `R I_body R^T` (zero on axes with no inertia).
     pub fn inertia_world(&self) -> DMat3 {
         let f = self.frame();
-        let r = f.rotation;
-        let ib = f.inertia_body;
-        DMat3::from_cols(r.x_axis * ib.x, r.y_axis * ib.y, r.z_axis * ib.z) * r.transpose()
+        rotate_diagonal(&f.rotation, f.inertia_body)
     }
 
     /// Velocity of the material point at world position `p`, m/s: `v + w x (p - x)`.
@@ -216,6 +214,11 @@ pub fn renormalize(q: DQuat) -> DQuat {
     }
 }
 
+/// `R diag(d) R^T`: a body-frame diagonal tensor `d` in the world frame of rotation `r`.
+fn rotate_diagonal(r: &DMat3, d: DVec3) -> DMat3 {
+    DMat3::from_cols(r.x_axis * d.x, r.y_axis * d.y, r.z_axis * d.z) * r.transpose()
+}
+
 /// A world vector `v` in the body frame of rotation `r` (body -> world): `R^T v`.
 fn to_body(r: &DMat3, v: DVec3) -> DVec3 {
     DVec3::new(r.x_axis.dot(v), r.y_axis.dot(v), r.z_axis.dot(v))
@@ -255,13 +258,11 @@ impl BodyFrame {
     #[inline]
     fn with_inertia(orientation: DQuat, inv_inertia_body: DVec3, inertia_body: DVec3) -> Self {
         let r = DMat3::from_quat(orientation);
-        let d = inv_inertia_body;
         Self {
             orientation,
             inv_inertia_body,
             rotation: r,
-            inv_inertia_world: DMat3::from_cols(r.x_axis * d.x, r.y_axis * d.y, r.z_axis * d.z)
-                * r.transpose(),
+            inv_inertia_world: rotate_diagonal(&r, inv_inertia_body),
             inertia_body,
         }
     }

@@ -996,8 +996,12 @@ impl Character {
     /// A hip's world position inside a step: the body's +X axis from the step's
     /// [`BodyFrame`] (valid from the start of the step on).
     fn hip(&self, side: Side) -> DVec3 {
-        self.state.body.pos
-            + self.body_frame.rotation.x_axis * (side.sign() * self.hip_half_width_m())
+        hip_at(
+            self.state.body.pos,
+            self.body_frame.rotation.x_axis,
+            self.hip_half_width_m(),
+            side,
+        )
     }
 
     fn stance_sides(&self) -> ([Side; 2], usize) {
@@ -2021,15 +2025,12 @@ const STAIRS_SLOW_DOWN_MARGIN_M: f64 = 1.5;
 pub(crate) const LOAD_FILTER_TIME_CONSTANT_S: f64 = 0.3;
 
 fn hip_world(body: &RigidBody, hip_half_width_m: f64, side: Side) -> DVec3 {
-    // The body's +X axis is the rotation matrix's first column (cheaper than rotating a
-    // vector by the quaternion).
-    let q = body.orientation;
-    let x_axis = DVec3::new(
-        1.0 - 2.0 * (q.y * q.y + q.z * q.z),
-        2.0 * (q.x * q.y + q.w * q.z),
-        2.0 * (q.x * q.z - q.w * q.y),
-    );
-    body.pos + x_axis * (side.sign() * hip_half_width_m)
+    hip_at(body.pos, body.rotation().x_axis, hip_half_width_m, side)
+}
+
+/// A hip of a body at `com` whose +X axis (its rotation matrix's first column) is `x_axis`.
+fn hip_at(com: DVec3, x_axis: DVec3, hip_half_width_m: f64, side: Side) -> DVec3 {
+    com + x_axis * (side.sign() * hip_half_width_m)
 }
 
 fn record_plank_impulse(

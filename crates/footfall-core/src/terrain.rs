@@ -98,7 +98,50 @@ pub fn heading_dir_xz(heading_rad: f64) -> DVec2 {
     DVec2::new(libm::sin(heading_rad), libm::cos(heading_rad))
 }
 
+/// A staircase's flight as seen from one point, along its climbing direction (m).
+struct StairFlight {
+    /// Climbing direction (x, z), unit.
+    dir: DVec2,
+    /// The point's distance along `dir` from the first riser.
+    along_m: f64,
+    /// Depth of one tread.
+    run_m: f64,
+    /// Where the way up ends (the landing starts).
+    up_len_m: f64,
+    /// Where the way down starts (the landing ends).
+    down_start_m: f64,
+    /// Where the last tread ends.
+    down_end_m: f64,
+}
+
 impl TerrainPiece {
+    /// The flight of a `Stairs` piece seen from `p` (x, z); `None` for other pieces.
+    fn stair_flight(&self, p: DVec2) -> Option<StairFlight> {
+        let TerrainPiece::Stairs {
+            start_xz,
+            heading_rad,
+            run_m,
+            steps_up,
+            top_length_m,
+            steps_down,
+            ..
+        } = self
+        else {
+            return None;
+        };
+        let dir = heading_dir_xz(*heading_rad);
+        let up_len_m = *steps_up as f64 * run_m;
+        let down_start_m = up_len_m + top_length_m;
+        Some(StairFlight {
+            dir,
+            along_m: (p - *start_xz).dot(dir),
+            run_m: *run_m,
+            up_len_m,
+            down_start_m,
+            down_end_m: down_start_m + *steps_down as f64 * run_m,
+        })
+    }
+
     /// Height and upward unit normal of this piece at (x, z), or `None` where it is absent.
     fn sample(&self, p: DVec2) -> Option<(f64, DVec3)> {
         match self {
@@ -368,22 +411,9 @@ impl Terrain {
         }
         let p = DVec2::new(x, z);
         let mut shallowest: Option<f64> = None;
-        for piece in &self.pieces {
-            if let TerrainPiece::Stairs {
-                start_xz,
-                heading_rad,
-                run_m,
-                steps_up,
-                top_length_m,
-                steps_down,
-                ..
-            } = piece
-            {
-                let s = (p - *start_xz).dot(heading_dir_xz(*heading_rad));
-                let end = (*steps_up + *steps_down) as f64 * run_m + top_length_m;
-                if s >= -margin_m && s <= end + margin_m {
-                    shallowest = Some(shallowest.map_or(*run_m, |r| r.min(*run_m)));
-                }
+        for flight in self.pieces.iter().filter_map(|piece| piece.stair_flight(p)) {
+            if flight.along_m >= -margin_m && flight.along_m <= flight.down_end_m + margin_m {
+                shallowest = Some(shallowest.map_or(flight.run_m, |r| r.min(flight.run_m)));
             }
         }
         shallowest
@@ -392,35 +422,20 @@ impl Terrain {
     /// [`Self::snap_foothold`] over every piece.
     fn snap_foothold_to_stairs(&self, x: f64, z: f64) -> (f64, f64) {
         let p = DVec2::new(x, z);
-        for piece in &self.pieces {
-            if let TerrainPiece::Stairs {
-                start_xz,
-                heading_rad,
-                run_m,
-                steps_up,
-                top_length_m,
-                steps_down,
-                ..
-            } = piece
-            {
-                let dir = heading_dir_xz(*heading_rad);
-                let s = (p - *start_xz).dot(dir);
-                let up_len = *steps_up as f64 * run_m;
-                let down_start = up_len + top_length_m;
-                let down_end = down_start + *steps_down as f64 * run_m;
-                let tread_start = if s >= 0.0 && s < up_len {
-                    Some(0.0)
-                } else if s >= down_start && s < down_end {
-                    Some(down_start)
-                } else {
-                    None
-                };
-                if let Some(origin) = tread_start {
-                    let k = libm::floor((s - origin) / run_m);
-                    let centre = origin + (k + 0.5) * run_m;
-                    let q = p + dir * (centre - s);
-                    return (q.x, q.y);
-                }
+        for f in self.pieces.iter().filter_map(|piece| piece.stair_flight(p)) {
+            let s = f.along_m;
+            let tread_start = if s >= 0.0 && s < f.up_len_m {
+                Some(0.0)
+            } else if s >= f.down_start_m && s < f.down_end_m {
+                Some(f.down_start_m)
+            } else {
+                None
+            };
+            if let Some(origin) = tread_start {
+                let k = libm::floor((s - origin) / f.run_m);
+                let centre = origin + (k + 0.5) * f.run_m;
+                let q = p + f.dir * (centre - s);
+                return (q.x, q.y);
             }
         }
         (x, z)

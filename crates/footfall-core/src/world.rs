@@ -240,27 +240,22 @@ impl World {
 
     /// Advances the world by one fixed step.
     pub fn step(&mut self) -> Result<(), SimError> {
-        let ctx_base = (
-            self.dt_s,
-            self.gravity_mps2,
-            self.time_s,
-            1.0 / self.gravity_mps2,
-            self.dt_s / (LOAD_FILTER_TIME_CONSTANT_S + self.dt_s),
-        );
-        let terrain = &self.terrain;
-        let bridge = self.bridge.as_ref();
-        let boxes = &self.boxes[..];
+        // What every character's step sees; only its index differs.
+        let shared = StepContext {
+            dt_s: self.dt_s,
+            g: self.gravity_mps2,
+            inv_g: 1.0 / self.gravity_mps2,
+            load_filter_alpha: self.dt_s / (LOAD_FILTER_TIME_CONSTANT_S + self.dt_s),
+            time_s: self.time_s,
+            character_index: 0,
+            terrain: &self.terrain,
+            bridge: self.bridge.as_ref(),
+            boxes: &self.boxes[..],
+        };
         let run = |(i, (c, out)): (usize, (&mut Character, &mut StepOutput))| {
             let ctx = StepContext {
-                dt_s: ctx_base.0,
-                g: ctx_base.1,
-                inv_g: ctx_base.3,
-                load_filter_alpha: ctx_base.4,
-                time_s: ctx_base.2,
                 character_index: i,
-                terrain,
-                bridge,
-                boxes,
+                ..shared
             };
             c.step(&ctx, out);
         };
