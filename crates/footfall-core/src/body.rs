@@ -141,6 +141,7 @@ impl RigidBody {
 
     /// [`Self::apply_impulse_at`] with the body's [`BodyFrame`] already at hand (it must be
     /// the frame of the current orientation).
+    #[inline]
     pub fn apply_impulse_at_in(&mut self, p: DVec3, at: DVec3, frame: &BodyFrame) {
         if self.inv_mass == 0.0 {
             return;

@@ -1289,7 +1289,11 @@ impl Character {
         let length = d.length();
         LegGeometry {
             hip,
-            n: if length > 1e-12 { d / length } else { DVec3::Y },
+            n: if length > 1e-12 {
+                d * (1.0 / length)
+            } else {
+                DVec3::Y
+            },
             length,
         }
     }
@@ -1752,7 +1756,7 @@ impl Character {
         let stance_hip = self.hip(stance_side);
         let x0 = horizontal(stance_hip - stance.pos_world);
         let v0 = horizontal(body.vel);
-        let e = libm::exp(omega * t_rem);
+        let e = crate::math::exp(omega * t_rem);
         let inv_e = 1.0 / e;
         let (c, s) = (0.5 * (e + inv_e), 0.5 * (e - inv_e));
         // 1/omega = omega h / g.
@@ -1766,8 +1770,12 @@ impl Character {
         let guess = hip_td + step_offset_eq7(v_td, h, ctx.g, ctx.inv_g);
         let s_rise =
             surface_at(ctx.terrain, ctx.bridge, guess.x, guess.z).height_m - stance.pos_world.y;
-        // Capture point of the swing leg's pendulum.
-        let xi = hip_td + step_offset_eq7(v_td, h - s_rise, ctx.g, ctx.inv_g);
+        // Capture point of the swing leg's pendulum (on level ground the guess already is).
+        let xi = if s_rise == 0.0 {
+            guess
+        } else {
+            hip_td + step_offset_eq7(v_td, h - s_rise, ctx.g, ctx.inv_g)
+        };
         let heading = self.state.heading_rad;
         let left = self.heading_frame(heading).left;
         let speed_cmd = v_cmd.speed;

@@ -35,6 +35,7 @@ pub mod disturb;
 pub mod error;
 pub mod frame;
 pub mod leg;
+pub mod math;
 pub mod params;
 pub mod planner;
 pub mod rng;

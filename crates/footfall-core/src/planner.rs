@@ -69,8 +69,13 @@ pub fn steady_gait_offsets(
     step_time_s: f64,
     omega: f64,
 ) -> (f64, f64) {
-    let e = libm::exp(omega * step_time_s);
-    (step_length_m / (e - 1.0), step_width_m / (e + 1.0))
+    let e = crate::math::exp(omega * step_time_s);
+    // One division for both: 1/(e - 1) = (e + 1)/(e^2 - 1) and 1/(e + 1) = (e - 1)/(e^2 - 1).
+    let inv = 1.0 / (e * e - 1.0);
+    (
+        step_length_m * ((e + 1.0) * inv),
+        step_width_m * ((e - 1.0) * inv),
+    )
 }
 
 #[cfg(test)]
@@ -113,6 +118,16 @@ mod tests {
             let want = v.normalize_or_zero() * d;
             let got = step_offset_eq7(v, hs, 9.8, 1.0 / 9.8);
             assert!((got - want).length() < 1e-12, "{got} vs {want}");
+        }
+    }
+
+    #[test]
+    fn steady_gait_offsets_are_length_over_e_minus_1_and_width_over_e_plus_1() {
+        for (omega, t) in [(3.13, 0.4), (2.6, 0.25), (4.0, 0.6)] {
+            let e = libm::exp(omega * t);
+            let (f, l) = steady_gait_offsets(0.52, 0.16, t, omega);
+            assert!((f - 0.52 / (e - 1.0)).abs() < 1e-14, "{f}");
+            assert!((l - 0.16 / (e + 1.0)).abs() < 1e-14, "{l}");
         }
     }
 

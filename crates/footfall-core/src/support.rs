@@ -17,6 +17,7 @@ pub struct SupportPolygon {
 /// centre `centre`, unit toe direction `toe_dir` and half length / half width `half_length_m`,
 /// `half_width_m` (m), all in (x, z). What [`SupportPolygon::clamp`] does for a single foot,
 /// without building the polygon.
+#[inline]
 pub fn clamp_to_sole(
     p: DVec2,
     centre: DVec2,

@@ -128,6 +128,6 @@ fn the_same_scene_twice_gives_the_same_bits() {
     );
 }
 
-const GOLDEN_WALK: u64 = 0xb6d3_a664_ae57_bd21;
-const GOLDEN_BRIDGE: u64 = 0x28d2_7191_4d58_3b64;
-const GOLDEN_CROWD: u64 = 0xe2fa_58a8_d13e_a767;
+const GOLDEN_WALK: u64 = 0xdff7_4bd0_13ba_ac0e;
+const GOLDEN_BRIDGE: u64 = 0x5131_7c92_94f6_8afc;
+const GOLDEN_CROWD: u64 = 0xb721_6499_d32d_6cf9;
