@@ -67,7 +67,7 @@ const FAST_RANGE: f64 = 700.0;
 /// `2e-18` relative.
 #[inline]
 pub fn exp(x: f64) -> f64 {
-    if !(x.abs() < FAST_RANGE) {
+    if x.is_nan() || x.abs() >= FAST_RANGE {
         return libm::exp(x);
     }
     // Nearest table step k, as a double and as an integer (from the shifted double's bits).
