@@ -13,6 +13,8 @@ work=${STAGE_PROFILE_DIR:-/tmp/footfall-stage-profile}
 rm -rf "$work"
 mkdir -p "$work/crates"
 cp -r crates/footfall-core crates/footfall-scenes crates/footfall-anim crates/footfall-bench "$work/crates/"
+# The workspace build settings (.cargo/config.toml) apply there too.
+cp -r .cargo "$work/"
 # The workspace manifest, reduced to the crates copied.
 python3 - "$repo/Cargo.toml" "$work/Cargo.toml" <<'PY'
 import re, sys

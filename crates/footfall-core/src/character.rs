@@ -382,7 +382,6 @@ pub(crate) struct StepContext<'a> {
     /// [`LOAD_FILTER_TIME_CONSTANT_S`]: `dt / (tau + dt)`.
     pub load_filter_alpha: f64,
     pub time_s: f64,
-    pub character_index: usize,
     pub terrain: &'a Terrain,
     pub bridge: Option<&'a Bridge>,
     pub boxes: &'a [DragBox],
@@ -400,6 +399,9 @@ pub(crate) struct StepOutput {
     pub event_count: usize,
     /// Force of the rope on its box, N.
     pub box_force: Option<(usize, DVec3)>,
+    /// The character's state left this step non-finite or absurdly fast (see
+    /// [`Character::state_is_sane`]).
+    pub diverged: bool,
 }
 
 impl Default for StepOutput {
@@ -418,6 +420,7 @@ impl Default for StepOutput {
             events: [unused; 4],
             event_count: 0,
             box_force: None,
+            diverged: false,
         }
     }
 }
@@ -428,6 +431,7 @@ impl StepOutput {
         self.plank_impulse_count = 0;
         self.event_count = 0;
         self.box_force = None;
+        self.diverged = false;
     }
 
     /// This step's footstep events.
@@ -439,7 +443,8 @@ impl StepOutput {
     fn push_footstep(&mut self, ctx: &StepContext, side: Side, kind: FootstepKind, foot: &Foot) {
         self.push_event(FootstepEvent {
             time_s: ctx.time_s,
-            character: ctx.character_index,
+            // The world fills in the character's index when it collects the events.
+            character: 0,
             foot: side,
             kind,
             pos_world: foot.pos_world,
@@ -746,6 +751,7 @@ impl Character {
         out.clear();
         if self.fallen() {
             self.step_fallen(ctx);
+            out.diverged = !self.state_is_sane();
             return;
         }
         // The frame the last step ended with, unless the state was changed since.
@@ -789,6 +795,20 @@ impl Character {
         }
         self.move_feet(ctx, v_cmd);
         self.detect_contacts_and_falls(ctx, out);
+        // Checked here, while the state is in cache, rather than in a second pass.
+        out.diverged = !self.state_is_sane();
+    }
+
+    /// Whether every number of the body and the feet positions is finite and the body moves
+    /// slower than 200 m/s. A sum of finite numbers of a simulation's size is finite and a
+    /// NaN or an infinity makes the sum non-finite, so one sum replaces a test per number.
+    pub(crate) fn state_is_sane(&self) -> bool {
+        let b = &self.state.body;
+        let [l, r] = &self.state.feet;
+        let q = b.orientation;
+        let sum = (b.pos + b.vel + b.ang_vel + l.pos_world + r.pos_world).element_sum()
+            + (q.x + q.y + q.z + q.w);
+        sum.is_finite() && b.vel.length_squared() <= 200.0 * 200.0
     }
 
     /// Stage 1: a stance foot on a plank keeps its contact point fixed in the plank's frame.

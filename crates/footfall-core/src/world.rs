@@ -247,18 +247,11 @@ impl World {
             inv_g: 1.0 / self.gravity_mps2,
             load_filter_alpha: self.dt_s / (LOAD_FILTER_TIME_CONSTANT_S + self.dt_s),
             time_s: self.time_s,
-            character_index: 0,
             terrain: &self.terrain,
             bridge: self.bridge.as_ref(),
             boxes: &self.boxes[..],
         };
-        let run = |(i, (c, out)): (usize, (&mut Character, &mut StepOutput))| {
-            let ctx = StepContext {
-                character_index: i,
-                ..shared
-            };
-            c.step(&ctx, out);
-        };
+        let run = |(c, out): (&mut Character, &mut StepOutput)| c.step(&shared, out);
         // WebAssembly has no threads here: step in order there.
         #[cfg(all(feature = "parallel", not(target_arch = "wasm32")))]
         {
@@ -267,14 +260,12 @@ impl World {
                 self.characters
                     .par_iter_mut()
                     .zip(self.outputs.par_iter_mut())
-                    .enumerate()
                     .with_min_len(32)
                     .for_each(run);
             } else {
                 self.characters
                     .iter_mut()
                     .zip(self.outputs.iter_mut())
-                    .enumerate()
                     .for_each(run);
             }
         }
@@ -282,13 +273,13 @@ impl World {
         self.characters
             .iter_mut()
             .zip(self.outputs.iter_mut())
-            .enumerate()
             .for_each(run);
 
         // Shared bodies take the characters' impulses, in character order.
         self.events.clear();
         self.box_forces.iter_mut().for_each(|f| *f = DVec3::ZERO);
-        for out in &self.outputs {
+        let mut diverged = None;
+        for (i, out) in self.outputs.iter().enumerate() {
             if let Some(b) = self.bridge.as_mut() {
                 for &(k, p, at, l) in &out.plank_impulses[..out.plank_impulse_count] {
                     b.apply_impulse(k, p, at, l);
@@ -297,7 +288,14 @@ impl World {
             if let Some((k, f)) = out.box_force {
                 self.box_forces[k] += f;
             }
-            self.events.extend_from_slice(out.events());
+            self.events.extend(
+                out.events()
+                    .iter()
+                    .map(|e| FootstepEvent { character: i, ..*e }),
+            );
+            if out.diverged && diverged.is_none() {
+                diverged = Some(i);
+            }
         }
         if let Some(b) = self.bridge.as_mut() {
             b.integrate(self.dt_s, self.gravity_mps2);
@@ -308,7 +306,7 @@ impl World {
         }
         self.time_s = (self.step_index + 1) as f64 * self.dt_s;
         self.step_index += 1;
-        self.check_finite()
+        self.check_finite(diverged)
     }
 
     /// Steps `n` times, stopping at the first error.
@@ -316,18 +314,15 @@ impl World {
         (0..n).try_for_each(|_| self.step())
     }
 
-    fn check_finite(&self) -> Result<(), SimError> {
-        for (i, c) in self.characters.iter().enumerate() {
-            let b = &c.state.body;
-            if !b.is_finite()
-                || b.vel.length_squared() > 200.0 * 200.0
-                || c.state.feet.iter().any(|f| !f.pos_world.is_finite())
-            {
-                return Err(SimError::Diverged {
-                    step: self.step_index - 1,
-                    what: format!("character {i}: CoM {} velocity {}", b.pos, b.vel),
-                });
-            }
+    /// The error for the first character whose step diverged (`diverged`, from the step
+    /// outputs), else for the first plank that did.
+    fn check_finite(&self, diverged: Option<usize>) -> Result<(), SimError> {
+        if let Some(i) = diverged {
+            let b = &self.characters[i].state.body;
+            return Err(SimError::Diverged {
+                step: self.step_index - 1,
+                what: format!("character {i}: CoM {} velocity {}", b.pos, b.vel),
+            });
         }
         if let Some(b) = &self.bridge {
             let mut awake = b.awake_planks().iter();

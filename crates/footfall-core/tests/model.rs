@@ -897,3 +897,38 @@ fn an_idle_bridge_sleeps_and_only_the_planks_stepped_on_wake() {
             < 1e-12
     );
 }
+
+#[test]
+fn footstep_events_name_the_character_that_stepped() {
+    // Walkers 10 m apart along x (more than the sequential/parallel switch of the world's
+    // step, so both paths are covered across the sizes): each event's foot lies within a
+    // metre of its own character's line.
+    for count in [3, 70] {
+        let mut w = flat();
+        for i in 0..count {
+            let init = CharacterInit {
+                position_xz: DVec2::new(10.0 * i as f64, 0.0),
+                ..CharacterInit::default()
+            };
+            let id = w.add_character(CharacterParams::default(), init).unwrap();
+            walk(&mut w, id, 1.0);
+        }
+        let mut seen = vec![0; count];
+        for _ in 0..300 {
+            w.step().unwrap();
+            for e in w.events() {
+                assert!(
+                    (e.pos_world.x - 10.0 * e.character as f64).abs() < 1.0,
+                    "event of character {} at x {}",
+                    e.character,
+                    e.pos_world.x
+                );
+                seen[e.character] += 1;
+            }
+        }
+        assert!(
+            seen.iter().all(|&n| n >= 4),
+            "events per character {seen:?}"
+        );
+    }
+}
