@@ -382,6 +382,9 @@ pub(crate) struct StepContext<'a> {
     /// [`LOAD_FILTER_TIME_CONSTANT_S`]: `dt / (tau + dt)`.
     pub load_filter_alpha: f64,
     pub time_s: f64,
+    /// The height of the whole surface when it is one level plane (flat terrain and no
+    /// bridge), m: then every surface query of the step is this number.
+    pub level_ground_m: Option<f64>,
     pub terrain: &'a Terrain,
     pub bridge: Option<&'a Bridge>,
     pub boxes: &'a [DragBox],
@@ -469,6 +472,16 @@ pub(crate) struct SurfacePoint {
 }
 
 /// Highest surface under world (x, z): a bridge plank if one covers it, else the terrain.
+/// The surface height (m) at world (x, z) inside a step: `ctx.level_ground_m` on level
+/// ground, else [`surface_at`]'s.
+#[inline]
+fn surface_height_in(ctx: &StepContext, x: f64, z: f64) -> f64 {
+    match ctx.level_ground_m {
+        Some(h) => h,
+        None => surface_at(ctx.terrain, ctx.bridge, x, z).height_m,
+    }
+}
+
 pub(crate) fn surface_at(
     terrain: &Terrain,
     bridge: Option<&Bridge>,
@@ -1480,36 +1493,46 @@ impl Character {
         }
         // Eq 2 denominators and the coupling through shared bodies.
         let mut k = [[0.0; 2]; 2];
-        for i in 0..n {
-            for j in 0..n {
-                let (gi, gj) = (geo[i], geo[j]);
-                let (r1i, r1j) = (gi.hip - body.pos, gj.hip - body.pos);
-                let fi = self.state.feet[sides[i].index()].pos_world;
-                let fj = self.state.feet[sides[j].index()].pos_world;
-                if i == j {
-                    // The ground (no slot) is static and adds nothing.
-                    k[i][i] = inverse_effective_mass_of_body(body.inv_mass, &inv_i1, r1i, gi.n);
-                    if slots[i].is_some() {
-                        let b2 = supports.body(slots[i]);
-                        k[i][i] += inverse_effective_mass_of_body(
-                            b2.inv_mass,
-                            &b2.inv_inertia_world(),
-                            fi - b2.pos,
-                            gi.n,
-                        );
+        if n == 1 && slots[0].is_none() {
+            // One leg on the static ground (most of walking): Eq 2 for the body alone.
+            k[0][0] = inverse_effective_mass_of_body(
+                body.inv_mass,
+                &inv_i1,
+                geo[0].hip - body.pos,
+                geo[0].n,
+            );
+        } else {
+            for i in 0..n {
+                for j in 0..n {
+                    let (gi, gj) = (geo[i], geo[j]);
+                    let (r1i, r1j) = (gi.hip - body.pos, gj.hip - body.pos);
+                    let fi = self.state.feet[sides[i].index()].pos_world;
+                    let fj = self.state.feet[sides[j].index()].pos_world;
+                    if i == j {
+                        // The ground (no slot) is static and adds nothing.
+                        k[i][i] = inverse_effective_mass_of_body(body.inv_mass, &inv_i1, r1i, gi.n);
+                        if slots[i].is_some() {
+                            let b2 = supports.body(slots[i]);
+                            k[i][i] += inverse_effective_mass_of_body(
+                                b2.inv_mass,
+                                &b2.inv_inertia_world(),
+                                fi - b2.pos,
+                                gi.n,
+                            );
+                        }
+                    } else {
+                        let mut kij =
+                            gi.n.dot(gj.n * body.inv_mass + (inv_i1 * r1j.cross(gj.n)).cross(r1i));
+                        if slots[i].is_some() && slots[i] == slots[j] {
+                            let b2 = supports.body(slots[i]);
+                            let inv_i2 = b2.inv_inertia_world();
+                            kij += gi.n.dot(
+                                gj.n * b2.inv_mass
+                                    + (inv_i2 * (fj - b2.pos).cross(gj.n)).cross(fi - b2.pos),
+                            );
+                        }
+                        k[i][j] = kij;
                     }
-                } else {
-                    let mut kij =
-                        gi.n.dot(gj.n * body.inv_mass + (inv_i1 * r1j.cross(gj.n)).cross(r1i));
-                    if slots[i].is_some() && slots[i] == slots[j] {
-                        let b2 = supports.body(slots[i]);
-                        let inv_i2 = b2.inv_inertia_world();
-                        kij += gi.n.dot(
-                            gj.n * b2.inv_mass
-                                + (inv_i2 * (fj - b2.pos).cross(gj.n)).cross(fi - b2.pos),
-                        );
-                    }
-                    k[i][j] = kij;
                 }
             }
         }
@@ -1725,10 +1748,10 @@ impl Character {
                     // only when the foothold has moved by more than 2 cm).
                     if (target - f.clearance_for_target).length_squared() > 4e-4 {
                         let mut top = start.y.max(target.y);
-                        match (ctx.bridge, ctx.terrain.flat_height()) {
+                        match ctx.level_ground_m {
                             // One plane: every sample would be its height.
-                            (None, Some(h)) => top = top.max(h),
-                            _ => {
+                            Some(h) => top = top.max(h),
+                            None => {
                                 for k in 1..8 {
                                     let q = start + (target - start) * (k as f64 / 8.0);
                                     let y = surface_at(ctx.terrain, ctx.bridge, q.x, q.z).height_m;
@@ -1742,7 +1765,7 @@ impl Character {
                     let top = f.clearance_top_m.max(start.y.max(target.y));
                     let base = start.y + (target.y - start.y) * s;
                     p.y = base + 4.0 * tau * (1.0 - tau) * (top - base.min(top) + clearance);
-                    let here = surface_at(ctx.terrain, ctx.bridge, p.x, p.z).height_m;
+                    let here = surface_height_in(ctx, p.x, p.z);
                     if tau < 1.0 {
                         p.y = p.y.max(here + 0.01);
                     }
@@ -1788,8 +1811,7 @@ impl Character {
         let hip_td = horizontal(stance.pos_world) + x_td + horizontal(swing_hip - stance_hip);
         // Eq 7 with the height change s of the new foothold (one fixed-point pass).
         let guess = hip_td + step_offset_eq7(v_td, h, ctx.g, ctx.inv_g);
-        let s_rise =
-            surface_at(ctx.terrain, ctx.bridge, guess.x, guess.z).height_m - stance.pos_world.y;
+        let s_rise = surface_height_in(ctx, guess.x, guess.z) - stance.pos_world.y;
         // Capture point of the swing leg's pendulum (on level ground the guess already is).
         let xi = if s_rise == 0.0 {
             guess
@@ -1851,6 +1873,18 @@ impl Character {
         // reach: take the farthest point toward it that is within reach.
         let max_rise = p.max_step_height_m;
         let from = horizontal(stance.pos_world);
+        // Level ground: every foothold is at its one height and none is moved to a tread
+        // (what the general search below finds there, without the queries).
+        if let Some(h) = ctx
+            .level_ground_m
+            .filter(|h| (h - stance.pos_world.y).abs() <= max_rise)
+        {
+            return Foothold {
+                pos_world: DVec3::new(target.x, h, target.z),
+                held_short_by_terrain: false,
+                urgent: far || off_speed,
+            };
+        }
         let height_ok = |q: DVec3| {
             let (sx, sz) = ctx.terrain.snap_foothold(q.x, q.z);
             let y = surface_at(ctx.terrain, ctx.bridge, sx, sz).height_m;

@@ -247,6 +247,7 @@ impl World {
             inv_g: 1.0 / self.gravity_mps2,
             load_filter_alpha: self.dt_s / (LOAD_FILTER_TIME_CONSTANT_S + self.dt_s),
             time_s: self.time_s,
+            level_ground_m: self.terrain.flat_height().filter(|_| self.bridge.is_none()),
             terrain: &self.terrain,
             bridge: self.bridge.as_ref(),
             boxes: &self.boxes[..],
