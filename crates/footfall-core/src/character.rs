@@ -605,13 +605,18 @@ struct LegGeometry {
     length: f64,
 }
 
-impl LegGeometry {
-    /// Placeholder for an unused slot.
-    const NONE: LegGeometry = LegGeometry {
-        hip: DVec3::ZERO,
-        n: DVec3::Y,
-        length: 0.0,
-    };
+/// One stance leg's constraint for the solve (see `Character::leg_constraint`).
+#[derive(Clone, Copy)]
+struct LegConstraint {
+    geo: LegGeometry,
+    /// The support body's slot (`None`: the static ground).
+    slot: Option<usize>,
+    /// Relative normal velocity along the leg, m/s.
+    v: f64,
+    /// Target normal velocity (Eq 5 bias, restitution), m/s.
+    target: f64,
+    /// Whether the leg is short enough to carry load.
+    active: bool,
 }
 
 impl Character {
@@ -1455,141 +1460,204 @@ impl Character {
         out: &mut StepOutput,
     ) {
         let (sides, n) = self.stance_sides();
+        let cap = self.params.max_leg_force_body_weights * self.params.mass_kg * ctx.g * ctx.dt_s;
+        if n == 1 {
+            // One stance leg (most of walking), in registers rather than the pair's arrays.
+            let leg =
+                self.leg_constraint(ctx, sides[0], restitution, knee_bias_rate_per_s, supports);
+            let body = &self.state.body;
+            let mut k = inverse_effective_mass_of_body(
+                body.inv_mass,
+                &self.body_frame.inv_inertia_world,
+                leg.geo.hip - body.pos,
+                leg.geo.n,
+            );
+            if leg.slot.is_some() {
+                let b2 = supports.body(leg.slot);
+                let foot_pos = self.state.feet[sides[0].index()].pos_world;
+                k += inverse_effective_mass_of_body(
+                    b2.inv_mass,
+                    &b2.inv_inertia_world(),
+                    foot_pos - b2.pos,
+                    leg.geo.n,
+                );
+            }
+            let lambda = if leg.active {
+                ((leg.target - leg.v) / k).max(0.0)
+            } else {
+                0.0
+            };
+            self.apply_leg_impulse(ctx, sides[0], &leg, lambda.min(cap), ankle, supports, out);
+            return;
+        }
         if n == 0 {
             return;
         }
-        let l_rest = self.params.leg_rest_length_m;
+        let legs = [0, 1].map(|i| {
+            self.leg_constraint(ctx, sides[i], restitution, knee_bias_rate_per_s, supports)
+        });
         let body = &self.state.body;
-        let inv_i1 = self.body_frame.inv_inertia_world;
-        let mut geo = [LegGeometry::NONE; 2];
-        let mut slots = [None; 2];
-        let mut v = [0.0; 2];
-        let mut target = [0.0; 2];
-        let mut active = [false; 2];
-        for i in 0..n {
-            let side = sides[i];
-            geo[i] = self.leg_geometry(side);
-            let foot = self.state.feet[side.index()].contact_view();
-            slots[i] = supports.slot(foot.support, ctx);
-            // The ground (no slot) does not move.
-            let v_support = match slots[i] {
-                Some(_) => supports.body(slots[i]).velocity_at(foot.pos_world),
-                None => DVec3::ZERO,
-            };
-            v[i] = (body.velocity_at(geo[i].hip) - v_support).dot(geo[i].n);
-            // Eq 5 bias toward the target length (rest, or shorter to yield down a step).
-            let l_target = foot.leg_target_length_m;
-            let mut t = knee_bias_velocity(l_target, geo[i].length, knee_bias_rate_per_s);
-            if geo[i].length > l_target {
-                t = -knee_bias_rate_per_s * (geo[i].length - l_target);
-            }
-            // Restitution acts on impacts only (like Box2D's restitution threshold), so a
-            // resting or yielding leg is not pushed back up.
-            if restitution > 0.0 && v[i] < -RESTITUTION_THRESHOLD_MPS {
-                t = t.max(-restitution * v[i]);
-            }
-            target[i] = t;
-            active[i] = geo[i].length <= l_rest * 1.001;
-        }
+        let inv_i1 = &self.body_frame.inv_inertia_world;
+        let geo = legs.map(|l| l.geo);
+        let slots = legs.map(|l| l.slot);
+        let v = legs.map(|l| l.v);
+        let target = legs.map(|l| l.target);
+        let active = legs.map(|l| l.active);
         // Eq 2 denominators and the coupling through shared bodies.
         let mut k = [[0.0; 2]; 2];
-        if n == 1 && slots[0].is_none() {
-            // One leg on the static ground (most of walking): Eq 2 for the body alone.
-            k[0][0] = inverse_effective_mass_of_body(
-                body.inv_mass,
-                &inv_i1,
-                geo[0].hip - body.pos,
-                geo[0].n,
-            );
-        } else {
-            for i in 0..n {
-                for j in 0..n {
-                    let (gi, gj) = (geo[i], geo[j]);
-                    let (r1i, r1j) = (gi.hip - body.pos, gj.hip - body.pos);
-                    let fi = self.state.feet[sides[i].index()].pos_world;
-                    let fj = self.state.feet[sides[j].index()].pos_world;
-                    if i == j {
-                        // The ground (no slot) is static and adds nothing.
-                        k[i][i] = inverse_effective_mass_of_body(body.inv_mass, &inv_i1, r1i, gi.n);
-                        if slots[i].is_some() {
-                            let b2 = supports.body(slots[i]);
-                            k[i][i] += inverse_effective_mass_of_body(
-                                b2.inv_mass,
-                                &b2.inv_inertia_world(),
-                                fi - b2.pos,
-                                gi.n,
-                            );
-                        }
-                    } else {
-                        let mut kij =
-                            gi.n.dot(gj.n * body.inv_mass + (inv_i1 * r1j.cross(gj.n)).cross(r1i));
-                        if slots[i].is_some() && slots[i] == slots[j] {
-                            let b2 = supports.body(slots[i]);
-                            let inv_i2 = b2.inv_inertia_world();
-                            kij += gi.n.dot(
-                                gj.n * b2.inv_mass
-                                    + (inv_i2 * (fj - b2.pos).cross(gj.n)).cross(fi - b2.pos),
-                            );
-                        }
-                        k[i][j] = kij;
+        for i in 0..n {
+            for j in 0..n {
+                let (gi, gj) = (geo[i], geo[j]);
+                let (r1i, r1j) = (gi.hip - body.pos, gj.hip - body.pos);
+                let fi = self.state.feet[sides[i].index()].pos_world;
+                let fj = self.state.feet[sides[j].index()].pos_world;
+                if i == j {
+                    // The ground (no slot) is static and adds nothing.
+                    k[i][i] = inverse_effective_mass_of_body(body.inv_mass, inv_i1, r1i, gi.n);
+                    if slots[i].is_some() {
+                        let b2 = supports.body(slots[i]);
+                        k[i][i] += inverse_effective_mass_of_body(
+                            b2.inv_mass,
+                            &b2.inv_inertia_world(),
+                            fi - b2.pos,
+                            gi.n,
+                        );
                     }
+                } else {
+                    let mut kij =
+                        gi.n.dot(gj.n * body.inv_mass + (*inv_i1 * r1j.cross(gj.n)).cross(r1i));
+                    if slots[i].is_some() && slots[i] == slots[j] {
+                        let b2 = supports.body(slots[i]);
+                        let inv_i2 = b2.inv_inertia_world();
+                        kij += gi.n.dot(
+                            gj.n * b2.inv_mass
+                                + (inv_i2 * (fj - b2.pos).cross(gj.n)).cross(fi - b2.pos),
+                        );
+                    }
+                    k[i][j] = kij;
                 }
             }
         }
-        let lambda = match (n, active[0], active[1]) {
-            (2, true, true) => solve_two_contact_lcp(k, v, target),
-            (_, true, _) => [((target[0] - v[0]) / k[0][0]).max(0.0), 0.0],
-            (2, false, true) => [0.0, ((target[1] - v[1]) / k[1][1]).max(0.0)],
+        let lambda = match (active[0], active[1]) {
+            (true, true) => solve_two_contact_lcp(k, v, target),
+            (true, false) => [((target[0] - v[0]) / k[0][0]).max(0.0), 0.0],
+            (false, true) => [0.0, ((target[1] - v[1]) / k[1][1]).max(0.0)],
             _ => [0.0, 0.0],
         };
-        let cap = self.params.max_leg_force_body_weights * self.params.mass_kg * ctx.g * ctx.dt_s;
-        for i in 0..n {
-            let side = sides[i];
-            let lam = lambda[i].min(cap);
-            self.note_leg_force(lam, ctx);
-            let foot = self.state.feet[side.index()].contact_view();
-            // The whole impulse the ground must give this foot: leg plus ankle share.
-            let wanted = geo[i].n * lam + ankle[side.index()];
-            let (given, slip) = coulomb_clamp(
-                wanted,
-                foot.surface_normal,
-                self.params.friction_coefficient,
+        for i in 0..2 {
+            self.apply_leg_impulse(
+                ctx,
+                sides[i],
+                &legs[i],
+                lambda[i].min(cap),
+                ankle,
+                supports,
+                out,
             );
-            let leg_part = given - ankle[side.index()];
-            self.state
-                .body
-                .apply_impulse_at_in(leg_part, geo[i].hip, &self.body_frame);
-            if let Some(s) = slots[i] {
-                supports
-                    .body_mut(s)
-                    .apply_impulse_at(-leg_part, foot.pos_world);
-                record_plank_impulse(out, supports.ids[s], -leg_part, foot.pos_world, DVec3::ZERO);
-            }
-            let f = &mut self.state.feet[side.index()];
-            f.impulse_n_s = given;
-            if slip && !f.slipping {
-                self.state.slips += 1;
-            }
-            f.slipping = slip;
-            if slip {
-                // The foot slides in the direction the leg pushes it, at the rate that keeps
-                // the leg's length rate at its target.
-                let p_n = wanted.dot(foot.surface_normal);
-                let p_t = wanted - foot.surface_normal * p_n;
-                let s_dir = -p_t.normalize_or_zero();
-                let b2 = supports.body(slots[i]);
-                let rate = (self.state.body.velocity_at(geo[i].hip)
-                    - b2.velocity_at(foot.pos_world))
-                .dot(geo[i].n)
-                    - target[i];
-                let denom = s_dir.dot(geo[i].n);
-                if rate < 0.0 && denom < -1e-6 {
-                    let sigma = (rate / denom).min(5.0);
-                    let delta = s_dir * (sigma * ctx.dt_s);
-                    let f = &mut self.state.feet[side.index()];
-                    f.pos_world += delta;
-                    f.slip_distance_m += delta.length();
-                }
+        }
+    }
+
+    /// One stance leg's constraint before the solve: its geometry, its support, the
+    /// relative normal velocity (m/s, along the leg, positive lengthening) and the target
+    /// velocity of Eq 5's bias and restitution.
+    #[inline]
+    fn leg_constraint(
+        &self,
+        ctx: &StepContext,
+        side: Side,
+        restitution: f64,
+        knee_bias_rate_per_s: f64,
+        supports: &mut Supports,
+    ) -> LegConstraint {
+        let l_rest = self.params.leg_rest_length_m;
+        let body = &self.state.body;
+        let geo = self.leg_geometry(side);
+        let foot = self.state.feet[side.index()].contact_view();
+        let slot = supports.slot(foot.support, ctx);
+        // The ground (no slot) does not move.
+        let v_support = match slot {
+            Some(_) => supports.body(slot).velocity_at(foot.pos_world),
+            None => DVec3::ZERO,
+        };
+        let v = (body.velocity_at(geo.hip) - v_support).dot(geo.n);
+        // Eq 5 bias toward the target length (rest, or shorter to yield down a step).
+        let l_target = foot.leg_target_length_m;
+        let mut t = knee_bias_velocity(l_target, geo.length, knee_bias_rate_per_s);
+        if geo.length > l_target {
+            t = -knee_bias_rate_per_s * (geo.length - l_target);
+        }
+        // Restitution acts on impacts only (like Box2D's restitution threshold), so a
+        // resting or yielding leg is not pushed back up.
+        if restitution > 0.0 && v < -RESTITUTION_THRESHOLD_MPS {
+            t = t.max(-restitution * v);
+        }
+        LegConstraint {
+            geo,
+            slot,
+            v,
+            target: t,
+            active: geo.length <= l_rest * 1.001,
+        }
+    }
+
+    /// Applies a stance leg's impulse `lam` (N s, along the leg, capped) with the ankle's
+    /// share, clamped to the friction cone (Eq 3-4), to the body and its support; a clamped
+    /// foot slides.
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    fn apply_leg_impulse(
+        &mut self,
+        ctx: &StepContext,
+        side: Side,
+        leg: &LegConstraint,
+        lam: f64,
+        ankle: [DVec3; 2],
+        supports: &mut Supports,
+        out: &mut StepOutput,
+    ) {
+        let (geo, slot) = (leg.geo, leg.slot);
+        self.note_leg_force(lam, ctx);
+        let foot = self.state.feet[side.index()].contact_view();
+        // The whole impulse the ground must give this foot: leg plus ankle share.
+        let wanted = geo.n * lam + ankle[side.index()];
+        let (given, slip) = coulomb_clamp(
+            wanted,
+            foot.surface_normal,
+            self.params.friction_coefficient,
+        );
+        let leg_part = given - ankle[side.index()];
+        self.state
+            .body
+            .apply_impulse_at_in(leg_part, geo.hip, &self.body_frame);
+        if let Some(s) = slot {
+            supports
+                .body_mut(s)
+                .apply_impulse_at(-leg_part, foot.pos_world);
+            record_plank_impulse(out, supports.ids[s], -leg_part, foot.pos_world, DVec3::ZERO);
+        }
+        let f = &mut self.state.feet[side.index()];
+        f.impulse_n_s = given;
+        if slip && !f.slipping {
+            self.state.slips += 1;
+        }
+        f.slipping = slip;
+        if slip {
+            // The foot slides in the direction the leg pushes it, at the rate that keeps
+            // the leg's length rate at its target.
+            let p_n = wanted.dot(foot.surface_normal);
+            let p_t = wanted - foot.surface_normal * p_n;
+            let s_dir = -p_t.normalize_or_zero();
+            let b2 = supports.body(slot);
+            let rate = (self.state.body.velocity_at(geo.hip) - b2.velocity_at(foot.pos_world))
+                .dot(geo.n)
+                - leg.target;
+            let denom = s_dir.dot(geo.n);
+            if rate < 0.0 && denom < -1e-6 {
+                let sigma = (rate / denom).min(5.0);
+                let delta = s_dir * (sigma * ctx.dt_s);
+                let f = &mut self.state.feet[side.index()];
+                f.pos_world += delta;
+                f.slip_distance_m += delta.length();
             }
         }
     }
