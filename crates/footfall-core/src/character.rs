@@ -1487,7 +1487,8 @@ impl Character {
             } else {
                 0.0
             };
-            self.apply_leg_impulse(ctx, sides[0], &leg, lambda.min(cap), ankle, supports, out);
+            let share = ankle[sides[0].index()];
+            self.apply_leg_impulse(ctx, sides[0], &leg, lambda.min(cap), share, supports, out);
             return;
         }
         if n == 0 {
@@ -1545,12 +1546,13 @@ impl Character {
             _ => [0.0, 0.0],
         };
         for i in 0..2 {
+            let share = ankle[sides[i].index()];
             self.apply_leg_impulse(
                 ctx,
                 sides[i],
                 &legs[i],
                 lambda[i].min(cap),
-                ankle,
+                share,
                 supports,
                 out,
             );
@@ -1601,7 +1603,7 @@ impl Character {
     }
 
     /// Applies a stance leg's impulse `lam` (N s, along the leg, capped) with the ankle's
-    /// share, clamped to the friction cone (Eq 3-4), to the body and its support; a clamped
+    /// share `ankle` (N s, world), clamped to the friction cone (Eq 3-4), to the body and its support; a clamped
     /// foot slides.
     #[allow(clippy::too_many_arguments)]
     #[inline]
@@ -1611,7 +1613,7 @@ impl Character {
         side: Side,
         leg: &LegConstraint,
         lam: f64,
-        ankle: [DVec3; 2],
+        ankle: DVec3,
         supports: &mut Supports,
         out: &mut StepOutput,
     ) {
@@ -1619,13 +1621,13 @@ impl Character {
         self.note_leg_force(lam, ctx);
         let foot = self.state.feet[side.index()].contact_view();
         // The whole impulse the ground must give this foot: leg plus ankle share.
-        let wanted = geo.n * lam + ankle[side.index()];
+        let wanted = geo.n * lam + ankle;
         let (given, slip) = coulomb_clamp(
             wanted,
             foot.surface_normal,
             self.params.friction_coefficient,
         );
-        let leg_part = given - ankle[side.index()];
+        let leg_part = given - ankle;
         self.state
             .body
             .apply_impulse_at_in(leg_part, geo.hip, &self.body_frame);
@@ -1774,82 +1776,88 @@ impl Character {
 
     /// Stage 7: swing foot toward its re-planned foothold; flight feet follow the body.
     fn move_feet(&mut self, ctx: &StepContext, v_cmd: Desired) {
-        let rot = self.state.body.orientation;
-        for side in Side::BOTH {
-            let hip = self.hip(side);
-            match self.state.feet[side.index()].contact {
-                FootContact::Stance => {}
-                FootContact::Flight => {
+        // Each side as its own straight-line code (the side a constant in each).
+        self.move_foot(ctx, Side::Left, v_cmd);
+        self.move_foot(ctx, Side::Right, v_cmd);
+    }
+
+    /// [`Self::move_feet`] for one foot.
+    #[inline(always)]
+    fn move_foot(&mut self, ctx: &StepContext, side: Side, v_cmd: Desired) {
+        let hip = self.hip(side);
+        match self.state.feet[side.index()].contact {
+            FootContact::Stance => {}
+            FootContact::Flight => {
+                let rot = self.state.body.orientation;
+                let f = &mut self.state.feet[side.index()];
+                f.pos_world = hip + rot * f.flight_offset_body;
+            }
+            FootContact::Swing => {
+                let plan = self.plan_foothold(ctx, side, v_cmd);
+                let (target, limited) = (plan.pos_world, plan.held_short_by_terrain);
+                // A foothold held short by the terrain caps the speed the gait may push
+                // for, so the body does not outrun its feet (stairs).
+                let stance_pos = self.state.feet[side.other().index()].pos_world;
+                let quick = QUICK_STEP_FRACTION * self.params.swing_duration_s;
+                self.state.speed_limit_mps = if limited {
+                    ((horizontal(target) - horizontal(stance_pos)).length() / quick).max(0.2)
+                } else {
+                    self.params.max_speed_mps
+                };
+                if limited || plan.urgent {
                     let f = &mut self.state.feet[side.index()];
-                    f.pos_world = hip + rot * f.flight_offset_body;
+                    f.swing_duration_s = f.swing_duration_s.min(quick);
                 }
-                FootContact::Swing => {
-                    let plan = self.plan_foothold(ctx, side, v_cmd);
-                    let (target, limited) = (plan.pos_world, plan.held_short_by_terrain);
-                    // A foothold held short by the terrain caps the speed the gait may push
-                    // for, so the body does not outrun its feet (stairs).
-                    let stance_pos = self.state.feet[side.other().index()].pos_world;
-                    let quick = QUICK_STEP_FRACTION * self.params.swing_duration_s;
-                    self.state.speed_limit_mps = if limited {
-                        ((horizontal(target) - horizontal(stance_pos)).length() / quick).max(0.2)
-                    } else {
-                        self.params.max_speed_mps
-                    };
-                    if limited || plan.urgent {
-                        let f = &mut self.state.feet[side.index()];
-                        f.swing_duration_s = f.swing_duration_s.min(quick);
-                    }
-                    // Going down: the stance knee yields by the drop so the swing leg reaches.
-                    let stance = &mut self.state.feet[side.other().index()];
-                    let drop = (stance.pos_world.y - target.y).clamp(0.0, 0.4);
-                    stance.leg_target_length_m = self.params.leg_rest_length_m - drop;
-                    let clearance = self.params.swing_clearance_m;
-                    let f = &mut self.state.feet[side.index()];
-                    let duration = f.swing_duration_s;
-                    f.swing_target = target;
-                    f.swing_time_s += ctx.dt_s;
-                    let tau = (f.swing_time_s / duration).min(1.0);
-                    let s = tau * tau * (3.0 - 2.0 * tau);
-                    let start = f.swing_start;
-                    let mut p = start + (target - start) * s;
-                    // Lift over the highest terrain between the footholds (sampled again
-                    // only when the foothold has moved by more than 2 cm).
-                    if (target - f.clearance_for_target).length_squared() > 4e-4 {
-                        let mut top = start.y.max(target.y);
-                        match ctx.level_ground_m {
-                            // One plane: every sample would be its height.
-                            Some(h) => top = top.max(h),
-                            None => {
-                                for k in 1..8 {
-                                    let q = start + (target - start) * (k as f64 / 8.0);
-                                    let y = surface_at(ctx.terrain, ctx.bridge, q.x, q.z).height_m;
-                                    top = top.max(y);
-                                }
+                // Going down: the stance knee yields by the drop so the swing leg reaches.
+                let stance = &mut self.state.feet[side.other().index()];
+                let drop = (stance.pos_world.y - target.y).clamp(0.0, 0.4);
+                stance.leg_target_length_m = self.params.leg_rest_length_m - drop;
+                let clearance = self.params.swing_clearance_m;
+                let f = &mut self.state.feet[side.index()];
+                let duration = f.swing_duration_s;
+                f.swing_target = target;
+                f.swing_time_s += ctx.dt_s;
+                let tau = (f.swing_time_s / duration).min(1.0);
+                let s = tau * tau * (3.0 - 2.0 * tau);
+                let start = f.swing_start;
+                let mut p = start + (target - start) * s;
+                // Lift over the highest terrain between the footholds (sampled again
+                // only when the foothold has moved by more than 2 cm).
+                if (target - f.clearance_for_target).length_squared() > 4e-4 {
+                    let mut top = start.y.max(target.y);
+                    match ctx.level_ground_m {
+                        // One plane: every sample would be its height.
+                        Some(h) => top = top.max(h),
+                        None => {
+                            for k in 1..8 {
+                                let q = start + (target - start) * (k as f64 / 8.0);
+                                let y = surface_at(ctx.terrain, ctx.bridge, q.x, q.z).height_m;
+                                top = top.max(y);
                             }
                         }
-                        f.clearance_top_m = top;
-                        f.clearance_for_target = target;
                     }
-                    let top = f.clearance_top_m.max(start.y.max(target.y));
-                    let base = start.y + (target.y - start.y) * s;
-                    p.y = base + 4.0 * tau * (1.0 - tau) * (top - base.min(top) + clearance);
-                    let here = surface_height_in(ctx, p.x, p.z);
-                    if tau < 1.0 {
-                        p.y = p.y.max(here + 0.01);
-                    }
-                    // A swing foot never hangs farther than the leg reaches.
-                    let d = p - hip;
-                    let l = self.params.leg_rest_length_m;
-                    let d_sq = d.length_squared();
-                    if d_sq > l * l {
-                        p = hip + d * (l / d_sq.sqrt());
-                    }
-                    f.pos_world = p;
+                    f.clearance_top_m = top;
+                    f.clearance_for_target = target;
                 }
+                let top = f.clearance_top_m.max(start.y.max(target.y));
+                let base = start.y + (target.y - start.y) * s;
+                p.y = base + 4.0 * tau * (1.0 - tau) * (top - base.min(top) + clearance);
+                let here = surface_height_in(ctx, p.x, p.z);
+                if tau < 1.0 {
+                    p.y = p.y.max(here + 0.01);
+                }
+                // A swing foot never hangs farther than the leg reaches.
+                let d = p - hip;
+                let l = self.params.leg_rest_length_m;
+                let d_sq = d.length_squared();
+                if d_sq > l * l {
+                    p = hip + d * (l / d_sq.sqrt());
+                }
+                f.pos_world = p;
             }
-            let f = &mut self.state.feet[side.index()];
-            f.leg_length_m = (hip - f.pos_world).length();
         }
+        let f = &mut self.state.feet[side.index()];
+        f.leg_length_m = (hip - f.pos_world).length();
     }
 
     /// The foothold for the swing foot (Eq 7, Eq 8, speed and width offsets, clamps).
