@@ -1347,11 +1347,28 @@ impl Character {
         supports: &mut Supports,
         out: &mut StepOutput,
     ) -> [DVec3; 2] {
-        let mut ankle = [DVec3::ZERO; 2];
         let (sides, n) = self.stance_sides();
-        if n == 0 {
-            return ankle;
+        match n {
+            1 => self.stance_controls_on([sides[0]], ctx, v_cmd, heading_target, supports, out),
+            2 => self.stance_controls_on(sides, ctx, v_cmd, heading_target, supports, out),
+            _ => [DVec3::ZERO; 2],
         }
+    }
+
+    /// [`Self::apply_stance_controls`] on the `N` stance feet `sides` (the count a constant,
+    /// so one foot's arithmetic stays in registers).
+    #[inline(always)]
+    fn stance_controls_on<const N: usize>(
+        &mut self,
+        sides: [Side; N],
+        ctx: &StepContext,
+        v_cmd: Desired,
+        heading_target: f64,
+        supports: &mut Supports,
+        out: &mut StepOutput,
+    ) -> [DVec3; 2] {
+        let mut ankle = [DVec3::ZERO; 2];
+        let n = N;
         let m = self.params.mass_kg;
         let h = self.height_above_support();
         let omega_sq = pendulum_frequency_squared(ctx.g, h);
@@ -1422,7 +1439,7 @@ impl Character {
             self.state
                 .body
                 .apply_angular_impulse_in(l, &self.body_frame);
-            for side in &sides[..n] {
+            for side in &sides {
                 let foot = self.state.feet[side.index()].contact_view();
                 if let Some(k) = supports.slot(foot.support, ctx) {
                     supports.body_mut(k).apply_angular_impulse(-l / n as f64);
