@@ -1623,7 +1623,7 @@ impl Character {
     /// share `ankle` (N s, world), clamped to the friction cone (Eq 3-4), to the body and its support; a clamped
     /// foot slides.
     #[allow(clippy::too_many_arguments)]
-    #[inline]
+    #[inline(always)]
     fn apply_leg_impulse(
         &mut self,
         ctx: &StepContext,
@@ -1878,6 +1878,7 @@ impl Character {
     }
 
     /// The foothold for the swing foot (Eq 7, Eq 8, speed and width offsets, clamps).
+    #[inline(always)]
     fn plan_foothold(&self, ctx: &StepContext, side: Side, v_cmd: Desired) -> Foothold {
         let p = &self.params;
         let stance_side = side.other();
