@@ -784,7 +784,10 @@ impl Character {
         let v_cmd = self.speed_with_integral_action(ctx, v_cmd);
         self.apply_external_forces(ctx, out);
         self.update_gait(ctx, v_cmd, heading_target, &mut supports, out);
-        let ankle = self.apply_stance_controls(ctx, v_cmd, heading_target, &mut supports, out);
+        // The feet on the ground do not change from here to the leg solve.
+        let stance = self.stance_sides();
+        let ankle =
+            self.apply_stance_controls(ctx, stance, v_cmd, heading_target, &mut supports, out);
         match self.params.leg_model {
             LegModel::Impulse {
                 restitution,
@@ -792,6 +795,7 @@ impl Character {
             } => {
                 self.solve_legs(
                     ctx,
+                    stance,
                     restitution,
                     knee_bias_rate_per_s,
                     ankle,
@@ -1027,7 +1031,9 @@ impl Character {
 
     /// [`Self::heading_frame`], keeping the result in the memo.
     fn remember_heading(&mut self, heading_rad: f64) -> HeadingFrame {
-        self.heading_memo = self.heading_frame(heading_rad);
+        if self.heading_memo.heading_rad.to_bits() != heading_rad.to_bits() {
+            self.heading_memo = HeadingFrame::of(heading_rad);
+        }
         self.heading_memo
     }
 
@@ -1072,6 +1078,13 @@ impl Character {
     /// CoM height above the mean stance foot height, m.
     fn height_above_support(&self) -> f64 {
         let (sides, n) = self.stance_sides();
+        self.height_above_feet(&sides[..n])
+    }
+
+    /// [`Self::height_above_support`] over the stance feet `sides` (already found).
+    #[inline(always)]
+    fn height_above_feet(&self, sides: &[Side]) -> f64 {
+        let n = sides.len();
         if n == 0 {
             return self.params.leg_rest_length_m;
         }
@@ -1342,12 +1355,12 @@ impl Character {
     fn apply_stance_controls(
         &mut self,
         ctx: &StepContext,
+        (sides, n): ([Side; 2], usize),
         v_cmd: Desired,
         heading_target: f64,
         supports: &mut Supports,
         out: &mut StepOutput,
     ) -> [DVec3; 2] {
-        let (sides, n) = self.stance_sides();
         match n {
             1 => self.stance_controls_on([sides[0]], ctx, v_cmd, heading_target, supports, out),
             2 => self.stance_controls_on(sides, ctx, v_cmd, heading_target, supports, out),
@@ -1370,7 +1383,7 @@ impl Character {
         let mut ankle = [DVec3::ZERO; 2];
         let n = N;
         let m = self.params.mass_kg;
-        let h = self.height_above_support();
+        let h = self.height_above_feet(&sides);
         let omega_sq = pendulum_frequency_squared(ctx.g, h);
         let x = xz(self.state.body.pos);
         let v = xz(self.state.body.vel);
@@ -1467,16 +1480,17 @@ impl Character {
 
     /// Stage 6 (rigid legs): the leg constraints of Eq 2 with restitution and the Eq 5 bias,
     /// solved together (exact two-contact LCP), then the Coulomb cone at each foot (Eq 3-4).
+    #[allow(clippy::too_many_arguments)]
     fn solve_legs(
         &mut self,
         ctx: &StepContext,
+        (sides, n): ([Side; 2], usize),
         restitution: f64,
         knee_bias_rate_per_s: f64,
         ankle: [DVec3; 2],
         supports: &mut Supports,
         out: &mut StepOutput,
     ) {
-        let (sides, n) = self.stance_sides();
         let cap = self.params.max_leg_force_body_weights * self.params.mass_kg * ctx.g * ctx.dt_s;
         if n == 1 {
             // One stance leg (most of walking), in registers rather than the pair's arrays.

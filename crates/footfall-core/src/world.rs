@@ -81,6 +81,20 @@ pub struct World {
     events: Vec<FootstepEvent>,
     time_s: f64,
     step_index: u64,
+    /// What every step derives from the constant parameters, worked out once.
+    constants: StepConstants,
+}
+
+/// The per-step constants of a world (its time step, gravity, terrain and bridge never
+/// change after construction).
+#[derive(Debug, Clone, Copy)]
+struct StepConstants {
+    /// `1 / g`, s^2/m.
+    inv_g: f64,
+    /// `dt / (tau + dt)` of the sustained-load low-pass.
+    load_filter_alpha: f64,
+    /// The surface height when it is one level plane (flat terrain, no bridge), m.
+    level_ground_m: Option<f64>,
 }
 
 impl World {
@@ -91,7 +105,13 @@ impl World {
             .bridge
             .map(|b| Bridge::new(b, params.gravity_mps2))
             .transpose()?;
+        let constants = StepConstants {
+            inv_g: 1.0 / params.gravity_mps2,
+            load_filter_alpha: params.dt_s / (LOAD_FILTER_TIME_CONSTANT_S + params.dt_s),
+            level_ground_m: params.terrain.flat_height().filter(|_| bridge.is_none()),
+        };
         Ok(Self {
+            constants,
             dt_s: params.dt_s,
             gravity_mps2: params.gravity_mps2,
             terrain: params.terrain,
@@ -240,14 +260,14 @@ impl World {
 
     /// Advances the world by one fixed step.
     pub fn step(&mut self) -> Result<(), SimError> {
-        // What every character's step sees; only its index differs.
+        // What every character's step sees.
         let shared = StepContext {
             dt_s: self.dt_s,
             g: self.gravity_mps2,
-            inv_g: 1.0 / self.gravity_mps2,
-            load_filter_alpha: self.dt_s / (LOAD_FILTER_TIME_CONSTANT_S + self.dt_s),
+            inv_g: self.constants.inv_g,
+            load_filter_alpha: self.constants.load_filter_alpha,
             time_s: self.time_s,
-            level_ground_m: self.terrain.flat_height().filter(|_| self.bridge.is_none()),
+            level_ground_m: self.constants.level_ground_m,
             terrain: &self.terrain,
             bridge: self.bridge.as_ref(),
             boxes: &self.boxes[..],
