@@ -30,6 +30,8 @@ stages="follow_supports desired_motion limit_turn_rate speed_with_integral_actio
   apply_external_forces update_gait apply_stance_controls solve_legs move_feet plan_foothold
   detect_contacts_and_falls support_polygon height_above_support leg_geometry stance_sides
   push_off touch_down lift_off"
+# Forced inlining would conflict with the out-of-line marks: drop it in the copy.
+sed -i '/^ *#\[inline(always)\]$/d' "$work/crates/footfall-core/src/character.rs"
 for f in $stages; do
   sed -i -E "s/^    (pub\(crate\) )?fn $f\(/    #[inline(never)]\n    \1fn $f(/" "$work/crates/footfall-core/src/character.rs"
 done

@@ -190,7 +190,8 @@ impl RigidBody {
             self.ang_vel - frame.inv_inertia_world * self.ang_vel.cross(l_world) * (0.5 * dt_s);
         self.orientation = renormalize(quat_from_rotation_vector(w_mid * dt_s) * self.orientation);
         // The new angular velocity carries the same world angular momentum.
-        *frame = BodyFrame::with_inertia(self.orientation, inv_i, frame.inertia_body);
+        frame.inv_inertia_body = inv_i;
+        frame.set_orientation(self.orientation);
         self.ang_vel = frame.inv_inertia_world * l_world;
     }
 
@@ -266,6 +267,15 @@ impl BodyFrame {
             inv_inertia_world: rotate_diagonal(&r, inv_inertia_body),
             inertia_body,
         }
+    }
+
+    /// Moves the frame to `orientation` (unit quaternion, body -> world), the inertia kept,
+    /// in place.
+    #[inline]
+    pub fn set_orientation(&mut self, orientation: DQuat) {
+        self.orientation = orientation;
+        self.rotation = DMat3::from_quat(orientation);
+        self.inv_inertia_world = rotate_diagonal(&self.rotation, self.inv_inertia_body);
     }
 
     /// Whether this is the frame of `body` as it is now (same orientation and inertia).
