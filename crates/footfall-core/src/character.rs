@@ -1098,9 +1098,13 @@ impl Character {
 
     /// Capture point by Eq 7 (s = 0): the CoM ground projection plus d along the velocity.
     fn capture_point(&self, g: f64) -> DVec3 {
-        let v = horizontal(self.state.body.vel);
-        horizontal(self.state.body.pos)
-            + step_offset_eq7(v, self.height_above_support(), g, 1.0 / g)
+        let d = step_offset_eq7(
+            xz(self.state.body.vel),
+            self.height_above_support(),
+            g,
+            1.0 / g,
+        );
+        horizontal(self.state.body.pos) + DVec3::new(d.x, 0.0, d.y)
     }
 
     /// Stage 4: touchdown, push-off, lift-off, and whether to start a step.
@@ -1904,9 +1908,11 @@ impl Character {
         let t_rem = (swing.swing_duration_s - swing.swing_time_s).max(0.0);
         // The stance leg pushes along foot -> hip, so its pendulum is the stance hip about
         // the stance foot. Predict it at touchdown.
+        // Horizontal quantities as (x, z) pairs.
+        let stance_xz = xz(stance.pos_world);
         let stance_hip = self.hip(stance_side);
-        let x0 = horizontal(stance_hip - stance.pos_world);
-        let v0 = horizontal(body.vel);
+        let x0 = xz(stance_hip) - stance_xz;
+        let v0 = xz(body.vel);
         let e = crate::math::exp(omega * t_rem);
         let inv_e = 1.0 / e;
         let (c, s) = (0.5 * (e + inv_e), 0.5 * (e - inv_e));
@@ -1916,10 +1922,10 @@ impl Character {
         // The swing hip at touchdown keeps its offset from the stance hip (the body is held
         // level by the upright torque).
         let swing_hip = self.hip(side);
-        let hip_td = horizontal(stance.pos_world) + x_td + horizontal(swing_hip - stance_hip);
+        let hip_td = stance_xz + x_td + (xz(swing_hip) - xz(stance_hip));
         // Eq 7 with the height change s of the new foothold (one fixed-point pass).
         let guess = hip_td + step_offset_eq7(v_td, h, ctx.g, ctx.inv_g);
-        let s_rise = surface_height_in(ctx, guess.x, guess.z) - stance.pos_world.y;
+        let s_rise = surface_height_in(ctx, guess.x, guess.y) - stance.pos_world.y;
         // Capture point of the swing leg's pendulum (on level ground the guess already is).
         let xi = if s_rise == 0.0 {
             guess
@@ -1927,13 +1933,13 @@ impl Character {
             hip_td + step_offset_eq7(v_td, h - s_rise, ctx.g, ctx.inv_g)
         };
         let heading = self.state.heading_rad;
-        let left = self.heading_frame(heading).left;
+        let left = xz(self.heading_frame(heading).left);
         let speed_cmd = v_cmd.speed;
         let mut target = if speed_cmd > 0.05 {
             // Walking: short of the capture point by the offsets of a steady gait, so the
             // body moves on past the foot at the commanded speed. The hips already stand
             // apart, so only the remaining width swings the body sideways.
-            let fwd = v_cmd.dir;
+            let fwd = xz(v_cmd.dir);
             let width = (p.step_width_m - 2.0 * self.hip_half_width_m()).max(0.0);
             let (b_f, b_l) = steady_gait_offsets(
                 speed_cmd * p.swing_duration_s,
@@ -1948,14 +1954,14 @@ impl Character {
         };
         // Eq 8: the push/pull bias.
         if p.pull_bias_enabled {
-            target += pull_bias_offset(
+            target += xz(pull_bias_offset(
                 self.state.sustained_force_n,
                 p.mass_kg * ctx.g,
                 p.pull_bias_gain_m,
-            );
+            ));
         }
         // No crossing over: keep the swing foot on its own side of the stance foot.
-        let rel = target - horizontal(stance.pos_world);
+        let rel = target - stance_xz;
         let lateral = rel.dot(left) * side.sign();
         let min_gap = 0.5 * p.step_width_m.min(0.2).max(p.foot_width_m + 0.02);
         if lateral < min_gap {
@@ -1963,24 +1969,24 @@ impl Character {
         }
         // Urgent: the swing hip's capture point *now* (Eq 7, no prediction) is already near
         // the longest step; then the swing is shortened.
-        let v_now = horizontal(body.vel);
-        let xi_now = horizontal(swing_hip) + step_offset_eq7(v_now, h, ctx.g, ctx.inv_g);
+        let v_now = v0;
+        let xi_now = xz(swing_hip) + step_offset_eq7(v_now, h, ctx.g, ctx.inv_g);
         // Or, on open ground, the body moves well off the commanded velocity (a push while
         // walking). On stairs the quick steps follow from the treads instead.
         let far_m = URGENT_STEP_FRACTION * p.max_step_length_m;
-        let far = (xi_now - horizontal(stance.pos_world)).length_squared() > far_m * far_m;
-        let off_speed =
-            (v_now - v_cmd.vel).length_squared() > URGENT_SPEED_ERROR_MPS * URGENT_SPEED_ERROR_MPS;
+        let far = (xi_now - stance_xz).length_squared() > far_m * far_m;
+        let off_speed = (v_now - xz(v_cmd.vel)).length_squared()
+            > URGENT_SPEED_ERROR_MPS * URGENT_SPEED_ERROR_MPS;
         // Maximum step length from the stance foot.
-        let rel = target - horizontal(stance.pos_world);
+        let rel = target - stance_xz;
         let rel_sq = rel.length_squared();
         if rel_sq > p.max_step_length_m * p.max_step_length_m {
-            target = horizontal(stance.pos_world) + rel * (p.max_step_length_m / rel_sq.sqrt());
+            target = stance_xz + rel * (p.max_step_length_m / rel_sq.sqrt());
         }
         // A foothold more than a step's height above or below the stance foot is out of
         // reach: take the farthest point toward it that is within reach.
         let max_rise = p.max_step_height_m;
-        let from = horizontal(stance.pos_world);
+        let from = stance_xz;
         // Level ground: every foothold is at its one height and none is moved to a tread
         // (what the general search below finds there, without the queries).
         if let Some(h) = ctx
@@ -1988,13 +1994,13 @@ impl Character {
             .filter(|h| (h - stance.pos_world.y).abs() <= max_rise)
         {
             return Foothold {
-                pos_world: DVec3::new(target.x, h, target.z),
+                pos_world: DVec3::new(target.x, h, target.y),
                 held_short_by_terrain: false,
                 urgent: far || off_speed,
             };
         }
-        let height_ok = |q: DVec3| {
-            let (sx, sz) = ctx.terrain.snap_foothold(q.x, q.z);
+        let height_ok = |q: DVec2| {
+            let (sx, sz) = ctx.terrain.snap_foothold(q.x, q.y);
             let y = surface_at(ctx.terrain, ctx.bridge, sx, sz).height_m;
             (y - stance.pos_world.y).abs() <= max_rise
         };
@@ -2012,16 +2018,16 @@ impl Character {
             }
         }
         // On stairs, the middle of a tread; a foothold pulled back caps the speed too.
-        let (sx, sz) = ctx.terrain.snap_foothold(target.x, target.z);
-        let on_stairs = (sx, sz) != (target.x, target.z);
-        let snapped = DVec3::new(sx, 0.0, sz);
+        let (sx, sz) = ctx.terrain.snap_foothold(target.x, target.y);
+        let on_stairs = (sx, sz) != (target.x, target.y);
+        let snapped = DVec2::new(sx, sz);
         if (snapped - target).dot(target - from) < -0.02 {
             limited = true;
         }
         target = snapped;
-        let y = surface_at(ctx.terrain, ctx.bridge, target.x, target.z).height_m;
+        let y = surface_at(ctx.terrain, ctx.bridge, target.x, target.y).height_m;
         Foothold {
-            pos_world: DVec3::new(target.x, y, target.z),
+            pos_world: DVec3::new(target.x, y, target.y),
             held_short_by_terrain: limited,
             urgent: far || (off_speed && !limited && !on_stairs),
         }

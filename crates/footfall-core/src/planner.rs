@@ -1,7 +1,7 @@
 //! The step planner's equations: Eq 7 (step distance from energy, with terrain height change)
 //! and Eq 8 (push/pull bias), and the capture-point offsets that steer the speed.
 
-use glam::DVec3;
+use glam::{DVec2, DVec3};
 
 /// Eq 7: horizontal distance d (m) from the CoM's ground projection, along the velocity, at
 /// which to place the foot so the pendulum vaults to rest over it (v' = 0):
@@ -17,10 +17,10 @@ pub fn step_distance_eq7(v: f64, h_minus_s: f64, g: f64) -> f64 {
 }
 
 /// Eq 7 as a horizontal vector: the step `d` (m) along the horizontal velocity `v` (m/s,
-/// world), i.e. `v / |v| * step_distance_eq7(|v|, h_minus_s, g)`, computed as
+/// world (x, z)), i.e. `v / |v| * step_distance_eq7(|v|, h_minus_s, g)`, computed as
 /// `v / (2 g) * sqrt(|v|^2 + 4 g (h - s))` without normalizing `v` (zero for `v = 0`).
 /// `inv_g` is `1 / g` (s^2/m).
-pub fn step_offset_eq7(v: DVec3, h_minus_s: f64, g: f64, inv_g: f64) -> DVec3 {
+pub fn step_offset_eq7(v: DVec2, h_minus_s: f64, g: f64, inv_g: f64) -> DVec2 {
     let inner = v.length_squared() + 4.0 * g * h_minus_s.max(0.0);
     v * (0.5 * inv_g * inner.sqrt())
 }
@@ -110,9 +110,9 @@ mod tests {
     #[test]
     fn eq7_vector_form_is_the_distance_along_the_velocity() {
         for (v, hs) in [
-            (DVec3::new(0.3, 0.0, 1.1), 0.95),
-            (DVec3::new(-2.0, 0.0, 0.4), 1.2),
-            (DVec3::ZERO, 1.0),
+            (DVec2::new(0.3, 1.1), 0.95),
+            (DVec2::new(-2.0, 0.4), 1.2),
+            (DVec2::ZERO, 1.0),
         ] {
             let d = step_distance_eq7(v.length(), hs, 9.8);
             let want = v.normalize_or_zero() * d;
