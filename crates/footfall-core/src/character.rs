@@ -952,10 +952,13 @@ impl Character {
         // On and near stairs, at most one tread per swing: the gait cannot climb faster than
         // it finds treads (a faster command made it outrun its feet and fall).
         let com = s.body.pos;
-        let stairs_limit = ctx
-            .terrain
-            .stairs_run_near(com.x, com.z, STAIRS_SLOW_DOWN_MARGIN_M)
-            .map_or(f64::INFINITY, |run| run / self.params.swing_duration_s);
+        let stairs_limit = match ctx.level_ground_m {
+            Some(_) => f64::INFINITY,
+            None => ctx
+                .terrain
+                .stairs_run_near(com.x, com.z, STAIRS_SLOW_DOWN_MARGIN_M)
+                .map_or(f64::INFINITY, |run| run / self.params.swing_duration_s),
+        };
         let speed = v_cmd.speed.min(s.speed_limit_mps).min(stairs_limit);
         if speed < 0.05 || s.phase == GaitPhase::Flight {
             s.speed_error_integral_m = 0.0;
