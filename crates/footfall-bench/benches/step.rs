@@ -11,6 +11,8 @@
 //! - `pose/*`: pose synthesis of one frame (`footfall_anim::pose_from_frame`) and a
 //!   character-step plus its pose. `export/*`: BVH and GLB export of a 500-frame recording;
 //!   throughput in frames, so the time per element is the export cost per frame.
+//! - `exp/*`: a chain of 64 dependent exponentials (each argument from the last result), the
+//!   planner's `footfall_core::math::exp` against `libm::exp`: the latency the plan waits on.
 //! - `crowd/*`: N = 1 .. 100,000 walkers stepped in parallel with rayon, one world step per
 //!   iteration; throughput in character-steps per second. Set `FOOTFALL_BENCH_MAX_CROWD`
 //!   to cap N (default 100000).
@@ -120,12 +122,34 @@ fn crowd(c: &mut Criterion) {
     g.finish();
 }
 
+fn exp_latency(c: &mut Criterion) {
+    const CHAIN: u64 = 64;
+    let mut g = c.benchmark_group("exp");
+    g.throughput(Throughput::Elements(CHAIN));
+    // y -> 0.27 e^y settles near 0.41: arguments in the planner's range, each waiting on the
+    // previous result.
+    let chain = |exp: fn(f64) -> f64| {
+        move || {
+            let mut y = black_box(1.3);
+            for _ in 0..CHAIN {
+                y = exp(y) * 0.27;
+            }
+            y
+        }
+    };
+    g.bench_function("libm_64_dependent", |b| b.iter(chain(libm::exp)));
+    g.bench_function("footfall_math_64_dependent", |b| {
+        b.iter(chain(footfall_core::math::exp))
+    });
+    g.finish();
+}
+
 criterion_group! {
     // (the macro defines `benches`)
     name = benches;
     config = Criterion::default()
         .warm_up_time(Duration::from_millis(500))
         .measurement_time(Duration::from_secs(2));
-    targets = character_step, bridge, pose_and_export, crowd
+    targets = character_step, bridge, pose_and_export, exp_latency, crowd
 }
 criterion_main!(benches);

@@ -217,8 +217,19 @@ pub fn renormalize(q: DQuat) -> DQuat {
 }
 
 /// `R diag(d) R^T`: a body-frame diagonal tensor `d` in the world frame of rotation `r`.
+/// Symmetric, so its six distinct entries are computed once each:
+/// `M_ij = sum_k d_k R_ik R_jk`.
 fn rotate_diagonal(r: &DMat3, d: DVec3) -> DMat3 {
-    DMat3::from_cols(r.x_axis * d.x, r.y_axis * d.y, r.z_axis * d.z) * r.transpose()
+    let (a, b, c) = (r.x_axis, r.y_axis, r.z_axis);
+    let (da, db, dc) = (a * d.x, b * d.y, c * d.z);
+    let m = |i: usize, j: usize| da[i] * a[j] + db[i] * b[j] + dc[i] * c[j];
+    let (m00, m11, m22) = (m(0, 0), m(1, 1), m(2, 2));
+    let (m01, m02, m12) = (m(0, 1), m(0, 2), m(1, 2));
+    DMat3::from_cols(
+        DVec3::new(m00, m01, m02),
+        DVec3::new(m01, m11, m12),
+        DVec3::new(m02, m12, m22),
+    )
 }
 
 /// A world vector `v` in the body frame of rotation `r` (body -> world): `R^T v`.

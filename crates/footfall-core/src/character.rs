@@ -1446,22 +1446,34 @@ impl Character {
             let q_err = target * b.orientation.inverse();
             let q_err = if q_err.w < 0.0 { -q_err } else { q_err };
             let err = DVec3::new(q_err.x, q_err.y, q_err.z) * 2.0;
-            let mut torque = self.body_frame.apply_inertia(
-                err * self.params.upright_stiffness_per_s2
-                    - b.ang_vel * self.params.upright_damping_per_s,
-            );
+            let accel = err * self.params.upright_stiffness_per_s2
+                - b.ang_vel * self.params.upright_damping_per_s;
             let max = self.params.max_upright_torque_nm;
-            let torque_sq = torque.length_squared();
-            if torque_sq > max * max {
-                torque *= max / torque_sq.sqrt();
-            }
-            let l = torque * ctx.dt_s;
-            self.state
-                .body
-                .apply_angular_impulse_in(l, &self.body_frame);
+            let frame = &self.body_frame;
+            let i_max = frame.inertia_body.max_element();
+            // |I a| <= I_max |a|: when that bound is under the cap the torque is not clamped,
+            // and its impulse I a dt changes w by a dt exactly (I^-1 I = 1): no inertia
+            // products. Otherwise the torque I a is clamped to the cap.
+            let unclamped = i_max * i_max * accel.length_squared() <= max * max;
+            let l = if unclamped {
+                self.state.body.ang_vel += accel * ctx.dt_s;
+                None
+            } else {
+                let mut torque = frame.apply_inertia(accel);
+                let torque_sq = torque.length_squared();
+                if torque_sq > max * max {
+                    torque *= max / torque_sq.sqrt();
+                }
+                let l = torque * ctx.dt_s;
+                self.state.body.apply_angular_impulse_in(l, frame);
+                Some(l)
+            };
+            // The reaction (only a plank feels it), I a dt when it was not clamped.
+            let l = || l.unwrap_or_else(|| self.body_frame.apply_inertia(accel) * ctx.dt_s);
             for side in &sides {
                 let foot = self.state.feet[side.index()].contact_view();
                 if let Some(k) = supports.slot(foot.support, ctx) {
+                    let l = l();
                     supports.body_mut(k).apply_angular_impulse(-l / n as f64);
                     record_plank_impulse(
                         out,

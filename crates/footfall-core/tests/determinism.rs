@@ -128,6 +128,6 @@ fn the_same_scene_twice_gives_the_same_bits() {
     );
 }
 
-const GOLDEN_WALK: u64 = 0xdff7_4bd0_13ba_ac0e;
-const GOLDEN_BRIDGE: u64 = 0x5131_7c92_94f6_8afc;
-const GOLDEN_CROWD: u64 = 0xb721_6499_d32d_6cf9;
+const GOLDEN_WALK: u64 = 0x9c9c_8fde_10a2_ab88;
+const GOLDEN_BRIDGE: u64 = 0xd053_cee0_496e_b130;
+const GOLDEN_CROWD: u64 = 0x47d3_6cb9_7bb0_090b;
