@@ -2,12 +2,13 @@
 //! IEEE-754 additions and multiplications only (no fused multiply-add, no platform library),
 //! so every platform computes the same bits.
 //!
-//! `libm::exp` is correct to within an ulp but on the development machine its latency is about
-//! 32 ns, and the step planner's foothold prediction (cosh and sinh of `omega t`) and the
-//! steady-gait offsets each wait for one: a third of the plan's time. [`exp`] reduces the
-//! argument by a 32-entry table of `2^(j/32)` instead of a rational approximation, which keeps
-//! the dependency chain short (about 13 ns on the same machine) at the same accuracy (tested
-//! against `libm` below 1 ulp plus rounding, see the tests).
+//! `libm::exp` is correct to within an ulp, but it is a call (the caller spills its live
+//! floats) with about 34 ns of dependent latency on the development machine, and the step
+//! planner's foothold prediction (cosh and sinh of `omega t`) and the steady-gait offsets each
+//! wait for one. [`exp`] reduces the argument by a 32-entry table of `2^(j/32)` instead of a
+//! rational approximation, which keeps the dependency chain short (about 20 ns in the same
+//! chain; criterion group `exp/*` of footfall-bench) at nearly the same accuracy (within an
+//! ulp of `libm`, see the tests).
 
 /// `2^(j/32)` for `j = 0..32`, each the nearest double (from 60-digit decimal arithmetic).
 const EXP2_J_OVER_32: [f64; 32] = [
