@@ -7,8 +7,8 @@
 //! planner's foothold prediction (cosh and sinh of `omega t`) and the steady-gait offsets each
 //! wait for one. [`exp`] reduces the argument by a 32-entry table of `2^(j/32)` instead of a
 //! rational approximation, which keeps the dependency chain short (about 20 ns in the same
-//! chain; criterion group `exp/*` of footfall-bench) at nearly the same accuracy (within an
-//! ulp of `libm`, see the tests).
+//! chain; criterion group `exp/*` of footfall-bench) at nearly the same accuracy (the tests
+//! bound it at 1.5 ulp from `libm` and measure 1).
 
 /// `2^(j/32)` for `j = 0..32`, each the nearest double (from 60-digit decimal arithmetic).
 const EXP2_J_OVER_32: [f64; 32] = [
