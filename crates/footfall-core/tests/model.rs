@@ -932,3 +932,65 @@ fn footstep_events_name_the_character_that_stepped() {
         );
     }
 }
+
+#[test]
+fn level_ground_shortcuts_give_the_same_bits_as_the_general_surface_queries() {
+    // A flat world hands its one height to the step (no foothold search, no clearance
+    // samples, no staircase search); the same ground with a block 500 m away does not, so
+    // every query there goes through the terrain. A walker that turns and is pushed sideways
+    // (quick steps, limits of the plan) never comes near the block: both must give the same
+    // bits, step for step.
+    let run = |terrain: Terrain| {
+        let mut w = World::new(WorldParams {
+            terrain,
+            ..Default::default()
+        })
+        .unwrap();
+        let id = standing(&mut w, CharacterParams::default());
+        w.set_command(
+            id,
+            Command::Velocity {
+                velocity_mps: DVec3::new(0.6, 0.0, 1.1),
+            },
+        )
+        .unwrap();
+        w.add_push(
+            id,
+            Push {
+                force_n: DVec3::new(-350.0, 0.0, 0.0),
+                start_s: 2.0,
+                duration_s: 0.1,
+                point_body_m: DVec3::ZERO,
+            },
+        )
+        .unwrap();
+        let mut trace = Vec::new();
+        for _ in 0..600 {
+            w.step().unwrap();
+            let s = w.state(id).unwrap();
+            let bits = |v: DVec3| v.to_array().map(f64::to_bits);
+            trace.push([
+                bits(s.body.pos),
+                bits(s.body.vel),
+                bits(s.feet[0].pos_world),
+                bits(s.feet[1].pos_world),
+            ]);
+        }
+        (trace, w.state(id).unwrap().steps)
+    };
+    let level = run(Terrain::flat());
+    let general = run(Terrain {
+        pieces: vec![
+            TerrainPiece::Flat { height_m: 0.0 },
+            TerrainPiece::Block {
+                min_xz: DVec2::new(500.0, 500.0),
+                max_xz: DVec2::new(501.0, 501.0),
+                top_m: 0.3,
+            },
+        ],
+    });
+    assert!(level.1 >= 8, "the walker stepped only {} times", level.1);
+    for (k, (a, b)) in level.0.iter().zip(&general.0).enumerate() {
+        assert!(a == b, "step {k}: level {a:?} vs general {b:?}");
+    }
+}
