@@ -471,7 +471,6 @@ pub(crate) struct SurfacePoint {
     pub body: SupportBody,
 }
 
-/// Highest surface under world (x, z): a bridge plank if one covers it, else the terrain.
 /// The surface height (m) at world (x, z) inside a step: `ctx.level_ground_m` on level
 /// ground, else [`surface_at`]'s.
 #[inline]
@@ -482,6 +481,7 @@ fn surface_height_in(ctx: &StepContext, x: f64, z: f64) -> f64 {
     }
 }
 
+/// Highest surface under world (x, z): a bridge plank if one covers it, else the terrain.
 pub(crate) fn surface_at(
     terrain: &Terrain,
     bridge: Option<&Bridge>,
@@ -1515,23 +1515,8 @@ impl Character {
             // One stance leg (most of walking), in registers rather than the pair's arrays.
             let leg =
                 self.leg_constraint(ctx, sides[0], restitution, knee_bias_rate_per_s, supports);
-            let body = &self.state.body;
-            let mut k = inverse_effective_mass_of_body(
-                body.inv_mass,
-                &self.body_frame.inv_inertia_world,
-                leg.geo.hip - body.pos,
-                leg.geo.n,
-            );
-            if leg.slot.is_some() {
-                let b2 = supports.body(leg.slot);
-                let foot_pos = self.state.feet[sides[0].index()].pos_world;
-                k += inverse_effective_mass_of_body(
-                    b2.inv_mass,
-                    &b2.inv_inertia_world(),
-                    foot_pos - b2.pos,
-                    leg.geo.n,
-                );
-            }
+            let foot_pos = self.state.feet[sides[0].index()].pos_world;
+            let k = self.leg_denominator(&leg, foot_pos, supports);
             let lambda = if leg.active {
                 ((leg.target - leg.v) / k).max(0.0)
             } else {
@@ -1547,49 +1532,22 @@ impl Character {
         let legs = [0, 1].map(|i| {
             self.leg_constraint(ctx, sides[i], restitution, knee_bias_rate_per_s, supports)
         });
-        let body = &self.state.body;
-        let inv_i1 = &self.body_frame.inv_inertia_world;
-        let geo = legs.map(|l| l.geo);
-        let slots = legs.map(|l| l.slot);
+        let feet = sides.map(|side| self.state.feet[side.index()].pos_world);
+        // Eq 2 denominators, and the coupling of the two legs through the body (and through a
+        // plank both stand on).
+        let k = [
+            [
+                self.leg_denominator(&legs[0], feet[0], supports),
+                self.leg_coupling([&legs[0], &legs[1]], [feet[0], feet[1]], supports),
+            ],
+            [
+                self.leg_coupling([&legs[1], &legs[0]], [feet[1], feet[0]], supports),
+                self.leg_denominator(&legs[1], feet[1], supports),
+            ],
+        ];
         let v = legs.map(|l| l.v);
         let target = legs.map(|l| l.target);
-        let active = legs.map(|l| l.active);
-        // Eq 2 denominators and the coupling through shared bodies.
-        let mut k = [[0.0; 2]; 2];
-        for i in 0..n {
-            for j in 0..n {
-                let (gi, gj) = (geo[i], geo[j]);
-                let (r1i, r1j) = (gi.hip - body.pos, gj.hip - body.pos);
-                let fi = self.state.feet[sides[i].index()].pos_world;
-                let fj = self.state.feet[sides[j].index()].pos_world;
-                if i == j {
-                    // The ground (no slot) is static and adds nothing.
-                    k[i][i] = inverse_effective_mass_of_body(body.inv_mass, inv_i1, r1i, gi.n);
-                    if slots[i].is_some() {
-                        let b2 = supports.body(slots[i]);
-                        k[i][i] += inverse_effective_mass_of_body(
-                            b2.inv_mass,
-                            &b2.inv_inertia_world(),
-                            fi - b2.pos,
-                            gi.n,
-                        );
-                    }
-                } else {
-                    let mut kij =
-                        gi.n.dot(gj.n * body.inv_mass + (*inv_i1 * r1j.cross(gj.n)).cross(r1i));
-                    if slots[i].is_some() && slots[i] == slots[j] {
-                        let b2 = supports.body(slots[i]);
-                        let inv_i2 = b2.inv_inertia_world();
-                        kij += gi.n.dot(
-                            gj.n * b2.inv_mass
-                                + (inv_i2 * (fj - b2.pos).cross(gj.n)).cross(fi - b2.pos),
-                        );
-                    }
-                    k[i][j] = kij;
-                }
-            }
-        }
-        let lambda = match (active[0], active[1]) {
+        let lambda = match (legs[0].active, legs[1].active) {
             (true, true) => solve_two_contact_lcp(k, v, target),
             (true, false) => [((target[0] - v[0]) / k[0][0]).max(0.0), 0.0],
             (false, true) => [0.0, ((target[1] - v[1]) / k[1][1]).max(0.0)],
@@ -1607,6 +1565,54 @@ impl Character {
                 out,
             );
         }
+    }
+
+    /// Eq 2's denominator of one leg (1/kg): the body's, plus the plank's when the foot at
+    /// `foot_pos` stands on one (the static ground adds nothing).
+    #[inline(always)]
+    fn leg_denominator(&self, leg: &LegConstraint, foot_pos: DVec3, supports: &Supports) -> f64 {
+        let body = &self.state.body;
+        let mut k = inverse_effective_mass_of_body(
+            body.inv_mass,
+            &self.body_frame.inv_inertia_world,
+            leg.geo.hip - body.pos,
+            leg.geo.n,
+        );
+        if leg.slot.is_some() {
+            let b2 = supports.body(leg.slot);
+            k += inverse_effective_mass_of_body(
+                b2.inv_mass,
+                &b2.inv_inertia_world(),
+                foot_pos - b2.pos,
+                leg.geo.n,
+            );
+        }
+        k
+    }
+
+    /// Eq 2's coupling `K_ij` (1/kg): the normal velocity change of leg `i` per unit impulse
+    /// of leg `j`, through the body, and through their plank when both stand on the same one.
+    /// `legs` and `feet` are `[i, j]`.
+    fn leg_coupling(
+        &self,
+        [li, lj]: [&LegConstraint; 2],
+        [fi, fj]: [DVec3; 2],
+        supports: &Supports,
+    ) -> f64 {
+        let body = &self.state.body;
+        let (gi, gj) = (li.geo, lj.geo);
+        let (r1i, r1j) = (gi.hip - body.pos, gj.hip - body.pos);
+        let inv_i1 = self.body_frame.inv_inertia_world;
+        let mut kij =
+            gi.n.dot(gj.n * body.inv_mass + (inv_i1 * r1j.cross(gj.n)).cross(r1i));
+        if li.slot.is_some() && li.slot == lj.slot {
+            let b2 = supports.body(li.slot);
+            let inv_i2 = b2.inv_inertia_world();
+            kij += gi
+                .n
+                .dot(gj.n * b2.inv_mass + (inv_i2 * (fj - b2.pos).cross(gj.n)).cross(fi - b2.pos));
+        }
+        kij
     }
 
     /// One stance leg's constraint before the solve: its geometry, its support, the
@@ -1653,8 +1659,8 @@ impl Character {
     }
 
     /// Applies a stance leg's impulse `lam` (N s, along the leg, capped) with the ankle's
-    /// share `ankle` (N s, world), clamped to the friction cone (Eq 3-4), to the body and its support; a clamped
-    /// foot slides.
+    /// share `ankle` (N s, world), clamped to the friction cone (Eq 3-4), to the body and its
+    /// support; a clamped foot slides.
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
     fn apply_leg_impulse(
@@ -1984,14 +1990,13 @@ impl Character {
         }
         // Urgent: the swing hip's capture point *now* (Eq 7, no prediction) is already near
         // the longest step; then the swing is shortened.
-        let v_now = v0;
-        let xi_now = xz(swing_hip) + step_offset_eq7(v_now, h, ctx.g, ctx.inv_g);
+        let xi_now = xz(swing_hip) + step_offset_eq7(v0, h, ctx.g, ctx.inv_g);
         // Or, on open ground, the body moves well off the commanded velocity (a push while
         // walking). On stairs the quick steps follow from the treads instead.
         let far_m = URGENT_STEP_FRACTION * p.max_step_length_m;
         let far = (xi_now - stance_xz).length_squared() > far_m * far_m;
-        let off_speed = (v_now - xz(v_cmd.vel)).length_squared()
-            > URGENT_SPEED_ERROR_MPS * URGENT_SPEED_ERROR_MPS;
+        let off_speed =
+            (v0 - xz(v_cmd.vel)).length_squared() > URGENT_SPEED_ERROR_MPS * URGENT_SPEED_ERROR_MPS;
         // Maximum step length from the stance foot.
         let rel = target - stance_xz;
         let rel_sq = rel.length_squared();

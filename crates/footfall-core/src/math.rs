@@ -8,7 +8,8 @@
 //! wait for one. [`exp`] reduces the argument by a 32-entry table of `2^(j/32)` instead of a
 //! rational approximation, which keeps the dependency chain short (about 20 ns in the same
 //! chain; criterion group `exp/*` of footfall-bench) at nearly the same accuracy (the tests
-//! bound it at 1.5 ulp from `libm` and measure 1).
+//! bound it at 1.5 ulp from `libm`; `cargo test -p footfall-core --lib math -- --nocapture`
+//! prints the worst case, 1 ulp).
 
 /// `2^(j/32)` for `j = 0..32`, each the nearest double (from 60-digit decimal arithmetic).
 const EXP2_J_OVER_32: [f64; 32] = [
@@ -102,7 +103,7 @@ mod tests {
     }
 
     #[test]
-    fn exp_is_exact_at_zero_and_at_multiples_of_ln2() {
+    fn exp_is_exact_at_zero_and_within_an_ulp_at_multiples_of_ln2() {
         assert_eq!(exp(0.0), 1.0);
         assert_eq!(exp(-0.0), 1.0);
         for m in -10..=10 {
@@ -128,6 +129,7 @@ mod tests {
             worst = worst.max(ulps(exp(x), libm::exp(x)));
             x += 0.917;
         }
+        println!("math::exp against libm::exp: worst {worst} ulp");
         assert!(worst <= 1.5, "worst {worst} ulp");
     }
 

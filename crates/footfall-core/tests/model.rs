@@ -241,21 +241,8 @@ fn climbs_five_stairs_and_comes_down() {
 fn a_brisk_command_on_stairs_slows_to_one_tread_per_swing_instead_of_falling() {
     // Commanded at 1.0-1.6 m/s the climb used to outrun its one-tread steps and fall (at
     // 1.3 m/s after 2.75 s). Near stairs the command is held to run / swing duration.
+    let limit = 0.3 / CharacterParams::default().swing_duration_s;
     for speed in [1.0, 1.3, 1.6] {
-        let mut w = stairs_world();
-        let id = standing(&mut w, CharacterParams::default());
-        let top = follow_path_to(&mut w, id, 7.9, speed, 25.0);
-        let s = w.state(id).unwrap();
-        assert!(
-            s.fall_time_s.is_none(),
-            "{speed} m/s: fell at {:?}",
-            s.fall_time_s
-        );
-        assert!(top > 1.7, "{speed} m/s: highest CoM {top}");
-        assert!(s.goal_reached, "{speed} m/s: goal not reached");
-        // Up the five treads (z = 2 .. 3.5) no faster than one tread (0.3 m) per swing
-        // (0.45 s), whatever the command.
-        let limit = 0.3 / CharacterParams::default().swing_duration_s;
         let mut w = stairs_world();
         let id = standing(&mut w, CharacterParams::default());
         w.set_command(
@@ -267,17 +254,29 @@ fn a_brisk_command_on_stairs_slows_to_one_tread_per_swing_instead_of_falling() {
             },
         )
         .unwrap();
-        let (mut t_in, mut t_out) = (None, None);
+        // 25 s; when the CoM crosses the first (z = 2) and the last (z = 3.5) riser going up.
+        let (mut top, mut t_in, mut t_out) = (f64::NEG_INFINITY, None, None);
         for _ in 0..2500 {
             w.step().unwrap();
-            let z = w.state(id).unwrap().body.pos.z;
-            if t_in.is_none() && z > 2.0 {
+            let p = w.state(id).unwrap().body.pos;
+            top = top.max(p.y);
+            if t_in.is_none() && p.z > 2.0 {
                 t_in = Some(w.time_s());
             }
-            if t_out.is_none() && z > 3.5 {
+            if t_out.is_none() && p.z > 3.5 {
                 t_out = Some(w.time_s());
             }
         }
+        let s = w.state(id).unwrap();
+        assert!(
+            s.fall_time_s.is_none(),
+            "{speed} m/s: fell at {:?}",
+            s.fall_time_s
+        );
+        assert!(top > 1.7, "{speed} m/s: highest CoM {top}");
+        assert!(s.goal_reached, "{speed} m/s: goal not reached");
+        // Up the five treads (z = 2 .. 3.5) no faster than one tread (0.3 m) per swing
+        // (0.45 s), whatever the command.
         let climb_speed = 1.5 / (t_out.unwrap() - t_in.unwrap());
         println!("{speed} m/s commanded: up the flight at {climb_speed:.2} m/s");
         assert!(
