@@ -177,6 +177,7 @@ impl RigidBody {
 
     /// [`Self::integrate_rotation`] from the body's current [`BodyFrame`], which it then
     /// updates to the new orientation.
+    #[inline(always)]
     pub fn integrate_rotation_in(&mut self, dt_s: f64, frame: &mut BodyFrame) {
         if self.inv_inertia_body == DVec3::ZERO {
             return;

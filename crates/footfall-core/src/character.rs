@@ -372,6 +372,22 @@ impl HeadingFrame {
     }
 }
 
+/// `yaw q^-1` for a rotation `yaw` about +Y alone (its x and z are zero, as
+/// [`quat_from_heading`] makes them) and a unit quaternion `q`: the Hamilton product with
+/// the products of those zeros left out, which are exact zeros in the full product, so the
+/// result is the full product's (but for the sign of an exactly zero component).
+#[inline]
+fn yaw_times_inverse(yaw: DQuat, q: DQuat) -> DQuat {
+    debug_assert!(yaw.x == 0.0 && yaw.z == 0.0, "not a yaw rotation: {yaw}");
+    let (ty, tw) = (yaw.y, yaw.w);
+    DQuat::from_xyzw(
+        -(tw * q.x + ty * q.z),
+        ty * q.w - tw * q.y,
+        ty * q.x - tw * q.z,
+        tw * q.w + ty * q.y,
+    )
+}
+
 /// Read-only view of the world a character steps in.
 pub(crate) struct StepContext<'a> {
     pub dt_s: f64,
@@ -1443,7 +1459,7 @@ impl Character {
             let target = self.heading_frame(heading_target).quat;
             // Orientation error as 2 sin(angle/2) times the axis: the rotation vector for
             // small errors, monotonic up to half a turn, and no trigonometry.
-            let q_err = target * b.orientation.inverse();
+            let q_err = yaw_times_inverse(target, b.orientation);
             let q_err = if q_err.w < 0.0 { -q_err } else { q_err };
             let err = DVec3::new(q_err.x, q_err.y, q_err.z) * 2.0;
             let accel = err * self.params.upright_stiffness_per_s2

@@ -40,10 +40,12 @@ pub fn pull_bias_beta(force_along_walk_n: f64, leg_alignment: f64, weight_n: f64
 /// `sustained_force_n` is the horizontal external force, N; `gain_m` the paper's k_p (0.4).
 pub fn pull_bias_offset(sustained_force_n: DVec3, weight_n: f64, gain_m: f64) -> DVec3 {
     let horizontal = DVec3::new(sustained_force_n.x, 0.0, sustained_force_n.z);
-    let magnitude = horizontal.length();
-    if magnitude < 1e-9 {
+    // No force (the usual case): no square root.
+    let magnitude_sq = horizontal.length_squared();
+    if magnitude_sq < 1e-18 {
         return DVec3::ZERO;
     }
+    let magnitude = magnitude_sq.sqrt();
     let beta = pull_bias_beta(magnitude, 1.0, weight_n);
     horizontal / magnitude * (beta * gain_m)
 }
