@@ -182,13 +182,49 @@ impl RigidBody {
         if self.inv_inertia_body == DVec3::ZERO {
             return;
         }
-        let inv_i = self.inv_inertia_body;
         let l_world = frame.apply_inertia(self.ang_vel);
+        let gyro = gyroscopic_accel(frame, self.ang_vel, l_world);
+        self.advance_rotation(dt_s, frame, l_world, gyro);
+    }
+
+    /// [`Self::integrate_rotation_in`] with the midpoint's gyroscopic term `gyro_accel`
+    /// (rad/s^2, world; [`gyroscopic_accel`]) given as evaluated at the start of the step,
+    /// before the step's impulses changed `w`: the rotation then does not wait on computing
+    /// it from the new `w`. The term only carries `w` to the half step, so lagging it by one
+    /// step's impulses `dw` moves the orientation by `O(dt^2 |dw|)`: still second order in
+    /// smooth motion, and `L` is kept exactly as before. Returns the gyroscopic term at the
+    /// new orientation and angular velocity, the next step's start (zero for a body without
+    /// inertia).
+    #[inline(always)]
+    pub fn integrate_rotation_lagged(
+        &mut self,
+        dt_s: f64,
+        frame: &mut BodyFrame,
+        gyro_accel: DVec3,
+    ) -> DVec3 {
+        if self.inv_inertia_body == DVec3::ZERO {
+            return DVec3::ZERO;
+        }
+        let l_world = frame.apply_inertia(self.ang_vel);
+        self.advance_rotation(dt_s, frame, l_world, gyro_accel);
+        gyroscopic_accel(frame, self.ang_vel, l_world)
+    }
+
+    /// The midpoint rotation step for angular momentum `l_world` (kg m^2/s, world) and
+    /// gyroscopic term `gyro_accel` (rad/s^2, world).
+    #[inline(always)]
+    fn advance_rotation(
+        &mut self,
+        dt_s: f64,
+        frame: &mut BodyFrame,
+        l_world: DVec3,
+        gyro_accel: DVec3,
+    ) {
+        let inv_i = self.inv_inertia_body;
         // Midpoint rule on the orientation: rotate by w at the half step. Torque-free,
         // d(I w)/dt = 0 gives dw/dt = -I^-1 (w x L), so w(t + dt/2) to first order, which
         // keeps the scheme second order.
-        let w_mid =
-            self.ang_vel - frame.inv_inertia_world * self.ang_vel.cross(l_world) * (0.5 * dt_s);
+        let w_mid = self.ang_vel + gyro_accel * (0.5 * dt_s);
         self.orientation = renormalize(quat_from_rotation_vector(w_mid * dt_s) * self.orientation);
         // The new angular velocity carries the same world angular momentum.
         frame.inv_inertia_body = inv_i;
@@ -205,16 +241,34 @@ impl RigidBody {
     }
 }
 
-/// `q` scaled back to unit length. A product of unit quaternions is unit up to rounding, so
-/// one Newton step for `1/sqrt(|q|^2)` (error below `|1 - |q|^2|^2`) replaces the square root
-/// and the division; a quaternion farther from unit is normalized exactly.
+/// How far `|q|^2` may drift from 1 before [`renormalize`] scales it back: rounding adds
+/// about 1e-16 per product, so this takes millions of steps, and a rotation matrix of such a
+/// quaternion is orthonormal to 1e-12.
+pub const UNIT_QUAT_TOLERANCE: f64 = 1e-12;
+
+/// `q` scaled back to unit length once `|q|^2` has drifted from 1 by more than
+/// [`UNIT_QUAT_TOLERANCE`] (before that, `q` itself: the step then does not wait on the
+/// scaling). A product of unit quaternions is unit up to rounding, so one Newton step for
+/// `1/sqrt(|q|^2)` (error below `|1 - |q|^2|^2`) replaces the square root and the division; a
+/// quaternion farther from unit is normalized exactly.
 pub fn renormalize(q: DQuat) -> DQuat {
     let n2 = q.length_squared();
-    if (n2 - 1.0).abs() < 1e-6 {
+    if (n2 - 1.0).abs() <= UNIT_QUAT_TOLERANCE {
+        q
+    } else if (n2 - 1.0).abs() < 1e-6 {
         q * (1.5 - 0.5 * n2)
     } else {
         q.normalize()
     }
+}
+
+/// The torque-free angular acceleration of Euler's equations in the world frame,
+/// `dw/dt = -I_world^-1 (w x L)` (rad/s^2), for angular velocity `ang_vel` (rad/s, world) and
+/// angular momentum `l_world = I_world w` (kg m^2/s, world), with the inverse inertia of
+/// `frame`: the gyroscopic term the midpoint rotation step evaluates.
+#[inline]
+pub fn gyroscopic_accel(frame: &BodyFrame, ang_vel: DVec3, l_world: DVec3) -> DVec3 {
+    -(frame.inv_inertia_world * ang_vel.cross(l_world))
 }
 
 /// `R diag(d) R^T`: a body-frame diagonal tensor `d` in the world frame of rotation `r`.
@@ -360,6 +414,56 @@ mod tests {
         }
         let l1 = b.inertia_world() * b.ang_vel;
         assert!((l1 - l0).length() / l0.length() < 1e-9);
+    }
+
+    #[test]
+    fn lagged_gyroscopic_term_follows_the_torque_free_rotation() {
+        // With no impulse between steps the term the last step returned is the one at the
+        // start of the next: the lagged integration is the plain one up to rounding.
+        let mut plain = RigidBody::new(70.0, DVec3::new(4.0, 1.0, 4.5), DVec3::ZERO);
+        plain.ang_vel = DVec3::new(1.0, 3.0, 0.5);
+        let mut lagged = plain;
+        let mut frame = lagged.frame();
+        let mut gyro =
+            gyroscopic_accel(&frame, lagged.ang_vel, frame.apply_inertia(lagged.ang_vel));
+        let l0 = lagged.inertia_world() * lagged.ang_vel;
+        for _ in 0..1000 {
+            plain.integrate_rotation(0.01);
+            gyro = lagged.integrate_rotation_lagged(0.01, &mut frame, gyro);
+        }
+        let l1 = lagged.inertia_world() * lagged.ang_vel;
+        assert!((l1 - l0).length() / l0.length() < 1e-9);
+        // The two differ by rounding only (the term from L and the new w, or from I w):
+        // about 1e-16 a step, grown to 3e-11 (orientation) and 6e-11 rad/s over these 1000
+        // steps of a tumbling body. A wrong or missing term would differ by 1e-3.
+        let dq = (lagged.orientation - plain.orientation).length();
+        let dw = (lagged.ang_vel - plain.ang_vel).length();
+        assert!(dq < 1e-9 && dw < 1e-9, "{dq:e} {dw:e}");
+    }
+
+    #[test]
+    fn a_spinning_body_stays_within_the_unit_tolerance() {
+        // 100,000 steps of products of unit quaternions: the drift of |q|^2 stays within
+        // the tolerance that renormalize allows (and far below what a frame would notice).
+        let mut b = RigidBody::new(70.0, DVec3::new(4.0, 1.0, 4.5), DVec3::ZERO);
+        b.ang_vel = DVec3::new(0.7, 2.0, -0.4);
+        let mut worst = 0.0f64;
+        for _ in 0..100_000 {
+            b.integrate_rotation(0.01);
+            worst = worst.max((b.orientation.length_squared() - 1.0).abs());
+        }
+        assert!(worst <= UNIT_QUAT_TOLERANCE, "drift {worst:e}");
+    }
+
+    #[test]
+    fn renormalize_keeps_near_unit_and_rescales_beyond() {
+        let q = DQuat::from_xyzw(0.1, 0.2, 0.3, (1.0f64 - 0.14).sqrt());
+        let near = q * (1.0 + 0.25 * UNIT_QUAT_TOLERANCE);
+        assert_eq!(renormalize(near), near);
+        let off = q * (1.0 + 1e-9);
+        assert!((renormalize(off).length_squared() - 1.0).abs() < 1e-15);
+        let far = q * 2.0;
+        assert!((renormalize(far).length_squared() - 1.0).abs() < 1e-15);
     }
 
     #[test]

@@ -15,7 +15,7 @@
 
 use glam::{DQuat, DVec2, DVec3};
 
-use crate::body::{quat_from_heading, BodyFrame, RigidBody};
+use crate::body::{gyroscopic_accel, quat_from_heading, BodyFrame, RigidBody};
 use crate::bridge::Bridge;
 use crate::disturb::{DragBox, Pull, Push, RandomPushState, RandomPushes, Rope};
 use crate::leg::{knee_bias_velocity, spring_damper_gains, spring_damper_leg_force};
@@ -24,7 +24,7 @@ use crate::planner::{
     pendulum_frequency, pendulum_frequency_squared, pull_bias_offset, steady_gait_offsets,
     step_offset_eq7,
 };
-use crate::solver::{coulomb_clamp, inverse_effective_mass_of_body, solve_two_contact_lcp};
+use crate::solver::{coulomb_clamp, inverse_effective_mass_along, solve_two_contact_lcp};
 use crate::support::{clamp_to_sole, SupportPolygon};
 use crate::terrain::{heading_dir_xz, Terrain};
 
@@ -326,6 +326,12 @@ pub struct Character {
     /// The body's rotation and world inertia at its current orientation, refreshed at the
     /// start of each step and when the orientation is integrated (valid only inside a step).
     pub(crate) body_frame: BodyFrame,
+    /// The midpoint rotation's gyroscopic term (rad/s^2, world) that the last step's
+    /// integration left for the angular velocity `gyro_for_ang_vel` (rad/s, world) it ended
+    /// with; used when the next step starts from that velocity (NaN: none yet).
+    pub(crate) gyro_accel: DVec3,
+    /// See [`Self::gyro_accel`].
+    pub(crate) gyro_for_ang_vel: DVec3,
     /// The trigonometry of the last heading used (recomputed only when the heading moves).
     pub(crate) heading_memo: HeadingFrame,
     /// The last velocity command's speed and heading, worked out when the command changes.
@@ -616,9 +622,18 @@ struct Desired {
 /// Leg geometry of one foot at this instant.
 #[derive(Clone, Copy)]
 struct LegGeometry {
+    /// The hip, world, m.
     hip: DVec3,
+    /// Foot to hip, world, m.
+    d: DVec3,
+    /// Unit leg axis `d / |d|` (foot to hip).
     n: DVec3,
+    /// `|d|`, m.
     length: f64,
+    /// `1 / |d|`, 1/m.
+    inv_length: f64,
+    /// `1 / |d|^2`, 1/m^2.
+    inv_length_sq: f64,
 }
 
 /// One stance leg's constraint for the solve (see `Character::leg_constraint`).
@@ -633,6 +648,11 @@ struct LegConstraint {
     target: f64,
     /// Whether the leg is short enough to carry load.
     active: bool,
+    /// Eq 2's denominator `K` of this leg alone (1/kg): the body's and its support's.
+    k: f64,
+    /// The body's angular velocity change per unit impulse along the leg at the hip,
+    /// `I^-1 (r x n)`, rad/s per N s (world).
+    body_ang_per_impulse: DVec3,
 }
 
 impl Character {
@@ -740,6 +760,8 @@ impl Character {
             rope: None,
             fall_tilt_cos,
             body_frame: BodyFrame::new(DQuat::IDENTITY, DVec3::ZERO),
+            gyro_accel: DVec3::ZERO,
+            gyro_for_ang_vel: DVec3::NAN,
             heading_memo: HeadingFrame::of(heading),
             command_memo: CommandMemo {
                 velocity_mps: DVec3::NAN,
@@ -792,6 +814,9 @@ impl Character {
         if !self.body_frame.is_frame_of(&self.state.body) {
             self.body_frame = self.state.body.frame();
         }
+        // The angular velocity the step starts from (its gyroscopic term drives the
+        // rotation's midpoint below).
+        let ang_vel_start = self.state.body.ang_vel;
         let mut supports = Supports::new();
         self.follow_supports(ctx, &mut supports);
         let (v_cmd, speed_cmd, heading_target) = self.desired_motion();
@@ -818,9 +843,18 @@ impl Character {
                     &mut supports,
                     out,
                 );
+                // The gyroscopic term at the step's start: the last step left it, unless
+                // the state was changed since.
+                let gyro = if self.gyro_for_ang_vel == ang_vel_start {
+                    self.gyro_accel
+                } else {
+                    let l_start = self.body_frame.apply_inertia(ang_vel_start);
+                    gyroscopic_accel(&self.body_frame, ang_vel_start, l_start)
+                };
                 let b = &mut self.state.body;
                 b.pos += b.vel * ctx.dt_s;
-                b.integrate_rotation_in(ctx.dt_s, &mut self.body_frame);
+                self.gyro_accel = b.integrate_rotation_lagged(ctx.dt_s, &mut self.body_frame, gyro);
+                self.gyro_for_ang_vel = b.ang_vel;
             }
             LegModel::SpringDamper {
                 frequency_hz,
@@ -1360,15 +1394,30 @@ impl Character {
     fn leg_geometry(&self, side: Side) -> LegGeometry {
         let hip = self.hip(side);
         let d = hip - self.state.feet[side.index()].pos_world;
-        let length = d.length();
-        LegGeometry {
-            hip,
-            n: if length > 1e-12 {
-                d * (1.0 / length)
-            } else {
-                DVec3::Y
-            },
-            length,
+        let d_sq = d.length_squared();
+        // The root and the reciprocal of |d|^2 at once; 1/|d| from both.
+        let length = d_sq.sqrt();
+        let inv_length_sq = 1.0 / d_sq;
+        if length > 1e-12 {
+            let inv_length = length * inv_length_sq;
+            LegGeometry {
+                hip,
+                d,
+                n: d * inv_length,
+                length,
+                inv_length,
+                inv_length_sq,
+            }
+        } else {
+            // A leg of no length (never in a valid state): taken as vertical, of unit scale.
+            LegGeometry {
+                hip,
+                d: DVec3::Y,
+                n: DVec3::Y,
+                length,
+                inv_length: 1.0,
+                inv_length_sq: 1.0,
+            }
         }
     }
 
@@ -1449,7 +1498,8 @@ impl Character {
         };
         let force = (contact - p) * (m * omega_sq);
         let impulse = DVec3::new(force.x, 0.0, force.y) * ctx.dt_s;
-        self.state.body.vel += impulse * self.state.body.inv_mass;
+        let dv = (contact - p) * (omega_sq * ctx.dt_s);
+        self.state.body.vel += DVec3::new(dv.x, 0.0, dv.y);
         for i in 0..n {
             ankle[sides[i].index()] = impulse * share;
         }
@@ -1531,10 +1581,11 @@ impl Character {
             // One stance leg (most of walking), in registers rather than the pair's arrays.
             let leg =
                 self.leg_constraint(ctx, sides[0], restitution, knee_bias_rate_per_s, supports);
-            let foot_pos = self.state.feet[sides[0].index()].pos_world;
-            let k = self.leg_denominator(&leg, foot_pos, supports);
+            // Eq 2 for one leg: lambda = (target - v) / K, by the reciprocal of K, which is
+            // ready before target - v.
+            let inv_k = 1.0 / leg.k;
             let lambda = if leg.active {
-                ((leg.target - leg.v) / k).max(0.0)
+                ((leg.target - leg.v) * inv_k).max(0.0)
             } else {
                 0.0
             };
@@ -1553,12 +1604,12 @@ impl Character {
         // plank both stand on).
         let k = [
             [
-                self.leg_denominator(&legs[0], feet[0], supports),
+                legs[0].k,
                 self.leg_coupling([&legs[0], &legs[1]], [feet[0], feet[1]], supports),
             ],
             [
                 self.leg_coupling([&legs[1], &legs[0]], [feet[1], feet[0]], supports),
-                self.leg_denominator(&legs[1], feet[1], supports),
+                legs[1].k,
             ],
         ];
         let v = legs.map(|l| l.v);
@@ -1584,26 +1635,37 @@ impl Character {
     }
 
     /// Eq 2's denominator of one leg (1/kg): the body's, plus the plank's when the foot at
-    /// `foot_pos` stands on one (the static ground adds nothing).
+    /// `foot_pos` stands on one (the static ground adds nothing); and the body's angular
+    /// velocity change per unit leg impulse, `I^-1 (r x n)` (rad/s per N s, world). Both from
+    /// the unnormalized leg `d`, so they do not wait on its normalization.
     #[inline(always)]
-    fn leg_denominator(&self, leg: &LegConstraint, foot_pos: DVec3, supports: &Supports) -> f64 {
+    fn leg_denominator(
+        &self,
+        geo: &LegGeometry,
+        slot: Option<usize>,
+        foot_pos: DVec3,
+        supports: &Supports,
+    ) -> (f64, DVec3) {
         let body = &self.state.body;
-        let mut k = inverse_effective_mass_of_body(
+        let (mut k, body_ang_along_d) = inverse_effective_mass_along(
             body.inv_mass,
             &self.body_frame.inv_inertia_world,
-            leg.geo.hip - body.pos,
-            leg.geo.n,
+            geo.hip - body.pos,
+            geo.d,
+            geo.inv_length_sq,
         );
-        if leg.slot.is_some() {
-            let b2 = supports.body(leg.slot);
-            k += inverse_effective_mass_of_body(
+        if slot.is_some() {
+            let b2 = supports.body(slot);
+            k += inverse_effective_mass_along(
                 b2.inv_mass,
                 &b2.inv_inertia_world(),
                 foot_pos - b2.pos,
-                leg.geo.n,
-            );
+                geo.d,
+                geo.inv_length_sq,
+            )
+            .0;
         }
-        k
+        (k, body_ang_along_d * geo.inv_length)
     }
 
     /// Eq 2's coupling `K_ij` (1/kg): the normal velocity change of leg `i` per unit impulse
@@ -1653,7 +1715,8 @@ impl Character {
             Some(_) => supports.body(slot).velocity_at(foot.pos_world),
             None => DVec3::ZERO,
         };
-        let v = (body.velocity_at(geo.hip) - v_support).dot(geo.n);
+        // Along the leg: (v . d) / |d|, which waits on the reciprocal only at the end.
+        let v = (body.velocity_at(geo.hip) - v_support).dot(geo.d) * geo.inv_length;
         // Eq 5 bias toward the target length (rest, or shorter to yield down a step).
         let l_target = foot.leg_target_length_m;
         let mut t = knee_bias_velocity(l_target, geo.length, knee_bias_rate_per_s);
@@ -1665,12 +1728,15 @@ impl Character {
         if restitution > 0.0 && v < -RESTITUTION_THRESHOLD_MPS {
             t = t.max(-restitution * v);
         }
+        let (k, body_ang_per_impulse) = self.leg_denominator(&geo, slot, foot.pos_world, supports);
         LegConstraint {
             geo,
             slot,
             v,
             target: t,
             active: geo.length <= l_rest * 1.001,
+            k,
+            body_ang_per_impulse,
         }
     }
 
@@ -1699,10 +1765,20 @@ impl Character {
             foot.surface_normal,
             self.params.friction_coefficient,
         );
-        let leg_part = given - ankle;
-        self.state
-            .body
-            .apply_impulse_at_in(leg_part, geo.hip, &self.body_frame);
+        let leg_part = if slip {
+            let leg_part = given - ankle;
+            self.state
+                .body
+                .apply_impulse_at_in(leg_part, geo.hip, &self.body_frame);
+            leg_part
+        } else {
+            // Inside the cone the leg's part is n lambda itself: the body's response from
+            // the constraint's own terms (v += n lambda / m, w += I^-1 (r x n) lambda).
+            let b = &mut self.state.body;
+            b.vel += geo.n * (lam * b.inv_mass);
+            b.ang_vel += leg.body_ang_per_impulse * lam;
+            geo.n * lam
+        };
         if let Some(s) = slot {
             supports
                 .body_mut(s)

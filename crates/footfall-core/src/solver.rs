@@ -42,6 +42,23 @@ pub fn inverse_effective_mass_of_body(
     inv_mass + arm.dot(*inv_inertia * arm)
 }
 
+/// [`inverse_effective_mass_of_body`] for the unit normal `n = d / |d|` given by an
+/// unnormalized direction `d` (m) and `inv_d_sq = 1 / |d|^2` (1/m^2):
+/// `1/m + ((r x d) . I^-1 (r x d)) / |d|^2`, the same scalar without waiting on `d`'s
+/// normalization. Also returns `I^-1 (r x d)` (1/(kg m), world): times `1/|d|` it is the
+/// body's angular velocity change per unit impulse along `n`. A static body gives `(0, 0)`.
+pub fn inverse_effective_mass_along(
+    inv_mass: f64,
+    inv_inertia: &DMat3,
+    r: DVec3,
+    d: DVec3,
+    inv_d_sq: f64,
+) -> (f64, DVec3) {
+    let arm = r.cross(d);
+    let ang = *inv_inertia * arm;
+    (inv_mass + arm.dot(ang) * inv_d_sq, ang)
+}
+
 /// Eq 2: scalar impulse `j = -(1 + e) v_r / K` (N s) that leaves the relative normal velocity
 /// at `-e v_r`. `v_r` in m/s, `e` non-dimensional, `k` the Eq 2 denominator in 1/kg.
 pub fn collision_impulse(v_r: f64, restitution: f64, k: f64) -> f64 {
@@ -144,6 +161,31 @@ pub fn solve_two_contact_lcp(k: [[f64; 2]; 2], v: [f64; 2], target: [f64; 2]) ->
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn effective_mass_along_an_unnormalized_leg_is_the_unit_ones() {
+        let inv_i = DMat3::from_cols(
+            DVec3::new(0.25, 0.01, -0.02),
+            DVec3::new(0.01, 1.05, 0.03),
+            DVec3::new(-0.02, 0.03, 0.22),
+        );
+        let r = DVec3::new(0.1, -0.05, 0.02);
+        for d in [
+            DVec3::new(0.1, 0.95, 0.2),
+            DVec3::new(-0.3, 0.7, 0.01),
+            DVec3::Y * 1e-3,
+        ] {
+            let n = d.normalize();
+            let unit = inverse_effective_mass_of_body(1.0 / 70.0, &inv_i, r, n);
+            let (along, ang) =
+                inverse_effective_mass_along(1.0 / 70.0, &inv_i, r, d, 1.0 / d.length_squared());
+            assert!((along - unit).abs() <= 1e-14 * unit, "{along} vs {unit}");
+            let ang_unit = inv_i * r.cross(n);
+            assert!(
+                (ang / d.length() - ang_unit).length() <= 1e-14 * ang_unit.length().max(1e-300)
+            );
+        }
+    }
 
     fn pair() -> (RigidBody, RigidBody) {
         let mut a = RigidBody::new(70.0, DVec3::new(4.0, 1.0, 4.5), DVec3::new(0.0, 1.0, 0.0));

@@ -27,9 +27,14 @@ pub fn clamp_to_sole(
 ) -> DVec2 {
     let side = DVec2::new(toe_dir.y, -toe_dir.x);
     let d = p - centre;
+    let (along, across) = (d.dot(toe_dir), d.dot(side));
+    // Inside (the usual case): `p` itself, which does not wait on the projections.
+    if along.abs() <= half_length_m && across.abs() <= half_width_m {
+        return p;
+    }
     centre
-        + toe_dir * d.dot(toe_dir).clamp(-half_length_m, half_length_m)
-        + side * d.dot(side).clamp(-half_width_m, half_width_m)
+        + toe_dir * along.clamp(-half_length_m, half_length_m)
+        + side * across.clamp(-half_width_m, half_width_m)
 }
 
 fn cross(o: DVec2, a: DVec2, b: DVec2) -> f64 {

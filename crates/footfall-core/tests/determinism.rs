@@ -128,6 +128,6 @@ fn the_same_scene_twice_gives_the_same_bits() {
     );
 }
 
-const GOLDEN_WALK: u64 = 0x9c9c_8fde_10a2_ab88;
-const GOLDEN_BRIDGE: u64 = 0xd053_cee0_496e_b130;
-const GOLDEN_CROWD: u64 = 0x47d3_6cb9_7bb0_090b;
+const GOLDEN_WALK: u64 = 0x8e0b_38bb_cd61_5779;
+const GOLDEN_BRIDGE: u64 = 0xc4b1_7dce_17d2_aea8;
+const GOLDEN_CROWD: u64 = 0x278f_dbfa_404a_f893;
