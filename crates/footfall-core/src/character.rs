@@ -18,7 +18,7 @@ use glam::{DQuat, DVec2, DVec3};
 use crate::body::{gyroscopic_accel, quat_from_heading, BodyFrame, RigidBody};
 use crate::bridge::Bridge;
 use crate::disturb::{DragBox, Pull, Push, RandomPushState, RandomPushes, Rope};
-use crate::leg::{knee_bias_velocity, spring_damper_gains, spring_damper_leg_force};
+use crate::leg::{leg_length_rate_target, spring_damper_gains, spring_damper_leg_force};
 use crate::params::{CharacterParams, LegModel};
 use crate::planner::{
     pendulum_frequency, pendulum_frequency_squared, pull_bias_offset, steady_gait_offsets,
@@ -1590,7 +1590,9 @@ impl Character {
                 0.0
             };
             let share = ankle[sides[0].index()];
-            self.apply_leg_impulse(ctx, sides[0], &leg, lambda.min(cap), share, supports, out);
+            // Capped (a comparison: no NaN fix-up of `min` in the chain to the body).
+            let lambda = if lambda < cap { lambda } else { cap };
+            self.apply_leg_impulse(ctx, sides[0], &leg, lambda, share, supports, out);
             return;
         }
         if n == 0 {
@@ -1719,10 +1721,7 @@ impl Character {
         let v = (body.velocity_at(geo.hip) - v_support).dot(geo.d) * geo.inv_length;
         // Eq 5 bias toward the target length (rest, or shorter to yield down a step).
         let l_target = foot.leg_target_length_m;
-        let mut t = knee_bias_velocity(l_target, geo.length, knee_bias_rate_per_s);
-        if geo.length > l_target {
-            t = -knee_bias_rate_per_s * (geo.length - l_target);
-        }
+        let mut t = leg_length_rate_target(l_target, geo.length, knee_bias_rate_per_s);
         // Restitution acts on impacts only (like Box2D's restitution threshold), so a
         // resting or yielding leg is not pushed back up.
         if restitution > 0.0 && v < -RESTITUTION_THRESHOLD_MPS {

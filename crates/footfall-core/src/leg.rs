@@ -33,6 +33,21 @@ pub fn knee_bias_velocity(l_rest: f64, l_actual: f64, knee_bias_rate_per_s: f64)
     (knee_bias_rate_per_s * (l_rest - l_actual)).clamp(0.0, MAX_KNEE_EXTENSION_SPEED_MPS)
 }
 
+/// Eq 5's bias toward a target length `l_target` in both directions, the leg's length rate
+/// (m/s, positive lengthening) the impulse aims for: `k_b (l_target - l_actual)`, lengthening
+/// capped at [`MAX_KNEE_EXTENSION_SPEED_MPS`] as in [`knee_bias_velocity`], and a leg longer
+/// than its target (yielding down a step) shortened at the same rate, uncapped. One product
+/// and one `min` (the same bits as the two cases taken apart), so the leg solve does not wait
+/// on a clamp and a selection.
+pub fn leg_length_rate_target(l_target: f64, l_actual: f64, knee_bias_rate_per_s: f64) -> f64 {
+    let rate = knee_bias_rate_per_s * (l_target - l_actual);
+    if rate < MAX_KNEE_EXTENSION_SPEED_MPS {
+        rate
+    } else {
+        MAX_KNEE_EXTENSION_SPEED_MPS
+    }
+}
+
 /// Cap on the knee-straightening speed of Eq 5's bias, m/s.
 pub const MAX_KNEE_EXTENSION_SPEED_MPS: f64 = 0.6;
 
@@ -52,6 +67,24 @@ mod tests {
         assert_eq!(spring_damper_leg_force(1.1, 1.0, 0.0, 1e4, 10.0), 0.0);
         assert!((spring_damper_leg_force(0.9, 1.0, 0.0, 1e4, 10.0) - 1000.0).abs() < 1e-9);
         assert_eq!(spring_damper_leg_force(0.99, 1.0, 5.0, 1e4, 100.0), 0.0);
+    }
+
+    #[test]
+    fn length_rate_target_is_the_bias_or_the_yield() {
+        // The two cases as the leg solve took them apart, bit for bit.
+        for k_b in [0.0, 0.5, 5.0, 20.0] {
+            for i in 0..=400 {
+                let l_actual = 0.6 + i as f64 * 0.001;
+                let l_target = 0.8;
+                let apart = if l_actual > l_target {
+                    -k_b * (l_actual - l_target)
+                } else {
+                    knee_bias_velocity(l_target, l_actual, k_b)
+                };
+                let together = leg_length_rate_target(l_target, l_actual, k_b);
+                assert_eq!(together.to_bits(), apart.to_bits(), "{k_b} {l_actual}");
+            }
+        }
     }
 
     #[test]
