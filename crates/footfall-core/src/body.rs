@@ -225,7 +225,10 @@ impl RigidBody {
         // d(I w)/dt = 0 gives dw/dt = -I^-1 (w x L), so w(t + dt/2) to first order, which
         // keeps the scheme second order.
         let w_mid = self.ang_vel + gyro_accel * (0.5 * dt_s);
-        self.orientation = renormalize(quat_from_rotation_vector(w_mid * dt_s) * self.orientation);
+        self.orientation = renormalize(quat_mul_balanced(
+            quat_from_rotation_vector(w_mid * dt_s),
+            self.orientation,
+        ));
         // The new angular velocity carries the same world angular momentum.
         frame.inv_inertia_body = inv_i;
         frame.set_orientation(self.orientation);
@@ -269,6 +272,21 @@ pub fn renormalize(q: DQuat) -> DQuat {
 #[inline]
 pub fn gyroscopic_accel(frame: &BodyFrame, ang_vel: DVec3, l_world: DVec3) -> DVec3 {
     -(frame.inv_inertia_world * ang_vel.cross(l_world))
+}
+
+/// The Hamilton product `a b` (apply `b`, then `a`), each component's four products summed
+/// as two pairs, `(p0 + p1) + (p2 - p3)`, rather than in a row: the same product as glam's
+/// `a * b` up to rounding, one addition shorter in its chain of dependent operations.
+#[inline]
+pub fn quat_mul_balanced(a: DQuat, b: DQuat) -> DQuat {
+    let (x0, y0, z0, w0) = (a.x, a.y, a.z, a.w);
+    let (x1, y1, z1, w1) = (b.x, b.y, b.z, b.w);
+    DQuat::from_xyzw(
+        (w0 * x1 + x0 * w1) + (y0 * z1 - z0 * y1),
+        (w0 * y1 - x0 * z1) + (y0 * w1 + z0 * x1),
+        (w0 * z1 + x0 * y1) + (z0 * w1 - y0 * x1),
+        (w0 * w1 - x0 * x1) - (y0 * y1 + z0 * z1),
+    )
 }
 
 /// `R diag(d) R^T`: a body-frame diagonal tensor `d` in the world frame of rotation `r`.
@@ -367,9 +385,13 @@ pub fn quat_from_rotation_vector(v: DVec3) -> DQuat {
         // Series of sin(h)/angle and cos(h), h = angle/2, for angles below 0.05 rad: the
         // first omitted terms are below 1e-13 here, and plain arithmetic (no square root,
         // no division) is as portable as libm and ten times cheaper.
-        let h2 = 0.25 * angle_sq;
-        let s_over_angle = 0.5 * (1.0 - h2 * (1.0 / 6.0) * (1.0 - h2 * (1.0 / 20.0)));
-        let c = 1.0 - 0.5 * h2 * (1.0 - h2 * (1.0 / 12.0) * (1.0 - h2 * (1.0 / 30.0)));
+        // In powers of a = angle^2, summed in parallel pairs (Estrin) so the rotation step
+        // waits on three products rather than six:
+        // sin(h)/angle = 1/2 - a/48 + a^2/3840, cos(h) = 1 - a/8 + a^2/384 - a^3/46080.
+        let a = angle_sq;
+        let a2 = a * a;
+        let s_over_angle = (0.5 - a * (1.0 / 48.0)) + a2 * (1.0 / 3840.0);
+        let c = (1.0 - a * 0.125) + a2 * (1.0 / 384.0 - a * (1.0 / 46080.0));
         return DQuat::from_xyzw(
             v.x * s_over_angle,
             v.y * s_over_angle,
@@ -476,6 +498,14 @@ mod tests {
             let exact = DQuat::from_xyzw(axis.x * s, axis.y * s, axis.z * s, c);
             assert!((q - exact).length() < 1e-14, "{angle}: {q} vs {exact}");
         }
+    }
+
+    #[test]
+    fn balanced_product_is_the_hamilton_product() {
+        let a = quat_from_rotation_vector(DVec3::new(0.3, -1.1, 0.4));
+        let b = quat_from_rotation_vector(DVec3::new(-0.7, 0.2, 0.9));
+        assert!((quat_mul_balanced(a, b) - a * b).length() < 1e-15);
+        assert!((quat_mul_balanced(b, a) - b * a).length() < 1e-15);
     }
 
     #[test]

@@ -1932,12 +1932,13 @@ impl Character {
     #[inline(always)]
     fn move_foot(&mut self, ctx: &StepContext, side: Side, v_cmd: Desired) {
         let hip = self.hip(side);
-        match self.state.feet[side.index()].contact {
-            FootContact::Stance => {}
+        let leg_length_m = match self.state.feet[side.index()].contact {
+            FootContact::Stance => (hip - self.state.feet[side.index()].pos_world).length(),
             FootContact::Flight => {
                 let rot = self.state.body.orientation;
                 let f = &mut self.state.feet[side.index()];
                 f.pos_world = hip + rot * f.flight_offset_body;
+                (hip - f.pos_world).length()
             }
             FootContact::Swing => {
                 let plan = self.plan_foothold(ctx, side, v_cmd);
@@ -1997,14 +1998,18 @@ impl Character {
                 let d = p - hip;
                 let l = self.params.leg_rest_length_m;
                 let d_sq = d.length_squared();
-                if d_sq > l * l {
+                let length = if d_sq > l * l {
                     p = hip + d * (l / d_sq.sqrt());
-                }
+                    (hip - p).length()
+                } else {
+                    // |hip - p| is |d|: the same bits without a second square.
+                    d_sq.sqrt()
+                };
                 f.pos_world = p;
+                length
             }
-        }
-        let f = &mut self.state.feet[side.index()];
-        f.leg_length_m = (hip - f.pos_world).length();
+        };
+        self.state.feet[side.index()].leg_length_m = leg_length_m;
     }
 
     /// The foothold for the swing foot (Eq 7, Eq 8, speed and width offsets, clamps).
@@ -2025,8 +2030,7 @@ impl Character {
         let stance_hip = self.hip(stance_side);
         let x0 = xz(stance_hip) - stance_xz;
         let v0 = xz(body.vel);
-        let e = crate::math::exp(omega * t_rem);
-        let inv_e = 1.0 / e;
+        let (e, inv_e) = crate::math::exp_pair(omega * t_rem);
         let (c, s) = (0.5 * (e + inv_e), 0.5 * (e - inv_e));
         // 1/omega = omega h / g.
         let x_td = x0 * c + v0 * (s * omega * h.max(0.05) * ctx.inv_g);

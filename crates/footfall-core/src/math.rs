@@ -92,6 +92,40 @@ pub fn exp(x: f64) -> f64 {
     (t + t * e_r_minus_1) * scale
 }
 
+/// `(e^x, e^-x)` for the price of about one: `-x` reduces to `-k` and `-r` exactly, so the
+/// second value shares the reduction and the series' even and odd halves, and is bit for bit
+/// [`exp`]`(-x)` (tested). The planner's `cosh` and `sinh` need both and would otherwise wait
+/// on a division `1 / e^x` (a few ulp of `e^-x` apart).
+#[inline]
+pub fn exp_pair(x: f64) -> (f64, f64) {
+    if x.is_nan() || x.abs() >= FAST_RANGE {
+        return (libm::exp(x), libm::exp(-x));
+    }
+    let shifted = x * STEPS_PER_UNIT + ROUND_SHIFT;
+    let k_int = shifted.to_bits() as i64 as i32;
+    let k = shifted - ROUND_SHIFT;
+    let r = (x - k * LN2_OVER_32_HI) - k * LN2_OVER_32_LO;
+    // The series at r and at -r: the same even terms, the odd ones negated.
+    let r2 = r * r;
+    let r4 = r2 * r2;
+    let low = r + r2 * (0.5 + r * (1.0 / 6.0));
+    let high = (1.0 / 24.0 + r * (1.0 / 120.0)) + r2 * (1.0 / 720.0);
+    let low_neg = -r + r2 * (0.5 + -r * (1.0 / 6.0));
+    let high_neg = (1.0 / 24.0 + -r * (1.0 / 120.0)) + r2 * (1.0 / 720.0);
+    let pos = {
+        let t = EXP2_J_OVER_32[(k_int & 31) as usize];
+        let scale = f64::from_bits((((k_int >> 5) + 1023) as u64) << 52);
+        (t + t * (low + r4 * high)) * scale
+    };
+    let neg = {
+        let k_neg = -k_int;
+        let t = EXP2_J_OVER_32[(k_neg & 31) as usize];
+        let scale = f64::from_bits((((k_neg >> 5) + 1023) as u64) << 52);
+        (t + t * (low_neg + r4 * high_neg)) * scale
+    };
+    (pos, neg)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -131,6 +165,22 @@ mod tests {
         }
         println!("math::exp against libm::exp: worst {worst} ulp");
         assert!(worst <= 1.5, "worst {worst} ulp");
+    }
+
+    #[test]
+    fn exp_pair_is_exp_of_x_and_of_minus_x_bit_for_bit() {
+        let mut x = -8.0;
+        while x < 8.0 {
+            let (a, b) = exp_pair(x);
+            assert_eq!(a.to_bits(), exp(x).to_bits(), "{x}");
+            assert_eq!(b.to_bits(), exp(-x).to_bits(), "{x}");
+            x += 1.0 / 1021.0;
+        }
+        for x in [0.0, -0.0, 699.0, -699.0, 700.0, -745.0, 1e-300, -1e-300] {
+            let (a, b) = exp_pair(x);
+            assert_eq!(a.to_bits(), exp(x).to_bits(), "{x}");
+            assert_eq!(b.to_bits(), exp(-x).to_bits(), "{x}");
+        }
     }
 
     #[test]

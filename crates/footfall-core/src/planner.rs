@@ -53,7 +53,10 @@ pub fn pull_bias_offset(sustained_force_n: DVec3, weight_n: f64, gain_m: f64) ->
 /// Linear inverted pendulum frequency `w = sqrt(g / h)`, 1/s, for CoM height `h_m` above the
 /// support and gravity `g`.
 pub fn pendulum_frequency(g: f64, h_m: f64) -> f64 {
-    pendulum_frequency_squared(g, h_m).sqrt()
+    // sqrt(g h) / h: the root and the reciprocal at once rather than a division and then a
+    // root (the planner's touchdown prediction waits on it).
+    let h = h_m.max(0.05);
+    (g * h).sqrt() * (1.0 / h)
 }
 
 /// The square of [`pendulum_frequency`], `g / h` (1/s^2), without the square root.

@@ -128,6 +128,6 @@ fn the_same_scene_twice_gives_the_same_bits() {
     );
 }
 
-const GOLDEN_WALK: u64 = 0x8e0b_38bb_cd61_5779;
-const GOLDEN_BRIDGE: u64 = 0xc4b1_7dce_17d2_aea8;
-const GOLDEN_CROWD: u64 = 0x278f_dbfa_404a_f893;
+const GOLDEN_WALK: u64 = 0x563f_ca0c_4848_f96a;
+const GOLDEN_BRIDGE: u64 = 0x33c7_ac73_7bc4_1cac;
+const GOLDEN_CROWD: u64 = 0xa7cf_e50f_ca74_5269;
