@@ -29,12 +29,16 @@ ln -s "$repo/scenarios" "$work/scenarios"
 stages="follow_supports desired_motion limit_turn_rate speed_with_integral_action
   apply_external_forces update_gait apply_stance_controls solve_legs move_feet plan_foothold
   detect_contacts_and_falls support_polygon height_above_support leg_geometry stance_sides
-  push_off touch_down lift_off"
+  push_off touch_down lift_off leg_constraint"
 # Forced inlining would conflict with the out-of-line marks: drop it in the copy.
 sed -i '/^ *#\[inline(always)\]$/d' "$work/crates/footfall-core/src/character.rs"
+sed -i '/^ *#\[inline\]$/d' "$work/crates/footfall-core/src/character.rs"
 for f in $stages; do
   sed -i -E "s/^    (pub\(crate\) )?fn $f\(/    #[inline(never)]\n    \1fn $f(/" "$work/crates/footfall-core/src/character.rs"
 done
+# The body's rotation step too (forced inline into the character's step in the repository).
+sed -i '/^ *#\[inline(always)\]$/d' "$work/crates/footfall-core/src/body.rs"
+sed -i -E "s/^    pub fn integrate_rotation_lagged\(/    #[inline(never)]\n    pub fn integrate_rotation_lagged(/" "$work/crates/footfall-core/src/body.rs"
 export CARGO_TARGET_DIR=$work/target
 (cd "$work" && cargo build --quiet --release -p footfall-bench --example profile_step)
 bin=$work/target/release/examples/profile_step
