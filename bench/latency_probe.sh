@@ -1,0 +1,105 @@
+#!/usr/bin/env bash
+# Which values does the character step wait on? In a scratch copy of the workspace (the
+# repository is not touched), each variant delays one value of the step by a fixed latency:
+# eight round trips through `std::hint::black_box` (a store and a load each, about 40 cycles
+# in all, and a few instructions). A value on the step's critical chain of dependent
+# arithmetic slows the step by about that delay; a value off it, or the `dummy` variant (the
+# same round trips on a value nothing uses), costs only the instructions. The variants are
+# timed interleaved, one walker (footfall-bench's `profile_step walk 1 impulse`), so that the
+# shared host's drift hits all of them alike.
+#
+# Usage: bench/latency_probe.sh [rounds]   (default 12; about 5 minutes with the builds)
+set -euo pipefail
+repo=$(cd "$(dirname "$0")/.." && pwd)
+rounds=${1:-12}
+work=$(mktemp -d /tmp/footfall-latency.XXXXXX)
+trap 'rm -rf "$work"' EXIT
+cp -r "$repo/crates" "$repo/Cargo.toml" "$repo/Cargo.lock" "$work/"
+[ -d "$repo/.cargo" ] && cp -r "$repo/.cargo" "$work/"
+ln -s "$repo/scenarios" "$work/scenarios"
+python3 - "$repo/Cargo.toml" "$work/Cargo.toml" <<'PY'
+import re, sys
+src = open(sys.argv[1]).read()
+members = 'members = ["crates/footfall-core", "crates/footfall-scenes", "crates/footfall-anim", "crates/footfall-bench"]'
+src = re.sub(r"\nmembers\s*=\s*\[[^\]]*\]", "\n" + members, src, count=1, flags=re.S)
+src = re.sub(r"\ndefault-members\s*=\s*\[[^\]]*\]", "", src, count=1, flags=re.S)
+open(sys.argv[2], "w").write(src)
+PY
+pristine=$work/character.rs.orig
+cp "$work/crates/footfall-core/src/character.rs" "$pristine"
+
+# variant name -> (anchor line in character.rs, code inserted after it)
+inject() {
+  python3 - "$pristine" "$work/crates/footfall-core/src/character.rs" "$1" <<'PY'
+import sys
+src, dst, which = sys.argv[1], sys.argv[2], sys.argv[3]
+s = open(src).read()
+delay = "for _ in 0..8 {{ {v} = std::hint::black_box({v}); }}"
+points = {
+    # the end of the rigid-leg step: the body's state the next step starts from
+    "pos": ("                self.gyro_for_ang_vel = b.ang_vel;",
+            delay.format(v="self.state.body.pos")),
+    "vel": ("                self.gyro_for_ang_vel = b.ang_vel;",
+            delay.format(v="self.state.body.vel")),
+    "ang_vel": ("                self.gyro_for_ang_vel = b.ang_vel;",
+                delay.format(v="self.state.body.ang_vel")),
+    # the single stance leg's impulse, and its inputs
+    "leg_impulse": ("            let lambda = if lambda < cap { lambda } else { cap };",
+                    "let mut lambda = lambda; " + delay.format(v="lambda")),
+    "leg_k": ("            let inv_k = 1.0 / leg.k;",
+              "let mut leg = leg; " + delay.format(v="leg.k")),
+    "leg_v": ("            let inv_k = 1.0 / leg.k;",
+              "let mut leg = leg; " + delay.format(v="leg.v")),
+    # the ankle's velocity change
+    "ankle": ("            self.apply_stance_controls(ctx, stance, v_cmd, heading_target, &mut supports, out);",
+              delay.format(v="self.state.body.vel.x")),
+    # the swing foot's plan: the pendulum frequency it starts from
+    "plan_omega": ("        let omega = pendulum_frequency(ctx.g, h);",
+                   "let mut omega = omega; " + delay.format(v="omega")),
+    # the same round trips on a value nothing reads
+    "dummy": ("            let inv_k = 1.0 / leg.k;",
+              "{ let mut d = 1.0f64; " + delay.format(v="d") + " std::hint::black_box(d); }"),
+}
+if which != "none":
+    anchor, code = points[which]
+    if s.count(anchor) != 1:
+        sys.exit(f"latency_probe: the anchor of '{which}' is not in character.rs once; update the script")
+    s = s.replace(anchor, anchor + "\n" + code, 1)
+open(dst, "w").write(s)
+PY
+}
+
+variants="none dummy pos vel ang_vel leg_impulse leg_k leg_v ankle plan_omega"
+for v in $variants; do
+  inject "$v"
+  CARGO_TARGET_DIR=$work/target cargo build --quiet --release -p footfall-bench \
+    --example profile_step --manifest-path "$work/Cargo.toml"
+  cp "$work/target/release/examples/profile_step" "$work/profile_step-$v"
+done
+
+steps=400000
+for r in $(seq "$rounds"); do
+  for v in $variants; do
+    bin=$work/profile_step-$v
+    t0=$(date +%s%N)
+    "$bin" walk 1 impulse $steps >/dev/null
+    t1=$(date +%s%N)
+    echo "$v $(( (t1 - t0) ))"
+  done
+done | python3 -c "
+import sys, statistics as st
+steps = $steps
+d = {}
+order = []
+for line in sys.stdin:
+    k, ns = line.split()
+    if k not in d:
+        order.append(k)
+    d.setdefault(k, []).append(int(ns) / steps)
+base = st.median(d['none'])
+print('latency probe: one impulse walker, ns per step (process time / steps, warm-up included)')
+print(f\"{'delayed value':14s} {'median':>8s} {'p10':>8s} {'vs none':>8s}\")
+for k in order:
+    v = sorted(d[k])
+    print(f'{k:14s} {st.median(v):8.1f} {v[len(v)//10]:8.1f} {st.median(v) - base:+8.1f}')
+"
