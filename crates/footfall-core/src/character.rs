@@ -813,6 +813,8 @@ impl Character {
         // The frame the last step ended with, unless the state was changed since.
         if !self.body_frame.is_frame_of(&self.state.body) {
             self.body_frame = self.state.body.frame();
+            // The gyroscopic term left by the last step is of another orientation.
+            self.gyro_for_ang_vel = DVec3::NAN;
         }
         // The angular velocity the step starts from (its gyroscopic term drives the
         // rotation's midpoint below).

@@ -128,6 +128,31 @@ fn the_same_scene_twice_gives_the_same_bits() {
     );
 }
 
+#[test]
+fn setting_the_body_velocity_it_already_has_changes_no_bit() {
+    // The step keeps memos of its own last results (the body frame, the rotation's
+    // gyroscopic term); a host that writes the state back unchanged must not change the run.
+    let mut plain = bridge_scene();
+    let mut touched = bridge_scene();
+    for k in 0..500 {
+        plain.step().unwrap();
+        touched.step().unwrap();
+        if k % 7 == 0 {
+            let b = touched.state(0).unwrap().body;
+            touched.set_body_velocity(0, b.vel, b.ang_vel).unwrap();
+        }
+    }
+    assert_eq!(world_digest(&plain), world_digest(&touched));
+    // And a change of the angular velocity is a change of the run.
+    let b = touched.state(0).unwrap().body;
+    touched
+        .set_body_velocity(0, b.vel, b.ang_vel + DVec3::new(0.0, 0.1, 0.0))
+        .unwrap();
+    plain.step().unwrap();
+    touched.step().unwrap();
+    assert_ne!(world_digest(&plain), world_digest(&touched));
+}
+
 const GOLDEN_WALK: u64 = 0x563f_ca0c_4848_f96a;
 const GOLDEN_BRIDGE: u64 = 0x33c7_ac73_7bc4_1cac;
 const GOLDEN_CROWD: u64 = 0xa7cf_e50f_ca74_5269;
