@@ -14,17 +14,8 @@ repo=$(cd "$(dirname "$0")/.." && pwd)
 rounds=${1:-12}
 work=$(mktemp -d /tmp/footfall-latency.XXXXXX)
 trap 'rm -rf "$work"' EXIT
-cp -r "$repo/crates" "$repo/Cargo.toml" "$repo/Cargo.lock" "$work/"
-[ -d "$repo/.cargo" ] && cp -r "$repo/.cargo" "$work/"
-ln -s "$repo/scenarios" "$work/scenarios"
-python3 - "$repo/Cargo.toml" "$work/Cargo.toml" <<'PY'
-import re, sys
-src = open(sys.argv[1]).read()
-members = 'members = ["crates/footfall-core", "crates/footfall-scenes", "crates/footfall-anim", "crates/footfall-bench"]'
-src = re.sub(r"\nmembers\s*=\s*\[[^\]]*\]", "\n" + members, src, count=1, flags=re.S)
-src = re.sub(r"\ndefault-members\s*=\s*\[[^\]]*\]", "", src, count=1, flags=re.S)
-open(sys.argv[2], "w").write(src)
-PY
+. "$repo/bench/scratch_workspace.sh"
+scratch_workspace "$repo" "$work"
 pristine=$work/character.rs.orig
 cp "$work/crates/footfall-core/src/character.rs" "$pristine"
 

@@ -11,21 +11,8 @@ cd "$(dirname "$0")/.."
 repo=$PWD
 work=${STAGE_PROFILE_DIR:-/tmp/footfall-stage-profile}
 rm -rf "$work"
-mkdir -p "$work/crates"
-cp -r crates/footfall-core crates/footfall-scenes crates/footfall-anim crates/footfall-bench "$work/crates/"
-# The workspace build settings (.cargo/config.toml) apply there too.
-cp -r .cargo "$work/"
-# The workspace manifest, reduced to the crates copied.
-python3 - "$repo/Cargo.toml" "$work/Cargo.toml" <<'PY'
-import re, sys
-src = open(sys.argv[1]).read()
-members = 'members = ["crates/footfall-core", "crates/footfall-scenes", "crates/footfall-anim", "crates/footfall-bench"]'
-src = re.sub(r"\nmembers\s*=\s*\[[^\]]*\]", "\n" + members, src, count=1, flags=re.S)
-src = re.sub(r"\ndefault-members\s*=\s*\[[^\]]*\]", "", src, count=1, flags=re.S)
-open(sys.argv[2], "w").write(src)
-PY
-ln -s "$repo/scenarios" "$work/scenarios"
-[ -d "$repo/skeletons" ] && ln -s "$repo/skeletons" "$work/skeletons"
+. bench/scratch_workspace.sh
+scratch_workspace "$repo" "$work"
 stages="follow_supports desired_motion limit_turn_rate speed_with_integral_action
   apply_external_forces update_gait apply_stance_controls solve_legs move_feet plan_foothold
   detect_contacts_and_falls support_polygon height_above_support leg_geometry stance_sides

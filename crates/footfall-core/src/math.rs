@@ -72,58 +72,54 @@ pub fn exp(x: f64) -> f64 {
     if x.is_nan() || x.abs() >= FAST_RANGE {
         return libm::exp(x);
     }
-    // Nearest table step k, as a double and as an integer (from the shifted double's bits).
-    let shifted = x * STEPS_PER_UNIT + ROUND_SHIFT;
-    let k_int = shifted.to_bits() as i64 as i32;
-    let k = shifted - ROUND_SHIFT;
-    // The remainder r, exact to the last bits of the split ln 2 / 32.
-    let r = (x - k * LN2_OVER_32_HI) - k * LN2_OVER_32_LO;
-    // e^r - 1 by its Taylor series to r^6, evaluated in parallel pairs (Estrin).
-    let r2 = r * r;
-    let r4 = r2 * r2;
-    let low = r + r2 * (0.5 + r * (1.0 / 6.0));
-    let high = (1.0 / 24.0 + r * (1.0 / 120.0)) + r2 * (1.0 / 720.0);
-    let e_r_minus_1 = low + r4 * high;
-    // 2^(j/32) (1 + (e^r - 1)), scaled by 2^m through the exponent bits.
-    let j = (k_int & 31) as usize;
-    let m = k_int >> 5;
-    let t = EXP2_J_OVER_32[j];
-    let scale = f64::from_bits(((m + 1023) as u64) << 52);
-    (t + t * e_r_minus_1) * scale
+    let (k, r) = reduce(x);
+    scale_by_table(k, expm1_series(r))
 }
 
-/// `(e^x, e^-x)` for the price of about one: `-x` reduces to `-k` and `-r` exactly, so the
-/// second value shares the reduction and the series' even and odd halves, and is bit for bit
-/// [`exp`]`(-x)` (tested). The planner's `cosh` and `sinh` need both and would otherwise wait
-/// on a division `1 / e^x` (a few ulp of `e^-x` apart).
+/// `(e^x, e^-x)` for the price of about one: `-x` reduces to `-k` and `-r` exactly (the
+/// rounding to the nearest step is symmetric), so the second value shares the reduction and
+/// the series' products, and is bit for bit [`exp`]`(-x)` (tested). The planner's `cosh` and
+/// `sinh` need both and would otherwise wait on a division `1 / e^x`.
 #[inline]
 pub fn exp_pair(x: f64) -> (f64, f64) {
     if x.is_nan() || x.abs() >= FAST_RANGE {
         return (libm::exp(x), libm::exp(-x));
     }
+    let (k, r) = reduce(x);
+    (
+        scale_by_table(k, expm1_series(r)),
+        scale_by_table(-k, expm1_series(-r)),
+    )
+}
+
+/// `x = k ln2/32 + r`: the nearest table step `k` and the remainder `r` (`|r| <= ln2/64`),
+/// exact to the last bits of the split `ln 2 / 32`.
+#[inline(always)]
+fn reduce(x: f64) -> (i32, f64) {
+    // Nearest table step k, as a double and as an integer (from the shifted double's bits).
     let shifted = x * STEPS_PER_UNIT + ROUND_SHIFT;
     let k_int = shifted.to_bits() as i64 as i32;
     let k = shifted - ROUND_SHIFT;
-    let r = (x - k * LN2_OVER_32_HI) - k * LN2_OVER_32_LO;
-    // The series at r and at -r: the same even terms, the odd ones negated.
+    (k_int, (x - k * LN2_OVER_32_HI) - k * LN2_OVER_32_LO)
+}
+
+/// `e^r - 1` by its Taylor series to `r^6`, evaluated in parallel pairs (Estrin).
+#[inline(always)]
+fn expm1_series(r: f64) -> f64 {
     let r2 = r * r;
     let r4 = r2 * r2;
     let low = r + r2 * (0.5 + r * (1.0 / 6.0));
     let high = (1.0 / 24.0 + r * (1.0 / 120.0)) + r2 * (1.0 / 720.0);
-    let low_neg = -r + r2 * (0.5 + -r * (1.0 / 6.0));
-    let high_neg = (1.0 / 24.0 + -r * (1.0 / 120.0)) + r2 * (1.0 / 720.0);
-    let pos = {
-        let t = EXP2_J_OVER_32[(k_int & 31) as usize];
-        let scale = f64::from_bits((((k_int >> 5) + 1023) as u64) << 52);
-        (t + t * (low + r4 * high)) * scale
-    };
-    let neg = {
-        let k_neg = -k_int;
-        let t = EXP2_J_OVER_32[(k_neg & 31) as usize];
-        let scale = f64::from_bits((((k_neg >> 5) + 1023) as u64) << 52);
-        (t + t * (low_neg + r4 * high_neg)) * scale
-    };
-    (pos, neg)
+    low + r4 * high
+}
+
+/// `2^(k/32) (1 + e_r_minus_1)`: `k = 32 m + j`, the table's `2^(j/32)` scaled by `2^m`
+/// through the exponent bits.
+#[inline(always)]
+fn scale_by_table(k: i32, e_r_minus_1: f64) -> f64 {
+    let t = EXP2_J_OVER_32[(k & 31) as usize];
+    let scale = f64::from_bits((((k >> 5) + 1023) as u64) << 52);
+    (t + t * e_r_minus_1) * scale
 }
 
 #[cfg(test)]
