@@ -1766,15 +1766,19 @@ impl Character {
             foot.surface_normal,
             self.params.friction_coefficient,
         );
-        let leg_part = if slip {
+        // The ground gives the whole impulse asked of it only when the foot presses on it
+        // and stays inside the cone; otherwise (a foot that slides, or one not pressing,
+        // which takes back the ankle's share) the body gets what the ground gives.
+        let held = !slip && wanted.dot(foot.surface_normal) > 0.0;
+        let leg_part = if !held {
             let leg_part = given - ankle;
             self.state
                 .body
                 .apply_impulse_at_in(leg_part, geo.hip, &self.body_frame);
             leg_part
         } else {
-            // Inside the cone the leg's part is n lambda itself: the body's response from
-            // the constraint's own terms (v += n lambda / m, w += I^-1 (r x n) lambda).
+            // Held: the leg's part is n lambda itself, the body's response from the
+            // constraint's own terms (v += n lambda / m, w += I^-1 (r x n) lambda).
             let b = &mut self.state.body;
             b.vel += geo.n * (lam * b.inv_mass);
             b.ang_vel += leg.body_ang_per_impulse * lam;

@@ -153,6 +153,6 @@ fn setting_the_body_velocity_it_already_has_changes_no_bit() {
     assert_ne!(world_digest(&plain), world_digest(&touched));
 }
 
-const GOLDEN_WALK: u64 = 0x563f_ca0c_4848_f96a;
-const GOLDEN_BRIDGE: u64 = 0x33c7_ac73_7bc4_1cac;
-const GOLDEN_CROWD: u64 = 0xa7cf_e50f_ca74_5269;
+const GOLDEN_WALK: u64 = 0xb64f_d521_6f26_0710;
+const GOLDEN_BRIDGE: u64 = 0x46a5_264b_c6da_a5ac;
+const GOLDEN_CROWD: u64 = 0xd69f_68de_7489_448b;

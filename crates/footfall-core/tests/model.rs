@@ -993,3 +993,52 @@ fn level_ground_shortcuts_give_the_same_bits_as_the_general_surface_queries() {
         assert!(a == b, "step {k}: level {a:?} vs general {b:?}");
     }
 }
+
+#[test]
+fn the_body_gains_only_the_momentum_the_ground_gives_its_feet() {
+    // Newton's third law at the feet: with no external force but gravity and no push-off,
+    // every step's change of the body's linear momentum is gravity's impulse plus the sum
+    // of the impulses the ground gave the stance feet (the leg's and the ankle's together,
+    // as recorded in `impulse_n_s`). A foot that does not press on the ground gets nothing
+    // from it, so the ankle's share through that foot must be taken back. Thrown sideways
+    // from standing, the character steps to recover: stance, swing, single and double
+    // support, unloaded and slipping feet all occur. Rounding only: 1e-9 N s.
+    let mut w = flat();
+    let params = CharacterParams {
+        push_off_enabled: false,
+        ..Default::default()
+    };
+    let m = params.mass_kg;
+    let id = w
+        .add_character(
+            params,
+            CharacterInit {
+                velocity_mps: DVec3::new(0.7, 0.0, 0.2),
+                ..Default::default()
+            },
+        )
+        .unwrap();
+    let g = w.gravity_mps2();
+    let dt = w.dt_s();
+    let mut worst = 0.0f64;
+    let mut steps_with_ground = 0;
+    for _ in 0..400 {
+        let v0 = w.state(id).unwrap().body.vel;
+        w.step().unwrap();
+        let s = w.state(id).unwrap();
+        let ground: DVec3 = s
+            .feet
+            .iter()
+            .filter(|f| f.contact == FootContact::Stance)
+            .map(|f| f.impulse_n_s)
+            .sum();
+        if ground.y > 0.0 {
+            steps_with_ground += 1;
+        }
+        let gained = (s.body.vel - v0) * m - DVec3::new(0.0, -m * g * dt, 0.0);
+        worst = worst.max((gained - ground).length());
+    }
+    assert!(w.state(id).unwrap().fall_time_s.is_none(), "fell");
+    assert!(steps_with_ground > 300, "{steps_with_ground}");
+    assert!(worst < 1e-9, "momentum not from the ground: {worst:e} N s");
+}
