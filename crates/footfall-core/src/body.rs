@@ -256,9 +256,10 @@ pub const UNIT_QUAT_TOLERANCE: f64 = 1e-12;
 /// quaternion farther from unit is normalized exactly.
 pub fn renormalize(q: DQuat) -> DQuat {
     let n2 = q.length_squared();
-    if (n2 - 1.0).abs() <= UNIT_QUAT_TOLERANCE {
+    let drift = (n2 - 1.0).abs();
+    if drift <= UNIT_QUAT_TOLERANCE {
         q
-    } else if (n2 - 1.0).abs() < 1e-6 {
+    } else if drift < 1e-6 {
         q * (1.5 - 0.5 * n2)
     } else {
         q.normalize()

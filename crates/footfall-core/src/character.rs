@@ -22,9 +22,11 @@ use crate::leg::{leg_length_rate_target, spring_damper_gains, spring_damper_leg_
 use crate::params::{CharacterParams, LegModel};
 use crate::planner::{
     pendulum_frequency, pendulum_frequency_squared, pull_bias_offset, steady_gait_offsets,
-    step_offset_eq7,
+    step_offset_eq7, MIN_PENDULUM_HEIGHT_M,
 };
-use crate::solver::{coulomb_clamp, inverse_effective_mass_along, solve_two_contact_lcp};
+use crate::solver::{
+    coulomb_clamp, coulomb_grip, inverse_effective_mass_along, solve_two_contact_lcp, Grip,
+};
 use crate::support::{clamp_to_sole, SupportPolygon};
 use crate::terrain::{heading_dir_xz, Terrain};
 
@@ -1479,7 +1481,9 @@ impl Character {
             // (1/omega^2 = h/g.)
             let k_v = ANKLE_SPEED_GAIN_PER_S;
             let c = xz(v_cmd.dir);
-            contact - c * ((xz(v_cmd.vel) - v).dot(c) * (k_v * h.max(0.05) * ctx.inv_g))
+            contact
+                - c * ((xz(v_cmd.vel) - v).dot(c)
+                    * (k_v * h.max(MIN_PENDULUM_HEIGHT_M) * ctx.inv_g))
         };
         // The centre of pressure stays inside the support: one sole, or the hull of both.
         let p = if n == 1 {
@@ -1761,16 +1765,16 @@ impl Character {
         let foot = self.state.feet[side.index()].contact_view();
         // The whole impulse the ground must give this foot: leg plus ankle share.
         let wanted = geo.n * lam + ankle;
-        let (given, slip) = coulomb_clamp(
+        let (given, grip) = coulomb_grip(
             wanted,
             foot.surface_normal,
             self.params.friction_coefficient,
         );
-        // The ground gives the whole impulse asked of it only when the foot presses on it
-        // and stays inside the cone; otherwise (a foot that slides, or one not pressing,
-        // which takes back the ankle's share) the body gets what the ground gives.
-        let held = !slip && wanted.dot(foot.surface_normal) > 0.0;
-        let leg_part = if !held {
+        let slip = grip == Grip::Slipping;
+        // The ground gives the whole impulse asked of it only to a held foot; otherwise (a
+        // foot that slides, or one not pressing, which takes back the ankle's share) the
+        // body gets what the ground gives.
+        let leg_part = if grip != Grip::Held {
             let leg_part = given - ankle;
             self.state
                 .body
@@ -2039,7 +2043,7 @@ impl Character {
         let (e, inv_e) = crate::math::exp_pair(omega * t_rem);
         let (c, s) = (0.5 * (e + inv_e), 0.5 * (e - inv_e));
         // 1/omega = omega h / g.
-        let x_td = x0 * c + v0 * (s * omega * h.max(0.05) * ctx.inv_g);
+        let x_td = x0 * c + v0 * (s * omega * h.max(MIN_PENDULUM_HEIGHT_M) * ctx.inv_g);
         let v_td = x0 * (omega * s) + v0 * c;
         // The swing hip at touchdown keeps its offset from the stance hip (the body is held
         // level by the upright torque).

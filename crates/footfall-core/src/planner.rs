@@ -50,18 +50,22 @@ pub fn pull_bias_offset(sustained_force_n: DVec3, weight_n: f64, gain_m: f64) ->
     horizontal / magnitude * (beta * gain_m)
 }
 
+/// The lowest CoM height above the support the pendulum is taken at, m: a collapsing body
+/// does not give an infinite frequency.
+pub const MIN_PENDULUM_HEIGHT_M: f64 = 0.05;
+
 /// Linear inverted pendulum frequency `w = sqrt(g / h)`, 1/s, for CoM height `h_m` above the
 /// support and gravity `g`.
 pub fn pendulum_frequency(g: f64, h_m: f64) -> f64 {
     // sqrt(g h) / h: the root and the reciprocal at once rather than a division and then a
     // root (the planner's touchdown prediction waits on it).
-    let h = h_m.max(0.05);
+    let h = h_m.max(MIN_PENDULUM_HEIGHT_M);
     (g * h).sqrt() * (1.0 / h)
 }
 
 /// The square of [`pendulum_frequency`], `g / h` (1/s^2), without the square root.
 pub fn pendulum_frequency_squared(g: f64, h_m: f64) -> f64 {
-    g / h_m.max(0.05)
+    g / h_m.max(MIN_PENDULUM_HEIGHT_M)
 }
 
 /// Capture-point offsets for steady walking (after Englsberger et al. 2015): placing the foot

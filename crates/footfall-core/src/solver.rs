@@ -38,8 +38,8 @@ pub fn inverse_effective_mass_of_body(
     r: DVec3,
     n: DVec3,
 ) -> f64 {
-    let arm = r.cross(n);
-    inv_mass + arm.dot(*inv_inertia * arm)
+    // The unit normal is its own direction with |n|^2 = 1 (the factor 1 is exact).
+    inverse_effective_mass_along(inv_mass, inv_inertia, r, n, 1.0).0
 }
 
 /// [`inverse_effective_mass_of_body`] for the unit normal `n = d / |d|` given by an
@@ -93,17 +93,38 @@ pub fn friction_tangent(n: DVec3, v_r: DVec3) -> Option<DVec3> {
 /// (`|p_t| <= mu p_n`) it is `p` unchanged; outside, the tangential part is clamped to the
 /// cone edge, `mu p_n` along `p_t`; with `p_n <= 0` nothing is transmitted.
 pub fn coulomb_clamp(p: DVec3, ground_normal: DVec3, mu: f64) -> (DVec3, bool) {
+    let (given, grip) = coulomb_grip(p, ground_normal, mu);
+    (given, grip == Grip::Slipping)
+}
+
+/// Which of [`coulomb_clamp`]'s three cases a foot's impulse falls in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Grip {
+    /// Inside the cone: the ground gives the whole impulse.
+    Held,
+    /// Outside the cone: the tangential part clamped to its edge, the foot slides.
+    Slipping,
+    /// Not pressing on the ground (`p_n <= 0`): it gives nothing.
+    Lifted,
+}
+
+/// [`coulomb_clamp`] with its case named ([`Grip`]), for callers that treat a held foot
+/// differently from one the ground gives less than was asked.
+pub fn coulomb_grip(p: DVec3, ground_normal: DVec3, mu: f64) -> (DVec3, Grip) {
     let p_n = p.dot(ground_normal);
     if p_n <= 0.0 {
-        return (DVec3::ZERO, false);
+        return (DVec3::ZERO, Grip::Lifted);
     }
     let p_t = p - p_n * ground_normal;
     let t_sq = p_t.length_squared();
     let limit = mu * p_n;
     if t_sq <= limit * limit {
-        (p, false)
+        (p, Grip::Held)
     } else {
-        (p_n * ground_normal + p_t * (limit / t_sq.sqrt()), true)
+        (
+            p_n * ground_normal + p_t * (limit / t_sq.sqrt()),
+            Grip::Slipping,
+        )
     }
 }
 
@@ -261,6 +282,22 @@ mod tests {
         assert!(!slip && (p - DVec3::new(0.5, 1.0, 0.0)).length() < 1e-15);
         let (p, slip) = coulomb_clamp(DVec3::new(0.9, 1.0, 0.0), n, 0.6);
         assert!(slip && (p.x - 0.6).abs() < 1e-12 && (p.y - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn coulomb_grip_names_the_three_cases() {
+        let n = DVec3::Y;
+        assert_eq!(
+            coulomb_grip(DVec3::new(0.5, 1.0, 0.0), n, 0.6).1,
+            Grip::Held
+        );
+        assert_eq!(
+            coulomb_grip(DVec3::new(0.9, 1.0, 0.0), n, 0.6).1,
+            Grip::Slipping
+        );
+        // An ankle's horizontal push through an unloaded leg: nothing from the ground.
+        let (given, grip) = coulomb_grip(DVec3::new(0.3, 0.0, 0.1), n, 0.6);
+        assert_eq!((given, grip), (DVec3::ZERO, Grip::Lifted));
     }
 
     #[test]
