@@ -1,4 +1,4 @@
-# footfall: the two commands of the quick start.
+# footwork: the two commands of the quick start.
 #   make demo   builds everything, runs the built-in scenarios into out/, serves the viewer
 #   make test   installs what the tests need and runs every test (Rust, browser, validators)
 SHELL := /bin/bash
@@ -9,7 +9,7 @@ setup-rust:
 	@scripts/setup-rust.sh
 
 build: setup-rust
-	cargo build --release -p footfall-cli
+	cargo build --release -p footwork-cli
 
 demo: build
 	@scripts/demo.sh $(PORT)

@@ -6,7 +6,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 export CARGO_TARGET_DIR=${CARGO_TARGET_DIR:-/tmp/target-bench}
-cargo build --quiet --release -p footfall-bench --example profile_step
+cargo build --quiet --release -p footwork-bench --example profile_step
 P=$CARGO_TARGET_DIR/release/examples/profile_step
 count() { valgrind --tool=callgrind --callgrind-out-file=/dev/null "$@" 2>&1 | awk '/Collected/ {gsub(",", "", $4); print $4}'; }
 per_step() { # label, divisor, K, args-before-K...

@@ -1,12 +1,12 @@
-"""Side by side, in one run on one machine: footfall's character step and MuJoCo's humanoid.
+"""Side by side, in one run on one machine: footwork's character step and MuJoCo's humanoid.
 
-Run through bench/compare_mujoco.sh (which makes the venv and builds footfall-bench), or:
-    bench/.venv/bin/python bench/compare_mujoco.py FOOTFALL_BENCH_BINARY [--seconds S]
+Run through bench/compare_mujoco.sh (which makes the venv and builds footwork-bench), or:
+    bench/.venv/bin/python bench/compare_mujoco.py FOOTWORK_BENCH_BINARY [--seconds S]
 
 MuJoCo: /work/shared/bench/mujoco-humanoid.xml (27-DoF humanoid, dt 5 ms), zero control from
 its initial state (it falls and lies in contact, as in MuJoCo's own speed test), stepped with
-mujoco.rollout.rollout, which loops in C. footfall: impulse-leg walkers at 100 Hz, via the
-footfall-bench binary's JSON report. Characters in real time per core = simulated seconds per
+mujoco.rollout.rollout, which loops in C. footwork: impulse-leg walkers at 100 Hz, via the
+footwork-bench binary's JSON report. Characters in real time per core = simulated seconds per
 wall-clock second per core: steps/s x dt.
 """
 
@@ -60,7 +60,7 @@ def time_mujoco(threads, seconds, nstep=2000):
     }
 
 
-def run_footfall(binary, seconds, characters, threads):
+def run_footwork(binary, seconds, characters, threads):
     out = subprocess.run(
         [binary, "--json", "--seconds", str(seconds), "--characters", str(characters),
          "--threads", str(threads), "--planks", "10"],
@@ -71,13 +71,13 @@ def run_footfall(binary, seconds, characters, threads):
 
 def main():
     ap = argparse.ArgumentParser()
-    ap.add_argument("footfall_bench")
+    ap.add_argument("footwork_bench")
     ap.add_argument("--seconds", type=float, default=3.0, help="timing per figure")
-    ap.add_argument("--characters", type=int, default=1000, help="footfall crowd size")
+    ap.add_argument("--characters", type=int, default=1000, help="footwork crowd size")
     args = ap.parse_args()
     threads = os.cpu_count() or 1
 
-    ff = run_footfall(args.footfall_bench, args.seconds, args.characters, threads)
+    ff = run_footwork(args.footwork_bench, args.seconds, args.characters, threads)
     mj1 = time_mujoco(1, args.seconds)
     mjn = time_mujoco(threads, args.seconds) if threads > 1 else None
 
@@ -89,7 +89,7 @@ def main():
             continue
         sps_core = f["character_steps_per_s_per_core"]
         cpu_sps = 1e9 / f["cpu_ns_per_character_step"] if f.get("cpu_ns_per_character_step") else float("nan")
-        rows.append((f"footfall IIP walker ({f['characters']} chars, {f['threads']} thr)",
+        rows.append((f"footwork IIP walker ({f['characters']} chars, {f['threads']} thr)",
                      f["threads"], 1.0 / f["step_rate_hz"], sps_core,
                      sps_core / f["step_rate_hz"], f["realtime_characters"], f["fallen"],
                      cpu_sps, cpu_sps / f["step_rate_hz"]))
@@ -109,15 +109,15 @@ def main():
         print(f"{name:<42} {dt:7.3f} {sps:13.4g} {rt_core:20.1f} {rt_all:24.1f} {cpu_sps:12.4g} {cpu_rt:18.1f}{note}")
     print("(wall-clock columns: best round; cpu columns: per on-CPU second of all threads, i.e. "
           "per core whatever else the machine runs)")
-    ours = next(r for r in rows if r[0].startswith("footfall") and r[1] == 1 and "(1 chars" not in r[0])
+    ours = next(r for r in rows if r[0].startswith("footwork") and r[1] == 1 and "(1 chars" not in r[0])
     theirs = next(r for r in rows if r[0].startswith("MuJoCo") and r[1] == 1)
     print(f"load average at start: {ff['machine'].get('load_average')}")
-    print(f"\nper core, characters in real time: footfall / MuJoCo = {ours[4] / theirs[4]:.0f}x wall, "
+    print(f"\nper core, characters in real time: footwork / MuJoCo = {ours[4] / theirs[4]:.0f}x wall, "
           f"{ours[8] / theirs[8]:.0f}x cpu "
           f"(MuJoCo: best of {mj1['rounds']} rounds of 2 x 2000-step rollouts; median "
           f"{mj1['median_steps_per_s']:.4g} steps/s)")
     print("note: MuJoCo's humanoid runs with zero control (it falls and lies in contact); "
-          "footfall's characters walk at 1.3 m/s with their full controller.")
+          "footwork's characters walk at 1.3 m/s with their full controller.")
 
 
 if __name__ == "__main__":

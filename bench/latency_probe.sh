@@ -5,23 +5,23 @@
 # in all, and a few instructions). A value on the step's critical chain of dependent
 # arithmetic slows the step by about that delay; a value off it, or the `dummy` variant (the
 # same round trips on a value nothing uses), costs only the instructions. The variants are
-# timed interleaved, one walker (footfall-bench's `profile_step walk 1 impulse`), so that the
+# timed interleaved, one walker (footwork-bench's `profile_step walk 1 impulse`), so that the
 # shared host's drift hits all of them alike.
 #
 # Usage: bench/latency_probe.sh [rounds]   (default 12; about 5 minutes with the builds)
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
 rounds=${1:-12}
-work=$(mktemp -d /tmp/footfall-latency.XXXXXX)
+work=$(mktemp -d /tmp/footwork-latency.XXXXXX)
 trap 'rm -rf "$work"' EXIT
 . "$repo/bench/scratch_workspace.sh"
 scratch_workspace "$repo" "$work"
 pristine=$work/character.rs.orig
-cp "$work/crates/footfall-core/src/character.rs" "$pristine"
+cp "$work/crates/footwork-core/src/character.rs" "$pristine"
 
 # variant name -> (anchor line in character.rs, code inserted after it)
 inject() {
-  python3 - "$pristine" "$work/crates/footfall-core/src/character.rs" "$1" <<'PY'
+  python3 - "$pristine" "$work/crates/footwork-core/src/character.rs" "$1" <<'PY'
 import sys
 src, dst, which = sys.argv[1], sys.argv[2], sys.argv[3]
 s = open(src).read()
@@ -63,7 +63,7 @@ PY
 variants="none dummy pos vel ang_vel leg_impulse leg_k leg_v ankle plan_omega"
 for v in $variants; do
   inject "$v"
-  CARGO_TARGET_DIR=$work/target cargo build --quiet --release -p footfall-bench \
+  CARGO_TARGET_DIR=$work/target cargo build --quiet --release -p footwork-bench \
     --example profile_step --manifest-path "$work/Cargo.toml"
   cp "$work/target/release/examples/profile_step" "$work/profile_step-$v"
 done

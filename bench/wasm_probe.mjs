@@ -1,4 +1,4 @@
-// Times the footfall WASM probe in node: node bench/wasm_probe.mjs PROBE.wasm N STEPS ROUNDS
+// Times the footwork WASM probe in node: node bench/wasm_probe.mjs PROBE.wasm N STEPS ROUNDS
 // Prints one JSON line, like the probe's native binary does for the same work.
 import { readFileSync } from "node:fs";
 import { performance } from "node:perf_hooks";

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# WASM vs native: builds crates/footfall-bench/wasm-probe for wasm32-unknown-unknown and for
+# WASM vs native: builds crates/footwork-bench/wasm-probe for wasm32-unknown-unknown and for
 # the host, steps the same crowd in node and natively, and prints ns per character-step of
 # both, their ratio, and whether the world digests agree (the core is deterministic across
 # platforms). Usage: bench/wasm_vs_native.sh [N=50] [STEPS=1000] [ROUNDS=7]
@@ -7,14 +7,14 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 N=${1:-50}; STEPS=${2:-1000}; ROUNDS=${3:-7}
 export CARGO_TARGET_DIR=${CARGO_TARGET_DIR:-/tmp/target-bench}/wasm-probe
-probe=crates/footfall-bench/wasm-probe
+probe=crates/footwork-bench/wasm-probe
 rustup target list --installed 2>/dev/null | grep -q wasm32-unknown-unknown || rustup target add wasm32-unknown-unknown
 cargo build --quiet --release --manifest-path $probe/Cargo.toml --target wasm32-unknown-unknown --lib
 cargo build --quiet --release --manifest-path $probe/Cargo.toml --bin native
-wasm=$CARGO_TARGET_DIR/wasm32-unknown-unknown/release/footfall_wasm_probe.wasm
+wasm=$CARGO_TARGET_DIR/wasm32-unknown-unknown/release/footwork_wasm_probe.wasm
 native_json=$("$CARGO_TARGET_DIR/release/native" "$N" "$STEPS" "$ROUNDS")
-# The same crowd through footfall-bench's own scenes, for the digest (same bits expected).
-bench_digest=$(CARGO_TARGET_DIR=${CARGO_TARGET_DIR%/wasm-probe} cargo run --quiet --release -p footfall-bench --example profile_step -- walk "$N" impulse "$STEPS" | cut -d' ' -f1)
+# The same crowd through footwork-bench's own scenes, for the digest (same bits expected).
+bench_digest=$(CARGO_TARGET_DIR=${CARGO_TARGET_DIR%/wasm-probe} cargo run --quiet --release -p footwork-bench --example profile_step -- walk "$N" impulse "$STEPS" | cut -d' ' -f1)
 wasm_json=$(node bench/wasm_probe.mjs "$wasm" "$N" "$STEPS" "$ROUNDS")
 python3 - "$native_json" "$wasm_json" "$bench_digest" <<'PY'
 import json, sys
@@ -26,5 +26,5 @@ for r in (n, w):
 print(f"wasm / native = {w['best_ns_per_char_step'] / n['best_ns_per_char_step']:.2f}x (best), "
       f"{w['median_ns_per_char_step'] / n['median_ns_per_char_step']:.2f}x (median); "
       f"digests {'agree' if n['digest'] == w['digest'] else 'DIFFER'}; "
-      f"footfall-bench's scenes give {b} ({'same' if b == n['digest'] else 'DIFFERENT'})")
+      f"footwork-bench's scenes give {b} ({'same' if b == n['digest'] else 'DIFFERENT'})")
 PY

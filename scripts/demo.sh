@@ -5,7 +5,7 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 port="${1:-8080}"
 cd "$root"
-bin="${CARGO_TARGET_DIR:-target}/release/footfall"
+bin="${CARGO_TARGET_DIR:-target}/release/footwork"
 echo "demo: running the built-in scenarios into out/"
 status=0
 "$bin" demo --out out || status=$?

@@ -6,7 +6,7 @@
 set -uo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
-logs="$(mktemp -d "${TMPDIR:-/tmp}/footfall-test.XXXXXX")"
+logs="$(mktemp -d "${TMPDIR:-/tmp}/footwork-test.XXXXXX")"
 passed=0
 failed=0
 failed_stages=()
@@ -47,7 +47,7 @@ stage() {
 
 stage fmt plain cargo fmt --all --check
 stage clippy plain cargo clippy --workspace --all-targets -- -D warnings
-stage clippy-wasm plain cargo clippy -p footfall-wasm -p footfall-core -p footfall-scenes -p footfall-anim --target wasm32-unknown-unknown --no-default-features -- -D warnings
+stage clippy-wasm plain cargo clippy -p footwork-wasm -p footwork-core -p footwork-scenes -p footwork-anim --target wasm32-unknown-unknown --no-default-features -- -D warnings
 stage rustdoc plain env RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps
 stage cargo-test counted cargo test --workspace --release
 for s in scripts/test-gltf.sh scripts/test-viewer.sh scripts/test-cli.sh; do

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Validates footfall's glTF export with the Khronos glTF-Validator: builds and runs the
-# footfall-anim example `export_scenes` (walk, stairs, bridge) into a temporary folder, then
+# Validates footwork's glTF export with the Khronos glTF-Validator: builds and runs the
+# footwork-anim example `export_scenes` (walk, stairs, bridge) into a temporary folder, then
 # runs tools/validators/validate-gltf.mjs on every .glb. Fails on any validator error or
 # warning, and loudly if node or npm is missing.
 set -euo pipefail
@@ -20,11 +20,11 @@ if [ ! -d "$validators/node_modules/gltf-validator" ]; then
   (cd "$validators" && npm ci --no-audit --no-fund)
 fi
 
-out="$(mktemp -d "${TMPDIR:-/tmp}/footfall-gltf.XXXXXX")"
+out="$(mktemp -d "${TMPDIR:-/tmp}/footwork-gltf.XXXXXX")"
 trap 'rm -rf "$out"' EXIT
 
 echo "test-gltf: exporting scenes into $out"
-(cd "$root" && cargo run --release --quiet -p footfall-anim --example export_scenes -- "$out")
+(cd "$root" && cargo run --release --quiet -p footwork-anim --example export_scenes -- "$out")
 
 shopt -s nullglob
 files=("$out"/*.glb)

@@ -30,13 +30,13 @@ command -v node >/dev/null || fail "node not found"
 echo "== viewer build (wasm + bundle)"
 viewer/build.sh
 
-echo "== footfall-wasm native tests"
-cargo test --release -p footfall-wasm
+echo "== footwork-wasm native tests"
+cargo test --release -p footwork-wasm
 
 echo "== WASM (Node) versus native digests"
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
-cargo run --release -q -p footfall-wasm --example native_digest >"$tmp/native.txt"
+cargo run --release -q -p footwork-wasm --example native_digest >"$tmp/native.txt"
 node viewer/test/digest.mjs "$tmp/native.txt" >"$tmp/wasm.txt"
 n=$(wc -l <"$tmp/native.txt")
 [ "$n" -gt 0 ] || fail "no native digests"
@@ -46,17 +46,17 @@ fi
 echo "digests: $n scenarios identical in WASM and native:"
 sed 's/^/  /' "$tmp/native.txt"
 
-echo "== a report GLB from footfall-anim for the report player test"
-export FOOTFALL_REPORT_GLB="$tmp/bridge.glb"
-cargo run --release -q -p footfall-wasm --example report_glb -- bridge 4 "$FOOTFALL_REPORT_GLB"
+echo "== a report GLB from footwork-anim for the report player test"
+export FOOTWORK_REPORT_GLB="$tmp/bridge.glb"
+cargo run --release -q -p footwork-wasm --example report_glb -- bridge 4 "$FOOTWORK_REPORT_GLB"
 
 cd viewer
 echo "== TypeScript (tsc --noEmit, strict)"
 npx tsc --noEmit
 echo "== report player is reproducible from viewer/src/report-player.ts"
-FOOTFALL_PLAYER_OUT="$tmp/report-player.js" node build.mjs --player
-cmp "$tmp/report-player.js" ../crates/footfall-cli/assets/report-player.js \
-  || fail "crates/footfall-cli/assets/report-player.js is stale: run 'npm run build:player' in viewer/ and commit it"
+FOOTWORK_PLAYER_OUT="$tmp/report-player.js" node build.mjs --player
+cmp "$tmp/report-player.js" ../crates/footwork-cli/assets/report-player.js \
+  || fail "crates/footwork-cli/assets/report-player.js is stale: run 'npm run build:player' in viewer/ and commit it"
 
 echo "== server and browser tests (node --test)"
 node --test test/wasm.test.mjs test/server.test.mjs test/report-player.test.mjs test/viewer.test.mjs

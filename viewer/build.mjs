@@ -1,10 +1,10 @@
 // Builds the viewer into dist/ (and, with --player, the report player into the CLI's assets).
 //
-//   node build.mjs            dist/: index.html, style.css, main.js, sim.mjs, footfall.wasm
-//   node build.mjs --player   ../crates/footfall-cli/assets/report-player.js (IIFE, minified)
+//   node build.mjs            dist/: index.html, style.css, main.js, sim.mjs, footwork.wasm
+//   node build.mjs --player   ../crates/footwork-cli/assets/report-player.js (IIFE, minified)
 //
-// The wasm comes from $FOOTFALL_WASM, else from the cargo target dir
-// ($CARGO_TARGET_DIR or ../target)/wasm32-unknown-unknown/release/footfall_wasm.wasm;
+// The wasm comes from $FOOTWORK_WASM, else from the cargo target dir
+// ($CARGO_TARGET_DIR or ../target)/wasm32-unknown-unknown/release/footwork_wasm.wasm;
 // scripts/serve-viewer.sh and scripts/test-viewer.sh build it first.
 import { build } from "esbuild";
 import { copyFileSync, existsSync, mkdirSync, statSync } from "node:fs";
@@ -16,7 +16,7 @@ const repo = resolve(here, "..");
 const dist = join(here, "dist");
 
 async function buildPlayer() {
-  const out = process.env.FOOTFALL_PLAYER_OUT ?? join(repo, "crates/footfall-cli/assets/report-player.js");
+  const out = process.env.FOOTWORK_PLAYER_OUT ?? join(repo, "crates/footwork-cli/assets/report-player.js");
   mkdirSync(dirname(out), { recursive: true });
   await build({
     entryPoints: [join(here, "src/report-player.ts")],
@@ -39,11 +39,11 @@ async function buildViewer() {
     ? resolve(process.env.CARGO_TARGET_DIR)
     : join(repo, "target");
   const wasm =
-    process.env.FOOTFALL_WASM ?? join(targetDir, "wasm32-unknown-unknown/release/footfall_wasm.wasm");
+    process.env.FOOTWORK_WASM ?? join(targetDir, "wasm32-unknown-unknown/release/footwork_wasm.wasm");
   if (!existsSync(wasm)) {
-    throw new Error(`${wasm} is missing: build it with viewer/build.sh (or set FOOTFALL_WASM)`);
+    throw new Error(`${wasm} is missing: build it with viewer/build.sh (or set FOOTWORK_WASM)`);
   }
-  copyFileSync(wasm, join(dist, "footfall.wasm"));
+  copyFileSync(wasm, join(dist, "footwork.wasm"));
   await build({
     entryPoints: [join(here, "src/main.ts")],
     bundle: true,

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # viewer/build.sh: builds the viewer into viewer/dist: the core compiled to wasm32-unknown-unknown
-# (crates/footfall-wasm), then the TypeScript bundle (esbuild, via viewer/package.json).
+# (crates/footwork-wasm), then the TypeScript bundle (esbuild, via viewer/package.json).
 # Installs the viewer's npm packages (npm ci) when they are missing or stale.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -9,10 +9,10 @@ if command -v rustup >/dev/null && ! rustup target list --installed | grep -q wa
   rustup target add wasm32-unknown-unknown
 fi
 # No debug info in the .wasm (the workspace's release profile keeps it for native profiling).
-CARGO_PROFILE_RELEASE_DEBUG=0 cargo build --release --lib --target wasm32-unknown-unknown -p footfall-wasm
+CARGO_PROFILE_RELEASE_DEBUG=0 cargo build --release --lib --target wasm32-unknown-unknown -p footwork-wasm
 target_dir="${CARGO_TARGET_DIR:-target}"
 case "$target_dir" in /*) ;; *) target_dir="$PWD/$target_dir" ;; esac
-export FOOTFALL_WASM="$target_dir/wasm32-unknown-unknown/release/footfall_wasm.wasm"
+export FOOTWORK_WASM="$target_dir/wasm32-unknown-unknown/release/footwork_wasm.wasm"
 cd viewer
 if [ ! -d node_modules ] || [ package-lock.json -nt node_modules/.package-lock.json ]; then
   npm ci --no-audit --no-fund

@@ -19,7 +19,7 @@ const UP = new THREE.Vector3(0, 1, 0);
 const unitCylinder = new THREE.CylinderGeometry(1, 1, 1, 12);
 const unitSphere = new THREE.SphereGeometry(1, 16, 10);
 
-/** The body of footfall_anim's skeleton: a sphere per joint and a cylinder per bone, posed
+/** The body of footwork_anim's skeleton: a sphere per joint and a cylinder per bone, posed
  * from the world transforms of pose_from_frame (interpolated between two steps). */
 class SkeletonBody {
   readonly group = new THREE.Group();
@@ -87,7 +87,7 @@ class SkeletonBody {
   }
 }
 
-/** footfall-anim's skinned body (the GLB a CLI report shows), its bones driven by the
+/** footwork-anim's skinned body (the GLB a CLI report shows), its bones driven by the
  * pose's local rotations and root translation (interpolated between two steps). */
 class SkinnedBody {
   readonly group = new THREE.Group();
@@ -218,7 +218,7 @@ export class CharacterView {
     for (const m of this.grabbables) m.userData.character = index;
   }
 
-  /** Draws footfall_anim's posed skeleton as the body (the pendulum's legs stay drawn as
+  /** Draws footwork_anim's posed skeleton as the body (the pendulum's legs stay drawn as
    * lines over it, the box body and feet hide). */
   setSkeleton(info: SkeletonInfo, index: number): void {
     const jointMat = new THREE.MeshStandardMaterial({ color: 0x2f3540, roughness: 0.6 });

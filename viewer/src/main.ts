@@ -1,8 +1,8 @@
-// The interactive viewer: the footfall core (WebAssembly) stepped at its fixed dt with an
+// The interactive viewer: the footwork core (WebAssembly) stepped at its fixed dt with an
 // accumulator, drawn with three.js with interpolation between the last two steps.
 import * as THREE from "three";
 import { OrbitControls } from "three/examples/jsm/controls/OrbitControls.js";
-import { Footfall, Sim, type WorldState, type CharacterParams, type FootstepEvent, type PoseState, type Vec3 } from "./sim";
+import { Footwork, Sim, type WorldState, type CharacterParams, type FootstepEvent, type PoseState, type Vec3 } from "./sim";
 import { buildTerrain, Bodies, Ropes, type RopeInfo } from "./world-view";
 import { CharacterView, Footprints, type FootprintInfo } from "./character-view";
 import { SpeedPlot } from "./plot";
@@ -32,7 +32,7 @@ interface DebugCharacter {
   phase: number;
 }
 
-/** What the read-only debug hook `window.footfall` returns. */
+/** What the read-only debug hook `window.footwork` returns. */
 interface DebugState {
   scenario: string;
   time: number;
@@ -62,7 +62,7 @@ interface DebugScene {
 
 declare global {
   interface Window {
-    footfall?: {
+    footwork?: {
       ready: boolean;
       scenarios: string[];
       state(): DebugState;
@@ -118,7 +118,7 @@ class App {
   private lastPush: { id: number; dir: THREE.Vector3; length: number; until: number } | null = null;
 
   constructor(
-    private readonly ff: Footfall,
+    private readonly ff: Footwork,
     private scenario: string,
   ) {
     const view = $("view");
@@ -618,13 +618,13 @@ class App {
 }
 
 async function main(): Promise<void> {
-  const ff = await Footfall.fromUrl("footfall.wasm");
+  const ff = await Footwork.fromUrl("footwork.wasm");
   const names = ff.builtinNames();
   const want = new URLSearchParams(location.search).get("scenario");
   const first = want && names.includes(want) ? want : names[0];
   if (!first) throw new Error("no built-in scenarios");
   const app = new App(ff, first);
-  window.footfall = Object.freeze({
+  window.footwork = Object.freeze({
     ready: true,
     scenarios: [...names],
     state: () => app.debugState(),

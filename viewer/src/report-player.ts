@@ -2,11 +2,11 @@
 // report.html opened from disk (file://: no ES modules, no fetch) loads with a plain
 // <script> tag. It exposes
 //
-//   window.FootfallPlayer.play(container, glbBase64) -> PlayerHandle
+//   window.FootworkPlayer.play(container, glbBase64) -> PlayerHandle
 //
 // which parses the GLB (skinned body + world), frames it, and plays its animation clips in a
 // loop with orbit controls. Built by `npm run build:player` into
-// crates/footfall-cli/assets/report-player.js.
+// crates/footwork-cli/assets/report-player.js.
 import * as THREE from "three";
 import { GLTFLoader } from "three/examples/jsm/loaders/GLTFLoader.js";
 import { OrbitControls } from "three/examples/jsm/controls/OrbitControls.js";
@@ -97,11 +97,11 @@ function play(container: HTMLElement, glbBase64: string): PlayerHandle {
     try {
       data = decodeBase64(glbBase64);
     } catch (e) {
-      reject(new Error(`footfall player: the GLB is not base64 (${String(e)})`));
+      reject(new Error(`footwork player: the GLB is not base64 (${String(e)})`));
       return;
     }
     const fail = (err: unknown): void =>
-      reject(new Error(`footfall player: cannot load the GLB: ${err instanceof Error ? err.message : String(err)}`));
+      reject(new Error(`footwork player: cannot load the GLB: ${err instanceof Error ? err.message : String(err)}`));
     try {
       parse(data, fail);
     } catch (e) {
@@ -204,8 +204,8 @@ function frameCamera(
 
 declare global {
   interface Window {
-    FootfallPlayer: { play: typeof play; version: string };
+    FootworkPlayer: { play: typeof play; version: string };
   }
 }
 
-window.FootfallPlayer = { play, version: "1" };
+window.FootworkPlayer = { play, version: "1" };

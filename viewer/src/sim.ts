@@ -1,5 +1,5 @@
-// The footfall core compiled to WebAssembly, behind the plain C ABI of crates/footfall-wasm.
-// This file mirrors the buffer layouts of crates/footfall-wasm/src/lib.rs (LAYOUT_VERSION)
+// The footwork core compiled to WebAssembly, behind the plain C ABI of crates/footwork-wasm.
+// This file mirrors the buffer layouts of crates/footwork-wasm/src/lib.rs (LAYOUT_VERSION)
 // and is used by the viewer in the browser and by the digest test under Node.
 
 export const LAYOUT_VERSION = 3;
@@ -200,7 +200,7 @@ export interface WorldInfo {
   terrain: TerrainPiece[];
 }
 
-/** A character's skeleton (footfall_anim::Skeleton::humanoid). */
+/** A character's skeleton (footwork_anim::Skeleton::humanoid). */
 export interface SkeletonInfo {
   names: string[];
   /** Parent joint, -1 for the root. */
@@ -211,7 +211,7 @@ export interface SkeletonInfo {
   endSites: (Vec3 | null)[];
 }
 
-/** A pose (footfall_anim::Pose): every joint's world position (3 each), world rotation and
+/** A pose (footwork_anim::Pose): every joint's world position (3 each), world rotation and
  * rotation in its parent's frame (x, y, z, w; 4 each), and the root's world translation. */
 export interface PoseState {
   root: Vec3;
@@ -231,28 +231,28 @@ export interface CharacterParams {
 const v3 = (b: Float64Array, i: number): Vec3 => [b[i], b[i + 1], b[i + 2]];
 
 /** The loaded WebAssembly module. */
-export class Footfall {
+export class Footwork {
   readonly ex: Exports;
 
   private constructor(instance: WebAssembly.Instance) {
     this.ex = instance.exports as unknown as Exports;
     const v = this.ex.ff_layout_version();
     if (v !== LAYOUT_VERSION) {
-      throw new Error(`footfall.wasm layout ${v}, viewer expects ${LAYOUT_VERSION}`);
+      throw new Error(`footwork.wasm layout ${v}, viewer expects ${LAYOUT_VERSION}`);
     }
   }
 
   /** Instantiates the module from its bytes (Node, or a fetched ArrayBuffer). */
-  static async fromBytes(bytes: BufferSource): Promise<Footfall> {
+  static async fromBytes(bytes: BufferSource): Promise<Footwork> {
     const { instance } = await WebAssembly.instantiate(bytes, {});
-    return new Footfall(instance);
+    return new Footwork(instance);
   }
 
   /** Fetches and instantiates the module (browser). */
-  static async fromUrl(url: string): Promise<Footfall> {
+  static async fromUrl(url: string): Promise<Footwork> {
     const res = await fetch(url);
     if (!res.ok) throw new Error(`fetch ${url}: ${res.status}`);
-    return Footfall.fromBytes(await res.arrayBuffer());
+    return Footwork.fromBytes(await res.arrayBuffer());
   }
 
   /** The text buffer as a string. */
@@ -302,7 +302,7 @@ export class Sim {
   readonly info: WorldInfo;
 
   constructor(
-    private readonly ff: Footfall,
+    private readonly ff: Footwork,
     private handle: number,
     readonly name: string,
   ) {
@@ -349,7 +349,7 @@ export class Sim {
     return info;
   }
 
-  /** Character id's current pose (footfall_anim::pose_from_frame), or null. */
+  /** Character id's current pose (footwork_anim::pose_from_frame), or null. */
   pose(id: number): PoseState | null {
     const p = this.ex.ff_pose(this.handle, id);
     const b = this.ff.f64(p, this.ex.ff_scratch_len(this.handle));
@@ -367,7 +367,7 @@ export class Sim {
     return { root: v3(b, 0), positions, rotations, localRotations };
   }
 
-  /** Character id's skinned body as GLB bytes (footfall_anim::to_glb), or null. */
+  /** Character id's skinned body as GLB bytes (footwork_anim::to_glb), or null. */
   bodyGlb(id: number): Uint8Array | null {
     const p = this.ex.ff_body_glb(this.handle, id);
     if (p === 0) return null;
@@ -379,7 +379,7 @@ export class Sim {
     return this.ex.ff_error(this.handle) > 0 ? this.ff.text() : null;
   }
 
-  /** footfall_core::world_digest as 16 hex digits. */
+  /** footwork_core::world_digest as 16 hex digits. */
   digest(): string {
     return BigInt.asUintN(64, this.ex.ff_digest(this.handle)).toString(16).padStart(16, "0");
   }

@@ -2,17 +2,17 @@
 // the file given), builds the same built-in scenario in the WebAssembly build, steps it to
 // STEP and prints "NAME STEP DIGEST" of its own. scripts/test-viewer.sh compares the two.
 //
-//   node test/digest.mjs native.txt [dist/footfall.wasm]
+//   node test/digest.mjs native.txt [dist/footwork.wasm]
 import { readFileSync } from "node:fs";
 import { dirname, join } from "node:path";
 import { fileURLToPath } from "node:url";
 
 const here = dirname(fileURLToPath(import.meta.url));
 const dist = join(here, "..", "dist");
-const { Footfall } = await import(join(dist, "sim.mjs"));
+const { Footwork } = await import(join(dist, "sim.mjs"));
 const input = readFileSync(process.argv[2] ?? 0, "utf8");
-const wasm = readFileSync(process.argv[3] ?? join(dist, "footfall.wasm"));
-const ff = await Footfall.fromBytes(wasm);
+const wasm = readFileSync(process.argv[3] ?? join(dist, "footwork.wasm"));
+const ff = await Footwork.fromBytes(wasm);
 const lines = input.split("\n").filter((l) => l.trim().length > 0);
 if (lines.length === 0) throw new Error("no native digests given");
 const names = ff.builtinNames();

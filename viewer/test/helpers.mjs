@@ -15,7 +15,7 @@ export async function serve() {
 }
 
 export async function launch() {
-  const profile = mkdtempSync(join(tmpdir(), "footfall-chromium-"));
+  const profile = mkdtempSync(join(tmpdir(), "footwork-chromium-"));
   // A fresh, empty profile per launch (playwright passes it as --user-data-dir).
   const context = await chromium.launchPersistentContext(profile, {
     executablePath: CHROMIUM,

@@ -53,7 +53,7 @@ export function makeTestGlb() {
   const aRot = add(f32([0, 0, 0, 1, 0, 0, q, Math.cos(Math.PI / 6), 0, 0, 0, 1]), { type: "VEC4", componentType: FLOAT, count: 3 });
   const aTr = add(f32([0, 0, 0, 0.8, 0, 0, 0, 0, 0]), { type: "VEC3", componentType: FLOAT, count: 3 });
   const gltf = {
-    asset: { version: "2.0", generator: "footfall viewer test" },
+    asset: { version: "2.0", generator: "footwork viewer test" },
     scene: 0,
     scenes: [{ nodes: [0, 1, 3] }],
     nodes: [

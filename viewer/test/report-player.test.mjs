@@ -1,5 +1,5 @@
 // The report player bundle, as a report.html opened from disk uses it: a classic <script>
-// from file:// (no ES modules, no fetch), FootfallPlayer.play(container, glbBase64).
+// from file:// (no ES modules, no fetch), FootworkPlayer.play(container, glbBase64).
 import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
 import { mkdirSync, mkdtempSync, readFileSync, rmSync, statSync, writeFileSync } from "node:fs";
@@ -10,7 +10,7 @@ import { launch } from "./helpers.mjs";
 import { makeTestGlb } from "./make-glb.mjs";
 
 const here = dirname(fileURLToPath(import.meta.url));
-const player = resolve(here, "../../crates/footfall-cli/assets/report-player.js");
+const player = resolve(here, "../../crates/footwork-cli/assets/report-player.js");
 const results = join(here, "..", "test-results");
 mkdirSync(results, { recursive: true });
 let chrome;
@@ -18,7 +18,7 @@ let dir;
 
 before(async () => {
   chrome = await launch();
-  dir = mkdtempSync(join(tmpdir(), "footfall-report-"));
+  dir = mkdtempSync(join(tmpdir(), "footwork-report-"));
 });
 after(async () => {
   await chrome?.close();
@@ -30,7 +30,7 @@ function page(b64) {
 <body style="margin:0"><div id="player" style="width:640px;height:400px"></div>
 <script src="${pathToFileURL(player)}"></script>
 <script>
-  window.handle = FootfallPlayer.play(document.getElementById("player"), "${b64}");
+  window.handle = FootworkPlayer.play(document.getElementById("player"), "${b64}");
   window.handle.ready.then(() => { window.loaded = true; }, (e) => { window.loadError = String(e); });
 </script></body></html>`;
   const file = join(dir, `report-${Math.random().toString(36).slice(2)}.html`);
@@ -78,10 +78,10 @@ test("plays a skinned GLB from file:// in a loop with no console errors", async 
   await p.close();
 });
 
-test("plays the GLB footfall-anim exports for a report (skinned body, bridge, clip)", async () => {
-  // scripts/test-viewer.sh writes it with the report_glb example of crates/footfall-wasm.
-  const path = process.env.FOOTFALL_REPORT_GLB;
-  assert.ok(path, "FOOTFALL_REPORT_GLB is not set: run scripts/test-viewer.sh");
+test("plays the GLB footwork-anim exports for a report (skinned body, bridge, clip)", async () => {
+  // scripts/test-viewer.sh writes it with the report_glb example of crates/footwork-wasm.
+  const path = process.env.FOOTWORK_REPORT_GLB;
+  assert.ok(path, "FOOTWORK_REPORT_GLB is not set: run scripts/test-viewer.sh");
   const p = await chrome.context.newPage();
   const errors = [];
   p.on("console", (m) => m.type() === "error" && errors.push(m.text()));

@@ -32,13 +32,13 @@ function raw(requestLine, host = "127.0.0.1") {
 }
 
 before(async () => {
-  root = mkdtempSync(join(tmpdir(), "footfall-serve-"));
+  root = mkdtempSync(join(tmpdir(), "footwork-serve-"));
   writeFileSync(join(root, "index.html"), "<p>viewer</p>");
   mkdirSync(join(root, "sub"));
   writeFileSync(join(root, "sub", "a.js"), "1");
   symlinkSync("/etc/passwd", join(root, "leak.txt"));
   symlinkSync("/etc", join(root, "etc"));
-  writeFileSync(join(dirname(root), "footfall-outside.txt"), "secret");
+  writeFileSync(join(dirname(root), "footwork-outside.txt"), "secret");
   server = await startServer(0, root);
   port = server.address().port;
 });
@@ -46,7 +46,7 @@ before(async () => {
 after(() => {
   server.close();
   rmSync(root, { recursive: true, force: true });
-  rmSync(join(dirname(root), "footfall-outside.txt"), { force: true });
+  rmSync(join(dirname(root), "footwork-outside.txt"), { force: true });
 });
 
 test("serves files under its root", async () => {
@@ -62,12 +62,12 @@ test("serves files under its root", async () => {
 test("refuses every path outside its root", async () => {
   const attempts = [
     "/../../etc/passwd",
-    "/../footfall-outside.txt",
+    "/../footwork-outside.txt",
     "/%2e%2e/%2e%2e/etc/passwd",
     "/..%2f..%2f..%2fetc%2fpasswd",
-    "/sub/../../footfall-outside.txt",
-    "/%2e%2e%5cfootfall-outside.txt",
-    "/..\\footfall-outside.txt",
+    "/sub/../../footwork-outside.txt",
+    "/%2e%2e%5cfootwork-outside.txt",
+    "/..\\footwork-outside.txt",
     "//etc/passwd",
     "/leak.txt",
     "/etc/passwd",
@@ -102,7 +102,7 @@ test("the command prints its loopback address and serves the built viewer", asyn
     });
     const m = /^serving http:\/\/127\.0\.0\.1:(\d+)\/$/.exec(line);
     assert.ok(m, line);
-    const res = await fetch(`http://127.0.0.1:${m[1]}/footfall.wasm`);
+    const res = await fetch(`http://127.0.0.1:${m[1]}/footwork.wasm`);
     assert.equal(res.status, 200);
     assert.equal(res.headers.get("content-type"), "application/wasm");
     const bytes = new Uint8Array(await res.arrayBuffer());

@@ -36,12 +36,12 @@ async function open(scenario) {
   page.on("pageerror", (e) => errors.push(`pageerror: ${e.message}`));
   page.on("requestfailed", (r) => errors.push(`request failed: ${r.url()}`));
   await page.goto(`${srv.url}?scenario=${scenario}`);
-  await page.waitForFunction(() => window.footfall?.ready === true, null, { timeout: 30000 });
-  const state = () => page.evaluate(() => window.footfall.state());
+  await page.waitForFunction(() => window.footwork?.ready === true, null, { timeout: 30000 });
+  const state = () => page.evaluate(() => window.footwork.state());
   /** Waits until simulated time passes t (the page runs in real time, slower if rendering is). */
   const until = (t) =>
-    page.waitForFunction((t) => window.footfall.state().time >= t, t, { timeout: 120000, polling: 100 });
-  const scene = () => page.evaluate(() => window.footfall.scene());
+    page.waitForFunction((t) => window.footwork.state().time >= t, t, { timeout: 120000, polling: 100 });
+  const scene = () => page.evaluate(() => window.footwork.scene());
   /** Waits until the page has drawn at least one frame since now (the app draws first in a
    * frame: its callback was queued by the previous one). */
   const drawn = () => page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
@@ -88,7 +88,7 @@ test("walk_path: no console errors, the CoM moves along the path, steps are take
   assert.ok(c1.steps >= 3, `${c1.steps} steps`);
   assert.ok(s1.touchdowns >= 3, `${s1.touchdowns} touchdown events`);
   assert.equal(s1.error, null);
-  assert.equal(s1.skinned, 1, "drawn with footfall-anim's skinned body");
+  assert.equal(s1.skinned, 1, "drawn with footwork-anim's skinned body");
   await page.screenshot({ path: join(results, "viewer.png") });
   assert.deepEqual(errors, []);
   await page.close();
@@ -134,7 +134,7 @@ test("stand: a drag on the character pushes it and it steps to recover", async (
   await until(1.0);
   const before = await state();
   assert.equal(before.characters[0].steps, 0, "standing still takes no step");
-  const p = await page.evaluate(() => window.footfall.screenPos(0));
+  const p = await page.evaluate(() => window.footwork.screenPos(0));
   await page.mouse.move(p.x, p.y);
   await page.mouse.down();
   await page.mouse.move(p.x + 40, p.y, { steps: 4 });
@@ -157,7 +157,7 @@ test("stand: a click on the ground walks there, keys steer", async () => {
   const s0 = await state();
   const c = s0.characters[0].com;
   const goal = [c[0] + 0.5, 0, c[2] + 2.5];
-  const q = await page.evaluate((g) => window.footfall.project(g), goal);
+  const q = await page.evaluate((g) => window.footwork.project(g), goal);
   await page.mouse.click(q.x, q.y);
   await until(s0.time + 6.0);
   const s1 = await state();
@@ -185,11 +185,11 @@ test("stand: a click on the ground walks there, keys steer", async () => {
 
 test("every built-in scenario loads and runs from the picker", async () => {
   const { page, errors, state } = await open("stand");
-  const names = await page.evaluate(() => window.footfall.scenarios);
+  const names = await page.evaluate(() => window.footwork.scenarios);
   assert.ok(names.length >= 5, names.join(","));
   for (const name of names) {
     await page.selectOption("#scenario", name);
-    await page.waitForFunction((n) => window.footfall.state().scenario === n && window.footfall.state().time > 0.3, name, {
+    await page.waitForFunction((n) => window.footwork.state().scenario === n && window.footwork.state().time > 0.3, name, {
       timeout: 60000,
     });
     const s = await state();
@@ -296,7 +296,7 @@ test("drag_box: the rope runs from the character's CoM to the box's attachment, 
 
 test("bridge: a footprint on a plank rides with the plank, one on the ground stays", async () => {
   const { page, errors, state, until, scene, drawn } = await open("bridge");
-  await page.waitForFunction(() => window.footfall.scene().footprints.some((f) => f.support >= 0), null, {
+  await page.waitForFunction(() => window.footwork.scene().footprints.some((f) => f.support >= 0), null, {
     timeout: 120000,
     polling: 100,
   });

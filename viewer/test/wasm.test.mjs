@@ -8,8 +8,8 @@ import { fileURLToPath } from "node:url";
 
 const here = dirname(fileURLToPath(import.meta.url));
 const dist = join(here, "..", "dist");
-const { Footfall } = await import(join(dist, "sim.mjs"));
-const ff = await Footfall.fromBytes(readFileSync(join(dist, "footfall.wasm")));
+const { Footwork } = await import(join(dist, "sim.mjs"));
+const ff = await Footwork.fromBytes(readFileSync(join(dist, "footwork.wasm")));
 
 test("built-in names and unknown-scenario errors", () => {
   const names = ff.builtinNames();

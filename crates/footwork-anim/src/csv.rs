@@ -1,0 +1,107 @@
+//! Trajectory CSV: one row per recorded frame with the CoM, body orientation and both feet.
+//! The columns are documented in `docs/formats.md`.
+
+use std::fmt::Write;
+
+use footwork_core::{FootContact, GaitPhase, Side, SupportBody};
+
+use crate::record::Recording;
+
+/// The header line (without the newline), column names with their units.
+pub const CSV_HEADER: &str =
+    "frame,time_s,com_x_m,com_y_m,com_z_m,com_vx_mps,com_vy_mps,com_vz_mps,\
+quat_w,quat_x,quat_y,quat_z,phase,fallen,\
+left_x_m,left_y_m,left_z_m,left_contact,left_slipping,left_support,left_leg_length_m,\
+right_x_m,right_y_m,right_z_m,right_contact,right_slipping,right_support,right_leg_length_m";
+
+fn contact_name(c: FootContact) -> &'static str {
+    match c {
+        FootContact::Stance => "stance",
+        FootContact::Swing => "swing",
+        FootContact::Flight => "flight",
+    }
+}
+
+fn phase_name(p: GaitPhase) -> &'static str {
+    match p {
+        GaitPhase::Standing => "standing",
+        GaitPhase::Stepping { swing: Side::Left } => "swing_left",
+        GaitPhase::Stepping { swing: Side::Right } => "swing_right",
+        GaitPhase::Flight => "flight",
+    }
+}
+
+/// Writes the recording as CSV (header line, then one line per frame, `\n` line ends).
+/// Numbers have 6 decimals; the same recording always gives the same text.
+pub fn to_csv(recording: &Recording) -> String {
+    let mut out = String::with_capacity(256 * (recording.frames.len() + 1));
+    out.push_str(CSV_HEADER);
+    out.push('\n');
+    for (i, f) in recording.frames.iter().enumerate() {
+        let (p, v, q) = (f.com_pos_world, f.com_vel_world, f.orientation);
+        // Writing to a String cannot fail.
+        let _ = write!(
+            out,
+            "{i},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{},{}",
+            f.time_s,
+            p.x,
+            p.y,
+            p.z,
+            v.x,
+            v.y,
+            v.z,
+            q.w,
+            q.x,
+            q.y,
+            q.z,
+            phase_name(f.phase),
+            u8::from(f.fall_time_s.is_some()),
+        );
+        for foot in &f.feet {
+            let support = match foot.support {
+                SupportBody::Ground => "ground".to_string(),
+                SupportBody::Plank(k) => format!("plank{k}"),
+            };
+            let _ = write!(
+                out,
+                ",{:.6},{:.6},{:.6},{},{},{},{:.6}",
+                foot.pos_world.x,
+                foot.pos_world.y,
+                foot.pos_world.z,
+                contact_name(foot.contact),
+                u8::from(foot.slipping),
+                support,
+                foot.leg_length_m,
+            );
+        }
+        out.push('\n');
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::record::record_steps;
+    use footwork_core::{CharacterInit, CharacterParams, World, WorldParams};
+
+    #[test]
+    fn every_row_has_as_many_fields_as_the_header_and_parses_back() {
+        let mut w = World::new(WorldParams::default()).unwrap();
+        w.add_character(CharacterParams::default(), CharacterInit::default())
+            .unwrap();
+        let rec = record_steps(&mut w, 0, 20, 5).unwrap();
+        let text = to_csv(&rec);
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(lines.len(), rec.frame_count() + 1);
+        let columns = lines[0].split(',').count();
+        assert_eq!(columns, 28);
+        for (i, line) in lines[1..].iter().enumerate() {
+            let fields: Vec<&str> = line.split(',').collect();
+            assert_eq!(fields.len(), columns);
+            let com_y: f64 = fields[3].parse().unwrap();
+            assert!((com_y - rec.frames[i].com_pos_world.y).abs() < 1e-6);
+            assert!(["stance", "swing", "flight"].contains(&fields[17]));
+        }
+    }
+}

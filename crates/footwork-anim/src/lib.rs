@@ -1,0 +1,62 @@
+//! # footwork-anim
+//!
+//! Full-body animation for footwork characters, data in and bytes out (no file I/O, no
+//! threads, builds for `wasm32-unknown-unknown`):
+//!
+//! - [`skeleton`]: a raw, editable humanoid skeleton (TOML / JSON via serde) built into a flat
+//!   runtime [`Skeleton`] (parents before children, ozz-animation style).
+//! - [`ik`]: the analytic two-bone IK job.
+//! - [`pose`]: [`pose_from_frame`], a world-space [`Pose`] from one core [`CharacterFrame`].
+//! - [`record`]: a [`Recorder`] that samples a [`World`] every N steps into a [`Recording`].
+//! - Exporters: [`to_bvh`], [`to_glb`], [`to_csv`] (formats in `docs/formats.md`).
+//!
+//! ```
+//! use footwork_anim::{pose_from_frame, PoseStyle, Skeleton};
+//! use footwork_core::{CharacterInit, CharacterParams, World, WorldParams};
+//! let mut world = World::new(WorldParams::default()).unwrap();
+//! let id = world.add_character(CharacterParams::default(), CharacterInit::default()).unwrap();
+//! world.step_n(10).unwrap();
+//! let frame = world.frame(id).unwrap();
+//! let skeleton = Skeleton::humanoid(frame.leg_rest_length_m).unwrap();
+//! let pose = pose_from_frame(&skeleton, &frame, &PoseStyle::default()).unwrap();
+//! assert_eq!(pose.world.len(), skeleton.joint_count());
+//! ```
+//!
+//! Recording and exporting:
+//!
+//! ```
+//! use footwork_anim::{record_steps, to_bvh, to_csv, to_glb, BvhOptions, WorldGeometry};
+//! use footwork_core::{CharacterInit, CharacterParams, World, WorldParams};
+//! let mut world = World::new(WorldParams::default()).unwrap();
+//! let id = world.add_character(CharacterParams::default(), CharacterInit::default()).unwrap();
+//! let recording = record_steps(&mut world, id, 50, 5).unwrap();
+//! let bvh: String = to_bvh(&recording, BvhOptions::default()).unwrap();
+//! let glb: Vec<u8> = to_glb(&recording, &WorldGeometry::from_world(&world)).unwrap();
+//! let csv: String = to_csv(&recording);
+//! assert!(bvh.starts_with("HIERARCHY") && glb.starts_with(b"glTF") && csv.lines().count() == 12);
+//! ```
+//!
+//! [`CharacterFrame`]: footwork_core::CharacterFrame
+//! [`World`]: footwork_core::World
+
+#![warn(missing_docs)]
+
+pub mod bvh;
+pub mod csv;
+pub mod error;
+pub mod gltf;
+pub mod ik;
+pub mod pose;
+pub mod record;
+pub mod skeleton;
+
+pub use bvh::{euler_zxy_rad, to_bvh, BvhOptions, LengthUnit};
+pub use csv::{to_csv, CSV_HEADER};
+pub use error::ExportError;
+pub use gltf::{to_glb, to_glb_with, GlbOptions};
+pub use ik::{IkError, TwoBoneIkJob, TwoBoneIkOutput};
+pub use pose::{
+    pose_from_frame, pose_into, JointTransform, LegIkReport, Pose, PoseError, PoseStyle,
+};
+pub use record::{record_steps, PlankPose, RecordError, Recorder, Recording, WorldGeometry};
+pub use skeleton::{HumanoidJoints, RawJoint, RawSkeleton, Skeleton, SkeletonError, MAX_JOINTS};

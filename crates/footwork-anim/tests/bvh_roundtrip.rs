@@ -1,0 +1,95 @@
+//! A BVH exported from a simulated walk, read back by a minimal BVH parser written here from
+//! the format's description (it shares no code with the writer), gives by forward
+//! kinematics the simulated feet within 1 cm at every frame, the right number of frames and
+//! the right frame time, in metres and in centimetres. The parser lives in
+//! `tests/support/bvh_reader.rs` (fuzzed by `tests/bvh_reader_fuzz.rs`).
+
+mod support;
+
+use support::bvh_reader::{apply, forward_kinematics, parse_bvh};
+
+use footwork_anim::{record_steps, to_bvh, BvhOptions, LengthUnit, Recording};
+use footwork_core::glam::DVec3;
+use footwork_core::{CharacterInit, CharacterParams, Command, World, WorldParams};
+
+fn walk_recording(steps: u64, stride: u32) -> Recording {
+    let mut world = World::new(WorldParams::default()).unwrap();
+    let id = world
+        .add_character(CharacterParams::default(), CharacterInit::default())
+        .unwrap();
+    world
+        .set_command(
+            id,
+            Command::Velocity {
+                velocity_mps: DVec3::new(0., 0., 1.),
+            },
+        )
+        .unwrap();
+    record_steps(&mut world, id, steps, stride).unwrap()
+}
+
+/// Largest distance over all frames and both feet between the FK sole point and the
+/// simulated foot, in metres.
+fn worst_foot_error_m(recording: &Recording, unit: LengthUnit) -> f64 {
+    let text = to_bvh(
+        recording,
+        BvhOptions {
+            unit,
+            ..BvhOptions::default()
+        },
+    )
+    .unwrap();
+    let bvh = parse_bvh(&text).expect("the writer's BVH parses");
+    let scale = unit.per_metre();
+    assert_eq!(bvh.frames.len(), recording.frames.len());
+    assert!((bvh.frame_time - recording.dt_s * f64::from(recording.stride)).abs() < 1e-9);
+    let find = |n: &str| bvh.joints.iter().position(|j| j.name == n).unwrap();
+    let mut worst: f64 = 0.0;
+    for (values, frame) in bvh.frames.iter().zip(&recording.frames) {
+        let fk = forward_kinematics(&bvh, values);
+        for (s, side) in ["Left", "Right"].iter().enumerate() {
+            // The sole point straight below the ankle at the height of the ball of the foot
+            // (the toe joint's offset) is where the simulated foot touches.
+            let (ankle, rot) = &fk[find(&format!("{side}Foot"))];
+            let toe_y = bvh.joints[find(&format!("{side}ToeBase"))].offset[1];
+            let sole = apply(rot, [0.0, toe_y, 0.0]);
+            let p = [0, 1, 2].map(|i| (ankle[i] + sole[i]) / scale);
+            let sim = frame.feet[s].pos_world;
+            let err =
+                ((p[0] - sim.x).powi(2) + (p[1] - sim.y).powi(2) + (p[2] - sim.z).powi(2)).sqrt();
+            worst = worst.max(err);
+        }
+    }
+    worst
+}
+
+#[test]
+fn bvh_of_a_walk_puts_the_feet_where_the_simulation_had_them() {
+    let recording = walk_recording(500, 2);
+    assert_eq!(recording.frames.len(), 251);
+    // The walk went somewhere (feet moved), so the comparison is not of a statue.
+    let travel = recording.frames.last().unwrap().feet[0].pos_world.z
+        - recording.frames[0].feet[0].pos_world.z;
+    assert!(travel > 1.0, "left foot travelled {travel} m");
+    for unit in [LengthUnit::Metres, LengthUnit::Centimetres] {
+        let worst = worst_foot_error_m(&recording, unit);
+        assert!(worst < 0.01, "{unit:?}: worst foot error {worst} m");
+    }
+}
+
+#[test]
+fn bvh_header_states_channels_and_hierarchy_of_the_skeleton() {
+    let recording = walk_recording(30, 3);
+    let bvh = parse_bvh(&to_bvh(&recording, BvhOptions::default()).unwrap())
+        .expect("the writer's BVH parses");
+    let skeleton = &recording.skeleton;
+    assert_eq!(bvh.joints.len(), skeleton.joint_count());
+    for (j, joint) in bvh.joints.iter().enumerate() {
+        assert_eq!(joint.name, skeleton.names()[j]);
+        assert_eq!(joint.parent, skeleton.parents()[j]);
+        let expected = if j == 0 { 6 } else { 3 };
+        assert_eq!(joint.channels.len(), expected);
+    }
+    assert_eq!(bvh.frames.len(), 11);
+    assert!((bvh.frame_time - 0.03).abs() < 1e-9);
+}

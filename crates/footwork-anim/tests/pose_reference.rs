@@ -1,0 +1,746 @@
+//! The pose is pinned to a reference: `pose_into` must give, for a varied set of frames,
+//! styles and skeletons, every joint's world translation within 1e-9 m and every world and
+//! local rotation within 1e-9 (quaternion distance, sign-insensitive) of a private,
+//! straightforward reference implementation kept in this file (`mod reference`): a verbatim
+//! copy of the pose code as it was before the pose was optimised (commit 5ab927b,
+//! `crates/footwork-anim/src/pose.rs` and the IK of `ik.rs`). The IK reports must agree to
+//! 1e-9 too, and the clamped flags exactly.
+//!
+//! Keeping the reference as code rather than as recorded numbers lets the frames come from
+//! live simulations (walking, turning, standing, pushed, stairs, bridge, flying, fallen)
+//! although footwork-core keeps changing: both implementations pose the same frames. The
+//! reference must never be "fixed" to follow the library; it is the definition of the pose.
+//! Synthetic frames add what the simulations rarely reach: any orientation (upside down,
+//! facing -Z), feet out of reach or on the hip joint, tilted and degenerate surface normals,
+//! yaws beyond +-pi.
+
+use footwork_anim::{pose_from_frame, pose_into, PoseStyle, RawJoint, RawSkeleton, Skeleton};
+use footwork_core::glam::{DMat3, DQuat, DVec2, DVec3};
+use footwork_core::{
+    BridgeParams, CharacterFrame, CharacterInit, CharacterParams, Command, FootContact, FootFrame,
+    GaitPhase, Push, SupportBody, Terrain, TerrainPiece, World, WorldParams,
+};
+
+/// The pose code before optimisation, copied verbatim (only `pub(crate)` items made local
+/// and the output returned as a plain struct).
+mod reference {
+    use super::*;
+
+    const TINY_M: f64 = 1.0e-9;
+
+    /// What the reference computes.
+    pub struct RefPose {
+        pub local: Vec<DQuat>,
+        pub world: Vec<(DVec3, DQuat)>,
+        /// (ankle target, reach error, knee interior angle, clamped) per side.
+        pub legs: [(DVec3, f64, f64, bool); 2],
+        pub clamped_count: u32,
+    }
+
+    pub fn perpendicular_toward(axis: DVec3, pole: DVec3) -> DVec3 {
+        for candidate in [pole, DVec3::NEG_Z, DVec3::X] {
+            let p = candidate - axis * axis.dot(candidate);
+            let len = p.length();
+            if len > 1.0e-6 * candidate.length().max(TINY_M) && len > TINY_M {
+                return p / len;
+            }
+        }
+        DVec3::Y
+    }
+
+    struct IkOut {
+        mid: DVec3,
+        end: DVec3,
+        angle: f64,
+        bend: DVec3,
+        clamped: bool,
+    }
+
+    fn two_bone_ik(start: DVec3, target: DVec3, pole_dir: DVec3, u: f64, l: f64) -> IkOut {
+        let to_target = target - start;
+        let distance = to_target.length();
+        let axis = if distance > TINY_M {
+            to_target / distance
+        } else {
+            let down = DVec3::NEG_Y;
+            let pole = pole_dir.normalize_or_zero();
+            if pole.dot(down).abs() < 0.999 {
+                down
+            } else {
+                perpendicular_toward(pole, DVec3::NEG_Y)
+            }
+        };
+        let min_reach = (u - l).abs();
+        let max_reach = u + l;
+        let tolerance = 1.0e-9 * max_reach;
+        let clamped = distance > max_reach + tolerance || distance < min_reach - tolerance;
+        let d = distance.clamp(min_reach.max(TINY_M), max_reach);
+        let a = (u * u - l * l + d * d) / (2.0 * d);
+        let h = (u * u - a * a).max(0.0).sqrt();
+        let bend_dir = perpendicular_toward(axis, pole_dir);
+        let mid = start + axis * a + bend_dir * h;
+        let end = start + axis * d;
+        let cos_mid = ((u * u + l * l - d * d) / (2.0 * u * l)).clamp(-1.0, 1.0);
+        IkOut {
+            mid,
+            end,
+            angle: libm::acos(cos_mid),
+            bend: bend_dir,
+            clamped,
+        }
+    }
+
+    fn aim_frame(aim: DVec3, pole: DVec3) -> DMat3 {
+        let a = aim.normalize_or(DVec3::NEG_Y);
+        let p = perpendicular_toward(a, pole);
+        DMat3::from_cols(a, p, a.cross(p))
+    }
+
+    fn bone_rotation(rest_aim: DVec3, aim: DVec3, pole: DVec3) -> DQuat {
+        let rest = aim_frame(rest_aim, DVec3::Z);
+        let target = aim_frame(aim, pole);
+        DQuat::from_mat3(&(target * rest.transpose())).normalize()
+    }
+
+    fn foot_rotation(up: DVec3, yaw_rad: f64) -> DQuat {
+        let n = up.normalize_or(DVec3::Y);
+        let toe = perpendicular_toward(n, DVec3::new(libm::sin(yaw_rad), 0.0, libm::cos(yaw_rad)));
+        DQuat::from_mat3(&DMat3::from_cols(n.cross(toe), n, toe)).normalize()
+    }
+
+    fn body_yaw_rad(orientation: DQuat, fallback_rad: f64) -> f64 {
+        let fwd = orientation * DVec3::Z;
+        if fwd.x * fwd.x + fwd.z * fwd.z > 1.0e-12 {
+            libm::atan2(fwd.x, fwd.z)
+        } else {
+            fallback_rad
+        }
+    }
+
+    /// The old `pose_into`, for frames that `check_frame` accepts.
+    pub fn pose(skeleton: &Skeleton, frame: &CharacterFrame, style: &PoseStyle) -> RefPose {
+        let body = frame.orientation.normalize();
+        let h = *skeleton.humanoid_joints();
+        let n = skeleton.joint_count();
+        let offsets = skeleton.rest_offsets_m();
+        let parents = skeleton.parents();
+
+        let foot_rot =
+            [0, 1].map(|s| foot_rotation(frame.feet[s].surface_normal, frame.feet[s].yaw_rad));
+        let ankle_target = [0, 1]
+            .map(|s| frame.feet[s].pos_world - foot_rot[s] * skeleton.sole_offset_foot_local_m(s));
+        let hip_body = [0, 1].map(|s| offsets[h.up_leg[s]]);
+        let leg_pitch = [0, 1].map(|s| {
+            let rel =
+                body.inverse() * (frame.feet[s].pos_world - frame.com_pos_world) - hip_body[s];
+            libm::atan2(rel.z, (-rel.y).max(1.0e-6))
+        });
+        let level = DQuat::from_rotation_y(body_yaw_rad(body, frame.heading_rad));
+        let head_world = body.slerp(level, style.head_level_weight.clamp(0.0, 1.0));
+        let neck_world = body.slerp(head_world, 0.5);
+
+        let mut local = vec![DQuat::IDENTITY; n];
+        let mut world = vec![(frame.com_pos_world, body); n];
+        let mut legs = [(DVec3::ZERO, 0.0, core::f64::consts::PI, false); 2];
+        let mut knee_and_ankle = [(DVec3::ZERO, DVec3::ZERO, DVec3::Z); 2];
+        for j in 0..n {
+            let (parent_pos, parent_rot) = match parents[j] {
+                Some(p) => world[p],
+                None => (frame.com_pos_world, DQuat::IDENTITY),
+            };
+            let pos = if parents[j].is_some() {
+                parent_pos + parent_rot * offsets[j]
+            } else {
+                frame.com_pos_world
+            };
+            let side = |joints: [usize; 2]| joints.iter().position(|&k| k == j);
+            let world_rot: Option<DQuat> = if j == h.hips {
+                Some(body)
+            } else if j == h.neck {
+                Some(neck_world)
+            } else if j == h.head {
+                Some(head_world)
+            } else if let Some(s) = side(h.up_leg) {
+                let pole = foot_rot[s] * DVec3::Z;
+                let ik = two_bone_ik(
+                    pos,
+                    ankle_target[s],
+                    pole,
+                    offsets[h.leg[s]].length(),
+                    offsets[h.foot[s]].length(),
+                );
+                legs[s] = (
+                    ankle_target[s],
+                    (ik.end - ankle_target[s]).length(),
+                    ik.angle,
+                    ik.clamped,
+                );
+                knee_and_ankle[s] = (ik.mid, ik.end, ik.bend);
+                Some(bone_rotation(offsets[h.leg[s]], ik.mid - pos, ik.bend))
+            } else if let Some(s) = side(h.leg) {
+                let (knee, ankle, bend) = knee_and_ankle[s];
+                Some(bone_rotation(offsets[h.foot[s]], ankle - knee, bend))
+            } else if let Some(s) = side(h.foot) {
+                Some(foot_rot[s])
+            } else if let Some(s) = side(h.arm) {
+                let out = if s == 0 { 1.0 } else { -1.0 } * style.arm_abduction_rad;
+                let pitch = style.arm_swing_gain * leg_pitch[1 - s];
+                local[j] = DQuat::from_rotation_z(out) * DQuat::from_rotation_x(-pitch);
+                None
+            } else if let Some(s) = side(h.fore_arm) {
+                let pitch = style.arm_swing_gain * leg_pitch[1 - s];
+                local[j] = DQuat::from_rotation_x(-(style.elbow_bend_rad + 0.5 * pitch.max(0.0)));
+                None
+            } else {
+                None
+            };
+            if let Some(r) = world_rot {
+                local[j] = (parent_rot.inverse() * r).normalize();
+            }
+            world[j] = (pos, (parent_rot * local[j]).normalize());
+        }
+        let clamped_count = legs.iter().filter(|l| l.3).count() as u32;
+        RefPose {
+            local,
+            world,
+            legs,
+            clamped_count,
+        }
+    }
+}
+
+/// Sign-insensitive distance between two unit quaternions.
+fn quat_distance(a: DQuat, b: DQuat) -> f64 {
+    let (a, b) = (
+        DVec3::new(a.x, a.y, a.z).extend(a.w),
+        DVec3::new(b.x, b.y, b.z).extend(b.w),
+    );
+    (a - b).length().min((a + b).length())
+}
+
+/// Largest differences seen, for the report printed by the test.
+#[derive(Default, Debug)]
+struct Worst {
+    translation_m: f64,
+    rotation: f64,
+    ik: f64,
+    poses: usize,
+    clamped_legs: usize,
+}
+
+/// Poses `frame` with both implementations and checks them against each other.
+fn check(
+    skeleton: &Skeleton,
+    frame: &CharacterFrame,
+    style: &PoseStyle,
+    what: &str,
+    worst: &mut Worst,
+) {
+    let expected = reference::pose(skeleton, frame, style);
+    let got = pose_from_frame(skeleton, frame, style).unwrap_or_else(|e| panic!("{what}: {e}"));
+    // pose_into into a buffer that held another frame must give the same pose.
+    let mut reused =
+        pose_from_frame(skeleton, &standing_frame(0.9), &PoseStyle::default()).unwrap();
+    pose_into(skeleton, frame, style, &mut reused).unwrap();
+    assert_eq!(
+        reused, got,
+        "{what}: pose_into differs from pose_from_frame"
+    );
+
+    let n = skeleton.joint_count();
+    assert_eq!(got.world.len(), n, "{what}");
+    assert_eq!(got.local_rotations.len(), n, "{what}");
+    assert_eq!(got.root_translation_world_m, frame.com_pos_world, "{what}");
+    for j in 0..n {
+        let name = &skeleton.names()[j];
+        let dt = got.world[j].translation_m.distance(expected.world[j].0);
+        let dr = quat_distance(got.world[j].rotation, expected.world[j].1);
+        let dl = quat_distance(got.local_rotations[j], expected.local[j]);
+        assert!(
+            dt <= 1e-9,
+            "{what}: joint {name} translation off by {dt:e} m"
+        );
+        assert!(
+            dr <= 1e-9,
+            "{what}: joint {name} world rotation off by {dr:e}"
+        );
+        assert!(
+            dl <= 1e-9,
+            "{what}: joint {name} local rotation off by {dl:e}"
+        );
+        assert!(
+            (got.world[j].rotation.length() - 1.0).abs() < 1e-12,
+            "{what}: {name} unit"
+        );
+        worst.translation_m = worst.translation_m.max(dt);
+        worst.rotation = worst.rotation.max(dr.max(dl));
+    }
+    for s in 0..2 {
+        let (target, reach, knee, clamped) = expected.legs[s];
+        let leg = got.legs[s];
+        let d = [
+            leg.ankle_target_world_m.distance(target),
+            (leg.reach_error_m - reach).abs(),
+            (leg.knee_interior_angle_rad - knee).abs(),
+        ];
+        for (k, v) in d.iter().enumerate() {
+            assert!(*v <= 1e-9, "{what}: leg {s} report field {k} off by {v:e}");
+            worst.ik = worst.ik.max(*v);
+        }
+        assert_eq!(leg.clamped, clamped, "{what}: leg {s} clamped");
+    }
+    assert_eq!(got.ik_clamped_count, expected.clamped_count, "{what}");
+    worst.poses += 1;
+    worst.clamped_legs += expected.clamped_count as usize;
+}
+
+fn foot(pos: DVec3) -> FootFrame {
+    FootFrame {
+        pos_world: pos,
+        hip_pos_world: DVec3::ZERO,
+        contact: FootContact::Stance,
+        slipping: false,
+        support: SupportBody::Ground,
+        surface_normal: DVec3::Y,
+        yaw_rad: 0.0,
+        leg_length_m: 1.0,
+        impulse_n_s: DVec3::ZERO,
+    }
+}
+
+fn standing_frame(com_y: f64) -> CharacterFrame {
+    CharacterFrame {
+        time_s: 0.0,
+        com_pos_world: DVec3::new(0.0, com_y, 0.0),
+        com_vel_world: DVec3::ZERO,
+        orientation: DQuat::IDENTITY,
+        ang_vel_world: DVec3::ZERO,
+        feet: [
+            foot(DVec3::new(0.1, 0.0, 0.0)),
+            foot(DVec3::new(-0.1, 0.0, 0.0)),
+        ],
+        phase: GaitPhase::Standing,
+        heading_rad: 0.0,
+        leg_rest_length_m: 1.0,
+        steps: 0,
+        slips: 0,
+        fall_time_s: None,
+    }
+}
+
+/// One character in `params`, commanded by `command`, stepped `steps` times; a frame every
+/// `every` steps (and the first `dense` steps all), after `setup` (pushes) ran.
+fn simulate(
+    params: WorldParams,
+    init: CharacterInit,
+    command: Command,
+    steps: u64,
+    every: u64,
+    setup: impl FnOnce(&mut World, usize),
+) -> Vec<CharacterFrame> {
+    let mut world = World::new(params).unwrap();
+    let id = world
+        .add_character(CharacterParams::default(), init)
+        .unwrap();
+    world.set_command(id, command).unwrap();
+    setup(&mut world, id);
+    let mut frames = vec![world.frame(id).unwrap()];
+    for k in 1..=steps {
+        if world.step().is_err() {
+            break;
+        }
+        if k % every == 0 || k < 8 {
+            frames.push(world.frame(id).unwrap());
+        }
+    }
+    frames
+}
+
+fn walk_z(speed: f64) -> Command {
+    Command::Velocity {
+        velocity_mps: DVec3::new(0.0, 0.0, speed),
+    }
+}
+
+/// Frames of the simulated scenes, each with its name.
+fn simulated_frames() -> Vec<(&'static str, CharacterFrame)> {
+    let mut out = Vec::new();
+    let mut add = |name: &'static str, frames: Vec<CharacterFrame>| {
+        out.extend(frames.into_iter().map(|f| (name, f)));
+    };
+    // Walking on flat ground.
+    add(
+        "walk",
+        simulate(
+            WorldParams::default(),
+            CharacterInit::default(),
+            walk_z(1.3),
+            400,
+            5,
+            |_, _| {},
+        ),
+    );
+    // Turning through every heading (facing -Z included) on a square path.
+    let square = [(0.0, 3.0), (3.0, 3.0), (3.0, 0.0), (0.0, 0.0), (0.0, 2.0)];
+    add(
+        "path",
+        simulate(
+            WorldParams::default(),
+            CharacterInit::default(),
+            Command::Path {
+                waypoints: square.iter().map(|&(x, z)| DVec3::new(x, 0.0, z)).collect(),
+                speed_mps: 1.0,
+                goal_radius_m: 0.2,
+            },
+            1500,
+            7,
+            |_, _| {},
+        ),
+    );
+    // Standing, then pushed sideways hard.
+    add(
+        "pushed",
+        simulate(
+            WorldParams::default(),
+            CharacterInit {
+                leg_length_fraction: 0.85,
+                ..CharacterInit::default()
+            },
+            Command::Stand,
+            300,
+            3,
+            |w, id| {
+                w.add_push(
+                    id,
+                    Push {
+                        force_n: DVec3::new(250.0, 0.0, 80.0),
+                        start_s: 0.5,
+                        duration_s: 0.1,
+                        point_body_m: DVec3::new(0.0, 0.2, 0.0),
+                    },
+                )
+                .unwrap()
+            },
+        ),
+    );
+    // Up and down stairs.
+    let stairs = Terrain {
+        pieces: vec![
+            TerrainPiece::Flat { height_m: 0.0 },
+            TerrainPiece::Stairs {
+                start_xz: DVec2::new(0.0, 1.0),
+                heading_rad: 0.0,
+                rise_m: 0.15,
+                run_m: 0.35,
+                steps_up: 4,
+                top_length_m: 1.0,
+                steps_down: 4,
+            },
+        ],
+    };
+    add(
+        "stairs",
+        simulate(
+            WorldParams {
+                terrain: stairs,
+                ..WorldParams::default()
+            },
+            CharacterInit::default(),
+            walk_z(1.0),
+            600,
+            4,
+            |_, _| {},
+        ),
+    );
+    // Across the sprung-plank bridge.
+    let bridge = BridgeParams::default();
+    add(
+        "bridge",
+        simulate(
+            WorldParams {
+                terrain: bridge.ravine_terrain(2.0, 4.0, 6.0),
+                bridge: Some(bridge),
+                ..WorldParams::default()
+            },
+            CharacterInit {
+                position_xz: DVec2::new(0.0, 0.5),
+                ..CharacterInit::default()
+            },
+            walk_z(0.8),
+            700,
+            5,
+            |_, _| {},
+        ),
+    );
+    // Thrown: in flight and spinning, then landing (or falling).
+    add(
+        "flying",
+        simulate(
+            WorldParams::default(),
+            CharacterInit {
+                drop_height_m: 0.8,
+                velocity_mps: DVec3::new(1.5, 2.0, -1.0),
+                angular_velocity_rps: DVec3::new(3.0, 5.0, -4.0),
+                heading_rad: 2.5,
+                ..CharacterInit::default()
+            },
+            Command::Stand,
+            200,
+            2,
+            |_, _| {},
+        ),
+    );
+    // Knocked over: a push no step recovers from, then lying fallen.
+    add(
+        "fallen",
+        simulate(
+            WorldParams::default(),
+            CharacterInit::default(),
+            walk_z(1.0),
+            500,
+            5,
+            |w, id| {
+                w.add_push(
+                    id,
+                    Push {
+                        force_n: DVec3::new(0.0, 0.0, -3000.0),
+                        start_s: 1.0,
+                        duration_s: 0.2,
+                        point_body_m: DVec3::new(0.0, 0.4, 0.0),
+                    },
+                )
+                .unwrap()
+            },
+        ),
+    );
+    out
+}
+
+/// Small deterministic generator (xorshift64*), so the synthetic frames never change.
+struct Rng(u64);
+
+impl Rng {
+    fn unit(&mut self) -> f64 {
+        self.0 ^= self.0 >> 12;
+        self.0 ^= self.0 << 25;
+        self.0 ^= self.0 >> 27;
+        (self.0.wrapping_mul(0x2545_f491_4f6c_dd1d) >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.unit()
+    }
+    fn vec(&mut self, r: f64) -> DVec3 {
+        DVec3::new(self.range(-r, r), self.range(-r, r), self.range(-r, r))
+    }
+}
+
+/// Frames no simulation is asked for: random orientations and feet, and degenerate cases.
+fn synthetic_frames() -> Vec<(&'static str, CharacterFrame)> {
+    let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+    let mut out = Vec::new();
+    // Random bodies, feet anywhere near them (reachable or not), tilted normals, any yaw.
+    for k in 0..400 {
+        let mut f = standing_frame(rng.range(0.3, 1.5));
+        f.com_pos_world += rng.vec(3.0);
+        f.orientation = if k % 4 == 0 {
+            // Mostly upright, as when walking.
+            DQuat::from_rotation_y(rng.range(-4.0, 4.0))
+                * DQuat::from_rotation_x(rng.range(-0.4, 0.4))
+        } else {
+            DQuat::from_xyzw(
+                rng.range(-1., 1.),
+                rng.range(-1., 1.),
+                rng.range(-1., 1.),
+                rng.range(-1., 1.),
+            )
+        };
+        if k % 7 == 0 {
+            // Not normalised: the pose normalises it.
+            f.orientation *= 2.5;
+        }
+        f.heading_rad = rng.range(-7.0, 7.0);
+        for s in 0..2 {
+            let reach = if k % 3 == 0 { 1.6 } else { 0.7 };
+            f.feet[s].pos_world = f.com_pos_world + DVec3::new(0.0, -0.75, 0.0) + rng.vec(reach);
+            f.feet[s].surface_normal = if k % 5 == 0 {
+                rng.vec(1.0)
+            } else {
+                DVec3::new(rng.range(-0.4, 0.4), 1.0, rng.range(-0.4, 0.4))
+            };
+            f.feet[s].yaw_rad = rng.range(-7.0, 7.0);
+        }
+        out.push(("random", f));
+    }
+    // Special orientations: facing -Z exactly (yaw pi), upside down, lying, forward vertical.
+    let specials = [
+        DQuat::from_rotation_y(core::f64::consts::PI),
+        DQuat::from_rotation_y(-core::f64::consts::PI),
+        DQuat::from_xyzw(0.0, 1.0, 0.0, 0.0),
+        DQuat::from_xyzw(0.0, -1.0, 0.0, 0.0),
+        DQuat::from_rotation_y(core::f64::consts::PI - 1e-9),
+        DQuat::from_rotation_y(-core::f64::consts::PI + 1e-7),
+        DQuat::from_rotation_x(core::f64::consts::PI),
+        DQuat::from_rotation_x(core::f64::consts::FRAC_PI_2),
+        DQuat::from_rotation_x(-core::f64::consts::FRAC_PI_2),
+        DQuat::from_rotation_z(core::f64::consts::FRAC_PI_2),
+        DQuat::from_rotation_y(0.7) * DQuat::from_rotation_x(core::f64::consts::FRAC_PI_2),
+        DQuat::from_rotation_y(1e-12),
+        -DQuat::IDENTITY,
+    ];
+    for (i, q) in specials.iter().enumerate() {
+        let mut f = standing_frame(0.95);
+        f.orientation = *q;
+        f.heading_rad = 0.3 * i as f64;
+        out.push(("special orientation", f));
+    }
+    // Feet: on the hip joint, straight below it, at full reach, beyond it, folded, and
+    // surface normals along the toe, horizontal, downward, zero.
+    let hip = [DVec3::new(0.1, 0.95, 0.0), DVec3::new(-0.1, 0.95, 0.0)];
+    let sole = 0.07;
+    let feet_cases: [(DVec3, DVec3, f64); 12] = [
+        (hip[0] - DVec3::Y * sole, DVec3::Y, 0.0),
+        (hip[0] + DVec3::new(0.0, -0.95 - sole, 0.0), DVec3::Y, 0.0),
+        (
+            hip[0] + DVec3::new(0.0, -0.95 * 0.999999 - sole, 0.0),
+            DVec3::Y,
+            0.0,
+        ),
+        (hip[0] + DVec3::new(0.0, -2.0, 0.5), DVec3::Y, 1.0),
+        (hip[0] + DVec3::new(0.0, -0.05, 0.0), DVec3::Y, 0.0),
+        (hip[0] + DVec3::new(0.0, -0.012 - sole, 0.0), DVec3::Y, 0.0),
+        (DVec3::new(0.1, 0.0, 0.2), DVec3::Z, 0.0),
+        (DVec3::new(0.1, 0.0, 0.2), DVec3::NEG_Z, 0.0),
+        (DVec3::new(0.1, 0.0, 0.2), DVec3::X, 0.0),
+        (DVec3::new(0.1, 0.0, 0.2), DVec3::NEG_Y, 2.0),
+        (DVec3::new(0.1, 0.0, 0.2), DVec3::ZERO, -2.0),
+        (DVec3::new(0.1, 0.1, 0.1), DVec3::new(0.0, 1e-300, 0.0), 4.0),
+    ];
+    for (pos, normal, yaw) in feet_cases {
+        for s in 0..2 {
+            let mut f = standing_frame(0.95);
+            f.feet[s].pos_world = pos * DVec3::new(if s == 0 { 1.0 } else { -1.0 }, 1.0, 1.0);
+            f.feet[s].surface_normal = normal;
+            f.feet[s].yaw_rad = yaw;
+            out.push(("special foot", f));
+        }
+    }
+    // Both feet far forward and behind (large leg pitches, the arms swing hard).
+    for z in [-1.5, -0.6, 0.6, 1.5] {
+        let mut f = standing_frame(0.9);
+        f.feet[0].pos_world.z = z;
+        f.feet[1].pos_world.z = -z;
+        f.feet[1].pos_world.y = 0.8;
+        out.push(("big swing", f));
+    }
+    out
+}
+
+fn styles() -> Vec<PoseStyle> {
+    vec![
+        PoseStyle::default(),
+        PoseStyle {
+            arm_swing_gain: 0.0,
+            elbow_bend_rad: 0.0,
+            arm_abduction_rad: 0.0,
+            head_level_weight: 0.0,
+        },
+        PoseStyle {
+            arm_swing_gain: 1.7,
+            elbow_bend_rad: 0.6,
+            arm_abduction_rad: -0.3,
+            head_level_weight: 0.5,
+        },
+        PoseStyle {
+            arm_swing_gain: -3.5,
+            elbow_bend_rad: -2.0,
+            arm_abduction_rad: 4.0,
+            head_level_weight: 2.0,
+        },
+        PoseStyle {
+            arm_swing_gain: 6.0,
+            elbow_bend_rad: 3.0,
+            arm_abduction_rad: 0.08,
+            head_level_weight: 0.999,
+        },
+    ]
+}
+
+/// A humanoid that is not the default one: slanted and unequal leg bones, legs listed before
+/// the spine (other joint indices), and extra joints the pose does not drive.
+fn custom_skeleton() -> Skeleton {
+    let mut raw = RawSkeleton::humanoid(0.9);
+    let extra = |name: &str, offset: [f64; 3]| RawJoint {
+        name: name.to_string(),
+        offset_m: offset,
+        display_radius_m: 0.02,
+        end_site_m: None,
+        children: Vec::new(),
+    };
+    // Hips' children: [Spine, LeftUpLeg, RightUpLeg] -> [RightUpLeg, Tail, Spine, LeftUpLeg].
+    let mut children = std::mem::take(&mut raw.root.children);
+    let right = children.pop().unwrap();
+    let left = children.pop().unwrap();
+    let mut spine = children.pop().unwrap();
+    let mut left = left;
+    // Left thigh slanted forward and out, shin longer than the thigh and slanted back.
+    left.children[0].offset_m = [0.03, -0.40, 0.05];
+    left.children[0].children[0].offset_m = [-0.01, -0.47, -0.04];
+    let mut right = right;
+    // Right shin shorter than its thigh; an extra joint on the knee.
+    right.children[0].children[0].offset_m = [0.0, -0.33, 0.0];
+    right.children[0]
+        .children
+        .push(extra("RightKneePad", [0.0, 0.0, 0.06]));
+    // An extra joint on the head and on the left hand.
+    spine.children[0].children[0].children[0]
+        .children
+        .push(extra("Jaw", [0.0, -0.03, 0.05]));
+    spine.children[0].children[1].children[0].children[0].children[0]
+        .children
+        .push(extra("LeftThumb", [0.02, -0.04, 0.02]));
+    raw.root.children = vec![right, extra("Tail", [0.0, -0.05, -0.1]), spine, left];
+    Skeleton::build(&raw).unwrap()
+}
+
+#[test]
+fn the_pose_matches_the_reference_implementation() {
+    let skeletons = [
+        ("humanoid 1 m", Skeleton::humanoid(1.0).unwrap()),
+        ("humanoid 0.83 m", Skeleton::humanoid(0.83).unwrap()),
+        ("custom", custom_skeleton()),
+    ];
+    let sim = simulated_frames();
+    let synthetic = synthetic_frames();
+    // Not vacuous: the simulations reach the states they are named after.
+    let names: Vec<&str> = sim.iter().map(|(n, _)| *n).collect();
+    for scene in [
+        "walk", "path", "pushed", "stairs", "bridge", "flying", "fallen",
+    ] {
+        assert!(
+            names.iter().filter(|&&n| n == scene).count() > 20,
+            "{scene}"
+        );
+    }
+    assert!(sim
+        .iter()
+        .any(|(n, f)| *n == "fallen" && f.fall_time_s.is_some()));
+    assert!(sim
+        .iter()
+        .any(|(n, f)| *n == "flying" && f.phase == GaitPhase::Flight));
+    assert!(sim
+        .iter()
+        .any(|(n, f)| *n == "path" && (f.orientation * DVec3::Z).z < -0.9));
+
+    let mut worst = Worst::default();
+    for (sk_name, skeleton) in &skeletons {
+        for (k, style) in styles().iter().enumerate() {
+            for (name, frame) in sim.iter().chain(&synthetic) {
+                let what = format!("{sk_name}, style {k}, {name} frame at {} s", frame.time_s);
+                check(skeleton, frame, style, &what, &mut worst);
+            }
+        }
+    }
+    // The synthetic feet do leave the reach of the legs.
+    assert!(worst.clamped_legs > 1000, "{worst:?}");
+    println!("largest differences from the reference: {worst:?}");
+}

@@ -1,0 +1,61 @@
+//! # footwork-core
+//!
+//! Real-time, physics-based stepping for biped characters after Kenwright, "Controlled 3D
+//! Biped Stepping Animations using the Inverted Pendulum and Impulse Constraints". A
+//! character is an inverted pendulum whose legs are kept rigid by contact impulses (or held
+//! by spring-dampers); a step planner decides where and when each foot lands.
+//!
+//! The core does no I/O, rendering or argument parsing and is deterministic: the same inputs
+//! give bit-identical states on every platform and thread count (see `docs/model.md`).
+//!
+//! ```
+//! use footwork_core::{World, WorldParams, CharacterParams, CharacterInit, Command};
+//! use glam::DVec3;
+//! let mut world = World::new(WorldParams::default()).unwrap();
+//! let id = world.add_character(CharacterParams::default(), CharacterInit::default()).unwrap();
+//! world.set_command(id, Command::Velocity { velocity_mps: DVec3::new(0.0, 0.0, 1.0) }).unwrap();
+//! world.step_n(300).unwrap();
+//! assert!(world.frame(id).unwrap().com_pos_world.z > 1.5);
+//! ```
+//!
+//! Equations of the paper and the functions that implement them:
+//! Eq 1 [`leg::spring_damper_leg_force`], Eq 2 [`solver::inverse_effective_mass`] and
+//! [`solver::collision_impulse`], Eq 3 [`solver::apply_pair_impulse`], Eq 4
+//! [`solver::friction_tangent`] and [`solver::coulomb_clamp`], Eq 5 [`leg::knee_bias_velocity`],
+//! Eq 7 [`planner::step_distance_eq7`], Eq 8 [`planner::pull_bias_beta`] and
+//! [`planner::pull_bias_offset`].
+
+#![warn(missing_docs)]
+
+pub mod body;
+pub mod bridge;
+pub mod character;
+pub mod digest;
+pub mod disturb;
+pub mod error;
+pub mod frame;
+pub mod leg;
+pub mod math;
+pub mod params;
+pub mod planner;
+pub mod rng;
+pub mod solver;
+pub mod support;
+pub mod terrain;
+pub mod world;
+
+pub use body::RigidBody;
+pub use bridge::{Bridge, BridgeParams, Plank};
+pub use character::{
+    Character, CharacterInit, CharacterState, Command, Foot, FootContact, FootstepEvent,
+    FootstepKind, GaitPhase, Side, SupportBody,
+};
+pub use digest::world_digest;
+pub use disturb::{DragBox, Pull, Push, RandomPushes, Rope};
+pub use error::{ParamError, SimError};
+pub use frame::{CharacterFrame, FootFrame};
+pub use params::{CharacterParams, LegModel, DEFAULT_DT_S, GRAVITY_MPS2};
+pub use terrain::{Terrain, TerrainPiece};
+pub use world::{World, WorldParams, MAX_DT_S, MIN_DT_S};
+
+pub use glam;

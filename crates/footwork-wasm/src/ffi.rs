@@ -1,0 +1,367 @@
+//! The exported C ABI. Every function takes plain numbers and returns numbers or pointers
+//! into buffers this module owns, so the host needs no glue code: it reads a returned
+//! pointer with a `Float64Array` (or `Uint8Array` for text) over the exported memory, valid
+//! until its next call into the module.
+//!
+//! Handles are small integers (1-based indices into a registry; 0 means failure). Text goes
+//! in through [`ff_input`] (the host writes UTF-8 bytes at the pointer it returns) and out
+//! through [`ff_text_ptr`] / [`ff_text_len`]. Setters return 0 on success and -1 on error,
+//! with the message in the text buffer.
+//!
+//! The only `unsafe` here is the `#[no_mangle]` attribute, which the `unsafe_code` lint
+//! flags because exported symbol names could clash at link time; the names all start with
+//! `ff_` and this crate is linked alone into the .wasm. No raw pointer is ever dereferenced:
+//! the host writes into and reads from buffers that are ordinary Rust `Vec`s.
+#![allow(unsafe_code)]
+
+use std::cell::RefCell;
+
+use footwork_core::glam::DVec3;
+
+use crate::{scenario, Sim, LAYOUT_VERSION};
+
+thread_local! {
+    static SIMS: RefCell<Vec<Option<Sim>>> = const { RefCell::new(Vec::new()) };
+    static INPUT: RefCell<Vec<u8>> = const { RefCell::new(Vec::new()) };
+    static TEXT: RefCell<Vec<u8>> = const { RefCell::new(Vec::new()) };
+    static SCRATCH: RefCell<Vec<f64>> = const { RefCell::new(Vec::new()) };
+    static BYTES: RefCell<Vec<u8>> = const { RefCell::new(Vec::new()) };
+}
+
+fn set_text(s: &str) -> u32 {
+    TEXT.with_borrow_mut(|t| {
+        t.clear();
+        t.extend_from_slice(s.as_bytes());
+        t.len() as u32
+    })
+}
+
+fn input_string(len: u32) -> Option<String> {
+    INPUT.with_borrow(|b| {
+        let bytes = b.get(..len as usize)?;
+        String::from_utf8(bytes.to_vec()).ok()
+    })
+}
+
+fn with_sim<R>(h: u32, f: impl FnOnce(&mut Sim) -> R) -> Option<R> {
+    SIMS.with_borrow_mut(|sims| {
+        let i = (h as usize).checked_sub(1)?;
+        sims.get_mut(i)?.as_mut().map(f)
+    })
+}
+
+fn register(sim: Sim) -> u32 {
+    SIMS.with_borrow_mut(|sims| {
+        if let Some(i) = sims.iter().position(Option::is_none) {
+            sims[i] = Some(sim);
+            i as u32 + 1
+        } else {
+            sims.push(Some(sim));
+            sims.len() as u32
+        }
+    })
+}
+
+fn status(r: Option<Result<(), String>>) -> i32 {
+    match r {
+        Some(Ok(())) => 0,
+        Some(Err(e)) => {
+            set_text(&e);
+            -1
+        }
+        None => {
+            set_text("unknown simulation handle");
+            -1
+        }
+    }
+}
+
+fn build(scene: Result<footwork_scenes::Scene, String>) -> u32 {
+    match scene {
+        Ok(s) => register(Sim::from_scene(s)),
+        Err(e) => {
+            set_text(&e);
+            0
+        }
+    }
+}
+
+/// The buffer layout version ([`LAYOUT_VERSION`]).
+#[no_mangle]
+pub extern "C" fn ff_layout_version() -> u32 {
+    LAYOUT_VERSION
+}
+
+/// Makes the input buffer `len` bytes long and returns where the host writes them.
+#[no_mangle]
+pub extern "C" fn ff_input(len: u32) -> *mut u8 {
+    INPUT.with_borrow_mut(|b| {
+        b.resize(len as usize, 0);
+        b.as_mut_ptr()
+    })
+}
+
+/// Start of the text buffer (UTF-8).
+#[no_mangle]
+pub extern "C" fn ff_text_ptr() -> *const u8 {
+    TEXT.with_borrow(|t| t.as_ptr())
+}
+
+/// Length of the text buffer, bytes.
+#[no_mangle]
+pub extern "C" fn ff_text_len() -> u32 {
+    TEXT.with_borrow(|t| t.len() as u32)
+}
+
+/// Writes the built-in scenario names, one a line, to the text buffer; returns its length.
+#[no_mangle]
+pub extern "C" fn ff_builtin_names() -> u32 {
+    set_text(&scenario::builtin_names().join("\n"))
+}
+
+/// Builds the built-in scenario named by the first `len` input bytes; 0 on error.
+#[no_mangle]
+pub extern "C" fn ff_new_builtin(len: u32) -> u32 {
+    build(
+        input_string(len)
+            .ok_or_else(|| "scenario name is not UTF-8".to_string())
+            .and_then(|name| scenario::build_builtin(&name)),
+    )
+}
+
+/// Builds a scenario from the TOML text in the first `len` input bytes; 0 on error.
+#[no_mangle]
+pub extern "C" fn ff_new_toml(len: u32) -> u32 {
+    build(
+        input_string(len)
+            .ok_or_else(|| "scenario text is not UTF-8".to_string())
+            .and_then(|text| scenario::build_toml(&text, "viewer.toml")),
+    )
+}
+
+/// Frees a simulation (its handle may be reused).
+#[no_mangle]
+pub extern "C" fn ff_free(h: u32) {
+    SIMS.with_borrow_mut(|sims| {
+        if let Some(slot) = (h as usize).checked_sub(1).and_then(|i| sims.get_mut(i)) {
+            *slot = None;
+        }
+    });
+}
+
+/// Steps up to `n` times; returns the steps taken (fewer after a divergence, see
+/// [`ff_error`]).
+#[no_mangle]
+pub extern "C" fn ff_step(h: u32, n: u32) -> u32 {
+    with_sim(h, |s| s.step(n)).unwrap_or(0)
+}
+
+/// The scenario's length in steps (its `duration_s / dt_s`).
+#[no_mangle]
+pub extern "C" fn ff_step_count(h: u32) -> f64 {
+    with_sim(h, |s| s.step_count() as f64).unwrap_or(0.0)
+}
+
+/// Writes the error that stopped the simulation to the text buffer; returns its length
+/// (0: none).
+#[no_mangle]
+pub extern "C" fn ff_error(h: u32) -> u32 {
+    let e = with_sim(h, |s| s.error().map(str::to_string)).flatten();
+    set_text(e.as_deref().unwrap_or(""))
+}
+
+/// The trajectory digest (`footwork_core::world_digest`) of the current state.
+#[no_mangle]
+pub extern "C" fn ff_digest(h: u32) -> u64 {
+    with_sim(h, |s| s.digest()).unwrap_or(0)
+}
+
+/// Writes the state buffer and returns its start (length: [`ff_state_len`]).
+#[no_mangle]
+pub extern "C" fn ff_state(h: u32) -> *const f64 {
+    with_sim(h, |s| s.write_state().as_ptr()).unwrap_or(std::ptr::null())
+}
+
+/// Length of the state buffer, f64 values.
+#[no_mangle]
+pub extern "C" fn ff_state_len(h: u32) -> u32 {
+    with_sim(h, |s| s.state_buf().len() as u32).unwrap_or(0)
+}
+
+/// Start of the static world description (length: [`ff_info_len`]).
+#[no_mangle]
+pub extern "C" fn ff_info(h: u32) -> *const f64 {
+    with_sim(h, |s| s.info_buf().as_ptr()).unwrap_or(std::ptr::null())
+}
+
+/// Length of the world description, f64 values.
+#[no_mangle]
+pub extern "C" fn ff_info_len(h: u32) -> u32 {
+    with_sim(h, |s| s.info_buf().len() as u32).unwrap_or(0)
+}
+
+/// Drains the footstep events since the last call into the event buffer; returns its start
+/// (length: [`ff_events_len`]).
+#[no_mangle]
+pub extern "C" fn ff_events(h: u32) -> *const f64 {
+    with_sim(h, |s| s.take_events().as_ptr()).unwrap_or(std::ptr::null())
+}
+
+/// Length of the event buffer, f64 values.
+#[no_mangle]
+pub extern "C" fn ff_events_len(h: u32) -> u32 {
+    with_sim(h, |s| s.event_buf().len() as u32).unwrap_or(0)
+}
+
+/// Length of the scratch buffer that [`ff_events`], [`ff_heights`], [`ff_skeleton`] and
+/// [`ff_pose`] write, f64 values.
+#[no_mangle]
+pub extern "C" fn ff_scratch_len(h: u32) -> u32 {
+    with_sim(h, |s| s.event_buf().len() as u32).unwrap_or(0)
+}
+
+/// Character `id`'s skeleton (see `Sim::skeleton_info`) into the scratch buffer; returns its
+/// start (length: [`ff_scratch_len`]). The joint names go to the text buffer, one a line.
+#[no_mangle]
+pub extern "C" fn ff_skeleton(h: u32, id: u32) -> *const f64 {
+    with_sim(h, |s| {
+        set_text(&s.joint_names(id as usize));
+        s.skeleton_info(id as usize).as_ptr()
+    })
+    .unwrap_or(std::ptr::null())
+}
+
+/// Character `id`'s current pose (see `Sim::pose`) into the scratch buffer; returns its start
+/// (length: [`ff_scratch_len`]).
+#[no_mangle]
+pub extern "C" fn ff_pose(h: u32, id: u32) -> *const f64 {
+    with_sim(h, |s| s.pose(id as usize).as_ptr()).unwrap_or(std::ptr::null())
+}
+
+/// Character `id`'s skinned body as a GLB (see `Sim::body_glb`) into the byte buffer;
+/// returns its start (length: [`ff_bytes_len`]), or null with the error in the text buffer.
+#[no_mangle]
+pub extern "C" fn ff_body_glb(h: u32, id: u32) -> *const u8 {
+    match with_sim(h, |s| s.body_glb(id as usize)) {
+        Some(Ok(glb)) => BYTES.with_borrow_mut(|b| {
+            *b = glb;
+            b.as_ptr()
+        }),
+        Some(Err(e)) => {
+            set_text(&e);
+            std::ptr::null()
+        }
+        None => {
+            set_text("unknown simulation handle");
+            std::ptr::null()
+        }
+    }
+}
+
+/// Length of the byte buffer, bytes.
+#[no_mangle]
+pub extern "C" fn ff_bytes_len() -> u32 {
+    BYTES.with_borrow(|b| b.len() as u32)
+}
+
+/// Samples terrain heights on a grid (see `Sim::sample_heights`); returns the start of
+/// `nx * nz` values in the event buffer (this discards undrained event output, not events).
+#[no_mangle]
+pub extern "C" fn ff_heights(
+    h: u32,
+    x0: f64,
+    z0: f64,
+    cell_m: f64,
+    nx: u32,
+    nz: u32,
+) -> *const f64 {
+    let (nx, nz) = (nx.min(4096), nz.min(4096));
+    with_sim(h, |s| s.sample_heights(x0, z0, cell_m, nx, nz).as_ptr()).unwrap_or(std::ptr::null())
+}
+
+/// Commands character `id` to walk at (vx, vz) m/s (both zero: stand).
+#[no_mangle]
+pub extern "C" fn ff_set_velocity(h: u32, id: u32, vx: f64, vz: f64) -> i32 {
+    status(with_sim(h, |s| s.set_velocity(id as usize, vx, vz)))
+}
+
+/// Commands character `id` to walk to ground point (x, z) at `speed` m/s.
+#[no_mangle]
+pub extern "C" fn ff_set_path(h: u32, id: u32, x: f64, z: f64, speed: f64) -> i32 {
+    status(with_sim(h, |s| s.set_path(id as usize, x, z, speed)))
+}
+
+/// Commands character `id` to stand.
+#[no_mangle]
+pub extern "C" fn ff_stand(h: u32, id: u32) -> i32 {
+    status(with_sim(h, |s| s.stand(id as usize)))
+}
+
+/// Pushes character `id` from now: force (N, world) for `duration` s at a body-frame point.
+#[no_mangle]
+#[allow(clippy::too_many_arguments)]
+pub extern "C" fn ff_push(
+    h: u32,
+    id: u32,
+    fx: f64,
+    fy: f64,
+    fz: f64,
+    duration: f64,
+    px: f64,
+    py: f64,
+    pz: f64,
+) -> i32 {
+    status(with_sim(h, |s| {
+        s.push(
+            id as usize,
+            DVec3::new(fx, fy, fz),
+            duration,
+            DVec3::new(px, py, pz),
+        )
+    }))
+}
+
+/// Replaces character `id`'s pulls by a constant force (N, world) from now (zero: none).
+#[no_mangle]
+pub extern "C" fn ff_set_pull(h: u32, id: u32, fx: f64, fy: f64, fz: f64) -> i32 {
+    status(with_sim(h, |s| {
+        s.set_pull(id as usize, DVec3::new(fx, fy, fz))
+    }))
+}
+
+/// Sets character `id`'s leg model (`spring` nonzero: spring-damper), restitution, knee
+/// bias rate (1/s), friction coefficient and Eq 8 pull bias (`pull_bias` nonzero: on).
+#[no_mangle]
+pub extern "C" fn ff_set_params(
+    h: u32,
+    id: u32,
+    spring: u32,
+    restitution: f64,
+    knee_bias_rate_per_s: f64,
+    friction: f64,
+    pull_bias: u32,
+) -> i32 {
+    status(with_sim(h, |s| {
+        s.set_params(
+            id as usize,
+            spring != 0,
+            restitution,
+            knee_bias_rate_per_s,
+            friction,
+            pull_bias != 0,
+        )
+    }))
+}
+
+/// Character `id`'s interactive parameters (5 values, see `Sim::params`), or null.
+#[no_mangle]
+pub extern "C" fn ff_params(h: u32, id: u32) -> *const f64 {
+    match with_sim(h, |s| s.params(id as usize)).flatten() {
+        Some(p) => SCRATCH.with_borrow_mut(|b| {
+            b.clear();
+            b.extend_from_slice(&p);
+            b.as_ptr()
+        }),
+        None => std::ptr::null(),
+    }
+}

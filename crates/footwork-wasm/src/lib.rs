@@ -1,0 +1,662 @@
+//! # footwork-wasm
+//!
+//! The footwork core behind a plain C ABI, for the WebAssembly viewer (`viewer/`). The host
+//! (JavaScript) creates a simulation from a built-in scenario name or TOML text, steps it at
+//! the scenario's fixed `dt`, steers and pushes its characters, and reads its state from
+//! `f64` buffers owned by this module (a `Float64Array` over the wasm memory). No
+//! wasm-bindgen: the exported functions are in [`ffi`], the safe logic is [`Sim`].
+//!
+//! The buffer layouts are the constants below; `viewer/src/sim.ts` mirrors them and checks
+//! [`LAYOUT_VERSION`] at load time.
+//!
+//! The simulation is the core's [`World`] stepped with [`World::step`], nothing added: the
+//! trajectory digest ([`footwork_core::world_digest`]) after N steps is the same here, in the
+//! browser, and in the native CLI (tested by `scripts/test-viewer.sh`).
+
+pub mod ffi;
+pub mod scenario;
+
+use footwork_anim::{pose_from_frame, to_glb, PoseStyle, Recorder, Skeleton, WorldGeometry};
+use footwork_core::glam::DVec3;
+use footwork_core::{
+    Command, FootContact, FootstepEvent, FootstepKind, GaitPhase, LegModel, Pull, Push,
+    SupportBody, TerrainPiece, World,
+};
+use footwork_scenes::{Scene, TimedCommand};
+
+/// Version of the buffer layouts below; bump on any change.
+pub const LAYOUT_VERSION: u32 = 3;
+
+/// Length of the state header: time, step index, counts, dt.
+pub const STATE_HEADER: usize = 8;
+/// f64 values per character in the state buffer: CoM (3), velocity (3), orientation (x, y,
+/// z, w), angular velocity (3), two feet, phase (0 standing, 1/2 stepping with the left/right
+/// foot swinging, 3 flight), heading, leg rest length, steps, slips, fall time (-1: upright),
+/// planned foothold (3) and its validity, desired velocity (3), goal reached, the rope
+/// ([`ROPE_OFFSET`]); zero-padded.
+pub const CHAR_STRIDE: usize = 64;
+/// Offset of the left foot inside a character record (the right one follows at +FOOT_STRIDE).
+pub const FOOT_OFFSET: usize = 13;
+/// f64 values per foot inside a character record: contact point (3), hip (3), contact code
+/// (0 stance, 1 swing, 2 flight), slipping, support (-1 ground, k plank k), yaw, leg length,
+/// surface normal (3), magnitude of the last step's impulse through the foot.
+pub const FOOT_STRIDE: usize = 15;
+/// Offset of the rope inside a character record ([`ROPE_LEN`] values): the box index (-1: no
+/// rope; the other values are then 0), the rest length (m), the tension at the current state
+/// (N; 0 while slack: `Rope::force_on_character` of the CoM and the box end with their
+/// velocities), and the box end (3, world). The rope runs from the character's CoM (the
+/// record's first 3 values) to the box end, which is where the core attaches it:
+/// `box.pos + Y * half_extents.y` (the box's bottom centre raised by its half height).
+pub const ROPE_OFFSET: usize = FOOT_OFFSET + 2 * FOOT_STRIDE + 14;
+/// f64 values of the rope inside a character record.
+pub const ROPE_LEN: usize = 6;
+const _: () = assert!(ROPE_OFFSET + ROPE_LEN <= CHAR_STRIDE);
+/// f64 values per plank in the state buffer: position (3), orientation quaternion (x, y, z, w).
+pub const PLANK_STRIDE: usize = 7;
+/// f64 values per box in the state buffer: bottom-centre position (3), half extents (3).
+pub const BOX_STRIDE: usize = 6;
+/// f64 values per joint in the skeleton buffer: parent (-1: root), display radius, end site
+/// valid, end site offset (3).
+pub const JOINT_INFO_STRIDE: usize = 6;
+/// f64 values per joint in the pose buffer (after the root's world translation, 3 values):
+/// world position (3), world rotation (x, y, z, w), rotation in the parent's frame (x, y,
+/// z, w; the root's in the world), as in `footwork_anim::Pose`.
+pub const JOINT_POSE_STRIDE: usize = 11;
+/// f64 values per footstep event: time, character, foot, kind, position (3), support.
+pub const EVENT_STRIDE: usize = 8;
+/// Keep at most this many undrained events (the oldest are dropped).
+pub const MAX_PENDING_EVENTS: usize = 4096;
+
+/// One simulation: a world built from a scenario, its timed commands, plus what the host
+/// reads of it.
+#[derive(Debug, Clone)]
+pub struct Sim {
+    world: World,
+    /// Per character (world id order): the scenario's timed commands, the next one due, and
+    /// whether the host took over (its own commands then replace the scenario's).
+    commands: Vec<(Vec<TimedCommand>, usize, bool)>,
+    step_count: u64,
+    skeletons: Vec<Option<Skeleton>>,
+    events: Vec<FootstepEvent>,
+    error: Option<String>,
+    state_buf: Vec<f64>,
+    info_buf: Vec<f64>,
+    event_buf: Vec<f64>,
+}
+
+fn support_code(s: SupportBody) -> f64 {
+    match s {
+        SupportBody::Ground => -1.0,
+        SupportBody::Plank(k) => k as f64,
+    }
+}
+
+fn contact_code(c: FootContact) -> f64 {
+    match c {
+        FootContact::Stance => 0.0,
+        FootContact::Swing => 1.0,
+        FootContact::Flight => 2.0,
+    }
+}
+
+fn phase_code(p: GaitPhase) -> f64 {
+    match p {
+        GaitPhase::Standing => 0.0,
+        GaitPhase::Stepping { swing } => 1.0 + swing.index() as f64,
+        GaitPhase::Flight => 3.0,
+    }
+}
+
+fn push3(buf: &mut Vec<f64>, v: DVec3) {
+    buf.extend_from_slice(&[v.x, v.y, v.z]);
+}
+
+impl Sim {
+    /// Wraps a world built by the host, with no timed commands.
+    pub fn new(world: World) -> Self {
+        let n = world.character_count();
+        Self::with_commands(world, vec![Vec::new(); n], 0)
+    }
+
+    /// A scene of a scenario (see [`scenario`]): its world, stepped with its timed commands
+    /// applied as `footwork_scenes::run_scene` applies them.
+    pub fn from_scene(scene: Scene) -> Self {
+        let mut commands = vec![Vec::new(); scene.world.character_count()];
+        for c in scene.characters {
+            if let Some(slot) = commands.get_mut(c.id) {
+                *slot = c.commands;
+            }
+        }
+        Self::with_commands(scene.world, commands, scene.step_count)
+    }
+
+    fn with_commands(world: World, commands: Vec<Vec<TimedCommand>>, step_count: u64) -> Self {
+        let commands = commands
+            .into_iter()
+            .map(|c| {
+                // The commands at or before time 0 are already set in the world.
+                let next = c.iter().take_while(|t| t.at_s <= 0.0).count();
+                (c, next, false)
+            })
+            .collect();
+        let skeletons = world
+            .characters()
+            .iter()
+            .map(|c| Skeleton::humanoid(c.params.leg_rest_length_m).ok())
+            .collect();
+        let mut sim = Self {
+            world,
+            commands,
+            step_count,
+            skeletons,
+            events: Vec::new(),
+            error: None,
+            state_buf: Vec::new(),
+            info_buf: Vec::new(),
+            event_buf: Vec::new(),
+        };
+        sim.write_info();
+        sim.write_state();
+        sim
+    }
+
+    /// The world (read-only).
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
+    /// The error that stopped the simulation (divergence), if any.
+    pub fn error(&self) -> Option<&str> {
+        self.error.as_deref()
+    }
+
+    /// The scenario's length in steps (0 for a plain world).
+    pub fn step_count(&self) -> u64 {
+        self.step_count
+    }
+
+    /// Applies the timed commands due at the start of the next step, in character order,
+    /// exactly as the scenes runner does (due when `at_s <= t + dt / 2`).
+    fn apply_due_commands(&mut self) {
+        let t0 = self.world.time_s();
+        let dt = self.world.dt_s();
+        for (id, (cmds, next, host)) in self.commands.iter_mut().enumerate() {
+            while let Some(tc) = cmds.get(*next) {
+                if tc.at_s > t0 + 0.5 * dt {
+                    break;
+                }
+                if !*host {
+                    if let Err(e) = self.world.set_command(id, tc.command.clone()) {
+                        self.error = Some(e.to_string());
+                    }
+                }
+                *next += 1;
+            }
+        }
+    }
+
+    fn take_over(&mut self, id: usize) {
+        if let Some(c) = self.commands.get_mut(id) {
+            c.2 = true;
+        }
+    }
+
+    /// Steps up to `n` times; returns the number of steps taken. After an error the
+    /// simulation stays stopped (the error is kept in [`Sim::error`]).
+    pub fn step(&mut self, n: u32) -> u32 {
+        let mut done = 0;
+        while done < n && self.error.is_none() {
+            self.apply_due_commands();
+            if self.error.is_some() {
+                break;
+            }
+            match self.world.step() {
+                Ok(()) => {
+                    done += 1;
+                    self.events.extend_from_slice(self.world.events());
+                    if self.events.len() > MAX_PENDING_EVENTS {
+                        let excess = self.events.len() - MAX_PENDING_EVENTS;
+                        self.events.drain(..excess);
+                    }
+                }
+                Err(e) => self.error = Some(e.to_string()),
+            }
+        }
+        done
+    }
+
+    /// The trajectory digest of the current state ([`footwork_core::world_digest`]).
+    pub fn digest(&self) -> u64 {
+        footwork_core::world_digest(&self.world)
+    }
+
+    /// Fills and returns the state buffer: header, characters, planks, boxes.
+    pub fn write_state(&mut self) -> &[f64] {
+        let w = &self.world;
+        let b = &mut self.state_buf;
+        b.clear();
+        b.extend_from_slice(&[
+            w.time_s(),
+            w.step_index() as f64,
+            w.character_count() as f64,
+            w.planks().len() as f64,
+            w.boxes().len() as f64,
+            w.dt_s(),
+            if self.error.is_some() { 1.0 } else { 0.0 },
+            LAYOUT_VERSION as f64,
+        ]);
+        for id in 0..w.character_count() {
+            let start = b.len();
+            let (Some(f), Some(c)) = (w.frame(id), w.character(id)) else {
+                continue;
+            };
+            push3(b, f.com_pos_world);
+            push3(b, f.com_vel_world);
+            b.extend_from_slice(&f.orientation.to_array());
+            push3(b, f.ang_vel_world);
+            for foot in &f.feet {
+                push3(b, foot.pos_world);
+                push3(b, foot.hip_pos_world);
+                b.push(contact_code(foot.contact));
+                b.push(if foot.slipping { 1.0 } else { 0.0 });
+                b.push(support_code(foot.support));
+                b.push(foot.yaw_rad);
+                b.push(foot.leg_length_m);
+                push3(b, foot.surface_normal);
+                b.push(foot.impulse_n_s.length());
+            }
+            b.push(phase_code(f.phase));
+            b.push(f.heading_rad);
+            b.push(f.leg_rest_length_m);
+            b.push(f.steps as f64);
+            b.push(f.slips as f64);
+            b.push(f.fall_time_s.unwrap_or(-1.0));
+            match w.planned_foothold(id) {
+                Some(p) => {
+                    push3(b, p);
+                    b.push(1.0);
+                }
+                None => b.extend_from_slice(&[0.0, 0.0, 0.0, 0.0]),
+            }
+            push3(b, c.state.desired_velocity_mps);
+            b.push(if c.state.goal_reached { 1.0 } else { 0.0 });
+            debug_assert_eq!(b.len(), start + ROPE_OFFSET);
+            // The rope as the core's `apply_external_forces` sees it: CoM to box end.
+            match c.rope().and_then(|r| Some((r, w.boxes().get(r.box_id)?))) {
+                Some((rope, x)) => {
+                    let end = x.pos + DVec3::Y * x.half_extents_m.y;
+                    let tension = rope
+                        .force_on_character(f.com_pos_world, f.com_vel_world, end, x.vel)
+                        .length();
+                    b.extend_from_slice(&[rope.box_id as f64, rope.length_m, tension]);
+                    push3(b, end);
+                }
+                None => {
+                    b.push(-1.0);
+                    b.extend_from_slice(&[0.0; ROPE_LEN - 1]);
+                }
+            }
+            debug_assert!(b.len() <= start + CHAR_STRIDE);
+            b.resize(start + CHAR_STRIDE, 0.0);
+        }
+        for p in w.planks() {
+            push3(b, p.body.pos);
+            b.extend_from_slice(&p.body.orientation.to_array());
+        }
+        for x in w.boxes() {
+            push3(b, x.pos);
+            push3(b, x.half_extents_m);
+        }
+        &self.state_buf
+    }
+
+    /// The state buffer as last written.
+    pub fn state_buf(&self) -> &[f64] {
+        &self.state_buf
+    }
+
+    /// Moves the footstep events since the last call into the event buffer and returns it
+    /// ([`EVENT_STRIDE`] values each).
+    pub fn take_events(&mut self) -> &[f64] {
+        self.event_buf.clear();
+        for e in self.events.drain(..) {
+            self.event_buf.extend_from_slice(&[
+                e.time_s,
+                e.character as f64,
+                e.foot.index() as f64,
+                match e.kind {
+                    FootstepKind::Touchdown => 0.0,
+                    FootstepKind::LiftOff => 1.0,
+                },
+                e.pos_world.x,
+                e.pos_world.y,
+                e.pos_world.z,
+                support_code(e.support),
+            ]);
+        }
+        &self.event_buf
+    }
+
+    /// The event buffer as last written.
+    pub fn event_buf(&self) -> &[f64] {
+        &self.event_buf
+    }
+
+    /// The static description of the world (written once at construction): header
+    /// `[version, dt, gravity, piece count, plank count, box count, plank half extents (3),
+    /// character count]`, then per character `[mass, leg rest length, hip half width,
+    /// body height, foot length, foot width, oriented body, max speed]`, then the terrain
+    /// pieces, each `[kind, parameter count, parameters...]`: kind 0 flat `[height]`, 1 block
+    /// `[min x, min z, max x, max z, top]`, 2 ramp `[start x, start z, heading, angle, up, top,
+    /// down]`, 3 stairs `[start x, start z, heading, rise, run, steps up, top, steps down]`,
+    /// 4 hills `[amplitude, wavelength, offset]`, 5 grid `[origin x, origin z, cell, nx, nz,
+    /// heights...]`, -1 a piece this build does not describe (draw it from
+    /// [`Sim::sample_heights`]).
+    pub fn info_buf(&self) -> &[f64] {
+        &self.info_buf
+    }
+
+    fn write_info(&mut self) {
+        let w = &self.world;
+        let b = &mut self.info_buf;
+        b.clear();
+        let half = w.bridge().map_or(DVec3::ZERO, |br| br.half_extents_m);
+        b.extend_from_slice(&[
+            LAYOUT_VERSION as f64,
+            w.dt_s(),
+            w.gravity_mps2(),
+            w.terrain().pieces.len() as f64,
+            w.planks().len() as f64,
+            w.boxes().len() as f64,
+        ]);
+        push3(b, half);
+        b.push(w.character_count() as f64);
+        for c in w.characters() {
+            let p = &c.params;
+            b.extend_from_slice(&[
+                p.mass_kg,
+                p.leg_rest_length_m,
+                c.hip_half_width_m(),
+                p.body_height_m,
+                p.foot_length_m,
+                p.foot_width_m,
+                if p.oriented_body { 1.0 } else { 0.0 },
+                p.max_speed_mps,
+            ]);
+        }
+        for piece in &w.terrain().pieces {
+            let (kind, params): (f64, Vec<f64>) = match piece {
+                TerrainPiece::Flat { height_m } => (0.0, vec![*height_m]),
+                TerrainPiece::Block {
+                    min_xz,
+                    max_xz,
+                    top_m,
+                } => (1.0, vec![min_xz.x, min_xz.y, max_xz.x, max_xz.y, *top_m]),
+                TerrainPiece::Ramp {
+                    start_xz,
+                    heading_rad,
+                    angle_rad,
+                    up_length_m,
+                    top_length_m,
+                    down_length_m,
+                } => (
+                    2.0,
+                    vec![
+                        start_xz.x,
+                        start_xz.y,
+                        *heading_rad,
+                        *angle_rad,
+                        *up_length_m,
+                        *top_length_m,
+                        *down_length_m,
+                    ],
+                ),
+                TerrainPiece::Stairs {
+                    start_xz,
+                    heading_rad,
+                    rise_m,
+                    run_m,
+                    steps_up,
+                    top_length_m,
+                    steps_down,
+                } => (
+                    3.0,
+                    vec![
+                        start_xz.x,
+                        start_xz.y,
+                        *heading_rad,
+                        *rise_m,
+                        *run_m,
+                        *steps_up as f64,
+                        *top_length_m,
+                        *steps_down as f64,
+                    ],
+                ),
+                TerrainPiece::Hills {
+                    amplitude_m,
+                    wavelength_m,
+                    offset_m,
+                } => (4.0, vec![*amplitude_m, *wavelength_m, *offset_m]),
+                TerrainPiece::Grid {
+                    origin_xz,
+                    cell_m,
+                    nx,
+                    nz,
+                    heights_m,
+                } => {
+                    let mut v = vec![origin_xz.x, origin_xz.y, *cell_m, *nx as f64, *nz as f64];
+                    v.extend_from_slice(heights_m);
+                    (5.0, v)
+                }
+                #[allow(unreachable_patterns)]
+                _ => (-1.0, Vec::new()),
+            };
+            b.push(kind);
+            b.push(params.len() as f64);
+            b.extend_from_slice(&params);
+        }
+    }
+
+    /// Terrain heights (no bridge) on an `nx` x `nz` grid from (`x0`, `z0`) every `cell_m`,
+    /// x fastest, into the event buffer (reused as scratch), which it returns.
+    pub fn sample_heights(&mut self, x0: f64, z0: f64, cell_m: f64, nx: u32, nz: u32) -> &[f64] {
+        let t = self.world.terrain();
+        self.event_buf.clear();
+        for j in 0..nz {
+            for i in 0..nx {
+                self.event_buf
+                    .push(t.height(x0 + i as f64 * cell_m, z0 + j as f64 * cell_m));
+            }
+        }
+        &self.event_buf
+    }
+
+    /// The skeleton of character `id` (`footwork_anim::Skeleton::humanoid` for its leg
+    /// length) into the event buffer (reused as scratch): [`JOINT_INFO_STRIDE`] values per
+    /// joint; empty if it has none. Joint names: [`Sim::joint_names`].
+    pub fn skeleton_info(&mut self, id: usize) -> &[f64] {
+        self.event_buf.clear();
+        if let Some(Some(sk)) = self.skeletons.get(id) {
+            for j in 0..sk.joint_count() {
+                let end = sk.end_sites_m()[j];
+                self.event_buf.extend_from_slice(&[
+                    sk.parents()[j].map_or(-1.0, |p| p as f64),
+                    sk.display_radii_m()[j],
+                    if end.is_some() { 1.0 } else { 0.0 },
+                ]);
+                push3(&mut self.event_buf, end.unwrap_or(DVec3::ZERO));
+            }
+        }
+        &self.event_buf
+    }
+
+    /// The joint names of character `id`'s skeleton, one a line.
+    pub fn joint_names(&self, id: usize) -> String {
+        match self.skeletons.get(id) {
+            Some(Some(sk)) => sk.names().join("\n"),
+            _ => String::new(),
+        }
+    }
+
+    /// The current pose of character `id` (`footwork_anim::pose_from_frame`, default style)
+    /// into the event buffer (reused as scratch): the root's world translation, then
+    /// [`JOINT_POSE_STRIDE`] values per joint; empty if it has no skeleton or the frame cannot
+    /// be posed.
+    pub fn pose(&mut self, id: usize) -> &[f64] {
+        self.event_buf.clear();
+        let (Some(Some(sk)), Some(frame)) = (self.skeletons.get(id), self.world.frame(id)) else {
+            return &self.event_buf;
+        };
+        if let Ok(pose) = pose_from_frame(sk, &frame, &PoseStyle::default()) {
+            push3(&mut self.event_buf, pose.root_translation_world_m);
+            for (t, q) in pose.world.iter().zip(&pose.local_rotations) {
+                push3(&mut self.event_buf, t.translation_m);
+                self.event_buf.extend_from_slice(&t.rotation.to_array());
+                self.event_buf.extend_from_slice(&q.to_array());
+            }
+        }
+        &self.event_buf
+    }
+
+    /// Character `id`'s skinned body as a GLB (`footwork_anim::to_glb` of a one-frame
+    /// recording, no world): the same mesh and joint nodes (named by the skeleton's joints) a
+    /// CLI report shows, for the host to pose with [`Sim::pose`]'s local rotations and root
+    /// translation.
+    pub fn body_glb(&self, id: usize) -> Result<Vec<u8>, String> {
+        let recorder = Recorder::new(&self.world, id, 1).map_err(|e| e.to_string())?;
+        // The world is the viewer's to draw: flat ground only (the host drops its mesh).
+        let geometry = WorldGeometry {
+            terrain: footwork_core::Terrain::default(),
+            plank_half_extents_m: None,
+        };
+        to_glb(&recorder.finish(), &geometry).map_err(|e| e.to_string())
+    }
+
+    /// Walk at a horizontal velocity (m/s); zero means stand.
+    pub fn set_velocity(&mut self, id: usize, vx: f64, vz: f64) -> Result<(), String> {
+        let cmd = if vx == 0.0 && vz == 0.0 {
+            Command::Stand
+        } else {
+            Command::Velocity {
+                velocity_mps: DVec3::new(vx, 0.0, vz),
+            }
+        };
+        self.world.set_command(id, cmd).map_err(|e| e.to_string())?;
+        self.take_over(id);
+        Ok(())
+    }
+
+    /// Walk to the ground point (x, z) at `speed_mps` and stand there.
+    pub fn set_path(&mut self, id: usize, x: f64, z: f64, speed_mps: f64) -> Result<(), String> {
+        let (y, _) = self.world.surface(x, z);
+        let cmd = Command::Path {
+            waypoints: vec![DVec3::new(x, y, z)],
+            speed_mps,
+            goal_radius_m: 0.3,
+        };
+        self.world.set_command(id, cmd).map_err(|e| e.to_string())?;
+        self.take_over(id);
+        Ok(())
+    }
+
+    /// Stand where it is.
+    pub fn stand(&mut self, id: usize) -> Result<(), String> {
+        self.world
+            .set_command(id, Command::Stand)
+            .map_err(|e| e.to_string())?;
+        self.take_over(id);
+        Ok(())
+    }
+
+    /// A push starting now: `force_n` (world) for `duration_s` at `point_body_m` (body frame,
+    /// from the CoM).
+    pub fn push(
+        &mut self,
+        id: usize,
+        force_n: DVec3,
+        duration_s: f64,
+        point_body_m: DVec3,
+    ) -> Result<(), String> {
+        let push = Push {
+            force_n,
+            start_s: self.world.time_s(),
+            duration_s,
+            point_body_m,
+        };
+        self.world.add_push(id, push).map_err(|e| e.to_string())
+    }
+
+    /// Replaces the character's sustained pulls by one of `force_n` from now on (zero: none).
+    pub fn set_pull(&mut self, id: usize, force_n: DVec3) -> Result<(), String> {
+        self.world.clear_pulls(id).map_err(|e| e.to_string())?;
+        if force_n == DVec3::ZERO {
+            return Ok(());
+        }
+        let pull = Pull {
+            force_n,
+            start_s: self.world.time_s(),
+            end_s: f64::INFINITY,
+        };
+        self.world.add_pull(id, pull).map_err(|e| e.to_string())
+    }
+
+    /// Sets the interactive parameters of a character: the leg model (`spring` false: the
+    /// impulse leg with `restitution` and `knee_bias_rate_per_s`; true: the spring-damper leg,
+    /// keeping its frequency and damping if it already had one, else the defaults), the
+    /// friction coefficient and Eq 8's pull bias. Validated by the core; on error nothing
+    /// changes.
+    pub fn set_params(
+        &mut self,
+        id: usize,
+        spring: bool,
+        restitution: f64,
+        knee_bias_rate_per_s: f64,
+        friction: f64,
+        pull_bias: bool,
+    ) -> Result<(), String> {
+        let c = self
+            .world
+            .character(id)
+            .ok_or_else(|| format!("no character {id}"))?;
+        let mut p = c.params.clone();
+        p.leg_model = match (spring, p.leg_model) {
+            (true, m @ LegModel::SpringDamper { .. }) => m,
+            (true, _) => LegModel::SPRING_DEFAULT,
+            (false, _) => LegModel::Impulse {
+                restitution,
+                knee_bias_rate_per_s,
+            },
+        };
+        p.friction_coefficient = friction;
+        p.pull_bias_enabled = pull_bias;
+        self.world
+            .set_character_params(id, p)
+            .map_err(|e| e.to_string())
+    }
+
+    /// The character's interactive parameters: `[spring (0/1), restitution, knee bias rate,
+    /// friction, pull bias (0/1)]`; restitution and knee bias are the defaults for a spring leg.
+    pub fn params(&self, id: usize) -> Option<[f64; 5]> {
+        let p = &self.world.character(id)?.params;
+        let (spring, e, kb) = match p.leg_model {
+            LegModel::Impulse {
+                restitution,
+                knee_bias_rate_per_s,
+            } => (0.0, restitution, knee_bias_rate_per_s),
+            LegModel::SpringDamper { .. } => match LegModel::IMPULSE_DEFAULT {
+                LegModel::Impulse {
+                    restitution,
+                    knee_bias_rate_per_s,
+                } => (1.0, restitution, knee_bias_rate_per_s),
+                LegModel::SpringDamper { .. } => (1.0, 0.0, 5.0),
+            },
+        };
+        Some([
+            spring,
+            e,
+            kb,
+            p.friction_coefficient,
+            if p.pull_bias_enabled { 1.0 } else { 0.0 },
+        ])
+    }
+}

@@ -1,0 +1,165 @@
+//! The wrapper adds nothing to the model: stepping a built-in scene through [`Sim`] gives the
+//! digest of the scenes runner (the CLI's path) at the same step, and the state buffer holds
+//! what the core's frame says at the documented offsets.
+
+use footwork_core::glam::DVec3;
+use footwork_core::world_digest;
+use footwork_scenes::{builtin, builtin_names, run_scene, Observer};
+use footwork_wasm::{
+    Sim, BOX_STRIDE, CHAR_STRIDE, FOOT_OFFSET, FOOT_STRIDE, LAYOUT_VERSION, PLANK_STRIDE, ROPE_LEN,
+    ROPE_OFFSET, STATE_HEADER,
+};
+
+struct Frames(Vec<(u64, u64)>);
+
+impl Observer for Frames {
+    fn on_frame(&mut self, world: &footwork_core::World) {
+        self.0.push((world.step_index(), world_digest(world)));
+    }
+}
+
+#[test]
+fn sim_matches_the_scenes_runner_on_every_builtin() {
+    let names = builtin_names();
+    assert!(!names.is_empty());
+    for name in names {
+        let scenario = builtin(name).unwrap();
+        let mut frames = Frames(Vec::new());
+        run_scene(scenario.build().unwrap(), &mut frames);
+        let mut sim = Sim::from_scene(scenario.build().unwrap());
+        // Compare at a few frames through the run, the last one included.
+        let n = frames.0.len();
+        let picks = [n / 4, n / 2, n - 1];
+        for &k in &picks {
+            let (step, digest) = frames.0[k];
+            let now = sim.world().step_index();
+            sim.step((step - now) as u32);
+            assert_eq!(
+                sim.world().step_index(),
+                step,
+                "{name}: stopped early: {:?}",
+                sim.error()
+            );
+            assert_eq!(
+                sim.digest(),
+                digest,
+                "{name}: digest differs at step {step}"
+            );
+        }
+    }
+}
+
+#[test]
+fn state_buffer_offsets_match_the_frame() {
+    let mut sim = Sim::from_scene(builtin("walk_path").unwrap().build().unwrap());
+    sim.step(150);
+    let f = sim.world().frame(0).unwrap();
+    let b = sim.write_state().to_vec();
+    let o = STATE_HEADER;
+    assert_eq!(b[2], 1.0);
+    assert_eq!(&b[o..o + 3], &f.com_pos_world.to_array());
+    let right = o + FOOT_OFFSET + FOOT_STRIDE;
+    assert_eq!(&b[right..right + 3], &f.feet[1].pos_world.to_array());
+    let q = o + FOOT_OFFSET + 2 * FOOT_STRIDE;
+    assert_eq!(b[q + 3], f.steps as f64);
+    assert_eq!(b[q + 4], f.slips as f64);
+    assert!(b.len() >= o + CHAR_STRIDE);
+}
+
+#[test]
+fn state_buffer_carries_the_rope_where_the_core_attaches_it() {
+    // drag_box: one character tied to box 0 by a 1.2 m rope, dragging it (taut).
+    let mut sim = Sim::from_scene(builtin("drag_box").unwrap().build().unwrap());
+    sim.step(300);
+    assert_eq!(sim.error(), None);
+    let w = sim.world();
+    let f = w.frame(0).unwrap();
+    let rope = *w.character(0).unwrap().rope().expect("drag_box has a rope");
+    let x = w.boxes()[rope.box_id];
+    let end = x.pos + DVec3::Y * x.half_extents_m.y;
+    let tension = rope
+        .force_on_character(f.com_pos_world, f.com_vel_world, end, x.vel)
+        .length();
+    let b = sim.write_state().to_vec();
+    assert_eq!(b[7], LAYOUT_VERSION as f64);
+    let (nc, np, nb) = (b[2] as usize, b[3] as usize, b[4] as usize);
+    assert_eq!((nc, nb), (1, 1));
+    assert_eq!(
+        b.len(),
+        STATE_HEADER + nc * CHAR_STRIDE + np * PLANK_STRIDE + nb * BOX_STRIDE
+    );
+    let r = STATE_HEADER + ROPE_OFFSET;
+    assert_eq!(b[r], 0.0, "box index");
+    assert_eq!(b[r + 1], 1.2, "rest length");
+    assert_eq!(b[r + 2], tension);
+    assert!(
+        tension > 0.0,
+        "dragging the box, the rope is taut: {tension} N"
+    );
+    assert_eq!(&b[r + 3..r + 6], &end.to_array(), "box end");
+    // The box end is the box record's bottom centre raised by its half height.
+    let bx = STATE_HEADER + nc * CHAR_STRIDE + np * PLANK_STRIDE;
+    assert_eq!(b[r + 3], b[bx]);
+    assert_eq!(b[r + 4], b[bx + 1] + b[bx + 4]);
+    assert_eq!(b[r + 5], b[bx + 2]);
+
+    // walk_path: no rope: -1, then zeros.
+    let mut sim = Sim::from_scene(builtin("walk_path").unwrap().build().unwrap());
+    sim.step(50);
+    let b = sim.write_state().to_vec();
+    let r = STATE_HEADER + ROPE_OFFSET;
+    assert_eq!(b[r], -1.0);
+    assert_eq!(&b[r + 1..r + ROPE_LEN], &[0.0; ROPE_LEN - 1]);
+    // The rope follows the desired velocity and the goal-reached flag.
+    let c = sim.world().character(0).unwrap();
+    assert_eq!(
+        &b[r - 4..r - 1],
+        &c.state.desired_velocity_mps.to_array(),
+        "desired velocity just before the rope"
+    );
+    assert_eq!(b[r - 1], if c.state.goal_reached { 1.0 } else { 0.0 });
+    assert_eq!(b.len(), STATE_HEADER + CHAR_STRIDE);
+}
+
+#[test]
+fn host_commands_replace_the_scenarios_and_pushes_make_steps() {
+    let mut sim = Sim::from_scene(builtin("stand").unwrap().build().unwrap());
+    sim.step(100);
+    let steps0 = sim.world().frame(0).unwrap().steps;
+    sim.push(
+        0,
+        footwork_core::glam::DVec3::new(350.0, 0.0, 0.0),
+        0.1,
+        Default::default(),
+    )
+    .unwrap();
+    sim.step(150);
+    assert!(
+        sim.world().frame(0).unwrap().steps > steps0,
+        "a 35 N s push makes a step"
+    );
+    let mut sim = Sim::from_scene(builtin("stand").unwrap().build().unwrap());
+    sim.step(10);
+    sim.set_path(0, 0.0, 3.0, 1.0).unwrap();
+    sim.step(600);
+    let z = sim.world().frame(0).unwrap().com_pos_world.z;
+    assert!(z > 1.5, "walked toward the clicked point: z = {z}");
+    assert!(
+        sim.set_params(0, false, 2.0, 5.0, 0.8, true).is_err(),
+        "e > 1 is rejected"
+    );
+}
+
+#[test]
+fn body_glb_and_pose_agree_on_the_joints() {
+    let mut sim = Sim::from_scene(builtin("walk_path").unwrap().build().unwrap());
+    sim.step(50);
+    let glb = sim.body_glb(0).unwrap();
+    assert_eq!(&glb[..4], b"glTF");
+    let joints = sim.skeleton_info(0).len() / footwork_wasm::JOINT_INFO_STRIDE;
+    assert!(joints > 10);
+    let pose = sim.pose(0).to_vec();
+    assert_eq!(pose.len(), 3 + joints * footwork_wasm::JOINT_POSE_STRIDE);
+    // The root's world translation is the hips joint's world position.
+    assert_eq!(&pose[..3], &pose[3..6]);
+}
