@@ -20,6 +20,13 @@ count_tests() {
   # node --test: "# pass 4" / "# fail 0"
   p=$((p + $(grep -Eo '^# pass [0-9]+' "$log" | awk '{s+=$3} END {print s+0}')))
   f=$((f + $(grep -Eo '^# fail [0-9]+' "$log" | awk '{s+=$3} END {print s+0}')))
+  # pytest: "===== 12 passed, 1 failed in 3.21s =====" (either count may be absent)
+  local summary
+  summary=$(grep -E '^=+ .*(passed|failed|error).* in [0-9.]+s' "$log" | tail -1)
+  if [ -n "$summary" ]; then
+    p=$((p + $(grep -Eo '[0-9]+ passed' <<<"$summary" | awk '{s+=$1} END {print s+0}')))
+    f=$((f + $(grep -Eo '[0-9]+ (failed|error|errors)' <<<"$summary" | awk '{s+=$1} END {print s+0}')))
+  fi
   passed=$((passed + p))
   failed=$((failed + f))
 }
@@ -50,9 +57,14 @@ stage clippy plain cargo clippy --workspace --all-targets -- -D warnings
 stage clippy-wasm plain cargo clippy -p footwork-wasm -p footwork-core -p footwork-scenes -p footwork-anim --target wasm32-unknown-unknown --no-default-features -- -D warnings
 stage rustdoc plain env RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps
 stage cargo-test counted cargo test --workspace --release
+# Each script is a stage; a listed script that is missing or not executable fails, never skips.
 for s in scripts/test-gltf.sh scripts/test-viewer.sh scripts/test-cli.sh; do
   if [ -x "$s" ]; then
     stage "$(basename "$s" .sh)" counted "$s"
+  else
+    echo "=== $(basename "$s" .sh): $s is missing or not executable"
+    failed_stages+=("$(basename "$s" .sh)")
+    failed=$((failed + 1))
   fi
 done
 
