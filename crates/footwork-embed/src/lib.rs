@@ -1,0 +1,540 @@
+//! # footwork-embed
+//!
+//! The embedding API of footwork: one safe Rust type, [`Simulation`], that a host steps and
+//! reads. It is the layer under every binding: the C library (`footwork-capi`, whose
+//! `extern "C"` functions are thin wrappers over these methods), the browser build
+//! (`footwork-wasm`) and the Python package. A [`Simulation`] is:
+//!
+//! - a core [`World`] (terrain, bridge, boxes, characters),
+//! - the command schedule of the scenario it was built from (the timed commands of each
+//!   character, applied at the start of the step they fall in, exactly as the scenes runner
+//!   and so the `footwork` command apply them), which a host command replaces for that
+//!   character,
+//! - the footstep events since the host last drained them,
+//! - a humanoid [`Skeleton`] per character and its full-body [`Pose`] on demand
+//!   (`footwork_anim::pose_from_frame`).
+//!
+//! It holds no global or thread-local state: different simulations may be stepped on
+//! different threads at once, and the same scenario gives the same bits wherever it runs
+//! (the digest of [`Simulation::digest`] equals the scenes runner's at every step).
+//!
+//! ```
+//! use footwork_embed::Simulation;
+//! let mut sim = Simulation::from_builtin("walk_path").unwrap();
+//! sim.step(100).unwrap();
+//! let frame = sim.frame(0).unwrap();
+//! assert!(frame.com_pos_world.y > 0.5);
+//! let pose = sim.pose(0).unwrap();
+//! assert_eq!(pose.world.len(), sim.skeleton(0).unwrap().joint_count());
+//! println!("digest {:016x}", sim.digest());
+//! ```
+//!
+//! An empty world with characters added by the host:
+//!
+//! ```
+//! use footwork_embed::{CharacterInit, CharacterParams, Simulation, WorldParams};
+//! use footwork_embed::glam::DVec2;
+//! let mut sim = Simulation::new(WorldParams::default()).unwrap();
+//! let id = sim
+//!     .add_character(CharacterParams::default(), CharacterInit::default())
+//!     .unwrap();
+//! sim.walk_path(id, &[DVec2::new(0.0, 3.0)], 1.0).unwrap();
+//! sim.step(200).unwrap();
+//! assert!(sim.frame(id).unwrap().com_pos_world.z > 1.0);
+//! ```
+
+#![warn(missing_docs)]
+
+use std::fmt;
+
+pub use footwork_anim::{JointTransform, Pose, PoseError, PoseStyle, Skeleton, SkeletonError};
+pub use footwork_core::glam;
+pub use footwork_core::{
+    CharacterFrame, CharacterInit, CharacterParams, Command, FootContact, FootFrame, FootstepEvent,
+    FootstepKind, GaitPhase, ParamError, Pull, Push, Side, SimError, SupportBody, Terrain,
+    TerrainPiece, World, WorldParams,
+};
+pub use footwork_scenes::{builtin_names, Scenario, ScenarioError, Scene, TimedCommand};
+
+use footwork_core::glam::{DVec2, DVec3};
+
+/// Keep at most this many undrained footstep events (the oldest are dropped first).
+pub const MAX_PENDING_EVENTS: usize = 4096;
+
+/// Radius around a path's last waypoint within which the goal counts as reached, m, for
+/// paths a host commands (the scenario format's default for `goal_radius_m`).
+pub const PATH_GOAL_RADIUS_M: f64 = 0.3;
+
+/// Why a call into a [`Simulation`] failed. Nothing changed when a call returns one, except
+/// [`EmbedError::Diverged`], which stops the simulation for good.
+#[derive(Debug, Clone, PartialEq)]
+pub enum EmbedError {
+    /// A scenario could not be parsed, validated or built; its `Display` reads
+    /// `source:line:col: field `x` = value: allowed range`.
+    Scenario(ScenarioError),
+    /// A parameter or input value was NaN, infinite or out of its range.
+    Param(ParamError),
+    /// No character (or box) with this id.
+    UnknownId {
+        /// What was looked up: `character` or `box`.
+        kind: &'static str,
+        /// The id asked for.
+        id: usize,
+        /// How many of that kind exist.
+        count: usize,
+    },
+    /// The simulation diverged (a state became non-finite or exploded) and is stopped.
+    Diverged {
+        /// Index of the step at which it was detected.
+        step: u64,
+        /// Which body and what was seen.
+        what: String,
+    },
+    /// The character's humanoid skeleton could not be built from its leg length.
+    Skeleton {
+        /// The character.
+        id: usize,
+        /// Why.
+        error: SkeletonError,
+    },
+    /// The character's current frame could not be posed.
+    Pose {
+        /// The character.
+        id: usize,
+        /// Why.
+        error: PoseError,
+    },
+}
+
+impl fmt::Display for EmbedError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            EmbedError::Scenario(e) => write!(f, "{e}"),
+            EmbedError::Param(e) => write!(f, "{e}"),
+            EmbedError::UnknownId { kind, id, count } => {
+                write!(f, "no {kind} with id {id} (ids are 0..{count})")
+            }
+            EmbedError::Diverged { step, what } => {
+                write!(f, "simulation diverged at step {step}: {what}")
+            }
+            EmbedError::Skeleton { id, error } => {
+                write!(f, "character {id} has no skeleton: {error}")
+            }
+            EmbedError::Pose { id, error } => write!(f, "character {id} cannot be posed: {error}"),
+        }
+    }
+}
+
+impl std::error::Error for EmbedError {}
+
+impl From<ScenarioError> for EmbedError {
+    fn from(e: ScenarioError) -> Self {
+        EmbedError::Scenario(e)
+    }
+}
+
+impl From<ParamError> for EmbedError {
+    fn from(e: ParamError) -> Self {
+        EmbedError::Param(e)
+    }
+}
+
+impl EmbedError {
+    /// The core's error in this crate's terms; `count` is the number of objects of the kind
+    /// an unknown id was looked up in.
+    fn from_sim(e: SimError, count: usize) -> Self {
+        match e {
+            SimError::Diverged { step, what } => EmbedError::Diverged { step, what },
+            SimError::UnknownId { kind, id } => EmbedError::UnknownId { kind, id, count },
+            SimError::Param(p) => EmbedError::Param(p),
+        }
+    }
+}
+
+/// The timed commands of one character and how far through them the run is.
+#[derive(Debug, Clone)]
+struct CharacterSchedule {
+    /// The scenario's commands in time order.
+    commands: Vec<TimedCommand>,
+    /// Index of the next command not yet applied.
+    next: usize,
+    /// The host commanded this character: the scenario's later commands are skipped.
+    host_override: bool,
+}
+
+/// A world, its scenario's command schedule, the footstep events since the host last drained
+/// them, and a skeleton per character. See the [crate] documentation.
+#[derive(Debug, Clone)]
+pub struct Simulation {
+    world: World,
+    schedules: Vec<CharacterSchedule>,
+    /// The scenario's length in steps (0 for a world the host built).
+    scenario_steps: u64,
+    skeletons: Vec<Result<Skeleton, SkeletonError>>,
+    events: Vec<FootstepEvent>,
+    stopped: Option<EmbedError>,
+    pose_style: PoseStyle,
+}
+
+impl Simulation {
+    /// An empty world (no characters) of these parameters: terrain, time step, gravity,
+    /// bridge, boxes. Invalid parameters are a [`EmbedError::Param`].
+    pub fn new(params: WorldParams) -> Result<Self, EmbedError> {
+        Ok(Self::from_world(World::new(params)?, Vec::new(), 0))
+    }
+
+    /// The built-in scenario `name` (see [`builtin_names`]).
+    pub fn from_builtin(name: &str) -> Result<Self, EmbedError> {
+        Self::from_scenario(&footwork_scenes::builtin(name)?)
+    }
+
+    /// A scenario from its TOML text; `source_name` (a path, say) names it in errors.
+    pub fn from_toml(text: &str, source_name: &str) -> Result<Self, EmbedError> {
+        Self::from_scenario(&footwork_scenes::parse(text, source_name)?)
+    }
+
+    /// A parsed scenario, built at time 0.
+    pub fn from_scenario(scenario: &Scenario) -> Result<Self, EmbedError> {
+        Ok(Self::from_scene(scenario.build()?))
+    }
+
+    /// A built scene: its world and its characters' timed commands.
+    pub fn from_scene(scene: Scene) -> Self {
+        let mut commands = vec![Vec::new(); scene.world.character_count()];
+        for c in scene.characters {
+            if let Some(slot) = commands.get_mut(c.id) {
+                *slot = c.commands;
+            }
+        }
+        Self::from_world(scene.world, commands, scene.step_count)
+    }
+
+    fn from_world(world: World, commands: Vec<Vec<TimedCommand>>, scenario_steps: u64) -> Self {
+        let schedules = commands
+            .into_iter()
+            .map(|commands| CharacterSchedule {
+                // The commands at or before time 0 are already set in the built world.
+                next: commands.iter().take_while(|t| t.at_s <= 0.0).count(),
+                commands,
+                host_override: false,
+            })
+            .collect();
+        let skeletons = world
+            .characters()
+            .iter()
+            .map(|c| Skeleton::humanoid(c.params.leg_rest_length_m))
+            .collect();
+        Self {
+            world,
+            schedules,
+            scenario_steps,
+            skeletons,
+            events: Vec::new(),
+            stopped: None,
+            pose_style: PoseStyle::default(),
+        }
+    }
+
+    /// The world, read-only (terrain, planks, boxes, character states).
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
+    /// The scenario's length in steps (`duration_s / dt_s`; 0 for a world the host built).
+    pub fn scenario_step_count(&self) -> u64 {
+        self.scenario_steps
+    }
+
+    /// Number of characters; their ids are `0..character_count()`.
+    pub fn character_count(&self) -> usize {
+        self.world.character_count()
+    }
+
+    /// The divergence that stopped the simulation, if it did.
+    pub fn error(&self) -> Option<&EmbedError> {
+        self.stopped.as_ref()
+    }
+
+    fn check_id(&self, id: usize) -> Result<(), EmbedError> {
+        if id < self.world.character_count() {
+            Ok(())
+        } else {
+            Err(EmbedError::UnknownId {
+                kind: "character",
+                id,
+                count: self.world.character_count(),
+            })
+        }
+    }
+
+    fn sim_error(&self, e: SimError) -> EmbedError {
+        let count = match &e {
+            SimError::UnknownId { kind: "box", .. } => self.world.boxes().len(),
+            _ => self.world.character_count(),
+        };
+        EmbedError::from_sim(e, count)
+    }
+
+    /// Adds a character (parameters and initial state validated by the core); returns its id.
+    /// Its skeleton is checked first, so a character that is added can be posed.
+    pub fn add_character(
+        &mut self,
+        params: CharacterParams,
+        init: CharacterInit,
+    ) -> Result<usize, EmbedError> {
+        params.validate()?;
+        let skeleton =
+            Skeleton::humanoid(params.leg_rest_length_m).map_err(|error| EmbedError::Skeleton {
+                id: self.world.character_count(),
+                error,
+            })?;
+        let id = self.world.add_character(params, init)?;
+        self.schedules.push(CharacterSchedule {
+            commands: Vec::new(),
+            next: 0,
+            host_override: true,
+        });
+        self.skeletons.push(Ok(skeleton));
+        Ok(id)
+    }
+
+    /// Character `id`'s parameters.
+    pub fn character_params(&self, id: usize) -> Result<&CharacterParams, EmbedError> {
+        self.check_id(id)?;
+        Ok(&self.world.characters()[id].params)
+    }
+
+    /// Replaces character `id`'s parameters (validated; mass and body kind stay as built).
+    /// On error nothing changes.
+    pub fn set_character_params(
+        &mut self,
+        id: usize,
+        params: CharacterParams,
+    ) -> Result<(), EmbedError> {
+        self.world
+            .set_character_params(id, params)
+            .map_err(|e| self.sim_error(e))
+    }
+
+    /// Gives character `id` a command from now on; the scenario's later timed commands for
+    /// it are dropped (the host has taken over). Validated by the core.
+    pub fn set_command(&mut self, id: usize, command: Command) -> Result<(), EmbedError> {
+        self.world
+            .set_command(id, command)
+            .map_err(|e| self.sim_error(e))?;
+        self.schedules[id].host_override = true;
+        Ok(())
+    }
+
+    /// Stand balanced, stepping only to recover.
+    pub fn stand(&mut self, id: usize) -> Result<(), EmbedError> {
+        self.set_command(id, Command::Stand)
+    }
+
+    /// Walk at the horizontal velocity (`x`, `z`), m/s (world); heading follows it.
+    pub fn walk_velocity(&mut self, id: usize, velocity_xz_mps: DVec2) -> Result<(), EmbedError> {
+        let velocity_mps = DVec3::new(velocity_xz_mps.x, 0.0, velocity_xz_mps.y);
+        self.set_command(id, Command::Velocity { velocity_mps })
+    }
+
+    /// Walk through the ground points `waypoints_xz_m` (world x, z; the height comes from the
+    /// surface there) at `speed_mps` and stand within [`PATH_GOAL_RADIUS_M`] of the last.
+    pub fn walk_path(
+        &mut self,
+        id: usize,
+        waypoints_xz_m: &[DVec2],
+        speed_mps: f64,
+    ) -> Result<(), EmbedError> {
+        let waypoints = waypoints_xz_m
+            .iter()
+            .map(|p| {
+                // A non-finite x or z is reported by the core's waypoint check; the surface is
+                // only asked at finite points.
+                let y = if p.is_finite() {
+                    self.world.surface(p.x, p.y).0
+                } else {
+                    0.0
+                };
+                DVec3::new(p.x, y, p.y)
+            })
+            .collect();
+        self.set_command(
+            id,
+            Command::Path {
+                waypoints,
+                speed_mps,
+                goal_radius_m: PATH_GOAL_RADIUS_M,
+            },
+        )
+    }
+
+    /// Turn on the spot to `heading_rad` (0 = +Z, pi/2 = +X) and stand.
+    pub fn face(&mut self, id: usize, heading_rad: f64) -> Result<(), EmbedError> {
+        self.set_command(id, Command::Face { heading_rad })
+    }
+
+    /// Pushes character `id` from now: `force_n` (N, world) for `duration_s` at
+    /// `point_body_m` (m, body frame, from the CoM).
+    pub fn push(
+        &mut self,
+        id: usize,
+        force_n: DVec3,
+        duration_s: f64,
+        point_body_m: DVec3,
+    ) -> Result<(), EmbedError> {
+        let push = Push {
+            force_n,
+            start_s: self.world.time_s(),
+            duration_s,
+            point_body_m,
+        };
+        self.world.add_push(id, push).map_err(|e| self.sim_error(e))
+    }
+
+    /// Replaces character `id`'s sustained pulls by one constant `force_n` (N, world) from
+    /// now on; a zero force removes them. On error nothing changes.
+    pub fn set_pull(&mut self, id: usize, force_n: DVec3) -> Result<(), EmbedError> {
+        let pull = Pull {
+            force_n,
+            start_s: self.world.time_s(),
+            end_s: f64::INFINITY,
+        };
+        // Validate before clearing, so that a bad force leaves the old pulls in place.
+        pull.validate()?;
+        self.world.clear_pulls(id).map_err(|e| self.sim_error(e))?;
+        if force_n == DVec3::ZERO {
+            return Ok(());
+        }
+        self.world.add_pull(id, pull).map_err(|e| self.sim_error(e))
+    }
+
+    /// Applies the timed commands due at the start of the next step, in character order, as
+    /// the scenes runner does: due when `at_s <= t + dt / 2`.
+    fn apply_due_commands(&mut self) -> Result<(), EmbedError> {
+        let t0 = self.world.time_s();
+        let dt = self.world.dt_s();
+        for (id, schedule) in self.schedules.iter_mut().enumerate() {
+            while let Some(tc) = schedule.commands.get(schedule.next) {
+                if tc.at_s > t0 + 0.5 * dt {
+                    break;
+                }
+                if !schedule.host_override {
+                    // Accepted by this world when the scene was built, so this cannot fail
+                    // short of a bug; it is reported, not unwrapped.
+                    self.world
+                        .set_command(id, tc.command.clone())
+                        .map_err(|e| EmbedError::from_sim(e, 0))?;
+                }
+                schedule.next += 1;
+            }
+        }
+        Ok(())
+    }
+
+    /// Steps `n` times (the scenario's commands applied as they fall due). A divergence stops
+    /// the simulation at the step it happened: the error is returned, kept in
+    /// [`Simulation::error`], and returned again by every later call.
+    /// [`World::step_index`] tells how far it got.
+    pub fn step(&mut self, n: u64) -> Result<(), EmbedError> {
+        for _ in 0..n {
+            if let Some(e) = &self.stopped {
+                return Err(e.clone());
+            }
+            let result = self.apply_due_commands().and_then(|()| {
+                self.world
+                    .step()
+                    .map_err(|e| EmbedError::from_sim(e, self.world.character_count()))
+            });
+            if let Err(e) = result {
+                self.stopped = Some(e.clone());
+                return Err(e);
+            }
+            self.events.extend_from_slice(self.world.events());
+            if self.events.len() > MAX_PENDING_EVENTS {
+                let excess = self.events.len() - MAX_PENDING_EVENTS;
+                self.events.drain(..excess);
+            }
+        }
+        match &self.stopped {
+            Some(e) => Err(e.clone()),
+            None => Ok(()),
+        }
+    }
+
+    /// Character `id` as a host sees it now: CoM, velocity, orientation, feet, contacts,
+    /// phase, counts.
+    pub fn frame(&self, id: usize) -> Result<CharacterFrame, EmbedError> {
+        self.check_id(id)?;
+        self.world.frame(id).ok_or(EmbedError::UnknownId {
+            kind: "character",
+            id,
+            count: self.world.character_count(),
+        })
+    }
+
+    /// Every character's frame, in id order.
+    pub fn frames(&self) -> impl Iterator<Item = CharacterFrame> + '_ {
+        (0..self.world.character_count()).filter_map(|id| self.world.frame(id))
+    }
+
+    /// The footstep events (touchdowns and lift-offs, every character) since the last
+    /// [`Simulation::drain_events`], oldest first; at most [`MAX_PENDING_EVENTS`].
+    pub fn events(&self) -> &[FootstepEvent] {
+        &self.events
+    }
+
+    /// Removes and returns the first `max` pending events (all of them if fewer).
+    pub fn drain_events(&mut self, max: usize) -> Vec<FootstepEvent> {
+        let n = max.min(self.events.len());
+        self.events.drain(..n).collect()
+    }
+
+    /// Character `id`'s humanoid skeleton (`Skeleton::humanoid` of its leg rest length).
+    pub fn skeleton(&self, id: usize) -> Result<&Skeleton, EmbedError> {
+        self.check_id(id)?;
+        self.skeletons[id]
+            .as_ref()
+            .map_err(|error| EmbedError::Skeleton {
+                id,
+                error: error.clone(),
+            })
+    }
+
+    /// The style of the pose's parts the simulation does not determine (arm swing, head).
+    pub fn pose_style(&self) -> &PoseStyle {
+        &self.pose_style
+    }
+
+    /// Sets the pose style used by [`Simulation::pose`] and [`Simulation::pose_into`].
+    pub fn set_pose_style(&mut self, style: PoseStyle) {
+        self.pose_style = style;
+    }
+
+    /// Character `id`'s full-body pose now (`footwork_anim::pose_from_frame`).
+    pub fn pose(&self, id: usize) -> Result<Pose, EmbedError> {
+        let skeleton = self.skeleton(id)?;
+        let frame = self.frame(id)?;
+        footwork_anim::pose_from_frame(skeleton, &frame, &self.pose_style)
+            .map_err(|error| EmbedError::Pose { id, error })
+    }
+
+    /// [`Simulation::pose`] into an existing pose, reusing its buffers (no allocation once it
+    /// has held this skeleton).
+    pub fn pose_into(&self, id: usize, pose: &mut Pose) -> Result<(), EmbedError> {
+        let skeleton = self.skeleton(id)?;
+        let frame = self.frame(id)?;
+        footwork_anim::pose_into(skeleton, &frame, &self.pose_style, pose)
+            .map_err(|error| EmbedError::Pose { id, error })
+    }
+
+    /// The state digest of the world now (`footwork_core::world_digest`): equal across
+    /// machines, thread counts and targets for the same scenario and step.
+    pub fn digest(&self) -> u64 {
+        footwork_core::world_digest(&self.world)
+    }
+}
+
+/// The README's example, compiled and run as a doctest.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+pub struct ReadmeDoctests;
