@@ -31,14 +31,8 @@ pub use scene::{Expectations, Scenario, Scene, SceneCharacter, SpeedTarget, Time
 /// The built-in scenarios: (name, TOML text), embedded so they work in WASM.
 const BUILTINS: &[(&str, &str)] = &[
     ("stand", include_str!("../scenarios/stand.toml")),
-    (
-        "push_stand",
-        include_str!("../scenarios/push_stand.toml"),
-    ),
-    (
-        "walk_path",
-        include_str!("../scenarios/walk_path.toml"),
-    ),
+    ("push_stand", include_str!("../scenarios/push_stand.toml")),
+    ("walk_path", include_str!("../scenarios/walk_path.toml")),
     ("stairs", include_str!("../scenarios/stairs.toml")),
     ("slope", include_str!("../scenarios/slope.toml")),
     (
@@ -46,20 +40,11 @@ const BUILTINS: &[(&str, &str)] = &[
         include_str!("../scenarios/terrain_path.toml"),
     ),
     ("bridge", include_str!("../scenarios/bridge.toml")),
-    (
-        "pull_bias",
-        include_str!("../scenarios/pull_bias.toml"),
-    ),
+    ("pull_bias", include_str!("../scenarios/pull_bias.toml")),
     ("drag_box", include_str!("../scenarios/drag_box.toml")),
     ("ice", include_str!("../scenarios/ice.toml")),
-    (
-        "bent_knee",
-        include_str!("../scenarios/bent_knee.toml"),
-    ),
-    (
-        "leap_spin",
-        include_str!("../scenarios/leap_spin.toml"),
-    ),
+    ("bent_knee", include_str!("../scenarios/bent_knee.toml")),
+    ("leap_spin", include_str!("../scenarios/leap_spin.toml")),
 ];
 
 /// Names of the built-in scenarios, in a fixed order.
