@@ -42,6 +42,34 @@ impl LegModel {
         frequency_hz: 3.0,
         damping_ratio: 0.3,
     };
+
+    /// This leg model (tuned for the default 1 m leg) for a leg of `leg_rest_length_m` (m) by
+    /// dynamic similarity: its rates (the knee bias, the spring's frequency) scale by
+    /// `1 / sqrt(l / 1 m)`, its ratios (restitution, damping ratio) stay. A leg that is not
+    /// a positive finite length leaves the model as it is (validation names the leg).
+    pub fn for_leg_length(self, leg_rest_length_m: f64) -> LegModel {
+        let s = leg_rest_length_m / CharacterParams::DEFAULT_LEG_REST_LENGTH_M;
+        if !(s.is_finite() && s > 0.0) {
+            return self;
+        }
+        let root = s.sqrt();
+        match self {
+            LegModel::Impulse {
+                restitution,
+                knee_bias_rate_per_s,
+            } => LegModel::Impulse {
+                restitution,
+                knee_bias_rate_per_s: knee_bias_rate_per_s / root,
+            },
+            LegModel::SpringDamper {
+                frequency_hz,
+                damping_ratio,
+            } => LegModel::SpringDamper {
+                frequency_hz: frequency_hz / root,
+                damping_ratio,
+            },
+        }
+    }
 }
 
 /// Parameters of one character. Construct with `CharacterParams::default()` and change fields,
@@ -108,7 +136,7 @@ impl Default for CharacterParams {
     fn default() -> Self {
         Self {
             mass_kg: 70.0,
-            leg_rest_length_m: 1.0,
+            leg_rest_length_m: Self::DEFAULT_LEG_REST_LENGTH_M,
             leg_model: LegModel::IMPULSE_DEFAULT,
             friction_coefficient: 0.8,
             oriented_body: true,
@@ -138,6 +166,53 @@ impl Default for CharacterParams {
 }
 
 impl CharacterParams {
+    /// The leg rest length of [`Default`], m: the other defaults are those of a person with
+    /// this leg (hip height).
+    pub const DEFAULT_LEG_REST_LENGTH_M: f64 = 1.0;
+
+    /// The defaults for a character whose leg rest length is `leg_rest_length_m` (m): the
+    /// default person scaled by dynamic similarity (Alexander 1984), so that a child-sized or
+    /// a tall character walks like one. With `s = l / 1 m`: lengths (hips, body, feet, step
+    /// width, reach, step height, clearance, Eq 8's gain, the step trigger margin) scale by
+    /// `s`; times (the swing) by `sqrt(s)`; speeds by `sqrt(s)`; rates (the spring leg's
+    /// frequency, the knee bias, the upright gains, the turn rate) by `1 / sqrt(s)` and
+    /// `1 / s` for the stiffness; the upright torque bound (of order `m g l`) by `s`. Mass,
+    /// friction, ratios and angles do not change. `for_leg_length(1.0)` is `default()`.
+    pub fn for_leg_length(leg_rest_length_m: f64) -> Self {
+        let d = Self::default();
+        let s = leg_rest_length_m / Self::DEFAULT_LEG_REST_LENGTH_M;
+        // A leg outside the valid range is passed through for `validate` to name.
+        if !(s.is_finite() && s > 0.0) {
+            return Self {
+                leg_rest_length_m,
+                ..d
+            };
+        }
+        let root = s.sqrt();
+        let leg_model = d.leg_model.for_leg_length(leg_rest_length_m);
+        Self {
+            leg_rest_length_m,
+            leg_model,
+            hip_half_width_m: d.hip_half_width_m * s,
+            body_height_m: d.body_height_m * s,
+            foot_length_m: d.foot_length_m * s,
+            foot_width_m: d.foot_width_m * s,
+            step_width_m: d.step_width_m * s,
+            swing_duration_s: d.swing_duration_s * root,
+            max_step_length_m: d.max_step_length_m * s,
+            max_step_height_m: d.max_step_height_m * s,
+            swing_clearance_m: d.swing_clearance_m * s,
+            pull_bias_gain_m: d.pull_bias_gain_m * s,
+            upright_stiffness_per_s2: d.upright_stiffness_per_s2 / s,
+            upright_damping_per_s: d.upright_damping_per_s / root,
+            max_upright_torque_nm: d.max_upright_torque_nm * s,
+            max_speed_mps: d.max_speed_mps * root,
+            turn_rate_rps: d.turn_rate_rps / root,
+            step_trigger_margin_m: d.step_trigger_margin_m * s,
+            ..d
+        }
+    }
+
     /// Checks every field; the first invalid one is returned as a [`ParamError`].
     pub fn validate(&self) -> Result<(), ParamError> {
         check_positive("character.mass_kg", self.mass_kg, 1.0e4)?;
@@ -180,7 +255,8 @@ impl CharacterParams {
             0.0,
             0.5 * self.leg_rest_length_m,
         )?;
-        check_positive("character.body_height_m", self.body_height_m, 5.0)?;
+        // Up to the body of the longest leg's person (0.8 of a 10 m leg).
+        check_positive("character.body_height_m", self.body_height_m, 10.0)?;
         check_range(
             "character.foot_length_m",
             self.foot_length_m,
@@ -341,6 +417,29 @@ mod tests {
     #[test]
     fn defaults_are_valid() {
         assert!(CharacterParams::default().validate().is_ok());
+    }
+
+    #[test]
+    fn the_defaults_of_every_valid_leg_length_are_valid_and_of_one_metre_are_the_defaults() {
+        assert_eq!(
+            CharacterParams::for_leg_length(1.0),
+            CharacterParams::default()
+        );
+        for leg in [0.1, 0.2, 0.35, 0.5, 0.8, 1.2, 2.0, 5.0, 10.0] {
+            for model in [LegModel::IMPULSE_DEFAULT, LegModel::SPRING_DEFAULT] {
+                let p = CharacterParams {
+                    leg_model: model.for_leg_length(leg),
+                    ..CharacterParams::for_leg_length(leg)
+                };
+                p.validate()
+                    .unwrap_or_else(|e| panic!("{leg} m leg, {model:?}: {e}"));
+            }
+        }
+        // Out of range, the leg itself is named (not a length derived from it).
+        let err = CharacterParams::for_leg_length(0.05)
+            .validate()
+            .unwrap_err();
+        assert_eq!(err.field, "character.leg_rest_length_m");
     }
 
     #[test]

@@ -759,18 +759,24 @@ impl Scenario {
         let table_span = self.file.characters.span();
         let mut spans = Spans::new(table.clone(), table_span.clone());
         let p = |n: &str| format!("{table}.{n}");
-        let d = CharacterParams::default();
+        // The defaults follow the leg: a file that sets only the leg length gets a person
+        // of that size (`CharacterParams::for_leg_length`).
+        let leg_m = c
+            .leg_rest_length_m
+            .as_ref()
+            .map_or(CharacterParams::DEFAULT_LEG_REST_LENGTH_M, |l| *l.get_ref());
+        let d = CharacterParams::for_leg_length(leg_m);
         let num = |spans: &mut Spans, name: &str, v: &OptNum, default: f64| {
             opt(spans, &format!("character.{name}"), &p(name), v, default)
         };
-        let (impulse_e, impulse_kb) = match LegModel::IMPULSE_DEFAULT {
+        let (impulse_e, impulse_kb) = match LegModel::IMPULSE_DEFAULT.for_leg_length(leg_m) {
             LegModel::Impulse {
                 restitution,
                 knee_bias_rate_per_s,
             } => (restitution, knee_bias_rate_per_s),
             LegModel::SpringDamper { .. } => (0.0, 5.0),
         };
-        let (spring_f, spring_zeta) = match LegModel::SPRING_DEFAULT {
+        let (spring_f, spring_zeta) = match LegModel::SPRING_DEFAULT.for_leg_length(leg_m) {
             LegModel::SpringDamper {
                 frequency_hz,
                 damping_ratio,

@@ -175,6 +175,24 @@ fn omitted_fields_take_the_core_defaults() {
     assert_eq!(params_of(text).leg_model, LegModel::IMPULSE_DEFAULT);
 }
 
+/// A file that sets only the leg length gets the defaults of a person of that size
+/// (`CharacterParams::for_leg_length`), so a 0.35 m leg is not refused over a default step
+/// length it never set.
+#[test]
+fn a_file_that_sets_only_the_leg_gets_the_defaults_of_that_leg() {
+    for leg in [0.35, 0.5, 2.0] {
+        let text = format!(
+            "schema_version = 1\nduration_s = 1.0\n[[characters]]\nleg_rest_length_m = {leg}\n"
+        );
+        assert_eq!(params_of(&text), CharacterParams::for_leg_length(leg));
+        let text = format!("{text}[characters.leg.spring_damper]\n");
+        assert_eq!(
+            params_of(&text).leg_model,
+            LegModel::SPRING_DEFAULT.for_leg_length(leg)
+        );
+    }
+}
+
 #[test]
 fn impulse_leg_fields_are_read_from_toml() {
     let text = "schema_version = 1\nduration_s = 1.0\n[[characters]]\n\

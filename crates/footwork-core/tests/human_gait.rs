@@ -1,0 +1,231 @@
+//! Issue 15: a human gait. Straight walking at the speeds of the issue's table with both leg
+//! models, running, dynamic similarity across leg lengths, the push-recovery floors of
+//! `footwork sweep`, footholds that stay on the bridge deck, and lengths that scale with the
+//! leg. The ranges are the issue's, from human gait data for a 1 m leg (hip height); each
+//! test prints its figures (`cargo test --release -p footwork-core --test human_gait --
+//! --nocapture`).
+
+mod support;
+
+use footwork_core::*;
+use glam::{DVec2, DVec3};
+use support::gait_metrics::{measure_straight_gait, TABLE_HEADER};
+
+/// The issue's window: a 14 s walk, figures after 5 s (the gait has settled by then).
+const WARMUP_S: f64 = 5.0;
+const WINDOW_S: f64 = 9.0;
+
+const LEG_MODELS: [(&str, LegModel); 2] = [
+    ("impulse", LegModel::IMPULSE_DEFAULT),
+    ("spring", LegModel::SPRING_DEFAULT),
+];
+
+fn with_leg(leg_model: LegModel) -> CharacterParams {
+    CharacterParams {
+        leg_model,
+        ..Default::default()
+    }
+}
+
+/// The speeds of the issue's table, for both leg models: the mean speed over the window is
+/// the command within 5% (the integral action holds it; 5% is about a step's share of the
+/// window's distance) and the character does not fall. Prints the gait figures of each.
+#[test]
+fn walking_holds_each_speed_of_the_table_and_prints_its_gait_figures() {
+    println!("{TABLE_HEADER}");
+    for speed in [0.6, 1.0, 1.3, 1.6] {
+        for (name, leg) in LEG_MODELS {
+            let f = measure_straight_gait(with_leg(leg), speed, WARMUP_S, WINDOW_S);
+            println!("{} {name}", f.row());
+            assert!(!f.fell, "{name} fell at {speed} m/s");
+            assert!(
+                (f.mean_speed_mps - speed).abs() <= 0.05 * speed,
+                "{name} at {speed} m/s: mean speed {}",
+                f.mean_speed_mps
+            );
+        }
+    }
+}
+
+/// Dynamic similarity (Alexander): legs of 0.8 m and 1.2 m at the same Froude number
+/// v^2/(g l) walk with the same cadence x sqrt(l/g) and step length / l, within 10%.
+#[test]
+fn legs_of_0_8_and_1_2_m_at_one_froude_number_walk_alike() {
+    let g = GRAVITY_MPS2;
+    let froude = 0.1; // 1.0 m/s for the 1 m leg
+    let mut bad = Vec::new();
+    for (name, leg) in LEG_MODELS {
+        let figures = [0.8, 1.2].map(|l| {
+            let params = CharacterParams {
+                leg_model: leg,
+                ..CharacterParams::for_leg_length(l)
+            };
+            let speed = (froude * g * l).sqrt();
+            let f = measure_straight_gait(params, speed, WARMUP_S, WINDOW_S);
+            println!("{name} leg {l} m: {}", f.row());
+            assert!(!f.fell, "{name}: the {l} m leg fell");
+            (f.dimensionless_cadence(l, g), f.step_length_m / l)
+        });
+        let [(c_short, s_short), (c_tall, s_tall)] = figures;
+        println!(
+            "{name}: cadence sqrt(l/g) {c_short:.3} vs {c_tall:.3}, step/l {s_short:.3} vs {s_tall:.3}"
+        );
+        if (c_short - c_tall).abs() > 0.1 * c_tall {
+            bad.push(format!("{name}: cadence {c_short:.3} vs {c_tall:.3}"));
+        }
+        if (s_short - s_tall).abs() > 0.1 * s_tall {
+            bad.push(format!("{name}: step length {s_short:.3} vs {s_tall:.3}"));
+        }
+    }
+    assert!(bad.is_empty(), "{bad:#?}");
+}
+
+/// A character with only `leg_rest_length_m` set, from 0.35 m (once refused) to 2 m, is valid (every length
+/// default follows the leg) and walks at Froude 0.1 without falling.
+#[test]
+fn a_leg_of_half_a_metre_to_two_metres_alone_is_valid_and_walks() {
+    for l in [0.35, 0.5, 0.7, 1.0, 1.5, 2.0] {
+        let params = CharacterParams::for_leg_length(l);
+        params
+            .validate()
+            .unwrap_or_else(|e| panic!("a {l} m leg: {e}"));
+        let speed = (0.1 * GRAVITY_MPS2 * l).sqrt();
+        let f = measure_straight_gait(params, speed, 3.0, 6.0);
+        println!("leg {l} m at {speed:.2} m/s: {}", f.row());
+        assert!(!f.fell, "the {l} m leg fell");
+        assert!(
+            (f.mean_speed_mps - speed).abs() <= 0.1 * speed,
+            "the {l} m leg walked at {} m/s for {speed}",
+            f.mean_speed_mps
+        );
+    }
+}
+
+/// The largest impulse `footwork sweep` finds recovered must stay at or above the issue's
+/// floors, on the sweep's own grid: 0.1 s pushes on 10 N s steps, each recovered when the
+/// character has not fallen 4 s after it, the leg force capped at 10 body weights. Standing:
+/// 70 N s forward and backward, 50 N s sideways (every diagonal at least the sideways floor);
+/// walking at 1 m/s: 30 N s from every direction at six push times over a stride.
+#[test]
+fn push_recovery_stays_above_the_sweep_floors() {
+    let cap = 10.0;
+    let mut failures = Vec::new();
+    let mut cases = Vec::new();
+    for d in 0..8 {
+        let deg = 45.0 * d as f64;
+        let floor = match d {
+            0 | 4 => 70.0,
+            _ => 50.0,
+        };
+        cases.push((false, deg, 1.0, floor));
+        let stride_s = 2.0 * CharacterParams::default().swing_duration_s;
+        for k in 0..6 {
+            cases.push((true, deg, 3.0 + stride_s * k as f64 / 6.0, 30.0));
+        }
+    }
+    for (walking, deg, start_s, floor) in cases {
+        let mut impulse = 10.0;
+        while impulse <= floor + 1e-9 {
+            let mut w = World::new(WorldParams::default()).unwrap();
+            let params = CharacterParams {
+                max_leg_force_body_weights: cap,
+                ..Default::default()
+            };
+            let id = w.add_character(params, CharacterInit::default()).unwrap();
+            if walking {
+                w.set_command(
+                    id,
+                    Command::Velocity {
+                        velocity_mps: DVec3::new(0.0, 0.0, 1.0),
+                    },
+                )
+                .unwrap();
+            }
+            let rad = f64::to_radians(deg);
+            let force = impulse / 0.1;
+            w.add_push(
+                id,
+                Push {
+                    force_n: DVec3::new(force * rad.sin(), 0.0, force * rad.cos()),
+                    start_s,
+                    duration_s: 0.1,
+                    point_body_m: DVec3::ZERO,
+                },
+            )
+            .unwrap();
+            w.step_n(((start_s + 0.1 + 4.0) / w.dt_s()).round() as u64)
+                .unwrap();
+            if let Some(t) = w.state(id).unwrap().fall_time_s {
+                failures.push(format!(
+                    "{} {deg} deg at {start_s:.2} s: {impulse} N s fell at {t:.2} s",
+                    if walking { "walking" } else { "standing" }
+                ));
+                break;
+            }
+            impulse += 10.0;
+        }
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
+}
+
+fn bridge_world() -> (World, f64) {
+    let bridge = BridgeParams::default();
+    let far = bridge.start_xz.y + bridge.length_m();
+    let w = World::new(WorldParams {
+        terrain: bridge.ravine_terrain(2.0, 6.0, 10.0),
+        bridge: Some(bridge),
+        ..Default::default()
+    })
+    .unwrap();
+    (w, far)
+}
+
+fn cross(w: &mut World, id: usize, far: f64) {
+    w.set_command(
+        id,
+        Command::Path {
+            waypoints: vec![DVec3::new(0.0, 0.0, far + 1.5)],
+            speed_mps: 0.8,
+            goal_radius_m: 0.3,
+        },
+    )
+    .unwrap();
+}
+
+/// The paper's bridge experiment, random single-frame pushes while crossing (500-1500 N for
+/// one 10 ms frame: 5-15 N s), reaches the goal whatever the seed.
+#[test]
+fn the_bridge_crossing_under_random_pushes_reaches_the_goal_for_every_seed() {
+    let mut bad = Vec::new();
+    for seed in 0..24 {
+        let (mut w, far) = bridge_world();
+        let id = w
+            .add_character(CharacterParams::default(), CharacterInit::default())
+            .unwrap();
+        w.set_random_pushes(
+            id,
+            RandomPushes {
+                seed,
+                start_s: 1.0,
+                end_s: 12.0,
+                min_interval_s: 1.0,
+                max_interval_s: 2.0,
+                min_force_n: 500.0,
+                max_force_n: 1500.0,
+            },
+        )
+        .unwrap();
+        cross(&mut w, id, far);
+        w.step_n(2500).unwrap();
+        let s = w.state(id).unwrap();
+        if s.fall_time_s.is_some() || !s.goal_reached {
+            bad.push(format!(
+                "seed {seed}: fell {:?}, goal {}, at {:?}",
+                s.fall_time_s,
+                s.goal_reached,
+                DVec2::new(s.body.pos.x, s.body.pos.z)
+            ));
+        }
+    }
+    assert!(bad.is_empty(), "{bad:#?}");
+}
