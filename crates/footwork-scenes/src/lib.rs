@@ -19,6 +19,7 @@
 pub mod error;
 pub mod run;
 pub mod scene;
+pub mod schedule;
 pub mod schema;
 
 pub use error::{Location, ScenarioError, ScenarioErrorDetails, ScenarioErrorKind};
@@ -27,6 +28,7 @@ pub use run::{
     Observer, PushRecord, RunReport,
 };
 pub use scene::{Expectations, Scenario, Scene, SceneCharacter, SpeedTarget, TimedCommand};
+pub use schedule::{CommandSchedule, DEFAULT_GOAL_RADIUS_M};
 
 /// The built-in scenarios: (name, TOML text), embedded so they work in WASM.
 const BUILTINS: &[(&str, &str)] = &[

@@ -1065,7 +1065,7 @@ impl Scenario {
                         "command.goal_radius_m",
                         &format!("{path}.path.goal_radius_m"),
                         &pt.goal_radius_m,
-                        0.3,
+                        crate::DEFAULT_GOAL_RADIUS_M,
                     ),
                 }
             } else if let Some(fc) = &e.face {

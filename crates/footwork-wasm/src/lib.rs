@@ -22,7 +22,7 @@ use footwork_core::{
     Command, FootContact, FootstepEvent, FootstepKind, GaitPhase, LegModel, Pull, Push,
     SupportBody, TerrainPiece, World,
 };
-use footwork_scenes::{Scene, TimedCommand};
+use footwork_scenes::{CommandSchedule, Scene};
 
 /// Version of the buffer layouts below; bump on any change.
 pub const LAYOUT_VERSION: u32 = 3;
@@ -72,9 +72,9 @@ pub const MAX_PENDING_EVENTS: usize = 4096;
 #[derive(Debug, Clone)]
 pub struct Sim {
     world: World,
-    /// Per character (world id order): the scenario's timed commands, the next one due, and
-    /// whether the host took over (its own commands then replace the scenario's).
-    commands: Vec<(Vec<TimedCommand>, usize, bool)>,
+    /// The scenario's timed commands; a character the host steers leaves them
+    /// ([`CommandSchedule::hand_to_host`]).
+    schedule: CommandSchedule,
     step_count: u64,
     skeletons: Vec<Option<Skeleton>>,
     events: Vec<FootstepEvent>,
@@ -114,31 +114,17 @@ fn push3(buf: &mut Vec<f64>, v: DVec3) {
 impl Sim {
     /// Wraps a world built by the host, with no timed commands.
     pub fn new(world: World) -> Self {
-        let n = world.character_count();
-        Self::with_commands(world, vec![Vec::new(); n], 0)
+        Self::with_schedule(world, CommandSchedule::default(), 0)
     }
 
     /// A scene of a scenario (see [`scenario`]): its world, stepped with its timed commands
     /// applied as `footwork_scenes::run_scene` applies them.
     pub fn from_scene(scene: Scene) -> Self {
-        let mut commands = vec![Vec::new(); scene.world.character_count()];
-        for c in scene.characters {
-            if let Some(slot) = commands.get_mut(c.id) {
-                *slot = c.commands;
-            }
-        }
-        Self::with_commands(scene.world, commands, scene.step_count)
+        let schedule = CommandSchedule::from_scene(&scene);
+        Self::with_schedule(scene.world, schedule, scene.step_count)
     }
 
-    fn with_commands(world: World, commands: Vec<Vec<TimedCommand>>, step_count: u64) -> Self {
-        let commands = commands
-            .into_iter()
-            .map(|c| {
-                // The commands at or before time 0 are already set in the world.
-                let next = c.iter().take_while(|t| t.at_s <= 0.0).count();
-                (c, next, false)
-            })
-            .collect();
+    fn with_schedule(world: World, schedule: CommandSchedule, step_count: u64) -> Self {
         let skeletons = world
             .characters()
             .iter()
@@ -146,7 +132,7 @@ impl Sim {
             .collect();
         let mut sim = Self {
             world,
-            commands,
+            schedule,
             step_count,
             skeletons,
             events: Vec::new(),
@@ -175,39 +161,14 @@ impl Sim {
         self.step_count
     }
 
-    /// Applies the timed commands due at the start of the next step, in character order,
-    /// exactly as the scenes runner does (due when `at_s <= t + dt / 2`).
-    fn apply_due_commands(&mut self) {
-        let t0 = self.world.time_s();
-        let dt = self.world.dt_s();
-        for (id, (cmds, next, host)) in self.commands.iter_mut().enumerate() {
-            while let Some(tc) = cmds.get(*next) {
-                if tc.at_s > t0 + 0.5 * dt {
-                    break;
-                }
-                if !*host {
-                    if let Err(e) = self.world.set_command(id, tc.command.clone()) {
-                        self.error = Some(e.to_string());
-                    }
-                }
-                *next += 1;
-            }
-        }
-    }
-
-    fn take_over(&mut self, id: usize) {
-        if let Some(c) = self.commands.get_mut(id) {
-            c.2 = true;
-        }
-    }
-
     /// Steps up to `n` times; returns the number of steps taken. After an error the
     /// simulation stays stopped (the error is kept in [`Sim::error`]).
     pub fn step(&mut self, n: u32) -> u32 {
         let mut done = 0;
         while done < n && self.error.is_none() {
-            self.apply_due_commands();
-            if self.error.is_some() {
+            // The scenario's commands due now, as the scenes runner applies them.
+            if let Err(e) = self.schedule.apply_due(&mut self.world) {
+                self.error = Some(e.to_string());
                 break;
             }
             match self.world.step() {
@@ -542,20 +503,15 @@ impl Sim {
             }
         };
         self.world.set_command(id, cmd).map_err(|e| e.to_string())?;
-        self.take_over(id);
+        self.schedule.hand_to_host(id);
         Ok(())
     }
 
     /// Walk to the ground point (x, z) at `speed_mps` and stand there.
     pub fn set_path(&mut self, id: usize, x: f64, z: f64, speed_mps: f64) -> Result<(), String> {
-        let (y, _) = self.world.surface(x, z);
-        let cmd = Command::Path {
-            waypoints: vec![DVec3::new(x, y, z)],
-            speed_mps,
-            goal_radius_m: 0.3,
-        };
+        let cmd = CommandSchedule::walk_to(&self.world, x, z, speed_mps);
         self.world.set_command(id, cmd).map_err(|e| e.to_string())?;
-        self.take_over(id);
+        self.schedule.hand_to_host(id);
         Ok(())
     }
 
@@ -564,7 +520,7 @@ impl Sim {
         self.world
             .set_command(id, Command::Stand)
             .map_err(|e| e.to_string())?;
-        self.take_over(id);
+        self.schedule.hand_to_host(id);
         Ok(())
     }
 
