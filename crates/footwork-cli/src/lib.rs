@@ -8,12 +8,13 @@
 //!
 //! Exit codes ([`CliError::exit_code`]): 0 success, 1 a stated expectation failed (or the
 //! simulation diverged), 2 a malformed or invalid scenario, a missing file, an unwritable
-//! output, or bad arguments. Output directories are written beside the target and renamed into
-//! place at the end, so a failed run never leaves a half-written directory.
+//! output, an output folder holding other files, or bad arguments. Output directories are
+//! written beside the target and renamed into place at the end, so a failed run never leaves a
+//! half-written directory, and never over files footwork did not write ([`output`]).
 
 #![warn(missing_docs)]
 
-mod output;
+pub mod output;
 mod plot;
 mod report;
 pub mod summary;
@@ -47,6 +48,8 @@ pub enum CliError {
         /// The operating system's error.
         error: io::Error,
     },
+    /// The output folder holds files footwork did not write (exit 2); nothing was written.
+    OutputInTheWay(String),
     /// The run finished but expectations failed or the simulation diverged (exit 1); the
     /// outputs were written.
     Failed(String),
@@ -86,6 +89,7 @@ impl fmt::Display for CliError {
                 action,
                 error,
             } => write!(f, "{action} `{}`: {error}", path.display()),
+            CliError::OutputInTheWay(m) => write!(f, "{m}"),
             CliError::Failed(m) => write!(f, "{m}"),
         }
     }
@@ -247,15 +251,16 @@ pub fn summary_json(summary: &Summary) -> String {
     serde_json::to_string_pretty(summary).unwrap_or_default()
 }
 
-/// Runs `scenario` and writes its output set into `out` (see the crate documentation for the
-/// rules on existing folders), calling `observer` with the world at every recorded frame.
+/// Runs `scenario` and writes its output set into `out` (refused with
+/// [`CliError::OutputInTheWay`] when the folder holds files footwork did not write, see
+/// [`output`]), calling `observer` with the world at every recorded frame.
 pub fn write_run_outputs_observed(
     scenario: &Scenario,
     out: &Path,
     options: &RunOptions,
     observer: &mut dyn Observer,
 ) -> Result<RunOutcome, CliError> {
-    let staged = StagedDir::create(out)?;
+    let mut staged = StagedDir::create(out)?;
     let output = render(scenario, options, observer)?;
     for (name, bytes) in &output.files {
         staged.write(name, bytes)?;
@@ -425,7 +430,7 @@ pub fn run_command(name_or_path: &str, out: Option<PathBuf>) -> Result<(), CliEr
 
 /// `footwork demo`: every built-in into `out` with an index.html.
 pub fn demo(out: &Path) -> Result<(), CliError> {
-    let staged = StagedDir::create(out)?;
+    let mut staged = StagedDir::create(out)?;
     let names = footwork_scenes::builtin_names();
     let outputs: Vec<Result<RunOutput, CliError>> = names
         .par_iter()
