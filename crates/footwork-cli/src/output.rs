@@ -143,11 +143,22 @@ fn claimed_files(target: &Path, entries: &[(String, bool)]) -> Option<BTreeSet<S
 pub fn check_target(target: &Path) -> Result<BTreeSet<String>, CliError> {
     let meta = match fs::symlink_metadata(target) {
         Ok(m) => m,
-        Err(e) if e.kind() == io::ErrorKind::NotFound => return Ok(BTreeSet::new()),
+        // Missing, or below a file (creating it then fails with the reason).
+        Err(e)
+            if matches!(
+                e.kind(),
+                io::ErrorKind::NotFound | io::ErrorKind::NotADirectory
+            ) =>
+        {
+            return Ok(BTreeSet::new())
+        }
         Err(e) => return Err(CliError::io(target, "cannot read output folder", e)),
     };
     if !meta.is_dir() {
-        return Err(in_the_way(target, "it is a file, not a folder".to_string()));
+        return Err(in_the_way(
+            target,
+            "it is a file, not a directory".to_string(),
+        ));
     }
     let entries = tree(target)?;
     if entries.is_empty() {

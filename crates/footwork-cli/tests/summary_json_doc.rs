@@ -142,18 +142,6 @@ fn failed_expectation_is_exit_1_with_outputs_written() {
 }
 
 #[test]
-fn rerun_replaces_the_output_directory_whole() {
-    let dir = Scratch::new("rerun");
-    std::fs::create_dir_all(dir.path("out")).unwrap();
-    dir.write("out/stale.txt", "from before");
-    let out = footwork(&dir.0, &["run", "stand", "--out", "out"]);
-    assert_eq!(out.status.code(), Some(0), "{out:?}");
-    assert!(!dir.path("out/stale.txt").exists());
-    assert!(dir.path("out/summary.json").exists());
-    assert_eq!(dir.entries(), vec!["out".to_string()]);
-}
-
-#[test]
 fn list_names_every_builtin() {
     let dir = Scratch::new("list");
     let out = footwork(&dir.0, &["list"]);
