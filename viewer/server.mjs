@@ -5,7 +5,8 @@
 // Binds 127.0.0.1 only. Serves regular files under ROOT and nothing else: the request path
 // is decoded, normalised and resolved against ROOT, and anything that resolves outside it
 // (.., encoded ..%2f, absolute paths, NUL bytes, symlinks out of ROOT) is refused with 403.
-// Only GET and HEAD. Prints "serving http://127.0.0.1:PORT/" once listening.
+// Only GET and HEAD. Prints "serving http://127.0.0.1:PORT/" once listening; a port in use
+// (or any other failure to listen) is one line on stderr saying how to pick another, exit 1.
 import { createServer } from "node:http";
 import { createReadStream, realpathSync, statSync } from "node:fs";
 import { extname, join, resolve, sep } from "node:path";
@@ -85,7 +86,24 @@ if (process.argv[1] && resolve(process.argv[1]) === fileURLToPath(import.meta.ur
     console.error(`bad port ${process.argv[2]}`);
     process.exit(2);
   }
-  const server = await startServer(port, process.argv[3]);
+  let server;
+  try {
+    server = await startServer(port, process.argv[3]);
+  } catch (e) {
+    // One line the user can act on, not a stack trace.
+    if (e.code === "EADDRINUSE") {
+      console.error(
+        `port ${port} on 127.0.0.1 is already in use (another server?): pick another one, e.g. make demo PORT=9000 (or scripts/serve-viewer.sh 9000)`,
+      );
+    } else if (e.code === "EACCES") {
+      console.error(`port ${port} needs more privileges: pick one above 1023, e.g. make demo PORT=9000`);
+    } else if (e.code === "ENOENT") {
+      console.error(`cannot serve ${e.path ?? process.argv[3]}: no such folder (build the viewer with viewer/build.sh)`);
+    } else {
+      console.error(`cannot serve on 127.0.0.1:${port}: ${e.message}`);
+    }
+    process.exit(1);
+  }
   const addr = server.address();
   console.log(`serving http://${addr.address}:${addr.port}/`);
 }

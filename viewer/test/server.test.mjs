@@ -111,3 +111,22 @@ test("the command prints its loopback address and serves the built viewer", asyn
     child.kill();
   }
 });
+
+test("a port in use is one line saying how to pick another, not a stack trace", async () => {
+  // `server` (from before()) holds `port` on 127.0.0.1.
+  const child = spawn(process.execPath, [join(here, "..", "server.mjs"), String(port), root], {
+    stdio: ["ignore", "pipe", "pipe"],
+  });
+  let out = "";
+  let err = "";
+  child.stdout.on("data", (d) => (out += d));
+  child.stderr.on("data", (d) => (err += d));
+  const code = await new Promise((ok) => child.on("exit", ok));
+  assert.equal(code, 1);
+  assert.equal(out, "", "nothing on stdout");
+  const lines = err.trim().split("\n");
+  assert.equal(lines.length, 1, err);
+  assert.match(lines[0], new RegExp(`^port ${port} on 127\\.0\\.0\\.1 is already in use`));
+  assert.match(lines[0], /make demo PORT=9000/);
+  assert.doesNotMatch(err, /at |EADDRINUSE/, "no stack trace");
+});
