@@ -41,6 +41,7 @@ pub mod planner;
 pub mod rng;
 pub mod solver;
 pub mod support;
+mod surface;
 pub mod terrain;
 pub mod world;
 

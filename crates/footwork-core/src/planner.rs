@@ -1,7 +1,11 @@
-//! The step planner's equations: Eq 7 (step distance from energy, with terrain height change)
-//! and Eq 8 (push/pull bias), and the capture-point offsets that steer the speed.
+//! The step planner: its equations, Eq 7 (step distance from energy, with terrain height
+//! change) and Eq 8 (push/pull bias), the capture-point offsets that steer the speed, and
+//! [`plan_foothold`], the foothold of a swing foot as a pure function of its inputs.
 
 use glam::{DVec2, DVec3};
+
+use crate::params::CharacterParams;
+use crate::surface::Surface;
 
 /// Eq 7: horizontal distance d (m) from the CoM's ground projection, along the velocity, at
 /// which to place the foot so the pendulum vaults to rest over it (v' = 0):
@@ -85,6 +89,205 @@ pub fn steady_gait_offsets(
         step_length_m * ((e + 1.0) * inv),
         step_width_m * ((e - 1.0) * inv),
     )
+}
+
+/// The horizontal (x, z) part of a world vector.
+#[inline]
+fn xz_of(v: DVec3) -> DVec2 {
+    DVec2::new(v.x, v.z)
+}
+
+/// What the foothold plan reads: the character's state at this instant (world frame, m and
+/// m/s unless named otherwise) and the step's command.
+#[derive(Clone, Copy)]
+pub(crate) struct FootholdInputs {
+    /// +1 for a left swing foot, -1 for a right one (along the heading's left).
+    pub side_sign: f64,
+    /// The stance foot's contact point.
+    pub stance_foot: DVec3,
+    /// The stance leg's hip.
+    pub stance_hip: DVec3,
+    /// The swing leg's hip.
+    pub swing_hip: DVec3,
+    /// Lateral offset of the hips from the CoM (0 for a point-mass body), m.
+    pub hip_half_width_m: f64,
+    /// The centre of mass.
+    pub com: DVec3,
+    /// The centre of mass velocity.
+    pub com_vel: DVec3,
+    /// Planned duration of the swing, s.
+    pub swing_duration_s: f64,
+    /// Time since lift-off, s.
+    pub swing_time_s: f64,
+    /// The steering heading's left direction, unit (x, z).
+    pub heading_left_xz: DVec2,
+    /// Desired speed of this step, m/s.
+    pub desired_speed_mps: f64,
+    /// Its direction, unit (x, z) (zero when standing).
+    pub desired_dir_xz: DVec2,
+    /// Desired velocity (x, z), m/s.
+    pub desired_vel_xz: DVec2,
+    /// Low-passed sustained external force (Eq 8), N.
+    pub sustained_force_n: DVec3,
+    /// Gravity, m/s^2.
+    pub g: f64,
+    /// `1 / g`, s^2/m.
+    pub inv_g: f64,
+}
+
+/// A planned foothold: where, and why it may need a quick step.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Foothold {
+    /// Position on the surface, world, m.
+    pub pos_world: DVec3,
+    /// The terrain held the foothold short of the plan (stairs, a step too high).
+    pub held_short_by_terrain: bool,
+    /// The capture point runs away: the foothold is near the maximum step length.
+    pub urgent: bool,
+}
+
+/// A speed error (m/s) that calls for quick steps: well above the gait's own oscillation
+/// (about 0.15 m/s at 1 m/s).
+const URGENT_SPEED_ERROR_MPS: f64 = 0.4;
+
+/// A foothold farther than this fraction of the maximum step length is urgent.
+const URGENT_STEP_FRACTION: f64 = 0.85;
+
+/// The foothold of the swing foot, a pure function of the character's parameters `p`, its
+/// state `i` and the surface: the swing hip's capture point at the predicted touchdown
+/// (Eq 7 with the height change of the new foothold), short of it by the offsets of a steady
+/// gait while walking, shifted by the push/pull bias (Eq 8), kept on its own side of the
+/// stance foot, within the longest step, and within a step's height (moved onto a tread on
+/// stairs).
+#[inline(always)]
+pub(crate) fn plan_foothold(
+    p: &CharacterParams,
+    i: &FootholdInputs,
+    surface: &Surface,
+) -> Foothold {
+    let h = (i.com.y - i.stance_foot.y).max(0.2);
+    let omega = pendulum_frequency(i.g, h);
+    let t_rem = (i.swing_duration_s - i.swing_time_s).max(0.0);
+    // The stance leg pushes along foot -> hip, so its pendulum is the stance hip about
+    // the stance foot. Predict it at touchdown.
+    // Horizontal quantities as (x, z) pairs.
+    let stance_xz = xz_of(i.stance_foot);
+    let x0 = xz_of(i.stance_hip) - stance_xz;
+    let v0 = xz_of(i.com_vel);
+    let (e, inv_e) = crate::math::exp_pair(omega * t_rem);
+    let (c, s) = (0.5 * (e + inv_e), 0.5 * (e - inv_e));
+    // 1/omega = omega h / g.
+    let x_td = x0 * c + v0 * (s * omega * h.max(MIN_PENDULUM_HEIGHT_M) * i.inv_g);
+    let v_td = x0 * (omega * s) + v0 * c;
+    // The swing hip at touchdown keeps its offset from the stance hip (the body is held
+    // level by the upright torque).
+    let hip_td = stance_xz + x_td + (xz_of(i.swing_hip) - xz_of(i.stance_hip));
+    // Eq 7 with the height change s of the new foothold (one fixed-point pass).
+    let guess = hip_td + step_offset_eq7(v_td, h, i.g, i.inv_g);
+    let s_rise = surface.height(guess.x, guess.y) - i.stance_foot.y;
+    // Capture point of the swing leg's pendulum (on level ground the guess already is).
+    let xi = if s_rise == 0.0 {
+        guess
+    } else {
+        hip_td + step_offset_eq7(v_td, h - s_rise, i.g, i.inv_g)
+    };
+    let left = i.heading_left_xz;
+    let speed_cmd = i.desired_speed_mps;
+    let mut target = if speed_cmd > 0.05 {
+        // Walking: short of the capture point by the offsets of a steady gait, so the
+        // body moves on past the foot at the commanded speed. The hips already stand
+        // apart, so only the remaining width swings the body sideways.
+        let fwd = i.desired_dir_xz;
+        let width = (p.step_width_m - 2.0 * i.hip_half_width_m).max(0.0);
+        let (b_f, b_l) = steady_gait_offsets(
+            speed_cmd * p.swing_duration_s,
+            width,
+            p.swing_duration_s,
+            omega,
+        );
+        xi - fwd * b_f + left * (i.side_sign * b_l)
+    } else {
+        // Stopping: land on the capture point, which brings the body to rest over it.
+        xi
+    };
+    // Eq 8: the push/pull bias.
+    if p.pull_bias_enabled {
+        target += xz_of(pull_bias_offset(
+            i.sustained_force_n,
+            p.mass_kg * i.g,
+            p.pull_bias_gain_m,
+        ));
+    }
+    // No crossing over: keep the swing foot on its own side of the stance foot.
+    let rel = target - stance_xz;
+    let lateral = rel.dot(left) * i.side_sign;
+    let min_gap = 0.5 * p.step_width_m.min(0.2).max(p.foot_width_m + 0.02);
+    if lateral < min_gap {
+        target += left * (i.side_sign * (min_gap - lateral));
+    }
+    // Urgent: the swing hip's capture point *now* (Eq 7, no prediction) is already near
+    // the longest step; then the swing is shortened.
+    let xi_now = xz_of(i.swing_hip) + step_offset_eq7(v0, h, i.g, i.inv_g);
+    // Or, on open ground, the body moves well off the commanded velocity (a push while
+    // walking). On stairs the quick steps follow from the treads instead.
+    let far_m = URGENT_STEP_FRACTION * p.max_step_length_m;
+    let far = (xi_now - stance_xz).length_squared() > far_m * far_m;
+    let off_speed =
+        (v0 - i.desired_vel_xz).length_squared() > URGENT_SPEED_ERROR_MPS * URGENT_SPEED_ERROR_MPS;
+    // Maximum step length from the stance foot.
+    let rel = target - stance_xz;
+    let rel_sq = rel.length_squared();
+    if rel_sq > p.max_step_length_m * p.max_step_length_m {
+        target = stance_xz + rel * (p.max_step_length_m / rel_sq.sqrt());
+    }
+    // A foothold more than a step's height above or below the stance foot is out of
+    // reach: take the farthest point toward it that is within reach.
+    let max_rise = p.max_step_height_m;
+    let from = stance_xz;
+    // Level ground: every foothold is at its one height and none is moved to a tread
+    // (what the general search below finds there, without the queries).
+    if let Some(h) = surface
+        .level_ground_m
+        .filter(|h| (h - i.stance_foot.y).abs() <= max_rise)
+    {
+        return Foothold {
+            pos_world: DVec3::new(target.x, h, target.y),
+            held_short_by_terrain: false,
+            urgent: far || off_speed,
+        };
+    }
+    let height_ok = |q: DVec2| {
+        let (sx, sz) = surface.terrain.snap_foothold(q.x, q.y);
+        let y = surface.at(sx, sz).height_m;
+        (y - i.stance_foot.y).abs() <= max_rise
+    };
+    let mut limited = false;
+    if !height_ok(target) {
+        limited = true;
+        let to = target;
+        target = from + (to - from) * 0.05;
+        for k in (1..=16).rev() {
+            let q = from + (to - from) * (k as f64 / 16.0);
+            if height_ok(q) {
+                target = q;
+                break;
+            }
+        }
+    }
+    // On stairs, the middle of a tread; a foothold pulled back caps the speed too.
+    let (sx, sz) = surface.terrain.snap_foothold(target.x, target.y);
+    let on_stairs = (sx, sz) != (target.x, target.y);
+    let snapped = DVec2::new(sx, sz);
+    if (snapped - target).dot(target - from) < -0.02 {
+        limited = true;
+    }
+    target = snapped;
+    let y = surface.at(target.x, target.y).height_m;
+    Foothold {
+        pos_world: DVec3::new(target.x, y, target.y),
+        held_short_by_terrain: limited,
+        urgent: far || (off_speed && !limited && !on_stairs),
+    }
 }
 
 #[cfg(test)]

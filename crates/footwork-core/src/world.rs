@@ -9,13 +9,14 @@ use glam::DVec3;
 
 use crate::bridge::{Bridge, BridgeParams, Plank};
 use crate::character::{
-    surface_at, Character, CharacterInit, CharacterState, Command, FootstepEvent, StepContext,
-    StepOutput, LOAD_FILTER_TIME_CONSTANT_S,
+    Character, CharacterInit, CharacterState, Command, FootstepEvent, StepContext, StepOutput,
+    LOAD_FILTER_TIME_CONSTANT_S,
 };
 use crate::disturb::{DragBox, Pull, Push, RandomPushes, Rope};
 use crate::error::{check_range, ParamError, SimError};
 use crate::frame::CharacterFrame;
 use crate::params::{CharacterParams, DEFAULT_DT_S, GRAVITY_MPS2};
+use crate::surface::{surface_at, Surface};
 use crate::terrain::Terrain;
 
 /// Parameters of a world.
@@ -267,9 +268,11 @@ impl World {
             inv_g: self.constants.inv_g,
             load_filter_alpha: self.constants.load_filter_alpha,
             time_s: self.time_s,
-            level_ground_m: self.constants.level_ground_m,
-            terrain: &self.terrain,
-            bridge: self.bridge.as_ref(),
+            surface: Surface {
+                terrain: &self.terrain,
+                bridge: self.bridge.as_ref(),
+                level_ground_m: self.constants.level_ground_m,
+            },
             boxes: &self.boxes[..],
         };
         let run = |(c, out): (&mut Character, &mut StepOutput)| c.step(&shared, out);

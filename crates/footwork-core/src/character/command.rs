@@ -1,0 +1,201 @@
+//! Stage 2, the command: what the character is asked to do becomes this step's desired
+//! horizontal velocity and heading (turn-rate limited, with the integral action that makes
+//! the mean speed converge to the command).
+
+use glam::DVec3;
+
+use super::shared::{heading_of, horizontal, wrap_angle, Desired};
+use super::state::GaitPhase;
+use super::{Character, StepContext};
+
+/// What the character is asked to do.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Command {
+    /// Stand balanced; step only to recover.
+    Stand,
+    /// Walk at a horizontal velocity (m/s, world); heading follows it.
+    Velocity {
+        /// Desired horizontal velocity, m/s.
+        velocity_mps: DVec3,
+    },
+    /// Follow waypoints (x, z used) at `speed_mps`, stop within `goal_radius_m` of the last,
+    /// and stand.
+    Path {
+        /// Waypoints, world, m.
+        waypoints: Vec<DVec3>,
+        /// Cruise speed, m/s.
+        speed_mps: f64,
+        /// Distance to the last waypoint at which the goal counts as reached, m.
+        goal_radius_m: f64,
+    },
+    /// Turn on the spot to `heading_rad` and stand.
+    Face {
+        /// Target heading, rad (0 = +Z).
+        heading_rad: f64,
+    },
+}
+
+/// A velocity command with its clamped velocity, speed and heading.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct CommandMemo {
+    /// The command as given, m/s.
+    pub velocity_mps: DVec3,
+    /// The speed limit it was clamped with, m/s.
+    pub max_speed_mps: f64,
+    /// Horizontal and clamped to the speed limit, m/s.
+    pub clamped_mps: DVec3,
+    /// Its length, m/s.
+    pub speed_mps: f64,
+    /// Its heading (rad), when it is fast enough to have one.
+    pub heading_rad: Option<f64>,
+}
+
+impl Character {
+    /// Stage 2: the desired velocity (corrected by the integral action) and the heading
+    /// (rad) the character steers to this step; records the desired velocity in the state.
+    #[inline]
+    pub(super) fn command(&mut self, ctx: &StepContext) -> (Desired, f64) {
+        let (v_cmd, speed_cmd, heading_target) = self.desired_motion();
+        let (v_cmd, heading_target) = self.limit_turn_rate(ctx, v_cmd, speed_cmd, heading_target);
+        self.state.desired_velocity_mps = v_cmd.vel;
+        let v_cmd = self.speed_with_integral_action(ctx, v_cmd);
+        (v_cmd, heading_target)
+    }
+
+    /// The commanded horizontal velocity (m/s), its speed (m/s) and heading (rad).
+    fn desired_motion(&mut self) -> (DVec3, f64, f64) {
+        let s = &mut self.state;
+        let com = horizontal(s.body.pos);
+        let max_speed = self.params.max_speed_mps;
+        match &self.command {
+            Command::Stand => (DVec3::ZERO, 0.0, s.heading_rad),
+            Command::Face { heading_rad } => (DVec3::ZERO, 0.0, *heading_rad),
+            Command::Velocity { velocity_mps } => {
+                // Speed and heading of a command are worked out once per command.
+                let memo = &mut self.command_memo;
+                if memo.velocity_mps != *velocity_mps || memo.max_speed_mps != max_speed {
+                    let mut v = horizontal(*velocity_mps);
+                    if v.length_squared() > max_speed * max_speed {
+                        v = v.normalize() * max_speed;
+                    }
+                    let speed = v.length();
+                    *memo = CommandMemo {
+                        velocity_mps: *velocity_mps,
+                        max_speed_mps: max_speed,
+                        clamped_mps: v,
+                        speed_mps: speed,
+                        heading_rad: (speed > 0.05).then(|| heading_of(v)),
+                    };
+                }
+                let heading = memo.heading_rad.unwrap_or(s.heading_rad);
+                (memo.clamped_mps, memo.speed_mps, heading)
+            }
+            Command::Path {
+                waypoints,
+                speed_mps,
+                goal_radius_m,
+            } => {
+                if waypoints.is_empty() || s.goal_reached {
+                    return (DVec3::ZERO, 0.0, s.heading_rad);
+                }
+                let last = waypoints.len() - 1;
+                while s.path_index < last
+                    && (horizontal(waypoints[s.path_index]) - com).length_squared() < 0.5 * 0.5
+                {
+                    s.path_index += 1;
+                }
+                let to = horizontal(waypoints[s.path_index]) - com;
+                let dist = to.length();
+                if s.path_index == last && dist < *goal_radius_m {
+                    s.goal_reached = true;
+                    return (DVec3::ZERO, 0.0, s.heading_rad);
+                }
+                let mut speed = speed_mps.min(max_speed);
+                if s.path_index == last {
+                    // Slow down on the approach so the last step lands near the goal.
+                    speed = speed.min(0.8 * dist);
+                }
+                // On the waypoint itself the direction shrinks to nothing.
+                let scale = dist / dist.max(1e-9);
+                (to * (speed / dist.max(1e-9)), speed * scale, heading_of(to))
+            }
+        }
+    }
+
+    /// Turns the steering heading toward the commanded one at most at the turn rate, and
+    /// points the commanded velocity along it: a path's corner becomes an arc of steps.
+    fn limit_turn_rate(
+        &mut self,
+        ctx: &StepContext,
+        v_cmd: DVec3,
+        speed: f64,
+        heading_target: f64,
+    ) -> (Desired, f64) {
+        let current = self.state.heading_rad;
+        let max_turn = self.params.turn_rate_rps * ctx.dt_s;
+        let turn = wrap_angle(heading_target - current).clamp(-max_turn, max_turn);
+        let heading = wrap_angle(current + turn);
+        let dir = self.remember_heading(heading).dir_xz;
+        if speed < 1e-9 {
+            let still = Desired {
+                vel: v_cmd,
+                speed,
+                dir: DVec3::ZERO,
+            };
+            return (still, heading);
+        }
+        // Slow down in proportion to how far the heading still has to turn.
+        let left_to_turn = wrap_angle(heading_target - heading).abs();
+        let speed = speed * (1.0 - left_to_turn * core::f64::consts::FRAC_1_PI).max(0.0);
+        let dir = DVec3::new(dir.x, 0.0, dir.y);
+        let desired = Desired {
+            vel: dir * speed,
+            speed,
+            dir: if speed > 0.0 { dir } else { DVec3::ZERO },
+        };
+        (desired, heading)
+    }
+
+    /// The commanded velocity corrected by the integral of the speed error along it, so the
+    /// mean speed converges to the command whatever the losses of the gait (gain 0.5 /s,
+    /// correction bounded to 0.3 m/s). Reset when the command stops.
+    fn speed_with_integral_action(&mut self, ctx: &StepContext, v_cmd: Desired) -> Desired {
+        let gain_per_s = SPEED_INTEGRAL_GAIN_PER_S;
+        const MAX_CORRECTION_MPS: f64 = 0.3;
+        let s = &mut self.state;
+        // On and near stairs, at most one tread per swing: the gait cannot climb faster than
+        // it finds treads (a faster command made it outrun its feet and fall).
+        let com = s.body.pos;
+        let stairs_limit = match ctx.surface.level_ground_m {
+            Some(_) => f64::INFINITY,
+            None => ctx
+                .surface
+                .terrain
+                .stairs_run_near(com.x, com.z, STAIRS_SLOW_DOWN_MARGIN_M)
+                .map_or(f64::INFINITY, |run| run / self.params.swing_duration_s),
+        };
+        let speed = v_cmd.speed.min(s.speed_limit_mps).min(stairs_limit);
+        if speed < 0.05 || s.phase == GaitPhase::Flight {
+            s.speed_error_integral_m = 0.0;
+            return v_cmd;
+        }
+        let c = v_cmd.dir;
+        let error = speed - horizontal(s.body.vel).dot(c);
+        let limit = MAX_CORRECTION_MPS / gain_per_s;
+        s.speed_error_integral_m =
+            (s.speed_error_integral_m + error * ctx.dt_s).clamp(-limit, limit);
+        let corrected = (speed + gain_per_s * s.speed_error_integral_m).max(0.0);
+        Desired {
+            vel: c * corrected,
+            speed: corrected,
+            dir: if corrected > 0.0 { c } else { DVec3::ZERO },
+        }
+    }
+}
+
+/// Gain of the integral action on the speed error, 1/s.
+const SPEED_INTEGRAL_GAIN_PER_S: f64 = 0.5;
+
+/// How far before a staircase (and after it) the commanded speed is held to one tread per
+/// swing, m: enough for two steps to slow down from a brisk walk.
+const STAIRS_SLOW_DOWN_MARGIN_M: f64 = 1.5;

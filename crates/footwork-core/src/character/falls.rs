@@ -1,0 +1,136 @@
+//! Stage 9, contacts and falls: lift-off of over-extended stance legs, landing of feet in
+//! flight, and the fall test; and the fallen body's own simple step.
+
+use glam::DVec3;
+
+use super::state::{FootContact, FootstepKind, GaitPhase, Side};
+use super::{Character, StepContext, StepOutput};
+
+impl Character {
+    /// Stage 8: lift-off of over-extended legs, landing of feet in flight, falls.
+    pub(super) fn detect_contacts_and_falls(&mut self, ctx: &StepContext, out: &mut StepOutput) {
+        let l = self.params.leg_rest_length_m;
+        let rot = self.state.body.orientation;
+        // Stance legs pulled past their length leave the ground: with the other leg still
+        // carrying the body the foot starts a swing, with no leg carrying it the body flies.
+        let over: [bool; 2] = Side::BOTH.map(|side| {
+            let f = &self.state.feet[side.index()];
+            f.contact == FootContact::Stance && f.leg_length_m > l * 1.01
+        });
+        for side in Side::BOTH {
+            if !over[side.index()] {
+                continue;
+            }
+            let other = self.state.feet[side.other().index()];
+            let other_holds = other.contact == FootContact::Stance && !over[side.other().index()];
+            if other_holds {
+                self.lift_off(ctx, side, out);
+                continue;
+            }
+            let hip = self.hip(side);
+            let f = &mut self.state.feet[side.index()];
+            f.contact = FootContact::Flight;
+            f.slipping = false;
+            let d = f.pos_world - hip;
+            let d = if d.length() > l {
+                d * (l / d.length())
+            } else {
+                d
+            };
+            f.flight_offset_body = rot.inverse() * d;
+            out.push_footstep(ctx, side, FootstepKind::LiftOff, f);
+        }
+        let (_, n_stance) = self.stance_sides();
+        if n_stance == 0 && self.state.phase != GaitPhase::Flight {
+            // Both feet off: the whole body is ballistic; a swinging foot freezes in pose.
+            for side in Side::BOTH {
+                let hip = self.hip(side);
+                let f = &mut self.state.feet[side.index()];
+                if f.contact == FootContact::Swing {
+                    f.contact = FootContact::Flight;
+                    f.flight_offset_body = rot.inverse() * (f.pos_world - hip);
+                }
+            }
+            self.state.phase = GaitPhase::Flight;
+        }
+        // Landing from flight.
+        if self.state.phase == GaitPhase::Flight {
+            let mut landed = [false; 2];
+            for side in Side::BOTH {
+                let f = self.state.feet[side.index()];
+                if f.contact != FootContact::Flight {
+                    continue;
+                }
+                let s = ctx.surface.at(f.pos_world.x, f.pos_world.z);
+                if f.pos_world.y <= s.height_m {
+                    self.touch_down(ctx, side, f.pos_world, out);
+                    landed[side.index()] = true;
+                }
+            }
+            match landed {
+                [true, true] => self.state.phase = GaitPhase::Standing,
+                [true, false] | [false, true] => {
+                    let other = if landed[0] { Side::Right } else { Side::Left };
+                    let f = &mut self.state.feet[other.index()];
+                    f.contact = FootContact::Swing;
+                    f.swing_start = f.pos_world;
+                    f.swing_time_s = 0.5 * self.params.swing_duration_s;
+                    self.state.phase = GaitPhase::Stepping { swing: other };
+                }
+                _ => {}
+            }
+        }
+        // Falls: CoM too low over the surface, body tilted over, or dropping freely.
+        let b = &self.state.body;
+        // Height over what carries it: the stance feet, or the surface below in the air.
+        let (sides, n) = self.stance_sides();
+        let ground = if n > 0 {
+            (0..n)
+                .map(|i| self.state.feet[sides[i].index()].pos_world.y)
+                .fold(f64::NEG_INFINITY, f64::max)
+        } else {
+            ctx.surface.at(b.pos.x, b.pos.z).height_m
+        };
+        let up = self.body_frame.rotation.y_axis;
+        let too_low = b.pos.y - ground < self.params.fall_height_fraction * l;
+        let tilted = self.params.oriented_body && up.y < self.fall_tilt_cos;
+        let dropping = b.vel.y < -6.0;
+        if too_low || tilted || dropping {
+            self.state.fall_time_s = Some(ctx.time_s + ctx.dt_s);
+        }
+    }
+
+    /// After a fall the body drops to the ground and lies still; the state stays finite.
+    pub(super) fn step_fallen(&mut self, ctx: &StepContext) {
+        let b = &mut self.state.body;
+        let ground = ctx.surface.terrain.height(b.pos.x, b.pos.z).max(
+            ctx.surface
+                .bridge
+                .and_then(|br| {
+                    br.plank_at(b.pos.x, b.pos.z)
+                        .map(|k| br.top_surface(k, b.pos.x, b.pos.z).0)
+                })
+                .unwrap_or(f64::NEG_INFINITY),
+        );
+        let rest = ground + 0.15;
+        if b.pos.y > rest {
+            b.vel.y -= ctx.g * ctx.dt_s;
+            b.vel.x *= 0.98;
+            b.vel.z *= 0.98;
+            b.pos += b.vel * ctx.dt_s;
+            b.integrate_rotation(ctx.dt_s);
+        }
+        if b.pos.y <= rest {
+            b.pos.y = rest;
+            b.vel = DVec3::ZERO;
+            b.ang_vel = DVec3::ZERO;
+        }
+        for f in &mut self.state.feet {
+            f.slipping = false;
+            if f.contact != FootContact::Stance {
+                let g = ctx.surface.terrain.height(f.pos_world.x, f.pos_world.z);
+                f.pos_world.y = f.pos_world.y.max(g);
+            }
+        }
+    }
+}

@@ -1,0 +1,256 @@
+//! Stage 4, the gait: touchdown of the swing foot, the trailing leg's push-off, lift-off,
+//! and the decision to step.
+
+use glam::DVec3;
+
+use super::context::record_plank_impulse;
+use super::shared::{horizontal, wrap_angle, xz, Desired};
+use super::state::{FootContact, FootstepKind, GaitPhase, Side, SupportBody};
+use super::supports::Supports;
+use super::{Character, StepContext, StepOutput};
+
+impl Character {
+    /// Stage 4: touchdown, push-off, lift-off, and whether to start a step.
+    pub(super) fn update_gait(
+        &mut self,
+        ctx: &StepContext,
+        v_cmd: Desired,
+        heading_target: f64,
+        supports: &mut Supports,
+        out: &mut StepOutput,
+    ) {
+        self.state.heading_rad = heading_target;
+        match self.state.phase {
+            GaitPhase::Flight => {}
+            GaitPhase::Stepping { swing } => {
+                let f = &self.state.feet[swing.index()];
+                let t_nominal = f.swing_duration_s;
+                if f.swing_time_s + 1e-9 >= t_nominal {
+                    // Land where planned once the leg reaches; after half a swing more, land
+                    // as close as the leg reaches.
+                    let late = f.swing_time_s + 1e-9 >= 1.5 * t_nominal;
+                    if let Some(target) = self.reachable_foothold(ctx, swing, late) {
+                        self.touch_down(ctx, swing, target, out);
+                        let trailing = swing.other();
+                        if self.state.feet[trailing.index()].contact == FootContact::Stance {
+                            self.push_off(trailing, swing, v_cmd, supports, ctx, out);
+                            if self.needs_step(ctx, v_cmd, heading_target) {
+                                self.lift_off(ctx, trailing, out);
+                            } else {
+                                self.state.phase = GaitPhase::Standing;
+                            }
+                        } else {
+                            self.state.phase = GaitPhase::Stepping { swing: trailing };
+                        }
+                    }
+                }
+            }
+            GaitPhase::Standing => {
+                if self.needs_step(ctx, v_cmd, heading_target) {
+                    let side = self.choose_swing_foot(ctx, v_cmd, heading_target);
+                    self.lift_off(ctx, side, out);
+                }
+            }
+        }
+    }
+
+    /// Whether balance or the command needs a step from the current support.
+    pub(super) fn needs_step(
+        &self,
+        ctx: &StepContext,
+        v_cmd: Desired,
+        heading_target: f64,
+    ) -> bool {
+        if v_cmd.speed > 0.05 {
+            return true;
+        }
+        let poly = self.support_polygon();
+        let xi = self.capture_point(ctx.g);
+        if poly.signed_distance(xz(xi)) > -self.params.step_trigger_margin_m {
+            return true;
+        }
+        let feet_yaw = 0.5
+            * (self.state.feet[0].yaw_rad
+                + self.state.feet[0].yaw_rad
+                + wrap_angle(self.state.feet[1].yaw_rad - self.state.feet[0].yaw_rad));
+        wrap_angle(heading_target - feet_yaw).abs() > 0.2
+    }
+
+    /// From double support: the foot on the side the capture point moves to, or the one
+    /// behind it, or the one on the side of the turn.
+    pub(super) fn choose_swing_foot(
+        &self,
+        ctx: &StepContext,
+        v_cmd: Desired,
+        heading_target: f64,
+    ) -> Side {
+        let left = self.heading_frame(self.state.heading_rad).left;
+        let mid = 0.5 * (self.state.feet[0].pos_world + self.state.feet[1].pos_world);
+        let xi = self.capture_point(ctx.g) + v_cmd.vel * 0.2;
+        let lateral = (xi - horizontal(mid)).dot(left);
+        let turn = wrap_angle(heading_target - self.state.feet[0].yaw_rad);
+        if lateral.abs() > 0.03 {
+            if lateral > 0.0 {
+                Side::Left
+            } else {
+                Side::Right
+            }
+        } else if turn.abs() > 0.3 {
+            if turn > 0.0 {
+                // Positive heading turns toward +X (left).
+                Side::Left
+            } else {
+                Side::Right
+            }
+        } else {
+            // Step with the foot farther from the capture point.
+            let d = |s: Side| (horizontal(self.state.feet[s.index()].pos_world) - xi).length();
+            if d(Side::Left) >= d(Side::Right) {
+                Side::Left
+            } else {
+                Side::Right
+            }
+        }
+    }
+
+    pub(super) fn lift_off(&mut self, ctx: &StepContext, side: Side, out: &mut StepOutput) {
+        let f = &mut self.state.feet[side.index()];
+        f.contact = FootContact::Swing;
+        f.slipping = false;
+        f.swing_start = f.pos_world;
+        f.swing_target = f.pos_world;
+        f.swing_time_s = 0.0;
+        f.swing_duration_s = self.params.swing_duration_s;
+        f.clearance_for_target = DVec3::splat(f64::INFINITY);
+        f.impulse_n_s = DVec3::ZERO;
+        out.push_footstep(ctx, side, FootstepKind::LiftOff, f);
+        self.state.phase = GaitPhase::Stepping { swing: side };
+    }
+
+    /// The swing foot's planned foothold (world, on the surface) if a leg of rest length
+    /// reaches it from the hip, pulled back toward the hip if it is too far out; `None` to
+    /// keep swinging (the ground is still out of reach, e.g. a step down).
+    pub(super) fn reachable_foothold(
+        &self,
+        ctx: &StepContext,
+        side: Side,
+        allow_clamp: bool,
+    ) -> Option<DVec3> {
+        let l = self.params.leg_rest_length_m;
+        let hip = self.hip(side) + self.state.body.vel * ctx.dt_s;
+        let mut target = self.state.feet[side.index()].swing_target;
+        for _ in 0..8 {
+            target.y = ctx.surface.at(target.x, target.z).height_m;
+            let d = hip - target;
+            let drop = d.y;
+            if drop <= 0.0 || drop >= l {
+                return None;
+            }
+            if d.length() <= l {
+                return Some(target);
+            }
+            if !allow_clamp {
+                return None;
+            }
+            // Too far: move the target toward the hip's ground point onto the reach circle.
+            let reach = (l * l - drop * drop).sqrt();
+            let dh = horizontal(target) - horizontal(hip);
+            let new_h = horizontal(hip) + dh * (reach * 0.999 / dh.length().max(1e-12));
+            target = DVec3::new(new_h.x, target.y, new_h.z);
+        }
+        None
+    }
+
+    pub(super) fn touch_down(
+        &mut self,
+        ctx: &StepContext,
+        side: Side,
+        target: DVec3,
+        out: &mut StepOutput,
+    ) {
+        let l = self.params.leg_rest_length_m;
+        let s = ctx.surface.at(target.x, target.z);
+        let yaw = self.state.heading_rad;
+        let toe_dir_xz = self.heading_frame(yaw).dir_xz;
+        let f = &mut self.state.feet[side.index()];
+        f.pos_world = DVec3::new(target.x, s.height_m, target.z);
+        f.contact = FootContact::Stance;
+        f.slipping = false;
+        f.support = s.body;
+        f.surface_normal = s.normal;
+        f.yaw_rad = yaw;
+        f.toe_dir_xz = toe_dir_xz;
+        f.leg_target_length_m = l;
+        f.swing_time_s = 0.0;
+        f.anchor_local = match (s.body, ctx.surface.bridge) {
+            (SupportBody::Plank(k), Some(b)) => {
+                let pb = b.planks[k].body;
+                pb.orientation.inverse() * (f.pos_world - pb.pos)
+            }
+            _ => f.pos_world,
+        };
+        self.state.steps += 1;
+        out.push_footstep(ctx, side, FootstepKind::Touchdown, f);
+    }
+
+    /// Push-off along the trailing leg just before the leading leg takes the load (Kuo
+    /// 2002): sized so that, after the leading leg removes the velocity along itself, the
+    /// horizontal speed along the command equals the commanded speed.
+    pub(super) fn push_off(
+        &mut self,
+        trailing: Side,
+        leading: Side,
+        v_cmd: Desired,
+        supports: &mut Supports,
+        ctx: &StepContext,
+        out: &mut StepOutput,
+    ) {
+        let speed_cmd = v_cmd.speed;
+        if !self.params.push_off_enabled || speed_cmd < 0.05 {
+            return;
+        }
+        let c = v_cmd.dir;
+        let m = self.params.mass_kg;
+        let lead = self.leg_geometry(leading);
+        let trail = self.leg_geometry(trailing);
+        // Push in the sagittal plane of the command only, so the push-off does not disturb
+        // the sideways balance the foot placement keeps.
+        let side_axis = DVec3::Y.cross(c).normalize_or_zero();
+        let push_dir = (trail.n - side_axis * trail.n.dot(side_axis)).normalize_or_zero();
+        let v = self.state.body.vel;
+        // v' = P v + (u/m) P n with P the projection off the leading leg.
+        let project = |w: DVec3| w - lead.n * w.dot(lead.n);
+        let gain = c.dot(project(push_dir));
+        // With the legs nearly together the push would be a jump, not a push-off.
+        if gain <= 0.1 {
+            return;
+        }
+        let speed_after_collision = c.dot(project(v));
+        let cap = (self.params.max_leg_force_body_weights * m * ctx.g * ctx.dt_s)
+            .min(0.5 * m * speed_cmd);
+        // Replace the collision loss (keep the speed through the swap), plus a share of the
+        // error to the command.
+        let speed_before = c.dot(v);
+        let speed_target = speed_before + PUSH_OFF_ERROR_SHARE * (speed_cmd - speed_before);
+        let u = (m * (speed_target - speed_after_collision) / gain).clamp(0.0, cap);
+        if u <= 0.0 {
+            return;
+        }
+        let p = push_dir * u;
+        let foot = self.state.feet[trailing.index()];
+        // Through the CoM: the hip and ankle torques that go with a push-off keep it from
+        // yawing the pelvis (the push-off is the controller's, not a leg constraint).
+        self.state.body.vel += p / m;
+        let slot = supports.slot(foot.support, ctx);
+        if let Some(i) = slot {
+            supports.body_mut(i).apply_impulse_at(-p, foot.pos_world);
+            record_plank_impulse(out, supports.ids[i], -p, foot.pos_world, DVec3::ZERO);
+        }
+        self.note_leg_force(u, ctx);
+    }
+}
+
+/// Share of the speed error to the command that one push-off corrects (the rest is left to
+/// later steps: correcting it all at once makes the gait limp, alternating long and short
+/// steps).
+const PUSH_OFF_ERROR_SHARE: f64 = 0.3;

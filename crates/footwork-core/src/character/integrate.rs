@@ -1,0 +1,81 @@
+//! Stage 7, body integration: the body's position and orientation over the step. Rigid legs
+//! have already changed the velocities by impulses; spring-damper legs are integrated with
+//! the body (velocity Verlet over sub-steps), their forces evaluated at each sub-step.
+
+use glam::DVec3;
+
+use super::legs::LegSolve;
+use super::state::Side;
+use super::supports::Supports;
+use super::{Character, StepContext, StepOutput};
+use crate::body::gyroscopic_accel;
+
+impl Character {
+    /// Stage 7: moves the body over the step. Rigid legs (`legs` from
+    /// [`Self::solve_legs`]): the position drifts with the velocity the impulses left, the
+    /// orientation turns by the midpoint rule with the gyroscopic term lagged from the step's
+    /// start. Spring-damper legs: velocity Verlet over sub-steps with Eq 1's forces.
+    #[inline]
+    pub(super) fn integrate_body(
+        &mut self,
+        ctx: &StepContext,
+        legs: LegSolve,
+        ang_vel_start: DVec3,
+        supports: &mut Supports,
+        out: &mut StepOutput,
+    ) {
+        match legs {
+            LegSolve::Impulses => {
+                // The gyroscopic term at the step's start: the last step left it, unless
+                // the state was changed since.
+                let gyro = if self.gyro_for_ang_vel == ang_vel_start {
+                    self.gyro_accel
+                } else {
+                    let l_start = self.body_frame.apply_inertia(ang_vel_start);
+                    gyroscopic_accel(&self.body_frame, ang_vel_start, l_start)
+                };
+                let b = &mut self.state.body;
+                b.pos += b.vel * ctx.dt_s;
+                self.gyro_accel = b.integrate_rotation_lagged(ctx.dt_s, &mut self.body_frame, gyro);
+                self.gyro_for_ang_vel = b.ang_vel;
+            }
+            LegSolve::Springs { k_s, k_d } => {
+                self.integrate_with_spring_legs(ctx, k_s, k_d, supports, out)
+            }
+        }
+    }
+
+    /// Eq 1's legs (stiffness `k_s` N/m, damping `k_d` N s/m) integrated with the body by
+    /// velocity Verlet over sub-steps, gravity included, the Coulomb cone at each foot.
+    fn integrate_with_spring_legs(
+        &mut self,
+        ctx: &StepContext,
+        k_s: f64,
+        k_d: f64,
+        supports: &mut Supports,
+        out: &mut StepOutput,
+    ) {
+        const SUBSTEPS: usize = 8;
+        let h = ctx.dt_s / SUBSTEPS as f64;
+        // Gravity was applied for the whole step in stage 3; spread it over the sub-steps
+        // instead so the scheme stays symplectic.
+        self.state.body.vel.y += ctx.g * ctx.dt_s;
+        let mut total = [DVec3::ZERO; 2];
+        // Velocity Verlet (kick, drift, kick) with the half kicks between two drifts merged
+        // into one: the same scheme, one force application fewer per sub-step.
+        let forces = self.spring_forces(ctx, k_s, k_d, supports);
+        self.kick(ctx, &forces, 0.5 * h, supports, out, &mut total);
+        for i in 0..SUBSTEPS {
+            let b = &mut self.state.body;
+            b.pos += b.vel * h;
+            b.integrate_rotation_in(h, &mut self.body_frame);
+            let forces = self.spring_forces(ctx, k_s, k_d, supports);
+            let kick_s = if i + 1 == SUBSTEPS { 0.5 * h } else { h };
+            self.kick(ctx, &forces, kick_s, supports, out, &mut total);
+        }
+        for side in Side::BOTH {
+            self.state.feet[side.index()].impulse_n_s = total[side.index()];
+            self.note_leg_force(total[side.index()].length(), ctx);
+        }
+    }
+}

@@ -1,0 +1,422 @@
+//! Stage 6, the legs: the rigid legs' constraint impulses (Eq 2 with restitution and the
+//! Eq 5 bias, one leg or the exact two-leg LCP) clamped to the Coulomb cone (Eq 3-4), or the
+//! spring-damper legs' forces (Eq 1) that [`Character::integrate_body`] applies per sub-step.
+
+use glam::DVec3;
+
+use super::context::record_plank_impulse;
+use super::shared::LegGeometry;
+use super::state::{FootContact, Side};
+use super::supports::Supports;
+use super::{Character, StepContext, StepOutput};
+use crate::leg::{leg_length_rate_target, spring_damper_gains, spring_damper_leg_force};
+use crate::params::LegModel;
+use crate::solver::{
+    coulomb_clamp, coulomb_grip, inverse_effective_mass_along, solve_two_contact_lcp, Grip,
+};
+
+/// What [`Character::solve_legs`] leaves for [`Character::integrate_body`].
+#[derive(Clone, Copy)]
+pub(super) enum LegSolve {
+    /// Rigid legs: their impulses are applied.
+    Impulses,
+    /// Spring-damper legs: Eq 1's gains, stiffness `k_s` (N/m) and damping `k_d` (N s/m).
+    Springs {
+        /// Stiffness, N/m.
+        k_s: f64,
+        /// Damping, N s/m.
+        k_d: f64,
+    },
+}
+
+/// One stance leg's constraint for the solve (see `Character::leg_constraint`).
+#[derive(Clone, Copy)]
+struct LegConstraint {
+    geo: LegGeometry,
+    /// The support body's slot (`None`: the static ground).
+    slot: Option<usize>,
+    /// Relative normal velocity along the leg, m/s.
+    v: f64,
+    /// Target normal velocity (Eq 5 bias, restitution), m/s.
+    target: f64,
+    /// Whether the leg is short enough to carry load.
+    active: bool,
+    /// Eq 2's denominator `K` of this leg alone (1/kg): the body's and its support's.
+    k: f64,
+    /// The body's angular velocity change per unit impulse along the leg at the hip,
+    /// `I^-1 (r x n)`, rad/s per N s (world).
+    body_ang_per_impulse: DVec3,
+}
+
+impl Character {
+    /// Stage 6: the legs. Rigid legs: the impulses of [`Self::solve_impulse_legs`] are
+    /// applied to the body and its supports now. Spring-damper legs: their gains, for
+    /// [`Self::integrate_body`] to apply Eq 1's forces at each sub-step.
+    #[inline]
+    pub(super) fn solve_legs(
+        &mut self,
+        ctx: &StepContext,
+        stance: ([Side; 2], usize),
+        ankle: [DVec3; 2],
+        supports: &mut Supports,
+        out: &mut StepOutput,
+    ) -> LegSolve {
+        match self.params.leg_model {
+            LegModel::Impulse {
+                restitution,
+                knee_bias_rate_per_s,
+            } => {
+                self.solve_impulse_legs(
+                    ctx,
+                    stance,
+                    restitution,
+                    knee_bias_rate_per_s,
+                    ankle,
+                    supports,
+                    out,
+                );
+                LegSolve::Impulses
+            }
+            LegModel::SpringDamper {
+                frequency_hz,
+                damping_ratio,
+            } => {
+                // The ankle's share is already in the body's velocity; the spring feet test
+                // the cone with the leg force alone.
+                let (k_s, k_d) =
+                    spring_damper_gains(self.params.mass_kg, frequency_hz, damping_ratio);
+                LegSolve::Springs { k_s, k_d }
+            }
+        }
+    }
+
+    /// The rigid legs: leg constraints of Eq 2 with restitution and the Eq 5 bias,
+    /// solved together (exact two-contact LCP), then the Coulomb cone at each foot (Eq 3-4).
+    #[allow(clippy::too_many_arguments)]
+    fn solve_impulse_legs(
+        &mut self,
+        ctx: &StepContext,
+        (sides, n): ([Side; 2], usize),
+        restitution: f64,
+        knee_bias_rate_per_s: f64,
+        ankle: [DVec3; 2],
+        supports: &mut Supports,
+        out: &mut StepOutput,
+    ) {
+        let cap = self.params.max_leg_force_body_weights * self.params.mass_kg * ctx.g * ctx.dt_s;
+        if n == 1 {
+            // One stance leg (most of walking), in registers rather than the pair's arrays.
+            let leg =
+                self.leg_constraint(ctx, sides[0], restitution, knee_bias_rate_per_s, supports);
+            // Eq 2 for one leg: lambda = (target - v) / K, by the reciprocal of K, which is
+            // ready before target - v.
+            let inv_k = 1.0 / leg.k;
+            let lambda = if leg.active {
+                ((leg.target - leg.v) * inv_k).max(0.0)
+            } else {
+                0.0
+            };
+            let share = ankle[sides[0].index()];
+            // Capped (a comparison: no NaN fix-up of `min` in the chain to the body).
+            let lambda = if lambda < cap { lambda } else { cap };
+            self.apply_leg_impulse(ctx, sides[0], &leg, lambda, share, supports, out);
+            return;
+        }
+        if n == 0 {
+            return;
+        }
+        let legs = [0, 1].map(|i| {
+            self.leg_constraint(ctx, sides[i], restitution, knee_bias_rate_per_s, supports)
+        });
+        let feet = sides.map(|side| self.state.feet[side.index()].pos_world);
+        // Eq 2 denominators, and the coupling of the two legs through the body (and through a
+        // plank both stand on).
+        let k = [
+            [
+                legs[0].k,
+                self.leg_coupling([&legs[0], &legs[1]], [feet[0], feet[1]], supports),
+            ],
+            [
+                self.leg_coupling([&legs[1], &legs[0]], [feet[1], feet[0]], supports),
+                legs[1].k,
+            ],
+        ];
+        let v = legs.map(|l| l.v);
+        let target = legs.map(|l| l.target);
+        let lambda = match (legs[0].active, legs[1].active) {
+            (true, true) => solve_two_contact_lcp(k, v, target),
+            (true, false) => [((target[0] - v[0]) / k[0][0]).max(0.0), 0.0],
+            (false, true) => [0.0, ((target[1] - v[1]) / k[1][1]).max(0.0)],
+            _ => [0.0, 0.0],
+        };
+        for i in 0..2 {
+            let share = ankle[sides[i].index()];
+            self.apply_leg_impulse(
+                ctx,
+                sides[i],
+                &legs[i],
+                lambda[i].min(cap),
+                share,
+                supports,
+                out,
+            );
+        }
+    }
+
+    /// Eq 2's denominator of one leg (1/kg): the body's, plus the plank's when the foot at
+    /// `foot_pos` stands on one (the static ground adds nothing); and the body's angular
+    /// velocity change per unit leg impulse, `I^-1 (r x n)` (rad/s per N s, world). Both from
+    /// the unnormalized leg `d`, so they do not wait on its normalization.
+    #[inline(always)]
+    fn leg_denominator(
+        &self,
+        geo: &LegGeometry,
+        slot: Option<usize>,
+        foot_pos: DVec3,
+        supports: &Supports,
+    ) -> (f64, DVec3) {
+        let body = &self.state.body;
+        let (mut k, body_ang_along_d) = inverse_effective_mass_along(
+            body.inv_mass,
+            &self.body_frame.inv_inertia_world,
+            geo.hip - body.pos,
+            geo.d,
+            geo.inv_length_sq,
+        );
+        if slot.is_some() {
+            let b2 = supports.body(slot);
+            k += inverse_effective_mass_along(
+                b2.inv_mass,
+                &b2.inv_inertia_world(),
+                foot_pos - b2.pos,
+                geo.d,
+                geo.inv_length_sq,
+            )
+            .0;
+        }
+        (k, body_ang_along_d * geo.inv_length)
+    }
+
+    /// Eq 2's coupling `K_ij` (1/kg): the normal velocity change of leg `i` per unit impulse
+    /// of leg `j`, through the body, and through their plank when both stand on the same one.
+    /// `legs` and `feet` are `[i, j]`.
+    fn leg_coupling(
+        &self,
+        [li, lj]: [&LegConstraint; 2],
+        [fi, fj]: [DVec3; 2],
+        supports: &Supports,
+    ) -> f64 {
+        let body = &self.state.body;
+        let (gi, gj) = (li.geo, lj.geo);
+        let (r1i, r1j) = (gi.hip - body.pos, gj.hip - body.pos);
+        let inv_i1 = self.body_frame.inv_inertia_world;
+        let mut kij =
+            gi.n.dot(gj.n * body.inv_mass + (inv_i1 * r1j.cross(gj.n)).cross(r1i));
+        if li.slot.is_some() && li.slot == lj.slot {
+            let b2 = supports.body(li.slot);
+            let inv_i2 = b2.inv_inertia_world();
+            kij += gi
+                .n
+                .dot(gj.n * b2.inv_mass + (inv_i2 * (fj - b2.pos).cross(gj.n)).cross(fi - b2.pos));
+        }
+        kij
+    }
+
+    /// One stance leg's constraint before the solve: its geometry, its support, the
+    /// relative normal velocity (m/s, along the leg, positive lengthening) and the target
+    /// velocity of Eq 5's bias and restitution.
+    #[inline]
+    fn leg_constraint(
+        &self,
+        ctx: &StepContext,
+        side: Side,
+        restitution: f64,
+        knee_bias_rate_per_s: f64,
+        supports: &mut Supports,
+    ) -> LegConstraint {
+        let l_rest = self.params.leg_rest_length_m;
+        let body = &self.state.body;
+        let geo = self.leg_geometry(side);
+        let foot = self.state.feet[side.index()].contact_view();
+        let slot = supports.slot(foot.support, ctx);
+        // The ground (no slot) does not move.
+        let v_support = match slot {
+            Some(_) => supports.body(slot).velocity_at(foot.pos_world),
+            None => DVec3::ZERO,
+        };
+        // Along the leg: (v . d) / |d|, which waits on the reciprocal only at the end.
+        let v = (body.velocity_at(geo.hip) - v_support).dot(geo.d) * geo.inv_length;
+        // Eq 5 bias toward the target length (rest, or shorter to yield down a step).
+        let l_target = foot.leg_target_length_m;
+        let mut t = leg_length_rate_target(l_target, geo.length, knee_bias_rate_per_s);
+        // Restitution acts on impacts only (like Box2D's restitution threshold), so a
+        // resting or yielding leg is not pushed back up.
+        if restitution > 0.0 && v < -RESTITUTION_THRESHOLD_MPS {
+            t = t.max(-restitution * v);
+        }
+        let (k, body_ang_per_impulse) = self.leg_denominator(&geo, slot, foot.pos_world, supports);
+        LegConstraint {
+            geo,
+            slot,
+            v,
+            target: t,
+            active: geo.length <= l_rest * 1.001,
+            k,
+            body_ang_per_impulse,
+        }
+    }
+
+    /// Applies a stance leg's impulse `lam` (N s, along the leg, capped) with the ankle's
+    /// share `ankle` (N s, world), clamped to the friction cone (Eq 3-4), to the body and its
+    /// support; a clamped foot slides.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn apply_leg_impulse(
+        &mut self,
+        ctx: &StepContext,
+        side: Side,
+        leg: &LegConstraint,
+        lam: f64,
+        ankle: DVec3,
+        supports: &mut Supports,
+        out: &mut StepOutput,
+    ) {
+        let (geo, slot) = (leg.geo, leg.slot);
+        self.note_leg_force(lam, ctx);
+        let foot = self.state.feet[side.index()].contact_view();
+        // The whole impulse the ground must give this foot: leg plus ankle share.
+        let wanted = geo.n * lam + ankle;
+        let (given, grip) = coulomb_grip(
+            wanted,
+            foot.surface_normal,
+            self.params.friction_coefficient,
+        );
+        let slip = grip == Grip::Slipping;
+        // The ground gives the whole impulse asked of it only to a held foot; otherwise (a
+        // foot that slides, or one not pressing, which takes back the ankle's share) the
+        // body gets what the ground gives.
+        let leg_part = if grip != Grip::Held {
+            let leg_part = given - ankle;
+            self.state
+                .body
+                .apply_impulse_at_in(leg_part, geo.hip, &self.body_frame);
+            leg_part
+        } else {
+            // Held: the leg's part is n lambda itself, the body's response from the
+            // constraint's own terms (v += n lambda / m, w += I^-1 (r x n) lambda).
+            let b = &mut self.state.body;
+            b.vel += geo.n * (lam * b.inv_mass);
+            b.ang_vel += leg.body_ang_per_impulse * lam;
+            geo.n * lam
+        };
+        if let Some(s) = slot {
+            supports
+                .body_mut(s)
+                .apply_impulse_at(-leg_part, foot.pos_world);
+            record_plank_impulse(out, supports.ids[s], -leg_part, foot.pos_world, DVec3::ZERO);
+        }
+        let f = &mut self.state.feet[side.index()];
+        f.impulse_n_s = given;
+        if slip && !f.slipping {
+            self.state.slips += 1;
+        }
+        f.slipping = slip;
+        if slip {
+            // The foot slides in the direction the leg pushes it, at the rate that keeps
+            // the leg's length rate at its target.
+            let p_n = wanted.dot(foot.surface_normal);
+            let p_t = wanted - foot.surface_normal * p_n;
+            let s_dir = -p_t.normalize_or_zero();
+            let b2 = supports.body(slot);
+            let rate = (self.state.body.velocity_at(geo.hip) - b2.velocity_at(foot.pos_world))
+                .dot(geo.n)
+                - leg.target;
+            let denom = s_dir.dot(geo.n);
+            if rate < 0.0 && denom < -1e-6 {
+                let sigma = (rate / denom).min(5.0);
+                let delta = s_dir * (sigma * ctx.dt_s);
+                let f = &mut self.state.feet[side.index()];
+                f.pos_world += delta;
+                f.slip_distance_m += delta.length();
+            }
+        }
+    }
+
+    /// Eq 1 force per stance foot (N, world, along the leg, on the body), after the cone.
+    pub(super) fn spring_forces(
+        &mut self,
+        ctx: &StepContext,
+        k_s: f64,
+        k_d: f64,
+        supports: &mut Supports,
+    ) -> [(DVec3, bool); 2] {
+        let mut f = [(DVec3::ZERO, false); 2];
+        let cap = self.params.max_leg_force_body_weights * self.params.mass_kg * ctx.g;
+        for side in Side::BOTH {
+            let foot = self.state.feet[side.index()].contact_view();
+            if foot.contact != FootContact::Stance {
+                continue;
+            }
+            let g = self.leg_geometry(side);
+            let slot = supports.slot(foot.support, ctx);
+            let b2 = supports.body(slot);
+            let v_rel =
+                (self.state.body.velocity_at(g.hip) - b2.velocity_at(foot.pos_world)).dot(g.n);
+            let mag = spring_damper_leg_force(g.length, foot.leg_target_length_m, v_rel, k_s, k_d)
+                .min(cap);
+            f[side.index()] = coulomb_clamp(
+                g.n * mag,
+                foot.surface_normal,
+                self.params.friction_coefficient,
+            );
+        }
+        f
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn kick(
+        &mut self,
+        ctx: &StepContext,
+        forces: &[(DVec3, bool); 2],
+        h: f64,
+        supports: &mut Supports,
+        out: &mut StepOutput,
+        total: &mut [DVec3; 2],
+    ) {
+        self.state.body.vel.y -= ctx.g * h;
+        for side in Side::BOTH {
+            let (force, slip) = forces[side.index()];
+            if force == DVec3::ZERO {
+                continue;
+            }
+            let hip = self.hip(side);
+            let foot = self.state.feet[side.index()].contact_view();
+            let j = force * h;
+            self.state
+                .body
+                .apply_impulse_at_in(j, hip, &self.body_frame);
+            total[side.index()] += j;
+            if let Some(s) = supports.slot(foot.support, ctx) {
+                supports.body_mut(s).apply_impulse_at(-j, foot.pos_world);
+                record_plank_impulse(out, supports.ids[s], -j, foot.pos_world, DVec3::ZERO);
+            }
+            let f = &mut self.state.feet[side.index()];
+            if slip && !f.slipping {
+                self.state.slips += 1;
+            }
+            f.slipping = slip;
+            if slip {
+                // A slipping spring foot slides with the hip's tangential velocity.
+                let v_hip = self.state.body.velocity_at(hip);
+                let n = f.surface_normal;
+                let v_t = v_hip - n * v_hip.dot(n);
+                let delta = v_t * h;
+                f.pos_world += delta;
+                f.slip_distance_m += delta.length();
+            }
+        }
+    }
+}
+
+/// Approach speed along the leg above which restitution applies, m/s.
+const RESTITUTION_THRESHOLD_MPS: f64 = 0.2;

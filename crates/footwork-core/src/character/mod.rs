@@ -1,0 +1,174 @@
+//! One character: its plain-data state and its step. The step is the list of stages below,
+//! in this order, each a function in a file of its own; a stage hands what it produces to
+//! the later ones as a value (or through the step output to the world), and the state holds
+//! only what the next step starts from.
+//!
+//! 1. `follow_supports` (supports.rs): stance feet ride on the body under them (planks).
+//! 2. `command` (command.rs): the command (velocity, path, heading) becomes this step's
+//!    desired velocity and heading, turn-rate limited, with the speed's integral action.
+//! 3. `apply_external_forces` (loads.rs): gravity, pushes, pulls, random pushes, the rope.
+//! 4. `update_gait` (gait.rs): touchdown of the swing foot, push-off, lift-off, the decision
+//!    to step.
+//! 5. `apply_stance_controls` (stance.rs): the bounded ankle (centre of pressure) force and
+//!    upright torque.
+//! 6. `solve_legs` (legs.rs): rigid impulse legs (Eq 2-5) solved together, with the Coulomb
+//!    cone and slipping (Eq 3-4); spring-damper legs (Eq 1) are forces of the body's state,
+//!    applied by the next stage at each sub-step.
+//! 7. `integrate_body` (integrate.rs): the body's position and orientation over the step
+//!    (sub-stepped with the spring legs' forces for spring-damper legs).
+//! 8. `move_feet` (swing.rs): the swing foot's arc toward the foothold that
+//!    `planner::plan_foothold` re-plans every step (Eq 7, Eq 8); feet in flight follow
+//!    the body. It returns what the plan asks of the next step (the stance knee's yield, the
+//!    speed the footholds allow), which the step writes into the state.
+//! 9. `detect_contacts_and_falls` (falls.rs): lift-off, landing, falls.
+//!
+//! The other files: `state.rs` (the public plain data), `context.rs` (what a step
+//! reads and hands back), `shared.rs` (hips, leg geometry, support polygon, capture point:
+//! what several stages read), `init.rs` (a character's first state).
+//!
+//! Frames: world, +Y up; the body frame has +X to the character's left, +Y up, +Z forward.
+
+mod command;
+mod context;
+mod falls;
+mod gait;
+mod init;
+mod integrate;
+mod legs;
+mod loads;
+mod shared;
+mod stance;
+mod state;
+mod supports;
+mod swing;
+
+use glam::DVec3;
+
+use crate::body::BodyFrame;
+use crate::disturb::{Pull, Push, RandomPushState, RandomPushes, Rope};
+use crate::params::CharacterParams;
+
+pub use command::Command;
+pub(crate) use context::{StepContext, StepOutput, LOAD_FILTER_TIME_CONSTANT_S};
+pub use state::{
+    CharacterInit, CharacterState, Foot, FootContact, FootstepEvent, FootstepKind, GaitPhase, Side,
+    SupportBody,
+};
+
+use command::CommandMemo;
+use shared::{hip_world, HeadingFrame};
+use supports::Supports;
+
+/// A character: constant parameters, its command and disturbances, and its state.
+#[derive(Debug, Clone)]
+pub struct Character {
+    /// Constant parameters.
+    pub params: CharacterParams,
+    /// Current command.
+    pub command: Command,
+    /// State.
+    pub state: CharacterState,
+    pub(crate) pushes: Vec<Push>,
+    pub(crate) pulls: Vec<Pull>,
+    pub(crate) random_pushes: Option<RandomPushState>,
+    pub(crate) rope: Option<Rope>,
+    /// `cos(params.fall_tilt_rad)`, kept with the parameters.
+    pub(crate) fall_tilt_cos: f64,
+    /// The body's rotation and world inertia at its current orientation, refreshed at the
+    /// start of each step and when the orientation is integrated (valid only inside a step).
+    pub(crate) body_frame: BodyFrame,
+    /// The midpoint rotation's gyroscopic term (rad/s^2, world) that the last step's
+    /// integration left for the angular velocity `gyro_for_ang_vel` (rad/s, world) it ended
+    /// with; used when the next step starts from that velocity (NaN: none yet).
+    pub(crate) gyro_accel: DVec3,
+    /// See [`Self::gyro_accel`].
+    pub(crate) gyro_for_ang_vel: DVec3,
+    /// The trigonometry of the last heading used (recomputed only when the heading moves).
+    heading_memo: HeadingFrame,
+    /// The last velocity command's speed and heading, worked out when the command changes.
+    command_memo: CommandMemo,
+}
+
+impl Character {
+    /// Lateral offset of the hips from the CoM in the body frame, m.
+    pub fn hip_half_width_m(&self) -> f64 {
+        if self.params.oriented_body {
+            self.params.hip_half_width_m
+        } else {
+            0.0
+        }
+    }
+
+    /// World position of a hip, m.
+    pub fn hip_pos_world(&self, side: Side) -> DVec3 {
+        hip_world(&self.state.body, self.hip_half_width_m(), side)
+    }
+
+    /// The rope tying the character to a box, if any (hosts draw it from the CoM to the
+    /// box's centre, `pos + Y * half_extents_m.y`, where the rope acts).
+    pub fn rope(&self) -> Option<&Rope> {
+        self.rope.as_ref()
+    }
+
+    /// Whether the character has fallen.
+    pub fn fallen(&self) -> bool {
+        self.state.fall_time_s.is_some()
+    }
+
+    pub(crate) fn add_random_pushes(&mut self, p: RandomPushes) {
+        self.random_pushes = Some(RandomPushState::new(p));
+    }
+
+    /// The per-step update: the stages of the module docs, in order.
+    pub(crate) fn step(&mut self, ctx: &StepContext, out: &mut StepOutput) {
+        out.clear();
+        if self.fallen() {
+            self.step_fallen(ctx);
+            out.diverged = !self.state_is_sane();
+            return;
+        }
+        // The frame the last step ended with, unless the state was changed since.
+        if !self.body_frame.is_frame_of(&self.state.body) {
+            self.body_frame = self.state.body.frame();
+            // The gyroscopic term left by the last step is of another orientation.
+            self.gyro_for_ang_vel = DVec3::NAN;
+        }
+        // The angular velocity the step starts from (its gyroscopic term drives the
+        // rotation's midpoint in `integrate_body`).
+        let ang_vel_start = self.state.body.ang_vel;
+        let mut supports = Supports::new();
+        self.follow_supports(ctx, &mut supports);
+        let (v_cmd, heading_target) = self.command(ctx);
+        self.apply_external_forces(ctx, out);
+        self.update_gait(ctx, v_cmd, heading_target, &mut supports, out);
+        // The feet on the ground do not change from here to the leg solve.
+        let stance = self.stance_sides();
+        let ankle =
+            self.apply_stance_controls(ctx, stance, v_cmd, heading_target, &mut supports, out);
+        let legs = self.solve_legs(ctx, stance, ankle, &mut supports, out);
+        self.integrate_body(ctx, legs, ang_vel_start, &mut supports, out);
+        let demands = self.move_feet(ctx, v_cmd);
+        // What the swing's plan asks of the next step: the stance knee yields so the swing
+        // leg reaches a lower foothold (read by the legs), and the footholds cap the speed
+        // the gait may push for (read by the command).
+        for d in demands.into_iter().flatten() {
+            self.state.feet[d.stance.index()].leg_target_length_m = d.stance_leg_target_length_m;
+            self.state.speed_limit_mps = d.speed_limit_mps;
+        }
+        self.detect_contacts_and_falls(ctx, out);
+        // Checked here, while the state is in cache, rather than in a second pass.
+        out.diverged = !self.state_is_sane();
+    }
+
+    /// Whether every number of the body and the feet positions is finite and the body moves
+    /// slower than 200 m/s. A sum of finite numbers of a simulation's size is finite and a
+    /// NaN or an infinity makes the sum non-finite, so one sum replaces a test per number.
+    pub(crate) fn state_is_sane(&self) -> bool {
+        let b = &self.state.body;
+        let [l, r] = &self.state.feet;
+        let q = b.orientation;
+        let sum = (b.pos + b.vel + b.ang_vel + l.pos_world + r.pos_world).element_sum()
+            + (q.x + q.y + q.z + q.w);
+        sum.is_finite() && b.vel.length_squared() <= 200.0 * 200.0
+    }
+}

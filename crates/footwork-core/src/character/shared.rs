@@ -1,0 +1,245 @@
+//! What several stages of the step read: the heading's directions, the commanded motion,
+//! the hips, the legs' geometry, the support polygon and the capture point.
+
+use glam::{DQuat, DVec2, DVec3};
+
+use super::state::{FootContact, Side};
+use super::{Character, StepContext};
+use crate::body::{quat_from_heading, RigidBody};
+use crate::planner::step_offset_eq7;
+use crate::support::SupportPolygon;
+use crate::terrain::heading_dir_xz;
+
+/// The directions of one heading (rad about +Y from +Z), computed once per heading value.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct HeadingFrame {
+    /// The heading, rad.
+    pub heading_rad: f64,
+    /// Rotation about +Y by the heading.
+    pub quat: DQuat,
+    /// Forward direction (x, z) of the heading.
+    pub dir_xz: DVec2,
+    /// The heading's left (+X at heading 0), world.
+    pub left: DVec3,
+}
+
+impl HeadingFrame {
+    #[inline]
+    pub(super) fn of(heading_rad: f64) -> Self {
+        let quat = quat_from_heading(heading_rad);
+        Self {
+            heading_rad,
+            quat,
+            dir_xz: heading_dir_xz(heading_rad),
+            left: quat * DVec3::X,
+        }
+    }
+}
+
+#[inline]
+pub(super) fn horizontal(v: DVec3) -> DVec3 {
+    DVec3::new(v.x, 0.0, v.z)
+}
+
+#[inline]
+pub(super) fn xz(v: DVec3) -> DVec2 {
+    DVec2::new(v.x, v.z)
+}
+
+/// The angle `a` (rad) wrapped into [-pi, pi].
+#[inline]
+pub(super) fn wrap_angle(a: f64) -> f64 {
+    use core::f64::consts::PI;
+    if (-PI..=PI).contains(&a) {
+        return a;
+    }
+    let two_pi = 2.0 * PI;
+    let mut a = a % two_pi;
+    if a > PI {
+        a -= two_pi;
+    } else if a < -PI {
+        a += two_pi;
+    }
+    a
+}
+
+#[inline]
+pub(super) fn heading_of(v: DVec3) -> f64 {
+    libm::atan2(v.x, v.z)
+}
+
+/// The commanded horizontal velocity of this step with its speed and direction, computed
+/// once (the stages all need them; square roots are the step's slowest arithmetic).
+#[derive(Clone, Copy)]
+pub(super) struct Desired {
+    /// Velocity, m/s, world, horizontal.
+    pub(super) vel: DVec3,
+    /// Its length, m/s.
+    pub(super) speed: f64,
+    /// Its direction (unit), or zero when the speed is zero.
+    pub(super) dir: DVec3,
+}
+
+/// Leg geometry of one foot at this instant.
+#[derive(Clone, Copy)]
+pub(super) struct LegGeometry {
+    /// The hip, world, m.
+    pub(super) hip: DVec3,
+    /// Foot to hip, world, m.
+    pub(super) d: DVec3,
+    /// Unit leg axis `d / |d|` (foot to hip).
+    pub(super) n: DVec3,
+    /// `|d|`, m.
+    pub(super) length: f64,
+    /// `1 / |d|`, 1/m.
+    pub(super) inv_length: f64,
+    /// `1 / |d|^2`, 1/m^2.
+    pub(super) inv_length_sq: f64,
+}
+
+impl Character {
+    /// The directions of `heading_rad`, from the memo when it holds that heading.
+    #[inline]
+    pub(super) fn heading_frame(&self, heading_rad: f64) -> HeadingFrame {
+        if self.heading_memo.heading_rad.to_bits() == heading_rad.to_bits() {
+            self.heading_memo
+        } else {
+            HeadingFrame::of(heading_rad)
+        }
+    }
+
+    /// [`Self::heading_frame`], keeping the result in the memo.
+    #[inline]
+    pub(super) fn remember_heading(&mut self, heading_rad: f64) -> HeadingFrame {
+        if self.heading_memo.heading_rad.to_bits() != heading_rad.to_bits() {
+            self.heading_memo = HeadingFrame::of(heading_rad);
+        }
+        self.heading_memo
+    }
+
+    /// A hip's world position inside a step: the body's +X axis from the step's
+    /// [`BodyFrame`] (valid from the start of the step on).
+    #[inline]
+    pub(super) fn hip(&self, side: Side) -> DVec3 {
+        hip_at(
+            self.state.body.pos,
+            self.body_frame.rotation.x_axis,
+            self.hip_half_width_m(),
+            side,
+        )
+    }
+
+    #[inline]
+    pub(super) fn stance_sides(&self) -> ([Side; 2], usize) {
+        let mut sides = [Side::Left; 2];
+        let mut n = 0;
+        for side in Side::BOTH {
+            if self.state.feet[side.index()].contact == FootContact::Stance {
+                sides[n] = side;
+                n += 1;
+            }
+        }
+        (sides, n)
+    }
+
+    /// Support polygon of the stance feet.
+    #[inline]
+    pub(super) fn support_polygon(&self) -> SupportPolygon {
+        let (sides, n) = self.stance_sides();
+        let mut feet = [(DVec2::ZERO, DVec2::Y); 2];
+        for i in 0..n {
+            let f = &self.state.feet[sides[i].index()];
+            feet[i] = (xz(f.pos_world), f.toe_dir_xz);
+        }
+        SupportPolygon::from_feet(
+            &feet[..n],
+            self.params.foot_length_m,
+            self.params.foot_width_m,
+        )
+    }
+
+    /// CoM height above the mean stance foot height, m.
+    #[inline]
+    pub(super) fn height_above_support(&self) -> f64 {
+        let (sides, n) = self.stance_sides();
+        self.height_above_feet(&sides[..n])
+    }
+
+    /// [`Self::height_above_support`] over the stance feet `sides` (already found).
+    #[inline(always)]
+    pub(super) fn height_above_feet(&self, sides: &[Side]) -> f64 {
+        let n = sides.len();
+        if n == 0 {
+            return self.params.leg_rest_length_m;
+        }
+        let y = if n == 2 {
+            0.5 * (self.state.feet[0].pos_world.y + self.state.feet[1].pos_world.y)
+        } else {
+            self.state.feet[sides[0].index()].pos_world.y
+        };
+        (self.state.body.pos.y - y).max(0.1)
+    }
+
+    /// Capture point by Eq 7 (s = 0): the CoM ground projection plus d along the velocity.
+    #[inline]
+    pub(super) fn capture_point(&self, g: f64) -> DVec3 {
+        let d = step_offset_eq7(
+            xz(self.state.body.vel),
+            self.height_above_support(),
+            g,
+            1.0 / g,
+        );
+        horizontal(self.state.body.pos) + DVec3::new(d.x, 0.0, d.y)
+    }
+
+    #[inline]
+    pub(super) fn note_leg_force(&mut self, impulse: f64, ctx: &StepContext) {
+        // Compared as impulses; the division only for a new peak.
+        let weight_impulse = self.params.mass_kg * ctx.g * ctx.dt_s;
+        if impulse > self.state.peak_leg_force_body_weights * weight_impulse {
+            self.state.peak_leg_force_body_weights = impulse / weight_impulse;
+        }
+    }
+
+    #[inline]
+    pub(super) fn leg_geometry(&self, side: Side) -> LegGeometry {
+        let hip = self.hip(side);
+        let d = hip - self.state.feet[side.index()].pos_world;
+        let d_sq = d.length_squared();
+        // The root and the reciprocal of |d|^2 at once; 1/|d| from both.
+        let length = d_sq.sqrt();
+        let inv_length_sq = 1.0 / d_sq;
+        if length > 1e-12 {
+            let inv_length = length * inv_length_sq;
+            LegGeometry {
+                hip,
+                d,
+                n: d * inv_length,
+                length,
+                inv_length,
+                inv_length_sq,
+            }
+        } else {
+            // A leg of no length (never in a valid state): taken as vertical, of unit scale.
+            LegGeometry {
+                hip,
+                d: DVec3::Y,
+                n: DVec3::Y,
+                length,
+                inv_length: 1.0,
+                inv_length_sq: 1.0,
+            }
+        }
+    }
+}
+
+#[inline]
+pub(super) fn hip_world(body: &RigidBody, hip_half_width_m: f64, side: Side) -> DVec3 {
+    hip_at(body.pos, body.rotation().x_axis, hip_half_width_m, side)
+}
+
+/// A hip of a body at `com` whose +X axis (its rotation matrix's first column) is `x_axis`.
+#[inline]
+pub(super) fn hip_at(com: DVec3, x_axis: DVec3, hip_half_width_m: f64, side: Side) -> DVec3 {
+    com + x_axis * (side.sign() * hip_half_width_m)
+}

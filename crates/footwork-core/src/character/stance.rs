@@ -1,0 +1,177 @@
+//! Stage 5, stance control: the ankle's horizontal force (the centre of pressure kept inside
+//! the support) and the bounded upright torque, with their reactions on plank supports.
+
+use glam::{DQuat, DVec2, DVec3};
+
+use super::context::record_plank_impulse;
+use super::shared::{xz, Desired};
+use super::state::Side;
+use super::supports::Supports;
+use super::{Character, StepContext, StepOutput};
+use crate::planner::{pendulum_frequency_squared, MIN_PENDULUM_HEIGHT_M};
+use crate::support::clamp_to_sole;
+
+impl Character {
+    /// Stage 5: the ankle's horizontal force (centre of pressure inside the support) and
+    /// the bounded upright torque, with their reactions on the supports. Returns the ankle
+    /// impulse per stance foot for the friction test.
+    pub(super) fn apply_stance_controls(
+        &mut self,
+        ctx: &StepContext,
+        (sides, n): ([Side; 2], usize),
+        v_cmd: Desired,
+        heading_target: f64,
+        supports: &mut Supports,
+        out: &mut StepOutput,
+    ) -> [DVec3; 2] {
+        match n {
+            1 => self.stance_controls_on([sides[0]], ctx, v_cmd, heading_target, supports, out),
+            2 => self.stance_controls_on(sides, ctx, v_cmd, heading_target, supports, out),
+            _ => [DVec3::ZERO; 2],
+        }
+    }
+
+    /// [`Self::apply_stance_controls`] on the `N` stance feet `sides` (the count a constant,
+    /// so one foot's arithmetic stays in registers).
+    #[inline(always)]
+    pub(super) fn stance_controls_on<const N: usize>(
+        &mut self,
+        sides: [Side; N],
+        ctx: &StepContext,
+        v_cmd: Desired,
+        heading_target: f64,
+        supports: &mut Supports,
+        out: &mut StepOutput,
+    ) -> [DVec3; 2] {
+        let mut ankle = [DVec3::ZERO; 2];
+        let n = N;
+        let m = self.params.mass_kg;
+        let h = self.height_above_feet(&sides);
+        let omega_sq = pendulum_frequency_squared(ctx.g, h);
+        let x = xz(self.state.body.pos);
+        let v = xz(self.state.body.vel);
+        let share = if n == 2 { 0.5 } else { 1.0 };
+        // Where the legs' own force acts from: the mean contact point.
+        let contact = (0..n)
+            .map(|i| xz(self.state.feet[sides[i].index()].pos_world))
+            .sum::<DVec2>()
+            * share;
+        let p_des = if n == 2 && v_cmd.speed < 0.05 {
+            // Standing: capture-point feedback toward the middle of the feet.
+            let omega = omega_sq.sqrt();
+            let xi = x + v / omega;
+            let k = 4.0;
+            contact + (xi - contact) * (1.0 + k / omega)
+        } else {
+            // Walking: shift the centre of pressure to steer the speed toward the command.
+            // Along the command only: the sideways sway of walking is left to the footholds.
+            // (1/omega^2 = h/g.)
+            let k_v = ANKLE_SPEED_GAIN_PER_S;
+            let c = xz(v_cmd.dir);
+            contact
+                - c * ((xz(v_cmd.vel) - v).dot(c)
+                    * (k_v * h.max(MIN_PENDULUM_HEIGHT_M) * ctx.inv_g))
+        };
+        // The centre of pressure stays inside the support: one sole, or the hull of both.
+        let p = if n == 1 {
+            let f = &self.state.feet[sides[0].index()];
+            let (half_length, half_width) = (
+                0.5 * self.params.foot_length_m,
+                0.5 * self.params.foot_width_m,
+            );
+            clamp_to_sole(
+                p_des,
+                xz(f.pos_world),
+                f.toe_dir_xz,
+                half_length,
+                half_width,
+            )
+        } else {
+            self.support_polygon().clamp(p_des)
+        };
+        let force = (contact - p) * (m * omega_sq);
+        let impulse = DVec3::new(force.x, 0.0, force.y) * ctx.dt_s;
+        let dv = (contact - p) * (omega_sq * ctx.dt_s);
+        self.state.body.vel += DVec3::new(dv.x, 0.0, dv.y);
+        for i in 0..n {
+            ankle[sides[i].index()] = impulse * share;
+        }
+        // Upright torque toward level with the commanded heading, bounded.
+        if self.params.oriented_body {
+            let b = &self.state.body;
+            let target = self.heading_frame(heading_target).quat;
+            // Orientation error as 2 sin(angle/2) times the axis: the rotation vector for
+            // small errors, monotonic up to half a turn, and no trigonometry.
+            let q_err = yaw_times_inverse(target, b.orientation);
+            let q_err = if q_err.w < 0.0 { -q_err } else { q_err };
+            let err = DVec3::new(q_err.x, q_err.y, q_err.z) * 2.0;
+            let accel = err * self.params.upright_stiffness_per_s2
+                - b.ang_vel * self.params.upright_damping_per_s;
+            let max = self.params.max_upright_torque_nm;
+            let frame = &self.body_frame;
+            let i_max = frame.inertia_body.max_element();
+            // |I a| <= I_max |a|: when that bound is under the cap the torque is not clamped,
+            // and its impulse I a dt changes w by a dt exactly (I^-1 I = 1): no inertia
+            // products. Otherwise the torque I a is clamped to the cap.
+            let unclamped = i_max * i_max * accel.length_squared() <= max * max;
+            let l = if unclamped {
+                self.state.body.ang_vel += accel * ctx.dt_s;
+                None
+            } else {
+                let mut torque = frame.apply_inertia(accel);
+                let torque_sq = torque.length_squared();
+                if torque_sq > max * max {
+                    torque *= max / torque_sq.sqrt();
+                }
+                let l = torque * ctx.dt_s;
+                self.state.body.apply_angular_impulse_in(l, frame);
+                Some(l)
+            };
+            // The reaction (only a plank feels it), I a dt when it was not clamped.
+            let l = || l.unwrap_or_else(|| self.body_frame.apply_inertia(accel) * ctx.dt_s);
+            for side in &sides {
+                let foot = self.state.feet[side.index()].contact_view();
+                if let Some(k) = supports.slot(foot.support, ctx) {
+                    let l = l();
+                    supports.body_mut(k).apply_angular_impulse(-l / n as f64);
+                    record_plank_impulse(
+                        out,
+                        supports.ids[k],
+                        DVec3::ZERO,
+                        foot.pos_world,
+                        -l / n as f64,
+                    );
+                }
+            }
+        }
+        // The ankle's reaction on plank supports.
+        for i in 0..n {
+            let foot = self.state.feet[sides[i].index()].contact_view();
+            let a = ankle[sides[i].index()];
+            if let Some(k) = supports.slot(foot.support, ctx) {
+                supports.body_mut(k).apply_impulse_at(-a, foot.pos_world);
+                record_plank_impulse(out, supports.ids[k], -a, foot.pos_world, DVec3::ZERO);
+            }
+        }
+        ankle
+    }
+}
+
+/// Gain of the ankle's speed control while walking, 1/s.
+const ANKLE_SPEED_GAIN_PER_S: f64 = 1.5;
+
+/// `yaw q^-1` for a rotation `yaw` about +Y alone (its x and z are zero, as
+/// [`quat_from_heading`] makes them) and a unit quaternion `q`: the Hamilton product with
+/// the products of those zeros left out, which are exact zeros in the full product, so the
+/// result is the full product's (but for the sign of an exactly zero component).
+#[inline]
+fn yaw_times_inverse(yaw: DQuat, q: DQuat) -> DQuat {
+    debug_assert!(yaw.x == 0.0 && yaw.z == 0.0, "not a yaw rotation: {yaw}");
+    let (ty, tw) = (yaw.y, yaw.w);
+    DQuat::from_xyzw(
+        -(tw * q.x + ty * q.z),
+        ty * q.w - tw * q.y,
+        ty * q.x - tw * q.z,
+        tw * q.w + ty * q.y,
+    )
+}

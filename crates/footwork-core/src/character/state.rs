@@ -1,0 +1,260 @@
+//! The character's plain-data state, what a host may read, copy, hash or roll back: the
+//! body, the feet, the gait phase and the counters; and the initial conditions.
+
+use glam::{DVec2, DVec3};
+
+use crate::body::RigidBody;
+use crate::terrain::heading_dir_xz;
+
+/// Left or right.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Side {
+    /// The character's left (+X of the body frame).
+    Left = 0,
+    /// The character's right (-X of the body frame).
+    Right = 1,
+}
+
+impl Side {
+    /// Both sides, left first.
+    pub const BOTH: [Side; 2] = [Side::Left, Side::Right];
+
+    /// The other side.
+    pub fn other(self) -> Side {
+        match self {
+            Side::Left => Side::Right,
+            Side::Right => Side::Left,
+        }
+    }
+
+    /// +1 for left, -1 for right (sign along the body's +X).
+    pub fn sign(self) -> f64 {
+        match self {
+            Side::Left => 1.0,
+            Side::Right => -1.0,
+        }
+    }
+
+    /// Index 0 (left) or 1 (right).
+    pub fn index(self) -> usize {
+        self as usize
+    }
+}
+
+/// What a foot is doing.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FootContact {
+    /// On a surface, carrying load through its leg.
+    Stance,
+    /// In the air on its way to a planned foothold (kinematic arc).
+    Swing,
+    /// In the air with the whole body ballistic; the foot keeps its pose in the body frame.
+    Flight,
+}
+
+/// The body a foot stands on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum SupportBody {
+    /// The static terrain.
+    Ground,
+    /// Plank `i` of the bridge.
+    Plank(usize),
+}
+
+/// One foot's state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Foot {
+    /// Contact point of the foot, world frame, m.
+    pub pos_world: DVec3,
+    /// Stance, swing or flight.
+    pub contact: FootContact,
+    /// True while the stance foot slides (outside the friction cone).
+    pub slipping: bool,
+    /// What it stands on (meaningful in stance).
+    pub support: SupportBody,
+    /// Contact point in the support body's frame (stance on a plank), m.
+    pub anchor_local: DVec3,
+    /// Upward unit normal of the surface under the foot, world frame.
+    pub surface_normal: DVec3,
+    /// Heading of the foot (toe direction about +Y), rad.
+    pub yaw_rad: f64,
+    /// Unit toe direction in (x, z), kept with `yaw_rad` (saves the trigonometry per step).
+    pub toe_dir_xz: DVec2,
+    /// Hip-to-foot distance, m.
+    pub leg_length_m: f64,
+    /// Length the stance leg is driven toward (rest, or less to yield down a step), m.
+    pub leg_target_length_m: f64,
+    /// Impulse the ground delivered through this foot in the last step, N s, world.
+    pub impulse_n_s: DVec3,
+    /// Where the swing started, world, m.
+    pub swing_start: DVec3,
+    /// The planned foothold, world, m (re-planned every frame of the swing).
+    pub swing_target: DVec3,
+    /// Time since lift-off, s.
+    pub swing_time_s: f64,
+    /// Planned duration of this swing, s (shortened when the terrain holds the foothold
+    /// short, so quick steps keep up with the body).
+    pub swing_duration_s: f64,
+    /// Highest surface between lift-off and the foothold `clearance_for_target`, m.
+    pub clearance_top_m: f64,
+    /// The foothold `clearance_top_m` was sampled for, world, m.
+    pub clearance_for_target: DVec3,
+    /// Foot position relative to its hip in the body frame, kept during flight, m.
+    pub flight_offset_body: DVec3,
+    /// Total distance slid while slipping, m.
+    pub slip_distance_m: f64,
+}
+
+/// The fields of a stance foot the contact solver reads (a small copy instead of the
+/// whole [`Foot`]).
+#[derive(Clone, Copy)]
+pub(super) struct FootContactView {
+    pub contact: FootContact,
+    pub pos_world: DVec3,
+    pub surface_normal: DVec3,
+    pub support: SupportBody,
+    pub leg_target_length_m: f64,
+}
+
+impl Foot {
+    pub(super) fn contact_view(&self) -> FootContactView {
+        FootContactView {
+            contact: self.contact,
+            pos_world: self.pos_world,
+            surface_normal: self.surface_normal,
+            support: self.support,
+            leg_target_length_m: self.leg_target_length_m,
+        }
+    }
+
+    pub(super) fn new(pos_world: DVec3, yaw_rad: f64, leg_rest_length_m: f64) -> Self {
+        Self {
+            pos_world,
+            contact: FootContact::Stance,
+            slipping: false,
+            support: SupportBody::Ground,
+            anchor_local: pos_world,
+            surface_normal: DVec3::Y,
+            yaw_rad,
+            toe_dir_xz: heading_dir_xz(yaw_rad),
+            leg_length_m: leg_rest_length_m,
+            leg_target_length_m: leg_rest_length_m,
+            impulse_n_s: DVec3::ZERO,
+            swing_start: pos_world,
+            swing_target: pos_world,
+            swing_time_s: 0.0,
+            swing_duration_s: 0.45,
+            clearance_top_m: pos_world.y,
+            clearance_for_target: DVec3::splat(f64::INFINITY),
+            flight_offset_body: DVec3::new(0.0, -leg_rest_length_m, 0.0),
+            slip_distance_m: 0.0,
+        }
+    }
+}
+
+/// The support phase of the gait.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum GaitPhase {
+    /// Both feet down, balancing in place (double support).
+    Standing,
+    /// One foot down, the other swinging (single support).
+    Stepping {
+        /// The swinging foot.
+        swing: Side,
+    },
+    /// No foot down: ballistic.
+    Flight,
+}
+
+/// A footstep event.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FootstepEvent {
+    /// Simulation time of the event, s.
+    pub time_s: f64,
+    /// Index of the character in its world.
+    pub character: usize,
+    /// Which foot.
+    pub foot: Side,
+    /// Touchdown or lift-off.
+    pub kind: FootstepKind,
+    /// Foot position, world, m.
+    pub pos_world: DVec3,
+    /// The body under the foot.
+    pub support: SupportBody,
+}
+
+/// Kinds of footstep event.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FootstepKind {
+    /// The foot lands and takes load.
+    Touchdown,
+    /// The foot leaves its support.
+    LiftOff,
+}
+
+/// Initial conditions of a character.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CharacterInit {
+    /// Ground point (x, z) under the CoM at start; y is found from the terrain, m.
+    pub position_xz: DVec2,
+    /// Initial heading, rad (0 = +Z).
+    pub heading_rad: f64,
+    /// Leg length at start as a fraction of rest (below 1: bent knees), in [0.6, 1].
+    pub leg_length_fraction: f64,
+    /// Height of the feet above the ground at start, m (above 0: thrown, in flight).
+    pub drop_height_m: f64,
+    /// Initial CoM velocity, world, m/s.
+    pub velocity_mps: DVec3,
+    /// Initial angular velocity, world, rad/s (oriented body).
+    pub angular_velocity_rps: DVec3,
+}
+
+impl Default for CharacterInit {
+    fn default() -> Self {
+        Self {
+            position_xz: DVec2::ZERO,
+            heading_rad: 0.0,
+            leg_length_fraction: 1.0,
+            drop_height_m: 0.0,
+            velocity_mps: DVec3::ZERO,
+            angular_velocity_rps: DVec3::ZERO,
+        }
+    }
+}
+
+/// The character's state: plain data a host can read, copy, hash or roll back.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CharacterState {
+    /// The body (CoM, velocity, orientation, angular velocity).
+    pub body: RigidBody,
+    /// Left and right foot.
+    pub feet: [Foot; 2],
+    /// Support phase.
+    pub phase: GaitPhase,
+    /// Heading the character is steering to, rad.
+    pub heading_rad: f64,
+    /// Touchdowns so far.
+    pub steps: u32,
+    /// Times a stance foot started slipping.
+    pub slips: u32,
+    /// Time of the fall, s, once fallen.
+    pub fall_time_s: Option<f64>,
+    /// Whether the path's goal was reached.
+    pub goal_reached: bool,
+    /// Next waypoint index of a path command.
+    pub path_index: usize,
+    /// Largest leg force so far, in body weights.
+    pub peak_leg_force_body_weights: f64,
+    /// Low-passed sustained external force (pulls, rope) the planner compensates, N.
+    pub sustained_force_n: DVec3,
+    /// Total impulse delivered by pushes so far, N s.
+    pub push_impulse_delivered_n_s: DVec3,
+    /// Total impulse of the rope and pulls so far, N s.
+    pub pull_impulse_delivered_n_s: DVec3,
+    /// Desired velocity of the last step, m/s.
+    pub desired_velocity_mps: DVec3,
+    /// Integral of the speed error along the command, m (the planner's integral action).
+    pub speed_error_integral_m: f64,
+    /// Speed the terrain allows with the footholds it leaves, m/s.
+    pub speed_limit_mps: f64,
+}

@@ -1,0 +1,155 @@
+//! Stage 8, the swing: the swing foot's arc toward the foothold re-planned every step
+//! (`planner::plan_foothold`); feet in flight follow the body's rotation.
+
+use super::shared::{horizontal, xz, Desired};
+use super::state::{FootContact, Side};
+use super::{Character, StepContext};
+use crate::planner::{plan_foothold, Foothold, FootholdInputs};
+
+impl Character {
+    /// Stage 8: the swing foot toward its re-planned foothold; flight feet follow the body.
+    /// Returns, per swinging foot, what its plan asks of the next step.
+    #[inline]
+    pub(super) fn move_feet(
+        &mut self,
+        ctx: &StepContext,
+        v_cmd: Desired,
+    ) -> [Option<SwingDemand>; 2] {
+        // Each side as its own straight-line code (the side a constant in each).
+        [
+            self.move_foot(ctx, Side::Left, v_cmd),
+            self.move_foot(ctx, Side::Right, v_cmd),
+        ]
+    }
+
+    /// [`Self::move_feet`] for one foot.
+    #[inline(always)]
+    fn move_foot(&mut self, ctx: &StepContext, side: Side, v_cmd: Desired) -> Option<SwingDemand> {
+        let hip = self.hip(side);
+        let mut demand = None;
+        let leg_length_m = match self.state.feet[side.index()].contact {
+            FootContact::Stance => (hip - self.state.feet[side.index()].pos_world).length(),
+            FootContact::Flight => {
+                let rot = self.state.body.orientation;
+                let f = &mut self.state.feet[side.index()];
+                f.pos_world = hip + rot * f.flight_offset_body;
+                (hip - f.pos_world).length()
+            }
+            FootContact::Swing => {
+                let plan = self.plan_foothold(ctx, side, v_cmd);
+                let stance_side = side.other();
+                let (target, limited) = (plan.pos_world, plan.held_short_by_terrain);
+                // A foothold held short by the terrain caps the speed the gait may push
+                // for, so the body does not outrun its feet (stairs).
+                let stance_pos = self.state.feet[stance_side.index()].pos_world;
+                let quick = QUICK_STEP_FRACTION * self.params.swing_duration_s;
+                let speed_limit_mps = if limited {
+                    ((horizontal(target) - horizontal(stance_pos)).length() / quick).max(0.2)
+                } else {
+                    self.params.max_speed_mps
+                };
+                if limited || plan.urgent {
+                    let f = &mut self.state.feet[side.index()];
+                    f.swing_duration_s = f.swing_duration_s.min(quick);
+                }
+                // Going down: the stance knee yields by the drop so the swing leg reaches.
+                let drop = (stance_pos.y - target.y).clamp(0.0, 0.4);
+                demand = Some(SwingDemand {
+                    stance: stance_side,
+                    stance_leg_target_length_m: self.params.leg_rest_length_m - drop,
+                    speed_limit_mps,
+                });
+                let clearance = self.params.swing_clearance_m;
+                let f = &mut self.state.feet[side.index()];
+                let duration = f.swing_duration_s;
+                f.swing_target = target;
+                f.swing_time_s += ctx.dt_s;
+                let tau = (f.swing_time_s / duration).min(1.0);
+                let s = tau * tau * (3.0 - 2.0 * tau);
+                let start = f.swing_start;
+                let mut p = start + (target - start) * s;
+                // Lift over the highest terrain between the footholds (sampled again
+                // only when the foothold has moved by more than 2 cm).
+                if (target - f.clearance_for_target).length_squared() > 4e-4 {
+                    let mut top = start.y.max(target.y);
+                    match ctx.surface.level_ground_m {
+                        // One plane: every sample would be its height.
+                        Some(h) => top = top.max(h),
+                        None => {
+                            for k in 1..8 {
+                                let q = start + (target - start) * (k as f64 / 8.0);
+                                let y = ctx.surface.at(q.x, q.z).height_m;
+                                top = top.max(y);
+                            }
+                        }
+                    }
+                    f.clearance_top_m = top;
+                    f.clearance_for_target = target;
+                }
+                let top = f.clearance_top_m.max(start.y.max(target.y));
+                let base = start.y + (target.y - start.y) * s;
+                p.y = base + 4.0 * tau * (1.0 - tau) * (top - base.min(top) + clearance);
+                let here = ctx.surface.height(p.x, p.z);
+                if tau < 1.0 {
+                    p.y = p.y.max(here + 0.01);
+                }
+                // A swing foot never hangs farther than the leg reaches.
+                let d = p - hip;
+                let l = self.params.leg_rest_length_m;
+                let d_sq = d.length_squared();
+                let length = if d_sq > l * l {
+                    p = hip + d * (l / d_sq.sqrt());
+                    (hip - p).length()
+                } else {
+                    // |hip - p| is |d|: the same bits without a second square.
+                    d_sq.sqrt()
+                };
+                f.pos_world = p;
+                length
+            }
+        };
+        self.state.feet[side.index()].leg_length_m = leg_length_m;
+        demand
+    }
+
+    /// The swing foot's foothold this step: [`plan_foothold`] of the character's state.
+    #[inline(always)]
+    fn plan_foothold(&self, ctx: &StepContext, side: Side, v_cmd: Desired) -> Foothold {
+        let stance_side = side.other();
+        let swing = &self.state.feet[side.index()];
+        let inputs = FootholdInputs {
+            side_sign: side.sign(),
+            stance_foot: self.state.feet[stance_side.index()].pos_world,
+            stance_hip: self.hip(stance_side),
+            swing_hip: self.hip(side),
+            hip_half_width_m: self.hip_half_width_m(),
+            com: self.state.body.pos,
+            com_vel: self.state.body.vel,
+            swing_duration_s: swing.swing_duration_s,
+            swing_time_s: swing.swing_time_s,
+            heading_left_xz: xz(self.heading_frame(self.state.heading_rad).left),
+            desired_speed_mps: v_cmd.speed,
+            desired_dir_xz: xz(v_cmd.dir),
+            desired_vel_xz: xz(v_cmd.vel),
+            sustained_force_n: self.state.sustained_force_n,
+            g: ctx.g,
+            inv_g: ctx.inv_g,
+        };
+        plan_foothold(&self.params, &inputs, &ctx.surface)
+    }
+}
+
+/// What a swing's plan asks of the next step (written into the state by the step).
+#[derive(Clone, Copy)]
+pub(super) struct SwingDemand {
+    /// The stance foot.
+    pub stance: Side,
+    /// The length its leg is driven toward, m: rest, less the drop to a lower foothold.
+    pub stance_leg_target_length_m: f64,
+    /// The speed the footholds allow, m/s (less than the maximum when the terrain holds
+    /// the foothold short).
+    pub speed_limit_mps: f64,
+}
+
+/// A swing held short by the terrain lasts this fraction of the nominal swing.
+const QUICK_STEP_FRACTION: f64 = 0.6;
