@@ -1,6 +1,6 @@
 //! The step planner: its equations, Eq 7 (step distance from energy, with terrain height
 //! change) and Eq 8 (push/pull bias), the capture-point offsets that steer the speed, and
-//! [`plan_foothold`], the foothold of a swing foot as a pure function of its inputs.
+//! `plan_foothold`, the foothold of a swing foot as a pure function of its inputs.
 
 use glam::{DVec2, DVec3};
 

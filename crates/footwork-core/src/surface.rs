@@ -33,14 +33,12 @@ pub(crate) struct Surface<'a> {
 
 impl Surface<'_> {
     /// The highest surface under world (x, z), with its normal and body ([`surface_at`]).
-    #[inline]
     pub fn at(&self, x: f64, z: f64) -> SurfacePoint {
         surface_at(self.terrain, self.bridge, x, z)
     }
 
     /// The surface height (m) at world (x, z): the level plane's when the surface is one,
     /// else [`Self::at`]'s.
-    #[inline]
     pub fn height(&self, x: f64, z: f64) -> f64 {
         match self.level_ground_m {
             Some(h) => h,
@@ -50,7 +48,6 @@ impl Surface<'_> {
 }
 
 /// Highest surface under world (x, z): a bridge plank if one covers it, else the terrain.
-#[inline]
 pub(crate) fn surface_at(
     terrain: &Terrain,
     bridge: Option<&Bridge>,

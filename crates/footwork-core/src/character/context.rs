@@ -66,7 +66,6 @@ impl Default for StepOutput {
 
 impl StepOutput {
     /// Empties the output for the next step (counts only: the arrays are overwritten).
-    #[inline]
     pub fn clear(&mut self) {
         self.plank_impulse_count = 0;
         self.event_count = 0;
@@ -75,13 +74,11 @@ impl StepOutput {
     }
 
     /// This step's footstep events.
-    #[inline]
     pub fn events(&self) -> &[FootstepEvent] {
         &self.events[..self.event_count]
     }
 
     /// Records a footstep event of `foot` (on `side`) at this step's time.
-    #[inline]
     pub(super) fn push_footstep(
         &mut self,
         ctx: &StepContext,
@@ -100,7 +97,6 @@ impl StepOutput {
         });
     }
 
-    #[inline]
     fn push_event(&mut self, e: FootstepEvent) {
         if self.event_count < self.events.len() {
             self.events[self.event_count] = e;
@@ -114,7 +110,6 @@ pub(crate) const LOAD_FILTER_TIME_CONSTANT_S: f64 = 0.3;
 
 /// Records an impulse on plank `id` (nothing for the ground, `None`), merging into the
 /// plank's last slot once the output is full.
-#[inline]
 pub(super) fn record_plank_impulse(
     out: &mut StepOutput,
     id: Option<usize>,

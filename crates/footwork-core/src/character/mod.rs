@@ -151,7 +151,7 @@ impl Character {
         // What the swing's plan asks of the next step: the stance knee yields so the swing
         // leg reaches a lower foothold (read by the legs), and the footholds cap the speed
         // the gait may push for (read by the command).
-        for d in demands.into_iter().flatten() {
+        for d in demands.iter().flatten() {
             self.state.feet[d.stance.index()].leg_target_length_m = d.stance_leg_target_length_m;
             self.state.speed_limit_mps = d.speed_limit_mps;
         }

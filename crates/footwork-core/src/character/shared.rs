@@ -24,7 +24,6 @@ pub(super) struct HeadingFrame {
 }
 
 impl HeadingFrame {
-    #[inline]
     pub(super) fn of(heading_rad: f64) -> Self {
         let quat = quat_from_heading(heading_rad);
         Self {
@@ -36,18 +35,15 @@ impl HeadingFrame {
     }
 }
 
-#[inline]
 pub(super) fn horizontal(v: DVec3) -> DVec3 {
     DVec3::new(v.x, 0.0, v.z)
 }
 
-#[inline]
 pub(super) fn xz(v: DVec3) -> DVec2 {
     DVec2::new(v.x, v.z)
 }
 
 /// The angle `a` (rad) wrapped into [-pi, pi].
-#[inline]
 pub(super) fn wrap_angle(a: f64) -> f64 {
     use core::f64::consts::PI;
     if (-PI..=PI).contains(&a) {
@@ -63,7 +59,6 @@ pub(super) fn wrap_angle(a: f64) -> f64 {
     a
 }
 
-#[inline]
 pub(super) fn heading_of(v: DVec3) -> f64 {
     libm::atan2(v.x, v.z)
 }
@@ -99,7 +94,6 @@ pub(super) struct LegGeometry {
 
 impl Character {
     /// The directions of `heading_rad`, from the memo when it holds that heading.
-    #[inline]
     pub(super) fn heading_frame(&self, heading_rad: f64) -> HeadingFrame {
         if self.heading_memo.heading_rad.to_bits() == heading_rad.to_bits() {
             self.heading_memo
@@ -109,7 +103,6 @@ impl Character {
     }
 
     /// [`Self::heading_frame`], keeping the result in the memo.
-    #[inline]
     pub(super) fn remember_heading(&mut self, heading_rad: f64) -> HeadingFrame {
         if self.heading_memo.heading_rad.to_bits() != heading_rad.to_bits() {
             self.heading_memo = HeadingFrame::of(heading_rad);
@@ -119,7 +112,6 @@ impl Character {
 
     /// A hip's world position inside a step: the body's +X axis from the step's
     /// [`BodyFrame`] (valid from the start of the step on).
-    #[inline]
     pub(super) fn hip(&self, side: Side) -> DVec3 {
         hip_at(
             self.state.body.pos,
@@ -129,7 +121,6 @@ impl Character {
         )
     }
 
-    #[inline]
     pub(super) fn stance_sides(&self) -> ([Side; 2], usize) {
         let mut sides = [Side::Left; 2];
         let mut n = 0;
@@ -143,7 +134,6 @@ impl Character {
     }
 
     /// Support polygon of the stance feet.
-    #[inline]
     pub(super) fn support_polygon(&self) -> SupportPolygon {
         let (sides, n) = self.stance_sides();
         let mut feet = [(DVec2::ZERO, DVec2::Y); 2];
@@ -159,7 +149,6 @@ impl Character {
     }
 
     /// CoM height above the mean stance foot height, m.
-    #[inline]
     pub(super) fn height_above_support(&self) -> f64 {
         let (sides, n) = self.stance_sides();
         self.height_above_feet(&sides[..n])
@@ -181,7 +170,6 @@ impl Character {
     }
 
     /// Capture point by Eq 7 (s = 0): the CoM ground projection plus d along the velocity.
-    #[inline]
     pub(super) fn capture_point(&self, g: f64) -> DVec3 {
         let d = step_offset_eq7(
             xz(self.state.body.vel),
@@ -192,7 +180,6 @@ impl Character {
         horizontal(self.state.body.pos) + DVec3::new(d.x, 0.0, d.y)
     }
 
-    #[inline]
     pub(super) fn note_leg_force(&mut self, impulse: f64, ctx: &StepContext) {
         // Compared as impulses; the division only for a new peak.
         let weight_impulse = self.params.mass_kg * ctx.g * ctx.dt_s;
@@ -201,7 +188,6 @@ impl Character {
         }
     }
 
-    #[inline]
     pub(super) fn leg_geometry(&self, side: Side) -> LegGeometry {
         let hip = self.hip(side);
         let d = hip - self.state.feet[side.index()].pos_world;
@@ -233,13 +219,11 @@ impl Character {
     }
 }
 
-#[inline]
 pub(super) fn hip_world(body: &RigidBody, hip_half_width_m: f64, side: Side) -> DVec3 {
     hip_at(body.pos, body.rotation().x_axis, hip_half_width_m, side)
 }
 
 /// A hip of a body at `com` whose +X axis (its rotation matrix's first column) is `x_axis`.
-#[inline]
 pub(super) fn hip_at(com: DVec3, x_axis: DVec3, hip_half_width_m: f64, side: Side) -> DVec3 {
     com + x_axis * (side.sign() * hip_half_width_m)
 }

@@ -21,7 +21,6 @@ pub(super) struct Supports {
 
 impl Supports {
     /// No plank fetched yet.
-    #[inline]
     pub(super) fn new() -> Self {
         Self {
             ids: [None; 2],
@@ -31,7 +30,6 @@ impl Supports {
 
     /// The slot of `support`, fetching the plank from the bridge on first use (as the
     /// contact solver must see it: see [`Bridge::contact_body`]).
-    #[inline]
     pub(super) fn slot(&mut self, support: SupportBody, ctx: &StepContext) -> Option<usize> {
         let SupportBody::Plank(k) = support else {
             return None;
@@ -50,14 +48,12 @@ impl Supports {
     }
 
     /// The body in `slot`, or the static ground.
-    #[inline]
     pub(super) fn body(&self, slot: Option<usize>) -> &RigidBody {
         slot.and_then(|i| self.bodies[i].as_ref())
             .unwrap_or(&STATIC_SUPPORT)
     }
 
     /// The body in slot `i` (a slot from [`Self::slot`]), to apply an impulse to.
-    #[inline]
     pub(super) fn body_mut(&mut self, i: usize) -> &mut RigidBody {
         self.bodies[i].get_or_insert(RigidBody::STATIC)
     }
