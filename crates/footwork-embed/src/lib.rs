@@ -54,7 +54,9 @@ pub use footwork_core::{
     FootstepKind, GaitPhase, ParamError, Pull, Push, Side, SimError, SupportBody, Terrain,
     TerrainPiece, World, WorldParams,
 };
-pub use footwork_scenes::{builtin_names, Scenario, ScenarioError, Scene, TimedCommand};
+pub use footwork_scenes::{
+    builtin_names, builtin_text, Scenario, ScenarioError, Scene, TimedCommand,
+};
 
 use footwork_core::glam::{DVec2, DVec3};
 

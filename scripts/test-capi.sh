@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# The C library from C: builds libfootwork (shared and static), compiles the C examples and
+# the C bad-input test with `cc` against it, and checks that
+#   - examples/c/walk.c prints what the Rust API prints for walk_path (steps, final CoM,
+#     touchdowns, digest: crates/footwork-embed/examples/walk.rs), and that its digest is
+#     the scenes runner's, the `footwork` command's path (footwork-wasm's native_digest),
+#   - examples/c/game_loop.c runs its fixed-step loop to the end,
+#   - crates/footwork-capi/tests/c/errors.c (linked statically) gets a status code and a
+#     message for every bad input.
+# The stage counts as one test; any failure fails it.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$root"
+command -v cc >/dev/null || { echo "error: no C compiler (cc) found" >&2; exit 1; }
+
+target="${CARGO_TARGET_DIR:-$root/target}"
+lib="$target/release"
+include="crates/footwork-capi/include"
+out="$(mktemp -d "${TMPDIR:-/tmp}/footwork-capi.XXXXXX")"
+trap 'rm -rf "$out"' EXIT
+cflags=(-std=c99 -pedantic -Wall -Wextra -Werror -I "$include")
+
+echo "--- building libfootwork"
+cargo build --release -p footwork-capi
+cargo build --release -p footwork-embed --example walk -p footwork-wasm --example native_digest
+test -f "$lib/libfootwork.so" -o -f "$lib/libfootwork.dylib"
+test -f "$lib/libfootwork.a"
+export LD_LIBRARY_PATH="$lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
+export DYLD_LIBRARY_PATH="$lib${DYLD_LIBRARY_PATH:+:$DYLD_LIBRARY_PATH}"
+
+echo "--- examples/c/walk.c against the shared library"
+cc "${cflags[@]}" examples/c/walk.c -L "$lib" -lfootwork -o "$out/walk"
+"$out/walk" | tee "$out/walk-c.txt"
+"$lib/examples/walk" >"$out/walk-rust.txt"
+if ! diff -u "$out/walk-rust.txt" "$out/walk-c.txt"; then
+  echo "FAILED: walk.c differs from the Rust run (crates/footwork-embed/examples/walk.rs)" >&2
+  exit 1
+fi
+c_digest=$(awk '$1 == "digest" {print $2}' "$out/walk-c.txt")
+runner=$("$lib/examples/native_digest" walk_path)
+echo "scenes runner: $runner"
+if [ "$runner" != "walk_path $(awk '$1 == "steps" {print $2}' "$out/walk-c.txt") $c_digest" ]; then
+  echo "FAILED: walk.c's digest $c_digest is not the scenes runner's ($runner)" >&2
+  exit 1
+fi
+echo "ok walk.c = Rust API = scenes runner: digest $c_digest"
+
+echo "--- examples/c/game_loop.c"
+cc "${cflags[@]}" examples/c/game_loop.c -L "$lib" -lfootwork -lm -o "$out/game_loop"
+"$out/game_loop"
+echo "ok game_loop.c"
+
+echo "--- tests/c/errors.c against the static library"
+cc "${cflags[@]}" crates/footwork-capi/tests/c/errors.c "$lib/libfootwork.a" -lpthread -ldl -lm \
+  -o "$out/errors"
+"$out/errors"
+echo "ok errors.c"
