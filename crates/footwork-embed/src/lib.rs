@@ -55,17 +55,14 @@ pub use footwork_core::{
     TerrainPiece, World, WorldParams,
 };
 pub use footwork_scenes::{
-    builtin_names, builtin_text, Scenario, ScenarioError, Scene, TimedCommand,
+    builtin_names, builtin_text, CommandSchedule, Scenario, ScenarioError, Scene, TimedCommand,
+    DEFAULT_GOAL_RADIUS_M,
 };
 
 use footwork_core::glam::{DVec2, DVec3};
 
 /// Keep at most this many undrained footstep events (the oldest are dropped first).
 pub const MAX_PENDING_EVENTS: usize = 4096;
-
-/// Radius around a path's last waypoint within which the goal counts as reached, m, for
-/// paths a host commands (the scenario format's default for `goal_radius_m`).
-pub const PATH_GOAL_RADIUS_M: f64 = 0.3;
 
 /// Why a call into a [`Simulation`] failed. Nothing changed when a call returns one, except
 /// [`EmbedError::Diverged`], which stops the simulation for good.
@@ -153,23 +150,13 @@ impl EmbedError {
     }
 }
 
-/// The timed commands of one character and how far through them the run is.
-#[derive(Debug, Clone)]
-struct CharacterSchedule {
-    /// The scenario's commands in time order.
-    commands: Vec<TimedCommand>,
-    /// Index of the next command not yet applied.
-    next: usize,
-    /// The host commanded this character: the scenario's later commands are skipped.
-    host_override: bool,
-}
-
 /// A world, its scenario's command schedule, the footstep events since the host last drained
 /// them, and a skeleton per character. See the [crate] documentation.
 #[derive(Debug, Clone)]
 pub struct Simulation {
     world: World,
-    schedules: Vec<CharacterSchedule>,
+    /// The scenario's timed commands (`footwork_scenes::CommandSchedule`, the runner's own).
+    schedule: CommandSchedule,
     /// The scenario's length in steps (0 for a world the host built).
     scenario_steps: u64,
     skeletons: Vec<Result<Skeleton, SkeletonError>>,
@@ -182,7 +169,11 @@ impl Simulation {
     /// An empty world (no characters) of these parameters: terrain, time step, gravity,
     /// bridge, boxes. Invalid parameters are a [`EmbedError::Param`].
     pub fn new(params: WorldParams) -> Result<Self, EmbedError> {
-        Ok(Self::from_world(World::new(params)?, Vec::new(), 0))
+        Ok(Self::from_world(
+            World::new(params)?,
+            CommandSchedule::default(),
+            0,
+        ))
     }
 
     /// The built-in scenario `name` (see [`builtin_names`]).
@@ -202,25 +193,11 @@ impl Simulation {
 
     /// A built scene: its world and its characters' timed commands.
     pub fn from_scene(scene: Scene) -> Self {
-        let mut commands = vec![Vec::new(); scene.world.character_count()];
-        for c in scene.characters {
-            if let Some(slot) = commands.get_mut(c.id) {
-                *slot = c.commands;
-            }
-        }
-        Self::from_world(scene.world, commands, scene.step_count)
+        let schedule = CommandSchedule::from_scene(&scene);
+        Self::from_world(scene.world, schedule, scene.step_count)
     }
 
-    fn from_world(world: World, commands: Vec<Vec<TimedCommand>>, scenario_steps: u64) -> Self {
-        let schedules = commands
-            .into_iter()
-            .map(|commands| CharacterSchedule {
-                // The commands at or before time 0 are already set in the built world.
-                next: commands.iter().take_while(|t| t.at_s <= 0.0).count(),
-                commands,
-                host_override: false,
-            })
-            .collect();
+    fn from_world(world: World, schedule: CommandSchedule, scenario_steps: u64) -> Self {
         let skeletons = world
             .characters()
             .iter()
@@ -228,7 +205,7 @@ impl Simulation {
             .collect();
         Self {
             world,
-            schedules,
+            schedule,
             scenario_steps,
             skeletons,
             events: Vec::new(),
@@ -290,12 +267,8 @@ impl Simulation {
                 id: self.world.character_count(),
                 error,
             })?;
+        // The schedule has no commands for a character the host adds.
         let id = self.world.add_character(params, init)?;
-        self.schedules.push(CharacterSchedule {
-            commands: Vec::new(),
-            next: 0,
-            host_override: true,
-        });
         self.skeletons.push(Ok(skeleton));
         Ok(id)
     }
@@ -324,7 +297,7 @@ impl Simulation {
         self.world
             .set_command(id, command)
             .map_err(|e| self.sim_error(e))?;
-        self.schedules[id].host_override = true;
+        self.schedule.hand_to_host(id);
         Ok(())
     }
 
@@ -340,7 +313,7 @@ impl Simulation {
     }
 
     /// Walk through the ground points `waypoints_xz_m` (world x, z; the height comes from the
-    /// surface there) at `speed_mps` and stand within [`PATH_GOAL_RADIUS_M`] of the last.
+    /// surface there) at `speed_mps` and stand within [`DEFAULT_GOAL_RADIUS_M`] of the last.
     pub fn walk_path(
         &mut self,
         id: usize,
@@ -365,7 +338,7 @@ impl Simulation {
             Command::Path {
                 waypoints,
                 speed_mps,
-                goal_radius_m: PATH_GOAL_RADIUS_M,
+                goal_radius_m: DEFAULT_GOAL_RADIUS_M,
             },
         )
     }
@@ -410,29 +383,6 @@ impl Simulation {
         self.world.add_pull(id, pull).map_err(|e| self.sim_error(e))
     }
 
-    /// Applies the timed commands due at the start of the next step, in character order, as
-    /// the scenes runner does: due when `at_s <= t + dt / 2`.
-    fn apply_due_commands(&mut self) -> Result<(), EmbedError> {
-        let t0 = self.world.time_s();
-        let dt = self.world.dt_s();
-        for (id, schedule) in self.schedules.iter_mut().enumerate() {
-            while let Some(tc) = schedule.commands.get(schedule.next) {
-                if tc.at_s > t0 + 0.5 * dt {
-                    break;
-                }
-                if !schedule.host_override {
-                    // Accepted by this world when the scene was built, so this cannot fail
-                    // short of a bug; it is reported, not unwrapped.
-                    self.world
-                        .set_command(id, tc.command.clone())
-                        .map_err(|e| EmbedError::from_sim(e, 0))?;
-                }
-                schedule.next += 1;
-            }
-        }
-        Ok(())
-    }
-
     /// Steps `n` times (the scenario's commands applied as they fall due). A divergence stops
     /// the simulation at the step it happened: the error is returned, kept in
     /// [`Simulation::error`], and returned again by every later call.
@@ -442,11 +392,13 @@ impl Simulation {
             if let Some(e) = &self.stopped {
                 return Err(e.clone());
             }
-            let result = self.apply_due_commands().and_then(|()| {
-                self.world
-                    .step()
-                    .map_err(|e| EmbedError::from_sim(e, self.world.character_count()))
-            });
+            // The scenario's commands due now, then the step, as the scenes runner does.
+            let count = self.world.character_count();
+            let result = self
+                .schedule
+                .apply_due(&mut self.world)
+                .and_then(|()| self.world.step())
+                .map_err(|e| EmbedError::from_sim(e, count));
             if let Err(e) = result {
                 self.stopped = Some(e.clone());
                 return Err(e);
