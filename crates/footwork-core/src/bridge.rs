@@ -275,6 +275,44 @@ impl Bridge {
         (lo..=hi).find(|&k| self.contains(k, x, z))
     }
 
+    /// A foothold at world (x, z) kept on the deck: a point over the bridge's span (between
+    /// the near edge of the first plank and the far edge of the last) is moved, in the planks'
+    /// rest layout, at least `margin_m` inside the deck's side edges and, if it falls in a gap
+    /// or within `margin_m` of one, onto the nearer plank by `margin_m`. A point off the span
+    /// is returned as it is. m, world.
+    pub fn keep_on_deck(&self, x: f64, z: f64, margin_m: f64) -> (f64, f64) {
+        let p = &self.params;
+        let dir = heading_dir_xz(p.heading_rad);
+        let side = DVec2::new(dir.y, -dir.x);
+        let rel = DVec2::new(x, z) - p.start_xz;
+        let along = rel.dot(dir);
+        if !(0.0..=self.params.length_m()).contains(&along) {
+            return (x, z);
+        }
+        // Across: inside the side edges by the margin (the middle for a deck narrower).
+        let half_width = (0.5 * p.width_m - margin_m).max(0.0);
+        let across = rel.dot(side).clamp(-half_width, half_width);
+        // Along: onto the plank under the point, or the nearer one when over a gap.
+        let pitch = p.pitch_m();
+        let k = libm::floor(along / pitch).min(p.plank_count as f64 - 1.0);
+        let (lo, hi) = (k * pitch, k * pitch + p.plank_depth_m);
+        let inset = margin_m.min(0.5 * p.plank_depth_m);
+        let along = if along > hi - inset {
+            // In the gap after plank k (or near its far edge): the nearer of k and k + 1.
+            let next_lo = hi + p.gap_m;
+            let is_last = k + 1.0 >= p.plank_count as f64;
+            if is_last || along - hi < next_lo - along {
+                hi - inset
+            } else {
+                (next_lo + inset).max(along)
+            }
+        } else {
+            along.max(lo + inset)
+        };
+        let q = p.start_xz + dir * along + side * across;
+        (q.x, q.y)
+    }
+
     /// Whether world (x, z) lies over plank `k`'s top face in its current pose.
     fn contains(&self, k: usize, x: f64, z: f64) -> bool {
         let body = &self.planks[k].body;

@@ -153,12 +153,16 @@ const URGENT_SPEED_ERROR_MPS: f64 = 0.4;
 /// A foothold farther than this fraction of the maximum step length is urgent.
 const URGENT_STEP_FRACTION: f64 = 0.85;
 
+/// How far inside the bridge deck's side edges a foothold's sole stays, m (beyond the
+/// sole's half width): the planks roll under an off-centre load.
+const DECK_EDGE_MARGIN_M: f64 = 0.05;
+
 /// The foothold of the swing foot, a pure function of the character's parameters `p`, its
 /// state `i` and the surface: the swing hip's capture point at the predicted touchdown
 /// (Eq 7 with the height change of the new foothold), short of it by the offsets of a steady
 /// gait while walking, shifted by the push/pull bias (Eq 8), kept on its own side of the
-/// stance foot, within the longest step, and within a step's height (moved onto a tread on
-/// stairs).
+/// stance foot, within the longest step, on the bridge deck (`Bridge::keep_on_deck`), and
+/// within a step's height (moved onto a tread on stairs).
 #[inline(always)]
 pub(crate) fn plan_foothold(
     p: &CharacterParams,
@@ -256,12 +260,25 @@ pub(crate) fn plan_foothold(
             urgent: far || off_speed,
         };
     }
+    // On the bridge, a foothold stays on the deck: inside its edges by the sole's half
+    // width and a margin, and on a plank rather than over a gap. A foothold moved in is
+    // held short by the terrain (a quick step follows, as on stairs).
+    let mut held_on_deck = false;
+    if let Some(b) = surface.bridge {
+        let margin = 0.5 * p.foot_width_m + DECK_EDGE_MARGIN_M;
+        let (x, z) = b.keep_on_deck(target.x, target.y, margin);
+        let kept = DVec2::new(x, z);
+        if (kept - target).length_squared() > 0.02 * 0.02 {
+            held_on_deck = true;
+        }
+        target = kept;
+    }
     let height_ok = |q: DVec2| {
         let (sx, sz) = surface.terrain.snap_foothold(q.x, q.y);
         let y = surface.at(sx, sz).height_m;
         (y - i.stance_foot.y).abs() <= max_rise
     };
-    let mut limited = false;
+    let mut limited = held_on_deck;
     if !height_ok(target) {
         limited = true;
         let to = target;

@@ -154,5 +154,5 @@ fn setting_the_body_velocity_it_already_has_changes_no_bit() {
 }
 
 const GOLDEN_WALK: u64 = 0xb64f_d521_6f26_0710;
-const GOLDEN_BRIDGE: u64 = 0x46a5_264b_c6da_a5ac;
+const GOLDEN_BRIDGE: u64 = 0x2e94_7090_a681_4162;
 const GOLDEN_CROWD: u64 = 0xd69f_68de_7489_448b;

@@ -192,12 +192,64 @@ fn cross(w: &mut World, id: usize, far: f64) {
     .unwrap();
 }
 
+/// A sideways push under 20 N s while crossing the bridge is met by corrective steps on the
+/// deck: every touchdown between the bridge's ends lands on a plank, and the crossing ends
+/// at the goal.
+#[test]
+fn a_sideways_push_on_the_bridge_is_met_with_steps_on_the_deck() {
+    let mut bad = Vec::new();
+    for impulse in [10.0, 15.0, 19.0] {
+        for side in [1.0, -1.0] {
+            for start_s in [3.0, 3.2, 3.4, 3.6] {
+                let (mut w, far) = bridge_world();
+                let id = w
+                    .add_character(CharacterParams::default(), CharacterInit::default())
+                    .unwrap();
+                cross(&mut w, id, far);
+                w.add_push(
+                    id,
+                    Push {
+                        force_n: DVec3::new(side * impulse / 0.1, 0.0, 0.0),
+                        start_s,
+                        duration_s: 0.1,
+                        point_body_m: DVec3::ZERO,
+                    },
+                )
+                .unwrap();
+                let mut off_deck = 0;
+                for _ in 0..2500 {
+                    w.step().unwrap();
+                    let start = w.bridge().unwrap().params.start_xz.y;
+                    for e in w.events() {
+                        let between = (start..far).contains(&e.pos_world.z);
+                        if e.kind == FootstepKind::Touchdown
+                            && between
+                            && e.support == SupportBody::Ground
+                        {
+                            off_deck += 1;
+                        }
+                    }
+                }
+                let s = w.state(id).unwrap();
+                if off_deck > 0 || s.fall_time_s.is_some() || !s.goal_reached {
+                    bad.push(format!(
+                        "{impulse} N s to {side} at {start_s} s: {off_deck} steps off the deck, \
+                         fell {:?}, goal {}",
+                        s.fall_time_s, s.goal_reached
+                    ));
+                }
+            }
+        }
+    }
+    assert!(bad.is_empty(), "{bad:#?}");
+}
+
 /// The paper's bridge experiment, random single-frame pushes while crossing (500-1500 N for
 /// one 10 ms frame: 5-15 N s), reaches the goal whatever the seed.
 #[test]
 fn the_bridge_crossing_under_random_pushes_reaches_the_goal_for_every_seed() {
     let mut bad = Vec::new();
-    for seed in 0..24 {
+    for seed in 0..200 {
         let (mut w, far) = bridge_world();
         let id = w
             .add_character(CharacterParams::default(), CharacterInit::default())
