@@ -1,0 +1,20 @@
+//! The native module `footwork._footwork` of the Python package `footwork`: scenarios, runs
+//! and live worlds, with numpy arrays for everything that is numbers. The pure-Python parts
+//! (`sweep`, `ray_map`) are in `python/footwork/`.
+
+mod edit;
+mod errors;
+mod scenario;
+
+use pyo3::prelude::*;
+
+/// The extension module: every class, function and exception of the package.
+#[pymodule]
+fn _footwork(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    let py = m.py();
+    m.add_class::<scenario::Scenario>()?;
+    m.add_function(wrap_pyfunction!(scenario::builtins, m)?)?;
+    m.add("ScenarioError", py.get_type::<errors::ScenarioError>())?;
+    m.add("SimulationError", py.get_type::<errors::SimulationError>())?;
+    Ok(())
+}
