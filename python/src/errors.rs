@@ -84,11 +84,3 @@ pub fn scenario_error_parts(
     set("allowed", text(allowed));
     err
 }
-
-/// A simulation failure as `footwork.SimulationError`, or a `ValueError` for a rejected input.
-pub fn sim_error(e: &footwork_core::SimError) -> PyErr {
-    match e {
-        footwork_core::SimError::Param(p) => PyValueError::new_err(p.to_string()),
-        other => SimulationError::new_err(other.to_string()),
-    }
-}

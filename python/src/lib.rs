@@ -5,6 +5,7 @@
 mod edit;
 mod errors;
 mod scenario;
+mod world;
 
 use pyo3::prelude::*;
 
@@ -13,6 +14,7 @@ use pyo3::prelude::*;
 fn _footwork(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
     m.add_class::<scenario::Scenario>()?;
+    m.add_class::<world::World>()?;
     m.add_function(wrap_pyfunction!(scenario::builtins, m)?)?;
     m.add("ScenarioError", py.get_type::<errors::ScenarioError>())?;
     m.add("SimulationError", py.get_type::<errors::SimulationError>())?;

@@ -79,7 +79,7 @@ fn path_error(
 
 /// Converts a Python value (bool, int, float, str, list/tuple, dict, numpy scalars and
 /// arrays) into a TOML value. NaN and infinities are a `ValueError` naming `path`.
-fn to_toml(value: &Bound<'_, PyAny>, path: &str) -> PyResult<Value> {
+pub fn to_toml(value: &Bound<'_, PyAny>, path: &str) -> PyResult<Value> {
     if value.is_instance_of::<PyBool>() {
         return Ok(Value::from(value.extract::<bool>()?));
     }
@@ -252,6 +252,14 @@ impl Scenario {
             Some(item) => to_python(py, &item),
             None => Ok(default.unwrap_or_else(|| py.None())),
         }
+    }
+
+    /// The live world of this scenario at time 0: terrain, bridge, boxes, characters and
+    /// their timed commands (see `World`).
+    fn world(&self, py: Python<'_>) -> PyResult<crate::world::World> {
+        footwork_embed::Simulation::from_scenario(&self.inner)
+            .map(crate::world::World::from_simulation)
+            .map_err(|e| crate::world::embed_error(py, &e))
     }
 
     /// A copy of this scenario.

@@ -1,0 +1,502 @@
+//! `footwork.World`: a live simulation (`footwork_embed::Simulation`) that Python commands,
+//! steps with the GIL released, and reads as numpy arrays of every character at once.
+
+use footwork_embed::glam::{DVec2, DVec3};
+use footwork_embed::{
+    EmbedError, FootContact, FootstepKind, GaitPhase, Side, Simulation, SupportBody, WorldParams,
+};
+use numpy::ndarray::{Array1, Array2, Array3};
+use numpy::{IntoPyArray, PyArray1};
+use pyo3::exceptions::{PyIndexError, PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use toml_edit::DocumentMut;
+
+use crate::errors::{scenario_error, SimulationError};
+use crate::scenario::{to_toml, Scenario};
+
+/// Maps an embedding-API error to the Python exception of its kind.
+pub fn embed_error(py: Python<'_>, e: &EmbedError) -> PyErr {
+    match e {
+        EmbedError::Scenario(s) => scenario_error(py, s),
+        EmbedError::Param(p) => PyValueError::new_err(p.to_string()),
+        EmbedError::UnknownId { .. } => PyIndexError::new_err(e.to_string()),
+        EmbedError::Diverged { .. } => SimulationError::new_err(e.to_string()),
+        EmbedError::Skeleton { .. } | EmbedError::Pose { .. } => {
+            PyRuntimeError::new_err(e.to_string())
+        }
+    }
+}
+
+/// A three-vector from a Python sequence of three numbers, each finite.
+fn vec3(v: [f64; 3], what: &str) -> PyResult<DVec3> {
+    finite(&v, what)?;
+    Ok(DVec3::from_array(v))
+}
+
+fn finite(values: &[f64], what: &str) -> PyResult<()> {
+    if values.iter().all(|x| x.is_finite()) {
+        Ok(())
+    } else {
+        Err(PyValueError::new_err(format!(
+            "`{what}` = {values:?}: allowed finite numbers"
+        )))
+    }
+}
+
+/// Numeric code of a gait phase in `state()["phase"]`.
+fn phase_code(p: GaitPhase) -> u8 {
+    match p {
+        GaitPhase::Standing => 0,
+        GaitPhase::Stepping { swing: Side::Left } => 1,
+        GaitPhase::Stepping { swing: Side::Right } => 2,
+        GaitPhase::Flight => 3,
+    }
+}
+
+/// Numeric code of a foot contact in `state()["contact"]`.
+fn contact_code(c: FootContact) -> u8 {
+    match c {
+        FootContact::Stance => 0,
+        FootContact::Swing => 1,
+        FootContact::Flight => 2,
+    }
+}
+
+/// A live world: terrain, bridge, boxes and characters, stepped at a fixed time step.
+///
+/// `World()` is an empty world on flat ground; `Scenario.world()` (or
+/// `World.from_scenario(s)`) is a scenario's world with its characters and their timed
+/// commands. Commands given here replace a character's scheduled ones from then on.
+/// `step(n)` runs without the GIL. `state()` returns numpy arrays over every character
+/// (row = character id).
+#[pyclass(module = "footwork")]
+pub struct World {
+    sim: Simulation,
+}
+
+impl World {
+    /// Wraps a simulation.
+    pub fn from_simulation(sim: Simulation) -> Self {
+        Self { sim }
+    }
+
+    fn ids(&self, id: Option<usize>) -> PyResult<Vec<usize>> {
+        let count = self.sim.character_count();
+        match id {
+            Some(i) if i < count => Ok(vec![i]),
+            Some(i) => Err(PyIndexError::new_err(format!(
+                "no character with id {i} (ids are 0..{count})"
+            ))),
+            None => Ok((0..count).collect()),
+        }
+    }
+
+    /// Applies `f` to character `id`, or to every character when `id` is None.
+    fn each(
+        &mut self,
+        py: Python<'_>,
+        id: Option<usize>,
+        mut f: impl FnMut(&mut Simulation, usize) -> Result<(), EmbedError>,
+    ) -> PyResult<()> {
+        for i in self.ids(id)? {
+            f(&mut self.sim, i).map_err(|e| embed_error(py, &e))?;
+        }
+        Ok(())
+    }
+}
+
+/// Character parameters as a scenario file writes them (`mass_kg`, `leg = {impulse = {...}}`,
+/// ...), validated by the scenes loader: the same names, ranges and errors as a file.
+fn character_params(
+    py: Python<'_>,
+    params: Option<&Bound<'_, PyDict>>,
+) -> PyResult<footwork_embed::CharacterParams> {
+    let mut doc: DocumentMut = "schema_version = 1\nduration_s = 0.01\n[[characters]]\n"
+        .parse()
+        .expect("a constant, valid TOML");
+    if let Some(params) = params {
+        let table = doc["characters"]
+            .as_array_of_tables_mut()
+            .and_then(|a| a.get_mut(0))
+            .expect("the constant has one character table");
+        for (k, v) in params.iter() {
+            let key: String = k.extract()?;
+            table.insert(
+                &key,
+                toml_edit::Item::Value(to_toml(&v, &format!("characters[0].{key}"))?),
+            );
+        }
+    }
+    let scenario = Scenario::parse(py, &doc.to_string(), "<add_character>")?;
+    let scene = scenario
+        .inner
+        .build()
+        .map_err(|e| scenario_error(py, &e))?;
+    Ok(scene.world.characters()[0].params.clone())
+}
+
+#[pymethods]
+impl World {
+    /// An empty world on flat ground at y = 0 with this fixed step (s, in [1/1000, 1/30]) and
+    /// gravity (m/s^2).
+    #[new]
+    #[pyo3(signature = (dt_s = footwork_embed::WorldParams::default().dt_s, gravity_mps2 = 9.8))]
+    fn new(py: Python<'_>, dt_s: f64, gravity_mps2: f64) -> PyResult<Self> {
+        finite(&[dt_s, gravity_mps2], "dt_s, gravity_mps2")?;
+        let params = WorldParams {
+            dt_s,
+            gravity_mps2,
+            ..WorldParams::default()
+        };
+        Simulation::new(params)
+            .map(Self::from_simulation)
+            .map_err(|e| embed_error(py, &e))
+    }
+
+    /// The live world of a scenario at time 0 (the same as `scenario.world()`).
+    #[staticmethod]
+    fn from_scenario(py: Python<'_>, scenario: &Scenario) -> PyResult<Self> {
+        Simulation::from_scenario(&scenario.inner)
+            .map(Self::from_simulation)
+            .map_err(|e| embed_error(py, &e))
+    }
+
+    /// Adds a character standing at ground point `position_xz_m` = (x, z) facing
+    /// `heading_rad` (0 = +Z) and returns its id. `params` are character parameters with the
+    /// names a scenario file gives them (`{"mass_kg": 80.0, "friction_coefficient": 0.5}`),
+    /// validated as a file is (`ScenarioError`); the rest keep their defaults.
+    #[pyo3(signature = (position_xz_m = (0.0, 0.0), heading_rad = 0.0, velocity_mps = (0.0, 0.0, 0.0), params = None))]
+    fn add_character(
+        &mut self,
+        py: Python<'_>,
+        position_xz_m: (f64, f64),
+        heading_rad: f64,
+        velocity_mps: (f64, f64, f64),
+        params: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<usize> {
+        finite(&[position_xz_m.0, position_xz_m.1], "position_xz_m")?;
+        finite(&[heading_rad], "heading_rad")?;
+        let velocity = vec3(velocity_mps.into(), "velocity_mps")?;
+        let params = character_params(py, params)?;
+        let init = footwork_embed::CharacterInit {
+            position_xz: DVec2::new(position_xz_m.0, position_xz_m.1),
+            heading_rad,
+            velocity_mps: velocity,
+            ..footwork_embed::CharacterInit::default()
+        };
+        self.sim
+            .add_character(params, init)
+            .map_err(|e| embed_error(py, &e))
+    }
+
+    /// Stand balanced (character `id`, or every character when `id` is None).
+    #[pyo3(signature = (id = None))]
+    fn stand(&mut self, py: Python<'_>, id: Option<usize>) -> PyResult<()> {
+        self.each(py, id, |s, i| s.stand(i))
+    }
+
+    /// Walk at the horizontal velocity `velocity_xz_mps` = (vx, vz), m/s (world).
+    #[pyo3(signature = (velocity_xz_mps, id = None))]
+    fn walk(&mut self, py: Python<'_>, velocity_xz_mps: (f64, f64), id: Option<usize>) -> PyResult<()> {
+        let v = DVec2::new(velocity_xz_mps.0, velocity_xz_mps.1);
+        finite(&[v.x, v.y], "velocity_xz_mps")?;
+        self.each(py, id, |s, i| s.walk_velocity(i, v))
+    }
+
+    /// Walk through the ground points `waypoints_xz_m` [(x, z), ...] at `speed_mps` and stand
+    /// at the last.
+    #[pyo3(signature = (waypoints_xz_m, speed_mps = 1.0, id = None))]
+    fn walk_path(
+        &mut self,
+        py: Python<'_>,
+        waypoints_xz_m: Vec<(f64, f64)>,
+        speed_mps: f64,
+        id: Option<usize>,
+    ) -> PyResult<()> {
+        let points: Vec<DVec2> = waypoints_xz_m
+            .iter()
+            .map(|&(x, z)| DVec2::new(x, z))
+            .collect();
+        for p in &points {
+            finite(&[p.x, p.y], "waypoints_xz_m")?;
+        }
+        finite(&[speed_mps], "speed_mps")?;
+        self.each(py, id, |s, i| s.walk_path(i, &points, speed_mps))
+    }
+
+    /// Turn on the spot to `heading_rad` (0 = +Z, pi/2 = +X) and stand.
+    #[pyo3(signature = (heading_rad, id = None))]
+    fn face(&mut self, py: Python<'_>, heading_rad: f64, id: Option<usize>) -> PyResult<()> {
+        finite(&[heading_rad], "heading_rad")?;
+        self.each(py, id, |s, i| s.face(i, heading_rad))
+    }
+
+    /// Pushes from now: `force_n` (N, world) for `duration_s` at `point_body_m` (m, body frame,
+    /// from the CoM). The impulse is `force_n * duration_s`.
+    #[pyo3(signature = (force_n, duration_s, id = None, point_body_m = (0.0, 0.0, 0.0)))]
+    fn push(
+        &mut self,
+        py: Python<'_>,
+        force_n: (f64, f64, f64),
+        duration_s: f64,
+        id: Option<usize>,
+        point_body_m: (f64, f64, f64),
+    ) -> PyResult<()> {
+        let f = vec3(force_n.into(), "force_n")?;
+        let p = vec3(point_body_m.into(), "point_body_m")?;
+        finite(&[duration_s], "duration_s")?;
+        self.each(py, id, |s, i| s.push(i, f, duration_s, p))
+    }
+
+    /// A constant pull `force_n` (N, world) from now on, replacing earlier pulls; (0, 0, 0)
+    /// removes them.
+    #[pyo3(signature = (force_n, id = None))]
+    fn pull(&mut self, py: Python<'_>, force_n: (f64, f64, f64), id: Option<usize>) -> PyResult<()> {
+        let f = vec3(force_n.into(), "force_n")?;
+        self.each(py, id, |s, i| s.set_pull(i, f))
+    }
+
+    /// Steps `n` times (the scenario's timed commands applied as they fall due) without
+    /// holding the GIL. A divergence raises `SimulationError` and stops the world.
+    #[pyo3(signature = (n = 1))]
+    fn step(&mut self, py: Python<'_>, n: u64) -> PyResult<()> {
+        let sim = &mut self.sim;
+        py.detach(|| sim.step(n)).map_err(|e| embed_error(py, &e))
+    }
+
+    /// Steps `n` times like `step` and returns the nanoseconds the Rust stepping took, timed
+    /// inside Rust (the benchmark's reference for the cost of the Python call around it).
+    fn _step_timed(&mut self, py: Python<'_>, n: u64) -> PyResult<u64> {
+        let sim = &mut self.sim;
+        let (result, nanos) = py.detach(|| {
+            let start = std::time::Instant::now();
+            let result = sim.step(n);
+            (result, start.elapsed().as_nanos() as u64)
+        });
+        result.map_err(|e| embed_error(py, &e))?;
+        Ok(nanos)
+    }
+
+    /// Simulated time, s.
+    #[getter]
+    fn time_s(&self) -> f64 {
+        self.sim.world().time_s()
+    }
+
+    /// Steps taken since the start.
+    #[getter]
+    fn step_index(&self) -> u64 {
+        self.sim.world().step_index()
+    }
+
+    /// The fixed time step, s.
+    #[getter]
+    fn dt_s(&self) -> f64 {
+        self.sim.world().dt_s()
+    }
+
+    /// Number of characters (ids 0..n).
+    #[getter]
+    fn character_count(&self) -> usize {
+        self.sim.character_count()
+    }
+
+    /// The state digest (an integer): equal across machines and thread counts for the same
+    /// scenario and step, and equal to the `footwork` command's and the C library's.
+    fn digest(&self) -> u64 {
+        self.sim.digest()
+    }
+
+    /// Every character's state as numpy arrays, row i = character i: `com_m` (N, 3),
+    /// `velocity_mps` (N, 3), `orientation_wxyz` (N, 4, body to world), `angular_velocity_rps`
+    /// (N, 3), `feet_m` (N, 2, 3, left then right), `hips_m` (N, 2, 3), `contact` (N, 2 bool,
+    /// in stance), `foot_state` (N, 2: 0 stance, 1 swing, 2 flight), `slipping` (N, 2 bool),
+    /// `leg_length_m` (N, 2), `phase` (N: 0 standing, 1 left swing, 2 right swing, 3 flight),
+    /// `fallen` (N bool), `steps` (N), `slips` (N), `heading_rad` (N), and `time_s`.
+    fn state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let n = self.sim.character_count();
+        let mut com = Array2::<f64>::zeros((n, 3));
+        let mut vel = Array2::<f64>::zeros((n, 3));
+        let mut ang = Array2::<f64>::zeros((n, 3));
+        let mut quat = Array2::<f64>::zeros((n, 4));
+        let mut feet = Array3::<f64>::zeros((n, 2, 3));
+        let mut hips = Array3::<f64>::zeros((n, 2, 3));
+        let mut contact = Array2::<bool>::from_elem((n, 2), false);
+        let mut foot_state = Array2::<u8>::zeros((n, 2));
+        let mut slipping = Array2::<bool>::from_elem((n, 2), false);
+        let mut legs = Array2::<f64>::zeros((n, 2));
+        let mut on_plank = Array2::<bool>::from_elem((n, 2), false);
+        let mut phase = Array1::<u8>::zeros(n);
+        let mut fallen = Array1::<bool>::from_elem(n, false);
+        let mut steps = Array1::<u32>::zeros(n);
+        let mut slips = Array1::<u32>::zeros(n);
+        let mut heading = Array1::<f64>::zeros(n);
+        for (i, f) in self.sim.frames().enumerate() {
+            for k in 0..3 {
+                com[[i, k]] = f.com_pos_world[k];
+                vel[[i, k]] = f.com_vel_world[k];
+                ang[[i, k]] = f.ang_vel_world[k];
+            }
+            let q = f.orientation;
+            for (k, c) in [q.w, q.x, q.y, q.z].into_iter().enumerate() {
+                quat[[i, k]] = c;
+            }
+            for (s, foot) in f.feet.iter().enumerate() {
+                for k in 0..3 {
+                    feet[[i, s, k]] = foot.pos_world[k];
+                    hips[[i, s, k]] = foot.hip_pos_world[k];
+                }
+                contact[[i, s]] = foot.contact == FootContact::Stance;
+                foot_state[[i, s]] = contact_code(foot.contact);
+                slipping[[i, s]] = foot.slipping;
+                legs[[i, s]] = foot.leg_length_m;
+                on_plank[[i, s]] = foot.support != SupportBody::Ground;
+            }
+            phase[i] = phase_code(f.phase);
+            fallen[i] = f.fall_time_s.is_some();
+            steps[i] = f.steps;
+            slips[i] = f.slips;
+            heading[i] = f.heading_rad;
+        }
+        let d = PyDict::new(py);
+        d.set_item("time_s", self.sim.world().time_s())?;
+        d.set_item("com_m", com.into_pyarray(py))?;
+        d.set_item("velocity_mps", vel.into_pyarray(py))?;
+        d.set_item("orientation_wxyz", quat.into_pyarray(py))?;
+        d.set_item("angular_velocity_rps", ang.into_pyarray(py))?;
+        d.set_item("feet_m", feet.into_pyarray(py))?;
+        d.set_item("hips_m", hips.into_pyarray(py))?;
+        d.set_item("contact", contact.into_pyarray(py))?;
+        d.set_item("foot_state", foot_state.into_pyarray(py))?;
+        d.set_item("slipping", slipping.into_pyarray(py))?;
+        d.set_item("on_plank", on_plank.into_pyarray(py))?;
+        d.set_item("leg_length_m", legs.into_pyarray(py))?;
+        d.set_item("phase", phase.into_pyarray(py))?;
+        d.set_item("fallen", fallen.into_pyarray(py))?;
+        d.set_item("steps", steps.into_pyarray(py))?;
+        d.set_item("slips", slips.into_pyarray(py))?;
+        d.set_item("heading_rad", heading.into_pyarray(py))?;
+        Ok(d)
+    }
+
+    /// Every character's full-body pose now: `(positions, rotations)` of shapes (N, J, 3), m,
+    /// world, and (N, J, 4) quaternions (w, x, y, z), joint to world. Joints in the order of
+    /// `joint_names()`.
+    fn poses<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+        let n = self.sim.character_count();
+        let joints = if n == 0 {
+            0
+        } else {
+            self.sim
+                .skeleton(0)
+                .map_err(|e| embed_error(py, &e))?
+                .joint_count()
+        };
+        let mut pos = Array3::<f64>::zeros((n, joints, 3));
+        let mut rot = Array3::<f64>::zeros((n, joints, 4));
+        let mut pose = None;
+        for i in 0..n {
+            let p = match pose.as_mut() {
+                None => pose.insert(self.sim.pose(i).map_err(|e| embed_error(py, &e))?),
+                Some(p) => {
+                    self.sim.pose_into(i, p).map_err(|e| embed_error(py, &e))?;
+                    p
+                }
+            };
+            if p.world.len() != joints {
+                return Err(PyRuntimeError::new_err(format!(
+                    "character {i} has {} joints, character 0 has {joints}",
+                    p.world.len()
+                )));
+            }
+            for (j, t) in p.world.iter().enumerate() {
+                for k in 0..3 {
+                    pos[[i, j, k]] = t.translation_m[k];
+                }
+                let q = t.rotation;
+                for (k, c) in [q.w, q.x, q.y, q.z].into_iter().enumerate() {
+                    rot[[i, j, k]] = c;
+                }
+            }
+        }
+        Ok((
+            pos.into_pyarray(py).into_any(),
+            rot.into_pyarray(py).into_any(),
+        ))
+    }
+
+    /// Names of the skeleton's joints (the J axis of `poses()`), parents before children.
+    fn joint_names(&self, py: Python<'_>) -> PyResult<Vec<String>> {
+        skeleton_of(py, &self.sim).map(|s| s.names().to_vec())
+    }
+
+    /// Parent index of each joint (-1 for the root).
+    fn joint_parents(&self, py: Python<'_>) -> PyResult<Vec<i64>> {
+        skeleton_of(py, &self.sim).map(|s| {
+            s.parents()
+                .iter()
+                .map(|p| p.map_or(-1, |p| p as i64))
+                .collect()
+        })
+    }
+
+    /// Removes and returns the footstep events since the last call, as arrays: `time_s`,
+    /// `character`, `foot` (0 left, 1 right), `touchdown` (bool; false = lift-off), `pos_m`
+    /// (E, 3), `on_plank` (bool).
+    fn events<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let events = self.sim.drain_events(usize::MAX);
+        let e = events.len();
+        let mut pos = Array2::<f64>::zeros((e, 3));
+        for (i, ev) in events.iter().enumerate() {
+            for k in 0..3 {
+                pos[[i, k]] = ev.pos_world[k];
+            }
+        }
+        let d = PyDict::new(py);
+        let col = |f: &dyn Fn(&footwork_embed::FootstepEvent) -> f64| -> Bound<'py, PyArray1<f64>> {
+            PyArray1::from_iter(py, events.iter().map(f))
+        };
+        d.set_item("time_s", col(&|ev| ev.time_s))?;
+        d.set_item(
+            "character",
+            PyArray1::from_iter(py, events.iter().map(|ev| ev.character as u64)),
+        )?;
+        d.set_item(
+            "foot",
+            PyArray1::from_iter(py, events.iter().map(|ev| u8::from(ev.foot == Side::Right))),
+        )?;
+        d.set_item(
+            "touchdown",
+            PyArray1::from_iter(
+                py,
+                events.iter().map(|ev| ev.kind == FootstepKind::Touchdown),
+            ),
+        )?;
+        d.set_item("pos_m", pos.into_pyarray(py))?;
+        d.set_item(
+            "on_plank",
+            PyArray1::from_iter(py, events.iter().map(|ev| ev.support != SupportBody::Ground)),
+        )?;
+        Ok(d)
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "World(characters={}, time_s={}, dt_s={})",
+            self.sim.character_count(),
+            self.sim.world().time_s(),
+            self.sim.world().dt_s()
+        )
+    }
+}
+
+fn skeleton_of<'a>(py: Python<'_>, sim: &'a Simulation) -> PyResult<&'a footwork_embed::Skeleton> {
+    if sim.character_count() == 0 {
+        return Err(PyIndexError::new_err("the world has no characters"));
+    }
+    sim.skeleton(0).map_err(|e| embed_error(py, &e))
+}
