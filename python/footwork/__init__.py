@@ -1,10 +1,37 @@
-"""footwork: physics-based biped stepping (inverted pendulum + impulse-constrained legs).
+"""footwork: physics-based biped stepping (an inverted pendulum whose legs are held by contact
+impulses, after Kenwright), for balance, gait and push-recovery studies.
 
-Scenarios (``Scenario``), their runs (``Scenario.run()`` -> ``RunResult``), live worlds
-(``World``) as numpy arrays, and sweeps over many scenarios with any map (``sweep``,
-``ray_map``). See python/README.md.
+- ``builtins()``: the names of the built-in scenarios.
+- ``Scenario``: ``Scenario.builtin(name)``, ``Scenario.from_toml(text)``,
+  ``Scenario.from_file(path)``; ``scenario.set("characters[0].mass_kg", 80.0)`` validated as a
+  file is; ``scenario.run()`` -> ``RunResult``; ``scenario.world()`` -> ``World``.
+- ``RunResult``: ``.summary`` (summary.json as a dict), ``.trajectory`` (numpy columns of
+  trajectory.csv), ``.poses()``, ``.write(dir)`` (the ``footwork`` command's files).
+- ``World``: a live world; commands, pushes, ``step(n)`` without the GIL, ``state()`` and
+  ``poses()`` as numpy arrays over every character.
+- ``sweep(scenarios, map=map)``: many runs with any map (``map``,
+  ``ProcessPoolExecutor().map``, ``ray_map``); the same results whichever map.
+- Errors: ``ScenarioError`` (a ``ValueError`` with ``line``, ``column``, ``field``, ``value``,
+  ``allowed``), ``SimulationError``; NaN or infinite inputs raise ``ValueError``.
 """
 
-from ._footwork import Scenario, ScenarioError, SimulationError, builtins
+from ._footwork import (
+    RunResult,
+    Scenario,
+    ScenarioError,
+    SimulationError,
+    World,
+    builtins,
+)
+from ._sweep import ray_map, sweep
 
-__all__ = ["Scenario", "ScenarioError", "SimulationError", "builtins"]
+__all__ = [
+    "RunResult",
+    "Scenario",
+    "ScenarioError",
+    "SimulationError",
+    "World",
+    "builtins",
+    "ray_map",
+    "sweep",
+]

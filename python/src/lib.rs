@@ -4,6 +4,7 @@
 
 mod edit;
 mod errors;
+mod run;
 mod scenario;
 mod world;
 
@@ -15,6 +16,8 @@ fn _footwork(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
     m.add_class::<scenario::Scenario>()?;
     m.add_class::<world::World>()?;
+    m.add_class::<run::RunResult>()?;
+    m.add_function(wrap_pyfunction!(run::_run_result, m)?)?;
     m.add_function(wrap_pyfunction!(scenario::builtins, m)?)?;
     m.add("ScenarioError", py.get_type::<errors::ScenarioError>())?;
     m.add("SimulationError", py.get_type::<errors::SimulationError>())?;

@@ -254,6 +254,12 @@ impl Scenario {
         }
     }
 
+    /// Runs the scenario to its end (without the GIL) and returns its `RunResult`: the
+    /// summary, the trajectories, the poses, and `write(dir)` for the command's files.
+    fn run(&self, py: Python<'_>) -> PyResult<crate::run::RunResult> {
+        crate::run::RunResult::run(py, self)
+    }
+
     /// The live world of this scenario at time 0: terrain, bridge, boxes, characters and
     /// their timed commands (see `World`).
     fn world(&self, py: Python<'_>) -> PyResult<crate::world::World> {

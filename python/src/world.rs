@@ -129,10 +129,7 @@ fn character_params(
         }
     }
     let scenario = Scenario::parse(py, &doc.to_string(), "<add_character>")?;
-    let scene = scenario
-        .inner
-        .build()
-        .map_err(|e| scenario_error(py, &e))?;
+    let scene = scenario.inner.build().map_err(|e| scenario_error(py, &e))?;
     Ok(scene.world.characters()[0].params.clone())
 }
 
@@ -198,7 +195,12 @@ impl World {
 
     /// Walk at the horizontal velocity `velocity_xz_mps` = (vx, vz), m/s (world).
     #[pyo3(signature = (velocity_xz_mps, id = None))]
-    fn walk(&mut self, py: Python<'_>, velocity_xz_mps: (f64, f64), id: Option<usize>) -> PyResult<()> {
+    fn walk(
+        &mut self,
+        py: Python<'_>,
+        velocity_xz_mps: (f64, f64),
+        id: Option<usize>,
+    ) -> PyResult<()> {
         let v = DVec2::new(velocity_xz_mps.0, velocity_xz_mps.1);
         finite(&[v.x, v.y], "velocity_xz_mps")?;
         self.each(py, id, |s, i| s.walk_velocity(i, v))
@@ -252,7 +254,12 @@ impl World {
     /// A constant pull `force_n` (N, world) from now on, replacing earlier pulls; (0, 0, 0)
     /// removes them.
     #[pyo3(signature = (force_n, id = None))]
-    fn pull(&mut self, py: Python<'_>, force_n: (f64, f64, f64), id: Option<usize>) -> PyResult<()> {
+    fn pull(
+        &mut self,
+        py: Python<'_>,
+        force_n: (f64, f64, f64),
+        id: Option<usize>,
+    ) -> PyResult<()> {
         let f = vec3(force_n.into(), "force_n")?;
         self.each(py, id, |s, i| s.set_pull(i, f))
     }
@@ -383,10 +390,7 @@ impl World {
     /// Every character's full-body pose now: `(positions, rotations)` of shapes (N, J, 3), m,
     /// world, and (N, J, 4) quaternions (w, x, y, z), joint to world. Joints in the order of
     /// `joint_names()`.
-    fn poses<'py>(
-        &self,
-        py: Python<'py>,
-    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+    fn poses<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
         let n = self.sim.character_count();
         let joints = if n == 0 {
             0
@@ -479,7 +483,10 @@ impl World {
         d.set_item("pos_m", pos.into_pyarray(py))?;
         d.set_item(
             "on_plank",
-            PyArray1::from_iter(py, events.iter().map(|ev| ev.support != SupportBody::Ground)),
+            PyArray1::from_iter(
+                py,
+                events.iter().map(|ev| ev.support != SupportBody::Ground),
+            ),
         )?;
         Ok(d)
     }
