@@ -18,6 +18,10 @@ use pyo3::types::{PyDict, PyList};
 use crate::errors::scenario_error;
 use crate::scenario::Scenario;
 
+/// What a pickled `RunResult` holds: scenario text, its source name, the summary JSON and the
+/// trajectory CSV of each character.
+type PickledResult = (String, String, String, Vec<String>);
+
 /// Summary fields that measure the machine, not the simulation: left out when two results
 /// are compared.
 const WALL_CLOCK_FIELDS: [&str; 2] = ["wall_time_s", "realtime_factor"];
@@ -304,7 +308,7 @@ impl RunResult {
     fn __reduce__<'py>(
         &self,
         py: Python<'py>,
-    ) -> PyResult<(Bound<'py, PyAny>, (String, String, String, Vec<String>))> {
+    ) -> PyResult<(Bound<'py, PyAny>, PickledResult)> {
         let rebuild = py.import("footwork._footwork")?.getattr("_run_result")?;
         Ok((
             rebuild,

@@ -1,0 +1,176 @@
+"""World: live use from Python, arrays over every character, the GIL released while stepping."""
+
+import math
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import footwork as fw
+
+
+def grid_world(n, speed=1.0):
+    """n walkers 1.5 m apart on a square grid, all walking +Z at `speed`."""
+    w = fw.World()
+    side = math.ceil(math.sqrt(n))
+    for i in range(n):
+        w.add_character(position_xz_m=(1.5 * (i % side), 1.5 * (i // side)))
+    w.walk((0.0, speed))
+    return w
+
+
+def test_state_arrays_cover_every_character():
+    w = grid_world(25)
+    w.step(10)
+    s = w.state()
+    shapes = {
+        "com_m": (25, 3),
+        "velocity_mps": (25, 3),
+        "orientation_wxyz": (25, 4),
+        "feet_m": (25, 2, 3),
+        "hips_m": (25, 2, 3),
+        "contact": (25, 2),
+        "leg_length_m": (25, 2),
+        "phase": (25,),
+        "fallen": (25,),
+        "steps": (25,),
+    }
+    for k, shape in shapes.items():
+        assert s[k].shape == shape, k
+    assert s["contact"].dtype == np.bool_
+    assert s["time_s"] == pytest.approx(0.1)
+    np.testing.assert_allclose(np.linalg.norm(s["orientation_wxyz"], axis=1), 1.0, atol=1e-9)
+    # Rows follow the ids: character i starts at its grid point.
+    assert s["com_m"][7, 0] == pytest.approx(1.5 * (7 % 5), abs=0.05)
+
+
+def test_walkers_walk_at_the_commanded_speed():
+    w = grid_world(4, speed=1.0)
+    w.step(200)
+    z0 = w.state()["com_m"][:, 2].copy()
+    w.step(300)
+    s = w.state()
+    # 3 s at a cruise speed the runner holds within 0.2 m/s of the command (walk_path's and
+    # the gait tests' tolerance): 3 m +- 0.6 m each, no falls, steps taken.
+    np.testing.assert_allclose(s["com_m"][:, 2] - z0, 3.0, atol=0.6)
+    assert not s["fallen"].any()
+    assert (s["steps"] >= 4).all()
+    ev = w.events()
+    touchdowns = int(ev["touchdown"].sum())
+    assert touchdowns == int(s["steps"].sum())
+    assert set(np.unique(ev["character"])) == {0, 1, 2, 3}
+    assert ev["pos_m"].shape == (len(ev["time_s"]), 3)
+    assert len(w.events()["time_s"]) == 0
+
+
+def test_a_scenarios_world_ends_where_its_run_ends():
+    s = fw.Scenario.builtin("push_stand")
+    s.set("duration_s", 2.0)
+    r = s.run()
+    w = s.world()
+    w.step(200)
+    final = w.state()["com_m"]
+    for i, c in enumerate(r.summary["characters"]):
+        # The same scheduled commands and pushes, the same bits.
+        assert list(final[i]) == c["final_position_m"]
+
+
+def test_pushes_move_a_standing_character():
+    w = fw.World()
+    w.add_character()
+    w.stand()
+    w.step(50)
+    w.push((0.0, 0.0, 300.0), 0.1)
+    w.step(20)
+    s = w.state()
+    # 30 N s on the default 70 kg: about 0.43 m/s forward right after the push.
+    assert s["velocity_mps"][0, 2] == pytest.approx(30.0 / 70.0, rel=0.35)
+
+
+def test_poses_of_every_character():
+    w = grid_world(3)
+    w.step(30)
+    pos, rot = w.poses()
+    names = w.joint_names()
+    parents = w.joint_parents()
+    assert pos.shape == (3, len(names), 3) and rot.shape == (3, len(names), 4)
+    assert parents[0] == -1 and all(p < i for i, p in enumerate(parents))
+    np.testing.assert_allclose(np.linalg.norm(rot, axis=2), 1.0, atol=1e-9)
+    # Each skeleton stands over its own character.
+    com = w.state()["com_m"]
+    np.testing.assert_allclose(pos[:, 0, [0, 2]], com[:, [0, 2]], atol=0.3)
+
+
+def test_character_parameters_are_validated_as_a_file_is():
+    w = fw.World()
+    heavy = w.add_character(params={"mass_kg": 90.0, "friction_coefficient": 0.6})
+    assert heavy == 0
+    with pytest.raises(fw.ScenarioError) as e:
+        w.add_character(params={"mass_kg": 0.0})
+    assert e.value.field == "characters[0].mass_kg"
+    assert e.value.allowed == "finite, in (0, 10000]"
+    with pytest.raises(fw.ScenarioError) as e:
+        w.add_character(params={"mass": 80.0})
+    assert e.value.kind == "schema"
+    assert w.character_count == 1
+
+
+@pytest.mark.parametrize("bad", [math.nan, math.inf])
+def test_nan_and_infinite_inputs_are_value_errors_and_change_nothing(bad):
+    w = grid_world(2)
+    w.step(5)
+    before = w.digest()
+    calls = [
+        lambda: w.walk((bad, 0.0)),
+        lambda: w.push((0.0, 0.0, bad), 0.1),
+        lambda: w.push((0.0, 0.0, 10.0), bad),
+        lambda: w.pull((bad, 0.0, 0.0)),
+        lambda: w.face(bad),
+        lambda: w.walk_path([(0.0, 1.0), (bad, 2.0)]),
+        lambda: w.add_character(position_xz_m=(bad, 0.0)),
+        lambda: w.add_character(params={"mass_kg": bad}),
+        lambda: fw.World(dt_s=bad),
+    ]
+    for call in calls:
+        with pytest.raises(ValueError):
+            call()
+    assert w.digest() == before and w.character_count == 2
+
+
+def test_bad_ids_and_out_of_range_inputs_raise_instead_of_crashing():
+    w = grid_world(2)
+    with pytest.raises(IndexError):
+        w.stand(5)
+    with pytest.raises(ValueError):
+        w.walk((100.0, 0.0))
+    with pytest.raises(ValueError):
+        fw.World(dt_s=1.0)
+    with pytest.raises(IndexError):
+        fw.World().joint_names()
+    with pytest.raises(OverflowError):
+        w.step(-1)
+
+
+def test_step_releases_the_gil():
+    w = grid_world(200)
+    inside = []
+    window = {}
+
+    def stepping():
+        window["start"] = time.perf_counter()
+        w.step(300)
+        window["end"] = time.perf_counter()
+
+    t = threading.Thread(target=stepping)
+    t.start()
+    while t.is_alive():
+        inside.append(time.perf_counter())
+    t.join()
+    start, end = window["start"], window["end"]
+    margin = 0.1 * (end - start)
+    during = [x for x in inside if start + margin < x < end - margin]
+    # Holding the GIL, step() would let this thread run no Python at all inside the window
+    # (it holds it for the whole call); released, this loop runs throughout.
+    assert end - start > 0.05
+    assert len(during) > 100, (len(during), end - start)
