@@ -11,7 +11,7 @@ use footwork_anim::{PoseStyle, Recorder, Recording};
 use footwork_scenes::Observer;
 use numpy::ndarray::Array3;
 use numpy::{IntoPyArray, PyArray1};
-use pyo3::exceptions::{PyIndexError, PyOSError, PyRuntimeError, PyValueError};
+use pyo3::exceptions::{PyFileExistsError, PyIndexError, PyOSError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
@@ -281,8 +281,9 @@ impl RunResult {
 
     /// Writes the `footwork` command's output files (summary.json, trajectory CSV, BVH, GLB,
     /// report.html, plots/) into `dir` by running the scenario through the command's own
-    /// writer; returns the folder. The folder rules are the command's (an existing folder
-    /// that is not an earlier footwork output is refused with `OSError`). The run is checked
+    /// writer; returns the folder. The folder rules are the command's: an existing folder
+    /// that is neither empty nor an earlier footwork output is refused with
+    /// `FileExistsError`, and nothing in it is touched. The run is checked
     /// to measure what this result holds.
     fn write(&self, py: Python<'_>, dir: PathBuf) -> PyResult<String> {
         let scenario = self.scenario.clone();
@@ -292,6 +293,9 @@ impl RunResult {
             .map_err(|e| match e {
                 footwork_cli::CliError::Scenario(s) => scenario_error(py, &s),
                 footwork_cli::CliError::Io { .. } => PyOSError::new_err(e.to_string()),
+                footwork_cli::CliError::OutputInTheWay(_) => {
+                    PyFileExistsError::new_err(e.to_string())
+                }
                 footwork_cli::CliError::Usage(_) => PyValueError::new_err(e.to_string()),
                 footwork_cli::CliError::Failed(_) => PyRuntimeError::new_err(e.to_string()),
             })?;
@@ -305,10 +309,7 @@ impl RunResult {
         Ok(outcome.dir.to_string_lossy().into_owned())
     }
 
-    fn __reduce__<'py>(
-        &self,
-        py: Python<'py>,
-    ) -> PyResult<(Bound<'py, PyAny>, PickledResult)> {
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, PickledResult)> {
         let rebuild = py.import("footwork._footwork")?.getattr("_run_result")?;
         Ok((
             rebuild,

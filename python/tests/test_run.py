@@ -111,3 +111,18 @@ def test_an_edited_scenario_runs_with_its_edit():
     assert r.summary["sim_time_s"] == pytest.approx(1.0)
     assert len(r.trajectory["time_s"]) == 101
     assert r.scenario.get("characters[0].mass_kg") == 95.0
+
+
+def test_write_refuses_a_folder_of_other_files_and_leaves_them(push_stand, tmp_path):
+    mine = tmp_path / "notes"
+    mine.mkdir()
+    (mine / "summary.json").write_text("my own notes")
+    with pytest.raises(FileExistsError):
+        push_stand.write(mine)
+    assert (mine / "summary.json").read_text() == "my own notes"
+    assert sorted(p.name for p in mine.iterdir()) == ["summary.json"]
+    # A folder of an earlier run is rewritten.
+    out = tmp_path / "out"
+    push_stand.write(out)
+    push_stand.write(out)
+    assert (out / "summary.json").is_file()
