@@ -13,8 +13,13 @@ fn rejects(test: &str, from: &str, to: &str) -> String {
         VALID.contains(from),
         "{from:?} is not in the valid scenario"
     );
+    rejects_text(test, &VALID.replacen(from, to, 1))
+}
+
+/// Runs `footwork run bad.toml --out out` on `text`, with the checks of [`rejects`].
+fn rejects_text(test: &str, text: &str) -> String {
     let dir = Scratch::new(test);
-    dir.write("bad.toml", &VALID.replacen(from, to, 1));
+    dir.write("bad.toml", text);
     let out = footwork(&dir.0, &["run", "bad.toml", "--out", "out"]);
     let stderr = String::from_utf8_lossy(&out.stderr).trim().to_string();
     assert_eq!(out.status.code(), Some(2), "stderr: {stderr}");
@@ -53,7 +58,7 @@ fn toml_syntax_error_is_located() {
 #[test]
 fn unknown_field_is_named_with_the_allowed_ones() {
     let m = rejects("unknown_field", "mass_kg = 70.0", "mass_kgg = 70.0");
-    assert!(m.starts_with("error: bad.toml:8:1: field `characters.mass_kgg`: unknown field `mass_kgg`, expected one of"), "{m}");
+    assert!(m.starts_with("error: bad.toml:8:1: field `characters[0].mass_kgg`: unknown field `mass_kgg`, expected one of"), "{m}");
     assert!(m.contains("`mass_kg`"), "{m}");
 }
 
@@ -62,7 +67,7 @@ fn wrong_type_names_field_value_and_expected_type() {
     let m = rejects("wrong_type", "mass_kg = 70.0", "mass_kg = \"heavy\"");
     assert_eq!(
         m,
-        "error: bad.toml:8:11: field `characters.mass_kg`: invalid type: string \"heavy\", expected f64"
+        "error: bad.toml:8:11: field `characters[0].mass_kg`: invalid type: string \"heavy\", expected f64"
     );
 }
 
@@ -117,11 +122,47 @@ fn unknown_terrain_kind_lists_the_kinds() {
         "[[world.terrain]]\nvolcano = { height_m = 1.0 }\n\n[[characters]]",
     );
     assert!(
-        m.starts_with("error: bad.toml:7:1: field `world.terrain.volcano`: "),
+        m.starts_with("error: bad.toml:7:1: field `world.terrain[0].volcano`: "),
         "{m}"
     );
     assert!(
         m.contains("unknown variant `volcano`") && m.contains("`stairs`"),
+        "{m}"
+    );
+}
+
+#[test]
+fn a_count_out_of_range_is_reported_as_written() {
+    let m = rejects(
+        "plank_count",
+        "[[characters]]",
+        "[world.bridge]\nplank_count = 1000000000\n\n[[characters]]",
+    );
+    assert_eq!(
+        m,
+        "error: bad.toml:7:15: field `world.bridge.plank_count` = 1000000000: allowed finite, in [1, 1000000]"
+    );
+}
+
+#[test]
+fn a_file_without_characters_says_so() {
+    let text = VALID.split("[[characters]]").next().unwrap();
+    let m = rejects_text("no_characters", text);
+    assert!(m.starts_with("error: bad.toml"), "{m}");
+    assert!(
+        m.ends_with(": missing [[characters]]: a scenario needs at least one character table"),
+        "{m}"
+    );
+}
+
+#[test]
+fn a_missing_field_names_the_table_that_lacks_it_with_its_index() {
+    let text = format!(
+        "{VALID}\n[[characters]]\nname = \"second\"\n[characters.random_pushes]\nseed = 3\n"
+    );
+    let m = rejects_text("missing_in_second", &text);
+    assert!(
+        m.contains(": field `characters[1].random_pushes`: missing field `start_s`"),
         "{m}"
     );
 }

@@ -131,7 +131,14 @@ impl ScenarioError {
     }
 
     /// Converts a TOML parse or schema error, locating it and naming the field it is in.
-    pub(crate) fn from_toml(source_name: &str, text: &str, err: &toml::de::Error) -> Self {
+    /// `path` is where the deserializer was when it failed (from `serde_path_to_error`):
+    /// the field is named from it, not from the text around the error.
+    pub(crate) fn from_toml(
+        source_name: &str,
+        text: &str,
+        err: &toml::de::Error,
+        path: &serde_path_to_error::Path,
+    ) -> Self {
         let mut message = err.message().trim().replace('\n', "; ");
         let span = err.span();
         if message.is_empty() {
@@ -153,10 +160,29 @@ impl ScenarioError {
         } else {
             ScenarioErrorKind::Syntax
         };
-        let field = span
-            .as_ref()
-            .and_then(|s| field_path_at(text, s.start))
-            .filter(|_| kind == ScenarioErrorKind::Schema);
+        let mut field = None;
+        if kind == ScenarioErrorKind::Schema {
+            let table = toml_path(path);
+            // An unknown key or variant is named by its own path, inside the table that has it
+            // (the path may end at the table or at the key).
+            let unknown = ["unknown field `", "unknown variant `"]
+                .iter()
+                .find_map(|p| message.strip_prefix(p))
+                .and_then(|rest| rest.split('`').next())
+                .filter(|key| table != *key && !table.ends_with(&format!(".{key}")))
+                .map(str::to_string);
+            field = match (unknown, table.is_empty()) {
+                (Some(key), true) => Some(key),
+                (Some(key), false) => Some(format!("{table}.{key}")),
+                (None, false) => Some(table),
+                (None, true) => None,
+            };
+            // A top-level table that is missing is named as the file writes it.
+            if field.is_none() && message == "missing field `characters`" {
+                message = "missing [[characters]]: a scenario needs at least one character table"
+                    .to_string();
+            }
+        }
         let value = match (&span, kind) {
             (Some(s), ScenarioErrorKind::Schema) if message.starts_with("invalid") => text
                 .get(s.clone())
@@ -175,6 +201,28 @@ impl ScenarioError {
         }
         .into()
     }
+}
+
+/// The dotted TOML path of a deserializer path, e.g. `characters[1].random_pushes`: tables by
+/// key, arrays by index, leaving out the wrappers that keep spans (`toml::Spanned`'s private
+/// fields) and the enum variant markers.
+fn toml_path(path: &serde_path_to_error::Path) -> String {
+    use serde_path_to_error::Segment;
+    let mut out = String::new();
+    for segment in path {
+        match segment {
+            Segment::Seq { index } => out.push_str(&format!("[{index}]")),
+            Segment::Map { key } if key.starts_with("$__serde_spanned_private") => {}
+            Segment::Map { key } | Segment::Enum { variant: key } => {
+                if !out.is_empty() {
+                    out.push('.');
+                }
+                out.push_str(key);
+            }
+            Segment::Unknown => {}
+        }
+    }
+    out
 }
 
 fn is_schema_message(message: &str) -> bool {
@@ -211,91 +259,6 @@ impl fmt::Display for ScenarioError {
 
 impl std::error::Error for ScenarioError {}
 
-/// The dotted TOML path of the key whose value contains byte `offset`: the last table header
-/// above it plus the keys of the inline tables it sits in, e.g. `world.terrain.stairs.rise_m`.
-/// Array indices are not counted (the header names the array).
-pub(crate) fn field_path_at(text: &str, offset: usize) -> Option<String> {
-    let offset = offset.min(text.len());
-    let before = text.get(..offset)?;
-    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
-    // Table header: the nearest line above that starts with '['.
-    let header = before[..line_start]
-        .lines()
-        .rev()
-        .map(str::trim)
-        .find(|l| l.starts_with('['))
-        .map(|l| {
-            l.trim_start_matches('[')
-                .split(']')
-                .next()
-                .unwrap_or("")
-                .trim()
-                .to_string()
-        });
-    let line = &before[line_start..];
-    if line.trim_start().starts_with('[') {
-        // The span is in a header itself: that header names the field.
-        let h = line.trim_start().trim_start_matches('[');
-        let rest = &text[offset..];
-        let end = rest.find(']').unwrap_or(rest.len());
-        let full = format!("{h}{}", &rest[..end]);
-        return Some(full.trim().to_string()).filter(|s| !s.is_empty());
-    }
-    // Keys on this line: each `key =` opens a value; a `{` opens an inline table.
-    let mut keys: Vec<String> = Vec::new();
-    let mut depth_keys: Vec<usize> = Vec::new();
-    let mut current = String::new();
-    let mut pending: Option<String> = None;
-    let mut in_string = false;
-    for ch in line.chars() {
-        if in_string {
-            if ch == '"' {
-                in_string = false;
-            }
-            continue;
-        }
-        match ch {
-            '"' => in_string = true,
-            '=' => {
-                pending = Some(current.trim().to_string());
-                current.clear();
-            }
-            '{' => {
-                if let Some(k) = pending.take() {
-                    keys.push(k);
-                }
-                depth_keys.push(keys.len());
-                current.clear();
-            }
-            '}' => {
-                if let Some(n) = depth_keys.pop() {
-                    keys.truncate(n.saturating_sub(1));
-                }
-                current.clear();
-            }
-            ',' => {
-                pending = None;
-                current.clear();
-            }
-            '[' | ']' => current.clear(),
-            _ => current.push(ch),
-        }
-    }
-    // An unknown key has no '=' before the offset: the identifier under the span is the key.
-    let key = pending.or_else(|| {
-        let rest = &text[offset..];
-        let ident: String = rest
-            .chars()
-            .take_while(|c| c.is_alphanumeric() || *c == '_' || *c == '-')
-            .collect();
-        (!ident.is_empty()).then_some(ident)
-    });
-    let mut parts: Vec<String> = header.into_iter().filter(|h| !h.is_empty()).collect();
-    parts.extend(keys.into_iter().filter(|k| !k.is_empty()));
-    parts.extend(key.filter(|k| !k.is_empty()));
-    (!parts.is_empty()).then(|| parts.join("."))
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -306,18 +269,5 @@ mod tests {
         assert_eq!(Location::of_offset(t, 0), Location { line: 1, column: 1 });
         let at = t.find("= 2").unwrap();
         assert_eq!(Location::of_offset(t, at), Location { line: 2, column: 4 });
-    }
-
-    #[test]
-    fn field_path_joins_header_and_inline_keys() {
-        let t = "[[world.terrain]]\nstairs = { rise_m = \"x\" }\n";
-        let at = t.find("\"x\"").unwrap();
-        assert_eq!(
-            field_path_at(t, at).as_deref(),
-            Some("world.terrain.stairs.rise_m")
-        );
-        let t = "[[characters]]\nmass_kg = true\n";
-        let at = t.find("true").unwrap();
-        assert_eq!(field_path_at(t, at).as_deref(), Some("characters.mass_kg"));
     }
 }

@@ -78,8 +78,10 @@ pub fn builtin(name: &str) -> Result<Scenario, ScenarioError> {
 /// Every value is checked here (the scene is built once and dropped), so a scenario that
 /// parses also builds.
 pub fn parse(text: &str, source_name: &str) -> Result<Scenario, ScenarioError> {
+    // The deserializer's own path names the field of a schema error.
     let file: schema::ScenarioFile =
-        toml::from_str(text).map_err(|e| ScenarioError::from_toml(source_name, text, &e))?;
+        serde_path_to_error::deserialize(toml::Deserializer::new(text))
+            .map_err(|e| ScenarioError::from_toml(source_name, text, e.inner(), e.path()))?;
     let default_name = source_name
         .rsplit(['/', '\\', ':'])
         .next()

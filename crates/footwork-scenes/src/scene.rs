@@ -142,7 +142,9 @@ pub struct Scene {
 /// Where the values of one table came from: core field names mapped to TOML paths and spans,
 /// so a [`ParamError`] from the core can be reported at the line and column of its value.
 struct Spans {
-    entries: Vec<(String, String, Range<usize>)>,
+    /// Core name, TOML path, span, and whether an error shows the value as written (a count
+    /// the loader had to clamp to give the core) rather than the core's value.
+    entries: Vec<(String, String, Range<usize>, bool)>,
     table_path: String,
     table_span: Range<usize>,
 }
@@ -163,25 +165,38 @@ impl Spans {
         span: Range<usize>,
     ) {
         self.entries
-            .push((core_name.into(), toml_path.into(), span));
+            .push((core_name.into(), toml_path.into(), span, false));
+    }
+
+    /// Registers a value that errors show as written in the text (see `entries`).
+    fn add_as_written(
+        &mut self,
+        core_name: impl Into<String>,
+        toml_path: impl Into<String>,
+        span: Range<usize>,
+    ) {
+        self.entries
+            .push((core_name.into(), toml_path.into(), span, true));
     }
 
     /// The TOML path and span of a core field: the longest registered name that is the field
     /// or a prefix of it ending at `.` or `[` (vector components, list items).
-    fn lookup(&self, core_field: &str) -> (String, Range<usize>) {
+    fn lookup(&self, core_field: &str) -> (String, Range<usize>, bool) {
         let best = self
             .entries
             .iter()
-            .filter(|(name, _, _)| {
+            .filter(|(name, _, _, _)| {
                 core_field == name
                     || (core_field.starts_with(name.as_str())
                         && matches!(core_field.as_bytes().get(name.len()), Some(b'.' | b'[')))
             })
-            .max_by_key(|(name, _, _)| name.len());
+            .max_by_key(|(name, _, _, _)| name.len());
         match best {
-            Some((name, path, span)) => {
-                (format!("{path}{}", &core_field[name.len()..]), span.clone())
-            }
+            Some((name, path, span, as_written)) => (
+                format!("{path}{}", &core_field[name.len()..]),
+                span.clone(),
+                *as_written,
+            ),
             None => (
                 format!(
                     "{}.{}",
@@ -189,6 +204,7 @@ impl Spans {
                     core_field.rsplit('.').next().unwrap_or(core_field)
                 ),
                 self.table_span.clone(),
+                false,
             ),
         }
     }
@@ -233,8 +249,12 @@ impl Ctx<'_> {
     }
 
     fn param(&self, spans: &Spans, e: ParamError) -> ScenarioError {
-        let (path, span) = spans.lookup(&e.field);
-        self.invalid(span, &path, fmt_value(e.value), e.allowed)
+        let (path, span, as_written) = spans.lookup(&e.field);
+        let value = match self.text.get(span.clone()) {
+            Some(written) if as_written => written.trim().to_string(),
+            _ => fmt_value(e.value),
+        };
+        self.invalid(span, &path, value, e.allowed)
     }
 
     fn sim(&self, spans: &Spans, e: SimError) -> ScenarioError {
@@ -534,9 +554,18 @@ impl Scenario {
                     );
                     reg(spans, k, &["rise_m"], "rise_m", rise_m.span());
                     reg(spans, k, &["run_m"], "run_m", run_m.span());
-                    reg(spans, k, &["steps_up"], "steps_up", steps_up.span());
-                    if let Some(s) = steps_down {
-                        reg(spans, k, &["steps_down"], "steps_down", s.span());
+                    let counts = [
+                        ("steps_up", Some(steps_up)),
+                        ("steps_down", steps_down.as_ref()),
+                    ];
+                    for (name, count) in counts {
+                        if let Some(c) = count {
+                            spans.add_as_written(
+                                core(name),
+                                format!("world.terrain[{i}].{k}.{name}"),
+                                c.span(),
+                            );
+                        }
                     }
                     let path = |n: &str| format!("world.terrain[{i}].{k}.{n}");
                     // Counts outside u32 are clamped to a value the core rejects, with the span.
@@ -606,8 +635,13 @@ impl Scenario {
                         origin_xz_m.span(),
                     );
                     reg(spans, k, &["cell_m"], "cell_m", cell_m.span());
-                    reg(spans, k, &["nx"], "nx", nx.span());
-                    reg(spans, k, &["nz"], "nz", nz.span());
+                    for (name, count) in [("nx", nx), ("nz", nz)] {
+                        spans.add_as_written(
+                            core(name),
+                            format!("world.terrain[{i}].{k}.{name}"),
+                            count.span(),
+                        );
+                    }
                     reg(spans, k, &["heights_m"], "heights_m", heights_m.span());
                     // A negative or huge count becomes 0, which the core rejects at its span.
                     let count = |v: i64| {
@@ -681,7 +715,7 @@ impl Scenario {
         };
         let plank_count = match &t.plank_count {
             Some(s) => {
-                spans.add(
+                spans.add_as_written(
                     "world.bridge.plank_count",
                     "world.bridge.plank_count",
                     s.span(),
