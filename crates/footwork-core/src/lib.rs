@@ -49,7 +49,7 @@ pub use body::RigidBody;
 pub use bridge::{Bridge, BridgeParams, Plank};
 pub use character::{
     Character, CharacterInit, CharacterState, Command, Foot, FootContact, FootstepEvent,
-    FootstepKind, GaitPhase, Side, SupportBody,
+    FootstepKind, GaitPhase, GyroLag, Side, SupportBody, SwingClearance,
 };
 pub use digest::world_digest;
 pub use disturb::{DragBox, Pull, Push, RandomPushes, Rope};

@@ -254,8 +254,7 @@ impl World {
             )
             .into());
         }
-        c.fall_tilt_cos = libm::cos(params.fall_tilt_rad);
-        c.params = params;
+        c.set_params(params);
         Ok(())
     }
 
@@ -447,6 +446,13 @@ impl World {
             }
             _ => None,
         }
+    }
+
+    /// Rebuilds every character's caches (the step's workspace of values derived from the
+    /// state) from the state. Changes no result: the steps after it give the same bits as
+    /// without it.
+    pub fn clear_caches(&mut self) {
+        self.characters.iter_mut().for_each(Character::clear_caches);
     }
 
     /// Mutable access to a character's body (for hosts that teleport or throw it).

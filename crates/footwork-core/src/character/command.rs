@@ -72,21 +72,25 @@ impl Character {
             Command::Face { heading_rad } => (DVec3::ZERO, 0.0, *heading_rad),
             Command::Velocity { velocity_mps } => {
                 // Speed and heading of a command are worked out once per command.
-                let memo = &mut self.command_memo;
-                if memo.velocity_mps != *velocity_mps || memo.max_speed_mps != max_speed {
-                    let mut v = horizontal(*velocity_mps);
-                    if v.length_squared() > max_speed * max_speed {
-                        v = v.normalize() * max_speed;
+                let memo = match self.cache.command {
+                    Some(m) if m.velocity_mps == *velocity_mps && m.max_speed_mps == max_speed => m,
+                    _ => {
+                        let mut v = horizontal(*velocity_mps);
+                        if v.length_squared() > max_speed * max_speed {
+                            v = v.normalize() * max_speed;
+                        }
+                        let speed = v.length();
+                        let m = CommandMemo {
+                            velocity_mps: *velocity_mps,
+                            max_speed_mps: max_speed,
+                            clamped_mps: v,
+                            speed_mps: speed,
+                            heading_rad: (speed > 0.05).then(|| heading_of(v)),
+                        };
+                        self.cache.command = Some(m);
+                        m
                     }
-                    let speed = v.length();
-                    *memo = CommandMemo {
-                        velocity_mps: *velocity_mps,
-                        max_speed_mps: max_speed,
-                        clamped_mps: v,
-                        speed_mps: speed,
-                        heading_rad: (speed > 0.05).then(|| heading_of(v)),
-                    };
-                }
+                };
                 let heading = memo.heading_rad.unwrap_or(s.heading_rad);
                 (memo.clamped_mps, memo.speed_mps, heading)
             }

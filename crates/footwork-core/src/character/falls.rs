@@ -91,9 +91,9 @@ impl Character {
         } else {
             ctx.surface.at(b.pos.x, b.pos.z).height_m
         };
-        let up = self.body_frame.rotation.y_axis;
+        let up = self.cache.body_frame.rotation.y_axis;
         let too_low = b.pos.y - ground < self.params.fall_height_fraction * l;
-        let tilted = self.params.oriented_body && up.y < self.fall_tilt_cos;
+        let tilted = self.params.oriented_body && up.y < self.model.fall_tilt_cos;
         let dropping = b.vel.y < -6.0;
         if too_low || tilted || dropping {
             self.state.fall_time_s = Some(ctx.time_s + ctx.dt_s);

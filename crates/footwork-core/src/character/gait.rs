@@ -121,7 +121,7 @@ impl Character {
         f.swing_target = f.pos_world;
         f.swing_time_s = 0.0;
         f.swing_duration_s = self.params.swing_duration_s;
-        f.clearance_for_target = DVec3::splat(f64::INFINITY);
+        f.clearance = None;
         f.impulse_n_s = DVec3::ZERO;
         out.push_footstep(ctx, side, FootstepKind::LiftOff, f);
         self.state.phase = GaitPhase::Stepping { swing: side };
@@ -179,7 +179,6 @@ impl Character {
         f.support = s.body;
         f.surface_normal = s.normal;
         f.yaw_rad = yaw;
-        f.toe_dir_xz = toe_dir_xz;
         f.leg_target_length_m = l;
         f.swing_time_s = 0.0;
         f.anchor_local = match (s.body, ctx.surface.bridge) {
@@ -189,6 +188,7 @@ impl Character {
             }
             _ => f.pos_world,
         };
+        self.cache.toe[side.index()] = (yaw, toe_dir_xz);
         self.state.steps += 1;
         out.push_footstep(ctx, side, FootstepKind::Touchdown, f);
     }

@@ -1,14 +1,16 @@
 //! A character's first state: standing on the surface at its initial position, or dropped.
 
-use glam::{DQuat, DVec3};
+use glam::DVec3;
 
-use super::command::{Command, CommandMemo};
-use super::shared::{hip_world, HeadingFrame};
+use super::cache::StepCache;
+use super::command::Command;
+use super::model::CharacterModel;
+use super::shared::hip_world;
 use super::state::{
     CharacterInit, CharacterState, Foot, FootContact, GaitPhase, Side, SupportBody,
 };
 use super::Character;
-use crate::body::{quat_from_heading, BodyFrame, RigidBody};
+use crate::body::{quat_from_heading, RigidBody};
 use crate::bridge::Bridge;
 use crate::params::CharacterParams;
 use crate::surface::surface_at;
@@ -102,13 +104,15 @@ impl Character {
             desired_velocity_mps: DVec3::ZERO,
             speed_error_integral_m: 0.0,
             speed_limit_mps: params.max_speed_mps,
+            gyro_lag: None,
         };
         for side in Side::BOTH {
             let hip = hip_world(&state.body, hip_half, side);
             state.feet[side.index()].leg_length_m =
                 (hip - state.feet[side.index()].pos_world).length();
         }
-        let fall_tilt_cos = libm::cos(params.fall_tilt_rad);
+        let model = CharacterModel::compile(&params);
+        let cache = StepCache::of(&state);
         Self {
             params,
             command: Command::Stand,
@@ -117,18 +121,8 @@ impl Character {
             pulls: Vec::new(),
             random_pushes: None,
             rope: None,
-            fall_tilt_cos,
-            body_frame: BodyFrame::new(DQuat::IDENTITY, DVec3::ZERO),
-            gyro_accel: DVec3::ZERO,
-            gyro_for_ang_vel: DVec3::NAN,
-            heading_memo: HeadingFrame::of(heading),
-            command_memo: CommandMemo {
-                velocity_mps: DVec3::NAN,
-                max_speed_mps: f64::NAN,
-                clamped_mps: DVec3::ZERO,
-                speed_mps: 0.0,
-                heading_rad: None,
-            },
+            model,
+            cache,
         }
     }
 }

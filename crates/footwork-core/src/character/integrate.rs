@@ -5,7 +5,7 @@
 use glam::DVec3;
 
 use super::legs::LegSolve;
-use super::state::Side;
+use super::state::{GyroLag, Side};
 use super::supports::Supports;
 use super::{Character, StepContext, StepOutput};
 use crate::body::gyroscopic_accel;
@@ -27,17 +27,28 @@ impl Character {
         match legs {
             LegSolve::Impulses => {
                 // The gyroscopic term at the step's start: the last step left it, unless
-                // the state was changed since.
-                let gyro = if self.gyro_for_ang_vel == ang_vel_start {
-                    self.gyro_accel
-                } else {
-                    let l_start = self.body_frame.apply_inertia(ang_vel_start);
-                    gyroscopic_accel(&self.body_frame, ang_vel_start, l_start)
-                };
+                // the body's rotation was changed since (the orientation is still the
+                // step's first here: only this stage turns it).
                 let b = &mut self.state.body;
+                let gyro = match self.state.gyro_lag {
+                    Some(lag)
+                        if lag.ang_vel_rps == ang_vel_start && lag.orientation == b.orientation =>
+                    {
+                        lag.accel_rps2
+                    }
+                    _ => {
+                        let l_start = self.cache.body_frame.apply_inertia(ang_vel_start);
+                        gyroscopic_accel(&self.cache.body_frame, ang_vel_start, l_start)
+                    }
+                };
                 b.pos += b.vel * ctx.dt_s;
-                self.gyro_accel = b.integrate_rotation_lagged(ctx.dt_s, &mut self.body_frame, gyro);
-                self.gyro_for_ang_vel = b.ang_vel;
+                let accel_rps2 =
+                    b.integrate_rotation_lagged(ctx.dt_s, &mut self.cache.body_frame, gyro);
+                self.state.gyro_lag = Some(GyroLag {
+                    orientation: b.orientation,
+                    ang_vel_rps: b.ang_vel,
+                    accel_rps2,
+                });
             }
             LegSolve::Springs { k_s, k_d } => {
                 self.integrate_with_spring_legs(ctx, k_s, k_d, supports, out)
@@ -68,7 +79,7 @@ impl Character {
         for i in 0..SUBSTEPS {
             let b = &mut self.state.body;
             b.pos += b.vel * h;
-            b.integrate_rotation_in(h, &mut self.body_frame);
+            b.integrate_rotation_in(h, &mut self.cache.body_frame);
             let forces = self.spring_forces(ctx, k_s, k_d, supports);
             let kick_s = if i + 1 == SUBSTEPS { 0.5 * h } else { h };
             self.kick(ctx, &forces, kick_s, supports, out, &mut total);

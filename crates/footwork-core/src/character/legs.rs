@@ -178,7 +178,7 @@ impl Character {
         let body = &self.state.body;
         let (mut k, body_ang_along_d) = inverse_effective_mass_along(
             body.inv_mass,
-            &self.body_frame.inv_inertia_world,
+            &self.cache.body_frame.inv_inertia_world,
             geo.hip - body.pos,
             geo.d,
             geo.inv_length_sq,
@@ -209,7 +209,7 @@ impl Character {
         let body = &self.state.body;
         let (gi, gj) = (li.geo, lj.geo);
         let (r1i, r1j) = (gi.hip - body.pos, gj.hip - body.pos);
-        let inv_i1 = self.body_frame.inv_inertia_world;
+        let inv_i1 = self.cache.body_frame.inv_inertia_world;
         let mut kij =
             gi.n.dot(gj.n * body.inv_mass + (inv_i1 * r1j.cross(gj.n)).cross(r1i));
         if li.slot.is_some() && li.slot == lj.slot {
@@ -299,7 +299,7 @@ impl Character {
             let leg_part = given - ankle;
             self.state
                 .body
-                .apply_impulse_at_in(leg_part, geo.hip, &self.body_frame);
+                .apply_impulse_at_in(leg_part, geo.hip, &self.cache.body_frame);
             leg_part
         } else {
             // Held: the leg's part is n lambda itself, the body's response from the
@@ -394,7 +394,7 @@ impl Character {
             let j = force * h;
             self.state
                 .body
-                .apply_impulse_at_in(j, hip, &self.body_frame);
+                .apply_impulse_at_in(j, hip, &self.cache.body_frame);
             total[side.index()] += j;
             if let Some(s) = supports.slot(foot.support, ctx) {
                 supports.body_mut(s).apply_impulse_at(-j, foot.pos_world);

@@ -28,6 +28,7 @@
 //!
 //! Frames: world, +Y up; the body frame has +X to the character's left, +Y up, +Z forward.
 
+mod cache;
 mod command;
 mod context;
 mod falls;
@@ -36,6 +37,7 @@ mod init;
 mod integrate;
 mod legs;
 mod loads;
+mod model;
 mod shared;
 mod stance;
 mod state;
@@ -44,19 +46,19 @@ mod swing;
 
 use glam::DVec3;
 
-use crate::body::BodyFrame;
 use crate::disturb::{Pull, Push, RandomPushState, RandomPushes, Rope};
 use crate::params::CharacterParams;
 
 pub use command::Command;
 pub(crate) use context::{StepContext, StepOutput, LOAD_FILTER_TIME_CONSTANT_S};
 pub use state::{
-    CharacterInit, CharacterState, Foot, FootContact, FootstepEvent, FootstepKind, GaitPhase, Side,
-    SupportBody,
+    CharacterInit, CharacterState, Foot, FootContact, FootstepEvent, FootstepKind, GaitPhase,
+    GyroLag, Side, SupportBody, SwingClearance,
 };
 
-use command::CommandMemo;
-use shared::{hip_world, HeadingFrame};
+use cache::StepCache;
+use model::CharacterModel;
+use shared::hip_world;
 use supports::Supports;
 
 /// A character: constant parameters, its command and disturbances, and its state.
@@ -72,31 +74,31 @@ pub struct Character {
     pub(crate) pulls: Vec<Pull>,
     pub(crate) random_pushes: Option<RandomPushState>,
     pub(crate) rope: Option<Rope>,
-    /// `cos(params.fall_tilt_rad)`, kept with the parameters.
-    pub(crate) fall_tilt_cos: f64,
-    /// The body's rotation and world inertia at its current orientation, refreshed at the
-    /// start of each step and when the orientation is integrated (valid only inside a step).
-    pub(crate) body_frame: BodyFrame,
-    /// The midpoint rotation's gyroscopic term (rad/s^2, world) that the last step's
-    /// integration left for the angular velocity `gyro_for_ang_vel` (rad/s, world) it ended
-    /// with; used when the next step starts from that velocity (NaN: none yet).
-    pub(crate) gyro_accel: DVec3,
-    /// See [`Self::gyro_accel`].
-    pub(crate) gyro_for_ang_vel: DVec3,
-    /// The trigonometry of the last heading used (recomputed only when the heading moves).
-    heading_memo: HeadingFrame,
-    /// The last velocity command's speed and heading, worked out when the command changes.
-    command_memo: CommandMemo,
+    /// What the step derives from the parameters, compiled with them.
+    model: CharacterModel,
+    /// The step's workspace, derived from the state (rebuilt by `clear_caches` at no cost
+    /// to the results).
+    cache: StepCache,
 }
 
 impl Character {
     /// Lateral offset of the hips from the CoM in the body frame, m.
+    #[inline]
     pub fn hip_half_width_m(&self) -> f64 {
-        if self.params.oriented_body {
-            self.params.hip_half_width_m
-        } else {
-            0.0
-        }
+        self.model.hip_half_width_m
+    }
+
+    /// Replaces the parameters and recompiles the model derived from them (the state is
+    /// kept; the world validates the parameters first).
+    pub(crate) fn set_params(&mut self, params: CharacterParams) {
+        self.model = CharacterModel::compile(&params);
+        self.params = params;
+    }
+
+    /// Rebuilds the step's caches from the state. The results of every later step are the
+    /// same, bit for bit, as without the call.
+    pub(crate) fn clear_caches(&mut self) {
+        self.cache = StepCache::of(&self.state);
     }
 
     /// World position of a hip, m.
@@ -128,10 +130,8 @@ impl Character {
             return;
         }
         // The frame the last step ended with, unless the state was changed since.
-        if !self.body_frame.is_frame_of(&self.state.body) {
-            self.body_frame = self.state.body.frame();
-            // The gyroscopic term left by the last step is of another orientation.
-            self.gyro_for_ang_vel = DVec3::NAN;
+        if !self.cache.body_frame.is_frame_of(&self.state.body) {
+            self.cache.body_frame = self.state.body.frame();
         }
         // The angular velocity the step starts from (its gyroscopic term drives the
         // rotation's midpoint in `integrate_body`).

@@ -95,8 +95,8 @@ pub(super) struct LegGeometry {
 impl Character {
     /// The directions of `heading_rad`, from the memo when it holds that heading.
     pub(super) fn heading_frame(&self, heading_rad: f64) -> HeadingFrame {
-        if self.heading_memo.heading_rad.to_bits() == heading_rad.to_bits() {
-            self.heading_memo
+        if self.cache.heading.heading_rad.to_bits() == heading_rad.to_bits() {
+            self.cache.heading
         } else {
             HeadingFrame::of(heading_rad)
         }
@@ -104,10 +104,10 @@ impl Character {
 
     /// [`Self::heading_frame`], keeping the result in the memo.
     pub(super) fn remember_heading(&mut self, heading_rad: f64) -> HeadingFrame {
-        if self.heading_memo.heading_rad.to_bits() != heading_rad.to_bits() {
-            self.heading_memo = HeadingFrame::of(heading_rad);
+        if self.cache.heading.heading_rad.to_bits() != heading_rad.to_bits() {
+            self.cache.heading = HeadingFrame::of(heading_rad);
         }
-        self.heading_memo
+        self.cache.heading
     }
 
     /// A hip's world position inside a step: the body's +X axis from the step's
@@ -115,7 +115,7 @@ impl Character {
     pub(super) fn hip(&self, side: Side) -> DVec3 {
         hip_at(
             self.state.body.pos,
-            self.body_frame.rotation.x_axis,
+            self.cache.body_frame.rotation.x_axis,
             self.hip_half_width_m(),
             side,
         )
@@ -139,7 +139,7 @@ impl Character {
         let mut feet = [(DVec2::ZERO, DVec2::Y); 2];
         for i in 0..n {
             let f = &self.state.feet[sides[i].index()];
-            feet[i] = (xz(f.pos_world), f.toe_dir_xz);
+            feet[i] = (xz(f.pos_world), self.cache.toe_dir_xz(sides[i], f.yaw_rad));
         }
         SupportPolygon::from_feet(
             &feet[..n],

@@ -82,7 +82,7 @@ impl Character {
             clamp_to_sole(
                 p_des,
                 xz(f.pos_world),
-                f.toe_dir_xz,
+                self.cache.toe_dir_xz(sides[0], f.yaw_rad),
                 half_length,
                 half_width,
             )
@@ -108,7 +108,7 @@ impl Character {
             let accel = err * self.params.upright_stiffness_per_s2
                 - b.ang_vel * self.params.upright_damping_per_s;
             let max = self.params.max_upright_torque_nm;
-            let frame = &self.body_frame;
+            let frame = &self.cache.body_frame;
             let i_max = frame.inertia_body.max_element();
             // |I a| <= I_max |a|: when that bound is under the cap the torque is not clamped,
             // and its impulse I a dt changes w by a dt exactly (I^-1 I = 1): no inertia
@@ -128,7 +128,7 @@ impl Character {
                 Some(l)
             };
             // The reaction (only a plank feels it), I a dt when it was not clamped.
-            let l = || l.unwrap_or_else(|| self.body_frame.apply_inertia(accel) * ctx.dt_s);
+            let l = || l.unwrap_or_else(|| self.cache.body_frame.apply_inertia(accel) * ctx.dt_s);
             for side in &sides {
                 let foot = self.state.feet[side.index()].contact_view();
                 if let Some(k) = supports.slot(foot.support, ctx) {

@@ -1,10 +1,9 @@
 //! The character's plain-data state, what a host may read, copy, hash or roll back: the
 //! body, the feet, the gait phase and the counters; and the initial conditions.
 
-use glam::{DVec2, DVec3};
+use glam::{DQuat, DVec2, DVec3};
 
 use crate::body::RigidBody;
-use crate::terrain::heading_dir_xz;
 
 /// Left or right.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -78,8 +77,6 @@ pub struct Foot {
     pub surface_normal: DVec3,
     /// Heading of the foot (toe direction about +Y), rad.
     pub yaw_rad: f64,
-    /// Unit toe direction in (x, z), kept with `yaw_rad` (saves the trigonometry per step).
-    pub toe_dir_xz: DVec2,
     /// Hip-to-foot distance, m.
     pub leg_length_m: f64,
     /// Length the stance leg is driven toward (rest, or less to yield down a step), m.
@@ -95,10 +92,10 @@ pub struct Foot {
     /// Planned duration of this swing, s (shortened when the terrain holds the foothold
     /// short, so quick steps keep up with the body).
     pub swing_duration_s: f64,
-    /// Highest surface between lift-off and the foothold `clearance_for_target`, m.
-    pub clearance_top_m: f64,
-    /// The foothold `clearance_top_m` was sampled for, world, m.
-    pub clearance_for_target: DVec3,
+    /// The highest surface sampled under the swing (`None`: not yet this swing). It is
+    /// state, not a cache: it is sampled again only when the foothold moves by more than
+    /// 2 cm, so the arc depends on where the foothold was when it was sampled.
+    pub clearance: Option<SwingClearance>,
     /// Foot position relative to its hip in the body frame, kept during flight, m.
     pub flight_offset_body: DVec3,
     /// Total distance slid while slipping, m.
@@ -136,7 +133,6 @@ impl Foot {
             anchor_local: pos_world,
             surface_normal: DVec3::Y,
             yaw_rad,
-            toe_dir_xz: heading_dir_xz(yaw_rad),
             leg_length_m: leg_rest_length_m,
             leg_target_length_m: leg_rest_length_m,
             impulse_n_s: DVec3::ZERO,
@@ -144,12 +140,20 @@ impl Foot {
             swing_target: pos_world,
             swing_time_s: 0.0,
             swing_duration_s: 0.45,
-            clearance_top_m: pos_world.y,
-            clearance_for_target: DVec3::splat(f64::INFINITY),
+            clearance: None,
             flight_offset_body: DVec3::new(0.0, -leg_rest_length_m, 0.0),
             slip_distance_m: 0.0,
         }
     }
+}
+
+/// The highest surface between a swing's start and the foothold it was sampled for.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SwingClearance {
+    /// Height of the highest surface, world, m.
+    pub top_m: f64,
+    /// The foothold it was sampled for, world, m.
+    pub for_target_world: DVec3,
 }
 
 /// The support phase of the gait.
@@ -257,4 +261,22 @@ pub struct CharacterState {
     pub speed_error_integral_m: f64,
     /// Speed the terrain allows with the footholds it leaves, m/s.
     pub speed_limit_mps: f64,
+    /// The gyroscopic term the last step's rotation left for the next (rigid legs, oriented
+    /// body); `None` before the first step.
+    pub gyro_lag: Option<GyroLag>,
+}
+
+/// The gyroscopic term of the body's rotation at the end of a step, from the angular
+/// momentum that step carried: the next step's midpoint rotation starts from it while the
+/// body's orientation and angular velocity are still these. (It is state, not a cache:
+/// recomputed from the new angular velocity it would differ in its last bits.)
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GyroLag {
+    /// The orientation the step ended with (body to world).
+    pub orientation: DQuat,
+    /// The angular velocity it ended with, rad/s, world.
+    pub ang_vel_rps: DVec3,
+    /// `-I^-1 (w x L)` at that orientation and angular velocity with the step's angular
+    /// momentum `L`, rad/s^2, world.
+    pub accel_rps2: DVec3,
 }

@@ -2,7 +2,7 @@
 //! (`planner::plan_foothold`); feet in flight follow the body's rotation.
 
 use super::shared::{horizontal, xz, Desired};
-use super::state::{FootContact, Side};
+use super::state::{FootContact, Side, SwingClearance};
 use super::{Character, StepContext};
 use crate::planner::{plan_foothold, Foothold, FootholdInputs};
 
@@ -70,23 +70,33 @@ impl Character {
                 let mut p = start + (target - start) * s;
                 // Lift over the highest terrain between the footholds (sampled again
                 // only when the foothold has moved by more than 2 cm).
-                if (target - f.clearance_for_target).length_squared() > 4e-4 {
-                    let mut top = start.y.max(target.y);
-                    match ctx.surface.level_ground_m {
-                        // One plane: every sample would be its height.
-                        Some(h) => top = top.max(h),
-                        None => {
-                            for k in 1..8 {
-                                let q = start + (target - start) * (k as f64 / 8.0);
-                                let y = ctx.surface.at(q.x, q.z).height_m;
-                                top = top.max(y);
+                let resample = match f.clearance {
+                    Some(c) => (target - c.for_target_world).length_squared() > 4e-4,
+                    None => true,
+                };
+                let sampled_top = match f.clearance {
+                    Some(c) if !resample => c.top_m,
+                    _ => {
+                        let mut top = start.y.max(target.y);
+                        match ctx.surface.level_ground_m {
+                            // One plane: every sample would be its height.
+                            Some(h) => top = top.max(h),
+                            None => {
+                                for k in 1..8 {
+                                    let q = start + (target - start) * (k as f64 / 8.0);
+                                    let y = ctx.surface.at(q.x, q.z).height_m;
+                                    top = top.max(y);
+                                }
                             }
                         }
+                        f.clearance = Some(SwingClearance {
+                            top_m: top,
+                            for_target_world: target,
+                        });
+                        top
                     }
-                    f.clearance_top_m = top;
-                    f.clearance_for_target = target;
-                }
-                let top = f.clearance_top_m.max(start.y.max(target.y));
+                };
+                let top = sampled_top.max(start.y.max(target.y));
                 let base = start.y + (target.y - start.y) * s;
                 p.y = base + 4.0 * tau * (1.0 - tau) * (top - base.min(top) + clearance);
                 let here = ctx.surface.height(p.x, p.z);

@@ -1,0 +1,29 @@
+//! The compiled model of a character: values derived from its parameters once (when the
+//! character is built and when its parameters are replaced), as the world's step constants
+//! are derived from the world's parameters.
+
+use crate::params::CharacterParams;
+
+/// What the step reads of the parameters in derived form.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct CharacterModel {
+    /// `cos(fall_tilt_rad)`: the body's up axis below this height (of a unit axis) is a fall.
+    pub fall_tilt_cos: f64,
+    /// Lateral offset of the hips from the CoM in the body frame, m (0 for a point-mass
+    /// body, whose legs meet at the CoM).
+    pub hip_half_width_m: f64,
+}
+
+impl CharacterModel {
+    /// The model of `params`.
+    pub fn compile(params: &CharacterParams) -> Self {
+        Self {
+            fall_tilt_cos: libm::cos(params.fall_tilt_rad),
+            hip_half_width_m: if params.oriented_body {
+                params.hip_half_width_m
+            } else {
+                0.0
+            },
+        }
+    }
+}
