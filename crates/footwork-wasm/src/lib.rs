@@ -9,20 +9,22 @@
 //! The buffer layouts are the constants below; `viewer/src/sim.ts` mirrors them and checks
 //! [`LAYOUT_VERSION`] at load time.
 //!
-//! The simulation is the core's [`World`] stepped with [`World::step`], nothing added: the
-//! trajectory digest ([`footwork_core::world_digest`]) after N steps is the same here, in the
-//! browser, and in the native CLI (tested by `scripts/test-viewer.sh`).
+//! The simulation is `footwork_embed::Simulation`, the embedding API the C library and the
+//! Python package wrap too (one command schedule, one goal radius, one pose path: the scenes
+//! runner's), with nothing added: the trajectory digest ([`footwork_core::world_digest`])
+//! after N steps is the same here, in the browser, and in the native CLI (tested by
+//! `scripts/test-viewer.sh`).
 
 pub mod ffi;
 pub mod scenario;
 
-use footwork_anim::{pose_from_frame, to_glb, PoseStyle, Recorder, Skeleton, WorldGeometry};
-use footwork_core::glam::DVec3;
+use footwork_anim::{to_glb, Recorder, WorldGeometry};
+use footwork_core::glam::{DVec2, DVec3};
 use footwork_core::{
-    Command, FootContact, FootstepEvent, FootstepKind, GaitPhase, LegModel, Pull, Push,
-    SupportBody, TerrainPiece, World,
+    FootContact, FootstepKind, GaitPhase, LegModel, SupportBody, TerrainPiece, World,
 };
-use footwork_scenes::{CommandSchedule, Scene};
+use footwork_embed::Simulation;
+use footwork_scenes::Scene;
 
 /// Version of the buffer layouts below; bump on any change.
 pub const LAYOUT_VERSION: u32 = 3;
@@ -65,19 +67,15 @@ pub const JOINT_POSE_STRIDE: usize = 11;
 /// f64 values per footstep event: time, character, foot, kind, position (3), support.
 pub const EVENT_STRIDE: usize = 8;
 /// Keep at most this many undrained events (the oldest are dropped).
-pub const MAX_PENDING_EVENTS: usize = 4096;
+pub use footwork_embed::MAX_PENDING_EVENTS;
 
-/// One simulation: a world built from a scenario, its timed commands, plus what the host
-/// reads of it.
+/// One simulation: a [`Simulation`] of the embedding API (the world, its scenario's command
+/// schedule, footstep events, skeletons and poses: the same type the C library and the
+/// Python package wrap) plus the buffers the host reads.
 #[derive(Debug, Clone)]
 pub struct Sim {
-    world: World,
-    /// The scenario's timed commands; a character the host steers leaves them
-    /// ([`CommandSchedule::hand_to_host`]).
-    schedule: CommandSchedule,
-    step_count: u64,
-    skeletons: Vec<Option<Skeleton>>,
-    events: Vec<FootstepEvent>,
+    sim: Simulation,
+    /// The error that stopped the simulation, as text for the host.
     error: Option<String>,
     state_buf: Vec<f64>,
     info_buf: Vec<f64>,
@@ -112,30 +110,10 @@ fn push3(buf: &mut Vec<f64>, v: DVec3) {
 }
 
 impl Sim {
-    /// Wraps a world built by the host, with no timed commands.
-    pub fn new(world: World) -> Self {
-        Self::with_schedule(world, CommandSchedule::default(), 0)
-    }
-
-    /// A scene of a scenario (see [`scenario`]): its world, stepped with its timed commands
-    /// applied as `footwork_scenes::run_scene` applies them.
-    pub fn from_scene(scene: Scene) -> Self {
-        let schedule = CommandSchedule::from_scene(&scene);
-        Self::with_schedule(scene.world, schedule, scene.step_count)
-    }
-
-    fn with_schedule(world: World, schedule: CommandSchedule, step_count: u64) -> Self {
-        let skeletons = world
-            .characters()
-            .iter()
-            .map(|c| Skeleton::humanoid(c.params.leg_rest_length_m).ok())
-            .collect();
+    /// Wraps a simulation of the embedding API.
+    pub fn new(sim: Simulation) -> Self {
         let mut sim = Self {
-            world,
-            schedule,
-            step_count,
-            skeletons,
-            events: Vec::new(),
+            sim,
             error: None,
             state_buf: Vec::new(),
             info_buf: Vec::new(),
@@ -146,9 +124,15 @@ impl Sim {
         sim
     }
 
+    /// A scene of a scenario (see [`scenario`]): its world, stepped with its timed commands
+    /// applied as `footwork_scenes::run_scene` applies them.
+    pub fn from_scene(scene: Scene) -> Self {
+        Self::new(Simulation::from_scene(scene))
+    }
+
     /// The world (read-only).
     pub fn world(&self) -> &World {
-        &self.world
+        self.sim.world()
     }
 
     /// The error that stopped the simulation (divergence), if any.
@@ -158,42 +142,29 @@ impl Sim {
 
     /// The scenario's length in steps (0 for a plain world).
     pub fn step_count(&self) -> u64 {
-        self.step_count
+        self.sim.scenario_step_count()
     }
 
     /// Steps up to `n` times; returns the number of steps taken. After an error the
     /// simulation stays stopped (the error is kept in [`Sim::error`]).
     pub fn step(&mut self, n: u32) -> u32 {
-        let mut done = 0;
-        while done < n && self.error.is_none() {
-            // The scenario's commands due now, as the scenes runner applies them.
-            if let Err(e) = self.schedule.apply_due(&mut self.world) {
+        let before = self.sim.world().step_index();
+        if self.error.is_none() {
+            if let Err(e) = self.sim.step(u64::from(n)) {
                 self.error = Some(e.to_string());
-                break;
-            }
-            match self.world.step() {
-                Ok(()) => {
-                    done += 1;
-                    self.events.extend_from_slice(self.world.events());
-                    if self.events.len() > MAX_PENDING_EVENTS {
-                        let excess = self.events.len() - MAX_PENDING_EVENTS;
-                        self.events.drain(..excess);
-                    }
-                }
-                Err(e) => self.error = Some(e.to_string()),
             }
         }
-        done
+        (self.sim.world().step_index() - before) as u32
     }
 
     /// The trajectory digest of the current state ([`footwork_core::world_digest`]).
     pub fn digest(&self) -> u64 {
-        footwork_core::world_digest(&self.world)
+        self.sim.digest()
     }
 
     /// Fills and returns the state buffer: header, characters, planks, boxes.
     pub fn write_state(&mut self) -> &[f64] {
-        let w = &self.world;
+        let w = self.sim.world();
         let b = &mut self.state_buf;
         b.clear();
         b.extend_from_slice(&[
@@ -280,7 +251,7 @@ impl Sim {
     /// ([`EVENT_STRIDE`] values each).
     pub fn take_events(&mut self) -> &[f64] {
         self.event_buf.clear();
-        for e in self.events.drain(..) {
+        for e in self.sim.drain_events(usize::MAX) {
             self.event_buf.extend_from_slice(&[
                 e.time_s,
                 e.character as f64,
@@ -318,7 +289,7 @@ impl Sim {
     }
 
     fn write_info(&mut self) {
-        let w = &self.world;
+        let w = self.sim.world();
         let b = &mut self.info_buf;
         b.clear();
         let half = w.bridge().map_or(DVec3::ZERO, |br| br.half_extents_m);
@@ -421,7 +392,7 @@ impl Sim {
     /// Terrain heights (no bridge) on an `nx` x `nz` grid from (`x0`, `z0`) every `cell_m`,
     /// x fastest, into the event buffer (reused as scratch), which it returns.
     pub fn sample_heights(&mut self, x0: f64, z0: f64, cell_m: f64, nx: u32, nz: u32) -> &[f64] {
-        let t = self.world.terrain();
+        let t = self.sim.world().terrain();
         self.event_buf.clear();
         for j in 0..nz {
             for i in 0..nx {
@@ -437,7 +408,7 @@ impl Sim {
     /// joint; empty if it has none. Joint names: [`Sim::joint_names`].
     pub fn skeleton_info(&mut self, id: usize) -> &[f64] {
         self.event_buf.clear();
-        if let Some(Some(sk)) = self.skeletons.get(id) {
+        if let Ok(sk) = self.sim.skeleton(id) {
             for j in 0..sk.joint_count() {
                 let end = sk.end_sites_m()[j];
                 self.event_buf.extend_from_slice(&[
@@ -453,22 +424,19 @@ impl Sim {
 
     /// The joint names of character `id`'s skeleton, one a line.
     pub fn joint_names(&self, id: usize) -> String {
-        match self.skeletons.get(id) {
-            Some(Some(sk)) => sk.names().join("\n"),
-            _ => String::new(),
+        match self.sim.skeleton(id) {
+            Ok(sk) => sk.names().join("\n"),
+            Err(_) => String::new(),
         }
     }
 
-    /// The current pose of character `id` (`footwork_anim::pose_from_frame`, default style)
+    /// The current pose of character `id` ([`Simulation::pose`], default style)
     /// into the event buffer (reused as scratch): the root's world translation, then
     /// [`JOINT_POSE_STRIDE`] values per joint; empty if it has no skeleton or the frame cannot
     /// be posed.
     pub fn pose(&mut self, id: usize) -> &[f64] {
         self.event_buf.clear();
-        let (Some(Some(sk)), Some(frame)) = (self.skeletons.get(id), self.world.frame(id)) else {
-            return &self.event_buf;
-        };
-        if let Ok(pose) = pose_from_frame(sk, &frame, &PoseStyle::default()) {
+        if let Ok(pose) = self.sim.pose(id) {
             push3(&mut self.event_buf, pose.root_translation_world_m);
             for (t, q) in pose.world.iter().zip(&pose.local_rotations) {
                 push3(&mut self.event_buf, t.translation_m);
@@ -484,7 +452,7 @@ impl Sim {
     /// CLI report shows, for the host to pose with [`Sim::pose`]'s local rotations and root
     /// translation.
     pub fn body_glb(&self, id: usize) -> Result<Vec<u8>, String> {
-        let recorder = Recorder::new(&self.world, id, 1).map_err(|e| e.to_string())?;
+        let recorder = Recorder::new(self.sim.world(), id, 1).map_err(|e| e.to_string())?;
         // The world is the viewer's to draw: flat ground only (the host drops its mesh).
         let geometry = WorldGeometry {
             terrain: footwork_core::Terrain::default(),
@@ -495,33 +463,24 @@ impl Sim {
 
     /// Walk at a horizontal velocity (m/s); zero means stand.
     pub fn set_velocity(&mut self, id: usize, vx: f64, vz: f64) -> Result<(), String> {
-        let cmd = if vx == 0.0 && vz == 0.0 {
-            Command::Stand
+        if vx == 0.0 && vz == 0.0 {
+            self.sim.stand(id)
         } else {
-            Command::Velocity {
-                velocity_mps: DVec3::new(vx, 0.0, vz),
-            }
-        };
-        self.world.set_command(id, cmd).map_err(|e| e.to_string())?;
-        self.schedule.hand_to_host(id);
-        Ok(())
+            self.sim.walk_velocity(id, DVec2::new(vx, vz))
+        }
+        .map_err(|e| e.to_string())
     }
 
     /// Walk to the ground point (x, z) at `speed_mps` and stand there.
     pub fn set_path(&mut self, id: usize, x: f64, z: f64, speed_mps: f64) -> Result<(), String> {
-        let cmd = CommandSchedule::walk_to(&self.world, x, z, speed_mps);
-        self.world.set_command(id, cmd).map_err(|e| e.to_string())?;
-        self.schedule.hand_to_host(id);
-        Ok(())
+        self.sim
+            .walk_path(id, &[DVec2::new(x, z)], speed_mps)
+            .map_err(|e| e.to_string())
     }
 
     /// Stand where it is.
     pub fn stand(&mut self, id: usize) -> Result<(), String> {
-        self.world
-            .set_command(id, Command::Stand)
-            .map_err(|e| e.to_string())?;
-        self.schedule.hand_to_host(id);
-        Ok(())
+        self.sim.stand(id).map_err(|e| e.to_string())
     }
 
     /// A push starting now: `force_n` (world) for `duration_s` at `point_body_m` (body frame,
@@ -533,27 +492,14 @@ impl Sim {
         duration_s: f64,
         point_body_m: DVec3,
     ) -> Result<(), String> {
-        let push = Push {
-            force_n,
-            start_s: self.world.time_s(),
-            duration_s,
-            point_body_m,
-        };
-        self.world.add_push(id, push).map_err(|e| e.to_string())
+        self.sim
+            .push(id, force_n, duration_s, point_body_m)
+            .map_err(|e| e.to_string())
     }
 
     /// Replaces the character's sustained pulls by one of `force_n` from now on (zero: none).
     pub fn set_pull(&mut self, id: usize, force_n: DVec3) -> Result<(), String> {
-        self.world.clear_pulls(id).map_err(|e| e.to_string())?;
-        if force_n == DVec3::ZERO {
-            return Ok(());
-        }
-        let pull = Pull {
-            force_n,
-            start_s: self.world.time_s(),
-            end_s: f64::INFINITY,
-        };
-        self.world.add_pull(id, pull).map_err(|e| e.to_string())
+        self.sim.set_pull(id, force_n).map_err(|e| e.to_string())
     }
 
     /// Sets the interactive parameters of a character: the leg model (`spring` false: the
@@ -570,11 +516,11 @@ impl Sim {
         friction: f64,
         pull_bias: bool,
     ) -> Result<(), String> {
-        let c = self
-            .world
-            .character(id)
-            .ok_or_else(|| format!("no character {id}"))?;
-        let mut p = c.params.clone();
+        let mut p = self
+            .sim
+            .character_params(id)
+            .map_err(|e| e.to_string())?
+            .clone();
         p.leg_model = match (spring, p.leg_model) {
             (true, m @ LegModel::SpringDamper { .. }) => m,
             (true, _) => LegModel::SPRING_DEFAULT,
@@ -585,7 +531,7 @@ impl Sim {
         };
         p.friction_coefficient = friction;
         p.pull_bias_enabled = pull_bias;
-        self.world
+        self.sim
             .set_character_params(id, p)
             .map_err(|e| e.to_string())
     }
@@ -593,7 +539,7 @@ impl Sim {
     /// The character's interactive parameters: `[spring (0/1), restitution, knee bias rate,
     /// friction, pull bias (0/1)]`; restitution and knee bias are the defaults for a spring leg.
     pub fn params(&self, id: usize) -> Option<[f64; 5]> {
-        let p = &self.world.character(id)?.params;
+        let p = self.sim.character_params(id).ok()?;
         let (spring, e, kb) = match p.leg_model {
             LegModel::Impulse {
                 restitution,
