@@ -5,6 +5,7 @@
 #     touchdowns, digest: crates/footwork-embed/examples/walk.rs), and that its digest is
 #     the scenes runner's, the `footwork` command's path (footwork-wasm's native_digest),
 #   - examples/c/game_loop.c runs its fixed-step loop to the end,
+#   - the C example in crates/footwork-capi/README.md compiles and runs,
 #   - crates/footwork-capi/tests/c/errors.c (linked statically) gets a status code and a
 #     message for every bad input.
 # The stage counts as one test; any failure fails it.
@@ -49,6 +50,13 @@ echo "--- examples/c/game_loop.c"
 cc "${cflags[@]}" examples/c/game_loop.c -L "$lib" -lfootwork -lm -o "$out/game_loop"
 "$out/game_loop"
 echo "ok game_loop.c"
+
+echo "--- the C example of crates/footwork-capi/README.md"
+awk '/^```c$/ {on = 1; next} /^```$/ {on = 0} on' crates/footwork-capi/README.md >"$out/readme.c"
+test -s "$out/readme.c"
+cc "${cflags[@]}" "$out/readme.c" -L "$lib" -lfootwork -o "$out/readme"
+"$out/readme"
+echo "ok README example"
 
 echo "--- tests/c/errors.c against the static library"
 cc "${cflags[@]}" crates/footwork-capi/tests/c/errors.c "$lib/libfootwork.a" -lpthread -ldl -lm \

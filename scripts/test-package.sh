@@ -1,0 +1,91 @@
+#!/usr/bin/env bash
+# The publishable crates package and build on their own, and the manifest's rust-version is
+# the true minimum. Run by `make test`; the stage counts as one test.
+#
+#  1. rust-version: no package in `cargo metadata` (every dependency of every workspace
+#     crate, normal, build and dev, on every platform) declares a `rust-version` above the
+#     workspace's.
+#  2. The README example of footwork-core, -scenes and -anim is the crate's doctest, word
+#     for word (so the README shows code `cargo test` runs; footwork-embed's README is a
+#     doctest itself, footwork-capi's C example is compiled by scripts/test-capi.sh).
+#  3. `cargo package` of footwork-core, footwork-scenes, footwork-anim, footwork-embed and
+#     footwork-capi: each .crate is built on its own from what it contains (none is on
+#     crates.io yet, so cargo resolves them against each other through a local registry
+#     overlay, cargo >= 1.90); the scenes package carries its built-in scenarios and the C
+#     library its header.
+#
+# Respects CARGO_TARGET_DIR (default target/).
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$root"
+fail() { echo "test-package: FAILED: $*" >&2; exit 1; }
+command -v python3 >/dev/null || fail "python3 not found"
+
+echo "== rust-version against every dependency's"
+cargo metadata --format-version 1 --locked >"${TMPDIR:-/tmp}/footwork-metadata.$$.json"
+python3 - "${TMPDIR:-/tmp}/footwork-metadata.$$.json" <<'PY' || { rm -f "${TMPDIR:-/tmp}/footwork-metadata.$$.json"; fail "a dependency needs a newer Rust than rust-version"; }
+import json, sys
+
+def version(v):
+    return tuple(int(x) for x in v.split("."))
+
+meta = json.load(open(sys.argv[1]))
+members = set(meta["workspace_members"])
+ours = {p["name"]: p.get("rust_version") for p in meta["packages"] if p["id"] in members}
+missing = sorted(n for n, v in ours.items() if not v)
+if missing:
+    print("workspace crates without rust-version:", ", ".join(missing))
+    sys.exit(1)
+floor = min(version(v) for v in ours.values())
+deps = [(version(p["rust_version"]), p["name"], p["version"])
+        for p in meta["packages"] if p["id"] not in members and p.get("rust_version")]
+deps.sort(reverse=True)
+over = [d for d in deps if d[0] > floor]
+print("rust-version of the workspace: %s; newest dependencies: %s" % (
+    ".".join(map(str, floor)),
+    ", ".join("%s %s (%s)" % (n, v, ".".join(map(str, r))) for r, n, v in deps[:4])))
+for r, n, v in over:
+    print("  %s %s needs Rust %s" % (n, v, ".".join(map(str, r))))
+sys.exit(1 if over else 0)
+PY
+rm -f "${TMPDIR:-/tmp}/footwork-metadata.$$.json"
+
+echo "== README examples are the crates' doctests"
+for c in footwork-core footwork-scenes footwork-anim; do
+  python3 - "crates/$c/README.md" "crates/$c/src/lib.rs" <<'PY' || fail "crates/$c/README.md: its example is not the doctest of src/lib.rs"
+import re, sys
+readme = open(sys.argv[1]).read()
+blocks = re.findall(r"^```rust\n(.*?)^```$", readme, re.S | re.M)
+doc = "".join(l[4:] if l.startswith("//! ") else l[3:] for l in open(sys.argv[2])
+                if l.startswith("//!"))
+if not blocks:
+    print(sys.argv[1], "has no rust example")
+    sys.exit(1)
+sys.exit(0 if all(b in doc for b in blocks) else 1)
+PY
+  echo "ok $c"
+done
+
+echo "== cargo package (each crate built from its .crate alone)"
+crates=(footwork-core footwork-scenes footwork-anim footwork-embed footwork-capi)
+args=()
+for c in "${crates[@]}"; do args+=(-p "$c"); done
+# --allow-dirty: package the working tree being tested, committed or not.
+cargo package --locked --allow-dirty "${args[@]}"
+target="${CARGO_TARGET_DIR:-$root/target}"
+version=$(awk -F'"' '/^version = / {print $2; exit}' Cargo.toml)
+for c in "${crates[@]}"; do
+  [ -f "$target/package/$c-$version.crate" ] || fail "no $c-$version.crate"
+done
+# Whether the .crate of $1 holds the file $2 (the listing read whole: no early pipe close).
+holds() {
+  local listing
+  listing=$(tar -tzf "$target/package/$1-$version.crate")
+  grep -qx "$1-$version/$2" <<<"$listing"
+}
+holds footwork-scenes scenarios/walk_path.toml || fail "footwork-scenes lacks its scenarios"
+holds footwork-capi include/footwork.h || fail "footwork-capi lacks include/footwork.h"
+for c in "${crates[@]}"; do
+  holds "$c" README.md || fail "$c lacks its README.md"
+done
+echo "ok: ${crates[*]} packaged and built"
