@@ -272,17 +272,20 @@ impl World {
         py.detach(|| sim.step(n)).map_err(|e| embed_error(py, &e))
     }
 
-    /// Steps `n` times like `step` and returns the nanoseconds the Rust stepping took, timed
-    /// inside Rust (the benchmark's reference for the cost of the Python call around it).
-    fn _step_timed(&mut self, py: Python<'_>, n: u64) -> PyResult<u64> {
+    /// Steps `n` times like `step` and returns (wall-clock ns, on-CPU ns of the process, every
+    /// thread, the core's worker threads included) that the Rust stepping took, timed inside Rust: the benchmark's reference for the cost of the
+    /// Python call around it (`python/bench/step_overhead.py`).
+    fn _step_timed(&mut self, py: Python<'_>, n: u64) -> PyResult<(u64, u64)> {
         let sim = &mut self.sim;
-        let (result, nanos) = py.detach(|| {
+        let (result, wall_ns, cpu_ns) = py.detach(|| {
+            let cpu_start = process_cpu_ns();
             let start = std::time::Instant::now();
             let result = sim.step(n);
-            (result, start.elapsed().as_nanos() as u64)
+            let wall_ns = start.elapsed().as_nanos() as u64;
+            (result, wall_ns, process_cpu_ns().saturating_sub(cpu_start))
         });
         result.map_err(|e| embed_error(py, &e))?;
-        Ok(nanos)
+        Ok((wall_ns, cpu_ns))
     }
 
     /// Simulated time, s.
@@ -506,4 +509,21 @@ fn skeleton_of<'a>(py: Python<'_>, sim: &'a Simulation) -> PyResult<&'a footwork
         return Err(PyIndexError::new_err("the world has no characters"));
     }
     sim.skeleton(0).map_err(|e| embed_error(py, &e))
+}
+
+/// On-CPU time of the process, every thread, ns (`CLOCK_PROCESS_CPUTIME_ID`, the clock of
+/// Python's `time.process_time_ns`), so that time spent descheduled on a shared machine is not
+/// counted; 0 if the clock cannot be read.
+#[allow(unsafe_code)]
+fn process_cpu_ns() -> u64 {
+    let mut ts = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: clock_gettime writes one timespec through a valid pointer to a local.
+    let rc = unsafe { libc::clock_gettime(libc::CLOCK_PROCESS_CPUTIME_ID, &mut ts) };
+    if rc != 0 {
+        return 0;
+    }
+    (ts.tv_sec as u64) * 1_000_000_000 + ts.tv_nsec as u64
 }

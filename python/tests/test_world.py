@@ -174,3 +174,11 @@ def test_step_releases_the_gil():
     # (it holds it for the whole call); released, this loop runs throughout.
     assert end - start > 0.05
     assert len(during) > 100, (len(during), end - start)
+
+
+def test_the_benchmarks_timed_step_steps_like_step():
+    a, b = grid_world(3), grid_world(3)
+    a.step(5)
+    wall_ns, cpu_ns = b._step_timed(5)
+    assert b.step_index == 5 and b.digest() == a.digest()
+    assert wall_ns > 0 and cpu_ns >= 0
