@@ -68,6 +68,11 @@ def test_set_reaches_nested_tables_arrays_and_creates_missing_tables():
     w = s.world()
     com = w.state()["com_m"][0]
     assert com[0] == pytest.approx(2.0) and com[2] == pytest.approx(-1.0)
+    # A table only implied by `[[world.terrain]]` headers gets the key under a `[world]` header.
+    s = fw.Scenario.builtin("stairs")
+    s.set("world.gravity_mps2", 9.0)
+    assert "[world]\ngravity_mps2 = 9.0\n" in s.to_toml()
+    assert s.world().state()["com_m"].shape == (1, 3)
 
 
 def test_set_accepts_numpy_values():
