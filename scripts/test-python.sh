@@ -13,7 +13,6 @@ if [ ! -x "$venv/bin/python" ]; then
   "$python" -m venv "$venv"
 fi
 export PATH="$venv/bin:$PATH"
-python -m pip install --quiet --upgrade pip
 python -m pip install --quiet -r python/requirements-test.txt
 
 # The package, built by maturin from the workspace's target directory (so the Rust
