@@ -60,7 +60,7 @@ pub fn parse_path(path: &str) -> Result<Vec<PathStep>, PathError> {
     Ok(steps)
 }
 
-/// Text of the first `n` steps of a path, for messages.
+/// The text of a path (or of its first steps), for messages.
 fn path_text(steps: &[PathStep]) -> String {
     let mut out = String::new();
     for s in steps {
