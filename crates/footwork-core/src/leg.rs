@@ -1,4 +1,5 @@
-//! Leg laws: the spring-damper leg (Eq 1) and the bent-knee bias of the rigid leg (Eq 5).
+//! Leg laws: the spring-damper leg (Eq 1) and the bent-knee bias of the rigid leg (Eq 5),
+//! each in the form the step calls (the paper's one-sided Eq 5 is the tests' oracle).
 
 /// Spring constant k_s (N/m) and damping k_d (N s/m) of a leg of natural frequency
 /// `frequency_hz` and damping ratio `damping_ratio` carrying `mass_kg`:
@@ -23,20 +24,14 @@ pub fn spring_damper_leg_force(x: f64, l: f64, v_rel_along_leg: f64, k_s: f64, k
     (k_s * (l - x) - k_d * v_rel_along_leg).max(0.0)
 }
 
-/// Eq 5, the bent-knee bias, in the velocity form: the leg lengthening rate (m/s) the impulse
-/// aims for, `k_b (l_rest - l_actual)`, with `k_b` in 1/s. Multiplied by the constraint's
-/// effective mass it is the paper's extra impulse `(l_rest - l_actual) k_p` (there with `k_p`
-/// read as a rate, "typically 0.1 to 5"). Zero when the leg is not shorter than rest.
-/// The rate is capped at [`MAX_KNEE_EXTENSION_SPEED_MPS`] so a deeply bent leg (a high
-/// stair) straightens at a human pace instead of launching the body.
-pub fn knee_bias_velocity(l_rest: f64, l_actual: f64, knee_bias_rate_per_s: f64) -> f64 {
-    (knee_bias_rate_per_s * (l_rest - l_actual)).clamp(0.0, MAX_KNEE_EXTENSION_SPEED_MPS)
-}
-
-/// Eq 5's bias toward a target length `l_target` in both directions, the leg's length rate
-/// (m/s, positive lengthening) the impulse aims for: `k_b (l_target - l_actual)`, lengthening
-/// capped at [`MAX_KNEE_EXTENSION_SPEED_MPS`] as in [`knee_bias_velocity`], and a leg longer
-/// than its target (yielding down a step) shortened at the same rate, uncapped. One product
+/// Eq 5, the bent-knee bias, in the velocity form and in both directions: the leg's length
+/// rate (m/s, positive lengthening) the impulse aims for, `k_b (l_target - l_actual)` with
+/// `k_b` in 1/s. Multiplied by the constraint's effective mass it is the paper's extra
+/// impulse `(l_rest - l_actual) k_p` (there with `k_p` read as a rate, "typically 0.1 to
+/// 5"). Lengthening is capped at [`MAX_KNEE_EXTENSION_SPEED_MPS`] so a deeply bent leg (a
+/// high stair) straightens at a human pace instead of launching the body; a leg longer than
+/// its target `l_target` (rest, or less to yield down a step) shortens at the same rate,
+/// uncapped. One product
 /// and one `min` (the same bits as the two cases taken apart), so the leg solve does not wait
 /// on a clamp and a selection.
 pub fn leg_length_rate_target(l_target: f64, l_actual: f64, knee_bias_rate_per_s: f64) -> f64 {
@@ -54,6 +49,13 @@ pub const MAX_KNEE_EXTENSION_SPEED_MPS: f64 = 0.6;
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Eq 5 as the paper writes it, toward rest and lengthening only, `k_b (l_rest -
+    /// l_actual)` clamped to [0, MAX_KNEE_EXTENSION_SPEED_MPS] (m/s): the oracle of the
+    /// two-sided form the step calls.
+    fn knee_bias_velocity(l_rest: f64, l_actual: f64, knee_bias_rate_per_s: f64) -> f64 {
+        (knee_bias_rate_per_s * (l_rest - l_actual)).clamp(0.0, MAX_KNEE_EXTENSION_SPEED_MPS)
+    }
 
     #[test]
     fn gains_scale_with_mass() {

@@ -18,12 +18,15 @@
 //! assert!(world.frame(id).unwrap().com_pos_world.z > 1.5);
 //! ```
 //!
-//! Equations of the paper and the functions that implement them:
-//! Eq 1 [`leg::spring_damper_leg_force`], Eq 2 [`solver::inverse_effective_mass`] and
-//! [`solver::collision_impulse`], Eq 3 [`solver::apply_pair_impulse`], Eq 4
-//! [`solver::friction_tangent`] and [`solver::coulomb_clamp`], Eq 5 [`leg::knee_bias_velocity`],
-//! Eq 7 [`planner::step_distance_eq7`], Eq 8 [`planner::pull_bias_beta`] and
-//! [`planner::pull_bias_offset`].
+//! Equations of the paper and the functions of the step that implement them (the paper's
+//! own forms, where the step's differ, are the oracles of the unit tests):
+//! Eq 1 [`leg::spring_damper_leg_force`]; Eq 2 [`solver::inverse_effective_mass_along`] (the
+//! denominator K), [`solver::contact_impulse`] (one leg) and [`solver::solve_leg_pair`] with
+//! [`solver::solve_two_contact_lcp`] (two legs), capped by [`solver::cap_leg_load`]; Eq 3
+//! [`solver::apply_pair_impulse`]; Eq 3-4 [`solver::coulomb_grip`] (the Coulomb cone, along
+//! Eq 4's tangent); Eq 5 [`leg::leg_length_rate_target`]; Eq 7 [`planner::step_offset_eq7`];
+//! Eq 8 [`planner::pull_bias_offset`] with [`planner::pull_bias_beta`]. The step's stages are
+//! listed in [`character`].
 
 #![warn(missing_docs)]
 

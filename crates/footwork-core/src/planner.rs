@@ -7,23 +7,14 @@ use glam::{DVec2, DVec3};
 use crate::params::CharacterParams;
 use crate::surface::Surface;
 
-/// Eq 7: horizontal distance d (m) from the CoM's ground projection, along the velocity, at
-/// which to place the foot so the pendulum vaults to rest over it (v' = 0):
-/// `d = v / (2 g) * sqrt(v^2 + 4 g (h - s))`.
-///
-/// `v`: horizontal CoM speed, m/s; `h_minus_s`: CoM height above the current support minus
-/// the height change s of the new foothold (stairs up: s > 0), m; `g`: gravity, m/s^2.
-/// Derived from Eq 6 with `h' = sqrt((h - s)^2 + d^2)`. A non-positive `h_minus_s` (foothold
-/// above the CoM) gives 0.
-pub fn step_distance_eq7(v: f64, h_minus_s: f64, g: f64) -> f64 {
-    let inner = v * v + 4.0 * g * h_minus_s.max(0.0);
-    v.abs() / (2.0 * g) * inner.sqrt()
-}
-
-/// Eq 7 as a horizontal vector: the step `d` (m) along the horizontal velocity `v` (m/s,
-/// world (x, z)), i.e. `v / |v| * step_distance_eq7(|v|, h_minus_s, g)`, computed as
-/// `v / (2 g) * sqrt(|v|^2 + 4 g (h - s))` without normalizing `v` (zero for `v = 0`).
-/// `inv_g` is `1 / g` (s^2/m).
+/// Eq 7: the step `d` (m, world (x, z)) from the CoM's ground projection along the
+/// horizontal velocity `v` (m/s, world (x, z)) at which to place the foot so the pendulum
+/// vaults to rest over it (v' = 0): the paper's `|d| = |v| / (2 g) sqrt(v^2 + 4 g (h - s))`
+/// along `v`, computed as `v / (2 g) * sqrt(|v|^2 + 4 g (h - s))` without normalizing `v`
+/// (zero for `v = 0`). `h_minus_s`: CoM height above the current support minus the height
+/// change s of the new foothold (stairs up: s > 0), m, non-positive (foothold above the
+/// CoM) giving 0; `g`: gravity, m/s^2; `inv_g` is `1 / g` (s^2/m). Derived from Eq 6 with
+/// `h' = sqrt((h - s)^2 + d^2)`.
 pub fn step_offset_eq7(v: DVec2, h_minus_s: f64, g: f64, inv_g: f64) -> DVec2 {
     let inner = v.length_squared() + 4.0 * g * h_minus_s.max(0.0);
     v * (0.5 * inv_g * inner.sqrt())
@@ -310,6 +301,13 @@ pub(crate) fn plan_foothold(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Eq 7 as the paper writes it, the distance `|d| = |v| / (2 g) sqrt(v^2 + 4 g (h - s))`
+    /// (m) for a speed `v` (m/s): the oracle of the vector form the step calls.
+    fn step_distance_eq7(v: f64, h_minus_s: f64, g: f64) -> f64 {
+        let inner = v * v + 4.0 * g * h_minus_s.max(0.0);
+        v.abs() / (2.0 * g) * inner.sqrt()
+    }
 
     #[test]
     fn eq7_matches_model_notes_values() {

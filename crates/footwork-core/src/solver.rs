@@ -1,5 +1,9 @@
-//! The two-body impulse solver: Eq 2 (scalar impulse), Eq 3 (velocity update), Eq 4 (friction
-//! tangent), the Coulomb cone at the foot, and the exact two-leg LCP for double support.
+//! The two-body impulse solver, each equation in the form the step calls: Eq 2's denominator
+//! ([`inverse_effective_mass_along`]) and impulse ([`contact_impulse`], and for two legs
+//! [`solve_leg_pair`] with the exact LCP [`solve_two_contact_lcp`]), the leg's force cap
+//! ([`cap_leg_load`]), Eq 3 ([`apply_pair_impulse`]), and Eq 3-4's Coulomb cone at the foot
+//! ([`coulomb_grip`], whose clamp acts along Eq 4's tangent). The paper's own forms of Eq 2
+//! and Eq 4 are the oracles of the unit tests.
 //!
 //! Symbols (everything in the world frame): body 1 is the character's body, body 2 what the
 //! foot stands on; `r1` from body 1's CoM to the leg attachment (hip), `r2` from body 2's CoM
@@ -8,44 +12,15 @@
 
 use glam::{DMat3, DVec3};
 
-use crate::body::RigidBody;
+use crate::body::{BodyFrame, RigidBody};
 
-/// Eq 2's denominator K (1/kg): the inverse effective mass of a contact along `n`,
-/// `1/m1 + 1/m2 + n . ((I1^-1 (r1 x n)) x r1) + n . ((I2^-1 (r2 x n)) x r2)`, with
-/// `I^-1` the world-frame inverse inertia tensors; the sum of one
-/// [`inverse_effective_mass_of_body`] per body.
-pub fn inverse_effective_mass(
-    inv_mass_1: f64,
-    inv_inertia_1: &DMat3,
-    r1: DVec3,
-    inv_mass_2: f64,
-    inv_inertia_2: &DMat3,
-    r2: DVec3,
-    n: DVec3,
-) -> f64 {
-    inverse_effective_mass_of_body(inv_mass_1, inv_inertia_1, r1, n)
-        + inverse_effective_mass_of_body(inv_mass_2, inv_inertia_2, r2, n)
-}
-
-/// One body's share of Eq 2's denominator (1/kg): `1/m + n . ((I^-1 (r x n)) x r)`, computed
-/// as `1/m + (r x n) . I^-1 (r x n)` (the same scalar triple product, one cross product
-/// fewer). `r` from the body's CoM to the contact point (m, world), `n` the unit normal,
-/// `inv_inertia` the world-frame inverse inertia tensor (1/(kg m^2)). A static body (the
-/// ground) contributes 0.
-pub fn inverse_effective_mass_of_body(
-    inv_mass: f64,
-    inv_inertia: &DMat3,
-    r: DVec3,
-    n: DVec3,
-) -> f64 {
-    // The unit normal is its own direction with |n|^2 = 1 (the factor 1 is exact).
-    inverse_effective_mass_along(inv_mass, inv_inertia, r, n, 1.0).0
-}
-
-/// [`inverse_effective_mass_of_body`] for the unit normal `n = d / |d|` given by an
-/// unnormalized direction `d` (m) and `inv_d_sq = 1 / |d|^2` (1/m^2):
-/// `1/m + ((r x d) . I^-1 (r x d)) / |d|^2`, the same scalar without waiting on `d`'s
-/// normalization. Also returns `I^-1 (r x d)` (1/(kg m), world): times `1/|d|` it is the
+/// Eq 2's denominator, one body's share (1/kg): the inverse effective mass of a contact
+/// along the unit normal `n = d / |d|`, `1/m + n . ((I^-1 (r x n)) x r)`, computed from an
+/// unnormalized direction `d` (m) and `inv_d_sq = 1 / |d|^2` (1/m^2) as
+/// `1/m + ((r x d) . I^-1 (r x d)) / |d|^2` (the same scalar triple product, one cross
+/// product fewer, without waiting on `d`'s normalization). `r` from the body's CoM to the
+/// contact point (m, world), `inv_inertia` the world-frame inverse inertia tensor
+/// (1/(kg m^2)); a contact between two bodies sums the two shares. A static body gives 0. Also returns `I^-1 (r x d)` (1/(kg m), world): times `1/|d|` it is the
 /// body's angular velocity change per unit impulse along `n`. A static body gives `(0, 0)`.
 pub fn inverse_effective_mass_along(
     inv_mass: f64,
@@ -59,32 +34,63 @@ pub fn inverse_effective_mass_along(
     (inv_mass + arm.dot(ang) * inv_d_sq, ang)
 }
 
-/// Eq 2: scalar impulse `j = -(1 + e) v_r / K` (N s) that leaves the relative normal velocity
-/// at `-e v_r`. `v_r` in m/s, `e` non-dimensional, `k` the Eq 2 denominator in 1/kg.
-pub fn collision_impulse(v_r: f64, restitution: f64, k: f64) -> f64 {
-    -(1.0 + restitution) * v_r / k
+/// Eq 2 in its target-velocity form, the impulse (N s, along the leg) of one contact:
+/// `lambda = max(0, (v_target - v_r) / K)`, given `inv_k = 1 / K` (kg). `v_r`: the relative
+/// normal velocity (m/s); `v_target`: the velocity the impulse leaves (m/s): `-e v_r` for a
+/// collision of restitution `e` (the paper's `j = -(1 + e) v_r / K`), or the Eq 5 bias.
+/// A contact only pushes, so the impulse is never negative.
+#[inline(always)]
+pub fn contact_impulse(v_r: f64, v_target: f64, inv_k: f64) -> f64 {
+    ((v_target - v_r) * inv_k).max(0.0)
 }
 
-/// Eq 3: applies impulse `p` (N s, world) to body 1 at its world point `at_1` and the
-/// opposite impulse to body 2 at `at_2`, so momentum is conserved.
+/// The two-leg solve of Eq 2 (double support): both legs active, the exact LCP
+/// ([`solve_two_contact_lcp`]); one active, its own impulse `max(0, (v_target - v_r) / K)`
+/// with the other at zero; none, zero. `k`, `v`, `target` as in [`solve_two_contact_lcp`];
+/// `active`: whether each leg is short enough to carry load.
+#[inline]
+pub fn solve_leg_pair(
+    k: [[f64; 2]; 2],
+    v: [f64; 2],
+    target: [f64; 2],
+    active: [bool; 2],
+) -> [f64; 2] {
+    match active {
+        [true, true] => solve_two_contact_lcp(k, v, target),
+        [true, false] => [((target[0] - v[0]) / k[0][0]).max(0.0), 0.0],
+        [false, true] => [0.0, ((target[1] - v[1]) / k[1][1]).max(0.0)],
+        [false, false] => [0.0, 0.0],
+    }
+}
+
+/// The leg's force cap: `load` (an impulse, N s, or a force, N) held to at most `cap` (same
+/// unit, positive and finite); a NaN load gives `cap`. A comparison, so the chain to the
+/// body waits on no NaN fix-up; bit for bit `load.min(cap)` for such a cap.
+#[inline(always)]
+pub fn cap_leg_load(load: f64, cap: f64) -> f64 {
+    if load < cap {
+        load
+    } else {
+        cap
+    }
+}
+
+/// Eq 3: applies impulse `p` (N s, world) to body 1 at its world point `at_1` (with
+/// `frame_1`, body 1's frame at its current orientation) and the opposite impulse to body
+/// 2 at `at_2`, so momentum is conserved; `None` for body 2 is the static ground.
+#[inline]
 pub fn apply_pair_impulse(
     body_1: &mut RigidBody,
+    frame_1: &BodyFrame,
     at_1: DVec3,
-    body_2: &mut RigidBody,
+    body_2: Option<&mut RigidBody>,
     at_2: DVec3,
     p: DVec3,
 ) {
-    body_1.apply_impulse_at(p, at_1);
-    body_2.apply_impulse_at(-p, at_2);
-}
-
-/// Eq 4: unit tangent `t = ((n x v_r) x n) / |...|` of the relative velocity `v_r` (m/s,
-/// world) in the contact plane of normal `n`, or `None` when there is no tangential motion.
-/// Friction on body 1 acts along `-t` (it opposes the sliding).
-pub fn friction_tangent(n: DVec3, v_r: DVec3) -> Option<DVec3> {
-    let t = n.cross(v_r).cross(n);
-    let len = t.length();
-    (len > 1e-12).then(|| t / len)
+    body_1.apply_impulse_at_in(p, at_1, frame_1);
+    if let Some(b2) = body_2 {
+        b2.apply_impulse_at(-p, at_2);
+    }
 }
 
 /// The Coulomb cone at the foot. `p` is the impulse the ground would have to deliver to the
@@ -183,6 +189,120 @@ pub fn solve_two_contact_lcp(k: [[f64; 2]; 2], v: [f64; 2], target: [f64; 2]) ->
 mod tests {
     use super::*;
 
+    // Reference forms of the equations, as the paper writes them: the oracles the step's
+    // forms are checked against.
+
+    /// Eq 2's denominator K (1/kg) of a contact between two bodies, as the paper writes
+    /// it: `1/m1 + 1/m2 + n . ((I1^-1 (r1 x n)) x r1) + n . ((I2^-1 (r2 x n)) x r2)`.
+    fn inverse_effective_mass(
+        inv_mass_1: f64,
+        inv_inertia_1: &DMat3,
+        r1: DVec3,
+        inv_mass_2: f64,
+        inv_inertia_2: &DMat3,
+        r2: DVec3,
+        n: DVec3,
+    ) -> f64 {
+        inverse_effective_mass_of_body(inv_mass_1, inv_inertia_1, r1, n)
+            + inverse_effective_mass_of_body(inv_mass_2, inv_inertia_2, r2, n)
+    }
+
+    /// One body's share of Eq 2's denominator as the paper writes it, `1/m + n . ((I^-1 (r x
+    /// n)) x r)`.
+    fn inverse_effective_mass_of_body(
+        inv_mass: f64,
+        inv_inertia: &DMat3,
+        r: DVec3,
+        n: DVec3,
+    ) -> f64 {
+        inv_mass + n.dot((*inv_inertia * r.cross(n)).cross(r))
+    }
+
+    /// Eq 2 as the paper writes it: `j = -(1 + e) v_r / K` (N s).
+    fn collision_impulse(v_r: f64, restitution: f64, k: f64) -> f64 {
+        -(1.0 + restitution) * v_r / k
+    }
+
+    /// Eq 4 as the paper writes it: the unit tangent `((n x v_r) x n) / |...|`, or `None`
+    /// without tangential motion.
+    fn friction_tangent(n: DVec3, v_r: DVec3) -> Option<DVec3> {
+        let t = n.cross(v_r).cross(n);
+        let len = t.length();
+        (len > 1e-12).then(|| t / len)
+    }
+
+    #[test]
+    fn contact_impulse_with_the_collision_target_is_eq_2() {
+        for (v_r, e, k) in [(-1.3, 0.0, 0.02), (-0.4, 0.5, 0.035), (-2.0, 1.0, 0.1)] {
+            let j = contact_impulse(v_r, -e * v_r, 1.0 / k);
+            let want = collision_impulse(v_r, e, k);
+            assert!((j - want).abs() <= 1e-12 * want.abs(), "{j} vs {want}");
+        }
+        // Separating contacts get no impulse (a leg only pushes).
+        assert_eq!(contact_impulse(0.5, 0.0, 50.0), 0.0);
+    }
+
+    #[test]
+    fn one_active_leg_of_a_pair_gets_the_one_leg_impulse() {
+        let k = [[0.03, 0.012], [0.012, 0.025]];
+        let (v, target) = ([-0.5, -0.2], [0.1, 0.05]);
+        let pair = solve_leg_pair(k, v, target, [true, false]);
+        let one = contact_impulse(v[0], target[0], 1.0 / k[0][0]);
+        // Division against multiplication by the reciprocal: within an ulp or two.
+        assert!(
+            (pair[0] - one).abs() <= 4.0 * f64::EPSILON * one,
+            "{pair:?} vs {one}"
+        );
+        assert_eq!(pair[1], 0.0);
+        let pair = solve_leg_pair(k, v, target, [false, true]);
+        let one = contact_impulse(v[1], target[1], 1.0 / k[1][1]);
+        assert!((pair[1] - one).abs() <= 4.0 * f64::EPSILON * one && pair[0] == 0.0);
+        assert_eq!(solve_leg_pair(k, v, target, [false, false]), [0.0, 0.0]);
+        assert_eq!(
+            solve_leg_pair(k, v, target, [true, true]),
+            solve_two_contact_lcp(k, v, target)
+        );
+    }
+
+    #[test]
+    fn the_force_cap_is_min_bit_for_bit() {
+        let loads = [
+            0.0,
+            -0.0,
+            1e-310,
+            0.3,
+            0.99,
+            1.0,
+            1.0000000000000002,
+            7.5,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+            -2.0,
+        ];
+        for cap in [1e-300, 0.5, 1.0, 3.7, 1e300] {
+            for load in loads {
+                assert_eq!(
+                    cap_leg_load(load, cap).to_bits(),
+                    load.min(cap).to_bits(),
+                    "load {load} cap {cap}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn coulomb_grip_slides_along_eq_4s_tangent() {
+        // The tangential part the cone clamps is along Eq 4's tangent of the impulse.
+        let n = DVec3::new(0.1, 0.98, -0.05).normalize();
+        let p = DVec3::new(0.9, 1.0, 0.4);
+        let (given, grip) = coulomb_grip(p, n, 0.6);
+        assert_eq!(grip, Grip::Slipping);
+        let tangential = given - n * given.dot(n);
+        let t = friction_tangent(n, p).unwrap();
+        assert!((tangential.normalize() - t).length() < 1e-12);
+    }
+
     #[test]
     fn effective_mass_along_an_unnormalized_leg_is_the_unit_ones() {
         let inv_i = DMat3::from_cols(
@@ -242,7 +362,8 @@ mod tests {
         let p0 = a.linear_momentum() + b.linear_momentum();
         let l0 = a.angular_momentum_about_origin() + b.angular_momentum_about_origin();
         let (p, hip, foot) = impulse_between(&a, &b, 0.0);
-        apply_pair_impulse(&mut a, hip, &mut b, foot, p);
+        let frame_a = a.frame();
+        apply_pair_impulse(&mut a, &frame_a, hip, Some(&mut b), foot, p);
         let p1 = a.linear_momentum() + b.linear_momentum();
         let l1 = a.angular_momentum_about_origin() + b.angular_momentum_about_origin();
         assert!((p1 - p0).length() / p0.length() <= 1e-9, "{p0} {p1}");
@@ -259,7 +380,8 @@ mod tests {
             let before = (a.velocity_at(hip) - b.velocity_at(foot)).dot(n);
             assert!(before < 0.0);
             let (p, hip, foot) = impulse_between(&a, &b, e);
-            apply_pair_impulse(&mut a, hip, &mut b, foot, p);
+            let frame_a = a.frame();
+            apply_pair_impulse(&mut a, &frame_a, hip, Some(&mut b), foot, p);
             let after = (a.velocity_at(hip) - b.velocity_at(foot)).dot(n);
             assert!(
                 (after + e * before).abs() < 1e-12,

@@ -12,7 +12,8 @@ use super::{Character, StepContext, StepOutput};
 use crate::leg::{leg_length_rate_target, spring_damper_gains, spring_damper_leg_force};
 use crate::params::LegModel;
 use crate::solver::{
-    coulomb_clamp, coulomb_grip, inverse_effective_mass_along, solve_two_contact_lcp, Grip,
+    apply_pair_impulse, cap_leg_load, contact_impulse, coulomb_clamp, coulomb_grip,
+    inverse_effective_mass_along, solve_leg_pair, Grip,
 };
 
 /// What [`Character::solve_legs`] leaves for [`Character::integrate_body`].
@@ -112,13 +113,12 @@ impl Character {
             // ready before target - v.
             let inv_k = 1.0 / leg.k;
             let lambda = if leg.active {
-                ((leg.target - leg.v) * inv_k).max(0.0)
+                contact_impulse(leg.v, leg.target, inv_k)
             } else {
                 0.0
             };
             let share = ankle[sides[0].index()];
-            // Capped (a comparison: no NaN fix-up of `min` in the chain to the body).
-            let lambda = if lambda < cap { lambda } else { cap };
+            let lambda = cap_leg_load(lambda, cap);
             self.apply_leg_impulse(ctx, sides[0], &leg, lambda, share, supports, out);
             return;
         }
@@ -143,19 +143,14 @@ impl Character {
         ];
         let v = legs.map(|l| l.v);
         let target = legs.map(|l| l.target);
-        let lambda = match (legs[0].active, legs[1].active) {
-            (true, true) => solve_two_contact_lcp(k, v, target),
-            (true, false) => [((target[0] - v[0]) / k[0][0]).max(0.0), 0.0],
-            (false, true) => [0.0, ((target[1] - v[1]) / k[1][1]).max(0.0)],
-            _ => [0.0, 0.0],
-        };
+        let lambda = solve_leg_pair(k, v, target, [legs[0].active, legs[1].active]);
         for i in 0..2 {
             let share = ankle[sides[i].index()];
             self.apply_leg_impulse(
                 ctx,
                 sides[i],
                 &legs[i],
-                lambda[i].min(cap),
+                cap_leg_load(lambda[i], cap),
                 share,
                 supports,
                 out,
@@ -296,23 +291,33 @@ impl Character {
         // foot that slides, or one not pressing, which takes back the ankle's share) the
         // body gets what the ground gives.
         let leg_part = if grip != Grip::Held {
+            // Eq 3 between the body at the hip and the support at the foot.
             let leg_part = given - ankle;
-            self.state
-                .body
-                .apply_impulse_at_in(leg_part, geo.hip, &self.cache.body_frame);
+            apply_pair_impulse(
+                &mut self.state.body,
+                &self.cache.body_frame,
+                geo.hip,
+                slot.map(|s| supports.body_mut(s)),
+                foot.pos_world,
+                leg_part,
+            );
             leg_part
         } else {
-            // Held: the leg's part is n lambda itself, the body's response from the
-            // constraint's own terms (v += n lambda / m, w += I^-1 (r x n) lambda).
+            // Held: the leg's part is n lambda itself. Eq 3 on the body in the constraint's
+            // own terms (v += n lambda / m, w += I^-1 (r x n) lambda, both ready from the
+            // solve), on the support as it is.
             let b = &mut self.state.body;
             b.vel += geo.n * (lam * b.inv_mass);
             b.ang_vel += leg.body_ang_per_impulse * lam;
-            geo.n * lam
+            let leg_part = geo.n * lam;
+            if let Some(s) = slot {
+                supports
+                    .body_mut(s)
+                    .apply_impulse_at(-leg_part, foot.pos_world);
+            }
+            leg_part
         };
         if let Some(s) = slot {
-            supports
-                .body_mut(s)
-                .apply_impulse_at(-leg_part, foot.pos_world);
             record_plank_impulse(out, supports.ids[s], -leg_part, foot.pos_world, DVec3::ZERO);
         }
         let f = &mut self.state.feet[side.index()];
@@ -362,8 +367,10 @@ impl Character {
             let b2 = supports.body(slot);
             let v_rel =
                 (self.state.body.velocity_at(g.hip) - b2.velocity_at(foot.pos_world)).dot(g.n);
-            let mag = spring_damper_leg_force(g.length, foot.leg_target_length_m, v_rel, k_s, k_d)
-                .min(cap);
+            let mag = cap_leg_load(
+                spring_damper_leg_force(g.length, foot.leg_target_length_m, v_rel, k_s, k_d),
+                cap,
+            );
             f[side.index()] = coulomb_clamp(
                 g.n * mag,
                 foot.surface_normal,
@@ -373,6 +380,9 @@ impl Character {
         f
     }
 
+    /// One velocity-Verlet kick of `h` seconds: gravity and the stance feet's Eq 1 forces
+    /// `forces` (N, after the cone; with whether the foot slips) on the body and supports,
+    /// the impulses added to `total`; a slipping foot slides with the hip.
     #[allow(clippy::too_many_arguments)]
     pub(super) fn kick(
         &mut self,
@@ -392,12 +402,18 @@ impl Character {
             let hip = self.hip(side);
             let foot = self.state.feet[side.index()].contact_view();
             let j = force * h;
-            self.state
-                .body
-                .apply_impulse_at_in(j, hip, &self.cache.body_frame);
+            // Eq 3 between the body at the hip and the support at the foot.
+            let slot = supports.slot(foot.support, ctx);
+            apply_pair_impulse(
+                &mut self.state.body,
+                &self.cache.body_frame,
+                hip,
+                slot.map(|s| supports.body_mut(s)),
+                foot.pos_world,
+                j,
+            );
             total[side.index()] += j;
-            if let Some(s) = supports.slot(foot.support, ctx) {
-                supports.body_mut(s).apply_impulse_at(-j, foot.pos_world);
+            if let Some(s) = slot {
                 record_plank_impulse(out, supports.ids[s], -j, foot.pos_world, DVec3::ZERO);
             }
             let f = &mut self.state.feet[side.index()];
