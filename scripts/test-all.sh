@@ -54,7 +54,7 @@ stage() {
 
 stage fmt plain cargo fmt --all --check
 stage clippy plain cargo clippy --workspace --all-targets -- -D warnings
-stage clippy-wasm plain cargo clippy -p footwork-wasm -p footwork-core -p footwork-scenes -p footwork-anim --target wasm32-unknown-unknown --no-default-features -- -D warnings
+stage clippy-wasm plain cargo clippy -p footwork-wasm -p footwork-embed -p footwork-core -p footwork-scenes -p footwork-anim --target wasm32-unknown-unknown --no-default-features -- -D warnings
 stage rustdoc plain env RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps
 stage cargo-test counted cargo test --workspace --release
 # Each script is a stage; a listed script that is missing or not executable fails, never skips.
