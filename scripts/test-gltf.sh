@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # Validates footwork's glTF export with the Khronos glTF-Validator: builds and runs the
-# footwork-anim example `export_scenes` (walk, stairs, bridge) into a temporary folder, then
-# runs tools/validators/validate-gltf.mjs on every .glb. Fails on any validator error or
-# warning, and loudly if node or npm is missing.
+# footwork-anim example `export_scenes` (walk, stairs, bridge) into a temporary folder, and
+# `footwork run` on a two-character scene and the bridge at several frame rates and both rest
+# poses (the CLI's one animation.glb of every character), then runs
+# tools/validators/validate-gltf.mjs on every .glb. Fails on any validator error or warning,
+# and loudly if node or npm is missing.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 validators="$root/tools/validators"
@@ -32,4 +34,23 @@ if [ "${#files[@]}" -lt 3 ]; then
   echo "error: expected 3 .glb files from export_scenes, found ${#files[@]}" >&2
   exit 1
 fi
+
+echo "test-gltf: footwork run at several frame rates"
+(cd "$root" && cargo build --release --quiet -p footwork-cli)
+bin="${CARGO_TARGET_DIR:-$root/target}/release/footwork"
+for scene in push_stand bridge; do
+  for fps in 24 30 60 100; do
+    for rest in t-pose as-is; do
+      dir="$out/$scene-$fps-$rest"
+      status=0
+      "$bin" run "$scene" --out "$dir" --fps "$fps" --rest-pose "$rest" >/dev/null || status=$?
+      # 1: an expectation missed; the files are written and still checked.
+      if [ "$status" -ne 0 ] && [ "$status" -ne 1 ]; then
+        echo "error: footwork run $scene --fps $fps --rest-pose $rest exited $status" >&2
+        exit 1
+      fi
+      files+=("$dir/animation.glb")
+    done
+  done
+done
 node "$validators/validate-gltf.mjs" "${files[@]}"

@@ -7,16 +7,19 @@
 //!   states. Angles in degrees; a joint's local rotation is `Rz * Rx * Ry` (the channels
 //!   applied left to right, intrinsic), the CMU mocap convention.
 //! - Lengths: metres by default, centimetres with [`LengthUnit::Centimetres`].
-//! - `Frame Time` is the recording's `dt_s * stride`, so the clip plays at the simulation's
-//!   speed.
+//! - `Frame Time` is `1 / fps` with [`BvhOptions::fps`] (rotations resampled by slerp, the root
+//!   position linearly), else the recording's `dt_s * stride`: the clip plays at the
+//!   simulation's speed either way.
 
 use std::fmt::Write;
 
 use glam::{DMat3, DQuat};
 
-use crate::error::{poses_of, ExportError};
+use crate::error::ExportError;
+use crate::export::{ExportRig, RestPose};
 use crate::pose::PoseStyle;
 use crate::record::Recording;
+use crate::skeleton::Skeleton;
 
 /// Length unit of an export.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -38,6 +41,16 @@ impl LengthUnit {
     }
 }
 
+impl LengthUnit {
+    /// The name used on the command line and in `summary.json` (`m`, `cm`).
+    pub fn name(self) -> &'static str {
+        match self {
+            LengthUnit::Metres => "m",
+            LengthUnit::Centimetres => "cm",
+        }
+    }
+}
+
 /// Options of the BVH export.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct BvhOptions {
@@ -45,6 +58,10 @@ pub struct BvhOptions {
     pub unit: LengthUnit,
     /// Style of the pose (arm swing, head).
     pub style: PoseStyle,
+    /// Frame rate of the file, frames per second (`None`: one frame per recorded frame).
+    pub fps: Option<f64>,
+    /// Rest pose of the skeleton in the file.
+    pub rest: RestPose,
 }
 
 /// Euler angles (z, x, y), rad, of `q` with `q = Rz(z) * Rx(x) * Ry(y)`.
@@ -70,12 +87,30 @@ pub fn euler_zxy_rad(q: DQuat) -> (f64, f64, f64) {
 /// Writes the recording as BVH text. Deterministic: the same recording and options give the
 /// same text.
 pub fn to_bvh(recording: &Recording, options: BvhOptions) -> Result<String, ExportError> {
-    let poses = poses_of(recording, &options.style)?;
-    let skeleton = &recording.skeleton;
-    let scale = options.unit.per_metre();
+    let rig = ExportRig::new(&recording.skeleton, options.rest);
+    let (records, frame_time_s) =
+        crate::export::recording_records(recording, &options.style, &rig, false, options.fps)?;
+    let n = rig.skeleton().joint_count();
+    let mut out = bvh_header(
+        rig.skeleton(),
+        options.unit,
+        records.len() as u64,
+        frame_time_s,
+    );
+    out.reserve(records.len() * n * 30);
+    for record in &records {
+        bvh_motion_line(record, n, options.unit, &mut out);
+    }
+    Ok(out)
+}
+
+/// The BVH text before the motion lines: the hierarchy of `skeleton` (in its rest pose, with
+/// lengths in `unit`), then `MOTION`, `Frames: frames` and `Frame Time: frame_time_s`.
+pub fn bvh_header(skeleton: &Skeleton, unit: LengthUnit, frames: u64, frame_time_s: f64) -> String {
+    let scale = unit.per_metre();
     let parents = skeleton.parents();
     let n = skeleton.joint_count();
-    let mut out = String::with_capacity(4096 + poses.len() * n * 30);
+    let mut out = String::with_capacity(4096);
 
     // Depth of each joint, for indentation and for closing braces.
     let mut depth = vec![0usize; n];
@@ -126,26 +161,36 @@ pub fn to_bvh(recording: &Recording, options: BvhOptions) -> Result<String, Expo
     while let Some(k) = open.pop() {
         close(&mut out, k);
     }
+    let _ = writeln!(out, "MOTION\nFrames: {frames}");
+    let _ = writeln!(out, "Frame Time: {frame_time_s:.8}");
+    out
+}
 
-    // Motion: root position, then every joint's ZXY angles in degrees.
-    let _ = writeln!(out, "MOTION\nFrames: {}", poses.len());
-    let _ = writeln!(out, "Frame Time: {:.8}", recording.frame_time_s());
-    for pose in &poses {
-        let p = pose.root_translation_world_m * scale;
-        let _ = write!(out, "{:.6} {:.6} {:.6}", p.x, p.y, p.z);
-        for q in &pose.local_rotations {
-            let (z, x, y) = euler_zxy_rad(*q);
-            let _ = write!(
-                out,
-                " {:.6} {:.6} {:.6}",
-                z.to_degrees(),
-                x.to_degrees(),
-                y.to_degrees()
-            );
-        }
-        out.push('\n');
+/// Appends one BVH motion line for a record of [`ExportRig::record`] (root position, then
+/// `joint_count` local rotations): the root position in `unit`, then every joint's ZXY
+/// angles in degrees.
+pub fn bvh_motion_line(record: &[f64], joint_count: usize, unit: LengthUnit, out: &mut String) {
+    let scale = unit.per_metre();
+    let _ = write!(
+        out,
+        "{:.6} {:.6} {:.6}",
+        record[0] * scale,
+        record[1] * scale,
+        record[2] * scale
+    );
+    for j in 0..joint_count {
+        let o = 3 + 4 * j;
+        let q = DQuat::from_xyzw(record[o], record[o + 1], record[o + 2], record[o + 3]);
+        let (z, x, y) = euler_zxy_rad(q);
+        let _ = write!(
+            out,
+            " {:.6} {:.6} {:.6}",
+            z.to_degrees(),
+            x.to_degrees(),
+            y.to_degrees()
+        );
     }
-    Ok(out)
+    out.push('\n');
 }
 
 #[cfg(test)]

@@ -3,13 +3,13 @@
 
 use std::fmt::Write;
 
-use footwork_core::{FootContact, GaitPhase, Side, SupportBody};
+use footwork_core::{CharacterFrame, FootContact, GaitPhase, Side, SupportBody};
 
 use crate::record::Recording;
 
 /// The header line (without the newline), column names with their units.
 pub const CSV_HEADER: &str =
-    "frame,time_s,com_x_m,com_y_m,com_z_m,com_vx_mps,com_vy_mps,com_vz_mps,\
+    "frame,time_s,character,com_x_m,com_y_m,com_z_m,com_vx_mps,com_vy_mps,com_vz_mps,\
 quat_w,quat_x,quat_y,quat_z,phase,fallen,\
 left_x_m,left_y_m,left_z_m,left_contact,left_slipping,left_support,left_leg_length_m,\
 right_x_m,right_y_m,right_z_m,right_contact,right_slipping,right_support,right_leg_length_m";
@@ -31,52 +31,59 @@ fn phase_name(p: GaitPhase) -> &'static str {
     }
 }
 
-/// Writes the recording as CSV (header line, then one line per frame, `\n` line ends).
-/// Numbers have 6 decimals; the same recording always gives the same text.
+/// Writes the recording as CSV (header line, then one line per frame, `\n` line ends), with
+/// the recording's character id in the `character` column. Numbers have 6 decimals; the same
+/// recording always gives the same text.
 pub fn to_csv(recording: &Recording) -> String {
     let mut out = String::with_capacity(256 * (recording.frames.len() + 1));
     out.push_str(CSV_HEADER);
     out.push('\n');
     for (i, f) in recording.frames.iter().enumerate() {
-        let (p, v, q) = (f.com_pos_world, f.com_vel_world, f.orientation);
-        // Writing to a String cannot fail.
-        let _ = write!(
-            out,
-            "{i},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{},{}",
-            f.time_s,
-            p.x,
-            p.y,
-            p.z,
-            v.x,
-            v.y,
-            v.z,
-            q.w,
-            q.x,
-            q.y,
-            q.z,
-            phase_name(f.phase),
-            u8::from(f.fall_time_s.is_some()),
-        );
-        for foot in &f.feet {
-            let support = match foot.support {
-                SupportBody::Ground => "ground".to_string(),
-                SupportBody::Plank(k) => format!("plank{k}"),
-            };
-            let _ = write!(
-                out,
-                ",{:.6},{:.6},{:.6},{},{},{},{:.6}",
-                foot.pos_world.x,
-                foot.pos_world.y,
-                foot.pos_world.z,
-                contact_name(foot.contact),
-                u8::from(foot.slipping),
-                support,
-                foot.leg_length_m,
-            );
-        }
-        out.push('\n');
+        csv_row(&mut out, i as u64, recording.character_id, f);
     }
     out
+}
+
+/// Appends the CSV line (with its `\n`) of frame `frame` of character `character`.
+pub fn csv_row(out: &mut String, frame: u64, character: usize, f: &CharacterFrame) {
+    let (p, v, q) = (f.com_pos_world, f.com_vel_world, f.orientation);
+    // Writing to a String cannot fail.
+    let _ = write!(
+        out,
+        "{frame},{:.6},{character},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{},{}",
+        f.time_s,
+        p.x,
+        p.y,
+        p.z,
+        v.x,
+        v.y,
+        v.z,
+        q.w,
+        q.x,
+        q.y,
+        q.z,
+        phase_name(f.phase),
+        u8::from(f.fall_time_s.is_some()),
+    );
+    for foot in &f.feet {
+        let _ = write!(
+            out,
+            ",{:.6},{:.6},{:.6},",
+            foot.pos_world.x, foot.pos_world.y, foot.pos_world.z
+        );
+        out.push_str(contact_name(foot.contact));
+        out.push(',');
+        out.push(if foot.slipping { '1' } else { '0' });
+        out.push(',');
+        match foot.support {
+            SupportBody::Ground => out.push_str("ground"),
+            SupportBody::Plank(k) => {
+                let _ = write!(out, "plank{k}");
+            }
+        }
+        let _ = write!(out, ",{:.6}", foot.leg_length_m);
+    }
+    out.push('\n');
 }
 
 #[cfg(test)]
@@ -95,13 +102,14 @@ mod tests {
         let lines: Vec<&str> = text.lines().collect();
         assert_eq!(lines.len(), rec.frame_count() + 1);
         let columns = lines[0].split(',').count();
-        assert_eq!(columns, 28);
+        assert_eq!(columns, 29);
         for (i, line) in lines[1..].iter().enumerate() {
             let fields: Vec<&str> = line.split(',').collect();
             assert_eq!(fields.len(), columns);
-            let com_y: f64 = fields[3].parse().unwrap();
+            assert_eq!(fields[2], "0", "the character column");
+            let com_y: f64 = fields[4].parse().unwrap();
             assert!((com_y - rec.frames[i].com_pos_world.y).abs() < 1e-6);
-            assert!(["stance", "swing", "flight"].contains(&fields[17]));
+            assert!(["stance", "swing", "flight"].contains(&fields[18]));
         }
     }
 }

@@ -5,7 +5,7 @@ use std::fmt;
 use crate::pose::PoseError;
 
 /// Why an export failed.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum ExportError {
     /// The recording has no frame.
     EmptyRecording,
@@ -18,6 +18,8 @@ pub enum ExportError {
     },
     /// The recording's frame time (`dt_s * stride`) is not a positive finite number.
     InvalidFrameTime,
+    /// The export frame rate is not a finite number in (0, 1000] frames per second.
+    InvalidFrameRate(f64),
 }
 
 impl fmt::Display for ExportError {
@@ -27,6 +29,9 @@ impl fmt::Display for ExportError {
             ExportError::Pose { frame, error } => write!(f, "frame {frame}: {error}"),
             ExportError::InvalidFrameTime => {
                 write!(f, "frame time dt_s * stride must be positive and finite")
+            }
+            ExportError::InvalidFrameRate(fps) => {
+                write!(f, "frame rate {fps} fps: allowed a number in (0, 1000]")
             }
         }
     }

@@ -12,10 +12,12 @@ use serde_json::{json, Value};
 
 use footwork_core::{Terrain, TerrainPiece};
 
-use crate::error::{poses_of, ExportError};
+use crate::error::ExportError;
+use crate::export::{recording_records, ExportRig, RestPose};
 use crate::ik::perpendicular_toward;
 use crate::pose::PoseStyle;
-use crate::record::{Recording, WorldGeometry};
+use crate::record::{PlankPose, Recording, WorldGeometry};
+use crate::skeleton::Skeleton;
 
 /// Options of the glTF export.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -27,6 +29,10 @@ pub struct GlbOptions {
     pub terrain_cell_m: f64,
     /// How far the terrain mesh reaches beyond the path (CoM and feet), m.
     pub terrain_margin_m: f64,
+    /// Frame rate of the clip, frames per second (`None`: one frame per recorded frame).
+    pub fps: Option<f64>,
+    /// Rest (bind) pose of the skeleton in the file.
+    pub rest: RestPose,
 }
 
 impl Default for GlbOptions {
@@ -35,6 +41,8 @@ impl Default for GlbOptions {
             style: PoseStyle::default(),
             terrain_cell_m: 0.1,
             terrain_margin_m: 2.0,
+            fps: None,
+            rest: RestPose::AsIs,
         }
     }
 }
@@ -215,8 +223,7 @@ fn axes_along(dir: DVec3) -> [DVec3; 3] {
 }
 
 /// The character's boxes in the bind pose (root `root_height_m` above the origin).
-fn character_mesh(recording: &Recording, root_height_m: f64) -> MeshData {
-    let skeleton = &recording.skeleton;
+fn character_mesh(skeleton: &Skeleton, root_height_m: f64) -> MeshData {
     let rest: Vec<DVec3> = skeleton
         .rest_positions_model_m()
         .into_iter()
@@ -246,19 +253,54 @@ fn character_mesh(recording: &Recording, root_height_m: f64) -> MeshData {
     mesh
 }
 
-/// World area (x min, z min, x max, z max) covering the path plus `margin`.
-fn path_bounds(recording: &Recording, margin: f64) -> (f64, f64, f64, f64) {
-    let mut b = (
-        f64::INFINITY,
-        f64::INFINITY,
-        f64::NEG_INFINITY,
-        f64::NEG_INFINITY,
-    );
-    for f in &recording.frames {
-        for p in [f.com_pos_world, f.feet[0].pos_world, f.feet[1].pos_world] {
-            b = (b.0.min(p.x), b.1.min(p.z), b.2.max(p.x), b.3.max(p.z));
+/// The ground area a character's path covers (its CoM and feet), grown frame by frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PathArea {
+    /// Smallest x, m.
+    pub min_x_m: f64,
+    /// Smallest z, m.
+    pub min_z_m: f64,
+    /// Largest x, m.
+    pub max_x_m: f64,
+    /// Largest z, m.
+    pub max_z_m: f64,
+}
+
+impl Default for PathArea {
+    fn default() -> Self {
+        Self {
+            min_x_m: f64::INFINITY,
+            min_z_m: f64::INFINITY,
+            max_x_m: f64::NEG_INFINITY,
+            max_z_m: f64::NEG_INFINITY,
         }
     }
+}
+
+impl PathArea {
+    /// Grows the area to cover the CoM and both feet of `frame`.
+    pub fn cover(&mut self, frame: &footwork_core::CharacterFrame) {
+        for p in [
+            frame.com_pos_world,
+            frame.feet[0].pos_world,
+            frame.feet[1].pos_world,
+        ] {
+            self.min_x_m = self.min_x_m.min(p.x);
+            self.min_z_m = self.min_z_m.min(p.z);
+            self.max_x_m = self.max_x_m.max(p.x);
+            self.max_z_m = self.max_z_m.max(p.z);
+        }
+    }
+}
+
+/// World area (x min, z min, x max, z max) covering `area` plus `margin` (the origin's
+/// surroundings when the area is empty).
+fn with_margin(area: &PathArea, margin: f64) -> (f64, f64, f64, f64) {
+    let b = if area.min_x_m <= area.max_x_m && area.min_z_m <= area.max_z_m {
+        (area.min_x_m, area.min_z_m, area.max_x_m, area.max_z_m)
+    } else {
+        (0.0, 0.0, 0.0, 0.0)
+    };
     let m = if margin.is_finite() {
         margin.clamp(0.0, 1.0e3)
     } else {
@@ -462,28 +504,328 @@ fn vec3_f32(v: DVec3) -> [f32; 3] {
     [v.x as f32, v.y as f32, v.z as f32]
 }
 
-/// Packs a JSON text and a binary chunk into a GLB container (12-byte header, JSON chunk
-/// padded with spaces, BIN chunk padded with zeros, all 4-byte aligned).
-fn glb_container(json_text: &[u8], bin: &[u8]) -> Vec<u8> {
-    let pad = |n: usize| (4 - n % 4) % 4;
-    let json_len = json_text.len() + pad(json_text.len());
-    let bin_len = bin.len() + pad(bin.len());
-    let total = 12 + 8 + json_len + if bin.is_empty() { 0 } else { 8 + bin_len };
-    let mut out = Vec::with_capacity(total);
-    out.extend_from_slice(b"glTF");
-    out.extend_from_slice(&2u32.to_le_bytes());
-    out.extend_from_slice(&(total as u32).to_le_bytes());
-    out.extend_from_slice(&(json_len as u32).to_le_bytes());
-    out.extend_from_slice(b"JSON");
-    out.extend_from_slice(json_text);
-    out.extend(std::iter::repeat_n(b' ', pad(json_text.len())));
-    if !bin.is_empty() {
-        out.extend_from_slice(&(bin_len as u32).to_le_bytes());
-        out.extend_from_slice(b"BIN\0");
-        out.extend_from_slice(bin);
-        out.extend(std::iter::repeat_n(0u8, pad(bin.len())));
+/// One character of a GLB scene: its name and its skeleton as exported (see
+/// [`ExportRig::skeleton`]).
+#[derive(Debug, Clone, Copy)]
+pub struct GlbCharacter<'a> {
+    /// Name of the character's mesh node (and of its skin).
+    pub name: &'a str,
+    /// The skeleton in the file's rest pose.
+    pub skeleton: &'a Skeleton,
+}
+
+/// Everything of a GLB but its animation values, which [`write_glb`] asks for channel by
+/// channel.
+#[derive(Debug, Clone)]
+pub struct GlbScene<'a> {
+    /// The animated characters.
+    pub characters: Vec<GlbCharacter<'a>>,
+    /// The static world (terrain, plank size).
+    pub geometry: &'a WorldGeometry,
+    /// Every plank's pose at the first frame (empty without a bridge).
+    pub planks_at_start: &'a [PlankPose],
+    /// The ground the characters' paths cover (the terrain mesh reaches a margin beyond).
+    pub area: PathArea,
+    /// Number of animation frames (at least 1).
+    pub frame_count: u64,
+    /// Time between two frames, s (positive, finite).
+    pub frame_time_s: f64,
+}
+
+/// One animated channel of a GLB. [`write_glb`] asks for them in this order: every character's
+/// root position then its joints' rotations (character by character), then every plank's
+/// position and rotation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum GlbChannel {
+    /// The root joint's world position of character `character`, 3 values a frame, m.
+    Root {
+        /// Index into [`GlbScene::characters`].
+        character: usize,
+    },
+    /// Joint `joint`'s local rotation of character `character`, a quaternion x, y, z, w a
+    /// frame.
+    Joint {
+        /// Index into [`GlbScene::characters`].
+        character: usize,
+        /// Joint index in the character's skeleton.
+        joint: usize,
+    },
+    /// Plank `k`'s centre, world, 3 values a frame, m.
+    PlankPosition(usize),
+    /// Plank `k`'s orientation, a quaternion x, y, z, w a frame.
+    PlankRotation(usize),
+}
+
+impl GlbChannel {
+    /// Values per frame.
+    pub fn width(self) -> usize {
+        match self {
+            GlbChannel::Root { .. } | GlbChannel::PlankPosition(_) => 3,
+            GlbChannel::Joint { .. } | GlbChannel::PlankRotation(_) => 4,
+        }
     }
-    out
+}
+
+/// Pads to 4 bytes.
+fn pad4(n: usize) -> usize {
+    (4 - n % 4) % 4
+}
+
+/// Writes a GLB of `scene` to `out`: the characters as skinned meshes (one mesh per distinct
+/// skeleton), the world, and one clip, `simulation`, whose values come from `values`: called
+/// once per [`GlbChannel`], in order, it fills the vector with `frame_count * width` values.
+/// Deterministic: the same scene and values give the same bytes. The file streams: memory
+/// holds the static geometry and one channel at a time.
+pub fn write_glb<W: std::io::Write>(
+    scene: &GlbScene,
+    options: &GlbOptions,
+    out: &mut W,
+    values: &mut dyn FnMut(GlbChannel, &mut Vec<f64>) -> std::io::Result<()>,
+) -> std::io::Result<()> {
+    use std::io::{Error, ErrorKind};
+    let frames = usize::try_from(scene.frame_count)
+        .ok()
+        .filter(|&f| f > 0)
+        .ok_or_else(|| Error::new(ErrorKind::InvalidInput, "a GLB needs at least one frame"))?;
+    if !(scene.frame_time_s.is_finite() && scene.frame_time_s > 0.0) {
+        return Err(Error::new(
+            ErrorKind::InvalidInput,
+            "the GLB frame time must be positive and finite",
+        ));
+    }
+    let mut bin = BinBuilder::default();
+    let mut meshes = Vec::new();
+    let mut nodes = Vec::new();
+    let mut scene_nodes = Vec::new();
+    let mut skins = Vec::new();
+    // Materials are added with the first mesh that uses them (no unused objects).
+    let mut materials = vec![material("character", [0.85, 0.55, 0.35, 1.0])];
+
+    // The skinned characters: for each, its mesh node, then its joint nodes in the bind pose.
+    // Characters with the same skeleton share its mesh and inverse bind matrices.
+    let mut shared: Vec<(&Skeleton, usize, usize)> = Vec::new();
+    let mut joint_base = Vec::with_capacity(scene.characters.len());
+    for (c, character) in scene.characters.iter().enumerate() {
+        let skeleton = character.skeleton;
+        let n = skeleton.joint_count();
+        let root_height = skeleton.rest_root_height_m();
+        let (mesh, ibm) = match shared.iter().find(|(s, _, _)| *s == skeleton) {
+            Some(&(_, mesh, ibm)) => (mesh, ibm),
+            None => {
+                let name = if shared.is_empty() {
+                    "character".to_string()
+                } else {
+                    format!("character{}", shared.len())
+                };
+                meshes.push(character_mesh(skeleton, root_height).write(&mut bin, &name, 0));
+                let inverse_bind: Vec<f32> = skeleton
+                    .rest_positions_model_m()
+                    .iter()
+                    .flat_map(|p| {
+                        DMat4::from_translation(-(*p + DVec3::Y * root_height))
+                            .as_mat4()
+                            .to_cols_array()
+                    })
+                    .collect();
+                let ibm = bin.floats(&inverse_bind, 16, "MAT4", false, None);
+                shared.push((skeleton, meshes.len() - 1, ibm));
+                (meshes.len() - 1, ibm)
+            }
+        };
+        let mesh_node = nodes.len();
+        nodes.push(json!({"name": character.name, "mesh": mesh, "skin": c}));
+        scene_nodes.push(mesh_node);
+        let base = nodes.len();
+        for j in 0..n {
+            let translation = if j == 0 {
+                DVec3::Y * root_height
+            } else {
+                skeleton.rest_offsets_m()[j]
+            };
+            let mut node =
+                json!({"name": skeleton.names()[j], "translation": vec3_f32(translation)});
+            let children: Vec<usize> = skeleton.children(j).map(|k| base + k).collect();
+            if !children.is_empty() {
+                node["children"] = json!(children);
+            }
+            nodes.push(node);
+        }
+        scene_nodes.push(base);
+        skins.push(json!({
+            "name": character.name,
+            "inverseBindMatrices": ibm,
+            "joints": (base..base + n).collect::<Vec<_>>(),
+            "skeleton": base,
+        }));
+        joint_base.push(base);
+    }
+
+    // The world: terrain height field, stairs and blocks, planks.
+    let area = with_margin(&scene.area, options.terrain_margin_m);
+    if let Some(mesh) = terrain_mesh(&scene.geometry.terrain, area, options.terrain_cell_m) {
+        materials.push(material("terrain", [0.45, 0.55, 0.40, 1.0]));
+        meshes.push(mesh.write(&mut bin, "terrain", materials.len() - 1));
+        nodes.push(json!({"name": "Terrain", "mesh": meshes.len() - 1}));
+        scene_nodes.push(nodes.len() - 1);
+    }
+    if let Some(mesh) = step_boxes(&scene.geometry.terrain, area) {
+        materials.push(material("stairs", [0.62, 0.62, 0.66, 1.0]));
+        meshes.push(mesh.write(&mut bin, "stairs", materials.len() - 1));
+        nodes.push(json!({"name": "Stairs", "mesh": meshes.len() - 1}));
+        scene_nodes.push(nodes.len() - 1);
+    }
+    let mut plank_nodes = Vec::new();
+    if let (Some(half), false) = (
+        scene.geometry.plank_half_extents_m,
+        scene.planks_at_start.is_empty(),
+    ) {
+        let mut mesh = MeshData::default();
+        mesh.push_box(
+            DVec3::ZERO,
+            [DVec3::X, DVec3::Y, DVec3::Z],
+            half.to_array(),
+            None,
+        );
+        materials.push(material("plank", [0.55, 0.38, 0.22, 1.0]));
+        meshes.push(mesh.write(&mut bin, "plank", materials.len() - 1));
+        let plank_mesh = meshes.len() - 1;
+        for (k, p) in scene.planks_at_start.iter().enumerate() {
+            nodes.push(json!({
+                "name": format!("Plank{k}"),
+                "mesh": plank_mesh,
+                "translation": vec3_f32(p.pos_world_m),
+                "rotation": quat_f32(p.orientation),
+            }));
+            scene_nodes.push(nodes.len() - 1);
+            plank_nodes.push(nodes.len() - 1);
+        }
+    }
+
+    // One clip: every character's root translation and joint rotations, every plank's pose.
+    let times: Vec<f32> = (0..frames)
+        .map(|i| (i as f64 * scene.frame_time_s) as f32)
+        .collect();
+    let input = bin.floats(&times, 1, "SCALAR", true, None);
+    while bin.bytes.len() & 3 != 0 {
+        bin.bytes.push(0);
+    }
+    let static_len = bin.bytes.len();
+    let mut channel_order = Vec::new();
+    let mut samplers = Vec::new();
+    let mut channels = Vec::new();
+    let mut animated_len = 0usize;
+    let mut animate = |bin: &mut BinBuilder, channel: GlbChannel, node: usize, path: &str| {
+        let width = channel.width();
+        let byte_len = frames * width * 4;
+        bin.views.push(json!({
+            "buffer": 0,
+            "byteOffset": static_len + animated_len,
+            "byteLength": byte_len,
+        }));
+        animated_len += byte_len;
+        bin.accessors.push(json!({
+            "bufferView": bin.views.len() - 1,
+            "componentType": FLOAT,
+            "count": frames,
+            "type": if width == 3 { "VEC3" } else { "VEC4" },
+        }));
+        samplers.push(json!({
+            "input": input,
+            "output": bin.accessors.len() - 1,
+            "interpolation": "LINEAR",
+        }));
+        channels
+            .push(json!({"sampler": samplers.len() - 1, "target": {"node": node, "path": path}}));
+        channel_order.push(channel);
+    };
+    for (c, character) in scene.characters.iter().enumerate() {
+        let base = joint_base[c];
+        animate(
+            &mut bin,
+            GlbChannel::Root { character: c },
+            base,
+            "translation",
+        );
+        for j in 0..character.skeleton.joint_count() {
+            animate(
+                &mut bin,
+                GlbChannel::Joint {
+                    character: c,
+                    joint: j,
+                },
+                base + j,
+                "rotation",
+            );
+        }
+    }
+    for (k, &node) in plank_nodes.iter().enumerate() {
+        animate(&mut bin, GlbChannel::PlankPosition(k), node, "translation");
+        animate(&mut bin, GlbChannel::PlankRotation(k), node, "rotation");
+    }
+    let bin_len = static_len + animated_len;
+
+    let document = json!({
+        "asset": {"version": "2.0", "generator": "footwork-anim"},
+        "scene": 0,
+        "scenes": [{"name": "footwork", "nodes": scene_nodes}],
+        "nodes": nodes,
+        "meshes": meshes,
+        "materials": materials,
+        "skins": skins,
+        "animations": [{"name": "simulation", "samplers": samplers, "channels": channels}],
+        "accessors": bin.accessors,
+        "bufferViews": bin.views,
+        "buffers": [{"byteLength": bin_len}],
+    });
+    let json_text = serde_json::to_vec(&document).map_err(Error::other)?;
+
+    // The container: header, JSON chunk (padded with spaces), BIN chunk (4-byte aligned).
+    let json_len = json_text.len() + pad4(json_text.len());
+    let total = 12 + 8 + json_len + 8 + bin_len;
+    let total = u32::try_from(total)
+        .map_err(|_| Error::new(ErrorKind::InvalidInput, "the GLB would exceed 4 GiB"))?;
+    out.write_all(b"glTF")?;
+    out.write_all(&2u32.to_le_bytes())?;
+    out.write_all(&total.to_le_bytes())?;
+    out.write_all(&(json_len as u32).to_le_bytes())?;
+    out.write_all(b"JSON")?;
+    out.write_all(&json_text)?;
+    out.write_all(&b"   "[..pad4(json_text.len())])?;
+    out.write_all(&(bin_len as u32).to_le_bytes())?;
+    out.write_all(b"BIN\0")?;
+    out.write_all(&bin.bytes)?;
+    let mut raw = Vec::new();
+    let mut bytes = Vec::new();
+    for channel in channel_order {
+        raw.clear();
+        values(channel, &mut raw)?;
+        let width = channel.width();
+        if raw.len() != frames * width {
+            return Err(Error::new(
+                ErrorKind::InvalidData,
+                format!(
+                    "GLB channel {channel:?}: {} values, expected {}",
+                    raw.len(),
+                    frames * width
+                ),
+            ));
+        }
+        bytes.clear();
+        if width == 4 {
+            let quats = raw
+                .chunks_exact(4)
+                .map(|q| DQuat::from_xyzw(q[0], q[1], q[2], q[3]));
+            for v in continuous_quats(quats) {
+                bytes.extend_from_slice(&v.to_le_bytes());
+            }
+        } else {
+            for v in &raw {
+                bytes.extend_from_slice(&(*v as f32).to_le_bytes());
+            }
+        }
+        out.write_all(&bytes)?;
+    }
+    Ok(())
 }
 
 /// Writes the recording and its world as GLB with the default [`GlbOptions`].
@@ -498,150 +840,44 @@ pub fn to_glb_with(
     geometry: &WorldGeometry,
     options: &GlbOptions,
 ) -> Result<Vec<u8>, ExportError> {
-    let poses = poses_of(recording, &options.style)?;
-    let skeleton = &recording.skeleton;
-    let n = skeleton.joint_count();
-    let root_height = skeleton.rest_root_height_m();
-    let mut bin = BinBuilder::default();
-    let mut meshes = Vec::new();
-    let mut nodes = Vec::new();
-    let mut scene_nodes = Vec::new();
-    // Materials are added with the first mesh that uses them (no unused objects).
-    let mut materials = Vec::new();
-
-    // The skinned character: mesh node first, then the joint nodes (joint j is node 1 + j)
-    // in the bind pose.
-    materials.push(material("character", [0.85, 0.55, 0.35, 1.0]));
-    meshes.push(character_mesh(recording, root_height).write(&mut bin, "character", 0));
-    nodes.push(json!({"name": "Character", "mesh": 0, "skin": 0}));
-    scene_nodes.push(0);
-    let rest_model = skeleton.rest_positions_model_m();
-    for j in 0..n {
-        let translation = if j == 0 {
-            DVec3::Y * root_height
-        } else {
-            skeleton.rest_offsets_m()[j]
-        };
-        let mut node = json!({"name": skeleton.names()[j], "translation": vec3_f32(translation)});
-        let children: Vec<usize> = skeleton.children(j).map(|c| 1 + c).collect();
-        if !children.is_empty() {
-            node["children"] = json!(children);
-        }
-        nodes.push(node);
+    let rig = ExportRig::new(&recording.skeleton, options.rest);
+    let (records, frame_time_s) =
+        recording_records(recording, &options.style, &rig, true, options.fps)?;
+    let mut area = PathArea::default();
+    for f in &recording.frames {
+        area.cover(f);
     }
-    scene_nodes.push(1);
-    let inverse_bind: Vec<f32> = rest_model
-        .iter()
-        .flat_map(|p| {
-            DMat4::from_translation(-(*p + DVec3::Y * root_height))
-                .as_mat4()
-                .to_cols_array()
-        })
-        .collect();
-    let ibm = bin.floats(&inverse_bind, 16, "MAT4", false, None);
-    let skins = vec![json!({
-        "name": "humanoid",
-        "inverseBindMatrices": ibm,
-        "joints": (1..=n).collect::<Vec<_>>(),
-        "skeleton": 1,
-    })];
-
-    // The world: terrain height field, stairs and blocks, planks.
-    let area = path_bounds(recording, options.terrain_margin_m);
-    if let Some(mesh) = terrain_mesh(&geometry.terrain, area, options.terrain_cell_m) {
-        materials.push(material("terrain", [0.45, 0.55, 0.40, 1.0]));
-        meshes.push(mesh.write(&mut bin, "terrain", materials.len() - 1));
-        nodes.push(json!({"name": "Terrain", "mesh": meshes.len() - 1}));
-        scene_nodes.push(nodes.len() - 1);
-    }
-    if let Some(mesh) = step_boxes(&geometry.terrain, area) {
-        materials.push(material("stairs", [0.62, 0.62, 0.66, 1.0]));
-        meshes.push(mesh.write(&mut bin, "stairs", materials.len() - 1));
-        nodes.push(json!({"name": "Stairs", "mesh": meshes.len() - 1}));
-        scene_nodes.push(nodes.len() - 1);
-    }
-    let plank_count = recording.planks.first().map_or(0, Vec::len);
-    let mut plank_nodes = Vec::new();
-    if let (Some(half), true) = (geometry.plank_half_extents_m, plank_count > 0) {
-        let mut mesh = MeshData::default();
-        mesh.push_box(
-            DVec3::ZERO,
-            [DVec3::X, DVec3::Y, DVec3::Z],
-            half.to_array(),
-            None,
-        );
-        materials.push(material("plank", [0.55, 0.38, 0.22, 1.0]));
-        meshes.push(mesh.write(&mut bin, "plank", materials.len() - 1));
-        let plank_mesh = meshes.len() - 1;
-        for (k, p) in recording.planks[0].iter().enumerate() {
-            nodes.push(json!({
-                "name": format!("Plank{k}"),
-                "mesh": plank_mesh,
-                "translation": vec3_f32(p.pos_world_m),
-                "rotation": quat_f32(p.orientation),
-            }));
-            scene_nodes.push(nodes.len() - 1);
-            plank_nodes.push(nodes.len() - 1);
-        }
-    }
-
-    // One clip: every joint's rotation, the root's translation, every plank's pose.
-    let frame_time = recording.frame_time_s();
-    let times: Vec<f32> = (0..poses.len())
-        .map(|i| (i as f64 * frame_time) as f32)
-        .collect();
-    let input = bin.floats(&times, 1, "SCALAR", true, None);
-    let mut samplers = Vec::new();
-    let mut channels = Vec::new();
-    let mut animate = |output: usize, node: usize, path: &str| {
-        samplers.push(json!({"input": input, "output": output, "interpolation": "LINEAR"}));
-        channels
-            .push(json!({"sampler": samplers.len() - 1, "target": {"node": node, "path": path}}));
+    let planks_at_start = recording.planks.first().map_or(&[][..], Vec::as_slice);
+    let scene = GlbScene {
+        characters: vec![GlbCharacter {
+            name: "Character",
+            skeleton: rig.skeleton(),
+        }],
+        geometry,
+        planks_at_start,
+        area,
+        frame_count: records.len() as u64,
+        frame_time_s,
     };
-    let root_path: Vec<f32> = poses
-        .iter()
-        .flat_map(|p| vec3_f32(p.root_translation_world_m))
-        .collect();
-    animate(
-        bin.floats(&root_path, 3, "VEC3", false, None),
-        1,
-        "translation",
-    );
-    for j in 0..n {
-        let q = continuous_quats(poses.iter().map(|p| p.local_rotations[j]));
-        animate(bin.floats(&q, 4, "VEC4", false, None), 1 + j, "rotation");
-    }
-    for (k, &node) in plank_nodes.iter().enumerate() {
-        let plank_at =
-            |f: &Vec<crate::record::PlankPose>| f.get(k).copied().unwrap_or(recording.planks[0][k]);
-        let t: Vec<f32> = recording
-            .planks
-            .iter()
-            .flat_map(|f| vec3_f32(plank_at(f).pos_world_m))
-            .collect();
-        animate(bin.floats(&t, 3, "VEC3", false, None), node, "translation");
-        let q = continuous_quats(recording.planks.iter().map(|f| plank_at(f).orientation));
-        animate(bin.floats(&q, 4, "VEC4", false, None), node, "rotation");
-    }
-    while bin.bytes.len() & 3 != 0 {
-        bin.bytes.push(0);
-    }
-
-    let document = json!({
-        "asset": {"version": "2.0", "generator": "footwork-anim"},
-        "scene": 0,
-        "scenes": [{"name": "footwork", "nodes": scene_nodes}],
-        "nodes": nodes,
-        "meshes": meshes,
-        "materials": materials,
-        "skins": skins,
-        "animations": [{"name": "simulation", "samplers": samplers, "channels": channels}],
-        "accessors": bin.accessors,
-        "bufferViews": bin.views,
-        "buffers": [{"byteLength": bin.bytes.len()}],
-    });
-    let text = serde_json::to_vec(&document).unwrap_or_default();
-    Ok(glb_container(&text, &bin.bytes))
+    // Offsets of each channel in a record: the rig's record, then the planks.
+    let n = rig.skeleton().joint_count();
+    let offset = |channel: GlbChannel| match channel {
+        GlbChannel::Root { .. } => 0,
+        GlbChannel::Joint { joint, .. } => 3 + 4 * joint,
+        GlbChannel::PlankPosition(k) => 3 + 4 * n + 7 * k,
+        GlbChannel::PlankRotation(k) => 3 + 4 * n + 7 * k + 3,
+    };
+    let mut out = Vec::new();
+    write_glb(&scene, options, &mut out, &mut |channel, values| {
+        let o = offset(channel);
+        for r in &records {
+            values.extend_from_slice(&r[o..o + channel.width()]);
+        }
+        Ok(())
+    })
+    // Writing to memory fails only on inconsistent input, which the records rule out.
+    .map_err(|_| ExportError::EmptyRecording)?;
+    Ok(out)
 }
 
 #[cfg(test)]

@@ -8,7 +8,10 @@
 //! - [`ik`]: the analytic two-bone IK job.
 //! - [`pose`]: [`pose_from_frame`], a world-space [`Pose`] from one core [`CharacterFrame`].
 //! - [`record`]: a [`Recorder`] that samples a [`World`] every N steps into a [`Recording`].
-//! - Exporters: [`to_bvh`], [`to_glb`], [`to_csv`] (formats in `docs/formats.md`).
+//! - Exporters: [`to_bvh`], [`to_glb`], [`to_csv`] (formats in `docs/formats.md`), at the
+//!   recording's rate or resampled to a frame rate, in the skeleton's rest pose or a T-pose
+//!   ([`export`]); the streaming pieces ([`bvh_header`], [`bvh_motion_line`], [`write_glb`],
+//!   [`csv::csv_row`]) for hosts that write crowds frame by frame.
 //!
 //! ```
 //! use footwork_anim::{pose_from_frame, PoseStyle, Skeleton};
@@ -44,16 +47,23 @@
 pub mod bvh;
 pub mod csv;
 pub mod error;
+pub mod export;
 pub mod gltf;
 pub mod ik;
 pub mod pose;
 pub mod record;
 pub mod skeleton;
 
-pub use bvh::{euler_zxy_rad, to_bvh, BvhOptions, LengthUnit};
+pub use bvh::{bvh_header, bvh_motion_line, euler_zxy_rad, to_bvh, BvhOptions, LengthUnit};
 pub use csv::{to_csv, CSV_HEADER};
 pub use error::ExportError;
-pub use gltf::{to_glb, to_glb_with, GlbOptions};
+pub use export::{
+    check_fps, frame_count, slerp, EmitFrame, ExportRig, FrameLayout, Resampler, RestPose, Segment,
+    MAX_FPS,
+};
+pub use gltf::{
+    to_glb, to_glb_with, write_glb, GlbChannel, GlbCharacter, GlbOptions, GlbScene, PathArea,
+};
 pub use ik::{IkError, TwoBoneIkJob, TwoBoneIkOutput};
 pub use pose::{
     pose_from_frame, pose_into, JointTransform, LegIkReport, Pose, PoseError, PoseStyle,

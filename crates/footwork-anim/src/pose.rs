@@ -100,6 +100,24 @@ pub struct Pose {
     pub ik_clamped_count: u32,
 }
 
+impl Default for Pose {
+    /// An empty pose (no joints), to be filled by [`pose_into`].
+    fn default() -> Self {
+        Self {
+            local_rotations: Vec::new(),
+            root_translation_world_m: DVec3::ZERO,
+            world: Vec::new(),
+            legs: [LegIkReport {
+                ankle_target_world_m: DVec3::ZERO,
+                reach_error_m: 0.0,
+                knee_interior_angle_rad: core::f64::consts::PI,
+                clamped: false,
+            }; 2],
+            ik_clamped_count: 0,
+        }
+    }
+}
+
 /// Why a frame could not be posed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum PoseError {

@@ -1,14 +1,16 @@
 //! A BVH exported from a simulated walk, read back by a minimal BVH parser written here from
 //! the format's description (it shares no code with the writer), gives by forward
 //! kinematics the simulated feet within 1 cm at every frame, the right number of frames and
-//! the right frame time, in metres and in centimetres. The parser lives in
+//! the right frame time, in metres and in centimetres, at the recording's rate and resampled
+//! to the frame rates tools use (then the simulated feet are interpolated linearly to each
+//! exported frame's time), in the skeleton's rest pose and in a T-pose. The parser lives in
 //! `tests/support/bvh_reader.rs` (fuzzed by `tests/bvh_reader_fuzz.rs`).
 
 mod support;
 
 use support::bvh_reader::{apply, forward_kinematics, parse_bvh};
 
-use footwork_anim::{record_steps, to_bvh, BvhOptions, LengthUnit, Recording};
+use footwork_anim::{record_steps, to_bvh, BvhOptions, LengthUnit, Recording, RestPose};
 use footwork_core::glam::DVec3;
 use footwork_core::{CharacterInit, CharacterParams, Command, World, WorldParams};
 
@@ -28,33 +30,58 @@ fn walk_recording(steps: u64, stride: u32) -> Recording {
     record_steps(&mut world, id, steps, stride).unwrap()
 }
 
-/// Largest distance over all frames and both feet between the FK sole point and the
+/// The simulated foot `side` at time `t_s` after the first frame: linear between the two
+/// recorded frames around it.
+fn foot_at(recording: &Recording, side: usize, t_s: f64) -> DVec3 {
+    let step = recording.dt_s * f64::from(recording.stride);
+    let x = (t_s / step).max(0.0);
+    let i = (x.floor() as usize).min(recording.frames.len() - 1);
+    let j = (i + 1).min(recording.frames.len() - 1);
+    let a = recording.frames[i].feet[side].pos_world;
+    let b = recording.frames[j].feet[side].pos_world;
+    a + (b - a) * (x - i as f64).clamp(0.0, 1.0)
+}
+
+/// Largest distance over all exported frames and both feet between the FK sole point and the
 /// simulated foot, in metres.
-fn worst_foot_error_m(recording: &Recording, unit: LengthUnit) -> f64 {
+fn worst_foot_error_m(
+    recording: &Recording,
+    unit: LengthUnit,
+    fps: Option<f64>,
+    rest: RestPose,
+) -> f64 {
     let text = to_bvh(
         recording,
         BvhOptions {
             unit,
+            fps,
+            rest,
             ..BvhOptions::default()
         },
     )
     .unwrap();
     let bvh = parse_bvh(&text).expect("the writer's BVH parses");
     let scale = unit.per_metre();
-    assert_eq!(bvh.frames.len(), recording.frames.len());
-    assert!((bvh.frame_time - recording.dt_s * f64::from(recording.stride)).abs() < 1e-9);
+    let step = recording.dt_s * f64::from(recording.stride);
+    let duration = step * (recording.frames.len() - 1) as f64;
+    let frame_time = fps.map_or(step, |f| 1.0 / f);
+    // Frames at 0, 1/fps, ... up to the recording's end.
+    let expected_frames = (duration / frame_time + 1e-9).floor() as usize + 1;
+    assert_eq!(bvh.frames.len(), expected_frames, "{fps:?}");
+    assert!((bvh.frame_time - frame_time).abs() < 1e-8, "{fps:?}");
     let find = |n: &str| bvh.joints.iter().position(|j| j.name == n).unwrap();
     let mut worst: f64 = 0.0;
-    for (values, frame) in bvh.frames.iter().zip(&recording.frames) {
+    for (k, values) in bvh.frames.iter().enumerate() {
         let fk = forward_kinematics(&bvh, values);
         for (s, side) in ["Left", "Right"].iter().enumerate() {
             // The sole point straight below the ankle at the height of the ball of the foot
-            // (the toe joint's offset) is where the simulated foot touches.
+            // (the toe joint's offset) is where the simulated foot touches; in a T-pose rest
+            // the toe offset is the same (only the arms turn).
             let (ankle, rot) = &fk[find(&format!("{side}Foot"))];
             let toe_y = bvh.joints[find(&format!("{side}ToeBase"))].offset[1];
             let sole = apply(rot, [0.0, toe_y, 0.0]);
             let p = [0, 1, 2].map(|i| (ankle[i] + sole[i]) / scale);
-            let sim = frame.feet[s].pos_world;
+            let sim = foot_at(recording, s, k as f64 * frame_time);
             let err =
                 ((p[0] - sim.x).powi(2) + (p[1] - sim.y).powi(2) + (p[2] - sim.z).powi(2)).sqrt();
             worst = worst.max(err);
@@ -72,8 +99,28 @@ fn bvh_of_a_walk_puts_the_feet_where_the_simulation_had_them() {
         - recording.frames[0].feet[0].pos_world.z;
     assert!(travel > 1.0, "left foot travelled {travel} m");
     for unit in [LengthUnit::Metres, LengthUnit::Centimetres] {
-        let worst = worst_foot_error_m(&recording, unit);
+        let worst = worst_foot_error_m(&recording, unit, None, RestPose::AsIs);
         assert!(worst < 0.01, "{unit:?}: worst foot error {worst} m");
+    }
+}
+
+#[test]
+fn bvh_resampled_to_tool_frame_rates_puts_the_feet_where_the_trajectory_has_them() {
+    // 100 Hz, as `footwork run` records.
+    let recording = walk_recording(400, 1);
+    for fps in [24.0, 25.0, 30.0, 50.0, 60.0, 120.0] {
+        for unit in [LengthUnit::Metres, LengthUnit::Centimetres] {
+            for rest in [RestPose::AsIs, RestPose::TPose] {
+                // 1 cm: the tolerance. Between two 10 ms frames a swing foot moves a
+                // few cm along a nearly straight path, so slerped joint rotations put it
+                // within a fraction of a millimetre of the linear interpolation.
+                let worst = worst_foot_error_m(&recording, unit, Some(fps), rest);
+                assert!(
+                    worst < 0.01,
+                    "{fps} fps {unit:?} {rest:?}: worst foot error {worst} m"
+                );
+            }
+        }
     }
 }
 

@@ -14,6 +14,7 @@
 
 #![warn(missing_docs)]
 
+pub mod export;
 pub mod output;
 mod plot;
 mod report;
@@ -28,9 +29,11 @@ use std::time::Instant;
 use footwork_scenes::{Observer, RunReport, Scenario, ScenarioError};
 use rayon::prelude::*;
 
+use crate::export::Exporter;
+pub use crate::export::{ExportSettings, Progress, DEFAULT_ANIMATE, DEFAULT_FPS};
 use crate::output::StagedDir;
 use crate::report::{Animation, IndexEntry};
-pub use crate::summary::Summary;
+pub use crate::summary::{AnimationSummary, Summary};
 
 /// A failure of the command, with the exit code it maps to.
 #[derive(Debug)]
@@ -133,40 +136,15 @@ pub fn load_scenario(name_or_path: &str) -> Result<Scenario, CliError> {
     Ok(footwork_scenes::parse(&text, name_or_path)?)
 }
 
-/// Records every character for the animation exports while the scene runs.
-struct Recorders {
-    stride: u32,
-    ids: Vec<usize>,
-    recorders: Vec<footwork_anim::Recorder>,
-    error: Option<String>,
-}
-
-impl Observer for Recorders {
-    fn on_frame(&mut self, world: &footwork_core::World) {
-        if self.error.is_some() {
-            return;
-        }
-        if self.recorders.is_empty() && world.step_index() == 0 {
-            for &id in &self.ids {
-                match footwork_anim::Recorder::new(world, id, self.stride) {
-                    Ok(r) => self.recorders.push(r),
-                    Err(e) => self.error = Some(e.to_string()),
-                }
-            }
-            return;
-        }
-        for r in &mut self.recorders {
-            if let Err(e) = r.observe(world) {
-                self.error = Some(e.to_string());
-            }
-        }
-    }
-}
-
 /// Options of a run's output set (the defaults are those of `footwork run`).
 #[derive(Debug, Clone, Default)]
 #[non_exhaustive]
-pub struct RunOptions {}
+pub struct RunOptions {
+    /// What the animation files hold (frame rate, animated characters, BVH, units, rest pose).
+    pub export: ExportSettings,
+    /// Show a progress bar on a terminal when the run takes more than about a second.
+    pub progress: bool,
+}
 
 /// What a finished run measured, returned by [`write_run_outputs`].
 #[derive(Debug, Clone)]
@@ -179,43 +157,39 @@ pub struct RunOutcome {
     pub dir: PathBuf,
 }
 
-/// Everything a run writes, in memory.
-struct RunOutput {
-    report: RunReport,
-    summary: Summary,
-    files: Vec<(String, Vec<u8>)>,
-}
-
-/// Forwards every frame to the recorders and then to the caller's observer.
-struct Observers<'a> {
-    recorders: Recorders,
+/// Forwards every frame to the exporter and then to the caller's observer.
+struct Observers<'a, 'b> {
+    exporter: Exporter<'b>,
     extra: &'a mut dyn Observer,
 }
 
-impl Observer for Observers<'_> {
+impl Observer for Observers<'_, '_> {
     fn on_frame(&mut self, world: &footwork_core::World) {
-        self.recorders.on_frame(world);
+        self.exporter.on_frame(world);
         self.extra.on_frame(world);
     }
 }
 
-/// Name suffix of character `index`'s files: none for the first, `-NAME` for the others.
-fn character_suffix(index: usize, name: &str) -> String {
-    if index == 0 {
-        String::new()
-    } else {
-        format!("-{}", file_safe(name))
-    }
+/// Names of the characters the GLB animates: the first `--animate N`.
+fn animated_names(report: &RunReport, options: &RunOptions) -> Vec<String> {
+    report
+        .characters
+        .iter()
+        .take(options.export.animate)
+        .map(|c| c.name.clone())
+        .collect()
 }
 
 /// The files a run writes for `report` with `options`, sorted (relative paths).
-fn output_files(report: &RunReport, plots: &[report::Plot], _options: &RunOptions) -> Vec<String> {
-    let mut files = Vec::new();
-    for (i, c) in report.characters.iter().enumerate() {
-        let suffix = character_suffix(i, &c.name);
-        files.push(format!("trajectory{suffix}.csv"));
-        files.push(format!("animation{suffix}.bvh"));
-        files.push(format!("animation{suffix}.glb"));
+fn output_files(report: &RunReport, plots: &[report::Plot], options: &RunOptions) -> Vec<String> {
+    let mut files = vec!["trajectory.csv".to_string()];
+    let animated = animated_names(report, options);
+    if !animated.is_empty() {
+        files.push("animation.glb".into());
+        if options.export.bvh {
+            let names: Vec<&str> = animated.iter().map(String::as_str).collect();
+            files.extend(export::bvh_file_names(&names));
+        }
     }
     for p in plots {
         files.push(format!("plots/{}.svg", p.stem));
@@ -236,12 +210,22 @@ pub fn build_summary(
     options: &RunOptions,
 ) -> Summary {
     let files = output_files(report, &report::plots(report), options);
+    let e = &options.export;
+    let animation = AnimationSummary {
+        fps: e.fps,
+        animate_limit: e.animate,
+        animated_characters: animated_names(report, options),
+        bvh: e.bvh,
+        bvh_units: e.bvh_units.name(),
+        rest_pose: e.rest_pose.name(),
+    };
     Summary::new(
         report,
         &scenario.description,
         &scenario.source_name,
         wall_time_s,
         files,
+        animation,
     )
 }
 
@@ -260,15 +244,16 @@ pub fn write_run_outputs_observed(
     options: &RunOptions,
     observer: &mut dyn Observer,
 ) -> Result<RunOutcome, CliError> {
-    let mut staged = StagedDir::create(out)?;
-    let output = render(scenario, options, observer)?;
-    for (name, bytes) in &output.files {
-        staged.write(name, bytes)?;
-    }
+    options.export.check()?;
+    let staged = StagedDir::create(out)?;
+    let progress = options
+        .progress
+        .then(|| Progress::new(scenario_duration_s(scenario)));
+    let (report, summary) = render(&staged, "", scenario, options, observer, progress)?;
     let dir = staged.commit()?;
     Ok(RunOutcome {
-        report: output.report,
-        summary: output.summary,
+        report,
+        summary,
         dir,
     })
 }
@@ -283,88 +268,95 @@ pub fn write_run_outputs(
     write_run_outputs_observed(scenario, out, options, &mut footwork_scenes::NoObserver)
 }
 
-/// Runs a scenario and renders every output file (nothing is written yet).
+/// Simulated seconds of a scenario (0 if it does not build; the run then reports why).
+fn scenario_duration_s(scenario: &Scenario) -> f64 {
+    scenario
+        .build()
+        .map_or(0.0, |s| s.step_count as f64 * s.world.dt_s())
+}
+
+/// Largest GLB embedded in `report.html`, bytes; a larger one is linked instead.
+const MAX_EMBEDDED_GLB_BYTES: u64 = 64 << 20;
+
+/// Runs a scenario and writes every output file into `staged` under `prefix` (`""` or
+/// `NAME/`).
 fn render(
+    staged: &StagedDir,
+    prefix: &str,
     scenario: &Scenario,
     options: &RunOptions,
     observer: &mut dyn Observer,
-) -> Result<RunOutput, CliError> {
+    progress: Option<Progress>,
+) -> Result<(RunReport, Summary), CliError> {
     let scene = scenario.build()?;
+    let characters: Vec<(usize, String)> = scene
+        .characters
+        .iter()
+        .map(|c| (c.id, c.name.clone()))
+        .collect();
+    let geometry = footwork_anim::WorldGeometry::from_world(&scene.world);
+    let duration_s = scene.step_count as f64 * scene.world.dt_s();
     let mut observers = Observers {
-        recorders: Recorders {
-            stride: scene.output_stride,
-            ids: scene.characters.iter().map(|c| c.id).collect(),
-            recorders: Vec::new(),
-            error: None,
-        },
+        exporter: Exporter::new(
+            staged,
+            prefix,
+            options.export.clone(),
+            characters,
+            geometry,
+            duration_s,
+            progress,
+        ),
         extra: observer,
     };
-    let geometry = footwork_anim::WorldGeometry::from_world(&scene.world);
     let started = Instant::now();
     let report = footwork_scenes::run_scene(scene, &mut observers);
     let wall_time_s = started.elapsed().as_secs_f64();
-    let recorders = observers.recorders;
-    let export_failed =
-        |e: String| CliError::Failed(format!("animation export failed, nothing written: {e}"));
-    if let Some(e) = recorders.error {
-        return Err(export_failed(e));
-    }
+    let animated = observers.exporter.finish()?;
 
-    let mut files: Vec<(String, Vec<u8>)> = Vec::new();
-    let mut glbs: Vec<(usize, String)> = Vec::new();
-    for (i, recorder) in recorders.recorders.into_iter().enumerate() {
-        let recording = recorder.finish();
-        let suffix = character_suffix(i, &report.characters[i].name);
-        files.push((
-            format!("trajectory{suffix}.csv"),
-            footwork_anim::to_csv(&recording).into_bytes(),
-        ));
-        let bvh = footwork_anim::to_bvh(&recording, footwork_anim::BvhOptions::default())
-            .map_err(|e| export_failed(format!("BVH: {e}")))?;
-        files.push((format!("animation{suffix}.bvh"), bvh.into_bytes()));
-        let glb = footwork_anim::to_glb(&recording, &geometry)
-            .map_err(|e| export_failed(format!("GLB: {e}")))?;
-        glbs.push((i, format!("animation{suffix}.glb")));
-        files.push((format!("animation{suffix}.glb"), glb));
-    }
     let plots = report::plots(&report);
     for p in &plots {
-        files.push((format!("plots/{}.svg", p.stem), p.svg.clone().into_bytes()));
+        staged.write(&format!("{prefix}plots/{}.svg", p.stem), &p.svg)?;
         let png = plot::svg_to_png(&p.svg)
             .map_err(|e| CliError::Failed(format!("plot {}: {e}", p.stem)))?;
-        files.push((format!("plots/{}.png", p.stem), png));
+        staged.write(&format!("{prefix}plots/{}.png", p.stem), png)?;
     }
-    let summary = Summary::new(
-        &report,
-        &scenario.description,
-        &scenario.source_name,
-        wall_time_s,
-        output_files(&report, &plots, options),
-    );
-    let animations: Vec<Animation> = glbs
-        .iter()
-        .map(|(i, file)| Animation {
-            character: &report.characters[*i].name,
-            file: file.clone(),
-            glb: &files
-                .iter()
-                .find(|(n, _)| n == file)
-                .expect("the GLB was just added")
-                .1,
-        })
-        .collect();
-    let html = report::report_html(&summary, &plots, &animations, None);
-    drop(animations);
-    files.push(("summary.json".into(), summary_json(&summary).into_bytes()));
-    files.push(("report.html".into(), html.into_bytes()));
-    Ok(RunOutput {
-        report,
-        summary,
-        files,
-    })
+    let summary = build_summary(scenario, &report, wall_time_s, options);
+    debug_assert_eq!(summary.animation.animated_characters, animated);
+    let glb_name = format!("{prefix}animation.glb");
+    let glb = if animated.is_empty() {
+        None
+    } else if staged.size(&glb_name)? <= MAX_EMBEDDED_GLB_BYTES {
+        Some(staged.read(&glb_name)?)
+    } else {
+        None
+    };
+    let animation = glb.as_deref().map(|glb| Animation {
+        characters: &animated,
+        total_characters: report.characters.len(),
+        file: "animation.glb".into(),
+        glb,
+    });
+    let note = if animated.is_empty() {
+        Some("No character is animated (--animate 0).".to_string())
+    } else if glb.is_none() {
+        Some(format!(
+            "The animation of {} characters is too large to embed in this page: open animation.glb beside it.",
+            animated.len()
+        ))
+    } else {
+        None
+    };
+    let html = report::report_html(&summary, &plots, animation.as_ref(), note.as_deref());
+    staged.write(
+        &format!("{prefix}summary.json"),
+        summary_json(&summary).into_bytes(),
+    )?;
+    staged.write(&format!("{prefix}report.html"), html.into_bytes())?;
+    Ok((report, summary))
 }
 
-fn file_safe(name: &str) -> String {
+/// `name` with every character but ASCII letters, digits, `-` and `_` replaced by `_`.
+pub(crate) fn file_safe(name: &str) -> String {
     name.chars()
         .map(|c| {
             if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
@@ -404,10 +396,15 @@ fn failure_message(report: &RunReport) -> Option<String> {
 }
 
 /// `footwork run`: runs one scenario into `out` (default `out/NAME`) and prints its result.
-pub fn run_command(name_or_path: &str, out: Option<PathBuf>) -> Result<(), CliError> {
+pub fn run_command(
+    name_or_path: &str,
+    out: Option<PathBuf>,
+    options: &RunOptions,
+) -> Result<(), CliError> {
+    options.export.check()?;
     let scenario = load_scenario(name_or_path)?;
     let target = out.unwrap_or_else(|| PathBuf::from("out").join(file_safe(&scenario.name)));
-    let outcome = write_run_outputs(&scenario, &target, &RunOptions::default())?;
+    let outcome = write_run_outputs(&scenario, &target, options)?;
     let (s, dir) = (&outcome.summary, &outcome.dir);
     println!(
         "{}: {} | fell {} | steps {} | slips {} | distance {:.2} m | mean speed {:.2} m/s | {:.2} s simulated in {:.3} s -> {}",
@@ -428,41 +425,54 @@ pub fn run_command(name_or_path: &str, out: Option<PathBuf>) -> Result<(), CliEr
     }
 }
 
-/// `footwork demo`: every built-in into `out` with an index.html.
-pub fn demo(out: &Path) -> Result<(), CliError> {
-    let mut staged = StagedDir::create(out)?;
+/// `footwork demo`: every built-in into `out` with an index.html, on all cores.
+pub fn demo(out: &Path, options: &RunOptions) -> Result<(), CliError> {
+    options.export.check()?;
+    let staged = StagedDir::create(out)?;
     let names = footwork_scenes::builtin_names();
-    let outputs: Vec<Result<RunOutput, CliError>> = names
+    let scenarios: Vec<Scenario> = names
+        .iter()
+        .map(|name| footwork_scenes::builtin(name))
+        .collect::<Result<_, _>>()?;
+    // One bar over every scenario's simulated time.
+    let progress = options
+        .progress
+        .then(|| Progress::new(scenarios.iter().map(scenario_duration_s).sum()));
+    let outputs: Vec<Result<(RunReport, Summary), CliError>> = names
         .par_iter()
-        .map(|name| {
+        .zip(&scenarios)
+        .map(|(name, scenario)| {
             render(
-                &footwork_scenes::builtin(name)?,
-                &RunOptions::default(),
+                &staged,
+                &format!("{name}/"),
+                scenario,
+                options,
                 &mut footwork_scenes::NoObserver,
+                progress.clone(),
             )
         })
         .collect();
+    if let Some(p) = &progress {
+        p.finish();
+    }
     let mut entries = Vec::with_capacity(names.len());
     let mut failures = Vec::new();
     for (name, output) in names.iter().zip(outputs) {
-        let output = output?;
-        for (file, bytes) in &output.files {
-            staged.write(&format!("{name}/{file}"), bytes)?;
-        }
+        let (report, summary) = output?;
         println!(
             "{name:<14} {}",
-            if output.report.passed() {
+            if report.passed() {
                 "passed".to_string()
             } else {
                 "FAILED".to_string()
             }
         );
-        if let Some(m) = failure_message(&output.report) {
+        if let Some(m) = failure_message(&report) {
             failures.push(m);
         }
         entries.push(IndexEntry {
             name: name.to_string(),
-            summary: output.summary,
+            summary,
         });
     }
     staged.write("index.html", report::index_html(&entries))?;

@@ -2,7 +2,7 @@
 //!
 //! - `footwork list`: the built-in scenarios.
 //! - `footwork run NAME|FILE [--out DIR]`: one scenario into DIR (summary.json, trajectory.csv,
-//!   animation.bvh, animation.glb, report.html, plots/).
+//!   animation.glb, report.html, plots/; with `--bvh` one BVH per animated character).
 //! - `footwork demo [--out DIR]`: every built-in into DIR with an index.html.
 //! - `footwork sweep [--out DIR]`: push magnitudes x directions, standing and walking, on all
 //!   cores; the largest impulse recovered per direction as a table and a polar plot.
@@ -37,17 +37,84 @@ enum CommandLine {
         /// Output directory (default: out/NAME).
         #[arg(long)]
         out: Option<PathBuf>,
+        #[command(flatten)]
+        export: ExportArgs,
     },
     /// Run every built-in scenario into one directory with an index.html.
     Demo {
         /// Output directory.
         #[arg(long, default_value = "out")]
         out: PathBuf,
+        #[command(flatten)]
+        export: ExportArgs,
     },
     /// Sweep push impulses x directions from standing and from walking.
     Sweep(sweep::SweepArgs),
     /// Measure the cost of a character step (footwork-bench's report).
     Bench(BenchArgs),
+}
+
+/// Options of the animation files of `footwork run` and `footwork demo`.
+#[derive(Debug, Clone, clap::Args)]
+struct ExportArgs {
+    /// Frame rate of animation.glb and the BVH files, resampled from the simulation
+    /// (rotations by slerp, positions linearly), frames per second, in (0, 1000].
+    #[arg(long, default_value_t = footwork_cli::DEFAULT_FPS)]
+    fps: f64,
+    /// Number of characters (the first ones) animated in animation.glb (and written as BVH
+    /// with --bvh); every character is in trajectory.csv and summary.json either way.
+    #[arg(long, default_value_t = footwork_cli::DEFAULT_ANIMATE)]
+    animate: usize,
+    /// Also write one BVH per animated character (animation-NAME.bvh).
+    #[arg(long)]
+    bvh: bool,
+    /// Length unit of the BVH files.
+    #[arg(long, value_enum, default_value_t = BvhUnits::M)]
+    bvh_units: BvhUnits,
+    /// Rest pose of the exported skeletons: arms straight out (what retargeting tools
+    /// expect) or the skeleton's own, arms down.
+    #[arg(long, value_enum, default_value_t = RestPoseArg::TPose)]
+    rest_pose: RestPoseArg,
+}
+
+/// `--bvh-units`.
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+enum BvhUnits {
+    /// Metres.
+    M,
+    /// Centimetres.
+    Cm,
+}
+
+/// `--rest-pose`.
+#[derive(Debug, Clone, Copy, clap::ValueEnum)]
+enum RestPoseArg {
+    /// Arms out to the sides.
+    TPose,
+    /// The skeleton's own rest pose (arms down).
+    AsIs,
+}
+
+impl ExportArgs {
+    /// The run options these arguments choose, with a progress bar.
+    fn run_options(&self) -> footwork_cli::RunOptions {
+        let mut options = footwork_cli::RunOptions::default();
+        options.progress = true;
+        options.export = footwork_cli::ExportSettings {
+            fps: self.fps,
+            animate: self.animate,
+            bvh: self.bvh,
+            bvh_units: match self.bvh_units {
+                BvhUnits::M => footwork_anim::LengthUnit::Metres,
+                BvhUnits::Cm => footwork_anim::LengthUnit::Centimetres,
+            },
+            rest_pose: match self.rest_pose {
+                RestPoseArg::TPose => footwork_anim::RestPose::TPose,
+                RestPoseArg::AsIs => footwork_anim::RestPose::AsIs,
+            },
+        };
+        options
+    }
 }
 
 /// Options of `footwork bench` (see `footwork_bench::BenchOptions`).
@@ -128,8 +195,12 @@ fn main() -> ExitCode {
     };
     let result = match cli.command {
         CommandLine::List => footwork_cli::list(),
-        CommandLine::Run { scenario, out } => footwork_cli::run_command(&scenario, out),
-        CommandLine::Demo { out } => footwork_cli::demo(&out),
+        CommandLine::Run {
+            scenario,
+            out,
+            export,
+        } => footwork_cli::run_command(&scenario, out, &export.run_options()),
+        CommandLine::Demo { out, export } => footwork_cli::demo(&out, &export.run_options()),
         CommandLine::Sweep(args) => footwork_cli::sweep::sweep(&args),
         CommandLine::Bench(args) => bench(&args),
     };

@@ -13,6 +13,7 @@ use std::collections::BTreeSet;
 use std::fs;
 use std::io::{self, Write as _};
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
 
 use crate::CliError;
 
@@ -32,7 +33,7 @@ const NAMES_SHOWN: usize = 3;
 pub struct StagedDir {
     target: PathBuf,
     staging: PathBuf,
-    written: BTreeSet<String>,
+    written: Mutex<BTreeSet<String>>,
     committed: bool,
 }
 
@@ -271,46 +272,53 @@ impl StagedDir {
         Ok(Self {
             target: target.to_path_buf(),
             staging,
-            written: BTreeSet::new(),
+            written: Mutex::new(BTreeSet::new()),
             committed: false,
         })
     }
 
     /// Creates the file `relative` inside the staging directory (and its sub-directories),
     /// for a writer that streams into it.
-    pub fn create_file(&mut self, relative: &str) -> Result<fs::File, CliError> {
+    pub fn create_file(&self, relative: &str) -> Result<fs::File, CliError> {
         let path = self.staging.join(relative);
         if let Some(dir) = path.parent() {
             fs::create_dir_all(dir).map_err(|e| CliError::io(dir, "cannot create directory", e))?;
         }
         let file =
             fs::File::create(&path).map_err(|e| CliError::io(&path, "cannot write file", e))?;
-        self.written.insert(relative.to_string());
+        self.written
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .insert(relative.to_string());
         Ok(file)
     }
 
     /// Writes `bytes` to `relative` inside the staging directory, creating sub-directories.
-    pub fn write(&mut self, relative: &str, bytes: impl AsRef<[u8]>) -> Result<(), CliError> {
+    pub fn write(&self, relative: &str, bytes: impl AsRef<[u8]>) -> Result<(), CliError> {
         let mut file = self.create_file(relative)?;
         file.write_all(bytes.as_ref())
             .map_err(|e| CliError::io(&self.staging.join(relative), "cannot write file", e))
     }
 
-    /// A scratch path inside the staging directory for a temporary file that is not an output
-    /// (removed with the staging directory unless it is renamed to an output).
-    pub fn scratch_path(&self, name: &str) -> PathBuf {
-        self.staging.join(format!(".scratch-{name}"))
+    /// Size of the staged file `relative`, bytes.
+    pub fn size(&self, relative: &str) -> Result<u64, CliError> {
+        let path = self.staging.join(relative);
+        fs::metadata(&path)
+            .map(|m| m.len())
+            .map_err(|e| CliError::io(&path, "cannot read file", e))
     }
 
-    /// Moves a scratch file (see [`StagedDir::scratch_path`]) to the output `relative`.
-    pub fn adopt(&mut self, scratch: &Path, relative: &str) -> Result<(), CliError> {
+    /// The bytes of the staged file `relative`.
+    pub fn read(&self, relative: &str) -> Result<Vec<u8>, CliError> {
         let path = self.staging.join(relative);
-        if let Some(dir) = path.parent() {
-            fs::create_dir_all(dir).map_err(|e| CliError::io(dir, "cannot create directory", e))?;
-        }
-        fs::rename(scratch, &path).map_err(|e| CliError::io(&path, "cannot write file", e))?;
-        self.written.insert(relative.to_string());
-        Ok(())
+        fs::read(&path).map_err(|e| CliError::io(&path, "cannot read file", e))
+    }
+
+    /// A scratch path inside the staging directory for a temporary file that is not an output;
+    /// its user removes it before [`StagedDir::commit`] (a failed run removes it with the
+    /// staging directory).
+    pub fn scratch_path(&self, name: &str) -> PathBuf {
+        self.staging.join(format!(".scratch-{name}"))
     }
 
     /// Writes the marker and replaces the target with the staged directory. The earlier
@@ -319,7 +327,8 @@ impl StagedDir {
     pub fn commit(mut self) -> Result<PathBuf, CliError> {
         let mut marker = String::from(MARKER_HEADER);
         marker.push('\n');
-        for f in &self.written {
+        let written = std::mem::take(self.written.get_mut().unwrap_or_else(|e| e.into_inner()));
+        for f in &written {
             marker.push_str(f);
             marker.push('\n');
         }

@@ -25,6 +25,10 @@ pub struct Plot {
     pub svg: String,
 }
 
+/// Plots draw the first this many characters (a crowd's thousand lines would be unreadable,
+/// and slow to draw).
+pub const PLOTTED_CHARACTERS: usize = 8;
+
 /// The plots of a run: speed (with and without the Eq 8 bias when both run), CoM height,
 /// top-down footprints and path, leg length, knee bend, and plank displacement (bridge).
 pub fn plots(report: &RunReport) -> Vec<Plot> {
@@ -33,6 +37,7 @@ pub fn plots(report: &RunReport) -> Vec<Plot> {
         report
             .traces
             .iter()
+            .take(PLOTTED_CHARACTERS)
             .enumerate()
             .map(|(i, t)| {
                 Series::line(
@@ -79,7 +84,7 @@ pub fn plots(report: &RunReport) -> Vec<Plot> {
     map.equal_aspect = true;
     map.x_reversed = true;
     map.size_px = (720.0, 560.0);
-    for (i, t) in report.traces.iter().enumerate() {
+    for (i, t) in report.traces.iter().take(PLOTTED_CHARACTERS).enumerate() {
         map.series.push(Series::line(
             format!("{} CoM path", names[i]),
             t.com_m.iter().map(|p| (p[0], p[2])).collect(),
@@ -113,7 +118,7 @@ pub fn plots(report: &RunReport) -> Vec<Plot> {
         "time (s)",
         "knee bend (degrees, 0 = straight)",
     );
-    for (i, t) in report.traces.iter().enumerate() {
+    for (i, t) in report.traces.iter().take(PLOTTED_CHARACTERS).enumerate() {
         for (side, label, style) in [
             (0, "left", SeriesStyle::Line),
             (1, "right", SeriesStyle::Dashed),
@@ -180,10 +185,12 @@ pub fn plots(report: &RunReport) -> Vec<Plot> {
     out
 }
 
-/// A GLB animation to embed: the character's name and the file's bytes.
+/// The GLB animation to embed: the characters it animates and the file's bytes.
 pub struct Animation<'a> {
-    /// Character name.
-    pub character: &'a str,
+    /// Names of the animated characters.
+    pub characters: &'a [String],
+    /// Number of characters in the run (the GLB may animate only the first ones).
+    pub total_characters: usize,
     /// File name of the GLB beside the report.
     pub file: String,
     /// The GLB bytes.
@@ -194,7 +201,7 @@ pub struct Animation<'a> {
 pub fn report_html(
     summary: &Summary,
     plots: &[Plot],
-    animations: &[Animation],
+    animation: Option<&Animation>,
     anim_note: Option<&str>,
 ) -> String {
     let mut h = page_head(&format!("footwork: {}", summary.scenario));
@@ -228,37 +235,58 @@ pub fn report_html(
     }
 
     h.push_str("<h2>3D animation</h2>\n");
-    if animations.is_empty() {
-        let _ = writeln!(
-            h,
-            "<p class=\"note\">{}</p>",
-            esc(anim_note.unwrap_or("No animation was exported."))
-        );
-    } else if PLAYER_JS.trim().is_empty() {
-        let _ = writeln!(
-            h,
-            "<p class=\"note\">3D player missing: this build of footwork has no <code>crates/footwork-cli/assets/report-player.js</code> yet. The animations are beside this page: {}.</p>",
-            animations.iter().map(|a| format!("<a href=\"{0}\">{0}</a>", esc(&a.file))).collect::<Vec<_>>().join(", ")
-        );
-    } else {
-        h.push_str("<script>\n");
-        // A closing script tag inside the bundle would end the element early.
-        h.push_str(&PLAYER_JS.replace("</script", "<\\/script"));
-        h.push_str("\n</script>\n");
-        for (i, a) in animations.iter().enumerate() {
+    match animation {
+        None => {
             let _ = writeln!(
                 h,
-                "<figure><div id=\"player{i}\" class=\"player\"></div><figcaption>{} (<a href=\"{}\">{}</a>)</figcaption></figure>",
-                esc(a.character),
+                "<p class=\"note\">{}</p>",
+                esc(anim_note.unwrap_or("No animation was exported."))
+            );
+        }
+        Some(a) if PLAYER_JS.trim().is_empty() => {
+            let _ = writeln!(
+                h,
+                "<p class=\"note\">3D player missing: this build of footwork has no report player bundle. The animation is beside this page: <a href=\"{0}\">{0}</a>.</p>",
+                esc(&a.file)
+            );
+        }
+        Some(a) => {
+            h.push_str("<script>\n");
+            // A closing script tag inside the bundle would end the element early.
+            h.push_str(&PLAYER_JS.replace("</script", "<\\/script"));
+            h.push_str("\n</script>\n");
+            let who = if a.characters.len() == a.total_characters {
+                match a.characters {
+                    [one] => esc(one),
+                    _ => format!("all {} characters", a.characters.len()),
+                }
+            } else {
+                format!(
+                    "the first {} of {} characters (<code>--animate</code>)",
+                    a.characters.len(),
+                    a.total_characters
+                )
+            };
+            let _ = writeln!(
+                h,
+                "<figure><div id=\"player0\" class=\"player\"></div><figcaption>{who}; the camera follows {} (<a href=\"{}\">{}</a>)</figcaption></figure>",
+                esc(a.characters.first().map_or("", String::as_str)),
                 esc(&a.file),
                 esc(&a.file)
             );
             let _ = writeln!(
                 h,
-                "<script>(function(){{var el=document.getElementById('player{i}');try{{window.FootworkPlayer.play(el,\"{}\");}}catch(e){{el.textContent='3D player failed: '+e;}}}})();</script>",
+                "<script>(function(){{var el=document.getElementById('player0');try{{window.FootworkPlayer.play(el,\"{}\");}}catch(e){{el.textContent='3D player failed: '+e;}}}})();</script>",
                 base64(a.glb)
             );
         }
+    }
+    if summary.characters.len() > PLOTTED_CHARACTERS {
+        let _ = writeln!(
+            h,
+            "<p class=\"note\">The plots show the first {PLOTTED_CHARACTERS} of {} characters; <code>trajectory.csv</code> and <code>summary.json</code> have every one.</p>",
+            summary.characters.len()
+        );
     }
 
     h.push_str("<h2>Characters</h2>\n<table><tr><th>name</th><th>fell</th><th>steps</th><th>slips</th><th>distance (m)</th><th>mean speed (m/s)</th><th>cruise speed (m/s)</th><th>speed std (m/s)</th><th>goal</th><th>peak leg force (body weights)</th></tr>\n");

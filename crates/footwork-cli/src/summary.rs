@@ -55,8 +55,28 @@ pub struct Summary {
     pub box_travel_m: Vec<f64>,
     /// Every checked expectation.
     pub expectations: Vec<ExpectationResult>,
+    /// What the animation files hold.
+    pub animation: AnimationSummary,
     /// Files written beside this summary (relative paths).
     pub files: Vec<String>,
+}
+
+/// The `animation` object of `summary.json`: how `animation.glb` and the BVH files were
+/// exported.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct AnimationSummary {
+    /// Frame rate of the GLB and BVH, frames per second (`--fps`).
+    pub fps: f64,
+    /// How many characters (the first ones) are animated at most (`--animate`).
+    pub animate_limit: usize,
+    /// Names of the characters in `animation.glb` (and with a BVH each when `bvh`).
+    pub animated_characters: Vec<String>,
+    /// Whether one BVH per animated character was written (`--bvh`).
+    pub bvh: bool,
+    /// Length unit of the BVH files, `m` or `cm` (`--bvh-units`).
+    pub bvh_units: &'static str,
+    /// Rest pose of the exported skeletons, `t-pose` or `as-is` (`--rest-pose`).
+    pub rest_pose: &'static str,
 }
 
 impl Summary {
@@ -67,6 +87,7 @@ impl Summary {
         source: &str,
         wall_time_s: f64,
         files: Vec<String>,
+        animation: AnimationSummary,
     ) -> Self {
         let primary = report.characters.first();
         Self {
@@ -98,6 +119,7 @@ impl Summary {
             max_plank_displacement_m: report.max_plank_displacement_m,
             box_travel_m: report.box_travel_m.clone(),
             expectations: report.expectations.clone(),
+            animation,
             files,
         }
     }

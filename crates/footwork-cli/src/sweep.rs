@@ -229,7 +229,7 @@ pub fn sweep(a: &SweepArgs) -> Result<(), CliError> {
         &scenario_text("walking", 0.0, 3.0, magnitudes[0], a),
         "sweep",
     )?;
-    let mut staged = StagedDir::create(&a.out)?;
+    let staged = StagedDir::create(&a.out)?;
     let bar = ProgressBar::new(jobs.len() as u64);
     bar.set_style(
         ProgressStyle::with_template("{bar:40} {pos}/{len} cases {elapsed} (eta {eta})")

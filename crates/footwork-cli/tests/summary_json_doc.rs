@@ -87,7 +87,6 @@ fn run_writes_every_file_its_summary_lists() {
         "summary.json",
         "report.html",
         "trajectory.csv",
-        "animation.bvh",
         "animation.glb",
         "plots/speed.svg",
         "plots/speed.png",

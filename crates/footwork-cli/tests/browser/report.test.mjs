@@ -1,6 +1,7 @@
 // A report.html written by `footwork run`, opened from disk (file://) in Debian's headless
-// Chromium as a person would: no console error, one 3D player per character whose canvas is
-// not blank and moves (the animation plays), and every plot image loaded.
+// Chromium as a person would: no console error, one 3D player (its GLB animates every character
+// of summary.json's animation.animated_characters) whose canvas is not blank and moves (the
+// animation plays), and every plot image loaded.
 //
 //   FOOTWORK_REPORTS=/tmp/r1/report.html:/tmp/r2/report.html node --test report.test.mjs
 //
@@ -94,25 +95,23 @@ for (const report of reports) {
     page.on("requestfailed", (r) => errors.push(`request failed: ${r.url()}`));
     await page.goto(pathToFileURL(resolve(report)).href, { waitUntil: "load" });
 
-    // One player per character, each with a canvas.
+    // One player, with a canvas, for the one animation.glb of every animated character.
+    assert.ok(summary.animation.animated_characters.length > 0, "no character animated");
+    assert.ok(summary.files.includes("animation.glb"), "no animation.glb listed");
     const players = page.locator(".player");
-    assert.equal(await players.count(), summary.characters.length, "one player per character");
-    await page.waitForFunction(
-      (n) => document.querySelectorAll(".player canvas").length === n,
-      summary.characters.length,
-      { timeout: 30000 },
-    );
+    assert.equal(await players.count(), 1, "one player");
+    await page.waitForFunction(() => document.querySelectorAll(".player canvas").length === 1, null, {
+      timeout: 30000,
+    });
     const failedText = await page.evaluate(() =>
       [...document.querySelectorAll(".player")].map((p) => p.textContent).filter((t) => t.includes("failed")),
     );
-    assert.deepEqual(failedText, [], "a player reported a failure");
+    assert.deepEqual(failedText, [], "the player reported a failure");
 
-    // Not blank, and moving: the first player's canvas changes between two screenshots.
+    // Not blank, and moving: the canvas changes between two screenshots.
     await page.waitForTimeout(1500);
-    for (let i = 0; i < summary.characters.length; i++) {
-      const v = await canvasVariance(page, i);
-      assert.ok(v > 50, `player ${i}: canvas luminance variance ${v.toFixed(1)} (blank?)`);
-    }
+    const v = await canvasVariance(page, 0);
+    assert.ok(v > 50, `canvas luminance variance ${v.toFixed(1)} (blank?)`);
     const first = players.first();
     await first.scrollIntoViewIfNeeded();
     const shot1 = await first.screenshot({ path: join(shots, `${name}-player.png`) });
