@@ -12,6 +12,8 @@
 use std::fs::File;
 use std::io::{self, BufWriter, Read, Seek, SeekFrom, Write};
 use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use footwork_anim::{
@@ -33,8 +35,18 @@ pub const DEFAULT_FPS: f64 = 30.0;
 /// every built-in and a small group; a crowd's GLB would otherwise be too large to open.
 pub const DEFAULT_ANIMATE: usize = 32;
 
-/// How long a command runs before it shows a progress bar.
+/// How long a command runs before it shows a progress bar (the environment variable
+/// `FOOTWORK_PROGRESS_DELAY_S`, seconds, overrides it: the tests set 0).
 pub const PROGRESS_DELAY: Duration = Duration::from_secs(1);
+
+/// [`PROGRESS_DELAY`], or `FOOTWORK_PROGRESS_DELAY_S` when it holds a number of seconds.
+fn progress_delay() -> Duration {
+    std::env::var("FOOTWORK_PROGRESS_DELAY_S")
+        .ok()
+        .and_then(|v| v.trim().parse::<f64>().ok())
+        .filter(|s| s.is_finite() && *s >= 0.0 && *s < 1.0e6)
+        .map_or(PROGRESS_DELAY, Duration::from_secs_f64)
+}
 
 /// Bytes of resampled frames held in memory before they go to the scratch file.
 const BLOCK_BYTES: usize = 8 << 20;
@@ -213,12 +225,13 @@ struct Animated {
 }
 
 /// The progress bar of a command: hidden until the command has run for [`PROGRESS_DELAY`],
-/// and never drawn when stderr is not a terminal.
+/// and never drawn when stderr is not a terminal. Clones share the bar (for threads).
 #[derive(Debug, Clone)]
 pub struct Progress {
     bar: ProgressBar,
     started: Instant,
-    shown: bool,
+    delay: Duration,
+    shown: Arc<AtomicBool>,
 }
 
 impl Progress {
@@ -235,14 +248,15 @@ impl Progress {
         Self {
             bar,
             started: Instant::now(),
-            shown: false,
+            delay: progress_delay(),
+            shown: Arc::new(AtomicBool::new(false)),
         }
     }
 
     /// Adds `simulated_s` seconds of simulated time.
-    pub fn advance(&mut self, simulated_s: f64) {
-        if !self.shown && self.started.elapsed() >= PROGRESS_DELAY {
-            self.shown = true;
+    pub fn advance(&self, simulated_s: f64) {
+        if self.started.elapsed() >= self.delay && !self.shown.swap(true, Ordering::Relaxed) {
+            // Hidden by indicatif when stderr is not a terminal.
             self.bar.set_draw_target(ProgressDrawTarget::stderr());
         }
         self.bar.inc((simulated_s * 1000.0).round() as u64);
@@ -580,7 +594,7 @@ impl Observer for Exporter<'_> {
         if let Err(e) = result {
             self.error = Some(e);
         }
-        if let Some(p) = self.progress.as_mut() {
+        if let Some(p) = self.progress.as_ref() {
             let t = world.time_s();
             p.advance(t - self.last_time_s);
             self.last_time_s = t;

@@ -10,10 +10,10 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 
 use clap::Args;
-use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use serde::Serialize;
 
+use crate::export::Progress;
 use crate::output::StagedDir;
 use crate::plot::{svg_to_png, Series};
 use crate::CliError;
@@ -230,18 +230,18 @@ pub fn sweep(a: &SweepArgs) -> Result<(), CliError> {
         "sweep",
     )?;
     let staged = StagedDir::create(&a.out)?;
-    let bar = ProgressBar::new(jobs.len() as u64);
-    bar.set_style(
-        ProgressStyle::with_template("{bar:40} {pos}/{len} cases {elapsed} (eta {eta})")
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
+    // One bar over every case's simulated time (each runs to its push, the push, and the
+    // settling time after it).
+    let case_duration_s =
+        |push_start_s: f64| push_start_s + a.push_duration_s + a.settle_after_push_s;
+    let progress = Progress::new(jobs.iter().map(|j| case_duration_s(j.2)).sum());
     let cases: Vec<Result<SweepCase, CliError>> = jobs
         .par_iter()
         .map(|&(mode, deg, push_start_s, impulse)| {
             let text = scenario_text(mode, deg.to_radians(), push_start_s, impulse, a);
             let scenario = footwork_scenes::parse(&text, "sweep")?;
             let report = footwork_scenes::run(&scenario, &mut footwork_scenes::NoObserver)?;
-            bar.inc(1);
+            progress.advance(case_duration_s(push_start_s));
             let c = &report.characters[0];
             Ok(SweepCase {
                 mode,
@@ -255,7 +255,7 @@ pub fn sweep(a: &SweepArgs) -> Result<(), CliError> {
             })
         })
         .collect();
-    bar.finish_and_clear();
+    progress.finish();
     let cases: Vec<SweepCase> = cases.into_iter().collect::<Result<_, _>>()?;
 
     let mut limits = Vec::new();

@@ -273,3 +273,44 @@ fn a_crowd_writes_the_same_small_set_of_files_as_one_character() {
         1 + 60 * (s["steps_simulated"].as_u64().unwrap() as usize + 1)
     );
 }
+
+/// Runs `footwork args` in `cwd` with stdin, stdout and stderr on a pseudo-terminal (util-linux
+/// `script`), the progress bar shown at once; returns everything the terminal received.
+fn on_a_terminal(cwd: &std::path::Path, args: &[&str]) -> String {
+    let command = std::iter::once(env!("CARGO_BIN_EXE_footwork"))
+        .chain(args.iter().copied())
+        .collect::<Vec<_>>()
+        .join(" ");
+    let out = std::process::Command::new("script")
+        .args(["-qec", &command, "/dev/null"])
+        .env("FOOTWORK_PROGRESS_DELAY_S", "0")
+        .current_dir(cwd)
+        .output()
+        .expect("util-linux `script` runs (apt-get install util-linux)");
+    assert!(out.status.success(), "{out:?}");
+    String::from_utf8_lossy(&out.stdout).to_string()
+}
+
+#[test]
+fn run_and_demo_show_progress_on_a_terminal_and_nothing_extra_otherwise() {
+    let dir = Scratch::new("exports_progress");
+    let shown = on_a_terminal(&dir.0, &["run", "walk_path", "--out", "tty"]);
+    assert!(
+        shown.contains(" / 20.0 s simulated") && shown.contains("eta"),
+        "{shown}"
+    );
+    let shown = on_a_terminal(&dir.0, &["demo", "--out", "demo"]);
+    assert!(shown.contains("s simulated"), "{shown}");
+    // Not a terminal: stdout is the result line alone, stderr is empty.
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_footwork"))
+        .args(["run", "walk_path", "--out", "piped"])
+        .env("FOOTWORK_PROGRESS_DELAY_S", "0")
+        .current_dir(&dir.0)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{out:?}");
+    assert_eq!(out.stderr, b"", "{out:?}");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(stdout.lines().count(), 1, "{stdout}");
+    assert!(stdout.starts_with("walk_path: passed"), "{stdout}");
+}
