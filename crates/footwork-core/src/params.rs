@@ -72,97 +72,344 @@ impl LegModel {
     }
 }
 
-/// Parameters of one character. Construct with `CharacterParams::default()` and change fields,
-/// then [`validate`](Self::validate) (the world does so when the character is added).
-#[derive(Debug, Clone, PartialEq)]
-pub struct CharacterParams {
-    /// Body mass m, kg (paper: 70).
-    pub mass_kg: f64,
-    /// Leg rest length l_rest from hip to foot contact, m (paper: 1.0).
-    pub leg_rest_length_m: f64,
-    /// Which leg model holds the body up.
-    pub leg_model: LegModel,
-    /// Coulomb friction coefficient mu at the foot, non-dimensional.
-    pub friction_coefficient: f64,
-    /// Use the oriented (elongated rigid) body; `false` gives the paper's point mass.
-    pub oriented_body: bool,
-    /// Lateral offset of each hip from the CoM in the body frame, m (0 for the point mass).
-    pub hip_half_width_m: f64,
-    /// Height of the body the inertia is computed from (box of this height), m.
-    pub body_height_m: f64,
-    /// Foot support length heel to toe, m. The ankle may move the centre of pressure within it.
-    pub foot_length_m: f64,
-    /// Foot support width, m.
-    pub foot_width_m: f64,
-    /// Nominal lateral distance between the feet while walking, m.
-    pub step_width_m: f64,
-    /// Swing duration of one step, s.
-    pub swing_duration_s: f64,
-    /// Maximum horizontal distance of a foothold from the stance foot, m.
-    pub max_step_length_m: f64,
-    /// Largest height difference between the stance foot and a new foothold, m.
-    pub max_step_height_m: f64,
-    /// Apex clearance of the swing foot above the terrain between footholds, m.
-    pub swing_clearance_m: f64,
-    /// Eq 8: add the push/pull bias to the step distance.
-    pub pull_bias_enabled: bool,
-    /// Eq 8's scaling k_p (the paper's 0.4), m per unit of beta.
-    pub pull_bias_gain_m: f64,
-    /// Push-off along the trailing leg at touchdown replaces the collision loss (Kuo 2002).
-    pub push_off_enabled: bool,
-    /// Cap on the magnitude of any leg's force, in body weights (impulse per step / (m g dt)).
-    pub max_leg_force_body_weights: f64,
-    /// Stiffness of the bounded upright (hip/ankle stand-in) torque, 1/s^2 (scaled by inertia).
-    pub upright_stiffness_per_s2: f64,
-    /// Damping of the upright torque, 1/s (scaled by inertia).
-    pub upright_damping_per_s: f64,
-    /// Bound on the upright torque, N m.
-    pub max_upright_torque_nm: f64,
-    /// A fall is declared when the CoM is lower than this fraction of the leg rest length
-    /// above the terrain.
-    pub fall_height_fraction: f64,
-    /// A fall is declared when the body's up axis tilts past this angle, rad (oriented body).
-    pub fall_tilt_rad: f64,
-    /// Largest rate at which the steering heading turns, rad/s.
-    pub turn_rate_rps: f64,
-    /// Maximum walking speed the planner will command, m/s.
-    pub max_speed_mps: f64,
-    /// Standing, a step starts when the capture point comes within this distance of the
-    /// support polygon's edge (people step before the ankle is at its limit), m.
-    pub step_trigger_margin_m: f64,
+/// The table of a character's scalar parameters: for each, its kind (`number` or `flag`),
+/// name, default (for the default person with a 1 m leg), unit, allowed range (`from lo` is
+/// `lo <= value`, `above lo` is `lo < value`; `to hi` is `value <= hi`, `to_leg k` is `value <=
+/// k l` with `l` the leg rest length) and doc. It is the one
+/// place a parameter is added: [`CharacterParams`], its [`Default`], its
+/// [`validate`](CharacterParams::validate), its by-name [`set`](CharacterParams::set) and
+/// [`get`](CharacterParams::get), the public [`CHARACTER_PARAMS`] table (the C library, the
+/// Python package and the docs' parameter table read it) and the scenario schema's
+/// `[[characters]]` keys (`footwork-scenes`) are all made from it.
+///
+/// The macro calls `$callback!` with the table; `footwork-scenes` uses it to declare its
+/// schema. The order is the order of validation (the first invalid field is reported).
+#[macro_export]
+macro_rules! character_param_table {
+    ($callback:ident) => {
+        $callback! {
+            number mass_kg = 70.0, "kg", above 0.0, to 1.0e4, "Body mass m (the paper's 70 kg).";
+            number leg_rest_length_m = 1.0, "m", from 0.1, to 10.0, "Leg rest length l from hip to foot contact (the paper's 1 m).";
+            number friction_coefficient = 0.8, "-", from 0.0, to 10.0, "Coulomb friction coefficient mu at the foot.";
+            flag oriented_body = true, "bool", from 0.0, to 1.0, "The oriented (elongated rigid) body; false gives the paper's point mass.";
+            number hip_half_width_m = 0.1, "m", from 0.0, to_leg 0.5, "Lateral offset of each hip from the CoM in the body frame (0 for the point mass).";
+            number body_height_m = 0.8, "m", above 0.0, to 10.0, "Height of the box the body's inertia is computed from.";
+            number foot_length_m = 0.2, "m", from 0.0, to_leg 1.0, "Foot support length heel to toe; the ankle moves the centre of pressure within it.";
+            number foot_width_m = 0.08, "m", from 0.0, to 1.0, "Foot support width.";
+            number step_width_m = 0.2, "m", from 0.0, to_leg 1.0, "Nominal lateral distance between the feet while walking.";
+            number swing_duration_s = 0.45, "s", from 0.1, to 2.0, "Swing duration of one step.";
+            number max_step_length_m = 0.9, "m", from 0.05, to_leg 2.0, "Largest horizontal distance of a foothold from the stance foot.";
+            number swing_clearance_m = 0.08, "m", from 0.0, to 1.0, "Apex clearance of the swing foot above the terrain between footholds.";
+            flag pull_bias_enabled = true, "bool", from 0.0, to 1.0, "Eq 8: add the push/pull bias to the step distance.";
+            number pull_bias_gain_m = 0.4, "m", from 0.0, to 5.0, "Eq 8's scaling k_p (the paper's 0.4), m per unit of beta.";
+            flag push_off_enabled = true, "bool", from 0.0, to 1.0, "Push-off along the trailing leg at touchdown replaces the collision loss (Kuo 2002).";
+            number max_leg_force_body_weights = 10.0, "body weights", above 0.0, to 1.0e3, "Cap on the magnitude of any leg's force (impulse per step / (m g dt)).";
+            number upright_stiffness_per_s2 = 400.0, "1/s^2", from 0.0, to 1.0e4, "Stiffness of the bounded upright (hip and ankle stand-in) torque, scaled by the inertia.";
+            number upright_damping_per_s = 40.0, "1/s", from 0.0, to 1.0e3, "Damping of the upright torque, scaled by the inertia.";
+            number max_upright_torque_nm = 400.0, "N m", from 0.0, to 1.0e5, "Bound on the upright torque.";
+            number fall_height_fraction = 0.5, "of l", from 0.0, to 0.95, "A fall is declared when the CoM is lower than this fraction of the leg rest length above the terrain.";
+            number fall_tilt_rad = 1.0, "rad", from 0.05, to 3.2, "A fall is declared when the body's up axis tilts past this angle (oriented body).";
+            number max_speed_mps = 3.0, "m/s", from 0.0, to 20.0, "Fastest walking speed the planner commands.";
+            number turn_rate_rps = 0.8, "rad/s", from 0.01, to 50.0, "Largest rate at which the steering heading turns.";
+            number max_step_height_m = 0.2, "m", from 0.0, to_leg 0.5, "Largest height difference between the stance foot and a new foothold.";
+            number step_trigger_margin_m = 0.03, "m", from -0.5, to 0.5, "Standing, a step starts when the capture point comes within this distance of the support polygon's edge (people step before the ankle is at its limit).";
+        }
+    };
 }
 
-impl Default for CharacterParams {
-    fn default() -> Self {
-        Self {
-            mass_kg: 70.0,
-            leg_rest_length_m: Self::DEFAULT_LEG_REST_LENGTH_M,
-            leg_model: LegModel::IMPULSE_DEFAULT,
-            friction_coefficient: 0.8,
-            oriented_body: true,
-            hip_half_width_m: 0.1,
-            body_height_m: 0.8,
-            foot_length_m: 0.2,
-            foot_width_m: 0.08,
-            step_width_m: 0.2,
-            swing_duration_s: 0.45,
-            max_step_length_m: 0.9,
-            swing_clearance_m: 0.08,
-            max_step_height_m: 0.2,
-            pull_bias_enabled: true,
-            pull_bias_gain_m: 0.4,
-            push_off_enabled: true,
-            max_leg_force_body_weights: 10.0,
-            upright_stiffness_per_s2: 400.0,
-            upright_damping_per_s: 40.0,
-            max_upright_torque_nm: 400.0,
-            fall_height_fraction: 0.5,
-            fall_tilt_rad: 1.0,
-            max_speed_mps: 3.0,
-            turn_rate_rps: 0.8,
-            step_trigger_margin_m: 0.03,
+/// A bound of a parameter's range.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Bound {
+    /// A fixed value, in the parameter's unit.
+    Fixed(f64),
+    /// This many times the character's leg rest length, m.
+    TimesLeg(f64),
+}
+
+impl Bound {
+    /// The bound's value for a character with leg rest length `leg_m` (m).
+    pub fn value(self, leg_m: f64) -> f64 {
+        match self {
+            Bound::Fixed(v) => v,
+            Bound::TimesLeg(k) => k * leg_m,
         }
     }
+}
+
+impl std::fmt::Display for Bound {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Bound::Fixed(v) => write!(f, "{v}"),
+            Bound::TimesLeg(k) if *k == 1.0 => write!(f, "l"),
+            Bound::TimesLeg(k) if *k == 0.5 => write!(f, "l/2"),
+            Bound::TimesLeg(k) => write!(f, "{k} l"),
+        }
+    }
+}
+
+/// Whether a parameter is a number or a flag.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ParamKind {
+    /// A real number in its range.
+    Number,
+    /// A boolean, set by name as 0 (false) or 1 (true).
+    Flag,
+}
+
+/// One parameter of a character: a row of [`CHARACTER_PARAMS`] or [`LEG_PARAMS`].
+#[derive(Debug, Clone, Copy)]
+pub struct ParamSpec {
+    /// Its name: the field of [`CharacterParams`] and the key of a scenario's
+    /// `[[characters]]` table (`leg.impulse.restitution` and the like for the leg model).
+    pub name: &'static str,
+    /// A number or a flag.
+    pub kind: ParamKind,
+    /// The default person's value (a 1 m leg; flags as 0 or 1).
+    pub default: f64,
+    /// Unit (`-` for a ratio, `bool` for a flag).
+    pub unit: &'static str,
+    /// Smallest allowed value.
+    pub min: Bound,
+    /// Whether the smallest value itself is excluded (`(min, max]`).
+    pub min_excluded: bool,
+    /// Largest allowed value.
+    pub max: Bound,
+    /// What it is.
+    pub doc: &'static str,
+    /// Reads it (a number, or 0 / 1 for a flag); `None` when it is a parameter of the other
+    /// leg model.
+    get: fn(&CharacterParams) -> Option<f64>,
+    /// Writes it, unchecked; false when it is a parameter of the other leg model.
+    put: fn(&mut CharacterParams, f64) -> bool,
+}
+
+impl ParamSpec {
+    /// The core's field name in errors: `character.` and the name (`character.leg.x` for the
+    /// leg model's parameters).
+    pub fn error_field(&self) -> String {
+        format!(
+            "character.{}",
+            self.name
+                .replace(".impulse.", ".")
+                .replace(".spring_damper.", ".")
+        )
+    }
+
+    /// The allowed range as the docs write it, e.g. `(0, 10000]` or `[0, l/2]`.
+    pub fn range_text(&self) -> String {
+        match self.kind {
+            ParamKind::Flag => "true or false".to_string(),
+            ParamKind::Number => format!(
+                "{}{}, {}]",
+                if self.min_excluded { "(" } else { "[" },
+                self.min,
+                self.max
+            ),
+        }
+    }
+
+    /// Checks `value` for a character with leg rest length `leg_m` (m).
+    pub fn check(&self, value: f64, leg_m: f64) -> Result<(), ParamError> {
+        let field = self.error_field();
+        match self.kind {
+            ParamKind::Flag if value == 0.0 || value == 1.0 => Ok(()),
+            ParamKind::Flag => Err(ParamError::new(field, value, "0 (false) or 1 (true)")),
+            ParamKind::Number if self.min_excluded => {
+                check_positive(&field, value, self.max.value(leg_m))
+            }
+            ParamKind::Number => {
+                check_range(&field, value, self.min.value(leg_m), self.max.value(leg_m))
+            }
+        }
+    }
+}
+
+/// Builds `CharacterParams`, its default and its table from [`character_param_table!`].
+macro_rules! define_character_params {
+    ($( $kind:ident $name:ident = $default:expr, $unit:literal, $lo_kind:ident $lo:literal, $hi_kind:ident $hi:literal, $doc:literal; )*) => {
+        /// Parameters of one character. Construct with `CharacterParams::default()` (or
+        /// [`CharacterParams::for_leg_length`]) and change fields, or set them by name with
+        /// [`CharacterParams::set`]; then [`validate`](Self::validate) (the world does so when
+        /// the character is added). Every scalar field is a row of [`CHARACTER_PARAMS`].
+        #[derive(Debug, Clone, PartialEq)]
+        pub struct CharacterParams {
+            /// Which leg model holds the body up (its parameters are [`LEG_PARAMS`]).
+            pub leg_model: LegModel,
+            $(
+                #[doc = concat!($doc, " Unit: ", $unit, "; default ", stringify!($default), ".")]
+                pub $name: define_character_params!(@ty $kind),
+            )*
+        }
+
+        impl Default for CharacterParams {
+            fn default() -> Self {
+                Self {
+                    leg_model: LegModel::IMPULSE_DEFAULT,
+                    $( $name: $default, )*
+                }
+            }
+        }
+
+        /// Every scalar parameter of [`CharacterParams`], in the order they are validated.
+        pub const CHARACTER_PARAMS: &[ParamSpec] = &[
+            $(
+                ParamSpec {
+                    name: stringify!($name),
+                    kind: define_character_params!(@kind $kind),
+                    default: define_character_params!(@get $kind $default),
+                    unit: $unit,
+                    min: Bound::Fixed($lo),
+                    min_excluded: define_character_params!(@excluded $lo_kind),
+                    max: define_character_params!(@max $hi_kind $hi),
+                    doc: $doc,
+                    get: |p| Some(define_character_params!(@get $kind p.$name)),
+                    put: |p, v| {
+                        p.$name = define_character_params!(@put $kind v);
+                        true
+                    },
+                },
+            )*
+        ];
+    };
+    (@ty number) => { f64 };
+    (@ty flag) => { bool };
+    (@kind number) => { ParamKind::Number };
+    (@kind flag) => { ParamKind::Flag };
+    (@get number $e:expr) => { $e };
+    (@get flag $e:expr) => { if $e { 1.0 } else { 0.0 } };
+    (@put number $v:expr) => { $v };
+    (@put flag $v:expr) => { $v != 0.0 };
+    (@excluded above) => { true };
+    (@excluded from) => { false };
+    (@max to $v:literal) => { Bound::Fixed($v) };
+    (@max to_leg $k:literal) => { Bound::TimesLeg($k) };
+}
+
+character_param_table!(define_character_params);
+
+/// The leg model's parameters, by the scenario's names; each belongs to one of the two models
+/// (reading or setting it on a character with the other model is refused).
+pub const LEG_PARAMS: &[ParamSpec] = &[
+    ParamSpec {
+        name: "leg.impulse.restitution",
+        kind: ParamKind::Number,
+        default: 0.0,
+        unit: "-",
+        min: Bound::Fixed(0.0),
+        min_excluded: false,
+        max: Bound::Fixed(1.0),
+        doc: "Impulse leg: coefficient of restitution e of the leg-foot contact.",
+        get: |p| match p.leg_model {
+            LegModel::Impulse { restitution, .. } => Some(restitution),
+            LegModel::SpringDamper { .. } => None,
+        },
+        put: |p, v| match &mut p.leg_model {
+            LegModel::Impulse { restitution, .. } => {
+                *restitution = v;
+                true
+            }
+            LegModel::SpringDamper { .. } => false,
+        },
+    },
+    ParamSpec {
+        name: "leg.impulse.knee_bias_rate_per_s",
+        kind: ParamKind::Number,
+        default: 5.0,
+        unit: "1/s",
+        min: Bound::Fixed(0.0),
+        min_excluded: false,
+        max: Bound::Fixed(50.0),
+        doc: "Impulse leg: Eq 5's bent-knee bias rate k_b (the paper's 0.1 to 5).",
+        get: |p| match p.leg_model {
+            LegModel::Impulse {
+                knee_bias_rate_per_s,
+                ..
+            } => Some(knee_bias_rate_per_s),
+            LegModel::SpringDamper { .. } => None,
+        },
+        put: |p, v| match &mut p.leg_model {
+            LegModel::Impulse {
+                knee_bias_rate_per_s,
+                ..
+            } => {
+                *knee_bias_rate_per_s = v;
+                true
+            }
+            LegModel::SpringDamper { .. } => false,
+        },
+    },
+    ParamSpec {
+        name: "leg.spring_damper.frequency_hz",
+        kind: ParamKind::Number,
+        default: 3.0,
+        unit: "Hz",
+        min: Bound::Fixed(0.2),
+        min_excluded: false,
+        max: Bound::Fixed(20.0),
+        doc: "Spring leg (Eq 1): natural frequency of the body on one leg.",
+        get: |p| match p.leg_model {
+            LegModel::SpringDamper { frequency_hz, .. } => Some(frequency_hz),
+            LegModel::Impulse { .. } => None,
+        },
+        put: |p, v| match &mut p.leg_model {
+            LegModel::SpringDamper { frequency_hz, .. } => {
+                *frequency_hz = v;
+                true
+            }
+            LegModel::Impulse { .. } => false,
+        },
+    },
+    ParamSpec {
+        name: "leg.spring_damper.damping_ratio",
+        kind: ParamKind::Number,
+        default: 0.3,
+        unit: "-",
+        min: Bound::Fixed(0.0),
+        min_excluded: false,
+        max: Bound::Fixed(5.0),
+        doc: "Spring leg: damping ratio zeta (1 = critical).",
+        get: |p| match p.leg_model {
+            LegModel::SpringDamper { damping_ratio, .. } => Some(damping_ratio),
+            LegModel::Impulse { .. } => None,
+        },
+        put: |p, v| match &mut p.leg_model {
+            LegModel::SpringDamper { damping_ratio, .. } => {
+                *damping_ratio = v;
+                true
+            }
+            LegModel::Impulse { .. } => false,
+        },
+    },
+];
+
+/// Every parameter of a character: [`CHARACTER_PARAMS`] then [`LEG_PARAMS`].
+pub fn param_specs() -> impl Iterator<Item = &'static ParamSpec> {
+    CHARACTER_PARAMS.iter().chain(LEG_PARAMS)
+}
+
+/// The docs' parameter table (Markdown) made from [`param_specs`]: key, unit, default,
+/// allowed range (`l` is the leg rest length), what it is. `footwork-scenes`'s
+/// `scenarios/README.md` holds it, and a test checks that it is this table.
+pub fn params_markdown_table() -> String {
+    let mut out = String::from(
+        "| key | unit | default | allowed | what |\n| --- | --- | --- | --- | --- |\n",
+    );
+    for spec in param_specs() {
+        let default = match spec.kind {
+            ParamKind::Flag if spec.default != 0.0 => "true".to_string(),
+            ParamKind::Flag => "false".to_string(),
+            ParamKind::Number => format!("{}", spec.default),
+        };
+        out.push_str(&format!(
+            "| `{}` | {} | {} | {} | {} |\n",
+            spec.name,
+            spec.unit,
+            default,
+            spec.range_text(),
+            spec.doc
+        ));
+    }
+    out
 }
 
 impl CharacterParams {
@@ -213,132 +460,49 @@ impl CharacterParams {
         }
     }
 
-    /// Checks every field; the first invalid one is returned as a [`ParamError`].
+    /// Checks every field, in the order of [`CHARACTER_PARAMS`] then the leg model's; the
+    /// first invalid one is returned as a [`ParamError`].
     pub fn validate(&self) -> Result<(), ParamError> {
-        check_positive("character.mass_kg", self.mass_kg, 1.0e4)?;
-        check_range(
-            "character.leg_rest_length_m",
-            self.leg_rest_length_m,
-            0.1,
-            10.0,
-        )?;
-        match self.leg_model {
-            LegModel::Impulse {
-                restitution,
-                knee_bias_rate_per_s,
-            } => {
-                check_range("character.leg.restitution", restitution, 0.0, 1.0)?;
-                check_range(
-                    "character.leg.knee_bias_rate_per_s",
-                    knee_bias_rate_per_s,
-                    0.0,
-                    50.0,
-                )?;
-            }
-            LegModel::SpringDamper {
-                frequency_hz,
-                damping_ratio,
-            } => {
-                check_range("character.leg.frequency_hz", frequency_hz, 0.2, 20.0)?;
-                check_range("character.leg.damping_ratio", damping_ratio, 0.0, 5.0)?;
+        let leg_m = self.leg_rest_length_m;
+        for spec in param_specs() {
+            if let Some(value) = (spec.get)(self) {
+                spec.check(value, leg_m)?;
             }
         }
-        check_range(
-            "character.friction_coefficient",
-            self.friction_coefficient,
-            0.0,
-            10.0,
-        )?;
-        check_range(
-            "character.hip_half_width_m",
-            self.hip_half_width_m,
-            0.0,
-            0.5 * self.leg_rest_length_m,
-        )?;
-        // Up to the body of the longest leg's person (0.8 of a 10 m leg).
-        check_positive("character.body_height_m", self.body_height_m, 10.0)?;
-        check_range(
-            "character.foot_length_m",
-            self.foot_length_m,
-            0.0,
-            self.leg_rest_length_m,
-        )?;
-        check_range("character.foot_width_m", self.foot_width_m, 0.0, 1.0)?;
-        check_range(
-            "character.step_width_m",
-            self.step_width_m,
-            0.0,
-            self.leg_rest_length_m,
-        )?;
-        check_range(
-            "character.swing_duration_s",
-            self.swing_duration_s,
-            0.1,
-            2.0,
-        )?;
-        check_range(
-            "character.max_step_length_m",
-            self.max_step_length_m,
-            0.05,
-            2.0 * self.leg_rest_length_m,
-        )?;
-        check_range(
-            "character.swing_clearance_m",
-            self.swing_clearance_m,
-            0.0,
-            1.0,
-        )?;
-        check_range(
-            "character.pull_bias_gain_m",
-            self.pull_bias_gain_m,
-            0.0,
-            5.0,
-        )?;
-        check_positive(
-            "character.max_leg_force_body_weights",
-            self.max_leg_force_body_weights,
-            1.0e3,
-        )?;
-        check_range(
-            "character.upright_stiffness_per_s2",
-            self.upright_stiffness_per_s2,
-            0.0,
-            1.0e4,
-        )?;
-        check_range(
-            "character.upright_damping_per_s",
-            self.upright_damping_per_s,
-            0.0,
-            1.0e3,
-        )?;
-        check_range(
-            "character.max_upright_torque_nm",
-            self.max_upright_torque_nm,
-            0.0,
-            1.0e5,
-        )?;
-        check_range(
-            "character.fall_height_fraction",
-            self.fall_height_fraction,
-            0.0,
-            0.95,
-        )?;
-        check_range("character.fall_tilt_rad", self.fall_tilt_rad, 0.05, 3.2)?;
-        check_range("character.max_speed_mps", self.max_speed_mps, 0.0, 20.0)?;
-        check_range("character.turn_rate_rps", self.turn_rate_rps, 0.01, 50.0)?;
-        check_range(
-            "character.max_step_height_m",
-            self.max_step_height_m,
-            0.0,
-            0.5 * self.leg_rest_length_m,
-        )?;
-        check_range(
-            "character.step_trigger_margin_m",
-            self.step_trigger_margin_m,
-            -0.5,
-            0.5,
-        )?;
         Ok(())
+    }
+
+    /// The row of [`CHARACTER_PARAMS`] or [`LEG_PARAMS`] called `name`.
+    pub fn spec(name: &str) -> Option<&'static ParamSpec> {
+        param_specs().find(|s| s.name == name)
+    }
+
+    /// The parameter called `name` (a flag as 0 or 1). An unknown name, or a parameter of
+    /// the leg model the character does not have, is a [`ParamError`].
+    pub fn get(&self, name: &str) -> Result<f64, ParamError> {
+        let spec = Self::spec(name).ok_or_else(|| unknown_param(name))?;
+        (spec.get)(self).ok_or_else(|| other_leg_model(spec, self))
+    }
+
+    /// Sets the parameter called `name` to `value` (a flag as 0 or 1) after checking it
+    /// against its range for this character's leg (other fields are not re-checked: a new leg
+    /// length may leave a length that depends on it out of range, which
+    /// [`validate`](Self::validate) reports). On error nothing changes.
+    pub fn set(&mut self, name: &str, value: f64) -> Result<(), ParamError> {
+        let spec = Self::spec(name).ok_or_else(|| unknown_param(name))?;
+        spec.check(value, self.leg_rest_length_m)?;
+        if (spec.put)(self, value) {
+            Ok(())
+        } else {
+            Err(other_leg_model(spec, self))
+        }
+    }
+
+    /// Sets the parameter called `name` without checking its value (the scenario loader
+    /// sets every given value, then validates them together). Returns false for an unknown
+    /// name or a parameter of the leg model the character does not have.
+    pub fn set_unchecked(&mut self, name: &str, value: f64) -> bool {
+        Self::spec(name).is_some_and(|spec| (spec.put)(self, value))
     }
 
     /// Body-frame principal moments of inertia (x lateral = roll axis... see docs), kg m^2.
@@ -355,6 +519,29 @@ impl CharacterParams {
             m * (h * h + w * w),
         )
     }
+}
+
+/// The error for a name no parameter has.
+fn unknown_param(name: &str) -> ParamError {
+    let names: Vec<&str> = param_specs().map(|s| s.name).collect();
+    ParamError::new(
+        format!("character.{name}"),
+        f64::NAN,
+        format!("a parameter name: {}", names.join(", ")),
+    )
+}
+
+/// The error for a parameter of the leg model the character does not have.
+fn other_leg_model(spec: &ParamSpec, params: &CharacterParams) -> ParamError {
+    let model = match params.leg_model {
+        LegModel::Impulse { .. } => "the impulse leg",
+        LegModel::SpringDamper { .. } => "the spring-damper leg",
+    };
+    ParamError::new(
+        spec.error_field(),
+        f64::NAN,
+        format!("a parameter of {model}, which this character has"),
+    )
 }
 
 #[cfg(test)]
@@ -412,6 +599,84 @@ mod tests {
                 p.step_trigger_margin_m = v
             }),
         ]
+    }
+
+    #[test]
+    fn the_table_has_every_numeric_field_and_reads_and_writes_it() {
+        // Every number the NaN test knows is a row of the table, and set / get reach it.
+        for (name, set) in numeric_fields() {
+            let key = name.trim_start_matches("character.");
+            let spec =
+                CharacterParams::spec(key).unwrap_or_else(|| panic!("{key} not in the table"));
+            let mut by_name = CharacterParams::default();
+            let mut by_field = CharacterParams::default();
+            let value = (spec.get)(&by_name).unwrap() * 0.9 + spec.min.value(1.0) * 0.1;
+            by_name
+                .set(key, value)
+                .unwrap_or_else(|e| panic!("{key}: {e}"));
+            set(&mut by_field, value);
+            assert_eq!(by_name, by_field, "{key}");
+            assert_eq!(by_name.get(key).unwrap(), value, "{key}");
+            // Out of range is refused with the error validate gives, and changes nothing.
+            let err = by_name.set(key, f64::NAN).unwrap_err();
+            assert_eq!(err.field, name);
+            assert_eq!(by_name, by_field, "{key}");
+        }
+        // The table's defaults are `Default`'s (the spring leg's those of its default model).
+        let d = CharacterParams::default();
+        let spring = CharacterParams {
+            leg_model: LegModel::SPRING_DEFAULT,
+            ..CharacterParams::default()
+        };
+        for spec in param_specs() {
+            let value = (spec.get)(&d).or_else(|| (spec.get)(&spring));
+            assert_eq!(value, Some(spec.default), "{}", spec.name);
+        }
+    }
+
+    #[test]
+    fn flags_and_leg_parameters_are_set_by_name() {
+        let mut p = CharacterParams::default();
+        p.set("oriented_body", 0.0).unwrap();
+        assert!(!p.oriented_body);
+        assert_eq!(
+            p.set("oriented_body", 0.5).unwrap_err().allowed,
+            "0 (false) or 1 (true)"
+        );
+        p.set("leg.impulse.restitution", 0.25).unwrap();
+        assert_eq!(
+            p.leg_model,
+            LegModel::Impulse {
+                restitution: 0.25,
+                knee_bias_rate_per_s: 5.0
+            }
+        );
+        // A parameter of the other leg model, or of no model, is refused and changes nothing.
+        let before = p.clone();
+        assert!(p.set("leg.spring_damper.frequency_hz", 2.0).is_err());
+        assert!(p.get("leg.spring_damper.frequency_hz").is_err());
+        assert!(p
+            .set("mass_kgg", 70.0)
+            .unwrap_err()
+            .allowed
+            .contains("mass_kg"));
+        assert_eq!(p, before);
+        // A range relative to the leg follows the leg.
+        assert!(p.set("hip_half_width_m", 0.45).is_ok());
+        p.set("leg_rest_length_m", 0.5).unwrap();
+        assert_eq!(
+            p.validate().unwrap_err().field,
+            "character.hip_half_width_m"
+        );
+    }
+
+    #[test]
+    fn the_docs_table_has_a_row_per_parameter() {
+        let table = params_markdown_table();
+        assert_eq!(table.lines().count(), 2 + param_specs().count());
+        assert!(table.contains("| `mass_kg` | kg | 70 | (0, 10000] | Body mass m"));
+        assert!(table.contains("| `hip_half_width_m` | m | 0.1 | [0, l/2] |"));
+        assert!(table.contains("| `oriented_body` | bool | true | true or false |"));
     }
 
     #[test]

@@ -800,9 +800,6 @@ impl Scenario {
             .as_ref()
             .map_or(CharacterParams::DEFAULT_LEG_REST_LENGTH_M, |l| *l.get_ref());
         let d = CharacterParams::for_leg_length(leg_m);
-        let num = |spans: &mut Spans, name: &str, v: &OptNum, default: f64| {
-            opt(spans, &format!("character.{name}"), &p(name), v, default)
-        };
         let (impulse_e, impulse_kb) = match LegModel::IMPULSE_DEFAULT.for_leg_length(leg_m) {
             LegModel::Impulse {
                 restitution,
@@ -858,131 +855,13 @@ impl Scenario {
                 ),
             },
         };
-        let params = CharacterParams {
-            mass_kg: num(&mut spans, "mass_kg", &c.mass_kg, d.mass_kg),
-            leg_rest_length_m: num(
-                &mut spans,
-                "leg_rest_length_m",
-                &c.leg_rest_length_m,
-                d.leg_rest_length_m,
-            ),
-            leg_model,
-            friction_coefficient: num(
-                &mut spans,
-                "friction_coefficient",
-                &c.friction_coefficient,
-                d.friction_coefficient,
-            ),
-            oriented_body: c.oriented_body.unwrap_or(d.oriented_body),
-            hip_half_width_m: num(
-                &mut spans,
-                "hip_half_width_m",
-                &c.hip_half_width_m,
-                d.hip_half_width_m,
-            ),
-            body_height_m: num(
-                &mut spans,
-                "body_height_m",
-                &c.body_height_m,
-                d.body_height_m,
-            ),
-            foot_length_m: num(
-                &mut spans,
-                "foot_length_m",
-                &c.foot_length_m,
-                d.foot_length_m,
-            ),
-            foot_width_m: num(&mut spans, "foot_width_m", &c.foot_width_m, d.foot_width_m),
-            step_width_m: num(&mut spans, "step_width_m", &c.step_width_m, d.step_width_m),
-            swing_duration_s: num(
-                &mut spans,
-                "swing_duration_s",
-                &c.swing_duration_s,
-                d.swing_duration_s,
-            ),
-            max_step_length_m: num(
-                &mut spans,
-                "max_step_length_m",
-                &c.max_step_length_m,
-                d.max_step_length_m,
-            ),
-            max_step_height_m: num(
-                &mut spans,
-                "max_step_height_m",
-                &c.max_step_height_m,
-                d.max_step_height_m,
-            ),
-            swing_clearance_m: num(
-                &mut spans,
-                "swing_clearance_m",
-                &c.swing_clearance_m,
-                d.swing_clearance_m,
-            ),
-            pull_bias_enabled: c.pull_bias_enabled.unwrap_or(d.pull_bias_enabled),
-            pull_bias_gain_m: num(
-                &mut spans,
-                "pull_bias_gain_m",
-                &c.pull_bias_gain_m,
-                d.pull_bias_gain_m,
-            ),
-            push_off_enabled: c.push_off_enabled.unwrap_or(d.push_off_enabled),
-            max_leg_force_body_weights: num(
-                &mut spans,
-                "max_leg_force_body_weights",
-                &c.max_leg_force_body_weights,
-                d.max_leg_force_body_weights,
-            ),
-            upright_stiffness_per_s2: num(
-                &mut spans,
-                "upright_stiffness_per_s2",
-                &c.upright_stiffness_per_s2,
-                d.upright_stiffness_per_s2,
-            ),
-            upright_damping_per_s: num(
-                &mut spans,
-                "upright_damping_per_s",
-                &c.upright_damping_per_s,
-                d.upright_damping_per_s,
-            ),
-            max_upright_torque_nm: num(
-                &mut spans,
-                "max_upright_torque_nm",
-                &c.max_upright_torque_nm,
-                d.max_upright_torque_nm,
-            ),
-            fall_height_fraction: num(
-                &mut spans,
-                "fall_height_fraction",
-                &c.fall_height_fraction,
-                d.fall_height_fraction,
-            ),
-            fall_tilt_rad: num(
-                &mut spans,
-                "fall_tilt_rad",
-                &c.fall_tilt_rad,
-                d.fall_tilt_rad,
-            ),
-            turn_rate_rps: num(
-                &mut spans,
-                "turn_rate_rps",
-                &c.turn_rate_rps,
-                d.turn_rate_rps,
-            ),
-            max_speed_mps: num(
-                &mut spans,
-                "max_speed_mps",
-                &c.max_speed_mps,
-                d.max_speed_mps,
-            ),
-            step_trigger_margin_m: num(
-                &mut spans,
-                "step_trigger_margin_m",
-                &c.step_trigger_margin_m,
-                d.step_trigger_margin_m,
-            ),
-            // No `..Default::default()`: a field added to the core must be added here (and to
-            // `CharacterToml`) or this does not compile.
-        };
+        // Every parameter the table gives, by the core's parameter table; the world
+        // validates them together when the character is added.
+        let mut params = CharacterParams { leg_model, ..d };
+        for (name, value, span) in c.given_params() {
+            params.set_unchecked(name, value);
+            spans.add(format!("character.{name}"), p(name), span);
+        }
         let s = &c.start;
         let di = CharacterInit::default();
         let position_xz = match &s.position_xz_m {

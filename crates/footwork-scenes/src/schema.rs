@@ -185,95 +185,73 @@ pub struct BoxToml {
     pub half_extents_m: Option<Vec3>,
 }
 
-/// A `[[characters]]` entry.
-///
-/// Every field of `footwork_core::CharacterParams` has a key here of the same name (the leg
-/// model is the `leg` table); each is optional and defaults to `CharacterParams::default()`.
-/// The allowed ranges are the core's (`CharacterParams::validate`); a value outside is
-/// reported at its line and column.
-#[derive(Debug, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct CharacterToml {
-    /// Name, unique in the scenario (default `character N`).
-    pub name: Option<String>,
-    /// Body mass m, kg (default 70; (0, 10000]).
-    pub mass_kg: OptNum,
-    /// Leg rest length from hip to foot contact, m (default 1; [0.1, 10]).
-    pub leg_rest_length_m: OptNum,
-    /// Leg model: `[characters.leg.impulse]` or `[characters.leg.spring_damper]`
-    /// (default: impulse with e = 0 and knee bias 5 /s).
-    pub leg: Option<LegToml>,
-    /// Coulomb friction coefficient at the foot (default 0.8; [0, 10]).
-    pub friction_coefficient: OptNum,
-    /// Eq 8 push/pull bias on the step distance (default true).
-    pub pull_bias_enabled: Option<bool>,
-    /// Eq 8 gain k_p, m per unit of beta (default 0.4; [0, 5]).
-    pub pull_bias_gain_m: OptNum,
-    /// Oriented rigid body (true) or the paper's point mass (false) (default true).
-    pub oriented_body: Option<bool>,
-    /// Lateral offset of each hip from the CoM, m (default 0.1; [0, leg_rest_length_m / 2]).
-    pub hip_half_width_m: OptNum,
-    /// Height of the box the body inertia is computed from, m (default 0.8; (0, 5]).
-    pub body_height_m: OptNum,
-    /// Foot (sole) length heel to toe, m (default 0.2; [0, leg_rest_length_m]).
-    pub foot_length_m: OptNum,
-    /// Foot (sole) width, m (default 0.08; [0, 1]).
-    pub foot_width_m: OptNum,
-    /// Nominal lateral distance between the feet while walking, m (default 0.2;
-    /// [0, leg_rest_length_m]).
-    pub step_width_m: OptNum,
-    /// Swing duration of one step, s (default 0.45; [0.1, 2]).
-    pub swing_duration_s: OptNum,
-    /// Largest horizontal distance of a foothold from the stance foot, m (default 0.9;
-    /// [0.05, 2 leg_rest_length_m]).
-    pub max_step_length_m: OptNum,
-    /// Largest height difference between the stance foot and a new foothold, m (default 0.2;
-    /// [0, leg_rest_length_m]).
-    pub max_step_height_m: OptNum,
-    /// Apex clearance of the swing foot above the terrain, m (default 0.08; [0, 1]).
-    pub swing_clearance_m: OptNum,
-    /// Push-off along the trailing leg at touchdown (default true).
-    pub push_off_enabled: Option<bool>,
-    /// Cap on the magnitude of any leg force, body weights (default 10; (0, 1000]).
-    pub max_leg_force_body_weights: OptNum,
-    /// Stiffness of the bounded upright torque, 1/s^2 (default 400; [0, 10000]).
-    pub upright_stiffness_per_s2: OptNum,
-    /// Damping of the upright torque, 1/s (default 40; [0, 1000]).
-    pub upright_damping_per_s: OptNum,
-    /// Bound on the upright torque, N m (default 400; [0, 100000]).
-    pub max_upright_torque_nm: OptNum,
-    /// A fall is declared when the CoM is lower than this fraction of the leg rest length
-    /// above the terrain (default 0.5; [0, 0.95]).
-    pub fall_height_fraction: OptNum,
-    /// A fall is declared when the body tilts past this angle, rad (default 1; [0.05, 3.2]).
-    pub fall_tilt_rad: OptNum,
-    /// Largest rate at which the steering heading turns, rad/s (default 0.8; [0.01, 50]).
-    pub turn_rate_rps: OptNum,
-    /// Maximum walking speed the planner commands, m/s (default 3; [0, 20]).
-    pub max_speed_mps: OptNum,
-    /// Standing, a step starts when the capture point comes within this distance of the
-    /// support polygon's edge, m (default 0.03; [-0.5, 0.5]).
-    pub step_trigger_margin_m: OptNum,
-    /// Initial conditions.
-    #[serde(default)]
-    pub start: StartToml,
-    /// Commands in time order (default: stand).
-    #[serde(default)]
-    pub commands: Vec<Spanned<CommandToml>>,
-    /// Scheduled pushes.
-    #[serde(default)]
-    pub pushes: Vec<Spanned<PushToml>>,
-    /// Sustained pulls.
-    #[serde(default)]
-    pub pulls: Vec<Spanned<PullToml>>,
-    /// Seeded random single-frame pushes.
-    pub random_pushes: Option<Spanned<RandomPushesToml>>,
-    /// A rope to one of the world's boxes.
-    pub rope: Option<Spanned<RopeToml>>,
-    /// What the run must show for this character.
-    #[serde(default)]
-    pub expect: ExpectToml,
+/// Declares [`CharacterToml`] with one key per row of the core's parameter table
+/// (`footwork_core::character_param_table!`), so that a parameter added to the core is a key
+/// of the file without an edit here.
+macro_rules! character_toml {
+    ($( $kind:ident $name:ident = $default:expr, $unit:literal, $lo_kind:ident $lo:literal, $hi_kind:ident $hi:literal, $doc:literal; )*) => {
+        /// A `[[characters]]` entry.
+        ///
+        /// Every scalar field of `footwork_core::CharacterParams` has a key here of the same
+        /// name (the leg model is the `leg` table); each is optional and defaults to
+        /// `CharacterParams::for_leg_length` of the character's leg (the listed defaults are
+        /// those of a 1 m leg). The allowed ranges are the core's
+        /// (`footwork_core::params::CHARACTER_PARAMS`); a value outside is reported at its line
+        /// and column.
+        #[derive(Debug, Clone, Deserialize)]
+        #[serde(deny_unknown_fields)]
+        pub struct CharacterToml {
+            /// Name, unique in the scenario (default `character N`).
+            pub name: Option<String>,
+            /// Leg model: `[characters.leg.impulse]` or `[characters.leg.spring_damper]`
+            /// (default: impulse with e = 0 and knee bias 5 /s).
+            pub leg: Option<LegToml>,
+            $(
+                #[doc = concat!($doc, " Unit: ", $unit, "; default ", stringify!($default), ".")]
+                pub $name: character_toml!(@ty $kind),
+            )*
+            /// Initial conditions.
+            #[serde(default)]
+            pub start: StartToml,
+            /// Commands in time order (default: stand).
+            #[serde(default)]
+            pub commands: Vec<Spanned<CommandToml>>,
+            /// Scheduled pushes.
+            #[serde(default)]
+            pub pushes: Vec<Spanned<PushToml>>,
+            /// Sustained pulls.
+            #[serde(default)]
+            pub pulls: Vec<Spanned<PullToml>>,
+            /// Seeded random single-frame pushes.
+            pub random_pushes: Option<Spanned<RandomPushesToml>>,
+            /// A rope to one of the world's boxes.
+            pub rope: Option<Spanned<RopeToml>>,
+            /// What the run must show for this character.
+            #[serde(default)]
+            pub expect: ExpectToml,
+        }
+
+        impl CharacterToml {
+            /// The parameters this table gives, in the core's table order: the core's name,
+            /// the value (a flag as 0 or 1) and its place in the text.
+            pub fn given_params(&self) -> Vec<(&'static str, f64, std::ops::Range<usize>)> {
+                let mut given = Vec::new();
+                $(
+                    if let Some(v) = &self.$name {
+                        given.push((stringify!($name), character_toml!(@num $kind *v.get_ref()), v.span()));
+                    }
+                )*
+                given
+            }
+        }
+    };
+    (@ty number) => { OptNum };
+    (@ty flag) => { Option<Spanned<bool>> };
+    (@num number $v:expr) => { $v };
+    (@num flag $v:expr) => { if $v { 1.0 } else { 0.0 } };
 }
+
+footwork_core::character_param_table!(character_toml);
 
 /// Leg model.
 #[derive(Debug, Clone, Deserialize)]

@@ -353,6 +353,16 @@ pub extern "C" fn ff_set_params(
     }))
 }
 
+/// Sets one parameter of character `id` by the name in the first `len` input bytes (see
+/// `Sim::set_param`); 0 on success, else nonzero with the message in the text buffer.
+#[no_mangle]
+pub extern "C" fn ff_set_param(h: u32, id: u32, len: u32, value: f64) -> i32 {
+    let name = input_string(len).ok_or_else(|| "parameter name is not UTF-8".to_string());
+    status(with_sim(h, |s| {
+        name.and_then(|n| s.set_param(id as usize, &n, value))
+    }))
+}
+
 /// Character `id`'s interactive parameters (5 values, see `Sim::params`), or null.
 #[no_mangle]
 pub extern "C" fn ff_params(h: u32, id: u32) -> *const f64 {

@@ -529,8 +529,26 @@ impl Sim {
                 knee_bias_rate_per_s,
             },
         };
-        p.friction_coefficient = friction;
-        p.pull_bias_enabled = pull_bias;
+        p.set("friction_coefficient", friction)
+            .map_err(|e| e.to_string())?;
+        p.set("pull_bias_enabled", if pull_bias { 1.0 } else { 0.0 })
+            .map_err(|e| e.to_string())?;
+        self.sim
+            .set_character_params(id, p)
+            .map_err(|e| e.to_string())
+    }
+
+    /// Sets one parameter of a character by its name in the core's parameter table
+    /// (`footwork_core::params::CHARACTER_PARAMS` and `LEG_PARAMS`: the scenario's key, e.g.
+    /// `friction_coefficient` or `leg.impulse.restitution`; a flag as 0 or 1). Checked against
+    /// its range and then with every other parameter; on error nothing changes.
+    pub fn set_param(&mut self, id: usize, name: &str, value: f64) -> Result<(), String> {
+        let mut p = self
+            .sim
+            .character_params(id)
+            .map_err(|e| e.to_string())?
+            .clone();
+        p.set(name, value).map_err(|e| e.to_string())?;
         self.sim
             .set_character_params(id, p)
             .map_err(|e| e.to_string())

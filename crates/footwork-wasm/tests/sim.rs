@@ -163,3 +163,23 @@ fn body_glb_and_pose_agree_on_the_joints() {
     // The root's world translation is the hips joint's world position.
     assert_eq!(&pose[..3], &pose[3..6]);
 }
+
+#[test]
+fn a_parameter_is_set_by_its_table_name_and_checked() {
+    let mut sim = Sim::from_scene(builtin("stand").unwrap().build().unwrap());
+    sim.set_param(0, "friction_coefficient", 0.3).unwrap();
+    sim.set_param(0, "leg.impulse.restitution", 0.2).unwrap();
+    let p = sim.params(0).unwrap();
+    assert_eq!((p[1], p[3]), (0.2, 0.3));
+    // Out of range, unknown, or of the other leg model: refused, and nothing changes.
+    let e = sim.set_param(0, "friction_coefficient", 12.0).unwrap_err();
+    assert!(
+        e.contains("character.friction_coefficient") && e.contains("[0, 10]"),
+        "{e}"
+    );
+    assert!(sim.set_param(0, "frictoin", 0.5).is_err());
+    assert!(sim
+        .set_param(0, "leg.spring_damper.frequency_hz", 2.0)
+        .is_err());
+    assert_eq!(sim.params(0).unwrap(), p);
+}
