@@ -27,15 +27,10 @@ impl Character {
         match legs {
             LegSolve::Impulses => {
                 // The gyroscopic term at the step's start: the last step left it, unless
-                // the body's rotation was changed since (the orientation is still the
-                // step's first here: only this stage turns it).
+                // the angular velocity was changed since.
                 let b = &mut self.state.body;
                 let gyro = match self.state.gyro_lag {
-                    Some(lag)
-                        if lag.ang_vel_rps == ang_vel_start && lag.orientation == b.orientation =>
-                    {
-                        lag.accel_rps2
-                    }
+                    Some(lag) if lag.ang_vel_rps == ang_vel_start => lag.accel_rps2,
                     _ => {
                         let l_start = self.cache.body_frame.apply_inertia(ang_vel_start);
                         gyroscopic_accel(&self.cache.body_frame, ang_vel_start, l_start)
@@ -45,7 +40,6 @@ impl Character {
                 let accel_rps2 =
                     b.integrate_rotation_lagged(ctx.dt_s, &mut self.cache.body_frame, gyro);
                 self.state.gyro_lag = Some(GyroLag {
-                    orientation: b.orientation,
                     ang_vel_rps: b.ang_vel,
                     accel_rps2,
                 });

@@ -16,7 +16,7 @@
 //!    applied by the next stage at each sub-step.
 //! 7. `integrate_body` (integrate.rs): the body's position and orientation over the step
 //!    (sub-stepped with the spring legs' forces for spring-damper legs).
-//! 8. `move_feet` (swing.rs): the swing foot's arc toward the foothold that
+//! 8. `move_foot` (swing.rs), left then right: the swing foot's arc toward the foothold that
 //!    `planner::plan_foothold` re-plans every step (Eq 7, Eq 8); feet in flight follow
 //!    the body. It returns what the plan asks of the next step (the stance knee's yield, the
 //!    speed the footholds allow), which the step writes into the state.
@@ -147,17 +147,26 @@ impl Character {
             self.apply_stance_controls(ctx, stance, v_cmd, heading_target, &mut supports, out);
         let legs = self.solve_legs(ctx, stance, ankle, &mut supports, out);
         self.integrate_body(ctx, legs, ang_vel_start, &mut supports, out);
-        let demands = self.move_feet(ctx, v_cmd);
-        // What the swing's plan asks of the next step: the stance knee yields so the swing
-        // leg reaches a lower foothold (read by the legs), and the footholds cap the speed
-        // the gait may push for (read by the command).
-        for d in demands.iter().flatten() {
-            self.state.feet[d.stance.index()].leg_target_length_m = d.stance_leg_target_length_m;
-            self.state.speed_limit_mps = d.speed_limit_mps;
-        }
+        // The feet, each side as its own straight-line code. What a swing's plan asks of the
+        // next step is written here: the stance knee yields so the swing leg reaches a lower
+        // foothold (read by the legs), and the footholds cap the speed the gait may push for
+        // (read by the command).
+        let left = self.move_foot(ctx, Side::Left, v_cmd);
+        self.carry_to_next_step(left);
+        let right = self.move_foot(ctx, Side::Right, v_cmd);
+        self.carry_to_next_step(right);
         self.detect_contacts_and_falls(ctx, out);
         // Checked here, while the state is in cache, rather than in a second pass.
         out.diverged = !self.state_is_sane();
+    }
+
+    /// Writes what a swing's plan asks of the next step into the state.
+    #[inline(always)]
+    fn carry_to_next_step(&mut self, demand: Option<swing::SwingDemand>) {
+        if let Some(d) = demand {
+            self.state.feet[d.stance.index()].leg_target_length_m = d.stance_leg_target_length_m;
+            self.state.speed_limit_mps = d.speed_limit_mps;
+        }
     }
 
     /// Whether every number of the body and the feet positions is finite and the body moves

@@ -1,7 +1,7 @@
 //! The character's plain-data state, what a host may read, copy, hash or roll back: the
 //! body, the feet, the gait phase and the counters; and the initial conditions.
 
-use glam::{DQuat, DVec2, DVec3};
+use glam::{DVec2, DVec3};
 
 use crate::body::RigidBody;
 
@@ -268,15 +268,14 @@ pub struct CharacterState {
 
 /// The gyroscopic term of the body's rotation at the end of a step, from the angular
 /// momentum that step carried: the next step's midpoint rotation starts from it while the
-/// body's orientation and angular velocity are still these. (It is state, not a cache:
-/// recomputed from the new angular velocity it would differ in its last bits.)
+/// body's angular velocity is still this one (only the step turns the body; a host that sets
+/// another angular velocity makes the next step compute the term afresh). It is state, not
+/// a cache: recomputed from the new angular velocity it would differ in its last bits.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GyroLag {
-    /// The orientation the step ended with (body to world).
-    pub orientation: DQuat,
     /// The angular velocity it ended with, rad/s, world.
     pub ang_vel_rps: DVec3,
-    /// `-I^-1 (w x L)` at that orientation and angular velocity with the step's angular
-    /// momentum `L`, rad/s^2, world.
+    /// `-I^-1 (w x L)` at the step's final orientation and angular velocity with the step's
+    /// angular momentum `L`, rad/s^2, world.
     pub accel_rps2: DVec3,
 }

@@ -7,24 +7,15 @@ use super::{Character, StepContext};
 use crate::planner::{plan_foothold, Foothold, FootholdInputs};
 
 impl Character {
-    /// Stage 8: the swing foot toward its re-planned foothold; flight feet follow the body.
-    /// Returns, per swinging foot, what its plan asks of the next step.
-    #[inline]
-    pub(super) fn move_feet(
+    /// Stage 8, for the foot on `side`: a swing foot moves toward its re-planned foothold, a
+    /// foot in flight follows the body; returns what a swing's plan asks of the next step.
+    #[inline(always)]
+    pub(super) fn move_foot(
         &mut self,
         ctx: &StepContext,
+        side: Side,
         v_cmd: Desired,
-    ) -> [Option<SwingDemand>; 2] {
-        // Each side as its own straight-line code (the side a constant in each).
-        [
-            self.move_foot(ctx, Side::Left, v_cmd),
-            self.move_foot(ctx, Side::Right, v_cmd),
-        ]
-    }
-
-    /// [`Self::move_feet`] for one foot.
-    #[inline(always)]
-    fn move_foot(&mut self, ctx: &StepContext, side: Side, v_cmd: Desired) -> Option<SwingDemand> {
+    ) -> Option<SwingDemand> {
         let hip = self.hip(side);
         let mut demand = None;
         let leg_length_m = match self.state.feet[side.index()].contact {
