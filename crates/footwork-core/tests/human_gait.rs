@@ -281,3 +281,100 @@ fn the_bridge_crossing_under_random_pushes_reaches_the_goal_for_every_seed() {
     }
     assert!(bad.is_empty(), "{bad:#?}");
 }
+
+/// Step-to-step figures of a straight walk under a constant pull: the mean speed of each
+/// step (touchdown to touchdown, m/s), and the steps that landed behind the one before.
+fn per_step_speeds(
+    params: CharacterParams,
+    pull_n: f64,
+    speed_mps: f64,
+) -> (Vec<f64>, usize, bool) {
+    let mut w = World::new(WorldParams::default()).unwrap();
+    let id = w.add_character(params, CharacterInit::default()).unwrap();
+    w.set_command(
+        id,
+        Command::Velocity {
+            velocity_mps: DVec3::new(0.0, 0.0, speed_mps),
+        },
+    )
+    .unwrap();
+    w.add_pull(
+        id,
+        Pull {
+            force_n: DVec3::new(0.0, 0.0, pull_n),
+            start_s: 0.0,
+            end_s: f64::INFINITY,
+        },
+    )
+    .unwrap();
+    w.step_n(300).unwrap();
+    let mut touchdowns: Vec<(f64, f64, f64)> = Vec::new();
+    for _ in 0..1500 {
+        w.step().unwrap();
+        for e in w.events() {
+            if e.kind == FootstepKind::Touchdown {
+                let com_z = w.state(id).unwrap().body.pos.z;
+                touchdowns.push((e.time_s, com_z, e.pos_world.z));
+            }
+        }
+    }
+    let speeds = touchdowns
+        .windows(2)
+        .map(|p| (p[1].1 - p[0].1) / (p[1].0 - p[0].0))
+        .collect();
+    let backward = touchdowns.windows(2).filter(|p| p[1].2 < p[0].2).count();
+    (speeds, backward, w.state(id).unwrap().fall_time_s.is_some())
+}
+
+fn mean_and_sd(xs: &[f64]) -> (f64, f64) {
+    let n = xs.len() as f64;
+    let m = xs.iter().sum::<f64>() / n;
+    (
+        m,
+        (xs.iter().map(|x| (x - m).powi(2)).sum::<f64>() / n).sqrt(),
+    )
+}
+
+/// Eq 8 in the paper's own setting: the point-mass body (`oriented_body = false`) walking at
+/// 1 m/s under a steady forward pull, with and without the bias, with and without the
+/// push-off. Prints the mean and the step-to-step spread (standard deviation) of the
+/// per-step speed and the backward steps. Under 50 N (0.07 body weights) the paper's claim
+/// holds here: with the bias the mean step speed is the command within 5% and the spread is
+/// smaller than without it. Under 100 N the figures are printed (no fall; the speed runs
+/// above the command either way).
+#[test]
+fn eq8_in_the_papers_setting_the_point_mass_under_a_steady_pull() {
+    println!("| pull (N) | push-off | bias | mean step speed (m/s) | step-to-step sd (m/s) | backward steps |");
+    for pull in [50.0, 100.0] {
+        for push_off in [true, false] {
+            let mut spread = [0.0; 2];
+            for (k, bias) in [true, false].into_iter().enumerate() {
+                let params = CharacterParams {
+                    oriented_body: false,
+                    pull_bias_enabled: bias,
+                    push_off_enabled: push_off,
+                    ..Default::default()
+                };
+                let (speeds, backward, fell) = per_step_speeds(params, pull, 1.0);
+                let (mean, sd) = mean_and_sd(&speeds);
+                println!("| {pull} | {push_off} | {bias} | {mean:.3} | {sd:.3} | {backward} |");
+                assert!(!fell, "pull {pull}, push-off {push_off}, bias {bias}: fell");
+                if bias && pull == 50.0 {
+                    assert!(
+                        (mean - 1.0).abs() <= 0.05,
+                        "pull {pull}, push-off {push_off}: mean step speed {mean}"
+                    );
+                }
+                spread[k] = sd;
+            }
+            if pull == 50.0 {
+                assert!(
+                    spread[0] < spread[1],
+                    "push-off {push_off}: step-to-step sd {:.4} with the bias, {:.4} without",
+                    spread[0],
+                    spread[1]
+                );
+            }
+        }
+    }
+}
