@@ -237,7 +237,7 @@ typedef struct FwVec3 {
 } FwVec3;
 
 /**
- * How a character starts (`fw_world_add_character`; [`fw_character_init_default`] fills
+ * How a character starts ([`fw_world_add_character`]; [`fw_character_init_default`] fills
  * in the defaults).
  */
 typedef struct FwCharacterInit {
@@ -537,6 +537,53 @@ enum FwStatus fw_world_load_empty(struct FwWorld *world,
  * `out_init` is NULL or writable for one struct.
  */
 enum FwStatus fw_character_init_default(struct FwCharacterInit *out_init);
+
+/**
+ * Adds a character to the world and writes its id to `out_id`. `init` (NULL: the defaults
+ * of [`fw_character_init_default`]) says where and how it starts; its parameters are the
+ * defaults with `param_count` of them set by name, `param_names[i]` to `param_values[i]`
+ * (the scenario format's keys: "mass_kg", "leg_rest_length_m", "friction_coefficient",
+ * "leg.impulse.restitution", "leg.spring_damper.frequency_hz", ...; a flag as 0 or 1). As in
+ * a scenario file, the defaults follow a given leg length and a `leg.spring_damper.*` name
+ * selects the spring-damper leg. An unknown name or a value out of range is
+ * `FW_STATUS_INVALID_ARGUMENT` naming it, and no character is added. The character is
+ * steered by the host's commands (it has no scenario commands).
+ *
+ * # Safety
+ * `world` is a live handle; `init` NULL or one struct; `param_names` and `param_values`
+ * NULL (count 0) or `param_count` entries (the names NUL-terminated strings); `out_id`
+ * writable.
+ */
+enum FwStatus fw_world_add_character(struct FwWorld *world,
+                                     const struct FwCharacterInit *init,
+                                     const char *const *param_names,
+                                     const double *param_values,
+                                     size_t param_count,
+                                     uint32_t *out_id);
+
+/**
+ * Sets one parameter of character `id` by name (the names of [`fw_world_add_character`]),
+ * checked against its range and with the others; mass and body kind stay as built. On
+ * error nothing changes.
+ *
+ * # Safety
+ * `world` is a live handle; `name` a NUL-terminated string.
+ */
+enum FwStatus fw_character_set_param(struct FwWorld *world,
+                                     uint32_t id,
+                                     const char *name,
+                                     double value);
+
+/**
+ * Writes one parameter of character `id`, by name, to `out_value` (a flag as 0 or 1).
+ *
+ * # Safety
+ * `world` is a live handle; `name` a NUL-terminated string; `out_value` writable.
+ */
+enum FwStatus fw_character_get_param(struct FwWorld *world,
+                                     uint32_t id,
+                                     const char *name,
+                                     double *out_value);
 
 /**
  * Character `id` stands balanced (stepping only to recover). Replaces the scenario's later

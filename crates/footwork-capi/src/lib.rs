@@ -162,7 +162,7 @@ pub struct FwTerrainPiece {
     pub heights_len: usize,
 }
 
-/// How a character starts (`fw_world_add_character`; [`fw_character_init_default`] fills
+/// How a character starts ([`fw_world_add_character`]; [`fw_character_init_default`] fills
 /// in the defaults).
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -814,6 +814,107 @@ pub unsafe extern "C" fn fw_character_init_default(out_init: *mut FwCharacterIni
     match unsafe { write_out(out_init, init, "out_init") } {
         Ok(()) => FwStatus::Ok,
         Err(f) => f.status,
+    }
+}
+
+/// Adds a character to the world and writes its id to `out_id`. `init` (NULL: the defaults
+/// of [`fw_character_init_default`]) says where and how it starts; its parameters are the
+/// defaults with `param_count` of them set by name, `param_names[i]` to `param_values[i]`
+/// (the scenario format's keys: "mass_kg", "leg_rest_length_m", "friction_coefficient",
+/// "leg.impulse.restitution", "leg.spring_damper.frequency_hz", ...; a flag as 0 or 1). As in
+/// a scenario file, the defaults follow a given leg length and a `leg.spring_damper.*` name
+/// selects the spring-damper leg. An unknown name or a value out of range is
+/// `FW_STATUS_INVALID_ARGUMENT` naming it, and no character is added. The character is
+/// steered by the host's commands (it has no scenario commands).
+///
+/// # Safety
+/// `world` is a live handle; `init` NULL or one struct; `param_names` and `param_values`
+/// NULL (count 0) or `param_count` entries (the names NUL-terminated strings); `out_id`
+/// writable.
+#[no_mangle]
+pub unsafe extern "C" fn fw_world_add_character(
+    world: *mut FwWorld,
+    init: *const FwCharacterInit,
+    param_names: *const *const c_char,
+    param_values: *const f64,
+    param_count: usize,
+    out_id: *mut u32,
+) -> FwStatus {
+    // SAFETY: the pointers follow the header's contract.
+    unsafe {
+        with_world(world, |w| {
+            if out_id.is_null() {
+                return Err(Failure::null("out_id"));
+            }
+            let names = slice_in(param_names, param_count, "param_names")?;
+            let values = slice_in(param_values, param_count, "param_values")?;
+            let mut pairs = Vec::with_capacity(param_count);
+            for (i, (&name, &value)) in names.iter().zip(values).enumerate() {
+                pairs.push((str_in(name, &format!("param_names[{i}]"))?, value));
+            }
+            let params = Simulation::character_params_from(&pairs)?;
+            let init = match init.as_ref() {
+                None => CharacterInit::default(),
+                Some(i) => CharacterInit {
+                    position_xz: DVec2::new(i.position_x, i.position_z),
+                    heading_rad: i.heading_rad,
+                    leg_length_fraction: i.leg_length_fraction,
+                    drop_height_m: i.drop_height_m,
+                    velocity_mps: dvec3(i.velocity_mps),
+                    angular_velocity_rps: dvec3(i.angular_velocity_rps),
+                },
+            };
+            if w.sim.character_count() >= u32::MAX as usize {
+                return Err(Failure::invalid(
+                    "the world holds the most characters ids can name",
+                ));
+            }
+            let id = w.sim.add_character(params, init)?;
+            write_out(out_id, id as u32, "out_id")
+        })
+    }
+}
+
+/// Sets one parameter of character `id` by name (the names of [`fw_world_add_character`]),
+/// checked against its range and with the others; mass and body kind stay as built. On
+/// error nothing changes.
+///
+/// # Safety
+/// `world` is a live handle; `name` a NUL-terminated string.
+#[no_mangle]
+pub unsafe extern "C" fn fw_character_set_param(
+    world: *mut FwWorld,
+    id: u32,
+    name: *const c_char,
+    value: f64,
+) -> FwStatus {
+    // SAFETY: the pointers follow the header's contract.
+    unsafe {
+        with_world(world, |w| {
+            let name = str_in(name, "name")?;
+            Ok(w.sim.set_param(id_of(id), name, value)?)
+        })
+    }
+}
+
+/// Writes one parameter of character `id`, by name, to `out_value` (a flag as 0 or 1).
+///
+/// # Safety
+/// `world` is a live handle; `name` a NUL-terminated string; `out_value` writable.
+#[no_mangle]
+pub unsafe extern "C" fn fw_character_get_param(
+    world: *mut FwWorld,
+    id: u32,
+    name: *const c_char,
+    out_value: *mut f64,
+) -> FwStatus {
+    // SAFETY: the pointers follow the header's contract.
+    unsafe {
+        with_world(world, |w| {
+            let name = str_in(name, "name")?;
+            let value = w.sim.param(id_of(id), name)?;
+            write_out(out_value, value, "out_value")
+        })
     }
 }
 

@@ -397,3 +397,89 @@ fn worlds_on_different_threads_step_at_once_with_the_serial_digests() {
     let parallel: Vec<u64> = handles.into_iter().map(|h| h.join().unwrap()).collect();
     assert_eq!(serial, parallel);
 }
+
+#[test]
+fn characters_added_with_parameters_by_name_walk_and_report_them() {
+    let w = World::new();
+    let names = [c"mass_kg", c"leg_rest_length_m", c"friction_coefficient"];
+    let names: Vec<*const c_char> = names.iter().map(|n| n.as_ptr()).collect();
+    let values = [80.0, 0.9, 0.6];
+    let mut init = FwCharacterInit {
+        position_x: 0.0,
+        position_z: 0.0,
+        heading_rad: 0.0,
+        leg_length_fraction: 0.0,
+        drop_height_m: 0.0,
+        velocity_mps: FwVec3::default(),
+        angular_velocity_rps: FwVec3::default(),
+    };
+    let mut id = 99;
+    unsafe {
+        assert_eq!(fw_character_init_default(&mut init), FwStatus::Ok);
+        assert_eq!(init.leg_length_fraction, 1.0);
+        init.position_x = 1.0;
+        let s = fw_world_add_character(w.0, &init, names.as_ptr(), values.as_ptr(), 3, &mut id);
+        assert_eq!(s, FwStatus::Ok, "{}", w.error());
+        assert_eq!(id, 0);
+        let mut mass = 0.0;
+        assert_eq!(
+            fw_character_get_param(w.0, 0, c"mass_kg".as_ptr(), &mut mass),
+            FwStatus::Ok
+        );
+        assert_eq!(mass, 80.0);
+        // The defaults not given follow the leg, as in a scenario file.
+        let mut swing = 0.0;
+        assert_eq!(
+            fw_character_get_param(w.0, 0, c"swing_duration_s".as_ptr(), &mut swing),
+            FwStatus::Ok
+        );
+        let scaled = footwork_embed::CharacterParams::for_leg_length(0.9).swing_duration_s;
+        assert_eq!(swing, scaled);
+        assert_eq!(
+            fw_character_set_param(w.0, 0, c"friction_coefficient".as_ptr(), 0.9),
+            FwStatus::Ok
+        );
+        let xz = [1.0, 2.0];
+        assert_eq!(
+            fw_character_walk_path(w.0, 0, xz.as_ptr(), 1, 1.0),
+            FwStatus::Ok
+        );
+        assert_eq!(fw_world_step(w.0, 500), FwStatus::Ok);
+    }
+    let f = w.frames();
+    assert_eq!(f.len(), 1);
+    assert_eq!(f[0].leg_rest_length_m, 0.9);
+    assert_eq!(f[0].goal_reached, 1, "com at {:?}", f[0].com_m);
+    unsafe {
+        // An unknown name, a NaN, a range error, NULL arrays: nothing is added.
+        let bad = [c"mass_kgg".as_ptr()];
+        let s = fw_world_add_character(w.0, null(), bad.as_ptr(), [70.0].as_ptr(), 1, &mut id);
+        assert_eq!(s, FwStatus::InvalidArgument);
+        assert!(w.error().contains("mass_kgg"), "{}", w.error());
+        let mass = [c"mass_kg".as_ptr()];
+        let s = fw_world_add_character(w.0, null(), mass.as_ptr(), [f64::NAN].as_ptr(), 1, &mut id);
+        assert_eq!(s, FwStatus::InvalidArgument);
+        assert!(w.error().contains("mass_kg"), "{}", w.error());
+        let s = fw_world_add_character(w.0, null(), mass.as_ptr(), [-5.0].as_ptr(), 1, &mut id);
+        assert_eq!(s, FwStatus::InvalidArgument);
+        let s = fw_world_add_character(w.0, null(), null(), [1.0].as_ptr(), 1, &mut id);
+        assert_eq!(s, FwStatus::NullPointer);
+        let s = fw_world_add_character(w.0, null(), null(), null(), 0, null_mut());
+        assert_eq!(s, FwStatus::NullPointer);
+        init.leg_length_fraction = 0.1;
+        let s = fw_world_add_character(w.0, &init, null(), null(), 0, &mut id);
+        assert_eq!(s, FwStatus::InvalidArgument);
+        assert!(w.error().contains("leg_length_fraction"), "{}", w.error());
+        assert_eq!(
+            fw_character_set_param(w.0, 0, c"mass_kg".as_ptr(), 60.0),
+            FwStatus::InvalidArgument
+        );
+        assert_eq!(
+            fw_character_set_param(w.0, 3, c"mass_kg".as_ptr(), 60.0),
+            FwStatus::UnknownId
+        );
+        let mut n = 0;
+        assert_eq!(fw_world_character_count(w.0, &mut n), FwStatus::Ok);
+        assert_eq!(n, 1);
+    }
+}

@@ -51,8 +51,8 @@ pub use footwork_anim::{JointTransform, Pose, PoseError, PoseStyle, Skeleton, Sk
 pub use footwork_core::glam;
 pub use footwork_core::{
     CharacterFrame, CharacterInit, CharacterParams, Command, FootContact, FootFrame, FootstepEvent,
-    FootstepKind, GaitPhase, ParamError, Pull, Push, Side, SimError, SupportBody, Terrain,
-    TerrainPiece, World, WorldParams,
+    FootstepKind, GaitPhase, LegModel, ParamError, Pull, Push, Side, SimError, SupportBody,
+    Terrain, TerrainPiece, World, WorldParams,
 };
 pub use footwork_scenes::{
     builtin_names, builtin_text, CommandSchedule, Scenario, ScenarioError, Scene, TimedCommand,
@@ -271,6 +271,46 @@ impl Simulation {
         let id = self.world.add_character(params, init)?;
         self.skeletons.push(Ok(skeleton));
         Ok(id)
+    }
+
+    /// Character parameters from `(name, value)` pairs, named as in the scenario format and
+    /// the core's parameter table (`footwork_core::params::CHARACTER_PARAMS` and
+    /// `LEG_PARAMS`: `mass_kg`, `friction_coefficient`, `leg.impulse.restitution`, ...; a
+    /// flag as 0 or 1). As a scenario file does: the defaults not given follow the leg
+    /// length if one is given (`CharacterParams::for_leg_length`), and a `leg.spring_damper.*`
+    /// parameter selects the spring-damper leg. Each value is checked against its range;
+    /// [`Simulation::add_character`] checks them together.
+    pub fn character_params_from(pairs: &[(&str, f64)]) -> Result<CharacterParams, EmbedError> {
+        let leg_m = pairs
+            .iter()
+            .rev()
+            .find(|(name, _)| *name == "leg_rest_length_m")
+            .map_or(CharacterParams::DEFAULT_LEG_REST_LENGTH_M, |(_, v)| *v);
+        let mut params = CharacterParams::for_leg_length(leg_m);
+        if pairs
+            .iter()
+            .any(|(name, _)| name.starts_with("leg.spring_damper."))
+        {
+            params.leg_model = LegModel::SPRING_DEFAULT.for_leg_length(leg_m);
+        }
+        for (name, value) in pairs {
+            params.set(name, *value)?;
+        }
+        Ok(params)
+    }
+
+    /// Sets one parameter of character `id` by name (see
+    /// [`Simulation::character_params_from`]); validated with the others by the world, and
+    /// mass and body kind stay as built. On error nothing changes.
+    pub fn set_param(&mut self, id: usize, name: &str, value: f64) -> Result<(), EmbedError> {
+        let mut params = self.character_params(id)?.clone();
+        params.set(name, value)?;
+        self.set_character_params(id, params)
+    }
+
+    /// One parameter of character `id` by name (a flag as 0 or 1).
+    pub fn param(&self, id: usize, name: &str) -> Result<f64, EmbedError> {
+        Ok(self.character_params(id)?.get(name)?)
     }
 
     /// Character `id`'s parameters.

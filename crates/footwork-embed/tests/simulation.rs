@@ -194,3 +194,26 @@ fn simulations_on_different_threads_step_independently() {
     assert_eq!(serial, parallel);
     assert_ne!(serial[0], serial[1]);
 }
+
+#[test]
+fn parameters_by_name_follow_the_leg_and_select_the_leg_model_as_a_file_does() {
+    let p = Simulation::character_params_from(&[("leg_rest_length_m", 0.8), ("mass_kg", 60.0)])
+        .unwrap();
+    let expected = CharacterParams {
+        mass_kg: 60.0,
+        ..CharacterParams::for_leg_length(0.8)
+    };
+    assert_eq!(p, expected);
+    let p = Simulation::character_params_from(&[("leg.spring_damper.frequency_hz", 2.5)]).unwrap();
+    assert!(matches!(
+        p.leg_model,
+        footwork_embed::LegModel::SpringDamper { frequency_hz, .. } if frequency_hz == 2.5
+    ));
+    let e = Simulation::character_params_from(&[("no_such_param", 1.0)]).unwrap_err();
+    assert!(e.to_string().contains("no_such_param"), "{e}");
+    let mut sim = Simulation::from_builtin("stand").unwrap();
+    sim.set_param(0, "friction_coefficient", 0.5).unwrap();
+    assert_eq!(sim.param(0, "friction_coefficient").unwrap(), 0.5);
+    assert!(sim.set_param(0, "friction_coefficient", f64::NAN).is_err());
+    assert_eq!(sim.param(0, "friction_coefficient").unwrap(), 0.5);
+}

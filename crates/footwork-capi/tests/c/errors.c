@@ -59,6 +59,16 @@ int main(void) {
   expect(world, "NULL waypoints", fw_character_walk_path(world, 0, NULL, 1, 1.0),
          FW_STATUS_NULL_POINTER, "xz");
 
+  const char *names[2] = {"mass_kg", "mass_kgg"};
+  double values[2] = {70.0, NAN};
+  uint32_t id = 0;
+  expect(world, "unknown parameter name", fw_world_add_character(world, NULL, names + 1, values, 1, &id),
+         FW_STATUS_INVALID_ARGUMENT, "mass_kgg");
+  expect(world, "NaN parameter", fw_world_add_character(world, NULL, names, values + 1, 1, &id),
+         FW_STATUS_INVALID_ARGUMENT, "mass_kg");
+  expect(world, "NULL parameter names", fw_world_add_character(world, NULL, NULL, values, 1, &id),
+         FW_STATUS_NULL_POINTER, "param_names");
+
   FwJointPose joints[3];
   size_t count = 0;
   expect(world, "small pose buffer", fw_character_pose(world, 0, joints, 3, &count),
