@@ -543,14 +543,8 @@ impl Sim {
     /// `friction_coefficient` or `leg.impulse.restitution`; a flag as 0 or 1). Checked against
     /// its range and then with every other parameter; on error nothing changes.
     pub fn set_param(&mut self, id: usize, name: &str, value: f64) -> Result<(), String> {
-        let mut p = self
-            .sim
-            .character_params(id)
-            .map_err(|e| e.to_string())?
-            .clone();
-        p.set(name, value).map_err(|e| e.to_string())?;
         self.sim
-            .set_character_params(id, p)
+            .set_param(id, name, value)
             .map_err(|e| e.to_string())
     }
 
