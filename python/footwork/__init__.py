@@ -6,7 +6,7 @@ impulses, after Kenwright), for balance, gait and push-recovery studies.
   ``Scenario.from_file(path)``; ``scenario.set("characters[0].mass_kg", 80.0)`` validated as a
   file is; ``scenario.run()`` -> ``RunResult``; ``scenario.world()`` -> ``World``.
 - ``RunResult``: ``.summary`` (summary.json as a dict), ``.trajectory`` (numpy columns of
-  trajectory.csv), ``.poses()``, ``.write(dir)`` (the ``footwork`` command's files).
+  trajectory.csv, every character), ``.poses()``, ``.write(dir)`` (the ``footwork`` command's files).
 - ``World``: a live world; commands, pushes, ``step(n)`` without the GIL, ``state()`` and
   ``poses()`` as numpy arrays over every character.
 - ``sweep(scenarios, map=map)``: many runs with any map (``map``,

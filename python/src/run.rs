@@ -19,8 +19,8 @@ use crate::errors::scenario_error;
 use crate::scenario::Scenario;
 
 /// What a pickled `RunResult` holds: scenario text, its source name, the summary JSON and the
-/// trajectory CSV of each character.
-type PickledResult = (String, String, String, Vec<String>);
+/// trajectory CSV text.
+type PickledResult = (String, String, String, String);
 
 /// Summary fields that measure the machine, not the simulation: left out when two results
 /// are compared.
@@ -60,7 +60,7 @@ impl Observer for Recorders {
 /// What a run of a scenario produced, in memory.
 struct Simulated {
     summary_json: String,
-    csv: Vec<String>,
+    csv: String,
     recordings: Vec<Recording>,
 }
 
@@ -92,9 +92,43 @@ fn simulate(scenario: &footwork_scenes::Scenario) -> Result<Simulated, String> {
         .collect();
     Ok(Simulated {
         summary_json: footwork_cli::summary_json(&summary),
-        csv: recordings.iter().map(footwork_anim::to_csv).collect(),
+        csv: trajectory_csv(&recordings),
         recordings,
     })
+}
+
+/// The text of the command's `trajectory.csv`: the header, then for each recorded frame one
+/// line per character (in scene order, its index in the `character` column).
+fn trajectory_csv(recordings: &[Recording]) -> String {
+    let frames = recordings.iter().map(|r| r.frames.len()).max().unwrap_or(0);
+    let mut out = String::with_capacity(256 * (frames * recordings.len() + 1));
+    out.push_str(footwork_anim::CSV_HEADER);
+    out.push('\n');
+    for f in 0..frames {
+        for (i, r) in recordings.iter().enumerate() {
+            if let Some(frame) = r.frames.get(f) {
+                footwork_anim::csv::csv_row(&mut out, f as u64, i, frame);
+            }
+        }
+    }
+    out
+}
+
+/// The lines of a trajectory text whose `character` column is `character`, with the header.
+fn character_rows(text: &str, character: usize) -> String {
+    let mut lines = text.lines();
+    let header = lines.next().unwrap_or_default();
+    let column = header.split(',').position(|c| c == "character");
+    let wanted = character.to_string();
+    let mut out = String::from(header);
+    out.push('\n');
+    for line in lines {
+        if column.and_then(|c| line.split(',').nth(c)) == Some(wanted.as_str()) {
+            out.push_str(line);
+            out.push('\n');
+        }
+    }
+    out
 }
 
 /// A summary's JSON without the wall-clock fields, for comparisons.
@@ -112,8 +146,8 @@ fn deterministic_summary(json: &str) -> serde_json::Value {
 ///
 /// - `summary`: a dict with the content of the `footwork` command's `summary.json`.
 /// - `trajectory`: a dict of numpy arrays, one per column of the command's `trajectory.csv`
-///   (the first character's; `trajectories` has every character's), numbers as float64,
-///   words (phase, contact, support) as str arrays.
+///   (every character, a `character` column; `trajectories` splits it by character), numbers
+///   as float64, words (phase, contact, support) as str arrays.
 /// - `poses(character=0)`: (positions (F, J, 3), rotations (F, J, 4) as w, x, y, z) of every
 ///   recorded frame.
 /// - `write(dir)`: the command's output files into `dir`.
@@ -124,7 +158,7 @@ fn deterministic_summary(json: &str) -> serde_json::Value {
 pub struct RunResult {
     scenario: footwork_scenes::Scenario,
     summary_json: String,
-    csv: Vec<String>,
+    csv: String,
     recordings: Option<Arc<Vec<Recording>>>,
 }
 
@@ -215,19 +249,23 @@ impl RunResult {
         }
     }
 
-    /// The first character's trajectory: one numpy array per column of `trajectory.csv`.
+    /// The trajectory: one numpy array per column of `trajectory.csv`, every character's rows
+    /// (frame by frame, the `character` column telling whose).
     #[getter]
     fn trajectory<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        match self.csv.first() {
-            Some(text) => csv_columns(py, text),
-            None => Ok(PyDict::new(py)),
-        }
+        csv_columns(py, &self.csv)
     }
 
-    /// Every character's trajectory, in character order (see `trajectory`).
+    /// Each character's rows of `trajectory`, in character order.
     #[getter]
-    fn trajectories<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
-        self.csv.iter().map(|t| csv_columns(py, t)).collect()
+    fn trajectories<'py>(&mut self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
+        let count = deterministic_summary(&self.summary_json)
+            .get("characters")
+            .and_then(serde_json::Value::as_array)
+            .map_or(0, Vec::len);
+        (0..count)
+            .map(|i| csv_columns(py, &character_rows(&self.csv, i)))
+            .collect()
     }
 
     /// The full-body pose of every recorded frame of character `character`: positions
@@ -279,8 +317,8 @@ impl RunResult {
             .ok_or_else(|| PyIndexError::new_err(format!("no character {character}")))
     }
 
-    /// Writes the `footwork` command's output files (summary.json, trajectory CSV, BVH, GLB,
-    /// report.html, plots/) into `dir` by running the scenario through the command's own
+    /// Writes the `footwork` command's output files (summary.json, trajectory.csv,
+    /// animation.glb, report.html, plots/, as `footwork run` with its defaults) into `dir` by running the scenario through the command's own
     /// writer; returns the folder. The folder rules are the command's: an existing folder
     /// that is neither empty nor an earlier footwork output is refused with
     /// `FileExistsError`, and nothing in it is touched. The run is checked
@@ -350,7 +388,7 @@ pub fn _run_result(
     text: &str,
     source: &str,
     summary_json: String,
-    csv: Vec<String>,
+    csv: String,
 ) -> PyResult<RunResult> {
     let scenario = footwork_scenes::parse(text, source).map_err(|e| scenario_error(py, &e))?;
     if serde_json::from_str::<serde_json::Value>(&summary_json).is_err() {

@@ -63,18 +63,23 @@ def test_the_trajectory_has_every_csv_column_as_numpy_and_the_files_values(push_
         else:
             assert column.dtype == np.float64, name
             assert np.array_equal(column, numbers), name
-    # 6 s at 100 Hz, every step recorded, plus frame 0.
-    assert len(body) == 601
+    # 6 s at 100 Hz, every step recorded, plus frame 0, for each of the two characters.
+    assert len(body) == 2 * 601
     assert traj["time_s"][-1] == pytest.approx(6.0)
-    # Every character's trajectory, and the second one's file.
-    assert len(push_stand.trajectories) == 2
-    assert (tmp_path / "out" / "trajectory-impulse.csv").is_file()
+    assert list(traj["character"][:4]) == [0.0, 1.0, 0.0, 1.0]
+    # Split by character: the same rows.
+    per_character = push_stand.trajectories
+    assert len(per_character) == 2
+    for i, t in enumerate(per_character):
+        mine = traj["character"] == i
+        for name in header:
+            assert np.array_equal(t[name], traj[name][mine]), (i, name)
 
 
 def test_poses_are_frames_by_joints_with_unit_rotations_and_feet_on_the_ground(push_stand):
     positions, rotations = push_stand.poses()
     names = push_stand.joint_names()
-    frames = len(push_stand.trajectory["frame"])
+    frames = len(push_stand.trajectories[0]["frame"])
     assert positions.shape == (frames, len(names), 3)
     assert rotations.shape == (frames, len(names), 4)
     assert positions.dtype == rotations.dtype == np.float64

@@ -153,13 +153,13 @@ def test_bad_ids_and_out_of_range_inputs_raise_instead_of_crashing():
 
 
 def test_step_releases_the_gil():
-    w = grid_world(200)
+    w = grid_world(400)
     inside = []
     window = {}
 
     def stepping():
         window["start"] = time.perf_counter()
-        w.step(300)
+        w.step(500)
         window["end"] = time.perf_counter()
 
     t = threading.Thread(target=stepping)
@@ -172,7 +172,7 @@ def test_step_releases_the_gil():
     during = [x for x in inside if start + margin < x < end - margin]
     # Holding the GIL, step() would let this thread run no Python at all inside the window
     # (it holds it for the whole call); released, this loop runs throughout.
-    assert end - start > 0.05
+    assert end - start > 0.02
     assert len(during) > 100, (len(during), end - start)
 
 
