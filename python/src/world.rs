@@ -187,6 +187,27 @@ impl World {
             .map_err(|e| embed_error(py, &e))
     }
 
+    /// Sets one parameter of a live character by its table name (`friction_coefficient`,
+    /// `leg.impulse.restitution`, a flag as 0 or 1; `footwork_embed::Simulation::set_param`,
+    /// the C library's path). Checked against its range (`ValueError`); mass and body kind stay
+    /// as built. On error nothing changes.
+    #[pyo3(signature = (name, value, id = None))]
+    fn set_param(
+        &mut self,
+        py: Python<'_>,
+        name: &str,
+        value: f64,
+        id: Option<usize>,
+    ) -> PyResult<()> {
+        finite(&[value], name)?;
+        self.each(py, id, |s, i| s.set_param(i, name, value))
+    }
+
+    /// One parameter of character `id` by its table name (a flag as 0 or 1).
+    fn param(&self, py: Python<'_>, id: usize, name: &str) -> PyResult<f64> {
+        self.sim.param(id, name).map_err(|e| embed_error(py, &e))
+    }
+
     /// Stand balanced (character `id`, or every character when `id` is None).
     #[pyo3(signature = (id = None))]
     fn stand(&mut self, py: Python<'_>, id: Option<usize>) -> PyResult<()> {

@@ -182,3 +182,20 @@ def test_the_benchmarks_timed_step_steps_like_step():
     wall_ns, cpu_ns = b._step_timed(5)
     assert b.step_index == 5 and b.digest() == a.digest()
     assert wall_ns > 0 and cpu_ns >= 0
+
+
+def test_live_parameters_by_name():
+    w = grid_world(2)
+    w.set_param("friction_coefficient", 0.5, id=1)
+    assert w.param(1, "friction_coefficient") == 0.5
+    assert w.param(0, "friction_coefficient") == 0.8
+    before = w.param(1, "friction_coefficient")
+    with pytest.raises(ValueError):
+        w.set_param("friction_coefficient", -1.0, id=1)
+    with pytest.raises(ValueError):
+        w.set_param("friction_coefficient", math.nan)
+    with pytest.raises(ValueError):
+        w.set_param("no_such_parameter", 1.0)
+    assert w.param(1, "friction_coefficient") == before
+    with pytest.raises(IndexError):
+        w.param(7, "mass_kg")
