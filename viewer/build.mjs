@@ -1,7 +1,8 @@
 // Builds the viewer into dist/ (and, with --player, the report player into the CLI's assets).
 //
 //   node build.mjs            dist/: index.html, style.css, main.js, sim.mjs, footwork.wasm
-//   node build.mjs --player   ../crates/footwork-cli/assets/report-player.js (IIFE, minified)
+//   node build.mjs --player   ../crates/footwork-cli/generated/report-player.js (IIFE, minified,
+//                             with the PLAYER_BANNER header saying how it is made)
 //
 // The wasm comes from $FOOTWORK_WASM, else from the cargo target dir
 // ($CARGO_TARGET_DIR or ../target)/wasm32-unknown-unknown/release/footwork_wasm.wasm;
@@ -15,8 +16,14 @@ const here = dirname(fileURLToPath(import.meta.url));
 const repo = resolve(here, "..");
 const dist = join(here, "dist");
 
+// The first line of the generated bundle: what it is and how to make it again.
+const PLAYER_BANNER =
+  "/* GENERATED FILE, do not edit: the report player bundle, built from viewer/src/report-player.ts " +
+  "by `node build.mjs --player` in viewer/ (npm run build:player); scripts/test-viewer.sh checks " +
+  "that it is its source's build. */";
+
 async function buildPlayer() {
-  const out = process.env.FOOTWORK_PLAYER_OUT ?? join(repo, "crates/footwork-cli/assets/report-player.js");
+  const out = process.env.FOOTWORK_PLAYER_OUT ?? join(repo, "crates/footwork-cli/generated/report-player.js");
   mkdirSync(dirname(out), { recursive: true });
   await build({
     entryPoints: [join(here, "src/report-player.ts")],
@@ -25,6 +32,7 @@ async function buildPlayer() {
     minify: true,
     target: "es2020",
     legalComments: "eof",
+    banner: { js: PLAYER_BANNER },
     outfile: out,
     logLevel: "warning",
   });

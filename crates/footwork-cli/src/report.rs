@@ -2,7 +2,7 @@
 //!
 //! Pages open from disk (`file://`): plots are linked as relative SVG files, and the 3D
 //! animation is the GLB embedded as base64 and played by a classic (non-module) script, the
-//! viewer team's `assets/report-player.js`, inlined into the page.
+//! viewer's bundle `generated/report-player.js`, inlined into the page.
 
 use std::fmt::Write as _;
 
@@ -11,8 +11,8 @@ use footwork_scenes::RunReport;
 use crate::plot::{esc, polar_svg, Chart, Series, SeriesStyle};
 use crate::summary::Summary;
 
-/// The bundled 3D player (`window.FootworkPlayer.play(element, glbBase64)`), or empty if the
-/// viewer team has not delivered `assets/report-player.js` yet.
+/// The bundled 3D player (`window.FootworkPlayer.play(element, glbBase64)`), or empty if
+/// `generated/report-player.js` was missing at build time (the build warns).
 pub const PLAYER_JS: &str = include_str!(concat!(env!("OUT_DIR"), "/report-player.js"));
 
 /// One plot: file stem, title, SVG.

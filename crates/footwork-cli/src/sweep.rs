@@ -13,6 +13,13 @@ use clap::Args;
 use rayon::prelude::*;
 use serde::Serialize;
 
+use footwork_core::glam::DVec3;
+use footwork_core::{
+    CharacterInit, CharacterParams, Command, ParamError, Push, SimError, World, WorldParams,
+};
+use footwork_scenes::scene::{WorldExpectations, MAX_DURATION_S};
+use footwork_scenes::{Expectations, Scene, SceneCharacter, TimedCommand};
+
 use crate::export::Progress;
 use crate::output::StagedDir;
 use crate::plot::{svg_to_png, Series};
@@ -140,44 +147,99 @@ fn push_times(mode: &str, a: &SweepArgs) -> Vec<f64> {
         .collect()
 }
 
-fn scenario_text(
+/// The scene of one case, built as values: the default character (with the sweep's leg force
+/// cap) on flat ground, standing or walking +Z, pushed once at `push_start_s` with
+/// `impulse_n_s` toward `direction_rad` (from its heading toward +X), then left to settle.
+/// Every value is checked by the core; an error names the option it comes from.
+fn case_scene(
     mode: &str,
     direction_rad: f64,
     push_start_s: f64,
     impulse_n_s: f64,
     a: &SweepArgs,
-) -> String {
-    let force = impulse_n_s / a.push_duration_s;
+) -> Result<Scene, CliError> {
+    let duration_s = push_start_s + a.push_duration_s + a.settle_after_push_s;
+    if !(duration_s.is_finite() && duration_s > 0.0 && duration_s <= MAX_DURATION_S) {
+        return Err(CliError::usage(format!(
+            "--push-duration-s + --settle-after-push-s = {}: allowed a case of at most {MAX_DURATION_S} s",
+            a.push_duration_s + a.settle_after_push_s
+        )));
+    }
     // Heading 0 faces +Z; the direction is measured from the heading toward +X.
-    let (fx, fz) = (force * direction_rad.sin(), force * direction_rad.cos());
+    let force = impulse_n_s / a.push_duration_s;
+    let force_n = DVec3::new(
+        force * direction_rad.sin(),
+        0.0,
+        force * direction_rad.cos(),
+    );
     let command = if mode == "walking" {
-        format!(
-            "velocity = {{ velocity_mps = [0.0, 0.0, {}] }}",
-            a.walk_speed_mps
-        )
+        Command::Velocity {
+            velocity_mps: DVec3::new(0.0, 0.0, a.walk_speed_mps),
+        }
     } else {
-        "stand = {}".to_string()
+        Command::Stand
     };
-    format!(
-        r#"schema_version = 1
-name = "sweep"
-duration_s = {duration}
-dt_s = 0.01
-output_stride = 10
-[[characters]]
-name = "subject"
-max_leg_force_body_weights = {cap}
-[[characters.commands]]
-{command}
-[[characters.pushes]]
-force_n = [{fx}, 0.0, {fz}]
-start_s = {push_start_s}
-duration_s = {dur}
-"#,
-        duration = push_start_s + a.push_duration_s + a.settle_after_push_s,
-        dur = a.push_duration_s,
-        cap = a.leg_force_cap(),
-    )
+    let params = CharacterParams {
+        max_leg_force_body_weights: a.leg_force_cap(),
+        ..CharacterParams::default()
+    };
+    let push = Push {
+        force_n,
+        start_s: push_start_s,
+        duration_s: a.push_duration_s,
+        point_body_m: DVec3::ZERO,
+    };
+    let world_params = WorldParams::default();
+    let dt_s = world_params.dt_s;
+    let mut world = World::new(world_params).map_err(option_error)?;
+    let id = world
+        .add_character(params, CharacterInit::default())
+        .map_err(option_error)?;
+    world
+        .set_command(id, command.clone())
+        .map_err(|e| sim_option_error(e.into()))?;
+    world
+        .add_push(id, push)
+        .map_err(|e| sim_option_error(e.into()))?;
+    Ok(Scene {
+        name: "sweep".to_string(),
+        description: String::new(),
+        world,
+        characters: vec![SceneCharacter {
+            name: "subject".to_string(),
+            id,
+            commands: vec![TimedCommand { at_s: 0.0, command }],
+            pushes: vec![push],
+            expectations: Expectations::unchecked(duration_s),
+        }],
+        duration_s,
+        step_count: (duration_s / dt_s).round().max(1.0) as u64,
+        output_stride: 10,
+        world_expectations: WorldExpectations::default(),
+    })
+}
+
+/// A core parameter error of a case, named by the option it comes from.
+fn option_error(e: ParamError) -> CliError {
+    let option = match e.field.as_str() {
+        "character.max_leg_force_body_weights" => "--max-leg-force-body-weights",
+        f if f.starts_with("push.duration_s") => "--push-duration-s",
+        f if f.starts_with("push.force_n") => "--max-impulse-n-s / --push-duration-s",
+        f if f.starts_with("command.velocity_mps") => "--walk-speed-mps",
+        _ => "an option",
+    };
+    CliError::usage(format!(
+        "{option} gives {} = {}: allowed {}",
+        e.field, e.value, e.allowed
+    ))
+}
+
+/// [`option_error`] of a simulation error (a parameter error, or the core's message).
+fn sim_option_error(e: SimError) -> CliError {
+    match e {
+        SimError::Param(p) => option_error(p),
+        other => CliError::usage(format!("sweep case: {other}")),
+    }
 }
 
 /// Runs the sweep and writes its outputs.
@@ -192,6 +254,12 @@ pub fn sweep(a: &SweepArgs) -> Result<(), CliError> {
         return Err(CliError::usage(format!(
             "--walk-push-times = {}: allowed 1 to 100",
             a.walk_push_times
+        )));
+    }
+    if !(a.push_duration_s.is_finite() && a.push_duration_s > 0.0) {
+        return Err(CliError::usage(format!(
+            "--push-duration-s = {}: allowed a finite number > 0",
+            a.push_duration_s
         )));
     }
     if !(a.impulse_step_n_s.is_finite() && a.impulse_step_n_s > 0.0) {
@@ -224,11 +292,9 @@ pub fn sweep(a: &SweepArgs) -> Result<(), CliError> {
             }
         }
     }
-    // Check one case first: bad options become one clear error, not one per case.
-    footwork_scenes::parse(
-        &scenario_text("walking", 0.0, 3.0, magnitudes[0], a),
-        "sweep",
-    )?;
+    // Check the largest case first: bad options become one clear error, not one per case.
+    let last = *magnitudes.last().unwrap_or(&a.impulse_step_n_s);
+    case_scene("walking", 0.0, 3.0, last, a)?;
     let staged = StagedDir::create(&a.out)?;
     // One bar over every case's simulated time (each runs to its push, the push, and the
     // settling time after it).
@@ -238,9 +304,8 @@ pub fn sweep(a: &SweepArgs) -> Result<(), CliError> {
     let cases: Vec<Result<SweepCase, CliError>> = jobs
         .par_iter()
         .map(|&(mode, deg, push_start_s, impulse)| {
-            let text = scenario_text(mode, deg.to_radians(), push_start_s, impulse, a);
-            let scenario = footwork_scenes::parse(&text, "sweep")?;
-            let report = footwork_scenes::run(&scenario, &mut footwork_scenes::NoObserver)?;
+            let scene = case_scene(mode, deg.to_radians(), push_start_s, impulse, a)?;
+            let report = footwork_scenes::run_scene(scene, &mut footwork_scenes::NoObserver);
             progress.advance(case_duration_s(push_start_s));
             let c = &report.characters[0];
             Ok(SweepCase {

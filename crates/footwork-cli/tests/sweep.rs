@@ -119,3 +119,19 @@ fn zero_walking_push_times_exit_2_naming_the_option() {
     assert!(stderr.contains("--walk-push-times = 0"), "{stderr}");
     assert!(!dir.path("sw").exists());
 }
+
+#[test]
+fn a_bad_case_option_exits_2_naming_the_option() {
+    for (option, named) in [
+        ("--push-duration-s=0", "--push-duration-s = 0"),
+        ("--walk-speed-mps=50", "--walk-speed-mps gives command.velocity_mps.z = 50"),
+        ("--settle-after-push-s=5000", "--settle-after-push-s"),
+    ] {
+        let dir = Scratch::new("sweep_bad_option");
+        let out = footwork(&dir.0, &["sweep", "--out", "sw", option]);
+        assert_eq!(out.status.code(), Some(2), "{option}: {out:?}");
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(stderr.contains(named), "{option}: {stderr}");
+        assert!(!dir.path("sw").exists(), "{option}");
+    }
+}

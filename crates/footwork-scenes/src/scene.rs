@@ -92,6 +92,23 @@ pub struct Expectations {
     pub max_peak_leg_force_body_weights: Option<f64>,
 }
 
+impl Expectations {
+    /// The settle time a scenario of `duration_s` (s) gets when it gives none: 2 s, or half a
+    /// shorter run, s.
+    pub fn default_settle_s(duration_s: f64) -> f64 {
+        2.0f64.min(duration_s * 0.5)
+    }
+
+    /// Nothing checked, with the default settle time of a run of `duration_s` (s): what a
+    /// `[[characters]]` table without `[characters.expect]` gets.
+    pub fn unchecked(duration_s: f64) -> Self {
+        Self {
+            settle_s: Self::default_settle_s(duration_s),
+            ..Self::default()
+        }
+    }
+}
+
 /// What a run must show about the shared world.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct WorldExpectations {
@@ -1225,7 +1242,7 @@ fn expectations(
         min_distance_m: num(&e.min_distance_m, "min_distance_m", 0.0, 1.0e5)?,
         max_distance_m: num(&e.max_distance_m, "max_distance_m", 0.0, 1.0e5)?,
         settle_s: num(&e.settle_s, "settle_s", 0.0, duration_s)?
-            .unwrap_or(2.0f64.min(duration_s * 0.5)),
+            .unwrap_or(Expectations::default_settle_s(duration_s)),
         cruise_speed,
         max_speed_std_mps: num(&e.max_speed_std_mps, "max_speed_std_mps", 0.0, 20.0)?,
         max_step_speed_std_mps: num(
