@@ -197,10 +197,8 @@ fn case_scene(
         .map_err(option_error)?;
     world
         .set_command(id, command.clone())
-        .map_err(|e| sim_option_error(e.into()))?;
-    world
-        .add_push(id, push)
-        .map_err(|e| sim_option_error(e.into()))?;
+        .map_err(sim_option_error)?;
+    world.add_push(id, push).map_err(sim_option_error)?;
     Ok(Scene {
         name: "sweep".to_string(),
         description: String::new(),

@@ -124,7 +124,10 @@ fn zero_walking_push_times_exit_2_naming_the_option() {
 fn a_bad_case_option_exits_2_naming_the_option() {
     for (option, named) in [
         ("--push-duration-s=0", "--push-duration-s = 0"),
-        ("--walk-speed-mps=50", "--walk-speed-mps gives command.velocity_mps.z = 50"),
+        (
+            "--walk-speed-mps=50",
+            "--walk-speed-mps gives command.velocity_mps.z = 50",
+        ),
         ("--settle-after-push-s=5000", "--settle-after-push-s"),
     ] {
         let dir = Scratch::new("sweep_bad_option");
