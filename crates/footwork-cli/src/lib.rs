@@ -309,7 +309,9 @@ fn render(
         extra: observer,
     };
     let started = Instant::now();
-    let report = footwork_scenes::run_scene(scene, &mut observers);
+    // Traces only for the characters the plots draw: a crowd's memory stays per character.
+    let report =
+        footwork_scenes::run_scene_tracing(scene, &mut observers, report::PLOTTED_CHARACTERS);
     let wall_time_s = started.elapsed().as_secs_f64();
     let animated = observers.exporter.finish()?;
 

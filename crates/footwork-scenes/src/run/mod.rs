@@ -183,7 +183,8 @@ pub struct RunReport {
     pub box_travel_m: Vec<f64>,
     /// Checked expectations.
     pub expectations: Vec<ExpectationResult>,
-    /// Per-character time series.
+    /// Per-character time series, in world id order (empty for characters past
+    /// [`run_scene_tracing`]'s `traced_characters`).
     pub traces: Vec<CharacterTrace>,
     /// Sample times of the plank trace, s.
     pub plank_time_s: Vec<f64>,
@@ -228,21 +229,37 @@ pub fn knee_bend_deg(length_m: f64, rest_m: f64) -> f64 {
 struct CharacterRun {
     motion: MotionStats,
     recovery: PushRecovery,
+    /// Whether this character's time series are kept.
+    traced: bool,
     trace: CharacterTrace,
 }
 
-/// Runs a built scene to its end (or to the first divergence) and checks its expectations.
+/// Runs a built scene to its end (or to the first divergence) and checks its expectations,
+/// with a trace of every character.
 ///
 /// Each step: the [`CommandSchedule`] hands the world the commands now due, the world steps,
 /// then the metrics, the push recovery and (every `output_stride` steps) the traces and the
 /// observer take in the new state. At the end the expectations are checked on the metrics.
-pub fn run_scene(mut scene: Scene, observer: &mut dyn Observer) -> RunReport {
+pub fn run_scene(scene: Scene, observer: &mut dyn Observer) -> RunReport {
+    run_scene_tracing(scene, observer, usize::MAX)
+}
+
+/// [`run_scene`] with time series kept for the first `traced_characters` characters only
+/// (the others' [`RunReport::traces`] entries are empty): a crowd's metrics and expectations
+/// take memory per character, its traces per character and frame, so a host that plots a few
+/// characters keeps the run's memory independent of its length for the rest.
+pub fn run_scene_tracing(
+    mut scene: Scene,
+    observer: &mut dyn Observer,
+    traced_characters: usize,
+) -> RunReport {
     let dt = scene.world.dt_s();
     let mut schedule = CommandSchedule::from_scene(&scene);
     let mut runs: Vec<CharacterRun> = scene
         .characters
         .iter()
-        .map(|c| {
+        .enumerate()
+        .map(|(k, c)| {
             let state = scene
                 .world
                 .state(c.id)
@@ -250,7 +267,12 @@ pub fn run_scene(mut scene: Scene, observer: &mut dyn Observer) -> RunReport {
             CharacterRun {
                 motion: MotionStats::new(state.body.pos),
                 recovery: PushRecovery::new(&c.pushes, dt),
-                trace: CharacterTrace::starting(&scene.world, c.id),
+                traced: k < traced_characters,
+                trace: if k < traced_characters {
+                    CharacterTrace::starting(&scene.world, c.id)
+                } else {
+                    CharacterTrace::default()
+                },
             }
         })
         .collect();
@@ -260,7 +282,9 @@ pub fn run_scene(mut scene: Scene, observer: &mut dyn Observer) -> RunReport {
     // The frame at time 0.
     let sample = |world: &World, runs: &mut [CharacterRun], world_trace: &mut WorldTrace| {
         for (c, r) in scene.characters.iter().zip(runs.iter_mut()) {
-            r.trace.sample(world, c.id);
+            if r.traced {
+                r.trace.sample(world, c.id);
+            }
         }
         world_trace.sample(world);
     };
@@ -290,7 +314,9 @@ pub fn run_scene(mut scene: Scene, observer: &mut dyn Observer) -> RunReport {
             if let Some(k) = scene.characters.iter().position(|c| c.id == ev.character) {
                 let settle_s = scene.characters[k].expectations.settle_s;
                 runs[k].motion.on_touchdown(ev.time_s, settle_s);
-                runs[k].trace.touchdown(ev);
+                if runs[k].traced {
+                    runs[k].trace.touchdown(ev);
+                }
             }
         }
 
