@@ -13,15 +13,25 @@ work=${STAGE_PROFILE_DIR:-/tmp/footwork-stage-profile}
 rm -rf "$work"
 . bench/scratch_workspace.sh
 scratch_workspace "$repo" "$work"
-stages="follow_supports desired_motion limit_turn_rate speed_with_integral_action
-  apply_external_forces update_gait apply_stance_controls solve_legs move_feet plan_foothold
-  detect_contacts_and_falls support_polygon height_above_support leg_geometry stance_sides
-  push_off touch_down lift_off leg_constraint"
+# The stages of character/mod.rs and the helpers they call, each marked where it is defined:
+# a method of `Character` in character/*.rs, or a free function in planner.rs (the foothold
+# plan; `plan_foothold` is both the swing's method that gathers its inputs and the plan).
+stages="follow_supports command desired_motion limit_turn_rate speed_with_integral_action
+  apply_external_forces update_gait apply_stance_controls solve_legs integrate_body move_foot
+  plan_foothold detect_contacts_and_falls support_polygon height_above_support leg_geometry
+  stance_sides push_off touch_down lift_off leg_constraint"
+core=$work/crates/footwork-core/src
+files=("$core"/character/*.rs "$core/planner.rs")
 # Forced inlining would conflict with the out-of-line marks: drop it in the copy.
-sed -i '/^ *#\[inline(always)\]$/d' "$work/crates/footwork-core/src/character.rs"
-sed -i '/^ *#\[inline\]$/d' "$work/crates/footwork-core/src/character.rs"
+sed -i -E '/^ *#\[inline(\(always\))?\]$/d' "${files[@]}"
 for f in $stages; do
-  sed -i -E "s/^    (pub\(crate\) )?fn $f\(/    #[inline(never)]\n    \1fn $f(/" "$work/crates/footwork-core/src/character.rs"
+  # A method (indented four spaces) or a free function (at the start of the line).
+  def="^(    )?(pub(\([a-z]+\))? )?fn $f[(<]"
+  if ! grep -qE "$def" "${files[@]}"; then
+    echo "stage_profile: no function $f in character/*.rs or planner.rs; update the stages list" >&2
+    exit 1
+  fi
+  sed -i -E "s/$def/\1#[inline(never)]\n&/" "${files[@]}"
 done
 # The body's rotation step too (forced inline into the character's step in the repository).
 sed -i '/^ *#\[inline(always)\]$/d' "$work/crates/footwork-core/src/body.rs"
@@ -40,9 +50,11 @@ def inclusive(path):
                          capture_output=True, text=True).stdout
     costs = {}
     for line in out.splitlines():
-        m = re.match(r"\s*([\d,]+) \([^)]*\)\s+\S+?:(\S+)", line)
+        # "cost (share)  file:function [binary]"; a method of an impl in a submodule reads
+        # `module::<impl Type>::method` (with a space), shortened to the type's last name.
+        m = re.match(r"\s*([\d,]+) \([^)]*\)\s+\S+?:(.+?)(?: \[[^\]]*\])?$", line)
         if m and ("footwork_core" in m.group(2) or "libm" in m.group(2)):
-            name = m.group(2)
+            name = re.sub(r"<impl (?:\w+::)*(\w+)>", r"<impl \1>", m.group(2))
             costs[name] = max(costs.get(name, 0), int(m.group(1).replace(",", "")))
     return costs
 
