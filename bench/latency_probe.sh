@@ -9,54 +9,66 @@
 # shared host's drift hits all of them alike.
 #
 # Usage: bench/latency_probe.sh [rounds]   (default 12; about 5 minutes with the builds)
+#        bench/latency_probe.sh --check    (each variant's anchor found once and the variant
+#                                           built; nothing timed)
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
+check=false
+if [ "${1:-}" = "--check" ]; then
+  check=true
+  shift
+fi
 rounds=${1:-12}
 work=$(mktemp -d /tmp/footwork-latency.XXXXXX)
 trap 'rm -rf "$work"' EXIT
 . "$repo/bench/scratch_workspace.sh"
 scratch_workspace "$repo" "$work"
-pristine=$work/character.rs.orig
-cp "$work/crates/footwork-core/src/character.rs" "$pristine"
+src=$work/crates/footwork-core/src
+pristine=$work/src.orig
+cp -r "$src" "$pristine"
 
-# variant name -> (anchor line in character.rs, code inserted after it)
+# variant name -> (file under footwork-core/src, anchor in it, code inserted after it). Every
+# file a variant edits starts from its pristine copy, so one variant's edit never carries over.
 inject() {
-  python3 - "$pristine" "$work/crates/footwork-core/src/character.rs" "$1" <<'PY'
-import sys
-src, dst, which = sys.argv[1], sys.argv[2], sys.argv[3]
-s = open(src).read()
+  python3 - "$pristine" "$src" "$1" <<'PY'
+import os, sys
+pristine, src, which = sys.argv[1], sys.argv[2], sys.argv[3]
 delay = "for _ in 0..8 {{ {v} = std::hint::black_box({v}); }}"
+# The end of the rigid-leg body integration: the body's state the next step starts from.
+body_end = ("character/integrate.rs",
+            "                    accel_rps2,\n                });")
+# The single stance leg's impulse (Eq 2 by `solver::contact_impulse`) and its inputs.
+one_leg_k = ("character/legs.rs", "            let inv_k = 1.0 / leg.k;")
+one_leg_cap = ("character/legs.rs", "            let lambda = cap_leg_load(lambda, cap);")
 points = {
-    # the end of the rigid-leg step: the body's state the next step starts from
-    "pos": ("                self.gyro_for_ang_vel = b.ang_vel;",
-            delay.format(v="self.state.body.pos")),
-    "vel": ("                self.gyro_for_ang_vel = b.ang_vel;",
-            delay.format(v="self.state.body.vel")),
-    "ang_vel": ("                self.gyro_for_ang_vel = b.ang_vel;",
-                delay.format(v="self.state.body.ang_vel")),
-    # the single stance leg's impulse, and its inputs
-    "leg_impulse": ("            let lambda = if lambda < cap { lambda } else { cap };",
-                    "let mut lambda = lambda; " + delay.format(v="lambda")),
-    "leg_k": ("            let inv_k = 1.0 / leg.k;",
-              "let mut leg = leg; " + delay.format(v="leg.k")),
-    "leg_v": ("            let inv_k = 1.0 / leg.k;",
-              "let mut leg = leg; " + delay.format(v="leg.v")),
-    # the ankle's velocity change
-    "ankle": ("            self.apply_stance_controls(ctx, stance, v_cmd, heading_target, &mut supports, out);",
+    "pos": (*body_end, delay.format(v="self.state.body.pos")),
+    "vel": (*body_end, delay.format(v="self.state.body.vel")),
+    "ang_vel": (*body_end, delay.format(v="self.state.body.ang_vel")),
+    "leg_impulse": (*one_leg_cap, "let mut lambda = lambda; " + delay.format(v="lambda")),
+    "leg_k": (*one_leg_k, "let mut leg = leg; " + delay.format(v="leg.k")),
+    "leg_v": (*one_leg_k, "let mut leg = leg; " + delay.format(v="leg.v")),
+    # the ankle's velocity change, after the stance controls
+    "ankle": ("character/mod.rs",
+              "            self.apply_stance_controls(ctx, stance, v_cmd, heading_target, &mut supports, out);",
               delay.format(v="self.state.body.vel.x")),
     # the swing foot's plan: the pendulum frequency it starts from
-    "plan_omega": ("        let omega = pendulum_frequency(ctx.g, h);",
+    "plan_omega": ("planner.rs", "    let omega = pendulum_frequency(i.g, h);",
                    "let mut omega = omega; " + delay.format(v="omega")),
     # the same round trips on a value nothing reads
-    "dummy": ("            let inv_k = 1.0 / leg.k;",
+    "dummy": (*one_leg_k,
               "{ let mut d = 1.0f64; " + delay.format(v="d") + " std::hint::black_box(d); }"),
 }
+for path in {p for p, _, _ in points.values()}:
+    with open(os.path.join(pristine, path)) as f, open(os.path.join(src, path), "w") as g:
+        g.write(f.read())
 if which != "none":
-    anchor, code = points[which]
+    path, anchor, code = points[which]
+    s = open(os.path.join(pristine, path)).read()
     if s.count(anchor) != 1:
-        sys.exit(f"latency_probe: the anchor of '{which}' is not in character.rs once; update the script")
+        sys.exit(f"latency_probe: the anchor of '{which}' is in {path} {s.count(anchor)} times, "
+                 "not once; update the script")
     s = s.replace(anchor, anchor + "\n" + code, 1)
-open(dst, "w").write(s)
+    open(os.path.join(src, path), "w").write(s)
 PY
 }
 
@@ -66,7 +78,12 @@ for v in $variants; do
   CARGO_TARGET_DIR=$work/target cargo build --quiet --release -p footwork-bench \
     --example profile_step --manifest-path "$work/Cargo.toml"
   cp "$work/target/release/examples/profile_step" "$work/profile_step-$v"
+  if $check; then
+    if [ "$v" = none ]; then echo "latency_probe: none: unmodified, built"
+    else echo "latency_probe: $v: anchor found once, built"; fi
+  fi
 done
+if $check; then exit 0; fi
 
 steps=400000
 for r in $(seq "$rounds"); do
