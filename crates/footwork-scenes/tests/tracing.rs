@@ -6,7 +6,10 @@ use footwork_scenes::{builtin, run_scene, run_scene_tracing, NoObserver};
 fn tracing_fewer_characters_keeps_every_metric_and_expectation() {
     let scenario = builtin("push_stand").expect("push_stand is built in");
     let full = run_scene(scenario.build().unwrap(), &mut NoObserver);
-    assert!(full.characters.len() >= 2, "push_stand has several characters");
+    assert!(
+        full.characters.len() >= 2,
+        "push_stand has several characters"
+    );
     let partial = run_scene_tracing(scenario.build().unwrap(), &mut NoObserver, 1);
 
     // The metrics, expectations and the traced character's series are the full run's.
