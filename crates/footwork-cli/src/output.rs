@@ -7,7 +7,8 @@
 //! refused with [`CliError::OutputInTheWay`] before anything is simulated or written.
 //!
 //! Everything is written into a staging directory beside the target, renamed onto the target
-//! at the end; the earlier output, moved aside, then loses exactly the files its marker lists.
+//! at the end; the earlier output, moved aside, then loses exactly the files its marker lists
+//! that are inside it (a marker line naming a path outside the folder removes nothing).
 
 use std::collections::BTreeSet;
 use std::fs;
@@ -140,7 +141,8 @@ fn claimed_files(target: &Path, entries: &[(String, bool)]) -> Option<BTreeSet<S
 }
 
 /// Checks that footwork may write into `target`; returns the files of the earlier output
-/// there (empty when the folder is new or empty).
+/// found there (empty when the folder is new or empty): only files present in the folder, so
+/// a marker line naming anything else (`../x`, `/x`, a file already gone) is never removed.
 pub fn check_target(target: &Path) -> Result<BTreeSet<String>, CliError> {
     let meta = match fs::symlink_metadata(target) {
         Ok(m) => m,
@@ -216,7 +218,11 @@ pub fn check_target(target: &Path) -> Result<BTreeSet<String>, CliError> {
             ),
         ));
     }
-    Ok(listed)
+    Ok(entries
+        .into_iter()
+        .filter(|(name, is_dir)| !is_dir && listed.contains(name))
+        .map(|(name, _)| name)
+        .collect())
 }
 
 /// Creates a new directory named `stem-N` beside (in) `parent`, the first free N.

@@ -204,3 +204,24 @@ fn a_run_inside_a_demo_folder_and_a_demo_over_it_are_both_footwork_outputs() {
     assert!(read(&dir.path("out/stand/summary.json")).contains("\"scenario\": \"stand\""));
     assert_eq!(dir.entries(), ["out", "probe.toml"]);
 }
+
+#[test]
+fn a_marker_naming_files_outside_its_folder_removes_none_of_them() {
+    let dir = scratch("marker_outside");
+    let first = footwork(&dir.0, &command("run"));
+    assert_eq!(first.status.code(), Some(0), "{first:?}");
+    // A marker that lists a file beside the folder and one by absolute path (both the user's).
+    dir.write("victim.txt", "beside the output");
+    let absolute = dir.write("absolute-victim.txt", "named by absolute path");
+    let mut marker = read(&dir.path("out/.footwork-output"));
+    marker.push_str(&format!("../victim.txt\n{}\n", absolute.display()));
+    dir.write("out/.footwork-output", &marker);
+    let again = footwork(&dir.0, &command("run"));
+    assert_eq!(again.status.code(), Some(0), "{again:?}");
+    assert_eq!(read(&dir.path("victim.txt")), "beside the output");
+    assert_eq!(read(&absolute), "named by absolute path");
+    assert_eq!(
+        dir.entries(),
+        ["absolute-victim.txt", "out", "probe.toml", "victim.txt"]
+    );
+}
