@@ -157,6 +157,13 @@ pub fn check_target(target: &Path) -> Result<BTreeSet<String>, CliError> {
         }
         Err(e) => return Err(CliError::io(target, "cannot read output folder", e)),
     };
+    // A link is refused even to a folder: replacing the target would replace the link.
+    if meta.is_symlink() {
+        return Err(in_the_way(
+            target,
+            "it is a symbolic link, which footwork would replace".to_string(),
+        ));
+    }
     if !meta.is_dir() {
         return Err(in_the_way(
             target,

@@ -225,3 +225,21 @@ fn a_marker_naming_files_outside_its_folder_removes_none_of_them() {
         ["absolute-victim.txt", "out", "probe.toml", "victim.txt"]
     );
 }
+
+#[cfg(unix)]
+#[test]
+fn every_command_refuses_a_symbolic_link_where_its_folder_should_be() {
+    for which in ["run", "demo", "sweep"] {
+        let dir = scratch(&format!("link_{which}"));
+        std::fs::create_dir(dir.path("real")).unwrap();
+        std::os::unix::fs::symlink("real", dir.path("out")).unwrap();
+        let before = dir.entries();
+        let out = footwork(&dir.0, &command(which));
+        assert_refused(&dir, &out, "symbolic link", &before);
+        assert_eq!(
+            std::fs::read_link(dir.path("out")).unwrap(),
+            Path::new("real")
+        );
+        assert_eq!(std::fs::read_dir(dir.path("real")).unwrap().count(), 0);
+    }
+}
