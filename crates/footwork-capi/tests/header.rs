@@ -1,5 +1,6 @@
-//! The committed header `include/footwork.h` is what cbindgen generates from `src/lib.rs`
-//! today: the test fails when it is stale. `FOOTWORK_BLESS=1` rewrites it instead.
+//! The committed header `include/footwork.h` is what cbindgen generates from `src/` (lib.rs
+//! and the modules it declares) today: the test fails when it is stale. `FOOTWORK_BLESS=1`
+//! rewrites it instead.
 
 use std::path::Path;
 
@@ -8,7 +9,8 @@ fn committed_header_is_up_to_date() {
     let crate_dir = Path::new(env!("CARGO_MANIFEST_DIR"));
     let config =
         cbindgen::Config::from_file(crate_dir.join("cbindgen.toml")).expect("cbindgen.toml parses");
-    // Parse the one source file (no `cargo metadata`): every exported item is in lib.rs.
+    // Parse lib.rs and the modules it declares (no `cargo metadata`): the exported items are
+    // all in this crate.
     let bindings = cbindgen::Builder::new()
         .with_config(config)
         .with_src(crate_dir.join("src/lib.rs"))

@@ -1,0 +1,307 @@
+//! The C data types of the header (codes, vectors, frames, events, poses) and their
+//! conversions from and to the embedding API's types.
+
+use footwork_embed::glam::{DQuat, DVec3};
+use footwork_embed::{
+    CharacterFrame, FootContact, FootFrame, FootstepEvent, FootstepKind, GaitPhase, SupportBody,
+};
+
+// The documentation's links.
+#[cfg(doc)]
+use crate::{
+    fw_character_init_default, fw_character_pose, fw_world_add_character, fw_world_drain_events,
+    fw_world_frames, fw_world_load_empty,
+};
+
+/// Foot contact: on the ground, bearing weight.
+pub const FW_CONTACT_STANCE: u32 = 0;
+/// Foot contact: swinging to a new foothold.
+pub const FW_CONTACT_SWING: u32 = 1;
+/// Foot contact: both feet off the ground (flight).
+pub const FW_CONTACT_FLIGHT: u32 = 2;
+
+/// Gait phase: standing (both feet down, no step under way).
+pub const FW_PHASE_STANDING: u32 = 0;
+/// Gait phase: stepping (one foot swings, see `swing_foot`).
+pub const FW_PHASE_STEPPING: u32 = 1;
+/// Gait phase: flight (no foot on the ground).
+pub const FW_PHASE_FLIGHT: u32 = 2;
+
+/// Foot index of the left foot (`feet[0]`).
+pub const FW_FOOT_LEFT: u32 = 0;
+/// Foot index of the right foot (`feet[1]`).
+pub const FW_FOOT_RIGHT: u32 = 1;
+
+/// Footstep event kind: a foot touched down.
+pub const FW_EVENT_TOUCHDOWN: u32 = 0;
+/// Footstep event kind: a foot lifted off.
+pub const FW_EVENT_LIFT_OFF: u32 = 1;
+
+/// Support body code of a foot on the static terrain (otherwise the plank's index, >= 0).
+pub const FW_SUPPORT_GROUND: i32 = -1;
+
+/// Terrain piece: an infinite plane; `params = {height}`.
+pub const FW_TERRAIN_FLAT: u32 = 0;
+/// Terrain piece: an axis-aligned block; `params = {min x, min z, max x, max z, top}`.
+pub const FW_TERRAIN_BLOCK: u32 = 1;
+/// Terrain piece: a ramp; `params = {start x, start z, heading, angle, up length, top
+/// length, down length}` (m, rad).
+pub const FW_TERRAIN_RAMP: u32 = 2;
+/// Terrain piece: stairs; `params = {start x, start z, heading, rise, run, steps up, top
+/// length, steps down}` (m, rad; the step counts whole numbers).
+pub const FW_TERRAIN_STAIRS: u32 = 3;
+/// Terrain piece: smooth hills; `params = {amplitude, wavelength, offset}` (m).
+pub const FW_TERRAIN_HILLS: u32 = 4;
+/// Terrain piece: a height grid; `params = {origin x, origin z, cell, nx, nz}` and
+/// `heights` of `nx * nz` values, x fastest (m).
+pub const FW_TERRAIN_GRID: u32 = 5;
+
+/// A 3-vector, world frame unless said otherwise (+Y up).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct FwVec3 {
+    /// x.
+    pub x: f64,
+    /// y (up).
+    pub y: f64,
+    /// z.
+    pub z: f64,
+}
+
+/// A unit quaternion (x, y, z, w).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct FwQuat {
+    /// x.
+    pub x: f64,
+    /// y.
+    pub y: f64,
+    /// z.
+    pub z: f64,
+    /// w (the scalar part).
+    pub w: f64,
+}
+
+/// The fixed parameters of an empty world ([`fw_world_load_empty`]).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FwWorldDesc {
+    /// Fixed time step, s, in [1/1000, 1/30] (the default is 0.01).
+    pub dt_s: f64,
+    /// Gravity magnitude, m/s^2, acting along -Y (the default is 9.8).
+    pub gravity_mps2: f64,
+}
+
+/// One terrain piece ([`fw_world_load_empty`]); the terrain's height is the maximum over
+/// its pieces.
+#[repr(C)]
+#[derive(Debug, Clone, Copy)]
+pub struct FwTerrainPiece {
+    /// One of the `FW_TERRAIN_*` kinds.
+    pub kind: u32,
+    /// The kind's parameters in the order its `FW_TERRAIN_*` constant lists (unused ones 0).
+    pub params: [f64; 8],
+    /// `FW_TERRAIN_GRID` only: the heights (borrowed for the call), else NULL.
+    pub heights: *const f64,
+    /// Number of values at `heights`.
+    pub heights_len: usize,
+}
+
+/// How a character starts ([`fw_world_add_character`]; [`fw_character_init_default`] fills
+/// in the defaults).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FwCharacterInit {
+    /// Ground point x under the CoM, m.
+    pub position_x: f64,
+    /// Ground point z under the CoM, m.
+    pub position_z: f64,
+    /// Heading, rad (0 = +Z, pi/2 = +X).
+    pub heading_rad: f64,
+    /// Leg length as a fraction of rest, in [0.6, 1] (below 1: bent knees).
+    pub leg_length_fraction: f64,
+    /// Height of the feet above the ground, m (above 0: dropped, in flight).
+    pub drop_height_m: f64,
+    /// CoM velocity, m/s.
+    pub velocity_mps: FwVec3,
+    /// Angular velocity, rad/s.
+    pub angular_velocity_rps: FwVec3,
+}
+
+/// One foot of a [`FwCharacterFrame`].
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct FwFootFrame {
+    /// Contact point, m.
+    pub pos_m: FwVec3,
+    /// Hip (leg attachment), m.
+    pub hip_m: FwVec3,
+    /// Upward unit normal of the surface under the foot.
+    pub surface_normal: FwVec3,
+    /// Impulse through the foot in the last step, N s.
+    pub impulse_n_s: FwVec3,
+    /// Toe heading, rad.
+    pub yaw_rad: f64,
+    /// Hip-to-foot distance, m.
+    pub leg_length_m: f64,
+    /// `FW_CONTACT_STANCE`, `FW_CONTACT_SWING` or `FW_CONTACT_FLIGHT`.
+    pub contact: u32,
+    /// 1 while a stance foot slides, else 0.
+    pub slipping: u32,
+    /// `FW_SUPPORT_GROUND`, or the index of the plank it stands on.
+    pub support: i32,
+}
+
+/// A character as a host sees it after a step ([`fw_world_frames`]).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct FwCharacterFrame {
+    /// Simulation time, s.
+    pub time_s: f64,
+    /// Centre of mass, m.
+    pub com_m: FwVec3,
+    /// CoM velocity, m/s.
+    pub com_velocity_mps: FwVec3,
+    /// Body orientation, body to world.
+    pub orientation: FwQuat,
+    /// Angular velocity, rad/s.
+    pub angular_velocity_rps: FwVec3,
+    /// `feet[FW_FOOT_LEFT]`, `feet[FW_FOOT_RIGHT]`.
+    pub feet: [FwFootFrame; 2],
+    /// Steering heading, rad.
+    pub heading_rad: f64,
+    /// Leg rest length, m.
+    pub leg_rest_length_m: f64,
+    /// Fall time, s, when `fallen` is 1 (else 0).
+    pub fall_time_s: f64,
+    /// `FW_PHASE_STANDING`, `FW_PHASE_STEPPING` or `FW_PHASE_FLIGHT`.
+    pub phase: u32,
+    /// The swinging foot while stepping (`FW_FOOT_LEFT` / `FW_FOOT_RIGHT`), else -1.
+    pub swing_foot: i32,
+    /// Touchdowns so far.
+    pub steps: u32,
+    /// Slips so far.
+    pub slips: u32,
+    /// 1 once the character has fallen, else 0.
+    pub fallen: u32,
+    /// 1 once a path command's goal is reached, else 0.
+    pub goal_reached: u32,
+}
+
+/// A footstep event ([`fw_world_drain_events`]).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct FwFootstepEvent {
+    /// Time, s.
+    pub time_s: f64,
+    /// Foot position, m.
+    pub pos_m: FwVec3,
+    /// Character id.
+    pub character: u32,
+    /// `FW_FOOT_LEFT` or `FW_FOOT_RIGHT`.
+    pub foot: u32,
+    /// `FW_EVENT_TOUCHDOWN` or `FW_EVENT_LIFT_OFF`.
+    pub kind: u32,
+    /// `FW_SUPPORT_GROUND` or a plank index.
+    pub support: i32,
+}
+
+/// One joint of a full-body pose ([`fw_character_pose`]): `world = parent_world * local`,
+/// a point p maps to `rotation * p + translation`.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct FwJointPose {
+    /// Joint origin in the world, m.
+    pub world_translation_m: FwVec3,
+    /// Joint to world rotation.
+    pub world_rotation: FwQuat,
+    /// Translation in the parent joint's frame, m (the root's: in the world).
+    pub local_translation_m: FwVec3,
+    /// Rotation in the parent joint's frame (the root's: in the world).
+    pub local_rotation: FwQuat,
+}
+
+pub(crate) fn vec3(v: DVec3) -> FwVec3 {
+    FwVec3 {
+        x: v.x,
+        y: v.y,
+        z: v.z,
+    }
+}
+
+pub(crate) fn dvec3(v: FwVec3) -> DVec3 {
+    DVec3::new(v.x, v.y, v.z)
+}
+
+pub(crate) fn quat(q: DQuat) -> FwQuat {
+    FwQuat {
+        x: q.x,
+        y: q.y,
+        z: q.z,
+        w: q.w,
+    }
+}
+
+pub(crate) fn support_code(s: SupportBody) -> i32 {
+    match s {
+        SupportBody::Ground => FW_SUPPORT_GROUND,
+        SupportBody::Plank(k) => i32::try_from(k).unwrap_or(i32::MAX),
+    }
+}
+
+pub(crate) fn foot_frame(f: &FootFrame) -> FwFootFrame {
+    FwFootFrame {
+        pos_m: vec3(f.pos_world),
+        hip_m: vec3(f.hip_pos_world),
+        surface_normal: vec3(f.surface_normal),
+        impulse_n_s: vec3(f.impulse_n_s),
+        yaw_rad: f.yaw_rad,
+        leg_length_m: f.leg_length_m,
+        contact: match f.contact {
+            FootContact::Stance => FW_CONTACT_STANCE,
+            FootContact::Swing => FW_CONTACT_SWING,
+            FootContact::Flight => FW_CONTACT_FLIGHT,
+        },
+        slipping: u32::from(f.slipping),
+        support: support_code(f.support),
+    }
+}
+
+pub(crate) fn character_frame(f: &CharacterFrame, goal_reached: bool) -> FwCharacterFrame {
+    let (phase, swing_foot) = match f.phase {
+        GaitPhase::Standing => (FW_PHASE_STANDING, -1),
+        GaitPhase::Stepping { swing } => (FW_PHASE_STEPPING, swing.index() as i32),
+        GaitPhase::Flight => (FW_PHASE_FLIGHT, -1),
+    };
+    FwCharacterFrame {
+        time_s: f.time_s,
+        com_m: vec3(f.com_pos_world),
+        com_velocity_mps: vec3(f.com_vel_world),
+        orientation: quat(f.orientation),
+        angular_velocity_rps: vec3(f.ang_vel_world),
+        feet: [foot_frame(&f.feet[0]), foot_frame(&f.feet[1])],
+        heading_rad: f.heading_rad,
+        leg_rest_length_m: f.leg_rest_length_m,
+        fall_time_s: f.fall_time_s.unwrap_or(0.0),
+        phase,
+        swing_foot,
+        steps: f.steps,
+        slips: f.slips,
+        fallen: u32::from(f.fall_time_s.is_some()),
+        goal_reached: u32::from(goal_reached),
+    }
+}
+
+pub(crate) fn footstep_event(e: &FootstepEvent) -> FwFootstepEvent {
+    FwFootstepEvent {
+        time_s: e.time_s,
+        pos_m: vec3(e.pos_world),
+        character: u32::try_from(e.character).unwrap_or(u32::MAX),
+        foot: e.foot.index() as u32,
+        kind: match e.kind {
+            FootstepKind::Touchdown => FW_EVENT_TOUCHDOWN,
+            FootstepKind::LiftOff => FW_EVENT_LIFT_OFF,
+        },
+        support: support_code(e.support),
+    }
+}
