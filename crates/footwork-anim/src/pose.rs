@@ -519,18 +519,7 @@ pub fn pose_from_frame(
     frame: &CharacterFrame,
     style: &PoseStyle,
 ) -> Result<Pose, PoseError> {
-    let mut pose = Pose {
-        local_rotations: Vec::new(),
-        root_translation_world_m: DVec3::ZERO,
-        world: Vec::new(),
-        legs: [LegIkReport {
-            ankle_target_world_m: DVec3::ZERO,
-            reach_error_m: 0.0,
-            knee_interior_angle_rad: core::f64::consts::PI,
-            clamped: false,
-        }; 2],
-        ik_clamped_count: 0,
-    };
+    let mut pose = Pose::default();
     pose_into(skeleton, frame, style, &mut pose)?;
     Ok(pose)
 }
@@ -921,6 +910,8 @@ impl Pose {
 
 #[cfg(test)]
 mod tests {
+    use super::*;
+    use footwork_core::{FootContact, FootFrame, GaitPhase, SupportBody};
 
     #[test]
     fn pose_into_matches_pose_from_frame_and_reuses_its_buffers() {
@@ -935,8 +926,6 @@ mod tests {
         assert_eq!(reused.local_rotations.as_ptr(), a, "no new allocation");
         assert_eq!(reused.world.as_ptr(), b, "no new allocation");
     }
-    use super::*;
-    use footwork_core::{FootContact, FootFrame, GaitPhase, SupportBody};
 
     fn foot(pos: DVec3) -> FootFrame {
         FootFrame {
