@@ -2,9 +2,10 @@
 //! every joint where the pose has it, its skin binds the mesh to the joints consistently,
 //! and the planks move as the simulation moved them.
 
+mod support;
+
 use footwork_anim::{pose_from_frame, record_steps, to_glb, PoseStyle, WorldGeometry};
-use footwork_core::glam::{DVec2, DVec3};
-use footwork_core::{BridgeParams, CharacterInit, CharacterParams, Command, World, WorldParams};
+use footwork_core::glam::DVec3;
 use glam::{Mat4, Quat, Vec3};
 use serde_json::Value;
 
@@ -114,29 +115,7 @@ impl Glb {
 
 #[test]
 fn glb_joints_follow_the_pose_and_the_skin_binds_the_mesh_to_them() {
-    // Over a ravine, so the feet stand on the planks (not on ground at deck height).
-    let bridge = BridgeParams::default();
-    let mut world = World::new(WorldParams {
-        terrain: bridge.ravine_terrain(2.0, 4.0, 6.0),
-        bridge: Some(bridge),
-        ..WorldParams::default()
-    })
-    .unwrap();
-    let init = CharacterInit {
-        position_xz: DVec2::new(0.0, 0.5),
-        ..CharacterInit::default()
-    };
-    let id = world
-        .add_character(CharacterParams::default(), init)
-        .unwrap();
-    world
-        .set_command(
-            id,
-            Command::Velocity {
-                velocity_mps: DVec3::new(0.0, 0.0, 1.0),
-            },
-        )
-        .unwrap();
+    let (mut world, id) = support::bridge_walk();
     let recording = record_steps(&mut world, id, 400, 4).unwrap();
     let glb = read_glb(&to_glb(&recording, &WorldGeometry::from_world(&world)).unwrap());
     let skeleton = &recording.skeleton;
