@@ -166,7 +166,7 @@ pub extern "C" fn ff_step_count(h: u32) -> f64 {
 /// (0: none).
 #[no_mangle]
 pub extern "C" fn ff_error(h: u32) -> u32 {
-    let e = with_sim(h, |s| s.error().map(str::to_string)).flatten();
+    let e = with_sim(h, |s| s.error()).flatten();
     set_text(e.as_deref().unwrap_or(""))
 }
 

@@ -75,8 +75,6 @@ pub use footwork_embed::MAX_PENDING_EVENTS;
 #[derive(Debug, Clone)]
 pub struct Sim {
     sim: Simulation,
-    /// The error that stopped the simulation, as text for the host.
-    error: Option<String>,
     state_buf: Vec<f64>,
     info_buf: Vec<f64>,
     event_buf: Vec<f64>,
@@ -114,7 +112,6 @@ impl Sim {
     pub fn new(sim: Simulation) -> Self {
         let mut sim = Self {
             sim,
-            error: None,
             state_buf: Vec::new(),
             info_buf: Vec::new(),
             event_buf: Vec::new(),
@@ -135,9 +132,9 @@ impl Sim {
         self.sim.world()
     }
 
-    /// The error that stopped the simulation (divergence), if any.
-    pub fn error(&self) -> Option<&str> {
-        self.error.as_deref()
+    /// The message of the error that stopped the simulation (divergence), if any.
+    pub fn error(&self) -> Option<String> {
+        self.sim.error().map(ToString::to_string)
     }
 
     /// The scenario's length in steps (0 for a plain world).
@@ -149,11 +146,9 @@ impl Sim {
     /// simulation stays stopped (the error is kept in [`Sim::error`]).
     pub fn step(&mut self, n: u32) -> u32 {
         let before = self.sim.world().step_index();
-        if self.error.is_none() {
-            if let Err(e) = self.sim.step(u64::from(n)) {
-                self.error = Some(e.to_string());
-            }
-        }
+        // A divergence stops the simulation, which keeps the error (`Sim::error`) and takes
+        // no step after it: the host reads it there, not from this count.
+        let _ = self.sim.step(u64::from(n));
         (self.sim.world().step_index() - before) as u32
     }
 
@@ -174,7 +169,7 @@ impl Sim {
             w.planks().len() as f64,
             w.boxes().len() as f64,
             w.dt_s(),
-            if self.error.is_some() { 1.0 } else { 0.0 },
+            if self.sim.error().is_some() { 1.0 } else { 0.0 },
             LAYOUT_VERSION as f64,
         ]);
         for id in 0..w.character_count() {

@@ -151,6 +151,26 @@ fn host_commands_replace_the_scenarios_and_pushes_make_steps() {
 }
 
 #[test]
+fn a_divergence_stops_the_sim_and_reaches_the_host_as_text_and_flag() {
+    let mut sim = Sim::from_scene(builtin("stand").unwrap().build().unwrap());
+    assert_eq!(sim.write_state()[6], 0.0, "not stopped before");
+    // 1e6 N on 70 kg adds 142.9 m/s per 0.01 s step: past the core's 200 m/s bound in the
+    // push's second step (footwork-core's tests/divergence.rs), long before 100 steps.
+    sim.push(0, DVec3::new(0.0, 0.0, 1.0e6), 0.05, DVec3::ZERO)
+        .unwrap();
+    let taken = sim.step(100);
+    assert!(taken < 100, "stopped early: {taken} steps");
+    let error = sim.error().expect("the divergence is kept");
+    assert!(error.contains("diverged"), "{error}");
+    // The state buffer's header flag (index 6) says stopped, and no step is taken after it.
+    assert_eq!(sim.write_state()[6], 1.0);
+    let index = sim.world().step_index();
+    assert_eq!(sim.step(10), 0);
+    assert_eq!(sim.world().step_index(), index);
+    assert_eq!(sim.error().as_deref(), Some(error.as_str()));
+}
+
+#[test]
 fn body_glb_and_pose_agree_on_the_joints() {
     let mut sim = Sim::from_scene(builtin("walk_path").unwrap().build().unwrap());
     sim.step(50);
