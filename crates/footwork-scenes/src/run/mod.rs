@@ -229,9 +229,8 @@ pub fn knee_bend_deg(length_m: f64, rest_m: f64) -> f64 {
 struct CharacterRun {
     motion: MotionStats,
     recovery: PushRecovery,
-    /// Whether this character's time series are kept.
-    traced: bool,
-    trace: CharacterTrace,
+    /// The time series, for the characters whose series are kept.
+    trace: Option<CharacterTrace>,
 }
 
 /// Runs a built scene to its end (or to the first divergence) and checks its expectations,
@@ -267,12 +266,8 @@ pub fn run_scene_tracing(
             CharacterRun {
                 motion: MotionStats::new(state.body.pos),
                 recovery: PushRecovery::new(&c.pushes, dt),
-                traced: k < traced_characters,
-                trace: if k < traced_characters {
-                    CharacterTrace::starting(&scene.world, c.id)
-                } else {
-                    CharacterTrace::default()
-                },
+                trace: (k < traced_characters)
+                    .then(|| CharacterTrace::starting(&scene.world, c.id)),
             }
         })
         .collect();
@@ -282,8 +277,8 @@ pub fn run_scene_tracing(
     // The frame at time 0.
     let sample = |world: &World, runs: &mut [CharacterRun], world_trace: &mut WorldTrace| {
         for (c, r) in scene.characters.iter().zip(runs.iter_mut()) {
-            if r.traced {
-                r.trace.sample(world, c.id);
+            if let Some(trace) = &mut r.trace {
+                trace.sample(world, c.id);
             }
         }
         world_trace.sample(world);
@@ -314,8 +309,8 @@ pub fn run_scene_tracing(
             if let Some(k) = scene.characters.iter().position(|c| c.id == ev.character) {
                 let settle_s = scene.characters[k].expectations.settle_s;
                 runs[k].motion.on_touchdown(ev.time_s, settle_s);
-                if runs[k].traced {
-                    runs[k].trace.touchdown(ev);
+                if let Some(trace) = &mut runs[k].trace {
+                    trace.touchdown(ev);
                 }
             }
         }
@@ -350,7 +345,7 @@ pub fn run_scene_tracing(
                 .world
                 .character(c.id)
                 .expect("scene ids come from this world");
-            traces.push(r.trace);
+            traces.push(r.trace.unwrap_or_default());
             r.motion.finish(
                 &c.name,
                 ch,
