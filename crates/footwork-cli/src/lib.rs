@@ -272,7 +272,7 @@ pub fn write_run_outputs(
 fn scenario_duration_s(scenario: &Scenario) -> f64 {
     scenario
         .build()
-        .map_or(0.0, |s| s.step_count as f64 * s.world.dt_s())
+        .map_or(0.0, |s| s.step_count() as f64 * s.world.dt_s())
 }
 
 /// Largest GLB embedded in `report.html`, bytes; a larger one is linked instead.
@@ -295,7 +295,7 @@ fn render(
         .map(|c| (c.id, c.name.clone()))
         .collect();
     let geometry = footwork_anim::WorldGeometry::from_world(&scene.world);
-    let duration_s = scene.step_count as f64 * scene.world.dt_s();
+    let duration_s = scene.step_count() as f64 * scene.world.dt_s();
     let mut observers = Observers {
         exporter: Exporter::new(
             staged,

@@ -189,9 +189,7 @@ fn case_scene(
         duration_s: a.push_duration_s,
         point_body_m: DVec3::ZERO,
     };
-    let world_params = WorldParams::default();
-    let dt_s = world_params.dt_s;
-    let mut world = World::new(world_params).map_err(option_error)?;
+    let mut world = World::new(WorldParams::default()).map_err(option_error)?;
     let id = world
         .add_character(params, CharacterInit::default())
         .map_err(option_error)?;
@@ -211,7 +209,6 @@ fn case_scene(
             expectations: Expectations::unchecked(duration_s),
         }],
         duration_s,
-        step_count: (duration_s / dt_s).round().max(1.0) as u64,
         output_stride: 10,
         world_expectations: WorldExpectations::default(),
     })

@@ -194,7 +194,8 @@ impl Simulation {
     /// A built scene: its world and its characters' timed commands.
     pub fn from_scene(scene: Scene) -> Self {
         let schedule = CommandSchedule::from_scene(&scene);
-        Self::from_world(scene.world, schedule, scene.step_count)
+        let steps = scene.step_count();
+        Self::from_world(scene.world, schedule, steps)
     }
 
     fn from_world(world: World, schedule: CommandSchedule, scenario_steps: u64) -> Self {

@@ -148,12 +148,17 @@ pub struct Scene {
     pub characters: Vec<SceneCharacter>,
     /// Simulated time, s.
     pub duration_s: f64,
-    /// Number of fixed steps to simulate (`duration_s / dt_s`, rounded).
-    pub step_count: u64,
     /// A frame is recorded every this many steps.
     pub output_stride: u32,
     /// Expectations about planks and boxes.
     pub world_expectations: WorldExpectations,
+}
+
+impl Scene {
+    /// Number of fixed steps to simulate: `duration_s / dt_s` rounded, at least one.
+    pub fn step_count(&self) -> u64 {
+        (self.duration_s / self.world.dt_s()).round().max(1.0) as u64
+    }
 }
 
 /// Where the values of one table came from: core field names mapped to TOML paths and spans,
@@ -417,7 +422,6 @@ impl Scenario {
             let sc = self.character(&ctx, &mut world, i, c, &names, duration_s)?;
             scene_characters.push(sc);
         }
-        let step_count = (duration_s / dt_s).round().max(1.0) as u64;
         let e = &f.expect;
         let world_expectations = WorldExpectations {
             min_plank_displacement_m: e
@@ -442,7 +446,6 @@ impl Scenario {
             world,
             characters: scene_characters,
             duration_s,
-            step_count,
             output_stride,
             world_expectations,
         })

@@ -287,7 +287,8 @@ pub fn run_scene_tracing(
     observer.on_frame(&scene.world);
 
     let stride = scene.output_stride.max(1) as u64;
-    for step in 0..scene.step_count {
+    let step_count = scene.step_count();
+    for step in 0..step_count {
         let t0 = scene.world.time_s();
         // Commands due at the start of this step (every one was accepted when the scene was
         // built), then the step.
@@ -327,7 +328,7 @@ pub fn run_scene_tracing(
         }
 
         // Every `output_stride` steps and after the last: traces and the observer.
-        if (step + 1) % stride == 0 || step + 1 == scene.step_count {
+        if (step + 1) % stride == 0 || step + 1 == step_count {
             sample(&scene.world, &mut runs, &mut world_trace);
             observer.on_frame(&scene.world);
         }
