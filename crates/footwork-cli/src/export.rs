@@ -95,17 +95,27 @@ impl ExportSettings {
     }
 }
 
-/// The file name of a character's BVH: `animation-NAME.bvh` with the name made file-safe
-/// (and the character's index added when two names would give the same file).
+/// The file name of each character's BVH: `animation-NAME.bvh` with the name made file-safe,
+/// and when an earlier character has that file, `animation-NAME-I.bvh` with the character's
+/// index `I` (then `animation-NAME-I-K.bvh`, K = 2, 3, ..., until the name is free): every
+/// character has a file of its own.
 pub fn bvh_file_names(names: &[&str]) -> Vec<String> {
+    let mut taken = std::collections::HashSet::with_capacity(names.len());
     let mut out: Vec<String> = Vec::with_capacity(names.len());
     for (i, name) in names.iter().enumerate() {
-        let plain = format!("animation-{}.bvh", crate::file_safe(name));
-        if out.contains(&plain) {
-            out.push(format!("animation-{}-{i}.bvh", crate::file_safe(name)));
-        } else {
-            out.push(plain);
+        let safe = crate::file_safe(name);
+        let mut file = format!("animation-{safe}.bvh");
+        let mut k = 1;
+        while taken.contains(&file) {
+            file = if k == 1 {
+                format!("animation-{safe}-{i}.bvh")
+            } else {
+                format!("animation-{safe}-{i}-{k}.bvh")
+            };
+            k += 1;
         }
+        taken.insert(file.clone());
+        out.push(file);
     }
     out
 }
@@ -599,5 +609,26 @@ impl Observer for Exporter<'_> {
             p.advance(t - self.last_time_s);
             self.last_time_s = t;
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::bvh_file_names;
+
+    #[test]
+    fn every_character_has_a_bvh_file_of_its_own() {
+        // Names that are distinct but equal once file-safe, and one that is the suffixed form
+        // of another (`w_x-2` is what the third character would get).
+        let names = bvh_file_names(&["w_x-2", "w x", "w_x", "w?x"]);
+        assert_eq!(
+            names,
+            [
+                "animation-w_x-2.bvh",
+                "animation-w_x.bvh",
+                "animation-w_x-2-2.bvh",
+                "animation-w_x-3.bvh"
+            ]
+        );
     }
 }
