@@ -17,8 +17,9 @@
 use std::cell::RefCell;
 
 use footwork_core::glam::DVec3;
+use footwork_embed::{EmbedError, Simulation};
 
-use crate::{scenario, Sim, LAYOUT_VERSION};
+use crate::{Sim, LAYOUT_VERSION};
 
 thread_local! {
     static SIMS: RefCell<Vec<Option<Sim>>> = const { RefCell::new(Vec::new()) };
@@ -76,11 +77,17 @@ fn status(r: Option<Result<(), String>>) -> i32 {
     }
 }
 
-fn build(scene: Result<footwork_scenes::Scene, String>) -> u32 {
-    match scene {
-        Ok(s) => register(Sim::from_scene(s)),
+/// Registers a simulation built from the input text by `make`; 0 with the message in the
+/// text buffer when the text is not UTF-8 or the scenario does not build.
+fn build(len: u32, what: &str, make: impl FnOnce(&str) -> Result<Simulation, EmbedError>) -> u32 {
+    let Some(text) = input_string(len) else {
+        set_text(&format!("{what} is not UTF-8"));
+        return 0;
+    };
+    match make(&text) {
+        Ok(sim) => register(Sim::new(sim)),
         Err(e) => {
-            set_text(&e);
+            set_text(&e.to_string());
             0
         }
     }
@@ -116,27 +123,21 @@ pub extern "C" fn ff_text_len() -> u32 {
 /// Writes the built-in scenario names, one a line, to the text buffer; returns its length.
 #[no_mangle]
 pub extern "C" fn ff_builtin_names() -> u32 {
-    set_text(&scenario::builtin_names().join("\n"))
+    set_text(&footwork_embed::builtin_names().join("\n"))
 }
 
 /// Builds the built-in scenario named by the first `len` input bytes; 0 on error.
 #[no_mangle]
 pub extern "C" fn ff_new_builtin(len: u32) -> u32 {
-    build(
-        input_string(len)
-            .ok_or_else(|| "scenario name is not UTF-8".to_string())
-            .and_then(|name| scenario::build_builtin(&name)),
-    )
+    build(len, "scenario name", Simulation::from_builtin)
 }
 
 /// Builds a scenario from the TOML text in the first `len` input bytes; 0 on error.
 #[no_mangle]
 pub extern "C" fn ff_new_toml(len: u32) -> u32 {
-    build(
-        input_string(len)
-            .ok_or_else(|| "scenario text is not UTF-8".to_string())
-            .and_then(|text| scenario::build_toml(&text, "viewer.toml")),
-    )
+    build(len, "scenario text", |text| {
+        Simulation::from_toml(text, "viewer.toml")
+    })
 }
 
 /// Frees a simulation (its handle may be reused).

@@ -16,7 +16,6 @@
 //! `scripts/test-viewer.sh`).
 
 pub mod ffi;
-pub mod scenario;
 
 use footwork_anim::{to_glb, Recorder, WorldGeometry};
 use footwork_core::glam::{DVec2, DVec3};
@@ -121,7 +120,7 @@ impl Sim {
         sim
     }
 
-    /// A scene of a scenario (see [`scenario`]): its world, stepped with its timed commands
+    /// A built scene of a scenario: its world, stepped with its timed commands
     /// applied as `footwork_scenes::run_scene` applies them.
     pub fn from_scene(scene: Scene) -> Self {
         Self::new(Simulation::from_scene(scene))
