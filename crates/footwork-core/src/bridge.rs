@@ -183,7 +183,8 @@ pub struct Plank {
 /// The bridge at run time.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Bridge {
-    /// Its parameters.
+    /// Its parameters (the springs and the crossing direction are derived from them when
+    /// the bridge is built).
     pub params: BridgeParams,
     /// The planks, in crossing order.
     pub planks: Vec<Plank>,
@@ -193,6 +194,10 @@ pub struct Bridge {
     linear_damping: f64,
     angular_stiffness: DVec3,
     angular_damping: DVec3,
+    /// The crossing direction, unit (x, z): `heading_dir_xz(params.heading_rad)`, which every
+    /// plank and foothold query reads (worked out once rather than a sine and a cosine per
+    /// query).
+    deck_dir_xz: DVec2,
     /// Indices of the awake planks, ascending (capacity for all planks, so waking one never
     /// allocates): a step costs per awake plank, not per plank of the bridge.
     awake_planks: Vec<usize>,
@@ -254,6 +259,7 @@ impl Bridge {
             angular_stiffness: loaded_inertia * (wa * wa),
             angular_damping: loaded_inertia * (2.0 * params.angular_damping_ratio * wa),
             awake_planks: Vec::with_capacity(params.plank_count),
+            deck_dir_xz: dir,
             params,
             planks,
             half_extents_m: half,
@@ -263,7 +269,7 @@ impl Bridge {
     /// The plank whose top face contains world (x, z), if any: found by index from the
     /// distance along the bridge, so a query costs O(1) whatever the number of planks.
     pub fn plank_at(&self, x: f64, z: f64) -> Option<usize> {
-        let dir = heading_dir_xz(self.params.heading_rad);
+        let dir = self.deck_dir_xz;
         let rel = DVec2::new(x, z) - self.params.start_xz;
         let s = rel.dot(dir);
         if s < 0.0 {
@@ -282,7 +288,7 @@ impl Bridge {
     /// is returned as it is. m, world.
     pub fn keep_on_deck(&self, x: f64, z: f64, margin_m: f64) -> (f64, f64) {
         let p = &self.params;
-        let dir = heading_dir_xz(p.heading_rad);
+        let dir = self.deck_dir_xz;
         let side = DVec2::new(dir.y, -dir.x);
         let rel = DVec2::new(x, z) - p.start_xz;
         let along = rel.dot(dir);
