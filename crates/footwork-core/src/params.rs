@@ -287,99 +287,45 @@ macro_rules! define_character_params {
 
 character_param_table!(define_character_params);
 
+/// A row of [`LEG_PARAMS`]: the number `$field` of the leg model `LegModel::$model` (read as
+/// `None` and refused when set on a character with the other model), in `[lo, hi]`.
+macro_rules! leg_param {
+    ($name:literal, $model:ident . $field:ident = $default:literal, $unit:literal, from $lo:literal, to $hi:literal, $doc:literal) => {
+        ParamSpec {
+            name: $name,
+            kind: ParamKind::Number,
+            default: $default,
+            unit: $unit,
+            min: Bound::Fixed($lo),
+            min_excluded: false,
+            max: Bound::Fixed($hi),
+            doc: $doc,
+            get: |p| match p.leg_model {
+                LegModel::$model { $field, .. } => Some($field),
+                _ => None,
+            },
+            put: |p, v| match &mut p.leg_model {
+                LegModel::$model { $field, .. } => {
+                    *$field = v;
+                    true
+                }
+                _ => false,
+            },
+        }
+    };
+}
+
 /// The leg model's parameters, by the scenario's names; each belongs to one of the two models
 /// (reading or setting it on a character with the other model is refused).
 pub const LEG_PARAMS: &[ParamSpec] = &[
-    ParamSpec {
-        name: "leg.impulse.restitution",
-        kind: ParamKind::Number,
-        default: 0.0,
-        unit: "-",
-        min: Bound::Fixed(0.0),
-        min_excluded: false,
-        max: Bound::Fixed(1.0),
-        doc: "Impulse leg: coefficient of restitution e of the leg-foot contact.",
-        get: |p| match p.leg_model {
-            LegModel::Impulse { restitution, .. } => Some(restitution),
-            LegModel::SpringDamper { .. } => None,
-        },
-        put: |p, v| match &mut p.leg_model {
-            LegModel::Impulse { restitution, .. } => {
-                *restitution = v;
-                true
-            }
-            LegModel::SpringDamper { .. } => false,
-        },
-    },
-    ParamSpec {
-        name: "leg.impulse.knee_bias_rate_per_s",
-        kind: ParamKind::Number,
-        default: 5.0,
-        unit: "1/s",
-        min: Bound::Fixed(0.0),
-        min_excluded: false,
-        max: Bound::Fixed(50.0),
-        doc: "Impulse leg: Eq 5's bent-knee bias rate k_b (the paper's 0.1 to 5).",
-        get: |p| match p.leg_model {
-            LegModel::Impulse {
-                knee_bias_rate_per_s,
-                ..
-            } => Some(knee_bias_rate_per_s),
-            LegModel::SpringDamper { .. } => None,
-        },
-        put: |p, v| match &mut p.leg_model {
-            LegModel::Impulse {
-                knee_bias_rate_per_s,
-                ..
-            } => {
-                *knee_bias_rate_per_s = v;
-                true
-            }
-            LegModel::SpringDamper { .. } => false,
-        },
-    },
-    ParamSpec {
-        name: "leg.spring_damper.frequency_hz",
-        kind: ParamKind::Number,
-        default: 3.0,
-        unit: "Hz",
-        min: Bound::Fixed(0.2),
-        min_excluded: false,
-        max: Bound::Fixed(20.0),
-        doc: "Spring leg (Eq 1): natural frequency of the body on one leg.",
-        get: |p| match p.leg_model {
-            LegModel::SpringDamper { frequency_hz, .. } => Some(frequency_hz),
-            LegModel::Impulse { .. } => None,
-        },
-        put: |p, v| match &mut p.leg_model {
-            LegModel::SpringDamper { frequency_hz, .. } => {
-                *frequency_hz = v;
-                true
-            }
-            LegModel::Impulse { .. } => false,
-        },
-    },
-    ParamSpec {
-        name: "leg.spring_damper.damping_ratio",
-        kind: ParamKind::Number,
-        default: 0.3,
-        unit: "-",
-        min: Bound::Fixed(0.0),
-        min_excluded: false,
-        max: Bound::Fixed(5.0),
-        doc: "Spring leg: damping ratio zeta (1 = critical).",
-        get: |p| match p.leg_model {
-            LegModel::SpringDamper { damping_ratio, .. } => Some(damping_ratio),
-            LegModel::Impulse { .. } => None,
-        },
-        put: |p, v| match &mut p.leg_model {
-            LegModel::SpringDamper { damping_ratio, .. } => {
-                *damping_ratio = v;
-                true
-            }
-            LegModel::Impulse { .. } => false,
-        },
-    },
+    leg_param!("leg.impulse.restitution", Impulse.restitution = 0.0, "-", from 0.0, to 1.0,
+        "Impulse leg: coefficient of restitution e of the leg-foot contact."),
+    leg_param!("leg.impulse.knee_bias_rate_per_s", Impulse.knee_bias_rate_per_s = 5.0, "1/s", from 0.0, to 50.0,
+        "Impulse leg: Eq 5's bent-knee bias rate k_b (the paper's 0.1 to 5)."),
+    leg_param!("leg.spring_damper.frequency_hz", SpringDamper.frequency_hz = 3.0, "Hz", from 0.2, to 20.0,
+        "Spring leg (Eq 1): natural frequency of the body on one leg."),
+    leg_param!("leg.spring_damper.damping_ratio", SpringDamper.damping_ratio = 0.3, "-", from 0.0, to 5.0,
+        "Spring leg: damping ratio zeta (1 = critical)."),
 ];
 
 /// Every parameter of a character: [`CHARACTER_PARAMS`] then [`LEG_PARAMS`].
