@@ -7,7 +7,7 @@ use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::Instant;
 
-use footwork_anim::{PoseStyle, Recorder, Recording};
+use footwork_anim::{PoseStyle, Recorder, Recording, TrajectoryCsv};
 use footwork_scenes::Observer;
 use numpy::ndarray::Array3;
 use numpy::{IntoPyArray, PyArray1};
@@ -26,11 +26,13 @@ type PickledResult = (String, String, String, String);
 /// are compared.
 const WALL_CLOCK_FIELDS: [&str; 2] = ["wall_time_s", "realtime_factor"];
 
-/// Records every character of a scene as the `footwork` command does (one recorder per
-/// character at the scene's output stride).
+/// Records every character of a scene as the `footwork` command does: the command's
+/// trajectory CSV writer at every frame, and one recorder per character at the scene's output
+/// stride (for the poses).
 struct Recorders {
     stride: u32,
     ids: Vec<usize>,
+    csv: TrajectoryCsv,
     recorders: Vec<Recorder>,
     error: Option<String>,
 }
@@ -40,6 +42,7 @@ impl Observer for Recorders {
         if self.error.is_some() {
             return;
         }
+        self.csv.push_frame(world, self.ids.iter().copied());
         if self.recorders.is_empty() && world.step_index() == 0 {
             for &id in &self.ids {
                 match Recorder::new(world, id, self.stride) {
@@ -70,6 +73,7 @@ fn simulate(scenario: &footwork_scenes::Scenario) -> Result<Simulated, String> {
     let mut recorders = Recorders {
         stride: scene.output_stride,
         ids: scene.characters.iter().map(|c| c.id).collect(),
+        csv: TrajectoryCsv::new(),
         recorders: Vec::new(),
         error: None,
     };
@@ -92,26 +96,9 @@ fn simulate(scenario: &footwork_scenes::Scenario) -> Result<Simulated, String> {
         .collect();
     Ok(Simulated {
         summary_json: footwork_cli::summary_json(&summary),
-        csv: trajectory_csv(&recordings),
+        csv: recorders.csv.into_text(),
         recordings,
     })
-}
-
-/// The text of the command's `trajectory.csv`: the header, then for each recorded frame one
-/// line per character (in scene order, its index in the `character` column).
-fn trajectory_csv(recordings: &[Recording]) -> String {
-    let frames = recordings.iter().map(|r| r.frames.len()).max().unwrap_or(0);
-    let mut out = String::with_capacity(256 * (frames * recordings.len() + 1));
-    out.push_str(footwork_anim::CSV_HEADER);
-    out.push('\n');
-    for f in 0..frames {
-        for (i, r) in recordings.iter().enumerate() {
-            if let Some(frame) = r.frames.get(f) {
-                footwork_anim::csv::csv_row(&mut out, f as u64, i, frame);
-            }
-        }
-    }
-    out
 }
 
 /// The lines of a trajectory text whose `character` column is `character`, with the header.

@@ -3,7 +3,7 @@
 
 use std::fmt::Write;
 
-use footwork_core::{CharacterFrame, FootContact, GaitPhase, Side, SupportBody};
+use footwork_core::{CharacterFrame, FootContact, GaitPhase, Side, SupportBody, World};
 
 use crate::record::Recording;
 
@@ -44,8 +44,64 @@ pub fn to_csv(recording: &Recording) -> String {
     out
 }
 
+/// A run's trajectory CSV, written frame by frame from the running world: the header, then
+/// at each frame one line per character (its place in the character list in the `character`
+/// column). The text grows until it is taken ([`TrajectoryCsv::write_to`] streams it out,
+/// [`TrajectoryCsv::into_text`] keeps it), so a host that streams holds one buffer of lines.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrajectoryCsv {
+    /// Lines not yet taken (the header until the first take).
+    text: String,
+    /// Index of the next frame.
+    frame: u64,
+}
+
+impl Default for TrajectoryCsv {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl TrajectoryCsv {
+    /// A trajectory with the header line and no frames.
+    pub fn new() -> Self {
+        let mut text = String::with_capacity(CSV_HEADER.len() + 1);
+        text.push_str(CSV_HEADER);
+        text.push('\n');
+        Self { text, frame: 0 }
+    }
+
+    /// Appends the next frame: a line for each of the characters `ids` (in that order) that
+    /// `world` has.
+    pub fn push_frame(&mut self, world: &World, ids: impl IntoIterator<Item = usize>) {
+        for (i, id) in ids.into_iter().enumerate() {
+            if let Some(frame) = world.frame(id) {
+                csv_row(&mut self.text, self.frame, i, &frame);
+            }
+        }
+        self.frame += 1;
+    }
+
+    /// Bytes of text not yet taken.
+    pub fn pending_len(&self) -> usize {
+        self.text.len()
+    }
+
+    /// Writes the text not yet taken to `out` and drops it from memory.
+    pub fn write_to(&mut self, out: &mut impl std::io::Write) -> std::io::Result<()> {
+        out.write_all(self.text.as_bytes())?;
+        self.text.clear();
+        Ok(())
+    }
+
+    /// The text not yet taken (all of it when nothing was).
+    pub fn into_text(self) -> String {
+        self.text
+    }
+}
+
 /// Appends the CSV line (with its `\n`) of frame `frame` of character `character`.
-pub fn csv_row(out: &mut String, frame: u64, character: usize, f: &CharacterFrame) {
+fn csv_row(out: &mut String, frame: u64, character: usize, f: &CharacterFrame) {
     let (p, v, q) = (f.com_pos_world, f.com_vel_world, f.orientation);
     // Writing to a String cannot fail.
     let _ = write!(
@@ -111,5 +167,36 @@ mod tests {
             assert!((com_y - rec.frames[i].com_pos_world.y).abs() < 1e-6);
             assert!(["stance", "swing", "flight"].contains(&fields[18]));
         }
+    }
+
+    #[test]
+    fn a_streamed_trajectory_is_the_kept_one_with_a_line_per_character_and_frame() {
+        let mut w = World::new(WorldParams::default()).unwrap();
+        let ids: Vec<usize> = (0..2)
+            .map(|_| {
+                w.add_character(CharacterParams::default(), CharacterInit::default())
+                    .unwrap()
+            })
+            .collect();
+        let (mut streamed, mut kept) = (TrajectoryCsv::new(), TrajectoryCsv::new());
+        let mut out = Vec::new();
+        for _ in 0..3 {
+            streamed.push_frame(&w, ids.iter().copied());
+            kept.push_frame(&w, ids.iter().copied());
+            streamed.write_to(&mut out).unwrap();
+            assert_eq!(streamed.pending_len(), 0);
+            w.step_n(5).unwrap();
+        }
+        let text = kept.into_text();
+        assert_eq!(String::from_utf8(out).unwrap(), text);
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(lines[0], CSV_HEADER);
+        // Frames 0, 0, 1, 1, 2, 2; characters 0, 1, 0, 1, 0, 1.
+        for (n, line) in lines[1..].iter().enumerate() {
+            let fields: Vec<&str> = line.split(',').collect();
+            assert_eq!(fields[0], (n / 2).to_string());
+            assert_eq!(fields[2], (n % 2).to_string());
+        }
+        assert_eq!(lines.len(), 1 + 3 * 2);
     }
 }

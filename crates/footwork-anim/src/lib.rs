@@ -11,7 +11,7 @@
 //! - Exporters: [`to_bvh`], [`to_glb`], [`to_csv`] (formats in `docs/formats.md`), at the
 //!   recording's rate or resampled to a frame rate, in the skeleton's rest pose or a T-pose
 //!   ([`export`]); the streaming pieces ([`bvh_header`], [`bvh_motion_line`], [`write_glb`],
-//!   [`csv::csv_row`]) for hosts that write crowds frame by frame.
+//!   [`TrajectoryCsv`]) for hosts that write crowds frame by frame.
 //!
 //! ```
 //! use footwork_anim::{pose_from_frame, PoseStyle, Skeleton};
@@ -55,7 +55,7 @@ pub mod record;
 pub mod skeleton;
 
 pub use bvh::{bvh_header, bvh_motion_line, euler_zxy_rad, to_bvh, BvhOptions, LengthUnit};
-pub use csv::{to_csv, CSV_HEADER};
+pub use csv::{to_csv, TrajectoryCsv, CSV_HEADER};
 pub use error::ExportError;
 pub use export::{
     check_fps, frame_count, slerp, EmitFrame, ExportRig, FrameLayout, Resampler, RestPose, Segment,

@@ -19,7 +19,7 @@ use std::time::{Duration, Instant};
 use footwork_anim::{
     bvh_header, bvh_motion_line, pose_into, EmitFrame, ExportRig, FrameLayout, GlbChannel,
     GlbCharacter, GlbOptions, GlbScene, LengthUnit, PathArea, PlankPose, Pose, PoseStyle,
-    Resampler, RestPose, Segment, Skeleton, WorldGeometry, CSV_HEADER,
+    Resampler, RestPose, Segment, Skeleton, TrajectoryCsv, WorldGeometry,
 };
 use footwork_core::World;
 use footwork_scenes::Observer;
@@ -298,8 +298,7 @@ pub struct Exporter<'a> {
     started: bool,
     error: Option<CliError>,
     csv: Option<BufWriter<File>>,
-    csv_text: String,
-    csv_frame: u64,
+    csv_rows: TrajectoryCsv,
     animated: Vec<Animated>,
     plank_offset: usize,
     planks_at_start: Vec<PlankPose>,
@@ -335,8 +334,7 @@ impl<'a> Exporter<'a> {
             started: false,
             error: None,
             csv: None,
-            csv_text: String::new(),
-            csv_frame: 0,
+            csv_rows: TrajectoryCsv::new(),
             animated: Vec::new(),
             plank_offset: 0,
             planks_at_start: Vec::new(),
@@ -352,18 +350,10 @@ impl<'a> Exporter<'a> {
 
     /// Opens the files and sizes the records from the world at time 0.
     fn start(&mut self, world: &World) -> Result<(), CliError> {
-        let mut csv = BufWriter::new(
+        self.csv = Some(BufWriter::new(
             self.staged
                 .create_file(&format!("{}trajectory.csv", self.prefix))?,
-        );
-        writeln!(csv, "{CSV_HEADER}").map_err(|e| {
-            CliError::io(
-                std::path::Path::new("trajectory.csv"),
-                "cannot write file",
-                e,
-            )
-        })?;
-        self.csv = Some(csv);
+        ));
         let mut layout = FrameLayout::default();
         for (id, name) in self.characters.iter().take(self.settings.animate) {
             let frame = world
@@ -420,13 +410,9 @@ impl<'a> Exporter<'a> {
             )
         };
         // Every character's CSV line.
-        for (i, (id, _)) in self.characters.iter().enumerate() {
-            if let Some(frame) = world.frame(*id) {
-                footwork_anim::csv::csv_row(&mut self.csv_text, self.csv_frame, i, &frame);
-            }
-        }
-        self.csv_frame += 1;
-        if self.csv_text.len() >= CSV_BUFFER_BYTES {
+        self.csv_rows
+            .push_frame(world, self.characters.iter().map(|(id, _)| *id));
+        if self.csv_rows.pending_len() >= CSV_BUFFER_BYTES {
             self.flush_csv().map_err(io_error)?;
         }
         // The animated characters' poses and the planks, as one record.
@@ -463,11 +449,10 @@ impl<'a> Exporter<'a> {
     }
 
     fn flush_csv(&mut self) -> io::Result<()> {
-        if let Some(csv) = self.csv.as_mut() {
-            csv.write_all(self.csv_text.as_bytes())?;
+        match self.csv.as_mut() {
+            Some(csv) => self.csv_rows.write_to(csv),
+            None => Ok(()),
         }
-        self.csv_text.clear();
-        Ok(())
     }
 
     /// Ends the run: writes the rest of the CSV, assembles the GLB and the BVH files, removes
