@@ -11,6 +11,7 @@
 
 # %%
 import argparse
+import io
 import math
 import os
 import sys
@@ -29,8 +30,9 @@ import footwork as fw  # noqa: E402
 parser = argparse.ArgumentParser(description="Plot the push-recovery map.")
 parser.add_argument("--small", action="store_true", help="the small grid")
 parser.add_argument("--ray", action="store_true", help="run the cases on a local Ray cluster")
-parser.add_argument("--out", default="push_map.png", help="the PNG to write")
+parser.add_argument("--out", default="push_map.png", help="the PNG to write (a new file: an existing one is refused)")
 args, _ = parser.parse_known_args()
+push_map_ray.refuse_existing(args.out)
 grid = push_map_ray.SMALL_GRID if args.small else push_map_ray.FULL_GRID
 
 # %% Run the grid.
@@ -68,5 +70,7 @@ for mass in grid["mass_kg"]:
 ax.set_title("Largest push recovered while standing (N s, 0.1 s pushes)")
 ax.legend(loc="lower left", bbox_to_anchor=(-0.1, -0.15), fontsize=8)
 fig.tight_layout()
-fig.savefig(args.out, dpi=100)
+png = io.BytesIO()
+fig.savefig(png, format="png", dpi=100)
+push_map_ray.write_new(args.out, png.getvalue())
 print(f"plot written to {args.out}")

@@ -18,6 +18,7 @@ import argparse
 import itertools
 import json
 import math
+import os
 import sys
 
 import footwork as fw
@@ -111,6 +112,22 @@ def largest_recovered(rows):
     return table
 
 
+def refuse_existing(path):
+    """Exits with an error when `path` exists: the examples write only new files, never over
+    someone else's."""
+    if path and os.path.lexists(path):
+        sys.exit(f"{sys.argv[0]}: --out {path}: the file exists; choose another name or move it away")
+
+
+def write_new(path, data):
+    """Writes `data` (bytes) into a new file at `path`, refusing an existing one."""
+    try:
+        with open(path, "xb") as f:
+            f.write(data)
+    except FileExistsError:
+        refuse_existing(path)
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--address", help="Ray cluster address (default: start a local one)")
@@ -121,8 +138,9 @@ def main(argv=None):
         action="store_true",
         help="also run the grid with the built-in map and fail unless the results are identical",
     )
-    parser.add_argument("--out", help="write the map as JSON to this file")
+    parser.add_argument("--out", help="write the map as JSON to this new file (an existing one is refused)")
     args = parser.parse_args(argv)
+    refuse_existing(args.out)
 
     import ray
 
@@ -145,8 +163,8 @@ def main(argv=None):
             f"{t['direction_deg']:8.1f} {t['largest_recovered_n_s']:8.1f}"
         )
     if args.out:
-        with open(args.out, "w") as f:
-            json.dump({"grid": grid, "cases": rows, "largest_recovered": table}, f, indent=2)
+        text = json.dumps({"grid": grid, "cases": rows, "largest_recovered": table}, indent=2)
+        write_new(args.out, text.encode())
         print(f"map written to {args.out}")
     if args.check_serial:
         serial_rows, serial_results = push_map(grid, map=map)

@@ -51,3 +51,14 @@ def test_the_plot_example_writes_a_non_blank_png(tmp_path):
     assert np.std(pixels[..., :3]) > 0.05
     colours = np.unique(pixels[..., :3].reshape(-1, 3).round(2), axis=0)
     assert len(colours) > 20
+
+
+def test_the_examples_refuse_an_existing_out_file_and_leave_it(tmp_path):
+    mine = tmp_path / "mine.txt"
+    mine.write_text("my own file")
+    for example in ("push_map_ray.py", "push_map_plot.py"):
+        p = run([EXAMPLES / example, "--small", "--out", mine], tmp_path, MPLBACKEND="Agg")
+        assert p.returncode != 0, example
+        assert f"--out {mine}: the file exists" in p.stderr, p.stderr
+        assert mine.read_text() == "my own file"
+    assert sorted(f.name for f in tmp_path.iterdir()) == ["mine.txt"]
