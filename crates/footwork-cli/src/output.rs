@@ -291,19 +291,24 @@ impl StagedDir {
     }
 
     /// Creates the file `relative` inside the staging directory (and its sub-directories),
-    /// for a writer that streams into it.
+    /// for a writer that streams into it. A name this run already wrote is an error: two
+    /// outputs under one name would leave only the second.
     pub fn create_file(&self, relative: &str) -> Result<fs::File, CliError> {
+        let first = self
+            .written
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .insert(relative.to_string());
+        if !first {
+            return Err(CliError::Failed(format!(
+                "two outputs of this run are named `{relative}`; nothing was written"
+            )));
+        }
         let path = self.staging.join(relative);
         if let Some(dir) = path.parent() {
             fs::create_dir_all(dir).map_err(|e| CliError::io(dir, "cannot create directory", e))?;
         }
-        let file =
-            fs::File::create(&path).map_err(|e| CliError::io(&path, "cannot write file", e))?;
-        self.written
-            .lock()
-            .unwrap_or_else(|e| e.into_inner())
-            .insert(relative.to_string());
-        Ok(file)
+        fs::File::create(&path).map_err(|e| CliError::io(&path, "cannot write file", e))
     }
 
     /// Writes `bytes` to `relative` inside the staging directory, creating sub-directories.
@@ -415,5 +420,27 @@ impl Drop for StagedDir {
         if !self.committed {
             let _ = fs::remove_dir_all(&self.staging);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_name_written_twice_is_an_error_and_nothing_is_committed() {
+        let dir =
+            std::env::temp_dir().join(format!("footwork-output-twice-{}", std::process::id()));
+        let _ = fs::remove_dir_all(&dir);
+        fs::create_dir_all(&dir).unwrap();
+        let staged = StagedDir::create(&dir.join("out")).unwrap();
+        staged.write("a.txt", "first").unwrap();
+        let again = staged.write("a.txt", "second").unwrap_err();
+        assert!(again.to_string().contains("`a.txt`"), "{again}");
+        assert_eq!(staged.read("a.txt").unwrap(), b"first");
+        drop(staged);
+        // The staging folder went with the dropped run; the target was never made.
+        assert_eq!(fs::read_dir(&dir).unwrap().count(), 0);
+        fs::remove_dir_all(&dir).unwrap();
     }
 }
