@@ -4,8 +4,11 @@
 //! the character states must print the same (`{:?}` of an f64 is its shortest round-trip
 //! decimal, so equal text is equal bits, signed zeros included) and the world digests agree.
 
+mod support;
+
 use footwork_core::*;
-use glam::{DVec2, DVec3};
+use glam::DVec3;
+use support::scenes::{bridge_world, cross_bridge, stairs_terrain};
 
 /// A world with one character of `params` under `command`, on `terrain`.
 fn scene(terrain: Terrain, params: CharacterParams, command: Command) -> World {
@@ -25,32 +28,8 @@ fn walk(speed_mps: f64) -> Command {
     }
 }
 
-fn stairs() -> Terrain {
-    Terrain {
-        pieces: vec![
-            TerrainPiece::Flat { height_m: 0.0 },
-            TerrainPiece::Stairs {
-                start_xz: DVec2::new(0.0, 2.0),
-                heading_rad: 0.0,
-                rise_m: 0.15,
-                run_m: 0.3,
-                steps_up: 5,
-                top_length_m: 1.0,
-                steps_down: 5,
-            },
-        ],
-    }
-}
-
 fn bridge() -> World {
-    let bridge = BridgeParams::default();
-    let far = bridge.start_xz.y + bridge.length_m();
-    let mut w = World::new(WorldParams {
-        terrain: bridge.ravine_terrain(2.0, 6.0, 10.0),
-        bridge: Some(bridge),
-        ..Default::default()
-    })
-    .unwrap();
+    let (mut w, far) = bridge_world();
     let id = w
         .add_character(CharacterParams::default(), CharacterInit::default())
         .unwrap();
@@ -67,15 +46,7 @@ fn bridge() -> World {
         },
     )
     .unwrap();
-    w.set_command(
-        id,
-        Command::Path {
-            waypoints: vec![DVec3::new(0.0, 0.0, far + 1.5)],
-            speed_mps: 0.8,
-            goal_radius_m: 0.3,
-        },
-    )
-    .unwrap();
+    w.set_command(id, cross_bridge(far)).unwrap();
     w
 }
 
@@ -173,6 +144,6 @@ fn clearing_the_caches_changes_no_bit_on_other_bodies_and_legs() {
 #[test]
 fn clearing_the_caches_changes_no_bit_on_stairs_and_the_bridge() {
     let d = CharacterParams::default();
-    check_lockstep("stairs", scene(stairs(), d, walk(0.8)), 1500);
+    check_lockstep("stairs", scene(stairs_terrain(), d, walk(0.8)), 1500);
     check_lockstep("bridge", bridge(), 1200);
 }

@@ -4,8 +4,11 @@
 //! When a deliberate change of the model moves these digests, re-run with `--nocapture`,
 //! check the scenes still behave (tests/model.rs) and paste the new values.
 
+mod support;
+
 use footwork_core::*;
 use glam::{DVec2, DVec3};
+use support::scenes::{bridge_world, cross_bridge};
 
 fn walking(world: &mut World, n: usize, speed: f64) {
     for i in 0..n {
@@ -38,14 +41,7 @@ fn walk_scene() -> World {
 }
 
 fn bridge_scene() -> World {
-    let bridge = BridgeParams::default();
-    let far = bridge.start_xz.y + bridge.length_m();
-    let mut w = World::new(WorldParams {
-        terrain: bridge.ravine_terrain(2.0, 6.0, 10.0),
-        bridge: Some(bridge),
-        ..Default::default()
-    })
-    .unwrap();
+    let (mut w, far) = bridge_world();
     let id = w
         .add_character(CharacterParams::default(), CharacterInit::default())
         .unwrap();
@@ -62,15 +58,7 @@ fn bridge_scene() -> World {
         },
     )
     .unwrap();
-    w.set_command(
-        id,
-        Command::Path {
-            waypoints: vec![DVec3::new(0.0, 0.0, far + 1.5)],
-            speed_mps: 0.8,
-            goal_radius_m: 0.3,
-        },
-    )
-    .unwrap();
+    w.set_command(id, cross_bridge(far)).unwrap();
     w
 }
 

@@ -10,6 +10,7 @@ mod support;
 use footwork_core::*;
 use glam::{DVec2, DVec3};
 use support::gait_metrics::{measure_straight_gait, TABLE_HEADER};
+use support::scenes::{bridge_world, cross_bridge};
 
 /// The window: a 14 s walk, figures after 5 s (the gait has settled by then).
 const WARMUP_S: f64 = 5.0;
@@ -168,30 +169,6 @@ fn push_recovery_stays_above_the_sweep_floors() {
     assert!(failures.is_empty(), "{failures:#?}");
 }
 
-fn bridge_world() -> (World, f64) {
-    let bridge = BridgeParams::default();
-    let far = bridge.start_xz.y + bridge.length_m();
-    let w = World::new(WorldParams {
-        terrain: bridge.ravine_terrain(2.0, 6.0, 10.0),
-        bridge: Some(bridge),
-        ..Default::default()
-    })
-    .unwrap();
-    (w, far)
-}
-
-fn cross(w: &mut World, id: usize, far: f64) {
-    w.set_command(
-        id,
-        Command::Path {
-            waypoints: vec![DVec3::new(0.0, 0.0, far + 1.5)],
-            speed_mps: 0.8,
-            goal_radius_m: 0.3,
-        },
-    )
-    .unwrap();
-}
-
 /// A sideways push under 20 N s while crossing the bridge is met by corrective steps on the
 /// deck: every touchdown between the bridge's ends lands on a plank, and the crossing ends
 /// at the goal.
@@ -205,7 +182,7 @@ fn a_sideways_push_on_the_bridge_is_met_with_steps_on_the_deck() {
                 let id = w
                     .add_character(CharacterParams::default(), CharacterInit::default())
                     .unwrap();
-                cross(&mut w, id, far);
+                w.set_command(id, cross_bridge(far)).unwrap();
                 w.add_push(
                     id,
                     Push {
@@ -267,7 +244,7 @@ fn the_bridge_crossing_under_random_pushes_reaches_the_goal_for_every_seed() {
             },
         )
         .unwrap();
-        cross(&mut w, id, far);
+        w.set_command(id, cross_bridge(far)).unwrap();
         w.step_n(2500).unwrap();
         let s = w.state(id).unwrap();
         if s.fall_time_s.is_some() || !s.goal_reached {

@@ -1,8 +1,11 @@
 //! Acceptance tests of the model (issue 2): each pins a behaviour with a number and a
 //! tolerance that a physical argument justifies.
 
+mod support;
+
 use footwork_core::*;
 use glam::{DVec2, DVec3};
+use support::scenes::{bridge_world, cross_bridge, stairs_terrain};
 
 fn flat() -> World {
     World::new(WorldParams::default()).unwrap()
@@ -187,20 +190,7 @@ fn a_constant_pull_keeps_the_speed_with_the_eq8_bias_and_both_traces_are_recorde
 
 fn stairs_world() -> World {
     World::new(WorldParams {
-        terrain: Terrain {
-            pieces: vec![
-                TerrainPiece::Flat { height_m: 0.0 },
-                TerrainPiece::Stairs {
-                    start_xz: DVec2::new(0.0, 2.0),
-                    heading_rad: 0.0,
-                    rise_m: 0.15,
-                    run_m: 0.3,
-                    steps_up: 5,
-                    top_length_m: 1.0,
-                    steps_down: 5,
-                },
-            ],
-        },
+        terrain: stairs_terrain(),
         ..Default::default()
     })
     .unwrap()
@@ -316,14 +306,7 @@ fn walks_up_and_down_a_ten_degree_slope() {
 
 #[test]
 fn crosses_a_bridge_of_fourteen_planks_under_random_pushes_and_moves_the_planks() {
-    let bridge = BridgeParams::default();
-    let far = bridge.start_xz.y + bridge.length_m();
-    let mut w = World::new(WorldParams {
-        terrain: bridge.ravine_terrain(2.0, 6.0, 10.0),
-        bridge: Some(bridge),
-        ..Default::default()
-    })
-    .unwrap();
+    let (mut w, far) = bridge_world();
     assert!(w.planks().len() >= 10);
     let id = standing(&mut w, CharacterParams::default());
     w.set_random_pushes(
@@ -339,15 +322,7 @@ fn crosses_a_bridge_of_fourteen_planks_under_random_pushes_and_moves_the_planks(
         },
     )
     .unwrap();
-    w.set_command(
-        id,
-        Command::Path {
-            waypoints: vec![DVec3::new(0.0, 0.0, far + 1.5)],
-            speed_mps: 0.8,
-            goal_radius_m: 0.3,
-        },
-    )
-    .unwrap();
+    w.set_command(id, cross_bridge(far)).unwrap();
     let mut max_plank_displacement: f64 = 0.0;
     let mut on_planks = 0;
     for _ in 0..1500 {

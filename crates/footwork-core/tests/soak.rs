@@ -11,12 +11,15 @@
 //! `FOOTWORK_SOAK_CASES=N` changes the number of cases (default 10,000 with `--release`,
 //! 1,000 in an unoptimised build).
 
+mod support;
+
 use std::fmt::Write as _;
 
 use footwork_core::rng::SplitMix64;
 use footwork_core::*;
 use glam::{DVec2, DVec3};
 use rayon::prelude::*;
+use support::scenes::stairs_terrain;
 
 /// The character recovers from 40 N s forward/backward (400 N x 0.1 s) and 30 N s sideways:
 /// the largest impulse is three times the sagittal figure.
@@ -111,23 +114,6 @@ struct Outcome {
     max_end_tilt_rad: f64,
 }
 
-fn stairs() -> Terrain {
-    Terrain {
-        pieces: vec![
-            TerrainPiece::Flat { height_m: 0.0 },
-            TerrainPiece::Stairs {
-                start_xz: DVec2::new(0.0, 2.0),
-                heading_rad: 0.0,
-                rise_m: 0.15,
-                run_m: 0.3,
-                steps_up: 5,
-                top_length_m: 1.0,
-                steps_down: 5,
-            },
-        ],
-    }
-}
-
 /// The bridge of `tests/model.rs`: platforms at both ends, the ground 2 m below.
 fn bridge_world_params() -> WorldParams {
     let bridge = BridgeParams::default();
@@ -160,7 +146,7 @@ fn build(scene: Scene) -> World {
         // The first stair starts at z = 2; the last one ends at z = 6.
         Scene::Stairs => (
             WorldParams {
-                terrain: stairs(),
+                terrain: stairs_terrain(),
                 ..Default::default()
             },
             1.2,
