@@ -8,7 +8,7 @@ mod support;
 
 use footwork_core::*;
 use glam::DVec3;
-use support::scenes::{bridge_world, cross_bridge, stairs_terrain};
+use support::scenes::{bridge_world, cross_bridge, stairs_terrain, walk_along_z};
 
 /// A world with one character of `params` under `command`, on `terrain`.
 fn scene(terrain: Terrain, params: CharacterParams, command: Command) -> World {
@@ -20,12 +20,6 @@ fn scene(terrain: Terrain, params: CharacterParams, command: Command) -> World {
     let id = w.add_character(params, CharacterInit::default()).unwrap();
     w.set_command(id, command).unwrap();
     w
-}
-
-fn walk(speed_mps: f64) -> Command {
-    Command::Velocity {
-        velocity_mps: DVec3::new(0.0, 0.0, speed_mps),
-    }
 }
 
 fn bridge() -> World {
@@ -90,7 +84,11 @@ fn check_lockstep(label: &str, w: World, steps: u64) {
 #[test]
 fn clearing_the_caches_changes_no_bit_walking_turning_and_pushed() {
     let d = CharacterParams::default();
-    check_lockstep("walk", scene(Terrain::flat(), d.clone(), walk(1.2)), 900);
+    check_lockstep(
+        "walk",
+        scene(Terrain::flat(), d.clone(), walk_along_z(1.2)),
+        900,
+    );
     let path = Command::Path {
         waypoints: vec![
             DVec3::new(0.0, 0.0, 2.0),
@@ -126,7 +124,11 @@ fn clearing_the_caches_changes_no_bit_on_other_bodies_and_legs() {
         oriented_body: false,
         ..Default::default()
     };
-    check_lockstep("point mass", scene(Terrain::flat(), point, walk(1.0)), 600);
+    check_lockstep(
+        "point mass",
+        scene(Terrain::flat(), point, walk_along_z(1.0)),
+        600,
+    );
     let spring = CharacterParams {
         leg_model: LegModel::SpringDamper {
             frequency_hz: 3.0,
@@ -136,7 +138,7 @@ fn clearing_the_caches_changes_no_bit_on_other_bodies_and_legs() {
     };
     check_lockstep(
         "spring legs",
-        scene(Terrain::flat(), spring, walk(1.0)),
+        scene(Terrain::flat(), spring, walk_along_z(1.0)),
         600,
     );
 }
@@ -144,6 +146,10 @@ fn clearing_the_caches_changes_no_bit_on_other_bodies_and_legs() {
 #[test]
 fn clearing_the_caches_changes_no_bit_on_stairs_and_the_bridge() {
     let d = CharacterParams::default();
-    check_lockstep("stairs", scene(stairs_terrain(), d, walk(0.8)), 1500);
+    check_lockstep(
+        "stairs",
+        scene(stairs_terrain(), d, walk_along_z(0.8)),
+        1500,
+    );
     check_lockstep("bridge", bridge(), 1200);
 }

@@ -8,7 +8,7 @@ mod support;
 
 use footwork_core::*;
 use glam::{DVec2, DVec3};
-use support::scenes::{bridge_world, cross_bridge};
+use support::scenes::{bridge_world, cross_bridge, walk_along_z};
 
 fn walking(world: &mut World, n: usize, speed: f64) {
     for i in 0..n {
@@ -23,14 +23,7 @@ fn walking(world: &mut World, n: usize, speed: f64) {
                 },
             )
             .unwrap();
-        world
-            .set_command(
-                id,
-                Command::Velocity {
-                    velocity_mps: DVec3::new(0.0, 0.0, speed),
-                },
-            )
-            .unwrap();
+        world.set_command(id, walk_along_z(speed)).unwrap();
     }
 }
 

@@ -10,7 +10,8 @@ mod support;
 use footwork_core::*;
 use glam::{DVec2, DVec3};
 use support::gait_metrics::{measure_straight_gait, TABLE_HEADER};
-use support::scenes::{bridge_world, cross_bridge};
+use support::mean_and_sd;
+use support::scenes::{bridge_world, cross_bridge, walk_along_z};
 
 /// The window: a 14 s walk, figures after 5 s (the gait has settled by then).
 const WARMUP_S: f64 = 5.0;
@@ -134,13 +135,7 @@ fn push_recovery_stays_above_the_sweep_floors() {
             };
             let id = w.add_character(params, CharacterInit::default()).unwrap();
             if walking {
-                w.set_command(
-                    id,
-                    Command::Velocity {
-                        velocity_mps: DVec3::new(0.0, 0.0, 1.0),
-                    },
-                )
-                .unwrap();
+                w.set_command(id, walk_along_z(1.0)).unwrap();
             }
             let rad = f64::to_radians(deg);
             let force = impulse / 0.1;
@@ -268,13 +263,7 @@ fn per_step_speeds(
 ) -> (Vec<f64>, usize, bool) {
     let mut w = World::new(WorldParams::default()).unwrap();
     let id = w.add_character(params, CharacterInit::default()).unwrap();
-    w.set_command(
-        id,
-        Command::Velocity {
-            velocity_mps: DVec3::new(0.0, 0.0, speed_mps),
-        },
-    )
-    .unwrap();
+    w.set_command(id, walk_along_z(speed_mps)).unwrap();
     w.add_pull(
         id,
         Pull {
@@ -301,15 +290,6 @@ fn per_step_speeds(
         .collect();
     let backward = touchdowns.windows(2).filter(|p| p[1].2 < p[0].2).count();
     (speeds, backward, w.state(id).unwrap().fall_time_s.is_some())
-}
-
-fn mean_and_sd(xs: &[f64]) -> (f64, f64) {
-    let n = xs.len() as f64;
-    let m = xs.iter().sum::<f64>() / n;
-    (
-        m,
-        (xs.iter().map(|x| (x - m).powi(2)).sum::<f64>() / n).sqrt(),
-    )
 }
 
 /// Eq 8 in the paper's own setting: the point-mass body (`oriented_body = false`) walking at

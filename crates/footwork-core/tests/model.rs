@@ -5,7 +5,8 @@ mod support;
 
 use footwork_core::*;
 use glam::{DVec2, DVec3};
-use support::scenes::{bridge_world, cross_bridge, stairs_terrain};
+use support::mean_and_sd;
+use support::scenes::{bridge_world, cross_bridge, stairs_terrain, walk_along_z};
 
 fn flat() -> World {
     World::new(WorldParams::default()).unwrap()
@@ -18,14 +19,7 @@ fn standing(world: &mut World, params: CharacterParams) -> usize {
 }
 
 fn walk(world: &mut World, id: usize, speed_mps: f64) {
-    world
-        .set_command(
-            id,
-            Command::Velocity {
-                velocity_mps: DVec3::new(0.0, 0.0, speed_mps),
-            },
-        )
-        .unwrap();
+    world.set_command(id, walk_along_z(speed_mps)).unwrap();
 }
 
 /// Standing still for `seconds`: has the character come to rest, standing?
@@ -134,11 +128,6 @@ fn walking_holds_the_commanded_speed_within_five_percent() {
     }
 }
 
-fn std_dev(xs: &[f64]) -> f64 {
-    let m = xs.iter().sum::<f64>() / xs.len() as f64;
-    (xs.iter().map(|x| (x - m).powi(2)).sum::<f64>() / xs.len() as f64).sqrt()
-}
-
 #[test]
 fn a_constant_pull_keeps_the_speed_with_the_eq8_bias_and_both_traces_are_recorded() {
     let mut rows = Vec::new();
@@ -167,7 +156,7 @@ fn a_constant_pull_keeps_the_speed_with_the_eq8_bias_and_both_traces_are_recorde
             assert!((mean - 1.0).abs() <= 0.1, "bias on: mean speed {mean}");
         }
         assert!(w.state(id).unwrap().fall_time_s.is_none());
-        sds.push(std_dev(&trace));
+        sds.push(mean_and_sd(&trace).1);
         rows.push(trace);
     }
     // Record both traces for the docs (the paper's Eq 8 velocity plot).

@@ -5,6 +5,8 @@
 use footwork_core::*;
 use glam::DVec3;
 
+use super::scenes::walk_along_z;
+
 /// What one straight walk (or run) measures over its window.
 #[derive(Debug, Clone, Copy)]
 pub struct GaitFigures {
@@ -77,13 +79,7 @@ pub fn measure_straight_gait(
 ) -> GaitFigures {
     let mut w = World::new(WorldParams::default()).unwrap();
     let id = w.add_character(params, CharacterInit::default()).unwrap();
-    w.set_command(
-        id,
-        Command::Velocity {
-            velocity_mps: DVec3::new(0.0, 0.0, speed_mps),
-        },
-    )
-    .unwrap();
+    w.set_command(id, walk_along_z(speed_mps)).unwrap();
     let dt = w.dt_s();
     let g = w.gravity_mps2();
     let mass = w.character(id).unwrap().params.mass_kg;

@@ -1,8 +1,15 @@
-//! Scenes several test files build alike: the five-stair flight, the bridge over its ravine
-//! and the walk that crosses it.
+//! Scenes several test files build alike: the walk along +Z, the five-stair flight, the
+//! bridge over its ravine and the walk that crosses it.
 
 use footwork_core::*;
 use glam::{DVec2, DVec3};
+
+/// Walking straight along +Z at `speed_mps` (m/s).
+pub fn walk_along_z(speed_mps: f64) -> Command {
+    Command::Velocity {
+        velocity_mps: DVec3::new(0.0, 0.0, speed_mps),
+    }
+}
 
 /// Flat ground at 0 with a flight from z = 2 m along +Z: five stairs up (0.15 m rise, 0.3 m
 /// run), a 1 m landing and five stairs down; the last tread ends at z = 6 m.
