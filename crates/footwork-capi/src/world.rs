@@ -4,7 +4,9 @@
 use std::ffi::c_char;
 
 use footwork_embed::glam::DVec2;
-use footwork_embed::{CharacterInit, Simulation, Terrain, TerrainPiece, WorldParams};
+use footwork_embed::{
+    CharacterInit, EmbedError, ParamError, Simulation, Terrain, TerrainPiece, WorldParams,
+};
 
 use crate::args::{id_of, slice_in, str_in, write_out};
 use crate::handle::{with_world, Failure};
@@ -12,18 +14,16 @@ use crate::types::{dvec3, vec3};
 use crate::*;
 
 /// A whole, non-negative count given as a double (a terrain parameter).
-fn whole_count(field: &str, value: f64) -> Result<u32, Failure> {
+fn whole_count(field: &str, value: f64) -> Result<u32, EmbedError> {
     if value.is_finite() && value >= 0.0 && value.fract() == 0.0 && value <= u32::MAX as f64 {
         Ok(value as u32)
     } else {
-        Err(Failure::invalid(format!(
-            "invalid `{field}` = {value}: allowed a whole number >= 0"
-        )))
+        Err(ParamError::new(field, value, "a whole number >= 0").into())
     }
 }
 
-/// The core's terrain piece for a C description (the core validates the values when the
-/// world is built).
+/// The core's terrain piece for a C description (the core validates the values, a grid's
+/// height count included, when the world is built).
 ///
 /// # Safety
 /// `piece.heights` is NULL or points to `piece.heights_len` values that live for the call.
@@ -64,13 +64,6 @@ unsafe fn terrain_piece(index: usize, piece: &FwTerrainPiece) -> Result<TerrainP
             let nz = whole_count(&field("nz"), p[4])? as usize;
             // SAFETY: the caller's contract on `heights`.
             let heights = unsafe { slice_in(piece.heights, piece.heights_len, &field("heights")) }?;
-            if nx.checked_mul(nz) != Some(heights.len()) {
-                return Err(Failure::invalid(format!(
-                    "invalid `{}` = {}: allowed nx * nz = {nx} * {nz} values",
-                    field("heights_len"),
-                    heights.len()
-                )));
-            }
             TerrainPiece::Grid {
                 origin_xz: DVec2::new(p[0], p[1]),
                 cell_m: p[2],
@@ -80,10 +73,10 @@ unsafe fn terrain_piece(index: usize, piece: &FwTerrainPiece) -> Result<TerrainP
             }
         }
         kind => {
-            return Err(Failure::invalid(format!(
-                "invalid `{}` = {kind}: allowed FW_TERRAIN_FLAT (0) to FW_TERRAIN_GRID (5)",
-                field("kind")
-            )))
+            let allowed = "FW_TERRAIN_FLAT (0) to FW_TERRAIN_GRID (5)";
+            return Err(
+                EmbedError::from(ParamError::new(field("kind"), kind.into(), allowed)).into(),
+            );
         }
     })
 }
