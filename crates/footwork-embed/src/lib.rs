@@ -235,15 +235,19 @@ impl Simulation {
         self.stopped.as_ref()
     }
 
+    fn unknown_character(&self, id: usize) -> EmbedError {
+        EmbedError::UnknownId {
+            kind: "character",
+            id,
+            count: self.world.character_count(),
+        }
+    }
+
     fn check_id(&self, id: usize) -> Result<(), EmbedError> {
         if id < self.world.character_count() {
             Ok(())
         } else {
-            Err(EmbedError::UnknownId {
-                kind: "character",
-                id,
-                count: self.world.character_count(),
-            })
+            Err(self.unknown_character(id))
         }
     }
 
@@ -459,12 +463,9 @@ impl Simulation {
     /// Character `id` as a host sees it now: CoM, velocity, orientation, feet, contacts,
     /// phase, counts.
     pub fn frame(&self, id: usize) -> Result<CharacterFrame, EmbedError> {
-        self.check_id(id)?;
-        self.world.frame(id).ok_or(EmbedError::UnknownId {
-            kind: "character",
-            id,
-            count: self.world.character_count(),
-        })
+        self.world
+            .frame(id)
+            .ok_or_else(|| self.unknown_character(id))
     }
 
     /// Every character's frame, in id order.
