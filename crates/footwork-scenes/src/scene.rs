@@ -820,67 +820,43 @@ impl Scenario {
             .as_ref()
             .map_or(CharacterParams::DEFAULT_LEG_REST_LENGTH_M, |l| *l.get_ref());
         let d = CharacterParams::for_leg_length(leg_m);
-        let (impulse_e, impulse_kb) = match LegModel::IMPULSE_DEFAULT.for_leg_length(leg_m) {
-            LegModel::Impulse {
-                restitution,
-                knee_bias_rate_per_s,
-            } => (restitution, knee_bias_rate_per_s),
-            LegModel::SpringDamper { .. } => (0.0, 5.0),
-        };
-        let (spring_f, spring_zeta) = match LegModel::SPRING_DEFAULT.for_leg_length(leg_m) {
-            LegModel::SpringDamper {
-                frequency_hz,
-                damping_ratio,
-            } => (frequency_hz, damping_ratio),
-            LegModel::Impulse { .. } => (3.0, 0.3),
-        };
-        let leg_model = match c.leg.as_ref() {
-            None => d.leg_model,
+        // The leg model the file names, at the defaults of this leg, then every parameter
+        // the table gives by the core's parameter tables (a leg's by its `LEG_PARAMS` name);
+        // the world validates them together when the character is added.
+        let (leg_model, leg_given) = match c.leg.as_ref() {
+            None => (d.leg_model, vec![]),
             Some(LegToml::Impulse {
                 restitution,
                 knee_bias_rate_per_s,
-            }) => LegModel::Impulse {
-                restitution: opt(
-                    &mut spans,
-                    "character.leg.restitution",
-                    &p("leg.impulse.restitution"),
-                    restitution,
-                    impulse_e,
-                ),
-                knee_bias_rate_per_s: opt(
-                    &mut spans,
-                    "character.leg.knee_bias_rate_per_s",
-                    &p("leg.impulse.knee_bias_rate_per_s"),
-                    knee_bias_rate_per_s,
-                    impulse_kb,
-                ),
-            },
+            }) => (
+                LegModel::IMPULSE_DEFAULT.for_leg_length(leg_m),
+                vec![
+                    ("leg.impulse.restitution", restitution),
+                    ("leg.impulse.knee_bias_rate_per_s", knee_bias_rate_per_s),
+                ],
+            ),
             Some(LegToml::SpringDamper {
                 frequency_hz,
                 damping_ratio,
-            }) => LegModel::SpringDamper {
-                frequency_hz: opt(
-                    &mut spans,
-                    "character.leg.frequency_hz",
-                    &p("leg.spring_damper.frequency_hz"),
-                    frequency_hz,
-                    spring_f,
-                ),
-                damping_ratio: opt(
-                    &mut spans,
-                    "character.leg.damping_ratio",
-                    &p("leg.spring_damper.damping_ratio"),
-                    damping_ratio,
-                    spring_zeta,
-                ),
-            },
+            }) => (
+                LegModel::SPRING_DEFAULT.for_leg_length(leg_m),
+                vec![
+                    ("leg.spring_damper.frequency_hz", frequency_hz),
+                    ("leg.spring_damper.damping_ratio", damping_ratio),
+                ],
+            ),
         };
-        // Every parameter the table gives, by the core's parameter table; the world
-        // validates them together when the character is added.
         let mut params = CharacterParams { leg_model, ..d };
         for (name, value, span) in c.given_params() {
             params.set_unchecked(name, value);
             spans.add(format!("character.{name}"), p(name), span);
+        }
+        for (name, value) in leg_given {
+            let Some(v) = value else { continue };
+            let spec =
+                CharacterParams::spec(name).expect("the schema's leg keys are LEG_PARAMS rows");
+            params.set_unchecked(name, *v.get_ref());
+            spans.add(spec.error_field(), p(name), v.span());
         }
         let s = &c.start;
         let di = CharacterInit::default();
