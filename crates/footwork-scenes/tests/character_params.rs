@@ -5,6 +5,7 @@
 //! field added to the core without the schema makes this file fail to compile, and a field the
 //! schema reads but does not pass on makes the comparison fail.
 
+use footwork_core::params::{ParamKind, CHARACTER_PARAMS};
 use footwork_core::{CharacterParams, LegModel};
 use footwork_scenes::{parse, Location, ScenarioErrorKind};
 
@@ -91,75 +92,16 @@ fn the_test_scenario_sets_no_field_to_its_default() {
     // Otherwise a field the schema ignores (left at the default) would still compare equal.
     let d = CharacterParams::default();
     let p = params_of(EVERY_FIELD);
-    let differs = [
-        ("mass_kg", p.mass_kg != d.mass_kg),
-        (
-            "leg_rest_length_m",
-            p.leg_rest_length_m != d.leg_rest_length_m,
-        ),
-        ("leg_model", p.leg_model != d.leg_model),
-        (
-            "friction_coefficient",
-            p.friction_coefficient != d.friction_coefficient,
-        ),
-        ("oriented_body", p.oriented_body != d.oriented_body),
-        ("hip_half_width_m", p.hip_half_width_m != d.hip_half_width_m),
-        ("body_height_m", p.body_height_m != d.body_height_m),
-        ("foot_length_m", p.foot_length_m != d.foot_length_m),
-        ("foot_width_m", p.foot_width_m != d.foot_width_m),
-        ("step_width_m", p.step_width_m != d.step_width_m),
-        ("swing_duration_s", p.swing_duration_s != d.swing_duration_s),
-        (
-            "max_step_length_m",
-            p.max_step_length_m != d.max_step_length_m,
-        ),
-        (
-            "max_step_height_m",
-            p.max_step_height_m != d.max_step_height_m,
-        ),
-        (
-            "swing_clearance_m",
-            p.swing_clearance_m != d.swing_clearance_m,
-        ),
-        (
-            "pull_bias_enabled",
-            p.pull_bias_enabled != d.pull_bias_enabled,
-        ),
-        ("pull_bias_gain_m", p.pull_bias_gain_m != d.pull_bias_gain_m),
-        ("push_off_enabled", p.push_off_enabled != d.push_off_enabled),
-        (
-            "max_leg_force_body_weights",
-            p.max_leg_force_body_weights != d.max_leg_force_body_weights,
-        ),
-        (
-            "upright_stiffness_per_s2",
-            p.upright_stiffness_per_s2 != d.upright_stiffness_per_s2,
-        ),
-        (
-            "upright_damping_per_s",
-            p.upright_damping_per_s != d.upright_damping_per_s,
-        ),
-        (
-            "max_upright_torque_nm",
-            p.max_upright_torque_nm != d.max_upright_torque_nm,
-        ),
-        (
-            "fall_height_fraction",
-            p.fall_height_fraction != d.fall_height_fraction,
-        ),
-        ("fall_tilt_rad", p.fall_tilt_rad != d.fall_tilt_rad),
-        ("turn_rate_rps", p.turn_rate_rps != d.turn_rate_rps),
-        ("max_speed_mps", p.max_speed_mps != d.max_speed_mps),
-        (
-            "step_trigger_margin_m",
-            p.step_trigger_margin_m != d.step_trigger_margin_m,
-        ),
-    ];
-    let same: Vec<&str> = differs
+    // Every scalar field is a row of the core's table (the struct is declared from it), so
+    // the rows and the leg model are every field.
+    let mut same: Vec<&str> = CHARACTER_PARAMS
         .iter()
-        .filter(|(_, d)| !d)
-        .map(|(n, _)| *n)
+        .filter(|spec| p.get(spec.name).ok() == d.get(spec.name).ok())
+        .map(|spec| spec.name)
         .collect();
+    if p.leg_model == d.leg_model {
+        same.push("leg_model");
+    }
     assert!(same.is_empty(), "left at the default: {same:?}");
 }
 
@@ -225,53 +167,15 @@ fn with_value(key: &str, value: &str) -> (String, Location) {
 
 #[test]
 fn a_bad_value_of_any_numeric_param_is_located_at_its_value() {
-    let keys = [
-        ("mass_kg", "characters[0].mass_kg"),
-        ("leg_rest_length_m", "characters[0].leg_rest_length_m"),
-        ("friction_coefficient", "characters[0].friction_coefficient"),
-        ("hip_half_width_m", "characters[0].hip_half_width_m"),
-        ("body_height_m", "characters[0].body_height_m"),
-        ("foot_length_m", "characters[0].foot_length_m"),
-        ("foot_width_m", "characters[0].foot_width_m"),
-        ("step_width_m", "characters[0].step_width_m"),
-        ("swing_duration_s", "characters[0].swing_duration_s"),
-        ("max_step_length_m", "characters[0].max_step_length_m"),
-        ("max_step_height_m", "characters[0].max_step_height_m"),
-        ("swing_clearance_m", "characters[0].swing_clearance_m"),
-        ("pull_bias_gain_m", "characters[0].pull_bias_gain_m"),
-        (
-            "max_leg_force_body_weights",
-            "characters[0].max_leg_force_body_weights",
-        ),
-        (
-            "upright_stiffness_per_s2",
-            "characters[0].upright_stiffness_per_s2",
-        ),
-        (
-            "upright_damping_per_s",
-            "characters[0].upright_damping_per_s",
-        ),
-        (
-            "max_upright_torque_nm",
-            "characters[0].max_upright_torque_nm",
-        ),
-        ("fall_height_fraction", "characters[0].fall_height_fraction"),
-        ("fall_tilt_rad", "characters[0].fall_tilt_rad"),
-        ("turn_rate_rps", "characters[0].turn_rate_rps"),
-        ("max_speed_mps", "characters[0].max_speed_mps"),
-        (
-            "step_trigger_margin_m",
-            "characters[0].step_trigger_margin_m",
-        ),
-        (
-            "frequency_hz",
-            "characters[0].leg.spring_damper.frequency_hz",
-        ),
-        (
-            "damping_ratio",
-            "characters[0].leg.spring_damper.damping_ratio",
-        ),
-    ];
+    // Every numeric row of the core's table, and the spring-damper leg's two (the test
+    // scenario's leg).
+    let scalar = CHARACTER_PARAMS
+        .iter()
+        .filter(|spec| spec.kind == ParamKind::Number)
+        .map(|spec| (spec.name, format!("characters[0].{}", spec.name)));
+    let leg = ["frequency_hz", "damping_ratio"]
+        .map(|key| (key, format!("characters[0].leg.spring_damper.{key}")));
+    let keys: Vec<(&str, String)> = scalar.chain(leg).collect();
     for (key, field) in keys {
         for bad in ["nan", "-inf", "1e300"] {
             let (text, location) = with_value(key, bad);
@@ -279,7 +183,11 @@ fn a_bad_value_of_any_numeric_param_is_located_at_its_value() {
                 .err()
                 .unwrap_or_else(|| panic!("{key} = {bad} was accepted"));
             assert_eq!(e.kind, ScenarioErrorKind::Invalid, "{key} = {bad}: {e}");
-            assert_eq!(e.field.as_deref(), Some(field), "{key} = {bad}: {e}");
+            assert_eq!(
+                e.field.as_deref(),
+                Some(field.as_str()),
+                "{key} = {bad}: {e}"
+            );
             assert_eq!(e.location, Some(location), "{key} = {bad}: {e}");
             let shown = e.to_string();
             let place = format!("bad.toml:{}:{}: ", location.line, location.column);
