@@ -209,7 +209,24 @@ pub fn build_summary(
     wall_time_s: f64,
     options: &RunOptions,
 ) -> Summary {
-    let files = output_files(report, &report::plots(report), options);
+    summary_with_plots(
+        scenario,
+        report,
+        wall_time_s,
+        options,
+        &report::plots(report),
+    )
+}
+
+/// [`build_summary`] of a run whose `plots` are already drawn.
+fn summary_with_plots(
+    scenario: &Scenario,
+    report: &RunReport,
+    wall_time_s: f64,
+    options: &RunOptions,
+    plots: &[report::Plot],
+) -> Summary {
+    let files = output_files(report, plots, options);
     let e = &options.export;
     let animation = AnimationSummary {
         fps: e.fps,
@@ -322,7 +339,7 @@ fn render(
             .map_err(|e| CliError::Failed(format!("plot {}: {e}", p.stem)))?;
         staged.write(&format!("{prefix}plots/{}.png", p.stem), png)?;
     }
-    let summary = build_summary(scenario, &report, wall_time_s, options);
+    let summary = summary_with_plots(scenario, &report, wall_time_s, options, &plots);
     debug_assert_eq!(summary.animation.animated_characters, animated);
     let glb_name = format!("{prefix}animation.glb");
     let glb = if animated.is_empty() {
