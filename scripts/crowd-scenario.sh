@@ -8,9 +8,14 @@
 set -euo pipefail
 n="${1:?usage: scripts/crowd-scenario.sh N SECONDS}"
 seconds="${2:?usage: scripts/crowd-scenario.sh N SECONDS}"
-case "$n$seconds" in
-  *[!0-9.]*) echo "crowd-scenario: N and SECONDS must be numbers" >&2; exit 2 ;;
+# N a whole number of walkers (at least 1), SECONDS a plain positive number.
+case "$n" in
+  '' | *[!0-9]* | 0 | 0*) echo "crowd-scenario: N = '$n': allowed a whole number of at least 1" >&2; exit 2 ;;
 esac
+if ! [[ "$seconds" =~ ^[0-9]+(\.[0-9]+)?$ ]] || ! awk -v s="$seconds" 'BEGIN { exit !(s > 0) }'; then
+  echo "crowd-scenario: SECONDS = '$seconds': allowed a positive number such as 10 or 2.5" >&2
+  exit 2
+fi
 side=$(awk -v n="$n" 'BEGIN { s = int(sqrt(n)); if (s * s < n) s++; print s }')
 cat <<TOML
 schema_version = 1
