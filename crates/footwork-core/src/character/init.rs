@@ -29,11 +29,8 @@ impl Character {
         } else {
             DVec3::ZERO
         };
-        let hip_half = if params.oriented_body {
-            params.hip_half_width_m
-        } else {
-            0.0
-        };
+        let model = CharacterModel::compile(&params);
+        let hip_half = model.hip_half_width_m;
         let heading = init.heading_rad;
         let rot = quat_from_heading(heading);
         let leg = params.leg_rest_length_m * init.leg_length_fraction;
@@ -111,7 +108,6 @@ impl Character {
             state.feet[side.index()].leg_length_m =
                 (hip - state.feet[side.index()].pos_world).length();
         }
-        let model = CharacterModel::compile(&params);
         let cache = StepCache::of(&state);
         Self {
             params,
