@@ -9,8 +9,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 repo=$PWD
-work=${STAGE_PROFILE_DIR:-/tmp/footwork-stage-profile}
-rm -rf "$work"
+# A fresh scratch folder of its own, removed on exit (never a folder someone else made).
+work=$(mktemp -d /tmp/footwork-stage-profile.XXXXXX)
+trap 'rm -rf "$work"' EXIT
 . bench/scratch_workspace.sh
 scratch_workspace "$repo" "$work"
 # The stages of character/mod.rs and the helpers they call, each marked where it is defined:
