@@ -7,7 +7,7 @@ use super::state::{FootContact, FootstepKind, GaitPhase, Side};
 use super::{Character, StepContext, StepOutput};
 
 impl Character {
-    /// Stage 8: lift-off of over-extended legs, landing of feet in flight, falls.
+    /// Stage 9: lift-off of over-extended legs, landing of feet in flight, falls.
     pub(super) fn detect_contacts_and_falls(&mut self, ctx: &StepContext, out: &mut StepOutput) {
         let l = self.params.leg_rest_length_m;
         let rot = self.state.body.orientation;
