@@ -20,6 +20,8 @@ pub enum ExportError {
     InvalidFrameTime,
     /// The export frame rate is not a finite number in (0, 1000] frames per second.
     InvalidFrameRate(f64),
+    /// The GLB would be larger than the 4 GiB a GLB's 32-bit lengths can describe.
+    GlbTooLarge,
 }
 
 impl fmt::Display for ExportError {
@@ -33,6 +35,10 @@ impl fmt::Display for ExportError {
             ExportError::InvalidFrameRate(fps) => {
                 write!(f, "frame rate {fps} fps: allowed a number in (0, 1000]")
             }
+            ExportError::GlbTooLarge => write!(
+                f,
+                "the GLB would exceed 4 GiB: export fewer frames (a lower fps or a shorter recording)"
+            ),
         }
     }
 }

@@ -875,8 +875,9 @@ pub fn to_glb_with(
         }
         Ok(())
     })
-    // Writing to memory fails only on inconsistent input, which the records rule out.
-    .map_err(|_| ExportError::EmptyRecording)?;
+    // Writing to memory fails only on a GLB over 4 GiB: the records rule out the other
+    // failures (no frame, a bad frame time, a channel of the wrong length).
+    .map_err(|_| ExportError::GlbTooLarge)?;
     Ok(out)
 }
 
