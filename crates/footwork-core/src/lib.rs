@@ -23,7 +23,8 @@
 //! Eq 1 [`leg::spring_damper_leg_force`]; Eq 2 [`solver::inverse_effective_mass_along`] (the
 //! denominator K), [`solver::contact_impulse`] (one leg) and [`solver::solve_leg_pair`] with
 //! [`solver::solve_two_contact_lcp`] (two legs), capped by [`solver::cap_leg_load`]; Eq 3
-//! [`solver::apply_pair_impulse`]; Eq 3-4 [`solver::coulomb_grip`] (the Coulomb cone, along
+//! [`solver::apply_pair_impulse`] (at a point) and [`solver::apply_leg_impulse_to_body`] (along a
+//! held leg); Eq 3-4 [`solver::coulomb_grip`] (the Coulomb cone, along
 //! Eq 4's tangent); Eq 5 [`leg::leg_length_rate_target`]; Eq 7 [`planner::step_offset_eq7`];
 //! Eq 8 [`planner::pull_bias_offset`] with [`planner::pull_bias_beta`]. The step's stages are
 //! listed in [`character`].

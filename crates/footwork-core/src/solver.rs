@@ -1,7 +1,8 @@
 //! The two-body impulse solver, each equation in the form the step calls: Eq 2's denominator
 //! ([`inverse_effective_mass_along`]) and impulse ([`contact_impulse`], and for two legs
 //! [`solve_leg_pair`] with the exact LCP [`solve_two_contact_lcp`]), the leg's force cap
-//! ([`cap_leg_load`]), Eq 3 ([`apply_pair_impulse`]), and Eq 3-4's Coulomb cone at the foot
+//! ([`cap_leg_load`]), Eq 3 ([`apply_pair_impulse`] at a point, [`apply_leg_impulse_to_body`]
+//! along a held leg), and Eq 3-4's Coulomb cone at the foot
 //! ([`coulomb_grip`], whose clamp acts along Eq 4's tangent). The paper's own forms of Eq 2
 //! and Eq 4 are the oracles of the unit tests.
 //!
@@ -45,8 +46,9 @@ pub fn contact_impulse(v_r: f64, v_target: f64, inv_k: f64) -> f64 {
 }
 
 /// The two-leg solve of Eq 2 (double support): both legs active, the exact LCP
-/// ([`solve_two_contact_lcp`]); one active, its own impulse `max(0, (v_target - v_r) / K)`
-/// with the other at zero; none, zero. `k`, `v`, `target` as in [`solve_two_contact_lcp`];
+/// ([`solve_two_contact_lcp`]); one active, the one-leg impulse [`contact_impulse`] (the
+/// same function, so bit for bit what a single stance leg gets) with the other at zero;
+/// none, zero. `k`, `v`, `target` as in [`solve_two_contact_lcp`];
 /// `active`: whether each leg is short enough to carry load.
 #[inline]
 pub fn solve_leg_pair(
@@ -57,8 +59,8 @@ pub fn solve_leg_pair(
 ) -> [f64; 2] {
     match active {
         [true, true] => solve_two_contact_lcp(k, v, target),
-        [true, false] => [((target[0] - v[0]) / k[0][0]).max(0.0), 0.0],
-        [false, true] => [0.0, ((target[1] - v[1]) / k[1][1]).max(0.0)],
+        [true, false] => [contact_impulse(v[0], target[0], 1.0 / k[0][0]), 0.0],
+        [false, true] => [0.0, contact_impulse(v[1], target[1], 1.0 / k[1][1])],
         [false, false] => [0.0, 0.0],
     }
 }
@@ -91,6 +93,22 @@ pub fn apply_pair_impulse(
     if let Some(b2) = body_2 {
         b2.apply_impulse_at(-p, at_2);
     }
+}
+
+/// Eq 3 on the body for an impulse `lambda` (N s) along the unit leg `n` (world) at the
+/// hip, in the constraint's own terms: `v += n lambda / m` and `w += I^-1 (r x n) lambda`,
+/// with `ang_per_impulse = I^-1 (r x n)` (rad/s per N s, world; `r` the hip from the CoM)
+/// already computed for Eq 2's denominator. The same change as [`apply_pair_impulse`] with
+/// `p = n lambda` on the body alone (to rounding, tested), without recomputing `r x n`.
+#[inline(always)]
+pub fn apply_leg_impulse_to_body(
+    body: &mut RigidBody,
+    n: DVec3,
+    lambda: f64,
+    ang_per_impulse: DVec3,
+) {
+    body.vel += n * (lambda * body.inv_mass);
+    body.ang_vel += ang_per_impulse * lambda;
 }
 
 /// The Coulomb cone at the foot. `p` is the impulse the ground would have to deliver to the
@@ -246,17 +264,11 @@ mod tests {
     fn one_active_leg_of_a_pair_gets_the_one_leg_impulse() {
         let k = [[0.03, 0.012], [0.012, 0.025]];
         let (v, target) = ([-0.5, -0.2], [0.1, 0.05]);
-        let pair = solve_leg_pair(k, v, target, [true, false]);
+        // Bit for bit: the pair's one-active case is the one-leg solve.
         let one = contact_impulse(v[0], target[0], 1.0 / k[0][0]);
-        // Division against multiplication by the reciprocal: within an ulp or two.
-        assert!(
-            (pair[0] - one).abs() <= 4.0 * f64::EPSILON * one,
-            "{pair:?} vs {one}"
-        );
-        assert_eq!(pair[1], 0.0);
-        let pair = solve_leg_pair(k, v, target, [false, true]);
+        assert_eq!(solve_leg_pair(k, v, target, [true, false]), [one, 0.0]);
         let one = contact_impulse(v[1], target[1], 1.0 / k[1][1]);
-        assert!((pair[1] - one).abs() <= 4.0 * f64::EPSILON * one && pair[0] == 0.0);
+        assert_eq!(solve_leg_pair(k, v, target, [false, true]), [0.0, one]);
         assert_eq!(solve_leg_pair(k, v, target, [false, false]), [0.0, 0.0]);
         assert_eq!(
             solve_leg_pair(k, v, target, [true, true]),
@@ -368,6 +380,23 @@ mod tests {
         let l1 = a.angular_momentum_about_origin() + b.angular_momentum_about_origin();
         assert!((p1 - p0).length() / p0.length() <= 1e-9, "{p0} {p1}");
         assert!((l1 - l0).length() / l0.length() <= 1e-9, "{l0} {l1}");
+    }
+
+    #[test]
+    fn the_along_leg_form_of_eq3_is_the_point_form_on_the_body() {
+        let (a, _) = pair();
+        let hip = a.pos + DVec3::new(0.1, -0.5, 0.02);
+        let n = DVec3::new(0.2, 1.0, -0.1).normalize();
+        let frame = a.frame();
+        let ang_per_impulse = frame.inv_inertia_world * (hip - a.pos).cross(n);
+        for lambda in [0.0, 0.7, 12.5] {
+            let (mut point, mut along) = (a, a);
+            apply_pair_impulse(&mut point, &frame, hip, None, DVec3::ZERO, n * lambda);
+            apply_leg_impulse_to_body(&mut along, n, lambda, ang_per_impulse);
+            // Two orders of the same products: equal to rounding.
+            assert!((point.vel - along.vel).length() <= 1e-14 * (1.0 + lambda));
+            assert!((point.ang_vel - along.ang_vel).length() <= 1e-13 * (1.0 + lambda));
+        }
     }
 
     #[test]

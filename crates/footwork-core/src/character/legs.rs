@@ -12,8 +12,8 @@ use super::{Character, StepContext, StepOutput};
 use crate::leg::{leg_length_rate_target, spring_damper_gains, spring_damper_leg_force};
 use crate::params::LegModel;
 use crate::solver::{
-    apply_pair_impulse, cap_leg_load, contact_impulse, coulomb_clamp, coulomb_grip,
-    inverse_effective_mass_along, solve_leg_pair, Grip,
+    apply_leg_impulse_to_body, apply_pair_impulse, cap_leg_load, contact_impulse, coulomb_clamp,
+    coulomb_grip, inverse_effective_mass_along, solve_leg_pair, Grip,
 };
 
 /// What [`Character::solve_legs`] leaves for [`Character::integrate_body`].
@@ -304,11 +304,8 @@ impl Character {
             leg_part
         } else {
             // Held: the leg's part is n lambda itself. Eq 3 on the body in the constraint's
-            // own terms (v += n lambda / m, w += I^-1 (r x n) lambda, both ready from the
-            // solve), on the support as it is.
-            let b = &mut self.state.body;
-            b.vel += geo.n * (lam * b.inv_mass);
-            b.ang_vel += leg.body_ang_per_impulse * lam;
+            // own terms (ready from the solve), on the support as it is.
+            apply_leg_impulse_to_body(&mut self.state.body, geo.n, lam, leg.body_ang_per_impulse);
             let leg_part = geo.n * lam;
             if let Some(s) = slot {
                 supports
