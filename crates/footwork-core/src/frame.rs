@@ -2,7 +2,7 @@
 
 use glam::{DQuat, DVec3};
 
-use crate::character::{Character, FootContact, GaitPhase, Side, SupportBody};
+use crate::character::{Character, FootContact, Gait, GaitPhase, Side, SupportBody};
 
 /// One foot as a host sees it.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -44,6 +44,8 @@ pub struct CharacterFrame {
     pub feet: [FootFrame; 2],
     /// Support phase.
     pub phase: GaitPhase,
+    /// The gait: standing, walking or running.
+    pub gait: Gait,
     /// Steering heading, rad.
     pub heading_rad: f64,
     /// Leg rest length, m.
@@ -81,6 +83,7 @@ impl CharacterFrame {
             ang_vel_world: s.body.ang_vel,
             feet: [foot(Side::Left), foot(Side::Right)],
             phase: s.phase,
+            gait: s.gait,
             heading_rad: s.heading_rad,
             leg_rest_length_m: c.params.leg_rest_length_m,
             steps: s.steps,

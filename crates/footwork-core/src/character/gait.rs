@@ -5,7 +5,7 @@ use glam::DVec3;
 
 use super::context::record_plank_impulse;
 use super::shared::{horizontal, wrap_angle, xz, Desired};
-use super::state::{FootContact, FootstepKind, GaitPhase, Side, SupportBody};
+use super::state::{FootContact, FootstepKind, Gait, GaitPhase, Side, SupportBody};
 use super::supports::Supports;
 use super::{Character, StepContext, StepOutput};
 
@@ -20,6 +20,12 @@ impl Character {
         out: &mut StepOutput,
     ) {
         self.state.heading_rad = heading_target;
+        self.state.gait = Gait::for_speed(
+            self.state.gait,
+            horizontal(self.state.desired_velocity_mps).length(),
+            self.params.leg_rest_length_m,
+            ctx.g,
+        );
         match self.state.phase {
             GaitPhase::Flight => {}
             GaitPhase::Stepping { swing } => {

@@ -7,7 +7,7 @@ use super::command::Command;
 use super::model::CharacterModel;
 use super::shared::hip_world;
 use super::state::{
-    CharacterInit, CharacterState, Foot, FootContact, GaitPhase, Side, SupportBody,
+    CharacterInit, CharacterState, Foot, FootContact, Gait, GaitPhase, Side, SupportBody,
 };
 use super::Character;
 use crate::body::{quat_from_heading, RigidBody};
@@ -88,6 +88,7 @@ impl Character {
             } else {
                 GaitPhase::Standing
             },
+            gait: Gait::Standing,
             heading_rad: heading,
             steps: 0,
             slips: 0,

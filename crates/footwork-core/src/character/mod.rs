@@ -52,7 +52,7 @@ use crate::params::CharacterParams;
 pub use command::Command;
 pub(crate) use context::{StepContext, StepOutput, LOAD_FILTER_TIME_CONSTANT_S};
 pub use state::{
-    CharacterInit, CharacterState, Foot, FootContact, FootstepEvent, FootstepKind, GaitPhase,
+    CharacterInit, CharacterState, Foot, FootContact, FootstepEvent, FootstepKind, Gait, GaitPhase,
     GyroLag, Side, SupportBody, SwingClearance,
 };
 

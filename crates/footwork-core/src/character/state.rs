@@ -170,6 +170,61 @@ pub enum GaitPhase {
     Flight,
 }
 
+/// The gait a character is in: what the frame, `trajectory.csv` and the viewer call it.
+/// Chosen each step from the commanded speed by [`Gait::for_speed`] (dynamic similarity:
+/// the walk-run transition is at one Froude number whatever the leg).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Gait {
+    /// No speed commanded: balancing in place (stepping only to recover balance).
+    #[default]
+    Standing,
+    /// Walking: at least one foot always on the ground, double support at each step.
+    Walking,
+    /// Running: a flight phase with no foot on the ground at each step.
+    Running,
+}
+
+impl Gait {
+    /// Froude number `v^2 / (g l)` above which a walker starts to run: people change gait
+    /// near 0.5 (Alexander 1989; Thorstensson & Roberthson 1987: 0.44-0.5), 2.2 m/s for a
+    /// 1 m leg.
+    pub const WALK_TO_RUN_FROUDE: f64 = 0.5;
+    /// Froude number below which a runner walks again: a little below the walk-to-run one,
+    /// so a speed near the transition does not switch gait at every step (people show the
+    /// same hysteresis, a few per cent of the speed).
+    pub const RUN_TO_WALK_FROUDE: f64 = 0.42;
+    /// Commanded speed (m/s) at or below which the character stands.
+    pub const STANDING_SPEED_MPS: f64 = 0.05;
+
+    /// The gait for commanded horizontal speed `speed_mps` (m/s), leg rest length `leg_m`
+    /// (m) and gravity `g` (m/s^2), coming from gait `previous`.
+    pub fn for_speed(previous: Gait, speed_mps: f64, leg_m: f64, g: f64) -> Gait {
+        if speed_mps <= Self::STANDING_SPEED_MPS {
+            return Gait::Standing;
+        }
+        let froude = speed_mps * speed_mps / (g * leg_m);
+        let run_above = match previous {
+            Gait::Running => Self::RUN_TO_WALK_FROUDE,
+            _ => Self::WALK_TO_RUN_FROUDE,
+        };
+        if froude > run_above {
+            Gait::Running
+        } else {
+            Gait::Walking
+        }
+    }
+
+    /// The lower-case name used in `trajectory.csv` and the viewer: `standing`, `walking`,
+    /// `running`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Gait::Standing => "standing",
+            Gait::Walking => "walking",
+            Gait::Running => "running",
+        }
+    }
+}
+
 /// A footstep event.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FootstepEvent {
@@ -235,6 +290,8 @@ pub struct CharacterState {
     pub feet: [Foot; 2],
     /// Support phase.
     pub phase: GaitPhase,
+    /// The gait (standing, walking, running), chosen each step from the commanded speed.
+    pub gait: Gait,
     /// Heading the character is steering to, rad.
     pub heading_rad: f64,
     /// Touchdowns so far.
@@ -278,4 +335,33 @@ pub struct GyroLag {
     /// `-I^-1 (w x L)` at the step's final orientation and angular velocity with the step's
     /// angular momentum `L`, rad/s^2, world.
     pub accel_rps2: DVec3,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Gait;
+
+    #[test]
+    fn the_gait_changes_at_one_froude_number_with_hysteresis() {
+        let g = 9.81;
+        // A 1 m leg: Froude 0.5 is 2.215 m/s, 0.42 is 2.030 m/s.
+        let walk = |v: f64, from: Gait| Gait::for_speed(from, v, 1.0, g);
+        assert_eq!(walk(0.0, Gait::Walking), Gait::Standing);
+        assert_eq!(walk(0.05, Gait::Running), Gait::Standing);
+        assert_eq!(walk(1.3, Gait::Standing), Gait::Walking);
+        assert_eq!(walk(2.1, Gait::Walking), Gait::Walking);
+        assert_eq!(walk(2.25, Gait::Walking), Gait::Running);
+        // Between the two thresholds a runner keeps running and a walker keeps walking.
+        assert_eq!(walk(2.1, Gait::Running), Gait::Running);
+        assert_eq!(walk(2.0, Gait::Running), Gait::Walking);
+        // Dynamic similarity: a 0.5 m leg runs at the same Froude number, 1.57 m/s.
+        let fr = |v: f64, l: f64| v * v / (g * l);
+        for l in [0.5, 1.0, 1.8] {
+            let v = (0.51 * g * l).sqrt();
+            assert!(fr(v, l) > Gait::WALK_TO_RUN_FROUDE);
+            assert_eq!(Gait::for_speed(Gait::Walking, v, l, g), Gait::Running);
+            let v = (0.49 * g * l).sqrt();
+            assert_eq!(Gait::for_speed(Gait::Walking, v, l, g), Gait::Walking);
+        }
+    }
 }
