@@ -98,7 +98,7 @@ macro_rules! character_param_table {
             number foot_width_m = 0.08, "m", from 0.0, to 1.0, "Foot support width.";
             number step_width_m = 0.2, "m", from 0.0, to_leg 1.0, "Nominal lateral distance between the feet while walking.";
             number swing_duration_s = 0.45, "s", from 0.1, to 2.0, "Swing duration of one step.";
-            number max_step_length_m = 0.9, "m", from 0.05, to_leg 2.0, "Largest horizontal distance of a foothold from the stance foot.";
+            number max_step_length_m = 1.2, "m", from 0.05, to_leg 2.0, "Largest horizontal distance of a foothold from the stance foot.";
             number swing_clearance_m = 0.08, "m", from 0.0, to 1.0, "Apex clearance of the swing foot above the terrain between footholds.";
             flag pull_bias_enabled = true, "bool", from 0.0, to 1.0, "Eq 8: add the push/pull bias to the step distance.";
             number pull_bias_gain_m = 0.4, "m", from 0.0, to 5.0, "Eq 8's scaling k_p (the paper's 0.4), m per unit of beta.";

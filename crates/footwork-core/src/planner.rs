@@ -110,6 +110,8 @@ pub(crate) struct FootholdInputs {
     pub swing_duration_s: f64,
     /// Time since lift-off, s.
     pub swing_time_s: f64,
+    /// Duration of a step of the steady gait at the command (swing and double support), s.
+    pub step_duration_s: f64,
     /// The steering heading's left direction, unit (x, z).
     pub heading_left_xz: DVec2,
     /// Desired speed of this step, m/s.
@@ -139,7 +141,7 @@ pub(crate) struct Foothold {
 
 /// A speed error (m/s) that calls for quick steps: well above the gait's own oscillation
 /// (about 0.15 m/s at 1 m/s).
-const URGENT_SPEED_ERROR_MPS: f64 = 0.4;
+pub(crate) const URGENT_SPEED_ERROR_MPS: f64 = 0.4;
 
 /// A foothold farther than this fraction of the maximum step length is urgent.
 const URGENT_STEP_FRACTION: f64 = 0.85;
@@ -147,6 +149,30 @@ const URGENT_STEP_FRACTION: f64 = 0.85;
 /// How far inside the bridge deck's side edges a foothold's sole stays, m (beyond the
 /// sole's half width): the planks roll under an off-centre load.
 const DECK_EDGE_MARGIN_M: f64 = 0.05;
+
+/// Alexander's relative stride length: a stride (two steps) of `2.3 l (v^2 / (g l))^0.3` for
+/// a walking or running animal of leg (hip height) `l` at speed `v` (Alexander 1984, "The
+/// gaits of bipedal and quadrupedal animals"; people fit it from slow walking to running).
+pub const ALEXANDER_STRIDE_COEFFICIENT: f64 = 2.3;
+/// The exponent of the Froude number in Alexander's stride length.
+pub const ALEXANDER_STRIDE_EXPONENT: f64 = 0.3;
+
+/// The duration of one step (s) of a steady gait at speed `speed_mps` (m/s) for a leg of
+/// `leg_m` (m) under gravity `g` (m/s^2), by dynamic similarity: Alexander's step length
+/// `s = 1.15 l Fr^0.3`, with the Froude number `Fr = v^2 / (g l)`, covered at the speed:
+/// `T = s / v = 1.15 sqrt(l / g) Fr^-0.2`. The leg's natural time `sqrt(l / g)` sets the
+/// scale, so legs of any length at one Froude number take the same steps in units of their
+/// leg. Bounded to `[0.5, 2.5] sqrt(l / g)` (0.16-0.8 s for a 1 m leg, 375-75 steps/min), so
+/// a creeping command does not hold a foot in the air.
+pub fn steady_step_duration_s(speed_mps: f64, leg_m: f64, g: f64) -> f64 {
+    let natural_s = (leg_m / g).sqrt();
+    let froude = speed_mps * speed_mps / (g * leg_m);
+    // T = s / v with v = sqrt(Fr g l): 1.15 sqrt(l/g) Fr^(0.3 - 0.5) (infinite at rest).
+    let duration = natural_s
+        * (0.5 * ALEXANDER_STRIDE_COEFFICIENT)
+        * libm::pow(froude, ALEXANDER_STRIDE_EXPONENT - 0.5);
+    duration.clamp(0.5 * natural_s, 2.5 * natural_s)
+}
 
 /// The foothold of the swing foot, a pure function of the character's parameters `p`, its
 /// state `i` and the surface: the swing hip's capture point at the predicted touchdown
@@ -195,9 +221,9 @@ pub(crate) fn plan_foothold(
         let fwd = i.desired_dir_xz;
         let width = (p.step_width_m - 2.0 * i.hip_half_width_m).max(0.0);
         let (b_f, b_l) = steady_gait_offsets(
-            speed_cmd * p.swing_duration_s,
+            speed_cmd * i.step_duration_s,
             width,
-            p.swing_duration_s,
+            i.step_duration_s,
             omega,
         );
         xi - fwd * b_f + left * (i.side_sign * b_l)
@@ -356,6 +382,26 @@ mod tests {
             assert!((f - 0.52 / (e - 1.0)).abs() < 1e-14, "{f}");
             assert!((l - 0.16 / (e + 1.0)).abs() < 1e-14, "{l}");
         }
+    }
+
+    #[test]
+    fn the_steady_step_is_alexanders_half_stride_covered_at_the_speed() {
+        // A 1 m leg at 1 m/s: Fr = 1/9.8, s = 1.15 Fr^0.3 = 0.579 m, T = 0.579 s.
+        let t = steady_step_duration_s(1.0, 1.0, 9.8);
+        let s = 1.15 * libm::pow(1.0 / 9.8, 0.3);
+        assert!((t - s).abs() < 1e-12, "{t} vs {s}");
+        // Dynamic similarity: one Froude number, one T sqrt(g/l), whatever the leg.
+        for (l, fr) in [(0.5, 0.05), (1.7, 0.2), (0.8, 0.4)] {
+            let v = f64::sqrt(fr * 9.8 * l);
+            let a = steady_step_duration_s(v, l, 9.8) * (9.8 / l).sqrt();
+            let b = steady_step_duration_s(f64::sqrt(fr * 9.8), 1.0, 9.8) * 9.8f64.sqrt();
+            assert!((a - b).abs() < 1e-12, "{a} vs {b}");
+        }
+        // Standing still: the slowest step, not an infinite one.
+        assert_eq!(
+            steady_step_duration_s(0.0, 1.0, 9.8),
+            2.5 * (1.0f64 / 9.8).sqrt()
+        );
     }
 
     #[test]

@@ -441,7 +441,10 @@ impl World {
     pub fn planned_foothold(&self, id: usize) -> Option<DVec3> {
         let c = self.characters.get(id)?;
         match c.state.phase {
-            crate::character::GaitPhase::Stepping { swing } => {
+            // (In the double support before it lifts, the foot has no foothold yet.)
+            crate::character::GaitPhase::Stepping { swing }
+                if c.state.feet[swing.index()].contact == crate::character::FootContact::Swing =>
+            {
                 Some(c.state.feet[swing.index()].swing_target)
             }
             _ => None,

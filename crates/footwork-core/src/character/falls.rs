@@ -3,6 +3,7 @@
 
 use glam::DVec3;
 
+use super::gait::HEEL_RISE_SHARE_OF_FOOT;
 use super::state::{FootContact, FootstepKind, GaitPhase, Side};
 use super::{Character, StepContext, StepOutput};
 
@@ -15,7 +16,15 @@ impl Character {
         // carrying the body the foot starts a swing, with no leg carrying it the body flies.
         let over: [bool; 2] = Side::BOTH.map(|side| {
             let f = &self.state.feet[side.index()];
-            f.contact == FootContact::Stance && f.leg_length_m > l * 1.01
+            // The trailing foot of a double support (in stance, its step begun) reaches
+            // farther by its heel's rise.
+            let reach = match self.state.phase {
+                GaitPhase::Stepping { swing } if swing == side => {
+                    l + HEEL_RISE_SHARE_OF_FOOT * self.params.foot_length_m
+                }
+                _ => l,
+            };
+            f.contact == FootContact::Stance && f.leg_length_m > reach * 1.01
         });
         for side in Side::BOTH {
             if !over[side.index()] {

@@ -8,6 +8,7 @@ use super::shared::{horizontal, wrap_angle, xz, Desired};
 use super::state::{FootContact, FootstepKind, Gait, GaitPhase, Side, SupportBody};
 use super::supports::Supports;
 use super::{Character, StepContext, StepOutput};
+use crate::planner::steady_step_duration_s;
 
 impl Character {
     /// Stage 4: touchdown, push-off, lift-off, and whether to start a step.
@@ -28,6 +29,11 @@ impl Character {
         );
         match self.state.phase {
             GaitPhase::Flight => {}
+            GaitPhase::Stepping { swing }
+                if self.state.feet[swing.index()].contact == FootContact::Stance =>
+            {
+                self.continue_double_support(ctx, swing, v_cmd, heading_target, supports, out);
+            }
             GaitPhase::Stepping { swing } => {
                 let f = &self.state.feet[swing.index()];
                 let t_nominal = f.swing_duration_s;
@@ -36,14 +42,27 @@ impl Character {
                     // as close as the leg reaches.
                     let late = f.swing_time_s + 1e-9 >= 1.5 * t_nominal;
                     if let Some(target) = self.reachable_foothold(ctx, swing, late) {
+                        // A swing cut short (quick steps) is a recovery: no double support.
+                        let quick = f.swing_duration_s + 1e-9 < self.nominal_swing_s(ctx);
                         self.touch_down(ctx, swing, target, out);
                         let trailing = swing.other();
+                        let (_, double_support_s) = self.step_timing(ctx);
                         if self.state.feet[trailing.index()].contact == FootContact::Stance {
-                            self.push_off(trailing, swing, v_cmd, supports, ctx, out);
-                            if self.needs_step(ctx, v_cmd, heading_target) {
-                                self.lift_off(ctx, trailing, out);
+                            let walking = v_cmd.speed > 0.05;
+                            if walking && !quick && double_support_s >= ctx.dt_s {
+                                // Both feet carry the body for the double support, and the
+                                // trailing leg's push-off is spread over it.
+                                let u = self.push_off_size(trailing, swing, v_cmd, ctx);
+                                self.state.push_off_left_n_s = u;
+                                self.state.double_support_left_s = double_support_s;
+                                self.state.phase = GaitPhase::Stepping { swing: trailing };
                             } else {
-                                self.state.phase = GaitPhase::Standing;
+                                self.push_off(trailing, swing, v_cmd, supports, ctx, out);
+                                if self.needs_step(ctx, v_cmd, heading_target) {
+                                    self.lift_off(ctx, trailing, out);
+                                } else {
+                                    self.state.phase = GaitPhase::Standing;
+                                }
                             }
                         } else {
                             self.state.phase = GaitPhase::Stepping { swing: trailing };
@@ -58,6 +77,69 @@ impl Character {
                 }
             }
         }
+    }
+
+    /// One step of the double support that starts a walking step: the trailing leg delivers
+    /// its share of the push-off (what is left, spread evenly over the steps left) and may
+    /// extend by its heel's rise while it carries the body with the leading leg; at the end
+    /// of the double support (or when the command stops) it lifts for its swing, or the
+    /// character stands.
+    fn continue_double_support(
+        &mut self,
+        ctx: &StepContext,
+        trailing: Side,
+        v_cmd: Desired,
+        heading_target: f64,
+        supports: &mut Supports,
+        out: &mut StepOutput,
+    ) {
+        let l = self.params.leg_rest_length_m;
+        let heel_rise = HEEL_RISE_SHARE_OF_FOOT * self.params.foot_length_m;
+        // The trailing leg holds the length it has reached (heel off the ground, the contact
+        // at the toe): it carries load without pulling the body back.
+        let f = &mut self.state.feet[trailing.index()];
+        f.leg_target_length_m = f.leg_length_m.clamp(l, l + heel_rise);
+        let s = &mut self.state;
+        let steps_left = (s.double_support_left_s / ctx.dt_s).round().max(1.0);
+        let share = s.push_off_left_n_s / steps_left;
+        s.push_off_left_n_s -= share;
+        s.double_support_left_s -= ctx.dt_s;
+        let done = s.double_support_left_s <= 1e-9;
+        if share > 0.0 {
+            self.push_along_trailing_leg(trailing, v_cmd, share, supports, ctx, out);
+        }
+        if done || v_cmd.speed <= 0.05 {
+            self.state.push_off_left_n_s = 0.0;
+            self.state.double_support_left_s = 0.0;
+            if self.needs_step(ctx, v_cmd, heading_target) {
+                self.lift_off(ctx, trailing, out);
+            } else {
+                self.state.phase = GaitPhase::Standing;
+            }
+        }
+    }
+
+    /// The swing duration of a step now, s: the steady gait's (see [`Self::step_timing`]).
+    pub(super) fn nominal_swing_s(&self, ctx: &StepContext) -> f64 {
+        let (step_s, double_support_s) = self.step_timing(ctx);
+        step_s - double_support_s
+    }
+
+    /// The step of a steady gait at the commanded speed: (step duration, its double support),
+    /// s. Walking, the step lasts `planner::steady_step_duration_s` (Alexander's stride law
+    /// by dynamic similarity); its swing is the parameter `swing_duration_s` but at most
+    /// [`MAX_SWING_SHARE_OF_STEP`] of the step, and the rest of the step is double support.
+    /// Standing (a step to recover balance), a swing of `swing_duration_s` and no double
+    /// support.
+    pub(super) fn step_timing(&self, ctx: &StepContext) -> (f64, f64) {
+        let speed = horizontal(self.state.desired_velocity_mps).length();
+        let swing = self.params.swing_duration_s;
+        if speed <= 0.05 {
+            return (swing, 0.0);
+        }
+        let step = steady_step_duration_s(speed, self.params.leg_rest_length_m, ctx.g);
+        let swing = swing.min(MAX_SWING_SHARE_OF_STEP * step);
+        (step, step - swing)
     }
 
     /// Whether balance or the command needs a step from the current support.
@@ -120,13 +202,14 @@ impl Character {
     }
 
     pub(super) fn lift_off(&mut self, ctx: &StepContext, side: Side, out: &mut StepOutput) {
+        let nominal = self.nominal_swing_s(ctx);
         let f = &mut self.state.feet[side.index()];
         f.contact = FootContact::Swing;
         f.slipping = false;
         f.swing_start = f.pos_world;
         f.swing_target = f.pos_world;
         f.swing_time_s = 0.0;
-        f.swing_duration_s = self.params.swing_duration_s;
+        f.swing_duration_s = nominal;
         f.clearance = None;
         f.impulse_n_s = DVec3::ZERO;
         out.push_footstep(ctx, side, FootstepKind::LiftOff, f);
@@ -200,8 +283,7 @@ impl Character {
     }
 
     /// Push-off along the trailing leg just before the leading leg takes the load (Kuo
-    /// 2002): sized so that, after the leading leg removes the velocity along itself, the
-    /// horizontal speed along the command equals the commanded speed.
+    /// 2002): sized by [`Self::push_off_size`] and delivered at once.
     pub(super) fn push_off(
         &mut self,
         trailing: Side,
@@ -211,25 +293,47 @@ impl Character {
         ctx: &StepContext,
         out: &mut StepOutput,
     ) {
+        let u = self.push_off_size(trailing, leading, v_cmd, ctx);
+        if u > 0.0 {
+            self.push_along_trailing_leg(trailing, v_cmd, u, supports, ctx, out);
+        }
+    }
+
+    /// The trailing leg's push-off direction (unit, world): the leg (foot to hip) in the
+    /// sagittal plane of the command only, so the push-off does not disturb the sideways
+    /// balance the foot placement keeps.
+    fn push_off_direction(&self, trailing: Side, v_cmd: Desired) -> DVec3 {
+        let trail = self.leg_geometry(trailing);
+        let side_axis = DVec3::Y.cross(v_cmd.dir).normalize_or_zero();
+        (trail.n - side_axis * trail.n.dot(side_axis)).normalize_or_zero()
+    }
+
+    /// The push-off impulse (N s) along the trailing leg at the leading leg's touchdown:
+    /// sized so that, after the leading leg removes the velocity along itself, the horizontal
+    /// speed along the command is the speed before it plus a share of the error to the
+    /// command. Zero with no command or with the legs nearly together.
+    fn push_off_size(
+        &self,
+        trailing: Side,
+        leading: Side,
+        v_cmd: Desired,
+        ctx: &StepContext,
+    ) -> f64 {
         let speed_cmd = v_cmd.speed;
         if !self.params.push_off_enabled || speed_cmd < 0.05 {
-            return;
+            return 0.0;
         }
         let c = v_cmd.dir;
         let m = self.params.mass_kg;
         let lead = self.leg_geometry(leading);
-        let trail = self.leg_geometry(trailing);
-        // Push in the sagittal plane of the command only, so the push-off does not disturb
-        // the sideways balance the foot placement keeps.
-        let side_axis = DVec3::Y.cross(c).normalize_or_zero();
-        let push_dir = (trail.n - side_axis * trail.n.dot(side_axis)).normalize_or_zero();
+        let push_dir = self.push_off_direction(trailing, v_cmd);
         let v = self.state.body.vel;
         // v' = P v + (u/m) P n with P the projection off the leading leg.
         let project = |w: DVec3| w - lead.n * w.dot(lead.n);
         let gain = c.dot(project(push_dir));
         // With the legs nearly together the push would be a jump, not a push-off.
         if gain <= 0.1 {
-            return;
+            return 0.0;
         }
         let speed_after_collision = c.dot(project(v));
         let cap = (self.params.max_leg_force_body_weights * m * ctx.g * ctx.dt_s)
@@ -238,15 +342,24 @@ impl Character {
         // error to the command.
         let speed_before = c.dot(v);
         let speed_target = speed_before + PUSH_OFF_ERROR_SHARE * (speed_cmd - speed_before);
-        let u = (m * (speed_target - speed_after_collision) / gain).clamp(0.0, cap);
-        if u <= 0.0 {
-            return;
-        }
-        let p = push_dir * u;
+        (m * (speed_target - speed_after_collision) / gain).clamp(0.0, cap)
+    }
+
+    /// Applies a push-off impulse `u` (N s) along the trailing leg, through the CoM (the hip
+    /// and ankle torques that go with a push-off keep it from yawing the pelvis: it is the
+    /// controller's, not a leg constraint), with its reaction on a plank under the foot.
+    fn push_along_trailing_leg(
+        &mut self,
+        trailing: Side,
+        v_cmd: Desired,
+        u: f64,
+        supports: &mut Supports,
+        ctx: &StepContext,
+        out: &mut StepOutput,
+    ) {
+        let p = self.push_off_direction(trailing, v_cmd) * u;
         let foot = self.state.feet[trailing.index()];
-        // Through the CoM: the hip and ankle torques that go with a push-off keep it from
-        // yawing the pelvis (the push-off is the controller's, not a leg constraint).
-        self.state.body.vel += p / m;
+        self.state.body.vel += p / self.params.mass_kg;
         let slot = supports.slot(foot.support, ctx);
         if let Some(i) = slot {
             supports.body_mut(i).apply_impulse_at(-p, foot.pos_world);
@@ -255,6 +368,14 @@ impl Character {
         self.note_leg_force(u, ctx);
     }
 }
+
+/// The longest swing as a share of a walking step, the rest of the step being double support
+/// (people: about 0.8 at a brisk walk, less when slower).
+const MAX_SWING_SHARE_OF_STEP: f64 = 0.8;
+
+/// How far the trailing foot's heel rises in double support, as a share of the foot's
+/// length: the leg's contact moves to the toe and the leg reaches that much farther.
+pub(super) const HEEL_RISE_SHARE_OF_FOOT: f64 = 0.5;
 
 /// Share of the speed error to the command that one push-off corrects (the rest is left to
 /// later steps: correcting it all at once makes the gait limp, alternating long and short

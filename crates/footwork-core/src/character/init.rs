@@ -103,6 +103,8 @@ impl Character {
             speed_error_integral_m: 0.0,
             speed_limit_mps: params.max_speed_mps,
             gyro_lag: None,
+            double_support_left_s: 0.0,
+            push_off_left_n_s: 0.0,
         };
         for side in Side::BOTH {
             let hip = hip_world(&state.body, hip_half, side);

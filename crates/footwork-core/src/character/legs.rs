@@ -5,12 +5,13 @@
 use glam::DVec3;
 
 use super::context::record_plank_impulse;
-use super::shared::LegGeometry;
+use super::shared::{horizontal, Desired, LegGeometry};
 use super::state::{FootContact, Side};
 use super::supports::Supports;
 use super::{Character, StepContext, StepOutput};
 use crate::leg::{leg_length_rate_target, spring_damper_gains, spring_damper_leg_force};
 use crate::params::LegModel;
+use crate::planner::URGENT_SPEED_ERROR_MPS;
 use crate::solver::{
     apply_leg_impulse_to_body, apply_pair_impulse, cap_leg_load, contact_impulse, coulomb_clamp,
     coulomb_grip, inverse_effective_mass_along, solve_leg_pair, Grip,
@@ -59,6 +60,7 @@ impl Character {
         ctx: &StepContext,
         stance: ([Side; 2], usize),
         ankle: [DVec3; 2],
+        v_cmd: Desired,
         supports: &mut Supports,
         out: &mut StepOutput,
     ) -> LegSolve {
@@ -67,12 +69,14 @@ impl Character {
                 restitution,
                 knee_bias_rate_per_s,
             } => {
+                let cap = self.leg_force_cap_n_s(ctx, v_cmd);
                 self.solve_impulse_legs(
                     ctx,
                     stance,
                     restitution,
                     knee_bias_rate_per_s,
                     ankle,
+                    cap,
                     supports,
                     out,
                 );
@@ -101,10 +105,10 @@ impl Character {
         restitution: f64,
         knee_bias_rate_per_s: f64,
         ankle: [DVec3; 2],
+        cap: f64,
         supports: &mut Supports,
         out: &mut StepOutput,
     ) {
-        let cap = self.params.max_leg_force_body_weights * self.params.mass_kg * ctx.g * ctx.dt_s;
         if n == 1 {
             // One stance leg (most of walking), in registers rather than the pair's arrays.
             let leg =
@@ -217,6 +221,23 @@ impl Character {
         kij
     }
 
+    /// The largest impulse a rigid leg passes in one step, N s: `max_leg_force_body_weights`,
+    /// and in steady walking (a command, the body within the urgent speed error of it) at most
+    /// [`WALKING_LEG_FORCE_BODY_WEIGHTS`]: above it the knee yields (the leg shortens, and
+    /// Eq 5's bias straightens it again), a soft landing rather than a one-step collision.
+    fn leg_force_cap_n_s(&self, ctx: &StepContext, v_cmd: Desired) -> f64 {
+        let weight_n_s = self.params.mass_kg * ctx.g * ctx.dt_s;
+        let cap = self.params.max_leg_force_body_weights * weight_n_s;
+        let off = horizontal(self.state.body.vel) - v_cmd.vel;
+        let steady = v_cmd.speed > 0.05
+            && off.length_squared() < URGENT_SPEED_ERROR_MPS * URGENT_SPEED_ERROR_MPS;
+        if steady {
+            cap.min(WALKING_LEG_FORCE_BODY_WEIGHTS * weight_n_s)
+        } else {
+            cap
+        }
+    }
+
     /// One stance leg's constraint before the solve: its geometry, its support, the
     /// relative normal velocity (m/s, along the leg, positive lengthening) and the target
     /// velocity of Eq 5's bias and restitution.
@@ -255,7 +276,8 @@ impl Character {
             slot,
             v,
             target: t,
-            active: geo.length <= l_rest * 1.001,
+            // A trailing leg in double support carries load up to its heel's rise.
+            active: geo.length <= l_rest.max(l_target) * 1.001,
             k,
             body_ang_per_impulse,
         }
@@ -433,3 +455,7 @@ impl Character {
 
 /// Approach speed along the leg above which restitution applies, m/s.
 const RESTITUTION_THRESHOLD_MPS: f64 = 0.2;
+
+/// The force above which a walking rigid leg yields, in body weights (people walk at
+/// 1.1-1.5): with gravity, the CoM's velocity then changes by at most 1.2 g dt in a step.
+const WALKING_LEG_FORCE_BODY_WEIGHTS: f64 = 2.2;

@@ -161,9 +161,11 @@ pub struct SwingClearance {
 pub enum GaitPhase {
     /// Both feet down, balancing in place (double support).
     Standing,
-    /// One foot down, the other swinging (single support).
+    /// A step of foot `swing`: while walking it starts in double support, both feet carrying
+    /// the body and `swing` (the trailing foot, still in stance) pushing off; then `swing`
+    /// lifts and swings while the other foot carries the body (single support).
     Stepping {
-        /// The swinging foot.
+        /// The foot that swings (or, in the double support before it lifts, pushes off).
         swing: Side,
     },
     /// No foot down: ballistic.
@@ -318,6 +320,11 @@ pub struct CharacterState {
     pub speed_error_integral_m: f64,
     /// Speed the terrain allows with the footholds it leaves, m/s.
     pub speed_limit_mps: f64,
+    /// Time left in the double support that starts a walking step, s (0 outside it).
+    pub double_support_left_s: f64,
+    /// Push-off impulse still to be delivered along the trailing leg in this double
+    /// support, N s.
+    pub push_off_left_n_s: f64,
     /// The gyroscopic term the last step's rotation left for the next (rigid legs, oriented
     /// body); `None` before the first step.
     pub gyro_lag: Option<GyroLag>,
