@@ -255,6 +255,9 @@ pub(crate) fn plan_foothold(
     let far = (xi_now - stance_xz).length_squared() > far_m * far_m;
     let off_speed =
         (v0 - i.desired_vel_xz).length_squared() > URGENT_SPEED_ERROR_MPS * URGENT_SPEED_ERROR_MPS;
+    if std::env::var("DIAG").is_ok() && (far || off_speed) {
+        eprintln!("URGENT far={far} off={off_speed} v0={v0:?} vdes={:?} xi_now_d={:.3}", i.desired_vel_xz, (xi_now - stance_xz).length());
+    }
     // Maximum step length from the stance foot.
     let rel = target - stance_xz;
     let rel_sq = rel.length_squared();

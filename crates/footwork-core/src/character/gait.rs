@@ -11,7 +11,9 @@ use super::{Character, StepContext, StepOutput};
 use crate::planner::steady_step_duration_s;
 
 impl Character {
-    /// Stage 4: touchdown, push-off, lift-off, and whether to start a step.
+    /// Stage 4: touchdown, push-off, lift-off, and whether to start a step. Returns the
+    /// push-off impulse the trailing leg delivered this step (N s), which the legs' load cap
+    /// counts.
     pub(super) fn update_gait(
         &mut self,
         ctx: &StepContext,
@@ -19,7 +21,8 @@ impl Character {
         heading_target: f64,
         supports: &mut Supports,
         out: &mut StepOutput,
-    ) {
+    ) -> f64 {
+        let mut push_off_n_s = 0.0;
         self.state.heading_rad = heading_target;
         self.state.gait = Gait::for_speed(
             self.state.gait,
@@ -32,7 +35,8 @@ impl Character {
             GaitPhase::Stepping { swing }
                 if self.state.feet[swing.index()].contact == FootContact::Stance =>
             {
-                self.continue_double_support(ctx, swing, v_cmd, heading_target, supports, out);
+                push_off_n_s =
+                    self.continue_double_support(ctx, swing, v_cmd, heading_target, supports, out);
             }
             GaitPhase::Stepping { swing } => {
                 let f = &self.state.feet[swing.index()];
@@ -57,7 +61,8 @@ impl Character {
                                 self.state.double_support_left_s = double_support_s;
                                 self.state.phase = GaitPhase::Stepping { swing: trailing };
                             } else {
-                                self.push_off(trailing, swing, v_cmd, supports, ctx, out);
+                                push_off_n_s =
+                                    self.push_off(trailing, swing, v_cmd, supports, ctx, out);
                                 if self.needs_step(ctx, v_cmd, heading_target) {
                                     self.lift_off(ctx, trailing, out);
                                 } else {
@@ -77,13 +82,14 @@ impl Character {
                 }
             }
         }
+        push_off_n_s
     }
 
     /// One step of the double support that starts a walking step: the trailing leg delivers
     /// its share of the push-off (what is left, spread evenly over the steps left) and may
     /// extend by its heel's rise while it carries the body with the leading leg; at the end
     /// of the double support (or when the command stops) it lifts for its swing, or the
-    /// character stands.
+    /// character stands. Returns the push-off impulse delivered this step, N s.
     fn continue_double_support(
         &mut self,
         ctx: &StepContext,
@@ -92,7 +98,7 @@ impl Character {
         heading_target: f64,
         supports: &mut Supports,
         out: &mut StepOutput,
-    ) {
+    ) -> f64 {
         let l = self.params.leg_rest_length_m;
         let heel_rise = HEEL_RISE_SHARE_OF_FOOT * self.params.foot_length_m;
         // The trailing leg holds the length it has reached (heel off the ground, the contact
@@ -117,6 +123,7 @@ impl Character {
                 self.state.phase = GaitPhase::Standing;
             }
         }
+        share.max(0.0)
     }
 
     /// The swing duration of a step now, s: the steady gait's (see [`Self::step_timing`]).
@@ -283,7 +290,7 @@ impl Character {
     }
 
     /// Push-off along the trailing leg just before the leading leg takes the load (Kuo
-    /// 2002): sized by [`Self::push_off_size`] and delivered at once.
+    /// 2002): sized by [`Self::push_off_size`] and delivered at once. Returns it, N s.
     pub(super) fn push_off(
         &mut self,
         trailing: Side,
@@ -292,11 +299,12 @@ impl Character {
         supports: &mut Supports,
         ctx: &StepContext,
         out: &mut StepOutput,
-    ) {
+    ) -> f64 {
         let u = self.push_off_size(trailing, leading, v_cmd, ctx);
         if u > 0.0 {
             self.push_along_trailing_leg(trailing, v_cmd, u, supports, ctx, out);
         }
+        u.max(0.0)
     }
 
     /// The trailing leg's push-off direction (unit, world): the leg (foot to hip) in the

@@ -4,7 +4,7 @@
 
 use glam::DVec3;
 
-use super::legs::LegSolve;
+use super::legs::{LegLoadCap, LegSolve};
 use super::state::{GyroLag, Side};
 use super::supports::Supports;
 use super::{Character, StepContext, StepOutput};
@@ -44,8 +44,8 @@ impl Character {
                     accel_rps2,
                 });
             }
-            LegSolve::Springs { k_s, k_d } => {
-                self.integrate_with_spring_legs(ctx, k_s, k_d, supports, out)
+            LegSolve::Springs { k_s, k_d, cap } => {
+                self.integrate_with_spring_legs(ctx, k_s, k_d, cap, supports, out)
             }
         }
     }
@@ -57,6 +57,7 @@ impl Character {
         ctx: &StepContext,
         k_s: f64,
         k_d: f64,
+        cap: LegLoadCap,
         supports: &mut Supports,
         out: &mut StepOutput,
     ) {
@@ -68,13 +69,13 @@ impl Character {
         let mut total = [DVec3::ZERO; 2];
         // Velocity Verlet (kick, drift, kick) with the half kicks between two drifts merged
         // into one: the same scheme, one force application fewer per sub-step.
-        let forces = self.spring_forces(ctx, k_s, k_d, supports);
+        let forces = self.spring_forces(ctx, k_s, k_d, cap, supports);
         self.kick(ctx, &forces, 0.5 * h, supports, out, &mut total);
         for i in 0..SUBSTEPS {
             let b = &mut self.state.body;
             b.pos += b.vel * h;
             b.integrate_rotation_in(h, &mut self.cache.body_frame);
-            let forces = self.spring_forces(ctx, k_s, k_d, supports);
+            let forces = self.spring_forces(ctx, k_s, k_d, cap, supports);
             let kick_s = if i + 1 == SUBSTEPS { 0.5 * h } else { h };
             self.kick(ctx, &forces, kick_s, supports, out, &mut total);
         }

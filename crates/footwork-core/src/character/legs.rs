@@ -28,7 +28,36 @@ pub(super) enum LegSolve {
         k_s: f64,
         /// Damping, N s/m.
         k_d: f64,
+        /// The legs' load limit, as forces (N).
+        cap: LegLoadCap,
     },
+}
+
+/// The legs' load limit of one step (see `Character::leg_load_cap`): an impulse per step
+/// (N s) for rigid legs, a force (N) for spring legs.
+#[derive(Clone, Copy)]
+pub(super) struct LegLoadCap {
+    /// The largest load.
+    pub limit: f64,
+    /// Whether the limit bounds the two legs' sum (steady walking: the body's whole support
+    /// yields above it) rather than each leg alone.
+    pub shared: bool,
+}
+
+impl LegLoadCap {
+    /// The two legs' loads under the cap: each at most the limit, and when it is shared,
+    /// both scaled down together until their sum is at most the limit.
+    #[inline(always)]
+    fn apply(self, loads: [f64; 2]) -> [f64; 2] {
+        let [a, b] = loads.map(|x| cap_leg_load(x, self.limit));
+        let sum = a + b;
+        if self.shared && sum > self.limit {
+            let scale = self.limit / sum;
+            [a * scale, b * scale]
+        } else {
+            [a, b]
+        }
+    }
 }
 
 /// One stance leg's constraint for the solve (see `Character::leg_constraint`).
@@ -61,6 +90,7 @@ impl Character {
         stance: ([Side; 2], usize),
         ankle: [DVec3; 2],
         v_cmd: Desired,
+        push_off_n_s: f64,
         supports: &mut Supports,
         out: &mut StepOutput,
     ) -> LegSolve {
@@ -69,7 +99,8 @@ impl Character {
                 restitution,
                 knee_bias_rate_per_s,
             } => {
-                let cap = self.leg_force_cap_n_s(ctx, v_cmd);
+                let weight_n_s = self.params.mass_kg * ctx.g * ctx.dt_s;
+                let cap = self.leg_load_cap(v_cmd, weight_n_s, push_off_n_s);
                 self.solve_impulse_legs(
                     ctx,
                     stance,
@@ -90,7 +121,10 @@ impl Character {
                 // the cone with the leg force alone.
                 let (k_s, k_d) =
                     spring_damper_gains(self.params.mass_kg, frequency_hz, damping_ratio);
-                LegSolve::Springs { k_s, k_d }
+                // As forces: the weight in N, the push-off's impulse spread over the step.
+                let weight_n = self.params.mass_kg * ctx.g;
+                let cap = self.leg_load_cap(v_cmd, weight_n, push_off_n_s / ctx.dt_s);
+                LegSolve::Springs { k_s, k_d, cap }
             }
         }
     }
@@ -105,7 +139,7 @@ impl Character {
         restitution: f64,
         knee_bias_rate_per_s: f64,
         ankle: [DVec3; 2],
-        cap: f64,
+        cap: LegLoadCap,
         supports: &mut Supports,
         out: &mut StepOutput,
     ) {
@@ -122,7 +156,7 @@ impl Character {
                 0.0
             };
             let share = ankle[sides[0].index()];
-            let lambda = cap_leg_load(lambda, cap);
+            let lambda = cap_leg_load(lambda, cap.limit);
             self.apply_leg_impulse(ctx, sides[0], &leg, lambda, share, supports, out);
             return;
         }
@@ -147,14 +181,14 @@ impl Character {
         ];
         let v = legs.map(|l| l.v);
         let target = legs.map(|l| l.target);
-        let lambda = solve_leg_pair(k, v, target, [legs[0].active, legs[1].active]);
+        let lambda = cap.apply(solve_leg_pair(k, v, target, [legs[0].active, legs[1].active]));
         for i in 0..2 {
             let share = ankle[sides[i].index()];
             self.apply_leg_impulse(
                 ctx,
                 sides[i],
                 &legs[i],
-                cap_leg_load(lambda[i], cap),
+                lambda[i],
                 share,
                 supports,
                 out,
@@ -221,20 +255,29 @@ impl Character {
         kij
     }
 
-    /// The largest impulse a rigid leg passes in one step, N s: `max_leg_force_body_weights`,
-    /// and in steady walking (a command, the body within the urgent speed error of it) at most
-    /// [`WALKING_LEG_FORCE_BODY_WEIGHTS`]: above it the knee yields (the leg shortens, and
-    /// Eq 5's bias straightens it again), a soft landing rather than a one-step collision.
-    fn leg_force_cap_n_s(&self, ctx: &StepContext, v_cmd: Desired) -> f64 {
-        let weight_n_s = self.params.mass_kg * ctx.g * ctx.dt_s;
-        let cap = self.params.max_leg_force_body_weights * weight_n_s;
+    /// The legs' load limit this step, in the unit of `weight` (the body's weight as an
+    /// impulse per step, N s, for rigid legs; as a force, N, for spring legs): each leg at most
+    /// `max_leg_force_body_weights`; in steady walking (a command, the body within the urgent
+    /// speed error of it) both legs together at most [`WALKING_LEG_FORCE_BODY_WEIGHTS`] less
+    /// the push-off `push_off` (same unit) the trailing leg delivered this step: above it the
+    /// knees yield (the legs shorten, and Eq 5's bias straightens them again), a soft landing
+    /// rather than a one-step collision.
+    fn leg_load_cap(&self, v_cmd: Desired, weight: f64, push_off: f64) -> LegLoadCap {
+        let cap = self.params.max_leg_force_body_weights * weight;
         let off = horizontal(self.state.body.vel) - v_cmd.vel;
         let steady = v_cmd.speed > 0.05
             && off.length_squared() < URGENT_SPEED_ERROR_MPS * URGENT_SPEED_ERROR_MPS;
         if steady {
-            cap.min(WALKING_LEG_FORCE_BODY_WEIGHTS * weight_n_s)
+            let walking = (WALKING_LEG_FORCE_BODY_WEIGHTS * weight - push_off).max(0.0);
+            LegLoadCap {
+                limit: cap.min(walking),
+                shared: true,
+            }
         } else {
-            cap
+            LegLoadCap {
+                limit: cap,
+                shared: false,
+            }
         }
     }
 
@@ -372,10 +415,12 @@ impl Character {
         ctx: &StepContext,
         k_s: f64,
         k_d: f64,
+        cap: LegLoadCap,
         supports: &mut Supports,
     ) -> [(DVec3, bool); 2] {
         let mut f = [(DVec3::ZERO, false); 2];
-        let cap = self.params.max_leg_force_body_weights * self.params.mass_kg * ctx.g;
+        let mut legs = [None; 2];
+        let mut load = [0.0; 2];
         for side in Side::BOTH {
             let foot = self.state.feet[side.index()].contact_view();
             if foot.contact != FootContact::Stance {
@@ -386,15 +431,19 @@ impl Character {
             let b2 = supports.body(slot);
             let v_rel =
                 (self.state.body.velocity_at(g.hip) - b2.velocity_at(foot.pos_world)).dot(g.n);
-            let mag = cap_leg_load(
-                spring_damper_leg_force(g.length, foot.leg_target_length_m, v_rel, k_s, k_d),
-                cap,
-            );
-            f[side.index()] = coulomb_clamp(
-                g.n * mag,
-                foot.surface_normal,
-                self.params.friction_coefficient,
-            );
+            load[side.index()] =
+                spring_damper_leg_force(g.length, foot.leg_target_length_m, v_rel, k_s, k_d);
+            legs[side.index()] = Some((g.n, foot.surface_normal));
+        }
+        let load = cap.apply(load);
+        for side in Side::BOTH {
+            if let Some((n, surface_normal)) = legs[side.index()] {
+                f[side.index()] = coulomb_clamp(
+                    n * load[side.index()],
+                    surface_normal,
+                    self.params.friction_coefficient,
+                );
+            }
         }
         f
     }

@@ -140,12 +140,12 @@ impl Character {
         self.follow_supports(ctx, &mut supports);
         let (v_cmd, heading_target) = self.command(ctx);
         self.apply_external_forces(ctx, out);
-        self.update_gait(ctx, v_cmd, heading_target, &mut supports, out);
+        let push_off_n_s = self.update_gait(ctx, v_cmd, heading_target, &mut supports, out);
         // The feet on the ground do not change from here to the leg solve.
         let stance = self.stance_sides();
         let ankle =
             self.apply_stance_controls(ctx, stance, v_cmd, heading_target, &mut supports, out);
-        let legs = self.solve_legs(ctx, stance, ankle, v_cmd, &mut supports, out);
+        let legs = self.solve_legs(ctx, stance, ankle, v_cmd, push_off_n_s, &mut supports, out);
         self.integrate_body(ctx, legs, ang_vel_start, &mut supports, out);
         // The feet, each side as its own straight-line code. What a swing's plan asks of the
         // next step is written here: the stance knee yields so the swing leg reaches a lower

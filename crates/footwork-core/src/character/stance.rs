@@ -68,7 +68,14 @@ impl Character {
             // (1/omega^2 = h/g.)
             let k_v = ANKLE_SPEED_GAIN_PER_S;
             let c = xz(v_cmd.dir);
-            contact
+            let roll_share: f64 = std::env::var("ROLL").map(|v| v.parse().unwrap()).unwrap_or(0.0);
+            let roll = if n == 1 && v_cmd.speed > 0.05 {
+                let hl = 0.5 * self.params.foot_length_m;
+                c * ((x - contact).dot(c).clamp(-hl, hl) * roll_share)
+            } else {
+                DVec2::ZERO
+            };
+            contact + roll
                 - c * ((xz(v_cmd.vel) - v).dot(c)
                     * (k_v * h.max(MIN_PENDULUM_HEIGHT_M) * ctx.inv_g))
         };
