@@ -251,12 +251,15 @@ pub(crate) fn plan_foothold(
     let xi_now = xz_of(i.swing_hip) + step_offset_eq7(v0, h, i.g, i.inv_g);
     // Or, on open ground, the body moves well off the commanded velocity (a push while
     // walking). On stairs the quick steps follow from the treads instead.
-    let far_m = URGENT_STEP_FRACTION * p.max_step_length_m;
+    let kf: f64 = std::env::var("KFAR").map(|v| v.parse().unwrap()).unwrap_or(URGENT_STEP_FRACTION);
+    let far_m = kf * p.max_step_length_m;
     let far = (xi_now - stance_xz).length_squared() > far_m * far_m;
+    let kx: f64 = std::env::var("KOFF").map(|v| v.parse().unwrap()).unwrap_or(0.0);
+    let thr = URGENT_SPEED_ERROR_MPS + kx * speed_cmd;
     let off_speed =
-        (v0 - i.desired_vel_xz).length_squared() > URGENT_SPEED_ERROR_MPS * URGENT_SPEED_ERROR_MPS;
-    if std::env::var("DIAG").is_ok() && (far || off_speed) {
-        eprintln!("URGENT far={far} off={off_speed} v0={v0:?} vdes={:?} xi_now_d={:.3}", i.desired_vel_xz, (xi_now - stance_xz).length());
+        (v0 - i.desired_vel_xz).length_squared() > thr * thr;
+    if std::env::var("DIAG").is_ok() {
+        eprintln!("URG {:.3} {:.3} {:.3}", (v0 - i.desired_vel_xz).length(), (xi_now - stance_xz).length(), i.swing_time_s);
     }
     // Maximum step length from the stance foot.
     let rel = target - stance_xz;

@@ -116,8 +116,17 @@ impl Character {
                 }
                 let mut speed = speed_mps.min(max_speed);
                 if s.path_index == last {
-                    // Slow down on the approach so the last step lands near the goal.
+                    // Slow down on the approach so the last step lands near the goal, and so
+                    // the turn-rate limited heading can still reach it: the arc at speed v and
+                    // turn rate w has radius v / w, and reaches a goal at distance d and
+                    // bearing theta off the heading when v / w <= d / (2 |sin theta|)
+                    // (faster, it circles the goal for ever).
                     speed = speed.min(0.8 * dist);
+                    let bearing = wrap_angle(heading_of(to) - s.heading_rad);
+                    let sin = libm::sin(bearing).abs();
+                    if sin > 1e-9 {
+                        speed = speed.min(self.params.turn_rate_rps * dist / (2.0 * sin));
+                    }
                 }
                 // On the waypoint itself the direction shrinks to nothing.
                 let scale = dist / dist.max(1e-9);

@@ -4,7 +4,7 @@
 use glam::DVec3;
 
 use super::context::record_plank_impulse;
-use super::shared::{horizontal, wrap_angle, xz, Desired};
+use super::shared::{horizontal, wrap_angle, xz, Desired, LEVEL_NORMAL_Y, LEVEL_STEP_HEIGHT_M};
 use super::state::{FootContact, FootstepKind, Gait, GaitPhase, Side, SupportBody};
 use super::supports::Supports;
 use super::{Character, StepContext, StepOutput};
@@ -53,7 +53,7 @@ impl Character {
                         let (_, double_support_s) = self.step_timing(ctx);
                         if self.state.feet[trailing.index()].contact == FootContact::Stance {
                             let walking = v_cmd.speed > 0.05;
-                            if walking && !quick && double_support_s >= ctx.dt_s {
+                            if walking && !quick && double_support_s >= ctx.dt_s && self.on_a_level_step(swing) {
                                 // Both feet carry the body for the double support, and the
                                 // trailing leg's push-off is spread over it.
                                 let u = self.push_off_size(trailing, swing, v_cmd, ctx);
@@ -136,17 +136,41 @@ impl Character {
     /// s. Walking, the step lasts `planner::steady_step_duration_s` (Alexander's stride law
     /// by dynamic similarity); its swing is the parameter `swing_duration_s` but at most
     /// [`MAX_SWING_SHARE_OF_STEP`] of the step, and the rest of the step is double support.
-    /// Standing (a step to recover balance), a swing of `swing_duration_s` and no double
+    /// Standing (a step to recover balance), or where the ground over the next step is not
+    /// level (stairs, slopes, the bridge: the terrain sets the pace there, with quick steps
+    /// where it holds the foothold short), a swing of `swing_duration_s` and no double
     /// support.
     pub(super) fn step_timing(&self, ctx: &StepContext) -> (f64, f64) {
-        let speed = horizontal(self.state.desired_velocity_mps).length();
+        let desired = horizontal(self.state.desired_velocity_mps);
+        let speed = desired.length();
         let swing = self.params.swing_duration_s;
         if speed <= 0.05 {
             return (swing, 0.0);
         }
         let step = steady_step_duration_s(speed, self.params.leg_rest_length_m, ctx.g);
+        if !self.ground_is_level_over(ctx, desired * step) {
+            return (swing, 0.0);
+        }
         let swing = swing.min(MAX_SWING_SHARE_OF_STEP * step);
         (step, step - swing)
+    }
+
+    /// Whether the ground from under the CoM to `ahead` (m, world, horizontal) further on is
+    /// level: the static ground, its normal within [`LEVEL_NORMAL_Y`] of vertical and its
+    /// height within [`LEVEL_STEP_HEIGHT_M`] at the CoM and half and all the way there.
+    fn ground_is_level_over(&self, ctx: &StepContext, ahead: DVec3) -> bool {
+        if ctx.surface.level_ground_m.is_some() {
+            return true;
+        }
+        let from = self.state.body.pos;
+        let base = ctx.surface.at(from.x, from.z);
+        [0.0, 0.5, 1.0].iter().all(|&k| {
+            let p = from + ahead * k;
+            let s = ctx.surface.at(p.x, p.z);
+            s.body == SupportBody::Ground
+                && s.normal.y > LEVEL_NORMAL_Y
+                && (s.height_m - base.height_m).abs() <= LEVEL_STEP_HEIGHT_M
+        })
     }
 
     /// Whether balance or the command needs a step from the current support.

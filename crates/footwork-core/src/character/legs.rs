@@ -100,7 +100,7 @@ impl Character {
                 knee_bias_rate_per_s,
             } => {
                 let weight_n_s = self.params.mass_kg * ctx.g * ctx.dt_s;
-                let cap = self.leg_load_cap(v_cmd, weight_n_s, push_off_n_s);
+                let cap = self.leg_load_cap(stance, v_cmd, weight_n_s, push_off_n_s);
                 self.solve_impulse_legs(
                     ctx,
                     stance,
@@ -123,7 +123,7 @@ impl Character {
                     spring_damper_gains(self.params.mass_kg, frequency_hz, damping_ratio);
                 // As forces: the weight in N, the push-off's impulse spread over the step.
                 let weight_n = self.params.mass_kg * ctx.g;
-                let cap = self.leg_load_cap(v_cmd, weight_n, push_off_n_s / ctx.dt_s);
+                let cap = self.leg_load_cap(stance, v_cmd, weight_n, push_off_n_s / ctx.dt_s);
                 LegSolve::Springs { k_s, k_d, cap }
             }
         }
@@ -258,15 +258,22 @@ impl Character {
     /// The legs' load limit this step, in the unit of `weight` (the body's weight as an
     /// impulse per step, N s, for rigid legs; as a force, N, for spring legs): each leg at most
     /// `max_leg_force_body_weights`; in steady walking (a command, the body within the urgent
-    /// speed error of it) both legs together at most [`WALKING_LEG_FORCE_BODY_WEIGHTS`] less
+    /// speed error of it, on a level step) both legs together at most [`WALKING_LEG_FORCE_BODY_WEIGHTS`] less
     /// the push-off `push_off` (same unit) the trailing leg delivered this step: above it the
     /// knees yield (the legs shorten, and Eq 5's bias straightens them again), a soft landing
     /// rather than a one-step collision.
-    fn leg_load_cap(&self, v_cmd: Desired, weight: f64, push_off: f64) -> LegLoadCap {
+    fn leg_load_cap(
+        &self,
+        (sides, n): ([Side; 2], usize),
+        v_cmd: Desired,
+        weight: f64,
+        push_off: f64,
+    ) -> LegLoadCap {
         let cap = self.params.max_leg_force_body_weights * weight;
         let off = horizontal(self.state.body.vel) - v_cmd.vel;
         let steady = v_cmd.speed > 0.05
-            && off.length_squared() < URGENT_SPEED_ERROR_MPS * URGENT_SPEED_ERROR_MPS;
+            && off.length_squared() < URGENT_SPEED_ERROR_MPS * URGENT_SPEED_ERROR_MPS
+            && sides[..n].iter().all(|&side| self.on_a_level_step(side));
         if steady {
             let walking = (WALKING_LEG_FORCE_BODY_WEIGHTS * weight - push_off).max(0.0);
             LegLoadCap {

@@ -3,7 +3,7 @@
 
 use glam::{DQuat, DVec2, DVec3};
 
-use super::state::{FootContact, Side};
+use super::state::{FootContact, Side, SupportBody};
 use super::{Character, StepContext};
 use crate::body::{quat_from_heading, RigidBody};
 use crate::planner::step_offset_eq7;
@@ -227,3 +227,29 @@ pub(super) fn hip_world(body: &RigidBody, hip_half_width_m: f64, side: Side) -> 
 pub(super) fn hip_at(com: DVec3, x_axis: DVec3, hip_half_width_m: f64, side: Side) -> DVec3 {
     com + x_axis * (side.sign() * hip_half_width_m)
 }
+
+impl Character {
+    /// Whether the stance foot on `side` stands on a level step: on the static ground, on a
+    /// level surface, with the other foot (its planned foothold while it swings, or where it
+    /// stands) at its height within 2 cm. There the gait takes its double support, the soft
+    /// landing and the heel-to-toe roll; on stairs, slopes and planks it steps as the terrain
+    /// allows.
+    pub(super) fn on_a_level_step(&self, side: Side) -> bool {
+        let stance = &self.state.feet[side.index()];
+        let other = &self.state.feet[side.other().index()];
+        let other_y = match other.contact {
+            FootContact::Swing => other.swing_target.y,
+            _ => other.pos_world.y,
+        };
+        stance.contact == FootContact::Stance
+            && stance.support == SupportBody::Ground
+            && stance.surface_normal.y > LEVEL_NORMAL_Y
+            && (other_y - stance.pos_world.y).abs() <= LEVEL_STEP_HEIGHT_M
+    }
+}
+
+/// The smallest vertical component of a level surface's normal (within about 2.6 degrees).
+pub(super) const LEVEL_NORMAL_Y: f64 = 0.999;
+
+/// The largest height between the footholds of a level step, m.
+pub(super) const LEVEL_STEP_HEIGHT_M: f64 = 0.02;

@@ -64,20 +64,28 @@ impl Character {
             contact + (xi - contact) * (1.0 + k / omega)
         } else {
             // Walking: shift the centre of pressure to steer the speed toward the command.
-            // Along the command only: the sideways sway of walking is left to the footholds.
-            // (1/omega^2 = h/g.)
+            // On one foot along the command only: the sideways sway of walking is left to the
+            // footholds. (1/omega^2 = h/g.)
             let k_v = ANKLE_SPEED_GAIN_PER_S;
             let c = xz(v_cmd.dir);
-            let roll_share: f64 = std::env::var("ROLL").map(|v| v.parse().unwrap()).unwrap_or(0.0);
-            let roll = if n == 1 && v_cmd.speed > 0.05 {
+            // One foot walking: the sole rolls from heel to toe under the body, the centre
+            // of pressure following the CoM over a share of the sole's length, so the body
+            // pivots about a point that moves with it rather than about the ankle (a
+            // smaller swing of the speed within the step, as a person's foot gives).
+            let roll_share: f64 = std::env::var("ROLL").map(|v| v.parse().unwrap()).unwrap_or(FOOT_ROLL_SHARE);
+            let roll = if n == 1 && v_cmd.speed > 0.05 && self.on_a_level_step(sides[0]) {
                 let hl = 0.5 * self.params.foot_length_m;
                 c * ((x - contact).dot(c).clamp(-hl, hl) * roll_share)
             } else {
                 DVec2::ZERO
             };
+            // In double support the hull of both soles is wide enough to steer the sideways
+            // velocity too (a slow walk's long double support would otherwise let the body
+            // drift off the command between footholds).
+            let err = xz(v_cmd.vel) - v;
+            let err = if n == 2 { err } else { c * err.dot(c) };
             contact + roll
-                - c * ((xz(v_cmd.vel) - v).dot(c)
-                    * (k_v * h.max(MIN_PENDULUM_HEIGHT_M) * ctx.inv_g))
+                - err * (k_v * h.max(MIN_PENDULUM_HEIGHT_M) * ctx.inv_g)
         };
         // The centre of pressure stays inside the support: one sole, or the hull of both.
         let p = if n == 1 {
@@ -163,6 +171,10 @@ impl Character {
         ankle
     }
 }
+
+/// Share of the CoM's offset from the ankle (within the sole's half length) that the centre
+/// of pressure follows in single support while walking (the foot's heel-to-toe roll).
+const FOOT_ROLL_SHARE: f64 = 0.5;
 
 /// Gain of the ankle's speed control while walking, 1/s.
 const ANKLE_SPEED_GAIN_PER_S: f64 = 1.5;
