@@ -82,6 +82,35 @@ pub fn steady_gait_offsets(
     )
 }
 
+/// Half the swing of the speed within one single support of a steady linear-pendulum walk,
+/// m/s: from `a` (half the step `step_length_m`) behind the stance foot to `a` ahead in
+/// `single_support_s` at frequency `omega` (1/s), the speed runs from `a omega / sinh(omega
+/// t / 2)` at mid-stance to `a omega coth(omega t / 2)` at the ends; half their difference is
+/// `(a omega / 2) tanh(omega t / 4)`. A speed off the command by this much is the gait's own
+/// oscillation, not a push.
+pub fn steady_speed_swing_mps(step_length_m: f64, single_support_s: f64, omega: f64) -> f64 {
+    let a = 0.5 * step_length_m;
+    let (e, inv_e) = crate::math::exp_pair(0.25 * omega * single_support_s);
+    let tanh = (e - inv_e) / (e + inv_e);
+    0.5 * a * omega * tanh
+}
+
+/// The speed error (m/s) above which a walker at `speed_cmd_mps` (steps of `step_s` s, their
+/// single support `single_support_s` s, pendulum frequency `omega` 1/s) is off its command:
+/// [`URGENT_SPEED_ERROR_MPS`] beyond the steady gait's own swing of the speed
+/// ([`steady_speed_swing_mps`]). Standing, the urgent error itself.
+pub(crate) fn urgent_speed_error_mps(
+    speed_cmd_mps: f64,
+    step_s: f64,
+    single_support_s: f64,
+    omega: f64,
+) -> f64 {
+    if speed_cmd_mps <= 0.05 {
+        return URGENT_SPEED_ERROR_MPS;
+    }
+    URGENT_SPEED_ERROR_MPS + steady_speed_swing_mps(speed_cmd_mps * step_s, single_support_s, omega)
+}
+
 /// The horizontal (x, z) part of a world vector.
 #[inline]
 fn xz_of(v: DVec3) -> DVec2 {
@@ -214,6 +243,9 @@ pub(crate) fn plan_foothold(
     };
     let left = i.heading_left_xz;
     let speed_cmd = i.desired_speed_mps;
+    // The steady gait's forward offset: the capture point lies this far past the foothold
+    // at touchdown (0 when stopping).
+    let mut steady_forward_offset_m = 0.0;
     let mut target = if speed_cmd > 0.05 {
         // Walking: short of the capture point by the offsets of a steady gait, so the
         // body moves on past the foot at the commanded speed. The hips already stand
@@ -226,6 +258,7 @@ pub(crate) fn plan_foothold(
             i.step_duration_s,
             omega,
         );
+        steady_forward_offset_m = b_f;
         xi - fwd * b_f + left * (i.side_sign * b_l)
     } else {
         // Stopping: land on the capture point, which brings the body to rest over it.
@@ -246,21 +279,22 @@ pub(crate) fn plan_foothold(
     if lateral < min_gap {
         target += left * (i.side_sign * (min_gap - lateral));
     }
-    // Urgent: the swing hip's capture point *now* (Eq 7, no prediction) is already near
-    // the longest step; then the swing is shortened.
+    // Urgent: the swing hip's capture point *now* (Eq 7, no prediction) is already past
+    // the longest step, by more than a steady walk puts it past its foothold; then the swing
+    // is shortened.
     let xi_now = xz_of(i.swing_hip) + step_offset_eq7(v0, h, i.g, i.inv_g);
-    // Or, on open ground, the body moves well off the commanded velocity (a push while
-    // walking). On stairs the quick steps follow from the treads instead.
-    let kf: f64 = std::env::var("KFAR").map(|v| v.parse().unwrap()).unwrap_or(URGENT_STEP_FRACTION);
-    let far_m = kf * p.max_step_length_m;
+    // Or, on open ground, the body moves off the commanded velocity by more than the
+    // steady gait's own swing of the speed (a push while walking). On stairs the quick steps
+    // follow from the treads instead.
+    let far_m = URGENT_STEP_FRACTION * p.max_step_length_m + steady_forward_offset_m;
     let far = (xi_now - stance_xz).length_squared() > far_m * far_m;
-    let kx: f64 = std::env::var("KOFF").map(|v| v.parse().unwrap()).unwrap_or(0.0);
-    let thr = URGENT_SPEED_ERROR_MPS + kx * speed_cmd;
-    let off_speed =
-        (v0 - i.desired_vel_xz).length_squared() > thr * thr;
-    if std::env::var("DIAG").is_ok() {
-        eprintln!("URG {:.3} {:.3} {:.3}", (v0 - i.desired_vel_xz).length(), (xi_now - stance_xz).length(), i.swing_time_s);
-    }
+    let urgent_error = urgent_speed_error_mps(
+        speed_cmd,
+        i.step_duration_s,
+        i.swing_duration_s,
+        omega,
+    );
+    let off_speed = (v0 - i.desired_vel_xz).length_squared() > urgent_error * urgent_error;
     // Maximum step length from the stance foot.
     let rel = target - stance_xz;
     let rel_sq = rel.length_squared();

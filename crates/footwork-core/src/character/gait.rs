@@ -8,7 +8,7 @@ use super::shared::{horizontal, wrap_angle, xz, Desired, LEVEL_NORMAL_Y, LEVEL_S
 use super::state::{FootContact, FootstepKind, Gait, GaitPhase, Side, SupportBody};
 use super::supports::Supports;
 use super::{Character, StepContext, StepOutput};
-use crate::planner::steady_step_duration_s;
+use crate::planner::{pendulum_frequency, steady_step_duration_s, urgent_speed_error_mps};
 
 impl Character {
     /// Stage 4: touchdown, push-off, lift-off, and whether to start a step. Returns the
@@ -153,6 +153,21 @@ impl Character {
         }
         let swing = swing.min(MAX_SWING_SHARE_OF_STEP * step);
         (step, step - swing)
+    }
+
+    /// The speed error (m/s) beyond which the body is off the command now
+    /// (`planner::urgent_speed_error_mps` of the steady gait at the command, with the
+    /// pendulum over the foot on `stance`).
+    pub(super) fn urgent_speed_error_now(
+        &self,
+        ctx: &StepContext,
+        stance: Side,
+        v_cmd: Desired,
+    ) -> f64 {
+        let (step_s, double_support_s) = self.step_timing(ctx);
+        let h = (self.state.body.pos.y - self.state.feet[stance.index()].pos_world.y).max(0.2);
+        let omega = pendulum_frequency(ctx.g, h);
+        urgent_speed_error_mps(v_cmd.speed, step_s, step_s - double_support_s, omega)
     }
 
     /// Whether the ground from under the CoM to `ahead` (m, world, horizontal) further on is
@@ -300,6 +315,7 @@ impl Character {
         f.surface_normal = s.normal;
         f.yaw_rad = yaw;
         f.leg_target_length_m = l;
+        f.knee_yield_m = 0.0;
         f.swing_time_s = 0.0;
         f.anchor_local = match (s.body, ctx.surface.bridge) {
             (SupportBody::Plank(k), Some(b)) => {

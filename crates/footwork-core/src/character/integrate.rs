@@ -9,6 +9,7 @@ use super::state::{GyroLag, Side};
 use super::supports::Supports;
 use super::{Character, StepContext, StepOutput};
 use crate::body::gyroscopic_accel;
+use crate::leg::leg_length_rate_target;
 
 impl Character {
     /// Stage 7: moves the body over the step. Rigid legs (`legs` from
@@ -79,9 +80,22 @@ impl Character {
             let kick_s = if i + 1 == SUBSTEPS { 0.5 * h } else { h };
             self.kick(ctx, &forces, kick_s, supports, out, &mut total);
         }
+        // The knee straightens at a quarter of the spring's natural rate sqrt(k_s / m)
+        // (4.7/s for the default 3 Hz leg, near the rigid leg's default Eq 5 rate of 5/s).
+        let knee_rate_per_s = (k_s * self.state.body.inv_mass).sqrt() * SPRING_KNEE_RATE_SHARE;
         for side in Side::BOTH {
             self.state.feet[side.index()].impulse_n_s = total[side.index()];
             self.note_leg_force(total[side.index()].length(), ctx);
+            // A yielded knee straightens at Eq 5's pace, at the spring's own rate.
+            let f = &mut self.state.feet[side.index()];
+            if f.knee_yield_m > 0.0 {
+                let rate = leg_length_rate_target(f.knee_yield_m, 0.0, knee_rate_per_s);
+                f.knee_yield_m = (f.knee_yield_m - rate * ctx.dt_s).max(0.0);
+            }
         }
     }
 }
+
+/// The rate a spring leg's yielded knee straightens at, as a share of the spring's natural
+/// rate `sqrt(k_s / m)`.
+const SPRING_KNEE_RATE_SHARE: f64 = 0.25;

@@ -11,7 +11,6 @@ use super::supports::Supports;
 use super::{Character, StepContext, StepOutput};
 use crate::leg::{leg_length_rate_target, spring_damper_gains, spring_damper_leg_force};
 use crate::params::LegModel;
-use crate::planner::URGENT_SPEED_ERROR_MPS;
 use crate::solver::{
     apply_leg_impulse_to_body, apply_pair_impulse, cap_leg_load, contact_impulse, coulomb_clamp,
     coulomb_grip, inverse_effective_mass_along, solve_leg_pair, Grip,
@@ -100,7 +99,7 @@ impl Character {
                 knee_bias_rate_per_s,
             } => {
                 let weight_n_s = self.params.mass_kg * ctx.g * ctx.dt_s;
-                let cap = self.leg_load_cap(stance, v_cmd, weight_n_s, push_off_n_s);
+                let cap = self.leg_load_cap(ctx, stance, v_cmd, weight_n_s, push_off_n_s);
                 self.solve_impulse_legs(
                     ctx,
                     stance,
@@ -123,7 +122,7 @@ impl Character {
                     spring_damper_gains(self.params.mass_kg, frequency_hz, damping_ratio);
                 // As forces: the weight in N, the push-off's impulse spread over the step.
                 let weight_n = self.params.mass_kg * ctx.g;
-                let cap = self.leg_load_cap(stance, v_cmd, weight_n, push_off_n_s / ctx.dt_s);
+                let cap = self.leg_load_cap(ctx, stance, v_cmd, weight_n, push_off_n_s / ctx.dt_s);
                 LegSolve::Springs { k_s, k_d, cap }
             }
         }
@@ -264,6 +263,7 @@ impl Character {
     /// rather than a one-step collision.
     fn leg_load_cap(
         &self,
+        ctx: &StepContext,
         (sides, n): ([Side; 2], usize),
         v_cmd: Desired,
         weight: f64,
@@ -271,8 +271,9 @@ impl Character {
     ) -> LegLoadCap {
         let cap = self.params.max_leg_force_body_weights * weight;
         let off = horizontal(self.state.body.vel) - v_cmd.vel;
+        let urgent = self.urgent_speed_error_now(ctx, sides[0], v_cmd);
         let steady = v_cmd.speed > 0.05
-            && off.length_squared() < URGENT_SPEED_ERROR_MPS * URGENT_SPEED_ERROR_MPS
+            && off.length_squared() < urgent * urgent
             && sides[..n].iter().all(|&side| self.on_a_level_step(side));
         if steady {
             let walking = (WALKING_LEG_FORCE_BODY_WEIGHTS * weight - push_off).max(0.0);
@@ -438,13 +439,23 @@ impl Character {
             let b2 = supports.body(slot);
             let v_rel =
                 (self.state.body.velocity_at(g.hip) - b2.velocity_at(foot.pos_world)).dot(g.n);
-            load[side.index()] =
-                spring_damper_leg_force(g.length, foot.leg_target_length_m, v_rel, k_s, k_d);
-            legs[side.index()] = Some((g.n, foot.surface_normal));
+            let yield_m = self.state.feet[side.index()].knee_yield_m;
+            let target = foot.leg_target_length_m - yield_m;
+            load[side.index()] = spring_damper_leg_force(g.length, target, v_rel, k_s, k_d);
+            legs[side.index()] = Some((g.n, foot.surface_normal, g.length, v_rel));
         }
-        let load = cap.apply(load);
+        let capped = cap.apply(load);
         for side in Side::BOTH {
-            if let Some((n, surface_normal)) = legs[side.index()] {
+            if let Some((n, surface_normal, length, v_rel)) = legs[side.index()] {
+                // Under the shared walking cap the knee yields: the spring's target drops
+                // to where it gives the capped load, so the compression past the cap is not
+                // stored to be returned as a bounce.
+                if cap.shared && capped[side.index()] < load[side.index()] {
+                    let f = &mut self.state.feet[side.index()];
+                    let target = length + (capped[side.index()] + k_d * v_rel) / k_s;
+                    f.knee_yield_m = f.knee_yield_m.max(f.leg_target_length_m - target);
+                }
+                let load = capped;
                 f[side.index()] = coulomb_clamp(
                     n * load[side.index()],
                     surface_normal,

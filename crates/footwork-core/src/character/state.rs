@@ -100,6 +100,10 @@ pub struct Foot {
     pub flight_offset_body: DVec3,
     /// Total distance slid while slipping, m.
     pub slip_distance_m: f64,
+    /// How far a spring leg's knee has yielded below its target length under the walking
+    /// load cap, m (0 for rigid legs, whose yield is the leg's own length): the compression
+    /// the cap does not let the spring store, straightened again at the knee's pace.
+    pub knee_yield_m: f64,
 }
 
 /// The fields of a stance foot the contact solver reads (a small copy instead of the
@@ -143,6 +147,7 @@ impl Foot {
             clearance: None,
             flight_offset_body: DVec3::new(0.0, -leg_rest_length_m, 0.0),
             slip_distance_m: 0.0,
+            knee_yield_m: 0.0,
         }
     }
 }
