@@ -288,12 +288,8 @@ pub(crate) fn plan_foothold(
     // follow from the treads instead.
     let far_m = URGENT_STEP_FRACTION * p.max_step_length_m + steady_forward_offset_m;
     let far = (xi_now - stance_xz).length_squared() > far_m * far_m;
-    let urgent_error = urgent_speed_error_mps(
-        speed_cmd,
-        i.step_duration_s,
-        i.swing_duration_s,
-        omega,
-    );
+    let urgent_error =
+        urgent_speed_error_mps(speed_cmd, i.step_duration_s, i.swing_duration_s, omega);
     let off_speed = (v0 - i.desired_vel_xz).length_squared() > urgent_error * urgent_error;
     // Maximum step length from the stance foot.
     let rel = target - stance_xz;

@@ -9,7 +9,7 @@ mod support;
 
 use footwork_core::*;
 use glam::{DVec2, DVec3};
-use support::gait_metrics::{measure_straight_gait, TABLE_HEADER};
+use support::gait_metrics::{measure_straight_gait, GaitFigures, TABLE_HEADER};
 use support::mean_and_sd;
 use support::scenes::{bridge_world, cross_bridge, walk_along_z};
 
@@ -29,24 +29,118 @@ fn with_leg(leg_model: LegModel) -> CharacterParams {
     }
 }
 
-/// The speeds of the table, for both leg models: the mean speed over the window is
-/// the command within 5% (the integral action holds it; 5% is about a step's share of the
-/// window's distance) and the character does not fall. Prints the gait figures of each.
-#[test]
-fn walking_holds_each_speed_of_the_table_and_prints_its_gait_figures() {
-    println!("{TABLE_HEADER}");
-    for speed in [0.6, 1.0, 1.3, 1.6] {
-        for (name, leg) in LEG_MODELS {
-            let f = measure_straight_gait(with_leg(leg), speed, WARMUP_S, WINDOW_S);
-            println!("{} {name}", f.row());
-            assert!(!f.fell, "{name} fell at {speed} m/s");
-            assert!(
-                (f.mean_speed_mps - speed).abs() <= 0.05 * speed,
-                "{name} at {speed} m/s: mean speed {}",
-                f.mean_speed_mps
-            );
-        }
+/// One row of the table: commanded speed, cadence, step length and double-support
+/// ranges (steps/min, m, share of frames).
+struct Row {
+    speed_mps: f64,
+    cadence: (f64, f64),
+    step_length_m: (f64, f64),
+    double_support: (f64, f64),
+}
+
+const TABLE: [Row; 4] = [
+    Row {
+        speed_mps: 0.6,
+        cadence: (75.0, 105.0),
+        step_length_m: (0.34, 0.48),
+        double_support: (0.12, 0.45),
+    },
+    Row {
+        speed_mps: 1.0,
+        cadence: (95.0, 115.0),
+        step_length_m: (0.52, 0.63),
+        double_support: (0.10, 0.35),
+    },
+    Row {
+        speed_mps: 1.3,
+        cadence: (105.0, 125.0),
+        step_length_m: (0.62, 0.75),
+        double_support: (0.08, 0.30),
+    },
+    Row {
+        speed_mps: 1.6,
+        cadence: (115.0, 135.0),
+        step_length_m: (0.71, 0.84),
+        double_support: (0.05, 0.28),
+    },
+];
+
+fn within(x: f64, (lo, hi): (f64, f64)) -> bool {
+    (lo..=hi).contains(&x)
+}
+
+/// The smoothness and force limits of steady walking: no CoM velocity change above
+/// 0.15 m/s in one 10 ms frame (1.5 g, a person's body accelerates far less) and no leg
+/// force above 2.5 body weights (people walk at 1-1.5).
+fn check_smooth(name: &str, f: &GaitFigures) -> Vec<String> {
+    let mut bad = Vec::new();
+    if f.max_velocity_change_per_frame_mps > 0.15 {
+        bad.push(format!(
+            "{name}: CoM velocity change {:.3} m/s in one frame",
+            f.max_velocity_change_per_frame_mps
+        ));
     }
+    if f.peak_leg_force_body_weights() > 2.5 {
+        bad.push(format!(
+            "{name}: peak leg force {:.2} body weights",
+            f.peak_leg_force_body_weights()
+        ));
+    }
+    bad
+}
+
+fn table_row(row: &Row) {
+    let mut bad = Vec::new();
+    println!("{TABLE_HEADER}");
+    for (name, leg) in LEG_MODELS {
+        let f = measure_straight_gait(with_leg(leg), row.speed_mps, WARMUP_S, WINDOW_S);
+        println!("{} {name}", f.row());
+        assert!(!f.fell, "{name} fell at {} m/s", row.speed_mps);
+        // The integral action holds the mean speed (5%: a step's share of the window).
+        if (f.mean_speed_mps - row.speed_mps).abs() > 0.05 * row.speed_mps {
+            bad.push(format!("{name}: mean speed {:.3} m/s", f.mean_speed_mps));
+        }
+        if !within(f.cadence_steps_per_min, row.cadence) {
+            bad.push(format!(
+                "{name}: cadence {:.1} steps/min",
+                f.cadence_steps_per_min
+            ));
+        }
+        if !within(f.step_length_m, row.step_length_m) {
+            bad.push(format!("{name}: step length {:.3} m", f.step_length_m));
+        }
+        if !within(f.double_support_share, row.double_support) {
+            bad.push(format!(
+                "{name}: double support {:.1}%",
+                100.0 * f.double_support_share
+            ));
+        }
+        if f.flight_share > 0.0 {
+            bad.push(format!("{name}: flight in a walk"));
+        }
+        bad.extend(check_smooth(name, &f));
+    }
+    assert!(bad.is_empty(), "at {} m/s: {bad:#?}", row.speed_mps);
+}
+
+#[test]
+fn walking_at_0_6_mps_has_a_human_cadence_step_length_double_support_and_smooth_body() {
+    table_row(&TABLE[0]);
+}
+
+#[test]
+fn walking_at_1_0_mps_has_a_human_cadence_step_length_double_support_and_smooth_body() {
+    table_row(&TABLE[1]);
+}
+
+#[test]
+fn walking_at_1_3_mps_has_a_human_cadence_step_length_double_support_and_smooth_body() {
+    table_row(&TABLE[2]);
+}
+
+#[test]
+fn walking_at_1_6_mps_has_a_human_cadence_step_length_double_support_and_smooth_body() {
+    table_row(&TABLE[3]);
 }
 
 /// Dynamic similarity (Alexander): legs of 0.8 m and 1.2 m at the same Froude number
@@ -295,10 +389,12 @@ fn per_step_speeds(
 /// Eq 8 in the paper's own setting: the point-mass body (`oriented_body = false`) walking at
 /// 1 m/s under a steady forward pull, with and without the bias, with and without the
 /// push-off. Prints the mean and the step-to-step spread (standard deviation) of the
-/// per-step speed and the backward steps. Under 50 N (0.07 body weights) the paper's claim
-/// holds here: with the bias the mean step speed is the command within 5% and the spread is
-/// smaller than without it. Under 100 N the figures are printed (no fall; the speed runs
-/// above the command either way).
+/// per-step speed and the backward steps. Under 50 N (0.07 body weights) in the paper's own
+/// model, without the push-off (the paper has none), the paper's claim holds: with the bias
+/// the mean step speed is the command within 5% and the spread is less than half of what it
+/// is without. With the push-off, which already sizes each step's push to the speed error,
+/// the bias neither helps nor hurts by more than 0.01 m/s (docs/model.md says why). Under
+/// 100 N the figures are printed (no fall; the speed runs above the command either way).
 #[test]
 fn eq8_in_the_papers_setting_the_point_mass_under_a_steady_pull() {
     println!("| pull (N) | push-off | bias | mean step speed (m/s) | step-to-step sd (m/s) | backward steps |");
@@ -325,12 +421,18 @@ fn eq8_in_the_papers_setting_the_point_mass_under_a_steady_pull() {
                 spread[k] = sd;
             }
             if pull == 50.0 {
-                assert!(
-                    spread[0] < spread[1],
-                    "push-off {push_off}: step-to-step sd {:.4} with the bias, {:.4} without",
-                    spread[0],
-                    spread[1]
-                );
+                let [with_bias, without] = spread;
+                if push_off {
+                    assert!(
+                        (with_bias - without).abs() <= 0.01,
+                        "push-off: step-to-step sd {with_bias:.4} with the bias, {without:.4} without"
+                    );
+                } else {
+                    assert!(
+                        with_bias < 0.5 * without,
+                        "no push-off: step-to-step sd {with_bias:.4} with the bias, {without:.4} without"
+                    );
+                }
             }
         }
     }

@@ -787,7 +787,9 @@ fn restitution_above_zero_bounces_on_landing() {
 }
 
 /// Regression: the quick-step trigger once fired on every flat step at dt = 0.01 s, so the
-/// walk ran at 0.28 s steps (214 steps/min). Flat walking uses the nominal swing.
+/// walk ran at 0.28 s steps (214 steps/min). Flat walking takes the steady gait's steps:
+/// at 1 m/s the step of `planner::steady_step_duration_s` (0.58 s for the 1 m leg, covered at
+/// the speed: 0.58 m), within a frame or two of the gait's own rounding.
 #[test]
 fn regression_flat_walking_uses_the_nominal_swing_not_quick_steps() {
     let mut w = flat();
@@ -806,8 +808,12 @@ fn regression_flat_walking_uses_the_nominal_swing_not_quick_steps() {
     let n = touchdowns.len() - 1;
     let period = (touchdowns[n].0 - touchdowns[0].0) / n as f64;
     let length = (touchdowns[n].1 - touchdowns[0].1) / n as f64;
-    assert!((period - 0.45).abs() < 0.03, "step period {period} s");
-    assert!((length - 0.45).abs() < 0.05, "step length {length} m");
+    let steady = footwork_core::planner::steady_step_duration_s(1.0, 1.0, w.gravity_mps2());
+    assert!(
+        (period - steady).abs() < 0.03,
+        "step period {period} s, steady {steady} s"
+    );
+    assert!((length - steady).abs() < 0.05, "step length {length} m");
 }
 
 #[test]

@@ -53,7 +53,11 @@ impl Character {
                         let (_, double_support_s) = self.step_timing(ctx);
                         if self.state.feet[trailing.index()].contact == FootContact::Stance {
                             let walking = v_cmd.speed > 0.05;
-                            if walking && !quick && double_support_s >= ctx.dt_s && self.on_a_level_step(swing) {
+                            if walking
+                                && !quick
+                                && double_support_s >= ctx.dt_s
+                                && self.on_a_level_step(swing)
+                            {
                                 // Both feet carry the body for the double support, and the
                                 // trailing leg's push-off is spread over it.
                                 let u = self.push_off_size(trailing, swing, v_cmd, ctx);

@@ -32,6 +32,15 @@ pub(super) enum LegSolve {
     },
 }
 
+/// What the stages before the legs put on the stance feet this step.
+#[derive(Clone, Copy)]
+pub(super) struct FootLoads {
+    /// The ankle's impulse per stance foot (stage 5), N s, world.
+    pub ankle_n_s: [DVec3; 2],
+    /// The push-off impulse the trailing leg delivered (stage 4), N s.
+    pub push_off_n_s: f64,
+}
+
 /// The legs' load limit of one step (see `Character::leg_load_cap`): an impulse per step
 /// (N s) for rigid legs, a force (N) for spring legs.
 #[derive(Clone, Copy)]
@@ -87,12 +96,15 @@ impl Character {
         &mut self,
         ctx: &StepContext,
         stance: ([Side; 2], usize),
-        ankle: [DVec3; 2],
+        loads: FootLoads,
         v_cmd: Desired,
-        push_off_n_s: f64,
         supports: &mut Supports,
         out: &mut StepOutput,
     ) -> LegSolve {
+        let FootLoads {
+            ankle_n_s: ankle,
+            push_off_n_s,
+        } = loads;
         match self.params.leg_model {
             LegModel::Impulse {
                 restitution,
@@ -180,18 +192,15 @@ impl Character {
         ];
         let v = legs.map(|l| l.v);
         let target = legs.map(|l| l.target);
-        let lambda = cap.apply(solve_leg_pair(k, v, target, [legs[0].active, legs[1].active]));
+        let lambda = cap.apply(solve_leg_pair(
+            k,
+            v,
+            target,
+            [legs[0].active, legs[1].active],
+        ));
         for i in 0..2 {
             let share = ankle[sides[i].index()];
-            self.apply_leg_impulse(
-                ctx,
-                sides[i],
-                &legs[i],
-                lambda[i],
-                share,
-                supports,
-                out,
-            );
+            self.apply_leg_impulse(ctx, sides[i], &legs[i], lambda[i], share, supports, out);
         }
     }
 

@@ -145,7 +145,11 @@ impl Character {
         let stance = self.stance_sides();
         let ankle =
             self.apply_stance_controls(ctx, stance, v_cmd, heading_target, &mut supports, out);
-        let legs = self.solve_legs(ctx, stance, ankle, v_cmd, push_off_n_s, &mut supports, out);
+        let loads = legs::FootLoads {
+            ankle_n_s: ankle,
+            push_off_n_s,
+        };
+        let legs = self.solve_legs(ctx, stance, loads, v_cmd, &mut supports, out);
         self.integrate_body(ctx, legs, ang_vel_start, &mut supports, out);
         // The feet, each side as its own straight-line code. What a swing's plan asks of the
         // next step is written here: the stance knee yields so the swing leg reaches a lower

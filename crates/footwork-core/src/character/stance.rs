@@ -72,10 +72,9 @@ impl Character {
             // of pressure following the CoM over a share of the sole's length, so the body
             // pivots about a point that moves with it rather than about the ankle (a
             // smaller swing of the speed within the step, as a person's foot gives).
-            let roll_share: f64 = std::env::var("ROLL").map(|v| v.parse().unwrap()).unwrap_or(FOOT_ROLL_SHARE);
             let roll = if n == 1 && v_cmd.speed > 0.05 && self.on_a_level_step(sides[0]) {
                 let hl = 0.5 * self.params.foot_length_m;
-                c * ((x - contact).dot(c).clamp(-hl, hl) * roll_share)
+                c * ((x - contact).dot(c).clamp(-hl, hl) * FOOT_ROLL_SHARE)
             } else {
                 DVec2::ZERO
             };
@@ -84,8 +83,7 @@ impl Character {
             // drift off the command between footholds).
             let err = xz(v_cmd.vel) - v;
             let err = if n == 2 { err } else { c * err.dot(c) };
-            contact + roll
-                - err * (k_v * h.max(MIN_PENDULUM_HEIGHT_M) * ctx.inv_g)
+            contact + roll - err * (k_v * h.max(MIN_PENDULUM_HEIGHT_M) * ctx.inv_g)
         };
         // The centre of pressure stays inside the support: one sole, or the hull of both.
         let p = if n == 1 {
