@@ -53,7 +53,8 @@ pub use body::RigidBody;
 pub use bridge::{Bridge, BridgeParams, Plank};
 pub use character::{
     Character, CharacterInit, CharacterState, Command, Foot, FootContact, FootstepEvent,
-    FootstepKind, Gait, GaitPhase, GyroLag, Side, SupportBody, SwingClearance,
+    FootstepKind, Gait, GaitPhase, GyroLag, RunCycle, RunExtension, Side, SupportBody,
+    SwingClearance,
 };
 pub use digest::world_digest;
 pub use disturb::{DragBox, Pull, Push, RandomPushes, Rope};

@@ -335,3 +335,34 @@ fn eq8_in_the_papers_setting_the_point_mass_under_a_steady_pull() {
         }
     }
 }
+
+/// Running at 3 m/s (Froude 0.92, above the walk-run transition), for both leg models:
+/// flight phases of 10-45% of frames, a cadence of 150-190 steps/min, steps of 0.95-1.20 m,
+/// the peak leg force at or below 4 body weights, the mean speed the command within 5%, no
+/// fall, and the gait labelled running. Prints the figures.
+#[test]
+fn running_at_3_m_s_has_flight_cadence_step_length_and_soft_legs() {
+    println!("{TABLE_HEADER}");
+    let mut bad = Vec::new();
+    for (name, leg) in LEG_MODELS {
+        let f = measure_straight_gait(with_leg(leg), 3.0, WARMUP_S, WINDOW_S);
+        println!("{} {name}", f.row());
+        let checks = [
+            (!f.fell, "fell"),
+            ((0.10..=0.45).contains(&f.flight_share), "flight share"),
+            (
+                (150.0..=190.0).contains(&f.cadence_steps_per_min),
+                "cadence",
+            ),
+            ((0.95..=1.20).contains(&f.step_length_m), "step length"),
+            (f.peak_leg_force_body_weights() <= 4.0, "peak leg force"),
+            ((f.mean_speed_mps - 3.0).abs() <= 0.05 * 3.0, "mean speed"),
+        ];
+        for (ok, what) in checks {
+            if !ok {
+                bad.push(format!("{name}: {what}: {}", f.row()));
+            }
+        }
+    }
+    assert!(bad.is_empty(), "{bad:#?}");
+}

@@ -179,7 +179,8 @@ impl Character {
                 .map_or(f64::INFINITY, |run| run / self.params.swing_duration_s),
         };
         let speed = v_cmd.speed.min(s.speed_limit_mps).min(stairs_limit);
-        if speed < 0.05 || s.phase == GaitPhase::Flight {
+        // A running flight keeps the integral; a drop's flight clears it.
+        if speed < 0.05 || (s.phase == GaitPhase::Flight && !s.run.active) {
             s.speed_error_integral_m = 0.0;
             return v_cmd;
         }

@@ -18,7 +18,11 @@ impl Character {
             let f = &self.state.feet[side.index()];
             // The trailing foot of a double support (in stance, its step begun) reaches
             // farther by its heel's rise.
+            // So does a running stance leg, which pushes off on the toe.
             let reach = match self.state.phase {
+                _ if self.state.run.active => {
+                    l + HEEL_RISE_SHARE_OF_FOOT * self.params.foot_length_m
+                }
                 GaitPhase::Stepping { swing } if swing == side => {
                     l + HEEL_RISE_SHARE_OF_FOOT * self.params.foot_length_m
                 }

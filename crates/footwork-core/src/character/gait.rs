@@ -27,6 +27,9 @@ impl Character {
             self.params.leg_rest_length_m,
             ctx.g,
         );
+        if self.update_running_gait(ctx, out) {
+            return;
+        }
         match self.state.phase {
             GaitPhase::Flight => {}
             GaitPhase::Stepping { swing }

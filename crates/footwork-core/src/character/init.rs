@@ -7,7 +7,7 @@ use super::command::Command;
 use super::model::CharacterModel;
 use super::shared::hip_world;
 use super::state::{
-    CharacterInit, CharacterState, Foot, FootContact, Gait, GaitPhase, Side, SupportBody,
+    CharacterInit, CharacterState, Foot, FootContact, Gait, GaitPhase, RunCycle, Side, SupportBody,
 };
 use super::Character;
 use crate::body::{quat_from_heading, RigidBody};
@@ -105,6 +105,7 @@ impl Character {
             gyro_lag: None,
             double_support_left_s: 0.0,
             push_off_left_n_s: 0.0,
+            run: RunCycle::default(),
         };
         for side in Side::BOTH {
             let hip = hip_world(&state.body, hip_half, side);

@@ -5,6 +5,7 @@
 use glam::DVec3;
 
 use super::context::record_plank_impulse;
+use super::running::RUNNING_LEG_FORCE_BODY_WEIGHTS;
 use super::shared::{horizontal, Desired, LegGeometry};
 use super::state::{FootContact, Side};
 use super::supports::Supports;
@@ -88,8 +89,12 @@ impl Character {
             } => {
                 // The ankle's share is already in the body's velocity; the spring feet test
                 // the cone with the leg force alone.
-                let (k_s, k_d) =
-                    spring_damper_gains(self.params.mass_kg, frequency_hz, damping_ratio);
+                let (k_s, k_d) = if self.state.run.active {
+                    // A running stance: the spring of the planned contact time.
+                    self.running_spring_gains(damping_ratio)
+                } else {
+                    spring_damper_gains(self.params.mass_kg, frequency_hz, damping_ratio)
+                };
                 LegSolve::Springs { k_s, k_d }
             }
         }
@@ -111,8 +116,12 @@ impl Character {
     ) {
         if n == 1 {
             // One stance leg (most of walking), in registers rather than the pair's arrays.
-            let leg =
+            let mut leg =
                 self.leg_constraint(ctx, sides[0], restitution, knee_bias_rate_per_s, supports);
+            if self.state.run.active {
+                // A running stance: the virtual spring's rate in place of Eq 5 and restitution.
+                leg.target = self.running_leg_rate_target(ctx, leg.geo.length);
+            }
             // Eq 2 for one leg: lambda = (target - v) / K, by the reciprocal of K, which is
             // ready before target - v.
             let inv_k = 1.0 / leg.k;
@@ -228,6 +237,9 @@ impl Character {
     fn leg_force_cap_n_s(&self, ctx: &StepContext, v_cmd: Desired) -> f64 {
         let weight_n_s = self.params.mass_kg * ctx.g * ctx.dt_s;
         let cap = self.params.max_leg_force_body_weights * weight_n_s;
+        if self.state.run.active {
+            return cap.min(RUNNING_LEG_FORCE_BODY_WEIGHTS * weight_n_s);
+        }
         let off = horizontal(self.state.body.vel) - v_cmd.vel;
         let steady = v_cmd.speed > 0.05
             && off.length_squared() < URGENT_SPEED_ERROR_MPS * URGENT_SPEED_ERROR_MPS;

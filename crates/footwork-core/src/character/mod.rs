@@ -8,18 +8,21 @@
 //!    desired velocity and heading, turn-rate limited, with the speed's integral action.
 //! 3. `apply_external_forces` (loads.rs): gravity, pushes, pulls, random pushes, the rope.
 //! 4. `update_gait` (gait.rs): touchdown of the swing foot, push-off, lift-off, the decision
-//!    to step.
+//!    to step. While the gait is running, `update_running_gait` (running.rs) runs the
+//!    stance-flight cycle instead: the running stance, lift-off into flight, touchdown.
 //! 5. `apply_stance_controls` (stance.rs): the bounded ankle (centre of pressure) force and
 //!    upright torque.
 //! 6. `solve_legs` (legs.rs): rigid impulse legs (Eq 2-5) solved together, with the Coulomb
 //!    cone and slipping (Eq 3-4); spring-damper legs (Eq 1) are forces of the body's state,
-//!    applied by the next stage at each sub-step.
+//!    applied by the next stage at each sub-step. A running stance leg follows the virtual
+//!    spring of running.rs (its rate as Eq 2's target, or its spring's gains).
 //! 7. `integrate_body` (integrate.rs): the body's position and orientation over the step
 //!    (sub-stepped with the spring legs' forces for spring-damper legs).
 //! 8. `move_foot` (swing.rs), left then right: the swing foot's arc toward the foothold that
 //!    `planner::plan_foothold` re-plans every step (Eq 7, Eq 8); feet in flight follow
 //!    the body. It returns what the plan asks of the next step (the stance knee's yield, the
-//!    speed the footholds allow), which the step writes into the state.
+//!    speed the footholds allow), which the step writes into the state. A running swing
+//!    foot is planned and moved by `move_running_foot` (running.rs, Raibert's neutral point).
 //! 9. `detect_contacts_and_falls` (falls.rs): lift-off, landing, falls.
 //!
 //! The other files: `state.rs` (the public plain data), `context.rs` (what a step
@@ -38,6 +41,7 @@ mod integrate;
 mod legs;
 mod loads;
 mod model;
+mod running;
 mod shared;
 mod stance;
 mod state;
@@ -53,7 +57,7 @@ pub use command::Command;
 pub(crate) use context::{StepContext, StepOutput, LOAD_FILTER_TIME_CONSTANT_S};
 pub use state::{
     CharacterInit, CharacterState, Foot, FootContact, FootstepEvent, FootstepKind, Gait, GaitPhase,
-    GyroLag, Side, SupportBody, SwingClearance,
+    GyroLag, RunCycle, RunExtension, Side, SupportBody, SwingClearance,
 };
 
 use cache::StepCache;

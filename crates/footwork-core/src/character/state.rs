@@ -328,6 +328,42 @@ pub struct CharacterState {
     /// The gyroscopic term the last step's rotation left for the next (rigid legs, oriented
     /// body); `None` before the first step.
     pub gyro_lag: Option<GyroLag>,
+    /// The running gait's stance-flight cycle (inactive while walking or standing).
+    pub run: RunCycle,
+}
+
+/// The running gait's cycle (`character/running.rs`): which part of the stance-flight
+/// cycle the character is in and the virtual spring leg its stance follows. While `active`,
+/// the running stage functions drive the stance leg, the lift-off, the flight and the
+/// touchdown instead of the walking ones.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct RunCycle {
+    /// Whether a running cycle is under way (from the first running stance to the first
+    /// touchdown after the gait stops being [`Gait::Running`]).
+    pub active: bool,
+    /// Time since the stance foot's touchdown, s (the stance in progress, or the last one
+    /// during a flight).
+    pub stance_time_s: f64,
+    /// Planned contact time of the stance, s: the virtual spring's half period.
+    pub contact_time_s: f64,
+    /// The leg's shortening rate at touchdown, m/s (>= 0): the virtual spring compresses
+    /// from it, so the landing is no one-frame collision.
+    pub touchdown_rate_mps: f64,
+    /// The extension half of the stance, once planned at mid-stance.
+    pub extension: Option<RunExtension>,
+}
+
+/// The extension half of a running stance: from mid-stance the leg lengthens to its rest
+/// length along `rate(t) = lift_off_rate sin(pi/2 (t - start) / duration)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RunExtension {
+    /// Stance time at which it starts, s.
+    pub start_s: f64,
+    /// Its planned duration, s (the leg reaches its rest length at `start_s + duration_s`).
+    pub duration_s: f64,
+    /// The leg's lengthening rate at lift-off, m/s: what gives the body the vertical speed
+    /// of the planned flight.
+    pub lift_off_rate_mps: f64,
 }
 
 /// The gyroscopic term of the body's rotation at the end of a step, from the angular

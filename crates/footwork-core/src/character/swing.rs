@@ -26,6 +26,7 @@ impl Character {
                 f.pos_world = hip + rot * f.flight_offset_body;
                 (hip - f.pos_world).length()
             }
+            FootContact::Swing if self.state.run.active => self.move_running_foot(ctx, side, v_cmd),
             FootContact::Swing => {
                 let plan = self.plan_foothold(ctx, side, v_cmd);
                 let stance_side = side.other();

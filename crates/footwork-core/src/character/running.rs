@@ -1,0 +1,449 @@
+//! The running gait (issue 15), behind [`Gait::Running`]: a spring-mass (SLIP) stance on one
+//! leg, a ballistic flight with no foot down, and the swing foot placed by Raibert's neutral
+//! point. Stage 4 (`update_gait`) hands the gait to [`Character::update_running_gait`] while
+//! a running cycle is under way; stage 6 reads the stance leg's target from here
+//! ([`Character::running_leg_rate_target`], [`Character::running_spring_gains`]); stage 8
+//! moves the swing feet with [`Character::move_running_foot`].
+//!
+//! The stance follows a virtual spring of half period `t_c` (the planned contact time, a
+//! share [`CONTACT_SHARE_OF_STEP`] of Alexander's step duration
+//! `planner::steady_step_duration_s`). Compression: from the touchdown's shortening rate
+//! `v_td`, the leg length rate is `-v_td cos(pi t / t_c)`, so the landing is no one-frame
+//! collision and the force rises over the stance. Extension, planned at mid-stance: the rate
+//! `v_lo sin(pi/2 (t - t_mid) / t_e)`, reaching the rest length at `t_mid + t_e` with the
+//! rate `v_lo` that gives the body the vertical speed `g t_f / 2` of the planned flight
+//! `t_f = T - t_c`. The impulse leg follows that rate exactly (Eq 2 with the rate as its
+//! target, in place of Eq 5's bias and restitution); the spring-damper leg (Eq 1) runs with
+//! the spring of that half period, `k_s = m (pi / t_c)^2` with its own damping ratio, and
+//! lengthens its target in the extension by what restores the rate `v_lo` at its rest
+//! length (its own bounce, with the push-off that makes up its damping).
+
+use core::f64::consts::PI;
+
+use glam::DVec3;
+
+use super::gait::HEEL_RISE_SHARE_OF_FOOT;
+use super::shared::{horizontal, Desired};
+use super::state::{FootContact, FootstepKind, Gait, GaitPhase, RunCycle, RunExtension, Side};
+use super::{Character, StepContext, StepOutput};
+use crate::params::LegModel;
+use crate::planner::steady_step_duration_s;
+
+impl Character {
+    /// Stage 4's running part: starts a running cycle when the gait becomes
+    /// [`Gait::Running`], and while one is under way runs its stance, lift-off, flight and
+    /// touchdown; after the gait stops being running, it hands the character back to the
+    /// walking stages at the next mid-stance. Returns whether it handled this step's gait.
+    pub(super) fn update_running_gait(&mut self, ctx: &StepContext, out: &mut StepOutput) -> bool {
+        if !self.state.run.active {
+            return self.state.gait == Gait::Running && self.start_running(ctx, out);
+        }
+        match self.state.phase {
+            GaitPhase::Stepping { swing }
+                if self.state.feet[swing.other().index()].contact == FootContact::Stance
+                    && self.state.feet[swing.index()].contact == FootContact::Swing =>
+            {
+                self.continue_running_stance(ctx, swing.other(), out)
+            }
+            GaitPhase::Flight
+                if self
+                    .state
+                    .feet
+                    .iter()
+                    .all(|f| f.contact == FootContact::Swing) =>
+            {
+                self.continue_running_flight(ctx, out);
+                true
+            }
+            // Anything else (a fall into the ballistic flight of a drop, a foot put down by
+            // another stage): the walking stages take over.
+            _ => {
+                self.state.run = RunCycle::default();
+                false
+            }
+        }
+    }
+
+    /// The first running stance, from a walking or standing support: a foot in double
+    /// support (the trailing one while walking) lifts, and the stance foot starts a running
+    /// stance from the leg's rate now. `false` (nothing done) with no foot down.
+    fn start_running(&mut self, ctx: &StepContext, out: &mut StepOutput) -> bool {
+        let (sides, n) = self.stance_sides();
+        let stance = match n {
+            1 if self.state.feet[sides[0].other().index()].contact == FootContact::Swing => {
+                sides[0]
+            }
+            2 => {
+                let trailing = match self.state.phase {
+                    GaitPhase::Stepping { swing } => swing,
+                    _ => {
+                        // The foot farther behind along the command lifts.
+                        let dir = horizontal(self.state.desired_velocity_mps).normalize_or_zero();
+                        let along = |s: Side| self.state.feet[s.index()].pos_world.dot(dir);
+                        if along(Side::Left) <= along(Side::Right) {
+                            Side::Left
+                        } else {
+                            Side::Right
+                        }
+                    }
+                };
+                self.running_lift_off(ctx, trailing, out);
+                trailing.other()
+            }
+            _ => return false,
+        };
+        self.start_running_stance(ctx, stance);
+        true
+    }
+
+    /// Starts the running stance of the foot on `stance` (just landed, or carrying the body
+    /// when the run starts): the virtual spring compresses from the leg's shortening rate
+    /// now, for the contact time of the commanded speed.
+    fn start_running_stance(&mut self, ctx: &StepContext, stance: Side) {
+        let (_, contact_s) = self.running_cycle_s(ctx);
+        let rate = self.leg_rate(stance);
+        self.state.run = RunCycle {
+            active: true,
+            stance_time_s: 0.0,
+            contact_time_s: contact_s,
+            touchdown_rate_mps: (-rate).max(0.0),
+            extension: None,
+        };
+        self.state.feet[stance.index()].leg_target_length_m = self.params.leg_rest_length_m;
+        self.state.phase = GaitPhase::Stepping {
+            swing: stance.other(),
+        };
+    }
+
+    /// One step of a running stance on `stance`: at mid-stance the extension is planned (or,
+    /// when the gait is no longer running, the walking stages take the single support
+    /// over); at the end of the extension the foot lifts and the body flies. Returns whether
+    /// the running stages still run the gait.
+    fn continue_running_stance(
+        &mut self,
+        ctx: &StepContext,
+        stance: Side,
+        out: &mut StepOutput,
+    ) -> bool {
+        let l0 = self.params.leg_rest_length_m;
+        self.state.run.stance_time_s += ctx.dt_s;
+        let run = self.state.run;
+        let length = self.leg_geometry(stance).length;
+        if run.extension.is_none() && run.stance_time_s + ctx.dt_s >= 0.5 * run.contact_time_s {
+            if self.state.gait != Gait::Running {
+                self.hand_running_stance_to_walking(ctx, stance);
+                return false;
+            }
+            let extension = self.plan_running_extension(ctx, stance);
+            self.state.run.extension = Some(extension);
+        }
+        let run = self.state.run;
+        if let Some(e) = run.extension {
+            let spring_leg = matches!(self.params.leg_model, LegModel::SpringDamper { .. });
+            let time_up = !spring_leg && run.stance_time_s + 1e-9 >= e.start_s + e.duration_s;
+            let extended = length >= l0 - LIFT_OFF_LENGTH_TOLERANCE_SHARE * l0;
+            let overdue = run.stance_time_s >= MAX_STANCE_SHARE_OF_CONTACT * run.contact_time_s;
+            if time_up || extended || overdue {
+                self.running_lift_off(ctx, stance, out);
+                self.state.phase = GaitPhase::Flight;
+                return true;
+            }
+            if let LegModel::SpringDamper { damping_ratio, .. } = self.params.leg_model {
+                let target = self.running_spring_target_length(stance, e, damping_ratio);
+                self.state.feet[stance.index()].leg_target_length_m = target;
+            }
+        }
+        true
+    }
+
+    /// The walking stages take a running stance over at mid-stance (the gait has stopped
+    /// being running): the leg straightens by Eq 5 or its spring toward its rest length and
+    /// the swinging foot lands after what is left of a walking swing.
+    fn hand_running_stance_to_walking(&mut self, ctx: &StepContext, stance: Side) {
+        self.state.run = RunCycle::default();
+        let nominal = self.nominal_swing_s(ctx);
+        self.state.feet[stance.index()].leg_target_length_m = self.params.leg_rest_length_m;
+        let f = &mut self.state.feet[stance.other().index()];
+        f.swing_duration_s = nominal.max(f.swing_time_s + 0.5 * nominal);
+    }
+
+    /// Plans the extension half of the stance on `stance` at mid-stance: from the leg's
+    /// length now to its rest length, ending with the lengthening rate that gives the body,
+    /// at the predicted lift-off geometry, the vertical speed `g t_f / 2` of the planned
+    /// flight at its horizontal velocity now.
+    fn plan_running_extension(&self, ctx: &StepContext, stance: Side) -> RunExtension {
+        let l0 = self.params.leg_rest_length_m;
+        let (step_s, contact_s) = self.running_cycle_s(ctx);
+        let rise_mps = 0.5 * ctx.g * (step_s - contact_s);
+        let geo = self.leg_geometry(stance);
+        let to_extend = (l0 - geo.length).max(0.0);
+        let v_h = horizontal(self.state.body.vel);
+        let foot = horizontal(self.state.feet[stance.index()].pos_world);
+        let v_lift = v_h + DVec3::Y * rise_mps;
+        let mut duration = 0.5 * contact_s;
+        let mut rate = 0.0;
+        // The lift-off geometry depends on the duration and the duration on the rate: a
+        // few fixed-point passes.
+        for _ in 0..3 {
+            let hip_h = horizontal(geo.hip) + v_h * duration - foot;
+            let up = (l0 * l0 - hip_h.length_squared())
+                .max(0.01 * l0 * l0)
+                .sqrt();
+            let n_lift = (hip_h + DVec3::Y * up).normalize();
+            rate = v_lift
+                .dot(n_lift)
+                .max(MIN_LIFT_OFF_RATE_SHARE * (ctx.g * l0).sqrt());
+            duration = (0.5 * PI * to_extend / rate).clamp(ctx.dt_s, contact_s);
+        }
+        // A duration held at its bounds takes the rate that covers the extension in it.
+        let rate = if to_extend > 0.0 {
+            0.5 * PI * to_extend / duration
+        } else {
+            rate
+        };
+        RunExtension {
+            start_s: self.state.run.stance_time_s,
+            duration_s: duration,
+            lift_off_rate_mps: rate,
+        }
+    }
+
+    /// The rigid stance leg's target length rate (m/s, positive lengthening) at the end of
+    /// this step, for Eq 2: the virtual spring's compression `-v_td cos(pi t / t_c)`, then
+    /// the planned extension, never past the rest length within the step (`length`: the
+    /// leg's length now, m).
+    pub(super) fn running_leg_rate_target(&self, ctx: &StepContext, length: f64) -> f64 {
+        let run = &self.state.run;
+        let t = run.stance_time_s + ctx.dt_s;
+        let rate = match run.extension {
+            None => -run.touchdown_rate_mps * libm::cos(PI * t / run.contact_time_s).max(0.0),
+            Some(e) => {
+                let phase = ((t - e.start_s) / e.duration_s).clamp(0.0, 1.0);
+                e.lift_off_rate_mps * libm::sin(0.5 * PI * phase)
+            }
+        };
+        rate.min((self.params.leg_rest_length_m - length) / ctx.dt_s)
+    }
+
+    /// The spring-damper leg's gains in a running stance: stiffness `k_s = m (pi / t_c)^2`
+    /// (N/m), the spring whose half period is the planned contact time, and damping
+    /// `k_d = 2 zeta m pi / t_c` (N s/m) at the leg's own damping ratio `zeta`.
+    pub(super) fn running_spring_gains(&self, damping_ratio: f64) -> (f64, f64) {
+        let omega = PI / self.state.run.contact_time_s;
+        let m = self.params.mass_kg;
+        (m * omega * omega, 2.0 * damping_ratio * m * omega)
+    }
+
+    /// The spring-damper leg's target length (m) in the extension: the length whose spring,
+    /// from the leg's length and rate now, brings the leg to its rest length at the planned
+    /// lift-off rate, with what its damping takes on the way (energy balance along the
+    /// leg, `1/2 k ((l_t - l)^2 - (l_t - l0)^2) = 1/2 m (v_lo^2 - v^2) + E_damping`); at
+    /// least the length now (a spring leg only pushes) and at most the rest length plus the
+    /// heel's rise (the push is on the toe).
+    fn running_spring_target_length(
+        &self,
+        stance: Side,
+        e: RunExtension,
+        damping_ratio: f64,
+    ) -> f64 {
+        let l0 = self.params.leg_rest_length_m;
+        let m = self.params.mass_kg;
+        let (k_s, k_d) = self.running_spring_gains(damping_ratio);
+        let length = self.leg_geometry(stance).length;
+        let rate = self.leg_rate(stance).max(0.0);
+        let left = (l0 - length).max(MIN_SPRING_EXTENSION_SHARE * l0);
+        let v_lo = e.lift_off_rate_mps;
+        // Damping over what is left: k_d times the mean square rate times the time left,
+        // the rate taken as rising evenly from `rate` to `v_lo`.
+        let damping_j = k_d * left * (rate * rate + rate * v_lo + v_lo * v_lo)
+            / (1.5 * (rate + v_lo).max(1e-6));
+        let energy = 0.5 * m * (v_lo * v_lo - rate * rate) + damping_j;
+        let target = 0.5 * (length + l0) + energy / (k_s * left);
+        target.clamp(
+            length,
+            l0 + HEEL_RISE_SHARE_OF_FOOT * self.params.foot_length_m,
+        )
+    }
+
+    /// One step of a running flight: the foot that has swung longer lands when its leg,
+    /// at rest length, reaches its planned foothold with the body coming down (or, if it
+    /// never does, when its swing is long overdue, as close as the leg reaches), and its
+    /// running stance starts.
+    fn continue_running_flight(&mut self, ctx: &StepContext, out: &mut StepOutput) {
+        let l0 = self.params.leg_rest_length_m;
+        let next = self.next_running_touchdown();
+        let f = self.state.feet[next.index()];
+        let mut target = f.swing_target;
+        target.y = ctx.surface.at(target.x, target.z).height_m;
+        let hip = self.hip(next) + self.state.body.vel * ctx.dt_s;
+        let reaches = (hip - target).length() <= l0;
+        let landing = if self.state.body.vel.y < 0.0 && reaches {
+            Some(target)
+        } else if f.swing_time_s >= OVERDUE_SWING_SHARE * f.swing_duration_s {
+            self.reachable_foothold(ctx, next, true)
+        } else {
+            None
+        };
+        if let Some(target) = landing {
+            self.touch_down(ctx, next, target, out);
+            self.start_running_stance(ctx, next);
+        }
+    }
+
+    /// In a running flight, the foot that lands next: the one that has swung longer.
+    fn next_running_touchdown(&self) -> Side {
+        let [l, r] = &self.state.feet;
+        if l.swing_time_s >= r.swing_time_s {
+            Side::Left
+        } else {
+            Side::Right
+        }
+    }
+
+    /// A running foot leaves the ground for its swing (the end of a stance, or the trailing
+    /// foot when a run starts from double support).
+    fn running_lift_off(&mut self, ctx: &StepContext, side: Side, out: &mut StepOutput) {
+        let (step_s, _) = self.running_cycle_s(ctx);
+        let f = &mut self.state.feet[side.index()];
+        f.contact = FootContact::Swing;
+        f.slipping = false;
+        f.swing_start = f.pos_world;
+        f.swing_target = f.pos_world;
+        f.swing_time_s = 0.0;
+        f.swing_duration_s = 2.0 * step_s;
+        f.clearance = None;
+        f.impulse_n_s = DVec3::ZERO;
+        out.push_footstep(ctx, side, FootstepKind::LiftOff, f);
+    }
+
+    /// Stage 8 for a swing foot of a running cycle: its foothold is re-planned at the
+    /// predicted touchdown (Raibert's neutral point: the hip's ground point there, ahead by
+    /// half the contact time at the body's velocity, plus a gain on the velocity error to
+    /// the command), and the foot arcs toward it to arrive at that time. Returns the leg's
+    /// length, m.
+    pub(super) fn move_running_foot(
+        &mut self,
+        ctx: &StepContext,
+        side: Side,
+        v_cmd: Desired,
+    ) -> f64 {
+        let l0 = self.params.leg_rest_length_m;
+        let (step_s, contact_s) = self.running_cycle_s(ctx);
+        let v_h = horizontal(self.state.body.vel);
+        let gain_s = RAIBERT_SPEED_GAIN * (l0 / ctx.g).sqrt();
+        let ahead = v_h * (0.5 * contact_s) + (v_h - v_cmd.vel) * gain_s;
+        let ahead = ahead.clamp_length_max(RAIBERT_MAX_AHEAD_SHARE * l0);
+        let to_touchdown_s = self.time_to_running_touchdown(ctx, side, ahead, step_s, contact_s);
+        let hip = self.hip(side);
+        let aim = horizontal(hip) + v_h * to_touchdown_s + ahead;
+        let target = DVec3::new(aim.x, ctx.surface.height(aim.x, aim.z), aim.z);
+        let clearance = RUN_SWING_CLEARANCE_SHARE * l0;
+        let f = &mut self.state.feet[side.index()];
+        f.swing_target = target;
+        f.swing_time_s += ctx.dt_s;
+        f.swing_duration_s = f.swing_time_s + to_touchdown_s.max(ctx.dt_s);
+        let tau = (f.swing_time_s / f.swing_duration_s).min(1.0);
+        let s = tau * tau * (3.0 - 2.0 * tau);
+        let start = f.swing_start;
+        let mut p = start + (target - start) * s;
+        p.y = start.y + (target.y - start.y) * s + 4.0 * tau * (1.0 - tau) * clearance;
+        p.y = p.y.max(ctx.surface.height(p.x, p.z) + 0.01);
+        let d = p - hip;
+        if d.length_squared() > l0 * l0 {
+            p = hip + d * (l0 / d.length());
+        }
+        f.pos_world = p;
+        (hip - p).length()
+    }
+
+    /// Time to the touchdown of the running swing foot on `side`, s: in a stance, what is
+    /// left of it and the planned flight (the other foot's, a stance and a flight later);
+    /// in a flight, when the hip falls to the height at which the leg at rest length reaches
+    /// `ahead` (m, horizontal) in front of it (a stance and a flight later for the foot that
+    /// lands second).
+    fn time_to_running_touchdown(
+        &self,
+        ctx: &StepContext,
+        side: Side,
+        ahead: DVec3,
+        step_s: f64,
+        contact_s: f64,
+    ) -> f64 {
+        let flight_s = step_s - contact_s;
+        let run = &self.state.run;
+        let stance_left_s = match run.extension {
+            Some(e) => e.start_s + e.duration_s - run.stance_time_s,
+            None => run.contact_time_s - run.stance_time_s,
+        }
+        .max(0.0);
+        match self.state.phase {
+            GaitPhase::Stepping { swing } if swing == side => stance_left_s + flight_s,
+            GaitPhase::Flight => {
+                let l0 = self.params.leg_rest_length_m;
+                let hip = self.hip(side);
+                let ground = ctx.surface.height(hip.x + ahead.x, hip.z + ahead.z);
+                let height_td = (l0 * l0 - ahead.length_squared()).max(0.0).sqrt();
+                let vy = self.state.body.vel.y;
+                let drop = hip.y - ground - height_td;
+                let falling_s = (vy + (vy * vy + 2.0 * ctx.g * drop).max(0.0).sqrt()) / ctx.g;
+                let first = falling_s.max(0.0);
+                if side == self.next_running_touchdown() {
+                    first
+                } else {
+                    first + step_s
+                }
+            }
+            _ => stance_left_s + flight_s + step_s,
+        }
+    }
+
+    /// The running cycle at the commanded speed: (step duration `T`, contact time `t_c`), s.
+    /// `T` is Alexander's (`planner::steady_step_duration_s`, as walking's), `t_c` the share
+    /// [`CONTACT_SHARE_OF_STEP`] of it; the flight is the rest.
+    pub(super) fn running_cycle_s(&self, ctx: &StepContext) -> (f64, f64) {
+        let speed = horizontal(self.state.desired_velocity_mps).length();
+        let step_s = steady_step_duration_s(speed, self.params.leg_rest_length_m, ctx.g);
+        (step_s, CONTACT_SHARE_OF_STEP * step_s)
+    }
+
+    /// The stance leg's length rate on `side`, m/s (positive lengthening): the hip's velocity
+    /// along the leg, the ground still.
+    fn leg_rate(&self, side: Side) -> f64 {
+        let geo = self.leg_geometry(side);
+        self.state.body.velocity_at(geo.hip).dot(geo.n)
+    }
+}
+
+/// Contact time as a share of the running step (people at 3 m/s: about 0.6-0.7; the rest is
+/// flight).
+pub(super) const CONTACT_SHARE_OF_STEP: f64 = 0.65;
+
+/// The largest force a running rigid leg passes, in body weights (the virtual spring's peak
+/// is about `pi/2 T/t_c`, 2.4 at the contact share above): above it the leg yields.
+pub(super) const RUNNING_LEG_FORCE_BODY_WEIGHTS: f64 = 3.5;
+
+/// Raibert's gain on the velocity error in the foothold, in units of the leg's natural time
+/// `sqrt(l/g)` (0.1 s for a 1 m leg: 10 cm farther ahead per 1 m/s too fast).
+const RAIBERT_SPEED_GAIN: f64 = 0.3;
+
+/// The farthest a running foothold lands ahead of the hip, as a share of the leg.
+const RAIBERT_MAX_AHEAD_SHARE: f64 = 0.7;
+
+/// The swing foot's apex clearance while running, as a share of the leg.
+const RUN_SWING_CLEARANCE_SHARE: f64 = 0.15;
+
+/// A running leg within this share of its rest length has extended: it lifts off.
+const LIFT_OFF_LENGTH_TOLERANCE_SHARE: f64 = 1e-3;
+
+/// A running stance lasting this many planned contact times lifts off whatever the leg.
+const MAX_STANCE_SHARE_OF_CONTACT: f64 = 2.0;
+
+/// A running swing this many times its planned duration lands as close as the leg reaches.
+const OVERDUE_SWING_SHARE: f64 = 1.5;
+
+/// The slowest lift-off rate planned, as a share of `sqrt(g l)`.
+const MIN_LIFT_OFF_RATE_SHARE: f64 = 0.1;
+
+/// The spring leg's extension is planned over at least this share of its rest length (its
+/// target stays finite as the leg nears rest).
+const MIN_SPRING_EXTENSION_SHARE: f64 = 0.01;
