@@ -366,3 +366,140 @@ fn running_at_3_m_s_has_flight_cadence_step_length_and_soft_legs() {
     }
     assert!(bad.is_empty(), "{bad:#?}");
 }
+
+/// The commanded speed of the ramp through the walk-run transition at time `t_s` (s): 1 m/s
+/// for 3 s, up to 3 m/s over 6 s, 3 m/s for 3 s, down to 1 m/s over 6 s, then 1 m/s.
+fn transition_ramp_mps(t_s: f64) -> f64 {
+    let up = ((t_s - 3.0) / 6.0).clamp(0.0, 1.0);
+    let down = ((t_s - 12.0) / 6.0).clamp(0.0, 1.0);
+    1.0 + 2.0 * up - 2.0 * down
+}
+
+/// Speeding up from 1 to 3 m/s and slowing down again through the walk-run transition, for
+/// both leg models: the character neither falls nor stumbles (no foot slips while running or
+/// in the second after, no touchdown lands behind the one before, each step's mean speed is
+/// the command's mean over it within 0.3 m/s), its
+/// label is running above the transition's hysteresis band (Froude 0.5 on the way up, 0.42 on
+/// the way down) and walking below it, and its feet agree with the label: flight phases only
+/// while running (and in the last running step after the label turns to walking), at least a
+/// tenth of the frames at 3 m/s, none once it has walked for half a second.
+#[test]
+fn a_ramp_through_the_walk_run_transition_neither_falls_nor_stumbles() {
+    let g = GRAVITY_MPS2;
+    let l = CharacterParams::default().leg_rest_length_m;
+    let run_above = (Gait::WALK_TO_RUN_FROUDE * g * l).sqrt();
+    let walk_below = (Gait::RUN_TO_WALK_FROUDE * g * l).sqrt();
+    let mut bad = Vec::new();
+    for (name, leg) in LEG_MODELS {
+        let mut w = World::new(WorldParams::default()).unwrap();
+        let id = w
+            .add_character(with_leg(leg), CharacterInit::default())
+            .unwrap();
+        let dt = w.dt_s();
+        let mut last_touchdown_z = f64::NEG_INFINITY;
+        // The last touchdown's time, CoM position along +Z and command integral.
+        let mut last_touchdown: Option<(f64, f64, f64)> = None;
+        let mut commanded_m = 0.0;
+        let (mut backward, mut worst_speed_error, mut late_flight) = (0, 0.0f64, 0);
+        let mut worst_at_s = 0.0;
+        // Slips while running and in the second after a run (walking's own are the walking
+        // tests' business).
+        let (mut slips, mut running_slips, mut since_run_s) = (0, 0, f64::INFINITY);
+        let (mut flight_at_top, mut frames_at_top) = (0, 0);
+        let mut walked_s = 0.0;
+        let mut label_errors = Vec::new();
+        let frames = (21.0 / dt).round() as u64;
+        for _ in 0..frames {
+            let t = w.time_s();
+            let v_cmd = transition_ramp_mps(t);
+            w.set_command(id, walk_along_z(v_cmd)).unwrap();
+            w.step().unwrap();
+            commanded_m += v_cmd * dt;
+            let s = w.state(id).unwrap();
+            if s.fall_time_s.is_some() {
+                break;
+            }
+            let rising = t < 12.0;
+            let expected = if v_cmd > run_above {
+                Some(Gait::Running)
+            } else if v_cmd < walk_below || (rising && v_cmd < run_above) {
+                Some(Gait::Walking)
+            } else {
+                None
+            };
+            if expected.is_some_and(|e| e != s.gait) {
+                label_errors.push(format!("{t:.2} s at {v_cmd:.2} m/s: {:?}", s.gait));
+            }
+            since_run_s = if s.run.active || s.gait == Gait::Running {
+                0.0
+            } else {
+                since_run_s + dt
+            };
+            if s.slips > slips && since_run_s <= 1.0 {
+                running_slips += s.slips - slips;
+            }
+            slips = s.slips;
+            let flight = s.feet.iter().all(|f| f.contact != FootContact::Stance);
+            walked_s = if s.gait == Gait::Walking {
+                walked_s + dt
+            } else {
+                0.0
+            };
+            if flight && walked_s > 0.5 {
+                late_flight += 1;
+            }
+            if (9.5..12.0).contains(&t) {
+                frames_at_top += 1;
+                flight_at_top += flight as u32;
+            }
+            for e in w.events() {
+                if e.kind == FootstepKind::Touchdown {
+                    // Each step's mean speed against the command's mean over it, after the
+                    // first second (the start from standing).
+                    let now = (w.time_s(), s.body.pos.z, commanded_m);
+                    if let Some((t0, z0, c0)) = last_touchdown.filter(|_| t > 1.0) {
+                        let error = ((now.1 - z0) - (now.2 - c0)).abs() / (now.0 - t0);
+                        if error > worst_speed_error {
+                            worst_speed_error = error;
+                            worst_at_s = now.0;
+                        }
+                    }
+                    last_touchdown = Some(now);
+                    if e.pos_world.z < last_touchdown_z {
+                        backward += 1;
+                    }
+                    last_touchdown_z = e.pos_world.z;
+                }
+            }
+        }
+        let s = w.state(id).unwrap();
+        let flight_share = flight_at_top as f64 / frames_at_top.max(1) as f64;
+        println!(
+            "{name}: fell {:?}, slips {} ({running_slips} running), backward steps {backward}, worst step speed error \
+             {worst_speed_error:.2} m/s at {worst_at_s:.2} s, flight at 3 m/s {:.0}%, flight after walking 0.5 s \
+             {late_flight}, label errors {}, peak leg force {:.2} BW",
+            s.fall_time_s,
+            s.slips,
+            100.0 * flight_share,
+            label_errors.len(),
+            s.peak_leg_force_body_weights
+        );
+        if s.fall_time_s.is_some()
+            || running_slips > 0
+            || backward > 0
+            || worst_speed_error > 0.3
+            || flight_share < 0.1
+            || late_flight > 0
+            || !label_errors.is_empty()
+        {
+            bad.push(format!(
+                "{name}: fell {:?}, slips running {running_slips}, backward {backward}, speed error \
+                 {worst_speed_error:.2}, flight at top {flight_share:.2}, late flight \
+                 {late_flight}, labels {:?}",
+                s.fall_time_s,
+                label_errors.first()
+            ));
+        }
+    }
+    assert!(bad.is_empty(), "{bad:#?}");
+}

@@ -30,6 +30,7 @@ impl Character {
         if self.update_running_gait(ctx, out) {
             return;
         }
+        let steps_before = self.state.steps;
         match self.state.phase {
             GaitPhase::Flight => {}
             GaitPhase::Stepping { swing }
@@ -80,6 +81,7 @@ impl Character {
                 }
             }
         }
+        self.start_running_at_touchdown(ctx, steps_before, out);
     }
 
     /// One step of the double support that starts a walking step: the trailing leg delivers

@@ -9,10 +9,11 @@
 //! share [`CONTACT_SHARE_OF_STEP`] of Alexander's step duration
 //! `planner::steady_step_duration_s`). Compression: from the touchdown's shortening rate
 //! `v_td`, the leg length rate is `-v_td cos(pi t / t_c)`, so the landing is no one-frame
-//! collision and the force rises over the stance. Extension, planned at mid-stance: the rate
-//! `v_lo sin(pi/2 (t - t_mid) / t_e)`, reaching the rest length at `t_mid + t_e` with the
-//! rate `v_lo` that gives the body the vertical speed `g t_f / 2` of the planned flight
-//! `t_f = T - t_c`. The impulse leg follows that rate exactly (Eq 2 with the rate as its
+//! collision and the force rises over the stance. Extension, from mid-stance, planned again
+//! every step: the rate ramps evenly to the rate `v_lo` at which the leg reaches its rest
+//! length giving the body, at the predicted lift-off geometry, the vertical speed
+//! `g t_f / 2` of the planned flight `t_f = T - t_c` (closed loop: the prediction is exact
+//! at lift-off). The impulse leg follows that rate exactly (Eq 2 with the rate as its
 //! target, in place of Eq 5's bias and restitution); the spring-damper leg (Eq 1) runs with
 //! the spring of that half period, `k_s = m (pi / t_c)^2` with its own damping ratio, and
 //! lengthens its target in the extension by what restores the rate `v_lo` at its rest
@@ -64,15 +65,16 @@ impl Character {
         }
     }
 
-    /// The first running stance, from a walking or standing support: a foot in double
-    /// support (the trailing one while walking) lifts, and the stance foot starts a running
-    /// stance from the leg's rate now. `false` (nothing done) with no foot down.
+    /// The first running stance, from a standing (or walking) double support: a foot (the trailing one while walking) lifts, and the
+    /// other starts a running stance from its leg's rate now. `false` (nothing done) in
+    /// single support (the walking stages carry on to the touchdown) or with no foot down.
     fn start_running(&mut self, ctx: &StepContext, out: &mut StepOutput) -> bool {
-        let (sides, n) = self.stance_sides();
+        let (_, n) = self.stance_sides();
         let stance = match n {
-            1 if self.state.feet[sides[0].other().index()].contact == FootContact::Swing => {
-                sides[0]
-            }
+            // Single support while walking: the run starts at the swing foot's touchdown
+            // (`start_running_at_touchdown`), on the new stance leg, so its first stance
+            // compresses from a landing.
+            1 => return false,
             2 => {
                 let trailing = match self.state.phase {
                     GaitPhase::Stepping { swing } => swing,
@@ -96,6 +98,34 @@ impl Character {
         true
     }
 
+    /// After the walking stages' part of stage 4: when the gait is running but no running
+    /// cycle is under way yet and a walking swing foot has just landed (`steps_before`: the
+    /// touchdown count at the start of the stage), the run starts on the new stance leg,
+    /// compressing from its landing, and the trailing foot, if still down, lifts.
+    pub(super) fn start_running_at_touchdown(
+        &mut self,
+        ctx: &StepContext,
+        steps_before: u32,
+        out: &mut StepOutput,
+    ) {
+        if self.state.gait != Gait::Running
+            || self.state.run.active
+            || self.state.steps == steps_before
+        {
+            return;
+        }
+        if let GaitPhase::Stepping { swing: trailing } = self.state.phase {
+            let leading = trailing.other();
+            if self.state.feet[leading.index()].contact != FootContact::Stance {
+                return;
+            }
+            if self.state.feet[trailing.index()].contact == FootContact::Stance {
+                self.running_lift_off(ctx, trailing, out);
+            }
+            self.start_running_stance(ctx, leading);
+        }
+    }
+
     /// Starts the running stance of the foot on `stance` (just landed, or carrying the body
     /// when the run starts): the virtual spring compresses from the leg's shortening rate
     /// now, for the contact time of the commanded speed.
@@ -115,10 +145,12 @@ impl Character {
         };
     }
 
-    /// One step of a running stance on `stance`: at mid-stance the extension is planned (or,
-    /// when the gait is no longer running, the walking stages take the single support
-    /// over); at the end of the extension the foot lifts and the body flies. Returns whether
-    /// the running stages still run the gait.
+    /// One step of a running stance on `stance`: from mid-stance the extension is planned
+    /// again every step; once the leg has extended the foot lifts and the body flies. When
+    /// the gait is no longer running the extension plans no flight (the body leaves the
+    /// stance level, as at the end of a walking step) and, extended, the walking stages take
+    /// the character over with the swing foot landing. Returns whether the running stages
+    /// still run the gait.
     fn continue_running_stance(
         &mut self,
         ctx: &StepContext,
@@ -129,25 +161,28 @@ impl Character {
         self.state.run.stance_time_s += ctx.dt_s;
         let run = self.state.run;
         let length = self.leg_geometry(stance).length;
-        if run.extension.is_none() && run.stance_time_s + ctx.dt_s >= 0.5 * run.contact_time_s {
-            if self.state.gait != Gait::Running {
-                self.hand_running_stance_to_walking(ctx, stance);
-                return false;
-            }
-            let extension = self.plan_running_extension(ctx, stance);
-            self.state.run.extension = Some(extension);
-        }
-        let run = self.state.run;
-        if let Some(e) = run.extension {
-            let spring_leg = matches!(self.params.leg_model, LegModel::SpringDamper { .. });
-            let time_up = !spring_leg && run.stance_time_s + 1e-9 >= e.start_s + e.duration_s;
+        let mid_stance = run.stance_time_s + ctx.dt_s >= 0.5 * run.contact_time_s;
+        if run.extension.is_some() {
             let extended = length >= l0 - LIFT_OFF_LENGTH_TOLERANCE_SHARE * l0;
             let overdue = run.stance_time_s >= MAX_STANCE_SHARE_OF_CONTACT * run.contact_time_s;
-            if time_up || extended || overdue {
+            // The walking stages take over a body that leaves the stance level; one still
+            // rising (its extension was planned for a flight) runs one flight more.
+            let level = self.state.body.vel.y
+                <= MAX_HANDOVER_RISE_SHARE * (ctx.g * self.params.leg_rest_length_m).sqrt();
+            if (extended || overdue) && self.state.gait != Gait::Running && level {
+                self.hand_running_stance_to_walking(stance);
+                return false;
+            }
+            if extended || overdue {
                 self.running_lift_off(ctx, stance, out);
                 self.state.phase = GaitPhase::Flight;
                 return true;
             }
+        }
+        if mid_stance {
+            let start_s = run.extension.map_or(run.stance_time_s, |e| e.start_s);
+            let e = self.plan_running_extension(ctx, stance, start_s);
+            self.state.run.extension = Some(e);
             if let LegModel::SpringDamper { damping_ratio, .. } = self.params.leg_model {
                 let target = self.running_spring_target_length(stance, e, damping_ratio);
                 self.state.feet[stance.index()].leg_target_length_m = target;
@@ -156,71 +191,80 @@ impl Character {
         true
     }
 
-    /// The walking stages take a running stance over at mid-stance (the gait has stopped
-    /// being running): the leg straightens by Eq 5 or its spring toward its rest length and
-    /// the swinging foot lands after what is left of a walking swing.
-    fn hand_running_stance_to_walking(&mut self, ctx: &StepContext, stance: Side) {
+    /// The walking stages take over at the end of a running stance that planned no flight
+    /// (the gait has stopped being running): the stance leg, extended, holds its rest
+    /// length, and the swing foot's swing is over, so the walking gait lands it on its
+    /// foothold (as far as the leg reaches) this step.
+    fn hand_running_stance_to_walking(&mut self, stance: Side) {
         self.state.run = RunCycle::default();
-        let nominal = self.nominal_swing_s(ctx);
         self.state.feet[stance.index()].leg_target_length_m = self.params.leg_rest_length_m;
         let f = &mut self.state.feet[stance.other().index()];
-        f.swing_duration_s = nominal.max(f.swing_time_s + 0.5 * nominal);
+        f.swing_duration_s = f.swing_time_s;
     }
 
-    /// Plans the extension half of the stance on `stance` at mid-stance: from the leg's
-    /// length now to its rest length, ending with the lengthening rate that gives the body,
-    /// at the predicted lift-off geometry, the vertical speed `g t_f / 2` of the planned
-    /// flight at its horizontal velocity now.
-    fn plan_running_extension(&self, ctx: &StepContext, stance: Side) -> RunExtension {
+    /// The extension of the stance on `stance` (begun at stance time `start_s`), planned
+    /// again from the leg's length and rate now: the leg reaches its rest length with the
+    /// lengthening rate that gives the body, at the predicted lift-off geometry (the hip
+    /// carried on at its horizontal velocity now), the vertical speed `g t_f / 2` of the
+    /// planned flight; the rate ramps evenly to it, which sets the time left.
+    fn plan_running_extension(
+        &self,
+        ctx: &StepContext,
+        stance: Side,
+        start_s: f64,
+    ) -> RunExtension {
         let l0 = self.params.leg_rest_length_m;
-        let (step_s, contact_s) = self.running_cycle_s(ctx);
-        let rise_mps = 0.5 * ctx.g * (step_s - contact_s);
+        let (_, contact_s) = self.running_cycle_s(ctx);
+        let rise_mps = 0.5 * ctx.g * self.running_flight_s(ctx);
         let geo = self.leg_geometry(stance);
         let to_extend = (l0 - geo.length).max(0.0);
+        let rate_now = self.leg_rate(stance);
         let v_h = horizontal(self.state.body.vel);
         let foot = horizontal(self.state.feet[stance.index()].pos_world);
         let v_lift = v_h + DVec3::Y * rise_mps;
-        let mut duration = 0.5 * contact_s;
-        let mut rate = 0.0;
-        // The lift-off geometry depends on the duration and the duration on the rate: a
+        let min_rate = MIN_LIFT_OFF_RATE_SHARE * (ctx.g * l0).sqrt();
+        // The stance ends by its planned contact time (or soon after, when it is already
+        // past it): a leg still short then extends faster, and the higher flight that
+        // follows brings the body back up to its running height.
+        let run = &self.state.run;
+        let latest_s = (run.contact_time_s - run.stance_time_s)
+            .max(MIN_EXTENSION_SHARE_OF_CONTACT * run.contact_time_s);
+        let mut left_s = 0.5 * contact_s;
+        let mut rate = min_rate;
+        // The lift-off geometry depends on the time left and the time left on the rate: a
         // few fixed-point passes.
         for _ in 0..3 {
-            let hip_h = horizontal(geo.hip) + v_h * duration - foot;
+            let hip_h = horizontal(geo.hip) + v_h * left_s - foot;
             let up = (l0 * l0 - hip_h.length_squared())
                 .max(0.01 * l0 * l0)
                 .sqrt();
             let n_lift = (hip_h + DVec3::Y * up).normalize();
-            rate = v_lift
-                .dot(n_lift)
-                .max(MIN_LIFT_OFF_RATE_SHARE * (ctx.g * l0).sqrt());
-            duration = (0.5 * PI * to_extend / rate).clamp(ctx.dt_s, contact_s);
+            rate = v_lift.dot(n_lift).max(min_rate);
+            left_s = (2.0 * to_extend / (rate + rate_now.max(0.0))).clamp(ctx.dt_s, latest_s);
+            // Held to the latest end: the rate that covers what is left in that time.
+            rate = rate.max(2.0 * to_extend / left_s - rate_now.max(0.0));
         }
-        // A duration held at its bounds takes the rate that covers the extension in it.
-        let rate = if to_extend > 0.0 {
-            0.5 * PI * to_extend / duration
-        } else {
-            rate
-        };
+        // The rate this step ends with: an even ramp from the rate now to the lift-off rate
+        // over the time left.
+        let ramp = (ctx.dt_s / left_s).min(1.0);
         RunExtension {
-            start_s: self.state.run.stance_time_s,
-            duration_s: duration,
+            start_s,
+            duration_s: self.state.run.stance_time_s - start_s + left_s,
             lift_off_rate_mps: rate,
+            step_rate_mps: rate_now + (rate - rate_now) * ramp,
         }
     }
 
     /// The rigid stance leg's target length rate (m/s, positive lengthening) at the end of
     /// this step, for Eq 2: the virtual spring's compression `-v_td cos(pi t / t_c)`, then
-    /// the planned extension, never past the rest length within the step (`length`: the
+    /// the extension's ramp, never past the rest length within the step (`length`: the
     /// leg's length now, m).
     pub(super) fn running_leg_rate_target(&self, ctx: &StepContext, length: f64) -> f64 {
         let run = &self.state.run;
         let t = run.stance_time_s + ctx.dt_s;
         let rate = match run.extension {
             None => -run.touchdown_rate_mps * libm::cos(PI * t / run.contact_time_s).max(0.0),
-            Some(e) => {
-                let phase = ((t - e.start_s) / e.duration_s).clamp(0.0, 1.0);
-                e.lift_off_rate_mps * libm::sin(0.5 * PI * phase)
-            }
+            Some(e) => e.step_rate_mps,
         };
         rate.min((self.params.leg_rest_length_m - length) / ctx.dt_s)
     }
@@ -333,7 +377,7 @@ impl Character {
         let gain_s = RAIBERT_SPEED_GAIN * (l0 / ctx.g).sqrt();
         let ahead = v_h * (0.5 * contact_s) + (v_h - v_cmd.vel) * gain_s;
         let ahead = ahead.clamp_length_max(RAIBERT_MAX_AHEAD_SHARE * l0);
-        let to_touchdown_s = self.time_to_running_touchdown(ctx, side, ahead, step_s, contact_s);
+        let to_touchdown_s = self.time_to_running_touchdown(ctx, side, ahead, step_s);
         let hip = self.hip(side);
         let aim = horizontal(hip) + v_h * to_touchdown_s + ahead;
         let target = DVec3::new(aim.x, ctx.surface.height(aim.x, aim.z), aim.z);
@@ -367,9 +411,8 @@ impl Character {
         side: Side,
         ahead: DVec3,
         step_s: f64,
-        contact_s: f64,
     ) -> f64 {
-        let flight_s = step_s - contact_s;
+        let flight_s = self.running_flight_s(ctx);
         let run = &self.state.run;
         let stance_left_s = match run.extension {
             Some(e) => e.start_s + e.duration_s - run.stance_time_s,
@@ -406,6 +449,17 @@ impl Character {
         (step_s, CONTACT_SHARE_OF_STEP * step_s)
     }
 
+    /// The flight the running cycle plans after this stance, s: the step less the contact
+    /// time while the gait is running; none once it is not (the last stance before walking).
+    fn running_flight_s(&self, ctx: &StepContext) -> f64 {
+        if self.state.gait == Gait::Running {
+            let (step_s, contact_s) = self.running_cycle_s(ctx);
+            step_s - contact_s
+        } else {
+            0.0
+        }
+    }
+
     /// The stance leg's length rate on `side`, m/s (positive lengthening): the hip's velocity
     /// along the leg, the ground still.
     fn leg_rate(&self, side: Side) -> f64 {
@@ -440,6 +494,14 @@ const MAX_STANCE_SHARE_OF_CONTACT: f64 = 2.0;
 
 /// A running swing this many times its planned duration lands as close as the leg reaches.
 const OVERDUE_SWING_SHARE: f64 = 1.5;
+
+/// The fastest rise (share of `sqrt(g l)`) at the end of a running stance that the walking
+/// stages take over from (a faster one flies first).
+const MAX_HANDOVER_RISE_SHARE: f64 = 0.05;
+
+/// The shortest extension planned, as a share of the contact time (a stance already past
+/// its contact time still extends over this much).
+const MIN_EXTENSION_SHARE_OF_CONTACT: f64 = 0.25;
 
 /// The slowest lift-off rate planned, as a share of `sqrt(g l)`.
 const MIN_LIFT_OFF_RATE_SHARE: f64 = 0.1;

@@ -354,16 +354,20 @@ pub struct RunCycle {
 }
 
 /// The extension half of a running stance: from mid-stance the leg lengthens to its rest
-/// length along `rate(t) = lift_off_rate sin(pi/2 (t - start) / duration)`.
+/// length, its rate ramping evenly to the lift-off rate (planned again every step).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RunExtension {
-    /// Stance time at which it starts, s.
+    /// Stance time at which it started, s.
     pub start_s: f64,
-    /// Its planned duration, s (the leg reaches its rest length at `start_s + duration_s`).
+    /// Its planned duration, s (the leg reaches its rest length at stance time
+    /// `start_s + duration_s`).
     pub duration_s: f64,
     /// The leg's lengthening rate at lift-off, m/s: what gives the body the vertical speed
     /// of the planned flight.
     pub lift_off_rate_mps: f64,
+    /// The lengthening rate (m/s) the ramp reaches at the end of this step: the rigid leg's
+    /// target.
+    pub step_rate_mps: f64,
 }
 
 /// The gyroscopic term of the body's rotation at the end of a step, from the angular
