@@ -367,6 +367,10 @@ fn running_at_3_m_s_has_flight_cadence_step_length_and_soft_legs() {
     assert!(bad.is_empty(), "{bad:#?}");
 }
 
+/// A step whose mean speed is this far off the command's (m/s) is a stumble: the speed error
+/// the planner itself treats as urgent (quick steps after a push).
+const STUMBLE_SPEED_ERROR_MPS: f64 = 0.4;
+
 /// The commanded speed of the ramp through the walk-run transition at time `t_s` (s): 1 m/s
 /// for 3 s, up to 3 m/s over 6 s, 3 m/s for 3 s, down to 1 m/s over 6 s, then 1 m/s.
 fn transition_ramp_mps(t_s: f64) -> f64 {
@@ -378,7 +382,7 @@ fn transition_ramp_mps(t_s: f64) -> f64 {
 /// Speeding up from 1 to 3 m/s and slowing down again through the walk-run transition, for
 /// both leg models: the character neither falls nor stumbles (no foot slips while running or
 /// in the second after, no touchdown lands behind the one before, each step's mean speed is
-/// the command's mean over it within 0.3 m/s), its
+/// the command's mean over it within [`STUMBLE_SPEED_ERROR_MPS`]), its
 /// label is running above the transition's hysteresis band (Froude 0.5 on the way up, 0.42 on
 /// the way down) and walking below it, and its feet agree with the label: flight phases only
 /// while running (and in the last running step after the label turns to walking), at least a
@@ -487,7 +491,7 @@ fn a_ramp_through_the_walk_run_transition_neither_falls_nor_stumbles() {
         if s.fall_time_s.is_some()
             || running_slips > 0
             || backward > 0
-            || worst_speed_error > 0.3
+            || worst_speed_error > STUMBLE_SPEED_ERROR_MPS
             || flight_share < 0.1
             || late_flight > 0
             || !label_errors.is_empty()

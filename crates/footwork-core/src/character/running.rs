@@ -162,14 +162,20 @@ impl Character {
         let run = self.state.run;
         let length = self.leg_geometry(stance).length;
         let mid_stance = run.stance_time_s + ctx.dt_s >= 0.5 * run.contact_time_s;
-        if run.extension.is_some() {
-            let extended = length >= l0 - LIFT_OFF_LENGTH_TOLERANCE_SHARE * l0;
+        if let Some(e) = run.extension {
+            let extended = length >= e.end_length_m - LIFT_OFF_LENGTH_TOLERANCE_SHARE * l0;
             let overdue = run.stance_time_s >= MAX_STANCE_SHARE_OF_CONTACT * run.contact_time_s;
-            // The walking stages take over a body that leaves the stance level; one still
-            // rising (its extension was planned for a flight) runs one flight more.
+            // The walking stages take over a body that leaves the stance level with the
+            // swing foot's foothold in reach (it lands at once); one still rising (its
+            // extension was planned for a flight) or out of reach runs one flight more.
             let level = self.state.body.vel.y
                 <= MAX_HANDOVER_RISE_SHARE * (ctx.g * self.params.leg_rest_length_m).sqrt();
-            if (extended || overdue) && self.state.gait != Gait::Running && level {
+            let swing = stance.other();
+            if (extended || overdue)
+                && self.state.gait != Gait::Running
+                && level
+                && self.reachable_foothold(ctx, swing, false).is_some()
+            {
                 self.hand_running_stance_to_walking(stance);
                 return false;
             }
@@ -184,7 +190,7 @@ impl Character {
             let e = self.plan_running_extension(ctx, stance, start_s);
             self.state.run.extension = Some(e);
             if let LegModel::SpringDamper { damping_ratio, .. } = self.params.leg_model {
-                let target = self.running_spring_target_length(stance, e, damping_ratio);
+                let target = self.running_spring_target_length(ctx, stance, e, damping_ratio);
                 self.state.feet[stance.index()].leg_target_length_m = target;
             }
         }
@@ -205,8 +211,10 @@ impl Character {
     /// The extension of the stance on `stance` (begun at stance time `start_s`), planned
     /// again from the leg's length and rate now: the leg reaches its rest length with the
     /// lengthening rate that gives the body, at the predicted lift-off geometry (the hip
-    /// carried on at its horizontal velocity now), the vertical speed `g t_f / 2` of the
-    /// planned flight; the rate ramps evenly to it, which sets the time left.
+    /// carried on at its horizontal velocity now, at height `h_lo`), the vertical speed
+    /// `g t_f / 2 + (h_td - h_lo) / t_f` that lands after the planned flight `t_f` at the
+    /// next touchdown's hip height `h_td`; the rate ramps evenly to it, which sets the time
+    /// left.
     fn plan_running_extension(
         &self,
         ctx: &StepContext,
@@ -215,13 +223,29 @@ impl Character {
     ) -> RunExtension {
         let l0 = self.params.leg_rest_length_m;
         let (_, contact_s) = self.running_cycle_s(ctx);
-        let rise_mps = 0.5 * ctx.g * self.running_flight_s(ctx);
+        let flight_s = self.running_flight_s(ctx);
         let geo = self.leg_geometry(stance);
-        let to_extend = (l0 - geo.length).max(0.0);
         let rate_now = self.leg_rate(stance);
         let v_h = horizontal(self.state.body.vel);
         let foot = horizontal(self.state.feet[stance.index()].pos_world);
-        let v_lift = v_h + DVec3::Y * rise_mps;
+        let swing_target = horizontal(self.state.feet[stance.other().index()].swing_target);
+        // The length the leg extends to: its rest length, or, ending the run (no flight),
+        // the length that leaves the hip low enough for the swing foot to reach its foothold
+        // at the end (the walking stages land it there at once).
+        let end_length = |left_s: f64| {
+            if flight_s > 0.0 {
+                return l0;
+            }
+            let hip_h = horizontal(geo.hip) + v_h * left_s;
+            let reach_sq = l0 * l0 - (swing_target - hip_h).length_squared();
+            let height = reach_sq.max(0.0).sqrt() - HANDOVER_REACH_MARGIN_SHARE * l0;
+            let behind_sq = (hip_h - foot).length_squared();
+            (behind_sq + height * height).sqrt().clamp(geo.length, l0)
+        };
+        // The hip's height at the next touchdown: the leg at rest length reaching the
+        // neutral point, half the contact ahead.
+        let ahead = v_h.length() * 0.5 * self.expected_contact_s(contact_s);
+        let touchdown_height = (l0 * l0 - ahead * ahead).max(0.0).sqrt();
         let min_rate = MIN_LIFT_OFF_RATE_SHARE * (ctx.g * l0).sqrt();
         // The stance ends by its planned contact time (or soon after, when it is already
         // past it): a leg still short then extends faster, and the higher flight that
@@ -231,14 +255,25 @@ impl Character {
             .max(MIN_EXTENSION_SHARE_OF_CONTACT * run.contact_time_s);
         let mut left_s = 0.5 * contact_s;
         let mut rate = min_rate;
+        let mut end_length_m = l0;
         // The lift-off geometry depends on the time left and the time left on the rate: a
         // few fixed-point passes.
         for _ in 0..3 {
+            end_length_m = end_length(left_s);
+            let to_extend = (end_length_m - geo.length).max(0.0);
             let hip_h = horizontal(geo.hip) + v_h * left_s - foot;
-            let up = (l0 * l0 - hip_h.length_squared())
+            let up = (end_length_m * end_length_m - hip_h.length_squared())
                 .max(0.01 * l0 * l0)
                 .sqrt();
             let n_lift = (hip_h + DVec3::Y * up).normalize();
+            // The vertical speed that lands at the touchdown height after the flight
+            // (level with the lift-off: g t_f / 2); none for a stance that plans no flight.
+            let rise_mps = if flight_s > 0.0 {
+                0.5 * ctx.g * flight_s + (touchdown_height - up) / flight_s
+            } else {
+                0.0
+            };
+            let v_lift = v_h + DVec3::Y * rise_mps;
             rate = v_lift.dot(n_lift).max(min_rate);
             left_s = (2.0 * to_extend / (rate + rate_now.max(0.0))).clamp(ctx.dt_s, latest_s);
             // Held to the latest end: the rate that covers what is left in that time.
@@ -249,6 +284,7 @@ impl Character {
         let ramp = (ctx.dt_s / left_s).min(1.0);
         RunExtension {
             start_s,
+            end_length_m,
             duration_s: self.state.run.stance_time_s - start_s + left_s,
             lift_off_rate_mps: rate,
             step_rate_mps: rate_now + (rate - rate_now) * ramp,
@@ -257,8 +293,8 @@ impl Character {
 
     /// The rigid stance leg's target length rate (m/s, positive lengthening) at the end of
     /// this step, for Eq 2: the virtual spring's compression `-v_td cos(pi t / t_c)`, then
-    /// the extension's ramp, never past the rest length within the step (`length`: the
-    /// leg's length now, m).
+    /// the extension's ramp, never past the toe's reach (rest length and heel rise) within
+    /// the step (`length`: the leg's length now, m).
     pub(super) fn running_leg_rate_target(&self, ctx: &StepContext, length: f64) -> f64 {
         let run = &self.state.run;
         let t = run.stance_time_s + ctx.dt_s;
@@ -266,26 +302,36 @@ impl Character {
             None => -run.touchdown_rate_mps * libm::cos(PI * t / run.contact_time_s).max(0.0),
             Some(e) => e.step_rate_mps,
         };
-        rate.min((self.params.leg_rest_length_m - length) / ctx.dt_s)
+        // The last step of the extension may carry the leg past its rest length, onto the
+        // toe (the heel's rise), so it leaves the ground at the planned rate.
+        let reach =
+            self.params.leg_rest_length_m + HEEL_RISE_SHARE_OF_FOOT * self.params.foot_length_m;
+        rate.min((reach - length) / ctx.dt_s)
     }
 
-    /// The spring-damper leg's gains in a running stance: stiffness `k_s = m (pi / t_c)^2`
-    /// (N/m), the spring whose half period is the planned contact time, and damping
-    /// `k_d = 2 zeta m pi / t_c` (N s/m) at the leg's own damping ratio `zeta`.
+    /// The spring-damper leg's gains in a running stance: stiffness `k_s = m w^2` (N/m) and
+    /// damping `k_d = 2 zeta m w` (N s/m) at the leg's own damping ratio `zeta`, with `w` the
+    /// frequency at which that damped spring, landing, reaches its deepest compression at
+    /// half the planned contact time: `w = acos(zeta) / (sqrt(1 - zeta^2) t_c / 2)` (`pi /
+    /// t_c` undamped; `zeta` taken at most [`MAX_RUNNING_DAMPING_RATIO`] here).
     pub(super) fn running_spring_gains(&self, damping_ratio: f64) -> (f64, f64) {
-        let omega = PI / self.state.run.contact_time_s;
+        let zeta = damping_ratio.min(MAX_RUNNING_DAMPING_RATIO);
+        let half_contact_s = 0.5 * self.state.run.contact_time_s;
+        let omega = libm::acos(zeta) / ((1.0 - zeta * zeta).sqrt() * half_contact_s);
         let m = self.params.mass_kg;
         (m * omega * omega, 2.0 * damping_ratio * m * omega)
     }
 
-    /// The spring-damper leg's target length (m) in the extension: the length whose spring,
-    /// from the leg's length and rate now, brings the leg to its rest length at the planned
-    /// lift-off rate, with what its damping takes on the way (energy balance along the
-    /// leg, `1/2 k ((l_t - l)^2 - (l_t - l0)^2) = 1/2 m (v_lo^2 - v^2) + E_damping`); at
-    /// least the length now (a spring leg only pushes) and at most the rest length plus the
-    /// heel's rise (the push is on the toe).
+    /// The spring-damper leg's target length (m) in the extension: the length whose spring
+    /// gives, over this step, the force that takes the leg's length rate from what it is now
+    /// (carried on by gravity and the leg's rotation alone) to the extension's ramp rate at
+    /// the end of the step, as the rigid leg's impulse does; at least the length now (a
+    /// spring leg only pushes) and at most [`MAX_SPRING_TARGET_SHARE`] of the rest length
+    /// (the target is the spring's rest length as the push-off sets it, not a length the leg
+    /// reaches: it lifts off at its rest length).
     fn running_spring_target_length(
         &self,
+        ctx: &StepContext,
         stance: Side,
         e: RunExtension,
         damping_ratio: f64,
@@ -293,20 +339,17 @@ impl Character {
         let l0 = self.params.leg_rest_length_m;
         let m = self.params.mass_kg;
         let (k_s, k_d) = self.running_spring_gains(damping_ratio);
-        let length = self.leg_geometry(stance).length;
-        let rate = self.leg_rate(stance).max(0.0);
-        let left = (l0 - length).max(MIN_SPRING_EXTENSION_SHARE * l0);
-        let v_lo = e.lift_off_rate_mps;
-        // Damping over what is left: k_d times the mean square rate times the time left,
-        // the rate taken as rising evenly from `rate` to `v_lo`.
-        let damping_j = k_d * left * (rate * rate + rate * v_lo + v_lo * v_lo)
-            / (1.5 * (rate + v_lo).max(1e-6));
-        let energy = 0.5 * m * (v_lo * v_lo - rate * rate) + damping_j;
-        let target = 0.5 * (length + l0) + energy / (k_s * left);
-        target.clamp(
-            length,
-            l0 + HEEL_RISE_SHARE_OF_FOOT * self.params.foot_length_m,
-        )
+        let geo = self.leg_geometry(stance);
+        let v_hip = self.state.body.velocity_at(geo.hip);
+        let rate = v_hip.dot(geo.n);
+        // d/dt (v . n) with no leg force: gravity along the leg and the rotation's
+        // centripetal term |v_t|^2 / l.
+        let across_sq = (v_hip.length_squared() - rate * rate).max(0.0);
+        let drift = (-ctx.g * geo.n.y + across_sq * geo.inv_length) * ctx.dt_s;
+        let force = (m * (e.step_rate_mps - rate - drift) / ctx.dt_s).max(0.0);
+        // The spring's force at mid-step, the leg having lengthened by half a step's rate.
+        let target = geo.length + (force + k_d * rate) / k_s + 0.5 * rate.max(0.0) * ctx.dt_s;
+        target.clamp(geo.length, MAX_SPRING_TARGET_SHARE * l0)
     }
 
     /// One step of a running flight: the foot that has swung longer lands when its leg,
@@ -362,8 +405,8 @@ impl Character {
 
     /// Stage 8 for a swing foot of a running cycle: its foothold is re-planned at the
     /// predicted touchdown (Raibert's neutral point: the hip's ground point there, ahead by
-    /// half the contact time at the body's velocity, plus a gain on the velocity error to
-    /// the command), and the foot arcs toward it to arrive at that time. Returns the leg's
+    /// half the expected contact time at the body's velocity, plus a gain on the velocity
+    /// error to the command), and the foot arcs toward it to arrive at that time. Returns the leg's
     /// length, m.
     pub(super) fn move_running_foot(
         &mut self,
@@ -375,7 +418,7 @@ impl Character {
         let (step_s, contact_s) = self.running_cycle_s(ctx);
         let v_h = horizontal(self.state.body.vel);
         let gain_s = RAIBERT_SPEED_GAIN * (l0 / ctx.g).sqrt();
-        let ahead = v_h * (0.5 * contact_s) + (v_h - v_cmd.vel) * gain_s;
+        let ahead = v_h * (0.5 * self.expected_contact_s(contact_s)) + (v_h - v_cmd.vel) * gain_s;
         let ahead = ahead.clamp_length_max(RAIBERT_MAX_AHEAD_SHARE * l0);
         let to_touchdown_s = self.time_to_running_touchdown(ctx, side, ahead, step_s);
         let hip = self.hip(side);
@@ -398,6 +441,21 @@ impl Character {
         }
         f.pos_world = p;
         (hip - p).length()
+    }
+
+    /// The contact time the next running stance is expected to last, s: the one in progress
+    /// as now planned, or in a flight the last one's (the neutral point is half of it at the
+    /// body's speed; a stance that lasts otherwise than planned would make the neutral point
+    /// of the plan speed the body up or slow it down). `planned_s`: the cycle's contact time,
+    /// before any stance.
+    fn expected_contact_s(&self, planned_s: f64) -> f64 {
+        let run = &self.state.run;
+        match (self.state.phase, run.extension) {
+            (GaitPhase::Flight, _) if run.stance_time_s > 0.0 => run.stance_time_s,
+            (GaitPhase::Stepping { .. }, Some(e)) => e.start_s + e.duration_s,
+            (GaitPhase::Stepping { .. }, None) => run.contact_time_s,
+            _ => planned_s,
+        }
     }
 
     /// Time to the touchdown of the running swing foot on `side`, s: in a stance, what is
@@ -449,12 +507,17 @@ impl Character {
         (step_s, CONTACT_SHARE_OF_STEP * step_s)
     }
 
-    /// The flight the running cycle plans after this stance, s: the step less the contact
-    /// time while the gait is running; none once it is not (the last stance before walking).
+    /// The flight the running cycle plans after this stance, s: the step less the stance's
+    /// expected contact time (so the cadence is the step's, whatever the stance lasts),
+    /// within [`MIN_FLIGHT_SHARE_OF_STEP`, `MAX_FLIGHT_SHARE_OF_STEP`] of the step, while
+    /// the gait is running; none once it is not (the last stance before walking).
     fn running_flight_s(&self, ctx: &StepContext) -> f64 {
         if self.state.gait == Gait::Running {
             let (step_s, contact_s) = self.running_cycle_s(ctx);
-            step_s - contact_s
+            (step_s - self.expected_contact_s(contact_s)).clamp(
+                MIN_FLIGHT_SHARE_OF_STEP * step_s,
+                MAX_FLIGHT_SHARE_OF_STEP * step_s,
+            )
         } else {
             0.0
         }
@@ -495,9 +558,26 @@ const MAX_STANCE_SHARE_OF_CONTACT: f64 = 2.0;
 /// A running swing this many times its planned duration lands as close as the leg reaches.
 const OVERDUE_SWING_SHARE: f64 = 1.5;
 
+/// The shortest flight planned, as a share of the step (a stance that lasted long flies at
+/// least this much, and higher, to regain the running height).
+const MIN_FLIGHT_SHARE_OF_STEP: f64 = 0.2;
+
+/// The longest flight planned, as a share of the step (people run with at most about 40%).
+const MAX_FLIGHT_SHARE_OF_STEP: f64 = 0.4;
+
+/// The damping ratio above which the running spring's frequency is no longer raised for it.
+const MAX_RUNNING_DAMPING_RATIO: f64 = 0.9;
+
+/// The longest target of a running spring leg's push-off, as a share of its rest length.
+const MAX_SPRING_TARGET_SHARE: f64 = 1.3;
+
+/// How far below the reach of the swing foot's foothold the hip ends a run's last stance,
+/// as a share of the leg.
+const HANDOVER_REACH_MARGIN_SHARE: f64 = 0.01;
+
 /// The fastest rise (share of `sqrt(g l)`) at the end of a running stance that the walking
 /// stages take over from (a faster one flies first).
-const MAX_HANDOVER_RISE_SHARE: f64 = 0.05;
+const MAX_HANDOVER_RISE_SHARE: f64 = 0.01;
 
 /// The shortest extension planned, as a share of the contact time (a stance already past
 /// its contact time still extends over this much).
@@ -505,7 +585,3 @@ const MIN_EXTENSION_SHARE_OF_CONTACT: f64 = 0.25;
 
 /// The slowest lift-off rate planned, as a share of `sqrt(g l)`.
 const MIN_LIFT_OFF_RATE_SHARE: f64 = 0.1;
-
-/// The spring leg's extension is planned over at least this share of its rest length (its
-/// target stays finite as the leg nears rest).
-const MIN_SPRING_EXTENSION_SHARE: f64 = 0.01;

@@ -353,12 +353,16 @@ pub struct RunCycle {
     pub extension: Option<RunExtension>,
 }
 
-/// The extension half of a running stance: from mid-stance the leg lengthens to its rest
-/// length, its rate ramping evenly to the lift-off rate (planned again every step).
+/// The extension half of a running stance: from mid-stance the leg lengthens (to its rest
+/// length while running), its rate ramping evenly to the lift-off rate (planned again every
+/// step).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RunExtension {
     /// Stance time at which it started, s.
     pub start_s: f64,
+    /// The length the leg extends to, m: its rest length, or less in the last stance of a
+    /// run (no flight), so the swing foot reaches its foothold at the end.
+    pub end_length_m: f64,
     /// Its planned duration, s (the leg reaches its rest length at stance time
     /// `start_s + duration_s`).
     pub duration_s: f64,
