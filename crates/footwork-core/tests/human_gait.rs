@@ -371,6 +371,42 @@ fn running_at_3_m_s_has_flight_cadence_step_length_and_soft_legs() {
 /// the planner itself treats as urgent (quick steps after a push).
 const STUMBLE_SPEED_ERROR_MPS: f64 = 0.4;
 
+/// Dynamic similarity while running: legs of 0.8 m and 1.2 m at the Froude number of 3 m/s
+/// for the 1 m leg (0.92) run with the same cadence x sqrt(l/g) and step length / l within
+/// 10%, both leg models, with a flight phase and without falling.
+#[test]
+fn legs_of_0_8_and_1_2_m_at_one_froude_number_run_alike() {
+    let g = GRAVITY_MPS2;
+    let froude = 9.0 / (g * 1.0);
+    let mut bad = Vec::new();
+    for (name, leg) in LEG_MODELS {
+        let figures = [0.8, 1.2].map(|l| {
+            let base = CharacterParams::for_leg_length(l);
+            let params = CharacterParams {
+                leg_model: leg.for_leg_length(l),
+                ..base
+            };
+            let f = measure_straight_gait(params, (froude * g * l).sqrt(), WARMUP_S, WINDOW_S);
+            println!("{name} leg {l} m: {}", f.row());
+            if f.fell || f.flight_share < 0.1 {
+                bad.push(format!("{name}: the {l} m leg: {}", f.row()));
+            }
+            (f.dimensionless_cadence(l, g), f.step_length_m / l)
+        });
+        let [(c_short, s_short), (c_tall, s_tall)] = figures;
+        println!(
+            "{name}: cadence sqrt(l/g) {c_short:.3} vs {c_tall:.3}, step/l {s_short:.3} vs {s_tall:.3}"
+        );
+        if (c_short - c_tall).abs() > 0.1 * c_tall {
+            bad.push(format!("{name}: cadence {c_short:.3} vs {c_tall:.3}"));
+        }
+        if (s_short - s_tall).abs() > 0.1 * s_tall {
+            bad.push(format!("{name}: step length {s_short:.3} vs {s_tall:.3}"));
+        }
+    }
+    assert!(bad.is_empty(), "{bad:#?}");
+}
+
 /// The commanded speed of the ramp through the walk-run transition at time `t_s` (s): 1 m/s
 /// for 3 s, up to 3 m/s over 6 s, 3 m/s for 3 s, down to 1 m/s over 6 s, then 1 m/s.
 fn transition_ramp_mps(t_s: f64) -> f64 {
@@ -386,7 +422,8 @@ fn transition_ramp_mps(t_s: f64) -> f64 {
 /// label is running above the transition's hysteresis band (Froude 0.5 on the way up, 0.42 on
 /// the way down) and walking below it, and its feet agree with the label: flight phases only
 /// while running (and in the last running step after the label turns to walking), at least a
-/// tenth of the frames at 3 m/s, none once it has walked for half a second.
+/// tenth of the frames at 3 m/s, none once it has walked for half a second; while running no
+/// foot passes more than 4 body weights in a frame.
 #[test]
 fn a_ramp_through_the_walk_run_transition_neither_falls_nor_stumbles() {
     let g = GRAVITY_MPS2;
@@ -409,6 +446,9 @@ fn a_ramp_through_the_walk_run_transition_neither_falls_nor_stumbles() {
         // Slips while running and in the second after a run (walking's own are the walking
         // tests' business).
         let (mut slips, mut running_slips, mut since_run_s) = (0, 0, f64::INFINITY);
+        // The largest foot force in a frame of a running cycle, body weights.
+        let weight_n_s = with_leg(leg).mass_kg * g * dt;
+        let mut running_peak_bw = 0.0f64;
         let (mut flight_at_top, mut frames_at_top) = (0, 0);
         let mut walked_s = 0.0;
         let mut label_errors = Vec::new();
@@ -443,6 +483,11 @@ fn a_ramp_through_the_walk_run_transition_neither_falls_nor_stumbles() {
                 running_slips += s.slips - slips;
             }
             slips = s.slips;
+            if s.run.active {
+                for f in &s.feet {
+                    running_peak_bw = running_peak_bw.max(f.impulse_n_s.length() / weight_n_s);
+                }
+            }
             let flight = s.feet.iter().all(|f| f.contact != FootContact::Stance);
             walked_s = if s.gait == Gait::Walking {
                 walked_s + dt
@@ -481,7 +526,8 @@ fn a_ramp_through_the_walk_run_transition_neither_falls_nor_stumbles() {
         println!(
             "{name}: fell {:?}, slips {} ({running_slips} running), backward steps {backward}, worst step speed error \
              {worst_speed_error:.2} m/s at {worst_at_s:.2} s, flight at 3 m/s {:.0}%, flight after walking 0.5 s \
-             {late_flight}, label errors {}, peak leg force {:.2} BW",
+             {late_flight}, label errors {}, peak leg force {:.2} BW ({running_peak_bw:.2} \
+             running)",
             s.fall_time_s,
             s.slips,
             100.0 * flight_share,
@@ -494,12 +540,13 @@ fn a_ramp_through_the_walk_run_transition_neither_falls_nor_stumbles() {
             || worst_speed_error > STUMBLE_SPEED_ERROR_MPS
             || flight_share < 0.1
             || late_flight > 0
+            || running_peak_bw > 4.0
             || !label_errors.is_empty()
         {
             bad.push(format!(
                 "{name}: fell {:?}, slips running {running_slips}, backward {backward}, speed error \
                  {worst_speed_error:.2}, flight at top {flight_share:.2}, late flight \
-                 {late_flight}, labels {:?}",
+                 {late_flight}, running peak {running_peak_bw:.2} BW, labels {:?}",
                 s.fall_time_s,
                 label_errors.first()
             ));

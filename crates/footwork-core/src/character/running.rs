@@ -1,23 +1,28 @@
 //! The running gait (issue 15), behind [`Gait::Running`]: a spring-mass (SLIP) stance on one
-//! leg, a ballistic flight with no foot down, and the swing foot placed by Raibert's neutral
-//! point. Stage 4 (`update_gait`) hands the gait to [`Character::update_running_gait`] while
-//! a running cycle is under way; stage 6 reads the stance leg's target from here
-//! ([`Character::running_leg_rate_target`], [`Character::running_spring_gains`]); stage 8
-//! moves the swing feet with [`Character::move_running_foot`].
+//! leg, a ballistic flight with no foot down (`GaitPhase::Flight`, both feet swinging), and
+//! the swing foot placed by Raibert's neutral point. Stage 4 (`update_gait`) hands the gait
+//! to [`Character::update_running_gait`] while a running cycle is under way (and starts one
+//! at a walking touchdown, [`Character::start_running_at_touchdown`]); stage 6 reads the
+//! stance leg's target from here ([`Character::running_leg_rate_target`],
+//! [`Character::running_spring_gains`]); stage 8 moves the swing feet with
+//! [`Character::move_running_foot`].
 //!
-//! The stance follows a virtual spring of half period `t_c` (the planned contact time, a
-//! share [`CONTACT_SHARE_OF_STEP`] of Alexander's step duration
-//! `planner::steady_step_duration_s`). Compression: from the touchdown's shortening rate
-//! `v_td`, the leg length rate is `-v_td cos(pi t / t_c)`, so the landing is no one-frame
-//! collision and the force rises over the stance. Extension, from mid-stance, planned again
-//! every step: the rate ramps evenly to the rate `v_lo` at which the leg reaches its rest
-//! length giving the body, at the predicted lift-off geometry, the vertical speed
-//! `g t_f / 2` of the planned flight `t_f = T - t_c` (closed loop: the prediction is exact
-//! at lift-off). The impulse leg follows that rate exactly (Eq 2 with the rate as its
-//! target, in place of Eq 5's bias and restitution); the spring-damper leg (Eq 1) runs with
-//! the spring of that half period, `k_s = m (pi / t_c)^2` with its own damping ratio, and
-//! lengthens its target in the extension by what restores the rate `v_lo` at its rest
-//! length (its own bounce, with the push-off that makes up its damping).
+//! The cycle: a step of Alexander's duration `T` (`planner::steady_step_duration_s`, as
+//! walking's), a planned contact time `t_c` = [`CONTACT_SHARE_OF_STEP`] `T`, and a flight of
+//! what is left. Compression: from the touchdown's shortening rate `v_td`, the leg length
+//! rate is `-v_td cos(pi t / t_c)`, so the landing is no one-frame collision and the force
+//! rises over the stance. Extension, from mid-stance, planned again every step: the rate
+//! ramps evenly to the rate `v_lo` at which the leg reaches its rest length giving the body,
+//! at the predicted lift-off geometry, the vertical speed that lands at the next
+//! touchdown's hip height after the flight (`g t_f / 2` when level; closed loop: the
+//! prediction is exact at lift-off); it ends by `t_c`, so a stance that sank extends faster
+//! and the higher flight restores the running height. The impulse leg follows that rate
+//! exactly (Eq 2 with the rate as its target, in place of Eq 5's bias and restitution); the
+//! spring-damper leg (Eq 1) compresses on the spring that, at its own damping ratio, is
+//! deepest at `t_c / 2`, and in the extension its target length is set to give the force
+//! of the same ramp (the push-off). The last stance of a run (the gait no longer running)
+//! plans no flight and ends low enough for the swing foot to reach its foothold: the walking
+//! stages then land it at once.
 
 use core::f64::consts::PI;
 
@@ -31,10 +36,10 @@ use crate::params::LegModel;
 use crate::planner::steady_step_duration_s;
 
 impl Character {
-    /// Stage 4's running part: starts a running cycle when the gait becomes
+    /// Stage 4's running part: starts a running cycle from standing when the gait becomes
     /// [`Gait::Running`], and while one is under way runs its stance, lift-off, flight and
     /// touchdown; after the gait stops being running, it hands the character back to the
-    /// walking stages at the next mid-stance. Returns whether it handled this step's gait.
+    /// walking stages at the end of a stance. Returns whether it handled this step's gait.
     pub(super) fn update_running_gait(&mut self, ctx: &StepContext, out: &mut StepOutput) -> bool {
         if !self.state.run.active {
             return self.state.gait == Gait::Running && self.start_running(ctx, out);
