@@ -30,6 +30,10 @@ impl Character {
             self.params.leg_rest_length_m,
             ctx.g,
         );
+        if self.update_running_gait(ctx, out) {
+            return push_off_n_s;
+        }
+        let steps_before = self.state.steps;
         match self.state.phase {
             GaitPhase::Flight => {}
             GaitPhase::Stepping { swing }
@@ -86,6 +90,7 @@ impl Character {
                 }
             }
         }
+        self.start_running_at_touchdown(ctx, steps_before, out);
         push_off_n_s
     }
 

@@ -5,8 +5,9 @@
 use glam::DVec3;
 
 use super::context::record_plank_impulse;
+use super::running::RUNNING_LEG_FORCE_BODY_WEIGHTS;
 use super::shared::{horizontal, Desired, LegGeometry};
-use super::state::{FootContact, Side};
+use super::state::{FootContact, Gait, Side};
 use super::supports::Supports;
 use super::{Character, StepContext, StepOutput};
 use crate::leg::{leg_length_rate_target, spring_damper_gains, spring_damper_leg_force};
@@ -130,8 +131,12 @@ impl Character {
             } => {
                 // The ankle's share is already in the body's velocity; the spring feet test
                 // the cone with the leg force alone.
-                let (k_s, k_d) =
-                    spring_damper_gains(self.params.mass_kg, frequency_hz, damping_ratio);
+                let (k_s, k_d) = if self.state.run.active {
+                    // A running stance: the spring of the planned contact time.
+                    self.running_spring_gains(damping_ratio)
+                } else {
+                    spring_damper_gains(self.params.mass_kg, frequency_hz, damping_ratio)
+                };
                 // As forces: the weight in N, the push-off's impulse spread over the step.
                 let weight_n = self.params.mass_kg * ctx.g;
                 let cap = self.leg_load_cap(ctx, stance, v_cmd, weight_n, push_off_n_s / ctx.dt_s);
@@ -156,8 +161,12 @@ impl Character {
     ) {
         if n == 1 {
             // One stance leg (most of walking), in registers rather than the pair's arrays.
-            let leg =
+            let mut leg =
                 self.leg_constraint(ctx, sides[0], restitution, knee_bias_rate_per_s, supports);
+            if self.state.run.active {
+                // A running stance: the virtual spring's rate in place of Eq 5 and restitution.
+                leg.target = self.running_leg_rate_target(ctx, leg.geo.length);
+            }
             // Eq 2 for one leg: lambda = (target - v) / K, by the reciprocal of K, which is
             // ready before target - v.
             let inv_k = 1.0 / leg.k;
@@ -269,7 +278,8 @@ impl Character {
     /// speed error of it, on a level step) both legs together at most [`WALKING_LEG_FORCE_BODY_WEIGHTS`] less
     /// the push-off `push_off` (same unit) the trailing leg delivered this step: above it the
     /// knees yield (the legs shorten, and Eq 5's bias straightens them again), a soft landing
-    /// rather than a one-step collision.
+    /// rather than a one-step collision. Running, each leg at most
+    /// [`RUNNING_LEG_FORCE_BODY_WEIGHTS`].
     fn leg_load_cap(
         &self,
         ctx: &StepContext,
@@ -279,13 +289,20 @@ impl Character {
         push_off: f64,
     ) -> LegLoadCap {
         let cap = self.params.max_leg_force_body_weights * weight;
+        if self.state.run.active {
+            return LegLoadCap {
+                limit: cap.min(RUNNING_LEG_FORCE_BODY_WEIGHTS * weight),
+                shared: false,
+            };
+        }
         let off = horizontal(self.state.body.vel) - v_cmd.vel;
         let urgent = self.urgent_speed_error_now(ctx, sides[0], v_cmd);
         let steady = v_cmd.speed > 0.05
             && off.length_squared() < urgent * urgent
             && sides[..n].iter().all(|&side| self.on_a_level_step(side));
         if steady {
-            let walking = (WALKING_LEG_FORCE_BODY_WEIGHTS * weight - push_off).max(0.0);
+            let froude = v_cmd.speed * v_cmd.speed / (ctx.g * self.params.leg_rest_length_m);
+            let walking = (walking_load_body_weights(froude) * weight - push_off).max(0.0);
             LegLoadCap {
                 limit: cap.min(walking),
                 shared: true,
@@ -535,3 +552,18 @@ const RESTITUTION_THRESHOLD_MPS: f64 = 0.2;
 /// The force above which a walking rigid leg yields, in body weights (people walk at
 /// 1.1-1.5): with gravity, the CoM's velocity then changes by at most 1.2 g dt in a step.
 const WALKING_LEG_FORCE_BODY_WEIGHTS: f64 = 2.2;
+
+/// The walking load cap for a command at Froude number `froude` (`v^2 / (g l)`), in body
+/// weights: [`WALKING_LEG_FORCE_BODY_WEIGHTS`] up to Froude 0.3 (1.7 m/s for a 1 m leg, past the
+/// fastest walk of the human-gait table), rising linearly to the running cap at the walk-run
+/// transition (a brisker walk's touchdown has more vertical speed to turn, v sin of half the
+/// legs' angle, and a stiff-legged walker sinks into its knees under the lower cap).
+fn walking_load_body_weights(froude: f64) -> f64 {
+    let brisk = ((froude - BRISK_WALK_FROUDE) / (Gait::WALK_TO_RUN_FROUDE - BRISK_WALK_FROUDE))
+        .clamp(0.0, 1.0);
+    WALKING_LEG_FORCE_BODY_WEIGHTS
+        + brisk * (RUNNING_LEG_FORCE_BODY_WEIGHTS - WALKING_LEG_FORCE_BODY_WEIGHTS)
+}
+
+/// The Froude number up to which the walking cap is [`WALKING_LEG_FORCE_BODY_WEIGHTS`].
+const BRISK_WALK_FROUDE: f64 = 0.3;
