@@ -7,10 +7,14 @@ use footwork_core::{CharacterFrame, FootContact, GaitPhase, Side, SupportBody, W
 
 use crate::record::Recording;
 
+/// Version of the column layout in [`CSV_HEADER`], stated in `docs/formats.md`: raised when a
+/// column is added, removed or changes meaning.
+pub const CSV_LAYOUT_VERSION: u32 = 3;
+
 /// The header line (without the newline), column names with their units.
 pub const CSV_HEADER: &str =
     "frame,time_s,character,com_x_m,com_y_m,com_z_m,com_vx_mps,com_vy_mps,com_vz_mps,\
-quat_w,quat_x,quat_y,quat_z,phase,fallen,\
+quat_w,quat_x,quat_y,quat_z,phase,gait,fallen,\
 left_x_m,left_y_m,left_z_m,left_contact,left_slipping,left_support,left_leg_length_m,\
 right_x_m,right_y_m,right_z_m,right_contact,right_slipping,right_support,right_leg_length_m";
 
@@ -106,7 +110,7 @@ fn csv_row(out: &mut String, frame: u64, character: usize, f: &CharacterFrame) {
     // Writing to a String cannot fail.
     let _ = write!(
         out,
-        "{frame},{:.6},{character},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{},{}",
+        "{frame},{:.6},{character},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{},{},{}",
         f.time_s,
         p.x,
         p.y,
@@ -119,6 +123,7 @@ fn csv_row(out: &mut String, frame: u64, character: usize, f: &CharacterFrame) {
         q.y,
         q.z,
         phase_name(f.phase),
+        f.gait.name(),
         u8::from(f.fall_time_s.is_some()),
     );
     for foot in &f.feet {
@@ -146,7 +151,7 @@ fn csv_row(out: &mut String, frame: u64, character: usize, f: &CharacterFrame) {
 mod tests {
     use super::*;
     use crate::record::record_steps;
-    use footwork_core::{CharacterInit, CharacterParams, World, WorldParams};
+    use footwork_core::{CharacterInit, CharacterParams, Command, World, WorldParams};
 
     #[test]
     fn every_row_has_as_many_fields_as_the_header_and_parses_back() {
@@ -158,15 +163,61 @@ mod tests {
         let lines: Vec<&str> = text.lines().collect();
         assert_eq!(lines.len(), rec.frame_count() + 1);
         let columns = lines[0].split(',').count();
-        assert_eq!(columns, 29);
+        assert_eq!(columns, 30);
         for (i, line) in lines[1..].iter().enumerate() {
             let fields: Vec<&str> = line.split(',').collect();
             assert_eq!(fields.len(), columns);
             assert_eq!(fields[2], "0", "the character column");
             let com_y: f64 = fields[4].parse().unwrap();
             assert!((com_y - rec.frames[i].com_pos_world.y).abs() < 1e-6);
-            assert!(["stance", "swing", "flight"].contains(&fields[18]));
+            assert_eq!(
+                fields[14], "standing",
+                "the gait column of a standing character"
+            );
+            assert!(["stance", "swing", "flight"].contains(&fields[19]));
         }
+    }
+
+    #[test]
+    fn the_gait_column_follows_the_commanded_speed_after_the_phase_column() {
+        let header: Vec<&str> = CSV_HEADER.split(',').collect();
+        let gait = header.iter().position(|c| *c == "gait").unwrap();
+        assert_eq!(header[gait - 1], "phase");
+        let mut w = World::new(WorldParams::default()).unwrap();
+        let ids: Vec<usize> = [0.0, 1.0, 3.0]
+            .iter()
+            .enumerate()
+            .map(|(i, &speed)| {
+                let init = CharacterInit {
+                    position_xz: glam::DVec2::new(2.0 * i as f64, 0.0),
+                    ..CharacterInit::default()
+                };
+                let id = w.add_character(CharacterParams::default(), init).unwrap();
+                if speed > 0.0 {
+                    let command = Command::Velocity {
+                        velocity_mps: glam::DVec3::new(0.0, 0.0, speed),
+                    };
+                    w.set_command(id, command).unwrap();
+                }
+                id
+            })
+            .collect();
+        let mut csv = TrajectoryCsv::new();
+        csv.push_frame(&w, ids.iter().copied());
+        w.step_n(5).unwrap();
+        csv.push_frame(&w, ids.iter().copied());
+        let text = csv.into_text();
+        let gaits: Vec<&str> = text
+            .lines()
+            .skip(1)
+            .map(|line| line.split(',').nth(gait).unwrap())
+            .collect();
+        // Frame 0 (before any step): every character stands; after 5 steps each has the
+        // gait of its command (standing, 1 m/s walking, 3 m/s running on a 1 m leg).
+        assert_eq!(
+            gaits,
+            ["standing", "standing", "standing", "standing", "walking", "running"]
+        );
     }
 
     #[test]

@@ -55,7 +55,7 @@ pub mod record;
 pub mod skeleton;
 
 pub use bvh::{bvh_header, bvh_motion_line, euler_zxy_rad, to_bvh, BvhOptions, LengthUnit};
-pub use csv::{to_csv, TrajectoryCsv, CSV_HEADER};
+pub use csv::{to_csv, TrajectoryCsv, CSV_HEADER, CSV_LAYOUT_VERSION};
 pub use error::ExportError;
 pub use export::{
     check_fps, frame_count, slerp, EmitFrame, ExportRig, FrameLayout, Resampler, RestPose, Segment,

@@ -320,6 +320,7 @@ fn standing_frame(com_y: f64) -> CharacterFrame {
             foot(DVec3::new(-0.1, 0.0, 0.0)),
         ],
         phase: GaitPhase::Standing,
+        gait: footwork_core::Gait::Standing,
         heading_rad: 0.0,
         leg_rest_length_m: 1.0,
         steps: 0,
