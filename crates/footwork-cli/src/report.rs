@@ -6,7 +6,7 @@
 
 use std::fmt::Write as _;
 
-use footwork_scenes::RunReport;
+use footwork_scenes::{GaitShare, RunReport};
 
 use crate::plot::{esc, polar_svg, Chart, Series, SeriesStyle};
 use crate::summary::Summary;
@@ -197,6 +197,26 @@ pub struct Animation<'a> {
     pub glb: &'a [u8],
 }
 
+/// The gaits a character was in with their share of the run's steps in per cent, in the
+/// order standing, walking, running (`standing 25%, walking 75%`); a gait with no step is
+/// left out, and `-` stands for a run with no step.
+fn gait_share_text(share: &GaitShare) -> String {
+    let parts: Vec<String> = [
+        ("standing", share.standing),
+        ("walking", share.walking),
+        ("running", share.running),
+    ]
+    .iter()
+    .filter(|(_, fraction)| *fraction > 0.0)
+    .map(|(name, fraction)| format!("{name} {:.0}%", fraction * 100.0))
+    .collect();
+    if parts.is_empty() {
+        "-".to_string()
+    } else {
+        parts.join(", ")
+    }
+}
+
 /// The standalone `report.html` of one run.
 pub fn report_html(
     summary: &Summary,
@@ -289,11 +309,11 @@ pub fn report_html(
         );
     }
 
-    h.push_str("<h2>Characters</h2>\n<table><tr><th>name</th><th>fell</th><th>steps</th><th>slips</th><th>distance (m)</th><th>mean speed (m/s)</th><th>cruise speed (m/s)</th><th>speed std (m/s)</th><th>goal</th><th>peak leg force (body weights)</th></tr>\n");
+    h.push_str("<h2>Characters</h2>\n<table><tr><th>name</th><th>fell</th><th>steps</th><th>slips</th><th>distance (m)</th><th>mean speed (m/s)</th><th>cruise speed (m/s)</th><th>speed std (m/s)</th><th>goal</th><th>peak leg force (body weights)</th><th>gait (% of steps)</th></tr>\n");
     for c in &summary.characters {
         let _ = writeln!(
             h,
-            "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.3}</td><td>{:.3}</td><td>{:.3}</td><td>{:.3}</td><td>{}</td><td>{:.2}</td></tr>",
+            "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.3}</td><td>{:.3}</td><td>{:.3}</td><td>{:.3}</td><td>{}</td><td>{:.2}</td><td>{}</td></tr>",
             esc(&c.name),
             c.fall_time_s.map_or("no".to_string(), |t| format!("at {t:.2} s")),
             c.steps,
@@ -303,7 +323,8 @@ pub fn report_html(
             c.cruise_speed_mps,
             c.cruise_speed_std_mps,
             if c.goal_reached { "reached" } else { "-" },
-            c.peak_leg_force_body_weights
+            c.peak_leg_force_body_weights,
+            gait_share_text(&c.gait_share)
         );
     }
     h.push_str("</table>\n");
@@ -503,5 +524,24 @@ mod tests {
         ] {
             assert_eq!(base64(input.as_bytes()), expected);
         }
+    }
+
+    #[test]
+    fn gait_shares_read_as_per_cent_in_gait_order_without_empty_gaits() {
+        let share = |standing, walking, running| GaitShare {
+            standing,
+            walking,
+            running,
+        };
+        assert_eq!(
+            gait_share_text(&share(0.25, 0.75, 0.0)),
+            "standing 25%, walking 75%"
+        );
+        assert_eq!(
+            gait_share_text(&share(0.0, 0.1, 0.9)),
+            "walking 10%, running 90%"
+        );
+        assert_eq!(gait_share_text(&share(1.0, 0.0, 0.0)), "standing 100%");
+        assert_eq!(gait_share_text(&GaitShare::default()), "-");
     }
 }

@@ -25,7 +25,7 @@ pub mod schema;
 pub use error::{Location, ScenarioError, ScenarioErrorDetails, ScenarioErrorKind};
 pub use run::{
     run, run_scene, run_scene_tracing, CharacterMetrics, CharacterTrace, ExpectationResult,
-    Footprint, NoObserver, Observer, PushRecord, RunReport,
+    Footprint, GaitShare, NoObserver, Observer, PushRecord, RunReport,
 };
 pub use scene::{Expectations, Scenario, Scene, SceneCharacter, SpeedTarget, TimedCommand};
 pub use schedule::{CommandSchedule, DEFAULT_GOAL_RADIUS_M};

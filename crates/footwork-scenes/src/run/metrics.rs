@@ -3,9 +3,11 @@
 //! and of the shared world (plank displacement, box travel).
 
 use footwork_core::glam::DVec3;
-use footwork_core::{Character, FootContact, FootstepEvent, Side, SupportBody, World};
+use footwork_core::{Character, FootContact, FootstepEvent, Gait, Side, SupportBody, World};
 
-use super::{horizontal, knee_bend_deg, CharacterMetrics, CharacterTrace, Footprint, PushRecord};
+use super::{
+    horizontal, knee_bend_deg, CharacterMetrics, CharacterTrace, Footprint, GaitShare, PushRecord,
+};
 
 /// The running sums of one character's motion.
 pub(super) struct MotionStats {
@@ -29,6 +31,8 @@ pub(super) struct MotionStats {
     interval_samples: u64,
     /// Mean horizontal speed between consecutive touchdowns after the settle time, m/s.
     step_mean_speeds: Vec<f64>,
+    /// Steps after which the character was standing, walking and running.
+    gait_steps: [u64; 3],
 }
 
 impl MotionStats {
@@ -46,6 +50,7 @@ impl MotionStats {
             interval_speed_sum: 0.0,
             interval_samples: 0,
             step_mean_speeds: Vec::new(),
+            gait_steps: [0; 3],
         }
     }
 
@@ -63,6 +68,11 @@ impl MotionStats {
     /// Takes in the state after a step that ended at `t1` (s).
     pub(super) fn after_step(&mut self, world: &World, ch: &Character, t1: f64, settle_s: f64) {
         let s = &ch.state;
+        self.gait_steps[match s.gait {
+            Gait::Standing => 0,
+            Gait::Walking => 1,
+            Gait::Running => 2,
+        }] += 1;
         let xz = horizontal(s.body.pos);
         self.path_length_m += (xz - self.prev_xz).length();
         self.prev_xz = xz;
@@ -124,6 +134,24 @@ impl MotionStats {
             ],
             final_position_m: s.body.pos.to_array(),
             pushes,
+            gait_share: self.gait_share(),
+        }
+    }
+
+    /// The share of the steps so far in each gait (all 0 before the first step).
+    fn gait_share(&self) -> GaitShare {
+        let total: u64 = self.gait_steps.iter().sum();
+        let share = |n: u64| {
+            if total == 0 {
+                0.0
+            } else {
+                n as f64 / total as f64
+            }
+        };
+        GaitShare {
+            standing: share(self.gait_steps[0]),
+            walking: share(self.gait_steps[1]),
+            running: share(self.gait_steps[2]),
         }
     }
 }

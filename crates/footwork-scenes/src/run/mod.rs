@@ -111,6 +111,21 @@ pub struct CharacterMetrics {
     pub final_position_m: [f64; 3],
     /// Every push, scheduled or random, in time order.
     pub pushes: Vec<PushRecord>,
+    /// The share of the simulated steps it spent in each gait.
+    pub gait_share: GaitShare,
+}
+
+/// The share of a run's steps a character spent in each gait (`footwork_core::Gait`, the gait
+/// after each step): fractions from 0 to 1 that add up to 1, or all 0 when no step was
+/// simulated. With a fixed time step it is also the share of the simulated time.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+pub struct GaitShare {
+    /// Share of the steps standing (no speed commanded).
+    pub standing: f64,
+    /// Share of the steps walking.
+    pub walking: f64,
+    /// Share of the steps running.
+    pub running: f64,
 }
 
 /// A touchdown.
