@@ -2,7 +2,7 @@
 # The C library from C: builds libfootwork (shared and static), compiles the C examples and
 # the C bad-input test with `cc` against it, and checks that
 #   - examples/c/walk.c prints what the Rust API prints for walk_path (steps, final CoM,
-#     touchdowns, digest: crates/footwork-embed/examples/walk.rs), and that its digest is
+#     touchdowns, gait, digest: crates/footwork-embed/examples/walk.rs), and that its digest is
 #     the scenes runner's, the `footwork` command's path (footwork-wasm's native_digest),
 #   - examples/c/game_loop.c runs its fixed-step loop to the end,
 #   - the C example in crates/footwork-capi/README.md compiles and runs,

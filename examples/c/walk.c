@@ -1,6 +1,7 @@
 /*
  * walk.c: runs the built-in scenario walk_path through the footwork C library and prints
- * the final centre of mass, the footsteps taken and the state digest.
+ * the final centre of mass, the footsteps taken, the gait (at 1 s and at the end) and the
+ * state digest.
  *
  *   cargo build --release -p footwork-capi
  *   cc -std=c99 -Wall -Wextra -I crates/footwork-capi/include examples/c/walk.c \
@@ -38,10 +39,17 @@ int main(void) {
   check(world, fw_world_scenario_steps(world, &total), "scenario steps");
   FwFootstepEvent events[64];
   size_t touchdowns = 0;
+  FwCharacterFrame frame;
+  size_t count = 0;
+  const char *first_second_gait = "none";
   while (done < total) {
     uint64_t n = total - done < 100 ? total - done : 100;
     check(world, fw_world_step(world, n), "step");
     done += n;
+    if (done == 100) {
+      check(world, fw_world_frames(world, &frame, 1, &count), "frames");
+      first_second_gait = fw_gait_name(frame.gait);
+    }
     size_t got = 0;
     do {
       check(world, fw_world_drain_events(world, events, 64, &got), "events");
@@ -50,8 +58,6 @@ int main(void) {
   }
 
   /* One character: its frame. */
-  FwCharacterFrame frame;
-  size_t count = 0;
   check(world, fw_world_frames(world, &frame, 1, &count), "frames");
   uint64_t digest = 0;
   check(world, fw_world_digest(world, &digest), "digest");
@@ -59,6 +65,7 @@ int main(void) {
   printf("steps %" PRIu64 "\n", done);
   printf("com %.9f %.9f %.9f\n", frame.com_m.x, frame.com_m.y, frame.com_m.z);
   printf("touchdowns %zu goal_reached %u\n", touchdowns, frame.goal_reached);
+  printf("gait at 1 s %s, at the end %s\n", first_second_gait, fw_gait_name(frame.gait));
   printf("digest %016" PRIx64 "\n", digest);
   fw_world_free(world);
   return 0;

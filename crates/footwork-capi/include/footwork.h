@@ -177,6 +177,26 @@ typedef enum FwStatus {
 } FwStatus;
 
 /**
+ * The gait a character is in (`FwCharacterFrame::gait`): chosen each step from the
+ * commanded horizontal speed's Froude number `v^2 / (g l)` (running above 0.5, 2.21 m/s for
+ * a 1 m leg; walking again below 0.42). [`fw_gait_name`] gives its name.
+ */
+typedef enum FwGait {
+  /**
+   * No speed commanded: balancing in place.
+   */
+  FW_GAIT_STANDING = 0,
+  /**
+   * Walking: a foot always on the ground.
+   */
+  FW_GAIT_WALKING = 1,
+  /**
+   * Running: commanded faster than the walk-run transition.
+   */
+  FW_GAIT_RUNNING = 2,
+} FwGait;
+
+/**
  * A world handle: the simulation and the message of the last failed call. Opaque in C.
  */
 typedef struct FwWorld FwWorld;
@@ -384,6 +404,10 @@ typedef struct FwCharacterFrame {
    */
   int32_t swing_foot;
   /**
+   * `FW_GAIT_STANDING`, `FW_GAIT_WALKING` or `FW_GAIT_RUNNING`.
+   */
+  enum FwGait gait;
+  /**
    * Touchdowns so far.
    */
   uint32_t steps;
@@ -492,6 +516,13 @@ const char *fw_last_error(const struct FwWorld *world);
  * is none of them. Takes an `int` so that any value a caller holds is safe to pass.
  */
 const char *fw_status_name(int32_t status);
+
+/**
+ * The static lower-case name of a gait, as `trajectory.csv` and the viewer write it:
+ * "standing", "walking" or "running"; "unknown gait" for a value that is none of them.
+ * Takes an `int` so that any value a caller holds is safe to pass.
+ */
+const char *fw_gait_name(int32_t gait);
 
 /**
  * Replaces the world's content by the built-in scenario `name` ("walk_path", ...) at time

@@ -1,9 +1,12 @@
 //! The C data types of the header (codes, vectors, frames, events, poses) and their
 //! conversions from and to the embedding API's types.
 
+use std::ffi::{c_char, CStr};
+
 use footwork_embed::glam::{DQuat, DVec3};
 use footwork_embed::{
-    CharacterFrame, FootContact, FootFrame, FootstepEvent, FootstepKind, GaitPhase, SupportBody,
+    CharacterFrame, FootContact, FootFrame, FootstepEvent, FootstepKind, Gait, GaitPhase,
+    SupportBody,
 };
 
 // The documentation's links.
@@ -26,6 +29,48 @@ pub const FW_PHASE_STANDING: u32 = 0;
 pub const FW_PHASE_STEPPING: u32 = 1;
 /// Gait phase: flight (no foot on the ground).
 pub const FW_PHASE_FLIGHT: u32 = 2;
+
+/// The gait a character is in (`FwCharacterFrame::gait`): chosen each step from the
+/// commanded horizontal speed's Froude number `v^2 / (g l)` (running above 0.5, 2.21 m/s for
+/// a 1 m leg; walking again below 0.42). [`fw_gait_name`] gives its name.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum FwGait {
+    /// No speed commanded: balancing in place.
+    #[default]
+    Standing = 0,
+    /// Walking: a foot always on the ground.
+    Walking = 1,
+    /// Running: commanded faster than the walk-run transition.
+    Running = 2,
+}
+
+impl From<Gait> for FwGait {
+    fn from(g: Gait) -> Self {
+        match g {
+            Gait::Standing => FwGait::Standing,
+            Gait::Walking => FwGait::Walking,
+            Gait::Running => FwGait::Running,
+        }
+    }
+}
+
+/// The static lower-case name of a gait, as `trajectory.csv` and the viewer write it:
+/// "standing", "walking" or "running"; "unknown gait" for a value that is none of them.
+/// Takes an `int` so that any value a caller holds is safe to pass.
+#[no_mangle]
+pub extern "C" fn fw_gait_name(gait: i32) -> *const c_char {
+    const NAMES: [(FwGait, &CStr); 3] = [
+        (FwGait::Standing, c"standing"),
+        (FwGait::Walking, c"walking"),
+        (FwGait::Running, c"running"),
+    ];
+    NAMES
+        .iter()
+        .find(|(g, _)| *g as i32 == gait)
+        .map_or(c"unknown gait", |(_, name)| name)
+        .as_ptr()
+}
 
 /// Foot index of the left foot (`feet[0]`).
 pub const FW_FOOT_LEFT: u32 = 0;
@@ -178,6 +223,8 @@ pub struct FwCharacterFrame {
     pub phase: u32,
     /// The swinging foot while stepping (`FW_FOOT_LEFT` / `FW_FOOT_RIGHT`), else -1.
     pub swing_foot: i32,
+    /// `FW_GAIT_STANDING`, `FW_GAIT_WALKING` or `FW_GAIT_RUNNING`.
+    pub gait: FwGait,
     /// Touchdowns so far.
     pub steps: u32,
     /// Slips so far.
@@ -285,6 +332,7 @@ pub(crate) fn character_frame(f: &CharacterFrame, goal_reached: bool) -> FwChara
         fall_time_s: f.fall_time_s.unwrap_or(0.0),
         phase,
         swing_foot,
+        gait: f.gait.into(),
         steps: f.steps,
         slips: f.slips,
         fallen: u32::from(f.fall_time_s.is_some()),

@@ -483,3 +483,53 @@ fn characters_added_with_parameters_by_name_walk_and_report_them() {
         assert_eq!(n, 1);
     }
 }
+
+#[test]
+fn the_frame_carries_the_gait_of_the_commanded_speed_and_its_name() {
+    let w = World::new();
+    let mut id = 99;
+    let gait_after = |vz_mps: f64| {
+        unsafe {
+            assert_eq!(
+                fw_character_walk_velocity(w.0, 0, 0.0, vz_mps),
+                FwStatus::Ok
+            );
+            assert_eq!(fw_world_step(w.0, 3), FwStatus::Ok);
+        }
+        w.frames()[0].gait
+    };
+    unsafe {
+        let s = fw_world_add_character(w.0, null(), null(), null(), 0, &mut id);
+        assert_eq!(s, FwStatus::Ok, "{}", w.error());
+    }
+    assert_eq!(w.frames()[0].gait, FwGait::Standing);
+    assert_eq!(gait_after(1.0), FwGait::Walking);
+    // 3 m/s on the default 1 m leg is Froude number 0.92: running.
+    assert_eq!(gait_after(3.0), FwGait::Running);
+    unsafe {
+        assert_eq!(fw_character_stand(w.0, 0), FwStatus::Ok);
+        assert_eq!(fw_world_step(w.0, 1), FwStatus::Ok);
+    }
+    assert_eq!(w.frames()[0].gait, FwGait::Standing);
+    // The C values and names: FW_GAIT_STANDING 0, FW_GAIT_WALKING 1, FW_GAIT_RUNNING 2.
+    let name = |g: i32| {
+        unsafe { CStr::from_ptr(fw_gait_name(g)) }
+            .to_str()
+            .unwrap()
+            .to_string()
+    };
+    assert_eq!(
+        [FwGait::Standing, FwGait::Walking, FwGait::Running].map(|g| g as i32),
+        [0, 1, 2]
+    );
+    assert_eq!(
+        [0, 1, 2, 3, -1].map(name),
+        [
+            "standing",
+            "walking",
+            "running",
+            "unknown gait",
+            "unknown gait"
+        ]
+    );
+}

@@ -51,7 +51,7 @@ pub use footwork_anim::{JointTransform, Pose, PoseError, PoseStyle, Skeleton, Sk
 pub use footwork_core::glam;
 pub use footwork_core::{
     CharacterFrame, CharacterInit, CharacterParams, Command, FootContact, FootFrame, FootstepEvent,
-    FootstepKind, GaitPhase, LegModel, ParamError, Pull, Push, Side, SimError, SupportBody,
+    FootstepKind, Gait, GaitPhase, LegModel, ParamError, Pull, Push, Side, SimError, SupportBody,
     Terrain, TerrainPiece, World, WorldParams,
 };
 pub use footwork_scenes::{
@@ -461,7 +461,7 @@ impl Simulation {
     }
 
     /// Character `id` as a host sees it now: CoM, velocity, orientation, feet, contacts,
-    /// phase, counts.
+    /// phase, gait (standing, walking or running), counts.
     pub fn frame(&self, id: usize) -> Result<CharacterFrame, EmbedError> {
         self.world
             .frame(id)

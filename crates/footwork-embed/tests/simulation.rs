@@ -6,8 +6,8 @@
 use footwork_core::world_digest;
 use footwork_embed::glam::{DVec2, DVec3};
 use footwork_embed::{
-    builtin_names, CharacterInit, CharacterParams, Command, EmbedError, FootstepKind, Simulation,
-    WorldParams,
+    builtin_names, CharacterInit, CharacterParams, Command, EmbedError, FootstepKind, Gait,
+    Simulation, WorldParams,
 };
 use footwork_scenes::{builtin, run_scene, Observer};
 
@@ -70,6 +70,29 @@ fn a_host_command_replaces_the_scenarios_later_commands() {
         hosted.world().character(0).unwrap().command,
         Command::Stand
     ));
+}
+
+#[test]
+fn the_frame_names_the_gait_of_the_host_command() {
+    let mut sim = Simulation::new(WorldParams::default()).unwrap();
+    let id = sim
+        .add_character(CharacterParams::default(), CharacterInit::default())
+        .unwrap();
+    let gait_after = |sim: &mut Simulation, speed_mps: f64| {
+        sim.walk_velocity(id, DVec2::new(0.0, speed_mps)).unwrap();
+        sim.step(3).unwrap();
+        sim.frame(id).unwrap().gait
+    };
+    assert_eq!(sim.frame(id).unwrap().gait, Gait::Standing);
+    assert_eq!(gait_after(&mut sim, 1.0), Gait::Walking);
+    // 3 m/s is Froude number 0.92 on the default 1 m leg: past the walk-run transition.
+    assert_eq!(gait_after(&mut sim, 3.0), Gait::Running);
+    // 2.1 m/s (Froude 0.45) is between the two thresholds: a runner keeps running.
+    assert_eq!(gait_after(&mut sim, 2.1), Gait::Running);
+    assert_eq!(gait_after(&mut sim, 1.0), Gait::Walking);
+    sim.stand(id).unwrap();
+    sim.step(1).unwrap();
+    assert_eq!(sim.frame(id).unwrap().gait, Gait::Standing);
 }
 
 #[test]
