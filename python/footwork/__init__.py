@@ -9,6 +9,8 @@ impulses, after Kenwright), for balance, gait and push-recovery studies.
   trajectory.csv, every character), ``.poses()``, ``.write(dir)`` (the ``footwork`` command's files).
 - ``World``: a live world; commands, pushes, ``step(n)`` without the GIL, ``state()`` and
   ``poses()`` as numpy arrays over every character.
+- ``GAITS``: ``("standing", "walking", "running")``, the names of ``state()["gait"]``'s codes
+  (``trajectory["gait"]`` has the names themselves).
 - ``sweep(scenarios, map=map)``: many runs with any map (``map``,
   ``ProcessPoolExecutor().map``, ``ray_map``); the same results whichever map.
 - Errors: ``ScenarioError`` (a ``ValueError`` with ``line``, ``column``, ``field``, ``value``,
@@ -16,6 +18,7 @@ impulses, after Kenwright), for balance, gait and push-recovery studies.
 """
 
 from ._footwork import (
+    GAITS,
     RunResult,
     Scenario,
     ScenarioError,
@@ -26,6 +29,7 @@ from ._footwork import (
 from ._sweep import ray_map, sweep
 
 __all__ = [
+    "GAITS",
     "RunResult",
     "Scenario",
     "ScenarioError",

@@ -21,5 +21,8 @@ fn _footwork(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(scenario::builtins, m)?)?;
     m.add("ScenarioError", py.get_type::<errors::ScenarioError>())?;
     m.add("SimulationError", py.get_type::<errors::SimulationError>())?;
+    // The gait names by code (`World.state()["gait"]`), as `trajectory.csv` writes them.
+    let gaits: Vec<&str> = world::GAITS.iter().map(|g| g.name()).collect();
+    m.add("GAITS", pyo3::types::PyTuple::new(py, gaits)?)?;
     Ok(())
 }

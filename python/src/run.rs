@@ -134,7 +134,7 @@ fn deterministic_summary(json: &str) -> serde_json::Value {
 /// - `summary`: a dict with the content of the `footwork` command's `summary.json`.
 /// - `trajectory`: a dict of numpy arrays, one per column of the command's `trajectory.csv`
 ///   (every character, a `character` column; `trajectories` splits it by character), numbers
-///   as float64, words (phase, contact, support) as str arrays.
+///   as float64, words (phase, gait, contact, support) as str arrays.
 /// - `poses(character=0)`: (positions (F, J, 3), rotations (F, J, 4) as w, x, y, z) of every
 ///   recorded frame.
 /// - `write(dir)`: the command's output files into `dir`.

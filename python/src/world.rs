@@ -3,7 +3,8 @@
 
 use footwork_embed::glam::{DVec2, DVec3};
 use footwork_embed::{
-    EmbedError, FootContact, FootstepKind, GaitPhase, Side, Simulation, SupportBody, WorldParams,
+    EmbedError, FootContact, FootstepKind, Gait, GaitPhase, Side, Simulation, SupportBody,
+    WorldParams,
 };
 use numpy::ndarray::{Array1, Array2, Array3};
 use numpy::{IntoPyArray, PyArray1};
@@ -51,6 +52,18 @@ fn phase_code(p: GaitPhase) -> u8 {
         GaitPhase::Stepping { swing: Side::Left } => 1,
         GaitPhase::Stepping { swing: Side::Right } => 2,
         GaitPhase::Flight => 3,
+    }
+}
+
+/// The gaits in the order of their codes in `state()["gait"]`: `footwork.GAITS`.
+pub const GAITS: [Gait; 3] = [Gait::Standing, Gait::Walking, Gait::Running];
+
+/// Numeric code of a gait in `state()["gait"]`: its index in [`GAITS`].
+fn gait_code(g: Gait) -> u8 {
+    match g {
+        Gait::Standing => 0,
+        Gait::Walking => 1,
+        Gait::Running => 2,
     }
 }
 
@@ -344,7 +357,8 @@ impl World {
     /// (N, 3), `feet_m` (N, 2, 3, left then right), `hips_m` (N, 2, 3), `contact` (N, 2 bool,
     /// in stance), `foot_state` (N, 2: 0 stance, 1 swing, 2 flight), `slipping` (N, 2 bool),
     /// `leg_length_m` (N, 2), `phase` (N: 0 standing, 1 left swing, 2 right swing, 3 flight),
-    /// `fallen` (N bool), `steps` (N), `slips` (N), `heading_rad` (N), and `time_s`.
+    /// `gait` (N: 0 standing, 1 walking, 2 running, the index in `footwork.GAITS`), `fallen`
+    /// (N bool), `steps` (N), `slips` (N), `heading_rad` (N), and `time_s`.
     fn state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let n = self.sim.character_count();
         let mut com = Array2::<f64>::zeros((n, 3));
@@ -359,6 +373,7 @@ impl World {
         let mut legs = Array2::<f64>::zeros((n, 2));
         let mut on_plank = Array2::<bool>::from_elem((n, 2), false);
         let mut phase = Array1::<u8>::zeros(n);
+        let mut gait = Array1::<u8>::zeros(n);
         let mut fallen = Array1::<bool>::from_elem(n, false);
         let mut steps = Array1::<u32>::zeros(n);
         let mut slips = Array1::<u32>::zeros(n);
@@ -385,6 +400,7 @@ impl World {
                 on_plank[[i, s]] = foot.support != SupportBody::Ground;
             }
             phase[i] = phase_code(f.phase);
+            gait[i] = gait_code(f.gait);
             fallen[i] = f.fall_time_s.is_some();
             steps[i] = f.steps;
             slips[i] = f.slips;
@@ -404,6 +420,7 @@ impl World {
         d.set_item("on_plank", on_plank.into_pyarray(py))?;
         d.set_item("leg_length_m", legs.into_pyarray(py))?;
         d.set_item("phase", phase.into_pyarray(py))?;
+        d.set_item("gait", gait.into_pyarray(py))?;
         d.set_item("fallen", fallen.into_pyarray(py))?;
         d.set_item("steps", steps.into_pyarray(py))?;
         d.set_item("slips", slips.into_pyarray(py))?;

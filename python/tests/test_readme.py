@@ -19,3 +19,5 @@ def test_the_readme_example_runs(tmp_path, monkeypatch):
     printed = out.getvalue().splitlines()
     # The ScenarioError line the comment shows.
     assert "12 characters[0].mass_kg -1 finite, in (0, 10000]" in printed
+    # The gait line: the walkers walk.
+    assert "walking" in printed

@@ -63,6 +63,9 @@ def test_the_trajectory_has_every_csv_column_as_numpy_and_the_files_values(push_
         else:
             assert column.dtype == np.float64, name
             assert np.array_equal(column, numbers), name
+    # The gait column: push_stand's characters stand throughout.
+    assert header[header.index("gait") - 1] == "phase"
+    assert set(traj["gait"]) == {"standing"}
     # 6 s at 100 Hz, every step recorded, plus frame 0, for each of the two characters.
     assert len(body) == 2 * 601
     assert traj["time_s"][-1] == pytest.approx(6.0)
@@ -131,3 +134,16 @@ def test_write_refuses_a_folder_of_other_files_and_leaves_them(push_stand, tmp_p
     push_stand.write(out)
     push_stand.write(out)
     assert (out / "summary.json").is_file()
+
+
+def test_the_trajectory_names_the_gait_and_the_summary_shares_it():
+    walk = fw.Scenario.builtin("walk_path")
+    walk.set("duration_s", 2.0)
+    r = walk.run()
+    gait = r.trajectory["gait"]
+    assert gait.dtype.kind == "U"
+    # Frame 0 is before the first step, when no command has been applied yet.
+    assert gait[0] == "standing"
+    assert set(gait[1:]) == {"walking"}
+    share = r.summary["characters"][0]["gait_share"]
+    assert share == {"standing": 0.0, "walking": 1.0, "running": 0.0}

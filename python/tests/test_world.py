@@ -33,6 +33,7 @@ def test_state_arrays_cover_every_character():
         "contact": (25, 2),
         "leg_length_m": (25, 2),
         "phase": (25,),
+        "gait": (25,),
         "fallen": (25,),
         "steps": (25,),
     }
@@ -43,6 +44,24 @@ def test_state_arrays_cover_every_character():
     np.testing.assert_allclose(np.linalg.norm(s["orientation_wxyz"], axis=1), 1.0, atol=1e-9)
     # Rows follow the ids: character i starts at its grid point.
     assert s["com_m"][7, 0] == pytest.approx(1.5 * (7 % 5), abs=0.05)
+
+
+def test_the_gait_codes_follow_each_characters_commanded_speed():
+    assert fw.GAITS == ("standing", "walking", "running")
+    w = fw.World()
+    for i in range(3):
+        w.add_character(position_xz_m=(2.0 * i, 0.0))
+    assert list(w.state()["gait"]) == [0, 0, 0]
+    # 1 m/s walks; 3 m/s (the default max_speed_mps) is Froude number 0.92 on a 1 m leg: runs.
+    w.walk((0.0, 1.0), id=1)
+    w.walk((0.0, 3.0), id=2)
+    w.step(3)
+    gait = w.state()["gait"]
+    assert gait.dtype == np.uint8
+    assert [fw.GAITS[g] for g in gait] == ["standing", "walking", "running"]
+    w.stand(id=2)
+    w.step(1)
+    assert list(w.state()["gait"]) == [0, 1, 0]
 
 
 def test_walkers_walk_at_the_commanded_speed():
