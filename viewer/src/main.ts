@@ -2,7 +2,16 @@
 // accumulator, drawn with three.js with interpolation between the last two steps.
 import * as THREE from "three";
 import { OrbitControls } from "three/examples/jsm/controls/OrbitControls.js";
-import { Footwork, Sim, type WorldState, type CharacterParams, type FootstepEvent, type PoseState, type Vec3 } from "./sim";
+import {
+  Footwork,
+  Sim,
+  type WorldState,
+  type CharacterParams,
+  type FootstepEvent,
+  type Gait,
+  type PoseState,
+  type Vec3,
+} from "./sim";
 import { buildTerrain, Bodies, Ropes, type RopeInfo } from "./world-view";
 import { CharacterView, Footprints, type FootprintInfo } from "./character-view";
 import { SpeedPlot } from "./plot";
@@ -14,8 +23,9 @@ const DRAG_IMPULSE_PER_M = 60;
 const MAX_DRAG_IMPULSE = 140;
 /** Pushes act over this long, s. */
 const PUSH_DURATION = 0.1;
-const WALK_SPEED = 1.2;
-const RUN_SPEED = 2.0;
+/** Speed the speed control starts at, m/s (a walk); the control reaches the selected
+ * character's max_speed_mps, where the core's gait is running. */
+const DEFAULT_COMMAND_SPEED = 1.2;
 
 const $ = <T extends HTMLElement>(id: string): T => {
   const e = document.getElementById(id);
@@ -30,6 +40,9 @@ interface DebugCharacter {
   slips: number;
   fallen: boolean;
   phase: number;
+  gait: Gait;
+  /** The commanded (desired) horizontal velocity, m/s. */
+  desiredVel: Vec3;
 }
 
 /** What the read-only debug hook `window.footwork` returns. */
@@ -46,6 +59,13 @@ interface DebugState {
   skinned: number;
   /** The selected character's interactive parameters. */
   params: CharacterParams | null;
+  /** The speed control: the speed keys and clicks command, and its top (the selected
+   * character's max_speed_mps), m/s. */
+  commandSpeed: number;
+  maxCommandSpeed: number;
+  /** Speed of the last command the viewer gave the selected character (keys, click), m/s;
+   * 0 for stand, null before any (the scenario's own commands). */
+  lastCommandSpeed: number | null;
   characters: DebugCharacter[];
   /** The boxes (bottom centre, half extents), current step. */
   boxes: { pos: Vec3; halfExtents: Vec3 }[];
@@ -112,6 +132,8 @@ class App {
   private error: string | null = null;
   private keys = new Set<string>();
   private keyDriven = false;
+  /** See `DebugState.lastCommandSpeed`. */
+  private lastCommandSpeed: number | null = null;
   private drag: { id: number; plane: THREE.Plane; start: THREE.Vector3; now: THREE.Vector3 } | null = null;
   private down: { x: number; y: number; t: number } | null = null;
   /** The last push, drawn as an arrow at the CoM for a moment (wall-clock ms). */
@@ -185,6 +207,7 @@ class App {
     this.error = null;
     this.selected = 0;
     this.keyDriven = false;
+    this.lastCommandSpeed = null;
     this.target.visible = false;
     this.lastPush = null;
     const info = this.sim.info;
@@ -251,10 +274,29 @@ class App {
       r.addEventListener("change", () => this.applyParams());
     }
     for (const id of ["pullx", "pullz"]) $(id).addEventListener("input", () => this.applyPull());
+    $("cmdspeed").addEventListener("input", () => {
+      this.showSliderValues();
+      if (this.keyDriven) this.applyKeys();
+    });
+  }
+
+  /** The speed keys and clicks command, m/s (the speed control). */
+  private commandSpeed(): number {
+    return Number($<HTMLInputElement>("cmdspeed").value);
+  }
+
+  /** Lets the speed control reach the selected character's top speed (max_speed_mps, 3 m/s
+   * by default: a run), keeping its value within it. */
+  private syncSpeedControl(): void {
+    const control = $<HTMLInputElement>("cmdspeed");
+    const top = this.sim.info.characters[this.selected]?.maxSpeed ?? DEFAULT_COMMAND_SPEED;
+    control.max = String(top);
+    control.value = String(Math.min(DEFAULT_COMMAND_SPEED, top));
   }
 
   private syncPanelFromSim(): void {
     if (this.cur.characters.length === 0) return;
+    this.syncSpeedControl();
     const p = this.sim.params(this.selected);
     $<HTMLInputElement>("friction").value = String(p.friction);
     $<HTMLInputElement>("restitution").value = String(p.restitution);
@@ -272,6 +314,7 @@ class App {
     for (const id of ["friction", "restitution", "kneebias", "pullx", "pullz"]) {
       $(`${id}-out`).textContent = $<HTMLInputElement>(id).value;
     }
+    $("cmdspeed-out").textContent = this.commandSpeed().toFixed(1);
     const spring = document.querySelector<HTMLInputElement>("input[name=leg][value=spring]")?.checked ?? false;
     $<HTMLInputElement>("restitution").disabled = spring;
     $<HTMLInputElement>("kneebias").disabled = spring;
@@ -449,6 +492,7 @@ class App {
     $("r-slips").textContent = c ? String(c.slips) : "-";
     $("r-falls").textContent = `${falls} of ${this.cur.characters.length}`;
     $("r-phase").textContent = c ? ["standing", "stepping (left swings)", "stepping (right swings)", "flight"][c.phase] ?? "?" : "-";
+    $("r-gait").textContent = c ? c.gait : "-";
   }
 
   private resize(): void {
@@ -515,7 +559,8 @@ class App {
     if (!hit || this.cur.characters.length === 0) return;
     const p = hit.point;
     this.guard(() => {
-      this.sim.setPath(this.selected, p.x, p.z, WALK_SPEED);
+      this.sim.setPath(this.selected, p.x, p.z, this.commandSpeed());
+      this.lastCommandSpeed = this.commandSpeed();
       this.keyDriven = false;
       this.target.position.set(p.x, p.y + 0.01, p.z);
       this.target.visible = true;
@@ -548,7 +593,10 @@ class App {
     const fwd = (k.has("w") || k.has("arrowup") ? 1 : 0) - (k.has("s") || k.has("arrowdown") ? 1 : 0);
     const right = (k.has("d") || k.has("arrowright") ? 1 : 0) - (k.has("a") || k.has("arrowleft") ? 1 : 0);
     if (fwd === 0 && right === 0) {
-      if (this.keyDriven) this.guard(() => this.sim.stand(this.selected));
+      if (this.keyDriven) {
+        this.guard(() => this.sim.stand(this.selected));
+        this.lastCommandSpeed = 0;
+      }
       this.keyDriven = false;
       return;
     }
@@ -559,8 +607,12 @@ class App {
     f.normalize();
     const r = new THREE.Vector3().crossVectors(f, new THREE.Vector3(0, 1, 0));
     const v = f.multiplyScalar(fwd).add(r.multiplyScalar(right)).normalize();
-    const speed = k.has("shift") ? RUN_SPEED : WALK_SPEED;
-    this.guard(() => this.sim.setVelocity(this.selected, v.x * speed, v.z * speed));
+    // Shift: the character's top speed (a run at the default 3 m/s).
+    const speed = k.has("shift") ? Number($<HTMLInputElement>("cmdspeed").max) : this.commandSpeed();
+    this.guard(() => {
+      this.sim.setVelocity(this.selected, v.x * speed, v.z * speed);
+      this.lastCommandSpeed = speed;
+    });
     this.keyDriven = true;
     this.target.visible = false;
   }
@@ -579,6 +631,9 @@ class App {
       timeScale: this.timeScale,
       skinned: this.views.filter((v) => v.hasSkinnedBody()).length,
       params: this.cur.characters.length > 0 ? this.sim.params(this.selected) : null,
+      commandSpeed: this.commandSpeed(),
+      maxCommandSpeed: Number($<HTMLInputElement>("cmdspeed").max),
+      lastCommandSpeed: this.lastCommandSpeed,
       characters: this.cur.characters.map((c) => ({
         com: [...c.com] as Vec3,
         vel: [...c.vel] as Vec3,
@@ -586,6 +641,8 @@ class App {
         slips: c.slips,
         fallen: c.fallTime !== null,
         phase: c.phase,
+        gait: c.gait,
+        desiredVel: [...c.desiredVel] as Vec3,
       })),
       boxes: this.cur.boxes.map((b) => ({ pos: [...b.pos] as Vec3, halfExtents: [...b.halfExtents] as Vec3 })),
     };

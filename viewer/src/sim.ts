@@ -2,12 +2,14 @@
 // This file mirrors the buffer layouts of crates/footwork-wasm/src/lib.rs (LAYOUT_VERSION)
 // and is used by the viewer in the browser and by the digest test under Node.
 
-export const LAYOUT_VERSION = 3;
+export const LAYOUT_VERSION = 4;
 const STATE_HEADER = 8;
 const CHAR_STRIDE = 64;
 const FOOT_OFFSET = 13;
 const FOOT_STRIDE = 15;
 const ROPE_OFFSET = FOOT_OFFSET + 2 * FOOT_STRIDE + 14;
+const ROPE_LEN = 6;
+const GAIT_OFFSET = ROPE_OFFSET + ROPE_LEN;
 const PLANK_STRIDE = 7;
 const BOX_STRIDE = 6;
 const EVENT_STRIDE = 8;
@@ -72,6 +74,12 @@ export type Quat = [number, number, number, number];
 export type Contact = "stance" | "swing" | "flight";
 const CONTACTS: Contact[] = ["stance", "swing", "flight"];
 
+/** The gait a character is in, chosen by the core from the commanded speed (Froude number:
+ * running above 0.5, 2.21 m/s for a 1 m leg; walking again below 0.42). */
+export type Gait = "standing" | "walking" | "running";
+/** The gaits by their code in the state buffer. */
+export const GAITS: readonly Gait[] = ["standing", "walking", "running"];
+
 export interface FootState {
   pos: Vec3;
   hip: Vec3;
@@ -107,6 +115,7 @@ export interface CharacterState {
   feet: [FootState, FootState];
   /** 0 standing, 1 stepping (left swings), 2 stepping (right swings), 3 flight. */
   phase: number;
+  gait: Gait;
   heading: number;
   legRestLength: number;
   steps: number;
@@ -418,6 +427,7 @@ export class Sim {
         angVel: v3(b, o + 10),
         feet: [foot(0), foot(1)],
         phase: b[q],
+        gait: GAITS[b[o + GAIT_OFFSET]] ?? "standing",
         heading: b[q + 1],
         legRestLength: b[q + 2],
         steps: b[q + 3],

@@ -1,6 +1,7 @@
 // The viewer in a real headless Chromium (Debian's), served by the project's own server:
 // no console errors, the character walks, a drag-push makes it step, a click makes it walk
-// there, keys steer it, every built-in scenario loads, the screenshot is not blank, the rope
+// there, keys steer it, the readout names the gait and the speed control commands a run,
+// every built-in scenario loads, the screenshot is not blank, the rope
 // of drag_box is drawn between the character and the box, and footprints ride on the planks.
 import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
@@ -179,6 +180,70 @@ test("stand: a click on the ground walks there, keys steer", async () => {
   const afterW = (await state()).characters[0].com;
   // From standing at 1.2 m/s: the first step starts it, then it cruises.
   assert.ok(horizontal(afterW, before) > 1.5, `W walked ${horizontal(afterW, before).toFixed(2)} m`);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test("stand: the readout names the gait, and the speed control commands a run up to max_speed_mps", async () => {
+  const { page, errors, state, until, drawn } = await open("stand");
+  await until(0.3);
+  await drawn();
+  assert.equal(await page.textContent("#r-gait"), "standing");
+  assert.equal((await state()).characters[0].gait, "standing");
+  // The control reaches the character's max_speed_mps (3 m/s by default) and starts at a walk.
+  const s0 = await state();
+  assert.equal(s0.maxCommandSpeed, 3);
+  assert.equal(s0.commandSpeed, 1.2);
+  assert.equal(s0.lastCommandSpeed, null);
+  assert.equal(await page.getAttribute("#cmdspeed", "max"), "3");
+  /** The selected character after `n` single steps: its gait, its desired speed, the
+   * viewer's last command speed, and the readout's gait as drawn. */
+  const after = async (n) => {
+    for (let i = 0; i < n; i++) await page.click("#step");
+    await drawn();
+    const s = await state();
+    const c = s.characters[0];
+    return {
+      gait: c.gait,
+      desired: Math.hypot(c.desiredVel[0], c.desiredVel[2]),
+      command: s.lastCommandSpeed,
+      readout: await page.textContent("#r-gait"),
+    };
+  };
+
+  // Hold W at the control's walking speed (keys go down while paused, as above). The core
+  // slows the desired speed while the heading turns to the camera's view direction.
+  await page.click("#pause");
+  await page.keyboard.down("w");
+  let g = await after(2);
+  assert.equal(g.command, 1.2);
+  assert.ok(g.desired > 0.5 && g.desired <= 1.2 + 1e-9, `desired ${g.desired} m/s`);
+  assert.deepEqual([g.gait, g.readout], ["walking", "walking"]);
+
+  // Turn the control to its top, 3 m/s, with W still held: the command follows at once and
+  // the character's gait is running (Froude number above 0.5 on its 1 m leg: 2.21 m/s).
+  await page.locator("#cmdspeed").fill("3");
+  await page.evaluate(() => document.activeElement?.blur());
+  assert.equal(await page.textContent("#cmdspeed-out"), "3.0");
+  g = await after(2);
+  assert.equal(g.command, 3);
+  assert.ok(g.desired > 2.21 && g.desired <= 3 + 1e-9, `desired ${g.desired} m/s`);
+  assert.deepEqual([g.gait, g.readout], ["running", "running"]);
+  await page.keyboard.up("w");
+  g = await after(1);
+  assert.equal(g.command, 0);
+  assert.deepEqual([g.gait, g.readout], ["standing", "standing"], "released, it stands");
+
+  // Shift commands the top speed whatever the control says.
+  await page.locator("#cmdspeed").fill("1");
+  await page.evaluate(() => document.activeElement?.blur());
+  await page.keyboard.down("Shift");
+  await page.keyboard.down("w");
+  g = await after(2);
+  assert.equal(g.command, 3);
+  assert.deepEqual([g.gait, g.readout], ["running", "running"]);
+  await page.keyboard.up("w");
+  await page.keyboard.up("Shift");
   assert.deepEqual(errors, []);
   await page.close();
 });

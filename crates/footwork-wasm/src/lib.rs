@@ -20,13 +20,13 @@ pub mod ffi;
 use footwork_anim::{to_glb, Recorder, WorldGeometry};
 use footwork_core::glam::{DVec2, DVec3};
 use footwork_core::{
-    FootContact, FootstepKind, GaitPhase, LegModel, SupportBody, TerrainPiece, World,
+    FootContact, FootstepKind, Gait, GaitPhase, LegModel, SupportBody, TerrainPiece, World,
 };
 use footwork_embed::Simulation;
 use footwork_scenes::Scene;
 
 /// Version of the buffer layouts below; bump on any change.
-pub const LAYOUT_VERSION: u32 = 3;
+pub const LAYOUT_VERSION: u32 = 4;
 
 /// Length of the state header: time, step index, counts, dt.
 pub const STATE_HEADER: usize = 8;
@@ -34,7 +34,7 @@ pub const STATE_HEADER: usize = 8;
 /// z, w), angular velocity (3), two feet, phase (0 standing, 1/2 stepping with the left/right
 /// foot swinging, 3 flight), heading, leg rest length, steps, slips, fall time (-1: upright),
 /// planned foothold (3) and its validity, desired velocity (3), goal reached, the rope
-/// ([`ROPE_OFFSET`]); zero-padded.
+/// ([`ROPE_OFFSET`]), the gait ([`GAIT_OFFSET`]); zero-padded.
 pub const CHAR_STRIDE: usize = 64;
 /// Offset of the left foot inside a character record (the right one follows at +FOOT_STRIDE).
 pub const FOOT_OFFSET: usize = 13;
@@ -51,7 +51,10 @@ pub const FOOT_STRIDE: usize = 15;
 pub const ROPE_OFFSET: usize = FOOT_OFFSET + 2 * FOOT_STRIDE + 14;
 /// f64 values of the rope inside a character record.
 pub const ROPE_LEN: usize = 6;
-const _: () = assert!(ROPE_OFFSET + ROPE_LEN <= CHAR_STRIDE);
+/// Offset of the gait inside a character record: 0 standing, 1 walking, 2 running
+/// (`footwork_core::Gait`, chosen from the commanded speed).
+pub const GAIT_OFFSET: usize = ROPE_OFFSET + ROPE_LEN;
+const _: () = assert!(GAIT_OFFSET < CHAR_STRIDE);
 /// f64 values per plank in the state buffer: position (3), orientation quaternion (x, y, z, w).
 pub const PLANK_STRIDE: usize = 7;
 /// f64 values per box in the state buffer: bottom-centre position (3), half extents (3).
@@ -99,6 +102,14 @@ fn phase_code(p: GaitPhase) -> f64 {
         GaitPhase::Standing => 0.0,
         GaitPhase::Stepping { swing } => 1.0 + swing.index() as f64,
         GaitPhase::Flight => 3.0,
+    }
+}
+
+fn gait_code(g: Gait) -> f64 {
+    match g {
+        Gait::Standing => 0.0,
+        Gait::Walking => 1.0,
+        Gait::Running => 2.0,
     }
 }
 
@@ -222,6 +233,8 @@ impl Sim {
                     b.extend_from_slice(&[0.0; ROPE_LEN - 1]);
                 }
             }
+            debug_assert_eq!(b.len(), start + GAIT_OFFSET);
+            b.push(gait_code(f.gait));
             debug_assert!(b.len() <= start + CHAR_STRIDE);
             b.resize(start + CHAR_STRIDE, 0.0);
         }

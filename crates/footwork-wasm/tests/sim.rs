@@ -6,8 +6,8 @@ use footwork_core::glam::DVec3;
 use footwork_core::world_digest;
 use footwork_scenes::{builtin, builtin_names, run_scene, Observer};
 use footwork_wasm::{
-    Sim, BOX_STRIDE, CHAR_STRIDE, FOOT_OFFSET, FOOT_STRIDE, LAYOUT_VERSION, PLANK_STRIDE, ROPE_LEN,
-    ROPE_OFFSET, STATE_HEADER,
+    Sim, BOX_STRIDE, CHAR_STRIDE, FOOT_OFFSET, FOOT_STRIDE, GAIT_OFFSET, LAYOUT_VERSION,
+    PLANK_STRIDE, ROPE_LEN, ROPE_OFFSET, STATE_HEADER,
 };
 
 struct Frames(Vec<(u64, u64)>);
@@ -64,6 +64,25 @@ fn state_buffer_offsets_match_the_frame() {
     assert_eq!(b[q + 3], f.steps as f64);
     assert_eq!(b[q + 4], f.slips as f64);
     assert!(b.len() >= o + CHAR_STRIDE);
+}
+
+#[test]
+fn state_buffer_carries_the_gait_of_the_commanded_speed() {
+    let mut sim = Sim::from_scene(builtin("stand").unwrap().build().unwrap());
+    let gait = |sim: &mut Sim| sim.write_state()[STATE_HEADER + GAIT_OFFSET];
+    sim.step(1);
+    assert_eq!(gait(&mut sim), 0.0, "standing");
+    sim.set_velocity(0, 0.0, 1.0).unwrap();
+    sim.step(2);
+    assert_eq!(gait(&mut sim), 1.0, "walking at 1 m/s");
+    // 3 m/s, the default max_speed_mps, is Froude number 0.92 on a 1 m leg: running.
+    sim.set_velocity(0, 0.0, 3.0).unwrap();
+    sim.step(2);
+    assert_eq!(gait(&mut sim), 2.0, "running at 3 m/s");
+    assert_eq!(sim.world().frame(0).unwrap().gait.name(), "running");
+    sim.set_velocity(0, 0.0, 0.0).unwrap();
+    sim.step(1);
+    assert_eq!(gait(&mut sim), 0.0, "standing again");
 }
 
 #[test]
