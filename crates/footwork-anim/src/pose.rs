@@ -28,7 +28,7 @@
 
 use std::fmt;
 
-use footwork_core::CharacterFrame;
+use footwork_core::{CharacterFrame, FootContact};
 use glam::{DMat3, DQuat, DVec3};
 
 use crate::ik::{
@@ -83,6 +83,10 @@ pub struct LegIkReport {
     pub knee_interior_angle_rad: f64,
     /// The target was out of reach and was clamped.
     pub clamped: bool,
+    /// How far the heel is raised, rad: a stance foot whose ankle the leg cannot reach flat
+    /// (the trailing foot of a double support, whose leg the core lets reach past its rest
+    /// length onto the toe) pivots on its ball until the leg reaches; 0 for a flat foot.
+    pub heel_rise_rad: f64,
 }
 
 /// A pose of every joint of a [`Skeleton`] (arrays indexed by joint).
@@ -110,6 +114,7 @@ impl Default for Pose {
             legs: [LegIkReport {
                 ankle_target_world_m: DVec3::ZERO,
                 reach_error_m: 0.0,
+                heel_rise_rad: 0.0,
                 knee_interior_angle_rad: core::f64::consts::PI,
                 clamped: false,
             }; 2],
@@ -265,6 +270,9 @@ struct LegPlan {
     /// Height of the sole point below the ankle along the foot's up axis, m (`y` of
     /// [`Skeleton::sole_offset_foot_local_m`], <= 0).
     sole_y_m: f64,
+    /// The ball of the foot (the toe joint's rest offset) in the foot's frame, m: the pivot
+    /// of a heel rise.
+    ball_foot_local_m: DVec3,
     /// Inverse of the rest frame of the thigh and of the shin (aim along the bone, pole
     /// toward +Z; see [`bone_rotation`]).
     thigh_rest_inv: DQuat,
@@ -339,6 +347,7 @@ impl PosePlan {
                 shin_m: shin.length(),
                 limb: TwoBoneLengths::new(thigh.length(), shin.length()),
                 sole_y_m: offsets[h.toe_base[s]].y.min(0.0),
+                ball_foot_local_m: offsets[h.toe_base[s]],
                 thigh_rest_inv: rest_inv(&thigh_frame),
                 shin_rest_inv: rest_inv(&shin_frame),
                 // Equal up to the rounding of normalising the two offsets.
@@ -559,6 +568,10 @@ struct Drivers<'a> {
     foot: &'a [DQuat; 2],
     /// The feet's rotations as matrices (their axes).
     foot_m: &'a [DMat3; 2],
+    /// The toes' world rotations (the foot's before a heel rise: the toes stay on the ground)
+    /// and their local rotations under the foot (the heel rise undone).
+    toe: &'a [DQuat; 2],
+    toe_local: &'a [DQuat; 2],
     arm_local: &'a [DQuat; 2],
     /// The upper arms' world rotations (their parents turn with the body).
     arm_world: &'a [DQuat; 2],
@@ -638,8 +651,8 @@ impl Drivers<'_> {
                 self.bones[s][1].conjugate() * self.foot[s],
             ),
             Role::FootChild(s) => (
-                at(self.ankle[s] + self.foot_m[s] * offset, self.foot[s]),
-                DQuat::IDENTITY,
+                at(self.ankle[s] + self.foot_m[s] * offset, self.toe[s]),
+                self.toe_local[s],
             ),
             Role::Arm(s) => (
                 at(
@@ -682,6 +695,73 @@ impl Drivers<'_> {
     }
 }
 
+/// A heel rise: the foot's pitch about its side axis and where the ankle goes.
+struct HeelRise {
+    /// Pitch of the foot about its ball, rad (heel up).
+    angle_rad: f64,
+    /// The ankle's position with the heel raised, world, m.
+    ankle_world_m: DVec3,
+}
+
+/// The heel rise that lets the leg of `leg` from `hip` (world, m) reach a foot whose flat
+/// ankle would be at `ankle_flat` (world, m) with axes `foot_m`: the foot pivots about its
+/// ball, the ankle rising on the arc around it, by the smallest pitch (to 0.1 mrad, at most
+/// [`MAX_HEEL_RISE_RAD`]) that brings the ankle within the leg's reach; `None` when the
+/// flat foot is already within reach or raising the heel brings it no closer.
+fn heel_rise_to_reach(
+    leg: &LegPlan,
+    hip: DVec3,
+    ankle_flat: DVec3,
+    foot_m: &DMat3,
+) -> Option<HeelRise> {
+    let reach = (leg.thigh_m + leg.shin_m) * (1.0 - HEEL_RISE_REACH_MARGIN);
+    if (ankle_flat - hip).length_squared() <= reach * reach {
+        return None;
+    }
+    let ball = ankle_flat + *foot_m * leg.ball_foot_local_m;
+    // The ankle from the ball in the foot's frame, pitched by `a` about the frame's x axis.
+    let from_ball = -leg.ball_foot_local_m;
+    let ankle_at = |a: f64| {
+        let (sin, cos) = libm::sincos(a);
+        let v = DVec3::new(
+            from_ball.x,
+            from_ball.y * cos - from_ball.z * sin,
+            from_ball.y * sin + from_ball.z * cos,
+        );
+        ball + *foot_m * v
+    };
+    let far = |a: f64| (ankle_at(a) - hip).length_squared() > reach * reach;
+    if far(MAX_HEEL_RISE_RAD) {
+        let closer = (ankle_at(MAX_HEEL_RISE_RAD) - hip).length_squared()
+            < (ankle_flat - hip).length_squared();
+        return closer.then(|| HeelRise {
+            angle_rad: MAX_HEEL_RISE_RAD,
+            ankle_world_m: ankle_at(MAX_HEEL_RISE_RAD),
+        });
+    }
+    // Bisection: `lo` out of reach, `hi` within it.
+    let (mut lo, mut hi) = (0.0, MAX_HEEL_RISE_RAD);
+    while hi - lo > 1.0e-4 {
+        let mid = 0.5 * (lo + hi);
+        if far(mid) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    Some(HeelRise {
+        angle_rad: hi,
+        ankle_world_m: ankle_at(hi),
+    })
+}
+
+/// The largest heel rise, rad (about 57 degrees; people push off at up to 40-50).
+const MAX_HEEL_RISE_RAD: f64 = 1.0;
+
+/// The share of the leg's length it stops short of when it reaches a raised heel's ankle
+/// (a straight knee is the IK's singular case).
+const HEEL_RISE_REACH_MARGIN: f64 = 1.0e-3;
+
 /// The body of [`pose_into`]. Everything that does not depend on the joint order is
 /// computed first (feet, legs, head, arms), then one pass over the joints in their
 /// (parents-first) order places each joint from its parent. The rotations are built
@@ -713,7 +793,7 @@ fn pose_into_buffers(
     let mut foot_m = [DMat3::IDENTITY; 2];
     (foot[0], foot_m[0]) = foot_frame(frame.feet[0].surface_normal, sc0.0, sc0.1);
     (foot[1], foot_m[1]) = foot_frame(frame.feet[1].surface_normal, sc1.0, sc1.1);
-    let ankle_target = [
+    let mut ankle_target = [
         frame.feet[0].pos_world - foot_m[0].y_axis * plan.legs[0].sole_y_m,
         frame.feet[1].pos_world - foot_m[1].y_axis * plan.legs[1].sole_y_m,
     ];
@@ -737,6 +817,26 @@ fn pose_into_buffers(
         }
     }
 
+    // A stance foot the leg cannot reach flat rises on its ball (the toes stay down).
+    let toe = foot;
+    let mut toe_local = [DQuat::IDENTITY; 2];
+    let mut heel_rise = [0.0; 2];
+    for s in 0..2 {
+        if frame.feet[s].contact != FootContact::Stance {
+            continue;
+        }
+        let leg = &plan.legs[s];
+        if let Some(rise) = heel_rise_to_reach(leg, hip[s], ankle_target[s], &foot_m[s]) {
+            let (sin, cos) = libm::sincos(0.5 * rise.angle_rad);
+            let pitch = DQuat::from_xyzw(sin, 0.0, 0.0, cos);
+            foot[s] = (foot[s] * pitch).normalize();
+            foot_m[s] = DMat3::from_quat(foot[s]);
+            toe_local[s] = pitch.conjugate();
+            ankle_target[s] = rise.ankle_world_m;
+            heel_rise[s] = rise.angle_rad;
+        }
+    }
+
     // Leg IK from each hip joint to its ankle target, knee toward the toes; the knee and
     // ankle positions and the thigh and shin rotations follow from the solution.
     let mut knee = [DVec3::ZERO; 2];
@@ -754,6 +854,7 @@ fn pose_into_buffers(
             reach_error_m: (ankle[s] - ankle_target[s]).length(),
             knee_interior_angle_rad: libm::acos(ik.cos_mid),
             clamped: ik.clamped,
+            heel_rise_rad: heel_rise[s],
         };
         bones[s] = leg_rotations(leg, &ik, hip[s], knee[s]);
     }
@@ -858,6 +959,8 @@ fn pose_into_buffers(
         bones: &bones,
         foot: &foot,
         foot_m: &foot_m,
+        toe: &toe,
+        toe_local: &toe_local,
         arm_local: &arm_local,
         arm_world: &arm_world,
         fore_local: &fore_local,

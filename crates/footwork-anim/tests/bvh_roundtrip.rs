@@ -42,8 +42,17 @@ fn foot_at(recording: &Recording, side: usize, t_s: f64) -> DVec3 {
     a + (b - a) * (x - i as f64).clamp(0.0, 1.0)
 }
 
-/// Largest distance over all exported frames and both feet between the FK sole point and the
-/// simulated foot, in metres.
+/// The simulated foot `side`'s yaw (rad) at the recorded frame at or before `t_s`.
+fn yaw_at(recording: &Recording, side: usize, t_s: f64) -> f64 {
+    let step = recording.dt_s * f64::from(recording.stride);
+    let i = ((t_s / step).max(0.0).floor() as usize).min(recording.frames.len() - 1);
+    recording.frames[i].feet[side].yaw_rad
+}
+
+/// Largest distance over all exported frames and both feet between the FK foot and the
+/// simulated foot, in metres: the sole point under the ankle of a flat foot against the
+/// simulated contact point, or for a foot on its ball (the heel raised at push-off) the ball
+/// against where the flat foot has it, whichever is nearer.
 fn worst_foot_error_m(
     recording: &Recording,
     unit: LengthUnit,
@@ -82,8 +91,15 @@ fn worst_foot_error_m(
             let sole = apply(rot, [0.0, toe_y, 0.0]);
             let p = [0, 1, 2].map(|i| (ankle[i] + sole[i]) / scale);
             let sim = foot_at(recording, s, k as f64 * frame_time);
-            let err =
-                ((p[0] - sim.x).powi(2) + (p[1] - sim.y).powi(2) + (p[2] - sim.z).powi(2)).sqrt();
+            let flat = (DVec3::from(p) - sim).length();
+            // The ball (the toe joint) of the flat foot on level ground: the toe offset turned
+            // by the foot's yaw about +Y, at the contact's height.
+            let toe = find(&format!("{side}ToeBase"));
+            let o = bvh.joints[toe].offset.map(|x| x / scale);
+            let (sin, cos) = libm::sincos(yaw_at(recording, s, k as f64 * frame_time));
+            let ball_flat = sim + DVec3::new(o[0] * cos + o[2] * sin, 0.0, o[2] * cos - o[0] * sin);
+            let ball = DVec3::from(fk[toe].0.map(|x| x / scale));
+            let err = flat.min((ball - ball_flat).length());
             worst = worst.max(err);
         }
     }
