@@ -76,10 +76,12 @@ impl Character {
     fn start_running(&mut self, ctx: &StepContext, out: &mut StepOutput) -> bool {
         let (_, n) = self.stance_sides();
         let stance = match n {
-            // Single support while walking: the run starts at the swing foot's touchdown
-            // (`start_running_at_touchdown`), on the new stance leg, so its first stance
-            // compresses from a landing.
-            1 => return false,
+            // Single support while walking: the swing foot, already aimed at the running
+            // neutral point (`move_running_foot`), lands there as soon as its leg reaches
+            // it with the body coming down, as from a flight, and the run starts on it,
+            // compressing from that landing; the walking stance foot lifts. (A walking
+            // touchdown first lands it the walking way: `start_running_at_touchdown`.)
+            1 => return self.land_walking_swing_for_running(ctx, out),
             2 => {
                 let trailing = match self.state.phase {
                     GaitPhase::Stepping { swing } => swing,
@@ -100,6 +102,34 @@ impl Character {
             _ => return false,
         };
         self.start_running_stance(ctx, stance);
+        true
+    }
+
+    /// The last walking swing before a run, in single support with the gait running: its
+    /// foot lands on its running foothold once the leg at rest length reaches it with the
+    /// body coming down, the walking stance foot lifts, and the first running stance starts
+    /// on the new foot. Returns whether it landed.
+    fn land_walking_swing_for_running(&mut self, ctx: &StepContext, out: &mut StepOutput) -> bool {
+        let GaitPhase::Stepping { swing } = self.state.phase else {
+            return false;
+        };
+        let stance = swing.other();
+        if self.state.feet[swing.index()].contact != FootContact::Swing
+            || self.state.feet[stance.index()].contact != FootContact::Stance
+            || self.state.body.vel.y >= 0.0
+        {
+            return false;
+        }
+        let l0 = self.params.leg_rest_length_m;
+        let mut target = self.state.feet[swing.index()].swing_target;
+        target.y = ctx.surface.at(target.x, target.z).height_m;
+        let hip = self.hip(swing) + self.state.body.vel * ctx.dt_s;
+        if (hip - target).length() > l0 {
+            return false;
+        }
+        self.touch_down(ctx, swing, target, out);
+        self.running_lift_off(ctx, stance, out);
+        self.start_running_stance(ctx, swing);
         true
     }
 
@@ -456,6 +486,7 @@ impl Character {
     fn expected_contact_s(&self, planned_s: f64) -> f64 {
         let run = &self.state.run;
         match (self.state.phase, run.extension) {
+            _ if !run.active => planned_s,
             (GaitPhase::Flight, _) if run.stance_time_s > 0.0 => run.stance_time_s,
             (GaitPhase::Stepping { .. }, Some(e)) => e.start_s + e.duration_s,
             (GaitPhase::Stepping { .. }, None) => run.contact_time_s,
@@ -482,9 +513,15 @@ impl Character {
             None => run.contact_time_s - run.stance_time_s,
         }
         .max(0.0);
+        // The last walking swing before a run (`land_walking_swing_for_running`) lands, as
+        // from a flight, when the hip comes down to its reach.
+        let last_walking_swing = !run.active
+            && matches!(self.state.phase, GaitPhase::Stepping { swing } if swing == side);
         match self.state.phase {
-            GaitPhase::Stepping { swing } if swing == side => stance_left_s + flight_s,
-            GaitPhase::Flight => {
+            GaitPhase::Stepping { swing } if swing == side && run.active => {
+                stance_left_s + flight_s
+            }
+            _ if last_walking_swing || self.state.phase == GaitPhase::Flight => {
                 let l0 = self.params.leg_rest_length_m;
                 let hip = self.hip(side);
                 let ground = ctx.surface.height(hip.x + ahead.x, hip.z + ahead.z);
@@ -493,7 +530,7 @@ impl Character {
                 let drop = hip.y - ground - height_td;
                 let falling_s = (vy + (vy * vy + 2.0 * ctx.g * drop).max(0.0).sqrt()) / ctx.g;
                 let first = falling_s.max(0.0);
-                if side == self.next_running_touchdown() {
+                if last_walking_swing || side == self.next_running_touchdown() {
                     first
                 } else {
                     first + step_s

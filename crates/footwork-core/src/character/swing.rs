@@ -2,7 +2,7 @@
 //! (`planner::plan_foothold`); feet in flight follow the body's rotation.
 
 use super::shared::{horizontal, xz, Desired};
-use super::state::{FootContact, Side, SwingClearance};
+use super::state::{FootContact, Gait, Side, SwingClearance};
 use super::{Character, StepContext};
 use crate::planner::{plan_foothold, Foothold, FootholdInputs};
 
@@ -26,7 +26,10 @@ impl Character {
                 f.pos_world = hip + rot * f.flight_offset_body;
                 (hip - f.pos_world).length()
             }
-            FootContact::Swing if self.state.run.active => self.move_running_foot(ctx, side, v_cmd),
+            // The last walking swing before a run is aimed as a running one.
+            FootContact::Swing if self.state.run.active || self.state.gait == Gait::Running => {
+                self.move_running_foot(ctx, side, v_cmd)
+            }
             FootContact::Swing => {
                 let plan = self.plan_foothold(ctx, side, v_cmd);
                 let stance_side = side.other();
