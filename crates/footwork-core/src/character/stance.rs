@@ -102,6 +102,11 @@ impl Character {
         } else {
             self.support_polygon().clamp(p_des)
         };
+        // A running stance has no ankle force: its leg's load rises from nothing at the
+        // landing (the virtual spring), so the pendulum's `m g / h` would ask the ground for
+        // more grip than the leg presses with (the foot slides at touchdown); the running
+        // gait steers its speed with the foothold (Raibert's neutral point) instead.
+        let p = if self.state.run.active { contact } else { p };
         let force = (contact - p) * (m * omega_sq);
         let impulse = DVec3::new(force.x, 0.0, force.y) * ctx.dt_s;
         let dv = (contact - p) * (omega_sq * ctx.dt_s);
