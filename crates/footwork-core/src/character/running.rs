@@ -200,15 +200,16 @@ impl Character {
         if let Some(e) = run.extension {
             let extended = length >= e.end_length_m - LIFT_OFF_LENGTH_TOLERANCE_SHARE * l0;
             let overdue = run.stance_time_s >= MAX_STANCE_SHARE_OF_CONTACT * run.contact_time_s;
-            // The walking stages take over a body that leaves the stance level with the
-            // swing foot's foothold in reach (it lands at once); one still rising (its
-            // extension was planned for a flight) or out of reach runs one flight more.
-            let level = self.state.body.vel.y
+            // The walking stages take over a body that leaves the stance no faster upward
+            // than a walking step starts its vault, with the swing foot's foothold in reach
+            // (it lands at once); one rising fast (its extension was planned for a flight)
+            // or out of reach runs one flight more.
+            let vaulting = self.state.body.vel.y
                 <= MAX_HANDOVER_RISE_SHARE * (ctx.g * self.params.leg_rest_length_m).sqrt();
             let swing = stance.other();
             if (extended || overdue)
                 && self.state.gait != Gait::Running
-                && level
+                && vaulting
                 && self.reachable_foothold(ctx, swing, false).is_some()
             {
                 self.hand_running_stance_to_walking(stance);
@@ -540,6 +541,20 @@ impl Character {
         }
     }
 
+    /// The load the running stance plans for its leg now, in body weights: the virtual
+    /// spring's half sine `(pi/2) (T / t_c) sin(pi t / t_c)` (`T` the step, `t_c` the
+    /// planned contact, `t` the stance time), whose impulse over the contact carries the body
+    /// weight over the step; zero at the landing and after the planned contact.
+    pub(super) fn running_stance_load_body_weights(&self, ctx: &StepContext) -> f64 {
+        let (step_s, _) = self.running_cycle_s(ctx);
+        let run = &self.state.run;
+        if run.contact_time_s <= 0.0 {
+            return 0.0;
+        }
+        let phase = (run.stance_time_s / run.contact_time_s).clamp(0.0, 1.0);
+        0.5 * PI * (step_s / run.contact_time_s) * libm::sin(PI * phase)
+    }
+
     /// The running cycle at the commanded speed: (step duration `T`, contact time `t_c`), s.
     /// `T` is Alexander's (`planner::steady_step_duration_s`, as walking's), `t_c` the share
     /// [`CONTACT_SHARE_OF_STEP`] of it; the flight is the rest.
@@ -618,8 +633,10 @@ const MAX_SPRING_TARGET_SHARE: f64 = 1.3;
 const HANDOVER_REACH_MARGIN_SHARE: f64 = 0.01;
 
 /// The fastest rise (share of `sqrt(g l)`) at the end of a running stance that the walking
-/// stages take over from (a faster one flies first).
-const MAX_HANDOVER_RISE_SHARE: f64 = 0.01;
+/// stages take over from (a faster one flies first): about the rise a brisk walking step
+/// starts its vault with (0.3-0.5 m/s at 2 m/s for a 1 m leg), so a spring leg's last
+/// stance, which leaves rising a little, does not fly on.
+const MAX_HANDOVER_RISE_SHARE: f64 = 0.25;
 
 /// The shortest extension planned, as a share of the contact time (a stance already past
 /// its contact time still extends over this much).

@@ -102,14 +102,18 @@ impl Character {
         } else {
             self.support_polygon().clamp(p_des)
         };
-        // A running stance has no ankle force: its leg's load rises from nothing at the
-        // landing (the virtual spring), so the pendulum's `m g / h` would ask the ground for
-        // more grip than the leg presses with (the foot slides at touchdown); the running
-        // gait steers its speed with the foothold (Raibert's neutral point) instead.
-        let p = if self.state.run.active { contact } else { p };
-        let force = (contact - p) * (m * omega_sq);
+        // The pendulum's ankle force `m g / h` per metre of offset is for a leg carrying the
+        // body weight; a running stance leg carries the virtual spring's load, which rises
+        // from nothing at the landing (with the walking figure the foot would slide at
+        // touchdown), so there the force follows the load the stance plans.
+        let load_share = if self.state.run.active {
+            self.running_stance_load_body_weights(ctx)
+        } else {
+            1.0
+        };
+        let force = (contact - p) * (m * omega_sq * load_share);
         let impulse = DVec3::new(force.x, 0.0, force.y) * ctx.dt_s;
-        let dv = (contact - p) * (omega_sq * ctx.dt_s);
+        let dv = (contact - p) * (omega_sq * load_share * ctx.dt_s);
         self.state.body.vel += DVec3::new(dv.x, 0.0, dv.y);
         for i in 0..n {
             ankle[sides[i].index()] = impulse * share;
