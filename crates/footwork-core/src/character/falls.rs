@@ -51,11 +51,6 @@ impl Character {
                 d
             };
             f.flight_offset_body = rot.inverse() * d;
-            // The foot leaves the ground where the flight carries it, at the leg's reach
-            // from the hip (above the ground it stood on): left where it stood, it would land
-            // again below in this step's landing test, and lift and land every step while
-            // the leg stays overstretched.
-            f.pos_world = hip + d;
             out.push_footstep(ctx, side, FootstepKind::LiftOff, f);
         }
         let (_, n_stance) = self.stance_sides();
