@@ -656,3 +656,27 @@ fn a_ramp_through_the_walk_run_transition_neither_falls_nor_stumbles() {
     }
     assert!(bad.is_empty(), "{bad:#?}");
 }
+
+/// A brisk steady walk just below the walk-run transition (2.0 and 2.15 m/s, Froude 0.41 and
+/// 0.47 for the 1 m leg: the gait stays walking on the way up until Froude 0.5) does not
+/// fall for either leg model, has no flight and holds the command within 10% (at 2.15 m/s
+/// the walking load cap holds the walk 5% short). Prints the figures.
+#[test]
+fn a_steady_walk_at_2_0_and_2_15_m_s_does_not_fall() {
+    println!("{TABLE_HEADER}");
+    let mut bad = Vec::new();
+    for speed in [2.0, 2.15] {
+        for (name, leg) in LEG_MODELS {
+            let f = measure_straight_gait(with_leg(leg), speed, WARMUP_S, WINDOW_S);
+            println!("{} {name}", f.row());
+            if f.fell || f.flight_share > 0.0 || (f.mean_speed_mps - speed).abs() > 0.1 * speed {
+                bad.push(format!(
+                    "{name} at {speed} m/s: fell {}, {}",
+                    f.fell,
+                    f.row()
+                ));
+            }
+        }
+    }
+    assert!(bad.is_empty(), "{bad:#?}");
+}

@@ -76,10 +76,12 @@ impl Character {
     fn start_running(&mut self, ctx: &StepContext, out: &mut StepOutput) -> bool {
         let (_, n) = self.stance_sides();
         let stance = match n {
-            // Single support while walking: the run starts at the swing foot's touchdown
-            // (`start_running_at_touchdown`), on the new stance leg, so its first stance
-            // compresses from a landing.
-            1 => return false,
+            // Single support while walking: the swing foot, already aimed at the running
+            // neutral point (`move_running_foot`), lands there as soon as its leg reaches
+            // it with the body coming down, as from a flight, and the run starts on it,
+            // compressing from that landing; the walking stance foot lifts. (A walking
+            // touchdown first lands it the walking way: `start_running_at_touchdown`.)
+            1 => return self.land_walking_swing_for_running(ctx, out),
             2 => {
                 let trailing = match self.state.phase {
                     GaitPhase::Stepping { swing } => swing,
@@ -100,6 +102,34 @@ impl Character {
             _ => return false,
         };
         self.start_running_stance(ctx, stance);
+        true
+    }
+
+    /// The last walking swing before a run, in single support with the gait running: its
+    /// foot lands on its running foothold once the leg at rest length reaches it with the
+    /// body coming down, the walking stance foot lifts, and the first running stance starts
+    /// on the new foot. Returns whether it landed.
+    fn land_walking_swing_for_running(&mut self, ctx: &StepContext, out: &mut StepOutput) -> bool {
+        let GaitPhase::Stepping { swing } = self.state.phase else {
+            return false;
+        };
+        let stance = swing.other();
+        if self.state.feet[swing.index()].contact != FootContact::Swing
+            || self.state.feet[stance.index()].contact != FootContact::Stance
+            || self.state.body.vel.y >= 0.0
+        {
+            return false;
+        }
+        let l0 = self.params.leg_rest_length_m;
+        let mut target = self.state.feet[swing.index()].swing_target;
+        target.y = ctx.surface.at(target.x, target.z).height_m;
+        let hip = self.hip(swing) + self.state.body.vel * ctx.dt_s;
+        if (hip - target).length() > l0 {
+            return false;
+        }
+        self.touch_down(ctx, swing, target, out);
+        self.running_lift_off(ctx, stance, out);
+        self.start_running_stance(ctx, swing);
         true
     }
 
@@ -170,15 +200,16 @@ impl Character {
         if let Some(e) = run.extension {
             let extended = length >= e.end_length_m - LIFT_OFF_LENGTH_TOLERANCE_SHARE * l0;
             let overdue = run.stance_time_s >= MAX_STANCE_SHARE_OF_CONTACT * run.contact_time_s;
-            // The walking stages take over a body that leaves the stance level with the
-            // swing foot's foothold in reach (it lands at once); one still rising (its
-            // extension was planned for a flight) or out of reach runs one flight more.
-            let level = self.state.body.vel.y
+            // The walking stages take over a body that leaves the stance no faster upward
+            // than a walking step starts its vault, with the swing foot's foothold in reach
+            // (it lands at once); one rising fast (its extension was planned for a flight)
+            // or out of reach runs one flight more.
+            let vaulting = self.state.body.vel.y
                 <= MAX_HANDOVER_RISE_SHARE * (ctx.g * self.params.leg_rest_length_m).sqrt();
             let swing = stance.other();
             if (extended || overdue)
                 && self.state.gait != Gait::Running
-                && level
+                && vaulting
                 && self.reachable_foothold(ctx, swing, false).is_some()
             {
                 self.hand_running_stance_to_walking(stance);
@@ -456,6 +487,7 @@ impl Character {
     fn expected_contact_s(&self, planned_s: f64) -> f64 {
         let run = &self.state.run;
         match (self.state.phase, run.extension) {
+            _ if !run.active => planned_s,
             (GaitPhase::Flight, _) if run.stance_time_s > 0.0 => run.stance_time_s,
             (GaitPhase::Stepping { .. }, Some(e)) => e.start_s + e.duration_s,
             (GaitPhase::Stepping { .. }, None) => run.contact_time_s,
@@ -482,9 +514,15 @@ impl Character {
             None => run.contact_time_s - run.stance_time_s,
         }
         .max(0.0);
+        // The last walking swing before a run (`land_walking_swing_for_running`) lands, as
+        // from a flight, when the hip comes down to its reach.
+        let last_walking_swing = !run.active
+            && matches!(self.state.phase, GaitPhase::Stepping { swing } if swing == side);
         match self.state.phase {
-            GaitPhase::Stepping { swing } if swing == side => stance_left_s + flight_s,
-            GaitPhase::Flight => {
+            GaitPhase::Stepping { swing } if swing == side && run.active => {
+                stance_left_s + flight_s
+            }
+            _ if last_walking_swing || self.state.phase == GaitPhase::Flight => {
                 let l0 = self.params.leg_rest_length_m;
                 let hip = self.hip(side);
                 let ground = ctx.surface.height(hip.x + ahead.x, hip.z + ahead.z);
@@ -493,7 +531,7 @@ impl Character {
                 let drop = hip.y - ground - height_td;
                 let falling_s = (vy + (vy * vy + 2.0 * ctx.g * drop).max(0.0).sqrt()) / ctx.g;
                 let first = falling_s.max(0.0);
-                if side == self.next_running_touchdown() {
+                if last_walking_swing || side == self.next_running_touchdown() {
                     first
                 } else {
                     first + step_s
@@ -501,6 +539,20 @@ impl Character {
             }
             _ => stance_left_s + flight_s + step_s,
         }
+    }
+
+    /// The load the running stance plans for its leg now, in body weights: the virtual
+    /// spring's half sine `(pi/2) (T / t_c) sin(pi t / t_c)` (`T` the step, `t_c` the
+    /// planned contact, `t` the stance time), whose impulse over the contact carries the body
+    /// weight over the step; zero at the landing and after the planned contact.
+    pub(super) fn running_stance_load_body_weights(&self, ctx: &StepContext) -> f64 {
+        let (step_s, _) = self.running_cycle_s(ctx);
+        let run = &self.state.run;
+        if run.contact_time_s <= 0.0 {
+            return 0.0;
+        }
+        let phase = (run.stance_time_s / run.contact_time_s).clamp(0.0, 1.0);
+        0.5 * PI * (step_s / run.contact_time_s) * libm::sin(PI * phase)
     }
 
     /// The running cycle at the commanded speed: (step duration `T`, contact time `t_c`), s.
@@ -581,8 +633,10 @@ const MAX_SPRING_TARGET_SHARE: f64 = 1.3;
 const HANDOVER_REACH_MARGIN_SHARE: f64 = 0.01;
 
 /// The fastest rise (share of `sqrt(g l)`) at the end of a running stance that the walking
-/// stages take over from (a faster one flies first).
-const MAX_HANDOVER_RISE_SHARE: f64 = 0.01;
+/// stages take over from (a faster one flies first): about the rise a brisk walking step
+/// starts its vault with (0.3-0.5 m/s at 2 m/s for a 1 m leg), so a spring leg's last
+/// stance, which leaves rising a little, does not fly on.
+const MAX_HANDOVER_RISE_SHARE: f64 = 0.25;
 
 /// The shortest extension planned, as a share of the contact time (a stance already past
 /// its contact time still extends over this much).
