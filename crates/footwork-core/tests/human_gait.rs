@@ -680,3 +680,80 @@ fn a_steady_walk_at_2_0_and_2_15_m_s_does_not_fall() {
     }
     assert!(bad.is_empty(), "{bad:#?}");
 }
+
+/// The touchdowns of one foot that land within 50 ms of its last one, in `frames` steps of
+/// the world with the command `command(t_s)` (m/s along +Z) for the character `id`: a foot
+/// that lifts and lands again every frame (a stance leg overstretched while the other foot
+/// swings, the body still rising) counts each landing.
+fn repeated_touchdowns(
+    w: &mut World,
+    id: usize,
+    frames: u64,
+    command: impl Fn(f64) -> f64,
+) -> Vec<String> {
+    let mut last = [f64::NEG_INFINITY; 2];
+    let mut repeated = Vec::new();
+    for _ in 0..frames {
+        let t = w.time_s();
+        w.set_command(id, walk_along_z(command(t))).unwrap();
+        w.step().unwrap();
+        for e in w.events() {
+            if e.kind == FootstepKind::Touchdown {
+                let k = e.foot.index();
+                if e.time_s - last[k] < 0.05 - 1e-9 {
+                    repeated.push(format!("{:?} at {:.2} s", e.foot, e.time_s));
+                }
+                last[k] = e.time_s;
+            }
+        }
+    }
+    repeated
+}
+
+/// No foot lands twice within 50 ms, for both leg models: through the walk-run ramp, and
+/// dropped from 0.3 m standing and walking on (a 1 m/s command and forward speed, also
+/// thrown up at 1 m/s) and from 0.6 m standing (the spring leg's rebound overstretches the
+/// stance leg with the other foot swinging and the body rising).
+#[test]
+fn no_foot_lands_twice_within_50_ms_in_the_ramp_or_a_drop() {
+    let mut bad = Vec::new();
+    for (name, leg) in LEG_MODELS {
+        let mut w = World::new(WorldParams::default()).unwrap();
+        let id = w
+            .add_character(with_leg(leg), CharacterInit::default())
+            .unwrap();
+        let frames = (21.0 / w.dt_s()).round() as u64;
+        let r = repeated_touchdowns(&mut w, id, frames, transition_ramp_mps);
+        println!("{name} ramp: {} repeated touchdowns", r.len());
+        if !r.is_empty() {
+            bad.push(format!("{name} ramp: {r:?}"));
+        }
+        for (drop_m, speed, rise) in [
+            (0.3, 0.0, 0.0),
+            (0.3, 1.0, 0.0),
+            (0.3, 1.0, 1.0),
+            (0.6, 0.0, 0.0),
+        ] {
+            let mut w = World::new(WorldParams::default()).unwrap();
+            let init = CharacterInit {
+                drop_height_m: drop_m,
+                velocity_mps: DVec3::new(0.0, rise, speed),
+                ..Default::default()
+            };
+            let id = w.add_character(with_leg(leg), init).unwrap();
+            let r = repeated_touchdowns(&mut w, id, 400, |_| speed);
+            let fell = w.state(id).unwrap().fall_time_s;
+            println!(
+                "{name} drop {drop_m} m at {speed} m/s rising {rise} m/s: {} repeated \
+                 touchdowns, fell {fell:?}",
+                r.len()
+            );
+            if !r.is_empty() {
+                bad.push(format!(
+                    "{name} drop {drop_m} m, {speed} m/s, rise {rise}: {r:?}"
+                ));
+            }
+        }
+    }
+    assert!(bad.is_empty(), "{bad:#?}");
+}

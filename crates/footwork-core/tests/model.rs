@@ -766,7 +766,10 @@ fn restitution_above_zero_bounces_on_landing() {
             let before = w.state(id).unwrap().body.vel.y;
             w.step().unwrap();
             let s = w.state(id).unwrap();
-            if s.steps > 0 && impact == 0.0 {
+            // The impact: the first step in which a leg pushes (a foot lands on the step
+            // before it reaches the ground, its leg still at full length).
+            let pushing = s.feet.iter().any(|f| f.impulse_n_s.length() > 0.0);
+            if s.steps > 0 && impact == 0.0 && pushing {
                 impact = before;
             }
             if s.steps > 0 {

@@ -30,6 +30,9 @@ impl Character {
             };
             f.contact == FootContact::Stance && f.leg_length_m > reach * 1.01
         });
+        // A foot that leaves the ground this step does not land again in this step's landing
+        // test below (it stands where it lifted: every step would lift and land it again).
+        let mut lifted = [false; 2];
         for side in Side::BOTH {
             if !over[side.index()] {
                 continue;
@@ -52,6 +55,7 @@ impl Character {
             };
             f.flight_offset_body = rot.inverse() * d;
             out.push_footstep(ctx, side, FootstepKind::LiftOff, f);
+            lifted[side.index()] = true;
         }
         let (_, n_stance) = self.stance_sides();
         if n_stance == 0 && self.state.phase != GaitPhase::Flight {
@@ -66,16 +70,21 @@ impl Character {
             }
             self.state.phase = GaitPhase::Flight;
         }
-        // Landing from flight.
+        // Landing from flight: a foot lands when it would reach the surface during the next
+        // step (falling at the body's speed), on the surface under it. Its leg is then at
+        // most one step's fall longer than its length in flight, never shorter: a foot
+        // found below the surface and lifted onto it would compress the leg at once (a
+        // spring leg's bounce gained that energy at every landing).
         if self.state.phase == GaitPhase::Flight {
             let mut landed = [false; 2];
+            let fall_next_m = (-self.state.body.vel.y).max(0.0) * ctx.dt_s;
             for side in Side::BOTH {
                 let f = self.state.feet[side.index()];
-                if f.contact != FootContact::Flight {
+                if f.contact != FootContact::Flight || lifted[side.index()] {
                     continue;
                 }
                 let s = ctx.surface.at(f.pos_world.x, f.pos_world.z);
-                if f.pos_world.y <= s.height_m {
+                if f.pos_world.y - fall_next_m <= s.height_m {
                     self.touch_down(ctx, side, f.pos_world, out);
                     landed[side.index()] = true;
                 }
