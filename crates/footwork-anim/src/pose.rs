@@ -705,9 +705,14 @@ struct HeelRise {
 
 /// The heel rise that lets the leg of `leg` from `hip` (world, m) reach a foot whose flat
 /// ankle would be at `ankle_flat` (world, m) with axes `foot_m`: the foot pivots about its
-/// ball, the ankle rising on the arc around it, by the smallest pitch (to 0.1 mrad, at most
-/// [`MAX_HEEL_RISE_RAD`]) that brings the ankle within the leg's reach; `None` when the
-/// flat foot is already within reach or raising the heel brings it no closer.
+/// ball by the smallest pitch that brings the ankle to the leg's reach, at most
+/// [`MAX_HEEL_RISE_RAD`]; `None` when the flat foot is already within reach or no pitch up to
+/// that brings it there. In closed form: with `b` the ball from the hip and `v` the ankle
+/// from the ball, both in the foot's frame, the squared reach after a pitch `a` about the
+/// frame's x axis is `|b|^2 + |v|^2 + 2 (b_x v_x + A cos a + B sin a)` with
+/// `A = b_y v_y + b_z v_z` and `B = b_z v_y - b_y v_z`, and it first falls to `r^2` at
+/// `a = phi + acos(C / rho)`, `rho cos(phi) = A`, `rho sin(phi) = B`,
+/// `C = (r^2 - |b|^2 - |v|^2) / 2 - b_x v_x`.
 fn heel_rise_to_reach(
     leg: &LegPlan,
     hip: DVec3,
@@ -719,39 +724,24 @@ fn heel_rise_to_reach(
         return None;
     }
     let ball = ankle_flat + *foot_m * leg.ball_foot_local_m;
-    // The ankle from the ball in the foot's frame, pitched by `a` about the frame's x axis.
-    let from_ball = -leg.ball_foot_local_m;
-    let ankle_at = |a: f64| {
-        let (sin, cos) = libm::sincos(a);
-        let v = DVec3::new(
-            from_ball.x,
-            from_ball.y * cos - from_ball.z * sin,
-            from_ball.y * sin + from_ball.z * cos,
-        );
-        ball + *foot_m * v
-    };
-    let far = |a: f64| (ankle_at(a) - hip).length_squared() > reach * reach;
-    if far(MAX_HEEL_RISE_RAD) {
-        let closer = (ankle_at(MAX_HEEL_RISE_RAD) - hip).length_squared()
-            < (ankle_flat - hip).length_squared();
-        return closer.then(|| HeelRise {
-            angle_rad: MAX_HEEL_RISE_RAD,
-            ankle_world_m: ankle_at(MAX_HEEL_RISE_RAD),
-        });
+    let b = foot_m.transpose() * (ball - hip);
+    let v = -leg.ball_foot_local_m;
+    let a_cos = b.y * v.y + b.z * v.z;
+    let b_sin = b.z * v.y - b.y * v.z;
+    let rho = (a_cos * a_cos + b_sin * b_sin).sqrt();
+    let c = 0.5 * (reach * reach - b.length_squared() - v.length_squared()) - b.x * v.x;
+    if rho <= 1.0e-12 || c.abs() > rho {
+        return None;
     }
-    // Bisection: `lo` out of reach, `hi` within it.
-    let (mut lo, mut hi) = (0.0, MAX_HEEL_RISE_RAD);
-    while hi - lo > 1.0e-4 {
-        let mid = 0.5 * (lo + hi);
-        if far(mid) {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
+    let angle_rad = libm::atan2(b_sin, a_cos) + libm::acos(c / rho);
+    if angle_rad > MAX_HEEL_RISE_RAD {
+        return None;
     }
+    let (sin, cos) = libm::sincos(angle_rad);
+    let pitched = DVec3::new(v.x, v.y * cos - v.z * sin, v.y * sin + v.z * cos);
     Some(HeelRise {
-        angle_rad: hi,
-        ankle_world_m: ankle_at(hi),
+        angle_rad,
+        ankle_world_m: ball + *foot_m * pitched,
     })
 }
 
@@ -1063,6 +1053,48 @@ mod tests {
             slips: 0,
             fall_time_s: None,
         }
+    }
+
+    #[test]
+    fn a_trailing_foot_beyond_the_legs_reach_rises_on_its_ball_with_the_toes_down() {
+        let skeleton = Skeleton::humanoid(1.0).unwrap();
+        let h = *skeleton.humanoid_joints();
+        let style = PoseStyle::default();
+        let flat = pose_from_frame(&skeleton, &standing_frame(0.95), &style).unwrap();
+        assert_eq!(flat.legs.map(|l| l.heel_rise_rad), [0.0, 0.0]);
+        // The left foot 0.45 m behind a CoM at 0.95 m: the hip (0.85 m up) is 0.96 m from
+        // the flat ankle, past the skeleton's leg.
+        let mut frame = standing_frame(0.95);
+        frame.feet[0].pos_world = DVec3::new(0.1, 0.0, -0.45);
+        let pose = pose_from_frame(&skeleton, &frame, &style).unwrap();
+        let leg = pose.legs[0];
+        assert!(leg.heel_rise_rad > 0.05 && !leg.clamped, "{leg:?}");
+        assert_eq!(pose.legs[1].heel_rise_rad, 0.0);
+        // The ball stays where the flat foot has it, the toes flat on the ground.
+        let toe = pose.world[h.toe_base[0]];
+        let flat_ball =
+            frame.feet[0].pos_world + DVec3::Z * skeleton.rest_offsets_m()[h.toe_base[0]].z;
+        assert!(
+            toe.translation_m.distance(flat_ball) < 1e-9,
+            "{}",
+            toe.translation_m
+        );
+        assert!(toe.rotation.angle_between(DQuat::IDENTITY) < 1e-9);
+        // The ankle is the leg's reach (less the margin) from the hip: the smallest rise.
+        let hip = pose.world[h.up_leg[0]].translation_m;
+        let ankle = pose.world[h.foot[0]].translation_m;
+        let offsets = skeleton.rest_offsets_m();
+        let reach = offsets[h.leg[0]].length() + offsets[h.foot[0]].length();
+        let d = hip.distance(ankle);
+        assert!(
+            (d - reach * (1.0 - HEEL_RISE_REACH_MARGIN)).abs() < 1e-9,
+            "{d} vs {reach}"
+        );
+        // A swing foot out of reach is not raised (it is clamped like any IK target).
+        frame.feet[0].contact = FootContact::Swing;
+        let swing = pose_from_frame(&skeleton, &frame, &style).unwrap();
+        assert_eq!(swing.legs[0].heel_rise_rad, 0.0);
+        assert!(swing.legs[0].clamped);
     }
 
     fn knee_angle(skeleton: &Skeleton, pose: &Pose, s: usize) -> f64 {

@@ -4,7 +4,9 @@
 //! straightforward reference implementation kept in this file (`mod reference`): a verbatim
 //! copy of the pose code as it was before the pose was optimised (commit 5ab927b,
 //! `crates/footwork-anim/src/pose.rs` and the IK of `ik.rs`). The IK reports must agree to
-//! 1e-9 too, and the clamped flags exactly.
+//! 1e-9 too, and the clamped flags exactly. One feature came after it and is in the reference
+//! as its own straightforward code: a stance foot the leg cannot reach flat rises on its ball
+//! (the heel rise of a walking double support's trailing foot).
 //!
 //! Keeping the reference as code rather than as recorded numbers lets the frames come from
 //! live simulations (walking, turning, standing, pushed, stairs, bridge, flying, fallen)
@@ -125,10 +127,12 @@ mod reference {
         let offsets = skeleton.rest_offsets_m();
         let parents = skeleton.parents();
 
-        let foot_rot =
+        let flat_foot_rot =
             [0, 1].map(|s| foot_rotation(frame.feet[s].surface_normal, frame.feet[s].yaw_rad));
-        let ankle_target = [0, 1]
-            .map(|s| frame.feet[s].pos_world - foot_rot[s] * skeleton.sole_offset_foot_local_m(s));
+        let mut foot_rot = flat_foot_rot;
+        let mut ankle_target = [0, 1].map(|s| {
+            frame.feet[s].pos_world - flat_foot_rot[s] * skeleton.sole_offset_foot_local_m(s)
+        });
         let hip_body = [0, 1].map(|s| offsets[h.up_leg[s]]);
         let leg_pitch = [0, 1].map(|s| {
             let rel =
@@ -154,6 +158,7 @@ mod reference {
                 frame.com_pos_world
             };
             let side = |joints: [usize; 2]| joints.iter().position(|&k| k == j);
+            let side_of = |joints: [usize; 2], k: usize| joints.iter().position(|&x| x == k);
             let world_rot: Option<DQuat> = if j == h.hips {
                 Some(body)
             } else if j == h.neck {
@@ -161,6 +166,35 @@ mod reference {
             } else if j == h.head {
                 Some(head_world)
             } else if let Some(s) = side(h.up_leg) {
+                // The heel rise (added with the core's toe-off): a stance foot the leg cannot
+                // reach flat pivots about its ball by the smallest pitch that brings the ankle
+                // to the leg's reach, less a thousandth (at most 1 rad).
+                let reach =
+                    (offsets[h.leg[s]].length() + offsets[h.foot[s]].length()) * (1.0 - 1.0e-3);
+                if frame.feet[s].contact == FootContact::Stance
+                    && ankle_target[s].distance(pos) > reach
+                {
+                    let ball_local = offsets[h.toe_base[s]];
+                    let ball = ankle_target[s] + flat_foot_rot[s] * ball_local;
+                    let ankle_at = |a: f64| {
+                        ball + flat_foot_rot[s] * (DQuat::from_rotation_x(a) * -ball_local)
+                    };
+                    // The first pitch at which the reach falls to `reach`, by the cosine law
+                    // of the ankle's circle about the ball.
+                    let b = flat_foot_rot[s].inverse() * (ball - pos);
+                    let v = -ball_local;
+                    let (a_cos, b_sin) = (b.y * v.y + b.z * v.z, b.z * v.y - b.y * v.z);
+                    let rho = a_cos.hypot(b_sin);
+                    let c =
+                        0.5 * (reach * reach - b.length_squared() - v.length_squared()) - b.x * v.x;
+                    if rho > 1.0e-12 && c.abs() <= rho {
+                        let a = libm::atan2(b_sin, a_cos) + libm::acos(c / rho);
+                        if a <= 1.0 {
+                            foot_rot[s] = flat_foot_rot[s] * DQuat::from_rotation_x(a);
+                            ankle_target[s] = ankle_at(a);
+                        }
+                    }
+                }
                 let pole = foot_rot[s] * DVec3::Z;
                 let ik = two_bone_ik(
                     pos,
@@ -182,6 +216,9 @@ mod reference {
                 Some(bone_rotation(offsets[h.foot[s]], ankle - knee, bend))
             } else if let Some(s) = side(h.foot) {
                 Some(foot_rot[s])
+            } else if let Some(s) = parents[j].and_then(|p| side_of(h.foot, p)) {
+                // The toes stay flat on the ground under a raised heel.
+                Some(flat_foot_rot[s])
             } else if let Some(s) = side(h.arm) {
                 let out = if s == 0 { 1.0 } else { -1.0 } * style.arm_abduction_rad;
                 let pitch = style.arm_swing_gain * leg_pitch[1 - s];

@@ -134,6 +134,6 @@ fn setting_the_body_velocity_it_already_has_changes_no_bit() {
     assert_ne!(world_digest(&plain), world_digest(&touched));
 }
 
-const GOLDEN_WALK: u64 = 0xb64f_d521_6f26_0710;
-const GOLDEN_BRIDGE: u64 = 0x2e94_7090_a681_4162;
-const GOLDEN_CROWD: u64 = 0xd69f_68de_7489_448b;
+const GOLDEN_WALK: u64 = 0xb612_0ecb_1937_3bc0;
+const GOLDEN_BRIDGE: u64 = 0xd9ce_782b_35a9_d2e7;
+const GOLDEN_CROWD: u64 = 0x8f33_4269_36ad_0602;

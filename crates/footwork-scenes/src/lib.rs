@@ -47,7 +47,7 @@ const BUILTINS: &[(&str, &str)] = &[
     ("ice", include_str!("../scenarios/ice.toml")),
     ("bent_knee", include_str!("../scenarios/bent_knee.toml")),
     ("leap_spin", include_str!("../scenarios/leap_spin.toml")),
-    ("run", include_str!("../scenarios/run.toml")),
+    ("walk_to_run", include_str!("../scenarios/walk_to_run.toml")),
 ];
 
 /// Names of the built-in scenarios, in a fixed order.

@@ -58,4 +58,5 @@ builtin_tests!(
     ice,
     bent_knee,
     leap_spin,
+    walk_to_run,
 );
