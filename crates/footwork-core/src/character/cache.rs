@@ -25,6 +25,32 @@ pub(crate) struct StepCache {
     pub command: Option<CommandMemo>,
     /// Each foot's unit toe direction (x, z) with the yaw (rad) it is the direction of.
     pub toe: [(f64, DVec2); 2],
+    /// Alexander's step duration for the last commanded speed (recomputed when the speed
+    /// changes; `None`: none yet).
+    pub steady_step: Option<SteadyStepMemo>,
+    /// The gait's timing of this step, worked out from the state at its start (stage 2).
+    pub timing: StepTiming,
+}
+
+/// `planner::steady_step_duration_s` of one commanded speed.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct SteadyStepMemo {
+    /// The commanded speed, m/s (the leg and gravity are the character's and the world's,
+    /// fixed).
+    pub speed_mps: f64,
+    /// Its step duration, s.
+    pub step_s: f64,
+}
+
+/// The gait's timing of one step, from the commanded speed and the ground ahead.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct StepTiming {
+    /// The walking step: its duration (swing and double support), s.
+    pub step_s: f64,
+    /// Its double support, s (0: none, a swing of `swing_duration_s`).
+    pub double_support_s: f64,
+    /// Alexander's step duration at the commanded speed, s (the running cycle's step).
+    pub steady_step_s: f64,
 }
 
 impl StepCache {
@@ -38,6 +64,8 @@ impl StepCache {
                 let yaw = state.feet[side.index()].yaw_rad;
                 (yaw, heading_dir_xz(yaw))
             }),
+            steady_step: None,
+            timing: StepTiming::default(),
         }
     }
 

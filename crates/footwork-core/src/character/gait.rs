@@ -3,6 +3,7 @@
 
 use glam::DVec3;
 
+use super::cache::{SteadyStepMemo, StepTiming};
 use super::context::record_plank_impulse;
 use super::shared::{horizontal, wrap_angle, xz, Desired, LEVEL_NORMAL_Y, LEVEL_STEP_HEIGHT_M};
 use super::state::{FootContact, FootstepKind, Gait, GaitPhase, Side, SupportBody};
@@ -51,10 +52,10 @@ impl Character {
                     let late = f.swing_time_s + 1e-9 >= 1.5 * t_nominal;
                     if let Some(target) = self.reachable_foothold(ctx, swing, late) {
                         // A swing cut short (quick steps) is a recovery: no double support.
-                        let quick = f.swing_duration_s + 1e-9 < self.nominal_swing_s(ctx);
+                        let quick = f.swing_duration_s + 1e-9 < self.nominal_swing_s();
                         self.touch_down(ctx, swing, target, out);
                         let trailing = swing.other();
-                        let (_, double_support_s) = self.step_timing(ctx);
+                        let (_, double_support_s) = self.step_timing();
                         if self.state.feet[trailing.index()].contact == FootContact::Stance {
                             let walking = v_cmd.speed > 0.05;
                             if walking
@@ -136,8 +137,8 @@ impl Character {
     }
 
     /// The swing duration of a step now, s: the steady gait's (see [`Self::step_timing`]).
-    pub(super) fn nominal_swing_s(&self, ctx: &StepContext) -> f64 {
-        let (step_s, double_support_s) = self.step_timing(ctx);
+    pub(super) fn nominal_swing_s(&self) -> f64 {
+        let (step_s, double_support_s) = self.step_timing();
         step_s - double_support_s
     }
 
@@ -149,19 +150,44 @@ impl Character {
     /// level (stairs, slopes, the bridge: the terrain sets the pace there, with quick steps
     /// where it holds the foothold short), a swing of `swing_duration_s` and no double
     /// support.
-    pub(super) fn step_timing(&self, ctx: &StepContext) -> (f64, f64) {
+    ///
+    /// Worked out once per step, at its start ([`Self::update_step_timing`]).
+    #[inline(always)]
+    pub(super) fn step_timing(&self) -> (f64, f64) {
+        let t = self.cache.timing;
+        (t.step_s, t.double_support_s)
+    }
+
+    /// Works out this step's [`Self::step_timing`] (and the running cycle's step) from the
+    /// commanded speed and the ground ahead, once per step after stage 2; Alexander's law is
+    /// evaluated again only when the commanded speed changes.
+    pub(super) fn update_step_timing(&mut self, ctx: &StepContext) {
         let desired = horizontal(self.state.desired_velocity_mps);
         let speed = desired.length();
+        let steady_step_s = match self.cache.steady_step {
+            Some(m) if m.speed_mps.to_bits() == speed.to_bits() => m.step_s,
+            _ => {
+                let step_s = steady_step_duration_s(speed, self.params.leg_rest_length_m, ctx.g);
+                self.cache.steady_step = Some(SteadyStepMemo {
+                    speed_mps: speed,
+                    step_s,
+                });
+                step_s
+            }
+        };
         let swing = self.params.swing_duration_s;
-        if speed <= 0.05 {
-            return (swing, 0.0);
-        }
-        let step = steady_step_duration_s(speed, self.params.leg_rest_length_m, ctx.g);
-        if !self.ground_is_level_over(ctx, desired * step) {
-            return (swing, 0.0);
-        }
-        let swing = swing.min(MAX_SWING_SHARE_OF_STEP * step);
-        (step, step - swing)
+        let (step_s, double_support_s) =
+            if speed <= 0.05 || !self.ground_is_level_over(ctx, desired * steady_step_s) {
+                (swing, 0.0)
+            } else {
+                let swing = swing.min(MAX_SWING_SHARE_OF_STEP * steady_step_s);
+                (steady_step_s, steady_step_s - swing)
+            };
+        self.cache.timing = StepTiming {
+            step_s,
+            double_support_s,
+            steady_step_s,
+        };
     }
 
     /// The speed error (m/s) beyond which the body is off the command now
@@ -173,7 +199,7 @@ impl Character {
         stance: Side,
         v_cmd: Desired,
     ) -> f64 {
-        let (step_s, double_support_s) = self.step_timing(ctx);
+        let (step_s, double_support_s) = self.step_timing();
         let h = (self.state.body.pos.y - self.state.feet[stance.index()].pos_world.y).max(0.2);
         let omega = pendulum_frequency(ctx.g, h);
         urgent_speed_error_mps(v_cmd.speed, step_s, step_s - double_support_s, omega)
@@ -257,7 +283,7 @@ impl Character {
     }
 
     pub(super) fn lift_off(&mut self, ctx: &StepContext, side: Side, out: &mut StepOutput) {
-        let nominal = self.nominal_swing_s(ctx);
+        let nominal = self.nominal_swing_s();
         let f = &mut self.state.feet[side.index()];
         f.contact = FootContact::Swing;
         f.slipping = false;

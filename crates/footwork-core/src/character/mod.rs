@@ -143,6 +143,7 @@ impl Character {
         let mut supports = Supports::new();
         self.follow_supports(ctx, &mut supports);
         let (v_cmd, heading_target) = self.command(ctx);
+        self.update_step_timing(ctx);
         self.apply_external_forces(ctx, out);
         let push_off_n_s = self.update_gait(ctx, v_cmd, heading_target, &mut supports, out);
         // The feet on the ground do not change from here to the leg solve.

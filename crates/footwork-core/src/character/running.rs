@@ -33,7 +33,6 @@ use super::shared::{horizontal, Desired};
 use super::state::{FootContact, FootstepKind, Gait, GaitPhase, RunCycle, RunExtension, Side};
 use super::{Character, StepContext, StepOutput};
 use crate::params::LegModel;
-use crate::planner::steady_step_duration_s;
 
 impl Character {
     /// Stage 4's running part: starts a running cycle from standing when the gait becomes
@@ -101,7 +100,7 @@ impl Character {
             }
             _ => return false,
         };
-        self.start_running_stance(ctx, stance);
+        self.start_running_stance(stance);
         true
     }
 
@@ -129,7 +128,7 @@ impl Character {
         }
         self.touch_down(ctx, swing, target, out);
         self.running_lift_off(ctx, stance, out);
-        self.start_running_stance(ctx, swing);
+        self.start_running_stance(swing);
         true
     }
 
@@ -157,15 +156,15 @@ impl Character {
             if self.state.feet[trailing.index()].contact == FootContact::Stance {
                 self.running_lift_off(ctx, trailing, out);
             }
-            self.start_running_stance(ctx, leading);
+            self.start_running_stance(leading);
         }
     }
 
     /// Starts the running stance of the foot on `stance` (just landed, or carrying the body
     /// when the run starts): the virtual spring compresses from the leg's shortening rate
     /// now, for the contact time of the commanded speed.
-    fn start_running_stance(&mut self, ctx: &StepContext, stance: Side) {
-        let (_, contact_s) = self.running_cycle_s(ctx);
+    fn start_running_stance(&mut self, stance: Side) {
+        let (_, contact_s) = self.running_cycle_s();
         let rate = self.leg_rate(stance);
         self.state.run = RunCycle {
             active: true,
@@ -258,8 +257,8 @@ impl Character {
         start_s: f64,
     ) -> RunExtension {
         let l0 = self.params.leg_rest_length_m;
-        let (_, contact_s) = self.running_cycle_s(ctx);
-        let flight_s = self.running_flight_s(ctx);
+        let (_, contact_s) = self.running_cycle_s();
+        let flight_s = self.running_flight_s();
         let geo = self.leg_geometry(stance);
         let rate_now = self.leg_rate(stance);
         let v_h = horizontal(self.state.body.vel);
@@ -409,7 +408,7 @@ impl Character {
         };
         if let Some(target) = landing {
             self.touch_down(ctx, next, target, out);
-            self.start_running_stance(ctx, next);
+            self.start_running_stance(next);
         }
     }
 
@@ -426,7 +425,7 @@ impl Character {
     /// A running foot leaves the ground for its swing (the end of a stance, or the trailing
     /// foot when a run starts from double support).
     fn running_lift_off(&mut self, ctx: &StepContext, side: Side, out: &mut StepOutput) {
-        let (step_s, _) = self.running_cycle_s(ctx);
+        let (step_s, _) = self.running_cycle_s();
         let f = &mut self.state.feet[side.index()];
         f.contact = FootContact::Swing;
         f.slipping = false;
@@ -451,7 +450,7 @@ impl Character {
         v_cmd: Desired,
     ) -> f64 {
         let l0 = self.params.leg_rest_length_m;
-        let (step_s, contact_s) = self.running_cycle_s(ctx);
+        let (step_s, contact_s) = self.running_cycle_s();
         let v_h = horizontal(self.state.body.vel);
         let gain_s = RAIBERT_SPEED_GAIN * (l0 / ctx.g).sqrt();
         let ahead = v_h * (0.5 * self.expected_contact_s(contact_s)) + (v_h - v_cmd.vel) * gain_s;
@@ -507,7 +506,7 @@ impl Character {
         ahead: DVec3,
         step_s: f64,
     ) -> f64 {
-        let flight_s = self.running_flight_s(ctx);
+        let flight_s = self.running_flight_s();
         let run = &self.state.run;
         let stance_left_s = match run.extension {
             Some(e) => e.start_s + e.duration_s - run.stance_time_s,
@@ -545,8 +544,8 @@ impl Character {
     /// spring's half sine `(pi/2) (T / t_c) sin(pi t / t_c)` (`T` the step, `t_c` the
     /// planned contact, `t` the stance time), whose impulse over the contact carries the body
     /// weight over the step; zero at the landing and after the planned contact.
-    pub(super) fn running_stance_load_body_weights(&self, ctx: &StepContext) -> f64 {
-        let (step_s, _) = self.running_cycle_s(ctx);
+    pub(super) fn running_stance_load_body_weights(&self) -> f64 {
+        let (step_s, _) = self.running_cycle_s();
         let run = &self.state.run;
         if run.contact_time_s <= 0.0 {
             return 0.0;
@@ -558,9 +557,8 @@ impl Character {
     /// The running cycle at the commanded speed: (step duration `T`, contact time `t_c`), s.
     /// `T` is Alexander's (`planner::steady_step_duration_s`, as walking's), `t_c` the share
     /// [`CONTACT_SHARE_OF_STEP`] of it; the flight is the rest.
-    pub(super) fn running_cycle_s(&self, ctx: &StepContext) -> (f64, f64) {
-        let speed = horizontal(self.state.desired_velocity_mps).length();
-        let step_s = steady_step_duration_s(speed, self.params.leg_rest_length_m, ctx.g);
+    pub(super) fn running_cycle_s(&self) -> (f64, f64) {
+        let step_s = self.cache.timing.steady_step_s;
         (step_s, CONTACT_SHARE_OF_STEP * step_s)
     }
 
@@ -568,9 +566,9 @@ impl Character {
     /// expected contact time (so the cadence is the step's, whatever the stance lasts),
     /// within [`MIN_FLIGHT_SHARE_OF_STEP`, `MAX_FLIGHT_SHARE_OF_STEP`] of the step, while
     /// the gait is running; none once it is not (the last stance before walking).
-    fn running_flight_s(&self, ctx: &StepContext) -> f64 {
+    fn running_flight_s(&self) -> f64 {
         if self.state.gait == Gait::Running {
-            let (step_s, contact_s) = self.running_cycle_s(ctx);
+            let (step_s, contact_s) = self.running_cycle_s();
             (step_s - self.expected_contact_s(contact_s)).clamp(
                 MIN_FLIGHT_SHARE_OF_STEP * step_s,
                 MAX_FLIGHT_SHARE_OF_STEP * step_s,

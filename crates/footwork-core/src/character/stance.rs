@@ -107,7 +107,7 @@ impl Character {
         // from nothing at the landing (with the walking figure the foot would slide at
         // touchdown), so there the force follows the load the stance plans.
         let load_share = if self.state.run.active {
-            self.running_stance_load_body_weights(ctx)
+            self.running_stance_load_body_weights()
         } else {
             1.0
         };

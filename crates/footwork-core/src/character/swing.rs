@@ -132,7 +132,7 @@ impl Character {
             com_vel: self.state.body.vel,
             swing_duration_s: swing.swing_duration_s,
             swing_time_s: swing.swing_time_s,
-            step_duration_s: self.step_timing(ctx).0,
+            step_duration_s: self.step_timing().0,
             heading_left_xz: xz(self.heading_frame(self.state.heading_rad).left),
             desired_speed_mps: v_cmd.speed,
             desired_dir_xz: xz(v_cmd.dir),
