@@ -491,7 +491,7 @@ class App {
     $("r-steps").textContent = c ? String(c.steps) : "-";
     $("r-slips").textContent = c ? String(c.slips) : "-";
     $("r-falls").textContent = `${falls} of ${this.cur.characters.length}`;
-    $("r-phase").textContent = c ? ["standing", "stepping (left swings)", "stepping (right swings)", "flight"][c.phase] ?? "?" : "-";
+    $("r-phase").textContent = c ? phaseText(c) : "-";
     $("r-gait").textContent = c ? c.gait : "-";
   }
 
@@ -696,3 +696,15 @@ main().catch((e: unknown) => {
   if (s) s.textContent = `failed to start: ${String(e)}`;
   console.error(e);
 });
+
+/** The readout's phase: a step whose foot is still down is the double support that starts a
+ * walking step (that trailing foot pushes off, then swings). */
+function phaseText(c: { phase: number; feet: [{ contact: string }, { contact: string }] }): string {
+  if (c.phase === 1 || c.phase === 2) {
+    const side = c.phase === 1 ? "left" : "right";
+    return c.feet[c.phase - 1].contact === "stance"
+      ? `double support (${side} pushes off)`
+      : `stepping (${side} swings)`;
+  }
+  return ["standing", "", "", "flight"][c.phase] ?? "?";
+}

@@ -26,9 +26,15 @@ fn contact_name(c: FootContact) -> &'static str {
     }
 }
 
-fn phase_name(p: GaitPhase) -> &'static str {
-    match p {
+/// The `phase` column: a step whose foot is still down (the double support that starts a
+/// walking step, that foot pushing off before it swings) is `double_support_left` or
+/// `double_support_right`, named by that trailing foot.
+fn phase_name(f: &CharacterFrame) -> &'static str {
+    let down = |side: Side| f.feet[side.index()].contact == FootContact::Stance;
+    match f.phase {
         GaitPhase::Standing => "standing",
+        GaitPhase::Stepping { swing: Side::Left } if down(Side::Left) => "double_support_left",
+        GaitPhase::Stepping { swing: Side::Right } if down(Side::Right) => "double_support_right",
         GaitPhase::Stepping { swing: Side::Left } => "swing_left",
         GaitPhase::Stepping { swing: Side::Right } => "swing_right",
         GaitPhase::Flight => "flight",
@@ -122,7 +128,7 @@ fn csv_row(out: &mut String, frame: u64, character: usize, f: &CharacterFrame) {
         q.x,
         q.y,
         q.z,
-        phase_name(f.phase),
+        phase_name(f),
         f.gait.name(),
         u8::from(f.fall_time_s.is_some()),
     );
@@ -176,6 +182,43 @@ mod tests {
             );
             assert!(["stance", "swing", "flight"].contains(&fields[19]));
         }
+    }
+
+    #[test]
+    fn a_walking_steps_double_support_is_named_by_its_trailing_foot() {
+        let header: Vec<&str> = CSV_HEADER.split(',').collect();
+        let col = |name: &str| header.iter().position(|c| *c == name).unwrap();
+        let (phase, left, right) = (col("phase"), col("left_contact"), col("right_contact"));
+        let mut w = World::new(WorldParams::default()).unwrap();
+        let id = w
+            .add_character(CharacterParams::default(), CharacterInit::default())
+            .unwrap();
+        let command = Command::Velocity {
+            velocity_mps: glam::DVec3::new(0.0, 0.0, 1.0),
+        };
+        w.set_command(id, command).unwrap();
+        let mut csv = TrajectoryCsv::new();
+        for _ in 0..400 {
+            w.step().unwrap();
+            csv.push_frame(&w, [id]);
+        }
+        let text = csv.into_text();
+        let mut seen = [0; 2];
+        for line in text.lines().skip(1) {
+            let f: Vec<&str> = line.split(',').collect();
+            let both_down = f[left] == "stance" && f[right] == "stance";
+            match f[phase] {
+                "double_support_left" | "double_support_right" => {
+                    assert!(both_down, "{line}");
+                    seen[usize::from(f[phase].ends_with("right"))] += 1;
+                }
+                "swing_left" => assert_eq!(f[left], "swing", "{line}"),
+                "swing_right" => assert_eq!(f[right], "swing", "{line}"),
+                _ => {}
+            }
+        }
+        // Both feet trail in turn, each double support lasting several frames.
+        assert!(seen[0] > 10 && seen[1] > 10, "{seen:?}");
     }
 
     #[test]
