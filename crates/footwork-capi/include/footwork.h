@@ -58,7 +58,8 @@
 #define FW_PHASE_STANDING 0
 
 /**
- * Gait phase: stepping (one foot swings, see `swing_foot`).
+ * Gait phase: stepping (one foot swings, see `swing_foot`; while that foot is still in
+ * stance the step is in its double support, the foot pushing off before it lifts).
  */
 #define FW_PHASE_STEPPING 1
 
@@ -400,7 +401,9 @@ typedef struct FwCharacterFrame {
    */
   uint32_t phase;
   /**
-   * The swinging foot while stepping (`FW_FOOT_LEFT` / `FW_FOOT_RIGHT`), else -1.
+   * The swinging foot while stepping (`FW_FOOT_LEFT` / `FW_FOOT_RIGHT`), else -1. In a
+   * walking step's double support this foot is still in stance (its `contact`), pushing
+   * off before it swings.
    */
   int32_t swing_foot;
   /**

@@ -25,7 +25,8 @@ pub const FW_CONTACT_FLIGHT: u32 = 2;
 
 /// Gait phase: standing (both feet down, no step under way).
 pub const FW_PHASE_STANDING: u32 = 0;
-/// Gait phase: stepping (one foot swings, see `swing_foot`).
+/// Gait phase: stepping (one foot swings, see `swing_foot`; while that foot is still in
+/// stance the step is in its double support, the foot pushing off before it lifts).
 pub const FW_PHASE_STEPPING: u32 = 1;
 /// Gait phase: flight (no foot on the ground).
 pub const FW_PHASE_FLIGHT: u32 = 2;
@@ -221,7 +222,9 @@ pub struct FwCharacterFrame {
     pub fall_time_s: f64,
     /// `FW_PHASE_STANDING`, `FW_PHASE_STEPPING` or `FW_PHASE_FLIGHT`.
     pub phase: u32,
-    /// The swinging foot while stepping (`FW_FOOT_LEFT` / `FW_FOOT_RIGHT`), else -1.
+    /// The swinging foot while stepping (`FW_FOOT_LEFT` / `FW_FOOT_RIGHT`), else -1. In a
+    /// walking step's double support this foot is still in stance (its `contact`), pushing
+    /// off before it swings.
     pub swing_foot: i32,
     /// `FW_GAIT_STANDING`, `FW_GAIT_WALKING` or `FW_GAIT_RUNNING`.
     pub gait: FwGait,
