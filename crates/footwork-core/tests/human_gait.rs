@@ -757,3 +757,77 @@ fn no_foot_lands_twice_within_50_ms_in_the_ramp_or_a_drop() {
     }
     assert!(bad.is_empty(), "{bad:#?}");
 }
+
+/// Standing pushes far past what the sweep floors ask (100-400 N s in 8 directions, both leg
+/// models): whether the character recovers or falls, no foot jumps (more than 0.25 m in one
+/// 10 ms frame; a swing foot moves at most 0.19 m, `MAX_SWING_FOOT_SPEED`) and no foot lands
+/// twice within 50 ms. (A stance foot lifted by its overstretched leg once restarted its swing
+/// half-way, 1.4 m in one frame, and `footwork sweep` counted the result as a recovery; a
+/// foothold re-planned late in a quick step moved the foot 0.34 m in one frame.)
+#[test]
+fn hard_standing_pushes_move_the_feet_continuously() {
+    let mut bad = Vec::new();
+    for (name, leg) in LEG_MODELS {
+        for impulse in [100.0, 200.0, 300.0, 400.0] {
+            for d in 0..8 {
+                let rad = f64::to_radians(45.0 * d as f64);
+                let mut w = World::new(WorldParams::default()).unwrap();
+                let id = w
+                    .add_character(with_leg(leg), CharacterInit::default())
+                    .unwrap();
+                w.add_push(
+                    id,
+                    Push {
+                        force_n: DVec3::new(rad.sin(), 0.0, rad.cos()) * (impulse / 0.1),
+                        start_s: 1.0,
+                        duration_s: 0.1,
+                        point_body_m: DVec3::ZERO,
+                    },
+                )
+                .unwrap();
+                let mut last_pos = w.state(id).unwrap().feet.map(|f| f.pos_world);
+                let mut last_touchdown = [f64::NEG_INFINITY; 2];
+                let (mut worst_jump, mut repeats) = (0.0f64, 0);
+                for _ in 0..400 {
+                    w.step().unwrap();
+                    let s = w.state(id).unwrap();
+                    if s.fall_time_s.is_some() {
+                        break;
+                    }
+                    for k in 0..2 {
+                        let j = s.feet[k].pos_world.distance(last_pos[k]);
+                        if j > 0.25 && std::env::var("JDBG").is_ok() {
+                            eprintln!(
+                                "{name} {impulse} {d}: t={:.2} foot {k} {:?} -> {:?} {:?} {:?}",
+                                s.feet[k].pos_world,
+                                last_pos[k],
+                                s.feet[k].contact,
+                                s.phase,
+                                w.time_s()
+                            );
+                        }
+                        worst_jump = worst_jump.max(j);
+                        last_pos[k] = s.feet[k].pos_world;
+                    }
+                    for e in w.events() {
+                        if e.kind == FootstepKind::Touchdown {
+                            let k = e.foot.index();
+                            if e.time_s - last_touchdown[k] < 0.05 - 1e-9 {
+                                repeats += 1;
+                            }
+                            last_touchdown[k] = e.time_s;
+                        }
+                    }
+                }
+                if worst_jump > 0.25 || repeats > 0 {
+                    bad.push(format!(
+                        "{name} {impulse} N s at {} deg: a foot moved {worst_jump:.2} m in a frame, \
+                         {repeats} repeated touchdowns",
+                        45 * d
+                    ));
+                }
+            }
+        }
+    }
+    assert!(bad.is_empty(), "{bad:#?}");
+}

@@ -54,6 +54,9 @@ impl Character {
                 d
             };
             f.flight_offset_body = rot.inverse() * d;
+            // Where it left the ground (its swing, once the other foot lands, starts there).
+            f.swing_start = f.pos_world;
+            f.swing_time_s = 0.0;
             out.push_footstep(ctx, side, FootstepKind::LiftOff, f);
             lifted[side.index()] = true;
         }
@@ -71,10 +74,13 @@ impl Character {
             self.state.phase = GaitPhase::Flight;
         }
         // Landing from flight: a foot lands when it would reach the surface during the next
-        // step (falling at the body's speed), on the surface under it. Its leg is then at
-        // most one step's fall longer than its length in flight, never shorter: a foot
-        // found below the surface and lifted onto it would compress the leg at once (a
-        // spring leg's bounce gained that energy at every landing).
+        // step (falling at the body's speed), on the surface under it, while the hip comes
+        // toward it (a leg lengthening past its rest length takes no load: the foot left
+        // behind a body thrown forward stays up, rather than landing a step ahead and
+        // lifting again, a stance foot skating along). Its leg is then at most one step's
+        // fall longer than its length in flight, never shorter: a foot found below the
+        // surface and lifted onto it would compress the leg at once (a spring leg's bounce
+        // gained that energy at every landing).
         if self.state.phase == GaitPhase::Flight {
             let mut landed = [false; 2];
             let fall_next_m = (-self.state.body.vel.y).max(0.0) * ctx.dt_s;
@@ -84,7 +90,9 @@ impl Character {
                     continue;
                 }
                 let s = ctx.surface.at(f.pos_world.x, f.pos_world.z);
-                if f.pos_world.y - fall_next_m <= s.height_m {
+                let hip = self.hip(side);
+                let approaching = self.state.body.vel.dot(hip - f.pos_world) <= 0.0;
+                if approaching && f.pos_world.y - fall_next_m <= s.height_m {
                     self.touch_down(ctx, side, f.pos_world, out);
                     landed[side.index()] = true;
                 }
@@ -95,8 +103,20 @@ impl Character {
                     let other = if landed[0] { Side::Right } else { Side::Left };
                     let f = &mut self.state.feet[other.index()];
                     f.contact = FootContact::Swing;
-                    f.swing_start = f.pos_world;
-                    f.swing_time_s = 0.5 * self.params.swing_duration_s;
+                    // A foot that was swinging when the flight began goes on with its swing. A
+                    // foot that left the ground in this flight (a stance leg overstretched)
+                    // starts a swing where it is: restarted part-way, the arc would jump
+                    // toward the foothold in one step. One in the air since the flight began
+                    // (thrown or dropped) is taken as half-way through a swing, so it comes
+                    // down soon.
+                    if f.swing_time_s == 0.0 {
+                        let start = f.swing_start;
+                        let left_ground = start.y - ctx.surface.height(start.x, start.z) <= 0.01;
+                        f.swing_start = f.pos_world;
+                        if !left_ground {
+                            f.swing_time_s = 0.5 * self.params.swing_duration_s;
+                        }
+                    }
                     self.state.phase = GaitPhase::Stepping { swing: other };
                 }
                 _ => {}

@@ -46,11 +46,18 @@ impl Character {
             GaitPhase::Stepping { swing } => {
                 let f = &self.state.feet[swing.index()];
                 let t_nominal = f.swing_duration_s;
+                // The foot has come to its foothold (it moves at a bounded speed: a foothold
+                // moved late in the swing takes it a few steps more).
+                let arrived = horizontal(f.pos_world - f.swing_target).length_squared()
+                    <= self.max_swing_foot_move_m(ctx).powi(2);
                 if f.swing_time_s + 1e-9 >= t_nominal {
                     // Land where planned once the leg reaches; after half a swing more, land
                     // as close as the leg reaches.
                     let late = f.swing_time_s + 1e-9 >= 1.5 * t_nominal;
-                    if let Some(target) = self.reachable_foothold(ctx, swing, late) {
+                    let target = (arrived || late)
+                        .then(|| self.reachable_foothold(ctx, swing, late))
+                        .flatten();
+                    if let Some(target) = target {
                         // A swing cut short (quick steps) is a recovery: no double support.
                         let quick = f.swing_duration_s + 1e-9 < self.nominal_swing_s();
                         self.touch_down(ctx, swing, target, out);

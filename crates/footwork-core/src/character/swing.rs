@@ -23,7 +23,11 @@ impl Character {
             FootContact::Flight => {
                 let rot = self.state.body.orientation;
                 let f = &mut self.state.feet[side.index()];
-                f.pos_world = hip + rot * f.flight_offset_body;
+                let mut p = hip + rot * f.flight_offset_body;
+                // Not into the ground: a foot left behind a body thrown forward skims it
+                // until it lands (stage 9).
+                p.y = p.y.max(ctx.surface.height(p.x, p.z));
+                f.pos_world = p;
                 (hip - f.pos_world).length()
             }
             // The last walking swing before a run is aimed as a running one.
@@ -55,6 +59,7 @@ impl Character {
                     speed_limit_mps,
                 });
                 let clearance = self.params.swing_clearance_m;
+                let max_move_m = self.max_swing_foot_move_m(ctx);
                 let f = &mut self.state.feet[side.index()];
                 let duration = f.swing_duration_s;
                 f.swing_target = target;
@@ -94,6 +99,13 @@ impl Character {
                 let top = sampled_top.max(start.y.max(target.y));
                 let base = start.y + (target.y - start.y) * s;
                 p.y = base + 4.0 * tau * (1.0 - tau) * (top - base.min(top) + clearance);
+                // At most the fastest a swing foot moves: a foothold re-planned late in the
+                // swing (a quick step's new prediction) is reached over a few steps rather
+                // than in one (update_gait lands the foot once it is there).
+                let moved = p - f.pos_world;
+                if moved.length_squared() > max_move_m * max_move_m {
+                    p = f.pos_world + moved * (max_move_m / moved.length());
+                }
                 let here = ctx.surface.height(p.x, p.z);
                 if tau < 1.0 {
                     p.y = p.y.max(here + 0.01);
@@ -115,6 +127,13 @@ impl Character {
         };
         self.state.feet[side.index()].leg_length_m = leg_length_m;
         demand
+    }
+
+    /// The farthest a swing foot moves in one step, m: [`MAX_SWING_FOOT_SPEED`] times the
+    /// leg's natural speed `sqrt(g l)`, over the step.
+    #[inline(always)]
+    pub(super) fn max_swing_foot_move_m(&self, ctx: &StepContext) -> f64 {
+        MAX_SWING_FOOT_SPEED * (ctx.g * self.params.leg_rest_length_m).sqrt() * ctx.dt_s
     }
 
     /// The swing foot's foothold this step: [`plan_foothold`] of the character's state.
@@ -159,3 +178,8 @@ pub(super) struct SwingDemand {
 
 /// A swing held short by the terrain lasts this fraction of the nominal swing.
 const QUICK_STEP_FRACTION: f64 = 0.6;
+
+/// The fastest a walking swing foot moves, in units of the leg's natural speed `sqrt(g l)`
+/// (6: 18.8 m/s for a 1 m leg, 0.19 m in a 10 ms step; a walking swing peaks near 3 m/s, a
+/// quick recovery step near 7).
+const MAX_SWING_FOOT_SPEED: f64 = 6.0;
