@@ -794,20 +794,9 @@ fn hard_standing_pushes_move_the_feet_continuously() {
                     if s.fall_time_s.is_some() {
                         break;
                     }
-                    for k in 0..2 {
-                        let j = s.feet[k].pos_world.distance(last_pos[k]);
-                        if j > 0.25 && std::env::var("JDBG").is_ok() {
-                            eprintln!(
-                                "{name} {impulse} {d}: t={:.2} foot {k} {:?} -> {:?} {:?} {:?}",
-                                s.feet[k].pos_world,
-                                last_pos[k],
-                                s.feet[k].contact,
-                                s.phase,
-                                w.time_s()
-                            );
-                        }
-                        worst_jump = worst_jump.max(j);
-                        last_pos[k] = s.feet[k].pos_world;
+                    for (last, foot) in last_pos.iter_mut().zip(&s.feet) {
+                        worst_jump = worst_jump.max(foot.pos_world.distance(*last));
+                        *last = foot.pos_world;
                     }
                     for e in w.events() {
                         if e.kind == FootstepKind::Touchdown {
