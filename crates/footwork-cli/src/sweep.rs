@@ -47,8 +47,8 @@ pub struct SweepArgs {
     /// Walking speed of the walking mode, m/s.
     #[arg(long, default_value_t = 1.0)]
     pub walk_speed_mps: f64,
-    /// Push times of the walking mode, spread evenly over one stride (two swings of the
-    /// character's swing duration) from 3 s on.
+    /// Push times of the walking mode, spread evenly over one stride (two steps of the steady
+    /// gait at the walking speed) from 3 s on.
     #[arg(long, default_value_t = 6)]
     pub walk_push_times: u32,
     /// Simulated time after the push in which the character must not fall, s.
@@ -140,7 +140,15 @@ fn push_times(mode: &str, a: &SweepArgs) -> Vec<f64> {
     if mode != "walking" {
         return vec![1.0];
     }
-    let stride_s = 2.0 * footwork_core::CharacterParams::default().swing_duration_s;
+    // Two steps of the steady gait at the walking speed (Alexander's law, as the core times
+    // them).
+    let leg_m = footwork_core::CharacterParams::default().leg_rest_length_m;
+    let stride_s = 2.0
+        * footwork_core::planner::steady_step_duration_s(
+            a.walk_speed_mps,
+            leg_m,
+            footwork_core::GRAVITY_MPS2,
+        );
     let n = a.walk_push_times;
     (0..n)
         .map(|k| 3.0 + stride_s * k as f64 / n as f64)

@@ -214,7 +214,8 @@ fn push_recovery_stays_above_the_sweep_floors() {
             _ => 50.0,
         };
         cases.push((false, deg, 1.0, floor));
-        let stride_s = 2.0 * CharacterParams::default().swing_duration_s;
+        // One stride: two steps of the steady gait at 1 m/s.
+        let stride_s = 2.0 * planner::steady_step_duration_s(1.0, 1.0, GRAVITY_MPS2);
         for k in 0..6 {
             cases.push((true, deg, 3.0 + stride_s * k as f64 / 6.0, 30.0));
         }
