@@ -12,7 +12,7 @@ def cases():
     """Four short standing cases: two masses x two forward pushes, one of which fells."""
     out = []
     for mass in (60.0, 90.0):
-        for force in (400.0, 1800.0):
+        for force in (400.0, 4000.0):
             s = fw.Scenario.builtin("stand")
             s.set("duration_s", 3.0)
             s.set("characters[0].mass_kg", mass)
@@ -34,7 +34,7 @@ def test_serial_sweep_runs_every_case_in_order(serial):
     masses = [r.scenario.get("characters[0].mass_kg") for r in serial]
     assert masses == [60.0, 60.0, 90.0, 90.0]
     fell = [r.summary["fell"] for r in serial]
-    # 40 N s is recovered at either mass; 180 N s (3 m/s on 60 kg) fells the light one.
+    # 40 N s is recovered at either mass; 400 N s (6.7 m/s on 60 kg) fells the light one.
     assert fell[0] is False and fell[2] is False and fell[1] is True
     assert serial == fw.sweep(cases(), map=map)
 

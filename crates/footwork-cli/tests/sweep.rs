@@ -87,10 +87,13 @@ fn walking_is_pushed_over_a_stride_and_its_limit_is_the_weakest_push_time() {
             .iter()
             .map(|t| t["push_start_s"].as_f64().unwrap())
             .collect();
-        // Three times over one stride (two swings of 0.45 s) from 3 s on.
+        // Three times over one stride (two steady steps at 1 m/s) from 3 s on.
+        let stride_s = 2.0
+            * footwork_core::planner::steady_step_duration_s(1.0, 1.0, footwork_core::GRAVITY_MPS2);
         assert_eq!(starts.len(), 3, "{l}");
         for (k, s) in starts.iter().enumerate() {
-            assert!((s - (3.0 + 0.3 * k as f64)).abs() < 1e-9, "{starts:?}");
+            let want = 3.0 + stride_s * k as f64 / 3.0;
+            assert!((s - want).abs() < 1e-9, "{starts:?}");
         }
         let per: Vec<f64> = times
             .iter()
