@@ -759,28 +759,34 @@ fn no_foot_lands_twice_within_50_ms_in_the_ramp_or_a_drop() {
     assert!(bad.is_empty(), "{bad:#?}");
 }
 
-/// Standing pushes far past what the sweep floors ask (100-400 N s in 8 directions, both leg
-/// models): whether the character recovers or falls, no foot jumps (more than 0.25 m in one
+/// Pushes far past what the sweep floors ask (100-400 N s in 8 directions, standing and
+/// walking at 1 m/s, both leg models): whether the character recovers or falls, no foot jumps (more than 0.25 m in one
 /// 10 ms frame; a swing foot moves at most 0.19 m, `MAX_SWING_FOOT_SPEED`) and no foot lands
 /// twice within 50 ms. (A stance foot lifted by its overstretched leg once restarted its swing
 /// half-way, 1.4 m in one frame, and `footwork sweep` counted the result as a recovery; a
 /// foothold re-planned late in a quick step moved the foot 0.34 m in one frame.)
 #[test]
-fn hard_standing_pushes_move_the_feet_continuously() {
+fn hard_pushes_move_the_feet_continuously() {
     let mut bad = Vec::new();
     for (name, leg) in LEG_MODELS {
-        for impulse in [100.0, 200.0, 300.0, 400.0] {
+        for (walking, impulse) in [false, true]
+            .into_iter()
+            .flat_map(|w| [100.0, 200.0, 300.0, 400.0].map(|i| (w, i)))
+        {
             for d in 0..8 {
                 let rad = f64::to_radians(45.0 * d as f64);
                 let mut w = World::new(WorldParams::default()).unwrap();
                 let id = w
                     .add_character(with_leg(leg), CharacterInit::default())
                     .unwrap();
+                if walking {
+                    w.set_command(id, walk_along_z(1.0)).unwrap();
+                }
                 w.add_push(
                     id,
                     Push {
                         force_n: DVec3::new(rad.sin(), 0.0, rad.cos()) * (impulse / 0.1),
-                        start_s: 1.0,
+                        start_s: if walking { 3.3 } else { 1.0 },
                         duration_s: 0.1,
                         point_body_m: DVec3::ZERO,
                     },
@@ -789,7 +795,7 @@ fn hard_standing_pushes_move_the_feet_continuously() {
                 let mut last_pos = w.state(id).unwrap().feet.map(|f| f.pos_world);
                 let mut last_touchdown = [f64::NEG_INFINITY; 2];
                 let (mut worst_jump, mut repeats) = (0.0f64, 0);
-                for _ in 0..400 {
+                for _ in 0..700 {
                     w.step().unwrap();
                     let s = w.state(id).unwrap();
                     if s.fall_time_s.is_some() {
@@ -811,8 +817,9 @@ fn hard_standing_pushes_move_the_feet_continuously() {
                 }
                 if worst_jump > 0.25 || repeats > 0 {
                     bad.push(format!(
-                        "{name} {impulse} N s at {} deg: a foot moved {worst_jump:.2} m in a frame, \
-                         {repeats} repeated touchdowns",
+                        "{name} {} {impulse} N s at {} deg: a foot moved {worst_jump:.2} m in a \
+                         frame, {repeats} repeated touchdowns",
+                        if walking { "walking" } else { "standing" },
                         45 * d
                     ));
                 }
