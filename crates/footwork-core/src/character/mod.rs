@@ -5,15 +5,18 @@
 //!
 //! 1. `follow_supports` (supports.rs): stance feet ride on the body under them (planks).
 //! 2. `command` (command.rs): the command (velocity, path, heading) becomes this step's
-//!    desired velocity and heading, turn-rate limited, with the speed's integral action.
+//!    desired velocity and heading, turn-rate limited, with the speed's integral action;
+//!    `update_step_timing` (gait.rs) then works out the step timing it asks for (Alexander's
+//!    step, its double support on level ground).
 //! 3. `apply_external_forces` (loads.rs): gravity, pushes, pulls, random pushes, the rope.
-//! 4. `update_gait` (gait.rs): touchdown of the swing foot, push-off, lift-off, the decision
-//!    to step. While the gait is running, `update_running_gait` (running.rs) runs the
+//! 4. `update_gait` (gait.rs): the gait label, touchdown of the swing foot, the double
+//!    support and its push-off, lift-off, the decision to step. While the gait is running, `update_running_gait` (running.rs) runs the
 //!    stance-flight cycle instead: the running stance, lift-off into flight, touchdown.
-//! 5. `apply_stance_controls` (stance.rs): the bounded ankle (centre of pressure) force and
-//!    upright torque.
+//! 5. `apply_stance_controls` (stance.rs): the bounded ankle (centre of pressure) force, its
+//!    heel-to-toe roll while walking, and the upright torque.
 //! 6. `solve_legs` (legs.rs): rigid impulse legs (Eq 2-5) solved together, with the Coulomb
-//!    cone and slipping (Eq 3-4); spring-damper legs (Eq 1) are forces of the body's state,
+//!    cone and slipping (Eq 3-4), the walking load cap shared by the pair (the knees yield
+//!    above it); spring-damper legs (Eq 1) are forces of the body's state,
 //!    applied by the next stage at each sub-step. A running stance leg follows the virtual
 //!    spring of running.rs (its rate as Eq 2's target, or its spring's gains).
 //! 7. `integrate_body` (integrate.rs): the body's position and orientation over the step
