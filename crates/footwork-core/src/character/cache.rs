@@ -9,6 +9,7 @@ use super::command::CommandMemo;
 use super::shared::HeadingFrame;
 use super::state::{CharacterState, Side};
 use crate::body::BodyFrame;
+use crate::support::SupportPolygon;
 use crate::terrain::heading_dir_xz;
 
 /// The caches of one character.
@@ -30,6 +31,9 @@ pub(crate) struct StepCache {
     pub steady_step: Option<SteadyStepMemo>,
     /// The gait's timing of this step, worked out from the state at its start (stage 2).
     pub timing: StepTiming,
+    /// The support polygon of the last two stance feet it was built for (the soles' centres
+    /// and toe directions, (x, z)): a double support keeps its feet for many steps.
+    pub double_support_polygon: Option<([(DVec2, DVec2); 2], SupportPolygon)>,
 }
 
 /// `planner::steady_step_duration_s` of one commanded speed.
@@ -66,6 +70,7 @@ impl StepCache {
             }),
             steady_step: None,
             timing: StepTiming::default(),
+            double_support_polygon: None,
         }
     }
 

@@ -148,6 +148,31 @@ impl Character {
         )
     }
 
+    /// [`Self::support_polygon`] of two stance feet, from the cache when they are where it
+    /// was built for (the same bits: it is a function of the feet alone).
+    pub(super) fn double_support_polygon(&mut self, sides: [Side; 2]) -> SupportPolygon {
+        let feet = sides.map(|side| {
+            let f = &self.state.feet[side.index()];
+            (xz(f.pos_world), self.cache.toe_dir_xz(side, f.yaw_rad))
+        });
+        if let Some((key, poly)) = &self.cache.double_support_polygon {
+            let same = |a: DVec2, b: DVec2| {
+                a.x.to_bits() == b.x.to_bits() && a.y.to_bits() == b.y.to_bits()
+            };
+            if key
+                .iter()
+                .zip(&feet)
+                .all(|(k, f)| same(k.0, f.0) && same(k.1, f.1))
+            {
+                return *poly;
+            }
+        }
+        let poly =
+            SupportPolygon::from_feet(&feet, self.params.foot_length_m, self.params.foot_width_m);
+        self.cache.double_support_polygon = Some((feet, poly));
+        poly
+    }
+
     /// CoM height above the mean stance foot height, m.
     pub(super) fn height_above_support(&self) -> f64 {
         let (sides, n) = self.stance_sides();

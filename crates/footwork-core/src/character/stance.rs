@@ -100,7 +100,9 @@ impl Character {
                 half_width,
             )
         } else {
-            self.support_polygon().clamp(p_des)
+            // Two feet (N is 2 here).
+            self.double_support_polygon([sides[0], sides[N - 1]])
+                .clamp(p_des)
         };
         // The pendulum's ankle force `m g / h` per metre of offset is for a leg carrying the
         // body weight; a running stance leg carries the virtual spring's load, which rises
