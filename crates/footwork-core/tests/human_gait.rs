@@ -143,6 +143,21 @@ fn walking_at_1_6_mps_has_a_human_cadence_step_length_double_support_and_smooth_
     table_row(&TABLE[3]);
 }
 
+/// Dynamic similarity's check for the legs of 0.8 and 1.2 m: `figures` is their
+/// (cadence x sqrt(l/g), step length / l); each pair must agree within 10%.
+fn compare_dimensionless(name: &str, figures: [(f64, f64); 2], bad: &mut Vec<String>) {
+    let [(c_short, s_short), (c_tall, s_tall)] = figures;
+    println!(
+        "{name}: cadence sqrt(l/g) {c_short:.3} vs {c_tall:.3}, step/l {s_short:.3} vs {s_tall:.3}"
+    );
+    if (c_short - c_tall).abs() > 0.1 * c_tall {
+        bad.push(format!("{name}: cadence {c_short:.3} vs {c_tall:.3}"));
+    }
+    if (s_short - s_tall).abs() > 0.1 * s_tall {
+        bad.push(format!("{name}: step length {s_short:.3} vs {s_tall:.3}"));
+    }
+}
+
 /// Dynamic similarity (Alexander): legs of 0.8 m and 1.2 m at the same Froude number
 /// v^2/(g l) walk with the same cadence x sqrt(l/g) and step length / l, within 10%.
 #[test]
@@ -162,16 +177,7 @@ fn legs_of_0_8_and_1_2_m_at_one_froude_number_walk_alike() {
             assert!(!f.fell, "{name}: the {l} m leg fell");
             (f.dimensionless_cadence(l, g), f.step_length_m / l)
         });
-        let [(c_short, s_short), (c_tall, s_tall)] = figures;
-        println!(
-            "{name}: cadence sqrt(l/g) {c_short:.3} vs {c_tall:.3}, step/l {s_short:.3} vs {s_tall:.3}"
-        );
-        if (c_short - c_tall).abs() > 0.1 * c_tall {
-            bad.push(format!("{name}: cadence {c_short:.3} vs {c_tall:.3}"));
-        }
-        if (s_short - s_tall).abs() > 0.1 * s_tall {
-            bad.push(format!("{name}: step length {s_short:.3} vs {s_tall:.3}"));
-        }
+        compare_dimensionless(name, figures, &mut bad);
     }
     assert!(bad.is_empty(), "{bad:#?}");
 }
@@ -496,16 +502,7 @@ fn legs_of_0_8_and_1_2_m_at_one_froude_number_run_alike() {
             }
             (f.dimensionless_cadence(l, g), f.step_length_m / l)
         });
-        let [(c_short, s_short), (c_tall, s_tall)] = figures;
-        println!(
-            "{name}: cadence sqrt(l/g) {c_short:.3} vs {c_tall:.3}, step/l {s_short:.3} vs {s_tall:.3}"
-        );
-        if (c_short - c_tall).abs() > 0.1 * c_tall {
-            bad.push(format!("{name}: cadence {c_short:.3} vs {c_tall:.3}"));
-        }
-        if (s_short - s_tall).abs() > 0.1 * s_tall {
-            bad.push(format!("{name}: step length {s_short:.3} vs {s_tall:.3}"));
-        }
+        compare_dimensionless(name, figures, &mut bad);
     }
     assert!(bad.is_empty(), "{bad:#?}");
 }

@@ -289,19 +289,32 @@ impl Character {
         }
     }
 
+    /// The foot on `side` lifts for a walking step's swing (of the steady gait's duration).
     pub(super) fn lift_off(&mut self, ctx: &StepContext, side: Side, out: &mut StepOutput) {
         let nominal = self.nominal_swing_s();
+        self.start_swing(ctx, side, nominal, out);
+        self.state.phase = GaitPhase::Stepping { swing: side };
+    }
+
+    /// The foot on `side` leaves its support for a swing planned to last `duration_s` (s),
+    /// from where it stands, with the lift-off event.
+    pub(super) fn start_swing(
+        &mut self,
+        ctx: &StepContext,
+        side: Side,
+        duration_s: f64,
+        out: &mut StepOutput,
+    ) {
         let f = &mut self.state.feet[side.index()];
         f.contact = FootContact::Swing;
         f.slipping = false;
         f.swing_start = f.pos_world;
         f.swing_target = f.pos_world;
         f.swing_time_s = 0.0;
-        f.swing_duration_s = nominal;
+        f.swing_duration_s = duration_s;
         f.clearance = None;
         f.impulse_n_s = DVec3::ZERO;
         out.push_footstep(ctx, side, FootstepKind::LiftOff, f);
-        self.state.phase = GaitPhase::Stepping { swing: side };
     }
 
     /// The swing foot's planned foothold (world, on the surface) if a leg of rest length

@@ -30,7 +30,7 @@ use glam::DVec3;
 
 use super::gait::HEEL_RISE_SHARE_OF_FOOT;
 use super::shared::{horizontal, Desired};
-use super::state::{FootContact, FootstepKind, Gait, GaitPhase, RunCycle, RunExtension, Side};
+use super::state::{FootContact, Gait, GaitPhase, RunCycle, RunExtension, Side};
 use super::{Character, StepContext, StepOutput};
 use crate::params::LegModel;
 
@@ -426,16 +426,7 @@ impl Character {
     /// foot when a run starts from double support).
     fn running_lift_off(&mut self, ctx: &StepContext, side: Side, out: &mut StepOutput) {
         let (step_s, _) = self.running_cycle_s();
-        let f = &mut self.state.feet[side.index()];
-        f.contact = FootContact::Swing;
-        f.slipping = false;
-        f.swing_start = f.pos_world;
-        f.swing_target = f.pos_world;
-        f.swing_time_s = 0.0;
-        f.swing_duration_s = 2.0 * step_s;
-        f.clearance = None;
-        f.impulse_n_s = DVec3::ZERO;
-        out.push_footstep(ctx, side, FootstepKind::LiftOff, f);
+        self.start_swing(ctx, side, 2.0 * step_s, out);
     }
 
     /// Stage 8 for a swing foot of a running cycle: its foothold is re-planned at the
