@@ -49,6 +49,8 @@ pub(crate) struct SteadyStepMemo {
 /// The gait's timing of one step, from the commanded speed and the ground ahead.
 #[derive(Debug, Clone, Copy, Default)]
 pub(crate) struct StepTiming {
+    /// The commanded horizontal speed the timing is for, m/s (the gait label's too).
+    pub desired_speed_mps: f64,
     /// The walking step: its duration (swing and double support), s.
     pub step_s: f64,
     /// Its double support, s (0: none, a swing of `swing_duration_s`).

@@ -3,7 +3,6 @@
 
 use glam::DVec3;
 
-use super::gait::HEEL_RISE_SHARE_OF_FOOT;
 use super::state::{FootContact, FootstepKind, GaitPhase, Side};
 use super::{Character, StepContext, StepOutput};
 
@@ -16,18 +15,11 @@ impl Character {
         // carrying the body the foot starts a swing, with no leg carrying it the body flies.
         let over: [bool; 2] = Side::BOTH.map(|side| {
             let f = &self.state.feet[side.index()];
-            // The trailing foot of a double support (in stance, its step begun) reaches
-            // farther by its heel's rise.
-            // So does a running stance leg, which pushes off on the toe.
-            let reach = match self.state.phase {
-                _ if self.state.run.active => {
-                    l + HEEL_RISE_SHARE_OF_FOOT * self.params.foot_length_m
-                }
-                GaitPhase::Stepping { swing } if swing == side => {
-                    l + HEEL_RISE_SHARE_OF_FOOT * self.params.foot_length_m
-                }
-                _ => l,
-            };
+            // The trailing foot of a double support (in stance, its step begun) and a running
+            // stance leg push off on the toe: they reach farther by the heel's rise.
+            let on_toe = self.state.run.active
+                || matches!(self.state.phase, GaitPhase::Stepping { swing } if swing == side);
+            let reach = if on_toe { self.toe_reach_m() } else { l };
             f.contact == FootContact::Stance && f.leg_length_m > reach * 1.01
         });
         // A foot that leaves the ground this step does not land again in this step's landing

@@ -27,7 +27,7 @@ impl Character {
         self.state.heading_rad = heading_target;
         self.state.gait = Gait::for_speed(
             self.state.gait,
-            horizontal(self.state.desired_velocity_mps).length(),
+            self.cache.timing.desired_speed_mps,
             self.params.leg_rest_length_m,
             ctx.g,
         );
@@ -116,12 +116,11 @@ impl Character {
         supports: &mut Supports,
         out: &mut StepOutput,
     ) -> f64 {
-        let l = self.params.leg_rest_length_m;
-        let heel_rise = HEEL_RISE_SHARE_OF_FOOT * self.params.foot_length_m;
+        let (l, toe_reach) = (self.params.leg_rest_length_m, self.toe_reach_m());
         // The trailing leg holds the length it has reached (heel off the ground, the contact
         // at the toe): it carries load without pulling the body back.
         let f = &mut self.state.feet[trailing.index()];
-        f.leg_target_length_m = f.leg_length_m.clamp(l, l + heel_rise);
+        f.leg_target_length_m = f.leg_length_m.clamp(l, toe_reach);
         let s = &mut self.state;
         let steps_left = (s.double_support_left_s / ctx.dt_s).round().max(1.0);
         let share = s.push_off_left_n_s / steps_left;
@@ -140,7 +139,7 @@ impl Character {
                 self.state.phase = GaitPhase::Standing;
             }
         }
-        share.max(0.0)
+        share
     }
 
     /// The swing duration of a step now, s: the steady gait's (see [`Self::step_timing`]).
@@ -191,6 +190,7 @@ impl Character {
                 (steady_step_s, steady_step_s - swing)
             };
         self.cache.timing = StepTiming {
+            desired_speed_mps: speed,
             step_s,
             double_support_s,
             steady_step_s,
@@ -399,7 +399,7 @@ impl Character {
         if u > 0.0 {
             self.push_along_trailing_leg(trailing, v_cmd, u, supports, ctx, out);
         }
-        u.max(0.0)
+        u
     }
 
     /// The trailing leg's push-off direction (unit, world): the leg (foot to hip) in the
@@ -475,10 +475,6 @@ impl Character {
 /// The longest swing as a share of a walking step, the rest of the step being double support
 /// (people: about 0.8 at a brisk walk, less when slower).
 const MAX_SWING_SHARE_OF_STEP: f64 = 0.8;
-
-/// How far the trailing foot's heel rises in double support, as a share of the foot's
-/// length: the leg's contact moves to the toe and the leg reaches that much farther.
-pub(super) const HEEL_RISE_SHARE_OF_FOOT: f64 = 0.5;
 
 /// Share of the speed error to the command that one push-off corrects (the rest is left to
 /// later steps: correcting it all at once makes the gait limp, alternating long and short

@@ -481,9 +481,8 @@ impl Character {
                     let target = length + (capped[side.index()] + k_d * v_rel) / k_s;
                     f.knee_yield_m = f.knee_yield_m.max(f.leg_target_length_m - target);
                 }
-                let load = capped;
                 f[side.index()] = coulomb_clamp(
-                    n * load[side.index()],
+                    n * capped[side.index()],
                     surface_normal,
                     self.params.friction_coefficient,
                 );

@@ -28,7 +28,6 @@ use core::f64::consts::PI;
 
 use glam::DVec3;
 
-use super::gait::HEEL_RISE_SHARE_OF_FOOT;
 use super::shared::{horizontal, Desired};
 use super::state::{FootContact, Gait, GaitPhase, RunCycle, RunExtension, Side};
 use super::{Character, StepContext, StepOutput};
@@ -339,9 +338,7 @@ impl Character {
         };
         // The last step of the extension may carry the leg past its rest length, onto the
         // toe (the heel's rise), so it leaves the ground at the planned rate.
-        let reach =
-            self.params.leg_rest_length_m + HEEL_RISE_SHARE_OF_FOOT * self.params.foot_length_m;
-        rate.min((reach - length) / ctx.dt_s)
+        rate.min((self.toe_reach_m() - length) / ctx.dt_s)
     }
 
     /// The spring-damper leg's gains in a running stance: stiffness `k_s = m w^2` (N/m) and
