@@ -170,7 +170,7 @@ pub(crate) struct Foothold {
 
 /// A speed error (m/s) that calls for quick steps: well above the gait's own oscillation
 /// (about 0.15 m/s at 1 m/s).
-pub(crate) const URGENT_SPEED_ERROR_MPS: f64 = 0.4;
+const URGENT_SPEED_ERROR_MPS: f64 = 0.4;
 
 /// A foothold farther than this fraction of the maximum step length is urgent.
 const URGENT_STEP_FRACTION: f64 = 0.85;
@@ -243,10 +243,9 @@ pub(crate) fn plan_foothold(
     };
     let left = i.heading_left_xz;
     let speed_cmd = i.desired_speed_mps;
-    // The steady gait's forward offset: the capture point lies this far past the foothold
-    // at touchdown (0 when stopping).
-    let mut steady_forward_offset_m = 0.0;
-    let mut target = if speed_cmd > 0.05 {
+    // The foothold, and the steady gait's forward offset: the capture point lies this far
+    // past the foothold at touchdown (0 when stopping).
+    let (mut target, steady_forward_offset_m) = if speed_cmd > 0.05 {
         // Walking: short of the capture point by the offsets of a steady gait, so the
         // body moves on past the foot at the commanded speed. The hips already stand
         // apart, so only the remaining width swings the body sideways.
@@ -258,11 +257,10 @@ pub(crate) fn plan_foothold(
             i.step_duration_s,
             omega,
         );
-        steady_forward_offset_m = b_f;
-        xi - fwd * b_f + left * (i.side_sign * b_l)
+        (xi - fwd * b_f + left * (i.side_sign * b_l), b_f)
     } else {
         // Stopping: land on the capture point, which brings the body to rest over it.
-        xi
+        (xi, 0.0)
     };
     // Eq 8: the push/pull bias.
     if p.pull_bias_enabled {

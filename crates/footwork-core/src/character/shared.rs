@@ -271,9 +271,7 @@ impl Character {
             && stance.surface_normal.y > LEVEL_NORMAL_Y
             && (other_y - stance.pos_world.y).abs() <= LEVEL_STEP_HEIGHT_M
     }
-}
 
-impl Character {
     /// The reach of a leg on its toe, m: the rest length and the heel's rise
     /// ([`HEEL_RISE_SHARE_OF_FOOT`] of the foot's length). A walking double support's trailing
     /// leg and a running stance leg push off this far.
