@@ -49,6 +49,7 @@ pub mod csv;
 pub mod error;
 pub mod export;
 pub mod gltf;
+mod heel_rise;
 pub mod ik;
 pub mod pose;
 pub mod record;

@@ -1,0 +1,64 @@
+//! The heel rise of a stance foot the leg cannot reach flat (the trailing foot of a walking
+//! double support, whose leg the core lets reach past its rest length onto the toe): the foot
+//! pivots about its ball, the toes staying down.
+
+use glam::{DMat3, DVec3};
+
+/// A heel rise: the foot's pitch about its side axis and where the ankle goes.
+pub(crate) struct HeelRise {
+    /// Pitch of the foot about its ball, rad (heel up).
+    pub angle_rad: f64,
+    /// The ankle's position with the heel raised, world, m.
+    pub ankle_world_m: DVec3,
+}
+
+/// The heel rise that lets a leg of `leg_m` (m, hip to ankle when straight) from `hip`
+/// (world, m) reach a foot whose flat ankle would be at `ankle_flat` (world, m), with axes
+/// `foot_m` and its ball at `ball_foot_local_m` (m, the foot's frame): the foot pivots about its
+/// ball by the smallest pitch that brings the ankle to the leg's reach, at most
+/// [`MAX_HEEL_RISE_RAD`]; `None` when the flat foot is already within reach or no pitch up to
+/// that brings it there. In closed form: with `b` the ball from the hip and `v` the ankle
+/// from the ball, both in the foot's frame, the squared reach after a pitch `a` about the
+/// frame's x axis is `|b|^2 + |v|^2 + 2 (b_x v_x + A cos a + B sin a)` with
+/// `A = b_y v_y + b_z v_z` and `B = b_z v_y - b_y v_z`, and it first falls to `r^2` at
+/// `a = phi + acos(C / rho)`, `rho cos(phi) = A`, `rho sin(phi) = B`,
+/// `C = (r^2 - |b|^2 - |v|^2) / 2 - b_x v_x`.
+pub(crate) fn heel_rise_to_reach(
+    leg_m: f64,
+    ball_foot_local_m: DVec3,
+    hip: DVec3,
+    ankle_flat: DVec3,
+    foot_m: &DMat3,
+) -> Option<HeelRise> {
+    let reach = leg_m * (1.0 - HEEL_RISE_REACH_MARGIN);
+    if (ankle_flat - hip).length_squared() <= reach * reach {
+        return None;
+    }
+    let ball = ankle_flat + *foot_m * ball_foot_local_m;
+    let b = foot_m.transpose() * (ball - hip);
+    let v = -ball_foot_local_m;
+    let a_cos = b.y * v.y + b.z * v.z;
+    let b_sin = b.z * v.y - b.y * v.z;
+    let rho = (a_cos * a_cos + b_sin * b_sin).sqrt();
+    let c = 0.5 * (reach * reach - b.length_squared() - v.length_squared()) - b.x * v.x;
+    if rho <= 1.0e-12 || c.abs() > rho {
+        return None;
+    }
+    let angle_rad = libm::atan2(b_sin, a_cos) + libm::acos(c / rho);
+    if angle_rad > MAX_HEEL_RISE_RAD {
+        return None;
+    }
+    let (sin, cos) = libm::sincos(angle_rad);
+    let pitched = DVec3::new(v.x, v.y * cos - v.z * sin, v.y * sin + v.z * cos);
+    Some(HeelRise {
+        angle_rad,
+        ankle_world_m: ball + *foot_m * pitched,
+    })
+}
+
+/// The largest heel rise, rad (about 57 degrees; people push off at up to 40-50).
+const MAX_HEEL_RISE_RAD: f64 = 1.0;
+
+/// The share of the leg's length it stops short of when it reaches a raised heel's ankle
+/// (a straight knee is the IK's singular case).
+pub(crate) const HEEL_RISE_REACH_MARGIN: f64 = 1.0e-3;
