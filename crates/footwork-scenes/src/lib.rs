@@ -17,6 +17,7 @@
 #![warn(missing_docs)]
 
 pub mod error;
+mod located;
 pub mod run;
 pub mod scene;
 pub mod schedule;

@@ -1,18 +1,17 @@
 //! From parsed TOML to a ready-to-step [`Scene`]: defaults filled in, every number checked,
 //! and every error of the core mapped back to the line and column of the value that caused it.
 
-use std::fmt::Display;
 use std::ops::Range;
 
 use footwork_core::glam::{DVec2, DVec3};
 use footwork_core::{
-    BridgeParams, CharacterInit, CharacterParams, Command, DragBox, LegModel, ParamError, Pull,
-    Push, RandomPushes, Rope, SimError, Terrain, TerrainPiece, World, WorldParams, DEFAULT_DT_S,
-    GRAVITY_MPS2,
+    BridgeParams, CharacterInit, CharacterParams, Command, DragBox, LegModel, Pull, Push,
+    RandomPushes, Rope, Terrain, TerrainPiece, World, WorldParams, DEFAULT_DT_S, GRAVITY_MPS2,
 };
 use toml::Spanned;
 
-use crate::error::{ScenarioError, ScenarioErrorKind};
+use crate::error::ScenarioError;
+use crate::located::{fmt_value, opt, vec3, Ctx, Spans};
 use crate::schema::*;
 
 /// Longest accepted scenario, s of simulated time.
@@ -158,188 +157,6 @@ impl Scene {
     /// Number of fixed steps to simulate: `duration_s / dt_s` rounded, at least one.
     pub fn step_count(&self) -> u64 {
         (self.duration_s / self.world.dt_s()).round().max(1.0) as u64
-    }
-}
-
-/// Where the values of one table came from: core field names mapped to TOML paths and spans,
-/// so a [`ParamError`] from the core can be reported at the line and column of its value.
-struct Spans {
-    /// Core name, TOML path, span, and whether an error shows the value as written (a count
-    /// the loader had to clamp to give the core) rather than the core's value.
-    entries: Vec<(String, String, Range<usize>, bool)>,
-    table_path: String,
-    table_span: Range<usize>,
-}
-
-impl Spans {
-    fn new(table_path: impl Into<String>, table_span: Range<usize>) -> Self {
-        Self {
-            entries: Vec::new(),
-            table_path: table_path.into(),
-            table_span,
-        }
-    }
-
-    fn add(
-        &mut self,
-        core_name: impl Into<String>,
-        toml_path: impl Into<String>,
-        span: Range<usize>,
-    ) {
-        self.entries
-            .push((core_name.into(), toml_path.into(), span, false));
-    }
-
-    /// Registers a value that errors show as written in the text (see `entries`).
-    fn add_as_written(
-        &mut self,
-        core_name: impl Into<String>,
-        toml_path: impl Into<String>,
-        span: Range<usize>,
-    ) {
-        self.entries
-            .push((core_name.into(), toml_path.into(), span, true));
-    }
-
-    /// The TOML path and span of a core field: the longest registered name that is the field
-    /// or a prefix of it ending at `.` or `[` (vector components, list items).
-    fn lookup(&self, core_field: &str) -> (String, Range<usize>, bool) {
-        let best = self
-            .entries
-            .iter()
-            .filter(|(name, _, _, _)| {
-                core_field == name
-                    || (core_field.starts_with(name.as_str())
-                        && matches!(core_field.as_bytes().get(name.len()), Some(b'.' | b'[')))
-            })
-            .max_by_key(|(name, _, _, _)| name.len());
-        match best {
-            Some((name, path, span, as_written)) => (
-                format!("{path}{}", &core_field[name.len()..]),
-                span.clone(),
-                *as_written,
-            ),
-            None => (
-                format!(
-                    "{}.{}",
-                    self.table_path,
-                    core_field.rsplit('.').next().unwrap_or(core_field)
-                ),
-                self.table_span.clone(),
-                false,
-            ),
-        }
-    }
-}
-
-/// The scenario text and its name, to locate errors.
-struct Ctx<'a> {
-    source_name: &'a str,
-    text: &'a str,
-}
-
-fn fmt_value(v: f64) -> String {
-    if v.is_nan() {
-        "nan".into()
-    } else if v.is_infinite() {
-        if v > 0.0 {
-            "inf".into()
-        } else {
-            "-inf".into()
-        }
-    } else {
-        format!("{v}")
-    }
-}
-
-impl Ctx<'_> {
-    fn invalid(
-        &self,
-        span: Range<usize>,
-        field: &str,
-        value: impl Display,
-        allowed: impl Into<String>,
-    ) -> ScenarioError {
-        ScenarioError::invalid(
-            self.source_name,
-            self.text,
-            Some(span),
-            field,
-            value.to_string(),
-            allowed,
-        )
-    }
-
-    fn param(&self, spans: &Spans, e: ParamError) -> ScenarioError {
-        let (path, span, as_written) = spans.lookup(&e.field);
-        let value = match self.text.get(span.clone()) {
-            Some(written) if as_written => written.trim().to_string(),
-            _ => fmt_value(e.value),
-        };
-        self.invalid(span, &path, value, e.allowed)
-    }
-
-    fn sim(&self, spans: &Spans, e: SimError) -> ScenarioError {
-        match e {
-            SimError::Param(p) => self.param(spans, p),
-            other => {
-                let mut err = ScenarioError::new(
-                    ScenarioErrorKind::Build,
-                    self.source_name,
-                    other.to_string(),
-                );
-                err.location = Some(crate::error::Location::of_offset(
-                    self.text,
-                    spans.table_span.start,
-                ));
-                err.field = Some(spans.table_path.clone());
-                err
-            }
-        }
-    }
-
-    fn range(&self, n: &Num, field: &str, lo: f64, hi: f64) -> Result<f64, ScenarioError> {
-        let v = *n.get_ref();
-        if v.is_finite() && v >= lo && v <= hi {
-            Ok(v)
-        } else {
-            Err(self.invalid(
-                n.span(),
-                field,
-                fmt_value(v),
-                format!("finite, in [{lo}, {hi}]"),
-            ))
-        }
-    }
-
-    fn int(&self, n: &Spanned<i64>, field: &str, lo: i64, hi: i64) -> Result<i64, ScenarioError> {
-        let v = *n.get_ref();
-        if v >= lo && v <= hi {
-            Ok(v)
-        } else {
-            Err(self.invalid(n.span(), field, v, format!("an integer in [{lo}, {hi}]")))
-        }
-    }
-}
-
-/// Reads an optional number, registering its span under `core_name`.
-fn opt(spans: &mut Spans, core_name: &str, path: &str, n: &OptNum, default: f64) -> f64 {
-    match n {
-        Some(s) => {
-            spans.add(core_name, path, s.span());
-            *s.get_ref()
-        }
-        None => default,
-    }
-}
-
-fn vec3(spans: &mut Spans, core_name: &str, path: &str, v: &Option<Vec3>, default: DVec3) -> DVec3 {
-    match v {
-        Some(s) => {
-            spans.add(core_name, path, s.span());
-            DVec3::from_array(*s.get_ref())
-        }
-        None => default,
     }
 }
 
