@@ -53,7 +53,7 @@ int main(void) {
     size_t got = 0;
     do {
       check(world, fw_world_drain_events(world, events, 64, &got), "events");
-      for (size_t i = 0; i < got; i++) touchdowns += events[i].kind == FW_EVENT_TOUCHDOWN;
+      for (size_t i = 0; i < got; i++) touchdowns += events[i].kind == FW_EVENT_KIND_TOUCHDOWN;
     } while (got == 64);
   }
 

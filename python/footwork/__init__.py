@@ -11,14 +11,20 @@ impulses, after Kenwright), for balance, gait and push-recovery studies.
   ``poses()`` as numpy arrays over every character.
 - ``GAITS``: ``("standing", "walking", "running")``, the names of ``state()["gait"]``'s codes
   (``trajectory["gait"]`` has the names themselves).
+- ``CODES``: every code of the state and events by name (``CODES["phase"]["flight"]``), the
+  same as the C library's and the viewer's.
 - ``sweep(scenarios, map=map)``: many runs with any map (``map``,
   ``ProcessPoolExecutor().map``, ``ray_map``); the same results whichever map.
 - Errors: ``ScenarioError`` (a ``ValueError`` with ``line``, ``column``, ``field``, ``value``,
-  ``allowed``), ``SimulationError``; NaN or infinite inputs raise ``ValueError``.
+  ``allowed``), ``ParameterError`` (a ``ValueError`` with ``field``, ``value``, ``allowed``: a
+  character parameter by the caller's name), ``SimulationError``; NaN or infinite inputs raise
+  ``ValueError``, a parameter that is not a number ``TypeError``.
 """
 
 from ._footwork import (
+    CODES,
     GAITS,
+    ParameterError,
     RunResult,
     Scenario,
     ScenarioError,
@@ -29,7 +35,9 @@ from ._footwork import (
 from ._sweep import ray_map, sweep
 
 __all__ = [
+    "CODES",
     "GAITS",
+    "ParameterError",
     "RunResult",
     "Scenario",
     "ScenarioError",

@@ -3,24 +3,22 @@
 
 use footwork_embed::glam::{DVec2, DVec3};
 use footwork_embed::{
-    EmbedError, FootContact, FootstepKind, Gait, GaitPhase, Side, Simulation, SupportBody,
-    WorldParams,
+    codes, EmbedError, FootContact, FootstepKind, Gait, Simulation, SupportBody, WorldParams,
 };
 use numpy::ndarray::{Array1, Array2, Array3};
 use numpy::{IntoPyArray, PyArray1};
 use pyo3::exceptions::{PyIndexError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use toml_edit::DocumentMut;
 
 use crate::errors::{scenario_error, SimulationError};
-use crate::scenario::{to_toml, Scenario};
+use crate::scenario::Scenario;
 
 /// Maps an embedding-API error to the Python exception of its kind.
 pub fn embed_error(py: Python<'_>, e: &EmbedError) -> PyErr {
     match e {
         EmbedError::Scenario(s) => scenario_error(py, s),
-        EmbedError::Param(p) => PyValueError::new_err(p.to_string()),
+        EmbedError::Param(p) => crate::params::param_error(py, p, &[]),
         EmbedError::UnknownId { .. } => PyIndexError::new_err(e.to_string()),
         EmbedError::Diverged { .. } => SimulationError::new_err(e.to_string()),
         EmbedError::Skeleton { .. } | EmbedError::Pose { .. } => {
@@ -45,35 +43,13 @@ fn finite(values: &[f64], what: &str) -> PyResult<()> {
     }
 }
 
-/// Numeric code of a gait phase in `state()["phase"]`.
-fn phase_code(p: GaitPhase) -> u8 {
-    match p {
-        GaitPhase::Standing => 0,
-        GaitPhase::Stepping { swing: Side::Left } => 1,
-        GaitPhase::Stepping { swing: Side::Right } => 2,
-        GaitPhase::Flight => 3,
-    }
-}
-
 /// The gaits in the order of their codes in `state()["gait"]`: `footwork.GAITS`.
 pub const GAITS: [Gait; 3] = [Gait::Standing, Gait::Walking, Gait::Running];
 
-/// Numeric code of a gait in `state()["gait"]`: its index in [`GAITS`].
-fn gait_code(g: Gait) -> u8 {
-    match g {
-        Gait::Standing => 0,
-        Gait::Walking => 1,
-        Gait::Running => 2,
-    }
-}
-
-/// Numeric code of a foot contact in `state()["contact"]`.
-fn contact_code(c: FootContact) -> u8 {
-    match c {
-        FootContact::Stance => 0,
-        FootContact::Swing => 1,
-        FootContact::Flight => 2,
-    }
+/// A code of `footwork_embed::codes` that is never negative (phase, gait, contact, foot,
+/// event kind) in a `uint8` numpy column.
+fn small(code: i32) -> u8 {
+    u8::try_from(code).unwrap_or(u8::MAX)
 }
 
 /// A live world: terrain, bridge, boxes and characters, stepped at a fixed time step.
@@ -119,33 +95,6 @@ impl World {
     }
 }
 
-/// Character parameters as a scenario file writes them (`mass_kg`, `leg = {impulse = {...}}`,
-/// ...), validated by the scenes loader: the same names, ranges and errors as a file.
-fn character_params(
-    py: Python<'_>,
-    params: Option<&Bound<'_, PyDict>>,
-) -> PyResult<footwork_embed::CharacterParams> {
-    let mut doc: DocumentMut = "schema_version = 1\nduration_s = 0.01\n[[characters]]\n"
-        .parse()
-        .expect("a constant, valid TOML");
-    if let Some(params) = params {
-        let table = doc["characters"]
-            .as_array_of_tables_mut()
-            .and_then(|a| a.get_mut(0))
-            .expect("the constant has one character table");
-        for (k, v) in params.iter() {
-            let key: String = k.extract()?;
-            table.insert(
-                &key,
-                toml_edit::Item::Value(to_toml(&v, &format!("characters[0].{key}"))?),
-            );
-        }
-    }
-    let scenario = Scenario::parse(py, &doc.to_string(), "<add_character>")?;
-    let scene = scenario.inner.build().map_err(|e| scenario_error(py, &e))?;
-    Ok(scene.world.characters()[0].params.clone())
-}
-
 #[pymethods]
 impl World {
     /// An empty world on flat ground at y = 0 with this fixed step (s, in [1/1000, 1/30]) and
@@ -173,9 +122,14 @@ impl World {
     }
 
     /// Adds a character standing at ground point `position_xz_m` = (x, z) facing
-    /// `heading_rad` (0 = +Z) and returns its id. `params` are character parameters with the
-    /// names a scenario file gives them (`{"mass_kg": 80.0, "friction_coefficient": 0.5}`),
-    /// validated as a file is (`ScenarioError`); the rest keep their defaults.
+    /// `heading_rad` (0 = +Z) and returns its id. `params` are character parameters by the
+    /// names of the scenario format (`{"mass_kg": 80.0, "friction_coefficient": 0.5}`; a leg
+    /// model's dotted, `"leg.impulse.restitution"`, or nested as a file writes it); the rest
+    /// keep their defaults, which follow a given `leg_rest_length_m`, and a
+    /// `leg.spring_damper` parameter selects the spring-damper leg. A value that is not a
+    /// number raises `TypeError`; an unknown name or a value out of range `ParameterError`
+    /// (a `ValueError` whose `field`, `value` and `allowed` are the caller's key, its value and
+    /// the range). Nothing is added on error.
     #[pyo3(signature = (position_xz_m = (0.0, 0.0), heading_rad = 0.0, velocity_mps = (0.0, 0.0, 0.0), params = None))]
     fn add_character(
         &mut self,
@@ -188,7 +142,7 @@ impl World {
         finite(&[position_xz_m.0, position_xz_m.1], "position_xz_m")?;
         finite(&[heading_rad], "heading_rad")?;
         let velocity = vec3(velocity_mps.into(), "velocity_mps")?;
-        let params = character_params(py, params)?;
+        let (params, pairs) = crate::params::character_params(py, params)?;
         let init = footwork_embed::CharacterInit {
             position_xz: DVec2::new(position_xz_m.0, position_xz_m.1),
             heading_rad,
@@ -197,13 +151,13 @@ impl World {
         };
         self.sim
             .add_character(params, init)
-            .map_err(|e| embed_error(py, &e))
+            .map_err(|e| crate::params::add_error(py, &e, &pairs))
     }
 
     /// Sets one parameter of a live character by its table name (`friction_coefficient`,
     /// `leg.impulse.restitution`, a flag as 0 or 1; `footwork_embed::Simulation::set_param`,
-    /// the C library's path). Checked against its range (`ValueError`); mass and body kind stay
-    /// as built. On error nothing changes.
+    /// the C library's path). Checked against its range (`ParameterError`, a `ValueError`); mass
+    /// and body kind stay as built. On error nothing changes.
     #[pyo3(signature = (name, value, id = None))]
     fn set_param(
         &mut self,
@@ -213,7 +167,13 @@ impl World {
         id: Option<usize>,
     ) -> PyResult<()> {
         finite(&[value], name)?;
-        self.each(py, id, |s, i| s.set_param(i, name, value))
+        let pairs = [(name.to_string(), value)];
+        for i in self.ids(id)? {
+            self.sim
+                .set_param(i, name, value)
+                .map_err(|e| crate::params::add_error(py, &e, &pairs))?;
+        }
+        Ok(())
     }
 
     /// One parameter of character `id` by its table name (a flag as 0 or 1).
@@ -355,10 +315,12 @@ impl World {
     /// Every character's state as numpy arrays, row i = character i: `com_m` (N, 3),
     /// `velocity_mps` (N, 3), `orientation_wxyz` (N, 4, body to world), `angular_velocity_rps`
     /// (N, 3), `feet_m` (N, 2, 3, left then right), `hips_m` (N, 2, 3), `contact` (N, 2 bool,
-    /// in stance), `foot_state` (N, 2: 0 stance, 1 swing, 2 flight), `slipping` (N, 2 bool),
-    /// `leg_length_m` (N, 2), `phase` (N: 0 standing, 1 left swing, 2 right swing, 3 flight),
-    /// `gait` (N: 0 standing, 1 walking, 2 running, the index in `footwork.GAITS`), `fallen`
-    /// (N bool), `steps` (N), `slips` (N), `heading_rad` (N), and `time_s`.
+    /// in stance), `foot_state` (N, 2: the `footwork.CODES["contact"]` codes, 0 stance, 1
+    /// swing, 2 flight), `slipping` (N, 2 bool), `leg_length_m` (N, 2), `phase` (N:
+    /// `CODES["phase"]`, 0 standing, 1 stepping, 2 flight), `swing_foot` (N: the stepping
+    /// foot, `CODES["foot"]`, 0 left, 1 right; -1 when not stepping), `gait` (N:
+    /// `CODES["gait"]`, 0 standing, 1 walking, 2 running, the index in `footwork.GAITS`),
+    /// `fallen` (N bool), `steps` (N), `slips` (N), `heading_rad` (N), and `time_s`.
     fn state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let n = self.sim.character_count();
         let mut com = Array2::<f64>::zeros((n, 3));
@@ -373,6 +335,7 @@ impl World {
         let mut legs = Array2::<f64>::zeros((n, 2));
         let mut on_plank = Array2::<bool>::from_elem((n, 2), false);
         let mut phase = Array1::<u8>::zeros(n);
+        let mut swing_foot = Array1::<i8>::zeros(n);
         let mut gait = Array1::<u8>::zeros(n);
         let mut fallen = Array1::<bool>::from_elem(n, false);
         let mut steps = Array1::<u32>::zeros(n);
@@ -394,13 +357,15 @@ impl World {
                     hips[[i, s, k]] = foot.hip_pos_world[k];
                 }
                 contact[[i, s]] = foot.contact == FootContact::Stance;
-                foot_state[[i, s]] = contact_code(foot.contact);
+                foot_state[[i, s]] = small(codes::contact(foot.contact));
                 slipping[[i, s]] = foot.slipping;
                 legs[[i, s]] = foot.leg_length_m;
                 on_plank[[i, s]] = foot.support != SupportBody::Ground;
             }
-            phase[i] = phase_code(f.phase);
-            gait[i] = gait_code(f.gait);
+            phase[i] = small(codes::phase(f.phase));
+            // -1 (no foot) or a foot's code.
+            swing_foot[i] = i8::try_from(codes::swing_foot(f.phase)).unwrap_or(i8::MAX);
+            gait[i] = small(codes::gait(f.gait));
             fallen[i] = f.fall_time_s.is_some();
             steps[i] = f.steps;
             slips[i] = f.slips;
@@ -420,6 +385,7 @@ impl World {
         d.set_item("on_plank", on_plank.into_pyarray(py))?;
         d.set_item("leg_length_m", legs.into_pyarray(py))?;
         d.set_item("phase", phase.into_pyarray(py))?;
+        d.set_item("swing_foot", swing_foot.into_pyarray(py))?;
         d.set_item("gait", gait.into_pyarray(py))?;
         d.set_item("fallen", fallen.into_pyarray(py))?;
         d.set_item("steps", steps.into_pyarray(py))?;
@@ -490,8 +456,9 @@ impl World {
     }
 
     /// Removes and returns the footstep events since the last call, as arrays: `time_s`,
-    /// `character`, `foot` (0 left, 1 right), `touchdown` (bool; false = lift-off), `pos_m`
-    /// (E, 3), `on_plank` (bool).
+    /// `character`, `foot` (`CODES["foot"]`: 0 left, 1 right), `kind` (`CODES["event_kind"]`:
+    /// 0 touchdown, 1 lift-off), `touchdown` (bool; false = lift-off), `pos_m` (E, 3),
+    /// `support` (`CODES["support"]`: -1 the ground, k plank k), `on_plank` (bool).
     fn events<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let events = self.sim.drain_events(usize::MAX);
         let e = events.len();
@@ -512,7 +479,18 @@ impl World {
         )?;
         d.set_item(
             "foot",
-            PyArray1::from_iter(py, events.iter().map(|ev| u8::from(ev.foot == Side::Right))),
+            PyArray1::from_iter(py, events.iter().map(|ev| small(codes::foot(ev.foot)))),
+        )?;
+        d.set_item(
+            "kind",
+            PyArray1::from_iter(
+                py,
+                events.iter().map(|ev| small(codes::event_kind(ev.kind))),
+            ),
+        )?;
+        d.set_item(
+            "support",
+            PyArray1::from_iter(py, events.iter().map(|ev| codes::support(ev.support))),
         )?;
         d.set_item(
             "touchdown",

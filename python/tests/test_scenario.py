@@ -167,3 +167,15 @@ def test_scenarios_pickle_with_their_edits():
     assert t == s
     assert t.get("characters[0].mass_kg") == 81.0
     assert t.source == "builtin:stand"
+
+
+def test_an_error_names_the_key_the_text_wrote_slope_not_ramp():
+    text = (
+        "schema_version = 1\nduration_s = 1.0\n[[world.terrain]]\n"
+        "slope = { start_xz_m = [0.0, 2.0], angle_rad = 2.0, up_length_m = 5.0 }\n[[characters]]\n"
+    )
+    with pytest.raises(fw.ScenarioError) as e:
+        fw.Scenario.from_toml(text).world()
+    assert e.value.field == "world.terrain[0].slope.angle_rad"
+    assert (e.value.line, e.value.column) == (4, 48)
+    assert e.value.value == "2" and e.value.allowed == "finite, in [0, 1.2]"

@@ -58,6 +58,7 @@ def test_the_gait_codes_follow_each_characters_commanded_speed():
     w.step(3)
     gait = w.state()["gait"]
     assert gait.dtype == np.uint8
+    assert fw.CODES["gait"] == {name: code for code, name in enumerate(fw.GAITS)}
     assert [fw.GAITS[g] for g in gait] == ["standing", "walking", "running"]
     w.stand(id=2)
     w.step(1)
@@ -121,18 +122,51 @@ def test_poses_of_every_character():
     np.testing.assert_allclose(pos[:, 0, [0, 2]], com[:, [0, 2]], atol=0.3)
 
 
-def test_character_parameters_are_validated_as_a_file_is():
+def test_character_parameters_are_read_directly_and_errors_name_the_callers_key():
     w = fw.World()
     heavy = w.add_character(params={"mass_kg": 90.0, "friction_coefficient": 0.6})
     assert heavy == 0
-    with pytest.raises(fw.ScenarioError) as e:
+    assert w.param(0, "mass_kg") == 90.0 and w.param(0, "friction_coefficient") == 0.6
+    with pytest.raises(fw.ParameterError) as e:
         w.add_character(params={"mass_kg": 0.0})
-    assert e.value.field == "characters[0].mass_kg"
+    assert (e.value.field, e.value.value) == ("mass_kg", 0.0)
     assert e.value.allowed == "finite, in (0, 10000]"
-    with pytest.raises(fw.ScenarioError) as e:
+    assert "`mass_kg` = 0" in str(e.value) and "<add_character>" not in str(e.value)
+    with pytest.raises(fw.ParameterError) as e:
         w.add_character(params={"mass": 80.0})
-    assert e.value.kind == "schema"
+    assert (e.value.field, e.value.value) == ("mass", 80.0)
+    assert "mass_kg" in e.value.allowed
+    # A leg model's parameter, dotted or nested as a file writes it.
+    with pytest.raises(fw.ParameterError) as e:
+        w.add_character(params={"leg": {"impulse": {"restitution": 1.5}}})
+    assert (e.value.field, e.value.value) == ("leg.impulse.restitution", 1.5)
+    assert e.value.allowed == "finite, in [0, 1]"
+    assert isinstance(e.value, ValueError)
+    # Not a number: a TypeError naming the parameter.
+    with pytest.raises(TypeError, match="friction_coefficient"):
+        w.add_character(params={"friction_coefficient": "high"})
+    with pytest.raises(TypeError, match="leg_rest_length_m"):
+        w.add_character(params={"leg_rest_length_m": [0.9]})
     assert w.character_count == 1
+
+
+def test_the_defaults_follow_the_leg_and_a_spring_parameter_picks_the_spring_leg():
+    w = fw.World()
+    w.add_character(params={"leg_rest_length_m": 0.81, "leg.spring_damper.damping_ratio": 0.4})
+    # The spring's 3 Hz default on a 1 m leg, scaled by 1/sqrt(0.81) as a scenario file does.
+    assert w.param(0, "leg.spring_damper.frequency_hz") == pytest.approx(3.0 / 0.9, rel=1e-12)
+    assert w.param(0, "leg.spring_damper.damping_ratio") == 0.4
+    # The same character from a scenario file has the same parameters.
+    s = fw.Scenario.from_toml(
+        "schema_version = 1\nduration_s = 1.0\n[[characters]]\nleg_rest_length_m = 0.81\n"
+        "leg = { spring_damper = { damping_ratio = 0.4 } }\n"
+    )
+    f = s.world()
+    for name in ["mass_kg", "max_speed_mps", "leg.spring_damper.frequency_hz", "body_height_m"]:
+        assert f.param(0, name) == w.param(0, name), name
+    with pytest.raises(fw.ParameterError) as e:
+        w.set_param("friction_coefficient", 12.0, id=0)
+    assert (e.value.field, e.value.value) == ("friction_coefficient", 12.0)
 
 
 @pytest.mark.parametrize("bad", [math.nan, math.inf])

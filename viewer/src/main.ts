@@ -3,8 +3,11 @@
 import * as THREE from "three";
 import { OrbitControls } from "three/examples/jsm/controls/OrbitControls.js";
 import {
+  CODES,
   Footwork,
   Sim,
+  type CharacterState,
+  type Phase,
   type WorldState,
   type CharacterParams,
   type FootstepEvent,
@@ -39,7 +42,8 @@ interface DebugCharacter {
   steps: number;
   slips: number;
   fallen: boolean;
-  phase: number;
+  phase: Phase;
+  swingFoot: number;
   gait: Gait;
   /** The commanded (desired) horizontal velocity, m/s. */
   desiredVel: Vec3;
@@ -641,6 +645,7 @@ class App {
         slips: c.slips,
         fallen: c.fallTime !== null,
         phase: c.phase,
+        swingFoot: c.swingFoot,
         gait: c.gait,
         desiredVel: [...c.desiredVel] as Vec3,
       })),
@@ -699,12 +704,11 @@ main().catch((e: unknown) => {
 
 /** The readout's phase: a step whose foot is still down is the double support that starts a
  * walking step (that trailing foot pushes off, then swings). */
-function phaseText(c: { phase: number; feet: [{ contact: string }, { contact: string }] }): string {
-  if (c.phase === 1 || c.phase === 2) {
-    const side = c.phase === 1 ? "left" : "right";
-    return c.feet[c.phase - 1].contact === "stance"
-      ? `double support (${side} pushes off)`
-      : `stepping (${side} swings)`;
+function phaseText(c: Pick<CharacterState, "phase" | "swingFoot" | "feet">): string {
+  const foot = c.feet[c.swingFoot];
+  if (c.phase === "stepping" && foot) {
+    const side = c.swingFoot === CODES.foot.left ? "left" : "right";
+    return foot.contact === "stance" ? `double support (${side} pushes off)` : `stepping (${side} swings)`;
   }
-  return ["standing", "", "", "flight"][c.phase] ?? "?";
+  return c.phase;
 }

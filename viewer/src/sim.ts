@@ -1,15 +1,21 @@
 // The footwork core compiled to WebAssembly, behind the plain C ABI of crates/footwork-wasm.
 // This file mirrors the buffer layouts of crates/footwork-wasm/src/lib.rs (LAYOUT_VERSION)
-// and is used by the viewer in the browser and by the digest test under Node.
+// and is used by the viewer in the browser and by the digest test under Node. The codes in the
+// buffers (phase, foot, gait, contact, support, event kind) are footwork_embed::codes', in
+// ./codes.ts (generated; checked against the module's own table when it loads).
 
-export const LAYOUT_VERSION = 4;
+import { CODES } from "./codes";
+
+export { CODES };
+export const LAYOUT_VERSION = 5;
 const STATE_HEADER = 8;
-const CHAR_STRIDE = 64;
+const CHAR_STRIDE = 72;
 const FOOT_OFFSET = 13;
 const FOOT_STRIDE = 15;
 const ROPE_OFFSET = FOOT_OFFSET + 2 * FOOT_STRIDE + 14;
 const ROPE_LEN = 6;
 const GAIT_OFFSET = ROPE_OFFSET + ROPE_LEN;
+const SWING_FOOT_OFFSET = GAIT_OFFSET + 1;
 const PLANK_STRIDE = 7;
 const BOX_STRIDE = 6;
 const EVENT_STRIDE = 8;
@@ -17,6 +23,7 @@ const EVENT_STRIDE = 8;
 interface Exports {
   memory: WebAssembly.Memory;
   ff_layout_version(): number;
+  ff_codes(): number;
   ff_input(len: number): number;
   ff_text_ptr(): number;
   ff_text_len(): number;
@@ -70,15 +77,26 @@ interface Exports {
 export type Vec3 = [number, number, number];
 export type Quat = [number, number, number, number];
 
+/** The names of a code table's values, by code (`names[code]`; codes are 0, 1, ...). */
+function byCode<K extends string>(table: Readonly<Record<K, number>>): K[] {
+  const names: K[] = [];
+  for (const [name, code] of Object.entries(table) as [K, number][]) names[code] = name;
+  return names;
+}
+
 /** Foot contact: stance, swing or flight. */
-export type Contact = "stance" | "swing" | "flight";
-const CONTACTS: Contact[] = ["stance", "swing", "flight"];
+export type Contact = keyof typeof CODES.contact;
+const CONTACTS = byCode(CODES.contact);
+
+/** A character's phase: standing, stepping (see `swingFoot`) or flight. */
+export type Phase = keyof typeof CODES.phase;
+const PHASES = byCode(CODES.phase);
 
 /** The gait a character is in, chosen by the core from the commanded speed (Froude number:
  * running above 0.5, 2.21 m/s for a 1 m leg; walking again below 0.42). */
-export type Gait = "standing" | "walking" | "running";
+export type Gait = keyof typeof CODES.gait;
 /** The gaits by their code in the state buffer. */
-export const GAITS: readonly Gait[] = ["standing", "walking", "running"];
+export const GAITS: readonly Gait[] = byCode(CODES.gait);
 
 export interface FootState {
   pos: Vec3;
@@ -113,8 +131,9 @@ export interface CharacterState {
   orientation: Quat;
   angVel: Vec3;
   feet: [FootState, FootState];
-  /** 0 standing, 1 stepping (left swings), 2 stepping (right swings), 3 flight. */
-  phase: number;
+  phase: Phase;
+  /** The foot that steps while stepping (0 left, 1 right), else -1. */
+  swingFoot: number;
   gait: Gait;
   heading: number;
   legRestLength: number;
@@ -155,7 +174,7 @@ export interface FootstepEvent {
   time: number;
   character: number;
   foot: 0 | 1;
-  kind: "touchdown" | "liftoff";
+  kind: keyof typeof CODES.event_kind;
   pos: Vec3;
   support: number;
 }
@@ -249,6 +268,16 @@ export class Footwork {
     if (v !== LAYOUT_VERSION) {
       throw new Error(`footwork.wasm layout ${v}, viewer expects ${LAYOUT_VERSION}`);
     }
+    const codes = this.codes();
+    if (JSON.stringify(codes) !== JSON.stringify(CODES)) {
+      throw new Error(`footwork.wasm codes ${JSON.stringify(codes)}, viewer expects ${JSON.stringify(CODES)}`);
+    }
+  }
+
+  /** The module's code tables (footwork_embed::codes), as `ff_codes` writes them. */
+  codes(): unknown {
+    this.ex.ff_codes();
+    return JSON.parse(this.text());
   }
 
   /** Instantiates the module from its bytes (Node, or a fetched ArrayBuffer). */
@@ -426,7 +455,8 @@ export class Sim {
         orientation: [b[o + 6], b[o + 7], b[o + 8], b[o + 9]],
         angVel: v3(b, o + 10),
         feet: [foot(0), foot(1)],
-        phase: b[q],
+        phase: PHASES[b[q]] ?? "flight",
+        swingFoot: b[o + SWING_FOOT_OFFSET],
         gait: GAITS[b[o + GAIT_OFFSET]] ?? "standing",
         heading: b[q + 1],
         legRestLength: b[q + 2],
@@ -459,8 +489,8 @@ export class Sim {
       out.push({
         time: b[o],
         character: b[o + 1],
-        foot: b[o + 2] === 0 ? 0 : 1,
-        kind: b[o + 3] === 0 ? "touchdown" : "liftoff",
+        foot: b[o + 2] === CODES.foot.left ? 0 : 1,
+        kind: b[o + 3] === CODES.event_kind.touchdown ? "touchdown" : "lift_off",
         pos: v3(b, o + 4),
         support: b[o + 7],
       });

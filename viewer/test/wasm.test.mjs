@@ -8,8 +8,43 @@ import { fileURLToPath } from "node:url";
 
 const here = dirname(fileURLToPath(import.meta.url));
 const dist = join(here, "..", "dist");
-const { Footwork } = await import(join(dist, "sim.mjs"));
+const { Footwork, CODES } = await import(join(dist, "sim.mjs"));
 const ff = await Footwork.fromBytes(readFileSync(join(dist, "footwork.wasm")));
+
+test("the viewer's codes (src/codes.ts) are the module's and the C header's", () => {
+  assert.deepEqual(ff.codes(), CODES);
+  // Each value of each table is the C library's enumerator or #define of the same name.
+  const header = readFileSync(join(here, "../../crates/footwork-capi/include/footwork.h"), "utf8");
+  for (const [table, values] of Object.entries(CODES)) {
+    for (const [name, code] of Object.entries(values)) {
+      const c = `FW_${table}_${name}`.toUpperCase();
+      const m = header.match(new RegExp(`^\\s*(?:#define\\s+)?${c}\\s*=?\\s*(-?\\d+)`, "m"));
+      assert.ok(m, `${c} missing from footwork.h`);
+      assert.equal(Number(m[1]), code, c);
+    }
+  }
+});
+
+test("a scenario error names the key the text wrote (slope, not ramp)", () => {
+  const text =
+    "schema_version = 1\nduration_s = 1.0\n[[world.terrain]]\n" +
+    "slope = { start_xz_m = [0.0, 2.0], angle_rad = 2.0, up_length_m = 5.0 }\n[[characters]]\n";
+  assert.throws(() => ff.fromToml(text), /viewer\.toml:4:48: field `world\.terrain\[0\]\.slope\.angle_rad` = 2/);
+});
+
+test("the state's phase and swing foot follow a walk's steps", () => {
+  const s = ff.builtin("walk_path");
+  const seen = new Set();
+  for (let i = 0; i < 300; i++) {
+    s.step(1);
+    const c = s.state().characters[0];
+    assert.ok(["standing", "stepping", "flight"].includes(c.phase), c.phase);
+    assert.equal(c.swingFoot >= 0, c.phase === "stepping", `${c.phase} ${c.swingFoot}`);
+    seen.add(`${c.phase}:${c.swingFoot}`);
+  }
+  assert.ok(seen.has("stepping:0") && seen.has("stepping:1"), [...seen].join(","));
+  s.free();
+});
 
 test("built-in names and unknown-scenario errors", () => {
   const names = ff.builtinNames();

@@ -38,38 +38,7 @@
 #include <stdint.h>
 
 /**
- * Foot contact: on the ground, bearing weight.
- */
-#define FW_CONTACT_STANCE 0
-
-/**
- * Foot contact: swinging to a new foothold.
- */
-#define FW_CONTACT_SWING 1
-
-/**
- * Foot contact: both feet off the ground (flight).
- */
-#define FW_CONTACT_FLIGHT 2
-
-/**
- * Gait phase: standing (both feet down, no step under way).
- */
-#define FW_PHASE_STANDING 0
-
-/**
- * Gait phase: stepping (one foot swings, see `swing_foot`; while that foot is still in
- * stance the step is in its double support, the foot pushing off before it lifts).
- */
-#define FW_PHASE_STEPPING 1
-
-/**
- * Gait phase: flight (no foot on the ground).
- */
-#define FW_PHASE_FLIGHT 2
-
-/**
- * Foot index of the left foot (`feet[0]`).
+ * Foot index of the left foot (`feet[0]`; `footwork_embed::codes::FOOT`).
  */
 #define FW_FOOT_LEFT 0
 
@@ -79,17 +48,8 @@
 #define FW_FOOT_RIGHT 1
 
 /**
- * Footstep event kind: a foot touched down.
- */
-#define FW_EVENT_TOUCHDOWN 0
-
-/**
- * Footstep event kind: a foot lifted off.
- */
-#define FW_EVENT_LIFT_OFF 1
-
-/**
- * Support body code of a foot on the static terrain (otherwise the plank's index, >= 0).
+ * Support body code of a foot on the static terrain (otherwise the plank's index, >= 0;
+ * `footwork_embed::codes::SUPPORT`).
  */
 #define FW_SUPPORT_GROUND -1
 
@@ -178,7 +138,46 @@ typedef enum FwStatus {
 } FwStatus;
 
 /**
- * The gait a character is in (`FwCharacterFrame::gait`): chosen each step from the
+ * A foot's contact (`FwFootFrame::contact`); the codes are `footwork_embed::codes::CONTACT`'s.
+ */
+typedef enum FwContact {
+  /**
+   * On the ground, bearing weight.
+   */
+  FW_CONTACT_STANCE = 0,
+  /**
+   * Swinging to a new foothold.
+   */
+  FW_CONTACT_SWING = 1,
+  /**
+   * Both feet off the ground (flight).
+   */
+  FW_CONTACT_FLIGHT = 2,
+} FwContact;
+
+/**
+ * A character's phase (`FwCharacterFrame::phase`); the codes are
+ * `footwork_embed::codes::PHASE`'s.
+ */
+typedef enum FwPhase {
+  /**
+   * Standing (both feet down, no step under way).
+   */
+  FW_PHASE_STANDING = 0,
+  /**
+   * Stepping (one foot swings, see `swing_foot`; while that foot is still in stance the
+   * step is in its double support, the foot pushing off before it lifts).
+   */
+  FW_PHASE_STEPPING = 1,
+  /**
+   * Flight (no foot on the ground).
+   */
+  FW_PHASE_FLIGHT = 2,
+} FwPhase;
+
+/**
+ * The gait a character is in (`FwCharacterFrame::gait`; the codes are
+ * `footwork_embed::codes::GAIT`'s): chosen each step from the
  * commanded horizontal speed's Froude number `v^2 / (g l)` (running above 0.5, 2.21 m/s for
  * a 1 m leg; walking again below 0.42). [`fw_gait_name`] gives its name.
  */
@@ -196,6 +195,21 @@ typedef enum FwGait {
    */
   FW_GAIT_RUNNING = 2,
 } FwGait;
+
+/**
+ * A footstep event's kind (`FwFootstepEvent::kind`); the codes are
+ * `footwork_embed::codes::EVENT_KIND`'s.
+ */
+typedef enum FwEventKind {
+  /**
+   * A foot touched down.
+   */
+  FW_EVENT_KIND_TOUCHDOWN = 0,
+  /**
+   * A foot lifted off.
+   */
+  FW_EVENT_KIND_LIFT_OFF = 1,
+} FwEventKind;
 
 /**
  * A world handle: the simulation and the message of the last failed call. Opaque in C.
@@ -343,9 +357,9 @@ typedef struct FwFootFrame {
    */
   double leg_length_m;
   /**
-   * `FW_CONTACT_STANCE`, `FW_CONTACT_SWING` or `FW_CONTACT_FLIGHT`.
+   * Stance, swing or flight.
    */
-  uint32_t contact;
+  enum FwContact contact;
   /**
    * 1 while a stance foot slides, else 0.
    */
@@ -397,9 +411,9 @@ typedef struct FwCharacterFrame {
    */
   double fall_time_s;
   /**
-   * `FW_PHASE_STANDING`, `FW_PHASE_STEPPING` or `FW_PHASE_FLIGHT`.
+   * Standing, stepping or flight.
    */
-  uint32_t phase;
+  enum FwPhase phase;
   /**
    * The swinging foot while stepping (`FW_FOOT_LEFT` / `FW_FOOT_RIGHT`), else -1. In a
    * walking step's double support this foot is still in stance (its `contact`), pushing
@@ -449,9 +463,9 @@ typedef struct FwFootstepEvent {
    */
   uint32_t foot;
   /**
-   * `FW_EVENT_TOUCHDOWN` or `FW_EVENT_LIFT_OFF`.
+   * Touchdown or lift-off.
    */
-  uint32_t kind;
+  enum FwEventKind kind;
   /**
    * `FW_SUPPORT_GROUND` or a plank index.
    */

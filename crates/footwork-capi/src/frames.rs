@@ -126,8 +126,8 @@ pub unsafe extern "C" fn fw_world_frames(
             let frames: Vec<FwCharacterFrame> = w
                 .sim
                 .frames()
-                .zip(w.sim.world().characters())
-                .map(|(f, c)| character_frame(&f, c.state.goal_reached))
+                .enumerate()
+                .map(|(id, f)| character_frame(&f, w.sim.goal_reached(id) == Ok(true)))
                 .collect();
             write_all(&frames, out, capacity, out_count, "frames")
         })

@@ -5,8 +5,7 @@ use std::ffi::{c_char, CStr};
 
 use footwork_embed::glam::{DQuat, DVec3};
 use footwork_embed::{
-    CharacterFrame, FootContact, FootFrame, FootstepEvent, FootstepKind, Gait, GaitPhase,
-    SupportBody,
+    codes, CharacterFrame, FootContact, FootFrame, FootstepEvent, FootstepKind, Gait, GaitPhase,
 };
 
 // The documentation's links.
@@ -16,22 +15,77 @@ use crate::{
     fw_world_frames, fw_world_load_empty,
 };
 
-/// Foot contact: on the ground, bearing weight.
-pub const FW_CONTACT_STANCE: u32 = 0;
-/// Foot contact: swinging to a new foothold.
-pub const FW_CONTACT_SWING: u32 = 1;
-/// Foot contact: both feet off the ground (flight).
-pub const FW_CONTACT_FLIGHT: u32 = 2;
+/// A foot's contact (`FwFootFrame::contact`); the codes are `footwork_embed::codes::CONTACT`'s.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum FwContact {
+    /// On the ground, bearing weight.
+    #[default]
+    Stance = 0,
+    /// Swinging to a new foothold.
+    Swing = 1,
+    /// Both feet off the ground (flight).
+    Flight = 2,
+}
 
-/// Gait phase: standing (both feet down, no step under way).
-pub const FW_PHASE_STANDING: u32 = 0;
-/// Gait phase: stepping (one foot swings, see `swing_foot`; while that foot is still in
-/// stance the step is in its double support, the foot pushing off before it lifts).
-pub const FW_PHASE_STEPPING: u32 = 1;
-/// Gait phase: flight (no foot on the ground).
-pub const FW_PHASE_FLIGHT: u32 = 2;
+impl From<FootContact> for FwContact {
+    fn from(c: FootContact) -> Self {
+        match c {
+            FootContact::Stance => FwContact::Stance,
+            FootContact::Swing => FwContact::Swing,
+            FootContact::Flight => FwContact::Flight,
+        }
+    }
+}
 
-/// The gait a character is in (`FwCharacterFrame::gait`): chosen each step from the
+/// A character's phase (`FwCharacterFrame::phase`); the codes are
+/// `footwork_embed::codes::PHASE`'s.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum FwPhase {
+    /// Standing (both feet down, no step under way).
+    #[default]
+    Standing = 0,
+    /// Stepping (one foot swings, see `swing_foot`; while that foot is still in stance the
+    /// step is in its double support, the foot pushing off before it lifts).
+    Stepping = 1,
+    /// Flight (no foot on the ground).
+    Flight = 2,
+}
+
+impl From<GaitPhase> for FwPhase {
+    fn from(p: GaitPhase) -> Self {
+        match p {
+            GaitPhase::Standing => FwPhase::Standing,
+            GaitPhase::Stepping { .. } => FwPhase::Stepping,
+            GaitPhase::Flight => FwPhase::Flight,
+        }
+    }
+}
+
+/// A footstep event's kind (`FwFootstepEvent::kind`); the codes are
+/// `footwork_embed::codes::EVENT_KIND`'s.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum FwEventKind {
+    /// A foot touched down.
+    #[default]
+    Touchdown = 0,
+    /// A foot lifted off.
+    LiftOff = 1,
+}
+
+impl From<FootstepKind> for FwEventKind {
+    fn from(k: FootstepKind) -> Self {
+        match k {
+            FootstepKind::Touchdown => FwEventKind::Touchdown,
+            FootstepKind::LiftOff => FwEventKind::LiftOff,
+        }
+    }
+}
+
+/// The gait a character is in (`FwCharacterFrame::gait`; the codes are
+/// `footwork_embed::codes::GAIT`'s): chosen each step from the
 /// commanded horizontal speed's Froude number `v^2 / (g l)` (running above 0.5, 2.21 m/s for
 /// a 1 m leg; walking again below 0.42). [`fw_gait_name`] gives its name.
 #[repr(C)]
@@ -73,17 +127,13 @@ pub extern "C" fn fw_gait_name(gait: i32) -> *const c_char {
         .as_ptr()
 }
 
-/// Foot index of the left foot (`feet[0]`).
+/// Foot index of the left foot (`feet[0]`; `footwork_embed::codes::FOOT`).
 pub const FW_FOOT_LEFT: u32 = 0;
 /// Foot index of the right foot (`feet[1]`).
 pub const FW_FOOT_RIGHT: u32 = 1;
 
-/// Footstep event kind: a foot touched down.
-pub const FW_EVENT_TOUCHDOWN: u32 = 0;
-/// Footstep event kind: a foot lifted off.
-pub const FW_EVENT_LIFT_OFF: u32 = 1;
-
-/// Support body code of a foot on the static terrain (otherwise the plank's index, >= 0).
+/// Support body code of a foot on the static terrain (otherwise the plank's index, >= 0;
+/// `footwork_embed::codes::SUPPORT`).
 pub const FW_SUPPORT_GROUND: i32 = -1;
 
 /// Terrain piece: an infinite plane; `params = {height}`.
@@ -190,8 +240,8 @@ pub struct FwFootFrame {
     pub yaw_rad: f64,
     /// Hip-to-foot distance, m.
     pub leg_length_m: f64,
-    /// `FW_CONTACT_STANCE`, `FW_CONTACT_SWING` or `FW_CONTACT_FLIGHT`.
-    pub contact: u32,
+    /// Stance, swing or flight.
+    pub contact: FwContact,
     /// 1 while a stance foot slides, else 0.
     pub slipping: u32,
     /// `FW_SUPPORT_GROUND`, or the index of the plank it stands on.
@@ -220,8 +270,8 @@ pub struct FwCharacterFrame {
     pub leg_rest_length_m: f64,
     /// Fall time, s, when `fallen` is 1 (else 0).
     pub fall_time_s: f64,
-    /// `FW_PHASE_STANDING`, `FW_PHASE_STEPPING` or `FW_PHASE_FLIGHT`.
-    pub phase: u32,
+    /// Standing, stepping or flight.
+    pub phase: FwPhase,
     /// The swinging foot while stepping (`FW_FOOT_LEFT` / `FW_FOOT_RIGHT`), else -1. In a
     /// walking step's double support this foot is still in stance (its `contact`), pushing
     /// off before it swings.
@@ -250,8 +300,8 @@ pub struct FwFootstepEvent {
     pub character: u32,
     /// `FW_FOOT_LEFT` or `FW_FOOT_RIGHT`.
     pub foot: u32,
-    /// `FW_EVENT_TOUCHDOWN` or `FW_EVENT_LIFT_OFF`.
-    pub kind: u32,
+    /// Touchdown or lift-off.
+    pub kind: FwEventKind,
     /// `FW_SUPPORT_GROUND` or a plank index.
     pub support: i32,
 }
@@ -292,13 +342,6 @@ pub(crate) fn quat(q: DQuat) -> FwQuat {
     }
 }
 
-pub(crate) fn support_code(s: SupportBody) -> i32 {
-    match s {
-        SupportBody::Ground => FW_SUPPORT_GROUND,
-        SupportBody::Plank(k) => i32::try_from(k).unwrap_or(i32::MAX),
-    }
-}
-
 pub(crate) fn foot_frame(f: &FootFrame) -> FwFootFrame {
     FwFootFrame {
         pos_m: vec3(f.pos_world),
@@ -307,22 +350,13 @@ pub(crate) fn foot_frame(f: &FootFrame) -> FwFootFrame {
         impulse_n_s: vec3(f.impulse_n_s),
         yaw_rad: f.yaw_rad,
         leg_length_m: f.leg_length_m,
-        contact: match f.contact {
-            FootContact::Stance => FW_CONTACT_STANCE,
-            FootContact::Swing => FW_CONTACT_SWING,
-            FootContact::Flight => FW_CONTACT_FLIGHT,
-        },
+        contact: f.contact.into(),
         slipping: u32::from(f.slipping),
-        support: support_code(f.support),
+        support: codes::support(f.support),
     }
 }
 
 pub(crate) fn character_frame(f: &CharacterFrame, goal_reached: bool) -> FwCharacterFrame {
-    let (phase, swing_foot) = match f.phase {
-        GaitPhase::Standing => (FW_PHASE_STANDING, -1),
-        GaitPhase::Stepping { swing } => (FW_PHASE_STEPPING, swing.index() as i32),
-        GaitPhase::Flight => (FW_PHASE_FLIGHT, -1),
-    };
     FwCharacterFrame {
         time_s: f.time_s,
         com_m: vec3(f.com_pos_world),
@@ -333,8 +367,8 @@ pub(crate) fn character_frame(f: &CharacterFrame, goal_reached: bool) -> FwChara
         heading_rad: f.heading_rad,
         leg_rest_length_m: f.leg_rest_length_m,
         fall_time_s: f.fall_time_s.unwrap_or(0.0),
-        phase,
-        swing_foot,
+        phase: f.phase.into(),
+        swing_foot: codes::swing_foot(f.phase),
         gait: f.gait.into(),
         steps: f.steps,
         slips: f.slips,
@@ -348,11 +382,8 @@ pub(crate) fn footstep_event(e: &FootstepEvent) -> FwFootstepEvent {
         time_s: e.time_s,
         pos_m: vec3(e.pos_world),
         character: u32::try_from(e.character).unwrap_or(u32::MAX),
-        foot: e.foot.index() as u32,
-        kind: match e.kind {
-            FootstepKind::Touchdown => FW_EVENT_TOUCHDOWN,
-            FootstepKind::LiftOff => FW_EVENT_LIFT_OFF,
-        },
-        support: support_code(e.support),
+        foot: codes::foot(e.foot) as u32,
+        kind: e.kind.into(),
+        support: codes::support(e.support),
     }
 }

@@ -114,7 +114,7 @@ fn walk_path_through_the_c_api_has_the_embedding_apis_digest_and_frames() {
     assert_eq!((a, a + b), (half, pending));
     let touchdowns = events
         .iter()
-        .filter(|e| e.kind == FW_EVENT_TOUCHDOWN)
+        .filter(|e| e.kind == FwEventKind::Touchdown)
         .count();
     assert_eq!(touchdowns as u32, f[0].steps);
     assert!(events.windows(2).all(|e| e[0].time_s <= e[1].time_s));

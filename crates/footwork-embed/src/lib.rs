@@ -45,6 +45,9 @@
 
 #![warn(missing_docs)]
 
+pub mod codes;
+pub mod params;
+
 use std::fmt;
 
 pub use footwork_anim::{JointTransform, Pose, PoseError, PoseStyle, Skeleton, SkeletonError};
@@ -58,6 +61,8 @@ pub use footwork_scenes::{
     builtin_names, builtin_text, CommandSchedule, Scenario, ScenarioError, Scene, TimedCommand,
     DEFAULT_GOAL_RADIUS_M,
 };
+
+pub use crate::params::{character_params_from, param_key, with_leg_kind, LegKind};
 
 use footwork_core::glam::{DVec2, DVec3};
 
@@ -278,30 +283,11 @@ impl Simulation {
         Ok(id)
     }
 
-    /// Character parameters from `(name, value)` pairs, named as in the scenario format and
-    /// the core's parameter table (`footwork_core::params::CHARACTER_PARAMS` and
-    /// `LEG_PARAMS`: `mass_kg`, `friction_coefficient`, `leg.impulse.restitution`, ...; a
-    /// flag as 0 or 1). As a scenario file does: the defaults not given follow the leg
-    /// length if one is given (`CharacterParams::for_leg_length`), and a `leg.spring_damper.*`
-    /// parameter selects the spring-damper leg. Each value is checked against its range;
-    /// [`Simulation::add_character`] checks them together.
+    /// Character parameters from `(name, value)` pairs: [`params::character_params_from`],
+    /// the one path from names to parameters (the defaults scaled to a given leg, a
+    /// `leg.spring_damper.*` name selecting the spring-damper leg).
     pub fn character_params_from(pairs: &[(&str, f64)]) -> Result<CharacterParams, EmbedError> {
-        let leg_m = pairs
-            .iter()
-            .rev()
-            .find(|(name, _)| *name == "leg_rest_length_m")
-            .map_or(CharacterParams::DEFAULT_LEG_REST_LENGTH_M, |(_, v)| *v);
-        let mut params = CharacterParams::for_leg_length(leg_m);
-        if pairs
-            .iter()
-            .any(|(name, _)| name.starts_with("leg.spring_damper."))
-        {
-            params.leg_model = LegModel::SPRING_DEFAULT.for_leg_length(leg_m);
-        }
-        for (name, value) in pairs {
-            params.set(name, *value)?;
-        }
-        Ok(params)
+        Ok(params::character_params_from(pairs)?)
     }
 
     /// Sets one parameter of character `id` by name (see
@@ -334,6 +320,14 @@ impl Simulation {
         self.world
             .set_character_params(id, params)
             .map_err(|e| self.sim_error(e))
+    }
+
+    /// Gives character `id` the leg model `kind`: kept as it is if it has that kind already,
+    /// else that model at its defaults for the character's leg ([`params::with_leg_kind`]).
+    /// On error nothing changes.
+    pub fn set_leg_kind(&mut self, id: usize, kind: LegKind) -> Result<(), EmbedError> {
+        let params = with_leg_kind(self.character_params(id)?.clone(), kind);
+        self.set_character_params(id, params)
     }
 
     /// Gives character `id` a command from now on; the scenario's later timed commands for
@@ -466,6 +460,28 @@ impl Simulation {
         self.world
             .frame(id)
             .ok_or_else(|| self.unknown_character(id))
+    }
+
+    /// Where character `id`'s swinging foot is planned to land (world, m), while a foot
+    /// swings; `None` otherwise (standing, flight, and a step's double support before the
+    /// foot lifts).
+    pub fn planned_foothold(&self, id: usize) -> Result<Option<DVec3>, EmbedError> {
+        self.check_id(id)?;
+        Ok(self.world.planned_foothold(id))
+    }
+
+    /// The velocity character `id`'s controller steered to in the last step (world, m/s;
+    /// zero while standing): the one the planner placed the feet for.
+    pub fn desired_velocity(&self, id: usize) -> Result<DVec3, EmbedError> {
+        self.check_id(id)?;
+        Ok(self.world.characters()[id].state.desired_velocity_mps)
+    }
+
+    /// Whether character `id`'s path command has reached its goal (false under any other
+    /// command).
+    pub fn goal_reached(&self, id: usize) -> Result<bool, EmbedError> {
+        self.check_id(id)?;
+        Ok(self.world.characters()[id].state.goal_reached)
     }
 
     /// Every character's frame, in id order.

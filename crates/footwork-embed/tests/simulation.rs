@@ -240,3 +240,14 @@ fn parameters_by_name_follow_the_leg_and_select_the_leg_model_as_a_file_does() {
     assert!(sim.set_param(0, "friction_coefficient", f64::NAN).is_err());
     assert_eq!(sim.param(0, "friction_coefficient").unwrap(), 0.5);
 }
+
+#[test]
+fn a_scenario_error_names_the_key_the_file_wrote() {
+    // `slope` is the schema's alias of `ramp`: the error says `slope`, as the file does.
+    let text = "schema_version = 1\nduration_s = 1.0\n[[world.terrain]]\nslope = { start_xz_m = [0.0, 2.0], angle_rad = 2.0, up_length_m = 5.0 }\n[[characters]]\n";
+    let e = Simulation::from_toml(text, "host.toml").unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "host.toml:4:48: field `world.terrain[0].slope.angle_rad` = 2: allowed finite, in [0, 1.2]"
+    );
+}

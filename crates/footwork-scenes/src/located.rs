@@ -83,6 +83,41 @@ impl Spans {
     }
 }
 
+/// Which of `keys` (a table's key and its aliases, the first the schema's own name) the text
+/// writes last before byte `end`, for errors to name the table by the key the user wrote
+/// (`slope` rather than `ramp`): a key is a bare or quoted word that an `=` (an inline
+/// table, `slope = {...}`) or a `]` (a table header, `[world.terrain.slope]`) follows.
+/// Comments are skipped. The first key when none is found.
+pub(crate) fn written_key<'k>(text: &str, end: usize, keys: &[&'k str]) -> &'k str {
+    let before = text.get(..end).unwrap_or_default();
+    let is_word = |c: char| c.is_ascii_alphanumeric() || c == '_' || c == '-';
+    let mut last: Option<(usize, &'k str)> = None;
+    let mut offset = 0;
+    for line in before.split_inclusive('\n') {
+        // Keys hold no `#`; a `#` starts a comment (or sits in a string, after any key).
+        let code = line.split('#').next().unwrap_or_default();
+        for key in keys {
+            for (at, _) in code.match_indices(key) {
+                let open = code[..at].chars().next_back();
+                let rest = &code[at + key.len()..];
+                let quoted = matches!(open, Some('"' | '\''));
+                let rest = if quoted {
+                    rest.strip_prefix(['"', '\'']).unwrap_or(" ")
+                } else {
+                    rest
+                };
+                let bare_start = open.is_none_or(|c| !is_word(c));
+                let closes = rest.trim_start().starts_with(['=', ']']);
+                if bare_start && closes && last.is_none_or(|(p, _)| offset + at >= p) {
+                    last = Some((offset + at, key));
+                }
+            }
+        }
+        offset += line.len();
+    }
+    last.map_or(keys[0], |(_, key)| key)
+}
+
 /// The scenario text and its name, to locate errors.
 pub(crate) struct Ctx<'a> {
     /// The scenario's source name (file or built-in).

@@ -11,7 +11,7 @@ use footwork_core::{
 use toml::Spanned;
 
 use crate::error::ScenarioError;
-use crate::located::{fmt_value, opt, vec3, Ctx, Spans};
+use crate::located::{fmt_value, opt, vec3, written_key, Ctx, Spans};
 use crate::schema::*;
 
 /// Longest accepted scenario, s of simulated time.
@@ -328,7 +328,20 @@ impl Scenario {
                     top_length_m,
                     down_length_m,
                 } => {
-                    let k = "ramp";
+                    // The key as written (`ramp` or its alias `slope`), found before the
+                    // first of the piece's values.
+                    let first = [start_xz_m.span(), angle_rad.span(), up_length_m.span()]
+                        .into_iter()
+                        .chain(
+                            [heading_rad, top_length_m, down_length_m]
+                                .into_iter()
+                                .flatten()
+                                .map(|v| v.span()),
+                        )
+                        .map(|span| span.start)
+                        .min()
+                        .unwrap_or_default();
+                    let k = written_key(&self.text, first, &["ramp", "slope"]);
                     reg(
                         spans,
                         k,

@@ -145,3 +145,32 @@ fn an_unknown_or_mistyped_key_of_the_second_character_carries_its_index() {
         "{e}"
     );
 }
+
+#[test]
+fn a_terrain_piece_is_named_by_the_key_the_file_wrote_slope_or_ramp() {
+    let piece = "start_xz_m = [0.0, 2.0], angle_rad = 2.0, up_length_m = 5.0";
+    let forms = [
+        (format!("slope = {{ {piece} }}"), "slope"),
+        (format!("ramp = {{ {piece} }}"), "ramp"),
+        (format!("\"slope\" = {{ {piece} }}"), "slope"),
+        // A table header, with a comment naming the other key between it and the values.
+        (
+            "[world.terrain.slope]\n# not a ramp = here\nstart_xz_m = [0.0, 2.0]\nangle_rad = 2.0\nup_length_m = 5.0".to_string(),
+            "slope",
+        ),
+    ];
+    for (body, key) in forms {
+        // A ramp first, so that the slope's key is found after another piece's.
+        let text = format!(
+            "schema_version = 1\nduration_s = 1.0\n[[world.terrain]]\nramp = {{ start_xz_m = [9.0, 9.0], angle_rad = 0.1, up_length_m = 1.0 }}\n[[world.terrain]]\n{body}\n[[characters]]\n"
+        );
+        let e = error_of(&text);
+        let field = format!("world.terrain[1].{key}.angle_rad");
+        assert_eq!(e.field.as_deref(), Some(field.as_str()), "{text}\n{e}");
+        assert_eq!(
+            e.location.map(|l| l.line),
+            Some(line_of(&text, "angle_rad = 2.0"))
+        );
+        assert!(e.to_string().contains(&field), "{e}");
+    }
+}

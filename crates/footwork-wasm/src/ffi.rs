@@ -99,6 +99,13 @@ pub extern "C" fn ff_layout_version() -> u32 {
     LAYOUT_VERSION
 }
 
+/// Writes the code tables of `footwork_embed::codes` (phase, foot, gait, contact, support,
+/// event kind) as JSON to the text buffer; returns its length. The buffers hold these codes.
+#[no_mangle]
+pub extern "C" fn ff_codes() -> u32 {
+    set_text(&crate::codes_json())
+}
+
 /// Makes the input buffer `len` bytes long and returns where the host writes them.
 #[no_mangle]
 pub extern "C" fn ff_input(len: u32) -> *mut u8 {

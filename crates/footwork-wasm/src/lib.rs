@@ -19,27 +19,26 @@ pub mod ffi;
 
 use footwork_anim::{to_glb, Recorder, WorldGeometry};
 use footwork_core::glam::{DVec2, DVec3};
-use footwork_core::{
-    FootContact, FootstepKind, Gait, GaitPhase, LegModel, SupportBody, TerrainPiece, World,
-};
-use footwork_embed::Simulation;
+use footwork_core::{TerrainPiece, World};
+use footwork_embed::{codes, LegKind, Simulation};
 use footwork_scenes::Scene;
 
 /// Version of the buffer layouts below; bump on any change.
-pub const LAYOUT_VERSION: u32 = 4;
+pub const LAYOUT_VERSION: u32 = 5;
 
 /// Length of the state header: time, step index, counts, dt.
 pub const STATE_HEADER: usize = 8;
 /// f64 values per character in the state buffer: CoM (3), velocity (3), orientation (x, y,
-/// z, w), angular velocity (3), two feet, phase (0 standing, 1/2 stepping with the left/right
-/// foot swinging, 3 flight), heading, leg rest length, steps, slips, fall time (-1: upright),
-/// planned foothold (3) and its validity, desired velocity (3), goal reached, the rope
-/// ([`ROPE_OFFSET`]), the gait ([`GAIT_OFFSET`]); zero-padded.
-pub const CHAR_STRIDE: usize = 64;
+/// z, w), angular velocity (3), two feet, phase (`footwork_embed::codes::PHASE`), heading,
+/// leg rest length, steps, slips, fall time (-1: upright), planned foothold (3) and its
+/// validity, desired velocity (3), goal reached, the rope ([`ROPE_OFFSET`]), the gait
+/// ([`GAIT_OFFSET`]), the swing foot ([`SWING_FOOT_OFFSET`]); zero-padded. Every code is
+/// `footwork_embed::codes`' (the tables `ff_codes` writes and `viewer/src/codes.ts` holds).
+pub const CHAR_STRIDE: usize = 72;
 /// Offset of the left foot inside a character record (the right one follows at +FOOT_STRIDE).
 pub const FOOT_OFFSET: usize = 13;
 /// f64 values per foot inside a character record: contact point (3), hip (3), contact code
-/// (0 stance, 1 swing, 2 flight), slipping, support (-1 ground, k plank k), yaw, leg length,
+/// (`codes::CONTACT`), slipping, support (`codes::support`: -1 ground, k plank k), yaw, leg length,
 /// surface normal (3), magnitude of the last step's impulse through the foot.
 pub const FOOT_STRIDE: usize = 15;
 /// Offset of the rope inside a character record ([`ROPE_LEN`] values): the box index (-1: no
@@ -51,10 +50,13 @@ pub const FOOT_STRIDE: usize = 15;
 pub const ROPE_OFFSET: usize = FOOT_OFFSET + 2 * FOOT_STRIDE + 14;
 /// f64 values of the rope inside a character record.
 pub const ROPE_LEN: usize = 6;
-/// Offset of the gait inside a character record: 0 standing, 1 walking, 2 running
-/// (`footwork_core::Gait`, chosen from the commanded speed).
+/// Offset of the gait inside a character record (`codes::GAIT`: chosen from the commanded
+/// speed).
 pub const GAIT_OFFSET: usize = ROPE_OFFSET + ROPE_LEN;
-const _: () = assert!(GAIT_OFFSET < CHAR_STRIDE);
+/// Offset of the swing foot inside a character record: the foot that steps while the phase
+/// is stepping (`codes::FOOT`), else `codes::NO_FOOT`.
+pub const SWING_FOOT_OFFSET: usize = GAIT_OFFSET + 1;
+const _: () = assert!(SWING_FOOT_OFFSET < CHAR_STRIDE);
 /// f64 values per plank in the state buffer: position (3), orientation quaternion (x, y, z, w).
 pub const PLANK_STRIDE: usize = 7;
 /// f64 values per box in the state buffer: bottom-centre position (3), half extents (3).
@@ -66,7 +68,8 @@ pub const JOINT_INFO_STRIDE: usize = 6;
 /// world position (3), world rotation (x, y, z, w), rotation in the parent's frame (x, y,
 /// z, w; the root's in the world), as in `footwork_anim::Pose`.
 pub const JOINT_POSE_STRIDE: usize = 11;
-/// f64 values per footstep event: time, character, foot, kind, position (3), support.
+/// f64 values per footstep event: time, character, foot (`codes::FOOT`), kind
+/// (`codes::EVENT_KIND`), position (3), support (`codes::support`).
 pub const EVENT_STRIDE: usize = 8;
 /// Keep at most this many undrained events (the oldest are dropped).
 pub use footwork_embed::MAX_PENDING_EVENTS;
@@ -82,35 +85,26 @@ pub struct Sim {
     event_buf: Vec<f64>,
 }
 
-fn support_code(s: SupportBody) -> f64 {
-    match s {
-        SupportBody::Ground => -1.0,
-        SupportBody::Plank(k) => k as f64,
-    }
+/// A code of `footwork_embed::codes` as the buffers hold it.
+fn code(c: i32) -> f64 {
+    f64::from(c)
 }
 
-fn contact_code(c: FootContact) -> f64 {
-    match c {
-        FootContact::Stance => 0.0,
-        FootContact::Swing => 1.0,
-        FootContact::Flight => 2.0,
-    }
-}
-
-fn phase_code(p: GaitPhase) -> f64 {
-    match p {
-        GaitPhase::Standing => 0.0,
-        GaitPhase::Stepping { swing } => 1.0 + swing.index() as f64,
-        GaitPhase::Flight => 3.0,
-    }
-}
-
-fn gait_code(g: Gait) -> f64 {
-    match g {
-        Gait::Standing => 0.0,
-        Gait::Walking => 1.0,
-        Gait::Running => 2.0,
-    }
+/// Every table of `footwork_embed::codes` as JSON, `{"phase": {"standing": 0, ...}, ...}`:
+/// what `ff_codes` gives the host and `viewer/src/codes.ts` must match.
+pub fn codes_json() -> String {
+    let tables: Vec<String> = codes::TABLES
+        .iter()
+        .map(|t| {
+            let values: Vec<String> = t
+                .values
+                .iter()
+                .map(|(name, c)| format!("\"{name}\": {c}"))
+                .collect();
+            format!("\"{}\": {{{}}}", t.name, values.join(", "))
+        })
+        .collect();
+    format!("{{{}}}", tables.join(", "))
 }
 
 fn push3(buf: &mut Vec<f64>, v: DVec3) {
@@ -184,7 +178,13 @@ impl Sim {
         ]);
         for id in 0..w.character_count() {
             let start = b.len();
-            let (Some(f), Some(c)) = (w.frame(id), w.character(id)) else {
+            let (Some(f), Some(c), Ok(foothold), Ok(desired), Ok(goal)) = (
+                w.frame(id),
+                w.character(id),
+                self.sim.planned_foothold(id),
+                self.sim.desired_velocity(id),
+                self.sim.goal_reached(id),
+            ) else {
                 continue;
             };
             push3(b, f.com_pos_world);
@@ -194,29 +194,29 @@ impl Sim {
             for foot in &f.feet {
                 push3(b, foot.pos_world);
                 push3(b, foot.hip_pos_world);
-                b.push(contact_code(foot.contact));
+                b.push(code(codes::contact(foot.contact)));
                 b.push(if foot.slipping { 1.0 } else { 0.0 });
-                b.push(support_code(foot.support));
+                b.push(code(codes::support(foot.support)));
                 b.push(foot.yaw_rad);
                 b.push(foot.leg_length_m);
                 push3(b, foot.surface_normal);
                 b.push(foot.impulse_n_s.length());
             }
-            b.push(phase_code(f.phase));
+            b.push(code(codes::phase(f.phase)));
             b.push(f.heading_rad);
             b.push(f.leg_rest_length_m);
             b.push(f.steps as f64);
             b.push(f.slips as f64);
             b.push(f.fall_time_s.unwrap_or(-1.0));
-            match w.planned_foothold(id) {
+            match foothold {
                 Some(p) => {
                     push3(b, p);
                     b.push(1.0);
                 }
                 None => b.extend_from_slice(&[0.0, 0.0, 0.0, 0.0]),
             }
-            push3(b, c.state.desired_velocity_mps);
-            b.push(if c.state.goal_reached { 1.0 } else { 0.0 });
+            push3(b, desired);
+            b.push(if goal { 1.0 } else { 0.0 });
             debug_assert_eq!(b.len(), start + ROPE_OFFSET);
             // The rope as the core's `apply_external_forces` sees it: CoM to box end.
             match c.rope().and_then(|r| Some((r, w.boxes().get(r.box_id)?))) {
@@ -234,7 +234,9 @@ impl Sim {
                 }
             }
             debug_assert_eq!(b.len(), start + GAIT_OFFSET);
-            b.push(gait_code(f.gait));
+            b.push(code(codes::gait(f.gait)));
+            debug_assert_eq!(b.len(), start + SWING_FOOT_OFFSET);
+            b.push(code(codes::swing_foot(f.phase)));
             debug_assert!(b.len() <= start + CHAR_STRIDE);
             b.resize(start + CHAR_STRIDE, 0.0);
         }
@@ -262,15 +264,12 @@ impl Sim {
             self.event_buf.extend_from_slice(&[
                 e.time_s,
                 e.character as f64,
-                e.foot.index() as f64,
-                match e.kind {
-                    FootstepKind::Touchdown => 0.0,
-                    FootstepKind::LiftOff => 1.0,
-                },
+                code(codes::foot(e.foot)),
+                code(codes::event_kind(e.kind)),
                 e.pos_world.x,
                 e.pos_world.y,
                 e.pos_world.z,
-                support_code(e.support),
+                code(codes::support(e.support)),
             ]);
         }
         &self.event_buf
@@ -511,9 +510,9 @@ impl Sim {
 
     /// Sets the interactive parameters of a character: the leg model (`spring` false: the
     /// impulse leg with `restitution` and `knee_bias_rate_per_s`; true: the spring-damper leg,
-    /// keeping its frequency and damping if it already had one, else the defaults), the
-    /// friction coefficient and Eq 8's pull bias. Validated by the core; on error nothing
-    /// changes.
+    /// keeping its frequency and damping if it already had one, else its defaults for the
+    /// character's leg: `footwork_embed::with_leg_kind`), the friction coefficient and Eq 8's
+    /// pull bias, each by its table name. Validated by the core; on error nothing changes.
     pub fn set_params(
         &mut self,
         id: usize,
@@ -523,23 +522,28 @@ impl Sim {
         friction: f64,
         pull_bias: bool,
     ) -> Result<(), String> {
-        let mut p = self
+        let current = self
             .sim
             .character_params(id)
             .map_err(|e| e.to_string())?
             .clone();
-        p.leg_model = match (spring, p.leg_model) {
-            (true, m @ LegModel::SpringDamper { .. }) => m,
-            (true, _) => LegModel::SPRING_DEFAULT,
-            (false, _) => LegModel::Impulse {
-                restitution,
-                knee_bias_rate_per_s,
-            },
+        let kind = if spring {
+            LegKind::SpringDamper
+        } else {
+            LegKind::Impulse
         };
-        p.set("friction_coefficient", friction)
-            .map_err(|e| e.to_string())?;
-        p.set("pull_bias_enabled", if pull_bias { 1.0 } else { 0.0 })
-            .map_err(|e| e.to_string())?;
+        let mut p = footwork_embed::with_leg_kind(current, kind);
+        let mut values = vec![
+            ("friction_coefficient", friction),
+            ("pull_bias_enabled", if pull_bias { 1.0 } else { 0.0 }),
+        ];
+        if !spring {
+            values.push(("leg.impulse.restitution", restitution));
+            values.push(("leg.impulse.knee_bias_rate_per_s", knee_bias_rate_per_s));
+        }
+        for (name, value) in values {
+            p.set(name, value).map_err(|e| e.to_string())?;
+        }
         self.sim
             .set_character_params(id, p)
             .map_err(|e| e.to_string())
@@ -556,26 +560,18 @@ impl Sim {
     }
 
     /// The character's interactive parameters: `[spring (0/1), restitution, knee bias rate,
-    /// friction, pull bias (0/1)]`; restitution and knee bias are the defaults for a spring leg.
+    /// friction, pull bias (0/1)]`; for a spring leg, restitution and knee bias are the impulse
+    /// leg's defaults for its leg (what switching back would give).
     pub fn params(&self, id: usize) -> Option<[f64; 5]> {
         let p = self.sim.character_params(id).ok()?;
-        let (spring, e, kb) = match p.leg_model {
-            LegModel::Impulse {
-                restitution,
-                knee_bias_rate_per_s,
-            } => (0.0, restitution, knee_bias_rate_per_s),
-            LegModel::SpringDamper { .. } => match LegModel::IMPULSE_DEFAULT {
-                LegModel::Impulse {
-                    restitution,
-                    knee_bias_rate_per_s,
-                } => (1.0, restitution, knee_bias_rate_per_s),
-                LegModel::SpringDamper { .. } => (1.0, 0.0, 5.0),
-            },
-        };
+        let spring = LegKind::of(&p.leg_model) == LegKind::SpringDamper;
+        let impulse = footwork_embed::with_leg_kind(p.clone(), LegKind::Impulse);
+        let restitution = impulse.get("leg.impulse.restitution").ok()?;
+        let knee_bias_rate_per_s = impulse.get("leg.impulse.knee_bias_rate_per_s").ok()?;
         Some([
-            spring,
-            e,
-            kb,
+            if spring { 1.0 } else { 0.0 },
+            restitution,
+            knee_bias_rate_per_s,
             p.friction_coefficient,
             if p.pull_bias_enabled { 1.0 } else { 0.0 },
         ])

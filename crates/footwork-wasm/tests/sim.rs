@@ -137,6 +137,10 @@ fn state_buffer_carries_the_rope_where_the_core_attaches_it() {
         "desired velocity just before the rope"
     );
     assert_eq!(b[r - 1], if c.state.goal_reached { 1.0 } else { 0.0 });
+    assert!(
+        c.state.desired_velocity_mps.length() > 0.5,
+        "walking the path"
+    );
     assert_eq!(b.len(), STATE_HEADER + CHAR_STRIDE);
 }
 
@@ -221,4 +225,53 @@ fn a_parameter_is_set_by_its_table_name_and_checked() {
         .set_param(0, "leg.spring_damper.frequency_hz", 2.0)
         .is_err());
     assert_eq!(sim.params(0).unwrap(), p);
+}
+
+#[test]
+fn the_phase_and_swing_foot_are_the_embed_codes() {
+    use footwork_embed::codes;
+    use footwork_wasm::SWING_FOOT_OFFSET;
+    let mut sim = Sim::from_scene(builtin("walk_path").unwrap().build().unwrap());
+    let q = STATE_HEADER + FOOT_OFFSET + 2 * FOOT_STRIDE;
+    let mut seen = std::collections::BTreeSet::new();
+    for _ in 0..300 {
+        sim.step(1);
+        let f = sim.world().frame(0).unwrap();
+        let b = sim.write_state().to_vec();
+        assert_eq!(b[q], f64::from(codes::phase(f.phase)));
+        assert_eq!(
+            b[STATE_HEADER + SWING_FOOT_OFFSET],
+            f64::from(codes::swing_foot(f.phase))
+        );
+        seen.insert((b[q] as i32, b[STATE_HEADER + SWING_FOOT_OFFSET] as i32));
+    }
+    // Walking, both feet step in turn: (stepping, left) and (stepping, right) are seen.
+    assert!(
+        seen.contains(&(codes::PHASE_STEPPING, codes::FOOT_LEFT)),
+        "{seen:?}"
+    );
+    assert!(
+        seen.contains(&(codes::PHASE_STEPPING, codes::FOOT_RIGHT)),
+        "{seen:?}"
+    );
+}
+
+#[test]
+fn switching_to_the_spring_leg_gives_its_defaults_for_the_characters_leg() {
+    use footwork_core::LegModel;
+    let text = "schema_version = 1\nduration_s = 1.0\n[[characters]]\nleg_rest_length_m = 0.81\n";
+    let scenario = footwork_scenes::parse(text, "short.toml").unwrap();
+    let mut sim = Sim::from_scene(scenario.build().unwrap());
+    sim.set_params(0, true, 0.0, 5.0, 0.8, true).unwrap();
+    let leg = sim.world().characters()[0].params.leg_model;
+    // 3 Hz scaled to a 0.81 m leg: 3 / sqrt(0.81) = 3.333 Hz, as a scenario file gives it.
+    assert_eq!(leg, LegModel::SPRING_DEFAULT.for_leg_length(0.81));
+    let LegModel::SpringDamper { frequency_hz, .. } = leg else {
+        panic!("{leg:?}")
+    };
+    assert!((frequency_hz - 3.0 / 0.9).abs() < 1e-12);
+    // Back to the impulse leg: the read-back of a spring leg is the impulse defaults for it.
+    let p = sim.params(0).unwrap();
+    assert_eq!(p[0], 1.0);
+    assert!((p[2] - 5.0 / 0.9).abs() < 1e-12, "knee bias {}", p[2]);
 }

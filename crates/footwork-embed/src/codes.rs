@@ -1,0 +1,257 @@
+//! The numbers every host writes for the state's enumerations: a character's phase and gait,
+//! a foot's contact, support and side, a footstep event's kind. They are defined here once;
+//! the C library's `FwPhase`, `FwGait`, `FwContact`, `FwEventKind` and `FW_FOOT_*` /
+//! `FW_SUPPORT_GROUND` (tested against [`TABLES`] in `footwork-capi/tests/codes.rs`), the
+//! browser build's buffers and `viewer/src/codes.ts` (generated from [`TABLES`] and checked to
+//! be current by `footwork-wasm/tests/codes_ts.rs`) and the Python package's `footwork.CODES`
+//! (this table itself) all use them.
+//!
+//! A phase is only the phase: the foot that swings while stepping is a separate
+//! [`swing_foot`] code (a [`FOOT`] code, or [`NO_FOOT`]).
+
+use footwork_core::{FootContact, FootstepKind, Gait, GaitPhase, Side, SupportBody};
+
+/// One enumeration's codes: its name (`phase`, `gait`, ...) and each value's name and code.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct CodeTable {
+    /// The enumeration's name, lower-case snake case.
+    pub name: &'static str,
+    /// Each value's lower-case snake-case name and its code, codes ascending.
+    pub values: &'static [(&'static str, i32)],
+}
+
+impl CodeTable {
+    /// The code of the value called `name`, if this table has one.
+    pub fn code(&self, name: &str) -> Option<i32> {
+        self.values.iter().find(|(n, _)| *n == name).map(|v| v.1)
+    }
+
+    /// The name of the value whose code is `code`, if any.
+    pub fn name_of(&self, code: i32) -> Option<&'static str> {
+        self.values.iter().find(|(_, c)| *c == code).map(|v| v.0)
+    }
+}
+
+/// Phase: both feet down, no step under way.
+pub const PHASE_STANDING: i32 = 0;
+/// Phase: a step under way (its foot: [`swing_foot`]); while that foot is still in stance
+/// the step is in its double support, the foot pushing off before it lifts.
+pub const PHASE_STEPPING: i32 = 1;
+/// Phase: no foot on the ground (a running stride's flight, a fall, a drop).
+pub const PHASE_FLIGHT: i32 = 2;
+/// The phase codes ([`phase`]).
+pub const PHASE: CodeTable = CodeTable {
+    name: "phase",
+    values: &[
+        ("standing", PHASE_STANDING),
+        ("stepping", PHASE_STEPPING),
+        ("flight", PHASE_FLIGHT),
+    ],
+};
+
+/// Foot: the left one (the first of a frame's two feet).
+pub const FOOT_LEFT: i32 = 0;
+/// Foot: the right one.
+pub const FOOT_RIGHT: i32 = 1;
+/// The swing foot's code when no step is under way.
+pub const NO_FOOT: i32 = -1;
+/// The foot codes ([`foot`]); also the index of the foot in a frame.
+pub const FOOT: CodeTable = CodeTable {
+    name: "foot",
+    values: &[("left", FOOT_LEFT), ("right", FOOT_RIGHT)],
+};
+
+/// Gait: no speed commanded, balancing in place.
+pub const GAIT_STANDING: i32 = 0;
+/// Gait: walking, a foot always down.
+pub const GAIT_WALKING: i32 = 1;
+/// Gait: running, commanded faster than the walk-run transition.
+pub const GAIT_RUNNING: i32 = 2;
+/// The gait codes ([`gait`]); the names are `Gait::name`'s, as `trajectory.csv` writes them.
+pub const GAIT: CodeTable = CodeTable {
+    name: "gait",
+    values: &[
+        ("standing", GAIT_STANDING),
+        ("walking", GAIT_WALKING),
+        ("running", GAIT_RUNNING),
+    ],
+};
+
+/// Contact: on a surface, bearing weight.
+pub const CONTACT_STANCE: i32 = 0;
+/// Contact: swinging to a new foothold.
+pub const CONTACT_SWING: i32 = 1;
+/// Contact: in the air with the whole body (flight).
+pub const CONTACT_FLIGHT: i32 = 2;
+/// The foot contact codes ([`contact`]).
+pub const CONTACT: CodeTable = CodeTable {
+    name: "contact",
+    values: &[
+        ("stance", CONTACT_STANCE),
+        ("swing", CONTACT_SWING),
+        ("flight", CONTACT_FLIGHT),
+    ],
+};
+
+/// Support: the static terrain. Any other support is a bridge plank, coded by its index
+/// (0, 1, ...).
+pub const SUPPORT_GROUND: i32 = -1;
+/// The support codes ([`support`]) that are not a plank's index.
+pub const SUPPORT: CodeTable = CodeTable {
+    name: "support",
+    values: &[("ground", SUPPORT_GROUND)],
+};
+
+/// Event kind: a foot touched down.
+pub const EVENT_KIND_TOUCHDOWN: i32 = 0;
+/// Event kind: a foot lifted off.
+pub const EVENT_KIND_LIFT_OFF: i32 = 1;
+/// The footstep event kind codes ([`event_kind`]).
+pub const EVENT_KIND: CodeTable = CodeTable {
+    name: "event_kind",
+    values: &[
+        ("touchdown", EVENT_KIND_TOUCHDOWN),
+        ("lift_off", EVENT_KIND_LIFT_OFF),
+    ],
+};
+
+/// Every table, in the order the hosts list them.
+pub const TABLES: [CodeTable; 6] = [PHASE, FOOT, GAIT, CONTACT, SUPPORT, EVENT_KIND];
+
+/// The code of a phase ([`PHASE`]).
+pub fn phase(p: GaitPhase) -> i32 {
+    match p {
+        GaitPhase::Standing => PHASE_STANDING,
+        GaitPhase::Stepping { .. } => PHASE_STEPPING,
+        GaitPhase::Flight => PHASE_FLIGHT,
+    }
+}
+
+/// The code of the foot that steps in this phase ([`FOOT`]), or [`NO_FOOT`].
+pub fn swing_foot(p: GaitPhase) -> i32 {
+    match p {
+        GaitPhase::Stepping { swing } => foot(swing),
+        GaitPhase::Standing | GaitPhase::Flight => NO_FOOT,
+    }
+}
+
+/// The code of a foot ([`FOOT`]).
+pub fn foot(side: Side) -> i32 {
+    match side {
+        Side::Left => FOOT_LEFT,
+        Side::Right => FOOT_RIGHT,
+    }
+}
+
+/// The code of a gait ([`GAIT`]).
+pub fn gait(g: Gait) -> i32 {
+    match g {
+        Gait::Standing => GAIT_STANDING,
+        Gait::Walking => GAIT_WALKING,
+        Gait::Running => GAIT_RUNNING,
+    }
+}
+
+/// The code of a foot contact ([`CONTACT`]).
+pub fn contact(c: FootContact) -> i32 {
+    match c {
+        FootContact::Stance => CONTACT_STANCE,
+        FootContact::Swing => CONTACT_SWING,
+        FootContact::Flight => CONTACT_FLIGHT,
+    }
+}
+
+/// The code of a support: [`SUPPORT_GROUND`] or the plank's index (`i32::MAX` for an index
+/// beyond it, which no bridge has).
+pub fn support(s: SupportBody) -> i32 {
+    match s {
+        SupportBody::Ground => SUPPORT_GROUND,
+        SupportBody::Plank(k) => i32::try_from(k).unwrap_or(i32::MAX),
+    }
+}
+
+/// The code of a footstep event's kind ([`EVENT_KIND`]).
+pub fn event_kind(k: FootstepKind) -> i32 {
+    match k {
+        FootstepKind::Touchdown => EVENT_KIND_TOUCHDOWN,
+        FootstepKind::LiftOff => EVENT_KIND_LIFT_OFF,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Each table's code of `name`, failing the test when it has none.
+    fn code(table: &CodeTable, name: &str) -> i32 {
+        table
+            .code(name)
+            .unwrap_or_else(|| panic!("{} has no {name}", table.name))
+    }
+
+    #[test]
+    fn every_value_of_every_enumeration_has_the_code_its_table_lists() {
+        let phases = [
+            (GaitPhase::Standing, "standing"),
+            (GaitPhase::Stepping { swing: Side::Left }, "stepping"),
+            (GaitPhase::Stepping { swing: Side::Right }, "stepping"),
+            (GaitPhase::Flight, "flight"),
+        ];
+        for (p, name) in phases {
+            assert_eq!(phase(p), code(&PHASE, name));
+        }
+        for side in Side::BOTH {
+            assert_eq!(
+                foot(side),
+                side.index() as i32,
+                "a foot's code is its index"
+            );
+            assert_eq!(swing_foot(GaitPhase::Stepping { swing: side }), foot(side));
+        }
+        assert_eq!(swing_foot(GaitPhase::Standing), NO_FOOT);
+        assert_eq!(swing_foot(GaitPhase::Flight), NO_FOOT);
+        assert_eq!(code(&FOOT, "left"), foot(Side::Left));
+        assert_eq!(code(&FOOT, "right"), foot(Side::Right));
+        for g in [Gait::Standing, Gait::Walking, Gait::Running] {
+            // The names are the ones trajectory.csv writes.
+            assert_eq!(gait(g), code(&GAIT, g.name()));
+        }
+        for (c, name) in [
+            (FootContact::Stance, "stance"),
+            (FootContact::Swing, "swing"),
+            (FootContact::Flight, "flight"),
+        ] {
+            assert_eq!(contact(c), code(&CONTACT, name));
+        }
+        assert_eq!(support(SupportBody::Ground), code(&SUPPORT, "ground"));
+        assert_eq!(support(SupportBody::Plank(3)), 3);
+        assert_eq!(support(SupportBody::Plank(usize::MAX)), i32::MAX);
+        assert_eq!(
+            event_kind(FootstepKind::Touchdown),
+            code(&EVENT_KIND, "touchdown")
+        );
+        assert_eq!(
+            event_kind(FootstepKind::LiftOff),
+            code(&EVENT_KIND, "lift_off")
+        );
+    }
+
+    #[test]
+    fn tables_have_distinct_names_and_ascending_distinct_codes() {
+        for (i, t) in TABLES.iter().enumerate() {
+            assert!(TABLES[..i].iter().all(|u| u.name != t.name), "{}", t.name);
+            assert!(
+                t.values.windows(2).all(|w| w[0].1 < w[1].1),
+                "{}: codes ascending",
+                t.name
+            );
+            for (k, (name, c)) in t.values.iter().enumerate() {
+                assert!(t.values[..k].iter().all(|v| v.0 != *name), "{name}");
+                assert_eq!(t.name_of(*c), Some(*name));
+            }
+        }
+        // The support codes other than the ground are plank indices, so the ground's is
+        // negative.
+        assert!(SUPPORT_GROUND < 0 && NO_FOOT < 0);
+    }
+}
