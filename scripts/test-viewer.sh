@@ -55,8 +55,8 @@ echo "== TypeScript (tsc --noEmit, strict)"
 npx tsc --noEmit
 echo "== report player is reproducible from viewer/src/report-player.ts"
 FOOTWORK_PLAYER_OUT="$tmp/report-player.js" node build.mjs --player
-cmp "$tmp/report-player.js" ../crates/footwork-cli/generated/report-player.js \
-  || fail "crates/footwork-cli/generated/report-player.js is stale: run 'npm run build:player' in viewer/ and commit it"
+cmp "$tmp/report-player.js" ../crates/footwork-output/generated/report-player.js \
+  || fail "crates/footwork-output/generated/report-player.js is stale: run 'npm run build:player' in viewer/ and commit it"
 
 echo "== server and browser tests (node --test)"
 node --test test/wasm.test.mjs test/server.test.mjs test/report-player.test.mjs test/viewer.test.mjs

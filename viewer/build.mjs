@@ -1,7 +1,7 @@
 // Builds the viewer into dist/ (and, with --player, the report player into the CLI's assets).
 //
 //   node build.mjs            dist/: index.html, style.css, main.js, sim.mjs, footwork.wasm
-//   node build.mjs --player   ../crates/footwork-cli/generated/report-player.js (IIFE, minified,
+//   node build.mjs --player   ../crates/footwork-output/generated/report-player.js (IIFE, minified,
 //                             with the PLAYER_BANNER header saying how it is made)
 //
 // The wasm comes from $FOOTWORK_WASM, else from the cargo target dir
@@ -23,7 +23,7 @@ const PLAYER_BANNER =
   "that it is its source's build. */";
 
 async function buildPlayer() {
-  const out = process.env.FOOTWORK_PLAYER_OUT ?? join(repo, "crates/footwork-cli/generated/report-player.js");
+  const out = process.env.FOOTWORK_PLAYER_OUT ?? join(repo, "crates/footwork-output/generated/report-player.js");
   mkdirSync(dirname(out), { recursive: true });
   await build({
     entryPoints: [join(here, "src/report-player.ts")],

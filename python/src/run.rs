@@ -1,5 +1,5 @@
 //! `Scenario.run()` and its `RunResult`: the scenes runner's report as the `footwork` command's
-//! own summary (footwork-cli's `build_summary`), the trajectory as numpy columns of the
+//! own summary (footwork-output's `build_summary`), the trajectory as numpy columns of the
 //! command's trajectory CSV, the full-body poses of every recorded frame, and `write(dir)`, the
 //! command's output files.
 
@@ -83,11 +83,11 @@ fn simulate(scenario: &footwork_scenes::Scenario) -> Result<Simulated, String> {
     if let Some(e) = recorders.error {
         return Err(format!("recording failed: {e}"));
     }
-    let summary = footwork_cli::build_summary(
+    let summary = footwork_output::build_summary(
         scenario,
         &report,
         wall_time_s,
-        &footwork_cli::RunOptions::default(),
+        &footwork_output::RunOptions::default(),
     );
     let recordings: Vec<Recording> = recorders
         .recorders
@@ -95,7 +95,7 @@ fn simulate(scenario: &footwork_scenes::Scenario) -> Result<Simulated, String> {
         .map(Recorder::finish)
         .collect();
     Ok(Simulated {
-        summary_json: footwork_cli::summary_json(&summary),
+        summary_json: footwork_output::summary_json(&summary),
         csv: recorders.csv.into_text(),
         recordings,
     })
@@ -312,19 +312,19 @@ impl RunResult {
     /// to measure what this result holds.
     fn write(&self, py: Python<'_>, dir: PathBuf) -> PyResult<String> {
         let scenario = self.scenario.clone();
-        let options = footwork_cli::RunOptions::default();
+        let options = footwork_output::RunOptions::default();
         let outcome = py
-            .detach(|| footwork_cli::write_run_outputs(&scenario, &dir, &options))
+            .detach(|| footwork_output::write_run_outputs(&scenario, &dir, &options))
             .map_err(|e| match e {
-                footwork_cli::CliError::Scenario(s) => scenario_error(py, &s),
-                footwork_cli::CliError::Io { .. } => PyOSError::new_err(e.to_string()),
-                footwork_cli::CliError::OutputInTheWay(_) => {
+                footwork_output::OutputError::Scenario(s) => scenario_error(py, &s),
+                footwork_output::OutputError::Io { .. } => PyOSError::new_err(e.to_string()),
+                footwork_output::OutputError::OutputInTheWay(_) => {
                     PyFileExistsError::new_err(e.to_string())
                 }
-                footwork_cli::CliError::Usage(_) => PyValueError::new_err(e.to_string()),
-                footwork_cli::CliError::Failed(_) => PyRuntimeError::new_err(e.to_string()),
+                footwork_output::OutputError::Usage(_) => PyValueError::new_err(e.to_string()),
+                footwork_output::OutputError::Failed(_) => PyRuntimeError::new_err(e.to_string()),
             })?;
-        let written = footwork_cli::summary_json(&outcome.summary);
+        let written = footwork_output::summary_json(&outcome.summary);
         if deterministic_summary(&written) != deterministic_summary(&self.summary_json) {
             return Err(PyRuntimeError::new_err(format!(
                 "the files in `{}` measure a different run than this result (not deterministic)",

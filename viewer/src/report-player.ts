@@ -6,7 +6,7 @@
 //
 // which parses the GLB (skinned body + world), frames it, and plays its animation clips in a
 // loop with orbit controls. Built by `npm run build:player` into
-// crates/footwork-cli/generated/report-player.js.
+// crates/footwork-output/generated/report-player.js.
 import * as THREE from "three";
 import { GLTFLoader } from "three/examples/jsm/loaders/GLTFLoader.js";
 import { OrbitControls } from "three/examples/jsm/controls/OrbitControls.js";

@@ -10,7 +10,7 @@ import { launch } from "./helpers.mjs";
 import { makeTestGlb } from "./make-glb.mjs";
 
 const here = dirname(fileURLToPath(import.meta.url));
-const player = resolve(here, "../../crates/footwork-cli/generated/report-player.js");
+const player = resolve(here, "../../crates/footwork-output/generated/report-player.js");
 const results = join(here, "..", "test-results");
 mkdirSync(results, { recursive: true });
 let chrome;

@@ -1,108 +1,35 @@
 //! The `footwork` command as a library: the binary (`src/main.rs`) parses arguments and calls
-//! these functions; the Python package calls the same ones so that its files and summaries are
-//! the command's own.
+//! these functions. A run's files, summary, plots and report are footwork-output's (the
+//! Python package writes them through that library too, without this crate's command-line
+//! parts); this crate adds the commands.
 //!
-//! - [`write_run_outputs`]: run a scenario and write its output set into a folder.
-//! - [`build_summary`] and [`summary_json`]: the content of `summary.json` for a finished run.
 //! - [`run_command`], [`demo`], [`sweep::sweep`], [`list`]: the commands.
+//! - [`load_scenario`]: a built-in by name or a scenario file by path.
 //!
 //! Exit codes ([`CliError::exit_code`]): 0 success, 1 a stated expectation failed (or the
 //! simulation diverged), 2 a malformed or invalid scenario, a missing file, an unwritable
 //! output, an output folder holding other files, or bad arguments. Output directories are
 //! written beside the target and renamed into place at the end, so a failed run never leaves a
-//! half-written directory, and never over files footwork did not write ([`output`]).
+//! half-written directory, and never over files footwork did not write
+//! (`footwork_output::output`).
 
 #![warn(missing_docs)]
 
-pub mod export;
-pub mod output;
-mod plot;
-mod report;
-pub mod summary;
 pub mod sweep;
 
-use std::fmt;
-use std::io;
 use std::path::{Path, PathBuf};
-use std::time::Instant;
 
-use footwork_scenes::{Observer, RunReport, Scenario, ScenarioError};
+use footwork_output::output::StagedDir;
+/// A failure of the command: footwork-output's errors (bad options, scenarios, files,
+/// failed runs), with the exit code each maps to.
+pub use footwork_output::OutputError as CliError;
+pub use footwork_output::{
+    build_summary, summary_json, write_run_outputs, write_run_outputs_observed, AnimationSummary,
+    ExportSettings, Progress, RunOptions, RunOutcome, Summary, DEFAULT_ANIMATE, DEFAULT_FPS,
+};
+use footwork_output::{file_safe, render_run, scenario_duration_s, IndexEntry};
+use footwork_scenes::{RunReport, Scenario};
 use rayon::prelude::*;
-
-use crate::export::Exporter;
-pub use crate::export::{ExportSettings, Progress, DEFAULT_ANIMATE, DEFAULT_FPS};
-use crate::output::StagedDir;
-use crate::report::{Animation, IndexEntry};
-pub use crate::summary::{AnimationSummary, Summary};
-
-/// A failure of the command, with the exit code it maps to.
-#[derive(Debug)]
-pub enum CliError {
-    /// Bad arguments (exit 2).
-    Usage(String),
-    /// A scenario that does not parse or validate (exit 2).
-    Scenario(ScenarioError),
-    /// A file could not be read or written (exit 2).
-    Io {
-        /// The path concerned.
-        path: PathBuf,
-        /// What was being done.
-        action: &'static str,
-        /// The operating system's error.
-        error: io::Error,
-    },
-    /// The output folder holds files footwork did not write (exit 2); nothing was written.
-    OutputInTheWay(String),
-    /// The run finished but expectations failed or the simulation diverged (exit 1); the
-    /// outputs were written.
-    Failed(String),
-}
-
-impl CliError {
-    /// A usage error.
-    pub fn usage(message: impl Into<String>) -> Self {
-        CliError::Usage(message.into())
-    }
-
-    /// An I/O error on `path`.
-    pub fn io(path: &Path, action: &'static str, error: io::Error) -> Self {
-        CliError::Io {
-            path: path.to_path_buf(),
-            action,
-            error,
-        }
-    }
-
-    /// The process exit code of this failure: 1 for a failed run, 2 for everything else.
-    pub fn exit_code(&self) -> u8 {
-        match self {
-            CliError::Failed(_) => 1,
-            _ => 2,
-        }
-    }
-}
-
-impl fmt::Display for CliError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            CliError::Usage(m) => write!(f, "{m}"),
-            CliError::Scenario(e) => write!(f, "{e}"),
-            CliError::Io {
-                path,
-                action,
-                error,
-            } => write!(f, "{action} `{}`: {error}", path.display()),
-            CliError::OutputInTheWay(m) => write!(f, "{m}"),
-            CliError::Failed(m) => write!(f, "{m}"),
-        }
-    }
-}
-
-impl From<ScenarioError> for CliError {
-    fn from(e: ScenarioError) -> Self {
-        CliError::Scenario(e)
-    }
-}
 
 /// `footwork list`: prints the built-in scenarios with their descriptions.
 pub fn list() -> Result<(), CliError> {
@@ -134,257 +61,6 @@ pub fn load_scenario(name_or_path: &str) -> Result<Scenario, CliError> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| CliError::io(path, "cannot read scenario file", e))?;
     Ok(footwork_scenes::parse(&text, name_or_path)?)
-}
-
-/// Options of a run's output set (the defaults are those of `footwork run`).
-#[derive(Debug, Clone, Default)]
-#[non_exhaustive]
-pub struct RunOptions {
-    /// What the animation files hold (frame rate, animated characters, BVH, units, rest pose).
-    pub export: ExportSettings,
-    /// Show a progress bar on a terminal when the run takes more than about a second.
-    pub progress: bool,
-}
-
-/// What a finished run measured, returned by [`write_run_outputs`].
-#[derive(Debug, Clone)]
-pub struct RunOutcome {
-    /// The scenes runner's report.
-    pub report: RunReport,
-    /// The content of `summary.json`.
-    pub summary: Summary,
-    /// The folder the outputs were written into.
-    pub dir: PathBuf,
-}
-
-/// Forwards every frame to the exporter and then to the caller's observer.
-struct Observers<'a, 'b> {
-    exporter: Exporter<'b>,
-    extra: &'a mut dyn Observer,
-}
-
-impl Observer for Observers<'_, '_> {
-    fn on_frame(&mut self, world: &footwork_core::World) {
-        self.exporter.on_frame(world);
-        self.extra.on_frame(world);
-    }
-}
-
-/// Names of the characters the GLB animates: the first `--animate N`.
-fn animated_names(report: &RunReport, options: &RunOptions) -> Vec<String> {
-    report
-        .characters
-        .iter()
-        .take(options.export.animate)
-        .map(|c| c.name.clone())
-        .collect()
-}
-
-/// The files a run writes for `report` with `options`, sorted (relative paths).
-fn output_files(report: &RunReport, plots: &[report::Plot], options: &RunOptions) -> Vec<String> {
-    let mut files = vec!["trajectory.csv".to_string()];
-    let animated = animated_names(report, options);
-    if !animated.is_empty() {
-        files.push("animation.glb".into());
-        if options.export.bvh {
-            let names: Vec<&str> = animated.iter().map(String::as_str).collect();
-            files.extend(export::bvh_file_names(&names));
-        }
-    }
-    for p in plots {
-        files.push(format!("plots/{}.svg", p.stem));
-        files.push(format!("plots/{}.png", p.stem));
-    }
-    files.push("summary.json".into());
-    files.push("report.html".into());
-    files.sort();
-    files
-}
-
-/// The content of `summary.json` for a finished run of `scenario` that took `wall_time_s`
-/// wall-clock seconds, listing the files [`write_run_outputs`] writes with `options`.
-pub fn build_summary(
-    scenario: &Scenario,
-    report: &RunReport,
-    wall_time_s: f64,
-    options: &RunOptions,
-) -> Summary {
-    summary_with_plots(
-        scenario,
-        report,
-        wall_time_s,
-        options,
-        &report::plots(report),
-    )
-}
-
-/// [`build_summary`] of a run whose `plots` are already drawn.
-fn summary_with_plots(
-    scenario: &Scenario,
-    report: &RunReport,
-    wall_time_s: f64,
-    options: &RunOptions,
-    plots: &[report::Plot],
-) -> Summary {
-    let files = output_files(report, plots, options);
-    let e = &options.export;
-    let animation = AnimationSummary {
-        fps: e.fps,
-        animate_limit: e.animate,
-        animated_characters: animated_names(report, options),
-        bvh: e.bvh,
-        bvh_units: e.bvh_units.name(),
-        rest_pose: e.rest_pose.name(),
-    };
-    Summary::new(
-        report,
-        &scenario.description,
-        &scenario.source_name,
-        wall_time_s,
-        files,
-        animation,
-    )
-}
-
-/// `summary.json`'s text: the summary as pretty-printed JSON.
-pub fn summary_json(summary: &Summary) -> String {
-    // A struct of strings, numbers, options and vectors always serializes.
-    serde_json::to_string_pretty(summary).unwrap_or_default()
-}
-
-/// Runs `scenario` and writes its output set into `out` (refused with
-/// [`CliError::OutputInTheWay`] when the folder holds files footwork did not write, see
-/// [`output`]), calling `observer` with the world at every recorded frame.
-pub fn write_run_outputs_observed(
-    scenario: &Scenario,
-    out: &Path,
-    options: &RunOptions,
-    observer: &mut dyn Observer,
-) -> Result<RunOutcome, CliError> {
-    options.export.check()?;
-    let staged = StagedDir::create(out)?;
-    let progress = options
-        .progress
-        .then(|| Progress::new(scenario_duration_s(scenario)));
-    let (report, summary) = render(&staged, "", scenario, options, observer, progress)?;
-    let dir = staged.commit()?;
-    Ok(RunOutcome {
-        report,
-        summary,
-        dir,
-    })
-}
-
-/// Runs `scenario` and writes its output set into `out`; returns what it measured. A run
-/// whose expectations fail is still written (check `outcome.report.passed()`).
-pub fn write_run_outputs(
-    scenario: &Scenario,
-    out: &Path,
-    options: &RunOptions,
-) -> Result<RunOutcome, CliError> {
-    write_run_outputs_observed(scenario, out, options, &mut footwork_scenes::NoObserver)
-}
-
-/// Simulated seconds of a scenario (0 if it does not build; the run then reports why).
-fn scenario_duration_s(scenario: &Scenario) -> f64 {
-    scenario
-        .build()
-        .map_or(0.0, |s| s.step_count() as f64 * s.world.dt_s())
-}
-
-/// Largest GLB embedded in `report.html`, bytes; a larger one is linked instead.
-const MAX_EMBEDDED_GLB_BYTES: u64 = 64 << 20;
-
-/// Runs a scenario and writes every output file into `staged` under `prefix` (`""` or
-/// `NAME/`).
-fn render(
-    staged: &StagedDir,
-    prefix: &str,
-    scenario: &Scenario,
-    options: &RunOptions,
-    observer: &mut dyn Observer,
-    progress: Option<Progress>,
-) -> Result<(RunReport, Summary), CliError> {
-    let scene = scenario.build()?;
-    let characters: Vec<(usize, String)> = scene
-        .characters
-        .iter()
-        .map(|c| (c.id, c.name.clone()))
-        .collect();
-    let geometry = footwork_anim::WorldGeometry::from_world(&scene.world);
-    let duration_s = scene.step_count() as f64 * scene.world.dt_s();
-    let mut observers = Observers {
-        exporter: Exporter::new(
-            staged,
-            prefix,
-            options.export.clone(),
-            characters,
-            geometry,
-            duration_s,
-            progress,
-        ),
-        extra: observer,
-    };
-    let started = Instant::now();
-    // Traces only for the characters the plots draw: a crowd's memory stays per character.
-    let report =
-        footwork_scenes::run_scene_tracing(scene, &mut observers, report::PLOTTED_CHARACTERS);
-    let wall_time_s = started.elapsed().as_secs_f64();
-    let animated = observers.exporter.finish()?;
-
-    let plots = report::plots(&report);
-    for p in &plots {
-        staged.write(&format!("{prefix}plots/{}.svg", p.stem), &p.svg)?;
-        let png = plot::svg_to_png(&p.svg)
-            .map_err(|e| CliError::Failed(format!("plot {}: {e}", p.stem)))?;
-        staged.write(&format!("{prefix}plots/{}.png", p.stem), png)?;
-    }
-    let summary = summary_with_plots(scenario, &report, wall_time_s, options, &plots);
-    debug_assert_eq!(summary.animation.animated_characters, animated);
-    let glb_name = format!("{prefix}animation.glb");
-    let glb = if animated.is_empty() {
-        None
-    } else if staged.size(&glb_name)? <= MAX_EMBEDDED_GLB_BYTES {
-        Some(staged.read(&glb_name)?)
-    } else {
-        None
-    };
-    let animation = glb.as_deref().map(|glb| Animation {
-        characters: &animated,
-        total_characters: report.characters.len(),
-        file: "animation.glb".into(),
-        glb,
-    });
-    let note = if animated.is_empty() {
-        Some("No character is animated (--animate 0).".to_string())
-    } else if glb.is_none() {
-        Some(format!(
-            "The animation of {} characters is too large to embed in this page: open animation.glb beside it.",
-            animated.len()
-        ))
-    } else {
-        None
-    };
-    let html = report::report_html(&summary, &plots, animation.as_ref(), note.as_deref());
-    staged.write(
-        &format!("{prefix}summary.json"),
-        summary_json(&summary).into_bytes(),
-    )?;
-    staged.write(&format!("{prefix}report.html"), html.into_bytes())?;
-    Ok((report, summary))
-}
-
-/// `name` with every character but ASCII letters, digits, `-` and `_` replaced by `_`.
-pub(crate) fn file_safe(name: &str) -> String {
-    name.chars()
-        .map(|c| {
-            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
-                c
-            } else {
-                '_'
-            }
-        })
-        .collect()
 }
 
 /// Failure message of a report, or `None` if it passed.
@@ -461,7 +137,7 @@ pub fn demo(out: &Path, options: &RunOptions) -> Result<(), CliError> {
         .par_iter()
         .zip(&scenarios)
         .map(|(name, scenario)| {
-            render(
+            render_run(
                 &staged,
                 &format!("{name}/"),
                 scenario,
@@ -494,7 +170,7 @@ pub fn demo(out: &Path, options: &RunOptions) -> Result<(), CliError> {
             summary,
         });
     }
-    staged.write("index.html", report::index_html(&entries))?;
+    staged.write("index.html", footwork_output::index_html(&entries))?;
     let dir = staged.commit()?;
     println!(
         "{} of {} scenarios passed -> {}",

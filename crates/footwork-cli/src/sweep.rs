@@ -20,9 +20,10 @@ use footwork_core::{
 use footwork_scenes::scene::{WorldExpectations, MAX_DURATION_S};
 use footwork_scenes::{Expectations, Scene, SceneCharacter, TimedCommand};
 
-use crate::export::Progress;
-use crate::output::StagedDir;
-use crate::plot::{svg_to_png, Series};
+use footwork_output::output::StagedDir;
+use footwork_output::plot::{svg_to_png, Series};
+use footwork_output::Progress;
+
 use crate::CliError;
 
 /// Options of `footwork sweep`.
@@ -443,7 +444,7 @@ pub fn sweep(a: &SweepArgs) -> Result<(), CliError> {
         Series::line("walking (weakest push time)", curve("walking", false), 1),
         Series::line("walking (strongest push time)", curve("walking", true), 2),
     ];
-    let svg = crate::report::sweep_polar_svg(
+    let svg = footwork_output::sweep_polar_svg(
         &format!(
             "Largest push recovered ({} s push, cap {} BW)",
             a.push_duration_s, result.max_leg_force_body_weights

@@ -4,7 +4,7 @@
 //! an earlier footwork run and nothing else: such a folder has a marker file,
 //! [`MARKER_FILE`], listing every file footwork wrote there. Anything else in the way (a file
 //! where the folder should be, a folder of other files, a file the marker does not list) is
-//! refused with [`CliError::OutputInTheWay`] before anything is simulated or written.
+//! refused with [`OutputError::OutputInTheWay`] before anything is simulated or written.
 //!
 //! Everything is written into a staging directory beside the target, renamed onto the target
 //! at the end; the earlier output, moved aside, then loses exactly the files its marker lists
@@ -16,7 +16,7 @@ use std::io::{self, Write as _};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
-use crate::CliError;
+use crate::OutputError;
 
 /// Name of the marker file in every output folder.
 pub const MARKER_FILE: &str = ".footwork-output";
@@ -39,9 +39,9 @@ pub struct StagedDir {
 }
 
 /// The refusal for `target`, naming what is in the way and how to choose another folder.
-fn in_the_way(target: &Path, what: String) -> CliError {
+fn in_the_way(target: &Path, what: String) -> OutputError {
     let suggestion = target.join("footwork-out");
-    CliError::OutputInTheWay(format!(
+    OutputError::OutputInTheWay(format!(
         "output folder `{}`: {what}; footwork writes only into a new folder, an empty one, or \
          one that holds only an earlier footwork output, so nothing was written. Choose another \
          folder with --out (for example --out {}), or move those files away",
@@ -52,20 +52,20 @@ fn in_the_way(target: &Path, what: String) -> CliError {
 
 /// Relative paths (with `/`) of every file and directory under `dir`, depth first; symbolic
 /// links are listed as files, never followed.
-fn tree(dir: &Path) -> Result<Vec<(String, bool)>, CliError> {
+fn tree(dir: &Path) -> Result<Vec<(String, bool)>, OutputError> {
     let mut out = Vec::new();
     let mut pending = vec![(dir.to_path_buf(), String::new())];
     while let Some((path, prefix)) = pending.pop() {
         let mut entries: Vec<_> = fs::read_dir(&path)
-            .map_err(|e| CliError::io(&path, "cannot read output folder", e))?
+            .map_err(|e| OutputError::io(&path, "cannot read output folder", e))?
             .collect::<Result<_, _>>()
-            .map_err(|e| CliError::io(&path, "cannot read output folder", e))?;
+            .map_err(|e| OutputError::io(&path, "cannot read output folder", e))?;
         entries.sort_by_key(|e| e.file_name());
         for entry in entries {
             let name = format!("{prefix}{}", entry.file_name().to_string_lossy());
             let is_dir = entry
                 .file_type()
-                .map_err(|e| CliError::io(&entry.path(), "cannot read output folder", e))?
+                .map_err(|e| OutputError::io(&entry.path(), "cannot read output folder", e))?
                 .is_dir();
             if is_dir {
                 pending.push((entry.path(), format!("{name}/")));
@@ -143,7 +143,7 @@ fn claimed_files(target: &Path, entries: &[(String, bool)]) -> Option<BTreeSet<S
 /// Checks that footwork may write into `target`; returns the files of the earlier output
 /// found there (empty when the folder is new or empty): only files present in the folder, so
 /// a marker line naming anything else (`../x`, `/x`, a file already gone) is never removed.
-pub fn check_target(target: &Path) -> Result<BTreeSet<String>, CliError> {
+pub fn check_target(target: &Path) -> Result<BTreeSet<String>, OutputError> {
     let meta = match fs::symlink_metadata(target) {
         Ok(m) => m,
         // Missing, or below a file (creating it then fails with the reason).
@@ -155,7 +155,7 @@ pub fn check_target(target: &Path) -> Result<BTreeSet<String>, CliError> {
         {
             return Ok(BTreeSet::new())
         }
-        Err(e) => return Err(CliError::io(target, "cannot read output folder", e)),
+        Err(e) => return Err(OutputError::io(target, "cannot read output folder", e)),
     };
     // A link is refused even to a folder: replacing the target would replace the link.
     if meta.is_symlink() {
@@ -233,16 +233,16 @@ pub fn check_target(target: &Path) -> Result<BTreeSet<String>, CliError> {
 }
 
 /// Creates a new directory named `stem-N` beside (in) `parent`, the first free N.
-fn fresh_dir(parent: &Path, stem: &str) -> Result<PathBuf, CliError> {
+fn fresh_dir(parent: &Path, stem: &str) -> Result<PathBuf, OutputError> {
     for n in 0..1000 {
         let path = parent.join(format!("{stem}-{n}"));
         match fs::create_dir(&path) {
             Ok(()) => return Ok(path),
             Err(e) if e.kind() == io::ErrorKind::AlreadyExists => continue,
-            Err(e) => return Err(CliError::io(&path, "cannot create output folder", e)),
+            Err(e) => return Err(OutputError::io(&path, "cannot create output folder", e)),
         }
     }
-    Err(CliError::io(
+    Err(OutputError::io(
         parent,
         "cannot create a staging folder",
         io::Error::other("1000 staging folders already exist beside the output folder"),
@@ -260,11 +260,11 @@ fn fresh_name(parent: &Path, stem: &str) -> PathBuf {
 impl StagedDir {
     /// Checks the target (see [`check_target`]) and creates a fresh staging directory
     /// `.<name>.footwork-tmp-<pid>-<n>` beside it (creating the parent if needed).
-    pub fn create(target: &Path) -> Result<Self, CliError> {
+    pub fn create(target: &Path) -> Result<Self, OutputError> {
         let name = target
             .file_name()
             .ok_or_else(|| {
-                CliError::usage(format!(
+                OutputError::usage(format!(
                     "output directory `{}` has no name",
                     target.display()
                 ))
@@ -277,7 +277,7 @@ impl StagedDir {
             _ => PathBuf::from("."),
         };
         fs::create_dir_all(&parent)
-            .map_err(|e| CliError::io(target, "cannot write output directory", e))?;
+            .map_err(|e| OutputError::io(target, "cannot write output directory", e))?;
         let staging = fresh_dir(
             &parent,
             &format!(".{name}.footwork-tmp-{}", std::process::id()),
@@ -293,43 +293,44 @@ impl StagedDir {
     /// Creates the file `relative` inside the staging directory (and its sub-directories),
     /// for a writer that streams into it. A name this run already wrote is an error: two
     /// outputs under one name would leave only the second.
-    pub fn create_file(&self, relative: &str) -> Result<fs::File, CliError> {
+    pub fn create_file(&self, relative: &str) -> Result<fs::File, OutputError> {
         let first = self
             .written
             .lock()
             .unwrap_or_else(|e| e.into_inner())
             .insert(relative.to_string());
         if !first {
-            return Err(CliError::Failed(format!(
+            return Err(OutputError::Failed(format!(
                 "two outputs of this run are named `{relative}`; nothing was written"
             )));
         }
         let path = self.staging.join(relative);
         if let Some(dir) = path.parent() {
-            fs::create_dir_all(dir).map_err(|e| CliError::io(dir, "cannot create directory", e))?;
+            fs::create_dir_all(dir)
+                .map_err(|e| OutputError::io(dir, "cannot create directory", e))?;
         }
-        fs::File::create(&path).map_err(|e| CliError::io(&path, "cannot write file", e))
+        fs::File::create(&path).map_err(|e| OutputError::io(&path, "cannot write file", e))
     }
 
     /// Writes `bytes` to `relative` inside the staging directory, creating sub-directories.
-    pub fn write(&self, relative: &str, bytes: impl AsRef<[u8]>) -> Result<(), CliError> {
+    pub fn write(&self, relative: &str, bytes: impl AsRef<[u8]>) -> Result<(), OutputError> {
         let mut file = self.create_file(relative)?;
         file.write_all(bytes.as_ref())
-            .map_err(|e| CliError::io(&self.staging.join(relative), "cannot write file", e))
+            .map_err(|e| OutputError::io(&self.staging.join(relative), "cannot write file", e))
     }
 
     /// Size of the staged file `relative`, bytes.
-    pub fn size(&self, relative: &str) -> Result<u64, CliError> {
+    pub fn size(&self, relative: &str) -> Result<u64, OutputError> {
         let path = self.staging.join(relative);
         fs::metadata(&path)
             .map(|m| m.len())
-            .map_err(|e| CliError::io(&path, "cannot read file", e))
+            .map_err(|e| OutputError::io(&path, "cannot read file", e))
     }
 
     /// The bytes of the staged file `relative`.
-    pub fn read(&self, relative: &str) -> Result<Vec<u8>, CliError> {
+    pub fn read(&self, relative: &str) -> Result<Vec<u8>, OutputError> {
         let path = self.staging.join(relative);
-        fs::read(&path).map_err(|e| CliError::io(&path, "cannot read file", e))
+        fs::read(&path).map_err(|e| OutputError::io(&path, "cannot read file", e))
     }
 
     /// A scratch path inside the staging directory for a temporary file that is not an output;
@@ -342,7 +343,7 @@ impl StagedDir {
     /// Writes the marker and replaces the target with the staged directory. The earlier
     /// output, if any, is checked again, moved aside, and loses exactly the files its marker
     /// lists; anything left there (a file someone added meanwhile) stays, and is reported.
-    pub fn commit(mut self) -> Result<PathBuf, CliError> {
+    pub fn commit(mut self) -> Result<PathBuf, OutputError> {
         let mut marker = String::from(MARKER_HEADER);
         marker.push('\n');
         let written = std::mem::take(self.written.get_mut().unwrap_or_else(|e| e.into_inner()));
@@ -352,7 +353,7 @@ impl StagedDir {
         }
         let marker_path = self.staging.join(MARKER_FILE);
         fs::write(&marker_path, marker)
-            .map_err(|e| CliError::io(&marker_path, "cannot write file", e))?;
+            .map_err(|e| OutputError::io(&marker_path, "cannot write file", e))?;
 
         let earlier = check_target(&self.target)?;
         let had_old = fs::symlink_metadata(&self.target).is_ok();
@@ -369,13 +370,13 @@ impl StagedDir {
         );
         if had_old {
             fs::rename(&self.target, &old)
-                .map_err(|e| CliError::io(&self.target, "cannot replace output directory", e))?;
+                .map_err(|e| OutputError::io(&self.target, "cannot replace output directory", e))?;
         }
         if let Err(e) = fs::rename(&self.staging, &self.target) {
             if had_old {
                 let _ = fs::rename(&old, &self.target);
             }
-            return Err(CliError::io(
+            return Err(OutputError::io(
                 &self.target,
                 "cannot move output into place",
                 e,

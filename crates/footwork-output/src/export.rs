@@ -26,7 +26,7 @@ use footwork_scenes::Observer;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use crate::output::StagedDir;
-use crate::CliError;
+use crate::OutputError;
 
 /// Default of `--fps`, frames per second: the rate of video and of most game engines' clips.
 pub const DEFAULT_FPS: f64 = 30.0;
@@ -83,9 +83,9 @@ impl Default for ExportSettings {
 
 impl ExportSettings {
     /// Checks the settings; the error names the option and its allowed values.
-    pub fn check(&self) -> Result<(), CliError> {
+    pub fn check(&self) -> Result<(), OutputError> {
         footwork_anim::check_fps(self.fps).map_err(|_| {
-            CliError::usage(format!(
+            OutputError::usage(format!(
                 "--fps = {}: allowed a number in (0, {}]",
                 self.fps,
                 footwork_anim::MAX_FPS
@@ -137,13 +137,13 @@ struct ChannelStore {
 }
 
 impl ChannelStore {
-    fn create(path: PathBuf, layout: FrameLayout, capacity: u64) -> Result<Self, CliError> {
+    fn create(path: PathBuf, layout: FrameLayout, capacity: u64) -> Result<Self, OutputError> {
         let file = File::options()
             .read(true)
             .write(true)
             .create_new(true)
             .open(&path)
-            .map_err(|e| CliError::io(&path, "cannot create scratch file", e))?;
+            .map_err(|e| OutputError::io(&path, "cannot create scratch file", e))?;
         let record_bytes = layout.len().max(1) * 8;
         Ok(Self {
             path,
@@ -296,7 +296,7 @@ pub struct Exporter<'a> {
     /// Simulated time of the whole run, s (sizes the scratch file).
     duration_s: f64,
     started: bool,
-    error: Option<CliError>,
+    error: Option<OutputError>,
     csv: Option<BufWriter<File>>,
     csv_rows: TrajectoryCsv,
     animated: Vec<Animated>,
@@ -349,7 +349,7 @@ impl<'a> Exporter<'a> {
     }
 
     /// Opens the files and sizes the records from the world at time 0.
-    fn start(&mut self, world: &World) -> Result<(), CliError> {
+    fn start(&mut self, world: &World) -> Result<(), OutputError> {
         self.csv = Some(BufWriter::new(
             self.staged
                 .create_file(&format!("{}trajectory.csv", self.prefix))?,
@@ -358,9 +358,9 @@ impl<'a> Exporter<'a> {
         for (id, name) in self.characters.iter().take(self.settings.animate) {
             let frame = world
                 .frame(*id)
-                .ok_or_else(|| CliError::Failed(format!("no character with id {id}")))?;
+                .ok_or_else(|| OutputError::Failed(format!("no character with id {id}")))?;
             let skeleton = Skeleton::humanoid(frame.leg_rest_length_m)
-                .map_err(|e| CliError::Failed(format!("character `{name}`: {e}")))?;
+                .map_err(|e| OutputError::Failed(format!("character `{name}`: {e}")))?;
             let rig = ExportRig::new(&skeleton, self.settings.rest_pose);
             let offset = layout.len();
             layout.extend(&rig.layout());
@@ -395,15 +395,15 @@ impl<'a> Exporter<'a> {
         )?);
         self.resampler = Some(
             Resampler::new(self.settings.fps, layout)
-                .map_err(|e| CliError::usage(format!("--fps: {e}")))?,
+                .map_err(|e| OutputError::usage(format!("--fps: {e}")))?,
         );
         Ok(())
     }
 
     /// Records one frame of the world.
-    fn frame(&mut self, world: &World) -> Result<(), CliError> {
+    fn frame(&mut self, world: &World) -> Result<(), OutputError> {
         let io_error = |e: io::Error| {
-            CliError::io(
+            OutputError::io(
                 std::path::Path::new("trajectory.csv"),
                 "cannot write file",
                 e,
@@ -425,11 +425,11 @@ impl<'a> Exporter<'a> {
         for a in &self.animated {
             let frame = world
                 .frame(a.id)
-                .ok_or_else(|| CliError::Failed(format!("no character with id {}", a.id)))?;
+                .ok_or_else(|| OutputError::Failed(format!("no character with id {}", a.id)))?;
             time_s = frame.time_s;
             self.area.cover(&frame);
             pose_into(&a.skeleton, &frame, &self.style, pose).map_err(|e| {
-                CliError::Failed(format!(
+                OutputError::Failed(format!(
                     "animation export failed, nothing written: character `{}` at {:.3} s: {e}",
                     a.name, frame.time_s
                 ))
@@ -445,7 +445,7 @@ impl<'a> Exporter<'a> {
         }
         resampler
             .push(time_s, &self.record, ToStore(store))
-            .map_err(|e| CliError::io(&store.path, "cannot write scratch file", e))
+            .map_err(|e| OutputError::io(&store.path, "cannot write scratch file", e))
     }
 
     fn flush_csv(&mut self) -> io::Result<()> {
@@ -457,7 +457,7 @@ impl<'a> Exporter<'a> {
 
     /// Ends the run: writes the rest of the CSV, assembles the GLB and the BVH files, removes
     /// the scratch file. Returns the names of the characters in the GLB.
-    pub fn finish(mut self) -> Result<Vec<String>, CliError> {
+    pub fn finish(mut self) -> Result<Vec<String>, OutputError> {
         if let Some(p) = &self.progress {
             p.finish();
         }
@@ -467,7 +467,7 @@ impl<'a> Exporter<'a> {
         let csv_path = std::path::Path::new("trajectory.csv");
         self.flush_csv()
             .and_then(|()| self.csv.take().map_or(Ok(()), |mut c| c.flush()))
-            .map_err(|e| CliError::io(csv_path, "cannot write file", e))?;
+            .map_err(|e| OutputError::io(csv_path, "cannot write file", e))?;
         let Some(mut store) = self.store.take() else {
             return Ok(Vec::new());
         };
@@ -477,9 +477,9 @@ impl<'a> Exporter<'a> {
         Ok(self.animated.iter().map(|a| a.name.clone()).collect())
     }
 
-    fn assemble(&self, store: &mut ChannelStore) -> Result<(), CliError> {
+    fn assemble(&self, store: &mut ChannelStore) -> Result<(), OutputError> {
         let scratch = store.path.clone();
-        let scratch_error = |e: io::Error| CliError::io(&scratch, "cannot read scratch file", e);
+        let scratch_error = |e: io::Error| OutputError::io(&scratch, "cannot read scratch file", e);
         store.flush().map_err(scratch_error)?;
         let frames = store.frames;
         let frame_time_s = 1.0 / self.settings.fps;
@@ -522,7 +522,7 @@ impl<'a> Exporter<'a> {
             store.read_segment(offset, width, values)
         })
         .and_then(|()| glb.flush())
-        .map_err(|e| CliError::io(glb_path, "cannot write file", e))?;
+        .map_err(|e| OutputError::io(glb_path, "cannot write file", e))?;
 
         // One BVH per animated character: its root and joints from the store, a line a frame.
         if self.settings.bvh {
@@ -545,7 +545,7 @@ impl<'a> Exporter<'a> {
                 let path = std::path::PathBuf::from(&file);
                 let mut out =
                     BufWriter::new(self.staged.create_file(&format!("{}{file}", self.prefix))?);
-                let write_error = |e: io::Error| CliError::io(&path, "cannot write file", e);
+                let write_error = |e: io::Error| OutputError::io(&path, "cannot write file", e);
                 out.write_all(
                     bvh_header(
                         a.rig.skeleton(),

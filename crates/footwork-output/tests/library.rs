@@ -1,10 +1,10 @@
-//! The library entry points the Python package calls give the command's own files and
-//! summary: `build_summary` of a run equals the `summary.json` that `write_run_outputs` wrote.
+//! The library entry points the Python package and the `footwork` command call: `build_summary`
+//! of a run equals the `summary.json` that `write_run_outputs` wrote, and every file it lists
+//! is written.
 
-mod common;
+use std::path::PathBuf;
 
-use common::Scratch;
-use footwork_cli::{build_summary, summary_json, write_run_outputs, RunOptions};
+use footwork_output::{build_summary, summary_json, write_run_outputs, RunOptions};
 use serde_json::Value;
 
 /// The summary without its wall-clock fields, which differ between two runs.
@@ -15,10 +15,35 @@ fn without_wall_time(mut v: Value) -> Value {
     v
 }
 
+/// A fresh, empty directory for one test (removed when dropped).
+struct Scratch(PathBuf);
+
+impl Scratch {
+    fn new(test: &str) -> Self {
+        let dir = std::env::temp_dir().join(format!(
+            "footwork-output-test-{test}-{}",
+            std::process::id()
+        ));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        Self(dir)
+    }
+
+    fn path(&self, name: &str) -> PathBuf {
+        self.0.join(name)
+    }
+}
+
+impl Drop for Scratch {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
 #[test]
 fn build_summary_equals_the_summary_json_write_run_outputs_writes() {
     let dir = Scratch::new("library");
-    let scenario = footwork_cli::load_scenario("push_stand").unwrap();
+    let scenario = footwork_scenes::builtin("push_stand").unwrap();
     let options = RunOptions::default();
     let outcome = write_run_outputs(&scenario, &dir.path("out"), &options).unwrap();
     let written: Value =

@@ -13,7 +13,7 @@ fn main() {
         Ok(text) => text,
         Err(e) => {
             println!(
-                "cargo:warning=crates/footwork-cli/{} cannot be read ({e}): reports will have no 3D player; build it with `npm ci && npm run build:player` in viewer/",
+                "cargo:warning=crates/footwork-output/{} cannot be read ({e}): reports will have no 3D player; build it with `npm ci && npm run build:player` in viewer/",
                 src.display()
             );
             String::new()
