@@ -115,6 +115,10 @@ pub const EVENT_KIND: CodeTable = CodeTable {
     ],
 };
 
+// A plank's support code is its index and a foot's its index, so the ground's and "no foot"
+// are negative.
+const _: () = assert!(SUPPORT_GROUND < 0 && NO_FOOT < 0);
+
 /// Every table, in the order the hosts list them.
 pub const TABLES: [CodeTable; 6] = [PHASE, FOOT, GAIT, CONTACT, SUPPORT, EVENT_KIND];
 
@@ -250,8 +254,5 @@ mod tests {
                 assert_eq!(t.name_of(*c), Some(*name));
             }
         }
-        // The support codes other than the ground are plank indices, so the ground's is
-        // negative.
-        assert!(SUPPORT_GROUND < 0 && NO_FOOT < 0);
     }
 }
