@@ -533,3 +533,42 @@ fn the_frame_carries_the_gait_of_the_commanded_speed_and_its_name() {
         ]
     );
 }
+
+#[test]
+fn parameters_by_name_are_a_scenario_files_for_the_same_names() {
+    // A 0.81 m leg on springs with a damping ratio of 0.4: the C names and a scenario file
+    // give the same character (the defaults scaled to the leg, the spring leg's 3 Hz too).
+    let toml = "schema_version = 1\nduration_s = 1.0\n[[characters]]\nleg_rest_length_m = 0.81\nleg = { spring_damper = { damping_ratio = 0.4 } }\n";
+    let file = Simulation::from_toml(toml, "same.toml").unwrap();
+    let w = World::new();
+    let names = [c"leg.spring_damper.damping_ratio", c"leg_rest_length_m"];
+    let names: Vec<*const c_char> = names.iter().map(|n| n.as_ptr()).collect();
+    let mut id = 99;
+    let s = unsafe {
+        fw_world_add_character(
+            w.0,
+            null(),
+            names.as_ptr(),
+            [0.4, 0.81].as_ptr(),
+            2,
+            &mut id,
+        )
+    };
+    assert_eq!(s, FwStatus::Ok, "{}", w.error());
+    let mut compared = 0;
+    for spec in footwork_embed::params::param_specs() {
+        let Ok(expected) = file.param(0, spec.name) else {
+            continue; // the impulse leg's parameters, which neither character has
+        };
+        let name = CString::new(spec.name).unwrap();
+        let mut got = f64::NAN;
+        let s = unsafe { fw_character_get_param(w.0, 0, name.as_ptr(), &mut got) };
+        assert_eq!(s, FwStatus::Ok, "{}: {}", spec.name, w.error());
+        assert_eq!(got, expected, "{}", spec.name);
+        compared += 1;
+    }
+    assert!(compared > 20, "{compared} parameters compared");
+    let mut f = 0.0;
+    unsafe { fw_character_get_param(w.0, 0, c"leg.spring_damper.frequency_hz".as_ptr(), &mut f) };
+    assert!((f - 3.0 / 0.9).abs() < 1e-12, "3 Hz scaled to the leg: {f}");
+}

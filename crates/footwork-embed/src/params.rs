@@ -5,7 +5,7 @@
 //! against its range. The C library, the browser build and the Python package call these
 //! functions; none picks defaults or a leg model itself.
 
-use footwork_core::params::param_specs;
+pub use footwork_core::params::{param_specs, ParamSpec};
 use footwork_core::{CharacterParams, LegModel, ParamError};
 
 /// Which of the two leg models: the paper's rigid impulse leg or the spring-damper leg.
