@@ -62,7 +62,9 @@ pub use footwork_scenes::{
     DEFAULT_GOAL_RADIUS_M,
 };
 
-pub use crate::params::{character_params_from, param_key, with_leg_kind, LegKind};
+pub use crate::params::{
+    character_params_from, named_as_written, param_key, with_leg_kind, LegKind,
+};
 
 use footwork_core::glam::{DVec2, DVec3};
 
@@ -138,8 +140,10 @@ impl From<ScenarioError> for EmbedError {
 }
 
 impl From<ParamError> for EmbedError {
+    /// A character parameter's error names it as the user writes it
+    /// ([`params::named_as_written`]).
     fn from(e: ParamError) -> Self {
-        EmbedError::Param(e)
+        EmbedError::Param(params::named_as_written(e))
     }
 }
 
@@ -150,7 +154,7 @@ impl EmbedError {
         match e {
             SimError::Diverged { step, what } => EmbedError::Diverged { step, what },
             SimError::UnknownId { kind, id } => EmbedError::UnknownId { kind, id, count },
-            SimError::Param(p) => EmbedError::Param(p),
+            SimError::Param(p) => p.into(),
         }
     }
 }

@@ -83,12 +83,23 @@ pub fn with_leg_kind(params: CharacterParams, kind: LegKind) -> CharacterParams 
 }
 
 /// The parameter name (a row of the core's table, as the user writes it) that a
-/// [`ParamError`] of the parameters is about, if it is about one (its `field` is the core's
-/// dotted `character.…` path).
+/// [`ParamError`] of the parameters is about, if it is about one (its `field` the core's
+/// dotted `character.…` path, or the name itself).
 pub fn param_key(e: &ParamError) -> Option<&'static str> {
     param_specs()
-        .find(|s| s.error_field() == e.field)
+        .find(|s| s.error_field() == e.field || s.name == e.field)
         .map(|s| s.name)
+}
+
+/// `e` with its field named as the user writes the parameter (`mass_kg`,
+/// `leg.impulse.restitution`: [`param_key`]) when it is about a character parameter;
+/// other errors (a world's, an initial state's) as they are. Every error of the embedding
+/// API reads this way, so that each host names the key its caller wrote.
+pub fn named_as_written(mut e: ParamError) -> ParamError {
+    if let Some(key) = param_key(&e) {
+        e.field = key.to_string();
+    }
+    e
 }
 
 #[cfg(test)]
@@ -153,6 +164,13 @@ mod tests {
             assert_eq!(param_key(&e), Some(name), "{e}");
             assert!(e.value.is_nan() == bad.is_nan() && (bad.is_nan() || e.value == bad));
         }
+        let e = named_as_written(
+            character_params_from(&[("leg.impulse.restitution", 2.0)]).unwrap_err(),
+        );
+        assert_eq!(
+            e.to_string(),
+            "invalid `leg.impulse.restitution` = 2: allowed finite, in [0, 1]"
+        );
         let e = character_params_from(&[("mass", 80.0)]).unwrap_err();
         assert_eq!(param_key(&e), None);
         assert!(e.allowed.contains("mass_kg"), "{}", e.allowed);

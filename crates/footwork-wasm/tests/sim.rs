@@ -217,7 +217,7 @@ fn a_parameter_is_set_by_its_table_name_and_checked() {
     // Out of range, unknown, or of the other leg model: refused, and nothing changes.
     let e = sim.set_param(0, "friction_coefficient", 12.0).unwrap_err();
     assert!(
-        e.contains("character.friction_coefficient") && e.contains("[0, 10]"),
+        e.contains("`friction_coefficient` = 12") && e.contains("[0, 10]"),
         "{e}"
     );
     assert!(sim.set_param(0, "frictoin", 0.5).is_err());
