@@ -2,6 +2,7 @@
 // CoM), its two legs as lines from hip to foot contact, the feet, the planned foothold.
 import * as THREE from "three";
 import { GLTFLoader } from "three/examples/jsm/loaders/GLTFLoader.js";
+import { CODES } from "./codes";
 import type { CharacterInfo, CharacterState, PlankState, PoseState, SkeletonInfo, Vec3 } from "./sim";
 
 const COLORS = {
@@ -335,7 +336,7 @@ export class Footprints {
 
   /** A footprint at `pos` (world) facing `yaw`; `support` -1 the ground, k plank k, whose
    * pose `plank` is the one it had when the foot touched down. */
-  add(pos: Vec3, yaw: number, foot: 0 | 1, support = -1, plank?: PlankState): void {
+  add(pos: Vec3, yaw: number, foot: 0 | 1, support: number = CODES.support.ground, plank?: PlankState): void {
     let mark = this.marks[this.next];
     if (!mark) {
       const mesh = new THREE.Mesh(
@@ -344,11 +345,11 @@ export class Footprints {
       );
       // Clicks go to the ground or the plank under it.
       mesh.raycast = noRaycast;
-      mark = { mesh, id: 0, support: -1 };
+      mark = { mesh, id: 0, support: CODES.support.ground };
       this.marks.push(mark);
     }
     const m = mark.mesh;
-    (m.material as THREE.MeshBasicMaterial).color.setHex(foot === 0 ? 0x3a2a1a : 0x1a2a3a);
+    (m.material as THREE.MeshBasicMaterial).color.setHex(foot === CODES.foot.left ? 0x3a2a1a : 0x1a2a3a);
     const yawQ = new THREE.Quaternion().setFromAxisAngle(UP, yaw);
     const mesh = support >= 0 && plank ? this.planks[support] : undefined;
     if (mesh && plank) {
@@ -363,7 +364,7 @@ export class Footprints {
       m.position.set(pos[0], pos[1] + 0.004, pos[2]);
       m.quaternion.copy(yawQ);
       this.group.add(m);
-      mark.support = -1;
+      mark.support = CODES.support.ground;
     }
     mark.id = this.count++;
     this.next = (this.next + 1) % this.max;
