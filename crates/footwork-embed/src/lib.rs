@@ -63,7 +63,7 @@ pub use footwork_scenes::{
 };
 
 pub use crate::params::{
-    character_params_from, named_as_written, param_key, with_leg_kind, LegKind,
+    character_params_from, named_as_written, param_key, set_named, with_leg_kind, LegKind,
 };
 
 use footwork_core::glam::{DVec2, DVec3};
@@ -299,7 +299,7 @@ impl Simulation {
     /// mass and body kind stay as built. On error nothing changes.
     pub fn set_param(&mut self, id: usize, name: &str, value: f64) -> Result<(), EmbedError> {
         let mut params = self.character_params(id)?.clone();
-        params.set(name, value)?;
+        params::set_named(&mut params, name, value)?;
         self.set_character_params(id, params)
     }
 

@@ -64,9 +64,22 @@ pub fn character_params_from(pairs: &[(&str, f64)]) -> Result<CharacterParams, P
         params.leg_model = LegKind::SpringDamper.defaults_for_leg(leg_m);
     }
     for (name, value) in pairs {
-        params.set(name, *value)?;
+        set_named(&mut params, name, *value)?;
     }
     Ok(params)
+}
+
+/// `params.set(name, value)`, its error naming the parameter as the caller did: the name
+/// and value it was given when the table has no such name (the core's error carries no
+/// value then), else [`named_as_written`].
+pub fn set_named(params: &mut CharacterParams, name: &str, value: f64) -> Result<(), ParamError> {
+    params.set(name, value).map_err(|e| {
+        if CharacterParams::spec(name).is_none() {
+            ParamError::new(name, value, e.allowed)
+        } else {
+            named_as_written(e)
+        }
+    })
 }
 
 /// `params` with the leg model `kind`: unchanged if it already has that kind (its tuned
@@ -173,6 +186,7 @@ mod tests {
         );
         let e = character_params_from(&[("mass", 80.0)]).unwrap_err();
         assert_eq!(param_key(&e), None);
+        assert_eq!((e.field.as_str(), e.value), ("mass", 80.0));
         assert!(e.allowed.contains("mass_kg"), "{}", e.allowed);
     }
 }
