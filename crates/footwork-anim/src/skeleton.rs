@@ -14,6 +14,16 @@ use serde::{Deserialize, Serialize};
 
 use crate::pose::PosePlan;
 
+/// The default humanoid's thigh, shin and ankle height as shares of the leg rest length:
+/// they add up to 1, so the straight leg reaches from the hip joint to the sole exactly as
+/// far as the core's leg reaches from the hip to the foot's contact point.
+pub const LEG_SHARES: [f64; 3] = [0.47, 0.46, 0.07];
+
+/// How far the heel sits behind the ankle, as a share of how far the ball sits ahead of it
+/// (a person's heel is about 5 cm behind the ankle and the ball 13 cm ahead, for a 0.9-1 m
+/// leg).
+pub const HEEL_BEHIND_ANKLE_SHARE_OF_BALL: f64 = 0.4;
+
 /// Largest number of joints a skeleton may have (the glTF export stores joint indices as u16).
 pub const MAX_JOINTS: usize = 1024;
 
@@ -134,10 +144,10 @@ impl RawSkeleton {
     }
 
     /// The default humanoid, proportions scaled from the leg rest length `leg_rest_length_m`
-    /// (the core's hip-to-foot-contact distance, m). For 1 m legs it stands 1.77 m tall;
-    /// hips 0.1 m either side of the pelvis (the core's default hip half width); thigh 0.48,
-    /// shin 0.47 and ankle height 0.07 of the leg length, so a leg at full rest length keeps a
-    /// slightly bent knee and the IK keeps reaching feet on a 40 degree slanted leg.
+    /// (the core's hip-to-foot-contact distance, m). For 1 m legs it stands 1.75 m tall;
+    /// hips 0.1 m either side of the pelvis (the core's default hip half width); thigh 0.47,
+    /// shin 0.46 and ankle height 0.07 of the leg length, so hip to sole is the core's leg
+    /// ([`LEG_SHARES`]): a leg at its full rest length stands with a straight knee.
     pub fn humanoid(leg_rest_length_m: f64) -> Self {
         let s = leg_rest_length_m;
         let v = |x: f64, y: f64, z: f64| [x * s, y * s, z * s];
@@ -160,15 +170,15 @@ impl RawSkeleton {
                 0.065,
                 vec![joint(
                     &format!("{side}Leg"),
-                    v(0.0, -0.48, 0.0),
+                    v(0.0, -LEG_SHARES[0], 0.0),
                     0.05,
                     vec![joint(
                         &format!("{side}Foot"),
-                        v(0.0, -0.47, 0.0),
+                        v(0.0, -LEG_SHARES[1], 0.0),
                         0.045,
                         vec![leaf(
                             &format!("{side}ToeBase"),
-                            v(0.0, -0.07, 0.13),
+                            v(0.0, -LEG_SHARES[2], 0.13),
                             0.04,
                             v(0.0, 0.0, 0.06),
                         )],
@@ -515,11 +525,37 @@ impl Skeleton {
         let toe = self.rest_offsets_m[self.humanoid.toe_base[side & 1]];
         DVec3::new(0.0, toe.y.min(0.0), 0.0)
     }
+
+    /// The heel of side 0 = left, 1 = right in the foot joint's local space, m: on the sole
+    /// ([`Self::sole_offset_foot_local_m`]'s height), [`HEEL_BEHIND_ANKLE_SHARE_OF_BALL`] of
+    /// the ball's forward offset behind the ankle. A heel strike pivots the foot about it.
+    pub fn heel_offset_foot_local_m(&self, side: usize) -> DVec3 {
+        let toe = self.rest_offsets_m[self.humanoid.toe_base[side & 1]];
+        DVec3::new(
+            0.0,
+            toe.y.min(0.0),
+            -HEEL_BEHIND_ANKLE_SHARE_OF_BALL * toe.z.abs(),
+        )
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_humanoids_straight_leg_reaches_from_hip_to_sole_as_far_as_the_cores_leg() {
+        for leg in [0.5, 0.8, 1.0, 1.2, 2.0] {
+            let s = Skeleton::humanoid(leg).unwrap();
+            for side in 0..2 {
+                let reach = s.thigh_length_m(side) + s.shin_length_m(side)
+                    - s.sole_offset_foot_local_m(side).y;
+                assert!((reach - leg).abs() < 1e-12, "{leg}: {reach}");
+                let heel = s.heel_offset_foot_local_m(side);
+                assert!(heel.z < 0.0 && heel.y == s.sole_offset_foot_local_m(side).y);
+            }
+        }
+    }
 
     #[test]
     fn humanoid_is_depth_first_with_parents_first() {
@@ -539,9 +575,9 @@ mod tests {
     fn humanoid_scales_with_leg_length_and_stands_on_its_soles() {
         let a = Skeleton::humanoid(1.0).unwrap();
         let b = Skeleton::humanoid(0.5).unwrap();
-        assert!((a.rest_root_height_m() - 1.02).abs() < 1e-12);
-        assert!((b.rest_root_height_m() - 0.51).abs() < 1e-12);
-        assert!((a.thigh_length_m(0) + a.shin_length_m(1) - 0.95).abs() < 1e-12);
+        assert!((a.rest_root_height_m() - 1.0).abs() < 1e-12);
+        assert!((b.rest_root_height_m() - 0.5).abs() < 1e-12);
+        assert!((a.thigh_length_m(0) + a.shin_length_m(1) - 0.93).abs() < 1e-12);
     }
 
     #[test]
