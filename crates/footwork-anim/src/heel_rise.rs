@@ -4,12 +4,12 @@
 
 use glam::{DMat3, DVec3};
 
-/// A heel rise: the foot's pitch about its side axis and where the ankle goes.
+use crate::ik::SOFT_REACH_SHARE;
+
+/// A heel rise: the foot's pitch about its side axis.
 pub(crate) struct HeelRise {
     /// Pitch of the foot about its ball, rad (heel up).
     pub angle_rad: f64,
-    /// The ankle's position with the heel raised, world, m.
-    pub ankle_world_m: DVec3,
 }
 
 /// The heel rise that lets a leg of `leg_m` (m, hip to ankle when straight) from `hip`
@@ -48,17 +48,13 @@ pub(crate) fn heel_rise_to_reach(
     if angle_rad > MAX_HEEL_RISE_RAD {
         return None;
     }
-    let (sin, cos) = libm::sincos(angle_rad);
-    let pitched = DVec3::new(v.x, v.y * cos - v.z * sin, v.y * sin + v.z * cos);
-    Some(HeelRise {
-        angle_rad,
-        ankle_world_m: ball + *foot_m * pitched,
-    })
+    Some(HeelRise { angle_rad })
 }
 
 /// The largest heel rise, rad (about 57 degrees; people push off at up to 40-50).
 const MAX_HEEL_RISE_RAD: f64 = 1.0;
 
-/// The share of the leg's length it stops short of when it reaches a raised heel's ankle
-/// (a straight knee is the IK's singular case).
-pub(crate) const HEEL_RISE_REACH_MARGIN: f64 = 1.0e-3;
+/// The share of the leg's length it stops short of when it reaches a raised heel's ankle:
+/// where the IK's soft straightening begins ([`SOFT_REACH_SHARE`]), so a raised heel keeps
+/// the ball on the ground rather than the IK drawing the ankle in.
+pub(crate) const HEEL_RISE_REACH_MARGIN: f64 = SOFT_REACH_SHARE;

@@ -229,6 +229,39 @@ impl TwoBoneLengths {
     }
 }
 
+/// Share of a limb's full reach over which the pose's leg straightens softly: a target
+/// farther than `(1 - share)` of the reach is drawn in along the limb's axis so that its
+/// distance approaches the full reach exponentially and never gets there ("soft IK"). Near a
+/// straight knee the knee's bend changes without bound per millimetre of reach (it goes as
+/// the square root of the reach left), so a leg the core holds at its rest length would snap
+/// straight and bent again from frame to frame; softened, the knee turns at most about a
+/// degree per millimetre and keeps about 10 degrees of bend at the full reach, the ankle
+/// falling short of its target by at most 0.37 of the share (3.4 mm on a 1 m leg).
+pub(crate) const SOFT_REACH_SHARE: f64 = 0.01;
+
+/// The largest share of the full reach a softened target reaches.
+const SOFT_REACH_FLOOR: f64 = 1.0 - 1.0e-6;
+
+/// The target `target` for a limb from `start`, drawn in softly near the limb's full reach
+/// ([`SOFT_REACH_SHARE`]), and whether the target itself is out of reach.
+#[inline]
+pub(crate) fn soften_reach(start: DVec3, target: DVec3, limb: &TwoBoneLengths) -> (DVec3, bool) {
+    let to_target = target - start;
+    let distance = to_target.length();
+    let clamped = distance > limb.max_reach_m + limb.tolerance_m
+        || distance < limb.min_reach_m - limb.tolerance_m;
+    let band = SOFT_REACH_SHARE * limb.max_reach_m;
+    let soft_from = limb.max_reach_m - band;
+    if distance <= soft_from {
+        return (target, clamped);
+    }
+    // (Kept a millionth short of the full reach, where the knee's position is still well
+    // conditioned: a target far out of reach would bring it within rounding of straight.)
+    let soft = (soft_from + band * (1.0 - libm::exp(-(distance - soft_from) / band)))
+        .min(limb.max_reach_m * SOFT_REACH_FLOOR);
+    (start + to_target * (soft / distance), clamped)
+}
+
 /// The law-of-cosines solve of [`TwoBoneIkJob::run`] without input validation (the caller
 /// guarantees finite positions and pole and positive lengths); `unit_pole`: the pole is a
 /// unit vector (see [`perpendicular_toward_unit`]).

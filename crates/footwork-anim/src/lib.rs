@@ -48,6 +48,8 @@ pub mod bvh;
 pub mod csv;
 pub mod error;
 pub mod export;
+mod foot_roll;
+mod gait_blend;
 pub mod gltf;
 mod heel_rise;
 pub mod ik;

@@ -28,15 +28,16 @@
 
 use std::fmt;
 
-use footwork_core::{CharacterFrame, FootContact};
+use footwork_core::CharacterFrame;
 use glam::{DMat3, DQuat, DVec3};
 
-use crate::heel_rise::heel_rise_to_reach;
+use crate::foot_roll::{foot_roll, RollLeg};
+use crate::gait_blend::{moving_weight, running_weight, RUNNING_LEAN_RAD, WALKING_LEAN_RAD};
 use crate::ik::{
-    perpendicular_toward, perpendicular_toward_unit, solve_two_bone, IkError, TwoBoneLengths,
-    TwoBoneSolution,
+    perpendicular_toward, perpendicular_toward_unit, soften_reach, solve_two_bone, IkError,
+    TwoBoneLengths, TwoBoneSolution,
 };
-use crate::skeleton::{HumanoidJoints, Skeleton};
+use crate::skeleton::{heel_from_ball, HumanoidJoints, Skeleton};
 
 /// Style of the parts of the pose the simulation does not determine.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -44,8 +45,14 @@ pub struct PoseStyle {
     /// Upper-arm pitch per radian of the opposite leg's pitch (foot ahead of the hip),
     /// non-dimensional; 0 keeps the arms still.
     pub arm_swing_gain: f64,
-    /// Elbow bend with the arm hanging, rad.
+    /// Elbow bend with the arm hanging while walking, rad.
     pub elbow_bend_rad: f64,
+    /// Elbow bend with the arm hanging while running, rad (blended with the walking bend
+    /// over the walk-run transition).
+    pub running_elbow_bend_rad: f64,
+    /// Scale of the trunk's forward lean (2 degrees walking, 9 running, blended over the
+    /// walk-run transition), non-dimensional; 0 keeps the trunk as the core's body.
+    pub trunk_lean_scale: f64,
     /// Arms held out from the sides, rad.
     pub arm_abduction_rad: f64,
     /// 1 keeps the head level (body yaw only), 0 lets it follow the chest; in [0, 1].
@@ -56,7 +63,9 @@ impl Default for PoseStyle {
     fn default() -> Self {
         Self {
             arm_swing_gain: 0.8,
-            elbow_bend_rad: 0.25,
+            elbow_bend_rad: 0.3,
+            running_elbow_bend_rad: 1.45,
+            trunk_lean_scale: 1.0,
             arm_abduction_rad: 0.08,
             head_level_weight: 1.0,
         }
@@ -84,9 +93,9 @@ pub struct LegIkReport {
     pub knee_interior_angle_rad: f64,
     /// The target was out of reach and was clamped.
     pub clamped: bool,
-    /// How far the heel is raised, rad: a stance foot whose ankle the leg cannot reach flat
-    /// (the trailing foot of a double support, whose leg the core lets reach past its rest
-    /// length onto the toe) pivots on its ball until the leg reaches; 0 for a flat foot.
+    /// The foot's roll, rad: > 0 the heel raised about the ball (late stance, early swing,
+    /// and whenever the leg cannot reach the foot flat), < 0 the toe raised about the heel
+    /// (terminal swing, heel strike); 0 for a flat foot.
     pub heel_rise_rad: f64,
 }
 
@@ -271,9 +280,8 @@ struct LegPlan {
     /// Height of the sole point below the ankle along the foot's up axis, m (`y` of
     /// [`Skeleton::sole_offset_foot_local_m`], <= 0).
     sole_y_m: f64,
-    /// The ball of the foot (the toe joint's rest offset) in the foot's frame, m: the pivot
-    /// of a heel rise.
-    ball_foot_local_m: DVec3,
+    /// The foot roll's constants (the ball and heel, the pivots of the roll).
+    roll: RollLeg,
     /// Inverse of the rest frame of the thigh and of the shin (aim along the bone, pole
     /// toward +Z; see [`bone_rotation`]).
     thigh_rest_inv: DQuat,
@@ -348,7 +356,14 @@ impl PosePlan {
                 shin_m: shin.length(),
                 limb: TwoBoneLengths::new(thigh.length(), shin.length()),
                 sole_y_m: offsets[h.toe_base[s]].y.min(0.0),
-                ball_foot_local_m: offsets[h.toe_base[s]],
+                roll: RollLeg {
+                    leg_m: thigh.length() + shin.length(),
+                    hip_to_sole_m: thigh.length() + shin.length()
+                        - offsets[h.toe_base[s]].y.min(0.0),
+                    limb: TwoBoneLengths::new(thigh.length(), shin.length()),
+                    ball_foot_local_m: offsets[h.toe_base[s]],
+                    heel_foot_local_m: heel_from_ball(offsets[h.toe_base[s]]),
+                },
                 thigh_rest_inv: rest_inv(&thigh_frame),
                 shin_rest_inv: rest_inv(&shin_frame),
                 // Equal up to the rounding of normalising the two offsets.
@@ -453,17 +468,15 @@ fn level_rotation(fwd: DVec3, fallback_rad: f64) -> DQuat {
     }
 }
 
-/// `libm::sincos` of a half angle of the style, with those of the default style
-/// ([`PoseStyle::default`]: arms held out 0.08 rad, elbows bent 0.25 rad) precomputed: the
-/// style comes with every call, and these are the only trigonometric calls of the pose that
-/// depend on nothing of the frame. The constants are libm's own results, bit for bit
-/// (checked by a test).
+/// `libm::sincos` of a half angle of the style, with that of the default style's arm
+/// abduction ([`PoseStyle::default`]: arms held out 0.08 rad) precomputed: the style comes
+/// with every call, and this is the only trigonometric call of the pose that depends on
+/// nothing of the frame (the elbows' bend blends with the gait). The constant is libm's own
+/// result, bit for bit (checked by a test).
 #[inline]
 fn style_sincos(half_angle_rad: f64) -> (f64, f64) {
     if half_angle_rad == DEFAULT_HALF_ABDUCTION.0 {
         (DEFAULT_HALF_ABDUCTION.1, DEFAULT_HALF_ABDUCTION.2)
-    } else if half_angle_rad == DEFAULT_HALF_ELBOW.0 {
-        (DEFAULT_HALF_ELBOW.1, DEFAULT_HALF_ELBOW.2)
     } else {
         libm::sincos(half_angle_rad)
     }
@@ -471,8 +484,6 @@ fn style_sincos(half_angle_rad: f64) -> (f64, f64) {
 
 /// Half the default arm abduction (0.08 / 2 rad), and its `libm::sincos`.
 const DEFAULT_HALF_ABDUCTION: (f64, f64, f64) = (0.04, 0.03998933418663416, 0.9992001066609779);
-/// Minus half the default elbow bend (-0.25 / 2 rad), and its `libm::sincos`.
-const DEFAULT_HALF_ELBOW: (f64, f64, f64) = (-0.125, -0.12467473338522769, 0.992197667229329);
 
 /// The frame's orientation, normalised, or why the frame cannot be posed.
 fn check_frame(frame: &CharacterFrame) -> Result<DQuat, PoseError> {
@@ -708,11 +719,21 @@ fn pose_into_buffers(
     style: &PoseStyle,
     pose: &mut Pose,
 ) -> Result<(), PoseError> {
-    let body = check_frame(frame)?;
+    let core_body = check_frame(frame)?;
     let plan = skeleton.pose_plan();
     let com = frame.com_pos_world;
-    // The body rotation as a matrix: most joints and every body-frame vector use it.
+    // Walking or running, blended by the speed: the elbows, the lean and the foot's roll.
+    let (running, moving) = (running_weight(frame), moving_weight(frame));
+    // The pelvis and trunk lean forward about the body's side axis (the hip joints lie on
+    // it, so the legs' attachments stay where the core has them).
+    let lean = style.trunk_lean_scale
+        * (WALKING_LEAN_RAD + running * (RUNNING_LEAN_RAD - WALKING_LEAN_RAD));
+    let (sin_lean, cos_lean) = libm::sincos(0.5 * lean);
+    let body = mul_x(core_body, sin_lean, cos_lean).normalize();
+    // The body rotation as a matrix: most joints and every body-frame vector use it (the
+    // core's own for the heading and the legs' pitches, which the lean leaves as they are).
     let body_m = DMat3::from_quat(body);
+    let core_body_m = DMat3::from_quat(core_body);
 
     // Foot orientations (two feet with the same yaw share its sine and cosine) and ankle
     // targets: the sole point under the ankle sits on the core's contact point.
@@ -751,30 +772,32 @@ fn pose_into_buffers(
         }
     }
 
-    // A stance foot the leg cannot reach flat rises on its ball (the toes stay down).
-    let toe = foot;
+    // The foot's roll: toe up on the heel well ahead of the hip, flat, heel up on the ball
+    // behind it (the toes stay level under a raised heel, turn with a raised toe).
+    let mut toe = foot;
     let mut toe_local = [DQuat::IDENTITY; 2];
     let mut heel_rise = [0.0; 2];
     for s in 0..2 {
-        if frame.feet[s].contact != FootContact::Stance {
-            continue;
-        }
-        let leg = &plan.legs[s];
-        let leg_m = leg.thigh_m + leg.shin_m;
-        if let Some(rise) = heel_rise_to_reach(
-            leg_m,
-            leg.ball_foot_local_m,
+        let roll = foot_roll(
+            &plan.legs[s].roll,
             hip[s],
             ankle_target[s],
             &foot_m[s],
-        ) {
-            let (sin, cos) = libm::sincos(0.5 * rise.angle_rad);
+            running,
+            moving,
+        );
+        if roll.pitch_rad != 0.0 {
+            let (sin, cos) = libm::sincos(0.5 * roll.pitch_rad);
             let pitch = DQuat::from_xyzw(sin, 0.0, 0.0, cos);
             foot[s] = (foot[s] * pitch).normalize();
             foot_m[s] = DMat3::from_quat(foot[s]);
-            toe_local[s] = pitch.conjugate();
-            ankle_target[s] = rise.ankle_world_m;
-            heel_rise[s] = rise.angle_rad;
+            if roll.pitch_rad > 0.0 {
+                toe_local[s] = pitch.conjugate();
+            } else {
+                toe[s] = foot[s];
+            }
+            ankle_target[s] = roll.ankle_world_m;
+            heel_rise[s] = roll.pitch_rad;
         }
     }
 
@@ -786,15 +809,17 @@ fn pose_into_buffers(
     for s in 0..2 {
         let leg = &plan.legs[s];
         let toe = foot_m[s].z_axis;
-        // The toe direction (the pole) is a unit vector.
-        let ik = solve_two_bone(hip[s], ankle_target[s], toe, true, &leg.limb);
+        // The target drawn in softly near the full reach; the toe direction (the pole) is a
+        // unit vector.
+        let (target, clamped) = soften_reach(hip[s], ankle_target[s], &leg.limb);
+        let ik = solve_two_bone(hip[s], target, toe, true, &leg.limb);
         knee[s] = ik.mid_pos_world_m(hip[s]);
         ankle[s] = ik.end_pos_world_m(hip[s]);
         pose.legs[s] = LegIkReport {
             ankle_target_world_m: ankle_target[s],
             reach_error_m: (ankle[s] - ankle_target[s]).length(),
             knee_interior_angle_rad: libm::acos(ik.cos_mid),
-            clamped: ik.clamped,
+            clamped,
             heel_rise_rad: heel_rise[s],
         };
         bones[s] = leg_rotations(leg, &ik, hip[s], knee[s]);
@@ -804,7 +829,7 @@ fn pose_into_buffers(
     // The level head: body yaw only, blended toward the chest by the style weight (fully
     // level by default: no slerp). The neck is halfway between the chest (the body) and the
     // head: the normalised sum of the two on the same hemisphere is their slerp at 1/2.
-    let level = level_rotation(body_m.z_axis, frame.heading_rad);
+    let level = level_rotation(core_body_m.z_axis, frame.heading_rad);
     let weight = style.head_level_weight.clamp(0.0, 1.0);
     let (head_q, mut chest_to_head) = if weight == 1.0 {
         // The head is the level rotation (y only); on the body's hemisphere, as slerp has it.
@@ -837,13 +862,16 @@ fn pose_into_buffers(
     // Local rotations Rz(out) Rx(-pitch) and Rx(-(elbow + pitch / 2)) from the half angles'
     // sines and cosines (the forearm's by the half-angle and angle-sum formulas).
     let (sin_out, cos_out) = style_sincos(style.arm_abduction_rad * 0.5);
-    let (sin_elbow, cos_elbow) = style_sincos(-style.elbow_bend_rad * 0.5);
+    let elbow_bend =
+        style.elbow_bend_rad + running * (style.running_elbow_bend_rad - style.elbow_bend_rad);
     let mut arm_local = [DQuat::IDENTITY; 2];
     let mut arm_world = [DQuat::IDENTITY; 2];
     let mut fore_local = [DQuat::IDENTITY; 2];
     for s in 0..2 {
         let o = 1 - s;
-        let rel = body_m.transpose() * (frame.feet[o].pos_world - com) - plan.legs[o].hip_offset_m;
+        // (The leg's pitch in the core's body frame: the lean does not swing the arms.)
+        let rel =
+            core_body_m.transpose() * (frame.feet[o].pos_world - com) - plan.legs[o].hip_offset_m;
         // atan2(z, x) with x > 0 is atan(z / x) (libm's atan2 computes just that).
         let pitch = style.arm_swing_gain * libm::atan(rel.z / (-rel.y).max(1.0e-6));
         // sin and cos of -pitch / 2.
@@ -852,20 +880,7 @@ fn pose_into_buffers(
         arm_local[s] = DQuat::from_xyzw(cos_out * sp, sz * sp, sz * cp, cos_out * cp);
         // body * Rz(out) * Rx(-pitch), as two single-axis products.
         arm_world[s] = mul_x(mul_z(body, sz, cos_out), sp, cp);
-        let bend = pitch.max(0.0);
-        let (sf, cf) = if bend == 0.0 {
-            (sin_elbow, cos_elbow)
-        } else if bend < 3.0 {
-            // sin and cos of -pitch / 4, then of -elbow / 2 - pitch / 4.
-            let cq = ((1.0 + cp) * 0.5).sqrt();
-            let sq = sp / (2.0 * cq);
-            (
-                sin_elbow * cq + cos_elbow * sq,
-                cos_elbow * cq - sin_elbow * sq,
-            )
-        } else {
-            libm::sincos(-(style.elbow_bend_rad + 0.5 * bend) * 0.5)
-        };
+        let (sf, cf) = libm::sincos(-(elbow_bend + 0.5 * pitch.max(0.0)) * 0.5);
         fore_local[s] = DQuat::from_xyzw(sf, 0.0, 0.0, cf);
     }
 
@@ -1041,11 +1056,11 @@ mod tests {
             (d - reach * (1.0 - crate::heel_rise::HEEL_RISE_REACH_MARGIN)).abs() < 1e-9,
             "{d} vs {reach}"
         );
-        // A swing foot out of reach is not raised (it is clamped like any IK target).
+        // A swinging foot rolls by the same rule (so the pose is continuous at lift-off): it
+        // rises the same way, whatever the contact says.
         frame.feet[0].contact = FootContact::Swing;
         let swing = pose_from_frame(&skeleton, &frame, &style).unwrap();
-        assert_eq!(swing.legs[0].heel_rise_rad, 0.0);
-        assert!(swing.legs[0].clamped);
+        assert_eq!(swing.legs[0], leg);
     }
 
     fn knee_angle(skeleton: &Skeleton, pose: &Pose, s: usize) -> f64 {
@@ -1131,8 +1146,18 @@ mod tests {
         assert!((libm::atan2(toe.x, toe.z) - 0.3).abs() < 0.05);
         let head = pose.world[h.head].rotation;
         assert!((head * DVec3::Y).distance(DVec3::Y) < 1e-9);
+        // The pelvis is the body leaned forward about its side axis by the walking lean.
+        let lean = crate::gait_blend::WALKING_LEAN_RAD;
+        let leaned = frame.orientation * DQuat::from_rotation_x(lean);
+        assert!((pose.world[h.hips].rotation * DVec3::Y).distance(leaned * DVec3::Y) < 1e-9);
+        let style = PoseStyle {
+            trunk_lean_scale: 0.0,
+            ..PoseStyle::default()
+        };
+        let upright = pose_from_frame(&skeleton, &frame, &style).unwrap();
         assert!(
-            (pose.world[h.hips].rotation * DVec3::Y).distance(frame.orientation * DVec3::Y) < 1e-9
+            (upright.world[h.hips].rotation * DVec3::Y).distance(frame.orientation * DVec3::Y)
+                < 1e-9
         );
     }
 
@@ -1174,12 +1199,10 @@ mod tests {
     fn the_default_style_trigonometry_is_libms_bit_for_bit() {
         let d = PoseStyle::default();
         assert_eq!(DEFAULT_HALF_ABDUCTION.0, d.arm_abduction_rad * 0.5);
-        assert_eq!(DEFAULT_HALF_ELBOW.0, -d.elbow_bend_rad * 0.5);
-        for (x, s, c) in [DEFAULT_HALF_ABDUCTION, DEFAULT_HALF_ELBOW] {
-            let (ls, lc) = libm::sincos(x);
-            assert_eq!((s.to_bits(), c.to_bits()), (ls.to_bits(), lc.to_bits()));
-            assert_eq!(style_sincos(x), (ls, lc));
-        }
+        let (x, s, c) = DEFAULT_HALF_ABDUCTION;
+        let (ls, lc) = libm::sincos(x);
+        assert_eq!((s.to_bits(), c.to_bits()), (ls.to_bits(), lc.to_bits()));
+        assert_eq!(style_sincos(x), (ls, lc));
         assert_eq!(style_sincos(0.3), libm::sincos(0.3));
     }
 

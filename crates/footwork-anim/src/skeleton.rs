@@ -24,6 +24,15 @@ pub const LEG_SHARES: [f64; 3] = [0.47, 0.46, 0.07];
 /// leg).
 pub const HEEL_BEHIND_ANKLE_SHARE_OF_BALL: f64 = 0.4;
 
+/// The heel in the foot joint's frame for a ball (the toe joint's rest offset) at `ball`, m.
+pub(crate) fn heel_from_ball(ball: DVec3) -> DVec3 {
+    DVec3::new(
+        0.0,
+        ball.y.min(0.0),
+        -HEEL_BEHIND_ANKLE_SHARE_OF_BALL * ball.z.abs(),
+    )
+}
+
 /// Largest number of joints a skeleton may have (the glTF export stores joint indices as u16).
 pub const MAX_JOINTS: usize = 1024;
 
@@ -530,12 +539,7 @@ impl Skeleton {
     /// ([`Self::sole_offset_foot_local_m`]'s height), [`HEEL_BEHIND_ANKLE_SHARE_OF_BALL`] of
     /// the ball's forward offset behind the ankle. A heel strike pivots the foot about it.
     pub fn heel_offset_foot_local_m(&self, side: usize) -> DVec3 {
-        let toe = self.rest_offsets_m[self.humanoid.toe_base[side & 1]];
-        DVec3::new(
-            0.0,
-            toe.y.min(0.0),
-            -HEEL_BEHIND_ANKLE_SHARE_OF_BALL * toe.z.abs(),
-        )
+        heel_from_ball(self.rest_offsets_m[self.humanoid.toe_base[side & 1]])
     }
 }
 

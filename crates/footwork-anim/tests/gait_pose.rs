@@ -82,6 +82,8 @@ struct FrameAngles {
     trunk: f64,
     elbow: [f64; 2],
     arm: [f64; 2],
+    /// The leg's axis (hip to ankle) from the downward vertical, forward positive, degrees.
+    leg_axis: [f64; 2],
     /// Heel, ball and toe tip of each foot, world, m.
     sole: [[DVec3; 3]; 2],
     /// Local rotations (world rotation relative to the parent's).
@@ -149,6 +151,7 @@ fn run(leg_m: f64, speed_mps: f64) -> Run {
                     angle_deg(elbow - shoulder, wrist - elbow),
                     from_down_deg(elbow - shoulder),
                     [heel, ball, tip],
+                    from_down_deg(ankle - hip),
                 )
             };
             let (l, rr) = (side(0), side(1));
@@ -168,6 +171,7 @@ fn run(leg_m: f64, speed_mps: f64) -> Run {
                 elbow: [l.4, rr.4],
                 arm: [l.5, rr.5],
                 sole: [l.6, rr.6],
+                leg_axis: [l.7, rr.7],
                 local,
             }
         })
@@ -193,12 +197,15 @@ struct Cycle {
     elbow_max: f64,
     arm_phase: f64,
     snap_deg: f64,
+    /// The largest rotation in the frame of lift-off, degrees.
+    snap_lift_deg: f64,
+    /// The core's contact point's vertical speed in the frame of touchdown, m/s.
+    core_speed_land_mps: f64,
     toe_speed_mps: f64,
+    /// The toe's and the core's contact point's vertical speed in the frame of lift-off.
+    toe_speed_lift_mps: f64,
+    core_speed_lift_mps: f64,
     skate_m: f64,
-    /// Joint of the largest snap.
-    snap_joint: usize,
-    /// Frames after lift-off of the largest snap.
-    snap_at: f64,
     /// Forward offset of the foot from its hip per leg length at touchdown and lift-off.
     x_td: f64,
     x_lo: f64,
@@ -237,35 +244,42 @@ fn cycles(run: &Run) -> Vec<Cycle> {
                     .map(|i| g(&f[i]))
                     .fold((f64::MAX, f64::MIN), |(lo, hi), x| (lo.min(x), hi.max(x)))
             };
-            let flat = (td..lo)
-                .find(|&i| f[i].foot_pitch[s].abs() < 1.0)
-                .unwrap_or(lo);
+            let flat = (td..lo).find(|&i| f[i].foot_pitch[s] < 1.0).unwrap_or(lo);
             let elbows = range(td, next, &|a| a.elbow[0].min(a.elbow[1]));
             let elbows_hi = range(td, next, &|a| a.elbow[0].max(a.elbow[1]));
             let arm: Vec<f64> = (td..next).map(|i| f[i].arm[s]).collect();
-            let thigh: Vec<f64> = (td..next).map(|i| f[i].thigh[s]).collect();
+            let leg: Vec<f64> = (td..next).map(|i| f[i].leg_axis[s]).collect();
             let mut snap: f64 = 0.0;
+            let mut snap_lift: f64 = 0.0;
             let mut toe_speed: f64 = 0.0;
+            let mut toe_speed_lift: f64 = 0.0;
+            let mut core_speed_lift: f64 = 0.0;
             let mut skate: f64 = 0.0;
-            let mut snap_joint = 0;
-            let mut snap_at = 0.0;
             let x = |i: usize| {
                 let foot = &rec.frames[i].feet[s];
                 (foot.pos_world.z - foot.hip_pos_world.z) / rec.frames[i].leg_rest_length_m
             };
             for i in td..next {
+                // (A lift-off of either foot: the core's contact point jumps there.)
+                let lift = (0..2).any(|k| stance(i, k) && !stance(i + 1, k));
                 for (a, b) in f[i].local.iter().zip(&f[i + 1].local).skip(1) {
-                    snap = snap.max(rotation_between_deg(a, b));
-                }
-                for (j, (a, b)) in f[i].local.iter().zip(&f[i + 1].local).enumerate().skip(1) {
-                    if rotation_between_deg(a, b) >= snap {
-                        snap_joint = j;
-                        snap_at = (i - td) as f64 - (lo - td) as f64;
+                    if lift {
+                        snap_lift = snap_lift.max(rotation_between_deg(a, b));
+                    } else {
+                        snap = snap.max(rotation_between_deg(a, b));
                     }
                 }
                 let (t0, t1) = (f[i].sole[s][2], f[i + 1].sole[s][2]);
                 if t0.y.min(t1.y) < NEAR_GROUND_M {
-                    toe_speed = toe_speed.max((t1.y - t0.y).abs() / dt);
+                    let v = (t1.y - t0.y).abs() / dt;
+                    if i + 1 == lo {
+                        // Lift-off: beside the core's own contact point's speed.
+                        toe_speed_lift = v;
+                        let p = |k: usize| rec.frames[k].feet[s].pos_world.y;
+                        core_speed_lift = (p(i + 1) - p(i)).abs() / dt;
+                    } else {
+                        toe_speed = toe_speed.max(v);
+                    }
                 }
                 if stance(i, s) && stance(i + 1, s) && !rec.frames[i + 1].feet[s].slipping {
                     for k in 0..3 {
@@ -289,12 +303,17 @@ fn cycles(run: &Run) -> Vec<Cycle> {
                 trunk: (td..next).map(|i| f[i].trunk).sum::<f64>() / (next - td) as f64,
                 elbow_min: elbows.0,
                 elbow_max: elbows_hi.1,
-                arm_phase: correlation(&arm, &thigh),
+                arm_phase: correlation(&arm, &leg),
                 snap_deg: snap,
+                snap_lift_deg: snap_lift,
+                core_speed_land_mps: {
+                    let p = |k: usize| rec.frames[k].feet[s].pos_world.y;
+                    (p(next) - p(next - 1)).abs() / dt
+                },
                 toe_speed_mps: toe_speed,
+                toe_speed_lift_mps: toe_speed_lift,
+                core_speed_lift_mps: core_speed_lift,
                 skate_m: skate,
-                snap_joint,
-                snap_at,
                 x_td: x(td),
                 x_lo: x(lo),
             });
@@ -313,11 +332,11 @@ fn span(cycles: &[Cycle], g: fn(&Cycle) -> f64) -> (f64, f64) {
 
 type Figure = (&'static str, fn(&Cycle) -> f64);
 
-const FIGURES: [Figure; 20] = [
-    ("snap_at", |c| c.snap_at),
+const FIGURES: [Figure; 22] = [
     ("x@TD", |c| c.x_td),
     ("x@LO", |c| c.x_lo),
-    ("snapj", |c| c.snap_joint as f64),
+    ("toe v LO", |c| c.toe_speed_lift_mps),
+    ("core v LO", |c| c.core_speed_lift_mps),
     ("knee@HS", |c| c.knee_at_strike),
     ("knee st", |c| c.stance_knee_peak),
     ("knee sw", |c| c.swing_knee_peak),
@@ -333,6 +352,8 @@ const FIGURES: [Figure; 20] = [
     ("armphase", |c| c.arm_phase),
     ("snap", |c| c.snap_deg),
     ("toe v", |c| c.toe_speed_mps),
+    ("core v TD", |c| c.core_speed_land_mps),
+    ("snap LO", |c| c.snap_lift_deg),
     ("skate mm", |c| c.skate_m * 1e3),
 ];
 
@@ -345,17 +366,175 @@ fn print(name: &str, cycles: &[Cycle]) {
     println!("{line}");
 }
 
-#[test]
-fn walks_and_runs_measured_on_the_bvh() {
-    for leg in LEGS_M {
-        for speed in WALKS_MPS.iter().chain(&RUNS_MPS) {
-            let r = run(leg, *speed);
-            let c = cycles(&r);
-            let name = format!("L{leg} v{speed}");
-            print(&name, &c);
-            assert!(c.len() >= 4, "{name}: {} cycles", c.len());
-            let (_, phase) = span(&c, |c| c.arm_phase);
-            assert!(phase < -0.5, "{name}: arms not in anti-phase ({phase:.2})");
+/// A band a figure must keep, degrees (or the figure's unit), with where it comes from.
+struct Band {
+    name: &'static str,
+    figure: fn(&Cycle) -> f64,
+    range: (f64, f64),
+}
+
+/// The bands every walk (1.0-1.6 m/s, legs 0.8-1.2 m) keeps on every cycle.
+const WALKING_BANDS: [Band; 7] = [
+    // Heel strike 5-20 degrees toe-up (Perry & Burnfield: the foot meets the floor at about
+    // 20-25 degrees to the shank, 10-20 toe-up to the floor).
+    Band {
+        name: "foot pitch at touchdown",
+        figure: |c| c.pitch_at_touchdown,
+        range: (5.0, 20.0),
+    },
+    // Flat within the loading response (the first 10-15% of the stance; 20% allowed for the
+    // slowest walk on the longest leg, which lands nearly flat).
+    Band {
+        name: "share of the stance until flat",
+        figure: |c| c.flat_after,
+        range: (0.0, 0.2),
+    },
+    // The foot leaves the ground from the toe, heel well up (Winter: the foot segment at
+    // about 50-60 degrees at toe-off).
+    Band {
+        name: "foot pitch at lift-off",
+        figure: |c| c.pitch_at_lift_off,
+        range: (-90.0, -30.0),
+    },
+    // Trunk 0-5 degrees forward (Perry & Burnfield; Winter).
+    Band {
+        name: "trunk lean",
+        figure: |c| c.trunk,
+        range: (0.0, 5.0),
+    },
+    // Elbows 15-45 degrees (Perry & Burnfield: about 20 at the back of the swing, 45 in
+    // front).
+    Band {
+        name: "smallest elbow flexion",
+        figure: |c| c.elbow_min,
+        range: (15.0, 45.0),
+    },
+    Band {
+        name: "largest elbow flexion",
+        figure: |c| c.elbow_max,
+        range: (15.0, 45.0),
+    },
+    // No skate: a point of the sole on the ground stays put (1 mm per frame at most).
+    Band {
+        name: "skate, mm per frame",
+        figure: |c| c.skate_m * 1e3,
+        range: (0.0, 1.0),
+    },
+];
+
+/// The bands every run (2.5-4 m/s, legs 0.8-1.2 m) keeps on every cycle.
+const RUNNING_BANDS: [Band; 8] = [
+    // Runners hold the elbows at 70-110 degrees (Novacheck 1998).
+    Band {
+        name: "smallest elbow flexion",
+        figure: |c| c.elbow_min,
+        range: (70.0, 110.0),
+    },
+    Band {
+        name: "largest elbow flexion",
+        figure: |c| c.elbow_max,
+        range: (70.0, 110.0),
+    },
+    // Trunk 5-15 degrees forward (Novacheck 1998).
+    Band {
+        name: "trunk lean",
+        figure: |c| c.trunk,
+        range: (5.0, 15.0),
+    },
+    // Swing knee peak 90-130 degrees (Novacheck 1998: about 90 jogging, 105-130 running).
+    Band {
+        name: "swing knee peak",
+        figure: |c| c.swing_knee_peak,
+        range: (90.0, 130.0),
+    },
+    // A midfoot or flat heel landing: 0-10 degrees toe-up.
+    Band {
+        name: "foot pitch at touchdown",
+        figure: |c| c.pitch_at_touchdown,
+        range: (0.0, 10.0),
+    },
+    // Plantarflexed at toe-off, 10-25 degrees (Novacheck 1998: about 20).
+    Band {
+        name: "ankle plantarflexion at toe-off",
+        figure: |c| c.plantarflexion_at_toe_off,
+        range: (10.0, 25.0),
+    },
+    Band {
+        name: "foot pitch at lift-off",
+        figure: |c| c.pitch_at_lift_off,
+        range: (-90.0, -30.0),
+    },
+    Band {
+        name: "skate, mm per frame",
+        figure: |c| c.skate_m * 1e3,
+        range: (0.0, 1.0),
+    },
+];
+
+/// Checks `bands` on every cycle; returns what is outside.
+fn check_bands(name: &str, cycles: &[Cycle], bands: &[Band], bad: &mut Vec<String>) {
+    for band in bands {
+        let (lo, hi) = span(cycles, band.figure);
+        if lo < band.range.0 || hi > band.range.1 {
+            bad.push(format!(
+                "{name}: {} {lo:.1}..{hi:.1} outside {:?}",
+                band.name, band.range
+            ));
         }
     }
+}
+
+/// The heel rise's largest pitch, degrees (`foot_roll.rs`): a toe-off at it could not
+/// plantarflex the ankle as far as the roll asks.
+const HEEL_RISE_CAP_DEG: f64 = 68.6;
+
+/// The figures on the BVH for walks at 1.0, 1.3, 1.6 m/s and runs at 2.5, 3, 4 m/s on
+/// legs of 0.8, 1.0 and 1.2 m: the foot roll (heel strike toe-up, flat in the loading
+/// response, off the toe plantarflexed), no skate, the trunk, the elbows and arm phase of
+/// walking and running, the running swing knee; the pose adds nothing to the toe's vertical
+/// speed at lift-off (it is the core's contact point's own). Prints the figures per cycle.
+#[test]
+fn walks_and_runs_measured_on_the_bvh_keep_the_human_bands() {
+    let mut bad = Vec::new();
+    for leg in LEGS_M {
+        for (speeds, bands) in [
+            (WALKS_MPS, &WALKING_BANDS[..]),
+            (RUNS_MPS, &RUNNING_BANDS[..]),
+        ] {
+            for speed in speeds {
+                let r = run(leg, speed);
+                let c = cycles(&r);
+                let name = format!("L{leg} v{speed}");
+                print(&name, &c);
+                assert!(c.len() >= 4, "{name}: {} cycles", c.len());
+                check_bands(&name, &c, bands, &mut bad);
+                for cycle in &c {
+                    // Arms in anti-phase with the legs.
+                    if cycle.arm_phase > -0.5 {
+                        bad.push(format!("{name}: arm phase {:.2}", cycle.arm_phase));
+                    }
+                    // The toe leaves the ground with the core's contact point: the pose adds
+                    // no speed of its own.
+                    let added = cycle.toe_speed_lift_mps - cycle.core_speed_lift_mps;
+                    if added.abs() > 0.05 {
+                        bad.push(format!(
+                            "{name}: the toe lifts {added:.2} m/s faster than the core's point"
+                        ));
+                    }
+                    // A walking toe-off plantarflexes 10-25 degrees (Perry & Burnfield: 15-20)
+                    // wherever the heel can rise as far as the roll asks (a stance knee bent
+                    // past 60 degrees would need more than the heel rise's cap).
+                    let walking = speeds == WALKS_MPS;
+                    let pf = cycle.plantarflexion_at_toe_off;
+                    if walking
+                        && cycle.pitch_at_lift_off > -HEEL_RISE_CAP_DEG
+                        && !(10.0..=25.0).contains(&pf)
+                    {
+                        bad.push(format!("{name}: plantarflexion at toe-off {pf:.1}"));
+                    }
+                }
+            }
+        }
+    }
+    assert!(bad.is_empty(), "{}", bad.join("\n"));
 }

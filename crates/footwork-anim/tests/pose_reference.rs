@@ -4,9 +4,16 @@
 //! straightforward reference implementation kept in this file (`mod reference`): a verbatim
 //! copy of the pose code as it was before the pose was optimised (commit 5ab927b,
 //! `crates/footwork-anim/src/pose.rs` and the IK of `ik.rs`). The IK reports must agree to
-//! 1e-9 too, and the clamped flags exactly. One feature came after it and is in the reference
-//! as its own straightforward code: a stance foot the leg cannot reach flat rises on its ball
-//! (the heel rise of a walking double support's trailing foot).
+//! 1e-9 too, and the clamped flags exactly. What came after it is in the reference as its own
+//! straightforward code, each a change of the pose on purpose:
+//! - the heel rise of a foot the leg cannot reach flat (a walking double support's trailing
+//!   foot), so the ball stays on the ground;
+//! - issue 21, the pose of a person: the foot's roll for every foot whatever its contact (toe
+//!   up on the heel at heel strike, flat, heel up on the ball from late stance into the swing,
+//!   so the foot strikes with the heel and leaves from the toe without skating), the IK's soft
+//!   straightening over the last 1% of the leg's reach (no snap of a knee near straight), the
+//!   trunk's forward lean, and the running elbows, both blended by the speed's Froude number
+//!   over the walk-run transition.
 //!
 //! Keeping the reference as code rather than as recorded numbers lets the frames come from
 //! live simulations (walking, turning, standing, pushed, stairs, bridge, flying, fallen)
@@ -37,6 +44,10 @@ mod reference {
         /// (ankle target, reach error, knee interior angle, clamped) per side.
         pub legs: [(DVec3, f64, f64, bool); 2],
         pub clamped_count: u32,
+        /// The chest and the level head are half a turn apart (their quaternions orthogonal):
+        /// the neck and head between them are a tie of two rotations, either of which is
+        /// right (the synthetic upside-down body facing -Z, leaned forward by the pose).
+        pub neck_tie: bool,
     }
 
     pub fn perpendicular_toward(axis: DVec3, pole: DVec3) -> DVec3 {
@@ -55,7 +66,6 @@ mod reference {
         end: DVec3,
         angle: f64,
         bend: DVec3,
-        clamped: bool,
     }
 
     fn two_bone_ik(start: DVec3, target: DVec3, pole_dir: DVec3, u: f64, l: f64) -> IkOut {
@@ -74,8 +84,6 @@ mod reference {
         };
         let min_reach = (u - l).abs();
         let max_reach = u + l;
-        let tolerance = 1.0e-9 * max_reach;
-        let clamped = distance > max_reach + tolerance || distance < min_reach - tolerance;
         let d = distance.clamp(min_reach.max(TINY_M), max_reach);
         let a = (u * u - l * l + d * d) / (2.0 * d);
         let h = (u * u - a * a).max(0.0).sqrt();
@@ -88,7 +96,6 @@ mod reference {
             end,
             angle: libm::acos(cos_mid),
             bend: bend_dir,
-            clamped,
         }
     }
 
@@ -119,9 +126,108 @@ mod reference {
         }
     }
 
-    /// The old `pose_into`, for frames that `check_frame` accepts.
+    /// The gait's share of the way from walking to running (issue 21): a smoothstep of the
+    /// Froude number of the CoM's horizontal speed from 0.40 to 0.46.
+    fn running_weight(frame: &CharacterFrame) -> f64 {
+        froude_smoothstep(frame, 0.40, 0.46)
+    }
+
+    /// From standing to moving (issue 21): a smoothstep of the Froude number from 0.05^2 to
+    /// 0.15^2.
+    fn moving_weight(frame: &CharacterFrame) -> f64 {
+        froude_smoothstep(frame, 0.05 * 0.05, 0.15 * 0.15)
+    }
+
+    fn froude_smoothstep(frame: &CharacterFrame, lo: f64, hi: f64) -> f64 {
+        let v = frame.com_vel_world;
+        let froude = (v.x * v.x + v.z * v.z)
+            / (footwork_core::GRAVITY_MPS2 * frame.leg_rest_length_m.max(1.0e-6));
+        if !froude.is_finite() {
+            return 0.0;
+        }
+        let t = ((froude - lo) / (hi - lo)).clamp(0.0, 1.0);
+        t * t * (3.0 - 2.0 * t)
+    }
+
+    /// The IK target drawn in softly over the last 1% of the limb's reach (issue 21), and
+    /// whether the target is out of reach.
+    fn soft_target(start: DVec3, target: DVec3, u: f64, l: f64) -> (DVec3, bool) {
+        let d = target.distance(start);
+        let (min_reach, max_reach) = ((u - l).abs(), u + l);
+        let tolerance = 1.0e-9 * max_reach;
+        let clamped = d > max_reach + tolerance || d < min_reach - tolerance;
+        let band = 0.01 * max_reach;
+        if d <= max_reach - band {
+            return (target, clamped);
+        }
+        let soft = (max_reach - band + band * (1.0 - libm::exp(-(d - (max_reach - band)) / band)))
+            .min(max_reach * (1.0 - 1.0e-6));
+        (start + (target - start) * (soft / d), clamped)
+    }
+
+    /// The foot's roll (issue 21): the pitch about the foot's x axis (> 0 heel up about the
+    /// ball, < 0 toe up about the heel) and the ankle, for a flat foot at `ankle_flat` with
+    /// rotation `flat`, its leg from `hip`.
+    #[allow(clippy::too_many_arguments)]
+    fn foot_roll(
+        hip: DVec3,
+        ankle_flat: DVec3,
+        flat: DQuat,
+        ball_local: DVec3,
+        heel_local: DVec3,
+        u: f64,
+        l: f64,
+        w: f64,
+        moving: f64,
+    ) -> (f64, DVec3) {
+        let (toe, up) = (flat * DVec3::Z, flat * DVec3::Y);
+        let sole = ankle_flat + up * ball_local.y.min(0.0);
+        let x = (sole - hip).dot(toe) / (u + l - ball_local.y.min(0.0));
+        // Heel up: 1.5 x the flat foot's dorsiflexion beyond the allowed, which runs from 15
+        // degrees dorsiflexion to 25 plantarflexion through 19 at half a leg behind the hip.
+        let allowed = -(0.33 + 0.17 * w + 1.35 * (-0.5 - x)).clamp(-0.26, 0.44);
+        let (soft, _) = soft_target(hip, ankle_flat, u, l);
+        let ik = two_bone_ik(hip, soft, toe, u, l);
+        let shank_up = ik.mid - ik.end;
+        let dorsiflexion = libm::atan2(shank_up.dot(toe), shank_up.dot(up));
+        let mut heel_up = moving * (1.5 * (dorsiflexion - allowed)).clamp(0.0, 1.2);
+        // At least the heel rise the leg needs to reach the foot, behind the hip.
+        let behind = (-x / 0.05).clamp(0.0, 1.0);
+        if behind > 0.0 {
+            let reach = (u + l) * (1.0 - 0.01);
+            if ankle_flat.distance(hip) > reach {
+                let ball = ankle_flat + flat * ball_local;
+                // The first pitch at which the reach falls to `reach`, by the cosine law
+                // of the ankle's circle about the ball.
+                let b = flat.inverse() * (ball - hip);
+                let v = -ball_local;
+                let (a_cos, b_sin) = (b.y * v.y + b.z * v.z, b.z * v.y - b.y * v.z);
+                let rho = a_cos.hypot(b_sin);
+                let c = 0.5 * (reach * reach - b.length_squared() - v.length_squared()) - b.x * v.x;
+                if rho > 1.0e-12 && c.abs() <= rho {
+                    let a = libm::atan2(b_sin, a_cos) + libm::acos(c / rho);
+                    if a <= 1.0 {
+                        heel_up = heel_up.max(behind * a);
+                    }
+                }
+            }
+        }
+        // Toe up: 3 rad per leg length ahead of 0.22 legs, at most 0.33 rad, 35% running.
+        let toe_up = moving * (3.0 * (x - 0.22)).clamp(0.0, 0.33) * (1.0 - w * 0.65);
+        let pitch = heel_up - toe_up;
+        let pivot = if pitch >= 0.0 { ball_local } else { heel_local };
+        let ankle = ankle_flat + flat * pivot + flat * (DQuat::from_rotation_x(pitch) * -pivot);
+        (pitch, ankle)
+    }
+
+    /// The old `pose_into`, for frames that `check_frame` accepts, with what came after it.
     pub fn pose(skeleton: &Skeleton, frame: &CharacterFrame, style: &PoseStyle) -> RefPose {
-        let body = frame.orientation.normalize();
+        let core_body = frame.orientation.normalize();
+        let w = running_weight(frame);
+        // The trunk's lean (issue 21): 2 degrees walking, 9 running, times the style's scale,
+        // about the body's x axis.
+        let lean = style.trunk_lean_scale * (0.035 + w * (0.16 - 0.035));
+        let body = (core_body * DQuat::from_rotation_x(lean)).normalize();
         let h = *skeleton.humanoid_joints();
         let n = skeleton.joint_count();
         let offsets = skeleton.rest_offsets_m();
@@ -133,15 +239,19 @@ mod reference {
         let mut ankle_target = [0, 1].map(|s| {
             frame.feet[s].pos_world - flat_foot_rot[s] * skeleton.sole_offset_foot_local_m(s)
         });
+        let mut rolled_toe_up = [false; 2];
         let hip_body = [0, 1].map(|s| offsets[h.up_leg[s]]);
         let leg_pitch = [0, 1].map(|s| {
             let rel =
-                body.inverse() * (frame.feet[s].pos_world - frame.com_pos_world) - hip_body[s];
+                core_body.inverse() * (frame.feet[s].pos_world - frame.com_pos_world) - hip_body[s];
             libm::atan2(rel.z, (-rel.y).max(1.0e-6))
         });
-        let level = DQuat::from_rotation_y(body_yaw_rad(body, frame.heading_rad));
+        let elbow_bend =
+            style.elbow_bend_rad + w * (style.running_elbow_bend_rad - style.elbow_bend_rad);
+        let level = DQuat::from_rotation_y(body_yaw_rad(core_body, frame.heading_rad));
         let head_world = body.slerp(level, style.head_level_weight.clamp(0.0, 1.0));
         let neck_world = body.slerp(head_world, 0.5);
+        let neck_tie = body.dot(level).abs() < 1.0e-12;
 
         let mut local = vec![DQuat::IDENTITY; n];
         let mut world = vec![(frame.com_pos_world, body); n];
@@ -166,48 +276,35 @@ mod reference {
             } else if j == h.head {
                 Some(head_world)
             } else if let Some(s) = side(h.up_leg) {
-                // The heel rise (added with the core's toe-off): a stance foot the leg cannot
-                // reach flat pivots about its ball by the smallest pitch that brings the ankle
-                // to the leg's reach, less a thousandth (at most 1 rad).
-                let reach =
-                    (offsets[h.leg[s]].length() + offsets[h.foot[s]].length()) * (1.0 - 1.0e-3);
-                if frame.feet[s].contact == FootContact::Stance
-                    && ankle_target[s].distance(pos) > reach
-                {
-                    let ball_local = offsets[h.toe_base[s]];
-                    let ball = ankle_target[s] + flat_foot_rot[s] * ball_local;
-                    let ankle_at = |a: f64| {
-                        ball + flat_foot_rot[s] * (DQuat::from_rotation_x(a) * -ball_local)
-                    };
-                    // The first pitch at which the reach falls to `reach`, by the cosine law
-                    // of the ankle's circle about the ball.
-                    let b = flat_foot_rot[s].inverse() * (ball - pos);
-                    let v = -ball_local;
-                    let (a_cos, b_sin) = (b.y * v.y + b.z * v.z, b.z * v.y - b.y * v.z);
-                    let rho = a_cos.hypot(b_sin);
-                    let c =
-                        0.5 * (reach * reach - b.length_squared() - v.length_squared()) - b.x * v.x;
-                    if rho > 1.0e-12 && c.abs() <= rho {
-                        let a = libm::atan2(b_sin, a_cos) + libm::acos(c / rho);
-                        if a <= 1.0 {
-                            foot_rot[s] = flat_foot_rot[s] * DQuat::from_rotation_x(a);
-                            ankle_target[s] = ankle_at(a);
-                        }
-                    }
-                }
-                let pole = foot_rot[s] * DVec3::Z;
-                let ik = two_bone_ik(
+                // The foot's roll (issue 21), for every foot whatever its contact.
+                let (u, l) = (offsets[h.leg[s]].length(), offsets[h.foot[s]].length());
+                let ball_local = offsets[h.toe_base[s]];
+                let heel_local = DVec3::new(0.0, ball_local.y.min(0.0), -0.4 * ball_local.z.abs());
+                let (pitch, ankle) = foot_roll(
                     pos,
                     ankle_target[s],
-                    pole,
-                    offsets[h.leg[s]].length(),
-                    offsets[h.foot[s]].length(),
+                    flat_foot_rot[s],
+                    ball_local,
+                    heel_local,
+                    u,
+                    l,
+                    w,
+                    moving_weight(frame),
                 );
+                if pitch != 0.0 {
+                    foot_rot[s] = flat_foot_rot[s] * DQuat::from_rotation_x(pitch);
+                    ankle_target[s] = ankle;
+                    rolled_toe_up[s] = pitch < 0.0;
+                }
+                let pole = foot_rot[s] * DVec3::Z;
+                // The soft straightening near the full reach (issue 21).
+                let (target, clamped) = soft_target(pos, ankle_target[s], u, l);
+                let ik = two_bone_ik(pos, target, pole, u, l);
                 legs[s] = (
                     ankle_target[s],
                     (ik.end - ankle_target[s]).length(),
                     ik.angle,
-                    ik.clamped,
+                    clamped,
                 );
                 knee_and_ankle[s] = (ik.mid, ik.end, ik.bend);
                 Some(bone_rotation(offsets[h.leg[s]], ik.mid - pos, ik.bend))
@@ -217,8 +314,13 @@ mod reference {
             } else if let Some(s) = side(h.foot) {
                 Some(foot_rot[s])
             } else if let Some(s) = parents[j].and_then(|p| side_of(h.foot, p)) {
-                // The toes stay flat on the ground under a raised heel.
-                Some(flat_foot_rot[s])
+                // The toes stay flat on the ground under a raised heel and turn with a raised
+                // toe.
+                Some(if rolled_toe_up[s] {
+                    foot_rot[s]
+                } else {
+                    flat_foot_rot[s]
+                })
             } else if let Some(s) = side(h.arm) {
                 let out = if s == 0 { 1.0 } else { -1.0 } * style.arm_abduction_rad;
                 let pitch = style.arm_swing_gain * leg_pitch[1 - s];
@@ -226,7 +328,7 @@ mod reference {
                 None
             } else if let Some(s) = side(h.fore_arm) {
                 let pitch = style.arm_swing_gain * leg_pitch[1 - s];
-                local[j] = DQuat::from_rotation_x(-(style.elbow_bend_rad + 0.5 * pitch.max(0.0)));
+                local[j] = DQuat::from_rotation_x(-(elbow_bend + 0.5 * pitch.max(0.0)));
                 None
             } else {
                 None
@@ -242,6 +344,7 @@ mod reference {
             world,
             legs,
             clamped_count,
+            neck_tie,
         }
     }
 }
@@ -263,6 +366,8 @@ struct Worst {
     ik: f64,
     poses: usize,
     clamped_legs: usize,
+    /// Poses whose neck is a tie (not compared from the neck up).
+    neck_ties: usize,
 }
 
 /// Poses `frame` with both implementations and checks them against each other.
@@ -293,6 +398,19 @@ fn check(
         let dt = got.world[j].translation_m.distance(expected.world[j].0);
         let dr = quat_distance(got.world[j].rotation, expected.world[j].1);
         let dl = quat_distance(got.local_rotations[j], expected.local[j]);
+        // Either halfway rotation is the neck of a tie, and what hangs on it follows.
+        let on_neck = |mut k: usize| loop {
+            if k == skeleton.humanoid_joints().neck {
+                break true;
+            }
+            match skeleton.parents()[k] {
+                Some(p) => k = p,
+                None => break false,
+            }
+        };
+        if expected.neck_tie && on_neck(j) {
+            continue;
+        }
         assert!(
             dt <= 1e-9,
             "{what}: joint {name} translation off by {dt:e} m"
@@ -328,6 +446,7 @@ fn check(
     }
     assert_eq!(got.ik_clamped_count, expected.clamped_count, "{what}");
     worst.poses += 1;
+    worst.neck_ties += usize::from(expected.neck_tie);
     worst.clamped_legs += expected.clamped_count as usize;
 }
 
@@ -629,6 +748,7 @@ fn synthetic_frames() -> Vec<(&'static str, CharacterFrame)> {
         let mut f = standing_frame(0.95);
         f.orientation = *q;
         f.heading_rad = 0.3 * i as f64;
+        f.time_s = i as f64;
         out.push(("special orientation", f));
     }
     // Feet: on the hip joint, straight below it, at full reach, beyond it, folded, and
@@ -679,24 +799,32 @@ fn styles() -> Vec<PoseStyle> {
         PoseStyle {
             arm_swing_gain: 0.0,
             elbow_bend_rad: 0.0,
+            running_elbow_bend_rad: 0.0,
+            trunk_lean_scale: 0.0,
             arm_abduction_rad: 0.0,
             head_level_weight: 0.0,
         },
         PoseStyle {
             arm_swing_gain: 1.7,
             elbow_bend_rad: 0.6,
+            running_elbow_bend_rad: 1.2,
+            trunk_lean_scale: 0.5,
             arm_abduction_rad: -0.3,
             head_level_weight: 0.5,
         },
         PoseStyle {
             arm_swing_gain: -3.5,
             elbow_bend_rad: -2.0,
+            running_elbow_bend_rad: -1.0,
+            trunk_lean_scale: -2.0,
             arm_abduction_rad: 4.0,
             head_level_weight: 2.0,
         },
         PoseStyle {
             arm_swing_gain: 6.0,
             elbow_bend_rad: 3.0,
+            running_elbow_bend_rad: 2.5,
+            trunk_lean_scale: 3.0,
             arm_abduction_rad: 0.08,
             head_level_weight: 0.999,
         },
@@ -780,5 +908,7 @@ fn the_pose_matches_the_reference_implementation() {
     }
     // The synthetic feet do leave the reach of the legs.
     assert!(worst.clamped_legs > 1000, "{worst:?}");
+    // Ties are the rare exact case they are named for.
+    assert!(worst.neck_ties * 1000 < worst.poses, "{worst:?}");
     println!("largest differences from the reference: {worst:?}");
 }

@@ -1,0 +1,180 @@
+//! The foot's roll over the gait cycle, as a function of where the foot is (stateless, the
+//! same rule in stance, swing and flight, so the pose is continuous at touchdown and lift-off
+//! whatever the contact says):
+//!
+//! - **toe-up on the heel** while the foot is well ahead of its hip (terminal swing, the heel
+//!   strike, the loading response): a pitch that grows with the foot's forward offset past
+//!   [`FLAT_FROM_SHARE`] of the leg, about the heel, so the heel sits where the flat foot has
+//!   it (on the core's contact point, no skate) and the toe comes down as the body passes over
+//!   the foot;
+//! - **flat** in mid stance;
+//! - **heel-up on the ball** once the ankle would dorsiflex more than the foot's position
+//!   allows ([`plantarflexion_target_rad`]: from 10 degrees of dorsiflexion with the foot under
+//!   the hip to 15 degrees of plantarflexion at a walking toe-off's offset), and at least as
+//!   far as the leg needs to reach the foot ([`heel_rise_to_reach`]): the ball stays where the
+//!   flat foot has it, so the foot leaves the ground from the toe, plantarflexed, and in swing
+//!   the same rule takes the ankle back toward neutral as the foot comes forward.
+//!
+//! The lowest point of the foot (heel, sole or ball) is always at the height of the core's
+//! contact point, so a swinging foot clears what the core's swing clears.
+
+use glam::{DMat3, DVec3};
+
+use crate::heel_rise::heel_rise_to_reach;
+use crate::ik::{soften_reach, solve_two_bone, TwoBoneLengths};
+
+/// The constants of one leg the roll needs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct RollLeg {
+    /// Hip joint to ankle, straight, m.
+    pub leg_m: f64,
+    /// Hip joint to sole, straight (the core's leg), m.
+    pub hip_to_sole_m: f64,
+    /// The IK's lengths.
+    pub limb: TwoBoneLengths,
+    /// The ball and the heel in the foot's frame, m.
+    pub ball_foot_local_m: DVec3,
+    pub heel_foot_local_m: DVec3,
+}
+
+/// The foot's pitch and where its ankle goes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct FootRoll {
+    /// Pitch about the foot's side axis, rad: > 0 heel up about the ball, < 0 toe up about
+    /// the heel, 0 flat.
+    pub pitch_rad: f64,
+    /// The ankle with the foot pitched, world, m.
+    pub ankle_world_m: DVec3,
+}
+
+/// The foot is flat (no toe-up) once it is less than this share of the leg ahead of its hip
+/// (along the toe): a walking heel strike lands 0.25-0.4 leg lengths ahead, so the foot is
+/// flat after the first 10-15% of the stance.
+pub(crate) const FLAT_FROM_SHARE: f64 = 0.22;
+/// Toe-up per share of the leg the foot is ahead of [`FLAT_FROM_SHARE`], rad.
+const TOE_UP_PER_SHARE_RAD: f64 = 3.0;
+/// The largest toe-up, rad (19 degrees; people land 5-20 degrees toe-up).
+const MAX_TOE_UP_RAD: f64 = 0.33;
+/// Share of the walking toe-up a running foot keeps (runners land on the midfoot or a flatter
+/// heel).
+const RUNNING_TOE_UP_SHARE: f64 = 0.35;
+/// The ankle's plantarflexion allowed at a walking toe-off's offset ([`TOE_OFF_SHARE`] of the
+/// leg behind the hip), rad (19 degrees; people 10-25).
+const TOE_OFF_PLANTARFLEXION_RAD: f64 = 0.33;
+/// Extra plantarflexion allowed while running, rad (runners leave the ground more extended at
+/// a smaller offset).
+const RUNNING_EXTRA_PLANTARFLEXION_RAD: f64 = 0.17;
+/// The foot's offset behind the hip at a walking toe-off, share of the leg (the core lifts
+/// the foot 0.42-0.6 leg lengths behind at 1-1.6 m/s).
+const TOE_OFF_SHARE: f64 = -0.5;
+/// Plantarflexion allowed per share of the leg the foot is farther behind, rad.
+const PLANTARFLEXION_PER_SHARE_RAD: f64 = 1.35;
+/// The most dorsiflexion the ankle takes before the heel rises, rad (15 degrees).
+const MAX_DORSIFLEXION_RAD: f64 = 0.26;
+/// The most plantarflexion the roll asks for, rad (25 degrees).
+const MAX_PLANTARFLEXION_RAD: f64 = 0.44;
+/// The largest heel rise, rad (69 degrees).
+const MAX_HEEL_UP_RAD: f64 = 1.2;
+/// The heel rise that lets the leg reach its foot fades in over this share of the leg behind
+/// the hip.
+const REACH_RISE_FADE_SHARE: f64 = 0.05;
+/// Heel rise per radian of dorsiflexion the flat foot's ankle takes beyond the allowed one:
+/// more than one, since the shank leans on as the heel rises and the knee bends. (A gain on
+/// the flat foot's excess rather than a solve for the allowed angle: near a straight knee the
+/// knee's bend grows without bound per millimetre of reach, so the solve jumps between
+/// solutions from one frame to the next, and the gain stays continuous.)
+const HEEL_UP_PER_EXCESS: f64 = 1.5;
+
+/// The ankle's plantarflexion the roll allows with the foot `forward_share` of the leg ahead
+/// of its hip (< 0 behind), rad (negative: dorsiflexion), for a gait `running_weight` of the
+/// way from walking (0) to running (1).
+pub(crate) fn plantarflexion_target_rad(forward_share: f64, running_weight: f64) -> f64 {
+    let pf = TOE_OFF_PLANTARFLEXION_RAD
+        + running_weight * RUNNING_EXTRA_PLANTARFLEXION_RAD
+        + PLANTARFLEXION_PER_SHARE_RAD * (TOE_OFF_SHARE - forward_share);
+    pf.clamp(-MAX_DORSIFLEXION_RAD, MAX_PLANTARFLEXION_RAD)
+}
+
+/// The toe-up the roll gives a foot `forward_share` of the leg ahead of its hip, rad (>= 0).
+pub(crate) fn toe_up_rad(forward_share: f64, running_weight: f64) -> f64 {
+    let share = 1.0 - running_weight * (1.0 - RUNNING_TOE_UP_SHARE);
+    (TOE_UP_PER_SHARE_RAD * (forward_share - FLAT_FROM_SHARE)).clamp(0.0, MAX_TOE_UP_RAD) * share
+}
+
+/// `v` turned by `angle` (sine, cosine) about x.
+#[inline]
+fn pitch_x(v: DVec3, sin: f64, cos: f64) -> DVec3 {
+    DVec3::new(v.x, v.y * cos - v.z * sin, v.y * sin + v.z * cos)
+}
+
+/// The ankle of a foot with axes `foot_m`, pitched by `pitch_rad` about the point `pivot_local`
+/// of the foot's frame that stays at `pivot_world`.
+#[inline]
+fn pitched_ankle(foot_m: &DMat3, pivot_world: DVec3, pivot_local: DVec3, pitch_rad: f64) -> DVec3 {
+    let (sin, cos) = libm::sincos(pitch_rad);
+    pivot_world + *foot_m * pitch_x(-pivot_local, sin, cos)
+}
+
+/// The ankle's dorsiflexion for a leg from `hip` to a flat foot with its ankle at
+/// `ankle_flat` and axes `foot_m`, rad: the shank's lean toward the toe from the sole's
+/// normal, the knee placed by the IK.
+fn flat_dorsiflexion_rad(leg: &RollLeg, hip: DVec3, ankle_flat: DVec3, foot_m: &DMat3) -> f64 {
+    let (target, _) = soften_reach(hip, ankle_flat, &leg.limb);
+    let ik = solve_two_bone(hip, target, foot_m.z_axis, true, &leg.limb);
+    let shank_up = ik.mid_pos_world_m(hip) - ik.end_pos_world_m(hip);
+    libm::atan2(shank_up.dot(foot_m.z_axis), shank_up.dot(foot_m.y_axis))
+}
+
+/// The roll of a foot whose flat ankle would be at `ankle_flat` (world, m) with flat axes
+/// `foot_m` (side, sole normal, toe), its leg from `hip` (world, m), the gait
+/// `running_weight` of the way from walking to running, and `moving_weight` of the way from
+/// standing to moving (a standing character's feet stay flat, but for the heel rise its
+/// legs need to reach them).
+pub(crate) fn foot_roll(
+    leg: &RollLeg,
+    hip: DVec3,
+    ankle_flat: DVec3,
+    foot_m: &DMat3,
+    running_weight: f64,
+    moving_weight: f64,
+) -> FootRoll {
+    let sole = ankle_flat + foot_m.y_axis * leg.ball_foot_local_m.y.min(0.0);
+    let forward_share = (sole - hip).dot(foot_m.z_axis) / leg.hip_to_sole_m;
+    let ball = ankle_flat + *foot_m * leg.ball_foot_local_m;
+
+    // Heel up: in proportion to the dorsiflexion the flat foot's ankle takes beyond what the
+    // foot's place allows, and at least as far as the leg needs to reach the foot.
+    let allowed = -plantarflexion_target_rad(forward_share, running_weight);
+    let mut heel_up = 0.0;
+    if moving_weight > 0.0 {
+        let excess = flat_dorsiflexion_rad(leg, hip, ankle_flat, foot_m) - allowed;
+        heel_up = moving_weight * (HEEL_UP_PER_EXCESS * excess).clamp(0.0, MAX_HEEL_UP_RAD);
+    }
+    // (Behind the hip only, fading in over the first [`REACH_RISE_FADE_SHARE`] of the leg: a
+    // foot ahead of the hip gets no nearer by raising its heel, and the soft straightening
+    // of the IK takes the leading leg's reach.)
+    let behind = (-forward_share / REACH_RISE_FADE_SHARE).clamp(0.0, 1.0);
+    if behind > 0.0 {
+        if let Some(rise) =
+            heel_rise_to_reach(leg.leg_m, leg.ball_foot_local_m, hip, ankle_flat, foot_m)
+        {
+            heel_up = heel_up.max(behind * rise.angle_rad);
+        }
+    }
+
+    // Toe up on the heel while the foot is well ahead; the two add, so the foot passes
+    // through flat without a jump.
+    let pitch_rad = heel_up - moving_weight * toe_up_rad(forward_share, running_weight);
+    let ankle_world_m = if pitch_rad > 0.0 {
+        pitched_ankle(foot_m, ball, leg.ball_foot_local_m, pitch_rad)
+    } else if pitch_rad < 0.0 {
+        let heel = ankle_flat + *foot_m * leg.heel_foot_local_m;
+        pitched_ankle(foot_m, heel, leg.heel_foot_local_m, pitch_rad)
+    } else {
+        ankle_flat
+    };
+    FootRoll {
+        pitch_rad,
+        ankle_world_m,
+    }
+}
