@@ -27,7 +27,7 @@
 
 mod support;
 
-use footwork_anim::{record_steps, to_bvh, BvhOptions, Recording};
+use footwork_anim::{to_bvh, BvhOptions, PoseStyle, Recorder, Recording};
 use footwork_core::glam::DVec3;
 use footwork_core::{CharacterInit, CharacterParams, Command, FootContact, World, WorldParams};
 use support::bvh_reader::{apply, forward_kinematics, parse_bvh, M3};
@@ -105,6 +105,17 @@ struct Run {
 }
 
 fn run(leg_m: f64, speed_mps: f64) -> Run {
+    simulate(
+        leg_m,
+        &|_| speed_mps,
+        WARMUP_S + WINDOW_S,
+        PoseStyle::default(),
+    )
+}
+
+/// A walk or run along +Z at the commanded speed `speed_at(t)` (m/s at `t` s) for
+/// `duration_s`, exported with `style`.
+fn simulate(leg_m: f64, speed_at: &dyn Fn(f64) -> f64, duration_s: f64, style: PoseStyle) -> Run {
     let mut world = World::new(WorldParams::default()).unwrap();
     let id = world
         .add_character(
@@ -112,17 +123,22 @@ fn run(leg_m: f64, speed_mps: f64) -> Run {
             CharacterInit::default(),
         )
         .unwrap();
-    world
-        .set_command(
-            id,
-            Command::Velocity {
-                velocity_mps: DVec3::new(0.0, 0.0, speed_mps),
-            },
-        )
-        .unwrap();
-    let steps = ((WARMUP_S + WINDOW_S) / world.dt_s()).round() as u64;
-    let recording = record_steps(&mut world, id, steps, 1).unwrap();
-    let bvh = parse_bvh(&to_bvh(&recording, BvhOptions::default()).unwrap()).unwrap();
+    let mut recorder = Recorder::new(&world, id, 1).unwrap();
+    let steps = (duration_s / world.dt_s()).round() as u64;
+    for k in 0..steps {
+        let velocity_mps = DVec3::new(0.0, 0.0, speed_at(k as f64 * world.dt_s()));
+        world
+            .set_command(id, Command::Velocity { velocity_mps })
+            .unwrap();
+        world.step().unwrap();
+        recorder.observe(&world).unwrap();
+    }
+    let recording = recorder.finish();
+    let options = BvhOptions {
+        style,
+        ..BvhOptions::default()
+    };
+    let bvh = parse_bvh(&to_bvh(&recording, options).unwrap()).unwrap();
     let skeleton = &recording.skeleton;
     let h = *skeleton.humanoid_joints();
     let names: Vec<&str> = bvh.joints.iter().map(|j| j.name.as_str()).collect();
@@ -537,4 +553,114 @@ fn walks_and_runs_measured_on_the_bvh_keep_the_human_bands() {
         }
     }
     assert!(bad.is_empty(), "{}", bad.join("\n"));
+}
+
+/// The commanded speed of a ramp through the walk-run transition and back at `t_s` (s): 1 m/s
+/// for 3 s, up to 3.5 m/s over 6 s, held 3 s, down to 1 m/s over 6 s.
+fn transition_ramp_mps(t_s: f64) -> f64 {
+    let up = ((t_s - 3.0) / 6.0).clamp(0.0, 1.0);
+    let down = ((t_s - 12.0) / 6.0).clamp(0.0, 1.0);
+    1.0 + 2.5 * up - 2.5 * down
+}
+
+/// Over the walk-run transition, up and down, the arms and trunk take their running figures
+/// in the run and come back to their walking ones. Prints the largest change of an elbow and
+/// of the trunk in one frame: the blend follows the CoM's speed, which swings across the
+/// blend's band within a stride near the transition (and drops at a heel strike), so there
+/// the elbows change by up to their whole walk-to-run difference in one frame; a smooth
+/// blend needs a speed that does not swing within the stride (a time filter, or a
+/// stride-averaged speed from the core).
+#[test]
+fn the_pose_takes_its_running_figures_over_the_walk_run_transition_and_back() {
+    for leg in LEGS_M {
+        let r = simulate(leg, &transition_ramp_mps, 20.0, PoseStyle::default());
+        let (mut elbow_step, mut trunk_step): (f64, f64) = (0.0, 0.0);
+        for w in r.frames.windows(2) {
+            for s in 0..2 {
+                elbow_step = elbow_step.max((w[1].elbow[s] - w[0].elbow[s]).abs());
+            }
+            trunk_step = trunk_step.max((w[1].trunk - w[0].trunk).abs());
+        }
+        let at = |t: f64| &r.frames[(t / r.recording.frame_time_s()) as usize];
+        let (walk, run, back) = (at(2.5), at(11.5), at(19.9));
+        println!(
+            "L{leg}: largest step elbow {elbow_step:.2} trunk {trunk_step:.2} deg; elbow {:.0} {:.0} {:.0}, trunk {:.1} {:.1} {:.1}",
+            walk.elbow[0], run.elbow[0], back.elbow[0], walk.trunk, run.trunk, back.trunk
+        );
+        assert!(
+            walk.elbow[0] < 45.0 && back.elbow[0] < 45.0 && run.elbow[0] > 70.0,
+            "L{leg}"
+        );
+        assert!(
+            walk.trunk < 5.0 && back.trunk < 5.0 && run.trunk > 5.0,
+            "L{leg}"
+        );
+    }
+}
+
+/// `PoseStyle` scales the arm swing and the lean from the defaults: no arm swing at gain 0,
+/// twice the default's at twice the gain (within 15%: the elbow's bend with the swing moves
+/// the upper arm little), an upright trunk at lean scale 0 and twice the default lean at 2.
+#[test]
+fn the_style_scales_the_arm_swing_and_the_lean() {
+    let swing = |r: &Run| {
+        let f = &r.frames[(WARMUP_S / r.recording.frame_time_s()) as usize..];
+        let (lo, hi) = f.iter().fold((f64::MAX, f64::MIN), |(lo, hi), a| {
+            (lo.min(a.arm[0]), hi.max(a.arm[0]))
+        });
+        hi - lo
+    };
+    let trunk = |r: &Run| {
+        let f = &r.frames[(WARMUP_S / r.recording.frame_time_s()) as usize..];
+        f.iter().map(|a| a.trunk).sum::<f64>() / f.len() as f64
+    };
+    let styled = |speed: f64, style: PoseStyle| simulate(1.0, &|_| speed, WARMUP_S + 2.0, style);
+    let d = PoseStyle::default();
+    for speed in [1.3, 3.0] {
+        let base = styled(speed, d);
+        let still = styled(
+            speed,
+            PoseStyle {
+                arm_swing_gain: 0.0,
+                ..d
+            },
+        );
+        let double = styled(
+            speed,
+            PoseStyle {
+                arm_swing_gain: 2.0 * d.arm_swing_gain,
+                ..d
+            },
+        );
+        let upright = styled(
+            speed,
+            PoseStyle {
+                trunk_lean_scale: 0.0,
+                ..d
+            },
+        );
+        let leaning = styled(
+            speed,
+            PoseStyle {
+                trunk_lean_scale: 2.0,
+                ..d
+            },
+        );
+        let (a0, a1, a2) = (swing(&still), swing(&base), swing(&double));
+        let (t0, t1, t2) = (trunk(&upright), trunk(&base), trunk(&leaning));
+        println!(
+            "{speed} m/s: arm swing {a0:.1} {a1:.1} {a2:.1} deg, trunk {t0:.1} {t1:.1} {t2:.1} deg"
+        );
+        // (The upper arm's angle from vertical sways a degree with the body at gain 0.)
+        assert!(
+            a0 < 1.5 && a1 > 10.0 && (a2 / a1 - 2.0).abs() < 0.3,
+            "{speed}"
+        );
+        // The trunk's lean is the pose's on top of the core's body (within a degree of
+        // upright at scale 0).
+        assert!(
+            t0.abs() < 1.0 && ((t2 - t0) / (t1 - t0) - 2.0).abs() < 0.1,
+            "{speed}"
+        );
+    }
 }
