@@ -1,16 +1,19 @@
 //! A full-body pose from one [`CharacterFrame`] of the core: stateless, so a viewer can pose
 //! any frame in any order.
 //!
-//! - Pelvis (`Hips`): at the CoM, rotated by the body orientation (the core's hips sit at CoM
-//!   height, offset sideways).
+//! - Pelvis (`Hips`): at the CoM, rotated by the body orientation leaned forward about its
+//!   side axis (2 degrees walking, 9 running; the core's hips sit at CoM height, offset
+//!   sideways, on that axis).
 //! - Legs: analytic two-bone IK ([`TwoBoneIkJob`](crate::TwoBoneIkJob)) from each hip joint
-//!   to an ankle target above the core's foot contact point; the knee bends toward the foot's
-//!   forward, so a leg shorter than rest shows as a bent knee. Unreachable targets are
-//!   clamped and reported.
-//! - Feet: sole aligned to the surface normal, toe along the foot's yaw (swing feet as the
-//!   core gives them; it already lifts them).
-//! - Torso: `Spine` and `Chest` follow the pelvis (the body orientation).
-//! - Arms: each upper arm pitches against the opposite leg, elbows bend a little.
+//!   to an ankle target above the core's foot contact point, straightening softly over the
+//!   last 1% of the reach; the knee bends toward the foot's forward, so a leg shorter than
+//!   rest shows as a bent knee. Unreachable targets are clamped and reported.
+//! - Feet: sole aligned to the surface normal, toe along the foot's yaw, rolled by where the
+//!   foot is (`foot_roll.rs`: toe up on the heel ahead of the hip, flat, heel up on the ball
+//!   behind it, in stance and swing alike).
+//! - Torso: `Spine` and `Chest` follow the pelvis.
+//! - Arms: each upper arm pitches against the opposite leg; the elbows bend a little walking
+//!   and to about 90 degrees running (blended by the speed, `gait_blend.rs`).
 //! - Head: kept level (body yaw only), the neck halfway between chest and head.
 //!
 //! Every output transform is world space (the model space of the character is the world).
