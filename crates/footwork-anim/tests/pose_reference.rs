@@ -525,6 +525,30 @@ fn simulated_frames() -> Vec<(&'static str, CharacterFrame)> {
     let mut add = |name: &'static str, frames: Vec<CharacterFrame>| {
         out.extend(frames.into_iter().map(|f| (name, f)));
     };
+    // Running on flat ground, and speeding up through the walk-run transition (the pose's
+    // running blend).
+    add(
+        "run",
+        simulate(
+            WorldParams::default(),
+            CharacterInit::default(),
+            walk_z(3.0),
+            400,
+            5,
+            |_, _| {},
+        ),
+    );
+    add(
+        "transition",
+        simulate(
+            WorldParams::default(),
+            CharacterInit::default(),
+            walk_z(2.2),
+            400,
+            2,
+            |_, _| {},
+        ),
+    );
     // Walking on flat ground.
     add(
         "walk",
@@ -880,7 +904,15 @@ fn the_pose_matches_the_reference_implementation() {
     // Not vacuous: the simulations reach the states they are named after.
     let names: Vec<&str> = sim.iter().map(|(n, _)| *n).collect();
     for scene in [
-        "walk", "path", "pushed", "stairs", "bridge", "flying", "fallen",
+        "walk",
+        "run",
+        "transition",
+        "path",
+        "pushed",
+        "stairs",
+        "bridge",
+        "flying",
+        "fallen",
     ] {
         assert!(
             names.iter().filter(|&&n| n == scene).count() > 20,
@@ -890,6 +922,15 @@ fn the_pose_matches_the_reference_implementation() {
     assert!(sim
         .iter()
         .any(|(n, f)| *n == "fallen" && f.fall_time_s.is_some()));
+    assert!(sim
+        .iter()
+        .any(|(n, f)| *n == "run" && f.gait == footwork_core::Gait::Running));
+    // Some frames lie inside the walk-run blend's band (Froude 0.40-0.46).
+    assert!(sim.iter().any(|(n, f)| {
+        let v = f.com_vel_world;
+        let froude = (v.x * v.x + v.z * v.z) / (footwork_core::GRAVITY_MPS2 * f.leg_rest_length_m);
+        *n == "transition" && (0.41..0.45).contains(&froude)
+    }));
     assert!(sim
         .iter()
         .any(|(n, f)| *n == "flying" && f.phase == GaitPhase::Flight));
