@@ -49,10 +49,15 @@ pub(crate) struct FootRoll {
 
 /// The foot is flat (no toe-up) once it is less than this share of the leg ahead of its hip
 /// (along the toe): a walking heel strike lands 0.25-0.4 leg lengths ahead, so the foot is
-/// flat after the first 10-15% of the stance.
-pub(crate) const FLAT_FROM_SHARE: f64 = 0.22;
-/// Toe-up per share of the leg the foot is ahead of [`FLAT_FROM_SHARE`], rad.
-const TOE_UP_PER_SHARE_RAD: f64 = 3.0;
+/// flat after the first 6-20% of the stance.
+pub(crate) const FLAT_FROM_SHARE: f64 = 0.20;
+/// Toe-up per share of the leg the foot is ahead of [`FLAT_FROM_SHARE`], rad, once well
+/// ahead of it (see [`toe_up_rad`]).
+const TOE_UP_PER_SHARE_RAD: f64 = 3.6;
+/// The share of the leg over which the toe-up eases in from flat: `d^2 / (d + this)` of
+/// the offset `d` past [`FLAT_FROM_SHARE`], so the toe sets down with no speed of its own at
+/// the end of the roll (no slap).
+const TOE_UP_EASE_SHARE: f64 = 0.03;
 /// The largest toe-up, rad (19 degrees; people land 5-20 degrees toe-up).
 const MAX_TOE_UP_RAD: f64 = 0.33;
 /// Share of the walking toe-up a running foot keeps (runners land on the midfoot or a flatter
@@ -98,7 +103,8 @@ pub(crate) fn plantarflexion_target_rad(forward_share: f64, running_weight: f64)
 /// The toe-up the roll gives a foot `forward_share` of the leg ahead of its hip, rad (>= 0).
 pub(crate) fn toe_up_rad(forward_share: f64, running_weight: f64) -> f64 {
     let share = 1.0 - running_weight * (1.0 - RUNNING_TOE_UP_SHARE);
-    (TOE_UP_PER_SHARE_RAD * (forward_share - FLAT_FROM_SHARE)).clamp(0.0, MAX_TOE_UP_RAD) * share
+    let d = (forward_share - FLAT_FROM_SHARE).max(0.0);
+    (TOE_UP_PER_SHARE_RAD * d * d / (d + TOE_UP_EASE_SHARE)).min(MAX_TOE_UP_RAD) * share
 }
 
 /// `v` turned by `angle` (sine, cosine) about x.

@@ -212,8 +212,10 @@ mod reference {
                 }
             }
         }
-        // Toe up: 3 rad per leg length ahead of 0.22 legs, at most 0.33 rad, 35% running.
-        let toe_up = moving * (3.0 * (x - 0.22)).clamp(0.0, 0.33) * (1.0 - w * 0.65);
+        // Toe up: 3.6 d^2 / (d + 0.03) rad for the foot d leg lengths ahead of 0.2 legs, at
+        // most 0.33 rad, 35% of that running.
+        let d = (x - 0.2).max(0.0);
+        let toe_up = moving * (3.6 * d * d / (d + 0.03)).min(0.33) * (1.0 - w * 0.65);
         let pitch = heel_up - toe_up;
         let pivot = if pitch >= 0.0 { ball_local } else { heel_local };
         let ankle = ankle_flat + flat * pivot + flat * (DQuat::from_rotation_x(pitch) * -pivot);
