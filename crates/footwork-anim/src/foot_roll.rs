@@ -15,8 +15,9 @@
 //!   flat foot has it, so the foot leaves the ground from the toe, plantarflexed, and in swing
 //!   the same rule takes the ankle back toward neutral as the foot comes forward.
 //!
-//! The lowest point of the foot (heel, sole or ball) is always at the height of the core's
-//! contact point, so a swinging foot clears what the core's swing clears.
+//! In stance the lowest point of the foot (heel, sole or ball) is at the core's contact point;
+//! in the swing a raised heel's pivot moves from the ball toward the sole point as the core
+//! folds the leg ([`swing_fold`]), so the foot hangs from the ankle.
 
 use glam::{DMat3, DVec3};
 
@@ -107,6 +108,37 @@ pub(crate) fn toe_up_rad(forward_share: f64, running_weight: f64) -> f64 {
     (TOE_UP_PER_SHARE_RAD * d * d / (d + TOE_UP_EASE_SHARE)).min(MAX_TOE_UP_RAD) * share
 }
 
+/// How far the pivot of a swinging foot's raised heel moves from the ball toward the sole
+/// point (0-1): by [`MAX_SWING_FOLD`] (less running) as the core folds the swing leg by
+/// [`SWING_FOLD_SHARE`] of its rest length. 0 in stance, and at lift-off, where the core's
+/// swing starts at the leg's rest length, so the pose is continuous there.
+pub(crate) fn swing_fold(
+    in_stance: bool,
+    leg_length_m: f64,
+    leg_rest_length_m: f64,
+    running_weight: f64,
+) -> f64 {
+    if in_stance {
+        return 0.0;
+    }
+    let t = ((leg_rest_length_m - leg_length_m) / (SWING_FOLD_SHARE * leg_rest_length_m))
+        .clamp(0.0, 1.0);
+    if !t.is_finite() {
+        return 0.0;
+    }
+    let most = MAX_SWING_FOLD * (1.0 - running_weight * (1.0 - RUNNING_SWING_FOLD_SHARE));
+    most * t * t * (3.0 - 2.0 * t)
+}
+
+/// The swing leg's folding (share of its rest length) over which the pivot moves.
+const SWING_FOLD_SHARE: f64 = 0.05;
+/// The farthest the pivot moves toward the sole point (the ball keeps clear of the ground
+/// under the core's swing arc).
+const MAX_SWING_FOLD: f64 = 0.5;
+/// The share of [`MAX_SWING_FOLD`] a running swing keeps (a runner's swing folds the knee
+/// far, 90-130 degrees).
+const RUNNING_SWING_FOLD_SHARE: f64 = 0.4;
+
 /// `v` turned by `angle` (sine, cosine) about x.
 #[inline]
 fn pitch_x(v: DVec3, sin: f64, cos: f64) -> DVec3 {
@@ -135,7 +167,8 @@ fn flat_dorsiflexion_rad(leg: &RollLeg, hip: DVec3, ankle_flat: DVec3, foot_m: &
 /// `foot_m` (side, sole normal, toe), its leg from `hip` (world, m), the gait
 /// `running_weight` of the way from walking to running, and `moving_weight` of the way from
 /// standing to moving (a standing character's feet stay flat, but for the heel rise its
-/// legs need to reach them).
+/// legs need to reach them), and `swing_fold` (0-1, [`swing_fold`]) of the way the pivot of a
+/// raised heel moves from the ball toward the sole point.
 pub(crate) fn foot_roll(
     leg: &RollLeg,
     hip: DVec3,
@@ -143,10 +176,10 @@ pub(crate) fn foot_roll(
     foot_m: &DMat3,
     running_weight: f64,
     moving_weight: f64,
+    swing_fold: f64,
 ) -> FootRoll {
     let sole = ankle_flat + foot_m.y_axis * leg.ball_foot_local_m.y.min(0.0);
     let forward_share = (sole - hip).dot(foot_m.z_axis) / leg.hip_to_sole_m;
-    let ball = ankle_flat + *foot_m * leg.ball_foot_local_m;
 
     // Heel up: in proportion to the dorsiflexion the flat foot's ankle takes beyond what the
     // foot's place allows, and at least as far as the leg needs to reach the foot.
@@ -172,7 +205,12 @@ pub(crate) fn foot_roll(
     // through flat without a jump.
     let pitch_rad = heel_up - moving_weight * toe_up_rad(forward_share, running_weight);
     let ankle_world_m = if pitch_rad > 0.0 {
-        pitched_ankle(foot_m, ball, leg.ball_foot_local_m, pitch_rad)
+        // (In the swing the pivot moves from the ball toward the sole point as the core
+        // folds the leg: the foot hangs from the ankle rather than lifting it.)
+        let sole_local = DVec3::new(0.0, leg.ball_foot_local_m.y.min(0.0), 0.0);
+        let pivot_local = leg.ball_foot_local_m.lerp(sole_local, swing_fold);
+        let pivot = ankle_flat + *foot_m * pivot_local;
+        pitched_ankle(foot_m, pivot, pivot_local, pitch_rad)
     } else if pitch_rad < 0.0 {
         let heel = ankle_flat + *foot_m * leg.heel_foot_local_m;
         pitched_ankle(foot_m, heel, leg.heel_foot_local_m, pitch_rad)

@@ -34,13 +34,14 @@ use std::fmt;
 use footwork_core::CharacterFrame;
 use glam::{DMat3, DQuat, DVec3};
 
-use crate::foot_roll::{foot_roll, RollLeg};
+use crate::foot_roll::{foot_roll, swing_fold, RollLeg};
 use crate::gait_blend::{moving_weight, running_weight, RUNNING_LEAN_RAD, WALKING_LEAN_RAD};
 use crate::ik::{
     perpendicular_toward, perpendicular_toward_unit, soften_reach, solve_two_bone, IkError,
     TwoBoneLengths, TwoBoneSolution,
 };
 use crate::skeleton::{heel_from_ball, HumanoidJoints, Skeleton};
+use footwork_core::FootContact;
 
 /// Style of the parts of the pose the simulation does not determine.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -788,6 +789,12 @@ fn pose_into_buffers(
             &foot_m[s],
             running,
             moving,
+            swing_fold(
+                frame.feet[s].contact == FootContact::Stance,
+                frame.feet[s].leg_length_m,
+                frame.leg_rest_length_m,
+                running,
+            ),
         );
         if roll.pitch_rad != 0.0 {
             let (sin, cos) = libm::sincos(0.5 * roll.pitch_rad);

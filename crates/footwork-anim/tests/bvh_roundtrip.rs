@@ -52,7 +52,8 @@ fn yaw_at(recording: &Recording, side: usize, t_s: f64) -> f64 {
 /// Largest distance over all exported frames and both feet between the FK foot and the
 /// simulated foot, in metres: the sole point under the ankle of a flat foot against the
 /// simulated contact point, or for a foot on its ball (the heel raised at push-off and into
-/// the swing) the ball, or for a foot on its heel (toe up at a heel strike and before it) the
+/// the swing) the ball or in the swing a point between the ball and the sole point, or for a
+/// foot on its heel (toe up at a heel strike and before it) the
 /// heel, against where the flat foot has it, whichever is nearest.
 fn worst_foot_error_m(
     recording: &Recording,
@@ -100,6 +101,17 @@ fn worst_foot_error_m(
             let (sin, cos) = libm::sincos(yaw_at(recording, s, k as f64 * frame_time));
             let ball_flat = sim + DVec3::new(o[0] * cos + o[2] * sin, 0.0, o[2] * cos - o[0] * sin);
             let ball = DVec3::from(fk[toe].0.map(|x| x / scale));
+            // A swinging foot's raised heel pivots about a point between the ball and the
+            // sole point: each such point of the posed foot against the flat foot's.
+            let sole_m = DVec3::from(p);
+            let along = (0..=20)
+                .map(|k| {
+                    let f = f64::from(k) / 20.0;
+                    let posed = ball + (sole_m - ball) * f;
+                    let flat = ball_flat + (sim - ball_flat) * f;
+                    (posed - flat).length()
+                })
+                .fold(f64::MAX, f64::min);
             // The heel of a foot toe-up on it (a heel strike) against the flat foot's heel.
             let heel_local = recording.skeleton.heel_offset_foot_local_m(s);
             let heel_bvh = apply(rot, (heel_local * scale).to_array());
@@ -107,6 +119,7 @@ fn worst_foot_error_m(
             let heel_flat = sim + DVec3::new(heel_local.z * sin, 0.0, heel_local.z * cos);
             let err = flat
                 .min((ball - ball_flat).length())
+                .min(along)
                 .min((heel - heel_flat).length());
             worst = worst.max(err);
         }

@@ -221,6 +221,8 @@ struct Cycle {
     toe_speed_lift_mps: f64,
     core_speed_lift_mps: f64,
     skate_m: f64,
+    /// The lowest point of the sole (heel, ball, toe tip) in the swing, m.
+    swing_clearance_m: f64,
     /// Forward offset of the foot from its hip per leg length at touchdown and lift-off.
     x_td: f64,
     x_lo: f64,
@@ -328,6 +330,9 @@ fn cycles(run: &Run) -> Vec<Cycle> {
                 toe_speed_lift_mps: toe_speed_lift,
                 core_speed_lift_mps: core_speed_lift,
                 skate_m: skate,
+                swing_clearance_m: (lo..next)
+                    .flat_map(|i| f[i].sole[s].map(|p| p.y))
+                    .fold(f64::MAX, f64::min),
                 x_td: x(td),
                 x_lo: x(lo),
             });
@@ -346,7 +351,7 @@ fn span(cycles: &[Cycle], g: fn(&Cycle) -> f64) -> (f64, f64) {
 
 type Figure = (&'static str, fn(&Cycle) -> f64);
 
-const FIGURES: [Figure; 22] = [
+const FIGURES: [Figure; 23] = [
     ("x@TD", |c| c.x_td),
     ("x@LO", |c| c.x_lo),
     ("toe v LO", |c| c.toe_speed_lift_mps),
@@ -369,6 +374,7 @@ const FIGURES: [Figure; 22] = [
     ("core v TD", |c| c.core_speed_land_mps),
     ("snap LO", |c| c.snap_lift_deg),
     ("skate mm", |c| c.skate_m * 1e3),
+    ("clear mm", |c| c.swing_clearance_m * 1e3),
 ];
 
 fn print(name: &str, cycles: &[Cycle]) {
@@ -388,7 +394,19 @@ struct Band {
 }
 
 /// The bands every walk (1.0-1.6 m/s, legs 0.8-1.2 m) keeps on every cycle.
-const WALKING_BANDS: [Band; 8] = [
+const WALKING_BANDS: [Band; 10] = [
+    // Swing knee peak 55-70 degrees (Perry & Burnfield: 60).
+    Band {
+        name: "swing knee peak",
+        figure: |c| c.swing_knee_peak,
+        range: (55.0, 70.0),
+    },
+    // The swinging foot does not dip below the ground (2 mm allowed for rounding).
+    Band {
+        name: "lowest point of the sole in the swing, mm",
+        figure: |c| c.swing_clearance_m * 1e3,
+        range: (-2.0, 1.0e3),
+    },
     // The toe sets down with a vertical speed under 1 m/s (the limit: no slap).
     Band {
         name: "toe speed at set-down, m/s",
@@ -443,7 +461,13 @@ const WALKING_BANDS: [Band; 8] = [
 ];
 
 /// The bands every run (2.5-4 m/s, legs 0.8-1.2 m) keeps on every cycle.
-const RUNNING_BANDS: [Band; 9] = [
+const RUNNING_BANDS: [Band; 10] = [
+    // The swinging foot does not dip below the ground (2 mm allowed for rounding).
+    Band {
+        name: "lowest point of the sole in the swing, mm",
+        figure: |c| c.swing_clearance_m * 1e3,
+        range: (-2.0, 1.0e3),
+    },
     // The toe sets down with a vertical speed under 1 m/s (the limit: no slap).
     Band {
         name: "toe speed at set-down, m/s",

@@ -138,6 +138,22 @@ mod reference {
         froude_smoothstep(frame, 0.05 * 0.05, 0.15 * 0.15)
     }
 
+    /// How far a swinging foot's heel pivot moves from the ball toward the sole point
+    /// (issue 21): a smoothstep of the core's folding of the swing leg over 5% of its rest
+    /// length, to half the way (a fifth running); none in stance.
+    fn swing_fold(frame: &CharacterFrame, s: usize, w: f64) -> f64 {
+        let foot = &frame.feet[s];
+        if foot.contact == FootContact::Stance {
+            return 0.0;
+        }
+        let rest = frame.leg_rest_length_m;
+        let t = ((rest - foot.leg_length_m) / (0.05 * rest)).clamp(0.0, 1.0);
+        if !t.is_finite() {
+            return 0.0;
+        }
+        0.5 * (1.0 - w * 0.6) * t * t * (3.0 - 2.0 * t)
+    }
+
     fn froude_smoothstep(frame: &CharacterFrame, lo: f64, hi: f64) -> f64 {
         let v = frame.com_vel_world;
         let froude = (v.x * v.x + v.z * v.z)
@@ -179,6 +195,7 @@ mod reference {
         l: f64,
         w: f64,
         moving: f64,
+        fold: f64,
     ) -> (f64, DVec3) {
         let (toe, up) = (flat * DVec3::Z, flat * DVec3::Y);
         let sole = ankle_flat + up * ball_local.y.min(0.0);
@@ -217,7 +234,14 @@ mod reference {
         let d = (x - 0.2).max(0.0);
         let toe_up = moving * (3.6 * d * d / (d + 0.03)).min(0.33) * (1.0 - w * 0.65);
         let pitch = heel_up - toe_up;
-        let pivot = if pitch >= 0.0 { ball_local } else { heel_local };
+        // A raised heel pivots about the ball, in the swing moved toward the sole point by
+        // `fold`; a raised toe about the heel.
+        let sole_local = DVec3::new(0.0, ball_local.y.min(0.0), 0.0);
+        let pivot = if pitch >= 0.0 {
+            ball_local.lerp(sole_local, fold)
+        } else {
+            heel_local
+        };
         let ankle = ankle_flat + flat * pivot + flat * (DQuat::from_rotation_x(pitch) * -pivot);
         (pitch, ankle)
     }
@@ -292,6 +316,7 @@ mod reference {
                     l,
                     w,
                     moving_weight(frame),
+                    swing_fold(frame, s, w),
                 );
                 if pitch != 0.0 {
                     foot_rot[s] = flat_foot_rot[s] * DQuat::from_rotation_x(pitch);
