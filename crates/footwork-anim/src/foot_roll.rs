@@ -108,16 +108,12 @@ pub(crate) fn toe_up_rad(forward_share: f64, running_weight: f64) -> f64 {
     (TOE_UP_PER_SHARE_RAD * d * d / (d + TOE_UP_EASE_SHARE)).min(MAX_TOE_UP_RAD) * share
 }
 
-/// How far the pivot of a swinging foot's raised heel moves from the ball toward the sole
-/// point (0-1): by [`MAX_SWING_FOLD`] (less running) as the core folds the swing leg by
+/// How far the core has folded a swinging leg (0-1): a smoothstep of its shortening over
 /// [`SWING_FOLD_SHARE`] of its rest length. 0 in stance, and at lift-off, where the core's
-/// swing starts at the leg's rest length, so the pose is continuous there.
-pub(crate) fn swing_fold(
-    in_stance: bool,
-    leg_length_m: f64,
-    leg_rest_length_m: f64,
-    running_weight: f64,
-) -> f64 {
+/// swing starts at the leg's rest length, so what it blends in keeps the pose continuous
+/// there: the raised heel's pivot moving from the ball toward the sole point, and the swing's
+/// own heel rise ([`swing_heel_up_rad`]).
+pub(crate) fn swing_fold(in_stance: bool, leg_length_m: f64, leg_rest_length_m: f64) -> f64 {
     if in_stance {
         return 0.0;
     }
@@ -126,12 +122,27 @@ pub(crate) fn swing_fold(
     if !t.is_finite() {
         return 0.0;
     }
-    let most = MAX_SWING_FOLD * (1.0 - running_weight * (1.0 - RUNNING_SWING_FOLD_SHARE));
-    most * t * t * (3.0 - 2.0 * t)
+    t * t * (3.0 - 2.0 * t)
 }
 
+/// The pitch of a folded swing leg's foot, rad (> 0 heel up): from [`MAX_HEEL_UP_RAD`] at
+/// [`SWING_HEEL_UP_FROM_SHARE`] of the leg behind the hip through flat at
+/// [`FLAT_FROM_SHARE`] ahead of it to the toe-up's largest ([`toe_up_rad`]'s), in
+/// proportion to the offset, so the foot turns over the whole swing (the stance's rules,
+/// which follow the ankle's dorsiflexion and ease the toe down, would turn it within the few
+/// frames in which the swinging knee folds and the foot reaches forward).
+pub(crate) fn swing_pitch_rad(forward_share: f64, running_weight: f64) -> f64 {
+    let per_share = MAX_HEEL_UP_RAD / (FLAT_FROM_SHARE - SWING_HEEL_UP_FROM_SHARE);
+    let most_toe_up = MAX_TOE_UP_RAD * (1.0 - running_weight * (1.0 - RUNNING_TOE_UP_SHARE));
+    (per_share * (FLAT_FROM_SHARE - forward_share)).clamp(-most_toe_up, MAX_HEEL_UP_RAD)
+}
+
+/// Where the swing's own heel rise is largest, share of the leg ahead of the hip (behind a
+/// walking toe-off's offset).
+const SWING_HEEL_UP_FROM_SHARE: f64 = -0.5;
+
 /// The swing leg's folding (share of its rest length) over which the pivot moves.
-const SWING_FOLD_SHARE: f64 = 0.05;
+const SWING_FOLD_SHARE: f64 = 0.08;
 /// The farthest the pivot moves toward the sole point (the ball keeps clear of the ground
 /// under the core's swing arc).
 const MAX_SWING_FOLD: f64 = 0.5;
@@ -167,8 +178,8 @@ fn flat_dorsiflexion_rad(leg: &RollLeg, hip: DVec3, ankle_flat: DVec3, foot_m: &
 /// `foot_m` (side, sole normal, toe), its leg from `hip` (world, m), the gait
 /// `running_weight` of the way from walking to running, and `moving_weight` of the way from
 /// standing to moving (a standing character's feet stay flat, but for the heel rise its
-/// legs need to reach them), and `swing_fold` (0-1, [`swing_fold`]) of the way the pivot of a
-/// raised heel moves from the ball toward the sole point.
+/// legs need to reach them), and how far the core has folded a swinging leg, `fold` (0-1,
+/// [`swing_fold`]).
 pub(crate) fn foot_roll(
     leg: &RollLeg,
     hip: DVec3,
@@ -176,7 +187,7 @@ pub(crate) fn foot_roll(
     foot_m: &DMat3,
     running_weight: f64,
     moving_weight: f64,
-    swing_fold: f64,
+    fold: f64,
 ) -> FootRoll {
     let sole = ankle_flat + foot_m.y_axis * leg.ball_foot_local_m.y.min(0.0);
     let forward_share = (sole - hip).dot(foot_m.z_axis) / leg.hip_to_sole_m;
@@ -184,10 +195,15 @@ pub(crate) fn foot_roll(
     // Heel up: in proportion to the dorsiflexion the flat foot's ankle takes beyond what the
     // foot's place allows, and at least as far as the leg needs to reach the foot.
     let allowed = -plantarflexion_target_rad(forward_share, running_weight);
-    let mut heel_up = 0.0;
+    // Toe up on the heel while the foot is well ahead; the two add, so the foot passes
+    // through flat without a jump. A folded swing leg takes the swing's own pitch.
+    let mut pitch_rad = 0.0;
     if moving_weight > 0.0 {
         let excess = flat_dorsiflexion_rad(leg, hip, ankle_flat, foot_m) - allowed;
-        heel_up = moving_weight * (HEEL_UP_PER_EXCESS * excess).clamp(0.0, MAX_HEEL_UP_RAD);
+        let heel_up = (HEEL_UP_PER_EXCESS * excess).clamp(0.0, MAX_HEEL_UP_RAD);
+        let stance = heel_up - toe_up_rad(forward_share, running_weight);
+        let swing = swing_pitch_rad(forward_share, running_weight);
+        pitch_rad = moving_weight * (stance + fold * (swing - stance));
     }
     // (Behind the hip only, fading in over the first [`REACH_RISE_FADE_SHARE`] of the leg: a
     // foot ahead of the hip gets no nearer by raising its heel, and the soft straightening
@@ -197,18 +213,15 @@ pub(crate) fn foot_roll(
         if let Some(rise) =
             heel_rise_to_reach(leg.leg_m, leg.ball_foot_local_m, hip, ankle_flat, foot_m)
         {
-            heel_up = heel_up.max(behind * rise.angle_rad);
+            pitch_rad = pitch_rad.max(behind * rise.angle_rad);
         }
     }
-
-    // Toe up on the heel while the foot is well ahead; the two add, so the foot passes
-    // through flat without a jump.
-    let pitch_rad = heel_up - moving_weight * toe_up_rad(forward_share, running_weight);
     let ankle_world_m = if pitch_rad > 0.0 {
         // (In the swing the pivot moves from the ball toward the sole point as the core
         // folds the leg: the foot hangs from the ankle rather than lifting it.)
         let sole_local = DVec3::new(0.0, leg.ball_foot_local_m.y.min(0.0), 0.0);
-        let pivot_local = leg.ball_foot_local_m.lerp(sole_local, swing_fold);
+        let most = MAX_SWING_FOLD * (1.0 - running_weight * (1.0 - RUNNING_SWING_FOLD_SHARE));
+        let pivot_local = leg.ball_foot_local_m.lerp(sole_local, most * fold);
         let pivot = ankle_flat + *foot_m * pivot_local;
         pitched_ankle(foot_m, pivot, pivot_local, pitch_rad)
     } else if pitch_rad < 0.0 {

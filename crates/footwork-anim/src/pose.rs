@@ -793,7 +793,6 @@ fn pose_into_buffers(
                 frame.feet[s].contact == FootContact::Stance,
                 frame.feet[s].leg_length_m,
                 frame.leg_rest_length_m,
-                running,
             ),
         );
         if roll.pitch_rad != 0.0 {

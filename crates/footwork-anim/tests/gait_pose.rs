@@ -575,6 +575,15 @@ fn walks_and_runs_measured_on_the_bvh_keep_the_human_bands() {
                     // wherever the heel can rise as far as the roll asks (a stance knee bent
                     // past 60 degrees would need more than the heel rise's cap).
                     let walking = speeds == WALKS_MPS;
+                    // No joint turns more than 6 degrees in a 10 ms frame (but for the
+                    // frame of a lift-off, where the core's contact point jumps) in the
+                    // 1 m/s walk; faster walks swing the foot through its roll faster.
+                    if walking && speed == 1.0 && cycle.snap_deg > 6.0 {
+                        bad.push(format!(
+                            "{name}: a joint turns {:.1} degrees in a frame",
+                            cycle.snap_deg
+                        ));
+                    }
                     let pf = cycle.plantarflexion_at_toe_off;
                     if walking
                         && cycle.pitch_at_lift_off > -HEEL_RISE_CAP_DEG

@@ -138,20 +138,19 @@ mod reference {
         froude_smoothstep(frame, 0.05 * 0.05, 0.15 * 0.15)
     }
 
-    /// How far a swinging foot's heel pivot moves from the ball toward the sole point
-    /// (issue 21): a smoothstep of the core's folding of the swing leg over 5% of its rest
-    /// length, to half the way (a fifth running); none in stance.
-    fn swing_fold(frame: &CharacterFrame, s: usize, w: f64) -> f64 {
+    /// How far the core has folded a swinging leg (issue 21): a smoothstep of its shortening
+    /// over 8% of its rest length; none in stance.
+    fn swing_fold(frame: &CharacterFrame, s: usize) -> f64 {
         let foot = &frame.feet[s];
         if foot.contact == FootContact::Stance {
             return 0.0;
         }
         let rest = frame.leg_rest_length_m;
-        let t = ((rest - foot.leg_length_m) / (0.05 * rest)).clamp(0.0, 1.0);
+        let t = ((rest - foot.leg_length_m) / (0.08 * rest)).clamp(0.0, 1.0);
         if !t.is_finite() {
             return 0.0;
         }
-        0.5 * (1.0 - w * 0.6) * t * t * (3.0 - 2.0 * t)
+        t * t * (3.0 - 2.0 * t)
     }
 
     fn froude_smoothstep(frame: &CharacterFrame, lo: f64, hi: f64) -> f64 {
@@ -207,7 +206,17 @@ mod reference {
         let ik = two_bone_ik(hip, soft, toe, u, l);
         let shank_up = ik.mid - ik.end;
         let dorsiflexion = libm::atan2(shank_up.dot(toe), shank_up.dot(up));
-        let mut heel_up = moving * (1.5 * (dorsiflexion - allowed)).clamp(0.0, 1.2);
+        let heel_up = (1.5 * (dorsiflexion - allowed)).clamp(0.0, 1.2);
+        // Toe up: 3.6 d^2 / (d + 0.03) rad for the foot d leg lengths ahead of 0.2 legs, at
+        // most 0.33 rad, 35% of that running.
+        let d = (x - 0.2).max(0.0);
+        let toe_cap = 0.33 * (1.0 - w * 0.65);
+        let toe_up = (3.6 * d * d / (d + 0.03)).min(0.33) * (1.0 - w * 0.65);
+        // A folded swing leg's own pitch: 1.2 rad at half a leg behind the hip, through flat
+        // at 0.2 ahead, to the toe-up's largest, linear in the offset.
+        let swing = (1.2 / 0.7 * (0.2 - x)).clamp(-toe_cap, 1.2);
+        let stance = heel_up - toe_up;
+        let mut pitch = moving * (stance + fold * (swing - stance));
         // At least the heel rise the leg needs to reach the foot, behind the hip.
         let behind = (-x / 0.05).clamp(0.0, 1.0);
         if behind > 0.0 {
@@ -224,21 +233,16 @@ mod reference {
                 if rho > 1.0e-12 && c.abs() <= rho {
                     let a = libm::atan2(b_sin, a_cos) + libm::acos(c / rho);
                     if a <= 1.0 {
-                        heel_up = heel_up.max(behind * a);
+                        pitch = pitch.max(behind * a);
                     }
                 }
             }
         }
-        // Toe up: 3.6 d^2 / (d + 0.03) rad for the foot d leg lengths ahead of 0.2 legs, at
-        // most 0.33 rad, 35% of that running.
-        let d = (x - 0.2).max(0.0);
-        let toe_up = moving * (3.6 * d * d / (d + 0.03)).min(0.33) * (1.0 - w * 0.65);
-        let pitch = heel_up - toe_up;
         // A raised heel pivots about the ball, in the swing moved toward the sole point by
-        // `fold`; a raised toe about the heel.
+        // half the fold (a fifth running); a raised toe about the heel.
         let sole_local = DVec3::new(0.0, ball_local.y.min(0.0), 0.0);
         let pivot = if pitch >= 0.0 {
-            ball_local.lerp(sole_local, fold)
+            ball_local.lerp(sole_local, 0.5 * (1.0 - w * 0.6) * fold)
         } else {
             heel_local
         };
@@ -316,7 +320,7 @@ mod reference {
                     l,
                     w,
                     moving_weight(frame),
-                    swing_fold(frame, s, w),
+                    swing_fold(frame, s),
                 );
                 if pitch != 0.0 {
                     foot_rot[s] = flat_foot_rot[s] * DQuat::from_rotation_x(pitch);
