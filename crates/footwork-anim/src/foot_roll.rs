@@ -1,6 +1,6 @@
-//! The foot's roll over the gait cycle, as a function of where the foot is (stateless, the
-//! same rule in stance, swing and flight, so the pose is continuous at touchdown and lift-off
-//! whatever the contact says):
+//! The foot's roll over the gait cycle, as a function of where the foot is (stateless; the
+//! same rules in stance, swing and flight, with what differs in the swing blended in as the
+//! core folds the swing leg, so the pose is continuous at touchdown and lift-off):
 //!
 //! - **toe-up on the heel** while the foot is well ahead of its hip (terminal swing, the heel
 //!   strike, the loading response): a pitch that grows with the foot's forward offset past
@@ -9,15 +9,16 @@
 //!   the foot;
 //! - **flat** in mid stance;
 //! - **heel-up on the ball** once the ankle would dorsiflex more than the foot's position
-//!   allows ([`plantarflexion_target_rad`]: from 10 degrees of dorsiflexion with the foot under
-//!   the hip to 15 degrees of plantarflexion at a walking toe-off's offset), and at least as
-//!   far as the leg needs to reach the foot ([`heel_rise_to_reach`]): the ball stays where the
-//!   flat foot has it, so the foot leaves the ground from the toe, plantarflexed, and in swing
-//!   the same rule takes the ankle back toward neutral as the foot comes forward.
+//!   allows ([`plantarflexion_target_rad`]: from 15 degrees of dorsiflexion with the foot
+//!   under the hip to 19 degrees of plantarflexion at a walking toe-off's offset), and at
+//!   least as far as the leg needs to reach the foot ([`heel_rise_to_reach`]): the ball stays
+//!   where the flat foot has it, so the foot leaves the ground from the toe, plantarflexed;
+//! - **in the swing**, as the core folds the leg ([`swing_fold`]), the swing's own pitch
+//!   ([`swing_pitch_rad`]: from heel up behind the hip to toe up ahead, over the whole swing)
+//!   and a raised heel's pivot moving from the ball toward the sole point, so the foot hangs
+//!   from the ankle.
 //!
-//! In stance the lowest point of the foot (heel, sole or ball) is at the core's contact point;
-//! in the swing a raised heel's pivot moves from the ball toward the sole point as the core
-//! folds the leg ([`swing_fold`]), so the foot hangs from the ankle.
+//! In stance the lowest point of the foot (heel, sole or ball) is at the core's contact point.
 
 use glam::{DMat3, DVec3};
 
@@ -112,7 +113,7 @@ pub(crate) fn toe_up_rad(forward_share: f64, running_weight: f64) -> f64 {
 /// [`SWING_FOLD_SHARE`] of its rest length. 0 in stance, and at lift-off, where the core's
 /// swing starts at the leg's rest length, so what it blends in keeps the pose continuous
 /// there: the raised heel's pivot moving from the ball toward the sole point, and the swing's
-/// own heel rise ([`swing_heel_up_rad`]).
+/// own pitch ([`swing_pitch_rad`]).
 pub(crate) fn swing_fold(in_stance: bool, leg_length_m: f64, leg_rest_length_m: f64) -> f64 {
     if in_stance {
         return 0.0;
