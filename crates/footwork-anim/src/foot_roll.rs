@@ -22,7 +22,7 @@
 
 use glam::{DMat3, DVec3};
 
-use crate::heel_rise::heel_rise_to_reach;
+use crate::heel_rise::{heel_rise_to_reach, toe_rise_to_reach};
 use crate::ik::{soften_reach, solve_two_bone, TwoBoneLengths};
 
 /// The constants of one leg the roll needs.
@@ -60,6 +60,9 @@ const TOE_UP_PER_SHARE_RAD: f64 = 3.6;
 /// the offset `d` past [`FLAT_FROM_SHARE`], so the toe sets down with no speed of its own at
 /// the end of the roll (no slap).
 const TOE_UP_EASE_SHARE: f64 = 0.03;
+/// The ease's share is this many times longer running (a runner's foot passes over the
+/// same offsets two to three times as fast).
+const RUNNING_TOE_UP_EASE_FACTOR: f64 = 3.0;
 /// The largest toe-up, rad (19 degrees; people land 5-20 degrees toe-up).
 const MAX_TOE_UP_RAD: f64 = 0.33;
 /// Share of the walking toe-up a running foot keeps (runners land on the midfoot or a flatter
@@ -106,7 +109,8 @@ pub(crate) fn plantarflexion_target_rad(forward_share: f64, running_weight: f64)
 pub(crate) fn toe_up_rad(forward_share: f64, running_weight: f64) -> f64 {
     let share = 1.0 - running_weight * (1.0 - RUNNING_TOE_UP_SHARE);
     let d = (forward_share - FLAT_FROM_SHARE).max(0.0);
-    (TOE_UP_PER_SHARE_RAD * d * d / (d + TOE_UP_EASE_SHARE)).min(MAX_TOE_UP_RAD) * share
+    let ease = TOE_UP_EASE_SHARE * (1.0 + running_weight * (RUNNING_TOE_UP_EASE_FACTOR - 1.0));
+    (TOE_UP_PER_SHARE_RAD * d * d / (d + ease)).min(MAX_TOE_UP_RAD) * share
 }
 
 /// How far the core has folded a swinging leg (0-1): a smoothstep of its shortening over
@@ -215,6 +219,17 @@ pub(crate) fn foot_roll(
             heel_rise_to_reach(leg.leg_m, leg.ball_foot_local_m, hip, ankle_flat, foot_m)
         {
             pitch_rad = pitch_rad.max(behind * rise.angle_rad);
+        }
+    }
+    // Ahead of the hip, at least the toe rise that lets the leg reach the foot on its heel,
+    // fading in likewise (so a leading leg at full length keeps its heel where the flat foot
+    // has it rather than the IK's soft straightening drawing the ankle in).
+    let ahead = (forward_share / REACH_RISE_FADE_SHARE).clamp(0.0, 1.0);
+    if ahead > 0.0 {
+        if let Some(rise) =
+            toe_rise_to_reach(leg.leg_m, leg.heel_foot_local_m, hip, ankle_flat, foot_m)
+        {
+            pitch_rad = pitch_rad.min(ahead * rise);
         }
     }
     let ankle_world_m = if pitch_rad > 0.0 {

@@ -51,6 +51,40 @@ pub(crate) fn heel_rise_to_reach(
     Some(HeelRise { angle_rad })
 }
 
+/// The toe rise that lets a leg of `leg_m` from `hip` reach a foot whose flat ankle would be at
+/// `ankle_flat`, with axes `foot_m` and its heel at `heel_foot_local_m`: the foot pivots
+/// about its heel by the smallest toe-up that brings the ankle to the leg's reach (less the
+/// margin), at most [`MAX_HEEL_RISE_RAD`]; the pitch, rad (< 0, toe up), or `None` when the
+/// flat foot is within reach or no toe-up up to that brings it there. The same closed form as
+/// [`heel_rise_to_reach`]'s about the heel, taking the root on the toe-up side.
+pub(crate) fn toe_rise_to_reach(
+    leg_m: f64,
+    heel_foot_local_m: DVec3,
+    hip: DVec3,
+    ankle_flat: DVec3,
+    foot_m: &DMat3,
+) -> Option<f64> {
+    let reach = leg_m * (1.0 - HEEL_RISE_REACH_MARGIN);
+    if (ankle_flat - hip).length_squared() <= reach * reach {
+        return None;
+    }
+    let heel = ankle_flat + *foot_m * heel_foot_local_m;
+    let b = foot_m.transpose() * (heel - hip);
+    let v = -heel_foot_local_m;
+    let a_cos = b.y * v.y + b.z * v.z;
+    let b_sin = b.z * v.y - b.y * v.z;
+    let rho = (a_cos * a_cos + b_sin * b_sin).sqrt();
+    let c = 0.5 * (reach * reach - b.length_squared() - v.length_squared()) - b.x * v.x;
+    if rho <= 1.0e-12 || c.abs() > rho {
+        return None;
+    }
+    let angle_rad = libm::atan2(b_sin, a_cos) - libm::acos(c / rho);
+    if !(-MAX_HEEL_RISE_RAD..=0.0).contains(&angle_rad) {
+        return None;
+    }
+    Some(angle_rad)
+}
+
 /// The largest heel rise, rad (about 57 degrees; people push off at up to 40-50).
 const MAX_HEEL_RISE_RAD: f64 = 1.0;
 

@@ -118,7 +118,11 @@ fn simulate(leg_m: f64, speed_at: &dyn Fn(f64) -> f64, duration_s: f64, style: P
     let mut world = World::new(WorldParams::default()).unwrap();
     let id = world
         .add_character(
-            CharacterParams::for_leg_length(leg_m),
+            CharacterParams {
+                // (The default caps the command at 3 m/s on a 1 m leg; the runs go to 4.)
+                max_speed_mps: 5.0,
+                ..CharacterParams::for_leg_length(leg_m)
+            },
             CharacterInit::default(),
         )
         .unwrap();
@@ -497,11 +501,12 @@ const RUNNING_BANDS: [Band; 10] = [
         figure: |c| c.swing_knee_peak,
         range: (90.0, 130.0),
     },
-    // A midfoot or flat heel landing: 0-10 degrees toe-up.
+    // A midfoot or heel landing: 0-15 degrees toe-up (rearfoot strikers land about 10-15
+    // degrees toe-up, midfoot strikers about flat; Lieberman et al., Nature 2010).
     Band {
         name: "foot pitch at touchdown",
         figure: |c| c.pitch_at_touchdown,
-        range: (0.0, 10.0),
+        range: (0.0, 15.0),
     },
     // Plantarflexed at toe-off, 10-25 degrees (Novacheck 1998: about 20).
     Band {

@@ -211,7 +211,7 @@ mod reference {
         // most 0.33 rad, 35% of that running.
         let d = (x - 0.2).max(0.0);
         let toe_cap = 0.33 * (1.0 - w * 0.65);
-        let toe_up = (3.6 * d * d / (d + 0.03)).min(0.33) * (1.0 - w * 0.65);
+        let toe_up = (3.6 * d * d / (d + 0.03 * (1.0 + 2.0 * w))).min(0.33) * (1.0 - w * 0.65);
         // A folded swing leg's own pitch: 1.2 rad at half a leg behind the hip, through flat
         // at 0.2 ahead, to the toe-up's largest, linear in the offset.
         let swing = (1.2 / 0.7 * (0.2 - x)).clamp(-toe_cap, 1.2);
@@ -234,6 +234,27 @@ mod reference {
                     let a = libm::atan2(b_sin, a_cos) + libm::acos(c / rho);
                     if a <= 1.0 {
                         pitch = pitch.max(behind * a);
+                    }
+                }
+            }
+        }
+        // At least the toe rise (about the heel) the leg needs to reach the foot, ahead of
+        // the hip.
+        let ahead = (x / 0.05).clamp(0.0, 1.0);
+        if ahead > 0.0 {
+            let reach = (u + l) * (1.0 - 0.01);
+            if ankle_flat.distance(hip) > reach {
+                let heel = ankle_flat + flat * heel_local;
+                let b = flat.inverse() * (heel - hip);
+                let v = -heel_local;
+                let (a_cos, b_sin) = (b.y * v.y + b.z * v.z, b.z * v.y - b.y * v.z);
+                let rho = a_cos.hypot(b_sin);
+                let c = 0.5 * (reach * reach - b.length_squared() - v.length_squared()) - b.x * v.x;
+                if rho > 1.0e-12 && c.abs() <= rho {
+                    // The root on the toe-up side.
+                    let a = libm::atan2(b_sin, a_cos) - libm::acos(c / rho);
+                    if (-1.0..=0.0).contains(&a) {
+                        pitch = pitch.min(ahead * a);
                     }
                 }
             }
