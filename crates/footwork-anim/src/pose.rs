@@ -22,9 +22,11 @@
 //! legs' rest rotations and IK constants) is a table (`PosePlan`) built once with the skeleton.
 //! Per frame the rotations are built algebraically (quaternions from orthonormal axes, half
 //! angles from sines and cosines, single-axis products) and every joint is placed in one
-//! pass in joint order, unrolled for the default humanoid's layout; the only trigonometric
-//! calls left are for angles the frame or style gives as angles (the feet's yaws, the legs'
-//! pitches that swing the arms, the style's angles) and the IK reports' knee angles. The
+//! pass in joint order, unrolled for the default humanoid's layout; the trigonometric calls
+//! left are for angles the frame or style gives as angles (the feet's yaws, the legs'
+//! pitches that swing the arms, the style's angles blended by the gait, the lean), the
+//! foot's roll (the flat ankle's dorsiflexion, one more IK solve per leg, and its pitch),
+//! the soft IK's exponential near full reach, and the IK reports' knee angles. The
 //! result is the same as the straightforward construction (matrices, slerps, axis-angle
 //! rotations) up to rounding: `tests/pose_reference.rs` keeps that construction and checks
 //! every joint against it to 1e-9.
@@ -715,8 +717,7 @@ impl Drivers<'_> {
 /// computed first (feet, legs, head, arms), then one pass over the joints in their
 /// (parents-first) order places each joint from its parent. The rotations are built
 /// algebraically (frames from orthonormal axes, half angles from sines and cosines); the
-/// trigonometric calls left are those of angles given as angles: the feet's yaws, the legs'
-/// pitches that swing the arms, the style's angles, and the knee angles of the IK reports.
+/// trigonometric calls left are listed in the module's description.
 fn pose_into_buffers(
     skeleton: &Skeleton,
     frame: &CharacterFrame,
