@@ -1,0 +1,714 @@
+//! The pose of a person (issue 21), measured on the exported BVH read back by the test's own
+//! reader (`tests/support/bvh_reader.rs`, no code shared with the writer): walks at 1.0, 1.3
+//! and 1.6 m/s and runs at 2.5, 3 and 4 m/s for legs of 0.8, 1.0 and 1.2 m, figures per gait
+//! cycle after the gait settles, against human bands (Perry & Burnfield, *Gait Analysis*, and
+//! Winter, *Biomechanics and Motor Control of Human Movement*, for walking; Novacheck, *The
+//! biomechanics of running*, Gait & Posture 1998, for running; sources and definitions in
+//! docs/formats.md, "The pose"). Print the table with
+//! `cargo test --release -p footwork-anim --test gait_pose -- --nocapture`.
+//!
+//! Angles, all from the joints' world positions and rotations of the BVH's forward
+//! kinematics, the character walking along +Z with +Y up:
+//! - knee flexion: the angle between the thigh (hip to knee) and the shank (knee to ankle);
+//! - thigh: the thigh's angle from the downward vertical in the walking (Y-Z) plane, flexion
+//!   (knee ahead of the hip) positive;
+//! - ankle plantarflexion: 90 degrees less the angle between the shank (knee to ankle) and
+//!   the foot's forward axis (neutral: the foot at right angles to the shank);
+//! - foot pitch: the foot's forward axis above the horizontal, toe-up positive;
+//! - trunk lean: the hips-to-neck line from vertical in the walking plane, forward positive;
+//! - elbow flexion: the angle between the upper arm and the forearm;
+//! - arm phase: the correlation over a cycle between an upper arm's swing angle in the walking
+//!   plane and the same side's thigh angle (-1: the arm swings back as the leg swings
+//!   forward);
+//! - snap: the largest rotation of any joint's local rotation between two frames (10 ms);
+//! - toe speed: the toe tip's vertical speed in the frame it sets down (comes within 3 mm
+//!   of the ground) and in the frame of lift-off;
+//! - skate: the largest horizontal move between two stance frames of a point of the sole
+//!   (heel, ball, toe tip) that touches the ground (within 3 mm of it) in both.
+
+mod support;
+
+use footwork_anim::{to_bvh, BvhOptions, PoseStyle, Recorder, Recording};
+use footwork_core::glam::DVec3;
+use footwork_core::{CharacterInit, CharacterParams, Command, FootContact, World, WorldParams};
+use support::bvh_reader::{apply, forward_kinematics, parse_bvh, M3};
+
+/// Seconds simulated before the figures (the gait has settled by then).
+const WARMUP_S: f64 = 4.0;
+/// Seconds measured.
+const WINDOW_S: f64 = 4.0;
+/// A point of the sole within this of the ground touches it, m.
+const TOUCH_M: f64 = 0.003;
+
+const LEGS_M: [f64; 3] = [0.8, 1.0, 1.2];
+const WALKS_MPS: [f64; 3] = [1.0, 1.3, 1.6];
+const RUNS_MPS: [f64; 3] = [2.5, 3.0, 4.0];
+
+fn v3(a: [f64; 3]) -> DVec3 {
+    DVec3::new(a[0], a[1], a[2])
+}
+
+fn rot(m: &M3, v: DVec3) -> DVec3 {
+    v3(apply(m, [v.x, v.y, v.z]))
+}
+
+fn angle_deg(a: DVec3, b: DVec3) -> f64 {
+    (a.dot(b) / (a.length() * b.length()))
+        .clamp(-1.0, 1.0)
+        .acos()
+        .to_degrees()
+}
+
+/// Angle of `v` from the downward vertical in the walking plane, forward positive, degrees.
+fn from_down_deg(v: DVec3) -> f64 {
+    v.z.atan2(-v.y).to_degrees()
+}
+
+/// Rotation angle of `a^T b` (two rotation matrices), degrees.
+fn rotation_between_deg(a: &M3, b: &M3) -> f64 {
+    let trace: f64 = (0..3)
+        .map(|i| (0..3).map(|k| a[k][i] * b[k][i]).sum::<f64>())
+        .sum();
+    ((trace - 1.0) * 0.5).clamp(-1.0, 1.0).acos().to_degrees()
+}
+
+/// The joints of one frame the figures read.
+struct FrameAngles {
+    knee: [f64; 2],
+    thigh: [f64; 2],
+    plantarflexion: [f64; 2],
+    foot_pitch: [f64; 2],
+    trunk: f64,
+    elbow: [f64; 2],
+    arm: [f64; 2],
+    /// The leg's axis (hip to ankle) from the downward vertical, forward positive, degrees.
+    leg_axis: [f64; 2],
+    /// Heel, ball and toe tip of each foot, world, m.
+    sole: [[DVec3; 3]; 2],
+    /// Local rotations (world rotation relative to the parent's).
+    local: Vec<M3>,
+}
+
+fn transpose(m: &M3) -> M3 {
+    [0, 1, 2].map(|i| [m[0][i], m[1][i], m[2][i]])
+}
+
+fn mul(a: &M3, b: &M3) -> M3 {
+    [0, 1, 2].map(|i| [0, 1, 2].map(|j| (0..3).map(|k| a[i][k] * b[k][j]).sum()))
+}
+
+/// One simulated scenario: the recording and each frame's angles from the BVH.
+struct Run {
+    recording: Recording,
+    frames: Vec<FrameAngles>,
+}
+
+fn run(leg_m: f64, speed_mps: f64) -> Run {
+    simulate(
+        leg_m,
+        &|_| speed_mps,
+        WARMUP_S + WINDOW_S,
+        PoseStyle::default(),
+    )
+}
+
+/// A walk or run along +Z at the commanded speed `speed_at(t)` (m/s at `t` s) for
+/// `duration_s`, exported with `style`.
+fn simulate(leg_m: f64, speed_at: &dyn Fn(f64) -> f64, duration_s: f64, style: PoseStyle) -> Run {
+    let mut world = World::new(WorldParams::default()).unwrap();
+    let id = world
+        .add_character(
+            CharacterParams {
+                // (The default caps the command at 3 m/s on a 1 m leg; the runs go to 4.)
+                max_speed_mps: 5.0,
+                ..CharacterParams::for_leg_length(leg_m)
+            },
+            CharacterInit::default(),
+        )
+        .unwrap();
+    let mut recorder = Recorder::new(&world, id, 1).unwrap();
+    let steps = (duration_s / world.dt_s()).round() as u64;
+    for k in 0..steps {
+        let velocity_mps = DVec3::new(0.0, 0.0, speed_at(k as f64 * world.dt_s()));
+        world
+            .set_command(id, Command::Velocity { velocity_mps })
+            .unwrap();
+        world.step().unwrap();
+        recorder.observe(&world).unwrap();
+    }
+    let recording = recorder.finish();
+    let options = BvhOptions {
+        style,
+        ..BvhOptions::default()
+    };
+    let bvh = parse_bvh(&to_bvh(&recording, options).unwrap()).unwrap();
+    let skeleton = &recording.skeleton;
+    let h = *skeleton.humanoid_joints();
+    let names: Vec<&str> = bvh.joints.iter().map(|j| j.name.as_str()).collect();
+    assert_eq!(names, skeleton.names());
+    let ends = skeleton.end_sites_m();
+    let frames = bvh
+        .frames
+        .iter()
+        .map(|values| {
+            let fk = forward_kinematics(&bvh, values);
+            let p = |j: usize| v3(fk[j].0);
+            let r = |j: usize| &fk[j].1;
+            let side = |s: usize| {
+                let (hip, knee, ankle) = (p(h.up_leg[s]), p(h.leg[s]), p(h.foot[s]));
+                let toe_fwd = rot(r(h.foot[s]), DVec3::Z);
+                let shank = ankle - knee;
+                let heel = ankle + rot(r(h.foot[s]), skeleton.heel_offset_foot_local_m(s));
+                let ball = p(h.toe_base[s]);
+                let tip = ball + rot(r(h.toe_base[s]), ends[h.toe_base[s]].unwrap());
+                let (shoulder, elbow, wrist) = (p(h.arm[s]), p(h.fore_arm[s]), p(h.hand[s]));
+                (
+                    angle_deg(knee - hip, shank),
+                    from_down_deg(knee - hip),
+                    90.0 - angle_deg(shank, toe_fwd),
+                    toe_fwd.y.asin().to_degrees(),
+                    angle_deg(elbow - shoulder, wrist - elbow),
+                    from_down_deg(elbow - shoulder),
+                    [heel, ball, tip],
+                    from_down_deg(ankle - hip),
+                )
+            };
+            let (l, rr) = (side(0), side(1));
+            let up = p(h.neck) - p(h.hips);
+            let local = (0..fk.len())
+                .map(|j| match skeleton.parents()[j] {
+                    None => fk[j].1,
+                    Some(q) => mul(&transpose(&fk[q].1), &fk[j].1),
+                })
+                .collect();
+            FrameAngles {
+                knee: [l.0, rr.0],
+                thigh: [l.1, rr.1],
+                plantarflexion: [l.2, rr.2],
+                foot_pitch: [l.3, rr.3],
+                trunk: up.z.atan2(up.y).to_degrees(),
+                elbow: [l.4, rr.4],
+                arm: [l.5, rr.5],
+                sole: [l.6, rr.6],
+                leg_axis: [l.7, rr.7],
+                local,
+            }
+        })
+        .collect();
+    Run { recording, frames }
+}
+
+/// Figures of one gait cycle of one side (touchdown to touchdown).
+#[derive(Debug, Clone, Copy, Default)]
+struct Cycle {
+    knee_at_strike: f64,
+    stance_knee_peak: f64,
+    swing_knee_peak: f64,
+    thigh_flexion: f64,
+    thigh_extension: f64,
+    plantarflexion_at_toe_off: f64,
+    pitch_at_touchdown: f64,
+    pitch_at_lift_off: f64,
+    /// Share of the stance until the foot is flat (pitch within 1 degree), 0-1.
+    flat_after: f64,
+    trunk: f64,
+    elbow_min: f64,
+    elbow_max: f64,
+    arm_phase: f64,
+    snap_deg: f64,
+    /// The largest rotation in the frame of lift-off, degrees.
+    snap_lift_deg: f64,
+    /// The core's contact point's vertical speed in the frame of touchdown, m/s.
+    core_speed_land_mps: f64,
+    toe_speed_mps: f64,
+    /// The toe's and the core's contact point's vertical speed in the frame of lift-off.
+    toe_speed_lift_mps: f64,
+    core_speed_lift_mps: f64,
+    skate_m: f64,
+    /// The lowest point of the sole (heel, ball, toe tip) in the swing, m.
+    swing_clearance_m: f64,
+    /// Forward offset of the foot from its hip per leg length at touchdown and lift-off.
+    x_td: f64,
+    x_lo: f64,
+}
+
+fn correlation(a: &[f64], b: &[f64]) -> f64 {
+    let n = a.len() as f64;
+    let (ma, mb) = (a.iter().sum::<f64>() / n, b.iter().sum::<f64>() / n);
+    let (mut sab, mut saa, mut sbb) = (0.0, 0.0, 0.0);
+    for (x, y) in a.iter().zip(b) {
+        sab += (x - ma) * (y - mb);
+        saa += (x - ma) * (x - ma);
+        sbb += (y - mb) * (y - mb);
+    }
+    sab / (saa * sbb).sqrt().max(1e-12)
+}
+
+fn cycles(run: &Run) -> Vec<Cycle> {
+    let rec = &run.recording;
+    let dt = rec.frame_time_s();
+    let first = (WARMUP_S / dt).round() as usize;
+    let stance = |i: usize, s: usize| rec.frames[i].feet[s].contact == FootContact::Stance;
+    let mut out = Vec::new();
+    for s in 0..2 {
+        let touchdowns: Vec<usize> = (first.max(1)..rec.frames.len())
+            .filter(|&i| stance(i, s) && !stance(i - 1, s))
+            .collect();
+        for w in touchdowns.windows(2) {
+            let (td, next) = (w[0], w[1]);
+            let Some(lo) = (td..next).find(|&i| !stance(i, s)) else {
+                continue;
+            };
+            let f = &run.frames;
+            let range = |a: usize, b: usize, g: &dyn Fn(&FrameAngles) -> f64| {
+                (a..b)
+                    .map(|i| g(&f[i]))
+                    .fold((f64::MAX, f64::MIN), |(lo, hi), x| (lo.min(x), hi.max(x)))
+            };
+            let flat = (td..lo).find(|&i| f[i].foot_pitch[s] < 1.0).unwrap_or(lo);
+            let elbows = range(td, next, &|a| a.elbow[0].min(a.elbow[1]));
+            let elbows_hi = range(td, next, &|a| a.elbow[0].max(a.elbow[1]));
+            let arm: Vec<f64> = (td..next).map(|i| f[i].arm[s]).collect();
+            let leg: Vec<f64> = (td..next).map(|i| f[i].leg_axis[s]).collect();
+            let mut snap: f64 = 0.0;
+            let mut snap_lift: f64 = 0.0;
+            let mut toe_speed: f64 = 0.0;
+            let mut toe_speed_lift: f64 = 0.0;
+            let mut core_speed_lift: f64 = 0.0;
+            let mut skate: f64 = 0.0;
+            let x = |i: usize| {
+                let foot = &rec.frames[i].feet[s];
+                (foot.pos_world.z - foot.hip_pos_world.z) / rec.frames[i].leg_rest_length_m
+            };
+            for i in td..next {
+                // (A lift-off of either foot: the core's contact point jumps there.)
+                let lift = (0..2).any(|k| stance(i, k) && !stance(i + 1, k));
+                for (a, b) in f[i].local.iter().zip(&f[i + 1].local).skip(1) {
+                    if lift {
+                        snap_lift = snap_lift.max(rotation_between_deg(a, b));
+                    } else {
+                        snap = snap.max(rotation_between_deg(a, b));
+                    }
+                }
+                let (t0, t1) = (f[i].sole[s][2], f[i + 1].sole[s][2]);
+                let v = (t1.y - t0.y).abs() / dt;
+                if i + 1 == lo {
+                    // Lift-off: beside the core's own contact point's speed.
+                    toe_speed_lift = v;
+                    let p = |k: usize| rec.frames[k].feet[s].pos_world.y;
+                    core_speed_lift = (p(i + 1) - p(i)).abs() / dt;
+                } else if t0.y > TOUCH_M && t1.y <= TOUCH_M {
+                    // The toe sets down.
+                    toe_speed = toe_speed.max(v);
+                }
+                if stance(i, s) && stance(i + 1, s) && !rec.frames[i + 1].feet[s].slipping {
+                    for k in 0..3 {
+                        let (a, b) = (f[i].sole[s][k], f[i + 1].sole[s][k]);
+                        if a.y.max(b.y) < TOUCH_M {
+                            skate = skate.max(DVec3::new(b.x - a.x, 0.0, b.z - a.z).length());
+                        }
+                    }
+                }
+            }
+            out.push(Cycle {
+                knee_at_strike: f[td].knee[s],
+                stance_knee_peak: range(td, lo, &|a| a.knee[s]).1,
+                swing_knee_peak: range(lo, next, &|a| a.knee[s]).1,
+                thigh_flexion: range(td, next, &|a| a.thigh[s]).1,
+                thigh_extension: -range(td, next, &|a| a.thigh[s]).0,
+                plantarflexion_at_toe_off: f[lo].plantarflexion[s],
+                pitch_at_touchdown: f[td].foot_pitch[s],
+                pitch_at_lift_off: f[lo].foot_pitch[s],
+                flat_after: (flat - td) as f64 / (lo - td) as f64,
+                trunk: (td..next).map(|i| f[i].trunk).sum::<f64>() / (next - td) as f64,
+                elbow_min: elbows.0,
+                elbow_max: elbows_hi.1,
+                arm_phase: correlation(&arm, &leg),
+                snap_deg: snap,
+                snap_lift_deg: snap_lift,
+                core_speed_land_mps: {
+                    let p = |k: usize| rec.frames[k].feet[s].pos_world.y;
+                    (p(next) - p(next - 1)).abs() / dt
+                },
+                toe_speed_mps: toe_speed,
+                toe_speed_lift_mps: toe_speed_lift,
+                core_speed_lift_mps: core_speed_lift,
+                skate_m: skate,
+                swing_clearance_m: (lo..next)
+                    .flat_map(|i| f[i].sole[s].map(|p| p.y))
+                    .fold(f64::MAX, f64::min),
+                x_td: x(td),
+                x_lo: x(lo),
+            });
+        }
+    }
+    out
+}
+
+/// A figure's smallest and largest value over the cycles.
+fn span(cycles: &[Cycle], g: fn(&Cycle) -> f64) -> (f64, f64) {
+    cycles
+        .iter()
+        .map(g)
+        .fold((f64::MAX, f64::MIN), |(lo, hi), x| (lo.min(x), hi.max(x)))
+}
+
+type Figure = (&'static str, fn(&Cycle) -> f64);
+
+const FIGURES: [Figure; 23] = [
+    ("x@TD", |c| c.x_td),
+    ("x@LO", |c| c.x_lo),
+    ("toe v LO", |c| c.toe_speed_lift_mps),
+    ("core v LO", |c| c.core_speed_lift_mps),
+    ("knee@HS", |c| c.knee_at_strike),
+    ("knee st", |c| c.stance_knee_peak),
+    ("knee sw", |c| c.swing_knee_peak),
+    ("thigh+", |c| c.thigh_flexion),
+    ("thigh-", |c| c.thigh_extension),
+    ("PF@TO", |c| c.plantarflexion_at_toe_off),
+    ("pitch@TD", |c| c.pitch_at_touchdown),
+    ("pitch@LO", |c| c.pitch_at_lift_off),
+    ("flat@", |c| c.flat_after),
+    ("trunk", |c| c.trunk),
+    ("elb min", |c| c.elbow_min),
+    ("elb max", |c| c.elbow_max),
+    ("armphase", |c| c.arm_phase),
+    ("snap", |c| c.snap_deg),
+    ("toe v", |c| c.toe_speed_mps),
+    ("core v TD", |c| c.core_speed_land_mps),
+    ("snap LO", |c| c.snap_lift_deg),
+    ("skate mm", |c| c.skate_m * 1e3),
+    ("clear mm", |c| c.swing_clearance_m * 1e3),
+];
+
+fn print(name: &str, cycles: &[Cycle]) {
+    let mut line = format!("{name:<14} n={:<3}", cycles.len());
+    for (label, g) in FIGURES {
+        let (lo, hi) = span(cycles, g);
+        line += &format!(" {label} {lo:.2}..{hi:.2} |");
+    }
+    println!("{line}");
+}
+
+/// A band a figure must keep, degrees (or the figure's unit), with where it comes from.
+struct Band {
+    name: &'static str,
+    figure: fn(&Cycle) -> f64,
+    range: (f64, f64),
+}
+
+/// The bands every walk (1.0-1.6 m/s, legs 0.8-1.2 m) keeps on every cycle.
+const WALKING_BANDS: [Band; 10] = [
+    // Swing knee peak 55-70 degrees (Perry & Burnfield: 60).
+    Band {
+        name: "swing knee peak",
+        figure: |c| c.swing_knee_peak,
+        range: (55.0, 70.0),
+    },
+    // The swinging foot does not dip below the ground (2 mm allowed for rounding).
+    Band {
+        name: "lowest point of the sole in the swing, mm",
+        figure: |c| c.swing_clearance_m * 1e3,
+        range: (-2.0, 1.0e3),
+    },
+    // The toe sets down with a vertical speed under 1 m/s (the issue's limit: no slap).
+    Band {
+        name: "toe speed at set-down, m/s",
+        figure: |c| c.toe_speed_mps,
+        range: (0.0, 1.0),
+    },
+    // Heel strike 5-20 degrees toe-up (Perry & Burnfield: the foot meets the floor at about
+    // 20-25 degrees to the shank, 10-20 toe-up to the floor).
+    Band {
+        name: "foot pitch at touchdown",
+        figure: |c| c.pitch_at_touchdown,
+        range: (5.0, 20.0),
+    },
+    // Flat within the loading response (the first 10-15% of the stance; up to 22% allowed:
+    // the fastest walk on the shortest leg lands farthest ahead and takes 20%).
+    Band {
+        name: "share of the stance until flat",
+        figure: |c| c.flat_after,
+        range: (0.0, 0.22),
+    },
+    // The foot leaves the ground from the toe, heel well up (Winter: the foot segment at
+    // about 50-60 degrees at toe-off).
+    Band {
+        name: "foot pitch at lift-off",
+        figure: |c| c.pitch_at_lift_off,
+        range: (-90.0, -30.0),
+    },
+    // Trunk 0-5 degrees forward (Perry & Burnfield; Winter).
+    Band {
+        name: "trunk lean",
+        figure: |c| c.trunk,
+        range: (0.0, 5.0),
+    },
+    // Elbows 15-45 degrees (Perry & Burnfield: about 20 at the back of the swing, 45 in
+    // front).
+    Band {
+        name: "smallest elbow flexion",
+        figure: |c| c.elbow_min,
+        range: (15.0, 45.0),
+    },
+    Band {
+        name: "largest elbow flexion",
+        figure: |c| c.elbow_max,
+        range: (15.0, 45.0),
+    },
+    // No skate: a point of the sole on the ground stays put (1 mm per frame at most).
+    Band {
+        name: "skate, mm per frame",
+        figure: |c| c.skate_m * 1e3,
+        range: (0.0, 1.0),
+    },
+];
+
+/// The bands every run (2.5-4 m/s, legs 0.8-1.2 m) keeps on every cycle.
+const RUNNING_BANDS: [Band; 10] = [
+    // The swinging foot does not dip below the ground (2 mm allowed for rounding).
+    Band {
+        name: "lowest point of the sole in the swing, mm",
+        figure: |c| c.swing_clearance_m * 1e3,
+        range: (-2.0, 1.0e3),
+    },
+    // The toe sets down with a vertical speed under 1 m/s (the issue's limit: no slap).
+    Band {
+        name: "toe speed at set-down, m/s",
+        figure: |c| c.toe_speed_mps,
+        range: (0.0, 1.0),
+    },
+    // Runners hold the elbows at 70-110 degrees (Novacheck 1998).
+    Band {
+        name: "smallest elbow flexion",
+        figure: |c| c.elbow_min,
+        range: (70.0, 110.0),
+    },
+    Band {
+        name: "largest elbow flexion",
+        figure: |c| c.elbow_max,
+        range: (70.0, 110.0),
+    },
+    // Trunk 5-15 degrees forward (Novacheck 1998).
+    Band {
+        name: "trunk lean",
+        figure: |c| c.trunk,
+        range: (5.0, 15.0),
+    },
+    // Swing knee peak 90-130 degrees (Novacheck 1998: about 90 jogging, 105-130 running).
+    Band {
+        name: "swing knee peak",
+        figure: |c| c.swing_knee_peak,
+        range: (90.0, 130.0),
+    },
+    // A midfoot or heel landing: 0-15 degrees toe-up (rearfoot strikers land about 10-15
+    // degrees toe-up, midfoot strikers about flat; Lieberman et al., Nature 2010).
+    Band {
+        name: "foot pitch at touchdown",
+        figure: |c| c.pitch_at_touchdown,
+        range: (0.0, 15.0),
+    },
+    // Plantarflexed at toe-off, 10-25 degrees (Novacheck 1998: about 20).
+    Band {
+        name: "ankle plantarflexion at toe-off",
+        figure: |c| c.plantarflexion_at_toe_off,
+        range: (10.0, 25.0),
+    },
+    Band {
+        name: "foot pitch at lift-off",
+        figure: |c| c.pitch_at_lift_off,
+        range: (-90.0, -30.0),
+    },
+    Band {
+        name: "skate, mm per frame",
+        figure: |c| c.skate_m * 1e3,
+        range: (0.0, 1.0),
+    },
+];
+
+/// Checks `bands` on every cycle; returns what is outside.
+fn check_bands(name: &str, cycles: &[Cycle], bands: &[Band], bad: &mut Vec<String>) {
+    for band in bands {
+        let (lo, hi) = span(cycles, band.figure);
+        if lo < band.range.0 || hi > band.range.1 {
+            bad.push(format!(
+                "{name}: {} {lo:.1}..{hi:.1} outside {:?}",
+                band.name, band.range
+            ));
+        }
+    }
+}
+
+/// The heel rise's largest pitch, degrees (`foot_roll.rs`): a toe-off at it could not
+/// plantarflex the ankle as far as the roll asks.
+const HEEL_RISE_CAP_DEG: f64 = 68.6;
+
+/// The issue's figures on the BVH for walks at 1.0, 1.3, 1.6 m/s and runs at 2.5, 3, 4 m/s on
+/// legs of 0.8, 1.0 and 1.2 m: the foot roll (heel strike toe-up, flat in the loading
+/// response, off the toe plantarflexed), no skate, the trunk, the elbows and arm phase of
+/// walking and running, the running swing knee; the pose adds nothing to the toe's vertical
+/// speed at lift-off (it is the core's contact point's own). Prints the figures per cycle.
+#[test]
+fn walks_and_runs_measured_on_the_bvh_keep_the_human_bands() {
+    let mut bad = Vec::new();
+    for leg in LEGS_M {
+        for (speeds, bands) in [
+            (WALKS_MPS, &WALKING_BANDS[..]),
+            (RUNS_MPS, &RUNNING_BANDS[..]),
+        ] {
+            for speed in speeds {
+                let r = run(leg, speed);
+                let c = cycles(&r);
+                let name = format!("L{leg} v{speed}");
+                print(&name, &c);
+                assert!(c.len() >= 4, "{name}: {} cycles", c.len());
+                check_bands(&name, &c, bands, &mut bad);
+                for cycle in &c {
+                    // Arms in anti-phase with the legs.
+                    if cycle.arm_phase > -0.5 {
+                        bad.push(format!("{name}: arm phase {:.2}", cycle.arm_phase));
+                    }
+                    // The toe leaves the ground with the core's contact point: the pose adds
+                    // no speed of its own.
+                    let added = cycle.toe_speed_lift_mps - cycle.core_speed_lift_mps;
+                    if added.abs() > 0.05 {
+                        bad.push(format!(
+                            "{name}: the toe lifts {added:.2} m/s faster than the core's point"
+                        ));
+                    }
+                    // A walking toe-off plantarflexes 10-25 degrees (Perry & Burnfield: 15-20)
+                    // wherever the heel can rise as far as the roll asks (a stance knee bent
+                    // past 60 degrees would need more than the heel rise's cap).
+                    let walking = speeds == WALKS_MPS;
+                    // No joint turns more than 6 degrees in a 10 ms frame (but for the
+                    // frame of a lift-off, where the core's contact point jumps) in the
+                    // 1 m/s walk; faster walks swing the foot through its roll faster.
+                    if walking && speed == 1.0 && cycle.snap_deg > 6.0 {
+                        bad.push(format!(
+                            "{name}: a joint turns {:.1} degrees in a frame",
+                            cycle.snap_deg
+                        ));
+                    }
+                    let pf = cycle.plantarflexion_at_toe_off;
+                    if walking
+                        && cycle.pitch_at_lift_off > -HEEL_RISE_CAP_DEG
+                        && !(10.0..=25.0).contains(&pf)
+                    {
+                        bad.push(format!("{name}: plantarflexion at toe-off {pf:.1}"));
+                    }
+                }
+            }
+        }
+    }
+    assert!(bad.is_empty(), "{}", bad.join("\n"));
+}
+
+/// The commanded speed of a ramp through the walk-run transition and back at `t_s` (s): 1 m/s
+/// for 3 s, up to 3.5 m/s over 6 s, held 3 s, down to 1 m/s over 6 s.
+fn transition_ramp_mps(t_s: f64) -> f64 {
+    let up = ((t_s - 3.0) / 6.0).clamp(0.0, 1.0);
+    let down = ((t_s - 12.0) / 6.0).clamp(0.0, 1.0);
+    1.0 + 2.5 * up - 2.5 * down
+}
+
+/// Over the walk-run transition, up and down, the arms and trunk take their running figures
+/// in the run and come back to their walking ones. Prints the largest change of an elbow and
+/// of the trunk in one frame: the blend follows the CoM's speed, which swings across the
+/// blend's band within a stride near the transition (and drops at a heel strike), so there
+/// the elbows change by up to their whole walk-to-run difference in one frame; a smooth
+/// blend needs a speed that does not swing within the stride (a time filter, or a
+/// stride-averaged speed from the core).
+#[test]
+fn the_pose_takes_its_running_figures_over_the_walk_run_transition_and_back() {
+    for leg in LEGS_M {
+        let r = simulate(leg, &transition_ramp_mps, 20.0, PoseStyle::default());
+        let (mut elbow_step, mut trunk_step): (f64, f64) = (0.0, 0.0);
+        for w in r.frames.windows(2) {
+            for s in 0..2 {
+                elbow_step = elbow_step.max((w[1].elbow[s] - w[0].elbow[s]).abs());
+            }
+            trunk_step = trunk_step.max((w[1].trunk - w[0].trunk).abs());
+        }
+        let at = |t: f64| &r.frames[(t / r.recording.frame_time_s()) as usize];
+        let (walk, run, back) = (at(2.5), at(11.5), at(19.9));
+        println!(
+            "L{leg}: largest step elbow {elbow_step:.2} trunk {trunk_step:.2} deg; elbow {:.0} {:.0} {:.0}, trunk {:.1} {:.1} {:.1}",
+            walk.elbow[0], run.elbow[0], back.elbow[0], walk.trunk, run.trunk, back.trunk
+        );
+        assert!(
+            walk.elbow[0] < 45.0 && back.elbow[0] < 45.0 && run.elbow[0] > 70.0,
+            "L{leg}"
+        );
+        assert!(
+            walk.trunk < 5.0 && back.trunk < 5.0 && run.trunk > 5.0,
+            "L{leg}"
+        );
+    }
+}
+
+/// `PoseStyle` scales the arm swing and the lean from the defaults: no arm swing at gain 0,
+/// twice the default's at twice the gain (within 15%: the elbow's bend with the swing moves
+/// the upper arm little), an upright trunk at lean scale 0 and twice the default lean at 2.
+#[test]
+fn the_style_scales_the_arm_swing_and_the_lean() {
+    let swing = |r: &Run| {
+        let f = &r.frames[(WARMUP_S / r.recording.frame_time_s()) as usize..];
+        let (lo, hi) = f.iter().fold((f64::MAX, f64::MIN), |(lo, hi), a| {
+            (lo.min(a.arm[0]), hi.max(a.arm[0]))
+        });
+        hi - lo
+    };
+    let trunk = |r: &Run| {
+        let f = &r.frames[(WARMUP_S / r.recording.frame_time_s()) as usize..];
+        f.iter().map(|a| a.trunk).sum::<f64>() / f.len() as f64
+    };
+    let styled = |speed: f64, style: PoseStyle| simulate(1.0, &|_| speed, WARMUP_S + 2.0, style);
+    let d = PoseStyle::default();
+    for speed in [1.3, 3.0] {
+        let base = styled(speed, d);
+        let still = styled(
+            speed,
+            PoseStyle {
+                arm_swing_gain: 0.0,
+                ..d
+            },
+        );
+        let double = styled(
+            speed,
+            PoseStyle {
+                arm_swing_gain: 2.0 * d.arm_swing_gain,
+                ..d
+            },
+        );
+        let upright = styled(
+            speed,
+            PoseStyle {
+                trunk_lean_scale: 0.0,
+                ..d
+            },
+        );
+        let leaning = styled(
+            speed,
+            PoseStyle {
+                trunk_lean_scale: 2.0,
+                ..d
+            },
+        );
+        let (a0, a1, a2) = (swing(&still), swing(&base), swing(&double));
+        let (t0, t1, t2) = (trunk(&upright), trunk(&base), trunk(&leaning));
+        println!(
+            "{speed} m/s: arm swing {a0:.1} {a1:.1} {a2:.1} deg, trunk {t0:.1} {t1:.1} {t2:.1} deg"
+        );
+        // (The upper arm's angle from vertical sways a degree with the body at gain 0.)
+        assert!(
+            a0 < 1.5 && a1 > 10.0 && (a2 / a1 - 2.0).abs() < 0.3,
+            "{speed}"
+        );
+        // The trunk's lean is the pose's on top of the core's body (within a degree of
+        // upright at scale 0).
+        assert!(
+            t0.abs() < 1.0 && ((t2 - t0) / (t1 - t0) - 2.0).abs() < 0.1,
+            "{speed}"
+        );
+    }
+}
