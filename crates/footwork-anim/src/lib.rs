@@ -53,6 +53,7 @@ mod heel_rise;
 pub mod ik;
 pub mod pose;
 pub mod record;
+pub mod rig;
 pub mod skeleton;
 
 pub use bvh::{bvh_header, bvh_motion_line, euler_zxy_rad, to_bvh, BvhOptions, LengthUnit};

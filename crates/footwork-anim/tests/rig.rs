@@ -1,0 +1,542 @@
+//! A user's rig: sample characters made in each convention (names, bone axes, units, rest
+//! poses, a root offset and facing), read back from glTF and BVH, mapped, sized and driven
+//! by a simulated walk: the bone map found, the soles on the simulated contacts within 1 cm,
+//! the toes planted in stance (under 1 cm of drift), bone lengths constant, the hips on the
+//! path; the written glTF keeps everything of the user's file and adds the clip; footwork's
+//! own skeleton given as a rig moves as footwork's pose; a rig without a foot is refused.
+
+use footwork_anim::rig::sample::{ArmRest, BoneAxes, Naming, SampleRig};
+use footwork_anim::rig::{
+    rig_bvh, write_rig_gltf, BoneMap, Convention, Retargeter, Rig, RigClip, RigError, RigPose,
+};
+use footwork_anim::{pose_from_frame, PoseStyle, Recorder};
+use footwork_core::glam::DVec3;
+use footwork_core::{CharacterFrame, CharacterInit, Command, FootContact, World, WorldParams};
+
+/// Allowed distance of a sole from its simulated contact, and of a planted toe from where it
+/// was planted, m (the 1 cm).
+const FOOT_TOLERANCE_M: f64 = 0.01;
+
+/// Relative change allowed of a bone's length between frames: rounding only.
+const BONE_LENGTH_TOLERANCE: f64 = 1.0e-9;
+
+/// Simulated steps of the walks (4 s at 100 Hz: several strides after the start).
+const WALK_STEPS: u64 = 400;
+
+fn all_samples() -> Vec<(String, SampleRig)> {
+    let base = SampleRig::default();
+    vec![
+        (
+            "mixamo-y-t-cm-armature".into(),
+            SampleRig {
+                naming: Naming::Mixamo,
+                axes: BoneAxes::AlongY,
+                arms: ArmRest::TPose,
+                centimetres: true,
+                scaled_armature: true,
+                root_offset_m: DVec3::new(1.5, 0.0, -2.0),
+                ..base
+            },
+        ),
+        (
+            "rigify-y-a".into(),
+            SampleRig {
+                naming: Naming::Rigify,
+                axes: BoneAxes::AlongY,
+                arms: ArmRest::APose,
+                leg_length_m: 0.8,
+                ..base
+            },
+        ),
+        (
+            "unreal-x-a-cm".into(),
+            SampleRig {
+                naming: Naming::Unreal,
+                axes: BoneAxes::AlongX,
+                arms: ArmRest::APose,
+                centimetres: true,
+                leg_length_m: 1.1,
+                ..base
+            },
+        ),
+        (
+            "vrm-y-t-facing-back".into(),
+            SampleRig {
+                naming: Naming::Vrm,
+                axes: BoneAxes::AlongY,
+                arms: ArmRest::TPose,
+                facing_yaw_rad: core::f64::consts::PI,
+                leg_length_m: 0.75,
+                ..base
+            },
+        ),
+        (
+            "cmu-scene-down-offset".into(),
+            SampleRig {
+                naming: Naming::Cmu,
+                axes: BoneAxes::Scene,
+                arms: ArmRest::Down,
+                root_offset_m: DVec3::new(-0.5, 0.3, 4.0),
+                facing_yaw_rad: 0.7,
+                ..base
+            },
+        ),
+        (
+            "footwork".into(),
+            SampleRig {
+                naming: Naming::Footwork,
+                axes: BoneAxes::Scene,
+                arms: ArmRest::Down,
+                ..base
+            },
+        ),
+    ]
+}
+
+fn expected_convention(naming: Naming) -> Convention {
+    match naming {
+        Naming::Footwork | Naming::Mixamo | Naming::Cmu => Convention::Mixamo,
+        Naming::Rigify => Convention::Rigify,
+        Naming::Unreal => Convention::Unreal,
+        Naming::Vrm => Convention::Vrm,
+    }
+}
+
+/// A walk of the rig's size: each frame with footwork's pose on the proxy skeleton and the
+/// rig's pose.
+fn walk(
+    target: &Retargeter,
+    speed_mps: f64,
+    turn: bool,
+) -> Vec<(CharacterFrame, footwork_anim::Pose, RigPose)> {
+    let mut world = World::new(WorldParams::default()).unwrap();
+    let params = target.measure().character_params();
+    let id = world
+        .add_character(params, CharacterInit::default())
+        .unwrap();
+    world
+        .set_command(
+            id,
+            Command::Velocity {
+                velocity_mps: DVec3::new(0.0, 0.0, speed_mps),
+            },
+        )
+        .unwrap();
+    let mut recorder =
+        Recorder::with_skeleton(&world, id, 1, target.proxy_skeleton().clone()).unwrap();
+    for step in 0..WALK_STEPS {
+        if turn && step == WALK_STEPS / 2 {
+            world
+                .set_command(
+                    id,
+                    Command::Velocity {
+                        velocity_mps: DVec3::new(speed_mps, 0.0, 0.0),
+                    },
+                )
+                .unwrap();
+        }
+        world.step().unwrap();
+        recorder.observe(&world).unwrap();
+    }
+    let recording = recorder.finish();
+    recording
+        .frames
+        .iter()
+        .map(|f| {
+            let pose = pose_from_frame(&recording.skeleton, f, &PoseStyle::default()).unwrap();
+            let rig_pose = target.pose(&pose);
+            (*f, pose, rig_pose)
+        })
+        .collect()
+}
+
+fn retargeter_of(rig: Rig) -> Retargeter {
+    let map = BoneMap::detect(&rig).unwrap();
+    Retargeter::new(rig, &map).unwrap()
+}
+
+/// Checks soles, toes, bone lengths and the hips for one walk; returns the worst sole error
+/// and the worst toe drift, m.
+fn check_walk(
+    label: &str,
+    target: &Retargeter,
+    frames: &[(CharacterFrame, footwork_anim::Pose, RigPose)],
+) -> (f64, f64) {
+    let unit = target.measure().metres_per_unit;
+    let mut worst_sole = 0.0f64;
+    let mut worst_drift = 0.0f64;
+    for side in 0..2 {
+        let mut planted: Option<DVec3> = None;
+        for (frame, pose, rig) in frames {
+            let foot = &frame.feet[side];
+            // The sole on footwork's sole point, which is the contact for a flat foot.
+            let e = (rig.soles_world_m[side] - pose.sole_world_m(target.proxy_skeleton(), side))
+                .length();
+            worst_sole = worst_sole.max(e);
+            if foot.contact == FootContact::Stance && pose.legs[side].heel_rise_rad == 0.0 {
+                let e = (rig.soles_world_m[side] - foot.pos_world).length();
+                worst_sole = worst_sole.max(e);
+            }
+            // The ball of the foot stays where it was planted while the foot is in stance.
+            if foot.contact == FootContact::Stance && !foot.slipping {
+                let ball = rig.balls_world_m[side];
+                match planted {
+                    Some(p) => worst_drift = worst_drift.max((ball - p).length()),
+                    None => planted = Some(ball),
+                }
+            } else {
+                planted = None;
+            }
+        }
+    }
+    // Bone lengths: every bone's distance to its parent as at rest.
+    let rest = target.rig().rest_world();
+    for (_, _, rig) in frames {
+        for (i, b) in target.rig().bones().iter().enumerate() {
+            if let Some(p) = b.parent {
+                if i == target.hips_bone() {
+                    continue;
+                }
+                let r = (rest[i].translation - rest[p].translation).length();
+                let now = (rig.world[i].translation - rig.world[p].translation).length();
+                assert!(
+                    (now - r).abs() <= BONE_LENGTH_TOLERANCE * r.max(1.0),
+                    "{label}: bone {} changed length {r} -> {now}",
+                    b.name
+                );
+            }
+        }
+    }
+    // The hips follow the simulated body: within the pelvis's offset from the CoM.
+    for (frame, _, rig) in frames {
+        let hips = rig.world[target.hips_bone()].translation * unit;
+        let d = (hips - frame.com_pos_world).length();
+        assert!(
+            d < 0.3 * target.measure().leg_rest_length_m(),
+            "{label}: hips {d} m from the CoM"
+        );
+    }
+    assert!(
+        worst_sole < FOOT_TOLERANCE_M,
+        "{label}: a sole is {worst_sole} m from its contact"
+    );
+    assert!(
+        worst_drift < FOOT_TOLERANCE_M,
+        "{label}: a planted toe drifted {worst_drift} m"
+    );
+    (worst_sole, worst_drift)
+}
+
+#[test]
+fn every_convention_is_mapped_sized_and_walks_with_planted_feet() {
+    for (label, sample) in all_samples() {
+        for (kind, rig) in [
+            ("glb", Rig::from_glb(&sample.to_glb()).unwrap()),
+            ("gltf", Rig::from_gltf(&sample.to_gltf()).unwrap()),
+            ("bvh", Rig::from_bvh(&sample.to_bvh()).unwrap()),
+        ] {
+            let label = format!("{label} ({kind})");
+            if kind == "bvh" && sample.naming == Naming::Vrm {
+                // A BVH has no VRM list, and VRoid's names are no convention's: a bone map
+                // is needed.
+                assert!(matches!(
+                    BoneMap::detect(&rig),
+                    Err(RigError::MissingBones { .. })
+                ));
+                continue;
+            }
+            let map = BoneMap::detect(&rig).unwrap_or_else(|e| panic!("{label}: {e}"));
+            assert_eq!(
+                map.convention,
+                Some(expected_convention(sample.naming)),
+                "{label}"
+            );
+            let target = Retargeter::new(rig, &map).unwrap_or_else(|e| panic!("{label}: {e}"));
+            let m = target.measure();
+            // Sized from the rig: the leg rest length the sample was made for.
+            assert!(
+                (m.leg_rest_length_m() - sample.leg_length_m).abs() < 1.0e-6,
+                "{label}: leg {} for {}",
+                m.leg_rest_length_m(),
+                sample.leg_length_m
+            );
+            let expected_unit = if sample.centimetres && !(kind != "bvh" && sample.scaled_armature)
+            {
+                0.01
+            } else {
+                1.0
+            };
+            assert_eq!(m.metres_per_unit, expected_unit, "{label}");
+            assert!(
+                (m.hip_half_width_m() - 0.1 * sample.leg_length_m).abs() < 1.0e-6,
+                "{label}"
+            );
+            assert!(
+                (m.ankle_height_m() - 0.07 * sample.leg_length_m).abs() < 1.0e-6,
+                "{label}"
+            );
+            let frames = walk(&target, 1.2 * sample.leg_length_m, false);
+            let (sole, drift) = check_walk(&label, &target, &frames);
+            eprintln!("{label}: worst sole {sole:.2e} m, toe drift {drift:.2e} m");
+        }
+    }
+}
+
+#[test]
+fn feet_stay_planted_through_a_turn_and_at_a_run() {
+    let sample = SampleRig {
+        arms: ArmRest::APose,
+        ..SampleRig::default()
+    };
+    let target = retargeter_of(Rig::from_glb(&sample.to_glb()).unwrap());
+    for (speed, turn) in [(0.6, true), (2.5, false)] {
+        let frames = walk(&target, speed, turn);
+        check_walk(&format!("speed {speed}, turn {turn}"), &target, &frames);
+    }
+}
+
+#[test]
+fn footworks_own_skeleton_as_a_rig_moves_as_footworks_pose() {
+    let sample = SampleRig {
+        naming: Naming::Footwork,
+        axes: BoneAxes::Scene,
+        arms: ArmRest::Down,
+        ..SampleRig::default()
+    };
+    for rig in [
+        Rig::from_bvh(&sample.to_bvh()).unwrap(),
+        Rig::from_glb(&sample.to_glb()).unwrap(),
+    ] {
+        let target = retargeter_of(rig);
+        let frames = walk(&target, 1.0, true);
+        let proxy = target.proxy_skeleton();
+        let default = footwork_anim::Skeleton::humanoid(1.0).unwrap();
+        for (a, b) in proxy.rest_offsets_m().iter().zip(default.rest_offsets_m()) {
+            assert!((*a - *b).length() < 1.0e-12, "proxy {a} vs footwork {b}");
+        }
+        let mut worst = 0.0f64;
+        for (_, pose, rig) in &frames {
+            for (j, name) in proxy.names().iter().enumerate() {
+                let b = target.rig().index_of(name).unwrap();
+                worst =
+                    worst.max((rig.world[b].translation - pose.world[j].translation_m).length());
+                let (p, q) = (rig.world[b].rotation, pose.world[j].rotation);
+                worst = worst.max((p - q).length().min((p + q).length()));
+            }
+        }
+        // The legs are solved again on the rig's joints (the IK job's own rounding of nearly
+        // straight legs, about 1e-8): a micrometre, a microradian.
+        assert!(
+            worst < 1.0e-6,
+            "the rig departs from footwork's pose by {worst}"
+        );
+    }
+}
+
+#[test]
+fn a_rig_missing_a_foot_is_refused_with_what_to_map() {
+    for naming in [Naming::Mixamo, Naming::Rigify, Naming::Unreal, Naming::Cmu] {
+        let sample = SampleRig {
+            naming,
+            without_left_foot: true,
+            ..SampleRig::default()
+        };
+        let rig = Rig::from_glb(&sample.to_glb()).unwrap();
+        let err = BoneMap::detect(&rig).unwrap_err();
+        let RigError::MissingBones { missing, .. } = &err else {
+            panic!("{err}")
+        };
+        assert_eq!(missing, &vec!["LeftFoot"], "{naming:?}");
+        let text = err.to_string();
+        assert!(
+            text.contains("LeftFoot") && text.contains("--bone-map"),
+            "{text}"
+        );
+    }
+}
+
+#[test]
+fn a_bone_map_file_maps_any_names() {
+    // The Unreal sample with its bones renamed: no convention finds them.
+    let sample = SampleRig {
+        naming: Naming::Unreal,
+        ..SampleRig::default()
+    };
+    let glb = sample.to_glb();
+    let rig = Rig::from_glb(&renamed_glb(
+        &glb,
+        &[("thigh_l", "LegTopL"), ("foot_l", "AnkleL")],
+    ))
+    .unwrap();
+    let err = BoneMap::detect(&rig).unwrap_err();
+    assert!(err.to_string().contains("LeftUpLeg, LeftFoot"), "{err}");
+    let map = BoneMap::from_toml_str(
+        &rig,
+        "[bones]\nLeftUpLeg = \"LegTopL\"\nLeftFoot = \"AnkleL\"\n",
+    )
+    .unwrap();
+    assert_eq!(map.bone("LeftFoot"), rig.index_of("AnkleL"));
+    let target = Retargeter::new(rig.clone(), &map).unwrap();
+    let frames = walk(&target, 1.0, false);
+    check_walk("bone map", &target, &frames);
+    // Bad bone maps name the problem.
+    for (bad, says) in [
+        (
+            "[bones]\nLeftFooot = \"AnkleL\"\n",
+            "unknown footwork joint \"LeftFooot\"",
+        ),
+        ("[bones]\nLeftFoot = \"nope\"\n", "no bone of that name"),
+        ("[bones]\nLeftFoot = 3\n", "bone map"),
+        (
+            "[bones]\nLeftUpLeg = \"LegTopL\"\nLeftFoot = \"LegTopL\"\n",
+            "mapped to both",
+        ),
+    ] {
+        let e = BoneMap::from_toml_str(&rig, bad).unwrap_err().to_string();
+        assert!(e.contains(says), "{bad:?}: {e}");
+    }
+}
+
+/// A GLB with bone names replaced (the JSON chunk rewritten, the binary chunk kept).
+fn renamed_glb(glb: &[u8], renames: &[(&str, &str)]) -> Vec<u8> {
+    let json_len = u32::from_le_bytes(glb[12..16].try_into().unwrap()) as usize;
+    let mut json = String::from_utf8(glb[20..20 + json_len].to_vec()).unwrap();
+    for (from, to) in renames {
+        json = json.replace(&format!("\"{from}\""), &format!("\"{to}\""));
+    }
+    let mut j = json.into_bytes();
+    while j.len() % 4 != 0 {
+        j.push(b' ');
+    }
+    let bin = &glb[20 + json_len..];
+    let total = 12 + 8 + j.len() + bin.len();
+    let mut out = Vec::new();
+    out.extend_from_slice(&glb[0..8]);
+    out.extend_from_slice(&(total as u32).to_le_bytes());
+    out.extend_from_slice(&(j.len() as u32).to_le_bytes());
+    out.extend_from_slice(&glb[16..20]);
+    out.extend_from_slice(&j);
+    out.extend_from_slice(bin);
+    out
+}
+
+/// A clip of the rig walking.
+fn clip(target: &Retargeter, name: &str) -> RigClip {
+    let frames = walk(target, 1.0, false);
+    RigClip {
+        name: name.into(),
+        frame_time_s: 0.01,
+        frames: frames.into_iter().step_by(3).map(|f| f.2).collect(),
+    }
+}
+
+#[test]
+fn the_written_gltf_keeps_the_users_file_and_adds_one_animation_per_clip() {
+    for (label, sample) in all_samples() {
+        for gltf in [false, true] {
+            let input = if gltf {
+                sample.to_gltf()
+            } else {
+                sample.to_glb()
+            };
+            let rig = if gltf {
+                Rig::from_gltf(&input)
+            } else {
+                Rig::from_glb(&input)
+            }
+            .unwrap();
+            let target = retargeter_of(rig.clone());
+            let clips = [clip(&target, "walker one"), clip(&target, "walker two")];
+            let out =
+                write_rig_gltf(&rig, &clips, &target.driven_bones(), target.hips_bone()).unwrap();
+            let again =
+                write_rig_gltf(&rig, &clips, &target.driven_bones(), target.hips_bone()).unwrap();
+            assert_eq!(out, again, "{label}: same bytes for the same inputs");
+            let back = if gltf {
+                Rig::from_gltf(&out)
+            } else {
+                Rig::from_glb(&out)
+            }
+            .unwrap();
+            assert_eq!(
+                back.bones(),
+                rig.bones(),
+                "{label}: the rig reads back unchanged"
+            );
+            let (before, after) = (json_of(&input, gltf), json_of(&out, gltf));
+            for key in [
+                "nodes",
+                "meshes",
+                "materials",
+                "textures",
+                "images",
+                "skins",
+                "samplers",
+                "scenes",
+                "extensions",
+            ] {
+                assert_eq!(before.get(key), after.get(key), "{label}: `{key}` changed");
+            }
+            let animations = after["animations"].as_array().unwrap();
+            assert_eq!(animations.len(), 2, "{label}");
+            assert_eq!(animations[1]["name"], "walker two");
+            // Every accessor of the input is still there, the same.
+            let (a0, a1) = (
+                before["accessors"].as_array().unwrap(),
+                after["accessors"].as_array().unwrap(),
+            );
+            assert_eq!(&a1[..a0.len()], &a0[..], "{label}");
+            if !gltf {
+                // The binary chunk of the input is a prefix of the output's.
+                let bin_in = bin_of(&input);
+                assert_eq!(&bin_of(&out)[..bin_in.len()], bin_in, "{label}");
+            }
+        }
+    }
+}
+
+#[test]
+fn the_rig_bvh_replays_the_clip() {
+    for (label, sample) in all_samples() {
+        let rig = Rig::from_glb(&sample.to_glb()).unwrap();
+        let target = retargeter_of(rig.clone());
+        let c = clip(&target, "walk");
+        let text = rig_bvh(&rig, &c, target.hips_bone());
+        assert_eq!(text, rig_bvh(&rig, &c, target.hips_bone()));
+        // Read back as a rig: the same skeleton's rest positions (in the file's units).
+        let back = Rig::from_bvh(&text).unwrap_or_else(|e| panic!("{label}: {e}"));
+        let rest = rig.rest_world();
+        let rest_back = back.rest_world();
+        assert_eq!(back.bone_count(), rig.bone_count(), "{label}");
+        let root = rest[0].translation;
+        for (i, b) in rig.bones().iter().enumerate() {
+            let k = back.index_of(&b.name).unwrap();
+            let (a, z) = (
+                rest[i].translation - root,
+                rest_back[k].translation - rest_back[0].translation,
+            );
+            assert!(
+                (a - z).length() < 1.0e-5 * (1.0 + a.length()),
+                "{label}: {} at {a} read back at {z}",
+                b.name
+            );
+        }
+        let frames_line = text.lines().find(|l| l.starts_with("Frames:")).unwrap();
+        assert_eq!(frames_line, format!("Frames: {}", c.frames.len()));
+    }
+}
+
+fn json_of(bytes: &[u8], gltf: bool) -> serde_json::Value {
+    if gltf {
+        return serde_json::from_slice(bytes).unwrap();
+    }
+    let len = u32::from_le_bytes(bytes[12..16].try_into().unwrap()) as usize;
+    serde_json::from_slice(&bytes[20..20 + len]).unwrap()
+}
+
+fn bin_of(bytes: &[u8]) -> &[u8] {
+    let len = u32::from_le_bytes(bytes[12..16].try_into().unwrap()) as usize;
+    let at = 20 + len;
+    let bin_len = u32::from_le_bytes(bytes[at..at + 4].try_into().unwrap()) as usize;
+    &bytes[at + 8..at + 8 + bin_len]
+}
