@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Validates footwork's glTF export with the Khronos glTF-Validator: builds and runs the
 # footwork-anim example `export_scenes` (walk, stairs, bridge) into a temporary folder, and
-# `footwork run` on a two-character scene and the bridge at several frame rates and both rest
+# the example `rig_samples` (a skinned character in each rig convention, as made and with a
+# walk retargeted onto it, .glb and .gltf), `footwork run` on a two-character scene and the bridge at several frame rates and both rest
 # poses (the CLI's one animation.glb of every character), then runs
 # tools/validators/validate-gltf.mjs on every .glb. Fails on any validator error or warning,
 # and loudly if node or npm is missing.
@@ -34,6 +35,15 @@ if [ "${#files[@]}" -lt 3 ]; then
   echo "error: expected 3 .glb files from export_scenes, found ${#files[@]}" >&2
   exit 1
 fi
+
+echo "test-gltf: sample rigs of every convention, as made and with a walk added"
+(cd "$root" && cargo run --release --quiet -p footwork-anim --example rig_samples -- "$out/rigs")
+rigs=("$out"/rigs/*.glb "$out"/rigs/*.gltf)
+if [ "${#rigs[@]}" -lt 24 ]; then
+  echo "error: expected 24 glTF files from rig_samples, found ${#rigs[@]}" >&2
+  exit 1
+fi
+files+=("${rigs[@]}")
 
 echo "test-gltf: footwork run at several frame rates"
 (cd "$root" && cargo build --release --quiet -p footwork-cli)

@@ -490,6 +490,23 @@ fn the_written_gltf_keeps_the_users_file_and_adds_one_animation_per_clip() {
                 // The binary chunk of the input is a prefix of the output's.
                 let bin_in = bin_of(&input);
                 assert_eq!(&bin_of(&out)[..bin_in.len()], bin_in, "{label}");
+                // Played back from the file's own nodes and animation data, every bone is
+                // where the clip has it (to f32 precision).
+                for (a, clip) in clips.iter().enumerate() {
+                    for k in [0, clip.frames.len() / 2, clip.frames.len() - 1] {
+                        let world = play_back(&after, bin_of(&out), a, k);
+                        for (b, bone) in rig.bones().iter().enumerate() {
+                            let node = bone.node.unwrap();
+                            let got = world[node].w_axis.truncate();
+                            let want = clip.frames[k].world[b].translation;
+                            assert!(
+                                (got - want).length() < 1.0e-5 * (1.0 + want.length()),
+                                "{label}: clip {a} frame {k} bone {}: file {got}, clip {want}",
+                                bone.name
+                            );
+                        }
+                    }
+                }
             }
         }
     }
@@ -539,4 +556,95 @@ fn bin_of(bytes: &[u8]) -> &[u8] {
     let at = 20 + len;
     let bin_len = u32::from_le_bytes(bytes[at..at + 4].try_into().unwrap()) as usize;
     &bytes[at + 8..at + 8 + bin_len]
+}
+
+/// Accessor `i`'s floats.
+fn floats(doc: &serde_json::Value, bin: &[u8], i: usize) -> Vec<f32> {
+    let a = &doc["accessors"][i];
+    let v = &doc["bufferViews"][a["bufferView"].as_u64().unwrap() as usize];
+    let start = v["byteOffset"].as_u64().unwrap_or(0) as usize
+        + a["byteOffset"].as_u64().unwrap_or(0) as usize;
+    let width = match a["type"].as_str().unwrap() {
+        "SCALAR" => 1,
+        "VEC3" => 3,
+        "VEC4" => 4,
+        t => panic!("{t}"),
+    };
+    let n = a["count"].as_u64().unwrap() as usize * width;
+    (0..n)
+        .map(|k| f32::from_le_bytes(bin[start + 4 * k..start + 4 * k + 4].try_into().unwrap()))
+        .collect()
+}
+
+/// Every node's world matrix at frame `k` of animation `a`, from the document alone.
+fn play_back(
+    doc: &serde_json::Value,
+    bin: &[u8],
+    a: usize,
+    k: usize,
+) -> Vec<footwork_core::glam::DMat4> {
+    use footwork_core::glam::{DMat4, DQuat};
+    let nodes = doc["nodes"].as_array().unwrap();
+    let num = |v: &serde_json::Value, d: &[f64]| -> Vec<f64> {
+        v.as_array().map_or(d.to_vec(), |x| {
+            x.iter().map(|c| c.as_f64().unwrap()).collect()
+        })
+    };
+    let mut trs: Vec<(Vec<f64>, Vec<f64>, Vec<f64>)> = nodes
+        .iter()
+        .map(|n| {
+            (
+                num(&n["translation"], &[0.0; 3]),
+                num(&n["rotation"], &[0.0, 0.0, 0.0, 1.0]),
+                num(&n["scale"], &[1.0; 3]),
+            )
+        })
+        .collect();
+    let anim = &doc["animations"][a];
+    for ch in anim["channels"].as_array().unwrap() {
+        let sampler = &anim["samplers"][ch["sampler"].as_u64().unwrap() as usize];
+        let out = floats(doc, bin, sampler["output"].as_u64().unwrap() as usize);
+        let node = ch["target"]["node"].as_u64().unwrap() as usize;
+        match ch["target"]["path"].as_str().unwrap() {
+            "rotation" => {
+                trs[node].1 = out[4 * k..4 * k + 4]
+                    .iter()
+                    .map(|&x| f64::from(x))
+                    .collect()
+            }
+            "translation" => {
+                trs[node].0 = out[3 * k..3 * k + 3]
+                    .iter()
+                    .map(|&x| f64::from(x))
+                    .collect()
+            }
+            p => panic!("{p}"),
+        }
+    }
+    let local: Vec<DMat4> = trs
+        .iter()
+        .map(|(t, r, s)| {
+            DMat4::from_scale_rotation_translation(
+                footwork_core::glam::DVec3::new(s[0], s[1], s[2]),
+                DQuat::from_xyzw(r[0], r[1], r[2], r[3]).normalize(),
+                footwork_core::glam::DVec3::new(t[0], t[1], t[2]),
+            )
+        })
+        .collect();
+    let mut parent = vec![None; nodes.len()];
+    for (i, n) in nodes.iter().enumerate() {
+        for c in n["children"].as_array().into_iter().flatten() {
+            parent[c.as_u64().unwrap() as usize] = Some(i);
+        }
+    }
+    (0..nodes.len())
+        .map(|mut i| {
+            let mut m = local[i];
+            while let Some(p) = parent[i] {
+                m = local[p] * m;
+                i = p;
+            }
+            m
+        })
+        .collect()
 }

@@ -56,13 +56,16 @@ struct NewData {
     buffer: usize,
     /// Byte offset of `bin` in its buffer.
     base: usize,
+    /// The document's accessor and buffer view counts before the new ones.
+    first_accessor: usize,
+    first_view: usize,
 }
 
 impl NewData {
     fn accessor(&mut self, kind: &str, count: usize, data: &[f32], min_max: bool) -> usize {
         let offset = self.bin.len();
         push_f32s(&mut self.bin, data.iter().copied());
-        let view = self.views.len();
+        let view = self.first_view + self.views.len();
         self.views.push(raw(&json!({
             "buffer": self.buffer,
             "byteOffset": self.base + offset,
@@ -81,7 +84,7 @@ impl NewData {
             a["max"] = json!([hi]);
         }
         self.accessors.push(raw(&a));
-        self.accessors.len() - 1
+        self.first_accessor + self.accessors.len() - 1
     }
 }
 
@@ -117,9 +120,9 @@ pub fn write_rig_gltf(
         views: Vec::new(),
         buffer,
         base,
+        first_accessor: accessors.len(),
+        first_view: views.len(),
     };
-    let first_accessor = accessors.len();
-    let first_view = views.len();
     let mut new_animations = Vec::with_capacity(clips.len());
     for clip in clips {
         if clip.frames.is_empty() {
@@ -128,13 +131,13 @@ pub fn write_rig_gltf(
         let times: Vec<f32> = (0..clip.frames.len())
             .map(|i| (i as f64 * clip.frame_time_s) as f32)
             .collect();
-        let input = data.accessor("SCALAR", times.len(), &times, true) + first_accessor;
+        let input = data.accessor("SCALAR", times.len(), &times, true);
         let mut channels = Vec::new();
         let mut samplers = Vec::new();
         let mut channel =
             |data: &mut NewData, node: usize, path: &str, kind: &str, values: &[f32]| {
                 let count = clip.frames.len();
-                let output = data.accessor(kind, count, values, false) + first_accessor;
+                let output = data.accessor(kind, count, values, false);
                 samplers.push(json!({"input": input, "output": output, "interpolation": "LINEAR"}));
                 channels.push(
                     json!({"sampler": samplers.len() - 1, "target": {"node": node, "path": path}}),
@@ -167,7 +170,6 @@ pub fn write_rig_gltf(
         }
         new_animations.push(json!({"name": clip.name, "channels": channels, "samplers": samplers}));
     }
-    debug_assert_eq!(first_view, views.len());
     let NewData {
         bin: new_bin,
         accessors: new_accessors,
