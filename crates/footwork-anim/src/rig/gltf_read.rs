@@ -107,8 +107,13 @@ pub(crate) fn split_glb(bytes: &[u8]) -> Result<(&[u8], Option<&[u8]>), RigError
     if bytes.len() > MAX_RIG_FILE_BYTES {
         return Err(malformed("the file is larger than a GLB can be (4 GiB)"));
     }
-    let magic =
-        u32_at(bytes, 0).ok_or_else(|| malformed("shorter than a GLB header (12 bytes)"))?;
+    if bytes.len() < 12 {
+        return Err(malformed(format!(
+            "{} bytes: shorter than a GLB header (12 bytes)",
+            bytes.len()
+        )));
+    }
+    let magic = u32_at(bytes, 0).ok_or_else(|| malformed("truncated GLB header"))?;
     if magic != GLB_MAGIC {
         return Err(malformed("not a GLB: the file does not start with `glTF`"));
     }
