@@ -5,6 +5,8 @@
 //! path; the written glTF keeps everything of the user's file and adds the clip; footwork's
 //! own skeleton given as a rig moves as footwork's pose; a rig without a foot is refused.
 
+mod support;
+
 use footwork_anim::rig::sample::{ArmRest, BoneAxes, Naming, SampleRig};
 use footwork_anim::rig::{
     rig_bvh, write_rig_gltf, BoneMap, Convention, Retargeter, Rig, RigClip, RigError, RigPose,
@@ -524,9 +526,21 @@ fn the_rig_bvh_replays_the_clip() {
         let back = Rig::from_bvh(&text).unwrap_or_else(|e| panic!("{label}: {e}"));
         let rest = rig.rest_world();
         let rest_back = back.rest_world();
-        assert_eq!(back.bone_count(), rig.bone_count(), "{label}");
-        let root = rest[0].translation;
-        for (i, b) in rig.bones().iter().enumerate() {
+        // Every bone under the hips, at its rest place.
+        let hips = target.hips_bone();
+        let under = |mut i: usize| loop {
+            if i == hips {
+                break true;
+            }
+            match rig.bones()[i].parent {
+                Some(p) => i = p,
+                None => break false,
+            }
+        };
+        let count = (0..rig.bone_count()).filter(|&i| under(i)).count();
+        assert_eq!(back.bone_count(), count, "{label}");
+        let root = rest[hips].translation;
+        for (i, b) in rig.bones().iter().enumerate().filter(|(i, _)| under(*i)) {
             let k = back.index_of(&b.name).unwrap();
             let (a, z) = (
                 rest[i].translation - root,
@@ -540,6 +554,22 @@ fn the_rig_bvh_replays_the_clip() {
         }
         let frames_line = text.lines().find(|l| l.starts_with("Frames:")).unwrap();
         assert_eq!(frames_line, format!("Frames: {}", c.frames.len()));
+        // Played by an independent reader (tests/support/bvh_reader.rs), every joint is where
+        // the clip has it (the file's 6 decimals: 1e-5 of the rig's unit and size).
+        let bvh = support::bvh_reader::parse_bvh(&text).unwrap();
+        for k in [0, c.frames.len() / 2, c.frames.len() - 1] {
+            let fk = support::bvh_reader::forward_kinematics(&bvh, &bvh.frames[k]);
+            for (j, joint) in bvh.joints.iter().enumerate() {
+                let b = rig.index_of(&joint.name).unwrap();
+                let want = c.frames[k].world[b].translation;
+                let got = DVec3::from_array(fk[j].0);
+                assert!(
+                    (got - want).length() < 1.0e-4 * (1.0 + want.length()),
+                    "{label}: frame {k} {}: BVH {got}, clip {want}",
+                    joint.name
+                );
+            }
+        }
     }
 }
 

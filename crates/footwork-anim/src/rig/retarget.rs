@@ -90,6 +90,65 @@ pub struct RigClip {
     pub frames: Vec<RigPose>,
 }
 
+impl RigClip {
+    /// A clip at `fps` frames per second from poses at increasing times `(time_s, pose)`:
+    /// frame `k` is at `k / fps` from the first pose's time, up to the last pose's; each
+    /// bone's rotation is interpolated by slerp and its translation linearly between the
+    /// poses around it (the file stores the rotations and the hips' translation only, so
+    /// bone lengths stay the rig's). Poses out of time order are skipped.
+    pub fn resampled(name: &str, poses: &[(f64, RigPose)], fps: f64) -> RigClip {
+        let mut frames = Vec::new();
+        let valid = fps.is_finite() && fps > 0.0;
+        if let (Some(first), Some(last), true) = (poses.first(), poses.last(), valid) {
+            let span = last.0 - first.0;
+            let count = crate::export::frame_count(span.max(0.0), fps) as usize;
+            let mut seg = 0;
+            for k in 0..count.max(1) {
+                let t = first.0 + k as f64 / fps;
+                while seg + 2 < poses.len() && poses[seg + 1].0 <= t {
+                    seg += 1;
+                }
+                let (a, b) = (&poses[seg], &poses[(seg + 1).min(poses.len() - 1)]);
+                let dt = b.0 - a.0;
+                let w = if dt > 0.0 {
+                    ((t - a.0) / dt).clamp(0.0, 1.0)
+                } else {
+                    0.0
+                };
+                frames.push(RigPose::lerp(&a.1, &b.1, w));
+            }
+        }
+        RigClip {
+            name: name.to_string(),
+            frame_time_s: if valid { 1.0 / fps } else { 0.0 },
+            frames,
+        }
+    }
+}
+
+impl RigPose {
+    /// The pose a fraction `w` of the way from `a` to `b` (rotations by slerp).
+    pub fn lerp(a: &RigPose, b: &RigPose, w: f64) -> RigPose {
+        let world = a
+            .world
+            .iter()
+            .zip(&b.world)
+            .map(|(x, y)| Similarity {
+                translation: x.translation.lerp(y.translation, w),
+                rotation: crate::export::slerp(x.rotation, y.rotation, w),
+                scale: x.scale,
+            })
+            .collect();
+        let mix = |p: [DVec3; 2], q: [DVec3; 2]| [p[0].lerp(q[0], w), p[1].lerp(q[1], w)];
+        RigPose {
+            world,
+            soles_world_m: mix(a.soles_world_m, b.soles_world_m),
+            balls_world_m: mix(a.balls_world_m, b.balls_world_m),
+            leg_reach_error_m: [0, 1].map(|s| a.leg_reach_error_m[s].max(b.leg_reach_error_m[s])),
+        }
+    }
+}
+
 /// Poses a rig from footwork's poses on its proxy skeleton.
 #[derive(Debug, Clone)]
 pub struct Retargeter {

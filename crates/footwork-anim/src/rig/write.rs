@@ -270,25 +270,16 @@ fn bvh_name(name: &str) -> String {
         .collect()
 }
 
-/// The BVH of the rig's skeleton (the tree of the bone `root_of`, usually the hips, from its
-/// topmost ancestor) playing `clip`: offsets are the rest pose's in the rig's scene axes and
+/// The BVH of the rig's skeleton (the tree under the bone `root`, the hips: BVH moves its
+/// root only, so bones above the hips, as the Unreal mannequin's `root`, and trees beside
+/// them are left out) playing `clip`: offsets are the rest pose's in the rig's scene axes and
 /// units; each joint's rotation is its turn from rest relative to its parent's (channels
 /// `Zrotation Xrotation Yrotation`, degrees; the root adds `Xposition Yposition Zposition`).
-pub fn rig_bvh(rig: &Rig, clip: &RigClip, root_of: usize) -> String {
+pub fn rig_bvh(rig: &Rig, clip: &RigClip, root: usize) -> String {
     let bones = rig.bones();
     let rest = rig.rest_world();
-    let mut root = root_of.min(bones.len().saturating_sub(1));
-    while let Some(p) = bones[root].parent {
-        root = p;
-    }
+    let root = root.min(bones.len().saturating_sub(1));
     // The bones of root's tree, in order (parents come first, so one pass finds them).
-    let mut in_tree = vec![false; bones.len()];
-    in_tree[root] = true;
-    for (i, b) in bones.iter().enumerate() {
-        if let Some(p) = b.parent {
-            in_tree[i] = in_tree[p];
-        }
-    }
     let children = |j: usize| (0..bones.len()).filter(move |&c| bones[c].parent == Some(j));
     let mut order = Vec::new();
     let mut out = String::from("HIERARCHY\n");
@@ -301,9 +292,10 @@ pub fn rig_bvh(rig: &Rig, clip: &RigClip, root_of: usize) -> String {
             continue;
         }
         order.push(j);
+        // The root's offset is zero: its position channels place it (as readers add the two).
         let offset = match bones[j].parent {
-            Some(p) => rest[j].translation - rest[p].translation,
-            None => rest[j].translation,
+            Some(p) if j != root => rest[j].translation - rest[p].translation,
+            _ => DVec3::ZERO,
         };
         let keyword = if j == root { "ROOT" } else { "JOINT" };
         let _ = writeln!(out, "{pad}{keyword} {}", bvh_name(&bones[j].name));
@@ -351,8 +343,8 @@ pub fn rig_bvh(rig: &Rig, clip: &RigClip, root_of: usize) -> String {
         let mut line = String::new();
         for &j in &order {
             let local = match bones[j].parent {
-                Some(p) => delta[p].conjugate() * delta[j],
-                None => {
+                Some(p) if j != root => delta[p].conjugate() * delta[j],
+                _ => {
                     let t = pose.world[j].translation;
                     let _ = write!(line, "{:.6} {:.6} {:.6} ", t.x, t.y, t.z);
                     delta[j]
