@@ -14,6 +14,7 @@
 
 #![warn(missing_docs)]
 
+pub mod character;
 pub mod export;
 pub mod output;
 mod plot;
@@ -144,6 +145,8 @@ pub struct RunOptions {
     pub export: ExportSettings,
     /// Show a progress bar on a terminal when the run takes more than about a second.
     pub progress: bool,
+    /// The user's rig the animated characters are also written on (`--character`).
+    pub character: Option<std::sync::Arc<character::CharacterRig>>,
 }
 
 /// What a finished run measured, returned by [`write_run_outputs`].
@@ -160,12 +163,16 @@ pub struct RunOutcome {
 /// Forwards every frame to the exporter and then to the caller's observer.
 struct Observers<'a, 'b> {
     exporter: Exporter<'b>,
+    character: Option<character::CharacterRecorder>,
     extra: &'a mut dyn Observer,
 }
 
 impl Observer for Observers<'_, '_> {
     fn on_frame(&mut self, world: &footwork_core::World) {
         self.exporter.on_frame(world);
+        if let Some(c) = &mut self.character {
+            c.on_frame(world);
+        }
         self.extra.on_frame(world);
     }
 }
@@ -189,6 +196,11 @@ fn output_files(report: &RunReport, plots: &[report::Plot], options: &RunOptions
         if options.export.bvh {
             let names: Vec<&str> = animated.iter().map(String::as_str).collect();
             files.extend(export::bvh_file_names(&names));
+        }
+        if let Some(c) = &options.character {
+            files.extend(c.gltf_file_name().map(String::from));
+            let names: Vec<&str> = animated.iter().map(String::as_str).collect();
+            files.extend(character::bvh_file_names(&names));
         }
     }
     for p in plots {
@@ -305,6 +317,15 @@ fn render(
     observer: &mut dyn Observer,
     progress: Option<Progress>,
 ) -> Result<(RunReport, Summary), CliError> {
+    // A user's rig sizes the characters where the scenario does not.
+    let sized;
+    let scenario = match &options.character {
+        Some(c) => {
+            sized = c.sized(scenario);
+            &sized
+        }
+        None => scenario,
+    };
     let scene = scenario.build()?;
     let characters: Vec<(usize, String)> = scene
         .characters
@@ -313,7 +334,16 @@ fn render(
         .collect();
     let geometry = footwork_anim::WorldGeometry::from_world(&scene.world);
     let duration_s = scene.step_count() as f64 * scene.world.dt_s();
+    let character = options.character.as_ref().map(|rig| {
+        let animated = characters
+            .iter()
+            .take(options.export.animate)
+            .cloned()
+            .collect();
+        character::CharacterRecorder::new(rig.clone(), animated)
+    });
     let mut observers = Observers {
+        character,
         exporter: Exporter::new(
             staged,
             prefix,
@@ -331,6 +361,11 @@ fn render(
         footwork_scenes::run_scene_tracing(scene, &mut observers, report::PLOTTED_CHARACTERS);
     let wall_time_s = started.elapsed().as_secs_f64();
     let animated = observers.exporter.finish()?;
+    if let Some(c) = observers.character {
+        if !animated.is_empty() {
+            c.finish(staged, prefix, options.export.fps)?;
+        }
+    }
 
     let plots = report::plots(&report);
     for p in &plots {

@@ -37,6 +37,16 @@ enum CommandLine {
         /// Output directory (default: out/NAME).
         #[arg(long)]
         out: Option<PathBuf>,
+        /// Your own character: a skinned glTF (.glb, or .gltf with embedded buffers) or a
+        /// BVH skeleton. The characters are sized from it, and the animated ones are also
+        /// written on it (character.glb with one animation per character, and
+        /// character-NAME.bvh).
+        #[arg(long)]
+        character: Option<PathBuf>,
+        /// A bone map (TOML, a [bones] table of footwork joint = "rig bone") for a rig whose
+        /// bone names no convention finds.
+        #[arg(long, requires = "character")]
+        bone_map: Option<PathBuf>,
         #[command(flatten)]
         export: ExportArgs,
     },
@@ -183,6 +193,22 @@ fn bench(a: &BenchArgs) -> Result<(), CliError> {
     Ok(())
 }
 
+/// `footwork run`: the rig (if any) is read before the run, so a bad one writes nothing.
+fn run(
+    scenario: &str,
+    out: Option<PathBuf>,
+    character: Option<PathBuf>,
+    bone_map: Option<PathBuf>,
+    export: &ExportArgs,
+) -> Result<(), CliError> {
+    let mut options = export.run_options();
+    if let Some(path) = character {
+        let rig = footwork_cli::character::CharacterRig::load(&path, bone_map.as_deref())?;
+        options.character = Some(std::sync::Arc::new(rig));
+    }
+    footwork_cli::run_command(scenario, out, &options)
+}
+
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
@@ -198,8 +224,10 @@ fn main() -> ExitCode {
         CommandLine::Run {
             scenario,
             out,
+            character,
+            bone_map,
             export,
-        } => footwork_cli::run_command(&scenario, out, &export.run_options()),
+        } => run(&scenario, out, character, bone_map, &export),
         CommandLine::Demo { out, export } => footwork_cli::demo(&out, &export.run_options()),
         CommandLine::Sweep(args) => footwork_cli::sweep::sweep(&args),
         CommandLine::Bench(args) => bench(&args),

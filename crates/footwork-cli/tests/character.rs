@@ -1,0 +1,248 @@
+//! `footwork run SCENARIO --character FILE [--bone-map FILE]`: the characters sized from the
+//! rig, the user's glTF written back with one animation per animated character (everything
+//! of the file kept), a BVH of the rig per character, the same bytes on every run; a bad rig
+//! or bone map is one clear message, exit 2, and nothing written.
+
+mod common;
+
+use common::{footwork, Scratch};
+use footwork_anim::rig::sample::{ArmRest, BoneAxes, Naming, SampleRig};
+use footwork_anim::rig::Rig;
+
+/// Two walkers, one of the rig's size (no leg length given) and one with a 1 m leg.
+const TWO: &str = r#"schema_version = 1
+name = "two"
+duration_s = 2.0
+
+[[characters]]
+name = "a"
+[[characters.commands]]
+velocity = { velocity_mps = [0.0, 0.0, 0.8] }
+
+[[characters]]
+name = "b"
+leg_rest_length_m = 1.0
+start = { position_xz_m = [2.0, 0.0] }
+[[characters.commands]]
+velocity = { velocity_mps = [0.0, 0.0, 1.0] }
+"#;
+
+fn write_bytes(dir: &Scratch, name: &str, bytes: &[u8]) {
+    std::fs::write(dir.path(name), bytes).unwrap();
+}
+
+fn stderr_of(out: &std::process::Output) -> String {
+    String::from_utf8_lossy(&out.stderr).trim().to_string()
+}
+
+fn glb_json(bytes: &[u8]) -> serde_json::Value {
+    let len = u32::from_le_bytes(bytes[12..16].try_into().unwrap()) as usize;
+    serde_json::from_slice(&bytes[20..20 + len]).unwrap()
+}
+
+#[test]
+fn a_run_writes_the_users_character_with_one_animation_per_character() {
+    let dir = Scratch::new("character-run");
+    dir.write("two.toml", TWO);
+    let sample = SampleRig {
+        naming: Naming::Mixamo,
+        centimetres: true,
+        scaled_armature: true,
+        leg_length_m: 0.8,
+        ..SampleRig::default()
+    };
+    let input = sample.to_glb();
+    write_bytes(&dir, "hero.glb", &input);
+    for out_dir in ["out1", "out2"] {
+        let out = footwork(
+            &dir.0,
+            &[
+                "run",
+                "two.toml",
+                "--out",
+                out_dir,
+                "--character",
+                "hero.glb",
+            ],
+        );
+        assert_eq!(out.status.code(), Some(0), "{}", stderr_of(&out));
+    }
+    let read = |f: &str| std::fs::read(dir.path(f)).unwrap();
+    let glb = read("out1/character.glb");
+    assert_eq!(
+        glb,
+        read("out2/character.glb"),
+        "same bytes for the same inputs"
+    );
+    for bvh in ["character-a.bvh", "character-b.bvh"] {
+        assert_eq!(read(&format!("out1/{bvh}")), read(&format!("out2/{bvh}")));
+        let text = String::from_utf8(read(&format!("out1/{bvh}"))).unwrap();
+        assert!(
+            text.contains("ROOT mixamorig:Hips") && text.contains("Frame Time: 0.033333"),
+            "{bvh}"
+        );
+        // 2 s at 30 fps: 61 frames.
+        assert!(text.contains("Frames: 61"), "{bvh}");
+    }
+    // The rig reads back the same; the user's content is kept; two animations were added.
+    let (rig_in, rig_out) = (Rig::from_glb(&input).unwrap(), Rig::from_glb(&glb).unwrap());
+    assert_eq!(rig_in.bones(), rig_out.bones());
+    let (a, b) = (glb_json(&input), glb_json(&glb));
+    for key in [
+        "nodes",
+        "meshes",
+        "materials",
+        "skins",
+        "images",
+        "textures",
+        "scenes",
+    ] {
+        assert_eq!(a[key], b[key], "{key} changed");
+    }
+    let names: Vec<&str> = b["animations"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(names, ["a", "b"]);
+    // summary.json lists the files.
+    let summary: serde_json::Value = serde_json::from_slice(&read("out1/summary.json")).unwrap();
+    let files: Vec<&str> = summary["files"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f.as_str().unwrap())
+        .collect();
+    for f in [
+        "character.glb",
+        "character-a.bvh",
+        "character-b.bvh",
+        "animation.glb",
+    ] {
+        assert!(files.contains(&f), "{f} not in {files:?}");
+    }
+}
+
+#[test]
+fn the_characters_are_sized_from_the_rig_unless_the_scenario_sets_them() {
+    let dir = Scratch::new("character-size");
+    let sample = SampleRig {
+        naming: Naming::Rigify,
+        arms: ArmRest::APose,
+        leg_length_m: 0.7,
+        ..SampleRig::default()
+    };
+    write_bytes(&dir, "small.gltf", &sample.to_gltf());
+    let rig = footwork_cli::character::CharacterRig::load(&dir.path("small.gltf"), None).unwrap();
+    let scenario = footwork_scenes::parse(TWO, "two.toml").unwrap();
+    let scene = rig.sized(&scenario).build().unwrap();
+    let params = |i: usize| {
+        scene
+            .world
+            .character(scene.characters[i].id)
+            .unwrap()
+            .params
+            .clone()
+    };
+    let (a, b) = (params(0), params(1));
+    assert!(
+        (a.leg_rest_length_m - 0.7).abs() < 1e-9,
+        "{}",
+        a.leg_rest_length_m
+    );
+    assert!(
+        (a.hip_half_width_m - 0.07).abs() < 1e-9,
+        "{}",
+        a.hip_half_width_m
+    );
+    // The rig's ankle-to-toe-tip length (0.19 of the leg) times the support's share.
+    assert!(
+        (a.foot_length_m - 0.2 * 0.7).abs() < 1e-9,
+        "{}",
+        a.foot_length_m
+    );
+    assert_eq!(b.leg_rest_length_m, 1.0, "the scenario's own leg is kept");
+}
+
+#[test]
+fn bad_rigs_and_bone_maps_are_one_message_and_write_nothing() {
+    let dir = Scratch::new("character-bad");
+    dir.write("two.toml", TWO);
+    let footless = SampleRig {
+        naming: Naming::Unreal,
+        without_left_foot: true,
+        ..SampleRig::default()
+    };
+    write_bytes(&dir, "footless.glb", &footless.to_glb());
+    let good = SampleRig::default().to_glb();
+    write_bytes(&dir, "cut.glb", &good[..good.len() / 2]);
+    write_bytes(&dir, "hero.fbx", b"Kaydara FBX Binary");
+    let renamed = SampleRig {
+        naming: Naming::Cmu,
+        axes: BoneAxes::Scene,
+        arms: ArmRest::Down,
+        ..SampleRig::default()
+    }
+    .to_bvh()
+    .replace("LeftFoot", "AnkleL");
+    dir.write("renamed.bvh", &renamed);
+    dir.write("good.toml", "[bones]\nLeftFoot = \"AnkleL\"\n");
+    dir.write("wrong.toml", "[bones]\nLeftFoot = \"Ankle_L\"\n");
+    let before = dir.entries();
+    for (args, says) in [
+        (
+            vec!["--character", "footless.glb"],
+            vec!["footless.glb", "missing: LeftFoot", "--bone-map"],
+        ),
+        (vec!["--character", "cut.glb"], vec!["cut.glb", "truncated"]),
+        (
+            vec!["--character", "hero.fbx"],
+            vec!["hero.fbx", ".glb, .gltf or .bvh"],
+        ),
+        (
+            vec!["--character", "nope.glb"],
+            vec!["nope.glb", "cannot read character"],
+        ),
+        (
+            vec!["--character", "renamed.bvh"],
+            vec!["renamed.bvh", "LeftFoot"],
+        ),
+        (
+            vec!["--character", "renamed.bvh", "--bone-map", "wrong.toml"],
+            vec!["wrong.toml", "\"Ankle_L\"", "no bone of that name"],
+        ),
+        (vec!["--bone-map", "good.toml"], vec!["--character"]),
+    ] {
+        let mut all = vec!["run", "two.toml", "--out", "out"];
+        all.extend(&args);
+        let out = footwork(&dir.0, &all);
+        let err = stderr_of(&out);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        for w in says {
+            assert!(err.contains(w), "{args:?}: {err:?} does not say {w:?}");
+        }
+        assert_eq!(dir.entries(), before, "{args:?}: something was written");
+    }
+    // The bone map mends the renamed rig.
+    let out = footwork(
+        &dir.0,
+        &[
+            "run",
+            "two.toml",
+            "--out",
+            "out",
+            "--character",
+            "renamed.bvh",
+            "--bone-map",
+            "good.toml",
+        ],
+    );
+    assert_eq!(out.status.code(), Some(0), "{}", stderr_of(&out));
+    let bvh = std::fs::read_to_string(dir.path("out/character-a.bvh")).unwrap();
+    assert!(bvh.contains("JOINT AnkleL"));
+    assert!(
+        !dir.path("out/character.glb").exists(),
+        "a BVH rig has no glTF to write"
+    );
+}
