@@ -130,7 +130,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let clip = walk_clip(&target)?;
             let bytes = write_rig_gltf(
                 &rig,
-                &[clip.clone()],
+                std::slice::from_ref(&clip),
                 &target.driven_bones(),
                 target.hips_bone(),
             )?;

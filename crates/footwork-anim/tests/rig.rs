@@ -407,9 +407,7 @@ fn renamed_glb(glb: &[u8], renames: &[(&str, &str)]) -> Vec<u8> {
         json = json.replace(&format!("\"{from}\""), &format!("\"{to}\""));
     }
     let mut j = json.into_bytes();
-    while j.len() % 4 != 0 {
-        j.push(b' ');
-    }
+    j.resize(j.len().next_multiple_of(4), b' ');
     let bin = &glb[20 + json_len..];
     let total = 12 + 8 + j.len() + bin.len();
     let mut out = Vec::new();

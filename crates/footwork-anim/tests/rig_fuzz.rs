@@ -89,7 +89,7 @@ fn exercise(rig: Result<Rig, RigError>) {
     };
     let _ = write_rig_gltf(
         &rig,
-        &[clip.clone()],
+        std::slice::from_ref(&clip),
         &target.driven_bones(),
         target.hips_bone(),
     );
@@ -102,9 +102,7 @@ fn with_json(json: &str) -> Vec<u8> {
     let json_len = u32::from_le_bytes(src[12..16].try_into().unwrap()) as usize;
     let bin = &src[20 + json_len..];
     let mut j = json.as_bytes().to_vec();
-    while j.len() % 4 != 0 {
-        j.push(b' ');
-    }
+    j.resize(j.len().next_multiple_of(4), b' ');
     let mut out = Vec::new();
     out.extend_from_slice(&src[0..8]);
     out.extend_from_slice(&((20 + j.len() + bin.len()) as u32).to_le_bytes());

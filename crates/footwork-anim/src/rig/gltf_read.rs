@@ -104,7 +104,7 @@ fn u32_at(bytes: &[u8], at: usize) -> Option<u32> {
 
 /// Splits a GLB into its JSON and binary chunks.
 pub(crate) fn split_glb(bytes: &[u8]) -> Result<(&[u8], Option<&[u8]>), RigError> {
-    if bytes.len() > MAX_RIG_FILE_BYTES {
+    if bytes.len() as u64 > MAX_RIG_FILE_BYTES {
         return Err(malformed("the file is larger than a GLB can be (4 GiB)"));
     }
     if bytes.len() < 12 {
@@ -181,7 +181,7 @@ fn node_local(node: &NodeJson, name: &str) -> Result<Similarity, RigError> {
                 .to_cols_array()
                 .iter()
                 .fold(0.0f64, |a, v| a.max(v.abs()));
-            if !(err <= 1.0e-6 * (1.0 + s.abs().max_element())) {
+            if err.is_nan() || err > 1.0e-6 * (1.0 + s.abs().max_element()) {
                 return Err(bad(
                     "matrix",
                     "a rotation, translation and uniform scale (no shear)",
@@ -447,7 +447,7 @@ impl Rig {
     /// Reads a rig from a JSON glTF (`.gltf`) whose buffers and images are embedded (data
     /// URIs).
     pub fn from_gltf(bytes: &[u8]) -> Result<Rig, RigError> {
-        if bytes.len() > MAX_RIG_FILE_BYTES {
+        if bytes.len() as u64 > MAX_RIG_FILE_BYTES {
             return Err(malformed("the file is larger than 4 GiB"));
         }
         read_gltf(bytes, None, Container::Gltf)

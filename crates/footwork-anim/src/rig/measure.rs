@@ -187,7 +187,7 @@ impl RigMeasure {
             };
         }
         let width = p[ji("LeftUpLeg")].x - p[ji("RightUpLeg")].x;
-        if !(width >= MIN_SEGMENT_M) {
+        if width.is_nan() || width < MIN_SEGMENT_M {
             return Err(RigError::NotHumanoid(format!(
                 "the hip joints are {width:.4} m apart: allowed at least {MIN_SEGMENT_M} m"
             )));

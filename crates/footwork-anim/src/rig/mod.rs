@@ -44,7 +44,7 @@ use glam::{DQuat, DVec3};
 pub const MAX_RIG_BONES: usize = crate::skeleton::MAX_JOINTS;
 
 /// Largest input file the rig readers accept, bytes (a GLB's own 32-bit length limit).
-pub const MAX_RIG_FILE_BYTES: usize = u32::MAX as usize;
+pub const MAX_RIG_FILE_BYTES: u64 = u32::MAX as u64;
 
 /// One bone of a rig.
 #[derive(Debug, Clone, PartialEq)]

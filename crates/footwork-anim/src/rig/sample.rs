@@ -20,6 +20,9 @@ const PIXEL_PNG_BASE64: &str =
 /// Half width of a bone's box, per leg length.
 const BOX_HALF_WIDTH_PER_LEG: f64 = 0.025;
 
+/// A box face: its outward normal and its corners in the box's unit coordinates.
+type Face = (DVec3, [(f64, f64, f64); 4]);
+
 /// The bone names of a sample.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Naming {
@@ -420,13 +423,9 @@ impl SampleRig {
     pub fn to_glb(&self) -> Vec<u8> {
         let (json, bin) = self.gltf_parts();
         let mut json = json.to_string().into_bytes();
-        while json.len() % 4 != 0 {
-            json.push(b' ');
-        }
+        json.resize(json.len().next_multiple_of(4), b' ');
         let mut bin = bin;
-        while bin.len() % 4 != 0 {
-            bin.push(0);
-        }
+        bin.resize(bin.len().next_multiple_of(4), 0);
         let total = 12 + 8 + json.len() + 8 + bin.len();
         let mut out = Vec::with_capacity(total);
         for w in [
@@ -546,7 +545,7 @@ impl SampleRig {
             let corner =
                 |x: f64, y: f64, z: f64| a + frame * DVec3::new(x * h, y * axis.length(), z * h);
             // Six faces, four corners each, flat normals.
-            let faces: [(DVec3, [(f64, f64, f64); 4]); 6] = [
+            let faces: [Face; 6] = [
                 (
                     DVec3::X,
                     [(1., 0., -1.), (1., 1., -1.), (1., 1., 1.), (1., 0., 1.)],
@@ -592,9 +591,7 @@ impl SampleRig {
         let mut bin: Vec<u8> = Vec::new();
         let mut views: Vec<Value> = Vec::new();
         let mut view = |bin: &mut Vec<u8>, bytes: Vec<u8>, target: Option<u32>| {
-            while bin.len() % 4 != 0 {
-                bin.push(0);
-            }
+            bin.resize(bin.len().next_multiple_of(4), 0);
             let mut v = json!({"buffer": 0, "byteOffset": bin.len(), "byteLength": bytes.len()});
             if let Some(t) = target {
                 v["target"] = json!(t);

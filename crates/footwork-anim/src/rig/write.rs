@@ -236,13 +236,9 @@ pub fn write_rig_gltf(
 
 /// A GLB from its JSON and binary chunk (each padded to 4 bytes as the format requires).
 fn glb_bytes(mut json: Vec<u8>, bin: Option<Vec<u8>>) -> Result<Vec<u8>, RigError> {
-    while json.len() % 4 != 0 {
-        json.push(b' ');
-    }
+    json.resize(json.len().next_multiple_of(4), b' ');
     let bin = bin.map(|mut b| {
-        while b.len() % 4 != 0 {
-            b.push(0);
-        }
+        b.resize(b.len().next_multiple_of(4), 0);
         b
     });
     let total = 12 + 8 + json.len() + bin.as_ref().map_or(0, |b| 8 + b.len());
