@@ -676,3 +676,53 @@ fn play_back(
         })
         .collect()
 }
+
+#[test]
+fn a_gltf_with_its_buffer_in_a_file_beside_it_reads_and_writes_standalone() {
+    use base64::Engine as _;
+    let sample = SampleRig {
+        naming: Naming::Rigify,
+        ..SampleRig::default()
+    };
+    let embedded = sample.to_gltf();
+    let mut doc: serde_json::Value = serde_json::from_slice(&embedded).unwrap();
+    let uri = doc["buffers"][0]["uri"].as_str().unwrap().to_string();
+    let bin = base64::engine::general_purpose::STANDARD
+        .decode(uri.split_once(',').unwrap().1)
+        .unwrap();
+    doc["buffers"][0]["uri"] = serde_json::json!("hero%20body.bin");
+    let split = doc.to_string().into_bytes();
+    // Without the file: refused, naming it.
+    let e = Rig::from_gltf(&split).unwrap_err().to_string();
+    assert!(e.contains("hero%20body.bin"), "{e}");
+    let mut asked = Vec::new();
+    let mut resolve = |name: &str| {
+        asked.push(name.to_string());
+        (name == "hero body.bin").then(|| bin.clone())
+    };
+    let rig = Rig::from_gltf_with_files(&split, &mut resolve).unwrap();
+    assert_eq!(asked, ["hero body.bin"]);
+    // The same document with the buffer embedded again reads the same.
+    let mut rejoined = doc.clone();
+    rejoined["buffers"][0]["uri"] = serde_json::json!(uri);
+    let rejoined = rejoined.to_string().into_bytes();
+    assert_eq!(rig.bones(), Rig::from_gltf(&rejoined).unwrap().bones());
+    // A buffer file shorter than its byteLength is refused.
+    let mut short = |_: &str| Some(bin[..10].to_vec());
+    let e = Rig::from_gltf_with_files(&split, &mut short)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("byteLength"), "{e}");
+    // Written back, the buffer is embedded: the output reads without any file.
+    let target = retargeter_of(rig.clone());
+    let c = clip(&target, "walk");
+    let out = write_rig_gltf(&rig, &[c], &target.driven_bones(), target.hips_bone()).unwrap();
+    let back: serde_json::Value = serde_json::from_slice(&out).unwrap();
+    assert_eq!(back["buffers"][0]["uri"], doc_uri(&embedded));
+    assert!(Rig::from_gltf(&out).is_ok());
+}
+
+fn doc_uri(gltf: &[u8]) -> serde_json::Value {
+    let doc: serde_json::Value = serde_json::from_slice(gltf).unwrap();
+    doc["buffers"][0]["uri"].clone()
+}

@@ -45,7 +45,21 @@ impl CharacterRig {
         };
         let rig = match ext.as_str() {
             "glb" | "vrm" => Rig::from_glb(&bytes),
-            "gltf" => Rig::from_gltf(&bytes),
+            "gltf" => {
+                // External buffers and images: files beside the .gltf (or below it), by name.
+                let folder = path.parent().map(Path::to_path_buf).unwrap_or_default();
+                let mut resolve = |uri: &str| {
+                    let relative = Path::new(uri);
+                    let plain = relative
+                        .components()
+                        .all(|c| matches!(c, std::path::Component::Normal(_)));
+                    if !plain || uri.contains(':') || uri.contains('\\') {
+                        return None;
+                    }
+                    std::fs::read(folder.join(relative)).ok()
+                };
+                Rig::from_gltf_with_files(&bytes, &mut resolve)
+            }
             "bvh" => Rig::from_bvh(&String::from_utf8_lossy(&bytes)),
             _ => {
                 return Err(CliError::usage(format!(

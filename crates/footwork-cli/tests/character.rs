@@ -246,3 +246,65 @@ fn bad_rigs_and_bone_maps_are_one_message_and_write_nothing() {
         "a BVH rig has no glTF to write"
     );
 }
+
+#[test]
+fn a_gltf_with_its_buffer_beside_it_is_read_and_written_standalone() {
+    use base64::Engine as _;
+    let dir = Scratch::new("character-split");
+    dir.write("two.toml", TWO);
+    let mut doc: serde_json::Value = serde_json::from_slice(
+        &SampleRig {
+            naming: Naming::Vrm,
+            ..SampleRig::default()
+        }
+        .to_gltf(),
+    )
+    .unwrap();
+    let uri = doc["buffers"][0]["uri"].as_str().unwrap().to_string();
+    let bin = base64::engine::general_purpose::STANDARD
+        .decode(uri.split_once(',').unwrap().1)
+        .unwrap();
+    write_bytes(&dir, "hero.bin", &bin);
+    doc["buffers"][0]["uri"] = serde_json::json!("hero.bin");
+    dir.write("hero.gltf", &doc.to_string());
+    doc["buffers"][0]["uri"] = serde_json::json!("../hero.bin");
+    dir.write("escape.gltf", &doc.to_string());
+    let out = footwork(
+        &dir.0,
+        &[
+            "run",
+            "two.toml",
+            "--out",
+            "bad",
+            "--character",
+            "escape.gltf",
+        ],
+    );
+    assert_eq!(out.status.code(), Some(2));
+    assert!(
+        stderr_of(&out).contains("\"../hero.bin\", which cannot be read"),
+        "{}",
+        stderr_of(&out)
+    );
+    let out = footwork(
+        &dir.0,
+        &[
+            "run",
+            "two.toml",
+            "--out",
+            "out",
+            "--character",
+            "hero.gltf",
+        ],
+    );
+    assert_eq!(out.status.code(), Some(0), "{}", stderr_of(&out));
+    let written: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path("out/character.gltf")).unwrap()).unwrap();
+    for b in written["buffers"].as_array().unwrap() {
+        assert!(
+            b["uri"].as_str().unwrap().starts_with("data:"),
+            "an external buffer left in the output"
+        );
+    }
+    assert_eq!(written["animations"].as_array().unwrap().len(), 2);
+}

@@ -8,6 +8,7 @@
 
 use std::collections::BTreeMap;
 
+use base64::Engine as _;
 use glam::{DMat4, DQuat, DVec3};
 use serde::Deserialize;
 use serde_json::value::RawValue;
@@ -57,8 +58,6 @@ struct DocJson {
     #[serde(default)]
     buffers: Vec<BufferJson>,
     #[serde(default)]
-    images: Vec<ImageJson>,
-    #[serde(default)]
     extensions: Option<serde_json::Map<String, serde_json::Value>>,
 }
 
@@ -85,11 +84,6 @@ struct SkinJson {
 
 #[derive(Deserialize)]
 struct BufferJson {
-    uri: Option<String>,
-}
-
-#[derive(Deserialize)]
-struct ImageJson {
     uri: Option<String>,
 }
 
@@ -251,13 +245,98 @@ fn vrm_bones(extensions: &serde_json::Map<String, serde_json::Value>) -> Vec<(St
     out
 }
 
-fn check_uri(kind: &str, index: usize, uri: &Option<String>) -> Result<(), RigError> {
-    match uri {
-        Some(u) if !u.starts_with("data:") => Err(RigError::Unsupported(format!(
-            "{kind}[{index}] refers to the external file {u:?}: give a .glb, or a .gltf with embedded (data URI) {kind}"
-        ))),
-        _ => Ok(()),
+/// Reads the file a relative URI names (percent-decoded), or `None` when it cannot.
+pub type FileResolver<'a> = dyn FnMut(&str) -> Option<Vec<u8>> + 'a;
+
+/// `uri` with its `%XX` escapes decoded (glTF URIs are RFC 3986), or `None` if malformed.
+fn percent_decode(uri: &str) -> Option<String> {
+    let bytes = uri.as_bytes();
+    let mut out = Vec::with_capacity(bytes.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        if bytes[i] == b'%' {
+            let hex = std::str::from_utf8(bytes.get(i + 1..i + 3)?).ok()?;
+            out.push(u8::from_str_radix(hex, 16).ok()?);
+            i += 3;
+        } else {
+            out.push(bytes[i]);
+            i += 1;
+        }
     }
+    String::from_utf8(out).ok()
+}
+
+/// The media type of an external file by its extension, for its data URI.
+fn media_type(kind: &str, uri: &str) -> &'static str {
+    let lower = uri.to_ascii_lowercase();
+    if kind == "images" && lower.ends_with(".png") {
+        "image/png"
+    } else if kind == "images" && (lower.ends_with(".jpg") || lower.ends_with(".jpeg")) {
+        "image/jpeg"
+    } else {
+        "application/octet-stream"
+    }
+}
+
+/// Embeds the external files of `kind` (`buffers`, `images`) of a raw document member as
+/// data URIs, read by `resolve`; without a resolver an external file is refused.
+fn embed_external(
+    raw: &mut BTreeMap<String, Box<RawValue>>,
+    kind: &str,
+    resolve: &mut Option<&mut FileResolver<'_>>,
+) -> Result<(), RigError> {
+    let Some(member) = raw.get(kind) else {
+        return Ok(());
+    };
+    let mut list: Vec<serde_json::Value> =
+        serde_json::from_str(member.get()).map_err(|e| malformed(format!("glTF `{kind}`: {e}")))?;
+    let mut changed = false;
+    for (index, entry) in list.iter_mut().enumerate() {
+        let Some(uri) = entry
+            .get("uri")
+            .and_then(|u| u.as_str())
+            .map(str::to_string)
+        else {
+            continue;
+        };
+        if uri.starts_with("data:") {
+            continue;
+        }
+        let Some(resolve) = resolve.as_mut() else {
+            return Err(RigError::Unsupported(format!(
+                "{kind}[{index}] refers to the external file {uri:?}: give a .glb, or a .gltf with embedded (data URI) {kind}, or the file beside it"
+            )));
+        };
+        let bytes = percent_decode(&uri).and_then(|u| resolve(&u)).ok_or_else(|| {
+            RigError::Unsupported(format!(
+                "{kind}[{index}] refers to the file {uri:?}, which cannot be read (a file name beside the .gltf is allowed)"
+            ))
+        })?;
+        if kind == "buffers" {
+            let declared = entry
+                .get("byteLength")
+                .and_then(|l| l.as_u64())
+                .unwrap_or(0);
+            if (bytes.len() as u64) < declared {
+                return Err(malformed(format!(
+                    "buffers[{index}] ({uri:?}) has {} bytes, its byteLength says {declared}",
+                    bytes.len()
+                )));
+            }
+        }
+        entry["uri"] = serde_json::Value::String(format!(
+            "data:{};base64,{}",
+            media_type(kind, &uri),
+            base64::engine::general_purpose::STANDARD.encode(&bytes)
+        ));
+        changed = true;
+    }
+    if changed {
+        let text = serde_json::to_string(&list).map_err(|e| malformed(e.to_string()))?;
+        let value = RawValue::from_string(text).map_err(|e| malformed(e.to_string()))?;
+        raw.insert(kind.to_string(), value);
+    }
+    Ok(())
 }
 
 /// Reads a rig from a glTF JSON document and its GLB binary chunk.
@@ -265,8 +344,9 @@ pub(crate) fn read_gltf(
     json: &[u8],
     bin: Option<&[u8]>,
     container: Container,
+    mut resolve: Option<&mut FileResolver<'_>>,
 ) -> Result<Rig, RigError> {
-    let raw: BTreeMap<String, Box<RawValue>> =
+    let mut raw: BTreeMap<String, Box<RawValue>> =
         serde_json::from_slice(json).map_err(|e| malformed(format!("glTF JSON: {e}")))?;
     let doc: DocJson =
         serde_json::from_slice(json).map_err(|e| malformed(format!("glTF JSON: {e}")))?;
@@ -276,16 +356,14 @@ pub(crate) fn read_gltf(
             doc.asset.version
         )));
     }
+    embed_external(&mut raw, "buffers", &mut resolve)?;
+    embed_external(&mut raw, "images", &mut resolve)?;
     for (i, b) in doc.buffers.iter().enumerate() {
-        check_uri("buffers", i, &b.uri)?;
         if b.uri.is_none() && !(i == 0 && container == Container::Glb && bin.is_some()) {
             return Err(malformed(format!(
                 "buffers[{i}] has no uri and is not a GLB's binary chunk"
             )));
         }
-    }
-    for (i, im) in doc.images.iter().enumerate() {
-        check_uri("images", i, &im.uri)?;
     }
     let n = doc.nodes.len();
     let name_of = |i: usize| {
@@ -441,7 +519,7 @@ impl Rig {
     /// Reads a rig from a binary glTF (`.glb`): the skins' joints and their rest transforms.
     pub fn from_glb(bytes: &[u8]) -> Result<Rig, RigError> {
         let (json, bin) = split_glb(bytes)?;
-        read_gltf(json, bin, Container::Glb)
+        read_gltf(json, bin, Container::Glb, None)
     }
 
     /// Reads a rig from a JSON glTF (`.gltf`) whose buffers and images are embedded (data
@@ -450,6 +528,19 @@ impl Rig {
         if bytes.len() as u64 > MAX_RIG_FILE_BYTES {
             return Err(malformed("the file is larger than 4 GiB"));
         }
-        read_gltf(bytes, None, Container::Gltf)
+        read_gltf(bytes, None, Container::Gltf, None)
+    }
+
+    /// Reads a rig from a JSON glTF (`.gltf`) whose external buffers and images `resolve`
+    /// reads (given each one's URI, percent-decoded): they are embedded as data URIs in the
+    /// document written back, so the output stands alone.
+    pub fn from_gltf_with_files(
+        bytes: &[u8],
+        resolve: &mut FileResolver<'_>,
+    ) -> Result<Rig, RigError> {
+        if bytes.len() as u64 > MAX_RIG_FILE_BYTES {
+            return Err(malformed("the file is larger than 4 GiB"));
+        }
+        read_gltf(bytes, None, Container::Gltf, Some(resolve))
     }
 }

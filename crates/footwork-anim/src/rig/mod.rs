@@ -32,7 +32,7 @@ mod write;
 
 pub use bone_map::{BoneMap, Convention, FootworkJoint, FOOTWORK_JOINTS};
 pub use error::RigError;
-pub use gltf_read::{Container, GltfDocument};
+pub use gltf_read::{Container, FileResolver, GltfDocument};
 pub use measure::RigMeasure;
 pub use retarget::{Retargeter, RigClip, RigPose};
 pub use similarity::Similarity;
