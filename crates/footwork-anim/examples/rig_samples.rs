@@ -101,7 +101,7 @@ fn walk_clip(target: &Retargeter) -> Result<RigClip, Box<dyn std::error::Error>>
             &recording.skeleton,
             f,
             &PoseStyle::default(),
-        )?));
+        )?)?);
     }
     Ok(RigClip {
         name: "walk".into(),

@@ -146,7 +146,7 @@ fn walk(
         .iter()
         .map(|f| {
             let pose = pose_from_frame(&recording.skeleton, f, &PoseStyle::default()).unwrap();
-            let rig_pose = target.pose(&pose);
+            let rig_pose = target.pose(&pose).unwrap();
             (*f, pose, rig_pose)
         })
         .collect()
@@ -208,6 +208,19 @@ fn check_walk(
                 );
             }
         }
+    }
+    // The hips face as footwork's pelvis: the rig's rest forward turned with its hips bone.
+    let hips = target.hips_bone();
+    let rest_forward_scene = target.measure().scene_to_body.conjugate() * DVec3::Z;
+    let proxy_hips = target.proxy_skeleton().index_of("Hips").unwrap();
+    for (_, pose, rig) in frames {
+        let turn = rig.world[hips].rotation * rest[hips].rotation.conjugate();
+        let forward = turn * rest_forward_scene;
+        let want = pose.world[proxy_hips].rotation * DVec3::Z;
+        assert!(
+            (forward - want).length() < 1.0e-9,
+            "{label}: hips face {forward}, footwork {want}"
+        );
     }
     // The hips follow the simulated body: within the pelvis's offset from the CoM.
     for (frame, _, rig) in frames {
@@ -725,4 +738,32 @@ fn a_gltf_with_its_buffer_in_a_file_beside_it_reads_and_writes_standalone() {
 fn doc_uri(gltf: &[u8]) -> serde_json::Value {
     let doc: serde_json::Value = serde_json::from_slice(gltf).unwrap();
     doc["buffers"][0]["uri"].clone()
+}
+
+#[test]
+fn a_pose_of_another_skeleton_is_refused() {
+    let target = retargeter_of(Rig::from_glb(&SampleRig::default().to_glb()).unwrap());
+    let mut raw = footwork_anim::RawSkeleton::humanoid(1.0);
+    raw.root.children[0].children.push(footwork_anim::RawJoint {
+        name: "Tail".into(),
+        offset_m: [0.0, 0.0, -0.2],
+        display_radius_m: 0.0,
+        end_site_m: None,
+        children: Vec::new(),
+    });
+    let skeleton = footwork_anim::Skeleton::build(&raw).unwrap();
+    let mut world = World::new(WorldParams::default()).unwrap();
+    let id = world
+        .add_character(Default::default(), CharacterInit::default())
+        .unwrap();
+    let pose =
+        pose_from_frame(&skeleton, &world.frame(id).unwrap(), &PoseStyle::default()).unwrap();
+    let e = target.pose(&pose).unwrap_err();
+    assert_eq!(
+        e,
+        RigError::WrongPose {
+            joints: 22,
+            expected: 21
+        }
+    );
 }

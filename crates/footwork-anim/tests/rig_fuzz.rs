@@ -75,7 +75,9 @@ fn exercise(rig: Result<Rig, RigError>) {
     let Ok(pose) = pose_from_frame(target.proxy_skeleton(), &frame, &PoseStyle::default()) else {
         return;
     };
-    let rig_pose = target.pose(&pose);
+    let Ok(rig_pose) = target.pose(&pose) else {
+        return;
+    };
     for w in &rig_pose.world {
         assert!(
             w.translation.is_finite() && w.rotation.is_finite(),

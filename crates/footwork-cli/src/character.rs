@@ -170,7 +170,10 @@ impl CharacterRecorder {
                 let pose = pose_from_frame(target.proxy_skeleton(), f, &style).map_err(|e| {
                     CliError::Failed(format!("character {name}: frame at {} s: {e}", f.time_s))
                 })?;
-                poses.push((f.time_s, target.pose(&pose)));
+                let rig_pose = target.pose(&pose).map_err(|e| {
+                    CliError::Failed(format!("character {name}: frame at {} s: {e}", f.time_s))
+                })?;
+                poses.push((f.time_s, rig_pose));
             }
             clips.push(RigClip::resampled(name, &poses, fps));
         }

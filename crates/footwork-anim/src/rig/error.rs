@@ -37,6 +37,13 @@ pub enum RigError {
     },
     /// The bone map file is wrong (syntax, an unknown footwork joint, a bone the rig lacks).
     BoneMap(String),
+    /// A pose given to the retargeting is not of its proxy skeleton.
+    WrongPose {
+        /// Joints of the pose given.
+        joints: usize,
+        /// Joints of the proxy skeleton.
+        expected: usize,
+    },
     /// The humanoid bones are found but do not form a humanoid (a foot not under its leg,
     /// a zero-length shin, a rig without height).
     NotHumanoid(String),
@@ -87,6 +94,10 @@ impl fmt::Display for RigError {
             }
             RigError::BoneMap(m) => write!(f, "bone map: {m}"),
             RigError::NotHumanoid(m) => write!(f, "not a humanoid rig: {m}"),
+            RigError::WrongPose { joints, expected } => write!(
+                f,
+                "a pose of {joints} joints: the rig is driven by poses of its proxy skeleton ({expected} joints)"
+            ),
         }
     }
 }

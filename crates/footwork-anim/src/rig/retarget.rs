@@ -255,8 +255,16 @@ impl Retargeter {
         self.hips_bone
     }
 
-    /// The rig posed as footwork's `pose` of the proxy skeleton.
-    pub fn pose(&self, pose: &Pose) -> RigPose {
+    /// The rig posed as footwork's `pose` of the proxy skeleton ([`Self::proxy_skeleton`];
+    /// a pose of another skeleton is a [`RigError::WrongPose`]).
+    pub fn pose(&self, pose: &Pose) -> Result<RigPose, RigError> {
+        let expected = self.proxy.joint_count();
+        if pose.world.len() != expected {
+            return Err(RigError::WrongPose {
+                joints: pose.world.len(),
+                expected,
+            });
+        }
         let unit = self.measure.metres_per_unit;
         let bones = self.rig.bones();
         let n = bones.len();
@@ -314,12 +322,12 @@ impl Retargeter {
                 + pose.world[leg.proxy_foot].rotation * DVec3::new(0.0, -leg.ankle_height_m, 0.0)
         });
         let balls_world_m = [0, 1].map(|s| world[self.legs[s].toe].translation * unit);
-        RigPose {
+        Ok(RigPose {
             world,
             soles_world_m,
             balls_world_m,
             leg_reach_error_m: reach,
-        }
+        })
     }
 
     /// Sets every undriven bone's world rotation rigid on its parent's (root bones: their
