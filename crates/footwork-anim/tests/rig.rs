@@ -84,6 +84,27 @@ fn all_samples() -> Vec<(String, SampleRig)> {
             },
         ),
         (
+            "unreal-stylised".into(),
+            SampleRig {
+                naming: Naming::Unreal,
+                axes: BoneAxes::AlongY,
+                arms: ArmRest::APose,
+                stylised: true,
+                ..base
+            },
+        ),
+        (
+            "mixamo-stylised-cm".into(),
+            SampleRig {
+                naming: Naming::Mixamo,
+                axes: BoneAxes::AlongX,
+                centimetres: true,
+                stylised: true,
+                leg_length_m: 0.9,
+                ..base
+            },
+        ),
+        (
             "footwork".into(),
             SampleRig {
                 naming: Naming::Footwork,
@@ -268,12 +289,18 @@ fn every_convention_is_mapped_sized_and_walks_with_planted_feet() {
             );
             let target = Retargeter::new(rig, &map).unwrap_or_else(|e| panic!("{label}: {e}"));
             let m = target.measure();
-            // Sized from the rig: the leg rest length the sample was made for.
+            // Sized from the rig: the leg rest length the sample was made for (stylised: its
+            // own thighs and shins, from the maker's rest transforms).
+            let expected_leg = if sample.stylised {
+                stylised_leg_m(&sample)
+            } else {
+                sample.leg_length_m
+            };
             assert!(
-                (m.leg_rest_length_m() - sample.leg_length_m).abs() < 1.0e-6,
+                (m.leg_rest_length_m() - expected_leg).abs() < 1.0e-6,
                 "{label}: leg {} for {}",
                 m.leg_rest_length_m(),
-                sample.leg_length_m
+                expected_leg
             );
             let expected_unit = if sample.centimetres && !(kind != "bvh" && sample.scaled_armature)
             {
@@ -766,4 +793,32 @@ fn a_pose_of_another_skeleton_is_refused() {
             expected: 21
         }
     );
+}
+
+/// The leg rest length a stylised sample implies: the mean over both legs of thigh + shin +
+/// ankle height (0.07 of the leg, which stylising keeps), over 1.02; from the maker's rest
+/// transforms (not the reader's).
+fn stylised_leg_m(sample: &SampleRig) -> f64 {
+    let rest = sample.rest_scene();
+    let unit = if sample.centimetres { 0.01 } else { 1.0 };
+    let at = |n: &str| {
+        rest.iter()
+            .find(|(name, _)| name == n)
+            .map(|(_, m)| m.w_axis.truncate() * unit)
+            .unwrap()
+    };
+    let names = |side: &str| -> [String; 3] {
+        match sample.naming {
+            Naming::Unreal => {
+                ["thigh", "calf", "foot"].map(|b| format!("{b}_{}", &side[..1].to_lowercase()))
+            }
+            Naming::Mixamo => ["UpLeg", "Leg", "Foot"].map(|b| format!("mixamorig:{side}{b}")),
+            n => panic!("no stylised {n:?} in the tests"),
+        }
+    };
+    let leg = |side: &str| {
+        let [h, k, a] = names(side).map(|n| at(&n));
+        (k - h).length() + (a - k).length() + 0.07 * sample.leg_length_m
+    };
+    0.5 * (leg("Left") + leg("Right")) / 1.02
 }

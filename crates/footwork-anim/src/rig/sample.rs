@@ -86,6 +86,10 @@ pub struct SampleRig {
     pub root_offset_m: DVec3,
     /// Leave the left foot out (its toe hangs from the shin): a rig footwork must refuse.
     pub without_left_foot: bool,
+    /// Proportions and a rest stance unlike footwork's: the hips bone 6 cm (per metre of
+    /// leg) above the hip joints, knees bent forward, toes turned out, the left leg 4 %
+    /// longer below the knee, a foot 20 % longer.
+    pub stylised: bool,
 }
 
 impl Default for SampleRig {
@@ -100,6 +104,7 @@ impl Default for SampleRig {
             facing_yaw_rad: 0.0,
             root_offset_m: DVec3::ZERO,
             without_left_foot: false,
+            stylised: false,
         }
     }
 }
@@ -263,6 +268,9 @@ impl SampleRig {
                     add(&j("ToeBase"), Some(&j("Foot")), at(&f("ToeBase")));
                 }
             }
+        }
+        if self.stylised {
+            stylise(&mut list, self.naming, leg);
         }
         if self.without_left_foot {
             let foot = left_foot_name(self.naming);
@@ -706,6 +714,81 @@ impl SampleRig {
                 (b.name.clone(), armature.map_or(s, |a| a.then(&s)).matrix())
             })
             .collect()
+    }
+}
+
+/// The sample's leg bones, per side: thigh, shin, foot, toe (names of the naming).
+fn leg_names(naming: Naming, side: usize) -> [String; 4] {
+    let (l, lower, dot, under) = if side == 0 {
+        ("Left", "left", "L", "l")
+    } else {
+        ("Right", "right", "R", "r")
+    };
+    let _ = lower;
+    match naming {
+        Naming::Footwork | Naming::Cmu => {
+            ["UpLeg", "Leg", "Foot", "ToeBase"].map(|b| format!("{l}{b}"))
+        }
+        Naming::Mixamo => ["UpLeg", "Leg", "Foot", "ToeBase"].map(|b| format!("mixamorig:{l}{b}")),
+        Naming::Rigify => ["thigh", "shin", "foot", "toe"].map(|b| format!("DEF-{b}.{dot}")),
+        Naming::Unreal => ["thigh", "calf", "foot", "ball"].map(|b| format!("{b}_{under}")),
+        Naming::Vrm => {
+            ["UpperLeg", "LowerLeg", "Foot", "ToeBase"].map(|b| format!("J_Bip_{dot}_{b}"))
+        }
+    }
+}
+
+/// Moves the joints of a sample's list to the stylised proportions ([`SampleRig::stylised`]).
+fn stylise(list: &mut [(String, Option<String>, DVec3)], naming: Naming, leg: f64) {
+    let pos =
+        |list: &[(String, Option<String>, DVec3)], n: &str| list.iter().position(|b| b.0 == n);
+    // Everything below a joint (the joint included), by the parent names.
+    let below = |list: &[(String, Option<String>, DVec3)], top: usize| -> Vec<usize> {
+        let mut out = vec![top];
+        let mut k = 0;
+        while k < out.len() {
+            let name = list[out[k]].0.clone();
+            out.extend((0..list.len()).filter(|&c| list[c].1.as_deref() == Some(name.as_str())));
+            k += 1;
+        }
+        out
+    };
+    // The hips bone up, alone (its children stay where they are).
+    if let Some(h) = list
+        .iter()
+        .position(|b| b.1.is_none() || matches!(b.0.as_str(), "pelvis"))
+    {
+        let h = if list[h].0 == "root" {
+            pos(list, "pelvis").unwrap_or(h)
+        } else {
+            h
+        };
+        list[h].2.y += 0.06 * leg;
+    }
+    for side in 0..2 {
+        let [_, shin, foot, toe] = leg_names(naming, side);
+        let (Some(knee), Some(ankle)) = (pos(list, &shin), pos(list, &foot)) else {
+            continue;
+        };
+        // The knee forward (a bent rest stance): the knee alone moves.
+        list[knee].2.z += 0.03 * leg;
+        let ankle_at = list[ankle].2;
+        // Longer below the knee on the left: the foot and what hangs from it go down.
+        if side == 0 {
+            let drop = 0.04 * (list[knee].2 - ankle_at).length();
+            for i in below(list, ankle) {
+                list[i].2.y -= drop;
+            }
+        }
+        // The foot 20 % longer and its toes turned out by 0.2 rad about the ankle.
+        let ankle_at = list[ankle].2;
+        let out = DQuat::from_rotation_y(if side == 0 { 0.2 } else { -0.2 });
+        if let Some(t) = pos(list, &toe) {
+            for i in below(list, t) {
+                let d = list[i].2 - ankle_at;
+                list[i].2 = ankle_at + out * DVec3::new(d.x, d.y, d.z * 1.2);
+            }
+        }
     }
 }
 
