@@ -188,7 +188,12 @@ fn animated_names(report: &RunReport, options: &RunOptions) -> Vec<String> {
 }
 
 /// The files a run writes for `report` with `options`, sorted (relative paths).
-fn output_files(report: &RunReport, plots: &[report::Plot], options: &RunOptions) -> Vec<String> {
+fn output_files(
+    scenario: &Scenario,
+    report: &RunReport,
+    plots: &[report::Plot],
+    options: &RunOptions,
+) -> Vec<String> {
     let mut files = vec!["trajectory.csv".to_string()];
     let animated = animated_names(report, options);
     if !animated.is_empty() {
@@ -197,11 +202,7 @@ fn output_files(report: &RunReport, plots: &[report::Plot], options: &RunOptions
             let names: Vec<&str> = animated.iter().map(String::as_str).collect();
             files.extend(export::bvh_file_names(&names));
         }
-        if let Some(c) = &options.character {
-            files.extend(c.gltf_file_name().map(String::from));
-            let names: Vec<&str> = animated.iter().map(String::as_str).collect();
-            files.extend(character::bvh_file_names(&names));
-        }
+        files.extend(character::output_files(scenario, options, &animated));
     }
     for p in plots {
         files.push(format!("plots/{}.svg", p.stem));
@@ -238,7 +239,7 @@ fn summary_with_plots(
     options: &RunOptions,
     plots: &[report::Plot],
 ) -> Summary {
-    let files = output_files(report, plots, options);
+    let files = output_files(scenario, report, plots, options);
     let e = &options.export;
     let animation = AnimationSummary {
         fps: e.fps,
@@ -317,14 +318,15 @@ fn render(
     observer: &mut dyn Observer,
     progress: Option<Progress>,
 ) -> Result<(RunReport, Summary), CliError> {
-    // A user's rig sizes the characters where the scenario does not.
+    // The users' rigs, read before the run; they size their characters where the scenario
+    // does not.
+    let rigs = character::rigs_for(scenario, options)?;
     let sized;
-    let scenario = match &options.character {
-        Some(c) => {
-            sized = c.sized(scenario);
-            &sized
-        }
-        None => scenario,
+    let scenario = if rigs.iter().any(Option::is_some) {
+        sized = character::sized(scenario, &rigs);
+        &sized
+    } else {
+        scenario
     };
     let scene = scenario.build()?;
     let characters: Vec<(usize, String)> = scene
@@ -334,14 +336,8 @@ fn render(
         .collect();
     let geometry = footwork_anim::WorldGeometry::from_world(&scene.world);
     let duration_s = scene.step_count() as f64 * scene.world.dt_s();
-    let character = options.character.as_ref().map(|rig| {
-        let animated = characters
-            .iter()
-            .take(options.export.animate)
-            .cloned()
-            .collect();
-        character::CharacterRecorder::new(rig.clone(), animated)
-    });
+    let animate = options.export.animate.min(characters.len());
+    let character = character::CharacterRecorder::new(&characters[..animate], &rigs);
     let mut observers = Observers {
         character,
         exporter: Exporter::new(

@@ -308,3 +308,88 @@ fn a_gltf_with_its_buffer_beside_it_is_read_and_written_standalone() {
     }
     assert_eq!(written["animations"].as_array().unwrap().len(), 2);
 }
+
+#[test]
+fn a_scenarios_model_key_puts_that_character_on_its_own_rig() {
+    let dir = Scratch::new("character-model");
+    std::fs::create_dir_all(dir.path("scenes/rigs")).unwrap();
+    let with_model = TWO.replacen(
+        "name = \"a\"\n",
+        "name = \"a\"\nmodel = \"rigs/hero.glb\"\nbone_map = \"rigs/hero.toml\"\n",
+        1,
+    );
+    dir.write("scenes/two.toml", &with_model);
+    let hero = SampleRig {
+        naming: Naming::Unreal,
+        leg_length_m: 0.75,
+        ..SampleRig::default()
+    }
+    .to_glb();
+    write_bytes(&dir, "scenes/rigs/hero.glb", &hero);
+    dir.write("scenes/rigs/hero.toml", "[bones]\nHead = \"head\"\n");
+    write_bytes(&dir, "other.glb", &SampleRig::default().to_glb());
+    let out = footwork(
+        &dir.0,
+        &[
+            "run",
+            "scenes/two.toml",
+            "--out",
+            "out",
+            "--character",
+            "other.glb",
+        ],
+    );
+    assert_eq!(out.status.code(), Some(0), "{}", stderr_of(&out));
+    let read = |f: &str| std::fs::read(dir.path(f)).unwrap();
+    let names = |f: &str| -> Vec<String> {
+        glb_json(&read(f))["animations"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|a| a["name"].as_str().unwrap().to_string())
+            .collect()
+    };
+    assert_eq!(names("out/character-hero.glb"), ["a"]);
+    assert_eq!(names("out/character.glb"), ["b"]);
+    assert!(String::from_utf8(read("out/character-a.bvh"))
+        .unwrap()
+        .contains("ROOT pelvis"));
+    assert!(String::from_utf8(read("out/character-b.bvh"))
+        .unwrap()
+        .contains("ROOT mixamorig:Hips"));
+    let summary: serde_json::Value = serde_json::from_slice(&read("out/summary.json")).unwrap();
+    let files: Vec<&str> = summary["files"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f.as_str().unwrap())
+        .collect();
+    for f in [
+        "character.glb",
+        "character-hero.glb",
+        "character-a.bvh",
+        "character-b.bvh",
+    ] {
+        assert!(files.contains(&f), "{f} not in {files:?}");
+    }
+    // A bad model is one message naming the scenario and the key; nothing is written.
+    let footless = SampleRig {
+        naming: Naming::Unreal,
+        without_left_foot: true,
+        ..SampleRig::default()
+    }
+    .to_glb();
+    write_bytes(&dir, "scenes/rigs/hero.glb", &footless);
+    let out = footwork(&dir.0, &["run", "scenes/two.toml", "--out", "out2"]);
+    let err = stderr_of(&out);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    for w in [
+        "scenes/two.toml",
+        "characters[0].model",
+        "hero.glb",
+        "LeftFoot",
+    ] {
+        assert!(err.contains(w), "{err:?} does not say {w:?}");
+    }
+    assert!(!dir.path("out2").exists(), "something was written");
+}

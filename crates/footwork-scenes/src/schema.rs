@@ -229,6 +229,12 @@ macro_rules! character_toml {
             /// What the run must show for this character.
             #[serde(default)]
             pub expect: ExpectToml,
+            /// The user's rig this character is written on (a `.glb`, `.gltf` or `.bvh` path,
+            /// relative to the scenario file): read by the `footwork` command, which sizes the
+            /// character from it; the simulation itself does not read it.
+            pub model: Option<Spanned<String>>,
+            /// A bone map (TOML) for `model`, relative to the scenario file.
+            pub bone_map: Option<Spanned<String>>,
         }
 
         impl CharacterToml {

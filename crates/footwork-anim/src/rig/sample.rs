@@ -719,12 +719,11 @@ impl SampleRig {
 
 /// The sample's leg bones, per side: thigh, shin, foot, toe (names of the naming).
 fn leg_names(naming: Naming, side: usize) -> [String; 4] {
-    let (l, lower, dot, under) = if side == 0 {
-        ("Left", "left", "L", "l")
+    let (l, dot, under) = if side == 0 {
+        ("Left", "L", "l")
     } else {
-        ("Right", "right", "R", "r")
+        ("Right", "R", "r")
     };
-    let _ = lower;
     match naming {
         Naming::Footwork | Naming::Cmu => {
             ["UpLeg", "Leg", "Foot", "ToeBase"].map(|b| format!("{l}{b}"))
