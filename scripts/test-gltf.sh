@@ -2,7 +2,7 @@
 # Validates footwork's glTF export with the Khronos glTF-Validator: builds and runs the
 # footwork-anim example `export_scenes` (walk, stairs, bridge) into a temporary folder, and
 # the example `rig_samples` (a skinned character in each rig convention, as made and with a
-# walk retargeted onto it, .glb and .gltf), `footwork run` on a two-character scene and the bridge at several frame rates and both rest
+# walk retargeted onto it, .glb and .gltf; `footwork run --character` on two of them), `footwork run` on a two-character scene and the bridge at several frame rates and both rest
 # poses (the CLI's one animation.glb of every character), then runs
 # tools/validators/validate-gltf.mjs on every .glb. Fails on any validator error or warning,
 # and loudly if node or npm is missing.
@@ -62,5 +62,11 @@ for scene in push_stand bridge; do
       files+=("$dir/animation.glb")
     done
   done
+done
+echo "test-gltf: footwork run --character on sample rigs (the user's file with animations added)"
+for rig in mixamo.glb vrm.gltf; do
+  dir="$out/character-${rig%.*}"
+  "$bin" run walk_path --out "$dir" --character "$out/rigs/$rig" >/dev/null
+  files+=("$dir"/character.gl*)
 done
 node "$validators/validate-gltf.mjs" "${files[@]}"
