@@ -822,3 +822,51 @@ fn stylised_leg_m(sample: &SampleRig) -> f64 {
     };
     0.5 * (leg("Left") + leg("Right")) / 1.02
 }
+
+#[test]
+fn an_engines_own_skeleton_given_as_parts_gets_its_local_rotations() {
+    // footwork's skeleton, given as an engine would: names, parents, rest transforms.
+    let skeleton = footwork_anim::Skeleton::humanoid(1.0).unwrap();
+    let rest = skeleton.rest_positions_model_m();
+    let lift = DVec3::new(0.0, skeleton.rest_root_height_m(), 0.0);
+    let parts = (0..skeleton.joint_count())
+        .map(|j| {
+            let parent = skeleton.parents()[j];
+            let translation = match parent {
+                Some(_) => skeleton.rest_offsets_m()[j],
+                None => rest[j] + lift,
+            };
+            let rest_local = footwork_anim::rig::Similarity {
+                translation,
+                ..Default::default()
+            };
+            (skeleton.names()[j].clone(), parent, rest_local)
+        })
+        .collect();
+    let rig = Rig::from_parts(parts).unwrap();
+    let target = retargeter_of(rig.clone());
+    for (_, pose, rig_pose) in walk(&target, 1.0, true).iter().step_by(7) {
+        let local = rig_pose.local_rotations(&rig);
+        for (j, q) in local.iter().enumerate() {
+            let p = pose.local_rotations[j];
+            let d = (*q - p).length().min((*q + p).length());
+            assert!(d < 1.0e-6, "{}: {q} vs footwork's {p}", rig.bones()[j].name);
+        }
+        let t = rig_pose.hips_translation(&rig, target.hips_bone());
+        assert!((t - pose.root_translation_world_m).length() < 1.0e-9);
+    }
+    // Parts out of order, or with bad numbers, are refused.
+    let bad = vec![
+        ("A".to_string(), Some(1), Default::default()),
+        ("B".to_string(), None, Default::default()),
+    ];
+    assert!(matches!(Rig::from_parts(bad), Err(RigError::Hierarchy(_))));
+    let nan = footwork_anim::rig::Similarity {
+        scale: f64::NAN,
+        ..Default::default()
+    };
+    assert!(matches!(
+        Rig::from_parts(vec![("A".into(), None, nan)]),
+        Err(RigError::BadTransform { .. })
+    ));
+}

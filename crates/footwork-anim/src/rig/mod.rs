@@ -1,7 +1,8 @@
 //! A user's own character: its rig read from a skinned glTF 2.0 file or a BVH skeleton, its
 //! humanoid bones found by name (or from a bone map), measured, and driven by footwork's pose.
 //!
-//! - [`Rig::from_glb`], [`Rig::from_gltf`], [`Rig::from_bvh`]: read a rig (untrusted bytes;
+//! - [`Rig::from_glb`], [`Rig::from_gltf`], [`Rig::from_bvh`], [`Rig::from_parts`] (an
+//!   engine's own skeleton): read a rig (untrusted bytes;
 //!   every defect is a [`RigError`], memory bounded by the input's size).
 //! - [`BoneMap`]: footwork joint -> rig bone, detected ([`BoneMap::detect`]: Mixamo, Rigify,
 //!   the Unreal mannequin, VRM, CMU and footwork names) or read from TOML
@@ -33,12 +34,15 @@ mod write;
 pub use bone_map::{BoneMap, Convention, FootworkJoint, FOOTWORK_JOINTS};
 pub use error::RigError;
 pub use gltf_read::{Container, FileResolver, GltfDocument};
-pub use measure::RigMeasure;
+pub use measure::{
+    RigMeasure, CENTIMETRE_GUESS_HEIGHT, FOOT_SUPPORT_PER_ANKLE_TO_TOE_TIP,
+    HIP_HEIGHT_PER_LEG_REST_LENGTH,
+};
 pub use retarget::{Retargeter, RigClip, RigPose};
 pub use similarity::Similarity;
 pub use write::{rig_bvh, write_rig_gltf};
 
-use glam::{DQuat, DVec3};
+use glam::DVec3;
 
 /// Largest number of bones a rig may have (a glTF skin's joint count; also BVH joints).
 pub const MAX_RIG_BONES: usize = crate::skeleton::MAX_JOINTS;
@@ -72,6 +76,8 @@ pub enum RigSource {
     Gltf(gltf_read::GltfDocument),
     /// A BVH skeleton.
     Bvh,
+    /// An engine's skeleton given as parts ([`Rig::from_parts`]).
+    Parts,
 }
 
 /// A user's rig: bones in parents-first order with their rest transforms, as read.
@@ -122,35 +128,23 @@ impl Rig {
         out
     }
 
-    /// Each bone's scene transform for the given world rotations (scene frame, unit
-    /// quaternions, per bone) and the root bones' translations from `root_translation`
-    /// (scene units): positions by forward kinematics on the rest translations, so the
-    /// rig's bone lengths never change.
-    pub fn world_from_rotations(
-        &self,
-        world_rotations: &[DQuat],
-        root_translation: &dyn Fn(usize) -> DVec3,
-    ) -> Vec<Similarity> {
-        let mut out: Vec<Similarity> = Vec::with_capacity(self.bones.len());
-        for (i, b) in self.bones.iter().enumerate() {
-            let w = match b.parent {
-                Some(p) => {
-                    let parent = &out[p];
-                    Similarity {
-                        translation: parent.apply(b.rest_local.translation),
-                        rotation: world_rotations[i],
-                        scale: parent.scale * b.rest_local.scale,
-                    }
-                }
-                None => Similarity {
-                    translation: root_translation(i),
-                    rotation: world_rotations[i],
-                    scale: b.rest_local.scale,
-                },
-            };
-            out.push(w);
-        }
-        out
+    /// A rig from an engine's own skeleton: each bone's name, parent index (parents before
+    /// children) and rest transform relative to its parent (root bones: to the scene), in
+    /// the engine's axes and units. For hosts that hold their skeleton themselves and want
+    /// its per-frame local rotations ([`RigPose::local_rotations`]); nothing is written.
+    pub fn from_parts(parts: Vec<(String, Option<usize>, Similarity)>) -> Result<Rig, RigError> {
+        let bones = parts
+            .into_iter()
+            .map(|(name, parent, rest_local)| RigBone {
+                name,
+                parent,
+                rest_local,
+                node_parent: Similarity::IDENTITY,
+                node: None,
+                end_site: None,
+            })
+            .collect();
+        Rig::new(bones, Vec::new(), RigSource::Parts)
     }
 
     /// Builds a rig from bones, checking the order, the numbers and the names.

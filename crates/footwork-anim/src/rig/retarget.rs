@@ -127,6 +127,31 @@ impl RigClip {
 }
 
 impl RigPose {
+    /// Each bone's rotation relative to its parent bone (root bones: in the scene), as an
+    /// engine holding the rig's skeleton sets them; with [`Self::hips_translation`] the
+    /// whole pose.
+    pub fn local_rotations(&self, rig: &Rig) -> Vec<DQuat> {
+        rig.bones()
+            .iter()
+            .enumerate()
+            .map(|(i, b)| match b.parent {
+                Some(p) => {
+                    (self.world[p].rotation.conjugate() * self.world[i].rotation).normalize()
+                }
+                None => self.world[i].rotation,
+            })
+            .collect()
+    }
+
+    /// The hips bone's translation relative to its parent bone (a root hips: in the scene),
+    /// in the rig's units.
+    pub fn hips_translation(&self, rig: &Rig, hips: usize) -> DVec3 {
+        match rig.bones()[hips].parent {
+            Some(p) => self.world[p].inverse().apply(self.world[hips].translation),
+            None => self.world[hips].translation,
+        }
+    }
+
     /// The pose a fraction `w` of the way from `a` to `b` (rotations by slerp).
     pub fn lerp(a: &RigPose, b: &RigPose, w: f64) -> RigPose {
         let world = a

@@ -99,7 +99,7 @@ pub fn write_rig_gltf(
 ) -> Result<Vec<u8>, RigError> {
     let RigSource::Gltf(doc) = rig.source() else {
         return Err(RigError::Unsupported(
-            "the rig was read from BVH: it has no glTF document to add animations to".into(),
+            "the rig has no glTF document to add animations to (it was read from BVH or given as parts)".into(),
         ));
     };
     let mut accessors = member_array(doc, "accessors")?;
