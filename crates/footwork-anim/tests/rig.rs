@@ -132,8 +132,27 @@ fn walk(
     speed_mps: f64,
     turn: bool,
 ) -> Vec<(CharacterFrame, footwork_anim::Pose, RigPose)> {
+    walk_with_leg(
+        target,
+        speed_mps,
+        turn,
+        target.measure().leg_rest_length_m(),
+    )
+}
+
+/// [`walk`] of a simulated character whose leg rest length is `leg_m` (a scenario's own),
+/// the rest of its size the rig's.
+fn walk_with_leg(
+    target: &Retargeter,
+    speed_mps: f64,
+    turn: bool,
+    leg_m: f64,
+) -> Vec<(CharacterFrame, footwork_anim::Pose, RigPose)> {
     let mut world = World::new(WorldParams::default()).unwrap();
-    let params = target.measure().character_params();
+    let mut params = footwork_core::CharacterParams::for_leg_length(leg_m);
+    let sized = target.measure().character_params();
+    params.hip_half_width_m = sized.hip_half_width_m;
+    params.foot_length_m = sized.foot_length_m;
     let id = world
         .add_character(params, CharacterInit::default())
         .unwrap();
@@ -335,6 +354,15 @@ fn feet_stay_planted_through_a_turn_and_at_a_run() {
         let frames = walk(&target, speed, turn);
         check_walk(&format!("speed {speed}, turn {turn}"), &target, &frames);
     }
+    // A scenario that sets a shorter leg than the rig's: the rig's longer legs bend more and
+    // the soles still land on the contacts.
+    let frames = walk_with_leg(
+        &target,
+        1.0,
+        false,
+        0.9 * target.measure().leg_rest_length_m(),
+    );
+    check_walk("a leg 0.9 of the rig's", &target, &frames);
 }
 
 #[test]
