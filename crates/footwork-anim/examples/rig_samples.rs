@@ -138,7 +138,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             if ext == "glb" {
                 std::fs::write(
                     out.join(format!("{name}-walk.bvh")),
-                    rig_bvh(&rig, &clip, target.hips_bone()),
+                    rig_bvh(&rig, &clip, target.hips_bone())?,
                 )?;
             }
         }

@@ -586,8 +586,8 @@ fn the_rig_bvh_replays_the_clip() {
         let rig = Rig::from_glb(&sample.to_glb()).unwrap();
         let target = retargeter_of(rig.clone());
         let c = clip(&target, "walk");
-        let text = rig_bvh(&rig, &c, target.hips_bone());
-        assert_eq!(text, rig_bvh(&rig, &c, target.hips_bone()));
+        let text = rig_bvh(&rig, &c, target.hips_bone()).unwrap();
+        assert_eq!(text, rig_bvh(&rig, &c, target.hips_bone()).unwrap());
         // Read back as a rig: the same skeleton's rest positions (in the file's units).
         let back = Rig::from_bvh(&text).unwrap_or_else(|e| panic!("{label}: {e}"));
         let rest = rig.rest_world();
@@ -897,4 +897,36 @@ fn an_engines_own_skeleton_given_as_parts_gets_its_local_rotations() {
         Rig::from_parts(vec![("A".into(), None, nan)]),
         Err(RigError::BadTransform { .. })
     ));
+}
+
+#[test]
+fn clips_of_another_rig_are_refused_by_the_writers() {
+    let mixamo = Rig::from_glb(&SampleRig::default().to_glb()).unwrap();
+    let unreal = Rig::from_glb(
+        &SampleRig {
+            naming: Naming::Unreal,
+            ..SampleRig::default()
+        }
+        .to_glb(),
+    )
+    .unwrap();
+    let target = retargeter_of(mixamo.clone());
+    let c = clip(&target, "walk");
+    let e = write_rig_gltf(
+        &unreal,
+        std::slice::from_ref(&c),
+        &target.driven_bones(),
+        target.hips_bone(),
+    )
+    .unwrap_err();
+    assert!(matches!(e, RigError::WrongPose { .. }), "{e}");
+    assert!(matches!(
+        rig_bvh(&unreal, &c, 0),
+        Err(RigError::WrongPose { .. })
+    ));
+    let e = write_rig_gltf(&mixamo, &[c], &[9999], target.hips_bone()).unwrap_err();
+    assert!(e.to_string().contains("bone index 9999"), "{e}");
+    let bvh_rig = Rig::from_bvh(&SampleRig::default().to_bvh()).unwrap();
+    let e = write_rig_gltf(&bvh_rig, &[], &[], 0).unwrap_err();
+    assert!(e.to_string().contains("no glTF document"), "{e}");
 }

@@ -369,7 +369,8 @@ impl CharacterRecorder {
             .zip(bvh_file_names(&names))
         {
             let target = &c.rig.retargeter;
-            let text = rig_bvh(target.rig(), clip, target.hips_bone());
+            let text = rig_bvh(target.rig(), clip, target.hips_bone())
+                .map_err(|e| CliError::Failed(format!("character {}: {e}", c.name)))?;
             staged.write(&format!("{prefix}{file}"), text.into_bytes())?;
         }
         Ok(())

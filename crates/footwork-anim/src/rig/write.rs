@@ -27,6 +27,30 @@ fn node_parent_frame(rig: &Rig, world: &[Similarity], bone: usize) -> Similarity
     }
 }
 
+/// Every pose of `clips` must hold one transform per bone of `rig`, and every bone index
+/// named must be the rig's.
+fn check_clips(
+    rig: &Rig,
+    clips: &[RigClip],
+    bones: impl IntoIterator<Item = usize>,
+) -> Result<(), RigError> {
+    let n = rig.bone_count();
+    if let Some(b) = bones.into_iter().find(|&b| b >= n) {
+        return Err(RigError::BoneMap(format!(
+            "bone index {b}: the rig has {n} bones"
+        )));
+    }
+    for clip in clips {
+        if let Some(p) = clip.frames.iter().find(|p| p.world.len() != n) {
+            return Err(RigError::WrongPose {
+                joints: p.world.len(),
+                expected: n,
+            });
+        }
+    }
+    Ok(())
+}
+
 /// The JSON array of a document member (empty when absent).
 fn member_array(doc: &GltfDocument, key: &str) -> Result<Vec<Box<RawValue>>, RigError> {
     match doc.members.get(key) {
@@ -102,6 +126,7 @@ pub fn write_rig_gltf(
             "the rig has no glTF document to add animations to (it was read from BVH or given as parts)".into(),
         ));
     };
+    check_clips(rig, clips, animated.iter().copied().chain([hips]))?;
     let mut accessors = member_array(doc, "accessors")?;
     let mut views = member_array(doc, "bufferViews")?;
     let mut buffers = member_array(doc, "buffers")?;
@@ -271,10 +296,10 @@ fn bvh_name(name: &str) -> String {
 /// them are left out) playing `clip`: offsets are the rest pose's in the rig's scene axes and
 /// units; each joint's rotation is its turn from rest relative to its parent's (channels
 /// `Zrotation Xrotation Yrotation`, degrees; the root adds `Xposition Yposition Zposition`).
-pub fn rig_bvh(rig: &Rig, clip: &RigClip, root: usize) -> String {
+pub fn rig_bvh(rig: &Rig, clip: &RigClip, root: usize) -> Result<String, RigError> {
+    check_clips(rig, std::slice::from_ref(clip), [root])?;
     let bones = rig.bones();
     let rest = rig.rest_world();
-    let root = root.min(bones.len().saturating_sub(1));
     // The bones of root's tree, in order (parents come first, so one pass finds them).
     let children = |j: usize| (0..bones.len()).filter(move |&c| bones[c].parent == Some(j));
     let mut order = Vec::new();
@@ -358,5 +383,5 @@ pub fn rig_bvh(rig: &Rig, clip: &RigClip, root: usize) -> String {
         out.push_str(line.trim_end());
         out.push('\n');
     }
-    out
+    Ok(out)
 }
