@@ -926,6 +926,22 @@ fn clips_of_another_rig_are_refused_by_the_writers() {
     ));
     let e = write_rig_gltf(&mixamo, &[c], &[9999], target.hips_bone()).unwrap_err();
     assert!(e.to_string().contains("bone index 9999"), "{e}");
+    // A bone map of a larger rig.
+    let unreal_map = BoneMap::detect(&unreal).unwrap();
+    let footwork_rig = Rig::from_bvh(
+        &SampleRig {
+            naming: Naming::Footwork,
+            axes: BoneAxes::Scene,
+            arms: ArmRest::Down,
+            ..SampleRig::default()
+        }
+        .to_bvh(),
+    )
+    .unwrap();
+    assert!(matches!(
+        Retargeter::new(footwork_rig, &unreal_map),
+        Err(RigError::BoneMap(_))
+    ));
     let bvh_rig = Rig::from_bvh(&SampleRig::default().to_bvh()).unwrap();
     let e = write_rig_gltf(&bvh_rig, &[], &[], 0).unwrap_err();
     assert!(e.to_string().contains("no glTF document"), "{e}");

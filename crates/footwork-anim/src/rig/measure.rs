@@ -68,6 +68,12 @@ pub(crate) fn ji(name: &str) -> usize {
 impl RigMeasure {
     /// Measures `rig` with its humanoid bones `map`.
     pub fn new(rig: &Rig, map: &BoneMap) -> Result<Self, RigError> {
+        if map.bones().iter().flatten().any(|&b| b >= rig.bone_count()) {
+            return Err(RigError::BoneMap(format!(
+                "the bone map names bones past this rig's {}: it is another rig's",
+                rig.bone_count()
+            )));
+        }
         let world = rig.rest_world();
         let pos = |joint: &str| map.bone(joint).map(|b| world[b].translation);
         let need = |joint: &str| {
