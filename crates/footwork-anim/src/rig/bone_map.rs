@@ -180,11 +180,18 @@ fn side_word(side: Option<bool>, left: &'static str, right: &'static str) -> &'s
 }
 
 /// A bone name as compared with a convention's: the part after the last `:` (Mixamo's
-/// `mixamorig:` and its numbered variants, FBX namespaces), without Rigify's `DEF-` prefix,
-/// lower case.
+/// `mixamorig:` and its numbered variants, FBX namespaces), without a `mixamorig_` prefix
+/// (as some converters write the namespace) or Rigify's `DEF-`, lower case.
 pub fn normalise(name: &str) -> String {
     let tail = name.rsplit(':').next().unwrap_or(name);
     let tail = tail.strip_prefix("DEF-").unwrap_or(tail);
+    let tail = match tail.strip_prefix("mixamorig") {
+        Some(rest) => {
+            let rest = rest.trim_start_matches(|c: char| c.is_ascii_digit());
+            rest.strip_prefix('_').unwrap_or(tail)
+        }
+        None => tail,
+    };
     tail.to_ascii_lowercase()
 }
 
@@ -353,4 +360,25 @@ fn find_bone(rig: &Rig, convention: Convention, joint: &str) -> Option<usize> {
         let c = c.to_ascii_lowercase();
         rig.bones().iter().position(|b| normalise(&b.name) == c)
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::normalise;
+
+    #[test]
+    fn names_are_compared_without_namespaces_and_prefixes() {
+        for (name, plain) in [
+            ("mixamorig:LeftUpLeg", "leftupleg"),
+            ("mixamorig1:LeftUpLeg", "leftupleg"),
+            ("mixamorig_LeftUpLeg", "leftupleg"),
+            ("mixamorig12_Hips", "hips"),
+            ("Character1:Ns:Hips", "hips"),
+            ("DEF-thigh.L", "thigh.l"),
+            ("thigh_l", "thigh_l"),
+            ("mixamorigHips", "mixamorighips"),
+        ] {
+            assert_eq!(normalise(name), plain, "{name}");
+        }
+    }
 }
