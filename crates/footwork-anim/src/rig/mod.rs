@@ -17,6 +17,28 @@
 //! - [`sample`]: skinned humanoid characters made in code in the common conventions (the
 //!   tests' rigs, and a default character).
 //!
+//! ```
+//! use footwork_anim::rig::sample::SampleRig;
+//! use footwork_anim::rig::{write_rig_gltf, BoneMap, Retargeter, Rig, RigClip};
+//! use footwork_anim::{pose_from_frame, PoseStyle};
+//! use footwork_core::{CharacterInit, World, WorldParams};
+//! // A user's character (here a Mixamo-named one made in code), as the bytes of its .glb.
+//! let glb: Vec<u8> = SampleRig::default().to_glb();
+//! let rig = Rig::from_glb(&glb).unwrap();
+//! let map = BoneMap::detect(&rig).unwrap();
+//! let target = Retargeter::new(rig.clone(), &map).unwrap();
+//! // A character of the rig's size, one frame posed on the rig.
+//! let mut world = World::new(WorldParams::default()).unwrap();
+//! let params = target.measure().character_params();
+//! let id = world.add_character(params, CharacterInit::default()).unwrap();
+//! world.step_n(10).unwrap();
+//! let pose = pose_from_frame(target.proxy_skeleton(), &world.frame(id).unwrap(), &PoseStyle::default()).unwrap();
+//! let frame = target.pose(&pose).unwrap();
+//! let clip = RigClip { name: "stand".into(), frame_time_s: 0.1, frames: vec![frame.clone(), frame] };
+//! let out = write_rig_gltf(&rig, &[clip], &target.driven_bones(), target.hips_bone()).unwrap();
+//! assert!(out.starts_with(b"glTF") && out.len() > glb.len());
+//! ```
+//!
 //! Spaces: the rig's *scene* space is its file's world (glTF's scene, BVH's world) in the
 //! file's own length unit; footwork's world is metres, +Y up. A rig is measured in its scene
 //! space and placed in footwork's world by its facing (see [`RigMeasure`]).
