@@ -946,3 +946,33 @@ fn clips_of_another_rig_are_refused_by_the_writers() {
     let e = write_rig_gltf(&bvh_rig, &[], &[], 0).unwrap_err();
     assert!(e.to_string().contains("no glTF document"), "{e}");
 }
+
+#[test]
+fn the_sample_skin_bends_at_the_joints() {
+    let glb = SampleRig {
+        naming: Naming::Footwork,
+        axes: BoneAxes::Scene,
+        arms: ArmRest::Down,
+        ..SampleRig::default()
+    }
+    .to_glb();
+    let doc = json_of(&glb, false);
+    let attributes = &doc["meshes"][0]["primitives"][0]["attributes"];
+    let w = floats(
+        &doc,
+        bin_of(&glb),
+        attributes["WEIGHTS_0"].as_u64().unwrap() as usize,
+    );
+    let (mut blended, mut rigid) = (0, 0);
+    for v in w.chunks(4) {
+        let sum: f32 = v.iter().sum();
+        assert!((sum - 1.0).abs() < 1.0e-6, "weights {v:?}");
+        if v.iter().filter(|&&x| x > 0.0).count() == 2 {
+            blended += 1
+        } else {
+            rigid += 1
+        }
+    }
+    // Two of each bone tube's three rings are shared with a neighbour, except at the ends.
+    assert!(blended > rigid, "{blended} blended, {rigid} rigid vertices");
+}

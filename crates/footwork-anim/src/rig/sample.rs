@@ -1,7 +1,8 @@
 //! Skinned humanoid characters made in code, in the naming, bone-axis, unit and rest-pose
 //! conventions of the common tools: the rigs the tests read (the project cannot ship third
 //! parties' characters), written as glTF 2.0 (`.glb` or `.gltf` with embedded buffers) or
-//! BVH. Each bone carries a box of mesh skinned to it, with a material and a 1x1 texture.
+//! BVH. Each bone carries a tube of mesh skinned to it (its end rings shared half with the
+//! next bone, so the skin bends at the joints), with a material and a 1x1 texture.
 //!
 //! Proportions are footwork's humanoid's ([`RawSkeleton::humanoid`](crate::RawSkeleton::humanoid))
 //! for the leg length asked, standing on y = 0 facing +Z, then turned and moved as asked.
@@ -17,11 +18,16 @@ use crate::skeleton::{RawJoint, RawSkeleton};
 const PIXEL_PNG_BASE64: &str =
     "iVBORw0KGgoAAAANSUhEUgAAAAEAAAABCAYAAAAfFcSJAAAADUlEQVR42mNkYPhfDwAChwGA60e6kgAAAABJRU5ErkJggg==";
 
-/// Half width of a bone's box, per leg length.
+/// The unit of the mesh's widths, per leg length.
 const BOX_HALF_WIDTH_PER_LEG: f64 = 0.025;
 
-/// A box face: its outward normal and its corners in the box's unit coordinates.
-type Face = (DVec3, [(f64, f64, f64); 4]);
+/// Sides of a bone's tube.
+const TUBE_SIDES: usize = 8;
+
+/// A tube's radius per length of its bone, and its range in units of
+/// [`BOX_HALF_WIDTH_PER_LEG`] (a torso segment is stout, a thigh not a barrel).
+const TUBE_RADIUS_PER_LENGTH: f64 = 0.25;
+const TUBE_RADIUS_RANGE: (f64, f64) = (0.6, 2.4);
 
 /// The bone names of a sample.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -520,13 +526,15 @@ impl SampleRig {
         nodes.push(json!({"name": "Body", "mesh": 0, "skin": 0}));
         scene_nodes.push(mesh_node);
 
-        // One box per bone from its joint to its first child (leaves: a short box).
+        // One tube per bone from its joint to its first child (leaves: a short one), its
+        // end rings weighted half to the neighbouring bone so the skin bends at the joints.
         let half =
             BOX_HALF_WIDTH_PER_LEG * self.leg_length_m * if self.centimetres { 100.0 } else { 1.0 };
         let mut positions: Vec<[f32; 3]> = Vec::new();
         let mut normals: Vec<[f32; 3]> = Vec::new();
         let mut uvs: Vec<[f32; 2]> = Vec::new();
         let mut joints: Vec<[u16; 4]> = Vec::new();
+        let mut weights: Vec<[f32; 4]> = Vec::new();
         let mut indices: Vec<u32> = Vec::new();
         let world: Vec<Similarity> = (0..n)
             .map(|i| {
@@ -549,46 +557,41 @@ impl SampleRig {
                 continue;
             }
             let frame = DQuat::from_rotation_arc(DVec3::Y, axis.normalize());
-            let h = half * world[i].scale;
-            let corner =
-                |x: f64, y: f64, z: f64| a + frame * DVec3::new(x * h, y * axis.length(), z * h);
-            // Six faces, four corners each, flat normals.
-            let faces: [Face; 6] = [
-                (
-                    DVec3::X,
-                    [(1., 0., -1.), (1., 1., -1.), (1., 1., 1.), (1., 0., 1.)],
-                ),
-                (
-                    DVec3::NEG_X,
-                    [(-1., 0., 1.), (-1., 1., 1.), (-1., 1., -1.), (-1., 0., -1.)],
-                ),
-                (
-                    DVec3::Y,
-                    [(-1., 1., -1.), (-1., 1., 1.), (1., 1., 1.), (1., 1., -1.)],
-                ),
-                (
-                    DVec3::NEG_Y,
-                    [(-1., 0., 1.), (-1., 0., -1.), (1., 0., -1.), (1., 0., 1.)],
-                ),
-                (
-                    DVec3::Z,
-                    [(1., 0., 1.), (1., 1., 1.), (-1., 1., 1.), (-1., 0., 1.)],
-                ),
-                (
-                    DVec3::NEG_Z,
-                    [(-1., 0., -1.), (-1., 1., -1.), (1., 1., -1.), (1., 0., -1.)],
-                ),
-            ];
-            for (normal, corners) in faces {
-                let base = positions.len() as u32;
-                let nrm = (frame * normal).normalize();
-                for (k, &(x, y, z)) in corners.iter().enumerate() {
-                    positions.push(corner(x, y, z).as_vec3().to_array());
-                    normals.push(nrm.as_vec3().to_array());
-                    uvs.push([(k % 2) as f32, (k / 2) as f32]);
-                    joints.push([i as u16, 0, 0, 0]);
+            let radius = (TUBE_RADIUS_PER_LENGTH * axis.length())
+                .clamp(TUBE_RADIUS_RANGE.0 * half, TUBE_RADIUS_RANGE.1 * half);
+            let base = positions.len() as u32;
+            let ring_len = TUBE_SIDES + 1;
+            for (r, t) in [0.0, 0.5, 1.0].into_iter().enumerate() {
+                let (js, ws): ([u16; 4], [f32; 4]) = match (r, bones[i].parent, child) {
+                    (0, Some(p), _) => ([i as u16, p as u16, 0, 0], [0.5, 0.5, 0.0, 0.0]),
+                    (2, _, Some(c)) => ([i as u16, c as u16, 0, 0], [0.5, 0.5, 0.0, 0.0]),
+                    _ => ([i as u16, 0, 0, 0], [1.0, 0.0, 0.0, 0.0]),
+                };
+                for k in 0..ring_len {
+                    let theta = core::f64::consts::TAU * k as f64 / TUBE_SIDES as f64;
+                    let (sin, cos) = libm::sincos(theta);
+                    let radial = frame * DVec3::new(cos, 0.0, sin);
+                    positions.push((a + axis * t + radial * radius).as_vec3().to_array());
+                    normals.push(radial.normalize().as_vec3().to_array());
+                    uvs.push([k as f32 / TUBE_SIDES as f32, t as f32]);
+                    joints.push(js);
+                    weights.push(ws);
                 }
-                indices.extend([base, base + 2, base + 1, base, base + 3, base + 2]);
+            }
+            for r in 0..2u32 {
+                for k in 0..TUBE_SIDES as u32 {
+                    let v0 = base + r * ring_len as u32 + k;
+                    let (v1, v2, v3) = (v0 + 1, v0 + ring_len as u32, v0 + ring_len as u32 + 1);
+                    // Wound so that the faces look outward.
+                    let p = |v: u32| DVec3::from_array(positions[v as usize].map(f64::from));
+                    let n = DVec3::from_array(normals[v0 as usize].map(f64::from));
+                    let outward = (p(v1) - p(v0)).cross(p(v2) - p(v0)).dot(n) > 0.0;
+                    if outward {
+                        indices.extend([v0, v1, v2, v1, v3, v2]);
+                    } else {
+                        indices.extend([v0, v2, v1, v1, v2, v3]);
+                    }
+                }
             }
         }
         let ibm: Vec<f32> = world
@@ -641,8 +644,8 @@ impl SampleRig {
                 .collect(),
             Some(34962),
         );
-        let weights: Vec<f32> = (0..count).flat_map(|_| [1.0f32, 0.0, 0.0, 0.0]).collect();
-        let v_wgt = view(&mut bin, f32s(&weights), Some(34962));
+        let flat_weights: Vec<f32> = weights.iter().flatten().copied().collect();
+        let v_wgt = view(&mut bin, f32s(&flat_weights), Some(34962));
         let v_idx = view(
             &mut bin,
             indices.iter().flat_map(|i| i.to_le_bytes()).collect(),
