@@ -24,9 +24,10 @@ const BOX_HALF_WIDTH_PER_LEG: f64 = 0.025;
 /// Sides of a bone's tube.
 const TUBE_SIDES: usize = 8;
 
-/// A tube's radius per length of its bone, and its range in units of
-/// [`BOX_HALF_WIDTH_PER_LEG`] (a torso segment is stout, a thigh not a barrel).
+/// A tube's radius per length of its bone.
 const TUBE_RADIUS_PER_LENGTH: f64 = 0.25;
+/// The range of a tube's radius, in units of [`BOX_HALF_WIDTH_PER_LEG`] (a short torso
+/// segment stays stout, a thigh does not become a barrel).
 const TUBE_RADIUS_RANGE: (f64, f64) = (0.6, 2.4);
 
 /// The bone names of a sample.
