@@ -32,6 +32,8 @@ pub struct CharacterRig {
     pub retargeter: Retargeter,
     /// The glTF written for it (`None` for a BVH rig).
     pub gltf_file: Option<String>,
+    /// The naming convention its bones were found by (`None`: all from a bone map).
+    pub convention: Option<footwork_anim::rig::Convention>,
 }
 
 /// The glTF file written for a rig at `path` whose output is named `stem`: `STEM.glb` or
@@ -111,7 +113,13 @@ impl CharacterRig {
             path: path.to_path_buf(),
             retargeter,
             gltf_file: gltf_file(path, stem),
+            convention: map.convention,
         })
+    }
+
+    /// How its humanoid bones were found: the naming convention, or "bone map".
+    pub fn convention_name(&self) -> &'static str {
+        self.convention.map_or("bone map", |c| c.name())
     }
 
     /// The name of the glTF file written for this rig (`None` for a BVH rig: it has no mesh

@@ -204,6 +204,16 @@ fn run(
     let mut options = export.run_options();
     if let Some(path) = character {
         let rig = footwork_cli::character::CharacterRig::load(&path, bone_map.as_deref())?;
+        let m = rig.retargeter.measure();
+        println!(
+            "character {}: {} bones ({}), leg rest length {:.3} m, hip half width {:.3} m, foot {:.3} m",
+            path.display(),
+            rig.retargeter.rig().bone_count(),
+            rig.convention_name(),
+            m.leg_rest_length_m(),
+            m.hip_half_width_m(),
+            m.foot_length_m()
+        );
         options.character = Some(std::sync::Arc::new(rig));
     }
     footwork_cli::run_command(scenario, out, &options)

@@ -340,6 +340,12 @@ fn a_scenarios_model_key_puts_that_character_on_its_own_rig() {
         ],
     );
     assert_eq!(out.status.code(), Some(0), "{}", stderr_of(&out));
+    // What was found and measured is stated (the Mixamo sample: 27 bones, a 1 m leg).
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        stdout.contains("character other.glb: 27 bones (Mixamo / CMU / footwork), leg rest length 1.000 m, hip half width 0.100 m, foot 0.200 m"),
+        "{stdout}"
+    );
     let read = |f: &str| std::fs::read(dir.path(f)).unwrap();
     let names = |f: &str| -> Vec<String> {
         glb_json(&read(f))["animations"]
