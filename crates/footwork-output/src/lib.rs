@@ -16,6 +16,7 @@
 
 #![warn(missing_docs)]
 
+pub mod character;
 pub mod export;
 pub mod output;
 pub mod plot;
@@ -113,6 +114,8 @@ pub struct RunOptions {
     pub export: ExportSettings,
     /// Show a progress bar on a terminal when the run takes more than about a second.
     pub progress: bool,
+    /// The user's rig the animated characters are also written on (`--character`).
+    pub character: Option<std::sync::Arc<character::CharacterRig>>,
 }
 
 /// What a finished run measured, returned by [`write_run_outputs`].
@@ -129,12 +132,16 @@ pub struct RunOutcome {
 /// Forwards every frame to the exporter and then to the caller's observer.
 struct Observers<'a, 'b> {
     exporter: Exporter<'b>,
+    character: Option<character::CharacterRecorder>,
     extra: &'a mut dyn Observer,
 }
 
 impl Observer for Observers<'_, '_> {
     fn on_frame(&mut self, world: &footwork_core::World) {
         self.exporter.on_frame(world);
+        if let Some(c) = &mut self.character {
+            c.on_frame(world);
+        }
         self.extra.on_frame(world);
     }
 }
@@ -150,7 +157,12 @@ fn animated_names(report: &RunReport, options: &RunOptions) -> Vec<String> {
 }
 
 /// The files a run writes for `report` with `options`, sorted (relative paths).
-fn output_files(report: &RunReport, plots: &[report::Plot], options: &RunOptions) -> Vec<String> {
+fn output_files(
+    scenario: &Scenario,
+    report: &RunReport,
+    plots: &[report::Plot],
+    options: &RunOptions,
+) -> Vec<String> {
     let mut files = vec!["trajectory.csv".to_string()];
     let animated = animated_names(report, options);
     if !animated.is_empty() {
@@ -159,6 +171,7 @@ fn output_files(report: &RunReport, plots: &[report::Plot], options: &RunOptions
             let names: Vec<&str> = animated.iter().map(String::as_str).collect();
             files.extend(export::bvh_file_names(&names));
         }
+        files.extend(character::output_files(scenario, options, &animated));
     }
     for p in plots {
         files.push(format!("plots/{}.svg", p.stem));
@@ -195,7 +208,7 @@ fn summary_with_plots(
     options: &RunOptions,
     plots: &[report::Plot],
 ) -> Summary {
-    let files = output_files(report, plots, options);
+    let files = output_files(scenario, report, plots, options);
     let e = &options.export;
     let animation = AnimationSummary {
         fps: e.fps,
@@ -274,6 +287,16 @@ pub fn render_run(
     observer: &mut dyn Observer,
     progress: Option<Progress>,
 ) -> Result<(RunReport, Summary), OutputError> {
+    // The users' rigs, read before the run; they size their characters where the scenario
+    // does not.
+    let rigs = character::rigs_for(scenario, options)?;
+    let sized;
+    let scenario = if rigs.iter().any(Option::is_some) {
+        sized = character::sized(scenario, &rigs);
+        &sized
+    } else {
+        scenario
+    };
     let scene = scenario.build()?;
     let characters: Vec<(usize, String)> = scene
         .characters
@@ -282,7 +305,10 @@ pub fn render_run(
         .collect();
     let geometry = footwork_anim::WorldGeometry::from_world(&scene.world);
     let duration_s = scene.step_count() as f64 * scene.world.dt_s();
+    let animate = options.export.animate.min(characters.len());
+    let character = character::CharacterRecorder::new(&characters[..animate], &rigs);
     let mut observers = Observers {
+        character,
         exporter: Exporter::new(
             staged,
             prefix,
@@ -300,6 +326,11 @@ pub fn render_run(
         footwork_scenes::run_scene_tracing(scene, &mut observers, report::PLOTTED_CHARACTERS);
     let wall_time_s = started.elapsed().as_secs_f64();
     let animated = observers.exporter.finish()?;
+    if let Some(c) = observers.character {
+        if !animated.is_empty() {
+            c.finish(staged, prefix, options.export.fps)?;
+        }
+    }
 
     let plots = report::plots(&report);
     for p in &plots {
