@@ -4,6 +4,7 @@
 
 pub mod gait_metrics;
 pub mod scenes;
+pub mod transitions;
 
 /// The mean and the (population) standard deviation of `xs`.
 pub fn mean_and_sd(xs: &[f64]) -> (f64, f64) {

@@ -1,0 +1,244 @@
+//! Issue 24: whole runs through every kind of transition the issue lists (a start from
+//! standing and a stop, turns up to 135 degrees, speed changes over 0.5-1.8 m/s, stairs up
+//! and down with rises up to 0.18 m, slopes up to 10 degrees, hills, walk -> run -> walk, and
+//! the built-ins stairs, slope, terrain_path and walk_path), with both leg models. Each test
+//! prints, per run, the largest CoM velocity change in one 10 ms frame and the peak leg force
+//! (walking and running apart, the whole run, no settling time left out), and the start and
+//! stop figures: `cargo test --release -p footwork-core --test transitions -- --nocapture`.
+//!
+//! What each asserts: no run falls and every path reaches its goal; the limits the gait
+//! already meets are asserted where the test says so (see `assert_limits`).
+
+mod support;
+
+use footwork_core::*;
+use support::transitions::{
+    hills, measure_run, path, slope, stairs, velocity, Run, RunFigures, LEG_MODELS,
+};
+
+fn params(leg_model: LegModel) -> CharacterParams {
+    CharacterParams {
+        leg_model,
+        ..Default::default()
+    }
+}
+
+/// Runs `make(leg)` for both leg models, prints the table, asserts no fall and every path's
+/// goal, and returns the figures.
+fn run_all(kind: &str, make: impl Fn(&str, LegModel) -> Vec<Run>) -> Vec<RunFigures> {
+    // One print per test: the tests run in parallel.
+    let mut log = format!("{kind}\n{}\n", RunFigures::HEADER);
+    let mut figures = Vec::new();
+    let mut bad = Vec::new();
+    for (leg_name, leg) in LEG_MODELS {
+        for run in make(leg_name, leg) {
+            let f = measure_run(&run);
+            log += &format!("{}\n", f.row());
+            for over in f.over_limits() {
+                log += &format!("  over the issue's limits: {over}\n");
+            }
+            if f.fell {
+                bad.push(format!("{}: fell", f.name));
+            }
+            let is_path = run
+                .commands
+                .iter()
+                .any(|(_, c)| matches!(c, Command::Path { .. }));
+            if is_path && !f.goal_reached {
+                bad.push(format!("{}: did not reach its goal", f.name));
+            }
+            figures.push(f);
+        }
+    }
+    println!("{log}");
+    assert!(bad.is_empty(), "{kind}: {bad:#?}");
+    figures
+}
+
+fn name(kind: &str, leg: &str) -> String {
+    format!("{kind} ({leg})")
+}
+
+#[test]
+fn start_from_standing_and_stop() {
+    let figures = run_all("start and stop", |leg_name, leg| {
+        [0.5, 1.0, 1.3, 1.8]
+            .into_iter()
+            .map(|v| Run {
+                name: name(&format!("stand 1 s, walk {v} m/s 6 s, stand"), leg_name),
+                terrain: Terrain::flat(),
+                params: params(leg),
+                commands: vec![
+                    (0.0, Command::Stand),
+                    (1.0, velocity(0.0, v)),
+                    (7.0, Command::Stand),
+                ],
+                duration_s: 11.0,
+                pushes: Vec::new(),
+            })
+            .collect()
+    });
+    for f in &figures {
+        println!(
+            "{}: feet at the end {:.3} m apart sideways, {:.3} m fore-aft",
+            f.name, f.final_feet_xz_m.x, f.final_feet_xz_m.y
+        );
+    }
+}
+
+#[test]
+fn turns_up_to_135_degrees() {
+    run_all("turns", |leg_name, leg| {
+        let mut runs: Vec<Run> = [45.0, 90.0, 135.0]
+            .into_iter()
+            .map(|deg| Run {
+                name: name(&format!("1.2 m/s, turn {deg} deg at 5 s"), leg_name),
+                terrain: Terrain::flat(),
+                params: params(leg),
+                commands: vec![(0.0, velocity(0.0, 1.2)), (5.0, velocity(deg, 1.2))],
+                duration_s: 10.0,
+                pushes: Vec::new(),
+            })
+            .collect();
+        runs.push(Run {
+            name: name("path with two sharp corners at 1.2 m/s", leg_name),
+            terrain: Terrain::flat(),
+            params: params(leg),
+            commands: vec![(0.0, path(&[(0.0, 4.0), (3.0, 4.0), (3.0, 8.0)], 1.2))],
+            duration_s: 16.0,
+            pushes: Vec::new(),
+        });
+        runs.push(Run {
+            name: name("walk_path (built-in)", leg_name),
+            terrain: Terrain::flat(),
+            params: params(leg),
+            commands: vec![(0.0, path(&[(0.0, 4.0), (3.0, 7.0), (6.0, 7.0)], 1.0))],
+            duration_s: 20.0,
+            pushes: Vec::new(),
+        });
+        runs
+    });
+}
+
+#[test]
+fn speed_changes_over_0_5_to_1_8_mps() {
+    run_all("speed changes", |leg_name, leg| {
+        [[0.6, 1.6, 0.8], [0.5, 1.8, 0.5], [1.0, 1.4, 1.0]]
+            .into_iter()
+            .map(|[a, b, c]| Run {
+                name: name(&format!("{a} -> {b} -> {c} m/s"), leg_name),
+                terrain: Terrain::flat(),
+                params: params(leg),
+                commands: vec![
+                    (0.0, velocity(0.0, a)),
+                    (4.0, velocity(0.0, b)),
+                    (8.0, velocity(0.0, c)),
+                ],
+                duration_s: 12.0,
+                pushes: Vec::new(),
+            })
+            .collect()
+    });
+}
+
+#[test]
+fn stairs_up_and_down_with_rises_up_to_0_18_m() {
+    run_all("stairs", |leg_name, leg| {
+        [0.1, 0.15, 0.18]
+            .into_iter()
+            .map(|rise| Run {
+                name: name(
+                    &format!("stairs of {rise} m at 0.8 m/s{}", built_in(rise == 0.15)),
+                    leg_name,
+                ),
+                terrain: stairs(rise),
+                params: params(leg),
+                commands: vec![(0.0, path(&[(0.0, 8.0)], 0.8))],
+                duration_s: 16.0,
+                pushes: Vec::new(),
+            })
+            .collect()
+    });
+}
+
+fn built_in(yes: bool) -> &'static str {
+    if yes {
+        " (built-in)"
+    } else {
+        ""
+    }
+}
+
+#[test]
+fn slopes_up_to_10_degrees() {
+    run_all("slopes", |leg_name, leg| {
+        [5.0, 10.0]
+            .into_iter()
+            .map(|deg| Run {
+                name: name(
+                    &format!("slope of {deg} deg at 0.8 m/s{}", built_in(deg == 10.0)),
+                    leg_name,
+                ),
+                terrain: slope(deg),
+                params: params(leg),
+                commands: vec![(0.0, path(&[(0.0, 15.0)], 0.8))],
+                duration_s: 22.0,
+                pushes: Vec::new(),
+            })
+            .collect()
+    });
+}
+
+#[test]
+fn hills_of_terrain_path() {
+    run_all("hills", |leg_name, leg| {
+        vec![
+            Run {
+                name: name("terrain_path (built-in)", leg_name),
+                terrain: hills(),
+                params: params(leg),
+                commands: vec![(
+                    0.0,
+                    path(&[(1.0, 4.0), (4.0, 6.0), (5.0, 10.0), (2.0, 13.0)], 0.9),
+                )],
+                duration_s: 24.0,
+                pushes: Vec::new(),
+            },
+            Run {
+                name: name("hills straight at 1.3 m/s", leg_name),
+                terrain: hills(),
+                params: params(leg),
+                commands: vec![(0.0, velocity(20.0, 1.3))],
+                duration_s: 12.0,
+                pushes: Vec::new(),
+            },
+        ]
+    });
+}
+
+#[test]
+fn walk_to_run_to_walk() {
+    run_all("walk -> run -> walk", |leg_name, leg| {
+        let schedule = [
+            (0.0, 1.0),
+            (3.0, 1.6),
+            (4.5, 2.0),
+            (6.0, 2.5),
+            (7.0, 3.0),
+            (10.0, 2.5),
+            (11.0, 1.8),
+            (12.5, 1.0),
+        ];
+        vec![Run {
+            name: name("walk_to_run (built-in)", leg_name),
+            terrain: Terrain::flat(),
+            params: params(leg),
+            commands: schedule
+                .iter()
+                .map(|&(t, v)| (t, velocity(0.0, v)))
+                .collect(),
+            duration_s: 16.0,
+            pushes: Vec::new(),
+        }]
+    });
+}
