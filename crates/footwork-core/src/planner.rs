@@ -4,6 +4,7 @@
 
 use glam::{DVec2, DVec3};
 
+use crate::character::Gait;
 use crate::params::CharacterParams;
 use crate::surface::Surface;
 
@@ -105,7 +106,7 @@ pub(crate) fn urgent_speed_error_mps(
     single_support_s: f64,
     omega: f64,
 ) -> f64 {
-    if speed_cmd_mps <= 0.05 {
+    if !Gait::is_moving(speed_cmd_mps) {
         return URGENT_SPEED_ERROR_MPS;
     }
     URGENT_SPEED_ERROR_MPS + steady_speed_swing_mps(speed_cmd_mps * step_s, single_support_s, omega)
@@ -245,7 +246,7 @@ pub(crate) fn plan_foothold(
     let speed_cmd = i.desired_speed_mps;
     // The foothold, and the steady gait's forward offset: the capture point lies this far
     // past the foothold at touchdown (0 when stopping).
-    let (mut target, steady_forward_offset_m) = if speed_cmd > 0.05 {
+    let (mut target, steady_forward_offset_m) = if Gait::is_moving(speed_cmd) {
         // Walking: short of the capture point by the offsets of a steady gait, so the
         // body moves on past the foot at the commanded speed. The hips already stand
         // apart, so only the remaining width swings the body sideways.

@@ -5,7 +5,7 @@
 use glam::DVec3;
 
 use super::shared::{heading_of, horizontal, wrap_angle, Desired};
-use super::state::GaitPhase;
+use super::state::{Gait, GaitPhase};
 use super::{Character, StepContext};
 
 /// What the character is asked to do.
@@ -85,7 +85,7 @@ impl Character {
                             max_speed_mps: max_speed,
                             clamped_mps: v,
                             speed_mps: speed,
-                            heading_rad: (speed > 0.05).then(|| heading_of(v)),
+                            heading_rad: Gait::is_moving(speed).then(|| heading_of(v)),
                         };
                         self.cache.command = Some(m);
                         m
@@ -189,7 +189,7 @@ impl Character {
         };
         let speed = v_cmd.speed.min(s.speed_limit_mps).min(stairs_limit);
         // A running flight keeps the integral; a drop's flight clears it.
-        if speed < 0.05 || (s.phase == GaitPhase::Flight && !s.run.active) {
+        if !Gait::is_moving(speed) || (s.phase == GaitPhase::Flight && !s.run.active) {
             s.speed_error_integral_m = 0.0;
             return v_cmd;
         }

@@ -64,7 +64,7 @@ impl Character {
                         let trailing = swing.other();
                         let (_, double_support_s) = self.step_timing();
                         if self.state.feet[trailing.index()].contact == FootContact::Stance {
-                            let walking = v_cmd.speed > 0.05;
+                            let walking = Gait::is_moving(v_cmd.speed);
                             if walking
                                 && !quick
                                 && double_support_s >= ctx.dt_s
@@ -130,7 +130,7 @@ impl Character {
         if share > 0.0 {
             self.push_along_trailing_leg(trailing, v_cmd, share, supports, ctx, out);
         }
-        if done || v_cmd.speed <= 0.05 {
+        if done || !Gait::is_moving(v_cmd.speed) {
             self.state.push_off_left_n_s = 0.0;
             self.state.double_support_left_s = 0.0;
             if self.needs_step(ctx, v_cmd, heading_target) {
@@ -182,13 +182,14 @@ impl Character {
             }
         };
         let swing = self.params.swing_duration_s;
-        let (step_s, double_support_s) =
-            if speed <= 0.05 || !self.ground_is_level_over(ctx, desired * steady_step_s) {
-                (swing, 0.0)
-            } else {
-                let swing = swing.min(MAX_SWING_SHARE_OF_STEP * steady_step_s);
-                (steady_step_s, steady_step_s - swing)
-            };
+        let (step_s, double_support_s) = if !Gait::is_moving(speed)
+            || !self.ground_is_level_over(ctx, desired * steady_step_s)
+        {
+            (swing, 0.0)
+        } else {
+            let swing = swing.min(MAX_SWING_SHARE_OF_STEP * steady_step_s);
+            (steady_step_s, steady_step_s - swing)
+        };
         self.cache.timing = StepTiming {
             desired_speed_mps: speed,
             step_s,
@@ -237,7 +238,7 @@ impl Character {
         v_cmd: Desired,
         heading_target: f64,
     ) -> bool {
-        if v_cmd.speed > 0.05 {
+        if Gait::is_moving(v_cmd.speed) {
             return true;
         }
         let poly = self.support_polygon();
@@ -423,7 +424,7 @@ impl Character {
         ctx: &StepContext,
     ) -> f64 {
         let speed_cmd = v_cmd.speed;
-        if !self.params.push_off_enabled || speed_cmd < 0.05 {
+        if !self.params.push_off_enabled || !Gait::is_moving(speed_cmd) {
             return 0.0;
         }
         let c = v_cmd.dir;

@@ -297,7 +297,7 @@ impl Character {
         }
         let off = horizontal(self.state.body.vel) - v_cmd.vel;
         let urgent = self.urgent_speed_error_now(ctx, sides[0], v_cmd);
-        let steady = v_cmd.speed > 0.05
+        let steady = Gait::is_moving(v_cmd.speed)
             && off.length_squared() < urgent * urgent
             && sides[..n].iter().all(|&side| self.on_a_level_step(side));
         if steady {

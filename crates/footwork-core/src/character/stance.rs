@@ -5,7 +5,7 @@ use glam::{DQuat, DVec2, DVec3};
 
 use super::context::record_plank_impulse;
 use super::shared::{xz, Desired};
-use super::state::Side;
+use super::state::{Gait, Side};
 use super::supports::Supports;
 use super::{Character, StepContext, StepOutput};
 use crate::planner::{pendulum_frequency_squared, MIN_PENDULUM_HEIGHT_M};
@@ -56,7 +56,7 @@ impl Character {
             .map(|i| xz(self.state.feet[sides[i].index()].pos_world))
             .sum::<DVec2>()
             * share;
-        let p_des = if n == 2 && v_cmd.speed < 0.05 {
+        let p_des = if n == 2 && !Gait::is_moving(v_cmd.speed) {
             // Standing: capture-point feedback toward the middle of the feet.
             let omega = omega_sq.sqrt();
             let xi = x + v / omega;
@@ -72,7 +72,7 @@ impl Character {
             // of pressure following the CoM over a share of the sole's length, so the body
             // pivots about a point that moves with it rather than about the ankle (a
             // smaller swing of the speed within the step, as a person's foot gives).
-            let roll = if n == 1 && v_cmd.speed > 0.05 && self.on_a_level_step(sides[0]) {
+            let roll = if n == 1 && Gait::is_moving(v_cmd.speed) && self.on_a_level_step(sides[0]) {
                 let hl = 0.5 * self.params.foot_length_m;
                 c * ((x - contact).dot(c).clamp(-hl, hl) * FOOT_ROLL_SHARE)
             } else {

@@ -203,10 +203,17 @@ impl Gait {
     /// Commanded speed (m/s) at or below which the character stands.
     pub const STANDING_SPEED_MPS: f64 = 0.05;
 
+    /// Whether a commanded horizontal speed `speed_mps` (m/s) asks the character to move
+    /// (above [`Self::STANDING_SPEED_MPS`]) rather than stand: the one test every stage uses.
+    #[inline(always)]
+    pub fn is_moving(speed_mps: f64) -> bool {
+        speed_mps > Self::STANDING_SPEED_MPS
+    }
+
     /// The gait for commanded horizontal speed `speed_mps` (m/s), leg rest length `leg_m`
     /// (m) and gravity `g` (m/s^2), coming from gait `previous`.
     pub fn for_speed(previous: Gait, speed_mps: f64, leg_m: f64, g: f64) -> Gait {
-        if speed_mps <= Self::STANDING_SPEED_MPS {
+        if !Self::is_moving(speed_mps) {
             return Gait::Standing;
         }
         let froude = speed_mps * speed_mps / (g * leg_m);
