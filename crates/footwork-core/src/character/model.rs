@@ -12,6 +12,9 @@ pub(crate) struct CharacterModel {
     /// Lateral offset of the hips from the CoM in the body frame, m (0 for a point-mass
     /// body, whose legs meet at the CoM).
     pub hip_half_width_m: f64,
+    /// The reach of a leg on its toe, m: the rest length and the heel's rise
+    /// ([`HEEL_RISE_SHARE_OF_FOOT`] of the foot's length).
+    pub toe_reach_m: f64,
 }
 
 impl CharacterModel {
@@ -24,6 +27,11 @@ impl CharacterModel {
             } else {
                 0.0
             },
+            toe_reach_m: params.leg_rest_length_m + HEEL_RISE_SHARE_OF_FOOT * params.foot_length_m,
         }
     }
 }
+
+/// How far the heel rises when a leg pushes off on its toe, as a share of the foot's length:
+/// the leg's contact moves to the toe and the leg reaches that much farther.
+pub(crate) const HEEL_RISE_SHARE_OF_FOOT: f64 = 0.5;

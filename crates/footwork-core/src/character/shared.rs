@@ -273,17 +273,13 @@ impl Character {
     }
 
     /// The reach of a leg on its toe, m: the rest length and the heel's rise
-    /// ([`HEEL_RISE_SHARE_OF_FOOT`] of the foot's length). A walking double support's trailing
+    /// (`model::HEEL_RISE_SHARE_OF_FOOT` of the foot's length), compiled into the model. A walking double support's trailing
     /// leg and a running stance leg push off this far.
     #[inline(always)]
     pub(super) fn toe_reach_m(&self) -> f64 {
-        self.params.leg_rest_length_m + HEEL_RISE_SHARE_OF_FOOT * self.params.foot_length_m
+        self.model.toe_reach_m
     }
 }
-
-/// How far the heel rises when a leg pushes off on its toe, as a share of the foot's length:
-/// the leg's contact moves to the toe and the leg reaches that much farther.
-const HEEL_RISE_SHARE_OF_FOOT: f64 = 0.5;
 
 /// The smallest vertical component of a level surface's normal (within about 2.6 degrees).
 pub(super) const LEVEL_NORMAL_Y: f64 = 0.999;

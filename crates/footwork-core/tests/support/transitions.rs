@@ -48,6 +48,8 @@ pub struct RunFigures {
     pub steps: u32,
     /// Whether the character fell.
     pub fell: bool,
+    /// When it fell, s.
+    pub fall_time_s: Option<f64>,
     /// Whether a path command's goal was reached.
     pub goal_reached: bool,
     /// Seconds from the first moving command to the first lift-off after it.
@@ -79,7 +81,7 @@ impl RunFigures {
     /// The header of [`RunFigures::row`].
     pub const HEADER: &'static str =
         "| run | walk dv (m/s) @ t | walk force (BW) @ t | run dv @ t | \
-run force | steps | fell | goal | first lift (s) | steps to speed | steps to stand |";
+run force | steps | fell at (s) | goal | first lift (s) | steps to speed | steps to stand |";
 
     /// One table row for the logs.
     pub fn row(&self) -> String {
@@ -96,7 +98,7 @@ run force | steps | fell | goal | first lift (s) | steps to speed | steps to sta
             self.run_dv_time_s,
             self.run_force_bw,
             self.steps,
-            self.fell,
+            opt(self.fall_time_s),
             self.goal_reached,
             opt(self.first_lift_after_start_s),
             opt_n(self.steps_to_speed),
@@ -259,6 +261,7 @@ pub fn measure_run(run: &Run) -> RunFigures {
     let s = w.state(id).unwrap();
     fig.steps = last.steps;
     fig.fell = s.fall_time_s.is_some();
+    fig.fall_time_s = s.fall_time_s;
     fig.goal_reached = s.goal_reached;
     // The feet in the heading's frame: x to the left, z forward.
     let (sin_h, cos_h) = last.heading_rad.sin_cos();
