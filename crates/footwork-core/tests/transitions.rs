@@ -6,8 +6,11 @@
 //! (walking and running apart, the whole run, no settling time left out), and the start and
 //! stop figures: `cargo test --release -p footwork-core --test transitions -- --nocapture`.
 //!
-//! What each asserts: no run falls and every path reaches its goal; the limits the gait
-//! already meets are asserted where the test says so (see `assert_limits`).
+//! What each asserts: no run falls and every path reaches its goal, and a start from standing
+//! follows the issue's start rule (first lift-off within 0.3 s, the speed in three steps or
+//! fewer). The per-frame dv and leg-force limits and the stop rule are printed (with "over
+//! the issue's limits" lines) but not yet asserted: the gait does not meet them yet
+//! (docs/reliability.md, "Transitions").
 
 mod support;
 
@@ -78,12 +81,27 @@ fn start_from_standing_and_stop() {
             })
             .collect()
     });
+    let mut bad = Vec::new();
     for f in &figures {
         println!(
             "{}: feet at the end {:.3} m apart sideways, {:.3} m fore-aft",
             f.name, f.final_feet_xz_m.x, f.final_feet_xz_m.y
         );
+        // The issue's start rule: the first step lifts within 0.3 s of the command, and the
+        // commanded speed (within 10%) is reached in three steps or fewer.
+        match f.first_lift_after_start_s {
+            Some(t) if t <= 0.3 => {}
+            t => bad.push(format!(
+                "{}: first lift-off {t:?} s after the start",
+                f.name
+            )),
+        }
+        match f.steps_to_speed {
+            Some(n) if n <= 3 => {}
+            n => bad.push(format!("{}: speed reached after {n:?} steps", f.name)),
+        }
     }
+    assert!(bad.is_empty(), "{bad:#?}");
 }
 
 #[test]
