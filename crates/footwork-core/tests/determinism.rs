@@ -134,6 +134,6 @@ fn setting_the_body_velocity_it_already_has_changes_no_bit() {
     assert_ne!(world_digest(&plain), world_digest(&touched));
 }
 
-const GOLDEN_WALK: u64 = 0xb612_0ecb_1937_3bc0;
-const GOLDEN_BRIDGE: u64 = 0xd9ce_782b_35a9_d2e7;
-const GOLDEN_CROWD: u64 = 0x8f33_4269_36ad_0602;
+const GOLDEN_WALK: u64 = 0xc768_0284_847f_5e32;
+const GOLDEN_BRIDGE: u64 = 0xcb8d_ee73_dfcf_8772;
+const GOLDEN_CROWD: u64 = 0x6b35_69ac_b75d_b1ba;

@@ -57,6 +57,9 @@ pub(crate) struct StepTiming {
     pub double_support_s: f64,
     /// Alexander's step duration at the commanded speed, s (the running cycle's step).
     pub steady_step_s: f64,
+    /// Whether the CoM is on a staircase or within the gait's margin of one (`gait.rs`):
+    /// there the step keeps its hard landings.
+    pub near_stairs: bool,
 }
 
 impl StepCache {

@@ -212,4 +212,4 @@ const SPEED_INTEGRAL_GAIN_PER_S: f64 = 0.5;
 
 /// How far before a staircase (and after it) the commanded speed is held to one tread per
 /// swing, m: enough for two steps to slow down from a brisk walk.
-const STAIRS_SLOW_DOWN_MARGIN_M: f64 = 1.5;
+pub(super) const STAIRS_SLOW_DOWN_MARGIN_M: f64 = 1.5;

@@ -58,23 +58,43 @@ impl Character {
                         .then(|| self.reachable_foothold(ctx, swing, late))
                         .flatten();
                     if let Some(target) = target {
-                        // A swing cut short (quick steps) is a recovery: no double support.
+                        // A swing cut short (quick steps) is a recovery: no double support
+                        // of the steady gait's timing.
                         let quick = f.swing_duration_s + 1e-9 < self.nominal_swing_s();
                         self.touch_down(ctx, swing, target, out);
                         let trailing = swing.other();
                         let (_, double_support_s) = self.step_timing();
                         if self.state.feet[trailing.index()].contact == FootContact::Stance {
-                            let walking = Gait::is_moving(v_cmd.speed);
-                            if walking
-                                && !quick
-                                && double_support_s >= ctx.dt_s
-                                && self.on_a_level_step(swing)
-                            {
+                            // Away from stairs, a soft landing: the push-off (none standing)
+                            // at most at its peak acceleration, a larger one over a double
+                            // support of as many steps as it needs, and both feet down until
+                            // the leading leg carries the body. On and near stairs, the
+                            // former step (see `Character::leg_load_cap`).
+                            let soft = !self.cache.timing.near_stairs;
+                            let steady_s = if !quick && self.on_a_level_step(swing) {
+                                double_support_s
+                            } else {
+                                0.0
+                            };
+                            let u = self.push_off_size(trailing, swing, v_cmd, ctx);
+                            let ds = if soft {
+                                let per_step_n_s =
+                                    MAX_PUSH_OFF_ACCELERATION_MPS2 * self.params.mass_kg * ctx.dt_s;
+                                let spread_s = ctx.dt_s * (u / per_step_n_s).ceil();
+                                let landing_s = if self.leg_carries(swing) {
+                                    0.0
+                                } else {
+                                    ctx.dt_s
+                                };
+                                steady_s.max(spread_s).max(landing_s)
+                            } else {
+                                steady_s
+                            };
+                            if Gait::is_moving(v_cmd.speed) && ds >= ctx.dt_s {
                                 // Both feet carry the body for the double support, and the
                                 // trailing leg's push-off is spread over it.
-                                let u = self.push_off_size(trailing, swing, v_cmd, ctx);
                                 self.state.push_off_left_n_s = u;
-                                self.state.double_support_left_s = double_support_s;
+                                self.state.double_support_left_s = ds;
                                 self.state.phase = GaitPhase::Stepping { swing: trailing };
                             } else {
                                 push_off_n_s =
@@ -121,12 +141,17 @@ impl Character {
         // at the toe): it carries load without pulling the body back.
         let f = &mut self.state.feet[trailing.index()];
         f.leg_target_length_m = f.leg_length_m.clamp(l, toe_reach);
+        // Away from stairs the trailing foot lifts only once the leading leg carries the body
+        // (it landed at full reach and the body has come over it), or after
+        // [`MAX_LANDING_WAIT_S`].
+        let leading_carries = self.cache.timing.near_stairs || self.leg_carries(trailing.other());
         let s = &mut self.state;
         let steps_left = (s.double_support_left_s / ctx.dt_s).round().max(1.0);
         let share = s.push_off_left_n_s / steps_left;
         s.push_off_left_n_s -= share;
         s.double_support_left_s -= ctx.dt_s;
-        let done = s.double_support_left_s <= 1e-9;
+        let done = (s.double_support_left_s <= 1e-9 && leading_carries)
+            || s.double_support_left_s <= -MAX_LANDING_WAIT_S;
         if share > 0.0 {
             self.push_along_trailing_leg(trailing, v_cmd, share, supports, ctx, out);
         }
@@ -140,6 +165,13 @@ impl Character {
             }
         }
         share
+    }
+
+    /// Whether the stance leg on `side` is short enough to carry load (the leg solve's
+    /// test, within [`CARRYING_LEG_LENGTH_SHARE`] of its rest length).
+    fn leg_carries(&self, side: Side) -> bool {
+        let l = self.params.leg_rest_length_m;
+        self.leg_geometry(side).length <= CARRYING_LEG_LENGTH_SHARE * l
     }
 
     /// The swing duration of a step now, s: the steady gait's (see [`Self::step_timing`]).
@@ -195,6 +227,16 @@ impl Character {
             step_s,
             double_support_s,
             steady_step_s,
+            near_stairs: ctx.surface.level_ground_m.is_none()
+                && ctx
+                    .surface
+                    .terrain
+                    .stairs_run_near(
+                        self.state.body.pos.x,
+                        self.state.body.pos.z,
+                        STAIRS_GAIT_MARGIN_M,
+                    )
+                    .is_some(),
         };
     }
 
@@ -481,3 +523,22 @@ const MAX_SWING_SHARE_OF_STEP: f64 = 0.8;
 /// later steps: correcting it all at once makes the gait limp, alternating long and short
 /// steps).
 const PUSH_OFF_ERROR_SHARE: f64 = 0.3;
+
+/// The push-off's largest acceleration of the CoM, m/s^2 (0.2 m/s in a 10 ms frame, the
+/// largest velocity change per frame a walk may show): away from stairs a push-off that would
+/// give more in one step is spread over a double support of as many steps as it needs,
+/// whatever started the step (a start, a speed change, a turn, a quick step, a slope).
+const MAX_PUSH_OFF_ACCELERATION_MPS2: f64 = 20.0;
+
+/// The longest a double support waits past its planned end for the leading leg to carry
+/// the body, s.
+const MAX_LANDING_WAIT_S: f64 = 0.1;
+
+/// A stance leg carries load up to this share of its rest length (the leg solve's
+/// `LegConstraint::active`).
+const CARRYING_LEG_LENGTH_SHARE: f64 = 1.001;
+
+/// How far before a staircase's first tread and after its last the gait keeps its former
+/// step (hard landings, the push-off at once), m: twice the command's slow-down margin, so a
+/// walker coming at the stairs faster than their pace has slowed to it under that step.
+const STAIRS_GAIT_MARGIN_M: f64 = 2.0 * super::command::STAIRS_SLOW_DOWN_MARGIN_M;

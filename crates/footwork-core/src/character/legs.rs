@@ -273,13 +273,23 @@ impl Character {
     }
 
     /// The legs' load limit this step, in the unit of `weight` (the body's weight as an
-    /// impulse per step, N s, for rigid legs; as a force, N, for spring legs): each leg at most
-    /// `max_leg_force_body_weights`; in steady walking (a command, the body within the urgent
-    /// speed error of it, on a level step) both legs together at most [`WALKING_LEG_FORCE_BODY_WEIGHTS`] less
-    /// the push-off `push_off` (same unit) the trailing leg delivered this step: above it the
-    /// knees yield (the legs shorten, and Eq 5's bias straightens them again), a soft landing
-    /// rather than a one-step collision. Running, each leg at most
-    /// [`RUNNING_LEG_FORCE_BODY_WEIGHTS`].
+    /// impulse per step, N s, for rigid legs; as a force, N, for spring legs), never above
+    /// `max_leg_force_body_weights` per leg:
+    /// - running: each leg at most [`RUNNING_LEG_FORCE_BODY_WEIGHTS`];
+    /// - standing quietly (no command, both feet down, the body slower than
+    ///   [`Gait::STANDING_SPEED_MPS`]): each leg alone up to the parameter, the paper's legs;
+    /// - on and near stairs ([`StepTiming::near_stairs`](super::cache::StepTiming)): the
+    ///   former landing, the shared cap below only in steady walking (the body within the
+    ///   urgent speed error of the command, both feet on one tread), each leg up to the
+    ///   parameter otherwise: the stairs' pace (one tread per swing) is held by the hard
+    ///   landings' losses, which the soft landing does not have;
+    /// - everywhere else, one rule whatever the command and the ground do (starts, stops,
+    ///   turns, speed changes, recovery steps, slopes, hills, planks): both legs together at
+    ///   most [`walking_load_body_weights`] of the commanded speed plus
+    ///   [`STEP_HEIGHT_LOAD_BODY_WEIGHTS`] per leg length of the step's height change, less the
+    ///   push-off `push_off` (same unit) the trailing leg delivered this step. Above it the
+    ///   knees yield (the legs shorten, and Eq 5's bias straightens them again): a soft landing
+    ///   rather than a one-step collision.
     fn leg_load_cap(
         &self,
         ctx: &StepContext,
@@ -289,30 +299,43 @@ impl Character {
         push_off: f64,
     ) -> LegLoadCap {
         let cap = self.params.max_leg_force_body_weights * weight;
+        let each_leg = |limit: f64| LegLoadCap {
+            limit,
+            shared: false,
+        };
         if self.state.run.active {
-            return LegLoadCap {
-                limit: cap.min(RUNNING_LEG_FORCE_BODY_WEIGHTS * weight),
-                shared: false,
+            return each_leg(cap.min(RUNNING_LEG_FORCE_BODY_WEIGHTS * weight));
+        }
+        let body_speed_sq = horizontal(self.state.body.vel).length_squared();
+        if !Gait::is_moving(v_cmd.speed)
+            && n == 2
+            && body_speed_sq <= Gait::STANDING_SPEED_MPS * Gait::STANDING_SPEED_MPS
+        {
+            return each_leg(cap);
+        }
+        let l = self.params.leg_rest_length_m;
+        let froude = v_cmd.speed * v_cmd.speed / (ctx.g * l);
+        let shared = |body_weights: f64| LegLoadCap {
+            limit: cap.min((body_weights * weight - push_off).max(0.0)),
+            shared: true,
+        };
+        if self.cache.timing.near_stairs {
+            let off = horizontal(self.state.body.vel) - v_cmd.vel;
+            let urgent = self.urgent_speed_error_now(ctx, sides[0], v_cmd);
+            let steady = Gait::is_moving(v_cmd.speed)
+                && off.length_squared() < urgent * urgent
+                && sides[..n].iter().all(|&side| self.on_a_level_step(side));
+            return if steady {
+                shared(walking_load_body_weights(froude))
+            } else {
+                each_leg(cap)
             };
         }
-        let off = horizontal(self.state.body.vel) - v_cmd.vel;
-        let urgent = self.urgent_speed_error_now(ctx, sides[0], v_cmd);
-        let steady = Gait::is_moving(v_cmd.speed)
-            && off.length_squared() < urgent * urgent
-            && sides[..n].iter().all(|&side| self.on_a_level_step(side));
-        if steady {
-            let froude = v_cmd.speed * v_cmd.speed / (ctx.g * self.params.leg_rest_length_m);
-            let walking = (walking_load_body_weights(froude) * weight - push_off).max(0.0);
-            LegLoadCap {
-                limit: cap.min(walking),
-                shared: true,
-            }
-        } else {
-            LegLoadCap {
-                limit: cap,
-                shared: false,
-            }
-        }
+        let rise_m = sides[..n]
+            .iter()
+            .map(|&side| self.step_height_change_m(side).abs())
+            .fold(0.0, f64::max);
+        shared(walking_load_body_weights(froude) + STEP_HEIGHT_LOAD_BODY_WEIGHTS * rise_m / l)
     }
 
     /// One stance leg's constraint before the solve: its geometry, its support, the
@@ -544,6 +567,12 @@ impl Character {
         }
     }
 }
+
+/// The soft landing's load cap's rise with the height change of the step (the stance foot's
+/// to the other foot's, or to its foothold's), in body weights per leg length of height
+/// change: a step up must lift the body and a step down catch its fall within the step, so
+/// they take more force than a level step (a 10 cm rise of a 1 m leg: 0.1 BW more).
+const STEP_HEIGHT_LOAD_BODY_WEIGHTS: f64 = 1.0;
 
 /// Approach speed along the leg above which restitution applies, m/s.
 const RESTITUTION_THRESHOLD_MPS: f64 = 0.2;

@@ -261,15 +261,24 @@ impl Character {
     /// allows.
     pub(super) fn on_a_level_step(&self, side: Side) -> bool {
         let stance = &self.state.feet[side.index()];
+        stance.contact == FootContact::Stance
+            && stance.support == SupportBody::Ground
+            && stance.surface_normal.y > LEVEL_NORMAL_Y
+            && self.step_height_change_m(side).abs() <= LEVEL_STEP_HEIGHT_M
+    }
+
+    /// The height change of the step the stance foot on `side` is part of, m: the other
+    /// foot's height (where it stands, or the foothold its swing is headed for) less this
+    /// one's (what [`Self::on_a_level_step`] tests against [`LEVEL_STEP_HEIGHT_M`]).
+    #[inline(always)]
+    pub(super) fn step_height_change_m(&self, side: Side) -> f64 {
+        let stance = &self.state.feet[side.index()];
         let other = &self.state.feet[side.other().index()];
         let other_y = match other.contact {
             FootContact::Swing => other.swing_target.y,
             _ => other.pos_world.y,
         };
-        stance.contact == FootContact::Stance
-            && stance.support == SupportBody::Ground
-            && stance.surface_normal.y > LEVEL_NORMAL_Y
-            && (other_y - stance.pos_world.y).abs() <= LEVEL_STEP_HEIGHT_M
+        other_y - stance.pos_world.y
     }
 
     /// The reach of a leg on its toe, m: the rest length and the heel's rise
