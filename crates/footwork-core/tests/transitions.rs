@@ -6,17 +6,19 @@
 //! (walking and running apart, the whole run, no settling time left out), and the start and
 //! stop figures: `cargo test --release -p footwork-core --test transitions -- --nocapture`.
 //!
-//! What each asserts: no run falls and every path reaches its goal, and a start from standing
+//! What each asserts: no run falls and every path reaches its goal; a start from standing
 //! follows the issue's start rule (first lift-off within 0.3 s, the speed in three steps or
-//! fewer). The per-frame dv and leg-force limits and the stop rule are printed (with "over
-//! the issue's limits" lines) but not yet asserted: the gait does not meet them yet
-//! (docs/reliability.md, "Transitions").
+//! fewer) and a stop from up to 1.3 m/s its stop rule (standing within two steps, the feet
+//! side by side); and issue 24's limits (no CoM velocity change above 0.2 m/s in one frame
+//! walking, 0.3 m/s running; no leg force above 2.5 BW walking, 4 BW running) for every run
+//! that meets them (each run's `asserted`). The runs that do not yet (walking at 1.6-2.5 m/s,
+//! stairs) print "over the issue's limits" lines (docs/reliability.md, "Transitions").
 
 mod support;
 
 use footwork_core::*;
 use support::transitions::{
-    hills, measure_run, path, slope, stairs, velocity, Run, RunFigures, LEG_MODELS,
+    hills, measure_run, path, slope, stairs, velocity, Asserted, Run, RunFigures, LEG_MODELS,
 };
 
 fn params(leg_model: LegModel) -> CharacterParams {
@@ -43,6 +45,11 @@ fn run_all(kind: &str, make: impl Fn(&str, LegModel) -> Vec<Run>) -> Vec<RunFigu
             if f.fell {
                 bad.push(format!("{}: fell", f.name));
             }
+            match run.asserted {
+                Asserted::All => bad.extend(f.over_limits()),
+                Asserted::RunningOnly => bad.extend(f.over_running_limits()),
+                Asserted::Nothing => {}
+            }
             let is_path = run
                 .commands
                 .iter()
@@ -62,10 +69,13 @@ fn name(kind: &str, leg: &str) -> String {
     format!("{kind} ({leg})")
 }
 
+/// The speeds of the start-and-stop runs, m/s.
+const START_SPEEDS_MPS: [f64; 4] = [0.5, 1.0, 1.3, 1.8];
+
 #[test]
 fn start_from_standing_and_stop() {
     let figures = run_all("start and stop", |leg_name, leg| {
-        [0.5, 1.0, 1.3, 1.8]
+        START_SPEEDS_MPS
             .into_iter()
             .map(|v| Run {
                 name: name(&format!("stand 1 s, walk {v} m/s 6 s, stand"), leg_name),
@@ -78,11 +88,37 @@ fn start_from_standing_and_stop() {
                 ],
                 duration_s: 11.0,
                 pushes: Vec::new(),
+                // At 1.8 m/s (Froude 0.33) the walking cap rises toward the running
+                // one and the start goes over the walking limits.
+                asserted: if v <= 1.3 {
+                    Asserted::All
+                } else {
+                    Asserted::Nothing
+                },
             })
             .collect()
     });
     let mut bad = Vec::new();
-    for f in &figures {
+    let speeds = START_SPEEDS_MPS.iter().cycle();
+    let foot_m = CharacterParams::default().foot_length_m;
+    let step_width_m = CharacterParams::default().step_width_m;
+    for (f, &v) in figures.iter().zip(speeds) {
+        // The issue's stop rule, up to 1.3 m/s: standing within two steps of the command,
+        // the feet side by side under the body (fore and aft within a foot's length, apart
+        // by the step width within half of it).
+        if v <= 1.3 {
+            match f.steps_to_stand {
+                Some(n) if n <= 2 => {}
+                n => bad.push(format!("{}: standing after {n:?} steps", f.name)),
+            }
+            let [side, fore] = [f.final_feet_xz_m.x.abs(), f.final_feet_xz_m.y.abs()];
+            if fore > foot_m || (side - step_width_m).abs() > 0.5 * step_width_m {
+                bad.push(format!(
+                    "{}: feet {side:.3} m apart sideways and {fore:.3} m fore-aft",
+                    f.name
+                ));
+            }
+        }
         println!(
             "{}: feet at the end {:.3} m apart sideways, {:.3} m fore-aft",
             f.name, f.final_feet_xz_m.x, f.final_feet_xz_m.y
@@ -116,6 +152,7 @@ fn turns_up_to_135_degrees() {
                 commands: vec![(0.0, velocity(0.0, 1.2)), (5.0, velocity(deg, 1.2))],
                 duration_s: 10.0,
                 pushes: Vec::new(),
+                asserted: Asserted::All,
             })
             .collect();
         runs.push(Run {
@@ -125,6 +162,7 @@ fn turns_up_to_135_degrees() {
             commands: vec![(0.0, path(&[(0.0, 4.0), (3.0, 4.0), (3.0, 8.0)], 1.2))],
             duration_s: 16.0,
             pushes: Vec::new(),
+            asserted: Asserted::All,
         });
         runs.push(Run {
             name: name("walk_path (built-in)", leg_name),
@@ -133,6 +171,7 @@ fn turns_up_to_135_degrees() {
             commands: vec![(0.0, path(&[(0.0, 4.0), (3.0, 7.0), (6.0, 7.0)], 1.0))],
             duration_s: 20.0,
             pushes: Vec::new(),
+            asserted: Asserted::All,
         });
         runs
     });
@@ -154,6 +193,13 @@ fn speed_changes_over_0_5_to_1_8_mps() {
                 ],
                 duration_s: 12.0,
                 pushes: Vec::new(),
+                // Only the change within 1.0-1.4 m/s meets the limits: speeding up to
+                // 1.6 m/s goes over 2.5 BW with the impulse legs, to 1.8 m/s over both.
+                asserted: if b <= 1.4 {
+                    Asserted::All
+                } else {
+                    Asserted::Nothing
+                },
             })
             .collect()
     });
@@ -174,6 +220,8 @@ fn stairs_up_and_down_with_rises_up_to_0_18_m() {
                 commands: vec![(0.0, path(&[(0.0, 8.0)], 0.8))],
                 duration_s: 16.0,
                 pushes: Vec::new(),
+                // The former hard landings on and near stairs (`Character::leg_load_cap`).
+                asserted: Asserted::Nothing,
             })
             .collect()
     });
@@ -202,6 +250,7 @@ fn slopes_up_to_10_degrees() {
                 commands: vec![(0.0, path(&[(0.0, 15.0)], 0.8))],
                 duration_s: 22.0,
                 pushes: Vec::new(),
+                asserted: Asserted::All,
             })
             .collect()
     });
@@ -221,6 +270,7 @@ fn hills_of_terrain_path() {
                 )],
                 duration_s: 24.0,
                 pushes: Vec::new(),
+                asserted: Asserted::All,
             },
             Run {
                 name: name("hills straight at 1.3 m/s", leg_name),
@@ -229,6 +279,7 @@ fn hills_of_terrain_path() {
                 commands: vec![(0.0, velocity(20.0, 1.3))],
                 duration_s: 12.0,
                 pushes: Vec::new(),
+                asserted: Asserted::All,
             },
         ]
     });
@@ -257,6 +308,8 @@ fn walk_to_run_to_walk() {
                 .collect(),
             duration_s: 16.0,
             pushes: Vec::new(),
+            // The walking frames at 2.0-2.5 m/s go over the walking limits.
+            asserted: Asserted::RunningOnly,
         }]
     });
 }
