@@ -313,3 +313,48 @@ fn walk_to_run_to_walk() {
         }]
     });
 }
+
+/// Single-frame pushes of 5-20 N s (what a person shrugs off) every 1.5-3 s in seeded random
+/// horizontal directions, while walking at 1.0 and 1.3 m/s on flat ground and over the
+/// hills: the push frames are exempt, the frames after them are not, so the recovery must
+/// keep the walking limits too (the legs brace, with the full cap, only after a shove of more
+/// than 25 N s).
+#[test]
+fn small_pushes_while_walking_keep_the_limits() {
+    run_all("small pushes", |leg_name, leg| {
+        let mut runs = Vec::new();
+        for (k, (terrain, ground, speed)) in [
+            (Terrain::flat(), "flat", 1.0),
+            (Terrain::flat(), "flat", 1.3),
+            (hills(), "hills", 1.0),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            let mut rng = footwork_core::rng::SplitMix64::new(24 + k as u64);
+            let mut pushes = Vec::new();
+            let mut t = 2.0;
+            while t < 18.0 {
+                let impulse = rng.range(5.0, 20.0);
+                let (s, c) = rng
+                    .range(-std::f64::consts::PI, std::f64::consts::PI)
+                    .sin_cos();
+                pushes.push((t, glam::DVec3::new(s, 0.0, c) * impulse));
+                t += rng.range(1.5, 3.0);
+            }
+            runs.push(Run {
+                name: name(
+                    &format!("{ground}, {speed} m/s, {} pushes of 5-20 N s", pushes.len()),
+                    leg_name,
+                ),
+                terrain,
+                params: params(leg),
+                commands: vec![(0.0, velocity(0.0, speed))],
+                duration_s: 20.0,
+                pushes,
+                asserted: Asserted::All,
+            });
+        }
+        runs
+    });
+}

@@ -99,6 +99,8 @@ impl Character {
             sustained_force_n: DVec3::ZERO,
             push_impulse_delivered_n_s: DVec3::ZERO,
             pull_impulse_delivered_n_s: DVec3::ZERO,
+            shove_mps: 0.0,
+            brace_left_s: 0.0,
             desired_velocity_mps: DVec3::ZERO,
             speed_error_integral_m: 0.0,
             speed_limit_mps: params.max_speed_mps,

@@ -307,10 +307,10 @@ impl Character {
             return each_leg(cap.min(RUNNING_LEG_FORCE_BODY_WEIGHTS * weight));
         }
         let body_speed_sq = horizontal(self.state.body.vel).length_squared();
-        if !Gait::is_moving(v_cmd.speed)
+        let quiet = !Gait::is_moving(v_cmd.speed)
             && n == 2
-            && body_speed_sq <= Gait::STANDING_SPEED_MPS * Gait::STANDING_SPEED_MPS
-        {
+            && body_speed_sq <= Gait::STANDING_SPEED_MPS * Gait::STANDING_SPEED_MPS;
+        if quiet {
             return each_leg(cap);
         }
         let l = self.params.leg_rest_length_m;
@@ -330,6 +330,9 @@ impl Character {
             } else {
                 each_leg(cap)
             };
+        }
+        if self.state.brace_left_s > 0.0 {
+            return each_leg(cap);
         }
         let rise_m = sides[..n]
             .iter()

@@ -12,22 +12,33 @@ impl Character {
         let s = &mut self.state;
         let m = self.params.mass_kg;
         s.body.vel.y -= ctx.g * ctx.dt_s;
+        let mut pushed_n_s = DVec3::ZERO;
         // Pushes at a point on the body.
         for p in &self.pushes {
             let j = p.impulse_in(t0, t1);
             if j != DVec3::ZERO {
                 let at = s.body.pos + s.body.orientation * p.point_body_m;
                 s.body.apply_impulse_at(j, at);
-                s.push_impulse_delivered_n_s += j;
+                pushed_n_s += j;
             }
         }
         if let Some(rp) = &mut self.random_pushes {
             if let Some(f) = rp.force_in(t1) {
                 let j = f * ctx.dt_s;
                 s.body.vel += j / m;
-                s.push_impulse_delivered_n_s += j;
+                pushed_n_s += j;
             }
         }
+        s.push_impulse_delivered_n_s += pushed_n_s;
+        // A shove: the pushes of the last moments changed the body's velocity by more than
+        // `SHOVE_MPS`; the legs brace for `BRACE_S` (hard recovery steps, `leg_load_cap`).
+        s.shove_mps = (s.shove_mps - SHOVE_FORGET_MPS2 * ctx.dt_s).max(0.0)
+            + pushed_n_s.length() * s.body.inv_mass;
+        s.brace_left_s = if s.shove_mps > SHOVE_MPS {
+            BRACE_S
+        } else {
+            (s.brace_left_s - ctx.dt_s).max(0.0)
+        };
         // Sustained loads: pulls and the rope.
         let mut sustained = DVec3::ZERO;
         for p in &self.pulls {
@@ -52,3 +63,14 @@ impl Character {
         s.sustained_force_n += (sustained - s.sustained_force_n) * ctx.load_filter_alpha;
     }
 }
+
+/// The velocity change from pushes above which a push is a shove the legs brace against,
+/// m/s: 0.35 m/s is 25 N s on the 70 kg body, above the 5-20 N s a person shrugs off (those
+/// keep the soft landing) and below the 30 N s walking floor of the push sweep.
+const SHOVE_MPS: f64 = 0.35;
+
+/// How fast the shove measure forgets a push, m/s^2: a 0.1 s push counts nearly whole.
+const SHOVE_FORGET_MPS2: f64 = 1.0;
+
+/// How long the legs brace after a shove, s: the two or three recovery steps.
+const BRACE_S: f64 = 1.5;

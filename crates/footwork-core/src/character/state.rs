@@ -326,6 +326,12 @@ pub struct CharacterState {
     pub push_impulse_delivered_n_s: DVec3,
     /// Total impulse of the rope and pulls so far, N s.
     pub pull_impulse_delivered_n_s: DVec3,
+    /// The velocity change the recent pushes gave the body, m/s, forgotten at
+    /// `SHOVE_FORGET_MPS2` (loads.rs): above `SHOVE_MPS` it is a shove, and the legs brace.
+    pub shove_mps: f64,
+    /// How long the legs still brace after a shove, s: each leg may then carry up to
+    /// `max_leg_force_body_weights` (a hard recovery step) instead of the soft landing's cap.
+    pub brace_left_s: f64,
     /// Desired velocity of the last step, m/s.
     pub desired_velocity_mps: DVec3,
     /// Integral of the speed error along the command, m (the planner's integral action).

@@ -285,6 +285,14 @@ pub fn measure_run(run: &Run) -> RunFigures {
         last = f;
     }
     let s = w.state(id).unwrap();
+    // Every push was delivered (and so its frame was the one exempted).
+    let pushed: DVec3 = run.pushes.iter().map(|&(_, j)| j).sum();
+    assert!(
+        (s.push_impulse_delivered_n_s - pushed).length() <= 1e-6 * (1.0 + pushed.length()),
+        "{}: pushes delivered {:?} of {pushed:?} N s",
+        run.name,
+        s.push_impulse_delivered_n_s
+    );
     fig.steps = last.steps;
     fig.fell = s.fall_time_s.is_some();
     fig.fall_time_s = s.fall_time_s;
