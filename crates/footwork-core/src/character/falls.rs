@@ -39,6 +39,8 @@ impl Character {
             let f = &mut self.state.feet[side.index()];
             f.contact = FootContact::Flight;
             f.slipping = false;
+            // A foot in the air passes no impulse (the last stance step's is not kept).
+            f.impulse_n_s = DVec3::ZERO;
             let d = f.pos_world - hip;
             let d = if d.length() > l {
                 d * (l / d.length())

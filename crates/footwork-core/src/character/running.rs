@@ -31,6 +31,7 @@ use glam::DVec3;
 use super::shared::{horizontal, Desired};
 use super::state::{FootContact, Gait, GaitPhase, RunCycle, RunExtension, Side};
 use super::{Character, StepContext, StepOutput};
+use crate::leg::spring_damper_gains;
 use crate::params::LegModel;
 
 impl Character {
@@ -341,8 +342,9 @@ impl Character {
         rate.min((self.toe_reach_m() - length) / ctx.dt_s)
     }
 
-    /// The spring-damper leg's gains in a running stance: stiffness `k_s = m w^2` (N/m) and
-    /// damping `k_d = 2 zeta m w` (N s/m) at the leg's own damping ratio `zeta`, with `w` the
+    /// The spring-damper leg's gains in a running stance, Eq 1's `leg::spring_damper_gains`:
+    /// stiffness `k_s = m w^2` (N/m) and damping `k_d = 2 zeta m w` (N s/m) at the leg's own
+    /// damping ratio `zeta` (the same `zeta` in both), with `w` the
     /// frequency at which that damped spring, landing, reaches its deepest compression at
     /// half the planned contact time: `w = acos(zeta) / (sqrt(1 - zeta^2) t_c / 2)` (`pi /
     /// t_c` undamped; `zeta` taken at most [`MAX_RUNNING_DAMPING_RATIO`] here).
@@ -350,8 +352,8 @@ impl Character {
         let zeta = damping_ratio.min(MAX_RUNNING_DAMPING_RATIO);
         let half_contact_s = 0.5 * self.state.run.contact_time_s;
         let omega = libm::acos(zeta) / ((1.0 - zeta * zeta).sqrt() * half_contact_s);
-        let m = self.params.mass_kg;
-        (m * omega * omega, 2.0 * damping_ratio * m * omega)
+        let frequency_hz = omega / (2.0 * PI);
+        spring_damper_gains(self.params.mass_kg, frequency_hz, zeta)
     }
 
     /// The spring-damper leg's target length (m) in the extension: the length whose spring
