@@ -146,7 +146,13 @@ impl World {
         check_range("init.drop_height_m", init.drop_height_m, 0.0, 100.0)?;
         crate::error::check_vec("init.velocity_mps", init.velocity_mps, 50.0)?;
         crate::error::check_vec("init.angular_velocity_rps", init.angular_velocity_rps, 50.0)?;
-        let c = Character::new(params, init, &self.terrain, self.bridge.as_ref());
+        let c = Character::new(
+            params,
+            init,
+            &self.terrain,
+            self.bridge.as_ref(),
+            self.gravity_mps2,
+        );
         self.characters.push(c);
         self.outputs.push(StepOutput::default());
         self.events.reserve(4);
@@ -245,6 +251,7 @@ impl World {
         params: CharacterParams,
     ) -> Result<(), SimError> {
         params.validate()?;
+        let g = self.gravity_mps2;
         let c = self.character_mut(id)?;
         if params.oriented_body != c.params.oriented_body || params.mass_kg != c.params.mass_kg {
             return Err(ParamError::new(
@@ -254,7 +261,7 @@ impl World {
             )
             .into());
         }
-        c.set_params(params);
+        c.set_params(params, g);
         Ok(())
     }
 

@@ -23,13 +23,14 @@ impl Character {
         init: CharacterInit,
         terrain: &Terrain,
         bridge: Option<&Bridge>,
+        g: f64,
     ) -> Self {
         let inertia_body = if params.oriented_body {
             params.inertia_body_kgm2()
         } else {
             DVec3::ZERO
         };
-        let model = CharacterModel::compile(&params);
+        let model = CharacterModel::compile(&params, g);
         let hip_half = model.hip_half_width_m;
         let heading = init.heading_rad;
         let rot = quat_from_heading(heading);

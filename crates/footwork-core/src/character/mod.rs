@@ -95,10 +95,10 @@ impl Character {
         self.model.hip_half_width_m
     }
 
-    /// Replaces the parameters and recompiles the model derived from them (the state is
-    /// kept; the world validates the parameters first).
-    pub(crate) fn set_params(&mut self, params: CharacterParams) {
-        self.model = CharacterModel::compile(&params);
+    /// Replaces the parameters and recompiles the model derived from them under gravity `g`
+    /// (m/s^2; the state is kept; the world validates the parameters first).
+    pub(crate) fn set_params(&mut self, params: CharacterParams, g: f64) {
+        self.model = CharacterModel::compile(&params, g);
         self.params = params;
     }
 

@@ -1,6 +1,6 @@
-//! The compiled model of a character: values derived from its parameters once (when the
-//! character is built and when its parameters are replaced), as the world's step constants
-//! are derived from the world's parameters.
+//! The compiled model of a character: values derived from its parameters (and the world's
+//! gravity) once, when the character is built and when its parameters are replaced, as the
+//! world's step constants are derived from the world's parameters.
 
 use crate::params::CharacterParams;
 
@@ -15,11 +15,16 @@ pub(crate) struct CharacterModel {
     /// The reach of a leg on its toe, m: the rest length and the heel's rise
     /// ([`HEEL_RISE_SHARE_OF_FOOT`] of the foot's length).
     pub toe_reach_m: f64,
+    /// The leg's natural speed `sqrt(g l)`, m/s (the scale of dynamic similarity).
+    pub natural_speed_mps: f64,
+    /// The leg's natural time `sqrt(l / g)`, s.
+    pub natural_time_s: f64,
 }
 
 impl CharacterModel {
-    /// The model of `params`.
-    pub fn compile(params: &CharacterParams) -> Self {
+    /// The model of `params` under gravity `g` (m/s^2).
+    pub fn compile(params: &CharacterParams, g: f64) -> Self {
+        let l = params.leg_rest_length_m;
         Self {
             fall_tilt_cos: libm::cos(params.fall_tilt_rad),
             hip_half_width_m: if params.oriented_body {
@@ -27,7 +32,9 @@ impl CharacterModel {
             } else {
                 0.0
             },
-            toe_reach_m: params.leg_rest_length_m + HEEL_RISE_SHARE_OF_FOOT * params.foot_length_m,
+            toe_reach_m: l + HEEL_RISE_SHARE_OF_FOOT * params.foot_length_m,
+            natural_speed_mps: (g * l).sqrt(),
+            natural_time_s: (l / g).sqrt(),
         }
     }
 }

@@ -203,8 +203,8 @@ impl Character {
             // than a walking step starts its vault, with the swing foot's foothold in reach
             // (it lands at once); one rising fast (its extension was planned for a flight)
             // or out of reach runs one flight more.
-            let vaulting = self.state.body.vel.y
-                <= MAX_HANDOVER_RISE_SHARE * (ctx.g * self.params.leg_rest_length_m).sqrt();
+            let vaulting =
+                self.state.body.vel.y <= MAX_HANDOVER_RISE_SHARE * self.model.natural_speed_mps;
             let swing = stance.other();
             if (extended || overdue)
                 && self.state.gait != Gait::Running
@@ -281,7 +281,7 @@ impl Character {
         // neutral point, half the contact ahead.
         let ahead = v_h.length() * 0.5 * self.expected_contact_s(contact_s);
         let touchdown_height = (l0 * l0 - ahead * ahead).max(0.0).sqrt();
-        let min_rate = MIN_LIFT_OFF_RATE_SHARE * (ctx.g * l0).sqrt();
+        let min_rate = MIN_LIFT_OFF_RATE_SHARE * self.model.natural_speed_mps;
         // The stance ends by its planned contact time (or soon after, when it is already
         // past it): a leg still short then extends faster, and the higher flight that
         // follows brings the body back up to its running height.
@@ -442,7 +442,7 @@ impl Character {
         let l0 = self.params.leg_rest_length_m;
         let (step_s, contact_s) = self.running_cycle_s();
         let v_h = horizontal(self.state.body.vel);
-        let gain_s = RAIBERT_SPEED_GAIN * (l0 / ctx.g).sqrt();
+        let gain_s = RAIBERT_SPEED_GAIN * self.model.natural_time_s;
         let ahead = v_h * (0.5 * self.expected_contact_s(contact_s)) + (v_h - v_cmd.vel) * gain_s;
         let ahead = ahead.clamp_length_max(RAIBERT_MAX_AHEAD_SHARE * l0);
         let to_touchdown_s = self.time_to_running_touchdown(ctx, side, ahead, step_s);

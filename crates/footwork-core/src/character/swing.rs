@@ -133,7 +133,7 @@ impl Character {
     /// leg's natural speed `sqrt(g l)`, over the step.
     #[inline(always)]
     pub(super) fn max_swing_foot_move_m(&self, ctx: &StepContext) -> f64 {
-        MAX_SWING_FOOT_SPEED * (ctx.g * self.params.leg_rest_length_m).sqrt() * ctx.dt_s
+        MAX_SWING_FOOT_SPEED * self.model.natural_speed_mps * ctx.dt_s
     }
 
     /// The swing foot's foothold this step: [`plan_foothold`] of the character's state.
