@@ -135,5 +135,5 @@ fn setting_the_body_velocity_it_already_has_changes_no_bit() {
 }
 
 const GOLDEN_WALK: u64 = 0xc768_0284_847f_5e32;
-const GOLDEN_BRIDGE: u64 = 0xcb8d_ee73_dfcf_8772;
+const GOLDEN_BRIDGE: u64 = 0xf13b_8104_067f_41bc;
 const GOLDEN_CROWD: u64 = 0x6b35_69ac_b75d_b1ba;

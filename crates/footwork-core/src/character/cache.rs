@@ -60,6 +60,9 @@ pub(crate) struct StepTiming {
     /// Whether the CoM is on a staircase or within the gait's margin of one (`gait.rs`):
     /// there the step keeps its hard landings.
     pub near_stairs: bool,
+    /// Whether the static ground is level from under the CoM to a steady step ahead
+    /// (`Character::ground_is_level_over`).
+    pub level_ahead: bool,
 }
 
 impl StepCache {

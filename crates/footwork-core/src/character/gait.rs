@@ -70,7 +70,7 @@ impl Character {
                             // support of as many steps as it needs, and both feet down until
                             // the leading leg carries the body. On and near stairs, the
                             // former step (see `Character::leg_load_cap`).
-                            let soft = !self.cache.timing.near_stairs;
+                            let soft = self.soft_landing();
                             let steady_s = if !quick && self.on_a_level_step(swing) {
                                 double_support_s
                             } else {
@@ -144,7 +144,7 @@ impl Character {
         // Away from stairs the trailing foot lifts only once the leading leg carries the body
         // (it landed at full reach and the body has come over it), or after
         // [`MAX_LANDING_WAIT_S`].
-        let leading_carries = self.cache.timing.near_stairs || self.leg_carries(trailing.other());
+        let leading_carries = !self.soft_landing() || self.leg_carries(trailing.other());
         let s = &mut self.state;
         let steps_left = (s.double_support_left_s / ctx.dt_s).round().max(1.0);
         let share = s.push_off_left_n_s / steps_left;
@@ -165,6 +165,15 @@ impl Character {
             }
         }
         share
+    }
+
+    /// Whether this step lands softly (the shared load cap, the push-off spread, both feet
+    /// down until the leading leg carries): on level ground away from stairs
+    /// ([`StepTiming::level_ahead`](super::cache::StepTiming)); on slopes, hills, planks and
+    /// stairs the former step (see `Character::leg_load_cap`).
+    #[inline(always)]
+    pub(super) fn soft_landing(&self) -> bool {
+        !self.cache.timing.near_stairs && self.cache.timing.level_ahead
     }
 
     /// Whether the stance leg on `side` is short enough to carry load (the leg solve's
@@ -214,9 +223,8 @@ impl Character {
             }
         };
         let swing = self.params.swing_duration_s;
-        let (step_s, double_support_s) = if !Gait::is_moving(speed)
-            || !self.ground_is_level_over(ctx, desired * steady_step_s)
-        {
+        let level_ahead = self.ground_is_level_over(ctx, desired * steady_step_s);
+        let (step_s, double_support_s) = if !Gait::is_moving(speed) || !level_ahead {
             (swing, 0.0)
         } else {
             let swing = swing.min(MAX_SWING_SHARE_OF_STEP * steady_step_s);
@@ -227,6 +235,7 @@ impl Character {
             step_s,
             double_support_s,
             steady_step_s,
+            level_ahead,
             near_stairs: ctx.surface.level_ground_m.is_none()
                 && ctx
                     .surface

@@ -319,7 +319,7 @@ impl Character {
             limit: cap.min((body_weights * weight - push_off).max(0.0)),
             shared: true,
         };
-        if self.cache.timing.near_stairs {
+        if !self.soft_landing() {
             let off = horizontal(self.state.body.vel) - v_cmd.vel;
             let urgent = self.urgent_speed_error_now(ctx, sides[0], v_cmd);
             let steady = Gait::is_moving(v_cmd.speed)

@@ -1,0 +1,215 @@
+//! Issue 24's command soak: random command sequences without any push, as a new user would
+//! give them (velocities up to 3.5 m/s in any direction, reversals, stands and paths at
+//! random times), on flat ground, stairs, slopes and hills, with random leg lengths and both
+//! leg models. Each case is drawn from its seed; it runs 20 s. The test asserts that no case
+//! errs or goes non-finite and prints every fall with its seed, terrain and the command it
+//! fell under: `cargo test --release -p footwork-core --test command_soak -- --nocapture`.
+//! `FOOTWORK_COMMAND_SOAK_CASES=N` runs N cases per leg model instead of the default
+//! (docs/reliability.md, "Command soak", gives the 1,000-case figures).
+
+mod support;
+
+use footwork_core::rng::SplitMix64;
+use footwork_core::*;
+use glam::DVec3;
+use rayon::prelude::*;
+use support::transitions::{hills, slope, stairs, LEG_MODELS};
+
+/// Cases per leg model in `make test`.
+const DEFAULT_CASES: u64 = 60;
+/// Length of a case, s.
+const DURATION_S: f64 = 20.0;
+/// The fastest commanded speed, m/s.
+const MAX_SPEED_MPS: f64 = 3.5;
+
+/// The ground of a case.
+#[derive(Debug, Clone, Copy)]
+enum Ground {
+    Flat,
+    Stairs(f64),
+    Slope(f64),
+    Hills,
+}
+
+impl Ground {
+    fn terrain(self) -> Terrain {
+        match self {
+            Ground::Flat => Terrain::flat(),
+            Ground::Stairs(rise) => stairs(rise),
+            Ground::Slope(deg) => slope(deg),
+            Ground::Hills => hills(),
+        }
+    }
+
+    fn name(self) -> String {
+        match self {
+            Ground::Flat => "flat".into(),
+            Ground::Stairs(rise) => format!("stairs {rise:.2} m"),
+            Ground::Slope(deg) => format!("slope {deg:.1} deg"),
+            Ground::Hills => "hills".into(),
+        }
+    }
+
+    fn kind(self) -> usize {
+        match self {
+            Ground::Flat => 0,
+            Ground::Stairs(_) => 1,
+            Ground::Slope(_) => 2,
+            Ground::Hills => 3,
+        }
+    }
+}
+
+/// One seeded case: its ground, leg length and command schedule.
+struct Case {
+    seed: u64,
+    ground: Ground,
+    leg_m: f64,
+    commands: Vec<(f64, Command)>,
+}
+
+fn describe(c: &Command) -> String {
+    match c {
+        Command::Stand => "stand".into(),
+        Command::Velocity { velocity_mps: v } => {
+            format!("velocity ({:.2}, {:.2}) m/s", v.x, v.z)
+        }
+        Command::Path { speed_mps, .. } => format!("path at {speed_mps:.2} m/s"),
+        Command::Face { heading_rad } => format!("face {heading_rad:.2} rad"),
+    }
+}
+
+impl Case {
+    fn from_seed(seed: u64) -> Self {
+        // Seeded through one draw so that neighbouring seeds do not share a stream.
+        let mut rng = SplitMix64::new(SplitMix64::new(seed ^ 0x24).next_u64());
+        let ground = match seed % 4 {
+            0 => Ground::Flat,
+            1 => Ground::Stairs(rng.range(0.05, 0.18)),
+            2 => Ground::Slope(rng.range(2.0, 10.0)),
+            _ => Ground::Hills,
+        };
+        let leg_m = rng.range(0.7, 1.3);
+        let mut commands = Vec::new();
+        let mut t = 0.0;
+        let mut last = DVec3::ZERO;
+        while t < DURATION_S - 2.0 {
+            let c = match (rng.next_u64() % 5) as u8 {
+                0 => Command::Stand,
+                // A reversal of the last velocity.
+                1 if last != DVec3::ZERO => Command::Velocity {
+                    velocity_mps: -last,
+                },
+                2 => {
+                    let (s, co) = rng
+                        .range(-std::f64::consts::PI, std::f64::consts::PI)
+                        .sin_cos();
+                    let r = rng.range(1.0, 6.0);
+                    Command::Path {
+                        waypoints: vec![DVec3::new(r * s, 0.0, 2.0 + r * co)],
+                        speed_mps: rng.range(0.5, 2.0),
+                        goal_radius_m: 0.3,
+                    }
+                }
+                _ => {
+                    let (s, co) = rng
+                        .range(-std::f64::consts::PI, std::f64::consts::PI)
+                        .sin_cos();
+                    let v = DVec3::new(s, 0.0, co) * rng.range(0.0, MAX_SPEED_MPS);
+                    last = v;
+                    Command::Velocity { velocity_mps: v }
+                }
+            };
+            commands.push((t, c));
+            t += rng.range(0.5, 4.0);
+        }
+        Self {
+            seed,
+            ground,
+            leg_m,
+            commands,
+        }
+    }
+}
+
+/// What one case did: `None` if it stood to the end, else (fall time, the command then).
+fn run(case: &Case, leg: LegModel) -> Result<Option<(f64, String)>, String> {
+    let mut w = World::new(WorldParams {
+        terrain: case.ground.terrain(),
+        ..Default::default()
+    })
+    .map_err(|e| e.to_string())?;
+    let params = CharacterParams {
+        leg_model: leg.for_leg_length(case.leg_m),
+        ..CharacterParams::for_leg_length(case.leg_m)
+    };
+    let id = w
+        .add_character(params, CharacterInit::default())
+        .map_err(|e| e.to_string())?;
+    let mut next = 0;
+    let mut current = String::from("none");
+    let steps = (DURATION_S / w.dt_s()).round() as u64;
+    for _ in 0..steps {
+        while next < case.commands.len() && case.commands[next].0 <= w.time_s() + 1e-9 {
+            let c = case.commands[next].1.clone();
+            current = describe(&c);
+            w.set_command(id, c).map_err(|e| e.to_string())?;
+            next += 1;
+        }
+        w.step().map_err(|e| format!("seed {}: {e}", case.seed))?;
+        let s = w.state(id).unwrap();
+        if !(s.body.pos.is_finite() && s.body.vel.is_finite()) {
+            return Err(format!("seed {}: non-finite body", case.seed));
+        }
+        if let Some(t) = s.fall_time_s {
+            return Ok(Some((t, current)));
+        }
+    }
+    Ok(None)
+}
+
+#[test]
+fn random_command_sequences_without_pushes() {
+    let n: u64 = std::env::var("FOOTWORK_COMMAND_SOAK_CASES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(if cfg!(debug_assertions) {
+            8
+        } else {
+            DEFAULT_CASES
+        });
+    let cases: Vec<Case> = (0..n).map(Case::from_seed).collect();
+    let mut log = String::new();
+    let mut errors = Vec::new();
+    for (leg_name, leg) in LEG_MODELS {
+        let results: Vec<_> = cases.par_iter().map(|c| run(c, leg)).collect();
+        let mut falls = [0usize; 4];
+        let mut totals = [0usize; 4];
+        let mut lines = Vec::new();
+        for (c, r) in cases.iter().zip(results) {
+            totals[c.ground.kind()] += 1;
+            match r {
+                Err(e) => errors.push(e),
+                Ok(Some((t, cmd))) => {
+                    falls[c.ground.kind()] += 1;
+                    lines.push(format!(
+                        "- seed {} ({}, leg {:.2} m): fell at {t:.2} s under {cmd}",
+                        c.seed,
+                        c.ground.name(),
+                        c.leg_m
+                    ));
+                }
+                Ok(None) => {}
+            }
+        }
+        log += &format!(
+            "{leg_name} legs: falls on flat {}/{}, stairs {}/{}, slopes {}/{}, hills {}/{}\n",
+            falls[0], totals[0], falls[1], totals[1], falls[2], totals[2], falls[3], totals[3]
+        );
+        for l in lines {
+            log += &format!("{l}\n");
+        }
+    }
+    println!("{n} command sequences per leg model, {DURATION_S} s each, no pushes\n{log}");
+    assert!(errors.is_empty(), "{errors:#?}");
+}
