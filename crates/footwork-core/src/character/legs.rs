@@ -278,18 +278,20 @@ impl Character {
     /// - running: each leg at most [`RUNNING_LEG_FORCE_BODY_WEIGHTS`];
     /// - standing quietly (no command, both feet down, the body slower than
     ///   [`Gait::STANDING_SPEED_MPS`]): each leg alone up to the parameter, the paper's legs;
-    /// - on and near stairs ([`StepTiming::near_stairs`](super::cache::StepTiming)): the
+    /// - where the step does not land softly ([`Self::soft_landing`]: on and near stairs,
+    ///   whose pace of one tread per swing the hard landings' losses hold; on slopes, hills
+    ///   and planks, where the soft landing fell more often under random commands): the
     ///   former landing, the shared cap below only in steady walking (the body within the
-    ///   urgent speed error of the command, both feet on one tread), each leg up to the
-    ///   parameter otherwise: the stairs' pace (one tread per swing) is held by the hard
-    ///   landings' losses, which the soft landing does not have;
-    /// - everywhere else, one rule whatever the command and the ground do (starts, stops,
-    ///   turns, speed changes, recovery steps, slopes, hills, planks): both legs together at
-    ///   most [`walking_load_body_weights`] of the commanded speed plus
-    ///   [`STEP_HEIGHT_LOAD_BODY_WEIGHTS`] per leg length of the step's height change, less the
-    ///   push-off `push_off` (same unit) the trailing leg delivered this step. Above it the
-    ///   knees yield (the legs shorten, and Eq 5's bias straightens them again): a soft landing
-    ///   rather than a one-step collision.
+    ///   urgent speed error of the command) on a level step, each leg up to the parameter
+    ///   otherwise;
+    /// - for `BRACE_S` (loads.rs) after a shove (`CharacterState::brace_left_s`): each
+    ///   leg up to the parameter, hard recovery steps;
+    /// - otherwise, one rule whatever the command does (starts, stops, turns, speed changes,
+    ///   recovery from small pushes): both legs together at most
+    ///   [`walking_load_body_weights`] of the commanded speed, less the push-off `push_off`
+    ///   (same unit) the trailing leg delivered this step. Above it the knees yield (the legs
+    ///   shorten, and Eq 5's bias straightens them again): a soft landing rather than a
+    ///   one-step collision.
     fn leg_load_cap(
         &self,
         ctx: &StepContext,
@@ -334,11 +336,7 @@ impl Character {
         if self.state.brace_left_s > 0.0 {
             return each_leg(cap);
         }
-        let rise_m = sides[..n]
-            .iter()
-            .map(|&side| self.step_height_change_m(side).abs())
-            .fold(0.0, f64::max);
-        shared(walking_load_body_weights(froude) + STEP_HEIGHT_LOAD_BODY_WEIGHTS * rise_m / l)
+        shared(walking_load_body_weights(froude))
     }
 
     /// One stance leg's constraint before the solve: its geometry, its support, the
@@ -570,12 +568,6 @@ impl Character {
         }
     }
 }
-
-/// The soft landing's load cap's rise with the height change of the step (the stance foot's
-/// to the other foot's, or to its foothold's), in body weights per leg length of height
-/// change: a step up must lift the body and a step down catch its fall within the step, so
-/// they take more force than a level step (a 10 cm rise of a 1 m leg: 0.1 BW more).
-const STEP_HEIGHT_LOAD_BODY_WEIGHTS: f64 = 1.0;
 
 /// Approach speed along the leg above which restitution applies, m/s.
 const RESTITUTION_THRESHOLD_MPS: f64 = 0.2;
