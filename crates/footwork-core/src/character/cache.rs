@@ -57,6 +57,12 @@ pub(crate) struct StepTiming {
     pub double_support_s: f64,
     /// Alexander's step duration at the commanded speed, s (the running cycle's step).
     pub steady_step_s: f64,
+    /// Whether the CoM is on a staircase or within the gait's margin of one (`gait.rs`):
+    /// there the step keeps its hard landings.
+    pub near_stairs: bool,
+    /// Whether the static ground is level from under the CoM to a steady step ahead
+    /// (`Character::ground_is_level_over`).
+    pub level_ahead: bool,
 }
 
 impl StepCache {

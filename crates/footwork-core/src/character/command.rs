@@ -5,7 +5,7 @@
 use glam::DVec3;
 
 use super::shared::{heading_of, horizontal, wrap_angle, Desired};
-use super::state::GaitPhase;
+use super::state::{Gait, GaitPhase};
 use super::{Character, StepContext};
 
 /// What the character is asked to do.
@@ -85,7 +85,7 @@ impl Character {
                             max_speed_mps: max_speed,
                             clamped_mps: v,
                             speed_mps: speed,
-                            heading_rad: (speed > 0.05).then(|| heading_of(v)),
+                            heading_rad: Gait::is_moving(speed).then(|| heading_of(v)),
                         };
                         self.cache.command = Some(m);
                         m
@@ -189,7 +189,7 @@ impl Character {
         };
         let speed = v_cmd.speed.min(s.speed_limit_mps).min(stairs_limit);
         // A running flight keeps the integral; a drop's flight clears it.
-        if speed < 0.05 || (s.phase == GaitPhase::Flight && !s.run.active) {
+        if !Gait::is_moving(speed) || (s.phase == GaitPhase::Flight && !s.run.active) {
             s.speed_error_integral_m = 0.0;
             return v_cmd;
         }
@@ -212,4 +212,4 @@ const SPEED_INTEGRAL_GAIN_PER_S: f64 = 0.5;
 
 /// How far before a staircase (and after it) the commanded speed is held to one tread per
 /// swing, m: enough for two steps to slow down from a brisk walk.
-const STAIRS_SLOW_DOWN_MARGIN_M: f64 = 1.5;
+pub(super) const STAIRS_SLOW_DOWN_MARGIN_M: f64 = 1.5;

@@ -23,13 +23,14 @@ impl Character {
         init: CharacterInit,
         terrain: &Terrain,
         bridge: Option<&Bridge>,
+        g: f64,
     ) -> Self {
         let inertia_body = if params.oriented_body {
             params.inertia_body_kgm2()
         } else {
             DVec3::ZERO
         };
-        let model = CharacterModel::compile(&params);
+        let model = CharacterModel::compile(&params, g);
         let hip_half = model.hip_half_width_m;
         let heading = init.heading_rad;
         let rot = quat_from_heading(heading);
@@ -99,6 +100,8 @@ impl Character {
             sustained_force_n: DVec3::ZERO,
             push_impulse_delivered_n_s: DVec3::ZERO,
             pull_impulse_delivered_n_s: DVec3::ZERO,
+            shove_mps: 0.0,
+            brace_left_s: 0.0,
             desired_velocity_mps: DVec3::ZERO,
             speed_error_integral_m: 0.0,
             speed_limit_mps: params.max_speed_mps,

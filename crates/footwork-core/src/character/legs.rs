@@ -273,13 +273,25 @@ impl Character {
     }
 
     /// The legs' load limit this step, in the unit of `weight` (the body's weight as an
-    /// impulse per step, N s, for rigid legs; as a force, N, for spring legs): each leg at most
-    /// `max_leg_force_body_weights`; in steady walking (a command, the body within the urgent
-    /// speed error of it, on a level step) both legs together at most [`WALKING_LEG_FORCE_BODY_WEIGHTS`] less
-    /// the push-off `push_off` (same unit) the trailing leg delivered this step: above it the
-    /// knees yield (the legs shorten, and Eq 5's bias straightens them again), a soft landing
-    /// rather than a one-step collision. Running, each leg at most
-    /// [`RUNNING_LEG_FORCE_BODY_WEIGHTS`].
+    /// impulse per step, N s, for rigid legs; as a force, N, for spring legs), never above
+    /// `max_leg_force_body_weights` per leg:
+    /// - running: each leg at most [`RUNNING_LEG_FORCE_BODY_WEIGHTS`];
+    /// - standing quietly (no command, both feet down, the body slower than
+    ///   [`Gait::STANDING_SPEED_MPS`]): each leg alone up to the parameter, the paper's legs;
+    /// - where the step does not land softly ([`Self::soft_landing`]: on and near stairs,
+    ///   whose pace of one tread per swing the hard landings' losses hold; on slopes, hills
+    ///   and planks, where the soft landing fell more often under random commands): the
+    ///   former landing, the shared cap below only in steady walking (the body within the
+    ///   urgent speed error of the command) on a level step, each leg up to the parameter
+    ///   otherwise;
+    /// - for `BRACE_S` (loads.rs) after a shove (`CharacterState::brace_left_s`): each
+    ///   leg up to the parameter, hard recovery steps;
+    /// - otherwise, one rule whatever the command does (starts, stops, turns, speed changes,
+    ///   recovery from small pushes): both legs together at most
+    ///   [`walking_load_body_weights`] of the commanded speed, less the push-off `push_off`
+    ///   (same unit) the trailing leg delivered this step. Above it the knees yield (the legs
+    ///   shorten, and Eq 5's bias straightens them again): a soft landing rather than a
+    ///   one-step collision.
     fn leg_load_cap(
         &self,
         ctx: &StepContext,
@@ -289,30 +301,42 @@ impl Character {
         push_off: f64,
     ) -> LegLoadCap {
         let cap = self.params.max_leg_force_body_weights * weight;
+        let each_leg = |limit: f64| LegLoadCap {
+            limit,
+            shared: false,
+        };
         if self.state.run.active {
-            return LegLoadCap {
-                limit: cap.min(RUNNING_LEG_FORCE_BODY_WEIGHTS * weight),
-                shared: false,
+            return each_leg(cap.min(RUNNING_LEG_FORCE_BODY_WEIGHTS * weight));
+        }
+        let body_speed_sq = horizontal(self.state.body.vel).length_squared();
+        let quiet = !Gait::is_moving(v_cmd.speed)
+            && n == 2
+            && body_speed_sq <= Gait::STANDING_SPEED_MPS * Gait::STANDING_SPEED_MPS;
+        if quiet {
+            return each_leg(cap);
+        }
+        let l = self.params.leg_rest_length_m;
+        let froude = v_cmd.speed * v_cmd.speed / (ctx.g * l);
+        let shared = |body_weights: f64| LegLoadCap {
+            limit: cap.min((body_weights * weight - push_off).max(0.0)),
+            shared: true,
+        };
+        if !self.soft_landing() {
+            let off = horizontal(self.state.body.vel) - v_cmd.vel;
+            let urgent = self.urgent_speed_error_now(ctx, sides[0], v_cmd);
+            let steady = Gait::is_moving(v_cmd.speed)
+                && off.length_squared() < urgent * urgent
+                && sides[..n].iter().all(|&side| self.on_a_level_step(side));
+            return if steady {
+                shared(walking_load_body_weights(froude))
+            } else {
+                each_leg(cap)
             };
         }
-        let off = horizontal(self.state.body.vel) - v_cmd.vel;
-        let urgent = self.urgent_speed_error_now(ctx, sides[0], v_cmd);
-        let steady = v_cmd.speed > 0.05
-            && off.length_squared() < urgent * urgent
-            && sides[..n].iter().all(|&side| self.on_a_level_step(side));
-        if steady {
-            let froude = v_cmd.speed * v_cmd.speed / (ctx.g * self.params.leg_rest_length_m);
-            let walking = (walking_load_body_weights(froude) * weight - push_off).max(0.0);
-            LegLoadCap {
-                limit: cap.min(walking),
-                shared: true,
-            }
-        } else {
-            LegLoadCap {
-                limit: cap,
-                shared: false,
-            }
+        if self.state.brace_left_s > 0.0 {
+            return each_leg(cap);
         }
+        shared(walking_load_body_weights(froude))
     }
 
     /// One stance leg's constraint before the solve: its geometry, its support, the

@@ -31,6 +31,7 @@ use glam::DVec3;
 use super::shared::{horizontal, Desired};
 use super::state::{FootContact, Gait, GaitPhase, RunCycle, RunExtension, Side};
 use super::{Character, StepContext, StepOutput};
+use crate::leg::spring_damper_gains;
 use crate::params::LegModel;
 
 impl Character {
@@ -202,8 +203,8 @@ impl Character {
             // than a walking step starts its vault, with the swing foot's foothold in reach
             // (it lands at once); one rising fast (its extension was planned for a flight)
             // or out of reach runs one flight more.
-            let vaulting = self.state.body.vel.y
-                <= MAX_HANDOVER_RISE_SHARE * (ctx.g * self.params.leg_rest_length_m).sqrt();
+            let vaulting =
+                self.state.body.vel.y <= MAX_HANDOVER_RISE_SHARE * self.model.natural_speed_mps;
             let swing = stance.other();
             if (extended || overdue)
                 && self.state.gait != Gait::Running
@@ -280,7 +281,7 @@ impl Character {
         // neutral point, half the contact ahead.
         let ahead = v_h.length() * 0.5 * self.expected_contact_s(contact_s);
         let touchdown_height = (l0 * l0 - ahead * ahead).max(0.0).sqrt();
-        let min_rate = MIN_LIFT_OFF_RATE_SHARE * (ctx.g * l0).sqrt();
+        let min_rate = MIN_LIFT_OFF_RATE_SHARE * self.model.natural_speed_mps;
         // The stance ends by its planned contact time (or soon after, when it is already
         // past it): a leg still short then extends faster, and the higher flight that
         // follows brings the body back up to its running height.
@@ -341,8 +342,9 @@ impl Character {
         rate.min((self.toe_reach_m() - length) / ctx.dt_s)
     }
 
-    /// The spring-damper leg's gains in a running stance: stiffness `k_s = m w^2` (N/m) and
-    /// damping `k_d = 2 zeta m w` (N s/m) at the leg's own damping ratio `zeta`, with `w` the
+    /// The spring-damper leg's gains in a running stance, Eq 1's `leg::spring_damper_gains`:
+    /// stiffness `k_s = m w^2` (N/m) and damping `k_d = 2 zeta m w` (N s/m) at the leg's own
+    /// damping ratio `zeta` (the same `zeta` in both), with `w` the
     /// frequency at which that damped spring, landing, reaches its deepest compression at
     /// half the planned contact time: `w = acos(zeta) / (sqrt(1 - zeta^2) t_c / 2)` (`pi /
     /// t_c` undamped; `zeta` taken at most [`MAX_RUNNING_DAMPING_RATIO`] here).
@@ -350,8 +352,8 @@ impl Character {
         let zeta = damping_ratio.min(MAX_RUNNING_DAMPING_RATIO);
         let half_contact_s = 0.5 * self.state.run.contact_time_s;
         let omega = libm::acos(zeta) / ((1.0 - zeta * zeta).sqrt() * half_contact_s);
-        let m = self.params.mass_kg;
-        (m * omega * omega, 2.0 * damping_ratio * m * omega)
+        let frequency_hz = omega / (2.0 * PI);
+        spring_damper_gains(self.params.mass_kg, frequency_hz, zeta)
     }
 
     /// The spring-damper leg's target length (m) in the extension: the length whose spring
@@ -440,7 +442,7 @@ impl Character {
         let l0 = self.params.leg_rest_length_m;
         let (step_s, contact_s) = self.running_cycle_s();
         let v_h = horizontal(self.state.body.vel);
-        let gain_s = RAIBERT_SPEED_GAIN * (l0 / ctx.g).sqrt();
+        let gain_s = RAIBERT_SPEED_GAIN * self.model.natural_time_s;
         let ahead = v_h * (0.5 * self.expected_contact_s(contact_s)) + (v_h - v_cmd.vel) * gain_s;
         let ahead = ahead.clamp_length_max(RAIBERT_MAX_AHEAD_SHARE * l0);
         let to_touchdown_s = self.time_to_running_touchdown(ctx, side, ahead, step_s);

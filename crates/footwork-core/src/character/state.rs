@@ -203,10 +203,17 @@ impl Gait {
     /// Commanded speed (m/s) at or below which the character stands.
     pub const STANDING_SPEED_MPS: f64 = 0.05;
 
+    /// Whether a commanded horizontal speed `speed_mps` (m/s) asks the character to move
+    /// (above [`Self::STANDING_SPEED_MPS`]) rather than stand: the one test every stage uses.
+    #[inline(always)]
+    pub fn is_moving(speed_mps: f64) -> bool {
+        speed_mps > Self::STANDING_SPEED_MPS
+    }
+
     /// The gait for commanded horizontal speed `speed_mps` (m/s), leg rest length `leg_m`
     /// (m) and gravity `g` (m/s^2), coming from gait `previous`.
     pub fn for_speed(previous: Gait, speed_mps: f64, leg_m: f64, g: f64) -> Gait {
-        if speed_mps <= Self::STANDING_SPEED_MPS {
+        if !Self::is_moving(speed_mps) {
             return Gait::Standing;
         }
         let froude = speed_mps * speed_mps / (g * leg_m);
@@ -319,6 +326,12 @@ pub struct CharacterState {
     pub push_impulse_delivered_n_s: DVec3,
     /// Total impulse of the rope and pulls so far, N s.
     pub pull_impulse_delivered_n_s: DVec3,
+    /// The velocity change the recent pushes gave the body, m/s, forgotten at
+    /// `SHOVE_FORGET_MPS2` (loads.rs): above `SHOVE_MPS` it is a shove, and the legs brace.
+    pub shove_mps: f64,
+    /// How long the legs still brace after a shove, s: each leg may then carry up to
+    /// `max_leg_force_body_weights` (a hard recovery step) instead of the soft landing's cap.
+    pub brace_left_s: f64,
     /// Desired velocity of the last step, m/s.
     pub desired_velocity_mps: DVec3,
     /// Integral of the speed error along the command, m (the planner's integral action).
