@@ -15,6 +15,17 @@
 
 #![warn(missing_docs)]
 
+/// `println!` for the command's report on standard output, ignoring write errors: the report
+/// is for reading, the files are the product, so a closed pipe (`footwork list | head`) must
+/// neither panic nor stop a run before it writes its files.
+#[macro_export]
+macro_rules! say {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout(), $($arg)*);
+    }};
+}
+
 pub mod sweep;
 
 use std::path::{Path, PathBuf};
@@ -37,7 +48,7 @@ pub fn list() -> Result<(), CliError> {
         let description = footwork_scenes::builtin(name)
             .map(|s| s.description)
             .unwrap_or_else(|e| format!("(invalid: {e})"));
-        println!("{name:<14} {description}");
+        say!("{name:<14} {description}");
     }
     Ok(())
 }
@@ -101,7 +112,7 @@ pub fn run_command(
     let target = out.unwrap_or_else(|| PathBuf::from("out").join(file_safe(&scenario.name)));
     let outcome = write_run_outputs(&scenario, &target, options)?;
     let (s, dir) = (&outcome.summary, &outcome.dir);
-    println!(
+    say!(
         "{}: {} | fell {} | steps {} | slips {} | distance {:.2} m | mean speed {:.2} m/s | {:.2} s simulated in {:.3} s -> {}",
         s.scenario,
         if s.passed { "passed" } else { "FAILED" },
@@ -154,7 +165,7 @@ pub fn demo(out: &Path, options: &RunOptions) -> Result<(), CliError> {
     let mut failures = Vec::new();
     for (name, output) in names.iter().zip(outputs) {
         let (report, summary) = output?;
-        println!(
+        say!(
             "{name:<14} {}",
             if report.passed() {
                 "passed".to_string()
@@ -172,7 +183,7 @@ pub fn demo(out: &Path, options: &RunOptions) -> Result<(), CliError> {
     }
     staged.write("index.html", footwork_output::index_html(&entries))?;
     let dir = staged.commit()?;
-    println!(
+    say!(
         "{} of {} scenarios passed -> {}",
         entries.len() - failures.len(),
         entries.len(),

@@ -186,9 +186,9 @@ fn bench(a: &BenchArgs) -> Result<(), CliError> {
     }
     let report = footwork_bench::run(&opts);
     if a.json {
-        println!("{}", report.to_json());
+        footwork_cli::say!("{}", report.to_json());
     } else {
-        println!("{report}");
+        footwork_cli::say!("{report}");
     }
     Ok(())
 }
@@ -205,7 +205,7 @@ fn run(
     if let Some(path) = character {
         let rig = footwork_output::character::CharacterRig::load(&path, bone_map.as_deref())?;
         let m = rig.retargeter.measure();
-        println!(
+        footwork_cli::say!(
             "character {}: {} bones ({}), leg rest length {:.3} m, hip half width {:.3} m, foot {:.3} m",
             path.display(),
             rig.retargeter.rig().bone_count(),

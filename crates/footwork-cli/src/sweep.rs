@@ -422,7 +422,10 @@ pub fn sweep(a: &SweepArgs) -> Result<(), CliError> {
             ">= : every impulse tried was recovered from (raise --max-impulse-n-s)"
         );
     }
-    print!("{table}");
+    {
+        use std::io::Write as _;
+        let _ = write!(std::io::stdout(), "{table}");
+    }
 
     let curve = |mode: &str, best: bool| -> Vec<(f64, f64)> {
         result
@@ -478,6 +481,6 @@ pub fn sweep(a: &SweepArgs) -> Result<(), CliError> {
     staged.write("polar.svg", svg)?;
     staged.write("polar.png", png)?;
     let dir = staged.commit()?;
-    println!("-> {}", dir.join("polar.svg").display());
+    crate::say!("-> {}", dir.join("polar.svg").display());
     Ok(())
 }
