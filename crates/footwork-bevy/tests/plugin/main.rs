@@ -1,0 +1,9 @@
+//! The plugin, headless (`MinimalPlugins`, one footwork step per update): the same digests as
+//! footwork-embed, footsteps once each in order, despawning, fallen characters, bad input,
+//! the ground, and a rig's bones.
+
+mod common;
+mod faults;
+mod ground;
+mod rig;
+mod stepping;

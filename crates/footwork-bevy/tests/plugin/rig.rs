@@ -1,0 +1,252 @@
+//! A rig's bones: a glTF scene spawned as Bevy does (an entity per node, with its `Name`
+//! and `Transform`, under the biped's entity) is bound by bone name, and after transform
+//! propagation each bone's world transform is footwork-anim's retargeted pose of the same
+//! frame (read from the file itself), interpolated by the fixed clock's overstep.
+
+use std::time::Duration;
+
+use bevy::prelude::*;
+use footwork_bevy::footwork_embed::glam::{DQuat, DVec3};
+use footwork_bevy::footwork_embed::{CharacterInit, PoseStyle, Simulation};
+use footwork_bevy::prelude::*;
+use footwork_bevy::WorldParams;
+use footwork_anim::rig::sample::{ArmRest, BoneAxes, Naming, SampleRig};
+use footwork_anim::rig::{BoneMap, Retargeter, Rig, RigPose};
+
+use crate::common::{app_with, fw, fw_quat, Received};
+
+/// Spawns the glTF's node tree under `root` as Bevy's scene spawner does: one entity per
+/// node with its name and local transform. Returns the entity of each node.
+fn spawn_scene(app: &mut App, root: Entity, gltf: &[u8]) -> Vec<Entity> {
+    let doc: serde_json::Value = serde_json::from_slice(gltf).unwrap();
+    let nodes = doc["nodes"].as_array().unwrap();
+    let f = |v: &serde_json::Value, n: usize, default: &[f32]| -> Vec<f32> {
+        v.as_array()
+            .map(|a| a.iter().map(|x| x.as_f64().unwrap() as f32).collect())
+            .unwrap_or_else(|| default[..n].to_vec())
+    };
+    let entities: Vec<Entity> = nodes
+        .iter()
+        .enumerate()
+        .map(|(i, n)| {
+            let t = f(&n["translation"], 3, &[0.0; 3]);
+            let r = f(&n["rotation"], 4, &[0.0, 0.0, 0.0, 1.0]);
+            let s = f(&n["scale"], 3, &[1.0; 3]);
+            let name = n["name"].as_str().map_or(format!("node{i}"), str::to_string);
+            app.world_mut()
+                .spawn((
+                    Name::new(name),
+                    Transform {
+                        translation: Vec3::new(t[0], t[1], t[2]),
+                        rotation: Quat::from_xyzw(r[0], r[1], r[2], r[3]),
+                        scale: Vec3::new(s[0], s[1], s[2]),
+                    },
+                ))
+                .id()
+        })
+        .collect();
+    let mut has_parent = vec![false; nodes.len()];
+    for (i, n) in nodes.iter().enumerate() {
+        for c in n["children"].as_array().into_iter().flatten() {
+            let c = c.as_u64().unwrap() as usize;
+            has_parent[c] = true;
+            app.world_mut().entity_mut(entities[c]).insert(ChildOf(entities[i]));
+        }
+    }
+    for (i, e) in entities.iter().enumerate() {
+        if !has_parent[i] {
+            app.world_mut().entity_mut(*e).insert(ChildOf(root));
+        }
+    }
+    entities
+}
+
+/// The retargeted pose of the character's frames around the plugin's overstep, computed
+/// from the file by footwork-anim alone.
+struct Expected {
+    retargeter: Retargeter,
+}
+
+impl Expected {
+    fn new(file: &[u8]) -> Self {
+        let rig = Rig::from_gltf(file).unwrap();
+        let map = BoneMap::detect(&rig).unwrap();
+        Self {
+            retargeter: Retargeter::new(rig, &map).unwrap(),
+        }
+    }
+
+    /// The rig's pose a fraction `alpha` past step `steps - 1` of a character of the rig's
+    /// size started at `init` and walking at `velocity`.
+    fn pose(&self, init: CharacterInit, velocity: DVec3, steps: u64, alpha: f64) -> RigPose {
+        let mut sim = Simulation::new(WorldParams::default()).unwrap();
+        sim.add_character(self.retargeter.measure().character_params(), init)
+            .unwrap();
+        sim.walk_velocity(0, footwork_bevy::footwork_embed::glam::DVec2::new(velocity.x, velocity.z))
+            .unwrap();
+        let style = PoseStyle::default();
+        let mut frames = Vec::new();
+        for k in 0..=steps {
+            if k + 1 >= steps {
+                frames.push(sim.frame(0).unwrap());
+            }
+            if k < steps {
+                sim.step(1).unwrap();
+            }
+        }
+        let poses: Vec<RigPose> = frames
+            .iter()
+            .map(|f| {
+                let p = footwork_anim::pose_from_frame(self.retargeter.proxy_skeleton(), f, &style)
+                    .unwrap();
+                self.retargeter.pose(&p)
+            })
+            .collect();
+        RigPose::lerp(&poses[0], &poses[1], alpha)
+    }
+}
+
+fn check_rig(sample: SampleRig, frame: Duration, updates: usize) {
+    let file = sample.to_gltf();
+    let expected = Expected::new(&file);
+    let mut app = app_with(FootworkPlugin::new(FixedUpdate), frame);
+    let init = CharacterInit {
+        position_xz: footwork_bevy::footwork_embed::glam::DVec2::new(1.0, -2.0),
+        heading_rad: 0.4,
+        ..CharacterInit::default()
+    };
+    let velocity = Vec2::new(0.5, 1.0);
+    let biped = app
+        .world_mut()
+        .spawn((
+            Biped {
+                init,
+                ..Biped::default()
+            },
+            BipedRig::default(),
+            BipedCommand::Walk {
+                velocity_xz_mps: velocity,
+            },
+        ))
+        .id();
+    // The scene appears a few frames later, as an asset-loaded one does.
+    for _ in 0..3 {
+        app.update();
+    }
+    assert!(app.world().resource::<FootworkWorld>().simulation(biped).is_none());
+    let nodes = spawn_scene(&mut app, biped, &file);
+    for _ in 0..updates {
+        app.update();
+    }
+    let faults = &app.world().resource::<Received>().faults;
+    assert!(faults.is_empty(), "{faults:?}");
+    let world = app.world().resource::<FootworkWorld>();
+    let sim = world.simulation(biped).expect("the rig was bound");
+    let steps = sim.world().step_index();
+    assert!(steps > 50, "{steps}");
+    // Sized from the rig.
+    let measured = expected.retargeter.measure().character_params();
+    assert_eq!(sim.character_params(0).unwrap().leg_rest_length_m, measured.leg_rest_length_m);
+    let alpha = app.world().get::<BipedPose>(biped).unwrap().overstep_fraction;
+    let v = DVec3::new(f64::from(velocity.x), 0.0, f64::from(velocity.y));
+    let want = expected.pose(init, v, steps, alpha);
+    let unit = expected.retargeter.measure().metres_per_unit;
+    let rig = expected.retargeter.rig();
+    let mut compared = 0;
+    for (b, bone) in rig.bones().iter().enumerate() {
+        let node = bone.node.unwrap();
+        let global = app.world().get::<GlobalTransform>(nodes[node]).unwrap();
+        let (scale, rotation, translation) = global.to_scale_rotation_translation();
+        let w = &want.world[b];
+        let want_t = w.translation * unit;
+        let dt = (fw(translation) - want_t).length();
+        // f32 transforms a few metres from the origin through ~10 levels: 1e-5 m is ~100 ulp.
+        assert!(dt < 2e-5, "{}: {} m from the retargeted pose ({translation} vs {want_t})", bone.name, dt);
+        let dq = fw_quat(rotation).angle_between(w.rotation.normalize());
+        assert!(dq < 2e-4, "{}: turned {dq} rad from the retargeted pose", bone.name);
+        let ds = f64::from(scale.x) - w.scale * unit;
+        assert!(ds.abs() < 1e-5 * w.scale * unit, "{}: scale {scale}", bone.name);
+        compared += 1;
+    }
+    assert_eq!(compared, rig.bone_count());
+    let _ = DQuat::IDENTITY;
+}
+
+#[test]
+fn mixamo_bones_follow_the_retargeted_pose_at_one_step_per_frame() {
+    check_rig(SampleRig::default(), Duration::from_millis(10), 120);
+}
+
+#[test]
+fn bones_are_interpolated_between_steps_at_other_frame_rates() {
+    // Centimetres under a 0.01 armature, turned to face -Z, Blender's bone axes, A-pose.
+    let sample = SampleRig {
+        naming: Naming::Rigify,
+        axes: BoneAxes::AlongY,
+        arms: ArmRest::APose,
+        leg_length_m: 0.9,
+        centimetres: true,
+        scaled_armature: true,
+        facing_yaw_rad: std::f64::consts::PI,
+        ..SampleRig::default()
+    };
+    check_rig(sample, Duration::from_millis(17), 90);
+}
+
+#[test]
+fn other_conventions_and_units_bind() {
+    for (naming, centimetres) in [
+        (Naming::Unreal, true),
+        (Naming::Vrm, false),
+        (Naming::Cmu, false),
+        (Naming::Footwork, false),
+    ] {
+        let sample = SampleRig {
+            naming,
+            axes: if naming == Naming::Unreal { BoneAxes::AlongX } else { BoneAxes::Scene },
+            centimetres,
+            ..SampleRig::default()
+        };
+        check_rig(sample, Duration::from_millis(7), 150);
+    }
+}
+
+#[test]
+fn a_rig_that_is_not_humanoid_is_rejected_with_what_is_missing() {
+    let sample = SampleRig {
+        without_left_foot: true,
+        ..SampleRig::default()
+    };
+    let mut app = app_with(FootworkPlugin::new(FixedUpdate), Duration::from_millis(10));
+    let biped = app
+        .world_mut()
+        .spawn((Biped::default(), BipedRig::default()))
+        .id();
+    spawn_scene(&mut app, biped, &sample.to_gltf());
+    for _ in 0..10 {
+        app.update();
+    }
+    let rejected = app.world().get::<BipedRejected>(biped).expect("rejected");
+    assert!(rejected.0.to_string().contains("LeftFoot"), "{}", rejected.0);
+    assert!(app.world().resource::<FootworkWorld>().simulation(biped).is_none());
+    // Once, not every frame.
+    assert_eq!(app.world().resource::<Received>().faults.len(), 1);
+    // A bone map naming a bone the rig lacks is refused too.
+    let mut app = app_with(FootworkPlugin::new(FixedUpdate), Duration::from_millis(10));
+    let biped = app
+        .world_mut()
+        .spawn((
+            Biped::default(),
+            BipedRig {
+                bone_map_toml: Some("[bones]\nHips = \"pelvis_that_is_not_there\"\n".into()),
+                size_from_rig: true,
+            },
+        ))
+        .id();
+    spawn_scene(&mut app, biped, &SampleRig::default().to_gltf());
+    for _ in 0..5 {
+        app.update();
+    }
+    let rejected = app.world().get::<BipedRejected>(biped).expect("rejected");
+    assert!(rejected.0.to_string().contains("pelvis_that_is_not_there"), "{}", rejected.0);
+}

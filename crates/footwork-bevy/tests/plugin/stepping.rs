@@ -1,0 +1,327 @@
+//! The plugin steps what footwork-embed steps: the same digests and frames for the same
+//! characters and commands, footsteps once each in order, characters removed with their
+//! entities, and commands to a fallen character handled as footwork-embed handles them.
+
+use bevy::prelude::*;
+use footwork_bevy::footwork_embed::glam::{DVec2, DVec3};
+use footwork_bevy::footwork_embed::{Command, Simulation};
+use footwork_bevy::prelude::*;
+use footwork_bevy::{CharacterInit, CharacterParams, WorldParams};
+
+use crate::common::{app, bevy_vec, fw, run_to, steps_of, Received};
+
+/// Three bipeds of different sizes, starts and commands.
+fn cast() -> Vec<(Biped, BipedCommand)> {
+    vec![
+        (
+            Biped::at(Vec2::new(0.0, 0.0), 0.0, 0.9),
+            BipedCommand::Walk {
+                velocity_xz_mps: Vec2::new(0.3, 1.2),
+            },
+        ),
+        (
+            Biped::at(Vec2::new(3.0, -1.0), 1.0, 1.1),
+            BipedCommand::FollowPath {
+                waypoints_xz_m: vec![Vec2::new(4.0, 2.0), Vec2::new(2.0, 4.0)],
+                speed_mps: 1.0,
+            },
+        ),
+        (
+            Biped::at(Vec2::new(-2.0, 1.0), -0.5, 0.8),
+            BipedCommand::Face { heading_rad: 2.0 },
+        ),
+    ]
+}
+
+/// The core command of a plugin command (the plugin's own conversion, restated: f32 -> f64
+/// exactly, waypoints on the flat ground at y = 0).
+fn core_command(c: &BipedCommand) -> Command {
+    match c {
+        BipedCommand::Stand => Command::Stand,
+        BipedCommand::Walk { velocity_xz_mps } => Command::Velocity {
+            velocity_mps: DVec3::new(
+                f64::from(velocity_xz_mps.x),
+                0.0,
+                f64::from(velocity_xz_mps.y),
+            ),
+        },
+        BipedCommand::FollowPath {
+            waypoints_xz_m,
+            speed_mps,
+        } => Command::Path {
+            waypoints: waypoints_xz_m
+                .iter()
+                .map(|p| DVec3::new(f64::from(p.x), 0.0, f64::from(p.y)))
+                .collect(),
+            speed_mps: f64::from(*speed_mps),
+            goal_radius_m: footwork_bevy::footwork_embed::DEFAULT_GOAL_RADIUS_M,
+        },
+        BipedCommand::Face { heading_rad } => Command::Face {
+            heading_rad: f64::from(*heading_rad),
+        },
+    }
+}
+
+/// footwork-embed's simulation of one biped: added, commanded, stepped `steps` times.
+fn reference(biped: &Biped, command: &BipedCommand, steps: u64) -> Simulation {
+    let mut sim = Simulation::new(WorldParams::default()).unwrap();
+    sim.add_character(biped.params.clone(), biped.init).unwrap();
+    sim.set_command(0, core_command(command)).unwrap();
+    sim.step(steps).unwrap();
+    sim
+}
+
+#[test]
+fn n_fixed_steps_give_footwork_embeds_digest_and_frames() {
+    let mut app = app();
+    let cast = cast();
+    let entities: Vec<Entity> = cast
+        .iter()
+        .map(|(b, c)| app.world_mut().spawn((b.clone(), c.clone())).id())
+        .collect();
+    run_to(&mut app, 400);
+    // One footwork-embed world holding all three: the frames are the same bits.
+    let mut together = Simulation::new(WorldParams::default()).unwrap();
+    for (b, c) in &cast {
+        let id = together.add_character(b.params.clone(), b.init).unwrap();
+        together.set_command(id, core_command(c)).unwrap();
+    }
+    let world = app.world().resource::<FootworkWorld>();
+    for (i, ((b, c), e)) in cast.iter().zip(&entities).enumerate() {
+        let steps = steps_of(&app, *e);
+        assert!(steps >= 398, "biped {i} took {steps} steps");
+        let alone = reference(b, c, steps);
+        assert_eq!(world.digest(*e), Some(alone.digest()), "biped {i} at step {steps}");
+        let mut t = together.clone();
+        t.step(steps).unwrap();
+        let plugin_frame = world.simulation(*e).unwrap().frame(0).unwrap();
+        let mut f = t.frame(i).unwrap();
+        // The shared world's clock equals the character's own (both added at time 0).
+        f.time_s = plugin_frame.time_s;
+        assert_eq!(plugin_frame, f, "biped {i}: the one-world frame differs");
+        let state = app.world().get::<BipedState>(*e).unwrap();
+        assert_eq!(state.frame, plugin_frame);
+        assert_eq!(state.step_index, steps);
+    }
+    // They did what they were told: the walker walked, the one facing turned.
+    let walker = app.world().get::<BipedState>(entities[0]).unwrap();
+    assert_eq!(walker.gait, Gait::Walking);
+    assert!(walker.com_position_m().z > 3.0);
+    let facing = app.world().get::<BipedState>(entities[2]).unwrap();
+    assert!((facing.frame.heading_rad - 2.0).abs() < 0.1, "{}", facing.frame.heading_rad);
+}
+
+#[test]
+fn a_changed_command_takes_effect_at_the_next_step_as_in_footwork_embed() {
+    let mut app = app();
+    let (biped, first) = cast().remove(0);
+    let e = app.world_mut().spawn((biped.clone(), first.clone())).id();
+    run_to(&mut app, 150);
+    let at = steps_of(&app, e);
+    let turn = BipedCommand::Walk {
+        velocity_xz_mps: Vec2::new(-1.0, 0.2),
+    };
+    app.world_mut().entity_mut(e).insert(turn.clone());
+    run_to(&mut app, 320);
+    let total = steps_of(&app, e);
+    let mut sim = reference(&biped, &first, at);
+    sim.set_command(0, core_command(&turn)).unwrap();
+    sim.step(total - at).unwrap();
+    let world = app.world().resource::<FootworkWorld>();
+    assert_eq!(world.digest(e), Some(sim.digest()));
+}
+
+#[test]
+fn footstep_messages_arrive_once_each_in_order() {
+    let mut app = app();
+    let (biped, command) = cast().remove(0);
+    let e = app.world_mut().spawn((biped.clone(), command.clone())).id();
+    run_to(&mut app, 500);
+    let steps = steps_of(&app, e);
+    // footwork-embed's events, step by step.
+    let mut sim = Simulation::new(WorldParams::default()).unwrap();
+    sim.add_character(biped.params.clone(), biped.init).unwrap();
+    sim.set_command(0, core_command(&command)).unwrap();
+    let mut expected = Vec::new();
+    for k in 1..=steps {
+        sim.step(1).unwrap();
+        expected.extend(sim.drain_events(usize::MAX).into_iter().map(|ev| (k, ev)));
+    }
+    let received = &app.world().resource::<Received>().footsteps;
+    assert!(expected.len() >= 8, "only {} events", expected.len());
+    assert_eq!(received.len(), expected.len(), "each event once");
+    let offset = app.world().resource::<FootworkWorld>().step_index() - steps;
+    for (r, (k, ev)) in received.iter().zip(&expected) {
+        assert_eq!(r.entity, e);
+        assert_eq!((r.foot, r.kind, r.support), (ev.foot, ev.kind, ev.support));
+        assert_eq!(r.position_m, bevy_vec(ev.pos_world));
+        assert_eq!(r.step, k + offset);
+        assert_eq!(r.ground_piece, None);
+    }
+    // Per foot, lift-offs and touchdowns alternate.
+    for foot in [Side::Left, Side::Right] {
+        let kinds: Vec<FootstepKind> = received
+            .iter()
+            .filter(|r| r.foot == foot)
+            .map(|r| r.kind)
+            .collect();
+        assert!(kinds.windows(2).all(|w| w[0] != w[1]), "{foot:?}: {kinds:?}");
+    }
+}
+
+#[test]
+fn despawning_an_entity_removes_its_character_and_leaves_the_others_as_they_were() {
+    let mut app = app();
+    let cast = cast();
+    let entities: Vec<Entity> = cast
+        .iter()
+        .map(|(b, c)| app.world_mut().spawn((b.clone(), c.clone())).id())
+        .collect();
+    run_to(&mut app, 100);
+    app.world_mut().despawn(entities[1]);
+    app.world_mut().entity_mut(entities[2]).remove::<Biped>();
+    run_to(&mut app, 250);
+    let world = app.world().resource::<FootworkWorld>();
+    assert_eq!(world.biped_count(), 1);
+    assert!(world.simulation(entities[1]).is_none());
+    assert!(world.simulation(entities[2]).is_none());
+    let steps = steps_of(&app, entities[0]);
+    let (b, c) = &cast[0];
+    assert_eq!(world.digest(entities[0]), Some(reference(b, c, steps).digest()));
+    // A command or push to a removed biped is a fault, not a panic.
+    app.world_mut().write_message(PushBiped {
+        entity: entities[1],
+        force_n: Vec3::X,
+        duration_s: 0.1,
+        point_body_m: Vec3::ZERO,
+    });
+    run_to(&mut app, 260);
+    let faults = &app.world().resource::<Received>().faults;
+    assert!(faults
+        .iter()
+        .any(|f| f.entity == entities[1] && f.error == FootworkError::NotABiped));
+    // Re-inserting a `Biped` gives the entity a new character.
+    app.world_mut()
+        .entity_mut(entities[2])
+        .insert(cast[2].0.clone());
+    run_to(&mut app, 270);
+    assert_eq!(app.world().resource::<FootworkWorld>().biped_count(), 2);
+}
+
+#[test]
+fn commands_to_a_fallen_character_are_accepted_and_change_nothing_as_in_footwork_embed() {
+    let mut app = app();
+    let biped = Biped::default();
+    let e = app.world_mut().spawn((biped.clone(), BipedCommand::Stand)).id();
+    run_to(&mut app, 20);
+    let push_at = steps_of(&app, e);
+    // A 0.3 s shove of 600 N at the CoM: far beyond what stepping recovers.
+    let (force, duration) = (Vec3::new(600.0, 0.0, 0.0), 0.3f32);
+    app.world_mut().write_message(PushBiped {
+        entity: e,
+        force_n: force,
+        duration_s: duration,
+        point_body_m: Vec3::ZERO,
+    });
+    run_to(&mut app, 400);
+    assert!(app.world().get::<BipedState>(e).unwrap().fallen, "the shove did not fell it");
+    let command_at = steps_of(&app, e);
+    let walk = BipedCommand::Walk {
+        velocity_xz_mps: Vec2::new(0.0, 1.0),
+    };
+    app.world_mut().entity_mut(e).insert(walk.clone());
+    run_to(&mut app, 500);
+    let state = app.world().get::<BipedState>(e).unwrap();
+    assert!(state.fallen && !state.stopped);
+    assert!(app.world().resource::<Received>().faults.is_empty());
+    let total = steps_of(&app, e);
+    let mut sim = reference(&biped, &BipedCommand::Stand, push_at);
+    sim.push(0, fw(force), f64::from(duration), DVec3::ZERO)
+        .unwrap();
+    sim.step(command_at - push_at).unwrap();
+    assert!(sim.walk_velocity(0, DVec2::new(0.0, 1.0)).is_ok());
+    sim.step(total - command_at).unwrap();
+    let world = app.world().resource::<FootworkWorld>();
+    assert_eq!(world.digest(e), Some(sim.digest()));
+    // Standing still on the ground: the command moved nothing.
+    assert!(state.com_velocity_mps().length() < 0.05, "{}", state.com_velocity_mps());
+}
+
+#[test]
+fn pulls_act_as_footwork_embeds_and_a_zero_pull_removes_them() {
+    let mut app = app();
+    let biped = Biped::default();
+    let e = app.world_mut().spawn(biped.clone()).id();
+    run_to(&mut app, 10);
+    let at = steps_of(&app, e);
+    let force = Vec3::new(0.0, 0.0, 40.0);
+    app.world_mut().write_message(PullBiped { entity: e, force_n: force });
+    run_to(&mut app, 200);
+    let off_at = steps_of(&app, e);
+    app.world_mut().write_message(PullBiped {
+        entity: e,
+        force_n: Vec3::ZERO,
+    });
+    run_to(&mut app, 300);
+    let total = steps_of(&app, e);
+    let mut sim = reference(&biped, &BipedCommand::Stand, at);
+    sim.set_pull(0, fw(force)).unwrap();
+    sim.step(off_at - at).unwrap();
+    sim.set_pull(0, DVec3::ZERO).unwrap();
+    sim.step(total - off_at).unwrap();
+    let world = app.world().resource::<FootworkWorld>();
+    assert_eq!(world.digest(e), Some(sim.digest()));
+    // The pull moved it forward (40 N on ~70 kg for 1.9 s).
+    let z = app.world().get::<BipedState>(e).unwrap().com_position_m().z;
+    assert!(z > 0.1, "z = {z}");
+}
+
+#[test]
+fn params_changed_on_the_component_reach_the_character() {
+    let mut app = app();
+    let mut biped = Biped::default();
+    let e = app.world_mut().spawn(biped.clone()).id();
+    run_to(&mut app, 10);
+    biped.params.friction_coefficient = 0.5;
+    app.world_mut().entity_mut(e).insert(biped.clone());
+    run_to(&mut app, 20);
+    let world = app.world().resource::<FootworkWorld>();
+    let p = world.simulation(e).unwrap().character_params(0).unwrap();
+    assert_eq!(p.friction_coefficient, 0.5);
+    let _ = (CharacterInit::default(), CharacterParams::default());
+}
+
+#[test]
+fn the_entity_transform_and_pose_follow_the_character_interpolated() {
+    use std::time::Duration;
+    // 15 ms frames on 10 ms steps: the overstep alternates between 0.5 and 0.
+    let mut app = crate::common::app_with(FootworkPlugin::new(FixedUpdate), Duration::from_millis(15));
+    let e = app
+        .world_mut()
+        .spawn((
+            Biped::at(Vec2::ZERO, 0.0, 1.0),
+            BipedCommand::Walk {
+                velocity_xz_mps: Vec2::new(0.0, 1.0),
+            },
+        ))
+        .id();
+    let mut seen_half = false;
+    for _ in 0..200 {
+        app.update();
+        let world = app.world().resource::<FootworkWorld>();
+        let Some(sim) = world.simulation(e) else { continue };
+        let pose = app.world().get::<BipedPose>(e).unwrap();
+        let alpha = pose.overstep_fraction;
+        assert!((0.0..1.0).contains(&alpha));
+        seen_half |= (alpha - 0.5).abs() < 1e-6;
+        let now = sim.frame(0).unwrap().com_pos_world;
+        let t = app.world().get::<Transform>(e).unwrap();
+        if sim.world().step_index() >= 2 && alpha > 0.0 {
+            // Between the last two frames: behind the newest one, by alpha's share of a step.
+            let behind = (now.z - f64::from(t.translation.z)) / (sim.frame(0).unwrap().com_vel_world.z * 0.01);
+            assert!(behind > 0.0 && behind < 1.0, "{behind}");
+        }
+        assert_eq!(pose.joints.len(), sim.skeleton(0).unwrap().joint_count());
+    }
+    assert!(seen_half);
+}
