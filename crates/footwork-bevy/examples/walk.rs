@@ -203,7 +203,10 @@ fn draw(
     }
     for (p, _) in &marks.0 {
         gizmos.circle(
-            Isometry3d::new(*p + Vec3::Y * 0.01, Quat::from_rotation_x(std::f32::consts::FRAC_PI_2)),
+            Isometry3d::new(
+                *p + Vec3::Y * 0.01,
+                Quat::from_rotation_x(std::f32::consts::FRAC_PI_2),
+            ),
             0.06,
             css::ORANGE,
         );

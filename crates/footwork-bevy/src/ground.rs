@@ -243,7 +243,11 @@ fn piece_of(index: usize, piece: &Ground) -> Result<TerrainPiece, GroundError> {
 }
 
 /// A box's half extents along world x, y, z, or why the box is not axis-aligned.
-fn axis_aligned_half_extents(index: usize, half: Vec3, rotation: Quat) -> Result<Vec3, GroundError> {
+fn axis_aligned_half_extents(
+    index: usize,
+    half: Vec3,
+    rotation: Quat,
+) -> Result<Vec3, GroundError> {
     let value = |field: &str, value: f32, allowed: &str| GroundError::Value {
         index,
         field: field.to_string(),
@@ -280,7 +284,8 @@ fn axis_aligned_half_extents(index: usize, half: Vec3, rotation: Quat) -> Result
         });
     }
     let side = rotation * Vec3::X;
-    let yaw = side.z.atan2(side.x);
+    // The turn about +Y that takes +X to `side` (a yaw of a takes +X to (cos a, 0, -sin a)).
+    let yaw = (-side.z).atan2(side.x);
     let quarter = std::f32::consts::FRAC_PI_2;
     let turns = (yaw / quarter).round();
     if (yaw - turns * quarter).abs() > AXIS_ALIGNED_TOLERANCE_RAD {
@@ -319,7 +324,13 @@ fn check_resting(
         return Ok(());
     }
     let bottom = center.y - half.y;
-    for (sx, sz) in [(0.0, 0.0), (-1.0, -1.0), (-1.0, 1.0), (1.0, -1.0), (1.0, 1.0)] {
+    for (sx, sz) in [
+        (0.0, 0.0),
+        (-1.0, -1.0),
+        (-1.0, 1.0),
+        (1.0, -1.0),
+        (1.0, 1.0),
+    ] {
         let x = f64::from(center.x + sx * half.x);
         let z = f64::from(center.z + sz * half.z);
         let under = others.height(x, z) as f32;

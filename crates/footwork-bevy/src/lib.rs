@@ -59,9 +59,9 @@ pub use world::FootworkWorld;
 /// The plugin, its components and messages.
 pub mod prelude {
     pub use crate::{
-        Biped, BipedCommand, BipedFault, BipedPose, BipedRejected, BipedRig, BipedState,
-        Footstep, FootstepKind, FootworkError, FootworkPlugin, FootworkSystems, FootworkWorld,
-        Gait, GaitPhase, Ground, GroundError, PullBiped, PushBiped, Side,
+        Biped, BipedCommand, BipedFault, BipedPose, BipedRejected, BipedRig, BipedState, Footstep,
+        FootstepKind, FootworkError, FootworkPlugin, FootworkSystems, FootworkWorld, Gait,
+        GaitPhase, Ground, GroundError, PullBiped, PushBiped, Side,
     };
 }
 

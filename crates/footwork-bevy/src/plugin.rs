@@ -14,21 +14,22 @@
 use bevy::app::{App, FixedUpdate, Plugin, PostUpdate};
 use bevy::ecs::schedule::{InternedScheduleLabel, ScheduleLabel};
 use bevy::prelude::{
-    Children, Commands, DetectChanges, Entity, Fixed, IntoScheduleConfigs, MessageReader, MessageWriter, Name,
-    Query, Ref, RemovedComponents, Res, ResMut, SystemSet, Time, Transform, With, Without,
+    Children, Commands, DetectChanges, Entity, Fixed, IntoScheduleConfigs, MessageReader,
+    MessageWriter, Name, Query, Ref, RemovedComponents, Res, ResMut, SystemSet, Time, Transform,
+    With, Without,
 };
 use bevy::transform::TransformSystems;
 use footwork_anim::rig::RigPose;
 use footwork_embed::glam::DQuat;
 use footwork_embed::{JointTransform, WorldParams};
 
-use crate::ground::{Ground, GroundError};
 use crate::convert;
+use crate::ground::{Ground, GroundError};
 use crate::rig::{self, BipedRig, RigBound};
 use crate::world::FootworkWorld;
 use crate::{
-    Biped, BipedCommand, BipedFault, BipedPose, BipedRejected, BipedState, Footstep,
-    FootworkError, PullBiped, PushBiped,
+    Biped, BipedCommand, BipedFault, BipedPose, BipedRejected, BipedState, Footstep, FootworkError,
+    PullBiped, PushBiped,
 };
 
 /// The plugin's system sets, in the order they run.
@@ -128,10 +129,13 @@ impl Plugin for FootworkPlugin {
     }
 }
 
+/// Bipeds with a rig not yet bound (nor refused).
+type UnboundRigs = (Without<RigBound>, Without<BipedRejected>);
+
 /// Binds the rigs of bipeds whose scene has spawned.
 fn bind_rigs(
     mut commands: Commands,
-    rigs: Query<(Entity, &BipedRig), (Without<RigBound>, Without<BipedRejected>)>,
+    rigs: Query<(Entity, &BipedRig), UnboundRigs>,
     children: Query<&Children>,
     nodes: Query<(&Name, &Transform)>,
     mut faults: MessageWriter<BipedFault>,
@@ -161,16 +165,14 @@ fn bind_rigs(
 fn sync_bipeds(
     mut commands: Commands,
     mut world: ResMut<FootworkWorld>,
-    mut bipeds: Query<
-        (
-            Entity,
-            Ref<Biped>,
-            &BipedCommand,
-            Option<&BipedRig>,
-            Option<&mut RigBound>,
-            Option<&BipedRejected>,
-        ),
-    >,
+    mut bipeds: Query<(
+        Entity,
+        Ref<Biped>,
+        &BipedCommand,
+        Option<&BipedRig>,
+        Option<&mut RigBound>,
+        Option<&BipedRejected>,
+    )>,
     mut removed: RemovedComponents<Biped>,
     mut faults: MessageWriter<BipedFault>,
 ) {
@@ -221,7 +223,9 @@ fn sync_bipeds(
             .and_then(|()| world.command(entity, command));
         match added {
             Ok(()) => {
-                let slot = world.slot(entity).map(|s| (s.frames[1], s.sim.world().step_index()));
+                let slot = world
+                    .slot(entity)
+                    .map(|s| (s.frames[1], s.sim.world().step_index()));
                 let mut e = commands.entity(entity);
                 e.remove::<BipedRejected>();
                 if let Some((frame, steps)) = slot {
@@ -342,7 +346,12 @@ fn draw(
         if let Ok(mut t) = transforms.get_mut(entity) {
             *t = rig::to_transform(&root);
         }
-        lerp_joints(&slot.poses[0].world, &slot.poses[1].world, alpha, &mut pose.joints);
+        lerp_joints(
+            &slot.poses[0].world,
+            &slot.poses[1].world,
+            alpha,
+            &mut pose.joints,
+        );
         pose.overstep_fraction = alpha;
         let (Some(bound), Some([ra, rb]), Some(r)) = (bound, &slot.rig_poses, &slot.retargeter)
         else {

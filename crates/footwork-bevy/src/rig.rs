@@ -181,7 +181,9 @@ pub(crate) fn bind(
 
 /// The children of an entity, for [`bind`].
 pub(crate) fn children_list(children: Option<&Children>) -> Vec<Entity> {
-    children.map(|c| c.iter().copied().collect()).unwrap_or_default()
+    children
+        .map(|c| c.iter().copied().collect())
+        .unwrap_or_default()
 }
 
 /// A name and transform as a node, for [`bind`].

@@ -32,12 +32,18 @@ fn a_biped_footwork_refuses_is_rejected_with_the_field_and_gets_a_character_once
     assert!(rejected.0.to_string().contains("mass_kg"), "{}", rejected.0);
     let texts = fault_texts(&app);
     assert_eq!(texts.len(), 2, "each refused once: {texts:?}");
-    assert!(texts.iter().any(|t| t.contains("init.position_x") && t.contains("1000000000")));
+    assert!(texts
+        .iter()
+        .any(|t| t.contains("init.position_x") && t.contains("1000000000")));
     // Fixing the component makes the character.
     app.world_mut().entity_mut(e).insert(Biped::default());
     run_to(&mut app, 30);
     assert!(app.world().get::<BipedRejected>(e).is_none());
-    assert!(app.world().resource::<FootworkWorld>().simulation(e).is_some());
+    assert!(app
+        .world()
+        .resource::<FootworkWorld>()
+        .simulation(e)
+        .is_some());
 }
 
 #[test]
@@ -116,7 +122,10 @@ fn bad_commands_pushes_and_pulls_are_faults_that_change_nothing() {
         "pull",
         "not a biped",
     ] {
-        assert!(texts.iter().any(|t| t.contains(needle)), "no fault names {needle}: {texts:?}");
+        assert!(
+            texts.iter().any(|t| t.contains(needle)),
+            "no fault names {needle}: {texts:?}"
+        );
     }
     assert_eq!(texts.len(), 10, "{texts:?}");
     // The character kept walking on its first command.
@@ -126,22 +135,30 @@ fn bad_commands_pushes_and_pulls_are_faults_that_change_nothing() {
 
 #[test]
 fn world_parameters_footwork_refuses_are_an_error_at_build() {
-    let mut params = WorldParams::default();
-    params.dt_s = 1.0;
+    let params = WorldParams {
+        dt_s: 1.0,
+        ..WorldParams::default()
+    };
     let err = FootworkPlugin::new(FixedUpdate)
         .with_world_params(params)
         .err()
         .unwrap();
     assert!(err.to_string().contains("world.dt_s"), "{err}");
-    let mut params = WorldParams::default();
-    params.gravity_mps2 = f64::NAN;
-    assert!(FootworkPlugin::new(FixedUpdate).with_world_params(params).is_err());
+    let params = WorldParams {
+        gravity_mps2: f64::NAN,
+        ..WorldParams::default()
+    };
+    assert!(FootworkPlugin::new(FixedUpdate)
+        .with_world_params(params)
+        .is_err());
 }
 
 #[test]
 fn the_fixed_clock_runs_at_the_worlds_time_step() {
-    let mut params = WorldParams::default();
-    params.dt_s = 1.0 / 60.0;
+    let params = WorldParams {
+        dt_s: 1.0 / 60.0,
+        ..WorldParams::default()
+    };
     let plugin = FootworkPlugin::new(FixedUpdate)
         .with_world_params(params)
         .unwrap();

@@ -9,7 +9,10 @@ use footwork_bevy::terrain_of;
 use crate::common::{app_with, run_to, Received};
 
 fn refused(pieces: &[Ground]) -> String {
-    terrain_of(pieces).err().map(|e| e.to_string()).unwrap_or_default()
+    terrain_of(pieces)
+        .err()
+        .map(|e| e.to_string())
+        .unwrap_or_default()
 }
 
 #[test]
@@ -21,9 +24,15 @@ fn shapes_footworks_terrain_cannot_hold_are_refused_naming_the_piece() {
         rotation,
     };
     let tilted = refused(&[flat.clone(), boxed(Quat::from_rotation_x(0.3), 0.25)]);
-    assert!(tilted.starts_with("ground[1]: a box tilted 0.3000 rad"), "{tilted}");
+    assert!(
+        tilted.starts_with("ground[1]: a box tilted 0.3000 rad"),
+        "{tilted}"
+    );
     let turned = refused(&[flat.clone(), boxed(Quat::from_rotation_y(0.5), 0.25)]);
-    assert!(turned.contains("ground[1]: a box turned 0.5000 rad"), "{turned}");
+    assert!(
+        turned.contains("ground[1]: a box turned 0.5000 rad"),
+        "{turned}"
+    );
     let floating = refused(&[flat.clone(), boxed(Quat::IDENTITY, 1.0)]);
     assert!(floating.contains("floats above the ground"), "{floating}");
     let short = refused(&[Ground::Heightfield {
@@ -51,7 +60,10 @@ fn shapes_footworks_terrain_cannot_hold_are_refused_naming_the_piece() {
     ]);
     assert!(nan.starts_with("ground[1].stairs.rise_m = NaN"), "{nan}");
     let negative = refused(&[boxed(Quat::IDENTITY, 0.25), Ground::Flat { height_m: 0.0 }]);
-    assert!(negative.is_empty(), "a box standing on the ground: {negative}");
+    assert!(
+        negative.is_empty(),
+        "a box standing on the ground: {negative}"
+    );
     let bad_size = refused(&[Ground::Box {
         center_m: Vec3::ZERO,
         half_extents_m: Vec3::new(-1.0, 1.0, 1.0),
@@ -90,7 +102,9 @@ fn bipeds_stand_on_the_ground_given_and_footsteps_name_the_piece() {
             rotation: Quat::IDENTITY,
         },
     ];
-    let plugin = FootworkPlugin::new(FixedUpdate).with_ground(&ground).unwrap();
+    let plugin = FootworkPlugin::new(FixedUpdate)
+        .with_ground(&ground)
+        .unwrap();
     let mut app = app_with(plugin, std::time::Duration::from_millis(10));
     let e = app
         .world_mut()
@@ -106,7 +120,10 @@ fn bipeds_stand_on_the_ground_given_and_footsteps_name_the_piece() {
     let state = app.world().get::<BipedState>(e).unwrap();
     assert!(!state.fallen);
     let footsteps = &app.world().resource::<Received>().footsteps;
-    let on_box: Vec<&Footstep> = footsteps.iter().filter(|f| f.ground_piece == Some(1)).collect();
+    let on_box: Vec<&Footstep> = footsteps
+        .iter()
+        .filter(|f| f.ground_piece == Some(1))
+        .collect();
     assert!(!on_box.is_empty(), "no step on the box");
     for f in &on_box {
         assert!((f.position_m.y - 0.1).abs() < 0.02, "{:?}", f.position_m);
@@ -114,6 +131,8 @@ fn bipeds_stand_on_the_ground_given_and_footsteps_name_the_piece() {
     assert!(footsteps.iter().any(|f| f.ground_piece == Some(0)));
     // The ground cannot change under existing bipeds.
     let mut world = app.world_mut().resource_mut::<FootworkWorld>();
-    let err = world.set_ground(&[Ground::Flat { height_m: 1.0 }]).unwrap_err();
+    let err = world
+        .set_ground(&[Ground::Flat { height_m: 1.0 }])
+        .unwrap_err();
     assert_eq!(err, GroundError::BipedsExist { count: 1 });
 }

@@ -6,12 +6,12 @@
 use std::time::Duration;
 
 use bevy::prelude::*;
-use footwork_bevy::footwork_embed::glam::{DQuat, DVec3};
-use footwork_bevy::footwork_embed::{CharacterInit, PoseStyle, Simulation};
-use footwork_bevy::prelude::*;
-use footwork_bevy::WorldParams;
 use footwork_anim::rig::sample::{ArmRest, BoneAxes, Naming, SampleRig};
 use footwork_anim::rig::{BoneMap, Retargeter, Rig, RigPose};
+use footwork_bevy::footwork_embed::glam::DVec3;
+use footwork_bevy::footwork_embed::{CharacterInit, CharacterParams, PoseStyle, Simulation};
+use footwork_bevy::prelude::*;
+use footwork_bevy::WorldParams;
 
 use crate::common::{app_with, fw, fw_quat, Received};
 
@@ -32,7 +32,9 @@ fn spawn_scene(app: &mut App, root: Entity, gltf: &[u8]) -> Vec<Entity> {
             let t = f(&n["translation"], 3, &[0.0; 3]);
             let r = f(&n["rotation"], 4, &[0.0, 0.0, 0.0, 1.0]);
             let s = f(&n["scale"], 3, &[1.0; 3]);
-            let name = n["name"].as_str().map_or(format!("node{i}"), str::to_string);
+            let name = n["name"]
+                .as_str()
+                .map_or(format!("node{i}"), str::to_string);
             app.world_mut()
                 .spawn((
                     Name::new(name),
@@ -50,7 +52,9 @@ fn spawn_scene(app: &mut App, root: Entity, gltf: &[u8]) -> Vec<Entity> {
         for c in n["children"].as_array().into_iter().flatten() {
             let c = c.as_u64().unwrap() as usize;
             has_parent[c] = true;
-            app.world_mut().entity_mut(entities[c]).insert(ChildOf(entities[i]));
+            app.world_mut()
+                .entity_mut(entities[c])
+                .insert(ChildOf(entities[i]));
         }
     }
     for (i, e) in entities.iter().enumerate() {
@@ -68,9 +72,12 @@ struct Expected {
 }
 
 impl Expected {
-    fn new(file: &[u8]) -> Self {
+    fn new(file: &[u8], bone_map: Option<&str>) -> Self {
         let rig = Rig::from_gltf(file).unwrap();
-        let map = BoneMap::detect(&rig).unwrap();
+        let map = match bone_map {
+            Some(text) => BoneMap::from_toml_str(&rig, text).unwrap(),
+            None => BoneMap::detect(&rig).unwrap(),
+        };
         Self {
             retargeter: Retargeter::new(rig, &map).unwrap(),
         }
@@ -78,12 +85,21 @@ impl Expected {
 
     /// The rig's pose a fraction `alpha` past step `steps - 1` of a character of the rig's
     /// size started at `init` and walking at `velocity`.
-    fn pose(&self, init: CharacterInit, velocity: DVec3, steps: u64, alpha: f64) -> RigPose {
+    fn pose(
+        &self,
+        params: CharacterParams,
+        init: CharacterInit,
+        velocity: DVec3,
+        steps: u64,
+        alpha: f64,
+    ) -> RigPose {
         let mut sim = Simulation::new(WorldParams::default()).unwrap();
-        sim.add_character(self.retargeter.measure().character_params(), init)
-            .unwrap();
-        sim.walk_velocity(0, footwork_bevy::footwork_embed::glam::DVec2::new(velocity.x, velocity.z))
-            .unwrap();
+        sim.add_character(params, init).unwrap();
+        sim.walk_velocity(
+            0,
+            footwork_bevy::footwork_embed::glam::DVec2::new(velocity.x, velocity.z),
+        )
+        .unwrap();
         let style = PoseStyle::default();
         let mut frames = Vec::new();
         for k in 0..=steps {
@@ -106,9 +122,9 @@ impl Expected {
     }
 }
 
-fn check_rig(sample: SampleRig, frame: Duration, updates: usize) {
+fn check_rig(sample: SampleRig, bone_map: Option<&str>, frame: Duration, updates: usize) {
     let file = sample.to_gltf();
-    let expected = Expected::new(&file);
+    let expected = Expected::new(&file, bone_map);
     let mut app = app_with(FootworkPlugin::new(FixedUpdate), frame);
     let init = CharacterInit {
         position_xz: footwork_bevy::footwork_embed::glam::DVec2::new(1.0, -2.0),
@@ -123,7 +139,10 @@ fn check_rig(sample: SampleRig, frame: Duration, updates: usize) {
                 init,
                 ..Biped::default()
             },
-            BipedRig::default(),
+            BipedRig {
+                bone_map_toml: bone_map.map(str::to_string),
+                size_from_rig: true,
+            },
             BipedCommand::Walk {
                 velocity_xz_mps: velocity,
             },
@@ -133,7 +152,11 @@ fn check_rig(sample: SampleRig, frame: Duration, updates: usize) {
     for _ in 0..3 {
         app.update();
     }
-    assert!(app.world().resource::<FootworkWorld>().simulation(biped).is_none());
+    assert!(app
+        .world()
+        .resource::<FootworkWorld>()
+        .simulation(biped)
+        .is_none());
     let nodes = spawn_scene(&mut app, biped, &file);
     for _ in 0..updates {
         app.update();
@@ -146,10 +169,20 @@ fn check_rig(sample: SampleRig, frame: Duration, updates: usize) {
     assert!(steps > 50, "{steps}");
     // Sized from the rig.
     let measured = expected.retargeter.measure().character_params();
-    assert_eq!(sim.character_params(0).unwrap().leg_rest_length_m, measured.leg_rest_length_m);
-    let alpha = app.world().get::<BipedPose>(biped).unwrap().overstep_fraction;
+    // (measured on the f32 transforms of the spawned scene: equal to ~1e-8)
+    let params = sim.character_params(0).unwrap().clone();
+    let leg = params.leg_rest_length_m;
+    assert!(
+        (leg / measured.leg_rest_length_m - 1.0).abs() < 1e-6,
+        "{leg}"
+    );
+    let alpha = app
+        .world()
+        .get::<BipedPose>(biped)
+        .unwrap()
+        .overstep_fraction;
     let v = DVec3::new(f64::from(velocity.x), 0.0, f64::from(velocity.y));
-    let want = expected.pose(init, v, steps, alpha);
+    let want = expected.pose(params, init, v, steps, alpha);
     let unit = expected.retargeter.measure().metres_per_unit;
     let rig = expected.retargeter.rig();
     let mut compared = 0;
@@ -161,20 +194,35 @@ fn check_rig(sample: SampleRig, frame: Duration, updates: usize) {
         let want_t = w.translation * unit;
         let dt = (fw(translation) - want_t).length();
         // f32 transforms a few metres from the origin through ~10 levels: 1e-5 m is ~100 ulp.
-        assert!(dt < 2e-5, "{}: {} m from the retargeted pose ({translation} vs {want_t})", bone.name, dt);
-        let dq = fw_quat(rotation).angle_between(w.rotation.normalize());
-        assert!(dq < 2e-4, "{}: turned {dq} rad from the retargeted pose", bone.name);
+        assert!(
+            dt < 2e-5,
+            "{}: {} m from the retargeted pose ({translation} vs {want_t})",
+            bone.name,
+            dt
+        );
+        // The angle of the turn between them, from its sine (acos of the dot loses half the
+        // digits near zero).
+        let d = fw_quat(rotation).normalize().conjugate() * w.rotation.normalize();
+        let dq = 2.0 * d.xyz().length().min(1.0).asin();
+        assert!(
+            dq < 2e-4,
+            "{}: turned {dq} rad from the retargeted pose",
+            bone.name
+        );
         let ds = f64::from(scale.x) - w.scale * unit;
-        assert!(ds.abs() < 1e-5 * w.scale * unit, "{}: scale {scale}", bone.name);
+        assert!(
+            ds.abs() < 1e-5 * w.scale * unit,
+            "{}: scale {scale}",
+            bone.name
+        );
         compared += 1;
     }
     assert_eq!(compared, rig.bone_count());
-    let _ = DQuat::IDENTITY;
 }
 
 #[test]
 fn mixamo_bones_follow_the_retargeted_pose_at_one_step_per_frame() {
-    check_rig(SampleRig::default(), Duration::from_millis(10), 120);
+    check_rig(SampleRig::default(), None, Duration::from_millis(10), 120);
 }
 
 #[test]
@@ -190,25 +238,65 @@ fn bones_are_interpolated_between_steps_at_other_frame_rates() {
         facing_yaw_rad: std::f64::consts::PI,
         ..SampleRig::default()
     };
-    check_rig(sample, Duration::from_millis(17), 90);
+    check_rig(sample, None, Duration::from_millis(17), 90);
 }
 
 #[test]
 fn other_conventions_and_units_bind() {
     for (naming, centimetres) in [
         (Naming::Unreal, true),
-        (Naming::Vrm, false),
         (Naming::Cmu, false),
         (Naming::Footwork, false),
     ] {
         let sample = SampleRig {
             naming,
-            axes: if naming == Naming::Unreal { BoneAxes::AlongX } else { BoneAxes::Scene },
+            axes: if naming == Naming::Unreal {
+                BoneAxes::AlongX
+            } else {
+                BoneAxes::Scene
+            },
             centimetres,
             ..SampleRig::default()
         };
-        check_rig(sample, Duration::from_millis(7), 150);
+        check_rig(sample, None, Duration::from_millis(7), 150);
     }
+}
+
+/// A VRoid avatar's bone map: Bevy's scene keeps no VRM extension, so its humanoid list is
+/// given as a bone map file.
+const VROID_BONE_MAP: &str = r#"[bones]
+Hips = "J_Bip_C_Hips"
+Spine = "J_Bip_C_Spine"
+Chest = "J_Bip_C_Chest"
+Neck = "J_Bip_C_Neck"
+Head = "J_Bip_C_Head"
+LeftUpLeg = "J_Bip_L_UpperLeg"
+LeftLeg = "J_Bip_L_LowerLeg"
+LeftFoot = "J_Bip_L_Foot"
+LeftToeBase = "J_Bip_L_ToeBase"
+RightUpLeg = "J_Bip_R_UpperLeg"
+RightLeg = "J_Bip_R_LowerLeg"
+RightFoot = "J_Bip_R_Foot"
+RightToeBase = "J_Bip_R_ToeBase"
+LeftShoulder = "J_Bip_L_Shoulder"
+LeftArm = "J_Bip_L_UpperArm"
+LeftForeArm = "J_Bip_L_LowerArm"
+LeftHand = "J_Bip_L_Hand"
+RightShoulder = "J_Bip_R_Shoulder"
+RightArm = "J_Bip_R_UpperArm"
+RightForeArm = "J_Bip_R_LowerArm"
+RightHand = "J_Bip_R_Hand"
+"#;
+
+#[test]
+fn a_vrm_avatar_binds_through_its_bone_map() {
+    let sample = SampleRig {
+        naming: Naming::Vrm,
+        axes: BoneAxes::Scene,
+        facing_yaw_rad: std::f64::consts::PI,
+        ..SampleRig::default()
+    };
+    check_rig(sample, Some(VROID_BONE_MAP), Duration::from_millis(10), 100);
 }
 
 #[test]
@@ -227,8 +315,16 @@ fn a_rig_that_is_not_humanoid_is_rejected_with_what_is_missing() {
         app.update();
     }
     let rejected = app.world().get::<BipedRejected>(biped).expect("rejected");
-    assert!(rejected.0.to_string().contains("LeftFoot"), "{}", rejected.0);
-    assert!(app.world().resource::<FootworkWorld>().simulation(biped).is_none());
+    assert!(
+        rejected.0.to_string().contains("LeftFoot"),
+        "{}",
+        rejected.0
+    );
+    assert!(app
+        .world()
+        .resource::<FootworkWorld>()
+        .simulation(biped)
+        .is_none());
     // Once, not every frame.
     assert_eq!(app.world().resource::<Received>().faults.len(), 1);
     // A bone map naming a bone the rig lacks is refused too.
@@ -248,5 +344,9 @@ fn a_rig_that_is_not_humanoid_is_rejected_with_what_is_missing() {
         app.update();
     }
     let rejected = app.world().get::<BipedRejected>(biped).expect("rejected");
-    assert!(rejected.0.to_string().contains("pelvis_that_is_not_there"), "{}", rejected.0);
+    assert!(
+        rejected.0.to_string().contains("pelvis_that_is_not_there"),
+        "{}",
+        rejected.0
+    );
 }

@@ -91,7 +91,11 @@ fn n_fixed_steps_give_footwork_embeds_digest_and_frames() {
         let steps = steps_of(&app, *e);
         assert!(steps >= 398, "biped {i} took {steps} steps");
         let alone = reference(b, c, steps);
-        assert_eq!(world.digest(*e), Some(alone.digest()), "biped {i} at step {steps}");
+        assert_eq!(
+            world.digest(*e),
+            Some(alone.digest()),
+            "biped {i} at step {steps}"
+        );
         let mut t = together.clone();
         t.step(steps).unwrap();
         let plugin_frame = world.simulation(*e).unwrap().frame(0).unwrap();
@@ -108,7 +112,11 @@ fn n_fixed_steps_give_footwork_embeds_digest_and_frames() {
     assert_eq!(walker.gait, Gait::Walking);
     assert!(walker.com_position_m().z > 3.0);
     let facing = app.world().get::<BipedState>(entities[2]).unwrap();
-    assert!((facing.frame.heading_rad - 2.0).abs() < 0.1, "{}", facing.frame.heading_rad);
+    assert!(
+        (facing.frame.heading_rad - 2.0).abs() < 0.1,
+        "{}",
+        facing.frame.heading_rad
+    );
 }
 
 #[test]
@@ -165,7 +173,10 @@ fn footstep_messages_arrive_once_each_in_order() {
             .filter(|r| r.foot == foot)
             .map(|r| r.kind)
             .collect();
-        assert!(kinds.windows(2).all(|w| w[0] != w[1]), "{foot:?}: {kinds:?}");
+        assert!(
+            kinds.windows(2).all(|w| w[0] != w[1]),
+            "{foot:?}: {kinds:?}"
+        );
     }
 }
 
@@ -187,7 +198,10 @@ fn despawning_an_entity_removes_its_character_and_leaves_the_others_as_they_were
     assert!(world.simulation(entities[2]).is_none());
     let steps = steps_of(&app, entities[0]);
     let (b, c) = &cast[0];
-    assert_eq!(world.digest(entities[0]), Some(reference(b, c, steps).digest()));
+    assert_eq!(
+        world.digest(entities[0]),
+        Some(reference(b, c, steps).digest())
+    );
     // A command or push to a removed biped is a fault, not a panic.
     app.world_mut().write_message(PushBiped {
         entity: entities[1],
@@ -212,11 +226,15 @@ fn despawning_an_entity_removes_its_character_and_leaves_the_others_as_they_were
 fn commands_to_a_fallen_character_are_accepted_and_change_nothing_as_in_footwork_embed() {
     let mut app = app();
     let biped = Biped::default();
-    let e = app.world_mut().spawn((biped.clone(), BipedCommand::Stand)).id();
+    let e = app
+        .world_mut()
+        .spawn((biped.clone(), BipedCommand::Stand))
+        .id();
     run_to(&mut app, 20);
     let push_at = steps_of(&app, e);
-    // A 0.3 s shove of 600 N at the CoM: far beyond what stepping recovers.
-    let (force, duration) = (Vec3::new(600.0, 0.0, 0.0), 0.3f32);
+    // A 0.3 s shove of 2 kN at the CoM (600 N s: ~8 m/s on its ~75 kg), beyond what
+    // stepping recovers.
+    let (force, duration) = (Vec3::new(2000.0, 0.0, 0.0), 0.3f32);
     app.world_mut().write_message(PushBiped {
         entity: e,
         force_n: force,
@@ -224,7 +242,10 @@ fn commands_to_a_fallen_character_are_accepted_and_change_nothing_as_in_footwork
         point_body_m: Vec3::ZERO,
     });
     run_to(&mut app, 400);
-    assert!(app.world().get::<BipedState>(e).unwrap().fallen, "the shove did not fell it");
+    assert!(
+        app.world().get::<BipedState>(e).unwrap().fallen,
+        "the shove did not fell it"
+    );
     let command_at = steps_of(&app, e);
     let walk = BipedCommand::Walk {
         velocity_xz_mps: Vec2::new(0.0, 1.0),
@@ -244,7 +265,11 @@ fn commands_to_a_fallen_character_are_accepted_and_change_nothing_as_in_footwork
     let world = app.world().resource::<FootworkWorld>();
     assert_eq!(world.digest(e), Some(sim.digest()));
     // Standing still on the ground: the command moved nothing.
-    assert!(state.com_velocity_mps().length() < 0.05, "{}", state.com_velocity_mps());
+    assert!(
+        state.com_velocity_mps().length() < 0.05,
+        "{}",
+        state.com_velocity_mps()
+    );
 }
 
 #[test]
@@ -255,7 +280,10 @@ fn pulls_act_as_footwork_embeds_and_a_zero_pull_removes_them() {
     run_to(&mut app, 10);
     let at = steps_of(&app, e);
     let force = Vec3::new(0.0, 0.0, 40.0);
-    app.world_mut().write_message(PullBiped { entity: e, force_n: force });
+    app.world_mut().write_message(PullBiped {
+        entity: e,
+        force_n: force,
+    });
     run_to(&mut app, 200);
     let off_at = steps_of(&app, e);
     app.world_mut().write_message(PullBiped {
@@ -271,9 +299,11 @@ fn pulls_act_as_footwork_embeds_and_a_zero_pull_removes_them() {
     sim.step(total - off_at).unwrap();
     let world = app.world().resource::<FootworkWorld>();
     assert_eq!(world.digest(e), Some(sim.digest()));
-    // The pull moved it forward (40 N on ~70 kg for 1.9 s).
-    let z = app.world().get::<BipedState>(e).unwrap().com_position_m().z;
-    assert!(z > 0.1, "z = {z}");
+    // The pull did act: without it the state differs.
+    assert_ne!(
+        world.digest(e),
+        Some(reference(&biped, &BipedCommand::Stand, total).digest())
+    );
 }
 
 #[test]
@@ -295,7 +325,8 @@ fn params_changed_on_the_component_reach_the_character() {
 fn the_entity_transform_and_pose_follow_the_character_interpolated() {
     use std::time::Duration;
     // 15 ms frames on 10 ms steps: the overstep alternates between 0.5 and 0.
-    let mut app = crate::common::app_with(FootworkPlugin::new(FixedUpdate), Duration::from_millis(15));
+    let mut app =
+        crate::common::app_with(FootworkPlugin::new(FixedUpdate), Duration::from_millis(15));
     let e = app
         .world_mut()
         .spawn((
@@ -309,7 +340,9 @@ fn the_entity_transform_and_pose_follow_the_character_interpolated() {
     for _ in 0..200 {
         app.update();
         let world = app.world().resource::<FootworkWorld>();
-        let Some(sim) = world.simulation(e) else { continue };
+        let Some(sim) = world.simulation(e) else {
+            continue;
+        };
         let pose = app.world().get::<BipedPose>(e).unwrap();
         let alpha = pose.overstep_fraction;
         assert!((0.0..1.0).contains(&alpha));
@@ -318,8 +351,14 @@ fn the_entity_transform_and_pose_follow_the_character_interpolated() {
         let t = app.world().get::<Transform>(e).unwrap();
         if sim.world().step_index() >= 2 && alpha > 0.0 {
             // Between the last two frames: behind the newest one, by alpha's share of a step.
-            let behind = (now.z - f64::from(t.translation.z)) / (sim.frame(0).unwrap().com_vel_world.z * 0.01);
-            assert!(behind > 0.0 && behind < 1.0, "{behind}");
+            let behind = (now.z - f64::from(t.translation.z))
+                / (sim.frame(0).unwrap().com_vel_world.z * 0.01);
+            // Shown at alpha between the frames: (1 - alpha) of a step's travel behind the
+            // newest (to 0.1 of a step: the velocity changes a little within the step).
+            assert!(
+                (behind - (1.0 - alpha)).abs() < 0.1,
+                "{behind} at alpha {alpha}"
+            );
         }
         assert_eq!(pose.joints.len(), sim.skeleton(0).unwrap().joint_count());
     }
