@@ -58,7 +58,7 @@ stage clippy-wasm plain cargo clippy -p footwork-wasm -p footwork-embed -p footw
 stage rustdoc plain env RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps
 stage cargo-test counted cargo test --workspace --release
 # Each script is a stage; a listed script that is missing or not executable fails, never skips.
-for s in scripts/test-gltf.sh scripts/test-viewer.sh scripts/test-cli.sh scripts/test-capi.sh scripts/test-python.sh scripts/test-package.sh; do
+for s in scripts/test-gltf.sh scripts/test-viewer.sh scripts/test-cli.sh scripts/test-capi.sh scripts/test-bevy.sh scripts/test-python.sh scripts/test-package.sh; do
   if [ -x "$s" ]; then
     stage "$(basename "$s" .sh)" counted "$s"
   else

@@ -2,14 +2,16 @@
 # The publishable crates package and build on their own, and the manifest's rust-version is
 # the true minimum. Run by `make test`; the stage counts as one test.
 #
-#  1. rust-version: no package in `cargo metadata` (every dependency of every workspace
-#     crate, normal, build and dev, on every platform) declares a `rust-version` above the
-#     workspace's.
+#  1. rust-version: no dependency of a workspace crate (normal, build and dev, direct or
+#     not, on every platform, from `cargo metadata`'s resolve graph) declares a
+#     `rust-version` above that crate's own (the workspace's 1.88; footwork-bevy's 1.95,
+#     Bevy's).
 #  2. The README example of footwork-core, -scenes and -anim is the crate's doctest, word
-#     for word (so the README shows code `cargo test` runs; footwork-embed's README is a
-#     doctest itself, footwork-capi's C example is compiled by scripts/test-capi.sh).
-#  3. `cargo package` of footwork-core, footwork-scenes, footwork-anim, footwork-embed and
-#     footwork-capi: each .crate is built on its own from what it contains (none is on
+#     for word (so the README shows code `cargo test` runs; footwork-embed's and
+#     footwork-bevy's READMEs are doctests themselves, footwork-capi's C example is compiled
+#     by scripts/test-capi.sh).
+#  3. `cargo package` of footwork-core, footwork-scenes, footwork-anim, footwork-embed,
+#     footwork-capi and footwork-bevy: each .crate is built on its own from what it contains (none is on
 #     crates.io yet, so cargo resolves them against each other through a local registry
 #     overlay, cargo >= 1.90); the scenes package carries its built-in scenarios and the C
 #     library its header.
@@ -27,26 +29,41 @@ python3 - "${TMPDIR:-/tmp}/footwork-metadata.$$.json" <<'PY' || { rm -f "${TMPDI
 import json, sys
 
 def version(v):
-    return tuple(int(x) for x in v.split("."))
+    # "1.95" and "1.95.0" are the same version.
+    parts = [int(x) for x in v.split(".")]
+    return tuple(parts + [0] * (3 - len(parts)))
+
+def show(r):
+    return ".".join(map(str, r))
 
 meta = json.load(open(sys.argv[1]))
 members = set(meta["workspace_members"])
-ours = {p["name"]: p.get("rust_version") for p in meta["packages"] if p["id"] in members}
-missing = sorted(n for n, v in ours.items() if not v)
+packages = {p["id"]: p for p in meta["packages"]}
+ours = {i: packages[i] for i in members}
+missing = sorted(p["name"] for p in ours.values() if not p.get("rust_version"))
 if missing:
     print("workspace crates without rust-version:", ", ".join(missing))
     sys.exit(1)
-floor = min(version(v) for v in ours.values())
-deps = [(version(p["rust_version"]), p["name"], p["version"])
-        for p in meta["packages"] if p["id"] not in members and p.get("rust_version")]
-deps.sort(reverse=True)
-over = [d for d in deps if d[0] > floor]
-print("rust-version of the workspace: %s; newest dependencies: %s" % (
-    ".".join(map(str, floor)),
-    ", ".join("%s %s (%s)" % (n, v, ".".join(map(str, r))) for r, n, v in deps[:4])))
-for r, n, v in over:
-    print("  %s %s needs Rust %s" % (n, v, ".".join(map(str, r))))
-sys.exit(1 if over else 0)
+deps_of = {n["id"]: [d["pkg"] for d in n["deps"]] for n in meta["resolve"]["nodes"]}
+bad = False
+for i, p in sorted(ours.items(), key=lambda kv: kv[1]["name"]):
+    # Everything this crate builds with (its dev-dependencies included), through our crates.
+    seen, todo = set(), list(deps_of.get(i, []))
+    while todo:
+        d = todo.pop()
+        if d not in seen:
+            seen.add(d)
+            todo.extend(deps_of.get(d, []))
+    floor = version(p["rust_version"])
+    deps = sorted(((version(packages[d]["rust_version"]), packages[d]["name"], packages[d]["version"])
+                   for d in seen if packages[d].get("rust_version")), reverse=True)
+    over = [d for d in deps if d[0] > floor]
+    print("%s: rust-version %s; newest dependencies: %s" % (p["name"], show(floor),
+          ", ".join("%s %s (%s)" % (n, v, show(r)) for r, n, v in deps[:3])))
+    for r, n, v in over:
+        print("  %s %s needs Rust %s" % (n, v, show(r)))
+        bad = True
+sys.exit(1 if bad else 0)
 PY
 rm -f "${TMPDIR:-/tmp}/footwork-metadata.$$.json"
 
@@ -67,7 +84,7 @@ PY
 done
 
 echo "== cargo package (each crate built from its .crate alone)"
-crates=(footwork-core footwork-scenes footwork-anim footwork-embed footwork-capi)
+crates=(footwork-core footwork-scenes footwork-anim footwork-embed footwork-capi footwork-bevy)
 args=()
 for c in "${crates[@]}"; do args+=(-p "$c"); done
 # --allow-dirty: package the working tree being tested, committed or not.

@@ -165,7 +165,9 @@ impl BipedState {
 pub struct BipedPose {
     /// Each joint's world transform (f64, metres).
     pub joints: Vec<JointTransform>,
-    /// The fraction of a fixed step past the last one that this pose is at, in [0, 1).
+    /// How far this pose is from the step before the last toward the last, in [0, 1]: the
+    /// fixed clock's overstep in `FixedUpdate` (the drawing lags the simulation by up to a
+    /// step, so that it never extrapolates), 1 in any other schedule.
     pub overstep_fraction: f64,
 }
 

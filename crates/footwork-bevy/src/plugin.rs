@@ -15,8 +15,8 @@ use bevy::app::{App, FixedUpdate, Plugin, PostUpdate};
 use bevy::ecs::schedule::{InternedScheduleLabel, ScheduleLabel};
 use bevy::prelude::{
     Children, Commands, DetectChanges, Entity, Fixed, IntoScheduleConfigs, MessageReader,
-    MessageWriter, Name, Query, Ref, RemovedComponents, Res, ResMut, SystemSet, Time, Transform,
-    With, Without,
+    MessageWriter, Name, Query, Ref, RemovedComponents, Res, ResMut, Resource, SystemSet, Time,
+    Transform, With, Without,
 };
 use bevy::transform::TransformSystems;
 use footwork_anim::rig::RigPose;
@@ -47,6 +47,11 @@ pub enum FootworkSystems {
     /// transforms, interpolated between the last two steps.
     Draw,
 }
+
+/// Whether the plugin steps in the fixed-timestep schedule (and so draws between its last
+/// two steps by the fixed clock's overstep), or elsewhere (and draws the last step).
+#[derive(Resource, Debug, Clone, Copy)]
+struct DrawBetweenFixedSteps(bool);
 
 /// Steps footwork bipeds in a Bevy app. See the [crate] documentation.
 pub struct FootworkPlugin {
@@ -92,9 +97,11 @@ impl FootworkPlugin {
 
 impl Plugin for FootworkPlugin {
     fn build(&self, app: &mut App) {
-        if self.schedule == FixedUpdate.intern() {
+        let fixed = self.schedule == FixedUpdate.intern();
+        if fixed {
             app.insert_resource(Time::<Fixed>::from_seconds(self.world.dt_s()));
         }
+        app.insert_resource(DrawBetweenFixedSteps(fixed));
         app.insert_resource(self.world.clone())
             .add_message::<PushBiped>()
             .add_message::<PullBiped>()
@@ -177,9 +184,12 @@ fn sync_bipeds(
     mut faults: MessageWriter<BipedFault>,
 ) {
     for entity in removed.read() {
-        // A despawned entity, or one whose `Biped` was removed (and not re-inserted).
-        if bipeds.get(entity).is_err() {
-            world.remove(entity);
+        // A despawned entity, or one whose `Biped` was removed (and not re-inserted): what
+        // the plugin put on a surviving one goes too (a new `Biped` binds its rig afresh).
+        if bipeds.get(entity).is_err() && world.remove(entity) {
+            if let Ok(mut e) = commands.get_entity(entity) {
+                e.remove::<(BipedState, BipedPose, RigBound)>();
+            }
         }
     }
     for (entity, biped, command, biped_rig, bound, rejected) in &mut bipeds {
@@ -326,11 +336,15 @@ fn write_states(world: Res<FootworkWorld>, mut states: Query<(Entity, &mut Biped
 /// Writes each biped's transform, pose and bones, interpolated between its last two steps.
 fn draw(
     world: Res<FootworkWorld>,
+    between: Res<DrawBetweenFixedSteps>,
     fixed: Option<Res<Time<Fixed>>>,
     mut bipeds: Query<(Entity, &mut BipedPose, Option<&RigBound>), With<Biped>>,
     mut transforms: Query<&mut Transform>,
 ) {
-    let alpha = fixed.map_or(0.0, |f| f.overstep_fraction_f64().clamp(0.0, 1.0));
+    let alpha = match (between.0, fixed) {
+        (true, Some(f)) => f.overstep_fraction_f64().clamp(0.0, 1.0),
+        _ => 1.0,
+    };
     for (entity, mut pose, bound) in &mut bipeds {
         let Some(slot) = world.slot(entity) else {
             continue;

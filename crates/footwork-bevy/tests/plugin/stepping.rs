@@ -196,6 +196,9 @@ fn despawning_an_entity_removes_its_character_and_leaves_the_others_as_they_were
     assert_eq!(world.biped_count(), 1);
     assert!(world.simulation(entities[1]).is_none());
     assert!(world.simulation(entities[2]).is_none());
+    // The entity that lost its `Biped` lost what the plugin wrote on it.
+    assert!(app.world().get::<BipedState>(entities[2]).is_none());
+    assert!(app.world().get::<BipedPose>(entities[2]).is_none());
     let steps = steps_of(&app, entities[0]);
     let (b, c) = &cast[0];
     assert_eq!(
@@ -304,6 +307,29 @@ fn pulls_act_as_footwork_embeds_and_a_zero_pull_removes_them() {
         world.digest(e),
         Some(reference(&biped, &BipedCommand::Stand, total).digest())
     );
+}
+
+#[test]
+fn in_another_schedule_the_plugin_steps_once_per_run_and_draws_the_last_step() {
+    let mut app = crate::common::app_with(
+        FootworkPlugin::new(Update),
+        std::time::Duration::from_millis(40),
+    );
+    let (b, c) = cast().remove(0);
+    let e = app.world_mut().spawn((b.clone(), c.clone())).id();
+    for _ in 0..60 {
+        app.update();
+    }
+    assert_eq!(steps_of(&app, e), 60);
+    let world = app.world().resource::<FootworkWorld>();
+    assert_eq!(world.digest(e), Some(reference(&b, &c, 60).digest()));
+    assert_eq!(
+        app.world().get::<BipedPose>(e).unwrap().overstep_fraction,
+        1.0
+    );
+    let frame = world.simulation(e).unwrap().frame(0).unwrap();
+    let t = app.world().get::<Transform>(e).unwrap();
+    assert_eq!(t.translation, bevy_vec(frame.com_pos_world));
 }
 
 #[test]

@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# The Bevy plugin's example, `crates/footwork-bevy/examples/walk.rs`, builds with its
+# window and gizmo renderer (feature `render`; running it needs a display). Its warnings are
+# errors. The plugin itself (no renderer) is built, linted and tested by the workspace
+# stages of `make test`. Run by `make test`; the stage counts as one test.
+#
+# Respects CARGO_TARGET_DIR (default target/).
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$root"
+echo "== footwork-bevy: examples/walk.rs with the renderer"
+# `cargo rustc` passes -D warnings to the example alone (RUSTFLAGS would rebuild every
+# dependency).
+cargo rustc --locked --release -p footwork-bevy --features render --example walk -- -D warnings
+target="${CARGO_TARGET_DIR:-$root/target}"
+[ -x "$target/release/examples/walk" ] || { echo "test-bevy: FAILED: no walk example binary" >&2; exit 1; }
+echo "ok: footwork-bevy's walk example built"
