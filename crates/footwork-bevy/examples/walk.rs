@@ -147,7 +147,7 @@ fn crowd(
             (col as f32 - 0.5 * side as f32) * CROWD_SPACING_M,
             6.0 + row as f32 * CROWD_SPACING_M,
         );
-        let heading = i as f32 * 2.399; // the golden angle: every direction
+        let heading = (i as f32 * 2.399).rem_euclid(std::f32::consts::TAU); // the golden angle: every direction
         let leg_m = 0.8 + 0.2 * ((i * 37 % 11) as f32 / 10.0);
         commands.spawn((
             Biped::at(at, heading, leg_m),

@@ -54,7 +54,7 @@ pub use ground::{
 pub use messages::{BipedFault, Footstep, FootworkError, PullBiped, PushBiped};
 pub use plugin::{FootworkPlugin, FootworkSystems};
 pub use rig::BipedRig;
-pub use world::FootworkWorld;
+pub use world::{FootworkWorld, PARALLEL_MIN_BIPEDS};
 
 /// The plugin, its components and messages.
 pub mod prelude {

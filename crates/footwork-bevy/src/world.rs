@@ -11,6 +11,7 @@
 use std::collections::HashMap;
 
 use bevy::prelude::{Entity, Resource};
+use bevy::tasks::{ComputeTaskPool, ParallelSliceMut};
 use footwork_anim::rig::{Retargeter, RigPose};
 use footwork_embed::glam::DVec3;
 use footwork_embed::{
@@ -248,49 +249,95 @@ impl FootworkWorld {
         Ok(self.sim_mut(entity)?.set_pull(0, force_n)?)
     }
 
-    /// Steps every character once, in the order they were added; `footstep` gets each
-    /// footstep event (with the ground piece under it) and `fault` each character that
-    /// stopped at this step. Poses of the new frames are computed for drawing.
+    /// Steps every character once; `footstep` gets each footstep event (with the ground
+    /// piece under it) and `fault` each character that stopped at this step, in the order
+    /// the characters were added. Poses of the new frames are computed for drawing. With
+    /// [`PARALLEL_MIN_BIPEDS`] or more, the characters step on Bevy's compute task pool:
+    /// they are independent, so the bits and the order of what is reported are the same.
     pub(crate) fn step(
         &mut self,
         mut footstep: impl FnMut(Entity, FootstepEvent, Option<usize>),
         mut fault: impl FnMut(Entity, FootworkError),
     ) {
         self.step_index += 1;
-        for slot in &mut self.slots {
-            if slot.sim.error().is_some() {
-                continue;
-            }
-            if let Err(e) = slot.sim.step(1) {
-                fault(slot.entity, e.into());
-                continue;
-            }
-            for event in slot.sim.drain_events(usize::MAX) {
-                let piece = (!self.singles.is_empty())
-                    .then(|| piece_under(&self.singles, event.pos_world.x, event.pos_world.z))
-                    .flatten();
+        let singles = &self.singles;
+        let outcomes: Vec<Outcome> = match ComputeTaskPool::try_get() {
+            Some(pool) if self.slots.len() >= PARALLEL_MIN_BIPEDS => self
+                .slots
+                .par_splat_map_mut(pool, None, |_, chunk| {
+                    chunk
+                        .iter_mut()
+                        .map(|s| s.step(singles))
+                        .collect::<Vec<_>>()
+                })
+                .into_iter()
+                .flatten()
+                .collect(),
+            _ => self.slots.iter_mut().map(|s| s.step(singles)).collect(),
+        };
+        for (slot, outcome) in self.slots.iter().zip(outcomes) {
+            for (event, piece) in outcome.footsteps {
                 footstep(slot.entity, event, piece);
             }
-            let Ok(frame) = slot.sim.frame(0) else {
-                continue;
-            };
-            slot.frames = [slot.frames[1], frame];
-            let [old, new] = &mut slot.poses;
-            std::mem::swap(old, new);
-            if let Err(error) =
-                footwork_anim::pose_into(&slot.skeleton, &frame, slot.sim.pose_style(), new)
-            {
-                fault(
-                    slot.entity,
-                    FootworkError::Embed(EmbedError::Pose { id: 0, error }),
-                );
-                *new = old.clone();
-                continue;
-            }
-            if let (Some(r), Some([old_rig, new_rig])) = (&slot.retargeter, &mut slot.rig_poses) {
-                std::mem::swap(old_rig, new_rig);
-                *new_rig = r.pose(new);
+            if let Some(e) = outcome.fault {
+                fault(slot.entity, e);
             }
         }
+    }
+}
+
+/// Bipeds from which a step is shared out over Bevy's compute task pool (below, the
+/// hand-over costs more than it saves).
+pub const PARALLEL_MIN_BIPEDS: usize = 16;
+
+/// What one character's step reports.
+struct Outcome {
+    footsteps: Vec<(FootstepEvent, Option<usize>)>,
+    fault: Option<FootworkError>,
+}
+
+impl Slot {
+    /// One step of this character; `singles` are the ground pieces one by one.
+    fn step(&mut self, singles: &[Terrain]) -> Outcome {
+        let mut out = Outcome {
+            footsteps: Vec::new(),
+            fault: None,
+        };
+        if self.sim.error().is_some() {
+            return out;
+        }
+        if let Err(e) = self.sim.step(1) {
+            out.fault = Some(e.into());
+            return out;
+        }
+        out.footsteps = self
+            .sim
+            .drain_events(usize::MAX)
+            .into_iter()
+            .map(|event| {
+                let piece = (!singles.is_empty())
+                    .then(|| piece_under(singles, event.pos_world.x, event.pos_world.z))
+                    .flatten();
+                (event, piece)
+            })
+            .collect();
+        let Ok(frame) = self.sim.frame(0) else {
+            return out;
+        };
+        self.frames = [self.frames[1], frame];
+        let [old, new] = &mut self.poses;
+        std::mem::swap(old, new);
+        if let Err(error) =
+            footwork_anim::pose_into(&self.skeleton, &frame, self.sim.pose_style(), new)
+        {
+            out.fault = Some(FootworkError::Embed(EmbedError::Pose { id: 0, error }));
+            *new = old.clone();
+            return out;
+        }
+        if let (Some(r), Some([old_rig, new_rig])) = (&self.retargeter, &mut self.rig_poses) {
+            std::mem::swap(old_rig, new_rig);
+            *new_rig = r.pose(new);
+        }
+        out
     }
 }

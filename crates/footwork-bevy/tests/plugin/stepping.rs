@@ -390,3 +390,45 @@ fn the_entity_transform_and_pose_follow_the_character_interpolated() {
     }
     assert!(seen_half);
 }
+
+#[test]
+fn a_crowd_steps_on_the_task_pool_with_the_same_bits_and_footsteps_in_biped_order() {
+    let mut app = app();
+    let count = 2 * footwork_bevy::PARALLEL_MIN_BIPEDS + 3;
+    let cast: Vec<(Biped, BipedCommand)> = (0..count)
+        .map(|i| {
+            let heading = (i as f32 * 2.399).rem_euclid(std::f32::consts::TAU);
+            (
+                Biped::at(
+                    Vec2::new(i as f32 * 1.5, 0.0),
+                    heading,
+                    0.8 + 0.01 * i as f32,
+                ),
+                BipedCommand::Walk {
+                    velocity_xz_mps: Vec2::new(heading.sin(), heading.cos()) * 1.1,
+                },
+            )
+        })
+        .collect();
+    let entities: Vec<Entity> = cast
+        .iter()
+        .map(|(b, c)| app.world_mut().spawn((b.clone(), c.clone())).id())
+        .collect();
+    run_to(&mut app, 200);
+    let world = app.world().resource::<FootworkWorld>();
+    for ((b, c), e) in cast.iter().zip(&entities) {
+        let steps = steps_of(&app, *e);
+        assert_eq!(world.digest(*e), Some(reference(b, c, steps).digest()));
+    }
+    let order: std::collections::HashMap<Entity, usize> =
+        entities.iter().enumerate().map(|(i, e)| (*e, i)).collect();
+    let footsteps = &app.world().resource::<Received>().footsteps;
+    assert!(footsteps.len() > count * 4);
+    for w in footsteps.windows(2) {
+        let (a, b) = (&w[0], &w[1]);
+        assert!(
+            a.step < b.step || (a.step == b.step && order[&a.entity] <= order[&b.entity]),
+            "out of order: {a:?} then {b:?}"
+        );
+    }
+}
