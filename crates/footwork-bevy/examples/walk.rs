@@ -23,6 +23,11 @@ const CROWD_SPACING_M: f32 = 1.2;
 /// How long a footstep mark stays, s.
 const FOOTSTEP_MARK_S: f32 = 0.6;
 
+/// footwork's f64 vector (its own glam) as Bevy's.
+fn to_bevy(v: footwork_bevy::footwork_embed::glam::DVec3) -> Vec3 {
+    Vec3::from_array(v.to_array().map(|x| x as f32))
+}
+
 /// Recent touchdowns: where and when.
 #[derive(Resource, Default)]
 struct Marks(Vec<(Vec3, f32)>);
@@ -196,8 +201,8 @@ fn draw(
         };
         for (j, joint) in pose.joints.iter().enumerate() {
             if let Some(parent) = skeleton.parents()[j] {
-                let a = pose.joints[parent].translation_m.as_vec3();
-                gizmos.line(a, joint.translation_m.as_vec3(), color);
+                let a = to_bevy(pose.joints[parent].translation_m);
+                gizmos.line(a, to_bevy(joint.translation_m), color);
             }
         }
     }

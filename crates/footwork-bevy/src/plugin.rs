@@ -202,7 +202,9 @@ fn sync_bipeds(
             error
         };
         if exists {
-            if biped.is_changed() {
+            // A rig-sized character keeps the rig's parameters.
+            let sized_by_rig = biped_rig.is_some_and(|r| r.size_from_rig);
+            if biped.is_changed() && !sized_by_rig {
                 if let Err(e) = world.set_params(entity, biped.params.clone()) {
                     fault(e, &mut faults);
                 }

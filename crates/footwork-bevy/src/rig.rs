@@ -29,7 +29,7 @@ pub struct BipedRig {
     pub bone_map_toml: Option<String>,
     /// Give the character the rig's leg length, hip width and foot length (the other
     /// parameters scaled to the leg, as `CharacterParams::for_leg_length`), in place of the
-    /// [`Biped`](crate::Biped)'s parameters.
+    /// [`Biped`](crate::Biped)'s parameters (then later changes to them are ignored too).
     pub size_from_rig: bool,
 }
 
