@@ -10,8 +10,8 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
 echo "== footwork-bevy: examples/walk.rs with the renderer"
 # The `example-build` profile (the workspace Cargo.toml: unoptimised, no debug info) is the
-# cheapest real build of Bevy's renderer: the release one costs about twice the CPU time
-# (crates/footwork-bevy/README.md has the figures). `cargo rustc` passes -D warnings to the
+# cheapest real build of Bevy's renderer: a release build costs about three times its CPU
+# time (crates/footwork-bevy/README.md has the figures). `cargo rustc` passes -D warnings to the
 # example alone (RUSTFLAGS would rebuild every dependency).
 cargo rustc --locked --profile example-build -p footwork-bevy --features render --example walk -- -D warnings
 target="${CARGO_TARGET_DIR:-$root/target}"
