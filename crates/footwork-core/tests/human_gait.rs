@@ -574,7 +574,7 @@ fn a_ramp_through_the_walk_run_transition_neither_falls_nor_stumbles() {
             if expected.is_some_and(|e| e != s.gait) {
                 label_errors.push(format!("{t:.2} s at {v_cmd:.2} m/s: {:?}", s.gait));
             }
-            since_run_s = if s.run.active || s.gait == Gait::Running {
+            since_run_s = if s.controller.is_running() || s.gait == Gait::Running {
                 0.0
             } else {
                 since_run_s + dt
@@ -583,7 +583,7 @@ fn a_ramp_through_the_walk_run_transition_neither_falls_nor_stumbles() {
                 running_slips += s.slips - slips;
             }
             slips = s.slips;
-            if s.run.active {
+            if s.controller.is_running() {
                 for f in &s.feet {
                     running_peak_bw = running_peak_bw.max(f.impulse_n_s.length() / weight_n_s);
                 }

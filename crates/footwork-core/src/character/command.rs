@@ -189,7 +189,7 @@ impl Character {
         };
         let speed = v_cmd.speed.min(s.speed_limit_mps).min(stairs_limit);
         // A running flight keeps the integral; a drop's flight clears it.
-        if !Gait::is_moving(speed) || (s.phase == GaitPhase::Flight && !s.run.active) {
+        if !Gait::is_moving(speed) || (s.phase == GaitPhase::Flight && !s.controller.is_running()) {
             s.speed_error_integral_m = 0.0;
             return v_cmd;
         }

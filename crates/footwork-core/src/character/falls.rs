@@ -17,7 +17,7 @@ impl Character {
             let f = &self.state.feet[side.index()];
             // The trailing foot of a double support (in stance, its step begun) and a running
             // stance leg push off on the toe: they reach farther by the heel's rise.
-            let on_toe = self.state.run.active
+            let on_toe = self.running()
                 || matches!(self.state.phase, GaitPhase::Stepping { swing } if swing == side);
             let reach = if on_toe { self.toe_reach_m() } else { l };
             f.contact == FootContact::Stance && f.leg_length_m > reach * 1.01

@@ -4,6 +4,7 @@ use glam::DVec3;
 
 use super::cache::StepCache;
 use super::command::Command;
+use super::controller::Controller;
 use super::model::CharacterModel;
 use super::shared::hip_world;
 use super::state::{
@@ -108,6 +109,7 @@ impl Character {
             gyro_lag: None,
             double_support_left_s: 0.0,
             push_off_left_n_s: 0.0,
+            controller: Controller::Walking,
             run: RunCycle::default(),
         };
         for side in Side::BOTH {

@@ -131,7 +131,7 @@ impl Character {
             } => {
                 // The ankle's share is already in the body's velocity; the spring feet test
                 // the cone with the leg force alone.
-                let (k_s, k_d) = if self.state.run.active {
+                let (k_s, k_d) = if self.running() {
                     // A running stance: the spring of the planned contact time.
                     self.running_spring_gains(damping_ratio)
                 } else {
@@ -163,7 +163,7 @@ impl Character {
             // One stance leg (most of walking), in registers rather than the pair's arrays.
             let mut leg =
                 self.leg_constraint(ctx, sides[0], restitution, knee_bias_rate_per_s, supports);
-            if self.state.run.active {
+            if self.running() {
                 // A running stance: the virtual spring's rate in place of Eq 5 and restitution.
                 leg.target = self.running_leg_rate_target(ctx, leg.geo.length);
             }
@@ -305,7 +305,7 @@ impl Character {
             limit,
             shared: false,
         };
-        if self.state.run.active {
+        if self.running() {
             return each_leg(cap.min(RUNNING_LEG_FORCE_BODY_WEIGHTS * weight));
         }
         let body_speed_sq = horizontal(self.state.body.vel).length_squared();

@@ -10,8 +10,11 @@
 //!    step, its double support on level ground).
 //! 3. `apply_external_forces` (loads.rs): gravity, pushes, pulls, random pushes, the rope.
 //! 4. `update_gait` (gait.rs): the gait label, touchdown of the swing foot, the double
-//!    support and its push-off, lift-off, the decision to step. While the gait is running, `update_running_gait` (running.rs) runs the
+//!    support and its push-off, lift-off, the decision to step. While the gait controller
+//!    is running ([`Controller::Running`]), `update_running_gait` (running.rs) runs the
 //!    stance-flight cycle instead: the running stance, lift-off into flight, touchdown.
+//!    The controller (controller.rs) changes only by the named rules of
+//!    `Character::transition`; the later stages ask it ([`GaitState`]) what to do.
 //! 5. `apply_stance_controls` (stance.rs): the bounded ankle (centre of pressure) force, its
 //!    heel-to-toe roll while walking, and the upright torque.
 //! 6. `solve_legs` (legs.rs): rigid impulse legs (Eq 2-5) solved together, with the Coulomb
@@ -28,7 +31,8 @@
 //!    foot is planned and moved by `move_running_foot` (running.rs, Raibert's neutral point).
 //! 9. `detect_contacts_and_falls` (falls.rs): lift-off, landing, falls.
 //!
-//! The other files: `state.rs` (the public plain data), `context.rs` (what a step
+//! The other files: `controller.rs` (the gait controller's state, [`Controller`], the
+//! [`GaitState`] the stages ask, and its transitions), `state.rs` (the public plain data), `context.rs` (what a step
 //! reads and hands back), `shared.rs` (hips, leg geometry, support polygon, capture point:
 //! what several stages read), `init.rs` (a character's first state).
 //!
@@ -37,6 +41,7 @@
 mod cache;
 mod command;
 mod context;
+mod controller;
 mod falls;
 mod gait;
 mod init;
@@ -58,6 +63,7 @@ use crate::params::CharacterParams;
 
 pub use command::Command;
 pub(crate) use context::{StepContext, StepOutput, LOAD_FILTER_TIME_CONSTANT_S};
+pub use controller::{Controller, GaitState, RunPhase, WalkSupport};
 pub use state::{
     CharacterInit, CharacterState, Foot, FootContact, FootstepEvent, FootstepKind, Gait, GaitPhase,
     GyroLag, RunCycle, RunExtension, Side, SupportBody, SwingClearance,

@@ -28,6 +28,7 @@ use core::f64::consts::PI;
 
 use glam::DVec3;
 
+use super::controller::Transition;
 use super::shared::{horizontal, Desired};
 use super::state::{FootContact, Gait, GaitPhase, RunCycle, RunExtension, Side};
 use super::{Character, StepContext, StepOutput};
@@ -40,7 +41,7 @@ impl Character {
     /// touchdown; after the gait stops being running, it hands the character back to the
     /// walking stages at the end of a stance. Returns whether it handled this step's gait.
     pub(super) fn update_running_gait(&mut self, ctx: &StepContext, out: &mut StepOutput) -> bool {
-        if !self.state.run.active {
+        if !self.running() {
             return self.state.gait == Gait::Running && self.start_running(ctx, out);
         }
         match self.state.phase {
@@ -63,7 +64,7 @@ impl Character {
             // Anything else (a fall into the ballistic flight of a drop, a foot put down by
             // another stage): the walking stages take over.
             _ => {
-                self.state.run = RunCycle::default();
+                self.transition(Transition::RunInterrupted);
                 false
             }
         }
@@ -142,10 +143,7 @@ impl Character {
         steps_before: u32,
         out: &mut StepOutput,
     ) {
-        if self.state.gait != Gait::Running
-            || self.state.run.active
-            || self.state.steps == steps_before
-        {
+        if self.state.gait != Gait::Running || self.running() || self.state.steps == steps_before {
             return;
         }
         if let GaitPhase::Stepping { swing: trailing } = self.state.phase {
@@ -166,17 +164,14 @@ impl Character {
     fn start_running_stance(&mut self, stance: Side) {
         let (_, contact_s) = self.running_cycle_s();
         let rate = self.leg_rate(stance);
-        self.state.run = RunCycle {
-            active: true,
+        let cycle = RunCycle {
             stance_time_s: 0.0,
             contact_time_s: contact_s,
             touchdown_rate_mps: (-rate).max(0.0),
             extension: None,
         };
+        self.transition(Transition::RunningStanceStarts { stance, cycle });
         self.state.feet[stance.index()].leg_target_length_m = self.params.leg_rest_length_m;
-        self.state.phase = GaitPhase::Stepping {
-            swing: stance.other(),
-        };
     }
 
     /// One step of a running stance on `stance`: from mid-stance the extension is planned
@@ -237,7 +232,7 @@ impl Character {
     /// length, and the swing foot's swing is over, so the walking gait lands it on its
     /// foothold (as far as the leg reaches) this step.
     fn hand_running_stance_to_walking(&mut self, stance: Side) {
-        self.state.run = RunCycle::default();
+        self.transition(Transition::RunHandsOverToWalking);
         self.state.feet[stance.index()].leg_target_length_m = self.params.leg_rest_length_m;
         let f = &mut self.state.feet[stance.other().index()];
         f.swing_duration_s = f.swing_time_s;
@@ -476,7 +471,7 @@ impl Character {
     fn expected_contact_s(&self, planned_s: f64) -> f64 {
         let run = &self.state.run;
         match (self.state.phase, run.extension) {
-            _ if !run.active => planned_s,
+            _ if !self.running() => planned_s,
             (GaitPhase::Flight, _) if run.stance_time_s > 0.0 => run.stance_time_s,
             (GaitPhase::Stepping { .. }, Some(e)) => e.start_s + e.duration_s,
             (GaitPhase::Stepping { .. }, None) => run.contact_time_s,
@@ -505,12 +500,11 @@ impl Character {
         .max(0.0);
         // The last walking swing before a run (`land_walking_swing_for_running`) lands, as
         // from a flight, when the hip comes down to its reach.
-        let last_walking_swing = !run.active
-            && matches!(self.state.phase, GaitPhase::Stepping { swing } if swing == side);
+        let running = self.running();
+        let last_walking_swing =
+            !running && matches!(self.state.phase, GaitPhase::Stepping { swing } if swing == side);
         match self.state.phase {
-            GaitPhase::Stepping { swing } if swing == side && run.active => {
-                stance_left_s + flight_s
-            }
+            GaitPhase::Stepping { swing } if swing == side && running => stance_left_s + flight_s,
             _ if last_walking_swing || self.state.phase == GaitPhase::Flight => {
                 let l0 = self.params.leg_rest_length_m;
                 let hip = self.hip(side);

@@ -108,7 +108,7 @@ impl Character {
         // body weight; a running stance leg carries the virtual spring's load, which rises
         // from nothing at the landing (with the walking figure the foot would slide at
         // touchdown), so there the force follows the load the stance plans.
-        let load_share = if self.state.run.active {
+        let load_share = if self.running() {
             self.running_stance_load_body_weights()
         } else {
             1.0

@@ -3,6 +3,7 @@
 
 use glam::{DVec2, DVec3};
 
+use super::controller::Controller;
 use crate::body::RigidBody;
 
 /// Left or right.
@@ -346,19 +347,18 @@ pub struct CharacterState {
     /// The gyroscopic term the last step's rotation left for the next (rigid legs, oriented
     /// body); `None` before the first step.
     pub gyro_lag: Option<GyroLag>,
-    /// The running gait's stance-flight cycle (inactive while walking or standing).
+    /// The gait controller's state: which stages run the gait (`character/controller.rs`).
+    pub controller: Controller,
+    /// The running gait's stance-flight cycle (its default while the controller walks).
     pub run: RunCycle,
 }
 
 /// The running gait's cycle (`character/running.rs`): which part of the stance-flight
-/// cycle the character is in and the virtual spring leg its stance follows. While `active`,
-/// the running stage functions drive the stance leg, the lift-off, the flight and the
-/// touchdown instead of the walking ones.
+/// cycle the character is in and the virtual spring leg its stance follows. While the
+/// controller is [`Controller::Running`], the running stage functions drive the stance leg,
+/// the lift-off, the flight and the touchdown instead of the walking ones.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct RunCycle {
-    /// Whether a running cycle is under way (from the first running stance to the first
-    /// touchdown after the gait stops being [`Gait::Running`]).
-    pub active: bool,
     /// Time since the stance foot's touchdown, s (the stance in progress, or the last one
     /// during a flight).
     pub stance_time_s: f64,

@@ -31,7 +31,7 @@ impl Character {
                 (hip - f.pos_world).length()
             }
             // The last walking swing before a run is aimed as a running one.
-            FootContact::Swing if self.state.run.active || self.state.gait == Gait::Running => {
+            FootContact::Swing if self.running() || self.state.gait == Gait::Running => {
                 self.move_running_foot(ctx, side, v_cmd)
             }
             FootContact::Swing => {

@@ -1,0 +1,245 @@
+//! The gait controller's state and its transitions.
+//!
+//! The state the controller keeps from step to step is one enum, [`Controller`]: which
+//! stages run the gait (the walking ones of gait.rs, or the stance-flight cycle of
+//! running.rs). What the stages ask of it is [`GaitState`], the controller's state with the
+//! support it is in (standing, walking in double or single support, running in stance or in
+//! flight, or a drop's flight), derived in one place, [`GaitState::of`], from the controller
+//! and the feet on the ground. [`Controller`] is written only by [`Character::transition`],
+//! one named rule ([`Transition`]) at a time; when each rule fires is decided by the gait
+//! stage (stage 4: `update_gait`, `update_running_gait`).
+//!
+//! The place of falling and getting up: a fallen character today leaves the gait stages
+//! altogether (`Character::step_fallen`, `CharacterState::fall_time_s`). The fall issue adds
+//! `Falling` and `GettingUp { phase }` to [`Controller`] and [`GaitState`], with the fall
+//! test (falls.rs) and the end of the getting up as rules of [`Transition`].
+
+use super::state::{CharacterState, FootContact, GaitPhase, RunCycle, Side};
+use super::Character;
+
+/// The gait controller's stored state: which stages run the gait.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Controller {
+    /// The walking stages (gait.rs): standing in place, or walking, one foot always down.
+    #[default]
+    Walking,
+    /// A running cycle is under way (running.rs): from the first running stance to the end
+    /// of the stance at which the run hands the character back to walking. Its cycle's
+    /// timing is `CharacterState::run`.
+    Running,
+}
+
+/// The support a walking controller is in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum WalkSupport {
+    /// Both feet carry the body: the double support that starts a step, its trailing foot
+    /// `swing` pushing off.
+    Double {
+        /// The foot that lifts at the end of the double support.
+        swing: Side,
+    },
+    /// One foot carries the body, the other swings.
+    Single {
+        /// The foot that carries the body.
+        stance: Side,
+    },
+}
+
+/// The part of the running cycle the character is in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum RunPhase {
+    /// One foot carries the body on its virtual spring.
+    Stance {
+        /// The foot that carries the body.
+        stance: Side,
+    },
+    /// No foot down between two stances.
+    Flight,
+}
+
+/// The gait controller's state as the stages ask it: [`Controller`] with the support.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum GaitState {
+    /// Balancing in place on both feet (a step to recover balance is walking).
+    Standing,
+    /// Walking (or stepping to recover balance).
+    Walking {
+        /// Double or single support.
+        support: WalkSupport,
+    },
+    /// Running.
+    Running {
+        /// Stance or flight.
+        phase: RunPhase,
+    },
+    /// No foot down without a running cycle (a drop off a ledge, a foot lost): ballistic
+    /// until the walking stages land a foot.
+    Airborne,
+}
+
+/// The named rules by which [`Controller`] changes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Transition {
+    /// A running stance starts (from standing, walking or a flight) on the foot `stance`,
+    /// with this cycle's timing.
+    RunningStanceStarts {
+        /// The foot that carries the running stance.
+        stance: Side,
+        /// The cycle's timing at the stance's touchdown.
+        cycle: RunCycle,
+    },
+    /// The gait is no longer running and a stance ends with no flight planned: the walking
+    /// stages take over, landing the swing foot.
+    RunHandsOverToWalking,
+    /// The running cycle lost its feet (a fall into a drop's flight, a foot put down by
+    /// another stage): the walking stages take over.
+    RunInterrupted,
+}
+
+impl Controller {
+    /// Whether a running cycle is under way.
+    #[inline(always)]
+    pub fn is_running(self) -> bool {
+        self == Controller::Running
+    }
+}
+
+impl GaitState {
+    /// The controller's state of character state `s`: its [`Controller`], its gait phase
+    /// and the feet on the ground.
+    pub fn of(s: &CharacterState) -> GaitState {
+        let stance_of = |swing: Side| s.feet[swing.other().index()].contact == FootContact::Stance;
+        match (s.controller, s.phase) {
+            (Controller::Running, GaitPhase::Flight) => GaitState::Running {
+                phase: RunPhase::Flight,
+            },
+            (Controller::Running, GaitPhase::Stepping { swing }) => GaitState::Running {
+                phase: RunPhase::Stance {
+                    stance: swing.other(),
+                },
+            },
+            (Controller::Running, GaitPhase::Standing)
+            | (Controller::Walking, GaitPhase::Standing) => GaitState::Standing,
+            (Controller::Walking, GaitPhase::Flight) => GaitState::Airborne,
+            (Controller::Walking, GaitPhase::Stepping { swing }) => {
+                let support = if s.feet[swing.index()].contact == FootContact::Stance {
+                    WalkSupport::Double { swing }
+                } else if stance_of(swing) {
+                    WalkSupport::Single {
+                        stance: swing.other(),
+                    }
+                } else {
+                    return GaitState::Airborne;
+                };
+                GaitState::Walking { support }
+            }
+        }
+    }
+}
+
+impl Character {
+    /// The gait controller's state now.
+    #[inline(always)]
+    pub fn gait_state(&self) -> GaitState {
+        GaitState::of(&self.state)
+    }
+
+    /// Whether a running cycle is under way (the running stages run the gait).
+    #[inline(always)]
+    pub(super) fn running(&self) -> bool {
+        self.state.controller.is_running()
+    }
+
+    /// Applies one rule of the gait controller: the one place that writes
+    /// `CharacterState::controller` (and starts or ends the running cycle with it).
+    pub(super) fn transition(&mut self, rule: Transition) {
+        match rule {
+            Transition::RunningStanceStarts { stance, cycle } => {
+                self.state.controller = Controller::Running;
+                self.state.run = cycle;
+                self.state.phase = GaitPhase::Stepping {
+                    swing: stance.other(),
+                };
+            }
+            Transition::RunHandsOverToWalking | Transition::RunInterrupted => {
+                self.state.controller = Controller::Walking;
+                self.state.run = RunCycle::default();
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use glam::DVec3;
+
+    use super::{Controller, GaitState, RunPhase, WalkSupport};
+    use crate::character::{CharacterInit, Command};
+    use crate::params::CharacterParams;
+    use crate::world::{World, WorldParams};
+
+    /// The controller's states in the order a walk, a run and a walk again visit them.
+    #[test]
+    fn a_walk_a_run_and_a_walk_visit_every_state_and_only_running_sets_the_controller() {
+        let mut w = World::new(WorldParams::default()).unwrap();
+        let id = w
+            .add_character(CharacterParams::default(), CharacterInit::default())
+            .unwrap();
+        let along_z = |v: f64| Command::Velocity {
+            velocity_mps: DVec3::new(0.0, 0.0, v),
+        };
+        assert_eq!(w.character(id).unwrap().gait_state(), GaitState::Standing);
+        let mut seen = Vec::new();
+        // 1 s of walking at 1.2 m/s, 3 s of running at 3 m/s (Froude 0.92 for the 1 m leg),
+        // 3 s of walking again.
+        for (speed, frames) in [(1.2, 100), (3.0, 300), (1.2, 300)] {
+            w.set_command(id, along_z(speed)).unwrap();
+            for _ in 0..frames {
+                w.step().unwrap();
+                let c = w.character(id).unwrap();
+                let state = c.gait_state();
+                // The controller runs exactly in the running states.
+                assert_eq!(
+                    matches!(state, GaitState::Running { .. }),
+                    c.state.controller == Controller::Running,
+                    "{state:?} with {:?}",
+                    c.state.controller
+                );
+                if seen.last() != Some(&state) {
+                    seen.push(state);
+                }
+            }
+        }
+        let any = |f: &dyn Fn(&GaitState) -> bool| seen.iter().any(f);
+        assert!(any(&|s| matches!(
+            s,
+            GaitState::Walking {
+                support: WalkSupport::Double { .. }
+            }
+        )));
+        assert!(any(&|s| matches!(
+            s,
+            GaitState::Walking {
+                support: WalkSupport::Single { .. }
+            }
+        )));
+        assert!(any(&|s| matches!(
+            s,
+            GaitState::Running {
+                phase: RunPhase::Stance { .. }
+            }
+        )));
+        assert!(any(&|s| matches!(
+            s,
+            GaitState::Running {
+                phase: RunPhase::Flight
+            }
+        )));
+        // Walking at the end: the run handed the character back.
+        assert!(
+            matches!(seen.last(), Some(GaitState::Walking { .. })),
+            "{seen:?}"
+        );
+        assert!(!w.character(id).unwrap().state.controller.is_running());
+    }
+}
