@@ -26,7 +26,7 @@ impl Character {
         out: &mut StepOutput,
     ) {
         match legs {
-            LegSolve::Impulses => {
+            LegSolve::Impulses(_) => {
                 // The gyroscopic term at the step's start: the last step left it, unless
                 // the angular velocity was changed since.
                 let b = &mut self.state.body;

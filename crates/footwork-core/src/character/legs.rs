@@ -20,8 +20,9 @@ use crate::solver::{
 /// What [`Character::solve_legs`] leaves for [`Character::integrate_body`].
 #[derive(Clone, Copy)]
 pub(super) enum LegSolve {
-    /// Rigid legs: their impulses are applied.
-    Impulses,
+    /// Rigid legs: their impulses are applied; what each stance leg's impulse did, for
+    /// [`Character::record_leg_outcomes`], in the solve's order.
+    Impulses([Option<LegOutcome>; 2]),
     /// Spring-damper legs: Eq 1's gains, stiffness `k_s` (N/m) and damping `k_d` (N s/m).
     Springs {
         /// Stiffness, N/m.
@@ -31,6 +32,21 @@ pub(super) enum LegSolve {
         /// The legs' load limit, as forces (N).
         cap: LegLoadCap,
     },
+}
+
+/// What a rigid stance leg's impulse did: its load for the peak force, whether its foot
+/// slips, and the slide the solve worked out for it (applied after the solve, so the solve
+/// moves no foot).
+#[derive(Clone, Copy)]
+pub(super) struct LegOutcome {
+    /// The stance leg.
+    pub side: Side,
+    /// The leg's impulse along the leg, capped, N s.
+    pub impulse_n_s: f64,
+    /// Whether the foot is outside the friction cone this step.
+    pub slipping: bool,
+    /// How far the slipping foot slides this step, m (world); `None` when it does not move.
+    pub slide_m: Option<DVec3>,
 }
 
 /// What the stages before the legs put on the stance feet this step.
@@ -113,7 +129,7 @@ impl Character {
             } => {
                 let weight_n_s = self.params.mass_kg * ctx.g * ctx.dt_s;
                 let cap = self.leg_load_cap(ctx, stance, v_cmd, weight_n_s, push_off_n_s);
-                self.solve_impulse_legs(
+                let outcomes = self.solve_impulse_legs(
                     ctx,
                     stance,
                     restitution,
@@ -123,7 +139,7 @@ impl Character {
                     supports,
                     out,
                 );
-                LegSolve::Impulses
+                LegSolve::Impulses(outcomes)
             }
             LegModel::SpringDamper {
                 frequency_hz,
@@ -158,7 +174,7 @@ impl Character {
         cap: LegLoadCap,
         supports: &mut Supports,
         out: &mut StepOutput,
-    ) {
+    ) -> [Option<LegOutcome>; 2] {
         if n == 1 {
             // One stance leg (most of walking), in registers rather than the pair's arrays.
             let mut leg =
@@ -177,11 +193,11 @@ impl Character {
             };
             let share = ankle[sides[0].index()];
             let lambda = cap_leg_load(lambda, cap.limit);
-            self.apply_leg_impulse(ctx, sides[0], &leg, lambda, share, supports, out);
-            return;
+            let outcome = self.apply_leg_impulse(ctx, sides[0], &leg, lambda, share, supports, out);
+            return [Some(outcome), None];
         }
         if n == 0 {
-            return;
+            return [None, None];
         }
         let legs = [0, 1].map(|i| {
             self.leg_constraint(ctx, sides[i], restitution, knee_bias_rate_per_s, supports)
@@ -207,10 +223,10 @@ impl Character {
             target,
             [legs[0].active, legs[1].active],
         ));
-        for i in 0..2 {
+        [0, 1].map(|i| {
             let share = ankle[sides[i].index()];
-            self.apply_leg_impulse(ctx, sides[i], &legs[i], lambda[i], share, supports, out);
-        }
+            Some(self.apply_leg_impulse(ctx, sides[i], &legs[i], lambda[i], share, supports, out))
+        })
     }
 
     /// Eq 2's denominator of one leg (1/kg): the body's, plus the plank's when the foot at
@@ -386,7 +402,8 @@ impl Character {
 
     /// Applies a stance leg's impulse `lam` (N s, along the leg, capped) with the ankle's
     /// share `ankle` (N s, world), clamped to the friction cone (Eq 3-4), to the body and its
-    /// support; a clamped foot slides.
+    /// support; for a clamped foot, the slide that keeps the leg's length rate at its target
+    /// (returned with the leg's load, not applied: [`Self::record_leg_outcomes`]).
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
     fn apply_leg_impulse(
@@ -398,9 +415,8 @@ impl Character {
         ankle: DVec3,
         supports: &mut Supports,
         out: &mut StepOutput,
-    ) {
+    ) -> LegOutcome {
         let (geo, slot) = (leg.geo, leg.slot);
-        self.note_leg_force(lam, ctx);
         let foot = self.state.feet[side.index()].contact_view();
         // The whole impulse the ground must give this foot: leg plus ankle share.
         let wanted = geo.n * lam + ankle;
@@ -440,12 +456,8 @@ impl Character {
         if let Some(s) = slot {
             record_plank_impulse(out, supports.ids[s], -leg_part, foot.pos_world, DVec3::ZERO);
         }
-        let f = &mut self.state.feet[side.index()];
-        f.impulse_n_s = given;
-        if slip && !f.slipping {
-            self.state.slips += 1;
-        }
-        f.slipping = slip;
+        self.state.feet[side.index()].impulse_n_s = given;
+        let mut slide_m = None;
         if slip {
             // The foot slides in the direction the leg pushes it, at the rate that keeps
             // the leg's length rate at its target.
@@ -459,11 +471,14 @@ impl Character {
             let denom = s_dir.dot(geo.n);
             if rate < 0.0 && denom < -1e-6 {
                 let sigma = (rate / denom).min(5.0);
-                let delta = s_dir * (sigma * ctx.dt_s);
-                let f = &mut self.state.feet[side.index()];
-                f.pos_world += delta;
-                f.slip_distance_m += delta.length();
+                slide_m = Some(s_dir * (sigma * ctx.dt_s));
             }
+        }
+        LegOutcome {
+            side,
+            impulse_n_s: lam,
+            slipping: slip,
+            slide_m,
         }
     }
 
@@ -551,11 +566,8 @@ impl Character {
             if let Some(s) = slot {
                 record_plank_impulse(out, supports.ids[s], -j, foot.pos_world, DVec3::ZERO);
             }
+            self.note_slip(side, slip);
             let f = &mut self.state.feet[side.index()];
-            if slip && !f.slipping {
-                self.state.slips += 1;
-            }
-            f.slipping = slip;
             if slip {
                 // A slipping spring foot slides with the hip's tangential velocity.
                 let v_hip = self.state.body.velocity_at(hip);

@@ -22,6 +22,9 @@
 //!    above it); spring-damper legs (Eq 1) are forces of the body's state,
 //!    applied by the next stage at each sub-step. A running stance leg follows the virtual
 //!    spring of running.rs (its rate as Eq 2's target, or its spring's gains).
+//!    `record_leg_outcomes` (leg_records.rs) then keeps the rigid legs' books apart from
+//!    the solve: the peak leg force, the slips counted, the slipping feet slid by what the
+//!    solve worked out.
 //! 7. `integrate_body` (integrate.rs): the body's position and orientation over the step
 //!    (sub-stepped with the spring legs' forces for spring-damper legs).
 //! 8. `move_foot` (swing.rs), left then right: the swing foot's arc toward the foothold that
@@ -46,6 +49,7 @@ mod falls;
 mod gait;
 mod init;
 mod integrate;
+mod leg_records;
 mod legs;
 mod loads;
 mod model;
@@ -164,6 +168,7 @@ impl Character {
             push_off_n_s,
         };
         let legs = self.solve_legs(ctx, stance, loads, v_cmd, &mut supports, out);
+        self.record_leg_outcomes(ctx, &legs);
         self.integrate_body(ctx, legs, ang_vel_start, &mut supports, out);
         // The feet, each side as its own straight-line code. What a swing's plan asks of the
         // next step is written here: the stance knee yields so the swing leg reaches a lower
