@@ -6,16 +6,18 @@
 //! support it is in (standing, walking in double or single support, running in stance or in
 //! flight, or a drop's flight), derived in one place, [`GaitState::of`], from the controller
 //! and the feet on the ground. [`Controller`] is written only by [`Character::transition`],
-//! one named rule ([`Transition`]) at a time; when each rule fires is decided by the gait
-//! stage (stage 4: `update_gait`, `update_running_gait`).
+//! one named rule ([`Transition`]) at a time. Which stages run the gait each step is decided
+//! here, by `Character::update_running_gait` (stage 4 asks it first); the rules fire in the
+//! running stages it hands to (running.rs: a stance starts, the run hands over to walking)
+//! and in its dispatch (the cycle interrupted).
 //!
 //! The place of falling and getting up: a fallen character today leaves the gait stages
 //! altogether (`Character::step_fallen`, `CharacterState::fall_time_s`). The fall issue adds
 //! `Falling` and `GettingUp { phase }` to [`Controller`] and [`GaitState`], with the fall
 //! test (falls.rs) and the end of the getting up as rules of [`Transition`].
 
-use super::state::{CharacterState, FootContact, GaitPhase, RunCycle, Side};
-use super::Character;
+use super::state::{CharacterState, FootContact, Gait, GaitPhase, RunCycle, Side};
+use super::{Character, StepContext, StepOutput};
 
 /// The gait controller's stored state: which stages run the gait.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
@@ -148,6 +150,60 @@ impl Character {
     #[inline(always)]
     pub(super) fn running(&self) -> bool {
         self.state.controller.is_running()
+    }
+
+    /// The rule of the gait label: [`Gait::for_speed`] of the speed the step timing asks
+    /// for, with its Froude-number hysteresis between walking and running.
+    #[inline(always)]
+    pub(super) fn choose_gait(&mut self, ctx: &StepContext) {
+        self.state.gait = Gait::for_speed(
+            self.state.gait,
+            self.cache.timing.desired_speed_mps,
+            self.params.leg_rest_length_m,
+            ctx.g,
+        );
+    }
+
+    /// Whether a swing foot is aimed as a running one: while a running cycle is under way,
+    /// and on the last walking swing before one (the gait is running, the controller not
+    /// yet), which lands as from a flight.
+    #[inline(always)]
+    pub(super) fn swings_for_running(&self) -> bool {
+        self.running() || self.state.gait == Gait::Running
+    }
+
+    /// Stage 4's running part, the running controller's dispatch: starts a running cycle from standing when the gait becomes
+    /// [`Gait::Running`], and while one is under way runs its stance, lift-off, flight and
+    /// touchdown; after the gait stops being running, it hands the character back to the
+    /// walking stages at the end of a stance. Returns whether it handled this step's gait.
+    pub(super) fn update_running_gait(&mut self, ctx: &StepContext, out: &mut StepOutput) -> bool {
+        if !self.running() {
+            return self.state.gait == Gait::Running && self.start_running(ctx, out);
+        }
+        match self.state.phase {
+            GaitPhase::Stepping { swing }
+                if self.state.feet[swing.other().index()].contact == FootContact::Stance
+                    && self.state.feet[swing.index()].contact == FootContact::Swing =>
+            {
+                self.continue_running_stance(ctx, swing.other(), out)
+            }
+            GaitPhase::Flight
+                if self
+                    .state
+                    .feet
+                    .iter()
+                    .all(|f| f.contact == FootContact::Swing) =>
+            {
+                self.continue_running_flight(ctx, out);
+                true
+            }
+            // Anything else (a fall into the ballistic flight of a drop, a foot put down by
+            // another stage): the walking stages take over.
+            _ => {
+                self.transition(Transition::RunInterrupted);
+                false
+            }
+        }
     }
 
     /// Applies one rule of the gait controller: the one place that writes

@@ -25,12 +25,7 @@ impl Character {
     ) -> f64 {
         let mut push_off_n_s = 0.0;
         self.state.heading_rad = heading_target;
-        self.state.gait = Gait::for_speed(
-            self.state.gait,
-            self.cache.timing.desired_speed_mps,
-            self.params.leg_rest_length_m,
-            ctx.g,
-        );
+        self.choose_gait(ctx);
         if self.update_running_gait(ctx, out) {
             return push_off_n_s;
         }

@@ -10,11 +10,12 @@
 //!    step, its double support on level ground).
 //! 3. `apply_external_forces` (loads.rs): gravity, pushes, pulls, random pushes, the rope.
 //! 4. `update_gait` (gait.rs): the gait label, touchdown of the swing foot, the double
-//!    support and its push-off, lift-off, the decision to step. While the gait controller
-//!    is running ([`Controller::Running`]), `update_running_gait` (running.rs) runs the
-//!    stance-flight cycle instead: the running stance, lift-off into flight, touchdown.
-//!    The controller (controller.rs) changes only by the named rules of
-//!    `Character::transition`; the later stages ask it ([`GaitState`]) what to do.
+//!    support and its push-off, lift-off, the decision to step. It asks the gait controller
+//!    (controller.rs) first: the gait label's rule (`choose_gait`), then
+//!    `update_running_gait`, which, while the controller is [`Controller::Running`] (or
+//!    starting a run), hands the step to the stance-flight cycle of running.rs instead: the
+//!    running stance, lift-off into flight, touchdown. The controller changes only by the
+//!    named rules of `Character::transition`; the later stages ask it ([`GaitState`]).
 //! 5. `apply_stance_controls` (stance.rs): the bounded ankle (centre of pressure) force, its
 //!    heel-to-toe roll while walking, and the upright torque.
 //! 6. `solve_legs` (legs.rs): rigid impulse legs (Eq 2-5) solved together, with the Coulomb

@@ -1,8 +1,9 @@
 //! The running gait (issue 15), behind [`Gait::Running`]: a spring-mass (SLIP) stance on one
 //! leg, a ballistic flight with no foot down (`GaitPhase::Flight`, both feet swinging), and
 //! the swing foot placed by Raibert's neutral point. Stage 4 (`update_gait`) hands the gait
-//! to [`Character::update_running_gait`] while a running cycle is under way (and starts one
-//! at a walking touchdown, [`Character::start_running_at_touchdown`]); stage 6 reads the
+//! to the running controller (`Character::update_running_gait`, controller.rs) while a
+//! running cycle is under way (and starts one at a walking touchdown,
+//! [`Character::start_running_at_touchdown`]); stage 6 reads the
 //! stance leg's target from here ([`Character::running_leg_rate_target`],
 //! [`Character::running_spring_gains`]); stage 8 moves the swing feet with
 //! [`Character::move_running_foot`].
@@ -36,44 +37,10 @@ use crate::leg::spring_damper_gains;
 use crate::params::LegModel;
 
 impl Character {
-    /// Stage 4's running part: starts a running cycle from standing when the gait becomes
-    /// [`Gait::Running`], and while one is under way runs its stance, lift-off, flight and
-    /// touchdown; after the gait stops being running, it hands the character back to the
-    /// walking stages at the end of a stance. Returns whether it handled this step's gait.
-    pub(super) fn update_running_gait(&mut self, ctx: &StepContext, out: &mut StepOutput) -> bool {
-        if !self.running() {
-            return self.state.gait == Gait::Running && self.start_running(ctx, out);
-        }
-        match self.state.phase {
-            GaitPhase::Stepping { swing }
-                if self.state.feet[swing.other().index()].contact == FootContact::Stance
-                    && self.state.feet[swing.index()].contact == FootContact::Swing =>
-            {
-                self.continue_running_stance(ctx, swing.other(), out)
-            }
-            GaitPhase::Flight
-                if self
-                    .state
-                    .feet
-                    .iter()
-                    .all(|f| f.contact == FootContact::Swing) =>
-            {
-                self.continue_running_flight(ctx, out);
-                true
-            }
-            // Anything else (a fall into the ballistic flight of a drop, a foot put down by
-            // another stage): the walking stages take over.
-            _ => {
-                self.transition(Transition::RunInterrupted);
-                false
-            }
-        }
-    }
-
     /// The first running stance, from a standing (or walking) double support: a foot (the trailing one while walking) lifts, and the
     /// other starts a running stance from its leg's rate now. `false` (nothing done) in
     /// single support (the walking stages carry on to the touchdown) or with no foot down.
-    fn start_running(&mut self, ctx: &StepContext, out: &mut StepOutput) -> bool {
+    pub(super) fn start_running(&mut self, ctx: &StepContext, out: &mut StepOutput) -> bool {
         let (_, n) = self.stance_sides();
         let stance = match n {
             // Single support while walking: the swing foot, already aimed at the running
@@ -180,7 +147,7 @@ impl Character {
     /// stance level, as at the end of a walking step) and, extended, the walking stages take
     /// the character over with the swing foot landing. Returns whether the running stages
     /// still run the gait.
-    fn continue_running_stance(
+    pub(super) fn continue_running_stance(
         &mut self,
         ctx: &StepContext,
         stance: Side,
@@ -385,7 +352,7 @@ impl Character {
     /// at rest length, reaches its planned foothold with the body coming down (or, if it
     /// never does, when its swing is long overdue, as close as the leg reaches), and its
     /// running stance starts.
-    fn continue_running_flight(&mut self, ctx: &StepContext, out: &mut StepOutput) {
+    pub(super) fn continue_running_flight(&mut self, ctx: &StepContext, out: &mut StepOutput) {
         let l0 = self.params.leg_rest_length_m;
         let next = self.next_running_touchdown();
         let f = self.state.feet[next.index()];

@@ -2,7 +2,7 @@
 //! (`planner::plan_foothold`); feet in flight follow the body's rotation.
 
 use super::shared::{horizontal, xz, Desired};
-use super::state::{FootContact, Gait, Side, SwingClearance};
+use super::state::{FootContact, Side, SwingClearance};
 use super::{Character, StepContext};
 use crate::planner::{plan_foothold, Foothold, FootholdInputs};
 
@@ -31,7 +31,7 @@ impl Character {
                 (hip - f.pos_world).length()
             }
             // The last walking swing before a run is aimed as a running one.
-            FootContact::Swing if self.running() || self.state.gait == Gait::Running => {
+            FootContact::Swing if self.swings_for_running() => {
                 self.move_running_foot(ctx, side, v_cmd)
             }
             FootContact::Swing => {
