@@ -61,6 +61,34 @@ fn crowd_scene() -> World {
     w
 }
 
+/// Walking at 1.2 m/s, running at 3 m/s (Froude 0.92 for the default 1 m leg) from 1 s,
+/// walking again from 4 s, for 7 s in all: the running controller's start, cycle and hand
+/// over, on the leg model `leg_model` (the other scenes are rigid-legged walks).
+fn walk_run_walk_digest(leg_model: LegModel) -> u64 {
+    let mut w = World::new(WorldParams::default()).unwrap();
+    let id = w
+        .add_character(
+            CharacterParams {
+                leg_model,
+                ..Default::default()
+            },
+            CharacterInit::default(),
+        )
+        .unwrap();
+    for (speed, steps) in [(1.2, 100), (3.0, 300), (1.2, 300)] {
+        w.set_command(id, walk_along_z(speed)).unwrap();
+        w.step_n(steps).unwrap();
+    }
+    world_digest(&w)
+}
+
+fn spring_legs() -> LegModel {
+    LegModel::SpringDamper {
+        frequency_hz: 3.0,
+        damping_ratio: 0.6,
+    }
+}
+
 fn digest_after(mut w: World, steps: u64) -> u64 {
     w.step_n(steps).unwrap();
     world_digest(&w)
@@ -80,6 +108,14 @@ fn golden_digests_of_fixed_scenes() {
         ("walk", digest_after(walk_scene(), 1000)),
         ("bridge", digest_after(bridge_scene(), 1000)),
         ("crowd", digest_after(crowd_scene(), 300)),
+        (
+            "walk-run-walk, impulse legs",
+            walk_run_walk_digest(CharacterParams::default().leg_model),
+        ),
+        (
+            "walk-run-walk, spring legs",
+            walk_run_walk_digest(spring_legs()),
+        ),
     ];
     for (name, d) in got {
         println!("{name}: {d:#018x}");
@@ -88,6 +124,8 @@ fn golden_digests_of_fixed_scenes() {
         ("walk", GOLDEN_WALK),
         ("bridge", GOLDEN_BRIDGE),
         ("crowd", GOLDEN_CROWD),
+        ("walk-run-walk, impulse legs", GOLDEN_RUN_IMPULSE),
+        ("walk-run-walk, spring legs", GOLDEN_RUN_SPRING),
     ];
     for ((name, d), (_, g)) in got.iter().zip(golden) {
         assert_eq!(*d, g, "{name}: digest {d:#018x}, golden {g:#018x}");
@@ -137,3 +175,5 @@ fn setting_the_body_velocity_it_already_has_changes_no_bit() {
 const GOLDEN_WALK: u64 = 0xc768_0284_847f_5e32;
 const GOLDEN_BRIDGE: u64 = 0xf13b_8104_067f_41bc;
 const GOLDEN_CROWD: u64 = 0x6b35_69ac_b75d_b1ba;
+const GOLDEN_RUN_IMPULSE: u64 = 0x3d23_7d13_a55c_75ec;
+const GOLDEN_RUN_SPRING: u64 = 0x5cf4_4f51_9616_fe61;
