@@ -229,10 +229,105 @@ impl Character {
 mod tests {
     use glam::DVec3;
 
-    use super::{Controller, GaitState, RunPhase, WalkSupport};
+    use super::{Controller, GaitState, RunPhase, Transition, WalkSupport};
+    use crate::character::state::{FootContact, GaitPhase, RunCycle, Side};
     use crate::character::{CharacterInit, Command};
     use crate::params::CharacterParams;
     use crate::world::{World, WorldParams};
+
+    /// `GaitState::of` of hand-made states: each gait phase and feet combination.
+    #[test]
+    fn the_gait_state_of_each_phase_and_feet() {
+        let mut w = World::new(WorldParams::default()).unwrap();
+        let id = w
+            .add_character(CharacterParams::default(), CharacterInit::default())
+            .unwrap();
+        let base = w.character(id).unwrap().state.clone();
+        let of =
+            |controller: Controller, phase: GaitPhase, left: FootContact, right: FootContact| {
+                let mut s = base.clone();
+                s.controller = controller;
+                s.phase = phase;
+                s.feet[Side::Left.index()].contact = left;
+                s.feet[Side::Right.index()].contact = right;
+                GaitState::of(&s)
+            };
+        use FootContact::{Stance, Swing};
+        let left_swings = GaitPhase::Stepping { swing: Side::Left };
+        let walk = Controller::Walking;
+        let run = Controller::Running;
+        assert_eq!(
+            of(walk, GaitPhase::Standing, Stance, Stance),
+            GaitState::Standing
+        );
+        assert_eq!(
+            of(walk, left_swings, Stance, Stance),
+            GaitState::Walking {
+                support: WalkSupport::Double { swing: Side::Left }
+            }
+        );
+        assert_eq!(
+            of(walk, left_swings, Swing, Stance),
+            GaitState::Walking {
+                support: WalkSupport::Single {
+                    stance: Side::Right
+                }
+            }
+        );
+        assert_eq!(of(walk, left_swings, Swing, Swing), GaitState::Airborne);
+        assert_eq!(
+            of(walk, GaitPhase::Flight, Swing, Swing),
+            GaitState::Airborne
+        );
+        assert_eq!(
+            of(run, left_swings, Swing, Stance),
+            GaitState::Running {
+                phase: RunPhase::Stance {
+                    stance: Side::Right
+                }
+            }
+        );
+        assert_eq!(
+            of(run, GaitPhase::Flight, Swing, Swing),
+            GaitState::Running {
+                phase: RunPhase::Flight
+            }
+        );
+    }
+
+    /// Each rule of `Character::transition` on a hand-made state.
+    #[test]
+    fn each_transition_rule_sets_the_controller_and_the_cycle() {
+        let mut w = World::new(WorldParams::default()).unwrap();
+        let id = w
+            .add_character(CharacterParams::default(), CharacterInit::default())
+            .unwrap();
+        let mut c = w.character(id).unwrap().clone();
+        let cycle = RunCycle {
+            stance_time_s: 0.0,
+            contact_time_s: 0.25,
+            touchdown_rate_mps: 0.3,
+            extension: None,
+        };
+        c.transition(Transition::RunningStanceStarts {
+            stance: Side::Right,
+            cycle,
+        });
+        assert_eq!(c.state.controller, Controller::Running);
+        assert_eq!(c.state.run, cycle);
+        assert_eq!(c.state.phase, GaitPhase::Stepping { swing: Side::Left });
+        for rule in [
+            Transition::RunHandsOverToWalking,
+            Transition::RunInterrupted,
+        ] {
+            let mut ended = c.clone();
+            ended.transition(rule);
+            assert_eq!(ended.state.controller, Controller::Walking, "{rule:?}");
+            assert_eq!(ended.state.run, RunCycle::default(), "{rule:?}");
+            // The rules end the cycle; the phase is the stages' (the walking touchdown).
+            assert_eq!(ended.state.phase, c.state.phase, "{rule:?}");
+        }
+    }
 
     /// The controller's states in the order a walk, a run and a walk again visit them.
     #[test]
