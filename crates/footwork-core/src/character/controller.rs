@@ -18,6 +18,7 @@
 
 use super::state::{CharacterState, FootContact, Gait, GaitPhase, RunCycle, Side};
 use super::{Character, StepContext, StepOutput};
+use crate::params::LegModel;
 
 /// The gait controller's stored state: which stages run the gait.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
@@ -77,6 +78,22 @@ pub enum GaitState {
     /// No foot down without a running cycle (a drop off a ledge, a foot lost): ballistic
     /// until the walking stages land a foot.
     Airborne,
+}
+
+/// What the gait controller asks of this step's stance legs once stage 4 has run: stage 5
+/// (the ankle) and stage 6 (the legs) apply it rather than ask the controller. While
+/// walking the targets are the walking stages' own (Eq 5, the walking load cap).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct StanceTargets {
+    /// The load a stance leg carries, in body weights, that the ankle's pendulum force is
+    /// scaled by: 1 walking; the running virtual spring's planned load in a running stance.
+    pub ankle_load_body_weights: f64,
+    /// Whether the stance leg follows the running virtual spring (its rate as Eq 2's target
+    /// for rigid legs).
+    pub running_stance: bool,
+    /// Spring-damper legs in a running stance: the spring of the planned contact time,
+    /// (stiffness N/m, damping N s/m); `None`: the leg's own.
+    pub running_spring_gains: Option<(f64, f64)>,
 }
 
 /// The named rules by which [`Controller`] changes.
@@ -203,6 +220,27 @@ impl Character {
                 self.transition(Transition::RunInterrupted);
                 false
             }
+        }
+    }
+
+    /// This step's [`StanceTargets`], from the controller and the running cycle as stage 4
+    /// left them.
+    pub(super) fn stance_targets(&self) -> StanceTargets {
+        let running_stance = self.running();
+        let running_spring_gains = match self.params.leg_model {
+            LegModel::SpringDamper { damping_ratio, .. } if running_stance => {
+                Some(self.running_spring_gains(damping_ratio))
+            }
+            _ => None,
+        };
+        StanceTargets {
+            ankle_load_body_weights: if running_stance {
+                self.running_stance_load_body_weights()
+            } else {
+                1.0
+            },
+            running_stance,
+            running_spring_gains,
         }
     }
 

@@ -5,6 +5,7 @@
 use glam::DVec3;
 
 use super::context::record_plank_impulse;
+use super::controller::StanceTargets;
 use super::running::RUNNING_LEG_FORCE_BODY_WEIGHTS;
 use super::shared::{horizontal, Desired, LegGeometry};
 use super::state::{FootContact, Gait, Side};
@@ -108,12 +109,14 @@ impl Character {
     /// Stage 6: the legs. Rigid legs: the impulses of [`Self::solve_impulse_legs`] are
     /// applied to the body and its supports now. Spring-damper legs: their gains, for
     /// [`Self::integrate_body`] to apply Eq 1's forces at each sub-step.
+    #[allow(clippy::too_many_arguments)]
     #[inline]
     pub(super) fn solve_legs(
         &mut self,
         ctx: &StepContext,
         stance: ([Side; 2], usize),
         loads: FootLoads,
+        targets: StanceTargets,
         v_cmd: Desired,
         supports: &mut Supports,
         out: &mut StepOutput,
@@ -132,6 +135,7 @@ impl Character {
                 let outcomes = self.solve_impulse_legs(
                     ctx,
                     stance,
+                    targets.running_stance,
                     restitution,
                     knee_bias_rate_per_s,
                     ankle,
@@ -147,12 +151,10 @@ impl Character {
             } => {
                 // The ankle's share is already in the body's velocity; the spring feet test
                 // the cone with the leg force alone.
-                let (k_s, k_d) = if self.running() {
-                    // A running stance: the spring of the planned contact time.
-                    self.running_spring_gains(damping_ratio)
-                } else {
+                // A running stance: the spring of the planned contact time.
+                let (k_s, k_d) = targets.running_spring_gains.unwrap_or_else(|| {
                     spring_damper_gains(self.params.mass_kg, frequency_hz, damping_ratio)
-                };
+                });
                 // As forces: the weight in N, the push-off's impulse spread over the step.
                 let weight_n = self.params.mass_kg * ctx.g;
                 let cap = self.leg_load_cap(ctx, stance, v_cmd, weight_n, push_off_n_s / ctx.dt_s);
@@ -168,6 +170,7 @@ impl Character {
         &mut self,
         ctx: &StepContext,
         (sides, n): ([Side; 2], usize),
+        running_stance: bool,
         restitution: f64,
         knee_bias_rate_per_s: f64,
         ankle: [DVec3; 2],
@@ -179,7 +182,7 @@ impl Character {
             // One stance leg (most of walking), in registers rather than the pair's arrays.
             let mut leg =
                 self.leg_constraint(ctx, sides[0], restitution, knee_bias_rate_per_s, supports);
-            if self.running() {
+            if running_stance {
                 // A running stance: the virtual spring's rate in place of Eq 5 and restitution.
                 leg.target = self.running_leg_rate_target(ctx, leg.geo.length);
             }

@@ -16,6 +16,8 @@
 //!    starting a run), hands the step to the stance-flight cycle of running.rs instead: the
 //!    running stance, lift-off into flight, touchdown. The controller changes only by the
 //!    named rules of `Character::transition`; the later stages ask it ([`GaitState`]).
+//!    The controller then hands stages 5 and 6 this step's `StanceTargets` (the ankle's
+//!    load, the running spring's rate target or gains), which they apply.
 //! 5. `apply_stance_controls` (stance.rs): the bounded ankle (centre of pressure) force, its
 //!    heel-to-toe roll while walking, and the upright torque.
 //! 6. `solve_legs` (legs.rs): rigid impulse legs (Eq 2-5) solved together, with the Coulomb
@@ -162,13 +164,22 @@ impl Character {
         let push_off_n_s = self.update_gait(ctx, v_cmd, heading_target, &mut supports, out);
         // The feet on the ground do not change from here to the leg solve.
         let stance = self.stance_sides();
-        let ankle =
-            self.apply_stance_controls(ctx, stance, v_cmd, heading_target, &mut supports, out);
+        // What the controller asks of the stance legs this step (stages 5 and 6 apply it).
+        let targets = self.stance_targets();
+        let ankle = self.apply_stance_controls(
+            ctx,
+            stance,
+            targets,
+            v_cmd,
+            heading_target,
+            &mut supports,
+            out,
+        );
         let loads = legs::FootLoads {
             ankle_n_s: ankle,
             push_off_n_s,
         };
-        let legs = self.solve_legs(ctx, stance, loads, v_cmd, &mut supports, out);
+        let legs = self.solve_legs(ctx, stance, loads, targets, v_cmd, &mut supports, out);
         self.record_leg_outcomes(ctx, &legs);
         self.integrate_body(ctx, legs, ang_vel_start, &mut supports, out);
         // The feet, each side as its own straight-line code. What a swing's plan asks of the

@@ -4,6 +4,7 @@
 use glam::{DQuat, DVec2, DVec3};
 
 use super::context::record_plank_impulse;
+use super::controller::StanceTargets;
 use super::shared::{xz, Desired};
 use super::state::{Gait, Side};
 use super::supports::Supports;
@@ -15,29 +16,36 @@ impl Character {
     /// Stage 5: the ankle's horizontal force (centre of pressure inside the support) and
     /// the bounded upright torque, with their reactions on the supports. Returns the ankle
     /// impulse per stance foot for the friction test.
+    #[allow(clippy::too_many_arguments)]
     pub(super) fn apply_stance_controls(
         &mut self,
         ctx: &StepContext,
         (sides, n): ([Side; 2], usize),
+        targets: StanceTargets,
         v_cmd: Desired,
         heading_target: f64,
         supports: &mut Supports,
         out: &mut StepOutput,
     ) -> [DVec3; 2] {
+        let load = targets.ankle_load_body_weights;
         match n {
-            1 => self.stance_controls_on([sides[0]], ctx, v_cmd, heading_target, supports, out),
-            2 => self.stance_controls_on(sides, ctx, v_cmd, heading_target, supports, out),
+            1 => {
+                self.stance_controls_on([sides[0]], ctx, load, v_cmd, heading_target, supports, out)
+            }
+            2 => self.stance_controls_on(sides, ctx, load, v_cmd, heading_target, supports, out),
             _ => [DVec3::ZERO; 2],
         }
     }
 
     /// [`Self::apply_stance_controls`] on the `N` stance feet `sides` (the count a constant,
     /// so one foot's arithmetic stays in registers).
+    #[allow(clippy::too_many_arguments)]
     #[inline(always)]
     pub(super) fn stance_controls_on<const N: usize>(
         &mut self,
         sides: [Side; N],
         ctx: &StepContext,
+        load_share: f64,
         v_cmd: Desired,
         heading_target: f64,
         supports: &mut Supports,
@@ -107,12 +115,8 @@ impl Character {
         // The pendulum's ankle force `m g / h` per metre of offset is for a leg carrying the
         // body weight; a running stance leg carries the virtual spring's load, which rises
         // from nothing at the landing (with the walking figure the foot would slide at
-        // touchdown), so there the force follows the load the stance plans.
-        let load_share = if self.running() {
-            self.running_stance_load_body_weights()
-        } else {
-            1.0
-        };
+        // touchdown), so there the force follows the load the stance plans (`load_share`, of the
+        // controller's `StanceTargets`).
         let force = (contact - p) * (m * omega_sq * load_share);
         let impulse = DVec3::new(force.x, 0.0, force.y) * ctx.dt_s;
         let dv = (contact - p) * (omega_sq * load_share * ctx.dt_s);
