@@ -89,7 +89,7 @@ pub(super) struct StanceTargets {
     /// scaled by: 1 walking; the running virtual spring's planned load in a running stance.
     pub ankle_load_body_weights: f64,
     /// Whether the stance leg follows the running virtual spring (its rate as Eq 2's target
-    /// for rigid legs).
+    /// for rigid legs, each leg's load capped at the running cap).
     pub running_stance: bool,
     /// Spring-damper legs in a running stance: the spring of the planned contact time,
     /// (stiffness N/m, damping N s/m); `None`: the leg's own.

@@ -131,7 +131,7 @@ impl Character {
                 knee_bias_rate_per_s,
             } => {
                 let weight_n_s = self.params.mass_kg * ctx.g * ctx.dt_s;
-                let cap = self.leg_load_cap(ctx, stance, v_cmd, weight_n_s, push_off_n_s);
+                let cap = self.leg_load_cap(ctx, stance, targets, v_cmd, weight_n_s, push_off_n_s);
                 let outcomes = self.solve_impulse_legs(
                     ctx,
                     stance,
@@ -157,7 +157,14 @@ impl Character {
                 });
                 // As forces: the weight in N, the push-off's impulse spread over the step.
                 let weight_n = self.params.mass_kg * ctx.g;
-                let cap = self.leg_load_cap(ctx, stance, v_cmd, weight_n, push_off_n_s / ctx.dt_s);
+                let cap = self.leg_load_cap(
+                    ctx,
+                    stance,
+                    targets,
+                    v_cmd,
+                    weight_n,
+                    push_off_n_s / ctx.dt_s,
+                );
                 LegSolve::Springs { k_s, k_d, cap }
             }
         }
@@ -315,6 +322,7 @@ impl Character {
         &self,
         ctx: &StepContext,
         (sides, n): ([Side; 2], usize),
+        targets: StanceTargets,
         v_cmd: Desired,
         weight: f64,
         push_off: f64,
@@ -324,7 +332,7 @@ impl Character {
             limit,
             shared: false,
         };
-        if self.running() {
+        if targets.running_stance {
             return each_leg(cap.min(RUNNING_LEG_FORCE_BODY_WEIGHTS * weight));
         }
         let body_speed_sq = horizontal(self.state.body.vel).length_squared();
