@@ -10,8 +10,14 @@
 //!    step, its double support on level ground).
 //! 3. `apply_external_forces` (loads.rs): gravity, pushes, pulls, random pushes, the rope.
 //! 4. `update_gait` (gait.rs): the gait label, touchdown of the swing foot, the double
-//!    support and its push-off, lift-off, the decision to step. While the gait is running, `update_running_gait` (running.rs) runs the
-//!    stance-flight cycle instead: the running stance, lift-off into flight, touchdown.
+//!    support and its push-off, lift-off, the decision to step. It asks the gait controller
+//!    (controller.rs) first: the gait label's rule (`choose_gait`), then
+//!    `update_running_gait`, which, while the controller is [`Controller::Running`] (or
+//!    starting a run), hands the step to the stance-flight cycle of running.rs instead: the
+//!    running stance, lift-off into flight, touchdown. The controller changes only by the
+//!    named rules of `Character::transition`; the later stages ask it ([`GaitState`]).
+//!    The controller then hands stages 5 and 6 this step's `StanceTargets` (the ankle's
+//!    load, the running spring's rate target or gains), which they apply.
 //! 5. `apply_stance_controls` (stance.rs): the bounded ankle (centre of pressure) force, its
 //!    heel-to-toe roll while walking, and the upright torque.
 //! 6. `solve_legs` (legs.rs): rigid impulse legs (Eq 2-5) solved together, with the Coulomb
@@ -19,6 +25,9 @@
 //!    above it); spring-damper legs (Eq 1) are forces of the body's state,
 //!    applied by the next stage at each sub-step. A running stance leg follows the virtual
 //!    spring of running.rs (its rate as Eq 2's target, or its spring's gains).
+//!    `record_leg_outcomes` (leg_records.rs) then keeps the rigid legs' books apart from
+//!    the solve: the peak leg force, the slips counted, the slipping feet slid by what the
+//!    solve worked out.
 //! 7. `integrate_body` (integrate.rs): the body's position and orientation over the step
 //!    (sub-stepped with the spring legs' forces for spring-damper legs).
 //! 8. `move_foot` (swing.rs), left then right: the swing foot's arc toward the foothold that
@@ -28,7 +37,8 @@
 //!    foot is planned and moved by `move_running_foot` (running.rs, Raibert's neutral point).
 //! 9. `detect_contacts_and_falls` (falls.rs): lift-off, landing, falls.
 //!
-//! The other files: `state.rs` (the public plain data), `context.rs` (what a step
+//! The other files: `controller.rs` (the gait controller's state, [`Controller`], the
+//! [`GaitState`] the stages ask, and its transitions), `state.rs` (the public plain data), `context.rs` (what a step
 //! reads and hands back), `shared.rs` (hips, leg geometry, support polygon, capture point:
 //! what several stages read), `init.rs` (a character's first state).
 //!
@@ -37,10 +47,12 @@
 mod cache;
 mod command;
 mod context;
+mod controller;
 mod falls;
 mod gait;
 mod init;
 mod integrate;
+mod leg_records;
 mod legs;
 mod loads;
 mod model;
@@ -58,6 +70,7 @@ use crate::params::CharacterParams;
 
 pub use command::Command;
 pub(crate) use context::{StepContext, StepOutput, LOAD_FILTER_TIME_CONSTANT_S};
+pub use controller::{Controller, GaitState, RunPhase, WalkSupport};
 pub use state::{
     CharacterInit, CharacterState, Foot, FootContact, FootstepEvent, FootstepKind, Gait, GaitPhase,
     GyroLag, RunCycle, RunExtension, Side, SupportBody, SwingClearance,
@@ -151,13 +164,23 @@ impl Character {
         let push_off_n_s = self.update_gait(ctx, v_cmd, heading_target, &mut supports, out);
         // The feet on the ground do not change from here to the leg solve.
         let stance = self.stance_sides();
-        let ankle =
-            self.apply_stance_controls(ctx, stance, v_cmd, heading_target, &mut supports, out);
+        // What the controller asks of the stance legs this step (stages 5 and 6 apply it).
+        let targets = self.stance_targets();
+        let ankle = self.apply_stance_controls(
+            ctx,
+            stance,
+            targets,
+            v_cmd,
+            heading_target,
+            &mut supports,
+            out,
+        );
         let loads = legs::FootLoads {
             ankle_n_s: ankle,
             push_off_n_s,
         };
-        let legs = self.solve_legs(ctx, stance, loads, v_cmd, &mut supports, out);
+        let legs = self.solve_legs(ctx, stance, loads, targets, v_cmd, &mut supports, out);
+        self.record_leg_outcomes(ctx, &legs);
         self.integrate_body(ctx, legs, ang_vel_start, &mut supports, out);
         // The feet, each side as its own straight-line code. What a swing's plan asks of the
         // next step is written here: the stance knee yields so the swing leg reaches a lower

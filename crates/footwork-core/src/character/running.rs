@@ -1,8 +1,9 @@
 //! The running gait (issue 15), behind [`Gait::Running`]: a spring-mass (SLIP) stance on one
 //! leg, a ballistic flight with no foot down (`GaitPhase::Flight`, both feet swinging), and
 //! the swing foot placed by Raibert's neutral point. Stage 4 (`update_gait`) hands the gait
-//! to [`Character::update_running_gait`] while a running cycle is under way (and starts one
-//! at a walking touchdown, [`Character::start_running_at_touchdown`]); stage 6 reads the
+//! to the running controller (`Character::update_running_gait`, controller.rs) while a
+//! running cycle is under way (and starts one at a walking touchdown,
+//! [`Character::start_running_at_touchdown`]); stage 6 reads the
 //! stance leg's target from here ([`Character::running_leg_rate_target`],
 //! [`Character::running_spring_gains`]); stage 8 moves the swing feet with
 //! [`Character::move_running_foot`].
@@ -28,6 +29,7 @@ use core::f64::consts::PI;
 
 use glam::DVec3;
 
+use super::controller::Transition;
 use super::shared::{horizontal, Desired};
 use super::state::{FootContact, Gait, GaitPhase, RunCycle, RunExtension, Side};
 use super::{Character, StepContext, StepOutput};
@@ -35,44 +37,10 @@ use crate::leg::spring_damper_gains;
 use crate::params::LegModel;
 
 impl Character {
-    /// Stage 4's running part: starts a running cycle from standing when the gait becomes
-    /// [`Gait::Running`], and while one is under way runs its stance, lift-off, flight and
-    /// touchdown; after the gait stops being running, it hands the character back to the
-    /// walking stages at the end of a stance. Returns whether it handled this step's gait.
-    pub(super) fn update_running_gait(&mut self, ctx: &StepContext, out: &mut StepOutput) -> bool {
-        if !self.state.run.active {
-            return self.state.gait == Gait::Running && self.start_running(ctx, out);
-        }
-        match self.state.phase {
-            GaitPhase::Stepping { swing }
-                if self.state.feet[swing.other().index()].contact == FootContact::Stance
-                    && self.state.feet[swing.index()].contact == FootContact::Swing =>
-            {
-                self.continue_running_stance(ctx, swing.other(), out)
-            }
-            GaitPhase::Flight
-                if self
-                    .state
-                    .feet
-                    .iter()
-                    .all(|f| f.contact == FootContact::Swing) =>
-            {
-                self.continue_running_flight(ctx, out);
-                true
-            }
-            // Anything else (a fall into the ballistic flight of a drop, a foot put down by
-            // another stage): the walking stages take over.
-            _ => {
-                self.state.run = RunCycle::default();
-                false
-            }
-        }
-    }
-
     /// The first running stance, from a standing (or walking) double support: a foot (the trailing one while walking) lifts, and the
     /// other starts a running stance from its leg's rate now. `false` (nothing done) in
     /// single support (the walking stages carry on to the touchdown) or with no foot down.
-    fn start_running(&mut self, ctx: &StepContext, out: &mut StepOutput) -> bool {
+    pub(super) fn start_running(&mut self, ctx: &StepContext, out: &mut StepOutput) -> bool {
         let (_, n) = self.stance_sides();
         let stance = match n {
             // Single support while walking: the swing foot, already aimed at the running
@@ -142,10 +110,7 @@ impl Character {
         steps_before: u32,
         out: &mut StepOutput,
     ) {
-        if self.state.gait != Gait::Running
-            || self.state.run.active
-            || self.state.steps == steps_before
-        {
+        if self.state.gait != Gait::Running || self.running() || self.state.steps == steps_before {
             return;
         }
         if let GaitPhase::Stepping { swing: trailing } = self.state.phase {
@@ -166,17 +131,14 @@ impl Character {
     fn start_running_stance(&mut self, stance: Side) {
         let (_, contact_s) = self.running_cycle_s();
         let rate = self.leg_rate(stance);
-        self.state.run = RunCycle {
-            active: true,
+        let cycle = RunCycle {
             stance_time_s: 0.0,
             contact_time_s: contact_s,
             touchdown_rate_mps: (-rate).max(0.0),
             extension: None,
         };
+        self.transition(Transition::RunningStanceStarts { stance, cycle });
         self.state.feet[stance.index()].leg_target_length_m = self.params.leg_rest_length_m;
-        self.state.phase = GaitPhase::Stepping {
-            swing: stance.other(),
-        };
     }
 
     /// One step of a running stance on `stance`: from mid-stance the extension is planned
@@ -185,7 +147,7 @@ impl Character {
     /// stance level, as at the end of a walking step) and, extended, the walking stages take
     /// the character over with the swing foot landing. Returns whether the running stages
     /// still run the gait.
-    fn continue_running_stance(
+    pub(super) fn continue_running_stance(
         &mut self,
         ctx: &StepContext,
         stance: Side,
@@ -237,7 +199,7 @@ impl Character {
     /// length, and the swing foot's swing is over, so the walking gait lands it on its
     /// foothold (as far as the leg reaches) this step.
     fn hand_running_stance_to_walking(&mut self, stance: Side) {
-        self.state.run = RunCycle::default();
+        self.transition(Transition::RunHandsOverToWalking);
         self.state.feet[stance.index()].leg_target_length_m = self.params.leg_rest_length_m;
         let f = &mut self.state.feet[stance.other().index()];
         f.swing_duration_s = f.swing_time_s;
@@ -390,7 +352,7 @@ impl Character {
     /// at rest length, reaches its planned foothold with the body coming down (or, if it
     /// never does, when its swing is long overdue, as close as the leg reaches), and its
     /// running stance starts.
-    fn continue_running_flight(&mut self, ctx: &StepContext, out: &mut StepOutput) {
+    pub(super) fn continue_running_flight(&mut self, ctx: &StepContext, out: &mut StepOutput) {
         let l0 = self.params.leg_rest_length_m;
         let next = self.next_running_touchdown();
         let f = self.state.feet[next.index()];
@@ -476,7 +438,7 @@ impl Character {
     fn expected_contact_s(&self, planned_s: f64) -> f64 {
         let run = &self.state.run;
         match (self.state.phase, run.extension) {
-            _ if !run.active => planned_s,
+            _ if !self.running() => planned_s,
             (GaitPhase::Flight, _) if run.stance_time_s > 0.0 => run.stance_time_s,
             (GaitPhase::Stepping { .. }, Some(e)) => e.start_s + e.duration_s,
             (GaitPhase::Stepping { .. }, None) => run.contact_time_s,
@@ -505,12 +467,11 @@ impl Character {
         .max(0.0);
         // The last walking swing before a run (`land_walking_swing_for_running`) lands, as
         // from a flight, when the hip comes down to its reach.
-        let last_walking_swing = !run.active
-            && matches!(self.state.phase, GaitPhase::Stepping { swing } if swing == side);
+        let running = self.running();
+        let last_walking_swing =
+            !running && matches!(self.state.phase, GaitPhase::Stepping { swing } if swing == side);
         match self.state.phase {
-            GaitPhase::Stepping { swing } if swing == side && run.active => {
-                stance_left_s + flight_s
-            }
+            GaitPhase::Stepping { swing } if swing == side && running => stance_left_s + flight_s,
             _ if last_walking_swing || self.state.phase == GaitPhase::Flight => {
                 let l0 = self.params.leg_rest_length_m;
                 let hip = self.hip(side);
