@@ -24,6 +24,8 @@ pub fn embed_error(py: Python<'_>, e: &EmbedError) -> PyErr {
         EmbedError::Skeleton { .. } | EmbedError::Pose { .. } => {
             PyRuntimeError::new_err(e.to_string())
         }
+        EmbedError::Rig { .. } => PyValueError::new_err(e.to_string()),
+        EmbedError::NoRig { .. } => PyRuntimeError::new_err(e.to_string()),
     }
 }
 

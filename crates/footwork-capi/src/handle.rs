@@ -39,6 +39,10 @@ pub enum FwStatus {
     InvalidUtf8 = 8,
     /// The library panicked (a bug); the world is unusable and must be freed.
     Panic = 9,
+    /// A rig could not be read, mapped or posed (the message names the bone and what is
+    /// wrong: a parent after its child, a NaN, a zero scale, a humanoid bone not found), or
+    /// a rig pose was asked of a character that has no rig bound.
+    Rig = 10,
 }
 
 /// A world handle: the simulation and the message of the last failed call. Opaque in C.
@@ -81,6 +85,7 @@ impl From<EmbedError> for Failure {
             EmbedError::UnknownId { .. } => FwStatus::UnknownId,
             EmbedError::Diverged { .. } => FwStatus::Diverged,
             EmbedError::Skeleton { .. } | EmbedError::Pose { .. } => FwStatus::Pose,
+            EmbedError::Rig { .. } | EmbedError::NoRig { .. } => FwStatus::Rig,
         };
         Self::new(status, e.to_string())
     }

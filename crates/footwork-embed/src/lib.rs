@@ -47,6 +47,7 @@
 
 pub mod codes;
 pub mod params;
+pub mod rig;
 
 use std::fmt;
 
@@ -60,6 +61,12 @@ pub use footwork_core::{
 pub use footwork_scenes::{
     builtin_names, builtin_text, CommandSchedule, Scenario, ScenarioError, Scene, TimedCommand,
     DEFAULT_GOAL_RADIUS_M,
+};
+
+pub use footwork_anim::rig::{Retargeter, RigError, RigPose};
+
+pub use crate::rig::{
+    retargeter_from_bytes, retargeter_from_parts, retargeter_of, RigFormat, RigJoint, RigLocalPose,
 };
 
 pub use crate::params::{
@@ -110,6 +117,19 @@ pub enum EmbedError {
         /// Why.
         error: PoseError,
     },
+    /// A rig could not be read, mapped or posed.
+    Rig {
+        /// The character it is bound to (`None`: while reading it).
+        id: Option<usize>,
+        /// Why.
+        error: RigError,
+    },
+    /// A rig pose was asked of a character that has no rig bound
+    /// ([`Simulation::bind_rig`]).
+    NoRig {
+        /// The character.
+        id: usize,
+    },
 }
 
 impl fmt::Display for EmbedError {
@@ -127,6 +147,15 @@ impl fmt::Display for EmbedError {
                 write!(f, "character {id} has no skeleton: {error}")
             }
             EmbedError::Pose { id, error } => write!(f, "character {id} cannot be posed: {error}"),
+            EmbedError::Rig { id: None, error } => write!(f, "rig: {error}"),
+            EmbedError::Rig {
+                id: Some(id),
+                error,
+            } => write!(f, "character {id}'s rig: {error}"),
+            EmbedError::NoRig { id } => write!(
+                f,
+                "character {id} has no rig: bind one first (Simulation::bind_rig)"
+            ),
         }
     }
 }
@@ -136,6 +165,12 @@ impl std::error::Error for EmbedError {}
 impl From<ScenarioError> for EmbedError {
     fn from(e: ScenarioError) -> Self {
         EmbedError::Scenario(e)
+    }
+}
+
+impl From<RigError> for EmbedError {
+    fn from(error: RigError) -> Self {
+        EmbedError::Rig { id: None, error }
     }
 }
 
@@ -172,6 +207,8 @@ pub struct Simulation {
     events: Vec<FootstepEvent>,
     stopped: Option<EmbedError>,
     pose_style: PoseStyle,
+    /// The rig bound to each character, if any (index: character id).
+    rigs: Vec<Option<Retargeter>>,
 }
 
 impl Simulation {
@@ -221,6 +258,7 @@ impl Simulation {
             events: Vec::new(),
             stopped: None,
             pose_style: PoseStyle::default(),
+            rigs: Vec::new(),
         }
     }
 
@@ -541,6 +579,65 @@ impl Simulation {
         let frame = self.frame(id)?;
         footwork_anim::pose_into(skeleton, &frame, &self.pose_style, pose)
             .map_err(|error| EmbedError::Pose { id, error })
+    }
+
+    /// Binds `rig` to character `id` (replacing any rig bound before): from now on
+    /// [`Simulation::rig_pose`] and [`Simulation::rig_local_pose`] pose it. The character
+    /// keeps its parameters: for the rig's soles to land on the contacts, give the character
+    /// the rig's size (`rig.measure().character_params()` for a new one, or its leg rest
+    /// length, hip half width and foot length through [`Simulation::set_param`]).
+    pub fn bind_rig(&mut self, id: usize, rig: Retargeter) -> Result<(), EmbedError> {
+        self.check_id(id)?;
+        if self.rigs.len() <= id {
+            self.rigs.resize(id + 1, None);
+        }
+        self.rigs[id] = Some(rig);
+        Ok(())
+    }
+
+    /// Removes character `id`'s rig, returning it (`None` if it had none).
+    pub fn unbind_rig(&mut self, id: usize) -> Result<Option<Retargeter>, EmbedError> {
+        self.check_id(id)?;
+        Ok(self.rigs.get_mut(id).and_then(Option::take))
+    }
+
+    /// The rig bound to character `id`, if any.
+    pub fn rig(&self, id: usize) -> Result<Option<&Retargeter>, EmbedError> {
+        self.check_id(id)?;
+        Ok(self.rigs.get(id).and_then(Option::as_ref))
+    }
+
+    fn bound_rig(&self, id: usize) -> Result<&Retargeter, EmbedError> {
+        self.rig(id)?.ok_or(EmbedError::NoRig { id })
+    }
+
+    /// Character `id`'s rig posed now: footwork's pose computed on the rig's proxy skeleton
+    /// (its proportions), then every bone's scene transform, the soles on footwork's
+    /// ([`Retargeter::pose`]).
+    pub fn rig_pose(&self, id: usize) -> Result<RigPose, EmbedError> {
+        let target = self.bound_rig(id)?;
+        let frame = self.frame(id)?;
+        let pose =
+            footwork_anim::pose_from_frame(target.proxy_skeleton(), &frame, &self.pose_style)
+                .map_err(|error| EmbedError::Pose { id, error })?;
+        target.pose(&pose).map_err(|error| EmbedError::Rig {
+            id: Some(id),
+            error,
+        })
+    }
+
+    /// Character `id`'s rig posed now as an engine sets its skeleton: each bone's rotation
+    /// relative to its parent and the hips' translation ([`Simulation::rig_pose`] in local
+    /// terms).
+    pub fn rig_local_pose(&self, id: usize) -> Result<RigLocalPose, EmbedError> {
+        let pose = self.rig_pose(id)?;
+        let target = self.bound_rig(id)?;
+        let hips_bone = target.hips_bone();
+        Ok(RigLocalPose {
+            local_rotations: pose.local_rotations(target.rig()),
+            hips_bone,
+            hips_translation: pose.hips_translation(target.rig(), hips_bone),
+        })
     }
 
     /// The state digest of the world now (`footwork_core::world_digest`): equal across
