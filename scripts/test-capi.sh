@@ -7,7 +7,9 @@
 #   - examples/c/game_loop.c runs its fixed-step loop to the end,
 #   - the C example in crates/footwork-capi/README.md compiles and runs,
 #   - crates/footwork-capi/tests/c/errors.c (linked statically) gets a status code and a
-#     message for every bad input.
+#     message for every bad input,
+#   - crates/footwork-capi/tests/c/rig.c: footwork's skeleton bound as an engine's rig gets
+#     footwork's pose as its local rotations, and bad rigs get status codes and messages.
 # The stage counts as one test; any failure fails it.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -63,3 +65,8 @@ cc "${cflags[@]}" crates/footwork-capi/tests/c/errors.c "$lib/libfootwork.a" -lp
   -o "$out/errors"
 "$out/errors"
 echo "ok errors.c"
+
+echo "--- tests/c/rig.c (an engine's own skeleton as a rig) against the shared library"
+cc "${cflags[@]}" crates/footwork-capi/tests/c/rig.c -L "$lib" -lfootwork -lm -o "$out/rig"
+"$out/rig"
+echo "ok rig.c"

@@ -135,6 +135,12 @@ typedef enum FwStatus {
    * The library panicked (a bug); the world is unusable and must be freed.
    */
   FW_STATUS_PANIC = 9,
+  /**
+   * A rig could not be read, mapped or posed (the message names the bone and what is
+   * wrong: a parent after its child, a NaN, a zero scale, a humanoid bone not found), or
+   * a rig pose was asked of a character that has no rig bound.
+   */
+  FW_STATUS_RIG = 10,
 } FwStatus;
 
 /**
@@ -495,6 +501,34 @@ typedef struct FwJointPose {
   struct FwQuat local_rotation;
 } FwJointPose;
 
+/**
+ * One joint of an engine's skeleton ([`fw_character_bind_rig`]), in the engine's axes and
+ * length unit.
+ */
+typedef struct FwRigJoint {
+  /**
+   * The joint's name, NUL-terminated UTF-8 (borrowed for the call). Humanoid joints are
+   * found by name (Mixamo, Rigify, Unreal, VRM, CMU, footwork) unless a bone map is given.
+   */
+  const char *name;
+  /**
+   * The parent joint's index, lower than this joint's own; -1 for a root.
+   */
+  int32_t parent;
+  /**
+   * Rest translation relative to the parent (roots: to the scene).
+   */
+  struct FwVec3 translation;
+  /**
+   * Rest rotation relative to the parent, a unit quaternion.
+   */
+  struct FwQuat rotation;
+  /**
+   * Rest uniform scale relative to the parent (1 for none).
+   */
+  double scale;
+} FwRigJoint;
+
 #ifdef __cplusplus
 extern "C" {
 #endif // __cplusplus
@@ -838,6 +872,56 @@ enum FwStatus fw_character_pose(struct FwWorld *world,
                                 struct FwJointPose *out,
                                 size_t capacity,
                                 size_t *out_count);
+
+/**
+ * Binds a rig to character `id`: the engine's skeleton of `joint_count` joints at `joints`
+ * (parents before children), its humanoid bones found by name, or given by `bone_map_toml`
+ * (a `[bones]` table of footwork joint = "engine joint", docs/formats.md; NULL: found by
+ * name). Replaces a rig bound before. A joint with a NULL name, a parent not before it, a
+ * NaN, a zero scale, a rotation that is not a unit quaternion, or humanoid bones that
+ * cannot be found give `FW_STATUS_RIG` (or `FW_STATUS_NULL_POINTER`,
+ * `FW_STATUS_INVALID_UTF8`) with a message naming the joint; the character's rig is then
+ * unchanged. The character keeps its parameters: for the soles to land on the contacts,
+ * give it the rig's leg length.
+ *
+ * # Safety
+ * `world` is a live handle; `joints` points to `joint_count` structs whose names are
+ * NUL-terminated strings; `bone_map_toml` NULL or a NUL-terminated string.
+ */
+enum FwStatus fw_character_bind_rig(struct FwWorld *world,
+                                    uint32_t id,
+                                    const struct FwRigJoint *joints,
+                                    size_t joint_count,
+                                    const char *bone_map_toml);
+
+/**
+ * Removes character `id`'s rig (nothing happens if it has none).
+ *
+ * # Safety
+ * `world` is a live handle.
+ */
+enum FwStatus fw_character_unbind_rig(struct FwWorld *world, uint32_t id);
+
+/**
+ * Writes character `id`'s rig pose now, as the engine sets its skeleton: each joint's
+ * rotation relative to its parent (roots: in the scene), in the order the joints were
+ * bound, to `out_local_rotations` (`capacity` elements) and the joint count to
+ * `out_count`; the hips joint's index to `out_hips_joint` and its translation relative to
+ * its parent (the engine's unit) to `out_hips_translation`; the other joints keep their
+ * rest translations. Too small a buffer: only the count, and `FW_STATUS_BUFFER_TOO_SMALL`;
+ * no rig bound: `FW_STATUS_RIG`.
+ *
+ * # Safety
+ * `world` is a live handle; `out_local_rotations` NULL or writable for `capacity` structs;
+ * `out_count`, `out_hips_joint` and `out_hips_translation` writable.
+ */
+enum FwStatus fw_character_rig_pose(struct FwWorld *world,
+                                    uint32_t id,
+                                    struct FwQuat *out_local_rotations,
+                                    size_t capacity,
+                                    size_t *out_count,
+                                    uint32_t *out_hips_joint,
+                                    struct FwVec3 *out_hips_translation);
 
 #ifdef __cplusplus
 }  // extern "C"

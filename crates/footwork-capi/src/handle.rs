@@ -199,7 +199,7 @@ pub unsafe extern "C" fn fw_last_error(world: *const FwWorld) -> *const c_char {
 /// is none of them. Takes an `int` so that any value a caller holds is safe to pass.
 #[no_mangle]
 pub extern "C" fn fw_status_name(status: i32) -> *const c_char {
-    const NAMES: [(FwStatus, &CStr); 10] = [
+    const NAMES: [(FwStatus, &CStr); 11] = [
         (FwStatus::Ok, c"FW_STATUS_OK"),
         (FwStatus::NullPointer, c"FW_STATUS_NULL_POINTER"),
         (FwStatus::InvalidArgument, c"FW_STATUS_INVALID_ARGUMENT"),
@@ -210,6 +210,7 @@ pub extern "C" fn fw_status_name(status: i32) -> *const c_char {
         (FwStatus::Pose, c"FW_STATUS_POSE"),
         (FwStatus::InvalidUtf8, c"FW_STATUS_INVALID_UTF8"),
         (FwStatus::Panic, c"FW_STATUS_PANIC"),
+        (FwStatus::Rig, c"FW_STATUS_RIG"),
     ];
     NAMES
         .iter()

@@ -43,9 +43,12 @@ mod frames;
 
 mod poses;
 
+mod rigs;
+
 pub use commands::*;
 pub use frames::*;
 pub use handle::*;
 pub use poses::*;
+pub use rigs::*;
 pub use types::*;
 pub use world::*;
