@@ -8,7 +8,11 @@ impulses, after Kenwright), for balance, gait and push-recovery studies.
 - ``RunResult``: ``.summary`` (summary.json as a dict), ``.trajectory`` (numpy columns of
   trajectory.csv, every character), ``.poses()``, ``.write(dir)`` (the ``footwork`` command's files).
 - ``World``: a live world; commands, pushes, ``step(n)`` without the GIL, ``state()`` and
-  ``poses()`` as numpy arrays over every character.
+  ``poses()`` as numpy arrays over every character; ``bind_rig(character)`` (a ``.glb``,
+  ``.gltf`` or ``.bvh`` by path or bytes) and ``rig_pose(id)``: the pose on a user's rig, in
+  its own bones, as numpy arrays.
+- ``sample_rig(naming, format)``: a skinned humanoid character made in code (Mixamo, Rigify,
+  Unreal, VRM, CMU or footwork names) as a file's bytes, for tests and demos.
 - ``GAITS``: ``("standing", "walking", "running")``, the names of ``state()["gait"]``'s codes
   (``trajectory["gait"]`` has the names themselves).
 - ``CODES``: every code of the state and events by name (``CODES["phase"]["flight"]``), the
@@ -31,6 +35,7 @@ from ._footwork import (
     SimulationError,
     World,
     builtins,
+    sample_rig,
 )
 from ._sweep import ray_map, sweep
 
@@ -45,5 +50,6 @@ __all__ = [
     "World",
     "builtins",
     "ray_map",
+    "sample_rig",
     "sweep",
 ]

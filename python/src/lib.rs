@@ -5,6 +5,7 @@
 mod edit;
 mod errors;
 mod params;
+mod rig;
 mod run;
 mod scenario;
 mod world;
@@ -20,6 +21,7 @@ fn _footwork(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<run::RunResult>()?;
     m.add_function(wrap_pyfunction!(run::_run_result, m)?)?;
     m.add_function(wrap_pyfunction!(scenario::builtins, m)?)?;
+    m.add_function(wrap_pyfunction!(rig::sample_rig, m)?)?;
     m.add("ScenarioError", py.get_type::<errors::ScenarioError>())?;
     m.add("SimulationError", py.get_type::<errors::SimulationError>())?;
     m.add("ParameterError", py.get_type::<params::ParameterError>())?;

@@ -442,6 +442,49 @@ impl World {
         ))
     }
 
+    /// Binds a user's character to character `id`: `character` a `.glb`, `.gltf` (buffers
+    /// embedded) or `.bvh` file, by path or as its bytes; `bone_map` a path to a TOML bone map,
+    /// a dict of footwork joint -> rig bone, or None (the bones found by their names). From
+    /// now on `rig_pose(id)` poses it. Returns the rig's `bone_names`, `bone_parents`,
+    /// `hips_bone`, `metres_per_unit` and the character `params` its size implies
+    /// (`leg_rest_length_m`, `hip_half_width_m`, `foot_length_m`: give them to
+    /// `add_character` for the soles to land on the contacts; the bound character keeps its
+    /// own). A bad file or map raises `ValueError` naming what is wrong (nothing is bound), a
+    /// wrong type `TypeError`.
+    #[pyo3(signature = (character, bone_map = None, id = 0))]
+    fn bind_rig<'py>(
+        &mut self,
+        py: Python<'py>,
+        character: &Bound<'py, PyAny>,
+        bone_map: Option<&Bound<'py, PyAny>>,
+        id: usize,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        self.ids(Some(id))?;
+        let target = crate::rig::load(character, bone_map)?;
+        let info = crate::rig::describe(py, &target)?;
+        self.sim
+            .bind_rig(id, target)
+            .map_err(|e| embed_error(py, &e))?;
+        Ok(info)
+    }
+
+    /// Character `id`'s bound rig posed now, in the rig's bone order: `local_rotations`
+    /// (B, 4) quaternions (w, x, y, z), each bone relative to its parent (roots: the scene),
+    /// as an engine or Blender sets them; `hips_translation` (3,) the hips bone's translation
+    /// relative to its parent, the rig's unit (the other bones keep their rest
+    /// translations); `hips_bone`; `positions` (B, 3) every bone's origin in footwork's
+    /// world axes, the rig's unit; `soles_m` (2, 3) the left and right soles, m. No rig
+    /// bound: `RuntimeError`.
+    #[pyo3(signature = (id = 0))]
+    fn rig_pose<'py>(&self, py: Python<'py>, id: usize) -> PyResult<Bound<'py, PyDict>> {
+        let pose = self.sim.rig_pose(id).map_err(|e| embed_error(py, &e))?;
+        let local = self
+            .sim
+            .rig_local_pose(id)
+            .map_err(|e| embed_error(py, &e))?;
+        crate::rig::pose_dict(py, &pose, &local)
+    }
+
     /// Names of the skeleton's joints (the J axis of `poses()`), parents before children.
     fn joint_names(&self, py: Python<'_>) -> PyResult<Vec<String>> {
         skeleton_of(py, &self.sim).map(|s| s.names().to_vec())
