@@ -7,6 +7,7 @@ use std::path::PathBuf;
 
 use footwork_anim::rig::sample::{Naming, SampleRig};
 use footwork_embed::{retargeter_from_bytes, Retargeter, RigFormat};
+use footwork_output::character::CharacterRig;
 use numpy::ndarray::{Array1, Array2};
 use numpy::IntoPyArray;
 use pyo3::exceptions::{PyOSError, PyTypeError, PyValueError};
@@ -201,3 +202,63 @@ pub fn sample_rig<'py>(
 /// The sample rigs' leg length range, m (a child's to a giant's).
 const MIN_SAMPLE_LEG_M: f64 = 0.2;
 const MAX_SAMPLE_LEG_M: f64 = 5.0;
+
+/// A user's rig for a run's files (`footwork_output::character::CharacterRig`, the
+/// command's own): from a path, or from a file's bytes through a file of ours in a private
+/// temporary folder (removed after reading).
+pub fn character_rig(
+    character: &Bound<'_, PyAny>,
+    bone_map: Option<&std::path::Path>,
+) -> PyResult<CharacterRig> {
+    let output_error = |e: footwork_output::OutputError| match e {
+        footwork_output::OutputError::Io { .. } => PyOSError::new_err(e.to_string()),
+        _ => PyValueError::new_err(e.to_string()),
+    };
+    if let Ok(b) = character.cast::<PyBytes>() {
+        let bytes = b.as_bytes();
+        let ext =
+            match RigFormat::sniff(bytes) {
+                Some(RigFormat::Glb) => "glb",
+                Some(RigFormat::Bvh) => "bvh",
+                _ => return Err(PyValueError::new_err(
+                    "character <bytes>: allowed a .glb or .bvh file's bytes (a .gltf by its path)",
+                )),
+            };
+        let dir = private_temp_dir()?;
+        let path = dir.join(format!("character.{ext}"));
+        let loaded = std::fs::write(&path, bytes)
+            .map_err(|e| PyOSError::new_err(format!("cannot write `{}`: {e}", path.display())))
+            .and_then(|()| CharacterRig::load(&path, bone_map).map_err(output_error));
+        // The folder is ours alone (created above); removing it cannot touch a user's file.
+        let _ = std::fs::remove_dir_all(&dir);
+        return loaded;
+    }
+    if let Ok(path) = character.extract::<PathBuf>() {
+        return CharacterRig::load(&path, bone_map).map_err(output_error);
+    }
+    Err(PyTypeError::new_err(format!(
+        "`character` = {}: allowed a path (str or os.PathLike) or the file's bytes",
+        type_name(character)
+    )))
+}
+
+/// A new folder under the system's temporary folder that nothing else uses.
+fn private_temp_dir() -> PyResult<PathBuf> {
+    static COUNTER: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+    let base = std::env::temp_dir();
+    for _ in 0..TEMP_DIR_ATTEMPTS {
+        let n = COUNTER.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let dir = base.join(format!("footwork-rig-{}-{n}", std::process::id()));
+        // `create_dir` fails on an existing folder: the folder is new, so ours.
+        if std::fs::create_dir(&dir).is_ok() {
+            return Ok(dir);
+        }
+    }
+    Err(PyOSError::new_err(format!(
+        "cannot create a temporary folder in `{}`",
+        base.display()
+    )))
+}
+
+/// Names tried for a private temporary folder before giving up.
+const TEMP_DIR_ATTEMPTS: u32 = 100;

@@ -11,7 +11,11 @@ use footwork_anim::{PoseStyle, Recorder, Recording, TrajectoryCsv};
 use footwork_scenes::Observer;
 use numpy::ndarray::Array3;
 use numpy::{IntoPyArray, PyArray1};
-use pyo3::exceptions::{PyFileExistsError, PyIndexError, PyOSError, PyRuntimeError, PyValueError};
+use pyo3::exceptions::{
+    PyFileExistsError, PyIndexError, PyOSError, PyRuntimeError, PyTypeError, PyValueError,
+};
+
+use footwork_output::character::CharacterRig;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
@@ -68,7 +72,10 @@ struct Simulated {
 }
 
 /// Runs `scenario` to its end, recording every character.
-fn simulate(scenario: &footwork_scenes::Scenario) -> Result<Simulated, String> {
+fn simulate(
+    scenario: &footwork_scenes::Scenario,
+    character: Option<&Arc<CharacterRig>>,
+) -> Result<Simulated, String> {
     let scene = scenario.build().map_err(|e| e.to_string())?;
     let mut recorders = Recorders {
         stride: scene.output_stride,
@@ -83,12 +90,10 @@ fn simulate(scenario: &footwork_scenes::Scenario) -> Result<Simulated, String> {
     if let Some(e) = recorders.error {
         return Err(format!("recording failed: {e}"));
     }
-    let summary = footwork_output::build_summary(
-        scenario,
-        &report,
-        wall_time_s,
-        &footwork_output::RunOptions::default(),
-    );
+    // The summary lists the files `write` makes: the rig's too when there is one.
+    let mut options = footwork_output::RunOptions::default();
+    options.character = character.cloned();
+    let summary = footwork_output::build_summary(scenario, &report, wall_time_s, &options);
     let recordings: Vec<Recording> = recorders
         .recorders
         .into_iter()
@@ -147,20 +152,27 @@ pub struct RunResult {
     summary_json: String,
     csv: String,
     recordings: Option<Arc<Vec<Recording>>>,
+    /// The user's rig the run is sized from and `write` also writes the animation on.
+    character: Option<Arc<CharacterRig>>,
 }
 
 impl RunResult {
     /// Runs `scenario` without the GIL.
-    pub fn run(py: Python<'_>, scenario: &Scenario) -> PyResult<Self> {
-        let inner = scenario.inner.clone();
+    pub fn run(
+        py: Python<'_>,
+        scenario: &Scenario,
+        character: Option<Arc<CharacterRig>>,
+    ) -> PyResult<Self> {
+        let inner = sized(&scenario.inner, character.as_deref());
         let sim = py
-            .detach(|| simulate(&inner))
+            .detach(|| simulate(&inner, character.as_ref()))
             .map_err(PyRuntimeError::new_err)?;
         Ok(Self {
             scenario: scenario.inner.clone(),
             summary_json: sim.summary_json,
             csv: sim.csv,
             recordings: Some(Arc::new(sim.recordings)),
+            character,
         })
     }
 
@@ -170,9 +182,9 @@ impl RunResult {
         if let Some(r) = &self.recordings {
             return Ok(r.clone());
         }
-        let inner = self.scenario.clone();
+        let inner = sized(&self.scenario, self.character.as_deref());
         let sim = py
-            .detach(|| simulate(&inner))
+            .detach(|| simulate(&inner, self.character.as_ref()))
             .map_err(PyRuntimeError::new_err)?;
         if sim.csv != self.csv {
             return Err(PyRuntimeError::new_err(
@@ -182,6 +194,18 @@ impl RunResult {
         let r = Arc::new(sim.recordings);
         self.recordings = Some(r.clone());
         Ok(r)
+    }
+}
+
+/// The scenario the run simulates: `scenario` sized from the user's rig where it does not
+/// set the sizes itself (as `footwork run --character` sizes it).
+fn sized(
+    scenario: &footwork_scenes::Scenario,
+    character: Option<&CharacterRig>,
+) -> footwork_scenes::Scenario {
+    match character {
+        Some(rig) => rig.sized(scenario),
+        None => scenario.clone(),
     }
 }
 
@@ -312,7 +336,8 @@ impl RunResult {
     /// to measure what this result holds.
     fn write(&self, py: Python<'_>, dir: PathBuf) -> PyResult<String> {
         let scenario = self.scenario.clone();
-        let options = footwork_output::RunOptions::default();
+        let mut options = footwork_output::RunOptions::default();
+        options.character = self.character.clone();
         let outcome = py
             .detach(|| footwork_output::write_run_outputs(&scenario, &dir, &options))
             .map_err(|e| match e {
@@ -335,6 +360,12 @@ impl RunResult {
     }
 
     fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, PickledResult)> {
+        if self.character.is_some() {
+            return Err(PyTypeError::new_err(
+                "a RunResult of a run on a character cannot be pickled (the rig is not kept): \
+                 pickle the results of runs without `character`, or run again where it is needed",
+            ));
+        }
         let rebuild = py.import("footwork._footwork")?.getattr("_run_result")?;
         Ok((
             rebuild,
@@ -388,5 +419,6 @@ pub fn _run_result(
         summary_json,
         csv,
         recordings: None,
+        character: None,
     })
 }

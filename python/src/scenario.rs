@@ -256,8 +256,27 @@ impl Scenario {
 
     /// Runs the scenario to its end (without the GIL) and returns its `RunResult`: the
     /// summary, the trajectories, the poses, and `write(dir)` for the command's files.
-    fn run(&self, py: Python<'_>) -> PyResult<crate::run::RunResult> {
-        crate::run::RunResult::run(py, self)
+    /// `character` (a `.glb`, `.gltf` or `.bvh` path, or a `.glb` / `.bvh` file's bytes) is a
+    /// user's rig, as `footwork run --character`: the characters are sized from it where the
+    /// scenario does not set their leg, hips and foot, and `write(dir)` also writes
+    /// `character.glb` (the rig with one animation per animated character) and a BVH per
+    /// character on the rig's skeleton; `bone_map` a path to its TOML bone map (None: the
+    /// bones found by name). A bad rig raises `ValueError` before anything runs.
+    #[pyo3(signature = (character = None, bone_map = None))]
+    fn run(
+        &self,
+        py: Python<'_>,
+        character: Option<&Bound<'_, PyAny>>,
+        bone_map: Option<PathBuf>,
+    ) -> PyResult<crate::run::RunResult> {
+        let rig = match character {
+            Some(c) if !c.is_none() => Some(std::sync::Arc::new(crate::rig::character_rig(
+                c,
+                bone_map.as_deref(),
+            )?)),
+            _ => None,
+        };
+        crate::run::RunResult::run(py, self, rig)
     }
 
     /// The live world of this scenario at time 0: terrain, bridge, boxes, characters and

@@ -109,3 +109,44 @@ def test_bad_characters_and_types_raise_errors_naming_them(tmp_path):
         w.rig_pose()
     w.bind_rig(glb, bone_map={})
     assert w.rig_pose()["hips_bone"] == 0
+
+
+def test_a_run_on_a_character_writes_the_rig_outputs(tmp_path):
+    glb = fw.sample_rig("mixamo", "glb", leg_length_m=0.8)
+    # walk_path without its leg length, so the rig sizes it (a scenario's own size wins).
+    text = fw.Scenario.builtin("walk_path").to_toml()
+    scenario = fw.Scenario.from_toml(text.replace("leg_rest_length_m = 1.0\n", ""))
+    assert "leg_rest_length_m" not in scenario.to_toml()
+    plain = scenario.run()
+    result = scenario.run(character=glb)
+    # Sized from the rig: the CoM stands as high as a 0.8 m leg holds it, not a 1 m one.
+    top = result.summary["characters"][0]["com_height_range_m"][1]
+    plain_top = plain.summary["characters"][0]["com_height_range_m"][1]
+    assert abs(top / plain_top - 0.8) < 0.05, (top, plain_top)
+    out = result.write(tmp_path / "out")
+    files = sorted(p.name for p in (tmp_path / "out").iterdir())
+    assert "character.glb" in files, files
+    assert any(f.startswith("character-") and f.endswith(".bvh") for f in files), files
+    written = (tmp_path / "out" / "character.glb").read_bytes()
+    assert written[:4] == b"glTF" and len(written) > len(glb)
+    assert out.endswith("out")
+    # The same run from the rig's path.
+    path = tmp_path / "hero.glb"
+    path.write_bytes(glb)
+    assert scenario.run(character=path) == result
+
+
+def test_a_run_on_a_bad_character_raises_before_running(tmp_path):
+    scenario = fw.Scenario.builtin("walk_path")
+    with pytest.raises(ValueError, match="allowed a .glb or .bvh"):
+        scenario.run(character=b"junk")
+    with pytest.raises(ValueError, match="LeftFoot"):
+        scenario.run(character=fw.sample_rig(without_left_foot=True))
+    with pytest.raises(OSError, match="bone map"):
+        scenario.run(character=fw.sample_rig(), bone_map=tmp_path / "missing.toml")
+    with pytest.raises(TypeError, match="character"):
+        scenario.run(character=1.5)
+    import pickle
+
+    with pytest.raises(TypeError, match="pickled"):
+        pickle.dumps(scenario.run(character=fw.sample_rig()))
