@@ -383,3 +383,54 @@ pub extern "C" fn ff_params(h: u32, id: u32) -> *const f64 {
         None => std::ptr::null(),
     }
 }
+
+/// The first `len` input bytes, borrowed.
+fn input_bytes<R>(len: u32, f: impl FnOnce(Option<&[u8]>) -> R) -> R {
+    INPUT.with_borrow(|b| f(b.get(..len as usize)))
+}
+
+/// Binds a user's rig to character `id` from the file's bytes in the first `len` input
+/// bytes (a `.glb`, a `.gltf` with embedded buffers or a `.bvh`; see `Sim::bind_rig_file`);
+/// 0 on success, else -1 with the message in the text buffer.
+#[no_mangle]
+pub extern "C" fn ff_bind_rig_file(h: u32, id: u32, len: u32) -> i32 {
+    let bytes = input_bytes(len, |b| b.map(<[u8]>::to_vec));
+    status(with_sim(h, |s| match bytes {
+        Some(b) => s.bind_rig_file(id as usize, &b),
+        None => Err(format!("{len} input bytes asked for, fewer written")),
+    }))
+}
+
+/// Binds an engine's skeleton to character `id` from the joints' lines in the first `len`
+/// input bytes (see `Sim::bind_rig_parts`); 0 on success, else -1 with the message in the
+/// text buffer.
+#[no_mangle]
+pub extern "C" fn ff_bind_rig_parts(h: u32, id: u32, len: u32) -> i32 {
+    let text = input_string(len).ok_or_else(|| "rig text is not UTF-8".to_string());
+    status(with_sim(h, |s| {
+        text.and_then(|t| s.bind_rig_parts(id as usize, &t))
+    }))
+}
+
+/// Removes character `id`'s rig; 0 on success, else -1 with the message in the text buffer.
+#[no_mangle]
+pub extern "C" fn ff_unbind_rig(h: u32, id: u32) -> i32 {
+    status(with_sim(h, |s| s.unbind_rig(id as usize)))
+}
+
+/// Character `id`'s rig pose now (see `Sim::rig_pose`) into the scratch buffer; returns its
+/// start (length: [`ff_scratch_len`]), or null with the error in the text buffer.
+#[no_mangle]
+pub extern "C" fn ff_rig_pose(h: u32, id: u32) -> *const f64 {
+    match with_sim(h, |s| s.rig_pose(id as usize).map(<[f64]>::as_ptr)) {
+        Some(Ok(p)) => p,
+        Some(Err(e)) => {
+            set_text(&e);
+            std::ptr::null()
+        }
+        None => {
+            set_text("unknown simulation handle");
+            std::ptr::null()
+        }
+    }
+}

@@ -85,6 +85,10 @@ pub struct Sim {
     event_buf: Vec<f64>,
 }
 
+/// Fields of a joint's line in [`Sim::bind_rig_parts`]: name, parent, translation (3),
+/// rotation (4), scale.
+pub const RIG_JOINT_FIELDS: usize = 10;
+
 /// A code of `footwork_embed::codes` as the buffers hold it.
 fn code(c: i32) -> f64 {
     f64::from(c)
@@ -451,6 +455,100 @@ impl Sim {
             }
         }
         &self.event_buf
+    }
+
+    /// Binds a user's rig to character `id` from a file's bytes (a `.glb`, a `.gltf` with
+    /// its buffers embedded, or a `.bvh`, told apart by their content), its humanoid bones
+    /// found by name; the message names what is wrong otherwise (nothing is bound).
+    pub fn bind_rig_file(&mut self, id: usize, bytes: &[u8]) -> Result<(), String> {
+        self.sim.rig(id).map_err(|e| e.to_string())?;
+        let target = footwork_embed::retargeter_from_bytes(bytes, None, None)
+            .map_err(|e| format!("character file: {e}"))?;
+        self.sim.bind_rig(id, target).map_err(|e| e.to_string())
+    }
+
+    /// Binds an engine's own skeleton to character `id` as a rig: `text` one joint a line,
+    /// parents first, [`RIG_JOINT_FIELDS`] tab-separated fields: name, parent index (-1 for a
+    /// root), rest translation x y z, rest rotation x y z w, scale (relative to the parent,
+    /// the engine's unit). Lines after a line `[bones]` are a bone map (TOML) instead of
+    /// detection by name.
+    pub fn bind_rig_parts(&mut self, id: usize, text: &str) -> Result<(), String> {
+        self.sim.rig(id).map_err(|e| e.to_string())?;
+        let (joints_text, bone_map) = match text.find("[bones]") {
+            Some(at) => (&text[..at], Some(&text[at..])),
+            None => (text, None),
+        };
+        let mut joints = Vec::new();
+        for (n, line) in joints_text.lines().enumerate() {
+            if line.trim().is_empty() {
+                continue;
+            }
+            let fields: Vec<&str> = line.split('\t').collect();
+            if fields.len() != RIG_JOINT_FIELDS {
+                return Err(format!(
+                    "rig line {}: {} fields, allowed {RIG_JOINT_FIELDS} (name, parent, tx, ty, tz, qx, qy, qz, qw, scale; tab-separated)",
+                    n + 1,
+                    fields.len()
+                ));
+            }
+            let mut v = [0.0; RIG_JOINT_FIELDS - 1];
+            for (k, f) in fields[1..].iter().enumerate() {
+                v[k] = f.trim().parse::<f64>().map_err(|_| {
+                    format!(
+                        "rig line {}: field {} = {f:?}: allowed a number",
+                        n + 1,
+                        k + 2
+                    )
+                })?;
+            }
+            let parent = match v[0] {
+                -1.0 => None,
+                p if p >= 0.0
+                    && p.fract() == 0.0
+                    && p < footwork_anim::rig::MAX_RIG_BONES as f64 =>
+                {
+                    Some(p as usize)
+                }
+                p => {
+                    return Err(format!(
+                    "rig line {}: parent = {p}: allowed -1 (a root) or an earlier joint's index",
+                    n + 1
+                ))
+                }
+            };
+            joints.push(footwork_embed::RigJoint {
+                name: fields[0].to_string(),
+                parent,
+                translation: DVec3::new(v[1], v[2], v[3]),
+                rotation: footwork_core::glam::DQuat::from_xyzw(v[4], v[5], v[6], v[7]),
+                scale: v[8],
+            });
+        }
+        let target = footwork_embed::retargeter_from_parts(&joints, bone_map)
+            .map_err(|e| format!("rig: {e}"))?;
+        self.sim.bind_rig(id, target).map_err(|e| e.to_string())
+    }
+
+    /// Removes character `id`'s rig.
+    pub fn unbind_rig(&mut self, id: usize) -> Result<(), String> {
+        self.sim
+            .unbind_rig(id)
+            .map(|_| ())
+            .map_err(|e| e.to_string())
+    }
+
+    /// Character `id`'s rig pose now into the event buffer (reused as scratch): the hips
+    /// bone's index, its translation relative to its parent (x, y, z, the rig's unit), then
+    /// each bone's rotation relative to its parent (x, y, z, w) in the rig's bone order.
+    pub fn rig_pose(&mut self, id: usize) -> Result<&[f64], String> {
+        let pose = self.sim.rig_local_pose(id).map_err(|e| e.to_string())?;
+        self.event_buf.clear();
+        self.event_buf.push(pose.hips_bone as f64);
+        push3(&mut self.event_buf, pose.hips_translation);
+        for q in &pose.local_rotations {
+            self.event_buf.extend_from_slice(&q.to_array());
+        }
+        Ok(&self.event_buf)
     }
 
     /// Character `id`'s skinned body as a GLB (`footwork_anim::to_glb` of a one-frame
