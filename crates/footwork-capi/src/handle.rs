@@ -39,6 +39,10 @@ pub enum FwStatus {
     InvalidUtf8 = 8,
     /// The library panicked (a bug); the world is unusable and must be freed.
     Panic = 9,
+    /// A rig could not be read, mapped or posed (the message names the bone and what is
+    /// wrong: a parent after its child, a NaN, a zero scale, a humanoid bone not found), or
+    /// a rig pose was asked of a character that has no rig bound.
+    Rig = 10,
 }
 
 /// A world handle: the simulation and the message of the last failed call. Opaque in C.
@@ -81,6 +85,7 @@ impl From<EmbedError> for Failure {
             EmbedError::UnknownId { .. } => FwStatus::UnknownId,
             EmbedError::Diverged { .. } => FwStatus::Diverged,
             EmbedError::Skeleton { .. } | EmbedError::Pose { .. } => FwStatus::Pose,
+            EmbedError::Rig { .. } | EmbedError::NoRig { .. } => FwStatus::Rig,
         };
         Self::new(status, e.to_string())
     }
@@ -194,7 +199,7 @@ pub unsafe extern "C" fn fw_last_error(world: *const FwWorld) -> *const c_char {
 /// is none of them. Takes an `int` so that any value a caller holds is safe to pass.
 #[no_mangle]
 pub extern "C" fn fw_status_name(status: i32) -> *const c_char {
-    const NAMES: [(FwStatus, &CStr); 10] = [
+    const NAMES: [(FwStatus, &CStr); 11] = [
         (FwStatus::Ok, c"FW_STATUS_OK"),
         (FwStatus::NullPointer, c"FW_STATUS_NULL_POINTER"),
         (FwStatus::InvalidArgument, c"FW_STATUS_INVALID_ARGUMENT"),
@@ -205,6 +210,7 @@ pub extern "C" fn fw_status_name(status: i32) -> *const c_char {
         (FwStatus::Pose, c"FW_STATUS_POSE"),
         (FwStatus::InvalidUtf8, c"FW_STATUS_INVALID_UTF8"),
         (FwStatus::Panic, c"FW_STATUS_PANIC"),
+        (FwStatus::Rig, c"FW_STATUS_RIG"),
     ];
     NAMES
         .iter()
