@@ -30,21 +30,8 @@ pub(crate) fn heel_rise_to_reach(
     ankle_flat: DVec3,
     foot_m: &DMat3,
 ) -> Option<HeelRise> {
-    let reach = leg_m * (1.0 - HEEL_RISE_REACH_MARGIN);
-    if (ankle_flat - hip).length_squared() <= reach * reach {
-        return None;
-    }
-    let ball = ankle_flat + *foot_m * ball_foot_local_m;
-    let b = foot_m.transpose() * (ball - hip);
-    let v = -ball_foot_local_m;
-    let a_cos = b.y * v.y + b.z * v.z;
-    let b_sin = b.z * v.y - b.y * v.z;
-    let rho = (a_cos * a_cos + b_sin * b_sin).sqrt();
-    let c = 0.5 * (reach * reach - b.length_squared() - v.length_squared()) - b.x * v.x;
-    if rho <= 1.0e-12 || c.abs() > rho {
-        return None;
-    }
-    let angle_rad = libm::atan2(b_sin, a_cos) + libm::acos(c / rho);
+    let (phi, half_angle) = pivot_to_reach(leg_m, ball_foot_local_m, hip, ankle_flat, foot_m)?;
+    let angle_rad = phi + half_angle;
     if angle_rad > MAX_HEEL_RISE_RAD {
         return None;
     }
@@ -64,13 +51,32 @@ pub(crate) fn toe_rise_to_reach(
     ankle_flat: DVec3,
     foot_m: &DMat3,
 ) -> Option<f64> {
+    let (phi, half_angle) = pivot_to_reach(leg_m, heel_foot_local_m, hip, ankle_flat, foot_m)?;
+    let angle_rad = phi - half_angle;
+    if !(-MAX_HEEL_RISE_RAD..=0.0).contains(&angle_rad) {
+        return None;
+    }
+    Some(angle_rad)
+}
+
+/// The closed form both rises share, for a foot pivoting about `pivot_foot_local_m` (its ball
+/// or heel, m, the foot's frame): `(phi, acos(C / rho))` of [`heel_rise_to_reach`]'s comment,
+/// the two pitches that bring the ankle to the leg's reach being `phi +- acos(C / rho)`; `None`
+/// when the flat foot is within reach or no pitch does.
+fn pivot_to_reach(
+    leg_m: f64,
+    pivot_foot_local_m: DVec3,
+    hip: DVec3,
+    ankle_flat: DVec3,
+    foot_m: &DMat3,
+) -> Option<(f64, f64)> {
     let reach = leg_m * (1.0 - HEEL_RISE_REACH_MARGIN);
     if (ankle_flat - hip).length_squared() <= reach * reach {
         return None;
     }
-    let heel = ankle_flat + *foot_m * heel_foot_local_m;
-    let b = foot_m.transpose() * (heel - hip);
-    let v = -heel_foot_local_m;
+    let pivot = ankle_flat + *foot_m * pivot_foot_local_m;
+    let b = foot_m.transpose() * (pivot - hip);
+    let v = -pivot_foot_local_m;
     let a_cos = b.y * v.y + b.z * v.z;
     let b_sin = b.z * v.y - b.y * v.z;
     let rho = (a_cos * a_cos + b_sin * b_sin).sqrt();
@@ -78,11 +84,7 @@ pub(crate) fn toe_rise_to_reach(
     if rho <= 1.0e-12 || c.abs() > rho {
         return None;
     }
-    let angle_rad = libm::atan2(b_sin, a_cos) - libm::acos(c / rho);
-    if !(-MAX_HEEL_RISE_RAD..=0.0).contains(&angle_rad) {
-        return None;
-    }
-    Some(angle_rad)
+    Some((libm::atan2(b_sin, a_cos), libm::acos(c / rho)))
 }
 
 /// The largest heel rise, rad (about 57 degrees; people push off at up to 40-50).
