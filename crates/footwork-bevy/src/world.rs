@@ -167,10 +167,15 @@ impl FootworkWorld {
         let frame = sim.frame(0)?;
         let pose = footwork_anim::pose_from_frame(&skeleton, &frame, sim.pose_style())
             .map_err(|error| EmbedError::Pose { id: 0, error })?;
-        let rig_poses = retargeter.as_ref().map(|r| {
-            let p = r.pose(&pose);
-            [p.clone(), p]
-        });
+        let rig_poses = match &retargeter {
+            Some(r) => {
+                let p = r
+                    .pose(&pose)
+                    .map_err(|e| FootworkError::Rig(e.to_string()))?;
+                Some([p.clone(), p])
+            }
+            None => None,
+        };
         self.remove(entity);
         self.index.insert(entity, self.slots.len());
         self.slots.push(Slot {
@@ -336,7 +341,13 @@ impl Slot {
         }
         if let (Some(r), Some([old_rig, new_rig])) = (&self.retargeter, &mut self.rig_poses) {
             std::mem::swap(old_rig, new_rig);
-            *new_rig = r.pose(new);
+            match r.pose(new) {
+                Ok(p) => *new_rig = p,
+                Err(e) => {
+                    out.fault = Some(FootworkError::Rig(e.to_string()));
+                    *new_rig = old_rig.clone();
+                }
+            }
         }
         out
     }

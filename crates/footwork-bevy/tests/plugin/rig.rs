@@ -115,7 +115,7 @@ impl Expected {
             .map(|f| {
                 let p = footwork_anim::pose_from_frame(self.retargeter.proxy_skeleton(), f, &style)
                     .unwrap();
-                self.retargeter.pose(&p)
+                self.retargeter.pose(&p).unwrap()
             })
             .collect();
         RigPose::lerp(&poses[0], &poses[1], alpha)
