@@ -87,10 +87,22 @@ echo "== cargo package (each crate built from its .crate alone)"
 crates=(footwork-core footwork-scenes footwork-anim footwork-embed footwork-capi footwork-bevy)
 args=()
 for c in "${crates[@]}"; do args+=(-p "$c"); done
-# --allow-dirty: package the working tree being tested, committed or not.
-cargo package --locked --allow-dirty "${args[@]}"
 target="${CARGO_TARGET_DIR:-$root/target}"
 version=$(awk -F'"' '/^version = / {print $2; exit}' Cargo.toml)
+# cargo verifies each package against the others through a local registry overlay of
+# target/package, which it unpacks under $CARGO_HOME/registry/src/<hash of that folder>/, and
+# an unpacked NAME-VERSION there is reused as it is: a checkout packaged before (the same
+# folder, the same version) would verify against its old sources. Those copies are cargo's
+# cache of our own packages, so they are dropped and unpacked afresh. Likewise the builds of
+# them as registry crates in the verification's target (cargo takes a registry crate of the
+# same version as unchanged, whatever it holds): the dev profile's fingerprints of our crates
+# go, so they are compiled again (they are small; their dependencies' builds stay).
+for c in "${crates[@]}"; do
+  rm -rf "${CARGO_HOME:-$HOME/.cargo}"/registry/src/-*/"$c-$version"
+  rm -rf "$target"/debug/.fingerprint/"$c"-*
+done
+# --allow-dirty: package the working tree being tested, committed or not.
+cargo package --locked --allow-dirty "${args[@]}"
 for c in "${crates[@]}"; do
   [ -f "$target/package/$c-$version.crate" ] || fail "no $c-$version.crate"
 done
