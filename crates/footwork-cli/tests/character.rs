@@ -35,6 +35,17 @@ fn stderr_of(out: &std::process::Output) -> String {
     String::from_utf8_lossy(&out.stderr).trim().to_string()
 }
 
+/// The files a summary.json (its bytes) lists.
+fn summary_files(summary_json: &[u8]) -> Vec<String> {
+    let summary: serde_json::Value = serde_json::from_slice(summary_json).unwrap();
+    summary["files"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f.as_str().unwrap().to_string())
+        .collect()
+}
+
 fn glb_json(bytes: &[u8]) -> serde_json::Value {
     let len = u32::from_le_bytes(bytes[12..16].try_into().unwrap()) as usize;
     serde_json::from_slice(&bytes[20..20 + len]).unwrap()
@@ -107,20 +118,14 @@ fn a_run_writes_the_users_character_with_one_animation_per_character() {
         .collect();
     assert_eq!(names, ["a", "b"]);
     // summary.json lists the files.
-    let summary: serde_json::Value = serde_json::from_slice(&read("out1/summary.json")).unwrap();
-    let files: Vec<&str> = summary["files"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|f| f.as_str().unwrap())
-        .collect();
+    let files = summary_files(&read("out1/summary.json"));
     for f in [
         "character.glb",
         "character-a.bvh",
         "character-b.bvh",
         "animation.glb",
     ] {
-        assert!(files.contains(&f), "{f} not in {files:?}");
+        assert!(files.iter().any(|g| g == f), "{f} not in {files:?}");
     }
 }
 
@@ -364,20 +369,14 @@ fn a_scenarios_model_key_puts_that_character_on_its_own_rig() {
     assert!(String::from_utf8(read("out/character-b.bvh"))
         .unwrap()
         .contains("ROOT mixamorig:Hips"));
-    let summary: serde_json::Value = serde_json::from_slice(&read("out/summary.json")).unwrap();
-    let files: Vec<&str> = summary["files"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|f| f.as_str().unwrap())
-        .collect();
+    let files = summary_files(&read("out/summary.json"));
     for f in [
         "character.glb",
         "character-hero.glb",
         "character-a.bvh",
         "character-b.bvh",
     ] {
-        assert!(files.contains(&f), "{f} not in {files:?}");
+        assert!(files.iter().any(|g| g == f), "{f} not in {files:?}");
     }
     // A bad model is one message naming the scenario and the key; nothing is written.
     let footless = SampleRig {
