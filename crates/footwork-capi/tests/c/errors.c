@@ -10,17 +10,7 @@
 
 #include "footwork.h"
 
-static int checks = 0, failures = 0;
-
-/* Expects `status` == `want` and, when `needle` is not NULL, the message to contain it. */
-static void expect(FwWorld *world, const char *what, FwStatus status, FwStatus want,
-                   const char *needle) {
-  const char *message = fw_last_error(world);
-  int ok = status == want && (needle == NULL || strstr(message, needle) != NULL);
-  checks++;
-  if (!ok) failures++;
-  printf("%s %s: %s (%s)\n", ok ? "ok" : "FAILED", what, fw_status_name(status), message);
-}
+#include "expect.h"
 
 int main(void) {
   FwWorld *world = NULL;

@@ -16,16 +16,7 @@
 #define MAX_JOINTS 64
 #define ROTATION_TOLERANCE 1e-6
 
-static int checks = 0, failures = 0;
-
-static void expect(FwWorld *world, const char *what, FwStatus status, FwStatus want,
-                   const char *needle) {
-  const char *message = fw_last_error(world);
-  int ok = status == want && (needle == NULL || strstr(message, needle) != NULL);
-  checks++;
-  if (!ok) failures++;
-  printf("%s %s: %s (%s)\n", ok ? "ok" : "FAILED", what, fw_status_name(status), message);
-}
+#include "expect.h"
 
 static void expect_true(const char *what, int ok) {
   checks++;
