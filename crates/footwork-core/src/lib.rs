@@ -52,9 +52,9 @@ pub mod world;
 pub use body::RigidBody;
 pub use bridge::{Bridge, BridgeParams, Plank};
 pub use character::{
-    Character, CharacterInit, CharacterState, Command, Controller, Foot, FootContact,
-    FootstepEvent, FootstepKind, Gait, GaitPhase, GaitState, GyroLag, RunCycle, RunExtension,
-    RunPhase, Side, SupportBody, SwingClearance, WalkSupport,
+    Character, CharacterInit, CharacterState, Command, Controller, FallKind, FallMotion, Foot,
+    FootContact, FootstepEvent, FootstepKind, Gait, GaitPhase, GaitState, GetUpStage, GyroLag,
+    LyingPose, RunCycle, RunExtension, RunPhase, Side, SupportBody, SwingClearance, WalkSupport,
 };
 pub use digest::world_digest;
 pub use disturb::{DragBox, Pull, Push, RandomPushes, Rope};

@@ -112,6 +112,7 @@ macro_rules! character_param_table {
             number max_speed_mps = 3.0, "m/s", from 0.0, to 20.0, "Fastest walking speed the planner commands.";
             number turn_rate_rps = 0.8, "rad/s", from 0.01, to 50.0, "Largest rate at which the steering heading turns.";
             number max_step_height_m = 0.2, "m", from 0.0, to_leg 0.5, "Largest height difference between the stance foot and a new foothold.";
+            flag get_up = false, "bool", from 0.0, to 1.0, "After a fall and lying still for 0.8 s, the character gets up and its command resumes (off: it stays down, as a study of falls wants; hosts turn it on).";
             number step_trigger_margin_m = 0.03, "m", from -0.5, to 0.5, "Standing, a step starts when the capture point comes within this distance of the support polygon's edge (people step before the ankle is at its limit).";
         }
     };

@@ -340,6 +340,9 @@ impl TerrainPiece {
     }
 }
 
+/// The height of the terrain's bottomless void, where no piece covers a point, m.
+pub const VOID_HEIGHT_M: f64 = -1.0e3;
+
 impl Terrain {
     /// Flat ground at y = 0.
     pub fn flat() -> Self {
@@ -363,7 +366,7 @@ impl Terrain {
     /// [`Self::sample`] over every piece: the highest present at (x, z).
     fn sample_pieces(&self, x: f64, z: f64) -> (f64, DVec3) {
         let p = DVec2::new(x, z);
-        let mut best = (-1.0e3, DVec3::Y);
+        let mut best = (VOID_HEIGHT_M, DVec3::Y);
         for piece in &self.pieces {
             if let Some((h, n)) = piece.sample(p) {
                 if h > best.0 {

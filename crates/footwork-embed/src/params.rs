@@ -52,6 +52,9 @@ impl LegKind {
 /// selects the spring-damper leg (at its defaults for that leg). Each value is checked against
 /// its range, in order; the first bad one is the error ([`param_key`] gives the name it was
 /// given by). `Simulation::add_character` checks them together.
+///
+/// One default differs from a scenario file's: `get_up` is on ([`HOST_GET_UP`]), so that a
+/// host's knocked-down character gets back into play; `("get_up", 0.0)` turns it off.
 pub fn character_params_from(pairs: &[(&str, f64)]) -> Result<CharacterParams, ParamError> {
     let leg_m = pairs
         .iter()
@@ -59,6 +62,7 @@ pub fn character_params_from(pairs: &[(&str, f64)]) -> Result<CharacterParams, P
         .find(|(name, _)| *name == "leg_rest_length_m")
         .map_or(CharacterParams::DEFAULT_LEG_REST_LENGTH_M, |(_, v)| *v);
     let mut params = CharacterParams::for_leg_length(leg_m);
+    params.get_up = HOST_GET_UP;
     let spring = LegKind::SpringDamper.param_prefix();
     if pairs.iter().any(|(name, _)| name.starts_with(spring)) {
         params.leg_model = LegKind::SpringDamper.defaults_for_leg(leg_m);
@@ -68,6 +72,11 @@ pub fn character_params_from(pairs: &[(&str, f64)]) -> Result<CharacterParams, P
     }
     Ok(params)
 }
+
+/// The `get_up` default of a host's characters ([`character_params_from`]): on. A scenario
+/// file's characters keep the core's default (off, so that a study of falls counts them
+/// down) unless the file sets it.
+pub const HOST_GET_UP: bool = true;
 
 /// `params.set(name, value)`, its error naming the parameter as the caller did: the name
 /// and value it was given when the table has no such name (the core's error carries no
@@ -123,7 +132,18 @@ mod tests {
     fn the_defaults_follow_the_leg_and_a_spring_name_picks_the_spring_leg_scaled() {
         let leg_m = 0.81;
         let p = character_params_from(&[("leg_rest_length_m", leg_m)]).unwrap();
-        assert_eq!(p, CharacterParams::for_leg_length(leg_m));
+        assert_eq!(
+            p,
+            CharacterParams {
+                get_up: true,
+                ..CharacterParams::for_leg_length(leg_m)
+            }
+        );
+        // A host turns the get-up off by name.
+        let p = character_params_from(&[("get_up", 0.0)]).unwrap();
+        assert!(!p.get_up);
+        let e = character_params_from(&[("get_up", 0.5)]).unwrap_err();
+        assert_eq!(param_key(&e), Some("get_up"), "{e}");
         let p = character_params_from(&[
             ("leg.spring_damper.damping_ratio", 0.4),
             ("leg_rest_length_m", leg_m),

@@ -11,11 +11,13 @@
 //! running stages it hands to (running.rs: a stance starts, the run hands over to walking)
 //! and in its dispatch (the cycle interrupted).
 //!
-//! The place of falling and getting up: a fallen character today leaves the gait stages
-//! altogether (`Character::step_fallen`, `CharacterState::fall_time_s`). The fall issue adds
-//! `Falling` and `GettingUp { phase }` to [`Controller`] and [`GaitState`], with the fall
-//! test (falls.rs) and the end of the getting up as rules of [`Transition`].
+//! Falling, lying and getting up are states of their own ([`Controller::Falling`],
+//! [`Controller::Lying`], [`Controller::GettingUp`]): while in one the gait stages do not
+//! run, the step of `character/fall/` does (its progress is `CharacterState::fall`). The
+//! fall test (falls.rs) enters them, the get-up's end leaves them, by rules of
+//! [`Transition`].
 
+use super::fall::{FallKind, GetUpStage, LyingPose};
 use super::state::{CharacterState, FootContact, Gait, GaitPhase, RunCycle, Side};
 use super::{Character, StepContext, StepOutput};
 use crate::params::LegModel;
@@ -30,6 +32,23 @@ pub enum Controller {
     /// of the stance at which the run hands the character back to walking. Its cycle's
     /// timing is `CharacterState::run`.
     Running,
+    /// Recovery failed: the body falls (character/fall/topple.rs) until it comes to rest.
+    Falling {
+        /// Which way it falls.
+        kind: FallKind,
+    },
+    /// At rest on the ground after a fall (character/fall/lying.rs).
+    Lying {
+        /// How it lies.
+        pose: LyingPose,
+    },
+    /// Getting up (character/fall/get_up.rs), the character parameter `get_up` on.
+    GettingUp {
+        /// How it lay when it started.
+        from: LyingPose,
+        /// The stage under way.
+        stage: GetUpStage,
+    },
 }
 
 /// The support a walking controller is in.
@@ -78,6 +97,21 @@ pub enum GaitState {
     /// No foot down without a running cycle (a drop off a ledge, a foot lost): ballistic
     /// until the walking stages land a foot.
     Airborne,
+    /// Falling ([`Controller::Falling`]).
+    Falling {
+        /// Which way.
+        kind: FallKind,
+    },
+    /// Lying on the ground ([`Controller::Lying`]).
+    Lying {
+        /// How.
+        pose: LyingPose,
+    },
+    /// Getting up ([`Controller::GettingUp`]; its progress is `CharacterState::fall.phase`).
+    GettingUp {
+        /// The stage under way.
+        stage: GetUpStage,
+    },
 }
 
 /// What the gait controller asks of this step's stance legs once stage 4 has run: stage 5
@@ -113,6 +147,25 @@ pub(crate) enum Transition {
     /// The running cycle lost its feet (a fall into a drop's flight, a foot put down by
     /// another stage): the walking stages take over.
     RunInterrupted,
+    /// The fall test fired (or a push knocked a getting-up character down): it falls.
+    Falls {
+        /// Which way.
+        kind: FallKind,
+    },
+    /// The fall is over: it lies on the ground.
+    ComesToRest {
+        /// How it lies.
+        pose: LyingPose,
+    },
+    /// A stage of getting up begins.
+    GetsUp {
+        /// How it lay.
+        from: LyingPose,
+        /// The stage.
+        stage: GetUpStage,
+    },
+    /// The get-up is over: the walking stages' standing balance takes over.
+    StandsUp,
 }
 
 impl Controller {
@@ -129,6 +182,9 @@ impl GaitState {
     pub fn of(s: &CharacterState) -> GaitState {
         let stance_of = |swing: Side| s.feet[swing.other().index()].contact == FootContact::Stance;
         match (s.controller, s.phase) {
+            (Controller::Falling { kind }, _) => GaitState::Falling { kind },
+            (Controller::Lying { pose }, _) => GaitState::Lying { pose },
+            (Controller::GettingUp { stage, .. }, _) => GaitState::GettingUp { stage },
             (Controller::Running, GaitPhase::Flight) => GaitState::Running {
                 phase: RunPhase::Flight,
             },
@@ -258,6 +314,24 @@ impl Character {
             Transition::RunHandsOverToWalking | Transition::RunInterrupted => {
                 self.state.controller = Controller::Walking;
                 self.state.run = RunCycle::default();
+            }
+            Transition::Falls { kind } => {
+                self.state.controller = Controller::Falling { kind };
+                self.state.run = RunCycle::default();
+                self.state.fall.time_in_state_s = 0.0;
+                self.state.fall.falls += 1;
+            }
+            Transition::ComesToRest { pose } => {
+                self.state.controller = Controller::Lying { pose };
+                self.state.fall.time_in_state_s = 0.0;
+            }
+            Transition::GetsUp { from, stage } => {
+                self.state.controller = Controller::GettingUp { from, stage };
+                self.state.fall.time_in_state_s = 0.0;
+            }
+            Transition::StandsUp => {
+                self.state.controller = Controller::Walking;
+                self.state.phase = GaitPhase::Standing;
             }
         }
     }

@@ -1,5 +1,5 @@
 //! Stage 9, contacts and falls: lift-off of over-extended stance legs, landing of feet in
-//! flight, and the fall test; and the fallen body's own simple step.
+//! flight, and the fall test (what follows a fall is `fall/`).
 
 use glam::DVec3;
 
@@ -132,41 +132,9 @@ impl Character {
         let tilted = self.params.oriented_body && up.y < self.model.fall_tilt_cos;
         let dropping = b.vel.y < -6.0;
         if too_low || tilted || dropping {
-            self.state.fall_time_s = Some(ctx.time_s + ctx.dt_s);
-        }
-    }
-
-    /// After a fall the body drops to the ground and lies still; the state stays finite.
-    pub(super) fn step_fallen(&mut self, ctx: &StepContext) {
-        let b = &mut self.state.body;
-        let ground = ctx.surface.terrain.height(b.pos.x, b.pos.z).max(
-            ctx.surface
-                .bridge
-                .and_then(|br| {
-                    br.plank_at(b.pos.x, b.pos.z)
-                        .map(|k| br.top_surface(k, b.pos.x, b.pos.z).0)
-                })
-                .unwrap_or(f64::NEG_INFINITY),
-        );
-        let rest = ground + 0.15;
-        if b.pos.y > rest {
-            b.vel.y -= ctx.g * ctx.dt_s;
-            b.vel.x *= 0.98;
-            b.vel.z *= 0.98;
-            b.pos += b.vel * ctx.dt_s;
-            b.integrate_rotation(ctx.dt_s);
-        }
-        if b.pos.y <= rest {
-            b.pos.y = rest;
-            b.vel = DVec3::ZERO;
-            b.ang_vel = DVec3::ZERO;
-        }
-        for f in &mut self.state.feet {
-            f.slipping = false;
-            if f.contact != FootContact::Stance {
-                let g = ctx.surface.terrain.height(f.pos_world.x, f.pos_world.z);
-                f.pos_world.y = f.pos_world.y.max(g);
-            }
+            // The first fall's time stays the run's result after a get-up and more falls.
+            self.state.fall_time_s.get_or_insert(ctx.time_s + ctx.dt_s);
+            self.begin_fall(ctx);
         }
     }
 }

@@ -5,6 +5,7 @@ use glam::DVec3;
 use super::cache::StepCache;
 use super::command::Command;
 use super::controller::Controller;
+use super::fall::FallMotion;
 use super::model::CharacterModel;
 use super::shared::hip_world;
 use super::state::{
@@ -111,6 +112,7 @@ impl Character {
             push_off_left_n_s: 0.0,
             controller: Controller::Walking,
             run: RunCycle::default(),
+            fall: FallMotion::default(),
         };
         for side in Side::BOTH {
             let hip = hip_world(&state.body, hip_half, side);

@@ -37,6 +37,11 @@
 //!    foot is planned and moved by `move_running_foot` (running.rs, Raibert's neutral point).
 //! 9. `detect_contacts_and_falls` (falls.rs): lift-off, landing, falls.
 //!
+//! A character that has fallen (the controller [`Controller::Falling`], then
+//! [`Controller::Lying`] and, with `get_up` on, [`Controller::GettingUp`]) runs none of
+//! these: its step is `step_down` (fall/: the topple, the rest on the ground, the get-up),
+//! until the get-up hands it back to the walking stages standing.
+//!
 //! The other files: `controller.rs` (the gait controller's state, [`Controller`], the
 //! [`GaitState`] the stages ask, and its transitions), `state.rs` (the public plain data), `context.rs` (what a step
 //! reads and hands back), `shared.rs` (hips, leg geometry, support polygon, capture point:
@@ -48,6 +53,7 @@ mod cache;
 mod command;
 mod context;
 mod controller;
+mod fall;
 mod falls;
 mod gait;
 mod init;
@@ -71,6 +77,9 @@ use crate::params::CharacterParams;
 pub use command::Command;
 pub(crate) use context::{StepContext, StepOutput, LOAD_FILTER_TIME_CONSTANT_S};
 pub use controller::{Controller, GaitState, RunPhase, WalkSupport};
+pub use fall::{
+    FallKind, FallMotion, FallSegment, GetUpStage, LyingPose, BODY_POINTS, BODY_POINT_RADII,
+};
 pub use state::{
     CharacterInit, CharacterState, Foot, FootContact, FootstepEvent, FootstepKind, Gait, GaitPhase,
     GyroLag, RunCycle, RunExtension, Side, SupportBody, SwingClearance,
@@ -132,7 +141,8 @@ impl Character {
         self.rope.as_ref()
     }
 
-    /// Whether the character has fallen.
+    /// Whether the character has fallen in this run (it may have got up since: see
+    /// [`Controller::is_down`] of `state.controller`).
     pub fn fallen(&self) -> bool {
         self.state.fall_time_s.is_some()
     }
@@ -144,8 +154,8 @@ impl Character {
     /// The per-step update: the stages of the module docs, in order.
     pub(crate) fn step(&mut self, ctx: &StepContext, out: &mut StepOutput) {
         out.clear();
-        if self.fallen() {
-            self.step_fallen(ctx);
+        if self.state.controller.is_down() {
+            self.step_down(ctx, out);
             out.diverged = !self.state_is_sane();
             return;
         }

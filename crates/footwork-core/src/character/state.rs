@@ -4,6 +4,7 @@
 use glam::{DVec2, DVec3};
 
 use super::controller::Controller;
+use super::fall::FallMotion;
 use crate::body::RigidBody;
 
 /// Left or right.
@@ -351,6 +352,9 @@ pub struct CharacterState {
     pub controller: Controller,
     /// The running gait's stance-flight cycle (its default while the controller walks).
     pub run: RunCycle,
+    /// The fall, the lying and the get-up under way (`character/fall/`; its default
+    /// before a first fall).
+    pub fall: FallMotion,
 }
 
 /// The running gait's cycle (`character/running.rs`): which part of the stance-flight

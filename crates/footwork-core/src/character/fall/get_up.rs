@@ -1,0 +1,480 @@
+//! Getting up: from how the body lies, a fixed sequence of stages, each a smooth move (a
+//! smoothstep in time: no velocity at its ends, so the CoM's velocity is continuous from
+//! stage to stage) between two key poses written in the lying place's frame; the hands,
+//! knees and feet that bear weight in a stage have the same place in its two keys, so they
+//! stay where they were put. At the end the body stands as a character starts (init.rs):
+//! the legs at rest length over the feet, still, upright; the standing balance takes over.
+//!
+//! Face down: hands under the shoulders (knees drawn in), push up to the hands and knees,
+//! one foot forward, stand. Face up: sit up, turn onto a knee, stand. On a side: roll onto
+//! the front, then as face down. Sitting: sit up straight, then as face up.
+
+use glam::{DQuat, DVec3};
+
+use super::{GetUpStage, LyingPose};
+use crate::body::{quat_from_heading, quat_from_rotation_vector};
+use crate::character::controller::Transition;
+use crate::character::state::{Foot, FootContact, Gait, GaitPhase, Side, SupportBody};
+use crate::character::{Character, StepContext};
+
+/// A key pose in the lying place's frame, in leg rest lengths: `[u, up]` for the pelvis
+/// (its height over the surface under it), `[u, lateral]` for the contact points (on the
+/// surface), lateral positive to the left; the trunk's pitch (0 upright, +90 degrees lying
+/// face down with the head along `u`, -90 face up with the head away from `u`) and its
+/// roll about its long axis (-90 degrees on the left side, +90 on the right), degrees.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Key {
+    pub pelvis: [f64; 2],
+    pub pitch_deg: f64,
+    pub roll_deg: f64,
+    pub hands: [[f64; 2]; 2],
+    pub knees: [[f64; 2]; 2],
+    pub feet: [[f64; 2]; 2],
+}
+
+/// Which contacts bear weight through a stage (left, right).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct Loads {
+    pub hands: [bool; 2],
+    pub knees: [bool; 2],
+    pub feet: [bool; 2],
+}
+
+/// One stage: the key it ends at, its duration, and what bears weight through it.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct StagePlan {
+    pub end: Key,
+    pub duration_s: f64,
+    pub loads: Loads,
+}
+
+/// Height of the pelvis over the surface lying on the ground, in leg lengths: the chest's
+/// half thickness (the default humanoid's chest radius, 0.13 l), so the trunk rests on it.
+pub(super) const LYING_PELVIS_HEIGHT: f64 = 0.13;
+
+/// The pelvis over the knees on hands and knees, in leg lengths: the thigh (0.47 l) over a
+/// knee's radius (0.05 l).
+const KNEELING_PELVIS_HEIGHT: f64 = 0.52;
+
+const NONE: Loads = Loads {
+    hands: [false; 2],
+    knees: [false; 2],
+    feet: [false; 2],
+};
+
+/// The stages a get-up from `from` visits, in order.
+pub(super) fn sequence(from: LyingPose) -> &'static [GetUpStage] {
+    use GetUpStage::*;
+    match from {
+        LyingPose::FaceDown => &[PlaceHands, PushUp, Kneel, Stand],
+        LyingPose::OnSide { .. } => &[Roll, PlaceHands, PushUp, Kneel, Stand],
+        LyingPose::FaceUp | LyingPose::Sitting => &[SitUp, Kneel, Stand],
+    }
+}
+
+/// Whether the lying place's `u` of `pose` is the way the head points (face down, on a
+/// side) rather than the way the feet point (face up, sitting).
+pub(super) fn forward_is_head(pose: LyingPose) -> bool {
+    matches!(pose, LyingPose::FaceDown | LyingPose::OnSide { .. })
+}
+
+/// The key pose lying as `pose`, the first of its get-up. `hw` is half the stance width in
+/// leg lengths.
+pub(super) fn rest_key(pose: LyingPose, hw: f64) -> Key {
+    let y = LYING_PELVIS_HEIGHT;
+    match pose {
+        LyingPose::FaceDown | LyingPose::OnSide { .. } => Key {
+            pelvis: [0.0, y],
+            pitch_deg: 90.0,
+            roll_deg: match pose {
+                LyingPose::OnSide { side: Side::Left } => -90.0,
+                LyingPose::OnSide { side: Side::Right } => 90.0,
+                _ => 0.0,
+            },
+            hands: [[0.30, 0.25], [0.30, -0.25]],
+            knees: [[-0.47, hw], [-0.47, -hw]],
+            feet: [[-0.97, hw], [-0.97, -hw]],
+        },
+        LyingPose::FaceUp => Key {
+            pelvis: [0.0, y],
+            pitch_deg: -90.0,
+            roll_deg: 0.0,
+            hands: [[0.0, 0.25], [0.0, -0.25]],
+            knees: [[0.47, hw], [0.47, -hw]],
+            feet: [[0.97, hw], [0.97, -hw]],
+        },
+        LyingPose::Sitting => Key {
+            pelvis: [0.0, y],
+            pitch_deg: -20.0,
+            roll_deg: 0.0,
+            hands: [[-0.2, 0.22], [-0.2, -0.22]],
+            knees: [[0.45, hw], [0.45, -hw]],
+            feet: [[0.95, hw], [0.95, -hw]],
+        },
+    }
+}
+
+/// The plan of `stage` of a get-up from `from`, starting at key `start`. `hw` is half the
+/// stance width and `stand` the standing CoM height over the feet, in leg lengths.
+pub(super) fn stage_plan(
+    from: LyingPose,
+    stage: GetUpStage,
+    start: Key,
+    hw: f64,
+    stand: f64,
+) -> StagePlan {
+    let face_down = forward_is_head(from);
+    match stage {
+        // Onto the front: the body turns about its long axis; nothing moves on the ground.
+        GetUpStage::Roll => StagePlan {
+            end: Key {
+                roll_deg: 0.0,
+                ..start
+            },
+            duration_s: 0.6,
+            loads: NONE,
+        },
+        // The body still on the ground: the hands come under the shoulders, the knees in.
+        GetUpStage::PlaceHands => StagePlan {
+            end: Key {
+                pelvis: [-0.05, LYING_PELVIS_HEIGHT],
+                hands: [[0.38, 0.2], [0.38, -0.2]],
+                knees: [[-0.30, hw], [-0.30, -hw]],
+                feet: [[-0.76, hw], [-0.76, -hw]],
+                ..start
+            },
+            duration_s: 0.6,
+            loads: NONE,
+        },
+        // Hands and knees push the pelvis up over the knees, the trunk level.
+        GetUpStage::PushUp => StagePlan {
+            end: Key {
+                pelvis: [-0.30, KNEELING_PELVIS_HEIGHT],
+                pitch_deg: 80.0,
+                ..start
+            },
+            duration_s: 0.9,
+            loads: Loads {
+                hands: [true; 2],
+                knees: [true; 2],
+                feet: [false; 2],
+            },
+        },
+        // Face up: the trunk comes up to sitting, the hands behind, the feet drawn in.
+        GetUpStage::SitUp => StagePlan {
+            end: Key {
+                pelvis: [0.0, LYING_PELVIS_HEIGHT],
+                pitch_deg: -15.0,
+                roll_deg: 0.0,
+                hands: [[-0.2, 0.22], [-0.2, -0.22]],
+                knees: [[0.3, hw], [0.3, -hw]],
+                feet: [[0.55, hw], [0.55, -hw]],
+            },
+            duration_s: if from == LyingPose::Sitting { 0.8 } else { 1.0 },
+            loads: NONE,
+        },
+        // From hands and knees the left foot comes forward beside the hands' line, the trunk
+        // rises; the right knee and foot carry it, the hands lift.
+        GetUpStage::Kneel if face_down => StagePlan {
+            end: Key {
+                pelvis: [-0.25, 0.55],
+                pitch_deg: 55.0,
+                knees: [[-0.05, hw], start.knees[1]],
+                feet: [[0.15, hw], start.feet[1]],
+                ..start
+            },
+            duration_s: 0.7,
+            loads: Loads {
+                hands: [false; 2],
+                knees: [false, true],
+                feet: [false, true],
+            },
+        },
+        // From sitting: onto the right knee beside the pelvis, the left foot planted in
+        // front carries the rise, the trunk leans forward over it.
+        GetUpStage::Kneel => StagePlan {
+            end: Key {
+                pelvis: [0.3, KNEELING_PELVIS_HEIGHT],
+                pitch_deg: 20.0,
+                knees: [start.knees[0], [0.3, -hw]],
+                feet: [start.feet[0], [-0.16, -hw]],
+                ..start
+            },
+            duration_s: 1.0,
+            loads: Loads {
+                hands: [false; 2],
+                knees: [false; 2],
+                feet: [true, false],
+            },
+        },
+        // Up over the forward (left) foot, the right foot brought alongside it.
+        GetUpStage::Stand => {
+            let front = start.feet[0][0];
+            StagePlan {
+                end: Key {
+                    pelvis: [front, stand],
+                    pitch_deg: 0.0,
+                    roll_deg: 0.0,
+                    feet: [start.feet[0], [front, -hw]],
+                    ..start
+                },
+                duration_s: 1.1,
+                loads: Loads {
+                    hands: [false; 2],
+                    knees: [false; 2],
+                    feet: [true, false],
+                },
+            }
+        }
+    }
+}
+
+/// 3 s^2 - 2 s^3: from 0 to 1 with no slope at either end.
+pub(super) fn smoothstep(s: f64) -> f64 {
+    let s = s.clamp(0.0, 1.0);
+    s * s * (3.0 - 2.0 * s)
+}
+
+/// `a + (b - a) s`.
+fn lerp(a: f64, b: f64, s: f64) -> f64 {
+    a + (b - a) * s
+}
+
+/// The key pose `s` of the way from `a` to `b` (every number in proportion).
+pub(super) fn blend(a: &Key, b: &Key, s: f64) -> Key {
+    let l2 = |p: [f64; 2], q: [f64; 2]| [lerp(p[0], q[0], s), lerp(p[1], q[1], s)];
+    let l22 = |p: [[f64; 2]; 2], q: [[f64; 2]; 2]| [l2(p[0], q[0]), l2(p[1], q[1])];
+    Key {
+        pelvis: l2(a.pelvis, b.pelvis),
+        pitch_deg: lerp(a.pitch_deg, b.pitch_deg, s),
+        roll_deg: lerp(a.roll_deg, b.roll_deg, s),
+        hands: l22(a.hands, b.hands),
+        knees: l22(a.knees, b.knees),
+        feet: l22(a.feet, b.feet),
+    }
+}
+
+/// A key pose placed in the world.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Placed {
+    pub com: DVec3,
+    pub orientation: DQuat,
+    pub hands: [DVec3; 2],
+    pub knees: [DVec3; 2],
+    pub feet: [DVec3; 2],
+}
+
+/// The heading (rad about +Y, 0 along +Z) of the horizontal direction `u`.
+pub(super) fn heading_of(u: DVec3) -> f64 {
+    libm::atan2(u.x, u.z)
+}
+
+/// The trunk's orientation of pitch and roll (degrees, as in [`Key`]) facing heading
+/// `heading_rad`, tilted by `tilt` (the rotation from +Y to the surface's normal) in
+/// proportion to how far the trunk lies down.
+pub(super) fn trunk_orientation(
+    heading_rad: f64,
+    pitch_deg: f64,
+    roll_deg: f64,
+    tilt: DVec3,
+) -> DQuat {
+    let pitch = pitch_deg.to_radians();
+    let lying = libm::sin(pitch).abs();
+    let body = quat_from_heading(heading_rad)
+        * quat_from_rotation_vector(DVec3::X * pitch)
+        * quat_from_rotation_vector(DVec3::Y * roll_deg.to_radians());
+    quat_from_rotation_vector(tilt * lying) * body
+}
+
+/// The rotation vector from +Y to the unit normal `n`.
+pub(super) fn tilt_to(n: DVec3) -> DVec3 {
+    let axis = DVec3::Y.cross(n);
+    let s = axis.length();
+    if s < 1e-12 {
+        return DVec3::ZERO;
+    }
+    axis * (libm::atan2(s, n.y) / s)
+}
+
+impl Character {
+    /// Places key pose `key` at the lying place: contacts on the surface, the pelvis at its
+    /// height over the surface under it (over the higher foot, in proportion
+    /// `over_feet`), lifted so no body point is under the surface.
+    pub(super) fn place_key(&self, ctx: &StepContext, key: &Key, over_feet: f64) -> Placed {
+        let f = &self.state.fall;
+        let l = self.params.leg_rest_length_m;
+        let u = f.place_forward;
+        let lat = DVec3::Y.cross(u);
+        let o = f.place_origin_world;
+        let on_surface = |p: [f64; 2]| {
+            let q = o + u * (p[0] * l) + lat * (p[1] * l);
+            DVec3::new(q.x, ctx.surface.height(q.x, q.z), q.z)
+        };
+        let feet = key.feet.map(on_surface);
+        let pelvis = o + u * (key.pelvis[0] * l);
+        let under = ctx.surface.height(pelvis.x, pelvis.z);
+        let base = lerp(under, feet[0].y.max(feet[1].y), over_feet);
+        let orientation = trunk_orientation(
+            heading_of(u),
+            key.pitch_deg,
+            key.roll_deg,
+            tilt_to(f.place_normal),
+        );
+        let mut com = DVec3::new(pelvis.x, base + key.pelvis[1] * l, pelvis.z);
+        let lift = super::lying::clearance_lift(ctx, com, orientation, l);
+        if lift > 0.0 {
+            com.y += lift;
+        }
+        Placed {
+            com,
+            orientation,
+            hands: key.hands.map(on_surface),
+            knees: key.knees.map(on_surface),
+            feet,
+        }
+    }
+
+    /// Half the stance width and the standing CoM height over the feet, in leg lengths:
+    /// as a character starts (init.rs).
+    pub(super) fn stance_geometry(&self) -> (f64, f64) {
+        let l = self.params.leg_rest_length_m;
+        let hip = self.hip_half_width_m();
+        let half = 0.5 * self.params.step_width_m.max(2.0 * hip);
+        let gap = half - hip;
+        (half / l, (l * l - gap * gap).max(0.0).sqrt() / l)
+    }
+
+    /// The key pose stage `index` of the get-up from `from` starts at, and the plan of it.
+    fn stage_at(&self, from: LyingPose, index: usize) -> (Key, StagePlan) {
+        let (hw, stand) = self.stance_geometry();
+        let seq = sequence(from);
+        let mut start = rest_key(from, hw);
+        for &stage in &seq[..index] {
+            start = stage_plan(from, stage, start, hw, stand).end;
+        }
+        (start, stage_plan(from, seq[index], start, hw, stand))
+    }
+
+    /// Starts the get-up from lying as `from`.
+    pub(super) fn start_getting_up(&mut self, from: LyingPose) {
+        self.transition(Transition::GetsUp {
+            from,
+            stage: sequence(from)[0],
+        });
+    }
+
+    /// One step of getting up, stage `stage` of the sequence from `from`.
+    pub(super) fn step_getting_up(
+        &mut self,
+        ctx: &StepContext,
+        from: LyingPose,
+        stage: GetUpStage,
+    ) {
+        let seq = sequence(from);
+        let index = seq.iter().position(|&s| s == stage).unwrap_or(0);
+        let (start, plan) = self.stage_at(from, index);
+        let t = self.state.fall.time_in_state_s;
+        let s = (t / plan.duration_s).min(1.0);
+        let key = blend(&start, &plan.end, smoothstep(s));
+        let over_feet = if stage == GetUpStage::Stand {
+            smoothstep(s)
+        } else {
+            0.0
+        };
+        let placed = self.place_key(ctx, &key, over_feet);
+        self.set_down_pose(ctx, &placed, plan.loads);
+        self.state.fall.phase = s;
+        if s < 1.0 {
+            return;
+        }
+        match seq.get(index + 1) {
+            Some(&next) => self.transition(Transition::GetsUp { from, stage: next }),
+            None => self.stand_up(ctx),
+        }
+    }
+
+    /// Puts the body, the feet, the hands and the knees where `placed` has them, the body's
+    /// velocities those of the move over this step.
+    pub(super) fn set_down_pose(&mut self, ctx: &StepContext, placed: &Placed, loads: Loads) {
+        let b = &mut self.state.body;
+        b.vel = (placed.com - b.pos) / ctx.dt_s;
+        let turn =
+            crate::body::rotation_vector_from_quat(placed.orientation * b.orientation.conjugate());
+        b.ang_vel = turn / ctx.dt_s;
+        b.pos = placed.com;
+        b.orientation = placed.orientation;
+        let f = &mut self.state.fall;
+        f.hands_world = placed.hands;
+        f.knees_world = placed.knees;
+        f.hands_loaded = loads.hands;
+        f.knees_loaded = loads.knees;
+        f.feet_loaded = loads.feet;
+        for side in Side::BOTH {
+            let foot = &mut self.state.feet[side.index()];
+            foot.pos_world = placed.feet[side.index()];
+            foot.contact = if loads.feet[side.index()] {
+                FootContact::Stance
+            } else {
+                FootContact::Swing
+            };
+            foot.slipping = false;
+            foot.impulse_n_s = DVec3::ZERO;
+        }
+        for side in Side::BOTH {
+            let hip = self.hip_pos_world(side);
+            let foot = &mut self.state.feet[side.index()];
+            foot.leg_length_m = (hip - foot.pos_world).length();
+        }
+    }
+
+    /// The get-up is over: the body stands still and upright over its feet at their rest
+    /// length, as a character starts, and the walking stages' standing balance takes over
+    /// (the command resumes).
+    fn stand_up(&mut self, ctx: &StepContext) {
+        let l = self.params.leg_rest_length_m;
+        let heading = heading_of(self.state.fall.place_forward);
+        let s = &mut self.state;
+        s.body.vel = DVec3::ZERO;
+        s.body.ang_vel = DVec3::ZERO;
+        s.body.orientation = quat_from_heading(heading);
+        for side in Side::BOTH {
+            let old = s.feet[side.index()];
+            let p = old.pos_world;
+            let at = ctx.surface.at(p.x, p.z);
+            let mut foot = Foot::new(DVec3::new(p.x, at.height_m, p.z), heading, l);
+            foot.surface_normal = at.normal;
+            foot.support = at.body;
+            if let SupportBody::Plank(k) = at.body {
+                if let Some(br) = ctx.surface.bridge {
+                    let pb = br.planks[k].body;
+                    foot.anchor_local = pb.orientation.inverse() * (foot.pos_world - pb.pos);
+                }
+            }
+            foot.slip_distance_m = old.slip_distance_m;
+            foot.swing_duration_s = self.params.swing_duration_s;
+            s.feet[side.index()] = foot;
+        }
+        s.phase = GaitPhase::Standing;
+        s.gait = Gait::Standing;
+        s.heading_rad = heading;
+        s.desired_velocity_mps = DVec3::ZERO;
+        s.speed_error_integral_m = 0.0;
+        s.speed_limit_mps = self.params.max_speed_mps;
+        s.double_support_left_s = 0.0;
+        s.push_off_left_n_s = 0.0;
+        s.gyro_lag = None;
+        s.shove_mps = 0.0;
+        s.brace_left_s = 0.0;
+        s.fall.feet_loaded = [true; 2];
+        s.fall.hands_loaded = [false; 2];
+        s.fall.knees_loaded = [false; 2];
+        s.fall.phase = 0.0;
+        for side in Side::BOTH {
+            let hip = self.hip_pos_world(side);
+            let foot = &mut self.state.feet[side.index()];
+            foot.leg_length_m = (hip - foot.pos_world).length();
+        }
+        self.transition(Transition::StandsUp);
+        self.clear_caches();
+    }
+}
