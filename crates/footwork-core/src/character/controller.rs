@@ -319,7 +319,6 @@ impl Character {
                 self.state.controller = Controller::Falling { kind };
                 self.state.run = RunCycle::default();
                 self.state.fall.time_in_state_s = 0.0;
-                self.state.fall.falls += 1;
             }
             Transition::ComesToRest { pose } => {
                 self.state.controller = Controller::Lying { pose };

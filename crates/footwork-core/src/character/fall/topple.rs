@@ -299,10 +299,11 @@ impl Character {
         for i in 0..2 {
             placed.feet[i] = f.start_feet_world[i] + (sit.feet[i] - f.start_feet_world[i]) * drop;
         }
+        // The feet slide out in front as the pelvis drops: they bear no weight.
         let loads = super::get_up::Loads {
             hands: [false; 2],
             knees: [false; 2],
-            feet: [true; 2],
+            feet: [false; 2],
         };
         self.set_down_pose(ctx, &placed, loads);
         self.state.fall.phase = s;

@@ -1,0 +1,443 @@
+//! Falling and getting up (issue 22), measured: pushes from eight directions at two
+//! strengths, standing and walking at 1.3 m/s, on flat ground and on a 10 degree slope.
+//! Each run must fall the way it was pushed, come to rest lying within 3 s, be standing
+//! again within 5 s more and carry on with its command; while it is down no body point is
+//! more than 2 cm under the surface, the hands, knees and feet that bear weight stay where
+//! they were put, and the CoM's velocity changes by at most 0.3 m/s in a 10 ms frame while
+//! it gets up and after. With `get_up` off it stays down and the fall's time is the same.
+//!
+//! Run with `cargo test --release -p footwork-core --test fall -- --nocapture` for the
+//! table of each run's times.
+
+use footwork_core::character::{BODY_POINTS, BODY_POINT_RADII};
+use footwork_core::terrain::TerrainPiece;
+use footwork_core::*;
+use glam::{DVec2, DVec3};
+
+/// The tolerance on a body point under the surface, m (the issue's 2 cm).
+const BELOW_SURFACE_TOLERANCE_M: f64 = 0.02;
+
+/// The largest CoM velocity change in one 10 ms frame while getting up, m/s (the issue's).
+const MAX_FRAME_DV_MPS: f64 = 0.3;
+
+/// The fall's direction within this of the push's (with the walking velocity added), deg:
+/// the recovery steps before the fall turn it a little (the runs below stay within 25).
+const DIRECTION_TOLERANCE_DEG: f64 = 35.0;
+
+#[derive(Debug, Default)]
+struct Run {
+    fall_s: Option<f64>,
+    fall_direction_deg: Option<f64>,
+    kind: Option<FallKind>,
+    lying_s: Option<f64>,
+    pose: Option<LyingPose>,
+    getting_up_s: Option<f64>,
+    standing_s: Option<f64>,
+    worst_below_m: f64,
+    worst_skate_m: f64,
+    worst_dv_mps: f64,
+    worst_dv_at_s: f64,
+    stepped_since_up: bool,
+    worst_rest_gap_m: f64,
+    down_at_end: bool,
+    goal_reached: bool,
+    falls: u32,
+}
+
+fn heading_deg(v: DVec3) -> f64 {
+    v.x.atan2(v.z).to_degrees()
+}
+
+fn angle_between_deg(a: f64, b: f64) -> f64 {
+    let d = (a - b).rem_euclid(360.0);
+    d.min(360.0 - d)
+}
+
+/// Runs `world`'s character 0 for `seconds`, recording what the checks need.
+fn record(w: &mut World, seconds: f64) -> Run {
+    let mut run = Run::default();
+    let l = w.character(0).unwrap().params.leg_rest_length_m;
+    let mut prev: Option<(CharacterState, bool)> = None;
+    let steps = (seconds / 0.01).round() as usize;
+    for _ in 0..steps {
+        w.step().unwrap();
+        let t = w.time_s();
+        let c = w.character(0).unwrap();
+        let s = c.state.clone();
+        let terrain = w.terrain();
+        let down = s.controller.is_down();
+        match s.controller {
+            // The kind and direction it comes to rest with (a flight's landing may turn
+            // them), the time of the first falling frame.
+            Controller::Falling { kind } if run.lying_s.is_none() => {
+                run.kind = Some(kind);
+                run.fall_s.get_or_insert(t);
+                run.fall_direction_deg = Some(heading_deg(s.fall.direction));
+            }
+            Controller::Lying { pose } if run.lying_s.is_none() => {
+                run.lying_s = Some(t);
+                run.pose = Some(pose);
+            }
+            Controller::GettingUp { .. } if run.getting_up_s.is_none() => {
+                run.getting_up_s = Some(t)
+            }
+            Controller::Walking if run.getting_up_s.is_some() && run.standing_s.is_none() => {
+                run.standing_s = Some(t)
+            }
+            _ => {}
+        }
+        if down {
+            // Body points and weight-bearing contacts against the surface.
+            for p in BODY_POINTS {
+                let q = s.body.pos + s.body.orientation * (p * l);
+                run.worst_below_m = run.worst_below_m.max(terrain.height(q.x, q.z) - q.y);
+            }
+            let contacts = s.fall.hands_world.iter().chain(&s.fall.knees_world);
+            for p in contacts.chain(s.feet.iter().map(|f| &f.pos_world)) {
+                run.worst_below_m = run.worst_below_m.max(terrain.height(p.x, p.z) - p.y);
+            }
+            // Lying still: the trunk rests on the surface (its nearest point at its radius).
+            if matches!(s.controller, Controller::Lying { .. }) && s.fall.time_in_state_s > 0.35 {
+                let gap = BODY_POINTS
+                    .iter()
+                    .zip(BODY_POINT_RADII)
+                    .map(|(p, r)| {
+                        let q = s.body.pos + s.body.orientation * (*p * l);
+                        q.y - terrain.height(q.x, q.z) - r * l
+                    })
+                    .fold(f64::INFINITY, f64::min);
+                run.worst_rest_gap_m = run.worst_rest_gap_m.max(gap.abs());
+            }
+        }
+        if let Some((p, was_down)) = &prev {
+            let getting_up = matches!(s.controller, Controller::GettingUp { .. });
+            // The standing balance's frames after the get-up, up to its first step (a walk
+            // starting is the gait's, measured in tests/transitions.rs).
+            let after = run.standing_s.is_some()
+                && c.gait_state() == GaitState::Standing
+                && !run.stepped_since_up;
+            if run.standing_s.is_some() && c.gait_state() != GaitState::Standing {
+                run.stepped_since_up = true;
+            }
+            if (*was_down && getting_up) || after {
+                let dv = (s.body.vel - p.body.vel).length();
+                if dv > run.worst_dv_mps {
+                    run.worst_dv_mps = dv;
+                    run.worst_dv_at_s = t;
+                }
+            }
+            if *was_down && down {
+                let pf = &p.fall;
+                let f = &s.fall;
+                for i in 0..2 {
+                    let pairs = [
+                        (
+                            pf.hands_loaded[i] && f.hands_loaded[i],
+                            pf.hands_world[i],
+                            f.hands_world[i],
+                        ),
+                        (
+                            pf.knees_loaded[i] && f.knees_loaded[i],
+                            pf.knees_world[i],
+                            f.knees_world[i],
+                        ),
+                        (
+                            pf.feet_loaded[i] && f.feet_loaded[i],
+                            p.feet[i].pos_world,
+                            s.feet[i].pos_world,
+                        ),
+                    ];
+                    for (loaded, a, b) in pairs {
+                        if loaded {
+                            run.worst_skate_m = run.worst_skate_m.max((a - b).length());
+                        }
+                    }
+                }
+            }
+        }
+        prev = Some((s, down));
+    }
+    let s = w.state(0).unwrap();
+    run.down_at_end = s.controller.is_down();
+    run.goal_reached = s.goal_reached;
+    run.falls = s.fall.falls;
+    run
+}
+
+/// One character on `terrain` at `start`, pushed at 2 s in direction `dir_deg` (from +Z
+/// towards +X) with `impulse_n_s` over 0.1 s, standing or walking a path 14 m along +Z.
+fn pushed_world(
+    terrain: Terrain,
+    start: DVec2,
+    walk_mps: f64,
+    dir_deg: f64,
+    impulse_n_s: f64,
+) -> World {
+    let mut w = World::new(WorldParams {
+        terrain,
+        ..Default::default()
+    })
+    .unwrap();
+    let params = CharacterParams {
+        get_up: true,
+        ..Default::default()
+    };
+    let id = w
+        .add_character(
+            params,
+            CharacterInit {
+                position_xz: start,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+    if walk_mps > 0.0 {
+        w.set_command(
+            id,
+            Command::Path {
+                waypoints: vec![DVec3::new(start.x, 0.0, start.y + 14.0)],
+                speed_mps: walk_mps,
+                goal_radius_m: 0.3,
+            },
+        )
+        .unwrap();
+    }
+    let d = dir_deg.to_radians();
+    w.add_push(
+        id,
+        Push {
+            force_n: DVec3::new(d.sin(), 0.0, d.cos()) * (impulse_n_s / 0.1),
+            start_s: 2.0,
+            duration_s: 0.1,
+            point_body_m: DVec3::ZERO,
+        },
+    )
+    .unwrap();
+    w
+}
+
+/// The checks of one pushed run; returns a row of its figures.
+fn check(
+    run: &Run,
+    label: &str,
+    push_dir_deg: f64,
+    walk_mps: f64,
+    impulse_n_s: f64,
+    goal: bool,
+) -> String {
+    let fall = run
+        .fall_s
+        .unwrap_or_else(|| panic!("{label}: did not fall {run:?}"));
+    // The way it was pushed: the push's velocity change plus the walk's velocity.
+    let d = push_dir_deg.to_radians();
+    let pushed = DVec3::new(d.sin(), 0.0, d.cos()) * (impulse_n_s / 70.0) + DVec3::Z * walk_mps;
+    let off = angle_between_deg(run.fall_direction_deg.unwrap(), heading_deg(pushed));
+    assert!(
+        off <= DIRECTION_TOLERANCE_DEG,
+        "{label}: fell {off:.0} deg off the push {run:?}"
+    );
+    // The lying pose is the fall's.
+    let expected = match run.kind.unwrap() {
+        FallKind::Forward => matches!(run.pose, Some(LyingPose::FaceDown)),
+        FallKind::Backward => matches!(run.pose, Some(LyingPose::FaceUp)),
+        FallKind::Sit => matches!(run.pose, Some(LyingPose::Sitting)),
+        FallKind::Sideways { side } => run.pose == Some(LyingPose::OnSide { side }),
+    };
+    assert!(
+        expected,
+        "{label}: {:?} came to rest {:?}",
+        run.kind, run.pose
+    );
+    let lying = run.lying_s.unwrap() - fall;
+    assert!(lying <= 3.0, "{label}: lying {lying:.2} s after the fall");
+    let standing = run
+        .standing_s
+        .unwrap_or_else(|| panic!("{label}: never stood up {run:?}"));
+    let up = standing - run.lying_s.unwrap();
+    assert!(up <= 5.0, "{label}: standing {up:.2} s after lying down");
+    let get_up = standing - run.getting_up_s.unwrap();
+    assert!(
+        (2.0..=5.0).contains(&get_up),
+        "{label}: the get-up took {get_up:.2} s"
+    );
+    let lay_still = run.getting_up_s.unwrap() - run.lying_s.unwrap();
+    assert!(
+        (0.5..=1.5).contains(&lay_still),
+        "{label}: lay {lay_still:.2} s"
+    );
+    assert!(
+        !run.down_at_end && run.falls == 1,
+        "{label}: fell again {run:?}"
+    );
+    assert!(
+        run.worst_below_m <= BELOW_SURFACE_TOLERANCE_M,
+        "{label}: {:.3} m under the surface",
+        run.worst_below_m
+    );
+    assert!(
+        run.worst_rest_gap_m <= BELOW_SURFACE_TOLERANCE_M,
+        "{label}: lying {:.3} m off the surface",
+        run.worst_rest_gap_m
+    );
+    assert!(
+        run.worst_skate_m <= 1e-9,
+        "{label}: a weight-bearing contact moved {:.2e} m",
+        run.worst_skate_m
+    );
+    assert!(
+        run.worst_dv_mps <= MAX_FRAME_DV_MPS,
+        "{label}: CoM velocity changed {:.3} m/s in a frame {run:?}",
+        run.worst_dv_mps
+    );
+    if goal {
+        assert!(run.goal_reached, "{label}: did not reach its goal");
+    }
+    format!(
+        "{label:>28} {:>20} {:>22} fall {fall:5.2} s dir {off:4.1} deg lying +{lying:4.2} s standing +{up:4.2} s (get-up {get_up:4.2} s) under {:5.3} m rest gap {:5.3} m dv {:5.3} m/s",
+        format!("{:?}", run.kind.unwrap()),
+        format!("{:?}", run.pose.unwrap()),
+        run.worst_below_m.max(0.0),
+        run.worst_rest_gap_m,
+        run.worst_dv_mps,
+    )
+}
+
+#[test]
+fn pushed_from_eight_directions_standing_and_walking_it_falls_that_way_and_gets_up() {
+    // Standing: 450 and 700 N s (6.4 and 10 m/s on 70 kg; below about 400 N s the
+    // recovery steps catch it). Walking at 1.3 m/s: 700 and 1000 N s (a forward push below
+    // that is run out).
+    for (walk, strengths) in [(0.0, [450.0, 700.0]), (1.3, [700.0, 1000.0])] {
+        for impulse in strengths {
+            for k in 0..8 {
+                let dir = 45.0 * k as f64;
+                let mut w = pushed_world(Terrain::flat(), DVec2::ZERO, walk, dir, impulse);
+                let run = record(&mut w, if walk > 0.0 { 30.0 } else { 16.0 });
+                let label = format!("walk {walk} push {impulse} N s {dir} deg");
+                println!("{}", check(&run, &label, dir, walk, impulse, walk > 0.0));
+            }
+        }
+    }
+}
+
+#[test]
+fn on_a_ten_degree_slope_it_falls_lies_on_the_slope_and_gets_up() {
+    let angle = 10.0_f64.to_radians();
+    let slope = || Terrain {
+        pieces: vec![
+            TerrainPiece::Flat { height_m: 0.0 },
+            TerrainPiece::Ramp {
+                start_xz: DVec2::new(0.0, 0.0),
+                heading_rad: 0.0,
+                angle_rad: angle,
+                up_length_m: 30.0,
+                top_length_m: 1.0,
+                down_length_m: 30.0,
+            },
+        ],
+    };
+    for (walk, impulse) in [(0.0, 450.0), (1.3, 700.0)] {
+        for k in 0..8 {
+            let dir = 45.0 * k as f64;
+            let mut w = pushed_world(slope(), DVec2::new(0.0, 6.0), walk, dir, impulse);
+            let run = record(&mut w, if walk > 0.0 { 30.0 } else { 16.0 });
+            let label = format!("slope walk {walk} push {impulse} N s {dir} deg");
+            println!("{}", check(&run, &label, dir, walk, impulse, walk > 0.0));
+        }
+    }
+}
+
+#[test]
+fn with_get_up_off_it_falls_at_the_same_time_and_stays_down() {
+    for dir in [0.0, 90.0, 180.0] {
+        let mut on = pushed_world(Terrain::flat(), DVec2::ZERO, 0.0, dir, 450.0);
+        let mut off = pushed_world(Terrain::flat(), DVec2::ZERO, 0.0, dir, 450.0);
+        let mut p = off.character(0).unwrap().params.clone();
+        p.get_up = false;
+        off.set_character_params(0, p).unwrap();
+        let run_on = record(&mut on, 12.0);
+        let run_off = record(&mut off, 12.0);
+        assert_eq!(run_on.fall_s, run_off.fall_s, "{dir}");
+        assert_eq!(
+            on.state(0).unwrap().fall_time_s,
+            off.state(0).unwrap().fall_time_s
+        );
+        assert!(off.character(0).unwrap().fallen());
+        // Off: it lies where it came to rest for the rest of the run, still.
+        assert!(
+            run_off.getting_up_s.is_none() && run_off.down_at_end,
+            "{dir}: {run_off:?}"
+        );
+        let s = off.state(0).unwrap();
+        assert!(matches!(s.controller, Controller::Lying { .. }));
+        assert_eq!(s.body.vel, DVec3::ZERO);
+        assert!(s.body.pos.y < 0.2, "{dir}: CoM {:.2} m up", s.body.pos.y);
+        // On: it got up, and the run still counts the fall (fallen, its time).
+        assert!(!run_on.down_at_end && on.character(0).unwrap().fallen());
+    }
+}
+
+#[test]
+fn a_push_while_getting_up_knocks_it_down_and_it_starts_over() {
+    let mut w = pushed_world(Terrain::flat(), DVec2::ZERO, 0.0, 0.0, 450.0);
+    // Find when it is in the stand stage, then push it over backwards.
+    let mut stand_at = None;
+    for _ in 0..1000 {
+        w.step().unwrap();
+        let s = w.state(0).unwrap();
+        if matches!(
+            s.controller,
+            Controller::GettingUp {
+                stage: GetUpStage::Stand,
+                ..
+            }
+        ) && s.fall.phase > 0.5
+        {
+            stand_at = Some(w.time_s());
+            break;
+        }
+    }
+    let t = stand_at.expect("it reached the stand stage");
+    w.add_push(
+        0,
+        Push {
+            force_n: DVec3::new(0.0, 0.0, -3000.0),
+            start_s: t,
+            duration_s: 0.1,
+            point_body_m: DVec3::ZERO,
+        },
+    )
+    .unwrap();
+    let run = record(&mut w, 12.0);
+    assert_eq!(run.falls, 2, "{run:?}");
+    assert!(
+        run.lying_s.is_some() && run.standing_s.is_some() && !run.down_at_end,
+        "{run:?}"
+    );
+    assert!(run.worst_below_m <= BELOW_SURFACE_TOLERANCE_M, "{run:?}");
+}
+
+#[test]
+fn pushed_off_a_ledge_into_the_void_it_stays_down() {
+    // A platform over the void: pushed off its edge, nothing to get up on.
+    let terrain = Terrain {
+        pieces: vec![TerrainPiece::Block {
+            min_xz: DVec2::new(-2.0, -2.0),
+            max_xz: DVec2::new(2.0, 0.4),
+            top_m: 0.0,
+        }],
+    };
+    let mut w = pushed_world(terrain, DVec2::ZERO, 0.0, 0.0, 450.0);
+    let run = record(&mut w, 20.0);
+    let s = w.state(0).unwrap();
+    assert!(
+        run.fall_s.is_some() && run.getting_up_s.is_none(),
+        "{run:?}"
+    );
+    assert!(
+        s.fall.no_ground && s.controller.is_down(),
+        "{:?}",
+        s.controller
+    );
+    assert!(s.body.pos.y < -100.0, "{:?}", s.body.pos);
+}
