@@ -10,4 +10,8 @@ export const CODES = {
   contact: { stance: 0, swing: 1, flight: 2 },
   support: { ground: -1 },
   event_kind: { touchdown: 0, lift_off: 1 },
+  state: { walking: 0, running: 1, falling: 2, lying: 3, getting_up: 4 },
+  fall_kind: { forward: 0, backward: 1, left: 2, right: 3, sit: 4 },
+  lying_pose: { face_down: 0, face_up: 1, on_left_side: 2, on_right_side: 3, sitting: 4 },
+  get_up_stage: { roll: 0, place_hands: 1, push_up: 2, sit_up: 3, kneel: 4, stand: 5 },
 } as const;

@@ -1028,6 +1028,7 @@ mod tests {
             steps: 0,
             slips: 0,
             fall_time_s: None,
+            controller: Default::default(),
         }
     }
 

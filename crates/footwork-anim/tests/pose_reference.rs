@@ -534,6 +534,7 @@ fn standing_frame(com_y: f64) -> CharacterFrame {
         steps: 0,
         slips: 0,
         fall_time_s: None,
+        controller: Default::default(),
     }
 }
 

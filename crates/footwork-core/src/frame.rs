@@ -2,7 +2,7 @@
 
 use glam::{DQuat, DVec3};
 
-use crate::character::{Character, FootContact, Gait, GaitPhase, Side, SupportBody};
+use crate::character::{Character, Controller, FootContact, Gait, GaitPhase, Side, SupportBody};
 
 /// One foot as a host sees it.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -25,6 +25,27 @@ pub struct FootFrame {
     pub leg_length_m: f64,
     /// Impulse through the foot in the last step, N s, world.
     pub impulse_n_s: DVec3,
+}
+
+/// The gait controller's state as a host sees it: which state (walking, running, falling
+/// with its kind, lying with its pose, getting up with its stage), its progress, and the
+/// hands' and knees' contacts while down.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ControllerFrame {
+    /// The state.
+    pub state: Controller,
+    /// Progress through a fall's, lying's or get-up stage's state, 0 to 1
+    /// (`FallMotion::phase`; 0 while walking or running).
+    pub phase: f64,
+    /// The hands' ground contact points while down, world, m (left, right); meaningful
+    /// while `state.is_down()`.
+    pub hands_world: [DVec3; 2],
+    /// The knees' ground contact points while down, world, m (left, right).
+    pub knees_world: [DVec3; 2],
+    /// Whether each hand bears weight (then it stays where it was put).
+    pub hands_loaded: [bool; 2],
+    /// Whether each knee bears weight.
+    pub knees_loaded: [bool; 2],
 }
 
 /// A character as a host sees it after a step.
@@ -54,8 +75,10 @@ pub struct CharacterFrame {
     pub steps: u32,
     /// Slips so far.
     pub slips: u32,
-    /// Fall time, s, once fallen.
+    /// Fall time, s, once fallen (the first fall's, after a get-up too).
     pub fall_time_s: Option<f64>,
+    /// The gait controller's state and, while down, its progress and the hands and knees.
+    pub controller: ControllerFrame,
 }
 
 impl CharacterFrame {
@@ -89,6 +112,18 @@ impl CharacterFrame {
             steps: s.steps,
             slips: s.slips,
             fall_time_s: s.fall_time_s,
+            controller: ControllerFrame {
+                state: s.controller,
+                phase: if s.controller.is_down() {
+                    s.fall.phase
+                } else {
+                    0.0
+                },
+                hands_world: s.fall.hands_world,
+                knees_world: s.fall.knees_world,
+                hands_loaded: s.fall.hands_loaded,
+                knees_loaded: s.fall.knees_loaded,
+            },
         }
     }
 }

@@ -59,7 +59,7 @@ pub use character::{
 pub use digest::world_digest;
 pub use disturb::{DragBox, Pull, Push, RandomPushes, Rope};
 pub use error::{ParamError, SimError};
-pub use frame::{CharacterFrame, FootFrame};
+pub use frame::{CharacterFrame, ControllerFrame, FootFrame};
 pub use params::{CharacterParams, LegModel, DEFAULT_DT_S, GRAVITY_MPS2};
 pub use terrain::{Terrain, TerrainPiece};
 pub use world::{World, WorldParams, MAX_DT_S, MIN_DT_S};

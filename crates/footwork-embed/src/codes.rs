@@ -9,7 +9,10 @@
 //! A phase is only the phase: the foot that swings while stepping is a separate
 //! [`swing_foot`] code (a [`FOOT`] code, or [`NO_FOOT`]).
 
-use footwork_core::{FootContact, FootstepKind, Gait, GaitPhase, Side, SupportBody};
+use footwork_core::{
+    Controller, FallKind, FootContact, FootstepKind, Gait, GaitPhase, GetUpStage, LyingPose, Side,
+    SupportBody,
+};
 
 /// One enumeration's codes: its name (`phase`, `gait`, ...) and each value's name and code.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -115,12 +118,145 @@ pub const EVENT_KIND: CodeTable = CodeTable {
     ],
 };
 
+/// State: the walking stages (standing, walking).
+pub const STATE_WALKING: i32 = 0;
+/// State: a running cycle.
+pub const STATE_RUNNING: i32 = 1;
+/// State: falling (its kind: [`fall_kind`]).
+pub const STATE_FALLING: i32 = 2;
+/// State: lying on the ground (its pose: [`lying_pose`]).
+pub const STATE_LYING: i32 = 3;
+/// State: getting up (its stage: [`get_up_stage`]).
+pub const STATE_GETTING_UP: i32 = 4;
+/// The gait controller's state codes ([`state`]).
+pub const STATE: CodeTable = CodeTable {
+    name: "state",
+    values: &[
+        ("walking", STATE_WALKING),
+        ("running", STATE_RUNNING),
+        ("falling", STATE_FALLING),
+        ("lying", STATE_LYING),
+        ("getting_up", STATE_GETTING_UP),
+    ],
+};
+
+/// The code of a state's detail when it has none (walking, running).
+pub const NO_DETAIL: i32 = -1;
+
+/// The fall kind codes ([`fall_kind`]).
+pub const FALL_KIND: CodeTable = CodeTable {
+    name: "fall_kind",
+    values: &[
+        ("forward", 0),
+        ("backward", 1),
+        ("left", 2),
+        ("right", 3),
+        ("sit", 4),
+    ],
+};
+
+/// The lying pose codes ([`lying_pose`]).
+pub const LYING_POSE: CodeTable = CodeTable {
+    name: "lying_pose",
+    values: &[
+        ("face_down", 0),
+        ("face_up", 1),
+        ("on_left_side", 2),
+        ("on_right_side", 3),
+        ("sitting", 4),
+    ],
+};
+
+/// The get-up stage codes ([`get_up_stage`]).
+pub const GET_UP_STAGE: CodeTable = CodeTable {
+    name: "get_up_stage",
+    values: &[
+        ("roll", 0),
+        ("place_hands", 1),
+        ("push_up", 2),
+        ("sit_up", 3),
+        ("kneel", 4),
+        ("stand", 5),
+    ],
+};
+
 // A plank's support code is its index and a foot's its index, so the ground's and "no foot"
 // are negative.
 const _: () = assert!(SUPPORT_GROUND < 0 && NO_FOOT < 0);
 
 /// Every table, in the order the hosts list them.
-pub const TABLES: [CodeTable; 6] = [PHASE, FOOT, GAIT, CONTACT, SUPPORT, EVENT_KIND];
+pub const TABLES: [CodeTable; 10] = [
+    PHASE,
+    FOOT,
+    GAIT,
+    CONTACT,
+    SUPPORT,
+    EVENT_KIND,
+    STATE,
+    FALL_KIND,
+    LYING_POSE,
+    GET_UP_STAGE,
+];
+
+/// The code of the gait controller's state ([`STATE`]).
+pub fn state(c: Controller) -> i32 {
+    match c {
+        Controller::Walking => STATE_WALKING,
+        Controller::Running => STATE_RUNNING,
+        Controller::Falling { .. } => STATE_FALLING,
+        Controller::Lying { .. } => STATE_LYING,
+        Controller::GettingUp { .. } => STATE_GETTING_UP,
+    }
+}
+
+/// The code of the state's detail: the fall's kind ([`FALL_KIND`]), the lying pose
+/// ([`LYING_POSE`]) or the get-up's stage ([`GET_UP_STAGE`]); [`NO_DETAIL`] walking or
+/// running.
+pub fn state_detail(c: Controller) -> i32 {
+    match c {
+        Controller::Walking | Controller::Running => NO_DETAIL,
+        Controller::Falling { kind } => fall_kind(kind),
+        Controller::Lying { pose } => lying_pose(pose),
+        Controller::GettingUp { stage, .. } => get_up_stage(stage),
+    }
+}
+
+/// The code of a fall's kind ([`FALL_KIND`]).
+pub fn fall_kind(k: FallKind) -> i32 {
+    let name = match k {
+        FallKind::Forward => "forward",
+        FallKind::Backward => "backward",
+        FallKind::Sideways { side: Side::Left } => "left",
+        FallKind::Sideways { side: Side::Right } => "right",
+        FallKind::Sit => "sit",
+    };
+    FALL_KIND.code(name).unwrap_or(NO_DETAIL)
+}
+
+/// The code of a lying pose ([`LYING_POSE`]).
+pub fn lying_pose(p: LyingPose) -> i32 {
+    let name = match p {
+        LyingPose::FaceDown => "face_down",
+        LyingPose::FaceUp => "face_up",
+        LyingPose::OnSide { side: Side::Left } => "on_left_side",
+        LyingPose::OnSide { side: Side::Right } => "on_right_side",
+        LyingPose::Sitting => "sitting",
+    };
+    LYING_POSE.code(name).unwrap_or(NO_DETAIL)
+}
+
+/// The code of a get-up stage ([`GET_UP_STAGE`]).
+pub fn get_up_stage(s: GetUpStage) -> i32 {
+    let name = match s {
+        GetUpStage::Roll => "roll",
+        GetUpStage::PlaceHands => "place_hands",
+        GetUpStage::PushUp => "push_up",
+        GetUpStage::SitUp => "sit_up",
+        GetUpStage::Kneel => "kneel",
+        GetUpStage::Stand => "stand",
+    };
+    GET_UP_STAGE.code(name).unwrap_or(NO_DETAIL)
+}
 
 /// The code of a phase ([`PHASE`]).
 pub fn phase(p: GaitPhase) -> i32 {
@@ -238,6 +374,46 @@ mod tests {
             event_kind(FootstepKind::LiftOff),
             code(&EVENT_KIND, "lift_off")
         );
+        // Every state and detail has a code of its own.
+        assert_eq!(state(Controller::Walking), code(&STATE, "walking"));
+        assert_eq!(state(Controller::Running), code(&STATE, "running"));
+        let down = [
+            Controller::Falling {
+                kind: FallKind::Sit,
+            },
+            Controller::Lying {
+                pose: LyingPose::FaceUp,
+            },
+            Controller::GettingUp {
+                from: LyingPose::FaceUp,
+                stage: GetUpStage::Stand,
+            },
+        ];
+        for (c, name) in down.into_iter().zip(["falling", "lying", "getting_up"]) {
+            assert_eq!(state(c), code(&STATE, name));
+            assert_ne!(state_detail(c), NO_DETAIL);
+        }
+        assert_eq!(state_detail(Controller::Walking), NO_DETAIL);
+        let kinds = [
+            FallKind::Forward,
+            FallKind::Backward,
+            FallKind::Sideways { side: Side::Left },
+            FallKind::Sideways { side: Side::Right },
+            FallKind::Sit,
+        ];
+        let codes: Vec<i32> = kinds.map(fall_kind).to_vec();
+        assert_eq!(codes, vec![0, 1, 2, 3, 4]);
+        let poses = [
+            LyingPose::FaceDown,
+            LyingPose::FaceUp,
+            LyingPose::OnSide { side: Side::Left },
+            LyingPose::OnSide { side: Side::Right },
+            LyingPose::Sitting,
+        ];
+        assert_eq!(poses.map(lying_pose).to_vec(), vec![0, 1, 2, 3, 4]);
+        use GetUpStage::*;
+        let stages = [Roll, PlaceHands, PushUp, SitUp, Kneel, Stand];
+        assert_eq!(stages.map(get_up_stage).to_vec(), vec![0, 1, 2, 3, 4, 5]);
     }
 
     #[test]

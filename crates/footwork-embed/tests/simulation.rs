@@ -222,8 +222,10 @@ fn simulations_on_different_threads_step_independently() {
 fn parameters_by_name_follow_the_leg_and_select_the_leg_model_as_a_file_does() {
     let p = Simulation::character_params_from(&[("leg_rest_length_m", 0.8), ("mass_kg", 60.0)])
         .unwrap();
+    // As a file's defaults, but with the get-up on (a host's character gets back into play).
     let expected = CharacterParams {
         mass_kg: 60.0,
+        get_up: true,
         ..CharacterParams::for_leg_length(0.8)
     };
     assert_eq!(p, expected);

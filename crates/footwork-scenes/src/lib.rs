@@ -49,6 +49,10 @@ const BUILTINS: &[(&str, &str)] = &[
     ("bent_knee", include_str!("../scenarios/bent_knee.toml")),
     ("leap_spin", include_str!("../scenarios/leap_spin.toml")),
     ("walk_to_run", include_str!("../scenarios/walk_to_run.toml")),
+    (
+        "fall_and_get_up",
+        include_str!("../scenarios/fall_and_get_up.toml"),
+    ),
 ];
 
 /// Names of the built-in scenarios, in a fixed order.

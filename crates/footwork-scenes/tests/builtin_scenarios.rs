@@ -59,4 +59,5 @@ builtin_tests!(
     bent_knee,
     leap_spin,
     walk_to_run,
+    fall_and_get_up,
 );
