@@ -38,6 +38,111 @@
 #include <stdint.h>
 
 /**
+ * State (`footwork_embed::codes::STATE`): the walking stages (standing, walking).
+ */
+#define FW_STATE_WALKING 0
+
+/**
+ * State: a running cycle.
+ */
+#define FW_STATE_RUNNING 1
+
+/**
+ * State: falling (`state_detail` an `FW_FALL_KIND_*`).
+ */
+#define FW_STATE_FALLING 2
+
+/**
+ * State: lying on the ground (`state_detail` an `FW_LYING_POSE_*`).
+ */
+#define FW_STATE_LYING 3
+
+/**
+ * State: getting up (`state_detail` an `FW_GET_UP_STAGE_*`).
+ */
+#define FW_STATE_GETTING_UP 4
+
+/**
+ * Fall kind: forward onto the hands and chest.
+ */
+#define FW_FALL_KIND_FORWARD 0
+
+/**
+ * Fall kind: back, sitting down then rolling onto the back.
+ */
+#define FW_FALL_KIND_BACKWARD 1
+
+/**
+ * Fall kind: to the character's left.
+ */
+#define FW_FALL_KIND_LEFT 2
+
+/**
+ * Fall kind: to the character's right.
+ */
+#define FW_FALL_KIND_RIGHT 3
+
+/**
+ * Fall kind: the knees buckle into a sit.
+ */
+#define FW_FALL_KIND_SIT 4
+
+/**
+ * Lying pose: face down.
+ */
+#define FW_LYING_POSE_FACE_DOWN 0
+
+/**
+ * Lying pose: face up.
+ */
+#define FW_LYING_POSE_FACE_UP 1
+
+/**
+ * Lying pose: on the left side.
+ */
+#define FW_LYING_POSE_ON_LEFT_SIDE 2
+
+/**
+ * Lying pose: on the right side.
+ */
+#define FW_LYING_POSE_ON_RIGHT_SIDE 3
+
+/**
+ * Lying pose: sitting.
+ */
+#define FW_LYING_POSE_SITTING 4
+
+/**
+ * Get-up stage: rolling from a side onto the front.
+ */
+#define FW_GET_UP_STAGE_ROLL 0
+
+/**
+ * Get-up stage: hands under the shoulders, knees drawn in.
+ */
+#define FW_GET_UP_STAGE_PLACE_HANDS 1
+
+/**
+ * Get-up stage: pushing up onto the hands and knees.
+ */
+#define FW_GET_UP_STAGE_PUSH_UP 2
+
+/**
+ * Get-up stage: sitting up.
+ */
+#define FW_GET_UP_STAGE_SIT_UP 3
+
+/**
+ * Get-up stage: onto a knee, the other foot forward.
+ */
+#define FW_GET_UP_STAGE_KNEEL 4
+
+/**
+ * Get-up stage: rising to standing.
+ */
+#define FW_GET_UP_STAGE_STAND 5
+
+/**
  * Foot index of the left foot (`feet[0]`; `footwork_embed::codes::FOOT`).
  */
 #define FW_FOOT_LEFT 0
@@ -446,6 +551,21 @@ typedef struct FwCharacterFrame {
    * 1 once a path command's goal is reached, else 0.
    */
   uint32_t goal_reached;
+  /**
+   * The gait controller's state: `FW_STATE_WALKING`, `FW_STATE_RUNNING`,
+   * `FW_STATE_FALLING`, `FW_STATE_LYING` or `FW_STATE_GETTING_UP`.
+   */
+  int32_t state;
+  /**
+   * The state's detail: falling, its `FW_FALL_KIND_*`; lying, its `FW_LYING_POSE_*`;
+   * getting up, its `FW_GET_UP_STAGE_*`; -1 walking or running.
+   */
+  int32_t state_detail;
+  /**
+   * Progress through the fall, the lying or the get-up stage, 0 to 1 (0 walking or
+   * running).
+   */
+  double state_phase;
 } FwCharacterFrame;
 
 /**

@@ -127,6 +127,49 @@ pub extern "C" fn fw_gait_name(gait: i32) -> *const c_char {
         .as_ptr()
 }
 
+/// State (`footwork_embed::codes::STATE`): the walking stages (standing, walking).
+pub const FW_STATE_WALKING: i32 = 0;
+/// State: a running cycle.
+pub const FW_STATE_RUNNING: i32 = 1;
+/// State: falling (`state_detail` an `FW_FALL_KIND_*`).
+pub const FW_STATE_FALLING: i32 = 2;
+/// State: lying on the ground (`state_detail` an `FW_LYING_POSE_*`).
+pub const FW_STATE_LYING: i32 = 3;
+/// State: getting up (`state_detail` an `FW_GET_UP_STAGE_*`).
+pub const FW_STATE_GETTING_UP: i32 = 4;
+/// Fall kind: forward onto the hands and chest.
+pub const FW_FALL_KIND_FORWARD: i32 = 0;
+/// Fall kind: back, sitting down then rolling onto the back.
+pub const FW_FALL_KIND_BACKWARD: i32 = 1;
+/// Fall kind: to the character's left.
+pub const FW_FALL_KIND_LEFT: i32 = 2;
+/// Fall kind: to the character's right.
+pub const FW_FALL_KIND_RIGHT: i32 = 3;
+/// Fall kind: the knees buckle into a sit.
+pub const FW_FALL_KIND_SIT: i32 = 4;
+/// Lying pose: face down.
+pub const FW_LYING_POSE_FACE_DOWN: i32 = 0;
+/// Lying pose: face up.
+pub const FW_LYING_POSE_FACE_UP: i32 = 1;
+/// Lying pose: on the left side.
+pub const FW_LYING_POSE_ON_LEFT_SIDE: i32 = 2;
+/// Lying pose: on the right side.
+pub const FW_LYING_POSE_ON_RIGHT_SIDE: i32 = 3;
+/// Lying pose: sitting.
+pub const FW_LYING_POSE_SITTING: i32 = 4;
+/// Get-up stage: rolling from a side onto the front.
+pub const FW_GET_UP_STAGE_ROLL: i32 = 0;
+/// Get-up stage: hands under the shoulders, knees drawn in.
+pub const FW_GET_UP_STAGE_PLACE_HANDS: i32 = 1;
+/// Get-up stage: pushing up onto the hands and knees.
+pub const FW_GET_UP_STAGE_PUSH_UP: i32 = 2;
+/// Get-up stage: sitting up.
+pub const FW_GET_UP_STAGE_SIT_UP: i32 = 3;
+/// Get-up stage: onto a knee, the other foot forward.
+pub const FW_GET_UP_STAGE_KNEEL: i32 = 4;
+/// Get-up stage: rising to standing.
+pub const FW_GET_UP_STAGE_STAND: i32 = 5;
+
 /// Foot index of the left foot (`feet[0]`; `footwork_embed::codes::FOOT`).
 pub const FW_FOOT_LEFT: u32 = 0;
 /// Foot index of the right foot (`feet[1]`).
@@ -286,6 +329,15 @@ pub struct FwCharacterFrame {
     pub fallen: u32,
     /// 1 once a path command's goal is reached, else 0.
     pub goal_reached: u32,
+    /// The gait controller's state: `FW_STATE_WALKING`, `FW_STATE_RUNNING`,
+    /// `FW_STATE_FALLING`, `FW_STATE_LYING` or `FW_STATE_GETTING_UP`.
+    pub state: i32,
+    /// The state's detail: falling, its `FW_FALL_KIND_*`; lying, its `FW_LYING_POSE_*`;
+    /// getting up, its `FW_GET_UP_STAGE_*`; -1 walking or running.
+    pub state_detail: i32,
+    /// Progress through the fall, the lying or the get-up stage, 0 to 1 (0 walking or
+    /// running).
+    pub state_phase: f64,
 }
 
 /// A footstep event ([`fw_world_drain_events`]).
@@ -374,6 +426,9 @@ pub(crate) fn character_frame(f: &CharacterFrame, goal_reached: bool) -> FwChara
         slips: f.slips,
         fallen: u32::from(f.fall_time_s.is_some()),
         goal_reached: u32::from(goal_reached),
+        state: codes::state(f.controller.state),
+        state_detail: codes::state_detail(f.controller.state),
+        state_phase: f.controller.phase,
     }
 }
 

@@ -564,6 +564,9 @@ fn parameters_by_name_are_a_scenario_files_for_the_same_names() {
         let mut got = f64::NAN;
         let s = unsafe { fw_character_get_param(w.0, 0, name.as_ptr(), &mut got) };
         assert_eq!(s, FwStatus::Ok, "{}: {}", spec.name, w.error());
+        // The one default a host's character has of its own: the get-up on
+        // (`footwork_embed::params::HOST_GET_UP`); a file's is off.
+        let expected = if spec.name == "get_up" { 1.0 } else { expected };
         assert_eq!(got, expected, "{}", spec.name);
         compared += 1;
     }
