@@ -48,6 +48,7 @@ pub mod bvh;
 pub mod csv;
 pub mod error;
 pub mod export;
+mod fall_pose;
 mod foot_roll;
 mod gait_blend;
 pub mod gltf;

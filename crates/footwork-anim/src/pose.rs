@@ -951,6 +951,10 @@ fn pose_into_buffers(
             local[j] = q;
         }
     }
+    // Down (falling, lying, getting up): the limbs and head of `fall_pose.rs`.
+    if frame.controller.state.is_down() {
+        crate::fall_pose::pose_down(skeleton, frame, pose);
+    }
     pose.root_translation_world_m = com;
     Ok(())
 }

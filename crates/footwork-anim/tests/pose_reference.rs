@@ -430,6 +430,11 @@ fn check(
     what: &str,
     worst: &mut Worst,
 ) {
+    // A character that is down is posed by fall_pose.rs (tests/fall_pose.rs), which this
+    // reference does not implement.
+    if frame.controller.state.is_down() {
+        return;
+    }
     let expected = reference::pose(skeleton, frame, style);
     let got = pose_from_frame(skeleton, frame, style).unwrap_or_else(|e| panic!("{what}: {e}"));
     // pose_into into a buffer that held another frame must give the same pose.

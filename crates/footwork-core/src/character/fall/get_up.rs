@@ -52,6 +52,10 @@ pub(super) struct StagePlan {
 /// half thickness (the default humanoid's chest radius, 0.13 l), so the trunk rests on it.
 pub(super) const LYING_PELVIS_HEIGHT: f64 = 0.13;
 
+/// How much higher the pelvis lies on a side than face down, in leg lengths: the
+/// shoulder's offset and radius (0.18 + 0.045 l, the humanoid's) over the chest's 0.13 l.
+const SIDE_LYING_LIFT: f64 = 0.18 + 0.045 - LYING_PELVIS_HEIGHT;
+
 /// The pelvis over the knees on hands and knees, in leg lengths: the thigh (0.47 l) over a
 /// knee's radius (0.05 l).
 const KNEELING_PELVIS_HEIGHT: f64 = 0.52;
@@ -139,8 +143,8 @@ pub(super) fn stage_plan(
             end: Key {
                 pelvis: [-0.05, LYING_PELVIS_HEIGHT],
                 hands: [[0.38, 0.2], [0.38, -0.2]],
-                knees: [[-0.30, hw], [-0.30, -hw]],
-                feet: [[-0.76, hw], [-0.76, -hw]],
+                knees: [[-0.15, hw], [-0.15, -hw]],
+                feet: [[-0.61, hw], [-0.61, -hw]],
                 ..start
             },
             duration_s: 0.6,
@@ -149,7 +153,7 @@ pub(super) fn stage_plan(
         // Hands and knees push the pelvis up over the knees, the trunk level.
         GetUpStage::PushUp => StagePlan {
             end: Key {
-                pelvis: [-0.30, KNEELING_PELVIS_HEIGHT],
+                pelvis: [-0.15, KNEELING_PELVIS_HEIGHT],
                 pitch_deg: 80.0,
                 ..start
             },
@@ -177,10 +181,10 @@ pub(super) fn stage_plan(
         // rises; the right knee and foot carry it, the hands lift.
         GetUpStage::Kneel if face_down => StagePlan {
             end: Key {
-                pelvis: [-0.25, 0.55],
+                pelvis: [-0.10, 0.55],
                 pitch_deg: 55.0,
-                knees: [[-0.05, hw], start.knees[1]],
-                feet: [[0.15, hw], start.feet[1]],
+                knees: [[0.05, hw], start.knees[1]],
+                feet: [[0.30, hw], start.feet[1]],
                 ..start
             },
             duration_s: 0.7,
@@ -320,7 +324,10 @@ impl Character {
             key.roll_deg,
             tilt_to(f.place_normal),
         );
-        let mut com = DVec3::new(pelvis.x, base + key.pelvis[1] * l, pelvis.z);
+        // On a side the trunk rests on a shoulder: the pelvis is higher by the shoulder's
+        // reach, in proportion to how far the trunk is rolled (so a roll moves it smoothly).
+        let side_lift = SIDE_LYING_LIFT * libm::sin(key.roll_deg.to_radians()).abs();
+        let mut com = DVec3::new(pelvis.x, base + (key.pelvis[1] + side_lift) * l, pelvis.z);
         let lift = super::lying::clearance_lift(ctx, com, orientation, l);
         if lift > 0.0 {
             com.y += lift;
@@ -419,6 +426,8 @@ impl Character {
             };
             foot.slipping = false;
             foot.impulse_n_s = DVec3::ZERO;
+            let p = foot.pos_world;
+            foot.surface_normal = ctx.surface.at(p.x, p.z).normal;
         }
         for side in Side::BOTH {
             let hip = self.hip_pos_world(side);

@@ -12,17 +12,22 @@ use crate::character::{Character, StepContext};
 use crate::terrain::VOID_HEIGHT_M;
 
 /// The trunk's points that rest on the ground, body frame, in leg rest lengths: the pelvis
-/// (the CoM), the chest and the head, where the default humanoid has them
-/// (footwork-anim's `RawSkeleton::humanoid`: chest 0.27 l, head 0.55 l above the pelvis).
-pub const BODY_POINTS: [DVec3; 3] = [
+/// (the CoM), the chest, the head, the shoulders and the hip joints, where the default
+/// humanoid has them (footwork-anim's `RawSkeleton::humanoid`: chest 0.27 l and head 0.55 l
+/// above the pelvis, shoulders 0.43 l up and 0.18 l out, hips 0.1 l out).
+pub const BODY_POINTS: [DVec3; 7] = [
     DVec3::new(0.0, 0.0, 0.0),
     DVec3::new(0.0, 0.27, 0.0),
     DVec3::new(0.0, 0.55, 0.0),
+    DVec3::new(0.18, 0.43, 0.0),
+    DVec3::new(-0.18, 0.43, 0.0),
+    DVec3::new(0.1, 0.0, 0.0),
+    DVec3::new(-0.1, 0.0, 0.0),
 ];
 
 /// Each of [`BODY_POINTS`]' distance from the surface when it rests on it, in leg rest
-/// lengths: the humanoid's display radii of the pelvis, the chest and the head.
-pub const BODY_POINT_RADII: [f64; 3] = [0.12, 0.13, 0.09];
+/// lengths: the humanoid's display radii of those joints.
+pub const BODY_POINT_RADII: [f64; 7] = [0.12, 0.13, 0.09, 0.045, 0.045, 0.065, 0.065];
 
 /// How long the body takes to settle from the end of a fall into its rest pose, s.
 const SETTLE_S: f64 = 0.3;

@@ -46,6 +46,10 @@ const SIT_LEAN_DEG: f64 = 20.0;
 /// Distance from the pelvis to the trunk's centre of mass rolling back, in leg lengths.
 const TRUNK_RADIUS: f64 = 0.3;
 
+/// How far ahead of the shoulders, along the fall, the hands reach for the ground, in leg
+/// rest lengths.
+const HAND_REACH_AHEAD: f64 = 0.3;
+
 /// A topple leaning past this (rad, about 110 degrees) with no body point on the surface
 /// has nothing under it: it goes on ballistic.
 const TOPPLE_LIMIT_RAD: f64 = 1.9;
@@ -231,6 +235,7 @@ impl Character {
             }
         }
         self.update_leg_lengths();
+        self.reach_hands(ctx);
         let fm = &mut self.state.fall;
         fm.lean_rad = lean;
         fm.lean_rate_rps = rate;
@@ -271,6 +276,7 @@ impl Character {
             }
         }
         self.update_leg_lengths();
+        self.reach_hands(ctx);
         let v = self.state.body.vel.y;
         self.state.fall.phase = 0.0;
         if clearance_lift(ctx, pos, orientation, l) >= 0.0 {
@@ -351,6 +357,21 @@ impl Character {
             let forward = self.state.fall.place_forward;
             self.come_to_rest(ctx, LyingPose::FaceUp, forward);
         }
+    }
+
+    /// Where the hands reach while the body topples or flies: the surface under each
+    /// shoulder, [`HAND_REACH_AHEAD`] further along the fall (the pose's arms reach for it).
+    fn reach_hands(&mut self, ctx: &StepContext) {
+        let l = self.params.leg_rest_length_m;
+        let b = self.state.body;
+        let d = self.state.fall.direction;
+        for (i, side) in [1.0, -1.0].into_iter().enumerate() {
+            let shoulder = b.pos + b.orientation * (DVec3::new(0.18 * side, 0.43, 0.0) * l);
+            let p = shoulder + d * (HAND_REACH_AHEAD * l);
+            self.state.fall.hands_world[i] = DVec3::new(p.x, ctx.surface.height(p.x, p.z), p.z);
+        }
+        self.state.fall.hands_loaded = [false; 2];
+        self.state.fall.knees_loaded = [false; 2];
     }
 
     /// Each foot's leg length (hip to foot), after the body or the feet moved.
