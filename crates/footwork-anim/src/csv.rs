@@ -3,20 +3,24 @@
 
 use std::fmt::Write;
 
-use footwork_core::{CharacterFrame, FootContact, GaitPhase, Side, SupportBody, World};
+use footwork_core::{
+    CharacterFrame, Controller, FallKind, FootContact, GaitPhase, GetUpStage, LyingPose, Side,
+    SupportBody, World,
+};
 
 use crate::record::Recording;
 
 /// Version of the column layout in [`CSV_HEADER`], stated in `docs/formats.md`: raised when a
 /// column is added, removed or changes meaning.
-pub const CSV_LAYOUT_VERSION: u32 = 3;
+pub const CSV_LAYOUT_VERSION: u32 = 4;
 
 /// The header line (without the newline), column names with their units.
 pub const CSV_HEADER: &str =
     "frame,time_s,character,com_x_m,com_y_m,com_z_m,com_vx_mps,com_vy_mps,com_vz_mps,\
 quat_w,quat_x,quat_y,quat_z,phase,gait,fallen,\
 left_x_m,left_y_m,left_z_m,left_contact,left_slipping,left_support,left_leg_length_m,\
-right_x_m,right_y_m,right_z_m,right_contact,right_slipping,right_support,right_leg_length_m";
+right_x_m,right_y_m,right_z_m,right_contact,right_slipping,right_support,right_leg_length_m,\
+state,state_detail,state_phase";
 
 fn contact_name(c: FootContact) -> &'static str {
     match c {
@@ -38,6 +42,46 @@ fn phase_name(f: &CharacterFrame) -> &'static str {
         GaitPhase::Stepping { swing: Side::Left } => "swing_left",
         GaitPhase::Stepping { swing: Side::Right } => "swing_right",
         GaitPhase::Flight => "flight",
+    }
+}
+
+/// The `state` and `state_detail` columns: the gait controller's state and its fall kind,
+/// lying pose or get-up stage (empty walking or running).
+fn state_names(c: Controller) -> (&'static str, &'static str) {
+    match c {
+        Controller::Walking => ("walking", ""),
+        Controller::Running => ("running", ""),
+        Controller::Falling { kind } => (
+            "falling",
+            match kind {
+                FallKind::Forward => "forward",
+                FallKind::Backward => "backward",
+                FallKind::Sideways { side: Side::Left } => "left",
+                FallKind::Sideways { side: Side::Right } => "right",
+                FallKind::Sit => "sit",
+            },
+        ),
+        Controller::Lying { pose } => (
+            "lying",
+            match pose {
+                LyingPose::FaceDown => "face_down",
+                LyingPose::FaceUp => "face_up",
+                LyingPose::OnSide { side: Side::Left } => "on_left_side",
+                LyingPose::OnSide { side: Side::Right } => "on_right_side",
+                LyingPose::Sitting => "sitting",
+            },
+        ),
+        Controller::GettingUp { stage, .. } => (
+            "getting_up",
+            match stage {
+                GetUpStage::Roll => "roll",
+                GetUpStage::PlaceHands => "place_hands",
+                GetUpStage::PushUp => "push_up",
+                GetUpStage::SitUp => "sit_up",
+                GetUpStage::Kneel => "kneel",
+                GetUpStage::Stand => "stand",
+            },
+        ),
     }
 }
 
@@ -150,6 +194,8 @@ fn csv_row(out: &mut String, frame: u64, character: usize, f: &CharacterFrame) {
         }
         let _ = write!(out, ",{:.6}", foot.leg_length_m);
     }
+    let (state, detail) = state_names(f.controller.state);
+    let _ = write!(out, ",{state},{detail},{:.6}", f.controller.phase);
     out.push('\n');
 }
 
@@ -169,7 +215,7 @@ mod tests {
         let lines: Vec<&str> = text.lines().collect();
         assert_eq!(lines.len(), rec.frame_count() + 1);
         let columns = lines[0].split(',').count();
-        assert_eq!(columns, 30);
+        assert_eq!(columns, 33);
         for (i, line) in lines[1..].iter().enumerate() {
             let fields: Vec<&str> = line.split(',').collect();
             assert_eq!(fields.len(), columns);
