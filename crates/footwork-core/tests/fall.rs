@@ -35,6 +35,8 @@ struct Run {
     standing_s: Option<f64>,
     worst_below_m: f64,
     worst_skate_m: f64,
+    /// Which point (body points, then hands, knees, feet) and when.
+    worst_below_at: (usize, f64),
     worst_dv_mps: f64,
     worst_dv_at_s: f64,
     stepped_since_up: bool,
@@ -88,13 +90,15 @@ fn record(w: &mut World, seconds: f64) -> Run {
         }
         if down {
             // Body points and weight-bearing contacts against the surface.
-            for p in BODY_POINTS {
-                let q = s.body.pos + s.body.orientation * (p * l);
-                run.worst_below_m = run.worst_below_m.max(terrain.height(q.x, q.z) - q.y);
-            }
+            let points = BODY_POINTS.map(|p| s.body.pos + s.body.orientation * (p * l));
             let contacts = s.fall.hands_world.iter().chain(&s.fall.knees_world);
-            for p in contacts.chain(s.feet.iter().map(|f| &f.pos_world)) {
-                run.worst_below_m = run.worst_below_m.max(terrain.height(p.x, p.z) - p.y);
+            let feet = s.feet.iter().map(|f| &f.pos_world);
+            for (i, q) in points.iter().chain(contacts).chain(feet).enumerate() {
+                let below = terrain.height(q.x, q.z) - q.y;
+                if below > run.worst_below_m {
+                    run.worst_below_m = below;
+                    run.worst_below_at = (i, t);
+                }
             }
             // Lying still: the trunk rests on the surface (its nearest point at its radius).
             if matches!(s.controller, Controller::Lying { .. }) && s.fall.time_in_state_s > 0.35 {
@@ -441,4 +445,45 @@ fn pushed_off_a_ledge_into_the_void_it_stays_down() {
         s.controller
     );
     assert!(s.body.pos.y < -100.0, "{:?}", s.body.pos);
+}
+
+#[test]
+fn on_stairs_it_comes_to_rest_on_the_steps() {
+    // 5 steps of 0.15 m x 0.3 m from z = 2 m, a landing, 5 down; standing on the third tread.
+    let stairs = || Terrain {
+        pieces: vec![
+            TerrainPiece::Flat { height_m: 0.0 },
+            TerrainPiece::Stairs {
+                start_xz: DVec2::new(0.0, 2.0),
+                heading_rad: 0.0,
+                rise_m: 0.15,
+                run_m: 0.3,
+                steps_up: 5,
+                top_length_m: 1.0,
+                steps_down: 5,
+            },
+        ],
+    };
+    for k in 0..8 {
+        let dir = 45.0 * k as f64;
+        let mut w = pushed_world(stairs(), DVec2::new(0.0, 2.75), 0.0, dir, 450.0);
+        let run = record(&mut w, 16.0);
+        println!(
+            "stairs {dir:5.0} deg: {:?} {:?} lying +{:.2} s, standing {:?}, under {:.3} m",
+            run.kind,
+            run.pose,
+            run.lying_s.unwrap() - run.fall_s.unwrap(),
+            run.standing_s,
+            run.worst_below_m
+        );
+        assert!(
+            run.lying_s.unwrap() - run.fall_s.unwrap() <= 3.0,
+            "{dir}: {run:?}"
+        );
+        assert!(
+            run.worst_below_m <= BELOW_SURFACE_TOLERANCE_M,
+            "{dir}: {run:?}"
+        );
+        assert!(run.worst_skate_m <= 1e-9, "{dir}: {run:?}");
+    }
 }

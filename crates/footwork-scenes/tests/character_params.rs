@@ -39,6 +39,7 @@ fall_height_fraction = 0.4
 fall_tilt_rad = 0.9
 turn_rate_rps = 1.2
 max_speed_mps = 2.5
+get_up = true
 step_trigger_margin_m = 0.05
 [characters.leg.spring_damper]
 frequency_hz = 2.5
@@ -82,6 +83,7 @@ fn every_character_param_is_read_from_toml() {
         fall_tilt_rad: 0.9,
         turn_rate_rps: 1.2,
         max_speed_mps: 2.5,
+        get_up: true,
         step_trigger_margin_m: 0.05,
     };
     assert_eq!(params_of(EVERY_FIELD), expected);

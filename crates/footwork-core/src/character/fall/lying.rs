@@ -55,6 +55,13 @@ impl Character {
     /// The fall is over: the body starts settling into rest pose `pose` at the surface under
     /// its CoM, its place's `u` `forward`.
     pub(super) fn come_to_rest(&mut self, ctx: &StepContext, pose: LyingPose, forward: DVec3) {
+        // A point that went into the surface in the impact's step (the ground rose under it:
+        // a step's edge) is put back on it.
+        let l = self.params.leg_rest_length_m;
+        let lift = clearance_lift(ctx, self.state.body.pos, self.state.body.orientation, l);
+        if lift > 0.0 {
+            self.state.body.pos.y += lift;
+        }
         let b = self.state.body;
         let at = ctx.surface.at(b.pos.x, b.pos.z);
         let f = &mut self.state.fall;
@@ -85,6 +92,9 @@ impl Character {
         placed.orientation = crate::body::quat_from_rotation_vector(turn * s) * f.start_orientation;
         for i in 0..2 {
             placed.feet[i] = f.start_feet_world[i] + (rest.feet[i] - f.start_feet_world[i]) * s;
+            // Over the surface on the way (a step's edge between the two).
+            let q = placed.feet[i];
+            placed.feet[i].y = q.y.max(ctx.surface.height(q.x, q.z));
         }
         if s >= 1.0 {
             placed = rest;

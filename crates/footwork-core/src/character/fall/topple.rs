@@ -304,6 +304,9 @@ impl Character {
         placed.orientation = quat_from_rotation_vector(turn * smoothstep(s)) * f.start_orientation;
         for i in 0..2 {
             placed.feet[i] = f.start_feet_world[i] + (sit.feet[i] - f.start_feet_world[i]) * drop;
+            // Over the surface on the way (a step's edge between the two).
+            let q = placed.feet[i];
+            placed.feet[i].y = q.y.max(ctx.surface.height(q.x, q.z));
         }
         // The feet slide out in front as the pelvis drops: they bear no weight.
         let loads = super::get_up::Loads {
