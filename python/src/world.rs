@@ -322,7 +322,11 @@ impl World {
     /// `CODES["phase"]`, 0 standing, 1 stepping, 2 flight), `swing_foot` (N: the stepping
     /// foot, `CODES["foot"]`, 0 left, 1 right; -1 when not stepping), `gait` (N:
     /// `CODES["gait"]`, 0 standing, 1 walking, 2 running, the index in `footwork.GAITS`),
-    /// `fallen` (N bool), `steps` (N), `slips` (N), `heading_rad` (N), and `time_s`.
+    /// `fallen` (N bool), `steps` (N), `slips` (N), `heading_rad` (N), `state` (N: the gait
+    /// controller's `CODES["state"]`, 0 walking, 1 running, 2 falling, 3 lying, 4 getting
+    /// up), `state_detail` (N: falling its `CODES["fall_kind"]`, lying its
+    /// `CODES["lying_pose"]`, getting up its `CODES["get_up_stage"]`; -1 otherwise),
+    /// `state_phase` (N: progress through that state or stage, 0 to 1), and `time_s`.
     fn state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let n = self.sim.character_count();
         let mut com = Array2::<f64>::zeros((n, 3));
@@ -343,6 +347,9 @@ impl World {
         let mut steps = Array1::<u32>::zeros(n);
         let mut slips = Array1::<u32>::zeros(n);
         let mut heading = Array1::<f64>::zeros(n);
+        let mut state = Array1::<u8>::zeros(n);
+        let mut state_detail = Array1::<i8>::zeros(n);
+        let mut state_phase = Array1::<f64>::zeros(n);
         for (i, f) in self.sim.frames().enumerate() {
             for k in 0..3 {
                 com[[i, k]] = f.com_pos_world[k];
@@ -372,6 +379,10 @@ impl World {
             steps[i] = f.steps;
             slips[i] = f.slips;
             heading[i] = f.heading_rad;
+            state[i] = small(codes::state(f.controller.state));
+            state_detail[i] =
+                i8::try_from(codes::state_detail(f.controller.state)).unwrap_or(i8::MAX);
+            state_phase[i] = f.controller.phase;
         }
         let d = PyDict::new(py);
         d.set_item("time_s", self.sim.world().time_s())?;
@@ -393,6 +404,9 @@ impl World {
         d.set_item("steps", steps.into_pyarray(py))?;
         d.set_item("slips", slips.into_pyarray(py))?;
         d.set_item("heading_rad", heading.into_pyarray(py))?;
+        d.set_item("state", state.into_pyarray(py))?;
+        d.set_item("state_detail", state_detail.into_pyarray(py))?;
+        d.set_item("state_phase", state_phase.into_pyarray(py))?;
         Ok(d)
     }
 

@@ -11,7 +11,18 @@ HEADER = Path(__file__).resolve().parents[2] / "crates/footwork-capi/include/foo
 
 def test_every_code_is_the_c_librarys():
     header = HEADER.read_text()
-    assert set(fw.CODES) == {"phase", "foot", "gait", "contact", "support", "event_kind"}
+    assert set(fw.CODES) == {
+        "phase",
+        "foot",
+        "gait",
+        "contact",
+        "support",
+        "event_kind",
+        "state",
+        "fall_kind",
+        "lying_pose",
+        "get_up_stage",
+    }
     for table, values in fw.CODES.items():
         for name, code in values.items():
             c = f"FW_{table}_{name}".upper()

@@ -108,6 +108,31 @@ def test_pushes_move_a_standing_character():
     assert s["velocity_mps"][0, 2] == pytest.approx(30.0 / 70.0, rel=0.35)
 
 
+def test_a_knocked_down_character_lies_then_gets_up_by_default():
+    # 450 N s forward (6.4 m/s on 70 kg): it falls face down, lies, gets up (a host's
+    # character has get_up on) and stands; the state says which, with its detail and phase.
+    w = fw.World()
+    w.add_character()
+    w.stand()
+    w.step(100)
+    w.push((0.0, 0.0, 4500.0), 0.1)
+    codes = fw.CODES["state"]
+    seen = []
+    for _ in range(800):
+        w.step(1)
+        s = w.state()
+        state = int(s["state"][0])
+        if not seen or seen[-1][0] != state:
+            seen.append((state, int(s["state_detail"][0])))
+        assert 0.0 <= float(s["state_phase"][0]) <= 1.0
+    states = [st for st, _ in seen]
+    assert states[:4] == [codes["walking"], codes["falling"], codes["lying"], codes["getting_up"]]
+    assert states[-1] == codes["walking"]
+    assert (codes["falling"], fw.CODES["fall_kind"]["forward"]) in seen
+    assert (codes["lying"], fw.CODES["lying_pose"]["face_down"]) in seen
+    assert bool(w.state()["fallen"][0])
+
+
 def test_poses_of_every_character():
     w = grid_world(3)
     w.step(30)
