@@ -575,3 +575,55 @@ fn parameters_by_name_are_a_scenario_files_for_the_same_names() {
     unsafe { fw_character_get_param(w.0, 0, c"leg.spring_damper.frequency_hz".as_ptr(), &mut f) };
     assert!((f - 3.0 / 0.9).abs() < 1e-12, "3 Hz scaled to the leg: {f}");
 }
+
+/// A host's character knocked down: the frames say falling (forward), lying (face down),
+/// getting up (its stages) and walking again, with a phase in [0, 1]; `fallen` stays 1.
+#[test]
+fn a_knocked_down_character_reports_its_fall_lying_and_get_up_in_the_frame() {
+    let w = World::new();
+    let mut id = 99;
+    let s = unsafe { fw_world_add_character(w.0, null(), null(), null(), 0, &mut id) };
+    assert_eq!(s, FwStatus::Ok, "{}", w.error());
+    assert_eq!(unsafe { fw_world_step(w.0, 100) }, FwStatus::Ok);
+    // 450 N s forward: 6.4 m/s on the default 70 kg, beyond any recovery step.
+    let force = FwVec3 {
+        x: 0.0,
+        y: 0.0,
+        z: 4500.0,
+    };
+    let zero = FwVec3 {
+        x: 0.0,
+        y: 0.0,
+        z: 0.0,
+    };
+    assert_eq!(
+        unsafe { fw_character_push(w.0, 0, force, 0.1, zero) },
+        FwStatus::Ok
+    );
+    let mut seen: Vec<(i32, i32)> = Vec::new();
+    for _ in 0..800 {
+        assert_eq!(unsafe { fw_world_step(w.0, 1) }, FwStatus::Ok);
+        let f = w.frames()[0];
+        assert!((0.0..=1.0).contains(&f.state_phase), "{}", f.state_phase);
+        if seen.last().map(|s| s.0) != Some(f.state) {
+            seen.push((f.state, f.state_detail));
+        }
+    }
+    let states: Vec<i32> = seen.iter().map(|s| s.0).collect();
+    assert_eq!(
+        states,
+        [
+            FW_STATE_WALKING,
+            FW_STATE_FALLING,
+            FW_STATE_LYING,
+            FW_STATE_GETTING_UP,
+            FW_STATE_WALKING
+        ],
+        "{seen:?}"
+    );
+    assert_eq!(seen[1].1, FW_FALL_KIND_FORWARD);
+    assert_eq!(seen[2].1, FW_LYING_POSE_FACE_DOWN);
+    assert_eq!(seen[3].1, FW_GET_UP_STAGE_PLACE_HANDS);
+    assert_eq!(seen[4].1, -1);
+    assert_eq!(w.frames()[0].fallen, 1);
+}
