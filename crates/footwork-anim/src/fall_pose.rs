@@ -8,7 +8,8 @@
 //! - Arms: a two-bone IK from the shoulder to a wrist target, the elbow bent up: falling,
 //!   the hands reach toward the ground ahead of the fall (the way it goes, below the
 //!   shoulder), to take the first impact; lying and getting up, the wrist goes over the
-//!   core's hand contact (a hand's radius above it).
+//!   core's hand contact (a hand's radius above it); rising to stand, back to the walking
+//!   pose's arms.
 //! - Head: follows the chest (the walking pose keeps it level, which lying would not).
 //!
 //! Every changed joint's world transform and local rotation is set again (a rotation's
@@ -105,6 +106,33 @@ fn resolve_limb(
     pose.world[c].rotation = end;
 }
 
+/// Turns the limb `joints` (its first joint fixed) toward the rotations `toward` by
+/// `weight` (a normalised blend of the quaternions), placing the two joints below it again
+/// from their rest offsets.
+fn blend_limb_toward(
+    pose: &mut Pose,
+    skeleton: &Skeleton,
+    joints: [usize; 3],
+    toward: [crate::pose::JointTransform; 3],
+    weight: f64,
+) {
+    for (j, t) in joints.iter().zip(toward) {
+        let q = pose.world[*j].rotation;
+        let b = if q.dot(t.rotation) < 0.0 {
+            -t.rotation
+        } else {
+            t.rotation
+        };
+        pose.world[*j].rotation = (q * (1.0 - weight) + b * weight).normalize();
+    }
+    let offsets = skeleton.rest_offsets_m();
+    for k in 1..3 {
+        let (parent, j) = (joints[k - 1], joints[k]);
+        pose.world[j].translation_m =
+            pose.world[parent].translation_m + pose.world[parent].rotation * offsets[j];
+    }
+}
+
 /// The pose of a character that is down, over the walking pose `pose` of `frame`.
 pub(crate) fn pose_down(skeleton: &Skeleton, frame: &CharacterFrame, pose: &mut Pose) {
     let h = *skeleton.humanoid_joints();
@@ -165,7 +193,20 @@ pub(crate) fn pose_down(skeleton: &Skeleton, frame: &CharacterFrame, pose: &mut 
         } else {
             c.hands_world[s] + up * (WRIST_OVER_CONTACT * l)
         };
-        resolve_limb(pose, [h.arm[s], h.fore_arm[s], h.hand[s]], target, up, true);
+        let joints = [h.arm[s], h.fore_arm[s], h.hand[s]];
+        let walking = pose.clone_limb(joints);
+        resolve_limb(pose, joints, target, up, true);
+        // Rising to stand the arms come back to the walking pose's (so the standing
+        // balance's first frame has the arms this one ends with).
+        if let footwork_core::Controller::GettingUp {
+            stage: footwork_core::GetUpStage::Stand,
+            ..
+        } = c.state
+        {
+            let t = c.phase.clamp(0.0, 1.0);
+            let walk_weight = t * t * (3.0 - 2.0 * t);
+            blend_limb_toward(pose, skeleton, joints, walking, walk_weight);
+        }
     }
     // The head with the chest.
     let chest = pose.world[h.chest];
