@@ -842,9 +842,10 @@ enum FwStatus fw_character_joint_parents(struct FwWorld *world,
                                          size_t *out_count);
 
 /**
- * Writes joint `joint`'s name ("hips", "left_knee", ...) as a NUL-terminated string to
- * `out` (`capacity` bytes) and its length without the NUL to `out_len`; too small: only the
- * length, and `FW_STATUS_BUFFER_TOO_SMALL` (`capacity` must be at least `len + 1`).
+ * Writes joint `joint`'s name ("Hips", "LeftUpLeg", "LeftLeg" (the knee), ...) as a
+ * NUL-terminated string to `out` (`capacity` bytes) and its length without the NUL to
+ * `out_len`; too small: only the length, and `FW_STATUS_BUFFER_TOO_SMALL` (`capacity` must be
+ * at least `len + 1`).
  *
  * # Safety
  * `world` is a live handle; `out` NULL or writable for `capacity` bytes; `out_len`

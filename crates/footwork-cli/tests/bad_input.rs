@@ -41,10 +41,7 @@ fn valid_probe_scenario_is_accepted() {
     let dir = Scratch::new("valid");
     dir.write("ok.toml", VALID);
     let out = footwork(&dir.0, &["run", "ok.toml", "--out", "out"]);
-    assert!(
-        out.status.code() == Some(0) || out.status.code() == Some(1),
-        "{out:?}"
-    );
+    assert_eq!(out.status.code(), Some(0), "{out:?}");
     assert!(dir.path("out/summary.json").exists());
 }
 

@@ -63,7 +63,7 @@ fn two_characters_give_one_csv_one_glb_and_a_bvh_each_when_asked() {
             "cm",
         ],
     );
-    assert!(matches!(out.status.code(), Some(0) | Some(1)), "{out:?}");
+    assert_eq!(out.status.code(), Some(0), "{out:?}");
     let s = summary(&dir, "out");
     let names: Vec<String> = s["characters"]
         .as_array()
@@ -144,7 +144,7 @@ fn animate_limits_the_glb_and_zero_writes_none() {
         &dir.0,
         &["run", "push_stand", "--out", "one", "--animate", "1"],
     );
-    assert!(matches!(out.status.code(), Some(0) | Some(1)), "{out:?}");
+    assert_eq!(out.status.code(), Some(0), "{out:?}");
     let s = summary(&dir, "one");
     assert_eq!(s["animation"]["animate_limit"], 1);
     assert_eq!(
@@ -164,7 +164,7 @@ fn animate_limits_the_glb_and_zero_writes_none() {
         &dir.0,
         &["run", "push_stand", "--out", "none", "--animate", "0"],
     );
-    assert!(matches!(out.status.code(), Some(0) | Some(1)), "{out:?}");
+    assert_eq!(out.status.code(), Some(0), "{out:?}");
     let s = summary(&dir, "none");
     assert!(!dir.path("none/animation.glb").exists());
     assert!(!s["files"]
@@ -206,7 +206,7 @@ fn the_same_run_writes_the_same_bytes() {
     let dir = Scratch::new("exports_same");
     for out in ["a", "b"] {
         let r = footwork(&dir.0, &["run", "bridge", "--out", out, "--bvh"]);
-        assert!(matches!(r.status.code(), Some(0) | Some(1)), "{r:?}");
+        assert_eq!(r.status.code(), Some(0), "{r:?}");
     }
     let s = summary(&dir, "a");
     for f in s["files"].as_array().unwrap() {
@@ -247,7 +247,7 @@ fn a_crowd_writes_the_same_small_set_of_files_as_one_character() {
     }
     dir.write("crowd.toml", &text);
     let out = footwork(&dir.0, &["run", "crowd.toml", "--out", "out"]);
-    assert!(matches!(out.status.code(), Some(0) | Some(1)), "{out:?}");
+    assert_eq!(out.status.code(), Some(0), "{out:?}");
     let s = summary(&dir, "out");
     assert_eq!(s["characters"].as_array().unwrap().len(), 60);
     let animated = s["animation"]["animated_characters"].as_array().unwrap();

@@ -41,7 +41,7 @@ fn the_csv_summary_and_report_name_the_gait_of_the_command() {
             "0",
         ],
     );
-    assert!(matches!(out.status.code(), Some(0) | Some(1)), "{out:?}");
+    assert_eq!(out.status.code(), Some(0), "{out:?}");
 
     let csv = std::fs::read_to_string(dir.path("out/trajectory.csv")).unwrap();
     let mut lines = csv.lines();

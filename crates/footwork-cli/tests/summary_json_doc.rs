@@ -44,8 +44,9 @@ fn documented_paths(doc: &str) -> BTreeSet<String> {
 fn summary_json_doc_lists_every_field_written_and_no_other() {
     let dir = Scratch::new("summary_doc");
     // push_stand has two characters, pushes and expectations: every nested table is present.
+    // push_stand holds its expectations (the pushed character recovers): exit 0.
     let out = footwork(&dir.0, &["run", "push_stand", "--out", "out"]);
-    assert!(matches!(out.status.code(), Some(0) | Some(1)), "{out:?}");
+    assert_eq!(out.status.code(), Some(0), "{out:?}");
     let summary: Value =
         serde_json::from_str(&std::fs::read_to_string(dir.path("out/summary.json")).unwrap())
             .unwrap();
@@ -72,8 +73,9 @@ fn summary_json_doc_lists_every_field_written_and_no_other() {
 #[test]
 fn run_writes_every_file_its_summary_lists() {
     let dir = Scratch::new("files");
+    // push_stand holds its expectations (the pushed character recovers): exit 0.
     let out = footwork(&dir.0, &["run", "push_stand", "--out", "out"]);
-    assert!(matches!(out.status.code(), Some(0) | Some(1)), "{out:?}");
+    assert_eq!(out.status.code(), Some(0), "{out:?}");
     let summary: Value =
         serde_json::from_str(&std::fs::read_to_string(dir.path("out/summary.json")).unwrap())
             .unwrap();
