@@ -57,12 +57,14 @@ pub(crate) fn poses_of(
     if !(t.is_finite() && t > 0.0) {
         return Err(ExportError::InvalidFrameTime);
     }
+    let mut history = crate::PoseHistory::new();
     recording
         .frames
         .iter()
         .enumerate()
         .map(|(i, f)| {
-            crate::pose::pose_from_frame(&recording.skeleton, f, style)
+            history
+                .pose(&recording.skeleton, f, style)
                 .map_err(|error| ExportError::Pose { frame: i, error })
         })
         .collect()

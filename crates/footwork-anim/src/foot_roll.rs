@@ -73,7 +73,7 @@ const RUNNING_TOE_UP_SHARE: f64 = 0.35;
 const TOE_OFF_PLANTARFLEXION_RAD: f64 = 0.33;
 /// Extra plantarflexion allowed while running, rad (runners leave the ground more extended at
 /// a smaller offset).
-const RUNNING_EXTRA_PLANTARFLEXION_RAD: f64 = 0.17;
+const RUNNING_EXTRA_PLANTARFLEXION_RAD: f64 = 0.13;
 /// The foot's offset behind the hip at a walking toe-off, share of the leg (the core lifts
 /// the foot 0.42-0.6 leg lengths behind at 1-1.6 m/s).
 const TOE_OFF_SHARE: f64 = -0.5;

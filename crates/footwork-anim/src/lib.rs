@@ -54,6 +54,7 @@ pub mod gltf;
 mod heel_rise;
 pub mod ik;
 pub mod pose;
+pub mod pose_history;
 pub mod record;
 pub mod rig;
 pub mod skeleton;
@@ -72,5 +73,6 @@ pub use ik::{IkError, TwoBoneIkJob, TwoBoneIkOutput};
 pub use pose::{
     pose_from_frame, pose_into, JointTransform, LegIkReport, Pose, PoseError, PoseStyle,
 };
+pub use pose_history::PoseHistory;
 pub use record::{record_steps, PlankPose, RecordError, Recorder, Recording, WorldGeometry};
 pub use skeleton::{HumanoidJoints, RawJoint, RawSkeleton, Skeleton, SkeletonError, MAX_JOINTS};

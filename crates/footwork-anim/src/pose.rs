@@ -99,6 +99,10 @@ pub struct LegIkReport {
     pub knee_interior_angle_rad: f64,
     /// The target was out of reach and was clamped.
     pub clamped: bool,
+    /// Where the pose puts the foot's contact point, world, m: the core's, but in the first
+    /// moments of a swing posed by a [`crate::PoseHistory`], which eases out the core's jump
+    /// at lift-off.
+    pub contact_world_m: DVec3,
     /// The foot's roll, rad: > 0 the heel raised about the ball (late stance, early swing,
     /// and whenever the leg cannot reach the foot flat), < 0 the toe raised about the heel
     /// (terminal swing, heel strike); 0 for a flat foot.
@@ -133,6 +137,7 @@ impl Default for Pose {
                 heel_rise_rad: 0.0,
                 knee_interior_angle_rad: core::f64::consts::PI,
                 clamped: false,
+                contact_world_m: DVec3::ZERO,
             }; 2],
             ik_clamped_count: 0,
         }
@@ -560,7 +565,42 @@ pub fn pose_into(
     style: &PoseStyle,
     pose: &mut Pose,
 ) -> Result<(), PoseError> {
-    let result = pose_into_buffers(skeleton, frame, style, pose);
+    pose_with(skeleton, frame, style, &Carried::of(frame), pose)
+}
+
+/// What a pose takes from the frames before its own ([`crate::PoseHistory`]); for a frame
+/// posed on its own, [`Carried::of`] it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Carried {
+    /// The share of the way from walking to running (`gait_blend.rs`), 0-1.
+    pub running_weight: f64,
+    /// Added to each foot's contact point (a swing foot's lift-off being eased out), world,
+    /// m.
+    pub foot_offset_m: [DVec3; 2],
+    /// Each foot's lift-off being eased out.
+    pub lift: [Option<crate::pose_history::Lift>; 2],
+}
+
+impl Carried {
+    /// A frame on its own: its own walk-run weight, no offsets.
+    pub(crate) fn of(frame: &CharacterFrame) -> Self {
+        Self {
+            running_weight: running_weight(frame),
+            foot_offset_m: [DVec3::ZERO; 2],
+            lift: [None; 2],
+        }
+    }
+}
+
+/// [`pose_into`] with what `carried` brings from the frames before.
+pub(crate) fn pose_with(
+    skeleton: &Skeleton,
+    frame: &CharacterFrame,
+    style: &PoseStyle,
+    carried: &Carried,
+    pose: &mut Pose,
+) -> Result<(), PoseError> {
+    let result = pose_into_buffers(skeleton, frame, style, carried, pose);
     if result.is_err() {
         pose.local_rotations.clear();
         pose.world.clear();
@@ -722,13 +762,19 @@ fn pose_into_buffers(
     skeleton: &Skeleton,
     frame: &CharacterFrame,
     style: &PoseStyle,
+    carried: &Carried,
     pose: &mut Pose,
 ) -> Result<(), PoseError> {
     let core_body = check_frame(frame)?;
     let plan = skeleton.pose_plan();
     let com = frame.com_pos_world;
     // Walking or running, blended by the speed: the elbows, the lean and the foot's roll.
-    let (running, moving) = (running_weight(frame), moving_weight(frame));
+    let (running, moving) = (carried.running_weight, moving_weight(frame));
+    // The feet's contact points, with the offsets carried (none in stance).
+    let foot_pos = [
+        frame.feet[0].pos_world + carried.foot_offset_m[0],
+        frame.feet[1].pos_world + carried.foot_offset_m[1],
+    ];
     // The pelvis and trunk lean forward about the body's side axis (the hip joints lie on
     // it, so the legs' attachments stay where the core has them).
     let lean = style.trunk_lean_scale
@@ -754,8 +800,8 @@ fn pose_into_buffers(
     (foot[0], foot_m[0]) = foot_frame(frame.feet[0].surface_normal, sc0.0, sc0.1);
     (foot[1], foot_m[1]) = foot_frame(frame.feet[1].surface_normal, sc1.0, sc1.1);
     let mut ankle_target = [
-        frame.feet[0].pos_world - foot_m[0].y_axis * plan.legs[0].sole_y_m,
-        frame.feet[1].pos_world - foot_m[1].y_axis * plan.legs[1].sole_y_m,
+        foot_pos[0] - foot_m[0].y_axis * plan.legs[0].sole_y_m,
+        foot_pos[1] - foot_m[1].y_axis * plan.legs[1].sole_y_m,
     ];
 
     // Hip joints (children of the pelvis); their IK inputs must be finite (they are unless
@@ -792,7 +838,12 @@ fn pose_into_buffers(
             moving,
             swing_fold(
                 frame.feet[s].contact == FootContact::Stance,
-                frame.feet[s].leg_length_m,
+                // (The leg to the offset foot: at lift-off the stance leg's length.)
+                if carried.foot_offset_m[s] == DVec3::ZERO {
+                    frame.feet[s].leg_length_m
+                } else {
+                    (foot_pos[s] - frame.feet[s].hip_pos_world).length()
+                },
                 frame.leg_rest_length_m,
             ),
         );
@@ -831,6 +882,7 @@ fn pose_into_buffers(
             knee_interior_angle_rad: libm::acos(ik.cos_mid),
             clamped,
             heel_rise_rad: heel_rise[s],
+            contact_world_m: foot_pos[s],
         };
         bones[s] = leg_rotations(leg, &ik, hip[s], knee[s]);
     }
@@ -880,8 +932,7 @@ fn pose_into_buffers(
     for s in 0..2 {
         let o = 1 - s;
         // (The leg's pitch in the core's body frame: the lean does not swing the arms.)
-        let rel =
-            core_body_m.transpose() * (frame.feet[o].pos_world - com) - plan.legs[o].hip_offset_m;
+        let rel = core_body_m.transpose() * (foot_pos[o] - com) - plan.legs[o].hip_offset_m;
         // atan2(z, x) with x > 0 is atan(z / x) (libm's atan2 computes just that).
         let pitch = style.arm_swing_gain * libm::atan(rel.z / (-rel.y).max(1.0e-6));
         // sin and cos of -pitch / 2.

@@ -7,7 +7,10 @@ use std::fmt;
 use footwork_core::{CharacterFrame, SimError, Terrain, World};
 use glam::{DQuat, DVec3};
 
-use crate::pose::{pose_from_frame, Pose, PoseError, PoseStyle};
+#[cfg(doc)]
+use crate::pose::pose_from_frame;
+use crate::pose::{Pose, PoseError, PoseStyle};
+use crate::pose_history::PoseHistory;
 use crate::skeleton::{Skeleton, SkeletonError};
 
 /// A plank's pose at one frame.
@@ -49,11 +52,14 @@ impl Recording {
         self.frames.len()
     }
 
-    /// The pose of every frame (see [`pose_from_frame`]).
+    /// The pose of every frame, in order, through one [`PoseHistory`] (the walk-run blend and
+    /// the lift-offs carried from frame to frame; a frame alone is posed as by
+    /// [`pose_from_frame`]).
     pub fn poses(&self, style: &PoseStyle) -> Result<Vec<Pose>, PoseError> {
+        let mut history = PoseHistory::new();
         self.frames
             .iter()
-            .map(|f| pose_from_frame(&self.skeleton, f, style))
+            .map(|f| history.pose(&self.skeleton, f, style))
             .collect()
     }
 }

@@ -30,15 +30,16 @@ fn walk_recording(steps: u64, stride: u32) -> Recording {
     record_steps(&mut world, id, steps, stride).unwrap()
 }
 
-/// The simulated foot `side` at time `t_s` after the first frame: linear between the two
-/// recorded frames around it.
-fn foot_at(recording: &Recording, side: usize, t_s: f64) -> DVec3 {
+/// The foot `side`'s contact point as the pose has it (the simulated one, but for the first
+/// moments of a swing, where the pose eases out the core's jump at lift-off:
+/// `LegIkReport::contact_world_m`) at time `t_s` after the first frame: linear between the
+/// two recorded frames around it.
+fn foot_at(recording: &Recording, contacts: &[[DVec3; 2]], side: usize, t_s: f64) -> DVec3 {
     let step = recording.dt_s * f64::from(recording.stride);
     let x = (t_s / step).max(0.0);
     let i = (x.floor() as usize).min(recording.frames.len() - 1);
     let j = (i + 1).min(recording.frames.len() - 1);
-    let a = recording.frames[i].feet[side].pos_world;
-    let b = recording.frames[j].feet[side].pos_world;
+    let (a, b) = (contacts[i][side], contacts[j][side]);
     a + (b - a) * (x - i as f64).clamp(0.0, 1.0)
 }
 
@@ -81,6 +82,21 @@ fn worst_foot_error_m(
     assert_eq!(bvh.frames.len(), expected_frames, "{fps:?}");
     assert!((bvh.frame_time - frame_time).abs() < 1e-8, "{fps:?}");
     let find = |n: &str| bvh.joints.iter().position(|j| j.name == n).unwrap();
+    let contacts: Vec<[DVec3; 2]> = recording
+        .poses(&BvhOptions::default().style)
+        .unwrap()
+        .iter()
+        .map(|p| p.legs.map(|l| l.contact_world_m))
+        .collect();
+    // The pose moves a contact point off the core's only in the swing, and by less than
+    // the core's jump at lift-off.
+    for (f, c) in recording.frames.iter().zip(&contacts) {
+        for s in 0..2 {
+            let off = (c[s] - f.feet[s].pos_world).length();
+            let stance = f.feet[s].contact == footwork_core::FootContact::Stance;
+            assert!(off < if stance { 1e-12 } else { 0.1 }, "{off}");
+        }
+    }
     let mut worst: f64 = 0.0;
     for (k, values) in bvh.frames.iter().enumerate() {
         let fk = forward_kinematics(&bvh, values);
@@ -92,7 +108,7 @@ fn worst_foot_error_m(
             let toe_y = bvh.joints[find(&format!("{side}ToeBase"))].offset[1];
             let sole = apply(rot, [0.0, toe_y, 0.0]);
             let p = [0, 1, 2].map(|i| (ankle[i] + sole[i]) / scale);
-            let sim = foot_at(recording, s, k as f64 * frame_time);
+            let sim = foot_at(recording, &contacts, s, k as f64 * frame_time);
             let flat = (DVec3::from(p) - sim).length();
             // The ball (the toe joint) of the flat foot on level ground: the toe offset turned
             // by the foot's yaw about +Y, at the contact's height.

@@ -4,7 +4,7 @@
 
 mod support;
 
-use footwork_anim::{pose_from_frame, record_steps, to_glb, PoseStyle, WorldGeometry};
+use footwork_anim::{record_steps, to_glb, PoseStyle, WorldGeometry};
 use footwork_core::glam::DVec3;
 use glam::{Mat4, Quat, Vec3};
 use serde_json::Value;
@@ -137,8 +137,10 @@ fn glb_joints_follow_the_pose_and_the_skin_binds_the_mesh_to_them() {
     let rest = skeleton.rest_positions_model_m();
     let root_h = skeleton.rest_root_height_m();
     let mut plank_moved: f32 = 0.0;
+    // The exporter poses the frames in order (`Recording::poses`: the lift-offs eased out).
+    let poses = recording.poses(&PoseStyle::default()).unwrap();
     for k in [0, 25, 50, 75, 100] {
-        let pose = pose_from_frame(skeleton, &recording.frames[k], &PoseStyle::default()).unwrap();
+        let pose = &poses[k];
         let world_m = glb.world_matrices(k);
         for (j, &node) in joints.iter().enumerate() {
             // The joint node is where the pose puts the joint.

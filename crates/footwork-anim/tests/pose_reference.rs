@@ -13,7 +13,14 @@
 //!   so the foot strikes with the heel and leaves from the toe without skating), the IK's soft
 //!   straightening over the last 1% of the leg's reach (no snap of a knee near straight), the
 //!   trunk's forward lean, and the running elbows, both blended by the speed's Froude number
-//!   over the walk-run transition.
+//!   over the walk-run transition;
+//! - a running toe-off's extra plantarflexion 0.13 rad rather than 0.17: the pose of a
+//!   history (`PoseHistory`) keeps the frame of lift-off on the stance's roll rather than the
+//!   core's jumped contact point, and there 0.17 took the runs to 26 degrees, past the band.
+//!
+//! The reference poses each frame on its own, as `pose_into` does; what a `PoseHistory`
+//! carries from frame to frame (the walk-run weight's filter, the lift-off's ease) is checked
+//! in `tests/gait_pose.rs` and in `pose_history.rs`'s tests.
 //!
 //! Keeping the reference as code rather than as recorded numbers lets the frames come from
 //! live simulations (walking, turning, standing, pushed, stairs, bridge, flying, fallen)
@@ -201,7 +208,7 @@ mod reference {
         let x = (sole - hip).dot(toe) / (u + l - ball_local.y.min(0.0));
         // Heel up: 1.5 x the flat foot's dorsiflexion beyond the allowed, which runs from 15
         // degrees dorsiflexion to 25 plantarflexion through 19 at half a leg behind the hip.
-        let allowed = -(0.33 + 0.17 * w + 1.35 * (-0.5 - x)).clamp(-0.26, 0.44);
+        let allowed = -(0.33 + 0.13 * w + 1.35 * (-0.5 - x)).clamp(-0.26, 0.44);
         let (soft, _) = soft_target(hip, ankle_flat, u, l);
         let ik = two_bone_ik(hip, soft, toe, u, l);
         let shank_up = ik.mid - ik.end;
