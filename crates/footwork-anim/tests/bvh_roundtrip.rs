@@ -91,9 +91,9 @@ fn worst_foot_error_m(
     // The pose moves a contact point off the core's only in the swing, and by less than
     // the core's jump at lift-off.
     for (f, c) in recording.frames.iter().zip(&contacts) {
-        for s in 0..2 {
-            let off = (c[s] - f.feet[s].pos_world).length();
-            let stance = f.feet[s].contact == footwork_core::FootContact::Stance;
+        for (contact, foot) in c.iter().zip(&f.feet) {
+            let off = (*contact - foot.pos_world).length();
+            let stance = foot.contact == footwork_core::FootContact::Stance;
             assert!(off < if stance { 1e-12 } else { 0.1 }, "{off}");
         }
     }
