@@ -232,9 +232,26 @@ pub(crate) fn foot_roll(
             pitch_rad = pitch_rad.min(ahead * rise);
         }
     }
-    let ankle_world_m = if pitch_rad > 0.0 {
-        // (In the swing the pivot moves from the ball toward the sole point as the core
-        // folds the leg: the foot hangs from the ankle rather than lifting it.)
+    FootRoll {
+        pitch_rad,
+        ankle_world_m: rolled_ankle(leg, ankle_flat, foot_m, pitch_rad, running_weight, fold),
+    }
+}
+
+/// The ankle of a foot whose flat ankle would be at `ankle_flat` (world, m) with flat axes
+/// `foot_m`, pitched by `pitch_rad` (> 0 heel up, < 0 toe up) about the roll's pivot: the heel
+/// for a toe-up, for a heel-up the ball, or in the swing (`fold`, [`swing_fold`]) a point
+/// moving from the ball toward the sole point, so the foot hangs from the ankle rather than
+/// lifting it.
+pub(crate) fn rolled_ankle(
+    leg: &RollLeg,
+    ankle_flat: DVec3,
+    foot_m: &DMat3,
+    pitch_rad: f64,
+    running_weight: f64,
+    fold: f64,
+) -> DVec3 {
+    if pitch_rad > 0.0 {
         let sole_local = DVec3::new(0.0, leg.ball_foot_local_m.y.min(0.0), 0.0);
         let most = MAX_SWING_FOLD * (1.0 - running_weight * (1.0 - RUNNING_SWING_FOLD_SHARE));
         let pivot_local = leg.ball_foot_local_m.lerp(sole_local, most * fold);
@@ -245,9 +262,5 @@ pub(crate) fn foot_roll(
         pitched_ankle(foot_m, heel, leg.heel_foot_local_m, pitch_rad)
     } else {
         ankle_flat
-    };
-    FootRoll {
-        pitch_rad,
-        ankle_world_m,
     }
 }

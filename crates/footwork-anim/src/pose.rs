@@ -36,7 +36,7 @@ use std::fmt;
 use footwork_core::CharacterFrame;
 use glam::{DMat3, DQuat, DVec3};
 
-use crate::foot_roll::{foot_roll, swing_fold, RollLeg};
+use crate::foot_roll::{foot_roll, rolled_ankle, swing_fold, RollLeg};
 use crate::gait_blend::{moving_weight, running_weight, RUNNING_LEAN_RAD, WALKING_LEAN_RAD};
 use crate::ik::{
     perpendicular_toward, perpendicular_toward_unit, soften_reach, solve_two_bone, IkError,
@@ -579,6 +579,9 @@ pub(crate) struct Carried {
     pub foot_offset_m: [DVec3; 2],
     /// Each foot's lift-off being eased out.
     pub lift: [Option<crate::pose_history::Lift>; 2],
+    /// The pitch a swinging foot may take this frame, rad (lowest, highest): within a step of
+    /// the last frame's.
+    pub swing_pitch_bounds_rad: [Option<(f64, f64)>; 2],
 }
 
 impl Carried {
@@ -588,6 +591,7 @@ impl Carried {
             running_weight: running_weight(frame),
             foot_offset_m: [DVec3::ZERO; 2],
             lift: [None; 2],
+            swing_pitch_bounds_rad: [None; 2],
         }
     }
 }
@@ -829,24 +833,35 @@ fn pose_into_buffers(
     let mut toe_local = [DQuat::IDENTITY; 2];
     let mut heel_rise = [0.0; 2];
     for s in 0..2 {
-        let roll = foot_roll(
-            &plan.legs[s].roll,
+        let fold = swing_fold(
+            frame.feet[s].contact == FootContact::Stance,
+            // (The leg to the offset foot: at lift-off the stance leg's length.)
+            if carried.foot_offset_m[s] == DVec3::ZERO {
+                frame.feet[s].leg_length_m
+            } else {
+                (foot_pos[s] - frame.feet[s].hip_pos_world).length()
+            },
+            frame.leg_rest_length_m,
+        );
+        let leg = &plan.legs[s].roll;
+        let mut roll = foot_roll(
+            leg,
             hip[s],
             ankle_target[s],
             &foot_m[s],
             running,
             moving,
-            swing_fold(
-                frame.feet[s].contact == FootContact::Stance,
-                // (The leg to the offset foot: at lift-off the stance leg's length.)
-                if carried.foot_offset_m[s] == DVec3::ZERO {
-                    frame.feet[s].leg_length_m
-                } else {
-                    (foot_pos[s] - frame.feet[s].hip_pos_world).length()
-                },
-                frame.leg_rest_length_m,
-            ),
+            fold,
         );
+        // A swinging foot turns no faster than the history allows (it touches nothing).
+        if let Some((lo, hi)) = carried.swing_pitch_bounds_rad[s] {
+            let pitch = roll.pitch_rad.clamp(lo, hi);
+            if pitch != roll.pitch_rad {
+                roll.pitch_rad = pitch;
+                roll.ankle_world_m =
+                    rolled_ankle(leg, ankle_target[s], &foot_m[s], pitch, running, fold);
+            }
+        }
         if roll.pitch_rad != 0.0 {
             let (sin, cos) = libm::sincos(0.5 * roll.pitch_rad);
             let pitch = DQuat::from_xyzw(sin, 0.0, 0.0, cos);

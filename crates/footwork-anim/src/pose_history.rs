@@ -34,20 +34,28 @@ pub(crate) const RUNNING_WEIGHT_TIME_SHARE: f64 = 1.0;
 /// The time over which the lift-off's offset eases out, share of `sqrt(L / g)` (0.15 s on a
 /// 1 m leg, under half of a walking or running swing).
 pub(crate) const LIFT_OFF_EASE_SHARE: f64 = 0.47;
+/// The fastest a swinging foot turns (its pitch), walking, share of `sqrt(g / L)` rad/s (7.5
+/// rad/s, 430 degrees/s, on a 1 m leg: 4.3 degrees per 10 ms frame; people's feet turn at up
+/// to 400-600 degrees/s in the early swing).
+pub(crate) const SWING_PITCH_RATE_SHARE: f64 = 2.4;
+/// The fastest a running swing foot turns, times the walking one's.
+pub(crate) const RUNNING_SWING_PITCH_RATE_FACTOR: f64 = 2.0;
 /// Frames further apart than this, s, do not follow each other.
 pub const MAX_FRAME_GAP_S: f64 = 0.25;
 
 /// A lift-off being eased out: the offset from the core's contact point to the posed one,
 /// `e(t)`, a cubic from `(e0, e0')` at `time_s` to `(0, 0)` at `time_s + ease` (Hermite), with
-/// `e0'` the core's point's velocity reversed, so the posed foot starts from rest.
+/// `e0'` the core's point's vertical velocity reversed, so the posed foot starts rising from
+/// rest.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Lift {
     /// The first frame of the swing, s (the posed foot still where it was).
     pub time_s: f64,
     /// The offset then, m.
     pub offset_m: DVec3,
-    /// The offset's rate then, m/s: minus the core's point's velocity over the swing's first
-    /// frame (known from its second frame on; zero until then).
+    /// The offset's rate then, m/s: minus the core's point's upward velocity over the swing's
+    /// first frame (known from its second frame on; zero until then), so the posed foot starts
+    /// with no vertical speed and the core's forward one.
     pub rate_mps: Option<DVec3>,
 }
 
@@ -71,6 +79,8 @@ struct FootMemory {
     posed_pos_world_m: DVec3,
     /// The lift-off being eased out.
     lift: Option<Lift>,
+    /// The foot's pitch as posed, rad (> 0 heel up).
+    pitch_rad: f64,
 }
 
 /// The last frame posed.
@@ -127,7 +137,7 @@ impl PoseHistory {
         let carried = self.carried(frame);
         let result = pose_with(skeleton, frame, style, &carried, pose);
         match result {
-            Ok(()) => self.remember(frame, &carried),
+            Ok(()) => self.remember(frame, &carried, pose),
             Err(_) => self.last = None,
         }
         result
@@ -159,6 +169,11 @@ impl PoseHistory {
             if foot.contact == FootContact::Stance {
                 continue;
             }
+            let rate = SWING_PITCH_RATE_SHARE
+                * (1.0 + carried.running_weight * (RUNNING_SWING_PITCH_RATE_FACTOR - 1.0))
+                / time_scale_s;
+            carried.swing_pitch_bounds_rad[s] =
+                Some((memory.pitch_rad - rate * dt, memory.pitch_rad + rate * dt));
             let lift = match memory.lift {
                 _ if memory.in_stance => Some(Lift {
                     time_s: frame.time_s,
@@ -166,7 +181,9 @@ impl PoseHistory {
                     rate_mps: None,
                 }),
                 Some(lift) if lift.rate_mps.is_none() => Some(Lift {
-                    rate_mps: Some((memory.core_pos_world_m - foot.pos_world) / dt),
+                    rate_mps: Some(
+                        DVec3::Y * ((memory.core_pos_world_m.y - foot.pos_world.y) / dt),
+                    ),
                     ..lift
                 }),
                 lift => lift,
@@ -182,9 +199,10 @@ impl PoseHistory {
         carried
     }
 
-    /// Remembers `frame`, posed with `carried`.
-    fn remember(&mut self, frame: &CharacterFrame, carried: &Carried) {
+    /// Remembers `frame`, posed with `carried` as `pose`.
+    fn remember(&mut self, frame: &CharacterFrame, carried: &Carried, pose: &Pose) {
         let foot = |s: usize| FootMemory {
+            pitch_rad: pose.legs[s].heel_rise_rad,
             in_stance: frame.feet[s].contact == FootContact::Stance,
             core_pos_world_m: frame.feet[s].pos_world,
             posed_pos_world_m: frame.feet[s].pos_world + carried.foot_offset_m[s],
