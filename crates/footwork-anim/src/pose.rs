@@ -31,6 +31,7 @@
 //! rotations) up to rounding: `tests/pose_reference.rs` keeps that construction and checks
 //! every joint against it to 1e-9.
 
+use std::f64::consts::PI;
 use std::fmt;
 
 use footwork_core::CharacterFrame;
@@ -582,6 +583,9 @@ pub(crate) struct Carried {
     /// The pitch a swinging foot may take this frame, rad (lowest, highest): within a step of
     /// the last frame's.
     pub swing_pitch_bounds_rad: [Option<(f64, f64)>; 2],
+    /// The largest interior knee angle a swinging leg may take this frame, rad (within a step
+    /// of the last frame's).
+    pub swing_knee_most_interior_rad: [Option<f64>; 2],
 }
 
 impl Carried {
@@ -592,6 +596,7 @@ impl Carried {
             foot_offset_m: [DVec3::ZERO; 2],
             lift: [None; 2],
             swing_pitch_bounds_rad: [None; 2],
+            swing_knee_most_interior_rad: [None; 2],
         }
     }
 }
@@ -775,7 +780,7 @@ fn pose_into_buffers(
     // Walking or running, blended by the speed: the elbows, the lean and the foot's roll.
     let (running, moving) = (carried.running_weight, moving_weight(frame));
     // The feet's contact points, with the offsets carried (none in stance).
-    let foot_pos = [
+    let mut foot_pos = [
         frame.feet[0].pos_world + carried.foot_offset_m[0],
         frame.feet[1].pos_world + carried.foot_offset_m[1],
     ];
@@ -887,7 +892,20 @@ fn pose_into_buffers(
         let toe = foot_m[s].z_axis;
         // The target drawn in softly near the full reach; the toe direction (the pole) is a
         // unit vector.
-        let (target, clamped) = soften_reach(hip[s], ankle_target[s], &leg.limb);
+        let (mut target, clamped) = soften_reach(hip[s], ankle_target[s], &leg.limb);
+        // A swinging leg straightens no faster than the history allows: the foot is drawn in
+        // toward the hip, and its contact point with it (it touches nothing).
+        if let Some(most) = carried.swing_knee_most_interior_rad[s] {
+            let (u, l) = (leg.thigh_m, leg.shin_m);
+            let reach = (u * u + l * l - 2.0 * u * l * libm::cos(most.min(PI))).sqrt();
+            let to_target = target - hip[s];
+            let d = to_target.length();
+            if d > reach {
+                target = hip[s] + to_target * (reach / d);
+                foot_pos[s] += target - ankle_target[s];
+                ankle_target[s] = target;
+            }
+        }
         let ik = solve_two_bone(hip[s], target, toe, true, &leg.limb);
         knee[s] = ik.mid_pos_world_m(hip[s]);
         ankle[s] = ik.end_pos_world_m(hip[s]);

@@ -40,6 +40,13 @@ pub(crate) const LIFT_OFF_EASE_SHARE: f64 = 0.47;
 pub(crate) const SWING_PITCH_RATE_SHARE: f64 = 2.4;
 /// The fastest a running swing foot turns, times the walking one's.
 pub(crate) const RUNNING_SWING_PITCH_RATE_FACTOR: f64 = 2.0;
+/// The fastest a swinging knee straightens, walking, share of `sqrt(g / L)` rad/s (7.8 rad/s,
+/// 450 degrees/s, on a 1 m leg; people's knees extend at 300-450 degrees/s in the terminal
+/// swing of a walk).
+pub(crate) const SWING_KNEE_RATE_SHARE: f64 = 2.5;
+/// The fastest a running swing knee straightens, times the walking one's (runners' knees
+/// extend at up to 800-1000 degrees/s).
+pub(crate) const RUNNING_SWING_KNEE_RATE_FACTOR: f64 = 2.0;
 /// Frames further apart than this, s, do not follow each other.
 pub const MAX_FRAME_GAP_S: f64 = 0.25;
 
@@ -81,6 +88,8 @@ struct FootMemory {
     lift: Option<Lift>,
     /// The foot's pitch as posed, rad (> 0 heel up).
     pitch_rad: f64,
+    /// The knee's interior angle as posed, rad (pi straight).
+    knee_interior_rad: f64,
 }
 
 /// The last frame posed.
@@ -174,6 +183,11 @@ impl PoseHistory {
                 / time_scale_s;
             carried.swing_pitch_bounds_rad[s] =
                 Some((memory.pitch_rad - rate * dt, memory.pitch_rad + rate * dt));
+            let knee_rate = SWING_KNEE_RATE_SHARE
+                * (1.0 + carried.running_weight * (RUNNING_SWING_KNEE_RATE_FACTOR - 1.0))
+                / time_scale_s;
+            carried.swing_knee_most_interior_rad[s] =
+                Some(memory.knee_interior_rad + knee_rate * dt);
             let lift = match memory.lift {
                 _ if memory.in_stance => Some(Lift {
                     time_s: frame.time_s,
@@ -203,6 +217,7 @@ impl PoseHistory {
     fn remember(&mut self, frame: &CharacterFrame, carried: &Carried, pose: &Pose) {
         let foot = |s: usize| FootMemory {
             pitch_rad: pose.legs[s].heel_rise_rad,
+            knee_interior_rad: pose.legs[s].knee_interior_angle_rad,
             in_stance: frame.feet[s].contact == FootContact::Stance,
             core_pos_world_m: frame.feet[s].pos_world,
             posed_pos_world_m: frame.feet[s].pos_world + carried.foot_offset_m[s],
