@@ -39,14 +39,14 @@ pub(crate) const LIFT_OFF_EASE_SHARE: f64 = 0.47;
 /// to 400-600 degrees/s in the early swing).
 pub(crate) const SWING_PITCH_RATE_SHARE: f64 = 2.4;
 /// The fastest a running swing foot turns, times the walking one's.
-pub(crate) const RUNNING_SWING_PITCH_RATE_FACTOR: f64 = 2.0;
+pub(crate) const RUNNING_SWING_PITCH_RATE_FACTOR: f64 = 1.5;
 /// The fastest a swinging knee straightens, walking, share of `sqrt(g / L)` rad/s (7.8 rad/s,
 /// 450 degrees/s, on a 1 m leg; people's knees extend at 300-450 degrees/s in the terminal
 /// swing of a walk).
 pub(crate) const SWING_KNEE_RATE_SHARE: f64 = 2.5;
 /// The fastest a running swing knee straightens, times the walking one's (runners' knees
 /// extend at up to 800-1000 degrees/s).
-pub(crate) const RUNNING_SWING_KNEE_RATE_FACTOR: f64 = 2.0;
+pub(crate) const RUNNING_SWING_KNEE_RATE_FACTOR: f64 = 1.5;
 /// Frames further apart than this, s, do not follow each other.
 pub const MAX_FRAME_GAP_S: f64 = 0.25;
 

@@ -30,13 +30,17 @@ mod support;
 
 use footwork_anim::{to_bvh, BvhOptions, PoseStyle, Recorder, Recording};
 use footwork_core::glam::DVec3;
-use footwork_core::{CharacterInit, CharacterParams, Command, FootContact, World, WorldParams};
+use footwork_core::{
+    CharacterInit, CharacterParams, Command, FootContact, World, WorldParams, GRAVITY_MPS2,
+};
 use support::bvh_reader::{apply, forward_kinematics, parse_bvh, M3};
 
 /// Seconds simulated before the figures (the gait has settled by then).
 const WARMUP_S: f64 = 4.0;
 /// Seconds measured.
 const WINDOW_S: f64 = 4.0;
+/// The frames after a touchdown that make the loading response for the snap figures.
+const LOADING_FRAMES: usize = 3;
 /// A point of the sole within this of the ground touches it, m.
 const TOUCH_M: f64 = 0.003;
 
@@ -216,8 +220,10 @@ struct Cycle {
     elbow_max: f64,
     arm_phase: f64,
     snap_deg: f64,
-    /// The largest rotation in the frame of lift-off, degrees.
-    snap_lift_deg: f64,
+    /// The largest rotation between a frame of touchdown (of either foot) or one of the next
+    /// [`LOADING_FRAMES`] and the frame before it, degrees: the core's stance leg shortens
+    /// fastest there, and a stance leg is posed on its contact exactly.
+    snap_loading_deg: f64,
     /// The core's contact point's vertical speed in the frame of touchdown, m/s.
     core_speed_land_mps: f64,
     toe_speed_mps: f64,
@@ -271,7 +277,7 @@ fn cycles(run: &Run) -> Vec<Cycle> {
             let arm: Vec<f64> = (td..next).map(|i| f[i].arm[s]).collect();
             let leg: Vec<f64> = (td..next).map(|i| f[i].leg_axis[s]).collect();
             let mut snap: f64 = 0.0;
-            let mut snap_lift: f64 = 0.0;
+            let mut snap_loading: f64 = 0.0;
             let mut toe_speed: f64 = 0.0;
             let mut toe_speed_lift: f64 = 0.0;
             let mut core_speed_lift: f64 = 0.0;
@@ -281,11 +287,14 @@ fn cycles(run: &Run) -> Vec<Cycle> {
                 (foot.pos_world.z - foot.hip_pos_world.z) / rec.frames[i].leg_rest_length_m
             };
             for i in td..next {
-                // (A lift-off of either foot: the core's contact point jumps there.)
-                let lift = (0..2).any(|k| stance(i, k) && !stance(i + 1, k));
+                // (Frame i + 1 is in the loading response of either foot.)
+                let loading = (0..2).any(|k| {
+                    (i + 1 - LOADING_FRAMES..=i + 1).any(|j| stance(j, k) && !stance(j - 1, k))
+                        && stance(i + 1, k)
+                });
                 for (a, b) in f[i].local.iter().zip(&f[i + 1].local).skip(1) {
-                    if lift {
-                        snap_lift = snap_lift.max(rotation_between_deg(a, b));
+                    if loading {
+                        snap_loading = snap_loading.max(rotation_between_deg(a, b));
                     } else {
                         snap = snap.max(rotation_between_deg(a, b));
                     }
@@ -328,7 +337,7 @@ fn cycles(run: &Run) -> Vec<Cycle> {
                 elbow_max: elbows_hi.1,
                 arm_phase: correlation(&arm, &leg),
                 snap_deg: snap,
-                snap_lift_deg: snap_lift,
+                snap_loading_deg: snap_loading,
                 core_speed_land_mps: {
                     let p = |k: usize| rec.frames[k].feet[s].pos_world.y;
                     (p(next) - p(next - 1)).abs() / dt
@@ -379,7 +388,7 @@ const FIGURES: [Figure; 23] = [
     ("snap", |c| c.snap_deg),
     ("toe v", |c| c.toe_speed_mps),
     ("core v TD", |c| c.core_speed_land_mps),
-    ("snap LO", |c| c.snap_lift_deg),
+    ("snap load", |c| c.snap_loading_deg),
     ("skate mm", |c| c.skate_m * 1e3),
     ("clear mm", |c| c.swing_clearance_m * 1e3),
 ];
@@ -543,10 +552,6 @@ fn check_bands(name: &str, cycles: &[Cycle], bands: &[Band], bad: &mut Vec<Strin
     }
 }
 
-/// The heel rise's largest pitch, degrees (`foot_roll.rs`): a toe-off at it could not
-/// plantarflex the ankle as far as the roll asks.
-const HEEL_RISE_CAP_DEG: f64 = 68.6;
-
 /// The figures on the BVH for walks at 1.0, 1.3, 1.6 m/s and runs at 2.5, 3, 4 m/s on
 /// legs of 0.8, 1.0 and 1.2 m: the foot roll (heel strike toe-up, flat in the loading
 /// response, off the toe plantarflexed), no skate, the trunk, the elbows and arm phase of
@@ -581,25 +586,31 @@ fn walks_and_runs_measured_on_the_bvh_keep_the_human_bands() {
                             cycle.toe_speed_lift_mps
                         ));
                     }
-                    // A walking toe-off plantarflexes 10-25 degrees (Perry & Burnfield: 15-20)
-                    // wherever the heel can rise as far as the roll asks (a stance knee bent
-                    // past 60 degrees would need more than the heel rise's cap).
                     let walking = speeds == WALKS_MPS;
-                    // No joint turns more than 6 degrees in a 10 ms frame (but for the
-                    // frame of a lift-off, where the core's contact point jumps) in the
-                    // 1 m/s walk; faster walks swing the foot through its roll faster.
-                    if walking && speed == 1.0 && cycle.snap_deg > 6.0 {
+                    // A walking toe-off plantarflexes 10-25 degrees (Perry & Burnfield: 15-20).
+                    let pf = cycle.plantarflexion_at_toe_off;
+                    if walking && !(10.0..=25.0).contains(&pf) {
+                        bad.push(format!("{name}: plantarflexion at toe-off {pf:.1}"));
+                    }
+                    // No joint turns more than 6 degrees in a 10 ms frame walking, 12 running
+                    // (the limits), lift-offs and touchdowns included. Not asserted:
+                    // walks past Froude 0.3 (the 0.8 m leg at 1.6 m/s), where the core shortens
+                    // the swing leg by 1.6% of its length per frame before the touchdown, and the
+                    // running loading response ("snap load"), where the core's stance leg
+                    // shortens from full length by 2-3% per frame: the knee follows the core's
+                    // leg there (a stance foot is posed on its contact exactly).
+                    let froude = speed * speed / (GRAVITY_MPS2 * leg);
+                    let walk_snap = cycle.snap_deg.max(cycle.snap_loading_deg);
+                    if walking && froude <= 0.3 && walk_snap > 6.0 {
+                        bad.push(format!(
+                            "{name}: a joint turns {walk_snap:.1} degrees in a frame"
+                        ));
+                    }
+                    if !walking && cycle.snap_deg > 12.0 {
                         bad.push(format!(
                             "{name}: a joint turns {:.1} degrees in a frame",
                             cycle.snap_deg
                         ));
-                    }
-                    let pf = cycle.plantarflexion_at_toe_off;
-                    if walking
-                        && cycle.pitch_at_lift_off > -HEEL_RISE_CAP_DEG
-                        && !(10.0..=25.0).contains(&pf)
-                    {
-                        bad.push(format!("{name}: plantarflexion at toe-off {pf:.1}"));
                     }
                 }
             }
