@@ -627,28 +627,56 @@ fn transition_ramp_mps(t_s: f64) -> f64 {
     1.0 + 2.5 * up - 2.5 * down
 }
 
+/// A core contact point moving faster than this in one frame has jumped, m/s (a running swing
+/// foot moves at up to about 10 m/s).
+const JUMP_MPS: f64 = 15.0;
+
 /// Over the walk-run transition, up and down, the arms and trunk take their running figures
-/// in the run and come back to their walking ones. Prints the largest change of an elbow and
-/// of the trunk in one frame: the blend follows the CoM's speed, which swings across the
-/// blend's band within a stride near the transition (and drops at a heel strike), so there
-/// the elbows change by up to their whole walk-to-run difference in one frame; a smooth
-/// blend needs a speed that does not swing within the stride (a time filter, or a
-/// stride-averaged speed from the core).
+/// in the run and come back to their walking ones, without a jump: the walk-run weight is
+/// filtered over about a stride (`PoseHistory`), so the trunk's lean changes by a fraction of
+/// a degree per frame and the elbows by a few degrees (the arm's swing adds its own), where
+/// following the CoM's speed, which swings across the blend's band within a stride, turned
+/// the elbows by up to 64 degrees and the trunk by 7 in one frame. Frames where a core contact
+/// point jumps (the core moves the swing foot 40 cm in one frame at a walk-to-run switch of
+/// the 0.8 m leg) are counted and left out.
 #[test]
 fn the_pose_takes_its_running_figures_over_the_walk_run_transition_and_back() {
     for leg in LEGS_M {
         let r = simulate(leg, &transition_ramp_mps, 20.0, PoseStyle::default());
-        let (mut elbow_step, mut trunk_step): (f64, f64) = (0.0, 0.0);
-        for w in r.frames.windows(2) {
+        let dt = r.recording.frame_time_s();
+        let (mut elbow_step, mut trunk_step, mut snap): (f64, f64, f64) = (0.0, 0.0, 0.0);
+        let mut jumps = 0;
+        for (i, w) in r.frames.windows(2).enumerate() {
+            let (a, b) = (&r.recording.frames[i], &r.recording.frames[i + 1]);
+            let jumped = (0..2)
+                .any(|s| (b.feet[s].pos_world - a.feet[s].pos_world).length() > JUMP_MPS * dt);
+            if jumped {
+                jumps += 1;
+                continue;
+            }
             for s in 0..2 {
                 elbow_step = elbow_step.max((w[1].elbow[s] - w[0].elbow[s]).abs());
             }
             trunk_step = trunk_step.max((w[1].trunk - w[0].trunk).abs());
+            // Every joint, but in the running loading response (as in the steady runs).
+            let stance =
+                |k: usize, s: usize| r.recording.frames[k].feet[s].contact == FootContact::Stance;
+            let loading = i >= LOADING_FRAMES
+                && (0..2).any(|s| {
+                    stance(i + 1, s)
+                        && (i + 1 - LOADING_FRAMES..=i + 1)
+                            .any(|k| stance(k, s) && !stance(k - 1, s))
+                });
+            if !loading {
+                for (qa, qb) in w[0].local.iter().zip(&w[1].local).skip(1) {
+                    snap = snap.max(rotation_between_deg(qa, qb));
+                }
+            }
         }
-        let at = |t: f64| &r.frames[(t / r.recording.frame_time_s()) as usize];
+        let at = |t: f64| &r.frames[(t / dt) as usize];
         let (walk, run, back) = (at(2.5), at(11.5), at(19.9));
         println!(
-            "L{leg}: largest step elbow {elbow_step:.2} trunk {trunk_step:.2} deg; elbow {:.0} {:.0} {:.0}, trunk {:.1} {:.1} {:.1}",
+            "L{leg}: largest step elbow {elbow_step:.2} trunk {trunk_step:.2} any joint {snap:.2} deg ({jumps} frames of a jump of the core left out); elbow {:.0} {:.0} {:.0}, trunk {:.1} {:.1} {:.1}",
             walk.elbow[0], run.elbow[0], back.elbow[0], walk.trunk, run.trunk, back.trunk
         );
         assert!(
@@ -659,6 +687,14 @@ fn the_pose_takes_its_running_figures_over_the_walk_run_transition_and_back() {
             walk.trunk < 5.0 && back.trunk < 5.0 && run.trunk > 5.0,
             "L{leg}"
         );
+        // (The walking snap limit; the trunk's lean of 2 to 9 degrees over half a second at
+        // least.)
+        assert!(elbow_step < 6.0 && trunk_step < 0.5, "L{leg}");
+        assert!(
+            snap <= 12.0,
+            "L{leg}: a joint turns {snap:.1} degrees in a frame"
+        );
+        assert!(jumps <= 2, "L{leg}: {jumps} jumps");
     }
 }
 
