@@ -22,7 +22,7 @@
 
 use glam::{DMat3, DVec3};
 
-use crate::heel_rise::{heel_rise_to_reach, toe_rise_to_reach};
+use crate::heel_rise::{heel_rise_to_reach, toe_rise_to_reach, HEEL_RISE_REACH_MARGIN};
 use crate::ik::{soften_reach, solve_two_bone, TwoBoneLengths};
 
 /// The constants of one leg the roll needs.
@@ -215,16 +215,37 @@ pub(crate) fn foot_roll(
     // of the IK takes the leading leg's reach.)
     let behind = (-forward_share / REACH_RISE_FADE_SHARE).clamp(0.0, 1.0);
     if behind > 0.0 {
-        if let Some(rise) =
-            heel_rise_to_reach(leg.leg_m, leg.ball_foot_local_m, hip, ankle_flat, foot_m)
-        {
+        if let Some(rise) = heel_rise_to_reach(
+            leg.leg_m,
+            HEEL_RISE_REACH_MARGIN,
+            leg.ball_foot_local_m,
+            hip,
+            ankle_flat,
+            foot_m,
+        ) {
             pitch_rad = pitch_rad.max(behind * rise.angle_rad);
         }
     }
-    // Ahead of the hip, at least the toe rise that lets the leg reach the foot on its heel,
+    // Under the hip and behind it, whatever the fade, at least the heel rise that brings the
+    // ankle within the leg's full reach: a flat foot out of it (a standing core's leg longer
+    // than the skeleton's) stands on its ball rather than the IK leaving the sole short of
+    // its contact (within the soft straightening's last 0.4% then, 4 mm on a 1 m leg).
+    if forward_share <= REACH_RISE_FADE_SHARE {
+        if let Some(rise) = heel_rise_to_reach(
+            leg.leg_m,
+            0.0,
+            leg.ball_foot_local_m,
+            hip,
+            ankle_flat,
+            foot_m,
+        ) {
+            pitch_rad = pitch_rad.max(rise.angle_rad);
+        }
+    }
+    // Ahead of that, at least the toe rise that lets the leg reach the foot on its heel,
     // fading in likewise (so a leading leg at full length keeps its heel where the flat foot
     // has it rather than the IK's soft straightening drawing the ankle in).
-    let ahead = (forward_share / REACH_RISE_FADE_SHARE).clamp(0.0, 1.0);
+    let ahead = ((forward_share - REACH_RISE_FADE_SHARE) / REACH_RISE_FADE_SHARE).clamp(0.0, 1.0);
     if ahead > 0.0 {
         if let Some(rise) =
             toe_rise_to_reach(leg.leg_m, leg.heel_foot_local_m, hip, ankle_flat, foot_m)

@@ -13,24 +13,26 @@ pub(crate) struct HeelRise {
 }
 
 /// The heel rise that lets a leg of `leg_m` (m, hip to ankle when straight) from `hip`
-/// (world, m) reach a foot whose flat ankle would be at `ankle_flat` (world, m), with axes
+/// (world, m), short of it by the share `margin`, reach a foot whose flat ankle would be at `ankle_flat` (world, m), with axes
 /// `foot_m` and its ball at `ball_foot_local_m` (m, the foot's frame): the foot pivots about its
-/// ball by the smallest pitch that brings the ankle to the leg's reach, at most
+/// ball by the smallest pitch that brings the ankle to that reach, at most
 /// [`MAX_HEEL_RISE_RAD`]; `None` when the flat foot is already within reach or no pitch up to
 /// that brings it there. In closed form: with `b` the ball from the hip and `v` the ankle
 /// from the ball, both in the foot's frame, the squared reach after a pitch `a` about the
 /// frame's x axis is `|b|^2 + |v|^2 + 2 (b_x v_x + A cos a + B sin a)` with
 /// `A = b_y v_y + b_z v_z` and `B = b_z v_y - b_y v_z`, and it first falls to `r^2` at
 /// `a = phi + acos(C / rho)`, `rho cos(phi) = A`, `rho sin(phi) = B`,
-/// `C = (r^2 - |b|^2 - |v|^2) / 2 - b_x v_x`.
+/// `C = (r^2 - |b|^2 - |v|^2) / 2 - b_x v_x`, `r` the reach.
 pub(crate) fn heel_rise_to_reach(
     leg_m: f64,
+    margin: f64,
     ball_foot_local_m: DVec3,
     hip: DVec3,
     ankle_flat: DVec3,
     foot_m: &DMat3,
 ) -> Option<HeelRise> {
-    let (phi, half_angle) = pivot_to_reach(leg_m, ball_foot_local_m, hip, ankle_flat, foot_m)?;
+    let (phi, half_angle) =
+        pivot_to_reach(leg_m, margin, ball_foot_local_m, hip, ankle_flat, foot_m)?;
     let angle_rad = phi + half_angle;
     if angle_rad > MAX_HEEL_RISE_RAD {
         return None;
@@ -51,7 +53,14 @@ pub(crate) fn toe_rise_to_reach(
     ankle_flat: DVec3,
     foot_m: &DMat3,
 ) -> Option<f64> {
-    let (phi, half_angle) = pivot_to_reach(leg_m, heel_foot_local_m, hip, ankle_flat, foot_m)?;
+    let (phi, half_angle) = pivot_to_reach(
+        leg_m,
+        HEEL_RISE_REACH_MARGIN,
+        heel_foot_local_m,
+        hip,
+        ankle_flat,
+        foot_m,
+    )?;
     let angle_rad = phi - half_angle;
     if !(-MAX_HEEL_RISE_RAD..=0.0).contains(&angle_rad) {
         return None;
@@ -65,12 +74,13 @@ pub(crate) fn toe_rise_to_reach(
 /// when the flat foot is within reach or no pitch does.
 fn pivot_to_reach(
     leg_m: f64,
+    margin: f64,
     pivot_foot_local_m: DVec3,
     hip: DVec3,
     ankle_flat: DVec3,
     foot_m: &DMat3,
 ) -> Option<(f64, f64)> {
-    let reach = leg_m * (1.0 - HEEL_RISE_REACH_MARGIN);
+    let reach = leg_m * (1.0 - margin);
     if (ankle_flat - hip).length_squared() <= reach * reach {
         return None;
     }

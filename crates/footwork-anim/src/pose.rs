@@ -1157,6 +1157,44 @@ mod tests {
         assert_eq!(swing.legs[0], leg);
     }
 
+    #[test]
+    fn a_flat_foot_under_the_hip_beyond_the_legs_reach_stands_on_its_ball() {
+        let skeleton = Skeleton::humanoid(1.0).unwrap();
+        let h = *skeleton.humanoid_joints();
+        let style = PoseStyle::default();
+        // The CoM 1.5 cm higher than the straight leg reaches (the hips 0.1 m below it): the
+        // flat feet right under the hips are out of reach.
+        let reach = skeleton.thigh_length_m(0) + skeleton.shin_length_m(0);
+        let ankle_h = -skeleton.sole_offset_foot_local_m(0).y;
+        let hip_y = skeleton.rest_offsets_m()[h.up_leg[0]].y;
+        let mut frame = standing_frame(reach + ankle_h - hip_y + 0.015);
+        for (s, x) in [(0, 0.1), (1, -0.1)] {
+            frame.feet[s].pos_world = DVec3::new(x, 0.0, 0.0);
+        }
+        for forward_m in [0.0, 0.03, -0.2] {
+            for foot in &mut frame.feet {
+                foot.pos_world.z = forward_m;
+            }
+            let pose = pose_from_frame(&skeleton, &frame, &style).unwrap();
+            for s in 0..2 {
+                let leg = pose.legs[s];
+                assert!(
+                    leg.heel_rise_rad > 0.05 && !leg.clamped,
+                    "{forward_m}: {leg:?}"
+                );
+                // The ball within the soft straightening's last 0.4% of the reach of where the
+                // flat foot has it.
+                let flat_ball =
+                    frame.feet[s].pos_world + DVec3::Z * skeleton.rest_offsets_m()[h.toe_base[s]].z;
+                let ball = pose.world[h.toe_base[s]].translation_m;
+                assert!(
+                    ball.distance(flat_ball) < 0.004 * reach,
+                    "{forward_m}: {ball}"
+                );
+            }
+        }
+    }
+
     fn knee_angle(skeleton: &Skeleton, pose: &Pose, s: usize) -> f64 {
         let h = skeleton.humanoid_joints();
         let hip = pose.world[h.up_leg[s]].translation_m;

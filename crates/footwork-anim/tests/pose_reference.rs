@@ -14,6 +14,10 @@
 //!   straightening over the last 1% of the leg's reach (no snap of a knee near straight), the
 //!   trunk's forward lean, and the running elbows, both blended by the speed's Froude number
 //!   over the walk-run transition;
+//! - the heel rise that brings a flat foot under or behind the hip within the leg's full
+//!   reach, unfaded, and the toe rise's fade moved to 0.05-0.1 legs ahead of the hip (a
+//!   standing core's leg longer than the skeleton's left the flat sole up to 1.05 cm short of
+//!   its contact, the IK clamped);
 //! - a running toe-off's extra plantarflexion 0.13 rad rather than 0.17: the pose of a
 //!   history (`PoseHistory`) keeps the frame of lift-off on the stance's roll rather than the
 //!   core's jumped contact point, and there 0.17 took the runs to 26 degrees, past the band.
@@ -245,9 +249,26 @@ mod reference {
                 }
             }
         }
+        // Under the hip and behind it, at least the heel rise that brings the ankle within
+        // the leg's full reach, unfaded.
+        if x <= 0.05 && ankle_flat.distance(hip) > u + l {
+            let ball = ankle_flat + flat * ball_local;
+            let b = flat.inverse() * (ball - hip);
+            let v = -ball_local;
+            let (a_cos, b_sin) = (b.y * v.y + b.z * v.z, b.z * v.y - b.y * v.z);
+            let rho = a_cos.hypot(b_sin);
+            let reach = u + l;
+            let c = 0.5 * (reach * reach - b.length_squared() - v.length_squared()) - b.x * v.x;
+            if rho > 1.0e-12 && c.abs() <= rho {
+                let a = libm::atan2(b_sin, a_cos) + libm::acos(c / rho);
+                if a <= 1.0 {
+                    pitch = pitch.max(a);
+                }
+            }
+        }
         // At least the toe rise (about the heel) the leg needs to reach the foot, ahead of
-        // the hip.
-        let ahead = (x / 0.05).clamp(0.0, 1.0);
+        // that, fading in over 0.05-0.1 legs ahead.
+        let ahead = ((x - 0.05) / 0.05).clamp(0.0, 1.0);
         if ahead > 0.0 {
             let reach = (u + l) * (1.0 - 0.01);
             if ankle_flat.distance(hip) > reach {

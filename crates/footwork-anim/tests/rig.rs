@@ -216,21 +216,9 @@ fn check_walk(
                 .length();
             worst_sole = worst_sole.max(e);
             if foot.contact == FootContact::Stance && pose.legs[side].heel_rise_rad == 0.0 {
-                // The rig's sole is where footwork's is: on the contact, except where the
-                // core's leg is past the pose's softened reach (`ik_clamped_count`), where
-                // footwork's own sole stops short of it and the rig's must add nothing.
+                // The rig's sole is where footwork's is: on the contact.
                 let e = (rig.soles_world_m[side] - foot.pos_world).length();
-                if pose.ik_clamped_count == 0 {
-                    worst_sole = worst_sole.max(e);
-                } else {
-                    let footwork_e = (pose.sole_world_m(target.proxy_skeleton(), side)
-                        - foot.pos_world)
-                        .length();
-                    assert!(
-                        e <= footwork_e + 1.0e-6,
-                        "{label}: the rig's sole {e} m from the contact, footwork's {footwork_e} m"
-                    );
-                }
+                worst_sole = worst_sole.max(e);
             }
             // The ball of the foot stays where it was planted while the foot is in stance and
             // down on its ball: flat or with the heel raised. Before that, on the heel with
