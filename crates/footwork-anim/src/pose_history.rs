@@ -17,7 +17,8 @@
 //!
 //! A frame that does not follow the last one (the first, one earlier than the last, or more
 //! than [`MAX_FRAME_GAP_S`] after it, or of another leg) is posed as [`pose_into`] poses any
-//! frame on its own, and starts the history again.
+//! frame on its own, and starts the history again; the last frame's time posed again is posed
+//! from the frame before it, as the first time.
 
 use footwork_core::{CharacterFrame, FootContact, GRAVITY_MPS2};
 use glam::DVec3;
@@ -108,6 +109,8 @@ struct LastFrame {
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct PoseHistory {
     last: Option<LastFrame>,
+    /// The frame before the last, for posing the last frame's time again.
+    before_last: Option<LastFrame>,
 }
 
 impl PoseHistory {
@@ -119,6 +122,7 @@ impl PoseHistory {
     /// Forgets the frames posed so far (after a teleport, a reset of the character, a seek).
     pub fn clear(&mut self) {
         self.last = None;
+        self.before_last = None;
     }
 
     /// The pose of `frame`, the next of the character's frames (see [`PoseHistory::pose_into`]).
@@ -147,14 +151,18 @@ impl PoseHistory {
         let result = pose_with(skeleton, frame, style, &carried, pose);
         match result {
             Ok(()) => self.remember(frame, &carried, pose),
-            Err(_) => self.last = None,
+            Err(_) => self.clear(),
         }
         result
     }
 
-    /// The last frame, if `frame` follows it.
+    /// The frame `frame` follows: the last one posed, or for the last one's time again the
+    /// one before it (a host may pose the same frame twice: it gets the same pose).
     fn follows(&self, frame: &CharacterFrame) -> Option<&LastFrame> {
-        let last = self.last.as_ref()?;
+        let mut last = self.last.as_ref()?;
+        if frame.time_s == last.time_s {
+            last = self.before_last.as_ref()?;
+        }
         let dt = frame.time_s - last.time_s;
         (dt > 0.0 && dt <= MAX_FRAME_GAP_S && frame.leg_rest_length_m == last.leg_rest_length_m)
             .then_some(last)
@@ -223,11 +231,141 @@ impl PoseHistory {
             posed_pos_world_m: frame.feet[s].pos_world + carried.foot_offset_m[s],
             lift: carried.lift[s],
         };
+        if self.last.is_some_and(|last| last.time_s != frame.time_s) {
+            self.before_last = self.last;
+        }
         self.last = Some(LastFrame {
             time_s: frame.time_s,
             leg_rest_length_m: frame.leg_rest_length_m,
             running_weight: carried.running_weight,
             feet: [foot(0), foot(1)],
         });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::pose::pose_into;
+    use footwork_core::{CharacterInit, CharacterParams, Command, World, WorldParams};
+
+    /// The frames of a walk at `speed_mps` along +Z on a 1 m leg, every step for `steps`.
+    fn walk(speed_mps: f64, steps: u64) -> Vec<CharacterFrame> {
+        let mut world = World::new(WorldParams::default()).unwrap();
+        let id = world
+            .add_character(CharacterParams::default(), CharacterInit::default())
+            .unwrap();
+        let velocity_mps = DVec3::new(0.0, 0.0, speed_mps);
+        world
+            .set_command(id, Command::Velocity { velocity_mps })
+            .unwrap();
+        (0..steps)
+            .map(|_| {
+                world.step().unwrap();
+                world.frame(id).unwrap()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn a_frame_alone_is_posed_as_pose_into_and_again_as_the_first_time() {
+        let skeleton = Skeleton::humanoid(1.0).unwrap();
+        let style = PoseStyle::default();
+        let frames = walk(1.3, 300);
+        let mut history = PoseHistory::new();
+        let mut alone = Pose::default();
+        pose_into(&skeleton, &frames[0], &style, &mut alone).unwrap();
+        assert_eq!(history.pose(&skeleton, &frames[0], &style).unwrap(), alone);
+        // Posing every frame twice gives the poses of posing each once.
+        let mut once = PoseHistory::new();
+        for f in &frames {
+            let a = once.pose(&skeleton, f, &style).unwrap();
+            let b = history.pose(&skeleton, f, &style).unwrap();
+            assert_eq!(a, b);
+            assert_eq!(history.pose(&skeleton, f, &style).unwrap(), a);
+        }
+        // A frame earlier than the last starts again: posed alone.
+        let mut alone = Pose::default();
+        pose_into(&skeleton, &frames[10], &style, &mut alone).unwrap();
+        assert_eq!(history.pose(&skeleton, &frames[10], &style).unwrap(), alone);
+    }
+
+    #[test]
+    fn stance_feet_stay_on_their_contacts_and_a_lift_off_eases_out_from_where_the_foot_was() {
+        let skeleton = Skeleton::humanoid(1.0).unwrap();
+        let style = PoseStyle::default();
+        let frames = walk(1.3, 600);
+        let mut history = PoseHistory::new();
+        let poses: Vec<Pose> = frames
+            .iter()
+            .map(|f| history.pose(&skeleton, f, &style).unwrap())
+            .collect();
+        let ease_s = LIFT_OFF_EASE_SHARE * (1.0 / GRAVITY_MPS2).sqrt();
+        let mut lifts = 0;
+        for (k, (f, p)) in frames.iter().zip(&poses).enumerate().skip(1) {
+            for s in 0..2 {
+                let contact = p.legs[s].contact_world_m;
+                if f.feet[s].contact == FootContact::Stance {
+                    // Exactly the core's contact point.
+                    assert_eq!(contact, f.feet[s].pos_world, "frame {k}");
+                } else if frames[k - 1].feet[s].contact == FootContact::Stance {
+                    // The first swing frame: the foot where the last stance frame had it,
+                    // though the core's point jumped.
+                    let before = frames[k - 1].feet[s].pos_world;
+                    assert_eq!(contact, before, "frame {k}");
+                    if f.feet[s].pos_world.distance(before) > 0.03 {
+                        lifts += 1;
+                    }
+                    // Back on the core's swing after the ease.
+                    let after = k + (ease_s / 0.01).ceil() as usize + 1;
+                    if after < frames.len() && frames[after].feet[s].contact != FootContact::Stance
+                    {
+                        let p = poses[after].legs[s].contact_world_m;
+                        assert!(p.distance(frames[after].feet[s].pos_world) < 1e-9);
+                    }
+                }
+            }
+        }
+        assert!(
+            lifts >= 4,
+            "{lifts} lift-offs with a jump of the core's point"
+        );
+    }
+
+    #[test]
+    fn the_walk_run_weight_follows_the_speed_through_a_filter_of_about_a_stride() {
+        let skeleton = Skeleton::humanoid(1.0).unwrap();
+        let style = PoseStyle::default();
+        let mut frame = walk(1.3, 1)[0];
+        let mut history = PoseHistory::new();
+        history.pose(&skeleton, &frame, &style).unwrap();
+        assert_eq!(history.last.unwrap().running_weight, 0.0);
+        // The speed jumps to a run's: the weight rises as 1 - exp(-t / tau).
+        let tau = RUNNING_WEIGHT_TIME_SHARE * (1.0 / GRAVITY_MPS2).sqrt();
+        frame.com_vel_world = DVec3::new(0.0, 0.0, 3.0);
+        for k in 1..=100 {
+            frame.time_s += 0.01;
+            history.pose(&skeleton, &frame, &style).unwrap();
+            let want = 1.0 - libm::exp(-0.01 * f64::from(k) / tau);
+            let got = history.last.unwrap().running_weight;
+            assert!((got - want).abs() < 1e-9, "{k}: {got} vs {want}");
+        }
+    }
+
+    #[test]
+    fn a_bad_frame_is_an_error_and_clears_the_history() {
+        let skeleton = Skeleton::humanoid(1.0).unwrap();
+        let style = PoseStyle::default();
+        let frames = walk(1.3, 3);
+        let mut history = PoseHistory::new();
+        history.pose(&skeleton, &frames[0], &style).unwrap();
+        let mut bad = frames[1];
+        bad.com_pos_world.x = f64::NAN;
+        let mut pose = Pose::default();
+        assert_eq!(
+            history.pose_into(&skeleton, &bad, &style, &mut pose),
+            Err(PoseError::NonFiniteFrame("com_pos_world"))
+        );
+        assert!(pose.world.is_empty() && history.last.is_none());
     }
 }

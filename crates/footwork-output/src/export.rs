@@ -17,9 +17,9 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use footwork_anim::{
-    bvh_header, bvh_motion_line, pose_into, EmitFrame, ExportRig, FrameLayout, GlbChannel,
-    GlbCharacter, GlbOptions, GlbScene, LengthUnit, PathArea, PlankPose, Pose, PoseStyle,
-    Resampler, RestPose, Segment, Skeleton, TrajectoryCsv, WorldGeometry,
+    bvh_header, bvh_motion_line, EmitFrame, ExportRig, FrameLayout, GlbChannel, GlbCharacter,
+    GlbOptions, GlbScene, LengthUnit, PathArea, PlankPose, Pose, PoseHistory, PoseStyle, Resampler,
+    RestPose, Segment, Skeleton, TrajectoryCsv, WorldGeometry,
 };
 use footwork_core::World;
 use footwork_scenes::Observer;
@@ -232,6 +232,8 @@ struct Animated {
     rig: ExportRig,
     /// Offset of its record in the whole frame record.
     offset: usize,
+    /// What its pose carries from frame to frame (the frames come in order).
+    history: PoseHistory,
 }
 
 /// The progress bar of a command: hidden until the command has run for [`PROGRESS_DELAY`],
@@ -370,6 +372,7 @@ impl<'a> Exporter<'a> {
                 skeleton,
                 rig,
                 offset,
+                history: PoseHistory::new(),
             });
         }
         if self.animated.is_empty() {
@@ -422,18 +425,20 @@ impl<'a> Exporter<'a> {
         self.record.clear();
         let pose = self.pose.get_or_insert_with(Pose::default);
         let mut time_s = world.time_s();
-        for a in &self.animated {
+        for a in &mut self.animated {
             let frame = world
                 .frame(a.id)
                 .ok_or_else(|| OutputError::Failed(format!("no character with id {}", a.id)))?;
             time_s = frame.time_s;
             self.area.cover(&frame);
-            pose_into(&a.skeleton, &frame, &self.style, pose).map_err(|e| {
-                OutputError::Failed(format!(
-                    "animation export failed, nothing written: character `{}` at {:.3} s: {e}",
-                    a.name, frame.time_s
-                ))
-            })?;
+            a.history
+                .pose_into(&a.skeleton, &frame, &self.style, pose)
+                .map_err(|e| {
+                    OutputError::Failed(format!(
+                        "animation export failed, nothing written: character `{}` at {:.3} s: {e}",
+                        a.name, frame.time_s
+                    ))
+                })?;
             debug_assert_eq!(self.record.len(), a.offset);
             a.rig.record(pose, &mut self.record);
         }
