@@ -7,6 +7,8 @@
 //!   runtime [`Skeleton`] (parents before children, ozz-animation style).
 //! - [`ik`]: the analytic two-bone IK job.
 //! - [`pose`]: [`pose_from_frame`], a world-space [`Pose`] from one core [`CharacterFrame`].
+//! - [`pose_history`]: [`PoseHistory`], for posing a character's frames in time order (the
+//!   walk-run blend filtered, the lift-off eased; what the exporters use).
 //! - [`record`]: a [`Recorder`] that samples a [`World`] every N steps into a [`Recording`].
 //! - Exporters: [`to_bvh`], [`to_glb`], [`to_csv`] (formats in `docs/formats.md`), at the
 //!   recording's rate or resampled to a frame rate, in the skeleton's rest pose or a T-pose

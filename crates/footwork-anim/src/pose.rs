@@ -1,5 +1,7 @@
 //! A full-body pose from one [`CharacterFrame`] of the core: stateless, so a viewer can pose
-//! any frame in any order.
+//! any frame in any order. (A character's frames in time order can be posed through a
+//! [`crate::PoseHistory`], which carries the walk-run blend and the lift-off's ease from one
+//! to the next; the exporters do.)
 //!
 //! - Pelvis (`Hips`): at the CoM, rotated by the body orientation leaned forward about its
 //!   side axis (2 degrees walking, 9 running; the core's hips sit at CoM height, offset

@@ -3,17 +3,24 @@
 //!
 //! - **the walk-run blend**: the weight from walking to running (`gait_blend.rs`, from the
 //!   CoM's Froude number) follows its per-frame value through a first-order filter with a time
-//!   constant of about a stride ([`RUNNING_WEIGHT_TIME_SHARE`] of `sqrt(L / g)`): the CoM's
-//!   speed swings within every stride (and drops at each heel strike), across the blend's band
-//!   near the transition, and the filtered weight does not, so the elbows and the lean change
-//!   by a couple of degrees per 10 ms frame at most;
+//!   constant of about a stride (`RUNNING_WEIGHT_TIME_SHARE` of `sqrt(L / g)`, 0.32 s on a 1 m
+//!   leg): the CoM's speed swings within every stride (and drops at each heel strike), across
+//!   the blend's band near the transition, and the filtered weight does not, so the elbows and
+//!   the lean change by a couple of degrees per 10 ms frame at most;
 //! - **the lift-off**: the core starts a swing with the leg at its rest length, so a trailing
 //!   foot whose leg reached past it (onto its ball) has its contact point moved up and in by
 //!   several centimetres in the frame of lift-off. The pose keeps the foot where it was and
-//!   eases that offset out over [`LIFT_OFF_EASE_SHARE`] of `sqrt(L / g)` ([`Lift`]: a cubic
+//!   eases that offset out over `LIFT_OFF_EASE_SHARE` of `sqrt(L / g)` (0.15 s; a cubic
 //!   that starts with the posed foot at rest and ends on the core's swing with its speed), so
 //!   the toe leaves the ground slowly and the leg turns without a jump. A stance foot carries
-//!   no offset: the contact is the core's, exactly.
+//!   no offset: the contact is the core's, exactly;
+//! - **the swing's speeds**: a swinging foot touches nothing, so its pitch turns no faster than
+//!   `SWING_PITCH_RATE_SHARE` `sqrt(g / L)` rad/s and its knee straightens no faster than
+//!   `SWING_KNEE_RATE_SHARE` `sqrt(g / L)` rad/s (about 430 and 450 degrees/s on a 1 m leg,
+//!   1.5 times that running; the foot is drawn in toward the hip), where the core's swing
+//!   turns them by more than the snap limits allow from one frame to the next (the foot's
+//!   turn from heel-up to toe-up early in the swing, the running leg reaching full length just
+//!   before the touchdown).
 //!
 //! A frame that does not follow the last one (the first, one earlier than the last, or more
 //! than [`MAX_FRAME_GAP_S`] after it, or of another leg) is posed as [`pose_into`] poses any
