@@ -13,9 +13,10 @@ pub(crate) struct HeelRise {
 }
 
 /// The heel rise that lets a leg of `leg_m` (m, hip to ankle when straight) from `hip`
-/// (world, m), short of it by the share `margin`, reach a foot whose flat ankle would be at `ankle_flat` (world, m), with axes
-/// `foot_m` and its ball at `ball_foot_local_m` (m, the foot's frame): the foot pivots about its
-/// ball by the smallest pitch that brings the ankle to that reach, at most
+/// (world, m), short of it by the share `margin`, reach a foot whose flat ankle would be at
+/// `ankle_flat` (world, m), with axes `foot_m` and its ball at `ball_foot_local_m` (m, the
+/// foot's frame): the foot pivots about its ball by the smallest pitch that brings the ankle
+/// to that reach, at most
 /// [`MAX_HEEL_RISE_RAD`]; `None` when the flat foot is already within reach or no pitch up to
 /// that brings it there. In closed form: with `b` the ball from the hip and `v` the ankle
 /// from the ball, both in the foot's frame, the squared reach after a pitch `a` about the

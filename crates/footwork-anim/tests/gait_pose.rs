@@ -676,7 +676,9 @@ fn the_pose_takes_its_running_figures_over_the_walk_run_transition_and_back() {
         let at = |t: f64| &r.frames[(t / dt) as usize];
         let (walk, run, back) = (at(2.5), at(11.5), at(19.9));
         println!(
-            "L{leg}: largest step elbow {elbow_step:.2} trunk {trunk_step:.2} any joint {snap:.2} deg ({jumps} frames of a jump of the core left out); elbow {:.0} {:.0} {:.0}, trunk {:.1} {:.1} {:.1}",
+            "L{leg}: largest step elbow {elbow_step:.2} trunk {trunk_step:.2} any joint \
+             {snap:.2} deg ({jumps} frames of a jump of the core left out); elbow {:.0} {:.0} \
+             {:.0}, trunk {:.1} {:.1} {:.1}",
             walk.elbow[0], run.elbow[0], back.elbow[0], walk.trunk, run.trunk, back.trunk
         );
         assert!(
