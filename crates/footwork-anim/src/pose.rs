@@ -28,7 +28,8 @@
 //! left are for angles the frame or style gives as angles (the feet's yaws, the legs'
 //! pitches that swing the arms, the style's angles blended by the gait, the lean), the
 //! foot's roll (the flat ankle's dorsiflexion, one more IK solve per leg, and its pitch),
-//! the soft IK's exponential near full reach, and the IK reports' knee angles. The
+//! the soft IK's exponential near full reach, the IK reports' knee angles, and (posed
+//! through a history) the bound on a swinging knee's straightening. The
 //! result is the same as the straightforward construction (matrices, slerps, axis-angle
 //! rotations) up to rounding: `tests/pose_reference.rs` keeps that construction and checks
 //! every joint against it to 1e-9.
