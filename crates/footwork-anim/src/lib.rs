@@ -60,6 +60,7 @@ pub mod pose_history;
 pub mod record;
 pub mod rig;
 pub mod skeleton;
+mod swing_yaw;
 
 pub use bvh::{bvh_header, bvh_motion_line, euler_zxy_rad, to_bvh, BvhOptions, LengthUnit};
 pub use csv::{to_csv, TrajectoryCsv, CSV_HEADER, CSV_LAYOUT_VERSION};

@@ -10,7 +10,8 @@
 //!   to an ankle target above the core's foot contact point, straightening softly over the
 //!   last 1% of the reach; the knee bends toward the foot's forward, so a leg shorter than
 //!   rest shows as a bent knee. Unreachable targets are clamped and reported.
-//! - Feet: sole aligned to the surface normal, toe along the foot's yaw, rolled by where the
+//! - Feet: sole aligned to the surface normal, toe along the foot's yaw (a swinging foot's
+//!   turned toward the heading over the swing, `swing_yaw.rs`), rolled by where the
 //!   foot is (`foot_roll.rs`: toe up on the heel ahead of the hip, flat, heel up on the ball
 //!   behind it, in stance and swing alike).
 //! - Torso: `Spine` and `Chest` follow the pelvis.
@@ -47,6 +48,7 @@ use crate::ik::{
     TwoBoneLengths, TwoBoneSolution,
 };
 use crate::skeleton::{heel_from_ball, HumanoidJoints, Skeleton};
+use crate::swing_yaw::foot_yaw_rad;
 use footwork_core::FootContact;
 
 /// Style of the parts of the pose the simulation does not determine.
@@ -583,6 +585,9 @@ pub(crate) struct Carried {
     pub foot_offset_m: [DVec3; 2],
     /// Each foot's lift-off being eased out.
     pub lift: [Option<crate::pose_history::Lift>; 2],
+    /// The height of the ground a foot being eased out left, world y, m: its ball and heel
+    /// keep above it.
+    pub swing_floor_y_m: [Option<f64>; 2],
     /// The pitch a swinging foot may take this frame, rad (lowest, highest): within a step of
     /// the last frame's.
     pub swing_pitch_bounds_rad: [Option<(f64, f64)>; 2],
@@ -598,6 +603,7 @@ impl Carried {
             running_weight: running_weight(frame),
             foot_offset_m: [DVec3::ZERO; 2],
             lift: [None; 2],
+            swing_floor_y_m: [None; 2],
             swing_pitch_bounds_rad: [None; 2],
             swing_knee_most_interior_rad: [None; 2],
         }
@@ -800,7 +806,8 @@ fn pose_into_buffers(
 
     // Foot orientations (two feet with the same yaw share its sine and cosine) and ankle
     // targets: the sole point under the ankle sits on the core's contact point.
-    let yaw = [frame.feet[0].yaw_rad, frame.feet[1].yaw_rad];
+    // (A swinging foot turns toward the heading over the swing, `swing_yaw.rs`.)
+    let yaw = [foot_yaw_rad(frame, 0), foot_yaw_rad(frame, 1)];
     let sc0 = libm::sincos(yaw[0]);
     let sc1 = if yaw[1] == yaw[0] {
         sc0
@@ -882,6 +889,19 @@ fn pose_into_buffers(
             }
             ankle_target[s] = roll.ankle_world_m;
             heel_rise[s] = roll.pitch_rad;
+        }
+        // A foot whose lift-off is being eased out keeps its ball and heel above the ground
+        // it left (the ease holds the foot down while the core's swing rises).
+        if let Some(floor_y) = carried.swing_floor_y_m[s] {
+            let roll = &plan.legs[s].roll;
+            let lowest = (foot_m[s] * roll.ball_foot_local_m)
+                .y
+                .min((foot_m[s] * roll.heel_foot_local_m).y)
+                + ankle_target[s].y;
+            if lowest < floor_y {
+                ankle_target[s].y += floor_y - lowest;
+                foot_pos[s].y += floor_y - lowest;
+            }
         }
     }
 

@@ -12,8 +12,9 @@
 //!   several centimetres in the frame of lift-off. The pose keeps the foot where it was and
 //!   eases that offset out over `LIFT_OFF_EASE_SHARE` of `sqrt(L / g)` (0.15 s; a cubic
 //!   that starts with the posed foot at rest and ends on the core's swing with its speed), so
-//!   the toe leaves the ground slowly and the leg turns without a jump. A stance foot carries
-//!   no offset: the contact is the core's, exactly;
+//!   the toe leaves the ground slowly and the leg turns without a jump; meanwhile the foot's
+//!   ball and heel keep above the ground it left (the foot raised if the ease would put them
+//!   below). A stance foot carries no offset: the contact is the core's, exactly;
 //! - **the swing's speeds**: a swinging foot touches nothing, so its pitch turns no faster than
 //!   `SWING_PITCH_RATE_SHARE` `sqrt(g / L)` rad/s and its knee straightens no faster than
 //!   `SWING_KNEE_RATE_SHARE` `sqrt(g / L)` rad/s (about 430 and 450 degrees/s on a 1 m leg,
@@ -68,6 +69,8 @@ pub(crate) struct Lift {
     pub time_s: f64,
     /// The offset then, m.
     pub offset_m: DVec3,
+    /// The height of the contact point the foot left, world y, m.
+    pub ground_y_m: f64,
     /// The offset's rate then, m/s: minus the core's point's upward velocity over the swing's
     /// first frame (known from its second frame on; zero until then), so the posed foot starts
     /// with no vertical speed and the core's forward one.
@@ -207,6 +210,7 @@ impl PoseHistory {
                 _ if memory.in_stance => Some(Lift {
                     time_s: frame.time_s,
                     offset_m: memory.posed_pos_world_m - foot.pos_world,
+                    ground_y_m: memory.posed_pos_world_m.y,
                     rate_mps: None,
                 }),
                 Some(lift) if lift.rate_mps.is_none() => Some(Lift {
@@ -222,6 +226,7 @@ impl PoseHistory {
                 if t < ease_s {
                     carried.lift[s] = Some(lift);
                     carried.foot_offset_m[s] = lift.offset_at(frame.time_s, ease_s);
+                    carried.swing_floor_y_m[s] = Some(lift.ground_y_m);
                 }
             }
         }
@@ -319,7 +324,9 @@ mod tests {
                     // The first swing frame: the foot where the last stance frame had it,
                     // though the core's point jumped.
                     let before = frames[k - 1].feet[s].pos_world;
-                    assert_eq!(contact, before, "frame {k}");
+                    // (Within a micrometre: raised, if at all, to keep the ball above the
+                    // ground it left.)
+                    assert!(contact.distance(before) < 1.0e-6, "frame {k}");
                     if f.feet[s].pos_world.distance(before) > 0.03 {
                         lifts += 1;
                     }

@@ -119,6 +119,22 @@ fn run(leg_m: f64, speed_mps: f64) -> Run {
 /// A walk or run along +Z at the commanded speed `speed_at(t)` (m/s at `t` s) for
 /// `duration_s`, exported with `style`.
 fn simulate(leg_m: f64, speed_at: &dyn Fn(f64) -> f64, duration_s: f64, style: PoseStyle) -> Run {
+    simulate_velocity(
+        leg_m,
+        &|t| DVec3::new(0.0, 0.0, speed_at(t)),
+        duration_s,
+        style,
+    )
+}
+
+/// A walk or run at the commanded velocity `velocity_at(t)` (m/s at `t` s) for `duration_s`,
+/// exported with `style`.
+fn simulate_velocity(
+    leg_m: f64,
+    velocity_at: &dyn Fn(f64) -> DVec3,
+    duration_s: f64,
+    style: PoseStyle,
+) -> Run {
     let mut world = World::new(WorldParams::default()).unwrap();
     let id = world
         .add_character(
@@ -133,7 +149,7 @@ fn simulate(leg_m: f64, speed_at: &dyn Fn(f64) -> f64, duration_s: f64, style: P
     let mut recorder = Recorder::new(&world, id, 1).unwrap();
     let steps = (duration_s / world.dt_s()).round() as u64;
     for k in 0..steps {
-        let velocity_mps = DVec3::new(0.0, 0.0, speed_at(k as f64 * world.dt_s()));
+        let velocity_mps = velocity_at(k as f64 * world.dt_s());
         world
             .set_command(id, Command::Velocity { velocity_mps })
             .unwrap();
@@ -759,6 +775,89 @@ fn the_style_scales_the_arm_swing_and_the_lean() {
         assert!(
             t0.abs() < 1.0 && ((t2 - t0) / (t1 - t0) - 2.0).abs() < 0.1,
             "{speed}"
+        );
+    }
+}
+
+/// The command of a start, a turn and a stop at `t_s` (s): standing 1 s, walking at 1.3 m/s
+/// along +Z for 3 s, turning to +X over 3 s, walking on 1 s, stopping.
+fn start_turn_stop_mps(t_s: f64) -> DVec3 {
+    if !(1.0..8.0).contains(&t_s) {
+        return DVec3::ZERO;
+    }
+    let heading = std::f64::consts::FRAC_PI_2 * ((t_s - 4.0) / 3.0).clamp(0.0, 1.0);
+    DVec3::new(heading.sin(), 0.0, heading.cos()) * 1.3
+}
+
+/// A start from standing, a turn and a stop (which the steady walks do not have), on each leg:
+/// no point of a stance sole on the ground skates, the swinging foot keeps above the ground
+/// (5 mm allowed: the core's first swing from a stand starts on the ground), and the pose puts
+/// every stance contact on the core's. Printed, not asserted: the largest joint turn in a frame
+/// outside the loading response and the toe's speed leaving or setting down, 13-15 degrees and
+/// 1.0-1.8 m/s: in the turn the core moves a swing foot from 0.92 to 1.00 leg lengths from
+/// its hip in one frame (the step replanned), and at the start a stance toe rises at 1.8 m/s.
+/// (Before the swinging foot turned toward the heading, `swing_yaw.rs`, the thigh twisted by
+/// 17-26 degrees in each touchdown of the turn.)
+#[test]
+#[allow(clippy::needless_range_loop)] // (frames i and i + 1 of three arrays)
+fn a_start_a_turn_and_a_stop_keep_the_walking_limits() {
+    for leg in LEGS_M {
+        let r = simulate_velocity(leg, &start_turn_stop_mps, 10.0, PoseStyle::default());
+        let rec = &r.recording;
+        let dt = rec.frame_time_s();
+        let stance = |k: usize, s: usize| rec.frames[k].feet[s].contact == FootContact::Stance;
+        let (mut snap, mut toe, mut skate, mut lowest): (f64, f64, f64, f64) =
+            (0.0, 0.0, 0.0, f64::MAX);
+        let poses = rec.poses(&PoseStyle::default()).unwrap();
+        for i in LOADING_FRAMES..rec.frames.len() - 1 {
+            let (f, g) = (&r.frames[i], &r.frames[i + 1]);
+            let loading = (0..2).any(|s| {
+                stance(i + 1, s)
+                    && (i + 1 - LOADING_FRAMES..=i + 1).any(|k| stance(k, s) && !stance(k - 1, s))
+            });
+            if !loading {
+                for (a, b) in f.local.iter().zip(&g.local).skip(1) {
+                    snap = snap.max(rotation_between_deg(a, b));
+                }
+            }
+            for s in 0..2 {
+                let (t0, t1) = (f.sole[s][2].y, g.sole[s][2].y);
+                if (t0 <= TOUCH_M) != (t1 <= TOUCH_M) {
+                    toe = toe.max((t1 - t0).abs() / dt);
+                }
+                if stance(i, s) && stance(i + 1, s) && !rec.frames[i + 1].feet[s].slipping {
+                    for k in 0..3 {
+                        let (a, b) = (f.sole[s][k], g.sole[s][k]);
+                        if a.y.max(b.y) < TOUCH_M {
+                            skate = skate.max(DVec3::new(b.x - a.x, 0.0, b.z - a.z).length());
+                        }
+                    }
+                }
+                if !stance(i, s) {
+                    lowest = lowest.min(f.sole[s].iter().map(|p| p.y).fold(f64::MAX, f64::min));
+                } else {
+                    assert_eq!(
+                        poses[i].legs[s].contact_world_m,
+                        rec.frames[i].feet[s].pos_world
+                    );
+                }
+            }
+        }
+        println!(
+            "L{leg} start-turn-stop: snap {snap:.2} deg, toe {toe:.2} m/s, skate {:.3} mm, \
+             lowest swing sole {:.1} mm",
+            skate * 1e3,
+            lowest * 1e3
+        );
+        assert!(skate < 1.0e-3, "L{leg}: skate {skate} m");
+        assert!(
+            lowest > -5.0e-3,
+            "L{leg}: a swinging sole {lowest} m below the ground"
+        );
+        // (A bound above the figures, 13-15 degrees, so a new snap source shows.)
+        assert!(
+            snap < 20.0,
+            "L{leg}: a joint turns {snap:.1} degrees in a frame"
         );
     }
 }

@@ -18,6 +18,9 @@
 //!   reach, unfaded, and the toe rise's fade moved to 0.05-0.1 legs ahead of the hip (a
 //!   standing core's leg longer than the skeleton's left the flat sole up to 1.05 cm short of
 //!   its contact, the IK clamped);
+//! - a swinging foot's yaw turned toward the heading over the swing (the core keeps its
+//!   lift-off yaw and gives it the heading at touchdown: in a turn the thigh twisted 17-26
+//!   degrees in the frame of touchdown);
 //! - a running toe-off's extra plantarflexion 0.13 rad rather than 0.17: the pose of a
 //!   history (`PoseHistory`) keeps the frame of lift-off on the stance's roll rather than the
 //!   core's jumped contact point, and there 0.17 took the runs to 26 degrees, past the band.
@@ -147,6 +150,38 @@ mod reference {
     /// 0.15^2.
     fn moving_weight(frame: &CharacterFrame) -> f64 {
         froude_smoothstep(frame, 0.05 * 0.05, 0.15 * 0.15)
+    }
+
+    /// A swinging foot's yaw: turned from the core's (its lift-off yaw) toward the heading by
+    /// a smoothstep of its offset ahead of the hip along the direction of travel (the CoM's
+    /// horizontal velocity blended into the heading by `moving_weight`), from 0.3 legs behind
+    /// to 0.2 ahead; the core's for a stance foot.
+    fn foot_yaw(frame: &CharacterFrame, s: usize) -> f64 {
+        let foot = &frame.feet[s];
+        let diff = libm::remainder(frame.heading_rad - foot.yaw_rad, std::f64::consts::TAU);
+        if foot.contact == FootContact::Stance || !diff.is_finite() {
+            return foot.yaw_rad;
+        }
+        let heading = DVec3::new(
+            libm::sin(frame.heading_rad),
+            0.0,
+            libm::cos(frame.heading_rad),
+        );
+        let v = DVec3::new(frame.com_vel_world.x, 0.0, frame.com_vel_world.z);
+        let m = if v.length() > 1.0e-9 {
+            moving_weight(frame)
+        } else {
+            0.0
+        };
+        let blended = heading * (1.0 - m) + v.normalize_or_zero() * m;
+        let dir = if blended.length() < 1.0e-9 {
+            heading
+        } else {
+            blended.normalize()
+        };
+        let x = (foot.pos_world - foot.hip_pos_world).dot(dir) / frame.leg_rest_length_m;
+        let t = ((x + 0.3) / 0.5).clamp(0.0, 1.0);
+        foot.yaw_rad + t * t * (3.0 - 2.0 * t) * diff
     }
 
     /// How far the core has folded a swinging leg (issue 21): a smoothstep of its shortening
@@ -313,7 +348,7 @@ mod reference {
         let parents = skeleton.parents();
 
         let flat_foot_rot =
-            [0, 1].map(|s| foot_rotation(frame.feet[s].surface_normal, frame.feet[s].yaw_rad));
+            [0, 1].map(|s| foot_rotation(frame.feet[s].surface_normal, foot_yaw(frame, s)));
         let mut foot_rot = flat_foot_rot;
         let mut ankle_target = [0, 1].map(|s| {
             frame.feet[s].pos_world - flat_foot_rot[s] * skeleton.sole_offset_foot_local_m(s)
