@@ -795,7 +795,9 @@ fn start_turn_stop_mps(t_s: f64) -> DVec3 {
 /// every stance contact on the core's. Printed, not asserted: the largest joint turn in a frame
 /// outside the loading response and the toe's speed leaving or setting down, 13-15 degrees and
 /// 1.0-1.8 m/s: in the turn the core moves a swing foot from 0.92 to 1.00 leg lengths from
-/// its hip in one frame (the step replanned), and at the start a stance toe rises at 1.8 m/s.
+/// its hip in one frame (the step replanned); in the first steps of the start a toe sets down
+/// at 1.8 m/s, where the core's stance leg is at 0.84 of its rest length and the heel rise
+/// (the flat ankle's dorsiflexion past the allowed) begins before the toe is down.
 /// (Before the swinging foot turned toward the heading, `swing_yaw.rs`, the thigh twisted by
 /// 17-26 degrees in each touchdown of the turn.)
 #[test]
