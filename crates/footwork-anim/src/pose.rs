@@ -1,5 +1,7 @@
 //! A full-body pose from one [`CharacterFrame`] of the core: stateless, so a viewer can pose
-//! any frame in any order.
+//! any frame in any order. (A character's frames in time order can be posed through a
+//! [`crate::PoseHistory`], which carries the walk-run blend and the lift-off's ease from one
+//! to the next; the exporters do.)
 //!
 //! - Pelvis (`Hips`): at the CoM, rotated by the body orientation leaned forward about its
 //!   side axis (2 degrees walking, 9 running; the core's hips sit at CoM height, offset
@@ -8,7 +10,8 @@
 //!   to an ankle target above the core's foot contact point, straightening softly over the
 //!   last 1% of the reach; the knee bends toward the foot's forward, so a leg shorter than
 //!   rest shows as a bent knee. Unreachable targets are clamped and reported.
-//! - Feet: sole aligned to the surface normal, toe along the foot's yaw, rolled by where the
+//! - Feet: sole aligned to the surface normal, toe along the foot's yaw (a swinging foot's
+//!   turned toward the heading over the swing, `swing_yaw.rs`), rolled by where the
 //!   foot is (`foot_roll.rs`: toe up on the heel ahead of the hip, flat, heel up on the ball
 //!   behind it, in stance and swing alike).
 //! - Torso: `Spine` and `Chest` follow the pelvis.
@@ -26,23 +29,26 @@
 //! left are for angles the frame or style gives as angles (the feet's yaws, the legs'
 //! pitches that swing the arms, the style's angles blended by the gait, the lean), the
 //! foot's roll (the flat ankle's dorsiflexion, one more IK solve per leg, and its pitch),
-//! the soft IK's exponential near full reach, and the IK reports' knee angles. The
+//! the soft IK's exponential near full reach, the IK reports' knee angles, and (posed
+//! through a history) the bound on a swinging knee's straightening. The
 //! result is the same as the straightforward construction (matrices, slerps, axis-angle
 //! rotations) up to rounding: `tests/pose_reference.rs` keeps that construction and checks
 //! every joint against it to 1e-9.
 
+use std::f64::consts::PI;
 use std::fmt;
 
 use footwork_core::CharacterFrame;
 use glam::{DMat3, DQuat, DVec3};
 
-use crate::foot_roll::{foot_roll, swing_fold, RollLeg};
+use crate::foot_roll::{foot_roll, rolled_ankle, swing_fold, RollLeg};
 use crate::gait_blend::{moving_weight, running_weight, RUNNING_LEAN_RAD, WALKING_LEAN_RAD};
 use crate::ik::{
     perpendicular_toward, perpendicular_toward_unit, soften_reach, solve_two_bone, IkError,
     TwoBoneLengths, TwoBoneSolution,
 };
 use crate::skeleton::{heel_from_ball, HumanoidJoints, Skeleton};
+use crate::swing_yaw::foot_yaw_rad;
 use footwork_core::FootContact;
 
 /// Style of the parts of the pose the simulation does not determine.
@@ -99,6 +105,10 @@ pub struct LegIkReport {
     pub knee_interior_angle_rad: f64,
     /// The target was out of reach and was clamped.
     pub clamped: bool,
+    /// Where the pose puts the foot's contact point, world, m: the core's, but in the first
+    /// moments of a swing posed by a [`crate::PoseHistory`], which eases out the core's jump
+    /// at lift-off.
+    pub contact_world_m: DVec3,
     /// The foot's roll, rad: > 0 the heel raised about the ball (late stance, early swing,
     /// and whenever the leg cannot reach the foot flat), < 0 the toe raised about the heel
     /// (terminal swing, heel strike); 0 for a flat foot.
@@ -133,6 +143,7 @@ impl Default for Pose {
                 heel_rise_rad: 0.0,
                 knee_interior_angle_rad: core::f64::consts::PI,
                 clamped: false,
+                contact_world_m: DVec3::ZERO,
             }; 2],
             ik_clamped_count: 0,
         }
@@ -560,7 +571,54 @@ pub fn pose_into(
     style: &PoseStyle,
     pose: &mut Pose,
 ) -> Result<(), PoseError> {
-    let result = pose_into_buffers(skeleton, frame, style, pose);
+    pose_with(skeleton, frame, style, &Carried::of(frame), pose)
+}
+
+/// What a pose takes from the frames before its own ([`crate::PoseHistory`]); for a frame
+/// posed on its own, [`Carried::of`] it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Carried {
+    /// The share of the way from walking to running (`gait_blend.rs`), 0-1.
+    pub running_weight: f64,
+    /// Added to each foot's contact point (a swing foot's lift-off being eased out), world,
+    /// m.
+    pub foot_offset_m: [DVec3; 2],
+    /// Each foot's lift-off being eased out.
+    pub lift: [Option<crate::pose_history::Lift>; 2],
+    /// The height of the ground a foot being eased out left, world y, m: its ball and heel
+    /// keep above it.
+    pub swing_floor_y_m: [Option<f64>; 2],
+    /// The pitch a swinging foot may take this frame, rad (lowest, highest): within a step of
+    /// the last frame's.
+    pub swing_pitch_bounds_rad: [Option<(f64, f64)>; 2],
+    /// The largest interior knee angle a swinging leg may take this frame, rad (within a step
+    /// of the last frame's).
+    pub swing_knee_most_interior_rad: [Option<f64>; 2],
+}
+
+impl Carried {
+    /// A frame on its own: its own walk-run weight, no offsets.
+    pub(crate) fn of(frame: &CharacterFrame) -> Self {
+        Self {
+            running_weight: running_weight(frame),
+            foot_offset_m: [DVec3::ZERO; 2],
+            lift: [None; 2],
+            swing_floor_y_m: [None; 2],
+            swing_pitch_bounds_rad: [None; 2],
+            swing_knee_most_interior_rad: [None; 2],
+        }
+    }
+}
+
+/// [`pose_into`] with what `carried` brings from the frames before.
+pub(crate) fn pose_with(
+    skeleton: &Skeleton,
+    frame: &CharacterFrame,
+    style: &PoseStyle,
+    carried: &Carried,
+    pose: &mut Pose,
+) -> Result<(), PoseError> {
+    let result = pose_into_buffers(skeleton, frame, style, carried, pose);
     if result.is_err() {
         pose.local_rotations.clear();
         pose.world.clear();
@@ -722,13 +780,19 @@ fn pose_into_buffers(
     skeleton: &Skeleton,
     frame: &CharacterFrame,
     style: &PoseStyle,
+    carried: &Carried,
     pose: &mut Pose,
 ) -> Result<(), PoseError> {
     let core_body = check_frame(frame)?;
     let plan = skeleton.pose_plan();
     let com = frame.com_pos_world;
     // Walking or running, blended by the speed: the elbows, the lean and the foot's roll.
-    let (running, moving) = (running_weight(frame), moving_weight(frame));
+    let (running, moving) = (carried.running_weight, moving_weight(frame));
+    // The feet's contact points, with the offsets carried (none in stance).
+    let mut foot_pos = [
+        frame.feet[0].pos_world + carried.foot_offset_m[0],
+        frame.feet[1].pos_world + carried.foot_offset_m[1],
+    ];
     // The pelvis and trunk lean forward about the body's side axis (the hip joints lie on
     // it, so the legs' attachments stay where the core has them).
     let lean = style.trunk_lean_scale
@@ -742,7 +806,8 @@ fn pose_into_buffers(
 
     // Foot orientations (two feet with the same yaw share its sine and cosine) and ankle
     // targets: the sole point under the ankle sits on the core's contact point.
-    let yaw = [frame.feet[0].yaw_rad, frame.feet[1].yaw_rad];
+    // (A swinging foot turns toward the heading over the swing, `swing_yaw.rs`.)
+    let yaw = [foot_yaw_rad(frame, 0), foot_yaw_rad(frame, 1)];
     let sc0 = libm::sincos(yaw[0]);
     let sc1 = if yaw[1] == yaw[0] {
         sc0
@@ -754,8 +819,8 @@ fn pose_into_buffers(
     (foot[0], foot_m[0]) = foot_frame(frame.feet[0].surface_normal, sc0.0, sc0.1);
     (foot[1], foot_m[1]) = foot_frame(frame.feet[1].surface_normal, sc1.0, sc1.1);
     let mut ankle_target = [
-        frame.feet[0].pos_world - foot_m[0].y_axis * plan.legs[0].sole_y_m,
-        frame.feet[1].pos_world - foot_m[1].y_axis * plan.legs[1].sole_y_m,
+        foot_pos[0] - foot_m[0].y_axis * plan.legs[0].sole_y_m,
+        foot_pos[1] - foot_m[1].y_axis * plan.legs[1].sole_y_m,
     ];
 
     // Hip joints (children of the pelvis); their IK inputs must be finite (they are unless
@@ -783,19 +848,35 @@ fn pose_into_buffers(
     let mut toe_local = [DQuat::IDENTITY; 2];
     let mut heel_rise = [0.0; 2];
     for s in 0..2 {
-        let roll = foot_roll(
-            &plan.legs[s].roll,
+        let fold = swing_fold(
+            frame.feet[s].contact == FootContact::Stance,
+            // (The leg to the offset foot: at lift-off the stance leg's length.)
+            if carried.foot_offset_m[s] == DVec3::ZERO {
+                frame.feet[s].leg_length_m
+            } else {
+                (foot_pos[s] - frame.feet[s].hip_pos_world).length()
+            },
+            frame.leg_rest_length_m,
+        );
+        let leg = &plan.legs[s].roll;
+        let mut roll = foot_roll(
+            leg,
             hip[s],
             ankle_target[s],
             &foot_m[s],
             running,
             moving,
-            swing_fold(
-                frame.feet[s].contact == FootContact::Stance,
-                frame.feet[s].leg_length_m,
-                frame.leg_rest_length_m,
-            ),
+            fold,
         );
+        // A swinging foot turns no faster than the history allows (it touches nothing).
+        if let Some((lo, hi)) = carried.swing_pitch_bounds_rad[s] {
+            let pitch = roll.pitch_rad.clamp(lo, hi);
+            if pitch != roll.pitch_rad {
+                roll.pitch_rad = pitch;
+                roll.ankle_world_m =
+                    rolled_ankle(leg, ankle_target[s], &foot_m[s], pitch, running, fold);
+            }
+        }
         if roll.pitch_rad != 0.0 {
             let (sin, cos) = libm::sincos(0.5 * roll.pitch_rad);
             let pitch = DQuat::from_xyzw(sin, 0.0, 0.0, cos);
@@ -809,6 +890,19 @@ fn pose_into_buffers(
             ankle_target[s] = roll.ankle_world_m;
             heel_rise[s] = roll.pitch_rad;
         }
+        // A foot whose lift-off is being eased out keeps its ball and heel above the ground
+        // it left (the ease holds the foot down while the core's swing rises).
+        if let Some(floor_y) = carried.swing_floor_y_m[s] {
+            let roll = &plan.legs[s].roll;
+            let lowest = (foot_m[s] * roll.ball_foot_local_m)
+                .y
+                .min((foot_m[s] * roll.heel_foot_local_m).y)
+                + ankle_target[s].y;
+            if lowest < floor_y {
+                ankle_target[s].y += floor_y - lowest;
+                foot_pos[s].y += floor_y - lowest;
+            }
+        }
     }
 
     // Leg IK from each hip joint to its ankle target, knee toward the toes; the knee and
@@ -821,7 +915,20 @@ fn pose_into_buffers(
         let toe = foot_m[s].z_axis;
         // The target drawn in softly near the full reach; the toe direction (the pole) is a
         // unit vector.
-        let (target, clamped) = soften_reach(hip[s], ankle_target[s], &leg.limb);
+        let (mut target, clamped) = soften_reach(hip[s], ankle_target[s], &leg.limb);
+        // A swinging leg straightens no faster than the history allows: the foot is drawn in
+        // toward the hip, and its contact point with it (it touches nothing).
+        if let Some(most) = carried.swing_knee_most_interior_rad[s] {
+            let (u, l) = (leg.thigh_m, leg.shin_m);
+            let reach = (u * u + l * l - 2.0 * u * l * libm::cos(most.min(PI))).sqrt();
+            let to_target = target - hip[s];
+            let d = to_target.length();
+            if d > reach {
+                target = hip[s] + to_target * (reach / d);
+                foot_pos[s] += target - ankle_target[s];
+                ankle_target[s] = target;
+            }
+        }
         let ik = solve_two_bone(hip[s], target, toe, true, &leg.limb);
         knee[s] = ik.mid_pos_world_m(hip[s]);
         ankle[s] = ik.end_pos_world_m(hip[s]);
@@ -831,6 +938,7 @@ fn pose_into_buffers(
             knee_interior_angle_rad: libm::acos(ik.cos_mid),
             clamped,
             heel_rise_rad: heel_rise[s],
+            contact_world_m: foot_pos[s],
         };
         bones[s] = leg_rotations(leg, &ik, hip[s], knee[s]);
     }
@@ -880,8 +988,7 @@ fn pose_into_buffers(
     for s in 0..2 {
         let o = 1 - s;
         // (The leg's pitch in the core's body frame: the lean does not swing the arms.)
-        let rel =
-            core_body_m.transpose() * (frame.feet[o].pos_world - com) - plan.legs[o].hip_offset_m;
+        let rel = core_body_m.transpose() * (foot_pos[o] - com) - plan.legs[o].hip_offset_m;
         // atan2(z, x) with x > 0 is atan(z / x) (libm's atan2 computes just that).
         let pitch = style.arm_swing_gain * libm::atan(rel.z / (-rel.y).max(1.0e-6));
         // sin and cos of -pitch / 2.
@@ -1071,6 +1178,44 @@ mod tests {
         frame.feet[0].contact = FootContact::Swing;
         let swing = pose_from_frame(&skeleton, &frame, &style).unwrap();
         assert_eq!(swing.legs[0], leg);
+    }
+
+    #[test]
+    fn a_flat_foot_under_the_hip_beyond_the_legs_reach_stands_on_its_ball() {
+        let skeleton = Skeleton::humanoid(1.0).unwrap();
+        let h = *skeleton.humanoid_joints();
+        let style = PoseStyle::default();
+        // The CoM 1.5 cm higher than the straight leg reaches (the hips 0.1 m below it): the
+        // flat feet right under the hips are out of reach.
+        let reach = skeleton.thigh_length_m(0) + skeleton.shin_length_m(0);
+        let ankle_h = -skeleton.sole_offset_foot_local_m(0).y;
+        let hip_y = skeleton.rest_offsets_m()[h.up_leg[0]].y;
+        let mut frame = standing_frame(reach + ankle_h - hip_y + 0.015);
+        for (s, x) in [(0, 0.1), (1, -0.1)] {
+            frame.feet[s].pos_world = DVec3::new(x, 0.0, 0.0);
+        }
+        for forward_m in [0.0, 0.03, -0.2] {
+            for foot in &mut frame.feet {
+                foot.pos_world.z = forward_m;
+            }
+            let pose = pose_from_frame(&skeleton, &frame, &style).unwrap();
+            for s in 0..2 {
+                let leg = pose.legs[s];
+                assert!(
+                    leg.heel_rise_rad > 0.05 && !leg.clamped,
+                    "{forward_m}: {leg:?}"
+                );
+                // The ball within the soft straightening's last 0.4% of the reach of where the
+                // flat foot has it.
+                let flat_ball =
+                    frame.feet[s].pos_world + DVec3::Z * skeleton.rest_offsets_m()[h.toe_base[s]].z;
+                let ball = pose.world[h.toe_base[s]].translation_m;
+                assert!(
+                    ball.distance(flat_ball) < 0.004 * reach,
+                    "{forward_m}: {ball}"
+                );
+            }
+        }
     }
 
     fn knee_angle(skeleton: &Skeleton, pose: &Pose, s: usize) -> f64 {

@@ -13,7 +13,21 @@
 //!   so the foot strikes with the heel and leaves from the toe without skating), the IK's soft
 //!   straightening over the last 1% of the leg's reach (no snap of a knee near straight), the
 //!   trunk's forward lean, and the running elbows, both blended by the speed's Froude number
-//!   over the walk-run transition.
+//!   over the walk-run transition;
+//! - the heel rise that brings a flat foot under or behind the hip within the leg's full
+//!   reach, unfaded, and the toe rise's fade moved to 0.05-0.1 legs ahead of the hip (a
+//!   standing core's leg longer than the skeleton's left the flat sole up to 1.05 cm short of
+//!   its contact, the IK clamped);
+//! - a swinging foot's yaw turned toward the heading over the swing (the core keeps its
+//!   lift-off yaw and gives it the heading at touchdown: in a turn the thigh twisted 17-26
+//!   degrees in the frame of touchdown);
+//! - a running toe-off's extra plantarflexion 0.13 rad rather than 0.17: the pose of a
+//!   history (`PoseHistory`) keeps the frame of lift-off on the stance's roll rather than the
+//!   core's jumped contact point, and there 0.17 took the runs to 26 degrees, past the band.
+//!
+//! The reference poses each frame on its own, as `pose_into` does; what a `PoseHistory`
+//! carries from frame to frame (the walk-run weight's filter, the lift-off's ease) is checked
+//! in `tests/gait_pose.rs` and in `pose_history.rs`'s tests.
 //!
 //! Keeping the reference as code rather than as recorded numbers lets the frames come from
 //! live simulations (walking, turning, standing, pushed, stairs, bridge, flying, fallen)
@@ -138,6 +152,38 @@ mod reference {
         froude_smoothstep(frame, 0.05 * 0.05, 0.15 * 0.15)
     }
 
+    /// A swinging foot's yaw: turned from the core's (its lift-off yaw) toward the heading by
+    /// a smoothstep of its offset ahead of the hip along the direction of travel (the CoM's
+    /// horizontal velocity blended into the heading by `moving_weight`), from 0.3 legs behind
+    /// to 0.2 ahead; the core's for a stance foot.
+    fn foot_yaw(frame: &CharacterFrame, s: usize) -> f64 {
+        let foot = &frame.feet[s];
+        let diff = libm::remainder(frame.heading_rad - foot.yaw_rad, std::f64::consts::TAU);
+        if foot.contact == FootContact::Stance || !diff.is_finite() {
+            return foot.yaw_rad;
+        }
+        let heading = DVec3::new(
+            libm::sin(frame.heading_rad),
+            0.0,
+            libm::cos(frame.heading_rad),
+        );
+        let v = DVec3::new(frame.com_vel_world.x, 0.0, frame.com_vel_world.z);
+        let m = if v.length() > 1.0e-9 {
+            moving_weight(frame)
+        } else {
+            0.0
+        };
+        let blended = heading * (1.0 - m) + v.normalize_or_zero() * m;
+        let dir = if blended.length() < 1.0e-9 {
+            heading
+        } else {
+            blended.normalize()
+        };
+        let x = (foot.pos_world - foot.hip_pos_world).dot(dir) / frame.leg_rest_length_m;
+        let t = ((x + 0.3) / 0.5).clamp(0.0, 1.0);
+        foot.yaw_rad + t * t * (3.0 - 2.0 * t) * diff
+    }
+
     /// How far the core has folded a swinging leg (issue 21): a smoothstep of its shortening
     /// over 8% of its rest length; none in stance.
     fn swing_fold(frame: &CharacterFrame, s: usize) -> f64 {
@@ -201,7 +247,7 @@ mod reference {
         let x = (sole - hip).dot(toe) / (u + l - ball_local.y.min(0.0));
         // Heel up: 1.5 x the flat foot's dorsiflexion beyond the allowed, which runs from 15
         // degrees dorsiflexion to 25 plantarflexion through 19 at half a leg behind the hip.
-        let allowed = -(0.33 + 0.17 * w + 1.35 * (-0.5 - x)).clamp(-0.26, 0.44);
+        let allowed = -(0.33 + 0.13 * w + 1.35 * (-0.5 - x)).clamp(-0.26, 0.44);
         let (soft, _) = soft_target(hip, ankle_flat, u, l);
         let ik = two_bone_ik(hip, soft, toe, u, l);
         let shank_up = ik.mid - ik.end;
@@ -238,9 +284,26 @@ mod reference {
                 }
             }
         }
+        // Under the hip and behind it, at least the heel rise that brings the ankle within
+        // the leg's full reach, unfaded.
+        if x <= 0.05 && ankle_flat.distance(hip) > u + l {
+            let ball = ankle_flat + flat * ball_local;
+            let b = flat.inverse() * (ball - hip);
+            let v = -ball_local;
+            let (a_cos, b_sin) = (b.y * v.y + b.z * v.z, b.z * v.y - b.y * v.z);
+            let rho = a_cos.hypot(b_sin);
+            let reach = u + l;
+            let c = 0.5 * (reach * reach - b.length_squared() - v.length_squared()) - b.x * v.x;
+            if rho > 1.0e-12 && c.abs() <= rho {
+                let a = libm::atan2(b_sin, a_cos) + libm::acos(c / rho);
+                if a <= 1.0 {
+                    pitch = pitch.max(a);
+                }
+            }
+        }
         // At least the toe rise (about the heel) the leg needs to reach the foot, ahead of
-        // the hip.
-        let ahead = (x / 0.05).clamp(0.0, 1.0);
+        // that, fading in over 0.05-0.1 legs ahead.
+        let ahead = ((x - 0.05) / 0.05).clamp(0.0, 1.0);
         if ahead > 0.0 {
             let reach = (u + l) * (1.0 - 0.01);
             if ankle_flat.distance(hip) > reach {
@@ -285,7 +348,7 @@ mod reference {
         let parents = skeleton.parents();
 
         let flat_foot_rot =
-            [0, 1].map(|s| foot_rotation(frame.feet[s].surface_normal, frame.feet[s].yaw_rad));
+            [0, 1].map(|s| foot_rotation(frame.feet[s].surface_normal, foot_yaw(frame, s)));
         let mut foot_rot = flat_foot_rot;
         let mut ankle_target = [0, 1].map(|s| {
             frame.feet[s].pos_world - flat_foot_rot[s] * skeleton.sole_offset_foot_local_m(s)

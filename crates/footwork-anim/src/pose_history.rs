@@ -1,0 +1,385 @@
+//! What the pose carries from one frame of a character to the next, for hosts and exporters
+//! that pose a character's frames in time order ([`PoseHistory`]):
+//!
+//! - **the walk-run blend**: the weight from walking to running (`gait_blend.rs`, from the
+//!   CoM's Froude number) follows its per-frame value through a first-order filter with a time
+//!   constant of about a stride (`RUNNING_WEIGHT_TIME_SHARE` of `sqrt(L / g)`, 0.32 s on a 1 m
+//!   leg): the CoM's speed swings within every stride (and drops at each heel strike), across
+//!   the blend's band near the transition, and the filtered weight does not, so the elbows and
+//!   the lean change by a couple of degrees per 10 ms frame at most;
+//! - **the lift-off**: the core starts a swing with the leg at its rest length, so a trailing
+//!   foot whose leg reached past it (onto its ball) has its contact point moved up and in by
+//!   several centimetres in the frame of lift-off. The pose keeps the foot where it was and
+//!   eases that offset out over `LIFT_OFF_EASE_SHARE` of `sqrt(L / g)` (0.15 s; a cubic
+//!   that starts with the posed foot at rest and ends on the core's swing with its speed), so
+//!   the toe leaves the ground slowly and the leg turns without a jump; meanwhile the foot's
+//!   ball and heel keep above the ground it left (the foot raised if the ease would put them
+//!   below). A stance foot carries no offset: the contact is the core's, exactly;
+//! - **the swing's speeds**: a swinging foot touches nothing, so its pitch turns no faster than
+//!   `SWING_PITCH_RATE_SHARE` `sqrt(g / L)` rad/s and its knee straightens no faster than
+//!   `SWING_KNEE_RATE_SHARE` `sqrt(g / L)` rad/s (about 430 and 450 degrees/s on a 1 m leg,
+//!   1.5 times that running; the foot is drawn in toward the hip), where the core's swing
+//!   turns them by more than the snap limits allow from one frame to the next (the foot's
+//!   turn from heel-up to toe-up early in the swing, the running leg reaching full length just
+//!   before the touchdown).
+//!
+//! A frame that does not follow the last one (the first, one earlier than the last, or more
+//! than [`MAX_FRAME_GAP_S`] after it, or of another leg) is posed as [`pose_into`] poses any
+//! frame on its own, and starts the history again; the last frame's time posed again is posed
+//! from the frame before it, as the first time.
+
+use footwork_core::{CharacterFrame, FootContact, GRAVITY_MPS2};
+use glam::DVec3;
+
+use crate::pose::{pose_with, Carried, Pose, PoseError, PoseStyle};
+use crate::skeleton::Skeleton;
+
+#[cfg(doc)]
+use crate::pose::pose_into;
+
+/// The walk-run weight's filter time constant, share of `sqrt(L / g)` (0.32 s on a 1 m leg,
+/// about half a walking stride).
+pub(crate) const RUNNING_WEIGHT_TIME_SHARE: f64 = 1.0;
+/// The time over which the lift-off's offset eases out, share of `sqrt(L / g)` (0.15 s on a
+/// 1 m leg, under half of a walking or running swing).
+pub(crate) const LIFT_OFF_EASE_SHARE: f64 = 0.47;
+/// The fastest a swinging foot turns (its pitch), walking, share of `sqrt(g / L)` rad/s (7.5
+/// rad/s, 430 degrees/s, on a 1 m leg: 4.3 degrees per 10 ms frame; people's feet turn at up
+/// to 400-600 degrees/s in the early swing).
+pub(crate) const SWING_PITCH_RATE_SHARE: f64 = 2.4;
+/// The fastest a running swing foot turns, times the walking one's.
+pub(crate) const RUNNING_SWING_PITCH_RATE_FACTOR: f64 = 1.5;
+/// The fastest a swinging knee straightens, walking, share of `sqrt(g / L)` rad/s (7.8 rad/s,
+/// 450 degrees/s, on a 1 m leg; people's knees extend at 300-450 degrees/s in the terminal
+/// swing of a walk).
+pub(crate) const SWING_KNEE_RATE_SHARE: f64 = 2.5;
+/// The fastest a running swing knee straightens, times the walking one's (runners' knees
+/// extend at up to 800-1000 degrees/s).
+pub(crate) const RUNNING_SWING_KNEE_RATE_FACTOR: f64 = 1.5;
+/// Frames further apart than this, s, do not follow each other.
+pub const MAX_FRAME_GAP_S: f64 = 0.25;
+
+/// A lift-off being eased out: the offset from the core's contact point to the posed one,
+/// `e(t)`, a cubic from `(e0, e0')` at `time_s` to `(0, 0)` at `time_s + ease` (Hermite), with
+/// `e0'` the core's point's vertical velocity reversed, so the posed foot starts rising from
+/// rest.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Lift {
+    /// The first frame of the swing, s (the posed foot still where it was).
+    pub time_s: f64,
+    /// The offset then, m.
+    pub offset_m: DVec3,
+    /// The height of the contact point the foot left, world y, m.
+    pub ground_y_m: f64,
+    /// The offset's rate then, m/s: minus the core's point's upward velocity over the swing's
+    /// first frame (known from its second frame on; zero until then), so the posed foot starts
+    /// with no vertical speed and the core's forward one.
+    pub rate_mps: Option<DVec3>,
+}
+
+impl Lift {
+    /// The offset at `time_s`, m, for an ease of `ease_s`.
+    fn offset_at(&self, time_s: f64, ease_s: f64) -> DVec3 {
+        let t = ((time_s - self.time_s) / ease_s).clamp(0.0, 1.0);
+        let h00 = (2.0 * t - 3.0) * t * t + 1.0;
+        let h10 = ((t - 2.0) * t + 1.0) * t;
+        self.offset_m * h00 + self.rate_mps.unwrap_or(DVec3::ZERO) * (h10 * ease_s)
+    }
+}
+
+/// A foot as the last frame had it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct FootMemory {
+    in_stance: bool,
+    /// The core's contact point, world, m.
+    core_pos_world_m: DVec3,
+    /// Where the pose put the foot's contact point: the core's plus the offset, world, m.
+    posed_pos_world_m: DVec3,
+    /// The lift-off being eased out.
+    lift: Option<Lift>,
+    /// The foot's pitch as posed, rad (> 0 heel up).
+    pitch_rad: f64,
+    /// The knee's interior angle as posed, rad (pi straight).
+    knee_interior_rad: f64,
+}
+
+/// The last frame posed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct LastFrame {
+    time_s: f64,
+    leg_rest_length_m: f64,
+    running_weight: f64,
+    feet: [FootMemory; 2],
+}
+
+/// The pose's memory of one character, for posing its frames in time order: the filtered
+/// walk-run blend and the eased lift-off (see the module's description). One per character;
+/// [`PoseHistory::default`] is empty, and an empty history poses a frame as [`pose_into`]
+/// does.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct PoseHistory {
+    last: Option<LastFrame>,
+    /// The frame before the last, for posing the last frame's time again.
+    before_last: Option<LastFrame>,
+}
+
+impl PoseHistory {
+    /// An empty history.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Forgets the frames posed so far (after a teleport, a reset of the character, a seek).
+    pub fn clear(&mut self) {
+        self.last = None;
+        self.before_last = None;
+    }
+
+    /// The pose of `frame`, the next of the character's frames (see [`PoseHistory::pose_into`]).
+    pub fn pose(
+        &mut self,
+        skeleton: &Skeleton,
+        frame: &CharacterFrame,
+        style: &PoseStyle,
+    ) -> Result<Pose, PoseError> {
+        let mut pose = Pose::default();
+        self.pose_into(skeleton, frame, style, &mut pose)?;
+        Ok(pose)
+    }
+
+    /// Poses `frame` into `pose` (reusing its buffers, as [`pose_into`]), carrying the walk-run
+    /// blend and the lift-off over from the frames before it, and remembers it. On error the
+    /// pose's joint lists are left empty and the history is cleared.
+    pub fn pose_into(
+        &mut self,
+        skeleton: &Skeleton,
+        frame: &CharacterFrame,
+        style: &PoseStyle,
+        pose: &mut Pose,
+    ) -> Result<(), PoseError> {
+        let carried = self.carried(frame);
+        let result = pose_with(skeleton, frame, style, &carried, pose);
+        match result {
+            Ok(()) => self.remember(frame, &carried, pose),
+            Err(_) => self.clear(),
+        }
+        result
+    }
+
+    /// The frame `frame` follows: the last one posed, or for the last one's time again the
+    /// one before it (a host may pose the same frame twice: it gets the same pose).
+    fn follows(&self, frame: &CharacterFrame) -> Option<&LastFrame> {
+        let mut last = self.last.as_ref()?;
+        if frame.time_s == last.time_s {
+            last = self.before_last.as_ref()?;
+        }
+        let dt = frame.time_s - last.time_s;
+        (dt > 0.0 && dt <= MAX_FRAME_GAP_S && frame.leg_rest_length_m == last.leg_rest_length_m)
+            .then_some(last)
+    }
+
+    /// What the pose of `frame` takes from the history.
+    fn carried(&self, frame: &CharacterFrame) -> Carried {
+        let mut carried = Carried::of(frame);
+        let Some(last) = self.follows(frame) else {
+            return carried;
+        };
+        let dt = frame.time_s - last.time_s;
+        let time_scale_s = (frame.leg_rest_length_m.max(1.0e-6) / GRAVITY_MPS2).sqrt();
+        let keep = libm::exp(-dt / (RUNNING_WEIGHT_TIME_SHARE * time_scale_s));
+        carried.running_weight =
+            carried.running_weight + keep * (last.running_weight - carried.running_weight);
+        let ease_s = LIFT_OFF_EASE_SHARE * time_scale_s;
+        for s in 0..2 {
+            let foot = &frame.feet[s];
+            let memory = &last.feet[s];
+            if foot.contact == FootContact::Stance {
+                continue;
+            }
+            let rate = SWING_PITCH_RATE_SHARE
+                * (1.0 + carried.running_weight * (RUNNING_SWING_PITCH_RATE_FACTOR - 1.0))
+                / time_scale_s;
+            carried.swing_pitch_bounds_rad[s] =
+                Some((memory.pitch_rad - rate * dt, memory.pitch_rad + rate * dt));
+            let knee_rate = SWING_KNEE_RATE_SHARE
+                * (1.0 + carried.running_weight * (RUNNING_SWING_KNEE_RATE_FACTOR - 1.0))
+                / time_scale_s;
+            carried.swing_knee_most_interior_rad[s] =
+                Some(memory.knee_interior_rad + knee_rate * dt);
+            let lift = match memory.lift {
+                _ if memory.in_stance => Some(Lift {
+                    time_s: frame.time_s,
+                    offset_m: memory.posed_pos_world_m - foot.pos_world,
+                    ground_y_m: memory.posed_pos_world_m.y,
+                    rate_mps: None,
+                }),
+                Some(lift) if lift.rate_mps.is_none() => Some(Lift {
+                    rate_mps: Some(
+                        DVec3::Y * ((memory.core_pos_world_m.y - foot.pos_world.y) / dt),
+                    ),
+                    ..lift
+                }),
+                lift => lift,
+            };
+            if let Some(lift) = lift {
+                let t = frame.time_s - lift.time_s;
+                if t < ease_s {
+                    carried.lift[s] = Some(lift);
+                    carried.foot_offset_m[s] = lift.offset_at(frame.time_s, ease_s);
+                    carried.swing_floor_y_m[s] = Some(lift.ground_y_m);
+                }
+            }
+        }
+        carried
+    }
+
+    /// Remembers `frame`, posed with `carried` as `pose`.
+    fn remember(&mut self, frame: &CharacterFrame, carried: &Carried, pose: &Pose) {
+        let foot = |s: usize| FootMemory {
+            pitch_rad: pose.legs[s].heel_rise_rad,
+            knee_interior_rad: pose.legs[s].knee_interior_angle_rad,
+            in_stance: frame.feet[s].contact == FootContact::Stance,
+            core_pos_world_m: frame.feet[s].pos_world,
+            posed_pos_world_m: frame.feet[s].pos_world + carried.foot_offset_m[s],
+            lift: carried.lift[s],
+        };
+        if self.last.is_some_and(|last| last.time_s != frame.time_s) {
+            self.before_last = self.last;
+        }
+        self.last = Some(LastFrame {
+            time_s: frame.time_s,
+            leg_rest_length_m: frame.leg_rest_length_m,
+            running_weight: carried.running_weight,
+            feet: [foot(0), foot(1)],
+        });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::pose::pose_into;
+    use footwork_core::{CharacterInit, CharacterParams, Command, World, WorldParams};
+
+    /// The frames of a walk at `speed_mps` along +Z on a 1 m leg, every step for `steps`.
+    fn walk(speed_mps: f64, steps: u64) -> Vec<CharacterFrame> {
+        let mut world = World::new(WorldParams::default()).unwrap();
+        let id = world
+            .add_character(CharacterParams::default(), CharacterInit::default())
+            .unwrap();
+        let velocity_mps = DVec3::new(0.0, 0.0, speed_mps);
+        world
+            .set_command(id, Command::Velocity { velocity_mps })
+            .unwrap();
+        (0..steps)
+            .map(|_| {
+                world.step().unwrap();
+                world.frame(id).unwrap()
+            })
+            .collect()
+    }
+
+    #[test]
+    fn a_frame_alone_is_posed_as_pose_into_and_again_as_the_first_time() {
+        let skeleton = Skeleton::humanoid(1.0).unwrap();
+        let style = PoseStyle::default();
+        let frames = walk(1.3, 300);
+        let mut history = PoseHistory::new();
+        let mut alone = Pose::default();
+        pose_into(&skeleton, &frames[0], &style, &mut alone).unwrap();
+        assert_eq!(history.pose(&skeleton, &frames[0], &style).unwrap(), alone);
+        // Posing every frame twice gives the poses of posing each once.
+        let mut once = PoseHistory::new();
+        for f in &frames {
+            let a = once.pose(&skeleton, f, &style).unwrap();
+            let b = history.pose(&skeleton, f, &style).unwrap();
+            assert_eq!(a, b);
+            assert_eq!(history.pose(&skeleton, f, &style).unwrap(), a);
+        }
+        // A frame earlier than the last starts again: posed alone.
+        let mut alone = Pose::default();
+        pose_into(&skeleton, &frames[10], &style, &mut alone).unwrap();
+        assert_eq!(history.pose(&skeleton, &frames[10], &style).unwrap(), alone);
+    }
+
+    #[test]
+    fn stance_feet_stay_on_their_contacts_and_a_lift_off_eases_out_from_where_the_foot_was() {
+        let skeleton = Skeleton::humanoid(1.0).unwrap();
+        let style = PoseStyle::default();
+        let frames = walk(1.3, 600);
+        let mut history = PoseHistory::new();
+        let poses: Vec<Pose> = frames
+            .iter()
+            .map(|f| history.pose(&skeleton, f, &style).unwrap())
+            .collect();
+        let ease_s = LIFT_OFF_EASE_SHARE * (1.0 / GRAVITY_MPS2).sqrt();
+        let mut lifts = 0;
+        for (k, (f, p)) in frames.iter().zip(&poses).enumerate().skip(1) {
+            for s in 0..2 {
+                let contact = p.legs[s].contact_world_m;
+                if f.feet[s].contact == FootContact::Stance {
+                    // Exactly the core's contact point.
+                    assert_eq!(contact, f.feet[s].pos_world, "frame {k}");
+                } else if frames[k - 1].feet[s].contact == FootContact::Stance {
+                    // The first swing frame: the foot where the last stance frame had it,
+                    // though the core's point jumped.
+                    let before = frames[k - 1].feet[s].pos_world;
+                    // (Within a micrometre: raised, if at all, to keep the ball above the
+                    // ground it left.)
+                    assert!(contact.distance(before) < 1.0e-6, "frame {k}");
+                    if f.feet[s].pos_world.distance(before) > 0.03 {
+                        lifts += 1;
+                    }
+                    // Back on the core's swing after the ease.
+                    let after = k + (ease_s / 0.01).ceil() as usize + 1;
+                    if after < frames.len() && frames[after].feet[s].contact != FootContact::Stance
+                    {
+                        let p = poses[after].legs[s].contact_world_m;
+                        assert!(p.distance(frames[after].feet[s].pos_world) < 1e-9);
+                    }
+                }
+            }
+        }
+        assert!(
+            lifts >= 4,
+            "{lifts} lift-offs with a jump of the core's point"
+        );
+    }
+
+    #[test]
+    fn the_walk_run_weight_follows_the_speed_through_a_filter_of_about_a_stride() {
+        let skeleton = Skeleton::humanoid(1.0).unwrap();
+        let style = PoseStyle::default();
+        let mut frame = walk(1.3, 1)[0];
+        let mut history = PoseHistory::new();
+        history.pose(&skeleton, &frame, &style).unwrap();
+        assert_eq!(history.last.unwrap().running_weight, 0.0);
+        // The speed jumps to a run's: the weight rises as 1 - exp(-t / tau).
+        let tau = RUNNING_WEIGHT_TIME_SHARE * (1.0 / GRAVITY_MPS2).sqrt();
+        frame.com_vel_world = DVec3::new(0.0, 0.0, 3.0);
+        for k in 1..=100 {
+            frame.time_s += 0.01;
+            history.pose(&skeleton, &frame, &style).unwrap();
+            let want = 1.0 - libm::exp(-0.01 * f64::from(k) / tau);
+            let got = history.last.unwrap().running_weight;
+            assert!((got - want).abs() < 1e-9, "{k}: {got} vs {want}");
+        }
+    }
+
+    #[test]
+    fn a_bad_frame_is_an_error_and_clears_the_history() {
+        let skeleton = Skeleton::humanoid(1.0).unwrap();
+        let style = PoseStyle::default();
+        let frames = walk(1.3, 3);
+        let mut history = PoseHistory::new();
+        history.pose(&skeleton, &frames[0], &style).unwrap();
+        let mut bad = frames[1];
+        bad.com_pos_world.x = f64::NAN;
+        let mut pose = Pose::default();
+        assert_eq!(
+            history.pose_into(&skeleton, &bad, &style, &mut pose),
+            Err(PoseError::NonFiniteFrame("com_pos_world"))
+        );
+        assert!(pose.world.is_empty() && history.last.is_none());
+    }
+}
