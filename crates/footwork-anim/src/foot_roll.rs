@@ -22,7 +22,7 @@
 
 use glam::{DMat3, DVec3};
 
-use crate::heel_rise::{heel_rise_to_reach, toe_rise_to_reach};
+use crate::heel_rise::{heel_rise_to_reach, toe_rise_to_reach, HEEL_RISE_REACH_MARGIN};
 use crate::ik::{soften_reach, solve_two_bone, TwoBoneLengths};
 
 /// The constants of one leg the roll needs.
@@ -73,7 +73,7 @@ const RUNNING_TOE_UP_SHARE: f64 = 0.35;
 const TOE_OFF_PLANTARFLEXION_RAD: f64 = 0.33;
 /// Extra plantarflexion allowed while running, rad (runners leave the ground more extended at
 /// a smaller offset).
-const RUNNING_EXTRA_PLANTARFLEXION_RAD: f64 = 0.17;
+const RUNNING_EXTRA_PLANTARFLEXION_RAD: f64 = 0.13;
 /// The foot's offset behind the hip at a walking toe-off, share of the leg (the core lifts
 /// the foot 0.42-0.6 leg lengths behind at 1-1.6 m/s).
 const TOE_OFF_SHARE: f64 = -0.5;
@@ -215,16 +215,37 @@ pub(crate) fn foot_roll(
     // of the IK takes the leading leg's reach.)
     let behind = (-forward_share / REACH_RISE_FADE_SHARE).clamp(0.0, 1.0);
     if behind > 0.0 {
-        if let Some(rise) =
-            heel_rise_to_reach(leg.leg_m, leg.ball_foot_local_m, hip, ankle_flat, foot_m)
-        {
+        if let Some(rise) = heel_rise_to_reach(
+            leg.leg_m,
+            HEEL_RISE_REACH_MARGIN,
+            leg.ball_foot_local_m,
+            hip,
+            ankle_flat,
+            foot_m,
+        ) {
             pitch_rad = pitch_rad.max(behind * rise.angle_rad);
         }
     }
-    // Ahead of the hip, at least the toe rise that lets the leg reach the foot on its heel,
+    // Under the hip and behind it, whatever the fade, at least the heel rise that brings the
+    // ankle within the leg's full reach: a flat foot out of it (a standing core's leg longer
+    // than the skeleton's) stands on its ball rather than the IK leaving the sole short of
+    // its contact (within the soft straightening's last 0.4% then, 4 mm on a 1 m leg).
+    if forward_share <= REACH_RISE_FADE_SHARE {
+        if let Some(rise) = heel_rise_to_reach(
+            leg.leg_m,
+            0.0,
+            leg.ball_foot_local_m,
+            hip,
+            ankle_flat,
+            foot_m,
+        ) {
+            pitch_rad = pitch_rad.max(rise.angle_rad);
+        }
+    }
+    // Ahead of that, at least the toe rise that lets the leg reach the foot on its heel,
     // fading in likewise (so a leading leg at full length keeps its heel where the flat foot
     // has it rather than the IK's soft straightening drawing the ankle in).
-    let ahead = (forward_share / REACH_RISE_FADE_SHARE).clamp(0.0, 1.0);
+    let ahead = ((forward_share - REACH_RISE_FADE_SHARE) / REACH_RISE_FADE_SHARE).clamp(0.0, 1.0);
     if ahead > 0.0 {
         if let Some(rise) =
             toe_rise_to_reach(leg.leg_m, leg.heel_foot_local_m, hip, ankle_flat, foot_m)
@@ -232,9 +253,26 @@ pub(crate) fn foot_roll(
             pitch_rad = pitch_rad.min(ahead * rise);
         }
     }
-    let ankle_world_m = if pitch_rad > 0.0 {
-        // (In the swing the pivot moves from the ball toward the sole point as the core
-        // folds the leg: the foot hangs from the ankle rather than lifting it.)
+    FootRoll {
+        pitch_rad,
+        ankle_world_m: rolled_ankle(leg, ankle_flat, foot_m, pitch_rad, running_weight, fold),
+    }
+}
+
+/// The ankle of a foot whose flat ankle would be at `ankle_flat` (world, m) with flat axes
+/// `foot_m`, pitched by `pitch_rad` (> 0 heel up, < 0 toe up) about the roll's pivot: the heel
+/// for a toe-up, for a heel-up the ball, or in the swing (`fold`, [`swing_fold`]) a point
+/// moving from the ball toward the sole point, so the foot hangs from the ankle rather than
+/// lifting it.
+pub(crate) fn rolled_ankle(
+    leg: &RollLeg,
+    ankle_flat: DVec3,
+    foot_m: &DMat3,
+    pitch_rad: f64,
+    running_weight: f64,
+    fold: f64,
+) -> DVec3 {
+    if pitch_rad > 0.0 {
         let sole_local = DVec3::new(0.0, leg.ball_foot_local_m.y.min(0.0), 0.0);
         let most = MAX_SWING_FOLD * (1.0 - running_weight * (1.0 - RUNNING_SWING_FOLD_SHARE));
         let pivot_local = leg.ball_foot_local_m.lerp(sole_local, most * fold);
@@ -245,9 +283,5 @@ pub(crate) fn foot_roll(
         pitched_ankle(foot_m, heel, leg.heel_foot_local_m, pitch_rad)
     } else {
         ankle_flat
-    };
-    FootRoll {
-        pitch_rad,
-        ankle_world_m,
     }
 }

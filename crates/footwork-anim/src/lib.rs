@@ -7,6 +7,8 @@
 //!   runtime [`Skeleton`] (parents before children, ozz-animation style).
 //! - [`ik`]: the analytic two-bone IK job.
 //! - [`pose`]: [`pose_from_frame`], a world-space [`Pose`] from one core [`CharacterFrame`].
+//! - [`pose_history`]: [`PoseHistory`], for posing a character's frames in time order (the
+//!   walk-run blend filtered, the lift-off eased; what the exporters use).
 //! - [`record`]: a [`Recorder`] that samples a [`World`] every N steps into a [`Recording`].
 //! - Exporters: [`to_bvh`], [`to_glb`], [`to_csv`] (formats in `docs/formats.md`), at the
 //!   recording's rate or resampled to a frame rate, in the skeleton's rest pose or a T-pose
@@ -55,9 +57,11 @@ pub mod gltf;
 mod heel_rise;
 pub mod ik;
 pub mod pose;
+pub mod pose_history;
 pub mod record;
 pub mod rig;
 pub mod skeleton;
+mod swing_yaw;
 
 pub use bvh::{bvh_header, bvh_motion_line, euler_zxy_rad, to_bvh, BvhOptions, LengthUnit};
 pub use csv::{to_csv, TrajectoryCsv, CSV_HEADER, CSV_LAYOUT_VERSION};
@@ -73,5 +77,6 @@ pub use ik::{IkError, TwoBoneIkJob, TwoBoneIkOutput};
 pub use pose::{
     pose_from_frame, pose_into, JointTransform, LegIkReport, Pose, PoseError, PoseStyle,
 };
+pub use pose_history::PoseHistory;
 pub use record::{record_steps, PlankPose, RecordError, Recorder, Recording, WorldGeometry};
 pub use skeleton::{HumanoidJoints, RawJoint, RawSkeleton, Skeleton, SkeletonError, MAX_JOINTS};
