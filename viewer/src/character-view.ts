@@ -3,7 +3,8 @@
 import * as THREE from "three";
 import { GLTFLoader } from "three/examples/jsm/loaders/GLTFLoader.js";
 import { CODES } from "./codes";
-import type { CharacterInfo, CharacterState, PlankState, PoseState, SkeletonInfo, Vec3 } from "./sim";
+import type { CharacterInfo, CharacterState, PlankState, PoseState, RigNodes, SkeletonInfo, Vec3 } from "./sim";
+import type { RigBody } from "./rig-view";
 
 const COLORS = {
   stance: 0x4cd07d,
@@ -165,6 +166,8 @@ export class CharacterView {
   readonly comPos = new THREE.Vector3();
   private skeleton: SkeletonBody | null = null;
   private skinned: SkinnedBody | null = null;
+  /** The user's rig, drawn instead of the skinned body when set. */
+  rig: RigBody | null = null;
 
   constructor(info: CharacterInfo, index: number) {
     this.group.name = `character-${index}`;
@@ -241,6 +244,7 @@ export class CharacterView {
     const body = await SkinnedBody.load(glb, info.names);
     this.skinned = body;
     this.group.add(body.group);
+    body.group.visible = this.rig === null;
     const hidden = new THREE.MeshBasicMaterial({ visible: false });
     for (const m of this.skeleton?.meshes ?? []) {
       m.material = hidden;
@@ -250,7 +254,25 @@ export class CharacterView {
 
   /** Whether the skinned body is drawn. */
   hasSkinnedBody(): boolean {
-    return this.skinned !== null;
+    return this.skinned !== null && this.rig === null;
+  }
+
+  /** Draws the user's rig instead of footwork's body (the skeleton's meshes stay as
+   * invisible pick targets: the pose they follow is the rig's size). */
+  setRigBody(body: RigBody): void {
+    this.rig = body;
+    this.group.add(body.group);
+    if (this.skinned) this.skinned.group.visible = false;
+    const hidden = new THREE.MeshBasicMaterial({ visible: false });
+    for (const m of this.skeleton?.meshes ?? []) {
+      m.material = hidden;
+      m.castShadow = false;
+    }
+  }
+
+  /** Poses the user's rig (no-op without one). */
+  updateRig(a: RigNodes | null, b: RigNodes | null, t: number): void {
+    if (b) this.rig?.update(a ?? b, b, t);
   }
 
   /** Poses the skeleton and skinned bodies (no-op without them). */

@@ -13,8 +13,11 @@ import {
   type FootstepEvent,
   type Gait,
   type PoseState,
+  type RigNodes,
+  type RigSummary,
   type Vec3,
 } from "./sim";
+import { RigModel } from "./rig-view";
 import { buildTerrain, Bodies, Ropes, type RopeInfo } from "./world-view";
 import { CharacterView, Footprints, type FootprintInfo } from "./character-view";
 import { SpeedPlot } from "./plot";
@@ -75,6 +78,42 @@ interface DebugState {
   boxes: { pos: Vec3; halfExtents: Vec3 }[];
 }
 
+/** A character on the user's rig, as drawn in the last frame. */
+interface DebugRigCharacter {
+  /** Each bone's world position as drawn (null: a bone without a node), m. */
+  bones: (Vec3 | null)[];
+  /** The soles, balls and ankles where the retargeting put them (wasm), m. */
+  soles: [Vec3, Vec3];
+  balls: [Vec3, Vec3];
+  ankles: [Vec3, Vec3];
+  /** The ankle (foot) bones as drawn, m. */
+  drawnAnkles: [Vec3 | null, Vec3 | null];
+  /** The simulated feet: contact point and contact state. */
+  feet: { pos: Vec3; contact: string }[];
+  /** The skinned vertices as drawn: bounding box, count, and the lowest one within
+   * `SOLE_SEARCH_RADIUS_M` of each foot's midpoint (ankle to ball), m. */
+  mesh: { min: Vec3; max: Vec3; vertices: number; lowestUnderFeet: (number | null)[] };
+}
+
+/** The user's rig as the viewer holds it. */
+interface DebugRig {
+  /** The rig file loaded (null: footwork's own body). */
+  file: string | null;
+  /** The bone map file given with it. */
+  boneMap: string | null;
+  /** The message shown for the last file refused. */
+  error: string | null;
+  /** A file being read or parsed. */
+  loading: boolean;
+  summary: RigSummary | null;
+  names: string[];
+  characters: DebugRigCharacter[];
+}
+
+/** Skinned vertices this close (m, horizontally) to a foot's midpoint between ankle and ball
+ * count as under that foot (a foot is about 0.25 m long). */
+const SOLE_SEARCH_RADIUS_M = 0.1;
+
 /** What the drawn scene holds, as drawn (interpolated) in the last frame. */
 interface DebugScene {
   ropes: RopeInfo[];
@@ -96,6 +135,8 @@ declare global {
       project(p: Vec3): { x: number; y: number };
       /** Ropes, footprints and planks as drawn. */
       scene(): DebugScene;
+      /** The user's rig, as drawn. */
+      rig(): DebugRig;
     };
   }
 }
@@ -114,6 +155,12 @@ class App {
   private cur!: WorldState;
   private prevPoses: (PoseState | null)[] = [];
   private curPoses: (PoseState | null)[] = [];
+  private prevRig: (RigNodes | null)[] = [];
+  private curRig: (RigNodes | null)[] = [];
+  /** The user's character file (and bone map), read and parsed; null: footwork's body. */
+  private rig: { file: string; bytes: Uint8Array; boneMap: string; mapFile: string | null; model: RigModel; summary: RigSummary } | null = null;
+  private rigError: string | null = null;
+  private rigLoading = false;
   private worldGroup = new THREE.Group();
   private terrain = new THREE.Group();
   private bodies!: Bodies;
@@ -196,13 +243,29 @@ class App {
 
   // ---- scenario lifecycle ----
 
+  /** Loads built-in scenario `name`, on the user's rig if one is loaded (a rig the scenario
+   * cannot take is dropped, with its message shown). */
   private load(name: string): void {
+    let sim: Sim | null = null;
+    if (this.rig) {
+      try {
+        sim = this.ff.builtinWithRig(name, this.rig.bytes, this.rig.boneMap).sim;
+      } catch (e) {
+        this.showRigError(`${this.rig.file}: ${errorText(e)}`);
+        this.rig = null;
+      }
+    }
+    this.install(name, sim ?? this.ff.builtin(name));
+  }
+
+  /** Draws and runs `sim` (of built-in scenario `name`) in place of the current one. */
+  private install(name: string, sim: Sim): void {
     this.sim?.free();
     this.views.forEach((v) => v.dispose());
     this.ropes?.dispose();
     this.worldGroup.clear();
     this.scenario = name;
-    this.sim = this.ff.builtin(name);
+    this.sim = sim;
     this.cur = this.sim.state();
     this.prev = this.cur;
     this.acc = 0;
@@ -234,10 +297,14 @@ class App {
           });
         }
       }
+      if (this.rig) v.setRigBody(this.rig.model.instance());
       return v;
     });
     this.curPoses = this.poses();
     this.prevPoses = this.curPoses;
+    this.curRig = this.rigPoses();
+    this.prevRig = this.curRig;
+    this.showRigInfo();
     const ci0 = info.characters[0];
     this.footprints = new Footprints(
       ci0?.footLength ?? 0.2,
@@ -278,6 +345,27 @@ class App {
       r.addEventListener("change", () => this.applyParams());
     }
     for (const id of ["pullx", "pullz"]) $(id).addEventListener("input", () => this.applyPull());
+    const picker = $<HTMLInputElement>("character-file");
+    $("character-pick").addEventListener("click", () => picker.click());
+    picker.addEventListener("change", () => {
+      const files = [...(picker.files ?? [])];
+      picker.value = "";
+      void this.useFiles(files);
+    });
+    $("character-default").addEventListener("click", () => this.dropRig());
+    // A file dropped anywhere on the page.
+    window.addEventListener("dragover", (e) => {
+      e.preventDefault();
+      document.body.classList.add("dropping");
+    });
+    window.addEventListener("dragleave", (e) => {
+      if (e.relatedTarget === null) document.body.classList.remove("dropping");
+    });
+    window.addEventListener("drop", (e) => {
+      e.preventDefault();
+      document.body.classList.remove("dropping");
+      void this.useFiles([...(e.dataTransfer?.files ?? [])]);
+    });
     $("cmdspeed").addEventListener("input", () => {
       this.showSliderValues();
       if (this.keyDriven) this.applyKeys();
@@ -388,6 +476,7 @@ class App {
     const stride = this.cur.planks.length > 0 ? 1 : Math.max(n - 1, 1);
     let before = this.cur;
     let beforePoses = this.curPoses;
+    let beforeRig = this.curRig;
     for (let left = n; left > 1; ) {
       const k = Math.min(stride, left - 1);
       this.sim.step(k);
@@ -395,13 +484,18 @@ class App {
       const s = this.sim.state();
       this.footprintsFrom(this.sim.events(), before, s);
       before = s;
-      if (left === 1) beforePoses = this.poses();
+      if (left === 1) {
+        beforePoses = this.poses();
+        beforeRig = this.rigPoses();
+      }
     }
     this.prev = before;
     this.prevPoses = beforePoses;
+    this.prevRig = beforeRig;
     this.sim.step(1);
     this.cur = this.sim.state();
     this.curPoses = this.poses();
+    this.curRig = this.rigPoses();
     this.footprintsFrom(this.sim.events(), before, this.cur);
     if (this.cur.stopped) {
       this.error = this.sim.error();
@@ -423,6 +517,87 @@ class App {
 
   private poses(): (PoseState | null)[] {
     return this.cur.characters.map((_, i) => this.sim.pose(i));
+  }
+
+  /** Each character's rig pose (empty without a rig). */
+  private rigPoses(): (RigNodes | null)[] {
+    if (!this.rig) return [];
+    return this.cur.characters.map((_, i) => this.sim.rigNodes(i));
+  }
+
+  // ---- the user's character ----
+
+  /** Reads dropped or picked files: a rig (.glb, .gltf with embedded buffers) and a bone
+   * map (.toml), either or both (a bone map alone applies to the rig already loaded). */
+  private async useFiles(files: File[]): Promise<void> {
+    const map = files.find((f) => f.name.toLowerCase().endsWith(".toml")) ?? null;
+    const rigFile = files.find((f) => f !== map) ?? null;
+    if (!rigFile && !map) return;
+    if (!rigFile && !this.rig) {
+      this.showRigError(`${map?.name}: a bone map goes with a character: drop it together with the .glb`);
+      return;
+    }
+    this.rigLoading = true;
+    try {
+      const boneMap = map ? await map.text() : rigFile ? "" : (this.rig?.boneMap ?? "");
+      const mapFile = map ? map.name : rigFile ? null : (this.rig?.mapFile ?? null);
+      const file = rigFile?.name ?? this.rig?.file ?? "";
+      const bytes = rigFile ? new Uint8Array(await rigFile.arrayBuffer()) : (this.rig?.bytes ?? new Uint8Array());
+      await this.useRig(file, bytes, boneMap, mapFile);
+    } finally {
+      this.rigLoading = false;
+    }
+  }
+
+  /** Restarts the scenario on the rig of `bytes` (file name `file`), or shows why not and
+   * keeps what runs. */
+  private async useRig(file: string, bytes: Uint8Array, boneMap: string, mapFile: string | null): Promise<void> {
+    let made: { sim: Sim; rig: RigSummary };
+    try {
+      made = this.ff.builtinWithRig(this.scenario, bytes, boneMap);
+    } catch (e) {
+      const where = mapFile ? `${file} with ${mapFile}` : file;
+      this.showRigError(`${where}: ${errorText(e)}`);
+      return;
+    }
+    if (bytes.length >= 9 && new TextDecoder().decode(bytes.subarray(0, 9)) === "HIERARCHY") {
+      made.sim.free();
+      this.showRigError(`${file}: a BVH is a skeleton without a mesh: the viewer draws a glTF character (.glb, or .gltf with its buffers embedded)`);
+      return;
+    }
+    let model: RigModel;
+    try {
+      model = await RigModel.parse(bytes);
+    } catch (e) {
+      made.sim.free();
+      this.showRigError(`${file}: three.js cannot draw it: ${errorText(e)}`);
+      return;
+    }
+    this.rig = { file, bytes, boneMap, mapFile, model, summary: made.rig };
+    this.rigError = null;
+    $("character-error").textContent = "";
+    this.install(this.scenario, made.sim);
+  }
+
+  /** Back to footwork's own body. */
+  private dropRig(): void {
+    if (!this.rig) return;
+    this.rig = null;
+    this.load(this.scenario);
+  }
+
+  private showRigError(message: string): void {
+    this.rigError = message;
+    $("character-error").textContent = message;
+  }
+
+  private showRigInfo(): void {
+    const r = this.rig;
+    $("character-info").textContent = r
+      ? `${r.file}${r.mapFile ? ` (bones from ${r.mapFile})` : ""}: ${r.summary.convention}, ${r.summary.bones} bones, ` +
+        `${r.summary.height.toFixed(2)} m tall, leg ${r.summary.legLength.toFixed(2)} m`
+      : "footwork's own body";
+    $<HTMLButtonElement>("character-default").disabled = r === null;
   }
 
   private frame(now: number): void {
@@ -448,6 +623,7 @@ class App {
       const a = this.prev.characters[i] ?? this.cur.characters[i];
       v.update(a, this.cur.characters[i], alpha);
       v.updatePose(this.prevPoses[i] ?? null, this.curPoses[i] ?? null, alpha);
+      v.updateRig(this.prevRig[i] ?? null, this.curRig[i] ?? null, alpha);
     });
     const sel = this.views[this.selected];
     if (sel) {
@@ -665,6 +841,36 @@ class App {
     };
   }
 
+  debugRig(): DebugRig {
+    const names = this.curRig.find((r) => r)?.names ?? [];
+    return {
+      file: this.rig?.file ?? null,
+      boneMap: this.rig?.mapFile ?? null,
+      error: this.rigError,
+      loading: this.rigLoading,
+      summary: this.rig?.summary ?? null,
+      names,
+      characters: this.views.flatMap((v, i) => {
+        const r = this.curRig[i];
+        const body = v.rig;
+        if (!r || !body) return [];
+        const mid = r.ankles.map((a, k) => a.map((x, c) => 0.5 * (x + r.balls[k][c])) as Vec3);
+        const mesh = body.skinnedExtent(mid, SOLE_SEARCH_RADIUS_M);
+        return [
+          {
+            bones: r.names.map((_, b) => body.boneWorld(b)),
+            soles: r.soles,
+            balls: r.balls,
+            ankles: r.ankles,
+            drawnAnkles: [body.boneWorld(r.footBones[0]), body.boneWorld(r.footBones[1])],
+            feet: this.cur.characters[i].feet.map((f) => ({ pos: [...f.pos] as Vec3, contact: f.contact })),
+            mesh: { min: mesh.min, max: mesh.max, vertices: mesh.vertices, lowestUnderFeet: mesh.lowestNear },
+          },
+        ];
+      }),
+    };
+  }
+
   project(p: Vec3): { x: number; y: number } {
     const v = new THREE.Vector3(...p).project(this.camera);
     const r = this.renderer.domElement.getBoundingClientRect();
@@ -693,6 +899,7 @@ async function main(): Promise<void> {
     screenPos: (id: number) => app.screenPos(id),
     project: (p: Vec3) => app.project(p),
     scene: () => app.debugScene(),
+    rig: () => app.debugRig(),
   });
 }
 
@@ -701,6 +908,11 @@ main().catch((e: unknown) => {
   if (s) s.textContent = `failed to start: ${String(e)}`;
   console.error(e);
 });
+
+/** An error's message. */
+function errorText(e: unknown): string {
+  return e instanceof Error ? e.message : String(e);
+}
 
 /** The readout's phase: a step whose foot is still down is the double support that starts a
  * walking step (that trailing foot pushes off, then swings). */

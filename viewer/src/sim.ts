@@ -72,6 +72,8 @@ interface Exports {
   ff_pose(h: number, id: number): number;
   ff_body_glb(h: number, id: number): number;
   ff_bytes_len(): number;
+  ff_new_builtin_rig(nameLen: number, rigLen: number, mapLen: number): number;
+  ff_rig_nodes(h: number, id: number): number;
 }
 
 export type Vec3 = [number, number, number];
@@ -248,6 +250,46 @@ export interface PoseState {
   localRotations: Float64Array;
 }
 
+/** Values at the start of the rig node buffer, and per bone (`RIG_NODES_HEADER`,
+ * `RIG_NODE_STRIDE` in crates/footwork-wasm/src/lib.rs). */
+export const RIG_NODES_HEADER = 23;
+export const RIG_NODE_STRIDE = 8;
+
+/** A user's rig bound to the characters of a simulation (`Footwork.builtinWithRig`). */
+export interface RigSummary {
+  /** The naming convention its bones were found by ("bone map" when a map gave them). */
+  convention: string;
+  bones: number;
+  /** Leg rest length measured on the rig (the characters are sized to it), m. */
+  legLength: number;
+  /** Standing height (head joint above the soles), m. */
+  height: number;
+}
+
+/** A character's rig pose as the rig file's nodes take it (`ff_rig_nodes`). */
+export interface RigNodes {
+  /** Metres per unit of the file's scene. */
+  metresPerUnit: number;
+  /** The bone whose translation moves. */
+  hipsBone: number;
+  /** Each bone's name, in the rig's order. */
+  names: string[];
+  /** glTF node of each bone (-1: none). */
+  nodes: Int32Array;
+  /** Each bone's rotation relative to its node's parent (x, y, z, w). */
+  rotations: Float64Array;
+  /** Each bone's translation relative to its node's parent, the file's unit. */
+  translations: Float64Array;
+  /** Soles, [left, right], world m: where the retargeting put them. */
+  soles: [Vec3, Vec3];
+  /** Balls of the feet (toe bones), [left, right], world m. */
+  balls: [Vec3, Vec3];
+  /** Ankle (foot) bones, [left, right], world m. */
+  ankles: [Vec3, Vec3];
+  /** The foot bones' indices, [left, right]. */
+  footBones: [number, number];
+}
+
 export interface CharacterParams {
   spring: boolean;
   restitution: number;
@@ -320,6 +362,30 @@ export class Footwork {
     const h = this.ex.ff_new_builtin(this.input(name));
     if (h === 0) throw new Error(`scenario ${name}: ${this.text()}`);
     return new Sim(this, h, name);
+  }
+
+  /** A simulation of a built-in scenario with a user's rig (the bytes of a .glb, a .gltf
+   * with embedded buffers or a .bvh; `boneMap` a bone map's TOML text) on every character,
+   * sized from it. Throws the rig module's message for a bad file or a rig missing bones. */
+  builtinWithRig(name: string, rig: Uint8Array, boneMap = ""): { sim: Sim; rig: RigSummary } {
+    const enc = new TextEncoder();
+    const parts = [enc.encode(name), rig, enc.encode(boneMap)];
+    const total = parts.reduce((n, p) => n + p.length, 0);
+    let at = this.ex.ff_input(total);
+    for (const p of parts) {
+      new Uint8Array(this.ex.memory.buffer, at, p.length).set(p);
+      at += p.length;
+    }
+    const h = this.ex.ff_new_builtin_rig(parts[0].length, parts[1].length, parts[2].length);
+    if (h === 0) throw new Error(this.text());
+    const kv = new Map(this.text().split("\n").map((l) => l.split("\t") as [string, string]));
+    const summary: RigSummary = {
+      convention: kv.get("convention") ?? "",
+      bones: Number(kv.get("bones")),
+      legLength: Number(kv.get("leg_m")),
+      height: Number(kv.get("height_m")),
+    };
+    return { sim: new Sim(this, h, name), rig: summary };
   }
 
   /** A simulation of a scenario given as TOML text. */
@@ -410,6 +476,37 @@ export class Sim {
     const p = this.ex.ff_body_glb(this.handle, id);
     if (p === 0) return null;
     return new Uint8Array(this.ex.memory.buffer, p, this.ex.ff_bytes_len()).slice();
+  }
+
+  /** Character id's rig pose as the file's nodes take it, or null without a rig. */
+  rigNodes(id: number): RigNodes | null {
+    const p = this.ex.ff_rig_nodes(this.handle, id);
+    if (p === 0) return null;
+    const b = this.ff.f64(p, this.ex.ff_scratch_len(this.handle));
+    const names = this.ff.text().split("\n");
+    const n = b[1];
+    if (b.length !== RIG_NODES_HEADER + RIG_NODE_STRIDE * n) throw new Error(`rig node buffer of ${b.length} values for ${n} bones`);
+    const nodes = new Int32Array(n);
+    const rotations = new Float64Array(4 * n);
+    const translations = new Float64Array(3 * n);
+    for (let i = 0; i < n; i++) {
+      const o = RIG_NODES_HEADER + RIG_NODE_STRIDE * i;
+      nodes[i] = b[o];
+      rotations.set(b.subarray(o + 1, o + 5), 4 * i);
+      translations.set(b.subarray(o + 5, o + 8), 3 * i);
+    }
+    return {
+      metresPerUnit: b[0],
+      hipsBone: b[2],
+      names,
+      nodes,
+      rotations,
+      translations,
+      soles: [v3(b, 3), v3(b, 6)],
+      balls: [v3(b, 9), v3(b, 12)],
+      ankles: [v3(b, 15), v3(b, 18)],
+      footBones: [b[21], b[22]],
+    };
   }
 
   /** The error that stopped the simulation, or null. */

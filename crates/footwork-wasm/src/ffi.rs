@@ -434,3 +434,71 @@ pub extern "C" fn ff_rig_pose(h: u32, id: u32) -> *const f64 {
         }
     }
 }
+
+/// Builds the built-in scenario named by the first `name_len` input bytes with the user's
+/// rig of the next `rig_len` bytes (a `.glb`, a `.gltf` with embedded buffers or a `.bvh`)
+/// on every character, sized from it, and the bone map (TOML) of the `map_len` bytes after
+/// them (0: bones found by name); see `Sim::builtin_with_rig`. Returns the handle and
+/// writes a summary to the text buffer (`convention`, `bones`, `leg_m`, `height_m` lines of
+/// `key\tvalue`), or 0 with the message in the text buffer.
+#[no_mangle]
+pub extern "C" fn ff_new_builtin_rig(name_len: u32, rig_len: u32, map_len: u32) -> u32 {
+    let parts = INPUT.with_borrow(|b| {
+        let (n, r, m) = (name_len as usize, rig_len as usize, map_len as usize);
+        let name = b.get(..n)?.to_vec();
+        let rig = b.get(n..n.checked_add(r)?)?.to_vec();
+        let map = b.get(n + r..(n + r).checked_add(m)?)?.to_vec();
+        Some((name, rig, map))
+    });
+    let Some((name, rig, map)) = parts else {
+        set_text(&format!(
+            "{name_len} + {rig_len} + {map_len} input bytes asked for, fewer written"
+        ));
+        return 0;
+    };
+    let (Ok(name), Ok(map)) = (String::from_utf8(name), String::from_utf8(map)) else {
+        set_text("the scenario name and the bone map must be UTF-8");
+        return 0;
+    };
+    let map = (!map.is_empty()).then_some(map.as_str());
+    match Sim::builtin_with_rig(&name, &rig, map) {
+        Ok((sim, summary)) => {
+            set_text(&format!(
+                "convention\t{}\nbones\t{}\nleg_m\t{}\nheight_m\t{}",
+                summary.convention.as_deref().unwrap_or("bone map"),
+                summary.bone_count,
+                summary.leg_rest_length_m,
+                summary.head_height_m
+            ));
+            register(sim)
+        }
+        Err(e) => {
+            set_text(&e);
+            0
+        }
+    }
+}
+
+/// Character `id`'s rig pose as the file's nodes take it (see `Sim::rig_nodes`) into the
+/// scratch buffer; returns its start (length: [`ff_scratch_len`]) with the bone names in the
+/// text buffer, one a line, or null with the error in the text buffer.
+#[no_mangle]
+pub extern "C" fn ff_rig_nodes(h: u32, id: u32) -> *const f64 {
+    let mut names = String::new();
+    match with_sim(h, |s| {
+        s.rig_nodes(id as usize, &mut names).map(<[f64]>::as_ptr)
+    }) {
+        Some(Ok(p)) => {
+            set_text(&names);
+            p
+        }
+        Some(Err(e)) => {
+            set_text(&e);
+            std::ptr::null()
+        }
+        None => {
+            set_text("unknown simulation handle");
+            std::ptr::null()
+        }
+    }
+}

@@ -89,6 +89,28 @@ pub struct Sim {
 /// rotation (4), scale.
 pub const RIG_JOINT_FIELDS: usize = 10;
 
+/// f64 values at the start of the rig node buffer ([`Sim::rig_nodes`]): metres per rig
+/// unit, bone count, the hips bone, the soles (left, right: 3 each, world m), the balls of
+/// the feet (left, right: 3 each, world m), the ankle bones' world positions (left, right:
+/// 3 each, world m) and their indices (left, right; -1: not mapped).
+pub const RIG_NODES_HEADER: usize = 23;
+/// f64 values per bone in the rig node buffer: the glTF node (-1: none), its rotation (x, y,
+/// z, w) and translation (3, the rig's unit) relative to the node's parent in the file.
+pub const RIG_NODE_STRIDE: usize = 8;
+
+/// A rig bound by [`Sim::builtin_with_rig`]: what the host needs to show and draw it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RigSummary {
+    /// The naming convention its bones were found by (`None`: a bone map gave them all).
+    pub convention: Option<String>,
+    /// Its bones.
+    pub bone_count: usize,
+    /// The leg rest length measured on it, m.
+    pub leg_rest_length_m: f64,
+    /// Its standing height (the head joint above the soles), m.
+    pub head_height_m: f64,
+}
+
 /// A code of `footwork_embed::codes` as the buffers hold it.
 fn code(c: i32) -> f64 {
     f64::from(c)
@@ -527,6 +549,94 @@ impl Sim {
         let target = footwork_embed::retargeter_from_parts(&joints, bone_map)
             .map_err(|e| format!("rig: {e}"))?;
         self.sim.bind_rig(id, target).map_err(|e| e.to_string())
+    }
+
+    /// The built-in scenario `name` with a user's rig (a file's bytes: `.glb`, `.gltf` with
+    /// its buffers embedded, or `.bvh`; bones found by name, or by `bone_map` TOML) on every
+    /// character, each sized from the rig (leg rest length, hip half width, foot length)
+    /// where the scenario does not set them, as `footwork run --character` does. The message
+    /// names what is wrong with the file otherwise.
+    pub fn builtin_with_rig(
+        name: &str,
+        rig_bytes: &[u8],
+        bone_map: Option<&str>,
+    ) -> Result<(Self, RigSummary), String> {
+        let target = footwork_embed::retargeter_from_bytes(rig_bytes, None, bone_map)
+            .map_err(|e| e.to_string())?;
+        let convention = match bone_map {
+            Some(_) => None,
+            None => footwork_anim::rig::BoneMap::detect(target.rig())
+                .ok()
+                .and_then(|m| m.convention),
+        };
+        let mut scenario = footwork_scenes::builtin(name).map_err(|e| e.to_string())?;
+        let m = target.measure();
+        for c in scenario.file.characters.get_mut().iter_mut() {
+            let set = |key: &mut Option<toml::Spanned<f64>>, value: f64| {
+                if key.is_none() {
+                    *key = Some(toml::Spanned::new(0..0, value));
+                }
+            };
+            set(&mut c.leg_rest_length_m, m.leg_rest_length_m());
+            set(&mut c.hip_half_width_m, m.hip_half_width_m());
+            set(&mut c.foot_length_m, m.foot_length_m());
+        }
+        let mut sim = Simulation::from_scenario(&scenario).map_err(|e| e.to_string())?;
+        for id in 0..sim.world().character_count() {
+            sim.bind_rig(id, target.clone())
+                .map_err(|e| e.to_string())?;
+        }
+        let summary = RigSummary {
+            convention: convention.map(|c| c.name().to_string()),
+            bone_count: target.rig().bone_count(),
+            leg_rest_length_m: m.leg_rest_length_m(),
+            head_height_m: m.head_height_m(),
+        };
+        Ok((Self::new(sim), summary))
+    }
+
+    /// Character `id`'s rig pose now as the file's nodes take it, into the event buffer
+    /// (reused as scratch): [`RIG_NODES_HEADER`] values, then [`RIG_NODE_STRIDE`] per bone
+    /// in the rig's order. A host that loaded the rig's glTF sets each node's rotation (and
+    /// the hips node's translation) and scales the file's scene by the metres per unit to
+    /// draw it in footwork's world. The bone names go to `names`, one a line.
+    pub fn rig_nodes(&mut self, id: usize, names: &mut String) -> Result<&[f64], String> {
+        let pose = self.sim.rig_pose(id).map_err(|e| e.to_string())?;
+        let Some(target) = self.sim.rig(id).map_err(|e| e.to_string())? else {
+            return Err(format!("character {id} has no rig"));
+        };
+        let rig = target.rig();
+        let unit = target.measure().metres_per_unit;
+        let b = &mut self.event_buf;
+        b.clear();
+        b.extend_from_slice(&[unit, rig.bone_count() as f64, target.hips_bone() as f64]);
+        for p in pose.soles_world_m.iter().chain(&pose.balls_world_m) {
+            push3(b, *p);
+        }
+        let feet = target.foot_bones();
+        for k in feet {
+            push3(b, pose.world[k].translation * unit);
+        }
+        b.extend(feet.map(|k| k as f64));
+        debug_assert_eq!(b.len(), RIG_NODES_HEADER);
+        names.clear();
+        for (i, bone) in rig.bones().iter().enumerate() {
+            // The frame the node is animated in: its parent bone's pose, then the file's
+            // nodes between them (a root bone: the scene transform of its node's parent).
+            let frame = match bone.parent {
+                Some(p) => pose.world[p].then(&bone.node_parent),
+                None => bone.node_parent,
+            };
+            let local = frame.inverse().then(&pose.world[i]);
+            b.push(bone.node.map_or(-1.0, |n| n as f64));
+            b.extend_from_slice(&local.rotation.normalize().to_array());
+            push3(b, local.translation);
+            if i > 0 {
+                names.push('\n');
+            }
+            names.push_str(&bone.name);
+        }
+        Ok(&self.event_buf)
     }
 
     /// Removes character `id`'s rig.

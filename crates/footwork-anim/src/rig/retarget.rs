@@ -275,6 +275,11 @@ impl Retargeter {
             .collect()
     }
 
+    /// The foot (ankle) bones, [left, right].
+    pub fn foot_bones(&self) -> [usize; 2] {
+        [self.legs[0].foot, self.legs[1].foot]
+    }
+
     /// The hips bone (the one whose translation moves).
     pub fn hips_bone(&self) -> usize {
         self.hips_bone

@@ -529,8 +529,13 @@ impl SampleRig {
 
         // One tube per bone from its joint to its first child (leaves: a short one), its
         // end rings weighted half to the neighbouring bone so the skin bends at the joints.
-        let half =
-            BOX_HALF_WIDTH_PER_LEG * self.leg_length_m * if self.centimetres { 100.0 } else { 1.0 };
+        // In the scene's units: centimetres unless an Armature node scales them to metres.
+        let scene_units = if self.centimetres && !self.scaled_armature {
+            100.0
+        } else {
+            1.0
+        };
+        let half = BOX_HALF_WIDTH_PER_LEG * self.leg_length_m * scene_units;
         let mut positions: Vec<[f32; 3]> = Vec::new();
         let mut normals: Vec<[f32; 3]> = Vec::new();
         let mut uvs: Vec<[f32; 2]> = Vec::new();
@@ -551,7 +556,7 @@ impl SampleRig {
             let a = world[i].translation;
             let b = match child {
                 Some(c) => world[c].translation,
-                None => a + world[i].rotation * DVec3::Y * (2.0 * half * world[i].scale),
+                None => a + world[i].rotation * DVec3::Y * (2.0 * half),
             };
             let axis = b - a;
             if axis.length() < 1.0e-9 {
