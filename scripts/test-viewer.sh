@@ -50,6 +50,10 @@ echo "== a report GLB from footwork-anim for the report player test"
 export FOOTWORK_REPORT_GLB="$tmp/bridge.glb"
 cargo run --release -q -p footwork-wasm --example report_glb -- bridge 4 "$FOOTWORK_REPORT_GLB"
 
+echo "== the sample rigs of every convention for the character test"
+export FOOTWORK_RIG_DIR="$tmp/rigs"
+cargo run --release -q -p footwork-anim --example rig_samples -- "$FOOTWORK_RIG_DIR"
+
 cd viewer
 echo "== TypeScript (tsc --noEmit, strict)"
 npx tsc --noEmit
@@ -59,4 +63,4 @@ cmp "$tmp/report-player.js" ../crates/footwork-output/generated/report-player.js
   || fail "crates/footwork-output/generated/report-player.js is stale: run 'npm run build:player' in viewer/ and commit it"
 
 echo "== server and browser tests (node --test)"
-node --test test/wasm.test.mjs test/server.test.mjs test/report-player.test.mjs test/viewer.test.mjs
+node --test test/wasm.test.mjs test/server.test.mjs test/report-player.test.mjs test/viewer.test.mjs test/character.test.mjs

@@ -105,6 +105,8 @@ interface DebugRig {
   error: string | null;
   /** A file being read or parsed. */
   loading: boolean;
+  /** Files (or pairs of rig and bone map) taken or refused so far. */
+  attempts: number;
   summary: RigSummary | null;
   names: string[];
   characters: DebugRigCharacter[];
@@ -161,6 +163,7 @@ class App {
   private rig: { file: string; bytes: Uint8Array; boneMap: string; mapFile: string | null; model: RigModel; summary: RigSummary } | null = null;
   private rigError: string | null = null;
   private rigLoading = false;
+  private rigAttempts = 0;
   private worldGroup = new THREE.Group();
   private terrain = new THREE.Group();
   private bodies!: Bodies;
@@ -533,12 +536,12 @@ class App {
     const map = files.find((f) => f.name.toLowerCase().endsWith(".toml")) ?? null;
     const rigFile = files.find((f) => f !== map) ?? null;
     if (!rigFile && !map) return;
-    if (!rigFile && !this.rig) {
-      this.showRigError(`${map?.name}: a bone map goes with a character: drop it together with the .glb`);
-      return;
-    }
     this.rigLoading = true;
     try {
+      if (!rigFile && !this.rig) {
+        this.showRigError(`${map?.name}: a bone map goes with a character: drop it together with the .glb`);
+        return;
+      }
       const boneMap = map ? await map.text() : rigFile ? "" : (this.rig?.boneMap ?? "");
       const mapFile = map ? map.name : rigFile ? null : (this.rig?.mapFile ?? null);
       const file = rigFile?.name ?? this.rig?.file ?? "";
@@ -546,6 +549,7 @@ class App {
       await this.useRig(file, bytes, boneMap, mapFile);
     } finally {
       this.rigLoading = false;
+      this.rigAttempts++;
     }
   }
 
@@ -557,7 +561,10 @@ class App {
       made = this.ff.builtinWithRig(this.scenario, bytes, boneMap);
     } catch (e) {
       const where = mapFile ? `${file} with ${mapFile}` : file;
-      this.showRigError(`${where}: ${errorText(e)}`);
+      const message = errorText(e);
+      // The rig module names the CLI's flag; here the bone map is a file dropped with the rig.
+      const here = message.includes("--bone-map") ? "; here: drop the .toml together with the .glb" : "";
+      this.showRigError(`${where}: ${message}${here}`);
       return;
     }
     if (bytes.length >= 9 && new TextDecoder().decode(bytes.subarray(0, 9)) === "HIERARCHY") {
@@ -848,6 +855,7 @@ class App {
       boneMap: this.rig?.mapFile ?? null,
       error: this.rigError,
       loading: this.rigLoading,
+      attempts: this.rigAttempts,
       summary: this.rig?.summary ?? null,
       names,
       characters: this.views.flatMap((v, i) => {

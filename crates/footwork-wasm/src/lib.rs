@@ -553,9 +553,10 @@ impl Sim {
 
     /// The built-in scenario `name` with a user's rig (a file's bytes: `.glb`, `.gltf` with
     /// its buffers embedded, or `.bvh`; bones found by name, or by `bone_map` TOML) on every
-    /// character, each sized from the rig (leg rest length, hip half width, foot length)
-    /// where the scenario does not set them, as `footwork run --character` does. The message
-    /// names what is wrong with the file otherwise.
+    /// character, each sized from the rig (leg rest length, hip half width, foot length:
+    /// the viewer shows the user's character in the scene, so these replace the scenario's,
+    /// where `footwork run --character` keeps those a scenario sets). The message names what
+    /// is wrong with the file otherwise.
     pub fn builtin_with_rig(
         name: &str,
         rig_bytes: &[u8],
@@ -571,15 +572,13 @@ impl Sim {
         };
         let mut scenario = footwork_scenes::builtin(name).map_err(|e| e.to_string())?;
         let m = target.measure();
+        // The dropped character replaces the scenario's mannequin, whose size the built-ins
+        // write out (1 m legs): every character takes the rig's.
         for c in scenario.file.characters.get_mut().iter_mut() {
-            let set = |key: &mut Option<toml::Spanned<f64>>, value: f64| {
-                if key.is_none() {
-                    *key = Some(toml::Spanned::new(0..0, value));
-                }
-            };
-            set(&mut c.leg_rest_length_m, m.leg_rest_length_m());
-            set(&mut c.hip_half_width_m, m.hip_half_width_m());
-            set(&mut c.foot_length_m, m.foot_length_m());
+            let size = |value: f64| Some(toml::Spanned::new(0..0, value));
+            c.leg_rest_length_m = size(m.leg_rest_length_m());
+            c.hip_half_width_m = size(m.hip_half_width_m());
+            c.foot_length_m = size(m.foot_length_m());
         }
         let mut sim = Simulation::from_scenario(&scenario).map_err(|e| e.to_string())?;
         for id in 0..sim.world().character_count() {

@@ -551,7 +551,13 @@ impl SampleRig {
                 })
             })
             .collect();
+        // The Unreal mannequin's `root` bone stays on the ground at the origin (root motion
+        // is its parent's business): as in Epic's, no skin is weighted to it.
+        let skinless = |b: usize| self.naming == Naming::Unreal && bones[b].parent.is_none();
         for i in 0..n {
+            if skinless(i) {
+                continue;
+            }
             let child = (0..n).find(|&c| bones[c].parent == Some(i));
             let a = world[i].translation;
             let b = match child {
@@ -569,7 +575,9 @@ impl SampleRig {
             let ring_len = TUBE_SIDES + 1;
             for (r, t) in [0.0, 0.5, 1.0].into_iter().enumerate() {
                 let (js, ws): ([u16; 4], [f32; 4]) = match (r, bones[i].parent, child) {
-                    (0, Some(p), _) => ([i as u16, p as u16, 0, 0], [0.5, 0.5, 0.0, 0.0]),
+                    (0, Some(p), _) if !skinless(p) => {
+                        ([i as u16, p as u16, 0, 0], [0.5, 0.5, 0.0, 0.0])
+                    }
                     (2, _, Some(c)) => ([i as u16, c as u16, 0, 0], [0.5, 0.5, 0.0, 0.0]),
                     _ => ([i as u16, 0, 0, 0], [1.0, 0.0, 0.0, 0.0]),
                 };
