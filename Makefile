@@ -1,5 +1,6 @@
 # footwork: the two commands of the quick start.
 #   make demo   builds everything, runs the built-in scenarios into out/, serves the viewer
+#               (CHARACTER=hero.glb [BONE_MAP=map.toml]: on your own character)
 #   make test   installs what the tests need and runs every test (Rust, browser, validators)
 SHELL := /bin/bash
 PORT ?= 8080
@@ -12,7 +13,7 @@ build: setup-rust
 	cargo build --release -p footwork-cli
 
 demo: build
-	@scripts/demo.sh $(PORT)
+	@CHARACTER="$(CHARACTER)" BONE_MAP="$(BONE_MAP)" scripts/demo.sh $(PORT)
 
 test: setup-rust
 	@scripts/test-all.sh

@@ -553,6 +553,28 @@ class App {
     }
   }
 
+  /** Loads the character at `url` (and the bone map at `mapUrl`), as `?character=` asks
+   * (`make demo CHARACTER=hero.glb` serves the file beside the page). */
+  async useUrls(url: string, mapUrl: string | null): Promise<void> {
+    this.rigLoading = true;
+    const name = (u: string) => u.split("/").pop() ?? u;
+    try {
+      const get = async (u: string) => {
+        const res = await fetch(u);
+        if (!res.ok) throw new Error(`${u}: HTTP ${res.status}`);
+        return new Uint8Array(await res.arrayBuffer());
+      };
+      const bytes = await get(url);
+      const map = mapUrl ? new TextDecoder().decode(await get(mapUrl)) : "";
+      await this.useRig(name(url), bytes, map, mapUrl ? name(mapUrl) : null);
+    } catch (e) {
+      this.showRigError(errorText(e));
+    } finally {
+      this.rigLoading = false;
+      this.rigAttempts++;
+    }
+  }
+
   /** Restarts the scenario on the rig of `bytes` (file name `file`), or shows why not and
    * keeps what runs. */
   private async useRig(file: string, bytes: Uint8Array, boneMap: string, mapFile: string | null): Promise<void> {
@@ -900,6 +922,8 @@ async function main(): Promise<void> {
   const first = want && names.includes(want) ? want : names[0];
   if (!first) throw new Error("no built-in scenarios");
   const app = new App(ff, first);
+  const character = new URLSearchParams(location.search).get("character");
+  if (character) void app.useUrls(character, new URLSearchParams(location.search).get("bone_map"));
   window.footwork = Object.freeze({
     ready: true,
     scenarios: [...names],

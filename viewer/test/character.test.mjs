@@ -6,7 +6,7 @@
 // and a rig missing a foot show the rig module's message and change nothing.
 import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
-import { mkdirSync, readFileSync, existsSync } from "node:fs";
+import { copyFileSync, existsSync, mkdirSync, readFileSync, rmSync } from "node:fs";
 import { dirname, join } from "node:path";
 import { fileURLToPath } from "node:url";
 import { serve, launch } from "./helpers.mjs";
@@ -304,4 +304,32 @@ test("a truncated file and a rig missing a foot show the rig module's message; w
   assert.equal(await page.textContent("#character-error"), "");
   assert.deepEqual(errors, []);
   await page.close();
+});
+
+test("?character= opens the viewer on a character served beside the page (make demo CHARACTER=...)", async () => {
+  const served = join(here, "..", "dist", "character");
+  mkdirSync(served, { recursive: true });
+  copyFileSync(join(RIGS, "vrm.glb"), join(served, "avatar.glb"));
+  try {
+    const page = await chrome.context.newPage();
+    const errors = [];
+    page.on("console", (m) => {
+      if (m.type() === "error") errors.push(`console: ${m.text()}`);
+    });
+    await page.goto(`${srv.url}?scenario=walk_path&character=character/avatar.glb`);
+    await page.waitForFunction(() => window.footwork?.ready && window.footwork.rig().attempts >= 1, null, { timeout: 30000 });
+    const r = await page.evaluate(() => window.footwork.rig());
+    assert.equal(r.error, null);
+    assert.equal(r.file, "avatar.glb");
+    assert.match(r.summary.convention, /VRM/);
+    // The VRM sample's legs are 0.8 m: the character is sized to it.
+    assert.ok(Math.abs(r.summary.legLength - 0.8) < 0.01, `leg ${r.summary.legLength} m`);
+    await page.goto(`${srv.url}?scenario=walk_path&character=character/missing.glb`);
+    await page.waitForFunction(() => window.footwork?.ready && window.footwork.rig().attempts >= 1, null, { timeout: 30000 });
+    assert.match((await page.evaluate(() => window.footwork.rig())).error, /missing\.glb: HTTP 404/);
+    assert.deepEqual(errors.filter((e) => !e.includes("404")), []);
+    await page.close();
+  } finally {
+    rmSync(served, { recursive: true, force: true });
+  }
 });

@@ -3,7 +3,8 @@
 //! - `footwork list`: the built-in scenarios.
 //! - `footwork run NAME|FILE [--out DIR]`: one scenario into DIR (summary.json, trajectory.csv,
 //!   animation.glb, report.html, plots/; with `--bvh` one BVH per animated character).
-//! - `footwork demo [--out DIR]`: every built-in into DIR with an index.html.
+//! - `footwork demo [--out DIR] [--character FILE [--bone-map FILE]]`: every built-in into
+//!   DIR with an index.html (on the user's character, as `run --character`).
 //! - `footwork sweep [--out DIR]`: push magnitudes x directions, standing and walking, on all
 //!   cores; the largest impulse recovered per direction as a table and a polar plot.
 //! - `footwork bench [--quick] [--json]`: the cost of a character step (footwork-bench).
@@ -37,16 +38,8 @@ enum CommandLine {
         /// Output directory (default: out/NAME).
         #[arg(long)]
         out: Option<PathBuf>,
-        /// Your own character: a skinned glTF (.glb, or .gltf with embedded buffers) or a
-        /// BVH skeleton. The characters are sized from it, and the animated ones are also
-        /// written on it (character.glb with one animation per character, and
-        /// character-NAME.bvh).
-        #[arg(long)]
-        character: Option<PathBuf>,
-        /// A bone map (TOML, a [bones] table of footwork joint = "rig bone") for a rig whose
-        /// bone names no convention finds.
-        #[arg(long, requires = "character")]
-        bone_map: Option<PathBuf>,
+        #[command(flatten)]
+        character: CharacterArgs,
         #[command(flatten)]
         export: ExportArgs,
     },
@@ -56,12 +49,55 @@ enum CommandLine {
         #[arg(long, default_value = "out")]
         out: PathBuf,
         #[command(flatten)]
+        character: CharacterArgs,
+        #[command(flatten)]
         export: ExportArgs,
     },
     /// Sweep push impulses x directions from standing and from walking.
     Sweep(sweep::SweepArgs),
     /// Measure the cost of a character step (footwork-bench's report).
     Bench(BenchArgs),
+}
+
+/// The user's own character of `footwork run` and `footwork demo`.
+#[derive(Debug, Clone, clap::Args)]
+struct CharacterArgs {
+    /// Your own character: a skinned glTF (.glb, or .gltf with embedded buffers) or a
+    /// BVH skeleton. The characters are sized from it, and the animated ones are also
+    /// written on it (character.glb with one animation per character, and
+    /// character-NAME.bvh).
+    #[arg(long)]
+    character: Option<PathBuf>,
+    /// A bone map (TOML, a [bones] table of footwork joint = "rig bone") for a rig whose
+    /// bone names no convention finds.
+    #[arg(long, requires = "character")]
+    bone_map: Option<PathBuf>,
+}
+
+impl CharacterArgs {
+    /// `options` with the rig (if any) read, mapped and measured: before any run, so a bad
+    /// one writes nothing.
+    fn apply(
+        &self,
+        mut options: footwork_cli::RunOptions,
+    ) -> Result<footwork_cli::RunOptions, CliError> {
+        if let Some(path) = &self.character {
+            let rig =
+                footwork_output::character::CharacterRig::load(path, self.bone_map.as_deref())?;
+            let m = rig.retargeter.measure();
+            footwork_cli::say!(
+                "character {}: {} bones ({}), leg rest length {:.3} m, hip half width {:.3} m, foot {:.3} m",
+                path.display(),
+                rig.retargeter.rig().bone_count(),
+                rig.convention_name(),
+                m.leg_rest_length_m(),
+                m.hip_half_width_m(),
+                m.foot_length_m()
+            );
+            options.character = Some(std::sync::Arc::new(rig));
+        }
+        Ok(options)
+    }
 }
 
 /// Options of the animation files of `footwork run` and `footwork demo`.
@@ -193,32 +229,6 @@ fn bench(a: &BenchArgs) -> Result<(), CliError> {
     Ok(())
 }
 
-/// `footwork run`: the rig (if any) is read before the run, so a bad one writes nothing.
-fn run(
-    scenario: &str,
-    out: Option<PathBuf>,
-    character: Option<PathBuf>,
-    bone_map: Option<PathBuf>,
-    export: &ExportArgs,
-) -> Result<(), CliError> {
-    let mut options = export.run_options();
-    if let Some(path) = character {
-        let rig = footwork_output::character::CharacterRig::load(&path, bone_map.as_deref())?;
-        let m = rig.retargeter.measure();
-        footwork_cli::say!(
-            "character {}: {} bones ({}), leg rest length {:.3} m, hip half width {:.3} m, foot {:.3} m",
-            path.display(),
-            rig.retargeter.rig().bone_count(),
-            rig.convention_name(),
-            m.leg_rest_length_m(),
-            m.hip_half_width_m(),
-            m.foot_length_m()
-        );
-        options.character = Some(std::sync::Arc::new(rig));
-    }
-    footwork_cli::run_command(scenario, out, &options)
-}
-
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
@@ -235,10 +245,17 @@ fn main() -> ExitCode {
             scenario,
             out,
             character,
-            bone_map,
             export,
-        } => run(&scenario, out, character, bone_map, &export),
-        CommandLine::Demo { out, export } => footwork_cli::demo(&out, &export.run_options()),
+        } => character
+            .apply(export.run_options())
+            .and_then(|options| footwork_cli::run_command(&scenario, out, &options)),
+        CommandLine::Demo {
+            out,
+            character,
+            export,
+        } => character
+            .apply(export.run_options())
+            .and_then(|options| footwork_cli::demo(&out, &options)),
         CommandLine::Sweep(args) => footwork_cli::sweep::sweep(&args),
         CommandLine::Bench(args) => bench(&args),
     };

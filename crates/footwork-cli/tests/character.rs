@@ -399,3 +399,59 @@ fn a_scenarios_model_key_puts_that_character_on_its_own_rig() {
     }
     assert!(!dir.path("out2").exists(), "something was written");
 }
+
+#[test]
+fn the_demo_puts_every_scenario_on_the_users_character_and_a_bad_one_writes_nothing() {
+    let dir = Scratch::new("character-demo");
+    let sample = SampleRig {
+        naming: Naming::Rigify,
+        arms: ArmRest::APose,
+        leg_length_m: 0.9,
+        ..SampleRig::default()
+    };
+    let input = sample.to_glb();
+    write_bytes(&dir, "hero.glb", &input);
+    let out = footwork(
+        &dir.0,
+        &["demo", "--out", "demo", "--character", "hero.glb"],
+    );
+    assert!(
+        matches!(out.status.code(), Some(0 | 1)),
+        "{}",
+        stderr_of(&out)
+    );
+    let names = footwork_scenes::builtin_names();
+    for name in &names {
+        let summary = std::fs::read(dir.path(&format!("demo/{name}/summary.json"))).unwrap();
+        let files = summary_files(&summary);
+        assert!(
+            files.iter().any(|f| f == "character.glb"),
+            "{name}: {files:?}"
+        );
+        let glb = std::fs::read(dir.path(&format!("demo/{name}/character.glb"))).unwrap();
+        let doc = glb_json(&glb);
+        assert!(
+            !doc["animations"].as_array().unwrap().is_empty(),
+            "{name}: an animation on the rig"
+        );
+        // The user's file is the start of the written one: its bones, as read.
+        let rig = Rig::from_glb(&glb).unwrap();
+        assert_eq!(
+            rig.bones().len(),
+            Rig::from_glb(&input).unwrap().bones().len()
+        );
+    }
+    // A rig missing a foot: one message, exit 2, no demo folder.
+    let broken = SampleRig {
+        without_left_foot: true,
+        ..sample
+    };
+    write_bytes(&dir, "broken.glb", &broken.to_glb());
+    let out = footwork(
+        &dir.0,
+        &["demo", "--out", "demo2", "--character", "broken.glb"],
+    );
+    assert_eq!(out.status.code(), Some(2), "{}", stderr_of(&out));
+    assert!(stderr_of(&out).contains("LeftFoot"), "{}", stderr_of(&out));
+    assert!(!dir.path("demo2").exists(), "nothing written");
+}
