@@ -106,21 +106,24 @@ function checkFrames(frames, label) {
   let worstMesh = 0;
   let stretches = 0;
   const feet = new Map();
-  const close = (key) => {
+  // A stretch already in stance when the sampling starts, or still in it when it ends, is
+  // cut: its flat part may be outside the window, so only its drift from its flattest frame
+  // on counts.
+  const close = (key, whole) => {
     const run = feet.get(key);
     feet.delete(key);
-    if (!run || run.length < 3) return;
+    if (!run || run.length < 2) return;
     stretches++;
     let flat = 0;
     run.forEach((f, k) => {
       if (f.sole < run[flat].sole) flat = k;
     });
-    worstSole = Math.max(worstSole, run[flat].sole);
+    if (whole && !run.cut && run.length >= 3) worstSole = Math.max(worstSole, run[flat].sole);
     for (const f of run.slice(flat)) {
       worstDrift = Math.max(worstDrift, Math.hypot(f.ball[0] - run[flat].ball[0], f.ball[2] - run[flat].ball[2]));
     }
   };
-  for (const { state, rig } of frames) {
+  frames.forEach(({ state, rig }, frame) => {
     assert.equal(rig.characters.length, state.characters.length, `${label}: every character drawn on the rig`);
     rig.characters.forEach((c, i) => {
       for (let s = 0; s < 2; s++) {
@@ -129,20 +132,20 @@ function checkFrames(frames, label) {
         assert.ok(e < DRAWN_TOLERANCE_M, `${label}: drawn ankle ${s} ${e} m from the retargeted one`);
         const key = `${i}/${s}`;
         if (c.feet[s].contact !== "stance") {
-          close(key);
+          close(key, true);
           continue;
         }
         const sole = dist(c.soles[s], c.feet[s].pos);
         if (process.env.RIG_DEBUG) console.log(label, state.time.toFixed(2), key, sole.toFixed(4), (c.mesh.lowestUnderFeet[s] - c.feet[s].pos[1]).toFixed(4));
-        if (!feet.has(key)) feet.set(key, []);
+        if (!feet.has(key)) feet.set(key, Object.assign([], { cut: frame === 0 }));
         feet.get(key).push({ sole, ball: c.balls[s] });
         const low = c.mesh.lowestUnderFeet[s];
         assert.ok(low !== null, `${label}: mesh under foot ${s}`);
         worstMesh = Math.max(worstMesh, Math.abs(low - c.feet[s].pos[1]));
       }
     });
-  }
-  for (const key of [...feet.keys()]) close(key);
+  });
+  for (const key of [...feet.keys()]) close(key, false);
   assert.ok(stretches > 0, `${label}: stance stretches sampled`);
   assert.ok(worstSole < FLAT_SOLE_TOLERANCE_M, `${label}: a flat stance sole ${worstSole} m from its contact`);
   assert.ok(worstDrift < PLANTED_BALL_TOLERANCE_M, `${label}: a planted ball drifts ${worstDrift} m`);
@@ -169,7 +172,7 @@ test("a Mixamo character (centimetres under a scaled Armature, 1 m off the origi
   const hips0 = r0.characters[0].bones[r0.names.indexOf("mixamorig:Hips")];
   await o.until(1.5);
   await page.click("#pause");
-  const frames = await sample(o, 30, 4);
+  const frames = await sample(o, 40, 4);
   const { worstSole, worstDrift, worstMesh } = checkFrames(frames, "mixamo");
   // The bones move: the hips along the path (+Z), the feet about the hips (the legs swing).
   const hipsIndex = r0.names.indexOf("mixamorig:Hips");
@@ -205,7 +208,7 @@ test("an Unreal mannequin (+X bones, centimetres, a root bone) dropped onto the 
   await page.keyboard.down("w");
   await page.waitForFunction(() => window.footwork.state().characters[0].gait === "running", null, { timeout: 60000, polling: 100 });
   await page.click("#pause");
-  const running = await sample(o, 20, 3);
+  const running = await sample(o, 30, 3);
   await page.keyboard.up("w");
   await page.keyboard.up("Shift");
   checkFrames(running, "unreal running");
@@ -216,8 +219,9 @@ test("an Unreal mannequin (+X bones, centimetres, a root bone) dropped onto the 
   const p = await page.evaluate(() => window.footwork.screenPos(0));
   await page.mouse.move(p.x, p.y);
   await page.mouse.down();
-  await page.mouse.move(p.x + 40, p.y, { steps: 4 });
-  await page.mouse.move(p.x + 90, p.y, { steps: 4 });
+  // Far enough for the capped impulse (140 N s) wherever the camera has got to.
+  await page.mouse.move(p.x + 100, p.y, { steps: 4 });
+  await page.mouse.move(p.x + 250, p.y, { steps: 4 });
   await page.mouse.up();
   const pushed = await o.state();
   assert.equal(pushed.pushes, 1, "the drag on the rig became a push");
@@ -225,7 +229,7 @@ test("an Unreal mannequin (+X bones, centimetres, a root bone) dropped onto the 
   const after = await o.state();
   assert.ok(after.characters[0].steps > before.characters[0].steps, "it steps after the push");
   await page.click("#pause");
-  checkFrames(await sample(o, 10, 3), "unreal after a push");
+  checkFrames(await sample(o, 30, 3), "unreal after a push");
   await page.screenshot({ path: join(results, "character-unreal.png") });
   // Back to footwork's own body.
   await page.click("#character-default");

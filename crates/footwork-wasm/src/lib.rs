@@ -17,7 +17,6 @@
 
 pub mod ffi;
 
-use footwork_anim::{to_glb, Recorder, WorldGeometry};
 use footwork_core::glam::{DVec2, DVec3};
 use footwork_core::{TerrainPiece, World};
 use footwork_embed::{codes, LegKind, Simulation};
@@ -660,18 +659,17 @@ impl Sim {
         Ok(&self.event_buf)
     }
 
-    /// Character `id`'s skinned body as a GLB (`footwork_anim::to_glb` of a one-frame
-    /// recording, no world): the same mesh and joint nodes (named by the skeleton's joints) a
-    /// CLI report shows, for the host to pose with [`Sim::pose`]'s local rotations and root
-    /// translation.
+    /// Character `id`'s skinned body as a GLB: footwork's default character
+    /// (`footwork_anim::rig::sample::default_character_glb`, a skinned human mesh made from
+    /// the skeleton of its leg length, its joints named and at rest as that skeleton's), for
+    /// the host to pose with [`Sim::pose`]'s local rotations and root translation.
     pub fn body_glb(&self, id: usize) -> Result<Vec<u8>, String> {
-        let recorder = Recorder::new(self.sim.world(), id, 1).map_err(|e| e.to_string())?;
-        // The world is the viewer's to draw: flat ground only (the host drops its mesh).
-        let geometry = WorldGeometry {
-            terrain: footwork_core::Terrain::default(),
-            plank_half_extents_m: None,
-        };
-        to_glb(&recorder.finish(), &geometry).map_err(|e| e.to_string())
+        let leg = self
+            .sim
+            .character_params(id)
+            .map_err(|e| e.to_string())?
+            .leg_rest_length_m;
+        Ok(footwork_anim::rig::sample::default_character_glb(leg))
     }
 
     /// Walk at a horizontal velocity (m/s); zero means stand.

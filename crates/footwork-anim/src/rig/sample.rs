@@ -21,6 +21,9 @@ const PIXEL_PNG_BASE64: &str =
 /// The unit of the mesh's widths, per leg length.
 const BOX_HALF_WIDTH_PER_LEG: f64 = 0.025;
 
+/// The mesh's height of a head above its joint, per leg length (a leaf head bone's tube).
+const HEAD_HEIGHT_PER_LEG: f64 = 0.22;
+
 /// Sides of a bone's tube.
 const TUBE_SIDES: usize = 8;
 
@@ -114,6 +117,22 @@ impl Default for SampleRig {
             stylised: false,
         }
     }
+}
+
+/// footwork's default character for a leg rest length (m): a skinned human mesh made from
+/// [`Skeleton::humanoid`](crate::Skeleton::humanoid)'s joints (the same names, order and rest
+/// pose, arms down, standing on y = 0 facing +Z, metres), each bone's skin blended into its
+/// neighbours' at the joints. A host poses it with footwork's local rotations and the root's
+/// translation.
+pub fn default_character_glb(leg_length_m: f64) -> Vec<u8> {
+    SampleRig {
+        naming: Naming::Footwork,
+        axes: BoneAxes::Scene,
+        arms: ArmRest::Down,
+        leg_length_m,
+        ..SampleRig::default()
+    }
+    .to_glb()
 }
 
 /// A bone of a sample: its name, parent, and rest position (armature space, units).
@@ -562,6 +581,12 @@ impl SampleRig {
             let a = world[i].translation;
             let b = match child {
                 Some(c) => world[c].translation,
+                // A head without a bone above it: a head's height above its joint.
+                None if bones[i].name.to_ascii_lowercase().ends_with("head") => {
+                    a + world[i].rotation
+                        * DVec3::Y
+                        * (HEAD_HEIGHT_PER_LEG * self.leg_length_m * scene_units)
+                }
                 None => a + world[i].rotation * DVec3::Y * (2.0 * half),
             };
             let axis = b - a;
