@@ -203,38 +203,102 @@ pub fn sample_rig<'py>(
 const MIN_SAMPLE_LEG_M: f64 = 0.2;
 const MAX_SAMPLE_LEG_M: f64 = 5.0;
 
+/// A user's rig file as it was given (its bytes, its kind and its bone map's text): what a
+/// `RunResult` on it pickles, and reads again with [`CharacterFile::rig`].
+#[derive(Debug, Clone)]
+pub struct CharacterFile {
+    /// The file's bytes.
+    pub bytes: Vec<u8>,
+    /// Its extension: `glb`, `gltf` or `bvh`.
+    pub ext: String,
+    /// The bone map's TOML text, if one was given.
+    pub bone_map: Option<String>,
+}
+
+impl CharacterFile {
+    /// The rig for a run's files (`footwork_output::character::CharacterRig`, the command's
+    /// own), read through a file of ours in a private temporary folder (removed after
+    /// reading). A `.gltf` whose buffers were files beside it cannot be read so.
+    pub fn rig(&self) -> PyResult<CharacterRig> {
+        let output_error = |e: footwork_output::OutputError| match e {
+            footwork_output::OutputError::Io { .. } => PyOSError::new_err(e.to_string()),
+            _ => PyValueError::new_err(e.to_string()),
+        };
+        let dir = private_temp_dir()?;
+        let path = dir.join(format!("character.{}", self.ext));
+        let map = dir.join("bone-map.toml");
+        let write = |p: &std::path::Path, b: &[u8]| {
+            std::fs::write(p, b)
+                .map_err(|e| PyOSError::new_err(format!("cannot write `{}`: {e}", p.display())))
+        };
+        let loaded = write(&path, &self.bytes)
+            .and_then(|()| match &self.bone_map {
+                Some(text) => write(&map, text.as_bytes()).map(|()| Some(map.as_path())),
+                None => Ok(None),
+            })
+            .and_then(|map| CharacterRig::load(&path, map).map_err(output_error));
+        // The folder is ours alone (created above); removing it cannot touch a user's file.
+        let _ = std::fs::remove_dir_all(&dir);
+        loaded
+    }
+}
+
 /// A user's rig for a run's files (`footwork_output::character::CharacterRig`, the
-/// command's own): from a path, or from a file's bytes through a file of ours in a private
-/// temporary folder (removed after reading).
+/// command's own), from a path or from a file's bytes (a `.glb`, `.gltf` or `.bvh`, told
+/// apart by their content), and the file as given (for pickling).
 pub fn character_rig(
     character: &Bound<'_, PyAny>,
     bone_map: Option<&std::path::Path>,
-) -> PyResult<CharacterRig> {
+) -> PyResult<(CharacterRig, CharacterFile)> {
     let output_error = |e: footwork_output::OutputError| match e {
         footwork_output::OutputError::Io { .. } => PyOSError::new_err(e.to_string()),
         _ => PyValueError::new_err(e.to_string()),
     };
+    let map_text = bone_map
+        .map(|p| {
+            std::fs::read_to_string(p).map_err(|e| {
+                PyOSError::new_err(format!("bone map `{}`: cannot read it: {e}", p.display()))
+            })
+        })
+        .transpose()?;
     if let Ok(b) = character.cast::<PyBytes>() {
         let bytes = b.as_bytes();
-        let ext =
-            match RigFormat::sniff(bytes) {
-                Some(RigFormat::Glb) => "glb",
-                Some(RigFormat::Bvh) => "bvh",
-                _ => return Err(PyValueError::new_err(
-                    "character <bytes>: allowed a .glb or .bvh file's bytes (a .gltf by its path)",
-                )),
-            };
-        let dir = private_temp_dir()?;
-        let path = dir.join(format!("character.{ext}"));
-        let loaded = std::fs::write(&path, bytes)
-            .map_err(|e| PyOSError::new_err(format!("cannot write `{}`: {e}", path.display())))
-            .and_then(|()| CharacterRig::load(&path, bone_map).map_err(output_error));
-        // The folder is ours alone (created above); removing it cannot touch a user's file.
-        let _ = std::fs::remove_dir_all(&dir);
-        return loaded;
+        let ext = match RigFormat::sniff(bytes) {
+            Some(RigFormat::Glb) => "glb",
+            Some(RigFormat::Gltf) => "gltf",
+            Some(RigFormat::Bvh) => "bvh",
+            None => {
+                return Err(PyValueError::new_err(
+                    "character <bytes>: allowed a .glb, .gltf (its buffers embedded) or .bvh file's bytes",
+                ))
+            }
+        };
+        let file = CharacterFile {
+            bytes: bytes.to_vec(),
+            ext: ext.to_string(),
+            bone_map: map_text,
+        };
+        return Ok((file.rig()?, file));
     }
     if let Ok(path) = character.extract::<PathBuf>() {
-        return CharacterRig::load(&path, bone_map).map_err(output_error);
+        let rig = CharacterRig::load(&path, bone_map).map_err(output_error)?;
+        let bytes = std::fs::read(&path).map_err(|e| {
+            PyOSError::new_err(format!(
+                "character `{}`: cannot read it: {e}",
+                path.display()
+            ))
+        })?;
+        let ext = match RigFormat::from_extension(&path.to_string_lossy()) {
+            Some(RigFormat::Gltf) => "gltf",
+            Some(RigFormat::Bvh) => "bvh",
+            _ => "glb",
+        };
+        let file = CharacterFile {
+            bytes,
+            ext: ext.to_string(),
+            bone_map: map_text,
+        };
+        return Ok((rig, file));
     }
     Err(PyTypeError::new_err(format!(
         "`character` = {}: allowed a path (str or os.PathLike) or the file's bytes",

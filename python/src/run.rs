@@ -11,20 +11,25 @@ use footwork_anim::{PoseStyle, Recorder, Recording, TrajectoryCsv};
 use footwork_scenes::Observer;
 use numpy::ndarray::Array3;
 use numpy::{IntoPyArray, PyArray1};
-use pyo3::exceptions::{
-    PyFileExistsError, PyIndexError, PyOSError, PyRuntimeError, PyTypeError, PyValueError,
-};
+use pyo3::exceptions::{PyFileExistsError, PyIndexError, PyOSError, PyRuntimeError, PyValueError};
 
 use footwork_output::character::CharacterRig;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList};
+use pyo3::types::{PyBytes, PyDict, PyList};
 
 use crate::errors::scenario_error;
 use crate::scenario::Scenario;
 
-/// What a pickled `RunResult` holds: scenario text, its source name, the summary JSON and the
-/// trajectory CSV text.
-type PickledResult = (String, String, String, String);
+/// What a pickled `RunResult` holds: scenario text, its source name, the summary JSON, the
+/// trajectory CSV text and the user's rig file it ran on, if any (its bytes, extension and
+/// bone map text).
+type PickledResult<'py> = (
+    String,
+    String,
+    String,
+    String,
+    Option<(Bound<'py, PyBytes>, String, Option<String>)>,
+);
 
 /// Summary fields that measure the machine, not the simulation: left out when two results
 /// are compared.
@@ -144,8 +149,9 @@ fn deterministic_summary(json: &str) -> serde_json::Value {
 ///   recorded frame.
 /// - `write(dir)`: the command's output files into `dir`.
 ///
-/// Results pickle (scenario, summary and trajectories); a result that crossed a process
-/// boundary computes its poses by running the scenario again, which gives the same bits.
+/// Results pickle (scenario, summary and trajectories, and the rig file of a run on a
+/// character); a result that crossed a process boundary computes its poses by running the
+/// scenario again, which gives the same bits.
 #[pyclass(module = "footwork")]
 pub struct RunResult {
     scenario: footwork_scenes::Scenario,
@@ -154,6 +160,8 @@ pub struct RunResult {
     recordings: Option<Arc<Vec<Recording>>>,
     /// The user's rig the run is sized from and `write` also writes the animation on.
     character: Option<Arc<CharacterRig>>,
+    /// That rig's file as given (what pickles).
+    character_file: Option<crate::rig::CharacterFile>,
 }
 
 impl RunResult {
@@ -161,8 +169,12 @@ impl RunResult {
     pub fn run(
         py: Python<'_>,
         scenario: &Scenario,
-        character: Option<Arc<CharacterRig>>,
+        character: Option<(Arc<CharacterRig>, crate::rig::CharacterFile)>,
     ) -> PyResult<Self> {
+        let (character, character_file) = match character {
+            Some((rig, file)) => (Some(rig), Some(file)),
+            None => (None, None),
+        };
         let inner = sized(&scenario.inner, character.as_deref());
         let sim = py
             .detach(|| simulate(&inner, character.as_ref()))
@@ -173,6 +185,7 @@ impl RunResult {
             csv: sim.csv,
             recordings: Some(Arc::new(sim.recordings)),
             character,
+            character_file,
         })
     }
 
@@ -359,13 +372,17 @@ impl RunResult {
         Ok(outcome.dir.to_string_lossy().into_owned())
     }
 
-    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, PickledResult)> {
-        if self.character.is_some() {
-            return Err(PyTypeError::new_err(
-                "a RunResult of a run on a character cannot be pickled (the rig is not kept): \
-                 pickle the results of runs without `character`, or run again where it is needed",
-            ));
-        }
+    fn __reduce__<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> PyResult<(Bound<'py, PyAny>, PickledResult<'py>)> {
+        let character = self.character_file.as_ref().map(|f| {
+            (
+                PyBytes::new(py, &f.bytes),
+                f.ext.clone(),
+                f.bone_map.clone(),
+            )
+        });
         let rebuild = py.import("footwork._footwork")?.getattr("_run_result")?;
         Ok((
             rebuild,
@@ -374,6 +391,7 @@ impl RunResult {
                 self.scenario.source_name.clone(),
                 self.summary_json.clone(),
                 self.csv.clone(),
+                character,
             ),
         ))
     }
@@ -399,15 +417,27 @@ impl RunResult {
     }
 }
 
-/// Rebuilds an unpickled `RunResult` (its poses are computed again on demand).
+/// Rebuilds an unpickled `RunResult` (its poses are computed again on demand; a rig file is
+/// read again).
 #[pyfunction]
+#[pyo3(signature = (text, source, summary_json, csv, character = None))]
 pub fn _run_result(
     py: Python<'_>,
     text: &str,
     source: &str,
     summary_json: String,
     csv: String,
+    character: Option<(Vec<u8>, String, Option<String>)>,
 ) -> PyResult<RunResult> {
+    let character_file = character.map(|(bytes, ext, bone_map)| crate::rig::CharacterFile {
+        bytes,
+        ext,
+        bone_map,
+    });
+    let rig = character_file
+        .as_ref()
+        .map(|f| f.rig().map(Arc::new))
+        .transpose()?;
     let scenario = footwork_scenes::parse(text, source).map_err(|e| scenario_error(py, &e))?;
     if serde_json::from_str::<serde_json::Value>(&summary_json).is_err() {
         return Err(PyValueError::new_err(
@@ -419,6 +449,7 @@ pub fn _run_result(
         summary_json,
         csv,
         recordings: None,
-        character: None,
+        character: rig,
+        character_file,
     })
 }

@@ -256,7 +256,7 @@ impl Scenario {
 
     /// Runs the scenario to its end (without the GIL) and returns its `RunResult`: the
     /// summary, the trajectories, the poses, and `write(dir)` for the command's files.
-    /// `character` (a `.glb`, `.gltf` or `.bvh` path, or a `.glb` / `.bvh` file's bytes) is a
+    /// `character` (a `.glb`, `.gltf` or `.bvh` path, or such a file's bytes) is a
     /// user's rig, as `footwork run --character`: the characters are sized from it where the
     /// scenario does not set their leg, hips and foot, and `write(dir)` also writes
     /// `character.glb` (the rig with one animation per animated character) and a BVH per
@@ -270,10 +270,10 @@ impl Scenario {
         bone_map: Option<PathBuf>,
     ) -> PyResult<crate::run::RunResult> {
         let rig = match character {
-            Some(c) if !c.is_none() => Some(std::sync::Arc::new(crate::rig::character_rig(
-                c,
-                bone_map.as_deref(),
-            )?)),
+            Some(c) if !c.is_none() => {
+                let (rig, file) = crate::rig::character_rig(c, bone_map.as_deref())?;
+                Some((std::sync::Arc::new(rig), file))
+            }
             _ => None,
         };
         crate::run::RunResult::run(py, self, rig)

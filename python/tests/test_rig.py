@@ -138,7 +138,7 @@ def test_a_run_on_a_character_writes_the_rig_outputs(tmp_path):
 
 def test_a_run_on_a_bad_character_raises_before_running(tmp_path):
     scenario = fw.Scenario.builtin("walk_path")
-    with pytest.raises(ValueError, match="allowed a .glb or .bvh"):
+    with pytest.raises(ValueError, match="allowed a .glb, .gltf"):
         scenario.run(character=b"junk")
     with pytest.raises(ValueError, match="LeftFoot"):
         scenario.run(character=fw.sample_rig(without_left_foot=True))
@@ -146,7 +146,32 @@ def test_a_run_on_a_bad_character_raises_before_running(tmp_path):
         scenario.run(character=fw.sample_rig(), bone_map=tmp_path / "missing.toml")
     with pytest.raises(TypeError, match="character"):
         scenario.run(character=1.5)
+
+
+
+def test_a_run_on_a_character_pickles_and_a_gltf_is_taken_as_bytes_or_path(tmp_path):
     import pickle
 
-    with pytest.raises(TypeError, match="pickled"):
-        pickle.dumps(scenario.run(character=fw.sample_rig()))
+    # walk_path without its leg length, so the 0.8 m rig sizes it.
+    text = fw.Scenario.builtin("walk_path").to_toml()
+    scenario = fw.Scenario.from_toml(text.replace("leg_rest_length_m = 1.0\n", ""))
+    gltf = fw.sample_rig("rigify", "gltf", leg_length_m=0.8)
+    assert gltf.lstrip()[:1] == b"{"
+    result = scenario.run(character=gltf)
+    path = tmp_path / "hero.gltf"
+    path.write_bytes(gltf)
+    assert scenario.run(character=path) == result
+    again = pickle.loads(pickle.dumps(result))
+    assert again == result
+    # The unpickled result is still on the rig: its poses run again, its files include it.
+    positions, _ = again.poses()
+    assert positions.shape == result.poses()[0].shape
+    again.write(tmp_path / "out")
+    names = sorted(p.name for p in (tmp_path / "out").iterdir())
+    assert "character.gltf" in names, names
+    # With a bone map, which pickles too.
+    mixamo = fw.sample_rig("mixamo", "glb")
+    bone_map = tmp_path / "map.toml"
+    bone_map.write_text('[bones]\nHips = "mixamorig:Hips"\n')
+    mapped = scenario.run(character=mixamo, bone_map=bone_map)
+    assert pickle.loads(pickle.dumps(mapped)) == mapped

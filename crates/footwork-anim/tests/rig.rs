@@ -12,7 +12,7 @@ use footwork_anim::rig::{
     rig_bvh, write_rig_gltf, BoneMap, Convention, Retargeter, Rig, RigClip, RigError, RigPose,
 };
 use footwork_anim::{pose_from_frame, PoseStyle, Recorder};
-use footwork_core::glam::DVec3;
+use footwork_core::glam::{DQuat, DVec3};
 use footwork_core::{CharacterFrame, CharacterInit, Command, FootContact, World, WorldParams};
 
 /// Allowed distance of a sole from its simulated contact, and of a planted toe from where it
@@ -997,4 +997,113 @@ fn the_sample_skin_bends_at_the_joints() {
     }
     // Two of each bone tube's three rings are shared with a neighbour, except at the ends.
     assert!(blended > rigid, "{blended} blended, {rigid} rigid vertices");
+}
+
+/// A GLB with its JSON changed by `edit` (the binary chunk kept).
+fn edited_glb(glb: &[u8], edit: impl FnOnce(&mut serde_json::Value)) -> Vec<u8> {
+    let json_len = u32::from_le_bytes(glb[12..16].try_into().unwrap()) as usize;
+    let mut doc: serde_json::Value = serde_json::from_slice(&glb[20..20 + json_len]).unwrap();
+    edit(&mut doc);
+    let mut j = serde_json::to_vec(&doc).unwrap();
+    j.resize(j.len().next_multiple_of(4), b' ');
+    let bin = &glb[20 + json_len..];
+    let total = 12 + 8 + j.len() + bin.len();
+    let mut out = Vec::new();
+    out.extend_from_slice(&glb[0..8]);
+    out.extend_from_slice(&(total as u32).to_le_bytes());
+    out.extend_from_slice(&(j.len() as u32).to_le_bytes());
+    out.extend_from_slice(&glb[16..20]);
+    out.extend_from_slice(&j);
+    out.extend_from_slice(bin);
+    out
+}
+
+/// Moves the nodes of a sample off its bind pose: the left arm turned 40 degrees, the hips
+/// lifted by a tenth of the rig's height, a shin turned 15 degrees.
+fn posed_off_bind(glb: &[u8], unit: f64) -> Vec<u8> {
+    edited_glb(glb, |doc| {
+        for node in doc["nodes"].as_array_mut().unwrap() {
+            let name = node["name"].as_str().unwrap_or("").to_string();
+            let turn = |deg: f64| {
+                let q = DQuat::from_rotation_z(deg.to_radians());
+                serde_json::json!([q.x, q.y, q.z, q.w])
+            };
+            if name.ends_with("LeftArm") || name == "upperarm_l" {
+                node["rotation"] = turn(40.0);
+            } else if name.ends_with("RightLeg") || name == "calf_r" {
+                node["rotation"] = turn(15.0);
+            } else if name.ends_with("Hips") || name == "pelvis" {
+                let t = node["translation"].as_array().unwrap();
+                let y = t[1].as_f64().unwrap() + 0.16 * unit;
+                node["translation"] = serde_json::json!([t[0], y, t[2]]);
+            }
+        }
+    })
+}
+
+#[test]
+fn the_rest_is_the_skins_bind_pose_where_the_nodes_are_saved_in_another() {
+    for (label, sample, unit) in [
+        ("mixamo", SampleRig::default(), 1.0),
+        (
+            "unreal +X cm",
+            SampleRig {
+                naming: Naming::Unreal,
+                axes: BoneAxes::AlongX,
+                centimetres: true,
+                ..SampleRig::default()
+            },
+            100.0,
+        ),
+    ] {
+        let glb = sample.to_glb();
+        let bind = Rig::from_glb(&glb).unwrap();
+        let posed_glb = posed_off_bind(&glb, unit);
+        let posed = Rig::from_glb(&posed_glb).unwrap();
+        // f32 inverse bind matrices: a micrometre per metre of rig, a tenth of a milliradian.
+        for (a, b) in bind.rest_world().iter().zip(posed.rest_world()) {
+            let dt = (a.translation - b.translation).length();
+            assert!(dt < 1.0e-5 * unit, "{label}: rest moved {dt}");
+            let angle = a.rotation.angle_between(b.rotation);
+            assert!(angle < 1.0e-4, "{label}: rest turned {angle} rad");
+        }
+        // The retargeting measures and poses it as the bind pose.
+        let (ta, tb) = (retargeter_of(bind), retargeter_of(posed.clone()));
+        let (la, lb) = (
+            ta.measure().leg_rest_length_m(),
+            tb.measure().leg_rest_length_m(),
+        );
+        assert!((la - lb).abs() < 1.0e-5, "{label}: leg {la} vs {lb}");
+        // The written file keeps the user's nodes as they were saved.
+        let frames = walk(&tb, 0.2, false);
+        let clip = RigClip {
+            name: "walk".into(),
+            frame_time_s: 0.1,
+            frames: frames.into_iter().map(|(_, _, r)| r).collect(),
+        };
+        let out = write_rig_gltf(&posed, &[clip], &tb.driven_bones(), tb.hips_bone()).unwrap();
+        assert_eq!(
+            json_of(&out, false)["nodes"],
+            json_of(&posed_glb, false)["nodes"],
+            "{label}"
+        );
+        // Without the inverse bind matrices the nodes are the rest: the test tells them apart.
+        let no_ibm = edited_glb(&posed_glb, |doc| {
+            doc["skins"][0]
+                .as_object_mut()
+                .unwrap()
+                .remove("inverseBindMatrices");
+        });
+        let nodes = Rig::from_glb(&no_ibm).unwrap();
+        let moved = nodes
+            .rest_world()
+            .iter()
+            .zip(posed.rest_world())
+            .map(|(a, b)| (a.translation - b.translation).length())
+            .fold(0.0f64, f64::max);
+        assert!(
+            moved > 0.1 * unit,
+            "{label}: the nodes' pose is another ({moved})"
+        );
+    }
 }

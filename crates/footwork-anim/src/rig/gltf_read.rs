@@ -461,6 +461,18 @@ pub(crate) fn read_gltf(
         world[i] = Some(w);
     }
     let world_of = |i: usize| world[i].unwrap_or_default();
+    // The rest: each joint's bind pose where its skin's inverse bind matrix disagrees with
+    // its node (the mesh is skinned to the bind pose), else the nodes'.
+    let binds = super::bind_pose::bind_poses(json, bin, raw.get("buffers").map(|b| b.get()))?;
+    let size = 1.0
+        + joints
+            .iter()
+            .map(|&j| world_of(j).translation.length())
+            .fold(0.0f64, f64::max);
+    let rest_of = |j: usize| match binds.get(&j) {
+        Some(bind) if !super::bind_pose::same_pose(bind, &world_of(j), size) => *bind,
+        _ => world_of(j),
+    };
 
     let bone_index: BTreeMap<usize, usize> =
         joints.iter().enumerate().map(|(b, &j)| (j, b)).collect();
@@ -476,15 +488,14 @@ pub(crate) fn read_gltf(
         }
         let node_parent_world = parent[j].map(world_of);
         let (bone_parent, rest_local, node_parent) = match k {
-            Some(pj) => {
-                let inv = world_of(pj).inverse();
-                (
-                    Some(bone_index[&pj]),
-                    inv.then(&world_of(j)),
-                    inv.then(&node_parent_world.unwrap_or_default()),
-                )
-            }
-            None => (None, world_of(j), node_parent_world.unwrap_or_default()),
+            Some(pj) => (
+                Some(bone_index[&pj]),
+                rest_of(pj).inverse().then(&rest_of(j)),
+                world_of(pj)
+                    .inverse()
+                    .then(&node_parent_world.unwrap_or_default()),
+            ),
+            None => (None, rest_of(j), node_parent_world.unwrap_or_default()),
         };
         bones.push(RigBone {
             name: name_of(j),

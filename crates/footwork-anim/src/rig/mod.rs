@@ -43,6 +43,7 @@
 //! file's own length unit; footwork's world is metres, +Y up. A rig is measured in its scene
 //! space and placed in footwork's world by its facing (see [`RigMeasure`]).
 
+mod bind_pose;
 mod bone_map;
 mod bvh_read;
 mod error;
