@@ -27,10 +27,14 @@ const DRAWN_TOLERANCE_M = 1e-4;
 const FLAT_SOLE_TOLERANCE_M = 0.015;
 /** A planted ball of the foot's horizontal drift through stance, m (the issue's 1 cm). */
 const PLANTED_BALL_TOLERANCE_M = 0.01;
-/** The lowest skinned vertex under a stance foot against the contact's height, m: the sample
- * characters' mesh is a tube round each bone, and the sole is taken at the ball joint, so the
- * tube's radius (1.5 to 3.75 cm for a 1 m leg) reaches below it. */
-const SOLE_MESH_TOLERANCE_M = 0.04;
+/** The lowest skinned vertex under a stance foot below the contact, m: the sample meshes'
+ * feet are lifted onto the balls of the feet, where the retargeting puts the soles; 1 cm is
+ * the issue's bound on the soles. */
+const SOLE_MESH_SINK_TOLERANCE_M = 0.01;
+/** ... and above it, m: the sample foot is a tube from the ankle to the ball, with no heel,
+ * so at heel strike (toes up) its lowest point is the tube under the ankle, up to a tube's
+ * diameter (3.75 cm for a 1 m leg) above the heel's contact. */
+const SOLE_MESH_LIFT_TOLERANCE_M = 0.04;
 
 let srv;
 let chrome;
@@ -103,7 +107,8 @@ async function sample(o, count, every) {
 function checkFrames(frames, label) {
   let worstSole = 0;
   let worstDrift = 0;
-  let worstMesh = 0;
+  let worstSink = 0;
+  let worstLift = 0;
   let stretches = 0;
   const feet = new Map();
   // A stretch already in stance when the sampling starts, or still in it when it ends, is
@@ -141,7 +146,8 @@ function checkFrames(frames, label) {
         feet.get(key).push({ sole, ball: c.balls[s] });
         const low = c.mesh.lowestUnderFeet[s];
         assert.ok(low !== null, `${label}: mesh under foot ${s}`);
-        worstMesh = Math.max(worstMesh, Math.abs(low - c.feet[s].pos[1]));
+        worstSink = Math.max(worstSink, c.feet[s].pos[1] - low);
+        worstLift = Math.max(worstLift, low - c.feet[s].pos[1]);
       }
     });
   });
@@ -149,8 +155,9 @@ function checkFrames(frames, label) {
   assert.ok(stretches > 0, `${label}: stance stretches sampled`);
   assert.ok(worstSole < FLAT_SOLE_TOLERANCE_M, `${label}: a flat stance sole ${worstSole} m from its contact`);
   assert.ok(worstDrift < PLANTED_BALL_TOLERANCE_M, `${label}: a planted ball drifts ${worstDrift} m`);
-  assert.ok(worstMesh < SOLE_MESH_TOLERANCE_M, `${label}: the mesh under a stance foot ${worstMesh} m off the ground`);
-  return { worstSole, worstDrift, worstMesh };
+  assert.ok(worstSink < SOLE_MESH_SINK_TOLERANCE_M, `${label}: the mesh under a stance foot ${worstSink} m into the ground`);
+  assert.ok(worstLift < SOLE_MESH_LIFT_TOLERANCE_M, `${label}: the mesh under a stance foot ${worstLift} m above the ground`);
+  return { worstSole, worstDrift, worstSink, worstLift };
 }
 
 test("a Mixamo character (centimetres under a scaled Armature, 1 m off the origin) picked with the button walks the path", async () => {
@@ -173,7 +180,7 @@ test("a Mixamo character (centimetres under a scaled Armature, 1 m off the origi
   await o.until(1.5);
   await page.click("#pause");
   const frames = await sample(o, 40, 4);
-  const { worstSole, worstDrift, worstMesh } = checkFrames(frames, "mixamo");
+  const { worstSole, worstDrift, worstSink, worstLift } = checkFrames(frames, "mixamo");
   // The bones move: the hips along the path (+Z), the feet about the hips (the legs swing).
   const hipsIndex = r0.names.indexOf("mixamorig:Hips");
   const footIndex = r0.names.indexOf("mixamorig:LeftFoot");
@@ -187,7 +194,7 @@ test("a Mixamo character (centimetres under a scaled Armature, 1 m off the origi
   // A person's size in metres (1.55 m to the head joint, the mesh above it).
   const m = last.mesh;
   assert.ok(m.max[1] - m.min[1] > 1.4 && m.max[1] - m.min[1] < 2.0, `mesh height ${m.max[1] - m.min[1]} m`);
-  console.log(`mixamo: flat sole ${worstSole.toFixed(4)} m from its contact, ball drift ${worstDrift.toFixed(4)} m, mesh ${worstMesh.toFixed(4)} m off the ground`);
+  console.log(`mixamo: flat sole ${worstSole.toFixed(4)} m from its contact, ball drift ${worstDrift.toFixed(4)} m, mesh under a stance foot ${worstSink.toFixed(4)} m into / ${worstLift.toFixed(4)} m above the ground`);
   await page.screenshot({ path: join(results, "character-mixamo.png") });
   assert.deepEqual(errors, []);
   await page.close();

@@ -573,6 +573,13 @@ impl SampleRig {
         // The Unreal mannequin's `root` bone stays on the ground at the origin (root motion
         // is its parent's business): as in Epic's, no skin is weighted to it.
         let skinless = |b: usize| self.naming == Naming::Unreal && bones[b].parent.is_none();
+        // The soles stand on the lowest joints (the balls of the feet and the toes): a tube
+        // that would reach below them (a foot's, a toe's) is lifted onto them, so the mesh's
+        // lowest point under a foot is where footwork puts the sole.
+        let sole_y = world
+            .iter()
+            .map(|w| w.translation.y)
+            .fold(f64::INFINITY, f64::min);
         for i in 0..n {
             if skinless(i) {
                 continue;
@@ -596,6 +603,7 @@ impl SampleRig {
             let frame = DQuat::from_rotation_arc(DVec3::Y, axis.normalize());
             let radius = (TUBE_RADIUS_PER_LENGTH * axis.length())
                 .clamp(TUBE_RADIUS_RANGE.0 * half, TUBE_RADIUS_RANGE.1 * half);
+            let lift = DVec3::Y * (sole_y - (a.y.min(b.y) - radius)).max(0.0);
             let base = positions.len() as u32;
             let ring_len = TUBE_SIDES + 1;
             for (r, t) in [0.0, 0.5, 1.0].into_iter().enumerate() {
@@ -610,7 +618,7 @@ impl SampleRig {
                     let theta = core::f64::consts::TAU * k as f64 / TUBE_SIDES as f64;
                     let (sin, cos) = libm::sincos(theta);
                     let radial = frame * DVec3::new(cos, 0.0, sin);
-                    positions.push((a + axis * t + radial * radius).as_vec3().to_array());
+                    positions.push((a + axis * t + radial * radius + lift).as_vec3().to_array());
                     normals.push(radial.normalize().as_vec3().to_array());
                     uvs.push([k as f32 / TUBE_SIDES as f32, t as f32]);
                     joints.push(js);
