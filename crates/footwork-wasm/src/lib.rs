@@ -17,7 +17,6 @@
 
 pub mod ffi;
 
-use footwork_anim::{to_glb, Recorder, WorldGeometry};
 use footwork_core::glam::{DVec2, DVec3};
 use footwork_core::{TerrainPiece, World};
 use footwork_embed::{codes, LegKind, Simulation};
@@ -88,6 +87,28 @@ pub struct Sim {
 /// Fields of a joint's line in [`Sim::bind_rig_parts`]: name, parent, translation (3),
 /// rotation (4), scale.
 pub const RIG_JOINT_FIELDS: usize = 10;
+
+/// f64 values at the start of the rig node buffer ([`Sim::rig_nodes`]): metres per rig
+/// unit, bone count, the hips bone, the soles (left, right: 3 each, world m), the balls of
+/// the feet (left, right: 3 each, world m), the ankle bones' world positions (left, right:
+/// 3 each, world m) and their indices (left, right; -1: not mapped).
+pub const RIG_NODES_HEADER: usize = 23;
+/// f64 values per bone in the rig node buffer: the glTF node (-1: none), its rotation (x, y,
+/// z, w) and translation (3, the rig's unit) relative to the node's parent in the file.
+pub const RIG_NODE_STRIDE: usize = 8;
+
+/// A rig bound by [`Sim::builtin_with_rig`]: what the host needs to show and draw it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RigSummary {
+    /// The naming convention its bones were found by (`None`: a bone map gave them all).
+    pub convention: Option<String>,
+    /// Its bones.
+    pub bone_count: usize,
+    /// The leg rest length measured on it, m.
+    pub leg_rest_length_m: f64,
+    /// Its standing height (the head joint above the soles), m.
+    pub head_height_m: f64,
+}
 
 /// A code of `footwork_embed::codes` as the buffers hold it.
 fn code(c: i32) -> f64 {
@@ -529,6 +550,93 @@ impl Sim {
         self.sim.bind_rig(id, target).map_err(|e| e.to_string())
     }
 
+    /// The built-in scenario `name` with a user's rig (a file's bytes: `.glb`, `.gltf` with
+    /// its buffers embedded, or `.bvh`; bones found by name, or by `bone_map` TOML) on every
+    /// character, each sized from the rig (leg rest length, hip half width, foot length:
+    /// the viewer shows the user's character in the scene, so these replace the scenario's,
+    /// where `footwork run --character` keeps those a scenario sets). The message names what
+    /// is wrong with the file otherwise.
+    pub fn builtin_with_rig(
+        name: &str,
+        rig_bytes: &[u8],
+        bone_map: Option<&str>,
+    ) -> Result<(Self, RigSummary), String> {
+        let target = footwork_embed::retargeter_from_bytes(rig_bytes, None, bone_map)
+            .map_err(|e| e.to_string())?;
+        let convention = match bone_map {
+            Some(_) => None,
+            None => footwork_anim::rig::BoneMap::detect(target.rig())
+                .ok()
+                .and_then(|m| m.convention),
+        };
+        let mut scenario = footwork_scenes::builtin(name).map_err(|e| e.to_string())?;
+        let m = target.measure();
+        // The dropped character replaces the scenario's mannequin, whose size the built-ins
+        // write out (1 m legs): every character takes the rig's.
+        for c in scenario.file.characters.get_mut().iter_mut() {
+            let size = |value: f64| Some(toml::Spanned::new(0..0, value));
+            c.leg_rest_length_m = size(m.leg_rest_length_m());
+            c.hip_half_width_m = size(m.hip_half_width_m());
+            c.foot_length_m = size(m.foot_length_m());
+        }
+        let mut sim = Simulation::from_scenario(&scenario).map_err(|e| e.to_string())?;
+        for id in 0..sim.world().character_count() {
+            sim.bind_rig(id, target.clone())
+                .map_err(|e| e.to_string())?;
+        }
+        let summary = RigSummary {
+            convention: convention.map(|c| c.name().to_string()),
+            bone_count: target.rig().bone_count(),
+            leg_rest_length_m: m.leg_rest_length_m(),
+            head_height_m: m.head_height_m(),
+        };
+        Ok((Self::new(sim), summary))
+    }
+
+    /// Character `id`'s rig pose now as the file's nodes take it, into the event buffer
+    /// (reused as scratch): [`RIG_NODES_HEADER`] values, then [`RIG_NODE_STRIDE`] per bone
+    /// in the rig's order. A host that loaded the rig's glTF sets each node's rotation (and
+    /// the hips node's translation) and scales the file's scene by the metres per unit to
+    /// draw it in footwork's world. The bone names go to `names`, one a line.
+    pub fn rig_nodes(&mut self, id: usize, names: &mut String) -> Result<&[f64], String> {
+        let pose = self.sim.rig_pose(id).map_err(|e| e.to_string())?;
+        let Some(target) = self.sim.rig(id).map_err(|e| e.to_string())? else {
+            return Err(format!("character {id} has no rig"));
+        };
+        let rig = target.rig();
+        let unit = target.measure().metres_per_unit;
+        let b = &mut self.event_buf;
+        b.clear();
+        b.extend_from_slice(&[unit, rig.bone_count() as f64, target.hips_bone() as f64]);
+        for p in pose.soles_world_m.iter().chain(&pose.balls_world_m) {
+            push3(b, *p);
+        }
+        let feet = target.foot_bones();
+        for k in feet {
+            push3(b, pose.world[k].translation * unit);
+        }
+        b.extend(feet.map(|k| k as f64));
+        debug_assert_eq!(b.len(), RIG_NODES_HEADER);
+        names.clear();
+        for (i, bone) in rig.bones().iter().enumerate() {
+            // The frame the node is animated in: its parent bone's pose, then the file's
+            // nodes between them (a root bone: the scene transform of its node's parent).
+            let frame = match bone.parent {
+                Some(p) => pose.world[p].then(&bone.node_parent),
+                None => bone.node_parent,
+            };
+            let local = frame.inverse().then(&pose.world[i]);
+            b.push(bone.node.map_or(-1.0, |n| n as f64));
+            b.extend_from_slice(&local.rotation.normalize().to_array());
+            push3(b, local.translation);
+            if i > 0 {
+                names.push('\n');
+            }
+            names.push_str(&bone.name);
+        }
+        Ok(&self.event_buf)
+    }
+
     /// Removes character `id`'s rig.
     pub fn unbind_rig(&mut self, id: usize) -> Result<(), String> {
         self.sim
@@ -551,18 +659,17 @@ impl Sim {
         Ok(&self.event_buf)
     }
 
-    /// Character `id`'s skinned body as a GLB (`footwork_anim::to_glb` of a one-frame
-    /// recording, no world): the same mesh and joint nodes (named by the skeleton's joints) a
-    /// CLI report shows, for the host to pose with [`Sim::pose`]'s local rotations and root
-    /// translation.
+    /// Character `id`'s skinned body as a GLB: footwork's default character
+    /// (`footwork_anim::rig::sample::default_character_glb`, a skinned human mesh made from
+    /// the skeleton of its leg length, its joints named and at rest as that skeleton's), for
+    /// the host to pose with [`Sim::pose`]'s local rotations and root translation.
     pub fn body_glb(&self, id: usize) -> Result<Vec<u8>, String> {
-        let recorder = Recorder::new(self.sim.world(), id, 1).map_err(|e| e.to_string())?;
-        // The world is the viewer's to draw: flat ground only (the host drops its mesh).
-        let geometry = WorldGeometry {
-            terrain: footwork_core::Terrain::default(),
-            plank_half_extents_m: None,
-        };
-        to_glb(&recorder.finish(), &geometry).map_err(|e| e.to_string())
+        let leg = self
+            .sim
+            .character_params(id)
+            .map_err(|e| e.to_string())?
+            .leg_rest_length_m;
+        Ok(footwork_anim::rig::sample::default_character_glb(leg))
     }
 
     /// Walk at a horizontal velocity (m/s); zero means stand.

@@ -21,6 +21,9 @@ const PIXEL_PNG_BASE64: &str =
 /// The unit of the mesh's widths, per leg length.
 const BOX_HALF_WIDTH_PER_LEG: f64 = 0.025;
 
+/// The mesh's height of a head above its joint, per leg length (a leaf head bone's tube).
+const HEAD_HEIGHT_PER_LEG: f64 = 0.22;
+
 /// Sides of a bone's tube.
 const TUBE_SIDES: usize = 8;
 
@@ -114,6 +117,22 @@ impl Default for SampleRig {
             stylised: false,
         }
     }
+}
+
+/// footwork's default character for a leg rest length (m): a skinned human mesh made from
+/// [`Skeleton::humanoid`](crate::Skeleton::humanoid)'s joints (the same names, order and rest
+/// pose, arms down, standing on y = 0 facing +Z, metres), each bone's skin blended into its
+/// neighbours' at the joints. A host poses it with footwork's local rotations and the root's
+/// translation.
+pub fn default_character_glb(leg_length_m: f64) -> Vec<u8> {
+    SampleRig {
+        naming: Naming::Footwork,
+        axes: BoneAxes::Scene,
+        arms: ArmRest::Down,
+        leg_length_m,
+        ..SampleRig::default()
+    }
+    .to_glb()
 }
 
 /// A bone of a sample: its name, parent, and rest position (armature space, units).
@@ -529,8 +548,13 @@ impl SampleRig {
 
         // One tube per bone from its joint to its first child (leaves: a short one), its
         // end rings weighted half to the neighbouring bone so the skin bends at the joints.
-        let half =
-            BOX_HALF_WIDTH_PER_LEG * self.leg_length_m * if self.centimetres { 100.0 } else { 1.0 };
+        // In the scene's units: centimetres unless an Armature node scales them to metres.
+        let scene_units = if self.centimetres && !self.scaled_armature {
+            100.0
+        } else {
+            1.0
+        };
+        let half = BOX_HALF_WIDTH_PER_LEG * self.leg_length_m * scene_units;
         let mut positions: Vec<[f32; 3]> = Vec::new();
         let mut normals: Vec<[f32; 3]> = Vec::new();
         let mut uvs: Vec<[f32; 2]> = Vec::new();
@@ -546,12 +570,31 @@ impl SampleRig {
                 })
             })
             .collect();
+        // The Unreal mannequin's `root` bone stays on the ground at the origin (root motion
+        // is its parent's business): as in Epic's, no skin is weighted to it.
+        let skinless = |b: usize| self.naming == Naming::Unreal && bones[b].parent.is_none();
+        // The soles stand on the lowest joints (the balls of the feet and the toes): a tube
+        // that would reach below them (a foot's, a toe's) is lifted onto them, so the mesh's
+        // lowest point under a foot is where footwork puts the sole.
+        let sole_y = world
+            .iter()
+            .map(|w| w.translation.y)
+            .fold(f64::INFINITY, f64::min);
         for i in 0..n {
+            if skinless(i) {
+                continue;
+            }
             let child = (0..n).find(|&c| bones[c].parent == Some(i));
             let a = world[i].translation;
             let b = match child {
                 Some(c) => world[c].translation,
-                None => a + world[i].rotation * DVec3::Y * (2.0 * half * world[i].scale),
+                // A head without a bone above it: a head's height above its joint.
+                None if bones[i].name.to_ascii_lowercase().ends_with("head") => {
+                    a + world[i].rotation
+                        * DVec3::Y
+                        * (HEAD_HEIGHT_PER_LEG * self.leg_length_m * scene_units)
+                }
+                None => a + world[i].rotation * DVec3::Y * (2.0 * half),
             };
             let axis = b - a;
             if axis.length() < 1.0e-9 {
@@ -560,11 +603,14 @@ impl SampleRig {
             let frame = DQuat::from_rotation_arc(DVec3::Y, axis.normalize());
             let radius = (TUBE_RADIUS_PER_LENGTH * axis.length())
                 .clamp(TUBE_RADIUS_RANGE.0 * half, TUBE_RADIUS_RANGE.1 * half);
+            let lift = DVec3::Y * (sole_y - (a.y.min(b.y) - radius)).max(0.0);
             let base = positions.len() as u32;
             let ring_len = TUBE_SIDES + 1;
             for (r, t) in [0.0, 0.5, 1.0].into_iter().enumerate() {
                 let (js, ws): ([u16; 4], [f32; 4]) = match (r, bones[i].parent, child) {
-                    (0, Some(p), _) => ([i as u16, p as u16, 0, 0], [0.5, 0.5, 0.0, 0.0]),
+                    (0, Some(p), _) if !skinless(p) => {
+                        ([i as u16, p as u16, 0, 0], [0.5, 0.5, 0.0, 0.0])
+                    }
                     (2, _, Some(c)) => ([i as u16, c as u16, 0, 0], [0.5, 0.5, 0.0, 0.0]),
                     _ => ([i as u16, 0, 0, 0], [1.0, 0.0, 0.0, 0.0]),
                 };
@@ -572,7 +618,7 @@ impl SampleRig {
                     let theta = core::f64::consts::TAU * k as f64 / TUBE_SIDES as f64;
                     let (sin, cos) = libm::sincos(theta);
                     let radial = frame * DVec3::new(cos, 0.0, sin);
-                    positions.push((a + axis * t + radial * radius).as_vec3().to_array());
+                    positions.push((a + axis * t + radial * radius + lift).as_vec3().to_array());
                     normals.push(radial.normalize().as_vec3().to_array());
                     uvs.push([k as f32 / TUBE_SIDES as f32, t as f32]);
                     joints.push(js);
