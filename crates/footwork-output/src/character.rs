@@ -16,7 +16,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use footwork_anim::rig::{rig_bvh, write_rig_gltf, BoneMap, Retargeter, Rig, RigClip};
-use footwork_anim::{pose_from_frame, PoseStyle};
+use footwork_anim::{PoseHistory, PoseStyle};
 use footwork_core::{CharacterFrame, World};
 use footwork_scenes::Scenario;
 
@@ -338,9 +338,13 @@ impl CharacterRecorder {
             let fail = |t: f64, e: &dyn std::fmt::Display| {
                 OutputError::Failed(format!("character {}: frame at {t} s: {e}", c.name))
             };
+            // The frames in time order through one history: the same pose as the mannequin's
+            // exports (the walk-run blend and the lift-off carried from frame to frame).
+            let mut history = PoseHistory::new();
             let mut poses = Vec::with_capacity(c.frames.len());
             for f in &c.frames {
-                let pose = pose_from_frame(target.proxy_skeleton(), f, &style)
+                let pose = history
+                    .pose(target.proxy_skeleton(), f, &style)
                     .map_err(|e| fail(f.time_s, &e))?;
                 let rig_pose = target.pose(&pose).map_err(|e| fail(f.time_s, &e))?;
                 poses.push((f.time_s, rig_pose));
