@@ -1,12 +1,14 @@
 //! Issue 24's crouch figures: straight walking on flat ground with both leg models, after
 //! 4 s, the stance leg's length at touchdown and its shortest through the stance (shares of
-//! the rest length) and the CoM's vertical excursion (highest less lowest over the window).
+//! the rest length) and the CoM's vertical excursion (highest less lowest over the window),
+//! for the 1 m leg and, at the same Froude numbers, for legs of 0.8 and 1.2 m (the issue
+//! asks for the bounds at any leg length; lengths scale with the leg, speeds with its root).
 //! The issue asks, at 1.0-1.6 m/s, for at least 0.985 at touchdown, at least 0.96 through
 //! the stance and an excursion of 3-7 cm; up to 2.0 m/s above 0.94 and under 8 cm. The gait
 //! does not meet them yet (the soft landing is the knees' yield): the test prints the
 //! figures (`cargo test --release -p footwork-core --test crouch -- --nocapture`) and
-//! asserts that no walk falls and the one bound that holds now, the excursion of 3-7 cm at
-//! 1.0 m/s.
+//! asserts that no walk falls and the one bound that holds now, the excursion of 3-7 cm of a
+//! 1 m leg at 1.0 m/s (Froude 0.10) for every leg.
 
 mod support;
 
@@ -16,10 +18,10 @@ use support::transitions::LEG_MODELS;
 
 /// One straight walk's crouch figures: (stance leg at touchdown, shortest stance leg, both
 /// as shares of the rest length; CoM vertical excursion, m; whether it fell).
-fn crouch(leg_model: LegModel, speed_mps: f64) -> (f64, f64, f64, bool) {
+fn crouch(leg_model: LegModel, leg_m: f64, speed_mps: f64) -> (f64, f64, f64, bool) {
     let params = CharacterParams {
-        leg_model,
-        ..Default::default()
+        leg_model: leg_model.for_leg_length(leg_m),
+        ..CharacterParams::for_leg_length(leg_m)
     };
     let l = params.leg_rest_length_m;
     let mut w = World::new(WorldParams::default()).unwrap();
@@ -51,18 +53,27 @@ fn crouch(leg_model: LegModel, speed_mps: f64) -> (f64, f64, f64, bool) {
 #[test]
 fn crouch_figures_of_straight_walking() {
     let mut log = String::from(
-        "| speed (m/s) | leg | stance leg at touchdown | shortest stance leg | CoM excursion (m) |\n",
+        "| leg (m) | speed (m/s) | leg model | stance leg at touchdown | shortest stance leg | CoM excursion (m) |\n",
     );
     let mut bad = Vec::new();
-    for speed in [1.0, 1.3, 1.6, 2.0] {
-        for (name, leg) in LEG_MODELS {
-            let (td, short, exc, fell) = crouch(leg, speed);
-            log += &format!("| {speed} | {name} | {td:.3} | {short:.3} | {exc:.3} |\n");
-            if fell {
-                bad.push(format!("{name} at {speed} m/s fell"));
-            }
-            if speed == 1.0 && !(0.03..=0.07).contains(&exc) {
-                bad.push(format!("{name} at {speed} m/s: CoM excursion {exc:.3} m"));
+    for leg_m in [1.0, 0.8, 1.2] {
+        // The 1 m leg's speeds at the same Froude numbers.
+        let scale = f64::sqrt(leg_m);
+        for speed_1m in [1.0, 1.3, 1.6, 2.0] {
+            let speed = speed_1m * scale;
+            for (name, leg) in LEG_MODELS {
+                let (td, short, exc, fell) = crouch(leg, leg_m, speed);
+                log += &format!(
+                    "| {leg_m} | {speed:.2} | {name} | {td:.3} | {short:.3} | {exc:.3} |\n"
+                );
+                let run = format!("{name}, {leg_m} m leg at {speed:.2} m/s");
+                if fell {
+                    bad.push(format!("{run} fell"));
+                }
+                // The excursion scales with the leg: 3-7 cm of a 1 m leg.
+                if speed_1m == 1.0 && !(0.03 * leg_m..=0.07 * leg_m).contains(&exc) {
+                    bad.push(format!("{run}: CoM excursion {exc:.3} m"));
+                }
             }
         }
     }
