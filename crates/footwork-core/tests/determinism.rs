@@ -173,7 +173,7 @@ fn setting_the_body_velocity_it_already_has_changes_no_bit() {
 }
 
 const GOLDEN_WALK: u64 = 0xc768_0284_847f_5e32;
-const GOLDEN_BRIDGE: u64 = 0xf13b_8104_067f_41bc;
+const GOLDEN_BRIDGE: u64 = 0x557c_1fa6_573e_a2dc;
 const GOLDEN_CROWD: u64 = 0x6b35_69ac_b75d_b1ba;
 const GOLDEN_RUN_IMPULSE: u64 = 0x3d23_7d13_a55c_75ec;
 const GOLDEN_RUN_SPRING: u64 = 0x5cf4_4f51_9616_fe61;

@@ -141,6 +141,56 @@ fn start_from_standing_and_stop() {
     assert!(bad.is_empty(), "{bad:#?}");
 }
 
+/// The stop rule at every phase of the gait: the stop command at 24 times 50 ms apart (more
+/// than a stride at each speed) after 5-6 s of walking, for both leg models. From 1.0 and
+/// 1.3 m/s every stop stands within two steps with the feet side by side (asserted); from
+/// 0.5 m/s the figures are printed (a few phases take a third or fourth step).
+#[test]
+fn stops_within_two_steps_at_any_phase_of_the_gait() {
+    let foot_m = CharacterParams::default().foot_length_m;
+    let step_width_m = CharacterParams::default().step_width_m;
+    let mut log = String::from(
+        "| speed (m/s) | leg | steps to stand at each phase | worst fore-aft gap (m) |\n",
+    );
+    let mut bad = Vec::new();
+    for (leg_name, leg) in LEG_MODELS {
+        for v in [0.5, 1.0, 1.3] {
+            let mut steps = Vec::new();
+            let mut worst_fore = 0.0f64;
+            for k in 0..24 {
+                let t_stop = 6.0 + 0.05 * k as f64;
+                let f = measure_run(&Run {
+                    name: format!("{leg_name}, {v} m/s, stop at {t_stop:.2} s"),
+                    terrain: Terrain::flat(),
+                    params: params(leg),
+                    commands: vec![
+                        (0.0, Command::Stand),
+                        (1.0, velocity(0.0, v)),
+                        (t_stop, Command::Stand),
+                    ],
+                    duration_s: t_stop + 4.0,
+                    pushes: Vec::new(),
+                    asserted: Asserted::Nothing,
+                });
+                let [side, fore] = [f.final_feet_xz_m.x.abs(), f.final_feet_xz_m.y.abs()];
+                worst_fore = worst_fore.max(fore);
+                steps.push(f.steps_to_stand.map_or(-1, |n| n as i64));
+                let stood = matches!(f.steps_to_stand, Some(n) if n <= 2);
+                let together = fore <= foot_m && (side - step_width_m).abs() <= 0.5 * step_width_m;
+                if v >= 1.0 && (f.fell || !stood || !together) {
+                    bad.push(format!(
+                        "{}: fell {}, standing after {:?} steps, feet {side:.3} m apart sideways and {fore:.3} m fore-aft",
+                        f.name, f.fell, f.steps_to_stand
+                    ));
+                }
+            }
+            log += &format!("| {v} | {leg_name} | {steps:?} | {worst_fore:.3} |\n");
+        }
+    }
+    println!("{log}");
+    assert!(bad.is_empty(), "{bad:#?}");
+}
+
 #[test]
 fn turns_up_to_135_degrees() {
     run_all("turns", |leg_name, leg| {

@@ -64,8 +64,13 @@ impl Character {
             .map(|i| xz(self.state.feet[sides[i].index()].pos_world))
             .sum::<DVec2>()
             * share;
-        let p_des = if n == 2 && !Gait::is_moving(v_cmd.speed) {
-            // Standing: capture-point feedback toward the middle of the feet.
+        // With no command the ankle brings the body to rest over the feet: standing, and a
+        // stop's steps on one foot (but for the hard recovery steps after a shove, which keep
+        // the walking law).
+        let stopping = !Gait::is_moving(v_cmd.speed) && (n == 2 || self.state.brace_left_s <= 0.0);
+        let p_des = if stopping {
+            // Capture-point feedback toward the middle of the feet (on one foot, its ankle:
+            // a stop's step then ends with the body over it, and the next closes the feet).
             let omega = omega_sq.sqrt();
             let xi = x + v / omega;
             let k = 4.0;
