@@ -103,9 +103,17 @@ impl Character {
                     return (DVec3::ZERO, 0.0, s.heading_rad);
                 }
                 let last = waypoints.len() - 1;
-                while s.path_index < last
-                    && (horizontal(waypoints[s.path_index]) - com).length_squared() < 0.5 * 0.5
-                {
+                // A corner's waypoint is done once the body is within half a metre of it, or
+                // within a metre and already beside or past it along the next leg of the path
+                // (a body that swings wide of a sharp corner would otherwise circle it).
+                while s.path_index < last && {
+                    let w = horizontal(waypoints[s.path_index]);
+                    let off = com - w;
+                    let next = horizontal(waypoints[s.path_index + 1]) - w;
+                    let d_sq = off.length_squared();
+                    d_sq < WAYPOINT_REACHED_M * WAYPOINT_REACHED_M
+                        || (d_sq < CORNER_PASSED_M * CORNER_PASSED_M && off.dot(next) >= 0.0)
+                } {
                     s.path_index += 1;
                 }
                 let to = horizontal(waypoints[s.path_index]) - com;
@@ -116,17 +124,25 @@ impl Character {
                 }
                 let mut speed = speed_mps.min(max_speed);
                 if s.path_index == last {
-                    // Slow down on the approach so the last step lands near the goal, and so
-                    // the turn-rate limited heading can still reach it: the arc at speed v and
-                    // turn rate w has radius v / w, and reaches a goal at distance d and
-                    // bearing theta off the heading when v / w <= d / (2 |sin theta|)
-                    // (faster, it circles the goal for ever).
+                    // Slow down on the approach so the last step lands near the goal.
                     speed = speed.min(0.8 * dist);
-                    let bearing = wrap_angle(heading_of(to) - s.heading_rad);
-                    let sin = libm::sin(bearing).abs();
-                    if sin > 1e-9 {
-                        speed = speed.min(self.params.turn_rate_rps * dist / (2.0 * sin));
-                    }
+                }
+                // Slow down so the turn-rate limited heading can still reach the waypoint:
+                // the arc at speed v and turn rate w has radius v / w, and reaches a point at
+                // distance d and bearing theta off the heading when v / w <= d / (2 |sin
+                // theta|) (faster, it circles the point for ever, a corner's waypoint as much
+                // as the goal).
+                // The bearing off the heading, or off the body's own direction of travel when
+                // that is farther off (the body follows the heading a step or two late).
+                let bearing = wrap_angle(heading_of(to) - s.heading_rad);
+                let v_body = horizontal(s.body.vel);
+                let mut sin = libm::sin(bearing).abs();
+                if v_body.length_squared() > 1e-6 {
+                    let travel = wrap_angle(heading_of(to) - heading_of(v_body));
+                    sin = sin.max(libm::sin(travel).abs());
+                }
+                if sin > 1e-9 {
+                    speed = speed.min(self.params.turn_rate_rps * dist / (2.0 * sin));
                 }
                 // On the waypoint itself the direction shrinks to nothing.
                 let scale = dist / dist.max(1e-9);
@@ -213,3 +229,10 @@ const SPEED_INTEGRAL_GAIN_PER_S: f64 = 0.5;
 /// How far before a staircase (and after it) the commanded speed is held to one tread per
 /// swing, m: enough for two steps to slow down from a brisk walk.
 pub(super) const STAIRS_SLOW_DOWN_MARGIN_M: f64 = 1.5;
+
+/// A path's corner waypoint is reached within this distance, m.
+const WAYPOINT_REACHED_M: f64 = 0.5;
+
+/// Within this distance, m, a corner's waypoint is passed once the body is beside or past it
+/// along the path's next leg.
+const CORNER_PASSED_M: f64 = 1.0;
