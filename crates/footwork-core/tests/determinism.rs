@@ -172,8 +172,8 @@ fn setting_the_body_velocity_it_already_has_changes_no_bit() {
     assert_ne!(world_digest(&plain), world_digest(&touched));
 }
 
-const GOLDEN_WALK: u64 = 0xc768_0284_847f_5e32;
-const GOLDEN_BRIDGE: u64 = 0x557c_1fa6_573e_a2dc;
-const GOLDEN_CROWD: u64 = 0x6b35_69ac_b75d_b1ba;
-const GOLDEN_RUN_IMPULSE: u64 = 0x3d23_7d13_a55c_75ec;
-const GOLDEN_RUN_SPRING: u64 = 0x5cf4_4f51_9616_fe61;
+const GOLDEN_WALK: u64 = 0xdf08_5448_7af6_7bb3;
+const GOLDEN_BRIDGE: u64 = 0x0c7d_1895_2d97_7c11;
+const GOLDEN_CROWD: u64 = 0xdcdd_e02d_16fd_48fb;
+const GOLDEN_RUN_IMPULSE: u64 = 0x0d71_ad36_a0ed_9a9c;
+const GOLDEN_RUN_SPRING: u64 = 0x2eef_4a59_1e96_c06c;

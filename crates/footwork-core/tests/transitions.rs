@@ -277,9 +277,10 @@ fn speed_changes_over_0_5_to_1_8_mps() {
                 ],
                 duration_s: 12.0,
                 pushes: Vec::new(),
-                // Only the change within 1.0-1.4 m/s meets the limits: speeding up to
-                // 1.6 m/s goes over 2.5 BW with the impulse legs, to 1.8 m/s over both.
-                asserted: if b <= 1.4 {
+                // The change within 1.0-1.4 m/s meets the limits, and with spring legs the
+                // one to 1.6 m/s: speeding up to 1.6 m/s goes over 2.5 BW with the impulse
+                // legs, to 1.8 m/s over both.
+                asserted: if b <= 1.4 || (b <= 1.6 && leg_name == "spring") {
                     Asserted::All
                 } else {
                     Asserted::Nothing

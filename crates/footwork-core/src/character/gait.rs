@@ -45,7 +45,21 @@ impl Character {
                 // moved late in the swing takes it a few steps more).
                 let arrived = horizontal(f.pos_world - f.swing_target).length_squared()
                     <= self.max_swing_foot_move_m(ctx).powi(2);
-                if f.swing_time_s + 1e-9 >= t_nominal {
+                // A steady walking step lands on a straight leg: from
+                // [`STRAIGHT_LEG_LANDING_SHARE`] of its swing on, once the foot is over its
+                // foothold, as soon as the leg reaches it (its length is then the rest length).
+                // At the swing's full time the body would be lower and nearer the foothold,
+                // and the leg would land on a bent knee.
+                let on_target = horizontal(f.pos_world - f.swing_target).length_squared()
+                    <= STRAIGHT_LEG_LANDING_FOOT_OFF_M * STRAIGHT_LEG_LANDING_FOOT_OFF_M;
+                let full_swing = f.swing_duration_s + 1e-9 >= self.nominal_swing_s();
+                let earliest =
+                    if on_target && full_swing && self.lands_on_a_straight_leg(ctx, v_cmd) {
+                        STRAIGHT_LEG_LANDING_SHARE * t_nominal
+                    } else {
+                        t_nominal
+                    };
+                if f.swing_time_s + 1e-9 >= earliest {
                     // Land where planned once the leg reaches; after half a swing more, land
                     // as close as the leg reaches.
                     let late = f.swing_time_s + 1e-9 >= 1.5 * t_nominal;
@@ -56,6 +70,9 @@ impl Character {
                         // A swing cut short (quick steps) is a recovery: no double support
                         // of the steady gait's timing.
                         let quick = f.swing_duration_s + 1e-9 < self.nominal_swing_s();
+                        // What an early landing saved of the swing goes to the double support:
+                        // the step keeps the steady gait's duration.
+                        let saved_s = (t_nominal - f.swing_time_s).max(0.0);
                         self.touch_down(ctx, swing, target, out);
                         let trailing = swing.other();
                         let (_, double_support_s) = self.step_timing();
@@ -67,7 +84,7 @@ impl Character {
                             // former step (see `Character::leg_load_cap`).
                             let soft = self.soft_landing();
                             let steady_s = if !quick && self.on_a_level_step(swing) {
-                                double_support_s
+                                double_support_s + saved_s
                             } else {
                                 0.0
                             };
@@ -169,6 +186,25 @@ impl Character {
     #[inline(always)]
     pub(super) fn soft_landing(&self) -> bool {
         !self.cache.timing.near_stairs && self.cache.timing.level_ahead
+    }
+
+    /// Whether this step lands on a straight leg (see [`STRAIGHT_LEG_LANDING_SHARE`]): a soft
+    /// landing ([`Self::soft_landing`]), walking under a command at Froude numbers of
+    /// [`STRAIGHT_LEG_LANDING_FROUDE`], not bracing after a shove, no sustained pull of more
+    /// than [`STRAIGHT_LEG_LANDING_MAX_PULL`] of the weight (under a rope's pull the early
+    /// landings slowed the walk below what the speed's integral action makes up).
+    pub(super) fn lands_on_a_straight_leg(&self, ctx: &StepContext, v_cmd: Desired) -> bool {
+        let gl = ctx.g * self.params.leg_rest_length_m;
+        let froude = v_cmd.speed * v_cmd.speed / gl;
+        let [froude_min, froude_max] = STRAIGHT_LEG_LANDING_FROUDE;
+        let weight_n = self.params.mass_kg * ctx.g;
+        let pulled =
+            self.state.sustained_force_n.length() > STRAIGHT_LEG_LANDING_MAX_PULL * weight_n;
+        Gait::is_moving(v_cmd.speed)
+            && (froude_min..=froude_max).contains(&froude)
+            && !pulled
+            && self.state.brace_left_s <= 0.0
+            && self.soft_landing()
     }
 
     /// Whether the stance leg on `side` is short enough to carry load (the leg solve's
@@ -533,6 +569,30 @@ const PUSH_OFF_ERROR_SHARE: f64 = 0.3;
 /// give more in one step is spread over a double support of as many steps as it needs,
 /// whatever started the step (a start, a speed change, a turn, a quick step, a slope).
 const MAX_PUSH_OFF_ACCELERATION_MPS2: f64 = 20.0;
+
+/// The share of a steady walking swing from which the foot lands as soon as its leg reaches
+/// the foothold (the step lands on a straight leg); the time saved goes to the double support,
+/// so the step keeps the steady gait's duration.
+const STRAIGHT_LEG_LANDING_SHARE: f64 = 0.9;
+
+/// The share of such a swing its foothold is planned for (`planner::plan_foothold`'s swing
+/// time): between the earliest landing and the swing's full time, where the steps land.
+/// Planned for the full time the footholds were long for the early landings, and the gait
+/// limped (steps alternating 0.61 and 0.49 m at 1 m/s).
+pub(super) const STRAIGHT_LEG_PLANNED_SHARE: f64 = 0.95;
+
+/// How far from its foothold a swing foot may be and still land early on a straight leg, m.
+const STRAIGHT_LEG_LANDING_FOOT_OFF_M: f64 = 0.03;
+
+/// The walks, as Froude numbers `v^2 / (g l)`, whose steps land on a straight leg: from
+/// 0.7 m/s for a 1 m leg (slower, the steps are short and landed early, the slowest walks
+/// of tests/human_gait.rs took steps shorter than people's) to 1.85 m/s (above it the walking
+/// load cap rises toward the running one, and a swing of full time keeps the brisk walk
+/// from flights).
+const STRAIGHT_LEG_LANDING_FROUDE: [f64; 2] = [0.05, 0.35];
+
+/// The sustained pull, in body weights, above which steps keep the swing's full time.
+const STRAIGHT_LEG_LANDING_MAX_PULL: f64 = 0.05;
 
 /// The longest a double support waits past its planned end for the leading leg to carry
 /// the body, s.

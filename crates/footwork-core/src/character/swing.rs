@@ -149,7 +149,11 @@ impl Character {
             hip_half_width_m: self.hip_half_width_m(),
             com: self.state.body.pos,
             com_vel: self.state.body.vel,
-            swing_duration_s: swing.swing_duration_s,
+            swing_duration_s: if self.lands_on_a_straight_leg(ctx, v_cmd) {
+                super::gait::STRAIGHT_LEG_PLANNED_SHARE * swing.swing_duration_s
+            } else {
+                swing.swing_duration_s
+            },
             swing_time_s: swing.swing_time_s,
             step_duration_s: self.step_timing().0,
             heading_left_xz: xz(self.heading_frame(self.state.heading_rad).left),
