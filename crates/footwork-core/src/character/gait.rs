@@ -332,7 +332,7 @@ impl Character {
             * (self.state.feet[0].yaw_rad
                 + self.state.feet[0].yaw_rad
                 + wrap_angle(self.state.feet[1].yaw_rad - self.state.feet[0].yaw_rad));
-        wrap_angle(heading_target - feet_yaw).abs() > 0.2
+        wrap_angle(heading_target - feet_yaw).abs() > TURN_IN_PLACE_RAD
     }
 
     /// From double support: the foot on the side the capture point moves to, or the one
@@ -345,16 +345,16 @@ impl Character {
     ) -> Side {
         let left = self.heading_frame(self.state.heading_rad).left;
         let mid = 0.5 * (self.state.feet[0].pos_world + self.state.feet[1].pos_world);
-        let xi = self.capture_point(ctx.g) + v_cmd.vel * 0.2;
+        let xi = self.capture_point(ctx.g) + v_cmd.vel * SWING_FOOT_LOOKAHEAD_S;
         let lateral = (xi - horizontal(mid)).dot(left);
         let turn = wrap_angle(heading_target - self.state.feet[0].yaw_rad);
-        if lateral.abs() > 0.03 {
+        if lateral.abs() > SIDEWAYS_STEP_M {
             if lateral > 0.0 {
                 Side::Left
             } else {
                 Side::Right
             }
-        } else if turn.abs() > 0.3 {
+        } else if turn.abs() > TURN_STEP_RAD {
             if turn > 0.0 {
                 // Positive heading turns toward +X (left).
                 Side::Left
@@ -593,6 +593,21 @@ const STRAIGHT_LEG_LANDING_FROUDE: [f64; 2] = [0.05, 0.35];
 
 /// The sustained pull, in body weights, above which steps keep the swing's full time.
 const STRAIGHT_LEG_LANDING_MAX_PULL: f64 = 0.05;
+
+/// Standing, the feet's mean yaw off the heading by more than this (rad) asks for a step
+/// (turning in place).
+const TURN_IN_PLACE_RAD: f64 = 0.2;
+
+/// Choosing the swing foot from double support: the capture point is looked at this far
+/// ahead along the command, s.
+const SWING_FOOT_LOOKAHEAD_S: f64 = 0.2;
+
+/// Choosing the swing foot: a capture point this far (m) to one side of the feet's middle
+/// steps with the foot on that side.
+const SIDEWAYS_STEP_M: f64 = 0.03;
+
+/// Choosing the swing foot: a turn larger than this (rad) steps with the foot on its side.
+const TURN_STEP_RAD: f64 = 0.3;
 
 /// The longest a double support waits past its planned end for the leading leg to carry
 /// the body, s.

@@ -73,7 +73,7 @@ impl Character {
             // a stop's step then ends with the body over it, and the next closes the feet).
             let omega = omega_sq.sqrt();
             let xi = x + v / omega;
-            let k = 4.0;
+            let k = STANDING_CAPTURE_GAIN_PER_S;
             contact + (xi - contact) * (1.0 + k / omega)
         } else {
             // Walking: shift the centre of pressure to steer the speed toward the command.
@@ -193,6 +193,10 @@ impl Character {
 /// Share of the CoM's offset from the ankle (within the sole's half length) that the centre
 /// of pressure follows in single support while walking (the foot's heel-to-toe roll).
 const FOOT_ROLL_SHARE: f64 = 0.5;
+
+/// Gain of the ankle's capture-point feedback standing and stopping, 1/s
+/// (`p = c + (xi - c)(1 + k / omega)`).
+const STANDING_CAPTURE_GAIN_PER_S: f64 = 4.0;
 
 /// Gain of the ankle's speed control while walking, 1/s.
 const ANKLE_SPEED_GAIN_PER_S: f64 = 1.5;
