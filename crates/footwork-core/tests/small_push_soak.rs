@@ -1,8 +1,8 @@
 //! Issue 24's push soak: random single-frame pushes of 5-20 N s (what a person shrugs off)
 //! every 1.5-3 s, in random horizontal directions, on the courses of the built-ins walk_path,
 //! stairs, slope, terrain_path and the bridge, default character (impulse legs). Each seed
-//! draws its own pushes (`RandomPushes`). The test asserts no error and prints every fall
-//! with its seed and course: `cargo test --release -p footwork-core --test small_push_soak --
+//! draws its own pushes (`RandomPushes`). The test asserts no error and no fall on
+//! walk_path, slope and terrain_path, and prints every fall with its seed and course: `cargo test --release -p footwork-core --test small_push_soak --
 //! --nocapture`; `FOOTWORK_PUSH_SOAK_SEEDS=N` runs N seeds per course instead of the default
 //! (docs/reliability.md, "Small-push soak", gives the 1,000-seed figures).
 
@@ -133,4 +133,14 @@ fn random_small_pushes_on_the_built_in_courses() {
         lines.join("\n")
     );
     assert!(errors.is_empty(), "{errors:#?}");
+    // No fall on the courses without stairs or planks (none in 1,000 seeds each); stairs and
+    // the bridge still fall now and then (docs/reliability.md), printed above.
+    for (k, name) in names.iter().enumerate() {
+        if NO_FALL_COURSES.contains(name) {
+            assert_eq!(falls[k], 0, "{name}: {} falls of {n}", falls[k]);
+        }
+    }
 }
+
+/// The courses on which no seed falls.
+const NO_FALL_COURSES: [&str; 3] = ["walk_path", "slope", "terrain_path"];

@@ -431,11 +431,19 @@ impl Character {
         let foot = self.state.feet[side.index()].contact_view();
         // The whole impulse the ground must give this foot: leg plus ankle share.
         let wanted = geo.n * lam + ankle;
-        let (given, grip) = coulomb_grip(
-            wanted,
-            foot.surface_normal,
-            self.params.friction_coefficient,
-        );
+        // A leg that carries nothing (too long to bear load, or pulling away) loads no foot:
+        // the ankle's share has no normal force to act through, so the ground gives nothing
+        // (on a tilted surface the share alone pressed the foot into it and, outside the
+        // cone, slid the foot as fast as the slide law allows while the body fell).
+        let (given, grip) = if lam <= 0.0 {
+            (DVec3::ZERO, Grip::Lifted)
+        } else {
+            coulomb_grip(
+                wanted,
+                foot.surface_normal,
+                self.params.friction_coefficient,
+            )
+        };
         let slip = grip == Grip::Slipping;
         // The ground gives the whole impulse asked of it only to a held foot; otherwise (a
         // foot that slides, or one not pressing, which takes back the ankle's share) the
