@@ -134,19 +134,22 @@ impl Character {
                 // as the goal).
                 // The bearing off the heading, or off the body's own direction of travel when
                 // that is farther off (the body follows the heading a step or two late).
-                let bearing = wrap_angle(heading_of(to) - s.heading_rad);
+                let heading_to = heading_of(to);
+                let bearing = wrap_angle(heading_to - s.heading_rad);
                 let v_body = horizontal(s.body.vel);
                 let mut sin = libm::sin(bearing).abs();
-                if v_body.length_squared() > 1e-6 {
-                    let travel = wrap_angle(heading_of(to) - heading_of(v_body));
-                    sin = sin.max(libm::sin(travel).abs());
+                // |sin| of the angle between the travel and the waypoint, |v x to| / (|v| |to|).
+                let v_len_sq = v_body.length_squared();
+                if v_len_sq > 1e-6 && dist > 1e-9 {
+                    let cross = v_body.z * to.x - v_body.x * to.z;
+                    sin = sin.max(cross.abs() / (v_len_sq.sqrt() * dist));
                 }
                 if sin > 1e-9 {
                     speed = speed.min(self.params.turn_rate_rps * dist / (2.0 * sin));
                 }
                 // On the waypoint itself the direction shrinks to nothing.
                 let scale = dist / dist.max(1e-9);
-                (to * (speed / dist.max(1e-9)), speed * scale, heading_of(to))
+                (to * (speed / dist.max(1e-9)), speed * scale, heading_to)
             }
         }
     }
