@@ -141,6 +141,56 @@ fn start_from_standing_and_stop() {
     assert!(bad.is_empty(), "{bad:#?}");
 }
 
+/// The stop rule at every phase of the gait: the stop command at 24 times 50 ms apart (more
+/// than a stride at each speed) after 5-6 s of walking, for both leg models. From 1.0 and
+/// 1.3 m/s every stop stands within two steps with the feet side by side (asserted); from
+/// 0.5 m/s the figures are printed (a few phases take a third or fourth step).
+#[test]
+fn stops_within_two_steps_at_any_phase_of_the_gait() {
+    let foot_m = CharacterParams::default().foot_length_m;
+    let step_width_m = CharacterParams::default().step_width_m;
+    let mut log = String::from(
+        "| speed (m/s) | leg | steps to stand at each phase | worst fore-aft gap (m) |\n",
+    );
+    let mut bad = Vec::new();
+    for (leg_name, leg) in LEG_MODELS {
+        for v in [0.5, 1.0, 1.3] {
+            let mut steps = Vec::new();
+            let mut worst_fore = 0.0f64;
+            for k in 0..24 {
+                let t_stop = 6.0 + 0.05 * k as f64;
+                let f = measure_run(&Run {
+                    name: format!("{leg_name}, {v} m/s, stop at {t_stop:.2} s"),
+                    terrain: Terrain::flat(),
+                    params: params(leg),
+                    commands: vec![
+                        (0.0, Command::Stand),
+                        (1.0, velocity(0.0, v)),
+                        (t_stop, Command::Stand),
+                    ],
+                    duration_s: t_stop + 4.0,
+                    pushes: Vec::new(),
+                    asserted: Asserted::Nothing,
+                });
+                let [side, fore] = [f.final_feet_xz_m.x.abs(), f.final_feet_xz_m.y.abs()];
+                worst_fore = worst_fore.max(fore);
+                steps.push(f.steps_to_stand.map_or(-1, |n| n as i64));
+                let stood = matches!(f.steps_to_stand, Some(n) if n <= 2);
+                let together = fore <= foot_m && (side - step_width_m).abs() <= 0.5 * step_width_m;
+                if v >= 1.0 && (f.fell || !stood || !together) {
+                    bad.push(format!(
+                        "{}: fell {}, standing after {:?} steps, feet {side:.3} m apart sideways and {fore:.3} m fore-aft",
+                        f.name, f.fell, f.steps_to_stand
+                    ));
+                }
+            }
+            log += &format!("| {v} | {leg_name} | {steps:?} | {worst_fore:.3} |\n");
+        }
+    }
+    println!("{log}");
+    assert!(bad.is_empty(), "{bad:#?}");
+}
+
 #[test]
 fn turns_up_to_135_degrees() {
     run_all("turns", |leg_name, leg| {
@@ -178,6 +228,39 @@ fn turns_up_to_135_degrees() {
     });
 }
 
+/// Paths with one corner of 45, 90 and 135 degrees 4 m out, taken at 1.0, 1.4 and 1.8 m/s,
+/// both leg models: every one reaches its goal without a fall (asserted; before the corner
+/// rules of `Command::Path`, 7 of the 18 missed their goal: 6 circled a waypoint for ever and
+/// one fell), and the limits hold up to 1.4 m/s (asserted; at 1.8 m/s printed).
+#[test]
+fn paths_with_sharp_corners_reach_their_goals() {
+    run_all("sharp corners", |leg_name, leg| {
+        let mut runs = Vec::new();
+        for speed in [1.0, 1.4, 1.8] {
+            for (deg, corner) in [(45.0, (2.0, 2.0)), (90.0, (3.0, 4.0)), (135.0, (-1.0, 2.0))] {
+                runs.push(Run {
+                    name: name(&format!("a {deg} deg corner at {speed} m/s"), leg_name),
+                    terrain: Terrain::flat(),
+                    params: params(leg),
+                    commands: vec![(
+                        0.0,
+                        path(&[(0.0, 4.0), corner, (corner.0, corner.1 + 3.0)], speed),
+                    )],
+                    duration_s: 25.0,
+                    pushes: Vec::new(),
+                    // At 1.8 m/s (Froude 0.33) the walking cap rises toward the running one.
+                    asserted: if speed <= 1.4 {
+                        Asserted::All
+                    } else {
+                        Asserted::Nothing
+                    },
+                });
+            }
+        }
+        runs
+    });
+}
+
 #[test]
 fn speed_changes_over_0_5_to_1_8_mps() {
     run_all("speed changes", |leg_name, leg| {
@@ -194,9 +277,10 @@ fn speed_changes_over_0_5_to_1_8_mps() {
                 ],
                 duration_s: 12.0,
                 pushes: Vec::new(),
-                // Only the change within 1.0-1.4 m/s meets the limits: speeding up to
-                // 1.6 m/s goes over 2.5 BW with the impulse legs, to 1.8 m/s over both.
-                asserted: if b <= 1.4 {
+                // The change within 1.0-1.4 m/s meets the limits, and with spring legs the
+                // one to 1.6 m/s: speeding up to 1.6 m/s goes over 2.5 BW with the impulse
+                // legs, to 1.8 m/s over both.
+                asserted: if b <= 1.4 || (b <= 1.6 && leg_name == "spring") {
                     Asserted::All
                 } else {
                     Asserted::Nothing

@@ -64,11 +64,16 @@ impl Character {
             .map(|i| xz(self.state.feet[sides[i].index()].pos_world))
             .sum::<DVec2>()
             * share;
-        let p_des = if n == 2 && !Gait::is_moving(v_cmd.speed) {
-            // Standing: capture-point feedback toward the middle of the feet.
+        // With no command the ankle brings the body to rest over the feet: standing, and a
+        // stop's steps on one foot (but for the hard recovery steps after a shove, which keep
+        // the walking law).
+        let stopping = !Gait::is_moving(v_cmd.speed) && (n == 2 || self.state.brace_left_s <= 0.0);
+        let p_des = if stopping {
+            // Capture-point feedback toward the middle of the feet (on one foot, its ankle:
+            // a stop's step then ends with the body over it, and the next closes the feet).
             let omega = omega_sq.sqrt();
             let xi = x + v / omega;
-            let k = 4.0;
+            let k = STANDING_CAPTURE_GAIN_PER_S;
             contact + (xi - contact) * (1.0 + k / omega)
         } else {
             // Walking: shift the centre of pressure to steer the speed toward the command.
@@ -188,6 +193,10 @@ impl Character {
 /// Share of the CoM's offset from the ankle (within the sole's half length) that the centre
 /// of pressure follows in single support while walking (the foot's heel-to-toe roll).
 const FOOT_ROLL_SHARE: f64 = 0.5;
+
+/// Gain of the ankle's capture-point feedback standing and stopping, 1/s
+/// (`p = c + (xi - c)(1 + k / omega)`).
+const STANDING_CAPTURE_GAIN_PER_S: f64 = 4.0;
 
 /// Gain of the ankle's speed control while walking, 1/s.
 const ANKLE_SPEED_GAIN_PER_S: f64 = 1.5;
