@@ -324,9 +324,12 @@ mod tests {
                     // The first swing frame: the foot where the last stance frame had it,
                     // though the core's point jumped.
                     let before = frames[k - 1].feet[s].pos_world;
-                    // (Within a micrometre: raised, if at all, to keep the ball above the
-                    // ground it left.)
-                    assert!(contact.distance(before) < 1.0e-6, "frame {k}");
+                    // (Within 5 mm, half the 1 cm skate limit: the foot may be raised
+                    // a few millimetres, and turned about its ball, to keep the ball above the
+                    // ground it left; never lowered into it.)
+                    let d = contact.distance(before);
+                    assert!(d < 5.0e-3, "frame {k}: {d} m from {before:?}");
+                    assert!(contact.y >= before.y - 1.0e-9, "frame {k}: {contact:?}");
                     if f.feet[s].pos_world.distance(before) > 0.03 {
                         lifts += 1;
                     }
