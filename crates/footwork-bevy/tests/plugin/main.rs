@@ -4,6 +4,7 @@
 
 mod common;
 mod faults;
+mod gltf_scene;
 mod ground;
 mod rig;
 mod stepping;

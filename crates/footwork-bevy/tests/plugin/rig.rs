@@ -67,13 +67,17 @@ fn spawn_scene(app: &mut App, root: Entity, gltf: &[u8]) -> Vec<Entity> {
 
 /// The retargeted pose of the character's frames around the plugin's overstep, computed
 /// from the file by footwork-anim alone.
-struct Expected {
-    retargeter: Retargeter,
+pub struct Expected {
+    pub retargeter: Retargeter,
 }
 
 impl Expected {
     fn new(file: &[u8], bone_map: Option<&str>) -> Self {
-        let rig = Rig::from_gltf(file).unwrap();
+        Self::of(Rig::from_gltf(file).unwrap(), bone_map)
+    }
+
+    /// Of a rig already read.
+    pub fn of(rig: Rig, bone_map: Option<&str>) -> Self {
         let map = match bone_map {
             Some(text) => BoneMap::from_toml_str(&rig, text).unwrap(),
             None => BoneMap::detect(&rig).unwrap(),
@@ -85,7 +89,7 @@ impl Expected {
 
     /// The rig's pose a fraction `alpha` past step `steps - 1` of a character of the rig's
     /// size started at `init` and walking at `velocity`.
-    fn pose(
+    pub fn pose(
         &self,
         params: CharacterParams,
         init: CharacterInit,
@@ -161,6 +165,27 @@ fn check_rig(sample: SampleRig, bone_map: Option<&str>, frame: Duration, updates
     for _ in 0..updates {
         app.update();
     }
+    let bone_entities: Vec<Entity> = expected
+        .retargeter
+        .rig()
+        .bones()
+        .iter()
+        .map(|b| nodes[b.node.unwrap()])
+        .collect();
+    assert_bones_follow(&app, biped, &expected, &bone_entities, init, velocity);
+}
+
+/// After the updates: the biped's character is sized from the rig and each bone's world
+/// transform (`bone_entities`, in the rig's bone order) is the retargeted pose of the same
+/// frames and overstep.
+pub fn assert_bones_follow(
+    app: &App,
+    biped: Entity,
+    expected: &Expected,
+    bone_entities: &[Entity],
+    init: CharacterInit,
+    velocity: Vec2,
+) {
     let faults = &app.world().resource::<Received>().faults;
     assert!(faults.is_empty(), "{faults:?}");
     let world = app.world().resource::<FootworkWorld>();
@@ -187,8 +212,10 @@ fn check_rig(sample: SampleRig, bone_map: Option<&str>, frame: Duration, updates
     let rig = expected.retargeter.rig();
     let mut compared = 0;
     for (b, bone) in rig.bones().iter().enumerate() {
-        let node = bone.node.unwrap();
-        let global = app.world().get::<GlobalTransform>(nodes[node]).unwrap();
+        let global = app
+            .world()
+            .get::<GlobalTransform>(bone_entities[b])
+            .unwrap();
         let (scale, rotation, translation) = global.to_scale_rotation_translation();
         let w = &want.world[b];
         let want_t = w.translation * unit;
