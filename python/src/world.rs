@@ -19,7 +19,9 @@ pub fn embed_error(py: Python<'_>, e: &EmbedError) -> PyErr {
     match e {
         EmbedError::Scenario(s) => scenario_error(py, s),
         EmbedError::Param(p) => crate::params::param_error(py, p, &[]),
-        EmbedError::UnknownId { .. } => PyIndexError::new_err(e.to_string()),
+        EmbedError::UnknownId { .. } | EmbedError::Removed { .. } => {
+            PyIndexError::new_err(e.to_string())
+        }
         EmbedError::Diverged { .. } => SimulationError::new_err(e.to_string()),
         EmbedError::Skeleton { .. } | EmbedError::Pose { .. } => {
             PyRuntimeError::new_err(e.to_string())

@@ -82,7 +82,7 @@ impl From<EmbedError> for Failure {
         let status = match &e {
             EmbedError::Scenario(_) => FwStatus::Scenario,
             EmbedError::Param(_) => FwStatus::InvalidArgument,
-            EmbedError::UnknownId { .. } => FwStatus::UnknownId,
+            EmbedError::UnknownId { .. } | EmbedError::Removed { .. } => FwStatus::UnknownId,
             EmbedError::Diverged { .. } => FwStatus::Diverged,
             EmbedError::Skeleton { .. } | EmbedError::Pose { .. } => FwStatus::Pose,
             EmbedError::Rig { .. } | EmbedError::NoRig { .. } => FwStatus::Rig,

@@ -159,6 +159,27 @@ impl World {
         Ok(self.characters.len() - 1)
     }
 
+    /// Removes character `id` and returns it; the characters after it move down one id
+    /// (ids are positions in [`World::characters`]). The last step's events follow: the
+    /// removed character's are dropped and the others renumbered. The shared bodies keep what
+    /// it did to them.
+    pub fn remove_character(&mut self, id: usize) -> Result<Character, SimError> {
+        if id >= self.characters.len() {
+            return Err(SimError::UnknownId {
+                kind: "character",
+                id,
+            });
+        }
+        self.outputs.remove(id);
+        self.events.retain(|e| e.character != id);
+        for e in &mut self.events {
+            if e.character > id {
+                e.character -= 1;
+            }
+        }
+        Ok(self.characters.remove(id))
+    }
+
     fn character_mut(&mut self, id: usize) -> Result<&mut Character, SimError> {
         self.characters.get_mut(id).ok_or(SimError::UnknownId {
             kind: "character",

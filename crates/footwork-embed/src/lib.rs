@@ -93,7 +93,8 @@ pub enum EmbedError {
         kind: &'static str,
         /// The id asked for.
         id: usize,
-        /// How many of that kind exist.
+        /// How many ids of that kind were handed out: the ids are `0..count` (for characters,
+        /// less those removed, which are [`EmbedError::Removed`]).
         count: usize,
     },
     /// The simulation diverged (a state became non-finite or exploded) and is stopped.
@@ -130,6 +131,11 @@ pub enum EmbedError {
         /// The character.
         id: usize,
     },
+    /// The character was removed ([`Simulation::remove_character`]); its id is not reused.
+    Removed {
+        /// The character's id.
+        id: usize,
+    },
 }
 
 impl fmt::Display for EmbedError {
@@ -156,6 +162,9 @@ impl fmt::Display for EmbedError {
                 f,
                 "character {id} has no rig: bind one first (Simulation::bind_rig)"
             ),
+            EmbedError::Removed { id } => {
+                write!(f, "character {id} was removed (ids are not reused)")
+            }
         }
     }
 }
@@ -207,8 +216,14 @@ pub struct Simulation {
     events: Vec<FootstepEvent>,
     stopped: Option<EmbedError>,
     pose_style: PoseStyle,
-    /// The rig bound to each character, if any (index: character id).
+    /// The rig bound to each character, if any (in world order, as `skeletons`).
     rigs: Vec<Option<Retargeter>>,
+    /// The id of each character of the world, in world order: increasing, as characters are
+    /// added at the end and removing one keeps the others' order. Ids are handed out once,
+    /// so a removed character's id is never another's.
+    ids: Vec<usize>,
+    /// The id the next character added gets.
+    next_id: usize,
 }
 
 impl Simulation {
@@ -245,6 +260,7 @@ impl Simulation {
     }
 
     fn from_world(world: World, schedule: CommandSchedule, scenario_steps: u64) -> Self {
+        let count = world.character_count();
         let skeletons = world
             .characters()
             .iter()
@@ -259,6 +275,8 @@ impl Simulation {
             stopped: None,
             pose_style: PoseStyle::default(),
             rigs: Vec::new(),
+            ids: (0..count).collect(),
+            next_id: count,
         }
     }
 
@@ -272,9 +290,15 @@ impl Simulation {
         self.scenario_steps
     }
 
-    /// Number of characters; their ids are `0..character_count()`.
+    /// Number of characters. Their ids are `0..character_count()` until one is removed
+    /// ([`Simulation::character_ids`]).
     pub fn character_count(&self) -> usize {
         self.world.character_count()
+    }
+
+    /// The characters' ids, in increasing order (the world's order of its characters).
+    pub fn character_ids(&self) -> &[usize] {
+        &self.ids
     }
 
     /// The divergence that stopped the simulation, if it did.
@@ -283,27 +307,63 @@ impl Simulation {
     }
 
     fn unknown_character(&self, id: usize) -> EmbedError {
-        EmbedError::UnknownId {
-            kind: "character",
-            id,
-            count: self.world.character_count(),
-        }
-    }
-
-    fn check_id(&self, id: usize) -> Result<(), EmbedError> {
-        if id < self.world.character_count() {
-            Ok(())
+        if id < self.next_id {
+            EmbedError::Removed { id }
         } else {
-            Err(self.unknown_character(id))
+            EmbedError::UnknownId {
+                kind: "character",
+                id,
+                count: self.next_id,
+            }
         }
     }
 
-    fn sim_error(&self, e: SimError) -> EmbedError {
-        let count = match &e {
-            SimError::UnknownId { kind: "box", .. } => self.world.boxes().len(),
-            _ => self.world.character_count(),
+    /// The world's index of character `id`.
+    fn index(&self, id: usize) -> Result<usize, EmbedError> {
+        self.ids
+            .binary_search(&id)
+            .map_err(|_| self.unknown_character(id))
+    }
+
+    /// The world's index of character `id`, or one past the last for an unknown id: for the
+    /// calls whose input the core checks before it looks the character up, so that a bad
+    /// value is reported first whatever the id (the core's unknown index becomes
+    /// [`Simulation::unknown_character`] of `id` in [`Simulation::sim_error`]).
+    fn index_for_core(&self, id: usize) -> usize {
+        self.index(id).unwrap_or(self.world.character_count())
+    }
+
+    /// A divergence as the host names it: the core's message names the character by its index
+    /// in the world (`character 3: ...`), the host knows it by id.
+    fn diverged_by_id(&self, e: EmbedError) -> EmbedError {
+        let EmbedError::Diverged { step, what } = e else {
+            return e;
         };
-        EmbedError::from_sim(e, count)
+        let renamed = what.strip_prefix("character ").and_then(|rest| {
+            let (index, tail) = rest.split_once(':')?;
+            let id = self.ids.get(index.parse::<usize>().ok()?)?;
+            Some(format!("character {id}:{tail}"))
+        });
+        EmbedError::Diverged {
+            step,
+            what: renamed.unwrap_or(what),
+        }
+    }
+
+    /// The core's error in this crate's terms, for a call about character `id`: the core
+    /// names characters by their index in the world, the host by id.
+    fn sim_error(&self, e: SimError, id: usize) -> EmbedError {
+        match e {
+            SimError::UnknownId {
+                kind: "character", ..
+            } => self.unknown_character(id),
+            SimError::UnknownId { kind, id } => EmbedError::UnknownId {
+                kind,
+                id,
+                count: self.world.boxes().len(),
+            },
+            other => EmbedError::from_sim(other, self.world.character_count()),
+        }
     }
 
     /// Adds a character (parameters and initial state validated by the core); returns its id.
@@ -314,15 +374,35 @@ impl Simulation {
         init: CharacterInit,
     ) -> Result<usize, EmbedError> {
         params.validate()?;
-        let skeleton =
-            Skeleton::humanoid(params.leg_rest_length_m).map_err(|error| EmbedError::Skeleton {
-                id: self.world.character_count(),
-                error,
-            })?;
+        let id = self.next_id;
+        let skeleton = Skeleton::humanoid(params.leg_rest_length_m)
+            .map_err(|error| EmbedError::Skeleton { id, error })?;
         // The schedule has no commands for a character the host adds.
-        let id = self.world.add_character(params, init)?;
+        self.world.add_character(params, init)?;
         self.skeletons.push(Ok(skeleton));
+        self.ids.push(id);
+        self.next_id += 1;
         Ok(id)
+    }
+
+    /// Removes character `id` from the world: its state, commands, pushes, pulls, rig and
+    /// skeleton. The other characters keep their ids and states, and their later steps are
+    /// the bits they would have been in a world that never held it (characters do not touch
+    /// each other); a bridge or a box keeps what it did to them. Its pending events stay in
+    /// [`Simulation::events`]. The id is not handed out again: a later call with it is
+    /// [`EmbedError::Removed`].
+    pub fn remove_character(&mut self, id: usize) -> Result<(), EmbedError> {
+        let index = self.index(id)?;
+        self.world
+            .remove_character(index)
+            .map_err(|e| self.sim_error(e, id))?;
+        self.schedule.remove_character(index);
+        let _skeleton = self.skeletons.remove(index);
+        if index < self.rigs.len() {
+            self.rigs.remove(index);
+        }
+        self.ids.remove(index);
+        Ok(())
     }
 
     /// Character parameters from `(name, value)` pairs: [`params::character_params_from`],
@@ -348,8 +428,7 @@ impl Simulation {
 
     /// Character `id`'s parameters.
     pub fn character_params(&self, id: usize) -> Result<&CharacterParams, EmbedError> {
-        self.check_id(id)?;
-        Ok(&self.world.characters()[id].params)
+        Ok(&self.world.characters()[self.index(id)?].params)
     }
 
     /// Replaces character `id`'s parameters (validated; mass and body kind stay as built).
@@ -359,9 +438,10 @@ impl Simulation {
         id: usize,
         params: CharacterParams,
     ) -> Result<(), EmbedError> {
+        let index = self.index_for_core(id);
         self.world
-            .set_character_params(id, params)
-            .map_err(|e| self.sim_error(e))
+            .set_character_params(index, params)
+            .map_err(|e| self.sim_error(e, id))
     }
 
     /// Gives character `id` the leg model `kind`: kept as it is if it has that kind already,
@@ -375,10 +455,11 @@ impl Simulation {
     /// Gives character `id` a command from now on; the scenario's later timed commands for
     /// it are dropped (the host has taken over). Validated by the core.
     pub fn set_command(&mut self, id: usize, command: Command) -> Result<(), EmbedError> {
+        let index = self.index_for_core(id);
         self.world
-            .set_command(id, command)
-            .map_err(|e| self.sim_error(e))?;
-        self.schedule.hand_to_host(id);
+            .set_command(index, command)
+            .map_err(|e| self.sim_error(e, id))?;
+        self.schedule.hand_to_host(index);
         Ok(())
     }
 
@@ -444,7 +525,10 @@ impl Simulation {
             duration_s,
             point_body_m,
         };
-        self.world.add_push(id, push).map_err(|e| self.sim_error(e))
+        let index = self.index_for_core(id);
+        self.world
+            .add_push(index, push)
+            .map_err(|e| self.sim_error(e, id))
     }
 
     /// Replaces character `id`'s sustained pulls by one constant `force_n` (N, world) from
@@ -457,11 +541,16 @@ impl Simulation {
         };
         // Validate before clearing, so that a bad force leaves the old pulls in place.
         pull.validate()?;
-        self.world.clear_pulls(id).map_err(|e| self.sim_error(e))?;
+        let index = self.index(id)?;
+        self.world
+            .clear_pulls(index)
+            .map_err(|e| self.sim_error(e, id))?;
         if force_n == DVec3::ZERO {
             return Ok(());
         }
-        self.world.add_pull(id, pull).map_err(|e| self.sim_error(e))
+        self.world
+            .add_pull(index, pull)
+            .map_err(|e| self.sim_error(e, id))
     }
 
     /// Steps `n` times (the scenario's commands applied as they fall due). A divergence stops
@@ -481,10 +570,17 @@ impl Simulation {
                 .and_then(|()| self.world.step())
                 .map_err(|e| EmbedError::from_sim(e, count));
             if let Err(e) = result {
+                let e = self.diverged_by_id(e);
                 self.stopped = Some(e.clone());
                 return Err(e);
             }
-            self.events.extend_from_slice(self.world.events());
+            // The core numbers the events' characters by index, the host by id.
+            let ids = &self.ids;
+            self.events
+                .extend(self.world.events().iter().map(|e| FootstepEvent {
+                    character: ids[e.character],
+                    ..*e
+                }));
             if self.events.len() > MAX_PENDING_EVENTS {
                 let excess = self.events.len() - MAX_PENDING_EVENTS;
                 self.events.drain(..excess);
@@ -499,8 +595,9 @@ impl Simulation {
     /// Character `id` as a host sees it now: CoM, velocity, orientation, feet, contacts,
     /// phase, gait (standing, walking or running), counts.
     pub fn frame(&self, id: usize) -> Result<CharacterFrame, EmbedError> {
+        let index = self.index(id)?;
         self.world
-            .frame(id)
+            .frame(index)
             .ok_or_else(|| self.unknown_character(id))
     }
 
@@ -508,27 +605,26 @@ impl Simulation {
     /// swings; `None` otherwise (standing, flight, and a step's double support before the
     /// foot lifts).
     pub fn planned_foothold(&self, id: usize) -> Result<Option<DVec3>, EmbedError> {
-        self.check_id(id)?;
-        Ok(self.world.planned_foothold(id))
+        Ok(self.world.planned_foothold(self.index(id)?))
     }
 
     /// The velocity character `id`'s controller steered to in the last step (world, m/s;
     /// zero while standing): the one the planner placed the feet for.
     pub fn desired_velocity(&self, id: usize) -> Result<DVec3, EmbedError> {
-        self.check_id(id)?;
-        Ok(self.world.characters()[id].state.desired_velocity_mps)
+        Ok(self.world.characters()[self.index(id)?]
+            .state
+            .desired_velocity_mps)
     }
 
     /// Whether character `id`'s path command has reached its goal (false under any other
     /// command).
     pub fn goal_reached(&self, id: usize) -> Result<bool, EmbedError> {
-        self.check_id(id)?;
-        Ok(self.world.characters()[id].state.goal_reached)
+        Ok(self.world.characters()[self.index(id)?].state.goal_reached)
     }
 
-    /// Every character's frame, in id order.
+    /// Every character's frame, in id order ([`Simulation::character_ids`]).
     pub fn frames(&self) -> impl Iterator<Item = CharacterFrame> + '_ {
-        (0..self.world.character_count()).filter_map(|id| self.world.frame(id))
+        (0..self.world.character_count()).filter_map(|index| self.world.frame(index))
     }
 
     /// The footstep events (touchdowns and lift-offs, every character) since the last
@@ -545,8 +641,7 @@ impl Simulation {
 
     /// Character `id`'s humanoid skeleton (`Skeleton::humanoid` of its leg rest length).
     pub fn skeleton(&self, id: usize) -> Result<&Skeleton, EmbedError> {
-        self.check_id(id)?;
-        self.skeletons[id]
+        self.skeletons[self.index(id)?]
             .as_ref()
             .map_err(|error| EmbedError::Skeleton {
                 id,
@@ -587,24 +682,24 @@ impl Simulation {
     /// the rig's size (`rig.measure().character_params()` for a new one, or its leg rest
     /// length, hip half width and foot length through [`Simulation::set_param`]).
     pub fn bind_rig(&mut self, id: usize, rig: Retargeter) -> Result<(), EmbedError> {
-        self.check_id(id)?;
-        if self.rigs.len() <= id {
-            self.rigs.resize(id + 1, None);
+        let index = self.index(id)?;
+        if self.rigs.len() <= index {
+            self.rigs.resize(index + 1, None);
         }
-        self.rigs[id] = Some(rig);
+        self.rigs[index] = Some(rig);
         Ok(())
     }
 
     /// Removes character `id`'s rig, returning it (`None` if it had none).
     pub fn unbind_rig(&mut self, id: usize) -> Result<Option<Retargeter>, EmbedError> {
-        self.check_id(id)?;
-        Ok(self.rigs.get_mut(id).and_then(Option::take))
+        let index = self.index(id)?;
+        Ok(self.rigs.get_mut(index).and_then(Option::take))
     }
 
     /// The rig bound to character `id`, if any.
     pub fn rig(&self, id: usize) -> Result<Option<&Retargeter>, EmbedError> {
-        self.check_id(id)?;
-        Ok(self.rigs.get(id).and_then(Option::as_ref))
+        let index = self.index(id)?;
+        Ok(self.rigs.get(index).and_then(Option::as_ref))
     }
 
     fn bound_rig(&self, id: usize) -> Result<&Retargeter, EmbedError> {

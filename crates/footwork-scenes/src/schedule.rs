@@ -97,6 +97,15 @@ impl CommandSchedule {
         }
     }
 
+    /// Drops character `id`'s commands: the world removed it (`World::remove_character`), so
+    /// the characters after it move down one id, and their commands with them. No effect for
+    /// an id the schedule does not know.
+    pub fn remove_character(&mut self, id: usize) {
+        if id < self.characters.len() {
+            self.characters.remove(id);
+        }
+    }
+
     /// Whether the host steers character `id` (see [`CommandSchedule::hand_to_host`]).
     pub fn host_steers(&self, id: usize) -> bool {
         self.characters.get(id).is_some_and(|c| c.host_steers)
