@@ -191,7 +191,10 @@ fn draw(
         css::DARK_SLATE_GRAY,
     );
     for (entity, pose, state, player) in &bipeds {
-        let Some(skeleton) = world.simulation(entity).and_then(|s| s.skeleton(0).ok()) else {
+        let Some(skeleton) = world
+            .character_id(entity)
+            .and_then(|id| world.simulation().skeleton(id).ok())
+        else {
             continue;
         };
         let color = match (player, state.fallen) {

@@ -117,13 +117,14 @@ pub struct BipedState {
     pub phase: GaitPhase,
     /// It has fallen (it stays down; commands are kept but have no effect).
     pub fallen: bool,
-    /// The character's stepping stopped for good (its state diverged; see the
-    /// [`BipedFault`](crate::BipedFault) message sent then).
+    /// The world stopped for good (a character's state diverged, and footwork-embed stops
+    /// the whole simulation then; see the [`BipedFault`](crate::BipedFault) message sent to
+    /// every biped).
     pub stopped: bool,
     /// Steps of footwork taken by this character since it was added.
     pub step_index: u64,
     /// Everything footwork reports of the character after its last step (its `time_s` is
-    /// the character's own clock, from 0 when it was added).
+    /// the world's clock, which started with the plugin).
     pub frame: CharacterFrame,
 }
 

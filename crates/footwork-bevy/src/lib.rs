@@ -45,8 +45,8 @@ mod world;
 pub use components::{Biped, BipedCommand, BipedPose, BipedRejected, BipedState};
 pub use footwork_embed;
 pub use footwork_embed::{
-    CharacterFrame, CharacterInit, CharacterParams, FootstepKind, Gait, GaitPhase, Side,
-    SupportBody, WorldParams,
+    BridgeParams, CharacterFrame, CharacterInit, CharacterParams, FootstepKind, Gait, GaitPhase,
+    Side, SupportBody, WorldParams,
 };
 pub use ground::{
     terrain_of, Ground, GroundError, AXIS_ALIGNED_TOLERANCE_RAD, RESTING_TOLERANCE_M,
@@ -61,7 +61,7 @@ pub mod prelude {
     pub use crate::{
         Biped, BipedCommand, BipedFault, BipedPose, BipedRejected, BipedRig, BipedState, Footstep,
         FootstepKind, FootworkError, FootworkPlugin, FootworkSystems, FootworkWorld, Gait,
-        GaitPhase, Ground, GroundError, PullBiped, PushBiped, Side,
+        GaitPhase, Ground, GroundError, PullBiped, PushBiped, Side, SupportBody,
     };
 }
 

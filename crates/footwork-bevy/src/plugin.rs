@@ -235,13 +235,11 @@ fn sync_bipeds(
             .and_then(|()| world.command(entity, command));
         match added {
             Ok(()) => {
-                let slot = world
-                    .slot(entity)
-                    .map(|s| (s.frames[1], s.sim.world().step_index()));
+                let stopped = world.stopped();
                 let mut e = commands.entity(entity);
                 e.remove::<BipedRejected>();
-                if let Some((frame, steps)) = slot {
-                    e.insert((BipedState::new(frame, steps, false), BipedPose::default()));
+                if let Some(frame) = world.frame(entity) {
+                    e.insert((BipedState::new(frame, 0, stopped), BipedPose::default()));
                 }
             }
             Err(error) => {
@@ -300,7 +298,7 @@ fn apply_forces(
     }
 }
 
-/// Steps every character once.
+/// Steps the world once.
 fn step(
     mut world: ResMut<FootworkWorld>,
     mut footsteps: MessageWriter<Footstep>,
@@ -327,10 +325,11 @@ fn step(
 
 /// Writes each biped's state.
 fn write_states(world: Res<FootworkWorld>, mut states: Query<(Entity, &mut BipedState)>) {
+    let stopped = world.stopped();
+    let now = world.step_index();
     for (entity, mut state) in &mut states {
         if let Some(slot) = world.slot(entity) {
-            let stopped = slot.sim.error().is_some();
-            *state = BipedState::new(slot.frames[1], slot.sim.world().step_index(), stopped);
+            *state = BipedState::new(slot.frames[1], now - slot.added_at_step, stopped);
         }
     }
 }

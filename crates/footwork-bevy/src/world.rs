@@ -1,12 +1,10 @@
-//! The footwork side of the plugin: one `footwork_embed::Simulation` per biped, all on the
-//! same ground and time step, stepped together.
+//! The footwork side of the plugin: one `footwork_embed::Simulation` holding every biped's
+//! character, on the plugin's ground (and its bridge and boxes, which the characters share),
+//! stepped once per tick; and what each biped keeps for drawing between steps.
 //!
-//! Why one simulation per biped rather than one world: footwork's characters do not touch
-//! each other (they share only the terrain, which is static, and a bridge or boxes, which the
-//! plugin does not offer), so a character's steps are the same bits whichever world it is in
-//! (`tests/plugin.rs` checks this against one footwork-embed world holding them all), and a
-//! simulation per biped lets a despawned entity's character be dropped, which footwork-embed
-//! has no call for, and keeps one character's divergence from stopping the others.
+//! A despawned biped's character is removed from the world
+//! (`Simulation::remove_character`): the others keep their ids and step on as in a world that
+//! never held it.
 
 use std::collections::HashMap;
 
@@ -15,8 +13,8 @@ use bevy::tasks::{ComputeTaskPool, ParallelSliceMut};
 use footwork_anim::rig::{Retargeter, RigPose};
 use footwork_embed::glam::DVec3;
 use footwork_embed::{
-    CharacterFrame, CharacterInit, CharacterParams, EmbedError, FootstepEvent, Pose, Pull,
-    Simulation, Skeleton, Terrain, WorldParams,
+    CharacterFrame, CharacterInit, CharacterParams, EmbedError, FootstepEvent, Pose, PoseStyle,
+    Pull, Simulation, Skeleton, Terrain, WorldParams,
 };
 
 use crate::ground::{piece_under, terrain_of, Ground, GroundError};
@@ -26,7 +24,10 @@ use crate::{BipedCommand, FootworkError};
 #[derive(Debug, Clone)]
 pub(crate) struct Slot {
     pub(crate) entity: Entity,
-    pub(crate) sim: Simulation,
+    /// Its character's id in the simulation.
+    pub(crate) id: usize,
+    /// The world's step index when the character was added.
+    pub(crate) added_at_step: u64,
     /// The skeleton poses are computed on (the rig's proxy, or footwork's humanoid).
     pub(crate) skeleton: Skeleton,
     pub(crate) retargeter: Option<Retargeter>,
@@ -38,41 +39,37 @@ pub(crate) struct Slot {
     pub(crate) rig_poses: Option<[RigPose; 2]>,
 }
 
-/// The bipeds' simulations, their ground and time step: a resource the plugin inserts. Read
-/// it for a biped's footwork-embed [`Simulation`] (its digest, frame, skeleton and pose).
+/// The bipeds' world: one footwork-embed [`Simulation`] holding every biped's character, its
+/// ground and time step; a resource the plugin inserts. Read it for the simulation (its
+/// digest, a character's frame, skeleton and pose by [`FootworkWorld::character_id`]).
 #[derive(Resource, Debug, Clone)]
 pub struct FootworkWorld {
     params: WorldParams,
     ground: Vec<Ground>,
     /// Each ground piece alone, to say which one a foot is on.
     singles: Vec<Terrain>,
+    sim: Simulation,
+    /// The bipeds with a character, in the order their characters were added (the
+    /// simulation's id order).
     slots: Vec<Slot>,
     index: HashMap<Entity, usize>,
-    step_index: u64,
+    /// The biped of each character id.
+    by_id: HashMap<usize, Entity>,
 }
 
 impl FootworkWorld {
-    /// A world of these parameters (time step, gravity, terrain); the bridge and boxes are
-    /// refused (the plugin steps each biped on its own, see the module's documentation).
+    /// A world of these parameters (time step, gravity, terrain, bridge, boxes): every biped's
+    /// character is added to it, so that they share the bridge and the boxes.
     pub fn new(params: WorldParams) -> Result<Self, FootworkError> {
-        if params.bridge.is_some() || !params.boxes.is_empty() {
-            return Err(FootworkError::Ground(GroundError::Unsupported {
-                index: 0,
-                why: "a bridge or drag boxes: the plugin's ground is static (flat, heightfield, \
-                      boxes, ramps, stairs)"
-                    .to_string(),
-            }));
-        }
-        params
-            .validate()
-            .map_err(|e| FootworkError::Embed(EmbedError::Param(e)))?;
+        let sim = Simulation::new(params.clone())?;
         Ok(Self {
             params,
             ground: Vec::new(),
             singles: Vec::new(),
+            sim,
             slots: Vec::new(),
             index: HashMap::new(),
-            step_index: 0,
+            by_id: HashMap::new(),
         })
     }
 
@@ -81,14 +78,14 @@ impl FootworkWorld {
         self.params.dt_s
     }
 
-    /// The world parameters every biped's simulation is built with.
+    /// The world parameters the simulation was built with.
     pub fn params(&self) -> &WorldParams {
         &self.params
     }
 
-    /// Steps taken by the plugin since it started.
+    /// Steps the world has taken since the plugin started (with or without bipeds).
     pub fn step_index(&self) -> u64 {
-        self.step_index
+        self.sim.world().step_index()
     }
 
     /// Sets the ground to `pieces` (checked; on error nothing changes). Only while no biped
@@ -100,6 +97,20 @@ impl FootworkWorld {
             });
         }
         let terrain = terrain_of(pieces)?;
+        let params = WorldParams {
+            terrain: terrain.clone(),
+            ..self.params.clone()
+        };
+        let mut sim = Simulation::new(params.clone()).map_err(|e| GroundError::Unsupported {
+            index: 0,
+            why: e.to_string(),
+        })?;
+        // The new world goes on from the old one's clock (steps without bipeds).
+        let steps = self.sim.world().step_index();
+        sim.step(steps).map_err(|e| GroundError::Unsupported {
+            index: 0,
+            why: e.to_string(),
+        })?;
         self.singles = terrain
             .pieces
             .iter()
@@ -107,7 +118,8 @@ impl FootworkWorld {
                 pieces: vec![p.clone()],
             })
             .collect();
-        self.params.terrain = terrain;
+        self.params = params;
+        self.sim = sim;
         self.ground = pieces.to_vec();
         Ok(())
     }
@@ -117,9 +129,9 @@ impl FootworkWorld {
         &self.ground
     }
 
-    /// The surface height at world (x, z), m.
+    /// The surface height at world (x, z), m (terrain and bridge).
     pub fn surface_height_m(&self, x: f64, z: f64) -> f64 {
-        self.params.terrain.height(x, z)
+        self.sim.world().surface(x, z).0
     }
 
     /// Number of bipeds with a character.
@@ -132,25 +144,43 @@ impl FootworkWorld {
         self.slots.iter().map(|s| s.entity)
     }
 
-    /// The footwork-embed simulation of `entity`'s character (one character, id 0).
-    pub fn simulation(&self, entity: Entity) -> Option<&Simulation> {
-        self.slot(entity).map(|s| &s.sim)
+    /// The footwork-embed simulation holding every biped's character.
+    pub fn simulation(&self) -> &Simulation {
+        &self.sim
     }
 
-    /// The state digest of `entity`'s character (`Simulation::digest`).
-    pub fn digest(&self, entity: Entity) -> Option<u64> {
-        self.simulation(entity).map(Simulation::digest)
+    /// The id of `entity`'s character in [`FootworkWorld::simulation`].
+    pub fn character_id(&self, entity: Entity) -> Option<usize> {
+        self.slot(entity).map(|s| s.id)
+    }
+
+    /// The biped whose character has this id.
+    pub fn biped_of(&self, id: usize) -> Option<Entity> {
+        self.by_id.get(&id).copied()
+    }
+
+    /// The world's step index when `entity`'s character was added (its first step is the
+    /// next one).
+    pub fn added_at_step(&self, entity: Entity) -> Option<u64> {
+        self.slot(entity).map(|s| s.added_at_step)
+    }
+
+    /// `entity`'s character after the last step.
+    pub fn frame(&self, entity: Entity) -> Option<CharacterFrame> {
+        self.slot(entity).map(|s| s.frames[1])
+    }
+
+    /// The state digest of the whole world (`Simulation::digest`: every character, plank and
+    /// box), equal to footwork-embed's for the same characters and commands.
+    pub fn digest(&self) -> u64 {
+        self.sim.digest()
     }
 
     pub(crate) fn slot(&self, entity: Entity) -> Option<&Slot> {
         self.index.get(&entity).map(|&i| &self.slots[i])
     }
 
-    pub(crate) fn slot_mut(&mut self, entity: Entity) -> Option<&mut Slot> {
-        self.index.get(&entity).map(|&i| &mut self.slots[i])
-    }
-
-    /// Adds `entity`'s character; on error nothing changes.
+    /// Adds `entity`'s character (replacing one it had); on error nothing changes.
     pub(crate) fn add(
         &mut self,
         entity: Entity,
@@ -158,15 +188,37 @@ impl FootworkWorld {
         init: CharacterInit,
         retargeter: Option<Retargeter>,
     ) -> Result<(), FootworkError> {
-        let mut sim = Simulation::new(self.params.clone())?;
-        sim.add_character(params, init)?;
+        self.remove(entity);
+        let id = self.sim.add_character(params, init)?;
+        match self.drawing_state(entity, id, retargeter) {
+            Ok(slot) => {
+                self.index.insert(entity, self.slots.len());
+                self.by_id.insert(id, entity);
+                self.slots.push(slot);
+                Ok(())
+            }
+            Err(e) => {
+                // (The character was just added: it can be removed.)
+                let _ = self.sim.remove_character(id);
+                Err(e)
+            }
+        }
+    }
+
+    /// A new character's drawing state: its frame, pose and rig pose now.
+    fn drawing_state(
+        &self,
+        entity: Entity,
+        id: usize,
+        retargeter: Option<Retargeter>,
+    ) -> Result<Slot, FootworkError> {
         let skeleton = match &retargeter {
             Some(r) => r.proxy_skeleton().clone(),
-            None => sim.skeleton(0)?.clone(),
+            None => self.sim.skeleton(id)?.clone(),
         };
-        let frame = sim.frame(0)?;
-        let pose = footwork_anim::pose_from_frame(&skeleton, &frame, sim.pose_style())
-            .map_err(|error| EmbedError::Pose { id: 0, error })?;
+        let frame = self.sim.frame(id)?;
+        let pose = footwork_anim::pose_from_frame(&skeleton, &frame, self.sim.pose_style())
+            .map_err(|error| EmbedError::Pose { id, error })?;
         let rig_poses = match &retargeter {
             Some(r) => {
                 let p = r
@@ -176,36 +228,35 @@ impl FootworkWorld {
             }
             None => None,
         };
-        self.remove(entity);
-        self.index.insert(entity, self.slots.len());
-        self.slots.push(Slot {
+        Ok(Slot {
             entity,
-            sim,
+            id,
+            added_at_step: self.sim.world().step_index(),
             skeleton,
             retargeter,
             frames: [frame, frame],
             poses: [pose.clone(), pose],
             rig_poses,
-        });
-        Ok(())
+        })
     }
 
-    /// Drops `entity`'s character, if it has one.
+    /// Removes `entity`'s character from the world, if it has one.
     pub(crate) fn remove(&mut self, entity: Entity) -> bool {
         let Some(i) = self.index.remove(&entity) else {
             return false;
         };
-        self.slots.remove(i);
+        let slot = self.slots.remove(i);
+        self.by_id.remove(&slot.id);
+        // (The id is the slot's own: the simulation knows it.)
+        let _ = self.sim.remove_character(slot.id);
         for (k, s) in self.slots.iter().enumerate().skip(i) {
             self.index.insert(s.entity, k);
         }
         true
     }
 
-    fn sim_mut(&mut self, entity: Entity) -> Result<&mut Simulation, FootworkError> {
-        self.slot_mut(entity)
-            .map(|s| &mut s.sim)
-            .ok_or(FootworkError::NotABiped)
+    fn id_of(&self, entity: Entity) -> Result<usize, FootworkError> {
+        self.character_id(entity).ok_or(FootworkError::NotABiped)
     }
 
     /// Gives `entity`'s character `command` (as footwork-embed's `set_command`).
@@ -214,9 +265,10 @@ impl FootworkWorld {
         entity: Entity,
         command: &BipedCommand,
     ) -> Result<(), FootworkError> {
-        let terrain = self.params.terrain.clone();
-        let core = command.to_core(|x, z| terrain.height(x, z));
-        Ok(self.sim_mut(entity)?.set_command(0, core)?)
+        let id = self.id_of(entity)?;
+        let world = self.sim.world();
+        let core = command.to_core(|x, z| world.surface(x, z).0);
+        Ok(self.sim.set_command(id, core)?)
     }
 
     /// Replaces `entity`'s character's parameters.
@@ -225,7 +277,8 @@ impl FootworkWorld {
         entity: Entity,
         params: CharacterParams,
     ) -> Result<(), FootworkError> {
-        Ok(self.sim_mut(entity)?.set_character_params(0, params)?)
+        let id = self.id_of(entity)?;
+        Ok(self.sim.set_character_params(id, params)?)
     }
 
     /// Pushes `entity`'s character from now.
@@ -236,14 +289,13 @@ impl FootworkWorld {
         duration_s: f64,
         point_body_m: DVec3,
     ) -> Result<(), FootworkError> {
-        Ok(self
-            .sim_mut(entity)?
-            .push(0, force_n, duration_s, point_body_m)?)
+        let id = self.id_of(entity)?;
+        Ok(self.sim.push(id, force_n, duration_s, point_body_m)?)
     }
 
     /// Replaces `entity`'s character's pulls by one constant force.
     pub(crate) fn pull(&mut self, entity: Entity, force_n: DVec3) -> Result<(), FootworkError> {
-        // The force is checked before the simulation is looked up, as footwork-embed does.
+        // The force is checked before the character is looked up, as footwork-embed does.
         Pull {
             force_n,
             start_s: 0.0,
@@ -251,104 +303,103 @@ impl FootworkWorld {
         }
         .validate()
         .map_err(|e| FootworkError::Embed(EmbedError::Param(e)))?;
-        Ok(self.sim_mut(entity)?.set_pull(0, force_n)?)
+        let id = self.id_of(entity)?;
+        Ok(self.sim.set_pull(id, force_n)?)
     }
 
-    /// Steps every character once; `footstep` gets each footstep event (with the ground
-    /// piece under it) and `fault` each character that stopped at this step, in the order
-    /// the characters were added. Poses of the new frames are computed for drawing. With
-    /// [`PARALLEL_MIN_BIPEDS`] or more, the characters step on Bevy's compute task pool:
-    /// they are independent, so the bits and the order of what is reported are the same.
+    /// Whether the world has stopped (a character's state diverged: footwork-embed stops the
+    /// whole simulation then).
+    pub(crate) fn stopped(&self) -> bool {
+        self.sim.error().is_some()
+    }
+
+    /// Steps the world once; `footstep` gets each footstep event (with the ground piece under
+    /// it) in the simulation's order (step, then character), and `fault` each biped when the
+    /// world stops at this step. Poses of the new frames are computed for drawing; with
+    /// [`PARALLEL_MIN_BIPEDS`] or more bipeds, on Bevy's compute task pool (each biped's pose
+    /// depends on its frame alone, so the results are the same).
     pub(crate) fn step(
         &mut self,
         mut footstep: impl FnMut(Entity, FootstepEvent, Option<usize>),
         mut fault: impl FnMut(Entity, FootworkError),
     ) {
-        self.step_index += 1;
-        let singles = &self.singles;
-        let outcomes: Vec<Outcome> = match ComputeTaskPool::try_get() {
+        if self.stopped() {
+            return;
+        }
+        if let Err(e) = self.sim.step(1) {
+            let error = FootworkError::from(e);
+            for s in &self.slots {
+                fault(s.entity, error.clone());
+            }
+            return;
+        }
+        for event in self.sim.drain_events(usize::MAX) {
+            let Some(&entity) = self.by_id.get(&event.character) else {
+                continue;
+            };
+            let piece = (!self.singles.is_empty())
+                .then(|| piece_under(&self.singles, event.pos_world.x, event.pos_world.z))
+                .flatten();
+            footstep(entity, event, piece);
+        }
+        let sim = &self.sim;
+        let style = sim.pose_style();
+        let faults: Vec<Option<FootworkError>> = match ComputeTaskPool::try_get() {
             Some(pool) if self.slots.len() >= PARALLEL_MIN_BIPEDS => self
                 .slots
                 .par_splat_map_mut(pool, None, |_, chunk| {
                     chunk
                         .iter_mut()
-                        .map(|s| s.step(singles))
+                        .map(|s| s.advance(sim, style))
                         .collect::<Vec<_>>()
                 })
                 .into_iter()
                 .flatten()
                 .collect(),
-            _ => self.slots.iter_mut().map(|s| s.step(singles)).collect(),
+            _ => self
+                .slots
+                .iter_mut()
+                .map(|s| s.advance(sim, style))
+                .collect(),
         };
-        for (slot, outcome) in self.slots.iter().zip(outcomes) {
-            for (event, piece) in outcome.footsteps {
-                footstep(slot.entity, event, piece);
-            }
-            if let Some(e) = outcome.fault {
+        for (slot, f) in self.slots.iter().zip(faults) {
+            if let Some(e) = f {
                 fault(slot.entity, e);
             }
         }
     }
 }
 
-/// Bipeds from which a step is shared out over Bevy's compute task pool (below, the
-/// hand-over costs more than it saves).
+/// Bipeds from which their poses after a step are computed on Bevy's compute task pool
+/// (below, the hand-over costs more than it saves). footwork's own step runs its characters
+/// on all cores from 64 of them (footwork-core's `parallel` feature).
 pub const PARALLEL_MIN_BIPEDS: usize = 16;
 
-/// What one character's step reports.
-struct Outcome {
-    footsteps: Vec<(FootstepEvent, Option<usize>)>,
-    fault: Option<FootworkError>,
-}
-
 impl Slot {
-    /// One step of this character; `singles` are the ground pieces one by one.
-    fn step(&mut self, singles: &[Terrain]) -> Outcome {
-        let mut out = Outcome {
-            footsteps: Vec::new(),
-            fault: None,
-        };
-        if self.sim.error().is_some() {
-            return out;
-        }
-        if let Err(e) = self.sim.step(1) {
-            out.fault = Some(e.into());
-            return out;
-        }
-        out.footsteps = self
-            .sim
-            .drain_events(usize::MAX)
-            .into_iter()
-            .map(|event| {
-                let piece = (!singles.is_empty())
-                    .then(|| piece_under(singles, event.pos_world.x, event.pos_world.z))
-                    .flatten();
-                (event, piece)
-            })
-            .collect();
-        let Ok(frame) = self.sim.frame(0) else {
-            return out;
-        };
+    /// Takes the character's frame after a step and poses it (and its rig); a fault if it
+    /// cannot be posed (the last pose is kept).
+    fn advance(&mut self, sim: &Simulation, style: &PoseStyle) -> Option<FootworkError> {
+        let frame = sim.frame(self.id).ok()?;
         self.frames = [self.frames[1], frame];
         let [old, new] = &mut self.poses;
         std::mem::swap(old, new);
-        if let Err(error) =
-            footwork_anim::pose_into(&self.skeleton, &frame, self.sim.pose_style(), new)
-        {
-            out.fault = Some(FootworkError::Embed(EmbedError::Pose { id: 0, error }));
+        if let Err(error) = footwork_anim::pose_into(&self.skeleton, &frame, style, new) {
             *new = old.clone();
-            return out;
+            return Some(FootworkError::Embed(EmbedError::Pose {
+                id: self.id,
+                error,
+            }));
         }
         if let (Some(r), Some([old_rig, new_rig])) = (&self.retargeter, &mut self.rig_poses) {
             std::mem::swap(old_rig, new_rig);
             match r.pose(new) {
                 Ok(p) => *new_rig = p,
                 Err(e) => {
-                    out.fault = Some(FootworkError::Rig(e.to_string()));
                     *new_rig = old_rig.clone();
+                    return Some(FootworkError::Rig(e.to_string()));
                 }
             }
         }
-        out
+        None
     }
 }

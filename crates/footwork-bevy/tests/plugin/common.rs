@@ -49,12 +49,20 @@ pub fn run_to(app: &mut App, steps: u64) {
     panic!("the plugin did not reach step {steps}");
 }
 
-/// The number of steps `entity`'s character has taken.
+/// The number of steps `entity`'s character has taken (0 without one).
 pub fn steps_of(app: &App, entity: Entity) -> u64 {
+    let world = app.world().resource::<FootworkWorld>();
+    world
+        .added_at_step(entity)
+        .map_or(0, |added| world.step_index() - added)
+}
+
+/// Whether `entity` has a character in the plugin's world.
+pub fn has_character(app: &App, entity: Entity) -> bool {
     app.world()
         .resource::<FootworkWorld>()
-        .simulation(entity)
-        .map_or(0, |s| s.world().step_index())
+        .character_id(entity)
+        .is_some()
 }
 
 /// Bevy's vector as footwork's (glam versions differ).

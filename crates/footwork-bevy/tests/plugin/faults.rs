@@ -5,7 +5,7 @@ use bevy::prelude::*;
 use footwork_bevy::prelude::*;
 use footwork_bevy::WorldParams;
 
-use crate::common::{app, run_to, steps_of, Received};
+use crate::common::{app, has_character, run_to, steps_of, Received};
 
 fn fault_texts(app: &App) -> Vec<String> {
     app.world()
@@ -26,8 +26,7 @@ fn a_biped_footwork_refuses_is_rejected_with_the_field_and_gets_a_character_once
     far.init.position_xz.x = 1e9;
     let f = app.world_mut().spawn(far).id();
     run_to(&mut app, 20);
-    let world = app.world().resource::<FootworkWorld>();
-    assert!(world.simulation(e).is_none() && world.simulation(f).is_none());
+    assert!(!has_character(&app, e) && !has_character(&app, f));
     let rejected = app.world().get::<BipedRejected>(e).unwrap();
     assert!(rejected.0.to_string().contains("mass_kg"), "{}", rejected.0);
     let texts = fault_texts(&app);
@@ -39,11 +38,7 @@ fn a_biped_footwork_refuses_is_rejected_with_the_field_and_gets_a_character_once
     app.world_mut().entity_mut(e).insert(Biped::default());
     run_to(&mut app, 30);
     assert!(app.world().get::<BipedRejected>(e).is_none());
-    assert!(app
-        .world()
-        .resource::<FootworkWorld>()
-        .simulation(e)
-        .is_some());
+    assert!(has_character(&app, e));
 }
 
 #[test]
@@ -59,8 +54,6 @@ fn bad_commands_pushes_and_pulls_are_faults_that_change_nothing() {
         ))
         .id();
     run_to(&mut app, 50);
-    let digest_before_run = |app: &App| app.world().resource::<FootworkWorld>().digest(e);
-    let _ = digest_before_run(&app);
     for command in [
         BipedCommand::Walk {
             velocity_xz_mps: Vec2::new(f32::NAN, 0.0),

@@ -18,7 +18,7 @@ use footwork_bevy::footwork_embed::glam::DVec2;
 use footwork_bevy::footwork_embed::CharacterInit;
 use footwork_bevy::prelude::*;
 
-use crate::common::app_with;
+use crate::common::{app_with, has_character};
 use crate::rig::{assert_bones_follow, Expected};
 
 /// The longest the asset server may take to load and spawn the scene (a few milliseconds
@@ -124,12 +124,7 @@ fn check_loaded_scene(sample: SampleRig, frame: Duration, updates: usize) {
     // Until the file is read and its scene spawned, the biped has no character.
     let scene_handle = scene;
     let start = Instant::now();
-    while app
-        .world()
-        .resource::<FootworkWorld>()
-        .simulation(biped)
-        .is_none()
-    {
+    while !has_character(&app, biped) {
         if start.elapsed() > LOAD_TIMEOUT {
             let server = app.world().resource::<AssetServer>();
             panic!(

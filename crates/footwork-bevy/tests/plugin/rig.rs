@@ -13,7 +13,7 @@ use footwork_bevy::footwork_embed::{CharacterInit, CharacterParams, PoseStyle, S
 use footwork_bevy::prelude::*;
 use footwork_bevy::WorldParams;
 
-use crate::common::{app_with, fw, fw_quat, Received};
+use crate::common::{app_with, fw, fw_quat, has_character, Received};
 
 /// Spawns the glTF's node tree under `root` as Bevy's scene spawner does: one entity per
 /// node with its name and local transform. Returns the entity of each node.
@@ -88,27 +88,30 @@ impl Expected {
     }
 
     /// The rig's pose a fraction `alpha` past step `steps - 1` of a character of the rig's
-    /// size started at `init` and walking at `velocity`.
+    /// size added to a world at its step `added_at_step`, started at `init` and walking at
+    /// `velocity` (`steps` counts the world's steps).
     pub fn pose(
         &self,
         params: CharacterParams,
         init: CharacterInit,
         velocity: DVec3,
+        added_at_step: u64,
         steps: u64,
         alpha: f64,
     ) -> RigPose {
         let mut sim = Simulation::new(WorldParams::default()).unwrap();
-        sim.add_character(params, init).unwrap();
+        sim.step(added_at_step).unwrap();
+        let id = sim.add_character(params, init).unwrap();
         sim.walk_velocity(
-            0,
+            id,
             footwork_bevy::footwork_embed::glam::DVec2::new(velocity.x, velocity.z),
         )
         .unwrap();
         let style = PoseStyle::default();
         let mut frames = Vec::new();
-        for k in 0..=steps {
+        for k in added_at_step..=steps {
             if k + 1 >= steps {
-                frames.push(sim.frame(0).unwrap());
+                frames.push(sim.frame(id).unwrap());
             }
             if k < steps {
                 sim.step(1).unwrap();
@@ -156,11 +159,7 @@ fn check_rig(sample: SampleRig, bone_map: Option<&str>, frame: Duration, updates
     for _ in 0..3 {
         app.update();
     }
-    assert!(app
-        .world()
-        .resource::<FootworkWorld>()
-        .simulation(biped)
-        .is_none());
+    assert!(!has_character(&app, biped));
     let nodes = spawn_scene(&mut app, biped, &file);
     for _ in 0..updates {
         app.update();
@@ -189,13 +188,15 @@ pub fn assert_bones_follow(
     let faults = &app.world().resource::<Received>().faults;
     assert!(faults.is_empty(), "{faults:?}");
     let world = app.world().resource::<FootworkWorld>();
-    let sim = world.simulation(biped).expect("the rig was bound");
+    let id = world.character_id(biped).expect("the rig was bound");
+    let sim = world.simulation();
     let steps = sim.world().step_index();
-    assert!(steps > 50, "{steps}");
+    let added_at_step = world.added_at_step(biped).unwrap();
+    assert!(steps - added_at_step > 50, "{steps}");
     // Sized from the rig.
     let measured = expected.retargeter.measure().character_params();
     // (measured on the f32 transforms of the spawned scene: equal to ~1e-8)
-    let params = sim.character_params(0).unwrap().clone();
+    let params = sim.character_params(id).unwrap().clone();
     let leg = params.leg_rest_length_m;
     assert!(
         (leg / measured.leg_rest_length_m - 1.0).abs() < 1e-6,
@@ -207,7 +208,7 @@ pub fn assert_bones_follow(
         .unwrap()
         .overstep_fraction;
     let v = DVec3::new(f64::from(velocity.x), 0.0, f64::from(velocity.y));
-    let want = expected.pose(params, init, v, steps, alpha);
+    let want = expected.pose(params, init, v, added_at_step, steps, alpha);
     let unit = expected.retargeter.measure().metres_per_unit;
     let rig = expected.retargeter.rig();
     let mut compared = 0;
@@ -347,11 +348,7 @@ fn a_rig_that_is_not_humanoid_is_rejected_with_what_is_missing() {
         "{}",
         rejected.0
     );
-    assert!(app
-        .world()
-        .resource::<FootworkWorld>()
-        .simulation(biped)
-        .is_none());
+    assert!(!has_character(&app, biped));
     // Once, not every frame.
     assert_eq!(app.world().resource::<Received>().faults.len(), 1);
     // A bone map naming a bone the rig lacks is refused too.

@@ -1,5 +1,6 @@
-//! The plugin steps what footwork-embed steps: the same digests and frames for the same
-//! characters and commands, footsteps once each in order, characters removed with their
+//! The plugin steps what footwork-embed steps: one world holding every biped, with the same
+//! digest and frames as a footwork-embed world of the same characters and commands (on a
+//! bridge they share too), footsteps once each in order, characters removed with their
 //! entities, and commands to a fallen character handled as footwork-embed handles them.
 
 use bevy::prelude::*;
@@ -8,7 +9,7 @@ use footwork_bevy::footwork_embed::{Command, Simulation};
 use footwork_bevy::prelude::*;
 use footwork_bevy::{CharacterInit, CharacterParams, WorldParams};
 
-use crate::common::{app, bevy_vec, fw, run_to, steps_of, Received};
+use crate::common::{app, bevy_vec, fw, has_character, run_to, steps_of, Received};
 
 /// Three bipeds of different sizes, starts and commands.
 fn cast() -> Vec<(Biped, BipedCommand)> {
@@ -64,47 +65,63 @@ fn core_command(c: &BipedCommand) -> Command {
 
 /// footwork-embed's simulation of one biped: added, commanded, stepped `steps` times.
 fn reference(biped: &Biped, command: &BipedCommand, steps: u64) -> Simulation {
-    let mut sim = Simulation::new(WorldParams::default()).unwrap();
-    sim.add_character(biped.params.clone(), biped.init).unwrap();
-    sim.set_command(0, core_command(command)).unwrap();
+    together(
+        WorldParams::default(),
+        &[(biped.clone(), command.clone())],
+        steps,
+    )
+}
+
+/// footwork-embed's world of `params` holding `cast` (ids in its order), stepped `steps`
+/// times.
+fn together(params: WorldParams, cast: &[(Biped, BipedCommand)], steps: u64) -> Simulation {
+    let mut sim = Simulation::new(params).unwrap();
+    for (b, c) in cast {
+        let id = sim.add_character(b.params.clone(), b.init).unwrap();
+        sim.set_command(id, core_command(c)).unwrap();
+    }
     sim.step(steps).unwrap();
     sim
+}
+
+/// Spawns `cast` in its order and checks that the plugin gave them the ids 0, 1, ...
+fn spawn_cast(app: &mut App, cast: &[(Biped, BipedCommand)]) -> Vec<Entity> {
+    let entities: Vec<Entity> = cast
+        .iter()
+        .map(|(b, c)| app.world_mut().spawn((b.clone(), c.clone())).id())
+        .collect();
+    // (The first update's clock has not advanced: no fixed step runs in it.)
+    for _ in 0..3 {
+        if has_character(app, entities[0]) {
+            break;
+        }
+        app.update();
+    }
+    let world = app.world().resource::<FootworkWorld>();
+    for (i, e) in entities.iter().enumerate() {
+        assert_eq!(world.character_id(*e), Some(i), "biped {i}");
+        assert_eq!(world.added_at_step(*e), Some(0));
+    }
+    entities
 }
 
 #[test]
 fn n_fixed_steps_give_footwork_embeds_digest_and_frames() {
     let mut app = app();
     let cast = cast();
-    let entities: Vec<Entity> = cast
-        .iter()
-        .map(|(b, c)| app.world_mut().spawn((b.clone(), c.clone())).id())
-        .collect();
+    let entities = spawn_cast(&mut app, &cast);
     run_to(&mut app, 400);
-    // One footwork-embed world holding all three: the frames are the same bits.
-    let mut together = Simulation::new(WorldParams::default()).unwrap();
-    for (b, c) in &cast {
-        let id = together.add_character(b.params.clone(), b.init).unwrap();
-        together.set_command(id, core_command(c)).unwrap();
-    }
+    // One footwork-embed world holding all three: the same bits.
     let world = app.world().resource::<FootworkWorld>();
-    for (i, ((b, c), e)) in cast.iter().zip(&entities).enumerate() {
-        let steps = steps_of(&app, *e);
-        assert!(steps >= 398, "biped {i} took {steps} steps");
-        let alone = reference(b, c, steps);
-        assert_eq!(
-            world.digest(*e),
-            Some(alone.digest()),
-            "biped {i} at step {steps}"
-        );
-        let mut t = together.clone();
-        t.step(steps).unwrap();
-        let plugin_frame = world.simulation(*e).unwrap().frame(0).unwrap();
-        let mut f = t.frame(i).unwrap();
-        // The shared world's clock equals the character's own (both added at time 0).
-        f.time_s = plugin_frame.time_s;
-        assert_eq!(plugin_frame, f, "biped {i}: the one-world frame differs");
+    let steps = world.step_index();
+    assert!(steps >= 400, "{steps}");
+    let embed = together(WorldParams::default(), &cast, steps);
+    assert_eq!(world.digest(), embed.digest(), "at step {steps}");
+    for (i, e) in entities.iter().enumerate() {
+        let frame = world.frame(*e).unwrap();
+        assert_eq!(frame, embed.frame(i).unwrap(), "biped {i}");
         let state = app.world().get::<BipedState>(*e).unwrap();
-        assert_eq!(state.frame, plugin_frame);
+        assert_eq!(state.frame, frame);
         assert_eq!(state.step_index, steps);
     }
     // They did what they were told: the walker walked, the one facing turned.
@@ -136,7 +153,7 @@ fn a_changed_command_takes_effect_at_the_next_step_as_in_footwork_embed() {
     sim.set_command(0, core_command(&turn)).unwrap();
     sim.step(total - at).unwrap();
     let world = app.world().resource::<FootworkWorld>();
-    assert_eq!(world.digest(e), Some(sim.digest()));
+    assert_eq!(world.digest(), sim.digest());
 }
 
 #[test]
@@ -184,27 +201,29 @@ fn footstep_messages_arrive_once_each_in_order() {
 fn despawning_an_entity_removes_its_character_and_leaves_the_others_as_they_were() {
     let mut app = app();
     let cast = cast();
-    let entities: Vec<Entity> = cast
-        .iter()
-        .map(|(b, c)| app.world_mut().spawn((b.clone(), c.clone())).id())
-        .collect();
+    let entities = spawn_cast(&mut app, &cast);
     run_to(&mut app, 100);
+    // Removed at the start of the next step.
+    let removed_at = app.world().resource::<FootworkWorld>().step_index();
     app.world_mut().despawn(entities[1]);
     app.world_mut().entity_mut(entities[2]).remove::<Biped>();
     run_to(&mut app, 250);
     let world = app.world().resource::<FootworkWorld>();
     assert_eq!(world.biped_count(), 1);
-    assert!(world.simulation(entities[1]).is_none());
-    assert!(world.simulation(entities[2]).is_none());
+    assert!(!has_character(&app, entities[1]) && !has_character(&app, entities[2]));
+    assert_eq!(world.simulation().character_ids(), &[0]);
     // The entity that lost its `Biped` lost what the plugin wrote on it.
     assert!(app.world().get::<BipedState>(entities[2]).is_none());
     assert!(app.world().get::<BipedPose>(entities[2]).is_none());
-    let steps = steps_of(&app, entities[0]);
+    // footwork-embed's world of the three, the two removed at the same step.
+    let mut embed = together(WorldParams::default(), &cast, removed_at);
+    embed.remove_character(1).unwrap();
+    embed.remove_character(2).unwrap();
+    embed.step(world.step_index() - removed_at).unwrap();
+    assert_eq!(world.digest(), embed.digest());
+    // And the survivor is where it would be alone.
     let (b, c) = &cast[0];
-    assert_eq!(
-        world.digest(entities[0]),
-        Some(reference(b, c, steps).digest())
-    );
+    assert_eq!(world.digest(), reference(b, c, world.step_index()).digest());
     // A command or push to a removed biped is a fault, not a panic.
     app.world_mut().write_message(PushBiped {
         entity: entities[1],
@@ -222,7 +241,10 @@ fn despawning_an_entity_removes_its_character_and_leaves_the_others_as_they_were
         .entity_mut(entities[2])
         .insert(cast[2].0.clone());
     run_to(&mut app, 270);
-    assert_eq!(app.world().resource::<FootworkWorld>().biped_count(), 2);
+    let world = app.world().resource::<FootworkWorld>();
+    assert_eq!(world.biped_count(), 2);
+    // A new character, with a new id.
+    assert_eq!(world.character_id(entities[2]), Some(3));
 }
 
 #[test]
@@ -266,7 +288,7 @@ fn commands_to_a_fallen_character_are_accepted_and_change_nothing_as_in_footwork
     assert!(sim.walk_velocity(0, DVec2::new(0.0, 1.0)).is_ok());
     sim.step(total - command_at).unwrap();
     let world = app.world().resource::<FootworkWorld>();
-    assert_eq!(world.digest(e), Some(sim.digest()));
+    assert_eq!(world.digest(), sim.digest());
     // Standing still on the ground: the command moved nothing.
     assert!(
         state.com_velocity_mps().length() < 0.05,
@@ -301,11 +323,11 @@ fn pulls_act_as_footwork_embeds_and_a_zero_pull_removes_them() {
     sim.set_pull(0, DVec3::ZERO).unwrap();
     sim.step(total - off_at).unwrap();
     let world = app.world().resource::<FootworkWorld>();
-    assert_eq!(world.digest(e), Some(sim.digest()));
+    assert_eq!(world.digest(), sim.digest());
     // The pull did act: without it the state differs.
     assert_ne!(
-        world.digest(e),
-        Some(reference(&biped, &BipedCommand::Stand, total).digest())
+        world.digest(),
+        reference(&biped, &BipedCommand::Stand, total).digest()
     );
 }
 
@@ -322,12 +344,12 @@ fn in_another_schedule_the_plugin_steps_once_per_run_and_draws_the_last_step() {
     }
     assert_eq!(steps_of(&app, e), 60);
     let world = app.world().resource::<FootworkWorld>();
-    assert_eq!(world.digest(e), Some(reference(&b, &c, 60).digest()));
+    assert_eq!(world.digest(), reference(&b, &c, 60).digest());
     assert_eq!(
         app.world().get::<BipedPose>(e).unwrap().overstep_fraction,
         1.0
     );
-    let frame = world.simulation(e).unwrap().frame(0).unwrap();
+    let frame = world.frame(e).unwrap();
     let t = app.world().get::<Transform>(e).unwrap();
     assert_eq!(t.translation, bevy_vec(frame.com_pos_world));
 }
@@ -342,7 +364,8 @@ fn params_changed_on_the_component_reach_the_character() {
     app.world_mut().entity_mut(e).insert(biped.clone());
     run_to(&mut app, 20);
     let world = app.world().resource::<FootworkWorld>();
-    let p = world.simulation(e).unwrap().character_params(0).unwrap();
+    let id = world.character_id(e).unwrap();
+    let p = world.simulation().character_params(id).unwrap();
     assert_eq!(p.friction_coefficient, 0.5);
     let _ = (CharacterInit::default(), CharacterParams::default());
 }
@@ -366,19 +389,20 @@ fn the_entity_transform_and_pose_follow_the_character_interpolated() {
     for _ in 0..200 {
         app.update();
         let world = app.world().resource::<FootworkWorld>();
-        let Some(sim) = world.simulation(e) else {
+        let Some(id) = world.character_id(e) else {
             continue;
         };
+        let sim = world.simulation();
         let pose = app.world().get::<BipedPose>(e).unwrap();
         let alpha = pose.overstep_fraction;
         assert!((0.0..1.0).contains(&alpha));
         seen_half |= (alpha - 0.5).abs() < 1e-6;
-        let now = sim.frame(0).unwrap().com_pos_world;
+        let now = sim.frame(id).unwrap().com_pos_world;
         let t = app.world().get::<Transform>(e).unwrap();
         if sim.world().step_index() >= 2 && alpha > 0.0 {
             // Between the last two frames: behind the newest one, by alpha's share of a step.
             let behind = (now.z - f64::from(t.translation.z))
-                / (sim.frame(0).unwrap().com_vel_world.z * 0.01);
+                / (sim.frame(id).unwrap().com_vel_world.z * 0.01);
             // Shown at alpha between the frames: (1 - alpha) of a step's travel behind the
             // newest (to 0.1 of a step: the velocity changes a little within the step).
             assert!(
@@ -386,13 +410,13 @@ fn the_entity_transform_and_pose_follow_the_character_interpolated() {
                 "{behind} at alpha {alpha}"
             );
         }
-        assert_eq!(pose.joints.len(), sim.skeleton(0).unwrap().joint_count());
+        assert_eq!(pose.joints.len(), sim.skeleton(id).unwrap().joint_count());
     }
     assert!(seen_half);
 }
 
 #[test]
-fn a_crowd_steps_on_the_task_pool_with_the_same_bits_and_footsteps_in_biped_order() {
+fn a_crowd_is_posed_on_the_task_pool_with_the_same_bits_and_footsteps_in_biped_order() {
     let mut app = app();
     let count = 2 * footwork_bevy::PARALLEL_MIN_BIPEDS + 3;
     let cast: Vec<(Biped, BipedCommand)> = (0..count)
@@ -410,15 +434,30 @@ fn a_crowd_steps_on_the_task_pool_with_the_same_bits_and_footsteps_in_biped_orde
             )
         })
         .collect();
-    let entities: Vec<Entity> = cast
-        .iter()
-        .map(|(b, c)| app.world_mut().spawn((b.clone(), c.clone())).id())
-        .collect();
+    let entities = spawn_cast(&mut app, &cast);
     run_to(&mut app, 200);
     let world = app.world().resource::<FootworkWorld>();
-    for ((b, c), e) in cast.iter().zip(&entities) {
-        let steps = steps_of(&app, *e);
-        assert_eq!(world.digest(*e), Some(reference(b, c, steps).digest()));
+    let embed = together(WorldParams::default(), &cast, world.step_index());
+    let before = together(WorldParams::default(), &cast, world.step_index() - 1);
+    assert_eq!(world.digest(), embed.digest());
+    for (i, e) in entities.iter().enumerate() {
+        assert_eq!(world.frame(*e).unwrap(), embed.frame(i).unwrap());
+        // The pose drawn (computed on the task pool) is footwork-anim's of the frames: with
+        // 10 ms frames on 10 ms steps the overstep is 0, which shows the step before the last.
+        let pose = app.world().get::<BipedPose>(*e).unwrap();
+        assert_eq!(pose.overstep_fraction, 0.0);
+        let want = footwork_anim::pose_from_frame(
+            before.skeleton(i).unwrap(),
+            &before.frame(i).unwrap(),
+            before.pose_style(),
+        )
+        .unwrap();
+        assert_eq!(pose.joints.len(), want.world.len());
+        for (got, want) in pose.joints.iter().zip(&want.world) {
+            // (slerp at 0 may round: 1e-12 is a few ulp)
+            assert!((got.translation_m - want.translation_m).length() < 1e-12);
+            assert!(got.rotation.dot(want.rotation).abs() > 1.0 - 1e-12);
+        }
     }
     let order: std::collections::HashMap<Entity, usize> =
         entities.iter().enumerate().map(|(i, e)| (*e, i)).collect();
@@ -431,4 +470,65 @@ fn a_crowd_steps_on_the_task_pool_with_the_same_bits_and_footsteps_in_biped_orde
             "out of order: {a:?} then {b:?}"
         );
     }
+}
+
+/// Two bipeds walking side by side on a sprung bridge over a drop, and a third on the bank.
+fn bridge_cast() -> Vec<(Biped, BipedCommand)> {
+    let walk = BipedCommand::Walk {
+        velocity_xz_mps: Vec2::new(0.0, 0.6),
+    };
+    vec![
+        (Biped::at(Vec2::new(-0.25, 2.4), 0.0, 0.9), walk.clone()),
+        (Biped::at(Vec2::new(0.25, 2.6), 0.0, 0.9), walk.clone()),
+        (Biped::at(Vec2::new(3.0, 0.0), 0.0, 0.9), walk),
+    ]
+}
+
+fn bridge_params() -> WorldParams {
+    WorldParams {
+        bridge: Some(footwork_bevy::BridgeParams::default()),
+        terrain: footwork_bevy::terrain_of(&[Ground::Flat { height_m: -1.0 }]).unwrap(),
+        ..WorldParams::default()
+    }
+}
+
+#[test]
+fn bipeds_share_a_bridge_as_in_one_footwork_embed_world_and_one_can_leave_it() {
+    let plugin = FootworkPlugin::new(FixedUpdate)
+        .with_ground(&[Ground::Flat { height_m: -1.0 }])
+        .unwrap()
+        .with_world_params(WorldParams {
+            bridge: bridge_params().bridge,
+            ..WorldParams::default()
+        })
+        .unwrap();
+    let mut app = crate::common::app_with(plugin, std::time::Duration::from_millis(10));
+    let cast = bridge_cast();
+    let entities = spawn_cast(&mut app, &cast);
+    run_to(&mut app, 200);
+    let world = app.world().resource::<FootworkWorld>();
+    let steps = world.step_index();
+    let embed = together(bridge_params(), &cast, steps);
+    assert_eq!(world.digest(), embed.digest());
+    // They step on the planks, and through them on each other: the first does not walk as
+    // it would alone on the bridge.
+    let footsteps = &app.world().resource::<Received>().footsteps;
+    for e in &entities[..2] {
+        assert!(footsteps
+            .iter()
+            .any(|f| f.entity == *e && matches!(f.support, SupportBody::Plank(_))));
+    }
+    let alone = together(bridge_params(), &cast[..1], steps);
+    assert_ne!(world.frame(entities[0]).unwrap(), alone.frame(0).unwrap());
+    assert!(!app.world().get::<BipedState>(entities[0]).unwrap().fallen);
+    // The second one despawned: the bridge keeps what it did, the others go on as in
+    // footwork-embed's world with it removed at the same step.
+    app.world_mut().despawn(entities[1]);
+    run_to(&mut app, 350);
+    let world = app.world().resource::<FootworkWorld>();
+    let mut embed = together(bridge_params(), &cast, steps);
+    embed.remove_character(1).unwrap();
+    embed.step(world.step_index() - steps).unwrap();
+    assert_eq!(world.digest(), embed.digest());
+    assert_eq!(world.simulation().character_ids(), &[0, 2]);
 }
