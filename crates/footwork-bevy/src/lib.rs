@@ -1,8 +1,9 @@
 //! # footwork-bevy
 //!
-//! footwork's bipeds in a Bevy app. [`FootworkPlugin`] steps one footwork-embed
-//! `Simulation` per [`Biped`] entity in the fixed-timestep schedule (or the schedule it is
-//! given) at the world's time step, in the [`FootworkSystems`] sets:
+//! footwork's bipeds in a Bevy app. [`FootworkPlugin`] holds one footwork-embed
+//! `Simulation` ([`FootworkWorld`]) with a character per [`Biped`] entity, on one ground
+//! (and bridge and boxes, which they share), and steps it in the fixed-timestep schedule (or
+//! the schedule it is given) at the world's time step, in the [`FootworkSystems`] sets:
 //!
 //! - in: [`Biped`] (parameters, start), [`BipedCommand`] (stand, walk at a velocity, follow
 //!   a path, face a heading), [`PushBiped`] and [`PullBiped`] messages, the ground

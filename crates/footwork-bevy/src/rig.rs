@@ -1,8 +1,8 @@
 //! A user's character on a biped: the bones of a spawned glTF scene (entities with a `Name`
-//! and a `Transform` under the biped's entity, which is what Bevy's `SceneRoot` spawns)
-//! found by their names through footwork-anim's bone maps (Mixamo, Rigify, Unreal, VRM,
-//! footwork/CMU, or a bone map file), and their `Transform`s written from footwork's pose,
-//! retargeted, every frame.
+//! and a `Transform` under the biped's entity, which is what Bevy's `WorldAssetRoot`, 0.18's
+//! `SceneRoot`, spawns) found by their names through footwork-anim's bone maps (Mixamo,
+//! Rigify, Unreal, VRM, footwork/CMU, or a bone map file), and their `Transform`s written
+//! from footwork's pose, retargeted, every frame.
 //!
 //! The hierarchy is read as the glTF node tree it was spawned from (names and rest
 //! transforms as spawned) and handed to footwork-anim's glTF rig reader, so a rig bound

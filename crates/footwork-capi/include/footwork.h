@@ -644,6 +644,17 @@ enum FwStatus fw_world_add_character(struct FwWorld *world,
                                      uint32_t *out_id);
 
 /**
+ * Removes character `id` from the world: the others keep their ids and states, and step on
+ * as in a world that never held it (a bridge or box keeps what it did to them). Its id is
+ * not handed out again: a later call with it is `FW_STATUS_UNKNOWN_ID` ("character N was
+ * removed").
+ *
+ * # Safety
+ * `world` is a live handle.
+ */
+enum FwStatus fw_world_remove_character(struct FwWorld *world, uint32_t id);
+
+/**
  * Sets one parameter of character `id` by name (the names of [`fw_world_add_character`]),
  * checked against its range and with the others; mass and body kind stay as built. On
  * error nothing changes.
@@ -741,12 +752,27 @@ enum FwStatus fw_character_set_pull(struct FwWorld *world, uint32_t id, struct F
 enum FwStatus fw_world_step(struct FwWorld *world, uint64_t step_count);
 
 /**
- * Writes the number of characters (ids `0 .. count - 1`) to `out_count`.
+ * Writes the number of characters to `out_count` (their ids are `0 .. count - 1` until one
+ * is removed; [`fw_world_character_ids`] lists them).
  *
  * # Safety
  * `world` is a live handle; `out_count` writable.
  */
 enum FwStatus fw_world_character_count(struct FwWorld *world, size_t *out_count);
+
+/**
+ * Copies the characters' ids, in increasing order (the order of [`fw_world_frames`]), into
+ * `out` (`capacity` entries) and their count to `out_count`; a buffer too small gets only the
+ * count and `FW_STATUS_BUFFER_TOO_SMALL`.
+ *
+ * # Safety
+ * `world` is a live handle; `out` NULL (capacity 0) or writable for `capacity` ids;
+ * `out_count` writable.
+ */
+enum FwStatus fw_world_character_ids(struct FwWorld *world,
+                                     uint32_t *out,
+                                     size_t capacity,
+                                     size_t *out_count);
 
 /**
  * Writes the number of steps taken since time 0 to `out_steps`.

@@ -18,7 +18,8 @@ pub unsafe extern "C" fn fw_world_step(world: *mut FwWorld, step_count: u64) -> 
     unsafe { with_world(world, |w| Ok(w.sim.step(step_count)?)) }
 }
 
-/// Writes the number of characters (ids `0 .. count - 1`) to `out_count`.
+/// Writes the number of characters to `out_count` (their ids are `0 .. count - 1` until one
+/// is removed; [`fw_world_character_ids`] lists them).
 ///
 /// # Safety
 /// `world` is a live handle; `out_count` writable.
@@ -31,6 +32,30 @@ pub unsafe extern "C" fn fw_world_character_count(
     unsafe {
         with_world(world, |w| {
             write_out(out_count, w.sim.character_count(), "out_count")
+        })
+    }
+}
+
+/// Copies the characters' ids, in increasing order (the order of [`fw_world_frames`]), into
+/// `out` (`capacity` entries) and their count to `out_count`; a buffer too small gets only the
+/// count and `FW_STATUS_BUFFER_TOO_SMALL`.
+///
+/// # Safety
+/// `world` is a live handle; `out` NULL (capacity 0) or writable for `capacity` ids;
+/// `out_count` writable.
+#[no_mangle]
+pub unsafe extern "C" fn fw_world_character_ids(
+    world: *mut FwWorld,
+    out: *mut u32,
+    capacity: usize,
+    out_count: *mut usize,
+) -> FwStatus {
+    // SAFETY: the header's contract on the pointers.
+    unsafe {
+        with_world(world, |w| {
+            // (Ids fit in u32: fw_world_add_character hands out no more.)
+            let ids: Vec<u32> = w.sim.character_ids().iter().map(|&id| id as u32).collect();
+            write_all(&ids, out, capacity, out_count, "character ids")
         })
     }
 }
@@ -126,8 +151,8 @@ pub unsafe extern "C" fn fw_world_frames(
             let frames: Vec<FwCharacterFrame> = w
                 .sim
                 .frames()
-                .enumerate()
-                .map(|(id, f)| character_frame(&f, w.sim.goal_reached(id) == Ok(true)))
+                .zip(w.sim.character_ids())
+                .map(|(f, &id)| character_frame(&f, w.sim.goal_reached(id) == Ok(true)))
                 .collect();
             write_all(&frames, out, capacity, out_count, "frames")
         })

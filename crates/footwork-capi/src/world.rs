@@ -236,15 +236,28 @@ pub unsafe extern "C" fn fw_world_add_character(
                     angular_velocity_rps: dvec3(i.angular_velocity_rps),
                 },
             };
-            if w.sim.character_count() >= u32::MAX as usize {
+            if w.sim.next_character_id() >= u32::MAX as usize {
                 return Err(Failure::invalid(
-                    "the world holds the most characters ids can name",
+                    "the world has handed out the most character ids a u32 can name",
                 ));
             }
             let id = w.sim.add_character(params, init)?;
             write_out(out_id, id as u32, "out_id")
         })
     }
+}
+
+/// Removes character `id` from the world: the others keep their ids and states, and step on
+/// as in a world that never held it (a bridge or box keeps what it did to them). Its id is
+/// not handed out again: a later call with it is `FW_STATUS_UNKNOWN_ID` ("character N was
+/// removed").
+///
+/// # Safety
+/// `world` is a live handle.
+#[no_mangle]
+pub unsafe extern "C" fn fw_world_remove_character(world: *mut FwWorld, id: u32) -> FwStatus {
+    // SAFETY: the header's contract on `world`.
+    unsafe { with_world(world, |w| Ok(w.sim.remove_character(id_of(id))?)) }
 }
 
 /// Sets one parameter of character `id` by name (the names of [`fw_world_add_character`]),

@@ -572,3 +572,82 @@ fn parameters_by_name_are_a_scenario_files_for_the_same_names() {
     unsafe { fw_character_get_param(w.0, 0, c"leg.spring_damper.frequency_hz".as_ptr(), &mut f) };
     assert!((f - 3.0 / 0.9).abs() < 1e-12, "3 Hz scaled to the leg: {f}");
 }
+
+#[test]
+fn a_removed_character_leaves_the_others_their_ids_and_the_embedding_apis_bits() {
+    let w = World::new();
+    let mut ids = [0u32; 3];
+    for (k, id) in ids.iter_mut().enumerate() {
+        let mut init = FwCharacterInit {
+            position_x: 0.0,
+            position_z: 0.0,
+            heading_rad: 0.0,
+            leg_length_fraction: 0.0,
+            drop_height_m: 0.0,
+            velocity_mps: FwVec3::default(),
+            angular_velocity_rps: FwVec3::default(),
+        };
+        unsafe {
+            assert_eq!(fw_character_init_default(&mut init), FwStatus::Ok);
+            init.position_x = 2.0 * k as f64;
+            let s = fw_world_add_character(w.0, &init, null(), null(), 0, id);
+            assert_eq!(s, FwStatus::Ok, "{}", w.error());
+            assert_eq!(fw_character_walk_velocity(w.0, *id, 0.0, 1.0), FwStatus::Ok);
+        }
+    }
+    assert_eq!(ids, [0, 1, 2]);
+    // The same through the embedding API.
+    let mut sim = Simulation::new(footwork_embed::WorldParams::default()).unwrap();
+    for k in 0..3 {
+        let init = footwork_embed::CharacterInit {
+            position_xz: footwork_embed::glam::DVec2::new(2.0 * k as f64, 0.0),
+            ..footwork_embed::CharacterInit::default()
+        };
+        let id = sim
+            .add_character(footwork_embed::CharacterParams::default(), init)
+            .unwrap();
+        sim.walk_velocity(id, footwork_embed::glam::DVec2::new(0.0, 1.0))
+            .unwrap();
+    }
+    unsafe {
+        assert_eq!(fw_world_step(w.0, 80), FwStatus::Ok);
+        assert_eq!(fw_world_remove_character(w.0, 1), FwStatus::Ok);
+        assert_eq!(fw_world_step(w.0, 80), FwStatus::Ok);
+        // The removed id is refused, by name; the others answer to theirs.
+        assert_eq!(fw_character_stand(w.0, 1), FwStatus::UnknownId);
+        assert_eq!(w.error(), "character 1 was removed (ids are not reused)");
+        assert_eq!(fw_world_remove_character(w.0, 1), FwStatus::UnknownId);
+        let mut count = 0;
+        assert_eq!(fw_world_character_count(w.0, &mut count), FwStatus::Ok);
+        assert_eq!(count, 2);
+        let mut small = [0u32; 1];
+        assert_eq!(
+            fw_world_character_ids(w.0, small.as_mut_ptr(), 1, &mut count),
+            FwStatus::BufferTooSmall
+        );
+        assert_eq!((count, small[0]), (2, 0));
+        let mut listed = [9u32; 2];
+        assert_eq!(
+            fw_world_character_ids(w.0, listed.as_mut_ptr(), 2, &mut count),
+            FwStatus::Ok
+        );
+        assert_eq!(listed, [0, 2]);
+        // A new character gets a new id.
+        let mut id = 0;
+        let s = fw_world_add_character(w.0, null(), null(), null(), 0, &mut id);
+        assert_eq!(s, FwStatus::Ok, "{}", w.error());
+        assert_eq!(id, 3);
+    }
+    sim.step(80).unwrap();
+    sim.remove_character(1).unwrap();
+    sim.step(80).unwrap();
+    sim.add_character(
+        footwork_embed::CharacterParams::default(),
+        footwork_embed::CharacterInit::default(),
+    )
+    .unwrap();
+    assert_eq!(w.digest(), sim.digest());
+    let frames = w.frames();
+    assert_eq!(frames.len(), 3);
+    assert_eq!(dv(frames[1].com_m), sim.frame(2).unwrap().com_pos_world);
+}

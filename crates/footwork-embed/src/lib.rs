@@ -301,6 +301,11 @@ impl Simulation {
         &self.ids
     }
 
+    /// The id the next character added will get (ids are handed out once, in order).
+    pub fn next_character_id(&self) -> usize {
+        self.next_id
+    }
+
     /// The divergence that stopped the simulation, if it did.
     pub fn error(&self) -> Option<&EmbedError> {
         self.stopped.as_ref()
