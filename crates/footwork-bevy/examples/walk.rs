@@ -1,6 +1,6 @@
 //! Click on the ground to walk there, WASD to steer, space to push, C for a crowd of a
-//! hundred. The bipeds are drawn as footwork's mannequin with gizmos (their `BipedPose`);
-//! footsteps flash where they land.
+//! hundred. The bipeds are drawn as footwork's mannequin with gizmos (the plugin's
+//! `MannequinPlugin`, from their `BipedPose`); footsteps flash where they land.
 //!
 //! `cargo run --release -p footwork-bevy --features render --example walk` (needs a display).
 
@@ -23,18 +23,17 @@ const CROWD_SPACING_M: f32 = 1.2;
 /// How long a footstep mark stays, s.
 const FOOTSTEP_MARK_S: f32 = 0.6;
 
-/// footwork's f64 vector (its own glam) as Bevy's.
-fn to_bevy(v: footwork_bevy::footwork_embed::glam::DVec3) -> Vec3 {
-    Vec3::from_array(v.to_array().map(|x| x as f32))
-}
-
 /// Recent touchdowns: where and when.
 #[derive(Resource, Default)]
 struct Marks(Vec<(Vec3, f32)>);
 
 fn main() {
     App::new()
-        .add_plugins((DefaultPlugins, FootworkPlugin::new(FixedUpdate)))
+        .add_plugins((
+            DefaultPlugins,
+            FootworkPlugin::new(FixedUpdate),
+            footwork_bevy::MannequinPlugin,
+        ))
         .init_resource::<Marks>()
         .add_systems(Startup, setup)
         .add_systems(
@@ -49,7 +48,11 @@ fn setup(mut commands: Commands) {
         Camera3d::default(),
         Transform::from_xyz(0.0, 6.0, -9.0).looking_at(Vec3::new(0.0, 0.8, 2.0), Vec3::Y),
     ));
-    commands.spawn((Biped::at(Vec2::ZERO, 0.0, 0.9), Player));
+    commands.spawn((
+        Biped::at(Vec2::ZERO, 0.0, 0.9),
+        Player,
+        footwork_bevy::MannequinColor(css::GOLD.into()),
+    ));
 }
 
 /// WASD: walk at a velocity relative to the world (W is +Z).
@@ -177,38 +180,14 @@ fn mark_footsteps(
     }
 }
 
-/// The mannequins (bones as lines between footwork's joints), the ground and the marks.
-fn draw(
-    mut gizmos: Gizmos,
-    world: Res<FootworkWorld>,
-    bipeds: Query<(Entity, &BipedPose, &BipedState, Has<Player>)>,
-    marks: Res<Marks>,
-) {
+/// The ground and the footstep marks (the mannequins are `MannequinPlugin`'s).
+fn draw(mut gizmos: Gizmos, marks: Res<Marks>) {
     gizmos.grid(
         Isometry3d::from_rotation(Quat::from_rotation_x(std::f32::consts::FRAC_PI_2)),
         UVec2::splat(40),
         Vec2::splat(1.0),
         css::DARK_SLATE_GRAY,
     );
-    for (entity, pose, state, player) in &bipeds {
-        let Some(skeleton) = world
-            .character_id(entity)
-            .and_then(|id| world.simulation().skeleton(id).ok())
-        else {
-            continue;
-        };
-        let color = match (player, state.fallen) {
-            (_, true) => css::CRIMSON,
-            (true, false) => css::GOLD,
-            (false, false) => css::LIGHT_STEEL_BLUE,
-        };
-        for (j, joint) in pose.joints.iter().enumerate() {
-            if let Some(parent) = skeleton.parents()[j] {
-                let a = to_bevy(pose.joints[parent].translation_m);
-                gizmos.line(a, to_bevy(joint.translation_m), color);
-            }
-        }
-    }
     for (p, _) in &marks.0 {
         gizmos.circle(
             Isometry3d::new(

@@ -14,6 +14,9 @@
 //!   (interpolated, written before transform propagation), [`Footstep`] and [`BipedFault`]
 //!   messages.
 //!
+//! With the `render` feature, `MannequinPlugin` draws the bipeds that have no rig as
+//! footwork's mannequin with gizmos.
+//!
 //! Nothing panics on bad input: a value footwork refuses is a [`BipedFault`] naming the
 //! field, the value and the allowed range, and changes nothing.
 //!
@@ -38,6 +41,8 @@
 mod components;
 mod convert;
 mod ground;
+#[cfg(feature = "render")]
+mod mannequin;
 mod messages;
 mod plugin;
 mod rig;
@@ -52,6 +57,8 @@ pub use footwork_embed::{
 pub use ground::{
     terrain_of, Ground, GroundError, AXIS_ALIGNED_TOLERANCE_RAD, RESTING_TOLERANCE_M,
 };
+#[cfg(feature = "render")]
+pub use mannequin::{MannequinColor, MannequinPlugin, FALLEN_COLOR, STANDING_COLOR};
 pub use messages::{BipedFault, Footstep, FootworkError, PullBiped, PushBiped};
 pub use plugin::{FootworkPlugin, FootworkSystems};
 pub use rig::BipedRig;
