@@ -4,6 +4,8 @@
 
 mod common;
 mod faults;
+// Needs Bevy's glTF loader: `scripts/test-bevy.sh` runs it (feature `gltf-scene-test`).
+#[cfg(feature = "gltf-scene-test")]
 mod gltf_scene;
 mod ground;
 mod rig;
