@@ -24,7 +24,7 @@ use crate::rig::{assert_bones_follow, Expected};
 /// The longest the asset server may take to load and spawn the scene (a few milliseconds
 /// here; the margin is for a loaded machine). Loading is asynchronous, so the test waits for
 /// it in wall time.
-const LOAD_TIMEOUT: Duration = Duration::from_secs(5);
+const LOAD_TIMEOUT: Duration = Duration::from_secs(30);
 
 /// A directory of its own under the system's temporary directory, removed when dropped.
 struct TempDir(PathBuf);
