@@ -1,8 +1,9 @@
 //! # footwork-bevy
 //!
-//! footwork's bipeds in a Bevy app. [`FootworkPlugin`] steps one footwork-embed
-//! `Simulation` per [`Biped`] entity in the fixed-timestep schedule (or the schedule it is
-//! given) at the world's time step, in the [`FootworkSystems`] sets:
+//! footwork's bipeds in a Bevy app. [`FootworkPlugin`] holds one footwork-embed
+//! `Simulation` ([`FootworkWorld`]) with a character per [`Biped`] entity, on one ground
+//! (and bridge and boxes, which they share), and steps it in the fixed-timestep schedule (or
+//! the schedule it is given) at the world's time step, in the [`FootworkSystems`] sets:
 //!
 //! - in: [`Biped`] (parameters, start), [`BipedCommand`] (stand, walk at a velocity, follow
 //!   a path, face a heading), [`PushBiped`] and [`PullBiped`] messages, the ground
@@ -12,6 +13,9 @@
 //!   skeleton, interpolated), the entity's `Transform` and its rig's bone `Transform`s
 //!   (interpolated, written before transform propagation), [`Footstep`] and [`BipedFault`]
 //!   messages.
+//!
+//! With the `render` feature, `MannequinPlugin` draws the bipeds that have no rig as
+//! footwork's mannequin with gizmos.
 //!
 //! Nothing panics on bad input: a value footwork refuses is a [`BipedFault`] naming the
 //! field, the value and the allowed range, and changes nothing.
@@ -37,6 +41,8 @@
 mod components;
 mod convert;
 mod ground;
+#[cfg(feature = "render")]
+mod mannequin;
 mod messages;
 mod plugin;
 mod rig;
@@ -45,12 +51,14 @@ mod world;
 pub use components::{Biped, BipedCommand, BipedPose, BipedRejected, BipedState};
 pub use footwork_embed;
 pub use footwork_embed::{
-    CharacterFrame, CharacterInit, CharacterParams, FootstepKind, Gait, GaitPhase, Side,
-    SupportBody, WorldParams,
+    BridgeParams, CharacterFrame, CharacterInit, CharacterParams, FootstepKind, Gait, GaitPhase,
+    Side, SupportBody, WorldParams,
 };
 pub use ground::{
     terrain_of, Ground, GroundError, AXIS_ALIGNED_TOLERANCE_RAD, RESTING_TOLERANCE_M,
 };
+#[cfg(feature = "render")]
+pub use mannequin::{MannequinColor, MannequinPlugin, FALLEN_COLOR, STANDING_COLOR};
 pub use messages::{BipedFault, Footstep, FootworkError, PullBiped, PushBiped};
 pub use plugin::{FootworkPlugin, FootworkSystems};
 pub use rig::BipedRig;
@@ -61,7 +69,7 @@ pub mod prelude {
     pub use crate::{
         Biped, BipedCommand, BipedFault, BipedPose, BipedRejected, BipedRig, BipedState, Footstep,
         FootstepKind, FootworkError, FootworkPlugin, FootworkSystems, FootworkWorld, Gait,
-        GaitPhase, Ground, GroundError, PullBiped, PushBiped, Side,
+        GaitPhase, Ground, GroundError, PullBiped, PushBiped, Side, SupportBody,
     };
 }
 
