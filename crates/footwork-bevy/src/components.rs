@@ -5,8 +5,8 @@ use bevy::math::{Vec2, Vec3};
 use bevy::prelude::{Component, Transform};
 use footwork_embed::glam::{DVec2, DVec3};
 use footwork_embed::{
-    CharacterFrame, CharacterInit, CharacterParams, Command, FootContact, Gait, GaitPhase,
-    JointTransform, DEFAULT_GOAL_RADIUS_M,
+    CharacterFrame, CharacterInit, CharacterParams, Command, Controller, FootContact, Gait,
+    GaitPhase, JointTransform, DEFAULT_GOAL_RADIUS_M,
 };
 
 use crate::FootworkError;
@@ -15,8 +15,10 @@ use crate::FootworkError;
 /// added at the next step of the plugin's schedule (or, with a [`BipedRig`](crate::BipedRig),
 /// once the rig's bones are found); despawning the entity or removing this component
 /// removes it. Changing `params` later replaces the character's parameters (its state
-/// kept); changing `init` has no effect once it exists.
-#[derive(Component, Debug, Clone, PartialEq, Default)]
+/// kept); changing `init` has no effect once it exists. A knocked-down biped gets up
+/// (`params.get_up`, on by default for a game's bipeds as for every footwork host:
+/// [`HOST_GET_UP`](footwork_embed::params::HOST_GET_UP)).
+#[derive(Component, Debug, Clone, PartialEq)]
 #[require(Transform, BipedCommand)]
 pub struct Biped {
     /// The character's parameters (mass, leg, feet, gains; see footwork-core).
@@ -25,12 +27,28 @@ pub struct Biped {
     pub init: CharacterInit,
 }
 
+impl Default for Biped {
+    /// The default character (1 m legs) at the origin, getting up after a fall.
+    fn default() -> Self {
+        Self {
+            params: CharacterParams {
+                get_up: footwork_embed::params::HOST_GET_UP,
+                ..CharacterParams::default()
+            },
+            init: CharacterInit::default(),
+        }
+    }
+}
+
 impl Biped {
     /// A biped of leg rest length `leg_rest_length_m` (the other parameters scaled to it, as
     /// footwork's scenario files do) standing at ground point (`x`, `z`) facing `heading_rad`.
     pub fn at(position_xz_m: Vec2, heading_rad: f32, leg_rest_length_m: f32) -> Self {
         Self {
-            params: CharacterParams::for_leg_length(f64::from(leg_rest_length_m)),
+            params: CharacterParams {
+                get_up: footwork_embed::params::HOST_GET_UP,
+                ..CharacterParams::for_leg_length(f64::from(leg_rest_length_m))
+            },
             init: CharacterInit {
                 position_xz: DVec2::new(f64::from(position_xz_m.x), f64::from(position_xz_m.y)),
                 heading_rad: f64::from(heading_rad),
@@ -115,8 +133,13 @@ pub struct BipedState {
     pub gait: Gait,
     /// Double support, a step of one foot, or flight.
     pub phase: GaitPhase,
-    /// It has fallen (it stays down; commands are kept but have no effect).
+    /// It has fallen at least once (the first fall's time is `frame.fall_time_s`; with
+    /// `get_up` it may be up again: `controller` says where it is now).
     pub fallen: bool,
+    /// The gait controller's state: walking, running, falling (its kind), lying (how) or
+    /// getting up (its stage); its progress through a fall or get-up stage is
+    /// `frame.controller.phase`.
+    pub controller: Controller,
     /// The world stopped for good (a character's state diverged, and footwork-embed stops
     /// the whole simulation then; see the [`BipedFault`](crate::BipedFault) message sent to
     /// every biped).
@@ -134,6 +157,7 @@ impl BipedState {
             gait: frame.gait,
             phase: frame.phase,
             fallen: frame.fall_time_s.is_some(),
+            controller: frame.controller.state,
             stopped,
             step_index,
             frame,

@@ -20,14 +20,14 @@ impl Plugin for MannequinPlugin {
     }
 }
 
-/// The colour of a biped's mannequin while it is up (a fallen one is drawn in
+/// The colour of a biped's mannequin while it is up (one that is down is drawn in
 /// [`FALLEN_COLOR`]); without it, [`STANDING_COLOR`].
 #[derive(Component, Debug, Clone, Copy, PartialEq)]
 pub struct MannequinColor(pub Color);
 
 /// A mannequin's colour without [`MannequinColor`].
 pub const STANDING_COLOR: Color = Color::Srgba(css::LIGHT_STEEL_BLUE);
-/// A fallen biped's mannequin colour.
+/// The mannequin colour of a biped that is down (falling, lying or getting up).
 pub const FALLEN_COLOR: Color = Color::Srgba(css::CRIMSON);
 
 /// footwork's f64 vector as Bevy's.
@@ -47,7 +47,7 @@ fn draw_mannequins(
         else {
             continue;
         };
-        let color = match (state.fallen, color) {
+        let color = match (state.controller.is_down(), color) {
             (true, _) => FALLEN_COLOR,
             (false, Some(c)) => c.0,
             (false, None) => STANDING_COLOR,

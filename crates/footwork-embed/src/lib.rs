@@ -54,9 +54,10 @@ use std::fmt;
 pub use footwork_anim::{JointTransform, Pose, PoseError, PoseStyle, Skeleton, SkeletonError};
 pub use footwork_core::glam;
 pub use footwork_core::{
-    BridgeParams, CharacterFrame, CharacterInit, CharacterParams, Command, FootContact, FootFrame,
-    FootstepEvent, FootstepKind, Gait, GaitPhase, LegModel, ParamError, Pull, Push, Side, SimError,
-    SupportBody, Terrain, TerrainPiece, World, WorldParams,
+    BridgeParams, CharacterFrame, CharacterInit, CharacterParams, Command, Controller,
+    ControllerFrame, FootContact, FootFrame, FootstepEvent, FootstepKind, Gait, GaitPhase,
+    LegModel, ParamError, Pull, Push, Side, SimError, SupportBody, Terrain, TerrainPiece, World,
+    WorldParams,
 };
 pub use footwork_scenes::{
     builtin_names, builtin_text, CommandSchedule, Scenario, ScenarioError, Scene, TimedCommand,

@@ -5,7 +5,7 @@
 
 use bevy::prelude::*;
 use footwork_bevy::footwork_embed::glam::{DVec2, DVec3};
-use footwork_bevy::footwork_embed::{Command, Simulation};
+use footwork_bevy::footwork_embed::{Command, Controller, Simulation};
 use footwork_bevy::prelude::*;
 use footwork_bevy::{CharacterInit, CharacterParams, WorldParams};
 
@@ -247,30 +247,52 @@ fn despawning_an_entity_removes_its_character_and_leaves_the_others_as_they_were
     assert_eq!(world.character_id(entities[2]), Some(3));
 }
 
-#[test]
-fn commands_to_a_fallen_character_are_accepted_and_change_nothing_as_in_footwork_embed() {
-    let mut app = app();
-    let biped = Biped::default();
+/// A 0.3 s shove of 2 kN at the CoM (600 N s: ~8 m/s on its ~75 kg), beyond what stepping
+/// recovers.
+const SHOVE: (Vec3, f32) = (Vec3::new(2000.0, 0.0, 0.0), 0.3);
+
+/// Spawns `biped` standing, shoves it down at step 20, runs to step 400 and returns the
+/// entity and the step of the shove.
+fn shoved_down(app: &mut App, biped: &Biped) -> (Entity, u64) {
     let e = app
         .world_mut()
         .spawn((biped.clone(), BipedCommand::Stand))
         .id();
-    run_to(&mut app, 20);
-    let push_at = steps_of(&app, e);
-    // A 0.3 s shove of 2 kN at the CoM (600 N s: ~8 m/s on its ~75 kg), beyond what
-    // stepping recovers.
-    let (force, duration) = (Vec3::new(2000.0, 0.0, 0.0), 0.3f32);
+    run_to(app, 20);
+    let push_at = steps_of(app, e);
     app.world_mut().write_message(PushBiped {
         entity: e,
-        force_n: force,
-        duration_s: duration,
+        force_n: SHOVE.0,
+        duration_s: SHOVE.1,
         point_body_m: Vec3::ZERO,
     });
-    run_to(&mut app, 400);
+    run_to(app, 400);
     assert!(
         app.world().get::<BipedState>(e).unwrap().fallen,
         "the shove did not fell it"
     );
+    (e, push_at)
+}
+
+/// footwork-embed's world of `biped` shoved at `push_at`, told to walk at `command_at` and
+/// stepped to `total`.
+fn shoved_reference(biped: &Biped, push_at: u64, command_at: u64, total: u64) -> Simulation {
+    let mut sim = reference(biped, &BipedCommand::Stand, push_at);
+    sim.push(0, fw(SHOVE.0), f64::from(SHOVE.1), DVec3::ZERO)
+        .unwrap();
+    sim.step(command_at - push_at).unwrap();
+    assert!(sim.walk_velocity(0, DVec2::new(0.0, 1.0)).is_ok());
+    sim.step(total - command_at).unwrap();
+    sim
+}
+
+#[test]
+fn commands_to_a_fallen_character_are_accepted_and_change_nothing_as_in_footwork_embed() {
+    let mut app = app();
+    // `get_up` off: it stays down.
+    let mut biped = Biped::default();
+    biped.params.get_up = false;
+    let (e, push_at) = shoved_down(&mut app, &biped);
     let command_at = steps_of(&app, e);
     let walk = BipedCommand::Walk {
         velocity_xz_mps: Vec2::new(0.0, 1.0),
@@ -279,21 +301,60 @@ fn commands_to_a_fallen_character_are_accepted_and_change_nothing_as_in_footwork
     run_to(&mut app, 500);
     let state = app.world().get::<BipedState>(e).unwrap();
     assert!(state.fallen && !state.stopped);
+    assert!(state.controller.is_down(), "{:?}", state.controller);
     assert!(app.world().resource::<Received>().faults.is_empty());
     let total = steps_of(&app, e);
-    let mut sim = reference(&biped, &BipedCommand::Stand, push_at);
-    sim.push(0, fw(force), f64::from(duration), DVec3::ZERO)
-        .unwrap();
-    sim.step(command_at - push_at).unwrap();
-    assert!(sim.walk_velocity(0, DVec2::new(0.0, 1.0)).is_ok());
-    sim.step(total - command_at).unwrap();
+    let sim = shoved_reference(&biped, push_at, command_at, total);
     let world = app.world().resource::<FootworkWorld>();
     assert_eq!(world.digest(), sim.digest());
-    // Standing still on the ground: the command moved nothing.
+    // Lying still on the ground: the command moved nothing.
     assert!(
         state.com_velocity_mps().length() < 0.05,
         "{}",
         state.com_velocity_mps()
+    );
+}
+
+#[test]
+fn a_knocked_down_biped_gets_up_by_default_and_walks_on_its_command() {
+    let mut app = app();
+    // A game's biped gets up (footwork's host default).
+    let biped = Biped::default();
+    assert!(biped.params.get_up);
+    let (e, push_at) = shoved_down(&mut app, &biped);
+    let command_at = steps_of(&app, e);
+    app.world_mut().entity_mut(e).insert(BipedCommand::Walk {
+        velocity_xz_mps: Vec2::new(0.0, 1.0),
+    });
+    // Down, then getting up, then walking: every state seen in order, once.
+    let mut seen: Vec<&'static str> = Vec::new();
+    for step in 401..=1200 {
+        run_to(&mut app, step);
+        let name = match app.world().get::<BipedState>(e).unwrap().controller {
+            Controller::Falling { .. } => "falling",
+            Controller::Lying { .. } => "lying",
+            Controller::GettingUp { .. } => "getting up",
+            Controller::Walking | Controller::Running => "up",
+        };
+        if seen.last() != Some(&name) {
+            seen.push(name);
+        }
+    }
+    assert_eq!(seen.last(), Some(&"up"), "{seen:?}");
+    assert!(seen.contains(&"getting up"), "{seen:?}");
+    let state = app.world().get::<BipedState>(e).unwrap();
+    assert!(state.fallen && !state.stopped);
+    // Walking on the command again (1 m/s along +z).
+    assert!(
+        state.com_velocity_mps().z > 0.5,
+        "{}",
+        state.com_velocity_mps()
+    );
+    let total = steps_of(&app, e);
+    let sim = shoved_reference(&biped, push_at, command_at, total);
+    assert_eq!(
+        app.world().resource::<FootworkWorld>().digest(),
+        sim.digest()
     );
 }
 
