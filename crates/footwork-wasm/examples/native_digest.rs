@@ -1,6 +1,8 @@
 //! Prints, for every built-in scenario (or those named on the command line), the step index
 //! and trajectory digest (`footwork_core::world_digest`) of the last frame of the scenario's
-//! native run, as the CLI runs it (`footwork_scenes::run_scene`):
+//! native run by the CLI's runner (`footwork_scenes::run_scene`), with the viewer's defaults
+//! (`footwork_wasm::viewer_defaults`: `get_up` on where the scenario does not set it), as the
+//! viewer builds it:
 //!
 //! ```text
 //! NAME STEP DIGEST
@@ -10,6 +12,7 @@
 
 use footwork_core::{world_digest, World};
 use footwork_scenes::{builtin, builtin_names, run_scene, Observer};
+use footwork_wasm::viewer_defaults;
 
 /// Keeps the (step index, digest) of the last frame it was shown.
 struct LastDigest(u64, u64);
@@ -29,7 +32,10 @@ fn main() {
         args
     };
     for name in names {
-        let scene = match builtin(&name).and_then(|s| s.build()) {
+        let scene = match builtin(&name).and_then(|mut s| {
+            viewer_defaults(&mut s);
+            s.build()
+        }) {
             Ok(s) => s,
             Err(e) => {
                 eprintln!("{name}: {e}");

@@ -17,7 +17,6 @@
 use std::cell::RefCell;
 
 use footwork_core::glam::DVec3;
-use footwork_embed::{EmbedError, Simulation};
 
 use crate::{Sim, LAYOUT_VERSION};
 
@@ -79,15 +78,15 @@ fn status(r: Option<Result<(), String>>) -> i32 {
 
 /// Registers a simulation built from the input text by `make`; 0 with the message in the
 /// text buffer when the text is not UTF-8 or the scenario does not build.
-fn build(len: u32, what: &str, make: impl FnOnce(&str) -> Result<Simulation, EmbedError>) -> u32 {
+fn build(len: u32, what: &str, make: impl FnOnce(&str) -> Result<Sim, String>) -> u32 {
     let Some(text) = input_string(len) else {
         set_text(&format!("{what} is not UTF-8"));
         return 0;
     };
     match make(&text) {
-        Ok(sim) => register(Sim::new(sim)),
+        Ok(sim) => register(sim),
         Err(e) => {
-            set_text(&e.to_string());
+            set_text(&e);
             0
         }
     }
@@ -133,18 +132,18 @@ pub extern "C" fn ff_builtin_names() -> u32 {
     set_text(&footwork_embed::builtin_names().join("\n"))
 }
 
-/// Builds the built-in scenario named by the first `len` input bytes; 0 on error.
+/// Builds the built-in scenario named by the first `len` input bytes with the viewer's
+/// defaults (`crate::viewer_defaults`); 0 on error.
 #[no_mangle]
 pub extern "C" fn ff_new_builtin(len: u32) -> u32 {
-    build(len, "scenario name", Simulation::from_builtin)
+    build(len, "scenario name", Sim::builtin)
 }
 
-/// Builds a scenario from the TOML text in the first `len` input bytes; 0 on error.
+/// Builds a scenario from the TOML text in the first `len` input bytes with the viewer's
+/// defaults (`crate::viewer_defaults`); 0 on error.
 #[no_mangle]
 pub extern "C" fn ff_new_toml(len: u32) -> u32 {
-    build(len, "scenario text", |text| {
-        Simulation::from_toml(text, "viewer.toml")
-    })
+    build(len, "scenario text", |text| Sim::from_toml(text, "viewer.toml"))
 }
 
 /// Frees a simulation (its handle may be reused).

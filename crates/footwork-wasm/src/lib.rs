@@ -11,19 +11,21 @@
 //!
 //! The simulation is `footwork_embed::Simulation`, the embedding API the C library and the
 //! Python package wrap too (one command schedule, one goal radius, one pose path: the scenes
-//! runner's), with nothing added: the trajectory digest ([`footwork_core::world_digest`])
-//! after N steps is the same here, in the browser, and in the native CLI (tested by
-//! `scripts/test-viewer.sh`).
+//! runner's), with one thing added: the viewer's default of the `get_up` parameter
+//! ([`viewer_defaults`], on, as for every host; a scenario that sets it keeps its value).
+//! Otherwise the trajectory digest ([`footwork_core::world_digest`]) after N steps is the
+//! same here, in the browser, and in the native scenes runner given the same defaults
+//! (tested by `scripts/test-viewer.sh`).
 
 pub mod ffi;
 
 use footwork_core::glam::{DVec2, DVec3};
 use footwork_core::{TerrainPiece, World};
 use footwork_embed::{codes, LegKind, Simulation};
-use footwork_scenes::Scene;
+use footwork_scenes::{Scenario, Scene};
 
 /// Version of the buffer layouts below; bump on any change.
-pub const LAYOUT_VERSION: u32 = 5;
+pub const LAYOUT_VERSION: u32 = 6;
 
 /// Length of the state header: time, step index, counts, dt.
 pub const STATE_HEADER: usize = 8;
@@ -31,7 +33,8 @@ pub const STATE_HEADER: usize = 8;
 /// z, w), angular velocity (3), two feet, phase (`footwork_embed::codes::PHASE`), heading,
 /// leg rest length, steps, slips, fall time (-1: upright), planned foothold (3) and its
 /// validity, desired velocity (3), goal reached, the rope ([`ROPE_OFFSET`]), the gait
-/// ([`GAIT_OFFSET`]), the swing foot ([`SWING_FOOT_OFFSET`]); zero-padded. Every code is
+/// ([`GAIT_OFFSET`]), the swing foot ([`SWING_FOOT_OFFSET`]), the controller's state
+/// ([`CONTROLLER_OFFSET`]); zero-padded. Every code is
 /// `footwork_embed::codes`' (the tables `ff_codes` writes and `viewer/src/codes.ts` holds).
 pub const CHAR_STRIDE: usize = 72;
 /// Offset of the left foot inside a character record (the right one follows at +FOOT_STRIDE).
@@ -55,7 +58,15 @@ pub const GAIT_OFFSET: usize = ROPE_OFFSET + ROPE_LEN;
 /// Offset of the swing foot inside a character record: the foot that steps while the phase
 /// is stepping (`codes::FOOT`), else `codes::NO_FOOT`.
 pub const SWING_FOOT_OFFSET: usize = GAIT_OFFSET + 1;
-const _: () = assert!(SWING_FOOT_OFFSET < CHAR_STRIDE);
+/// Offset of the gait controller's state inside a character record ([`CONTROLLER_LEN`]
+/// values, `footwork_core::ControllerFrame`): the state (`codes::STATE`: walking, running,
+/// falling, lying, getting up), its detail (`codes::state_detail`: the fall's kind, the lying
+/// pose or the get-up's stage; `codes::NO_DETAIL` walking or running) and its phase (progress
+/// through the fall, the lying or the stage, 0 to 1; 0 walking or running).
+pub const CONTROLLER_OFFSET: usize = SWING_FOOT_OFFSET + 1;
+/// f64 values of the controller's state inside a character record.
+pub const CONTROLLER_LEN: usize = 3;
+const _: () = assert!(CONTROLLER_OFFSET + CONTROLLER_LEN <= CHAR_STRIDE);
 /// f64 values per plank in the state buffer: position (3), orientation quaternion (x, y, z, w).
 pub const PLANK_STRIDE: usize = 7;
 /// f64 values per box in the state buffer: bottom-centre position (3), half extents (3).
@@ -132,6 +143,20 @@ pub fn codes_json() -> String {
     format!("{{{}}}", tables.join(", "))
 }
 
+/// The viewer's defaults on a scenario before it is built: every character the scenario
+/// does not set `get_up` for gets up after a fall (`footwork_embed::params::HOST_GET_UP`, the
+/// default of every host), so that a character the user pushes over gets back into play. A
+/// scenario file's own default stays off, so that a study of falls counts them down; a file
+/// that sets `get_up` keeps its value here too. Every scenario the viewer builds passes here
+/// ([`Sim::builtin`], [`Sim::from_toml`], [`Sim::builtin_with_rig`]).
+pub fn viewer_defaults(scenario: &mut Scenario) {
+    for c in scenario.file.characters.get_mut().iter_mut() {
+        if c.get_up.is_none() {
+            c.get_up = Some(toml::Spanned::new(0..0, footwork_embed::params::HOST_GET_UP));
+        }
+    }
+}
+
 fn push3(buf: &mut Vec<f64>, v: DVec3) {
     buf.extend_from_slice(&[v.x, v.y, v.z]);
 }
@@ -151,9 +176,27 @@ impl Sim {
     }
 
     /// A built scene of a scenario: its world, stepped with its timed commands
-    /// applied as `footwork_scenes::run_scene` applies them.
+    /// applied as `footwork_scenes::run_scene` applies them (no [`viewer_defaults`]).
     pub fn from_scene(scene: Scene) -> Self {
         Self::new(Simulation::from_scene(scene))
+    }
+
+    /// A parsed scenario with the [`viewer_defaults`], built at time 0.
+    pub fn from_scenario(mut scenario: Scenario) -> Result<Self, String> {
+        viewer_defaults(&mut scenario);
+        let sim = Simulation::from_scenario(&scenario).map_err(|e| e.to_string())?;
+        Ok(Self::new(sim))
+    }
+
+    /// The built-in scenario `name` as the viewer runs it ([`viewer_defaults`]).
+    pub fn builtin(name: &str) -> Result<Self, String> {
+        Self::from_scenario(footwork_scenes::builtin(name).map_err(|e| e.to_string())?)
+    }
+
+    /// A scenario from its TOML text as the viewer runs it ([`viewer_defaults`]);
+    /// `source_name` names it in errors.
+    pub fn from_toml(text: &str, source_name: &str) -> Result<Self, String> {
+        Self::from_scenario(footwork_scenes::parse(text, source_name).map_err(|e| e.to_string())?)
     }
 
     /// The world (read-only).
@@ -262,6 +305,10 @@ impl Sim {
             b.push(code(codes::gait(f.gait)));
             debug_assert_eq!(b.len(), start + SWING_FOOT_OFFSET);
             b.push(code(codes::swing_foot(f.phase)));
+            debug_assert_eq!(b.len(), start + CONTROLLER_OFFSET);
+            b.push(code(codes::state(f.controller.state)));
+            b.push(code(codes::state_detail(f.controller.state)));
+            b.push(f.controller.phase);
             debug_assert!(b.len() <= start + CHAR_STRIDE);
             b.resize(start + CHAR_STRIDE, 0.0);
         }
@@ -579,6 +626,7 @@ impl Sim {
             c.hip_half_width_m = size(m.hip_half_width_m());
             c.foot_length_m = size(m.foot_length_m());
         }
+        viewer_defaults(&mut scenario);
         let mut sim = Simulation::from_scenario(&scenario).map_err(|e| e.to_string())?;
         for id in 0..sim.world().character_count() {
             sim.bind_rig(id, target.clone())

@@ -275,3 +275,90 @@ fn switching_to_the_spring_leg_gives_its_defaults_for_the_characters_leg() {
     assert_eq!(p[0], 1.0);
     assert!((p[2] - 5.0 / 0.9).abs() < 1e-12, "knee bias {}", p[2]);
 }
+
+/// Whether character 0 of `sim` gets up after a fall.
+fn gets_up(sim: &Sim) -> bool {
+    sim.world().character(0).unwrap().params.get_up
+}
+
+#[test]
+fn the_viewer_gets_up_by_default_and_a_scenario_that_sets_get_up_keeps_it() {
+    // The scenes runner's scene: a scenario file's default, off.
+    assert!(!gets_up(&Sim::from_scene(
+        builtin("stand").unwrap().build().unwrap()
+    )));
+    // The viewer's: on.
+    assert!(gets_up(&Sim::builtin("stand").unwrap()));
+    let text = |get_up: &str| {
+        format!(
+            "schema_version = 1\nname = \"t\"\nduration_s = 1.0\n[[characters]]\n{get_up}\n"
+        )
+    };
+    assert!(gets_up(&Sim::from_toml(&text(""), "t.toml").unwrap()));
+    assert!(!gets_up(
+        &Sim::from_toml(&text("get_up = false"), "t.toml").unwrap()
+    ));
+    let e = Sim::from_toml(&text("get_up = 2"), "t.toml").unwrap_err();
+    assert!(e.contains("t.toml") && e.contains("get_up"), "{e}");
+}
+
+#[test]
+fn the_viewer_runs_every_builtin_as_the_scenes_runner_with_its_defaults() {
+    for name in builtin_names() {
+        let mut scenario = builtin(name).unwrap();
+        footwork_wasm::viewer_defaults(&mut scenario);
+        let mut frames = Frames(Vec::new());
+        run_scene(scenario.build().unwrap(), &mut frames);
+        let mut sim = Sim::builtin(name).unwrap();
+        let (step, digest) = *frames.0.last().unwrap();
+        sim.step(step as u32);
+        assert_eq!(sim.world().step_index(), step, "{name}: {:?}", sim.error());
+        assert_eq!(sim.digest(), digest, "{name}: digest differs at step {step}");
+    }
+}
+
+/// The controller record of character 0 in the state buffer: state, detail, phase.
+fn controller_record(sim: &mut Sim) -> (i32, i32, f64) {
+    use footwork_wasm::CONTROLLER_OFFSET;
+    let b = sim.write_state();
+    let o = STATE_HEADER + CONTROLLER_OFFSET;
+    (b[o] as i32, b[o + 1] as i32, b[o + 2])
+}
+
+#[test]
+fn a_character_pushed_over_in_the_viewer_falls_lies_gets_up_and_stands() {
+    use footwork_embed::codes;
+    // 300 N s forward on 70 kg while standing (issue 22's push): far past a recovery step.
+    let mut sim = Sim::builtin("stand").unwrap();
+    sim.step(100);
+    sim.push(0, DVec3::new(0.0, 0.0, 3000.0), 0.1, DVec3::ZERO)
+        .unwrap();
+    let mut states = Vec::new();
+    for _ in 0..1500 {
+        sim.step(1);
+        let f = sim.world().frame(0).unwrap();
+        let (state, detail, phase) = controller_record(&mut sim);
+        assert_eq!(state, codes::state(f.controller.state));
+        assert_eq!(detail, codes::state_detail(f.controller.state));
+        assert_eq!(phase, f.controller.phase);
+        assert!((0.0..=1.0).contains(&phase), "phase {phase}");
+        if matches!(state, codes::STATE_WALKING | codes::STATE_RUNNING) {
+            assert_eq!(detail, codes::NO_DETAIL);
+        }
+        if states.last() != Some(&state) {
+            states.push(state);
+        }
+    }
+    assert_eq!(
+        states,
+        vec![
+            codes::STATE_WALKING,
+            codes::STATE_FALLING,
+            codes::STATE_LYING,
+            codes::STATE_GETTING_UP,
+            codes::STATE_WALKING
+        ],
+        "{:?}",
+        sim.error()
+    );
+}
