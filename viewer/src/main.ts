@@ -7,6 +7,7 @@ import {
   Footwork,
   Sim,
   type CharacterState,
+  type ControllerState,
   type Phase,
   type WorldState,
   type CharacterParams,
@@ -24,9 +25,10 @@ import { SpeedPlot } from "./plot";
 
 /** Largest number of fixed steps per rendered frame (beyond it the simulation slows down). */
 const MAX_STEPS_PER_FRAME = 25;
-/** Impulse per metre of drag, N s / m, and its cap, N s. */
-const DRAG_IMPULSE_PER_M = 60;
-const MAX_DRAG_IMPULSE = 140;
+/** Impulse per metre of drag, N s / m, and its cap, N s: a short drag is a push the character
+ * steps out of, a long one (past about 300 N s on 70 kg) knocks it down, and it gets up. */
+const DRAG_IMPULSE_PER_M = 100;
+const MAX_DRAG_IMPULSE = 400;
 /** Pushes act over this long, s. */
 const PUSH_DURATION = 0.1;
 /** Speed the speed control starts at, m/s (a walk); the control reaches the selected
@@ -50,6 +52,8 @@ interface DebugCharacter {
   gait: Gait;
   /** The commanded (desired) horizontal velocity, m/s. */
   desiredVel: Vec3;
+  /** The gait controller's state, its detail and phase. */
+  controller: ControllerState;
 }
 
 /** What the read-only debug hook `window.footwork` returns. */
@@ -61,6 +65,8 @@ interface DebugState {
   error: string | null;
   touchdowns: number;
   pushes: number;
+  /** The impulse of the last push the viewer gave, N s (0: none yet). */
+  lastPushImpulse: number;
   timeScale: number;
   /** Characters drawn with the skinned body. */
   skinned: number;
@@ -183,6 +189,7 @@ class App {
   private selected = 0;
   private touchdowns = 0;
   private pushes = 0;
+  private lastPushImpulse = 0;
   private error: string | null = null;
   private keys = new Set<string>();
   private keyDriven = false;
@@ -274,6 +281,7 @@ class App {
     this.acc = 0;
     this.touchdowns = 0;
     this.pushes = 0;
+    this.lastPushImpulse = 0;
     this.error = null;
     this.selected = 0;
     this.keyDriven = false;
@@ -466,6 +474,7 @@ class App {
       this.pushes++;
       const d = new THREE.Vector3(...force);
       const impulse = d.length() * PUSH_DURATION;
+      this.lastPushImpulse = impulse;
       this.lastPush = { id, dir: d.normalize(), length: 0.3 + impulse / DRAG_IMPULSE_PER_M, until: performance.now() + 700 };
     });
   }
@@ -702,6 +711,7 @@ class App {
     $("r-falls").textContent = `${falls} of ${this.cur.characters.length}`;
     $("r-phase").textContent = c ? phaseText(c) : "-";
     $("r-gait").textContent = c ? c.gait : "-";
+    $("r-state").textContent = c ? stateText(c.controller) : "-";
   }
 
   private resize(): void {
@@ -837,6 +847,7 @@ class App {
       error: this.error,
       touchdowns: this.touchdowns,
       pushes: this.pushes,
+      lastPushImpulse: this.lastPushImpulse,
       timeScale: this.timeScale,
       skinned: this.views.filter((v) => v.hasSkinnedBody()).length,
       params: this.cur.characters.length > 0 ? this.sim.params(this.selected) : null,
@@ -853,6 +864,7 @@ class App {
         swingFoot: c.swingFoot,
         gait: c.gait,
         desiredVel: [...c.desiredVel] as Vec3,
+        controller: { ...c.controller },
       })),
       boxes: this.cur.boxes.map((b) => ({ pos: [...b.pos] as Vec3, halfExtents: [...b.halfExtents] as Vec3 })),
     };
@@ -944,6 +956,16 @@ main().catch((e: unknown) => {
 /** An error's message. */
 function errorText(e: unknown): string {
   return e instanceof Error ? e.message : String(e);
+}
+
+/** The readout's state: the controller's state with its detail ("falling forward", "lying
+ * face down", "getting up: push up") and, while down, its phase (progress through the fall,
+ * the lying or the get-up stage). */
+function stateText(c: ControllerState): string {
+  const words = (s: string): string => s.replace(/_/g, " ");
+  if (c.detail === null) return words(c.state);
+  const sep = c.state === "getting_up" ? ": " : " ";
+  return `${words(c.state)}${sep}${words(c.detail)} (phase ${c.phase.toFixed(2)})`;
 }
 
 /** The readout's phase: a step whose foot is still down is the double support that starts a

@@ -1,13 +1,14 @@
 // The footwork core compiled to WebAssembly, behind the plain C ABI of crates/footwork-wasm.
 // This file mirrors the buffer layouts of crates/footwork-wasm/src/lib.rs (LAYOUT_VERSION)
 // and is used by the viewer in the browser and by the digest test under Node. The codes in the
-// buffers (phase, foot, gait, contact, support, event kind) are footwork_embed::codes', in
-// ./codes.ts (generated; checked against the module's own table when it loads).
+// buffers (phase, foot, gait, contact, support, event kind, controller state and its detail)
+// are footwork_embed::codes', in ./codes.ts (generated; checked against the module's own
+// table when it loads).
 
 import { CODES } from "./codes";
 
 export { CODES };
-export const LAYOUT_VERSION = 5;
+export const LAYOUT_VERSION = 6;
 const STATE_HEADER = 8;
 const CHAR_STRIDE = 72;
 const FOOT_OFFSET = 13;
@@ -16,6 +17,7 @@ const ROPE_OFFSET = FOOT_OFFSET + 2 * FOOT_STRIDE + 14;
 const ROPE_LEN = 6;
 const GAIT_OFFSET = ROPE_OFFSET + ROPE_LEN;
 const SWING_FOOT_OFFSET = GAIT_OFFSET + 1;
+const CONTROLLER_OFFSET = SWING_FOOT_OFFSET + 1;
 const PLANK_STRIDE = 7;
 const BOX_STRIDE = 6;
 const EVENT_STRIDE = 8;
@@ -100,6 +102,35 @@ export type Gait = keyof typeof CODES.gait;
 /** The gaits by their code in the state buffer. */
 export const GAITS: readonly Gait[] = byCode(CODES.gait);
 
+/** The gait controller's state: walking, running, falling, lying or getting up. */
+export type ControllerStateName = keyof typeof CODES.state;
+const STATES = byCode(CODES.state);
+const FALL_KINDS = byCode(CODES.fall_kind);
+const LYING_POSES = byCode(CODES.lying_pose);
+const GET_UP_STAGES = byCode(CODES.get_up_stage);
+
+/** The gait controller's state (footwork_core::ControllerFrame) as the state buffer holds it. */
+export interface ControllerState {
+  state: ControllerStateName;
+  /** Falling: the fall's kind; lying: the pose; getting up: the stage; null walking or running. */
+  detail: string | null;
+  /** Progress through the fall, the lying or the stage, 0 to 1 (0 walking or running). */
+  phase: number;
+}
+
+/** A controller record: its state code, detail code (-1: none) and phase. */
+function controllerState(state: number, detail: number, phase: number): ControllerState {
+  const name = STATES[state];
+  if (name === undefined) throw new Error(`footwork.wasm state code ${state}: not in CODES.state`);
+  const details: Partial<Record<ControllerStateName, readonly string[]>> = {
+    falling: FALL_KINDS,
+    lying: LYING_POSES,
+    getting_up: GET_UP_STAGES,
+  };
+  const table = details[name];
+  return { state: name, detail: table ? (table[detail] ?? null) : null, phase };
+}
+
 export interface FootState {
   pos: Vec3;
   hip: Vec3;
@@ -149,6 +180,8 @@ export interface CharacterState {
   goalReached: boolean;
   /** The rope to a box, or null. */
   rope: RopeState | null;
+  /** The gait controller's state and its phase. */
+  controller: ControllerState;
 }
 
 export interface PlankState {
@@ -564,6 +597,7 @@ export class Sim {
         desiredVel: v3(b, q + 10),
         goalReached: b[q + 13] !== 0,
         rope: rope(o + ROPE_OFFSET),
+        controller: controllerState(b[o + CONTROLLER_OFFSET], b[o + CONTROLLER_OFFSET + 1], b[o + CONTROLLER_OFFSET + 2]),
       });
     }
     const planks: PlankState[] = [];

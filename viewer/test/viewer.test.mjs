@@ -1,5 +1,6 @@
 // The viewer in a real headless Chromium (Debian's), served by the project's own server:
-// no console errors, the character walks, a drag-push makes it step, a click makes it walk
+// no console errors, the character walks, a drag-push makes it step, a long one knocks it
+// down and the readout's state follows it getting up, a click makes it walk
 // there, keys steer it, the readout names the gait and the speed control commands a run,
 // every built-in scenario loads, the screenshot is not blank, the rope
 // of drag_box is drawn between the character and the box, and footprints ride on the planks.
@@ -148,6 +149,52 @@ test("stand: a drag on the character pushes it and it steps to recover", async (
   assert.ok(after.characters[0].steps > 0, `a corrective step: ${after.characters[0].steps} steps`);
   assert.ok(after.touchdowns > 0, "a touchdown event");
   assert.ok(horizontal(after.characters[0].com, before.characters[0].com) > 0.05, "the push moved it");
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test("stand: a long drag knocks the character down, the readout follows it falling, lying, getting up and standing", async () => {
+  const { page, errors, state, until, drawn } = await open("stand");
+  await until(1.0);
+  await drawn();
+  assert.equal(await page.textContent("#r-state"), "walking", "standing is the walking state");
+  assert.equal((await state()).characters[0].controller.state, "walking");
+  // A drag across the screen: its impulse past 300 N s (issue 22's 300 N s push while standing
+  // ends in a fall; 250 N s is caught by recovery steps), the viewer's cap 400 N s.
+  const p = await page.evaluate(() => window.footwork.screenPos(0));
+  await page.mouse.move(p.x, p.y);
+  await page.mouse.down();
+  for (let dx = 60; dx <= 600; dx += 60) await page.mouse.move(p.x + dx, p.y, { steps: 2 });
+  await page.mouse.up();
+  const pushed = await state();
+  assert.equal(pushed.pushes, 1, "the drag became a push");
+  assert.ok(pushed.lastPushImpulse > 300, `a strong push: ${pushed.lastPushImpulse.toFixed(0)} N s`);
+  // Sample the readout as drawn and the state it reads, every 100 ms of page time, for 14 s
+  // of simulated time (lying 0.8 s, getting up 2-5 s: issue 22).
+  const seen = [];
+  const t0 = pushed.time;
+  for (;;) {
+    await drawn();
+    const s = await state();
+    const c = s.characters[0].controller;
+    const text = await page.textContent("#r-state");
+    assert.ok(c.phase >= 0 && c.phase <= 1, `phase ${c.phase}`);
+    if (c.state === "walking" || c.state === "running") {
+      assert.equal(c.detail, null);
+      assert.equal(text, c.state);
+    } else {
+      assert.ok(c.detail !== null, `${c.state} has a detail`);
+      assert.match(text, /\(phase [01]\.\d\d\)$/, `the readout shows the phase: ${text}`);
+    }
+    const name = text.replace(/ \(phase.*$/, "").replace(/:.*$/, "").replace(/^(falling|lying) .*/, "$1");
+    if (seen.at(-1) !== name) seen.push(name);
+    if ((s.time > t0 + 1 && seen.at(-1) === "walking" && seen.length > 1) || s.time > t0 + 14) break;
+    await page.waitForTimeout(100);
+  }
+  assert.deepEqual(seen, ["walking", "falling", "lying", "getting up", "walking"], `readout sequence: ${seen.join(" -> ")}`);
+  const after = (await state()).characters[0];
+  assert.ok(after.fallen, "the fall is still counted");
+  assert.equal(after.gait, "standing", "back on its feet, standing as commanded");
   assert.deepEqual(errors, []);
   await page.close();
 });

@@ -1,5 +1,6 @@
 // The .wasm through its TypeScript wrapper under Node: scenario loading (built-in and TOML
-// text), errors crossing the C ABI, commands, parameters, terrain sampling, the rope.
+// text), errors crossing the C ABI, commands, parameters, terrain sampling, the rope, the
+// controller's state and the viewer's get_up default.
 import { test } from "node:test";
 import assert from "node:assert/strict";
 import { readFileSync } from "node:fs";
@@ -44,6 +45,32 @@ test("the state's phase and swing foot follow a walk's steps", () => {
   }
   assert.ok(seen.has("stepping:0") && seen.has("stepping:1"), [...seen].join(","));
   s.free();
+});
+
+test("a character pushed over gets up by default, its controller state read from the buffer", () => {
+  const s = ff.builtin("stand");
+  s.step(100);
+  // 300 N s forward on 70 kg while standing: issue 22's push that ends in a fall.
+  s.push(0, [0, 0, 3000], 0.1);
+  const seen = [];
+  for (let i = 0; i < 1500; i++) {
+    s.step(1);
+    const c = s.state().characters[0].controller;
+    assert.ok(c.phase >= 0 && c.phase <= 1, `phase ${c.phase}`);
+    const table = { falling: CODES.fall_kind, lying: CODES.lying_pose, getting_up: CODES.get_up_stage }[c.state];
+    if (table) assert.ok(c.detail in table, `${c.state}: detail ${c.detail}`);
+    else assert.equal(c.detail, null, c.state);
+    if (seen.at(-1) !== c.state) seen.push(c.state);
+  }
+  assert.deepEqual(seen, ["walking", "falling", "lying", "getting_up", "walking"]);
+  s.free();
+  // A scenario that sets get_up = false keeps its character down.
+  const off = ff.fromToml('schema_version = 1\nduration_s = 20.0\n[[characters]]\nget_up = false\n');
+  off.step(100);
+  off.push(0, [0, 0, 3000], 0.1);
+  off.step(1400);
+  assert.equal(off.state().characters[0].controller.state, "lying");
+  off.free();
 });
 
 test("built-in names and unknown-scenario errors", () => {

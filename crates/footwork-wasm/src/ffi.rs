@@ -143,7 +143,9 @@ pub extern "C" fn ff_new_builtin(len: u32) -> u32 {
 /// defaults (`crate::viewer_defaults`); 0 on error.
 #[no_mangle]
 pub extern "C" fn ff_new_toml(len: u32) -> u32 {
-    build(len, "scenario text", |text| Sim::from_toml(text, "viewer.toml"))
+    build(len, "scenario text", |text| {
+        Sim::from_toml(text, "viewer.toml")
+    })
 }
 
 /// Frees a simulation (its handle may be reused).

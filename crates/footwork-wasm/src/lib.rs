@@ -152,7 +152,10 @@ pub fn codes_json() -> String {
 pub fn viewer_defaults(scenario: &mut Scenario) {
     for c in scenario.file.characters.get_mut().iter_mut() {
         if c.get_up.is_none() {
-            c.get_up = Some(toml::Spanned::new(0..0, footwork_embed::params::HOST_GET_UP));
+            c.get_up = Some(toml::Spanned::new(
+                0..0,
+                footwork_embed::params::HOST_GET_UP,
+            ));
         }
     }
 }

@@ -290,9 +290,7 @@ fn the_viewer_gets_up_by_default_and_a_scenario_that_sets_get_up_keeps_it() {
     // The viewer's: on.
     assert!(gets_up(&Sim::builtin("stand").unwrap()));
     let text = |get_up: &str| {
-        format!(
-            "schema_version = 1\nname = \"t\"\nduration_s = 1.0\n[[characters]]\n{get_up}\n"
-        )
+        format!("schema_version = 1\nname = \"t\"\nduration_s = 1.0\n[[characters]]\n{get_up}\n")
     };
     assert!(gets_up(&Sim::from_toml(&text(""), "t.toml").unwrap()));
     assert!(!gets_up(
@@ -313,7 +311,11 @@ fn the_viewer_runs_every_builtin_as_the_scenes_runner_with_its_defaults() {
         let (step, digest) = *frames.0.last().unwrap();
         sim.step(step as u32);
         assert_eq!(sim.world().step_index(), step, "{name}: {:?}", sim.error());
-        assert_eq!(sim.digest(), digest, "{name}: digest differs at step {step}");
+        assert_eq!(
+            sim.digest(),
+            digest,
+            "{name}: digest differs at step {step}"
+        );
     }
 }
 
