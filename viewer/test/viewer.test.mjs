@@ -159,6 +159,17 @@ test("stand: a long drag knocks the character down, the readout follows it falli
   await drawn();
   assert.equal(await page.textContent("#r-state"), "walking", "standing is the walking state");
   assert.equal((await state()).characters[0].controller.state, "walking");
+  // Every text the readout's state row shows from now on, in order (the row is rewritten each
+  // drawn frame; a change is kept), so that no state is missed between two polls of a slow page.
+  await page.evaluate(() => {
+    const row = document.getElementById("r-state");
+    window.stateTexts = [row.textContent];
+    new MutationObserver(() => {
+      if (window.stateTexts.at(-1) !== row.textContent) window.stateTexts.push(row.textContent);
+    }).observe(row, { childList: true, characterData: true, subtree: true });
+  });
+  // Slow motion through the fall (a frame of a loaded page may step up to 25 steps).
+  await page.selectOption("#timescale", "0.25");
   // A drag across the screen: its impulse past 300 N s (issue 22's 300 N s push while standing
   // ends in a fall; 250 N s is caught by recovery steps), the viewer's cap 400 N s.
   const p = await page.evaluate(() => window.footwork.screenPos(0));
@@ -169,27 +180,33 @@ test("stand: a long drag knocks the character down, the readout follows it falli
   const pushed = await state();
   assert.equal(pushed.pushes, 1, "the drag became a push");
   assert.ok(pushed.lastPushImpulse > 300, `a strong push: ${pushed.lastPushImpulse.toFixed(0)} N s`);
-  // Sample the readout as drawn and the state it reads, every 100 ms of page time, for 14 s
-  // of simulated time (lying 0.8 s, getting up 2-5 s: issue 22).
+  const downState = async () => (await state()).characters[0].controller;
+  await page.waitForFunction(() => window.footwork.state().characters[0].controller.state === "lying", null, {
+    timeout: 120000,
+    polling: 50,
+  });
+  const lying = await downState();
+  assert.ok(lying.detail !== null && lying.phase >= 0 && lying.phase <= 1, JSON.stringify(lying));
+  await page.selectOption("#timescale", "1");
+  // Lying 0.8 s, getting up 2-5 s (issue 22): standing again well within 10 s.
+  await page.waitForFunction(
+    (t) => {
+      const s = window.footwork.state();
+      return s.characters[0].controller.state === "walking" || s.time > t + 10;
+    },
+    pushed.time,
+    { timeout: 180000, polling: 100 },
+  );
+  await drawn();
+  const texts = await page.evaluate(() => window.stateTexts);
+  for (const text of texts) {
+    if (text === "walking" || text === "running") continue;
+    assert.match(text, /^(falling|lying|getting up:) .+ \(phase [01]\.\d\d\)$/, `the readout shows the detail and phase: ${text}`);
+  }
   const seen = [];
-  const t0 = pushed.time;
-  for (;;) {
-    await drawn();
-    const s = await state();
-    const c = s.characters[0].controller;
-    const text = await page.textContent("#r-state");
-    assert.ok(c.phase >= 0 && c.phase <= 1, `phase ${c.phase}`);
-    if (c.state === "walking" || c.state === "running") {
-      assert.equal(c.detail, null);
-      assert.equal(text, c.state);
-    } else {
-      assert.ok(c.detail !== null, `${c.state} has a detail`);
-      assert.match(text, /\(phase [01]\.\d\d\)$/, `the readout shows the phase: ${text}`);
-    }
+  for (const text of texts) {
     const name = text.replace(/ \(phase.*$/, "").replace(/:.*$/, "").replace(/^(falling|lying) .*/, "$1");
     if (seen.at(-1) !== name) seen.push(name);
-    if ((s.time > t0 + 1 && seen.at(-1) === "walking" && seen.length > 1) || s.time > t0 + 14) break;
-    await page.waitForTimeout(100);
   }
   assert.deepEqual(seen, ["walking", "falling", "lying", "getting up", "walking"], `readout sequence: ${seen.join(" -> ")}`);
   const after = (await state()).characters[0];
