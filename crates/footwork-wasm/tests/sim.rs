@@ -1,6 +1,8 @@
-//! The wrapper adds nothing to the model: stepping a built-in scene through [`Sim`] gives the
-//! digest of the scenes runner (the CLI's path) at the same step, and the state buffer holds
-//! what the core's frame says at the documented offsets.
+//! The wrapper adds nothing to the model but the viewer's `get_up` default: stepping a
+//! built-in scene through [`Sim`] gives the digest of the scenes runner (the CLI's path) at
+//! the same step, the viewer's build of it ([`Sim::builtin`]) the runner's with
+//! [`footwork_wasm::viewer_defaults`], and the state buffer holds what the core's frame says at
+//! the documented offsets (the controller's state through a fall and a get-up too).
 
 use footwork_core::glam::DVec3;
 use footwork_core::world_digest;
