@@ -208,6 +208,7 @@ test("stand: a long drag knocks the character down, the readout follows it falli
     const name = text.replace(/ \(phase.*$/, "").replace(/:.*$/, "").replace(/^(falling|lying) .*/, "$1");
     if (seen.at(-1) !== name) seen.push(name);
   }
+  console.log(`readout after a ${pushed.lastPushImpulse.toFixed(0)} N s drag: ${texts.filter((t, i) => i === 0 || t.replace(/ \(phase.*$/, "") !== texts[i - 1].replace(/ \(phase.*$/, "")).join(" -> ")}`);
   assert.deepEqual(seen, ["walking", "falling", "lying", "getting up", "walking"], `readout sequence: ${seen.join(" -> ")}`);
   const after = (await state()).characters[0];
   assert.ok(after.fallen, "the fall is still counted");
