@@ -1,5 +1,6 @@
 // The viewer in a real headless Chromium (Debian's), served by the project's own server:
-// no console errors, the character walks, a drag-push makes it step, a click makes it walk
+// no console errors, the character walks, a drag-push makes it step, a long one knocks it
+// down and the readout's state follows it getting up, a click makes it walk
 // there, keys steer it, the readout names the gait and the speed control commands a run,
 // every built-in scenario loads, the screenshot is not blank, the rope
 // of drag_box is drawn between the character and the box, and footprints ride on the planks.
@@ -148,6 +149,70 @@ test("stand: a drag on the character pushes it and it steps to recover", async (
   assert.ok(after.characters[0].steps > 0, `a corrective step: ${after.characters[0].steps} steps`);
   assert.ok(after.touchdowns > 0, "a touchdown event");
   assert.ok(horizontal(after.characters[0].com, before.characters[0].com) > 0.05, "the push moved it");
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test("stand: a long drag knocks the character down, the readout follows it falling, lying, getting up and standing", async () => {
+  const { page, errors, state, until, drawn } = await open("stand");
+  await until(1.0);
+  await drawn();
+  assert.equal(await page.textContent("#r-state"), "walking", "standing is the walking state");
+  assert.equal((await state()).characters[0].controller.state, "walking");
+  // Every text the readout's state row shows from now on, in order (the row is rewritten each
+  // drawn frame; a change is kept), so that no state is missed between two polls of a slow page.
+  await page.evaluate(() => {
+    const row = document.getElementById("r-state");
+    window.stateTexts = [row.textContent];
+    new MutationObserver(() => {
+      if (window.stateTexts.at(-1) !== row.textContent) window.stateTexts.push(row.textContent);
+    }).observe(row, { childList: true, characterData: true, subtree: true });
+  });
+  // Slow motion through the fall (a frame of a loaded page may step up to 25 steps).
+  await page.selectOption("#timescale", "0.25");
+  // A drag across the screen: its impulse past 300 N s (issue 22's 300 N s push while standing
+  // ends in a fall; 250 N s is caught by recovery steps), the viewer's cap 400 N s.
+  const p = await page.evaluate(() => window.footwork.screenPos(0));
+  await page.mouse.move(p.x, p.y);
+  await page.mouse.down();
+  for (let dx = 60; dx <= 600; dx += 60) await page.mouse.move(p.x + dx, p.y, { steps: 2 });
+  await page.mouse.up();
+  const pushed = await state();
+  assert.equal(pushed.pushes, 1, "the drag became a push");
+  assert.ok(pushed.lastPushImpulse > 300, `a strong push: ${pushed.lastPushImpulse.toFixed(0)} N s`);
+  const downState = async () => (await state()).characters[0].controller;
+  await page.waitForFunction(() => window.footwork.state().characters[0].controller.state === "lying", null, {
+    timeout: 120000,
+    polling: 50,
+  });
+  const lying = await downState();
+  assert.ok(lying.detail !== null && lying.phase >= 0 && lying.phase <= 1, JSON.stringify(lying));
+  await page.selectOption("#timescale", "1");
+  // Lying 0.8 s, getting up 2-5 s (issue 22): standing again well within 10 s.
+  await page.waitForFunction(
+    (t) => {
+      const s = window.footwork.state();
+      return s.characters[0].controller.state === "walking" || s.time > t + 10;
+    },
+    pushed.time,
+    { timeout: 180000, polling: 100 },
+  );
+  await drawn();
+  const texts = await page.evaluate(() => window.stateTexts);
+  for (const text of texts) {
+    if (text === "walking" || text === "running") continue;
+    assert.match(text, /^(falling|lying|getting up:) .+ \(phase [01]\.\d\d\)$/, `the readout shows the detail and phase: ${text}`);
+  }
+  const seen = [];
+  for (const text of texts) {
+    const name = text.replace(/ \(phase.*$/, "").replace(/:.*$/, "").replace(/^(falling|lying) .*/, "$1");
+    if (seen.at(-1) !== name) seen.push(name);
+  }
+  console.log(`readout after a ${pushed.lastPushImpulse.toFixed(0)} N s drag: ${texts.filter((t, i) => i === 0 || t.replace(/ \(phase.*$/, "") !== texts[i - 1].replace(/ \(phase.*$/, "")).join(" -> ")}`);
+  assert.deepEqual(seen, ["walking", "falling", "lying", "getting up", "walking"], `readout sequence: ${seen.join(" -> ")}`);
+  const after = (await state()).characters[0];
+  assert.ok(after.fallen, "the fall is still counted");
+  assert.equal(after.gait, "standing", "back on its feet, standing as commanded");
   assert.deepEqual(errors, []);
   await page.close();
 });
