@@ -1,5 +1,6 @@
-//! glTF 2.0 binary (`.glb`) export: the character as a skinned mesh (one box per bone,
-//! rigidly weighted to its joint), its skeleton, and the world (terrain as a mesh sampled
+//! glTF 2.0 binary (`.glb`) export: the character as a skinned human mesh (footwork's
+//! generated body, the viewer's default character, made from the exported skeleton's bind
+//! pose and weighted to its joints), its skeleton, and the world (terrain as a mesh sampled
 //! from the height function around the path, stairs and blocks as boxes, the bridge's
 //! planks as nodes), with one animation clip that moves the joints and the planks.
 //!
@@ -12,9 +13,9 @@ use serde_json::{json, Value};
 
 use footwork_core::{Terrain, TerrainPiece};
 
+use crate::body_mesh::{body_mesh, BodyBone, BOX_HALF_WIDTH_PER_LEG, HEAD_HEIGHT_PER_LEG};
 use crate::error::ExportError;
 use crate::export::{recording_records, ExportRig, RestPose};
-use crate::ik::perpendicular_toward;
 use crate::pose::PoseStyle;
 use crate::record::{PlankPose, Recording, WorldGeometry};
 use crate::skeleton::Skeleton;
@@ -144,8 +145,10 @@ struct MeshData {
     positions: Vec<f32>,
     normals: Vec<f32>,
     indices: Vec<u32>,
-    /// Joint of each vertex (skinned meshes only).
+    /// Joints of each vertex, 4 a vertex (skinned meshes only).
     joints: Vec<u16>,
+    /// Their weights, 4 a vertex.
+    weights: Vec<f32>,
 }
 
 fn unit_f32(v: DVec3) -> [f32; 3] {
@@ -180,6 +183,7 @@ impl MeshData {
                     self.normals.extend_from_slice(&unit_f32(n));
                     if let Some(j) = joint {
                         self.joints.extend_from_slice(&[j, 0, 0, 0]);
+                        self.weights.extend_from_slice(&[1.0, 0.0, 0.0, 0.0]);
                     }
                 }
                 self.indices.extend_from_slice(&[
@@ -201,11 +205,8 @@ impl MeshData {
         let mut attributes = json!({"POSITION": position, "NORMAL": normal});
         if !self.joints.is_empty() {
             attributes["JOINTS_0"] = json!(bin.joints(&self.joints));
-            let weights: Vec<f32> = (0..self.vertex_count())
-                .flat_map(|_| [1.0, 0.0, 0.0, 0.0])
-                .collect();
             attributes["WEIGHTS_0"] =
-                json!(bin.floats(&weights, 4, "VEC4", false, Some(ARRAY_BUFFER)));
+                json!(bin.floats(&self.weights, 4, "VEC4", false, Some(ARRAY_BUFFER)));
         }
         let indices = bin.indices(&self.indices);
         json!({
@@ -215,42 +216,50 @@ impl MeshData {
     }
 }
 
-/// Right-handed unit axes with the first along `dir` (any length; +Y if zero).
-fn axes_along(dir: DVec3) -> [DVec3; 3] {
-    let u = dir.normalize_or(DVec3::Y);
-    let v = perpendicular_toward(u, DVec3::Z);
-    [u, v, u.cross(v)]
-}
+/// Legs shorter than this do not size the body's mesh, m.
+const MIN_LEG_LENGTH_M: f64 = 1.0e-3;
 
-/// The character's boxes in the bind pose (root `root_height_m` above the origin).
+/// The character's body in the bind pose (root `root_height_m` above the origin): footwork's
+/// generated human mesh ([`body_mesh`]), the same as the viewer's default character, its
+/// tube sizes scaled from the leg length (the hip joint's height above the sole). Joints
+/// with no display radius carry no skin.
 fn character_mesh(skeleton: &Skeleton, root_height_m: f64) -> MeshData {
     let rest: Vec<DVec3> = skeleton
         .rest_positions_model_m()
         .into_iter()
         .map(|p| p + DVec3::Y * root_height_m)
         .collect();
-    let mut mesh = MeshData::default();
-    for j in 0..skeleton.joint_count() {
-        let r = skeleton.display_radii_m()[j];
-        if r <= 0.0 {
-            continue;
-        }
-        // The bone runs to the first child, or to the end site of a leaf.
-        let start = rest[j];
-        let end = match skeleton.children(j).next() {
-            Some(c) => rest[c],
-            None => start + skeleton.end_sites_m()[j].unwrap_or_default(),
-        };
-        let bone = end - start;
-        let len = bone.length();
-        let (center, half_len) = if len > 1.0e-6 {
-            (0.5 * (start + end), 0.5 * len)
-        } else {
-            (start, r)
-        };
-        mesh.push_box(center, axes_along(bone), [half_len, r, r], Some(j as u16));
+    // A skeleton whose hips do not stand above its soles is sized by its leg bones.
+    let hip = skeleton.humanoid_joints().up_leg[0];
+    let leg_length_m = [
+        rest[hip].y,
+        skeleton.thigh_length_m(0) + skeleton.shin_length_m(0),
+        1.0,
+    ]
+    .into_iter()
+    .find(|l| l.is_finite() && *l > MIN_LEG_LENGTH_M)
+    .unwrap_or(1.0);
+    let bones: Vec<BodyBone> = (0..skeleton.joint_count())
+        .map(|j| BodyBone {
+            name: &skeleton.names()[j],
+            parent: skeleton.parents()[j],
+            position: rest[j],
+            up: DVec3::Y,
+            skinned: skeleton.display_radii_m()[j] > 0.0,
+        })
+        .collect();
+    let body = body_mesh(
+        &bones,
+        BOX_HALF_WIDTH_PER_LEG * leg_length_m,
+        HEAD_HEIGHT_PER_LEG * leg_length_m,
+    );
+    MeshData {
+        positions: body.positions.into_iter().flatten().collect(),
+        normals: body.normals.into_iter().flatten().collect(),
+        indices: body.indices,
+        joints: body.joints.into_iter().flatten().collect(),
+        weights: body.weights.into_iter().flatten().collect(),
     }
-    mesh
 }
 
 /// The ground area a character's path covers (its CoM and feet), grown frame by frame.

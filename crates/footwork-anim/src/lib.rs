@@ -46,6 +46,7 @@
 
 #![warn(missing_docs)]
 
+mod body_mesh;
 pub mod bvh;
 pub mod csv;
 pub mod error;

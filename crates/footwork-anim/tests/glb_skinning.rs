@@ -173,3 +173,120 @@ fn glb_joints_follow_the_pose_and_the_skin_binds_the_mesh_to_them() {
     assert_eq!(recording.planks[0].len(), 14);
     assert!(plank_moved > 1e-4, "planks never moved ({plank_moved} m)");
 }
+
+impl Glb {
+    /// The u16 components of an UNSIGNED_SHORT accessor (tightly packed views only).
+    fn u16s(&self, accessor: usize) -> Vec<u16> {
+        let a = &self.doc["accessors"][accessor];
+        assert_eq!(a["componentType"], 5123);
+        let view = &self.doc["bufferViews"][a["bufferView"].as_u64().unwrap() as usize];
+        let start = view["byteOffset"].as_u64().unwrap_or(0) as usize;
+        let len = view["byteLength"].as_u64().unwrap() as usize;
+        self.bin[start..start + len]
+            .chunks_exact(2)
+            .map(|c| u16::from_le_bytes(c.try_into().unwrap()))
+            .collect()
+    }
+
+    /// POSITION, JOINTS_0 and WEIGHTS_0 of the first skinned mesh node's first primitive,
+    /// with that node's skin.
+    fn skinned_body(&self) -> (Vec<f32>, Vec<u16>, Vec<f32>, Value) {
+        let node = self.doc["nodes"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|n| n.get("skin").is_some())
+            .unwrap();
+        let mesh = &self.doc["meshes"][node["mesh"].as_u64().unwrap() as usize];
+        let attributes = &mesh["primitives"][0]["attributes"];
+        let at = |k: &str| attributes[k].as_u64().unwrap() as usize;
+        (
+            self.floats(at("POSITION")),
+            self.u16s(at("JOINTS_0")),
+            self.floats(at("WEIGHTS_0")),
+            self.doc["skins"][node["skin"].as_u64().unwrap() as usize].clone(),
+        )
+    }
+}
+
+/// The exported body is footwork's generated human mesh, the viewer's default character
+/// (`default_character_glb`: one generator), skinned to the exported skeleton: the same
+/// vertices, joints and weights; and posed by the clip it stands on the ground.
+#[test]
+fn glb_body_is_the_default_character_skinned_to_the_exported_skeleton() {
+    use footwork_core::{CharacterInit, CharacterParams, Command, World, WorldParams};
+    let mut world = World::new(WorldParams::default()).unwrap();
+    let id = world
+        .add_character(CharacterParams::default(), CharacterInit::default())
+        .unwrap();
+    world
+        .set_command(
+            id,
+            Command::Velocity {
+                velocity_mps: DVec3::new(0.0, 0.0, 1.2),
+            },
+        )
+        .unwrap();
+    let recording = record_steps(&mut world, id, 300, 4).unwrap();
+    let glb = read_glb(&to_glb(&recording, &WorldGeometry::from_world(&world)).unwrap());
+    // The humanoid's hips stand a leg length above its soles.
+    let leg_m = recording.skeleton.rest_root_height_m();
+    let viewer = read_glb(&footwork_anim::rig::sample::default_character_glb(leg_m));
+
+    let (positions, joints, weights, skin) = glb.skinned_body();
+    let (v_positions, v_joints, v_weights, _) = viewer.skinned_body();
+    assert!(positions.len() > 1000, "{} floats", positions.len());
+    assert_eq!(positions.len(), v_positions.len());
+    // f32 positions of one body placed by two sums of the same offsets: within 1 um.
+    for (a, b) in positions.iter().zip(&v_positions) {
+        assert!((a - b).abs() < 1e-6, "{a} vs {b}");
+    }
+    assert_eq!(joints, v_joints);
+    assert_eq!(weights, v_weights);
+    // The joints are the same bones in the same order.
+    let joint_nodes: Vec<usize> = skin["joints"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|j| j.as_u64().unwrap() as usize)
+        .collect();
+    for (j, &node) in joint_nodes.iter().enumerate() {
+        assert_eq!(
+            glb.doc["nodes"][node]["name"],
+            viewer.doc["nodes"][j]["name"]
+        );
+    }
+    for w in weights.chunks_exact(4) {
+        assert!((w.iter().sum::<f32>() - 1.0).abs() < 1e-6);
+    }
+
+    // Skinned at the clip's keys, the body's lowest point is the sole on the flat ground
+    // (y = 0): at most 1 cm into it (the foot IK's reach) and 4 cm above it (a heel strike
+    // lifts the heelless mesh foot's ball off the ground), as the viewer holds it.
+    let ibm = glb.floats(skin["inverseBindMatrices"].as_u64().unwrap() as usize);
+    let keys = recording.frames.len();
+    assert!(keys > 50);
+    for k in (0..keys).step_by(5) {
+        let world_m = glb.world_matrices(k);
+        let skinning: Vec<Mat4> = joint_nodes
+            .iter()
+            .enumerate()
+            .map(|(j, &node)| world_m[node] * Mat4::from_cols_slice(&ibm[16 * j..16 * j + 16]))
+            .collect();
+        let lowest = positions
+            .chunks_exact(3)
+            .zip(joints.chunks_exact(4).zip(weights.chunks_exact(4)))
+            .map(|(p, (js, ws))| {
+                let p = Vec3::from_slice(p);
+                (0..4)
+                    .map(|i| skinning[js[i] as usize].transform_point3(p) * ws[i])
+                    .sum::<Vec3>()
+                    .y
+            })
+            .fold(f32::INFINITY, f32::min);
+        assert!(
+            (-0.01..=0.04).contains(&lowest),
+            "key {k}: the body's lowest point at y = {lowest} m"
+        );
+    }
+}

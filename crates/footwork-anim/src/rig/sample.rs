@@ -12,26 +12,14 @@ use glam::{DMat4, DQuat, DVec3};
 use serde_json::{json, Value};
 
 use super::similarity::Similarity;
+use crate::body_mesh::{
+    body_mesh, BodyBone, BodyMesh, BOX_HALF_WIDTH_PER_LEG, HEAD_HEIGHT_PER_LEG,
+};
 use crate::skeleton::{RawJoint, RawSkeleton};
 
 /// A 1x1 PNG (one opaque pixel): the sample characters' texture.
 const PIXEL_PNG_BASE64: &str =
     "iVBORw0KGgoAAAANSUhEUgAAAAEAAAABCAYAAAAfFcSJAAAADUlEQVR42mNkYPhfDwAChwGA60e6kgAAAABJRU5ErkJggg==";
-
-/// The unit of the mesh's widths, per leg length.
-const BOX_HALF_WIDTH_PER_LEG: f64 = 0.025;
-
-/// The mesh's height of a head above its joint, per leg length (a leaf head bone's tube).
-const HEAD_HEIGHT_PER_LEG: f64 = 0.22;
-
-/// Sides of a bone's tube.
-const TUBE_SIDES: usize = 8;
-
-/// A tube's radius per length of its bone.
-const TUBE_RADIUS_PER_LENGTH: f64 = 0.25;
-/// The range of a tube's radius, in units of [`BOX_HALF_WIDTH_PER_LEG`] (a short torso
-/// segment stays stout, a thigh does not become a barrel).
-const TUBE_RADIUS_RANGE: (f64, f64) = (0.6, 2.4);
 
 /// The bone names of a sample.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -555,12 +543,6 @@ impl SampleRig {
             1.0
         };
         let half = BOX_HALF_WIDTH_PER_LEG * self.leg_length_m * scene_units;
-        let mut positions: Vec<[f32; 3]> = Vec::new();
-        let mut normals: Vec<[f32; 3]> = Vec::new();
-        let mut uvs: Vec<[f32; 2]> = Vec::new();
-        let mut joints: Vec<[u16; 4]> = Vec::new();
-        let mut weights: Vec<[f32; 4]> = Vec::new();
-        let mut indices: Vec<u32> = Vec::new();
         let world: Vec<Similarity> = (0..n)
             .map(|i| {
                 scene_of(Similarity {
@@ -572,75 +554,27 @@ impl SampleRig {
             .collect();
         // The Unreal mannequin's `root` bone stays on the ground at the origin (root motion
         // is its parent's business): as in Epic's, no skin is weighted to it.
-        let skinless = |b: usize| self.naming == Naming::Unreal && bones[b].parent.is_none();
-        // The soles stand on the lowest joints (the balls of the feet and the toes): a tube
-        // that would reach below them (a foot's, a toe's) is lifted onto them, so the mesh's
-        // lowest point under a foot is where footwork puts the sole.
-        let sole_y = world
-            .iter()
-            .map(|w| w.translation.y)
-            .fold(f64::INFINITY, f64::min);
-        for i in 0..n {
-            if skinless(i) {
-                continue;
-            }
-            let child = (0..n).find(|&c| bones[c].parent == Some(i));
-            let a = world[i].translation;
-            let b = match child {
-                Some(c) => world[c].translation,
-                // A head without a bone above it: a head's height above its joint.
-                None if bones[i].name.to_ascii_lowercase().ends_with("head") => {
-                    a + world[i].rotation
-                        * DVec3::Y
-                        * (HEAD_HEIGHT_PER_LEG * self.leg_length_m * scene_units)
-                }
-                None => a + world[i].rotation * DVec3::Y * (2.0 * half),
-            };
-            let axis = b - a;
-            if axis.length() < 1.0e-9 {
-                continue;
-            }
-            let frame = DQuat::from_rotation_arc(DVec3::Y, axis.normalize());
-            let radius = (TUBE_RADIUS_PER_LENGTH * axis.length())
-                .clamp(TUBE_RADIUS_RANGE.0 * half, TUBE_RADIUS_RANGE.1 * half);
-            let lift = DVec3::Y * (sole_y - (a.y.min(b.y) - radius)).max(0.0);
-            let base = positions.len() as u32;
-            let ring_len = TUBE_SIDES + 1;
-            for (r, t) in [0.0, 0.5, 1.0].into_iter().enumerate() {
-                let (js, ws): ([u16; 4], [f32; 4]) = match (r, bones[i].parent, child) {
-                    (0, Some(p), _) if !skinless(p) => {
-                        ([i as u16, p as u16, 0, 0], [0.5, 0.5, 0.0, 0.0])
-                    }
-                    (2, _, Some(c)) => ([i as u16, c as u16, 0, 0], [0.5, 0.5, 0.0, 0.0]),
-                    _ => ([i as u16, 0, 0, 0], [1.0, 0.0, 0.0, 0.0]),
-                };
-                for k in 0..ring_len {
-                    let theta = core::f64::consts::TAU * k as f64 / TUBE_SIDES as f64;
-                    let (sin, cos) = libm::sincos(theta);
-                    let radial = frame * DVec3::new(cos, 0.0, sin);
-                    positions.push((a + axis * t + radial * radius + lift).as_vec3().to_array());
-                    normals.push(radial.normalize().as_vec3().to_array());
-                    uvs.push([k as f32 / TUBE_SIDES as f32, t as f32]);
-                    joints.push(js);
-                    weights.push(ws);
-                }
-            }
-            for r in 0..2u32 {
-                for k in 0..TUBE_SIDES as u32 {
-                    let v0 = base + r * ring_len as u32 + k;
-                    let (v1, v2, v3) = (v0 + 1, v0 + ring_len as u32, v0 + ring_len as u32 + 1);
-                    // Wound so that the faces look outward.
-                    let p = |v: u32| DVec3::from_array(positions[v as usize].map(f64::from));
-                    let n = DVec3::from_array(normals[v0 as usize].map(f64::from));
-                    let outward = (p(v1) - p(v0)).cross(p(v2) - p(v0)).dot(n) > 0.0;
-                    if outward {
-                        indices.extend([v0, v1, v2, v1, v3, v2]);
-                    } else {
-                        indices.extend([v0, v2, v1, v1, v2, v3]);
-                    }
-                }
-            }
-        }
+        let body_bones: Vec<BodyBone> = (0..n)
+            .map(|i| BodyBone {
+                name: &bones[i].name,
+                parent: bones[i].parent,
+                position: world[i].translation,
+                up: world[i].rotation * DVec3::Y,
+                skinned: !(self.naming == Naming::Unreal && bones[i].parent.is_none()),
+            })
+            .collect();
+        let BodyMesh {
+            positions,
+            normals,
+            uvs,
+            joints,
+            weights,
+            indices,
+        } = body_mesh(
+            &body_bones,
+            half,
+            HEAD_HEIGHT_PER_LEG * self.leg_length_m * scene_units,
+        );
         let ibm: Vec<f32> = world
             .iter()
             .flat_map(|w| w.matrix().inverse().as_mat4().to_cols_array())
