@@ -35,6 +35,9 @@ pub(crate) struct BodyBone<'a> {
     pub up: DVec3,
     /// Whether skin is weighted to the bone (a root on the ground, a hidden joint: not).
     pub skinned: bool,
+    /// The level the bone's tube does not reach below (a foot's sole; `None`: the lowest
+    /// joint of all).
+    pub floor_y: Option<f64>,
 }
 
 /// The body's vertices (skinned to the bones by index) and triangles.
@@ -56,9 +59,9 @@ pub(crate) struct BodyMesh {
 
 /// The body of `bones`: `half_width` is the unit of the tubes' radii and `head_height` a
 /// leaf head's tube length (both scene units; see [`BOX_HALF_WIDTH_PER_LEG`] and
-/// [`HEAD_HEIGHT_PER_LEG`]). The soles stand on the lowest joints (the balls of the feet and
-/// the toes): a tube that would reach below them (a foot's, a toe's) is lifted onto them,
-/// so the mesh's lowest point under a foot is where footwork puts the sole.
+/// [`HEAD_HEIGHT_PER_LEG`]). The soles stand on each bone's floor (by default the lowest
+/// joint, the balls of the feet and the toes): a tube that would reach below it (a foot's,
+/// a toe's) is lifted onto it, so the mesh's lowest point under a foot is where the sole is.
 pub(crate) fn body_mesh(bones: &[BodyBone], half_width: f64, head_height: f64) -> BodyMesh {
     let n = bones.len();
     // Never negative (a radius range upside down); NaN becomes 0.
@@ -90,7 +93,8 @@ pub(crate) fn body_mesh(bones: &[BodyBone], half_width: f64, head_height: f64) -
             TUBE_RADIUS_RANGE.0 * half_width,
             TUBE_RADIUS_RANGE.1 * half_width,
         );
-        let lift = DVec3::Y * (sole_y - (a.y.min(b.y) - radius)).max(0.0);
+        let floor_y = bones[i].floor_y.unwrap_or(sole_y);
+        let lift = DVec3::Y * (floor_y - (a.y.min(b.y) - radius)).max(0.0);
         let base = m.positions.len() as u32;
         let ring_len = TUBE_SIDES + 1;
         for (r, t) in [0.0, 0.5, 1.0].into_iter().enumerate() {

@@ -246,6 +246,7 @@ fn character_mesh(skeleton: &Skeleton, root_height_m: f64) -> MeshData {
             position: rest[j],
             up: DVec3::Y,
             skinned: skeleton.display_radii_m()[j] > 0.0,
+            floor_y: None,
         })
         .collect();
     let body = body_mesh(

@@ -1095,3 +1095,151 @@ fn the_rest_is_the_skins_bind_pose_where_the_nodes_are_saved_in_another() {
         );
     }
 }
+
+/// The height of each ankle above the lowest vertex of the glb's skin weighted most to the
+/// foot's bones (the foot and what hangs from it), or above the ball joint where that is
+/// lower, m: read from the file alone (positions f32, joints u16, weights f32, as the
+/// samples write them), for a sample standing upright.
+fn mesh_ankle_heights_m(glb: &[u8], rig: &Rig, map: &BoneMap, unit: f64) -> [f64; 2] {
+    let doc = json_of(glb, false);
+    let bin = bin_of(glb);
+    let attributes = &doc["meshes"][0]["primitives"][0]["attributes"];
+    let at = |k: &str| attributes[k].as_u64().unwrap() as usize;
+    let positions = floats(&doc, bin, at("POSITION"));
+    let weights = floats(&doc, bin, at("WEIGHTS_0"));
+    let joints_view = &doc["bufferViews"][doc["accessors"][at("JOINTS_0")]["bufferView"]
+        .as_u64()
+        .unwrap() as usize];
+    let start = joints_view["byteOffset"].as_u64().unwrap() as usize;
+    let joint =
+        |k: usize| u16::from_le_bytes(bin[start + 2 * k..start + 2 * k + 2].try_into().unwrap());
+    let skin_joints = doc["skins"][0]["joints"].as_array().unwrap();
+    let bone_of_joint = |j: u16| {
+        let node = skin_joints[j as usize].as_u64().unwrap() as usize;
+        rig.index_of(doc["nodes"][node]["name"].as_str().unwrap())
+            .unwrap()
+    };
+    let world = rig.rest_world();
+    ["Left", "Right"].map(|side| {
+        let foot = map.bone(&format!("{side}Foot")).unwrap();
+        let ball = map.bone(&format!("{side}ToeBase")).unwrap();
+        let under_foot = |mut b: usize| loop {
+            if b == foot {
+                return true;
+            }
+            match rig.bones()[b].parent {
+                Some(p) => b = p,
+                None => return false,
+            }
+        };
+        let mut lowest = world[ball].translation.y;
+        for v in 0..positions.len() / 3 {
+            let heaviest = (0..4)
+                .reduce(|a, b| {
+                    if weights[4 * v + b] > weights[4 * v + a] {
+                        b
+                    } else {
+                        a
+                    }
+                })
+                .unwrap();
+            if under_foot(bone_of_joint(joint(4 * v + heaviest))) {
+                lowest = lowest.min(f64::from(positions[3 * v + 1]));
+            }
+        }
+        (world[foot].translation.y - lowest) * unit
+    })
+}
+
+/// A rig whose mesh reaches below the balls of its feet (a shoe's sole) stands on the mesh:
+/// its ankle height, and with it the leg rest length, is measured to the lowest vertex
+/// weighted to the foot's bones, and the walk puts that sole on the contacts. A BVH of the
+/// same skeleton has no mesh and is measured at the ball joint.
+#[test]
+fn the_sole_is_the_meshs_lowest_point_under_the_foot() {
+    for base in [
+        SampleRig::default(),
+        SampleRig {
+            naming: Naming::Unreal,
+            axes: BoneAxes::AlongX,
+            centimetres: true,
+            ..SampleRig::default()
+        },
+        SampleRig {
+            centimetres: true,
+            scaled_armature: true,
+            leg_length_m: 0.8,
+            ..SampleRig::default()
+        },
+    ] {
+        let sample = SampleRig {
+            sole_below_joints_m: 0.01,
+            ..base
+        };
+        let leg = sample.leg_length_m;
+        let joints_ankle_m = 0.07 * leg;
+        for (kind, glb, shod) in [
+            ("glb", Some(sample.to_glb()), true),
+            ("gltf", None, true),
+            ("bvh", None, false),
+            // The same rig without the sole: the mesh stands on the ball joints.
+            ("glb, no sole", Some(base.to_glb()), false),
+        ] {
+            let label = format!("{:?} {kind}", sample.naming);
+            let rig = match kind {
+                "gltf" => Rig::from_gltf(&sample.to_gltf()).unwrap(),
+                "bvh" => Rig::from_bvh(&sample.to_bvh()).unwrap(),
+                _ => Rig::from_glb(glb.as_deref().unwrap()).unwrap(),
+            };
+            assert_eq!(rig.skin_points().is_empty(), kind == "bvh", "{label}");
+            let map = BoneMap::detect(&rig).unwrap();
+            let target = Retargeter::new(rig.clone(), &map).unwrap();
+            let m = target.measure();
+            let expected = match &glb {
+                Some(glb) => mesh_ankle_heights_m(glb, &rig, &map, m.metres_per_unit),
+                None if shod => {
+                    let glb = sample.to_glb();
+                    let rig = Rig::from_glb(&glb).unwrap();
+                    mesh_ankle_heights_m(
+                        &glb,
+                        &rig,
+                        &BoneMap::detect(&rig).unwrap(),
+                        m.metres_per_unit,
+                    )
+                }
+                None => [joints_ankle_m; 2],
+            };
+            for s in 0..2 {
+                // The shod mesh reaches at least 5 mm below the joint (its tubes are lifted
+                // to 1 cm below; an 8-sided ring's lowest vertex sits a little higher).
+                if shod {
+                    assert!(
+                        expected[s] > joints_ankle_m + 0.005,
+                        "{label}: {expected:?}"
+                    );
+                } else {
+                    assert!((expected[s] - joints_ankle_m).abs() < 1.0e-6, "{label}");
+                }
+                // f32 vertex positions (in centimetres for some): within 1 um.
+                assert!(
+                    (m.ankle_height_m[s] - expected[s]).abs() < 1.0e-6,
+                    "{label}: ankle height {} for {}",
+                    m.ankle_height_m[s],
+                    expected[s]
+                );
+            }
+            let hip_height = |s: usize| m.thigh_length_m[s] + m.shin_length_m[s] + expected[s];
+            assert!(
+                (m.leg_rest_length_m() - 0.5 * (hip_height(0) + hip_height(1))).abs() < 1.0e-6,
+                "{label}: leg {}",
+                m.leg_rest_length_m()
+            );
+            let frames = walk(&target, 1.2 * leg, false);
+            let (sole, drift) = check_walk(&label, &target, &frames);
+            assert!(
+                sole < FOOT_TOLERANCE_M && drift < FOOT_TOLERANCE_M,
+                "{label}"
+            );
+        }
+    }
+}

@@ -45,49 +45,55 @@ struct Skin {
     inverse_bind_matrices: Option<usize>,
 }
 
+/// A glTF accessor, as far as the rig readers use it.
 #[derive(Deserialize)]
-struct Accessor {
+pub(super) struct Accessor {
     #[serde(rename = "bufferView")]
-    buffer_view: Option<usize>,
+    pub(super) buffer_view: Option<usize>,
     #[serde(default, rename = "byteOffset")]
-    byte_offset: usize,
+    pub(super) byte_offset: usize,
     #[serde(rename = "componentType")]
-    component_type: u32,
-    count: usize,
+    pub(super) component_type: u32,
+    #[serde(default)]
+    pub(super) normalized: bool,
+    pub(super) count: usize,
     #[serde(rename = "type")]
-    kind: String,
+    pub(super) kind: String,
+    /// Present when the accessor has sparse substitutions.
+    pub(super) sparse: Option<serde_json::Value>,
 }
 
+/// A glTF buffer view.
 #[derive(Deserialize)]
-struct BufferView {
-    buffer: usize,
+pub(super) struct BufferView {
+    pub(super) buffer: usize,
     #[serde(default, rename = "byteOffset")]
-    byte_offset: usize,
+    pub(super) byte_offset: usize,
     #[serde(rename = "byteLength")]
-    byte_length: usize,
+    pub(super) byte_length: usize,
     #[serde(rename = "byteStride")]
-    byte_stride: Option<usize>,
+    pub(super) byte_stride: Option<usize>,
 }
 
+/// A glTF buffer (no uri: the GLB's binary chunk).
 #[derive(Deserialize)]
-struct Buffer {
-    uri: Option<String>,
+pub(super) struct Buffer {
+    pub(super) uri: Option<String>,
 }
 
-fn malformed(m: impl Into<String>) -> RigError {
+pub(super) fn malformed(m: impl Into<String>) -> RigError {
     RigError::Malformed(m.into())
 }
 
 /// The bytes of buffer `i`: the GLB's binary chunk for a buffer without a uri, else its
 /// data URI decoded.
-fn buffer_bytes<'a>(
-    doc: &Doc,
+pub(super) fn buffer_bytes<'a>(
+    buffers: &[Buffer],
     i: usize,
     bin: Option<&'a [u8]>,
     decoded: &'a mut BTreeMap<usize, Vec<u8>>,
 ) -> Result<&'a [u8], RigError> {
-    let b = doc
-        .buffers
+    let b = buffers
         .get(i)
         .ok_or_else(|| malformed(format!("buffers[{i}] does not exist")))?;
     match &b.uri {
@@ -139,7 +145,7 @@ fn matrices(
         .get(v)
         .ok_or_else(|| malformed(format!("accessors[{a}]: bufferView {v} does not exist")))?;
     let stride = view.byte_stride.unwrap_or(MAT4_BYTES).max(MAT4_BYTES);
-    let bytes = buffer_bytes(doc, view.buffer, bin, decoded)?;
+    let bytes = buffer_bytes(&doc.buffers, view.buffer, bin, decoded)?;
     let view_end = view
         .byte_offset
         .checked_add(view.byte_length)

@@ -177,7 +177,7 @@ pub(crate) fn read_bvh(text: &str) -> Result<Rig, RigError> {
             "BVH has {roots} ROOT joints: allowed 1"
         )));
     }
-    Rig::new(bones, Vec::new(), RigSource::Bvh)
+    Rig::new(bones, Vec::new(), Vec::new(), RigSource::Bvh)
 }
 
 impl Rig {

@@ -514,6 +514,12 @@ pub(crate) fn read_gltf(
         .into_iter()
         .filter_map(|(name, node)| bone_index.get(&node).map(|&b| (name, b)))
         .collect();
+    let skin = super::skin_points::skin_points(
+        json,
+        bin,
+        raw.get("buffers").map(|b| b.get()),
+        &bone_index,
+    )?;
     let members = raw
         .into_iter()
         .map(|(k, v)| (k, v.get().to_string()))
@@ -523,7 +529,7 @@ pub(crate) fn read_gltf(
         members,
         bin: bin.map(<[u8]>::to_vec),
     };
-    Rig::new(bones, vrm, RigSource::Gltf(document))
+    Rig::new(bones, vrm, skin, RigSource::Gltf(document))
 }
 
 impl Rig {

@@ -153,7 +153,19 @@ impl RigMeasure {
             m.thigh_length_m[s] = seg(&n("UpLeg"), &n("Leg"));
             m.shin_length_m[s] = seg(&n("Leg"), &n("Foot"));
             let ball = p[ji(&n("ToeBase"))] - p[ji(&n("Foot"))];
-            m.ankle_height_m[s] = -ball.y;
+            // The sole: the lowest of the ball joint and the skin weighted to the foot's
+            // bones (the foot, the toe and what hangs from them), which may reach below it.
+            let foot_bone = map.bone(&n("Foot")).unwrap_or(0);
+            let under_foot: Vec<bool> = (0..rig.bone_count())
+                .map(|b| in_subtree(rig, b, foot_bone))
+                .collect();
+            let skin_sole = rig
+                .skin_points()
+                .iter()
+                .filter(|v| under_foot.get(v.bone) == Some(&true))
+                .map(|v| body(v.position_scene).y)
+                .fold(f64::INFINITY, f64::min);
+            m.ankle_height_m[s] = p[ji(&n("Foot"))].y - skin_sole.min(p[ji(&n("ToeBase"))].y);
             m.ankle_to_ball_m[s] = ball.with_y(0.0).length();
             m.arm_lengths_m[s] = [
                 seg(&n("Arm"), &n("ForeArm")),
@@ -244,9 +256,9 @@ impl RigMeasure {
 
     /// Standing height of the rig (the head joint above the soles), m.
     pub fn head_height_m(&self) -> f64 {
-        let sole = self.joint_rest_body_m[ji("LeftToeBase")]
-            .y
-            .min(self.joint_rest_body_m[ji("RightToeBase")].y);
+        let sole =
+            |s: usize, foot: &str| self.joint_rest_body_m[ji(foot)].y - self.ankle_height_m[s];
+        let sole = sole(0, "LeftFoot").min(sole(1, "RightFoot"));
         self.joint_rest_body_m[ji("Head")].y - sole
     }
 
@@ -288,6 +300,19 @@ impl RigMeasure {
         set_offsets(&mut raw.root, &offsets, toe);
         Skeleton::build(&raw).map_err(|e| RigError::NotHumanoid(format!("{e}")))
     }
+}
+
+/// Whether bone `bone` is `top` or hangs from it.
+fn in_subtree(rig: &Rig, bone: usize, top: usize) -> bool {
+    let mut k = Some(bone);
+    // Parents come before their children: the walk ends within the bone count.
+    while let Some(b) = k {
+        if b == top {
+            return true;
+        }
+        k = rig.bones().get(b).and_then(|x| x.parent);
+    }
+    false
 }
 
 /// Sets each named joint's offset (and the toes' end sites) in a raw skeleton tree.

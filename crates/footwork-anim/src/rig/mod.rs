@@ -52,6 +52,7 @@ mod measure;
 mod retarget;
 pub mod sample;
 mod similarity;
+mod skin_points;
 mod write;
 
 pub use bone_map::{BoneMap, Convention, FootworkJoint, FOOTWORK_JOINTS};
@@ -63,6 +64,7 @@ pub use measure::{
 };
 pub use retarget::{Retargeter, RigClip, RigPose};
 pub use similarity::Similarity;
+pub use skin_points::SkinPoint;
 pub use write::{rig_bvh, write_rig_gltf};
 
 use glam::DVec3;
@@ -109,6 +111,8 @@ pub struct Rig {
     bones: Vec<RigBone>,
     /// VRM's humanoid bone list (`hips` -> bone index), when the file has one.
     vrm_humanoid: Vec<(String, usize)>,
+    /// The skinned meshes' vertices at rest (empty for a BVH or an engine's skeleton).
+    skin_points: Vec<SkinPoint>,
     source: RigSource,
 }
 
@@ -131,6 +135,12 @@ impl Rig {
     /// The VRM humanoid bone list (VRM bone name, bone index), empty for other files.
     pub fn vrm_humanoid(&self) -> &[(String, usize)] {
         &self.vrm_humanoid
+    }
+
+    /// The skinned meshes' vertices at rest, each with its heaviest bone (empty for a BVH
+    /// or an engine's skeleton).
+    pub fn skin_points(&self) -> &[SkinPoint] {
+        &self.skin_points
     }
 
     /// Where the rig was read from.
@@ -167,13 +177,14 @@ impl Rig {
                 end_site: None,
             })
             .collect();
-        Rig::new(bones, Vec::new(), RigSource::Parts)
+        Rig::new(bones, Vec::new(), Vec::new(), RigSource::Parts)
     }
 
     /// Builds a rig from bones, checking the order, the numbers and the names.
     fn new(
         bones: Vec<RigBone>,
         vrm_humanoid: Vec<(String, usize)>,
+        skin_points: Vec<SkinPoint>,
         source: RigSource,
     ) -> Result<Self, RigError> {
         if bones.is_empty() {
@@ -209,6 +220,7 @@ impl Rig {
         Ok(Self {
             bones,
             vrm_humanoid,
+            skin_points,
             source,
         })
     }

@@ -88,6 +88,9 @@ pub struct SampleRig {
     /// leg) above the hip joints, knees bent forward, toes turned out, the left leg 4 %
     /// longer below the knee, a foot 20 % longer.
     pub stylised: bool,
+    /// How far the mesh's soles reach below the balls of the feet (a shoe's sole), m (at
+    /// most the foot tubes' radius, 1.5 cm per metre of leg: a tube reaches no further).
+    pub sole_below_joints_m: f64,
 }
 
 impl Default for SampleRig {
@@ -103,6 +106,7 @@ impl Default for SampleRig {
             root_offset_m: DVec3::ZERO,
             without_left_foot: false,
             stylised: false,
+            sole_below_joints_m: 0.0,
         }
     }
 }
@@ -554,6 +558,39 @@ impl SampleRig {
             .collect();
         // The Unreal mannequin's `root` bone stays on the ground at the origin (root motion
         // is its parent's business): as in Epic's, no skin is weighted to it.
+        // Each foot's tubes stand on its own lowest joint (legs of unequal length each have
+        // a sole), the mesh's sole `sole_below_joints_m` below it.
+        let under = |i: usize, top: usize| {
+            let mut k = Some(i);
+            while let Some(b) = k {
+                if b == top {
+                    return true;
+                }
+                k = bones[b].parent;
+            }
+            false
+        };
+        let foot_of = |i: usize| {
+            (0..2)
+                .filter_map(|side| {
+                    let foot = &leg_names(self.naming, side)[2];
+                    bones.iter().position(|b| &b.name == foot)
+                })
+                .find(|&f| under(i, f))
+        };
+        let floor_of = |i: usize| {
+            let lowest = match foot_of(i) {
+                Some(f) => (0..n)
+                    .filter(|&j| under(j, f))
+                    .map(|j| world[j].translation.y)
+                    .fold(f64::INFINITY, f64::min),
+                None => world
+                    .iter()
+                    .map(|w| w.translation.y)
+                    .fold(f64::INFINITY, f64::min),
+            };
+            lowest - self.sole_below_joints_m * scene_units
+        };
         let body_bones: Vec<BodyBone> = (0..n)
             .map(|i| BodyBone {
                 name: &bones[i].name,
@@ -561,6 +598,7 @@ impl SampleRig {
                 position: world[i].translation,
                 up: world[i].rotation * DVec3::Y,
                 skinned: !(self.naming == Naming::Unreal && bones[i].parent.is_none()),
+                floor_y: Some(floor_of(i)),
             })
             .collect();
         let BodyMesh {
