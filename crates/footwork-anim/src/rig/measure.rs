@@ -1,6 +1,7 @@
 //! Measuring a rig: its facing and up (from the bones, so any axis convention and any root
 //! rotation), its length unit, and the proportions footwork's character and pose take from
-//! it: the leg length, the hips' width, the foot's length and the ankle's height.
+//! it: the leg length, the hips' width, the foot's length and the ankle's height (above the
+//! sole: the ball joint, or the skinned mesh under the foot where it reaches lower).
 //!
 //! Frames: the *body frame* is footwork's rest frame: +X to the character's left, +Y up, +Z
 //! forward, metres, origin midway between the hip joints (the heads of the thighs).
@@ -50,7 +51,8 @@ pub struct RigMeasure {
     pub thigh_length_m: [f64; 2],
     /// Shin (knee to ankle) length, [left, right], m.
     pub shin_length_m: [f64; 2],
-    /// Height of the ankle above the ball of the foot, [left, right], m.
+    /// Height of the ankle above the sole, [left, right], m: above the ball of the foot, or
+    /// above the lowest skin weighted to the foot's bones where that is lower.
     pub ankle_height_m: [f64; 2],
     /// Horizontal distance from the ankle to the ball of the foot, [left, right], m.
     pub ankle_to_ball_m: [f64; 2],
@@ -174,10 +176,7 @@ impl RigMeasure {
             for (what, v) in [
                 ("thigh", m.thigh_length_m[s]),
                 ("shin", m.shin_length_m[s]),
-                (
-                    "ankle height above the ball of the foot",
-                    m.ankle_height_m[s],
-                ),
+                ("ankle height above the sole", m.ankle_height_m[s]),
                 ("ankle to ball of the foot", m.ankle_to_ball_m[s]),
             ] {
                 if !(v.is_finite() && v >= MIN_SEGMENT_M) {
@@ -249,7 +248,7 @@ impl RigMeasure {
         p
     }
 
-    /// The mean ankle height above the sole (the ball of the foot), m.
+    /// The mean ankle height above the sole (of the two sides' `ankle_height_m`), m.
     pub fn ankle_height_m(&self) -> f64 {
         0.5 * (self.ankle_height_m[0] + self.ankle_height_m[1])
     }

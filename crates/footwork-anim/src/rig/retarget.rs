@@ -10,7 +10,8 @@
 //! kinematics (bone lengths never change) from the hips, which are placed so that the point
 //! between the rig's hip joints is where footwork's is. Then each leg is solved by two-bone
 //! IK on the rig's own thigh and shin for the ankle that puts the sole (the point under the
-//! ankle at the ball's height) on footwork's sole point, the foot turned as footwork's.
+//! ankle at the measured ankle height: the ball's, or the mesh's below it) on footwork's
+//! sole point, the foot turned as footwork's.
 
 use glam::{DQuat, DVec3};
 
@@ -70,7 +71,7 @@ struct Leg {
 pub struct RigPose {
     /// Each bone's transform, scene space.
     pub world: Vec<Similarity>,
-    /// Where the soles (the point under each ankle at the ball's height) are, [left,
+    /// Where the soles (the point under each ankle at the measured ankle height) are, [left,
     /// right], footwork world, m.
     pub soles_world_m: [DVec3; 2],
     /// Where the balls of the feet (the toe bones) are, [left, right], footwork world, m.
