@@ -1243,3 +1243,20 @@ fn the_sole_is_the_meshs_lowest_point_under_the_foot() {
         }
     }
 }
+
+/// A skinned mesh the reader does not take (quantized positions, as KHR_mesh_quantization
+/// stores them) leaves the rig readable, measured at its joints.
+#[test]
+fn a_mesh_of_another_layout_leaves_the_rig_measured_at_its_joints() {
+    let sample = SampleRig {
+        sole_below_joints_m: 0.01,
+        ..SampleRig::default()
+    };
+    let glb = edited_glb(&sample.to_glb(), |doc| {
+        doc["accessors"][0]["componentType"] = serde_json::json!(5122);
+    });
+    let rig = Rig::from_glb(&glb).unwrap();
+    assert!(rig.skin_points().is_empty());
+    let target = retargeter_of(rig);
+    assert!((target.measure().ankle_height_m() - 0.07 * sample.leg_length_m).abs() < 1.0e-9);
+}

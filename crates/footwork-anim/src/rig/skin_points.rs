@@ -5,8 +5,8 @@
 //! A skinned mesh's vertices are in the skin's bind space, which is the scene's (glTF ignores
 //! the mesh node's transform for skinned meshes), and the rig's rest is the bind pose, so a
 //! vertex's position at rest is its `POSITION`. Read bounds-checked from the file's buffers;
-//! primitives with sparse or missing attributes are left out (the rig is then measured at its
-//! joints).
+//! primitives with sparse, quantized or missing attributes are left out (the rig is then
+//! measured at its joints).
 
 use std::collections::BTreeMap;
 
@@ -70,7 +70,8 @@ struct Skin {
 }
 
 /// The rows of accessor `a` (`width` components each, as f64; normalized integers in
-/// [0, 1]), or `None` for a sparse accessor or one without a buffer view. Every offset is
+/// [0, 1]), or `None` for a sparse accessor, one without a buffer view, or one of another
+/// type or component type than FLOAT, UNSIGNED_SHORT or UNSIGNED_BYTE. Every offset is
 /// checked against the buffer before anything is allocated.
 fn rows(
     doc: &Doc,
@@ -96,11 +97,10 @@ fn rows(
         UNSIGNED_BYTE => 1,
         _ => 0,
     };
+    // Other layouts (quantized positions, an extension's types) are not read: the rig is
+    // then measured at its joints.
     if kind_width != width || size == 0 {
-        return Err(malformed(format!(
-            "accessors[{a}]: {} {}: allowed VEC{width} of FLOAT, UNSIGNED_SHORT or UNSIGNED_BYTE",
-            acc.component_type, acc.kind
-        )));
+        return Ok(None);
     }
     let (Some(v), None) = (acc.buffer_view, &acc.sparse) else {
         return Ok(None);
