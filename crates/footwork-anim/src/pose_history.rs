@@ -23,6 +23,16 @@
 //!   turn from heel-up to toe-up early in the swing, the running leg reaching full length just
 //!   before the touchdown).
 //!
+//! - **the touchdown**: a steady walking step lands as soon as its leg reaches the foothold
+//!   (the core's straight-leg landing), with the core's swing foot still a couple of
+//!   centimetres up, so its contact point drops to the ground in one frame and the knee
+//!   would straighten by 11 degrees with it. A swinging foot ahead of its hip and within
+//!   `TOUCHDOWN_EASE_HEIGHT_SHARE` of the leg above the ground it left is posed lower, at
+//!   `h smoothstep(h / H)` of its height `h` (`H` that share of the leg: the same height and
+//!   slope at `H`, and a third of its height at a third of `H`), so the posed foot is nearly
+//!   down when the core's lands and the leg straightens over the late swing. A stance foot is
+//!   posed on the core's contact, exactly.
+//!
 //! A frame that does not follow the last one (the first, one earlier than the last, or more
 //! than [`MAX_FRAME_GAP_S`] after it, or of another leg) is posed as [`pose_into`] poses any
 //! frame on its own, and starts the history again; the last frame's time posed again is posed
@@ -56,6 +66,13 @@ pub(crate) const SWING_KNEE_RATE_SHARE: f64 = 2.5;
 /// The fastest a running swing knee straightens, times the walking one's (runners' knees
 /// extend at up to 800-1000 degrees/s).
 pub(crate) const RUNNING_SWING_KNEE_RATE_FACTOR: f64 = 1.5;
+/// The height over which a swinging foot ahead of its hip is posed nearer the ground it left,
+/// share of the leg (8 cm on a 1 m leg, about a walking swing's highest point: the core's
+/// straight-leg landing sets the foot down from 2-3 cm).
+pub(crate) const TOUCHDOWN_EASE_HEIGHT_SHARE: f64 = 0.08;
+/// The foot's offset ahead of its hip over which that lowering fades in, share of the leg (the
+/// foot passes the hip near its highest point).
+pub(crate) const TOUCHDOWN_EASE_AHEAD_SHARE: f64 = 0.1;
 /// Frames further apart than this, s, do not follow each other.
 pub const MAX_FRAME_GAP_S: f64 = 0.25;
 
@@ -97,6 +114,8 @@ struct FootMemory {
     posed_pos_world_m: DVec3,
     /// The lift-off being eased out.
     lift: Option<Lift>,
+    /// The height of the ground the foot last stood on, world y, m.
+    ground_y_m: f64,
     /// The foot's pitch as posed, rad (> 0 heel up).
     pitch_rad: f64,
     /// The knee's interior angle as posed, rad (pi straight).
@@ -229,13 +248,22 @@ impl PoseHistory {
                     carried.swing_floor_y_m[s] = Some(lift.ground_y_m);
                 }
             }
+            carried.foot_offset_m[s].y -= touchdown_lowering_m(frame, s, memory.ground_y_m);
         }
         carried
     }
 
     /// Remembers `frame`, posed with `carried` as `pose`.
     fn remember(&mut self, frame: &CharacterFrame, carried: &Carried, pose: &Pose) {
+        // (A swinging foot keeps the ground it left; a frame that does not follow the last
+        // starts from its own contact.)
+        let before = self.follows(frame).copied();
+        let ground_y = |s: usize| match before {
+            Some(last) if frame.feet[s].contact != FootContact::Stance => last.feet[s].ground_y_m,
+            _ => frame.feet[s].pos_world.y,
+        };
         let foot = |s: usize| FootMemory {
+            ground_y_m: ground_y(s),
             pitch_rad: pose.legs[s].heel_rise_rad,
             knee_interior_rad: pose.legs[s].knee_interior_angle_rad,
             in_stance: frame.feet[s].contact == FootContact::Stance,
@@ -253,6 +281,26 @@ impl PoseHistory {
             feet: [foot(0), foot(1)],
         });
     }
+}
+
+/// How much lower than the core's a swinging foot `s` of `frame` is posed, m (see the
+/// module's description): nothing behind its hip, fading in over
+/// [`TOUCHDOWN_EASE_AHEAD_SHARE`] of the leg ahead of it, and there `h - h smoothstep(h / H)`
+/// of its height `h` above `ground_y_m` (the ground it left) within
+/// `H` = [`TOUCHDOWN_EASE_HEIGHT_SHARE`] of the leg.
+fn touchdown_lowering_m(frame: &CharacterFrame, s: usize, ground_y_m: f64) -> f64 {
+    let foot = &frame.feet[s];
+    let leg_m = frame.leg_rest_length_m.max(1.0e-6);
+    let (sin_yaw, cos_yaw) = libm::sincos(foot.yaw_rad);
+    let ahead_m = (foot.pos_world - foot.hip_pos_world).dot(DVec3::new(sin_yaw, 0.0, cos_yaw));
+    let ahead = (ahead_m / (TOUCHDOWN_EASE_AHEAD_SHARE * leg_m)).clamp(0.0, 1.0);
+    let height_m = foot.pos_world.y - ground_y_m;
+    let ease_m = TOUCHDOWN_EASE_HEIGHT_SHARE * leg_m;
+    if !(ahead > 0.0 && height_m > 0.0 && height_m < ease_m) {
+        return 0.0;
+    }
+    let t = height_m / ease_m;
+    ahead * height_m * (1.0 - t * t * (3.0 - 2.0 * t))
 }
 
 #[cfg(test)]
