@@ -83,6 +83,13 @@ const PLANTARFLEXION_PER_SHARE_RAD: f64 = 1.35;
 const MAX_DORSIFLEXION_RAD: f64 = 0.26;
 /// The most plantarflexion the roll asks for, rad (25 degrees).
 const MAX_PLANTARFLEXION_RAD: f64 = 0.44;
+/// The most plantarflexion a raised heel takes in stance, walking, rad (22 degrees; people
+/// leave the ground at 10-25): the roll lowers a heel whose ankle would plantarflex more, as
+/// far as the leg still reaches the foot.
+const MAX_HEEL_UP_PLANTARFLEXION_RAD: f64 = 0.38;
+/// The bisection steps that find the heel rise of [`MAX_HEEL_UP_PLANTARFLEXION_RAD`] (a
+/// bracket of at most 69 degrees halved 24 times: within 1e-5 degrees).
+const PLANTARFLEXION_CAP_STEPS: u32 = 24;
 /// The largest heel rise, rad (69 degrees).
 const MAX_HEEL_UP_RAD: f64 = 1.2;
 /// The heel rise that lets the leg reach its foot fades in over this share of the leg behind
@@ -253,10 +260,66 @@ pub(crate) fn foot_roll(
             pitch_rad = pitch_rad.min(ahead * rise);
         }
     }
+    // A raised heel plantarflexes the ankle no more than the stance allows, but for the heel
+    // rise the leg needs to reach the foot (the cap fades out as the swing leg folds).
+    if pitch_rad > 0.0 && fold < 1.0 {
+        let most =
+            MAX_HEEL_UP_PLANTARFLEXION_RAD + running_weight * RUNNING_EXTRA_PLANTARFLEXION_RAD;
+        let pf = |p: f64| plantarflexion_rad(leg, hip, ankle_flat, foot_m, p, running_weight, fold);
+        if pf(pitch_rad) > most {
+            let reach = heel_rise_to_reach(
+                leg.leg_m,
+                0.0,
+                leg.ball_foot_local_m,
+                hip,
+                ankle_flat,
+                foot_m,
+            )
+            .map_or(0.0, |rise| rise.angle_rad)
+            .min(pitch_rad);
+            let capped = if pf(reach) >= most {
+                reach
+            } else {
+                let (mut lo, mut hi) = (reach, pitch_rad);
+                for _ in 0..PLANTARFLEXION_CAP_STEPS {
+                    let mid = 0.5 * (lo + hi);
+                    if pf(mid) > most {
+                        hi = mid;
+                    } else {
+                        lo = mid;
+                    }
+                }
+                lo
+            };
+            pitch_rad -= (1.0 - fold) * (pitch_rad - capped);
+        }
+    }
     FootRoll {
         pitch_rad,
         ankle_world_m: rolled_ankle(leg, ankle_flat, foot_m, pitch_rad, running_weight, fold),
     }
+}
+
+/// The ankle's plantarflexion with the foot pitched by `pitch_rad` (> 0 heel up) from flat
+/// (ankle at `ankle_flat`, axes `foot_m`), rad: 90 degrees less the angle between the shank
+/// (knee to ankle, the knee placed by the IK from `hip`) and the foot's forward axis.
+fn plantarflexion_rad(
+    leg: &RollLeg,
+    hip: DVec3,
+    ankle_flat: DVec3,
+    foot_m: &DMat3,
+    pitch_rad: f64,
+    running_weight: f64,
+    fold: f64,
+) -> f64 {
+    let ankle = rolled_ankle(leg, ankle_flat, foot_m, pitch_rad, running_weight, fold);
+    let (target, _) = soften_reach(hip, ankle, &leg.limb);
+    let ik = solve_two_bone(hip, target, foot_m.z_axis, true, &leg.limb);
+    let shank_down = ik.end_pos_world_m(hip) - ik.mid_pos_world_m(hip);
+    let (sin, cos) = libm::sincos(pitch_rad);
+    let toe = *foot_m * pitch_x(DVec3::Z, sin, cos);
+    let cos_angle = (shank_down.dot(toe) / shank_down.length().max(1.0e-12)).clamp(-1.0, 1.0);
+    0.5 * core::f64::consts::PI - libm::acos(cos_angle)
 }
 
 /// The ankle of a foot whose flat ankle would be at `ankle_flat` (world, m) with flat axes
