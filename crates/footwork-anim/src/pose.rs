@@ -594,6 +594,12 @@ pub(crate) struct Carried {
     /// The largest interior knee angle a swinging leg may take this frame, rad (within a step
     /// of the last frame's).
     pub swing_knee_most_interior_rad: [Option<f64>; 2],
+    /// The smallest interior knee angle a swinging leg may take this frame, rad (within a
+    /// step of the last frame's).
+    pub swing_knee_least_interior_rad: [Option<f64>; 2],
+    /// The height of the ground a swinging foot left, world y, m: the knee's fold limit keeps
+    /// at least half the core's foot's height above it.
+    pub swing_ground_y_m: [Option<f64>; 2],
 }
 
 impl Carried {
@@ -606,6 +612,8 @@ impl Carried {
             swing_floor_y_m: [None; 2],
             swing_pitch_bounds_rad: [None; 2],
             swing_knee_most_interior_rad: [None; 2],
+            swing_knee_least_interior_rad: [None; 2],
+            swing_ground_y_m: [None; 2],
         }
     }
 }
@@ -925,6 +933,27 @@ fn pose_into_buffers(
             let d = to_target.length();
             if d > reach {
                 target = hip[s] + to_target * (reach / d);
+                foot_pos[s] += target - ankle_target[s];
+                ankle_target[s] = target;
+            }
+        }
+        // and folds no faster: the foot is pushed out from the hip.
+        if let Some(least) = carried.swing_knee_least_interior_rad[s] {
+            let (u, l) = (leg.thigh_m, leg.shin_m);
+            let reach = (u * u + l * l - 2.0 * u * l * libm::cos(least.max(0.0))).sqrt();
+            let to_target = target - hip[s];
+            let d = to_target.length();
+            if d < reach && d > 1.0e-9 {
+                let mut pushed = hip[s] + to_target * (reach / d);
+                if let Some(ground_y) = carried.swing_ground_y_m[s] {
+                    // (At most half the way down to the ground the foot left.)
+                    let lowest = target.y - 0.5 * (foot_pos[s].y - ground_y).max(0.0);
+                    if pushed.y < lowest && target.y > pushed.y {
+                        pushed = target
+                            + (pushed - target) * ((target.y - lowest) / (target.y - pushed.y));
+                    }
+                }
+                target = pushed;
                 foot_pos[s] += target - ankle_target[s];
                 ankle_target[s] = target;
             }

@@ -63,6 +63,10 @@ pub(crate) const RUNNING_SWING_PITCH_RATE_FACTOR: f64 = 1.5;
 /// 450 degrees/s, on a 1 m leg; people's knees extend at 300-450 degrees/s in the terminal
 /// swing of a walk).
 pub(crate) const SWING_KNEE_RATE_SHARE: f64 = 2.5;
+/// The fastest a swinging knee bends, walking, share of `sqrt(g / L)` rad/s (8.8 rad/s, 500
+/// degrees/s, on a 1 m leg: 5 degrees per 10 ms frame; the core's swing folds the knee by
+/// up to 7 in a frame early in a brisk walk's swing, people's at 300-400 degrees/s).
+pub(crate) const SWING_KNEE_FOLD_RATE_SHARE: f64 = 2.8;
 /// The fastest a running swing knee straightens, times the walking one's (runners' knees
 /// extend at up to 800-1000 degrees/s).
 pub(crate) const RUNNING_SWING_KNEE_RATE_FACTOR: f64 = 1.5;
@@ -225,6 +229,12 @@ impl PoseHistory {
                 / time_scale_s;
             carried.swing_knee_most_interior_rad[s] =
                 Some(memory.knee_interior_rad + knee_rate * dt);
+            let fold_rate = SWING_KNEE_FOLD_RATE_SHARE
+                * (1.0 + carried.running_weight * (RUNNING_SWING_KNEE_RATE_FACTOR - 1.0))
+                / time_scale_s;
+            carried.swing_knee_least_interior_rad[s] =
+                Some(memory.knee_interior_rad - fold_rate * dt);
+            carried.swing_ground_y_m[s] = Some(memory.ground_y_m);
             let lift = match memory.lift {
                 _ if memory.in_stance => Some(Lift {
                     time_s: frame.time_s,
