@@ -258,7 +258,9 @@ impl PoseHistory {
                     carried.swing_floor_y_m[s] = Some(lift.ground_y_m);
                 }
             }
-            carried.foot_offset_m[s].y -= touchdown_lowering_m(frame, s, memory.ground_y_m);
+            // (Walking only: a run's swing comes down on a bent knee at its full time.)
+            carried.foot_offset_m[s].y -=
+                (1.0 - carried.running_weight) * touchdown_lowering_m(frame, s, memory.ground_y_m);
         }
         carried
     }
