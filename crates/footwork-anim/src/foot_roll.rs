@@ -260,9 +260,10 @@ pub(crate) fn foot_roll(
             pitch_rad = pitch_rad.min(ahead * rise);
         }
     }
-    // A raised heel plantarflexes the ankle no more than the stance allows, but for the heel
-    // rise the leg needs to reach the foot (the cap fades out as the swing leg folds).
-    if pitch_rad > 0.0 && fold < 1.0 {
+    // A raised heel behind the hip (the push-off) plantarflexes the ankle no more than the
+    // stance allows, but for the heel rise the leg needs to reach the foot (the cap fades in
+    // behind the hip as the reach's rise does, and out as the swing leg folds).
+    if pitch_rad > 0.0 && fold < 1.0 && behind > 0.0 {
         let most =
             MAX_HEEL_UP_PLANTARFLEXION_RAD + running_weight * RUNNING_EXTRA_PLANTARFLEXION_RAD;
         let pf = |p: f64| plantarflexion_rad(leg, hip, ankle_flat, foot_m, p, running_weight, fold);
@@ -291,7 +292,7 @@ pub(crate) fn foot_roll(
                 }
                 lo
             };
-            pitch_rad -= (1.0 - fold) * (pitch_rad - capped);
+            pitch_rad -= behind * (1.0 - fold) * (pitch_rad - capped);
         }
     }
     FootRoll {

@@ -232,8 +232,9 @@ impl PoseHistory {
             let fold_rate = SWING_KNEE_FOLD_RATE_SHARE
                 * (1.0 + carried.running_weight * (RUNNING_SWING_KNEE_RATE_FACTOR - 1.0))
                 / time_scale_s;
+            // (Not in the frame of lift-off: the foot stays where it was.)
             carried.swing_knee_least_interior_rad[s] =
-                Some(memory.knee_interior_rad - fold_rate * dt);
+                (!memory.in_stance).then_some(memory.knee_interior_rad - fold_rate * dt);
             carried.swing_ground_y_m[s] = Some(memory.ground_y_m);
             let lift = match memory.lift {
                 _ if memory.in_stance => Some(Lift {
@@ -258,9 +259,14 @@ impl PoseHistory {
                     carried.swing_floor_y_m[s] = Some(lift.ground_y_m);
                 }
             }
-            // (Walking only: a run's swing comes down on a bent knee at its full time.)
-            carried.foot_offset_m[s].y -=
-                (1.0 - carried.running_weight) * touchdown_lowering_m(frame, s, memory.ground_y_m);
+            // (Walking only: a run's swing comes down on a bent knee at its full time; fading
+            // in over a lift-off's ease, which holds the foot where it was.)
+            let eased = carried.lift[s].map_or(1.0, |lift| {
+                ((frame.time_s - lift.time_s) / ease_s).clamp(0.0, 1.0)
+            });
+            carried.foot_offset_m[s].y -= eased
+                * (1.0 - carried.running_weight)
+                * touchdown_lowering_m(frame, s, memory.ground_y_m);
         }
         carried
     }
@@ -384,21 +390,25 @@ mod tests {
                     // The first swing frame: the foot where the last stance frame had it,
                     // though the core's point jumped.
                     let before = frames[k - 1].feet[s].pos_world;
-                    // (Within 5 mm, half the 1 cm skate limit: the foot may be raised
-                    // a few millimetres, and turned about its ball, to keep the ball above the
-                    // ground it left; never lowered into it.)
+                    // (Within the 1 cm skate limit: the foot may be raised a few
+                    // millimetres, and turned about its ball, to keep the ball above the
+                    // ground it left, never lowered into it; with the push-off's
+                    // plantarflexion capped, `foot_roll.rs`, the first swing frame's heel rise
+                    // and that raise move it by up to 6.3 mm at the walk's first lift-off.)
                     let d = contact.distance(before);
-                    assert!(d < 5.0e-3, "frame {k}: {d} m from {before:?}");
+                    assert!(d < 1.0e-2, "frame {k}: {d} m from {before:?}");
                     assert!(contact.y >= before.y - 1.0e-9, "frame {k}: {contact:?}");
                     if f.feet[s].pos_world.distance(before) > 0.03 {
                         lifts += 1;
                     }
-                    // Back on the core's swing after the ease.
+                    // Back on the core's swing after the ease (within 1 cm: the swing knee's
+                    // fold limit may push the foot out from the hip a few millimetres).
                     let after = k + (ease_s / 0.01).ceil() as usize + 1;
                     if after < frames.len() && frames[after].feet[s].contact != FootContact::Stance
                     {
                         let p = poses[after].legs[s].contact_world_m;
-                        assert!(p.distance(frames[after].feet[s].pos_world) < 1e-9);
+                        let d = p.distance(frames[after].feet[s].pos_world);
+                        assert!(d < 0.01, "frame {after}: {d} m off the core's swing");
                     }
                 }
             }
