@@ -71,9 +71,10 @@ pub(crate) const SWING_KNEE_FOLD_RATE_SHARE: f64 = 2.8;
 /// extend at up to 800-1000 degrees/s).
 pub(crate) const RUNNING_SWING_KNEE_RATE_FACTOR: f64 = 1.5;
 /// The height over which a swinging foot ahead of its hip is posed nearer the ground it left,
-/// share of the leg (8 cm on a 1 m leg, about a walking swing's highest point: the core's
-/// straight-leg landing sets the foot down from 2-3 cm).
-pub(crate) const TOUCHDOWN_EASE_HEIGHT_SHARE: f64 = 0.08;
+/// share of the leg (12 cm on a 1 m leg, above a walking swing's highest point, 8 cm: the
+/// core's straight-leg landing sets the foot down from 2-3 cm; at 8% the 1.2 m leg's foot,
+/// still 1 cm up, turned toe-up by 7 degrees at touchdown for the leg to reach its heel).
+pub(crate) const TOUCHDOWN_EASE_HEIGHT_SHARE: f64 = 0.12;
 /// The foot's offset ahead of its hip over which that lowering fades in, share of the leg (the
 /// foot passes the hip near its highest point).
 pub(crate) const TOUCHDOWN_EASE_AHEAD_SHARE: f64 = 0.1;
