@@ -403,13 +403,19 @@ mod tests {
                         lifts += 1;
                     }
                     // Back on the core's swing after the ease (within 1 cm: the swing knee's
-                    // fold limit may push the foot out from the hip a few millimetres).
+                    // fold limit may push the foot out from the hip a few millimetres; and
+                    // lower, not higher, where a foot ahead of its hip is posed nearer the
+                    // ground before its touchdown).
                     let after = k + (ease_s / 0.01).ceil() as usize + 1;
                     if after < frames.len() && frames[after].feet[s].contact != FootContact::Stance
                     {
-                        let p = poses[after].legs[s].contact_world_m;
-                        let d = p.distance(frames[after].feet[s].pos_world);
-                        assert!(d < 0.01, "frame {after}: {d} m off the core's swing");
+                        let off =
+                            poses[after].legs[s].contact_world_m - frames[after].feet[s].pos_world;
+                        let side = DVec3::new(off.x, 0.0, off.z).length();
+                        assert!(
+                            side < 0.01 && off.y < 0.01,
+                            "frame {after}: {off:?} m off the core's swing"
+                        );
                     }
                 }
             }

@@ -322,6 +322,68 @@ mod reference {
                 }
             }
         }
+        // A raised heel behind the hip plantarflexes the ankle (90 degrees less the angle
+        // between the shank and the pitched foot's toe) by at most 0.38 rad (+0.13 running),
+        // lowered toward the full reach's heel rise (found by halving 24 times), the cap
+        // fading in behind the hip and out with the fold.
+        let pivot_at = |p: f64| {
+            if p >= 0.0 {
+                ball_local.lerp(
+                    DVec3::new(0.0, ball_local.y.min(0.0), 0.0),
+                    0.5 * (1.0 - w * 0.6) * fold,
+                )
+            } else {
+                heel_local
+            }
+        };
+        if pitch > 0.0 && fold < 1.0 && behind > 0.0 {
+            let most = 0.38 + 0.13 * w;
+            let pf = |p: f64| {
+                let pivot = pivot_at(p);
+                let ankle = ankle_flat + flat * pivot + flat * (DQuat::from_rotation_x(p) * -pivot);
+                let (soft, _) = soft_target(hip, ankle, u, l);
+                let ik = two_bone_ik(hip, soft, toe, u, l);
+                let shank_down = ik.end - ik.mid;
+                let toe_p = flat * (DQuat::from_rotation_x(p) * DVec3::Z);
+                let c = (shank_down.dot(toe_p) / shank_down.length()).clamp(-1.0, 1.0);
+                0.5 * std::f64::consts::PI - c.acos()
+            };
+            if pf(pitch) > most {
+                let mut reach_rise = 0.0;
+                if ankle_flat.distance(hip) > u + l {
+                    let ball = ankle_flat + flat * ball_local;
+                    let b = flat.inverse() * (ball - hip);
+                    let v = -ball_local;
+                    let (a_cos, b_sin) = (b.y * v.y + b.z * v.z, b.z * v.y - b.y * v.z);
+                    let rho = a_cos.hypot(b_sin);
+                    let reach = u + l;
+                    let c =
+                        0.5 * (reach * reach - b.length_squared() - v.length_squared()) - b.x * v.x;
+                    if rho > 1.0e-12 && c.abs() <= rho {
+                        let a = libm::atan2(b_sin, a_cos) + libm::acos(c / rho);
+                        if a <= 1.0 {
+                            reach_rise = a;
+                        }
+                    }
+                }
+                let reach_rise = f64::min(reach_rise, pitch);
+                let capped = if pf(reach_rise) >= most {
+                    reach_rise
+                } else {
+                    let (mut lo, mut hi) = (reach_rise, pitch);
+                    for _ in 0..24 {
+                        let mid = 0.5 * (lo + hi);
+                        if pf(mid) > most {
+                            hi = mid;
+                        } else {
+                            lo = mid;
+                        }
+                    }
+                    lo
+                };
+                pitch -= behind * (1.0 - fold) * (pitch - capped);
+            }
+        }
         // A raised heel pivots about the ball, in the swing moved toward the sole point by
         // half the fold (a fifth running); a raised toe about the heel.
         let sole_local = DVec3::new(0.0, ball_local.y.min(0.0), 0.0);
