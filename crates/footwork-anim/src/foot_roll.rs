@@ -12,7 +12,9 @@
 //!   allows ([`plantarflexion_target_rad`]: from 15 degrees of dorsiflexion with the foot
 //!   under the hip to 19 degrees of plantarflexion at a walking toe-off's offset), and at
 //!   least as far as the leg needs to reach the foot ([`heel_rise_to_reach`]): the ball stays
-//!   where the flat foot has it, so the foot leaves the ground from the toe, plantarflexed;
+//!   where the flat foot has it, so the foot leaves the ground from the toe, plantarflexed,
+//!   but behind the hip by no more than [`MAX_HEEL_UP_PLANTARFLEXION_RAD`] (the heel lowered
+//!   as far as the leg still reaches the foot);
 //! - **in the swing**, as the core folds the leg ([`swing_fold`]), the swing's own pitch
 //!   ([`swing_pitch_rad`]: from heel up behind the hip to toe up ahead, over the whole swing)
 //!   and a raised heel's pivot moving from the ball toward the sole point, so the foot hangs

@@ -21,7 +21,9 @@
 //!   1.5 times that running; the foot is drawn in toward the hip), where the core's swing
 //!   turns them by more than the snap limits allow from one frame to the next (the foot's
 //!   turn from heel-up to toe-up early in the swing, the running leg reaching full length just
-//!   before the touchdown).
+//!   before the touchdown); nor does its knee bend faster than `SWING_KNEE_FOLD_RATE_SHARE`
+//!   `sqrt(g / L)` rad/s (the foot pushed out from the hip, at most half way down to the ground
+//!   it left; not in the frame of lift-off, where the foot stays where it was);
 //!
 //! - **the touchdown**: a steady walking step lands as soon as its leg reaches the foothold
 //!   (the core's straight-leg landing), with the core's swing foot still a couple of
