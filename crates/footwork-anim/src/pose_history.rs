@@ -21,7 +21,19 @@
 //!   1.5 times that running; the foot is drawn in toward the hip), where the core's swing
 //!   turns them by more than the snap limits allow from one frame to the next (the foot's
 //!   turn from heel-up to toe-up early in the swing, the running leg reaching full length just
-//!   before the touchdown).
+//!   before the touchdown); nor does its knee bend faster than `SWING_KNEE_FOLD_RATE_SHARE`
+//!   `sqrt(g / L)` rad/s (the foot pushed out from the hip, at most half way down to the ground
+//!   it left; not in the frame of lift-off, where the foot stays where it was);
+//!
+//! - **the touchdown**: a steady walking step lands as soon as its leg reaches the foothold
+//!   (the core's straight-leg landing), with the core's swing foot still a couple of
+//!   centimetres up, so its contact point drops to the ground in one frame and the knee
+//!   would straighten by 11 degrees with it. A swinging foot ahead of its hip and within
+//!   `TOUCHDOWN_EASE_HEIGHT_SHARE` of the leg above the ground it left is posed lower, at
+//!   `h smoothstep(h / H)` of its height `h` (`H` that share of the leg: the same height and
+//!   slope at `H`, and a third of its height at a third of `H`), so the posed foot is nearly
+//!   down when the core's lands and the leg straightens over the late swing. A stance foot is
+//!   posed on the core's contact, exactly.
 //!
 //! A frame that does not follow the last one (the first, one earlier than the last, or more
 //! than [`MAX_FRAME_GAP_S`] after it, or of another leg) is posed as [`pose_into`] poses any
@@ -53,9 +65,21 @@ pub(crate) const RUNNING_SWING_PITCH_RATE_FACTOR: f64 = 1.5;
 /// 450 degrees/s, on a 1 m leg; people's knees extend at 300-450 degrees/s in the terminal
 /// swing of a walk).
 pub(crate) const SWING_KNEE_RATE_SHARE: f64 = 2.5;
+/// The fastest a swinging knee bends, walking, share of `sqrt(g / L)` rad/s (8.8 rad/s, 500
+/// degrees/s, on a 1 m leg: 5 degrees per 10 ms frame; the core's swing folds the knee by
+/// up to 7 in a frame early in a brisk walk's swing, people's at 300-400 degrees/s).
+pub(crate) const SWING_KNEE_FOLD_RATE_SHARE: f64 = 2.8;
 /// The fastest a running swing knee straightens, times the walking one's (runners' knees
 /// extend at up to 800-1000 degrees/s).
 pub(crate) const RUNNING_SWING_KNEE_RATE_FACTOR: f64 = 1.5;
+/// The height over which a swinging foot ahead of its hip is posed nearer the ground it left,
+/// share of the leg (12 cm on a 1 m leg, above a walking swing's highest point, 8 cm: the
+/// core's straight-leg landing sets the foot down from 2-3 cm; at 8% the 1.2 m leg's foot,
+/// still 1 cm up, turned toe-up by 7 degrees at touchdown for the leg to reach its heel).
+pub(crate) const TOUCHDOWN_EASE_HEIGHT_SHARE: f64 = 0.12;
+/// The foot's offset ahead of its hip over which that lowering fades in, share of the leg (the
+/// foot passes the hip near its highest point).
+pub(crate) const TOUCHDOWN_EASE_AHEAD_SHARE: f64 = 0.1;
 /// Frames further apart than this, s, do not follow each other.
 pub const MAX_FRAME_GAP_S: f64 = 0.25;
 
@@ -97,6 +121,8 @@ struct FootMemory {
     posed_pos_world_m: DVec3,
     /// The lift-off being eased out.
     lift: Option<Lift>,
+    /// The height of the ground the foot last stood on, world y, m.
+    ground_y_m: f64,
     /// The foot's pitch as posed, rad (> 0 heel up).
     pitch_rad: f64,
     /// The knee's interior angle as posed, rad (pi straight).
@@ -206,6 +232,13 @@ impl PoseHistory {
                 / time_scale_s;
             carried.swing_knee_most_interior_rad[s] =
                 Some(memory.knee_interior_rad + knee_rate * dt);
+            let fold_rate = SWING_KNEE_FOLD_RATE_SHARE
+                * (1.0 + carried.running_weight * (RUNNING_SWING_KNEE_RATE_FACTOR - 1.0))
+                / time_scale_s;
+            // (Not in the frame of lift-off: the foot stays where it was.)
+            carried.swing_knee_least_interior_rad[s] =
+                (!memory.in_stance).then_some(memory.knee_interior_rad - fold_rate * dt);
+            carried.swing_ground_y_m[s] = Some(memory.ground_y_m);
             let lift = match memory.lift {
                 _ if memory.in_stance => Some(Lift {
                     time_s: frame.time_s,
@@ -229,13 +262,29 @@ impl PoseHistory {
                     carried.swing_floor_y_m[s] = Some(lift.ground_y_m);
                 }
             }
+            // (Walking only: a run's swing comes down on a bent knee at its full time; fading
+            // in over a lift-off's ease, which holds the foot where it was.)
+            let eased = carried.lift[s].map_or(1.0, |lift| {
+                ((frame.time_s - lift.time_s) / ease_s).clamp(0.0, 1.0)
+            });
+            carried.foot_offset_m[s].y -= eased
+                * (1.0 - carried.running_weight)
+                * touchdown_lowering_m(frame, s, memory.ground_y_m);
         }
         carried
     }
 
     /// Remembers `frame`, posed with `carried` as `pose`.
     fn remember(&mut self, frame: &CharacterFrame, carried: &Carried, pose: &Pose) {
+        // (A swinging foot keeps the ground it left; a frame that does not follow the last
+        // starts from its own contact.)
+        let before = self.follows(frame).copied();
+        let ground_y = |s: usize| match before {
+            Some(last) if frame.feet[s].contact != FootContact::Stance => last.feet[s].ground_y_m,
+            _ => frame.feet[s].pos_world.y,
+        };
         let foot = |s: usize| FootMemory {
+            ground_y_m: ground_y(s),
             pitch_rad: pose.legs[s].heel_rise_rad,
             knee_interior_rad: pose.legs[s].knee_interior_angle_rad,
             in_stance: frame.feet[s].contact == FootContact::Stance,
@@ -253,6 +302,26 @@ impl PoseHistory {
             feet: [foot(0), foot(1)],
         });
     }
+}
+
+/// How much lower than the core's a swinging foot `s` of `frame` is posed, m (see the
+/// module's description): nothing behind its hip, fading in over
+/// [`TOUCHDOWN_EASE_AHEAD_SHARE`] of the leg ahead of it, and there `h - h smoothstep(h / H)`
+/// of its height `h` above `ground_y_m` (the ground it left) within
+/// `H` = [`TOUCHDOWN_EASE_HEIGHT_SHARE`] of the leg.
+fn touchdown_lowering_m(frame: &CharacterFrame, s: usize, ground_y_m: f64) -> f64 {
+    let foot = &frame.feet[s];
+    let leg_m = frame.leg_rest_length_m.max(1.0e-6);
+    let (sin_yaw, cos_yaw) = libm::sincos(foot.yaw_rad);
+    let ahead_m = (foot.pos_world - foot.hip_pos_world).dot(DVec3::new(sin_yaw, 0.0, cos_yaw));
+    let ahead = (ahead_m / (TOUCHDOWN_EASE_AHEAD_SHARE * leg_m)).clamp(0.0, 1.0);
+    let height_m = foot.pos_world.y - ground_y_m;
+    let ease_m = TOUCHDOWN_EASE_HEIGHT_SHARE * leg_m;
+    if !(ahead > 0.0 && height_m > 0.0 && height_m < ease_m) {
+        return 0.0;
+    }
+    let t = height_m / ease_m;
+    ahead * height_m * (1.0 - t * t * (3.0 - 2.0 * t))
 }
 
 #[cfg(test)]
@@ -324,21 +393,31 @@ mod tests {
                     // The first swing frame: the foot where the last stance frame had it,
                     // though the core's point jumped.
                     let before = frames[k - 1].feet[s].pos_world;
-                    // (Within 5 mm, half the 1 cm skate limit: the foot may be raised
-                    // a few millimetres, and turned about its ball, to keep the ball above the
-                    // ground it left; never lowered into it.)
+                    // (Within the 1 cm skate limit: the foot may be raised a few
+                    // millimetres, and turned about its ball, to keep the ball above the
+                    // ground it left, never lowered into it; with the push-off's
+                    // plantarflexion capped, `foot_roll.rs`, the first swing frame's heel rise
+                    // and that raise move it by up to 6.3 mm at the walk's first lift-off.)
                     let d = contact.distance(before);
-                    assert!(d < 5.0e-3, "frame {k}: {d} m from {before:?}");
+                    assert!(d < 1.0e-2, "frame {k}: {d} m from {before:?}");
                     assert!(contact.y >= before.y - 1.0e-9, "frame {k}: {contact:?}");
                     if f.feet[s].pos_world.distance(before) > 0.03 {
                         lifts += 1;
                     }
-                    // Back on the core's swing after the ease.
+                    // Back on the core's swing after the ease (within 1 cm: the swing knee's
+                    // fold limit may push the foot out from the hip a few millimetres; and
+                    // lower, not higher, where a foot ahead of its hip is posed nearer the
+                    // ground before its touchdown).
                     let after = k + (ease_s / 0.01).ceil() as usize + 1;
                     if after < frames.len() && frames[after].feet[s].contact != FootContact::Stance
                     {
-                        let p = poses[after].legs[s].contact_world_m;
-                        assert!(p.distance(frames[after].feet[s].pos_world) < 1e-9);
+                        let off =
+                            poses[after].legs[s].contact_world_m - frames[after].feet[s].pos_world;
+                        let side = DVec3::new(off.x, 0.0, off.z).length();
+                        assert!(
+                            side < 0.01 && off.y < 0.01,
+                            "frame {after}: {off:?} m off the core's swing"
+                        );
                     }
                 }
             }
