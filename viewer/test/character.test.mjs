@@ -31,9 +31,9 @@ const PLANTED_BALL_TOLERANCE_M = 0.01;
  * feet are lifted onto the balls of the feet, where the retargeting puts the soles; 1 cm is
  * the issue's bound on the soles. */
 const SOLE_MESH_SINK_TOLERANCE_M = 0.01;
-/** ... and above it, m: the sample foot is a tube from the ankle to the ball, with no heel,
- * so at heel strike (toes up) its lowest point is the tube under the ankle, up to a tube's
- * diameter (3.75 cm for a 1 m leg) above the heel's contact. */
+/** ... and above it once the foot is flat, m: the sample foot is a tube from the ankle to
+ * the ball, its lowest point up to a tube's diameter (3.75 cm for a 1 m leg) above the sole
+ * point. (At heel strike, toes up, the heel-less tube is higher still: not checked there.) */
 const SOLE_MESH_LIFT_TOLERANCE_M = 0.04;
 
 let srv;
@@ -126,6 +126,10 @@ function checkFrames(frames, label) {
     if (whole && !run.cut && run.length >= 3) worstSole = Math.max(worstSole, run[flat].sole);
     for (const f of run.slice(flat)) {
       worstDrift = Math.max(worstDrift, Math.hypot(f.ball[0] - run[flat].ball[0], f.ball[2] - run[flat].ball[2]));
+      // Above the ground only once flat: before it, at heel strike (toes up), the sample
+      // foot has no heel and its lowest point is the tube under the ankle, well above the
+      // heel's contact.
+      worstLift = Math.max(worstLift, f.lift);
     }
   };
   frames.forEach(({ state, rig }, frame) => {
@@ -143,11 +147,10 @@ function checkFrames(frames, label) {
         const sole = dist(c.soles[s], c.feet[s].pos);
         if (process.env.RIG_DEBUG) console.log(label, state.time.toFixed(2), key, sole.toFixed(4), (c.mesh.lowestUnderFeet[s] - c.feet[s].pos[1]).toFixed(4));
         if (!feet.has(key)) feet.set(key, Object.assign([], { cut: frame === 0 }));
-        feet.get(key).push({ sole, ball: c.balls[s] });
         const low = c.mesh.lowestUnderFeet[s];
         assert.ok(low !== null, `${label}: mesh under foot ${s}`);
+        feet.get(key).push({ sole, ball: c.balls[s], lift: low - c.feet[s].pos[1] });
         worstSink = Math.max(worstSink, c.feet[s].pos[1] - low);
-        worstLift = Math.max(worstLift, low - c.feet[s].pos[1]);
       }
     });
   });
