@@ -563,12 +563,11 @@ const RUNNING_BANDS: [Band; 10] = [
 /// (issue 24), not of the pose's bands.
 const LIMPING_WALKS: &[(f64, f64)] = &[(1.2, 1.0)];
 
-fn check_bands(name: &str, cycles: &[Cycle], bands: &[Band], bad: &mut Vec<String>) {
+/// Checks each band over `cycles`; `limping`: a walk of [`LIMPING_WALKS`], whose foot-flat
+/// share is printed only.
+fn check_bands(name: &str, cycles: &[Cycle], bands: &[Band], limping: bool, bad: &mut Vec<String>) {
     for band in bands {
         let (lo, hi) = span(cycles, band.figure);
-        let limping = LIMPING_WALKS
-            .iter()
-            .any(|(leg, v)| name == format!("L{leg} v{v}"));
         if limping && band.name == "share of the stance until flat" {
             println!(
                 "{name}: not asserted (the core limps): {} {lo:.2}..{hi:.2}",
@@ -604,7 +603,8 @@ fn walks_and_runs_measured_on_the_bvh_keep_the_human_bands() {
                 let name = format!("L{leg} v{speed}");
                 print(&name, &c);
                 assert!(c.len() >= 4, "{name}: {} cycles", c.len());
-                check_bands(&name, &c, bands, &mut bad);
+                let limping = LIMPING_WALKS.contains(&(leg, speed));
+                check_bands(&name, &c, bands, limping, &mut bad);
                 for cycle in &c {
                     // Arms in anti-phase with the legs.
                     if cycle.arm_phase > -0.5 {

@@ -43,14 +43,14 @@ impl Character {
                 let t_nominal = f.swing_duration_s;
                 // The foot has come to its foothold (it moves at a bounded speed: a foothold
                 // moved late in the swing takes it a few steps more).
-                let arrived = horizontal(f.pos_world - f.swing_target).length_squared()
-                    <= self.max_swing_foot_move_m(ctx).powi(2);
+                let foot_off_sq_m2 = horizontal(f.pos_world - f.swing_target).length_squared();
+                let arrived = foot_off_sq_m2 <= self.max_swing_foot_move_m(ctx).powi(2);
                 // A steady walking step lands on a straight leg: from
                 // [`STRAIGHT_LEG_LANDING_SHARE`] of its swing on, once the foot is over its
                 // foothold, as soon as the leg reaches it (its length is then the rest length).
                 // At the swing's full time the body would be lower and nearer the foothold,
                 // and the leg would land on a bent knee.
-                let on_target = horizontal(f.pos_world - f.swing_target).length_squared()
+                let on_target = foot_off_sq_m2
                     <= STRAIGHT_LEG_LANDING_FOOT_OFF_M * STRAIGHT_LEG_LANDING_FOOT_OFF_M;
                 let full_swing = f.swing_duration_s + 1e-9 >= self.nominal_swing_s();
                 let earliest =
