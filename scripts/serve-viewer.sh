@@ -15,14 +15,21 @@ PORT="${1:-${PORT:-8080}}"
 viewer/build.sh
 query=""
 if [ -n "${CHARACTER:-}" ]; then
-  rm -rf viewer/dist/character
-  mkdir -p viewer/dist/character
-  cp "$CHARACTER" "viewer/dist/character/$(basename "$CHARACTER")"
+  for f in "$CHARACTER" ${BONE_MAP:+"$BONE_MAP"}; do
+    [ -f "$f" ] || { echo "serve-viewer: $f: no such file" >&2; exit 2; }
+  done
+  # Copied first, then put in place of the last run's copies: the user's files are read
+  # before anything under dist/character (ours) is removed, even when they live there.
+  stage="$(mktemp -d viewer/dist/.character.XXXXXX)"
+  cp "$CHARACTER" "$stage/"
   query="?character=character/$(basename "$CHARACTER")"
   if [ -n "${BONE_MAP:-}" ]; then
-    cp "$BONE_MAP" "viewer/dist/character/$(basename "$BONE_MAP")"
+    cp "$BONE_MAP" "$stage/"
     query="$query&bone_map=character/$(basename "$BONE_MAP")"
   fi
+  chmod 755 "$stage"
+  rm -rf viewer/dist/character
+  mv "$stage" viewer/dist/character
   echo "viewer: on your character: http://127.0.0.1:$PORT/$query"
 fi
 exec node viewer/server.mjs "$PORT"
