@@ -14,6 +14,8 @@ cd "$(dirname "$0")/.."
 PORT="${1:-${PORT:-8080}}"
 viewer/build.sh
 query=""
+# A file name as one URL query value (spaces, '&', '#', non-ASCII percent-encoded).
+url_value() { node -e 'process.stdout.write(encodeURIComponent(process.argv[1]))' "$1"; }
 if [ -n "${CHARACTER:-}" ]; then
   for f in "$CHARACTER" ${BONE_MAP:+"$BONE_MAP"}; do
     [ -f "$f" ] || { echo "serve-viewer: $f: no such file" >&2; exit 2; }
@@ -22,10 +24,10 @@ if [ -n "${CHARACTER:-}" ]; then
   # before anything under dist/character (ours) is removed, even when they live there.
   stage="$(mktemp -d viewer/dist/.character.XXXXXX)"
   cp "$CHARACTER" "$stage/"
-  query="?character=character/$(basename "$CHARACTER")"
+  query="?character=$(url_value "character/$(basename "$CHARACTER")")"
   if [ -n "${BONE_MAP:-}" ]; then
     cp "$BONE_MAP" "$stage/"
-    query="$query&bone_map=character/$(basename "$BONE_MAP")"
+    query="$query&bone_map=$(url_value "character/$(basename "$BONE_MAP")")"
   fi
   chmod 755 "$stage"
   rm -rf viewer/dist/character

@@ -74,14 +74,24 @@ impl World {
         Self { sim }
     }
 
-    fn ids(&self, id: Option<usize>) -> PyResult<Vec<usize>> {
-        let count = self.sim.character_count();
+    /// The ids a call is about: `id` alone (refused if it was never handed out or was
+    /// removed), or every live character in increasing id order when `id` is None.
+    fn ids(&self, py: Python<'_>, id: Option<usize>) -> PyResult<Vec<usize>> {
+        let live = self.sim.character_ids();
         match id {
-            Some(i) if i < count => Ok(vec![i]),
-            Some(i) => Err(PyIndexError::new_err(format!(
-                "no character with id {i} (ids are 0..{count})"
-            ))),
-            None => Ok((0..count).collect()),
+            Some(i) if live.binary_search(&i).is_ok() => Ok(vec![i]),
+            Some(i) if i < self.sim.next_character_id() => {
+                Err(embed_error(py, &EmbedError::Removed { id: i }))
+            }
+            Some(i) => Err(embed_error(
+                py,
+                &EmbedError::UnknownId {
+                    kind: "character",
+                    id: i,
+                    count: self.sim.next_character_id(),
+                },
+            )),
+            None => Ok(live.to_vec()),
         }
     }
 
@@ -92,7 +102,7 @@ impl World {
         id: Option<usize>,
         mut f: impl FnMut(&mut Simulation, usize) -> Result<(), EmbedError>,
     ) -> PyResult<()> {
-        for i in self.ids(id)? {
+        for i in self.ids(py, id)? {
             f(&mut self.sim, i).map_err(|e| embed_error(py, &e))?;
         }
         Ok(())
@@ -172,7 +182,7 @@ impl World {
     ) -> PyResult<()> {
         finite(&[value], name)?;
         let pairs = [(name.to_string(), value)];
-        for i in self.ids(id)? {
+        for i in self.ids(py, id)? {
             self.sim
                 .set_param(i, name, value)
                 .map_err(|e| crate::params::add_error(py, &e, &pairs))?;
@@ -304,10 +314,27 @@ impl World {
         self.sim.world().dt_s()
     }
 
-    /// Number of characters (ids 0..n).
+    /// Number of characters (ids 0..n until one is removed: `character_ids`).
     #[getter]
     fn character_count(&self) -> usize {
         self.sim.character_count()
+    }
+
+    /// The live characters' ids in increasing order: the rows of `state()` and `poses()`.
+    /// Ids are handed out once, so after `remove_character` they are no longer 0..n.
+    #[getter]
+    fn character_ids(&self) -> Vec<usize> {
+        self.sim.character_ids().to_vec()
+    }
+
+    /// Removes character `id` (its state, commands, pushes, pulls and rig); the others keep
+    /// their ids and step as in a world that never held it. Its id is not handed out again:
+    /// a later call with it raises `IndexError` ("was removed"), as an id never handed out
+    /// does.
+    fn remove_character(&mut self, py: Python<'_>, id: usize) -> PyResult<()> {
+        self.sim
+            .remove_character(id)
+            .map_err(|e| embed_error(py, &e))
     }
 
     /// The state digest (an integer): equal across machines and thread counts for the same
@@ -316,7 +343,8 @@ impl World {
         self.sim.digest()
     }
 
-    /// Every character's state as numpy arrays, row i = character i: `com_m` (N, 3),
+    /// Every character's state as numpy arrays, row i = the character `character_ids[i]`
+    /// (its id in the column `id`, (N,) int64; ids are 0..N until one is removed): `com_m` (N, 3),
     /// `velocity_mps` (N, 3), `orientation_wxyz` (N, 4, body to world), `angular_velocity_rps`
     /// (N, 3), `feet_m` (N, 2, 3, left then right), `hips_m` (N, 2, 3), `contact` (N, 2 bool,
     /// in stance), `foot_state` (N, 2: the `footwork.CODES["contact"]` codes, 0 stance, 1
@@ -352,6 +380,7 @@ impl World {
         let mut state = Array1::<u8>::zeros(n);
         let mut state_detail = Array1::<i8>::zeros(n);
         let mut state_phase = Array1::<f64>::zeros(n);
+        let ids = Array1::from_iter(self.sim.character_ids().iter().map(|&id| id as i64));
         for (i, f) in self.sim.frames().enumerate() {
             for k in 0..3 {
                 com[[i, k]] = f.com_pos_world[k];
@@ -388,6 +417,7 @@ impl World {
         }
         let d = PyDict::new(py);
         d.set_item("time_s", self.sim.world().time_s())?;
+        d.set_item("id", ids.into_pyarray(py))?;
         d.set_item("com_m", com.into_pyarray(py))?;
         d.set_item("velocity_mps", vel.into_pyarray(py))?;
         d.set_item("orientation_wxyz", quat.into_pyarray(py))?;
@@ -413,33 +443,35 @@ impl World {
     }
 
     /// Every character's full-body pose now: `(positions, rotations)` of shapes (N, J, 3), m,
-    /// world, and (N, J, 4) quaternions (w, x, y, z), joint to world. Joints in the order of
-    /// `joint_names()`.
+    /// world, and (N, J, 4) quaternions (w, x, y, z), joint to world; row i is the character
+    /// `character_ids[i]`. Joints in the order of `joint_names()`.
     fn poses<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
-        let n = self.sim.character_count();
-        let joints = if n == 0 {
-            0
-        } else {
-            self.sim
-                .skeleton(0)
+        let ids = self.sim.character_ids().to_vec();
+        let n = ids.len();
+        let joints = match ids.first() {
+            None => 0,
+            Some(&first) => self
+                .sim
+                .skeleton(first)
                 .map_err(|e| embed_error(py, &e))?
-                .joint_count()
+                .joint_count(),
         };
         let mut pos = Array3::<f64>::zeros((n, joints, 3));
         let mut rot = Array3::<f64>::zeros((n, joints, 4));
         let mut pose = None;
-        for i in 0..n {
+        for (i, &id) in ids.iter().enumerate() {
             let p = match pose.as_mut() {
-                None => pose.insert(self.sim.pose(i).map_err(|e| embed_error(py, &e))?),
+                None => pose.insert(self.sim.pose(id).map_err(|e| embed_error(py, &e))?),
                 Some(p) => {
-                    self.sim.pose_into(i, p).map_err(|e| embed_error(py, &e))?;
+                    self.sim.pose_into(id, p).map_err(|e| embed_error(py, &e))?;
                     p
                 }
             };
             if p.world.len() != joints {
                 return Err(PyRuntimeError::new_err(format!(
-                    "character {i} has {} joints, character 0 has {joints}",
-                    p.world.len()
+                    "character {id} has {} joints, character {} has {joints}",
+                    p.world.len(),
+                    ids[0]
                 )));
             }
             for (j, t) in p.world.iter().enumerate() {
@@ -475,7 +507,7 @@ impl World {
         bone_map: Option<&Bound<'py, PyAny>>,
         id: usize,
     ) -> PyResult<Bound<'py, PyDict>> {
-        self.ids(Some(id))?;
+        self.ids(py, Some(id))?;
         let target = crate::rig::load(character, bone_map)?;
         let info = crate::rig::describe(py, &target)?;
         self.sim
@@ -582,10 +614,10 @@ impl World {
 }
 
 fn skeleton_of<'a>(py: Python<'_>, sim: &'a Simulation) -> PyResult<&'a footwork_embed::Skeleton> {
-    if sim.character_count() == 0 {
+    let Some(&first) = sim.character_ids().first() else {
         return Err(PyIndexError::new_err("the world has no characters"));
-    }
-    sim.skeleton(0).map_err(|e| embed_error(py, &e))
+    };
+    sim.skeleton(first).map_err(|e| embed_error(py, &e))
 }
 
 /// On-CPU time of the process, every thread, ns (`CLOCK_PROCESS_CPUTIME_ID`, the clock of

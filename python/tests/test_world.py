@@ -277,3 +277,49 @@ def test_live_parameters_by_name():
     assert w.param(1, "friction_coefficient") == before
     with pytest.raises(IndexError):
         w.param(7, "mass_kg")
+
+
+def test_a_removed_character_leaves_the_others_as_if_it_never_was():
+    # Three walkers; the middle one is removed after 1 s. The other two then step to the same
+    # bits as a world that only ever held them (characters do not touch each other).
+    starts = [(0.0, 0.0), (1.5, 0.0), (3.0, 0.0)]
+    w = fw.World()
+    for p in starts:
+        w.add_character(position_xz_m=p)
+    w.walk((0.0, 1.2))
+    w.step(100)
+    w.remove_character(1)
+    assert w.character_ids == [0, 2] and w.character_count == 2
+    w.step(100)
+    alone = fw.World()
+    for p in [starts[0], starts[2]]:
+        alone.add_character(position_xz_m=p)
+    alone.walk((0.0, 1.2))
+    alone.step(200)
+    s, t = w.state(), alone.state()
+    assert s["id"].tolist() == [0, 2] and t["id"].tolist() == [0, 1]
+    np.testing.assert_array_equal(s["com_m"], t["com_m"])
+    np.testing.assert_array_equal(s["feet_m"], t["feet_m"])
+    assert w.digest() == alone.digest()
+    positions, _ = w.poses()
+    assert positions.shape[0] == 2
+    np.testing.assert_array_equal(positions, alone.poses()[0])
+    # The removed id is refused everywhere, and is not handed out again.
+    for call in [
+        lambda: w.stand(1),
+        lambda: w.walk((0.0, 1.0), id=1),
+        lambda: w.param(1, "mass_kg"),
+        lambda: w.remove_character(1),
+    ]:
+        with pytest.raises(IndexError, match="1"):
+            call()
+    with pytest.raises(IndexError, match="removed"):
+        w.stand(1)
+    assert w.add_character() == 3
+    assert w.character_ids == [0, 2, 3]
+    with pytest.raises(IndexError):
+        w.remove_character(7)
+    # Commands to every character reach the live ones only.
+    w.stand()
+    w.step(1)
+    assert w.state()["id"].tolist() == [0, 2, 3]
