@@ -31,19 +31,33 @@ pub fn pull_bias_beta(force_along_walk_n: f64, leg_alignment: f64, weight_n: f64
     force_along_walk_n / (leg_alignment.max(0.1) * weight_n)
 }
 
-/// Eq 8, applied to the foothold: `d' = d + beta k_p` as a horizontal offset vector (m).
-/// The force is taken in 3D, so a sideways pull shifts the foothold sideways as well;
-/// `sustained_force_n` is the horizontal external force, N; `gain_m` the paper's k_p (0.4).
-pub fn pull_bias_offset(sustained_force_n: DVec3, weight_n: f64, gain_m: f64) -> DVec3 {
+/// Eq 8, applied to the foothold: `d' = d + beta k_p`, an offset (m, world, horizontal) of
+/// `beta k_p` along the walking direction b, with `beta = (b . F_p) / ((u . a) |F_g|)`.
+/// `sustained_force_n` is `F_p`, the sustained external force (N; its horizontal part
+/// counts); `walk_dir` the unit walking direction b (world, horizontal), or zero when
+/// halting, where b is the force's own horizontal direction (the whole horizontal force);
+/// `leg_up` the unit stance leg, foot to hip, whose height is `u . a`, its cosine with the
+/// vertical; `weight_n` `|F_g| = m g`, N; `gain_m` the paper's k_p (0.4).
+pub fn pull_bias_offset(
+    sustained_force_n: DVec3,
+    walk_dir: DVec3,
+    leg_up: DVec3,
+    weight_n: f64,
+    gain_m: f64,
+) -> DVec3 {
     let horizontal = DVec3::new(sustained_force_n.x, 0.0, sustained_force_n.z);
     // No force (the usual case): no square root.
     let magnitude_sq = horizontal.length_squared();
     if magnitude_sq < 1e-18 {
         return DVec3::ZERO;
     }
-    let magnitude = magnitude_sq.sqrt();
-    let beta = pull_bias_beta(magnitude, 1.0, weight_n);
-    horizontal / magnitude * (beta * gain_m)
+    let (b, along) = if walk_dir == DVec3::ZERO {
+        let magnitude = magnitude_sq.sqrt();
+        (horizontal / magnitude, magnitude)
+    } else {
+        (walk_dir, walk_dir.dot(horizontal))
+    };
+    b * (pull_bias_beta(along, leg_up.y, weight_n) * gain_m)
 }
 
 /// The lowest CoM height above the support the pendulum is taken at, m: a collapsing body
@@ -264,9 +278,16 @@ pub(crate) fn plan_foothold(
         (xi, 0.0)
     };
     // Eq 8: the push/pull bias.
-    if p.pull_bias_enabled {
+    if p.pull_bias_enabled && i.sustained_force_n != DVec3::ZERO {
+        let walk_dir = if Gait::is_moving(speed_cmd) {
+            DVec3::new(i.desired_dir_xz.x, 0.0, i.desired_dir_xz.y)
+        } else {
+            DVec3::ZERO
+        };
         target += xz_of(pull_bias_offset(
             i.sustained_force_n,
+            walk_dir,
+            (i.stance_hip - i.stance_foot).normalize_or(DVec3::Y),
             p.mass_kg * i.g,
             p.pull_bias_gain_m,
         ));
@@ -443,7 +464,36 @@ mod tests {
     fn eq8_is_the_lean_angle_for_a_horizontal_force() {
         let beta = pull_bias_beta(50.0, 1.0, 70.0 * 9.8);
         assert!((beta - 50.0 / 686.0).abs() < 1e-12);
-        let off = pull_bias_offset(DVec3::new(0.0, 0.0, 50.0), 686.0, 0.4);
+        let off = pull_bias_offset(DVec3::new(0.0, 0.0, 50.0), DVec3::Z, DVec3::Y, 686.0, 0.4);
         assert!((off.z - 0.4 * 50.0 / 686.0).abs() < 1e-12 && off.x == 0.0);
+    }
+
+    #[test]
+    fn eq8_takes_the_force_along_the_walk_over_the_legs_share_of_gravity() {
+        // b . F_p: a pull of 50 N at 60 degrees to the walk counts 25 N, along the walk.
+        let (s, c) = (60f64.to_radians().sin(), 60f64.to_radians().cos());
+        let pull = DVec3::new(50.0 * s, 0.0, 50.0 * c);
+        let off = pull_bias_offset(pull, DVec3::Z, DVec3::Y, 686.0, 0.4);
+        assert!(
+            (off.z - 0.4 * 25.0 / 686.0).abs() < 1e-12 && off.x == 0.0,
+            "{off}"
+        );
+        // u . a: a stance leg 20 degrees off the vertical carries cos 20 of gravity.
+        let leg = DVec3::new(0.0, 20f64.to_radians().cos(), 20f64.to_radians().sin());
+        let off = pull_bias_offset(DVec3::new(0.0, 0.0, 50.0), DVec3::Z, leg, 686.0, 0.4);
+        let expected = 0.4 * 50.0 / (20f64.to_radians().cos() * 686.0);
+        assert!((off.z - expected).abs() < 1e-12, "{off}");
+        // A pull against the walk shortens the step; halting, the whole force counts along
+        // its own direction.
+        let back = pull_bias_offset(DVec3::new(0.0, 0.0, -50.0), DVec3::Z, DVec3::Y, 686.0, 0.4);
+        assert!((back.z + 0.4 * 50.0 / 686.0).abs() < 1e-12);
+        let halt = pull_bias_offset(
+            DVec3::new(30.0, 0.0, 40.0),
+            DVec3::ZERO,
+            DVec3::Y,
+            686.0,
+            0.4,
+        );
+        assert!((halt - DVec3::new(0.6, 0.0, 0.8) * (0.4 * 50.0 / 686.0)).length() < 1e-12);
     }
 }
