@@ -107,8 +107,41 @@ pub fn apply_leg_impulse_to_body(
     lambda: f64,
     ang_per_impulse: DVec3,
 ) {
-    body.vel += n * (lambda * body.inv_mass);
-    body.ang_vel += ang_per_impulse * lambda;
+    let (dv, dw) = leg_impulse_velocity_change(body.inv_mass, n, lambda, ang_per_impulse);
+    body.vel += dv;
+    body.ang_vel += dw;
+}
+
+/// The body's velocity change (linear m/s, angular rad/s, world) that
+/// [`apply_leg_impulse_to_body`] applies, for a body of inverse mass `inv_mass` (1/kg): for
+/// a step that gathers its impulses and lets the integrator apply them.
+#[inline(always)]
+pub fn leg_impulse_velocity_change(
+    inv_mass: f64,
+    n: DVec3,
+    lambda: f64,
+    ang_per_impulse: DVec3,
+) -> (DVec3, DVec3) {
+    (n * (lambda * inv_mass), ang_per_impulse * lambda)
+}
+
+/// The velocity change (linear m/s, angular rad/s, world) of Eq 3's impulse `p` (N s,
+/// world) at the world point `at` on `body` (with `frame`, its frame at its current
+/// orientation): what [`RigidBody::apply_impulse_at_in`] applies (nothing for a static body).
+#[inline(always)]
+pub fn impulse_velocity_change(
+    body: &RigidBody,
+    frame: &BodyFrame,
+    at: DVec3,
+    p: DVec3,
+) -> (DVec3, DVec3) {
+    if body.inv_mass == 0.0 {
+        return (DVec3::ZERO, DVec3::ZERO);
+    }
+    (
+        p * body.inv_mass,
+        frame.inv_inertia_world * (at - body.pos).cross(p),
+    )
 }
 
 /// The Coulomb cone at the foot. `p` is the impulse the ground would have to deliver to the

@@ -1,88 +1,132 @@
-//! Stage 7, body integration: the body's position and orientation over the step. Rigid legs
-//! have already changed the velocities by impulses; spring-damper legs are integrated with
-//! the body (velocity Verlet over sub-steps), their forces evaluated at each sub-step.
+//! Stage 7, the integrator: the one writer of the body's velocity from the step's loads and
+//! legs, and of its position and orientation. Its velocity half runs before the legs are
+//! solved (stage 3b: the pushes, and for rigid legs the step's forces, gravity among them,
+//! so the leg solve sees the velocity they leave, as a semi-implicit Euler step's constraint
+//! solve does); after the solve, rigid legs' impulses are added and the position drifts with
+//! the velocity; spring-damper legs are integrated with the body (velocity Verlet over
+//! sub-steps), the step's forces and Eq 1's evaluated at each sub-step.
 
 use glam::DVec3;
 
+use super::context::record_plank_impulse;
 use super::legs::{LegLoadCap, LegSolve};
+use super::loads::ExternalLoads;
+use super::model::SpringLeg;
 use super::state::{GyroLag, Side};
 use super::supports::Supports;
 use super::{Character, StepContext, StepOutput};
 use crate::body::gyroscopic_accel;
 use crate::leg::leg_length_rate_target;
+use crate::params::LegModel;
+use crate::solver::apply_pair_impulse;
 
 impl Character {
-    /// Stage 7: moves the body over the step. Rigid legs (`legs` from
-    /// [`Self::solve_legs`]): the position drifts with the velocity the impulses left, the
-    /// orientation turns by the midpoint rule with the gyroscopic term lagged from the step's
-    /// start. Spring-damper legs: velocity Verlet over sub-steps with Eq 1's forces.
+    /// Stage 3b: the velocity half of the step's external loads. The pushes' impulses now;
+    /// for rigid legs the step's forces (gravity, pulls, the rope) too, before the leg
+    /// solve; spring-damper legs take the forces at each of [`Self::integrate_body`]'s
+    /// sub-steps instead.
+    #[inline(always)]
+    pub(super) fn apply_external_loads(&mut self, ctx: &StepContext, loads: &ExternalLoads) {
+        let b = &mut self.state.body;
+        if loads.push_n_s != DVec3::ZERO {
+            b.vel += loads.push_n_s * b.inv_mass;
+            b.ang_vel += self.cache.body_frame.inv_inertia_world * loads.push_moment_n_m_s;
+        }
+        if let LegModel::Impulse { .. } = self.params.leg_model {
+            b.vel += loads.accel_mps2 * ctx.dt_s;
+        }
+    }
+
+    /// Stage 7a: the rigid legs' impulses (`legs` from [`Self::solve_legs`]) into the
+    /// body's velocity, in the solve's order.
+    #[inline(always)]
+    pub(super) fn apply_leg_impulses(&mut self, legs: &LegSolve) {
+        let LegSolve::Impulses(outcomes) = legs else {
+            return;
+        };
+        let b = &mut self.state.body;
+        for o in outcomes.iter().flatten() {
+            b.vel += o.body_dv_mps;
+            b.ang_vel += o.body_dw_rps;
+        }
+    }
+
+    /// Stage 7b: moves the body over the step. Rigid legs: the position drifts with the
+    /// velocity the impulses left, the orientation turns by the midpoint rule with the
+    /// gyroscopic term lagged from the step's start. Spring-damper legs: velocity Verlet over
+    /// sub-steps with the step's forces `loads` and Eq 1's.
     #[inline]
     pub(super) fn integrate_body(
         &mut self,
         ctx: &StepContext,
         legs: LegSolve,
+        loads: &ExternalLoads,
         ang_vel_start: DVec3,
         supports: &mut Supports,
         out: &mut StepOutput,
     ) {
         match legs {
             LegSolve::Impulses(_) => {
-                // The gyroscopic term at the step's start: the last step left it, unless
-                // the angular velocity was changed since.
                 let b = &mut self.state.body;
-                let gyro = match self.state.gyro_lag {
-                    Some(lag) if lag.ang_vel_rps == ang_vel_start => lag.accel_rps2,
-                    _ => {
-                        let l_start = self.cache.body_frame.apply_inertia(ang_vel_start);
-                        gyroscopic_accel(&self.cache.body_frame, ang_vel_start, l_start)
-                    }
-                };
                 b.pos += b.vel * ctx.dt_s;
-                let accel_rps2 =
-                    b.integrate_rotation_lagged(ctx.dt_s, &mut self.cache.body_frame, gyro);
-                self.state.gyro_lag = Some(GyroLag {
-                    ang_vel_rps: b.ang_vel,
-                    accel_rps2,
-                });
+                self.rotate_over_step(ctx, ang_vel_start);
             }
-            LegSolve::Springs { k_s, k_d, cap } => {
-                self.integrate_with_spring_legs(ctx, k_s, k_d, cap, supports, out)
+            LegSolve::Springs { gains, cap } => {
+                self.integrate_with_spring_legs(ctx, gains, cap, loads.accel_mps2, supports, out)
             }
         }
     }
 
-    /// Eq 1's legs (stiffness `k_s` N/m, damping `k_d` N s/m) integrated with the body by
-    /// velocity Verlet over sub-steps, gravity included, the Coulomb cone at each foot.
+    /// The orientation over the step by the midpoint rule, with the angular velocity the
+    /// step's impulses left and the gyroscopic term lagged from
+    /// the step's start (`ang_vel_start`): the last step left it, unless the angular velocity
+    /// was changed since. The world angular momentum is kept exactly.
+    #[inline(always)]
+    fn rotate_over_step(&mut self, ctx: &StepContext, ang_vel_start: DVec3) {
+        let b = &mut self.state.body;
+        let gyro = match self.state.gyro_lag {
+            Some(lag) if lag.ang_vel_rps == ang_vel_start => lag.accel_rps2,
+            _ => {
+                let l_start = self.cache.body_frame.apply_inertia(ang_vel_start);
+                gyroscopic_accel(&self.cache.body_frame, ang_vel_start, l_start)
+            }
+        };
+        let accel_rps2 = b.integrate_rotation_lagged(ctx.dt_s, &mut self.cache.body_frame, gyro);
+        self.state.gyro_lag = Some(GyroLag {
+            ang_vel_rps: b.ang_vel,
+            accel_rps2,
+        });
+    }
+
+    /// Eq 1's legs of `gains` integrated with the body by velocity Verlet over sub-steps,
+    /// with the step's forces per unit mass `accel_mps2` (gravity and the sustained loads),
+    /// the Coulomb cone at each foot.
     fn integrate_with_spring_legs(
         &mut self,
         ctx: &StepContext,
-        k_s: f64,
-        k_d: f64,
+        gains: SpringLeg,
         cap: LegLoadCap,
+        accel_mps2: DVec3,
         supports: &mut Supports,
         out: &mut StepOutput,
     ) {
         const SUBSTEPS: usize = 8;
+        let SpringLeg { k_s, k_d, .. } = gains;
         let h = ctx.dt_s / SUBSTEPS as f64;
-        // Gravity was applied for the whole step in stage 3; spread it over the sub-steps
-        // instead so the scheme stays symplectic.
-        self.state.body.vel.y += ctx.g * ctx.dt_s;
         let mut total = [DVec3::ZERO; 2];
         // Velocity Verlet (kick, drift, kick) with the half kicks between two drifts merged
         // into one: the same scheme, one force application fewer per sub-step.
         let forces = self.spring_forces(ctx, k_s, k_d, cap, supports);
-        self.kick(ctx, &forces, 0.5 * h, supports, out, &mut total);
+        self.kick(ctx, &forces, accel_mps2, 0.5 * h, supports, out, &mut total);
         for i in 0..SUBSTEPS {
             let b = &mut self.state.body;
             b.pos += b.vel * h;
             b.integrate_rotation_in(h, &mut self.cache.body_frame);
             let forces = self.spring_forces(ctx, k_s, k_d, cap, supports);
             let kick_s = if i + 1 == SUBSTEPS { 0.5 * h } else { h };
-            self.kick(ctx, &forces, kick_s, supports, out, &mut total);
+            self.kick(ctx, &forces, accel_mps2, kick_s, supports, out, &mut total);
         }
-        // The knee straightens at a quarter of the spring's natural rate sqrt(k_s / m)
-        // (4.7/s for the default 3 Hz leg, near the rigid leg's default Eq 5 rate of 5/s).
-        let knee_rate_per_s = (k_s * self.state.body.inv_mass).sqrt() * SPRING_KNEE_RATE_SHARE;
+        let knee_rate_per_s = gains.knee_rate_per_s;
         for side in Side::BOTH {
             self.state.feet[side.index()].impulse_n_s = total[side.index()];
             self.note_leg_force(total[side.index()].length(), ctx);
@@ -94,8 +138,55 @@ impl Character {
             }
         }
     }
-}
 
-/// The rate a spring leg's yielded knee straightens at, as a share of the spring's natural
-/// rate `sqrt(k_s / m)`.
-const SPRING_KNEE_RATE_SHARE: f64 = 0.25;
+    /// One velocity-Verlet kick of `h` seconds: the step's forces per unit mass
+    /// `accel_mps2` and the stance feet's Eq 1 forces `forces` (N, after the cone; with
+    /// whether the foot slips) on the body and supports, the impulses added to `total`;
+    /// a slipping foot slides with the hip.
+    #[allow(clippy::too_many_arguments)]
+    fn kick(
+        &mut self,
+        ctx: &StepContext,
+        forces: &[(DVec3, bool); 2],
+        accel_mps2: DVec3,
+        h: f64,
+        supports: &mut Supports,
+        out: &mut StepOutput,
+        total: &mut [DVec3; 2],
+    ) {
+        self.state.body.vel += accel_mps2 * h;
+        for side in Side::BOTH {
+            let (force, slip) = forces[side.index()];
+            if force == DVec3::ZERO {
+                continue;
+            }
+            let hip = self.hip(side);
+            let foot = self.state.feet[side.index()].contact_view();
+            let j = force * h;
+            // Eq 3 between the body at the hip and the support at the foot.
+            let slot = supports.slot(foot.support, ctx);
+            apply_pair_impulse(
+                &mut self.state.body,
+                &self.cache.body_frame,
+                hip,
+                slot.map(|s| supports.body_mut(s)),
+                foot.pos_world,
+                j,
+            );
+            total[side.index()] += j;
+            if let Some(s) = slot {
+                record_plank_impulse(out, supports.ids[s], -j, foot.pos_world, DVec3::ZERO);
+            }
+            self.note_slip(side, slip);
+            if slip {
+                // A slipping spring foot slides with the hip's velocity along its surface.
+                let v_hip = self.state.body.velocity_at(hip);
+                let f = &mut self.state.feet[side.index()];
+                let n = f.surface_normal;
+                let delta = (v_hip - n * v_hip.dot(n)) * h;
+                f.pos_world += delta;
+                f.slip_distance_m += delta.length();
+            }
+        }
+    }
+}

@@ -1,31 +1,55 @@
 //! Stage 6's bookkeeping, apart from the solve: what the rigid legs' impulses did is
-//! recorded (the peak leg force, the slips counted as a foot starts slipping) and a
-//! slipping foot slides by what the solve worked out for it.
+//! recorded (the impulse each foot took, the peak leg force, the slips counted as a foot
+//! starts slipping), and a slipping rigid foot slides by what the solve worked out for it.
 
-use super::legs::{LegOutcome, LegSolve};
+use super::legs::{LegOutcome, LegSolve, Slip};
 use super::state::Side;
+use super::supports::Supports;
 use super::{Character, StepContext};
 
 impl Character {
-    /// Stage 6b: for rigid legs, each stance leg's outcome in the solve's order; spring-damper
-    /// legs record theirs at each of stage 7's sub-steps (their feet slide while the body
-    /// moves).
+    /// Stage 7a's books, after the rigid legs' impulses are in the velocity: each stance
+    /// leg's outcome in the solve's order. Spring-damper legs record theirs at each of stage
+    /// 7's sub-steps (their feet slide while the body moves).
     #[inline]
-    pub(super) fn record_leg_outcomes(&mut self, ctx: &StepContext, legs: &LegSolve) {
+    pub(super) fn record_leg_outcomes(
+        &mut self,
+        ctx: &StepContext,
+        legs: &LegSolve,
+        supports: &Supports,
+    ) {
         let LegSolve::Impulses(outcomes) = legs else {
             return;
         };
         for o in outcomes.iter().flatten() {
-            self.record_leg_outcome(ctx, o);
+            self.record_leg_outcome(ctx, o, supports);
         }
     }
 
     #[inline(always)]
-    fn record_leg_outcome(&mut self, ctx: &StepContext, o: &LegOutcome) {
+    fn record_leg_outcome(&mut self, ctx: &StepContext, o: &LegOutcome, supports: &Supports) {
+        self.state.feet[o.side.index()].impulse_n_s = o.given_n_s;
         self.note_leg_force(o.impulse_n_s, ctx);
         self.note_slip(o.side, o.slipping);
-        if let Some(delta) = o.slide_m {
-            let f = &mut self.state.feet[o.side.index()];
+        if let Some(slip) = &o.slip {
+            self.slide_slipping_foot(o.side, slip, ctx.dt_s, supports);
+        }
+    }
+
+    /// A rigid leg's slipping foot on `side` slides along its surface in the direction the
+    /// leg pushes it (`slip.dir`), at the rate that holds the leg's length rate at its
+    /// constraint target `slip.target_mps` given the body's velocity now (after the legs'
+    /// impulses), at most [`MAX_SLIDE_MPS`], for `dt_s` seconds; a leg that is not
+    /// shortening faster than its target does not slide its foot.
+    #[inline(always)]
+    fn slide_slipping_foot(&mut self, side: Side, slip: &Slip, dt_s: f64, supports: &Supports) {
+        let f = &mut self.state.feet[side.index()];
+        let v_support = supports.body(slip.slot).velocity_at(f.pos_world);
+        let rate =
+            (self.state.body.velocity_at(slip.hip) - v_support).dot(slip.leg_n) - slip.target_mps;
+        let along_leg = slip.dir.dot(slip.leg_n);
+        if rate < 0.0 && along_leg < -MIN_SLIDE_ALONG_LEG {
+            let delta = slip.dir * ((rate / along_leg).min(MAX_SLIDE_MPS) * dt_s);
             f.pos_world += delta;
             f.slip_distance_m += delta.length();
         }
@@ -41,3 +65,10 @@ impl Character {
         f.slipping = slipping;
     }
 }
+
+/// The fastest a slipping rigid foot slides, m/s.
+const MAX_SLIDE_MPS: f64 = 5.0;
+
+/// The least component of the slide's direction along the leg (against it) for which a
+/// slide changes the leg's length: a push across the leg slides nothing.
+const MIN_SLIDE_ALONG_LEG: f64 = 1e-6;

@@ -6,6 +6,7 @@ use glam::DVec3;
 
 use super::context::record_plank_impulse;
 use super::controller::StanceTargets;
+use super::model::SpringLeg;
 use super::running::RUNNING_LEG_FORCE_BODY_WEIGHTS;
 use super::shared::{horizontal, Desired, LegGeometry};
 use super::state::{FootContact, Gait, Side};
@@ -14,40 +15,88 @@ use super::{Character, StepContext, StepOutput};
 use crate::leg::{leg_length_rate_target, spring_damper_gains, spring_damper_leg_force};
 use crate::params::LegModel;
 use crate::solver::{
-    apply_leg_impulse_to_body, apply_pair_impulse, cap_leg_load, contact_impulse, coulomb_clamp,
-    coulomb_grip, inverse_effective_mass_along, solve_leg_pair, Grip,
+    cap_leg_load, contact_impulse, coulomb_clamp, coulomb_grip, impulse_velocity_change,
+    inverse_effective_mass_along, leg_impulse_velocity_change, solve_leg_pair, Grip,
 };
 
 /// What [`Character::solve_legs`] leaves for [`Character::integrate_body`].
 #[derive(Clone, Copy)]
+// A value on the stack from the solve to the integrator, never stored: the spring variant's
+// unused space costs nothing.
+#[allow(clippy::large_enum_variant)]
 pub(super) enum LegSolve {
-    /// Rigid legs: their impulses are applied; what each stance leg's impulse did, for
-    /// [`Character::record_leg_outcomes`], in the solve's order.
+    /// Rigid legs: what each stance leg's impulse does (the body's velocity change, for
+    /// [`Character::apply_leg_impulses`]; its books, for
+    /// [`Character::record_leg_outcomes`]), in the solve's order.
     Impulses([Option<LegOutcome>; 2]),
-    /// Spring-damper legs: Eq 1's gains, stiffness `k_s` (N/m) and damping `k_d` (N s/m).
+    /// Spring-damper legs: Eq 1's gains.
     Springs {
-        /// Stiffness, N/m.
-        k_s: f64,
-        /// Damping, N s/m.
-        k_d: f64,
+        /// The gains, stiffness `k_s` (N/m) and damping `k_d` (N s/m).
+        gains: SpringLeg,
         /// The legs' load limit, as forces (N).
         cap: LegLoadCap,
     },
 }
 
-/// What a rigid stance leg's impulse did: its load for the peak force, whether its foot
-/// slips, and the slide the solve worked out for it (applied after the solve, so the solve
-/// moves no foot).
+/// What a rigid stance leg's impulse did: the body's velocity change it asks of the
+/// integrator, its load for the peak force, whether its foot slips, and what drives a
+/// slipping foot's slide (the solve moves no foot and writes no velocity).
 #[derive(Clone, Copy)]
 pub(super) struct LegOutcome {
     /// The stance leg.
     pub side: Side,
     /// The leg's impulse along the leg, capped, N s.
     pub impulse_n_s: f64,
+    /// The impulse the ground gives the foot (leg and ankle, after the cone), N s, world.
+    pub given_n_s: DVec3,
+    /// The body's linear velocity change, m/s, world.
+    pub body_dv_mps: DVec3,
+    /// The body's angular velocity change, rad/s, world.
+    pub body_dw_rps: DVec3,
     /// Whether the foot is outside the friction cone this step.
     pub slipping: bool,
-    /// How far the slipping foot slides this step, m (world); `None` when it does not move.
-    pub slide_m: Option<DVec3>,
+    /// For a slipping foot, what its slide follows (see [`Slip`]).
+    pub slip: Option<Slip>,
+}
+
+/// What a slipping rigid foot's slide follows (`Character::record_leg_outcomes`): the foot
+/// slides along its surface in the direction the leg pushes it, at the rate that holds the
+/// leg's length rate at `target_mps`.
+#[derive(Clone, Copy)]
+pub(super) struct Slip {
+    /// The unit direction the foot is pushed along the surface, world.
+    pub dir: DVec3,
+    /// The hip, m, world.
+    pub hip: DVec3,
+    /// The unit leg, foot to hip, world.
+    pub leg_n: DVec3,
+    /// The leg's length rate the slide holds (the constraint's target), m/s.
+    pub target_mps: f64,
+    /// The support body's slot (`None`: the static ground).
+    pub slot: Option<usize>,
+}
+
+impl Slip {
+    /// The slip of a foot at whose sole the ground is asked for `wanted` (N s or N, world)
+    /// against a surface of unit normal `surface_normal`.
+    #[inline(always)]
+    pub fn of(
+        wanted: DVec3,
+        surface_normal: DVec3,
+        hip: DVec3,
+        leg_n: DVec3,
+        target_mps: f64,
+        slot: Option<usize>,
+    ) -> Self {
+        let p_t = wanted - surface_normal * wanted.dot(surface_normal);
+        Self {
+            dir: -p_t.normalize_or_zero(),
+            hip,
+            leg_n,
+            target_mps,
+            slot,
+        }
+    }
 }
 
 /// What the stages before the legs put on the stance feet this step.
@@ -130,7 +179,7 @@ impl Character {
                 restitution,
                 knee_bias_rate_per_s,
             } => {
-                let weight_n_s = self.params.mass_kg * ctx.g * ctx.dt_s;
+                let weight_n_s = self.model.weight_n * ctx.dt_s;
                 let cap = self.leg_load_cap(ctx, stance, targets, v_cmd, weight_n_s, push_off_n_s);
                 let outcomes = self.solve_impulse_legs(
                     ctx,
@@ -152,20 +201,26 @@ impl Character {
                 // The ankle's share is already in the body's velocity; the spring feet test
                 // the cone with the leg force alone.
                 // A running stance: the spring of the planned contact time.
-                let (k_s, k_d) = targets.running_spring_gains.unwrap_or_else(|| {
-                    spring_damper_gains(self.params.mass_kg, frequency_hz, damping_ratio)
-                });
+                let gains = match (targets.running_spring_gains, self.model.spring) {
+                    (Some((k_s, k_d)), _) => SpringLeg::of(k_s, k_d, self.state.body.inv_mass),
+                    (None, Some(walking)) => walking,
+                    // The model of spring legs has their gains; this is its rule.
+                    (None, None) => {
+                        let (k_s, k_d) =
+                            spring_damper_gains(self.params.mass_kg, frequency_hz, damping_ratio);
+                        SpringLeg::of(k_s, k_d, self.state.body.inv_mass)
+                    }
+                };
                 // As forces: the weight in N, the push-off's impulse spread over the step.
-                let weight_n = self.params.mass_kg * ctx.g;
                 let cap = self.leg_load_cap(
                     ctx,
                     stance,
                     targets,
                     v_cmd,
-                    weight_n,
+                    self.model.weight_n,
                     push_off_n_s / ctx.dt_s,
                 );
-                LegSolve::Springs { k_s, k_d, cap }
+                LegSolve::Springs { gains, cap }
             }
         }
     }
@@ -203,15 +258,18 @@ impl Character {
             };
             let share = ankle[sides[0].index()];
             let lambda = cap_leg_load(lambda, cap.limit);
-            let outcome = self.apply_leg_impulse(ctx, sides[0], &leg, lambda, share, supports, out);
+            let outcome = self.leg_impulse(sides[0], &leg, lambda, share, supports, out);
             return [Some(outcome), None];
         }
         if n == 0 {
             return [None, None];
         }
-        let legs = [0, 1].map(|i| {
-            self.leg_constraint(ctx, sides[i], restitution, knee_bias_rate_per_s, supports)
-        });
+        // Each leg as its own straight-line code (an array map is a loop the compiler keeps,
+        // copying each leg's constraint through memory).
+        let legs = [
+            self.leg_constraint(ctx, sides[0], restitution, knee_bias_rate_per_s, supports),
+            self.leg_constraint(ctx, sides[1], restitution, knee_bias_rate_per_s, supports),
+        ];
         let feet = sides.map(|side| self.state.feet[side.index()].pos_world);
         // Eq 2 denominators, and the coupling of the two legs through the body (and through a
         // plank both stand on).
@@ -233,10 +291,23 @@ impl Character {
             target,
             [legs[0].active, legs[1].active],
         ));
-        [0, 1].map(|i| {
-            let share = ankle[sides[i].index()];
-            Some(self.apply_leg_impulse(ctx, sides[i], &legs[i], lambda[i], share, supports, out))
-        })
+        let first = self.leg_impulse(
+            sides[0],
+            &legs[0],
+            lambda[0],
+            ankle[sides[0].index()],
+            supports,
+            out,
+        );
+        let second = self.leg_impulse(
+            sides[1],
+            &legs[1],
+            lambda[1],
+            ankle[sides[1].index()],
+            supports,
+            out,
+        );
+        [Some(first), Some(second)]
     }
 
     /// Eq 2's denominator of one leg (1/kg): the body's, plus the plank's when the foot at
@@ -342,8 +413,7 @@ impl Character {
         if quiet {
             return each_leg(cap);
         }
-        let l = self.params.leg_rest_length_m;
-        let froude = v_cmd.speed * v_cmd.speed / (ctx.g * l);
+        let froude = v_cmd.speed * v_cmd.speed / self.model.gravity_times_leg_m2ps2;
         let shared = |body_weights: f64| LegLoadCap {
             limit: cap.min((body_weights * weight - push_off).max(0.0)),
             shared: true,
@@ -411,15 +481,14 @@ impl Character {
         }
     }
 
-    /// Applies a stance leg's impulse `lam` (N s, along the leg, capped) with the ankle's
-    /// share `ankle` (N s, world), clamped to the friction cone (Eq 3-4), to the body and its
-    /// support; for a clamped foot, the slide that keeps the leg's length rate at its target
-    /// (returned with the leg's load, not applied: [`Self::record_leg_outcomes`]).
+    /// A stance leg's impulse `lam` (N s, along the leg, capped) with the ankle's share
+    /// `ankle` (N s, world), clamped to the friction cone (Eq 3-4): applied to its support,
+    /// and returned as the body's velocity change for the integrator (with the leg's load
+    /// and, for a clamped foot, its slip, for [`Self::record_leg_outcomes`]).
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
-    fn apply_leg_impulse(
-        &mut self,
-        ctx: &StepContext,
+    fn leg_impulse(
+        &self,
         side: Side,
         leg: &LegConstraint,
         lam: f64,
@@ -428,6 +497,7 @@ impl Character {
         out: &mut StepOutput,
     ) -> LegOutcome {
         let (geo, slot) = (leg.geo, leg.slot);
+        let body = &self.state.body;
         let foot = self.state.feet[side.index()].contact_view();
         // The whole impulse the ground must give this foot: leg plus ankle share.
         let wanted = geo.n * lam + ankle;
@@ -448,60 +518,46 @@ impl Character {
         // The ground gives the whole impulse asked of it only to a held foot; otherwise (a
         // foot that slides, or one not pressing, which takes back the ankle's share) the
         // body gets what the ground gives.
-        let leg_part = if grip != Grip::Held {
+        let (leg_part, body_dv_mps, body_dw_rps) = if grip != Grip::Held {
             // Eq 3 between the body at the hip and the support at the foot.
             let leg_part = given - ankle;
-            apply_pair_impulse(
-                &mut self.state.body,
-                &self.cache.body_frame,
-                geo.hip,
-                slot.map(|s| supports.body_mut(s)),
-                foot.pos_world,
-                leg_part,
-            );
-            leg_part
+            let (dv, dw) = impulse_velocity_change(body, &self.cache.body_frame, geo.hip, leg_part);
+            (leg_part, dv, dw)
         } else {
             // Held: the leg's part is n lambda itself. Eq 3 on the body in the constraint's
-            // own terms (ready from the solve), on the support as it is.
-            apply_leg_impulse_to_body(&mut self.state.body, geo.n, lam, leg.body_ang_per_impulse);
-            let leg_part = geo.n * lam;
-            if let Some(s) = slot {
-                supports
-                    .body_mut(s)
-                    .apply_impulse_at(-leg_part, foot.pos_world);
-            }
-            leg_part
+            // own terms (ready from the solve).
+            let (dv, dw) =
+                leg_impulse_velocity_change(body.inv_mass, geo.n, lam, leg.body_ang_per_impulse);
+            (geo.n * lam, dv, dw)
         };
         if let Some(s) = slot {
+            supports
+                .body_mut(s)
+                .apply_impulse_at(-leg_part, foot.pos_world);
             record_plank_impulse(out, supports.ids[s], -leg_part, foot.pos_world, DVec3::ZERO);
-        }
-        self.state.feet[side.index()].impulse_n_s = given;
-        let mut slide_m = None;
-        if slip {
-            // The foot slides in the direction the leg pushes it, at the rate that keeps
-            // the leg's length rate at its target.
-            let p_n = wanted.dot(foot.surface_normal);
-            let p_t = wanted - foot.surface_normal * p_n;
-            let s_dir = -p_t.normalize_or_zero();
-            let b2 = supports.body(slot);
-            let rate = (self.state.body.velocity_at(geo.hip) - b2.velocity_at(foot.pos_world))
-                .dot(geo.n)
-                - leg.target;
-            let denom = s_dir.dot(geo.n);
-            if rate < 0.0 && denom < -1e-6 {
-                let sigma = (rate / denom).min(5.0);
-                slide_m = Some(s_dir * (sigma * ctx.dt_s));
-            }
         }
         LegOutcome {
             side,
             impulse_n_s: lam,
+            given_n_s: given,
+            body_dv_mps,
+            body_dw_rps,
             slipping: slip,
-            slide_m,
+            slip: slip.then(|| {
+                Slip::of(
+                    wanted,
+                    foot.surface_normal,
+                    geo.hip,
+                    geo.n,
+                    leg.target,
+                    slot,
+                )
+            }),
         }
     }
 
-    /// Eq 1 force per stance foot (N, world, along the leg, on the body), after the cone.
+    /// Eq 1 force per stance foot (N, world, along the leg, on the body), after the cone,
+    /// with whether the foot slips.
     pub(super) fn spring_forces(
         &mut self,
         ctx: &StepContext,
@@ -526,77 +582,27 @@ impl Character {
             let yield_m = self.state.feet[side.index()].knee_yield_m;
             let target = foot.leg_target_length_m - yield_m;
             load[side.index()] = spring_damper_leg_force(g.length, target, v_rel, k_s, k_d);
-            legs[side.index()] = Some((g.n, foot.surface_normal, g.length, v_rel));
+            legs[side.index()] = Some((g, foot.surface_normal, v_rel));
         }
         let capped = cap.apply(load);
         for side in Side::BOTH {
-            if let Some((n, surface_normal, length, v_rel)) = legs[side.index()] {
+            if let Some((g, surface_normal, v_rel)) = legs[side.index()] {
                 // Under the shared walking cap the knee yields: the spring's target drops
                 // to where it gives the capped load, so the compression past the cap is not
                 // stored to be returned as a bounce.
                 if cap.shared && capped[side.index()] < load[side.index()] {
                     let f = &mut self.state.feet[side.index()];
-                    let target = length + (capped[side.index()] + k_d * v_rel) / k_s;
+                    let target = g.length + (capped[side.index()] + k_d * v_rel) / k_s;
                     f.knee_yield_m = f.knee_yield_m.max(f.leg_target_length_m - target);
                 }
                 f[side.index()] = coulomb_clamp(
-                    n * capped[side.index()],
+                    g.n * capped[side.index()],
                     surface_normal,
                     self.params.friction_coefficient,
                 );
             }
         }
         f
-    }
-
-    /// One velocity-Verlet kick of `h` seconds: gravity and the stance feet's Eq 1 forces
-    /// `forces` (N, after the cone; with whether the foot slips) on the body and supports,
-    /// the impulses added to `total`; a slipping foot slides with the hip.
-    #[allow(clippy::too_many_arguments)]
-    pub(super) fn kick(
-        &mut self,
-        ctx: &StepContext,
-        forces: &[(DVec3, bool); 2],
-        h: f64,
-        supports: &mut Supports,
-        out: &mut StepOutput,
-        total: &mut [DVec3; 2],
-    ) {
-        self.state.body.vel.y -= ctx.g * h;
-        for side in Side::BOTH {
-            let (force, slip) = forces[side.index()];
-            if force == DVec3::ZERO {
-                continue;
-            }
-            let hip = self.hip(side);
-            let foot = self.state.feet[side.index()].contact_view();
-            let j = force * h;
-            // Eq 3 between the body at the hip and the support at the foot.
-            let slot = supports.slot(foot.support, ctx);
-            apply_pair_impulse(
-                &mut self.state.body,
-                &self.cache.body_frame,
-                hip,
-                slot.map(|s| supports.body_mut(s)),
-                foot.pos_world,
-                j,
-            );
-            total[side.index()] += j;
-            if let Some(s) = slot {
-                record_plank_impulse(out, supports.ids[s], -j, foot.pos_world, DVec3::ZERO);
-            }
-            self.note_slip(side, slip);
-            let f = &mut self.state.feet[side.index()];
-            if slip {
-                // A slipping spring foot slides with the hip's tangential velocity.
-                let v_hip = self.state.body.velocity_at(hip);
-                let n = f.surface_normal;
-                let v_t = v_hip - n * v_hip.dot(n);
-                let delta = v_t * h;
-                f.pos_world += delta;
-                f.slip_distance_m += delta.length();
-            }
-        }
     }
 }
 

@@ -8,7 +8,10 @@
 //!    desired velocity and heading, turn-rate limited, with the speed's integral action;
 //!    `update_step_timing` (gait.rs) then works out the step timing it asks for (Alexander's
 //!    step, its double support on level ground).
-//! 3. `apply_external_forces` (loads.rs): gravity, pushes, pulls, random pushes, the rope.
+//! 3. `external_loads` (loads.rs): gravity, pushes, pulls, random pushes, the rope, gathered
+//!    into one accumulator with gravity in it once; `apply_external_loads` (integrate.rs,
+//!    the integrator's velocity half) applies the pushes and, for rigid legs, the step's
+//!    forces before the leg solve.
 //! 4. `update_gait` (gait.rs): the gait label, touchdown of the swing foot, the double
 //!    support and its push-off, lift-off, the decision to step. It asks the gait controller
 //!    (controller.rs) first: the gait label's rule (`choose_gait`), then
@@ -24,12 +27,14 @@
 //!    cone and slipping (Eq 3-4), the walking load cap shared by the pair (the knees yield
 //!    above it); spring-damper legs (Eq 1) are forces of the body's state,
 //!    applied by the next stage at each sub-step. A running stance leg follows the virtual
-//!    spring of running.rs (its rate as Eq 2's target, or its spring's gains).
-//!    `record_leg_outcomes` (leg_records.rs) then keeps the rigid legs' books apart from
-//!    the solve: the peak leg force, the slips counted, the slipping feet slid by what the
-//!    solve worked out.
-//! 7. `integrate_body` (integrate.rs): the body's position and orientation over the step
-//!    (sub-stepped with the spring legs' forces for spring-damper legs).
+//!    spring of running.rs (its rate as Eq 2's target, or its spring's gains). The solve
+//!    returns the body's velocity change; it writes no velocity and moves no foot.
+//! 7. `apply_leg_impulses` (integrate.rs): the rigid legs' impulses into the velocity;
+//!    `record_leg_outcomes` (leg_records.rs) keeps their books apart from the solve (each
+//!    foot's impulse, the peak leg force, the slips counted) and slides a slipping foot by
+//!    the one slip law of both leg models; `integrate_body` (integrate.rs): the body's
+//!    position and orientation over the step (sub-stepped with the step's forces and the
+//!    spring legs' for spring-damper legs).
 //! 8. `move_foot` (swing.rs), left then right: the swing foot's arc toward the foothold that
 //!    `planner::plan_foothold` re-plans every step (Eq 7, Eq 8); feet in flight follow
 //!    the body. It returns what the plan asks of the next step (the stance knee's yield, the
@@ -170,7 +175,8 @@ impl Character {
         self.follow_supports(ctx, &mut supports);
         let (v_cmd, heading_target) = self.command(ctx);
         self.update_step_timing(ctx);
-        self.apply_external_forces(ctx, out);
+        let external = self.external_loads(ctx, out);
+        self.apply_external_loads(ctx, &external);
         let push_off_n_s = self.update_gait(ctx, v_cmd, heading_target, &mut supports, out);
         // The feet on the ground do not change from here to the leg solve.
         let stance = self.stance_sides();
@@ -190,8 +196,9 @@ impl Character {
             push_off_n_s,
         };
         let legs = self.solve_legs(ctx, stance, loads, targets, v_cmd, &mut supports, out);
-        self.record_leg_outcomes(ctx, &legs);
-        self.integrate_body(ctx, legs, ang_vel_start, &mut supports, out);
+        self.apply_leg_impulses(&legs);
+        self.record_leg_outcomes(ctx, &legs, &supports);
+        self.integrate_body(ctx, legs, &external, ang_vel_start, &mut supports, out);
         // The feet, each side as its own straight-line code. What a swing's plan asks of the
         // next step is written here: the stance knee yields so the swing leg reaches a lower
         // foothold (read by the legs), and the footholds cap the speed the gait may push for

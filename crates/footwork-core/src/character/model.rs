@@ -2,7 +2,8 @@
 //! gravity) once, when the character is built and when its parameters are replaced, as the
 //! world's step constants are derived from the world's parameters.
 
-use crate::params::CharacterParams;
+use crate::leg::spring_damper_gains;
+use crate::params::{CharacterParams, LegModel};
 
 /// What the step reads of the parameters in derived form.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -19,6 +20,38 @@ pub(crate) struct CharacterModel {
     pub natural_speed_mps: f64,
     /// The leg's natural time `sqrt(l / g)`, s.
     pub natural_time_s: f64,
+    /// `g l`, m^2/s^2: a speed `v` is at Froude number `v^2 / (g l)`.
+    pub gravity_times_leg_m2ps2: f64,
+    /// The body's weight `m g`, N.
+    pub weight_n: f64,
+    /// Spring-damper legs: Eq 1's gains of the walking leg (`leg::spring_damper_gains`),
+    /// and the rate its yielded knee straightens at (see [`SPRING_KNEE_RATE_SHARE`]);
+    /// `None` for rigid legs.
+    pub spring: Option<SpringLeg>,
+}
+
+/// The compiled gains of a spring-damper leg.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct SpringLeg {
+    /// Stiffness `k_s`, N/m.
+    pub k_s: f64,
+    /// Damping `k_d`, N s/m.
+    pub k_d: f64,
+    /// The rate a yielded knee straightens at, 1/s: [`SPRING_KNEE_RATE_SHARE`] of the
+    /// spring's natural rate `sqrt(k_s / m)`.
+    pub knee_rate_per_s: f64,
+}
+
+impl SpringLeg {
+    /// The gains of a leg of `k_s` (N/m) and `k_d` (N s/m) on a body of inverse mass
+    /// `inv_mass` (1/kg).
+    pub fn of(k_s: f64, k_d: f64, inv_mass: f64) -> Self {
+        Self {
+            k_s,
+            k_d,
+            knee_rate_per_s: (k_s * inv_mass).sqrt() * SPRING_KNEE_RATE_SHARE,
+        }
+    }
 }
 
 impl CharacterModel {
@@ -35,6 +68,19 @@ impl CharacterModel {
             toe_reach_m: l + HEEL_RISE_SHARE_OF_FOOT * params.foot_length_m,
             natural_speed_mps: (g * l).sqrt(),
             natural_time_s: (l / g).sqrt(),
+            gravity_times_leg_m2ps2: g * l,
+            weight_n: params.mass_kg * g,
+            spring: match params.leg_model {
+                LegModel::SpringDamper {
+                    frequency_hz,
+                    damping_ratio,
+                } => {
+                    let (k_s, k_d) =
+                        spring_damper_gains(params.mass_kg, frequency_hz, damping_ratio);
+                    Some(SpringLeg::of(k_s, k_d, 1.0 / params.mass_kg))
+                }
+                LegModel::Impulse { .. } => None,
+            },
         }
     }
 }
@@ -42,3 +88,8 @@ impl CharacterModel {
 /// How far the heel rises when a leg pushes off on its toe, as a share of the foot's length:
 /// the leg's contact moves to the toe and the leg reaches that much farther.
 pub(crate) const HEEL_RISE_SHARE_OF_FOOT: f64 = 0.5;
+
+/// The rate a spring leg's yielded knee straightens at, as a share of the spring's natural
+/// rate `sqrt(k_s / m)`: a quarter, 4.7/s for the default 3 Hz leg, near the rigid leg's
+/// default Eq 5 rate of 5/s.
+pub(crate) const SPRING_KNEE_RATE_SHARE: f64 = 0.25;

@@ -207,7 +207,7 @@ impl Character {
 
     pub(super) fn note_leg_force(&mut self, impulse: f64, ctx: &StepContext) {
         // Compared as impulses; the division only for a new peak.
-        let weight_impulse = self.params.mass_kg * ctx.g * ctx.dt_s;
+        let weight_impulse = self.model.weight_n * ctx.dt_s;
         if impulse > self.state.peak_leg_force_body_weights * weight_impulse {
             self.state.peak_leg_force_body_weights = impulse / weight_impulse;
         }

@@ -30,10 +30,17 @@ impl Supports {
 
     /// The slot of `support`, fetching the plank from the bridge on first use (as the
     /// contact solver must see it: see [`Bridge::contact_body`]).
+    #[inline(always)]
     pub(super) fn slot(&mut self, support: SupportBody, ctx: &StepContext) -> Option<usize> {
-        let SupportBody::Plank(k) = support else {
-            return None;
-        };
+        match support {
+            SupportBody::Plank(k) => self.plank_slot(k, ctx),
+            SupportBody::Ground => None,
+        }
+    }
+
+    /// [`Self::slot`] of plank `k`.
+    #[inline(never)]
+    fn plank_slot(&mut self, k: usize, ctx: &StepContext) -> Option<usize> {
         if let Some(i) = self.ids.iter().position(|id| *id == Some(k)) {
             return Some(i);
         }

@@ -171,10 +171,9 @@ impl Character {
     /// get-up.
     pub(super) fn step_down(&mut self, ctx: &StepContext, out: &mut StepOutput) {
         if self.params.get_up {
-            let vel = self.state.body.vel;
-            self.apply_external_forces(ctx, out);
-            let pushed = self.state.body.vel - vel + DVec3::Y * (ctx.g * ctx.dt_s);
-            self.state.body.vel = vel;
+            let pushed = self
+                .external_loads(ctx, out)
+                .velocity_change_without_gravity_mps(self.state.body.inv_mass, ctx.g, ctx.dt_s);
             if matches!(self.state.controller, Controller::GettingUp { .. })
                 && pushed.length() > KNOCK_DOWN_MPS
             {
