@@ -9,7 +9,7 @@
 use glam::DVec3;
 
 use super::context::record_plank_impulse;
-use super::legs::{LegLoadCap, LegSolve};
+use super::legs::{LegLoadCap, LegSolve, SpringForce};
 use super::loads::ExternalLoads;
 use super::model::SpringLeg;
 use super::state::{GyroLag, Side};
@@ -117,14 +117,14 @@ impl Character {
         // Velocity Verlet (kick, drift, kick) with the half kicks between two drifts merged
         // into one: the same scheme, one force application fewer per sub-step.
         let forces = self.spring_forces(ctx, k_s, k_d, cap, supports);
-        self.kick(ctx, &forces, accel_mps2, 0.5 * h, supports, out, &mut total);
+        self.kick(&forces, accel_mps2, 0.5 * h, supports, out, &mut total);
         for i in 0..SUBSTEPS {
             let b = &mut self.state.body;
             b.pos += b.vel * h;
             b.integrate_rotation_in(h, &mut self.cache.body_frame);
             let forces = self.spring_forces(ctx, k_s, k_d, cap, supports);
             let kick_s = if i + 1 == SUBSTEPS { 0.5 * h } else { h };
-            self.kick(ctx, &forces, accel_mps2, kick_s, supports, out, &mut total);
+            self.kick(&forces, accel_mps2, kick_s, supports, out, &mut total);
         }
         let knee_rate_per_s = gains.knee_rate_per_s;
         for side in Side::BOTH {
@@ -140,14 +140,14 @@ impl Character {
     }
 
     /// One velocity-Verlet kick of `h` seconds: the step's forces per unit mass
-    /// `accel_mps2` and the stance feet's Eq 1 forces `forces` (N, after the cone; with
-    /// whether the foot slips) on the body and supports, the impulses added to `total`;
-    /// a slipping foot slides with the hip.
+    /// `accel_mps2` and the stance feet's Eq 1 forces `forces` (after the cone; with whether
+    /// the foot slips) on the body and supports, the impulses added to `total`; a slipping
+    /// foot slides with the hip.
     #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
     fn kick(
         &mut self,
-        ctx: &StepContext,
-        forces: &[(DVec3, bool); 2],
+        forces: &[SpringForce; 2],
         accel_mps2: DVec3,
         h: f64,
         supports: &mut Supports,
@@ -156,29 +156,32 @@ impl Character {
     ) {
         self.state.body.vel += accel_mps2 * h;
         for side in Side::BOTH {
-            let (force, slip) = forces[side.index()];
-            if force == DVec3::ZERO {
+            let SpringForce {
+                force_n,
+                slipping,
+                hip,
+                slot,
+            } = forces[side.index()];
+            if force_n == DVec3::ZERO {
                 continue;
             }
-            let hip = self.hip(side);
-            let foot = self.state.feet[side.index()].contact_view();
-            let j = force * h;
+            let foot_pos = self.state.feet[side.index()].pos_world;
+            let j = force_n * h;
             // Eq 3 between the body at the hip and the support at the foot.
-            let slot = supports.slot(foot.support, ctx);
             apply_pair_impulse(
                 &mut self.state.body,
                 &self.cache.body_frame,
                 hip,
                 slot.map(|s| supports.body_mut(s)),
-                foot.pos_world,
+                foot_pos,
                 j,
             );
             total[side.index()] += j;
             if let Some(s) = slot {
-                record_plank_impulse(out, supports.ids[s], -j, foot.pos_world, DVec3::ZERO);
+                record_plank_impulse(out, supports.ids[s], -j, foot_pos, DVec3::ZERO);
             }
-            self.note_slip(side, slip);
-            if slip {
+            self.note_slip(side, slipping);
+            if slipping {
                 // A slipping spring foot slides with the hip's velocity along its surface.
                 let v_hip = self.state.body.velocity_at(hip);
                 let f = &mut self.state.feet[side.index()];

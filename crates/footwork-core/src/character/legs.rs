@@ -557,7 +557,7 @@ impl Character {
     }
 
     /// Eq 1 force per stance foot (N, world, along the leg, on the body), after the cone,
-    /// with whether the foot slips.
+    /// with whether the foot slips, its hip and its support (zero force off the ground).
     pub(super) fn spring_forces(
         &mut self,
         ctx: &StepContext,
@@ -565,28 +565,30 @@ impl Character {
         k_d: f64,
         cap: LegLoadCap,
         supports: &mut Supports,
-    ) -> [(DVec3, bool); 2] {
-        let mut f = [(DVec3::ZERO, false); 2];
+    ) -> [SpringForce; 2] {
+        let mut f = [SpringForce::NONE; 2];
         let mut legs = [None; 2];
         let mut load = [0.0; 2];
         for side in Side::BOTH {
-            let foot = self.state.feet[side.index()].contact_view();
+            let foot = &self.state.feet[side.index()];
             if foot.contact != FootContact::Stance {
                 continue;
             }
             let g = self.leg_geometry(side);
             let slot = supports.slot(foot.support, ctx);
-            let b2 = supports.body(slot);
-            let v_rel =
-                (self.state.body.velocity_at(g.hip) - b2.velocity_at(foot.pos_world)).dot(g.n);
-            let yield_m = self.state.feet[side.index()].knee_yield_m;
-            let target = foot.leg_target_length_m - yield_m;
+            // The static ground does not move.
+            let v_hip = self.state.body.velocity_at(g.hip);
+            let v_rel = match slot {
+                Some(_) => (v_hip - supports.body(slot).velocity_at(foot.pos_world)).dot(g.n),
+                None => v_hip.dot(g.n),
+            };
+            let target = foot.leg_target_length_m - foot.knee_yield_m;
             load[side.index()] = spring_damper_leg_force(g.length, target, v_rel, k_s, k_d);
-            legs[side.index()] = Some((g, foot.surface_normal, v_rel));
+            legs[side.index()] = Some((g, foot.surface_normal, slot, v_rel));
         }
         let capped = cap.apply(load);
         for side in Side::BOTH {
-            if let Some((g, surface_normal, v_rel)) = legs[side.index()] {
+            if let Some((g, surface_normal, slot, v_rel)) = legs[side.index()] {
                 // Under the shared walking cap the knee yields: the spring's target drops
                 // to where it gives the capped load, so the compression past the cap is not
                 // stored to be returned as a bounce.
@@ -595,15 +597,44 @@ impl Character {
                     let target = g.length + (capped[side.index()] + k_d * v_rel) / k_s;
                     f.knee_yield_m = f.knee_yield_m.max(f.leg_target_length_m - target);
                 }
-                f[side.index()] = coulomb_clamp(
+                let (force, slipping) = coulomb_clamp(
                     g.n * capped[side.index()],
                     surface_normal,
                     self.params.friction_coefficient,
                 );
+                f[side.index()] = SpringForce {
+                    force_n: force,
+                    slipping,
+                    hip: g.hip,
+                    slot,
+                };
             }
         }
         f
     }
+}
+
+/// One spring leg's force at a sub-step, for the integrator's kick.
+#[derive(Clone, Copy)]
+pub(super) struct SpringForce {
+    /// The force on the body at the hip, N, world (zero: no stance leg).
+    pub force_n: DVec3,
+    /// Whether the foot is outside the friction cone.
+    pub slipping: bool,
+    /// The hip, m, world.
+    pub hip: DVec3,
+    /// The support body's slot (`None`: the static ground).
+    pub slot: Option<usize>,
+}
+
+impl SpringForce {
+    /// No force (a foot off the ground).
+    const NONE: Self = Self {
+        force_n: DVec3::ZERO,
+        slipping: false,
+        hip: DVec3::ZERO,
+        slot: None,
+    };
 }
 
 /// Approach speed along the leg above which restitution applies, m/s.

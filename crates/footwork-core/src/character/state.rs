@@ -112,7 +112,6 @@ pub struct Foot {
 /// whole [`Foot`]).
 #[derive(Clone, Copy)]
 pub(super) struct FootContactView {
-    pub contact: FootContact,
     pub pos_world: DVec3,
     pub surface_normal: DVec3,
     pub support: SupportBody,
@@ -122,7 +121,6 @@ pub(super) struct FootContactView {
 impl Foot {
     pub(super) fn contact_view(&self) -> FootContactView {
         FootContactView {
-            contact: self.contact,
             pos_world: self.pos_world,
             surface_normal: self.surface_normal,
             support: self.support,
