@@ -1015,3 +1015,51 @@ fn the_body_gains_only_the_momentum_the_ground_gives_its_feet() {
     assert!(steps_with_ground > 300, "{steps_with_ground}");
     assert!(worst < 1e-9, "momentum not from the ground: {worst:e} N s");
 }
+
+/// What a foot's `impulse_n_s` says: the impulse the ground gave it in the last step, so
+/// a foot off the ground (swinging, in flight) reads exactly zero, and the stance feet
+/// carry the body's weight over a walk: their vertical impulses over 4 s of steady walking
+/// sum to m g T less the vertical part of the push-offs, which the trailing leg delivers
+/// apart from the solve (about a tenth of the weight at 1.2 m/s), and the CoM's vertical
+/// momentum change, which is bounded by its oscillation: 0.8-1.05 of m g T, on both leg
+/// models.
+#[test]
+fn a_foot_off_the_ground_reads_no_impulse_and_the_stance_feet_carry_the_weight() {
+    for leg_model in [
+        CharacterParams::default().leg_model,
+        LegModel::SPRING_DEFAULT,
+    ] {
+        let mut w = flat();
+        let id = standing(
+            &mut w,
+            CharacterParams {
+                leg_model,
+                ..CharacterParams::default()
+            },
+        );
+        walk(&mut w, id, 1.2);
+        w.step_n(200).unwrap();
+        let (mut vertical_n_s, mut swung) = (0.0, 0);
+        let steps = 400;
+        for _ in 0..steps {
+            w.step().unwrap();
+            let s = w.state(id).unwrap();
+            for f in &s.feet {
+                if f.contact == FootContact::Stance {
+                    vertical_n_s += f.impulse_n_s.y;
+                } else {
+                    assert_eq!(f.impulse_n_s, DVec3::ZERO, "{leg_model:?}: a lifted foot");
+                    swung += 1;
+                }
+            }
+        }
+        let p = CharacterParams::default();
+        let weight_n_s = p.mass_kg * GRAVITY_MPS2 * w.dt_s() * steps as f64;
+        let share = vertical_n_s / weight_n_s;
+        assert!(swung > 100, "{leg_model:?}: {swung} swing foot-steps");
+        assert!(
+            (0.8..=1.05).contains(&share),
+            "{leg_model:?}: the stance feet carried {share:.3} of the weight"
+        );
+    }
+}

@@ -1,6 +1,8 @@
 //! Stage 6's bookkeeping, apart from the solve: what the rigid legs' impulses did is
-//! recorded (the impulse each foot took, the peak leg force, the slips counted as a foot
+//! recorded (the impulse each foot took, zero for the others, the peak leg force, the slips counted as a foot
 //! starts slipping), and a slipping rigid foot slides by what the solve worked out for it.
+
+use glam::DVec3;
 
 use super::legs::{LegOutcome, LegSolve, Slip};
 use super::state::Side;
@@ -21,6 +23,11 @@ impl Character {
         let LegSolve::Impulses(outcomes) = legs else {
             return;
         };
+        // A foot the ground gave nothing this step (in the air, or lifted off since the
+        // last) reads zero, not the last stance's impulse.
+        for f in &mut self.state.feet {
+            f.impulse_n_s = DVec3::ZERO;
+        }
         for o in outcomes.iter().flatten() {
             self.record_leg_outcome(ctx, o, supports);
         }
