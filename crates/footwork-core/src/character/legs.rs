@@ -413,27 +413,33 @@ impl Character {
         if quiet {
             return each_leg(cap);
         }
-        let froude = v_cmd.speed * v_cmd.speed / self.model.gravity_times_leg_m2ps2;
-        let shared = |body_weights: f64| LegLoadCap {
-            limit: cap.min((body_weights * weight - push_off).max(0.0)),
+        // The shared cap at the commanded speed's Froude number.
+        let shared = || LegLoadCap {
+            limit: cap.min(
+                (walking_load_body_weights(
+                    v_cmd.speed * v_cmd.speed / self.model.gravity_times_leg_m2ps2,
+                ) * weight
+                    - push_off)
+                    .max(0.0),
+            ),
             shared: true,
         };
         if !self.soft_landing() {
-            let off = horizontal(self.state.body.vel) - v_cmd.vel;
-            let urgent = self.urgent_speed_error_now(ctx, sides[0], v_cmd);
+            // The urgent speed error (a pendulum prediction) only once the cheaper tests
+            // pass.
             let steady = Gait::is_moving(v_cmd.speed)
-                && off.length_squared() < urgent * urgent
-                && sides[..n].iter().all(|&side| self.on_a_level_step(side));
-            return if steady {
-                shared(walking_load_body_weights(froude))
-            } else {
-                each_leg(cap)
-            };
+                && sides[..n].iter().all(|&side| self.on_a_level_step(side))
+                && {
+                    let off = horizontal(self.state.body.vel) - v_cmd.vel;
+                    let urgent = self.urgent_speed_error_now(ctx, sides[0], v_cmd);
+                    off.length_squared() < urgent * urgent
+                };
+            return if steady { shared() } else { each_leg(cap) };
         }
         if self.state.brace_left_s > 0.0 {
             return each_leg(cap);
         }
-        shared(walking_load_body_weights(froude))
+        shared()
     }
 
     /// One stance leg's constraint before the solve: its geometry, its support, the

@@ -121,16 +121,19 @@ impl Character {
         )
     }
 
+    /// The stance feet, left first, and how many there are (the unused entries are left).
+    #[inline(always)]
     pub(super) fn stance_sides(&self) -> ([Side; 2], usize) {
-        let mut sides = [Side::Left; 2];
-        let mut n = 0;
-        for side in Side::BOTH {
-            if self.state.feet[side.index()].contact == FootContact::Stance {
-                sides[n] = side;
-                n += 1;
-            }
+        let [l, r] = &self.state.feet;
+        match (
+            l.contact == FootContact::Stance,
+            r.contact == FootContact::Stance,
+        ) {
+            (true, true) => ([Side::Left, Side::Right], 2),
+            (true, false) => ([Side::Left, Side::Left], 1),
+            (false, true) => ([Side::Right, Side::Left], 1),
+            (false, false) => ([Side::Left, Side::Left], 0),
         }
-        (sides, n)
     }
 
     /// Support polygon of the stance feet.
