@@ -18,7 +18,8 @@ scratch_workspace "$repo" "$work"
 # a method of `Character` in character/*.rs, or a free function in planner.rs (the foothold
 # plan; `plan_foothold` is both the swing's method that gathers its inputs and the plan).
 stages="follow_supports command desired_motion limit_turn_rate speed_with_integral_action
-  apply_external_forces update_gait apply_stance_controls solve_legs integrate_body move_foot
+  external_loads apply_external_loads update_gait apply_stance_controls solve_legs
+  apply_leg_impulses record_leg_outcomes integrate_body move_foot
   plan_foothold detect_contacts_and_falls support_polygon height_above_support leg_geometry
   stance_sides push_off touch_down lift_off leg_constraint"
 core=$work/crates/footwork-core/src
