@@ -59,7 +59,7 @@ impl Character {
     pub(super) fn integrate_body(
         &mut self,
         ctx: &StepContext,
-        legs: LegSolve,
+        legs: &LegSolve,
         loads: &ExternalLoads,
         ang_vel_start: DVec3,
         supports: &mut Supports,
@@ -71,7 +71,7 @@ impl Character {
                 b.pos += b.vel * ctx.dt_s;
                 self.rotate_over_step(ctx, ang_vel_start);
             }
-            LegSolve::Springs { gains, cap } => {
+            &LegSolve::Springs { gains, cap } => {
                 self.integrate_with_spring_legs(ctx, gains, cap, loads.accel_mps2, supports, out)
             }
         }

@@ -198,7 +198,7 @@ impl Character {
         let legs = self.solve_legs(ctx, stance, loads, targets, v_cmd, &mut supports, out);
         self.apply_leg_impulses(&legs);
         self.record_leg_outcomes(ctx, &legs, &supports);
-        self.integrate_body(ctx, legs, &external, ang_vel_start, &mut supports, out);
+        self.integrate_body(ctx, &legs, &external, ang_vel_start, &mut supports, out);
         // The feet, each side as its own straight-line code. What a swing's plan asks of the
         // next step is written here: the stance knee yields so the swing leg reaches a lower
         // foothold (read by the legs), and the footholds cap the speed the gait may push for
