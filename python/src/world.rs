@@ -415,7 +415,7 @@ impl World {
     /// Every character's full-body pose now: `(positions, rotations)` of shapes (N, J, 3), m,
     /// world, and (N, J, 4) quaternions (w, x, y, z), joint to world. Joints in the order of
     /// `joint_names()`.
-    fn poses<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+    fn poses<'py>(&mut self, py: Python<'py>) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
         let n = self.sim.character_count();
         let joints = if n == 0 {
             0
@@ -492,7 +492,7 @@ impl World {
     /// world axes, the rig's unit; `soles_m` (2, 3) the left and right soles, m. No rig
     /// bound: `RuntimeError`.
     #[pyo3(signature = (id = 0))]
-    fn rig_pose<'py>(&self, py: Python<'py>, id: usize) -> PyResult<Bound<'py, PyDict>> {
+    fn rig_pose<'py>(&mut self, py: Python<'py>, id: usize) -> PyResult<Bound<'py, PyDict>> {
         let pose = self.sim.rig_pose(id).map_err(|e| embed_error(py, &e))?;
         let local = self
             .sim

@@ -128,8 +128,9 @@ pub unsafe extern "C" fn fw_character_pose(
     unsafe {
         with_world(world, |w| {
             let id = id_of(id);
-            let skeleton = w.sim.skeleton(id)?;
+            // (Posed first: the pose advances the character's pose history.)
             let pose = w.sim.pose(id)?;
+            let skeleton = w.sim.skeleton(id)?;
             let joints: Vec<FwJointPose> = (0..skeleton.joint_count())
                 .map(|j| FwJointPose {
                     world_translation_m: vec3(pose.world[j].translation_m),

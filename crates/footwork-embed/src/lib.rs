@@ -11,8 +11,11 @@
 //!   and so the `footwork` command apply them), which a host command replaces for that
 //!   character,
 //! - the footstep events since the host last drained them,
-//! - a humanoid [`Skeleton`] per character and its full-body [`Pose`] on demand
-//!   (`footwork_anim::pose_from_frame`).
+//! - a humanoid [`Skeleton`] per character and its full-body [`Pose`] on demand, posed
+//!   through a [`PoseHistory`] per character (and one per bound rig), as the exports pose a
+//!   recording: a host that asks for the pose after every step gets the exports' pose of the
+//!   same run, frame for frame (the walk-run blend filtered over a stride, the lift-off eased
+//!   out, the swing's speeds capped).
 //!
 //! It holds no global or thread-local state: different simulations may be stepped on
 //! different threads at once, and the same scenario gives the same bits wherever it runs
@@ -51,7 +54,9 @@ pub mod rig;
 
 use std::fmt;
 
-pub use footwork_anim::{JointTransform, Pose, PoseError, PoseStyle, Skeleton, SkeletonError};
+pub use footwork_anim::{
+    JointTransform, Pose, PoseError, PoseHistory, PoseStyle, Skeleton, SkeletonError,
+};
 pub use footwork_core::glam;
 pub use footwork_core::{
     BridgeParams, CharacterFrame, CharacterInit, CharacterParams, Command, Controller,
@@ -219,6 +224,10 @@ pub struct Simulation {
     pose_style: PoseStyle,
     /// The rig bound to each character, if any (in world order, as `skeletons`).
     rigs: Vec<Option<Retargeter>>,
+    /// What each character's pose carries from the frames posed before (in world order):
+    /// for its skeleton, and for its bound rig's proxy skeleton (emptied when a rig is bound
+    /// or unbound). A character added starts with empty ones; a removed one's go with it.
+    pose_histories: Vec<[PoseHistory; 2]>,
     /// The id of each character of the world, in world order: increasing, as characters are
     /// added at the end and removing one keeps the others' order. Ids are handed out once,
     /// so a removed character's id is never another's.
@@ -276,6 +285,7 @@ impl Simulation {
             stopped: None,
             pose_style: PoseStyle::default(),
             rigs: Vec::new(),
+            pose_histories: vec![Default::default(); count],
             ids: (0..count).collect(),
             next_id: count,
         }
@@ -386,6 +396,7 @@ impl Simulation {
         // The schedule has no commands for a character the host adds.
         self.world.add_character(params, init)?;
         self.skeletons.push(Ok(skeleton));
+        self.pose_histories.push(Default::default());
         self.ids.push(id);
         self.next_id += 1;
         Ok(id)
@@ -404,6 +415,7 @@ impl Simulation {
             .map_err(|e| self.sim_error(e, id))?;
         self.schedule.remove_character(index);
         let _skeleton = self.skeletons.remove(index);
+        self.pose_histories.remove(index);
         if index < self.rigs.len() {
             self.rigs.remove(index);
         }
@@ -665,20 +677,33 @@ impl Simulation {
         self.pose_style = style;
     }
 
-    /// Character `id`'s full-body pose now (`footwork_anim::pose_from_frame`).
-    pub fn pose(&self, id: usize) -> Result<Pose, EmbedError> {
-        let skeleton = self.skeleton(id)?;
-        let frame = self.frame(id)?;
-        footwork_anim::pose_from_frame(skeleton, &frame, &self.pose_style)
-            .map_err(|error| EmbedError::Pose { id, error })
+    /// Character `id`'s full-body pose now, posed through its [`PoseHistory`]: what the pose
+    /// carries from the frames before (the walk-run blend, the eased lift-off, the swing's
+    /// capped speeds) comes from the frames posed since the character was added, so a host
+    /// that poses it after every step gets the pose the BVH and glTF exports give the same
+    /// run. Posing the same step again gives the same pose; a frame more than
+    /// [`footwork_anim::pose_history::MAX_FRAME_GAP_S`] after the last one posed (a host that
+    /// poses rarely) is posed on its own, as `footwork_anim::pose_from_frame` poses it, and
+    /// starts the history again.
+    pub fn pose(&mut self, id: usize) -> Result<Pose, EmbedError> {
+        let mut pose = Pose::default();
+        self.pose_into(id, &mut pose)?;
+        Ok(pose)
     }
 
     /// [`Simulation::pose`] into an existing pose, reusing its buffers (no allocation once it
     /// has held this skeleton).
-    pub fn pose_into(&self, id: usize, pose: &mut Pose) -> Result<(), EmbedError> {
-        let skeleton = self.skeleton(id)?;
+    pub fn pose_into(&mut self, id: usize, pose: &mut Pose) -> Result<(), EmbedError> {
         let frame = self.frame(id)?;
-        footwork_anim::pose_into(skeleton, &frame, &self.pose_style, pose)
+        let index = self.index(id)?;
+        let skeleton = self.skeletons[index]
+            .as_ref()
+            .map_err(|error| EmbedError::Skeleton {
+                id,
+                error: error.clone(),
+            })?;
+        self.pose_histories[index][SKELETON_HISTORY]
+            .pose_into(skeleton, &frame, &self.pose_style, pose)
             .map_err(|error| EmbedError::Pose { id, error })
     }
 
@@ -693,12 +718,14 @@ impl Simulation {
             self.rigs.resize(index + 1, None);
         }
         self.rigs[index] = Some(rig);
+        self.pose_histories[index][RIG_HISTORY].clear();
         Ok(())
     }
 
     /// Removes character `id`'s rig, returning it (`None` if it had none).
     pub fn unbind_rig(&mut self, id: usize) -> Result<Option<Retargeter>, EmbedError> {
         let index = self.index(id)?;
+        self.pose_histories[index][RIG_HISTORY].clear();
         Ok(self.rigs.get_mut(index).and_then(Option::take))
     }
 
@@ -713,14 +740,19 @@ impl Simulation {
     }
 
     /// Character `id`'s rig posed now: footwork's pose computed on the rig's proxy skeleton
-    /// (its proportions), then every bone's scene transform, the soles on footwork's
-    /// ([`Retargeter::pose`]).
-    pub fn rig_pose(&self, id: usize) -> Result<RigPose, EmbedError> {
-        let target = self.bound_rig(id)?;
+    /// (its proportions) through the rig's own [`PoseHistory`] (as [`Simulation::pose`]),
+    /// then every bone's scene transform, the soles on footwork's ([`Retargeter::pose`]).
+    pub fn rig_pose(&mut self, id: usize) -> Result<RigPose, EmbedError> {
         let frame = self.frame(id)?;
-        let pose =
-            footwork_anim::pose_from_frame(target.proxy_skeleton(), &frame, &self.pose_style)
-                .map_err(|error| EmbedError::Pose { id, error })?;
+        let index = self.index(id)?;
+        let target = self
+            .rigs
+            .get(index)
+            .and_then(Option::as_ref)
+            .ok_or(EmbedError::NoRig { id })?;
+        let pose = self.pose_histories[index][RIG_HISTORY]
+            .pose(target.proxy_skeleton(), &frame, &self.pose_style)
+            .map_err(|error| EmbedError::Pose { id, error })?;
         target.pose(&pose).map_err(|error| EmbedError::Rig {
             id: Some(id),
             error,
@@ -730,7 +762,7 @@ impl Simulation {
     /// Character `id`'s rig posed now as an engine sets its skeleton: each bone's rotation
     /// relative to its parent and the hips' translation ([`Simulation::rig_pose`] in local
     /// terms).
-    pub fn rig_local_pose(&self, id: usize) -> Result<RigLocalPose, EmbedError> {
+    pub fn rig_local_pose(&mut self, id: usize) -> Result<RigLocalPose, EmbedError> {
         let pose = self.rig_pose(id)?;
         let target = self.bound_rig(id)?;
         let hips_bone = target.hips_bone();
@@ -747,6 +779,11 @@ impl Simulation {
         footwork_core::world_digest(&self.world)
     }
 }
+
+/// The index in a character's pose histories of its skeleton's.
+const SKELETON_HISTORY: usize = 0;
+/// The index in a character's pose histories of its bound rig's.
+const RIG_HISTORY: usize = 1;
 
 /// The README's example, compiled and run as a doctest.
 #[cfg(doctest)]

@@ -3,7 +3,7 @@
 //! simulated contacts; bad rigs and unbound characters are errors, never panics.
 
 use footwork_anim::rig::sample::SampleRig;
-use footwork_anim::{pose_from_frame, Skeleton};
+use footwork_anim::{PoseHistory, Skeleton};
 use footwork_embed::glam::{DQuat, DVec2, DVec3};
 use footwork_embed::{
     retargeter_from_bytes, retargeter_from_parts, CharacterInit, CharacterParams, EmbedError,
@@ -101,10 +101,12 @@ fn a_mixamo_characters_soles_are_on_the_contacts() {
     sim.bind_rig(id, target).unwrap();
     let bones = sim.rig(id).unwrap().unwrap().rig().bone_count();
     let (mut worst, mut checked) = (0.0f64, 0);
+    // (footwork's pose of the proxy posed as the rig's is, through a history of the frames.)
+    let mut history = PoseHistory::new();
     for _ in 0..WALK_STEPS {
         sim.step(1).unwrap();
         let frame = sim.frame(id).unwrap();
-        let pose = pose_from_frame(&proxy, &frame, sim.pose_style()).unwrap();
+        let pose = history.pose(&proxy, &frame, sim.pose_style()).unwrap();
         let rig = sim.rig_pose(id).unwrap();
         let local = sim.rig_local_pose(id).unwrap();
         assert_eq!(local.local_rotations.len(), bones);
