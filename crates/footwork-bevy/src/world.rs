@@ -13,8 +13,8 @@ use bevy::tasks::{ComputeTaskPool, ParallelSliceMut};
 use footwork_anim::rig::{Retargeter, RigPose};
 use footwork_embed::glam::DVec3;
 use footwork_embed::{
-    CharacterFrame, CharacterInit, CharacterParams, EmbedError, FootstepEvent, Pose, PoseStyle,
-    Pull, Simulation, Skeleton, Terrain, WorldParams,
+    CharacterFrame, CharacterInit, CharacterParams, EmbedError, FootstepEvent, Pose, PoseHistory,
+    PoseStyle, Pull, Simulation, Skeleton, Terrain, WorldParams,
 };
 
 use crate::ground::{piece_under, terrain_of, Ground, GroundError};
@@ -37,6 +37,9 @@ pub(crate) struct Slot {
     pub(crate) poses: [Pose; 2],
     /// The rig's poses of `frames`, with a rig.
     pub(crate) rig_poses: Option<[RigPose; 2]>,
+    /// What the pose carries from the frames posed since the character was added (the
+    /// walk-run blend, the eased lift-off): the exports' pose of the same run.
+    pub(crate) history: PoseHistory,
 }
 
 /// The bipeds' world: one footwork-embed [`Simulation`] holding every biped's character, its
@@ -217,7 +220,9 @@ impl FootworkWorld {
             None => self.sim.skeleton(id)?.clone(),
         };
         let frame = self.sim.frame(id)?;
-        let pose = footwork_anim::pose_from_frame(&skeleton, &frame, self.sim.pose_style())
+        let mut history = PoseHistory::new();
+        let pose = history
+            .pose(&skeleton, &frame, self.sim.pose_style())
             .map_err(|error| EmbedError::Pose { id, error })?;
         let rig_poses = match &retargeter {
             Some(r) => {
@@ -237,6 +242,7 @@ impl FootworkWorld {
             frames: [frame, frame],
             poses: [pose.clone(), pose],
             rig_poses,
+            history,
         })
     }
 
@@ -383,7 +389,7 @@ impl Slot {
         self.frames = [self.frames[1], frame];
         let [old, new] = &mut self.poses;
         std::mem::swap(old, new);
-        if let Err(error) = footwork_anim::pose_into(&self.skeleton, &frame, style, new) {
+        if let Err(error) = self.history.pose_into(&self.skeleton, &frame, style, new) {
             *new = old.clone();
             return Some(FootworkError::Embed(EmbedError::Pose {
                 id: self.id,

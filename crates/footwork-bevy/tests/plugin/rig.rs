@@ -108,23 +108,25 @@ impl Expected {
         )
         .unwrap();
         let style = PoseStyle::default();
-        let mut frames = Vec::new();
+        // (Every frame from the character's addition posed through one history, as the plugin
+        // poses them; the last two kept.)
+        let mut history = footwork_anim::PoseHistory::new();
+        let mut poses = Vec::new();
         for k in added_at_step..=steps {
+            let p = history
+                .pose(
+                    self.retargeter.proxy_skeleton(),
+                    &sim.frame(id).unwrap(),
+                    &style,
+                )
+                .unwrap();
             if k + 1 >= steps {
-                frames.push(sim.frame(id).unwrap());
+                poses.push(self.retargeter.pose(&p).unwrap());
             }
             if k < steps {
                 sim.step(1).unwrap();
             }
         }
-        let poses: Vec<RigPose> = frames
-            .iter()
-            .map(|f| {
-                let p = footwork_anim::pose_from_frame(self.retargeter.proxy_skeleton(), f, &style)
-                    .unwrap();
-                self.retargeter.pose(&p).unwrap()
-            })
-            .collect();
         RigPose::lerp(&poses[0], &poses[1], alpha)
     }
 }

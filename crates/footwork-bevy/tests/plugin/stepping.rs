@@ -499,7 +499,21 @@ fn a_crowd_is_posed_on_the_task_pool_with_the_same_bits_and_footsteps_in_biped_o
     run_to(&mut app, 200);
     let world = app.world().resource::<FootworkWorld>();
     let embed = together(WorldParams::default(), &cast, world.step_index());
-    let before = together(WorldParams::default(), &cast, world.step_index() - 1);
+    // (Posed after every step from the start, as the plugin poses them: the pose carries the
+    // walk-run blend and the lift-off's ease from the frames before.)
+    let mut before = Simulation::new(WorldParams::default()).unwrap();
+    for (b, c) in &cast {
+        let id = before.add_character(b.params.clone(), b.init).unwrap();
+        before.set_command(id, core_command(c)).unwrap();
+    }
+    for k in 0..world.step_index() {
+        if k > 0 {
+            before.step(1).unwrap();
+        }
+        for i in 0..cast.len() {
+            before.pose(i).unwrap();
+        }
+    }
     assert_eq!(world.digest(), embed.digest());
     for (i, e) in entities.iter().enumerate() {
         assert_eq!(world.frame(*e).unwrap(), embed.frame(i).unwrap());
@@ -507,12 +521,7 @@ fn a_crowd_is_posed_on_the_task_pool_with_the_same_bits_and_footsteps_in_biped_o
         // 10 ms frames on 10 ms steps the overstep is 0, which shows the step before the last.
         let pose = app.world().get::<BipedPose>(*e).unwrap();
         assert_eq!(pose.overstep_fraction, 0.0);
-        let want = footwork_anim::pose_from_frame(
-            before.skeleton(i).unwrap(),
-            &before.frame(i).unwrap(),
-            before.pose_style(),
-        )
-        .unwrap();
+        let want = before.pose(i).unwrap();
         assert_eq!(pose.joints.len(), want.world.len());
         for (got, want) in pose.joints.iter().zip(&want.world) {
             // (slerp at 0 may round: 1e-12 is a few ulp)
