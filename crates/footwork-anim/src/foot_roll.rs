@@ -73,9 +73,9 @@ const RUNNING_TOE_UP_SHARE: f64 = 0.35;
 /// The ankle's plantarflexion allowed at a walking toe-off's offset ([`TOE_OFF_SHARE`] of the
 /// leg behind the hip), rad (19 degrees; people 10-25).
 const TOE_OFF_PLANTARFLEXION_RAD: f64 = 0.33;
-/// Extra plantarflexion allowed while running, rad (runners leave the ground more extended at
-/// a smaller offset).
-const RUNNING_EXTRA_PLANTARFLEXION_RAD: f64 = 0.13;
+/// Extra plantarflexion allowed while running, rad (10 degrees: runners leave the ground more
+/// extended at a smaller offset; Novacheck 1998: about 20 degrees at a running toe-off).
+const RUNNING_EXTRA_PLANTARFLEXION_RAD: f64 = 0.18;
 /// The foot's offset behind the hip at a walking toe-off, share of the leg (the core lifts
 /// the foot 0.42-0.6 leg lengths behind at 1-1.6 m/s).
 const TOE_OFF_SHARE: f64 = -0.5;
@@ -238,7 +238,7 @@ pub(crate) fn foot_roll(
     // Under the hip and behind it, whatever the fade, at least the heel rise that brings the
     // ankle within the leg's full reach: a flat foot out of it (a standing core's leg longer
     // than the skeleton's) stands on its ball rather than the IK leaving the sole short of
-    // its contact (within the soft straightening's last 0.4% then, 4 mm on a 1 m leg).
+    // its contact (within the soft straightening's last 0.07% then, 0.7 mm on a 1 m leg).
     if forward_share <= REACH_RISE_FADE_SHARE {
         if let Some(rise) = heel_rise_to_reach(
             leg.leg_m,

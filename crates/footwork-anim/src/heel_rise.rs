@@ -56,7 +56,7 @@ pub(crate) fn toe_rise_to_reach(
 ) -> Option<f64> {
     let (phi, half_angle) = pivot_to_reach(
         leg_m,
-        HEEL_RISE_REACH_MARGIN,
+        TOE_RISE_REACH_MARGIN,
         heel_foot_local_m,
         hip,
         ankle_flat,
@@ -101,7 +101,15 @@ fn pivot_to_reach(
 /// The largest heel rise, rad (about 57 degrees; people push off at up to 40-50).
 const MAX_HEEL_RISE_RAD: f64 = 1.0;
 
-/// The share of the leg's length it stops short of when it reaches a raised heel's ankle:
-/// where the IK's soft straightening begins ([`SOFT_REACH_SHARE`]), so a raised heel keeps
-/// the ball on the ground rather than the IK drawing the ankle in.
-pub(crate) const HEEL_RISE_REACH_MARGIN: f64 = SOFT_REACH_SHARE;
+/// The share of the leg's length it stops short of when it reaches a raised heel's ankle, so the leg reaching its foot on the ball at push-off keeps a knee
+/// bent by about 16 degrees (people's knee at the start of pre-swing: 10-20, rising to 35-40
+/// at toe-off) and the raised heel keeps the ball on the ground rather than the IK's soft
+/// straightening (over the last [`SOFT_REACH_SHARE`] of the reach, a fifth of this) drawing
+/// the ankle in.
+pub(crate) const HEEL_RISE_REACH_MARGIN: f64 = 0.01;
+
+/// The share of the leg's length it stops short of when it reaches a raised toe's ankle (a
+/// heel strike the leg reaches only on the heel): where the IK's soft straightening begins,
+/// so a leading leg at full length lands with the knee nearly straight (7 degrees; people's
+/// 0-5 at initial contact) and the heel where the flat foot has it.
+pub(crate) const TOE_RISE_REACH_MARGIN: f64 = SOFT_REACH_SHARE;

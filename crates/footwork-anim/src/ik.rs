@@ -234,10 +234,11 @@ impl TwoBoneLengths {
 /// distance approaches the full reach exponentially and never gets there ("soft IK"). Near a
 /// straight knee the knee's bend changes without bound per millimetre of reach (it goes as
 /// the square root of the reach left), so a leg the core holds at its rest length would snap
-/// straight and bent again from frame to frame; softened, the knee turns at most about a
-/// degree per millimetre and keeps about 10 degrees of bend at the full reach, the ankle
-/// falling short of its target by at most 0.37 of the share (3.4 mm on a 1 m leg).
-pub(crate) const SOFT_REACH_SHARE: f64 = 0.01;
+/// straight and bent again from frame to frame; softened, the knee keeps about 4.4 degrees of
+/// bend at the full reach (people's knee at heel strike and in mid stance: 0-5 degrees) and
+/// turns at most about 2 degrees per millimetre of reach, the ankle falling short of its
+/// target by at most 0.37 of the share (0.7 mm on a 1 m leg).
+pub(crate) const SOFT_REACH_SHARE: f64 = 0.002;
 
 /// The largest share of the full reach a softened target reaches.
 const SOFT_REACH_FLOOR: f64 = 1.0 - 1.0e-6;

@@ -8,7 +8,7 @@
 //!   sideways, on that axis).
 //! - Legs: analytic two-bone IK ([`TwoBoneIkJob`](crate::TwoBoneIkJob)) from each hip joint
 //!   to an ankle target above the core's foot contact point, straightening softly over the
-//!   last 1% of the reach; the knee bends toward the foot's forward, so a leg shorter than
+//!   last 0.2% of the reach; the knee bends toward the foot's forward, so a leg shorter than
 //!   rest shows as a bent knee. Unreachable targets are clamped and reported.
 //! - Feet: sole aligned to the surface normal, toe along the foot's yaw (a swinging foot's
 //!   turned toward the heading over the swing, `swing_yaw.rs`), rolled by where the
@@ -1239,13 +1239,13 @@ mod tests {
                     leg.heel_rise_rad > 0.05 && !leg.clamped,
                     "{forward_m}: {leg:?}"
                 );
-                // The ball within the soft straightening's last 0.4% of the reach of where the
-                // flat foot has it.
+                // The ball within the soft straightening's last 0.07% of the reach of where the
+                // flat foot has it (0.1% allowed).
                 let flat_ball =
                     frame.feet[s].pos_world + DVec3::Z * skeleton.rest_offsets_m()[h.toe_base[s]].z;
                 let ball = pose.world[h.toe_base[s]].translation_m;
                 assert!(
-                    ball.distance(flat_ball) < 0.004 * reach,
+                    ball.distance(flat_ball) < 0.001 * reach,
                     "{forward_m}: {ball}"
                 );
             }

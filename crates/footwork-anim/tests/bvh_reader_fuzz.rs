@@ -395,7 +395,12 @@ fn malformed_bvh_is_an_error_naming_what_is_wrong() {
         ("empty", String::new(), "unexpected end"),
         (
             "truncated in the hierarchy",
-            valid[..valid.len() / 4].to_string(),
+            // (Cut between two tokens, so the hierarchy's last token is whole whatever the
+            // motion's length.)
+            valid[..valid[..valid.len() / 4]
+                .trim_end_matches(|c: char| !c.is_whitespace())
+                .len()]
+                .to_string(),
             "unexpected end",
         ),
         (

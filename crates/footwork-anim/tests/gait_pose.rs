@@ -252,6 +252,15 @@ struct Cycle {
     /// Forward offset of the foot from its hip per leg length at touchdown and lift-off.
     x_td: f64,
     x_lo: f64,
+    /// The core's leg (hip to contact) per rest length at touchdown, and its shortest over
+    /// the first half of the stance (the loading response and mid stance).
+    leg_td: f64,
+    leg_loading_min: f64,
+    /// The knee's largest flexion over the first half of the stance (the loading response's
+    /// peak, 15-20 degrees in people), and its flexion in the frame of lift-off (pre-swing's
+    /// end, 35-40), degrees.
+    loading_knee_peak: f64,
+    knee_at_toe_off: f64,
 }
 
 fn correlation(a: &[f64], b: &[f64]) -> f64 {
@@ -288,6 +297,9 @@ fn cycles(run: &Run) -> Vec<Cycle> {
                     .fold((f64::MAX, f64::MIN), |(lo, hi), x| (lo.min(x), hi.max(x)))
             };
             let flat = (td..lo).find(|&i| f[i].foot_pitch[s] < 1.0).unwrap_or(lo);
+            let mid = td + (lo - td).div_ceil(2);
+            let core_leg =
+                |i: usize| rec.frames[i].feet[s].leg_length_m / rec.frames[i].leg_rest_length_m;
             let elbows = range(td, next, &|a| a.elbow[0].min(a.elbow[1]));
             let elbows_hi = range(td, next, &|a| a.elbow[0].max(a.elbow[1]));
             let arm: Vec<f64> = (td..next).map(|i| f[i].arm[s]).collect();
@@ -367,6 +379,10 @@ fn cycles(run: &Run) -> Vec<Cycle> {
                     .fold(f64::MAX, f64::min),
                 x_td: x(td),
                 x_lo: x(lo),
+                leg_td: core_leg(td),
+                leg_loading_min: (td..mid).map(core_leg).fold(f64::MAX, f64::min),
+                loading_knee_peak: range(td, mid, &|a| a.knee[s]).1,
+                knee_at_toe_off: f[lo].knee[s],
             });
         }
     }
@@ -383,9 +399,13 @@ fn span(cycles: &[Cycle], g: fn(&Cycle) -> f64) -> (f64, f64) {
 
 type Figure = (&'static str, fn(&Cycle) -> f64);
 
-const FIGURES: [Figure; 23] = [
+const FIGURES: [Figure; 27] = [
     ("x@TD", |c| c.x_td),
     ("x@LO", |c| c.x_lo),
+    ("leg@TD", |c| c.leg_td),
+    ("leg LR min", |c| c.leg_loading_min),
+    ("knee LR", |c| c.loading_knee_peak),
+    ("knee@TO", |c| c.knee_at_toe_off),
     ("toe v LO", |c| c.toe_speed_lift_mps),
     ("core v LO", |c| c.core_speed_lift_mps),
     ("knee@HS", |c| c.knee_at_strike),
@@ -536,8 +556,8 @@ const RUNNING_BANDS: [Band; 10] = [
         figure: |c| c.pitch_at_touchdown,
         range: (0.0, 15.0),
     },
-    // Plantarflexed at toe-off (Novacheck 1998: about 20 running, more sprinting; the run
-    // at 4 m/s on the 0.8 m leg, Froude 2, is a sprint for that leg and takes 25.4).
+    // Plantarflexed at toe-off (Novacheck 1998: about 20 running, more sprinting; the runs
+    // at 3-4 m/s on the 0.8 m leg, Froude 1.1-2, are sprints for that leg and take 26.6).
     Band {
         name: "ankle plantarflexion at toe-off",
         figure: |c| c.plantarflexion_at_toe_off,
@@ -554,6 +574,93 @@ const RUNNING_BANDS: [Band; 10] = [
         range: (0.0, 1.0),
     },
 ];
+
+/// A band the issue names that these walks and runs do not keep yet, printed with its figures
+/// and the reason rather than asserted.
+struct Pending {
+    band: Band,
+    reason: &'static str,
+}
+
+/// The walking bands printed, not asserted (see `docs/formats.md`, "The pose", for the
+/// table of the knee the pose gives for a core leg of a given length).
+const WALKING_PENDING: [Pending; 4] = [
+    // Knee 0-10 degrees at heel strike (Perry & Burnfield: about 5).
+    Pending {
+        band: Band {
+            name: "knee flexion at heel strike",
+            figure: |c| c.knee_at_strike,
+            range: (0.0, 10.0),
+        },
+        reason: "the pose puts the flat foot's sole under the ankle on the core's contact, so a \
+                 heel strike's heel is 0.05 leg lengths behind it and a straight core leg \
+                 reaches it with the knee bent 22 degrees (tests/knee_geometry.rs); the heel on \
+                 the contact gives 7 but moves every foot and the rig's soles (not done)",
+    },
+    // The loading response's knee peak 10-25 degrees (Perry & Burnfield: 15-20).
+    Pending {
+        band: Band {
+            name: "knee flexion peak in the first half of the stance",
+            figure: |c| c.loading_knee_peak,
+            range: (10.0, 25.0),
+        },
+        reason: "the core's leg is at 0.90-1.00 of rest at its shortest in the first half of the \
+                 stance (\"leg LR min\"), and the foot still on its heel there shortens the \
+                 leg's reach by about 0.02 more (tests/knee_geometry.rs: 0.96 gives 38 \
+                 degrees on the heel, 33 flat; 0.98 gives 29 and 23)",
+    },
+    // Thigh 20-32 degrees in flexion (Perry & Burnfield: 25 at initial contact).
+    Pending {
+        band: Band {
+            name: "thigh flexion peak",
+            figure: |c| c.thigh_flexion,
+            range: (20.0, 32.0),
+        },
+        reason: "the core lands the foot 0.30-0.41 leg lengths ahead and the knee is bent \
+                 15-30 degrees more than a person's at heel strike (above): the thigh takes both",
+    },
+    // Thigh 8-20 degrees in extension (Perry & Burnfield: 10-20 at terminal stance).
+    Pending {
+        band: Band {
+            name: "thigh extension peak",
+            figure: |c| c.thigh_extension,
+            range: (8.0, 20.0),
+        },
+        reason: "the trailing leg's heel rise to reach the core's contact at push-off bends the \
+                 knee, which brings the thigh forward (2-23 degrees over the cases)",
+    },
+];
+
+/// The running bands printed, not asserted.
+const RUNNING_PENDING: [Pending; 1] = [
+    // Stance knee peak 30-50 degrees (Novacheck 1998: about 40-45 at mid stance).
+    Pending {
+        band: Band {
+            name: "knee flexion peak in the first half of the stance",
+            figure: |c| c.loading_knee_peak,
+            range: (30.0, 50.0),
+        },
+        reason: "the core's running stance leg compresses to 0.84-0.90 of rest (\"leg LR \
+                 min\"): the knee follows it (a stance foot is posed on its contact exactly)",
+    },
+];
+
+/// Prints each pending band's figures over `cycles`, whether they keep it, and the reason.
+fn print_pending(name: &str, cycles: &[Cycle], pending: &[Pending]) {
+    for p in pending {
+        let (lo, hi) = span(cycles, p.band.figure);
+        let (a, b) = p.band.range;
+        let kept = if lo >= a && hi <= b {
+            "kept"
+        } else {
+            "not kept"
+        };
+        println!(
+            "{name}: {} {lo:.1}..{hi:.1}, band {a}..{b}: {kept}, not asserted: {}",
+            p.band.name, p.reason
+        );
+    }
+}
 
 /// Checks `bands` on every cycle; returns what is outside.
 /// Walks (leg m, speed m/s) whose foot-flat share is printed but not asserted: the core's
@@ -605,6 +712,12 @@ fn walks_and_runs_measured_on_the_bvh_keep_the_human_bands() {
                 assert!(c.len() >= 4, "{name}: {} cycles", c.len());
                 let limping = LIMPING_WALKS.contains(&(leg, speed));
                 check_bands(&name, &c, bands, limping, &mut bad);
+                let pending: &[Pending] = if speeds == WALKS_MPS {
+                    &WALKING_PENDING
+                } else {
+                    &RUNNING_PENDING
+                };
+                print_pending(&name, &c, pending);
                 for cycle in &c {
                     // Arms in anti-phase with the legs.
                     if cycle.arm_phase > -0.5 {

@@ -11,7 +11,7 @@
 //! - issue 21, the pose of a person: the foot's roll for every foot whatever its contact (toe
 //!   up on the heel at heel strike, flat, heel up on the ball from late stance into the swing,
 //!   so the foot strikes with the heel and leaves from the toe without skating), the IK's soft
-//!   straightening over the last 1% of the leg's reach (no snap of a knee near straight), the
+//!   straightening near the leg's full reach (no snap of a knee near straight), the
 //!   trunk's forward lean, and the running elbows, both blended by the speed's Froude number
 //!   over the walk-run transition;
 //! - the heel rise that brings a flat foot under or behind the hip within the leg's full
@@ -23,7 +23,12 @@
 //!   degrees in the frame of touchdown);
 //! - a running toe-off's extra plantarflexion 0.13 rad rather than 0.17: the pose of a
 //!   history (`PoseHistory`) keeps the frame of lift-off on the stance's roll rather than the
-//!   core's jumped contact point, and there 0.17 took the runs to 26 degrees, past the band.
+//!   core's jumped contact point, and there 0.17 took the runs to 26 degrees, past the band;
+//! - the IK's soft straightening narrowed to the last 0.2% of the reach and a toe rise's reach
+//!   to the same (a straight core leg kept a knee bent 10 degrees in mid stance and 16 at a
+//!   running heel strike; now 4.4 and 7.2), the heel rise's reach kept 1% short (the push-off's
+//!   knee), and a running toe-off's extra plantarflexion 0.18 rad (with the straighter knee
+//!   the 1.2 m leg's run at 2.5 m/s left the ground at 7.5 degrees, under the band's 10).
 //!
 //! The reference poses each frame on its own, as `pose_into` does; what a `PoseHistory`
 //! carries from frame to frame (the walk-run weight's filter, the lift-off's ease) is checked
@@ -210,14 +215,14 @@ mod reference {
         t * t * (3.0 - 2.0 * t)
     }
 
-    /// The IK target drawn in softly over the last 1% of the limb's reach (issue 21), and
+    /// The IK target drawn in softly over the last 0.2% of the limb's reach (issue 21), and
     /// whether the target is out of reach.
     fn soft_target(start: DVec3, target: DVec3, u: f64, l: f64) -> (DVec3, bool) {
         let d = target.distance(start);
         let (min_reach, max_reach) = ((u - l).abs(), u + l);
         let tolerance = 1.0e-9 * max_reach;
         let clamped = d > max_reach + tolerance || d < min_reach - tolerance;
-        let band = 0.01 * max_reach;
+        let band = 0.002 * max_reach;
         if d <= max_reach - band {
             return (target, clamped);
         }
@@ -247,7 +252,7 @@ mod reference {
         let x = (sole - hip).dot(toe) / (u + l - ball_local.y.min(0.0));
         // Heel up: 1.5 x the flat foot's dorsiflexion beyond the allowed, which runs from 15
         // degrees dorsiflexion to 25 plantarflexion through 19 at half a leg behind the hip.
-        let allowed = -(0.33 + 0.13 * w + 1.35 * (-0.5 - x)).clamp(-0.26, 0.44);
+        let allowed = -(0.33 + 0.18 * w + 1.35 * (-0.5 - x)).clamp(-0.26, 0.44);
         let (soft, _) = soft_target(hip, ankle_flat, u, l);
         let ik = two_bone_ik(hip, soft, toe, u, l);
         let shank_up = ik.mid - ik.end;
@@ -305,7 +310,8 @@ mod reference {
         // that, fading in over 0.05-0.1 legs ahead.
         let ahead = ((x - 0.05) / 0.05).clamp(0.0, 1.0);
         if ahead > 0.0 {
-            let reach = (u + l) * (1.0 - 0.01);
+            // (Within the soft straightening's start: a leading leg nearly straight.)
+            let reach = (u + l) * (1.0 - 0.002);
             if ankle_flat.distance(hip) > reach {
                 let heel = ankle_flat + flat * heel_local;
                 let b = flat.inverse() * (heel - hip);
@@ -323,7 +329,7 @@ mod reference {
             }
         }
         // A raised heel behind the hip plantarflexes the ankle (90 degrees less the angle
-        // between the shank and the pitched foot's toe) by at most 0.38 rad (+0.13 running),
+        // between the shank and the pitched foot's toe) by at most 0.38 rad (+0.18 running),
         // lowered toward the full reach's heel rise (found by halving 24 times), the cap
         // fading in behind the hip and out with the fold.
         let pivot_at = |p: f64| {
@@ -337,7 +343,7 @@ mod reference {
             }
         };
         if pitch > 0.0 && fold < 1.0 && behind > 0.0 {
-            let most = 0.38 + 0.13 * w;
+            let most = 0.38 + 0.18 * w;
             let pf = |p: f64| {
                 let pivot = pivot_at(p);
                 let ankle = ankle_flat + flat * pivot + flat * (DQuat::from_rotation_x(p) * -pivot);

@@ -1,0 +1,136 @@
+//! The knee the pose gives for a core leg of a given length (issue 21): a stance foot placed
+//! on synthetic frames at a heel strike's offset ahead of the hip (the foot on its heel), in
+//! the loading response and mid stance (flat) and at a toe-off's offset behind (on its ball),
+//! for core legs of 1.000 down to 0.96 of their rest length, on legs of 0.8, 1.0 and 1.2 m.
+//! Asserted: a straight core leg with the foot flat (mid stance, and ahead of the hip after
+//! the foot is flat) gives a knee within 0-10 degrees (the IK's soft straightening leaves 4.4;
+//! people's knee in mid stance is 0-5 degrees, Perry & Burnfield), the knee bends more as the
+//! core's leg shortens, and a heel strike is on the heel. Printed, not asserted: the knee at a
+//! heel strike on a straight core leg, 22 degrees (band 0-10): the flat foot's sole under the
+//! ankle is on the core's contact, so the heel the foot strikes with is 0.05 leg lengths
+//! behind the contact, nearer the hip; and the loading response's knee at a core leg of 0.96,
+//! 33-38 degrees (band 10-25). Print the table with
+//! `cargo test --release -p footwork-anim --test knee_geometry -- --nocapture`.
+
+use footwork_anim::{pose_from_frame, PoseStyle, Skeleton};
+use footwork_core::glam::{DQuat, DVec3};
+use footwork_core::{CharacterFrame, FootContact, FootFrame, GaitPhase, Side, SupportBody};
+
+/// The core's leg lengths, share of the rest length.
+const LEG_SHARES: [f64; 5] = [1.0, 0.99, 0.98, 0.97, 0.96];
+
+/// Where the foot is, as the offset of its contact ahead of the hip per leg length: a walking
+/// heel strike (the core lands 0.30-0.40 ahead at 1.0-1.6 m/s), the loading response's knee
+/// peak (0.28, 5 frames after the touchdown at 1.3 m/s, the foot still 12 degrees toe-up), the
+/// foot flat ahead (0.15) and under the hip, and a walking toe-off's offset behind (-0.45).
+const PLACES: [(&str, f64); 5] = [
+    ("heel strike", 0.34),
+    ("loading", 0.28),
+    ("flat ahead", 0.15),
+    ("mid stance", 0.0),
+    ("toe-off", -0.45),
+];
+
+/// Walking speed of the frames, m/s per sqrt(leg): a walk (Froude 0.17), so the foot rolls
+/// as walking's does.
+const SPEED_PER_SQRT_LEG: f64 = 1.3;
+
+fn foot(pos: DVec3, hip: DVec3) -> FootFrame {
+    FootFrame {
+        pos_world: pos,
+        hip_pos_world: hip,
+        contact: FootContact::Stance,
+        slipping: false,
+        support: SupportBody::Ground,
+        surface_normal: DVec3::Y,
+        yaw_rad: 0.0,
+        leg_length_m: (pos - hip).length(),
+        impulse_n_s: DVec3::ZERO,
+    }
+}
+
+/// A walking frame with the left foot's contact `ahead` leg lengths ahead of its hip and
+/// `share` of the rest length from it; the right foot under its hip at full length.
+fn frame(skeleton: &Skeleton, leg_m: f64, ahead: f64, share: f64) -> CharacterFrame {
+    let h = *skeleton.humanoid_joints();
+    let com = DVec3::new(0.0, leg_m, 0.0);
+    let hip = |s: usize| com + skeleton.rest_offsets_m()[h.up_leg[s]];
+    let down = (share * share - ahead * ahead).sqrt();
+    let left = hip(0) + DVec3::new(0.0, -down, ahead) * leg_m;
+    let right = hip(1) + DVec3::new(0.0, -leg_m, 0.0);
+    CharacterFrame {
+        time_s: 0.0,
+        com_pos_world: com,
+        com_vel_world: DVec3::new(0.0, 0.0, SPEED_PER_SQRT_LEG * leg_m.sqrt()),
+        orientation: DQuat::IDENTITY,
+        ang_vel_world: DVec3::ZERO,
+        feet: [foot(left, hip(0)), foot(right, hip(1))],
+        phase: GaitPhase::Stepping { swing: Side::Right },
+        gait: footwork_core::Gait::Walking,
+        heading_rad: 0.0,
+        leg_rest_length_m: leg_m,
+        steps: 0,
+        slips: 0,
+        fall_time_s: None,
+        controller: Default::default(),
+    }
+}
+
+/// The left knee's flexion, degrees, and the foot's pitch (heel up positive), degrees.
+fn knee_and_pitch(skeleton: &Skeleton, frame: &CharacterFrame) -> (f64, f64) {
+    let pose = pose_from_frame(skeleton, frame, &PoseStyle::default()).unwrap();
+    let leg = &pose.legs[0];
+    (
+        180.0 - leg.knee_interior_angle_rad.to_degrees(),
+        leg.heel_rise_rad.to_degrees(),
+    )
+}
+
+#[test]
+fn the_knee_follows_the_cores_leg_and_a_straight_one_stands_straight_on_a_flat_foot() {
+    let mut bad = Vec::new();
+    for leg_m in [0.8, 1.0, 1.2] {
+        let skeleton = Skeleton::humanoid(leg_m).unwrap();
+        println!("leg {leg_m} m: knee flexion, deg (foot pitch, deg, heel up +)");
+        let mut header = format!("{:>12}", "core leg");
+        for (name, _) in PLACES {
+            header += &format!(" | {name:>18}");
+        }
+        println!("{header}");
+        let mut last: Vec<(&str, f64)> = Vec::new();
+        for share in LEG_SHARES {
+            let mut line = format!("{share:>12.3}");
+            let mut row = Vec::new();
+            for (name, ahead) in PLACES {
+                let (knee, pitch) =
+                    knee_and_pitch(&skeleton, &frame(&skeleton, leg_m, ahead, share));
+                line += &format!(" | {knee:>8.1} ({pitch:>6.1})");
+                if name == "heel strike" && pitch > -5.0 {
+                    bad.push(format!(
+                        "leg {leg_m}: heel strike pitch {pitch:.1} (not on the heel)"
+                    ));
+                }
+                if (name == "mid stance" || name == "flat ahead")
+                    && share == 1.0
+                    && !(0.0..=10.0).contains(&knee)
+                {
+                    bad.push(format!(
+                        "leg {leg_m}, {name}: straight core leg, knee {knee:.1}"
+                    ));
+                }
+                if let Some(&(_, shorter_leg_knee)) = last.iter().find(|(n, _)| *n == name) {
+                    if knee <= shorter_leg_knee {
+                        bad.push(format!(
+                            "leg {leg_m}, {name}: knee {knee:.1} at core leg {share}, not more \
+                             than at the longer leg's {shorter_leg_knee:.1}"
+                        ));
+                    }
+                }
+                row.push((name, knee));
+            }
+            last = row;
+            println!("{line}");
+        }
+    }
+    assert!(bad.is_empty(), "{}", bad.join("\n"));
+}
