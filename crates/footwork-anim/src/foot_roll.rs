@@ -24,7 +24,10 @@
 
 use glam::{DMat3, DVec3};
 
-use crate::heel_rise::{heel_rise_to_reach, toe_rise_to_reach, HEEL_RISE_REACH_MARGIN};
+use crate::heel_rise::{
+    heel_rise_to_reach, toe_rise_to_reach, HEEL_RISE_REACH_MARGIN, RUNNING_TOE_RISE_REACH_MARGIN,
+    TOE_RISE_REACH_MARGIN,
+};
 use crate::ik::{soften_reach, solve_two_bone, TwoBoneLengths};
 
 /// The constants of one leg the roll needs.
@@ -255,10 +258,17 @@ pub(crate) fn foot_roll(
     // fading in likewise (so a leading leg at full length keeps its heel where the flat foot
     // has it rather than the IK's soft straightening drawing the ankle in).
     let ahead = ((forward_share - REACH_RISE_FADE_SHARE) / REACH_RISE_FADE_SHARE).clamp(0.0, 1.0);
+    let toe_margin = TOE_RISE_REACH_MARGIN
+        + running_weight * (RUNNING_TOE_RISE_REACH_MARGIN - TOE_RISE_REACH_MARGIN);
     if ahead > 0.0 {
-        if let Some(rise) =
-            toe_rise_to_reach(leg.leg_m, leg.heel_foot_local_m, hip, ankle_flat, foot_m)
-        {
+        if let Some(rise) = toe_rise_to_reach(
+            leg.leg_m,
+            toe_margin,
+            leg.heel_foot_local_m,
+            hip,
+            ankle_flat,
+            foot_m,
+        ) {
             pitch_rad = pitch_rad.min(ahead * rise);
         }
     }

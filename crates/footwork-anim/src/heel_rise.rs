@@ -41,27 +41,22 @@ pub(crate) fn heel_rise_to_reach(
     Some(HeelRise { angle_rad })
 }
 
-/// The toe rise that lets a leg of `leg_m` from `hip` reach a foot whose flat ankle would be at
-/// `ankle_flat`, with axes `foot_m` and its heel at `heel_foot_local_m`: the foot pivots
+/// The toe rise that lets a leg of `leg_m` from `hip`, short of it by the share `margin`, reach
+/// a foot whose flat ankle would be at `ankle_flat`, with axes `foot_m` and its heel at `heel_foot_local_m`: the foot pivots
 /// about its heel by the smallest toe-up that brings the ankle to the leg's reach (less the
 /// margin), at most [`MAX_HEEL_RISE_RAD`]; the pitch, rad (< 0, toe up), or `None` when the
 /// flat foot is within reach or no toe-up up to that brings it there. The same closed form as
 /// [`heel_rise_to_reach`]'s about the heel, taking the root on the toe-up side.
 pub(crate) fn toe_rise_to_reach(
     leg_m: f64,
+    margin: f64,
     heel_foot_local_m: DVec3,
     hip: DVec3,
     ankle_flat: DVec3,
     foot_m: &DMat3,
 ) -> Option<f64> {
-    let (phi, half_angle) = pivot_to_reach(
-        leg_m,
-        TOE_RISE_REACH_MARGIN,
-        heel_foot_local_m,
-        hip,
-        ankle_flat,
-        foot_m,
-    )?;
+    let (phi, half_angle) =
+        pivot_to_reach(leg_m, margin, heel_foot_local_m, hip, ankle_flat, foot_m)?;
     let angle_rad = phi - half_angle;
     if !(-MAX_HEEL_RISE_RAD..=0.0).contains(&angle_rad) {
         return None;
@@ -109,7 +104,12 @@ const MAX_HEEL_RISE_RAD: f64 = 1.0;
 pub(crate) const HEEL_RISE_REACH_MARGIN: f64 = 0.01;
 
 /// The share of the leg's length it stops short of when it reaches a raised toe's ankle (a
-/// heel strike the leg reaches only on the heel): where the IK's soft straightening begins,
-/// so a leading leg at full length lands with the knee nearly straight (7 degrees; people's
-/// 0-5 at initial contact) and the heel where the flat foot has it.
+/// heel strike the leg reaches only on the heel), walking: where the IK's soft straightening
+/// begins, so a leading leg at full length lands with the knee nearly straight (7 degrees;
+/// people's 0-5 at initial contact) and the heel where the flat foot has it.
 pub(crate) const TOE_RISE_REACH_MARGIN: f64 = SOFT_REACH_SHARE;
+/// The same share running (blended by the walk-run weight): runners land with the knee bent
+/// 15-20 degrees (Novacheck 1998), and the core's running stance leg shortens by 2-3% of its
+/// length a frame from full length after the touchdown, which a knee landing straighter
+/// follows with larger turns per frame.
+pub(crate) const RUNNING_TOE_RISE_REACH_MARGIN: f64 = 0.01;

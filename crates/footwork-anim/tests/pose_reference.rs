@@ -310,8 +310,9 @@ mod reference {
         // that, fading in over 0.05-0.1 legs ahead.
         let ahead = ((x - 0.05) / 0.05).clamp(0.0, 1.0);
         if ahead > 0.0 {
-            // (Within the soft straightening's start: a leading leg nearly straight.)
-            let reach = (u + l) * (1.0 - 0.002);
+            // (Within the soft straightening's start walking, a leading leg nearly straight;
+            // 1% short running.)
+            let reach = (u + l) * (1.0 - (0.002 + w * (0.01 - 0.002)));
             if ankle_flat.distance(hip) > reach {
                 let heel = ankle_flat + flat * heel_local;
                 let b = flat.inverse() * (heel - hip);
