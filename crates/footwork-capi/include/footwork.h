@@ -1005,8 +1005,9 @@ enum FwStatus fw_character_joint_name(struct FwWorld *world,
                                       size_t *out_len);
 
 /**
- * Writes character `id`'s full-body pose now (`footwork_anim::pose_from_frame`: two-bone
- * leg IK to the simulated feet, arm swing, level head), one [`FwJointPose`] per joint in
+ * Writes character `id`'s full-body pose now (two-bone leg IK to the simulated feet, arm
+ * swing, level head; posed through the character's pose history, so a host that poses after
+ * every step gets the exports' pose of the same run), one [`FwJointPose`] per joint in
  * skeleton order, to `out` (`capacity` elements) and the joint count to `out_count`; too
  * small: only the count, and `FW_STATUS_BUFFER_TOO_SMALL`.
  *
