@@ -662,12 +662,12 @@ fn print_pending(name: &str, cycles: &[Cycle], pending: &[Pending]) {
     }
 }
 
-/// Checks `bands` on every cycle; returns what is outside.
 /// Walks (leg m, speed m/s) whose foot-flat share is printed but not asserted: the core's
-/// gait limps there (1.2 m leg at 1.0 m/s: one foot lands 0.32 leg lengths ahead, the other
+/// gait limps there (1.2 m leg at 1.0 m/s: one foot lands 0.33 leg lengths ahead, the other
 /// 0.24, since the straight-leg landing of the controller), and the nearer foot, landing
-/// 10 degrees toe-up, is flat only at 28% of its stance. An open fault of the controller
-/// (issue 24), not of the pose's bands.
+/// 10 degrees toe-up, was flat only at 28% of its stance (5-16% since the toe rise reaches
+/// within 0.2% of the leg: within the band, but the limp is the controller's, issue 24, and
+/// its figures move with it).
 const LIMPING_WALKS: &[(f64, f64)] = &[(1.2, 1.0)];
 
 /// Checks each band over `cycles`; `limping`: a walk of [`LIMPING_WALKS`], whose foot-flat
@@ -993,3 +993,4 @@ fn a_start_a_turn_and_a_stop_keep_the_walking_limits() {
         );
     }
 }
+
