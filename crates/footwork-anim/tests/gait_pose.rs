@@ -993,4 +993,3 @@ fn a_start_a_turn_and_a_stop_keep_the_walking_limits() {
         );
     }
 }
-
