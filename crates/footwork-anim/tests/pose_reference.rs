@@ -24,9 +24,10 @@
 //! - a running toe-off's extra plantarflexion 0.13 rad rather than 0.17: the pose of a
 //!   history (`PoseHistory`) keeps the frame of lift-off on the stance's roll rather than the
 //!   core's jumped contact point, and there 0.17 took the runs to 26 degrees, past the band;
-//! - the IK's soft straightening narrowed to the last 0.2% of the reach and a toe rise's reach
-//!   to the same (a straight core leg kept a knee bent 10 degrees in mid stance and 16 at a
-//!   running heel strike; now 4.4 and 7.2), the heel rise's reach kept 1% short (the push-off's
+//! - the IK's soft straightening narrowed to the last 0.2% of the reach and a walking toe
+//!   rise's reach to the same, 1% running, blended by the walk-run weight (a straight core leg
+//!   kept a knee bent 10 degrees in mid stance and 16 at a walking heel strike's toe rise; now
+//!   4.4 and 7.2; runners land at 15-20), the heel rise's reach kept 1% short (the push-off's
 //!   knee), and a running toe-off's extra plantarflexion 0.18 rad (with the straighter knee
 //!   the 1.2 m leg's run at 2.5 m/s left the ground at 7.5 degrees, under the band's 10).
 //!
