@@ -59,43 +59,45 @@ fn turned(q: DQuat, old_dir: DVec3, new_dir: DVec3) -> DQuat {
     }
 }
 
-/// Re-solves the limb `[start, mid, end]` (joint indices) so its end reaches `target` with
-/// the middle joint bent toward `pole`; sets the three joints' world transforms (the end's
-/// rotation turned with the lower bone when `end_follows`).
-fn resolve_limb(
+/// Re-solves the limb `[start, mid, end]` (joint indices) of `skeleton` so its end reaches
+/// `target` with the middle joint bent toward `pole`; sets the three joints' world transforms
+/// (the end's rotation turned with the lower bone when `end_follows`). The bones' lengths and
+/// their old directions are the skeleton's rest offsets turned by the joints' world
+/// rotations, so the transforms set agree with the local rotations made from them (the
+/// exported pose is the world pose), whatever the joints' positions were before.
+pub(crate) fn resolve_limb(
     pose: &mut Pose,
+    skeleton: &Skeleton,
     joints: [usize; 3],
     target: DVec3,
     pole: DVec3,
     end_follows: bool,
 ) {
     let [a, b, c] = joints;
+    let offsets = skeleton.rest_offsets_m();
     let start = pose.world[a].translation_m;
-    let (old_mid, old_end) = (pose.world[b].translation_m, pose.world[c].translation_m);
+    let old_upper = pose.world[a].rotation * offsets[b];
+    let old_lower = pose.world[b].rotation * offsets[c];
     let job = TwoBoneIkJob {
         start_pos_world_m: start,
         target_pos_world_m: target,
         pole_dir_world: pole,
-        upper_length_m: (old_mid - start).length(),
-        lower_length_m: (old_end - old_mid).length(),
+        upper_length_m: offsets[b].length(),
+        lower_length_m: offsets[c].length(),
     };
     let Ok(out) = job.run() else { return };
-    let upper = turned(
-        pose.world[a].rotation,
-        old_mid - start,
-        out.mid_pos_world_m - start,
-    );
-    let lower = turned(
-        pose.world[b].rotation,
-        old_end - old_mid,
+    // The upper bone turns onto its new direction (the joints below it with it), then the
+    // lower bone from where that left it onto its own.
+    let upper_turn = turned(DQuat::IDENTITY, old_upper, out.mid_pos_world_m - start);
+    let lower_turn = turned(
+        DQuat::IDENTITY,
+        upper_turn * old_lower,
         out.end_pos_world_m - out.mid_pos_world_m,
     );
+    let upper = (upper_turn * pose.world[a].rotation).normalize();
+    let lower = (lower_turn * upper_turn * pose.world[b].rotation).normalize();
     let end = if end_follows {
-        turned(
-            pose.world[c].rotation,
-            old_end - old_mid,
-            out.end_pos_world_m - out.mid_pos_world_m,
-        )
+        (lower_turn * upper_turn * pose.world[c].rotation).normalize()
     } else {
         pose.world[c].rotation
     };
@@ -162,14 +164,21 @@ pub(crate) fn pose_down(skeleton: &Skeleton, frame: &CharacterFrame, pose: &mut 
         let mut knee_on_contact = false;
         if c.knees_loaded[s] {
             let contact = c.knees_world[s] + up * (KNEE_OVER_CONTACT * l);
-            resolve_limb(pose, joints, ankle, contact - 0.5 * (hip + ankle), false);
+            resolve_limb(
+                pose,
+                skeleton,
+                joints,
+                ankle,
+                contact - 0.5 * (hip + ankle),
+                false,
+            );
             knee_on_contact = pose.world[h.leg[s]].translation_m.y >= c.knees_world[s].y;
             if !knee_on_contact {
                 pose.restore_limb(joints, saved);
             }
         }
         if !knee_on_contact {
-            resolve_limb(pose, joints, ankle, up, false);
+            resolve_limb(pose, skeleton, joints, ankle, up, false);
         }
         pose.world[h.foot[s]].rotation = foot_rot;
     }
@@ -195,7 +204,7 @@ pub(crate) fn pose_down(skeleton: &Skeleton, frame: &CharacterFrame, pose: &mut 
         };
         let joints = [h.arm[s], h.fore_arm[s], h.hand[s]];
         let walking = pose.clone_limb(joints);
-        resolve_limb(pose, joints, target, up, true);
+        resolve_limb(pose, skeleton, joints, target, up, true);
         // Rising to stand the arms come back to the walking pose's (so the standing
         // balance's first frame has the arms this one ends with).
         if let footwork_core::Controller::GettingUp {
@@ -215,11 +224,27 @@ pub(crate) fn pose_down(skeleton: &Skeleton, frame: &CharacterFrame, pose: &mut 
     pose.world[h.neck].rotation = chest.rotation;
     pose.world[h.head].rotation = chest.rotation;
     pose.world[h.head].translation_m = neck_pos + chest.rotation * head_offset;
-    // Local rotations of every joint again from the world ones (parents first).
+    // Local rotations of every joint again from the world ones (parents first), and the
+    // world transforms from them (so the world pose is the exported one).
     for (j, parent) in skeleton.parents().iter().enumerate() {
         pose.local_rotations[j] = match *parent {
             Some(p) => (pose.world[p].rotation.conjugate() * pose.world[j].rotation).normalize(),
             None => pose.world[j].rotation,
         };
+    }
+    world_from_local(skeleton, pose);
+}
+
+/// Every joint's world transform again from its parent's and its local rotation, from the
+/// root down (the root's kept): the world pose of the exported record (root position, local
+/// rotations).
+pub(crate) fn world_from_local(skeleton: &Skeleton, pose: &mut Pose) {
+    let offsets = skeleton.rest_offsets_m();
+    for (j, parent) in skeleton.parents().iter().enumerate() {
+        if let Some(p) = *parent {
+            let (pt, pq) = (pose.world[p].translation_m, pose.world[p].rotation);
+            pose.world[j].translation_m = pt + pq * offsets[j];
+            pose.world[j].rotation = (pq * pose.local_rotations[j]).normalize();
+        }
     }
 }

@@ -63,6 +63,7 @@ pub mod record;
 pub mod rig;
 pub mod skeleton;
 mod swing_yaw;
+pub mod terrain_clamp;
 
 pub use bvh::{bvh_header, bvh_motion_line, euler_zxy_rad, to_bvh, BvhOptions, LengthUnit};
 pub use csv::{to_csv, TrajectoryCsv, CSV_HEADER, CSV_LAYOUT_VERSION};
@@ -81,3 +82,4 @@ pub use pose::{
 pub use pose_history::PoseHistory;
 pub use record::{record_steps, PlankPose, RecordError, Recorder, Recording, WorldGeometry};
 pub use skeleton::{HumanoidJoints, RawJoint, RawSkeleton, Skeleton, SkeletonError, MAX_JOINTS};
+pub use terrain_clamp::keep_above_terrain;

@@ -330,6 +330,7 @@ impl CharacterRecorder {
         staged: &StagedDir,
         prefix: &str,
         fps: f64,
+        terrain: &footwork_core::Terrain,
     ) -> Result<(), OutputError> {
         let style = PoseStyle::default();
         let mut clips: Vec<RigClip> = Vec::with_capacity(self.characters.len());
@@ -343,9 +344,10 @@ impl CharacterRecorder {
             let mut history = PoseHistory::new();
             let mut poses = Vec::with_capacity(c.frames.len());
             for f in &c.frames {
-                let pose = history
+                let mut pose = history
                     .pose(target.proxy_skeleton(), f, &style)
                     .map_err(|e| fail(f.time_s, &e))?;
+                footwork_anim::keep_above_terrain(target.proxy_skeleton(), terrain, &mut pose);
                 let rig_pose = target.pose(&pose).map_err(|e| fail(f.time_s, &e))?;
                 poses.push((f.time_s, rig_pose));
             }

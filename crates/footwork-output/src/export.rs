@@ -439,6 +439,8 @@ impl<'a> Exporter<'a> {
                         a.name, frame.time_s
                     ))
                 })?;
+            // Nothing under the terrain (the pose knows the ground only at the contacts).
+            footwork_anim::keep_above_terrain(&a.skeleton, world.terrain(), pose);
             debug_assert_eq!(self.record.len(), a.offset);
             a.rig.record(pose, &mut self.record);
         }

@@ -304,6 +304,7 @@ pub fn render_run(
         .map(|c| (c.id, c.name.clone()))
         .collect();
     let geometry = footwork_anim::WorldGeometry::from_world(&scene.world);
+    let terrain = geometry.terrain.clone();
     let duration_s = scene.step_count() as f64 * scene.world.dt_s();
     let animate = options.export.animate.min(characters.len());
     let character = character::CharacterRecorder::new(&characters[..animate], &rigs);
@@ -328,7 +329,7 @@ pub fn render_run(
     let animated = observers.exporter.finish()?;
     if let Some(c) = observers.character {
         if !animated.is_empty() {
-            c.finish(staged, prefix, options.export.fps)?;
+            c.finish(staged, prefix, options.export.fps, &terrain)?;
         }
     }
 

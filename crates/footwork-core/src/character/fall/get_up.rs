@@ -138,11 +138,13 @@ pub(super) fn stage_plan(
             duration_s: 0.6,
             loads: NONE,
         },
-        // The body still on the ground: the hands come under the shoulders, the knees in.
+        // The body still on the ground: the hands come beside the shoulders (a push-up's
+        // start: the forearms near upright, the elbows up; under the shoulders the arm would
+        // fold flat, its elbow low beside it), the knees in.
         GetUpStage::PlaceHands => StagePlan {
             end: Key {
                 pelvis: [-0.05, LYING_PELVIS_HEIGHT],
-                hands: [[0.38, 0.2], [0.38, -0.2]],
+                hands: [[0.30, 0.30], [0.30, -0.30]],
                 knees: [[-0.15, hw], [-0.15, -hw]],
                 feet: [[-0.61, hw], [-0.61, -hw]],
                 ..start

@@ -73,6 +73,8 @@ impl Character {
         f.start_orientation = b.orientation;
         f.start_feet_world = self.state.feet.map(|ft| ft.pos_world);
         f.segment_duration_s = SETTLE_S;
+        // Lying's phase counts from here (not the fall's, left from the step that ended it).
+        f.phase = 0.0;
         self.transition(Transition::ComesToRest { pose });
     }
 
