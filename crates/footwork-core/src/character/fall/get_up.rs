@@ -304,8 +304,8 @@ pub(super) fn tilt_to(n: DVec3) -> DVec3 {
 
 impl Character {
     /// Places key pose `key` at the lying place: contacts on the surface, the pelvis at its
-    /// height over the surface under it (over the higher foot, in proportion
-    /// `over_feet`), lifted so no body point is under the surface.
+    /// height over the lying place's plane under it (over the left foot, which carries the rise, in
+    /// proportion `over_feet`), lifted so no body point is under the surface.
     pub(super) fn place_key(&self, ctx: &StepContext, key: &Key, over_feet: f64) -> Placed {
         let f = &self.state.fall;
         let l = self.params.leg_rest_length_m;
@@ -318,8 +318,13 @@ impl Character {
         };
         let feet = key.feet.map(on_surface);
         let pelvis = o + u * (key.pelvis[0] * l);
-        let under = ctx.surface.height(pelvis.x, pelvis.z);
-        let base = lerp(under, feet[0].y.max(feet[1].y), over_feet);
+        // The lying place's plane under the pelvis (the surface there, as a plane: over
+        // stairs or a bridge's gaps the surface right under it would jump as it moves).
+        let n = f.place_normal;
+        let under = o.y - (n.x * (pelvis.x - o.x) + n.z * (pelvis.z - o.z)) / n.y.max(1e-6);
+        // Over the left foot, the one that carries the rise (the other may cross a step's
+        // edge on its way alongside, and the pelvis must not drop with it).
+        let base = lerp(under, feet[0].y, over_feet);
         let orientation = trunk_orientation(
             heading_of(u),
             key.pitch_deg,
