@@ -735,3 +735,79 @@ fn on_the_bridge_it_gets_up_on_the_deck_and_stays_down_off_it_over_the_void() {
         );
     }
 }
+
+/// Steps `w` until its character is half way through get-up stage `stage`, then pushes it
+/// (3000 N for 0.1 s) at `dir_deg` from the way it faces getting up (from the lying place's
+/// `u`, towards its left); returns the lying pose the get-up started from.
+fn knock_during(w: &mut World, stage: GetUpStage, dir_deg: f64) -> LyingPose {
+    for _ in 0..2000 {
+        w.step().unwrap();
+        let s = w.state(0).unwrap();
+        if let Controller::GettingUp { from, stage: now } = s.controller {
+            if now == stage && s.fall.phase > 0.5 {
+                let u = s.fall.place_forward;
+                let left = DVec3::Y.cross(u);
+                let d = dir_deg.to_radians();
+                let t = w.time_s();
+                w.add_push(
+                    0,
+                    Push {
+                        force_n: (u * d.cos() + left * d.sin()) * 3000.0,
+                        start_s: t,
+                        duration_s: 0.1,
+                        point_body_m: DVec3::ZERO,
+                    },
+                )
+                .unwrap();
+                return from;
+            }
+        }
+    }
+    panic!(
+        "never reached {stage:?}: {:?}",
+        w.state(0).unwrap().controller
+    );
+}
+
+#[test]
+fn a_push_while_getting_up_from_each_lying_pose_knocks_it_down_and_it_starts_over() {
+    use GetUpStage::*;
+    // Face down (pushed forward), on a side (to its left), face up (back); sitting is reached
+    // by a knock-down: pushed back on hands and knees it is laid down sitting. Each is
+    // knocked down in a low stage (laid down the way of the push) and in the stand stage
+    // (toppling about its feet), and gets up again from the start.
+    let cases: [(f64, &[(GetUpStage, f64)]); 4] = [
+        (0.0, &[(PushUp, 90.0)]),
+        (90.0, &[(Roll, 180.0)]),
+        (180.0, &[(Kneel, 0.0)]),
+        (0.0, &[(PushUp, 180.0), (SitUp, 90.0)]),
+    ];
+    let mut poses_knocked = std::collections::BTreeSet::new();
+    for (first_dir, knocks) in cases {
+        for last in [None, Some((Stand, 180.0))] {
+            let mut w = pushed_world(Terrain::flat(), DVec2::ZERO, 0.0, first_dir, 450.0);
+            let mut froms = Vec::new();
+            for &(stage, dir) in knocks.iter().chain(last.iter()) {
+                froms.push(knock_during(&mut w, stage, dir));
+            }
+            let run = record(&mut w, 16.0);
+            let label = format!("pushed {first_dir} deg, knocked {knocks:?} then {last:?}");
+            println!("{label}: getting up from {froms:?}, falls {}", run.falls);
+            poses_knocked.extend(froms.iter().map(|p| format!("{p:?}")));
+            let expected = 1 + froms.len() as u32;
+            assert_eq!(run.falls, expected, "{label}: {run:?}");
+            assert!(
+                run.lying_s.is_some() && run.standing_s.is_some() && !run.down_at_end,
+                "{label}: {run:?}"
+            );
+            assert!(
+                run.worst_below_m <= BELOW_SURFACE_TOLERANCE_M,
+                "{label}: {run:?}"
+            );
+            assert!(run.worst_skate_m <= 1e-9, "{label}: {run:?}");
+            assert!(run.worst_dv_mps <= MAX_FRAME_DV_MPS, "{label}: {run:?}");
+        }
+    }
+    // The get-up from each of the four lying poses was knocked into.
+    assert_eq!(poses_knocked.len(), 4, "{poses_knocked:?}");
+}
