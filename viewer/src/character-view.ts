@@ -3,7 +3,7 @@
 import * as THREE from "three";
 import { GLTFLoader } from "three/examples/jsm/loaders/GLTFLoader.js";
 import { CODES } from "./codes";
-import type { CharacterInfo, CharacterState, PlankState, PoseState, RigNodes, SkeletonInfo, Vec3 } from "./sim";
+import type { BearingContact, CharacterInfo, CharacterState, PlankState, PoseState, RigNodes, SkeletonInfo, Vec3 } from "./sim";
 import type { RigBody } from "./rig-view";
 
 const COLORS = {
@@ -413,5 +413,74 @@ export class Footprints {
     this.marks.length = 0;
     this.next = 0;
     this.count = 0;
+  }
+}
+
+/** A weight-bearing contact as drawn, for the test hook. */
+export interface BearingInfo {
+  character: number;
+  part: BearingContact["part"];
+  side: 0 | 1;
+  /** The marker's position, world (a few millimetres over the contact point). */
+  world: Vec3;
+}
+
+/** Marker colours of the weight-bearing contacts while down, by part. */
+const BEARING_COLORS: Record<BearingContact["part"], number> = {
+  hand: 0xff9f40,
+  knee: 0xd05ad0,
+  foot: 0x4cd07d,
+};
+
+/** Radius of a weight-bearing contact's marker, m. */
+const BEARING_MARKER_RADIUS_M = 0.06;
+
+/** The hands, knees and feet that bear weight while a character is down (falling, lying,
+ * getting up), drawn as discs on the ground where the core has put them, like the
+ * footprints the touchdowns leave: a disc stays still while its contact bears weight. */
+export class BearingMarks {
+  readonly group = new THREE.Group();
+  private readonly discs: THREE.Mesh[] = [];
+  private shown: BearingInfo[] = [];
+
+  /** Shows the weight-bearing contacts of every character of `characters` now. */
+  update(characters: readonly CharacterState[]): void {
+    this.shown = [];
+    characters.forEach((c, character) => {
+      for (const b of c.bearing) {
+        this.shown.push({ character, part: b.part, side: b.side, world: [b.pos[0], b.pos[1] + 0.005, b.pos[2]] });
+      }
+    });
+    this.shown.forEach((b, i) => {
+      let disc = this.discs[i];
+      if (!disc) {
+        disc = new THREE.Mesh(
+          new THREE.CircleGeometry(BEARING_MARKER_RADIUS_M, 20).rotateX(-Math.PI / 2),
+          new THREE.MeshBasicMaterial({ transparent: true, opacity: 0.7, depthWrite: false }),
+        );
+        disc.raycast = noRaycast;
+        this.discs.push(disc);
+        this.group.add(disc);
+      }
+      (disc.material as THREE.MeshBasicMaterial).color.setHex(BEARING_COLORS[b.part]);
+      disc.position.set(...b.world);
+      disc.visible = true;
+    });
+    for (let i = this.shown.length; i < this.discs.length; i++) this.discs[i].visible = false;
+  }
+
+  /** The contacts drawn now. */
+  info(): BearingInfo[] {
+    return this.shown.map((b) => ({ ...b, world: [...b.world] as Vec3 }));
+  }
+
+  dispose(): void {
+    for (const d of this.discs) {
+      d.geometry.dispose();
+      (d.material as THREE.Material).dispose();
+    }
+    this.discs.length = 0;
+    this.group.clear();
+    this.shown = [];
   }
 }

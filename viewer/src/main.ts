@@ -20,7 +20,7 @@ import {
 } from "./sim";
 import { RigModel } from "./rig-view";
 import { buildTerrain, Bodies, Ropes, type RopeInfo } from "./world-view";
-import { CharacterView, Footprints, type FootprintInfo } from "./character-view";
+import { BearingMarks, CharacterView, Footprints, type BearingInfo, type FootprintInfo } from "./character-view";
 import { SpeedPlot } from "./plot";
 
 /** Largest number of fixed steps per rendered frame (beyond it the simulation slows down). */
@@ -126,6 +126,8 @@ const SOLE_SEARCH_RADIUS_M = 0.1;
 interface DebugScene {
   ropes: RopeInfo[];
   footprints: FootprintInfo[];
+  /** The hands, knees and feet drawn bearing weight while a character is down. */
+  bearing: BearingInfo[];
   /** The drawn plank poses and the planks' half extents. */
   planks: { pos: Vec3; quaternion: [number, number, number, number] }[];
   plankHalfExtents: Vec3;
@@ -176,6 +178,7 @@ class App {
   private ropes!: Ropes;
   private views: CharacterView[] = [];
   private footprints!: Footprints;
+  private bearing = new BearingMarks();
   private target = new THREE.Mesh(
     new THREE.RingGeometry(0.18, 0.25, 32).rotateX(-Math.PI / 2),
     new THREE.MeshBasicMaterial({ color: 0xffd34d }),
@@ -273,6 +276,7 @@ class App {
     this.sim?.free();
     this.views.forEach((v) => v.dispose());
     this.ropes?.dispose();
+    this.bearing.dispose();
     this.worldGroup.clear();
     this.scenario = name;
     this.sim = sim;
@@ -327,6 +331,7 @@ class App {
       this.bodies.group,
       this.ropes.group,
       this.footprints.group,
+      this.bearing.group,
       ...this.views.map((v) => v.group),
     );
     this.controls.target.copy(focus);
@@ -657,6 +662,8 @@ class App {
   private draw(alpha: number): void {
     this.bodies.update(this.prev, this.cur, alpha);
     this.ropes.update(this.prev, this.cur, alpha);
+    // Weight-bearing contacts do not move while they bear weight: drawn where they are now.
+    this.bearing.update(this.cur.characters);
     this.views.forEach((v, i) => {
       const a = this.prev.characters[i] ?? this.cur.characters[i];
       v.update(a, this.cur.characters[i], alpha);
@@ -874,6 +881,7 @@ class App {
     return {
       ropes: this.ropes.info(this.cur),
       footprints: this.footprints.info(),
+      bearing: this.bearing.info(),
       planks: this.bodies.plankMeshes().map((m) => ({
         pos: [m.position.x, m.position.y, m.position.z] as Vec3,
         quaternion: [m.quaternion.x, m.quaternion.y, m.quaternion.z, m.quaternion.w] as [number, number, number, number],

@@ -8,9 +8,9 @@
 import { CODES } from "./codes";
 
 export { CODES };
-export const LAYOUT_VERSION = 6;
+export const LAYOUT_VERSION = 7;
 const STATE_HEADER = 8;
-const CHAR_STRIDE = 72;
+const CHAR_STRIDE = 84;
 const FOOT_OFFSET = 13;
 const FOOT_STRIDE = 15;
 const ROPE_OFFSET = FOOT_OFFSET + 2 * FOOT_STRIDE + 14;
@@ -18,6 +18,7 @@ const ROPE_LEN = 6;
 const GAIT_OFFSET = ROPE_OFFSET + ROPE_LEN;
 const SWING_FOOT_OFFSET = GAIT_OFFSET + 1;
 const CONTROLLER_OFFSET = SWING_FOOT_OFFSET + 1;
+const CONTACTS_OFFSET = CONTROLLER_OFFSET + 3;
 const PLANK_STRIDE = 7;
 const BOX_STRIDE = 6;
 const EVENT_STRIDE = 8;
@@ -182,6 +183,33 @@ export interface CharacterState {
   rope: RopeState | null;
   /** The gait controller's state and its phase. */
   controller: ControllerState;
+  /** While down (falling, lying, getting up): the hands, knees and feet that bear weight on
+   * the ground, where the core has put them (they stay there while they bear weight). */
+  bearing: BearingContact[];
+}
+
+/** A hand, a knee or a foot bearing weight on the ground while the character is down. */
+export interface BearingContact {
+  part: "hand" | "knee" | "foot";
+  /** 0 left, 1 right. */
+  side: 0 | 1;
+  /** The ground contact point, world. */
+  pos: Vec3;
+}
+
+/** The weight-bearing contacts of a character record at `o` (see CONTACTS_OFFSET in
+ * crates/footwork-wasm/src/lib.rs): loaded hands and knees, and feet in stance, while down. */
+function bearingContacts(b: Float64Array, o: number, controller: ControllerState, feet: FootState[]): BearingContact[] {
+  if (controller.state !== "falling" && controller.state !== "lying" && controller.state !== "getting_up") return [];
+  const out: BearingContact[] = [];
+  const c = o + CONTACTS_OFFSET;
+  for (const [k, part] of [[0, "hand"], [1, "hand"], [2, "knee"], [3, "knee"]] as const) {
+    if (b[c + 12 + k] !== 0) out.push({ part, side: (k % 2) as 0 | 1, pos: v3(b, c + 3 * k) });
+  }
+  feet.forEach((f, side) => {
+    if (f.contact === "stance") out.push({ part: "foot", side: side as 0 | 1, pos: [...f.pos] as Vec3 });
+  });
+  return out;
 }
 
 export interface PlankState {
@@ -579,12 +607,14 @@ export class Sim {
       const rope = (r: number): RopeState | null =>
         b[r] >= 0 ? { box: b[r], length: b[r + 1], tension: b[r + 2], end: v3(b, r + 3) } : null;
       const q = o + FOOT_OFFSET + 2 * FOOT_STRIDE;
+      const feet: [FootState, FootState] = [foot(0), foot(1)];
+      const controller = controllerState(b[o + CONTROLLER_OFFSET], b[o + CONTROLLER_OFFSET + 1], b[o + CONTROLLER_OFFSET + 2]);
       characters.push({
         com: v3(b, o),
         vel: v3(b, o + 3),
         orientation: [b[o + 6], b[o + 7], b[o + 8], b[o + 9]],
         angVel: v3(b, o + 10),
-        feet: [foot(0), foot(1)],
+        feet,
         phase: PHASES[b[q]] ?? "flight",
         swingFoot: b[o + SWING_FOOT_OFFSET],
         gait: GAITS[b[o + GAIT_OFFSET]] ?? "standing",
@@ -597,7 +627,8 @@ export class Sim {
         desiredVel: v3(b, q + 10),
         goalReached: b[q + 13] !== 0,
         rope: rope(o + ROPE_OFFSET),
-        controller: controllerState(b[o + CONTROLLER_OFFSET], b[o + CONTROLLER_OFFSET + 1], b[o + CONTROLLER_OFFSET + 2]),
+        controller,
+        bearing: bearingContacts(b, o, controller, feet),
       });
     }
     const planks: PlankState[] = [];

@@ -188,6 +188,23 @@ test("stand: a long drag knocks the character down, the readout follows it falli
   const lying = await downState();
   assert.ok(lying.detail !== null && lying.phase >= 0 && lying.phase <= 1, JSON.stringify(lying));
   await page.selectOption("#timescale", "1");
+  // Getting up, the hands, knees and feet that bear weight are drawn on the ground where the
+  // core has them, and stay there while they bear weight.
+  await page.waitForFunction(
+    () => window.footwork.state().characters[0].controller.state === "getting_up" && window.footwork.scene().bearing.length > 0,
+    null,
+    { timeout: 60000, polling: 20 },
+  );
+  const bearingState = await state();
+  const bearing = await page.evaluate(() => window.footwork.scene().bearing);
+  const parts = bearing.map((b) => b.part);
+  assert.ok(parts.every((p) => ["hand", "knee", "foot"].includes(p)), JSON.stringify(bearing));
+  for (const b of bearing) {
+    assert.equal(b.character, 0);
+    // On the stand scenario's flat ground (y = 0), a few millimetres over it.
+    assert.ok(b.world[1] >= 0 && b.world[1] < 0.02, `a ${b.part} marker at ${b.world[1].toFixed(3)} m`);
+  }
+  console.log(`bearing weight while getting up (${bearingState.characters[0].controller.detail}): ${parts.join(", ")}`);
   // Lying 0.8 s, getting up 2-5 s (issue 22): standing again well within 10 s.
   await page.waitForFunction(
     (t) => {
@@ -213,6 +230,7 @@ test("stand: a long drag knocks the character down, the readout follows it falli
   const after = (await state()).characters[0];
   assert.ok(after.fallen, "the fall is still counted");
   assert.equal(after.gait, "standing", "back on its feet, standing as commanded");
+  assert.deepEqual(await page.evaluate(() => window.footwork.scene().bearing), [], "no contact marker once it stands");
   assert.deepEqual(errors, []);
   await page.close();
 });

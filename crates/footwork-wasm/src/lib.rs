@@ -25,7 +25,7 @@ use footwork_embed::{codes, LegKind, Simulation};
 use footwork_scenes::{Scenario, Scene};
 
 /// Version of the buffer layouts below; bump on any change.
-pub const LAYOUT_VERSION: u32 = 6;
+pub const LAYOUT_VERSION: u32 = 7;
 
 /// Length of the state header: time, step index, counts, dt.
 pub const STATE_HEADER: usize = 8;
@@ -36,7 +36,7 @@ pub const STATE_HEADER: usize = 8;
 /// ([`GAIT_OFFSET`]), the swing foot ([`SWING_FOOT_OFFSET`]), the controller's state
 /// ([`CONTROLLER_OFFSET`]); zero-padded. Every code is
 /// `footwork_embed::codes`' (the tables `ff_codes` writes and `viewer/src/codes.ts` holds).
-pub const CHAR_STRIDE: usize = 72;
+pub const CHAR_STRIDE: usize = 84;
 /// Offset of the left foot inside a character record (the right one follows at +FOOT_STRIDE).
 pub const FOOT_OFFSET: usize = 13;
 /// f64 values per foot inside a character record: contact point (3), hip (3), contact code
@@ -61,11 +61,18 @@ pub const SWING_FOOT_OFFSET: usize = GAIT_OFFSET + 1;
 /// Offset of the gait controller's state inside a character record ([`CONTROLLER_LEN`]
 /// values, `footwork_core::ControllerFrame`): the state (`codes::STATE`: walking, running,
 /// falling, lying, getting up), its detail (`codes::state_detail`: the fall's kind, the lying
-/// pose or the get-up's stage; `codes::NO_DETAIL` walking or running) and its phase (progress
-/// through the fall, the lying or the stage, 0 to 1; 0 walking or running).
+/// pose or the get-up's stage; `codes::NO_DETAIL` walking or running), its phase (progress
+/// through the fall, the lying or the stage, 0 to 1; 0 walking or running), then while down
+/// the hands' and the knees' ground contacts ([`CONTACTS_OFFSET`]).
 pub const CONTROLLER_OFFSET: usize = SWING_FOOT_OFFSET + 1;
-/// f64 values of the controller's state inside a character record.
-pub const CONTROLLER_LEN: usize = 3;
+/// Offset of the hands' and knees' ground contacts inside a character record (meaningful
+/// while the controller's state is falling, lying or getting up; zeros otherwise): the left
+/// hand's point (3, world), the right hand's (3), the left knee's (3), the right knee's (3),
+/// then whether each bears weight (1, else 0): left hand, right hand, left knee, right knee.
+/// A foot bears weight while down when its contact code is stance.
+pub const CONTACTS_OFFSET: usize = CONTROLLER_OFFSET + 3;
+/// f64 values of the controller's state inside a character record, contacts included.
+pub const CONTROLLER_LEN: usize = 3 + 16;
 const _: () = assert!(CONTROLLER_OFFSET + CONTROLLER_LEN <= CHAR_STRIDE);
 /// f64 values per plank in the state buffer: position (3), orientation quaternion (x, y, z, w).
 pub const PLANK_STRIDE: usize = 7;
@@ -312,6 +319,18 @@ impl Sim {
             b.push(code(codes::state(f.controller.state)));
             b.push(code(codes::state_detail(f.controller.state)));
             b.push(f.controller.phase);
+            debug_assert_eq!(b.len(), start + CONTACTS_OFFSET);
+            let c = &f.controller;
+            if c.state.is_down() {
+                for p in c.hands_world.iter().chain(&c.knees_world) {
+                    push3(b, *p);
+                }
+                for loaded in c.hands_loaded.iter().chain(&c.knees_loaded) {
+                    b.push(if *loaded { 1.0 } else { 0.0 });
+                }
+            } else {
+                b.extend_from_slice(&[0.0; 16]);
+            }
             debug_assert!(b.len() <= start + CHAR_STRIDE);
             b.resize(start + CHAR_STRIDE, 0.0);
         }

@@ -338,6 +338,7 @@ fn a_character_pushed_over_in_the_viewer_falls_lies_gets_up_and_stands() {
     sim.push(0, DVec3::new(0.0, 0.0, 3000.0), 0.1, DVec3::ZERO)
         .unwrap();
     let mut states = Vec::new();
+    let mut bearing_seen = false;
     for _ in 0..1500 {
         sim.step(1);
         let f = sim.world().frame(0).unwrap();
@@ -348,6 +349,28 @@ fn a_character_pushed_over_in_the_viewer_falls_lies_gets_up_and_stands() {
         assert!((0.0..=1.0).contains(&phase), "phase {phase}");
         if matches!(state, codes::STATE_WALKING | codes::STATE_RUNNING) {
             assert_eq!(detail, codes::NO_DETAIL);
+        }
+        // The hands' and knees' contacts and loads, as the frame has them while down.
+        let (points, loaded) = contacts_record(&mut sim);
+        if f.controller.state.is_down() {
+            let c = &f.controller;
+            let expected: Vec<DVec3> = c
+                .hands_world
+                .iter()
+                .chain(&c.knees_world)
+                .copied()
+                .collect();
+            assert_eq!(points.to_vec(), expected);
+            let flags: Vec<bool> = c
+                .hands_loaded
+                .iter()
+                .chain(&c.knees_loaded)
+                .copied()
+                .collect();
+            assert_eq!(loaded.to_vec(), flags);
+            bearing_seen |= flags.iter().any(|&b| b);
+        } else {
+            assert_eq!((points, loaded), ([DVec3::ZERO; 4], [false; 4]));
         }
         if states.last() != Some(&state) {
             states.push(state);
@@ -365,4 +388,16 @@ fn a_character_pushed_over_in_the_viewer_falls_lies_gets_up_and_stands() {
         "{:?}",
         sim.error()
     );
+    assert!(bearing_seen, "a hand or a knee bore weight while it got up");
+}
+
+/// The contacts record of character 0: the hands' and knees' points and loads.
+fn contacts_record(sim: &mut Sim) -> ([DVec3; 4], [bool; 4]) {
+    use footwork_wasm::CONTACTS_OFFSET;
+    let b = sim.write_state();
+    let o = STATE_HEADER + CONTACTS_OFFSET;
+    let points =
+        std::array::from_fn(|k| DVec3::new(b[o + 3 * k], b[o + 3 * k + 1], b[o + 3 * k + 2]));
+    let loaded = std::array::from_fn(|k| b[o + 12 + k] != 0.0);
+    (points, loaded)
 }
