@@ -36,7 +36,8 @@ const MAX_FOOT_PITCH_DEG: i32 = 40;
 /// The largest bend of the toes up about the ball, degrees (people's toes bend up by 60-90).
 const MAX_TOE_BEND_DEG: i32 = 80;
 
-/// The largest turn of a hand about its wrist, degrees.
+/// The largest turn of a hand about its wrist, degrees (people's wrists extend and flex by
+/// 70-80).
 const MAX_HAND_TURN_DEG: i32 = 80;
 
 /// How far under the terrain a point may be before the pass moves it, m: the rounding of
@@ -55,16 +56,16 @@ fn depth(terrain: &Terrain, p: DVec3) -> f64 {
     terrain.height(p.x, p.z) - p.y
 }
 
-/// The least turn (whole degrees, the smaller in size first, positive first on a tie)
-/// within `max_deg` for which `depth_after(angle)` is at most zero; failing that, the turn
-/// with the least depth. `None` when no turn does better than none.
-fn least_turn(max_deg: i32, depth_after: impl Fn(f64) -> f64) -> Option<f64> {
+/// The least turn (in whole steps, the smaller in size first, positive first on a tie)
+/// within `max_steps` for which `depth_after(steps)` is at most zero; failing that, the
+/// turn with the least depth. `None` when no turn does better than none.
+fn least_turn(max_steps: i32, depth_after: impl Fn(f64) -> f64) -> Option<f64> {
     let at_zero = depth_after(0.0);
     if at_zero <= UNDER_EPSILON_M {
         return None;
     }
     let mut best = (at_zero, 0.0);
-    for k in 1..=max_deg {
+    for k in 1..=max_steps {
         for angle in [k as f64, -(k as f64)] {
             let d = depth_after(angle);
             if d <= UNDER_EPSILON_M {
