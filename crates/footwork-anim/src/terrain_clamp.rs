@@ -6,11 +6,11 @@
 //!
 //! 1. the trunk (pelvis, spine, chest, neck, head, clavicles, shoulders, hip joints) is
 //!    raised as a whole by its deepest joint's depth, the limbs with it;
-//! 2. each foot turns about its ankle (pitch, at most [`MAX_FOOT_PITCH_DEG`]) by the least
+//! 2. each foot turns about its ankle (pitch, at most `MAX_FOOT_PITCH_DEG`) by the least
 //!    angle that brings its ball and heel over the ground, and where no such turn does, the
 //!    ankle is raised by what is left, the knee re-bent in its plane (two-bone IK from the
 //!    hip); then the toes bend up about the ball until the toe tip is over the ground (at
-//!    most [`MAX_TOE_BEND_DEG`]; a tip against a stair's riser that no bend clears raises the
+//!    most `MAX_TOE_BEND_DEG`; a tip against a stair's riser that no bend clears raises the
 //!    ankle by what is left);
 //! 3. a knee under the ground: the leg turned about its hip-to-ankle line by the least angle
 //!    that clears it;
