@@ -221,10 +221,9 @@ impl FootworkWorld {
         };
         let frame = self.sim.frame(id)?;
         let mut history = PoseHistory::new();
-        let mut pose = history
+        let pose = history
             .pose(&skeleton, &frame, self.sim.pose_style())
             .map_err(|error| EmbedError::Pose { id, error })?;
-        footwork_anim::keep_above_terrain(&skeleton, self.sim.world().terrain(), &mut pose);
         let rig_poses = match &retargeter {
             Some(r) => {
                 let p = r
@@ -397,8 +396,6 @@ impl Slot {
                 error,
             }));
         }
-        // Nothing under the terrain, as footwork-embed's pose and the exports.
-        footwork_anim::keep_above_terrain(&self.skeleton, sim.world().terrain(), new);
         if let (Some(r), Some([old_rig, new_rig])) = (&self.retargeter, &mut self.rig_poses) {
             std::mem::swap(old_rig, new_rig);
             match r.pose(new) {
