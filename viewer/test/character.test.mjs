@@ -219,11 +219,15 @@ test("an Unreal mannequin (+X bones, centimetres, a root bone) dropped onto the 
   await page.waitForFunction(() => window.footwork.state().characters[0].gait === "running", null, { timeout: 60000, polling: 100 });
   await page.click("#pause");
   const running = await sample(o, 30, 3);
-  await page.keyboard.up("w");
-  await page.keyboard.up("Shift");
   checkFrames(running, "unreal running");
+  // Back to a walk before the stop (Shift up, W held): a stand straight from the top speed
+  // is a stop from a run, which the gait takes over several steps.
+  await page.keyboard.up("Shift");
   await page.click("#pause");
+  await page.waitForFunction(() => window.footwork.state().characters[0].gait === "walking", null, { timeout: 60000, polling: 100 });
+  await page.keyboard.up("w");
   await o.until((await o.state()).time + 3.0);
+  assert.equal((await o.state()).characters[0].fallen, false, "it stopped from the run without falling");
   // A drag on the character: a push; it steps.
   const before = await o.state();
   const p = await page.evaluate(() => window.footwork.screenPos(0));
