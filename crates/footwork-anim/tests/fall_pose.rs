@@ -161,7 +161,9 @@ fn no_joint_is_under_the_terrain_in_any_frame_of_a_fall_and_a_get_up() {
 const EXPORTED_BELOW_TOLERANCE_M: f64 = 0.001;
 
 /// How far above the ground a part that a lying body rests on may be, m (the issue's 2 cm:
-/// "none floating above it that would be resting on it").
+/// "none floating above it that would be resting on it"), and how far its lowest point (a
+/// joint's centre less its display radius) may press into it (the issue's "no joint more
+/// than 2 cm below the terrain", for the part's surface).
 const RESTING_GAP_TOLERANCE_M: f64 = 0.02;
 
 /// Lying still: this long after coming to rest, s (the core's settle takes 0.3 s).
@@ -331,11 +333,16 @@ fn exported_points(skeleton: &Skeleton, pose: &Pose) -> Vec<(String, DVec3)> {
     points
 }
 
-/// The parts a body lying as `lying` rests on (joint names), and how far above the ground
-/// each one's lowest point is (its centre's height less its display radius): the hands, the
-/// trunk's resting joints (face down the pelvis, chest and head; face up the pelvis and
-/// chest; on a side that side's shoulder; sitting the pelvis); and the soles (the lower
-/// of ball and heel; on a side only the lower leg's).
+/// The parts a body lying as `lying` rests on, and how far above the ground each one's lowest
+/// point is. A person lying still is held up by what a mattress would print: face down the
+/// chest, the pelvis (the front of the hips), the knees, the forearms and hands (the hands
+/// beside the shoulders, the elbows out on the floor) and the toes (the feet stretched, the
+/// toe tips down); face up the back of the head, the back and the pelvis (the chest and the
+/// hips), the heels and the elbows and hands; on a side the lower shoulder, hip, knee and
+/// ankle (the upper leg lies on the lower one, the hands where the core put them); sitting the
+/// pelvis, the heels and the hands behind it. A joint's lowest point is its centre less its
+/// display radius; the head's, the lower of its joint's and its top's (the end site) less
+/// its radius, the box lying along the ground; a heel or a toe tip is the point itself.
 fn resting_gaps(
     skeleton: &Skeleton,
     pose: &Pose,
@@ -343,33 +350,60 @@ fn resting_gaps(
     terrain: &Terrain,
 ) -> Vec<(String, f64)> {
     let h = skeleton.humanoid_joints();
-    let mut joints = vec![h.hand[0], h.hand[1]];
-    match lying {
-        LyingPose::FaceDown => joints.extend([h.hips, h.chest, h.head]),
-        LyingPose::FaceUp => joints.extend([h.hips, h.chest]),
-        LyingPose::OnSide { side } => joints.push(h.arm[side.index()]),
-        LyingPose::Sitting => joints.push(h.hips),
-    }
     let ground = |p: DVec3| p.y - terrain.height(p.x, p.z);
-    let mut gaps: Vec<(String, f64)> = joints
-        .into_iter()
-        .map(|j| {
-            let p = pose.world[j].translation_m;
-            (
-                skeleton.names()[j].clone(),
-                ground(p) - skeleton.display_radii_m()[j],
-            )
-        })
-        .collect();
-    for s in 0..2 {
-        // On a side the upper leg's foot lies on the lower one, not on the ground.
-        if matches!(lying, LyingPose::OnSide { side } if side.index() != s) {
-            continue;
-        }
+    let joint = |j: usize| {
+        let p = pose.world[j].translation_m;
+        (
+            skeleton.names()[j].clone(),
+            ground(p) - skeleton.display_radii_m()[j],
+        )
+    };
+    let head = || {
+        let t = pose.world[h.head];
+        let top = t.translation_m + t.rotation * skeleton.end_sites_m()[h.head].unwrap();
+        let r = skeleton.display_radii_m()[h.head];
+        let low = ground(t.translation_m).min(ground(top)) - r;
+        ("Head".to_string(), low)
+    };
+    let heel = |s: usize| {
         let foot = pose.world[h.foot[s]];
-        let heel = foot.translation_m + foot.rotation * skeleton.heel_offset_foot_local_m(s);
-        let ball = pose.world[h.toe_base[s]].translation_m;
-        gaps.push((format!("sole {s}"), ground(heel).min(ground(ball))));
+        let p = foot.translation_m + foot.rotation * skeleton.heel_offset_foot_local_m(s);
+        (format!("{}Heel", ["Left", "Right"][s]), ground(p))
+    };
+    let toe_tip = |s: usize| {
+        let toe = pose.world[h.toe_base[s]];
+        let p = toe.translation_m + toe.rotation * skeleton.end_sites_m()[h.toe_base[s]].unwrap();
+        (format!("{}ToeTip", ["Left", "Right"][s]), ground(p))
+    };
+    let mut gaps = Vec::new();
+    match lying {
+        LyingPose::FaceDown => {
+            gaps.extend([h.chest, h.hips].map(joint));
+            for s in 0..2 {
+                gaps.extend([h.leg[s], h.fore_arm[s], h.hand[s]].map(joint));
+                gaps.push(toe_tip(s));
+            }
+        }
+        LyingPose::FaceUp => {
+            gaps.push(head());
+            gaps.extend([h.chest, h.hips].map(joint));
+            for s in 0..2 {
+                gaps.extend([h.fore_arm[s], h.hand[s]].map(joint));
+                gaps.push(heel(s));
+            }
+        }
+        LyingPose::OnSide { side } => {
+            let s = side.index();
+            gaps.extend([h.arm[s], h.up_leg[s], h.leg[s], h.foot[s]].map(joint));
+            gaps.extend([h.hand[0], h.hand[1]].map(joint));
+        }
+        LyingPose::Sitting => {
+            gaps.push(joint(h.hips));
+            for s in 0..2 {
+                gaps.push(joint(h.hand[s]));
+                gaps.push(heel(s));
+            }
+        }
     }
     gaps
 }
@@ -384,6 +418,11 @@ struct Exported {
     deepest_unclamped_m: f64,
     /// The farthest a resting part is above the ground lying still (m, part, pose).
     worst_rest_gap: (f64, String, String),
+    /// The farthest a resting part's lowest point is pressed into the ground lying still
+    /// (m, part, pose).
+    worst_rest_sink: (f64, String, String),
+    /// Each lying pose's resting parts: the least and the most gap seen, m.
+    rest_range: std::collections::BTreeMap<(String, String), (f64, f64)>,
     /// Frames posed lying still.
     settled_frames: u32,
     /// The largest distance between the world pose and the exported one read back, m.
@@ -399,6 +438,7 @@ fn export_run(run: &Run, skeleton: &Skeleton) -> Exported {
         deepest: std::array::from_fn(|_| (f64::NEG_INFINITY, String::new(), 0.0)),
         deepest_unclamped_m: f64::NEG_INFINITY,
         worst_rest_gap: (f64::NEG_INFINITY, String::new(), String::new()),
+        worst_rest_sink: (f64::NEG_INFINITY, String::new(), String::new()),
         ..Default::default()
     };
     let mut lying_since = None;
@@ -435,10 +475,19 @@ fn export_run(run: &Run, skeleton: &Skeleton) -> Exported {
                 let since = *lying_since.get_or_insert(f.time_s);
                 if f.time_s - since >= SETTLED_AFTER_S {
                     seen.settled_frames += 1;
+                    let pose_name = format!("{lying:?}");
                     for (name, gap) in resting_gaps(skeleton, &pose, lying, terrain) {
                         if gap > seen.worst_rest_gap.0 {
-                            seen.worst_rest_gap = (gap, name, format!("{lying:?}"));
+                            seen.worst_rest_gap = (gap, name.clone(), pose_name.clone());
                         }
+                        if -gap > seen.worst_rest_sink.0 {
+                            seen.worst_rest_sink = (-gap, name.clone(), pose_name.clone());
+                        }
+                        let range = seen
+                            .rest_range
+                            .entry((pose_name.clone(), name))
+                            .or_insert((f64::INFINITY, f64::NEG_INFINITY));
+                        *range = (range.0.min(gap), range.1.max(gap));
                     }
                 }
             }
@@ -453,9 +502,17 @@ fn every_exported_frame_keeps_the_body_over_the_terrain_and_lying_on_it() {
     let skeleton = Skeleton::humanoid(1.0).unwrap();
     let parts = ["before", "falling", "lying", "getting up", "after"];
     let mut worst_unclamped = f64::NEG_INFINITY;
+    let mut rest_range = std::collections::BTreeMap::new();
+    let mut failures = Vec::new();
     for run in runs() {
         let seen = export_run(&run, &skeleton);
         worst_unclamped = worst_unclamped.max(seen.deepest_unclamped_m);
+        for (key, (low, high)) in &seen.rest_range {
+            let range = rest_range
+                .entry(key.clone())
+                .or_insert((f64::INFINITY, f64::NEG_INFINITY));
+            *range = (range.0.min(*low), range.1.max(*high));
+        }
         let deepest: Vec<String> = seen
             .deepest
             .iter()
@@ -494,15 +551,24 @@ fn every_exported_frame_keeps_the_body_over_the_terrain_and_lying_on_it() {
             "{}: {seen:?}",
             run.label
         );
-        assert!(
-            seen.worst_rest_gap.0 <= RESTING_GAP_TOLERANCE_M,
-            "{}: lying {}, its {} is {:.3} m above the ground",
-            run.label,
-            seen.worst_rest_gap.2,
-            seen.worst_rest_gap.1,
-            seen.worst_rest_gap.0
-        );
+        if seen.worst_rest_gap.0 > RESTING_GAP_TOLERANCE_M {
+            failures.push(format!(
+                "{}: lying {}, its {} is {:.3} m above the ground",
+                run.label, seen.worst_rest_gap.2, seen.worst_rest_gap.1, seen.worst_rest_gap.0
+            ));
+        }
+        if seen.worst_rest_sink.0 > RESTING_GAP_TOLERANCE_M {
+            failures.push(format!(
+                "{}: lying {}, its {} is {:.3} m into the ground",
+                run.label, seen.worst_rest_sink.2, seen.worst_rest_sink.1, seen.worst_rest_sink.0
+            ));
+        }
     }
+    // Each lying pose's resting parts over all the runs: the least and the most gap.
+    for ((lying, part), (low, high)) in &rest_range {
+        println!("lying {lying:>14} {part:>14}: gap {low:+.3} to {high:+.3} m");
+    }
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
     // The pass is doing the work: the pose alone goes under the terrain in these runs.
     println!("deepest without keep_above_terrain: {worst_unclamped:.3} m");
     assert!(worst_unclamped > 0.01, "{worst_unclamped}");

@@ -230,19 +230,6 @@ fn check(
     impulse_n_s: f64,
     goal: bool,
 ) -> String {
-    check_smooth(run, label, push_dir_deg, walk_mps, impulse_n_s, goal, true)
-}
-
-/// [`check`], the smoothness limit held only when `smooth`.
-fn check_smooth(
-    run: &Run,
-    label: &str,
-    push_dir_deg: f64,
-    walk_mps: f64,
-    impulse_n_s: f64,
-    goal: bool,
-    smooth: bool,
-) -> String {
     let fall = run
         .fall_s
         .unwrap_or_else(|| panic!("{label}: did not fall {run:?}"));
@@ -303,7 +290,7 @@ fn check_smooth(
         run.worst_skate_m
     );
     assert!(
-        !smooth || run.worst_dv_mps <= MAX_FRAME_DV_MPS,
+        run.worst_dv_mps <= MAX_FRAME_DV_MPS,
         "{label}: CoM velocity changed {:.3} m/s in a frame {run:?}",
         run.worst_dv_mps
     );
@@ -515,8 +502,6 @@ struct Case {
     goal_m: f64,
     dir_deg: f64,
     impulse_n_s: f64,
-    /// Whether the smoothness limit is held (see the stairs).
-    smooth: bool,
 }
 
 impl Case {
@@ -534,7 +519,6 @@ impl Case {
             goal_m: 20.0,
             dir_deg,
             impulse_n_s,
-            smooth: true,
         }
     }
 
@@ -583,14 +567,13 @@ impl Case {
         let mut w = self.world();
         let run = record(&mut w, seconds);
         let mass = self.params.mass_kg;
-        check_smooth(
+        check(
             &run,
             &self.label,
             self.dir_deg,
             self.speed_mps,
             self.impulse_n_s * 70.0 / mass,
             self.speed_mps > 0.0,
-            self.smooth,
         )
     }
 }
@@ -664,6 +647,10 @@ fn stairs_terrain() -> Terrain {
 fn pushed_down_on_stairs_it_gets_up_there_and_climbs_on() {
     // Standing on the third tread and pushed from 8 directions; walking up from the foot of
     // the stairs (0.5 m before them) over them to 6 m past their top, pushed on the steps.
+    // Pushed to a side it lies along a tread; the trunk, 0.45 m wide face down, does not fit
+    // on the 0.3 m tread, and rolled onto the front where it lay a shoulder would meet the
+    // next riser and the body be lifted over its edge in one step (0.6 m/s in a frame): it
+    // rolls away from the riser, and the smoothness limit holds here as everywhere.
     for (speed, start, impulse, dirs) in [
         (
             0.0,
@@ -683,11 +670,6 @@ fn pushed_down_on_stairs_it_gets_up_there_and_climbs_on() {
             case.terrain = stairs_terrain();
             case.start = DVec2::new(0.0, start);
             case.goal_m = 9.0;
-            // Lying on a side along a tread, the roll onto the front turns a shoulder into
-            // the next riser (the trunk, 0.45 m wide face down, does not fit on a 0.3 m
-            // tread) and the body is lifted onto its edge in one step: 0.6 m/s. Not yet
-            // smooth; everything else is held.
-            case.smooth = dir != 90.0 && dir != 270.0;
             println!("{}", case.check(30.0));
         }
     }

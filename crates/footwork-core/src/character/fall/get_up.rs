@@ -52,9 +52,32 @@ pub(super) struct StagePlan {
 /// half thickness (the default humanoid's chest radius, 0.13 l), so the trunk rests on it.
 pub(super) const LYING_PELVIS_HEIGHT: f64 = 0.13;
 
-/// How much higher the pelvis lies on a side than face down, in leg lengths: the
-/// shoulder's offset and radius (0.18 + 0.045 l, the humanoid's) over the chest's 0.13 l.
-const SIDE_LYING_LIFT: f64 = 0.18 + 0.045 - LYING_PELVIS_HEIGHT;
+/// How much higher the pelvis lies on a side than face down, in leg lengths: the lower
+/// hip joint's offset and radius (0.1 + 0.065 l, the humanoid's) over the chest's 0.13 l,
+/// so the pelvis rests on the lower hip.
+const SIDE_LYING_LIFT: f64 = 0.1 + 0.065 - LYING_PELVIS_HEIGHT;
+
+/// On a side, the trunk's long axis rises from the pelvis to the head by this angle, deg:
+/// the shoulders stand out further than the hips (0.18 + 0.045 l against 0.1 + 0.065 l, the
+/// humanoid's), so a body lying on its side rests on the lower shoulder and the lower hip
+/// both, its spine bent sideways: asin(0.06 / 0.43) for the 0.43 l from the pelvis up to
+/// the shoulder, 8 degrees.
+const SIDE_LYING_BEND_DEG: f64 = 8.0;
+
+/// Rolling from a side onto the front, the body may need no more lift off the lying
+/// place's plane than this, in leg lengths ([`Character::roll_shift`]): 1 mm on a 1 m leg,
+/// the roundings of a roll in place on flat ground or a slope.
+const ROLL_LIFT_TOLERANCE: f64 = 0.001;
+
+/// The step of the roll's sideways move, in leg lengths (1 cm on a 1 m leg).
+const ROLL_SHIFT_STEP: f64 = 0.01;
+
+/// The largest sideways move of a roll, in leg lengths: the face-down trunk's half width
+/// (0.18 + 0.045 l) past a tread's middle on the shallowest common stairs (0.25 m).
+const ROLL_SHIFT_MAX: f64 = 0.35;
+
+/// The points of a roll at which [`Character::roll_shift`] checks the body's lift.
+const ROLL_SAMPLES: u32 = 60;
 
 /// The pelvis over the knees on hands and knees, in leg lengths: the thigh (0.47 l) over a
 /// knee's radius (0.05 l).
@@ -235,6 +258,19 @@ pub(super) fn stage_plan(
     }
 }
 
+/// How much of the roll's sideways move ([`Character::roll_shift`]) the trunk has at
+/// progress `s` of get-up stage `stage`: moving with the roll, kept face down and rising onto
+/// the hands and knees (the contacts are placed about the lying place, under where the trunk
+/// lay), back over the knees as a foot comes forward, none standing up.
+fn trunk_shift_share(stage: GetUpStage, s: f64) -> f64 {
+    match stage {
+        GetUpStage::Roll => smoothstep(s),
+        GetUpStage::PlaceHands | GetUpStage::PushUp => 1.0,
+        GetUpStage::Kneel => 1.0 - smoothstep(s),
+        GetUpStage::SitUp | GetUpStage::Stand => 0.0,
+    }
+}
+
 /// 3 s^2 - 2 s^3: from 0 to 1 with no slope at either end.
 pub(super) fn smoothstep(s: f64) -> f64 {
     let s = s.clamp(0.0, 1.0);
@@ -286,9 +322,14 @@ pub(super) fn trunk_orientation(
 ) -> DQuat {
     let pitch = pitch_deg.to_radians();
     let lying = libm::sin(pitch).abs();
+    let roll = roll_deg.to_radians();
+    // On a side the spine bends toward the ground at the pelvis (`SIDE_LYING_BEND_DEG`), in
+    // proportion to how far the trunk is rolled: about the trunk's front, the head end up.
+    let bend = -SIDE_LYING_BEND_DEG.to_radians() * libm::sin(roll) * lying;
     let body = quat_from_heading(heading_rad)
         * quat_from_rotation_vector(DVec3::X * pitch)
-        * quat_from_rotation_vector(DVec3::Y * roll_deg.to_radians());
+        * quat_from_rotation_vector(DVec3::Y * roll)
+        * quat_from_rotation_vector(DVec3::Z * bend);
     quat_from_rotation_vector(tilt * lying) * body
 }
 
@@ -307,6 +348,19 @@ impl Character {
     /// height over the lying place's plane under it (over the left foot, which carries the rise, in
     /// proportion `over_feet`), lifted so no body point is under the surface.
     pub(super) fn place_key(&self, ctx: &StepContext, key: &Key, over_feet: f64) -> Placed {
+        self.place_key_shifted(ctx, key, over_feet, DVec3::ZERO).0
+    }
+
+    /// [`Self::place_key`] with the trunk moved sideways by `trunk_shift` (horizontal,
+    /// world, m; the contacts stay on the place), and how far the body had to be lifted off
+    /// the place's plane (m; at most zero when it needed none).
+    pub(super) fn place_key_shifted(
+        &self,
+        ctx: &StepContext,
+        key: &Key,
+        over_feet: f64,
+        trunk_shift: DVec3,
+    ) -> (Placed, f64) {
         let f = &self.state.fall;
         let l = self.params.leg_rest_length_m;
         let u = f.place_forward;
@@ -317,7 +371,7 @@ impl Character {
             DVec3::new(q.x, ctx.surface.height(q.x, q.z), q.z)
         };
         let feet = key.feet.map(on_surface);
-        let pelvis = o + u * (key.pelvis[0] * l);
+        let pelvis = o + u * (key.pelvis[0] * l) + trunk_shift;
         // The lying place's plane under the pelvis (the surface there, as a plane: over
         // stairs or a bridge's gaps the surface right under it would jump as it moves).
         let n = f.place_normal;
@@ -331,21 +385,58 @@ impl Character {
             key.roll_deg,
             tilt_to(f.place_normal),
         );
-        // On a side the trunk rests on a shoulder: the pelvis is higher by the shoulder's
-        // reach, in proportion to how far the trunk is rolled (so a roll moves it smoothly).
+        // On a side the trunk rests on the lower hip and shoulder: the pelvis is higher by
+        // the hip's reach, in proportion to how far the trunk is rolled (so a roll moves it
+        // smoothly).
         let side_lift = SIDE_LYING_LIFT * libm::sin(key.roll_deg.to_radians()).abs();
         let mut com = DVec3::new(pelvis.x, base + (key.pelvis[1] + side_lift) * l, pelvis.z);
         let lift = super::lying::clearance_lift(ctx, com, orientation, l);
         if lift > 0.0 {
             com.y += lift;
         }
-        Placed {
+        let placed = Placed {
             com,
             orientation,
             hands: key.hands.map(on_surface),
             knees: key.knees.map(on_surface),
             feet,
+        };
+        (placed, lift)
+    }
+
+    /// How far sideways (along the lying place's left, m) the trunk moves as it rolls from
+    /// `start` onto its front (`end`) so that no body point meets the surface on the way: the
+    /// trunk, 0.45 l wide face down, does not fit on a stair's tread, and rolled where it lay
+    /// a shoulder would meet the next riser and the body be lifted over it in one step. It
+    /// stays moved until it has pushed up onto its hands and knees, high over the riser, and
+    /// comes back over the knees as a foot comes forward ([`trunk_shift_share`]). The
+    /// least move (in [`ROLL_SHIFT_STEP`] steps, at most [`ROLL_SHIFT_MAX`], the smaller in
+    /// size first) for which the body needs no lift at [`ROLL_SAMPLES`] points of the roll;
+    /// none where it needs none rolled in place (flat ground, a slope) or where no move
+    /// does.
+    fn roll_shift(&self, ctx: &StepContext, start: &Key, end: &Key) -> DVec3 {
+        let l = self.params.leg_rest_length_m;
+        let lat = DVec3::Y.cross(self.state.fall.place_forward);
+        let needs_lift = |shift_l: f64| {
+            (0..=ROLL_SAMPLES).any(|k| {
+                let s = smoothstep(k as f64 / ROLL_SAMPLES as f64);
+                let key = blend(start, end, s);
+                let shift = lat * (shift_l * l * s);
+                self.place_key_shifted(ctx, &key, 0.0, shift).1 > ROLL_LIFT_TOLERANCE * l
+            })
+        };
+        if !needs_lift(0.0) {
+            return DVec3::ZERO;
         }
+        let steps = (ROLL_SHIFT_MAX / ROLL_SHIFT_STEP).round() as i32;
+        for k in 1..=steps {
+            for shift_l in [k as f64 * ROLL_SHIFT_STEP, -(k as f64) * ROLL_SHIFT_STEP] {
+                if !needs_lift(shift_l) {
+                    return lat * (shift_l * l);
+                }
+            }
+        }
+        DVec3::ZERO
     }
 
     /// Half the stance width and the standing CoM height over the feet, in leg lengths:
@@ -369,8 +460,14 @@ impl Character {
         (start, stage_plan(from, seq[index], start, hw, stand))
     }
 
-    /// Starts the get-up from lying as `from`.
-    pub(super) fn start_getting_up(&mut self, from: LyingPose) {
+    /// Starts the get-up from lying as `from` (from a side, with the roll's sideways move:
+    /// [`Self::roll_shift`]).
+    pub(super) fn start_getting_up(&mut self, ctx: &StepContext, from: LyingPose) {
+        self.state.fall.roll_shift_world = DVec3::ZERO;
+        if sequence(from)[0] == GetUpStage::Roll {
+            let (start, plan) = self.stage_at(from, 0);
+            self.state.fall.roll_shift_world = self.roll_shift(ctx, &start, &plan.end);
+        }
         self.transition(Transition::GetsUp {
             from,
             stage: sequence(from)[0],
@@ -395,7 +492,8 @@ impl Character {
         } else {
             0.0
         };
-        let placed = self.place_key(ctx, &key, over_feet);
+        let shift = self.state.fall.roll_shift_world * trunk_shift_share(stage, s);
+        let placed = self.place_key_shifted(ctx, &key, over_feet, shift).0;
         self.set_down_pose(ctx, &placed, plan.loads);
         self.state.fall.phase = s;
         if s < 1.0 {
@@ -484,6 +582,7 @@ impl Character {
         s.fall.feet_loaded = [true; 2];
         s.fall.hands_loaded = [false; 2];
         s.fall.knees_loaded = [false; 2];
+        s.fall.roll_shift_world = DVec3::ZERO;
         s.fall.phase = 0.0;
         for side in Side::BOTH {
             let hip = self.hip_pos_world(side);

@@ -110,7 +110,7 @@ impl Character {
         let t = self.state.fall.time_in_state_s;
         self.state.fall.phase = (t / LIE_BEFORE_GETTING_UP_S).min(1.0);
         if t >= LIE_BEFORE_GETTING_UP_S && self.params.get_up && !self.state.fall.no_ground {
-            self.start_getting_up(pose);
+            self.start_getting_up(ctx, pose);
         }
     }
 }

@@ -142,6 +142,9 @@ pub struct FallMotion {
     pub knees_loaded: [bool; 2],
     /// Whether each foot bears weight (then it stays where it was put).
     pub feet_loaded: [bool; 2],
+    /// Getting up from a side, how far the trunk moves sideways with the roll onto the
+    /// front (zero on open ground; on a stair's tread, away from the next riser), world, m.
+    pub roll_shift_world: DVec3,
     /// No ground to get up on at the lying place (the terrain's void): it stays down.
     pub no_ground: bool,
     /// Falls so far (the first, and each knock-down while getting up).
