@@ -11,12 +11,21 @@
 //!   core's hand contact (a hand's radius above it); rising to stand, back to the walking
 //!   pose's arms.
 //! - Head: follows the chest (the walking pose keeps it level, which lying would not).
+//! - Lying still, the parts a person rests on go onto the ground (the ground there taken as
+//!   the plane through the contact with the lying feet's normal): face down and face up the
+//!   elbows (each turned about its shoulder-to-wrist line onto the ground, outward), face
+//!   down the knees (turned about the hip-to-ankle line onto the ground, toward the body's
+//!   front, the way a knee bends), face up the back of the head (the head tipped back onto
+//!   it), on a side the lower leg's knee (toward the body's front) and its foot (turned with
+//!   the body onto its outer edge, the ankle at its radius over the ground). This comes in
+//!   with the core's settle and goes out through the get-up's first stage, so there is no
+//!   jump between lying and getting up.
 //!
 //! Every changed joint's world transform and local rotation is set again (a rotation's
 //! change taken as the shortest arc from its bone's old direction to its new one), so the
 //! BVH and glTF clips carry the fall and the get-up.
 
-use footwork_core::CharacterFrame;
+use footwork_core::{CharacterFrame, Controller, GetUpStage, LyingPose};
 use glam::{DQuat, DVec3};
 
 use crate::ik::TwoBoneIkJob;
@@ -36,6 +45,177 @@ const REACH_AHEAD_PER_DOWN: f64 = 0.6;
 
 /// The least height of a reaching wrist over the terrain, in leg rest lengths.
 const REACH_CLEARANCE: f64 = 0.05;
+
+/// The share of lying's phase over which the resting parts go onto the ground: the core's
+/// settle (0.3 s) of its 0.8 s lie before getting up.
+const REST_IN_PHASE: f64 = 0.3 / 0.8;
+
+/// Lying face down, the share of the leg's full reach (thigh and shin) the hip-to-ankle may
+/// take, non-dimensional: the core's prone feet put it at 0.97 on flat ground (0.90 of
+/// 0.93 m), bent enough for the knee to reach the ground from a hip at the chest's height.
+const LYING_PRONE_REACH: f64 = 0.97;
+
+/// The largest tip of the head back onto the ground lying face up, degrees (people's necks
+/// extend by 50-70).
+const MAX_HEAD_TIP_DEG: f64 = 45.0;
+
+/// The step of the search for the head's tip, degrees (1.2 mm at the top of the head).
+const HEAD_TIP_STEP_DEG: f64 = 0.25;
+
+/// 3 s^2 - 2 s^3: from 0 to 1 with no slope at either end.
+fn smoothstep(s: f64) -> f64 {
+    let s = s.clamp(0.0, 1.0);
+    s * s * (3.0 - 2.0 * s)
+}
+
+/// How far the resting parts are on the ground (0 to 1), and the lying pose whose they are:
+/// coming in while the core settles into lying, out through the get-up's first stage.
+fn rest_weight(c: &footwork_core::ControllerFrame) -> Option<(LyingPose, f64)> {
+    match c.state {
+        Controller::Lying { pose } => Some((pose, smoothstep(c.phase / REST_IN_PHASE))),
+        Controller::GettingUp { from, stage } => {
+            let first = match from {
+                LyingPose::FaceDown => GetUpStage::PlaceHands,
+                LyingPose::OnSide { .. } => GetUpStage::Roll,
+                LyingPose::FaceUp | LyingPose::Sitting => GetUpStage::SitUp,
+            };
+            (stage == first).then(|| (from, 1.0 - smoothstep(c.phase)))
+        }
+        _ => None,
+    }
+    .filter(|(_, w)| *w > 0.0)
+}
+
+/// `a` turned toward `b` by `weight`: the normalised blend of the quaternions, the shorter
+/// way round.
+fn nlerp(a: DQuat, b: DQuat, weight: f64) -> DQuat {
+    let b = if a.dot(b) < 0.0 { -b } else { b };
+    (a * (1.0 - weight) + b * weight).normalize()
+}
+
+/// The ground plane lying: through `point`, its upward unit normal `normal`.
+#[derive(Clone, Copy)]
+struct Ground {
+    point: DVec3,
+    normal: DVec3,
+}
+
+impl Ground {
+    /// The height of `p` over the plane, m.
+    fn height(&self, p: DVec3) -> f64 {
+        (p - self.point).dot(self.normal)
+    }
+}
+
+/// The circle the middle joint of a two-bone limb from `start` to `end` lies on: its centre
+/// on the start-to-end line, its radius, and two unit directions spanning its plane.
+struct MidCircle {
+    centre: DVec3,
+    radius: f64,
+    e1: DVec3,
+    e2: DVec3,
+}
+
+impl MidCircle {
+    fn new(start: DVec3, end: DVec3, upper: f64, lower: f64) -> Option<Self> {
+        let axis = (end - start).try_normalize()?;
+        let d = (end - start).length().min(upper + lower);
+        let along = (upper * upper - lower * lower + d * d) / (2.0 * d);
+        let radius = (upper * upper - along * along).max(0.0).sqrt();
+        let e1 = axis.any_orthonormal_vector();
+        Some(MidCircle {
+            centre: start + axis * along,
+            radius,
+            e1,
+            e2: axis.cross(e1),
+        })
+    }
+
+    /// The direction from the centre at angle `a` (rad, from `e1` toward `e2`).
+    fn dir(&self, a: f64) -> DVec3 {
+        let (sin, cos) = libm::sincos(a);
+        self.e1 * cos + self.e2 * sin
+    }
+
+    /// The angle of direction `v` (its part in the circle's plane), rad.
+    fn angle_of(&self, v: DVec3) -> f64 {
+        libm::atan2(v.dot(self.e2), v.dot(self.e1))
+    }
+
+    /// The angle at which the circle's point is `height` over `ground` (of the two, the one
+    /// nearer `prefer`); where none is, the nearest it comes.
+    fn angle_at_height(&self, ground: Ground, height: f64, prefer: DVec3) -> f64 {
+        // h(a) = c + p cos a + q sin a = c + r cos(a - phi).
+        let c = ground.height(self.centre);
+        let (p, q) = (
+            self.radius * self.e1.dot(ground.normal),
+            self.radius * self.e2.dot(ground.normal),
+        );
+        let r = (p * p + q * q).sqrt();
+        let phi = libm::atan2(q, p);
+        if r < 1e-12 {
+            return self.angle_of(prefer);
+        }
+        let ratio = (height - c) / r;
+        if ratio >= 1.0 {
+            return phi;
+        }
+        if ratio <= -1.0 {
+            return phi + std::f64::consts::PI;
+        }
+        let half = libm::acos(ratio);
+        let (a, b) = (phi + half, phi - half);
+        if self.dir(a).dot(prefer) >= self.dir(b).dot(prefer) {
+            a
+        } else {
+            b
+        }
+    }
+}
+
+/// The angle `from` turned toward `to` by `weight` (the shorter way round), rad.
+fn turn_toward(from: f64, to: f64, weight: f64) -> f64 {
+    let tau = std::f64::consts::TAU;
+    let d = (to - from).rem_euclid(tau);
+    let d = if d > std::f64::consts::PI { d - tau } else { d };
+    from + d * weight
+}
+
+/// Where a limb's middle joint rests: on `ground` (its display radius over it), on the
+/// side of `prefer`, turned onto it by `weight` (0 to 1).
+struct MidRest {
+    ground: Ground,
+    prefer: DVec3,
+    weight: f64,
+}
+
+/// Turns the limb `joints` (its end at `end`, already solved; the end's rotation turned with
+/// the lower bone when `end_follows`) about its start-to-end line toward the angle at which
+/// its middle joint rests as `rest` has it.
+fn rest_mid_on_ground(
+    pose: &mut Pose,
+    skeleton: &Skeleton,
+    joints: [usize; 3],
+    end: DVec3,
+    end_follows: bool,
+    rest: MidRest,
+) {
+    let MidRest {
+        ground,
+        prefer,
+        weight,
+    } = rest;
+    let offsets = skeleton.rest_offsets_m();
+    let [a, b, c] = joints;
+    let start = pose.world[a].translation_m;
+    let Some(circle) = MidCircle::new(start, end, offsets[b].length(), offsets[c].length()) else {
+        return;
+    };
+    let now = circle.angle_of(pose.world[b].translation_m - circle.centre);
+    let rest = circle.angle_at_height(ground, skeleton.display_radii_m()[b], prefer);
+    let pole = circle.dir(turn_toward(now, rest, weight));
+    resolve_limb(pose, skeleton, joints, end, pole, end_follows);
+}
 
 impl Pose {
     /// The world transforms of three joints (to put back with [`Pose::restore_limb`]).
@@ -142,17 +322,77 @@ pub(crate) fn pose_down(skeleton: &Skeleton, frame: &CharacterFrame, pose: &mut 
     let l = frame.leg_rest_length_m;
     let body = frame.orientation;
     let up = DVec3::Y;
+    let rest = rest_weight(c);
+    let normal = (frame.feet[0].surface_normal + frame.feet[1].surface_normal).normalize_or(up);
     // Legs: the ankle stays; the knee bends away from the ground or onto its contact.
     for s in 0..2 {
+        // On a side the lower leg lies on the ground (the upper one on it).
+        let lower_side = matches!(rest, Some((LyingPose::OnSide { side }, _)) if side.index() == s);
         // The foot flat on the ground along its yaw, its sole point on the contact.
         let (sin, cos) = libm::sincos(0.5 * frame.feet[s].yaw_rad);
         let tilt = DQuat::from_rotation_arc(
             DVec3::Y,
             frame.feet[s].surface_normal.normalize_or(DVec3::Y),
         );
-        let foot_rot = (tilt * DQuat::from_xyzw(0.0, sin, 0.0, cos)).normalize();
-        let ankle = frame.feet[s].pos_world - foot_rot * skeleton.sole_offset_foot_local_m(s);
+        let mut foot_rot = (tilt * DQuat::from_xyzw(0.0, sin, 0.0, cos)).normalize();
+        let mut ankle = frame.feet[s].pos_world - foot_rot * skeleton.sole_offset_foot_local_m(s);
+        let contact = frame.feet[s].pos_world;
         let toe_offset = skeleton.rest_offsets_m()[h.toe_base[s]];
+        match rest {
+            // On a side the lower foot rolls about its long axis onto its outer edge, the
+            // ankle at its radius over the ground.
+            Some((_, w)) if lower_side => {
+                let (sin, cos) = libm::sincos(0.5 * [-90.0_f64, 90.0][s].to_radians());
+                let edge = (foot_rot * DQuat::from_xyzw(0.0, 0.0, sin, cos)).normalize();
+                foot_rot = nlerp(foot_rot, edge, w);
+                let on_edge = contact + normal * skeleton.display_radii_m()[h.foot[s]];
+                ankle = ankle.lerp(on_edge, w);
+            }
+            // Face down the feet stand on their toes, turned with the body (the sole toward
+            // the feet's end, the toes down), the toe tip on the contact.
+            Some((LyingPose::FaceDown, w)) => {
+                foot_rot = nlerp(foot_rot, body, w);
+                let tip = skeleton.end_sites_m()[h.toe_base[s]].unwrap_or(DVec3::ZERO);
+                let sole = skeleton.sole_offset_foot_local_m(s);
+                let mut on_toes = contact - foot_rot * (sole.lerp(toe_offset + tip, w));
+                // Drawn toward the hip along the ground until the leg bends enough for the
+                // knee to reach the ground (on a slope the core's feet lie a little further).
+                let hip = pose.world[h.up_leg[s]].translation_m;
+                let offsets = skeleton.rest_offsets_m();
+                let reach =
+                    LYING_PRONE_REACH * (offsets[h.leg[s]].length() + offsets[h.foot[s]].length());
+                let v = on_toes - hip;
+                let toward = -(v - normal * v.dot(normal));
+                if let (Some(dir), true) = (toward.try_normalize(), v.length() > reach) {
+                    let vd = v.dot(dir);
+                    let disc = vd * vd - (v.length_squared() - reach * reach);
+                    if disc >= 0.0 {
+                        on_toes += dir * (-vd - disc.sqrt());
+                    }
+                }
+                ankle = on_toes;
+            }
+            _ => {}
+        }
+        if rest.is_some() {
+            // The foot's ball, toe tip and heel over the ground (a turning foot's ball would
+            // dip under it on the way).
+            let ground = Ground {
+                point: contact,
+                normal,
+            };
+            let tip = skeleton.end_sites_m()[h.toe_base[s]].unwrap_or(DVec3::ZERO);
+            let ball = ankle + foot_rot * toe_offset;
+            let under = [
+                ball,
+                ball + foot_rot * tip,
+                ankle + foot_rot * skeleton.heel_offset_foot_local_m(s),
+            ]
+            .map(|p| -ground.height(p))
+            .into_iter()
+            .fold(0.0, f64::max);
+            ankle += normal * under;
+        }
         pose.world[h.foot[s]].translation_m = ankle;
         pose.world[h.toe_base[s]].translation_m = ankle + foot_rot * toe_offset;
         pose.world[h.toe_base[s]].rotation = foot_rot;
@@ -179,6 +419,22 @@ pub(crate) fn pose_down(skeleton: &Skeleton, frame: &CharacterFrame, pose: &mut 
         }
         if !knee_on_contact {
             resolve_limb(pose, skeleton, joints, ankle, up, false);
+            // Lying face down, or the lower leg on a side: the knee onto the ground, toward
+            // the body's front (the way a knee bends).
+            if let Some((lying, w)) = rest {
+                if lying == LyingPose::FaceDown || lower_side {
+                    let ground = Ground {
+                        point: frame.feet[s].pos_world,
+                        normal,
+                    };
+                    let mid = MidRest {
+                        ground,
+                        prefer: body * DVec3::Z,
+                        weight: w,
+                    };
+                    rest_mid_on_ground(pose, skeleton, joints, ankle, false, mid);
+                }
+            }
         }
         pose.world[h.foot[s]].rotation = foot_rot;
     }
@@ -205,6 +461,20 @@ pub(crate) fn pose_down(skeleton: &Skeleton, frame: &CharacterFrame, pose: &mut 
         let joints = [h.arm[s], h.fore_arm[s], h.hand[s]];
         let walking = pose.clone_limb(joints);
         resolve_limb(pose, skeleton, joints, target, up, true);
+        // Lying face down or up: the elbow onto the ground, out to the side.
+        if let Some((LyingPose::FaceDown | LyingPose::FaceUp, w)) = rest {
+            let ground = Ground {
+                point: c.hands_world[s],
+                normal,
+            };
+            let outward = body * DVec3::X * [1.0, -1.0][s];
+            let mid = MidRest {
+                ground,
+                prefer: outward,
+                weight: w,
+            };
+            rest_mid_on_ground(pose, skeleton, joints, target, true, mid);
+        }
         // Rising to stand the arms come back to the walking pose's (so the standing
         // balance's first frame has the arms this one ends with).
         if let footwork_core::Controller::GettingUp {
@@ -224,6 +494,42 @@ pub(crate) fn pose_down(skeleton: &Skeleton, frame: &CharacterFrame, pose: &mut 
     pose.world[h.neck].rotation = chest.rotation;
     pose.world[h.head].rotation = chest.rotation;
     pose.world[h.head].translation_m = neck_pos + chest.rotation * head_offset;
+    // Lying face up: the head tipped back (about the neck, across the body) by the least
+    // angle that puts the back of it on the ground.
+    if let Some((LyingPose::FaceUp, w)) = rest {
+        let ground = Ground {
+            point: 0.5 * (c.hands_world[0] + c.hands_world[1]),
+            normal,
+        };
+        let radius = skeleton.display_radii_m()[h.head];
+        let top = skeleton.end_sites_m()[h.head].unwrap_or(DVec3::ZERO);
+        // The lower of the head joint and its top, less its radius, over the ground.
+        let gap = |tip: DQuat| {
+            let q = tip * chest.rotation;
+            let joint = neck_pos + q * head_offset;
+            ground.height(joint).min(ground.height(joint + q * top)) - radius
+        };
+        let axis = (chest.rotation * DVec3::X).normalize_or(DVec3::X);
+        // Back: the way that lowers the top of the head.
+        let tip_at = |deg: f64| {
+            let (sin, cos) = libm::sincos(0.5 * deg.to_radians());
+            DQuat::from_xyzw(axis.x * sin, axis.y * sin, axis.z * sin, cos)
+        };
+        let sign = if gap(tip_at(1.0)) < gap(tip_at(-1.0)) {
+            1.0
+        } else {
+            -1.0
+        };
+        let steps = (MAX_HEAD_TIP_DEG / HEAD_TIP_STEP_DEG) as usize;
+        let deg = (0..=steps)
+            .map(|k| sign * k as f64 * HEAD_TIP_STEP_DEG)
+            .find(|&deg| gap(tip_at(deg)) <= 0.0)
+            .unwrap_or(sign * MAX_HEAD_TIP_DEG);
+        let q = (tip_at(deg * w) * chest.rotation).normalize();
+        pose.world[h.neck].rotation = q;
+        pose.world[h.head].rotation = q;
+        pose.world[h.head].translation_m = neck_pos + q * head_offset;
+    }
     // Local rotations of every joint again from the world ones (parents first), and the
     // world transforms from them (so the world pose is the exported one).
     for (j, parent) in skeleton.parents().iter().enumerate() {
