@@ -324,6 +324,15 @@ pub(crate) fn pose_down(skeleton: &Skeleton, frame: &CharacterFrame, pose: &mut 
     let up = DVec3::Y;
     let rest = rest_weight(c);
     let normal = (frame.feet[0].surface_normal + frame.feet[1].surface_normal).normalize_or(up);
+    // Lying face down or up the trunk lies as the core's body does (the walking pose's tilt
+    // of the pelvis would press the chest into the ground face down).
+    if let Some((LyingPose::FaceDown | LyingPose::FaceUp, w)) = rest {
+        for j in [h.hips, h.spine, h.chest] {
+            pose.world[j].rotation = nlerp(pose.world[j].rotation, body, w);
+        }
+        local_from_world(skeleton, pose);
+        world_from_local(skeleton, pose);
+    }
     // Legs: the ankle stays; the knee bends away from the ground or onto its contact.
     for s in 0..2 {
         // On a side the lower leg lies on the ground (the upper one on it).
@@ -532,13 +541,18 @@ pub(crate) fn pose_down(skeleton: &Skeleton, frame: &CharacterFrame, pose: &mut 
     }
     // Local rotations of every joint again from the world ones (parents first), and the
     // world transforms from them (so the world pose is the exported one).
+    local_from_world(skeleton, pose);
+    world_from_local(skeleton, pose);
+}
+
+/// Every joint's local rotation from its and its parent's world rotations.
+fn local_from_world(skeleton: &Skeleton, pose: &mut Pose) {
     for (j, parent) in skeleton.parents().iter().enumerate() {
         pose.local_rotations[j] = match *parent {
             Some(p) => (pose.world[p].rotation.conjugate() * pose.world[j].rotation).normalize(),
             None => pose.world[j].rotation,
         };
     }
-    world_from_local(skeleton, pose);
 }
 
 /// Every joint's world transform again from its parent's and its local rotation, from the

@@ -614,3 +614,84 @@ fn keep_above_terrain_leaves_a_clear_pose_and_lifts_what_is_under() {
         }
     }
 }
+
+/// Sitting (reached as in `footwork-core/tests/fall.rs`: pushed forward, then knocked back
+/// while pushing up onto the hands and knees), flat and on the slope: lying still, the
+/// pelvis, the heels and the hands are on the ground (within 2 cm above or into it), and
+/// through the exports' path nothing is under it.
+#[test]
+fn sitting_it_rests_on_the_pelvis_the_heels_and_the_hands() {
+    let skeleton = Skeleton::humanoid(1.0).unwrap();
+    let style = PoseStyle::default();
+    for (name, terrain, start) in [
+        ("flat", Terrain::flat(), DVec2::ZERO),
+        ("slope", slope(), DVec2::new(0.0, 6.0)),
+    ] {
+        let run = Run {
+            label: name.to_string(),
+            terrain,
+            start,
+            walk_mps: 0.0,
+            dir_deg: 0.0,
+            impulse_n_s: 450.0,
+            planar: true,
+        };
+        let mut w = run.world();
+        let mut history = PoseHistory::new();
+        let mut pose = Pose::default();
+        let (mut knocked, mut settled_frames) = (false, 0);
+        let (mut worst_gap, mut worst_under) = (f64::NEG_INFINITY, f64::NEG_INFINITY);
+        let mut lying_since = None;
+        for _ in 0..1200 {
+            w.step().unwrap();
+            let s = w.state(0).unwrap();
+            if let (false, Controller::GettingUp { stage, .. }) = (knocked, s.controller) {
+                if stage == GetUpStage::PushUp && s.fall.phase > 0.5 {
+                    // 3000 N for 0.1 s back, against the way it faces getting up.
+                    let t = w.time_s();
+                    let push = Push {
+                        force_n: -s.fall.place_forward * 3000.0,
+                        start_s: t,
+                        duration_s: 0.1,
+                        point_body_m: DVec3::ZERO,
+                    };
+                    w.add_push(0, push).unwrap();
+                    knocked = true;
+                }
+            }
+            let f = w.frame(0).unwrap();
+            history.pose_into(&skeleton, &f, &style, &mut pose).unwrap();
+            let terrain = w.terrain();
+            keep_above_terrain(&skeleton, terrain, &mut pose);
+            for (_, p) in exported_points(&skeleton, &pose) {
+                worst_under = worst_under.max(terrain.height(p.x, p.z) - p.y);
+            }
+            match f.controller.state {
+                Controller::Lying {
+                    pose: LyingPose::Sitting,
+                } => {
+                    let since = *lying_since.get_or_insert(f.time_s);
+                    if f.time_s - since >= SETTLED_AFTER_S {
+                        settled_frames += 1;
+                        for (part, gap) in
+                            resting_gaps(&skeleton, &pose, LyingPose::Sitting, terrain)
+                        {
+                            worst_gap = worst_gap.max(gap.abs());
+                            assert!(
+                                gap.abs() <= RESTING_GAP_TOLERANCE_M,
+                                "{name}: sitting, its {part} is {gap:+.3} m off the ground"
+                            );
+                        }
+                    }
+                }
+                _ => lying_since = None,
+            }
+        }
+        println!("{name} sitting: {settled_frames} frames still, resting parts within {worst_gap:.3} m of the ground, deepest exported point {worst_under:+.4} m");
+        assert!(knocked && settled_frames > 30, "{name}: {settled_frames}");
+        assert!(
+            worst_under <= EXPORTED_BELOW_TOLERANCE_M,
+            "{name}: {worst_under}"
+        );
+    }
+}
