@@ -44,6 +44,8 @@ struct Run {
     down_at_end: bool,
     goal_reached: bool,
     falls: u32,
+    /// The largest sideways move of the trunk rolling from a side onto the front, m.
+    roll_shift_m: f64,
 }
 
 fn heading_deg(v: DVec3) -> f64 {
@@ -90,6 +92,7 @@ fn record(w: &mut World, seconds: f64) -> Run {
             _ => {}
         }
         if down {
+            run.roll_shift_m = run.roll_shift_m.max(s.fall.roll_shift_world.length());
             // Body points and weight-bearing contacts against the surface.
             let points = BODY_POINTS.map(|p| s.body.pos + s.body.orientation * (p * l));
             let contacts = s.fall.hands_world.iter().chain(&s.fall.knees_world);
@@ -298,12 +301,13 @@ fn check(
         assert!(run.goal_reached, "{label}: did not reach its goal");
     }
     format!(
-        "{label:>28} {:>20} {:>22} fall {fall:5.2} s dir {off:4.1} deg lying +{lying:4.2} s standing +{up:4.2} s (get-up {get_up:4.2} s) under {:5.3} m rest gap {:5.3} m dv {:5.3} m/s",
+        "{label:>28} {:>20} {:>22} fall {fall:5.2} s dir {off:4.1} deg lying +{lying:4.2} s standing +{up:4.2} s (get-up {get_up:4.2} s) under {:5.3} m rest gap {:5.3} m dv {:5.3} m/s roll shift {:4.2} m",
         format!("{:?}", run.kind.unwrap()),
         format!("{:?}", run.pose.unwrap()),
         run.worst_below_m.max(0.0),
         run.worst_rest_gap_m,
         run.worst_dv_mps,
+        run.roll_shift_m,
     )
 }
 
@@ -320,6 +324,8 @@ fn pushed_from_eight_directions_standing_and_walking_it_falls_that_way_and_gets_
                 let run = record(&mut w, if walk > 0.0 { 30.0 } else { 16.0 });
                 let label = format!("walk {walk} push {impulse} N s {dir} deg");
                 println!("{}", check(&run, &label, dir, walk, impulse, walk > 0.0));
+                // On open ground it rolls where it lies.
+                assert_eq!(run.roll_shift_m, 0.0, "{label}");
             }
         }
     }
@@ -348,6 +354,7 @@ fn on_a_ten_degree_slope_it_falls_lies_on_the_slope_and_gets_up() {
             let run = record(&mut w, if walk > 0.0 { 30.0 } else { 16.0 });
             let label = format!("slope walk {walk} push {impulse} N s {dir} deg");
             println!("{}", check(&run, &label, dir, walk, impulse, walk > 0.0));
+            assert_eq!(run.roll_shift_m, 0.0, "{label}");
         }
     }
 }
@@ -564,17 +571,23 @@ impl Case {
     /// within 3 s, standing within 5 s more, the weight-bearing contacts planted, the
     /// smoothness limit, the goal reached when it walks); returns the row of its figures.
     fn check(&self, seconds: f64) -> String {
+        self.checked_run(seconds).1
+    }
+
+    /// [`Case::check`], with the run's record.
+    fn checked_run(&self, seconds: f64) -> (Run, String) {
         let mut w = self.world();
         let run = record(&mut w, seconds);
         let mass = self.params.mass_kg;
-        check(
+        let row = check(
             &run,
             &self.label,
             self.dir_deg,
             self.speed_mps,
             self.impulse_n_s * 70.0 / mass,
             self.speed_mps > 0.0,
-        )
+        );
+        (run, row)
     }
 }
 
@@ -670,7 +683,12 @@ fn pushed_down_on_stairs_it_gets_up_there_and_climbs_on() {
             case.terrain = stairs_terrain();
             case.start = DVec2::new(0.0, start);
             case.goal_m = 9.0;
-            println!("{}", case.check(30.0));
+            let (run, row) = case.checked_run(30.0);
+            println!("{row}");
+            // Pushed to a side it lay along a tread and moved away from the riser to roll.
+            if dir == 90.0 || dir == 270.0 {
+                assert!(run.roll_shift_m >= 0.01, "{}: {run:?}", case.label);
+            }
         }
     }
 }
