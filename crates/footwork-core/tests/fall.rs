@@ -383,7 +383,7 @@ fn with_get_up_off_it_falls_at_the_same_time_and_stays_down() {
         let s = off.state(0).unwrap();
         assert!(matches!(s.controller, Controller::Lying { .. }));
         assert_eq!(s.body.vel, DVec3::ZERO);
-        // The CoM at a lying height: 0.13 m face down or up, 0.225 m on a side.
+        // The CoM at a lying height: 0.13 m face down or up, 0.165 m on a side.
         assert!(s.body.pos.y < 0.25, "{dir}: CoM {:.2} m up", s.body.pos.y);
         // On: it got up, and the run still counts the fall (fallen, its time).
         assert!(!run_on.down_at_end && on.character(0).unwrap().fallen());
