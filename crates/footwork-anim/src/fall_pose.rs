@@ -299,13 +299,7 @@ fn blend_limb_toward(
     weight: f64,
 ) {
     for (j, t) in joints.iter().zip(toward) {
-        let q = pose.world[*j].rotation;
-        let b = if q.dot(t.rotation) < 0.0 {
-            -t.rotation
-        } else {
-            t.rotation
-        };
-        pose.world[*j].rotation = (q * (1.0 - weight) + b * weight).normalize();
+        pose.world[*j].rotation = nlerp(pose.world[*j].rotation, t.rotation, weight);
     }
     let offsets = skeleton.rest_offsets_m();
     for k in 1..3 {
