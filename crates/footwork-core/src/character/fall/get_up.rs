@@ -7,7 +7,8 @@
 //!
 //! Face down: hands under the shoulders (knees drawn in), push up to the hands and knees,
 //! one foot forward, stand. Face up: sit up, turn onto a knee, stand. On a side: roll onto
-//! the front, then as face down. Sitting: sit up straight, then as face up.
+//! the front (moving sideways where rolled in place the trunk would meet the surface: a
+//! stair's next riser), then as face down. Sitting: sit up straight, then as face up.
 
 use glam::{DQuat, DVec3};
 
