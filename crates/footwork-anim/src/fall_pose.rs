@@ -423,7 +423,8 @@ pub(crate) fn pose_down(skeleton: &Skeleton, frame: &CharacterFrame, pose: &mut 
         if !knee_on_contact {
             resolve_limb(pose, skeleton, joints, ankle, up, false);
             // Lying face down, or the lower leg on a side: the knee onto the ground, toward
-            // the body's front (the way a knee bends).
+            // the body's front (the way a knee bends) and out to its side (of the two places
+            // on the ground, the one that does not cross the legs).
             if let Some((lying, w)) = rest {
                 if lying == LyingPose::FaceDown || lower_side {
                     let ground = Ground {
@@ -432,7 +433,7 @@ pub(crate) fn pose_down(skeleton: &Skeleton, frame: &CharacterFrame, pose: &mut 
                     };
                     let mid = MidRest {
                         ground,
-                        prefer: body * DVec3::Z,
+                        prefer: body * (DVec3::Z + DVec3::X * [0.5, -0.5][s]),
                         weight: w,
                     };
                     rest_mid_on_ground(pose, skeleton, joints, ankle, false, mid);

@@ -425,6 +425,9 @@ struct Exported {
     rest_range: std::collections::BTreeMap<(String, String), (f64, f64)>,
     /// Frames posed lying still.
     settled_frames: u32,
+    /// Frames lying still face down with the knees crossed (the left one not left of the
+    /// right one across the body).
+    crossed_knee_frames: u32,
     /// The largest distance between the world pose and the exported one read back, m.
     worst_world_vs_exported_m: f64,
 }
@@ -475,6 +478,12 @@ fn export_run(run: &Run, skeleton: &Skeleton) -> Exported {
                 let since = *lying_since.get_or_insert(f.time_s);
                 if f.time_s - since >= SETTLED_AFTER_S {
                     seen.settled_frames += 1;
+                    let h = skeleton.humanoid_joints();
+                    let across = f.orientation * DVec3::X;
+                    let knees = [h.leg[0], h.leg[1]].map(|j| pose.world[j].translation_m);
+                    if lying == LyingPose::FaceDown && (knees[0] - knees[1]).dot(across) <= 0.0 {
+                        seen.crossed_knee_frames += 1;
+                    }
                     let pose_name = format!("{lying:?}");
                     for (name, gap) in resting_gaps(skeleton, &pose, lying, terrain) {
                         if gap > seen.worst_rest_gap.0 {
@@ -551,6 +560,7 @@ fn every_exported_frame_keeps_the_body_over_the_terrain_and_lying_on_it() {
             "{}: {seen:?}",
             run.label
         );
+        assert_eq!(seen.crossed_knee_frames, 0, "{}: knees crossed", run.label);
         if seen.worst_rest_gap.0 > RESTING_GAP_TOLERANCE_M {
             failures.push(format!(
                 "{}: lying {}, its {} is {:.3} m above the ground",
