@@ -67,6 +67,11 @@ int main(void) {
          FW_STATUS_RIG, "no rig");
   expect(world, "bind the engine's skeleton", fw_character_bind_rig(world, 0, joints, n, NULL),
          FW_STATUS_OK, NULL);
+  /* The rig's pose history starts at its binding; posed at this step as the character's was
+     above, the two histories see the same frames. */
+  expect(world, "rig pose at the binding",
+         fw_character_rig_pose(world, 0, rotations, MAX_JOINTS, &count, &hips_joint, &hips),
+         FW_STATUS_OK, NULL);
 
   double worst = 0;
   for (int frame = 0; frame < 40; frame++) {
