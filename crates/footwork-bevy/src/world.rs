@@ -221,9 +221,10 @@ impl FootworkWorld {
         };
         let frame = self.sim.frame(id)?;
         let mut history = PoseHistory::new();
-        let pose = history
+        let mut pose = history
             .pose(&skeleton, &frame, self.sim.pose_style())
             .map_err(|error| EmbedError::Pose { id, error })?;
+        footwork_anim::keep_above_terrain(&skeleton, self.sim.world().terrain(), &mut pose);
         let rig_poses = match &retargeter {
             Some(r) => {
                 let p = r
@@ -396,6 +397,8 @@ impl Slot {
                 error,
             }));
         }
+        // Nothing under the terrain, as footwork-embed's pose and the exports.
+        footwork_anim::keep_above_terrain(&self.skeleton, sim.world().terrain(), new);
         if let (Some(r), Some([old_rig, new_rig])) = (&self.retargeter, &mut self.rig_poses) {
             std::mem::swap(old_rig, new_rig);
             match r.pose(new) {

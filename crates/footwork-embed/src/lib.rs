@@ -684,7 +684,8 @@ impl Simulation {
     /// run. Posing the same step again gives the same pose; a frame more than
     /// [`footwork_anim::pose_history::MAX_FRAME_GAP_S`] after the last one posed (a host that
     /// poses rarely) is posed on its own, as `footwork_anim::pose_from_frame` poses it, and
-    /// starts the history again.
+    /// starts the history again. Then, as the exports, whatever of the pose is under the
+    /// terrain is lifted onto it (`footwork_anim::keep_above_terrain`).
     pub fn pose(&mut self, id: usize) -> Result<Pose, EmbedError> {
         let mut pose = Pose::default();
         self.pose_into(id, &mut pose)?;
@@ -704,7 +705,11 @@ impl Simulation {
             })?;
         self.pose_histories[index][SKELETON_HISTORY]
             .pose_into(skeleton, &frame, &self.pose_style, pose)
-            .map_err(|error| EmbedError::Pose { id, error })
+            .map_err(|error| EmbedError::Pose { id, error })?;
+        // Nothing under the terrain, as the exports (the pose knows the ground only at the
+        // contacts).
+        footwork_anim::keep_above_terrain(skeleton, self.world.terrain(), pose);
+        Ok(())
     }
 
     /// Binds `rig` to character `id` (replacing any rig bound before): from now on
@@ -740,8 +745,8 @@ impl Simulation {
     }
 
     /// Character `id`'s rig posed now: footwork's pose computed on the rig's proxy skeleton
-    /// (its proportions) through the rig's own [`PoseHistory`] (as [`Simulation::pose`]),
-    /// then every bone's scene transform, the soles on footwork's ([`Retargeter::pose`]).
+    /// (its proportions) through the rig's own [`PoseHistory`] and kept above the terrain (as
+    /// [`Simulation::pose`]), then every bone's scene transform, the soles on footwork's ([`Retargeter::pose`]).
     pub fn rig_pose(&mut self, id: usize) -> Result<RigPose, EmbedError> {
         let frame = self.frame(id)?;
         let index = self.index(id)?;
@@ -750,9 +755,10 @@ impl Simulation {
             .get(index)
             .and_then(Option::as_ref)
             .ok_or(EmbedError::NoRig { id })?;
-        let pose = self.pose_histories[index][RIG_HISTORY]
+        let mut pose = self.pose_histories[index][RIG_HISTORY]
             .pose(target.proxy_skeleton(), &frame, &self.pose_style)
             .map_err(|error| EmbedError::Pose { id, error })?;
+        footwork_anim::keep_above_terrain(target.proxy_skeleton(), self.world.terrain(), &mut pose);
         target.pose(&pose).map_err(|error| EmbedError::Rig {
             id: Some(id),
             error,

@@ -5,7 +5,7 @@
 //! the removal and the addition of others, and a character added starts an empty one.
 
 use footwork_anim::rig::sample::SampleRig;
-use footwork_anim::{pose_from_frame, Pose, PoseHistory, PoseStyle, Recorder};
+use footwork_anim::{keep_above_terrain, pose_from_frame, Pose, PoseHistory, PoseStyle, Recorder};
 use footwork_embed::glam::{DVec2, DVec3};
 use footwork_embed::{
     retargeter_from_bytes, CharacterInit, CharacterParams, Command, Simulation, WorldParams,
@@ -86,7 +86,11 @@ fn the_live_pose_after_every_step_is_the_exports_pose_of_the_same_run() {
                 .unwrap(),
             );
         }
-        let exported = recorder.finish().poses(&PoseStyle::default()).unwrap();
+        let mut exported = recorder.finish().poses(&PoseStyle::default()).unwrap();
+        // The exports lift what is under the terrain onto it after posing.
+        for p in &mut exported {
+            keep_above_terrain(sim.skeleton(id).unwrap(), sim.world().terrain(), p);
+        }
         assert_eq!(exported.len(), live.len());
         let worst = live
             .iter()
@@ -163,13 +167,15 @@ fn a_bound_rig_is_posed_through_its_own_history() {
         // The character's own pose, asked too, does not disturb the rig's history.
         sim.pose(id).unwrap();
         let live = sim.rig_pose(id).unwrap();
-        let pose = history
+        let mut pose = history
             .pose(
                 target.proxy_skeleton(),
                 &sim.frame(id).unwrap(),
                 &PoseStyle::default(),
             )
             .unwrap();
+        // As the rig's export: kept above the terrain after posing.
+        keep_above_terrain(target.proxy_skeleton(), sim.world().terrain(), &mut pose);
         let want = target.pose(&pose).unwrap();
         for (x, y) in live.world.iter().zip(&want.world) {
             worst = worst.max((x.translation - y.translation).abs().max_element());
@@ -177,4 +183,32 @@ fn a_bound_rig_is_posed_through_its_own_history() {
         }
     }
     assert!(worst <= SAME, "{worst}");
+}
+
+/// How far a live joint may be under the terrain, m: `keep_above_terrain` puts what was under
+/// on the surface (its own test holds it within 1 mm).
+const UNDER_TERRAIN_M: f64 = 1.0e-3;
+
+#[test]
+fn the_live_pose_keeps_every_joint_above_the_slope_and_the_stairs() {
+    // The built-in slope and stairs, posed after every step as a host does: the pose knows the
+    // ground only at the contacts, so its toes and heels would reach into a ramp or a riser.
+    for name in ["slope", "stairs"] {
+        let mut sim = Simulation::from_builtin(name).unwrap();
+        let id = sim.character_ids()[0];
+        let mut deepest = f64::INFINITY;
+        for _ in 0..sim.scenario_step_count().min(1500) {
+            sim.step(1).unwrap();
+            let pose = sim.pose(id).unwrap();
+            for t in &pose.world {
+                let p = t.translation_m;
+                deepest = deepest.min(p.y - sim.world().terrain().height(p.x, p.z));
+            }
+        }
+        println!("{name}: lowest joint {deepest:.4} m from the terrain (negative: under)");
+        assert!(
+            deepest >= -UNDER_TERRAIN_M,
+            "{name}: a joint {deepest} m under the terrain"
+        );
+    }
 }

@@ -113,13 +113,18 @@ impl Expected {
         let mut history = footwork_anim::PoseHistory::new();
         let mut poses = Vec::new();
         for k in added_at_step..=steps {
-            let p = history
+            let mut p = history
                 .pose(
                     self.retargeter.proxy_skeleton(),
                     &sim.frame(id).unwrap(),
                     &style,
                 )
                 .unwrap();
+            footwork_anim::keep_above_terrain(
+                self.retargeter.proxy_skeleton(),
+                sim.world().terrain(),
+                &mut p,
+            );
             if k + 1 >= steps {
                 poses.push(self.retargeter.pose(&p).unwrap());
             }
