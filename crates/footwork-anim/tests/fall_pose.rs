@@ -117,22 +117,9 @@ fn worst_joint_below(
 #[test]
 fn no_joint_is_under_the_terrain_in_any_frame_of_a_fall_and_a_get_up() {
     let skeleton = Skeleton::humanoid(1.0).unwrap();
-    let slope = Terrain {
-        pieces: vec![
-            TerrainPiece::Flat { height_m: 0.0 },
-            TerrainPiece::Ramp {
-                start_xz: DVec2::ZERO,
-                heading_rad: 0.0,
-                angle_rad: 10.0_f64.to_radians(),
-                up_length_m: 30.0,
-                top_length_m: 1.0,
-                down_length_m: 30.0,
-            },
-        ],
-    };
     for (name, terrain, start) in [
         ("flat", Terrain::flat(), DVec2::ZERO),
-        ("slope", slope, DVec2::new(0.0, 6.0)),
+        ("slope", slope(), DVec2::new(0.0, 6.0)),
     ] {
         for k in 0..8 {
             let dir = 45.0 * k as f64;

@@ -14,6 +14,10 @@ use footwork_core::terrain::TerrainPiece;
 use footwork_core::*;
 use glam::{DVec2, DVec3};
 
+mod support;
+
+use support::scenes;
+
 /// The tolerance on a body point under the surface, m (the 2 cm).
 const BELOW_SURFACE_TOLERANCE_M: f64 = 0.02;
 
@@ -639,23 +643,6 @@ fn other_legs_and_the_spring_leg_fall_and_get_up() {
     }
 }
 
-fn stairs_terrain() -> Terrain {
-    Terrain {
-        pieces: vec![
-            TerrainPiece::Flat { height_m: 0.0 },
-            TerrainPiece::Stairs {
-                start_xz: DVec2::new(0.0, 2.0),
-                heading_rad: 0.0,
-                rise_m: 0.15,
-                run_m: 0.3,
-                steps_up: 5,
-                top_length_m: 1.0,
-                steps_down: 5,
-            },
-        ],
-    }
-}
-
 #[test]
 fn pushed_down_on_stairs_it_gets_up_there_and_climbs_on() {
     // Standing on the third tread and pushed from 8 directions; walking up from the foot of
@@ -680,7 +667,7 @@ fn pushed_down_on_stairs_it_gets_up_there_and_climbs_on() {
                 dir,
                 impulse,
             );
-            case.terrain = stairs_terrain();
+            case.terrain = scenes::stairs_terrain();
             case.start = DVec2::new(0.0, start);
             case.goal_m = 9.0;
             let (run, row) = case.checked_run(30.0);
