@@ -9,7 +9,7 @@ import assert from "node:assert/strict";
 import { copyFileSync, existsSync, mkdirSync, readFileSync, rmSync } from "node:fs";
 import { dirname, join } from "node:path";
 import { fileURLToPath } from "node:url";
-import { serve, launch } from "./helpers.mjs";
+import { serve, launch, openViewer } from "./helpers.mjs";
 
 const here = dirname(fileURLToPath(import.meta.url));
 const results = join(here, "..", "test-results");
@@ -50,27 +50,17 @@ after(async () => {
   srv?.server.close();
 });
 
+/** Opens the viewer on a scenario (`openViewer`), with `rig()` (the page's rig state) and
+ * `settled()` (waits for the next file given to be taken or refused). */
 async function open(scenario) {
-  const page = await chrome.context.newPage();
-  const errors = [];
-  page.on("console", (m) => {
-    if (m.type() === "error") errors.push(`console: ${m.text()}`);
-  });
-  page.on("pageerror", (e) => errors.push(`pageerror: ${e.message}`));
-  await page.goto(`${srv.url}?scenario=${scenario}`);
-  await page.waitForFunction(() => window.footwork?.ready === true, null, { timeout: 30000 });
-  const state = () => page.evaluate(() => window.footwork.state());
-  const rig = () => page.evaluate(() => window.footwork.rig());
-  const until = (t) =>
-    page.waitForFunction((t) => window.footwork.state().time >= t, t, { timeout: 120000, polling: 100 });
-  const drawn = () => page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
-  /** Waits for the next file given to be taken or refused. */
+  const o = await openViewer(chrome, srv.url, scenario);
+  const rig = () => o.page.evaluate(() => window.footwork.rig());
   let attempts = 0;
   const settled = () => {
     attempts++;
-    return page.waitForFunction((n) => window.footwork.rig().attempts >= n, attempts, { timeout: 30000, polling: 50 });
+    return o.page.waitForFunction((n) => window.footwork.rig().attempts >= n, attempts, { timeout: 30000, polling: 50 });
   };
-  return { page, errors, state, rig, until, drawn, settled };
+  return { ...o, rig, settled };
 }
 
 /** Drops `bytes` as a file named `name` onto the page, as a user dragging it from a folder. */

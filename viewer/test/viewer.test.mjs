@@ -9,7 +9,7 @@ import assert from "node:assert/strict";
 import { mkdirSync, readFileSync } from "node:fs";
 import { dirname, join } from "node:path";
 import { fileURLToPath } from "node:url";
-import { serve, launch } from "./helpers.mjs";
+import { serve, launch, openViewer } from "./helpers.mjs";
 
 const here = dirname(fileURLToPath(import.meta.url));
 const results = join(here, "..", "test-results");
@@ -28,26 +28,12 @@ after(async () => {
   srv?.server.close();
 });
 
-/** Opens the viewer on a scenario; collects console errors and uncaught exceptions. */
+/** Opens the viewer on a scenario (`openViewer`, failed requests counted as errors), with
+ * `scene()` too. */
 async function open(scenario) {
-  const page = await chrome.context.newPage();
-  const errors = [];
-  page.on("console", (m) => {
-    if (m.type() === "error") errors.push(`console: ${m.text()}`);
-  });
-  page.on("pageerror", (e) => errors.push(`pageerror: ${e.message}`));
-  page.on("requestfailed", (r) => errors.push(`request failed: ${r.url()}`));
-  await page.goto(`${srv.url}?scenario=${scenario}`);
-  await page.waitForFunction(() => window.footwork?.ready === true, null, { timeout: 30000 });
-  const state = () => page.evaluate(() => window.footwork.state());
-  /** Waits until simulated time passes t (the page runs in real time, slower if rendering is). */
-  const until = (t) =>
-    page.waitForFunction((t) => window.footwork.state().time >= t, t, { timeout: 120000, polling: 100 });
-  const scene = () => page.evaluate(() => window.footwork.scene());
-  /** Waits until the page has drawn at least one frame since now (the app draws first in a
-   * frame: its callback was queued by the previous one). */
-  const drawn = () => page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
-  return { page, errors, state, until, scene, drawn };
+  const o = await openViewer(chrome, srv.url, scenario, { requestFailures: true });
+  const scene = () => o.page.evaluate(() => window.footwork.scene());
+  return { ...o, scene };
 }
 
 /** Asserts |a - b| <= tol componentwise. */
