@@ -157,6 +157,13 @@ fn named_defects_are_typed_errors_that_say_what_is_wrong() {
         Rig::from_gltf(b"{\"asset\": {\"version\": \"1.0\"}}"),
         &["asset.version"],
     );
+    // A member of the wrong shape is named (the document is parsed once, each member read
+    // from its text once).
+    says(
+        Rig::from_gltf(b"{\"asset\": {\"version\": \"2.0\"}, \"nodes\": 5}"),
+        &["glTF `nodes`", "expected a sequence"],
+    );
+    says(Rig::from_gltf(b"{\"nodes\": []}"), &["glTF JSON", "asset"]);
     says(
         edited(|d| d["skins"] = serde_json::json!([])),
         &["no bones"],

@@ -11,8 +11,8 @@ use std::collections::BTreeMap;
 
 use base64::Engine as _;
 use glam::DMat4;
-use serde::Deserialize;
 
+use super::gltf_json::{Buffer, DocJson};
 use super::similarity::Similarity;
 use super::RigError;
 
@@ -25,61 +25,6 @@ const MAT4_BYTES: usize = 64;
 /// A decomposed inverse bind matrix may differ from a similarity by this much (per entry,
 /// relative to its scale): f32 storage of a rotation and uniform scale.
 const SIMILARITY_TOLERANCE: f64 = 1.0e-4;
-
-#[derive(Deserialize)]
-struct Doc {
-    #[serde(default)]
-    skins: Vec<Skin>,
-    #[serde(default)]
-    accessors: Vec<Accessor>,
-    #[serde(default, rename = "bufferViews")]
-    buffer_views: Vec<BufferView>,
-    #[serde(default)]
-    buffers: Vec<Buffer>,
-}
-
-#[derive(Deserialize)]
-struct Skin {
-    joints: Vec<usize>,
-    #[serde(rename = "inverseBindMatrices")]
-    inverse_bind_matrices: Option<usize>,
-}
-
-/// A glTF accessor, as far as the rig readers use it.
-#[derive(Deserialize)]
-pub(super) struct Accessor {
-    #[serde(rename = "bufferView")]
-    pub(super) buffer_view: Option<usize>,
-    #[serde(default, rename = "byteOffset")]
-    pub(super) byte_offset: usize,
-    #[serde(rename = "componentType")]
-    pub(super) component_type: u32,
-    #[serde(default)]
-    pub(super) normalized: bool,
-    pub(super) count: usize,
-    #[serde(rename = "type")]
-    pub(super) kind: String,
-    /// Present when the accessor has sparse substitutions.
-    pub(super) sparse: Option<serde_json::Value>,
-}
-
-/// A glTF buffer view.
-#[derive(Deserialize)]
-pub(super) struct BufferView {
-    pub(super) buffer: usize,
-    #[serde(default, rename = "byteOffset")]
-    pub(super) byte_offset: usize,
-    #[serde(rename = "byteLength")]
-    pub(super) byte_length: usize,
-    #[serde(rename = "byteStride")]
-    pub(super) byte_stride: Option<usize>,
-}
-
-/// A glTF buffer (no uri: the GLB's binary chunk).
-#[derive(Deserialize)]
-pub(super) struct Buffer {
-    pub(super) uri: Option<String>,
-}
 
 pub(super) fn malformed(m: impl Into<String>) -> RigError {
     RigError::Malformed(m.into())
@@ -119,7 +64,7 @@ pub(super) fn buffer_bytes<'a>(
 
 /// The matrices of accessor `a` (FLOAT MAT4, column-major).
 fn matrices(
-    doc: &Doc,
+    doc: &DocJson,
     a: usize,
     bin: Option<&[u8]>,
     decoded: &mut BTreeMap<usize, Vec<u8>>,
@@ -212,24 +157,16 @@ fn similarity_of(m: DMat4) -> Option<Similarity> {
 /// node index -> scene transform. Matrices that are not similarities (a skin bound with
 /// shear) are left out: those joints keep their nodes' transforms.
 pub(crate) fn bind_poses(
-    json: &[u8],
+    doc: &DocJson,
     bin: Option<&[u8]>,
-    embedded_buffers: Option<&str>,
 ) -> Result<BTreeMap<usize, Similarity>, RigError> {
-    let mut doc: Doc =
-        serde_json::from_slice(json).map_err(|e| malformed(format!("glTF JSON: {e}")))?;
-    // External buffers were embedded as data URIs into this member (see `embed_external`).
-    if let Some(text) = embedded_buffers {
-        doc.buffers =
-            serde_json::from_str(text).map_err(|e| malformed(format!("glTF `buffers`: {e}")))?;
-    }
     let mut decoded = BTreeMap::new();
     let mut out = BTreeMap::new();
     for (s, skin) in doc.skins.iter().enumerate() {
         let Some(a) = skin.inverse_bind_matrices else {
             continue;
         };
-        let ms = matrices(&doc, a, bin, &mut decoded)?;
+        let ms = matrices(doc, a, bin, &mut decoded)?;
         if ms.len() < skin.joints.len() {
             return Err(malformed(format!(
                 "skins[{s}]: {} inverse bind matrices for {} joints",

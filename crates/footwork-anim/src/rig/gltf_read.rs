@@ -10,9 +10,9 @@ use std::collections::BTreeMap;
 
 use base64::Engine as _;
 use glam::{DMat4, DQuat, DVec3};
-use serde::Deserialize;
 use serde_json::value::RawValue;
 
+use super::gltf_json::{GltfJson, NodeJson};
 use super::similarity::{Similarity, MAX_TRANSLATION, SCALE_RANGE};
 use super::{Rig, RigBone, RigError, RigSource, MAX_RIG_FILE_BYTES};
 
@@ -46,45 +46,6 @@ pub struct GltfDocument {
     pub members: BTreeMap<String, String>,
     /// The GLB's binary chunk (buffer 0), without padding beyond what the file had.
     pub bin: Option<Vec<u8>>,
-}
-
-#[derive(Deserialize)]
-struct DocJson {
-    asset: AssetJson,
-    #[serde(default)]
-    nodes: Vec<NodeJson>,
-    #[serde(default)]
-    skins: Vec<SkinJson>,
-    #[serde(default)]
-    buffers: Vec<BufferJson>,
-    #[serde(default)]
-    extensions: Option<serde_json::Map<String, serde_json::Value>>,
-}
-
-#[derive(Deserialize)]
-struct AssetJson {
-    version: String,
-}
-
-#[derive(Deserialize)]
-struct NodeJson {
-    name: Option<String>,
-    #[serde(default)]
-    children: Vec<usize>,
-    translation: Option<[f64; 3]>,
-    rotation: Option<[f64; 4]>,
-    scale: Option<[f64; 3]>,
-    matrix: Option<[f64; 16]>,
-}
-
-#[derive(Deserialize)]
-struct SkinJson {
-    joints: Vec<usize>,
-}
-
-#[derive(Deserialize)]
-struct BufferJson {
-    uri: Option<String>,
 }
 
 fn malformed(m: impl Into<String>) -> RigError {
@@ -281,11 +242,11 @@ fn media_type(kind: &str, uri: &str) -> &'static str {
 /// Embeds the external files of `kind` (`buffers`, `images`) of a raw document member as
 /// data URIs, read by `resolve`; without a resolver an external file is refused.
 fn embed_external(
-    raw: &mut BTreeMap<String, Box<RawValue>>,
+    json: &mut GltfJson,
     kind: &str,
     resolve: &mut Option<&mut FileResolver<'_>>,
 ) -> Result<(), RigError> {
-    let Some(member) = raw.get(kind) else {
+    let Some(member) = json.raw.get(kind) else {
         return Ok(());
     };
     let mut list: Vec<serde_json::Value> =
@@ -334,7 +295,7 @@ fn embed_external(
     if changed {
         let text = serde_json::to_string(&list).map_err(|e| malformed(e.to_string()))?;
         let value = RawValue::from_string(text).map_err(|e| malformed(e.to_string()))?;
-        raw.insert(kind.to_string(), value);
+        json.set_member(kind, value)?;
     }
     Ok(())
 }
@@ -346,18 +307,16 @@ pub(crate) fn read_gltf(
     container: Container,
     mut resolve: Option<&mut FileResolver<'_>>,
 ) -> Result<Rig, RigError> {
-    let mut raw: BTreeMap<String, Box<RawValue>> =
-        serde_json::from_slice(json).map_err(|e| malformed(format!("glTF JSON: {e}")))?;
-    let doc: DocJson =
-        serde_json::from_slice(json).map_err(|e| malformed(format!("glTF JSON: {e}")))?;
-    if !doc.asset.version.starts_with("2.") {
+    let mut json = GltfJson::parse(json)?;
+    if !json.doc.asset.version.starts_with("2.") {
         return Err(RigError::Unsupported(format!(
             "asset.version {:?}: allowed 2.x (glTF 2.0)",
-            doc.asset.version
+            json.doc.asset.version
         )));
     }
-    embed_external(&mut raw, "buffers", &mut resolve)?;
-    embed_external(&mut raw, "images", &mut resolve)?;
+    embed_external(&mut json, "buffers", &mut resolve)?;
+    embed_external(&mut json, "images", &mut resolve)?;
+    let doc = &json.doc;
     for (i, b) in doc.buffers.iter().enumerate() {
         if b.uri.is_none() && !(i == 0 && container == Container::Glb && bin.is_some()) {
             return Err(malformed(format!(
@@ -463,7 +422,7 @@ pub(crate) fn read_gltf(
     let world_of = |i: usize| world[i].unwrap_or_default();
     // The rest: each joint's bind pose where its skin's inverse bind matrix disagrees with
     // its node (the mesh is skinned to the bind pose), else the nodes'.
-    let binds = super::bind_pose::bind_poses(json, bin, raw.get("buffers").map(|b| b.get()))?;
+    let binds = super::bind_pose::bind_poses(doc, bin)?;
     let size = 1.0
         + joints
             .iter()
@@ -514,13 +473,9 @@ pub(crate) fn read_gltf(
         .into_iter()
         .filter_map(|(name, node)| bone_index.get(&node).map(|&b| (name, b)))
         .collect();
-    let skin = super::skin_points::skin_points(
-        json,
-        bin,
-        raw.get("buffers").map(|b| b.get()),
-        &bone_index,
-    )?;
-    let members = raw
+    let skin = super::skin_points::skin_points(doc, bin, &bone_index)?;
+    let members = json
+        .raw
         .into_iter()
         .map(|(k, v)| (k, v.get().to_string()))
         .collect();

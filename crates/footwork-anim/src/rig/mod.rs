@@ -47,6 +47,7 @@ mod bind_pose;
 mod bone_map;
 mod bvh_read;
 mod error;
+mod gltf_json;
 mod gltf_read;
 mod measure;
 mod retarget;

@@ -11,9 +11,9 @@
 use std::collections::BTreeMap;
 
 use glam::DVec3;
-use serde::Deserialize;
 
-use super::bind_pose::{buffer_bytes, malformed, Accessor, Buffer, BufferView};
+use super::bind_pose::{buffer_bytes, malformed};
+use super::gltf_json::DocJson;
 use super::RigError;
 
 /// glTF component types.
@@ -30,51 +30,12 @@ pub struct SkinPoint {
     pub bone: usize,
 }
 
-#[derive(Deserialize)]
-struct Doc {
-    #[serde(default)]
-    nodes: Vec<Node>,
-    #[serde(default)]
-    meshes: Vec<Mesh>,
-    #[serde(default)]
-    skins: Vec<Skin>,
-    #[serde(default)]
-    accessors: Vec<Accessor>,
-    #[serde(default, rename = "bufferViews")]
-    buffer_views: Vec<BufferView>,
-    #[serde(default)]
-    buffers: Vec<Buffer>,
-}
-
-#[derive(Deserialize)]
-struct Node {
-    mesh: Option<usize>,
-    skin: Option<usize>,
-}
-
-#[derive(Deserialize)]
-struct Mesh {
-    #[serde(default)]
-    primitives: Vec<Primitive>,
-}
-
-#[derive(Deserialize)]
-struct Primitive {
-    #[serde(default)]
-    attributes: BTreeMap<String, usize>,
-}
-
-#[derive(Deserialize)]
-struct Skin {
-    joints: Vec<usize>,
-}
-
 /// The rows of accessor `a` (`width` components each, as f64; normalized integers in
 /// [0, 1]), or `None` for a sparse accessor, one without a buffer view, or one of another
 /// type or component type than FLOAT, UNSIGNED_SHORT or UNSIGNED_BYTE. Every offset is
 /// checked against the buffer before anything is allocated.
 fn rows(
-    doc: &Doc,
+    doc: &DocJson,
     a: usize,
     width: usize,
     bin: Option<&[u8]>,
@@ -171,17 +132,10 @@ fn rows(
 /// Every skinned primitive's vertices with their heaviest bone (`bone_of`: glTF node -> rig
 /// bone). Vertices whose weights are all zero or not finite are left out.
 pub(crate) fn skin_points(
-    json: &[u8],
+    doc: &DocJson,
     bin: Option<&[u8]>,
-    embedded_buffers: Option<&str>,
     bone_of: &BTreeMap<usize, usize>,
 ) -> Result<Vec<SkinPoint>, RigError> {
-    let mut doc: Doc =
-        serde_json::from_slice(json).map_err(|e| malformed(format!("glTF JSON: {e}")))?;
-    if let Some(text) = embedded_buffers {
-        doc.buffers =
-            serde_json::from_str(text).map_err(|e| malformed(format!("glTF `buffers`: {e}")))?;
-    }
     let mut decoded = BTreeMap::new();
     let mut out = Vec::new();
     for (n, node) in doc.nodes.iter().enumerate() {
@@ -203,9 +157,9 @@ pub(crate) fn skin_points(
                 continue;
             };
             let (Some(pos), Some(joints), Some(weights)) = (
-                rows(&doc, pa, 3, bin, &mut decoded)?,
-                rows(&doc, ja, 4, bin, &mut decoded)?,
-                rows(&doc, wa, 4, bin, &mut decoded)?,
+                rows(doc, pa, 3, bin, &mut decoded)?,
+                rows(doc, ja, 4, bin, &mut decoded)?,
+                rows(doc, wa, 4, bin, &mut decoded)?,
             ) else {
                 continue;
             };
