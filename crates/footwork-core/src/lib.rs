@@ -52,9 +52,10 @@ pub mod world;
 pub use body::RigidBody;
 pub use bridge::{Bridge, BridgeParams, Plank};
 pub use character::{
-    Character, CharacterInit, CharacterState, Command, Controller, FallKind, FallMotion, Foot,
-    FootContact, FootstepEvent, FootstepKind, Gait, GaitPhase, GaitState, GetUpStage, GyroLag,
-    LyingPose, RunCycle, RunExtension, RunPhase, Side, SupportBody, SwingClearance, WalkSupport,
+    Character, CharacterInit, CharacterState, Command, CommandLimit, Controller, FallKind,
+    FallMotion, Foot, FootContact, FootstepEvent, FootstepKind, Gait, GaitPhase, GaitState,
+    GetUpStage, GovernedCommand, GyroLag, LyingPose, RunCycle, RunExtension, RunPhase, Side,
+    SupportBody, SwingClearance, WalkSupport,
 };
 pub use digest::world_digest;
 pub use disturb::{DragBox, Pull, Push, RandomPushes, Rope};

@@ -148,11 +148,16 @@ fn run(case: &Case, leg: LegModel) -> Result<Option<(f64, String)>, String> {
         .map_err(|e| e.to_string())?;
     let mut next = 0;
     let mut current = String::from("none");
+    let mut previous = String::from("none");
+    let mut since = 0.0;
+    let mut fastest = 0.0f64;
     let steps = (DURATION_S / w.dt_s()).round() as u64;
     for _ in 0..steps {
         while next < case.commands.len() && case.commands[next].0 <= w.time_s() + 1e-9 {
             let c = case.commands[next].1.clone();
-            current = describe(&c);
+            previous = std::mem::replace(&mut current, describe(&c));
+            since = w.time_s();
+            fastest = 0.0;
             w.set_command(id, c).map_err(|e| e.to_string())?;
             next += 1;
         }
@@ -161,8 +166,18 @@ fn run(case: &Case, leg: LegModel) -> Result<Option<(f64, String)>, String> {
         if !(s.body.pos.is_finite() && s.body.vel.is_finite()) {
             return Err(format!("seed {}: non-finite body", case.seed));
         }
+        let hv = DVec3::new(s.body.vel.x, 0.0, s.body.vel.z).length();
+        fastest = fastest.max(hv);
         if let Some(t) = s.fall_time_s {
-            return Ok(Some((t, current)));
+            return Ok(Some((
+                t,
+                format!(
+                    "{current} ({:.2} s after it; before it {previous}); speed {hv:.2} m/s, \
+                     fastest since the command {fastest:.2}, gait {:?}",
+                    t - since,
+                    s.gait
+                ),
+            )));
         }
     }
     Ok(None)

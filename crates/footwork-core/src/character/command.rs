@@ -1,6 +1,7 @@
 //! Stage 2, the command: what the character is asked to do becomes this step's desired
-//! horizontal velocity and heading (turn-rate limited, with the integral action that makes
-//! the mean speed converge to the command).
+//! horizontal velocity and heading (turn-rate limited, made feasible by the command governor
+//! of command_governor.rs, with the integral action that makes the mean speed converge to
+//! the command).
 
 use glam::DVec3;
 
@@ -56,7 +57,10 @@ impl Character {
     #[inline]
     pub(super) fn command(&mut self, ctx: &StepContext) -> (Desired, f64) {
         let (v_cmd, speed_cmd, heading_target) = self.desired_motion();
-        let (v_cmd, heading_target) = self.limit_turn_rate(ctx, v_cmd, speed_cmd, heading_target);
+        let max_turn_rps = self.governed_turn_rate_rps(ctx);
+        let (v_cmd, heading_target) =
+            self.limit_turn_rate(ctx, v_cmd, speed_cmd, heading_target, max_turn_rps);
+        let v_cmd = self.govern_speed(ctx, v_cmd);
         self.state.desired_velocity_mps = v_cmd.vel;
         let v_cmd = self.speed_with_integral_action(ctx, v_cmd);
         (v_cmd, heading_target)
@@ -154,17 +158,19 @@ impl Character {
         }
     }
 
-    /// Turns the steering heading toward the commanded one at most at the turn rate, and
-    /// points the commanded velocity along it: a path's corner becomes an arc of steps.
+    /// Turns the steering heading toward the commanded one at most at `max_turn_rps`
+    /// (rad/s), and points the commanded velocity along it: a path's corner becomes an arc
+    /// of steps.
     fn limit_turn_rate(
         &mut self,
         ctx: &StepContext,
         v_cmd: DVec3,
         speed: f64,
         heading_target: f64,
+        max_turn_rps: f64,
     ) -> (Desired, f64) {
         let current = self.state.heading_rad;
-        let max_turn = self.params.turn_rate_rps * ctx.dt_s;
+        let max_turn = max_turn_rps * ctx.dt_s;
         let turn = wrap_angle(heading_target - current).clamp(-max_turn, max_turn);
         let heading = wrap_angle(current + turn);
         let dir = self.remember_heading(heading).dir_xz;
@@ -188,25 +194,15 @@ impl Character {
         (desired, heading)
     }
 
-    /// The commanded velocity corrected by the integral of the speed error along it, so the
+    /// The governed velocity corrected by the integral of the speed error along it, so the
     /// mean speed converges to the command whatever the losses of the gait (gain 0.5 /s,
     /// correction bounded to 0.3 m/s). Reset when the command stops.
     fn speed_with_integral_action(&mut self, ctx: &StepContext, v_cmd: Desired) -> Desired {
         let gain_per_s = SPEED_INTEGRAL_GAIN_PER_S;
         const MAX_CORRECTION_MPS: f64 = 0.3;
         let s = &mut self.state;
-        // On and near stairs, at most one tread per swing: the gait cannot climb faster than
-        // it finds treads (a faster command made it outrun its feet and fall).
-        let com = s.body.pos;
-        let stairs_limit = match ctx.surface.level_ground_m {
-            Some(_) => f64::INFINITY,
-            None => ctx
-                .surface
-                .terrain
-                .stairs_run_near(com.x, com.z, STAIRS_SLOW_DOWN_MARGIN_M)
-                .map_or(f64::INFINITY, |run| run / self.params.swing_duration_s),
-        };
-        let speed = v_cmd.speed.min(s.speed_limit_mps).min(stairs_limit);
+        // The governor has capped the speed at the terrain's limits.
+        let speed = v_cmd.speed;
         // A running flight keeps the integral; a drop's flight clears it.
         if !Gait::is_moving(speed) || (s.phase == GaitPhase::Flight && !s.controller.is_running()) {
             s.speed_error_integral_m = 0.0;

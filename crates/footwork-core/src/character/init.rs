@@ -9,7 +9,8 @@ use super::fall::FallMotion;
 use super::model::CharacterModel;
 use super::shared::hip_world;
 use super::state::{
-    CharacterInit, CharacterState, Foot, FootContact, Gait, GaitPhase, RunCycle, Side, SupportBody,
+    CharacterInit, CharacterState, Foot, FootContact, Gait, GaitPhase, GovernedCommand, RunCycle,
+    Side, SupportBody,
 };
 use super::Character;
 use crate::body::{quat_from_heading, RigidBody};
@@ -107,6 +108,11 @@ impl Character {
             desired_velocity_mps: DVec3::ZERO,
             speed_error_integral_m: 0.0,
             speed_limit_mps: params.max_speed_mps,
+            governed: GovernedCommand {
+                speed_mps: 0.0,
+                speed_limit_mps: params.max_speed_mps,
+                limited_by: None,
+            },
             gyro_lag: None,
             double_support_left_s: 0.0,
             push_off_left_n_s: 0.0,

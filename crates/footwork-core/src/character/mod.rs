@@ -51,6 +51,7 @@
 
 mod cache;
 mod command;
+mod command_governor;
 mod context;
 mod controller;
 mod fall;
@@ -81,8 +82,9 @@ pub use fall::{
     FallKind, FallMotion, FallSegment, GetUpStage, LyingPose, BODY_POINTS, BODY_POINT_RADII,
 };
 pub use state::{
-    CharacterInit, CharacterState, Foot, FootContact, FootstepEvent, FootstepKind, Gait, GaitPhase,
-    GyroLag, RunCycle, RunExtension, Side, SupportBody, SwingClearance,
+    CharacterInit, CharacterState, CommandLimit, Foot, FootContact, FootstepEvent, FootstepKind,
+    Gait, GaitPhase, GovernedCommand, GyroLag, RunCycle, RunExtension, Side, SupportBody,
+    SwingClearance,
 };
 
 use cache::StepCache;

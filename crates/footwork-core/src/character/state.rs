@@ -340,6 +340,9 @@ pub struct CharacterState {
     pub speed_error_integral_m: f64,
     /// Speed the terrain allows with the footholds it leaves, m/s.
     pub speed_limit_mps: f64,
+    /// What the command governor (`character/command_governor.rs`) made of the command this
+    /// step: the speed it asked the gait for, its limit and why it is below the command.
+    pub governed: GovernedCommand,
     /// Time left in the double support that starts a walking step, s (0 outside it).
     pub double_support_left_s: f64,
     /// Push-off impulse still to be delivered along the trailing leg in this double
@@ -355,6 +358,53 @@ pub struct CharacterState {
     /// The fall, the lying and the get-up under way (`character/fall/`; its default
     /// before a first fall).
     pub fall: FallMotion,
+}
+
+/// What the command governor made of the command in one step: plain data a host reads to
+/// show that (and why) the character goes slower than asked.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct GovernedCommand {
+    /// The speed the gait was asked for along the heading, m/s (before the speed's integral
+    /// action): the command's, or less when limited. The next step's governed speed changes
+    /// from it at most by the acceleration bounds.
+    pub speed_mps: f64,
+    /// The fastest speed the governor allows now, m/s: the least of the leg's top speed,
+    /// the footholds' and the stairs'.
+    pub speed_limit_mps: f64,
+    /// Why the governed speed is below the commanded one (`None`: it is the command's).
+    pub limited_by: Option<CommandLimit>,
+}
+
+/// Why the command governor asks for less speed than the command.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum CommandLimit {
+    /// The leg's top speed, `CharacterParams::max_speed_mps`.
+    LegSpeed,
+    /// The footholds the terrain ahead leaves (`CharacterState::speed_limit_mps`).
+    Footholds,
+    /// One stair tread per swing, on and near stairs.
+    Stairs,
+    /// The heading still has to turn toward the command (a reversal slows first).
+    Turn,
+    /// The speed rises toward the command at the bounded acceleration.
+    Acceleration,
+    /// The speed falls toward the command at the bounded deceleration.
+    Deceleration,
+}
+
+impl CommandLimit {
+    /// The lower-case name hosts print: `leg_speed`, `footholds`, `stairs`, `turn`,
+    /// `acceleration`, `deceleration`.
+    pub fn name(self) -> &'static str {
+        match self {
+            CommandLimit::LegSpeed => "leg_speed",
+            CommandLimit::Footholds => "footholds",
+            CommandLimit::Stairs => "stairs",
+            CommandLimit::Turn => "turn",
+            CommandLimit::Acceleration => "acceleration",
+            CommandLimit::Deceleration => "deceleration",
+        }
+    }
 }
 
 /// The running gait's cycle (`character/running.rs`): which part of the stance-flight

@@ -14,7 +14,9 @@ use glam::{DQuat, DVec3};
 use super::{GetUpStage, LyingPose};
 use crate::body::{quat_from_heading, quat_from_rotation_vector};
 use crate::character::controller::Transition;
-use crate::character::state::{Foot, FootContact, Gait, GaitPhase, Side, SupportBody};
+use crate::character::state::{
+    Foot, FootContact, Gait, GaitPhase, GovernedCommand, Side, SupportBody,
+};
 use crate::character::{Character, StepContext};
 
 /// A key pose in the lying place's frame, in leg rest lengths: `[u, up]` for the pelvis
@@ -469,6 +471,11 @@ impl Character {
         s.desired_velocity_mps = DVec3::ZERO;
         s.speed_error_integral_m = 0.0;
         s.speed_limit_mps = self.params.max_speed_mps;
+        s.governed = GovernedCommand {
+            speed_mps: 0.0,
+            speed_limit_mps: self.params.max_speed_mps,
+            limited_by: None,
+        };
         s.double_support_left_s = 0.0;
         s.push_off_left_n_s = 0.0;
         s.gyro_lag = None;

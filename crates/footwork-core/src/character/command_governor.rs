@@ -1,0 +1,161 @@
+//! Stage 2's governor: the commanded velocity becomes a feasible desired velocity.
+//!
+//! A user may ask for any velocity at any time (3.5 m/s backwards, a stop from a run); the
+//! gait can only change its speed over a few steps. The governor sits between the command
+//! and the gait and shapes the commanded speed by named rules, each a threshold in units
+//! that hold at any body size (accelerations as fractions of `g`, speeds as Froude numbers
+//! of the leg; by dynamic similarity a step lasts a fixed multiple of `sqrt(l / g)`, so a
+//! bound in `g` is a bound per step in `sqrt(g l)`):
+//!
+//! - the leg's top speed (`CharacterParams::max_speed_mps`), the speed the footholds leave
+//!   on the terrain ahead (`CharacterState::speed_limit_mps`) and, on and near stairs, one
+//!   tread per swing (reached before the stairs by the braking distance of the deceleration
+//!   bound);
+//! - a turn slows the gait in proportion to how far the heading still has to turn, and the
+//!   heading turns at most at [`MAX_TURN_ACCELERATION_G`] `g / v`: at a run's speed a
+//!   reversal is a slow-down, then a turn;
+//! - above a walking speed that stops and starts at once, [`FREE_CHANGE_FROUDE`], the speed
+//!   rises at most at [`MAX_ACCELERATION_G`] `g` and falls at most at
+//!   [`MAX_DECELERATION_G`] `g`: a stop from a run decelerates through the run-walk
+//!   transition to a walking stop.
+//!
+//! What the governor asked for this step, and why it is below the command, is
+//! [`GovernedCommand`] in the state, for a host to read.
+
+use glam::DVec3;
+
+use super::command::{Command, STAIRS_SLOW_DOWN_MARGIN_M};
+use super::shared::{horizontal, Desired};
+use super::state::{CommandLimit, GovernedCommand};
+use super::{Character, StepContext};
+
+/// Froude number `v^2 / (g l)` of the fastest governed speed that the gait may reach from
+/// rest, or leave for any lower one, within a step: the walking speeds from which a start
+/// reaches the command in three steps and a stop stands in two (1.33 m/s for a 1 m leg).
+pub const FREE_CHANGE_FROUDE: f64 = 0.18;
+
+/// Largest rate at which the governed speed rises above the free-change speed, in `g`
+/// (0.98 m/s^2: from 1.33 to 3 m/s in 1.7 s, about four running steps, for a 1 m leg).
+pub const MAX_ACCELERATION_G: f64 = 0.1;
+
+/// Largest rate at which the governed speed falls above the free-change speed, in `g`
+/// (1.47 m/s^2: from 3 to 1.33 m/s in 1.1 s, two or three steps, for a 1 m leg).
+pub const MAX_DECELERATION_G: f64 = 0.15;
+
+/// Largest centripetal acceleration of a turn, in `g`: the heading turns at most at this
+/// times `g` over the governed speed (and never faster than `CharacterParams::turn_rate_rps`).
+pub const MAX_TURN_ACCELERATION_G: f64 = 0.1;
+
+impl Character {
+    /// The heading's largest turn rate at the speed the governor asked for last step, rad/s.
+    #[inline]
+    pub(super) fn governed_turn_rate_rps(&self, ctx: &StepContext) -> f64 {
+        let v = self.state.governed.speed_mps;
+        let rate = self.params.turn_rate_rps;
+        if v * rate > MAX_TURN_ACCELERATION_G * ctx.g {
+            MAX_TURN_ACCELERATION_G * ctx.g / v
+        } else {
+            rate
+        }
+    }
+
+    /// The governed desired velocity: `turned` (the command along the turn-rate limited
+    /// heading, slowed for the turn still to make) capped by the speed limits and changed
+    /// from last step's governed speed at most by the acceleration bounds. Records what it
+    /// asked for, the limit and its reason in `CharacterState::governed`.
+    pub(super) fn govern_speed(&mut self, ctx: &StepContext, turned: Desired) -> Desired {
+        let commanded = self.commanded_speed_mps();
+        let leg_limit = self.params.max_speed_mps;
+        let start = self.state.governed.speed_mps;
+        let stairs_limit = self.stairs_speed_limit_mps(ctx, start);
+        let footholds_limit = self.state.speed_limit_mps;
+        let mut limit = leg_limit;
+        let mut reason = CommandLimit::LegSpeed;
+        if footholds_limit < limit {
+            limit = footholds_limit;
+            reason = CommandLimit::Footholds;
+        }
+        if stairs_limit < limit {
+            limit = stairs_limit;
+            reason = CommandLimit::Stairs;
+        }
+        let mut target = turned.speed;
+        let mut limited_by =
+            (target + SPEED_TOLERANCE_MPS < commanded.min(leg_limit)).then_some(CommandLimit::Turn);
+        if target > limit {
+            target = limit;
+            limited_by = Some(reason);
+        } else if commanded > limit + SPEED_TOLERANCE_MPS && limited_by.is_none() {
+            limited_by = Some(reason);
+        }
+        let free = libm::sqrt(FREE_CHANGE_FROUDE * ctx.g * self.params.leg_rest_length_m);
+        let speed = if target > start {
+            let reach = (start + MAX_ACCELERATION_G * ctx.g * ctx.dt_s).max(free);
+            if target > reach {
+                limited_by = Some(CommandLimit::Acceleration);
+                reach
+            } else {
+                target
+            }
+        } else {
+            let reach = (start - MAX_DECELERATION_G * ctx.g * ctx.dt_s).min(free);
+            if target < reach {
+                limited_by = Some(CommandLimit::Deceleration);
+                reach
+            } else {
+                target
+            }
+        };
+        self.state.governed = GovernedCommand {
+            speed_mps: speed,
+            speed_limit_mps: limit,
+            limited_by,
+        };
+        if speed == turned.speed {
+            return turned;
+        }
+        // Moving on along the heading while slowing down: the direction is the heading's.
+        let dir = if turned.dir == DVec3::ZERO {
+            let d = self.cache.heading.dir_xz;
+            DVec3::new(d.x, 0.0, d.y)
+        } else {
+            turned.dir
+        };
+        Desired {
+            vel: dir * speed,
+            speed,
+            dir,
+        }
+    }
+
+    /// The speed the command asks for before any limit, m/s.
+    fn commanded_speed_mps(&self) -> f64 {
+        match &self.command {
+            Command::Stand | Command::Face { .. } => 0.0,
+            Command::Velocity { velocity_mps } => horizontal(*velocity_mps).length(),
+            Command::Path { speed_mps, .. } if !self.state.goal_reached => *speed_mps,
+            Command::Path { .. } => 0.0,
+        }
+    }
+
+    /// On and near stairs, one tread per swing, m/s (infinite elsewhere): the gait cannot
+    /// climb faster than it finds treads (a faster command made it outrun its feet and
+    /// fall). "Near" reaches further by the distance a body at `speed_mps` needs to slow to
+    /// the free-change speed at the deceleration bound.
+    fn stairs_speed_limit_mps(&self, ctx: &StepContext, speed_mps: f64) -> f64 {
+        if ctx.surface.level_ground_m.is_some() {
+            return f64::INFINITY;
+        }
+        let free_sq = FREE_CHANGE_FROUDE * ctx.g * self.params.leg_rest_length_m;
+        let braking_m =
+            (speed_mps * speed_mps - free_sq).max(0.0) / (2.0 * MAX_DECELERATION_G * ctx.g);
+        let com = self.state.body.pos;
+        ctx.surface
+            .terrain
+            .stairs_run_near(com.x, com.z, STAIRS_SLOW_DOWN_MARGIN_M + braking_m)
+            .map_or(f64::INFINITY, |run| run / self.params.swing_duration_s)
+    }
+}
+
+/// A governed speed within this of the command (m/s) counts as the command's.
+const SPEED_TOLERANCE_MPS: f64 = 1e-9;
