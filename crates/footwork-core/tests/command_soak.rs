@@ -134,6 +134,11 @@ impl Case {
 
 /// What one case did: `None` if it stood to the end, else (fall time, the command then).
 fn run(case: &Case, leg: LegModel) -> Result<Option<(f64, String)>, String> {
+    run_traced(case, leg, false)
+}
+
+/// [`run`], printing the state every 50 ms when `trace` is set.
+fn run_traced(case: &Case, leg: LegModel, trace: bool) -> Result<Option<(f64, String)>, String> {
     let mut w = World::new(WorldParams {
         terrain: case.ground.terrain(),
         ..Default::default()
@@ -167,6 +172,25 @@ fn run(case: &Case, leg: LegModel) -> Result<Option<(f64, String)>, String> {
             return Err(format!("seed {}: non-finite body", case.seed));
         }
         let hv = DVec3::new(s.body.vel.x, 0.0, s.body.vel.z).length();
+        if trace && (w.time_s() * 100.0).round() as u64 % 5 == 0 {
+            let g = &s.governed;
+            println!(
+                "{:6.2} {:32} v ({:5.2}, {:5.2}) |v| {hv:4.2} gov {:4.2} lim {:4.2} {:?} \
+                 des ({:5.2}, {:5.2}) y {:4.2} {:?} {:?}",
+                w.time_s(),
+                current,
+                s.body.vel.x,
+                s.body.vel.z,
+                g.speed_mps,
+                g.speed_limit_mps,
+                g.limited_by,
+                s.desired_velocity_mps.x,
+                s.desired_velocity_mps.z,
+                s.body.pos.y - s.feet[0].pos_world.y.min(s.feet[1].pos_world.y),
+                s.gait,
+                s.phase
+            );
+        }
         fastest = fastest.max(hv);
         if let Some(t) = s.fall_time_s {
             return Ok(Some((
@@ -181,6 +205,31 @@ fn run(case: &Case, leg: LegModel) -> Result<Option<(f64, String)>, String> {
         }
     }
     Ok(None)
+}
+
+/// `FOOTWORK_COMMAND_SOAK_TRACE=SEED` (impulse legs) or `SEED:spring` prints one case's
+/// state every 50 ms: what a fall's trajectory looks like.
+#[test]
+fn trace_one_case() {
+    let Ok(spec) = std::env::var("FOOTWORK_COMMAND_SOAK_TRACE") else {
+        return;
+    };
+    let (seed, leg_name) = spec.split_once(':').unwrap_or((&spec, "impulse"));
+    let case = Case::from_seed(
+        seed.parse()
+            .expect("FOOTWORK_COMMAND_SOAK_TRACE=SEED[:LEGS]"),
+    );
+    let leg = LEG_MODELS
+        .iter()
+        .find(|(n, _)| *n == leg_name)
+        .expect("legs: impulse or spring")
+        .1;
+    println!(
+        "seed {seed}: {} leg {:.2} m",
+        case.ground.name(),
+        case.leg_m
+    );
+    println!("{:?}", run_traced(&case, leg, true));
 }
 
 #[test]

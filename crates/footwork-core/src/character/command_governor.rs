@@ -98,8 +98,9 @@ impl Character {
                 target
             }
         } else {
-            let reach = (start - MAX_DECELERATION_G * ctx.g * ctx.dt_s).min(free);
-            if target < reach {
+            // Down to the free-change speed at the bound; from there to any lower speed.
+            let reach = start - MAX_DECELERATION_G * ctx.g * ctx.dt_s;
+            if target < reach && reach > free {
                 limited_by = Some(CommandLimit::Deceleration);
                 reach
             } else {
