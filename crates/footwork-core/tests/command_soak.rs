@@ -197,9 +197,14 @@ fn run_traced(case: &Case, leg: LegModel, trace: bool) -> Result<Option<(f64, St
                 t,
                 format!(
                     "{current} ({:.2} s after it; before it {previous}); speed {hv:.2} m/s, \
-                     fastest since the command {fastest:.2}, gait {:?}",
+                     fastest since the command {fastest:.2}, gait {:?}, at ({:.2}, {:.2}) \
+                     moving ({:.2}, {:.2})",
                     t - since,
-                    s.gait
+                    s.gait,
+                    s.body.pos.x,
+                    s.body.pos.z,
+                    s.body.vel.x,
+                    s.body.vel.z,
                 ),
             )));
         }

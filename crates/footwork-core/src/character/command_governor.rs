@@ -98,9 +98,12 @@ impl Character {
                 target
             }
         } else {
-            // Down to the free-change speed at the bound; from there to any lower speed.
+            // Down to the free-change speed at the bound; from there to any lower speed once
+            // the body, too, is no faster (a body that lags the governed speed down stops
+            // from its own speed, not from the governed one).
+            let body_speed = horizontal(self.state.body.vel).length();
             let reach = start - MAX_DECELERATION_G * ctx.g * ctx.dt_s;
-            if target < reach && reach > free {
+            if target < reach && (reach > free || body_speed > free) {
                 limited_by = Some(CommandLimit::Deceleration);
                 reach
             } else {
