@@ -409,14 +409,23 @@ impl Terrain {
     /// (x, z); `None` away from every staircase (and at once on flat ground).
     #[inline]
     pub fn stairs_run_near(&self, x: f64, z: f64, margin_m: f64) -> Option<f64> {
+        self.stairs_near(x, z, margin_m).map(|(run_m, _)| run_m)
+    }
+
+    /// [`Self::stairs_run_near`] with that staircase's climbing direction (x, z), unit.
+    #[inline]
+    pub fn stairs_near(&self, x: f64, z: f64, margin_m: f64) -> Option<(f64, DVec2)> {
         if self.flat_height().is_some() {
             return None;
         }
         let p = DVec2::new(x, z);
-        let mut shallowest: Option<f64> = None;
+        let mut shallowest: Option<(f64, DVec2)> = None;
         for flight in self.pieces.iter().filter_map(|piece| piece.stair_flight(p)) {
-            if flight.along_m >= -margin_m && flight.along_m <= flight.down_end_m + margin_m {
-                shallowest = Some(shallowest.map_or(flight.run_m, |r| r.min(flight.run_m)));
+            if flight.along_m >= -margin_m
+                && flight.along_m <= flight.down_end_m + margin_m
+                && shallowest.map_or(true, |(r, _)| flight.run_m < r)
+            {
+                shallowest = Some((flight.run_m, flight.dir));
             }
         }
         shallowest

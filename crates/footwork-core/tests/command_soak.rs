@@ -198,13 +198,15 @@ fn run_traced(case: &Case, leg: LegModel, trace: bool) -> Result<Option<(f64, St
                 format!(
                     "{current} ({:.2} s after it; before it {previous}); speed {hv:.2} m/s, \
                      fastest since the command {fastest:.2}, gait {:?}, at ({:.2}, {:.2}) \
-                     moving ({:.2}, {:.2})",
+                     moving ({:.2}, {:.2}), asked ({:.2}, {:.2})",
                     t - since,
                     s.gait,
                     s.body.pos.x,
                     s.body.pos.z,
                     s.body.vel.x,
                     s.body.vel.z,
+                    s.desired_velocity_mps.x,
+                    s.desired_velocity_mps.z,
                 ),
             )));
         }

@@ -67,7 +67,7 @@ impl Character {
         let commanded = self.commanded_speed_mps();
         let leg_limit = self.params.max_speed_mps;
         let start = self.state.governed.speed_mps;
-        let stairs_limit = self.stairs_speed_limit_mps(ctx, start);
+        let stairs_limit = self.stairs_speed_limit_mps(ctx, start, turned.dir);
         let footholds_limit = self.state.speed_limit_mps;
         let mut limit = leg_limit;
         let mut reason = CommandLimit::LegSpeed;
@@ -103,7 +103,7 @@ impl Character {
             // from its own speed, not from the governed one).
             let body_speed = horizontal(self.state.body.vel).length();
             let reach = start - MAX_DECELERATION_G * ctx.g * ctx.dt_s;
-            if target < reach && (reach > free || body_speed > free) {
+            if target < reach && (reach > free || body_speed > STRIDE_SPEED_SWING * free) {
                 limited_by = Some(CommandLimit::Deceleration);
                 reach
             } else {
@@ -146,7 +146,7 @@ impl Character {
     /// climb faster than it finds treads (a faster command made it outrun its feet and
     /// fall). "Near" reaches further by the distance a body at `speed_mps` needs to slow to
     /// the free-change speed at the deceleration bound.
-    fn stairs_speed_limit_mps(&self, ctx: &StepContext, speed_mps: f64) -> f64 {
+    fn stairs_speed_limit_mps(&self, ctx: &StepContext, speed_mps: f64, dir: DVec3) -> f64 {
         if ctx.surface.level_ground_m.is_some() {
             return f64::INFINITY;
         }
@@ -156,10 +156,21 @@ impl Character {
         let com = self.state.body.pos;
         ctx.surface
             .terrain
-            .stairs_run_near(com.x, com.z, STAIRS_SLOW_DOWN_MARGIN_M + braking_m)
-            .map_or(f64::INFINITY, |run| run / self.params.swing_duration_s)
+            .stairs_near(com.x, com.z, STAIRS_SLOW_DOWN_MARGIN_M + braking_m)
+            .map_or(f64::INFINITY, |(run, climb)| {
+                let along = (dir.x * climb.x + dir.z * climb.y).abs();
+                along.max(STAIRS_ACROSS_SPEED_FRACTION) * run / self.params.swing_duration_s
+            })
     }
 }
 
 /// A governed speed within this of the command (m/s) counts as the command's.
 const SPEED_TOLERANCE_MPS: f64 = 1e-9;
+
+/// On stairs, the speed limit's fraction left for walking along the treads.
+pub const STAIRS_ACROSS_SPEED_FRACTION: f64 = 0.3;
+
+/// How much faster than its mean speed a walking body moves at the fastest instant of its
+/// stride (the pendulum's vault): a body no faster than this times the free-change speed is
+/// walking at it.
+const STRIDE_SPEED_SWING: f64 = 1.2;
