@@ -57,6 +57,7 @@ impl Character {
     #[inline]
     pub(super) fn command(&mut self, ctx: &StepContext) -> (Desired, f64) {
         let (v_cmd, speed_cmd, heading_target) = self.desired_motion();
+        let heading_target = self.stairs_heading(ctx, speed_cmd, heading_target);
         let max_turn_rps = self.governed_turn_rate_rps(ctx);
         let (v_cmd, heading_target) =
             self.limit_turn_rate(ctx, v_cmd, speed_cmd, heading_target, max_turn_rps);

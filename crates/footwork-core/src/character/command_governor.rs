@@ -25,7 +25,8 @@
 use glam::DVec3;
 
 use super::command::{Command, STAIRS_SLOW_DOWN_MARGIN_M};
-use super::shared::{horizontal, Desired};
+use super::shared::{horizontal, wrap_angle, Desired};
+use super::state::Gait;
 use super::state::{CommandLimit, GovernedCommand};
 use super::{Character, StepContext};
 
@@ -132,6 +133,42 @@ impl Character {
         }
     }
 
+    /// On a staircase, the heading (rad) the gait steers to for a command at `speed_mps`
+    /// toward `heading_rad`: up or down the stairs, whichever is nearer, when the command
+    /// is more than [`STAIRS_MAX_ANGLE_RAD`] off the stairs' line (walking along a tread,
+    /// the feet on treads of different heights, the body slid down the flight and fell).
+    pub(super) fn stairs_heading(
+        &self,
+        ctx: &StepContext,
+        speed_mps: f64,
+        heading_rad: f64,
+    ) -> f64 {
+        if !Gait::is_moving(speed_mps) || ctx.surface.level_ground_m.is_some() {
+            return heading_rad;
+        }
+        let com = self.state.body.pos;
+        let Some((_, climb)) =
+            ctx.surface
+                .terrain
+                .stairs_near(com.x, com.z, STAIRS_HEADING_MARGIN_M)
+        else {
+            return heading_rad;
+        };
+        let up = libm::atan2(climb.x, climb.y);
+        let off_up = wrap_angle(heading_rad - up);
+        let axis = if off_up.abs() <= core::f64::consts::FRAC_PI_2 {
+            up
+        } else {
+            wrap_angle(up + core::f64::consts::PI)
+        };
+        let off = wrap_angle(heading_rad - axis);
+        if off.abs() > STAIRS_MAX_ANGLE_RAD {
+            wrap_angle(axis + off.signum() * STAIRS_MAX_ANGLE_RAD)
+        } else {
+            heading_rad
+        }
+    }
+
     /// The speed the command asks for before any limit, m/s.
     fn commanded_speed_mps(&self) -> f64 {
         match &self.command {
@@ -174,3 +211,9 @@ pub const STAIRS_ACROSS_SPEED_FRACTION: f64 = 0.3;
 /// stride (the pendulum's vault): a body no faster than this times the free-change speed is
 /// walking at it.
 const STRIDE_SPEED_SWING: f64 = 1.2;
+
+/// On a staircase the heading keeps within this of the stairs' line, rad.
+pub const STAIRS_MAX_ANGLE_RAD: f64 = 0.25;
+
+/// How far before and after a staircase's flight its heading rule holds, m.
+const STAIRS_HEADING_MARGIN_M: f64 = 0.3;
