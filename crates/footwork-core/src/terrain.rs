@@ -423,7 +423,7 @@ impl Terrain {
         for flight in self.pieces.iter().filter_map(|piece| piece.stair_flight(p)) {
             if flight.along_m >= -margin_m
                 && flight.along_m <= flight.down_end_m + margin_m
-                && shallowest.map_or(true, |(r, _)| flight.run_m < r)
+                && shallowest.is_none_or(|(r, _)| flight.run_m < r)
             {
                 shallowest = Some((flight.run_m, flight.dir));
             }
