@@ -172,7 +172,7 @@ fn run_traced(case: &Case, leg: LegModel, trace: bool) -> Result<Option<(f64, St
             return Err(format!("seed {}: non-finite body", case.seed));
         }
         let hv = DVec3::new(s.body.vel.x, 0.0, s.body.vel.z).length();
-        if trace && (w.time_s() * 100.0).round() as u64 % 5 == 0 {
+        if trace && ((w.time_s() * 100.0).round() as u64).is_multiple_of(5) {
             let g = &s.governed;
             println!(
                 "{:6.2} {:32} v ({:5.2}, {:5.2}) |v| {hv:4.2} gov {:4.2} lim {:4.2} {:?} \

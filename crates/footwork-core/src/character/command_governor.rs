@@ -39,6 +39,10 @@ pub const FREE_CHANGE_FROUDE: f64 = 0.18;
 /// (0.98 m/s^2: from 1.33 to 3 m/s in 1.7 s, about four running steps, for a 1 m leg).
 pub const MAX_ACCELERATION_G: f64 = 0.1;
 
+/// The governed speed rises above the free-change speed only while the body's direction of
+/// travel is within this of the heading, rad.
+pub const MAX_TRAVEL_OFF_HEADING_RAD: f64 = 0.35;
+
 /// Largest rate at which the governed speed falls above the free-change speed, in `g`
 /// (1.47 m/s^2: from 3 to 1.33 m/s in 1.1 s, two or three steps, for a 1 m leg).
 pub const MAX_DECELERATION_G: f64 = 0.15;
@@ -90,8 +94,20 @@ impl Character {
             limited_by = Some(reason);
         }
         let free = libm::sqrt(FREE_CHANGE_FROUDE * ctx.g * self.params.leg_rest_length_m);
+        let body_vel = horizontal(self.state.body.vel);
+        let body_speed = body_vel.length();
         let speed = if target > start {
-            let reach = (start + MAX_ACCELERATION_G * ctx.g * ctx.dt_s).max(free);
+            // Up at the bound while the body travels along the heading; held while it is
+            // still more than `MAX_TRAVEL_OFF_HEADING_RAD` off it (a turn at speed: a run
+            // started then threw the body back).
+            let along = body_vel.dot(turned.dir);
+            let travelling_along = along >= body_speed * libm::cos(MAX_TRAVEL_OFF_HEADING_RAD);
+            let gain = if travelling_along {
+                MAX_ACCELERATION_G * ctx.g * ctx.dt_s
+            } else {
+                0.0
+            };
+            let reach = (start + gain).max(free);
             if target > reach {
                 limited_by = Some(CommandLimit::Acceleration);
                 reach
@@ -102,7 +118,6 @@ impl Character {
             // Down to the free-change speed at the bound; from there to any lower speed once
             // the body, too, is no faster (a body that lags the governed speed down stops
             // from its own speed, not from the governed one).
-            let body_speed = horizontal(self.state.body.vel).length();
             let reach = start - MAX_DECELERATION_G * ctx.g * ctx.dt_s;
             if target < reach && (reach > free || body_speed > STRIDE_SPEED_SWING * free) {
                 limited_by = Some(CommandLimit::Deceleration);
