@@ -84,6 +84,11 @@ impl Character {
             limit = stairs_limit;
             reason = CommandLimit::Stairs;
         }
+        let slope_limit = self.slope_speed_limit_mps(ctx, start);
+        if slope_limit < limit {
+            limit = slope_limit;
+            reason = CommandLimit::Slope;
+        }
         let mut target = turned.speed;
         let mut limited_by =
             (target + SPEED_TOLERANCE_MPS < commanded.min(leg_limit)).then_some(CommandLimit::Turn);
@@ -184,6 +189,37 @@ impl Character {
         }
     }
 
+    /// On sloped ground (a ramp, a hill: the ground's normal more than [`MIN_SLOPE_RAD`]
+    /// off vertical under the body or within the braking distance of `speed_mps` around
+    /// it), the speed of Froude number [`SLOPE_FROUDE`], m/s; infinite elsewhere. Faster,
+    /// the body left the ground at a crest and landed hard, or ran away downhill.
+    fn slope_speed_limit_mps(&self, ctx: &StepContext, speed_mps: f64) -> f64 {
+        if ctx.surface.level_ground_m.is_some() {
+            return f64::INFINITY;
+        }
+        let leg_m = self.params.leg_rest_length_m;
+        let slope_sq = SLOPE_FROUDE * ctx.g * leg_m;
+        let reach_m = leg_m
+            + (speed_mps * speed_mps - slope_sq).max(0.0) / (2.0 * MAX_DECELERATION_G * ctx.g);
+        let com = self.state.body.pos;
+        let d = self.cache.heading.dir_xz;
+        let v = horizontal(self.state.body.vel);
+        let level_y = libm::cos(MIN_SLOPE_RAD);
+        let sloped = [0.0, 0.5, 1.0].iter().any(|&k| {
+            let ahead = DVec3::new(d.x, 0.0, d.y) * (k * reach_m);
+            let travel = v * (k * reach_m / v.length().max(1.0));
+            [ahead, travel].iter().any(|off| {
+                let p = com + *off;
+                ctx.surface.at(p.x, p.z).normal.y < level_y
+            })
+        });
+        if sloped {
+            libm::sqrt(slope_sq)
+        } else {
+            f64::INFINITY
+        }
+    }
+
     /// The speed the command asks for before any limit, m/s.
     fn commanded_speed_mps(&self) -> f64 {
         match &self.command {
@@ -232,3 +268,9 @@ pub const STAIRS_MAX_ANGLE_RAD: f64 = 0.25;
 
 /// How far before and after a staircase's flight its heading rule holds, m.
 const STAIRS_HEADING_MARGIN_M: f64 = 0.3;
+
+/// Ground whose normal is more than this off vertical counts as sloped, rad (2 degrees).
+pub const MIN_SLOPE_RAD: f64 = 0.035;
+
+/// Froude number of the fastest governed speed on sloped ground (1.21 m/s for a 1 m leg).
+pub const SLOPE_FROUDE: f64 = 0.15;

@@ -384,6 +384,8 @@ pub enum CommandLimit {
     Footholds,
     /// One stair tread per swing, on and near stairs.
     Stairs,
+    /// Sloped ground (a ramp, a hill) under or ahead of the body.
+    Slope,
     /// The heading still has to turn toward the command (a reversal slows first).
     Turn,
     /// The speed rises toward the command at the bounded acceleration.
@@ -393,13 +395,14 @@ pub enum CommandLimit {
 }
 
 impl CommandLimit {
-    /// The lower-case name hosts print: `leg_speed`, `footholds`, `stairs`, `turn`,
+    /// The lower-case name hosts print: `leg_speed`, `footholds`, `stairs`, `slope`, `turn`,
     /// `acceleration`, `deceleration`.
     pub fn name(self) -> &'static str {
         match self {
             CommandLimit::LegSpeed => "leg_speed",
             CommandLimit::Footholds => "footholds",
             CommandLimit::Stairs => "stairs",
+            CommandLimit::Slope => "slope",
             CommandLimit::Turn => "turn",
             CommandLimit::Acceleration => "acceleration",
             CommandLimit::Deceleration => "deceleration",
