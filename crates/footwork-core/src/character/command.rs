@@ -5,6 +5,7 @@
 
 use glam::DVec3;
 
+use super::command_governor::REVERSAL_ANGLE_RAD;
 use super::shared::{heading_of, horizontal, wrap_angle, Desired};
 use super::state::{Gait, GaitPhase};
 use super::{Character, StepContext};
@@ -58,7 +59,7 @@ impl Character {
     pub(super) fn command(&mut self, ctx: &StepContext) -> (Desired, f64) {
         let (v_cmd, speed_cmd, heading_target) = self.desired_motion();
         let heading_target = self.stairs_heading(ctx, speed_cmd, heading_target);
-        let max_turn_rps = self.governed_turn_rate_rps(ctx);
+        let max_turn_rps = self.governed_turn_rate_rps(ctx, heading_target);
         let (v_cmd, heading_target) =
             self.limit_turn_rate(ctx, v_cmd, speed_cmd, heading_target, max_turn_rps);
         let v_cmd = self.govern_speed(ctx, v_cmd);
@@ -185,7 +186,12 @@ impl Character {
         }
         // Slow down in proportion to how far the heading still has to turn.
         let left_to_turn = wrap_angle(heading_target - heading).abs();
-        let speed = speed * (1.0 - left_to_turn * core::f64::consts::FRAC_1_PI).max(0.0);
+        // A reversal (more than a right angle to turn) stops, then turns on the spot.
+        let speed = if left_to_turn > REVERSAL_ANGLE_RAD {
+            0.0
+        } else {
+            speed * (1.0 - left_to_turn * core::f64::consts::FRAC_1_PI)
+        };
         let dir = DVec3::new(dir.x, 0.0, dir.y);
         let desired = Desired {
             vel: dir * speed,

@@ -43,6 +43,14 @@ pub const MAX_ACCELERATION_G: f64 = 0.1;
 /// travel is within this of the heading, rad.
 pub const MAX_TRAVEL_OFF_HEADING_RAD: f64 = 0.35;
 
+/// A command whose heading is more than this off the current one is a reversal, rad: the
+/// body stops (its heading held) and then turns on the spot before it walks off.
+pub const REVERSAL_ANGLE_RAD: f64 = core::f64::consts::FRAC_PI_2;
+
+/// Froude number of the body speed under which a reversal's stop counts as done and the
+/// heading turns (0.31 m/s for a 1 m leg).
+pub const STOPPED_FROUDE: f64 = 0.01;
+
 /// Largest rate at which the governed speed falls above the free-change speed, in `g`
 /// (1.47 m/s^2: from 3 to 1.33 m/s in 1.1 s, two or three steps, for a 1 m leg).
 pub const MAX_DECELERATION_G: f64 = 0.15;
@@ -52,9 +60,18 @@ pub const MAX_DECELERATION_G: f64 = 0.15;
 pub const MAX_TURN_ACCELERATION_G: f64 = 0.1;
 
 impl Character {
-    /// The heading's largest turn rate at the speed the governor asked for last step, rad/s.
+    /// The heading's largest turn rate toward `heading_target` (rad) at the speed the
+    /// governor asked for last step, rad/s: none while a reversal (more than a right angle
+    /// to turn) still has a moving body to stop, which stops first and then turns.
     #[inline]
-    pub(super) fn governed_turn_rate_rps(&self, ctx: &StepContext) -> f64 {
+    pub(super) fn governed_turn_rate_rps(&self, ctx: &StepContext, heading_target: f64) -> f64 {
+        let left = wrap_angle(heading_target - self.state.heading_rad).abs();
+        if left > REVERSAL_ANGLE_RAD {
+            let v_body_sq = horizontal(self.state.body.vel).length_squared();
+            if v_body_sq > STOPPED_FROUDE * ctx.g * self.params.leg_rest_length_m {
+                return 0.0;
+            }
+        }
         let v = self.state.governed.speed_mps;
         let rate = self.params.turn_rate_rps;
         if v * rate > MAX_TURN_ACCELERATION_G * ctx.g {
