@@ -115,7 +115,14 @@ impl Character {
         } else if commanded > limit + SPEED_TOLERANCE_MPS && limited_by.is_none() {
             limited_by = Some(reason);
         }
-        let free = libm::sqrt(FREE_CHANGE_FROUDE * ctx.g * self.params.leg_rest_length_m);
+        // On and near stairs a stop, too, slows over steps (a stop at once on a flight
+        // fell): the free change holds only below a standing body's speed there.
+        let free_froude = if stairs_limit.is_finite() {
+            STOPPED_FROUDE
+        } else {
+            FREE_CHANGE_FROUDE
+        };
+        let free = libm::sqrt(free_froude * ctx.g * self.params.leg_rest_length_m);
         let body_vel = horizontal(self.state.body.vel);
         let body_speed = body_vel.length();
         let speed = if target > start {
