@@ -116,8 +116,11 @@ impl Character {
             limited_by = Some(reason);
         }
         // On and near stairs a stop, too, slows over steps (a stop at once on a flight
-        // fell): the free change holds only below a standing body's speed there.
-        let free_froude = if stairs_limit.is_finite() {
+        // fell), and so does a reversal's stop anywhere (it is no stop command: it slows
+        // on with its heading held, then turns): the free change holds only below a
+        // standing body's speed there.
+        let reversing = Gait::is_moving(commanded) && turned.speed == 0.0;
+        let free_froude = if stairs_limit.is_finite() || reversing {
             STOPPED_FROUDE
         } else {
             FREE_CHANGE_FROUDE
