@@ -249,7 +249,11 @@ fn random_command_sequences_without_pushes() {
         } else {
             DEFAULT_CASES
         });
-    let cases: Vec<Case> = (0..n).map(Case::from_seed).collect();
+    let first: u64 = std::env::var("FOOTWORK_COMMAND_SOAK_FIRST_SEED")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(0);
+    let cases: Vec<Case> = (first..first + n).map(Case::from_seed).collect();
     let mut log = String::new();
     let mut errors = Vec::new();
     for (leg_name, leg) in LEG_MODELS {

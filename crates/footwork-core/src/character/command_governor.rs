@@ -51,6 +51,10 @@ pub const REVERSAL_ANGLE_RAD: f64 = core::f64::consts::FRAC_PI_2;
 /// heading turns (0.31 m/s for a 1 m leg).
 pub const STOPPED_FROUDE: f64 = 0.01;
 
+/// Froude number of the most the governed speed may fall below the body's speed along the
+/// heading while it slows above the free-change speed (0.63 m/s for a 1 m leg).
+pub const MAX_SPEED_LEAD_FROUDE: f64 = 0.04;
+
 /// Largest rate at which the governed speed falls above the free-change speed, in `g`
 /// (1.47 m/s^2: from 3 to 1.33 m/s in 1.1 s, two or three steps, for a 1 m leg).
 pub const MAX_DECELERATION_G: f64 = 0.15;
@@ -150,7 +154,12 @@ impl Character {
             // Down to the free-change speed at the bound; from there to any lower speed once
             // the body, too, is no faster (a body that lags the governed speed down stops
             // from its own speed, not from the governed one).
-            let reach = start - MAX_DECELERATION_G * ctx.g * ctx.dt_s;
+            // Never further below the body's speed along the heading than a step's lead:
+            // a body that brakes slower than the bound is not asked to walk at a run's speed.
+            let lead = libm::sqrt(MAX_SPEED_LEAD_FROUDE * ctx.g * self.params.leg_rest_length_m);
+            let along = body_vel.dot(turned.dir_or(self.heading_dir_xz()));
+            let reach =
+                (start - MAX_DECELERATION_G * ctx.g * ctx.dt_s).max((along - lead).min(start));
             if target < reach && (reach > free || body_speed > STRIDE_SPEED_SWING * free) {
                 limited_by = Some(CommandLimit::Deceleration);
                 reach
@@ -167,12 +176,7 @@ impl Character {
             return turned;
         }
         // Moving on along the heading while slowing down: the direction is the heading's.
-        let dir = if turned.dir == DVec3::ZERO {
-            let d = self.cache.heading.dir_xz;
-            DVec3::new(d.x, 0.0, d.y)
-        } else {
-            turned.dir
-        };
+        let dir = turned.dir_or(self.heading_dir_xz());
         Desired {
             vel: dir * speed,
             speed,
@@ -245,6 +249,12 @@ impl Character {
         } else {
             f64::INFINITY
         }
+    }
+
+    /// The steering heading's direction, world, horizontal, unit.
+    fn heading_dir_xz(&self) -> DVec3 {
+        let d = self.cache.heading.dir_xz;
+        DVec3::new(d.x, 0.0, d.y)
     }
 
     /// The speed the command asks for before any limit, m/s.
