@@ -2,10 +2,15 @@
 //! give them (velocities up to 3.5 m/s in any direction, reversals, stands and paths at
 //! random times), on flat ground, stairs, slopes and hills, with random leg lengths and both
 //! leg models. Each case is drawn from its seed; it runs 20 s. The test asserts that no case
-//! errs or goes non-finite and prints every fall with its seed, terrain and the command it
-//! fell under: `cargo test --release -p footwork-core --test command_soak -- --nocapture`.
-//! `FOOTWORK_COMMAND_SOAK_CASES=N` runs N cases per leg model instead of the default
-//! (docs/reliability.md, "Command soak", gives the 1,000-case figures).
+//! errs or goes non-finite, that none falls on flat ground, slopes or hills, and that at
+//! most a quarter of the stairs cases fall (issue 24 asks for none; the stairs do not meet
+//! it yet, docs/reliability.md); it prints every fall with its seed, terrain, the command it
+//! fell under and the body's motion then:
+//! `cargo test --release -p footwork-core --test command_soak -- --nocapture`.
+//! `FOOTWORK_COMMAND_SOAK_CASES=N` runs N cases per leg model instead of the default,
+//! `FOOTWORK_COMMAND_SOAK_FIRST_SEED=S` from seed S (docs/reliability.md, "Command soak",
+//! gives the 1,000-case figures); `FOOTWORK_COMMAND_SOAK_TRACE=SEED[:spring]` prints one
+//! case's state every 50 ms.
 
 mod support;
 
@@ -16,7 +21,10 @@ use rayon::prelude::*;
 use support::transitions::{hills, slope, stairs, LEG_MODELS};
 
 /// Cases per leg model in `make test`.
-const DEFAULT_CASES: u64 = 60;
+const DEFAULT_CASES: u64 = 200;
+/// The most of a run's stairs cases that may fall, as a share (rounded up): the rate
+/// measured today, 18-20% on the default seeds, with a margin; issue 24 asks for none.
+const STAIRS_FALL_SHARE_BOUND: f64 = 0.25;
 /// Length of a case, s.
 const DURATION_S: f64 = 20.0;
 /// The fastest commanded speed, m/s.
@@ -281,10 +289,23 @@ fn random_command_sequences_without_pushes() {
             "{leg_name} legs: falls on flat {}/{}, stairs {}/{}, slopes {}/{}, hills {}/{}\n",
             falls[0], totals[0], falls[1], totals[1], falls[2], totals[2], falls[3], totals[3]
         );
+        if falls[0] + falls[2] + falls[3] > 0 {
+            errors.push(format!(
+                "{leg_name} legs: {} falls on flat ground, slopes or hills",
+                falls[0] + falls[2] + falls[3]
+            ));
+        }
+        let stairs_bound = (STAIRS_FALL_SHARE_BOUND * totals[1] as f64).ceil() as usize;
+        if falls[1] > stairs_bound {
+            errors.push(format!(
+                "{leg_name} legs: {} of {} stairs cases fell (at most {stairs_bound})",
+                falls[1], totals[1]
+            ));
+        }
         for l in lines {
             log += &format!("{l}\n");
         }
     }
     println!("{n} command sequences per leg model, {DURATION_S} s each, no pushes\n{log}");
-    assert!(errors.is_empty(), "{errors:#?}");
+    assert!(errors.is_empty(), "{errors:#?}\n{log}");
 }
