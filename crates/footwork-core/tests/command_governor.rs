@@ -290,14 +290,16 @@ fn sloped_ground_limits_the_speed() {
     assert!(bad.is_empty(), "{bad:#?}");
 }
 
-/// On and near stairs the speed is held to one tread per swing (the 0.3 m run over the
-/// swing duration, 0.45 sqrt(l) s) and reported as the stairs' limit (or the footholds',
-/// lower); the body climbs the built-in's 0.15 m stairs within 15% of it or slower.
+/// On and near stairs the speed is held to 0.92 of one tread per swing (the 0.3 m run over
+/// the swing duration, 0.45 sqrt(l) s) and reported as the stairs' limit (or the
+/// footholds', lower); the body climbs the built-in's 0.15 m stairs no faster than one
+/// tread per swing.
 #[test]
 fn stairs_limit_the_speed_to_a_tread_per_swing() {
     for (leg_name, leg) in LEG_MODELS {
         let leg_m = 1.0;
-        let limit = 0.3 / CharacterParams::for_leg_length(leg_m).swing_duration_s;
+        let tread_per_swing = 0.3 / CharacterParams::for_leg_length(leg_m).swing_duration_s;
+        let limit = 0.92 * tread_per_swing;
         let (frames, fell) = run(stairs(0.15), leg, leg_m, &[(0.5, velocity(0.0, 2.0))], 8.0);
         assert!(!fell, "{leg_name}");
         let on: Vec<&Frame> = frames
@@ -324,6 +326,6 @@ fn stairs_limit_the_speed_to_a_tread_per_swing() {
         let dz = on[on.len() - 1].body_pos.z - on[0].body_pos.z;
         let mean = dz / (on[on.len() - 1].time_s - on[0].time_s);
         println!("{leg_name} legs: stairs limit {limit:.3} m/s, climbed at {mean:.3} m/s");
-        assert!(mean <= 1.15 * limit, "{leg_name}: {mean} for {limit}");
+        assert!(mean <= tread_per_swing, "{leg_name}: {mean} for {limit}");
     }
 }

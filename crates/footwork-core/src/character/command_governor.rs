@@ -267,10 +267,11 @@ impl Character {
         }
     }
 
-    /// On and near stairs, one tread per swing, m/s (infinite elsewhere): the gait cannot
-    /// climb faster than it finds treads (a faster command made it outrun its feet and
-    /// fall). "Near" reaches further by the distance a body at `speed_mps` needs to slow to
-    /// the free-change speed at the deceleration bound.
+    /// On and near stairs, [`STAIRS_SPEED_FRACTION`] of one tread per swing (and
+    /// [`STAIRS_ACROSS_SPEED_FRACTION`] of it along the treads), m/s; infinite elsewhere: the
+    /// gait cannot climb faster than it finds treads (a faster command made it outrun its
+    /// feet and fall). "Near" reaches further by the distance a body at `speed_mps` needs to stop at
+    /// the deceleration bound (near stairs the speed changes only at the bounds).
     fn stairs_speed_limit_mps(&self, ctx: &StepContext, speed_mps: f64, dir: DVec3) -> f64 {
         if ctx.surface.level_ground_m.is_some() {
             return f64::INFINITY;
@@ -284,7 +285,8 @@ impl Character {
             .stairs_near(com.x, com.z, STAIRS_SLOW_DOWN_MARGIN_M + braking_m)
             .map_or(f64::INFINITY, |(run, climb)| {
                 let along = (dir.x * climb.x + dir.z * climb.y).abs();
-                along.max(STAIRS_ACROSS_SPEED_FRACTION) * run / self.params.swing_duration_s
+                STAIRS_SPEED_FRACTION * along.max(STAIRS_ACROSS_SPEED_FRACTION) * run
+                    / self.params.swing_duration_s
             })
     }
 }
@@ -311,3 +313,9 @@ pub const MIN_SLOPE_RAD: f64 = 0.035;
 
 /// Froude number of the fastest governed speed on sloped ground (1.21 m/s for a 1 m leg).
 pub const SLOPE_FROUDE: f64 = 0.15;
+
+/// The fraction of one tread per swing the governor asks for on and near stairs: the
+/// gait's pace on a flight runs up to some 7% over the speed it is asked for (at the full
+/// tread per swing a 1.0-1.3 m/s approach climbed at 0.71 m/s for a 0.67 m/s limit), and
+/// not monotonically in it (0.85 of it climbed at 0.71 m/s too).
+pub const STAIRS_SPEED_FRACTION: f64 = 0.92;
