@@ -1,13 +1,14 @@
 //! `CharacterMetrics::gait_share`: the share of a run's steps in each gait follows the
-//! commanded speeds (standing, then walking at 1 m/s, then running at 3 m/s).
+//! commanded speeds (standing, then walking at 1 m/s, then running at 3 m/s once the command
+//! governor's bounded acceleration has brought the speed to the walk-run transition).
 
 use footwork_scenes::{parse, run, NoObserver};
 
 const SCENARIO: &str = r#"
 schema_version = 1
 name = "stand_walk_run"
-description = "Stand 0.5 s, walk at 1 m/s for 1 s, then command 3 m/s for 0.5 s."
-duration_s = 2.0
+description = "Stand 0.5 s, walk at 1 m/s for 1 s, then command 3 m/s for 2.5 s."
+duration_s = 4.0
 dt_s = 0.01
 output_stride = 10
 
@@ -35,11 +36,22 @@ fn gait_shares_follow_the_commanded_speed_and_add_up_to_one() {
     let report = run(&scenario, &mut NoObserver).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(report.error, None);
     let a = report.characters[0].gait_share;
-    // 200 steps: 50 standing, 100 walking, 50 running (one step either way at each switch).
-    let step = 1.0 / 200.0 + 1e-12;
-    assert!((a.standing - 0.25).abs() <= step, "{a:?}");
-    assert!((a.walking - 0.5).abs() <= step, "{a:?}");
-    assert!((a.running - 0.25).abs() <= step, "{a:?}");
+    // 400 steps: 50 standing; from 1.5 s the governed speed jumps to the free-change speed
+    // (Froude 0.18) and rises at 0.1 g to the walk-run transition (Froude 0.5), 0.90 s for
+    // the 1 m leg under 9.8 m/s^2, so it runs from 2.40 s: 190 steps walking, 160 running
+    // (two steps either way at each switch).
+    let g = footwork_core::GRAVITY_MPS2;
+    let run_from_s = 1.5 + ((0.5 * g).sqrt() - (0.18 * g).sqrt()) / (0.1 * g);
+    let step = 2.0 / 400.0 + 1e-12;
+    assert!((a.standing - 0.125).abs() <= step, "{a:?}");
+    assert!(
+        (a.walking - (run_from_s - 0.5) / 4.0).abs() <= step,
+        "{a:?} {run_from_s}"
+    );
+    assert!(
+        (a.running - (4.0 - run_from_s) / 4.0).abs() <= step,
+        "{a:?} {run_from_s}"
+    );
     assert!(
         (a.standing + a.walking + a.running - 1.0).abs() < 1e-12,
         "{a:?}"
