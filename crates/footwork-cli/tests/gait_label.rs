@@ -7,10 +7,11 @@ mod common;
 use common::{footwork, Scratch};
 use serde_json::Value;
 
-/// Stands 0.3 s, walks at 1 m/s until 0.8 s, then is commanded 3 m/s (running for a 1 m leg).
+/// Stands 0.3 s, walks at 1 m/s until 0.8 s, then is commanded 3 m/s (running for a 1 m leg
+/// once the command governor's bounded acceleration reaches the walk-run transition).
 const STAND_WALK_RUN: &str = r#"schema_version = 1
 name = "stand_walk_run"
-duration_s = 1.0
+duration_s = 2.0
 dt_s = 0.01
 output_stride = 1
 
@@ -60,15 +61,28 @@ fn the_csv_summary_and_report_name_the_gait_of_the_command() {
         .collect();
     assert_eq!(
         rows.len(),
-        101,
-        "frame 0 and a frame after each of 100 steps"
+        201,
+        "frame 0 and a frame after each of 200 steps"
+    );
+    // From 0.8 s the governed speed jumps to the free-change speed (Froude 0.18) and rises
+    // at 0.1 g to the walk-run transition (Froude 0.5): 0.90 s for the 1 m leg.
+    let g = footwork_core::GRAVITY_MPS2;
+    let run_from_s = 0.8 + ((0.5 * g).sqrt() - (0.18 * g).sqrt()) / (0.1 * g);
+    let first_run = rows
+        .iter()
+        .find(|(_, g)| g == "running")
+        .map(|(t, _)| *t)
+        .expect("a running frame");
+    assert!(
+        (first_run - run_from_s).abs() <= 0.02 + 1e-9,
+        "runs from {first_run} s, expected {run_from_s:.3} s"
     );
     for (t, g) in &rows {
         // A command due at time T is applied before the step that starts at T, so the frame
         // at T still has the gait of the command before.
         let expected = if *t <= 0.3 + 1e-9 {
             "standing"
-        } else if *t <= 0.8 + 1e-9 {
+        } else if *t < first_run - 1e-9 {
             "walking"
         } else {
             "running"
@@ -83,7 +97,7 @@ fn the_csv_summary_and_report_name_the_gait_of_the_command() {
     let share = &summary["characters"][0]["gait_share"];
     for name in ["standing", "walking", "running"] {
         let frames = rows[1..].iter().filter(|(_, g)| g == name).count();
-        let expected = frames as f64 / 100.0;
+        let expected = frames as f64 / 200.0;
         let written = share[name].as_f64().unwrap();
         assert!(
             (written - expected).abs() < 1e-12,
@@ -96,8 +110,13 @@ fn the_csv_summary_and_report_name_the_gait_of_the_command() {
         report.contains("<th>gait (% of steps)</th>"),
         "the column head"
     );
-    assert!(
-        report.contains("<td>standing 30%, walking 50%, running 20%</td>"),
-        "the mover's gait shares"
+    let per_cent =
+        |name: &str| 100.0 * rows[1..].iter().filter(|(_, g)| g == name).count() as f64 / 200.0;
+    let cell = format!(
+        "<td>standing {:.0}%, walking {:.0}%, running {:.0}%</td>",
+        per_cent("standing"),
+        per_cent("walking"),
+        per_cent("running")
     );
+    assert!(report.contains(&cell), "the mover's gait shares {cell}");
 }
