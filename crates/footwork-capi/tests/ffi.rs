@@ -488,13 +488,13 @@ fn characters_added_with_parameters_by_name_walk_and_report_them() {
 fn the_frame_carries_the_gait_of_the_commanded_speed_and_its_name() {
     let w = World::new();
     let mut id = 99;
-    let gait_after = |vz_mps: f64| {
+    let gait_after = |vz_mps: f64, steps: u64| {
         unsafe {
             assert_eq!(
                 fw_character_walk_velocity(w.0, 0, 0.0, vz_mps),
                 FwStatus::Ok
             );
-            assert_eq!(fw_world_step(w.0, 3), FwStatus::Ok);
+            assert_eq!(fw_world_step(w.0, steps), FwStatus::Ok);
         }
         w.frames()[0].gait
     };
@@ -503,14 +503,31 @@ fn the_frame_carries_the_gait_of_the_commanded_speed_and_its_name() {
         assert_eq!(s, FwStatus::Ok, "{}", w.error());
     }
     assert_eq!(w.frames()[0].gait, FwGait::Standing);
-    assert_eq!(gait_after(1.0), FwGait::Walking);
-    // 3 m/s on the default 1 m leg is Froude number 0.92: running.
-    assert_eq!(gait_after(3.0), FwGait::Running);
+    assert_eq!(gait_after(1.0, 3), FwGait::Walking);
+    // 3 m/s on the default 1 m leg is Froude number 0.92: running, once the command
+    // governor's bounded acceleration (0.1 g) has brought the speed to the walk-run
+    // transition, 0.90 s after the command.
+    assert_eq!(gait_after(3.0, 3), FwGait::Walking);
+    assert_eq!(gait_after(3.0, 100), FwGait::Running);
+    // A stand slows through the run-walk transition to a walking stop.
     unsafe {
         assert_eq!(fw_character_stand(w.0, 0), FwStatus::Ok);
-        assert_eq!(fw_world_step(w.0, 1), FwStatus::Ok);
     }
-    assert_eq!(w.frames()[0].gait, FwGait::Standing);
+    let mut seen = vec![FwGait::Running];
+    for _ in 0..400 {
+        unsafe {
+            assert_eq!(fw_world_step(w.0, 1), FwStatus::Ok);
+        }
+        let g = w.frames()[0].gait;
+        if seen.last() != Some(&g) {
+            seen.push(g);
+        }
+    }
+    assert_eq!(
+        seen,
+        [FwGait::Running, FwGait::Walking, FwGait::Standing],
+        "the gaits the stop went through"
+    );
     // The C values and names: FW_GAIT_STANDING 0, FW_GAIT_WALKING 1, FW_GAIT_RUNNING 2.
     let name = |g: i32| {
         unsafe { CStr::from_ptr(fw_gait_name(g)) }
