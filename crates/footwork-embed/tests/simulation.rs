@@ -78,18 +78,21 @@ fn the_frame_names_the_gait_of_the_host_command() {
     let id = sim
         .add_character(CharacterParams::default(), CharacterInit::default())
         .unwrap();
-    let gait_after = |sim: &mut Simulation, speed_mps: f64| {
+    let gait_after = |sim: &mut Simulation, speed_mps: f64, steps: u64| {
         sim.walk_velocity(id, DVec2::new(0.0, speed_mps)).unwrap();
-        sim.step(3).unwrap();
+        sim.step(steps).unwrap();
         sim.frame(id).unwrap().gait
     };
     assert_eq!(sim.frame(id).unwrap().gait, Gait::Standing);
-    assert_eq!(gait_after(&mut sim, 1.0), Gait::Walking);
-    // 3 m/s is Froude number 0.92 on the default 1 m leg: past the walk-run transition.
-    assert_eq!(gait_after(&mut sim, 3.0), Gait::Running);
+    assert_eq!(gait_after(&mut sim, 1.0, 3), Gait::Walking);
+    // 3 m/s is Froude number 0.92 on the default 1 m leg: past the walk-run transition,
+    // which the command governor's bounded acceleration (0.1 g) reaches 0.90 s after the
+    // command.
+    assert_eq!(gait_after(&mut sim, 3.0, 3), Gait::Walking);
+    assert_eq!(gait_after(&mut sim, 3.0, 100), Gait::Running);
     // 2.1 m/s (Froude 0.45) is between the two thresholds: a runner keeps running.
-    assert_eq!(gait_after(&mut sim, 2.1), Gait::Running);
-    assert_eq!(gait_after(&mut sim, 1.0), Gait::Walking);
+    assert_eq!(gait_after(&mut sim, 2.1, 100), Gait::Running);
+    assert_eq!(gait_after(&mut sim, 1.0, 100), Gait::Walking);
     sim.stand(id).unwrap();
     sim.step(1).unwrap();
     assert_eq!(sim.frame(id).unwrap().gait, Gait::Standing);
