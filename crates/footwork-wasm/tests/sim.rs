@@ -77,14 +77,26 @@ fn state_buffer_carries_the_gait_of_the_commanded_speed() {
     sim.set_velocity(0, 0.0, 1.0).unwrap();
     sim.step(2);
     assert_eq!(gait(&mut sim), 1.0, "walking at 1 m/s");
-    // 3 m/s, the default max_speed_mps, is Froude number 0.92 on a 1 m leg: running.
+    // 3 m/s, the default max_speed_mps, is Froude number 0.92 on a 1 m leg: running, once
+    // the command governor's bounded acceleration (0.1 g) reaches the walk-run transition,
+    // 0.90 s after the command.
     sim.set_velocity(0, 0.0, 3.0).unwrap();
     sim.step(2);
+    assert_eq!(gait(&mut sim), 1.0, "still walking, speeding up");
+    sim.step(100);
     assert_eq!(gait(&mut sim), 2.0, "running at 3 m/s");
     assert_eq!(sim.world().frame(0).unwrap().gait.name(), "running");
+    // A stop from the run slows through the run-walk transition to a walking stop.
     sim.set_velocity(0, 0.0, 0.0).unwrap();
-    sim.step(1);
-    assert_eq!(gait(&mut sim), 0.0, "standing again");
+    let mut seen = vec![2.0];
+    for _ in 0..400 {
+        sim.step(1);
+        let g = gait(&mut sim);
+        if seen.last() != Some(&g) {
+            seen.push(g);
+        }
+    }
+    assert_eq!(seen, [2.0, 1.0, 0.0], "running, walking, standing again");
 }
 
 #[test]
