@@ -293,7 +293,7 @@ mod tests {
             .collect();
         let mut csv = TrajectoryCsv::new();
         csv.push_frame(&w, ids.iter().copied());
-        w.step_n(5).unwrap();
+        w.step_n(120).unwrap();
         csv.push_frame(&w, ids.iter().copied());
         let text = csv.into_text();
         let gaits: Vec<&str> = text
@@ -301,8 +301,9 @@ mod tests {
             .skip(1)
             .map(|line| line.split(',').nth(gait).unwrap())
             .collect();
-        // Frame 0 (before any step): every character stands; after 5 steps each has the
-        // gait of its command (standing, 1 m/s walking, 3 m/s running on a 1 m leg).
+        // Frame 0 (before any step): every character stands; after 1.2 s each has the gait
+        // of its command (standing, 1 m/s walking, 3 m/s running on a 1 m leg, which the
+        // command governor's bounded acceleration reaches 0.9 s after the command).
         assert_eq!(
             gaits,
             ["standing", "standing", "standing", "standing", "walking", "running"]
