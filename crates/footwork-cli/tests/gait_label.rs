@@ -64,10 +64,10 @@ fn the_csv_summary_and_report_name_the_gait_of_the_command() {
         201,
         "frame 0 and a frame after each of 200 steps"
     );
-    // From 0.8 s the governed speed jumps to the free-change speed (Froude 0.18) and rises
-    // at 0.1 g to the walk-run transition (Froude 0.5): 0.90 s for the 1 m leg.
+    // From 0.8 s the governed speed jumps to the free-change speed (Froude 0.22) and rises
+    // at 0.1 g to the walk-run transition (Froude 0.5): 0.76 s for the 1 m leg.
     let g = footwork_core::GRAVITY_MPS2;
-    let run_from_s = 0.8 + ((0.5 * g).sqrt() - (0.18 * g).sqrt()) / (0.1 * g);
+    let run_from_s = 0.8 + ((0.5 * g).sqrt() - (0.22 * g).sqrt()) / (0.1 * g);
     let first_run = rows
         .iter()
         .find(|(_, g)| g == "running")

@@ -175,5 +175,5 @@ fn setting_the_body_velocity_it_already_has_changes_no_bit() {
 const GOLDEN_WALK: u64 = 0xdf08_5448_7af6_7bb3;
 const GOLDEN_BRIDGE: u64 = 0x0c7d_1895_2d97_7c11;
 const GOLDEN_CROWD: u64 = 0xdcdd_e02d_16fd_48fb;
-const GOLDEN_RUN_IMPULSE: u64 = 0xb91c_c1b4_50f2_b4f5;
-const GOLDEN_RUN_SPRING: u64 = 0x2a3b_e617_bfac_d409;
+const GOLDEN_RUN_IMPULSE: u64 = 0x72a0_e0f9_ffe2_f326;
+const GOLDEN_RUN_SPRING: u64 = 0x616f_2b3e_6580_02c9;

@@ -37,11 +37,11 @@ fn gait_shares_follow_the_commanded_speed_and_add_up_to_one() {
     assert_eq!(report.error, None);
     let a = report.characters[0].gait_share;
     // 400 steps: 50 standing; from 1.5 s the governed speed jumps to the free-change speed
-    // (Froude 0.18) and rises at 0.1 g to the walk-run transition (Froude 0.5), 0.90 s for
-    // the 1 m leg under 9.8 m/s^2, so it runs from 2.40 s: 190 steps walking, 160 running
+    // (Froude 0.22) and rises at 0.1 g to the walk-run transition (Froude 0.5), 0.76 s for
+    // the 1 m leg under 9.8 m/s^2, so it runs from 2.26 s: 176 steps walking, 174 running
     // (two steps either way at each switch).
     let g = footwork_core::GRAVITY_MPS2;
-    let run_from_s = 1.5 + ((0.5 * g).sqrt() - (0.18 * g).sqrt()) / (0.1 * g);
+    let run_from_s = 1.5 + ((0.5 * g).sqrt() - (0.22 * g).sqrt()) / (0.1 * g);
     let step = 2.0 / 400.0 + 1e-12;
     assert!((a.standing - 0.125).abs() <= step, "{a:?}");
     assert!(

@@ -79,7 +79,7 @@ fn state_buffer_carries_the_gait_of_the_commanded_speed() {
     assert_eq!(gait(&mut sim), 1.0, "walking at 1 m/s");
     // 3 m/s, the default max_speed_mps, is Froude number 0.92 on a 1 m leg: running, once
     // the command governor's bounded acceleration (0.1 g) reaches the walk-run transition,
-    // 0.90 s after the command.
+    // 0.76 s after the command.
     sim.set_velocity(0, 0.0, 3.0).unwrap();
     sim.step(2);
     assert_eq!(gait(&mut sim), 1.0, "still walking, speeding up");

@@ -32,11 +32,11 @@ use super::{Character, StepContext};
 
 /// Froude number `v^2 / (g l)` of the fastest governed speed that the gait may reach from
 /// rest, or leave for any lower one, within a step: the walking speeds from which a start
-/// reaches the command in three steps and a stop stands in two (1.33 m/s for a 1 m leg).
-pub const FREE_CHANGE_FROUDE: f64 = 0.18;
+/// reaches the command in three steps and a stop stands in two (1.47 m/s for a 1 m leg).
+pub const FREE_CHANGE_FROUDE: f64 = 0.22;
 
 /// Largest rate at which the governed speed rises above the free-change speed, in `g`
-/// (0.98 m/s^2: from 1.33 to 3 m/s in 1.7 s, about four running steps, for a 1 m leg).
+/// (0.98 m/s^2: from 1.47 to 3 m/s in 1.6 s, about four running steps, for a 1 m leg).
 pub const MAX_ACCELERATION_G: f64 = 0.1;
 
 /// The governed speed rises above the free-change speed only while the body's direction of
@@ -56,7 +56,7 @@ pub const STOPPED_FROUDE: f64 = 0.01;
 pub const MAX_SPEED_LEAD_FROUDE: f64 = 0.04;
 
 /// Largest rate at which the governed speed falls above the free-change speed, in `g`
-/// (1.47 m/s^2: from 3 to 1.33 m/s in 1.1 s, two or three steps, for a 1 m leg).
+/// (1.47 m/s^2: from 3 to 1.47 m/s in 1.0 s, two or three steps, for a 1 m leg).
 pub const MAX_DECELERATION_G: f64 = 0.15;
 
 /// Largest centripetal acceleration of a turn, in `g`: the heading turns at most at this
