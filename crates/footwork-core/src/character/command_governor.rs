@@ -7,17 +7,21 @@
 //! of the leg; by dynamic similarity a step lasts a fixed multiple of `sqrt(l / g)`, so a
 //! bound in `g` is a bound per step in `sqrt(g l)`):
 //!
-//! - the leg's top speed (`CharacterParams::max_speed_mps`), the speed the footholds leave
-//!   on the terrain ahead (`CharacterState::speed_limit_mps`) and, on and near stairs, one
-//!   tread per swing (reached before the stairs by the braking distance of the deceleration
-//!   bound);
-//! - a turn slows the gait in proportion to how far the heading still has to turn, and the
-//!   heading turns at most at [`MAX_TURN_ACCELERATION_G`] `g / v`: at a run's speed a
-//!   reversal is a slow-down, then a turn;
-//! - above a walking speed that stops and starts at once, [`FREE_CHANGE_FROUDE`], the speed
-//!   rises at most at [`MAX_ACCELERATION_G`] `g` and falls at most at
-//!   [`MAX_DECELERATION_G`] `g`: a stop from a run decelerates through the run-walk
-//!   transition to a walking stop.
+//! - limits: the leg's top speed (`CharacterParams::max_speed_mps`), the speed the
+//!   footholds leave on the terrain ahead (`CharacterState::speed_limit_mps`), on and near
+//!   stairs [`STAIRS_SPEED_FRACTION`] of one tread per swing (reached before the stairs by
+//!   the braking distance of the deceleration bound), and on sloped ground the speed of
+//!   Froude number [`SLOPE_FROUDE`];
+//! - turns: a turn slows the gait in proportion to how far the heading still has to turn,
+//!   and the heading turns at most at [`MAX_TURN_ACCELERATION_G`] `g / v`; a reversal (more
+//!   than [`REVERSAL_ANGLE_RAD`] to turn) stops with its heading held, then turns on the
+//!   spot; on a staircase the heading keeps within [`STAIRS_MAX_ANGLE_RAD`] of its line;
+//! - speed changes: above a walking speed that stops and starts at once,
+//!   [`FREE_CHANGE_FROUDE`], the speed rises at most at [`MAX_ACCELERATION_G`] `g` (while
+//!   the body travels along the heading) and falls at most at [`MAX_DECELERATION_G`] `g`,
+//!   never further than [`MAX_SPEED_LEAD_FROUDE`] below the body's own speed: a stop from a
+//!   run decelerates through the run-walk transition to a walking stop. On and near stairs
+//!   and in a reversal the speed changes at the bounds down to [`STOPPED_FROUDE`].
 //!
 //! What the governor asked for this step, and why it is below the command, is
 //! [`GovernedCommand`] in the state, for a host to read.
