@@ -52,16 +52,27 @@ def test_the_gait_codes_follow_each_characters_commanded_speed():
     for i in range(3):
         w.add_character(position_xz_m=(2.0 * i, 0.0))
     assert list(w.state()["gait"]) == [0, 0, 0]
-    # 1 m/s walks; 3 m/s (the default max_speed_mps) is Froude number 0.92 on a 1 m leg: runs.
+    # 1 m/s walks; 3 m/s (the default max_speed_mps) is Froude number 0.92 on a 1 m leg: runs
+    # once the command governor's bounded acceleration (0.1 g) reaches the walk-run
+    # transition, 0.76 s after the command.
     w.walk((0.0, 1.0), id=1)
     w.walk((0.0, 3.0), id=2)
     w.step(3)
+    assert list(w.state()["gait"]) == [0, 1, 1]
+    w.step(100)
     gait = w.state()["gait"]
     assert gait.dtype == np.uint8
     assert fw.CODES["gait"] == {name: code for code, name in enumerate(fw.GAITS)}
     assert [fw.GAITS[g] for g in gait] == ["standing", "walking", "running"]
+    # A stand from the run slows through the walk to a stand.
     w.stand(id=2)
-    w.step(1)
+    seen = [2]
+    for _ in range(400):
+        w.step(1)
+        g = int(w.state()["gait"][2])
+        if g != seen[-1]:
+            seen.append(g)
+    assert seen == [2, 1, 0]
     assert list(w.state()["gait"]) == [0, 1, 0]
 
 

@@ -276,6 +276,14 @@ test("stand: the readout names the gait, and the speed control commands a run up
     };
   };
 
+  /** `after` one step at a time until the gait is `gait`, at most `n` steps (the command
+   * governor brings a run's speed at a bounded acceleration and slows a stop from it). */
+  const afterUntil = async (gait, n) => {
+    let g = await after(1);
+    for (let i = 1; i < n && g.gait !== gait; i++) g = await after(1);
+    return g;
+  };
+
   // Hold W at the control's walking speed (keys go down while paused, as above). The core
   // slows the desired speed while the heading turns to the camera's view direction.
   await page.click("#pause");
@@ -286,17 +294,19 @@ test("stand: the readout names the gait, and the speed control commands a run up
   assert.deepEqual([g.gait, g.readout], ["walking", "walking"]);
 
   // Turn the control to its top, 3 m/s, with W still held: the command follows at once and
-  // the character's gait is running (Froude number above 0.5 on its 1 m leg: 2.21 m/s).
+  // the character's gait is running (Froude number above 0.5 on its 1 m leg: 2.21 m/s) once
+  // the command governor's bounded acceleration gets there (0.76 s from a walk).
   await page.locator("#cmdspeed").fill("3");
   await page.evaluate(() => document.activeElement?.blur());
   assert.equal(await page.textContent("#cmdspeed-out"), "3.0");
-  g = await after(2);
+  g = await afterUntil("running", 150);
   assert.equal(g.command, 3);
   assert.ok(g.desired > 2.21 && g.desired <= 3 + 1e-9, `desired ${g.desired} m/s`);
   assert.deepEqual([g.gait, g.readout], ["running", "running"]);
   await page.keyboard.up("w");
   g = await after(1);
   assert.equal(g.command, 0);
+  g = await afterUntil("standing", 400);
   assert.deepEqual([g.gait, g.readout], ["standing", "standing"], "released, it stands");
 
   // Shift commands the top speed whatever the control says.
@@ -304,7 +314,7 @@ test("stand: the readout names the gait, and the speed control commands a run up
   await page.evaluate(() => document.activeElement?.blur());
   await page.keyboard.down("Shift");
   await page.keyboard.down("w");
-  g = await after(2);
+  g = await afterUntil("running", 150);
   assert.equal(g.command, 3);
   assert.deepEqual([g.gait, g.readout], ["running", "running"]);
   await page.keyboard.up("w");
