@@ -1,0 +1,325 @@
+//! Stage 2's governor: the commanded velocity becomes a feasible desired velocity.
+//!
+//! A user may ask for any velocity at any time (3.5 m/s backwards, a stop from a run); the
+//! gait can only change its speed over a few steps. The governor sits between the command
+//! and the gait and shapes the commanded speed by named rules, each a threshold in units
+//! that hold at any body size (accelerations as fractions of `g`, speeds as Froude numbers
+//! of the leg; by dynamic similarity a step lasts a fixed multiple of `sqrt(l / g)`, so a
+//! bound in `g` is a bound per step in `sqrt(g l)`):
+//!
+//! - limits: the leg's top speed (`CharacterParams::max_speed_mps`), the speed the
+//!   footholds leave on the terrain ahead (`CharacterState::speed_limit_mps`), on and near
+//!   stairs [`STAIRS_SPEED_FRACTION`] of one tread per swing (reached before the stairs by
+//!   the braking distance of the deceleration bound), and on sloped ground the speed of
+//!   Froude number [`SLOPE_FROUDE`];
+//! - turns: a turn slows the gait in proportion to how far the heading still has to turn,
+//!   and the heading turns at most at [`MAX_TURN_ACCELERATION_G`] `g / v`; a reversal (more
+//!   than [`REVERSAL_ANGLE_RAD`] to turn) stops with its heading held, then turns on the
+//!   spot; on a staircase the heading keeps within [`STAIRS_MAX_ANGLE_RAD`] of its line;
+//! - speed changes: above a walking speed that stops and starts at once,
+//!   [`FREE_CHANGE_FROUDE`], the speed rises at most at [`MAX_ACCELERATION_G`] `g` (while
+//!   the body travels along the heading) and falls at most at [`MAX_DECELERATION_G`] `g`,
+//!   never further than [`MAX_SPEED_LEAD_FROUDE`] below the body's own speed: a stop from a
+//!   run decelerates through the run-walk transition to a walking stop. On and near stairs
+//!   and in a reversal the speed changes at the bounds down to [`STOPPED_FROUDE`].
+//!
+//! What the governor asked for this step, and why it is below the command, is
+//! [`GovernedCommand`] in the state, for a host to read.
+
+use glam::DVec3;
+
+use super::command::{Command, STAIRS_SLOW_DOWN_MARGIN_M};
+use super::shared::{horizontal, wrap_angle, Desired};
+use super::state::Gait;
+use super::state::{CommandLimit, GovernedCommand};
+use super::{Character, StepContext};
+
+/// Froude number `v^2 / (g l)` of the fastest governed speed that the gait may reach from
+/// rest, or leave for any lower one, within a step: the walking speeds from which a start
+/// reaches the command in three steps and a stop stands in two (1.47 m/s for a 1 m leg).
+pub const FREE_CHANGE_FROUDE: f64 = 0.22;
+
+/// Largest rate at which the governed speed rises above the free-change speed, in `g`
+/// (0.98 m/s^2: from 1.47 to 3 m/s in 1.6 s, about four running steps, for a 1 m leg).
+pub const MAX_ACCELERATION_G: f64 = 0.1;
+
+/// The governed speed rises above the free-change speed only while the body's direction of
+/// travel is within this of the heading, rad.
+pub const MAX_TRAVEL_OFF_HEADING_RAD: f64 = 0.35;
+
+/// A command whose heading is more than this off the current one is a reversal, rad: the
+/// body stops (its heading held) and then turns on the spot before it walks off.
+pub const REVERSAL_ANGLE_RAD: f64 = core::f64::consts::FRAC_PI_2;
+
+/// Froude number of the body speed under which a reversal's stop counts as done and the
+/// heading turns (0.31 m/s for a 1 m leg).
+pub const STOPPED_FROUDE: f64 = 0.01;
+
+/// Froude number of the most the governed speed may fall below the body's speed along the
+/// heading while it slows above the free-change speed (0.63 m/s for a 1 m leg).
+pub const MAX_SPEED_LEAD_FROUDE: f64 = 0.04;
+
+/// Largest rate at which the governed speed falls above the free-change speed, in `g`
+/// (1.47 m/s^2: from 3 to 1.47 m/s in 1.0 s, two or three steps, for a 1 m leg).
+pub const MAX_DECELERATION_G: f64 = 0.15;
+
+/// Largest centripetal acceleration of a turn, in `g`: the heading turns at most at this
+/// times `g` over the governed speed (and never faster than `CharacterParams::turn_rate_rps`).
+pub const MAX_TURN_ACCELERATION_G: f64 = 0.1;
+
+impl Character {
+    /// The heading's largest turn rate toward `heading_target` (rad) at the speed the
+    /// governor asked for last step, rad/s: none while a reversal (more than a right angle
+    /// to turn) still has a moving body to stop, which stops first and then turns.
+    #[inline]
+    pub(super) fn governed_turn_rate_rps(&self, ctx: &StepContext, heading_target: f64) -> f64 {
+        let left = wrap_angle(heading_target - self.state.heading_rad).abs();
+        if left > REVERSAL_ANGLE_RAD {
+            let v_body_sq = horizontal(self.state.body.vel).length_squared();
+            if v_body_sq > STOPPED_FROUDE * ctx.g * self.params.leg_rest_length_m {
+                return 0.0;
+            }
+        }
+        let v = self.state.governed.speed_mps;
+        let rate = self.params.turn_rate_rps;
+        if v * rate > MAX_TURN_ACCELERATION_G * ctx.g {
+            MAX_TURN_ACCELERATION_G * ctx.g / v
+        } else {
+            rate
+        }
+    }
+
+    /// The governed desired velocity: `turned` (the command along the turn-rate limited
+    /// heading, slowed for the turn still to make) capped by the speed limits and changed
+    /// from last step's governed speed at most by the acceleration bounds. Records what it
+    /// asked for, the limit and its reason in `CharacterState::governed`.
+    pub(super) fn govern_speed(&mut self, ctx: &StepContext, turned: Desired) -> Desired {
+        let commanded = self.commanded_speed_mps();
+        let leg_limit = self.params.max_speed_mps;
+        let start = self.state.governed.speed_mps;
+        let stairs_limit = self.stairs_speed_limit_mps(ctx, start, turned.dir);
+        let footholds_limit = self.state.speed_limit_mps;
+        let mut limit = leg_limit;
+        let mut reason = CommandLimit::LegSpeed;
+        if footholds_limit < limit {
+            limit = footholds_limit;
+            reason = CommandLimit::Footholds;
+        }
+        if stairs_limit < limit {
+            limit = stairs_limit;
+            reason = CommandLimit::Stairs;
+        }
+        let slope_limit = self.slope_speed_limit_mps(ctx, start);
+        if slope_limit < limit {
+            limit = slope_limit;
+            reason = CommandLimit::Slope;
+        }
+        let mut target = turned.speed;
+        let mut limited_by =
+            (target + SPEED_TOLERANCE_MPS < commanded.min(leg_limit)).then_some(CommandLimit::Turn);
+        if target > limit {
+            target = limit;
+            limited_by = Some(reason);
+        } else if commanded > limit + SPEED_TOLERANCE_MPS && limited_by.is_none() {
+            limited_by = Some(reason);
+        }
+        // On and near stairs a stop, too, slows over steps (a stop at once on a flight
+        // fell), and so does a reversal's stop anywhere (it is no stop command: it slows
+        // on with its heading held, then turns): the free change holds only below a
+        // standing body's speed there.
+        let reversing = Gait::is_moving(commanded) && turned.speed == 0.0;
+        let free_froude = if stairs_limit.is_finite() || reversing {
+            STOPPED_FROUDE
+        } else {
+            FREE_CHANGE_FROUDE
+        };
+        let free = libm::sqrt(free_froude * ctx.g * self.params.leg_rest_length_m);
+        let body_vel = horizontal(self.state.body.vel);
+        let body_speed = body_vel.length();
+        let speed = if target > start {
+            // Up at the bound while the body travels along the heading; held while it is
+            // still more than `MAX_TRAVEL_OFF_HEADING_RAD` off it (a turn at speed: a run
+            // started then threw the body back).
+            let along = body_vel.dot(turned.dir);
+            let travelling_along = along >= body_speed * libm::cos(MAX_TRAVEL_OFF_HEADING_RAD);
+            let gain = if travelling_along {
+                MAX_ACCELERATION_G * ctx.g * ctx.dt_s
+            } else {
+                0.0
+            };
+            let reach = (start + gain).max(free);
+            if target > reach {
+                limited_by = Some(CommandLimit::Acceleration);
+                reach
+            } else {
+                target
+            }
+        } else {
+            // Down to the free-change speed at the bound; from there to any lower speed once
+            // the body, too, is no faster (a body that lags the governed speed down stops
+            // from its own speed, not from the governed one).
+            // Never further below the body's speed along the heading than a step's lead:
+            // a body that brakes slower than the bound is not asked to walk at a run's speed.
+            let lead = libm::sqrt(MAX_SPEED_LEAD_FROUDE * ctx.g * self.params.leg_rest_length_m);
+            let along = body_vel.dot(turned.dir_or(self.heading_dir_xz()));
+            let reach =
+                (start - MAX_DECELERATION_G * ctx.g * ctx.dt_s).max((along - lead).min(start));
+            if target < reach && (reach > free || body_speed > STRIDE_SPEED_SWING * free) {
+                limited_by = Some(CommandLimit::Deceleration);
+                reach
+            } else {
+                target
+            }
+        };
+        self.state.governed = GovernedCommand {
+            speed_mps: speed,
+            speed_limit_mps: limit,
+            limited_by,
+        };
+        if speed == turned.speed {
+            return turned;
+        }
+        // Moving on along the heading while slowing down: the direction is the heading's.
+        let dir = turned.dir_or(self.heading_dir_xz());
+        Desired {
+            vel: dir * speed,
+            speed,
+            dir,
+        }
+    }
+
+    /// On a staircase, the heading (rad) the gait steers to for a command at `speed_mps`
+    /// toward `heading_rad`: up or down the stairs, whichever is nearer, when the command
+    /// is more than [`STAIRS_MAX_ANGLE_RAD`] off the stairs' line (walking along a tread,
+    /// the feet on treads of different heights, the body slid down the flight and fell).
+    pub(super) fn stairs_heading(
+        &self,
+        ctx: &StepContext,
+        speed_mps: f64,
+        heading_rad: f64,
+    ) -> f64 {
+        if !Gait::is_moving(speed_mps) || ctx.surface.level_ground_m.is_some() {
+            return heading_rad;
+        }
+        let com = self.state.body.pos;
+        let Some((_, climb)) =
+            ctx.surface
+                .terrain
+                .stairs_near(com.x, com.z, STAIRS_HEADING_MARGIN_M)
+        else {
+            return heading_rad;
+        };
+        let up = libm::atan2(climb.x, climb.y);
+        let off_up = wrap_angle(heading_rad - up);
+        let axis = if off_up.abs() <= core::f64::consts::FRAC_PI_2 {
+            up
+        } else {
+            wrap_angle(up + core::f64::consts::PI)
+        };
+        let off = wrap_angle(heading_rad - axis);
+        if off.abs() > STAIRS_MAX_ANGLE_RAD {
+            wrap_angle(axis + off.signum() * STAIRS_MAX_ANGLE_RAD)
+        } else {
+            heading_rad
+        }
+    }
+
+    /// On sloped ground (a ramp, a hill: the ground's normal more than [`MIN_SLOPE_RAD`]
+    /// off vertical under the body or within the braking distance of `speed_mps` around
+    /// it), the speed of Froude number [`SLOPE_FROUDE`], m/s; infinite elsewhere. Faster,
+    /// the body left the ground at a crest and landed hard, or ran away downhill.
+    fn slope_speed_limit_mps(&self, ctx: &StepContext, speed_mps: f64) -> f64 {
+        if ctx.surface.level_ground_m.is_some() {
+            return f64::INFINITY;
+        }
+        let leg_m = self.params.leg_rest_length_m;
+        let slope_sq = SLOPE_FROUDE * ctx.g * leg_m;
+        let reach_m = leg_m
+            + (speed_mps * speed_mps - slope_sq).max(0.0) / (2.0 * MAX_DECELERATION_G * ctx.g);
+        let com = self.state.body.pos;
+        let d = self.cache.heading.dir_xz;
+        let v = horizontal(self.state.body.vel);
+        let level_y = libm::cos(MIN_SLOPE_RAD);
+        let sloped = [0.0, 0.5, 1.0].iter().any(|&k| {
+            let ahead = DVec3::new(d.x, 0.0, d.y) * (k * reach_m);
+            let travel = v * (k * reach_m / v.length().max(1.0));
+            [ahead, travel].iter().any(|off| {
+                let p = com + *off;
+                ctx.surface.at(p.x, p.z).normal.y < level_y
+            })
+        });
+        if sloped {
+            libm::sqrt(slope_sq)
+        } else {
+            f64::INFINITY
+        }
+    }
+
+    /// The steering heading's direction, world, horizontal, unit.
+    fn heading_dir_xz(&self) -> DVec3 {
+        let d = self.cache.heading.dir_xz;
+        DVec3::new(d.x, 0.0, d.y)
+    }
+
+    /// The speed the command asks for before any limit, m/s.
+    fn commanded_speed_mps(&self) -> f64 {
+        match &self.command {
+            Command::Stand | Command::Face { .. } => 0.0,
+            Command::Velocity { velocity_mps } => horizontal(*velocity_mps).length(),
+            Command::Path { speed_mps, .. } if !self.state.goal_reached => *speed_mps,
+            Command::Path { .. } => 0.0,
+        }
+    }
+
+    /// On and near stairs, [`STAIRS_SPEED_FRACTION`] of one tread per swing (and
+    /// [`STAIRS_ACROSS_SPEED_FRACTION`] of it along the treads), m/s; infinite elsewhere: the
+    /// gait cannot climb faster than it finds treads (a faster command made it outrun its
+    /// feet and fall). "Near" reaches further by the distance a body at `speed_mps` needs to stop at
+    /// the deceleration bound (near stairs the speed changes only at the bounds).
+    fn stairs_speed_limit_mps(&self, ctx: &StepContext, speed_mps: f64, dir: DVec3) -> f64 {
+        if ctx.surface.level_ground_m.is_some() {
+            return f64::INFINITY;
+        }
+        let free_sq = FREE_CHANGE_FROUDE * ctx.g * self.params.leg_rest_length_m;
+        let braking_m =
+            (speed_mps * speed_mps - free_sq).max(0.0) / (2.0 * MAX_DECELERATION_G * ctx.g);
+        let com = self.state.body.pos;
+        ctx.surface
+            .terrain
+            .stairs_near(com.x, com.z, STAIRS_SLOW_DOWN_MARGIN_M + braking_m)
+            .map_or(f64::INFINITY, |(run, climb)| {
+                let along = (dir.x * climb.x + dir.z * climb.y).abs();
+                STAIRS_SPEED_FRACTION * along.max(STAIRS_ACROSS_SPEED_FRACTION) * run
+                    / self.params.swing_duration_s
+            })
+    }
+}
+
+/// A governed speed within this of the command (m/s) counts as the command's.
+const SPEED_TOLERANCE_MPS: f64 = 1e-9;
+
+/// On stairs, the speed limit's fraction left for walking along the treads.
+pub const STAIRS_ACROSS_SPEED_FRACTION: f64 = 0.3;
+
+/// How much faster than its mean speed a walking body moves at the fastest instant of its
+/// stride (the pendulum's vault): a body no faster than this times the free-change speed is
+/// walking at it.
+const STRIDE_SPEED_SWING: f64 = 1.2;
+
+/// On a staircase the heading keeps within this of the stairs' line, rad.
+pub const STAIRS_MAX_ANGLE_RAD: f64 = 0.25;
+
+/// How far before and after a staircase's flight its heading rule holds, m.
+const STAIRS_HEADING_MARGIN_M: f64 = 0.3;
+
+/// Ground whose normal is more than this off vertical counts as sloped, rad (2 degrees).
+pub const MIN_SLOPE_RAD: f64 = 0.035;
+
+/// Froude number of the fastest governed speed on sloped ground (1.21 m/s for a 1 m leg).
+pub const SLOPE_FROUDE: f64 = 0.15;
+
+/// The fraction of one tread per swing the governor asks for on and near stairs: the
+/// gait's pace on a flight runs up to some 7% over the speed it is asked for (at the full
+/// tread per swing a 1.0-1.3 m/s approach climbed at 0.71 m/s for a 0.67 m/s limit), and
+/// not monotonically in it (0.85 of it climbed at 0.71 m/s too).
+pub const STAIRS_SPEED_FRACTION: f64 = 0.92;
