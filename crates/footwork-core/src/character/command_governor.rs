@@ -301,10 +301,13 @@ const SPEED_TOLERANCE_MPS: f64 = 1e-9;
 /// On stairs, the speed limit's fraction left for walking along the treads.
 pub const STAIRS_ACROSS_SPEED_FRACTION: f64 = 0.3;
 
-/// How much faster than its mean speed a walking body moves at the fastest instant of its
-/// stride (the pendulum's vault): a body no faster than this times the free-change speed is
-/// walking at it.
-const STRIDE_SPEED_SWING: f64 = 1.2;
+/// How much faster than the free-change speed a body may move when the governor lets a
+/// slowing command drop to a stop: above the fastest instant of a walk at the stop speeds
+/// (at 1.0 a stop from 1.3 m/s took three steps at one phase of
+/// `stops_within_two_steps_at_any_phase_of_the_gait`), below a body that still lags the
+/// slowing governed speed (spring legs released at 1.19 times it ran on and fell:
+/// `FOOTWORK_COMMAND_SOAK_TRACE=68:spring` of tests/command_soak.rs at 1.2).
+const STRIDE_SPEED_SWING: f64 = 1.1;
 
 /// On a staircase the heading keeps within this of the stairs' line, rad.
 pub const STAIRS_MAX_ANGLE_RAD: f64 = 0.25;
