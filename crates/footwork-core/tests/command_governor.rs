@@ -290,7 +290,7 @@ fn sloped_ground_limits_the_speed() {
     assert!(bad.is_empty(), "{bad:#?}");
 }
 
-/// On and near stairs the speed is held to one tread per swing (the 0.3 m run over
+/// On and near stairs the speed is held to 0.92 of one tread per swing (the 0.3 m run over
 /// the swing duration, 0.45 sqrt(l) s) and reported as the stairs' limit (or the
 /// footholds', lower); the body climbs the built-in's 0.15 m stairs within 20% of the limit
 /// or slower (the gait's pace on a flight runs up to 16% over the speed it is asked for
@@ -299,7 +299,7 @@ fn sloped_ground_limits_the_speed() {
 fn stairs_limit_the_speed_to_a_tread_per_swing() {
     for (leg_name, leg) in LEG_MODELS {
         let leg_m = 1.0;
-        let limit = 0.3 / CharacterParams::for_leg_length(leg_m).swing_duration_s;
+        let limit = 0.92 * 0.3 / CharacterParams::for_leg_length(leg_m).swing_duration_s;
         let (frames, fell) = run(stairs(0.15), leg, leg_m, &[(0.5, velocity(0.0, 2.0))], 8.0);
         assert!(!fell, "{leg_name}");
         let on: Vec<&Frame> = frames

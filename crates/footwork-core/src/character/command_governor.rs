@@ -321,10 +321,8 @@ pub const MIN_SLOPE_RAD: f64 = 0.035;
 /// Froude number of the fastest governed speed on sloped ground (1.21 m/s for a 1 m leg).
 pub const SLOPE_FROUDE: f64 = 0.15;
 
-/// The fraction of one tread per swing the governor asks for on and near stairs. The
-/// gait's pace on a flight runs over the speed it is asked for, and not monotonically in it:
-/// at the full tread per swing a 2 m/s approach climbs the 0.15 m stairs at 0.58 / 0.68 m/s
-/// (impulse / spring legs) under the 0.67 m/s limit; at 0.92 of it spring legs, on the
-/// 0.18 m stairs at 0.8 m/s, stalled at the top of the descent and then ran away down it
-/// and fell (tests/transitions.rs `stairs_up_and_down_with_rises_up_to_0_18_m`).
-pub const STAIRS_SPEED_FRACTION: f64 = 1.0;
+/// The fraction of one tread per swing the governor asks for on and near stairs: the
+/// gait's pace on a flight runs up to some 7% over the speed it is asked for (at the full
+/// tread per swing a 1.0-1.3 m/s approach climbed at 0.71 m/s for a 0.67 m/s limit), and
+/// not monotonically in it (0.85 of it climbed at 0.71 m/s too).
+pub const STAIRS_SPEED_FRACTION: f64 = 0.92;
