@@ -14,6 +14,10 @@ use footwork_core::terrain::TerrainPiece;
 use footwork_core::*;
 use glam::{DVec2, DVec3};
 
+mod support;
+
+use support::scenes;
+
 /// The tolerance on a body point under the surface, m (the 2 cm).
 const BELOW_SURFACE_TOLERANCE_M: f64 = 0.02;
 
@@ -44,6 +48,8 @@ struct Run {
     down_at_end: bool,
     goal_reached: bool,
     falls: u32,
+    /// The largest sideways move of the trunk rolling from a side onto the front, m.
+    roll_shift_m: f64,
 }
 
 fn heading_deg(v: DVec3) -> f64 {
@@ -90,6 +96,7 @@ fn record(w: &mut World, seconds: f64) -> Run {
             _ => {}
         }
         if down {
+            run.roll_shift_m = run.roll_shift_m.max(s.fall.roll_shift_world.length());
             // Body points and weight-bearing contacts against the surface.
             let points = BODY_POINTS.map(|p| s.body.pos + s.body.orientation * (p * l));
             let contacts = s.fall.hands_world.iter().chain(&s.fall.knees_world);
@@ -230,19 +237,6 @@ fn check(
     impulse_n_s: f64,
     goal: bool,
 ) -> String {
-    check_smooth(run, label, push_dir_deg, walk_mps, impulse_n_s, goal, true)
-}
-
-/// [`check`], the smoothness limit held only when `smooth`.
-fn check_smooth(
-    run: &Run,
-    label: &str,
-    push_dir_deg: f64,
-    walk_mps: f64,
-    impulse_n_s: f64,
-    goal: bool,
-    smooth: bool,
-) -> String {
     let fall = run
         .fall_s
         .unwrap_or_else(|| panic!("{label}: did not fall {run:?}"));
@@ -303,7 +297,7 @@ fn check_smooth(
         run.worst_skate_m
     );
     assert!(
-        !smooth || run.worst_dv_mps <= MAX_FRAME_DV_MPS,
+        run.worst_dv_mps <= MAX_FRAME_DV_MPS,
         "{label}: CoM velocity changed {:.3} m/s in a frame {run:?}",
         run.worst_dv_mps
     );
@@ -311,12 +305,13 @@ fn check_smooth(
         assert!(run.goal_reached, "{label}: did not reach its goal");
     }
     format!(
-        "{label:>28} {:>20} {:>22} fall {fall:5.2} s dir {off:4.1} deg lying +{lying:4.2} s standing +{up:4.2} s (get-up {get_up:4.2} s) under {:5.3} m rest gap {:5.3} m dv {:5.3} m/s",
+        "{label:>28} {:>20} {:>22} fall {fall:5.2} s dir {off:4.1} deg lying +{lying:4.2} s standing +{up:4.2} s (get-up {get_up:4.2} s) under {:5.3} m rest gap {:5.3} m dv {:5.3} m/s roll shift {:4.2} m",
         format!("{:?}", run.kind.unwrap()),
         format!("{:?}", run.pose.unwrap()),
         run.worst_below_m.max(0.0),
         run.worst_rest_gap_m,
         run.worst_dv_mps,
+        run.roll_shift_m,
     )
 }
 
@@ -333,6 +328,8 @@ fn pushed_from_eight_directions_standing_and_walking_it_falls_that_way_and_gets_
                 let run = record(&mut w, if walk > 0.0 { 30.0 } else { 16.0 });
                 let label = format!("walk {walk} push {impulse} N s {dir} deg");
                 println!("{}", check(&run, &label, dir, walk, impulse, walk > 0.0));
+                // On open ground it rolls where it lies.
+                assert_eq!(run.roll_shift_m, 0.0, "{label}");
             }
         }
     }
@@ -361,6 +358,7 @@ fn on_a_ten_degree_slope_it_falls_lies_on_the_slope_and_gets_up() {
             let run = record(&mut w, if walk > 0.0 { 30.0 } else { 16.0 });
             let label = format!("slope walk {walk} push {impulse} N s {dir} deg");
             println!("{}", check(&run, &label, dir, walk, impulse, walk > 0.0));
+            assert_eq!(run.roll_shift_m, 0.0, "{label}");
         }
     }
 }
@@ -389,7 +387,7 @@ fn with_get_up_off_it_falls_at_the_same_time_and_stays_down() {
         let s = off.state(0).unwrap();
         assert!(matches!(s.controller, Controller::Lying { .. }));
         assert_eq!(s.body.vel, DVec3::ZERO);
-        // The CoM at a lying height: 0.13 m face down or up, 0.225 m on a side.
+        // The CoM at a lying height: 0.13 m face down or up, 0.165 m on a side.
         assert!(s.body.pos.y < 0.25, "{dir}: CoM {:.2} m up", s.body.pos.y);
         // On: it got up, and the run still counts the fall (fallen, its time).
         assert!(!run_on.down_at_end && on.character(0).unwrap().fallen());
@@ -515,8 +513,6 @@ struct Case {
     goal_m: f64,
     dir_deg: f64,
     impulse_n_s: f64,
-    /// Whether the smoothness limit is held (see the stairs).
-    smooth: bool,
 }
 
 impl Case {
@@ -534,7 +530,6 @@ impl Case {
             goal_m: 20.0,
             dir_deg,
             impulse_n_s,
-            smooth: true,
         }
     }
 
@@ -580,18 +575,23 @@ impl Case {
     /// within 3 s, standing within 5 s more, the weight-bearing contacts planted, the
     /// smoothness limit, the goal reached when it walks); returns the row of its figures.
     fn check(&self, seconds: f64) -> String {
+        self.checked_run(seconds).1
+    }
+
+    /// [`Case::check`], with the run's record.
+    fn checked_run(&self, seconds: f64) -> (Run, String) {
         let mut w = self.world();
         let run = record(&mut w, seconds);
         let mass = self.params.mass_kg;
-        check_smooth(
+        let row = check(
             &run,
             &self.label,
             self.dir_deg,
             self.speed_mps,
             self.impulse_n_s * 70.0 / mass,
             self.speed_mps > 0.0,
-            self.smooth,
-        )
+        );
+        (run, row)
     }
 }
 
@@ -643,27 +643,14 @@ fn other_legs_and_the_spring_leg_fall_and_get_up() {
     }
 }
 
-fn stairs_terrain() -> Terrain {
-    Terrain {
-        pieces: vec![
-            TerrainPiece::Flat { height_m: 0.0 },
-            TerrainPiece::Stairs {
-                start_xz: DVec2::new(0.0, 2.0),
-                heading_rad: 0.0,
-                rise_m: 0.15,
-                run_m: 0.3,
-                steps_up: 5,
-                top_length_m: 1.0,
-                steps_down: 5,
-            },
-        ],
-    }
-}
-
 #[test]
 fn pushed_down_on_stairs_it_gets_up_there_and_climbs_on() {
     // Standing on the third tread and pushed from 8 directions; walking up from the foot of
     // the stairs (0.5 m before them) over them to 6 m past their top, pushed on the steps.
+    // Pushed to a side it lies along a tread; the trunk, 0.45 m wide face down, does not fit
+    // on the 0.3 m tread, and rolled onto the front where it lay a shoulder would meet the
+    // next riser and the body be lifted over its edge in one step (0.6 m/s in a frame): it
+    // rolls away from the riser, and the smoothness limit holds here as everywhere.
     for (speed, start, impulse, dirs) in [
         (
             0.0,
@@ -680,15 +667,15 @@ fn pushed_down_on_stairs_it_gets_up_there_and_climbs_on() {
                 dir,
                 impulse,
             );
-            case.terrain = stairs_terrain();
+            case.terrain = scenes::stairs_terrain();
             case.start = DVec2::new(0.0, start);
             case.goal_m = 9.0;
-            // Lying on a side along a tread, the roll onto the front turns a shoulder into
-            // the next riser (the trunk, 0.45 m wide face down, does not fit on a 0.3 m
-            // tread) and the body is lifted onto its edge in one step: 0.6 m/s. Not yet
-            // smooth; everything else is held.
-            case.smooth = dir != 90.0 && dir != 270.0;
-            println!("{}", case.check(30.0));
+            let (run, row) = case.checked_run(30.0);
+            println!("{row}");
+            // Pushed to a side it lay along a tread and moved away from the riser to roll.
+            if dir == 90.0 || dir == 270.0 {
+                assert!(run.roll_shift_m >= 0.01, "{}: {run:?}", case.label);
+            }
         }
     }
 }
