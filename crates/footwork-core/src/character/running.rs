@@ -237,7 +237,11 @@ impl Character {
             let reach_sq = l0 * l0 - (swing_target - hip_h).length_squared();
             let height = reach_sq.max(0.0).sqrt() - HANDOVER_REACH_MARGIN_SHARE * l0;
             let behind_sq = (hip_h - foot).length_squared();
-            (behind_sq + height * height).sqrt().clamp(geo.length, l0)
+            // Never shorter than the leg is now, never past its rest length (a leg already
+            // past it ends there: `clamp` with the bounds crossed would panic).
+            (behind_sq + height * height)
+                .sqrt()
+                .clamp(geo.length.min(l0), l0)
         };
         // The hip's height at the next touchdown: the leg at rest length reaching the
         // neutral point, half the contact ahead.
@@ -345,7 +349,8 @@ impl Character {
         let force = (m * (e.step_rate_mps - rate - drift) / ctx.dt_s).max(0.0);
         // The spring's force at mid-step, the leg having lengthened by half a step's rate.
         let target = geo.length + (force + k_d * rate) / k_s + 0.5 * rate.max(0.0) * ctx.dt_s;
-        target.clamp(geo.length, MAX_SPRING_TARGET_SHARE * l0)
+        let max_target_m = MAX_SPRING_TARGET_SHARE * l0;
+        target.clamp(geo.length.min(max_target_m), max_target_m)
     }
 
     /// One step of a running flight: the foot that has swung longer lands when its leg,
