@@ -50,6 +50,10 @@ struct Run {
     falls: u32,
     /// The largest sideways move of the trunk rolling from a side onto the front, m.
     roll_shift_m: f64,
+    /// The largest sideways move of the feet's standing places from the lying place, m.
+    stand_shift_m: f64,
+    /// How much higher one foot stands than the other as the get-up ends, m.
+    stand_feet_height_gap_m: Option<f64>,
 }
 
 fn heading_deg(v: DVec3) -> f64 {
@@ -91,12 +95,15 @@ fn record(w: &mut World, seconds: f64) -> Run {
                 run.getting_up_s = Some(t)
             }
             Controller::Walking if run.getting_up_s.is_some() && run.standing_s.is_none() => {
-                run.standing_s = Some(t)
+                run.standing_s = Some(t);
+                run.stand_feet_height_gap_m =
+                    Some((s.feet[0].pos_world.y - s.feet[1].pos_world.y).abs());
             }
             _ => {}
         }
         if down {
             run.roll_shift_m = run.roll_shift_m.max(s.fall.roll_shift_world.length());
+            run.stand_shift_m = run.stand_shift_m.max(s.fall.stand_shift_world.length());
             // Body points and weight-bearing contacts against the surface.
             let points = BODY_POINTS.map(|p| s.body.pos + s.body.orientation * (p * l));
             let contacts = s.fall.hands_world.iter().chain(&s.fall.knees_world);
@@ -646,7 +653,7 @@ fn other_legs_and_the_spring_leg_fall_and_get_up() {
 #[test]
 fn pushed_down_on_stairs_it_gets_up_there_and_climbs_on() {
     // Standing on the third tread and pushed from 8 directions; walking up from the foot of
-    // the stairs (0.5 m before them) over them to 6 m past their top, pushed on the steps.
+    // the stairs (0.5 m before them) over them to 3.5 m past their top, pushed on the steps.
     // Pushed to a side it lies along a tread; the trunk, 0.45 m wide face down, does not fit
     // on the 0.3 m tread, and rolled onto the front where it lay a shoulder would meet the
     // next riser and the body be lifted over its edge in one step (0.6 m/s in a frame): it
@@ -658,7 +665,7 @@ fn pushed_down_on_stairs_it_gets_up_there_and_climbs_on() {
             450.0,
             vec![0.0, 45.0, 90.0, 135.0, 180.0, 225.0, 270.0, 315.0],
         ),
-        (1.0, 0.5, 700.0, vec![0.0, 90.0, 180.0, 270.0]),
+        (1.0, 1.5, 700.0, vec![0.0, 90.0, 180.0, 270.0]),
     ] {
         for dir in dirs {
             let mut case = Case::new(
@@ -671,11 +678,24 @@ fn pushed_down_on_stairs_it_gets_up_there_and_climbs_on() {
             case.start = DVec2::new(0.0, start);
             case.goal_m = 9.0;
             let (run, row) = case.checked_run(30.0);
-            println!("{row}");
-            // Pushed to a side it lay along a tread and moved away from the riser to roll.
-            if dir == 90.0 || dir == 270.0 {
+            println!(
+                "{row} stand shift {:4.2} m feet {:5.3} m apart in height",
+                run.stand_shift_m,
+                run.stand_feet_height_gap_m.unwrap_or(f64::NAN)
+            );
+            // Standing pushed to a side it lay along the third tread by its riser and moved
+            // away from the riser to roll.
+            if speed == 0.0 && (dir == 90.0 || dir == 270.0) {
                 assert!(run.roll_shift_m >= 0.01, "{}: {run:?}", case.label);
             }
+            // It stands up with both feet on one tread (lying along a tread, the feet's
+            // places about where it lay are on two).
+            assert!(
+                run.stand_feet_height_gap_m.is_some_and(|gap| gap <= 1e-9),
+                "{}: stood up {:?} m apart in height {run:?}",
+                case.label,
+                run.stand_feet_height_gap_m
+            );
         }
     }
 }

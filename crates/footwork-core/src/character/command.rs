@@ -62,9 +62,9 @@ impl Character {
         let max_turn_rps = self.governed_turn_rate_rps(ctx, heading_target);
         let (v_cmd, heading_target) =
             self.limit_turn_rate(ctx, v_cmd, speed_cmd, heading_target, max_turn_rps);
-        let v_cmd = self.govern_speed(ctx, v_cmd);
+        let (v_cmd, terrain_limit_mps) = self.govern_speed(ctx, v_cmd);
         self.state.desired_velocity_mps = v_cmd.vel;
-        let v_cmd = self.speed_with_integral_action(ctx, v_cmd);
+        let v_cmd = self.speed_with_integral_action(ctx, v_cmd, terrain_limit_mps);
         (v_cmd, heading_target)
     }
 
@@ -203,8 +203,15 @@ impl Character {
 
     /// The governed velocity corrected by the integral of the speed error along it, so the
     /// mean speed converges to the command whatever the losses of the gait (gain 0.5 /s,
-    /// correction bounded to 0.3 m/s). Reset when the command stops.
-    fn speed_with_integral_action(&mut self, ctx: &StepContext, v_cmd: Desired) -> Desired {
+    /// correction bounded to 0.3 m/s), never above the terrain's speed limit
+    /// `terrain_limit_mps` (m/s; the governor's stairs and slope limits). Reset when the
+    /// command stops.
+    fn speed_with_integral_action(
+        &mut self,
+        ctx: &StepContext,
+        v_cmd: Desired,
+        terrain_limit_mps: f64,
+    ) -> Desired {
         let gain_per_s = SPEED_INTEGRAL_GAIN_PER_S;
         const MAX_CORRECTION_MPS: f64 = 0.3;
         let s = &mut self.state;
@@ -220,7 +227,11 @@ impl Character {
         let limit = MAX_CORRECTION_MPS / gain_per_s;
         s.speed_error_integral_m =
             (s.speed_error_integral_m + error * ctx.dt_s).clamp(-limit, limit);
-        let corrected = (speed + gain_per_s * s.speed_error_integral_m).max(0.0);
+        // A body held back (a stall on a flight) winds the integral up; uncapped, its
+        // correction pushed the recovering body past the stairs' pace, down the flight.
+        let corrected = (speed + gain_per_s * s.speed_error_integral_m)
+            .min(terrain_limit_mps.max(speed))
+            .max(0.0);
         Desired {
             vel: c * corrected,
             speed: corrected,

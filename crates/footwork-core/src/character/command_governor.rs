@@ -92,8 +92,10 @@ impl Character {
     /// The governed desired velocity: `turned` (the command along the turn-rate limited
     /// heading, slowed for the turn still to make) capped by the speed limits and changed
     /// from last step's governed speed at most by the acceleration bounds. Records what it
-    /// asked for, the limit and its reason in `CharacterState::governed`.
-    pub(super) fn govern_speed(&mut self, ctx: &StepContext, turned: Desired) -> Desired {
+    /// asked for, the limit and its reason in `CharacterState::governed`. Returns it with
+    /// the terrain's speed limit, m/s: the least of the stairs' and the slope's limits
+    /// (infinite off them).
+    pub(super) fn govern_speed(&mut self, ctx: &StepContext, turned: Desired) -> (Desired, f64) {
         let commanded = self.commanded_speed_mps();
         let leg_limit = self.params.max_speed_mps;
         let start = self.state.governed.speed_mps;
@@ -114,7 +116,14 @@ impl Character {
             limit = slope_limit;
             reason = CommandLimit::Slope;
         }
-        let mut target = turned.speed;
+        // On a staircase the gait walks off only once the heading is on the stairs' line
+        // (up or down): it turns on the spot first. Walking off along the treads with the
+        // heading still turning to the line, the body slid down the flight.
+        let squaring_up = Gait::is_moving(turned.speed)
+            && self
+                .off_stairs_line_rad(ctx, self.state.body.pos, self.heading_dir_xz())
+                .is_some_and(|off| off > STAIRS_MAX_ANGLE_RAD + HEADING_TOLERANCE_RAD);
+        let mut target = if squaring_up { 0.0 } else { turned.speed };
         let mut limited_by =
             (target + SPEED_TOLERANCE_MPS < commanded.min(leg_limit)).then_some(CommandLimit::Turn);
         if target > limit {
@@ -176,16 +185,23 @@ impl Character {
             speed_limit_mps: limit,
             limited_by,
         };
+        let terrain_limit_mps = stairs_limit.min(slope_limit);
+        let terrain_limit_mps = if commanded > terrain_limit_mps {
+            terrain_limit_mps
+        } else {
+            f64::INFINITY
+        };
         if speed == turned.speed {
-            return turned;
+            return (turned, terrain_limit_mps);
         }
         // Moving on along the heading while slowing down: the direction is the heading's.
         let dir = turned.dir_or(self.heading_dir_xz());
-        Desired {
+        let desired = Desired {
             vel: dir * speed,
             speed,
             dir,
-        }
+        };
+        (desired, terrain_limit_mps)
     }
 
     /// On a staircase, the heading (rad) the gait steers to for a command at `speed_mps`
@@ -201,14 +217,27 @@ impl Character {
         if !Gait::is_moving(speed_mps) || ctx.surface.level_ground_m.is_some() {
             return heading_rad;
         }
-        let com = self.state.body.pos;
-        let Some((_, climb)) =
-            ctx.surface
-                .terrain
-                .stairs_near(com.x, com.z, STAIRS_HEADING_MARGIN_M)
-        else {
+        let Some((axis, off)) = self.stairs_axis(ctx, self.state.body.pos, heading_rad) else {
             return heading_rad;
         };
+        if off.abs() > STAIRS_MAX_ANGLE_RAD {
+            wrap_angle(axis + off.signum() * STAIRS_MAX_ANGLE_RAD)
+        } else {
+            heading_rad
+        }
+    }
+
+    /// On a staircase (within [`STAIRS_HEADING_MARGIN_M`] of a flight at `at`), its line
+    /// nearer `heading_rad` (up or down the stairs, rad) and how far `heading_rad` is off
+    /// it (rad, signed); `None` off stairs.
+    fn stairs_axis(&self, ctx: &StepContext, at: DVec3, heading_rad: f64) -> Option<(f64, f64)> {
+        if ctx.surface.level_ground_m.is_some() {
+            return None;
+        }
+        let (_, climb) = ctx
+            .surface
+            .terrain
+            .stairs_near(at.x, at.z, STAIRS_HEADING_MARGIN_M)?;
         let up = libm::atan2(climb.x, climb.y);
         let off_up = wrap_angle(heading_rad - up);
         let axis = if off_up.abs() <= core::f64::consts::FRAC_PI_2 {
@@ -216,12 +245,14 @@ impl Character {
         } else {
             wrap_angle(up + core::f64::consts::PI)
         };
-        let off = wrap_angle(heading_rad - axis);
-        if off.abs() > STAIRS_MAX_ANGLE_RAD {
-            wrap_angle(axis + off.signum() * STAIRS_MAX_ANGLE_RAD)
-        } else {
-            heading_rad
-        }
+        Some((axis, wrap_angle(heading_rad - axis)))
+    }
+
+    /// On a staircase, how far the horizontal direction `dir` is off the stairs' line (up
+    /// or down, whichever is nearer), rad; `None` off stairs.
+    fn off_stairs_line_rad(&self, ctx: &StepContext, at: DVec3, dir: DVec3) -> Option<f64> {
+        let heading = libm::atan2(dir.x, dir.z);
+        self.stairs_axis(ctx, at, heading).map(|(_, off)| off.abs())
     }
 
     /// On sloped ground (a ramp, a hill: the ground's normal more than [`MIN_SLOPE_RAD`]
@@ -274,7 +305,8 @@ impl Character {
     /// On and near stairs, [`STAIRS_SPEED_FRACTION`] of one tread per swing (and
     /// [`STAIRS_ACROSS_SPEED_FRACTION`] of it along the treads), m/s; infinite elsewhere: the
     /// gait cannot climb faster than it finds treads (a faster command made it outrun its
-    /// feet and fall). "Near" reaches further by the distance a body at `speed_mps` needs to stop at
+    /// feet and fall). "Near" is on the flight or ahead of the body along `dir` within
+    /// [`STAIRS_SLOW_DOWN_MARGIN_M`] and the distance a body at `speed_mps` needs to stop at
     /// the deceleration bound (near stairs the speed changes only at the bounds).
     fn stairs_speed_limit_mps(&self, ctx: &StepContext, speed_mps: f64, dir: DVec3) -> f64 {
         if ctx.surface.level_ground_m.is_some() {
@@ -283,10 +315,19 @@ impl Character {
         let free_sq = FREE_CHANGE_FROUDE * ctx.g * self.params.leg_rest_length_m;
         let braking_m =
             (speed_mps * speed_mps - free_sq).max(0.0) / (2.0 * MAX_DECELERATION_G * ctx.g);
-        let com = self.state.body.pos;
+        // The window from the body to the reach ahead along the travel (around the body
+        // when it has no direction): stairs left behind hold no limit (walking away at an
+        // angle, the across fraction held the body to a crawl for 1.5 m).
+        let reach_m = STAIRS_SLOW_DOWN_MARGIN_M + braking_m;
+        let half = 0.5 * reach_m;
+        let (centre, margin_m) = if dir == DVec3::ZERO {
+            (self.state.body.pos, reach_m)
+        } else {
+            (self.state.body.pos + dir * half, half)
+        };
         ctx.surface
             .terrain
-            .stairs_near(com.x, com.z, STAIRS_SLOW_DOWN_MARGIN_M + braking_m)
+            .stairs_near(centre.x, centre.z, margin_m)
             .map_or(f64::INFINITY, |(run, climb)| {
                 let along = (dir.x * climb.x + dir.z * climb.y).abs();
                 STAIRS_SPEED_FRACTION * along.max(STAIRS_ACROSS_SPEED_FRACTION) * run
@@ -311,6 +352,9 @@ const STRIDE_SPEED_SWING: f64 = 1.1;
 
 /// On a staircase the heading keeps within this of the stairs' line, rad.
 pub const STAIRS_MAX_ANGLE_RAD: f64 = 0.25;
+
+/// A heading within this of a limit counts as on it, rad.
+const HEADING_TOLERANCE_RAD: f64 = 1e-6;
 
 /// How far before and after a staircase's flight its heading rule holds, m.
 const STAIRS_HEADING_MARGIN_M: f64 = 0.3;

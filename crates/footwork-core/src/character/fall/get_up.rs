@@ -21,13 +21,15 @@ use crate::character::state::{
 use crate::character::{Character, StepContext};
 
 /// A key pose in the lying place's frame, in leg rest lengths: `[u, up]` for the pelvis
-/// (its height over the surface under it), `[u, lateral]` for the contact points (on the
-/// surface), lateral positive to the left; the trunk's pitch (0 upright, +90 degrees lying
+/// (its height over the surface under it) and its lateral place apart, `[u, lateral]` for
+/// the contact points (on the surface), lateral positive to the left; the trunk's pitch (0 upright, +90 degrees lying
 /// face down with the head along `u`, -90 face up with the head away from `u`) and its
 /// roll about its long axis (-90 degrees on the left side, +90 on the right), degrees.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) struct Key {
     pub pelvis: [f64; 2],
+    /// The pelvis's sideways place, along the lying place's left, in leg lengths.
+    pub pelvis_lateral: f64,
     pub pitch_deg: f64,
     pub roll_deg: f64,
     pub hands: [[f64; 2]; 2],
@@ -79,8 +81,16 @@ const ROLL_SHIFT_STEP: f64 = 0.01;
 /// (0.18 + 0.045 l) past a tread's middle on the shallowest common stairs (0.25 m).
 const ROLL_SHIFT_MAX: f64 = 0.35;
 
+/// Standing up, each foot's middle and the points this many foot widths either side of it
+/// are on one height ([`Character::stand_shift`]).
+const STAND_FOOT_MARGIN_WIDTHS: f64 = 0.25;
+
 /// The points of a roll at which [`Character::roll_shift`] checks the body's lift.
 const ROLL_SAMPLES: u32 = 60;
+
+/// The points of a get-up stage at which its clearance lift is checked
+/// ([`Character::stage_lift_ends_m`]).
+const LIFT_SAMPLES: u32 = 40;
 
 /// The pelvis over the knees on hands and knees, in leg lengths: the thigh (0.47 l) over a
 /// knee's radius (0.05 l).
@@ -115,6 +125,7 @@ pub(super) fn rest_key(pose: LyingPose, hw: f64) -> Key {
     match pose {
         LyingPose::FaceDown | LyingPose::OnSide { .. } => Key {
             pelvis: [0.0, y],
+            pelvis_lateral: 0.0,
             pitch_deg: 90.0,
             roll_deg: match pose {
                 LyingPose::OnSide { side: Side::Left } => -90.0,
@@ -127,6 +138,7 @@ pub(super) fn rest_key(pose: LyingPose, hw: f64) -> Key {
         },
         LyingPose::FaceUp => Key {
             pelvis: [0.0, y],
+            pelvis_lateral: 0.0,
             pitch_deg: -90.0,
             roll_deg: 0.0,
             hands: [[0.0, 0.25], [0.0, -0.25]],
@@ -135,6 +147,7 @@ pub(super) fn rest_key(pose: LyingPose, hw: f64) -> Key {
         },
         LyingPose::Sitting => Key {
             pelvis: [0.0, y],
+            pelvis_lateral: 0.0,
             pitch_deg: -20.0,
             roll_deg: 0.0,
             hands: [[-0.2, 0.22], [-0.2, -0.22]],
@@ -196,6 +209,7 @@ pub(super) fn stage_plan(
         GetUpStage::SitUp => StagePlan {
             end: Key {
                 pelvis: [0.0, LYING_PELVIS_HEIGHT],
+                pelvis_lateral: start.pelvis_lateral,
                 pitch_deg: -15.0,
                 roll_deg: 0.0,
                 hands: [[-0.2, 0.22], [-0.2, -0.22]],
@@ -274,6 +288,23 @@ fn trunk_shift_share(stage: GetUpStage, s: f64) -> f64 {
     }
 }
 
+/// For each foot (left, right), the index of the last stage of the get-up from `from`
+/// that moves it (there it goes to where it stands).
+fn last_foot_moves(from: LyingPose, hw: f64, stand: f64) -> [Option<usize>; 2] {
+    let mut last = [None; 2];
+    let mut start = rest_key(from, hw);
+    for (k, &stage) in sequence(from).iter().enumerate() {
+        let end = stage_plan(from, stage, start, hw, stand).end;
+        for (i, slot) in last.iter_mut().enumerate() {
+            if end.feet[i] != start.feet[i] {
+                *slot = Some(k);
+            }
+        }
+        start = end;
+    }
+    last
+}
+
 /// 3 s^2 - 2 s^3: from 0 to 1 with no slope at either end.
 pub(super) fn smoothstep(s: f64) -> f64 {
     let s = s.clamp(0.0, 1.0);
@@ -291,6 +322,7 @@ pub(super) fn blend(a: &Key, b: &Key, s: f64) -> Key {
     let l22 = |p: [[f64; 2]; 2], q: [[f64; 2]; 2]| [l2(p[0], q[0]), l2(p[1], q[1])];
     Key {
         pelvis: l2(a.pelvis, b.pelvis),
+        pelvis_lateral: lerp(a.pelvis_lateral, b.pelvis_lateral, s),
         pitch_deg: lerp(a.pitch_deg, b.pitch_deg, s),
         roll_deg: lerp(a.roll_deg, b.roll_deg, s),
         hands: l22(a.hands, b.hands),
@@ -374,7 +406,7 @@ impl Character {
             DVec3::new(q.x, ctx.surface.height(q.x, q.z), q.z)
         };
         let feet = key.feet.map(on_surface);
-        let pelvis = o + u * (key.pelvis[0] * l) + trunk_shift;
+        let pelvis = o + u * (key.pelvis[0] * l) + lat * (key.pelvis_lateral * l) + trunk_shift;
         // The lying place's plane under the pelvis (the surface there, as a plane: over
         // stairs or a bridge's gaps the surface right under it would jump as it moves).
         let n = f.place_normal;
@@ -452,21 +484,143 @@ impl Character {
         (half / l, (l * l - gap * gap).max(0.0).sqrt() / l)
     }
 
-    /// The key pose stage `index` of the get-up from `from` starts at, and the plan of it.
+    /// The key pose stage `index` of the get-up from `from` starts at, and the plan of it:
+    /// [`stage_plan`]'s, each foot's last move ending [`FallMotion::stand_shift_world`]
+    /// sideways (the feet's standing places).
+    ///
+    /// [`FallMotion::stand_shift_world`]: super::FallMotion::stand_shift_world
     fn stage_at(&self, from: LyingPose, index: usize) -> (Key, StagePlan) {
         let (hw, stand) = self.stance_geometry();
         let seq = sequence(from);
+        let shift_l = self.stand_shift_l();
+        let last_move = last_foot_moves(from, hw, stand);
         let mut start = rest_key(from, hw);
-        for &stage in &seq[..index] {
-            start = stage_plan(from, stage, start, hw, stand).end;
+        let mut k = 0;
+        loop {
+            let mut plan = stage_plan(from, seq[k], start, hw, stand);
+            for (i, &last) in last_move.iter().enumerate() {
+                if last == Some(k) {
+                    plan.end.feet[i][1] += shift_l;
+                }
+            }
+            if seq[k] == GetUpStage::Stand {
+                // The body rises over the feet where they stand.
+                plan.end.pelvis_lateral += shift_l;
+            }
+            if k == index {
+                return (start, plan);
+            }
+            start = plan.end;
+            k += 1;
         }
-        (start, stage_plan(from, seq[index], start, hw, stand))
+    }
+
+    /// [`FallMotion::stand_shift_world`] along the lying place's left, in leg lengths.
+    ///
+    /// [`FallMotion::stand_shift_world`]: super::FallMotion::stand_shift_world
+    fn stand_shift_l(&self) -> f64 {
+        let f = &self.state.fall;
+        f.stand_shift_world.dot(DVec3::Y.cross(f.place_forward)) / self.params.leg_rest_length_m
+    }
+
+    /// How far sideways (along the lying place's left, m) the feet stand up so both are on
+    /// one height: none where they are at their places about the lying place (open ground,
+    /// a slope, lying across the treads); lying along a tread, the least move (in
+    /// [`ROLL_SHIFT_STEP`] steps, at most [`ROLL_SHIFT_MAX`], the smaller in size first)
+    /// that puts both feet, a quarter of a foot's width either side of their middles, on
+    /// one tread; none where no move does.
+    fn stand_shift(&self, ctx: &StepContext, from: LyingPose) -> DVec3 {
+        let l = self.params.leg_rest_length_m;
+        let (hw, stand) = self.stance_geometry();
+        let seq = sequence(from);
+        let mut end = rest_key(from, hw);
+        for &stage in seq {
+            end = stage_plan(from, stage, end, hw, stand).end;
+        }
+        let f = &self.state.fall;
+        let u = f.place_forward;
+        let lat = DVec3::Y.cross(u);
+        let margin_m = STAND_FOOT_MARGIN_WIDTHS * self.params.foot_width_m;
+        let on_one_height = |shift_l: f64| {
+            let mut heights = end.feet.iter().flat_map(|foot| {
+                let centre =
+                    f.place_origin_world + u * (foot[0] * l) + lat * ((foot[1] + shift_l) * l);
+                [-margin_m, 0.0, margin_m].map(|d| {
+                    let q = centre + lat * d;
+                    ctx.surface.height(q.x, q.z)
+                })
+            });
+            let first = heights.next().unwrap_or(0.0);
+            heights.all(|h| h == first)
+        };
+        if on_one_height(0.0) {
+            return DVec3::ZERO;
+        }
+        let steps = (ROLL_SHIFT_MAX / ROLL_SHIFT_STEP).round() as i32;
+        for k in 1..=steps {
+            for shift_l in [k as f64 * ROLL_SHIFT_STEP, -(k as f64) * ROLL_SHIFT_STEP] {
+                if on_one_height(shift_l) {
+                    return lat * (shift_l * l);
+                }
+            }
+        }
+        DVec3::ZERO
+    }
+
+    /// The clearance lift (m, at least zero) the body needs at progress `s` of stage
+    /// `index` of the get-up from `from`, placed as the stage places it.
+    fn lift_needed_m(&self, ctx: &StepContext, from: LyingPose, index: usize, s: f64) -> f64 {
+        let stage = sequence(from)[index];
+        let (start, plan) = self.stage_at(from, index);
+        let key = blend(&start, &plan.end, smoothstep(s));
+        let over_feet = if stage == GetUpStage::Stand {
+            smoothstep(s)
+        } else {
+            0.0
+        };
+        let shift = self.state.fall.roll_shift_world * trunk_shift_share(stage, s);
+        self.place_key_shifted(ctx, &key, over_feet, shift)
+            .1
+            .max(0.0)
+    }
+
+    /// The most clearance lift (m) stage `index` of the get-up from `from` needs, over
+    /// [`LIFT_SAMPLES`] points of it.
+    fn stage_lift_m(&self, ctx: &StepContext, from: LyingPose, index: usize) -> f64 {
+        (0..=LIFT_SAMPLES)
+            .map(|k| self.lift_needed_m(ctx, from, index, k as f64 / LIFT_SAMPLES as f64))
+            .fold(0.0, f64::max)
+    }
+
+    /// The body's lift (m) over its placed key at the start and the end of stage `index`
+    /// of the get-up from `from`; the stage moves it between them as it moves the key
+    /// (smoothstep in time). Lifted point by point, the body jumped where a point passed a
+    /// stair's edge (4 m/s in a frame as the hands were placed, face down with the head up
+    /// a flight) and where the lift ran out as the body rose by itself (0.5 m/s): a
+    /// boundary between two stages is lifted by the most either of them needs, the get-up's
+    /// first by what the lying body had and its last by what the standing body needs.
+    fn stage_lift_ends_m(&self, ctx: &StepContext, from: LyingPose, index: usize) -> (f64, f64) {
+        let last = sequence(from).len() - 1;
+        let here = self.stage_lift_m(ctx, from, index);
+        let start = if index == 0 {
+            self.lift_needed_m(ctx, from, 0, 0.0)
+        } else {
+            here.max(self.stage_lift_m(ctx, from, index - 1))
+        };
+        let end = if index == last {
+            self.lift_needed_m(ctx, from, last, 1.0)
+        } else {
+            here.max(self.stage_lift_m(ctx, from, index + 1))
+        };
+        (start, end)
     }
 
     /// Starts the get-up from lying as `from` (from a side, with the roll's sideways move:
     /// [`Self::roll_shift`]).
     pub(super) fn start_getting_up(&mut self, ctx: &StepContext, from: LyingPose) {
         self.state.fall.roll_shift_world = DVec3::ZERO;
+        self.state.fall.stand_shift_world = DVec3::ZERO;
+        self.state.fall.stand_shift_world = self.stand_shift(ctx, from);
         if sequence(from)[0] == GetUpStage::Roll {
             let (start, plan) = self.stage_at(from, 0);
             self.state.fall.roll_shift_world = self.roll_shift(ctx, &start, &plan.end);
@@ -496,7 +650,10 @@ impl Character {
             0.0
         };
         let shift = self.state.fall.roll_shift_world * trunk_shift_share(stage, s);
-        let placed = self.place_key_shifted(ctx, &key, over_feet, shift).0;
+        let (mut placed, lift) = self.place_key_shifted(ctx, &key, over_feet, shift);
+        // The stage's own lift schedule in place of this point's clearance lift.
+        let (lift_start, lift_end) = self.stage_lift_ends_m(ctx, from, index);
+        placed.com.y += lerp(lift_start, lift_end, smoothstep(s)) - lift.max(0.0);
         self.set_down_pose(ctx, &placed, plan.loads);
         self.state.fall.phase = s;
         if s < 1.0 {
@@ -591,6 +748,7 @@ impl Character {
         s.fall.hands_loaded = [false; 2];
         s.fall.knees_loaded = [false; 2];
         s.fall.roll_shift_world = DVec3::ZERO;
+        s.fall.stand_shift_world = DVec3::ZERO;
         s.fall.phase = 0.0;
         for side in Side::BOTH {
             let hip = self.hip_pos_world(side);

@@ -145,6 +145,11 @@ pub struct FallMotion {
     /// Getting up from a side, how far the trunk moves sideways with the roll onto the
     /// front (zero on open ground; on a stair's tread, away from the next riser), world, m.
     pub roll_shift_world: DVec3,
+    /// Getting up, how far sideways of the lying place (along its left, world, m) the feet
+    /// stand and the body rises over them: zero where the feet fit side by side where it
+    /// lay; lying along a stair's tread, onto the one tread (standing up across its edge,
+    /// one foot a rise lower than the other, it slid down the flight as it turned).
+    pub stand_shift_world: DVec3,
     /// No ground to get up on at the lying place (the terrain's void): it stays down.
     pub no_ground: bool,
     /// Falls so far (the first, and each knock-down while getting up).
