@@ -2,10 +2,15 @@
 //! give them (velocities up to 3.5 m/s in any direction, reversals, stands and paths at
 //! random times), on flat ground, stairs, slopes and hills, with random leg lengths and both
 //! leg models. Each case is drawn from its seed; it runs 20 s. The test asserts that no case
-//! errs or goes non-finite and prints every fall with its seed, terrain and the command it
-//! fell under: `cargo test --release -p footwork-core --test command_soak -- --nocapture`.
-//! `FOOTWORK_COMMAND_SOAK_CASES=N` runs N cases per leg model instead of the default
-//! (docs/reliability.md, "Command soak", gives the 1,000-case figures).
+//! errs or goes non-finite, that none falls on flat ground, slopes or hills, and that at
+//! most a quarter of the stairs cases fall (issue 24 asks for none; the stairs do not meet
+//! it yet, docs/reliability.md); it prints every fall with its seed, terrain, the command it
+//! fell under and the body's motion then:
+//! `cargo test --release -p footwork-core --test command_soak -- --nocapture`.
+//! `FOOTWORK_COMMAND_SOAK_CASES=N` runs N cases per leg model instead of the default,
+//! `FOOTWORK_COMMAND_SOAK_FIRST_SEED=S` from seed S (docs/reliability.md, "Command soak",
+//! gives the 1,000-case figures); `FOOTWORK_COMMAND_SOAK_TRACE=SEED[:spring]` prints one
+//! case's state every 50 ms.
 
 mod support;
 
@@ -16,7 +21,10 @@ use rayon::prelude::*;
 use support::transitions::{hills, slope, stairs, LEG_MODELS};
 
 /// Cases per leg model in `make test`.
-const DEFAULT_CASES: u64 = 60;
+const DEFAULT_CASES: u64 = 200;
+/// The most of a run's stairs cases that may fall, as a share (rounded up): the rate
+/// measured today, 18-20% on the default seeds, with a margin; issue 24 asks for none.
+const STAIRS_FALL_SHARE_BOUND: f64 = 0.25;
 /// Length of a case, s.
 const DURATION_S: f64 = 20.0;
 /// The fastest commanded speed, m/s.
@@ -134,6 +142,11 @@ impl Case {
 
 /// What one case did: `None` if it stood to the end, else (fall time, the command then).
 fn run(case: &Case, leg: LegModel) -> Result<Option<(f64, String)>, String> {
+    run_traced(case, leg, false)
+}
+
+/// [`run`], printing the state every 50 ms when `trace` is set.
+fn run_traced(case: &Case, leg: LegModel, trace: bool) -> Result<Option<(f64, String)>, String> {
     let mut w = World::new(WorldParams {
         terrain: case.ground.terrain(),
         ..Default::default()
@@ -148,11 +161,16 @@ fn run(case: &Case, leg: LegModel) -> Result<Option<(f64, String)>, String> {
         .map_err(|e| e.to_string())?;
     let mut next = 0;
     let mut current = String::from("none");
+    let mut previous = String::from("none");
+    let mut since = 0.0;
+    let mut fastest = 0.0f64;
     let steps = (DURATION_S / w.dt_s()).round() as u64;
     for _ in 0..steps {
         while next < case.commands.len() && case.commands[next].0 <= w.time_s() + 1e-9 {
             let c = case.commands[next].1.clone();
-            current = describe(&c);
+            previous = std::mem::replace(&mut current, describe(&c));
+            since = w.time_s();
+            fastest = 0.0;
             w.set_command(id, c).map_err(|e| e.to_string())?;
             next += 1;
         }
@@ -161,11 +179,72 @@ fn run(case: &Case, leg: LegModel) -> Result<Option<(f64, String)>, String> {
         if !(s.body.pos.is_finite() && s.body.vel.is_finite()) {
             return Err(format!("seed {}: non-finite body", case.seed));
         }
+        let hv = DVec3::new(s.body.vel.x, 0.0, s.body.vel.z).length();
+        if trace && ((w.time_s() * 100.0).round() as u64).is_multiple_of(5) {
+            let g = &s.governed;
+            println!(
+                "{:6.2} {:32} v ({:5.2}, {:5.2}) |v| {hv:4.2} gov {:4.2} lim {:4.2} {:?} \
+                 des ({:5.2}, {:5.2}) y {:4.2} {:?} {:?}",
+                w.time_s(),
+                current,
+                s.body.vel.x,
+                s.body.vel.z,
+                g.speed_mps,
+                g.speed_limit_mps,
+                g.limited_by,
+                s.desired_velocity_mps.x,
+                s.desired_velocity_mps.z,
+                s.body.pos.y - s.feet[0].pos_world.y.min(s.feet[1].pos_world.y),
+                s.gait,
+                s.phase
+            );
+        }
+        fastest = fastest.max(hv);
         if let Some(t) = s.fall_time_s {
-            return Ok(Some((t, current)));
+            return Ok(Some((
+                t,
+                format!(
+                    "{current} ({:.2} s after it; before it {previous}); speed {hv:.2} m/s, \
+                     fastest since the command {fastest:.2}, gait {:?}, at ({:.2}, {:.2}) \
+                     moving ({:.2}, {:.2}), asked ({:.2}, {:.2})",
+                    t - since,
+                    s.gait,
+                    s.body.pos.x,
+                    s.body.pos.z,
+                    s.body.vel.x,
+                    s.body.vel.z,
+                    s.desired_velocity_mps.x,
+                    s.desired_velocity_mps.z,
+                ),
+            )));
         }
     }
     Ok(None)
+}
+
+/// `FOOTWORK_COMMAND_SOAK_TRACE=SEED` (impulse legs) or `SEED:spring` prints one case's
+/// state every 50 ms: what a fall's trajectory looks like.
+#[test]
+fn trace_one_case() {
+    let Ok(spec) = std::env::var("FOOTWORK_COMMAND_SOAK_TRACE") else {
+        return;
+    };
+    let (seed, leg_name) = spec.split_once(':').unwrap_or((&spec, "impulse"));
+    let case = Case::from_seed(
+        seed.parse()
+            .expect("FOOTWORK_COMMAND_SOAK_TRACE=SEED[:LEGS]"),
+    );
+    let leg = LEG_MODELS
+        .iter()
+        .find(|(n, _)| *n == leg_name)
+        .expect("legs: impulse or spring")
+        .1;
+    println!(
+        "seed {seed}: {} leg {:.2} m",
+        case.ground.name(),
+        case.leg_m
+    );
+    println!("{:?}", run_traced(&case, leg, true));
 }
 
 #[test]
@@ -178,7 +257,11 @@ fn random_command_sequences_without_pushes() {
         } else {
             DEFAULT_CASES
         });
-    let cases: Vec<Case> = (0..n).map(Case::from_seed).collect();
+    let first: u64 = std::env::var("FOOTWORK_COMMAND_SOAK_FIRST_SEED")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(0);
+    let cases: Vec<Case> = (first..first + n).map(Case::from_seed).collect();
     let mut log = String::new();
     let mut errors = Vec::new();
     for (leg_name, leg) in LEG_MODELS {
@@ -206,10 +289,23 @@ fn random_command_sequences_without_pushes() {
             "{leg_name} legs: falls on flat {}/{}, stairs {}/{}, slopes {}/{}, hills {}/{}\n",
             falls[0], totals[0], falls[1], totals[1], falls[2], totals[2], falls[3], totals[3]
         );
+        if falls[0] + falls[2] + falls[3] > 0 {
+            errors.push(format!(
+                "{leg_name} legs: {} falls on flat ground, slopes or hills",
+                falls[0] + falls[2] + falls[3]
+            ));
+        }
+        let stairs_bound = (STAIRS_FALL_SHARE_BOUND * totals[1] as f64).ceil() as usize;
+        if falls[1] > stairs_bound {
+            errors.push(format!(
+                "{leg_name} legs: {} of {} stairs cases fell (at most {stairs_bound})",
+                falls[1], totals[1]
+            ));
+        }
         for l in lines {
             log += &format!("{l}\n");
         }
     }
     println!("{n} command sequences per leg model, {DURATION_S} s each, no pushes\n{log}");
-    assert!(errors.is_empty(), "{errors:#?}");
+    assert!(errors.is_empty(), "{errors:#?}\n{log}");
 }

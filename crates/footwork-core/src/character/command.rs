@@ -1,9 +1,11 @@
 //! Stage 2, the command: what the character is asked to do becomes this step's desired
-//! horizontal velocity and heading (turn-rate limited, with the integral action that makes
-//! the mean speed converge to the command).
+//! horizontal velocity and heading (turn-rate limited, made feasible by the command governor
+//! of command_governor.rs, with the integral action that makes the mean speed converge to
+//! the command).
 
 use glam::DVec3;
 
+use super::command_governor::REVERSAL_ANGLE_RAD;
 use super::shared::{heading_of, horizontal, wrap_angle, Desired};
 use super::state::{Gait, GaitPhase};
 use super::{Character, StepContext};
@@ -56,9 +58,13 @@ impl Character {
     #[inline]
     pub(super) fn command(&mut self, ctx: &StepContext) -> (Desired, f64) {
         let (v_cmd, speed_cmd, heading_target) = self.desired_motion();
-        let (v_cmd, heading_target) = self.limit_turn_rate(ctx, v_cmd, speed_cmd, heading_target);
+        let heading_target = self.stairs_heading(ctx, speed_cmd, heading_target);
+        let max_turn_rps = self.governed_turn_rate_rps(ctx, heading_target);
+        let (v_cmd, heading_target) =
+            self.limit_turn_rate(ctx, v_cmd, speed_cmd, heading_target, max_turn_rps);
+        let (v_cmd, terrain_limit_mps) = self.govern_speed(ctx, v_cmd);
         self.state.desired_velocity_mps = v_cmd.vel;
-        let v_cmd = self.speed_with_integral_action(ctx, v_cmd);
+        let v_cmd = self.speed_with_integral_action(ctx, v_cmd, terrain_limit_mps);
         (v_cmd, heading_target)
     }
 
@@ -154,17 +160,19 @@ impl Character {
         }
     }
 
-    /// Turns the steering heading toward the commanded one at most at the turn rate, and
-    /// points the commanded velocity along it: a path's corner becomes an arc of steps.
+    /// Turns the steering heading toward the commanded one at most at `max_turn_rps`
+    /// (rad/s), and points the commanded velocity along it: a path's corner becomes an arc
+    /// of steps.
     fn limit_turn_rate(
         &mut self,
         ctx: &StepContext,
         v_cmd: DVec3,
         speed: f64,
         heading_target: f64,
+        max_turn_rps: f64,
     ) -> (Desired, f64) {
         let current = self.state.heading_rad;
-        let max_turn = self.params.turn_rate_rps * ctx.dt_s;
+        let max_turn = max_turn_rps * ctx.dt_s;
         let turn = wrap_angle(heading_target - current).clamp(-max_turn, max_turn);
         let heading = wrap_angle(current + turn);
         let dir = self.remember_heading(heading).dir_xz;
@@ -178,7 +186,12 @@ impl Character {
         }
         // Slow down in proportion to how far the heading still has to turn.
         let left_to_turn = wrap_angle(heading_target - heading).abs();
-        let speed = speed * (1.0 - left_to_turn * core::f64::consts::FRAC_1_PI).max(0.0);
+        // A reversal (more than a right angle to turn) stops, then turns on the spot.
+        let speed = if left_to_turn > REVERSAL_ANGLE_RAD {
+            0.0
+        } else {
+            speed * (1.0 - left_to_turn * core::f64::consts::FRAC_1_PI)
+        };
         let dir = DVec3::new(dir.x, 0.0, dir.y);
         let desired = Desired {
             vel: dir * speed,
@@ -188,25 +201,22 @@ impl Character {
         (desired, heading)
     }
 
-    /// The commanded velocity corrected by the integral of the speed error along it, so the
+    /// The governed velocity corrected by the integral of the speed error along it, so the
     /// mean speed converges to the command whatever the losses of the gait (gain 0.5 /s,
-    /// correction bounded to 0.3 m/s). Reset when the command stops.
-    fn speed_with_integral_action(&mut self, ctx: &StepContext, v_cmd: Desired) -> Desired {
+    /// correction bounded to 0.3 m/s), never above the terrain's speed limit
+    /// `terrain_limit_mps` (m/s; the governor's stairs and slope limits). Reset when the
+    /// command stops.
+    fn speed_with_integral_action(
+        &mut self,
+        ctx: &StepContext,
+        v_cmd: Desired,
+        terrain_limit_mps: f64,
+    ) -> Desired {
         let gain_per_s = SPEED_INTEGRAL_GAIN_PER_S;
         const MAX_CORRECTION_MPS: f64 = 0.3;
         let s = &mut self.state;
-        // On and near stairs, at most one tread per swing: the gait cannot climb faster than
-        // it finds treads (a faster command made it outrun its feet and fall).
-        let com = s.body.pos;
-        let stairs_limit = match ctx.surface.level_ground_m {
-            Some(_) => f64::INFINITY,
-            None => ctx
-                .surface
-                .terrain
-                .stairs_run_near(com.x, com.z, STAIRS_SLOW_DOWN_MARGIN_M)
-                .map_or(f64::INFINITY, |run| run / self.params.swing_duration_s),
-        };
-        let speed = v_cmd.speed.min(s.speed_limit_mps).min(stairs_limit);
+        // The governor has capped the speed at the terrain's limits.
+        let speed = v_cmd.speed;
         // A running flight keeps the integral; a drop's flight clears it.
         if !Gait::is_moving(speed) || (s.phase == GaitPhase::Flight && !s.controller.is_running()) {
             s.speed_error_integral_m = 0.0;
@@ -217,7 +227,11 @@ impl Character {
         let limit = MAX_CORRECTION_MPS / gain_per_s;
         s.speed_error_integral_m =
             (s.speed_error_integral_m + error * ctx.dt_s).clamp(-limit, limit);
-        let corrected = (speed + gain_per_s * s.speed_error_integral_m).max(0.0);
+        // A body held back (a stall on a flight) winds the integral up; uncapped, its
+        // correction pushed the recovering body past the stairs' pace, down the flight.
+        let corrected = (speed + gain_per_s * s.speed_error_integral_m)
+            .min(terrain_limit_mps.max(speed))
+            .max(0.0);
         Desired {
             vel: c * corrected,
             speed: corrected,
