@@ -23,8 +23,9 @@ use support::transitions::{hills, slope, stairs, LEG_MODELS};
 /// Cases per leg model in `make test`.
 const DEFAULT_CASES: u64 = 200;
 /// The most of a run's stairs cases that may fall, as a share (rounded up): the rate
-/// measured today, 18-20% on the default seeds, with a margin; issue 24 asks for none.
-const STAIRS_FALL_SHARE_BOUND: f64 = 0.25;
+/// measured today, 4-6% on the default seeds (2-4% on seeds 0-999), with a margin; issue 24
+/// asks for none.
+const STAIRS_FALL_SHARE_BOUND: f64 = 0.1;
 /// Length of a case, s.
 const DURATION_S: f64 = 20.0;
 /// The fastest commanded speed, m/s.
@@ -268,6 +269,9 @@ fn random_command_sequences_without_pushes() {
         let results: Vec<_> = cases.par_iter().map(|c| run(c, leg)).collect();
         let mut falls = [0usize; 4];
         let mut totals = [0usize; 4];
+        // Stairs falls on rises above the leg's largest step height (`max_step_height_m`,
+        // 0.2 of the leg): terrain beyond the character's limits.
+        let mut beyond_step_height = 0usize;
         let mut lines = Vec::new();
         for (c, r) in cases.iter().zip(results) {
             totals[c.ground.kind()] += 1;
@@ -275,6 +279,11 @@ fn random_command_sequences_without_pushes() {
                 Err(e) => errors.push(e),
                 Ok(Some((t, cmd))) => {
                     falls[c.ground.kind()] += 1;
+                    if let Ground::Stairs(rise) = c.ground {
+                        if rise > CharacterParams::for_leg_length(c.leg_m).max_step_height_m {
+                            beyond_step_height += 1;
+                        }
+                    }
                     lines.push(format!(
                         "- seed {} ({}, leg {:.2} m): fell at {t:.2} s under {cmd}",
                         c.seed,
@@ -286,7 +295,8 @@ fn random_command_sequences_without_pushes() {
             }
         }
         log += &format!(
-            "{leg_name} legs: falls on flat {}/{}, stairs {}/{}, slopes {}/{}, hills {}/{}\n",
+            "{leg_name} legs: falls on flat {}/{}, stairs {}/{} ({beyond_step_height} of them on \
+             rises above the leg's step height), slopes {}/{}, hills {}/{}\n",
             falls[0], totals[0], falls[1], totals[1], falls[2], totals[2], falls[3], totals[3]
         );
         if falls[0] + falls[2] + falls[3] > 0 {

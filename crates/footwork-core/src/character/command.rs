@@ -5,7 +5,7 @@
 
 use glam::DVec3;
 
-use super::command_governor::REVERSAL_ANGLE_RAD;
+use super::command_governor::{REVERSAL_ANGLE_RAD, STOPPED_FROUDE};
 use super::shared::{heading_of, horizontal, wrap_angle, Desired};
 use super::state::{Gait, GaitPhase};
 use super::{Character, StepContext};
@@ -59,12 +59,19 @@ impl Character {
     pub(super) fn command(&mut self, ctx: &StepContext) -> (Desired, f64) {
         let (v_cmd, speed_cmd, heading_target) = self.desired_motion();
         let heading_target = self.stairs_heading(ctx, speed_cmd, heading_target);
+        let (heading_target, backward) = self.stairs_reversal(ctx, speed_cmd, heading_target);
         let max_turn_rps = self.governed_turn_rate_rps(ctx, heading_target);
-        let (v_cmd, heading_target) =
-            self.limit_turn_rate(ctx, v_cmd, speed_cmd, heading_target, max_turn_rps);
-        let (v_cmd, terrain_limit_mps) = self.govern_speed(ctx, v_cmd);
+        let (v_cmd, heading_target) = self.limit_turn_rate(
+            ctx,
+            v_cmd,
+            speed_cmd,
+            heading_target,
+            max_turn_rps,
+            backward,
+        );
+        let (v_cmd, integral_ceiling_mps) = self.govern_speed(ctx, v_cmd);
         self.state.desired_velocity_mps = v_cmd.vel;
-        let v_cmd = self.speed_with_integral_action(ctx, v_cmd, terrain_limit_mps);
+        let v_cmd = self.speed_with_integral_action(ctx, v_cmd, integral_ceiling_mps);
         (v_cmd, heading_target)
     }
 
@@ -161,8 +168,8 @@ impl Character {
     }
 
     /// Turns the steering heading toward the commanded one at most at `max_turn_rps`
-    /// (rad/s), and points the commanded velocity along it: a path's corner becomes an arc
-    /// of steps.
+    /// (rad/s), and points the commanded velocity along it (against it when `backward`: a
+    /// reversal on a flight): a path's corner becomes an arc of steps.
     fn limit_turn_rate(
         &mut self,
         ctx: &StepContext,
@@ -170,6 +177,7 @@ impl Character {
         speed: f64,
         heading_target: f64,
         max_turn_rps: f64,
+        backward: bool,
     ) -> (Desired, f64) {
         let current = self.state.heading_rad;
         let max_turn = max_turn_rps * ctx.dt_s;
@@ -186,13 +194,19 @@ impl Character {
         }
         // Slow down in proportion to how far the heading still has to turn.
         let left_to_turn = wrap_angle(heading_target - heading).abs();
-        // A reversal (more than a right angle to turn) stops, then turns on the spot.
-        let speed = if left_to_turn > REVERSAL_ANGLE_RAD {
+        let sign = if backward { -1.0 } else { 1.0 };
+        let dir = DVec3::new(dir.x, 0.0, dir.y) * sign;
+        // A reversal (more than a right angle to turn) stops, then turns on the spot; on a
+        // flight it stops and steps back the way it came, its heading held.
+        let stopped_sq = STOPPED_FROUDE * ctx.g * self.params.leg_rest_length_m;
+        let against = horizontal(self.state.body.vel).dot(dir);
+        let speed = if left_to_turn > REVERSAL_ANGLE_RAD
+            || (backward && against < 0.0 && against * against > stopped_sq)
+        {
             0.0
         } else {
             speed * (1.0 - left_to_turn * core::f64::consts::FRAC_1_PI)
         };
-        let dir = DVec3::new(dir.x, 0.0, dir.y);
         let desired = Desired {
             vel: dir * speed,
             speed,
@@ -203,14 +217,13 @@ impl Character {
 
     /// The governed velocity corrected by the integral of the speed error along it, so the
     /// mean speed converges to the command whatever the losses of the gait (gain 0.5 /s,
-    /// correction bounded to 0.3 m/s), never above the terrain's speed limit
-    /// `terrain_limit_mps` (m/s; the governor's stairs and slope limits). Reset when the
-    /// command stops.
+    /// correction bounded to 0.3 m/s), never above `ceiling_mps` (m/s; the stairs' or the
+    /// slope's limit while it holds the command back). Reset when the command stops.
     fn speed_with_integral_action(
         &mut self,
         ctx: &StepContext,
         v_cmd: Desired,
-        terrain_limit_mps: f64,
+        ceiling_mps: f64,
     ) -> Desired {
         let gain_per_s = SPEED_INTEGRAL_GAIN_PER_S;
         const MAX_CORRECTION_MPS: f64 = 0.3;
@@ -230,7 +243,7 @@ impl Character {
         // A body held back (a stall on a flight) winds the integral up; uncapped, its
         // correction pushed the recovering body past the stairs' pace, down the flight.
         let corrected = (speed + gain_per_s * s.speed_error_integral_m)
-            .min(terrain_limit_mps.max(speed))
+            .min(ceiling_mps.max(speed))
             .max(0.0);
         Desired {
             vel: c * corrected,

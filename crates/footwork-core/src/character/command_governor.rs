@@ -93,8 +93,8 @@ impl Character {
     /// heading, slowed for the turn still to make) capped by the speed limits and changed
     /// from last step's governed speed at most by the acceleration bounds. Records what it
     /// asked for, the limit and its reason in `CharacterState::governed`. Returns it with
-    /// the terrain's speed limit, m/s: the least of the stairs' and the slope's limits
-    /// (infinite off them).
+    /// the ceiling of the speed integral's correction, m/s: the stairs' or the slope's limit
+    /// while it holds the command back, infinite otherwise.
     pub(super) fn govern_speed(&mut self, ctx: &StepContext, turned: Desired) -> (Desired, f64) {
         let commanded = self.commanded_speed_mps();
         let leg_limit = self.params.max_speed_mps;
@@ -185,14 +185,16 @@ impl Character {
             speed_limit_mps: limit,
             limited_by,
         };
-        let terrain_limit_mps = stairs_limit.min(slope_limit);
-        let terrain_limit_mps = if commanded > terrain_limit_mps {
-            terrain_limit_mps
+        // The speed integral's ceiling: the stairs' or the slope's limit while it holds the
+        // command back.
+        let terrain_limit = stairs_limit.min(slope_limit);
+        let integral_ceiling_mps = if commanded > terrain_limit {
+            terrain_limit
         } else {
             f64::INFINITY
         };
         if speed == turned.speed {
-            return (turned, terrain_limit_mps);
+            return (turned, integral_ceiling_mps);
         }
         // Moving on along the heading while slowing down: the direction is the heading's.
         let dir = turned.dir_or(self.heading_dir_xz());
@@ -201,7 +203,7 @@ impl Character {
             speed,
             dir,
         };
-        (desired, terrain_limit_mps)
+        (desired, integral_ceiling_mps)
     }
 
     /// On a staircase, the heading (rad) the gait steers to for a command at `speed_mps`
@@ -224,6 +226,30 @@ impl Character {
             wrap_angle(axis + off.signum() * STAIRS_MAX_ANGLE_RAD)
         } else {
             heading_rad
+        }
+    }
+
+    /// On a staircase, a command to reverse (more than [`REVERSAL_ANGLE_RAD`] off the heading,
+    /// which is on the stairs' line) keeps the heading and walks back the way it came: the
+    /// heading target (rad) is the command's turned round, and `true`. Turned on the spot on
+    /// a flight, the feet side by side across the line stood on two treads and the body slid
+    /// down the flight. Elsewhere `heading_rad` as it is, and `false`.
+    pub(super) fn stairs_reversal(
+        &self,
+        ctx: &StepContext,
+        speed_mps: f64,
+        heading_rad: f64,
+    ) -> (f64, bool) {
+        let current = self.state.heading_rad;
+        let on_line = Gait::is_moving(speed_mps)
+            && wrap_angle(heading_rad - current).abs() > REVERSAL_ANGLE_RAD
+            && self
+                .stairs_axis(ctx, self.state.body.pos, current)
+                .is_some_and(|(_, off)| off.abs() <= STAIRS_MAX_ANGLE_RAD + HEADING_TOLERANCE_RAD);
+        if on_line {
+            (wrap_angle(heading_rad + core::f64::consts::PI), true)
+        } else {
+            (heading_rad, false)
         }
     }
 
