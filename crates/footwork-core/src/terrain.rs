@@ -112,6 +112,8 @@ struct StairFlight {
     down_start_m: f64,
     /// Where the last tread ends.
     down_end_m: f64,
+    /// Height of one step.
+    rise_m: f64,
 }
 
 impl TerrainPiece {
@@ -120,6 +122,7 @@ impl TerrainPiece {
         let TerrainPiece::Stairs {
             start_xz,
             heading_rad,
+            rise_m,
             run_m,
             steps_up,
             top_length_m,
@@ -139,6 +142,7 @@ impl TerrainPiece {
             up_len_m,
             down_start_m,
             down_end_m: down_start_m + *steps_down as f64 * run_m,
+            rise_m: *rise_m,
         })
     }
 
@@ -429,6 +433,21 @@ impl Terrain {
             }
         }
         shallowest
+    }
+
+    /// The highest step (m) of the staircases whose flight, extended by `margin_m` as in
+    /// [`Self::stairs_run_near`], contains world (x, z); `None` away from every staircase.
+    pub fn stairs_rise_near(&self, x: f64, z: f64, margin_m: f64) -> Option<f64> {
+        if self.flat_height().is_some() {
+            return None;
+        }
+        let p = DVec2::new(x, z);
+        self.pieces
+            .iter()
+            .filter_map(|piece| piece.stair_flight(p))
+            .filter(|f| f.along_m >= -margin_m && f.along_m <= f.down_end_m + margin_m)
+            .map(|f| f.rise_m)
+            .reduce(f64::max)
     }
 
     /// [`Self::snap_foothold`] over every piece.

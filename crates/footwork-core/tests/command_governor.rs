@@ -329,3 +329,91 @@ fn stairs_limit_the_speed_to_a_tread_per_swing() {
         assert!(mean <= 1.2 * limit, "{leg_name}: {mean} for {limit}");
     }
 }
+
+/// A reversal on a flight steps back the way it came with the heading held: commanded up
+/// the 0.15 m stairs at 0.6 m/s and reversed once the body is on the third tread, both leg
+/// models at 0.8, 1.0 and 1.2 m legs never fall, keep the heading within 0.25 rad of the
+/// way up while on the flight (turned on the spot there, the feet stood on two treads and
+/// the body slid down the flight: the command soak's largest class of falls), and end up
+/// off the flight going the other way.
+#[test]
+fn a_reversal_on_a_flight_steps_back_with_the_heading_held() {
+    for (leg_name, leg) in LEG_MODELS {
+        for leg_m in [0.8, 1.0, 1.2] {
+            let terrain = stairs(0.15);
+            let mut w = World::new(WorldParams {
+                terrain: terrain.clone(),
+                ..Default::default()
+            })
+            .unwrap();
+            let params = CharacterParams {
+                leg_model: leg.for_leg_length(leg_m),
+                ..CharacterParams::for_leg_length(leg_m)
+            };
+            let id = w.add_character(params, CharacterInit::default()).unwrap();
+            w.set_command(id, velocity(0.0, 0.6)).unwrap();
+            let mut reversed_at = None;
+            let mut worst_off = 0.0f64;
+            for _ in 0..2000 {
+                w.step().unwrap();
+                let s = w.state(id).unwrap();
+                assert!(s.fall_time_s.is_none(), "{leg_name}, {leg_m} m fell");
+                let z = s.body.pos.z;
+                if reversed_at.is_none() && z > 2.75 {
+                    w.set_command(id, velocity(180.0, 0.6)).unwrap();
+                    reversed_at = Some(w.time_s());
+                }
+                if reversed_at.is_some() && (2.0..=3.5).contains(&z) {
+                    let h = w.state(id).unwrap().heading_rad;
+                    worst_off = worst_off.max(h.sin().atan2(h.cos()).abs());
+                }
+            }
+            let s = w.state(id).unwrap();
+            println!(
+                "{leg_name} legs, leg {leg_m} m: reversed at {:.2} s on the third tread, \
+                 heading at most {worst_off:.3} rad off the way up on the flight, at z {:.2} m \
+                 at the end",
+                reversed_at.unwrap(),
+                s.body.pos.z
+            );
+            assert!(
+                worst_off <= 0.25 + 1e-6,
+                "{leg_name}, {leg_m} m: {worst_off}"
+            );
+            assert!(
+                s.body.pos.z < 1.5,
+                "{leg_name}, {leg_m} m: at z {}",
+                s.body.pos.z
+            );
+        }
+    }
+}
+
+/// A flight of steps higher than the leg's largest step (`max_step_height_m`, 0.2 of the
+/// leg) is beyond the character: commanded at it, a 0.7 m leg (0.14 m steps) stops before
+/// the built-in's 0.15 m stairs, standing, the speed limit reported as the stairs' and zero;
+/// a 1.0 m leg (0.2 m steps) climbs them.
+#[test]
+fn stairs_higher_than_the_legs_step_are_not_climbed() {
+    for (leg_name, leg) in LEG_MODELS {
+        for (leg_m, climbs) in [(0.7, false), (1.0, true)] {
+            let (frames, fell) = run(stairs(0.15), leg, leg_m, &[(0.5, velocity(0.0, 1.0))], 10.0);
+            assert!(!fell, "{leg_name}, {leg_m} m fell");
+            let end = frames.last().unwrap();
+            let top = frames.iter().map(|f| f.body_pos.z).fold(f64::MIN, f64::max);
+            println!(
+                "{leg_name} legs, leg {leg_m} m on 0.15 m stairs: furthest z {top:.2} m, \
+                 limit {:.3} m/s ({:?})",
+                end.governed.speed_limit_mps, end.governed.limited_by
+            );
+            if climbs {
+                assert!(top > 3.5, "{leg_name}, {leg_m} m: furthest z {top}");
+            } else {
+                assert!(top < 2.0, "{leg_name}, {leg_m} m: furthest z {top}");
+                assert_eq!(end.governed.limited_by, Some(CommandLimit::Stairs));
+                assert_eq!(end.governed.speed_limit_mps, 0.0);
+                assert!(end.body_vel.length() < 0.05, "{leg_name}, {leg_m} m");
+            }
+        }
+    }
+}

@@ -23,7 +23,7 @@ use support::transitions::{hills, slope, stairs, LEG_MODELS};
 /// Cases per leg model in `make test`.
 const DEFAULT_CASES: u64 = 200;
 /// The most of a run's stairs cases that may fall, as a share (rounded up): the rate
-/// measured today, 4-6% on the default seeds (2-4% on seeds 0-999), with a margin; issue 24
+/// measured today, 0-4% on the default seeds (1-3% on seeds 0-999), with a margin; issue 24
 /// asks for none.
 const STAIRS_FALL_SHARE_BOUND: f64 = 0.1;
 /// Length of a case, s.

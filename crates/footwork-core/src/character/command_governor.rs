@@ -351,8 +351,16 @@ impl Character {
         } else {
             (self.state.body.pos + dir * half, half)
         };
-        ctx.surface
-            .terrain
+        let terrain = &ctx.surface.terrain;
+        // A flight of steps higher than the leg's largest step is beyond the character:
+        // it stops before it (its footholds are out of reach; trying, it fell).
+        if terrain
+            .stairs_rise_near(centre.x, centre.z, margin_m)
+            .is_some_and(|rise| rise > self.params.max_step_height_m)
+        {
+            return 0.0;
+        }
+        terrain
             .stairs_near(centre.x, centre.z, margin_m)
             .map_or(f64::INFINITY, |(run, climb)| {
                 let along = (dir.x * climb.x + dir.z * climb.y).abs();
