@@ -217,8 +217,8 @@ impl Character {
 
     /// The governed velocity corrected by the integral of the speed error along it, so the
     /// mean speed converges to the command whatever the losses of the gait (gain 0.5 /s,
-    /// correction bounded to 0.3 m/s), never above `ceiling_mps` (m/s; the stairs' or the
-    /// slope's limit while it holds the command back). Reset when the command stops.
+    /// correction bounded to 0.3 m/s), never above `ceiling_mps` (m/s; the stairs' limit
+    /// while it holds the command back). Reset when the command stops.
     fn speed_with_integral_action(
         &mut self,
         ctx: &StepContext,

@@ -93,8 +93,8 @@ impl Character {
     /// heading, slowed for the turn still to make) capped by the speed limits and changed
     /// from last step's governed speed at most by the acceleration bounds. Records what it
     /// asked for, the limit and its reason in `CharacterState::governed`. Returns it with
-    /// the ceiling of the speed integral's correction, m/s: the stairs' or the slope's limit
-    /// while it holds the command back, infinite otherwise.
+    /// the ceiling of the speed integral's correction, m/s: the stairs' limit while it holds
+    /// the command back, infinite otherwise.
     pub(super) fn govern_speed(&mut self, ctx: &StepContext, turned: Desired) -> (Desired, f64) {
         let commanded = self.commanded_speed_mps();
         let leg_limit = self.params.max_speed_mps;
@@ -185,11 +185,9 @@ impl Character {
             speed_limit_mps: limit,
             limited_by,
         };
-        // The speed integral's ceiling: the stairs' or the slope's limit while it holds the
-        // command back.
-        let terrain_limit = stairs_limit.min(slope_limit);
-        let integral_ceiling_mps = if commanded > terrain_limit {
-            terrain_limit
+        // The speed integral's ceiling: the stairs' limit while it holds the command back.
+        let integral_ceiling_mps = if commanded > stairs_limit {
+            stairs_limit
         } else {
             f64::INFINITY
         };
