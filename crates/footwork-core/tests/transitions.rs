@@ -12,8 +12,7 @@
 //! side by side); and issue 24's limits (no CoM velocity change above 0.2 m/s in one frame
 //! walking, 0.3 m/s running; no leg force above 2.5 BW walking, 4 BW running) for every run
 //! that meets them (each run's `asserted`). The runs that do not yet (walking at 1.6-2.5 m/s,
-//! stairs, slopes, hills) print "over the issue's limits" lines (docs/reliability.md,
-//! "Transitions").
+//! stairs) print "over the issue's limits" lines (docs/reliability.md, "Transitions").
 
 mod support;
 
@@ -335,8 +334,9 @@ fn slopes_up_to_10_degrees() {
                 commands: vec![(0.0, path(&[(0.0, 15.0)], 0.8))],
                 duration_s: 22.0,
                 pushes: Vec::new(),
-                // Slopes keep the former landing (`Character::soft_landing`).
-                asserted: Asserted::Nothing,
+                // The shared load cap and a push-off of one step's share where the step is
+                // not level (`Character::leg_load_cap`, `Character::push_off`).
+                asserted: Asserted::All,
             })
             .collect()
     });
@@ -356,8 +356,8 @@ fn hills_of_terrain_path() {
                 )],
                 duration_s: 24.0,
                 pushes: Vec::new(),
-                // Hills keep the former landing (`Character::soft_landing`).
-                asserted: Asserted::Nothing,
+                // As on the slopes.
+                asserted: Asserted::All,
             },
             Run {
                 name: name("hills straight at 1.3 m/s", leg_name),
@@ -366,8 +366,8 @@ fn hills_of_terrain_path() {
                 commands: vec![(0.0, velocity(20.0, 1.3))],
                 duration_s: 12.0,
                 pushes: Vec::new(),
-                // Hills keep the former landing (`Character::soft_landing`).
-                asserted: Asserted::Nothing,
+                // As on the slopes.
+                asserted: Asserted::All,
             },
         ]
     });
@@ -440,12 +440,7 @@ fn small_pushes_while_walking_keep_the_limits() {
                 commands: vec![(0.0, velocity(0.0, speed))],
                 duration_s: 20.0,
                 pushes,
-                // The hills keep the former landing (`Character::soft_landing`).
-                asserted: if ground == "flat" {
-                    Asserted::All
-                } else {
-                    Asserted::Nothing
-                },
+                asserted: Asserted::All,
             });
         }
         runs

@@ -179,10 +179,11 @@ impl Character {
         share
     }
 
-    /// Whether this step lands softly (the shared load cap, the push-off spread, both feet
-    /// down until the leading leg carries): on level ground away from stairs
-    /// ([`StepTiming::level_ahead`](super::cache::StepTiming)); on slopes, hills, planks and
-    /// stairs the former step (see `Character::leg_load_cap`).
+    /// Whether this step's push-off is spread over a double support and both feet stay
+    /// down until the leading leg carries: on level ground away from stairs
+    /// ([`StepTiming::level_ahead`](super::cache::StepTiming)). On slopes, hills and planks
+    /// the legs keep the shared load cap (`Character::leg_load_cap`) and a push-off is cut
+    /// to one step's share ([`Self::push_off`]); on stairs, the former step.
     #[inline(always)]
     pub(super) fn soft_landing(&self) -> bool {
         !self.cache.timing.near_stairs && self.cache.timing.level_ahead
@@ -468,7 +469,9 @@ impl Character {
     }
 
     /// Push-off along the trailing leg just before the leading leg takes the load (Kuo
-    /// 2002): sized by [`Self::push_off_size`] and delivered at once. Returns it, N s.
+    /// 2002): sized by [`Self::push_off_size`] and delivered at once; where the step is not
+    /// level (both feet on the static ground, off the stairs), at most what
+    /// [`MAX_PUSH_OFF_ACCELERATION_MPS2`] gives in one step. Returns it, N s.
     pub(super) fn push_off(
         &mut self,
         trailing: Side,
@@ -479,6 +482,20 @@ impl Character {
         out: &mut StepOutput,
     ) -> f64 {
         let u = self.push_off_size(trailing, leading, v_cmd, ctx);
+        // A step up or down a slope or a hill has no double support to spread the push-off
+        // over (the terrain sets the pace there): what one step may give, the rest dropped.
+        // On and near stairs, and with a foot on a plank, the whole push-off (the stairs'
+        // climb and the bridge's sideways recoveries need it).
+        let feet = [trailing, leading];
+        let on_ground = feet
+            .iter()
+            .all(|&side| self.state.feet[side.index()].support == SupportBody::Ground);
+        let sloping = on_ground && !feet.iter().all(|&side| self.on_a_level_step(side));
+        let u = if sloping && !self.cache.timing.near_stairs {
+            u.min(MAX_PUSH_OFF_ACCELERATION_MPS2 * self.params.mass_kg * ctx.dt_s)
+        } else {
+            u
+        };
         if u > 0.0 {
             self.push_along_trailing_leg(trailing, v_cmd, u, supports, ctx, out);
         }
@@ -565,9 +582,10 @@ const MAX_SWING_SHARE_OF_STEP: f64 = 0.8;
 const PUSH_OFF_ERROR_SHARE: f64 = 0.3;
 
 /// The push-off's largest acceleration of the CoM, m/s^2 (0.2 m/s in a 10 ms frame, the
-/// largest velocity change per frame a walk may show): away from stairs a push-off that would
-/// give more in one step is spread over a double support of as many steps as it needs,
-/// whatever started the step (a start, a speed change, a turn, a quick step, a slope).
+/// largest velocity change per frame a walk may show): on level ground away from stairs a
+/// push-off that would give more in one step is spread over a double support of as many
+/// steps as it needs, whatever started the step (a start, a speed change, a turn, a quick
+/// step); on slopes and hills, where the step has no double support, it is cut to this.
 const MAX_PUSH_OFF_ACCELERATION_MPS2: f64 = 20.0;
 
 /// The share of a steady walking swing from which the foot lands as soon as its leg reaches

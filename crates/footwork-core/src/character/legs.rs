@@ -9,7 +9,7 @@ use super::controller::StanceTargets;
 use super::model::SpringLeg;
 use super::running::RUNNING_LEG_FORCE_BODY_WEIGHTS;
 use super::shared::{horizontal, Desired, LegGeometry};
-use super::state::{FootContact, Gait, Side};
+use super::state::{FootContact, Gait, Side, SupportBody};
 use super::supports::Supports;
 use super::{Character, StepContext, StepOutput};
 use crate::leg::{leg_length_rate_target, spring_damper_gains, spring_damper_leg_force};
@@ -375,16 +375,17 @@ impl Character {
     /// - running: each leg at most [`RUNNING_LEG_FORCE_BODY_WEIGHTS`];
     /// - standing quietly (no command, both feet down, the body slower than
     ///   [`Gait::STANDING_SPEED_MPS`]): each leg alone up to the parameter, the paper's legs;
-    /// - where the step does not land softly ([`Self::soft_landing`]: on and near stairs,
-    ///   whose pace of one tread per swing the hard landings' losses hold; on slopes, hills
-    ///   and planks, where the soft landing fell more often under random commands): the
+    /// - on and near stairs ([`StepTiming::near_stairs`](super::cache::StepTiming), whose
+    ///   pace of one tread per swing the hard landings' losses hold) and with a stance foot
+    ///   on a plank (a moving support: the bridge's fall tests keep their recoveries): the
     ///   former landing, the shared cap below only in steady walking (the body within the
     ///   urgent speed error of the command) on a level step, each leg up to the parameter
     ///   otherwise;
     /// - for `BRACE_S` (loads.rs) after a shove (`CharacterState::brace_left_s`): each
     ///   leg up to the parameter, hard recovery steps;
-    /// - otherwise, one rule whatever the command does (starts, stops, turns, speed changes,
-    ///   recovery from small pushes): both legs together at most
+    /// - otherwise, on any static ground (level, slopes, hills), one rule whatever the
+    ///   command does (starts, stops, turns, speed changes, recovery from small pushes): both
+    ///   legs together at most
     ///   [`walking_load_body_weights`] of the commanded speed, less the push-off `push_off`
     ///   (same unit) the trailing leg delivered this step. Above it the knees yield (the legs
     ///   shorten, and Eq 5's bias straightens them again): a soft landing rather than a
@@ -424,7 +425,10 @@ impl Character {
             ),
             shared: true,
         };
-        if !self.soft_landing() {
+        let on_a_plank = sides[..n]
+            .iter()
+            .any(|&side| self.state.feet[side.index()].support != SupportBody::Ground);
+        if self.cache.timing.near_stairs || on_a_plank {
             // The urgent speed error (a pendulum prediction) only once the cheaper tests
             // pass.
             let steady = Gait::is_moving(v_cmd.speed)
