@@ -605,7 +605,12 @@ impl Character {
                 if cap.shared && capped[side.index()] < load[side.index()] {
                     let f = &mut self.state.feet[side.index()];
                     let target = g.length + (capped[side.index()] + k_d * v_rel) / k_s;
-                    f.knee_yield_m = f.knee_yield_m.max(f.leg_target_length_m - target);
+                    // The yield is sized for the damped load of this instant; below
+                    // [`KNEE_YIELD_FLOOR_SHARE`] of the rest length the spring holds the body.
+                    let floor = KNEE_YIELD_FLOOR_SHARE * self.params.leg_rest_length_m;
+                    f.knee_yield_m = f
+                        .knee_yield_m
+                        .max(f.leg_target_length_m - target.max(floor));
                 }
                 let (force, slipping) = coulomb_clamp(
                     g.n * capped[side.index()],
@@ -665,6 +670,13 @@ fn walking_load_body_weights(froude: f64) -> f64 {
     WALKING_LEG_FORCE_BODY_WEIGHTS
         + brisk * (RUNNING_LEG_FORCE_BODY_WEIGHTS - WALKING_LEG_FORCE_BODY_WEIGHTS)
 }
+
+/// The shortest a spring leg's yielded target gets, a share of its rest length. The yield
+/// sizes the target for the spring and damper together at the cap; once a hard compression
+/// stops, the damper's share is gone and a target sized at the compression's peak left the
+/// leg carrying nothing, so a walker taking balance steps on a 9.4 degree slope sank through
+/// its knees (`tests/command_soak.rs`, seed 70, spring legs). Below this the spring holds.
+const KNEE_YIELD_FLOOR_SHARE: f64 = 0.8;
 
 /// The Froude number up to which the walking cap is [`WALKING_LEG_FORCE_BODY_WEIGHTS`].
 const BRISK_WALK_FROUDE: f64 = 0.3;
