@@ -57,7 +57,7 @@ pub(crate) fn poses_of(
     if !(t.is_finite() && t > 0.0) {
         return Err(ExportError::InvalidFrameTime);
     }
-    let mut history = crate::PoseHistory::new();
+    let mut history = crate::PoseHistory::on_terrain(recording.terrain.clone());
     recording
         .frames
         .iter()

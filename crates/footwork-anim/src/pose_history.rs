@@ -40,7 +40,7 @@
 //! frame on its own, and starts the history again; the last frame's time posed again is posed
 //! from the frame before it, as the first time.
 
-use footwork_core::{CharacterFrame, FootContact, GRAVITY_MPS2};
+use footwork_core::{CharacterFrame, FootContact, Terrain, GRAVITY_MPS2};
 use glam::DVec3;
 
 use crate::pose::{pose_with, Carried, Pose, PoseError, PoseStyle};
@@ -80,6 +80,10 @@ pub(crate) const TOUCHDOWN_EASE_HEIGHT_SHARE: f64 = 0.12;
 /// The foot's offset ahead of its hip over which that lowering fades in, share of the leg (the
 /// foot passes the hip near its highest point).
 pub(crate) const TOUCHDOWN_EASE_AHEAD_SHARE: f64 = 0.1;
+/// The fastest a swinging foot's move back along its toe before a stair's riser changes, share
+/// of `sqrt(g L)` m/s (1.6 m/s, 1.6 cm per 10 ms frame, on a 1 m leg: the 13 cm of a foot
+/// before a riser undone over 8 frames as the swing passes the step's edge).
+pub(crate) const SWING_TOE_SHIFT_RATE_SHARE: f64 = 0.5;
 /// Frames further apart than this, s, do not follow each other.
 pub const MAX_FRAME_GAP_S: f64 = 0.25;
 
@@ -127,6 +131,8 @@ struct FootMemory {
     pitch_rad: f64,
     /// The knee's interior angle as posed, rad (pi straight).
     knee_interior_rad: f64,
+    /// The foot's move back along its toe as posed, m.
+    toe_shift_m: f64,
 }
 
 /// The last frame posed.
@@ -144,6 +150,8 @@ struct LastFrame {
 /// does.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct PoseHistory {
+    /// The terrain the feet are posed on, if given ([`PoseHistory::on_terrain`]).
+    terrain: Option<Terrain>,
     last: Option<LastFrame>,
     /// The frame before the last, for posing the last frame's time again.
     before_last: Option<LastFrame>,
@@ -155,7 +163,18 @@ impl PoseHistory {
         Self::default()
     }
 
-    /// Forgets the frames posed so far (after a teleport, a reset of the character, a seek).
+    /// An empty history that poses the feet on `terrain` (the character's world's): where the
+    /// ground bends or steps under a foot, or a swinging foot lands on a slope, the feet are
+    /// fitted to it (`pose/terrain_feet.rs`); on flat terrain the pose is the same as without.
+    pub fn on_terrain(terrain: Terrain) -> Self {
+        Self {
+            terrain: Some(terrain),
+            ..Self::default()
+        }
+    }
+
+    /// Forgets the frames posed so far (after a teleport, a reset of the character, a seek);
+    /// the terrain stays.
     pub fn clear(&mut self) {
         self.last = None;
         self.before_last = None;
@@ -184,7 +203,14 @@ impl PoseHistory {
         pose: &mut Pose,
     ) -> Result<(), PoseError> {
         let carried = self.carried(frame);
-        let result = pose_with(skeleton, frame, style, &carried, pose);
+        let result = pose_with(
+            skeleton,
+            frame,
+            style,
+            &carried,
+            self.terrain.as_ref(),
+            pose,
+        );
         match result {
             Ok(()) => self.remember(frame, &carried, pose),
             Err(_) => self.clear(),
@@ -239,6 +265,12 @@ impl PoseHistory {
             carried.swing_knee_least_interior_rad[s] =
                 (!memory.in_stance).then_some(memory.knee_interior_rad - fold_rate * dt);
             carried.swing_ground_y_m[s] = Some(memory.ground_y_m);
+            let shift_step_m =
+                SWING_TOE_SHIFT_RATE_SHARE * (GRAVITY_MPS2 * frame.leg_rest_length_m).sqrt() * dt;
+            carried.swing_toe_shift_bounds_m[s] = Some((
+                memory.toe_shift_m - shift_step_m,
+                memory.toe_shift_m + shift_step_m,
+            ));
             let lift = match memory.lift {
                 _ if memory.in_stance => Some(Lift {
                     time_s: frame.time_s,
@@ -287,6 +319,7 @@ impl PoseHistory {
             ground_y_m: ground_y(s),
             pitch_rad: pose.legs[s].heel_rise_rad,
             knee_interior_rad: pose.legs[s].knee_interior_angle_rad,
+            toe_shift_m: pose.legs[s].toe_shift_m,
             in_stance: frame.feet[s].contact == FootContact::Stance,
             core_pos_world_m: frame.feet[s].pos_world,
             posed_pos_world_m: frame.feet[s].pos_world + carried.foot_offset_m[s],

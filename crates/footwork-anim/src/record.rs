@@ -39,6 +39,8 @@ pub struct Recording {
     pub frames: Vec<CharacterFrame>,
     /// The planks' poses at each frame (`planks[frame][plank]`; empty rows without a bridge).
     pub planks: Vec<Vec<PlankPose>>,
+    /// The recorded world's terrain: the poses fit the feet to it ([`PoseHistory::on_terrain`]).
+    pub terrain: Terrain,
 }
 
 impl Recording {
@@ -54,9 +56,9 @@ impl Recording {
 
     /// The pose of every frame, in order, through one [`PoseHistory`] (the walk-run blend and
     /// the lift-offs carried from frame to frame; a frame alone is posed as by
-    /// [`pose_from_frame`]).
+    /// [`pose_from_frame`]), the feet on the recording's terrain.
     pub fn poses(&self, style: &PoseStyle) -> Result<Vec<Pose>, PoseError> {
-        let mut history = PoseHistory::new();
+        let mut history = PoseHistory::on_terrain(self.terrain.clone());
         self.frames
             .iter()
             .map(|f| history.pose(&self.skeleton, f, style))
@@ -164,6 +166,7 @@ impl Recorder {
                 first_step: world.step_index(),
                 frames: vec![frame],
                 planks: vec![plank_poses(world)],
+                terrain: world.terrain().clone(),
             },
             last_step: world.step_index(),
         })

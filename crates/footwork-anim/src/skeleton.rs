@@ -418,7 +418,7 @@ impl Skeleton {
                 }
             }
         }
-        let pose_plan = PosePlan::new(&parents, &offsets, &humanoid);
+        let pose_plan = PosePlan::new(&parents, &offsets, &ends, &humanoid);
         Ok(Self {
             names,
             parents,

@@ -276,6 +276,8 @@ impl Simulation {
             .iter()
             .map(|c| Skeleton::humanoid(c.params.leg_rest_length_m))
             .collect();
+        // (Each character's pose, and its bound rig's, on the world's terrain.)
+        let histories = [0, 1].map(|_| PoseHistory::on_terrain(world.terrain().clone()));
         Self {
             world,
             schedule,
@@ -285,7 +287,7 @@ impl Simulation {
             stopped: None,
             pose_style: PoseStyle::default(),
             rigs: Vec::new(),
-            pose_histories: vec![Default::default(); count],
+            pose_histories: vec![histories; count],
             ids: (0..count).collect(),
             next_id: count,
         }
@@ -396,7 +398,9 @@ impl Simulation {
         // The schedule has no commands for a character the host adds.
         self.world.add_character(params, init)?;
         self.skeletons.push(Ok(skeleton));
-        self.pose_histories.push(Default::default());
+        let terrain = self.world.terrain();
+        self.pose_histories
+            .push([0, 1].map(|_| PoseHistory::on_terrain(terrain.clone())));
         self.ids.push(id);
         self.next_id += 1;
         Ok(id)

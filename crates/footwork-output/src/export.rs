@@ -372,7 +372,7 @@ impl<'a> Exporter<'a> {
                 skeleton,
                 rig,
                 offset,
-                history: PoseHistory::new(),
+                history: PoseHistory::on_terrain(world.terrain().clone()),
             });
         }
         if self.animated.is_empty() {

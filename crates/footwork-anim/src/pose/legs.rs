@@ -5,11 +5,15 @@
 
 use std::f64::consts::PI;
 
-use footwork_core::{CharacterFrame, FootContact};
+use footwork_core::{CharacterFrame, FootContact, Terrain};
 use glam::{DMat3, DQuat, DVec3};
 
 use super::plan::{LegPlan, PosePlan};
 use super::quat::{bone_rotation, mul_x, mul_z, quat_from_axes};
+use super::terrain_feet::{
+    fit_to_terrain, foot_normal, rise_onto_terrain_m, riser_shift_m, terrain_share,
+    toes_onto_terrain,
+};
 use super::{Carried, LegIkReport, PoseError};
 use crate::foot_roll::{foot_roll, rolled_ankle, swing_fold};
 use crate::ik::{
@@ -39,6 +43,13 @@ pub(super) struct Legs {
 
 /// The feet before their roll: placed flat on the core's contact points.
 struct FlatFeet {
+    /// The share of the terrain around each foot it takes (`terrain_feet.rs`), `None` where
+    /// the terrain is not taken.
+    terrain_share: [Option<f64>; 2],
+    /// How far each foot is moved back along its toe from the core's contact, m.
+    toe_shift_m: [f64; 2],
+    /// Each foot is in stance.
+    in_stance: [bool; 2],
     foot_pos: [DVec3; 2],
     foot: [DQuat; 2],
     foot_m: [DMat3; 2],
@@ -55,21 +66,23 @@ struct RolledFeet {
 
 /// Poses both legs of `frame` for a pelvis at `com` with axes `body_m`, a gait `running` of
 /// the way from walking to running and `moving` from standing to moving, with what `carried`
-/// brings from the frames before; writes each leg's IK report into `reports`.
+/// brings from the frames before, on `terrain` if given (`terrain_feet.rs`); writes each
+/// leg's IK report into `reports`.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn pose_legs(
     plan: &PosePlan,
     frame: &CharacterFrame,
     carried: &Carried,
+    terrain: Option<&Terrain>,
     com: DVec3,
     body_m: &DMat3,
     running: f64,
     moving: f64,
     reports: &mut [LegIkReport; 2],
 ) -> Result<Legs, PoseError> {
-    let mut feet = place_feet(plan, frame, carried, com, body_m)?;
+    let mut feet = place_feet(plan, frame, carried, terrain, com, body_m)?;
     let rolled = roll_feet(plan, frame, carried, running, moving, &mut feet);
-    Ok(solve_legs(plan, carried, feet, rolled, reports))
+    Ok(solve_legs(plan, carried, terrain, feet, rolled, reports))
 }
 
 /// Foot orientations (two feet with the same yaw share its sine and cosine) and ankle
@@ -81,6 +94,7 @@ fn place_feet(
     plan: &PosePlan,
     frame: &CharacterFrame,
     carried: &Carried,
+    terrain: Option<&Terrain>,
     com: DVec3,
     body_m: &DMat3,
 ) -> Result<FlatFeet, PoseError> {
@@ -98,12 +112,41 @@ fn place_feet(
     };
     let mut foot = [DQuat::IDENTITY; 2];
     let mut foot_m = [DMat3::IDENTITY; 2];
-    (foot[0], foot_m[0]) = foot_frame(frame.feet[0].surface_normal, sc0.0, sc0.1);
-    (foot[1], foot_m[1]) = foot_frame(frame.feet[1].surface_normal, sc1.0, sc1.1);
-    let ankle_target = [
+    // (On a terrain, a swinging foot turns toward the normal it lands on.)
+    let terrain_share = [0, 1].map(|s| terrain.and_then(|t| terrain_share(t, frame, s)));
+    let normal = |s: usize| match (terrain, terrain_share[s]) {
+        (Some(t), Some(share)) => foot_normal(t, frame, s, share),
+        _ => frame.feet[s].surface_normal,
+    };
+    (foot[0], foot_m[0]) = foot_frame(normal(0), sc0.0, sc0.1);
+    (foot[1], foot_m[1]) = foot_frame(normal(1), sc1.0, sc1.1);
+    let mut ankle_target = [
         foot_pos[0] - foot_m[0].y_axis * plan.legs[0].sole_y_m,
         foot_pos[1] - foot_m[1].y_axis * plan.legs[1].sole_y_m,
     ];
+    // A foot whose toe tip would reach into the riser ahead of its tread is moved back along
+    // its toe (a swinging one against the tread under the core's point).
+    let mut toe_shift_m = [0.0; 2];
+    for s in 0..2 {
+        let (Some(t), Some(_)) = (terrain, terrain_share[s]) else {
+            continue;
+        };
+        let core = frame.feet[s].pos_world;
+        let tread = if frame.feet[s].contact == FootContact::Stance {
+            core
+        } else {
+            DVec3::new(core.x, t.sample(core.x, core.z).0, core.z)
+        };
+        let leg = &plan.legs[s];
+        let ball_m = leg.roll.ball_foot_local_m.z;
+        let shift = riser_shift_m(t, tread, foot_m[s].z_axis, ball_m + leg.toe_tip_m.z, ball_m);
+        // (A swinging foot's moves no faster than the history allows: it touches nothing.)
+        toe_shift_m[s] = match carried.swing_toe_shift_bounds_m[s] {
+            Some((lo, hi)) => shift.clamp(lo, hi),
+            None => shift,
+        };
+        ankle_target[s] -= foot_m[s].z_axis * toe_shift_m[s];
+    }
 
     // Hip joints (children of the pelvis); their IK inputs must be finite (they are unless
     // the coordinates overflow), checked in joint order like the job's validation.
@@ -124,6 +167,9 @@ fn place_feet(
         }
     }
     Ok(FlatFeet {
+        terrain_share,
+        toe_shift_m,
+        in_stance: [0, 1].map(|s| frame.feet[s].contact == FootContact::Stance),
         foot_pos,
         foot,
         foot_m,
@@ -150,6 +196,7 @@ fn roll_feet(
         foot_m,
         ankle_target,
         hip,
+        ..
     } = feet;
     let mut toe = *foot;
     let mut toe_local = [DQuat::IDENTITY; 2];
@@ -224,21 +271,25 @@ fn roll_feet(
 fn solve_legs(
     plan: &PosePlan,
     carried: &Carried,
+    terrain: Option<&Terrain>,
     feet: FlatFeet,
     rolled: RolledFeet,
     reports: &mut [LegIkReport; 2],
 ) -> Legs {
     let FlatFeet {
+        terrain_share,
+        toe_shift_m,
+        in_stance,
         mut foot_pos,
-        foot,
-        foot_m,
+        mut foot,
+        mut foot_m,
         mut ankle_target,
         hip,
     } = feet;
     let RolledFeet {
-        toe,
-        toe_local,
-        heel_rise,
+        toe: mut toe_rot,
+        mut toe_local,
+        mut heel_rise,
     } = rolled;
     let mut knee = [DVec3::ZERO; 2];
     let mut ankle = [DVec3::ZERO; 2];
@@ -283,6 +334,47 @@ fn solve_legs(
                 ankle_target[s] = target;
             }
         }
+        // On a terrain: a stance foot's toes bent up onto the ground, a swinging foot raised
+        // onto it.
+        if let (Some(t), Some(_)) = (terrain, terrain_share[s]) {
+            let (heel_m, ball_m) = (leg.roll.heel_foot_local_m, leg.roll.ball_foot_local_m);
+            // (A stance foot's heel and ball onto the ground first: the foot pitched.)
+            if in_stance[s] {
+                if let Some((pitch, ankle)) = fit_to_terrain(t, target, &foot_m[s], heel_m, ball_m)
+                {
+                    let (sin, cos) = libm::sincos(0.5 * pitch);
+                    let turn = DQuat::from_xyzw(sin, 0.0, 0.0, cos);
+                    foot[s] = (foot[s] * turn).normalize();
+                    foot_m[s] = DMat3::from_quat(foot[s]);
+                    if pitch < 0.0 {
+                        toe_rot[s] = (toe_rot[s] * turn).normalize();
+                    } else {
+                        toe_local[s] = (toe_local[s] * turn.conjugate()).normalize();
+                    }
+                    ankle_target[s] += ankle - target;
+                    target = ankle;
+                    heel_rise[s] += pitch;
+                }
+            }
+            let ball = target + foot_m[s] * ball_m;
+            if in_stance[s] {
+                if let Some(bent) = toes_onto_terrain(t, ball, toe_rot[s], leg.toe_tip_m) {
+                    toe_rot[s] = bent;
+                    toe_local[s] = (foot[s].conjugate() * bent).normalize();
+                }
+            }
+            if !in_stance[s] {
+                let points = [
+                    leg.roll.heel_foot_local_m,
+                    leg.roll.ball_foot_local_m,
+                    leg.toe_tip_m,
+                ];
+                let rise = rise_onto_terrain_m(t, target, &foot_m[s], toe_rot[s], points);
+                target.y += rise;
+                ankle_target[s].y += rise;
+                foot_pos[s].y += rise;
+            }
+        }
         let ik = solve_two_bone(hip[s], target, toe, true, &leg.limb);
         knee[s] = ik.mid_pos_world_m(hip[s]);
         ankle[s] = ik.end_pos_world_m(hip[s]);
@@ -292,6 +384,7 @@ fn solve_legs(
             knee_interior_angle_rad: libm::acos(ik.cos_mid),
             clamped,
             heel_rise_rad: heel_rise[s],
+            toe_shift_m: toe_shift_m[s],
             contact_world_m: foot_pos[s],
         };
         bones[s] = leg_rotations(leg, &ik, hip[s], knee[s]);
@@ -304,7 +397,7 @@ fn solve_legs(
         bones,
         foot,
         foot_m,
-        toe,
+        toe: toe_rot,
         toe_local,
     }
 }

@@ -25,7 +25,8 @@
 //! leaned (`trunk.rs`), the legs placed, rolled and solved (`legs.rs`), the head and neck
 //! (`trunk.rs`), the arms (`arms.rs`), every joint placed from its parent (`joint_pass.rs`),
 //! and while down the fall pose (`fall_pose.rs`); the per-skeleton tables in `plan.rs`, the
-//! quaternion arithmetic in `quat.rs`.
+//! quaternion arithmetic in `quat.rs`; given a terrain ([`crate::PoseHistory::on_terrain`]),
+//! the legs stage fits the feet to it (`terrain_feet.rs`).
 //!
 //! Cost: what depends only on the skeleton (joint roles, rest offsets, bone lengths, the
 //! legs' rest rotations and IK constants) is a table (`PosePlan`) built once with the skeleton.
@@ -43,7 +44,7 @@
 
 use std::fmt;
 
-use footwork_core::CharacterFrame;
+use footwork_core::{CharacterFrame, Terrain};
 use glam::{DQuat, DVec3};
 
 use crate::gait_blend::{moving_weight, running_weight};
@@ -56,6 +57,7 @@ mod joint_pass;
 mod legs;
 mod plan;
 mod quat;
+mod terrain_feet;
 mod trunk;
 
 pub(crate) use plan::PosePlan;
@@ -120,8 +122,13 @@ pub struct LegIkReport {
     pub contact_world_m: DVec3,
     /// The foot's roll, rad: > 0 the heel raised about the ball (late stance, early swing,
     /// and whenever the leg cannot reach the foot flat), < 0 the toe raised about the heel
-    /// (terminal swing, heel strike); 0 for a flat foot.
+    /// (terminal swing, heel strike); 0 for a flat foot. Posed on a terrain, a stance foot's
+    /// pitch onto the ground around it is included.
     pub heel_rise_rad: f64,
+    /// How far the foot is moved back along its toe from where the core's contact puts it, m:
+    /// posed on a terrain, a foot whose toe tip would reach into the riser ahead of its tread
+    /// (0 otherwise).
+    pub toe_shift_m: f64,
 }
 
 /// A pose of every joint of a [`Skeleton`] (arrays indexed by joint).
@@ -150,6 +157,7 @@ impl Default for Pose {
                 ankle_target_world_m: DVec3::ZERO,
                 reach_error_m: 0.0,
                 heel_rise_rad: 0.0,
+                toe_shift_m: 0.0,
                 knee_interior_angle_rad: core::f64::consts::PI,
                 clamped: false,
                 contact_world_m: DVec3::ZERO,
@@ -206,7 +214,7 @@ pub fn pose_into(
     style: &PoseStyle,
     pose: &mut Pose,
 ) -> Result<(), PoseError> {
-    pose_with(skeleton, frame, style, &Carried::of(frame), pose)
+    pose_with(skeleton, frame, style, &Carried::of(frame), None, pose)
 }
 
 /// What a pose takes from the frames before its own ([`crate::PoseHistory`]); for a frame
@@ -235,6 +243,9 @@ pub(crate) struct Carried {
     /// The height of the ground a swinging foot left, world y, m: the knee's fold limit keeps
     /// at least half the core's foot's height above it.
     pub swing_ground_y_m: [Option<f64>; 2],
+    /// The move back along its toe a swinging foot may take this frame, m (lowest, highest):
+    /// within a step of the last frame's (`terrain_feet.rs`).
+    pub swing_toe_shift_bounds_m: [Option<(f64, f64)>; 2],
 }
 
 impl Carried {
@@ -249,19 +260,22 @@ impl Carried {
             swing_knee_most_interior_rad: [None; 2],
             swing_knee_least_interior_rad: [None; 2],
             swing_ground_y_m: [None; 2],
+            swing_toe_shift_bounds_m: [None; 2],
         }
     }
 }
 
-/// [`pose_into`] with what `carried` brings from the frames before.
+/// [`pose_into`] with what `carried` brings from the frames before, on `terrain` if given
+/// (`terrain_feet.rs`).
 pub(crate) fn pose_with(
     skeleton: &Skeleton,
     frame: &CharacterFrame,
     style: &PoseStyle,
     carried: &Carried,
+    terrain: Option<&Terrain>,
     pose: &mut Pose,
 ) -> Result<(), PoseError> {
-    let result = pose_into_buffers(skeleton, frame, style, carried, pose);
+    let result = pose_into_buffers(skeleton, frame, style, carried, terrain, pose);
     if result.is_err() {
         pose.local_rotations.clear();
         pose.world.clear();
@@ -279,6 +293,7 @@ fn pose_into_buffers(
     frame: &CharacterFrame,
     style: &PoseStyle,
     carried: &Carried,
+    terrain: Option<&Terrain>,
     pose: &mut Pose,
 ) -> Result<(), PoseError> {
     let core_body = frame_check::check_frame(frame)?;
@@ -291,6 +306,7 @@ fn pose_into_buffers(
         plan,
         frame,
         carried,
+        terrain,
         com,
         &trunk.body_m,
         running,
@@ -339,7 +355,8 @@ impl Pose {
     }
 
     /// World position of the sole point under the ankle of side 0 = left, 1 = right, m:
-    /// where the pose puts the core's foot contact point.
+    /// where the pose puts the core's foot contact point (posed on a terrain, a foot before a
+    /// stair's riser is moved back along its toe, the contact then under its ball side).
     pub fn sole_world_m(&self, skeleton: &Skeleton, side: usize) -> DVec3 {
         let foot = &self.world[skeleton.humanoid_joints().foot[side & 1]];
         foot.translation_m + foot.rotation * skeleton.sole_offset_foot_local_m(side)

@@ -68,6 +68,8 @@ pub(super) struct LegPlan {
     pub(super) sole_y_m: f64,
     /// The foot roll's constants (the ball and heel, the pivots of the roll).
     pub(super) roll: RollLeg,
+    /// The toe tip in the toes' frame (the toe joint's end site; zero without one), m.
+    pub(super) toe_tip_m: DVec3,
     /// Inverse of the rest frame of the thigh and of the shin (aim along the bone, pole
     /// toward +Z; see [`bone_rotation`](super::quat::bone_rotation)).
     pub(super) thigh_rest_inv: DQuat,
@@ -98,7 +100,12 @@ impl PosePlan {
     /// Tables for a skeleton whose humanoid joints `h` have been checked (joints in
     /// depth-first order, every humanoid joint under the parent the pose expects, non-zero
     /// leg bones).
-    pub(crate) fn new(parents: &[Option<usize>], offsets: &[DVec3], h: &HumanoidJoints) -> Self {
+    pub(crate) fn new(
+        parents: &[Option<usize>],
+        offsets: &[DVec3],
+        end_sites: &[Option<DVec3>],
+        h: &HumanoidJoints,
+    ) -> Self {
         // Roles of the driven joints; every other joint keeps its rest (identity) rotation.
         let mut roles = vec![Role::Follow; parents.len()];
         roles[h.hips] = Role::Root;
@@ -150,6 +157,7 @@ impl PosePlan {
                     ball_foot_local_m: offsets[h.toe_base[s]],
                     heel_foot_local_m: heel_from_ball(offsets[h.toe_base[s]]),
                 },
+                toe_tip_m: end_sites[h.toe_base[s]].unwrap_or(DVec3::ZERO),
                 thigh_rest_inv: rest_inv(&thigh_frame),
                 shin_rest_inv: rest_inv(&shin_frame),
                 // Equal up to the rounding of normalising the two offsets.
