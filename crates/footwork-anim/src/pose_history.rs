@@ -25,6 +25,14 @@
 //!   `sqrt(g / L)` rad/s (the foot pushed out from the hip, at most half way down to the ground
 //!   it left; not in the frame of lift-off, where the foot stays where it was);
 //!
+//! - **the knees' fold**: every knee, stance or swing, folds no faster than a swinging one
+//!   (`SWING_KNEE_FOLD_RATE_SHARE`): where the core's leg shortens faster with its foot held
+//!   (a stance foot on its contact; a swinging one by the ground, in the last frames before a
+//!   brisk walk's touchdown and in the loading response after it, and a run's loading
+//!   response), the pelvis, and the body with it, is raised until the knee keeps within the
+//!   step, unless a stance leg would then fall short of its foot; the raise undoes itself as
+//!   the knee catches up with the core's leg;
+//!
 //! - **the touchdown**: a steady walking step lands as soon as its leg reaches the foothold
 //!   (the core's straight-leg landing), with the core's swing foot still a couple of
 //!   centimetres up, so its contact point drops to the ground in one frame and the knee
@@ -242,6 +250,14 @@ impl PoseHistory {
         carried.running_weight =
             carried.running_weight + keep * (last.running_weight - carried.running_weight);
         let ease_s = LIFT_OFF_EASE_SHARE * time_scale_s;
+        // Every knee folds no faster than a swinging one: where the core's leg shortens faster
+        // (the late swing and the loading response of a brisk walk), the pelvis is raised.
+        let fold_step_rad = SWING_KNEE_FOLD_RATE_SHARE
+            * (1.0 + carried.running_weight * (RUNNING_SWING_KNEE_RATE_FACTOR - 1.0))
+            / time_scale_s
+            * dt;
+        carried.knee_least_interior_rad =
+            [0, 1].map(|s| Some(last.feet[s].knee_interior_rad - fold_step_rad));
         for s in 0..2 {
             let foot = &frame.feet[s];
             let memory = &last.feet[s];

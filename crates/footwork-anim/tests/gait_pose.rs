@@ -261,6 +261,14 @@ struct Cycle {
     /// end, 35-40), degrees.
     loading_knee_peak: f64,
     knee_at_toe_off: f64,
+    /// At the thigh's flexion and extension peaks, the core's leg (hip to contact) and the
+    /// posed leg (hip to ankle) from the downward vertical in the walking plane, forward
+    /// positive, degrees: the thigh's angle is the core's leg's, plus what the pose's hip and
+    /// ankle placement add (posed less core), plus the knee's bend (thigh less posed leg).
+    thigh_flexion_core_leg: f64,
+    thigh_flexion_posed_leg: f64,
+    thigh_extension_core_leg: f64,
+    thigh_extension_posed_leg: f64,
 }
 
 fn correlation(a: &[f64], b: &[f64]) -> f64 {
@@ -350,7 +358,21 @@ fn cycles(run: &Run) -> Vec<Cycle> {
                     }
                 }
             }
+            let peak = |sign: f64| {
+                (td..next)
+                    .max_by(|&a, &b| (sign * f[a].thigh[s]).total_cmp(&(sign * f[b].thigh[s])))
+                    .unwrap_or(td)
+            };
+            let core_leg_deg = |i: usize| {
+                let foot = &rec.frames[i].feet[s];
+                from_down_deg(foot.pos_world - foot.hip_pos_world)
+            };
+            let (flexed, extended) = (peak(1.0), peak(-1.0));
             out.push(Cycle {
+                thigh_flexion_core_leg: core_leg_deg(flexed),
+                thigh_flexion_posed_leg: f[flexed].leg_axis[s],
+                thigh_extension_core_leg: -core_leg_deg(extended),
+                thigh_extension_posed_leg: -f[extended].leg_axis[s],
                 knee_at_strike: f[td].knee[s],
                 stance_knee_peak: range(td, lo, &|a| a.knee[s]).1,
                 swing_knee_peak: range(lo, next, &|a| a.knee[s]).1,
@@ -616,8 +638,10 @@ const WALKING_PENDING: [Pending; 4] = [
             figure: |c| c.thigh_flexion,
             range: (20.0, 32.0),
         },
-        reason: "the core lands the foot 0.30-0.41 leg lengths ahead and the knee is bent \
-                 15-30 degrees more than a person's at heel strike (above): the thigh takes both",
+        reason: "the peak comes in mid swing, with the core's swing leg folded: of it the core's \
+                 leg (hip to contact) gives 3-20 degrees, the pose's hip and ankle placement \
+                 0.2-1.6, the knee's bend 13-27 (the `thigh parts` rows; people's peak comes in \
+                 terminal swing on a nearly straight knee)",
     },
     // Thigh 8-20 degrees in extension (Perry & Burnfield: 10-20 at terminal stance).
     Pending {
@@ -626,8 +650,10 @@ const WALKING_PENDING: [Pending; 4] = [
             figure: |c| c.thigh_extension,
             range: (8.0, 20.0),
         },
-        reason: "the trailing leg's heel rise to reach the core's contact at push-off bends the \
-                 knee, which brings the thigh forward (2-23 degrees over the cases)",
+        reason: "the core's trailing leg is 24-37 degrees behind the vertical at the peak, the \
+                 pose's hip and ankle placement takes 2.2-3.4 off it and the knee's bend in late \
+                 stance 9-15 more (the `thigh parts` rows): the core's step length sets it, \
+                 6.5 on the 1 m leg at 1 m/s, 23 at 1.6 m/s",
     },
 ];
 
@@ -645,18 +671,75 @@ const RUNNING_PENDING: [Pending; 1] = [
     },
 ];
 
-/// Prints each pending band's figures over `cycles`, whether they keep it, and the reason.
-fn print_pending(name: &str, cycles: &[Cycle], pending: &[Pending]) {
+/// Why the walking snap limit outside the loading response is printed, not asserted, past
+/// Froude 0.3.
+const SNAP_PENDING: &str = "the thigh turns with the core's swing foot early in the swing, \
+     which the core moves by 8-9 cm a frame on the 0.8 m leg at 1.6 m/s (Froude 0.33)";
+
+/// Prints the thigh's flexion and extension peaks (means over `cycles`) as the core's leg's
+/// angle (hip to contact), what the pose's placement of the hip and ankle adds, and the knee's
+/// bend: a row of the table in `docs/formats.md`, "The pose against human bands".
+fn print_thigh_parts(name: &str, cycles: &[Cycle]) {
+    let mean = |g: fn(&Cycle) -> f64| cycles.iter().map(g).sum::<f64>() / cycles.len() as f64;
+    let (flex, flex_core, flex_posed) = (
+        mean(|c| c.thigh_flexion),
+        mean(|c| c.thigh_flexion_core_leg),
+        mean(|c| c.thigh_flexion_posed_leg),
+    );
+    let (ext, ext_core, ext_posed) = (
+        mean(|c| c.thigh_extension),
+        mean(|c| c.thigh_extension_core_leg),
+        mean(|c| c.thigh_extension_posed_leg),
+    );
+    println!(
+        "thigh parts | {name} | {flex:.1} | {flex_core:.1} | {:+.1} | {:+.1} | {ext:.1} | \
+         {ext_core:.1} | {:+.1} | {:+.1} |",
+        flex_posed - flex_core,
+        flex - flex_posed,
+        ext_posed - ext_core,
+        ext - ext_posed,
+    );
+}
+
+/// The pending bands (band name, leg m, speed m/s) that a case keeps: asserted there.
+const KEPT_PENDING: &[(&str, f64, f64)] = &[
+    ("thigh flexion peak", 0.8, 1.0),
+    ("thigh flexion peak", 1.0, 1.0),
+    ("thigh extension peak", 0.8, 1.0),
+    ("thigh extension peak", 0.8, 1.3),
+    ("thigh extension peak", 1.0, 1.3),
+    ("thigh extension peak", 1.2, 1.3),
+    ("thigh extension peak", 1.2, 1.6),
+];
+
+/// Prints each pending band's figures over the `cycles` of the case `name` (leg `leg` m,
+/// `speed` m/s), whether they keep it, and the reason; a band the case is listed as keeping in
+/// [`KEPT_PENDING`] is asserted (into `bad`).
+fn print_pending(
+    name: &str,
+    (leg, speed): (f64, f64),
+    cycles: &[Cycle],
+    pending: &[Pending],
+    bad: &mut Vec<String>,
+) {
     for p in pending {
         let (lo, hi) = span(cycles, p.band.figure);
         let (a, b) = p.band.range;
-        let kept = if lo >= a && hi <= b {
-            "kept"
-        } else {
-            "not kept"
+        let kept = lo >= a && hi <= b;
+        let listed = KEPT_PENDING.contains(&(p.band.name, leg, speed));
+        if listed && !kept {
+            bad.push(format!(
+                "{name}: {} {lo:.1}..{hi:.1} outside {a}..{b}",
+                p.band.name
+            ));
+        }
+        let status = match (kept, listed) {
+            (true, true) => "kept, asserted",
+            (true, false) => "kept, not asserted",
+            (false, _) => "not kept, not asserted",
         };
         println!(
-            "{name}: {} {lo:.1}..{hi:.1}, band {a}..{b}: {kept}, not asserted: {}",
+            "{name}: {} {lo:.1}..{hi:.1}, band {a}..{b}: {status}: {}",
             p.band.name, p.reason
         );
     }
@@ -717,7 +800,17 @@ fn walks_and_runs_measured_on_the_bvh_keep_the_human_bands() {
                 } else {
                     &RUNNING_PENDING
                 };
-                print_pending(&name, &c, pending);
+                print_pending(&name, (leg, speed), &c, pending, &mut bad);
+                if speeds == WALKS_MPS {
+                    print_thigh_parts(&name, &c);
+                    if speed * speed / (GRAVITY_MPS2 * leg) > 0.3 {
+                        let (lo, hi) = span(&c, |c| c.snap_deg);
+                        println!(
+                            "{name}: largest joint turn outside the loading response {lo:.1}..{hi:.1}, \
+                             limit 6: not asserted: {SNAP_PENDING}"
+                        );
+                    }
+                }
                 for cycle in &c {
                     // Arms in anti-phase with the legs.
                     if cycle.arm_phase > -0.5 {
@@ -739,20 +832,22 @@ fn walks_and_runs_measured_on_the_bvh_keep_the_human_bands() {
                         bad.push(format!("{name}: plantarflexion at toe-off {pf:.1}"));
                     }
                     // No joint turns more than 6 degrees in a 10 ms frame walking, 12 running
-                    // (the issue's limits), lift-offs and touchdowns included. Not asserted:
-                    // walks past Froude 0.3 (the 0.8 m leg at 1.6 m/s), where the core shortens
-                    // the swing leg by 1.6% of its length per frame before the touchdown, and the
-                    // running loading response ("snap load"), where the core's stance leg
-                    // shortens from full length by 2-3% per frame: the knee follows the core's
-                    // leg there (a stance foot is posed on its contact exactly).
+                    // (the issue's limits), lift-offs and touchdowns included: in the
+                    // touchdown and loading response ("snap load") of every walk and run, where
+                    // the core's leg shortens by up to 2-3% of its length a frame, the pelvis is
+                    // raised for a knee that would fold faster than the history allows
+                    // (`PoseHistory`), the stance feet on their contacts; elsewhere on walks to
+                    // Froude 0.3 (the 0.8 m leg at 1.6 m/s, Froude 0.33, is printed with its
+                    // reason, `SNAP_PENDING`) and on every run.
                     let froude = speed * speed / (GRAVITY_MPS2 * leg);
-                    let walk_snap = cycle.snap_deg.max(cycle.snap_loading_deg);
-                    if walking && froude <= 0.3 && walk_snap > 6.0 {
+                    let limit = if walking { 6.0 } else { 12.0 };
+                    if cycle.snap_loading_deg > limit {
                         bad.push(format!(
-                            "{name}: a joint turns {walk_snap:.1} degrees in a frame"
+                            "{name}: a joint turns {:.1} degrees in a frame of the loading response",
+                            cycle.snap_loading_deg
                         ));
                     }
-                    if !walking && cycle.snap_deg > 12.0 {
+                    if (!walking || froude <= 0.3) && cycle.snap_deg > limit {
                         bad.push(format!(
                             "{name}: a joint turns {:.1} degrees in a frame",
                             cycle.snap_deg

@@ -460,3 +460,35 @@ fn foot_frame(up: DVec3, sin_yaw: f64, cos_yaw: f64) -> (DQuat, DMat3) {
     let axes = DMat3::from_cols(n.cross(toe), n, toe);
     (DQuat::from_mat3(&axes), axes)
 }
+
+/// How far the pelvis must rise for each leg's knee to keep within the smallest interior angle
+/// the history allows (`Carried::knee_least_interior_rad`), the ankles where `legs` put them,
+/// m (0 when every knee does): the hip joint raised until it is the bounded knee's reach from
+/// the ankle.
+pub(super) fn pelvis_raise_m(
+    plan: &PosePlan,
+    carried: &Carried,
+    legs: &Legs,
+    reports: &[LegIkReport; 2],
+) -> f64 {
+    let mut raise: f64 = 0.0;
+    for (s, report) in reports.iter().enumerate() {
+        let Some(least) = carried.knee_least_interior_rad[s] else {
+            continue;
+        };
+        if report.knee_interior_angle_rad >= least || report.clamped {
+            continue;
+        }
+        let leg = &plan.legs[s];
+        let (u, l) = (leg.thigh_m, leg.shin_m);
+        // (The soft straightening draws a target in near full reach: aim short of it.)
+        let reach = (u * u + l * l - 2.0 * u * l * libm::cos(least.clamp(0.0, PI))).sqrt();
+        let reach = reach.min((u + l) * (1.0 - crate::ik::SOFT_REACH_SHARE));
+        let d = legs.hip[s] - legs.ankle[s];
+        let across = d.x * d.x + d.z * d.z;
+        if reach * reach > across {
+            raise = raise.max((reach * reach - across).sqrt() - d.y);
+        }
+    }
+    raise.max(0.0)
+}

@@ -44,7 +44,7 @@
 
 use std::fmt;
 
-use footwork_core::{CharacterFrame, Terrain};
+use footwork_core::{CharacterFrame, FootContact, Terrain};
 use glam::{DQuat, DVec3};
 
 use crate::gait_blend::{moving_weight, running_weight};
@@ -243,6 +243,9 @@ pub(crate) struct Carried {
     /// The height of the ground a swinging foot left, world y, m: the knee's fold limit keeps
     /// at least half the core's foot's height above it.
     pub swing_ground_y_m: [Option<f64>; 2],
+    /// The smallest interior knee angle any leg may take this frame, rad (within a step of the
+    /// last frame's): the pelvis is raised for a leg whose foot keeps it from that.
+    pub knee_least_interior_rad: [Option<f64>; 2],
     /// The move back along its toe a swinging foot may take this frame, m (lowest, highest):
     /// within a step of the last frame's (`terrain_feet.rs`).
     pub swing_toe_shift_bounds_m: [Option<(f64, f64)>; 2],
@@ -261,6 +264,7 @@ impl Carried {
             swing_knee_least_interior_rad: [None; 2],
             swing_ground_y_m: [None; 2],
             swing_toe_shift_bounds_m: [None; 2],
+            knee_least_interior_rad: [None; 2],
         }
     }
 }
@@ -283,6 +287,10 @@ pub(crate) fn pose_with(
     result
 }
 
+/// How much farther from its target a stance ankle may end up with the pelvis raised, m (the
+/// rounding of the leg IK).
+const REACH_TOLERANCE_M: f64 = 1.0e-9;
+
 /// The body of [`pose_into`], as its stages. Everything that does not depend on the joint
 /// order is computed first (trunk, legs, head, arms), then one pass over the joints in their
 /// (parents-first) order places each joint from its parent. The rotations are built
@@ -302,7 +310,7 @@ fn pose_into_buffers(
     // Walking or running, blended by the speed: the elbows, the lean and the foot's roll.
     let (running, moving) = (carried.running_weight, moving_weight(frame));
     let trunk = trunk::lean_trunk(core_body, style, running);
-    let legs = legs::pose_legs(
+    let mut legs = legs::pose_legs(
         plan,
         frame,
         carried,
@@ -313,6 +321,39 @@ fn pose_into_buffers(
         moving,
         &mut pose.legs,
     )?;
+    // A knee that would fold faster than the history allows, its foot held (on its contact,
+    // or a swinging one by the ground): the pelvis raised until it does not.
+    let raise_m = legs::pelvis_raise_m(plan, carried, &legs, &pose.legs);
+    // (Unless a stance foot's leg would then fall short of its foot: the foot stays on its
+    // contact.)
+    let com = if raise_m > 0.0 {
+        let raised = com + DVec3::Y * raise_m;
+        let mut reports = pose.legs;
+        let raised_legs = legs::pose_legs(
+            plan,
+            frame,
+            carried,
+            terrain,
+            raised,
+            &trunk.body_m,
+            running,
+            moving,
+            &mut reports,
+        )?;
+        let short = (0..2).any(|s| {
+            frame.feet[s].contact == FootContact::Stance
+                && reports[s].reach_error_m > pose.legs[s].reach_error_m + REACH_TOLERANCE_M
+        });
+        if short {
+            com
+        } else {
+            legs = raised_legs;
+            pose.legs = reports;
+            raised
+        }
+    } else {
+        com
+    };
     pose.ik_clamped_count = u32::from(pose.legs[0].clamped) + u32::from(pose.legs[1].clamped);
     let head = trunk::head_and_neck(frame, style, &trunk);
     let arms = arms::swing_arms(
