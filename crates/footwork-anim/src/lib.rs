@@ -8,7 +8,9 @@
 //! - [`ik`]: the analytic two-bone IK job.
 //! - [`pose`]: [`pose_from_frame`], a world-space [`Pose`] from one core [`CharacterFrame`].
 //! - [`pose_history`]: [`PoseHistory`], for posing a character's frames in time order (the
-//!   walk-run blend filtered, the lift-off eased; what the exporters use).
+//!   walk-run blend filtered, the lift-off eased, the swing's and the knees' turns bounded, the
+//!   pelvis raised where the core's leg shortens faster than a knee may fold, and with
+//!   [`PoseHistory::on_terrain`] the feet fitted to the terrain; what the exporters use).
 //! - [`record`]: a [`Recorder`] that samples a [`World`] every N steps into a [`Recording`].
 //! - Exporters: [`to_bvh`], [`to_glb`], [`to_csv`] (formats in `docs/formats.md`), at the
 //!   recording's rate or resampled to a frame rate, in the skeleton's rest pose or a T-pose

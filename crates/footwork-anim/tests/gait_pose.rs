@@ -673,8 +673,9 @@ const RUNNING_PENDING: [Pending; 1] = [
 
 /// Why the walking snap limit outside the loading response is printed, not asserted, past
 /// Froude 0.3.
-const SNAP_PENDING: &str = "the thigh turns with the core's swing foot early in the swing, \
-     which the core moves by 8-9 cm a frame on the 0.8 m leg at 1.6 m/s (Froude 0.33)";
+const SNAP_PENDING: &str = "the trailing knee straightens by that much in the last frame of \
+     its stance: the core's trailing leg reaches 1.08 of its rest length there, the \
+     heel at its largest rise (69 degrees), and the knee takes the rest";
 
 /// Prints the thigh's flexion and extension peaks (means over `cycles`) as the core's leg's
 /// angle (hip to contact), what the pose's placement of the hip and ankle adds, and the knee's
