@@ -30,7 +30,8 @@
 //!   (a stance foot on its contact; a swinging one by the ground, in the last frames before a
 //!   brisk walk's touchdown and in the loading response after it, and a run's loading
 //!   response), the pelvis, and the body with it, is raised until the knee keeps within the
-//!   step, unless a stance leg would then fall short of its foot; the raise undoes itself as
+//!   step (by at most `MAX_PELVIS_RAISE_SHARE` of the leg), unless a stance leg would then
+//!   fall short of its foot; the raise undoes itself as
 //!   the knee catches up with the core's leg;
 //!
 //! - **the touchdown**: a steady walking step lands as soon as its leg reaches the foothold

@@ -202,7 +202,7 @@ const MAX_FLAT_TILT_DEG: f64 = 2.0;
 /// counted and printed), no skate, a flat stance foot parallel to the surface. Prints the same
 /// figures posed without the terrain, and the largest joint turn per frame (not asserted:
 /// these walks start, turn along their paths and stop, where the core's own steps turn the
-/// joints by 16-60 degrees a frame without the terrain, `tests/gait_pose.rs`'s start-turn-stop).
+/// joints by 16-57 degrees a frame without the terrain, `tests/gait_pose.rs`'s start-turn-stop).
 #[test]
 fn walks_over_slopes_hills_and_stairs_keep_the_soles_on_the_surface() {
     let mut bad = Vec::new();

@@ -490,5 +490,13 @@ pub(super) fn pelvis_raise_m(
             raise = raise.max((reach * reach - across).sqrt() - d.y);
         }
     }
-    raise.max(0.0)
+    raise.clamp(
+        0.0,
+        MAX_PELVIS_RAISE_SHARE * (plan.legs[0].roll.hip_to_sole_m),
+    )
 }
+
+/// The most the pelvis is raised for the knees' fold, share of the leg (5 cm on a 1 m leg:
+/// the 0.8 m leg's brisk walk takes 4 cm; a run's loading response took up to 12 unbounded,
+/// the body well off the core's CoM).
+pub(super) const MAX_PELVIS_RAISE_SHARE: f64 = 0.05;
