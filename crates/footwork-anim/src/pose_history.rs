@@ -25,6 +25,15 @@
 //!   `sqrt(g / L)` rad/s (the foot pushed out from the hip, at most half way down to the ground
 //!   it left; not in the frame of lift-off, where the foot stays where it was);
 //!
+//! - **the knees' fold**: every knee, stance or swing, folds no faster than a swinging one
+//!   (`SWING_KNEE_FOLD_RATE_SHARE`): where the core's leg shortens faster with its foot held
+//!   (a stance foot on its contact; a swinging one by the ground, in the last frames before a
+//!   brisk walk's touchdown and in the loading response after it, and a run's loading
+//!   response), the pelvis, and the body with it, is raised until the knee keeps within the
+//!   step (by at most `MAX_PELVIS_RAISE_SHARE` of the leg), unless a stance leg would then
+//!   fall short of its foot; the raise undoes itself as
+//!   the knee catches up with the core's leg;
+//!
 //! - **the touchdown**: a steady walking step lands as soon as its leg reaches the foothold
 //!   (the core's straight-leg landing), with the core's swing foot still a couple of
 //!   centimetres up, so its contact point drops to the ground in one frame and the knee
@@ -40,7 +49,7 @@
 //! frame on its own, and starts the history again; the last frame's time posed again is posed
 //! from the frame before it, as the first time.
 
-use footwork_core::{CharacterFrame, FootContact, GRAVITY_MPS2};
+use footwork_core::{CharacterFrame, FootContact, Terrain, GRAVITY_MPS2};
 use glam::DVec3;
 
 use crate::pose::{pose_with, Carried, Pose, PoseError, PoseStyle};
@@ -80,6 +89,10 @@ pub(crate) const TOUCHDOWN_EASE_HEIGHT_SHARE: f64 = 0.12;
 /// The foot's offset ahead of its hip over which that lowering fades in, share of the leg (the
 /// foot passes the hip near its highest point).
 pub(crate) const TOUCHDOWN_EASE_AHEAD_SHARE: f64 = 0.1;
+/// The fastest a swinging foot's move back along its toe before a stair's riser changes, share
+/// of `sqrt(g L)` m/s (1.6 m/s, 1.6 cm per 10 ms frame, on a 1 m leg: the 13 cm of a foot
+/// before a riser undone over 8 frames as the swing passes the step's edge).
+pub(crate) const SWING_TOE_SHIFT_RATE_SHARE: f64 = 0.5;
 /// Frames further apart than this, s, do not follow each other.
 pub const MAX_FRAME_GAP_S: f64 = 0.25;
 
@@ -127,6 +140,8 @@ struct FootMemory {
     pitch_rad: f64,
     /// The knee's interior angle as posed, rad (pi straight).
     knee_interior_rad: f64,
+    /// The foot's move back along its toe as posed, m.
+    toe_shift_m: f64,
 }
 
 /// The last frame posed.
@@ -144,6 +159,8 @@ struct LastFrame {
 /// does.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct PoseHistory {
+    /// The terrain the feet are posed on, if given ([`PoseHistory::on_terrain`]).
+    terrain: Option<Terrain>,
     last: Option<LastFrame>,
     /// The frame before the last, for posing the last frame's time again.
     before_last: Option<LastFrame>,
@@ -155,7 +172,18 @@ impl PoseHistory {
         Self::default()
     }
 
-    /// Forgets the frames posed so far (after a teleport, a reset of the character, a seek).
+    /// An empty history that poses the feet on `terrain` (the character's world's): where the
+    /// ground bends or steps under a foot, or a swinging foot lands on a slope, the feet are
+    /// fitted to it (`pose/terrain_feet.rs`); on flat terrain the pose is the same as without.
+    pub fn on_terrain(terrain: Terrain) -> Self {
+        Self {
+            terrain: Some(terrain),
+            ..Self::default()
+        }
+    }
+
+    /// Forgets the frames posed so far (after a teleport, a reset of the character, a seek);
+    /// the terrain stays.
     pub fn clear(&mut self) {
         self.last = None;
         self.before_last = None;
@@ -184,7 +212,14 @@ impl PoseHistory {
         pose: &mut Pose,
     ) -> Result<(), PoseError> {
         let carried = self.carried(frame);
-        let result = pose_with(skeleton, frame, style, &carried, pose);
+        let result = pose_with(
+            skeleton,
+            frame,
+            style,
+            &carried,
+            self.terrain.as_ref(),
+            pose,
+        );
         match result {
             Ok(()) => self.remember(frame, &carried, pose),
             Err(_) => self.clear(),
@@ -216,6 +251,14 @@ impl PoseHistory {
         carried.running_weight =
             carried.running_weight + keep * (last.running_weight - carried.running_weight);
         let ease_s = LIFT_OFF_EASE_SHARE * time_scale_s;
+        // Every knee folds no faster than a swinging one: where the core's leg shortens faster
+        // (the late swing and the loading response of a brisk walk), the pelvis is raised.
+        let fold_step_rad = SWING_KNEE_FOLD_RATE_SHARE
+            * (1.0 + carried.running_weight * (RUNNING_SWING_KNEE_RATE_FACTOR - 1.0))
+            / time_scale_s
+            * dt;
+        carried.knee_least_interior_rad =
+            [0, 1].map(|s| Some(last.feet[s].knee_interior_rad - fold_step_rad));
         for s in 0..2 {
             let foot = &frame.feet[s];
             let memory = &last.feet[s];
@@ -239,6 +282,12 @@ impl PoseHistory {
             carried.swing_knee_least_interior_rad[s] =
                 (!memory.in_stance).then_some(memory.knee_interior_rad - fold_rate * dt);
             carried.swing_ground_y_m[s] = Some(memory.ground_y_m);
+            let shift_step_m =
+                SWING_TOE_SHIFT_RATE_SHARE * (GRAVITY_MPS2 * frame.leg_rest_length_m).sqrt() * dt;
+            carried.swing_toe_shift_bounds_m[s] = Some((
+                memory.toe_shift_m - shift_step_m,
+                memory.toe_shift_m + shift_step_m,
+            ));
             let lift = match memory.lift {
                 _ if memory.in_stance => Some(Lift {
                     time_s: frame.time_s,
@@ -287,6 +336,7 @@ impl PoseHistory {
             ground_y_m: ground_y(s),
             pitch_rad: pose.legs[s].heel_rise_rad,
             knee_interior_rad: pose.legs[s].knee_interior_angle_rad,
+            toe_shift_m: pose.legs[s].toe_shift_m,
             in_stance: frame.feet[s].contact == FootContact::Stance,
             core_pos_world_m: frame.feet[s].pos_world,
             posed_pos_world_m: frame.feet[s].pos_world + carried.foot_offset_m[s],
