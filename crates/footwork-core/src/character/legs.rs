@@ -443,6 +443,17 @@ impl Character {
         if self.state.brace_left_s > 0.0 {
             return each_leg(cap);
         }
+        // Off a level step, a body running away past the command by more than the urgent
+        // speed error lands hard again: the hard landings' losses brake it.
+        if Gait::is_moving(v_cmd.speed)
+            && body_speed_sq > v_cmd.speed * v_cmd.speed
+            && !sides[..n].iter().all(|&side| self.on_a_level_step(side))
+        {
+            let over = body_speed_sq.sqrt() - v_cmd.speed;
+            if over > self.urgent_speed_error_now(ctx, sides[0], v_cmd) {
+                return each_leg(cap);
+            }
+        }
         shared()
     }
 
