@@ -383,6 +383,9 @@ impl Character {
     ///   otherwise;
     /// - for `BRACE_S` (loads.rs) after a shove (`CharacterState::brace_left_s`): each
     ///   leg up to the parameter, hard recovery steps;
+    /// - off a level step, a body faster than the command by more than the urgent speed
+    ///   error (running away downhill): each leg up to the parameter, whose hard landings
+    ///   brake it;
     /// - otherwise, on any static ground (level, slopes, hills), one rule whatever the
     ///   command does (starts, stops, turns, speed changes, recovery from small pushes): both
     ///   legs together at most
