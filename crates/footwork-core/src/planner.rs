@@ -308,9 +308,20 @@ pub(crate) fn plan_foothold(
     // follow from the treads instead.
     let far_m = URGENT_STEP_FRACTION * p.max_step_length_m + steady_forward_offset_m;
     let far = (xi_now - stance_xz).length_squared() > far_m * far_m;
-    let urgent_error =
-        urgent_speed_error_mps(speed_cmd, i.step_duration_s, i.swing_duration_s, omega);
-    let off_speed = (v0 - i.desired_vel_xz).length_squared() > urgent_error * urgent_error;
+    let off_sq = (v0 - i.desired_vel_xz).length_squared();
+    // The urgent error is at least [`URGENT_SPEED_ERROR_MPS`] (the steady swing of the
+    // speed is not negative for durations that are not), so a smaller error is not off the
+    // command, without working the swing out.
+    let off_speed = if off_sq <= URGENT_SPEED_ERROR_MPS * URGENT_SPEED_ERROR_MPS
+        && i.step_duration_s >= 0.0
+        && i.swing_duration_s >= 0.0
+    {
+        false
+    } else {
+        let urgent_error =
+            urgent_speed_error_mps(speed_cmd, i.step_duration_s, i.swing_duration_s, omega);
+        off_sq > urgent_error * urgent_error
+    };
     // Maximum step length from the stance foot.
     let rel = target - stance_xz;
     let rel_sq = rel.length_squared();

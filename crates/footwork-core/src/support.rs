@@ -157,7 +157,17 @@ impl SupportPolygon {
             return clamp_to_sole(p, c, fwd, hl, hw);
         }
         let pts = self.points();
-        if pts.is_empty() || self.signed_distance(p) <= 0.0 {
+        if pts.len() < 3 {
+            if pts.is_empty() || self.signed_distance(p) <= 0.0 {
+                return p;
+            }
+        } else if !pts
+            .iter()
+            .zip(pts.iter().cycle().skip(1))
+            .any(|(&a, &b)| cross(a, b, p) < 0.0)
+        {
+            // Inside, as `signed_distance` finds it (no edge has `p` on its outer side),
+            // without the distances to the edges.
             return p;
         }
         let mut best = pts[0];
@@ -166,6 +176,11 @@ impl SupportPolygon {
             let (a, b) = (pts[i], pts[(i + 1) % pts.len()]);
             let q = closest_on_segment(p, a, b);
             let d = (q - p).length_squared();
+            // On an edge: `signed_distance` is 0 there (its distance is the root of this
+            // `d`), and the point is its own clamp.
+            if d == 0.0 {
+                return p;
+            }
             if d < best_d {
                 best_d = d;
                 best = q;
