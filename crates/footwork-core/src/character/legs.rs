@@ -228,6 +228,7 @@ impl Character {
     /// The rigid legs: leg constraints of Eq 2 with restitution and the Eq 5 bias,
     /// solved together (exact two-contact LCP), then the Coulomb cone at each foot (Eq 3-4).
     #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
     fn solve_impulse_legs(
         &mut self,
         ctx: &StepContext,

@@ -31,6 +31,7 @@ impl ExternalLoads {
 impl Character {
     /// Stage 3: gravity and the external forces of this step, gathered (the velocity is
     /// left to the integrator); the shove and sustained-load records they feed.
+    #[inline(always)]
     pub(super) fn external_loads(
         &mut self,
         ctx: &StepContext,
