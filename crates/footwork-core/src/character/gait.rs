@@ -343,7 +343,7 @@ impl Character {
         v_cmd: Desired,
         heading_target: f64,
     ) -> Side {
-        let left = self.heading_frame(self.state.heading_rad).left;
+        let left = self.heading_frame_field(self.state.heading_rad, |h| h.left);
         let mid = 0.5 * (self.state.feet[0].pos_world + self.state.feet[1].pos_world);
         let xi = self.capture_point(ctx.g) + v_cmd.vel * SWING_FOOT_LOOKAHEAD_S;
         let lateral = (xi - horizontal(mid)).dot(left);
@@ -444,7 +444,7 @@ impl Character {
         let l = self.params.leg_rest_length_m;
         let s = ctx.surface.at(target.x, target.z);
         let yaw = self.state.heading_rad;
-        let toe_dir_xz = self.heading_frame(yaw).dir_xz;
+        let toe_dir_xz = self.heading_frame_field(yaw, |h| h.dir_xz);
         let f = &mut self.state.feet[side.index()];
         f.pos_world = DVec3::new(target.x, s.height_m, target.z);
         f.contact = FootContact::Stance;

@@ -105,16 +105,22 @@ pub(super) struct LegGeometry {
 }
 
 impl Character {
-    /// The directions of `heading_rad`, from the memo when it holds that heading.
-    pub(super) fn heading_frame(&self, heading_rad: f64) -> HeadingFrame {
+    /// `field` of the directions of `heading_rad`, from the memo when it holds that heading
+    /// (the memo's own field, rather than a copy of the whole frame).
+    #[inline(always)]
+    pub(super) fn heading_frame_field<T>(
+        &self,
+        heading_rad: f64,
+        field: impl Fn(&HeadingFrame) -> T,
+    ) -> T {
         if self.cache.heading.heading_rad.to_bits() == heading_rad.to_bits() {
-            self.cache.heading
+            field(&self.cache.heading)
         } else {
-            HeadingFrame::of(heading_rad)
+            field(&HeadingFrame::of(heading_rad))
         }
     }
 
-    /// [`Self::heading_frame`], keeping the result in the memo.
+    /// The directions of `heading_rad`, keeping them in the memo.
     pub(super) fn remember_heading(&mut self, heading_rad: f64) -> HeadingFrame {
         if self.cache.heading.heading_rad.to_bits() != heading_rad.to_bits() {
             self.cache.heading = HeadingFrame::of(heading_rad);

@@ -132,7 +132,7 @@ impl Character {
         // Upright torque toward level with the commanded heading, bounded.
         if self.params.oriented_body {
             let b = &self.state.body;
-            let target = self.heading_frame(heading_target).quat;
+            let target = self.heading_frame_field(heading_target, |h| h.quat);
             // Orientation error as 2 sin(angle/2) times the axis: the rotation vector for
             // small errors, monotonic up to half a turn, and no trigonometry.
             let q_err = yaw_times_inverse(target, b.orientation);

@@ -156,7 +156,7 @@ impl Character {
             },
             swing_time_s: swing.swing_time_s,
             step_duration_s: self.step_timing().0,
-            heading_left_xz: xz(self.heading_frame(self.state.heading_rad).left),
+            heading_left_xz: xz(self.heading_frame_field(self.state.heading_rad, |h| h.left)),
             desired_speed_mps: v_cmd.speed,
             desired_dir_xz: xz(v_cmd.dir),
             desired_vel_xz: xz(v_cmd.vel),
