@@ -446,7 +446,7 @@ impl Character {
     /// One stance leg's constraint before the solve: its geometry, its support, the
     /// relative normal velocity (m/s, along the leg, positive lengthening) and the target
     /// velocity of Eq 5's bias and restitution.
-    #[inline]
+    #[inline(always)]
     fn leg_constraint(
         &self,
         ctx: &StepContext,
