@@ -82,6 +82,7 @@ pub fn pendulum_frequency_squared(g: f64, h_m: f64) -> f64 {
 /// `b` short of the capture point lets the body move past it so the next step starts with the
 /// same state. Returns (forward offset, lateral offset) in m for a step of `step_length_m`,
 /// lateral spacing `step_width_m` and duration `step_time_s` at pendulum frequency `omega`.
+#[inline]
 pub fn steady_gait_offsets(
     step_length_m: f64,
     step_width_m: f64,

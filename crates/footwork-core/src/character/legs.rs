@@ -390,6 +390,7 @@ impl Character {
     ///   (same unit) the trailing leg delivered this step. Above it the knees yield (the legs
     ///   shorten, and Eq 5's bias straightens them again): a soft landing rather than a
     ///   one-step collision.
+    #[inline(always)]
     fn leg_load_cap(
         &self,
         ctx: &StepContext,
