@@ -45,7 +45,14 @@ impl Character {
             return;
         };
         let b = &mut self.state.body;
-        for o in outcomes.iter().flatten() {
+        // Each outcome as its own straight-line code (a loop over the pair keeps it in
+        // memory).
+        let [first, second] = outcomes;
+        if let Some(o) = first {
+            b.vel += o.body_dv_mps;
+            b.ang_vel += o.body_dw_rps;
+        }
+        if let Some(o) = second {
             b.vel += o.body_dv_mps;
             b.ang_vel += o.body_dw_rps;
         }

@@ -28,7 +28,11 @@ impl Character {
         for f in &mut self.state.feet {
             f.impulse_n_s = DVec3::ZERO;
         }
-        for o in outcomes.iter().flatten() {
+        let [first, second] = outcomes;
+        if let Some(o) = first {
+            self.record_leg_outcome(ctx, o, supports);
+        }
+        if let Some(o) = second {
             self.record_leg_outcome(ctx, o, supports);
         }
     }
