@@ -162,41 +162,57 @@ impl Character {
         total: &mut [DVec3; 2],
     ) {
         self.state.body.vel += accel_mps2 * h;
-        for side in Side::BOTH {
-            let SpringForce {
-                force_n,
-                slipping,
-                hip,
-                slot,
-            } = forces[side.index()];
-            if force_n == DVec3::ZERO {
-                continue;
-            }
-            let foot_pos = self.state.feet[side.index()].pos_world;
-            let j = force_n * h;
-            // Eq 3 between the body at the hip and the support at the foot.
-            apply_pair_impulse(
-                &mut self.state.body,
-                &self.cache.body_frame,
-                hip,
-                slot.map(|s| supports.body_mut(s)),
-                foot_pos,
-                j,
-            );
-            total[side.index()] += j;
-            if let Some(s) = slot {
-                record_plank_impulse(out, supports.ids[s], -j, foot_pos, DVec3::ZERO);
-            }
-            self.note_slip(side, slipping);
-            if slipping {
-                // A slipping spring foot slides with the hip's velocity along its surface.
-                let v_hip = self.state.body.velocity_at(hip);
-                let f = &mut self.state.feet[side.index()];
-                let n = f.surface_normal;
-                let delta = (v_hip - n * v_hip.dot(n)) * h;
-                f.pos_world += delta;
-                f.slip_distance_m += delta.length();
-            }
+        // Each foot as its own straight-line code (a loop over the pair keeps the forces in
+        // memory).
+        self.kick_leg(Side::Left, forces[0], h, supports, out, total);
+        self.kick_leg(Side::Right, forces[1], h, supports, out, total);
+    }
+
+    /// [`Self::kick`]'s impulse of the foot on `side`, its force `force` (nothing for a foot
+    /// off the ground).
+    #[inline(always)]
+    fn kick_leg(
+        &mut self,
+        side: Side,
+        force: SpringForce,
+        h: f64,
+        supports: &mut Supports,
+        out: &mut StepOutput,
+        total: &mut [DVec3; 2],
+    ) {
+        let SpringForce {
+            force_n,
+            slipping,
+            hip,
+            slot,
+        } = force;
+        if force_n == DVec3::ZERO {
+            return;
+        }
+        let foot_pos = self.state.feet[side.index()].pos_world;
+        let j = force_n * h;
+        // Eq 3 between the body at the hip and the support at the foot.
+        apply_pair_impulse(
+            &mut self.state.body,
+            &self.cache.body_frame,
+            hip,
+            slot.map(|s| supports.body_mut(s)),
+            foot_pos,
+            j,
+        );
+        total[side.index()] += j;
+        if let Some(s) = slot {
+            record_plank_impulse(out, supports.ids[s], -j, foot_pos, DVec3::ZERO);
+        }
+        self.note_slip(side, slipping);
+        if slipping {
+            // A slipping spring foot slides with the hip's velocity along its surface.
+            let v_hip = self.state.body.velocity_at(hip);
+            let f = &mut self.state.feet[side.index()];
+            let n = f.surface_normal;
+            let delta = (v_hip - n * v_hip.dot(n)) * h;
+            f.pos_world += delta;
+            f.slip_distance_m += delta.length();
         }
     }
 }
