@@ -574,52 +574,109 @@ impl Character {
         cap: LegLoadCap,
         supports: &mut Supports,
     ) -> [SpringForce; 2] {
-        let mut f = [SpringForce::NONE; 2];
-        let mut legs = [None; 2];
-        let mut load = [0.0; 2];
-        for side in Side::BOTH {
-            let foot = &self.state.feet[side.index()];
-            if foot.contact != FootContact::Stance {
-                continue;
-            }
-            let g = self.leg_geometry(side);
-            let slot = supports.slot(foot.support, ctx);
-            // The static ground does not move.
-            let v_hip = self.state.body.velocity_at(g.hip);
-            let v_rel = match slot {
-                Some(_) => (v_hip - supports.body(slot).velocity_at(foot.pos_world)).dot(g.n),
-                None => v_hip.dot(g.n),
-            };
-            let target = foot.leg_target_length_m - foot.knee_yield_m;
-            load[side.index()] = spring_damper_leg_force(g.length, target, v_rel, k_s, k_d);
-            legs[side.index()] = Some((g, foot.surface_normal, slot, v_rel));
-        }
+        // Each foot as its own straight-line code (a loop over the pair keeps its legs in
+        // memory).
+        let left = self.spring_leg(ctx, Side::Left, k_s, k_d, supports);
+        let right = self.spring_leg(ctx, Side::Right, k_s, k_d, supports);
+        let load = [
+            left.map_or(0.0, |l| l.load_n),
+            right.map_or(0.0, |l| l.load_n),
+        ];
         let capped = cap.apply(load);
-        for side in Side::BOTH {
-            if let Some((g, surface_normal, slot, v_rel)) = legs[side.index()] {
-                // Under the shared walking cap the knee yields: the spring's target drops
-                // to where it gives the capped load, so the compression past the cap is not
-                // stored to be returned as a bounce.
-                if cap.shared && capped[side.index()] < load[side.index()] {
-                    let f = &mut self.state.feet[side.index()];
-                    let target = g.length + (capped[side.index()] + k_d * v_rel) / k_s;
-                    f.knee_yield_m = f.knee_yield_m.max(f.leg_target_length_m - target);
-                }
-                let (force, slipping) = coulomb_clamp(
-                    g.n * capped[side.index()],
-                    surface_normal,
-                    self.params.friction_coefficient,
-                );
-                f[side.index()] = SpringForce {
-                    force_n: force,
-                    slipping,
-                    hip: g.hip,
-                    slot,
-                };
-            }
-        }
-        f
+        [
+            self.spring_leg_force(Side::Left, left, capped[0], k_s, k_d, cap),
+            self.spring_leg_force(Side::Right, right, capped[1], k_s, k_d, cap),
+        ]
     }
+
+    /// [`Self::spring_forces`]'s spring leg on `side` before the cap (`None`: not in stance).
+    #[inline(always)]
+    fn spring_leg(
+        &self,
+        ctx: &StepContext,
+        side: Side,
+        k_s: f64,
+        k_d: f64,
+        supports: &mut Supports,
+    ) -> Option<SpringLegState> {
+        let foot = &self.state.feet[side.index()];
+        if foot.contact != FootContact::Stance {
+            return None;
+        }
+        let geo = self.leg_geometry(side);
+        let slot = supports.slot(foot.support, ctx);
+        // The static ground does not move.
+        let v_hip = self.state.body.velocity_at(geo.hip);
+        let v_rel = match slot {
+            Some(_) => (v_hip - supports.body(slot).velocity_at(foot.pos_world)).dot(geo.n),
+            None => v_hip.dot(geo.n),
+        };
+        let target = foot.leg_target_length_m - foot.knee_yield_m;
+        Some(SpringLegState {
+            geo,
+            surface_normal: foot.surface_normal,
+            slot,
+            v_rel,
+            load_n: spring_damper_leg_force(geo.length, target, v_rel, k_s, k_d),
+        })
+    }
+
+    /// [`Self::spring_forces`]'s force of the leg `leg` on `side` under the cap `cap`, its
+    /// load capped to `capped` (N).
+    #[inline(always)]
+    fn spring_leg_force(
+        &mut self,
+        side: Side,
+        leg: Option<SpringLegState>,
+        capped: f64,
+        k_s: f64,
+        k_d: f64,
+        cap: LegLoadCap,
+    ) -> SpringForce {
+        let Some(SpringLegState {
+            geo: g,
+            surface_normal,
+            slot,
+            v_rel,
+            load_n,
+        }) = leg
+        else {
+            return SpringForce::NONE;
+        };
+        // Under the shared walking cap the knee yields: the spring's target drops to where it
+        // gives the capped load, so the compression past the cap is not stored to be returned
+        // as a bounce.
+        if cap.shared && capped < load_n {
+            let f = &mut self.state.feet[side.index()];
+            let target = g.length + (capped + k_d * v_rel) / k_s;
+            f.knee_yield_m = f.knee_yield_m.max(f.leg_target_length_m - target);
+        }
+        let (force, slipping) = coulomb_clamp(
+            g.n * capped,
+            surface_normal,
+            self.params.friction_coefficient,
+        );
+        SpringForce {
+            force_n: force,
+            slipping,
+            hip: g.hip,
+            slot,
+        }
+    }
+}
+
+/// A stance spring leg at a sub-step before the load cap.
+#[derive(Clone, Copy)]
+struct SpringLegState {
+    geo: LegGeometry,
+    /// The foot's surface normal, unit, world.
+    surface_normal: DVec3,
+    /// The support body's slot (`None`: the static ground).
+    slot: Option<usize>,
+    /// The leg's length rate relative to its support, m/s.
+    v_rel: f64,
+    /// Eq 1's force along the leg before the cap, N.
+    load_n: f64,
 }
 
 /// One spring leg's force at a sub-step, for the integrator's kick.
