@@ -2,7 +2,8 @@
 # How far the built-in scenarios' motion moved between two revisions of the core: every
 # built-in, its own legs and spring-damper legs, each character's CoM compared step by step
 # (the largest distance over the run, and after 10 s), its steps, fall, peak leg force and
-# slips. REV is built from a scratch copy (`git archive`), the work tree as it is.
+# slips, and whether the two runs had the same bits at every step (a hash of the world digest
+# after each step). REV is built from a scratch copy (`git archive`), the work tree as it is.
 # Usage: bench/compare_trajectories.sh REV [SCENARIO...]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -25,18 +26,26 @@ done
 python3 - "$work/old.txt" "$work/new.txt" <<'PY'
 import sys, math
 def load(path):
-    com, summ = {}, {}
+    com, summ, digest = {}, {}, {}
     for line in open(path):
         f = line.split()
         if f[0] == 'com':
             com.setdefault(tuple(f[1:4]), {})[int(f[4])] = tuple(map(float, f[5:8]))
         elif f[0] == 'summary':
             summ[tuple(f[1:4])] = dict(kv.split('=') for kv in f[4:])
+        elif f[0] == 'digest':
+            digest[tuple(f[1:3])] = f[3]
         else:
             summ.setdefault(tuple(f[1:3]) + ('diverged',), {})['at'] = f[3]
-    return com, summ
-oc, os_ = load(sys.argv[1]); nc, ns = load(sys.argv[2])
-print(f"{'scenario':<16}{'legs':<9}{'ch':>3}{'max dCoM m':>12}{'dCoM@10s':>10}  steps old/new  fell old/new  peak BW old/new  slips old/new")
+    return com, summ, digest
+oc, os_, od = load(sys.argv[1]); nc, ns, nd = load(sys.argv[2])
+# bits: whether the two runs' worlds hashed the same after every step (an old revision
+# without the digest lines reads '?').
+def bits(key):
+    run = key[:2]
+    if run not in od or run not in nd: return '?'
+    return 'same' if od[run] == nd[run] else 'differ'
+print(f"{'scenario':<16}{'legs':<9}{'ch':>3}{'max dCoM m':>12}{'dCoM@10s':>10}  steps old/new  fell old/new  peak BW old/new  slips old/new  bits")
 for key in sorted(os_):
     if key not in ns or key not in oc: continue
     a, b = oc[key], nc.get(key, {})
@@ -44,5 +53,8 @@ for key in sorted(os_):
     d = [math.dist(a[k], b[k]) for k in common]
     at10 = math.dist(a[999], b[999]) if 999 in a and 999 in b else float('nan')
     o, n = os_[key], ns[key]
-    print(f"{key[0]:<16}{key[1]:<9}{key[2]:>3}{max(d):>12.4f}{at10:>10.4f}  {o['steps']:>5}/{n['steps']:<5}   {o['fell']:>5}/{n['fell']:<5}  {o['peak_bw']:>7}/{n['peak_bw']:<7}  {o['slips']:>4}/{n['slips']}")
+    print(f"{key[0]:<16}{key[1]:<9}{key[2]:>3}{max(d):>12.4f}{at10:>10.4f}  {o['steps']:>5}/{n['steps']:<5}   {o['fell']:>5}/{n['fell']:<5}  {o['peak_bw']:>7}/{n['peak_bw']:<7}  {o['slips']:>4}/{n['slips']:<4}  {bits(key)}")
+runs = sorted(set(od) & set(nd))
+same = sum(od[r] == nd[r] for r in runs)
+print(f"runs whose every step has the same bits (world digest): {same} of {len(runs)}")
 PY

@@ -2,10 +2,12 @@
 //! models and prints, per character, its CoM at every step and its summary figures, for
 //! `bench/compare_trajectories.sh`, which compares two revisions of the core this way.
 //!
-//! Output lines: `com SCENARIO LEGS CHARACTER STEP X Y Z` and `summary SCENARIO LEGS
-//! CHARACTER steps=N fell=BOOL peak_bw=F slips=N`.
+//! Output lines: `com SCENARIO LEGS CHARACTER STEP X Y Z`, `summary SCENARIO LEGS
+//! CHARACTER steps=N fell=BOOL peak_bw=F slips=N` and `digest SCENARIO LEGS HEX`, a hash of
+//! the world's digest (`world_digest`, every bit of the state) after every step: two runs
+//! with the same `digest` line went through the same bits at every step.
 
-use footwork_core::LegModel;
+use footwork_core::{world_digest, LegModel};
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -35,11 +37,13 @@ fn main() {
                 }
             }
             let steps = scene.step_count();
+            let mut digest: u64 = 0;
             for k in 0..steps {
                 if scene.world.step().is_err() {
                     println!("diverged {name} {legs} {k}");
                     break;
                 }
+                digest = digest.rotate_left(5) ^ world_digest(&scene.world);
                 for (i, c) in scene.world.characters().iter().enumerate() {
                     let p = c.state.body.pos;
                     println!("com {name} {legs} {i} {k} {:.9} {:.9} {:.9}", p.x, p.y, p.z);
@@ -55,6 +59,7 @@ fn main() {
                     s.slips
                 );
             }
+            println!("digest {name} {legs} {digest:016x}");
         }
     }
 }
