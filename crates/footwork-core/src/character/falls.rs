@@ -25,7 +25,9 @@ impl Character {
         // A foot that leaves the ground this step does not land again in this step's landing
         // test below (it stands where it lifted: every step would lift and land it again).
         let mut lifted = [false; 2];
-        for side in Side::BOTH {
+        // No side over (nearly every step): no loop, whose set-up the compiler hoists.
+        let sides_over: &[Side] = if over[0] || over[1] { &Side::BOTH } else { &[] };
+        for &side in sides_over {
             if !over[side.index()] {
                 continue;
             }
