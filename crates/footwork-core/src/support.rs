@@ -161,11 +161,10 @@ impl SupportPolygon {
             if pts.is_empty() || self.signed_distance(p) <= 0.0 {
                 return p;
             }
-        } else if !pts
-            .iter()
-            .zip(pts.iter().cycle().skip(1))
-            .any(|(&a, &b)| cross(a, b, p) < 0.0)
-        {
+        } else if !(0..pts.len()).any(|i| {
+            let next = if i + 1 == pts.len() { 0 } else { i + 1 };
+            cross(pts[i], pts[next], p) < 0.0
+        }) {
             // Inside, as `signed_distance` finds it (no edge has `p` on its outer side),
             // without the distances to the edges.
             return p;
