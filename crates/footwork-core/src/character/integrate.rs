@@ -20,6 +20,17 @@ use crate::leg::leg_length_rate_target;
 use crate::params::LegModel;
 use crate::solver::apply_pair_impulse;
 
+/// What every kick of a step's spring legs applies: Eq 1's gains, stiffness `k_s` (N/m) and
+/// damping `k_d` (N s/m), the legs' load cap (N) and the step's forces per unit mass
+/// (gravity and the sustained loads, m/s^2, world).
+#[derive(Clone, Copy)]
+struct SpringKick {
+    k_s: f64,
+    k_d: f64,
+    cap: LegLoadCap,
+    accel_mps2: DVec3,
+}
+
 impl Character {
     /// Stage 3b: the velocity half of the step's external loads. The pushes' impulses now;
     /// for rigid legs the step's forces (gravity, pulls, the rope) too, before the leg
@@ -123,15 +134,19 @@ impl Character {
         let mut total = [DVec3::ZERO; 2];
         // Velocity Verlet (kick, drift, kick) with the half kicks between two drifts merged
         // into one: the same scheme, one force application fewer per sub-step.
-        let forces = self.spring_forces(ctx, k_s, k_d, cap, supports);
-        self.kick(&forces, accel_mps2, 0.5 * h, supports, out, &mut total);
+        let kick = SpringKick {
+            k_s,
+            k_d,
+            cap,
+            accel_mps2,
+        };
+        self.kick(ctx, kick, 0.5 * h, supports, out, &mut total);
         for i in 0..SUBSTEPS {
             let b = &mut self.state.body;
             b.pos += b.vel * h;
             b.integrate_rotation_in(h, &mut self.cache.body_frame);
-            let forces = self.spring_forces(ctx, k_s, k_d, cap, supports);
             let kick_s = if i + 1 == SUBSTEPS { 0.5 * h } else { h };
-            self.kick(&forces, accel_mps2, kick_s, supports, out, &mut total);
+            self.kick(ctx, kick, kick_s, supports, out, &mut total);
         }
         let knee_rate_per_s = gains.knee_rate_per_s;
         for side in Side::BOTH {
@@ -146,26 +161,41 @@ impl Character {
         }
     }
 
-    /// One velocity-Verlet kick of `h` seconds: the step's forces per unit mass
-    /// `accel_mps2` and the stance feet's Eq 1 forces `forces` (after the cone; with whether
-    /// the foot slips) on the body and supports, the impulses added to `total`; a slipping
-    /// foot slides with the hip.
-    #[allow(clippy::too_many_arguments)]
+    /// One velocity-Verlet kick of `h` seconds: the stance feet's Eq 1 forces at the body's
+    /// state now (legs.rs: gains and load cap of `kick`, after the cone; with whether the
+    /// foot slips) and the step's forces per unit mass `kick.accel_mps2`, on the body and
+    /// supports, the impulses added to `total`; a slipping foot slides with the hip.
     #[inline(always)]
     fn kick(
         &mut self,
-        forces: &[SpringForce; 2],
-        accel_mps2: DVec3,
+        ctx: &StepContext,
+        kick: SpringKick,
         h: f64,
         supports: &mut Supports,
         out: &mut StepOutput,
         total: &mut [DVec3; 2],
     ) {
+        let SpringKick {
+            k_s,
+            k_d,
+            cap,
+            accel_mps2,
+        } = kick;
+        let left = self.spring_leg(ctx, Side::Left, k_s, k_d, supports);
+        let right = self.spring_leg(ctx, Side::Right, k_s, k_d, supports);
+        let load = [
+            left.map_or(0.0, |l| l.load_n),
+            right.map_or(0.0, |l| l.load_n),
+        ];
+        let capped = cap.apply(load);
         self.state.body.vel += accel_mps2 * h;
-        // Each foot as its own straight-line code (a loop over the pair keeps the forces in
-        // memory).
-        self.kick_leg(Side::Left, forces[0], h, supports, out, total);
-        self.kick_leg(Side::Right, forces[1], h, supports, out, total);
+        // Each foot as its own straight-line code, its force and then its impulse (a loop
+        // over the pair keeps the forces in memory; a foot's force reads nothing the other
+        // foot's impulse changes).
+        let force = self.spring_leg_force(Side::Left, left, capped[0], k_s, k_d, cap);
+        self.kick_leg(Side::Left, force, h, supports, out, total);
+        let force = self.spring_leg_force(Side::Right, right, capped[1], k_s, k_d, cap);
+        self.kick_leg(Side::Right, force, h, supports, out, total);
     }
 
     /// [`Self::kick`]'s impulse of the foot on `side`, its force `force` (nothing for a foot

@@ -123,7 +123,7 @@ impl LegLoadCap {
     /// The two legs' loads under the cap: each at most the limit, and when it is shared,
     /// both scaled down together until their sum is at most the limit.
     #[inline(always)]
-    fn apply(self, loads: [f64; 2]) -> [f64; 2] {
+    pub(super) fn apply(self, loads: [f64; 2]) -> [f64; 2] {
         let [a, b] = loads.map(|x| cap_leg_load(x, self.limit));
         let sum = a + b;
         if self.shared && sum > self.limit {
@@ -564,34 +564,10 @@ impl Character {
         }
     }
 
-    /// Eq 1 force per stance foot (N, world, along the leg, on the body), after the cone,
-    /// with whether the foot slips, its hip and its support (zero force off the ground).
-    pub(super) fn spring_forces(
-        &mut self,
-        ctx: &StepContext,
-        k_s: f64,
-        k_d: f64,
-        cap: LegLoadCap,
-        supports: &mut Supports,
-    ) -> [SpringForce; 2] {
-        // Each foot as its own straight-line code (a loop over the pair keeps its legs in
-        // memory).
-        let left = self.spring_leg(ctx, Side::Left, k_s, k_d, supports);
-        let right = self.spring_leg(ctx, Side::Right, k_s, k_d, supports);
-        let load = [
-            left.map_or(0.0, |l| l.load_n),
-            right.map_or(0.0, |l| l.load_n),
-        ];
-        let capped = cap.apply(load);
-        [
-            self.spring_leg_force(Side::Left, left, capped[0], k_s, k_d, cap),
-            self.spring_leg_force(Side::Right, right, capped[1], k_s, k_d, cap),
-        ]
-    }
-
-    /// [`Self::spring_forces`]'s spring leg on `side` before the cap (`None`: not in stance).
+    /// The spring leg (Eq 1) on `side` at the body's state now, before the load cap
+    /// (`None`: the foot is not in stance).
     #[inline(always)]
-    fn spring_leg(
+    pub(super) fn spring_leg(
         &self,
         ctx: &StepContext,
         side: Side,
@@ -621,10 +597,11 @@ impl Character {
         })
     }
 
-    /// [`Self::spring_forces`]'s force of the leg `leg` on `side` under the cap `cap`, its
-    /// load capped to `capped` (N).
+    /// The force (N, world, along the leg, on the body) of the spring leg `leg` on `side`
+    /// under the cap `cap`, its load capped to `capped` (N), after the cone, with whether the
+    /// foot slips, its hip and its support (zero force off the ground).
     #[inline(always)]
-    fn spring_leg_force(
+    pub(super) fn spring_leg_force(
         &mut self,
         side: Side,
         leg: Option<SpringLegState>,
@@ -667,7 +644,7 @@ impl Character {
 
 /// A stance spring leg at a sub-step before the load cap.
 #[derive(Clone, Copy)]
-struct SpringLegState {
+pub(super) struct SpringLegState {
     geo: LegGeometry,
     /// The foot's surface normal, unit, world.
     surface_normal: DVec3,
@@ -676,7 +653,7 @@ struct SpringLegState {
     /// The leg's length rate relative to its support, m/s.
     v_rel: f64,
     /// Eq 1's force along the leg before the cap, N.
-    load_n: f64,
+    pub load_n: f64,
 }
 
 /// One spring leg's force at a sub-step, for the integrator's kick.
