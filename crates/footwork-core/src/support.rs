@@ -209,6 +209,73 @@ fn distance_to_segment(p: DVec2, a: DVec2, b: DVec2) -> f64 {
 mod tests {
     use super::*;
 
+    /// The clamp as `signed_distance` defines inside: `p` itself where the signed distance
+    /// is not positive, else the nearest point of the edges.
+    fn clamp_by_signed_distance(poly: &SupportPolygon, p: DVec2) -> DVec2 {
+        let pts = poly.points();
+        if pts.is_empty() || poly.signed_distance(p) <= 0.0 {
+            return p;
+        }
+        let mut best = pts[0];
+        let mut best_d = f64::INFINITY;
+        for i in 0..pts.len() {
+            let q = closest_on_segment(p, pts[i], pts[(i + 1) % pts.len()]);
+            let d = (q - p).length_squared();
+            if d < best_d {
+                best_d = d;
+                best = q;
+            }
+        }
+        best
+    }
+
+    #[test]
+    fn the_hulls_clamp_is_the_signed_distances_bit_for_bit() {
+        // Two soles, side by side and one ahead and turned, and points over and around them:
+        // a grid, the vertices, points along the edges and just off them.
+        let (fwd, turned) = (DVec2::new(0.0, 1.0), DVec2::new(0.3, 0.9).normalize());
+        let polys = [
+            SupportPolygon::from_feet(
+                &[(DVec2::new(0.1, 0.0), fwd), (DVec2::new(-0.1, 0.0), fwd)],
+                0.26,
+                0.1,
+            ),
+            SupportPolygon::from_feet(
+                &[
+                    (DVec2::new(0.12, 0.31), turned),
+                    (DVec2::new(-0.07, -0.2), fwd),
+                ],
+                0.26,
+                0.1,
+            ),
+        ];
+        for poly in &polys {
+            let pts = poly.points();
+            let mut queries: Vec<DVec2> = pts.to_vec();
+            for i in 0..pts.len() {
+                let (a, b) = (pts[i], pts[(i + 1) % pts.len()]);
+                for k in 0..=16 {
+                    let on = a + (b - a) * (k as f64 / 16.0);
+                    let out = DVec2::new(b.y - a.y, a.x - b.x) * 1e-9;
+                    queries.extend([on, on + out, on - out]);
+                }
+            }
+            for i in -40..=40 {
+                for j in -40..=40 {
+                    queries.push(DVec2::new(i as f64 * 0.0123, j as f64 * 0.0171));
+                }
+            }
+            for q in queries {
+                let (got, want) = (poly.clamp(q), clamp_by_signed_distance(poly, q));
+                assert_eq!(
+                    (got.x.to_bits(), got.y.to_bits()),
+                    (want.x.to_bits(), want.y.to_bits()),
+                    "{q}"
+                );
+            }
+        }
+    }
+
     #[test]
     fn two_feet_make_a_hull_containing_the_midpoint() {
         let fwd = DVec2::new(0.0, 1.0);
