@@ -205,9 +205,11 @@ impl Character {
         // next step is written here: the stance knee yields so the swing leg reaches a lower
         // foothold (read by the legs), and the footholds cap the speed the gait may push for
         // (read by the command).
-        let left = self.move_foot(ctx, Side::Left, v_cmd);
+        // The hips where the body now is, worked out once for both feet (they move no body).
+        let hips = [self.hip(Side::Left), self.hip(Side::Right)];
+        let left = self.move_foot(ctx, Side::Left, v_cmd, hips);
         self.carry_to_next_step(left);
-        let right = self.move_foot(ctx, Side::Right, v_cmd);
+        let right = self.move_foot(ctx, Side::Right, v_cmd, hips);
         self.carry_to_next_step(right);
         self.detect_contacts_and_falls(ctx, out);
         // Checked here, while the state is in cache, rather than in a second pass.

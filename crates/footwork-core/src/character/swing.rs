@@ -1,6 +1,8 @@
 //! Stage 8, the swing: the swing foot's arc toward the foothold re-planned every step
 //! (`planner::plan_foothold`); feet in flight follow the body's rotation.
 
+use glam::DVec3;
+
 use super::shared::{horizontal, xz, Desired};
 use super::state::{FootContact, Side, SwingClearance};
 use super::{Character, StepContext};
@@ -9,14 +11,16 @@ use crate::planner::{plan_foothold, Foothold, FootholdInputs};
 impl Character {
     /// Stage 8, for the foot on `side`: a swing foot moves toward its re-planned foothold, a
     /// foot in flight follows the body; returns what a swing's plan asks of the next step.
+    /// `hips`: the hips (left, right) where the body is now (the stage does not move it).
     #[inline(always)]
     pub(super) fn move_foot(
         &mut self,
         ctx: &StepContext,
         side: Side,
         v_cmd: Desired,
+        hips: [DVec3; 2],
     ) -> Option<SwingDemand> {
-        let hip = self.hip(side);
+        let hip = hips[side.index()];
         let mut demand = None;
         let leg_length_m = match self.state.feet[side.index()].contact {
             FootContact::Stance => (hip - self.state.feet[side.index()].pos_world).length(),
@@ -35,7 +39,7 @@ impl Character {
                 self.move_running_foot(ctx, side, v_cmd)
             }
             FootContact::Swing => {
-                let plan = self.plan_foothold(ctx, side, v_cmd);
+                let plan = self.plan_foothold(ctx, side, v_cmd, hips);
                 let stance_side = side.other();
                 let (target, limited) = (plan.pos_world, plan.held_short_by_terrain);
                 // A foothold held short by the terrain caps the speed the gait may push
@@ -136,16 +140,23 @@ impl Character {
         MAX_SWING_FOOT_SPEED * self.model.natural_speed_mps * ctx.dt_s
     }
 
-    /// The swing foot's foothold this step: [`plan_foothold`] of the character's state.
+    /// The swing foot's foothold this step: [`plan_foothold`] of the character's state, its
+    /// hips (left, right) `hips`.
     #[inline(always)]
-    fn plan_foothold(&self, ctx: &StepContext, side: Side, v_cmd: Desired) -> Foothold {
+    fn plan_foothold(
+        &self,
+        ctx: &StepContext,
+        side: Side,
+        v_cmd: Desired,
+        hips: [DVec3; 2],
+    ) -> Foothold {
         let stance_side = side.other();
         let swing = &self.state.feet[side.index()];
         let inputs = FootholdInputs {
             side_sign: side.sign(),
             stance_foot: self.state.feet[stance_side.index()].pos_world,
-            stance_hip: self.hip(stance_side),
-            swing_hip: self.hip(side),
+            stance_hip: hips[stance_side.index()],
+            swing_hip: hips[side.index()],
             hip_half_width_m: self.hip_half_width_m(),
             com: self.state.body.pos,
             com_vel: self.state.body.vel,
