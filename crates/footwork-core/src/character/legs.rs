@@ -123,7 +123,7 @@ impl LegLoadCap {
     /// The two legs' loads under the cap: each at most the limit, and when it is shared,
     /// both scaled down together until their sum is at most the limit.
     #[inline(always)]
-    fn apply(self, loads: [f64; 2]) -> [f64; 2] {
+    pub(super) fn apply(self, loads: [f64; 2]) -> [f64; 2] {
         let [a, b] = loads.map(|x| cap_leg_load(x, self.limit));
         let sum = a + b;
         if self.shared && sum > self.limit {
@@ -228,6 +228,7 @@ impl Character {
     /// The rigid legs: leg constraints of Eq 2 with restitution and the Eq 5 bias,
     /// solved together (exact two-contact LCP), then the Coulomb cone at each foot (Eq 3-4).
     #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
     fn solve_impulse_legs(
         &mut self,
         ctx: &StepContext,
@@ -393,6 +394,7 @@ impl Character {
     ///   (same unit) the trailing leg delivered this step. Above it the knees yield (the legs
     ///   shorten, and Eq 5's bias straightens them again): a soft landing rather than a
     ///   one-step collision.
+    #[inline(always)]
     fn leg_load_cap(
         &self,
         ctx: &StepContext,
@@ -463,7 +465,7 @@ impl Character {
     /// One stance leg's constraint before the solve: its geometry, its support, the
     /// relative normal velocity (m/s, along the leg, positive lengthening) and the target
     /// velocity of Eq 5's bias and restitution.
-    #[inline]
+    #[inline(always)]
     fn leg_constraint(
         &self,
         ctx: &StepContext,
@@ -580,67 +582,101 @@ impl Character {
         }
     }
 
-    /// Eq 1 force per stance foot (N, world, along the leg, on the body), after the cone,
-    /// with whether the foot slips, its hip and its support (zero force off the ground).
-    pub(super) fn spring_forces(
-        &mut self,
+    /// The spring leg (Eq 1) on `side` at the body's state now, before the load cap
+    /// (`None`: the foot is not in stance).
+    #[inline(always)]
+    pub(super) fn spring_leg(
+        &self,
         ctx: &StepContext,
+        side: Side,
+        k_s: f64,
+        k_d: f64,
+        supports: &mut Supports,
+    ) -> Option<SpringLegState> {
+        let foot = &self.state.feet[side.index()];
+        if foot.contact != FootContact::Stance {
+            return None;
+        }
+        let geo = self.leg_geometry(side);
+        let slot = supports.slot(foot.support, ctx);
+        // The static ground does not move.
+        let v_hip = self.state.body.velocity_at(geo.hip);
+        let v_rel = match slot {
+            Some(_) => (v_hip - supports.body(slot).velocity_at(foot.pos_world)).dot(geo.n),
+            None => v_hip.dot(geo.n),
+        };
+        let target = foot.leg_target_length_m - foot.knee_yield_m;
+        Some(SpringLegState {
+            geo,
+            surface_normal: foot.surface_normal,
+            slot,
+            v_rel,
+            load_n: spring_damper_leg_force(geo.length, target, v_rel, k_s, k_d),
+        })
+    }
+
+    /// The force (N, world, along the leg, on the body) of the spring leg `leg` on `side`
+    /// under the cap `cap`, its load capped to `capped` (N), after the cone, with whether the
+    /// foot slips, its hip and its support (zero force off the ground).
+    #[inline(always)]
+    pub(super) fn spring_leg_force(
+        &mut self,
+        side: Side,
+        leg: Option<SpringLegState>,
+        capped: f64,
         k_s: f64,
         k_d: f64,
         cap: LegLoadCap,
-        supports: &mut Supports,
-    ) -> [SpringForce; 2] {
-        let mut f = [SpringForce::NONE; 2];
-        let mut legs = [None; 2];
-        let mut load = [0.0; 2];
-        for side in Side::BOTH {
-            let foot = &self.state.feet[side.index()];
-            if foot.contact != FootContact::Stance {
-                continue;
-            }
-            let g = self.leg_geometry(side);
-            let slot = supports.slot(foot.support, ctx);
-            // The static ground does not move.
-            let v_hip = self.state.body.velocity_at(g.hip);
-            let v_rel = match slot {
-                Some(_) => (v_hip - supports.body(slot).velocity_at(foot.pos_world)).dot(g.n),
-                None => v_hip.dot(g.n),
-            };
-            let target = foot.leg_target_length_m - foot.knee_yield_m;
-            load[side.index()] = spring_damper_leg_force(g.length, target, v_rel, k_s, k_d);
-            legs[side.index()] = Some((g, foot.surface_normal, slot, v_rel));
+    ) -> SpringForce {
+        let Some(SpringLegState {
+            geo: g,
+            surface_normal,
+            slot,
+            v_rel,
+            load_n,
+        }) = leg
+        else {
+            return SpringForce::NONE;
+        };
+        // Under the shared walking cap the knee yields: the spring's target drops to where it
+        // gives the capped load, so the compression past the cap is not stored to be returned
+        // as a bounce.
+        if cap.shared && capped < load_n {
+            let f = &mut self.state.feet[side.index()];
+            let target = g.length + (capped + k_d * v_rel) / k_s;
+            // The yield is sized for the damped load of this instant; below
+            // [`KNEE_YIELD_FLOOR_SHARE`] of the rest length the spring holds the body.
+            let floor = KNEE_YIELD_FLOOR_SHARE * self.params.leg_rest_length_m;
+            f.knee_yield_m = f
+                .knee_yield_m
+                .max(f.leg_target_length_m - target.max(floor));
         }
-        let capped = cap.apply(load);
-        for side in Side::BOTH {
-            if let Some((g, surface_normal, slot, v_rel)) = legs[side.index()] {
-                // Under the shared walking cap the knee yields: the spring's target drops
-                // to where it gives the capped load, so the compression past the cap is not
-                // stored to be returned as a bounce.
-                if cap.shared && capped[side.index()] < load[side.index()] {
-                    let f = &mut self.state.feet[side.index()];
-                    let target = g.length + (capped[side.index()] + k_d * v_rel) / k_s;
-                    // The yield is sized for the damped load of this instant; below
-                    // [`KNEE_YIELD_FLOOR_SHARE`] of the rest length the spring holds the body.
-                    let floor = KNEE_YIELD_FLOOR_SHARE * self.params.leg_rest_length_m;
-                    f.knee_yield_m = f
-                        .knee_yield_m
-                        .max(f.leg_target_length_m - target.max(floor));
-                }
-                let (force, slipping) = coulomb_clamp(
-                    g.n * capped[side.index()],
-                    surface_normal,
-                    self.params.friction_coefficient,
-                );
-                f[side.index()] = SpringForce {
-                    force_n: force,
-                    slipping,
-                    hip: g.hip,
-                    slot,
-                };
-            }
+        let (force, slipping) = coulomb_clamp(
+            g.n * capped,
+            surface_normal,
+            self.params.friction_coefficient,
+        );
+        SpringForce {
+            force_n: force,
+            slipping,
+            hip: g.hip,
+            slot,
         }
-        f
     }
+}
+
+/// A stance spring leg at a sub-step before the load cap.
+#[derive(Clone, Copy)]
+pub(super) struct SpringLegState {
+    geo: LegGeometry,
+    /// The foot's surface normal, unit, world.
+    surface_normal: DVec3,
+    /// The support body's slot (`None`: the static ground).
+    slot: Option<usize>,
+    /// The leg's length rate relative to its support, m/s.
+    v_rel: f64,
+    /// Eq 1's force along the leg before the cap, N.
+    pub load_n: f64,
 }
 
 /// One spring leg's force at a sub-step, for the integrator's kick.
