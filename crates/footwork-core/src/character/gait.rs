@@ -562,7 +562,7 @@ impl Character {
     ) {
         let p = self.push_off_direction(trailing, v_cmd) * u;
         let foot = self.state.feet[trailing.index()];
-        self.state.body.vel += p / self.params.mass_kg;
+        self.apply_control_velocity_change(p / self.params.mass_kg);
         let slot = supports.slot(foot.support, ctx);
         if let Some(i) = slot {
             supports.body_mut(i).apply_impulse_at(-p, foot.pos_world);

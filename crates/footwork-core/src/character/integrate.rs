@@ -1,5 +1,6 @@
-//! Stage 7, the integrator: the one writer of the body's velocity from the step's loads and
-//! legs, and of its position and orientation. Its velocity half runs before the legs are
+//! Stage 7, the integrator: the one writer of the body's velocity, from the step's loads,
+//! legs and the controller's impulses (the ankle, the upright torque, the push-off, applied
+//! where stages 4 and 5 decide them), and of its position and orientation. Its velocity half runs before the legs are
 //! solved (stage 3b: the pushes, and for rigid legs the step's forces, gravity among them,
 //! so the leg solve sees the velocity they leave, as a semi-implicit Euler step's constraint
 //! solve does); after the solve, rigid legs' impulses are added and the position drifts with
@@ -31,6 +32,23 @@ struct SpringKick {
     accel_mps2: DVec3,
 }
 
+/// How the upright torque changes the body's angular velocity (see
+/// [`Character::apply_control_rotation`]).
+#[derive(Clone, Copy, Debug)]
+pub(super) enum ControlRotation {
+    /// The angular velocity change itself, rad/s, world (an unclamped torque `I a`: its
+    /// impulse changes `w` by `a dt` exactly).
+    Rate {
+        /// rad/s, world.
+        dw_rps: DVec3,
+    },
+    /// A clamped torque's angular impulse, N m s, world.
+    Impulse {
+        /// N m s, world.
+        l_n_m_s: DVec3,
+    },
+}
+
 impl Character {
     /// Stage 3b: the velocity half of the step's external loads. The pushes' impulses now;
     /// for rigid legs the step's forces (gravity, pulls, the rope) too, before the leg
@@ -45,6 +63,30 @@ impl Character {
         }
         if let LegModel::Impulse { .. } = self.params.leg_model {
             b.vel += loads.accel_mps2 * ctx.dt_s;
+        }
+    }
+
+    /// The controller's impulse on the body's CoM this step (the ankle's centre of pressure
+    /// force, stage 5; the trailing leg's push-off, stage 4), as the velocity change
+    /// `dv_mps` (m/s, world) it gives: applied at once, so the stages after it (the leg
+    /// solve) see it, as they see the pushes of stage 3b.
+    #[inline(always)]
+    pub(super) fn apply_control_velocity_change(&mut self, dv_mps: DVec3) {
+        self.state.body.vel += dv_mps;
+    }
+
+    /// The upright torque's change of the body's angular velocity this step (stage 5):
+    /// `dw_rps` (rad/s, world) exactly when the torque was not clamped, or the angular
+    /// impulse `l_n_m_s` (N m s, world) of the clamped torque through the body's inverse
+    /// inertia.
+    #[inline(always)]
+    pub(super) fn apply_control_rotation(&mut self, change: ControlRotation) {
+        match change {
+            ControlRotation::Rate { dw_rps } => self.state.body.ang_vel += dw_rps,
+            ControlRotation::Impulse { l_n_m_s } => self
+                .state
+                .body
+                .apply_angular_impulse_in(l_n_m_s, &self.cache.body_frame),
         }
     }
 

@@ -5,6 +5,7 @@ use glam::{DQuat, DVec2, DVec3};
 
 use super::context::record_plank_impulse;
 use super::controller::StanceTargets;
+use super::integrate::ControlRotation;
 use super::shared::{xz, Desired};
 use super::state::{Gait, Side};
 use super::supports::Supports;
@@ -125,7 +126,7 @@ impl Character {
         let force = (contact - p) * (m * omega_sq * load_share);
         let impulse = DVec3::new(force.x, 0.0, force.y) * ctx.dt_s;
         let dv = (contact - p) * (omega_sq * load_share * ctx.dt_s);
-        self.state.body.vel += DVec3::new(dv.x, 0.0, dv.y);
+        self.apply_control_velocity_change(DVec3::new(dv.x, 0.0, dv.y));
         for i in 0..n {
             ankle[sides[i].index()] = impulse * share;
         }
@@ -148,7 +149,9 @@ impl Character {
             // products. Otherwise the torque I a is clamped to the cap.
             let unclamped = i_max * i_max * accel.length_squared() <= max * max;
             let l = if unclamped {
-                self.state.body.ang_vel += accel * ctx.dt_s;
+                self.apply_control_rotation(ControlRotation::Rate {
+                    dw_rps: accel * ctx.dt_s,
+                });
                 None
             } else {
                 let mut torque = frame.apply_inertia(accel);
@@ -157,7 +160,7 @@ impl Character {
                     torque *= max / torque_sq.sqrt();
                 }
                 let l = torque * ctx.dt_s;
-                self.state.body.apply_angular_impulse_in(l, frame);
+                self.apply_control_rotation(ControlRotation::Impulse { l_n_m_s: l });
                 Some(l)
             };
             // The reaction (only a plank feels it), I a dt when it was not clamped.
