@@ -220,7 +220,7 @@ impl FootworkWorld {
             None => self.sim.skeleton(id)?.clone(),
         };
         let frame = self.sim.frame(id)?;
-        let mut history = PoseHistory::new();
+        let mut history = PoseHistory::on_terrain(self.sim.world().terrain().clone());
         let mut pose = history
             .pose(&skeleton, &frame, self.sim.pose_style())
             .map_err(|error| EmbedError::Pose { id, error })?;

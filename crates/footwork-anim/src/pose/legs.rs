@@ -11,8 +11,8 @@ use glam::{DMat3, DQuat, DVec3};
 use super::plan::{LegPlan, PosePlan};
 use super::quat::{bone_rotation, mul_x, mul_z, quat_from_axes};
 use super::terrain_feet::{
-    fit_to_terrain, foot_normal, rise_onto_terrain_m, riser_shift_m, terrain_share,
-    toes_onto_terrain,
+    fit_to_terrain, foot_normal, rise_onto_terrain_m, riser_behind_shift_m, riser_shift_m,
+    terrain_share, toes_onto_terrain,
 };
 use super::{Carried, LegIkReport, PoseError};
 use crate::foot_roll::{foot_roll, rolled_ankle, swing_fold};
@@ -125,7 +125,8 @@ fn place_feet(
         foot_pos[1] - foot_m[1].y_axis * plan.legs[1].sole_y_m,
     ];
     // A foot whose toe tip would reach into the riser ahead of its tread is moved back along
-    // its toe (a swinging one against the tread under the core's point).
+    // its toe, one whose heel would reach into the riser behind it forward (a swinging one
+    // against the tread under the core's point).
     let mut toe_shift_m = [0.0; 2];
     for s in 0..2 {
         let (Some(t), Some(_)) = (terrain, terrain_share[s]) else {
@@ -139,7 +140,10 @@ fn place_feet(
         };
         let leg = &plan.legs[s];
         let ball_m = leg.roll.ball_foot_local_m.z;
-        let shift = riser_shift_m(t, tread, foot_m[s].z_axis, ball_m + leg.toe_tip_m.z, ball_m);
+        let toe = foot_m[s].z_axis;
+        let heel_behind_m = (-leg.roll.heel_foot_local_m.z).max(0.0);
+        let shift = riser_shift_m(t, tread, toe, ball_m + leg.toe_tip_m.z, ball_m)
+            - riser_behind_shift_m(t, tread, toe, heel_behind_m, heel_behind_m);
         // (A swinging foot's moves no faster than the history allows: it touches nothing.)
         toe_shift_m[s] = match carried.swing_toe_shift_bounds_m[s] {
             Some((lo, hi)) => shift.clamp(lo, hi),

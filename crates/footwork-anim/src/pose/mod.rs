@@ -126,8 +126,9 @@ pub struct LegIkReport {
     /// pitch onto the ground around it is included.
     pub heel_rise_rad: f64,
     /// How far the foot is moved back along its toe from where the core's contact puts it, m:
-    /// posed on a terrain, a foot whose toe tip would reach into the riser ahead of its tread
-    /// (0 otherwise).
+    /// posed on a terrain, > 0 for a foot whose toe tip would reach into the riser ahead of its
+    /// tread, < 0 (moved forward) for one whose heel would reach into the riser behind it (0
+    /// otherwise).
     pub toe_shift_m: f64,
 }
 
@@ -397,7 +398,8 @@ impl Pose {
 
     /// World position of the sole point under the ankle of side 0 = left, 1 = right, m:
     /// where the pose puts the core's foot contact point (posed on a terrain, a foot before a
-    /// stair's riser is moved back along its toe, the contact then under its ball side).
+    /// stair's riser is moved back along its toe, the contact then under its ball side, and one
+    /// just past a riser forward, the contact under its heel side).
     pub fn sole_world_m(&self, skeleton: &Skeleton, side: usize) -> DVec3 {
         let foot = &self.world[skeleton.humanoid_joints().foot[side & 1]];
         foot.translation_m + foot.rotation * skeleton.sole_offset_foot_local_m(side)

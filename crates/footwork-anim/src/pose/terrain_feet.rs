@@ -11,7 +11,9 @@
 //! - moves a foot whose toe tip would reach into the riser ahead of its tread back along its
 //!   toe, so the tip keeps [`RISER_CLEARANCE_M`] off it (at most the ball's offset: the core's
 //!   contact stays under the sole), a swinging foot against the tread under the core's point,
-//!   its move changing no faster than the history allows (`pose_history.rs`);
+//!   its move changing no faster than the history allows (`pose_history.rs`), and one whose
+//!   heel would reach into the riser behind its tread (going down stairs) forward along it
+//!   the same way (at most the heel's offset);
 //! - bends a stance foot's toes up about the ball until the toe tip is on the ground (a foot
 //!   at the foot of a slope or in a hollow);
 //! - raises a swinging foot whose heel, ball or toe tip would be under the ground onto it.
@@ -100,22 +102,41 @@ pub(super) fn riser_shift_m(
     tip_ahead_m: f64,
     most_m: f64,
 ) -> f64 {
-    let Some(dir) = DVec3::new(toe.x, 0.0, toe.z).try_normalize() else {
-        return 0.0;
-    };
-    // (Along the horizontal: the tread's length, whatever the foot's pitch.)
     let reach = tip_ahead_m + RISER_CLEARANCE_M;
-    // (Above the plane of the tread at the contact: a slope is no riser.)
+    riser_distance_m(terrain, contact, toe, reach).map_or(0.0, |d| (reach - d).clamp(0.0, most_m))
+}
+
+/// How far a foot whose sole point under the ankle is at `contact` (as for [`riser_shift_m`])
+/// is moved forward along its toe `toe` so that its heel, `heel_behind_m` behind that point,
+/// keeps [`RISER_CLEARANCE_M`] off the riser behind its tread (a foot set down near the back
+/// of a tread going down stairs, its heel otherwise inside the step it came from), m: 0 with
+/// no riser within reach, at most `most_m`.
+pub(super) fn riser_behind_shift_m(
+    terrain: &Terrain,
+    contact: DVec3,
+    toe: DVec3,
+    heel_behind_m: f64,
+    most_m: f64,
+) -> f64 {
+    let reach = heel_behind_m + RISER_CLEARANCE_M;
+    riser_distance_m(terrain, contact, -toe, reach).map_or(0.0, |d| (reach - d).clamp(0.0, most_m))
+}
+
+/// The horizontal distance from `contact` (world, m; its `y` the tread's height) along `dir`
+/// (world, its horizontal part) to the first riser within `reach_m`: ground higher than the
+/// plane of the tread at the contact by more than [`RISER_HEIGHT_M`] (a slope is no riser),
+/// m; `None` when there is none.
+fn riser_distance_m(terrain: &Terrain, contact: DVec3, dir: DVec3, reach_m: f64) -> Option<f64> {
+    // (Along the horizontal: the tread's length, whatever the foot's pitch.)
+    let dir = DVec3::new(dir.x, 0.0, dir.z).try_normalize()?;
     let (_, n) = terrain.sample(contact.x, contact.z);
     let rise_per_m = -(n.x * dir.x + n.z * dir.z) / n.y.max(1.0e-6);
     let is_riser = |d: f64| {
         let p = contact + dir * d;
         terrain.sample(p.x, p.z).0 > contact.y + rise_per_m * d + RISER_HEIGHT_M
     };
-    let step = reach / f64::from(RISER_SAMPLES);
-    let Some(k) = (1..=RISER_SAMPLES).find(|&k| is_riser(step * f64::from(k))) else {
-        return 0.0;
-    };
+    let step = reach_m / f64::from(RISER_SAMPLES);
+    let k = (1..=RISER_SAMPLES).find(|&k| is_riser(step * f64::from(k)))?;
     let (mut lo, mut hi) = (step * f64::from(k - 1), step * f64::from(k));
     for _ in 0..RISER_BISECTIONS {
         let mid = 0.5 * (lo + hi);
@@ -125,7 +146,7 @@ pub(super) fn riser_shift_m(
             lo = mid;
         }
     }
-    (reach - lo).clamp(0.0, most_m)
+    Some(lo)
 }
 
 /// How far under the terrain `p` is, m (negative above it).
