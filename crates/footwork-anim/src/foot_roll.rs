@@ -92,6 +92,10 @@ const MAX_PLANTARFLEXION_RAD: f64 = 0.44;
 /// leave the ground at 10-25): the roll lowers a heel whose ankle would plantarflex more, as
 /// far as the leg still reaches the foot.
 const MAX_HEEL_UP_PLANTARFLEXION_RAD: f64 = 0.38;
+/// The extra plantarflexion a raised heel takes in stance while running, rad (4 degrees: a
+/// running push-off's cap of 26 degrees, within people's 10-27 at a running toe-off; Novacheck
+/// 1998: about 20, more sprinting).
+const RUNNING_EXTRA_HEEL_UP_PLANTARFLEXION_RAD: f64 = 0.07;
 /// The bisection steps that find the heel rise of [`MAX_HEEL_UP_PLANTARFLEXION_RAD`] (a
 /// bracket of at most 69 degrees halved 24 times: within 1e-5 degrees).
 const PLANTARFLEXION_CAP_STEPS: u32 = 24;
@@ -106,6 +110,11 @@ const REACH_RISE_FADE_SHARE: f64 = 0.05;
 /// knee's bend grows without bound per millimetre of reach, so the solve jumps between
 /// solutions from one frame to the next, and the gain stays continuous.)
 const HEEL_UP_PER_EXCESS: f64 = 1.5;
+/// [`HEEL_UP_PER_EXCESS`] while running: a running stance leg compresses (the knee folding by
+/// about 5 degrees a 10 ms frame), so its shank leans on faster: the smaller gain keeps the
+/// heel's rise, and so the level toes' turn, under the running limit of 12 degrees a frame at
+/// the fastest runs (the 0.8 m leg at 3.25 m/s), the toe-off still plantarflexed 11-26.
+const RUNNING_HEEL_UP_PER_EXCESS: f64 = 1.45;
 
 /// The ankle's plantarflexion the roll allows with the foot `forward_share` of the leg ahead
 /// of its hip (< 0 behind), rad (negative: dorsiflexion), for a gait `running_weight` of the
@@ -217,7 +226,9 @@ pub(crate) fn foot_roll(
     let mut pitch_rad = 0.0;
     if moving_weight > 0.0 {
         let excess = flat_dorsiflexion_rad(leg, hip, ankle_flat, foot_m) - allowed;
-        let heel_up = (HEEL_UP_PER_EXCESS * excess).clamp(0.0, MAX_HEEL_UP_RAD);
+        let gain =
+            HEEL_UP_PER_EXCESS + running_weight * (RUNNING_HEEL_UP_PER_EXCESS - HEEL_UP_PER_EXCESS);
+        let heel_up = (gain * excess).clamp(0.0, MAX_HEEL_UP_RAD);
         let stance = heel_up - toe_up_rad(forward_share, running_weight);
         let swing = swing_pitch_rad(forward_share, running_weight);
         pitch_rad = moving_weight * (stance + fold * (swing - stance));
@@ -276,8 +287,8 @@ pub(crate) fn foot_roll(
     // stance allows, but for the heel rise the leg needs to reach the foot (the cap fades in
     // behind the hip as the reach's rise does, and out as the swing leg folds).
     if pitch_rad > 0.0 && fold < 1.0 && behind > 0.0 {
-        let most =
-            MAX_HEEL_UP_PLANTARFLEXION_RAD + running_weight * RUNNING_EXTRA_PLANTARFLEXION_RAD;
+        let most = MAX_HEEL_UP_PLANTARFLEXION_RAD
+            + running_weight * RUNNING_EXTRA_HEEL_UP_PLANTARFLEXION_RAD;
         let pf = |p: f64| plantarflexion_rad(leg, hip, ankle_flat, foot_m, p, running_weight, fold);
         if pf(pitch_rad) > most {
             let reach = heel_rise_to_reach(

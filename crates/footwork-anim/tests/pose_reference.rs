@@ -29,7 +29,12 @@
 //!   kept a knee bent 10 degrees in mid stance and 16 at a walking heel strike's toe rise; now
 //!   4.4 and 7.2; runners land at 15-20), the heel rise's reach kept 1% short (the push-off's
 //!   knee), and a running toe-off's extra plantarflexion 0.18 rad (with the straighter knee
-//!   the 1.2 m leg's run at 2.5 m/s left the ground at 7.5 degrees, under the band's 10).
+//!   the 1.2 m leg's run at 2.5 m/s left the ground at 7.5 degrees, under the band's 10);
+//! - a running stance's heel-up cap 0.07 rad above walking's rather than 0.18 (32 degrees,
+//!   above the running band's 27: on the governor's gait the 0.8 m leg's run at 3 m/s left the
+//!   ground at 27.3) and its heel rise 1.45 x the excess dorsiflexion rather than 1.5 (the
+//!   compressing running leg raised the heel, and so turned the level toes, by 12.1 degrees a
+//!   frame on the 0.8 m leg at 4 m/s, past the running limit of 12).
 //!
 //! The reference poses each frame on its own, as `pose_into` does; what a `PoseHistory`
 //! carries from frame to frame (the walk-run weight's filter, the lift-off's ease) is checked
@@ -251,14 +256,15 @@ mod reference {
         let (toe, up) = (flat * DVec3::Z, flat * DVec3::Y);
         let sole = ankle_flat + up * ball_local.y.min(0.0);
         let x = (sole - hip).dot(toe) / (u + l - ball_local.y.min(0.0));
-        // Heel up: 1.5 x the flat foot's dorsiflexion beyond the allowed, which runs from 15
-        // degrees dorsiflexion to 25 plantarflexion through 19 at half a leg behind the hip.
+        // Heel up: 1.5 x (1.45 x running) the flat foot's dorsiflexion beyond the allowed,
+        // which runs from 15 degrees dorsiflexion to 25 plantarflexion through 19 at half a
+        // leg behind the hip.
         let allowed = -(0.33 + 0.18 * w + 1.35 * (-0.5 - x)).clamp(-0.26, 0.44);
         let (soft, _) = soft_target(hip, ankle_flat, u, l);
         let ik = two_bone_ik(hip, soft, toe, u, l);
         let shank_up = ik.mid - ik.end;
         let dorsiflexion = libm::atan2(shank_up.dot(toe), shank_up.dot(up));
-        let heel_up = (1.5 * (dorsiflexion - allowed)).clamp(0.0, 1.2);
+        let heel_up = ((1.5 - 0.05 * w) * (dorsiflexion - allowed)).clamp(0.0, 1.2);
         // Toe up: 3.6 d^2 / (d + 0.03) rad for the foot d leg lengths ahead of 0.2 legs, at
         // most 0.33 rad, 35% of that running.
         let d = (x - 0.2).max(0.0);
@@ -331,7 +337,7 @@ mod reference {
             }
         }
         // A raised heel behind the hip plantarflexes the ankle (90 degrees less the angle
-        // between the shank and the pitched foot's toe) by at most 0.38 rad (+0.18 running),
+        // between the shank and the pitched foot's toe) by at most 0.38 rad (+0.07 running),
         // lowered toward the full reach's heel rise (found by halving 24 times), the cap
         // fading in behind the hip and out with the fold.
         let pivot_at = |p: f64| {
@@ -345,7 +351,7 @@ mod reference {
             }
         };
         if pitch > 0.0 && fold < 1.0 && behind > 0.0 {
-            let most = 0.38 + 0.18 * w;
+            let most = 0.38 + 0.07 * w;
             let pf = |p: f64| {
                 let pivot = pivot_at(p);
                 let ankle = ankle_flat + flat * pivot + flat * (DQuat::from_rotation_x(p) * -pivot);
