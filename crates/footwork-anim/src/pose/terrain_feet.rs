@@ -250,3 +250,64 @@ pub(super) fn fit_to_terrain(
 
 /// The largest pitch [`fit_to_terrain`] gives a stance foot, rad (20 degrees).
 pub(crate) const MAX_FIT_PITCH_RAD: f64 = 0.35;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use footwork_core::TerrainPiece;
+    use glam::DVec2;
+
+    /// Flat ground at 0 with a step up to 0.15 m behind z = 0 (the step a foot going down
+    /// stairs came from).
+    fn step_behind() -> Terrain {
+        Terrain {
+            pieces: vec![
+                TerrainPiece::Flat { height_m: 0.0 },
+                TerrainPiece::Block {
+                    min_xz: DVec2::new(-5.0, -5.0),
+                    max_xz: DVec2::new(5.0, 0.0),
+                    top_m: 0.15,
+                },
+            ],
+        }
+    }
+
+    /// The bisection's resolution on a reach of about 0.1 m: 16 samples halved 8 times, m.
+    const RESOLUTION_M: f64 = 0.11 / 16.0 / 256.0;
+
+    #[test]
+    fn a_heel_into_the_step_behind_is_moved_forward_to_keep_its_clearance() {
+        let terrain = step_behind();
+        let heel_behind_m = 0.1;
+        // 3 cm past the riser: the heel reaches 7 cm into the step, so the foot moves forward
+        // by that and the clearance.
+        let contact = DVec3::new(0.0, 0.0, 0.03);
+        let shift = riser_behind_shift_m(&terrain, contact, DVec3::Z, heel_behind_m, 1.0);
+        let expected = heel_behind_m + RISER_CLEARANCE_M - 0.03;
+        assert!(
+            (shift - expected).abs() < RESOLUTION_M,
+            "{shift} vs {expected}"
+        );
+        // At most `most_m`.
+        let capped = riser_behind_shift_m(&terrain, contact, DVec3::Z, heel_behind_m, 0.02);
+        assert_eq!(capped, 0.02);
+        // Far enough past it, or facing it (the riser then ahead), no move.
+        let clear = DVec3::new(0.0, 0.0, 0.2);
+        assert_eq!(
+            riser_behind_shift_m(&terrain, clear, DVec3::Z, heel_behind_m, 1.0),
+            0.0
+        );
+        assert_eq!(
+            riser_behind_shift_m(&terrain, contact, -DVec3::Z, heel_behind_m, 1.0),
+            0.0
+        );
+        // The riser ahead of a foot facing it is found by the toe's rule at the same place.
+        let tip_ahead_m = 0.1;
+        let back = riser_shift_m(&terrain, contact, -DVec3::Z, tip_ahead_m, 1.0);
+        let expected = tip_ahead_m + RISER_CLEARANCE_M - 0.03;
+        assert!(
+            (back - expected).abs() < RESOLUTION_M,
+            "{back} vs {expected}"
+        );
+    }
+}
