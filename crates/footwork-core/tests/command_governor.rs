@@ -24,15 +24,9 @@ struct Frame {
     heading_rad: f64,
 }
 
-/// Runs a character of leg `leg_m` (m) on `terrain` through `commands` (from their times, s)
-/// for `duration_s`; every frame, and whether it fell.
-fn run(
-    terrain: Terrain,
-    leg: LegModel,
-    leg_m: f64,
-    commands: &[(f64, Command)],
-    duration_s: f64,
-) -> (Vec<Frame>, bool) {
+/// A world on `terrain` with one character of leg `leg_m` (m) and leg model `leg`, sized
+/// for that leg.
+fn one_character(terrain: Terrain, leg: LegModel, leg_m: f64) -> (World, usize) {
     let mut w = World::new(WorldParams {
         terrain,
         ..Default::default()
@@ -43,6 +37,19 @@ fn run(
         ..CharacterParams::for_leg_length(leg_m)
     };
     let id = w.add_character(params, CharacterInit::default()).unwrap();
+    (w, id)
+}
+
+/// Runs a character of leg `leg_m` (m) on `terrain` through `commands` (from their times, s)
+/// for `duration_s`; every frame, and whether it fell.
+fn run(
+    terrain: Terrain,
+    leg: LegModel,
+    leg_m: f64,
+    commands: &[(f64, Command)],
+    duration_s: f64,
+) -> (Vec<Frame>, bool) {
+    let (mut w, id) = one_character(terrain, leg, leg_m);
     let mut next = 0;
     let mut frames = Vec::new();
     while w.time_s() < duration_s - 1e-9 {
@@ -341,16 +348,7 @@ fn a_reversal_on_a_flight_steps_back_with_the_heading_held() {
     for (leg_name, leg) in LEG_MODELS {
         for leg_m in [0.8, 1.0, 1.2] {
             let terrain = stairs(0.15);
-            let mut w = World::new(WorldParams {
-                terrain: terrain.clone(),
-                ..Default::default()
-            })
-            .unwrap();
-            let params = CharacterParams {
-                leg_model: leg.for_leg_length(leg_m),
-                ..CharacterParams::for_leg_length(leg_m)
-            };
-            let id = w.add_character(params, CharacterInit::default()).unwrap();
+            let (mut w, id) = one_character(terrain.clone(), leg, leg_m);
             w.set_command(id, velocity(0.0, 0.6)).unwrap();
             let mut reversed_at = None;
             let mut worst_off = 0.0f64;
