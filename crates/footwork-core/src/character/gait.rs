@@ -186,7 +186,7 @@ impl Character {
     /// to one step's share ([`Self::push_off`]); on stairs, the former step.
     #[inline(always)]
     pub(super) fn soft_landing(&self) -> bool {
-        !self.cache.timing.near_stairs && self.cache.timing.level_ahead
+        self.cache.timing.level_ahead
     }
 
     /// Whether this step lands on a straight leg (see [`STRAIGHT_LEG_LANDING_SHARE`]): a soft
@@ -491,7 +491,7 @@ impl Character {
             .iter()
             .all(|&side| self.state.feet[side.index()].support == SupportBody::Ground);
         let sloping = on_ground && !feet.iter().all(|&side| self.on_a_level_step(side));
-        let u = if sloping && !self.cache.timing.near_stairs {
+        let u = if sloping {
             u.min(MAX_PUSH_OFF_ACCELERATION_MPS2 * self.params.mass_kg * ctx.dt_s)
         } else {
             u

@@ -428,7 +428,7 @@ impl Character {
         let on_a_plank = sides[..n]
             .iter()
             .any(|&side| self.state.feet[side.index()].support != SupportBody::Ground);
-        if self.cache.timing.near_stairs || on_a_plank {
+        if on_a_plank {
             // The urgent speed error (a pendulum prediction) only once the cheaper tests
             // pass.
             let steady = Gait::is_moving(v_cmd.speed)
