@@ -129,12 +129,16 @@ impl Character {
         // Down a staircase faster than the (governed) command: the stance feet brake the
         // body, the trunk holding the ground force behind the CoM, so the drop of each
         // riser is taken out over the stance rather than turned into speed.
-        if self.cache.timing.near_stairs && Gait::is_moving(v_cmd.speed) {
-            let c = xz(v_cmd.dir);
-            let over_mps = v.dot(c) - v_cmd.speed;
+        if self.cache.timing.near_stairs {
+            // Under a stop, the whole speed is over the command.
+            let (c, speed_mps) = if Gait::is_moving(v_cmd.speed) {
+                (xz(v_cmd.dir), v_cmd.speed)
+            } else {
+                (v.normalize_or_zero(), 0.0)
+            };
+            let over_mps = v.dot(c) - speed_mps;
             if over_mps > 0.0 {
-                let brake_mps2 =
-                    (STAIRS_BRAKE_GAIN_PER_S * over_mps).min(STAIRS_BRAKE_MAX_MPS2);
+                let brake_mps2 = (STAIRS_BRAKE_GAIN_PER_S * over_mps).min(STAIRS_BRAKE_MAX_MPS2);
                 let b = c * (-brake_mps2 * ctx.dt_s);
                 dv += b;
                 impulse += DVec3::new(b.x, 0.0, b.y) * m;
@@ -218,11 +222,11 @@ const ANKLE_SPEED_GAIN_PER_S: f64 = 1.5;
 
 /// Deceleration per m/s of speed over the command of the stance feet's brake on and near
 /// stairs, 1/s.
-const STAIRS_BRAKE_GAIN_PER_S: f64 = 6.0;
+const STAIRS_BRAKE_GAIN_PER_S: f64 = 10.0;
 
-/// The largest deceleration of the stairs' brake, m/s^2 (0.3 g: 0.03 m/s per 10 ms frame,
-/// well inside the 0.2 m/s per frame limit).
-const STAIRS_BRAKE_MAX_MPS2: f64 = 3.0;
+/// The largest deceleration of the stairs' brake, m/s^2 (0.6 g: 0.06 m/s per 10 ms frame,
+/// well inside issue 24's 0.2 m/s per frame).
+const STAIRS_BRAKE_MAX_MPS2: f64 = 6.0;
 
 /// `yaw q^-1` for a rotation `yaw` about +Y alone (its x and z are zero, as
 /// [`quat_from_heading`] makes them) and a unit quaternion `q`: the Hamilton product with
