@@ -11,8 +11,8 @@
 //! fewer) and a stop from up to 1.3 m/s its stop rule (standing within two steps, the feet
 //! side by side); and issue 24's limits (no CoM velocity change above 0.2 m/s in one frame
 //! walking, 0.3 m/s running; no leg force above 2.5 BW walking, 4 BW running) for every run
-//! that meets them (each run's `asserted`). The runs that do not yet (walking at 1.6-2.5 m/s,
-//! stairs) print "over the issue's limits" lines (docs/reliability.md, "Transitions").
+//! that meets them (each run's `asserted`). The runs that do not yet (walking at 1.6-2.5 m/s)
+//! print "over the issue's limits" lines (docs/reliability.md, "Transitions").
 
 mod support;
 
@@ -304,8 +304,8 @@ fn stairs_up_and_down_with_rises_up_to_0_18_m() {
                 commands: vec![(0.0, path(&[(0.0, 8.0)], 0.8))],
                 duration_s: 16.0,
                 pushes: Vec::new(),
-                // The former hard landings on and near stairs (`Character::leg_load_cap`).
-                asserted: Asserted::Nothing,
+                // The soft landing with the stance brake down the flight (docs/model.md).
+                asserted: Asserted::All,
             })
             .collect()
     });
