@@ -222,7 +222,7 @@ const ANKLE_SPEED_GAIN_PER_S: f64 = 1.5;
 
 /// Deceleration per m/s of speed over the command of the stance feet's brake on and near
 /// stairs, 1/s.
-const STAIRS_BRAKE_GAIN_PER_S: f64 = 8.0;
+const STAIRS_BRAKE_GAIN_PER_S: f64 = 7.0;
 
 /// The largest deceleration of the stairs' brake, m/s^2 (0.6 g: 0.06 m/s per 10 ms frame,
 /// well inside issue 24's 0.2 m/s per frame).
