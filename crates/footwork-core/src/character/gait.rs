@@ -180,10 +180,10 @@ impl Character {
     }
 
     /// Whether this step's push-off is spread over a double support and both feet stay
-    /// down until the leading leg carries: on level ground away from stairs
-    /// ([`StepTiming::level_ahead`](super::cache::StepTiming)). On slopes, hills and planks
-    /// the legs keep the shared load cap (`Character::leg_load_cap`) and a push-off is cut
-    /// to one step's share ([`Self::push_off`]); on stairs, the former step.
+    /// down until the leading leg carries: on level ground, stairs' treads included
+    /// ([`StepTiming::level_ahead`](super::cache::StepTiming)). On slopes, hills, risers and
+    /// planks the legs keep their load cap (`Character::leg_load_cap`) and, on the static
+    /// ground, a push-off is cut to one step's share ([`Self::push_off`]).
     #[inline(always)]
     pub(super) fn soft_landing(&self) -> bool {
         self.cache.timing.level_ahead
@@ -470,7 +470,7 @@ impl Character {
 
     /// Push-off along the trailing leg just before the leading leg takes the load (Kuo
     /// 2002): sized by [`Self::push_off_size`] and delivered at once; where the step is not
-    /// level (both feet on the static ground, off the stairs), at most what
+    /// level (both feet on the static ground), at most what
     /// [`MAX_PUSH_OFF_ACCELERATION_MPS2`] gives in one step. Returns it, N s.
     pub(super) fn push_off(
         &mut self,
@@ -482,10 +482,10 @@ impl Character {
         out: &mut StepOutput,
     ) -> f64 {
         let u = self.push_off_size(trailing, leading, v_cmd, ctx);
-        // A step up or down a slope or a hill has no double support to spread the push-off
-        // over (the terrain sets the pace there): what one step may give, the rest dropped.
-        // On and near stairs, and with a foot on a plank, the whole push-off (the stairs'
-        // climb and the bridge's sideways recoveries need it).
+        // A step up or down a slope, a hill or a riser has no double support to spread the
+        // push-off over (the terrain sets the pace there): what one step may give, the rest
+        // dropped. With a foot on a plank, the whole push-off (the bridge's sideways
+        // recoveries need it).
         let feet = [trailing, leading];
         let on_ground = feet
             .iter()

@@ -375,16 +375,15 @@ impl Character {
     /// - running: each leg at most [`RUNNING_LEG_FORCE_BODY_WEIGHTS`];
     /// - standing quietly (no command, both feet down, the body slower than
     ///   [`Gait::STANDING_SPEED_MPS`]): each leg alone up to the parameter, the paper's legs;
-    /// - on and near stairs ([`StepTiming::near_stairs`](super::cache::StepTiming), whose
-    ///   pace of one tread per swing the hard landings' losses hold) and with a stance foot
-    ///   on a plank (a moving support: the bridge's fall tests keep their recoveries): the
-    ///   former landing, the shared cap below only in steady walking (the body within the
-    ///   urgent speed error of the command) on a level step, each leg up to the parameter
-    ///   otherwise;
+    /// - with a stance foot on a plank (a moving support: the bridge's fall tests keep their
+    ///   recoveries): the former landing, the shared cap below only in steady walking (the
+    ///   body within the urgent speed error of the command) on a level step, each leg up to
+    ///   the parameter otherwise;
     /// - for `BRACE_S` (loads.rs) after a shove (`CharacterState::brace_left_s`): each
     ///   leg up to the parameter, hard recovery steps;
     /// - otherwise, on any static ground (level, slopes, hills), one rule whatever the
-    ///   command does (starts, stops, turns, speed changes, recovery from small pushes): both
+    ///   command does (starts, stops, turns, speed changes, recovery from small pushes; on
+    ///   stairs with the stance feet's descent brake, `Character::stance_controls_on`): both
     ///   legs together at most
     ///   [`walking_load_body_weights`] of the commanded speed, less the push-off `push_off`
     ///   (same unit) the trailing leg delivered this step. Above it the knees yield (the legs

@@ -123,12 +123,11 @@ impl Character {
         // touchdown), so there the force follows the load the stance plans (`load_share`, of the
         // controller's `StanceTargets`).
         let force = (contact - p) * (m * omega_sq * load_share);
-        let impulse = DVec3::new(force.x, 0.0, force.y) * ctx.dt_s;
+        let mut impulse = DVec3::new(force.x, 0.0, force.y) * ctx.dt_s;
         let mut dv = (contact - p) * (omega_sq * load_share * ctx.dt_s);
-        let mut impulse = impulse;
-        // Down a staircase faster than the (governed) command: the stance feet brake the
-        // body, the trunk holding the ground force behind the CoM, so the drop of each
-        // riser is taken out over the stance rather than turned into speed.
+        // On and near stairs faster than the (governed) command: the stance feet brake the
+        // body, so each riser's drop is taken out over the stance rather than turned into
+        // speed down the flight (and a climb keeps to its pace).
         if self.cache.timing.near_stairs {
             // Under a stop, the whole speed is over the command.
             let (c, speed_mps) = if Gait::is_moving(v_cmd.speed) {
