@@ -127,8 +127,9 @@ impl Character {
         let mut dv = (contact - p) * (omega_sq * load_share * ctx.dt_s);
         // On and near stairs faster than the (governed) command: the stance feet brake the
         // body, so each riser's drop is taken out over the stance rather than turned into
-        // speed down the flight (and a climb keeps to its pace).
-        if self.cache.timing.near_stairs {
+        // speed down the flight (and a climb keeps to its pace). Not while braced after a
+        // shove, whose hard recovery steps take their own losses.
+        if self.cache.timing.near_stairs && self.state.brace_left_s <= 0.0 {
             // Under a stop, the whole speed is over the command.
             let (c, speed_mps) = if Gait::is_moving(v_cmd.speed) {
                 (xz(v_cmd.dir), v_cmd.speed)
