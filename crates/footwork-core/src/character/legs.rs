@@ -376,19 +376,18 @@ impl Character {
     /// - running: each leg at most [`RUNNING_LEG_FORCE_BODY_WEIGHTS`];
     /// - standing quietly (no command, both feet down, the body slower than
     ///   [`Gait::STANDING_SPEED_MPS`]): each leg alone up to the parameter, the paper's legs;
-    /// - on and near stairs ([`StepTiming::near_stairs`](super::cache::StepTiming), whose
-    ///   pace of one tread per swing the hard landings' losses hold) and with a stance foot
-    ///   on a plank (a moving support: the bridge's fall tests keep their recoveries): the
-    ///   former landing, the shared cap below only in steady walking (the body within the
-    ///   urgent speed error of the command) on a level step, each leg up to the parameter
-    ///   otherwise;
+    /// - with a stance foot on a plank (a moving support: the bridge's fall tests keep their
+    ///   recoveries): the former landing, the shared cap below only in steady walking (the
+    ///   body within the urgent speed error of the command) on a level step, each leg up to
+    ///   the parameter otherwise;
     /// - for `BRACE_S` (loads.rs) after a shove (`CharacterState::brace_left_s`): each
     ///   leg up to the parameter, hard recovery steps;
-    /// - off a level step, a body faster than the command by more than the urgent speed
-    ///   error (running away downhill): each leg up to the parameter, whose hard landings
-    ///   brake it;
+    /// - off a level step away from stairs, a body faster than the command by more than the
+    ///   urgent speed error (running away downhill): each leg up to the parameter, whose hard
+    ///   landings brake it (near stairs the stance feet's descent brake does);
     /// - otherwise, on any static ground (level, slopes, hills), one rule whatever the
-    ///   command does (starts, stops, turns, speed changes, recovery from small pushes): both
+    ///   command does (starts, stops, turns, speed changes, recovery from small pushes; on
+    ///   stairs with the stance feet's descent brake, `Character::stance_controls_on`): both
     ///   legs together at most
     ///   [`walking_load_body_weights`] of the commanded speed, less the push-off `push_off`
     ///   (same unit) the trailing leg delivered this step. Above it the knees yield (the legs
@@ -433,7 +432,7 @@ impl Character {
         let on_a_plank = sides[..n]
             .iter()
             .any(|&side| self.state.feet[side.index()].support != SupportBody::Ground);
-        if self.cache.timing.near_stairs || on_a_plank {
+        if on_a_plank {
             // The urgent speed error (a pendulum prediction) only once the cheaper tests
             // pass.
             let steady = Gait::is_moving(v_cmd.speed)
@@ -449,9 +448,11 @@ impl Character {
             return each_leg(cap);
         }
         // Off a level step, a body running away past the command by more than the urgent
-        // speed error lands hard again: the hard landings' losses brake it.
+        // speed error lands hard again: the hard landings' losses brake it. (On and near
+        // stairs the stance feet's descent brake does that.)
         if Gait::is_moving(v_cmd.speed)
             && body_speed_sq > v_cmd.speed * v_cmd.speed
+            && !self.cache.timing.near_stairs
             && !sides[..n].iter().all(|&side| self.on_a_level_step(side))
         {
             let over = body_speed_sq.sqrt() - v_cmd.speed;

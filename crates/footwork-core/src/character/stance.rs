@@ -124,8 +124,27 @@ impl Character {
         // touchdown), so there the force follows the load the stance plans (`load_share`, of the
         // controller's `StanceTargets`).
         let force = (contact - p) * (m * omega_sq * load_share);
-        let impulse = DVec3::new(force.x, 0.0, force.y) * ctx.dt_s;
-        let dv = (contact - p) * (omega_sq * load_share * ctx.dt_s);
+        let mut impulse = DVec3::new(force.x, 0.0, force.y) * ctx.dt_s;
+        let mut dv = (contact - p) * (omega_sq * load_share * ctx.dt_s);
+        // On and near stairs faster than the (governed) command: the stance feet brake the
+        // body, so each riser's drop is taken out over the stance rather than turned into
+        // speed down the flight (and a climb keeps to its pace). Not while braced after a
+        // shove, whose hard recovery steps take their own losses.
+        if self.cache.timing.near_stairs && self.state.brace_left_s <= 0.0 {
+            // Under a stop, the whole speed is over the command.
+            let (c, speed_mps) = if Gait::is_moving(v_cmd.speed) {
+                (xz(v_cmd.dir), v_cmd.speed)
+            } else {
+                (v.normalize_or_zero(), 0.0)
+            };
+            let over_mps = v.dot(c) - speed_mps;
+            if over_mps > 0.0 {
+                let brake_mps2 = (STAIRS_BRAKE_GAIN_PER_S * over_mps).min(STAIRS_BRAKE_MAX_MPS2);
+                let b = c * (-brake_mps2 * ctx.dt_s);
+                dv += b;
+                impulse += DVec3::new(b.x, 0.0, b.y) * m;
+            }
+        }
         self.apply_control_velocity_change(DVec3::new(dv.x, 0.0, dv.y));
         for i in 0..n {
             ankle[sides[i].index()] = impulse * share;
@@ -203,6 +222,14 @@ const STANDING_CAPTURE_GAIN_PER_S: f64 = 4.0;
 
 /// Gain of the ankle's speed control while walking, 1/s.
 const ANKLE_SPEED_GAIN_PER_S: f64 = 1.5;
+
+/// Deceleration per m/s of speed over the command of the stance feet's brake on and near
+/// stairs, 1/s.
+const STAIRS_BRAKE_GAIN_PER_S: f64 = 7.0;
+
+/// The largest deceleration of the stairs' brake, m/s^2 (0.6 g: 0.06 m/s per 10 ms frame,
+/// well inside issue 24's 0.2 m/s per frame).
+const STAIRS_BRAKE_MAX_MPS2: f64 = 6.0;
 
 /// `yaw q^-1` for a rotation `yaw` about +Y alone (its x and z are zero, as
 /// [`quat_from_heading`] makes them) and a unit quaternion `q`: the Hamilton product with
