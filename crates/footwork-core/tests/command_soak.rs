@@ -22,10 +22,10 @@ use support::transitions::{hills, slope, stairs, LEG_MODELS};
 
 /// Cases per leg model in `make test`.
 const DEFAULT_CASES: u64 = 200;
-/// The most of a run's stairs cases that may fall, as a share (rounded up): the rate
-/// measured today, 0-4% on the default seeds (1-3% on seeds 0-999), with a margin; issue 24
-/// asks for none.
-const STAIRS_FALL_SHARE_BOUND: f64 = 0.1;
+/// The most of a run's stairs cases that may fall, as a share (rounded up): 2 of the default
+/// 50, where none falls today with the descent brake (0-0.4% on seeds 0-999, 0.4-0.8% on
+/// seeds 1000-1999); issue 24 asks for none.
+const STAIRS_FALL_SHARE_BOUND: f64 = 0.04;
 /// Length of a case, s.
 const DURATION_S: f64 = 20.0;
 /// The fastest commanded speed, m/s.
