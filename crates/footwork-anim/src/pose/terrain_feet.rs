@@ -137,16 +137,26 @@ fn riser_distance_m(terrain: &Terrain, contact: DVec3, dir: DVec3, reach_m: f64)
     };
     let step = reach_m / f64::from(RISER_SAMPLES);
     let k = (1..=RISER_SAMPLES).find(|&k| is_riser(step * f64::from(k)))?;
-    let (mut lo, mut hi) = (step * f64::from(k - 1), step * f64::from(k));
-    for _ in 0..RISER_BISECTIONS {
+    let (lo, _) = bisect(
+        (step * f64::from(k - 1), step * f64::from(k)),
+        RISER_BISECTIONS,
+        is_riser,
+    );
+    Some(lo)
+}
+
+/// Halves the bracket `(lo, hi)` `steps` times, keeping in it the point where `past` turns
+/// true (`past(lo)` false, `past(hi)` true); the bracket at the end.
+fn bisect((mut lo, mut hi): (f64, f64), steps: u32, past: impl Fn(f64) -> bool) -> (f64, f64) {
+    for _ in 0..steps {
         let mid = 0.5 * (lo + hi);
-        if is_riser(mid) {
+        if past(mid) {
             hi = mid;
         } else {
             lo = mid;
         }
     }
-    Some(lo)
+    (lo, hi)
 }
 
 /// How far under the terrain `p` is, m (negative above it).
@@ -174,15 +184,7 @@ pub(super) fn toes_onto_terrain(
     if under(MAX_TOE_BEND_RAD) {
         return Some(bent(MAX_TOE_BEND_RAD));
     }
-    let (mut lo, mut hi) = (0.0, MAX_TOE_BEND_RAD);
-    for _ in 0..TOE_BEND_BISECTIONS {
-        let mid = 0.5 * (lo + hi);
-        if under(mid) {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
+    let (_, hi) = bisect((0.0, MAX_TOE_BEND_RAD), TOE_BEND_BISECTIONS, |a| !under(a));
     Some(bent(hi))
 }
 
@@ -234,17 +236,11 @@ pub(super) fn fit_to_terrain(
         (ankle, ankle + *foot_m * turn(other_m))
     };
     let under = |angle: f64| depth_m(terrain, pitched(angle).1) > 0.0;
-    let (mut lo, mut hi) = (0.0, MAX_FIT_PITCH_RAD);
-    if !under(hi) {
-        for _ in 0..TOE_BEND_BISECTIONS {
-            let mid = 0.5 * (lo + hi);
-            if under(mid) {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-        }
-    }
+    let hi = if under(MAX_FIT_PITCH_RAD) {
+        MAX_FIT_PITCH_RAD
+    } else {
+        bisect((0.0, MAX_FIT_PITCH_RAD), TOE_BEND_BISECTIONS, |a| !under(a)).1
+    };
     Some((sign * hi, pitched(hi).0))
 }
 

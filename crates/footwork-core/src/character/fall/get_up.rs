@@ -570,18 +570,31 @@ impl Character {
     /// The clearance lift (m, at least zero) the body needs at progress `s` of stage
     /// `index` of the get-up from `from`, placed as the stage places it.
     fn lift_needed_m(&self, ctx: &StepContext, from: LyingPose, index: usize, s: f64) -> f64 {
-        let stage = sequence(from)[index];
         let (start, plan) = self.stage_at(from, index);
-        let key = blend(&start, &plan.end, smoothstep(s));
+        let (key, over_feet, shift) = self.stage_key_at(sequence(from)[index], &start, &plan, s);
+        self.place_key_shifted(ctx, &key, over_feet, shift)
+            .1
+            .max(0.0)
+    }
+
+    /// The key pose at progress `s` (0-1) of `stage`, which starts from `start` and is
+    /// planned as `plan`, with the share of the way over the feet it stands and its trunk's
+    /// shift off the surface (m, world): what [`Self::place_key_shifted`] places.
+    fn stage_key_at(
+        &self,
+        stage: GetUpStage,
+        start: &Key,
+        plan: &StagePlan,
+        s: f64,
+    ) -> (Key, f64, DVec3) {
+        let key = blend(start, &plan.end, smoothstep(s));
         let over_feet = if stage == GetUpStage::Stand {
             smoothstep(s)
         } else {
             0.0
         };
         let shift = self.state.fall.roll_shift_world * trunk_shift_share(stage, s);
-        self.place_key_shifted(ctx, &key, over_feet, shift)
-            .1
-            .max(0.0)
+        (key, over_feet, shift)
     }
 
     /// The most clearance lift (m) stage `index` of the get-up from `from` needs, over
@@ -643,13 +656,7 @@ impl Character {
         let (start, plan) = self.stage_at(from, index);
         let t = self.state.fall.time_in_state_s;
         let s = (t / plan.duration_s).min(1.0);
-        let key = blend(&start, &plan.end, smoothstep(s));
-        let over_feet = if stage == GetUpStage::Stand {
-            smoothstep(s)
-        } else {
-            0.0
-        };
-        let shift = self.state.fall.roll_shift_world * trunk_shift_share(stage, s);
+        let (key, over_feet, shift) = self.stage_key_at(stage, &start, &plan, s);
         let (mut placed, lift) = self.place_key_shifted(ctx, &key, over_feet, shift);
         // The stage's own lift schedule in place of this point's clearance lift.
         let (lift_start, lift_end) = self.stage_lift_ends_m(ctx, from, index);
