@@ -9,7 +9,7 @@
 //! [`Character::move_running_foot`].
 //!
 //! The cycle: a step of Alexander's duration `T` (`planner::steady_step_duration_s`, as
-//! walking's), a planned contact time `t_c` = [`CONTACT_SHARE_OF_STEP`] `T`, and a flight of
+//! walking's), a planned contact time `t_c` = `planned_contact_s` (people's contact time at the speed), and a flight of
 //! what is left. Compression: from the touchdown's shortening rate `v_td`, the leg length
 //! rate is `-v_td cos(pi t / t_c)`, so the landing is no one-frame collision and the force
 //! rises over the stance. Extension, from mid-stance, planned again every step: the rate
@@ -243,10 +243,13 @@ impl Character {
                 .sqrt()
                 .clamp(geo.length.min(l0), l0)
         };
-        // The hip's height at the next touchdown: the leg at rest length reaching the
-        // neutral point, half the contact ahead.
-        let ahead = v_h.length() * 0.5 * self.expected_contact_s(contact_s);
-        let touchdown_height = (l0 * l0 - ahead * ahead).max(0.0).sqrt();
+        // The hip's height at the next touchdown: the leg at rest length reaching the swing
+        // foot's foothold (as stage 8 aims it) from the hip carried on to the touchdown.
+        let touchdown_height = |left_s: f64| {
+            let hip_td = horizontal(geo.hip) + v_h * (left_s + flight_s);
+            let ahead_sq = (swing_target - hip_td).length_squared();
+            (l0 * l0 - ahead_sq).max(0.0).sqrt()
+        };
         let min_rate = MIN_LIFT_OFF_RATE_SHARE * self.model.natural_speed_mps;
         // The stance ends by its planned contact time (or soon after, when it is already
         // past it): a leg still short then extends faster, and the higher flight that
@@ -270,7 +273,7 @@ impl Character {
             // The vertical speed that lands at the touchdown height after the flight
             // (level with the lift-off: g t_f / 2); none for a stance that plans no flight.
             let rise_mps = if flight_s > 0.0 {
-                0.5 * ctx.g * flight_s + (touchdown_height - up) / flight_s
+                0.5 * ctx.g * flight_s + (touchdown_height(left_s) - up) / flight_s
             } else {
                 0.0
             };
@@ -514,8 +517,11 @@ impl Character {
     /// `T` is Alexander's (`planner::steady_step_duration_s`, as walking's), `t_c` the share
     /// [`CONTACT_SHARE_OF_STEP`] of it; the flight is the rest.
     pub(super) fn running_cycle_s(&self) -> (f64, f64) {
-        let step_s = self.cache.timing.steady_step_s;
-        (step_s, CONTACT_SHARE_OF_STEP * step_s)
+        let t = &self.cache.timing;
+        let speed_natural = t.desired_speed_mps / self.model.natural_speed_mps;
+        let contact_s =
+            planned_contact_s(speed_natural, self.model.natural_time_s, t.steady_step_s);
+        (t.steady_step_s, contact_s)
     }
 
     /// The flight the running cycle plans after this stance, s: the step less the stance's
@@ -542,9 +548,47 @@ impl Character {
     }
 }
 
-/// Contact time as a share of the running step (people at 3 m/s: about 0.6-0.7; the rest is
-/// flight).
-pub(super) const CONTACT_SHARE_OF_STEP: f64 = 0.65;
+/// The running stance's planned contact time, s: people's at the commanded speed,
+/// [`CONTACT_TIME_AT_REFERENCE_NATURAL`] natural times `sqrt(l / g)` at
+/// [`CONTACT_REFERENCE_SPEED_NATURAL`] (3 m/s for a 1 m leg), shorter in proportion to the
+/// dimensionless speed `v / sqrt(g l)` to the power [`CONTACT_TIME_SPEED_EXPONENT`], and
+/// within [`MIN_CONTACT_SHARE_OF_STEP`, `MAX_CONTACT_SHARE_OF_STEP`] of the step `step_s`
+/// (the rest of the step is flight).
+fn planned_contact_s(speed_natural: f64, natural_time_s: f64, step_s: f64) -> f64 {
+    let ratio =
+        speed_natural.max(SLOWEST_CONTACT_LAW_SPEED_NATURAL) / CONTACT_REFERENCE_SPEED_NATURAL;
+    let contact_s = CONTACT_TIME_AT_REFERENCE_NATURAL
+        * natural_time_s
+        * libm::pow(ratio, -CONTACT_TIME_SPEED_EXPONENT);
+    contact_s.clamp(
+        MIN_CONTACT_SHARE_OF_STEP * step_s,
+        MAX_CONTACT_SHARE_OF_STEP * step_s,
+    )
+}
+
+/// 3 m/s for a 1 m leg, in units of `sqrt(g l)`: where [`CONTACT_TIME_AT_REFERENCE_NATURAL`]
+/// is taken.
+const CONTACT_REFERENCE_SPEED_NATURAL: f64 = 0.958;
+
+/// The slowest speed the contact law is followed to, in units of `sqrt(g l)` (2.5 m/s for
+/// a 1 m leg, the slowest of its data): slower runs (the run-walk transition's band, down to
+/// Froude 0.42) keep its contact time, so the last stances before walking do not land
+/// farther ahead (a longer contact, extrapolated, slipped the stance foot in the hand-over).
+const SLOWEST_CONTACT_LAW_SPEED_NATURAL: f64 = 0.798;
+
+/// People's contact time at 3 m/s, 0.25-0.30 s (Novacheck 1998; Dicharry 2010), for a hip
+/// height of about 0.9-1.0 m: 0.27 s of a 1 m leg's natural time 0.319 s.
+const CONTACT_TIME_AT_REFERENCE_NATURAL: f64 = 0.846;
+
+/// How the contact time shortens with speed, `t_c ~ v^-0.7`: people's 0.29-0.32 s at
+/// 2.5 m/s, 0.27 at 3, 0.24 at 3.5 and 0.21-0.23 s at 4 m/s (Weyand et al. 2000; Morin et al.
+/// 2005; Dicharry 2010).
+const CONTACT_TIME_SPEED_EXPONENT: f64 = 0.7;
+
+/// The shortest and the longest contact planned, as shares of the step (a sprint's duty
+/// factor is about 0.25; the slowest run's about 0.4).
+const MIN_CONTACT_SHARE_OF_STEP: f64 = 0.5;
+const MAX_CONTACT_SHARE_OF_STEP: f64 = 0.8;
 
 /// The largest force a running rigid leg passes, in body weights (the virtual spring's peak
 /// is about `pi/2 T/t_c`, 2.4 at the contact share above): above it the leg yields.
