@@ -70,18 +70,18 @@ const HUMAN_TIMING: [(f64, (f64, f64), (f64, f64)); 4] = [
 /// print what they miss and assert only issue 24's limits. docs/reliability.md ("Running
 /// leg") gives the figures.
 const OVER_THE_HUMAN_RANGES: [(&str, f64, f64); 15] = [
+    ("impulse", 1.0, 2.5),
     ("spring", 1.0, 2.5),
     ("impulse", 1.0, 3.5),
+    ("spring", 1.0, 3.5),
     ("impulse", 1.0, 4.0),
     ("spring", 1.0, 4.0),
     ("impulse", 0.8, 2.5),
     ("spring", 0.8, 2.5),
     ("impulse", 0.8, 3.5),
     ("spring", 0.8, 3.5),
-    ("impulse", 0.8, 4.0),
     ("spring", 0.8, 4.0),
     ("spring", 1.2, 2.5),
-    ("impulse", 1.2, 3.5),
     ("spring", 1.2, 3.5),
     ("impulse", 1.2, 4.0),
     ("spring", 1.2, 4.0),

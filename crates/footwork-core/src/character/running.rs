@@ -509,7 +509,14 @@ impl Character {
         if run.contact_time_s <= 0.0 {
             return 0.0;
         }
-        let phase = (run.stance_time_s / run.contact_time_s).clamp(0.0, 1.0);
+        // The half sine runs over the stance as now planned: an extension cut short (the
+        // gait turned to walking, the stance ends at once) ends the load with it, or the
+        // ankle pushed a foot whose leg went slack.
+        let contact_s = run
+            .extension
+            .map_or(run.contact_time_s, |e| e.start_s + e.duration_s)
+            .max(run.stance_time_s.min(run.contact_time_s));
+        let phase = (run.stance_time_s / contact_s).clamp(0.0, 1.0);
         0.5 * PI * (step_s / run.contact_time_s) * libm::sin(PI * phase)
     }
 
