@@ -59,12 +59,32 @@ const EXCURSION_SHARE: (f64, f64) = (0.05, 0.10);
 /// (Farley & Gonzalez 1996) and 0.20-0.23 s at 4 m/s (Weyand et al. 2000; Morin et al.
 /// 2005), cadence rising about 5 steps/min per 0.5 m/s (Cavagna et al. 1988). Other legs at
 /// the same Froude number: times times `sqrt(l)`, cadence over it.
-const HUMAN_TIMING: [(f64, (f64, f64), (f64, f64)); 4] = [
-    (2.5, (0.27, 0.33), (150.0, 170.0)),
-    (3.0, (0.25, 0.30), (155.0, 175.0)),
-    (3.5, (0.22, 0.27), (160.0, 185.0)),
-    (4.0, (0.19, 0.24), (165.0, 190.0)),
+const HUMAN_TIMING: [HumanTiming; 4] = [
+    HumanTiming::new(2.5, (0.27, 0.33), (150.0, 170.0)),
+    HumanTiming::new(3.0, (0.25, 0.30), (155.0, 175.0)),
+    HumanTiming::new(3.5, (0.22, 0.27), (160.0, 185.0)),
+    HumanTiming::new(4.0, (0.19, 0.24), (165.0, 190.0)),
 ];
+
+/// People's running timing at one speed of a 1 m leg.
+struct HumanTiming {
+    /// Speed, m/s.
+    speed_1m_mps: f64,
+    /// Contact time band, s.
+    contact_s: (f64, f64),
+    /// Cadence band, steps/min.
+    cadence_per_min: (f64, f64),
+}
+
+impl HumanTiming {
+    const fn new(speed_1m_mps: f64, contact_s: (f64, f64), cadence_per_min: (f64, f64)) -> Self {
+        Self {
+            speed_1m_mps,
+            contact_s,
+            cadence_per_min,
+        }
+    }
+}
 
 /// The runs that miss a human range today, (leg model, leg m, speed of a 1 m leg m/s): they
 /// print what they miss and assert only issue 24's limits. docs/reliability.md ("Running
@@ -163,11 +183,11 @@ impl RunLeg {
     fn over_human_ranges(&self, speed_1m_mps: f64) -> Vec<String> {
         let l = self.leg_m;
         let root = l.sqrt();
-        let (_, contact_1m, cadence_1m) = HUMAN_TIMING
+        let timing = HUMAN_TIMING
             .iter()
-            .copied()
-            .find(|t| t.0 == speed_1m_mps)
+            .find(|t| t.speed_1m_mps == speed_1m_mps)
             .expect("a speed of the timing table");
+        let (contact_1m, cadence_1m) = (timing.contact_s, timing.cadence_per_min);
         let contact = (contact_1m.0 * root, contact_1m.1 * root);
         let cadence = (cadence_1m.0 / root, cadence_1m.1 / root);
         let within = |x: f64, (lo, hi): (f64, f64)| (lo..=hi).contains(&x);
@@ -317,7 +337,7 @@ fn running_stance_leg_figures() {
     let mut log = format!("{HEADER}\n");
     let mut bad = Vec::new();
     for leg_m in [1.0, 0.8, 1.2] {
-        for (speed_1m, _, _) in HUMAN_TIMING {
+        for speed_1m in HUMAN_TIMING.map(|t| t.speed_1m_mps) {
             let speed = speed_1m * f64::sqrt(leg_m);
             for (name, leg) in LEG_MODELS {
                 let r = run_leg(name, leg, leg_m, speed);
