@@ -20,7 +20,6 @@
 use super::fall::{FallKind, GetUpStage, LyingPose};
 use super::state::{CharacterState, FootContact, Gait, GaitPhase, RunCycle, Side};
 use super::{Character, StepContext, StepOutput};
-use crate::params::LegModel;
 
 /// The gait controller's stored state: which stages run the gait.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
@@ -283,11 +282,10 @@ impl Character {
     /// left them.
     pub(super) fn stance_targets(&self) -> StanceTargets {
         let running_stance = self.running();
-        let running_spring_gains = match self.params.leg_model {
-            LegModel::SpringDamper { damping_ratio, .. } if running_stance => {
-                Some(self.running_spring_gains(damping_ratio))
-            }
-            _ => None,
+        let running_spring_gains = if running_stance {
+            self.running_spring_gains()
+        } else {
+            None
         };
         StanceTargets {
             ankle_load_body_weights: if running_stance {

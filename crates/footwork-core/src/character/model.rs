@@ -2,6 +2,7 @@
 //! gravity) once, when the character is built and when its parameters are replaced, as the
 //! world's step constants are derived from the world's parameters.
 
+use super::running::MAX_RUNNING_DAMPING_RATIO;
 use crate::leg::spring_damper_gains;
 use crate::params::{CharacterParams, LegModel};
 
@@ -28,6 +29,34 @@ pub(crate) struct CharacterModel {
     /// and the rate its yielded knee straightens at (see [`SPRING_KNEE_RATE_SHARE`]);
     /// `None` for rigid legs.
     pub spring: Option<SpringLeg>,
+    /// Spring-damper legs: the constants of the running stance's spring
+    /// (`Character::running_spring_gains`); `None` for rigid legs.
+    pub running_spring: Option<RunningSpring>,
+}
+
+/// The compiled constants of a spring-damper leg's running spring: Eq 1's gains for a
+/// contact time `t_c` are `leg::spring_damper_gains` at the damping ratio `zeta` and the
+/// frequency `w = deepest_phase_rad / (t_c / 2)`, the spring that, landing, is deepest at
+/// half the contact.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct RunningSpring {
+    /// The damping ratio `zeta`: the leg's own, at most `MAX_RUNNING_DAMPING_RATIO`
+    /// (running.rs).
+    pub damping_ratio: f64,
+    /// `acos(zeta) / sqrt(1 - zeta^2)`, rad: the damped spring's phase `w t` from the
+    /// landing to its deepest compression (`pi / 2` undamped).
+    pub deepest_phase_rad: f64,
+}
+
+impl RunningSpring {
+    /// The running spring of a leg of damping ratio `damping_ratio`.
+    pub fn of(damping_ratio: f64) -> Self {
+        let zeta = damping_ratio.min(MAX_RUNNING_DAMPING_RATIO);
+        Self {
+            damping_ratio: zeta,
+            deepest_phase_rad: libm::acos(zeta) / (1.0 - zeta * zeta).sqrt(),
+        }
+    }
 }
 
 /// The compiled gains of a spring-damper leg.
@@ -78,6 +107,12 @@ impl CharacterModel {
                     let (k_s, k_d) =
                         spring_damper_gains(params.mass_kg, frequency_hz, damping_ratio);
                     Some(SpringLeg::of(k_s, k_d, 1.0 / params.mass_kg))
+                }
+                LegModel::Impulse { .. } => None,
+            },
+            running_spring: match params.leg_model {
+                LegModel::SpringDamper { damping_ratio, .. } => {
+                    Some(RunningSpring::of(damping_ratio))
                 }
                 LegModel::Impulse { .. } => None,
             },

@@ -34,7 +34,6 @@ use super::shared::{horizontal, Desired};
 use super::state::{FootContact, Gait, GaitPhase, RunCycle, RunExtension, Side};
 use super::{Character, StepContext, StepOutput};
 use crate::leg::spring_damper_gains;
-use crate::params::LegModel;
 
 impl Character {
     /// The first running stance, from a standing (or walking) double support: a foot (the trailing one while walking) lifts, and the
@@ -186,8 +185,8 @@ impl Character {
             let start_s = run.extension.map_or(run.stance_time_s, |e| e.start_s);
             let e = self.plan_running_extension(ctx, stance, start_s);
             self.state.run.extension = Some(e);
-            if let LegModel::SpringDamper { damping_ratio, .. } = self.params.leg_model {
-                let target = self.running_spring_target_length(ctx, stance, e, damping_ratio);
+            if let Some(gains) = self.running_spring_gains() {
+                let target = self.running_spring_target_length(ctx, stance, e, gains);
                 self.state.feet[stance.index()].leg_target_length_m = target;
             }
         }
@@ -313,16 +312,21 @@ impl Character {
 
     /// The spring-damper leg's gains in a running stance, Eq 1's `leg::spring_damper_gains`:
     /// stiffness `k_s = m w^2` (N/m) and damping `k_d = 2 zeta m w` (N s/m) at the leg's own
-    /// damping ratio `zeta` (the same `zeta` in both), with `w` the
-    /// frequency at which that damped spring, landing, reaches its deepest compression at
-    /// half the planned contact time: `w = acos(zeta) / (sqrt(1 - zeta^2) t_c / 2)` (`pi /
-    /// t_c` undamped; `zeta` taken at most [`MAX_RUNNING_DAMPING_RATIO`] here).
-    pub(super) fn running_spring_gains(&self, damping_ratio: f64) -> (f64, f64) {
-        let zeta = damping_ratio.min(MAX_RUNNING_DAMPING_RATIO);
+    /// damping ratio `zeta` (the same `zeta` in both; at most [`MAX_RUNNING_DAMPING_RATIO`]),
+    /// with `w` the frequency at which that damped spring, landing, reaches its deepest
+    /// compression at half the planned contact time: `w = acos(zeta) / (sqrt(1 - zeta^2)
+    /// t_c / 2)` (`pi / t_c` undamped; the constants compiled in
+    /// `CharacterModel::running_spring`). `None` for rigid legs.
+    pub(super) fn running_spring_gains(&self) -> Option<(f64, f64)> {
+        let spring = self.model.running_spring?;
         let half_contact_s = 0.5 * self.state.run.contact_time_s;
-        let omega = libm::acos(zeta) / ((1.0 - zeta * zeta).sqrt() * half_contact_s);
+        let omega = spring.deepest_phase_rad / half_contact_s;
         let frequency_hz = omega / (2.0 * PI);
-        spring_damper_gains(self.params.mass_kg, frequency_hz, zeta)
+        Some(spring_damper_gains(
+            self.params.mass_kg,
+            frequency_hz,
+            spring.damping_ratio,
+        ))
     }
 
     /// The spring-damper leg's target length (m) in the extension: the length whose spring
@@ -337,11 +341,10 @@ impl Character {
         ctx: &StepContext,
         stance: Side,
         e: RunExtension,
-        damping_ratio: f64,
+        (k_s, k_d): (f64, f64),
     ) -> f64 {
         let l0 = self.params.leg_rest_length_m;
         let m = self.params.mass_kg;
-        let (k_s, k_d) = self.running_spring_gains(damping_ratio);
         let geo = self.leg_geometry(stance);
         let v_hip = self.state.body.velocity_at(geo.hip);
         let rate = v_hip.dot(geo.n);
@@ -628,7 +631,7 @@ const MIN_FLIGHT_SHARE_OF_STEP: f64 = 0.2;
 const MAX_FLIGHT_SHARE_OF_STEP: f64 = 0.4;
 
 /// The damping ratio above which the running spring's frequency is no longer raised for it.
-const MAX_RUNNING_DAMPING_RATIO: f64 = 0.9;
+pub(super) const MAX_RUNNING_DAMPING_RATIO: f64 = 0.9;
 
 /// The longest target of a running spring leg's push-off, as a share of its rest length.
 const MAX_SPRING_TARGET_SHARE: f64 = 1.3;
