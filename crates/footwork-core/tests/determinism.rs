@@ -176,4 +176,4 @@ const GOLDEN_WALK: u64 = 0xdf08_5448_7af6_7bb3;
 const GOLDEN_BRIDGE: u64 = 0xd1b5_7a4d_6a34_2eae;
 const GOLDEN_CROWD: u64 = 0xdcdd_e02d_16fd_48fb;
 const GOLDEN_RUN_IMPULSE: u64 = 0x2a0a_c827_c117_3f06;
-const GOLDEN_RUN_SPRING: u64 = 0x96c6_2fa1_5b7b_6337;
+const GOLDEN_RUN_SPRING: u64 = 0x9a90_d64f_9f92_e9e8;

@@ -4,7 +4,8 @@
 //! Printed per run (`cargo test --release -p footwork-core --test running_leg --
 //! --nocapture`): the stance leg at touchdown and at its shortest (shares of the rest
 //! length), the CoM's vertical excursion, the contact and flight times, the duty factor, the
-//! cadence, the peak leg force and the largest CoM velocity change in one 10 ms frame.
+//! cadence, the peak leg force, the leg's stiffness as people's is measured and the largest
+//! CoM velocity change in one 10 ms frame.
 //!
 //! The core's leg runs from the hip point (at the CoM's height, 0.1 m to the side) to a point
 //! foot that stays where it landed, so its compression is that of the spring-mass model's
@@ -15,7 +16,8 @@
 //! Every row asserts issue 24's running limits: no fall, at most 4 body weights and 0.3 m/s
 //! in a frame. Every row but those of [`OVER_THE_HUMAN_RANGES`] also asserts the human ranges
 //! (each constant below gives its sources): the stance leg at its shortest within
-//! [`SHORTEST_LEG_SHARE`] and at touchdown at least [`TOUCHDOWN_LEG_SHARE`], the CoM's
+//! [`SHORTEST_LEG_SHARE`] and at touchdown at least [`TOUCHDOWN_LEG_SHARE`], the leg's
+//! stiffness within [`LEG_STIFFNESS_DIMENSIONLESS`], the CoM's
 //! excursion over the whole window within [`EXCURSION_SHARE`] of the leg, and the contact
 //! time and cadence within [`HUMAN_TIMING`]'s band at the speed. The rows of
 //! [`OVER_THE_HUMAN_RANGES`] print "over the issue's limits" with what they miss.
@@ -40,6 +42,11 @@ const WINDOW_S: f64 = 6.0;
 /// plus the geometric `L - sqrt(L^2 - (v t_c / 2)^2)`, 0.08-0.09 L at 3 m/s and 0.27 s) the
 /// same: 0.84-0.87 L. The band is 0.80-0.92 of the rest length.
 const SHORTEST_LEG_SHARE: (f64, f64) = (0.80, 0.92);
+
+/// The leg's stiffness `k L / (m g)` (peak force over the compression): people's 7-20 kN/m
+/// at 70 kg and L 0.9-1.0 m (Farley & Gonzalez 1996: 7.0-16.3 kN/m over stride frequencies
+/// at 2.5 m/s; Morin et al. 2005: 9-11 kN/m at 3.3-4 m/s), 9-29; McMahon & Cheng 1990 take 15.
+const LEG_STIFFNESS_DIMENSIONLESS: (f64, f64) = (9.0, 29.0);
 
 /// The least leg length at touchdown, share of the rest length: the spring-mass leg lands
 /// at its rest length (people's leg lands nearly straight, the knee at 10-20 degrees;
@@ -89,20 +96,16 @@ impl HumanTiming {
 /// The runs that miss a human range today, (leg model, leg m, speed of a 1 m leg m/s): they
 /// print what they miss and assert only issue 24's limits. docs/reliability.md ("Running
 /// leg") gives the figures.
-const OVER_THE_HUMAN_RANGES: [(&str, f64, f64); 15] = [
+const OVER_THE_HUMAN_RANGES: [(&str, f64, f64); 11] = [
     ("impulse", 1.0, 2.5),
     ("spring", 1.0, 2.5),
     ("impulse", 1.0, 3.5),
-    ("spring", 1.0, 3.5),
     ("impulse", 1.0, 4.0),
     ("spring", 1.0, 4.0),
     ("impulse", 0.8, 2.5),
     ("spring", 0.8, 2.5),
     ("impulse", 0.8, 3.5),
-    ("spring", 0.8, 3.5),
-    ("spring", 0.8, 4.0),
     ("spring", 1.2, 2.5),
-    ("spring", 1.2, 3.5),
     ("impulse", 1.2, 4.0),
     ("spring", 1.2, 4.0),
 ];
@@ -137,6 +140,13 @@ struct RunLeg {
 }
 
 impl RunLeg {
+    /// The leg's stiffness as people's is measured (Farley & Gonzalez 1996: the peak force
+    /// over the leg's compression at mid-stance), dimensionless, `k L / (m g)`: the peak
+    /// force in body weights over the mean stance's compression, a share of the leg.
+    fn dimensionless_leg_stiffness(&self) -> f64 {
+        self.force_bw / (1.0 - self.shortest_mean)
+    }
+
     /// Contact time over the stride (two steps): the duty factor.
     fn duty_factor(&self) -> f64 {
         self.contact_s * self.cadence_per_min / 120.0
@@ -144,7 +154,7 @@ impl RunLeg {
 
     fn row(&self) -> String {
         format!(
-            "| {} | {:.2} | {} | {:.3} / {:.3} | {:.3} / {:.3} | {:.3} / {:.3} | {:.3} | {:.3} | {:.2} | {:.0} | {:.2} | {:.3} |",
+            "| {} | {:.2} | {} | {:.3} / {:.3} | {:.3} / {:.3} | {:.3} / {:.3} | {:.3} | {:.3} | {:.2} | {:.0} | {:.2} | {:.1} | {:.3} |",
             self.leg_m,
             self.speed_mps,
             self.model,
@@ -159,6 +169,7 @@ impl RunLeg {
             self.duty_factor(),
             self.cadence_per_min,
             self.force_bw,
+            self.dimensionless_leg_stiffness(),
             self.dv_mps,
         )
     }
@@ -211,6 +222,13 @@ impl RunLeg {
                 format!("excursion {:.3} m", self.excursion_m),
             );
             check(
+                within(
+                    self.dimensionless_leg_stiffness(),
+                    LEG_STIFFNESS_DIMENSIONLESS,
+                ),
+                format!("leg stiffness {:.1}", self.dimensionless_leg_stiffness()),
+            );
+            check(
                 within(self.contact_s, contact),
                 format!("contact {:.3} s", self.contact_s),
             );
@@ -225,7 +243,7 @@ impl RunLeg {
 
 const HEADER: &str = "| leg (m) | speed (m/s) | leg model | leg at touchdown, least / mean | \
 shortest leg, least / mean | CoM excursion, window / mean step (m) | contact (s) | flight (s) | duty factor | \
-cadence (steps/min) | peak force (BW) | largest dv in a frame (m/s) |";
+cadence (steps/min) | peak force (BW) | leg stiffness k L / (m g) | largest dv in a frame (m/s) |";
 
 fn run_leg(model: &'static str, leg_model: LegModel, leg_m: f64, speed_mps: f64) -> RunLeg {
     let base = CharacterParams::for_leg_length(leg_m);

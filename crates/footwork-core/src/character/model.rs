@@ -2,7 +2,7 @@
 //! gravity) once, when the character is built and when its parameters are replaced, as the
 //! world's step constants are derived from the world's parameters.
 
-use super::running::MAX_RUNNING_DAMPING_RATIO;
+use super::running::{MAX_RUNNING_DAMPING_RATIO, RUNNING_SPRING_STIFFNESS};
 use crate::leg::spring_damper_gains;
 use crate::params::{CharacterParams, LegModel};
 
@@ -34,31 +34,6 @@ pub(crate) struct CharacterModel {
     pub running_spring: Option<RunningSpring>,
 }
 
-/// The compiled constants of a spring-damper leg's running spring: Eq 1's gains for a
-/// contact time `t_c` are `leg::spring_damper_gains` at the damping ratio `zeta` and the
-/// frequency `w = deepest_phase_rad / (t_c / 2)`, the spring that, landing, is deepest at
-/// half the contact.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct RunningSpring {
-    /// The damping ratio `zeta`: the leg's own, at most `MAX_RUNNING_DAMPING_RATIO`
-    /// (running.rs).
-    pub damping_ratio: f64,
-    /// `acos(zeta) / sqrt(1 - zeta^2)`, rad: the damped spring's phase `w t` from the
-    /// landing to its deepest compression (`pi / 2` undamped).
-    pub deepest_phase_rad: f64,
-}
-
-impl RunningSpring {
-    /// The running spring of a leg of damping ratio `damping_ratio`.
-    pub fn of(damping_ratio: f64) -> Self {
-        let zeta = damping_ratio.min(MAX_RUNNING_DAMPING_RATIO);
-        Self {
-            damping_ratio: zeta,
-            deepest_phase_rad: libm::acos(zeta) / (1.0 - zeta * zeta).sqrt(),
-        }
-    }
-}
-
 /// The compiled gains of a spring-damper leg.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct SpringLeg {
@@ -80,6 +55,30 @@ impl SpringLeg {
             k_d,
             knee_rate_per_s: (k_s * inv_mass).sqrt() * SPRING_KNEE_RATE_SHARE,
         }
+    }
+}
+
+/// The compiled running spring of a spring-damper leg: Eq 1's gains in a running stance,
+/// `leg::spring_damper_gains` at the leg's own damping ratio (at most
+/// `MAX_RUNNING_DAMPING_RATIO`, running.rs) and the frequency `w = sqrt(K g / l)` of the
+/// dimensionless stiffness `K = k_s l / (m g)` of `RUNNING_SPRING_STIFFNESS` (running.rs): a
+/// stiffness that, as people's leg stiffness, stays the same at every running speed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct RunningSpring {
+    /// Stiffness `k_s`, N/m.
+    pub k_s: f64,
+    /// Damping `k_d`, N s/m.
+    pub k_d: f64,
+}
+
+impl RunningSpring {
+    /// The running spring of a leg of damping ratio `damping_ratio` and rest length
+    /// `leg_m` (m) carrying `mass_kg` (kg) under gravity `g` (m/s^2).
+    pub fn of(damping_ratio: f64, leg_m: f64, mass_kg: f64, g: f64) -> Self {
+        let zeta = damping_ratio.min(MAX_RUNNING_DAMPING_RATIO);
+        let omega = (RUNNING_SPRING_STIFFNESS * g / leg_m).sqrt();
+        let (k_s, k_d) = spring_damper_gains(mass_kg, omega / (2.0 * core::f64::consts::PI), zeta);
+        Self { k_s, k_d }
     }
 }
 
@@ -112,7 +111,7 @@ impl CharacterModel {
             },
             running_spring: match params.leg_model {
                 LegModel::SpringDamper { damping_ratio, .. } => {
-                    Some(RunningSpring::of(damping_ratio))
+                    Some(RunningSpring::of(damping_ratio, l, params.mass_kg, g))
                 }
                 LegModel::Impulse { .. } => None,
             },

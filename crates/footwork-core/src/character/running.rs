@@ -19,9 +19,9 @@
 //! prediction is exact at lift-off); it ends by `t_c`, so a stance that sank extends faster
 //! and the higher flight restores the running height. The impulse leg follows that rate
 //! exactly (Eq 2 with the rate as its target, in place of Eq 5's bias and restitution); the
-//! spring-damper leg (Eq 1) compresses on the spring that, at its own damping ratio, is
-//! deepest at `t_c / 2`, and in the extension its target length is set to give the force
-//! of the same ramp (the push-off). The last stance of a run (the gait no longer running)
+//! spring-damper leg (Eq 1) compresses on a spring of one dimensionless stiffness at every
+//! speed ([`RUNNING_SPRING_STIFFNESS`], as people's leg), and in the extension its target
+//! length is set to give the force of the same ramp (the push-off). The last stance of a run (the gait no longer running)
 //! plans no flight and ends low enough for the swing foot to reach its foothold: the walking
 //! stages then land it at once.
 
@@ -33,7 +33,6 @@ use super::controller::Transition;
 use super::shared::{horizontal, Desired};
 use super::state::{FootContact, Gait, GaitPhase, RunCycle, RunExtension, Side};
 use super::{Character, StepContext, StepOutput};
-use crate::leg::spring_damper_gains;
 
 impl Character {
     /// The first running stance, from a standing (or walking) double support: a foot (the trailing one while walking) lifts, and the
@@ -310,23 +309,13 @@ impl Character {
         rate.min((self.toe_reach_m() - length) / ctx.dt_s)
     }
 
-    /// The spring-damper leg's gains in a running stance, Eq 1's `leg::spring_damper_gains`:
-    /// stiffness `k_s = m w^2` (N/m) and damping `k_d = 2 zeta m w` (N s/m) at the leg's own
-    /// damping ratio `zeta` (the same `zeta` in both; at most [`MAX_RUNNING_DAMPING_RATIO`]),
-    /// with `w` the frequency at which that damped spring, landing, reaches its deepest
-    /// compression at half the planned contact time: `w = acos(zeta) / (sqrt(1 - zeta^2)
-    /// t_c / 2)` (`pi / t_c` undamped; the constants compiled in
-    /// `CharacterModel::running_spring`). `None` for rigid legs.
+    /// The spring-damper leg's gains in a running stance, Eq 1's `leg::spring_damper_gains`
+    /// (stiffness `k_s`, N/m, and damping `k_d`, N s/m), compiled in
+    /// `CharacterModel::running_spring`: the dimensionless stiffness
+    /// [`RUNNING_SPRING_STIFFNESS`] at every speed, at the leg's own damping ratio (at most
+    /// [`MAX_RUNNING_DAMPING_RATIO`]). `None` for rigid legs.
     pub(super) fn running_spring_gains(&self) -> Option<(f64, f64)> {
-        let spring = self.model.running_spring?;
-        let half_contact_s = 0.5 * self.state.run.contact_time_s;
-        let omega = spring.deepest_phase_rad / half_contact_s;
-        let frequency_hz = omega / (2.0 * PI);
-        Some(spring_damper_gains(
-            self.params.mass_kg,
-            frequency_hz,
-            spring.damping_ratio,
-        ))
+        self.model.running_spring.map(|s| (s.k_s, s.k_d))
     }
 
     /// The spring-damper leg's target length (m) in the extension: the length whose spring
@@ -630,8 +619,19 @@ const MIN_FLIGHT_SHARE_OF_STEP: f64 = 0.2;
 /// The longest flight planned, as a share of the step (people run with at most about 40%).
 const MAX_FLIGHT_SHARE_OF_STEP: f64 = 0.4;
 
-/// The damping ratio above which the running spring's frequency is no longer raised for it.
-pub(super) const MAX_RUNNING_DAMPING_RATIO: f64 = 0.9;
+/// The running spring's largest damping ratio: a walking leg damped more still bounces when
+/// it runs.
+pub(crate) const MAX_RUNNING_DAMPING_RATIO: f64 = 0.9;
+
+/// The running spring's dimensionless stiffness `k_s l / (m g)` (Eq 1's `k_s`; 6.9 kN/m for
+/// 70 kg on a 1 m leg). People keep their leg's stiffness nearly the same at every running
+/// speed (Farley, Glasheen & McMahon 1993; McMahon & Cheng 1990) and shorten the contact by
+/// sweeping the leg through a larger angle. With the push-off's target lengthening on top
+/// the leg measures, as people's is measured (peak force over the compression), 15-22 (10-15
+/// kN/m) at 2.5-4 m/s (tests/running_leg.rs), people's 7-20 kN/m. 8-14 tried: 8 compressed
+/// to 0.83 with 10-12 cm of excursion at the slowest runs, 11 and above ran over 3.4 body
+/// weights and a 200 steps/min cadence at the fastest.
+pub(crate) const RUNNING_SPRING_STIFFNESS: f64 = 10.0;
 
 /// The longest target of a running spring leg's push-off, as a share of its rest length.
 const MAX_SPRING_TARGET_SHARE: f64 = 1.3;
