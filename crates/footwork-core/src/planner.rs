@@ -379,9 +379,24 @@ pub(crate) fn plan_foothold(
     // On stairs, the middle of a tread; a foothold pulled back caps the speed too.
     let (sx, sz) = surface.terrain.snap_foothold(target.x, target.y);
     let on_stairs = (sx, sz) != (target.x, target.y);
-    let snapped = DVec2::new(sx, sz);
+    let mut snapped = DVec2::new(sx, sz);
     if (snapped - target).dot(target - from) < -0.02 {
         limited = true;
+    }
+    // The snap moves a foothold up to half a tread on: past the longest step, the middle of
+    // the tread before it (or the landing) is taken instead, held short, rather than a
+    // tread out of reach (often a step down, which the stance knee would yield toward).
+    if (snapped - from).length_squared() > p.max_step_length_m * p.max_step_length_m {
+        if let Some((run_m, dir)) = surface.terrain.stairs_near(snapped.x, snapped.y, 0.0) {
+            let back = if (snapped - from).dot(dir) >= 0.0 {
+                snapped - dir * run_m
+            } else {
+                snapped + dir * run_m
+            };
+            let (bx, bz) = surface.terrain.snap_foothold(back.x, back.y);
+            snapped = DVec2::new(bx, bz);
+            limited = true;
+        }
     }
     target = snapped;
     let y = surface.at(target.x, target.y).height_m;
