@@ -490,6 +490,15 @@ impl Character {
         // Eq 5 bias toward the target length (rest, or shorter to yield down a step).
         let l_target = foot.leg_target_length_m;
         let mut t = leg_length_rate_target(l_target, geo.length, knee_bias_rate_per_s);
+        // A knee yielding to a target shorter than rest (down a step) speeds its shortening
+        // up by at most MAX_YIELD_ACCELERATION_MPS2 over the rate the step started with (`v`
+        // already holds this step's gravity), so the leg keeps carrying most of the weight
+        // while it bends instead of letting the body drop in free fall until the bias's rate
+        // is reached.
+        if l_target < l_rest {
+            let v_start = (v + ctx.g * ctx.dt_s * geo.n.y).min(0.0);
+            t = t.max(v_start - MAX_YIELD_ACCELERATION_MPS2 * ctx.dt_s);
+        }
         // Restitution acts on impacts only (like Box2D's restitution threshold), so a
         // resting or yielding leg is not pushed back up.
         if restitution > 0.0 && v < -RESTITUTION_THRESHOLD_MPS {
@@ -607,12 +616,20 @@ impl Character {
             None => v_hip.dot(geo.n),
         };
         let target = foot.leg_target_length_m - foot.knee_yield_m;
+        let mut load_n = spring_damper_leg_force(geo.length, target, v_rel, k_s, k_d);
+        // A knee yielding down a step (a target shorter than rest, not yet reached) lowers
+        // the body with its weight less MAX_YIELD_ACCELERATION_MPS2, as the rigid leg's
+        // bias does, rather than letting it drop until the spring is compressed again.
+        if foot.leg_target_length_m < self.params.leg_rest_length_m && geo.length > target {
+            let share = 1.0 - MAX_YIELD_ACCELERATION_MPS2 / ctx.g;
+            load_n = load_n.max(share * self.model.weight_n);
+        }
         Some(SpringLegState {
             geo,
             surface_normal: foot.surface_normal,
             slot,
             v_rel,
-            load_n: spring_damper_leg_force(geo.length, target, v_rel, k_s, k_d),
+            load_n,
         })
     }
 
@@ -705,6 +722,11 @@ impl SpringForce {
 
 /// Approach speed along the leg above which restitution applies, m/s.
 const RESTITUTION_THRESHOLD_MPS: f64 = 0.2;
+
+/// How fast a stance leg yielding down a step may speed up its shortening, m/s^2: 0.3 g,
+/// so the leg still carries 70% of the body's weight while it bends, as a person's knee
+/// lowers the body onto the lower tread rather than dropping it.
+const MAX_YIELD_ACCELERATION_MPS2: f64 = 0.3 * 9.81;
 
 /// The force above which a walking rigid leg yields, in body weights (people walk at
 /// 1.1-1.5): with gravity, the CoM's velocity then changes by at most 1.2 g dt in a step.
