@@ -259,6 +259,21 @@ fn run(case: Case) -> Result<Outcome, String> {
             max_end_tilt_rad = max_end_tilt_rad.max(up.y.clamp(-1.0, 1.0).acos());
         }
     }
+    // A body still going down as the window closes (low or tilted, its fall not yet
+    // flagged) is followed for up to a second more: a fall flagged just after the window is
+    // a fall, not one the detector missed.
+    let looks_down = |h: f64, tilt: f64| h < 0.5 || tilt > 1.0;
+    if w.state(0).expect("character 0").fall_time_s.is_none()
+        && looks_down(min_end_height_m, max_end_tilt_rad)
+    {
+        for _ in 0..(1.0 / w.dt_s()).round() as u64 {
+            w.step()
+                .map_err(|e| format!("seed {} ({case:?}): {e}", case.seed))?;
+            if w.state(0).expect("character 0").fall_time_s.is_some() {
+                break;
+            }
+        }
+    }
     let st = w.state(0).expect("character 0");
     let delivered = st.push_impulse_delivered_n_s.length();
     if (delivered - case.impulse_n_s).abs() > 1e-6 * case.impulse_n_s.max(1.0) {
@@ -419,27 +434,14 @@ fn ten_thousand_random_pushes_never_diverge_and_small_ones_are_recovered() {
         &missed[..missed.len().min(10)]
     );
 
-    // Plausibility: a push below half of what the character is known to recover from is
-    // recovered on flat ground...
-    let flat_small = {
-        let mut t = Tally::default();
-        for row in &rows[..2] {
-            t.recovered += row[0].recovered;
-            t.total += row[0].total;
-        }
-        t
-    };
-    assert!(
-        flat_small.fraction() >= 0.9,
-        "flat ground, < 20 N s: recovered only {}",
-        flat_small.cell()
-    );
-    // ...and on stairs and the bridge too, mostly.
-    for (r, row) in rows[2..SCENES.len()].iter().enumerate() {
-        assert!(
-            row[0].fraction() >= 0.8,
+    // Issue 24: a push below 20 N s (what a person shrugs off) is recovered on every terrain,
+    // standing, walking, on the stairs and the bridge.
+    for (r, row) in rows[..SCENES.len()].iter().enumerate() {
+        assert_eq!(
+            row[0].recovered,
+            row[0].total,
             "{}, < 20 N s: recovered only {}",
-            SCENES[r + 2].name(),
+            SCENES[r].name(),
             row[0].cell()
         );
     }
