@@ -2,7 +2,7 @@
 //! every 1.5-3 s, in random horizontal directions, on the courses of the built-ins walk_path,
 //! stairs, slope, terrain_path and the bridge, default character (impulse legs). Each seed
 //! draws its own pushes (`RandomPushes`). The test asserts no error and no fall on
-//! walk_path, slope and terrain_path, and prints every fall with its seed and course: `cargo test --release -p footwork-core --test small_push_soak --
+//! walk_path, stairs, slope and terrain_path, and prints every fall with its seed and course: `cargo test --release -p footwork-core --test small_push_soak --
 //! --nocapture`; `FOOTWORK_PUSH_SOAK_SEEDS=N` runs N seeds per course instead of the default
 //! (docs/reliability.md, "Small-push soak", gives the 1,000-seed figures).
 
@@ -133,8 +133,8 @@ fn random_small_pushes_on_the_built_in_courses() {
         lines.join("\n")
     );
     assert!(errors.is_empty(), "{errors:#?}");
-    // No fall on the courses without stairs or planks (none in 1,000 seeds each); stairs and
-    // the bridge still fall now and then (docs/reliability.md), printed above.
+    // No fall on the courses but the bridge (on the stairs 1 in 1,000 seeds, none of the
+    // default 40); the bridge still falls now and then (docs/reliability.md), printed above.
     for (k, name) in names.iter().enumerate() {
         if NO_FALL_COURSES.contains(name) {
             assert_eq!(falls[k], 0, "{name}: {} falls of {n}", falls[k]);
@@ -143,4 +143,4 @@ fn random_small_pushes_on_the_built_in_courses() {
 }
 
 /// The courses on which no seed falls.
-const NO_FALL_COURSES: [&str; 3] = ["walk_path", "slope", "terrain_path"];
+const NO_FALL_COURSES: [&str; 4] = ["walk_path", "stairs", "slope", "terrain_path"];
