@@ -143,6 +143,7 @@ impl Character {
             FREE_CHANGE_FROUDE
         };
         let free = libm::sqrt(free_froude * ctx.g * self.params.leg_rest_length_m);
+        let slowing_dir = self.slowing_dir(turned);
         let body_vel = horizontal(self.state.body.vel);
         let body_speed = body_vel.length();
         let speed = if target > start {
@@ -170,7 +171,7 @@ impl Character {
             // Never further below the body's speed along the heading than a step's lead:
             // a body that brakes slower than the bound is not asked to walk at a run's speed.
             let lead = libm::sqrt(MAX_SPEED_LEAD_FROUDE * ctx.g * self.params.leg_rest_length_m);
-            let along = body_vel.dot(turned.dir_or(self.heading_dir_xz()));
+            let along = body_vel.dot(slowing_dir);
             let reach =
                 (start - MAX_DECELERATION_G * ctx.g * ctx.dt_s).max((along - lead).min(start));
             if target < reach && (reach > free || body_speed > STRIDE_SPEED_SWING * free) {
@@ -194,8 +195,7 @@ impl Character {
         if speed == turned.speed {
             return (turned, integral_ceiling_mps);
         }
-        // Moving on along the heading while slowing down: the direction is the heading's.
-        let dir = turned.dir_or(self.heading_dir_xz());
+        let dir = slowing_dir;
         let desired = Desired {
             vel: dir * speed,
             speed,
@@ -307,6 +307,24 @@ impl Character {
             libm::sqrt(slope_sq)
         } else {
             f64::INFINITY
+        }
+    }
+
+    /// The direction the governed speed is asked along, world, horizontal, unit: the
+    /// command's own while it moves; while it stops (or stops for a reversal) the way the
+    /// governor last asked for, so the body slows on along its travel (walking back down a
+    /// flight the heading faces up it: slowing along the heading asked a body moving at
+    /// 1.4 m/s to go as fast the other way, and it fell), else the heading.
+    fn slowing_dir(&self, turned: Desired) -> DVec3 {
+        if turned.speed > 0.0 && turned.dir != DVec3::ZERO {
+            return turned.dir;
+        }
+        let last = self.state.desired_velocity_mps;
+        let last_sq = last.length_squared();
+        if last_sq > 0.0 {
+            last * (1.0 / libm::sqrt(last_sq))
+        } else {
+            self.heading_dir_xz()
         }
     }
 
