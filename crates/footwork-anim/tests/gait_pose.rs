@@ -89,6 +89,9 @@ struct FrameAngles {
     leg_axis: [f64; 2],
     /// Heel, ball and toe tip of each foot, world, m.
     sole: [[DVec3; 3]; 2],
+    /// The hip joint and the ankle of each leg, world, m.
+    hip: [DVec3; 2],
+    ankle: [DVec3; 2],
     /// Local rotations (world rotation relative to the parent's).
     local: Vec<M3>,
 }
@@ -191,6 +194,7 @@ fn simulate_velocity(
                     from_down_deg(elbow - shoulder),
                     [heel, ball, tip],
                     from_down_deg(ankle - hip),
+                    (hip, ankle),
                 )
             };
             let (l, rr) = (side(0), side(1));
@@ -211,6 +215,8 @@ fn simulate_velocity(
                 arm: [l.5, rr.5],
                 sole: [l.6, rr.6],
                 leg_axis: [l.7, rr.7],
+                hip: [l.8 .0, rr.8 .0],
+                ankle: [l.8 .1, rr.8 .1],
                 local,
             }
         })
@@ -269,6 +275,15 @@ struct Cycle {
     thigh_flexion_posed_leg: f64,
     thigh_extension_core_leg: f64,
     thigh_extension_posed_leg: f64,
+    /// At touchdown: the posed hip joint to the heel per rest length, and to the ankle per the
+    /// skeleton's reach (thigh and shin).
+    hs_hip_heel: f64,
+    hs_hip_ankle: f64,
+    /// The knee the leg would take, degrees, at the frame of the knee's largest flexion in the
+    /// first half of the stance, with the foot flat and its sole point on the core's contact
+    /// (the ankle straight above it along the normal): the least a rigid foot's leg bends
+    /// for the core's leg there (on a raised heel or toe the ankle is higher).
+    loading_knee_flat_foot: f64,
 }
 
 fn correlation(a: &[f64], b: &[f64]) -> f64 {
@@ -368,6 +383,25 @@ fn cycles(run: &Run) -> Vec<Cycle> {
                 from_down_deg(foot.pos_world - foot.hip_pos_world)
             };
             let (flexed, extended) = (peak(1.0), peak(-1.0));
+            let (u, l) = (
+                rec.skeleton.thigh_length_m(s),
+                rec.skeleton.shin_length_m(s),
+            );
+            let ankle_h = -rec.skeleton.sole_offset_foot_local_m(s).y;
+            let rest = rec.frames[td].leg_rest_length_m;
+            let loading_peak = (td..mid)
+                .max_by(|&a, &b| f[a].knee[s].total_cmp(&f[b].knee[s]))
+                .unwrap_or(td);
+            let flat_knee = {
+                let foot = &rec.frames[loading_peak].feet[s];
+                let ankle = foot.pos_world + foot.surface_normal * ankle_h;
+                let d = (ankle - f[loading_peak].hip[s]).length().min(u + l);
+                180.0
+                    - ((u * u + l * l - d * d) / (2.0 * u * l))
+                        .clamp(-1.0, 1.0)
+                        .acos()
+                        .to_degrees()
+            };
             out.push(Cycle {
                 thigh_flexion_core_leg: core_leg_deg(flexed),
                 thigh_flexion_posed_leg: f[flexed].leg_axis[s],
@@ -405,6 +439,9 @@ fn cycles(run: &Run) -> Vec<Cycle> {
                 leg_loading_min: (td..mid).map(core_leg).fold(f64::MAX, f64::min),
                 loading_knee_peak: range(td, mid, &|a| a.knee[s]).1,
                 knee_at_toe_off: f[lo].knee[s],
+                hs_hip_heel: (f[td].sole[s][0] - f[td].hip[s]).length() / rest,
+                hs_hip_ankle: (f[td].ankle[s] - f[td].hip[s]).length() / (u + l),
+                loading_knee_flat_foot: flat_knee,
             });
         }
     }
@@ -615,9 +652,13 @@ const WALKING_PENDING: [Pending; 4] = [
             range: (0.0, 10.0),
         },
         reason: "the pose puts the flat foot's sole under the ankle on the core's contact, so a \
-                 heel strike's heel is 0.05 leg lengths behind it and a straight core leg \
-                 reaches it with the knee bent 22 degrees (tests/knee_geometry.rs); the heel on \
-                 the contact gives 7 but moves every foot and the rig's soles (not done)",
+                 heel strike's heel is 0.05 leg lengths behind it: the hip joint is 0.014-0.019 \
+                 rest lengths nearer the heel than the core's leg is long (but on the 0.8 m leg \
+                 at 1.6 m/s, its pelvis raised for the knee's fold) and the toe-up about \
+                 the heel lifts the ankle, which ends 1.6-4.2% short of the skeleton's reach \
+                 (the `heel strike parts` rows); a core leg of 1.015 of its rest length at \
+                 touchdown lands with the knee at 7 and the foot 19 toe-up \
+                 (tests/knee_geometry.rs), the core's is 0.955-0.998",
     },
     // The loading response's knee peak 10-25 degrees (Perry & Burnfield: 15-20).
     Pending {
@@ -626,10 +667,12 @@ const WALKING_PENDING: [Pending; 4] = [
             figure: |c| c.loading_knee_peak,
             range: (10.0, 25.0),
         },
-        reason: "the core's leg is at 0.90-1.00 of rest at its shortest in the first half of the \
-                 stance (\"leg LR min\"), and the foot still on its heel there shortens the \
-                 leg's reach by about 0.02 more (tests/knee_geometry.rs: 0.96 gives 38 \
-                 degrees on the heel, 33 flat; 0.98 gives 29 and 23)",
+        reason: "the core's leg is at 0.90-0.99 of rest at its shortest in the first half of the \
+                 stance (\"leg LR min\"), a few frames after touchdown with the foot still \
+                 toe-up on its heel, which shortens the leg's reach by about 0.02 more: with \
+                 the foot flat the knee would bend 17-20 degrees there at 1 m/s and 24-52 \
+                 faster (the `stance knee bound` rows; tests/knee_geometry.rs: 0.98 gives 29 \
+                 on the heel, 23 flat)",
     },
     // Thigh 20-32 degrees in flexion (Perry & Burnfield: 25 at initial contact).
     Pending {
@@ -666,8 +709,10 @@ const RUNNING_PENDING: [Pending; 1] = [
             figure: |c| c.loading_knee_peak,
             range: (30.0, 50.0),
         },
-        reason: "the core's running stance leg compresses to 0.84-0.90 of rest (\"leg LR \
-                 min\"): the knee follows it (a stance foot is posed on its contact exactly)",
+        reason: "the core's running stance leg compresses to 0.84-0.91 of rest (\"leg LR \
+                 min\"), and a rigid foot's leg bends at least as far as a flat foot's on its \
+                 contact, 52-69 degrees there (the `stance knee bound` rows; the raised heel \
+                 adds about 10): the band needs the core's leg at 0.91 or more at its shortest",
     },
 ];
 
@@ -699,6 +744,37 @@ fn print_thigh_parts(name: &str, cycles: &[Cycle]) {
         flex - flex_posed,
         ext_posed - ext_core,
         ext - ext_posed,
+    );
+}
+
+/// Prints what makes the knee at heel strike (means over `cycles`): the core's leg (hip to
+/// contact, per rest length), the posed hip joint to the heel (per rest length: the heel 0.05
+/// leg lengths behind the contact, the pelvis where the core has the hips), the foot's toe-up,
+/// the hip joint to the ankle per the skeleton's reach (thigh and shin; the toe-up about the
+/// heel lifts the ankle and draws it back), and the knee: a row of the table in
+/// `docs/formats.md`, "The knee and the core's leg".
+fn print_heel_strike_parts(name: &str, cycles: &[Cycle]) {
+    let mean = |g: fn(&Cycle) -> f64| cycles.iter().map(g).sum::<f64>() / cycles.len() as f64;
+    println!(
+        "heel strike parts | {name} | {:.3} | {:.3} | {:.1} | {:.3} | {:.1} |",
+        mean(|c| c.leg_td),
+        mean(|c| c.hs_hip_heel),
+        mean(|c| c.pitch_at_touchdown),
+        mean(|c| c.hs_hip_ankle),
+        mean(|c| c.knee_at_strike),
+    );
+}
+
+/// Prints the stance knee's peak in the first half of the stance against the knee a flat foot
+/// would take there on the core's leg (means and ranges over `cycles`): a row of the table in
+/// `docs/formats.md`, "The knee and the core's leg".
+fn print_loading_knee_bound(name: &str, cycles: &[Cycle]) {
+    let (leg_lo, leg_hi) = span(cycles, |c| c.leg_loading_min);
+    let (lo, hi) = span(cycles, |c| c.loading_knee_peak);
+    let (flat_lo, flat_hi) = span(cycles, |c| c.loading_knee_flat_foot);
+    println!(
+        "stance knee bound | {name} | {leg_lo:.2}-{leg_hi:.2} | {lo:.0}-{hi:.0} | \
+         {flat_lo:.0}-{flat_hi:.0} |"
     );
 }
 
@@ -802,8 +878,20 @@ fn walks_and_runs_measured_on_the_bvh_keep_the_human_bands() {
                     &RUNNING_PENDING
                 };
                 print_pending(&name, (leg, speed), &c, pending, &mut bad);
+                print_loading_knee_bound(&name, &c);
+                for cycle in &c {
+                    // A rigid foot's leg bends at least as far as a flat one's on the core's
+                    // leg (the pose's foot is never below flat on its contact).
+                    if cycle.loading_knee_peak < cycle.loading_knee_flat_foot - 0.5 {
+                        bad.push(format!(
+                            "{name}: stance knee {:.1} below the flat foot's {:.1}",
+                            cycle.loading_knee_peak, cycle.loading_knee_flat_foot
+                        ));
+                    }
+                }
                 if speeds == WALKS_MPS {
                     print_thigh_parts(&name, &c);
+                    print_heel_strike_parts(&name, &c);
                     if speed * speed / (GRAVITY_MPS2 * leg) > 0.3 {
                         let (lo, hi) = span(&c, |c| c.snap_deg);
                         println!(

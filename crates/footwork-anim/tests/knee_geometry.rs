@@ -134,3 +134,66 @@ fn the_knee_follows_the_cores_leg_and_a_straight_one_stands_straight_on_a_flat_f
     }
     assert!(bad.is_empty(), "{}", bad.join("\n"));
 }
+
+/// The core's leg at a walking heel strike, share of the rest length: the rest length and
+/// longer (the core's trailing leg already reaches past its rest length onto its toe).
+const HEEL_STRIKE_LEG_SHARES: [f64; 5] = [1.0, 1.005, 1.01, 1.015, 1.02];
+
+/// The core leg at a heel strike (share of the rest length) that the pose lands with the knee
+/// within 0-10 degrees and the foot 5-20 degrees toe-up (longer, the toe rises past 20 for the
+/// leg to reach its heel: 25 at 1.02).
+const STRAIGHT_HEEL_STRIKE_LEG_SHARE: f64 = 1.015;
+
+/// Heel strikes' offsets ahead of the hip, per leg length (the core lands 0.30-0.40 ahead at
+/// 1.0-1.6 m/s).
+const HEEL_STRIKE_OFFSETS: [f64; 3] = [0.30, 0.34, 0.38];
+
+/// How long a core leg a heel strike needs for the knee's 0-10 degrees (Perry & Burnfield:
+/// about 5 at initial contact): the pose puts the flat foot's sole point on the core's
+/// contact, and the foot strikes 5-19 degrees toe-up about its heel, 0.05 leg lengths behind
+/// it, so the skeleton reaches its heel with a straight knee only if the core's leg (hip to
+/// contact) is longer than its rest length by the heel's offset along the leg and the toe-up's
+/// lift. Printed per offset and core leg; asserted: the knee straightens as the core's leg
+/// lengthens, and at [`STRAIGHT_HEEL_STRIKE_LEG_SHARE`] of the rest length (the core's
+/// touchdown leg is 0.95-1.00 walking, `tests/gait_pose.rs`'s `leg@TD`) it is within 0-10
+/// with the foot 5-20 degrees toe-up (Perry & Burnfield) at every offset, on every leg.
+#[test]
+fn a_heel_strike_needs_a_core_leg_longer_than_its_rest_length_for_a_straight_knee() {
+    let mut bad = Vec::new();
+    for leg_m in [0.8, 1.0, 1.2] {
+        let skeleton = Skeleton::humanoid(leg_m).unwrap();
+        println!("leg {leg_m} m: knee flexion at heel strike, deg (foot pitch, deg, heel up +)");
+        let mut header = format!("{:>10}", "core leg");
+        for ahead in HEEL_STRIKE_OFFSETS {
+            header += &format!(" | x = {ahead:>4.2} legs ahead");
+        }
+        println!("{header}");
+        let mut last = [f64::MAX; 3];
+        for share in HEEL_STRIKE_LEG_SHARES {
+            let mut line = format!("{share:>10.3}");
+            for (k, ahead) in HEEL_STRIKE_OFFSETS.into_iter().enumerate() {
+                let (knee, pitch) =
+                    knee_and_pitch(&skeleton, &frame(&skeleton, leg_m, ahead, share));
+                line += &format!(" | {knee:>8.1} ({pitch:>6.1})  ");
+                if knee > last[k] + 1e-9 {
+                    bad.push(format!(
+                        "leg {leg_m}, x {ahead}: knee {knee:.1} at core leg {share}, more than \
+                         at the shorter leg's {:.1}",
+                        last[k]
+                    ));
+                }
+                if share == STRAIGHT_HEEL_STRIKE_LEG_SHARE
+                    && !((0.0..=10.0).contains(&knee) && (-20.0..=-5.0).contains(&pitch))
+                {
+                    bad.push(format!(
+                        "leg {leg_m}, x {ahead}: core leg {share}, knee {knee:.1}, pitch \
+                         {pitch:.1}"
+                    ));
+                }
+                last[k] = knee;
+            }
+            println!("{line}");
+        }
+    }
+    assert!(bad.is_empty(), "{}", bad.join("\n"));
+}

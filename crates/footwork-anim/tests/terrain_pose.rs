@@ -93,8 +93,11 @@ struct Figures {
     /// The largest horizontal move per frame of a sole point within [`TOUCH_M`] of the
     /// surface in two stance frames (not slipping), m.
     skate_m: f64,
-    /// The largest turn of a joint's local rotation between two frames, degrees.
+    /// The largest turn of a joint's local rotation between two frames, degrees, the frame
+    /// it ends in and the joint.
     snap_deg: f64,
+    snap_frame: usize,
+    snap_joint: usize,
     /// Frames while down (a fall), left out.
     down_frames: usize,
 }
@@ -116,7 +119,7 @@ fn room_ahead_m(world: &World, c: DVec3, yaw_rad: f64, reach_m: f64) -> f64 {
 }
 
 /// The figures of the walk `rec` in `world`, posed on the terrain (`on_terrain`) or not.
-fn measure(world: &World, rec: &Recording, on_terrain: bool) -> Figures {
+fn measure(world: &World, rec: &Recording, on_terrain: bool) -> (Figures, String) {
     let terrain = world.terrain();
     let style = PoseStyle::default();
     let poses: Vec<Pose> = if on_terrain {
@@ -148,8 +151,11 @@ fn measure(world: &World, rec: &Recording, on_terrain: bool) -> Figures {
                 .local_rotations
                 .iter()
                 .zip(&pose.local_rotations);
-            for (a, b) in turns.skip(1) {
-                f.snap_deg = f.snap_deg.max(a.angle_between(*b).to_degrees());
+            for (j, (a, b)) in turns.enumerate().skip(1) {
+                let turn = a.angle_between(*b).to_degrees();
+                if turn > f.snap_deg {
+                    (f.snap_deg, f.snap_frame, f.snap_joint) = (turn, i, j);
+                }
             }
         }
         for s in 0..2 {
@@ -182,7 +188,49 @@ fn measure(world: &World, rec: &Recording, on_terrain: bool) -> Figures {
             }
         }
     }
-    f
+    let context = snap_context(rec, &poses, &f);
+    (f, context)
+}
+
+/// What happens in the frame of the largest joint turn of `f` (the walk `rec`, posed as
+/// `poses`): the time, the joint, and per foot its contact before and after, how far the
+/// core's contact point moved and its leg's length (per rest length) before and after, the
+/// foot's pitch (heel up positive) and its move along its toe (`LegIkReport::toe_shift_m`)
+/// before and after, and the controller's state.
+fn snap_context(rec: &Recording, poses: &[Pose], f: &Figures) -> String {
+    let i = f.snap_frame;
+    if i == 0 {
+        return "none".into();
+    }
+    let (was, now) = (&rec.frames[i - 1], &rec.frames[i]);
+    let l = now.leg_rest_length_m;
+    let feet: Vec<String> = (0..2)
+        .map(|s| {
+            let (a, b) = (&was.feet[s], &now.feet[s]);
+            let (pa, pb) = (&poses[i - 1].legs[s], &poses[i].legs[s]);
+            format!(
+                "{:?}->{:?} moved {:.0} mm, leg {:.3}->{:.3}, pitch {:.1}->{:.1}, toe shift \
+                 {:.0}->{:.0} mm",
+                a.contact,
+                b.contact,
+                (b.pos_world - a.pos_world).length() * 1e3,
+                a.leg_length_m / l,
+                b.leg_length_m / l,
+                pa.heel_rise_rad.to_degrees(),
+                pb.heel_rise_rad.to_degrees(),
+                pa.toe_shift_m * 1e3,
+                pb.toe_shift_m * 1e3,
+            )
+        })
+        .collect();
+    format!(
+        "t {:.2} s, {}: left {}; right {}; {:?}",
+        now.time_s,
+        rec.skeleton.names()[f.snap_joint],
+        feet[0],
+        feet[1],
+        now.controller.state,
+    )
 }
 
 /// How far a sole point may be under the surface, m (the brief's 3 mm; the soft IK's
@@ -210,8 +258,8 @@ fn walks_over_slopes_hills_and_stairs_keep_the_soles_on_the_surface() {
         for leg in LEGS_M {
             for speed in [None, Some(1.0), Some(1.6)] {
                 let (world, rec) = walk(name, leg, speed);
-                let f = measure(&world, &rec, true);
-                let plain = measure(&world, &rec, false);
+                let (f, snap_at) = measure(&world, &rec, true);
+                let (plain, _) = measure(&world, &rec, false);
                 let case = format!(
                     "{name} L{leg} v{}",
                     speed.map_or("scene".into(), |v| v.to_string())
@@ -233,6 +281,7 @@ fn walks_over_slopes_hills_and_stairs_keep_the_soles_on_the_surface() {
                     plain.skate_m * 1e3,
                     plain.snap_deg,
                 );
+                println!("{case}: largest joint turn at {snap_at}");
                 if f.deepest_stance_m.max(f.deepest_swing_m) > MAX_DEPTH_M {
                     bad.push(format!("{case}: a sole point under the surface"));
                 }
