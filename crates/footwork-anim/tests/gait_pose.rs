@@ -279,6 +279,9 @@ struct Cycle {
     /// skeleton's reach (thigh and shin).
     hs_hip_heel: f64,
     hs_hip_ankle: f64,
+    /// At touchdown, how far the posed hip joint is from the core's hip, mm (the pelvis
+    /// raised for the knee's fold, or dropped or listed).
+    hs_hip_offset_mm: f64,
     /// The knee the leg would take, degrees, at the frame of the knee's largest flexion in the
     /// first half of the stance, with the foot flat and its sole point on the core's contact
     /// (the ankle straight above it along the normal): the least a rigid foot's leg bends
@@ -441,6 +444,8 @@ fn cycles(run: &Run) -> Vec<Cycle> {
                 knee_at_toe_off: f[lo].knee[s],
                 hs_hip_heel: (f[td].sole[s][0] - f[td].hip[s]).length() / rest,
                 hs_hip_ankle: (f[td].ankle[s] - f[td].hip[s]).length() / (u + l),
+                hs_hip_offset_mm: (f[td].hip[s] - rec.frames[td].feet[s].hip_pos_world).length()
+                    * 1e3,
                 loading_knee_flat_foot: flat_knee,
             });
         }
@@ -748,7 +753,8 @@ fn print_thigh_parts(name: &str, cycles: &[Cycle]) {
 }
 
 /// Prints what makes the knee at heel strike (means over `cycles`): the core's leg (hip to
-/// contact, per rest length), the posed hip joint to the heel (per rest length: the heel 0.05
+/// contact, per rest length), how far the posed hip joint is from the core's hip (mm), the
+/// posed hip joint to the heel (per rest length: the heel 0.05
 /// leg lengths behind the contact, the pelvis where the core has the hips), the foot's toe-up,
 /// the hip joint to the ankle per the skeleton's reach (thigh and shin; the toe-up about the
 /// heel lifts the ankle and draws it back), and the knee: a row of the table in
@@ -756,8 +762,9 @@ fn print_thigh_parts(name: &str, cycles: &[Cycle]) {
 fn print_heel_strike_parts(name: &str, cycles: &[Cycle]) {
     let mean = |g: fn(&Cycle) -> f64| cycles.iter().map(g).sum::<f64>() / cycles.len() as f64;
     println!(
-        "heel strike parts | {name} | {:.3} | {:.3} | {:.1} | {:.3} | {:.1} |",
+        "heel strike parts | {name} | {:.3} | {:.1} | {:.3} | {:.1} | {:.3} | {:.1} |",
         mean(|c| c.leg_td),
+        mean(|c| c.hs_hip_offset_mm),
         mean(|c| c.hs_hip_heel),
         mean(|c| c.pitch_at_touchdown),
         mean(|c| c.hs_hip_ankle),

@@ -195,7 +195,7 @@ fn measure(world: &World, rec: &Recording, on_terrain: bool) -> (Figures, String
 /// What happens in the frame of the largest joint turn of `f` (the walk `rec`, posed as
 /// `poses`): the time, the joint, and per foot its contact before and after, how far the
 /// core's contact point moved and its leg's length (per rest length) before and after, the
-/// foot's pitch (heel up positive) and its move along its toe (`LegIkReport::toe_shift_m`)
+/// knee's flexion (degrees), the foot's pitch (heel up positive) and its move along its toe (`LegIkReport::toe_shift_m`)
 /// before and after, and the controller's state.
 fn snap_context(rec: &Recording, poses: &[Pose], f: &Figures) -> String {
     let i = f.snap_frame;
@@ -209,13 +209,15 @@ fn snap_context(rec: &Recording, poses: &[Pose], f: &Figures) -> String {
             let (a, b) = (&was.feet[s], &now.feet[s]);
             let (pa, pb) = (&poses[i - 1].legs[s], &poses[i].legs[s]);
             format!(
-                "{:?}->{:?} moved {:.0} mm, leg {:.3}->{:.3}, pitch {:.1}->{:.1}, toe shift \
-                 {:.0}->{:.0} mm",
+                "{:?}->{:?} moved {:.0} mm, leg {:.3}->{:.3}, knee {:.1}->{:.1}, pitch \
+                 {:.1}->{:.1}, toe shift {:.0}->{:.0} mm",
                 a.contact,
                 b.contact,
                 (b.pos_world - a.pos_world).length() * 1e3,
                 a.leg_length_m / l,
                 b.leg_length_m / l,
+                180.0 - pa.knee_interior_angle_rad.to_degrees(),
+                180.0 - pb.knee_interior_angle_rad.to_degrees(),
                 pa.heel_rise_rad.to_degrees(),
                 pb.heel_rise_rad.to_degrees(),
                 pa.toe_shift_m * 1e3,
@@ -248,9 +250,12 @@ const MAX_FLAT_TILT_DEG: f64 = 2.0;
 /// terrain: no sole point more than 3 mm under the surface in any frame before
 /// `keep_above_terrain` (but where the core's contact leaves the foot no room before a riser,
 /// counted and printed), no skate, a flat stance foot parallel to the surface. Prints the same
-/// figures posed without the terrain, and the largest joint turn per frame (not asserted:
-/// these walks start, turn along their paths and stop, where the core's own steps turn the
-/// joints by 16-57 degrees a frame without the terrain, `tests/gait_pose.rs`'s start-turn-stop).
+/// figures posed without the terrain, and the largest joint turn per frame with its frame
+/// ([`snap_context`]; not asserted: on these paths' turns and uneven ground the core's swing leg
+/// straightens faster than the history lets the swinging knee, which then catches up in the
+/// frame of touchdown, 18-41 degrees with the terrain and without it, and on the stairs the
+/// toes and the foot fit to the tread in that frame, up to 59; `docs/formats.md`, "The pose on
+/// slopes, hills and stairs").
 #[test]
 fn walks_over_slopes_hills_and_stairs_keep_the_soles_on_the_surface() {
     let mut bad = Vec::new();
