@@ -9,7 +9,9 @@
 //! heel strike on a straight core leg, 22 degrees (band 0-10): the flat foot's sole under the
 //! ankle is on the core's contact, so the heel the foot strikes with is 0.05 leg lengths
 //! behind the contact, nearer the hip; and the loading response's knee at a core leg of 0.96,
-//! 33-38 degrees (band 10-25). Print the table with
+//! 33-38 degrees (band 10-25). A second table: the knee at heel strike for core legs of 1.000
+//! to 1.020 of their rest length, asserted within 0-10 with the foot 5-20 degrees toe-up at
+//! 1.015 (the core leg a heel strike needs). Print the tables with
 //! `cargo test --release -p footwork-anim --test knee_geometry -- --nocapture`.
 
 use footwork_anim::{pose_from_frame, PoseStyle, Skeleton};
