@@ -75,18 +75,6 @@ pub(super) struct Desired {
     pub(super) dir: DVec3,
 }
 
-impl Desired {
-    /// Its direction, or `fallback` when it has none (zero speed).
-    #[inline(always)]
-    pub(super) fn dir_or(&self, fallback: DVec3) -> DVec3 {
-        if self.dir == DVec3::ZERO {
-            fallback
-        } else {
-            self.dir
-        }
-    }
-}
-
 /// Leg geometry of one foot at this instant.
 #[derive(Clone, Copy)]
 pub(super) struct LegGeometry {
