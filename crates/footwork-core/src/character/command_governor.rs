@@ -275,6 +275,10 @@ impl Character {
     /// On a staircase, how far the horizontal direction `dir` is off the stairs' line (up
     /// or down, whichever is nearer), rad; `None` off stairs.
     fn off_stairs_line_rad(&self, ctx: &StepContext, at: DVec3, dir: DVec3) -> Option<f64> {
+        // Level ground has no stairs: no heading to work out.
+        if ctx.surface.level_ground_m.is_some() {
+            return None;
+        }
         let heading = libm::atan2(dir.x, dir.z);
         self.stairs_axis(ctx, at, heading).map(|(_, off)| off.abs())
     }
