@@ -234,10 +234,16 @@ impl Character {
         // Each foot as its own straight-line code, its force and then its impulse (a loop
         // over the pair keeps the forces in memory; a foot's force reads nothing the other
         // foot's impulse changes).
-        let force = self.spring_leg_force(Side::Left, left, capped[0], k_s, k_d, cap);
-        self.kick_leg(Side::Left, force, h, supports, out, total);
-        let force = self.spring_leg_force(Side::Right, right, capped[1], k_s, k_d, cap);
-        self.kick_leg(Side::Right, force, h, supports, out, total);
+        // A foot off the ground has no force and no impulse (most sub-steps of a walk have
+        // one).
+        if left.is_some() {
+            let force = self.spring_leg_force(Side::Left, left, capped[0], k_s, k_d, cap);
+            self.kick_leg(Side::Left, force, h, supports, out, total);
+        }
+        if right.is_some() {
+            let force = self.spring_leg_force(Side::Right, right, capped[1], k_s, k_d, cap);
+            self.kick_leg(Side::Right, force, h, supports, out, total);
+        }
     }
 
     /// [`Self::kick`]'s impulse of the foot on `side`, its force `force` (nothing for a foot
