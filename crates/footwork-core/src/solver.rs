@@ -23,6 +23,7 @@ use crate::body::{BodyFrame, RigidBody};
 /// contact point (m, world), `inv_inertia` the world-frame inverse inertia tensor
 /// (1/(kg m^2)); a contact between two bodies sums the two shares. A static body gives 0. Also returns `I^-1 (r x d)` (1/(kg m), world): times `1/|d|` it is the
 /// body's angular velocity change per unit impulse along `n`. A static body gives `(0, 0)`.
+#[inline]
 pub fn inverse_effective_mass_along(
     inv_mass: f64,
     inv_inertia: &DMat3,

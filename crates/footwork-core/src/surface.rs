@@ -39,6 +39,7 @@ impl Surface<'_> {
 
     /// The surface height (m) at world (x, z): the level plane's when the surface is one,
     /// else [`Self::at`]'s.
+    #[inline]
     pub fn height(&self, x: f64, z: f64) -> f64 {
         match self.level_ground_m {
             Some(h) => h,
