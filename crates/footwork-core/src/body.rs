@@ -291,13 +291,14 @@ pub fn quat_mul_balanced(a: DQuat, b: DQuat) -> DQuat {
 }
 
 /// `R diag(d) R^T`: a body-frame diagonal tensor `d` in the world frame of rotation `r`.
-/// Symmetric, so its six distinct entries are computed once each:
-/// `M_ij = sum_k d_k R_ik R_jk`.
+/// With `u` and `w` the body's x and z axes in the world (the columns of the orthonormal
+/// `R`, so `R R^T = 1`), it is `d_y 1 + (d_x - d_y) u u^T + (d_z - d_y) w w^T`: symmetric,
+/// its six distinct entries from two axes rather than three (27 operations instead of 39).
 fn rotate_diagonal(r: &DMat3, d: DVec3) -> DMat3 {
-    let (a, b, c) = (r.x_axis, r.y_axis, r.z_axis);
-    let (da, db, dc) = (a * d.x, b * d.y, c * d.z);
-    let m = |i: usize, j: usize| da[i] * a[j] + db[i] * b[j] + dc[i] * c[j];
-    let (m00, m11, m22) = (m(0, 0), m(1, 1), m(2, 2));
+    let (u, w) = (r.x_axis, r.z_axis);
+    let (au, bw) = (u * (d.x - d.y), w * (d.z - d.y));
+    let m = |i: usize, j: usize| au[i] * u[j] + bw[i] * w[j];
+    let (m00, m11, m22) = (d.y + m(0, 0), d.y + m(1, 1), d.y + m(2, 2));
     let (m01, m02, m12) = (m(0, 1), m(0, 2), m(1, 2));
     DMat3::from_cols(
         DVec3::new(m00, m01, m02),

@@ -172,8 +172,8 @@ fn setting_the_body_velocity_it_already_has_changes_no_bit() {
     assert_ne!(world_digest(&plain), world_digest(&touched));
 }
 
-const GOLDEN_WALK: u64 = 0xdf08_5448_7af6_7bb3;
-const GOLDEN_BRIDGE: u64 = 0xd1b5_7a4d_6a34_2eae;
-const GOLDEN_CROWD: u64 = 0xdcdd_e02d_16fd_48fb;
-const GOLDEN_RUN_IMPULSE: u64 = 0xc481_ae07_e881_aa1f;
-const GOLDEN_RUN_SPRING: u64 = 0x253b_da6a_3f1c_a993;
+const GOLDEN_WALK: u64 = 0x83e9_64d5_20c0_0958;
+const GOLDEN_BRIDGE: u64 = 0xa480_8068_6275_54f0;
+const GOLDEN_CROWD: u64 = 0x2928_39c1_4e13_d5df;
+const GOLDEN_RUN_IMPULSE: u64 = 0xaa93_2d05_b666_dfdb;
+const GOLDEN_RUN_SPRING: u64 = 0xbfd4_2e47_9af4_39b3;
