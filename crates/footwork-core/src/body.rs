@@ -187,6 +187,24 @@ impl RigidBody {
         self.advance_rotation(dt_s, frame, l_world, gyro);
     }
 
+    /// [`Self::integrate_rotation_in`] for a body whose world angular momentum `l_world`
+    /// (kg m^2/s, `I_world w` of its angular velocity `w`) the caller carries, as a
+    /// sub-stepped integrator does (the rotation step keeps `L`, its impulses add their
+    /// moments to it): the same step without working `L` out from `w` first.
+    #[inline(always)]
+    pub fn integrate_rotation_with_momentum(
+        &mut self,
+        dt_s: f64,
+        frame: &mut BodyFrame,
+        l_world: DVec3,
+    ) {
+        if self.inv_inertia_body == DVec3::ZERO {
+            return;
+        }
+        let gyro = gyroscopic_accel(frame, self.ang_vel, l_world);
+        self.advance_rotation(dt_s, frame, l_world, gyro);
+    }
+
     /// [`Self::integrate_rotation_in`] with the midpoint's gyroscopic term `gyro_accel`
     /// (rad/s^2, world; [`gyroscopic_accel`]) given as evaluated at the start of the step,
     /// before the step's impulses changed `w`: the rotation then does not wait on computing

@@ -19,7 +19,6 @@ use super::{Character, StepContext, StepOutput};
 use crate::body::gyroscopic_accel;
 use crate::leg::leg_length_rate_target;
 use crate::params::LegModel;
-use crate::solver::apply_pair_impulse;
 
 /// What every kick of a step's spring legs applies: Eq 1's gains, stiffness `k_s` (N/m) and
 /// damping `k_d` (N s/m), the legs' load cap (N) and the step's forces per unit mass
@@ -182,13 +181,17 @@ impl Character {
             cap,
             accel_mps2,
         };
-        self.kick(ctx, kick, 0.5 * h, supports, out, &mut total);
+        // The body's world angular momentum over the sub-steps: the rotation steps keep it
+        // and the kicks add their impulses' moments to it, so it is carried from one
+        // sub-step to the next rather than worked out from the angular velocity at each.
+        let mut l_world = self.cache.body_frame.apply_inertia(self.state.body.ang_vel);
+        self.kick(ctx, kick, 0.5 * h, supports, out, &mut total, &mut l_world);
         for i in 0..SUBSTEPS {
             let b = &mut self.state.body;
             b.pos += b.vel * h;
-            b.integrate_rotation_in(h, &mut self.cache.body_frame);
+            b.integrate_rotation_with_momentum(h, &mut self.cache.body_frame, l_world);
             let kick_s = if i + 1 == SUBSTEPS { 0.5 * h } else { h };
-            self.kick(ctx, kick, kick_s, supports, out, &mut total);
+            self.kick(ctx, kick, kick_s, supports, out, &mut total, &mut l_world);
         }
         let knee_rate_per_s = gains.knee_rate_per_s;
         for side in Side::BOTH {
@@ -206,7 +209,9 @@ impl Character {
     /// One velocity-Verlet kick of `h` seconds: the stance feet's Eq 1 forces at the body's
     /// state now (legs.rs: gains and load cap of `kick`, after the cone; with whether the
     /// foot slips) and the step's forces per unit mass `kick.accel_mps2`, on the body and
-    /// supports, the impulses added to `total`; a slipping foot slides with the hip.
+    /// supports, the impulses added to `total` and their moments about the CoM to the
+    /// body's angular momentum `l_world`; a slipping foot slides with the hip.
+    #[allow(clippy::too_many_arguments)]
     #[inline(always)]
     fn kick(
         &mut self,
@@ -216,6 +221,7 @@ impl Character {
         supports: &mut Supports,
         out: &mut StepOutput,
         total: &mut [DVec3; 2],
+        l_world: &mut DVec3,
     ) {
         let SpringKick {
             k_s,
@@ -238,16 +244,17 @@ impl Character {
         // one).
         if left.is_some() {
             let force = self.spring_leg_force(Side::Left, left, capped[0], k_s, k_d, cap);
-            self.kick_leg(Side::Left, force, h, supports, out, total);
+            self.kick_leg(Side::Left, force, h, supports, out, total, l_world);
         }
         if right.is_some() {
             let force = self.spring_leg_force(Side::Right, right, capped[1], k_s, k_d, cap);
-            self.kick_leg(Side::Right, force, h, supports, out, total);
+            self.kick_leg(Side::Right, force, h, supports, out, total, l_world);
         }
     }
 
     /// [`Self::kick`]'s impulse of the foot on `side`, its force `force` (nothing for a foot
-    /// off the ground).
+    /// off the ground), its moment added to the body's angular momentum `l_world`.
+    #[allow(clippy::too_many_arguments)]
     #[inline(always)]
     fn kick_leg(
         &mut self,
@@ -257,6 +264,7 @@ impl Character {
         supports: &mut Supports,
         out: &mut StepOutput,
         total: &mut [DVec3; 2],
+        l_world: &mut DVec3,
     ) {
         let SpringForce {
             force_n,
@@ -269,15 +277,16 @@ impl Character {
         }
         let foot_pos = self.state.feet[side.index()].pos_world;
         let j = force_n * h;
-        // Eq 3 between the body at the hip and the support at the foot.
-        apply_pair_impulse(
-            &mut self.state.body,
-            &self.cache.body_frame,
-            hip,
-            slot.map(|s| supports.body_mut(s)),
-            foot_pos,
-            j,
-        );
+        // Eq 3 between the body at the hip and the support at the foot; the impulse's moment
+        // about the CoM is the change of the body's angular momentum.
+        let body = &mut self.state.body;
+        let moment = (hip - body.pos).cross(j);
+        body.vel += j * body.inv_mass;
+        body.ang_vel += self.cache.body_frame.inv_inertia_world * moment;
+        *l_world += moment;
+        if let Some(s) = slot {
+            supports.body_mut(s).apply_impulse_at(-j, foot_pos);
+        }
         total[side.index()] += j;
         if let Some(s) = slot {
             record_plank_impulse(out, supports.ids[s], -j, foot_pos, DVec3::ZERO);
