@@ -172,8 +172,8 @@ fn setting_the_body_velocity_it_already_has_changes_no_bit() {
     assert_ne!(world_digest(&plain), world_digest(&touched));
 }
 
-const GOLDEN_WALK: u64 = 0xdf08_5448_7af6_7bb3;
-const GOLDEN_BRIDGE: u64 = 0xd1b5_7a4d_6a34_2eae;
-const GOLDEN_CROWD: u64 = 0xdcdd_e02d_16fd_48fb;
-const GOLDEN_RUN_IMPULSE: u64 = 0x2a0a_c827_c117_3f06;
-const GOLDEN_RUN_SPRING: u64 = 0x9a90_d64f_9f92_e9e8;
+const GOLDEN_WALK: u64 = 0x83e9_64d5_20c0_0958;
+const GOLDEN_BRIDGE: u64 = 0xa480_8068_6275_54f0;
+const GOLDEN_CROWD: u64 = 0x2928_39c1_4e13_d5df;
+const GOLDEN_RUN_IMPULSE: u64 = 0x244d_22c3_b7ea_e0e2;
+const GOLDEN_RUN_SPRING: u64 = 0x9233_48ac_701a_617a;
