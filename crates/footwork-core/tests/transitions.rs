@@ -11,8 +11,10 @@
 //! fewer) and a stop from up to 1.3 m/s its stop rule (standing within two steps, the feet
 //! side by side); and issue 24's limits (no CoM velocity change above 0.2 m/s in one frame
 //! walking, 0.3 m/s running; no leg force above 2.5 BW walking, 4 BW running) for every run
-//! that meets them (each run's `asserted`). The runs that do not yet (walking at 1.6-2.5 m/s)
-//! print "over the issue's limits" lines (docs/reliability.md, "Transitions").
+//! that meets them (each run's `asserted`): every run but walk_to_run's walking frames, whose
+//! 2.0-2.5 m/s walks (Froude 0.41-0.64, past issue 24's 1.8 m/s walks) keep the walking load
+//! cap's rise toward the running one and print "over the issue's limits" lines
+//! (docs/reliability.md, "Transitions").
 
 mod support;
 
@@ -88,13 +90,7 @@ fn start_from_standing_and_stop() {
                 ],
                 duration_s: 11.0,
                 pushes: Vec::new(),
-                // At 1.8 m/s (Froude 0.33) the walking cap rises toward the running
-                // one and the start goes over the walking limits.
-                asserted: if v <= 1.3 {
-                    Asserted::All
-                } else {
-                    Asserted::Nothing
-                },
+                asserted: Asserted::All,
             })
             .collect()
     });
@@ -230,7 +226,7 @@ fn turns_up_to_135_degrees() {
 /// Paths with one corner of 45, 90 and 135 degrees 4 m out, taken at 1.0, 1.4 and 1.8 m/s,
 /// both leg models: every one reaches its goal without a fall (asserted; before the corner
 /// rules of `Command::Path`, 7 of the 18 missed their goal: 6 circled a waypoint for ever and
-/// one fell), and the issue's limits hold up to 1.4 m/s (asserted; at 1.8 m/s printed).
+/// one fell), and the issue's limits hold at every speed (asserted).
 #[test]
 fn paths_with_sharp_corners_reach_their_goals() {
     run_all("sharp corners", |leg_name, leg| {
@@ -247,12 +243,7 @@ fn paths_with_sharp_corners_reach_their_goals() {
                     )],
                     duration_s: 25.0,
                     pushes: Vec::new(),
-                    // At 1.8 m/s (Froude 0.33) the walking cap rises toward the running one.
-                    asserted: if speed <= 1.4 {
-                        Asserted::All
-                    } else {
-                        Asserted::Nothing
-                    },
+                    asserted: Asserted::All,
                 });
             }
         }
@@ -276,14 +267,7 @@ fn speed_changes_over_0_5_to_1_8_mps() {
                 ],
                 duration_s: 12.0,
                 pushes: Vec::new(),
-                // The change within 1.0-1.4 m/s meets the limits, and with spring legs the
-                // one to 1.6 m/s: speeding up to 1.6 m/s goes over 2.5 BW with the impulse
-                // legs, to 1.8 m/s over both.
-                asserted: if b <= 1.4 || (b <= 1.6 && leg_name == "spring") {
-                    Asserted::All
-                } else {
-                    Asserted::Nothing
-                },
+                asserted: Asserted::All,
             })
             .collect()
     });

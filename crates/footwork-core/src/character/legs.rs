@@ -418,12 +418,14 @@ impl Character {
         if quiet {
             return each_leg(cap);
         }
-        // The shared cap at the commanded speed's Froude number.
+        // The shared cap at the Froude number of the governed command (before the speed's
+        // integral action: a start's wound-up correction, up to 0.3 m/s, took a 1.8 m/s
+        // start's cap to that of a 2.1 m/s walk, 3.2 body weights).
+        let speed = self.cache.timing.desired_speed_mps;
         let shared = || LegLoadCap {
             limit: cap.min(
-                (walking_load_body_weights(
-                    v_cmd.speed * v_cmd.speed / self.model.gravity_times_leg_m2ps2,
-                ) * weight
+                (walking_load_body_weights(speed * speed / self.model.gravity_times_leg_m2ps2)
+                    * weight
                     - push_off)
                     .max(0.0),
             ),
@@ -711,15 +713,24 @@ const RESTITUTION_THRESHOLD_MPS: f64 = 0.2;
 const WALKING_LEG_FORCE_BODY_WEIGHTS: f64 = 2.2;
 
 /// The walking load cap for a command at Froude number `froude` (`v^2 / (g l)`), in body
-/// weights: [`WALKING_LEG_FORCE_BODY_WEIGHTS`] up to Froude 0.3 (1.7 m/s for a 1 m leg, past the
-/// fastest walk of the human-gait table), rising linearly to the running cap at the walk-run
-/// transition (a brisker walk's touchdown has more vertical speed to turn, v sin of half the
-/// legs' angle, and a stiff-legged walker sinks into its knees under the lower cap).
+/// weights: [`WALKING_LEG_FORCE_BODY_WEIGHTS`] up to [`BRISK_WALK_FROUDE`] (1.3 m/s for a 1 m
+/// leg), rising to [`BRISK_WALK_LEG_FORCE_BODY_WEIGHTS`] at [`FAST_WALK_FROUDE`] (1.7 m/s)
+/// and held there over the fastest walks of issue 24's transitions (1.8 m/s, Froude 0.33,
+/// with room under its 2.5 body weights for the ankle's horizontal force), then rising from
+/// [`FASTEST_TRANSITION_WALK_FROUDE`] to the running cap at the walk-run transition: a
+/// brisker walk's touchdown has more vertical speed to turn (v sin of half the legs'
+/// angle), and a stiff-legged walker faster than about 1.85 m/s sinks into its knees and
+/// falls under the lower cap (`tests/human_gait.rs`'s 2.0-2.15 m/s walks,
+/// `tests/command_soak.rs`'s brisk walks of short legs).
 fn walking_load_body_weights(froude: f64) -> f64 {
-    let brisk = ((froude - BRISK_WALK_FROUDE) / (Gait::WALK_TO_RUN_FROUDE - BRISK_WALK_FROUDE))
+    let brisk =
+        ((froude - BRISK_WALK_FROUDE) / (FAST_WALK_FROUDE - BRISK_WALK_FROUDE)).clamp(0.0, 1.0);
+    let fastest = ((froude - FASTEST_TRANSITION_WALK_FROUDE)
+        / (Gait::WALK_TO_RUN_FROUDE - FASTEST_TRANSITION_WALK_FROUDE))
         .clamp(0.0, 1.0);
     WALKING_LEG_FORCE_BODY_WEIGHTS
-        + brisk * (RUNNING_LEG_FORCE_BODY_WEIGHTS - WALKING_LEG_FORCE_BODY_WEIGHTS)
+        + brisk * (BRISK_WALK_LEG_FORCE_BODY_WEIGHTS - WALKING_LEG_FORCE_BODY_WEIGHTS)
+        + fastest * (RUNNING_LEG_FORCE_BODY_WEIGHTS - BRISK_WALK_LEG_FORCE_BODY_WEIGHTS)
 }
 
 /// The shortest a spring leg's yielded target gets, a share of its rest length. The yield
@@ -730,4 +741,14 @@ fn walking_load_body_weights(froude: f64) -> f64 {
 const KNEE_YIELD_FLOOR_SHARE: f64 = 0.8;
 
 /// The Froude number up to which the walking cap is [`WALKING_LEG_FORCE_BODY_WEIGHTS`].
-const BRISK_WALK_FROUDE: f64 = 0.3;
+const BRISK_WALK_FROUDE: f64 = 0.18;
+
+/// The Froude number from which the walking cap is [`BRISK_WALK_LEG_FORCE_BODY_WEIGHTS`].
+const FAST_WALK_FROUDE: f64 = 0.3;
+
+/// The Froude number up to which the walking cap is [`BRISK_WALK_LEG_FORCE_BODY_WEIGHTS`]
+/// (1.83 m/s for a 1 m leg), from which it rises to the running cap.
+const FASTEST_TRANSITION_WALK_FROUDE: f64 = 0.34;
+
+/// The walking load cap of brisk walks, body weights.
+const BRISK_WALK_LEG_FORCE_BODY_WEIGHTS: f64 = 2.4;
