@@ -418,10 +418,19 @@ impl Character {
         if quiet {
             return each_leg(cap);
         }
-        // The shared cap at the Froude number of the governed command (before the speed's
-        // integral action: a start's wound-up correction, up to 0.3 m/s, took a 1.8 m/s
-        // start's cap to that of a 2.1 m/s walk, 3.2 body weights).
-        let speed = self.cache.timing.desired_speed_mps;
+        // The shared cap's walking speed: up to the fastest walks of issue 24's transitions
+        // the governed command's (a start's integral action winds up to 0.3 m/s over it,
+        // which took a 1.8 m/s start's cap to a 2.1 m/s walk's, 3.2 body weights), faster the
+        // command with its integral action (a walk handed over from a run, slower than the
+        // command, needs the cap of the speed it is pushed to: with the governed speed's the
+        // impulse legs' first walking steps after tests/human_gait.rs's ramp slipped).
+        let governed = self.cache.timing.desired_speed_mps;
+        let fastest_sq = FASTEST_TRANSITION_WALK_FROUDE * self.model.gravity_times_leg_m2ps2;
+        let speed = if governed * governed <= fastest_sq {
+            governed
+        } else {
+            v_cmd.speed
+        };
         let shared = || LegLoadCap {
             limit: cap.min(
                 (walking_load_body_weights(speed * speed / self.model.gravity_times_leg_m2ps2)
@@ -713,24 +722,25 @@ const RESTITUTION_THRESHOLD_MPS: f64 = 0.2;
 const WALKING_LEG_FORCE_BODY_WEIGHTS: f64 = 2.2;
 
 /// The walking load cap for a command at Froude number `froude` (`v^2 / (g l)`), in body
-/// weights: [`WALKING_LEG_FORCE_BODY_WEIGHTS`] up to [`BRISK_WALK_FROUDE`] (1.3 m/s for a 1 m
-/// leg), rising to [`BRISK_WALK_LEG_FORCE_BODY_WEIGHTS`] at [`FAST_WALK_FROUDE`] (1.7 m/s)
-/// and held there over the fastest walks of issue 24's transitions (1.8 m/s, Froude 0.33,
-/// with room under its 2.5 body weights for the ankle's horizontal force), then rising from
-/// [`FASTEST_TRANSITION_WALK_FROUDE`] to the running cap at the walk-run transition: a
-/// brisker walk's touchdown has more vertical speed to turn (v sin of half the legs'
-/// angle), and a stiff-legged walker faster than about 1.85 m/s sinks into its knees and
-/// falls under the lower cap (`tests/human_gait.rs`'s 2.0-2.15 m/s walks,
+/// weights, the larger of two rises from [`WALKING_LEG_FORCE_BODY_WEIGHTS`]: to
+/// [`BRISK_WALK_LEG_FORCE_BODY_WEIGHTS`] from [`BRISK_WALK_FROUDE`] (1.3 m/s for a 1 m leg)
+/// to [`FAST_WALK_FROUDE`] (1.7 m/s), and to the running cap from there to the walk-run
+/// transition, which passes the first at Froude 0.33 (1.8 m/s): a brisker walk's touchdown
+/// has more vertical speed to turn (v sin of half the legs' angle), and the fastest walks of
+/// issue 24's transitions (1.8 m/s) keep under its 2.5 body weights with room for the ankle's
+/// horizontal force, while a stiff-legged walker faster than about 1.85 m/s sinks into its
+/// knees and falls under the lower cap (`tests/human_gait.rs`'s 2.0-2.15 m/s walks,
 /// `tests/command_soak.rs`'s brisk walks of short legs).
 fn walking_load_body_weights(froude: f64) -> f64 {
     let brisk =
         ((froude - BRISK_WALK_FROUDE) / (FAST_WALK_FROUDE - BRISK_WALK_FROUDE)).clamp(0.0, 1.0);
-    let fastest = ((froude - FASTEST_TRANSITION_WALK_FROUDE)
-        / (Gait::WALK_TO_RUN_FROUDE - FASTEST_TRANSITION_WALK_FROUDE))
+    let fastest = ((froude - FAST_WALK_FROUDE) / (Gait::WALK_TO_RUN_FROUDE - FAST_WALK_FROUDE))
         .clamp(0.0, 1.0);
-    WALKING_LEG_FORCE_BODY_WEIGHTS
-        + brisk * (BRISK_WALK_LEG_FORCE_BODY_WEIGHTS - WALKING_LEG_FORCE_BODY_WEIGHTS)
-        + fastest * (RUNNING_LEG_FORCE_BODY_WEIGHTS - BRISK_WALK_LEG_FORCE_BODY_WEIGHTS)
+    let brisk_cap = WALKING_LEG_FORCE_BODY_WEIGHTS
+        + brisk * (BRISK_WALK_LEG_FORCE_BODY_WEIGHTS - WALKING_LEG_FORCE_BODY_WEIGHTS);
+    let fastest_cap = WALKING_LEG_FORCE_BODY_WEIGHTS
+        + fastest * (RUNNING_LEG_FORCE_BODY_WEIGHTS - WALKING_LEG_FORCE_BODY_WEIGHTS);
+    brisk_cap.max(fastest_cap)
 }
 
 /// The shortest a spring leg's yielded target gets, a share of its rest length. The yield
@@ -743,11 +753,12 @@ const KNEE_YIELD_FLOOR_SHARE: f64 = 0.8;
 /// The Froude number up to which the walking cap is [`WALKING_LEG_FORCE_BODY_WEIGHTS`].
 const BRISK_WALK_FROUDE: f64 = 0.18;
 
-/// The Froude number from which the walking cap is [`BRISK_WALK_LEG_FORCE_BODY_WEIGHTS`].
+/// The Froude number at which the walking cap reaches [`BRISK_WALK_LEG_FORCE_BODY_WEIGHTS`]
+/// and from which it rises toward the running cap.
 const FAST_WALK_FROUDE: f64 = 0.3;
 
-/// The Froude number up to which the walking cap is [`BRISK_WALK_LEG_FORCE_BODY_WEIGHTS`]
-/// (1.83 m/s for a 1 m leg), from which it rises to the running cap.
+/// The Froude number of issue 24's fastest walks (1.8 m/s for a 1 m leg, 0.33, with a
+/// margin), up to which the walking cap is taken at the governed command's speed.
 const FASTEST_TRANSITION_WALK_FROUDE: f64 = 0.34;
 
 /// The walking load cap of brisk walks, body weights.
