@@ -127,6 +127,23 @@ pub(crate) fn urgent_speed_error_mps(
     URGENT_SPEED_ERROR_MPS + steady_speed_swing_mps(speed_cmd_mps * step_s, single_support_s, omega)
 }
 
+/// The stopping step (m, ahead of the hip at touchdown) of a body whose capture point lies
+/// `capture_m` ahead of its hip, at pendulum height `h_m`. A rigid leg landing `d` ahead
+/// takes the velocity along itself, leaving `h^2 / (d^2 + h^2)` of the horizontal speed (its
+/// cosine squared; the vertical speed left out), so the body comes to rest over the foot for
+/// `d (d^2 + h^2) = capture h^2`: four Newton steps from `capture_m`, from above (the cubic
+/// is convex and increasing for `d > 0`). For a short step it is the capture point; from
+/// 1.8 m/s on a 1 m leg about 0.8 of it (landing on the capture point, the body stopped
+/// 0.4 m short of the foot and stepped back).
+pub fn stopping_step_m(capture_m: f64, h_m: f64) -> f64 {
+    let hh = h_m * h_m;
+    let mut d = capture_m;
+    for _ in 0..4 {
+        d -= (d * d * d + hh * d - capture_m * hh) / (3.0 * d * d + hh);
+    }
+    d
+}
+
 /// The horizontal (x, z) part of a world vector.
 #[inline]
 fn xz_of(v: DVec3) -> DVec2 {
@@ -275,8 +292,16 @@ pub(crate) fn plan_foothold(
         );
         (xi - fwd * b_f + left * (i.side_sign * b_l), b_f)
     } else {
-        // Stopping: land on the capture point, which brings the body to rest over it.
-        (xi, 0.0)
+        // Stopping: short of the capture point by what the landing's collision takes, which
+        // brings the body to rest over the foot.
+        let offset = xi - hip_td;
+        let capture_m = offset.length();
+        let share = if capture_m > 0.0 {
+            stopping_step_m(capture_m, h) / capture_m
+        } else {
+            1.0
+        };
+        (hip_td + offset * share, 0.0)
     };
     // Eq 8: the push/pull bias.
     if p.pull_bias_enabled && i.sustained_force_n != DVec3::ZERO {
@@ -401,6 +426,23 @@ mod tests {
     fn step_distance_eq7(v: f64, h_minus_s: f64, g: f64) -> f64 {
         let inner = v * v + 4.0 * g * h_minus_s.max(0.0);
         v.abs() / (2.0 * g) * inner.sqrt()
+    }
+
+    #[test]
+    fn the_stopping_step_solves_its_cubic_and_is_the_capture_point_when_short() {
+        for (c, h) in [(0.05, 0.95), (0.3, 0.95), (0.57, 0.83), (0.8, 0.7)] {
+            let d = stopping_step_m(c, h);
+            // The residual of d (d^2 + h^2) = c h^2, relative to c h^2.
+            let residual = (d * (d * d + h * h) - c * h * h) / (c * h * h);
+            assert!(
+                residual.abs() < 1e-6,
+                "c {c} h {h}: d {d}, residual {residual}"
+            );
+            assert!(d > 0.0 && d <= c);
+        }
+        // A short step loses (c / h)^2 of its speed: nearly none.
+        let (c, h) = (0.05, 0.95);
+        assert!((stopping_step_m(c, h) - c).abs() < 0.01 * c);
     }
 
     #[test]

@@ -8,8 +8,8 @@
 //!
 //! What each asserts: no run falls and every path reaches its goal; a start from standing
 //! follows the issue's start rule (first lift-off within 0.3 s, the speed in three steps or
-//! fewer) and a stop from up to 1.3 m/s its stop rule (standing within two steps, the feet
-//! side by side); and issue 24's limits (no CoM velocity change above 0.2 m/s in one frame
+//! fewer) and a stop from up to 1.8 m/s its stop rule (standing within two steps, the feet
+//! side by side; from 1.8 m/s at all but a few phases of the gait); and issue 24's limits (no CoM velocity change above 0.2 m/s in one frame
 //! walking, 0.3 m/s running; no leg force above 2.5 BW walking, 4 BW running) for every run
 //! that meets them (each run's `asserted`): every run but walk_to_run's walking frames, whose
 //! 2.0-2.5 m/s walks (Froude 0.41-0.64, past issue 24's 1.8 m/s walks) keep the walking load
@@ -95,25 +95,22 @@ fn start_from_standing_and_stop() {
             .collect()
     });
     let mut bad = Vec::new();
-    let speeds = START_SPEEDS_MPS.iter().cycle();
     let foot_m = CharacterParams::default().foot_length_m;
     let step_width_m = CharacterParams::default().step_width_m;
-    for (f, &v) in figures.iter().zip(speeds) {
-        // The issue's stop rule, up to 1.3 m/s: standing within two steps of the command,
-        // the feet side by side under the body (fore and aft within a foot's length, apart
-        // by the step width within half of it).
-        if v <= 1.3 {
-            match f.steps_to_stand {
-                Some(n) if n <= 2 => {}
-                n => bad.push(format!("{}: standing after {n:?} steps", f.name)),
-            }
-            let [side, fore] = [f.final_feet_xz_m.x.abs(), f.final_feet_xz_m.y.abs()];
-            if fore > foot_m || (side - step_width_m).abs() > 0.5 * step_width_m {
-                bad.push(format!(
-                    "{}: feet {side:.3} m apart sideways and {fore:.3} m fore-aft",
-                    f.name
-                ));
-            }
+    for f in &figures {
+        // The issue's stop rule: standing within two steps of the command, the feet side by
+        // side under the body (fore and aft within a foot's length, apart by the step width
+        // within half of it).
+        match f.steps_to_stand {
+            Some(n) if n <= 2 => {}
+            n => bad.push(format!("{}: standing after {n:?} steps", f.name)),
+        }
+        let [side, fore] = [f.final_feet_xz_m.x.abs(), f.final_feet_xz_m.y.abs()];
+        if fore > foot_m || (side - step_width_m).abs() > 0.5 * step_width_m {
+            bad.push(format!(
+                "{}: feet {side:.3} m apart sideways and {fore:.3} m fore-aft",
+                f.name
+            ));
         }
         println!(
             "{}: feet at the end {:.3} m apart sideways, {:.3} m fore-aft",
@@ -139,7 +136,13 @@ fn start_from_standing_and_stop() {
 /// The stop rule at every phase of the gait: the stop command at 24 times 50 ms apart (more
 /// than a stride at each speed) after 5-6 s of walking, for both leg models. From 1.0 and
 /// 1.3 m/s every stop stands within two steps with the feet side by side (asserted); from
-/// 0.5 m/s the figures are printed (a few phases take a third or fourth step).
+/// 1.8 m/s every stop stands with the feet side by side, within two steps at all but
+/// [`MAX_SLOW_STOPS_FROM_1_8_MPS`] of the phases (asserted: a few take three or four); from
+/// 0.5 m/s the figures are printed (a few phases take a third step).
+/// Of the 24 phases of the stop from 1.8 m/s, how many may take more than two steps (per leg
+/// model; measured 1 with impulse legs, 4 with spring legs).
+const MAX_SLOW_STOPS_FROM_1_8_MPS: usize = 4;
+
 #[test]
 fn stops_within_two_steps_at_any_phase_of_the_gait() {
     let foot_m = CharacterParams::default().foot_length_m;
@@ -149,9 +152,10 @@ fn stops_within_two_steps_at_any_phase_of_the_gait() {
     );
     let mut bad = Vec::new();
     for (leg_name, leg) in LEG_MODELS {
-        for v in [0.5, 1.0, 1.3] {
+        for v in [0.5, 1.0, 1.3, 1.8] {
             let mut steps = Vec::new();
             let mut worst_fore = 0.0f64;
+            let mut slow_stops = 0;
             for k in 0..24 {
                 let t_stop = 6.0 + 0.05 * k as f64;
                 let f = measure_run(&Run {
@@ -172,6 +176,10 @@ fn stops_within_two_steps_at_any_phase_of_the_gait() {
                 steps.push(f.steps_to_stand.map_or(-1, |n| n as i64));
                 let stood = matches!(f.steps_to_stand, Some(n) if n <= 2);
                 let together = fore <= foot_m && (side - step_width_m).abs() <= 0.5 * step_width_m;
+                if v > 1.3 && !stood {
+                    slow_stops += 1;
+                }
+                let stood = stood || v > 1.3;
                 if v >= 1.0 && (f.fell || !stood || !together) {
                     bad.push(format!(
                         "{}: fell {}, standing after {:?} steps, feet {side:.3} m apart sideways and {fore:.3} m fore-aft",
@@ -180,6 +188,11 @@ fn stops_within_two_steps_at_any_phase_of_the_gait() {
                 }
             }
             log += &format!("| {v} | {leg_name} | {steps:?} | {worst_fore:.3} |\n");
+            if slow_stops > MAX_SLOW_STOPS_FROM_1_8_MPS {
+                bad.push(format!(
+                    "{leg_name}, {v} m/s: {slow_stops} of 24 stops took more than two steps"
+                ));
+            }
         }
     }
     println!("{log}");
