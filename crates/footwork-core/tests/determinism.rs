@@ -175,5 +175,5 @@ fn setting_the_body_velocity_it_already_has_changes_no_bit() {
 const GOLDEN_WALK: u64 = 0xdf08_5448_7af6_7bb3;
 const GOLDEN_BRIDGE: u64 = 0xd0a7_3df7_43ac_5df0;
 const GOLDEN_CROWD: u64 = 0xdcdd_e02d_16fd_48fb;
-const GOLDEN_RUN_IMPULSE: u64 = 0x76a6_7fbc_364f_7bff;
-const GOLDEN_RUN_SPRING: u64 = 0x317d_404e_2d5b_e505;
+const GOLDEN_RUN_IMPULSE: u64 = 0x419c_4245_0fa0_f363;
+const GOLDEN_RUN_SPRING: u64 = 0xeb69_d5e3_6763_3777;

@@ -723,9 +723,9 @@ const WALKING_LEG_FORCE_BODY_WEIGHTS: f64 = 2.2;
 
 /// The walking load cap for a command at Froude number `froude` (`v^2 / (g l)`), in body
 /// weights, the larger of two rises from [`WALKING_LEG_FORCE_BODY_WEIGHTS`]: to
-/// [`BRISK_WALK_LEG_FORCE_BODY_WEIGHTS`] from [`BRISK_WALK_FROUDE`] (1.3 m/s for a 1 m leg)
+/// [`BRISK_WALK_LEG_FORCE_BODY_WEIGHTS`] from [`BRISK_WALK_FROUDE`] (1.6 m/s for a 1 m leg)
 /// to [`FAST_WALK_FROUDE`] (1.7 m/s), and to the running cap from there to the walk-run
-/// transition, which passes the first at Froude 0.33 (1.8 m/s): a brisker walk's touchdown
+/// transition, which passes the first at Froude 0.34 (1.82 m/s): a brisker walk's touchdown
 /// has more vertical speed to turn (v sin of half the legs' angle), and the fastest walks of
 /// issue 24's transitions (1.8 m/s) keep under its 2.5 body weights with room for the ankle's
 /// horizontal force, while a stiff-legged walker faster than about 1.85 m/s sinks into its
@@ -750,8 +750,10 @@ fn walking_load_body_weights(froude: f64) -> f64 {
 /// its knees (`tests/command_soak.rs`, seed 70, spring legs). Below this the spring holds.
 const KNEE_YIELD_FLOOR_SHARE: f64 = 0.8;
 
-/// The Froude number up to which the walking cap is [`WALKING_LEG_FORCE_BODY_WEIGHTS`].
-const BRISK_WALK_FROUDE: f64 = 0.18;
+/// The Froude number up to which the walking cap is [`WALKING_LEG_FORCE_BODY_WEIGHTS`] (from
+/// 0.18 up, footwork-anim's 1 m leg walking at 1.6 m/s landed harder and turned a joint by
+/// more than its 6 degrees in a frame, `tests/gait_pose.rs`).
+const BRISK_WALK_FROUDE: f64 = 0.26;
 
 /// The Froude number at which the walking cap reaches [`BRISK_WALK_LEG_FORCE_BODY_WEIGHTS`]
 /// and from which it rises toward the running cap.
@@ -762,4 +764,4 @@ const FAST_WALK_FROUDE: f64 = 0.3;
 const FASTEST_TRANSITION_WALK_FROUDE: f64 = 0.34;
 
 /// The walking load cap of brisk walks, body weights.
-const BRISK_WALK_LEG_FORCE_BODY_WEIGHTS: f64 = 2.4;
+const BRISK_WALK_LEG_FORCE_BODY_WEIGHTS: f64 = 2.45;
