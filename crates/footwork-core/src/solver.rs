@@ -186,6 +186,38 @@ pub fn coulomb_grip(p: DVec3, ground_normal: DVec3, mu: f64) -> (DVec3, Grip) {
     }
 }
 
+/// The largest share `s` in [0, 1] of an extra impulse `extra` (N s, world) that keeps
+/// `base + s extra` inside the Coulomb cone of normal `ground_normal` (unit) and friction
+/// coefficient `mu` (Eq 4's cone), given `base` inside it: 1 when the whole of `extra` fits,
+/// 0 when `base` itself is outside. By bisection (the cone's boundary is a quadratic in `s`;
+/// [`CONE_SHARE_ITERATIONS`] halvings leave the share inside the cone, within 2^-16 of it).
+pub fn cone_share(base: DVec3, extra: DVec3, ground_normal: DVec3, mu: f64) -> f64 {
+    let inside = |p: DVec3| {
+        let p_n = p.dot(ground_normal);
+        let p_t = p - p_n * ground_normal;
+        p_n > 0.0 && p_t.length_squared() <= (mu * p_n) * (mu * p_n)
+    };
+    if inside(base + extra) {
+        return 1.0;
+    }
+    if !inside(base) {
+        return 0.0;
+    }
+    let (mut lo, mut hi) = (0.0, 1.0);
+    for _ in 0..CONE_SHARE_ITERATIONS {
+        let mid = 0.5 * (lo + hi);
+        if inside(base + extra * mid) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    lo
+}
+
+/// Halvings of [`cone_share`]'s bisection.
+pub const CONE_SHARE_ITERATIONS: u32 = 16;
+
 /// Solves the unilateral two-constraint LCP exactly: find `lambda >= 0` with
 /// `w = v + K lambda >= target` and `lambda_i (w_i - target_i) = 0`, by enumerating the four
 /// active sets. `k` is the symmetric 2x2 matrix of Eq 2 denominators and couplings (1/kg),
@@ -240,6 +272,20 @@ pub fn solve_two_contact_lcp(k: [[f64; 2]; 2], v: [f64; 2], target: [f64; 2]) ->
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A base on the cone's axis with a sideways extra: the share that puts the sum on the
+    /// cone's boundary is mu n / |t| (1 N s normal, mu 0.5, 2 N s sideways: 0.25), and the
+    /// share's sum is inside the cone; a fitting extra is taken whole, a base outside not at all.
+    #[test]
+    fn cone_share_stops_at_the_cone_boundary() {
+        let n = DVec3::Y;
+        let base = DVec3::new(0.0, 1.0, 0.0);
+        let extra = DVec3::new(2.0, 0.0, 0.0);
+        let s = cone_share(base, extra, n, 0.5);
+        assert!((s - 0.25).abs() < 1e-4 && s <= 0.25, "{s}");
+        assert_eq!(cone_share(base, extra * 0.1, n, 0.5), 1.0);
+        assert_eq!(cone_share(DVec3::new(1.0, 1.0, 0.0), extra, n, 0.5), 0.0);
+    }
 
     // Reference forms of the equations, as the paper writes them: the oracles the step's
     // forms are checked against.

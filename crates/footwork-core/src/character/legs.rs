@@ -15,8 +15,9 @@ use super::{Character, StepContext, StepOutput};
 use crate::leg::{leg_length_rate_target, spring_damper_gains, spring_damper_leg_force};
 use crate::params::LegModel;
 use crate::solver::{
-    cap_leg_load, contact_impulse, coulomb_clamp, coulomb_grip, impulse_velocity_change,
-    inverse_effective_mass_along, leg_impulse_velocity_change, solve_leg_pair, Grip,
+    cap_leg_load, cone_share, contact_impulse, coulomb_clamp, coulomb_grip,
+    impulse_velocity_change, inverse_effective_mass_along, leg_impulse_velocity_change,
+    solve_leg_pair, Grip,
 };
 
 /// What [`Character::solve_legs`] leaves for [`Character::integrate_body`].
@@ -418,12 +419,23 @@ impl Character {
         if quiet {
             return each_leg(cap);
         }
-        // The shared cap at the commanded speed's Froude number.
+        // The shared cap's walking speed: up to the fastest walks of issue 24's transitions
+        // the governed command's (a start's integral action winds up to 0.3 m/s over it,
+        // which took a 1.8 m/s start's cap to a 2.1 m/s walk's, 3.2 body weights), faster the
+        // command with its integral action (a walk handed over from a run, slower than the
+        // command, needs the cap of the speed it is pushed to: with the governed speed's the
+        // impulse legs' first walking steps after tests/human_gait.rs's ramp slipped).
+        let governed = self.cache.timing.desired_speed_mps;
+        let fastest_sq = FASTEST_TRANSITION_WALK_FROUDE * self.model.gravity_times_leg_m2ps2;
+        let speed = if governed * governed <= fastest_sq {
+            governed
+        } else {
+            v_cmd.speed
+        };
         let shared = || LegLoadCap {
             limit: cap.min(
-                (walking_load_body_weights(
-                    v_cmd.speed * v_cmd.speed / self.model.gravity_times_leg_m2ps2,
-                ) * weight
+                (walking_load_body_weights(speed * speed / self.model.gravity_times_leg_m2ps2)
+                    * weight
                     - push_off)
                     .max(0.0),
             ),
@@ -541,20 +553,30 @@ impl Character {
         // the ankle's share has no normal force to act through, so the ground gives nothing
         // (on a tilted surface the share alone pressed the foot into it and, outside the
         // cone, slid the foot as fast as the slide law allows while the body fell).
-        let (given, grip) = if lam <= 0.0 {
+        let mu = self.params.friction_coefficient;
+        let (mut given, mut grip) = if lam <= 0.0 {
             (DVec3::ZERO, Grip::Lifted)
         } else {
-            coulomb_grip(
-                wanted,
-                foot.surface_normal,
-                self.params.friction_coefficient,
-            )
+            coulomb_grip(wanted, foot.surface_normal, mu)
         };
+        // The ankle asks of a foot no more than the cone leaves beside the leg's own impulse:
+        // a lightly loaded foot (the first walking steps after a run, the body rising off it)
+        // holds with less ankle force rather than sliding under its own ankle. The body then
+        // gets what the ground gives, as for a slipping foot, but the foot does not slide.
+        let mut ankle_cut = false;
+        if grip == Grip::Slipping {
+            let share = cone_share(geo.n * lam, ankle, foot.surface_normal, mu);
+            if share > 0.0 {
+                given = geo.n * lam + ankle * share;
+                grip = Grip::Held;
+                ankle_cut = true;
+            }
+        }
         let slip = grip == Grip::Slipping;
         // The ground gives the whole impulse asked of it only to a held foot; otherwise (a
         // foot that slides, or one not pressing, which takes back the ankle's share) the
         // body gets what the ground gives.
-        let (leg_part, body_dv_mps, body_dw_rps) = if grip != Grip::Held {
+        let (leg_part, body_dv_mps, body_dw_rps) = if grip != Grip::Held || ankle_cut {
             // Eq 3 between the body at the hip and the support at the foot.
             let leg_part = given - ankle;
             let (dv, dw) = impulse_velocity_change(body, &self.cache.body_frame, geo.hip, leg_part);
@@ -733,15 +755,25 @@ const MAX_YIELD_ACCELERATION_MPS2: f64 = 0.3 * 9.81;
 const WALKING_LEG_FORCE_BODY_WEIGHTS: f64 = 2.2;
 
 /// The walking load cap for a command at Froude number `froude` (`v^2 / (g l)`), in body
-/// weights: [`WALKING_LEG_FORCE_BODY_WEIGHTS`] up to Froude 0.3 (1.7 m/s for a 1 m leg, past the
-/// fastest walk of the human-gait table), rising linearly to the running cap at the walk-run
-/// transition (a brisker walk's touchdown has more vertical speed to turn, v sin of half the
-/// legs' angle, and a stiff-legged walker sinks into its knees under the lower cap).
+/// weights, the larger of two rises from [`WALKING_LEG_FORCE_BODY_WEIGHTS`]: to
+/// [`BRISK_WALK_LEG_FORCE_BODY_WEIGHTS`] from [`BRISK_WALK_FROUDE`] (1.6 m/s for a 1 m leg)
+/// to [`FAST_WALK_FROUDE`] (1.7 m/s), and to the running cap from there to the walk-run
+/// transition, which passes the first at Froude 0.34 (1.82 m/s): a brisker walk's touchdown
+/// has more vertical speed to turn (v sin of half the legs' angle), and the fastest walks of
+/// issue 24's transitions (1.8 m/s) keep under its 2.5 body weights with room for the ankle's
+/// horizontal force, while a stiff-legged walker faster than about 1.85 m/s sinks into its
+/// knees and falls under the lower cap (`tests/human_gait.rs`'s 2.0-2.15 m/s walks,
+/// `tests/command_soak.rs`'s brisk walks of short legs).
 fn walking_load_body_weights(froude: f64) -> f64 {
-    let brisk = ((froude - BRISK_WALK_FROUDE) / (Gait::WALK_TO_RUN_FROUDE - BRISK_WALK_FROUDE))
+    let brisk =
+        ((froude - BRISK_WALK_FROUDE) / (FAST_WALK_FROUDE - BRISK_WALK_FROUDE)).clamp(0.0, 1.0);
+    let fastest = ((froude - FAST_WALK_FROUDE) / (Gait::WALK_TO_RUN_FROUDE - FAST_WALK_FROUDE))
         .clamp(0.0, 1.0);
-    WALKING_LEG_FORCE_BODY_WEIGHTS
-        + brisk * (RUNNING_LEG_FORCE_BODY_WEIGHTS - WALKING_LEG_FORCE_BODY_WEIGHTS)
+    let brisk_cap = WALKING_LEG_FORCE_BODY_WEIGHTS
+        + brisk * (BRISK_WALK_LEG_FORCE_BODY_WEIGHTS - WALKING_LEG_FORCE_BODY_WEIGHTS);
+    let fastest_cap = WALKING_LEG_FORCE_BODY_WEIGHTS
+        + fastest * (RUNNING_LEG_FORCE_BODY_WEIGHTS - WALKING_LEG_FORCE_BODY_WEIGHTS);
+    brisk_cap.max(fastest_cap)
 }
 
 /// The shortest a spring leg's yielded target gets, a share of its rest length. The yield
@@ -751,5 +783,18 @@ fn walking_load_body_weights(froude: f64) -> f64 {
 /// its knees (`tests/command_soak.rs`, seed 70, spring legs). Below this the spring holds.
 const KNEE_YIELD_FLOOR_SHARE: f64 = 0.8;
 
-/// The Froude number up to which the walking cap is [`WALKING_LEG_FORCE_BODY_WEIGHTS`].
-const BRISK_WALK_FROUDE: f64 = 0.3;
+/// The Froude number up to which the walking cap is [`WALKING_LEG_FORCE_BODY_WEIGHTS`] (from
+/// 0.18 up, footwork-anim's 1 m leg walking at 1.6 m/s landed harder and turned a joint by
+/// more than its 6 degrees in a frame, `tests/gait_pose.rs`).
+const BRISK_WALK_FROUDE: f64 = 0.26;
+
+/// The Froude number at which the walking cap reaches [`BRISK_WALK_LEG_FORCE_BODY_WEIGHTS`]
+/// and from which it rises toward the running cap.
+const FAST_WALK_FROUDE: f64 = 0.3;
+
+/// The Froude number of issue 24's fastest walks (1.8 m/s for a 1 m leg, 0.33, with a
+/// margin), up to which the walking cap is taken at the governed command's speed.
+const FASTEST_TRANSITION_WALK_FROUDE: f64 = 0.34;
+
+/// The walking load cap of brisk walks, body weights.
+const BRISK_WALK_LEG_FORCE_BODY_WEIGHTS: f64 = 2.45;
