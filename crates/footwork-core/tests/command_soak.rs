@@ -224,9 +224,8 @@ fn run_traced(case: &Case, leg: LegModel, trace: bool) -> Result<Option<(f64, St
 }
 
 /// `FOOTWORK_COMMAND_SOAK_TRACE=SEED` (impulse legs) or `SEED:spring` prints one case's
-/// state every 50 ms: what a fall's trajectory looks like.
-#[test]
-fn trace_one_case() {
+/// state every 50 ms before the soak runs: what a fall's trajectory looks like.
+fn trace_requested_case() {
     let Ok(spec) = std::env::var("FOOTWORK_COMMAND_SOAK_TRACE") else {
         return;
     };
@@ -250,6 +249,7 @@ fn trace_one_case() {
 
 #[test]
 fn random_command_sequences_without_pushes() {
+    trace_requested_case();
     let n: u64 = std::env::var("FOOTWORK_COMMAND_SOAK_CASES")
         .ok()
         .and_then(|v| v.parse().ok())
