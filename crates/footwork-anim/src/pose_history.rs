@@ -21,7 +21,11 @@
 //!   1.5 times that running; the foot is drawn in toward the hip), where the core's swing
 //!   turns them by more than the snap limits allow from one frame to the next (the foot's
 //!   turn from heel-up to toe-up early in the swing, the running leg reaching full length just
-//!   before the touchdown); nor does its knee bend faster than `SWING_KNEE_FOLD_RATE_SHARE`
+//!   before the touchdown), but looking ahead: a foot coming down straightens its knee
+//!   faster, up to `SWING_KNEE_TOUCHDOWN_RATE_SHARE` `sqrt(g / L)` rad/s (under the walk's
+//!   snap limit), where at the speed it comes down it would land before the knee straightened
+//!   (its height over the ground under it, the terrain's if given, over its descent speed);
+//!   nor does its knee bend faster than `SWING_KNEE_FOLD_RATE_SHARE`
 //!   `sqrt(g / L)` rad/s (the foot pushed out from the hip, at most half way down to the ground
 //!   it left; not in the frame of lift-off, where the foot stays where it was);
 //!
@@ -38,7 +42,8 @@
 //!   (the core's straight-leg landing), with the core's swing foot still a couple of
 //!   centimetres up, so its contact point drops to the ground in one frame and the knee
 //!   would straighten by 11 degrees with it. A swinging foot ahead of its hip and within
-//!   `TOUCHDOWN_EASE_HEIGHT_SHARE` of the leg above the ground it left is posed lower, at
+//!   `TOUCHDOWN_EASE_HEIGHT_SHARE` of the leg above the ground (the terrain under it, if
+//!   given; else the ground it left) is posed lower, at
 //!   `h smoothstep(h / H)` of its height `h` (`H` that share of the leg: the same height and
 //!   slope at `H`, and a third of its height at a third of `H`), so the posed foot is nearly
 //!   down when the core's lands and the leg straightens over the late swing. A stance foot is
@@ -51,6 +56,7 @@
 
 use footwork_core::{CharacterFrame, FootContact, Terrain, GRAVITY_MPS2};
 use glam::DVec3;
+use std::f64::consts::PI;
 
 use crate::pose::{pose_with, Carried, Pose, PoseError, PoseStyle};
 use crate::skeleton::Skeleton;
@@ -78,6 +84,12 @@ pub(crate) const SWING_KNEE_RATE_SHARE: f64 = 2.5;
 /// degrees/s, on a 1 m leg: 5 degrees per 10 ms frame; the core's swing folds the knee by
 /// up to 7 in a frame early in a brisk walk's swing, people's at 300-400 degrees/s).
 pub(crate) const SWING_KNEE_FOLD_RATE_SHARE: f64 = 2.8;
+/// The fastest a swinging knee straightens to land on the core's leg, walking, share of
+/// `sqrt(g / L)` rad/s (9.1 rad/s, 520 degrees/s, on a 1 m leg, 5.2 degrees per 10 ms frame,
+/// 5.9 on a 0.8 m leg: under the walk's snap limit of 6): where the foot coming down at its
+/// speed would land before the knee straightened at [`SWING_KNEE_RATE_SHARE`], it straightens
+/// faster, so that it is straight by the touchdown ([`time_to_touchdown_s`]).
+pub(crate) const SWING_KNEE_TOUCHDOWN_RATE_SHARE: f64 = 2.9;
 /// The fastest a running swing knee straightens, times the walking one's (runners' knees
 /// extend at up to 800-1000 degrees/s).
 pub(crate) const RUNNING_SWING_KNEE_RATE_FACTOR: f64 = 1.5;
@@ -273,8 +285,22 @@ impl PoseHistory {
             let knee_rate = SWING_KNEE_RATE_SHARE
                 * (1.0 + carried.running_weight * (RUNNING_SWING_KNEE_RATE_FACTOR - 1.0))
                 / time_scale_s;
+            // (Looking ahead: a foot coming down straightens its knee in time to land on the
+            // core's leg, up to the touchdown rate.)
+            let touchdown_rate = SWING_KNEE_TOUCHDOWN_RATE_SHARE
+                * (1.0 + carried.running_weight * (RUNNING_SWING_KNEE_RATE_FACTOR - 1.0))
+                / time_scale_s;
+            let ground_y_m = self.terrain.as_ref().map_or(memory.ground_y_m, |t| {
+                t.height(foot.pos_world.x, foot.pos_world.z)
+            });
+            let landing_in_s = time_to_touchdown_s(
+                foot.pos_world.y - ground_y_m,
+                (memory.core_pos_world_m.y - foot.pos_world.y) / dt,
+            );
+            let in_time_rad = (PI - touchdown_rate * landing_in_s)
+                .min(memory.knee_interior_rad + touchdown_rate * dt);
             carried.swing_knee_most_interior_rad[s] =
-                Some(memory.knee_interior_rad + knee_rate * dt);
+                Some((memory.knee_interior_rad + knee_rate * dt).max(in_time_rad));
             let fold_rate = SWING_KNEE_FOLD_RATE_SHARE
                 * (1.0 + carried.running_weight * (RUNNING_SWING_KNEE_RATE_FACTOR - 1.0))
                 / time_scale_s;
@@ -316,9 +342,8 @@ impl PoseHistory {
             let eased = carried.lift[s].map_or(1.0, |lift| {
                 ((frame.time_s - lift.time_s) / ease_s).clamp(0.0, 1.0)
             });
-            carried.foot_offset_m[s].y -= eased
-                * (1.0 - carried.running_weight)
-                * touchdown_lowering_m(frame, s, memory.ground_y_m);
+            carried.foot_offset_m[s].y -=
+                eased * (1.0 - carried.running_weight) * touchdown_lowering_m(frame, s, ground_y_m);
         }
         carried
     }
@@ -357,7 +382,7 @@ impl PoseHistory {
 /// How much lower than the core's a swinging foot `s` of `frame` is posed, m (see the
 /// module's description): nothing behind its hip, fading in over
 /// [`TOUCHDOWN_EASE_AHEAD_SHARE`] of the leg ahead of it, and there `h - h smoothstep(h / H)`
-/// of its height `h` above `ground_y_m` (the ground it left) within
+/// of its height `h` above `ground_y_m` (the ground under it, or the ground it left) within
 /// `H` = [`TOUCHDOWN_EASE_HEIGHT_SHARE`] of the leg.
 fn touchdown_lowering_m(frame: &CharacterFrame, s: usize, ground_y_m: f64) -> f64 {
     let foot = &frame.feet[s];
@@ -372,6 +397,20 @@ fn touchdown_lowering_m(frame: &CharacterFrame, s: usize, ground_y_m: f64) -> f6
     }
     let t = height_m / ease_m;
     ahead * height_m * (1.0 - t * t * (3.0 - 2.0 * t))
+}
+
+/// When a swinging foot `height_m` above the ground under it, coming down at
+/// `descent_mps`, lands, s from now: at that speed (an upper bound for a foot whose fall
+/// speeds up, as a swing's does before its touchdown); never for a foot not coming down, now
+/// for one on or under the ground.
+fn time_to_touchdown_s(height_m: f64, descent_mps: f64) -> f64 {
+    if height_m <= 0.0 {
+        0.0
+    } else if descent_mps > 0.0 {
+        height_m / descent_mps
+    } else {
+        f64::INFINITY
+    }
 }
 
 #[cfg(test)]

@@ -100,6 +100,51 @@ struct Figures {
     snap_joint: usize,
     /// Frames while down (a fall), left out.
     down_frames: usize,
+    /// The largest joint turn in a frame that does not follow a jump of the core's swing foot
+    /// ([`follows_core_jump`]), degrees, the frame it ends in and the joint.
+    snap_clean_deg: f64,
+    snap_clean_frame: usize,
+    snap_clean_joint: usize,
+    /// Frames in which a core swing foot jumps ([`CORE_JUMP_DESCENT_MPS`], [`CORE_JUMP_MPS`]).
+    core_jumps: usize,
+    /// Frames with a joint turn over the walking limit, and how many of them follow a jump.
+    over_limit_frames: usize,
+    over_limit_after_jump: usize,
+}
+
+/// The walking snap limit: no joint turns more than this between two 10 ms frames, degrees
+/// (issue 21).
+const WALKING_SNAP_LIMIT_DEG: f64 = 6.0;
+/// A core swing foot coming down faster than this in one frame has jumped, m/s (a walking
+/// swing foot comes down at under 2 m/s before its touchdown; the core's swing foot on these
+/// paths drops 5-17 cm in one frame at some touchdowns, 5-17 m/s).
+const CORE_JUMP_DESCENT_MPS: f64 = 3.0;
+/// A core swing foot moving faster than this in one frame has jumped, m/s (a walking swing
+/// foot moves at up to about 5 m/s at 1.6 m/s; the core's moves 168 mm in a frame at some
+/// steps of the 0.8 m leg).
+const CORE_JUMP_MPS: f64 = 10.0;
+/// A joint turn this many frames or fewer after a jump of the core follows it: a knee
+/// straightening from 60 degrees at the walking limit takes 10 frames.
+const AFTER_JUMP_FRAMES: usize = 10;
+
+/// Whether frame `i` of `rec` is within [`AFTER_JUMP_FRAMES`] after a frame in which a core
+/// swing foot jumps.
+fn follows_core_jump(rec: &Recording, i: usize) -> bool {
+    (i.saturating_sub(AFTER_JUMP_FRAMES)..=i).any(|k| core_jumps_in(rec, k))
+}
+
+/// Whether a core swing foot jumps in frame `k` of `rec` (from frame `k - 1`).
+fn core_jumps_in(rec: &Recording, k: usize) -> bool {
+    if k == 0 {
+        return false;
+    }
+    let dt = rec.frames[k].time_s - rec.frames[k - 1].time_s;
+    (0..2).any(|s| {
+        let (a, b) = (&rec.frames[k - 1].feet[s], &rec.frames[k].feet[s]);
+        let swing = a.contact != FootContact::Stance;
+        let moved = b.pos_world - a.pos_world;
+        swing && (-moved.y > CORE_JUMP_DESCENT_MPS * dt || moved.length() > CORE_JUMP_MPS * dt)
+    })
 }
 
 /// How far ahead of the core's contact `c` of a foot with yaw `yaw_rad` the ground rises by
@@ -146,16 +191,29 @@ fn measure(world: &World, rec: &Recording, on_terrain: bool) -> (Figures, String
             f.down_frames += 1;
             continue;
         }
+        if core_jumps_in(rec, i) {
+            f.core_jumps += 1;
+        }
         if i > 0 {
             let turns = poses[i - 1]
                 .local_rotations
                 .iter()
                 .zip(&pose.local_rotations);
+            let after_jump = follows_core_jump(rec, i);
+            let mut frame_snap_deg: f64 = 0.0;
             for (j, (a, b)) in turns.enumerate().skip(1) {
                 let turn = a.angle_between(*b).to_degrees();
+                frame_snap_deg = frame_snap_deg.max(turn);
                 if turn > f.snap_deg {
                     (f.snap_deg, f.snap_frame, f.snap_joint) = (turn, i, j);
                 }
+                if !after_jump && turn > f.snap_clean_deg {
+                    (f.snap_clean_deg, f.snap_clean_frame, f.snap_clean_joint) = (turn, i, j);
+                }
+            }
+            if frame_snap_deg > WALKING_SNAP_LIMIT_DEG {
+                f.over_limit_frames += 1;
+                f.over_limit_after_jump += usize::from(after_jump);
             }
         }
         for s in 0..2 {
@@ -188,8 +246,15 @@ fn measure(world: &World, rec: &Recording, on_terrain: bool) -> (Figures, String
             }
         }
     }
-    let context = snap_context(rec, &poses, &f);
-    (f, context)
+    let context = snap_context(rec, &poses, f.snap_frame, f.snap_joint);
+    let clean = snap_context(rec, &poses, f.snap_clean_frame, f.snap_clean_joint);
+    (
+        f,
+        format!(
+            "{context}\n  away from the core's jumps: {:.1} deg at {clean}",
+            f.snap_clean_deg
+        ),
+    )
 }
 
 /// What happens in the frame of the largest joint turn of `f` (the walk `rec`, posed as
@@ -197,8 +262,7 @@ fn measure(world: &World, rec: &Recording, on_terrain: bool) -> (Figures, String
 /// core's contact point moved and its leg's length (per rest length) before and after, the
 /// knee's flexion (degrees), the foot's pitch (heel up positive) and its move along its toe (`LegIkReport::toe_shift_m`)
 /// before and after, and the controller's state.
-fn snap_context(rec: &Recording, poses: &[Pose], f: &Figures) -> String {
-    let i = f.snap_frame;
+fn snap_context(rec: &Recording, poses: &[Pose], i: usize, joint: usize) -> String {
     if i == 0 {
         return "none".into();
     }
@@ -228,7 +292,7 @@ fn snap_context(rec: &Recording, poses: &[Pose], f: &Figures) -> String {
     format!(
         "t {:.2} s, {}: left {}; right {}; {:?}",
         now.time_s,
-        rec.skeleton.names()[f.snap_joint],
+        rec.skeleton.names()[joint],
         feet[0],
         feet[1],
         now.controller.state,
@@ -251,11 +315,10 @@ const MAX_FLAT_TILT_DEG: f64 = 2.0;
 /// `keep_above_terrain` (but where the core's contact leaves the foot no room before a riser,
 /// counted and printed), no skate, a flat stance foot parallel to the surface. Prints the same
 /// figures posed without the terrain, and the largest joint turn per frame with its frame
-/// ([`snap_context`]; not asserted: on these paths' turns and uneven ground the core's swing leg
-/// straightens faster than the history lets the swinging knee, which then catches up in the
-/// frame of touchdown, 18-41 degrees with the terrain and without it, and on the stairs the
-/// toes and the foot fit to the tread in that frame, up to 59; `docs/formats.md`, "The pose on
-/// slopes, hills and stairs").
+/// ([`snap_context`]), overall and away from the core's swing-foot jumps
+/// ([`follows_core_jump`]), with the number of frames over the walking snap limit (not
+/// asserted here: `docs/formats.md`, "The pose on slopes, hills and stairs", lists what turns
+/// the joints there).
 #[test]
 fn walks_over_slopes_hills_and_stairs_keep_the_soles_on_the_surface() {
     let mut bad = Vec::new();
@@ -286,7 +349,11 @@ fn walks_over_slopes_hills_and_stairs_keep_the_soles_on_the_surface() {
                     plain.skate_m * 1e3,
                     plain.snap_deg,
                 );
-                println!("{case}: largest joint turn at {snap_at}");
+                println!(
+                    "{case}: {} core swing-foot jumps, {} frames over the {WALKING_SNAP_LIMIT_DEG} deg \
+                     limit ({} within {AFTER_JUMP_FRAMES} frames after a jump); largest joint turn at {snap_at}",
+                    f.core_jumps, f.over_limit_frames, f.over_limit_after_jump
+                );
                 if f.deepest_stance_m.max(f.deepest_swing_m) > MAX_DEPTH_M {
                     bad.push(format!("{case}: a sole point under the surface"));
                 }
