@@ -274,12 +274,15 @@ impl PoseHistory {
         for s in 0..2 {
             let foot = &frame.feet[s];
             let memory = &last.feet[s];
-            if foot.contact == FootContact::Stance {
-                continue;
-            }
             let rate = SWING_PITCH_RATE_SHARE
                 * (1.0 + carried.running_weight * (RUNNING_SWING_PITCH_RATE_FACTOR - 1.0))
                 / time_scale_s;
+            if foot.contact == FootContact::Stance {
+                // (A toe raised about the heel comes down as a swinging foot turns.)
+                carried.stance_toe_down_most_rad[s] =
+                    (memory.pitch_rad < 0.0).then_some(memory.pitch_rad + rate * dt);
+                continue;
+            }
             carried.swing_pitch_bounds_rad[s] =
                 Some((memory.pitch_rad - rate * dt, memory.pitch_rad + rate * dt));
             let knee_rate = SWING_KNEE_RATE_SHARE

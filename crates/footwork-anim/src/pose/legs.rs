@@ -235,6 +235,15 @@ fn roll_feet(
                     rolled_ankle(leg, ankle_target[s], &foot_m[s], pitch, running, fold);
             }
         }
+        // A stance foot's toe comes down about its heel no faster than the history allows
+        // (raised further, the ankle nearer the hip: the leg still reaches it).
+        if let Some(most) = carried.stance_toe_down_most_rad[s] {
+            if roll.pitch_rad > most {
+                roll.pitch_rad = most;
+                roll.ankle_world_m =
+                    rolled_ankle(leg, ankle_target[s], &foot_m[s], most, running, fold);
+            }
+        }
         if roll.pitch_rad != 0.0 {
             let (sin, cos) = libm::sincos(0.5 * roll.pitch_rad);
             let pitch = DQuat::from_xyzw(sin, 0.0, 0.0, cos);

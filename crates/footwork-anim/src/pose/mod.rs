@@ -235,6 +235,9 @@ pub(crate) struct Carried {
     /// The pitch a swinging foot may take this frame, rad (lowest, highest): within a step of
     /// the last frame's.
     pub swing_pitch_bounds_rad: [Option<(f64, f64)>; 2],
+    /// The highest pitch a stance foot whose toe was up last frame may take this frame, rad
+    /// (toe up < 0): its toe comes down about the heel within a step of the last frame's.
+    pub stance_toe_down_most_rad: [Option<f64>; 2],
     /// The largest interior knee angle a swinging leg may take this frame, rad (within a step
     /// of the last frame's).
     pub swing_knee_most_interior_rad: [Option<f64>; 2],
@@ -261,6 +264,7 @@ impl Carried {
             lift: [None; 2],
             swing_floor_y_m: [None; 2],
             swing_pitch_bounds_rad: [None; 2],
+            stance_toe_down_most_rad: [None; 2],
             swing_knee_most_interior_rad: [None; 2],
             swing_knee_least_interior_rad: [None; 2],
             swing_ground_y_m: [None; 2],
