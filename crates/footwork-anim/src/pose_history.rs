@@ -521,6 +521,53 @@ mod tests {
     }
 
     #[test]
+    fn a_landing_knee_is_straight_by_its_touchdown_and_a_raised_toe_comes_down_at_the_swing_rate() {
+        let skeleton = Skeleton::humanoid(1.0).unwrap();
+        let style = PoseStyle::default();
+        let dt = 0.01;
+        // (The walking rate on a 1 m leg, and the rounding of the IK's reports.)
+        let toe_step_rad = SWING_PITCH_RATE_SHARE * GRAVITY_MPS2.sqrt() * dt + 1.0e-9;
+        for speed_mps in [1.0, 1.3, 1.6] {
+            let frames = walk(speed_mps, 800);
+            let mut history = PoseHistory::new();
+            let poses: Vec<Pose> = frames
+                .iter()
+                .map(|f| history.pose(&skeleton, f, &style).unwrap())
+                .collect();
+            let mut touchdowns = 0;
+            for k in 1..frames.len() {
+                for s in 0..2 {
+                    let (was, now) = (&poses[k - 1].legs[s], &poses[k].legs[s]);
+                    let stance = |i: usize| frames[i].feet[s].contact == FootContact::Stance;
+                    // The knee lands within the walk's snap limit of the stance's.
+                    if stance(k) && !stance(k - 1) {
+                        touchdowns += 1;
+                        let turn = (now.knee_interior_angle_rad - was.knee_interior_angle_rad)
+                            .abs()
+                            .to_degrees();
+                        assert!(turn < 6.0, "{speed_mps} m/s, frame {k}: knee {turn:.1} deg");
+                    }
+                    // A toe up about the heel comes down no faster than a swinging foot turns.
+                    if stance(k) && was.heel_rise_rad < 0.0 {
+                        let step = now.heel_rise_rad - was.heel_rise_rad;
+                        assert!(step <= toe_step_rad, "{speed_mps} m/s, frame {k}: {step}");
+                    }
+                }
+            }
+            assert!(touchdowns >= 8, "{speed_mps} m/s: {touchdowns} touchdowns");
+        }
+    }
+
+    #[test]
+    fn a_foot_coming_down_lands_at_its_height_over_its_descent_speed() {
+        assert_eq!(time_to_touchdown_s(0.02, 1.0), 0.02);
+        assert_eq!(time_to_touchdown_s(0.0, 1.0), 0.0);
+        assert_eq!(time_to_touchdown_s(-0.01, -1.0), 0.0);
+        assert_eq!(time_to_touchdown_s(0.05, 0.0), f64::INFINITY);
+        assert_eq!(time_to_touchdown_s(0.05, -0.3), f64::INFINITY);
+    }
+
+    #[test]
     fn the_walk_run_weight_follows_the_speed_through_a_filter_of_about_a_stride() {
         let skeleton = Skeleton::humanoid(1.0).unwrap();
         let style = PoseStyle::default();
