@@ -107,6 +107,12 @@ struct Figures {
     snap_clean_joint: usize,
     /// Frames in which a core swing foot jumps ([`CORE_JUMP_DESCENT_MPS`], [`CORE_JUMP_MPS`]).
     core_jumps: usize,
+    /// The largest turn of a knee in the frame of its foot's touchdown, away from the core's
+    /// jumps, degrees.
+    landing_knee_deg: f64,
+    /// The time of that touchdown, s, and its side (0 left).
+    landing_knee_time_s: f64,
+    landing_knee_side: usize,
     /// Frames with a joint turn over the walking limit, and how many of them follow a jump.
     over_limit_frames: usize,
     over_limit_after_jump: usize,
@@ -115,6 +121,18 @@ struct Figures {
 /// The walking snap limit: no joint turns more than this between two 10 ms frames, degrees
 /// (issue 21).
 const WALKING_SNAP_LIMIT_DEG: f64 = 6.0;
+/// The walks whose landing knees keep within [`WALKING_SNAP_LIMIT_DEG`] away from the core's
+/// swing-foot jumps (asserted; the others are printed as over it, with the touchdown's time
+/// and side): the swinging knee straightens in time for the touchdown (`PoseHistory`), but on
+/// the others the core's swing leg straightens from about 0.9 of its rest length to full in
+/// the last 5-7 frames, faster than the limit lets the knee follow.
+const LANDING_KNEE_WITHIN_LIMIT: [&str; 5] = [
+    "slope L0.8 vscene",
+    "slope L0.8 v1",
+    "slope L1 v1.6",
+    "stairs L1 v1",
+    "stairs L1.2 v1.6",
+];
 /// A core swing foot coming down faster than this in one frame has jumped, m/s (a walking
 /// swing foot comes down at under 2 m/s before its touchdown; the core's swing foot on these
 /// paths drops 5-17 cm in one frame at some touchdowns, 5-17 m/s).
@@ -219,6 +237,18 @@ fn measure(world: &World, rec: &Recording, on_terrain: bool) -> (Figures, String
         for s in 0..2 {
             let foot = &frame.feet[s];
             let stance = foot.contact == FootContact::Stance;
+            let landing =
+                i > 0 && stance && rec.frames[i - 1].feet[s].contact != FootContact::Stance;
+            if landing && !follows_core_jump(rec, i) {
+                let was = poses[i - 1].legs[s].knee_interior_angle_rad;
+                let turn = (pose.legs[s].knee_interior_angle_rad - was)
+                    .abs()
+                    .to_degrees();
+                if turn > f.landing_knee_deg {
+                    f.landing_knee_deg = turn;
+                    (f.landing_knee_time_s, f.landing_knee_side) = (frame.time_s, s);
+                }
+            }
             let pts = sole_points(rec, pose, s);
             let deepest = pts.iter().map(|&p| depth(p)).fold(f64::MIN, f64::max);
             if !stance {
@@ -351,9 +381,28 @@ fn walks_over_slopes_hills_and_stairs_keep_the_soles_on_the_surface() {
                 );
                 println!(
                     "{case}: {} core swing-foot jumps, {} frames over the {WALKING_SNAP_LIMIT_DEG} deg \
-                     limit ({} within {AFTER_JUMP_FRAMES} frames after a jump); largest joint turn at {snap_at}",
-                    f.core_jumps, f.over_limit_frames, f.over_limit_after_jump
+                     limit ({} within {AFTER_JUMP_FRAMES} frames after a jump), landing knee away from \
+                     the jumps {:.1} deg; largest joint turn at {snap_at}",
+                    f.core_jumps, f.over_limit_frames, f.over_limit_after_jump, f.landing_knee_deg
                 );
+                let landing = format!(
+                    "{case}: the landing knee away from the core's jumps turns {:.1} deg (t {:.2} s, {})",
+                    f.landing_knee_deg,
+                    f.landing_knee_time_s,
+                    ["left", "right"][f.landing_knee_side]
+                );
+                if LANDING_KNEE_WITHIN_LIMIT.contains(&case.as_str()) {
+                    println!("{landing}");
+                    if f.landing_knee_deg > WALKING_SNAP_LIMIT_DEG {
+                        bad.push(landing);
+                    }
+                } else if f.landing_knee_deg > WALKING_SNAP_LIMIT_DEG {
+                    println!(
+                        "{landing}: over the {WALKING_SNAP_LIMIT_DEG} deg limit, not asserted"
+                    );
+                } else {
+                    println!("{landing}");
+                }
                 if f.deepest_stance_m.max(f.deepest_swing_m) > MAX_DEPTH_M {
                     bad.push(format!("{case}: a sole point under the surface"));
                 }
