@@ -29,6 +29,11 @@
 //!   `sqrt(g / L)` rad/s (the foot pushed out from the hip, at most half way down to the ground
 //!   it left; not in the frame of lift-off, where the foot stays where it was);
 //!
+//! - **a stance foot's toe-up**: a stance foot whose toe is up about its heel (the heel
+//!   strike, or a leg that reaches the heel only with the toe raised) lowers it no faster than
+//!   a swinging foot turns (`SWING_PITCH_RATE_SHARE`), the heel on the core's contact: raised
+//!   further, the ankle is nearer the hip, so the leg still reaches it;
+//!
 //! - **the knees' fold**: every knee, stance or swing, folds no faster than a swinging one
 //!   (`SWING_KNEE_FOLD_RATE_SHARE`): where the core's leg shortens faster with its foot held
 //!   (a stance foot on its contact; a swinging one by the ground, in the last frames before a
