@@ -9,7 +9,7 @@
 //! [`Character::move_running_foot`].
 //!
 //! The cycle: a step of Alexander's duration `T` (`planner::steady_step_duration_s`, as
-//! walking's), a planned contact time `t_c` = [`CONTACT_SHARE_OF_STEP`] `T`, and a flight of
+//! walking's), a planned contact time `t_c` = `planned_contact_s` (people's contact time at the speed), and a flight of
 //! what is left. Compression: from the touchdown's shortening rate `v_td`, the leg length
 //! rate is `-v_td cos(pi t / t_c)`, so the landing is no one-frame collision and the force
 //! rises over the stance. Extension, from mid-stance, planned again every step: the rate
@@ -19,9 +19,9 @@
 //! prediction is exact at lift-off); it ends by `t_c`, so a stance that sank extends faster
 //! and the higher flight restores the running height. The impulse leg follows that rate
 //! exactly (Eq 2 with the rate as its target, in place of Eq 5's bias and restitution); the
-//! spring-damper leg (Eq 1) compresses on the spring that, at its own damping ratio, is
-//! deepest at `t_c / 2`, and in the extension its target length is set to give the force
-//! of the same ramp (the push-off). The last stance of a run (the gait no longer running)
+//! spring-damper leg (Eq 1) compresses on a spring of one dimensionless stiffness at every
+//! speed ([`RUNNING_SPRING_STIFFNESS`], as people's leg), and in the extension its target
+//! length is set to give the force of the same ramp (the push-off). The last stance of a run (the gait no longer running)
 //! plans no flight and ends low enough for the swing foot to reach its foothold: the walking
 //! stages then land it at once.
 
@@ -33,8 +33,6 @@ use super::controller::Transition;
 use super::shared::{horizontal, Desired};
 use super::state::{FootContact, Gait, GaitPhase, RunCycle, RunExtension, Side};
 use super::{Character, StepContext, StepOutput};
-use crate::leg::spring_damper_gains;
-use crate::params::LegModel;
 
 impl Character {
     /// The first running stance, from a standing (or walking) double support: a foot (the trailing one while walking) lifts, and the
@@ -186,8 +184,8 @@ impl Character {
             let start_s = run.extension.map_or(run.stance_time_s, |e| e.start_s);
             let e = self.plan_running_extension(ctx, stance, start_s);
             self.state.run.extension = Some(e);
-            if let LegModel::SpringDamper { damping_ratio, .. } = self.params.leg_model {
-                let target = self.running_spring_target_length(ctx, stance, e, damping_ratio);
+            if let Some(gains) = self.running_spring_gains() {
+                let target = self.running_spring_target_length(ctx, stance, e, gains);
                 self.state.feet[stance.index()].leg_target_length_m = target;
             }
         }
@@ -243,10 +241,13 @@ impl Character {
                 .sqrt()
                 .clamp(geo.length.min(l0), l0)
         };
-        // The hip's height at the next touchdown: the leg at rest length reaching the
-        // neutral point, half the contact ahead.
-        let ahead = v_h.length() * 0.5 * self.expected_contact_s(contact_s);
-        let touchdown_height = (l0 * l0 - ahead * ahead).max(0.0).sqrt();
+        // The hip's height at the next touchdown: the leg at rest length reaching the swing
+        // foot's foothold (as stage 8 aims it) from the hip carried on to the touchdown.
+        let touchdown_height = |left_s: f64| {
+            let hip_td = horizontal(geo.hip) + v_h * (left_s + flight_s);
+            let ahead_sq = (swing_target - hip_td).length_squared();
+            (l0 * l0 - ahead_sq).max(0.0).sqrt()
+        };
         let min_rate = MIN_LIFT_OFF_RATE_SHARE * self.model.natural_speed_mps;
         // The stance ends by its planned contact time (or soon after, when it is already
         // past it): a leg still short then extends faster, and the higher flight that
@@ -270,7 +271,7 @@ impl Character {
             // The vertical speed that lands at the touchdown height after the flight
             // (level with the lift-off: g t_f / 2); none for a stance that plans no flight.
             let rise_mps = if flight_s > 0.0 {
-                0.5 * ctx.g * flight_s + (touchdown_height - up) / flight_s
+                0.5 * ctx.g * flight_s + (touchdown_height(left_s) - up) / flight_s
             } else {
                 0.0
             };
@@ -308,18 +309,13 @@ impl Character {
         rate.min((self.toe_reach_m() - length) / ctx.dt_s)
     }
 
-    /// The spring-damper leg's gains in a running stance, Eq 1's `leg::spring_damper_gains`:
-    /// stiffness `k_s = m w^2` (N/m) and damping `k_d = 2 zeta m w` (N s/m) at the leg's own
-    /// damping ratio `zeta` (the same `zeta` in both), with `w` the
-    /// frequency at which that damped spring, landing, reaches its deepest compression at
-    /// half the planned contact time: `w = acos(zeta) / (sqrt(1 - zeta^2) t_c / 2)` (`pi /
-    /// t_c` undamped; `zeta` taken at most [`MAX_RUNNING_DAMPING_RATIO`] here).
-    pub(super) fn running_spring_gains(&self, damping_ratio: f64) -> (f64, f64) {
-        let zeta = damping_ratio.min(MAX_RUNNING_DAMPING_RATIO);
-        let half_contact_s = 0.5 * self.state.run.contact_time_s;
-        let omega = libm::acos(zeta) / ((1.0 - zeta * zeta).sqrt() * half_contact_s);
-        let frequency_hz = omega / (2.0 * PI);
-        spring_damper_gains(self.params.mass_kg, frequency_hz, zeta)
+    /// The spring-damper leg's gains in a running stance, Eq 1's `leg::spring_damper_gains`
+    /// (stiffness `k_s`, N/m, and damping `k_d`, N s/m), compiled in
+    /// `CharacterModel::running_spring`: the dimensionless stiffness
+    /// [`RUNNING_SPRING_STIFFNESS`] at every speed, at the leg's own damping ratio (at most
+    /// [`MAX_RUNNING_DAMPING_RATIO`]). `None` for rigid legs.
+    pub(super) fn running_spring_gains(&self) -> Option<(f64, f64)> {
+        self.model.running_spring.map(|s| (s.k_s, s.k_d))
     }
 
     /// The spring-damper leg's target length (m) in the extension: the length whose spring
@@ -334,11 +330,10 @@ impl Character {
         ctx: &StepContext,
         stance: Side,
         e: RunExtension,
-        damping_ratio: f64,
+        (k_s, k_d): (f64, f64),
     ) -> f64 {
         let l0 = self.params.leg_rest_length_m;
         let m = self.params.mass_kg;
-        let (k_s, k_d) = self.running_spring_gains(damping_ratio);
         let geo = self.leg_geometry(stance);
         let v_hip = self.state.body.velocity_at(geo.hip);
         let rate = v_hip.dot(geo.n);
@@ -506,7 +501,14 @@ impl Character {
         if run.contact_time_s <= 0.0 {
             return 0.0;
         }
-        let phase = (run.stance_time_s / run.contact_time_s).clamp(0.0, 1.0);
+        // The half sine runs over the stance as now planned: an extension cut short (the
+        // gait turned to walking, the stance ends at once) ends the load with it, or the
+        // ankle pushed a foot whose leg went slack.
+        let contact_s = run
+            .extension
+            .map_or(run.contact_time_s, |e| e.start_s + e.duration_s)
+            .max(run.stance_time_s.min(run.contact_time_s));
+        let phase = (run.stance_time_s / contact_s).clamp(0.0, 1.0);
         0.5 * PI * (step_s / run.contact_time_s) * libm::sin(PI * phase)
     }
 
@@ -514,8 +516,11 @@ impl Character {
     /// `T` is Alexander's (`planner::steady_step_duration_s`, as walking's), `t_c` the share
     /// [`CONTACT_SHARE_OF_STEP`] of it; the flight is the rest.
     pub(super) fn running_cycle_s(&self) -> (f64, f64) {
-        let step_s = self.cache.timing.steady_step_s;
-        (step_s, CONTACT_SHARE_OF_STEP * step_s)
+        let t = &self.cache.timing;
+        let speed_natural = t.desired_speed_mps / self.model.natural_speed_mps;
+        let contact_s =
+            planned_contact_s(speed_natural, self.model.natural_time_s, t.steady_step_s);
+        (t.steady_step_s, contact_s)
     }
 
     /// The flight the running cycle plans after this stance, s: the step less the stance's
@@ -542,9 +547,47 @@ impl Character {
     }
 }
 
-/// Contact time as a share of the running step (people at 3 m/s: about 0.6-0.7; the rest is
-/// flight).
-pub(super) const CONTACT_SHARE_OF_STEP: f64 = 0.65;
+/// The running stance's planned contact time, s: people's at the commanded speed,
+/// [`CONTACT_TIME_AT_REFERENCE_NATURAL`] natural times `sqrt(l / g)` at
+/// [`CONTACT_REFERENCE_SPEED_NATURAL`] (3 m/s for a 1 m leg), shorter in proportion to the
+/// dimensionless speed `v / sqrt(g l)` to the power [`CONTACT_TIME_SPEED_EXPONENT`], and
+/// within [`MIN_CONTACT_SHARE_OF_STEP`, `MAX_CONTACT_SHARE_OF_STEP`] of the step `step_s`
+/// (the rest of the step is flight).
+fn planned_contact_s(speed_natural: f64, natural_time_s: f64, step_s: f64) -> f64 {
+    let ratio =
+        speed_natural.max(SLOWEST_CONTACT_LAW_SPEED_NATURAL) / CONTACT_REFERENCE_SPEED_NATURAL;
+    let contact_s = CONTACT_TIME_AT_REFERENCE_NATURAL
+        * natural_time_s
+        * libm::pow(ratio, -CONTACT_TIME_SPEED_EXPONENT);
+    contact_s.clamp(
+        MIN_CONTACT_SHARE_OF_STEP * step_s,
+        MAX_CONTACT_SHARE_OF_STEP * step_s,
+    )
+}
+
+/// 3 m/s for a 1 m leg, in units of `sqrt(g l)`: where [`CONTACT_TIME_AT_REFERENCE_NATURAL`]
+/// is taken.
+const CONTACT_REFERENCE_SPEED_NATURAL: f64 = 0.958;
+
+/// The slowest speed the contact law is followed to, in units of `sqrt(g l)` (2.5 m/s for
+/// a 1 m leg, the slowest of its data): slower runs (the run-walk transition's band, down to
+/// Froude 0.42) keep its contact time, so the last stances before walking do not land
+/// farther ahead (a longer contact, extrapolated, slipped the stance foot in the hand-over).
+const SLOWEST_CONTACT_LAW_SPEED_NATURAL: f64 = 0.798;
+
+/// People's contact time at 3 m/s, 0.25-0.30 s (Novacheck 1998; Dicharry 2010), for a hip
+/// height of about 0.9-1.0 m: 0.27 s of a 1 m leg's natural time 0.319 s.
+const CONTACT_TIME_AT_REFERENCE_NATURAL: f64 = 0.846;
+
+/// How the contact time shortens with speed, `t_c ~ v^-0.7`: people's 0.29-0.32 s at
+/// 2.5 m/s, 0.27 at 3, 0.24 at 3.5 and 0.21-0.23 s at 4 m/s (Weyand et al. 2000; Morin et al.
+/// 2005; Dicharry 2010).
+const CONTACT_TIME_SPEED_EXPONENT: f64 = 0.7;
+
+/// The shortest and the longest contact planned, as shares of the step (a sprint's duty
+/// factor is about 0.25; the slowest run's about 0.4).
+const MIN_CONTACT_SHARE_OF_STEP: f64 = 0.5;
+const MAX_CONTACT_SHARE_OF_STEP: f64 = 0.8;
 
 /// The largest force a running rigid leg passes, in body weights (the virtual spring's peak
 /// is about `pi/2 T/t_c`, 2.4 at the contact share above): above it the leg yields.
@@ -576,8 +619,19 @@ const MIN_FLIGHT_SHARE_OF_STEP: f64 = 0.2;
 /// The longest flight planned, as a share of the step (people run with at most about 40%).
 const MAX_FLIGHT_SHARE_OF_STEP: f64 = 0.4;
 
-/// The damping ratio above which the running spring's frequency is no longer raised for it.
-const MAX_RUNNING_DAMPING_RATIO: f64 = 0.9;
+/// The running spring's largest damping ratio: a walking leg damped more still bounces when
+/// it runs.
+pub(crate) const MAX_RUNNING_DAMPING_RATIO: f64 = 0.9;
+
+/// The running spring's dimensionless stiffness `k_s l / (m g)` (Eq 1's `k_s`; 6.9 kN/m for
+/// 70 kg on a 1 m leg). People keep their leg's stiffness nearly the same at every running
+/// speed (Farley, Glasheen & McMahon 1993; McMahon & Cheng 1990) and shorten the contact by
+/// sweeping the leg through a larger angle. With the push-off's target lengthening on top
+/// the leg measures, as people's is measured (peak force over the compression), 15-22 (10-15
+/// kN/m) at 2.5-4 m/s (tests/running_leg.rs), people's 7-20 kN/m. 8-14 tried: 8 compressed
+/// to 0.83 with 10-12 cm of excursion at the slowest runs, 11 and above ran over 3.4 body
+/// weights and a 200 steps/min cadence at the fastest.
+pub(crate) const RUNNING_SPRING_STIFFNESS: f64 = 10.0;
 
 /// The longest target of a running spring leg's push-off, as a share of its rest length.
 const MAX_SPRING_TARGET_SHARE: f64 = 1.3;
