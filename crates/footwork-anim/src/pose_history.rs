@@ -24,7 +24,8 @@
 //!   before the touchdown), but looking ahead: a foot coming down straightens its knee
 //!   faster, up to `SWING_KNEE_TOUCHDOWN_RATE_SHARE` `sqrt(g / L)` rad/s (under the walk's
 //!   snap limit), where at the speed it comes down it would land before the knee straightened
-//!   (its height over the ground under it, the terrain's if given, over its descent speed);
+//!   (its height over the ground under it, the terrain's if given, at its descent speed and
+//!   that speed's rate);
 //!   nor does its knee bend faster than `SWING_KNEE_FOLD_RATE_SHARE`
 //!   `sqrt(g / L)` rad/s (the foot pushed out from the hip, at most half way down to the ground
 //!   it left; not in the frame of lift-off, where the foot stays where it was);
@@ -147,6 +148,9 @@ struct FootMemory {
     in_stance: bool,
     /// The core's contact point, world, m.
     core_pos_world_m: DVec3,
+    /// How fast the core's contact point came down over the frame, m/s (0 for a frame that
+    /// does not follow the one before).
+    core_descent_mps: f64,
     /// Where the pose put the foot's contact point: the core's plus the offset, world, m.
     posed_pos_world_m: DVec3,
     /// The lift-off being eased out.
@@ -301,9 +305,11 @@ impl PoseHistory {
             let ground_y_m = self.terrain.as_ref().map_or(memory.ground_y_m, |t| {
                 t.height(foot.pos_world.x, foot.pos_world.z)
             });
+            let descent_mps = (memory.core_pos_world_m.y - foot.pos_world.y) / dt;
             let landing_in_s = time_to_touchdown_s(
                 foot.pos_world.y - ground_y_m,
-                (memory.core_pos_world_m.y - foot.pos_world.y) / dt,
+                descent_mps,
+                (descent_mps - memory.core_descent_mps) / dt,
             );
             let in_time_rad = (PI - touchdown_rate * landing_in_s)
                 .min(memory.knee_interior_rad + touchdown_rate * dt);
@@ -372,6 +378,10 @@ impl PoseHistory {
             toe_shift_m: pose.legs[s].toe_shift_m,
             in_stance: frame.feet[s].contact == FootContact::Stance,
             core_pos_world_m: frame.feet[s].pos_world,
+            core_descent_mps: before.map_or(0.0, |last| {
+                (last.feet[s].core_pos_world_m.y - frame.feet[s].pos_world.y)
+                    / (frame.time_s - last.time_s)
+            }),
             posed_pos_world_m: frame.feet[s].pos_world + carried.foot_offset_m[s],
             lift: carried.lift[s],
         };
@@ -408,16 +418,21 @@ fn touchdown_lowering_m(frame: &CharacterFrame, s: usize, ground_y_m: f64) -> f6
 }
 
 /// When a swinging foot `height_m` above the ground under it, coming down at
-/// `descent_mps`, lands, s from now: at that speed (an upper bound for a foot whose fall
-/// speeds up, as a swing's does before its touchdown); never for a foot not coming down, now
-/// for one on or under the ground.
-fn time_to_touchdown_s(height_m: f64, descent_mps: f64) -> f64 {
+/// `descent_mps` and speeding up at `descent_rate_mps2`, lands, s from now: at that
+/// acceleration if it speeds up (a swing's fall does before its touchdown: at its speed alone
+/// the time is overestimated), else at that speed;
+/// never for a foot not coming down, now for one on or under the ground.
+fn time_to_touchdown_s(height_m: f64, descent_mps: f64, descent_rate_mps2: f64) -> f64 {
     if height_m <= 0.0 {
         0.0
-    } else if descent_mps > 0.0 {
-        height_m / descent_mps
-    } else {
+    } else if descent_mps <= 0.0 {
         f64::INFINITY
+    } else if descent_rate_mps2 > 0.0 {
+        // (The positive root of h = v t + a t^2 / 2.)
+        let (v, a) = (descent_mps, descent_rate_mps2);
+        2.0 * height_m / (v + (v * v + 2.0 * a * height_m).sqrt())
+    } else {
+        height_m / descent_mps
     }
 }
 
@@ -565,11 +580,16 @@ mod tests {
 
     #[test]
     fn a_foot_coming_down_lands_at_its_height_over_its_descent_speed() {
-        assert_eq!(time_to_touchdown_s(0.02, 1.0), 0.02);
-        assert_eq!(time_to_touchdown_s(0.0, 1.0), 0.0);
-        assert_eq!(time_to_touchdown_s(-0.01, -1.0), 0.0);
-        assert_eq!(time_to_touchdown_s(0.05, 0.0), f64::INFINITY);
-        assert_eq!(time_to_touchdown_s(0.05, -0.3), f64::INFINITY);
+        assert_eq!(time_to_touchdown_s(0.02, 1.0, 0.0), 0.02);
+        assert_eq!(time_to_touchdown_s(0.02, 1.0, -3.0), 0.02);
+        assert_eq!(time_to_touchdown_s(0.0, 1.0, 0.0), 0.0);
+        assert_eq!(time_to_touchdown_s(-0.01, -1.0, 5.0), 0.0);
+        assert_eq!(time_to_touchdown_s(0.05, 0.0, 5.0), f64::INFINITY);
+        assert_eq!(time_to_touchdown_s(0.05, -0.3, 5.0), f64::INFINITY);
+        // From 0.105 m at 1.18 m/s speeding up at 8.3 m/s^2 (the slope's 1 m leg, 7 frames
+        // before its touchdown): h = v t + a t^2 / 2.
+        let t = time_to_touchdown_s(0.105, 1.18, 8.3);
+        assert!((1.18 * t + 0.5 * 8.3 * t * t - 0.105).abs() < 1e-12 && (t - 0.071).abs() < 1e-3);
     }
 
     #[test]
