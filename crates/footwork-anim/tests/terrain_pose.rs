@@ -346,9 +346,10 @@ const MAX_FLAT_TILT_DEG: f64 = 2.0;
 /// counted and printed), no skate, a flat stance foot parallel to the surface. Prints the same
 /// figures posed without the terrain, and the largest joint turn per frame with its frame
 /// ([`snap_context`]), overall and away from the core's swing-foot jumps
-/// ([`follows_core_jump`]), with the number of frames over the walking snap limit (not
-/// asserted here: `docs/formats.md`, "The pose on slopes, hills and stairs", lists what turns
-/// the joints there).
+/// ([`follows_core_jump`]), with the number of frames over the walking snap limit (no walk
+/// keeps within it: `docs/formats.md`, "The pose on slopes, hills and stairs", lists what
+/// turns the joints there), and the landing knee's turn at touchdown away from the jumps,
+/// asserted within the limit on the walks of [`LANDING_KNEE_WITHIN_LIMIT`].
 #[test]
 fn walks_over_slopes_hills_and_stairs_keep_the_soles_on_the_surface() {
     let mut bad = Vec::new();
