@@ -21,9 +21,19 @@
 //!   1.5 times that running; the foot is drawn in toward the hip), where the core's swing
 //!   turns them by more than the snap limits allow from one frame to the next (the foot's
 //!   turn from heel-up to toe-up early in the swing, the running leg reaching full length just
-//!   before the touchdown); nor does its knee bend faster than `SWING_KNEE_FOLD_RATE_SHARE`
+//!   before the touchdown), but looking ahead: a foot coming down straightens its knee
+//!   faster, up to `SWING_KNEE_TOUCHDOWN_RATE_SHARE` `sqrt(g / L)` rad/s (under the walk's
+//!   snap limit), where at the speed it comes down it would land before the knee straightened
+//!   (its height over the ground under it, the terrain's if given, at its descent speed and
+//!   that speed's rate);
+//!   nor does its knee bend faster than `SWING_KNEE_FOLD_RATE_SHARE`
 //!   `sqrt(g / L)` rad/s (the foot pushed out from the hip, at most half way down to the ground
 //!   it left; not in the frame of lift-off, where the foot stays where it was);
+//!
+//! - **a stance foot's toe-up**: a stance foot whose toe is up about its heel (the heel
+//!   strike, or a leg that reaches the heel only with the toe raised) lowers it no faster than
+//!   a swinging foot turns (`SWING_PITCH_RATE_SHARE`), the heel on the core's contact: raised
+//!   further, the ankle is nearer the hip, so the leg still reaches it;
 //!
 //! - **the knees' fold**: every knee, stance or swing, folds no faster than a swinging one
 //!   (`SWING_KNEE_FOLD_RATE_SHARE`): where the core's leg shortens faster with its foot held
@@ -38,7 +48,8 @@
 //!   (the core's straight-leg landing), with the core's swing foot still a couple of
 //!   centimetres up, so its contact point drops to the ground in one frame and the knee
 //!   would straighten by 11 degrees with it. A swinging foot ahead of its hip and within
-//!   `TOUCHDOWN_EASE_HEIGHT_SHARE` of the leg above the ground it left is posed lower, at
+//!   `TOUCHDOWN_EASE_HEIGHT_SHARE` of the leg above the ground (the terrain under it, if
+//!   given; else the ground it left) is posed lower, at
 //!   `h smoothstep(h / H)` of its height `h` (`H` that share of the leg: the same height and
 //!   slope at `H`, and a third of its height at a third of `H`), so the posed foot is nearly
 //!   down when the core's lands and the leg straightens over the late swing. A stance foot is
@@ -51,6 +62,7 @@
 
 use footwork_core::{CharacterFrame, FootContact, Terrain, GRAVITY_MPS2};
 use glam::DVec3;
+use std::f64::consts::PI;
 
 use crate::pose::{pose_with, Carried, Pose, PoseError, PoseStyle};
 use crate::skeleton::Skeleton;
@@ -78,6 +90,12 @@ pub(crate) const SWING_KNEE_RATE_SHARE: f64 = 2.5;
 /// degrees/s, on a 1 m leg: 5 degrees per 10 ms frame; the core's swing folds the knee by
 /// up to 7 in a frame early in a brisk walk's swing, people's at 300-400 degrees/s).
 pub(crate) const SWING_KNEE_FOLD_RATE_SHARE: f64 = 2.8;
+/// The fastest a swinging knee straightens to land on the core's leg, walking, share of
+/// `sqrt(g / L)` rad/s (9.1 rad/s, 520 degrees/s, on a 1 m leg, 5.2 degrees per 10 ms frame,
+/// 5.9 on a 0.8 m leg: under the walk's snap limit of 6): where the foot coming down at its
+/// speed would land before the knee straightened at [`SWING_KNEE_RATE_SHARE`], it straightens
+/// faster, so that it is straight by the touchdown ([`time_to_touchdown_s`]).
+pub(crate) const SWING_KNEE_TOUCHDOWN_RATE_SHARE: f64 = 2.9;
 /// The fastest a running swing knee straightens, times the walking one's (runners' knees
 /// extend at up to 800-1000 degrees/s).
 pub(crate) const RUNNING_SWING_KNEE_RATE_FACTOR: f64 = 1.5;
@@ -130,6 +148,9 @@ struct FootMemory {
     in_stance: bool,
     /// The core's contact point, world, m.
     core_pos_world_m: DVec3,
+    /// How fast the core's contact point came down over the frame, m/s (0 for a frame that
+    /// does not follow the one before).
+    core_descent_mps: f64,
     /// Where the pose put the foot's contact point: the core's plus the offset, world, m.
     posed_pos_world_m: DVec3,
     /// The lift-off being eased out.
@@ -262,19 +283,38 @@ impl PoseHistory {
         for s in 0..2 {
             let foot = &frame.feet[s];
             let memory = &last.feet[s];
-            if foot.contact == FootContact::Stance {
-                continue;
-            }
             let rate = SWING_PITCH_RATE_SHARE
                 * (1.0 + carried.running_weight * (RUNNING_SWING_PITCH_RATE_FACTOR - 1.0))
                 / time_scale_s;
+            if foot.contact == FootContact::Stance {
+                // (A toe raised about the heel comes down as a swinging foot turns.)
+                carried.stance_toe_down_most_rad[s] =
+                    (memory.pitch_rad < 0.0).then_some(memory.pitch_rad + rate * dt);
+                continue;
+            }
             carried.swing_pitch_bounds_rad[s] =
                 Some((memory.pitch_rad - rate * dt, memory.pitch_rad + rate * dt));
             let knee_rate = SWING_KNEE_RATE_SHARE
                 * (1.0 + carried.running_weight * (RUNNING_SWING_KNEE_RATE_FACTOR - 1.0))
                 / time_scale_s;
+            // (Looking ahead: a foot coming down straightens its knee in time to land on the
+            // core's leg, up to the touchdown rate.)
+            let touchdown_rate = SWING_KNEE_TOUCHDOWN_RATE_SHARE
+                * (1.0 + carried.running_weight * (RUNNING_SWING_KNEE_RATE_FACTOR - 1.0))
+                / time_scale_s;
+            let ground_y_m = self.terrain.as_ref().map_or(memory.ground_y_m, |t| {
+                t.height(foot.pos_world.x, foot.pos_world.z)
+            });
+            let descent_mps = (memory.core_pos_world_m.y - foot.pos_world.y) / dt;
+            let landing_in_s = time_to_touchdown_s(
+                foot.pos_world.y - ground_y_m,
+                descent_mps,
+                (descent_mps - memory.core_descent_mps) / dt,
+            );
+            let in_time_rad = (PI - touchdown_rate * landing_in_s)
+                .min(memory.knee_interior_rad + touchdown_rate * dt);
             carried.swing_knee_most_interior_rad[s] =
-                Some(memory.knee_interior_rad + knee_rate * dt);
+                Some((memory.knee_interior_rad + knee_rate * dt).max(in_time_rad));
             let fold_rate = SWING_KNEE_FOLD_RATE_SHARE
                 * (1.0 + carried.running_weight * (RUNNING_SWING_KNEE_RATE_FACTOR - 1.0))
                 / time_scale_s;
@@ -316,9 +356,8 @@ impl PoseHistory {
             let eased = carried.lift[s].map_or(1.0, |lift| {
                 ((frame.time_s - lift.time_s) / ease_s).clamp(0.0, 1.0)
             });
-            carried.foot_offset_m[s].y -= eased
-                * (1.0 - carried.running_weight)
-                * touchdown_lowering_m(frame, s, memory.ground_y_m);
+            carried.foot_offset_m[s].y -=
+                eased * (1.0 - carried.running_weight) * touchdown_lowering_m(frame, s, ground_y_m);
         }
         carried
     }
@@ -339,6 +378,10 @@ impl PoseHistory {
             toe_shift_m: pose.legs[s].toe_shift_m,
             in_stance: frame.feet[s].contact == FootContact::Stance,
             core_pos_world_m: frame.feet[s].pos_world,
+            core_descent_mps: before.map_or(0.0, |last| {
+                (last.feet[s].core_pos_world_m.y - frame.feet[s].pos_world.y)
+                    / (frame.time_s - last.time_s)
+            }),
             posed_pos_world_m: frame.feet[s].pos_world + carried.foot_offset_m[s],
             lift: carried.lift[s],
         };
@@ -357,7 +400,7 @@ impl PoseHistory {
 /// How much lower than the core's a swinging foot `s` of `frame` is posed, m (see the
 /// module's description): nothing behind its hip, fading in over
 /// [`TOUCHDOWN_EASE_AHEAD_SHARE`] of the leg ahead of it, and there `h - h smoothstep(h / H)`
-/// of its height `h` above `ground_y_m` (the ground it left) within
+/// of its height `h` above `ground_y_m` (the ground under it, or the ground it left) within
 /// `H` = [`TOUCHDOWN_EASE_HEIGHT_SHARE`] of the leg.
 fn touchdown_lowering_m(frame: &CharacterFrame, s: usize, ground_y_m: f64) -> f64 {
     let foot = &frame.feet[s];
@@ -372,6 +415,25 @@ fn touchdown_lowering_m(frame: &CharacterFrame, s: usize, ground_y_m: f64) -> f6
     }
     let t = height_m / ease_m;
     ahead * height_m * (1.0 - t * t * (3.0 - 2.0 * t))
+}
+
+/// When a swinging foot `height_m` above the ground under it, coming down at
+/// `descent_mps` and speeding up at `descent_rate_mps2`, lands, s from now: at that
+/// acceleration if it speeds up (a swing's fall does before its touchdown: at its speed alone
+/// the time is overestimated), else at that speed;
+/// never for a foot not coming down, now for one on or under the ground.
+fn time_to_touchdown_s(height_m: f64, descent_mps: f64, descent_rate_mps2: f64) -> f64 {
+    if height_m <= 0.0 {
+        0.0
+    } else if descent_mps <= 0.0 {
+        f64::INFINITY
+    } else if descent_rate_mps2 > 0.0 {
+        // (The positive root of h = v t + a t^2 / 2.)
+        let (v, a) = (descent_mps, descent_rate_mps2);
+        2.0 * height_m / (v + (v * v + 2.0 * a * height_m).sqrt())
+    } else {
+        height_m / descent_mps
+    }
 }
 
 #[cfg(test)]
@@ -476,6 +538,58 @@ mod tests {
             lifts >= 4,
             "{lifts} lift-offs with a jump of the core's point"
         );
+    }
+
+    #[test]
+    fn a_landing_knee_is_straight_by_its_touchdown_and_a_raised_toe_comes_down_at_the_swing_rate() {
+        let skeleton = Skeleton::humanoid(1.0).unwrap();
+        let style = PoseStyle::default();
+        let dt = 0.01;
+        // (The walking rate on a 1 m leg, and the rounding of the IK's reports.)
+        let toe_step_rad = SWING_PITCH_RATE_SHARE * GRAVITY_MPS2.sqrt() * dt + 1.0e-9;
+        for speed_mps in [1.0, 1.3, 1.6] {
+            let frames = walk(speed_mps, 800);
+            let mut history = PoseHistory::new();
+            let poses: Vec<Pose> = frames
+                .iter()
+                .map(|f| history.pose(&skeleton, f, &style).unwrap())
+                .collect();
+            let mut touchdowns = 0;
+            for k in 1..frames.len() {
+                for s in 0..2 {
+                    let (was, now) = (&poses[k - 1].legs[s], &poses[k].legs[s]);
+                    let stance = |i: usize| frames[i].feet[s].contact == FootContact::Stance;
+                    // The knee lands within the walk's snap limit of the stance's.
+                    if stance(k) && !stance(k - 1) {
+                        touchdowns += 1;
+                        let turn = (now.knee_interior_angle_rad - was.knee_interior_angle_rad)
+                            .abs()
+                            .to_degrees();
+                        assert!(turn < 6.0, "{speed_mps} m/s, frame {k}: knee {turn:.1} deg");
+                    }
+                    // A toe up about the heel comes down no faster than a swinging foot turns.
+                    if stance(k) && was.heel_rise_rad < 0.0 {
+                        let step = now.heel_rise_rad - was.heel_rise_rad;
+                        assert!(step <= toe_step_rad, "{speed_mps} m/s, frame {k}: {step}");
+                    }
+                }
+            }
+            assert!(touchdowns >= 8, "{speed_mps} m/s: {touchdowns} touchdowns");
+        }
+    }
+
+    #[test]
+    fn a_foot_coming_down_lands_at_its_height_over_its_descent_speed() {
+        assert_eq!(time_to_touchdown_s(0.02, 1.0, 0.0), 0.02);
+        assert_eq!(time_to_touchdown_s(0.02, 1.0, -3.0), 0.02);
+        assert_eq!(time_to_touchdown_s(0.0, 1.0, 0.0), 0.0);
+        assert_eq!(time_to_touchdown_s(-0.01, -1.0, 5.0), 0.0);
+        assert_eq!(time_to_touchdown_s(0.05, 0.0, 5.0), f64::INFINITY);
+        assert_eq!(time_to_touchdown_s(0.05, -0.3, 5.0), f64::INFINITY);
+        // From 0.105 m at 1.18 m/s speeding up at 8.3 m/s^2 (the slope's 1 m leg, 7 frames
+        // before its touchdown): h = v t + a t^2 / 2.
+        let t = time_to_touchdown_s(0.105, 1.18, 8.3);
+        assert!((1.18 * t + 0.5 * 8.3 * t * t - 0.105).abs() < 1e-12 && (t - 0.071).abs() < 1e-3);
     }
 
     #[test]
