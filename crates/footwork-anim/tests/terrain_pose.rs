@@ -126,13 +126,7 @@ const WALKING_SNAP_LIMIT_DEG: f64 = 6.0;
 /// and side): the swinging knee straightens in time for the touchdown (`PoseHistory`), but on
 /// the others the core's swing leg straightens from about 0.9 of its rest length to full in
 /// the last 5-7 frames, faster than the limit lets the knee follow.
-const LANDING_KNEE_WITHIN_LIMIT: [&str; 5] = [
-    "slope L0.8 vscene",
-    "slope L0.8 v1",
-    "slope L1 v1.6",
-    "stairs L1 v1",
-    "stairs L1.2 v1.6",
-];
+const LANDING_KNEE_WITHIN_LIMIT: [&str; 2] = ["slope L0.8 vscene", "terrain_path L1.2 v1.6"];
 /// A core swing foot coming down faster than this in one frame has jumped, m/s (a walking
 /// swing foot comes down at under 2 m/s before its touchdown; the core's swing foot on these
 /// paths drops 5-17 cm in one frame at some touchdowns, 5-17 m/s).
