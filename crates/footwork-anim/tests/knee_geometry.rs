@@ -75,6 +75,7 @@ fn frame(skeleton: &Skeleton, leg_m: f64, ahead: f64, share: f64) -> CharacterFr
         slips: 0,
         fall_time_s: None,
         controller: Default::default(),
+        governed: Default::default(),
     }
 }
 

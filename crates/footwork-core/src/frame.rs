@@ -2,7 +2,9 @@
 
 use glam::{DQuat, DVec3};
 
-use crate::character::{Character, Controller, FootContact, Gait, GaitPhase, Side, SupportBody};
+use crate::character::{
+    Character, Controller, FootContact, Gait, GaitPhase, GovernedCommand, Side, SupportBody,
+};
 
 /// One foot as a host sees it.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -79,6 +81,12 @@ pub struct CharacterFrame {
     pub fall_time_s: Option<f64>,
     /// The gait controller's state and, while down, its progress and the hands and knees.
     pub controller: ControllerFrame,
+    /// What the command governor made of the command this step: the speed the gait was
+    /// asked for, the fastest it allows now and, when that is below the command, why
+    /// (`CommandLimit::name()`: `leg_speed`, `footholds`, `stairs`, `slope`, `turn`,
+    /// `acceleration`, `deceleration`). How a host tells its player why the character goes
+    /// slower than asked.
+    pub governed: GovernedCommand,
 }
 
 impl CharacterFrame {
@@ -124,6 +132,7 @@ impl CharacterFrame {
                 hands_loaded: s.fall.hands_loaded,
                 knees_loaded: s.fall.knees_loaded,
             },
+            governed: s.governed,
         }
     }
 }

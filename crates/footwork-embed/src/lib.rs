@@ -59,10 +59,10 @@ pub use footwork_anim::{
 };
 pub use footwork_core::glam;
 pub use footwork_core::{
-    BridgeParams, CharacterFrame, CharacterInit, CharacterParams, Command, Controller,
-    ControllerFrame, FootContact, FootFrame, FootstepEvent, FootstepKind, Gait, GaitPhase,
-    LegModel, ParamError, Pull, Push, Side, SimError, SupportBody, Terrain, TerrainPiece, World,
-    WorldParams,
+    BridgeParams, CharacterFrame, CharacterInit, CharacterParams, Command, CommandLimit,
+    Controller, ControllerFrame, FootContact, FootFrame, FootstepEvent, FootstepKind, Gait,
+    GaitPhase, GovernedCommand, LegModel, ParamError, Pull, Push, Side, SimError, SupportBody,
+    Terrain, TerrainPiece, World, WorldParams,
 };
 pub use footwork_scenes::{
     builtin_names, builtin_text, CommandSchedule, Scenario, ScenarioError, Scene, TimedCommand,
@@ -621,6 +621,14 @@ impl Simulation {
         self.world
             .frame(index)
             .ok_or_else(|| self.unknown_character(id))
+    }
+
+    /// What the command governor made of character `id`'s command in the last step: the
+    /// speed the gait was asked for (m/s), the fastest the governor allows now (m/s) and,
+    /// when the speed is below the command, why ([`CommandLimit`]; `None`: the command's
+    /// own speed). The same as `frame(id)?.governed`.
+    pub fn governed(&self, id: usize) -> Result<GovernedCommand, EmbedError> {
+        Ok(self.world.characters()[self.index(id)?].state.governed)
     }
 
     /// Where character `id`'s swinging foot is planned to land (world, m), while a foot

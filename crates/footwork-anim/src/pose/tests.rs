@@ -51,6 +51,7 @@ pub(crate) fn standing_frame(com_y: f64) -> CharacterFrame {
         slips: 0,
         fall_time_s: None,
         controller: Default::default(),
+        governed: Default::default(),
     }
 }
 
