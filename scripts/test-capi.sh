@@ -9,7 +9,9 @@
 #   - crates/footwork-capi/tests/c/errors.c (linked statically) gets a status code and a
 #     message for every bad input,
 #   - crates/footwork-capi/tests/c/rig.c: footwork's skeleton bound as an engine's rig gets
-#     footwork's pose as its local rotations, and bad rigs get status codes and messages.
+#     footwork's pose as its local rotations, and bad rigs get status codes and messages,
+#   - crates/footwork-capi/tests/c/governed.c: a 2 m/s command up the built-in stairs reads
+#     FW_LIMIT_STAIRS and its limit through fw_character_governed.
 # The stage counts as one test; any failure fails it.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -70,3 +72,8 @@ echo "--- tests/c/rig.c (an engine's own skeleton as a rig) against the shared l
 cc "${cflags[@]}" crates/footwork-capi/tests/c/rig.c -L "$lib" -lfootwork -lm -o "$out/rig"
 "$out/rig"
 echo "ok rig.c"
+
+echo "--- tests/c/governed.c (the command governor's limit on stairs) against the shared library"
+cc "${cflags[@]}" crates/footwork-capi/tests/c/governed.c -L "$lib" -lfootwork -o "$out/governed"
+"$out/governed"
+echo "ok governed.c"

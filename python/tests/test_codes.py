@@ -22,6 +22,7 @@ def test_every_code_is_the_c_librarys():
         "fall_kind",
         "lying_pose",
         "get_up_stage",
+        "limit",
     }
     for table, values in fw.CODES.items():
         for name, code in values.items():

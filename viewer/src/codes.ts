@@ -14,4 +14,5 @@ export const CODES = {
   fall_kind: { forward: 0, backward: 1, left: 2, right: 3, sit: 4 },
   lying_pose: { face_down: 0, face_up: 1, on_left_side: 2, on_right_side: 3, sitting: 4 },
   get_up_stage: { roll: 0, place_hands: 1, push_up: 2, sit_up: 3, kneel: 4, stand: 5 },
+  limit: { none: 0, leg_speed: 1, footholds: 2, stairs: 3, slope: 4, turn: 5, acceleration: 6, deceleration: 7 },
 } as const;

@@ -308,6 +308,46 @@ typedef enum FwGait {
 } FwGait;
 
 /**
+ * Why the command governor asks for less speed than the command (`FwGoverned::limited_by`;
+ * the codes are `footwork_embed::codes::LIMIT`'s, 0 is none). [`fw_limit_name`] gives its
+ * name.
+ */
+typedef enum FwLimit {
+  /**
+   * The governed speed is the command's.
+   */
+  FW_LIMIT_NONE = 0,
+  /**
+   * The leg's top speed (parameter `character.max_speed_mps`).
+   */
+  FW_LIMIT_LEG_SPEED = 1,
+  /**
+   * The footholds the terrain ahead leaves.
+   */
+  FW_LIMIT_FOOTHOLDS = 2,
+  /**
+   * One stair tread per swing, on and near stairs.
+   */
+  FW_LIMIT_STAIRS = 3,
+  /**
+   * Sloped ground (a ramp, a hill) under or ahead of the body.
+   */
+  FW_LIMIT_SLOPE = 4,
+  /**
+   * The heading still has to turn toward the command (a reversal slows first).
+   */
+  FW_LIMIT_TURN = 5,
+  /**
+   * The speed rises toward the command at the bounded acceleration.
+   */
+  FW_LIMIT_ACCELERATION = 6,
+  /**
+   * The speed falls toward the command at the bounded deceleration.
+   */
+  FW_LIMIT_DECELERATION = 7,
+} FwLimit;
+
+/**
  * A footstep event's kind (`FwFootstepEvent::kind`); the codes are
  * `footwork_embed::codes::EVENT_KIND`'s.
  */
@@ -569,6 +609,29 @@ typedef struct FwCharacterFrame {
 } FwCharacterFrame;
 
 /**
+ * What the command governor made of a character's command in the last step
+ * ([`fw_character_governed`]): how a game tells its player why the character goes slower
+ * than asked (2 m/s asked up the built-in stairs: `FW_LIMIT_STAIRS`, a limit of 0.61 m/s,
+ * as `tests/c/governed.c` prints).
+ */
+typedef struct FwGoverned {
+  /**
+   * The speed the gait was asked for along the heading, m/s: the command's, or less
+   * when limited.
+   */
+  double speed_mps;
+  /**
+   * The fastest speed the governor allows now, m/s: the least of the leg's top speed and
+   * the footholds', the stairs' and the slope's limits.
+   */
+  double speed_limit_mps;
+  /**
+   * Why `speed_mps` is below the command; `FW_LIMIT_NONE` when it is the command's.
+   */
+  enum FwLimit limited_by;
+} FwGoverned;
+
+/**
  * A footstep event ([`fw_world_drain_events`]).
  */
 typedef struct FwFootstepEvent {
@@ -694,6 +757,14 @@ const char *fw_status_name(int32_t status);
  * Takes an `int` so that any value a caller holds is safe to pass.
  */
 const char *fw_gait_name(int32_t gait);
+
+/**
+ * The static lower-case name of a limit: "none", "leg_speed", "footholds", "stairs",
+ * "slope", "turn", "acceleration" or "deceleration" (`footwork_embed::codes::LIMIT`'s);
+ * "unknown limit" for a value that is none of them. Takes an `int` so that any value a
+ * caller holds is safe to pass.
+ */
+const char *fw_limit_name(int32_t limit);
 
 /**
  * Replaces the world's content by the built-in scenario `name` ("walk_path", ...) at time
@@ -941,6 +1012,19 @@ enum FwStatus fw_world_frames(struct FwWorld *world,
                               struct FwCharacterFrame *out,
                               size_t capacity,
                               size_t *out_count);
+
+/**
+ * Writes what the command governor made of character `id`'s command in the last step to
+ * `out_governed`: the speed asked of the gait, the governor's speed limit and why the speed
+ * is below the command (`FW_LIMIT_NONE` when it is not). `FW_STATUS_NULL_POINTER` for a
+ * NULL `out_governed`; an unknown id is an error too; on error nothing is written.
+ *
+ * # Safety
+ * `world` is a live handle; `out_governed` writable.
+ */
+enum FwStatus fw_character_governed(struct FwWorld *world,
+                                    uint32_t id,
+                                    struct FwGoverned *out_governed);
 
 /**
  * Writes the number of footstep events waiting to be drained (at most 4096 are kept; the

@@ -1,7 +1,7 @@
 //! Stepping a world and reading it: counts, time, digest, character frames and footstep
 //! events.
 
-use crate::args::{write_all, write_out};
+use crate::args::{id_of, write_all, write_out};
 use crate::handle::{with_world, Failure};
 use crate::types::{character_frame, footstep_event};
 use crate::*;
@@ -155,6 +155,28 @@ pub unsafe extern "C" fn fw_world_frames(
                 .map(|(f, &id)| character_frame(&f, w.sim.goal_reached(id) == Ok(true)))
                 .collect();
             write_all(&frames, out, capacity, out_count, "frames")
+        })
+    }
+}
+
+/// Writes what the command governor made of character `id`'s command in the last step to
+/// `out_governed`: the speed asked of the gait, the governor's speed limit and why the speed
+/// is below the command (`FW_LIMIT_NONE` when it is not). `FW_STATUS_NULL_POINTER` for a
+/// NULL `out_governed`; an unknown id is an error too; on error nothing is written.
+///
+/// # Safety
+/// `world` is a live handle; `out_governed` writable.
+#[no_mangle]
+pub unsafe extern "C" fn fw_character_governed(
+    world: *mut FwWorld,
+    id: u32,
+    out_governed: *mut FwGoverned,
+) -> FwStatus {
+    // SAFETY: the header's contract on the pointers.
+    unsafe {
+        with_world(world, |w| {
+            let governed = w.sim.governed(id_of(id))?;
+            write_out(out_governed, FwGoverned::from(governed), "out_governed")
         })
     }
 }

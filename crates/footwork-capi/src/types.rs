@@ -5,14 +5,15 @@ use std::ffi::{c_char, CStr};
 
 use footwork_embed::glam::{DQuat, DVec3};
 use footwork_embed::{
-    codes, CharacterFrame, FootContact, FootFrame, FootstepEvent, FootstepKind, Gait, GaitPhase,
+    codes, CharacterFrame, CommandLimit, FootContact, FootFrame, FootstepEvent, FootstepKind, Gait,
+    GaitPhase, GovernedCommand,
 };
 
 // The documentation's links.
 #[cfg(doc)]
 use crate::{
-    fw_character_init_default, fw_character_pose, fw_world_add_character, fw_world_drain_events,
-    fw_world_frames, fw_world_load_empty,
+    fw_character_governed, fw_character_init_default, fw_character_pose, fw_world_add_character,
+    fw_world_drain_events, fw_world_frames, fw_world_load_empty,
 };
 
 /// A foot's contact (`FwFootFrame::contact`); the codes are `footwork_embed::codes::CONTACT`'s.
@@ -125,6 +126,96 @@ pub extern "C" fn fw_gait_name(gait: i32) -> *const c_char {
         .find(|(g, _)| *g as i32 == gait)
         .map_or(c"unknown gait", |(_, name)| name)
         .as_ptr()
+}
+
+/// Why the command governor asks for less speed than the command (`FwGoverned::limited_by`;
+/// the codes are `footwork_embed::codes::LIMIT`'s, 0 is none). [`fw_limit_name`] gives its
+/// name.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum FwLimit {
+    /// The governed speed is the command's.
+    #[default]
+    None = 0,
+    /// The leg's top speed (parameter `character.max_speed_mps`).
+    LegSpeed = 1,
+    /// The footholds the terrain ahead leaves.
+    Footholds = 2,
+    /// One stair tread per swing, on and near stairs.
+    Stairs = 3,
+    /// Sloped ground (a ramp, a hill) under or ahead of the body.
+    Slope = 4,
+    /// The heading still has to turn toward the command (a reversal slows first).
+    Turn = 5,
+    /// The speed rises toward the command at the bounded acceleration.
+    Acceleration = 6,
+    /// The speed falls toward the command at the bounded deceleration.
+    Deceleration = 7,
+}
+
+impl From<Option<CommandLimit>> for FwLimit {
+    fn from(l: Option<CommandLimit>) -> Self {
+        match l {
+            None => FwLimit::None,
+            Some(CommandLimit::LegSpeed) => FwLimit::LegSpeed,
+            Some(CommandLimit::Footholds) => FwLimit::Footholds,
+            Some(CommandLimit::Stairs) => FwLimit::Stairs,
+            Some(CommandLimit::Slope) => FwLimit::Slope,
+            Some(CommandLimit::Turn) => FwLimit::Turn,
+            Some(CommandLimit::Acceleration) => FwLimit::Acceleration,
+            Some(CommandLimit::Deceleration) => FwLimit::Deceleration,
+        }
+    }
+}
+
+/// The static lower-case name of a limit: "none", "leg_speed", "footholds", "stairs",
+/// "slope", "turn", "acceleration" or "deceleration" (`footwork_embed::codes::LIMIT`'s);
+/// "unknown limit" for a value that is none of them. Takes an `int` so that any value a
+/// caller holds is safe to pass.
+#[no_mangle]
+pub extern "C" fn fw_limit_name(limit: i32) -> *const c_char {
+    const NAMES: [(FwLimit, &CStr); 8] = [
+        (FwLimit::None, c"none"),
+        (FwLimit::LegSpeed, c"leg_speed"),
+        (FwLimit::Footholds, c"footholds"),
+        (FwLimit::Stairs, c"stairs"),
+        (FwLimit::Slope, c"slope"),
+        (FwLimit::Turn, c"turn"),
+        (FwLimit::Acceleration, c"acceleration"),
+        (FwLimit::Deceleration, c"deceleration"),
+    ];
+    NAMES
+        .iter()
+        .find(|(l, _)| *l as i32 == limit)
+        .map_or(c"unknown limit", |(_, name)| name)
+        .as_ptr()
+}
+
+/// What the command governor made of a character's command in the last step
+/// ([`fw_character_governed`]): how a game tells its player why the character goes slower
+/// than asked (2 m/s asked up the built-in stairs: `FW_LIMIT_STAIRS`, a limit of 0.61 m/s,
+/// as `tests/c/governed.c` prints).
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct FwGoverned {
+    /// The speed the gait was asked for along the heading, m/s: the command's, or less
+    /// when limited.
+    pub speed_mps: f64,
+    /// The fastest speed the governor allows now, m/s: the least of the leg's top speed and
+    /// the footholds', the stairs' and the slope's limits.
+    pub speed_limit_mps: f64,
+    /// Why `speed_mps` is below the command; `FW_LIMIT_NONE` when it is the command's.
+    pub limited_by: FwLimit,
+}
+
+impl From<GovernedCommand> for FwGoverned {
+    fn from(g: GovernedCommand) -> Self {
+        FwGoverned {
+            speed_mps: g.speed_mps,
+            speed_limit_mps: g.speed_limit_mps,
+            limited_by: g.limited_by.into(),
+        }
+    }
 }
 
 /// State (`footwork_embed::codes::STATE`): the walking stages (standing, walking).

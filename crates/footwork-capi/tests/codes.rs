@@ -3,8 +3,8 @@
 //! table is in the committed header `include/footwork.h` with its code, and the library's
 //! conversions give the code the table lists for every value of the core's enumerations.
 
-use footwork::{FwContact, FwEventKind, FwGait, FwPhase, FW_FOOT_LEFT, FW_FOOT_RIGHT};
-use footwork_embed::{codes, FootContact, FootstepKind, Gait, GaitPhase, Side};
+use footwork::{FwContact, FwEventKind, FwGait, FwLimit, FwPhase, FW_FOOT_LEFT, FW_FOOT_RIGHT};
+use footwork_embed::{codes, CommandLimit, FootContact, FootstepKind, Gait, GaitPhase, Side};
 
 /// The header's value of the C name `name`: an enumerator (`NAME = 2,`) or a `#define`.
 fn header_value(header: &str, name: &str) -> Option<i32> {
@@ -60,6 +60,20 @@ fn the_library_converts_each_value_to_the_code_of_the_embed_table() {
     }
     for k in [FootstepKind::Touchdown, FootstepKind::LiftOff] {
         assert_eq!(FwEventKind::from(k) as i32, codes::event_kind(k), "{k:?}");
+    }
+    use CommandLimit::*;
+    let limits = [
+        None,
+        Some(LegSpeed),
+        Some(Footholds),
+        Some(Stairs),
+        Some(Slope),
+        Some(Turn),
+        Some(Acceleration),
+        Some(Deceleration),
+    ];
+    for l in limits {
+        assert_eq!(FwLimit::from(l) as i32, codes::limit(l), "{l:?}");
     }
     assert_eq!(FW_FOOT_LEFT as i32, codes::foot(Side::Left));
     assert_eq!(FW_FOOT_RIGHT as i32, codes::foot(Side::Right));

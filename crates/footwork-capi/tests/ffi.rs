@@ -10,7 +10,7 @@ use std::ptr::{null, null_mut};
 
 use footwork::*;
 use footwork_embed::glam::{DQuat, DVec3};
-use footwork_embed::Simulation;
+use footwork_embed::{codes, Simulation};
 
 /// A world from `fw_world_new`, freed on drop.
 struct World(*mut FwWorld);
@@ -549,6 +549,67 @@ fn the_frame_carries_the_gait_of_the_commanded_speed_and_its_name() {
             "unknown gait"
         ]
     );
+}
+
+#[test]
+fn a_fast_walk_up_stairs_reads_the_stairs_limit_the_embedding_api_reports() {
+    let w = World::builtin("stairs");
+    let mut sim = Simulation::from_builtin("stairs").unwrap();
+    let mut governed = FwGoverned::default();
+    unsafe {
+        assert_eq!(fw_character_walk_velocity(w.0, 0, 0.0, 2.0), FwStatus::Ok);
+    }
+    sim.walk_velocity(0, footwork_embed::glam::DVec2::new(0.0, 2.0))
+        .unwrap();
+    let mut seen = Vec::new();
+    for _ in 0..400 {
+        unsafe {
+            assert_eq!(fw_world_step(w.0, 1), FwStatus::Ok);
+            assert_eq!(fw_character_governed(w.0, 0, &mut governed), FwStatus::Ok);
+        }
+        sim.step(1).unwrap();
+        let g = sim.governed(0).unwrap();
+        assert_eq!(governed.speed_mps, g.speed_mps);
+        assert_eq!(governed.speed_limit_mps, g.speed_limit_mps);
+        assert_eq!(governed.limited_by as i32, codes::limit(g.limited_by));
+        if seen.last() != Some(&governed.limited_by) {
+            seen.push(governed.limited_by);
+        }
+    }
+    // The 2 m/s command rises at the bounded acceleration, then the stairs ahead hold it.
+    assert!(seen.contains(&FwLimit::Stairs), "{seen:?}");
+    assert_eq!(governed.limited_by, FwLimit::Stairs, "{seen:?}");
+    assert!(governed.speed_limit_mps < 1.0, "{governed:?}");
+    let name = |l: i32| {
+        unsafe { CStr::from_ptr(fw_limit_name(l)) }
+            .to_str()
+            .unwrap()
+            .to_string()
+    };
+    assert_eq!(name(governed.limited_by as i32), "stairs");
+    for (n, code) in codes::LIMIT.values {
+        assert_eq!(name(*code), *n);
+    }
+    assert_eq!(name(8), "unknown limit");
+    assert_eq!(name(-1), "unknown limit");
+    // A NULL out-parameter and an unknown id are status codes; nothing is written.
+    let before = governed;
+    unsafe {
+        assert_eq!(
+            fw_character_governed(w.0, 0, null_mut()),
+            FwStatus::NullPointer
+        );
+        assert!(w.error().contains("out_governed"), "{}", w.error());
+        assert_eq!(
+            fw_character_governed(w.0, 9, &mut governed),
+            FwStatus::UnknownId
+        );
+        assert_eq!(
+            fw_character_governed(null_mut(), 0, &mut governed),
+            FwStatus::NullPointer
+        );
+    }
+    assert_eq!(governed, before);
 }
 
 #[test]

@@ -1,5 +1,5 @@
 //! The numbers every host writes for the state's enumerations: a character's phase and gait,
-//! a foot's contact, support and side, a footstep event's kind. They are defined here once;
+//! a foot's contact, support and side, a footstep event's kind, the command governor's limit. They are defined here once;
 //! the C library's `FwPhase`, `FwGait`, `FwContact`, `FwEventKind` and `FW_FOOT_*` /
 //! `FW_SUPPORT_GROUND` (tested against [`TABLES`] in `footwork-capi/tests/codes.rs`), the
 //! browser build's buffers and `viewer/src/codes.ts` (generated from [`TABLES`] and checked to
@@ -10,8 +10,8 @@
 //! [`swing_foot`] code (a [`FOOT`] code, or [`NO_FOOT`]).
 
 use footwork_core::{
-    Controller, FallKind, FootContact, FootstepKind, Gait, GaitPhase, GetUpStage, LyingPose, Side,
-    SupportBody,
+    CommandLimit, Controller, FallKind, FootContact, FootstepKind, Gait, GaitPhase, GetUpStage,
+    LyingPose, Side, SupportBody,
 };
 
 /// One enumeration's codes: its name (`phase`, `gait`, ...) and each value's name and code.
@@ -180,12 +180,38 @@ pub const GET_UP_STAGE: CodeTable = CodeTable {
     ],
 };
 
+/// Limit: the governed speed is the command's (no limit holds it back).
+pub const LIMIT_NONE: i32 = 0;
+/// Why the command governor asks for less speed than the command
+/// (`GovernedCommand::limited_by`, [`limit`]); the names are `CommandLimit::name`'s, and 0
+/// is none:
+/// - `leg_speed`: the leg's top speed (`CharacterParams::max_speed_mps`);
+/// - `footholds`: the footholds the terrain ahead leaves;
+/// - `stairs`: one stair tread per swing, on and near stairs;
+/// - `slope`: sloped ground under or ahead of the body;
+/// - `turn`: the heading still has to turn toward the command (a reversal slows first);
+/// - `acceleration`: the speed rises toward the command at the bounded acceleration;
+/// - `deceleration`: the speed falls toward the command at the bounded deceleration.
+pub const LIMIT: CodeTable = CodeTable {
+    name: "limit",
+    values: &[
+        ("none", LIMIT_NONE),
+        ("leg_speed", 1),
+        ("footholds", 2),
+        ("stairs", 3),
+        ("slope", 4),
+        ("turn", 5),
+        ("acceleration", 6),
+        ("deceleration", 7),
+    ],
+};
+
 // A plank's support code is its index and a foot's its index, so the ground's and "no foot"
 // are negative.
 const _: () = assert!(SUPPORT_GROUND < 0 && NO_FOOT < 0);
 
 /// Every table, in the order the hosts list them.
-pub const TABLES: [CodeTable; 10] = [
+pub const TABLES: [CodeTable; 11] = [
     PHASE,
     FOOT,
     GAIT,
@@ -196,6 +222,7 @@ pub const TABLES: [CodeTable; 10] = [
     FALL_KIND,
     LYING_POSE,
     GET_UP_STAGE,
+    LIMIT,
 ];
 
 /// The code of the gait controller's state ([`STATE`]).
@@ -256,6 +283,12 @@ pub fn get_up_stage(s: GetUpStage) -> i32 {
         GetUpStage::Stand => "stand",
     };
     GET_UP_STAGE.code(name).unwrap_or(NO_DETAIL)
+}
+
+/// The code of the command governor's limit ([`LIMIT`]): [`LIMIT_NONE`] when the governed
+/// speed is the command's.
+pub fn limit(l: Option<CommandLimit>) -> i32 {
+    l.and_then(|l| LIMIT.code(l.name())).unwrap_or(LIMIT_NONE)
 }
 
 /// The code of a phase ([`PHASE`]).
@@ -414,6 +447,24 @@ mod tests {
         use GetUpStage::*;
         let stages = [Roll, PlaceHands, PushUp, SitUp, Kneel, Stand];
         assert_eq!(stages.map(get_up_stage).to_vec(), vec![0, 1, 2, 3, 4, 5]);
+        // Every limit has a code of its own (none is 0), in `CommandLimit`'s order.
+        use CommandLimit::*;
+        let limits = [
+            LegSpeed,
+            Footholds,
+            Stairs,
+            Slope,
+            Turn,
+            Acceleration,
+            Deceleration,
+        ];
+        assert_eq!(limit(None), LIMIT_NONE);
+        assert_eq!(LIMIT_NONE, 0);
+        for (k, l) in limits.into_iter().enumerate() {
+            assert_eq!(limit(Some(l)), k as i32 + 1, "{}", l.name());
+            assert_eq!(LIMIT.name_of(limit(Some(l))), Some(l.name()));
+        }
+        assert_eq!(LIMIT.values.len(), limits.len() + 1);
     }
 
     #[test]

@@ -72,6 +72,11 @@ int main(void) {
          FW_STATUS_BUFFER_TOO_SMALL, "bytes");
   expect(world, "unknown joint", fw_character_joint_name(world, 0, 999, name, 4, &len),
          FW_STATUS_UNKNOWN_ID, "joint");
+  expect(world, "NULL out_governed", fw_character_governed(world, 0, NULL),
+         FW_STATUS_NULL_POINTER, "out_governed");
+  FwGoverned governed;
+  expect(world, "governed of an unknown character", fw_character_governed(world, 5, &governed),
+         FW_STATUS_UNKNOWN_ID, "id 5");
   FwCharacterFrame frame;
   expect(world, "NULL frame buffer with capacity", fw_world_frames(world, NULL, 1, &count),
          FW_STATUS_NULL_POINTER, "out");
