@@ -356,7 +356,10 @@ impl World {
     /// controller's `CODES["state"]`, 0 walking, 1 running, 2 falling, 3 lying, 4 getting
     /// up), `state_detail` (N: falling its `CODES["fall_kind"]`, lying its
     /// `CODES["lying_pose"]`, getting up its `CODES["get_up_stage"]`; -1 otherwise),
-    /// `state_phase` (N: progress through that state or stage, 0 to 1), and `time_s`.
+    /// `state_phase` (N: progress through that state or stage, 0 to 1), the command
+    /// governor's `governed_speed_mps` (N: the speed asked of the gait), `speed_limit_mps` (N:
+    /// the fastest it allows now) and `limited_by` (N: why the speed is below the command,
+    /// `CODES["limit"]`, 0 none; `governed(id)` gives it by name), and `time_s`.
     fn state<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let n = self.sim.character_count();
         let mut com = Array2::<f64>::zeros((n, 3));
@@ -380,6 +383,9 @@ impl World {
         let mut state = Array1::<u8>::zeros(n);
         let mut state_detail = Array1::<i8>::zeros(n);
         let mut state_phase = Array1::<f64>::zeros(n);
+        let mut governed_speed = Array1::<f64>::zeros(n);
+        let mut speed_limit = Array1::<f64>::zeros(n);
+        let mut limited_by = Array1::<u8>::zeros(n);
         let ids = Array1::from_iter(self.sim.character_ids().iter().map(|&id| id as i64));
         for (i, f) in self.sim.frames().enumerate() {
             for k in 0..3 {
@@ -414,6 +420,9 @@ impl World {
             state_detail[i] =
                 i8::try_from(codes::state_detail(f.controller.state)).unwrap_or(i8::MAX);
             state_phase[i] = f.controller.phase;
+            governed_speed[i] = f.governed.speed_mps;
+            speed_limit[i] = f.governed.speed_limit_mps;
+            limited_by[i] = small(codes::limit(f.governed.limited_by));
         }
         let d = PyDict::new(py);
         d.set_item("time_s", self.sim.world().time_s())?;
@@ -439,6 +448,28 @@ impl World {
         d.set_item("state", state.into_pyarray(py))?;
         d.set_item("state_detail", state_detail.into_pyarray(py))?;
         d.set_item("state_phase", state_phase.into_pyarray(py))?;
+        d.set_item("governed_speed_mps", governed_speed.into_pyarray(py))?;
+        d.set_item("speed_limit_mps", speed_limit.into_pyarray(py))?;
+        d.set_item("limited_by", limited_by.into_pyarray(py))?;
+        Ok(d)
+    }
+
+    /// What the command governor made of character `id`'s command in the last step, a dict:
+    /// `speed_mps` (the speed the gait was asked for along the heading, m/s: the command's,
+    /// or less when limited), `speed_limit_mps` (the fastest the governor allows now, m/s:
+    /// the least of the leg's top speed and the footholds', the stairs' and the slope's
+    /// limits) and `limited_by` (why the speed is below the command, a str of
+    /// `CODES["limit"]`: "leg_speed", "footholds", "stairs", "slope", "turn",
+    /// "acceleration", "deceleration"; None when it is the command's). An unknown or
+    /// removed id: `IndexError`.
+    #[pyo3(signature = (id = 0))]
+    fn governed<'py>(&self, py: Python<'py>, id: usize) -> PyResult<Bound<'py, PyDict>> {
+        self.ids(py, Some(id))?;
+        let g = self.sim.governed(id).map_err(|e| embed_error(py, &e))?;
+        let d = PyDict::new(py);
+        d.set_item("speed_mps", g.speed_mps)?;
+        d.set_item("speed_limit_mps", g.speed_limit_mps)?;
+        d.set_item("limited_by", g.limited_by.map(|l| l.name()))?;
         Ok(d)
     }
 
