@@ -147,7 +147,9 @@ pub struct BipedState {
     /// Steps of footwork taken by this character since it was added.
     pub step_index: u64,
     /// Everything footwork reports of the character after its last step (its `time_s` is
-    /// the world's clock, which started with the plugin).
+    /// the world's clock, which started with the plugin; its `governed` says why the
+    /// character goes slower than its command asks: `limited_by`, with the speed asked of
+    /// the gait and the limit).
     pub frame: CharacterFrame,
 }
 
