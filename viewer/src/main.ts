@@ -8,6 +8,8 @@ import {
   Sim,
   type CharacterState,
   type ControllerState,
+  type GovernedState,
+  limitText,
   type Phase,
   type WorldState,
   type CharacterParams,
@@ -54,6 +56,8 @@ interface DebugCharacter {
   desiredVel: Vec3;
   /** The gait controller's state, its detail and phase. */
   controller: ControllerState;
+  /** The command governor's speed, limit and reason. */
+  governed: GovernedState;
 }
 
 /** What the read-only debug hook `window.footwork` returns. */
@@ -719,6 +723,7 @@ class App {
     $("r-phase").textContent = c ? phaseText(c) : "-";
     $("r-gait").textContent = c ? c.gait : "-";
     $("r-state").textContent = c ? stateText(c.controller) : "-";
+    $("r-limit").textContent = c ? limitText(c.governed) : "-";
   }
 
   private resize(): void {
@@ -872,6 +877,7 @@ class App {
         gait: c.gait,
         desiredVel: [...c.desiredVel] as Vec3,
         controller: { ...c.controller },
+        governed: { ...c.governed },
       })),
       boxes: this.cur.boxes.map((b) => ({ pos: [...b.pos] as Vec3, halfExtents: [...b.halfExtents] as Vec3 })),
     };

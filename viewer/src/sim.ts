@@ -1,16 +1,16 @@
 // The footwork core compiled to WebAssembly, behind the plain C ABI of crates/footwork-wasm.
 // This file mirrors the buffer layouts of crates/footwork-wasm/src/lib.rs (LAYOUT_VERSION)
 // and is used by the viewer in the browser and by the digest test under Node. The codes in the
-// buffers (phase, foot, gait, contact, support, event kind, controller state and its detail)
-// are footwork_embed::codes', in ./codes.ts (generated; checked against the module's own
-// table when it loads).
+// buffers (phase, foot, gait, contact, support, event kind, controller state and its detail,
+// the command governor's limit) are footwork_embed::codes', in ./codes.ts (generated; checked
+// against the module's own table when it loads).
 
 import { CODES } from "./codes";
 
 export { CODES };
-export const LAYOUT_VERSION = 7;
+export const LAYOUT_VERSION = 8;
 const STATE_HEADER = 8;
-const CHAR_STRIDE = 84;
+const CHAR_STRIDE = 87;
 const FOOT_OFFSET = 13;
 const FOOT_STRIDE = 15;
 const ROPE_OFFSET = FOOT_OFFSET + 2 * FOOT_STRIDE + 14;
@@ -19,6 +19,7 @@ const GAIT_OFFSET = ROPE_OFFSET + ROPE_LEN;
 const SWING_FOOT_OFFSET = GAIT_OFFSET + 1;
 const CONTROLLER_OFFSET = SWING_FOOT_OFFSET + 1;
 const CONTACTS_OFFSET = CONTROLLER_OFFSET + 3;
+const GOVERNED_OFFSET = CONTACTS_OFFSET + 16;
 const PLANK_STRIDE = 7;
 const BOX_STRIDE = 6;
 const EVENT_STRIDE = 8;
@@ -110,6 +111,34 @@ const FALL_KINDS = byCode(CODES.fall_kind);
 const LYING_POSES = byCode(CODES.lying_pose);
 const GET_UP_STAGES = byCode(CODES.get_up_stage);
 
+/** Why the command governor asks for less speed than the command (footwork_core::CommandLimit). */
+export type Limit = Exclude<keyof typeof CODES.limit, "none">;
+const LIMITS = byCode(CODES.limit);
+
+/** What the command governor made of the command (footwork_core::GovernedCommand). */
+export interface GovernedState {
+  /** The speed asked of the gait along the heading, m/s: the command's, or less when limited. */
+  speed: number;
+  /** The fastest speed the governor allows now, m/s. */
+  limit: number;
+  /** Why `speed` is below the command; null when it is the command's. */
+  limitedBy: Limit | null;
+}
+
+/** A governor record: the speed, the limit and the reason's code (0: none). */
+function governedState(speed: number, limit: number, reason: number): GovernedState {
+  const name = LIMITS[reason];
+  if (name === undefined) throw new Error(`footwork.wasm limit code ${reason}: not in CODES.limit`);
+  return { speed, limit, limitedBy: name === "none" ? null : name };
+}
+
+/** The viewer readout's limit: why the command governor asks the gait for less than the command,
+ * with the speed it asks for ("limited by stairs (0.61 m/s)"), or "none". */
+export function limitText(g: GovernedState): string {
+  if (g.limitedBy === null) return "none";
+  return `limited by ${g.limitedBy.replace(/_/g, " ")} (${g.speed.toFixed(2)} m/s)`;
+}
+
 /** The gait controller's state (footwork_core::ControllerFrame) as the state buffer holds it. */
 export interface ControllerState {
   state: ControllerStateName;
@@ -183,6 +212,8 @@ export interface CharacterState {
   rope: RopeState | null;
   /** The gait controller's state and its phase. */
   controller: ControllerState;
+  /** The command governor's speed, limit and why it holds the command back. */
+  governed: GovernedState;
   /** While down (falling, lying, getting up): the hands, knees and feet that bear weight on
    * the ground, where the core has put them (they stay there while they bear weight). */
   bearing: BearingContact[];
@@ -628,6 +659,7 @@ export class Sim {
         goalReached: b[q + 13] !== 0,
         rope: rope(o + ROPE_OFFSET),
         controller,
+        governed: governedState(b[o + GOVERNED_OFFSET], b[o + GOVERNED_OFFSET + 1], b[o + GOVERNED_OFFSET + 2]),
         bearing: bearingContacts(b, o, controller, feet),
       });
     }

@@ -327,6 +327,27 @@ test("stand: the readout names the gait, and the speed control commands a run up
   await page.close();
 });
 
+test("stairs: the readout says the command governor holds the climb to the stairs' limit", async () => {
+  const { page, errors, state, until, drawn } = await open("stairs");
+  assert.equal(await page.textContent("#r-limit"), "none", "standing: the command's speed");
+  // The climber's path asks for 0.8 m/s; near and on the flight the governor asks for a
+  // fraction of one 0.3 m tread per swing instead.
+  let g = null;
+  for (let t = 0.5; t <= 8 && g?.limitedBy !== "stairs"; t += 0.5) {
+    await until(t);
+    g = (await state()).characters[0].governed;
+  }
+  assert.equal(g.limitedBy, "stairs", JSON.stringify(g));
+  await page.click("#pause");
+  await drawn();
+  g = (await state()).characters[0].governed;
+  assert.equal(g.limitedBy, "stairs", JSON.stringify(g));
+  assert.ok(g.limit < 0.8 && g.speed <= g.limit + 1e-9, JSON.stringify(g));
+  assert.equal(await page.textContent("#r-limit"), `limited by stairs (${g.speed.toFixed(2)} m/s)`);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
 test("every built-in scenario loads and runs from the picker", async () => {
   const { page, errors, state } = await open("stand");
   const names = await page.evaluate(() => window.footwork.scenarios);

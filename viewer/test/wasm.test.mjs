@@ -9,7 +9,7 @@ import { fileURLToPath } from "node:url";
 
 const here = dirname(fileURLToPath(import.meta.url));
 const dist = join(here, "..", "dist");
-const { Footwork, CODES } = await import(join(dist, "sim.mjs"));
+const { Footwork, CODES, limitText } = await import(join(dist, "sim.mjs"));
 const ff = await Footwork.fromBytes(readFileSync(join(dist, "footwork.wasm")));
 
 test("the viewer's codes (src/codes.ts) are the module's and the C header's", () => {
@@ -168,4 +168,28 @@ test("the state carries the rope: drag_box's to its box, none without one", () =
   w.step(10);
   assert.equal(w.state().characters[0].rope, null);
   w.free();
+});
+
+test("the state carries the command governor's limit: stairs at 2 m/s, none on the flat", () => {
+  const s = ff.builtin("stairs");
+  s.setVelocity(0, 0, 2);
+  let g = null;
+  for (let i = 0; i < 400; i++) {
+    s.step(1);
+    g = s.state().characters[0].governed;
+  }
+  // Near and on the flight the governor asks for a fraction of one 0.3 m tread per swing.
+  assert.equal(g.limitedBy, "stairs");
+  assert.ok(g.limit < 1 && g.speed <= g.limit + 1e-9, JSON.stringify(g));
+  assert.equal(limitText(g), `limited by stairs (${g.speed.toFixed(2)} m/s)`);
+  s.free();
+  const flat = ff.builtin("stand");
+  flat.setVelocity(0, 0, 1);
+  flat.step(300);
+  const f = flat.state().characters[0].governed;
+  assert.equal(f.limitedBy, null);
+  assert.ok(Math.abs(f.speed - 1) < 1e-9, JSON.stringify(f));
+  assert.equal(limitText(f), "none");
+  assert.equal(limitText({ speed: 1.2, limit: 3, limitedBy: "leg_speed" }), "limited by leg speed (1.20 m/s)");
+  flat.free();
 });

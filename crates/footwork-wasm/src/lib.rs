@@ -25,7 +25,7 @@ use footwork_embed::{codes, LegKind, Simulation};
 use footwork_scenes::{Scenario, Scene};
 
 /// Version of the buffer layouts below; bump on any change.
-pub const LAYOUT_VERSION: u32 = 7;
+pub const LAYOUT_VERSION: u32 = 8;
 
 /// Length of the state header: time, step index, counts, dt.
 pub const STATE_HEADER: usize = 8;
@@ -34,9 +34,10 @@ pub const STATE_HEADER: usize = 8;
 /// leg rest length, steps, slips, fall time (-1: upright), planned foothold (3) and its
 /// validity, desired velocity (3), goal reached, the rope ([`ROPE_OFFSET`]), the gait
 /// ([`GAIT_OFFSET`]), the swing foot ([`SWING_FOOT_OFFSET`]), the controller's state
-/// ([`CONTROLLER_OFFSET`]); zero-padded. Every code is
+/// ([`CONTROLLER_OFFSET`]), the command governor's result ([`GOVERNED_OFFSET`]); zero-padded.
+/// Every code is
 /// `footwork_embed::codes`' (the tables `ff_codes` writes and `viewer/src/codes.ts` holds).
-pub const CHAR_STRIDE: usize = 84;
+pub const CHAR_STRIDE: usize = 87;
 /// Offset of the left foot inside a character record (the right one follows at +FOOT_STRIDE).
 pub const FOOT_OFFSET: usize = 13;
 /// f64 values per foot inside a character record: contact point (3), hip (3), contact code
@@ -73,7 +74,14 @@ pub const CONTROLLER_OFFSET: usize = SWING_FOOT_OFFSET + 1;
 pub const CONTACTS_OFFSET: usize = CONTROLLER_OFFSET + 3;
 /// f64 values of the controller's state inside a character record, contacts included.
 pub const CONTROLLER_LEN: usize = 3 + 16;
-const _: () = assert!(CONTROLLER_OFFSET + CONTROLLER_LEN <= CHAR_STRIDE);
+/// Offset of the command governor's result inside a character record ([`GOVERNED_LEN`]
+/// values, `footwork_core::GovernedCommand`): the speed asked of the gait (m/s), the fastest
+/// the governor allows now (m/s), and why the speed is below the command (`codes::LIMIT`:
+/// `codes::LIMIT_NONE` when it is the command's).
+pub const GOVERNED_OFFSET: usize = CONTROLLER_OFFSET + CONTROLLER_LEN;
+/// f64 values of the governor's result inside a character record.
+pub const GOVERNED_LEN: usize = 3;
+const _: () = assert!(GOVERNED_OFFSET + GOVERNED_LEN <= CHAR_STRIDE);
 /// f64 values per plank in the state buffer: position (3), orientation quaternion (x, y, z, w).
 pub const PLANK_STRIDE: usize = 7;
 /// f64 values per box in the state buffer: bottom-centre position (3), half extents (3).
@@ -331,6 +339,10 @@ impl Sim {
             } else {
                 b.extend_from_slice(&[0.0; 16]);
             }
+            debug_assert_eq!(b.len(), start + GOVERNED_OFFSET);
+            b.push(f.governed.speed_mps);
+            b.push(f.governed.speed_limit_mps);
+            b.push(code(codes::limit(f.governed.limited_by)));
             debug_assert!(b.len() <= start + CHAR_STRIDE);
             b.resize(start + CHAR_STRIDE, 0.0);
         }

@@ -413,3 +413,36 @@ fn contacts_record(sim: &mut Sim) -> ([DVec3; 4], [bool; 4]) {
     let loaded = std::array::from_fn(|k| b[o + 12 + k] != 0.0);
     (points, loaded)
 }
+
+/// The governor record of character 0 in the state buffer: speed, limit, reason code.
+fn governed_record(sim: &mut Sim) -> (f64, f64, i32) {
+    use footwork_wasm::GOVERNED_OFFSET;
+    let b = sim.write_state();
+    let o = STATE_HEADER + GOVERNED_OFFSET;
+    (b[o], b[o + 1], b[o + 2] as i32)
+}
+
+#[test]
+fn the_state_buffer_carries_the_governors_stairs_limit() {
+    use footwork_embed::codes;
+    // 2 m/s asked of the built-in stairs' climber: the governor holds it to a fraction of
+    // one 0.3 m tread per swing near and on the flight (from z = 2 m).
+    let mut sim = Sim::builtin("stairs").unwrap();
+    sim.set_velocity(0, 0.0, 2.0).unwrap();
+    let mut reasons = Vec::new();
+    for _ in 0..400 {
+        sim.step(1);
+        let g = sim.world().frame(0).unwrap().governed;
+        let (speed, limit, reason) = governed_record(&mut sim);
+        assert_eq!((speed, limit), (g.speed_mps, g.speed_limit_mps));
+        assert_eq!(reason, codes::limit(g.limited_by));
+        if reasons.last() != Some(&reason) {
+            reasons.push(reason);
+        }
+    }
+    let stairs = codes::LIMIT.code("stairs").unwrap();
+    assert_eq!(reasons.last(), Some(&stairs), "{reasons:?}");
+    let (_, limit, _) = governed_record(&mut sim);
+    let swing_s = sim.world().characters()[0].params.swing_duration_s;
+    assert!(limit < 1.0 && limit <= 0.3 / swing_s, "limit {limit} m/s");
+}
