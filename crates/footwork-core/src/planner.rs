@@ -158,6 +158,8 @@ pub(crate) struct FootholdInputs {
     pub side_sign: f64,
     /// The stance foot's contact point.
     pub stance_foot: DVec3,
+    /// Whether the steps are a recovery from a shove (`CharacterState::brace_left_s` > 0).
+    pub recovering_from_shove: bool,
     /// The stance leg's hip.
     pub stance_hip: DVec3,
     /// The swing leg's hip.
@@ -293,10 +295,13 @@ pub(crate) fn plan_foothold(
         (xi - fwd * b_f + left * (i.side_sign * b_l), b_f)
     } else {
         // Stopping: short of the capture point by what the landing's collision takes, which
-        // brings the body to rest over the foot.
+        // brings the body to rest over the foot. Not in the recovery steps after a shove:
+        // they land on the capture point, so the collision of a step far short of it does
+        // not take out a shove no person could step out of (300 N s standing was caught
+        // in six crouching steps).
         let offset = xi - hip_td;
         let capture_m = offset.length();
-        let share = if capture_m > 0.0 {
+        let share = if capture_m > 0.0 && !i.recovering_from_shove {
             stopping_step_m(capture_m, h) / capture_m
         } else {
             1.0

@@ -155,6 +155,7 @@ impl Character {
         let inputs = FootholdInputs {
             side_sign: side.sign(),
             stance_foot: self.state.feet[stance_side.index()].pos_world,
+            recovering_from_shove: self.state.brace_left_s > 0.0,
             stance_hip: hips[stance_side.index()],
             swing_hip: hips[side.index()],
             hip_half_width_m: self.hip_half_width_m(),
