@@ -10,6 +10,17 @@ logs="$(mktemp -d "${TMPDIR:-/tmp}/footwork-test.XXXXXX")"
 passed=0
 failed=0
 failed_stages=()
+# Wall-clock seconds of each stage, in order, for the table at the end.
+stage_names=()
+stage_seconds=()
+start_all=$(date +%s)
+
+# Records that stage $1 took $2 seconds and says so.
+record_time() {
+  stage_names+=("$1")
+  stage_seconds+=("$2")
+  echo "=== $1 took $2 s"
+}
 
 # Adds the counts a runner printed in its log to the totals.
 count_tests() {
@@ -37,9 +48,11 @@ stage() {
   shift 2
   local log="$logs/$name.log"
   echo "=== $name: $*"
-  local before_p=$passed before_f=$failed
+  local before_p=$passed before_f=$failed start
+  start=$(date +%s)
   "$@" 2>&1 | tee "$log"
   local rc=${PIPESTATUS[0]}
+  record_time "$name" $(($(date +%s) - start))
   if [ "$counted" = counted ]; then
     count_tests "$log"
   fi
@@ -69,6 +82,11 @@ for s in scripts/test-gltf.sh scripts/test-viewer.sh scripts/test-cli.sh scripts
 done
 
 echo
+echo "stage times (wall clock):"
+for i in "${!stage_names[@]}"; do
+  printf '  %-12s %5d s\n' "${stage_names[$i]}" "${stage_seconds[$i]}"
+done
+printf '  %-12s %5d s\n' total $(($(date +%s) - start_all))
 if [ ${#failed_stages[@]} -gt 0 ]; then
   echo "failed stages: ${failed_stages[*]}"
 fi
