@@ -17,7 +17,7 @@ python -m pip install --quiet -r python/requirements-test.txt
 
 # The package, built by maturin from the workspace's target directory (so the Rust
 # dependencies built by the cargo stages are reused) and installed into the venv.
-export CARGO_TARGET_DIR="$root/target"
+export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$root/target}"
 python -m pip install --quiet --no-build-isolation --no-deps --force-reinstall ./python
 
 # The suite, run from the repository root (not python/, whose footwork/ sources have no
