@@ -69,8 +69,10 @@ stage fmt plain cargo fmt --all --check
 stage clippy plain cargo clippy --workspace --all-targets -- -D warnings
 stage clippy-wasm plain cargo clippy -p footwork-wasm -p footwork-embed -p footwork-core -p footwork-scenes -p footwork-anim --target wasm32-unknown-unknown --no-default-features -- -D warnings
 stage rustdoc plain env RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps
-# footwork-bevy's tests run in scripts/test-bevy.sh, in its one build of Bevy.
-stage cargo-test counted cargo test --workspace --exclude footwork-bevy --release --no-fail-fast
+# The packages of scripts/release-build.sh, whose build every script below reuses.
+# shellcheck source=scripts/release-build.sh
+. scripts/release-build.sh
+stage cargo-test counted cargo test "${release_selection[@]}" --release --no-fail-fast
 # Each script is a stage; a listed script that is missing or not executable fails, never skips.
 for s in scripts/test-gltf.sh scripts/test-viewer.sh scripts/test-cli.sh scripts/test-capi.sh scripts/test-bevy.sh scripts/test-python.sh scripts/test-package.sh; do
   if [ -x "$s" ]; then

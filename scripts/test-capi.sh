@@ -23,9 +23,10 @@ out="$(mktemp -d "${TMPDIR:-/tmp}/footwork-capi.XXXXXX")"
 trap 'rm -rf "$out"' EXIT
 cflags=(-std=c99 -pedantic -Wall -Wextra -Werror -I "$include")
 
-echo "--- building libfootwork"
-cargo build --release -p footwork-capi
-cargo build --release -p footwork-embed --example walk -p footwork-wasm --example native_digest
+echo "--- building libfootwork (the release build of scripts/release-build.sh)"
+# shellcheck source=scripts/release-build.sh
+. scripts/release-build.sh
+release_build
 test -f "$lib/libfootwork.so" -o -f "$lib/libfootwork.dylib"
 test -f "$lib/libfootwork.a"
 export LD_LIBRARY_PATH="$lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"

@@ -28,9 +28,11 @@ command -v npm >/dev/null || fail "npm not found"
 echo "== npm ci (crates/footwork-cli/tests/browser)"
 (cd crates/footwork-cli/tests/browser && npm ci --no-audit --no-fund) || fail "npm ci"
 
-echo "== cargo build --release -p footwork-cli"
-cargo build --release -p footwork-cli || fail "build"
-bin="${CARGO_TARGET_DIR:-$root/target}/release/footwork"
+echo "== the footwork command (the release build of scripts/release-build.sh)"
+# shellcheck source=scripts/release-build.sh
+. scripts/release-build.sh
+release_build || fail "build"
+bin="$release_dir/footwork"
 [ -x "$bin" ] || fail "$bin was not built"
 
 tmp="$(mktemp -d "${TMPDIR:-/tmp}/footwork-test-cli.XXXXXX")"

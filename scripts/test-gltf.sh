@@ -26,8 +26,13 @@ fi
 out="$(mktemp -d "${TMPDIR:-/tmp}/footwork-gltf.XXXXXX")"
 trap 'rm -rf "$out"' EXIT
 
+# The examples and the footwork command: the release build of scripts/release-build.sh.
+# shellcheck source=scripts/release-build.sh
+. "$root/scripts/release-build.sh"
+(cd "$root" && release_build --quiet)
+
 echo "test-gltf: exporting scenes into $out"
-(cd "$root" && cargo run --release --quiet -p footwork-anim --example export_scenes -- "$out")
+(cd "$root" && "$release_dir/examples/export_scenes" "$out")
 
 shopt -s nullglob
 files=("$out"/*.glb)
@@ -37,7 +42,7 @@ if [ "${#files[@]}" -lt 3 ]; then
 fi
 
 echo "test-gltf: sample rigs of every convention, as made and with a walk added"
-(cd "$root" && cargo run --release --quiet -p footwork-anim --example rig_samples -- "$out/rigs")
+(cd "$root" && "$release_dir/examples/rig_samples" "$out/rigs")
 rigs=("$out"/rigs/*.glb "$out"/rigs/*.gltf)
 if [ "${#rigs[@]}" -lt 24 ]; then
   echo "error: expected 24 glTF files from rig_samples, found ${#rigs[@]}" >&2
@@ -46,8 +51,7 @@ fi
 files+=("${rigs[@]}")
 
 echo "test-gltf: footwork run at several frame rates"
-(cd "$root" && cargo build --release --quiet -p footwork-cli)
-bin="${CARGO_TARGET_DIR:-$root/target}/release/footwork"
+bin="$release_dir/footwork"
 for scene in push_stand bridge; do
   for fps in 24 30 60 100; do
     for rest in t-pose as-is; do

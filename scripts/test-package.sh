@@ -101,8 +101,10 @@ for c in "${crates[@]}"; do
   rm -rf "${CARGO_HOME:-$HOME/.cargo}"/registry/src/-*/"$c-$version"
   rm -rf "$target"/debug/.fingerprint/"$c"-*
 done
-# --allow-dirty: package the working tree being tested, committed or not.
-cargo package --locked --allow-dirty "${args[@]}"
+# --allow-dirty: package the working tree being tested, committed or not. The verification
+# is a dev build of each package and its dependencies (Bevy's among them) that nothing runs:
+# without debug info it proves the same, that each .crate compiles alone, at less cost.
+CARGO_PROFILE_DEV_DEBUG=false cargo package --locked --allow-dirty "${args[@]}"
 for c in "${crates[@]}"; do
   [ -f "$target/package/$c-$version.crate" ] || fail "no $c-$version.crate"
 done

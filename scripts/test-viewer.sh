@@ -3,7 +3,8 @@
 # Debian machine (as root): Chromium from apt when /usr/bin/chromium is missing, the viewer's
 # npm packages with `npm ci`, the wasm32 rustup target. Fails loudly; never skips.
 #
-#  1. the wasm crate's native tests (the wrapper adds nothing to the model; buffer layout)
+#  1. (the wasm crate's native tests, that the wrapper adds nothing to the model and the
+#     buffer layout, run with the workspace's in `make test`'s cargo-test stage)
 #  2. WASM under Node versus native: the same trajectory digest for every built-in scenario
 #  3. TypeScript type check (strict), and the committed report player is its source's build
 #  4. the .wasm through its TypeScript wrapper under Node (TOML scenarios, ABI errors)
@@ -30,13 +31,15 @@ command -v node >/dev/null || fail "node not found"
 echo "== viewer build (wasm + bundle)"
 viewer/build.sh
 
-echo "== footwork-wasm native tests"
-cargo test --release -p footwork-wasm
+echo "== the native examples (the release build of scripts/release-build.sh)"
+# shellcheck source=scripts/release-build.sh
+. scripts/release-build.sh
+release_build --quiet
 
 echo "== WASM (Node) versus native digests"
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
-cargo run --release -q -p footwork-wasm --example native_digest >"$tmp/native.txt"
+"$release_dir/examples/native_digest" >"$tmp/native.txt"
 node viewer/test/digest.mjs "$tmp/native.txt" >"$tmp/wasm.txt"
 n=$(wc -l <"$tmp/native.txt")
 [ "$n" -gt 0 ] || fail "no native digests"
@@ -48,11 +51,11 @@ sed 's/^/  /' "$tmp/native.txt"
 
 echo "== a report GLB from footwork-anim for the report player test"
 export FOOTWORK_REPORT_GLB="$tmp/bridge.glb"
-cargo run --release -q -p footwork-wasm --example report_glb -- bridge 4 "$FOOTWORK_REPORT_GLB"
+"$release_dir/examples/report_glb" bridge 4 "$FOOTWORK_REPORT_GLB"
 
 echo "== the sample rigs of every convention for the character test"
 export FOOTWORK_RIG_DIR="$tmp/rigs"
-cargo run --release -q -p footwork-anim --example rig_samples -- "$FOOTWORK_RIG_DIR"
+"$release_dir/examples/rig_samples" "$FOOTWORK_RIG_DIR"
 
 cd viewer
 echo "== TypeScript (tsc --noEmit, strict)"
