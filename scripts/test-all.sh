@@ -66,6 +66,17 @@ stage() {
 }
 
 stage fmt plain cargo fmt --all --check
+# What the script stages install (chromium, the Python venv, npm packages), downloaded while
+# the Rust stages compile; the scripts call it again and fail loudly if something is missing.
+deps_log="$logs/install-test-deps.log"
+(
+  start=$(date +%s)
+  rc=0
+  scripts/install-test-deps.sh all || rc=$?
+  echo "install-test-deps took $(($(date +%s) - start)) s"
+  exit "$rc"
+) >"$deps_log" 2>&1 &
+deps_pid=$!
 stage clippy plain cargo clippy --workspace --all-targets -- -D warnings
 stage clippy-wasm plain cargo clippy -p footwork-wasm -p footwork-embed -p footwork-core -p footwork-scenes -p footwork-anim --target wasm32-unknown-unknown --no-default-features -- -D warnings
 stage rustdoc plain env RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps
@@ -73,6 +84,13 @@ stage rustdoc plain env RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-de
 # shellcheck source=scripts/release-build.sh
 . scripts/release-build.sh
 stage cargo-test counted cargo test "${release_selection[@]}" --release --no-fail-fast
+echo "=== install-test-deps (in the background since the fmt stage): waiting for it"
+deps_rc=0
+wait "$deps_pid" || deps_rc=$?
+cat "$deps_log"
+[ "$deps_rc" -eq 0 ] || echo "=== install-test-deps failed (exit $deps_rc); the stages that need it install again or fail"
+deps_seconds=$(awk '/^install-test-deps took/ {print $3}' "$deps_log" | tail -1)
+record_time "deps (bg)" "${deps_seconds:-0}"
 # Each script is a stage; a listed script that is missing or not executable fails, never skips.
 for s in scripts/test-gltf.sh scripts/test-viewer.sh scripts/test-cli.sh scripts/test-capi.sh scripts/test-bevy.sh scripts/test-python.sh scripts/test-package.sh; do
   if [ -x "$s" ]; then
@@ -85,7 +103,7 @@ for s in scripts/test-gltf.sh scripts/test-viewer.sh scripts/test-cli.sh scripts
 done
 
 echo
-echo "stage times (wall clock):"
+echo "stage times (wall clock; deps (bg) ran beside the stages before it):"
 for i in "${!stage_names[@]}"; do
   printf '  %-12s %5d s\n' "${stage_names[$i]}" "${stage_seconds[$i]}"
 done

@@ -3,8 +3,8 @@
 # CLI, runs walk_path (one character) and push_stand (several) into a temporary folder, and
 # opens each report.html from file:// in Debian's headless Chromium: no console error, a
 # non-blank moving 3D canvas per character, every plot loaded (node --test, counted by the
-# runner). Installs what it needs on a fresh Debian machine (as root): chromium from apt when
-# /usr/bin/chromium is missing, playwright-core with `npm ci` in
+# runner). Installs what it needs on a fresh Debian machine (as root, scripts/install-test-deps.sh):
+# chromium from apt when /usr/bin/chromium is missing, playwright-core with `npm ci` in
 # crates/footwork-cli/tests/browser/. Fails loudly; never skips.
 #
 # Respects CARGO_TARGET_DIR (default target/). Screenshots: $FOOTWORK_SHOTS (default the
@@ -15,18 +15,13 @@ root="$PWD"
 
 fail() { echo "test-cli: FAILED: $*" >&2; exit 1; }
 
-if [ ! -x /usr/bin/chromium ]; then
-  echo "test-cli: installing Debian's chromium"
-  apt-get update || fail "apt-get update"
-  DEBIAN_FRONTEND=noninteractive apt-get install -y chromium || fail "apt-get install chromium"
-fi
-[ -x /usr/bin/chromium ] || fail "/usr/bin/chromium missing after install"
+scripts/install-test-deps.sh chromium || fail "chromium"
 command -v node >/dev/null || fail "node not found"
 command -v npm >/dev/null || fail "npm not found"
 [ -x scripts/setup-rust.sh ] && scripts/setup-rust.sh
 
-echo "== npm ci (crates/footwork-cli/tests/browser)"
-(cd crates/footwork-cli/tests/browser && npm ci --no-audit --no-fund) || fail "npm ci"
+echo "== npm ci (crates/footwork-cli/tests/browser, when its node_modules is missing or stale)"
+scripts/install-test-deps.sh npm || fail "npm ci"
 
 echo "== the footwork command (the release build of scripts/release-build.sh)"
 # shellcheck source=scripts/release-build.sh

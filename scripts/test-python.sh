@@ -6,14 +6,11 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 cd "$root"
 venv="$root/target/venv"
-python="${PYTHON:-python3}"
 
-# The venv and the pinned requirements (numpy, pytest, ray, matplotlib, maturin).
-if [ ! -x "$venv/bin/python" ]; then
-  "$python" -m venv "$venv"
-fi
+# The venv and the pinned requirements (numpy, pytest, ray, matplotlib, maturin); $PYTHON
+# (default python3) makes the venv.
+scripts/install-test-deps.sh python
 export PATH="$venv/bin:$PATH"
-python -m pip install --quiet -r python/requirements-test.txt
 
 # The package, built by maturin from the workspace's target directory (so the Rust
 # dependencies built by the cargo stages are reused) and installed into the venv.

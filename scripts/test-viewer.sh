@@ -19,12 +19,7 @@ cd "$(dirname "$0")/.."
 
 fail() { echo "test-viewer: FAILED: $*" >&2; exit 1; }
 
-if [ ! -x /usr/bin/chromium ]; then
-  echo "test-viewer: installing Debian's chromium"
-  apt-get update
-  DEBIAN_FRONTEND=noninteractive apt-get install -y chromium
-fi
-[ -x /usr/bin/chromium ] || fail "/usr/bin/chromium missing after install"
+scripts/install-test-deps.sh chromium || fail "chromium"
 command -v node >/dev/null || fail "node not found"
 [ -x scripts/setup-rust.sh ] && scripts/setup-rust.sh
 
