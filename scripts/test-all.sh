@@ -10,16 +10,30 @@ logs="$(mktemp -d "${TMPDIR:-/tmp}/footwork-test.XXXXXX")"
 passed=0
 failed=0
 failed_stages=()
-# Wall-clock seconds of each stage, in order, for the table at the end.
+# Wall-clock seconds and CPU seconds (user + system, of the processes the stage ran: on a
+# shared machine the wall time is inflated, the CPU time much less) of each stage, in order,
+# for the table at the end.
 stage_names=()
 stage_seconds=()
+stage_cpu=()
 start_all=$(date +%s)
 
-# Records that stage $1 took $2 seconds and says so.
+# Sets cpu_now to the CPU seconds (user + system) of every child process that has ended, from
+# `times` (run in this shell: in a subshell it would see only the subshell's children).
+children_cpu() {
+  times >"$logs/times.txt"
+  cpu_now=$(awk 'NR == 2 {
+    split($1, u, /[ms]/); split($2, s, /[ms]/)
+    printf "%.0f", u[1] * 60 + u[2] + s[1] * 60 + s[2]
+  }' "$logs/times.txt")
+}
+
+# Records that stage $1 took $2 wall seconds and $3 CPU seconds and says so.
 record_time() {
   stage_names+=("$1")
   stage_seconds+=("$2")
-  echo "=== $1 took $2 s"
+  stage_cpu+=("$3")
+  echo "=== $1 took $2 s (CPU $3 s)"
 }
 
 # Adds the counts a runner printed in its log to the totals.
@@ -48,11 +62,14 @@ stage() {
   shift 2
   local log="$logs/$name.log"
   echo "=== $name: $*"
-  local before_p=$passed before_f=$failed start
+  local before_p=$passed before_f=$failed start cpu
   start=$(date +%s)
+  children_cpu
+  cpu=$cpu_now
   "$@" 2>&1 | tee "$log"
   local rc=${PIPESTATUS[0]}
-  record_time "$name" $(($(date +%s) - start))
+  children_cpu
+  record_time "$name" $(($(date +%s) - start)) $((cpu_now - cpu))
   if [ "$counted" = counted ]; then
     count_tests "$log"
   fi
@@ -86,11 +103,15 @@ stage rustdoc plain env RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-de
 stage cargo-test counted cargo test "${release_selection[@]}" --release --no-fail-fast
 echo "=== install-test-deps (in the background since the fmt stage): waiting for it"
 deps_rc=0
+children_cpu
+cpu=$cpu_now
 wait "$deps_pid" || deps_rc=$?
+children_cpu
+deps_cpu=$((cpu_now - cpu))
 cat "$deps_log"
 [ "$deps_rc" -eq 0 ] || echo "=== install-test-deps failed (exit $deps_rc); the stages that need it install again or fail"
 deps_seconds=$(awk '/^install-test-deps took/ {print $3}' "$deps_log" | tail -1)
-record_time "deps (bg)" "${deps_seconds:-0}"
+record_time "deps (bg)" "${deps_seconds:-0}" "$deps_cpu"
 # Each script is a stage; a listed script that is missing or not executable fails, never skips.
 for s in scripts/test-gltf.sh scripts/test-viewer.sh scripts/test-cli.sh scripts/test-capi.sh scripts/test-bevy.sh scripts/test-python.sh scripts/test-package.sh; do
   if [ -x "$s" ]; then
@@ -103,11 +124,13 @@ for s in scripts/test-gltf.sh scripts/test-viewer.sh scripts/test-cli.sh scripts
 done
 
 echo
-echo "stage times (wall clock; deps (bg) ran beside the stages before it):"
+echo "stage times (wall clock and CPU, user + system; deps (bg) ran beside the stages before it):"
+printf '  %-12s %7s %7s\n' stage wall CPU
 for i in "${!stage_names[@]}"; do
-  printf '  %-12s %5d s\n' "${stage_names[$i]}" "${stage_seconds[$i]}"
+  printf '  %-12s %5d s %5d s\n' "${stage_names[$i]}" "${stage_seconds[$i]}" "${stage_cpu[$i]}"
 done
-printf '  %-12s %5d s\n' total $(($(date +%s) - start_all))
+children_cpu
+printf '  %-12s %5d s %5d s\n' total $(($(date +%s) - start_all)) "$cpu_now"
 if [ ${#failed_stages[@]} -gt 0 ]; then
   echo "failed stages: ${failed_stages[*]}"
 fi
