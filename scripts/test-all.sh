@@ -90,7 +90,8 @@ deps_log="$logs/install-test-deps.log"
   start=$(date +%s)
   rc=0
   scripts/install-test-deps.sh all || rc=$?
-  echo "install-test-deps took $(($(date +%s) - start)) s"
+  children_cpu
+  echo "install-test-deps took $(($(date +%s) - start)) s (CPU $cpu_now s)"
   exit "$rc"
 ) >"$deps_log" 2>&1 &
 deps_pid=$!
@@ -103,15 +104,14 @@ stage rustdoc plain env RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-de
 stage cargo-test counted cargo test "${release_selection[@]}" --release --no-fail-fast
 echo "=== install-test-deps (in the background since the fmt stage): waiting for it"
 deps_rc=0
-children_cpu
-cpu=$cpu_now
 wait "$deps_pid" || deps_rc=$?
-children_cpu
-deps_cpu=$((cpu_now - cpu))
 cat "$deps_log"
 [ "$deps_rc" -eq 0 ] || echo "=== install-test-deps failed (exit $deps_rc); the stages that need it install again or fail"
+# Its CPU as it measured it (bash reaps a background job whenever it ends, so the CPU
+# counted by the stage around that moment includes it too).
 deps_seconds=$(awk '/^install-test-deps took/ {print $3}' "$deps_log" | tail -1)
-record_time "deps (bg)" "${deps_seconds:-0}" "$deps_cpu"
+deps_cpu=$(awk '/^install-test-deps took/ {print $6}' "$deps_log" | tail -1)
+record_time "deps (bg)" "${deps_seconds:-0}" "${deps_cpu:-0}"
 # Each script is a stage; a listed script that is missing or not executable fails, never skips.
 for s in scripts/test-gltf.sh scripts/test-viewer.sh scripts/test-cli.sh scripts/test-capi.sh scripts/test-bevy.sh scripts/test-python.sh scripts/test-package.sh; do
   if [ -x "$s" ]; then
