@@ -13,8 +13,13 @@
 # The packages of the release tests and of every script's release build.
 release_selection=(--workspace --exclude footwork-bevy --exclude footwork-python)
 
-# Where that build puts its binaries and examples (respects CARGO_TARGET_DIR).
-release_dir="${CARGO_TARGET_DIR:-$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)/target}/release"
+# Where that build puts its binaries and examples (respects CARGO_TARGET_DIR; a relative one
+# is taken from the repository root, where the scripts run cargo), as an absolute path.
+release_dir="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+case "${CARGO_TARGET_DIR:-target}" in
+  /*) release_dir="$CARGO_TARGET_DIR/release" ;;
+  *) release_dir="$release_dir/${CARGO_TARGET_DIR:-target}/release" ;;
+esac
 
 # Builds every library, binary and example of the selection (after `make test`'s release tests,
 # nothing is left to compile).
