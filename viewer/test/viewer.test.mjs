@@ -280,11 +280,14 @@ test("stand: the readout names the gait, and the speed control commands a run up
     };
   };
 
-  /** `after` one step at a time until the gait is `gait`, at most `n` steps (the command
-   * governor brings a run's speed at a bounded acceleration and slows a stop from it). */
+  /** `after` ten steps at a time until the gait is `gait`, at most about `n` steps (the
+   * command governor brings a run's speed at a bounded acceleration and slows a stop from
+   * it). Each check waits for a drawn frame, so checking after every step made this test
+   * the slowest of make test (over 600 s on a loaded 2-core machine). */
   const afterUntil = async (gait, n) => {
+    const chunk = 10;
     let g = await after(1);
-    for (let i = 1; i < n && g.gait !== gait; i++) g = await after(1);
+    for (let i = 1; i < n && g.gait !== gait; i += chunk) g = await after(chunk);
     return g;
   };
 
