@@ -268,7 +268,12 @@ test("stand: the readout names the gait, and the speed control commands a run up
   /** The selected character after `n` single steps: its gait, its desired speed, the
    * viewer's last command speed, and the readout's gait as drawn. */
   const after = async (n) => {
-    for (let i = 0; i < n; i++) await page.click("#step");
+    // The single-step button's own click, n times in the page (Playwright's click waits for
+    // the button to be visible and stable each time, most of this test's time).
+    await page.evaluate((k) => {
+      const b = document.querySelector("#step");
+      for (let i = 0; i < k; i++) b.click();
+    }, n);
     await drawn();
     const s = await state();
     const c = s.characters[0];
