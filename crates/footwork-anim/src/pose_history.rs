@@ -272,36 +272,34 @@ impl PoseHistory {
         carried.running_weight =
             carried.running_weight + keep * (last.running_weight - carried.running_weight);
         let ease_s = LIFT_OFF_EASE_SHARE * time_scale_s;
+        // The knee's and the foot's turn rates (rad/s) of a share of `sqrt(g / L)`, raised
+        // toward the running factor with the running weight; the same for both feet.
+        let knee_factor = 1.0 + carried.running_weight * (RUNNING_SWING_KNEE_RATE_FACTOR - 1.0);
+        let knee_rate = |share: f64| share * knee_factor / time_scale_s;
+        let pitch_rate = SWING_PITCH_RATE_SHARE
+            * (1.0 + carried.running_weight * (RUNNING_SWING_PITCH_RATE_FACTOR - 1.0))
+            / time_scale_s;
         // Every knee folds no faster than a swinging one: where the core's leg shortens faster
         // (the late swing and the loading response of a brisk walk), the pelvis is raised.
-        let fold_step_rad = SWING_KNEE_FOLD_RATE_SHARE
-            * (1.0 + carried.running_weight * (RUNNING_SWING_KNEE_RATE_FACTOR - 1.0))
-            / time_scale_s
-            * dt;
+        let fold_step_rad = knee_rate(SWING_KNEE_FOLD_RATE_SHARE) * dt;
         carried.knee_least_interior_rad =
             [0, 1].map(|s| Some(last.feet[s].knee_interior_rad - fold_step_rad));
         for s in 0..2 {
             let foot = &frame.feet[s];
             let memory = &last.feet[s];
-            let rate = SWING_PITCH_RATE_SHARE
-                * (1.0 + carried.running_weight * (RUNNING_SWING_PITCH_RATE_FACTOR - 1.0))
-                / time_scale_s;
             if foot.contact == FootContact::Stance {
                 // (A toe raised about the heel comes down as a swinging foot turns.)
                 carried.stance_toe_down_most_rad[s] =
-                    (memory.pitch_rad < 0.0).then_some(memory.pitch_rad + rate * dt);
+                    (memory.pitch_rad < 0.0).then_some(memory.pitch_rad + pitch_rate * dt);
                 continue;
             }
-            carried.swing_pitch_bounds_rad[s] =
-                Some((memory.pitch_rad - rate * dt, memory.pitch_rad + rate * dt));
-            let knee_rate = SWING_KNEE_RATE_SHARE
-                * (1.0 + carried.running_weight * (RUNNING_SWING_KNEE_RATE_FACTOR - 1.0))
-                / time_scale_s;
+            carried.swing_pitch_bounds_rad[s] = Some((
+                memory.pitch_rad - pitch_rate * dt,
+                memory.pitch_rad + pitch_rate * dt,
+            ));
             // (Looking ahead: a foot coming down straightens its knee in time to land on the
             // core's leg, up to the touchdown rate.)
-            let touchdown_rate = SWING_KNEE_TOUCHDOWN_RATE_SHARE
-                * (1.0 + carried.running_weight * (RUNNING_SWING_KNEE_RATE_FACTOR - 1.0))
-                / time_scale_s;
+            let touchdown_rate = knee_rate(SWING_KNEE_TOUCHDOWN_RATE_SHARE);
             let ground_y_m = self.terrain.as_ref().map_or(memory.ground_y_m, |t| {
                 t.height(foot.pos_world.x, foot.pos_world.z)
             });
@@ -313,14 +311,12 @@ impl PoseHistory {
             );
             let in_time_rad = (PI - touchdown_rate * landing_in_s)
                 .min(memory.knee_interior_rad + touchdown_rate * dt);
-            carried.swing_knee_most_interior_rad[s] =
-                Some((memory.knee_interior_rad + knee_rate * dt).max(in_time_rad));
-            let fold_rate = SWING_KNEE_FOLD_RATE_SHARE
-                * (1.0 + carried.running_weight * (RUNNING_SWING_KNEE_RATE_FACTOR - 1.0))
-                / time_scale_s;
+            carried.swing_knee_most_interior_rad[s] = Some(
+                (memory.knee_interior_rad + knee_rate(SWING_KNEE_RATE_SHARE) * dt).max(in_time_rad),
+            );
             // (Not in the frame of lift-off: the foot stays where it was.)
             carried.swing_knee_least_interior_rad[s] =
-                (!memory.in_stance).then_some(memory.knee_interior_rad - fold_rate * dt);
+                (!memory.in_stance).then_some(memory.knee_interior_rad - fold_step_rad);
             carried.swing_ground_y_m[s] = Some(memory.ground_y_m);
             let shift_step_m =
                 SWING_TOE_SHIFT_RATE_SHARE * (GRAVITY_MPS2 * frame.leg_rest_length_m).sqrt() * dt;

@@ -220,7 +220,7 @@ pub fn pose_into(
 
 /// What a pose takes from the frames before its own ([`crate::PoseHistory`]); for a frame
 /// posed on its own, [`Carried::of`] it.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub(crate) struct Carried {
     /// The share of the way from walking to running (`gait_blend.rs`), 0-1.
     pub running_weight: f64,
@@ -260,16 +260,7 @@ impl Carried {
     pub(crate) fn of(frame: &CharacterFrame) -> Self {
         Self {
             running_weight: running_weight(frame),
-            foot_offset_m: [DVec3::ZERO; 2],
-            lift: [None; 2],
-            swing_floor_y_m: [None; 2],
-            swing_pitch_bounds_rad: [None; 2],
-            stance_toe_down_most_rad: [None; 2],
-            swing_knee_most_interior_rad: [None; 2],
-            swing_knee_least_interior_rad: [None; 2],
-            swing_ground_y_m: [None; 2],
-            swing_toe_shift_bounds_m: [None; 2],
-            knee_least_interior_rad: [None; 2],
+            ..Self::default()
         }
     }
 }
