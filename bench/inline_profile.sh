@@ -2,7 +2,7 @@
 # Where one walker's step spends its instructions in the normal build (everything inlined
 # into `Character::step`), function by function: callgrind per instruction address, each
 # address charged to every function of its inline chain (bench/inline_profile.py, through
-# `addr2line -i` and the release profile's line tables). Unlike bench/stage_profile.sh it
+# `addr2line -i` and line tables, which the release profile leaves out and this build adds). Unlike bench/stage_profile.sh it
 # measures the build that ships, not an out-of-line copy. Each figure is the difference
 # between K steps and 0 steps of the same warmed-up world, per step.
 # Usage: bench/inline_profile.sh [impulse|spring|point] [--under FUNCTION] [--min N]
@@ -11,6 +11,7 @@ cd "$(dirname "$0")/.."
 legs=${1:-impulse}
 shift || true
 export CARGO_TARGET_DIR=${CARGO_TARGET_DIR:-/tmp/target-bench}
+export CARGO_PROFILE_RELEASE_DEBUG=line-tables-only
 cargo build --quiet --release -p footwork-bench --example profile_step
 bin=$CARGO_TARGET_DIR/release/examples/profile_step
 work=$(mktemp -d /tmp/footwork-inline-profile.XXXXXX)

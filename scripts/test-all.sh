@@ -16,6 +16,7 @@ failed_stages=()
 stage_names=()
 stage_seconds=()
 stage_cpu=()
+stage_disk=()
 start_all=$(date +%s)
 
 # Sets cpu_now to the CPU seconds (user + system) of every child process that has ended, from
@@ -28,12 +29,25 @@ children_cpu() {
   }' "$logs/times.txt")
 }
 
-# Records that stage $1 took $2 wall seconds and $3 CPU seconds and says so.
+# Sets disk_now to the size of the build directory and the space left on its disk: a full
+# disk fails a stage with "No space left on device" in the middle of a compile, and the table
+# at the end says which stage filled it.
+disk_use() {
+  local target=${CARGO_TARGET_DIR:-target} size avail
+  size=$(du -sm "$target" 2>/dev/null | awk '{print $1}')
+  avail=$(df -Pm . 2>/dev/null | awk 'NR == 2 {print $4}')
+  disk_now="target ${size:-0} MB, ${avail:-?} MB free"
+}
+
+# Records that stage $1 took $2 wall seconds and $3 CPU seconds and says so, with the disk
+# use after it.
 record_time() {
+  disk_use
   stage_names+=("$1")
   stage_seconds+=("$2")
   stage_cpu+=("$3")
-  echo "=== $1 took $2 s (CPU $3 s)"
+  stage_disk+=("$disk_now")
+  echo "=== $1 took $2 s (CPU $3 s; $disk_now)"
 }
 
 # Adds the counts a runner printed in its log to the totals.
@@ -82,6 +96,8 @@ stage() {
   fi
 }
 
+disk_use
+echo "=== disk before the stages: $disk_now"
 stage fmt plain cargo fmt --all --check
 # What the script stages install (chromium, the Python venv, npm packages), downloaded while
 # the Rust stages compile; the scripts call it again and fail loudly if something is missing.
@@ -125,9 +141,9 @@ done
 
 echo
 echo "stage times (wall clock and CPU, user + system; deps (bg) ran beside the stages before it):"
-printf '  %-12s %7s %7s\n' stage wall CPU
+printf '  %-12s %7s %7s  %s\n' stage wall CPU "disk after it"
 for i in "${!stage_names[@]}"; do
-  printf '  %-12s %5d s %5d s\n' "${stage_names[$i]}" "${stage_seconds[$i]}" "${stage_cpu[$i]}"
+  printf '  %-12s %5d s %5d s  %s\n' "${stage_names[$i]}" "${stage_seconds[$i]}" "${stage_cpu[$i]}" "${stage_disk[$i]}"
 done
 children_cpu
 printf '  %-12s %5d s %5d s\n' total $(($(date +%s) - start_all)) "$cpu_now"
