@@ -196,6 +196,7 @@ impl Character {
         };
         self.state.governed = GovernedCommand {
             speed_mps: speed,
+            target_speed_mps: target,
             speed_limit_mps: limit,
             limited_by,
         };

@@ -224,13 +224,15 @@ impl Character {
         self.state.controller.is_running()
     }
 
-    /// The rule of the gait label: [`Gait::for_speed`] of the speed the step timing asks
-    /// for, with its Froude-number hysteresis between walking and running.
+    /// The rule of the gait label: [`Gait::for_command`] of the speed the step timing asks
+    /// for and the speed the governor heads it to, with its Froude-number hysteresis
+    /// between walking and running.
     #[inline(always)]
     pub(super) fn choose_gait(&mut self, ctx: &StepContext) {
-        self.state.gait = Gait::for_speed(
+        self.state.gait = Gait::for_command(
             self.state.gait,
             self.cache.timing.desired_speed_mps,
+            self.state.governed.target_speed_mps,
             self.params.leg_rest_length_m,
             ctx.g,
         );

@@ -110,6 +110,7 @@ impl Character {
             speed_limit_mps: params.max_speed_mps,
             governed: GovernedCommand {
                 speed_mps: 0.0,
+                target_speed_mps: 0.0,
                 speed_limit_mps: params.max_speed_mps,
                 limited_by: None,
             },

@@ -200,6 +200,12 @@ impl Gait {
     /// so a speed near the transition does not switch gait at every step (people show the
     /// same hysteresis, a few per cent of the speed).
     pub const RUN_TO_WALK_FROUDE: f64 = 0.42;
+    /// Froude number down to which a run slowing to a slower walk keeps running
+    /// ([`Self::for_command`]): the fastest walk whose landings keep within issue 24's
+    /// 2.5 body weights (1.83 m/s for a 1 m leg; the walking load cap is 2.45 body weights
+    /// up to there, legs.rs). People's run-to-walk change is at Froude 0.3-0.5 (Hreljac
+    /// 1993; Thorstensson & Roberthson 1987), a little below their walk-to-run one.
+    pub const SLOWING_RUN_TO_WALK_FROUDE: f64 = 0.34;
     /// Commanded speed (m/s) at or below which the character stands.
     pub const STANDING_SPEED_MPS: f64 = 0.05;
 
@@ -222,6 +228,39 @@ impl Gait {
             _ => Self::WALK_TO_RUN_FROUDE,
         };
         if froude > run_above {
+            Gait::Running
+        } else {
+            Gait::Walking
+        }
+    }
+
+    /// The gait for the governed speed `speed_mps` (m/s) heading to `target_mps` (m/s,
+    /// `GovernedCommand::target_speed_mps`), leg rest length `leg_m` (m) and gravity `g`
+    /// (m/s^2), coming from gait `previous`: the walk-run change as a person makes it. A
+    /// command that asks for a run (its target above [`Self::WALK_TO_RUN_FROUDE`]) runs at
+    /// once, accelerating in the run, rather than walking up to the transition's speed (the
+    /// walk between Froude 0.34 and 0.5 lands at up to 3.5 body weights); a run slowing
+    /// to a walk below the band keeps running down to the speed of the walk it slows to, or
+    /// to [`Self::SLOWING_RUN_TO_WALK_FROUDE`], so its first walking steps are within the
+    /// walking limits. Otherwise [`Self::for_speed`] of the governed speed (a command that
+    /// ramps through the band changes gait at its hysteresis, Froude 0.5 up and 0.42 down).
+    pub fn for_command(
+        previous: Gait,
+        speed_mps: f64,
+        target_mps: f64,
+        leg_m: f64,
+        g: f64,
+    ) -> Gait {
+        let gait = Self::for_speed(previous, speed_mps, leg_m, g);
+        if gait != Gait::Walking {
+            return gait;
+        }
+        let froude = |v: f64| v * v / (g * leg_m);
+        let asks_for_a_run = froude(target_mps) > Self::WALK_TO_RUN_FROUDE;
+        let slowing_to_a_walk = previous == Gait::Running
+            && target_mps < speed_mps
+            && froude(speed_mps) > Self::SLOWING_RUN_TO_WALK_FROUDE;
+        if asks_for_a_run || slowing_to_a_walk {
             Gait::Running
         } else {
             Gait::Walking
@@ -366,6 +405,10 @@ pub struct GovernedCommand {
     /// action): the command's, or less when limited. The next step's governed speed changes
     /// from it at most by the acceleration bounds.
     pub speed_mps: f64,
+    /// The speed the governed speed is heading to, m/s: the command's, slowed for a turn
+    /// still to make and capped by the limits (the governed speed reaches it at the
+    /// acceleration bounds). The gait's walk-run change asks it (`Gait::for_command`).
+    pub target_speed_mps: f64,
     /// The fastest speed the governor allows now, m/s: the least of the leg's top speed,
     /// the footholds' and the stairs'.
     pub speed_limit_mps: f64,

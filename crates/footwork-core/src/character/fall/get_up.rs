@@ -743,6 +743,7 @@ impl Character {
         s.speed_limit_mps = self.params.max_speed_mps;
         s.governed = GovernedCommand {
             speed_mps: 0.0,
+            target_speed_mps: 0.0,
             speed_limit_mps: self.params.max_speed_mps,
             limited_by: None,
         };
