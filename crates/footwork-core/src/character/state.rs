@@ -531,4 +531,41 @@ mod tests {
             assert_eq!(Gait::for_speed(Gait::Walking, v, l, g), Gait::Walking);
         }
     }
+
+    /// `Gait::for_command`: a run commanded runs at once whatever the governed speed; a run
+    /// slowing to a walk below the band runs down to the walk's speed or Froude 0.34
+    /// (1.826 m/s for a 1 m leg); a command that ramps through the band changes gait at
+    /// the hysteresis of `Gait::for_speed`.
+    #[test]
+    fn a_run_commanded_runs_at_once_and_a_slowing_run_runs_down_to_the_walk() {
+        let g = 9.81;
+        let gait = |from: Gait, v: f64, target: f64| Gait::for_command(from, v, target, 1.0, g);
+        // A start from standing toward 3 m/s: the governed speed's first step is 1.47 m/s.
+        assert_eq!(gait(Gait::Standing, 1.47, 3.0), Gait::Running);
+        assert_eq!(gait(Gait::Walking, 1.6, 2.5), Gait::Running);
+        // Toward a brisk walk below Froude 0.5 it walks.
+        assert_eq!(gait(Gait::Walking, 1.6, 2.15), Gait::Walking);
+        assert_eq!(gait(Gait::Standing, 0.0, 3.0), Gait::Standing);
+        // A run slowing to 1.5 m/s keeps running down to 1.826 m/s, then walks.
+        assert_eq!(gait(Gait::Running, 2.0, 1.5), Gait::Running);
+        assert_eq!(gait(Gait::Running, 1.85, 1.5), Gait::Running);
+        assert_eq!(gait(Gait::Running, 1.8, 1.5), Gait::Walking);
+        // A stop from a run: the same.
+        assert_eq!(gait(Gait::Running, 1.9, 0.0), Gait::Running);
+        assert_eq!(gait(Gait::Running, 1.8, 0.0), Gait::Walking);
+        // Slowing to 1.95 m/s (Froude 0.39): it walks once the speed is down to it.
+        assert_eq!(gait(Gait::Running, 1.97, 1.95), Gait::Running);
+        assert_eq!(gait(Gait::Running, 1.95, 1.95), Gait::Walking);
+        // A ramp down (the governed speed is the target): the hysteresis, Froude 0.42.
+        assert_eq!(gait(Gait::Running, 2.05, 2.05), Gait::Running);
+        assert_eq!(gait(Gait::Running, 2.02, 2.02), Gait::Walking);
+        // Dynamic similarity: the same Froude numbers for a 0.5 m leg.
+        for l in [0.5, 1.8] {
+            let v = |froude: f64| (froude * g * l).sqrt();
+            let at = |from: Gait, a: f64, b: f64| Gait::for_command(from, v(a), v(b), l, g);
+            assert_eq!(at(Gait::Walking, 0.3, 0.51), Gait::Running);
+            assert_eq!(at(Gait::Running, 0.35, 0.1), Gait::Running);
+            assert_eq!(at(Gait::Running, 0.33, 0.1), Gait::Walking);
+        }
+    }
 }

@@ -218,6 +218,7 @@ pub fn measure_run(run: &Run) -> RunFigures {
     let mut steps_at_move = None;
     let mut steps_at_stand = None;
     let mut last = w.frame(id).unwrap();
+    let mut last_cycle_running = false;
     for _ in 0..frames {
         let now = w.time_s();
         while next_command < run.commands.len() && run.commands[next_command].0 <= now + 1e-9 {
@@ -234,7 +235,16 @@ pub fn measure_run(run: &Run) -> RunFigures {
             .iter()
             .any(|&(tp, _)| (tp - now).abs() < 0.5 * dt);
         let dv = f.com_vel_world - last.com_vel_world;
-        let running = f.gait == Gait::Running || last.gait == Gait::Running;
+        // A running frame: the gait label is running (the command asks for a run, the last
+        // walking swing before it included) or a running cycle is under way (the last
+        // stance and flight of a run whose label has turned to walking), in this frame or
+        // the one before.
+        let cycle_running = w.state(id).unwrap().controller.is_running();
+        let running = f.gait == Gait::Running
+            || last.gait == Gait::Running
+            || cycle_running
+            || last_cycle_running;
+        last_cycle_running = cycle_running;
         if !pushed && f.fall_time_s.is_none() {
             let ground = (mass * dv + DVec3::Y * weight_impulse).length() / weight_impulse;
             let foot = f
