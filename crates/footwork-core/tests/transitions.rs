@@ -399,6 +399,72 @@ fn walk_to_run_to_walk() {
     });
 }
 
+/// The walk-run changes around the built-in walk_to_run, at legs of 0.8, 1.0 and 1.2 m
+/// (`CharacterParams::for_leg_length`, speeds scaled by `sqrt(l / 1 m)`: the same Froude
+/// numbers), both leg models: walk 1.5 -> run 2.5 -> walk 1.5 m/s, walk 1.8 -> run 2.3 ->
+/// walk 1.8 (either side of the band, Froude 0.33 and 0.54), walk 1.0 -> run 3.0 -> walk 1.0,
+/// and runs at 2.5 and 3.0 m/s started from standing and stopped. Every run keeps all of
+/// issue 24's limits (asserted), walking and running, with no fall; each stop from a run
+/// stands within [`MAX_STEPS_TO_STAND_FROM_A_RUN`] steps with the feet side by side
+/// (asserted). The run starts when the command asks for it and a run slowing to a walk
+/// runs down to the walk's speed (`Gait::for_command`): before, the walking steps between
+/// Froude 0.34 and 0.5 on the way up and down landed at up to 3.5 BW (0.26 m/s in a frame).
+#[test]
+fn walk_run_walk_at_several_speeds_and_legs() {
+    let figures = run_all("walk <-> run", |leg_name, leg| {
+        let mut runs = Vec::new();
+        for l in [0.8, 1.0, 1.2] {
+            let k = f64::sqrt(l);
+            let v = |mps: f64| velocity(0.0, mps * k);
+            let schedules = [
+                ("walk 1.5 -> run 2.5 -> walk 1.5", [v(1.5), v(2.5), v(1.5)]),
+                ("walk 1.8 -> run 2.3 -> walk 1.8", [v(1.8), v(2.3), v(1.8)]),
+                ("walk 1.0 -> run 3.0 -> walk 1.0", [v(1.0), v(3.0), v(1.0)]),
+                (
+                    "stand -> run 3.0 -> stand",
+                    [Command::Stand, v(3.0), Command::Stand],
+                ),
+                (
+                    "stand -> run 2.5 -> stand",
+                    [Command::Stand, v(2.5), Command::Stand],
+                ),
+            ];
+            for (kind, [a, b, c]) in schedules {
+                runs.push(Run {
+                    name: name(&format!("{kind} m/s x sqrt(l), l {l} m"), leg_name),
+                    terrain: Terrain::flat(),
+                    params: CharacterParams {
+                        leg_model: leg.for_leg_length(l),
+                        ..CharacterParams::for_leg_length(l)
+                    },
+                    commands: vec![(0.0, a), (2.0, b), (7.0, c)],
+                    duration_s: 12.0,
+                    pushes: Vec::new(),
+                    asserted: Asserted::All,
+                });
+            }
+        }
+        runs
+    });
+    let mut bad = Vec::new();
+    for f in figures.iter().filter(|f| f.name.contains("-> stand")) {
+        match f.steps_to_stand {
+            Some(n) if n <= MAX_STEPS_TO_STAND_FROM_A_RUN => {}
+            n => bad.push(format!("{}: standing after {n:?} steps", f.name)),
+        }
+        println!(
+            "{}: standing after {:?} steps, feet {:.3} m apart sideways, {:.3} m fore-aft",
+            f.name, f.steps_to_stand, f.final_feet_xz_m.x, f.final_feet_xz_m.y
+        );
+    }
+    assert!(bad.is_empty(), "{bad:#?}");
+}
+
+/// The most steps a stop from a run at 2.5-3 m/s takes to stand (measured 4-6): the
+/// governor slows the run at 0.15 g to Froude 0.34, and the walk stops in two steps from
+/// there.
+const MAX_STEPS_TO_STAND_FROM_A_RUN: u32 = 6;
+
 /// Single-frame pushes of 5-20 N s (what a person shrugs off) every 1.5-3 s in seeded random
 /// horizontal directions, while walking at 1.0 and 1.3 m/s on flat ground and over the
 /// hills: the push frames are exempt, the frames after them are not, so the recovery must
