@@ -113,6 +113,22 @@ pub enum GaitState {
     },
 }
 
+/// The walk-run change under way, as the stages ask it ([`Character::gait_change`]): derived
+/// in one place from the controller and the gait the label asks for (the rule
+/// [`Gait::for_command`]), so no stage compares the label with the controller itself.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub(crate) enum GaitChange {
+    /// None: the controller runs the gait the label asks for.
+    None,
+    /// Into a run (the label running, the controller still walking): the last walking
+    /// swing is aimed as a running foot and lands as from a flight, and the run starts on
+    /// it (from standing or at a walking touchdown, at once).
+    IntoRun,
+    /// Out of a run (the label walking or standing, a running cycle under way): the stance
+    /// plans no flight and, extended, hands the character over to walking.
+    OutOfRun,
+}
+
 /// What the gait controller asks of this step's stance legs once stage 4 has run: stage 5
 /// (the ankle) and stage 6 (the legs) apply it rather than ask the controller. While
 /// walking the targets are the walking stages' own (Eq 5, the walking load cap).
@@ -238,12 +254,22 @@ impl Character {
         );
     }
 
+    /// The walk-run change under way ([`GaitChange`]).
+    #[inline(always)]
+    pub(super) fn gait_change(&self) -> GaitChange {
+        match (self.running(), self.state.gait == Gait::Running) {
+            (false, true) => GaitChange::IntoRun,
+            (true, false) => GaitChange::OutOfRun,
+            _ => GaitChange::None,
+        }
+    }
+
     /// Whether a swing foot is aimed as a running one: while a running cycle is under way,
-    /// and on the last walking swing before one (the gait is running, the controller not
-    /// yet), which lands as from a flight.
+    /// and on the last walking swing before one ([`GaitChange::IntoRun`]), which lands as
+    /// from a flight.
     #[inline(always)]
     pub(super) fn swings_for_running(&self) -> bool {
-        self.running() || self.state.gait == Gait::Running
+        self.running() || self.gait_change() == GaitChange::IntoRun
     }
 
     /// Stage 4's running part, the running controller's dispatch: starts a running cycle from standing when the gait becomes
@@ -252,7 +278,7 @@ impl Character {
     /// walking stages at the end of a stance. Returns whether it handled this step's gait.
     pub(super) fn update_running_gait(&mut self, ctx: &StepContext, out: &mut StepOutput) -> bool {
         if !self.running() {
-            return self.state.gait == Gait::Running && self.start_running(ctx, out);
+            return self.gait_change() == GaitChange::IntoRun && self.start_running(ctx, out);
         }
         match self.state.phase {
             GaitPhase::Stepping { swing }
@@ -452,6 +478,7 @@ mod tests {
         };
         assert_eq!(w.character(id).unwrap().gait_state(), GaitState::Standing);
         let mut seen = Vec::new();
+        let mut changes = Vec::new();
         // 1 s of walking at 1.2 m/s, 3 s of running at 3 m/s (Froude 0.92 for the 1 m leg),
         // 3 s of walking again.
         for (speed, frames) in [(1.2, 100), (3.0, 300), (1.2, 300)] {
@@ -460,6 +487,10 @@ mod tests {
                 w.step().unwrap();
                 let c = w.character(id).unwrap();
                 let state = c.gait_state();
+                let change = c.gait_change();
+                if changes.last() != Some(&change) {
+                    changes.push(change);
+                }
                 // The controller runs exactly in the running states.
                 assert_eq!(
                     matches!(state, GaitState::Running { .. }),
@@ -497,6 +528,14 @@ mod tests {
                 phase: RunPhase::Flight
             }
         )));
+        // The changes come in order: into the run (none when the label turns in a double
+        // support: the run starts in the same step), running, out of it, walking.
+        use super::GaitChange::{IntoRun, None as Steady, OutOfRun};
+        assert!(
+            changes == [Steady, IntoRun, Steady, OutOfRun, Steady]
+                || changes == [Steady, OutOfRun, Steady],
+            "{changes:?}"
+        );
         // Walking at the end: the run handed the character back.
         assert!(
             matches!(seen.last(), Some(GaitState::Walking { .. })),

@@ -1,4 +1,4 @@
-//! The running gait (issue 15), behind [`Gait::Running`]: a spring-mass (SLIP) stance on one
+//! The running gait (issue 15), behind [`Gait::Running`](super::state::Gait::Running): a spring-mass (SLIP) stance on one
 //! leg, a ballistic flight with no foot down (`GaitPhase::Flight`, both feet swinging), and
 //! the swing foot placed by Raibert's neutral point. Stage 4 (`update_gait`) hands the gait
 //! to the running controller (`Character::update_running_gait`, controller.rs) while a
@@ -29,9 +29,9 @@ use core::f64::consts::PI;
 
 use glam::DVec3;
 
-use super::controller::Transition;
+use super::controller::{GaitChange, Transition};
 use super::shared::{horizontal, Desired};
-use super::state::{FootContact, Gait, GaitPhase, RunCycle, RunExtension, Side};
+use super::state::{FootContact, GaitPhase, RunCycle, RunExtension, Side};
 use super::{Character, StepContext, StepOutput};
 
 impl Character {
@@ -108,7 +108,7 @@ impl Character {
         steps_before: u32,
         out: &mut StepOutput,
     ) {
-        if self.state.gait != Gait::Running || self.running() || self.state.steps == steps_before {
+        if self.gait_change() != GaitChange::IntoRun || self.state.steps == steps_before {
             return;
         }
         if let GaitPhase::Stepping { swing: trailing } = self.state.phase {
@@ -167,7 +167,7 @@ impl Character {
                 self.state.body.vel.y <= MAX_HANDOVER_RISE_SHARE * self.model.natural_speed_mps;
             let swing = stance.other();
             if (extended || overdue)
-                && self.state.gait != Gait::Running
+                && self.gait_change() == GaitChange::OutOfRun
                 && vaulting
                 && self.reachable_foothold(ctx, swing, false).is_some()
             {
@@ -528,7 +528,7 @@ impl Character {
     /// within [`MIN_FLIGHT_SHARE_OF_STEP`, `MAX_FLIGHT_SHARE_OF_STEP`] of the step, while
     /// the gait is running; none once it is not (the last stance before walking).
     fn running_flight_s(&self) -> f64 {
-        if self.state.gait == Gait::Running {
+        if self.gait_change() != GaitChange::OutOfRun {
             let (step_s, contact_s) = self.running_cycle_s();
             (step_s - self.expected_contact_s(contact_s)).clamp(
                 MIN_FLIGHT_SHARE_OF_STEP * step_s,
