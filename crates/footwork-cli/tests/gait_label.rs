@@ -8,7 +8,7 @@ use common::{footwork, Scratch};
 use serde_json::Value;
 
 /// Stands 0.3 s, walks at 1 m/s until 0.8 s, then is commanded 3 m/s (running for a 1 m leg
-/// once the command governor's bounded acceleration reaches the walk-run transition).
+/// at once: the command asks for a run, and the governed speed rises in it).
 const STAND_WALK_RUN: &str = r#"schema_version = 1
 name = "stand_walk_run"
 duration_s = 2.0
@@ -64,10 +64,10 @@ fn the_csv_summary_and_report_name_the_gait_of_the_command() {
         201,
         "frame 0 and a frame after each of 200 steps"
     );
-    // From 0.8 s the governed speed jumps to the free-change speed (Froude 0.22) and rises
-    // at 0.1 g to the walk-run transition (Froude 0.5): 0.76 s for the 1 m leg.
-    let g = footwork_core::GRAVITY_MPS2;
-    let run_from_s = 0.8 + ((0.5 * g).sqrt() - (0.22 * g).sqrt()) / (0.1 * g);
+    // The command of 0.8 s asks for a run (Froude 0.92 for the 1 m leg, above the walk-run
+    // transition's 0.5): the gait runs from the step that starts at 0.8 s, its governed
+    // speed rising in the run (`Gait::for_command`), so the first running frame is 0.81 s.
+    let run_from_s = 0.81;
     let first_run = rows
         .iter()
         .find(|(_, g)| g == "running")
