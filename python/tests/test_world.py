@@ -52,13 +52,12 @@ def test_the_gait_codes_follow_each_characters_commanded_speed():
     for i in range(3):
         w.add_character(position_xz_m=(2.0 * i, 0.0))
     assert list(w.state()["gait"]) == [0, 0, 0]
-    # 1 m/s walks; 3 m/s (the default max_speed_mps) is Froude number 0.92 on a 1 m leg: runs
-    # once the command governor's bounded acceleration (0.1 g) reaches the walk-run
-    # transition, 0.76 s after the command.
+    # 1 m/s walks; 3 m/s (the default max_speed_mps) is Froude number 0.92 on a 1 m leg: the
+    # command asks for a run, and the character runs at once, its speed rising in the run.
     w.walk((0.0, 1.0), id=1)
     w.walk((0.0, 3.0), id=2)
     w.step(3)
-    assert list(w.state()["gait"]) == [0, 1, 1]
+    assert list(w.state()["gait"]) == [0, 1, 2]
     w.step(100)
     gait = w.state()["gait"]
     assert gait.dtype == np.uint8

@@ -302,8 +302,8 @@ mod tests {
             .map(|line| line.split(',').nth(gait).unwrap())
             .collect();
         // Frame 0 (before any step): every character stands; after 1.2 s each has the gait
-        // of its command (standing, 1 m/s walking, 3 m/s running on a 1 m leg, which the
-        // command governor's bounded acceleration reaches 0.76 s after the command).
+        // of its command (standing, 1 m/s walking, 3 m/s running on a 1 m leg: a command
+        // that asks for a run runs at once).
         assert_eq!(
             gaits,
             ["standing", "standing", "standing", "standing", "walking", "running"]

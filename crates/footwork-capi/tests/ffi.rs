@@ -504,10 +504,9 @@ fn the_frame_carries_the_gait_of_the_commanded_speed_and_its_name() {
     }
     assert_eq!(w.frames()[0].gait, FwGait::Standing);
     assert_eq!(gait_after(1.0, 3), FwGait::Walking);
-    // 3 m/s on the default 1 m leg is Froude number 0.92: running, once the command
-    // governor's bounded acceleration (0.1 g) has brought the speed to the walk-run
-    // transition, 0.76 s after the command.
-    assert_eq!(gait_after(3.0, 3), FwGait::Walking);
+    // 3 m/s on the default 1 m leg is Froude number 0.92: the command asks for a run, and
+    // the character runs at once, its speed rising in the run.
+    assert_eq!(gait_after(3.0, 3), FwGait::Running);
     assert_eq!(gait_after(3.0, 100), FwGait::Running);
     // A stand slows through the run-walk transition to a walking stop.
     unsafe {

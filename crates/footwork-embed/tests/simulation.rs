@@ -85,10 +85,9 @@ fn the_frame_names_the_gait_of_the_host_command() {
     };
     assert_eq!(sim.frame(id).unwrap().gait, Gait::Standing);
     assert_eq!(gait_after(&mut sim, 1.0, 3), Gait::Walking);
-    // 3 m/s is Froude number 0.92 on the default 1 m leg: past the walk-run transition,
-    // which the command governor's bounded acceleration (0.1 g) reaches 0.76 s after the
-    // command.
-    assert_eq!(gait_after(&mut sim, 3.0, 3), Gait::Walking);
+    // 3 m/s is Froude number 0.92 on the default 1 m leg: the command asks for a run, and
+    // the character runs at once, its speed rising in the run.
+    assert_eq!(gait_after(&mut sim, 3.0, 3), Gait::Running);
     assert_eq!(gait_after(&mut sim, 3.0, 100), Gait::Running);
     // 2.1 m/s (Froude 0.45) is between the two thresholds: a runner keeps running.
     assert_eq!(gait_after(&mut sim, 2.1, 100), Gait::Running);

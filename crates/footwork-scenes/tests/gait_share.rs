@@ -1,6 +1,6 @@
 //! `CharacterMetrics::gait_share`: the share of a run's steps in each gait follows the
-//! commanded speeds (standing, then walking at 1 m/s, then running at 3 m/s once the command
-//! governor's bounded acceleration has brought the speed to the walk-run transition).
+//! commanded speeds (standing, then walking at 1 m/s, then running at 3 m/s from the
+//! command on: a command that asks for a run runs at once).
 
 use footwork_scenes::{parse, run, NoObserver};
 
@@ -36,12 +36,11 @@ fn gait_shares_follow_the_commanded_speed_and_add_up_to_one() {
     let report = run(&scenario, &mut NoObserver).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(report.error, None);
     let a = report.characters[0].gait_share;
-    // 400 steps: 50 standing; from 1.5 s the governed speed jumps to the free-change speed
-    // (Froude 0.22) and rises at 0.1 g to the walk-run transition (Froude 0.5), 0.76 s for
-    // the 1 m leg under 9.8 m/s^2, so it runs from 2.26 s: 176 steps walking, 174 running
-    // (two steps either way at each switch).
-    let g = footwork_core::GRAVITY_MPS2;
-    let run_from_s = 1.5 + ((0.5 * g).sqrt() - (0.22 * g).sqrt()) / (0.1 * g);
+    // 400 steps: 50 standing, 100 walking; the command of 1.5 s asks for a run (Froude 0.92
+    // for the 1 m leg, above the walk-run transition's 0.5), so it runs from 1.5 s, its
+    // governed speed rising in the run (`Gait::for_command`): 250 running (two steps either
+    // way at each switch).
+    let run_from_s = 1.5;
     let step = 2.0 / 400.0 + 1e-12;
     assert!((a.standing - 0.125).abs() <= step, "{a:?}");
     assert!(

@@ -77,12 +77,11 @@ fn state_buffer_carries_the_gait_of_the_commanded_speed() {
     sim.set_velocity(0, 0.0, 1.0).unwrap();
     sim.step(2);
     assert_eq!(gait(&mut sim), 1.0, "walking at 1 m/s");
-    // 3 m/s, the default max_speed_mps, is Froude number 0.92 on a 1 m leg: running, once
-    // the command governor's bounded acceleration (0.1 g) reaches the walk-run transition,
-    // 0.76 s after the command.
+    // 3 m/s, the default max_speed_mps, is Froude number 0.92 on a 1 m leg: the command
+    // asks for a run, and the character runs at once, its speed rising in the run.
     sim.set_velocity(0, 0.0, 3.0).unwrap();
     sim.step(2);
-    assert_eq!(gait(&mut sim), 1.0, "still walking, speeding up");
+    assert_eq!(gait(&mut sim), 2.0, "running at once, speeding up");
     sim.step(100);
     assert_eq!(gait(&mut sim), 2.0, "running at 3 m/s");
     assert_eq!(sim.world().frame(0).unwrap().gait.name(), "running");
