@@ -306,14 +306,15 @@ test("stand: the readout names the gait, and the speed control commands a run up
   assert.deepEqual([g.gait, g.readout], ["walking", "walking"]);
 
   // Turn the control to its top, 3 m/s, with W still held: the command follows at once and
-  // the character's gait is running (Froude number above 0.5 on its 1 m leg: 2.21 m/s) once
-  // the command governor's bounded acceleration gets there (0.76 s from a walk).
+  // so does the character's gait: a command that asks for a run (Froude number above 0.5 on
+  // its 1 m leg: 2.21 m/s) runs at once, its desired speed rising in the run at the command
+  // governor's bounded acceleration (0.76 s from a walk to 2.21 m/s).
   await page.locator("#cmdspeed").fill("3");
   await page.evaluate(() => document.activeElement?.blur());
   assert.equal(await page.textContent("#cmdspeed-out"), "3.0");
   g = await afterUntil("running", 150);
   assert.equal(g.command, 3);
-  assert.ok(g.desired > 2.21 && g.desired <= 3 + 1e-9, `desired ${g.desired} m/s`);
+  assert.ok(g.desired > 0 && g.desired < 2.21, `desired ${g.desired} m/s`);
   assert.deepEqual([g.gait, g.readout], ["running", "running"]);
   await page.keyboard.up("w");
   g = await after(1);
