@@ -96,16 +96,12 @@ impl HumanTiming {
 /// The runs that miss a human range today, (leg model, leg m, speed of a 1 m leg m/s): they
 /// print what they miss and assert only issue 24's limits. docs/reliability.md ("Running
 /// leg") gives the figures.
-const OVER_THE_HUMAN_RANGES: [(&str, f64, f64); 13] = [
-    ("impulse", 1.0, 2.5),
+const OVER_THE_HUMAN_RANGES: [(&str, f64, f64); 9] = [
     ("spring", 1.0, 2.5),
-    ("impulse", 1.0, 3.5),
     ("impulse", 1.0, 4.0),
     ("spring", 1.0, 4.0),
     ("impulse", 0.8, 2.5),
     ("spring", 0.8, 2.5),
-    ("impulse", 0.8, 3.0),
-    ("impulse", 0.8, 3.5),
     ("impulse", 0.8, 4.0),
     ("spring", 1.2, 2.5),
     ("impulse", 1.2, 4.0),
