@@ -12,9 +12,10 @@
 //! side by side; from 1.8 m/s at all but a few phases of the gait); and issue 24's limits (no CoM velocity change above 0.2 m/s in one frame
 //! walking, 0.3 m/s running; no leg force above 2.5 BW walking, 4 BW running) for every run
 //! that meets them (each run's `asserted`): every run but walk_to_run's walking frames, whose
-//! 2.0-2.5 m/s walks (Froude 0.41-0.64, past issue 24's 1.8 m/s walks) keep the walking load
-//! cap's rise toward the running one and print "over the issue's limits" lines
-//! (docs/reliability.md, "Transitions").
+//! steady 2.0 m/s walk (Froude 0.41, inside the walk-run band, past issue 24's 1.8 m/s walks)
+//! keeps the walking load cap's rise toward the running one and prints "over the issue's
+//! limits" lines (docs/reliability.md, "Transitions"); its changes of gait keep the walking
+//! limits, and so do those of `walk_run_walk_at_several_speeds_and_legs` (asserted).
 
 mod support;
 
@@ -393,7 +394,7 @@ fn walk_to_run_to_walk() {
                 .collect(),
             duration_s: 16.0,
             pushes: Vec::new(),
-            // The walking frames at 2.0-2.5 m/s go over the walking limits.
+            // The steps of the steady 2.0 m/s walk (4.5-6 s) go over the walking limits.
             asserted: Asserted::RunningOnly,
         }]
     });
