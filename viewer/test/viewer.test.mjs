@@ -337,7 +337,14 @@ test("stand: the readout names the gait, and the speed control commands a run up
 
 test("stairs: the readout says the command governor holds the climb to the stairs' limit", async () => {
   const { page, errors, state, until, drawn } = await open("stairs");
+  // Standing at the start (paused and reset there: on a loaded machine the run is seconds in
+  // before a read right after loading, and the climb is already governed).
+  await page.click("#pause");
+  await page.click("#reset");
+  await drawn();
+  assert.equal((await state()).time, 0);
   assert.equal(await page.textContent("#r-limit"), "none", "standing: the command's speed");
+  await page.click("#pause");
   // The climber's path asks for 0.8 m/s; near and on the flight the governor asks for a
   // fraction of one 0.3 m tread per swing instead.
   let g = null;
