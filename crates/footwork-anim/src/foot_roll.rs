@@ -86,6 +86,22 @@ const TOE_OFF_SHARE: f64 = -0.5;
 const PLANTARFLEXION_PER_SHARE_RAD: f64 = 1.35;
 /// The most dorsiflexion the ankle takes before the heel rises, rad (15 degrees).
 const MAX_DORSIFLEXION_RAD: f64 = 0.26;
+/// The extra dorsiflexion a running stance ankle takes with the foot under its hip and ahead of
+/// it, rad (13 degrees: the shank tips forward over the planted foot as the stance leg
+/// compresses; runners' ankles dorsiflex to about 20 degrees at mid stance, Novacheck 1998),
+/// in full from [`RUNNING_DORSIFLEXION_FULL_FROM_SHARE`] ahead of the hip, fading out
+/// linearly to none at [`RUNNING_DORSIFLEXION_FADE_FROM_SHARE`].
+const RUNNING_MID_STANCE_DORSIFLEXION_RAD: f64 = 0.22;
+/// Where that extra dorsiflexion is in full, share of the leg ahead of the hip.
+const RUNNING_DORSIFLEXION_FULL_FROM_SHARE: f64 = 0.15;
+/// Where that extra dorsiflexion has faded out, share of the leg ahead of the hip (behind it:
+/// at a running toe-off's 0.35-0.48 behind the hip the push-off keeps its plantarflexion; a
+/// fade over 0.3 of a leg raised the heel, and so turned the level toes, by 12.8 degrees a
+/// frame on the 0.8 m leg at 4 m/s, past the running limit of 12).
+const RUNNING_DORSIFLEXION_FADE_FROM_SHARE: f64 = -0.45;
+/// The most dorsiflexion a running stance ankle takes beyond [`MAX_DORSIFLEXION_RAD`], rad
+/// (to 23 degrees).
+const RUNNING_EXTRA_MAX_DORSIFLEXION_RAD: f64 = 0.14;
 /// The most plantarflexion the roll asks for, rad (25 degrees).
 const MAX_PLANTARFLEXION_RAD: f64 = 0.44;
 /// The most plantarflexion a raised heel takes in stance, walking, rad (22 degrees; people
@@ -120,10 +136,18 @@ const RUNNING_HEEL_UP_PER_EXCESS: f64 = 1.45;
 /// of its hip (< 0 behind), rad (negative: dorsiflexion), for a gait `running_weight` of the
 /// way from walking (0) to running (1).
 pub(crate) fn plantarflexion_target_rad(forward_share: f64, running_weight: f64) -> f64 {
+    // (Running, more dorsiflexion under and ahead of the hip, fading out behind it before a
+    // running toe-off's offset.)
+    let mid_stance = ((forward_share - RUNNING_DORSIFLEXION_FADE_FROM_SHARE)
+        / (RUNNING_DORSIFLEXION_FULL_FROM_SHARE - RUNNING_DORSIFLEXION_FADE_FROM_SHARE))
+        .clamp(0.0, 1.0);
     let pf = TOE_OFF_PLANTARFLEXION_RAD
-        + running_weight * RUNNING_EXTRA_PLANTARFLEXION_RAD
+        + running_weight
+            * (RUNNING_EXTRA_PLANTARFLEXION_RAD - mid_stance * RUNNING_MID_STANCE_DORSIFLEXION_RAD)
         + PLANTARFLEXION_PER_SHARE_RAD * (TOE_OFF_SHARE - forward_share);
-    pf.clamp(-MAX_DORSIFLEXION_RAD, MAX_PLANTARFLEXION_RAD)
+    let most_dorsiflexion =
+        MAX_DORSIFLEXION_RAD + running_weight * RUNNING_EXTRA_MAX_DORSIFLEXION_RAD;
+    pf.clamp(-most_dorsiflexion, MAX_PLANTARFLEXION_RAD)
 }
 
 /// The toe-up the roll gives a foot `forward_share` of the leg ahead of its hip, rad (>= 0).

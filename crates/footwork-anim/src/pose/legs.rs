@@ -50,6 +50,8 @@ struct FlatFeet {
     toe_shift_m: [f64; 2],
     /// Each foot is in stance.
     in_stance: [bool; 2],
+    /// How far each foot is raised with the pelvis (a swinging one over a running stance), m.
+    swing_raise_m: [f64; 2],
     foot_pos: [DVec3; 2],
     foot: [DQuat; 2],
     foot_m: [DMat3; 2],
@@ -66,8 +68,9 @@ struct RolledFeet {
 
 /// Poses both legs of `frame` for a pelvis at `com` with axes `body_m`, a gait `running` of
 /// the way from walking to running and `moving` from standing to moving, with what `carried`
-/// brings from the frames before, on `terrain` if given (`terrain_feet.rs`); writes each
-/// leg's IK report into `reports`.
+/// brings from the frames before, on `terrain` if given (`terrain_feet.rs`), each swinging
+/// foot raised by `swing_raise_m` (with the pelvis over a running stance, `stance_raise.rs`);
+/// writes each leg's IK report into `reports`.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn pose_legs(
     plan: &PosePlan,
@@ -78,18 +81,20 @@ pub(super) fn pose_legs(
     body_m: &DMat3,
     running: f64,
     moving: f64,
+    swing_raise_m: f64,
     reports: &mut [LegIkReport; 2],
 ) -> Result<Legs, PoseError> {
-    let mut feet = place_feet(plan, frame, carried, terrain, com, body_m)?;
+    let mut feet = place_feet(plan, frame, carried, terrain, com, body_m, swing_raise_m)?;
     let rolled = roll_feet(plan, frame, carried, running, moving, &mut feet);
     Ok(solve_legs(plan, carried, terrain, feet, rolled, reports))
 }
 
 /// Foot orientations (two feet with the same yaw share its sine and cosine) and ankle
 /// targets: the sole point under the ankle sits on the core's contact point. (A swinging
-/// foot turns toward the heading over the swing, `swing_yaw.rs`.) The hip joints (children
-/// of the pelvis), whose IK inputs must be finite (they are unless the coordinates
-/// overflow), checked in joint order like the job's validation.
+/// foot turns toward the heading over the swing, `swing_yaw.rs`, and is raised by
+/// `swing_raise_m`.) The hip joints (children of the pelvis), whose IK inputs must be finite
+/// (they are unless the coordinates overflow), checked in joint order like the job's
+/// validation.
 fn place_feet(
     plan: &PosePlan,
     frame: &CharacterFrame,
@@ -97,11 +102,15 @@ fn place_feet(
     terrain: Option<&Terrain>,
     com: DVec3,
     body_m: &DMat3,
+    swing_raise_m: f64,
 ) -> Result<FlatFeet, PoseError> {
-    // The feet's contact points, with the offsets carried (none in stance).
+    // The feet's contact points, with the offsets carried (none in stance) and a swinging
+    // foot's raise.
+    let in_stance = [0, 1].map(|s| frame.feet[s].contact == FootContact::Stance);
+    let swing_raise = [0, 1].map(|s| if in_stance[s] { 0.0 } else { swing_raise_m });
     let foot_pos = [
-        frame.feet[0].pos_world + carried.foot_offset_m[0],
-        frame.feet[1].pos_world + carried.foot_offset_m[1],
+        frame.feet[0].pos_world + carried.foot_offset_m[0] + DVec3::Y * swing_raise[0],
+        frame.feet[1].pos_world + carried.foot_offset_m[1] + DVec3::Y * swing_raise[1],
     ];
     let yaw = [foot_yaw_rad(frame, 0), foot_yaw_rad(frame, 1)];
     let sc0 = libm::sincos(yaw[0]);
@@ -173,7 +182,8 @@ fn place_feet(
     Ok(FlatFeet {
         terrain_share,
         toe_shift_m,
-        in_stance: [0, 1].map(|s| frame.feet[s].contact == FootContact::Stance),
+        in_stance,
+        swing_raise_m: swing_raise,
         foot_pos,
         foot,
         foot_m,
@@ -195,6 +205,7 @@ fn roll_feet(
     feet: &mut FlatFeet,
 ) -> RolledFeet {
     let FlatFeet {
+        swing_raise_m,
         foot_pos,
         foot,
         foot_m,
@@ -208,11 +219,12 @@ fn roll_feet(
     for s in 0..2 {
         let fold = swing_fold(
             frame.feet[s].contact == FootContact::Stance,
-            // (The leg to the offset foot: at lift-off the stance leg's length.)
+            // (The leg to the offset foot: at lift-off the stance leg's length; the raise with
+            // the pelvis is the hip's too.)
             if carried.foot_offset_m[s] == DVec3::ZERO {
                 frame.feet[s].leg_length_m
             } else {
-                (foot_pos[s] - frame.feet[s].hip_pos_world).length()
+                (foot_pos[s] - DVec3::Y * swing_raise_m[s] - frame.feet[s].hip_pos_world).length()
             },
             frame.leg_rest_length_m,
         );
@@ -294,6 +306,7 @@ fn solve_legs(
         toe_shift_m,
         in_stance,
         mut foot_pos,
+        swing_raise_m: _,
         mut foot,
         mut foot_m,
         mut ankle_target,

@@ -57,6 +57,7 @@ mod joint_pass;
 mod legs;
 mod plan;
 mod quat;
+mod stance_raise;
 mod terrain_feet;
 mod trunk;
 
@@ -306,6 +307,10 @@ fn pose_into_buffers(
     // Walking or running, blended by the speed: the elbows, the lean and the foot's roll.
     let (running, moving) = (carried.running_weight, moving_weight(frame));
     let trunk = trunk::lean_trunk(core_body, style, running);
+    // Over a running stance the pelvis rises by a share of the stance leg's compression, the
+    // swinging foot with it (`stance_raise.rs`).
+    let stance_raise_m = stance_raise::running_stance_raise_m(frame, running);
+    let com = com + DVec3::Y * stance_raise_m;
     let mut legs = legs::pose_legs(
         plan,
         frame,
@@ -315,6 +320,7 @@ fn pose_into_buffers(
         &trunk.body_m,
         running,
         moving,
+        stance_raise_m,
         &mut pose.legs,
     )?;
     // A knee that would fold faster than the history allows, its foot held (on its contact,
@@ -334,6 +340,7 @@ fn pose_into_buffers(
             &trunk.body_m,
             running,
             moving,
+            stance_raise_m,
             &mut reports,
         )?;
         let short = (0..2).any(|s| {
