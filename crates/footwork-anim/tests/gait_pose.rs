@@ -577,7 +577,7 @@ const WALKING_BANDS: [Band; 10] = [
 ];
 
 /// The bands every run (2.5-4 m/s, legs 0.8-1.2 m) keeps on every cycle.
-const RUNNING_BANDS: [Band; 10] = [
+const RUNNING_BANDS: [Band; 11] = [
     // The swinging foot does not dip below the ground (2 mm allowed for rounding).
     Band {
         name: "lowest point of the sole in the swing, mm",
@@ -636,6 +636,15 @@ const RUNNING_BANDS: [Band; 10] = [
         name: "skate, mm per frame",
         figure: |c| c.skate_m * 1e3,
         range: (0.0, 1.0),
+    },
+    // Stance knee peak 30-50 degrees (Novacheck 1998: about 40-45 at mid stance): the core's
+    // stance leg compresses to 0.84-0.90 of its rest length; the pose raises the pelvis by 0.6
+    // of that and lets the ankle dorsiflex to 23 degrees under the hip (`stance_raise.rs`,
+    // `foot_roll.rs`).
+    Band {
+        name: "knee flexion peak in the first half of the stance",
+        figure: |c| c.loading_knee_peak,
+        range: (30.0, 50.0),
     },
 ];
 
@@ -705,21 +714,9 @@ const WALKING_PENDING: [Pending; 4] = [
     },
 ];
 
-/// The running bands printed, not asserted.
-const RUNNING_PENDING: [Pending; 1] = [
-    // Stance knee peak 30-50 degrees (Novacheck 1998: about 40-45 at mid stance).
-    Pending {
-        band: Band {
-            name: "knee flexion peak in the first half of the stance",
-            figure: |c| c.loading_knee_peak,
-            range: (30.0, 50.0),
-        },
-        reason: "the core's running stance leg compresses to 0.84-0.91 of rest (\"leg LR \
-                 min\"), and a rigid foot's leg bends at least as far as a flat foot's on its \
-                 contact, 52-69 degrees there (the `stance knee bound` rows; the raised heel \
-                 adds about 10): the band needs the core's leg at 0.91 or more at its shortest",
-    },
-];
+/// The running bands printed, not asserted: none (the stance knee's peak is kept, asserted in
+/// [`RUNNING_BANDS`]).
+const RUNNING_PENDING: [Pending; 0] = [];
 
 /// Why the walking snap limit outside the loading response is printed, not asserted, past
 /// Froude 0.3.

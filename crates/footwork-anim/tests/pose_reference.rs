@@ -34,7 +34,13 @@
 //!   above the running band's 27: on the governor's gait the 0.8 m leg's run at 3 m/s left the
 //!   ground at 27.3) and its heel rise 1.45 x the excess dorsiflexion rather than 1.5 (the
 //!   compressing running leg raised the heel, and so turned the level toes, by 12.1 degrees a
-//!   frame on the 0.8 m leg at 4 m/s, past the running limit of 12).
+//!   frame on the 0.8 m leg at 4 m/s, past the running limit of 12);
+//! - a running stance's pelvis raised by 0.6 of the core's stance leg's compression (its rest
+//!   length less its hip-to-contact distance), the swinging foot with it, and a running
+//!   ankle's dorsiflexion allowed 0.22 rad more from 0.15 of a leg ahead of the hip, fading out
+//!   to none at 0.45 behind it, up to 0.40 rad rather than 0.26 (the core's running stance leg
+//!   compresses to 0.84-0.90 of its rest length, and a posed hip joint on the core's hip bent
+//!   the knee by 63-80 degrees at mid stance, runners' by 40-45).
 //!
 //! The reference poses each frame on its own, as `pose_into` does; what a `PoseHistory`
 //! carries from frame to frame (the walk-run weight's filter, the lift-off's ease) is checked
@@ -69,6 +75,8 @@ mod reference {
         /// (ankle target, reach error, knee interior angle, clamped) per side.
         pub legs: [(DVec3, f64, f64, bool); 2],
         pub clamped_count: u32,
+        /// The root joint's position, world, m.
+        pub root: DVec3,
         /// The chest and the level head are half a turn apart (their quaternions orthogonal):
         /// the neck and head between them are a tie of two rotations, either of which is
         /// right (the synthetic upside-down body facing -Z, leaned forward by the pose).
@@ -258,8 +266,11 @@ mod reference {
         let x = (sole - hip).dot(toe) / (u + l - ball_local.y.min(0.0));
         // Heel up: 1.5 x (1.45 x running) the flat foot's dorsiflexion beyond the allowed,
         // which runs from 15 degrees dorsiflexion to 25 plantarflexion through 19 at half a
-        // leg behind the hip.
-        let allowed = -(0.33 + 0.18 * w + 1.35 * (-0.5 - x)).clamp(-0.26, 0.44);
+        // leg behind the hip; running, 0.22 rad more dorsiflexion from 0.15 legs ahead of the
+        // hip fading out to none at 0.45 behind, up to 0.40 rad.
+        let mid_stance = ((x + 0.45) / 0.6).clamp(0.0, 1.0);
+        let allowed = -(0.33 + w * (0.18 - 0.22 * mid_stance) + 1.35 * (-0.5 - x))
+            .clamp(-(0.26 + 0.14 * w), 0.44);
         let (soft, _) = soft_target(hip, ankle_flat, u, l);
         let ik = two_bone_ik(hip, soft, toe, u, l);
         let shank_up = ik.mid - ik.end;
@@ -414,6 +425,22 @@ mod reference {
     pub fn pose(skeleton: &Skeleton, frame: &CharacterFrame, style: &PoseStyle) -> RefPose {
         let core_body = frame.orientation.normalize();
         let w = running_weight(frame);
+        // Over a running stance the pelvis rises by 0.6 of the stance leg's compression, a
+        // swinging foot with it.
+        let compression = (0..2)
+            .filter(|&s| frame.feet[s].contact == FootContact::Stance)
+            .map(|s| (frame.leg_rest_length_m - frame.feet[s].leg_length_m).max(0.0))
+            .fold(0.0, f64::max);
+        let raise = DVec3::Y * (0.6 * w * compression);
+        let com = frame.com_pos_world + raise;
+        let foot_pos = [0, 1].map(|s| {
+            frame.feet[s].pos_world
+                + if frame.feet[s].contact == FootContact::Stance {
+                    DVec3::ZERO
+                } else {
+                    raise
+                }
+        });
         // The trunk's lean (issue 21): 2 degrees walking, 9 running, times the style's scale,
         // about the body's x axis.
         let lean = style.trunk_lean_scale * (0.035 + w * (0.16 - 0.035));
@@ -426,14 +453,12 @@ mod reference {
         let flat_foot_rot =
             [0, 1].map(|s| foot_rotation(frame.feet[s].surface_normal, foot_yaw(frame, s)));
         let mut foot_rot = flat_foot_rot;
-        let mut ankle_target = [0, 1].map(|s| {
-            frame.feet[s].pos_world - flat_foot_rot[s] * skeleton.sole_offset_foot_local_m(s)
-        });
+        let mut ankle_target =
+            [0, 1].map(|s| foot_pos[s] - flat_foot_rot[s] * skeleton.sole_offset_foot_local_m(s));
         let mut rolled_toe_up = [false; 2];
         let hip_body = [0, 1].map(|s| offsets[h.up_leg[s]]);
         let leg_pitch = [0, 1].map(|s| {
-            let rel =
-                core_body.inverse() * (frame.feet[s].pos_world - frame.com_pos_world) - hip_body[s];
+            let rel = core_body.inverse() * (foot_pos[s] - com) - hip_body[s];
             libm::atan2(rel.z, (-rel.y).max(1.0e-6))
         });
         let elbow_bend =
@@ -444,18 +469,18 @@ mod reference {
         let neck_tie = body.dot(level).abs() < 1.0e-12;
 
         let mut local = vec![DQuat::IDENTITY; n];
-        let mut world = vec![(frame.com_pos_world, body); n];
+        let mut world = vec![(com, body); n];
         let mut legs = [(DVec3::ZERO, 0.0, core::f64::consts::PI, false); 2];
         let mut knee_and_ankle = [(DVec3::ZERO, DVec3::ZERO, DVec3::Z); 2];
         for j in 0..n {
             let (parent_pos, parent_rot) = match parents[j] {
                 Some(p) => world[p],
-                None => (frame.com_pos_world, DQuat::IDENTITY),
+                None => (com, DQuat::IDENTITY),
             };
             let pos = if parents[j].is_some() {
                 parent_pos + parent_rot * offsets[j]
             } else {
-                frame.com_pos_world
+                com
             };
             let side = |joints: [usize; 2]| joints.iter().position(|&k| k == j);
             let side_of = |joints: [usize; 2], k: usize| joints.iter().position(|&x| x == k);
@@ -535,6 +560,7 @@ mod reference {
             world,
             legs,
             clamped_count,
+            root: com,
             neck_tie,
         }
     }
@@ -588,7 +614,12 @@ fn check(
     let n = skeleton.joint_count();
     assert_eq!(got.world.len(), n, "{what}");
     assert_eq!(got.local_rotations.len(), n, "{what}");
-    assert_eq!(got.root_translation_world_m, frame.com_pos_world, "{what}");
+    assert!(
+        got.root_translation_world_m.distance(expected.root) < 1.0e-9,
+        "{what}: root {} {}",
+        got.root_translation_world_m,
+        expected.root
+    );
     for j in 0..n {
         let name = &skeleton.names()[j];
         let dt = got.world[j].translation_m.distance(expected.world[j].0);

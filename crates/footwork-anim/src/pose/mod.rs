@@ -5,7 +5,8 @@
 //!
 //! - Pelvis (`Hips`): at the CoM, rotated by the body orientation leaned forward about its
 //!   side axis (2 degrees walking, 9 running; the core's hips sit at CoM height, offset
-//!   sideways, on that axis).
+//!   sideways, on that axis); over a running stance raised by a share of the core's stance
+//!   leg's compression, a swinging foot with it (`stance_raise.rs`).
 //! - Legs: analytic two-bone IK ([`TwoBoneIkJob`](crate::TwoBoneIkJob)) from each hip joint
 //!   to an ankle target above the core's foot contact point, straightening softly over the
 //!   last 0.2% of the reach; the knee bends toward the foot's forward, so a leg shorter than
@@ -22,7 +23,8 @@
 //! Every output transform is world space (the model space of the character is the world).
 //!
 //! The stages, one file each: the frame's numbers checked (`frame_check.rs`), the trunk
-//! leaned (`trunk.rs`), the legs placed, rolled and solved (`legs.rs`), the head and neck
+//! leaned (`trunk.rs`), the pelvis raised over a running stance (`stance_raise.rs`), the legs
+//! placed, rolled and solved (`legs.rs`), the head and neck
 //! (`trunk.rs`), the arms (`arms.rs`), every joint placed from its parent (`joint_pass.rs`),
 //! and while down the fall pose (`fall_pose.rs`); the per-skeleton tables in `plan.rs`, the
 //! quaternion arithmetic in `quat.rs`; given a terrain ([`crate::PoseHistory::on_terrain`]),
@@ -138,7 +140,9 @@ pub struct LegIkReport {
 pub struct Pose {
     /// Each joint's rotation in its parent's local space (the root's: in world space).
     pub local_rotations: Vec<DQuat>,
-    /// The root joint's position, world space, m.
+    /// The root joint's position, world space, m: the CoM, raised over a running stance (by a
+    /// share of the core's stance leg's compression) and, posed through a history, for a knee
+    /// that would fold faster than it allows.
     pub root_translation_world_m: DVec3,
     /// Each joint's transform in world space.
     pub world: Vec<JointTransform>,

@@ -184,6 +184,76 @@ fn a_shorter_leg_shows_as_a_more_bent_knee() {
     assert!(knee_angle(&skeleton, &low, 0) < knee_angle(&skeleton, &tall, 0) - 0.3);
 }
 
+/// A running frame on a 1 m leg (3 m/s, Froude 0.92: the pose runs): the right foot in stance
+/// under its hip with the core's leg at `stance_leg` of its rest length, the left swinging
+/// behind and above it.
+fn running_frame(stance_leg: f64) -> CharacterFrame {
+    let mut frame = standing_frame(stance_leg);
+    frame.com_vel_world = DVec3::new(0.0, 0.0, 3.0);
+    frame.feet[1].pos_world = DVec3::new(-0.1, 0.0, 0.0);
+    frame.feet[1].hip_pos_world = DVec3::new(-0.1, stance_leg, 0.0);
+    frame.feet[1].leg_length_m = stance_leg;
+    let swing = &mut frame.feet[0];
+    swing.contact = FootContact::Swing;
+    swing.hip_pos_world = DVec3::new(0.1, stance_leg, 0.0);
+    swing.pos_world = DVec3::new(0.1, 0.35, -0.3);
+    swing.leg_length_m = swing.pos_world.distance(swing.hip_pos_world);
+    frame
+}
+
+#[test]
+fn a_running_stance_raises_the_pelvis_by_its_share_of_the_compression_with_the_swing_foot() {
+    let skeleton = Skeleton::humanoid(1.0).unwrap();
+    let style = PoseStyle::default();
+    // (The same frame with the core's stance leg at its rest length: no raise.)
+    let compressed = running_frame(0.86);
+    let mut full = compressed.clone();
+    full.feet[1].leg_length_m = 1.0;
+    let raised = pose_from_frame(&skeleton, &compressed, &style).unwrap();
+    let level = pose_from_frame(&skeleton, &full, &style).unwrap();
+    // 0.6 of the 0.14 m the core's stance leg is short of its rest length.
+    let expected = stance_raise::RUNNING_HIP_COMPRESSION_SHARE * 0.14;
+    let rise = raised.root_translation_world_m - compressed.com_pos_world;
+    assert!((rise - DVec3::Y * expected).length() < 1e-12, "{rise}");
+    assert_eq!(level.root_translation_world_m, full.com_pos_world);
+    // The stance foot stays where the core's contact puts it (under its hip: flat with its
+    // sole point on the contact, or with the heel raised about the flat foot's ball), its knee
+    // bent less than the core's leg would bend it at the core's hip.
+    let h = skeleton.humanoid_joints();
+    let contact = compressed.feet[1].pos_world;
+    let (got, flat) = if raised.legs[1].heel_rise_rad > 0.0 {
+        let ball_m = skeleton.rest_offsets_m()[h.toe_base[1]].z;
+        (
+            raised.world[h.toe_base[1]].translation_m,
+            contact + DVec3::Z * ball_m,
+        )
+    } else {
+        (raised.sole_world_m(&skeleton, 1), contact)
+    };
+    assert!(got.distance(flat) < 1e-9, "{got} {flat}");
+    let (u, l) = (skeleton.thigh_length_m(1), skeleton.shin_length_m(1));
+    let ankle_h = -skeleton.sole_offset_foot_local_m(1).y;
+    let at_core_hip = 0.86 - ankle_h;
+    let core_knee = libm::acos((u * u + l * l - at_core_hip * at_core_hip) / (2.0 * u * l));
+    assert!(knee_angle(&skeleton, &raised, 1) > core_knee + 0.2);
+    // The swinging foot rises with the pelvis: its knee is the same as under a level pelvis.
+    let (a, b) = (
+        knee_angle(&skeleton, &raised, 0),
+        knee_angle(&skeleton, &level, 0),
+    );
+    assert!((a - b).abs() < 1e-9, "{a} {b}");
+    let ankle_rise = raised.world[h.foot[0]].translation_m - level.world[h.foot[0]].translation_m;
+    assert!(
+        (ankle_rise - DVec3::Y * expected).length() < 1e-9,
+        "{ankle_rise}"
+    );
+    // Walking takes none of it.
+    let mut walking = running_frame(0.86);
+    walking.com_vel_world = DVec3::new(0.0, 0.0, 1.0);
+    let walked = pose_from_frame(&skeleton, &walking, &style).unwrap();
+    assert_eq!(walked.root_translation_world_m, walking.com_pos_world);
+}
+
 #[test]
 fn out_of_reach_feet_are_clamped_and_counted_without_nan() {
     let skeleton = Skeleton::humanoid(1.0).unwrap();
