@@ -207,7 +207,7 @@ fn a_running_stance_raises_the_pelvis_by_its_share_of_the_compression_with_the_s
     let style = PoseStyle::default();
     // (The same frame with the core's stance leg at its rest length: no raise.)
     let compressed = running_frame(0.86);
-    let mut full = compressed.clone();
+    let mut full = compressed;
     full.feet[1].leg_length_m = 1.0;
     let raised = pose_from_frame(&skeleton, &compressed, &style).unwrap();
     let level = pose_from_frame(&skeleton, &full, &style).unwrap();
