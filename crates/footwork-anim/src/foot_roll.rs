@@ -87,7 +87,7 @@ const PLANTARFLEXION_PER_SHARE_RAD: f64 = 1.35;
 /// The most dorsiflexion the ankle takes before the heel rises, rad (15 degrees).
 const MAX_DORSIFLEXION_RAD: f64 = 0.26;
 /// The extra dorsiflexion a running stance ankle takes with the foot under its hip and ahead of
-/// it, rad (13 degrees: the shank tips forward over the planted foot as the stance leg
+/// it, rad (12.6 degrees: the shank tips forward over the planted foot as the stance leg
 /// compresses; runners' ankles dorsiflex to about 20 degrees at mid stance, Novacheck 1998),
 /// in full from [`RUNNING_DORSIFLEXION_FULL_FROM_SHARE`] ahead of the hip, fading out
 /// linearly to none at [`RUNNING_DORSIFLEXION_FADE_FROM_SHARE`].

@@ -666,13 +666,17 @@ const WALKING_PENDING: [Pending; 4] = [
             range: (0.0, 10.0),
         },
         reason: "the pose puts the flat foot's sole under the ankle on the core's contact, so a \
-                 heel strike's heel is 0.05 leg lengths behind it: the hip joint is 0.014-0.019 \
+                 heel strike's heel is 0.05 leg lengths behind it: the hip joint is 0.014-0.020 \
                  rest lengths nearer the heel than the core's leg is long (but on the 0.8 m leg \
                  at 1.6 m/s, its pelvis raised for the knee's fold) and the toe-up about \
-                 the heel lifts the ankle, which ends 1.6-4.2% short of the skeleton's reach \
+                 the heel lifts the ankle, which ends 1.6-4.5% short of the skeleton's reach \
                  (the `heel strike parts` rows); a core leg of 1.015 of its rest length at \
                  touchdown lands with the knee at 7 and the foot 19 toe-up \
-                 (tests/knee_geometry.rs), the core's is 0.955-0.998",
+                 (tests/knee_geometry.rs), the core's is 0.946-0.998. The heel on the core's \
+                 contact instead (tried): 7.2-24.1 at strike, but the core's contact stays put \
+                 over the stance, so the whole stance foot moves 0.05 leg lengths forward: the \
+                 thigh's extension peak 0.7-10.7 and the foot flat after 21-44% of the stance \
+                 (docs/formats.md, \"The knee and the core's leg\")",
     },
     // The loading response's knee peak 10-25 degrees (Perry & Burnfield: 15-20).
     Pending {
@@ -681,12 +685,13 @@ const WALKING_PENDING: [Pending; 4] = [
             figure: |c| c.loading_knee_peak,
             range: (10.0, 25.0),
         },
-        reason: "the core's leg is at 0.90-0.99 of rest at its shortest in the first half of the \
+        reason: "the core's leg is at 0.88-1.00 of rest at its shortest in the first half of the \
                  stance (\"leg LR min\"), a few frames after touchdown with the foot still \
                  toe-up on its heel, which shortens the leg's reach by about 0.02 more: with \
-                 the foot flat the knee would bend 17-20 degrees there at 1 m/s and 24-52 \
+                 the foot flat the knee would bend 17-20 degrees there at 1 m/s and 24-58 \
                  faster (the `stance knee bound` rows; tests/knee_geometry.rs: 0.98 gives 29 \
-                 on the heel, 23 flat)",
+                 on the heel, 23 flat); a walking stance leg is nearly straight in people, so \
+                 the pose raises no pelvis for it (the running stance's raise fades out walking)",
     },
     // Thigh 20-32 degrees in flexion (Perry & Burnfield: 25 at initial contact).
     Pending {
@@ -697,7 +702,7 @@ const WALKING_PENDING: [Pending; 4] = [
         },
         reason: "the peak comes in mid swing, with the core's swing leg folded: of it the core's \
                  leg (hip to contact) gives 3-20 degrees, the pose's hip and ankle placement \
-                 0.2-1.6, the knee's bend 13-27 (the `thigh parts` rows; people's peak comes in \
+                 0.2-1.6, the knee's bend 13-29 (the `thigh parts` rows; people's peak comes in \
                  terminal swing on a nearly straight knee)",
     },
     // Thigh 8-20 degrees in extension (Perry & Burnfield: 10-20 at terminal stance).
@@ -707,10 +712,10 @@ const WALKING_PENDING: [Pending; 4] = [
             figure: |c| c.thigh_extension,
             range: (8.0, 20.0),
         },
-        reason: "the core's trailing leg is 24-37 degrees behind the vertical at the peak, the \
-                 pose's hip and ankle placement takes 2.2-3.4 off it and the knee's bend in late \
-                 stance 9-15 more (the `thigh parts` rows): the core's step length sets it, \
-                 6.5 on the 1 m leg at 1 m/s, 23 at 1.6 m/s",
+        reason: "the core's trailing leg is 24-38 degrees behind the vertical at the peak, the \
+                 pose's hip and ankle placement takes 2.3-3.4 off it and the knee's bend in late \
+                 stance 12-19 more (the `thigh parts` rows): the core's step length sets it, \
+                 6.5 on the 1 m leg at 1 m/s, 20.3 at 1.6 m/s",
     },
 ];
 
@@ -788,6 +793,7 @@ const KEPT_PENDING: &[(&str, f64, f64)] = &[
     ("thigh flexion peak", 1.0, 1.0),
     ("thigh extension peak", 0.8, 1.0),
     ("thigh extension peak", 0.8, 1.3),
+    ("thigh extension peak", 0.8, 1.6),
     ("thigh extension peak", 1.0, 1.3),
     ("thigh extension peak", 1.2, 1.3),
     ("thigh extension peak", 1.2, 1.6),
