@@ -11,7 +11,9 @@
 //! behind the contact, nearer the hip; and the loading response's knee at a core leg of 0.96,
 //! 33-38 degrees (band 10-25). A second table: the knee at heel strike for core legs of 1.000
 //! to 1.020 of their rest length, asserted within 0-10 with the foot 5-20 degrees toe-up at
-//! 1.015 (the core leg a heel strike needs). Print the tables with
+//! 1.015 (the core leg a heel strike needs). A third: a running stance's knee for the core's
+//! compressed legs of 0.84-0.92, asserted within 30-50 from mid stance forward at 0.84-0.90.
+//! Print the tables with
 //! `cargo test --release -p footwork-anim --test knee_geometry -- --nocapture`.
 
 use footwork_anim::{pose_from_frame, PoseStyle, Skeleton};
@@ -191,6 +193,86 @@ fn a_heel_strike_needs_a_core_leg_longer_than_its_rest_length_for_a_straight_kne
                     bad.push(format!(
                         "leg {leg_m}, x {ahead}: core leg {share}, knee {knee:.1}, pitch \
                          {pitch:.1}"
+                    ));
+                }
+                last[k] = knee;
+            }
+            println!("{line}");
+        }
+    }
+    assert!(bad.is_empty(), "{}", bad.join("\n"));
+}
+
+/// The core's running stance leg at mid stance, share of the rest length (the core's runs
+/// compress it to 0.84-0.90 at 2.5-4 m/s, `tests/gait_pose.rs`'s `leg LR min`).
+const RUNNING_LEG_SHARES: [f64; 5] = [0.84, 0.86, 0.88, 0.90, 0.92];
+
+/// Where a running stance foot is about its mid stance, its contact's offset ahead of the hip
+/// per leg length.
+const RUNNING_OFFSETS: [f64; 3] = [0.1, 0.0, -0.1];
+
+/// A running stance frame: [`frame`]'s, at 3 m/s per sqrt(leg) (Froude 0.92: the pose runs),
+/// the right foot swinging (a running stance has one foot down).
+fn running_frame(skeleton: &Skeleton, leg_m: f64, ahead: f64, share: f64) -> CharacterFrame {
+    let mut f = frame(skeleton, leg_m, ahead, share);
+    f.com_vel_world = DVec3::new(0.0, 0.0, 3.0 * leg_m.sqrt());
+    f.gait = footwork_core::Gait::Running;
+    let swing = &mut f.feet[1];
+    swing.contact = FootContact::Swing;
+    swing.pos_world = swing.hip_pos_world + DVec3::new(0.0, -0.6, -0.3) * leg_m;
+    swing.leg_length_m = (swing.pos_world - swing.hip_pos_world).length();
+    f
+}
+
+/// A running stance's knee for the core's compressed leg (Novacheck 1998: 40-45 degrees at
+/// mid stance, the band 30-50): the pose raises the pelvis by 0.6 of the core's compression and
+/// lets the ankle dorsiflex to 23 degrees before the heel rises, so the flat foot's knee is the
+/// hip joint's raised reach's. Printed per offset and core leg, with the knee a flat foot
+/// would take with the hip joint on the core's hip (the law of cosines on the hip to the ankle
+/// straight above the contact); asserted: at the core's 0.84-0.90 the knee is within 30-50 with
+/// the foot under the hip and ahead of it (the first half of the stance, where the runs' peak
+/// is: behind the hip the heel rises, the knee bends more, and the core's leg lengthens again),
+/// on every leg, and bends more as the core's leg shortens.
+#[test]
+fn a_running_stance_knee_keeps_the_runners_band_on_the_cores_compressed_leg() {
+    let mut bad = Vec::new();
+    for leg_m in [0.8, 1.0, 1.2] {
+        let skeleton = Skeleton::humanoid(leg_m).unwrap();
+        let (u, l) = (skeleton.thigh_length_m(0), skeleton.shin_length_m(0));
+        let ankle_h = -skeleton.sole_offset_foot_local_m(0).y;
+        println!(
+            "leg {leg_m} m, running: knee flexion, deg (foot pitch, deg, heel up +) [the flat \
+             foot's knee with the hip joint on the core's hip]"
+        );
+        let mut header = format!("{:>10}", "core leg");
+        for ahead in RUNNING_OFFSETS {
+            header += &format!(" | x = {ahead:>5.2} legs ahead      ");
+        }
+        println!("{header}");
+        let mut last = [f64::MIN; 3];
+        for share in RUNNING_LEG_SHARES.into_iter().rev() {
+            let mut line = format!("{share:>10.3}");
+            for (k, ahead) in RUNNING_OFFSETS.into_iter().enumerate() {
+                let f = running_frame(&skeleton, leg_m, ahead, share);
+                let (knee, pitch) = knee_and_pitch(&skeleton, &f);
+                let foot = &f.feet[0];
+                let d = (foot.pos_world + DVec3::Y * ankle_h - foot.hip_pos_world).length();
+                let at_core_hip = 180.0
+                    - ((u * u + l * l - d * d) / (2.0 * u * l))
+                        .clamp(-1.0, 1.0)
+                        .acos()
+                        .to_degrees();
+                line += &format!(" | {knee:>6.1} ({pitch:>5.1}) [{at_core_hip:>5.1}]");
+                if knee < last[k] - 1e-9 {
+                    bad.push(format!(
+                        "leg {leg_m}, x {ahead}: knee {knee:.1} at core leg {share}, less than \
+                         at the longer leg's {:.1}",
+                        last[k]
+                    ));
+                }
+                if share <= 0.90 && ahead >= 0.0 && !(30.0..=50.0).contains(&knee) {
+                    bad.push(format!(
+                        "leg {leg_m}, x {ahead}: core leg {share}, knee {knee:.1}"
                     ));
                 }
                 last[k] = knee;
