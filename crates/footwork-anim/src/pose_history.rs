@@ -44,6 +44,13 @@
 //!   fall short of its foot; the raise undoes itself as
 //!   the knee catches up with the core's leg;
 //!
+//! - **the running stance's raise after a fall**: over a running stance the pelvis is raised by
+//!   a share of the stance leg's compression (`pose/stance_raise.rs`), by up to 0.09 leg
+//!   lengths at mid stance; a frame that is down (falling, lying, getting up) takes what is
+//!   left of the last frame's, fading with a time constant of `DOWN_RAISE_FADE_SHARE`
+//!   `sqrt(L / g)` (0.1 s on a 1 m leg), so a fall from a run does not drop the body in one
+//!   frame;
+//!
 //! - **the touchdown**: a steady walking step lands as soon as its leg reaches the foothold
 //!   (the core's straight-leg landing), with the core's swing foot still a couple of
 //!   centimetres up, so its contact point drops to the ground in one frame and the knee
@@ -64,6 +71,7 @@ use footwork_core::{CharacterFrame, FootContact, Terrain, GRAVITY_MPS2};
 use glam::DVec3;
 use std::f64::consts::PI;
 
+use crate::pose::stance_raise::{running_stance_raise_m, DOWN_RAISE_FADE_SHARE};
 use crate::pose::{pose_with, Carried, Pose, PoseError, PoseStyle};
 use crate::skeleton::Skeleton;
 
@@ -171,6 +179,8 @@ struct LastFrame {
     time_s: f64,
     leg_rest_length_m: f64,
     running_weight: f64,
+    /// The pelvis's raise over a running stance, m (`stance_raise.rs`).
+    stance_raise_m: f64,
     feet: [FootMemory; 2],
 }
 
@@ -271,6 +281,9 @@ impl PoseHistory {
         let keep = libm::exp(-dt / (RUNNING_WEIGHT_TIME_SHARE * time_scale_s));
         carried.running_weight =
             carried.running_weight + keep * (last.running_weight - carried.running_weight);
+        // (A frame that is down takes the running stance's raise the fall started with, fading.)
+        carried.down_raise_m =
+            last.stance_raise_m * libm::exp(-dt / (DOWN_RAISE_FADE_SHARE * time_scale_s));
         let ease_s = LIFT_OFF_EASE_SHARE * time_scale_s;
         // The knee's and the foot's turn rates (rad/s) of a share of `sqrt(g / L)`, raised
         // toward the running factor with the running weight; the same for both feet.
@@ -388,6 +401,11 @@ impl PoseHistory {
             time_s: frame.time_s,
             leg_rest_length_m: frame.leg_rest_length_m,
             running_weight: carried.running_weight,
+            stance_raise_m: running_stance_raise_m(
+                frame,
+                carried.running_weight,
+                carried.down_raise_m,
+            ),
             feet: [foot(0), foot(1)],
         });
     }

@@ -59,7 +59,7 @@ mod joint_pass;
 mod legs;
 mod plan;
 mod quat;
-mod stance_raise;
+pub(crate) mod stance_raise;
 mod terrain_feet;
 mod trunk;
 
@@ -258,6 +258,9 @@ pub(crate) struct Carried {
     /// The move back along its toe a swinging foot may take this frame, m (lowest, highest):
     /// within a step of the last frame's (`terrain_feet.rs`).
     pub swing_toe_shift_bounds_m: [Option<(f64, f64)>; 2],
+    /// The pelvis's raise over a running stance a frame that is down (falling, lying, getting
+    /// up) takes, m: what is left of the last frame's, fading out (`stance_raise.rs`).
+    pub down_raise_m: f64,
 }
 
 impl Carried {
@@ -313,7 +316,7 @@ fn pose_into_buffers(
     let trunk = trunk::lean_trunk(core_body, style, running);
     // Over a running stance the pelvis rises by a share of the stance leg's compression, the
     // swinging foot with it (`stance_raise.rs`).
-    let stance_raise_m = stance_raise::running_stance_raise_m(frame, running);
+    let stance_raise_m = stance_raise::running_stance_raise_m(frame, running, carried.down_raise_m);
     let com = com + DVec3::Y * stance_raise_m;
     let mut legs = legs::pose_legs(
         plan,

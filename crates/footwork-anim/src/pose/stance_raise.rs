@@ -8,25 +8,47 @@
 //! CoM (the pelvis tilts and the trunk flexes over the stance leg), the ankle dorsiflexes as
 //! the shank tips forward over the planted foot, and the knee takes the rest. The pose keeps
 //! every stance foot on its contact and raises the pelvis by [`RUNNING_HIP_COMPRESSION_SHARE`]
-//! of the core's stance leg's compression, so the posed hip joint to the contact compresses by
-//! the rest: a swinging foot, which touches nothing, rises with the pelvis, so its leg keeps the
+//! of the core's stance leg's compression (eased in from none), so the posed hip joint to the
+//! contact compresses by the rest: a swinging foot, which touches nothing, rises with the pelvis, so its leg keeps the
 //! core's swing. Walking takes none of it (faded by the walk-run weight): a walking stance
 //! leg is nearly straight in people.
 
 use footwork_core::{CharacterFrame, FootContact};
 
-/// The share of the core's running stance leg's compression (rest length less its hip to
-/// contact distance) the pelvis is raised by: the posed hip joint to the contact then compresses
-/// by 0.5 of it, to 0.92-0.95 of the rest length at the core's 0.84-0.91, which a flat foot's
-/// knee takes with 35-47 degrees of bend (people's 40-45 at a run's mid stance).
-pub(crate) const RUNNING_HIP_COMPRESSION_SHARE: f64 = 0.6;
+/// The share of the core's running stance leg's eased compression ([`eased_compression`]) the
+/// pelvis is raised by: the posed hip joint to the contact then compresses by the rest, to
+/// 0.93-0.96 of the rest length at the core's 0.84-0.90, which a flat foot's knee takes with
+/// 33-45 degrees of bend (people's 40-45 at a run's mid stance).
+pub(crate) const RUNNING_HIP_COMPRESSION_SHARE: f64 = 0.7;
+/// The compression, share of the rest length, over which the raise eases in: `c^2 / (c + this)`
+/// of the compression `c`, so a stance leg landing short of its rest length (the core's running
+/// touchdowns are at 0.98-1.00) raises the pelvis by a quarter of what the full share would,
+/// and the pelvis starts up from flight with little more than the leg's own jump.
+pub(crate) const RUNNING_RAISE_EASE_SHARE: f64 = 0.03;
+/// While down (falling, lying, getting up) the raise a fall started with fades out with this
+/// time constant, share of `sqrt(L / g)` (0.1 s on a 1 m leg), posed through a history: a run's
+/// mid stance raises the pelvis by up to 0.09 leg lengths, which would drop in one frame.
+pub(crate) const DOWN_RAISE_FADE_SHARE: f64 = 0.3;
+
+/// The compression `c` (share of the rest length) eased in: `c^2 / (c + RUNNING_RAISE_EASE_SHARE)`.
+fn eased_compression(c: f64) -> f64 {
+    c * c / (c + RUNNING_RAISE_EASE_SHARE)
+}
 
 /// How far the pelvis is raised over the running stance, m (0 walking, in flight and on a leg
 /// at or past its rest length): [`RUNNING_HIP_COMPRESSION_SHARE`] of the most compressed stance
-/// leg's compression, times `running` (the walk-run weight, 0-1); none while down (falling,
-/// lying, getting up: `fall_pose.rs` poses the body on the core's).
-pub(super) fn running_stance_raise_m(frame: &CharacterFrame, running: f64) -> f64 {
-    if running <= 0.0 || frame.controller.state.is_down() {
+/// leg's eased compression, times the rest length and `running` (the walk-run weight, 0-1).
+/// While down (falling, lying, getting up: `fall_pose.rs` poses the body on the core's),
+/// `down_raise_m`: what is left of the raise the fall started with (none posed on its own).
+pub(crate) fn running_stance_raise_m(
+    frame: &CharacterFrame,
+    running: f64,
+    down_raise_m: f64,
+) -> f64 {
+    if frame.controller.state.is_down() {
+        return down_raise_m;
+    }
+    if running <= 0.0 {
         return 0.0;
     }
     let rest = frame.leg_rest_length_m;
@@ -34,7 +56,10 @@ pub(super) fn running_stance_raise_m(frame: &CharacterFrame, running: f64) -> f6
         .feet
         .iter()
         .filter(|f| f.contact == FootContact::Stance)
-        .map(|f| (rest - f.leg_length_m).max(0.0))
+        .map(|f| ((rest - f.leg_length_m) / rest).max(0.0))
         .fold(0.0, f64::max);
-    running * RUNNING_HIP_COMPRESSION_SHARE * compression
+    if !compression.is_finite() {
+        return 0.0;
+    }
+    running * RUNNING_HIP_COMPRESSION_SHARE * eased_compression(compression) * rest
 }

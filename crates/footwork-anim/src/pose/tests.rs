@@ -211,8 +211,9 @@ fn a_running_stance_raises_the_pelvis_by_its_share_of_the_compression_with_the_s
     full.feet[1].leg_length_m = 1.0;
     let raised = pose_from_frame(&skeleton, &compressed, &style).unwrap();
     let level = pose_from_frame(&skeleton, &full, &style).unwrap();
-    // 0.6 of the 0.14 m the core's stance leg is short of its rest length.
-    let expected = stance_raise::RUNNING_HIP_COMPRESSION_SHARE * 0.14;
+    // 0.7 of the eased 0.14 the core's stance leg is short of its rest length (1 m):
+    // 0.14^2 / (0.14 + 0.03).
+    let expected = stance_raise::RUNNING_HIP_COMPRESSION_SHARE * 0.14 * 0.14 / 0.17;
     let rise = raised.root_translation_world_m - compressed.com_pos_world;
     assert!((rise - DVec3::Y * expected).length() < 1e-12, "{rise}");
     assert_eq!(level.root_translation_world_m, full.com_pos_world);
@@ -252,6 +253,33 @@ fn a_running_stance_raises_the_pelvis_by_its_share_of_the_compression_with_the_s
     walking.com_vel_world = DVec3::new(0.0, 0.0, 1.0);
     let walked = pose_from_frame(&skeleton, &walking, &style).unwrap();
     assert_eq!(walked.root_translation_world_m, walking.com_pos_world);
+}
+
+#[test]
+fn a_fall_from_a_running_stance_lets_the_raise_fade_rather_than_drop() {
+    let skeleton = Skeleton::humanoid(1.0).unwrap();
+    let style = PoseStyle::default();
+    let mut history = crate::PoseHistory::new();
+    let running = running_frame(0.86);
+    let raised = history.pose(&skeleton, &running, &style).unwrap();
+    let raise = raised.root_translation_world_m.y - running.com_pos_world.y;
+    assert!(raise > 0.05, "{raise}");
+    // The next frames are down: the raise fades with its time constant, 0.3 sqrt(L / g).
+    let mut down = running;
+    down.controller.state = footwork_core::Controller::Falling {
+        kind: footwork_core::FallKind::Forward,
+    };
+    let tau = stance_raise::DOWN_RAISE_FADE_SHARE * (1.0 / footwork_core::GRAVITY_MPS2).sqrt();
+    for k in 1..=30 {
+        down.time_s = 0.01 * f64::from(k);
+        let pose = history.pose(&skeleton, &down, &style).unwrap();
+        let left = pose.root_translation_world_m.y - down.com_pos_world.y;
+        let expected = raise * libm::exp(-down.time_s / tau);
+        assert!((left - expected).abs() < 1e-12, "{k}: {left} {expected}");
+    }
+    // Posed on its own, a frame that is down takes none.
+    let alone = pose_from_frame(&skeleton, &down, &style).unwrap();
+    assert_eq!(alone.root_translation_world_m, down.com_pos_world);
 }
 
 #[test]
