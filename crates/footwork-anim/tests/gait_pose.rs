@@ -638,9 +638,9 @@ const RUNNING_BANDS: [Band; 11] = [
         range: (0.0, 1.0),
     },
     // Stance knee peak 30-50 degrees (Novacheck 1998: about 40-45 at mid stance): the core's
-    // stance leg compresses to 0.84-0.90 of its rest length; the pose raises the pelvis by 0.6
-    // of that and lets the ankle dorsiflex to 23 degrees under the hip (`stance_raise.rs`,
-    // `foot_roll.rs`).
+    // stance leg compresses to 0.84-0.90 of its rest length; the pose raises the pelvis by 0.7
+    // of that eased in and lets the ankle dorsiflex to 23 degrees under the hip
+    // (`stance_raise.rs`, `foot_roll.rs`).
     Band {
         name: "knee flexion peak in the first half of the stance",
         figure: |c| c.loading_knee_peak,

@@ -18,7 +18,7 @@ use footwork_core::{CharacterFrame, FootContact};
 /// The share of the core's running stance leg's eased compression ([`eased_compression`]) the
 /// pelvis is raised by: the posed hip joint to the contact then compresses by the rest, to
 /// 0.93-0.96 of the rest length at the core's 0.84-0.90, which a flat foot's knee takes with
-/// 33-45 degrees of bend (people's 40-45 at a run's mid stance).
+/// 36-47 degrees of bend (people's 40-45 at a run's mid stance).
 pub(crate) const RUNNING_HIP_COMPRESSION_SHARE: f64 = 0.7;
 /// The compression, share of the rest length, over which the raise eases in: `c^2 / (c + this)`
 /// of the compression `c`, so a stance leg landing short of its rest length (the core's running
