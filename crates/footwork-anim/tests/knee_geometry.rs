@@ -12,7 +12,7 @@
 //! 33-38 degrees (band 10-25). A second table: the knee at heel strike for core legs of 1.000
 //! to 1.020 of their rest length, asserted within 0-10 with the foot 5-20 degrees toe-up at
 //! 1.015 (the core leg a heel strike needs). A third: a running stance's knee for the core's
-//! compressed legs of 0.84-0.92, asserted within 30-50 from mid stance forward at 0.84-0.90.
+//! compressed legs of 0.84-0.96, asserted within 30-50 from mid stance forward at 0.84-0.90.
 //! Print the tables with
 //! `cargo test --release -p footwork-anim --test knee_geometry -- --nocapture`.
 
@@ -204,8 +204,9 @@ fn a_heel_strike_needs_a_core_leg_longer_than_its_rest_length_for_a_straight_kne
 }
 
 /// The core's running stance leg at mid stance, share of the rest length (the core's runs
-/// compress it to 0.84-0.90 at 2.5-4 m/s, `tests/gait_pose.rs`'s `leg LR min`).
-const RUNNING_LEG_SHARES: [f64; 5] = [0.84, 0.86, 0.88, 0.90, 0.92];
+/// compress it to 0.84-0.90 at 2.5-4 m/s, `tests/gait_pose.rs`'s `leg LR min`; 0.92-0.96
+/// printed: where a core compressing less would take the knee).
+const RUNNING_LEG_SHARES: [f64; 7] = [0.84, 0.86, 0.88, 0.90, 0.92, 0.94, 0.96];
 
 /// Where a running stance foot is about its mid stance, its contact's offset ahead of the hip
 /// per leg length.
