@@ -1,7 +1,7 @@
 //! The running stance's hip height: the pelvis raised over a compressing running stance leg.
 //!
 //! The core's running stance leg (its hip, at CoM height, to the contact point) compresses like
-//! a spring-mass model's leg, to 0.84-0.91 of its rest length at mid stance; the skeleton's leg
+//! a spring-mass model's leg, to 0.84-0.90 of its rest length at mid stance; the skeleton's leg
 //! is the core's (hip joint to sole, straight, is the rest length), so a posed hip joint at the
 //! core's hip bends a flat foot's knee by 52-69 degrees there, where runners' knees bend 40-45
 //! (Novacheck 1998). A runner's compression is shared: the hip joint drops less than the body's
@@ -9,28 +9,30 @@
 //! the shank tips forward over the planted foot, and the knee takes the rest. The pose keeps
 //! every stance foot on its contact and raises the pelvis by [`RUNNING_HIP_COMPRESSION_SHARE`]
 //! of the core's stance leg's compression (eased in from none), so the posed hip joint to the
-//! contact compresses by the rest: a swinging foot, which touches nothing, rises with the pelvis, so its leg keeps the
-//! core's swing. Walking takes none of it (faded by the walk-run weight): a walking stance
-//! leg is nearly straight in people.
+//! contact compresses by the rest: a swinging foot, which touches nothing, rises with the
+//! pelvis, so its leg keeps the core's swing. Walking takes none of it (faded by the walk-run
+//! weight): a walking stance leg is nearly straight in people.
 
 use footwork_core::{CharacterFrame, FootContact};
 
 /// The share of the core's running stance leg's eased compression ([`eased_compression`]) the
 /// pelvis is raised by: the posed hip joint to the contact then compresses by the rest, to
-/// 0.93-0.96 of the rest length at the core's 0.84-0.90, which a flat foot's knee takes with
-/// 36-47 degrees of bend (people's 40-45 at a run's mid stance).
+/// 0.93-0.95 of the rest length at the core's 0.84-0.90, where the runs' stance knee peaks at
+/// 36-47 degrees (people's 40-45 at a run's mid stance; `tests/gait_pose.rs`).
 pub(crate) const RUNNING_HIP_COMPRESSION_SHARE: f64 = 0.7;
 /// The compression, share of the rest length, over which the raise eases in: `c^2 / (c + this)`
 /// of the compression `c`, so a stance leg landing short of its rest length (the core's running
-/// touchdowns are at 0.98-1.00) raises the pelvis by a quarter of what the full share would,
-/// and the pelvis starts up from flight with little more than the leg's own jump.
+/// touchdowns are at 0.98-1.00) raises the pelvis by at most two fifths of what the full share
+/// would (0.006 of a leg), and the pelvis starts up from flight with little more than the leg's
+/// own jump.
 pub(crate) const RUNNING_RAISE_EASE_SHARE: f64 = 0.03;
 /// While down (falling, lying, getting up) the raise a fall started with fades out with this
 /// time constant, share of `sqrt(L / g)` (0.1 s on a 1 m leg), posed through a history: a run's
 /// mid stance raises the pelvis by up to 0.09 leg lengths, which would drop in one frame.
 pub(crate) const DOWN_RAISE_FADE_SHARE: f64 = 0.3;
 
-/// The compression `c` (share of the rest length) eased in: `c^2 / (c + RUNNING_RAISE_EASE_SHARE)`.
+/// The compression `c` (share of the rest length) eased in:
+/// `c^2 / (c + RUNNING_RAISE_EASE_SHARE)`.
 fn eased_compression(c: f64) -> f64 {
     c * c / (c + RUNNING_RAISE_EASE_SHARE)
 }
