@@ -95,7 +95,8 @@ const RUNNING_MID_STANCE_DORSIFLEXION_RAD: f64 = 0.22;
 /// Where that extra dorsiflexion is in full, share of the leg ahead of the hip.
 const RUNNING_DORSIFLEXION_FULL_FROM_SHARE: f64 = 0.15;
 /// Where that extra dorsiflexion has faded out, share of the leg ahead of the hip (behind it:
-/// at a running toe-off's 0.35-0.48 behind the hip the push-off keeps its plantarflexion; a
+/// at a running toe-off's 0.35-0.48 behind the hip at most a sixth of it is left, and the
+/// push-off still plantarflexes 11-24 degrees; a
 /// fade over 0.3 of a leg raised the heel, and so turned the level toes, by 12.8 degrees a
 /// frame on the 0.8 m leg at 4 m/s, past the running limit of 12).
 const RUNNING_DORSIFLEXION_FADE_FROM_SHARE: f64 = -0.45;
