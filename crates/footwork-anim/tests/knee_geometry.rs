@@ -226,7 +226,7 @@ fn running_frame(skeleton: &Skeleton, leg_m: f64, ahead: f64, share: f64) -> Cha
 }
 
 /// A running stance's knee for the core's compressed leg (Novacheck 1998: 40-45 degrees at
-/// mid stance, the band 30-50): the pose raises the pelvis by 0.7 of the core's eased compression and
+/// mid stance, the band 30-50): the pose raises the pelvis by 0.75 of the core's eased compression and
 /// lets the ankle dorsiflex to 23 degrees before the heel rises, so the flat foot's knee is the
 /// hip joint's raised reach's. Printed per offset and core leg, with the knee a flat foot
 /// would take with the hip joint on the core's hip (the law of cosines on the hip to the ankle

@@ -35,7 +35,7 @@
 //!   ground at 27.3) and its heel rise 1.45 x the excess dorsiflexion rather than 1.5 (the
 //!   compressing running leg raised the heel, and so turned the level toes, by 12.1 degrees a
 //!   frame on the 0.8 m leg at 4 m/s, past the running limit of 12);
-//! - a running stance's pelvis raised by 0.7 of the core's stance leg's compression `c` (its
+//! - a running stance's pelvis raised by 0.75 of the core's stance leg's compression `c` (its
 //!   rest length less its hip-to-contact distance, per rest length) eased in as
 //!   `c^2 / (c + 0.03)`, times the rest length, the swinging foot with it, and a running
 //!   ankle's dorsiflexion allowed 0.22 rad more from 0.15 of a leg ahead of the hip, fading out
@@ -426,7 +426,7 @@ mod reference {
     pub fn pose(skeleton: &Skeleton, frame: &CharacterFrame, style: &PoseStyle) -> RefPose {
         let core_body = frame.orientation.normalize();
         let w = running_weight(frame);
-        // Over a running stance the pelvis rises by 0.7 of the stance leg's eased compression,
+        // Over a running stance the pelvis rises by 0.75 of the stance leg's eased compression,
         // a swinging foot with it.
         let rest = frame.leg_rest_length_m;
         let compression = (0..2)
@@ -434,7 +434,7 @@ mod reference {
             .map(|s| ((rest - frame.feet[s].leg_length_m) / rest).max(0.0))
             .fold(0.0, f64::max);
         let eased = compression * compression / (compression + 0.03);
-        let raise = DVec3::Y * (0.7 * w * eased * rest);
+        let raise = DVec3::Y * (0.75 * w * eased * rest);
         let com = frame.com_pos_world + raise;
         let foot_pos = [0, 1].map(|s| {
             frame.feet[s].pos_world

@@ -17,9 +17,9 @@ use footwork_core::{CharacterFrame, FootContact};
 
 /// The share of the core's running stance leg's eased compression ([`eased_compression`]) the
 /// pelvis is raised by: the posed hip joint to the contact then compresses by the rest, to
-/// 0.93-0.95 of the rest length at the core's 0.84-0.90, where the runs' stance knee peaks at
-/// 36-47 degrees (people's 40-45 at a run's mid stance; `tests/gait_pose.rs`).
-pub(crate) const RUNNING_HIP_COMPRESSION_SHARE: f64 = 0.7;
+/// 0.94-0.96 of the rest length at the core's 0.83-0.90, where the runs' stance knee peaks at
+/// 35-47 degrees (people's 40-45 at a run's mid stance; `tests/gait_pose.rs`).
+pub(crate) const RUNNING_HIP_COMPRESSION_SHARE: f64 = 0.75;
 /// The compression, share of the rest length, over which the raise eases in: `c^2 / (c + this)`
 /// of the compression `c`, so a stance leg landing short of its rest length (the core's running
 /// touchdowns are at 0.98-1.00) raises the pelvis by at most two fifths of what the full share

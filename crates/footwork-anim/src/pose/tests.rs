@@ -211,7 +211,7 @@ fn a_running_stance_raises_the_pelvis_by_its_share_of_the_compression_with_the_s
     full.feet[1].leg_length_m = 1.0;
     let raised = pose_from_frame(&skeleton, &compressed, &style).unwrap();
     let level = pose_from_frame(&skeleton, &full, &style).unwrap();
-    // 0.7 of the eased 0.14 the core's stance leg is short of its rest length (1 m):
+    // 0.75 of the eased 0.14 the core's stance leg is short of its rest length (1 m):
     // 0.14^2 / (0.14 + 0.03).
     let expected = stance_raise::RUNNING_HIP_COMPRESSION_SHARE * 0.14 * 0.14 / 0.17;
     let rise = raised.root_translation_world_m - compressed.com_pos_world;
