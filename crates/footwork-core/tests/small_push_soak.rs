@@ -106,7 +106,13 @@ fn random_small_pushes_on_the_built_in_courses() {
         } else {
             DEFAULT_SEEDS
         });
-    let cases: Vec<(usize, u64)> = (0..5).flat_map(|k| (0..n).map(move |s| (k, s))).collect();
+    let first: u64 = std::env::var("FOOTWORK_PUSH_SOAK_FIRST_SEED")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(0);
+    let cases: Vec<(usize, u64)> = (0..5)
+        .flat_map(|k| (first..first + n).map(move |s| (k, s)))
+        .collect();
     let results: Vec<_> = cases.par_iter().map(|&(k, s)| run(k, s)).collect();
     let mut errors = Vec::new();
     let mut falls = [0u64; 5];
