@@ -1,9 +1,10 @@
 //! Issue 24's push soak: random single-frame pushes of 5-20 N s (what a person shrugs off)
 //! every 1.5-3 s, in random horizontal directions, on the courses of the built-ins walk_path,
 //! stairs, slope, terrain_path and the bridge, default character (impulse legs). Each seed
-//! draws its own pushes (`RandomPushes`). The test asserts no error and no fall on
-//! walk_path, stairs, slope and terrain_path, and prints every fall with its seed and course: `cargo test --release -p footwork-core --test small_push_soak --
-//! --nocapture`; `FOOTWORK_PUSH_SOAK_SEEDS=N` runs N seeds per course instead of the default
+//! draws its own pushes (`RandomPushes`). The test asserts no error and no fall on any
+//! course, and prints every fall with its seed and course: `cargo test --release -p
+//! footwork-core --test small_push_soak -- --nocapture`; `FOOTWORK_PUSH_SOAK_SEEDS=N` runs N
+//! seeds per course instead of the default, `FOOTWORK_PUSH_SOAK_FIRST_SEED=S` from seed S
 //! (docs/reliability.md, "Small-push soak", gives the 1,000-seed figures).
 
 mod support;
@@ -139,14 +140,8 @@ fn random_small_pushes_on_the_built_in_courses() {
         lines.join("\n")
     );
     assert!(errors.is_empty(), "{errors:#?}");
-    // No fall on the courses but the bridge (on the stairs 1 in 1,000 seeds, none of the
-    // default 40); the bridge still falls now and then (docs/reliability.md), printed above.
-    for (k, name) in names.iter().enumerate() {
-        if NO_FALL_COURSES.contains(name) {
-            assert_eq!(falls[k], 0, "{name}: {} falls of {n}", falls[k]);
-        }
+    // No fall on any course (none in seeds 0-999 and 2000-2999, docs/reliability.md).
+    for (name, f) in names.iter().zip(falls) {
+        assert_eq!(f, 0, "{name}: {f} falls of {n}");
     }
 }
-
-/// The courses on which no seed falls.
-const NO_FALL_COURSES: [&str; 4] = ["walk_path", "stairs", "slope", "terrain_path"];
