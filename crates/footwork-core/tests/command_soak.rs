@@ -148,6 +148,12 @@ fn run(case: &Case, leg: LegModel) -> Result<Option<(f64, String)>, String> {
 
 /// [`run`], printing the state every 50 ms when `trace` is set.
 fn run_traced(case: &Case, leg: LegModel, trace: bool) -> Result<Option<(f64, String)>, String> {
+    // Every how many steps a trace prints (`FOOTWORK_COMMAND_SOAK_TRACE_EVERY`, 5 by default).
+    let trace_every: u64 = std::env::var("FOOTWORK_COMMAND_SOAK_TRACE_EVERY")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(5)
+        .max(1);
     let mut w = World::new(WorldParams {
         terrain: case.ground.terrain(),
         ..Default::default()
@@ -181,13 +187,27 @@ fn run_traced(case: &Case, leg: LegModel, trace: bool) -> Result<Option<(f64, St
             return Err(format!("seed {}: non-finite body", case.seed));
         }
         let hv = DVec3::new(s.body.vel.x, 0.0, s.body.vel.z).length();
-        if trace && ((w.time_s() * 100.0).round() as u64).is_multiple_of(5) {
+        if trace && ((w.time_s() / w.dt_s()).round() as u64).is_multiple_of(trace_every) {
             let g = &s.governed;
+            // Each foot: S stance, w swing, f flight; where it is and, swinging, its foothold.
+            let foot = |f: &Foot| {
+                let c = match f.contact {
+                    FootContact::Stance => 'S',
+                    FootContact::Swing => 'w',
+                    _ => 'f',
+                };
+                format!(
+                    "{c} ({:5.2}, {:5.2}) -> ({:5.2}, {:5.2})",
+                    f.pos_world.x, f.pos_world.z, f.swing_target.x, f.swing_target.z
+                )
+            };
             println!(
-                "{:6.2} {:32} v ({:5.2}, {:5.2}) |v| {hv:4.2} gov {:4.2} lim {:4.2} {:?} \
-                 des ({:5.2}, {:5.2}) y {:4.2} {:?} {:?}",
+                "{:6.2} {:32} at ({:5.2}, {:5.2}) v ({:5.2}, {:5.2}) |v| {hv:4.2} gov {:4.2} \
+                 lim {:4.2} {:?} des ({:5.2}, {:5.2}) heading {:5.2} y {:4.2} {:?} {:?} {:?} L {} R {}",
                 w.time_s(),
                 current,
+                s.body.pos.x,
+                s.body.pos.z,
                 s.body.vel.x,
                 s.body.vel.z,
                 g.speed_mps,
@@ -195,9 +215,13 @@ fn run_traced(case: &Case, leg: LegModel, trace: bool) -> Result<Option<(f64, St
                 g.limited_by,
                 s.desired_velocity_mps.x,
                 s.desired_velocity_mps.z,
+                s.heading_rad,
                 s.body.pos.y - s.feet[0].pos_world.y.min(s.feet[1].pos_world.y),
                 s.gait,
-                s.phase
+                s.controller,
+                s.phase,
+                foot(&s.feet[0]),
+                foot(&s.feet[1]),
             );
         }
         fastest = fastest.max(hv);

@@ -69,7 +69,7 @@ impl Character {
             max_turn_rps,
             backward,
         );
-        let (v_cmd, integral_ceiling_mps) = self.govern_speed(ctx, v_cmd);
+        let (v_cmd, integral_ceiling_mps) = self.govern_speed(ctx, v_cmd, backward);
         self.state.desired_velocity_mps = v_cmd.vel;
         let v_cmd = self.speed_with_integral_action(ctx, v_cmd, integral_ceiling_mps);
         (v_cmd, heading_target)

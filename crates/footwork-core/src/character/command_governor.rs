@@ -102,12 +102,23 @@ impl Character {
     /// from last step's governed speed at most by the acceleration bounds. Records what it
     /// asked for, the limit and its reason in `CharacterState::governed`. Returns it with
     /// the ceiling of the speed integral's correction, m/s: the stairs' limit while it holds
-    /// the command back, infinite otherwise.
-    pub(super) fn govern_speed(&mut self, ctx: &StepContext, turned: Desired) -> (Desired, f64) {
+    /// the command back, infinite otherwise. `backward`: a stairs reversal walks back the way
+    /// it came, its heading held (`Self::stairs_reversal`).
+    pub(super) fn govern_speed(
+        &mut self,
+        ctx: &StepContext,
+        turned: Desired,
+        backward: bool,
+    ) -> (Desired, f64) {
         let commanded = self.commanded_speed_mps();
         let leg_limit = self.params.max_speed_mps;
         let start = self.state.governed.speed_mps;
-        let stairs_limit = self.stairs_speed_limit_mps(ctx, start, turned.dir);
+        // Walking back off a flight, the stairs lie behind the travel but ahead of the
+        // heading: their limit holds around the body, not only ahead along the travel (a
+        // reversal at the foot of a flight, its limit lifted, sped up backward to 1.95 m/s
+        // with its heading held and fell: `FOOTWORK_COMMAND_SOAK_TRACE=1513:spring`).
+        let stairs_dir = if backward { DVec3::ZERO } else { turned.dir };
+        let stairs_limit = self.stairs_speed_limit_mps(ctx, start, stairs_dir);
         let footholds_limit = self.state.speed_limit_mps;
         let mut limit = leg_limit;
         let mut reason = CommandLimit::LegSpeed;
