@@ -2,15 +2,13 @@
 //! give them (velocities up to 3.5 m/s in any direction, reversals, stands and paths at
 //! random times), on flat ground, stairs, slopes and hills, with random leg lengths and both
 //! leg models. Each case is drawn from its seed; it runs 20 s. The test asserts that no case
-//! errs or goes non-finite, that none falls on flat ground, slopes or hills, and that at
-//! most a quarter of the stairs cases fall (issue 24 asks for none; the stairs do not meet
-//! it yet, docs/reliability.md); it prints every fall with its seed, terrain, the command it
-//! fell under and the body's motion then:
+//! errs, goes non-finite or falls, on any ground; it prints every fall with its seed,
+//! terrain, the command it fell under and the body's motion then:
 //! `cargo test --release -p footwork-core --test command_soak -- --nocapture`.
 //! `FOOTWORK_COMMAND_SOAK_CASES=N` runs N cases per leg model instead of the default,
 //! `FOOTWORK_COMMAND_SOAK_FIRST_SEED=S` from seed S (docs/reliability.md, "Command soak",
 //! gives the 1,000-case figures); `FOOTWORK_COMMAND_SOAK_TRACE=SEED[:spring]` prints one
-//! case's state every 50 ms.
+//! case's state every 50 ms (every N steps with `FOOTWORK_COMMAND_SOAK_TRACE_EVERY=N`).
 
 mod support;
 
@@ -22,10 +20,6 @@ use support::transitions::{hills, slope, stairs, LEG_MODELS};
 
 /// Cases per leg model in `make test`.
 const DEFAULT_CASES: u64 = 200;
-/// The most of a run's stairs cases that may fall, as a share (rounded up): 2 of the default
-/// 50, where none falls today with the descent brake (0-0.4% on seeds 0-999, 0.4-0.8% on
-/// seeds 1000-1999); issue 24 asks for none.
-const STAIRS_FALL_SHARE_BOUND: f64 = 0.04;
 /// Length of a case, s.
 const DURATION_S: f64 = 20.0;
 /// The fastest commanded speed, m/s.
@@ -323,18 +317,10 @@ fn random_command_sequences_without_pushes() {
              rises above the leg's step height), slopes {}/{}, hills {}/{}\n",
             falls[0], totals[0], falls[1], totals[1], falls[2], totals[2], falls[3], totals[3]
         );
-        if falls[0] + falls[2] + falls[3] > 0 {
-            errors.push(format!(
-                "{leg_name} legs: {} falls on flat ground, slopes or hills",
-                falls[0] + falls[2] + falls[3]
-            ));
-        }
-        let stairs_bound = (STAIRS_FALL_SHARE_BOUND * totals[1] as f64).ceil() as usize;
-        if falls[1] > stairs_bound {
-            errors.push(format!(
-                "{leg_name} legs: {} of {} stairs cases fell (at most {stairs_bound})",
-                falls[1], totals[1]
-            ));
+        // No fall on any ground, the stairs included (issue 24).
+        let fell: usize = falls.iter().sum();
+        if fell > 0 {
+            errors.push(format!("{leg_name} legs: {fell} falls"));
         }
         for l in lines {
             log += &format!("{l}\n");

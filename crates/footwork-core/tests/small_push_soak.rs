@@ -15,7 +15,7 @@ use support::scenes::{bridge_world, cross_bridge};
 use support::transitions::{hills, path, slope, stairs};
 
 /// Seeds per course in `make test`.
-const DEFAULT_SEEDS: u64 = 40;
+const DEFAULT_SEEDS: u64 = 100;
 
 /// The five courses: name, world (with the character, id 0, commanded), duration (s).
 fn course(k: usize) -> (&'static str, World, f64) {
