@@ -281,6 +281,19 @@ impl Bridge {
         (lo..=hi).find(|&k| self.contains(k, x, z))
     }
 
+    /// Where world (x, z) lies across the deck: its signed distance from the deck's middle
+    /// line (m, positive to the right of the crossing direction) and the unit (x, z) toward
+    /// that side, for a point over the bridge's span (between the near edge of the first
+    /// plank and the far edge of the last); `None` off the span.
+    pub fn across_deck(&self, x: f64, z: f64) -> Option<(f64, DVec2)> {
+        let dir = self.deck_dir_xz;
+        let side = DVec2::new(dir.y, -dir.x);
+        let rel = DVec2::new(x, z) - self.params.start_xz;
+        (0.0..=self.params.length_m())
+            .contains(&rel.dot(dir))
+            .then(|| (rel.dot(side), side))
+    }
+
     /// A foothold at world (x, z) kept on the deck: a point over the bridge's span (between
     /// the near edge of the first plank and the far edge of the last) is moved, in the planks'
     /// rest layout, at least `margin_m` inside the deck's side edges and, if it falls in a gap

@@ -173,7 +173,7 @@ fn setting_the_body_velocity_it_already_has_changes_no_bit() {
 }
 
 const GOLDEN_WALK: u64 = 0x83e9_64d5_20c0_0958;
-const GOLDEN_BRIDGE: u64 = 0x6912_29de_9f7b_d890;
+const GOLDEN_BRIDGE: u64 = 0x77b9_af60_644e_4518;
 const GOLDEN_CROWD: u64 = 0x2928_39c1_4e13_d5df;
 const GOLDEN_RUN_IMPULSE: u64 = 0x5f3a_f114_912f_7423;
 const GOLDEN_RUN_SPRING: u64 = 0xe8f2_8300_7dbc_74b2;

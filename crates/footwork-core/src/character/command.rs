@@ -70,9 +70,43 @@ impl Character {
             backward,
         );
         let (v_cmd, integral_ceiling_mps) = self.govern_speed(ctx, v_cmd, backward);
+        let v_cmd = self.keep_to_the_deck_middle(ctx, v_cmd);
         self.state.desired_velocity_mps = v_cmd.vel;
         let v_cmd = self.speed_with_integral_action(ctx, v_cmd, integral_ceiling_mps);
         (v_cmd, heading_target)
+    }
+
+    /// On a bridge deck a walk keeps to the deck's middle line: the desired velocity, at its
+    /// own speed, gains a sideways part toward the line of [`DECK_RETURN_RATE_PER_S`] times
+    /// the body's distance from it (at most [`DECK_RETURN_MAX_ANGLE_RAD`] off the desired
+    /// direction). A person pushed toward a narrow deck's edge steps back toward its middle;
+    /// the footholds alone only caught the sideways motion, and the body walked on along the
+    /// edge until the next push or the deck's end took it over (the 10,000-push soak's bridge
+    /// falls at 20-40 N s, all sideways).
+    fn keep_to_the_deck_middle(&self, ctx: &StepContext, v_cmd: Desired) -> Desired {
+        let Some(bridge) = ctx.surface.bridge else {
+            return v_cmd;
+        };
+        if !Gait::is_moving(v_cmd.speed) {
+            return v_cmd;
+        }
+        let p = self.state.body.pos;
+        let Some((across_m, side)) = bridge.across_deck(p.x, p.z) else {
+            return v_cmd;
+        };
+        if across_m == 0.0 {
+            return v_cmd;
+        }
+        let inward = DVec3::new(side.x, 0.0, side.y) * (-across_m.signum());
+        let lean_mps = (DECK_RETURN_RATE_PER_S * across_m.abs())
+            .min(v_cmd.speed * libm::sin(DECK_RETURN_MAX_ANGLE_RAD));
+        let vel = v_cmd.vel + inward * lean_mps;
+        let dir = vel.normalize_or_zero();
+        Desired {
+            vel: dir * v_cmd.speed,
+            speed: v_cmd.speed,
+            dir,
+        }
     }
 
     /// The commanded horizontal velocity (m/s), its speed (m/s) and heading (rad).
@@ -259,6 +293,17 @@ const SPEED_INTEGRAL_GAIN_PER_S: f64 = 0.5;
 /// How far before a staircase (and after it) the commanded speed is held to one tread per
 /// swing, m: enough for two steps to slow down from a brisk walk.
 pub(super) const STAIRS_SLOW_DOWN_MARGIN_M: f64 = 1.5;
+
+/// How fast a walk on a bridge deck returns to its middle line: sideways speed per metre
+/// off it, 1/s (a time constant of half a second, about one step at a walk).
+const DECK_RETURN_RATE_PER_S: f64 = 2.0;
+
+/// The most a walk leans back toward a deck's middle line, rad off its desired direction
+/// (a side step's angle). The 10,000-push soak's bridge recovered 1,590 of its 2,500 pushes
+/// without the rule, 1,712 at 0.35 rad and 4 /s, 1,744 at 0.6 rad and 2 /s; faster returns
+/// recovered a few more (1,789 at 8 /s) but return within a fraction of a step, which the
+/// steps cannot follow.
+const DECK_RETURN_MAX_ANGLE_RAD: f64 = 0.6;
 
 /// A path's corner waypoint is reached within this distance, m.
 const WAYPOINT_REACHED_M: f64 = 0.5;

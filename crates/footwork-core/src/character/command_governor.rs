@@ -117,8 +117,7 @@ impl Character {
         // heading: their limit holds around the body, not only ahead along the travel (a
         // reversal at the foot of a flight, its limit lifted, sped up backward to 1.95 m/s
         // with its heading held and fell: `FOOTWORK_COMMAND_SOAK_TRACE=1513:spring`).
-        let stairs_dir = if backward { DVec3::ZERO } else { turned.dir };
-        let stairs_limit = self.stairs_speed_limit_mps(ctx, start, stairs_dir);
+        let stairs_limit = self.stairs_speed_limit_mps(ctx, start, turned.dir, backward);
         let footholds_limit = self.state.speed_limit_mps;
         let mut limit = leg_limit;
         let mut reason = CommandLimit::LegSpeed;
@@ -377,8 +376,15 @@ impl Character {
     /// gait cannot climb faster than it finds treads (a faster command made it outrun its
     /// feet and fall). "Near" is on the flight or ahead of the body along `dir` within
     /// [`STAIRS_SLOW_DOWN_MARGIN_M`] and the distance a body at `speed_mps` needs to stop at
-    /// the deceleration bound (near stairs the speed changes only at the bounds).
-    fn stairs_speed_limit_mps(&self, ctx: &StepContext, speed_mps: f64, dir: DVec3) -> f64 {
+    /// the deceleration bound (near stairs the speed changes only at the bounds), or within
+    /// that reach around the body when `around_body` (a walk back off a flight).
+    fn stairs_speed_limit_mps(
+        &self,
+        ctx: &StepContext,
+        speed_mps: f64,
+        dir: DVec3,
+        around_body: bool,
+    ) -> f64 {
         if ctx.surface.level_ground_m.is_some() {
             return f64::INFINITY;
         }
@@ -390,7 +396,7 @@ impl Character {
         // angle, the across fraction held the body to a crawl for 1.5 m).
         let reach_m = STAIRS_SLOW_DOWN_MARGIN_M + braking_m;
         let half = 0.5 * reach_m;
-        let (centre, margin_m) = if dir == DVec3::ZERO {
+        let (centre, margin_m) = if dir == DVec3::ZERO || around_body {
             (self.state.body.pos, reach_m)
         } else {
             (self.state.body.pos + dir * half, half)
