@@ -210,10 +210,6 @@ const URGENT_SPEED_ERROR_MPS: f64 = 0.4;
 /// A foothold farther than this fraction of the maximum step length is urgent.
 const URGENT_STEP_FRACTION: f64 = 0.85;
 
-/// A foothold moved out from across the stance foot by more than this many foot widths is
-/// urgent (half a width is what the centre of pressure under the stance foot reaches).
-const CROSSING_URGENT_FOOT_WIDTHS: f64 = 0.5;
-
 /// How far inside the bridge deck's side edges a foothold's sole stays, m (beyond the
 /// sole's half width): the planks roll under an off-centre load.
 const DECK_EDGE_MARGIN_M: f64 = 0.05;
@@ -331,17 +327,17 @@ pub(crate) fn plan_foothold(
     let rel = target - stance_xz;
     let lateral = rel.dot(left) * i.side_sign;
     let min_gap = 0.5 * p.step_width_m.min(0.2).max(p.foot_width_m + 0.02);
-    // How far the foothold had to be moved out: its capture point lies across the stance
-    // foot, where no swing foot may step.
-    let crossing_m = (min_gap - lateral).max(0.0);
+    // A crossover: the foothold the capture point asks for lies past the stance sole's outer
+    // edge, out of reach of the centre of pressure under the stance foot and of a swing foot
+    // that may not cross. Pushed toward the stance side, the body moves out over the stance
+    // foot for as long as this swing lasts, so the swing foot lands at once, beside the
+    // stance foot, and the stance foot, the next swing, steps out under the body (a person's
+    // side step). (A foothold only inside the gap, as a turn's inner steps ask, is moved out
+    // as it is.)
+    let crosses_over = lateral < -0.5 * p.foot_width_m;
     if lateral < min_gap {
-        target += left * (i.side_sign * crossing_m);
+        target += left * (i.side_sign * (min_gap - lateral));
     }
-    // Pushed toward the stance side: the body moves out over the stance foot for as long as
-    // this swing lasts, so the swing foot lands at once and the stance foot, the next swing,
-    // steps out under it (a person's side step). Not for a foothold only a sole's half width
-    // across, which the centre of pressure under the stance foot reaches.
-    let blocked = crossing_m > CROSSING_URGENT_FOOT_WIDTHS * p.foot_width_m;
     // Urgent: the swing hip's capture point *now* (Eq 7, no prediction) is already past
     // the longest step, by more than a steady walk puts it past its foothold; then the swing
     // is shortened.
@@ -384,7 +380,7 @@ pub(crate) fn plan_foothold(
         return Foothold {
             pos_world: DVec3::new(target.x, h, target.y),
             held_short_by_terrain: false,
-            urgent: far || off_speed || blocked,
+            urgent: far || off_speed || crosses_over,
         };
     }
     // On the bridge, a foothold stays on the deck: inside its edges by the sole's half
@@ -445,7 +441,7 @@ pub(crate) fn plan_foothold(
     Foothold {
         pos_world: DVec3::new(target.x, y, target.y),
         held_short_by_terrain: limited,
-        urgent: far || blocked || (off_speed && !limited && !on_stairs),
+        urgent: far || crosses_over || (off_speed && !limited && !on_stairs),
     }
 }
 
