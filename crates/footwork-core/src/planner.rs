@@ -327,14 +327,15 @@ pub(crate) fn plan_foothold(
     let rel = target - stance_xz;
     let lateral = rel.dot(left) * i.side_sign;
     let min_gap = 0.5 * p.step_width_m.min(0.2).max(p.foot_width_m + 0.02);
-    // A crossover: the foothold the capture point asks for lies past the stance sole's outer
-    // edge, out of reach of the centre of pressure under the stance foot and of a swing foot
-    // that may not cross. Pushed toward the stance side, the body moves out over the stance
-    // foot for as long as this swing lasts, so the swing foot lands at once, beside the
-    // stance foot, and the stance foot, the next swing, steps out under the body (a person's
-    // side step). (A foothold only inside the gap, as a turn's inner steps ask, is moved out
-    // as it is.)
-    let crosses_over = lateral < -0.5 * p.foot_width_m;
+    // A crossover: the foothold the capture point asks for lies more than a sole's width
+    // past the line the swing foot may reach (the no-crossing gap from the stance foot).
+    // Pushed toward the stance side, the body moves out over the stance foot for as long as
+    // this swing lasts, so the swing foot lands at once, beside the stance foot, and the
+    // stance foot, the next swing, steps out under the body (a person's side step). A
+    // turn's inner steps ask for footholds a few centimetres inside the gap, which are moved
+    // out as they are (quick, those steps landed with a snap of the knee in the pose: the
+    // anim crate's terrain_pose test).
+    let crosses_over = lateral < min_gap - p.foot_width_m;
     if lateral < min_gap {
         target += left * (i.side_sign * (min_gap - lateral));
     }
