@@ -40,12 +40,12 @@ use super::{Character, StepContext};
 pub const FREE_CHANGE_FROUDE: f64 = 0.22;
 
 /// Froude number of the fastest governed speed from which a stop command on open ground
-/// (no stairs near, no reversal) stops at once: issue 24's fastest walks (1.8 m/s for a 1 m
-/// leg, 0.33, with a margin). The stop's first step lands short of the capture point by
-/// what its collision takes (`planner::stopping_step_m`) and the next closes the feet; with
-/// the deceleration bound above [`FREE_CHANGE_FROUDE`] the first step after the command was
-/// still a walking one, and a stop from 1.8 m/s took three.
-pub const FREE_STOP_FROUDE: f64 = 0.34;
+/// (no stairs near, no reversal) stops at once: the fastest walk, [`Gait::FASTEST_WALK_FROUDE`].
+/// The stop's first step lands short of the capture point by what its collision takes
+/// (`planner::stopping_step_m`) and the next closes the feet; with the deceleration bound
+/// above [`FREE_CHANGE_FROUDE`] the first step after the command was still a walking one, and
+/// a stop from 1.8 m/s took three.
+pub const FREE_STOP_FROUDE: f64 = Gait::FASTEST_WALK_FROUDE;
 
 /// Largest rate at which the governed speed rises above the free-change speed, in `g`
 /// (0.98 m/s^2: from 1.47 to 3 m/s in 1.6 s, about four running steps, for a 1 m leg).

@@ -426,7 +426,7 @@ impl Character {
         // command, needs the cap of the speed it is pushed to: with the governed speed's the
         // impulse legs' first walking steps after tests/human_gait.rs's ramp slipped).
         let governed = self.cache.timing.desired_speed_mps;
-        let fastest_sq = FASTEST_TRANSITION_WALK_FROUDE * self.model.gravity_times_leg_m2ps2;
+        let fastest_sq = Gait::FASTEST_WALK_FROUDE * self.model.gravity_times_leg_m2ps2;
         let speed = if governed * governed <= fastest_sq {
             governed
         } else {
@@ -791,10 +791,6 @@ const BRISK_WALK_FROUDE: f64 = 0.26;
 /// The Froude number at which the walking cap reaches [`BRISK_WALK_LEG_FORCE_BODY_WEIGHTS`]
 /// and from which it rises toward the running cap.
 const FAST_WALK_FROUDE: f64 = 0.3;
-
-/// The Froude number of issue 24's fastest walks (1.8 m/s for a 1 m leg, 0.33, with a
-/// margin), up to which the walking cap is taken at the governed command's speed.
-const FASTEST_TRANSITION_WALK_FROUDE: f64 = 0.34;
 
 /// The walking load cap of brisk walks, body weights.
 const BRISK_WALK_LEG_FORCE_BODY_WEIGHTS: f64 = 2.45;

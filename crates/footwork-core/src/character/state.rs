@@ -200,12 +200,15 @@ impl Gait {
     /// so a speed near the transition does not switch gait at every step (people show the
     /// same hysteresis, a few per cent of the speed).
     pub const RUN_TO_WALK_FROUDE: f64 = 0.42;
-    /// Froude number down to which a run slowing to a slower walk keeps running
-    /// ([`Self::for_command`]): the fastest walk whose landings keep within issue 24's
-    /// 2.5 body weights (1.83 m/s for a 1 m leg; the walking load cap is 2.45 body weights
-    /// up to there, legs.rs). People's run-to-walk change is at Froude 0.3-0.5 (Hreljac
-    /// 1993; Thorstensson & Roberthson 1987), a little below their walk-to-run one.
-    pub const SLOWING_RUN_TO_WALK_FROUDE: f64 = 0.34;
+    /// Froude number of the fastest walk the controller plans: issue 24's fastest walks
+    /// (1.8 m/s for a 1 m leg, Froude 0.33, with a margin), whose landings keep within its
+    /// 2.5 body weights. A run slowing to a slower walk keeps running down to it
+    /// ([`Self::for_command`]); a stop command from up to it on open ground stops at once
+    /// (command_governor.rs); the walking load cap is taken at the governed command's speed
+    /// up to it (2.45 body weights, legs.rs). People's run-to-walk change is at Froude
+    /// 0.3-0.5 (Hreljac 1993; Thorstensson & Roberthson 1987), a little below their
+    /// walk-to-run one.
+    pub const FASTEST_WALK_FROUDE: f64 = 0.34;
     /// Commanded speed (m/s) at or below which the character stands.
     pub const STANDING_SPEED_MPS: f64 = 0.05;
 
@@ -241,7 +244,7 @@ impl Gait {
     /// once, accelerating in the run, rather than walking up to the transition's speed (the
     /// walk between Froude 0.34 and 0.5 lands at up to 3.5 body weights); a run slowing
     /// to a walk below the band keeps running down to the speed of the walk it slows to, or
-    /// to [`Self::SLOWING_RUN_TO_WALK_FROUDE`], so its first walking steps are within the
+    /// to [`Self::FASTEST_WALK_FROUDE`], so its first walking steps are within the
     /// walking limits. Otherwise [`Self::for_speed`] of the governed speed (a command that
     /// ramps through the band changes gait at its hysteresis, Froude 0.5 up and 0.42 down).
     pub fn for_command(
@@ -259,7 +262,7 @@ impl Gait {
         let asks_for_a_run = froude(target_mps) > Self::WALK_TO_RUN_FROUDE;
         let slowing_to_a_walk = previous == Gait::Running
             && target_mps < speed_mps
-            && froude(speed_mps) > Self::SLOWING_RUN_TO_WALK_FROUDE;
+            && froude(speed_mps) > Self::FASTEST_WALK_FROUDE;
         if asks_for_a_run || slowing_to_a_walk {
             Gait::Running
         } else {
