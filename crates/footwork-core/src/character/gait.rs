@@ -41,10 +41,10 @@ impl Character {
             GaitPhase::Stepping { swing } => {
                 let f = &self.state.feet[swing.index()];
                 let t_nominal = f.swing_duration_s;
-                // The foot has come to its foothold (it moves at a bounded speed: a foothold
-                // moved late in the swing takes it a few steps more).
+                // The foot has come to its foothold (its path has a bounded acceleration: a
+                // foothold moved late in the swing takes it a few steps more).
                 let foot_off_sq_m2 = horizontal(f.pos_world - f.swing_target).length_squared();
-                let arrived = foot_off_sq_m2 <= self.max_swing_foot_move_m(ctx).powi(2);
+                let arrived = self.swing_foot_arrived(swing);
                 // A steady walking step lands on a straight leg: from
                 // [`STRAIGHT_LEG_LANDING_SHARE`] of its swing on, once the foot is over its
                 // foothold, as soon as the leg reaches it (its length is then the rest length).
@@ -52,13 +52,11 @@ impl Character {
                 // and the leg would land on a bent knee.
                 let on_target = foot_off_sq_m2
                     <= STRAIGHT_LEG_LANDING_FOOT_OFF_M * STRAIGHT_LEG_LANDING_FOOT_OFF_M;
-                let full_swing = f.swing_duration_s + 1e-9 >= self.nominal_swing_s();
-                let earliest =
-                    if on_target && full_swing && self.lands_on_a_straight_leg(ctx, v_cmd) {
-                        STRAIGHT_LEG_LANDING_SHARE * t_nominal
-                    } else {
-                        t_nominal
-                    };
+                let earliest = if on_target {
+                    self.landing_share(ctx, v_cmd, swing) * t_nominal
+                } else {
+                    t_nominal
+                };
                 if f.swing_time_s + 1e-9 >= earliest {
                     // Land where planned once the leg reaches; after half a swing more, land
                     // as close as the leg reaches.
@@ -213,6 +211,20 @@ impl Character {
     fn leg_carries(&self, side: Side) -> bool {
         let l = self.params.leg_rest_length_m;
         self.leg_geometry(side).length <= CARRYING_LEG_LENGTH_SHARE * l
+    }
+
+    /// The share of the swing of the walking swing foot on `side` from which it lands once
+    /// over its foothold: [`STRAIGHT_LEG_LANDING_SHARE`] for a full swing that lands on a
+    /// straight leg (`lands_on_a_straight_leg`), else 1. The swing's path arrives then
+    /// (stage 8).
+    pub(super) fn landing_share(&self, ctx: &StepContext, v_cmd: Desired, side: Side) -> f64 {
+        let f = &self.state.feet[side.index()];
+        let full_swing = f.swing_duration_s + 1e-9 >= self.nominal_swing_s();
+        if full_swing && self.lands_on_a_straight_leg(ctx, v_cmd) {
+            STRAIGHT_LEG_LANDING_SHARE
+        } else {
+            1.0
+        }
     }
 
     /// The swing duration of a step now, s: the steady gait's (see [`Self::step_timing`]).

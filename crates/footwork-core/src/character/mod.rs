@@ -74,6 +74,7 @@ mod stance;
 mod state;
 mod supports;
 mod swing;
+mod swing_path;
 
 use glam::DVec3;
 

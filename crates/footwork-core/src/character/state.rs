@@ -94,6 +94,10 @@ pub struct Foot {
     /// Planned duration of this swing, s (shortened when the terrain holds the foothold
     /// short, so quick steps keep up with the body).
     pub swing_duration_s: f64,
+    /// Velocity of the foot as the swing stage last moved it, world, m/s (zero in stance):
+    /// a walking swing's path is re-planned each step from the foot's position and this
+    /// velocity, so a foothold that moves changes the foot's acceleration, not its position.
+    pub swing_vel_mps: DVec3,
     /// The highest surface sampled under the swing (`None`: not yet this swing). It is
     /// state, not a cache: it is sampled again only when the foothold moves by more than
     /// 2 cm, so the arc depends on where the foothold was when it was sampled.
@@ -144,6 +148,7 @@ impl Foot {
             swing_target: pos_world,
             swing_time_s: 0.0,
             swing_duration_s: 0.45,
+            swing_vel_mps: DVec3::ZERO,
             clearance: None,
             flight_offset_body: DVec3::new(0.0, -leg_rest_length_m, 0.0),
             slip_distance_m: 0.0,

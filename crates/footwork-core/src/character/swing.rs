@@ -5,6 +5,7 @@ use glam::DVec3;
 
 use super::shared::{horizontal, xz, Desired};
 use super::state::{FootContact, Side, SwingClearance};
+use super::swing_path::{hermite_at, segment_duration_s, PathPoint};
 use super::{Character, StepContext};
 use crate::planner::{plan_foothold, Foothold, FootholdInputs};
 
@@ -22,6 +23,9 @@ impl Character {
     ) -> Option<SwingDemand> {
         let hip = hips[side.index()];
         let mut demand = None;
+        let before = self.state.feet[side.index()].pos_world;
+        let walking_swing = self.state.feet[side.index()].contact == FootContact::Swing
+            && !self.swings_for_running();
         let leg_length_m = match self.state.feet[side.index()].contact {
             FootContact::Stance => (hip - self.state.feet[side.index()].pos_world).length(),
             FootContact::Flight => {
@@ -39,98 +43,234 @@ impl Character {
                 self.move_running_foot(ctx, side, v_cmd)
             }
             FootContact::Swing => {
-                let plan = self.plan_foothold(ctx, side, v_cmd, hips);
-                let stance_side = side.other();
-                let (target, limited) = (plan.pos_world, plan.held_short_by_terrain);
-                // A foothold held short by the terrain caps the speed the gait may push
-                // for, so the body does not outrun its feet (stairs).
-                let stance_pos = self.state.feet[stance_side.index()].pos_world;
-                let quick = QUICK_STEP_FRACTION * self.params.swing_duration_s;
-                let speed_limit_mps = if limited {
-                    ((horizontal(target) - horizontal(stance_pos)).length() / quick).max(0.2)
-                } else {
-                    self.params.max_speed_mps
-                };
-                if limited || plan.urgent {
-                    let f = &mut self.state.feet[side.index()];
-                    f.swing_duration_s = f.swing_duration_s.min(quick);
-                }
-                // Going down: the stance knee yields by the drop so the swing leg reaches.
-                let drop = (stance_pos.y - target.y).clamp(0.0, 0.4);
-                demand = Some(SwingDemand {
-                    stance: stance_side,
-                    stance_leg_target_length_m: self.params.leg_rest_length_m - drop,
-                    speed_limit_mps,
-                });
-                let clearance = self.params.swing_clearance_m;
-                let max_move_m = self.max_swing_foot_move_m(ctx);
-                let f = &mut self.state.feet[side.index()];
-                let duration = f.swing_duration_s;
-                f.swing_target = target;
-                f.swing_time_s += ctx.dt_s;
-                let tau = (f.swing_time_s / duration).min(1.0);
-                let s = tau * tau * (3.0 - 2.0 * tau);
-                let start = f.swing_start;
-                let mut p = start + (target - start) * s;
-                // Lift over the highest terrain between the footholds (sampled again
-                // only when the foothold has moved by more than 2 cm).
-                let resample = match f.clearance {
-                    Some(c) => (target - c.for_target_world).length_squared() > 4e-4,
-                    None => true,
-                };
-                let sampled_top = match f.clearance {
-                    Some(c) if !resample => c.top_m,
-                    _ => {
-                        let mut top = start.y.max(target.y);
-                        match ctx.surface.level_ground_m {
-                            // One plane: every sample would be its height.
-                            Some(h) => top = top.max(h),
-                            None => {
-                                for k in 1..8 {
-                                    let q = start + (target - start) * (k as f64 / 8.0);
-                                    let y = ctx.surface.at(q.x, q.z).height_m;
-                                    top = top.max(y);
-                                }
-                            }
-                        }
-                        f.clearance = Some(SwingClearance {
-                            top_m: top,
-                            for_target_world: target,
-                        });
-                        top
-                    }
-                };
-                let top = sampled_top.max(start.y.max(target.y));
-                let base = start.y + (target.y - start.y) * s;
-                p.y = base + 4.0 * tau * (1.0 - tau) * (top - base.min(top) + clearance);
-                // At most the fastest a swing foot moves: a foothold re-planned late in the
-                // swing (a quick step's new prediction) is reached over a few steps rather
-                // than in one (update_gait lands the foot once it is there).
-                let moved = p - f.pos_world;
-                if moved.length_squared() > max_move_m * max_move_m {
-                    p = f.pos_world + moved * (max_move_m / moved.length());
-                }
-                let here = ctx.surface.height(p.x, p.z);
-                if tau < 1.0 {
-                    p.y = p.y.max(here + 0.01);
-                }
-                // A swing foot never hangs farther than the leg reaches.
-                let d = p - hip;
-                let l = self.params.leg_rest_length_m;
-                let d_sq = d.length_squared();
-                let length = if d_sq > l * l {
-                    p = hip + d * (l / d_sq.sqrt());
-                    (hip - p).length()
-                } else {
-                    // |hip - p| is |d|: the same bits without a second square.
-                    d_sq.sqrt()
-                };
-                f.pos_world = p;
+                let (length, swing_demand) = self.move_walking_swing_foot(ctx, side, v_cmd, hips);
+                demand = Some(swing_demand);
                 length
             }
         };
-        self.state.feet[side.index()].leg_length_m = leg_length_m;
+        let f = &mut self.state.feet[side.index()];
+        f.leg_length_m = leg_length_m;
+        // The velocity the next re-plan starts from: a walking swing sets its own, a foot
+        // on the ground has none, any other moved as the stage moved it.
+        match f.contact {
+            FootContact::Stance => f.swing_vel_mps = DVec3::ZERO,
+            _ if !walking_swing => f.swing_vel_mps = (f.pos_world - before) / ctx.dt_s,
+            _ => {}
+        }
         demand
+    }
+
+    /// Stage 8 for a walking swing foot on `side`: the foothold re-planned, then one step
+    /// along the path from where the foot is, at its velocity, to that foothold (see
+    /// [`Self::step_along_swing_path`]). Returns the leg's length and what the plan asks of
+    /// the next step.
+    #[inline(always)]
+    fn move_walking_swing_foot(
+        &mut self,
+        ctx: &StepContext,
+        side: Side,
+        v_cmd: Desired,
+        hips: [DVec3; 2],
+    ) -> (f64, SwingDemand) {
+        let plan = self.plan_foothold(ctx, side, v_cmd, hips);
+        let stance_side = side.other();
+        let (target, limited) = (plan.pos_world, plan.held_short_by_terrain);
+        // A foothold held short by the terrain caps the speed the gait may push
+        // for, so the body does not outrun its feet (stairs).
+        let stance_pos = self.state.feet[stance_side.index()].pos_world;
+        let quick = QUICK_STEP_FRACTION * self.params.swing_duration_s;
+        let speed_limit_mps = if limited {
+            ((horizontal(target) - horizontal(stance_pos)).length() / quick).max(0.2)
+        } else {
+            self.params.max_speed_mps
+        };
+        if limited || plan.urgent {
+            let f = &mut self.state.feet[side.index()];
+            f.swing_duration_s = f.swing_duration_s.min(quick);
+        }
+        // Going down: the stance knee yields by the drop so the swing leg reaches.
+        let drop = (stance_pos.y - target.y).clamp(0.0, 0.4);
+        let demand = SwingDemand {
+            stance: stance_side,
+            stance_leg_target_length_m: self.params.leg_rest_length_m - drop,
+            speed_limit_mps,
+        };
+        let recovering = limited || plan.urgent || self.state.brace_left_s > 0.0;
+        let length = self.step_along_swing_path(ctx, side, v_cmd, hips, target, recovering);
+        (length, demand)
+    }
+
+    /// One step of the swing foot on `side` toward `target` (world, on the surface): the
+    /// horizontal follows a cubic Hermite segment from the foot's position and velocity to
+    /// the foothold at rest, arriving at the swing's landing time; the height rises on one
+    /// to the apex over the highest terrain between the footholds (plus the clearance) at
+    /// [`SWING_APEX_SHARE`] of that time, then descends on another to the foothold, arriving
+    /// at [`SWING_LANDING_SPEED`] downward. A segment whose goal is too near in time for the
+    /// acceleration limit (a foothold moved late) takes longer, up to
+    /// [`SWING_LATE_SHARE`] of the swing more. `recovering`: a quick or urgent step, whose
+    /// limit is [`MAX_RECOVERY_SWING_FOOT_ACCELERATION`]. Returns the leg's length, m.
+    #[inline(always)]
+    fn step_along_swing_path(
+        &mut self,
+        ctx: &StepContext,
+        side: Side,
+        v_cmd: Desired,
+        hips: [DVec3; 2],
+        target: DVec3,
+        recovering: bool,
+    ) -> f64 {
+        let hip = hips[side.index()];
+        let clearance = self.params.swing_clearance_m;
+        let max_move_m = self.max_swing_foot_move_m(ctx);
+        let landing_share = self.landing_share(ctx, v_cmd, side);
+        let max_acceleration_mps2 = ctx.g
+            * if recovering {
+                MAX_RECOVERY_SWING_FOOT_ACCELERATION
+            } else {
+                MAX_SWING_FOOT_ACCELERATION
+            };
+        let landing_speed_mps = SWING_LANDING_SPEED * self.model.natural_speed_mps;
+        let f = &mut self.state.feet[side.index()];
+        f.swing_target = target;
+        // The time the path starts from (this step's start) and the swing's landing time.
+        let now_s = f.swing_time_s;
+        f.swing_time_s += ctx.dt_s;
+        let landing_s = landing_share * f.swing_duration_s;
+        let latest_s = landing_s + SWING_LATE_SHARE * f.swing_duration_s;
+        let start = f.swing_start;
+        // Lift over the highest terrain between the footholds (sampled again only when the
+        // foothold has moved by more than 2 cm).
+        let resample = match f.clearance {
+            Some(c) => (target - c.for_target_world).length_squared() > 4e-4,
+            None => true,
+        };
+        let sampled_top = match f.clearance {
+            Some(c) if !resample => c.top_m,
+            _ => {
+                let mut top = start.y.max(target.y);
+                match ctx.surface.level_ground_m {
+                    // One plane: every sample would be its height.
+                    Some(h) => top = top.max(h),
+                    None => {
+                        for k in 1..8 {
+                            let q = start + (target - start) * (k as f64 / 8.0);
+                            let y = ctx.surface.at(q.x, q.z).height_m;
+                            top = top.max(y);
+                        }
+                    }
+                }
+                f.clearance = Some(SwingClearance {
+                    top_m: top,
+                    for_target_world: target,
+                });
+                top
+            }
+        };
+        let apex_m = sampled_top.max(start.y.max(target.y)) + clearance;
+        let before = f.pos_world;
+        // A swing starts from rest (its foot was in stance).
+        let vel = if now_s == 0.0 {
+            DVec3::ZERO
+        } else {
+            f.swing_vel_mps
+        };
+        let step_s = ctx.dt_s;
+        let across_from = PathPoint {
+            pos: horizontal(before),
+            vel: horizontal(vel),
+        };
+        let across_to = PathPoint {
+            pos: horizontal(target),
+            vel: DVec3::ZERO,
+        };
+        let across_s = segment_duration_s(
+            across_from,
+            across_to,
+            landing_s - now_s,
+            step_s,
+            latest_s - now_s,
+            max_acceleration_mps2,
+        );
+        let across = hermite_at(across_from, across_to, across_s, step_s);
+        let up_from = PathPoint {
+            pos: before.y,
+            vel: vel.y,
+        };
+        let apex_s = SWING_APEX_SHARE * landing_s;
+        let up = if now_s < apex_s {
+            let to = PathPoint {
+                pos: apex_m,
+                vel: 0.0,
+            };
+            let wanted_s = apex_s - now_s;
+            let up_s = segment_duration_s(
+                up_from,
+                to,
+                wanted_s,
+                step_s,
+                wanted_s,
+                max_acceleration_mps2,
+            );
+            hermite_at(up_from, to, up_s, step_s)
+        } else {
+            // Down to the foothold, not before the foot is over it; once there, at rest.
+            let to = PathPoint {
+                pos: target.y,
+                vel: if now_s < landing_s {
+                    -landing_speed_mps
+                } else {
+                    0.0
+                },
+            };
+            let down_s = segment_duration_s(
+                up_from,
+                to,
+                landing_s - now_s,
+                step_s,
+                latest_s - now_s,
+                max_acceleration_mps2,
+            )
+            .max(across_s);
+            hermite_at(up_from, to, down_s, step_s)
+        };
+        let mut p = DVec3::new(across.pos.x, up.pos, across.pos.z);
+        let mut v = DVec3::new(across.vel.x, up.vel, across.vel.z);
+        // Never into the ground (a path that cuts a corner of the terrain skims it).
+        let here = ctx.surface.height(p.x, p.z);
+        if p.y < here {
+            p.y = here;
+            v.y = (p.y - before.y) / step_s;
+        }
+        // At most the fastest a swing foot moves.
+        let moved = p - before;
+        if moved.length_squared() > max_move_m * max_move_m {
+            p = before + moved * (max_move_m / moved.length());
+            v = (p - before) / step_s;
+        }
+        // A swing foot never hangs farther than the leg reaches.
+        let d = p - hip;
+        let l = self.params.leg_rest_length_m;
+        let d_sq = d.length_squared();
+        let length = if d_sq > l * l {
+            p = hip + d * (l / d_sq.sqrt());
+            v = (p - before) / step_s;
+            (hip - p).length()
+        } else {
+            // |hip - p| is |d|: the same bits without a second square.
+            d_sq.sqrt()
+        };
+        f.pos_world = p;
+        f.swing_vel_mps = v;
+        length
+    }
+
+    /// Whether the walking swing foot on `side` has come to its foothold: within
+    /// [`SWING_ARRIVAL_TOLERANCE_M`] of it, so landing there moves it no farther.
+    #[inline(always)]
+    pub(super) fn swing_foot_arrived(&self, side: Side) -> bool {
+        let f = &self.state.feet[side.index()];
+        (f.pos_world - f.swing_target).length_squared()
+            <= SWING_ARRIVAL_TOLERANCE_M * SWING_ARRIVAL_TOLERANCE_M
     }
 
     /// The farthest a swing foot moves in one step, m: [`MAX_SWING_FOOT_SPEED`] times the
@@ -194,6 +334,29 @@ pub(super) struct SwingDemand {
 
 /// A swing held short by the terrain lasts this fraction of the nominal swing.
 const QUICK_STEP_FRACTION: f64 = 0.6;
+
+/// The largest acceleration of a walking swing foot, in g (98 m/s^2: a velocity change of at
+/// most 1 m/s in a 10 ms step; the steady swing's cubic peaks at 4-8 g at 1.0-1.6 m/s).
+const MAX_SWING_FOOT_ACCELERATION: f64 = 10.0;
+
+/// The largest acceleration of a recovery step's swing foot (quick or urgent), in g: a quick
+/// step reaches a foothold 1.2 m away in 0.19 s.
+const MAX_RECOVERY_SWING_FOOT_ACCELERATION: f64 = 30.0;
+
+/// How much longer than planned, as a share of the swing, a swing foot may take to reach a
+/// foothold moved late (the gait lands the foot wherever it reaches after half a swing more).
+const SWING_LATE_SHARE: f64 = 0.5;
+
+/// The share of the time to landing at which the swing foot is at its apex.
+const SWING_APEX_SHARE: f64 = 0.5;
+
+/// The swing foot's downward speed at touchdown, in units of the leg's natural speed
+/// `sqrt(g l)` (0.25 m/s for a 1 m leg; under 1 m/s, no drop onto the foothold).
+const SWING_LANDING_SPEED: f64 = 0.08;
+
+/// How near its foothold a swing foot has come to it, m (landing from there moves it at most
+/// 1 m/s in a 10 ms step).
+const SWING_ARRIVAL_TOLERANCE_M: f64 = 0.01;
 
 /// The fastest a walking swing foot moves, in units of the leg's natural speed `sqrt(g l)`
 /// (6: 18.8 m/s for a 1 m leg, 0.19 m in a 10 ms step; a walking swing peaks near 3 m/s, a

@@ -1,0 +1,251 @@
+//! Issues 21 and 24: the walking swing foot never jumps or drops. The pose puts the
+//! skeleton's foot where the core's swing foot is, so a jump of the core's foot is a snap of
+//! the skeleton. Walking on flat ground at 1.0-1.6 m/s and on the built-ins' terrain (slope,
+//! terrain_path's hills, stairs) at their speeds and at 1.0 and 1.6 m/s, legs of 0.8, 1.0 and
+//! 1.2 m, both leg models, every swing after the first step: the largest change of the swing
+//! foot's velocity in one 10 ms frame (its move against the move of the frame before, an
+//! acceleration bound), its vertical speed in the frames around touchdown, and its peak
+//! speed. Steps of a recovery (a swing cut short, or bracing after a shove) are counted
+//! apart. Figures: `cargo test --release -p footwork-core --test swing_path -- --nocapture`.
+
+mod support;
+
+use footwork_core::*;
+use glam::{DVec2, DVec3};
+use support::scenes::walk_along_z;
+use support::transitions::{hills, path, slope, stairs, LEG_MODELS};
+
+/// The largest velocity change of a steady walking swing foot in one frame, m/s: the swing's
+/// acceleration limit of 10 g over 10 ms (a person's swing foot accelerates at up to about
+/// 5-10 g at toe-off and before heel strike; the skeleton turns a joint 6 degrees per frame
+/// at most when its foot's velocity changes by less than this).
+const WALK_DV_PER_FRAME_MPS: f64 = 1.0;
+
+/// The same for a recovery step, m/s (its limit is 30 g: a quick step must get to its
+/// foothold in time).
+const RECOVERY_DV_PER_FRAME_MPS: f64 = 3.0;
+
+/// The largest vertical speed of the foot in the two frames before touchdown and the frame of
+/// it, m/s (issue 21: the toe lands with a vertical speed under 1 m/s).
+const TOUCHDOWN_VERTICAL_SPEED_MPS: f64 = 1.0;
+
+/// The fastest a walking swing foot moves, m/s: a person's peaks near 4-5 m/s at 1.3 m/s
+/// (Winter); the cubic path peaks at 1.5 times its mean speed, and the fastest walk here (1.6
+/// m/s on a 0.8 m leg, Froude 0.33) swings its foot a stride in under 0.3 s.
+const PEAK_SWING_SPEED_MPS: f64 = 8.0;
+
+/// What one run measured.
+#[derive(Default, Debug)]
+struct SwingFigures {
+    /// Largest velocity change in one frame of a steady swing, m/s, and when (s).
+    walk_dv_mps: (f64, f64),
+    /// The same in a recovery step, m/s, and when (s).
+    recovery_dv_mps: (f64, f64),
+    /// Largest vertical speed around a touchdown, m/s, and when (s).
+    touchdown_vy_mps: (f64, f64),
+    /// The worst frame's foot: contacts over the three frames, its swing's time and duration.
+    worst_frame: String,
+    /// Fastest swing foot, m/s.
+    peak_speed_mps: f64,
+    /// Touchdowns measured.
+    touchdowns: usize,
+    /// Whether the character fell.
+    fell: bool,
+}
+
+/// One foot's last three positions and contacts.
+#[derive(Clone, Copy)]
+struct FootTrack {
+    pos: [DVec3; 3],
+    contact: [FootContact; 3],
+    /// Whether the current swing is a recovery step.
+    recovery: bool,
+    /// The current swing's planned duration at lift-off, s.
+    lift_off_duration_s: f64,
+}
+
+fn measure(world: &mut World, id: usize, steps: usize) -> SwingFigures {
+    let dt = world.dt_s();
+    let s0 = world.state(id).unwrap();
+    let mut tracks = s0.feet.map(|f| FootTrack {
+        pos: [f.pos_world; 3],
+        contact: [f.contact; 3],
+        recovery: false,
+        lift_off_duration_s: f.swing_duration_s,
+    });
+    let mut fig = SwingFigures::default();
+    for _ in 0..steps {
+        world.step().unwrap();
+        let s = world.state(id).unwrap();
+        if s.fall_time_s.is_some() {
+            fig.fell = true;
+            break;
+        }
+        let t = world.time_s();
+        let counting = s.steps >= 1 && s.gait != Gait::Running;
+        for (k, f) in s.feet.iter().enumerate() {
+            let tr = &mut tracks[k];
+            tr.pos = [tr.pos[1], tr.pos[2], f.pos_world];
+            tr.contact = [tr.contact[1], tr.contact[2], f.contact];
+            if tr.contact[1] != FootContact::Swing && f.contact == FootContact::Swing {
+                tr.lift_off_duration_s = f.swing_duration_s;
+                tr.recovery = false;
+            }
+            if f.contact == FootContact::Swing
+                && (f.swing_duration_s < tr.lift_off_duration_s - 1e-9 || s.brace_left_s > 0.0)
+            {
+                tr.recovery = true;
+            }
+            if !counting {
+                continue;
+            }
+            let swinging = tr.contact[1] == FootContact::Swing || f.contact == FootContact::Swing;
+            if !swinging || tr.contact.contains(&FootContact::Flight) {
+                continue;
+            }
+            let v_now = (tr.pos[2] - tr.pos[1]) / dt;
+            let v_before = (tr.pos[1] - tr.pos[0]) / dt;
+            let dv = (v_now - v_before).length();
+            let worst = if tr.recovery {
+                &mut fig.recovery_dv_mps
+            } else {
+                &mut fig.walk_dv_mps
+            };
+            if dv > worst.0 {
+                *worst = (dv, t);
+                if !tr.recovery {
+                    fig.worst_frame = format!(
+                        "{:?} {:?} swing {:.2}/{:.2} s, moves {:.3?} then {:.3?} m, target {:.3?}",
+                        tr.contact,
+                        k,
+                        f.swing_time_s,
+                        f.swing_duration_s,
+                        tr.pos[1] - tr.pos[0],
+                        tr.pos[2] - tr.pos[1],
+                        f.swing_target - tr.pos[2],
+                    );
+                }
+            }
+            fig.peak_speed_mps = fig.peak_speed_mps.max(v_now.length());
+            if tr.contact[1] == FootContact::Swing && f.contact == FootContact::Stance {
+                fig.touchdowns += 1;
+                let vy = v_now.y.abs().max(v_before.y.abs());
+                if vy > fig.touchdown_vy_mps.0 {
+                    fig.touchdown_vy_mps = (vy, t);
+                }
+            }
+        }
+    }
+    fig
+}
+
+fn params(leg_m: f64, leg_model: LegModel) -> CharacterParams {
+    CharacterParams {
+        leg_model,
+        ..CharacterParams::for_leg_length(leg_m)
+    }
+}
+
+/// Checks one run's figures against the limits; returns what is off.
+fn check(name: &str, fig: &SwingFigures) -> Vec<String> {
+    println!(
+        "{name}: dv/frame steady {:.2} m/s (t {:.2}), recovery {:.2} m/s (t {:.2}); \
+         touchdown |vy| {:.2} m/s (t {:.2}) over {} touchdowns; peak speed {:.2} m/s{}\n  worst steady frame: {}",
+        fig.walk_dv_mps.0,
+        fig.walk_dv_mps.1,
+        fig.recovery_dv_mps.0,
+        fig.recovery_dv_mps.1,
+        fig.touchdown_vy_mps.0,
+        fig.touchdown_vy_mps.1,
+        fig.touchdowns,
+        fig.peak_speed_mps,
+        if fig.fell { ", FELL" } else { "" },
+        fig.worst_frame
+    );
+    let mut bad = Vec::new();
+    if fig.fell {
+        bad.push(format!("{name}: fell"));
+    }
+    if fig.touchdowns < 4 {
+        bad.push(format!("{name}: only {} touchdowns", fig.touchdowns));
+    }
+    if fig.walk_dv_mps.0 > WALK_DV_PER_FRAME_MPS {
+        bad.push(format!("{name}: steady dv/frame {:?}", fig.walk_dv_mps));
+    }
+    if fig.recovery_dv_mps.0 > RECOVERY_DV_PER_FRAME_MPS {
+        bad.push(format!(
+            "{name}: recovery dv/frame {:?}",
+            fig.recovery_dv_mps
+        ));
+    }
+    if fig.touchdown_vy_mps.0 > TOUCHDOWN_VERTICAL_SPEED_MPS {
+        bad.push(format!("{name}: touchdown vy {:?}", fig.touchdown_vy_mps));
+    }
+    if fig.peak_speed_mps > PEAK_SWING_SPEED_MPS {
+        bad.push(format!("{name}: peak speed {:.2}", fig.peak_speed_mps));
+    }
+    bad
+}
+
+#[test]
+fn walking_on_flat_ground_the_swing_foot_neither_jumps_nor_drops() {
+    let mut bad = Vec::new();
+    for (model, leg_model) in LEG_MODELS {
+        for leg_m in [0.8, 1.0, 1.2] {
+            for speed in [1.0, 1.3, 1.6] {
+                let mut w = World::new(WorldParams::default()).unwrap();
+                let id = w
+                    .add_character(params(leg_m, leg_model), CharacterInit::default())
+                    .unwrap();
+                w.set_command(id, walk_along_z(speed)).unwrap();
+                let fig = measure(&mut w, id, 800);
+                bad.extend(check(&format!("flat {model} {leg_m} m {speed} m/s"), &fig));
+            }
+        }
+    }
+    assert!(bad.is_empty(), "{bad:#?}");
+}
+
+/// The built-ins' terrain and paths (`slope`, `terrain_path`, `stairs`), at the built-in's
+/// speed and at 1.0 and 1.6 m/s.
+#[test]
+fn on_the_built_in_terrain_the_swing_foot_neither_jumps_nor_drops() {
+    let scenes: [(&str, Terrain, Vec<(f64, f64)>, f64, f64); 3] = [
+        ("slope", slope(10.0), vec![(0.0, 15.0)], 0.8, 22.0),
+        (
+            "terrain_path",
+            hills(),
+            vec![(1.0, 4.0), (4.0, 6.0), (5.0, 10.0), (2.0, 13.0)],
+            0.9,
+            24.0,
+        ),
+        ("stairs", stairs(0.15), vec![(0.0, 8.0)], 0.8, 16.0),
+    ];
+    let mut bad = Vec::new();
+    for (name, terrain, waypoints, scene_speed, duration_s) in &scenes {
+        for (model, leg_model) in LEG_MODELS {
+            for leg_m in [0.8, 1.0, 1.2] {
+                for speed in [*scene_speed, 1.0, 1.6] {
+                    let mut w = World::new(WorldParams {
+                        terrain: terrain.clone(),
+                        ..WorldParams::default()
+                    })
+                    .unwrap();
+                    let init = CharacterInit {
+                        position_xz: DVec2::ZERO,
+                        ..CharacterInit::default()
+                    };
+                    let id = w.add_character(params(leg_m, leg_model), init).unwrap();
+                    w.set_command(id, path(waypoints, speed)).unwrap();
+                    let steps = (duration_s / w.dt_s()).round() as usize;
+                    let fig = measure(&mut w, id, steps);
+                    bad.extend(check(
+                        &format!("{name} {model} {leg_m} m {speed} m/s"),
+                        &fig,
+                    ));
+                }
+            }
+        }
+    }
+    assert!(bad.is_empty(), "{bad:#?}");
+}
