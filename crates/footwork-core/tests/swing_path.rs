@@ -34,6 +34,10 @@ const TOUCHDOWN_VERTICAL_SPEED_MPS: f64 = 1.0;
 /// m/s on a 0.8 m leg, Froude 0.33) swings its foot a stride in under 0.3 s.
 const PEAK_SWING_SPEED_MPS: f64 = 8.0;
 
+/// A swing planned for less than this share of the parameter `swing_duration_s` is a quick
+/// step (the core's quick steps last 0.6 of it).
+const QUICK_SWING_SHARE: f64 = 0.7;
+
 /// What one run measured.
 #[derive(Default, Debug)]
 struct SwingFigures {
@@ -45,6 +49,8 @@ struct SwingFigures {
     touchdown_vy_mps: (f64, f64),
     /// The worst frame's foot: contacts over the three frames, its swing's time and duration.
     worst_frame: String,
+    /// The same for a recovery step.
+    worst_recovery_frame: String,
     /// Fastest swing foot, m/s.
     peak_speed_mps: f64,
     /// Touchdowns measured.
@@ -64,7 +70,9 @@ struct FootTrack {
     lift_off_duration_s: f64,
 }
 
-fn measure(world: &mut World, id: usize, steps: usize) -> SwingFigures {
+/// Steps `world` `steps` times and measures the swings of character `id`, whose parameter
+/// `swing_duration_s` is `nominal_swing_s` (s).
+fn measure(world: &mut World, id: usize, steps: usize, nominal_swing_s: f64) -> SwingFigures {
     let dt = world.dt_s();
     let s0 = world.state(id).unwrap();
     let mut tracks = s0.feet.map(|f| FootTrack {
@@ -92,7 +100,9 @@ fn measure(world: &mut World, id: usize, steps: usize) -> SwingFigures {
                 tr.recovery = false;
             }
             if f.contact == FootContact::Swing
-                && (f.swing_duration_s < tr.lift_off_duration_s - 1e-9 || s.brace_left_s > 0.0)
+                && (f.swing_duration_s < tr.lift_off_duration_s - 1e-9
+                    || f.swing_duration_s < QUICK_SWING_SHARE * nominal_swing_s
+                    || s.brace_left_s > 0.0)
             {
                 tr.recovery = true;
             }
@@ -113,8 +123,13 @@ fn measure(world: &mut World, id: usize, steps: usize) -> SwingFigures {
             };
             if dv > worst.0 {
                 *worst = (dv, t);
-                if !tr.recovery {
-                    fig.worst_frame = format!(
+                let frame = if tr.recovery {
+                    &mut fig.worst_recovery_frame
+                } else {
+                    &mut fig.worst_frame
+                };
+                {
+                    *frame = format!(
                         "{:?} {:?} swing {:.2}/{:.2} s, moves {:.3?} then {:.3?} m, target {:.3?}",
                         tr.contact,
                         k,
@@ -150,7 +165,7 @@ fn params(leg_m: f64, leg_model: LegModel) -> CharacterParams {
 fn check(name: &str, fig: &SwingFigures) -> Vec<String> {
     println!(
         "{name}: dv/frame steady {:.2} m/s (t {:.2}), recovery {:.2} m/s (t {:.2}); \
-         touchdown |vy| {:.2} m/s (t {:.2}) over {} touchdowns; peak speed {:.2} m/s{}\n  worst steady frame: {}",
+         touchdown |vy| {:.2} m/s (t {:.2}) over {} touchdowns; peak speed {:.2} m/s{}\n  worst steady frame: {}\n  worst recovery frame: {}",
         fig.walk_dv_mps.0,
         fig.walk_dv_mps.1,
         fig.recovery_dv_mps.0,
@@ -160,7 +175,8 @@ fn check(name: &str, fig: &SwingFigures) -> Vec<String> {
         fig.touchdowns,
         fig.peak_speed_mps,
         if fig.fell { ", FELL" } else { "" },
-        fig.worst_frame
+        fig.worst_frame,
+        fig.worst_recovery_frame
     );
     let mut bad = Vec::new();
     if fig.fell {
@@ -194,11 +210,11 @@ fn walking_on_flat_ground_the_swing_foot_neither_jumps_nor_drops() {
         for leg_m in [0.8, 1.0, 1.2] {
             for speed in [1.0, 1.3, 1.6] {
                 let mut w = World::new(WorldParams::default()).unwrap();
-                let id = w
-                    .add_character(params(leg_m, leg_model), CharacterInit::default())
-                    .unwrap();
+                let p = params(leg_m, leg_model);
+                let swing_s = p.swing_duration_s;
+                let id = w.add_character(p, CharacterInit::default()).unwrap();
                 w.set_command(id, walk_along_z(speed)).unwrap();
-                let fig = measure(&mut w, id, 800);
+                let fig = measure(&mut w, id, 800, swing_s);
                 bad.extend(check(&format!("flat {model} {leg_m} m {speed} m/s"), &fig));
             }
         }
@@ -235,10 +251,12 @@ fn on_the_built_in_terrain_the_swing_foot_neither_jumps_nor_drops() {
                         position_xz: DVec2::ZERO,
                         ..CharacterInit::default()
                     };
-                    let id = w.add_character(params(leg_m, leg_model), init).unwrap();
+                    let p = params(leg_m, leg_model);
+                    let swing_s = p.swing_duration_s;
+                    let id = w.add_character(p, init).unwrap();
                     w.set_command(id, path(waypoints, speed)).unwrap();
                     let steps = (duration_s / w.dt_s()).round() as usize;
-                    let fig = measure(&mut w, id, steps);
+                    let fig = measure(&mut w, id, steps, swing_s);
                     bad.extend(check(
                         &format!("{name} {model} {leg_m} m {speed} m/s"),
                         &fig,

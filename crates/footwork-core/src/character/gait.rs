@@ -44,7 +44,7 @@ impl Character {
                 // The foot has come to its foothold (its path has a bounded acceleration: a
                 // foothold moved late in the swing takes it a few steps more).
                 let foot_off_sq_m2 = horizontal(f.pos_world - f.swing_target).length_squared();
-                let arrived = self.swing_foot_arrived(swing);
+                let arrived = self.swing_foot_arrived(ctx, swing);
                 // A steady walking step lands on a straight leg: from
                 // [`STRAIGHT_LEG_LANDING_SHARE`] of its swing on, once the foot is over its
                 // foothold, as soon as the leg reaches it (its length is then the rest length).

@@ -95,7 +95,8 @@ impl Character {
             stance_leg_target_length_m: self.params.leg_rest_length_m - drop,
             speed_limit_mps,
         };
-        let recovering = limited || plan.urgent || self.state.brace_left_s > 0.0;
+        let recovering = limited || plan.urgent || self.swing_is_a_recovery(side);
+        let target = self.committed_foothold(ctx, side, v_cmd, target);
         let length = self.step_along_swing_path(ctx, side, v_cmd, hips, target, recovering);
         (length, demand)
     }
@@ -130,6 +131,7 @@ impl Character {
                 MAX_SWING_FOOT_ACCELERATION
             };
         let landing_speed_mps = SWING_LANDING_SPEED * self.model.natural_speed_mps;
+        let lengthening_m = SWING_LEG_LENGTHENING * self.model.natural_speed_mps * ctx.dt_s;
         let f = &mut self.state.feet[side.index()];
         f.swing_target = target;
         // The time the path starts from (this step's start) and the swing's landing time.
@@ -197,6 +199,9 @@ impl Character {
             vel: vel.y,
         };
         let apex_s = SWING_APEX_SHARE * landing_s;
+        let commit_radius_m = SWING_COMMIT_RADIUS * self.params.leg_rest_length_m;
+        let near_foothold =
+            (across_to.pos - across_from.pos).length_squared() <= commit_radius_m * commit_radius_m;
         let up = if now_s < apex_s {
             let to = PathPoint {
                 pos: apex_m,
@@ -213,7 +218,8 @@ impl Character {
             );
             hermite_at(up_from, to, up_s, step_s)
         } else {
-            // Down to the foothold, not before the foot is over it; once there, at rest.
+            // Down to the foothold at the landing time, or, a foot still more than the
+            // commit radius from its foothold, not before it is over it; once there, at rest.
             let to = PathPoint {
                 pos: target.y,
                 vel: if now_s < landing_s {
@@ -230,7 +236,7 @@ impl Character {
                 latest_s - now_s,
                 max_acceleration_mps2,
             )
-            .max(across_s);
+            .max(if near_foothold { 0.0 } else { across_s });
             hermite_at(up_from, to, down_s, step_s)
         };
         let mut p = DVec3::new(across.pos.x, up.pos, across.pos.z);
@@ -247,9 +253,13 @@ impl Character {
             p = before + moved * (max_move_m / moved.length());
             v = (p - before) / step_s;
         }
-        // A swing foot never hangs farther than the leg reaches.
+        // A swing foot never hangs farther than the leg reaches: its rest length, or, for a
+        // leg that left the ground stretched (the trailing leg's raised heel), what it was a
+        // step ago and at most [`SWING_LEG_LENGTHENING`] more (pulled in at once, the foot
+        // would jump toward the hip at lift-off).
         let d = p - hip;
-        let l = self.params.leg_rest_length_m;
+        let stretched_m = f.leg_length_m + lengthening_m;
+        let l = self.params.leg_rest_length_m.max(stretched_m);
         let d_sq = d.length_squared();
         let length = if d_sq > l * l {
             p = hip + d * (l / d_sq.sqrt());
@@ -264,13 +274,49 @@ impl Character {
         length
     }
 
-    /// Whether the walking swing foot on `side` has come to its foothold: within
-    /// [`SWING_ARRIVAL_TOLERANCE_M`] of it, so landing there moves it no farther.
+    /// The foothold the swing foot on `side` lands on, given this step's plan `planned`
+    /// (world, on the surface): from the swing's landing time on, a foot already down within
+    /// [`SWING_COMMIT_RADIUS`] leg lengths of the plan lands where it is (on the surface under
+    /// it), rather than being dragged to a plan that still moves with the body's prediction.
     #[inline(always)]
-    pub(super) fn swing_foot_arrived(&self, side: Side) -> bool {
+    fn committed_foothold(
+        &self,
+        ctx: &StepContext,
+        side: Side,
+        v_cmd: Desired,
+        planned: DVec3,
+    ) -> DVec3 {
         let f = &self.state.feet[side.index()];
-        (f.pos_world - f.swing_target).length_squared()
-            <= SWING_ARRIVAL_TOLERANCE_M * SWING_ARRIVAL_TOLERANCE_M
+        let landing_s = self.landing_share(ctx, v_cmd, side) * f.swing_duration_s;
+        let p = f.pos_world;
+        let ground_m = ctx.surface.height(p.x, p.z);
+        let radius_m = SWING_COMMIT_RADIUS * self.params.leg_rest_length_m;
+        let down = p.y - ground_m <= SWING_ARRIVAL_TOLERANCE_M;
+        let near = horizontal(p - planned).length_squared() <= radius_m * radius_m;
+        if f.swing_time_s + 1e-9 >= landing_s && down && near {
+            DVec3::new(p.x, ground_m, p.z)
+        } else {
+            planned
+        }
+    }
+
+    /// Whether the walking swing foot on `side` has come to its foothold: within
+    /// [`SWING_ARRIVAL_TOLERANCE_M`] of it, so landing there moves it no farther; a
+    /// recovery step's (a quick swing, or bracing after a shove) within the farthest a swing
+    /// foot moves in a step, so it lands in time.
+    #[inline(always)]
+    pub(super) fn swing_foot_arrived(&self, ctx: &StepContext, side: Side) -> bool {
+        let f = &self.state.feet[side.index()];
+        let tolerance_m = SWING_ARRIVAL_TOLERANCE_M;
+        (f.pos_world - f.swing_target).length_squared() <= tolerance_m * tolerance_m
+    }
+
+    /// Whether the swing of the foot on `side` is a recovery step: cut short (a quick step),
+    /// or bracing after a shove.
+    #[inline(always)]
+    fn swing_is_a_recovery(&self, side: Side) -> bool {
+        let f = &self.state.feet[side.index()];
+        f.swing_duration_s + 1e-9 < self.nominal_swing_s() || self.state.brace_left_s > 0.0
     }
 
     /// The farthest a swing foot moves in one step, m: [`MAX_SWING_FOOT_SPEED`] times the
@@ -353,6 +399,16 @@ const SWING_APEX_SHARE: f64 = 0.5;
 /// The swing foot's downward speed at touchdown, in units of the leg's natural speed
 /// `sqrt(g l)` (0.25 m/s for a 1 m leg; under 1 m/s, no drop onto the foothold).
 const SWING_LANDING_SPEED: f64 = 0.08;
+
+/// The fastest a swing leg longer than its rest length lengthens, in units of the leg's
+/// natural speed `sqrt(g l)` (0.94 m/s for a 1 m leg: the foot, lifting from rest, is
+/// dragged by its hip at the body's speed less this).
+const SWING_LEG_LENGTHENING: f64 = 0.3;
+
+/// How near its planned foothold, in leg lengths, a swing foot that is down at its landing
+/// time lands where it is (0.05: 5 cm for a 1 m leg, what the plan moves in the last few
+/// steps of a swing as the body's prediction shortens).
+const SWING_COMMIT_RADIUS: f64 = 0.05;
 
 /// How near its foothold a swing foot has come to it, m (landing from there moves it at most
 /// 1 m/s in a 10 ms step).
