@@ -133,6 +133,20 @@ impl Character {
         let landing_speed_mps = SWING_LANDING_SPEED * self.model.natural_speed_mps;
         let lengthening_m = SWING_LEG_LENGTHENING * self.model.natural_speed_mps * ctx.dt_s;
         let f = &mut self.state.feet[side.index()];
+        // The foothold's own motion (the plan follows the body's prediction), which the foot
+        // matches as it arrives, up to [`SWING_FOOTHOLD_TRACKING_SPEED`].
+        let foothold_vel = if f.swing_time_s == 0.0 {
+            DVec3::ZERO
+        } else {
+            let v = horizontal(target - f.swing_target) / ctx.dt_s;
+            let most = SWING_FOOTHOLD_TRACKING_SPEED * self.model.natural_speed_mps;
+            let speed_sq = v.length_squared();
+            if speed_sq > most * most {
+                v * (most / speed_sq.sqrt())
+            } else {
+                v
+            }
+        };
         f.swing_target = target;
         // The time the path starts from (this step's start) and the swing's landing time.
         let now_s = f.swing_time_s;
@@ -183,7 +197,7 @@ impl Character {
         };
         let across_to = PathPoint {
             pos: horizontal(target),
-            vel: DVec3::ZERO,
+            vel: foothold_vel,
         };
         let across_s = segment_duration_s(
             across_from,
@@ -271,6 +285,12 @@ impl Character {
         };
         f.pos_world = p;
         f.swing_vel_mps = v;
+        // Arrived at its landing time: the foot lands where it is (the gait lands it on the
+        // foothold, which the plan may move again before then).
+        let arrival_sq = SWING_ARRIVAL_TOLERANCE_M * SWING_ARRIVAL_TOLERANCE_M;
+        if f.swing_time_s + 1e-9 >= landing_s && (p - target).length_squared() <= arrival_sq {
+            f.swing_target = DVec3::new(p.x, ctx.surface.height(p.x, p.z), p.z);
+        }
         length
     }
 
@@ -404,6 +424,11 @@ const SWING_LANDING_SPEED: f64 = 0.08;
 /// natural speed `sqrt(g l)` (0.94 m/s for a 1 m leg: the foot, lifting from rest, is
 /// dragged by its hip at the body's speed less this).
 const SWING_LEG_LENGTHENING: f64 = 0.3;
+
+/// The fastest foothold motion a swing foot matches as it arrives, in units of the leg's
+/// natural speed `sqrt(g l)` (0.2: 0.63 m/s for a 1 m leg; the plan moves back toward the body
+/// by up to about 1 m/s late in a swing, and a foot that arrived at rest would overshoot it).
+const SWING_FOOTHOLD_TRACKING_SPEED: f64 = 0.2;
 
 /// How near its planned foothold, in leg lengths, a swing foot that is down at its landing
 /// time lands where it is (0.05: 5 cm for a 1 m leg, what the plan moves in the last few
