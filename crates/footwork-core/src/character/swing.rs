@@ -96,7 +96,6 @@ impl Character {
             speed_limit_mps,
         };
         let recovering = limited || plan.urgent || self.swing_is_a_recovery(side);
-        let target = self.committed_foothold(ctx, side, v_cmd, target);
         let length = self.step_along_swing_path(ctx, side, v_cmd, hips, target, recovering);
         (length, demand)
     }
@@ -131,7 +130,6 @@ impl Character {
                 MAX_SWING_FOOT_ACCELERATION
             };
         let landing_speed_mps = SWING_LANDING_SPEED * self.model.natural_speed_mps;
-        let lengthening_m = SWING_LEG_LENGTHENING * self.model.natural_speed_mps * ctx.dt_s;
         let f = &mut self.state.feet[side.index()];
         // The foothold's own motion (the plan follows the body's prediction), which the foot
         // matches as it arrives, up to [`SWING_FOOTHOLD_TRACKING_SPEED`].
@@ -269,11 +267,10 @@ impl Character {
         }
         // A swing foot never hangs farther than the leg reaches: its rest length, or, for a
         // leg that left the ground stretched (the trailing leg's raised heel), what it was a
-        // step ago and at most [`SWING_LEG_LENGTHENING`] more (pulled in at once, the foot
-        // would jump toward the hip at lift-off).
+        // step ago (pulled in to the rest length at once, the foot would jump toward the hip
+        // at lift-off).
         let d = p - hip;
-        let stretched_m = f.leg_length_m + lengthening_m;
-        let l = self.params.leg_rest_length_m.max(stretched_m);
+        let l = self.params.leg_rest_length_m.max(f.leg_length_m);
         let d_sq = d.length_squared();
         let length = if d_sq > l * l {
             p = hip + d * (l / d_sq.sqrt());
@@ -327,8 +324,8 @@ impl Character {
     #[inline(always)]
     pub(super) fn swing_foot_arrived(&self, ctx: &StepContext, side: Side) -> bool {
         let f = &self.state.feet[side.index()];
-        let tolerance_m = SWING_ARRIVAL_TOLERANCE_M;
-        (f.pos_world - f.swing_target).length_squared() <= tolerance_m * tolerance_m
+        let tolerance_m = self.max_swing_foot_move_m(ctx);
+        horizontal(f.pos_world - f.swing_target).length_squared() <= tolerance_m * tolerance_m
     }
 
     /// Whether the swing of the foot on `side` is a recovery step: cut short (a quick step),
@@ -420,15 +417,10 @@ const SWING_APEX_SHARE: f64 = 0.5;
 /// `sqrt(g l)` (0.25 m/s for a 1 m leg; under 1 m/s, no drop onto the foothold).
 const SWING_LANDING_SPEED: f64 = 0.08;
 
-/// The fastest a swing leg longer than its rest length lengthens, in units of the leg's
-/// natural speed `sqrt(g l)` (0.94 m/s for a 1 m leg: the foot, lifting from rest, is
-/// dragged by its hip at the body's speed less this).
-const SWING_LEG_LENGTHENING: f64 = 0.3;
-
 /// The fastest foothold motion a swing foot matches as it arrives, in units of the leg's
 /// natural speed `sqrt(g l)` (0.2: 0.63 m/s for a 1 m leg; the plan moves back toward the body
 /// by up to about 1 m/s late in a swing, and a foot that arrived at rest would overshoot it).
-const SWING_FOOTHOLD_TRACKING_SPEED: f64 = 0.2;
+const SWING_FOOTHOLD_TRACKING_SPEED: f64 = 0.5;
 
 /// How near its planned foothold, in leg lengths, a swing foot that is down at its landing
 /// time lands where it is (0.05: 5 cm for a 1 m leg, what the plan moves in the last few
