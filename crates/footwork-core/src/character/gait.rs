@@ -41,10 +41,10 @@ impl Character {
             GaitPhase::Stepping { swing } => {
                 let f = &self.state.feet[swing.index()];
                 let t_nominal = f.swing_duration_s;
-                // The foot has come to its foothold (its path has a bounded acceleration: a
-                // foothold moved late in the swing takes it a few steps more).
+                // The foot has come to its foothold (it moves at a bounded speed: a foothold
+                // moved late in the swing takes it a few steps more).
                 let foot_off_sq_m2 = horizontal(f.pos_world - f.swing_target).length_squared();
-                let arrived = self.swing_foot_arrived(ctx, swing);
+                let arrived = foot_off_sq_m2 <= self.max_swing_foot_move_m(ctx).powi(2);
                 // A steady walking step lands on a straight leg: from
                 // [`STRAIGHT_LEG_LANDING_SHARE`] of its swing on, once the foot is over its
                 // foothold, as soon as the leg reaches it (its length is then the rest length).

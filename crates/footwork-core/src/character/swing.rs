@@ -282,50 +282,7 @@ impl Character {
         };
         f.pos_world = p;
         f.swing_vel_mps = v;
-        // Arrived at its landing time: the foot lands where it is (the gait lands it on the
-        // foothold, which the plan may move again before then).
-        let arrival_sq = SWING_ARRIVAL_TOLERANCE_M * SWING_ARRIVAL_TOLERANCE_M;
-        if f.swing_time_s + 1e-9 >= landing_s && (p - target).length_squared() <= arrival_sq {
-            f.swing_target = DVec3::new(p.x, ctx.surface.height(p.x, p.z), p.z);
-        }
         length
-    }
-
-    /// The foothold the swing foot on `side` lands on, given this step's plan `planned`
-    /// (world, on the surface): from the swing's landing time on, a foot already down within
-    /// [`SWING_COMMIT_RADIUS`] leg lengths of the plan lands where it is (on the surface under
-    /// it), rather than being dragged to a plan that still moves with the body's prediction.
-    #[inline(always)]
-    fn committed_foothold(
-        &self,
-        ctx: &StepContext,
-        side: Side,
-        v_cmd: Desired,
-        planned: DVec3,
-    ) -> DVec3 {
-        let f = &self.state.feet[side.index()];
-        let landing_s = self.landing_share(ctx, v_cmd, side) * f.swing_duration_s;
-        let p = f.pos_world;
-        let ground_m = ctx.surface.height(p.x, p.z);
-        let radius_m = SWING_COMMIT_RADIUS * self.params.leg_rest_length_m;
-        let down = p.y - ground_m <= SWING_ARRIVAL_TOLERANCE_M;
-        let near = horizontal(p - planned).length_squared() <= radius_m * radius_m;
-        if f.swing_time_s + 1e-9 >= landing_s && down && near {
-            DVec3::new(p.x, ground_m, p.z)
-        } else {
-            planned
-        }
-    }
-
-    /// Whether the walking swing foot on `side` has come to its foothold: within
-    /// [`SWING_ARRIVAL_TOLERANCE_M`] of it, so landing there moves it no farther; a
-    /// recovery step's (a quick swing, or bracing after a shove) within the farthest a swing
-    /// foot moves in a step, so it lands in time.
-    #[inline(always)]
-    pub(super) fn swing_foot_arrived(&self, ctx: &StepContext, side: Side) -> bool {
-        let f = &self.state.feet[side.index()];
-        let tolerance_m = self.max_swing_foot_move_m(ctx);
-        horizontal(f.pos_world - f.swing_target).length_squared() <= tolerance_m * tolerance_m
     }
 
     /// Whether the swing of the foot on `side` is a recovery step: cut short (a quick step),
@@ -400,7 +357,7 @@ const QUICK_STEP_FRACTION: f64 = 0.6;
 
 /// The largest acceleration of a walking swing foot, in g (98 m/s^2: a velocity change of at
 /// most 1 m/s in a 10 ms step; the steady swing's cubic peaks at 4-8 g at 1.0-1.6 m/s).
-const MAX_SWING_FOOT_ACCELERATION: f64 = 10.0;
+const MAX_SWING_FOOT_ACCELERATION: f64 = 20.0;
 
 /// The largest acceleration of a recovery step's swing foot (quick or urgent), in g: a quick
 /// step reaches a foothold 1.2 m away in 0.19 s.
@@ -422,14 +379,10 @@ const SWING_LANDING_SPEED: f64 = 0.08;
 /// by up to about 1 m/s late in a swing, and a foot that arrived at rest would overshoot it).
 const SWING_FOOTHOLD_TRACKING_SPEED: f64 = 0.5;
 
-/// How near its planned foothold, in leg lengths, a swing foot that is down at its landing
-/// time lands where it is (0.05: 5 cm for a 1 m leg, what the plan moves in the last few
-/// steps of a swing as the body's prediction shortens).
+/// How near its foothold, in leg lengths, a swing foot descends to arrive at the landing
+/// time (0.05: 5 cm for a 1 m leg, what the plan moves in the last steps of a swing); a foot
+/// farther away stays up until it is over the foothold.
 const SWING_COMMIT_RADIUS: f64 = 0.05;
-
-/// How near its foothold a swing foot has come to it, m (landing from there moves it at most
-/// 1 m/s in a 10 ms step).
-const SWING_ARRIVAL_TOLERANCE_M: f64 = 0.01;
 
 /// The fastest a walking swing foot moves, in units of the leg's natural speed `sqrt(g l)`
 /// (6: 18.8 m/s for a 1 m leg, 0.19 m in a 10 ms step; a walking swing peaks near 3 m/s, a
