@@ -41,9 +41,10 @@ impl Character {
             GaitPhase::Stepping { swing } => {
                 let f = &self.state.feet[swing.index()];
                 let t_nominal = f.swing_duration_s;
-                // The foot has come to its foothold (it moves at a bounded speed: a foothold
-                // moved late in the swing takes it a few steps more).
-                let foot_off_sq_m2 = horizontal(f.pos_world - f.swing_target).length_squared();
+                // The swing's reference arc has come to its foothold (it moves at a bounded
+                // speed: a foothold moved late in the swing takes it a few steps more).
+                let foot_off_sq_m2 =
+                    horizontal(f.swing_reference_world - f.swing_target).length_squared();
                 let arrived = foot_off_sq_m2 <= self.max_swing_foot_move_m(ctx).powi(2);
                 // A steady walking step lands on a straight leg: from
                 // [`STRAIGHT_LEG_LANDING_SHARE`] of its swing on, once the foot is over its

@@ -98,6 +98,12 @@ pub struct Foot {
     /// a walking swing's path is re-planned each step from the foot's position and this
     /// velocity, so a foothold that moves changes the foot's acceleration, not its position.
     pub swing_vel_mps: DVec3,
+    /// Where the swing's reference arc is, world, m (the foot's own position outside a
+    /// walking swing): a smoothstep from the swing's start toward the foothold, at most 6
+    /// `sqrt(g l)` per step, within the leg's reach. The gait's landing rule (stage 4) tests
+    /// it against the foothold, so a step's timing does not depend on how the foot itself
+    /// (`pos_world`, which the pose follows) smooths its path.
+    pub swing_reference_world: DVec3,
     /// The highest surface sampled under the swing (`None`: not yet this swing). It is
     /// state, not a cache: it is sampled again only when the foothold moves by more than
     /// 2 cm, so the arc depends on where the foothold was when it was sampled.
@@ -149,6 +155,7 @@ impl Foot {
             swing_time_s: 0.0,
             swing_duration_s: 0.45,
             swing_vel_mps: DVec3::ZERO,
+            swing_reference_world: pos_world,
             clearance: None,
             flight_offset_body: DVec3::new(0.0, -leg_rest_length_m, 0.0),
             slip_distance_m: 0.0,

@@ -57,6 +57,9 @@ impl Character {
             _ if !walking_swing => f.swing_vel_mps = (f.pos_world - before) / ctx.dt_s,
             _ => {}
         }
+        if !walking_swing {
+            f.swing_reference_world = f.pos_world;
+        }
         demand
     }
 
@@ -180,7 +183,31 @@ impl Character {
                 top
             }
         };
-        let apex_m = sampled_top.max(start.y.max(target.y)) + clearance;
+        let top = sampled_top.max(start.y.max(target.y));
+        let apex_m = top + clearance;
+        let l = self.params.leg_rest_length_m;
+        // The reference arc the gait's landing rule reads (`Foot::swing_reference_world`): a
+        // smoothstep from the swing's start toward the foothold, over the terrain between,
+        // at most the fastest a swing foot moves, within the leg's reach.
+        let tau = (f.swing_time_s / f.swing_duration_s).min(1.0);
+        let s = tau * tau * (3.0 - 2.0 * tau);
+        let mut r = start + (target - start) * s;
+        let base = start.y + (target.y - start.y) * s;
+        r.y = base + 4.0 * tau * (1.0 - tau) * (top - base.min(top) + clearance);
+        let moved = r - f.swing_reference_world;
+        if moved.length_squared() > max_move_m * max_move_m {
+            r = f.swing_reference_world + moved * (max_move_m / moved.length());
+        }
+        if tau < 1.0 {
+            r.y =
+                r.y.max(ctx.surface.height(r.x, r.z) + REFERENCE_CLEARANCE_M);
+        }
+        let d = r - hip;
+        let d_sq = d.length_squared();
+        if d_sq > l * l {
+            r = hip + d * (l / d_sq.sqrt());
+        }
+        f.swing_reference_world = r;
         let before = f.pos_world;
         // A swing starts from rest (its foot was in stance).
         let vel = if now_s == 0.0 {
@@ -270,7 +297,7 @@ impl Character {
         // step ago (pulled in to the rest length at once, the foot would jump toward the hip
         // at lift-off).
         let d = p - hip;
-        let l = self.params.leg_rest_length_m.max(f.leg_length_m);
+        let l = l.max(f.leg_length_m);
         let d_sq = d.length_squared();
         let length = if d_sq > l * l {
             p = hip + d * (l / d_sq.sqrt());
@@ -357,7 +384,7 @@ const QUICK_STEP_FRACTION: f64 = 0.6;
 
 /// The largest acceleration of a walking swing foot, in g (98 m/s^2: a velocity change of at
 /// most 1 m/s in a 10 ms step; the steady swing's cubic peaks at 4-8 g at 1.0-1.6 m/s).
-const MAX_SWING_FOOT_ACCELERATION: f64 = 20.0;
+const MAX_SWING_FOOT_ACCELERATION: f64 = 25.0;
 
 /// The largest acceleration of a recovery step's swing foot (quick or urgent), in g: a quick
 /// step reaches a foothold 1.2 m away in 0.19 s.
@@ -383,6 +410,9 @@ const SWING_FOOTHOLD_TRACKING_SPEED: f64 = 0.5;
 /// time (0.05: 5 cm for a 1 m leg, what the plan moves in the last steps of a swing); a foot
 /// farther away stays up until it is over the foothold.
 const SWING_COMMIT_RADIUS: f64 = 0.05;
+
+/// How far above the terrain the reference arc stays until the swing's end, m.
+const REFERENCE_CLEARANCE_M: f64 = 0.01;
 
 /// The fastest a walking swing foot moves, in units of the leg's natural speed `sqrt(g l)`
 /// (6: 18.8 m/s for a 1 m leg, 0.19 m in a 10 ms step; a walking swing peaks near 3 m/s, a
