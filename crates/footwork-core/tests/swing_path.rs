@@ -53,8 +53,12 @@ struct SwingFigures {
     worst_recovery_frame: String,
     /// Fastest swing foot, m/s.
     peak_speed_mps: f64,
-    /// Touchdowns measured.
+    /// Steady touchdowns measured.
     touchdowns: usize,
+    /// Largest vertical speed around a recovery step's touchdown, m/s, and when (s).
+    recovery_touchdown_vy_mps: (f64, f64),
+    /// Recovery touchdowns measured.
+    recovery_touchdowns: usize,
     /// Whether the character fell.
     fell: bool,
 }
@@ -143,10 +147,18 @@ fn measure(world: &mut World, id: usize, steps: usize, nominal_swing_s: f64) -> 
             }
             fig.peak_speed_mps = fig.peak_speed_mps.max(v_now.length());
             if tr.contact[1] == FootContact::Swing && f.contact == FootContact::Stance {
-                fig.touchdowns += 1;
                 let vy = v_now.y.abs().max(v_before.y.abs());
-                if vy > fig.touchdown_vy_mps.0 {
-                    fig.touchdown_vy_mps = (vy, t);
+                let (count, worst) = if tr.recovery {
+                    (
+                        &mut fig.recovery_touchdowns,
+                        &mut fig.recovery_touchdown_vy_mps,
+                    )
+                } else {
+                    (&mut fig.touchdowns, &mut fig.touchdown_vy_mps)
+                };
+                *count += 1;
+                if vy > worst.0 {
+                    *worst = (vy, t);
                 }
             }
         }
@@ -165,7 +177,8 @@ fn params(leg_m: f64, leg_model: LegModel) -> CharacterParams {
 fn check(name: &str, fig: &SwingFigures) -> Vec<String> {
     println!(
         "{name}: dv/frame steady {:.2} m/s (t {:.2}), recovery {:.2} m/s (t {:.2}); \
-         touchdown |vy| {:.2} m/s (t {:.2}) over {} touchdowns; peak speed {:.2} m/s{}\n  worst steady frame: {}\n  worst recovery frame: {}",
+         touchdown |vy| {:.2} m/s (t {:.2}) over {} touchdowns, recovery {:.2} m/s (t {:.2}) \
+         over {}; peak speed {:.2} m/s{}\n  worst steady frame: {}\n  worst recovery frame: {}",
         fig.walk_dv_mps.0,
         fig.walk_dv_mps.1,
         fig.recovery_dv_mps.0,
@@ -173,6 +186,9 @@ fn check(name: &str, fig: &SwingFigures) -> Vec<String> {
         fig.touchdown_vy_mps.0,
         fig.touchdown_vy_mps.1,
         fig.touchdowns,
+        fig.recovery_touchdown_vy_mps.0,
+        fig.recovery_touchdown_vy_mps.1,
+        fig.recovery_touchdowns,
         fig.peak_speed_mps,
         if fig.fell { ", FELL" } else { "" },
         fig.worst_frame,

@@ -278,8 +278,28 @@ impl Character {
             .max(if near_foothold { 0.0 } else { across_s });
             hermite_at(up_from, to, down_s, step_s)
         };
-        let mut p = DVec3::new(across.pos.x, up.pos, across.pos.z);
-        let mut v = DVec3::new(across.vel.x, up.vel, across.vel.z);
+        let (mut p, mut v) = if recovering {
+            // A recovery step (quick, urgent, held short by the terrain, or bracing) lands
+            // when the reference arc does, which moves fast: the foot is on it (no farther
+            // from where it was than the fastest a swing foot moves, below).
+            (r, (r - before) / step_s)
+        } else {
+            (
+                DVec3::new(across.pos.x, up.pos, across.pos.z),
+                DVec3::new(across.vel.x, up.vel, across.vel.z),
+            )
+        };
+        // Near the ground the foot comes down no faster than the landing speed plus its
+        // height over [`SWING_SETTLE_TIME_S`]: a foot held up by the leg's reach until late
+        // in the swing settles onto the foothold rather than dropping the last centimetres.
+        let ground_before_m = ctx.surface.height(before.x, before.z);
+        let settle_m = (landing_speed_mps * step_s
+            + (before.y - ground_before_m).max(0.0) * (step_s / SWING_SETTLE_TIME_S))
+            .max(0.0);
+        if !recovering && p.y < before.y - settle_m {
+            p.y = before.y - settle_m;
+            v.y = -settle_m / step_s;
+        }
         // Never into the ground (a path that cuts a corner of the terrain skims it).
         let here = ctx.surface.height(p.x, p.z);
         if p.y < here {
@@ -410,6 +430,10 @@ const SWING_FOOTHOLD_TRACKING_SPEED: f64 = 0.5;
 /// time (0.05: 5 cm for a 1 m leg, what the plan moves in the last steps of a swing); a foot
 /// farther away stays up until it is over the foothold.
 const SWING_COMMIT_RADIUS: f64 = 0.05;
+
+/// The time over which a swing foot near the ground settles its height, s (at 1 cm it comes
+/// down at most 0.33 m/s faster than the landing speed).
+const SWING_SETTLE_TIME_S: f64 = 0.03;
 
 /// How far above the terrain the reference arc stays until the swing's end, m.
 const REFERENCE_CLEARANCE_M: f64 = 0.01;
