@@ -172,8 +172,8 @@ fn setting_the_body_velocity_it_already_has_changes_no_bit() {
     assert_ne!(world_digest(&plain), world_digest(&touched));
 }
 
-const GOLDEN_WALK: u64 = 0x83e9_64d5_20c0_0958;
+const GOLDEN_WALK: u64 = 0xb008_bf30_d315_874f;
 const GOLDEN_BRIDGE: u64 = 0x2b60_3693_6d59_9809;
-const GOLDEN_CROWD: u64 = 0x2928_39c1_4e13_d5df;
-const GOLDEN_RUN_IMPULSE: u64 = 0x5f3a_f114_912f_7423;
+const GOLDEN_CROWD: u64 = 0x253a_15f7_79b6_5b6c;
+const GOLDEN_RUN_IMPULSE: u64 = 0x1ff7_c75b_50c6_b315;
 const GOLDEN_RUN_SPRING: u64 = 0xe8f2_8300_7dbc_74b2;

@@ -103,15 +103,20 @@ impl Character {
         (length, demand)
     }
 
-    /// One step of the swing foot on `side` toward `target` (world, on the surface): the
-    /// horizontal follows a cubic Hermite segment from the foot's position and velocity to
-    /// the foothold at rest, arriving at the swing's landing time; the height rises on one
-    /// to the apex over the highest terrain between the footholds (plus the clearance) at
-    /// [`SWING_APEX_SHARE`] of that time, then descends on another to the foothold, arriving
-    /// at [`SWING_LANDING_SPEED`] downward. A segment whose goal is too near in time for the
-    /// acceleration limit (a foothold moved late) takes longer, up to
-    /// [`SWING_LATE_SHARE`] of the swing more. `recovering`: a quick or urgent step, whose
-    /// limit is [`MAX_RECOVERY_SWING_FOOT_ACCELERATION`]. Returns the leg's length, m.
+    /// One step of the swing foot on `side` toward `target` (world, on the surface). Two
+    /// paths: the reference arc (`Foot::swing_reference_world`: a smoothstep from the
+    /// swing's start toward the foothold, at most [`MAX_SWING_FOOT_SPEED`] per step, within
+    /// the leg's reach), which the gait's landing rule reads; and the foot's own. The foot's
+    /// horizontal follows a cubic Hermite segment from its position and velocity to the
+    /// foothold, matching the foothold's own motion (up to [`SWING_FOOTHOLD_TRACKING_SPEED`]),
+    /// arriving at the swing's landing time; its height rises on one segment to the apex over
+    /// the highest terrain between the footholds (plus the clearance) at [`SWING_APEX_SHARE`]
+    /// of that time, then descends on another to the foothold, arriving at
+    /// [`SWING_LANDING_SPEED`] downward. A segment whose goal is too near in time for
+    /// [`MAX_SWING_FOOT_ACCELERATION`] (a foothold moved late) takes longer, up to
+    /// [`SWING_LATE_SHARE`] of the swing more. `recovering` (a quick or urgent step, one held
+    /// short by the terrain, or bracing): the foot is on the reference arc, which lands in
+    /// time. Returns the leg's length, m.
     #[inline(always)]
     fn step_along_swing_path(
         &mut self,
@@ -126,12 +131,7 @@ impl Character {
         let clearance = self.params.swing_clearance_m;
         let max_move_m = self.max_swing_foot_move_m(ctx);
         let landing_share = self.landing_share(ctx, v_cmd, side);
-        let max_acceleration_mps2 = ctx.g
-            * if recovering {
-                MAX_RECOVERY_SWING_FOOT_ACCELERATION
-            } else {
-                MAX_SWING_FOOT_ACCELERATION
-            };
+        let max_acceleration_mps2 = ctx.g * MAX_SWING_FOOT_ACCELERATION;
         let landing_speed_mps = SWING_LANDING_SPEED * self.model.natural_speed_mps;
         let f = &mut self.state.feet[side.index()];
         // The foothold's own motion (the plan follows the body's prediction), which the foot
@@ -402,13 +402,10 @@ pub(super) struct SwingDemand {
 /// A swing held short by the terrain lasts this fraction of the nominal swing.
 const QUICK_STEP_FRACTION: f64 = 0.6;
 
-/// The largest acceleration of a walking swing foot, in g (98 m/s^2: a velocity change of at
-/// most 1 m/s in a 10 ms step; the steady swing's cubic peaks at 4-8 g at 1.0-1.6 m/s).
+/// The largest acceleration of a walking swing foot's path, in g (245 m/s^2: a velocity
+/// change of at most 2.5 m/s in a 10 ms step; a steady swing's cubic from rest peaks at
+/// 6 d / T^2, 3-7 g at 1.0-1.6 m/s, and the limit binds only on a foothold moved late).
 const MAX_SWING_FOOT_ACCELERATION: f64 = 25.0;
-
-/// The largest acceleration of a recovery step's swing foot (quick or urgent), in g: a quick
-/// step reaches a foothold 1.2 m away in 0.19 s.
-const MAX_RECOVERY_SWING_FOOT_ACCELERATION: f64 = 30.0;
 
 /// How much longer than planned, as a share of the swing, a swing foot may take to reach a
 /// foothold moved late (the gait lands the foot wherever it reaches after half a swing more).
@@ -422,8 +419,9 @@ const SWING_APEX_SHARE: f64 = 0.5;
 const SWING_LANDING_SPEED: f64 = 0.08;
 
 /// The fastest foothold motion a swing foot matches as it arrives, in units of the leg's
-/// natural speed `sqrt(g l)` (0.2: 0.63 m/s for a 1 m leg; the plan moves back toward the body
-/// by up to about 1 m/s late in a swing, and a foot that arrived at rest would overshoot it).
+/// natural speed `sqrt(g l)` (0.5: 1.57 m/s for a 1 m leg; the plan moves back toward the
+/// body by up to about 1 m/s late in a swing, and a foot that arrived at rest would overshoot
+/// it).
 const SWING_FOOTHOLD_TRACKING_SPEED: f64 = 0.5;
 
 /// How near its foothold, in leg lengths, a swing foot descends to arrive at the landing
