@@ -241,11 +241,15 @@ fn walking_on_flat_ground_the_swing_foot_neither_jumps_nor_drops() {
     assert!(bad.is_empty(), "{bad:#?}");
 }
 
+/// A built-in scene as the test walks it: its name, terrain, path's waypoints (x, z; m), speed
+/// (m/s) and duration (s).
+type BuiltIn = (&'static str, Terrain, Vec<(f64, f64)>, f64, f64);
+
 /// The built-ins' terrain and paths (`slope`, `terrain_path`, `stairs`), at the built-in's
 /// speed and at 1.0 and 1.6 m/s.
 #[test]
 fn on_the_built_in_terrain_the_swing_foot_neither_jumps_nor_drops() {
-    let scenes: [(&str, Terrain, Vec<(f64, f64)>, f64, f64); 3] = [
+    let scenes: [BuiltIn; 3] = [
         ("slope", slope(10.0), vec![(0.0, 15.0)], 0.8, 22.0),
         (
             "terrain_path",
