@@ -35,9 +35,10 @@
 //!    the one slip law of both leg models; `integrate_body` (integrate.rs): the body's
 //!    position and orientation over the step (sub-stepped with the step's forces and the
 //!    spring legs' for spring-damper legs).
-//! 8. `move_foot` (swing.rs), left then right: the swing foot's arc toward the foothold that
-//!    `planner::plan_foothold` re-plans every step (Eq 7, Eq 8); feet in flight follow
-//!    the body. It returns what the plan asks of the next step (the stance knee's yield, the
+//! 8. `move_foot` (swing.rs), left then right: the swing foot's path toward the foothold
+//!    that `planner::plan_foothold` re-plans every step (Eq 7, Eq 8), a cubic Hermite segment
+//!    from the foot's position and velocity (swing_path.rs), beside the reference arc the
+//!    gait's landing rule reads; feet in flight follow the body. It returns what the plan asks of the next step (the stance knee's yield, the
 //!    speed the footholds allow), which the step writes into the state. A running swing
 //!    foot is planned and moved by `move_running_foot` (running.rs, Raibert's neutral point).
 //! 9. `detect_contacts_and_falls` (falls.rs): lift-off, landing, falls.

@@ -1,5 +1,6 @@
-//! Stage 8, the swing: the swing foot's arc toward the foothold re-planned every step
-//! (`planner::plan_foothold`); feet in flight follow the body's rotation.
+//! Stage 8, the swing: the swing foot's path toward the foothold re-planned every step
+//! (`planner::plan_foothold`), re-planned itself from the foot's position and velocity, and
+//! the reference arc the gait's landing rule reads; feet in flight follow the body's rotation.
 
 use glam::DVec3;
 
