@@ -172,8 +172,8 @@ fn setting_the_body_velocity_it_already_has_changes_no_bit() {
     assert_ne!(world_digest(&plain), world_digest(&touched));
 }
 
-const GOLDEN_WALK: u64 = 0xb008_bf30_d315_874f;
+const GOLDEN_WALK: u64 = 0x2c1c_f29d_cbc8_aa2b;
 const GOLDEN_BRIDGE: u64 = 0x2b60_3693_6d59_9809;
-const GOLDEN_CROWD: u64 = 0x253a_15f7_79b6_5b6c;
-const GOLDEN_RUN_IMPULSE: u64 = 0x1ff7_c75b_50c6_b315;
+const GOLDEN_CROWD: u64 = 0x263b_2832_3b1c_3570;
+const GOLDEN_RUN_IMPULSE: u64 = 0xb43a_56f4_adef_3226;
 const GOLDEN_RUN_SPRING: u64 = 0xe8f2_8300_7dbc_74b2;

@@ -110,9 +110,10 @@ impl Character {
     /// the leg's reach), which the gait's landing rule reads; and the foot's own. The foot's
     /// horizontal follows a cubic Hermite segment from its position and velocity to the
     /// foothold, matching the foothold's own motion (up to [`SWING_FOOTHOLD_TRACKING_SPEED`]),
-    /// arriving at the swing's landing time; its height rises on one segment to the apex over
-    /// the highest terrain between the footholds (plus the clearance) at [`SWING_APEX_SHARE`]
-    /// of that time, then descends on another to the foothold, arriving at
+    /// arriving at the swing's full time (where the pose's timing expects it); its height
+    /// rises on one segment to the apex over the highest terrain between the footholds (plus
+    /// the clearance) at [`SWING_APEX_SHARE`] of the swing's landing time (90% of the swing
+    /// for a straight-leg landing), then descends on another to the foothold by then, arriving at
     /// [`SWING_LANDING_SPEED`] downward. A segment whose goal is too near in time for
     /// [`MAX_SWING_FOOT_ACCELERATION`] (a foothold moved late) takes longer, up to
     /// [`SWING_LATE_SHARE`] of the swing more. `recovering` (a quick or urgent step, one held
@@ -228,7 +229,7 @@ impl Character {
         let across_s = segment_duration_s(
             across_from,
             across_to,
-            landing_s - now_s,
+            f.swing_duration_s - now_s,
             step_s,
             latest_s - now_s,
             max_acceleration_mps2,
