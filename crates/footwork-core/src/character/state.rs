@@ -212,6 +212,12 @@ impl Gait {
     /// so a speed near the transition does not switch gait at every step (people show the
     /// same hysteresis, a few per cent of the speed).
     pub const RUN_TO_WALK_FROUDE: f64 = 0.42;
+    /// Froude number down to which a run slowing to a slower walk keeps running
+    /// ([`Self::for_command`]): the fastest walk whose landings keep within issue 24's
+    /// 2.5 body weights (1.83 m/s for a 1 m leg; the walking load cap is 2.45 body weights
+    /// up to there, legs.rs). People's run-to-walk change is at Froude 0.3-0.5 (Hreljac
+    /// 1993; Thorstensson & Roberthson 1987), a little below their walk-to-run one.
+    pub const SLOWING_RUN_TO_WALK_FROUDE: f64 = 0.34;
     /// Commanded speed (m/s) at or below which the character stands.
     pub const STANDING_SPEED_MPS: f64 = 0.05;
 
@@ -234,6 +240,39 @@ impl Gait {
             _ => Self::WALK_TO_RUN_FROUDE,
         };
         if froude > run_above {
+            Gait::Running
+        } else {
+            Gait::Walking
+        }
+    }
+
+    /// The gait for the governed speed `speed_mps` (m/s) heading to `target_mps` (m/s,
+    /// `GovernedCommand::target_speed_mps`), leg rest length `leg_m` (m) and gravity `g`
+    /// (m/s^2), coming from gait `previous`: the walk-run change as a person makes it. A
+    /// command that asks for a run (its target above [`Self::WALK_TO_RUN_FROUDE`]) runs at
+    /// once, accelerating in the run, rather than walking up to the transition's speed (the
+    /// walk between Froude 0.34 and 0.5 lands at up to 3.5 body weights); a run slowing
+    /// to a walk below the band keeps running down to the speed of the walk it slows to, or
+    /// to [`Self::SLOWING_RUN_TO_WALK_FROUDE`], so its first walking steps are within the
+    /// walking limits. Otherwise [`Self::for_speed`] of the governed speed (a command that
+    /// ramps through the band changes gait at its hysteresis, Froude 0.5 up and 0.42 down).
+    pub fn for_command(
+        previous: Gait,
+        speed_mps: f64,
+        target_mps: f64,
+        leg_m: f64,
+        g: f64,
+    ) -> Gait {
+        let gait = Self::for_speed(previous, speed_mps, leg_m, g);
+        if gait != Gait::Walking {
+            return gait;
+        }
+        let froude = |v: f64| v * v / (g * leg_m);
+        let asks_for_a_run = froude(target_mps) > Self::WALK_TO_RUN_FROUDE;
+        let slowing_to_a_walk = previous == Gait::Running
+            && target_mps < speed_mps
+            && froude(speed_mps) > Self::SLOWING_RUN_TO_WALK_FROUDE;
+        if asks_for_a_run || slowing_to_a_walk {
             Gait::Running
         } else {
             Gait::Walking
@@ -378,6 +417,10 @@ pub struct GovernedCommand {
     /// action): the command's, or less when limited. The next step's governed speed changes
     /// from it at most by the acceleration bounds.
     pub speed_mps: f64,
+    /// The speed the governed speed is heading to, m/s: the command's, slowed for a turn
+    /// still to make and capped by the limits (the governed speed reaches it at the
+    /// acceleration bounds). The gait's walk-run change asks it (`Gait::for_command`).
+    pub target_speed_mps: f64,
     /// The fastest speed the governor allows now, m/s: the least of the leg's top speed,
     /// the footholds' and the stairs'.
     pub speed_limit_mps: f64,
@@ -498,6 +541,43 @@ mod tests {
             assert_eq!(Gait::for_speed(Gait::Walking, v, l, g), Gait::Running);
             let v = (0.49 * g * l).sqrt();
             assert_eq!(Gait::for_speed(Gait::Walking, v, l, g), Gait::Walking);
+        }
+    }
+
+    /// `Gait::for_command`: a run commanded runs at once whatever the governed speed; a run
+    /// slowing to a walk below the band runs down to the walk's speed or Froude 0.34
+    /// (1.826 m/s for a 1 m leg); a command that ramps through the band changes gait at
+    /// the hysteresis of `Gait::for_speed`.
+    #[test]
+    fn a_run_commanded_runs_at_once_and_a_slowing_run_runs_down_to_the_walk() {
+        let g = 9.81;
+        let gait = |from: Gait, v: f64, target: f64| Gait::for_command(from, v, target, 1.0, g);
+        // A start from standing toward 3 m/s: the governed speed's first step is 1.47 m/s.
+        assert_eq!(gait(Gait::Standing, 1.47, 3.0), Gait::Running);
+        assert_eq!(gait(Gait::Walking, 1.6, 2.5), Gait::Running);
+        // Toward a brisk walk below Froude 0.5 it walks.
+        assert_eq!(gait(Gait::Walking, 1.6, 2.15), Gait::Walking);
+        assert_eq!(gait(Gait::Standing, 0.0, 3.0), Gait::Standing);
+        // A run slowing to 1.5 m/s keeps running down to 1.826 m/s, then walks.
+        assert_eq!(gait(Gait::Running, 2.0, 1.5), Gait::Running);
+        assert_eq!(gait(Gait::Running, 1.85, 1.5), Gait::Running);
+        assert_eq!(gait(Gait::Running, 1.8, 1.5), Gait::Walking);
+        // A stop from a run: the same.
+        assert_eq!(gait(Gait::Running, 1.9, 0.0), Gait::Running);
+        assert_eq!(gait(Gait::Running, 1.8, 0.0), Gait::Walking);
+        // Slowing to 1.95 m/s (Froude 0.39): it walks once the speed is down to it.
+        assert_eq!(gait(Gait::Running, 1.97, 1.95), Gait::Running);
+        assert_eq!(gait(Gait::Running, 1.95, 1.95), Gait::Walking);
+        // A ramp down (the governed speed is the target): the hysteresis, Froude 0.42.
+        assert_eq!(gait(Gait::Running, 2.05, 2.05), Gait::Running);
+        assert_eq!(gait(Gait::Running, 2.02, 2.02), Gait::Walking);
+        // Dynamic similarity: the same Froude numbers for a 0.5 m leg.
+        for l in [0.5, 1.8] {
+            let v = |froude: f64| (froude * g * l).sqrt();
+            let at = |from: Gait, a: f64, b: f64| Gait::for_command(from, v(a), v(b), l, g);
+            assert_eq!(at(Gait::Walking, 0.3, 0.51), Gait::Running);
+            assert_eq!(at(Gait::Running, 0.35, 0.1), Gait::Running);
+            assert_eq!(at(Gait::Running, 0.33, 0.1), Gait::Walking);
         }
     }
 }
