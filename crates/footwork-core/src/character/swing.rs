@@ -135,6 +135,7 @@ impl Character {
         let landing_share = self.landing_share(ctx, v_cmd, side);
         let max_acceleration_mps2 = ctx.g * MAX_SWING_FOOT_ACCELERATION;
         let landing_speed_mps = SWING_LANDING_SPEED * self.model.natural_speed_mps;
+        let hip_vel = horizontal(self.state.body.vel);
         let f = &mut self.state.feet[side.index()];
         // The foothold's own motion (the plan follows the body's prediction), which the foot
         // matches as it arrives, up to [`SWING_FOOTHOLD_TRACKING_SPEED`].
@@ -211,9 +212,12 @@ impl Character {
         }
         f.swing_reference_world = r;
         let before = f.pos_world;
-        // A swing starts from rest (its foot was in stance).
+        // A swing's foot leaves the ground moving forward with the hip (a person's foot
+        // leaves rising and moving forward fast): the trailing leg turns no farther back
+        // after lift-off than it was (from rest, the foot would stay behind while the hip
+        // moves on, the thigh extending for frames after the foot is off).
         let vel = if now_s == 0.0 {
-            DVec3::ZERO
+            hip_vel
         } else {
             f.swing_vel_mps
         };
@@ -222,8 +226,11 @@ impl Character {
             pos: horizontal(before),
             vel: horizontal(vel),
         };
+        // Aimed where the foothold will be at the swing's full time, moving as it moves: aimed
+        // at where it is now, the foot would arrive ahead of a foothold that moves back toward
+        // the body, overshoot it against the leg's reach and come down late.
         let across_to = PathPoint {
-            pos: horizontal(target),
+            pos: horizontal(target) + foothold_vel * (f.swing_duration_s - now_s).max(0.0),
             vel: foothold_vel,
         };
         let across_s = segment_duration_s(
