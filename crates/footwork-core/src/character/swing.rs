@@ -135,7 +135,17 @@ impl Character {
         let landing_share = self.landing_share(ctx, v_cmd, side);
         let max_acceleration_mps2 = ctx.g * MAX_SWING_FOOT_ACCELERATION;
         let landing_speed_mps = SWING_LANDING_SPEED * self.model.natural_speed_mps;
-        let hip_vel = horizontal(self.state.body.vel);
+        let body_vel = horizontal(self.state.body.vel);
+        let steady = (body_vel - horizontal(v_cmd.vel)).length()
+            <= STEADY_LIFT_OFF_SPEED_ERROR * self.model.natural_speed_mps;
+        let level = self.on_a_level_step(side.other());
+        let lift_off_forward = if steady && level {
+            body_vel
+        } else {
+            DVec3::ZERO
+        };
+        let lift_off_vel = lift_off_forward
+            + DVec3::Y * (SWING_LIFT_OFF_RISE_SPEED * self.model.natural_speed_mps);
         let f = &mut self.state.feet[side.index()];
         // The foothold's own motion (the plan follows the body's prediction), which the foot
         // matches as it arrives, up to [`SWING_FOOTHOLD_TRACKING_SPEED`].
@@ -212,12 +222,15 @@ impl Character {
         }
         f.swing_reference_world = r;
         let before = f.pos_world;
-        // A swing's foot leaves the ground moving forward with the hip (a person's foot
-        // leaves rising and moving forward fast): the trailing leg turns no farther back
-        // after lift-off than it was (from rest, the foot would stay behind while the hip
-        // moves on, the thigh extending for frames after the foot is off).
+        // A swing's foot leaves the ground rising at [`SWING_LIFT_OFF_RISE_SPEED`] and, on a
+        // level step, moving forward with the hip (a person's foot leaves rising and moving
+        // forward fast): the trailing leg turns no farther back after lift-off than it was
+        // (from rest, the foot would stay behind while the hip moves on, the thigh extending
+        // for frames after the foot is off), and its plantarflexed toe clears the ground. On
+        // slopes and stairs it leaves from rest forward (with the hip's speed, the first steps
+        // up the ramp at 1.6 m/s changed velocity by 10-15 m/s a frame early in the swing).
         let vel = if now_s == 0.0 {
-            hip_vel
+            lift_off_vel
         } else {
             f.swing_vel_mps
         };
@@ -226,11 +239,19 @@ impl Character {
             pos: horizontal(before),
             vel: horizontal(vel),
         };
-        // Aimed where the foothold will be at the swing's full time, moving as it moves: aimed
-        // at where it is now, the foot would arrive ahead of a foothold that moves back toward
-        // the body, overshoot it against the leg's reach and come down late.
+        // On a level step, aimed where the foothold will be at the swing's full time (its
+        // motion slows as the swing ends: [`SWING_FOOTHOLD_LEAD_SHARE`]), moving as it moves:
+        // aimed at where it is now, the foot would arrive ahead of a foothold that moves back
+        // toward the body, overshoot it against the leg's reach and come down late. On slopes
+        // and stairs at the foothold itself (aimed ahead, a foot on the ramp came down at
+        // 2.01 m/s at 1.6 m/s on the 0.8 m leg, over the slope's 2.0 bound).
+        let lead = if level {
+            foothold_vel * (SWING_FOOTHOLD_LEAD_SHARE * (f.swing_duration_s - now_s).max(0.0))
+        } else {
+            DVec3::ZERO
+        };
         let across_to = PathPoint {
-            pos: horizontal(target) + foothold_vel * (f.swing_duration_s - now_s).max(0.0),
+            pos: horizontal(target) + lead,
             vel: foothold_vel,
         };
         let across_s = segment_duration_s(
@@ -427,11 +448,32 @@ const SWING_APEX_SHARE: f64 = 0.5;
 /// `sqrt(g l)` (0.25 m/s for a 1 m leg; under 1 m/s, no drop onto the foothold).
 const SWING_LANDING_SPEED: f64 = 0.08;
 
+/// The swing foot's upward speed at lift-off, in units of the leg's natural speed `sqrt(g l)`
+/// (0.25: 0.78 m/s for a 1 m leg; the former path's foot left at 0.7-0.9 m/s; from rest, the
+/// plantarflexed toe of a foot moving forward with the hip dipped back to the ground in the
+/// early swing at 1.2-1.3 m/s on the 0.8 m leg at 1.6 m/s).
+const SWING_LIFT_OFF_RISE_SPEED: f64 = 0.25;
+
+/// How far from the commanded velocity, in units of the leg's natural speed `sqrt(g l)`, the
+/// body may move for a swing foot to leave with it (0.1: 0.31 m/s for a 1 m leg; a start
+/// from standing overshoots the command by more, and its plan may turn urgent mid-swing,
+/// which puts the foot on the reference arc: a foot that left with the body was 8 cm ahead
+/// of it there on the 1.2 m leg at 1.6 m/s).
+const STEADY_LIFT_OFF_SPEED_ERROR: f64 = 0.1;
+
 /// The fastest foothold motion a swing foot matches as it arrives, in units of the leg's
 /// natural speed `sqrt(g l)` (0.5: 1.57 m/s for a 1 m leg; the plan moves back toward the
 /// body by up to about 1 m/s late in a swing, and a foot that arrived at rest would overshoot
 /// it).
 const SWING_FOOTHOLD_TRACKING_SPEED: f64 = 0.5;
+
+/// The share of the time left in the swing over which the foot aims ahead by the foothold's
+/// motion (0.5: a motion that slows evenly to none at the swing's end covers half of its
+/// present speed times the time; the plan moves back toward the body at up to about 1 m/s
+/// late in a swing and settles as the body's prediction does. Aimed by all of it, the foot
+/// arrived 2 cm short of the 0.8 m leg's foothold at 1.3 m/s and moved on at touchdown; by
+/// none, 1.4-1.8 cm past the foothold at 1.6 m/s, held up by the leg's reach).
+const SWING_FOOTHOLD_LEAD_SHARE: f64 = 0.5;
 
 /// How near its foothold, in leg lengths, a swing foot descends to arrive at the landing
 /// time (0.05: 5 cm for a 1 m leg, what the plan moves in the last steps of a swing); a foot
