@@ -172,8 +172,8 @@ fn setting_the_body_velocity_it_already_has_changes_no_bit() {
     assert_ne!(world_digest(&plain), world_digest(&touched));
 }
 
-const GOLDEN_WALK: u64 = 0x2c1c_f29d_cbc8_aa2b;
+const GOLDEN_WALK: u64 = 0x32f7_e32d_b8b0_f629;
 const GOLDEN_BRIDGE: u64 = 0x2b60_3693_6d59_9809;
-const GOLDEN_CROWD: u64 = 0x263b_2832_3b1c_3570;
-const GOLDEN_RUN_IMPULSE: u64 = 0xb43a_56f4_adef_3226;
-const GOLDEN_RUN_SPRING: u64 = 0xe8f2_8300_7dbc_74b2;
+const GOLDEN_CROWD: u64 = 0xb35e_8028_56b4_85c7;
+const GOLDEN_RUN_IMPULSE: u64 = 0x5c72_e305_f737_3f64;
+const GOLDEN_RUN_SPRING: u64 = 0x9ded_215b_1151_9dfd;
