@@ -18,19 +18,18 @@ use support::scenes::walk_along_z;
 use support::transitions::{hills, path, slope, stairs, LEG_MODELS};
 
 /// Per terrain, the largest velocity change of a steady swing foot in one 10 ms frame and the
-/// largest vertical speed around its touchdown, m/s. Flat ground: 5 m/s a frame (the foot's
-/// stop at touchdown: its horizontal path arrives at the swing's full time, where the pose's
-/// timing expects it, and a straight-leg landing from 90% of the swing puts it down the last
-/// 2-4 cm at once; mid-swing the 25 g path limit, 2.5 m/s) and 1.5 m/s at touchdown (the issue
-/// asks under 1 m/s; one of the 18 flat runs is at 1.07). The hills: 3 and 1.5. The slope and
-/// the stairs keep what remains as a bound: on the ramp a first step from standing (a quick
-/// step, on the reference arc) hands over to the steady path with 6-9 m/s at 0.8-0.9 s at
-/// 1.6 m/s; on the stairs a step down whose foot is still above the lower tread when the gait
-/// lands it (2 of 18 runs, 15 cm in a frame) and one of 6.5 m/s. The former path (a
-/// smoothstep fixed to the foothold) gave 10.6-12.8 m/s a frame on flat ground and the slope,
-/// 4.2 on the hills, 31 on the stairs, and 1.9-7.8 m/s at touchdown.
+/// largest vertical speed around its touchdown, m/s. Flat ground: 3 m/s a frame (measured
+/// 2.6: the foot leaves rising and, on a level step, moving with the body, and aims ahead by
+/// the foothold's motion, so it arrives where the gait lands it; mid-swing the 25 g path
+/// limit, 2.5 m/s) and 1 m/s at touchdown (the issue's limit; measured 0.72). The hills: 3
+/// and 1.5. The slope and the stairs keep what remains as a bound: on the ramp a first step
+/// from standing (a quick step, on the reference arc) hands over to the steady path with up to
+/// 7.6 m/s at 1.6 m/s; on the stairs a step down whose foot is still above the lower tread
+/// when the gait lands it (2 of 18 runs, 15 cm in a frame) and one of 6.4 m/s. The former
+/// path (a smoothstep fixed to the foothold) gave 10.6-12.8 m/s a frame on flat ground and the
+/// slope, 4.2 on the hills, 31 on the stairs, and 1.9-7.8 m/s at touchdown.
 const LIMITS_MPS: [(&str, f64, f64); 4] = [
-    ("flat", 5.0, 1.5),
+    ("flat", 3.0, 1.0),
     ("terrain_path", 3.0, 1.5),
     ("slope", 9.5, 2.0),
     ("stairs", 17.0, 15.5),

@@ -107,9 +107,12 @@ impl Character {
     /// One step of the swing foot on `side` toward `target` (world, on the surface). Two
     /// paths: the reference arc (`Foot::swing_reference_world`: a smoothstep from the
     /// swing's start toward the foothold, at most [`MAX_SWING_FOOT_SPEED`] per step, within
-    /// the leg's reach), which the gait's landing rule reads; and the foot's own. The foot's
-    /// horizontal follows a cubic Hermite segment from its position and velocity to the
-    /// foothold, matching the foothold's own motion (up to [`SWING_FOOTHOLD_TRACKING_SPEED`]),
+    /// the leg's reach), which the gait's landing rule reads; and the foot's own. The foot
+    /// leaves the ground rising at [`SWING_LIFT_OFF_RISE_SPEED`] and, on a level step of a
+    /// steady walk, moving with the body. Its horizontal follows a cubic Hermite segment from
+    /// its position and velocity to the foothold (on a level step, where the foothold's motion
+    /// takes it: [`SWING_FOOTHOLD_LEAD_SHARE`]), matching the foothold's own motion (up to
+    /// [`SWING_FOOTHOLD_TRACKING_SPEED`]),
     /// arriving at the swing's full time (where the pose's timing expects it); its height
     /// rises on one segment to the apex over the highest terrain between the footholds (plus
     /// the clearance) at [`SWING_APEX_SHARE`] of the swing's landing time (90% of the swing
