@@ -527,7 +527,10 @@ mod tests {
                     let d = contact.distance(before);
                     assert!(d < 1.0e-2, "frame {k}: {d} m from {before:?}");
                     assert!(contact.y >= before.y - 1.0e-9, "frame {k}: {contact:?}");
-                    if f.feet[s].pos_world.distance(before) > 0.03 {
+                    // (The core's swing foot leaves moving with the body and rising, 1-2 cm
+                    // in its first frame; a lift-off that moves it more than 1 cm exercises
+                    // the ease.)
+                    if f.feet[s].pos_world.distance(before) > 0.01 {
                         lifts += 1;
                     }
                     // Back on the core's swing after the ease (within 1 cm: the swing knee's
