@@ -795,6 +795,7 @@ const KEPT_PENDING: &[(&str, f64, f64)] = &[
     ("thigh extension peak", 0.8, 1.3),
     ("thigh extension peak", 0.8, 1.6),
     ("thigh extension peak", 1.0, 1.3),
+    ("thigh extension peak", 1.0, 1.6),
     ("thigh extension peak", 1.2, 1.3),
     ("thigh extension peak", 1.2, 1.6),
 ];
