@@ -725,9 +725,10 @@ const RUNNING_PENDING: [Pending; 0] = [];
 
 /// Why the walking snap limit outside the loading response is printed, not asserted, past
 /// Froude 0.3.
-const SNAP_PENDING: &str = "the trailing knee straightens by that much in the last frame of \
-     its stance: the core's trailing leg reaches 1.08 of its rest length there, the \
-     heel at its largest rise (69 degrees), and the knee takes the rest";
+const SNAP_PENDING: &str = "the stance foot's ankle and toes turn by that much about 11 \
+     frames before its lift-off, as the heel rises behind the hip (with the swing foot that \
+     leaves moving with the body; the cause is not found yet: before it, the trailing knee \
+     straightened by 6.1-6.2 degrees in the last frame of its stance)";
 
 /// Prints the thigh's flexion and extension peaks (means over `cycles`) as the core's leg's
 /// angle (hip to contact), what the pose's placement of the hip and ankle adds, and the knee's
