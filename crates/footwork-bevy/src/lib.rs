@@ -51,8 +51,8 @@ mod world;
 pub use components::{Biped, BipedCommand, BipedPose, BipedRejected, BipedState};
 pub use footwork_embed;
 pub use footwork_embed::{
-    BridgeParams, CharacterFrame, CharacterInit, CharacterParams, FootstepKind, Gait, GaitPhase,
-    Side, SupportBody, WorldParams,
+    BridgeParams, CharacterFrame, CharacterInit, CharacterParams, CommandLimit, FootstepKind, Gait,
+    GaitPhase, GovernedCommand, Side, SupportBody, WorldParams,
 };
 pub use ground::{
     terrain_of, Ground, GroundError, AXIS_ALIGNED_TOLERANCE_RAD, RESTING_TOLERANCE_M,

@@ -136,6 +136,37 @@ fn n_fixed_steps_give_footwork_embeds_digest_and_frames() {
     );
 }
 
+/// Why a biped goes slower than its command asks reaches its `BipedState`: a walk at
+/// 1.8 m/s from standing is held to the governor's acceleration bound over its first steps,
+/// the governed speed below the command and rising, as footwork-embed reports it.
+#[test]
+fn the_governors_limit_on_a_start_reaches_the_bipeds_state() {
+    let mut app = app();
+    let cast = vec![(
+        Biped::at(Vec2::ZERO, 0.0, 1.0),
+        BipedCommand::Walk {
+            velocity_xz_mps: Vec2::new(0.0, 1.8),
+        },
+    )];
+    let entities = spawn_cast(&mut app, &cast);
+    let mut speeds = Vec::new();
+    for steps in [10, 20] {
+        run_to(&mut app, steps);
+        let state = app.world().get::<BipedState>(entities[0]).unwrap();
+        let governed: GovernedCommand = state.frame.governed;
+        assert_eq!(
+            governed.limited_by,
+            Some(CommandLimit::Acceleration),
+            "step {steps}: {governed:?}"
+        );
+        assert!(governed.speed_mps < 1.8, "step {steps}: {governed:?}");
+        let embed = together(WorldParams::default(), &cast, state.step_index);
+        assert_eq!(governed, embed.frame(0).unwrap().governed, "step {steps}");
+        speeds.push(governed.speed_mps);
+    }
+    assert!(speeds[1] > speeds[0], "{speeds:?}");
+}
+
 #[test]
 fn a_changed_command_takes_effect_at_the_next_step_as_in_footwork_embed() {
     let mut app = app();
