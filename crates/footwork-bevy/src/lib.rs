@@ -67,9 +67,10 @@ pub use world::{FootworkWorld, PARALLEL_MIN_BIPEDS};
 /// The plugin, its components and messages.
 pub mod prelude {
     pub use crate::{
-        Biped, BipedCommand, BipedFault, BipedPose, BipedRejected, BipedRig, BipedState, Footstep,
-        FootstepKind, FootworkError, FootworkPlugin, FootworkSystems, FootworkWorld, Gait,
-        GaitPhase, Ground, GroundError, PullBiped, PushBiped, Side, SupportBody,
+        Biped, BipedCommand, BipedFault, BipedPose, BipedRejected, BipedRig, BipedState,
+        CommandLimit, Footstep, FootstepKind, FootworkError, FootworkPlugin, FootworkSystems,
+        FootworkWorld, Gait, GaitPhase, GovernedCommand, Ground, GroundError, PullBiped, PushBiped,
+        Side, SupportBody,
     };
 }
 
