@@ -22,11 +22,12 @@ start_all=$(date +%s)
 # Sets cpu_now to the CPU seconds (user + system) of every child process that has ended, from
 # `times` (run in this shell: in a subshell it would see only the subshell's children).
 children_cpu() {
-  times >"$logs/times.txt"
+  # One file per shell: the background deps subshell measures itself at the same time.
+  times >"$logs/times.$BASHPID.txt"
   cpu_now=$(awk 'NR == 2 {
     split($1, u, /[ms]/); split($2, s, /[ms]/)
     printf "%.0f", u[1] * 60 + u[2] + s[1] * 60 + s[2]
-  }' "$logs/times.txt")
+  }' "$logs/times.$BASHPID.txt")
 }
 
 # Sets disk_now to the size of the build directory and the space left on its disk: a full

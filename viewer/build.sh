@@ -8,8 +8,8 @@ command -v node >/dev/null || { echo "error: node not found" >&2; exit 1; }
 if command -v rustup >/dev/null && ! rustup target list --installed | grep -q wasm32-unknown-unknown; then
   rustup target add wasm32-unknown-unknown
 fi
-# No debug info in the .wasm (the workspace's release profile keeps it for native profiling).
-CARGO_PROFILE_RELEASE_DEBUG=0 cargo build --release --lib --target wasm32-unknown-unknown -p footwork-wasm
+# No debug info in the .wasm: the workspace's release profile has none.
+cargo build --release --lib --target wasm32-unknown-unknown -p footwork-wasm
 target_dir="${CARGO_TARGET_DIR:-target}"
 case "$target_dir" in /*) ;; *) target_dir="$PWD/$target_dir" ;; esac
 export FOOTWORK_WASM="$target_dir/wasm32-unknown-unknown/release/footwork_wasm.wasm"

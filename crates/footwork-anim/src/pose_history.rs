@@ -45,7 +45,7 @@
 //!   the knee catches up with the core's leg;
 //!
 //! - **the running stance's raise after a fall**: over a running stance the pelvis is raised by
-//!   a share of the stance leg's compression (`pose/stance_raise.rs`), by up to 0.09 leg
+//!   a share of the stance leg's compression (`pose/stance_raise.rs`), by up to about 0.11 leg
 //!   lengths at mid stance; a frame that is down (falling, lying, getting up) takes what is
 //!   left of the last frame's, fading with a time constant of `DOWN_RAISE_FADE_SHARE`
 //!   `sqrt(L / g)` (0.1 s on a 1 m leg), so a fall from a run does not drop the body in one

@@ -638,7 +638,7 @@ const RUNNING_BANDS: [Band; 11] = [
         range: (0.0, 1.0),
     },
     // Stance knee peak 30-50 degrees (Novacheck 1998: about 40-45 at mid stance): the core's
-    // stance leg compresses to 0.84-0.90 of its rest length; the pose raises the pelvis by 0.7
+    // stance leg compresses to 0.84-0.90 of its rest length; the pose raises the pelvis by 0.75
     // of that eased in and lets the ankle dorsiflex to 23 degrees under the hip
     // (`stance_raise.rs`, `foot_roll.rs`).
     Band {

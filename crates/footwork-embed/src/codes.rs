@@ -210,6 +210,9 @@ pub const LIMIT: CodeTable = CodeTable {
 // are negative.
 const _: () = assert!(SUPPORT_GROUND < 0 && NO_FOOT < 0);
 
+// No limit is code 0, as the C API's `FW_LIMIT_NONE` and every host's zeroed record.
+const _: () = assert!(LIMIT_NONE == 0);
+
 /// Every table, in the order the hosts list them.
 pub const TABLES: [CodeTable; 11] = [
     PHASE,
@@ -459,7 +462,6 @@ mod tests {
             Deceleration,
         ];
         assert_eq!(limit(None), LIMIT_NONE);
-        assert_eq!(LIMIT_NONE, 0);
         for (k, l) in limits.into_iter().enumerate() {
             assert_eq!(limit(Some(l)), k as i32 + 1, "{}", l.name());
             assert_eq!(LIMIT.name_of(limit(Some(l))), Some(l.name()));

@@ -28,7 +28,8 @@ pub(crate) const RUNNING_HIP_COMPRESSION_SHARE: f64 = 0.75;
 pub(crate) const RUNNING_RAISE_EASE_SHARE: f64 = 0.03;
 /// While down (falling, lying, getting up) the raise a fall started with fades out with this
 /// time constant, share of `sqrt(L / g)` (0.1 s on a 1 m leg), posed through a history: a run's
-/// mid stance raises the pelvis by up to 0.09 leg lengths, which would drop in one frame.
+/// mid stance raises the pelvis by up to about 0.11 leg lengths (0.75 c^2 / (c + 0.03) at the
+/// core's shortest running leg, c = 0.17), which would drop in one frame.
 pub(crate) const DOWN_RAISE_FADE_SHARE: f64 = 0.3;
 
 /// The compression `c` (share of the rest length) eased in:

@@ -219,13 +219,17 @@ impl Character {
     /// straight leg (`lands_on_a_straight_leg`), else 1. The swing's path arrives then
     /// (stage 8).
     pub(super) fn landing_share(&self, ctx: &StepContext, v_cmd: Desired, side: Side) -> f64 {
-        let f = &self.state.feet[side.index()];
-        let full_swing = f.swing_duration_s + 1e-9 >= self.nominal_swing_s();
-        if full_swing && self.lands_on_a_straight_leg(ctx, v_cmd) {
+        if !self.swing_cut_short(side) && self.lands_on_a_straight_leg(ctx, v_cmd) {
             STRAIGHT_LEG_LANDING_SHARE
         } else {
             1.0
         }
+    }
+
+    /// Whether the swing of the foot on `side` was cut short of the steady gait's
+    /// ([`Self::nominal_swing_s`]): a quick step.
+    pub(super) fn swing_cut_short(&self, side: Side) -> bool {
+        self.state.feet[side.index()].swing_duration_s + 1e-9 < self.nominal_swing_s()
     }
 
     /// The swing duration of a step now, s: the steady gait's (see [`Self::step_timing`]).

@@ -745,9 +745,10 @@ impl SpringForce {
 /// Approach speed along the leg above which restitution applies, m/s.
 const RESTITUTION_THRESHOLD_MPS: f64 = 0.2;
 
-/// How fast a stance leg yielding down a step may speed up its shortening, m/s^2: 0.3 g,
-/// so the leg still carries 70% of the body's weight while it bends, as a person's knee
-/// lowers the body onto the lower tread rather than dropping it.
+/// How fast a stance leg yielding down a step may speed up its shortening, m/s^2: 0.3 of
+/// 9.81 m/s^2 (a fixed acceleration, not a share of the world's gravity parameter, 9.8 by
+/// default), so the leg still carries about 70% of the body's weight while it bends, as a
+/// person's knee lowers the body onto the lower tread rather than dropping it.
 const MAX_YIELD_ACCELERATION_MPS2: f64 = 0.3 * 9.81;
 
 /// The force above which a walking rigid leg yields, in body weights (people walk at

@@ -513,8 +513,8 @@ impl Character {
     }
 
     /// The running cycle at the commanded speed: (step duration `T`, contact time `t_c`), s.
-    /// `T` is Alexander's (`planner::steady_step_duration_s`, as walking's), `t_c` the share
-    /// [`CONTACT_SHARE_OF_STEP`] of it; the flight is the rest.
+    /// `T` is Alexander's (`planner::steady_step_duration_s`, as walking's), `t_c` people's
+    /// contact time at the speed ([`planned_contact_s`]); the flight is the rest.
     pub(super) fn running_cycle_s(&self) -> (f64, f64) {
         let t = &self.cache.timing;
         let speed_natural = t.desired_speed_mps / self.model.natural_speed_mps;
@@ -590,7 +590,7 @@ const MIN_CONTACT_SHARE_OF_STEP: f64 = 0.5;
 const MAX_CONTACT_SHARE_OF_STEP: f64 = 0.8;
 
 /// The largest force a running rigid leg passes, in body weights (the virtual spring's peak
-/// is about `pi/2 T/t_c`, 2.4 at the contact share above): above it the leg yields.
+/// is about `pi/2 T/t_c`, 2.4 at a contact of 0.65 of the step): above it the leg yields.
 pub(super) const RUNNING_LEG_FORCE_BODY_WEIGHTS: f64 = 3.5;
 
 /// Raibert's gain on the velocity error in the foothold, in units of the leg's natural time

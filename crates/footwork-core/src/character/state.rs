@@ -100,7 +100,7 @@ pub struct Foot {
     pub swing_vel_mps: DVec3,
     /// Where the swing's reference arc is, world, m (the foot's own position outside a
     /// walking swing): a smoothstep from the swing's start toward the foothold, at most 6
-    /// `sqrt(g l)` per step, within the leg's reach. The gait's landing rule (stage 4) tests
+    /// `sqrt(g l)` m/s, within the leg's reach. The gait's landing rule (stage 4) tests
     /// it against the foothold, so a step's timing does not depend on how the foot itself
     /// (`pos_world`, which the pose follows) smooths its path.
     pub swing_reference_world: DVec3,

@@ -138,17 +138,19 @@ impl Character {
         let landing_share = self.landing_share(ctx, v_cmd, side);
         let max_acceleration_mps2 = ctx.g * MAX_SWING_FOOT_ACCELERATION;
         let landing_speed_mps = SWING_LANDING_SPEED * self.model.natural_speed_mps;
-        let body_vel = horizontal(self.state.body.vel);
-        let steady = (body_vel - horizontal(v_cmd.vel)).length()
-            <= STEADY_LIFT_OFF_SPEED_ERROR * self.model.natural_speed_mps;
         let level = self.on_a_level_step(side.other());
-        let lift_off_forward = if steady && level {
-            body_vel
-        } else {
-            DVec3::ZERO
-        };
-        let lift_off_vel = lift_off_forward
-            + DVec3::Y * (SWING_LIFT_OFF_RISE_SPEED * self.model.natural_speed_mps);
+        // The velocity a swing foot leaves the ground with, in the swing's first step only.
+        let lift_off_vel = (self.state.feet[side.index()].swing_time_s == 0.0).then(|| {
+            let body_vel = horizontal(self.state.body.vel);
+            let steady = (body_vel - horizontal(v_cmd.vel)).length()
+                <= STEADY_LIFT_OFF_SPEED_ERROR * self.model.natural_speed_mps;
+            let lift_off_forward = if steady && level {
+                body_vel
+            } else {
+                DVec3::ZERO
+            };
+            lift_off_forward + DVec3::Y * (SWING_LIFT_OFF_RISE_SPEED * self.model.natural_speed_mps)
+        });
         let f = &mut self.state.feet[side.index()];
         // The foothold's own motion (the plan follows the body's prediction), which the foot
         // matches as it arrives, up to [`SWING_FOOTHOLD_TRACKING_SPEED`].
@@ -232,11 +234,7 @@ impl Character {
         // for frames after the foot is off), and its plantarflexed toe clears the ground. On
         // slopes and stairs it leaves from rest forward (with the hip's speed, the first steps
         // up the ramp at 1.6 m/s changed velocity by 10-15 m/s a frame early in the swing).
-        let vel = if now_s == 0.0 {
-            lift_off_vel
-        } else {
-            f.swing_vel_mps
-        };
+        let vel = lift_off_vel.unwrap_or(f.swing_vel_mps);
         let step_s = ctx.dt_s;
         let across_from = PathPoint {
             pos: horizontal(before),
@@ -365,12 +363,11 @@ impl Character {
         length
     }
 
-    /// Whether the swing of the foot on `side` is a recovery step: cut short (a quick step),
-    /// or bracing after a shove.
+    /// Whether the swing of the foot on `side` is a recovery step: cut short (a quick step,
+    /// [`Self::swing_cut_short`]), or bracing after a shove.
     #[inline(always)]
     fn swing_is_a_recovery(&self, side: Side) -> bool {
-        let f = &self.state.feet[side.index()];
-        f.swing_duration_s + 1e-9 < self.nominal_swing_s() || self.state.brace_left_s > 0.0
+        self.swing_cut_short(side) || self.state.brace_left_s > 0.0
     }
 
     /// The farthest a swing foot moves in one step, m: [`MAX_SWING_FOOT_SPEED`] times the
