@@ -22,12 +22,14 @@ start_all=$(date +%s)
 # Sets cpu_now to the CPU seconds (user + system) of every child process that has ended, from
 # `times` (run in this shell: in a subshell it would see only the subshell's children).
 children_cpu() {
-  # One file per shell: the background deps subshell measures itself at the same time.
-  times >"$logs/times.$BASHPID.txt"
+  # One file per shell (taken here: inside $(...) BASHPID is that subshell's): the
+  # background deps subshell measures itself at the same time.
+  local file="$logs/times.$BASHPID.txt"
+  times >"$file"
   cpu_now=$(awk 'NR == 2 {
     split($1, u, /[ms]/); split($2, s, /[ms]/)
     printf "%.0f", u[1] * 60 + u[2] + s[1] * 60 + s[2]
-  }' "$logs/times.$BASHPID.txt")
+  }' "$file")
 }
 
 # Sets disk_now to the size of the build directory and the space left on its disk: a full
