@@ -171,6 +171,9 @@ fn run_traced(case: &Case, leg: LegModel, trace: bool) -> Result<Option<(f64, St
     let mut previous = String::from("none");
     let mut since = 0.0;
     let mut fastest = 0.0f64;
+    // The controller before the fall and when the last running cycle ended (s).
+    let mut controller = String::from("Walking");
+    let mut run_ended_s: Option<f64> = None;
     let steps = (DURATION_S / w.dt_s()).round() as u64;
     for _ in 0..steps {
         while next < case.commands.len() && case.commands[next].0 <= w.time_s() + 1e-9 {
@@ -225,13 +228,23 @@ fn run_traced(case: &Case, leg: LegModel, trace: bool) -> Result<Option<(f64, St
             );
         }
         fastest = fastest.max(hv);
+        if s.fall_time_s.is_none() {
+            if controller == "Running" && !s.controller.is_running() {
+                run_ended_s = Some(w.time_s());
+            }
+            controller = format!("{:?}", s.controller);
+        }
         if let Some(t) = s.fall_time_s {
+            let run_ended = match run_ended_s {
+                Some(r) => format!("the last run ended {:.2} s before", t - r),
+                None => "no run before".into(),
+            };
             return Ok(Some((
                 t,
                 format!(
                     "{current} ({:.2} s after it; before it {previous}); speed {hv:.2} m/s, \
-                     fastest since the command {fastest:.2}, gait {:?}, at ({:.2}, {:.2}) \
-                     moving ({:.2}, {:.2}), asked ({:.2}, {:.2})",
+                     fastest since the command {fastest:.2}, gait {:?}, controller {controller} \
+                     ({run_ended}), at ({:.2}, {:.2}) moving ({:.2}, {:.2}), asked ({:.2}, {:.2})",
                     t - since,
                     s.gait,
                     s.body.pos.x,

@@ -31,7 +31,7 @@ use glam::DVec3;
 
 use super::controller::{GaitChange, Transition};
 use super::shared::{horizontal, Desired};
-use super::state::{FootContact, GaitPhase, RunCycle, RunExtension, Side};
+use super::state::{FootContact, Gait, GaitPhase, RunCycle, RunExtension, Side};
 use super::{Character, StepContext, StepOutput};
 
 impl Character {
@@ -169,7 +169,8 @@ impl Character {
             if (extended || overdue)
                 && self.gait_change() == GaitChange::OutOfRun
                 && vaulting
-                && self.reachable_foothold(ctx, swing, false).is_some()
+                && (self.body_moves_at_a_walk()
+                    || self.reachable_foothold(ctx, swing, false).is_some())
             {
                 self.hand_running_stance_to_walking(stance);
                 return false;
@@ -190,6 +191,13 @@ impl Character {
             }
         }
         true
+    }
+
+    /// Whether the body's horizontal speed is a walk's: its Froude number at most
+    /// [`Gait::FASTEST_WALK_FROUDE`].
+    fn body_moves_at_a_walk(&self) -> bool {
+        let v = horizontal(self.state.body.vel).length() / self.model.natural_speed_mps;
+        v * v <= Gait::FASTEST_WALK_FROUDE
     }
 
     /// The walking stages take over at the end of a running stance that planned no flight
