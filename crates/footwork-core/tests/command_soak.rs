@@ -2,9 +2,9 @@
 //! give them (velocities up to 3.5 m/s in any direction, reversals, stands and paths at
 //! random times), on flat ground, stairs, slopes and hills, with random leg lengths and both
 //! leg models. Each case is drawn from its seed; it runs 20 s. The test asserts that no case
-//! errs or goes non-finite and that at most 1% fall, on any ground (issue 24 asks for none;
-//! docs/reliability.md says what still falls); it prints every fall with its seed,
-//! terrain, the command it fell under and the body's motion then:
+//! errs, goes non-finite or falls, on any ground (issue 24; docs/reliability.md says what
+//! still falls in the longer soaks); it prints every fall with its seed, terrain, the
+//! command it fell under, the controller then and the body's motion:
 //! `cargo test --release -p footwork-core --test command_soak -- --nocapture`.
 //! `FOOTWORK_COMMAND_SOAK_CASES=N` runs N cases per leg model instead of the default,
 //! `FOOTWORK_COMMAND_SOAK_FIRST_SEED=S` from seed S (docs/reliability.md, "Command soak",
@@ -21,11 +21,6 @@ use support::transitions::{hills, slope, stairs, LEG_MODELS};
 
 /// Cases per leg model in `make test`.
 const DEFAULT_CASES: u64 = 200;
-/// The most of a run's cases per leg model that may fall, any ground, as a share (rounded
-/// up): 2 of the default 200. Issue 24 asks for none; seed 186 (impulse legs, an 8.6 degree
-/// ramp) falls under the running controller kept at a walking speed (the run-to-walk
-/// handover, running.rs), docs/reliability.md, "Command soak".
-const FALL_SHARE_BOUND: f64 = 0.01;
 /// Length of a case, s.
 const DURATION_S: f64 = 20.0;
 /// The fastest commanded speed, m/s.
@@ -336,11 +331,10 @@ fn random_command_sequences_without_pushes() {
              rises above the leg's step height), slopes {}/{}, hills {}/{}\n",
             falls[0], totals[0], falls[1], totals[1], falls[2], totals[2], falls[3], totals[3]
         );
-        // At most the share's falls, on any ground, the stairs included.
+        // No fall, on any ground, the stairs included (issue 24).
         let fell: usize = falls.iter().sum();
-        let bound = (FALL_SHARE_BOUND * cases.len() as f64).ceil() as usize;
-        if fell > bound {
-            errors.push(format!("{leg_name} legs: {fell} falls (at most {bound})"));
+        if fell > 0 {
+            errors.push(format!("{leg_name} legs: {fell} falls (none allowed)"));
         }
         for l in lines {
             log += &format!("{l}\n");
