@@ -366,19 +366,29 @@ impl Character {
         let xi = self.capture_point(ctx.g) + v_cmd.vel * SWING_FOOT_LOOKAHEAD_S;
         let lateral = (xi - horizontal(mid)).dot(left);
         let turn = wrap_angle(heading_target - self.state.feet[0].yaw_rad);
+        // A foot that carries most of the body stays down while the capture point is inside
+        // the stance (short of that foot along the line between the feet): lifted, the body
+        // falls toward it and the foot lands farther out (on a hillside the feet spread step
+        // by step until the body fell). The other foot steps first, under the body.
+        let unloaded = |side: Side| {
+            let loaded = self.share_along_feet(side, horizontal(self.state.body.pos))
+                > MAX_LIFTED_LOAD_SHARE
+                && self.share_along_feet(side, xi) < 1.0;
+            if loaded {
+                side.other()
+            } else {
+                side
+            }
+        };
         if lateral.abs() > SIDEWAYS_STEP_M {
-            if lateral > 0.0 {
+            unloaded(if lateral > 0.0 {
                 Side::Left
             } else {
                 Side::Right
-            }
+            })
         } else if turn.abs() > TURN_STEP_RAD {
-            if turn > 0.0 {
-                // Positive heading turns toward +X (left).
-                Side::Left
-            } else {
-                Side::Right
-            }
+            // Positive heading turns toward +X (left).
+            unloaded(if turn > 0.0 { Side::Left } else { Side::Right })
         } else {
             // Step with the foot farther from the capture point.
             let d = |s: Side| (horizontal(self.state.feet[s.index()].pos_world) - xi).length();
@@ -388,6 +398,21 @@ impl Character {
                 Side::Right
             }
         }
+    }
+
+    /// Where the ground point `p` (world, horizontal) lies along the line between the feet,
+    /// from the other foot (0) to the foot on `side` (1). Of the CoM, the share of the body's
+    /// weight that foot carries in a double support, as a point mass's static load splits
+    /// between two supports.
+    fn share_along_feet(&self, side: Side, p: DVec3) -> f64 {
+        let this = horizontal(self.state.feet[side.index()].pos_world);
+        let other = horizontal(self.state.feet[side.other().index()].pos_world);
+        let across = this - other;
+        let len_sq = across.length_squared();
+        if len_sq < 1e-12 {
+            return 0.5;
+        }
+        (p - other).dot(across) / len_sq
     }
 
     /// The foot on `side` lifts for a walking step's swing (of the steady gait's duration).
@@ -643,6 +668,13 @@ const SIDEWAYS_STEP_M: f64 = 0.03;
 
 /// Choosing the swing foot: a turn larger than this (rad) steps with the foot on its side.
 const TURN_STEP_RAD: f64 = 0.3;
+
+/// Choosing the swing foot: the foot on the side of the capture point or of the turn steps
+/// unless it carries more than this share of the body's weight (the CoM's place between the
+/// feet, `Character::share_along_feet`) with the capture point still inside the stance; then
+/// the other foot steps first. A person steps with the unloaded foot; half the weight and a
+/// little (a stance's sway) still steps on the chosen side.
+const MAX_LIFTED_LOAD_SHARE: f64 = 0.55;
 
 /// The longest a double support waits past its planned end for the leading leg to carry
 /// the body, s.
