@@ -406,8 +406,10 @@ fn walk_to_run_to_walk() {
 /// walk 1.8 (either side of the band, Froude 0.33 and 0.54), walk 1.0 -> run 3.0 -> walk 1.0,
 /// and runs at 2.5 and 3.0 m/s started from standing and stopped. Every run keeps all of
 /// issue 24's limits (asserted), walking and running, with no fall; each stop from a run
-/// stands within [`MAX_STEPS_TO_STAND_FROM_A_RUN`] steps with the feet side by side
-/// (asserted). The run starts when the command asks for it and a run slowing to a walk
+/// stands within [`MAX_STEPS_TO_STAND_FROM_A_RUN`] steps with the feet side by side, the
+/// left foot on the left, apart by the leg's step width within half of it and fore and aft
+/// within a foot's length (asserted; before the walking stop took over a run's stance at
+/// once, the stop from 2.5 m/s on the 1 m impulse leg ended with the feet crossed, -0.306 m). The run starts when the command asks for it and a run slowing to a walk
 /// runs down to the walk's speed (`Gait::for_command`): before, the walking steps between
 /// Froude 0.34 and 0.5 on the way up and down landed at up to 3.5 BW (0.26 m/s in a frame).
 #[test]
@@ -452,6 +454,24 @@ fn walk_run_walk_at_several_speeds_and_legs() {
         match f.steps_to_stand {
             Some(n) if n <= MAX_STEPS_TO_STAND_FROM_A_RUN => {}
             n => bad.push(format!("{}: standing after {n:?} steps", f.name)),
+        }
+        // The stop rule of a walk, at the run's leg: the feet side by side, the left one on
+        // the left (the gap signed: crossed feet are negative), apart by the step width within
+        // half of it, fore and aft within a foot's length.
+        let leg_m: f64 = f
+            .name
+            .split(", l ")
+            .nth(1)
+            .and_then(|rest| rest.split(' ').next())
+            .and_then(|l| l.parse().ok())
+            .expect("the run's name gives its leg");
+        let p = CharacterParams::for_leg_length(leg_m);
+        let [side, fore] = [f.final_feet_xz_m.x, f.final_feet_xz_m.y.abs()];
+        if fore > p.foot_length_m || (side - p.step_width_m).abs() > 0.5 * p.step_width_m {
+            bad.push(format!(
+                "{}: feet {side:.3} m apart sideways and {fore:.3} m fore-aft (step width {:.3} m)",
+                f.name, p.step_width_m
+            ));
         }
         println!(
             "{}: standing after {:?} steps, feet {:.3} m apart sideways, {:.3} m fore-aft",

@@ -156,6 +156,12 @@ impl Character {
         let run = self.state.run;
         let length = self.leg_geometry(stance).length;
         let mid_stance = run.stance_time_s + ctx.dt_s >= 0.5 * run.contact_time_s;
+        // A stop (no command) from a run whose body already moves at a walk: the walking
+        // stages take over at once, wherever the stance is (`walking_stop_takes_over`).
+        if self.walking_stop_takes_over() {
+            self.hand_running_stance_to_walking(stance);
+            return false;
+        }
         if let Some(e) = run.extension {
             let extended = length >= e.end_length_m - LIFT_OFF_LENGTH_TOLERANCE_SHARE * l0;
             let overdue = run.stance_time_s >= MAX_STANCE_SHARE_OF_CONTACT * run.contact_time_s;
@@ -163,8 +169,7 @@ impl Character {
             // than a walking step starts its vault, with the swing foot's foothold in reach
             // (it lands at once); one rising fast (its extension was planned for a flight)
             // or out of reach runs one flight more.
-            let vaulting =
-                self.state.body.vel.y <= MAX_HANDOVER_RISE_SHARE * self.model.natural_speed_mps;
+            let vaulting = self.leaves_the_stance_at_a_vault();
             let swing = stance.other();
             if (extended || overdue)
                 && self.gait_change() == GaitChange::OutOfRun
@@ -194,10 +199,35 @@ impl Character {
     }
 
     /// Whether the body's horizontal speed is a walk's: its Froude number at most
-    /// [`Gait::FASTEST_WALK_FROUDE`].
+    /// [`Gait::FASTEST_WALK_FROUDE`]. A run slowed that far hands over at its stance's end
+    /// even with the swing foot's foothold out of reach (the walking swing plans it, with the
+    /// no-crossing rule and its quick step): running on, it ran at 0.4-0.6 m/s for up to 2 s
+    /// with running swings and fell (seed 186 of the command soak, and 8 of seeds 0-5999).
     fn body_moves_at_a_walk(&self) -> bool {
         let v = horizontal(self.state.body.vel).length() / self.model.natural_speed_mps;
         v * v <= Gait::FASTEST_WALK_FROUDE
+    }
+
+    /// Whether the body rises no faster than a walking step starts its vault
+    /// ([`MAX_HANDOVER_RISE_SHARE`]): the walking stages may take it over.
+    fn leaves_the_stance_at_a_vault(&self) -> bool {
+        self.state.body.vel.y <= MAX_HANDOVER_RISE_SHARE * self.model.natural_speed_mps
+    }
+
+    /// Whether a stop from a run hands over to walking now, at any point of a running stance:
+    /// the label standing (no command), the body at a walk ([`Self::body_moves_at_a_walk`])
+    /// and not rising fast. A person stopping from a run walks the last steps. Waiting for
+    /// the extension, the stance's stopping ankle (which brings the body over a single
+    /// stance foot) pulled the body sideways over the narrow running foothold for up to
+    /// half a second, and the next foot landed across its line: from 2.5 m/s on a 1 m
+    /// leg the feet ended crossed, 0.31 m. Not for a slowing to a walk, whose label may
+    /// turn back to running within a stance (the stairs' limit ahead): there the hand-over
+    /// waits for the stance's end.
+    fn walking_stop_takes_over(&self) -> bool {
+        self.state.gait == Gait::Standing
+            && self.gait_change() == GaitChange::OutOfRun
+            && self.body_moves_at_a_walk()
+            && self.leaves_the_stance_at_a_vault()
     }
 
     /// The walking stages take over at the end of a running stance that planned no flight
