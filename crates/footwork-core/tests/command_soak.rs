@@ -343,3 +343,36 @@ fn random_command_sequences_without_pushes() {
     println!("{n} command sequences per leg model, {DURATION_S} s each, no pushes\n{log}");
     assert!(errors.is_empty(), "{errors:#?}\n{log}");
 }
+
+/// The traced falls each rule of docs/reliability.md ("Command soak") was made on, both
+/// outside the default seeds but for 186: a run slowed to a walk hands over to walking with
+/// the swing foot's foothold out of reach (186, 808 and 3712, impulse legs: they fell under
+/// the running controller kept at a walking speed, or just after it), and a foot carrying
+/// most of the body stays down when the capture point is inside the stance (1083 and 2735,
+/// spring legs on the hills, 7306 on a 7.5 degree ramp: the turning steps lifted the loaded
+/// foot and spread the feet until the body fell). Each must stand to the end.
+#[test]
+fn the_traced_falls_stand() {
+    let cases = [
+        (186, "impulse"),
+        (808, "impulse"),
+        (3712, "impulse"),
+        (1083, "spring"),
+        (2735, "spring"),
+        (7306, "spring"),
+    ];
+    let fell: Vec<String> = cases
+        .par_iter()
+        .filter_map(|&(seed, leg_name)| {
+            let leg = LEG_MODELS.iter().find(|(n, _)| *n == leg_name).unwrap().1;
+            match run(&Case::from_seed(seed), leg) {
+                Ok(None) => None,
+                Ok(Some((t, cmd))) => Some(format!(
+                    "seed {seed} ({leg_name}): fell at {t:.2} s under {cmd}"
+                )),
+                Err(e) => Some(e),
+            }
+        })
+        .collect();
+    assert!(fell.is_empty(), "{fell:#?}");
+}
