@@ -156,7 +156,8 @@ pub(crate) enum Transition {
         /// The cycle's timing at the stance's touchdown.
         cycle: RunCycle,
     },
-    /// The gait is no longer running and a stance ends with no flight planned: the walking
+    /// The gait is no longer running and a stance ends with no flight planned (or, the body
+    /// already at a walk under a stand command, at any point of the stance): the walking
     /// stages take over, landing the swing foot.
     RunHandsOverToWalking,
     /// The running cycle lost its feet (a fall into a drop's flight, a foot put down by
