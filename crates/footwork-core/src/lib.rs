@@ -55,7 +55,8 @@ pub use character::{
     Character, CharacterInit, CharacterState, Command, CommandLimit, Controller, FallKind,
     FallMotion, Foot, FootContact, FootstepEvent, FootstepKind, Gait, GaitPhase, GaitState,
     GetUpStage, GovernedCommand, GyroLag, LyingPose, RunCycle, RunExtension, RunPhase, Side,
-    SupportBody, SwingClearance, WalkSupport,
+    SupportBody, SwingClearance, WalkSupport, FREE_CHANGE_FROUDE, MAX_DECELERATION_G,
+    MAX_RUNNING_ACCELERATION_G, MAX_WALKING_ACCELERATION_G,
 };
 pub use digest::world_digest;
 pub use disturb::{DragBox, Pull, Push, RandomPushes, Rope};

@@ -150,11 +150,14 @@ fn a_feasible_command_is_not_limited() {
     }
 }
 
-/// Above the free-change speed (Froude 0.22) the governed speed rises by at most 0.1 g per
-/// second and falls by at most 0.15 g per second (reported as the acceleration and the
-/// deceleration limits), at any leg length: a start from standing to 3 m/s jumps at once
-/// only to the free-change speed, and a stop from a run decelerates through the run-walk
-/// transition before it stands, without a fall. The body stands within 4 s of the stop.
+/// Above the free-change speed (Froude [`FREE_CHANGE_FROUDE`]) the governed speed rises by
+/// at most [`MAX_RUNNING_ACCELERATION_G`] `g` per second toward a run and falls by at most
+/// [`MAX_DECELERATION_G`] `g` per second (reported as the acceleration and the deceleration
+/// limits), at any leg length: a start from standing to 3 m/s jumps at once only to the
+/// free-change speed, and a stop from a run decelerates through the run-walk transition
+/// before it stands, without a fall. The body stands within 4 s of the stop. A start to a
+/// fast walk (Froude 0.45, under the walk-run change's 0.5) rises by at most
+/// [`MAX_WALKING_ACCELERATION_G`] `g` per second.
 #[test]
 fn speed_changes_above_a_walk_are_bounded_per_second_of_g() {
     let mut log = String::new();
@@ -169,7 +172,7 @@ fn speed_changes_above_a_walk_are_bounded_per_second_of_g() {
                 10.0,
             );
             assert!(!fell, "{leg_name}, {leg_m} m fell");
-            let free = (0.22 * G * leg_m).sqrt();
+            let free = (FREE_CHANGE_FROUDE * G * leg_m).sqrt();
             let dt = frames[1].time_s - frames[0].time_s;
             let mut saw_acc = false;
             let mut saw_dec = false;
@@ -178,13 +181,13 @@ fn speed_changes_above_a_walk_are_bounded_per_second_of_g() {
                 let change = b.speed_mps - a.speed_mps;
                 if a.speed_mps >= free - 1e-9 && change > 0.0 {
                     assert!(
-                        change <= 0.1 * G * dt + 1e-9,
+                        change <= MAX_RUNNING_ACCELERATION_G * G * dt + 1e-9,
                         "{leg_name}, {leg_m} m: +{change}"
                     );
                 }
                 if b.speed_mps >= free && change < 0.0 {
                     assert!(
-                        -change <= 0.15 * G * dt + 1e-9,
+                        -change <= MAX_DECELERATION_G * G * dt + 1e-9,
                         "{leg_name}, {leg_m} m: {change}"
                     );
                 }
@@ -206,6 +209,29 @@ fn speed_changes_above_a_walk_are_bounded_per_second_of_g() {
                 stood.is_some_and(|t| t < 4.0),
                 "{leg_name}, {leg_m} m: {stood:?}"
             );
+            // A walking target: the walking rate, and it does limit the start.
+            let fast_walk = (0.45 * G * leg_m).sqrt();
+            let (frames, fell) = run(
+                Terrain::flat(),
+                leg,
+                leg_m,
+                &[(0.5, velocity(0.0, fast_walk))],
+                4.0,
+            );
+            assert!(!fell, "{leg_name}, {leg_m} m fell walking");
+            let mut saw_acc = false;
+            for w in frames.windows(2) {
+                let (a, b) = (&w[0].governed, &w[1].governed);
+                let change = b.speed_mps - a.speed_mps;
+                if a.speed_mps >= free - 1e-9 && change > 0.0 {
+                    assert!(
+                        change <= MAX_WALKING_ACCELERATION_G * G * dt + 1e-9,
+                        "{leg_name}, {leg_m} m walking: +{change}"
+                    );
+                }
+                saw_acc |= b.limited_by == Some(CommandLimit::Acceleration);
+            }
+            assert!(saw_acc, "{leg_name}, {leg_m} m walking");
         }
     }
     println!("{log}");

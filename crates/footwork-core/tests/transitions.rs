@@ -100,13 +100,14 @@ fn start_from_standing_and_stop() {
     let step_width_m = CharacterParams::default().step_width_m;
     for f in &figures {
         // The issue's stop rule: standing within two steps of the command, the feet side by
-        // side under the body (fore and aft within a foot's length, apart by the step width
-        // within half of it).
+        // side under the body (fore and aft within a foot's length, the left one on the
+        // left, apart by the step width within half of it: the gap is signed, so crossed
+        // feet are negative and fail).
         match f.steps_to_stand {
             Some(n) if n <= 2 => {}
             n => bad.push(format!("{}: standing after {n:?} steps", f.name)),
         }
-        let [side, fore] = [f.final_feet_xz_m.x.abs(), f.final_feet_xz_m.y.abs()];
+        let [side, fore] = [f.final_feet_xz_m.x, f.final_feet_xz_m.y.abs()];
         if fore > foot_m || (side - step_width_m).abs() > 0.5 * step_width_m {
             bad.push(format!(
                 "{}: feet {side:.3} m apart sideways and {fore:.3} m fore-aft",
@@ -172,7 +173,8 @@ fn stops_within_two_steps_at_any_phase_of_the_gait() {
                     pushes: Vec::new(),
                     asserted: Asserted::Nothing,
                 });
-                let [side, fore] = [f.final_feet_xz_m.x.abs(), f.final_feet_xz_m.y.abs()];
+                // Signed: the left foot on the left (crossed feet are negative and fail).
+                let [side, fore] = [f.final_feet_xz_m.x, f.final_feet_xz_m.y.abs()];
                 worst_fore = worst_fore.max(fore);
                 steps.push(f.steps_to_stand.map_or(-1, |n| n as i64));
                 let stood = matches!(f.steps_to_stand, Some(n) if n <= 2);
@@ -405,7 +407,9 @@ fn walk_to_run_to_walk() {
 /// numbers), both leg models: walk 1.5 -> run 2.5 -> walk 1.5 m/s, walk 1.8 -> run 2.3 ->
 /// walk 1.8 (either side of the band, Froude 0.33 and 0.54), walk 1.0 -> run 3.0 -> walk 1.0,
 /// and runs at 2.5 and 3.0 m/s started from standing and stopped. Every run keeps all of
-/// issue 24's limits (asserted), walking and running, with no fall; each stop from a run
+/// issue 24's limits (asserted), walking and running, with no fall; each start from
+/// standing follows the issue's start rule (first lift-off within 0.3 s, the speed within
+/// 10% in three steps or fewer; asserted, measured 2-3); each stop from a run
 /// stands within [`MAX_STEPS_TO_STAND_FROM_A_RUN`] steps with the feet side by side, the
 /// left foot on the left, apart by the leg's step width within half of it and fore and aft
 /// within a foot's length (asserted; before the walking stop took over a run's stance at
@@ -450,6 +454,29 @@ fn walk_run_walk_at_several_speeds_and_legs() {
         runs
     });
     let mut bad = Vec::new();
+    // The issue's start rule for a run started from standing: the first step lifts within
+    // 0.3 s and the commanded speed (within 10%) is reached in three steps or fewer (the
+    // governor's `MAX_RUNNING_ACCELERATION_G`; at 0.1 g the starts to 3 m/s took four).
+    for f in figures
+        .iter()
+        .filter(|f| f.name.starts_with("stand -> run"))
+    {
+        match f.first_lift_after_start_s {
+            Some(t) if t <= 0.3 => {}
+            t => bad.push(format!(
+                "{}: first lift-off {t:?} s after the start",
+                f.name
+            )),
+        }
+        match f.steps_to_speed {
+            Some(n) if n <= 3 => {}
+            n => bad.push(format!("{}: speed reached after {n:?} steps", f.name)),
+        }
+        println!(
+            "{}: first lift-off after {:?} s, speed reached after {:?} steps",
+            f.name, f.first_lift_after_start_s, f.steps_to_speed
+        );
+    }
     for f in figures.iter().filter(|f| f.name.contains("-> stand")) {
         match f.steps_to_stand {
             Some(n) if n <= MAX_STEPS_TO_STAND_FROM_A_RUN => {}

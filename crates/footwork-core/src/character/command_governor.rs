@@ -17,8 +17,9 @@
 //!   than [`REVERSAL_ANGLE_RAD`] to turn) stops with its heading held, then turns on the
 //!   spot; on a staircase the heading keeps within [`STAIRS_MAX_ANGLE_RAD`] of its line;
 //! - speed changes: above a walking speed that stops and starts at once,
-//!   [`FREE_CHANGE_FROUDE`], the speed rises at most at [`MAX_ACCELERATION_G`] `g` (while
-//!   the body travels along the heading) and falls at most at [`MAX_DECELERATION_G`] `g`,
+//!   [`FREE_CHANGE_FROUDE`], the speed rises at most at [`MAX_WALKING_ACCELERATION_G`] `g`
+//!   toward a walk and [`MAX_RUNNING_ACCELERATION_G`] `g` toward a run (while the body
+//!   travels along the heading) and falls at most at [`MAX_DECELERATION_G`] `g`,
 //!   never further than [`MAX_SPEED_LEAD_FROUDE`] below the body's own speed: a stop from a
 //!   run decelerates through the run-walk transition to a walking stop. On and near stairs
 //!   and in a reversal the speed changes at the bounds down to [`STOPPED_FROUDE`].
@@ -47,9 +48,19 @@ pub const FREE_CHANGE_FROUDE: f64 = 0.22;
 /// a stop from 1.8 m/s took three.
 pub const FREE_STOP_FROUDE: f64 = Gait::FASTEST_WALK_FROUDE;
 
-/// Largest rate at which the governed speed rises above the free-change speed, in `g`
-/// (0.98 m/s^2: from 1.47 to 3 m/s in 1.6 s, about four running steps, for a 1 m leg).
-pub const MAX_ACCELERATION_G: f64 = 0.1;
+/// Largest rate at which the governed speed rises above the free-change speed toward a
+/// walking target (at most [`Gait::WALK_TO_RUN_FROUDE`]), in `g` (0.98 m/s^2: from 1.47 to
+/// 2 m/s in 0.54 s, about one step, for a 1 m leg): a walk that speeds up more steeply
+/// lands its steps above the walking load cap.
+pub const MAX_WALKING_ACCELERATION_G: f64 = 0.1;
+
+/// Largest rate at which the governed speed rises above the free-change speed toward a
+/// run (a target above [`Gait::WALK_TO_RUN_FROUDE`], which runs at once), in `g` (2.45
+/// m/s^2: from 1.47 to 3 m/s in 0.62 s for a 1 m leg). A person accelerates to a jog in two
+/// or three steps (sprint starts reach 3-4 m/s in two); at this rate every run start to
+/// 2.5-3.5 m/s (Froude 0.64-1.25) reaches its speed in three steps or fewer, at 0.1 g
+/// one to 3 m/s took four (`tests/transitions.rs`, "steps to speed").
+pub const MAX_RUNNING_ACCELERATION_G: f64 = 0.25;
 
 /// The governed speed rises above the free-change speed only while the body's direction of
 /// travel is within this of the heading, rad.
@@ -176,7 +187,7 @@ impl Character {
             let along = body_vel.dot(turned.dir);
             let travelling_along = along >= body_speed * libm::cos(MAX_TRAVEL_OFF_HEADING_RAD);
             let gain = if travelling_along {
-                MAX_ACCELERATION_G * ctx.g * ctx.dt_s
+                self.max_acceleration_g(ctx, target) * ctx.g * ctx.dt_s
             } else {
                 0.0
             };
@@ -226,6 +237,18 @@ impl Character {
             dir,
         };
         (desired, integral_ceiling_mps)
+    }
+
+    /// The largest rate (in `g`) at which the governed speed may rise above the free-change
+    /// speed toward `target_mps`: [`MAX_RUNNING_ACCELERATION_G`] for a target that asks for
+    /// a run, [`MAX_WALKING_ACCELERATION_G`] otherwise.
+    fn max_acceleration_g(&self, ctx: &StepContext, target_mps: f64) -> f64 {
+        let froude = target_mps * target_mps / (ctx.g * self.params.leg_rest_length_m);
+        if froude > Gait::WALK_TO_RUN_FROUDE {
+            MAX_RUNNING_ACCELERATION_G
+        } else {
+            MAX_WALKING_ACCELERATION_G
+        }
     }
 
     /// On a staircase, the heading (rad) the gait steers to for a command at `speed_mps`

@@ -83,6 +83,9 @@ use crate::disturb::{Pull, Push, RandomPushState, RandomPushes, Rope};
 use crate::params::CharacterParams;
 
 pub use command::Command;
+pub use command_governor::{
+    FREE_CHANGE_FROUDE, MAX_DECELERATION_G, MAX_RUNNING_ACCELERATION_G, MAX_WALKING_ACCELERATION_G,
+};
 pub(crate) use context::{StepContext, StepOutput, LOAD_FILTER_TIME_CONSTANT_S};
 pub use controller::{Controller, GaitState, RunPhase, WalkSupport};
 pub use fall::{
