@@ -95,21 +95,20 @@ impl HumanTiming {
 
 /// The runs that miss a human range today, (leg model, leg m, speed of a 1 m leg m/s): they
 /// print what they miss and assert only issue 24's limits. docs/reliability.md ("Running
-/// leg") gives the figures. The impulse-leg rows at 3.5 m/s of any leg and at 3 m/s of the
-/// 0.8 m leg miss the CoM excursion's band over the window though their mean step is
-/// inside it (0.05-0.08 m): the impulse runner's steps are not all alike (every six or
-/// seven steps one lands a frame or three early, and the stance after it sinks lower), so
-/// the window's highest less lowest depends on which such step it holds and on how the run
-/// was started, not on the settling: windows from 4, 6 and 8 s give the same figures
-/// (0.085 m at 0.8 m and 3 m/s in all three).
-const OVER_THE_HUMAN_RANGES: [(&str, f64, f64); 13] = [
+/// leg") gives the figures. The impulse-leg rows at 3.5 m/s of the 0.8 and 1.2 m legs miss
+/// the band over the window though their mean step is inside it: the impulse runner's steps
+/// are not all alike (every six or seven steps one lands a frame or three early and the
+/// stance after it sinks lower), so the window's highest less lowest and its cadence depend
+/// on which such steps it holds and on how the run was started (the run start's rate,
+/// `MAX_RUNNING_ACCELERATION_G`), not on the settling: windows from 4, 6 and 8 s give
+/// 0.091, 0.090 and 0.081 m (0.8 m leg, band 0.04-0.08) and 172, 172 and 170 steps/min
+/// (1.2 m leg, band 146-169).
+const OVER_THE_HUMAN_RANGES: [(&str, f64, f64); 11] = [
     ("spring", 1.0, 2.5),
-    ("impulse", 1.0, 3.5),
     ("impulse", 1.0, 4.0),
     ("spring", 1.0, 4.0),
     ("impulse", 0.8, 2.5),
     ("spring", 0.8, 2.5),
-    ("impulse", 0.8, 3.0),
     ("impulse", 0.8, 3.5),
     ("impulse", 0.8, 4.0),
     ("spring", 1.2, 2.5),

@@ -55,12 +55,13 @@ pub const FREE_STOP_FROUDE: f64 = Gait::FASTEST_WALK_FROUDE;
 pub const MAX_WALKING_ACCELERATION_G: f64 = 0.1;
 
 /// Largest rate at which the governed speed rises above the free-change speed toward a
-/// run (a target above [`Gait::WALK_TO_RUN_FROUDE`], which runs at once), in `g` (2.45
-/// m/s^2: from 1.47 to 3 m/s in 0.62 s for a 1 m leg). A person accelerates to a jog in two
-/// or three steps (sprint starts reach 3-4 m/s in two); at this rate every run start to
-/// 2.5-3.5 m/s (Froude 0.64-1.25) reaches its speed in three steps or fewer, at 0.1 g
-/// one to 3 m/s took four (`tests/transitions.rs`, "steps to speed").
-pub const MAX_RUNNING_ACCELERATION_G: f64 = 0.25;
+/// run (a target above [`Gait::WALK_TO_RUN_FROUDE`], which runs at once), in `g` (1.96
+/// m/s^2: from 1.47 to 3 m/s in 0.78 s for a 1 m leg). A person accelerates to a jog in two
+/// or three steps (sprint starts reach 3-4 m/s in two); at this rate every run start from
+/// standing to the leg's top speed (3 m/s of a 1 m leg, Froude 0.92) reaches it in three
+/// steps or fewer, at 0.1 g one to 3 m/s took four (`tests/transitions.rs`, "steps to
+/// speed"). A faster rate gains no step up to the top speed.
+pub const MAX_RUNNING_ACCELERATION_G: f64 = 0.2;
 
 /// The governed speed rises above the free-change speed only while the body's direction of
 /// travel is within this of the heading, rad.
