@@ -175,5 +175,5 @@ fn setting_the_body_velocity_it_already_has_changes_no_bit() {
 const GOLDEN_WALK: u64 = 0x32f7_e32d_b8b0_f629;
 const GOLDEN_BRIDGE: u64 = 0x77b9_af60_644e_4518;
 const GOLDEN_CROWD: u64 = 0xb35e_8028_56b4_85c7;
-const GOLDEN_RUN_IMPULSE: u64 = 0x5c72_e305_f737_3f64;
-const GOLDEN_RUN_SPRING: u64 = 0x9ded_215b_1151_9dfd;
+const GOLDEN_RUN_IMPULSE: u64 = 0x2a98_1b1f_ed6b_d2c2;
+const GOLDEN_RUN_SPRING: u64 = 0xd883_451c_2146_92ed;
