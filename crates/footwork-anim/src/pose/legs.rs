@@ -39,6 +39,9 @@ pub(super) struct Legs {
     /// and their local rotations under the foot (the heel rise undone).
     pub(super) toe: [DQuat; 2],
     pub(super) toe_local: [DQuat; 2],
+    /// Each foot's pitch from its roll (`foot_roll.rs`, with the history's bounds), rad (> 0
+    /// heel up): before a terrain's fit.
+    pub(super) roll_pitch_rad: [f64; 2],
 }
 
 /// The feet before their roll: placed flat on the core's contact points.
@@ -69,8 +72,9 @@ struct RolledFeet {
 /// Poses both legs of `frame` for a pelvis at `com` with axes `body_m`, a gait `running` of
 /// the way from walking to running and `moving` from standing to moving, with what `carried`
 /// brings from the frames before, on `terrain` if given (`terrain_feet.rs`), each swinging
-/// foot raised by `swing_raise_m` (with the pelvis over a running stance, `stance_raise.rs`);
-/// writes each leg's IK report into `reports`.
+/// foot raised by `swing_raise_m` (with the pelvis over a running stance, `stance_raise.rs`),
+/// each foot's heel kept raised by at least `heel_kept_rad` where given (rad, see
+/// [`heels_kept_rad`]); writes each leg's IK report into `reports`.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn pose_legs(
     plan: &PosePlan,
@@ -82,10 +86,19 @@ pub(super) fn pose_legs(
     running: f64,
     moving: f64,
     swing_raise_m: f64,
+    heel_kept_rad: [Option<f64>; 2],
     reports: &mut [LegIkReport; 2],
 ) -> Result<Legs, PoseError> {
     let mut feet = place_feet(plan, frame, carried, terrain, com, body_m, swing_raise_m)?;
-    let rolled = roll_feet(plan, frame, carried, running, moving, &mut feet);
+    let rolled = roll_feet(
+        plan,
+        frame,
+        carried,
+        running,
+        moving,
+        heel_kept_rad,
+        &mut feet,
+    );
     Ok(solve_legs(plan, carried, terrain, feet, rolled, reports))
 }
 
@@ -194,14 +207,16 @@ fn place_feet(
 
 /// The foot's roll: toe up on the heel well ahead of the hip, flat, heel up on the ball
 /// behind it (the toes stay level under a raised heel, turn with a raised toe); a swinging
-/// foot turns no faster than the history allows, and one whose lift-off is being eased out
-/// keeps its ball and heel above the ground it left.
+/// foot turns no faster than the history allows, one whose lift-off is being eased out
+/// keeps its ball and heel above the ground it left, and a heel is raised by at least
+/// `heel_kept_rad` where given.
 fn roll_feet(
     plan: &PosePlan,
     frame: &CharacterFrame,
     carried: &Carried,
     running: f64,
     moving: f64,
+    heel_kept_rad: [Option<f64>; 2],
     feet: &mut FlatFeet,
 ) -> RolledFeet {
     let FlatFeet {
@@ -254,6 +269,15 @@ fn roll_feet(
                 roll.pitch_rad = most;
                 roll.ankle_world_m =
                     rolled_ankle(leg, ankle_target[s], &foot_m[s], most, running, fold);
+            }
+        }
+        // A heel kept up (raised further about the ball, the ankle nearer the hip: the leg
+        // still reaches it).
+        if let Some(kept) = heel_kept_rad[s] {
+            if roll.pitch_rad < kept {
+                roll.pitch_rad = kept;
+                roll.ankle_world_m =
+                    rolled_ankle(leg, ankle_target[s], &foot_m[s], kept, running, fold);
             }
         }
         if roll.pitch_rad != 0.0 {
@@ -317,6 +341,7 @@ fn solve_legs(
         mut toe_local,
         mut heel_rise,
     } = rolled;
+    let roll_pitch_rad = heel_rise;
     let mut knee = [DVec3::ZERO; 2];
     let mut ankle = [DVec3::ZERO; 2];
     let mut bones = [[DQuat::IDENTITY; 3]; 2];
@@ -425,6 +450,7 @@ fn solve_legs(
         foot_m,
         toe: toe_rot,
         toe_local,
+        roll_pitch_rad,
     }
 }
 
@@ -520,6 +546,20 @@ pub(super) fn pelvis_raise_m(
         0.0,
         MAX_PELVIS_RAISE_SHARE * (plan.legs[0].roll.hip_to_sole_m),
     )
+}
+
+/// The heel rise each stance foot of `frame` posed as `legs` keeps when the pelvis is raised
+/// for a knee's fold ([`pelvis_raise_m`]), rad: its roll's, where its heel is up. The roll
+/// follows the ankle's dorsiflexion with a gain over one (`foot_roll.rs`), and the raised hip
+/// straightens the flat foot's leg: the trailing foot of a brisk walk, its heel up, would
+/// drop its heel by 6 degrees in the frame the pelvis rises 1.4 cm for the other knee's fold
+/// (the 0.8 m leg at 1.6 m/s, 11 frames before the lift-off), and raise it again as the foot
+/// moves on behind the hip.
+pub(super) fn heels_kept_rad(frame: &CharacterFrame, legs: &Legs) -> [Option<f64>; 2] {
+    [0, 1].map(|s| {
+        let pitch = legs.roll_pitch_rad[s];
+        (frame.feet[s].contact == FootContact::Stance && pitch > 0.0).then_some(pitch)
+    })
 }
 
 /// The most the pelvis is raised for the knees' fold, share of the leg (5 cm on a 1 m leg:

@@ -328,15 +328,17 @@ fn pose_into_buffers(
         running,
         moving,
         stance_raise_m,
+        [None; 2],
         &mut pose.legs,
     )?;
     // A knee that would fold faster than the history allows, its foot held (on its contact,
     // or a swinging one by the ground): the pelvis raised until it does not.
     let raise_m = legs::pelvis_raise_m(plan, carried, &legs, &pose.legs);
     // (Unless a stance foot's leg would then fall short of its foot: the foot stays on its
-    // contact.)
+    // contact. A raised heel stays up: the pelvis rises for the other knee.)
     let com = if raise_m > 0.0 {
         let raised = com + DVec3::Y * raise_m;
+        let heel_kept_rad = legs::heels_kept_rad(frame, &legs);
         let mut reports = pose.legs;
         let raised_legs = legs::pose_legs(
             plan,
@@ -348,6 +350,7 @@ fn pose_into_buffers(
             running,
             moving,
             stance_raise_m,
+            heel_kept_rad,
             &mut reports,
         )?;
         let short = (0..2).any(|s| {
