@@ -30,9 +30,7 @@ mod support;
 
 use footwork_anim::{to_bvh, BvhOptions, PoseStyle, Recorder, Recording};
 use footwork_core::glam::DVec3;
-use footwork_core::{
-    CharacterInit, CharacterParams, Command, FootContact, World, WorldParams, GRAVITY_MPS2,
-};
+use footwork_core::{CharacterInit, CharacterParams, Command, FootContact, World, WorldParams};
 use support::bvh_reader::{apply, forward_kinematics, parse_bvh, M3};
 
 /// Seconds simulated before the figures (the gait has settled by then).
@@ -723,13 +721,6 @@ const WALKING_PENDING: [Pending; 4] = [
 /// [`RUNNING_BANDS`]).
 const RUNNING_PENDING: [Pending; 0] = [];
 
-/// Why the walking snap limit outside the loading response is printed, not asserted, past
-/// Froude 0.3.
-const SNAP_PENDING: &str = "the stance foot's ankle and toes turn by that much about 11 \
-     frames before its lift-off, as the heel rises behind the hip (with the swing foot that \
-     leaves moving with the body; the cause is not found yet: before it, the trailing knee \
-     straightened by 6.1-6.2 degrees in the last frame of its stance)";
-
 /// Prints the thigh's flexion and extension peaks (means over `cycles`) as the core's leg's
 /// angle (hip to contact), what the pose's placement of the hip and ankle adds, and the knee's
 /// bend: a row of the table in `docs/formats.md`, "The pose against human bands".
@@ -904,13 +895,6 @@ fn walks_and_runs_measured_on_the_bvh_keep_the_human_bands() {
                 if speeds == WALKS_MPS {
                     print_thigh_parts(&name, &c);
                     print_heel_strike_parts(&name, &c);
-                    if speed * speed / (GRAVITY_MPS2 * leg) > 0.3 {
-                        let (lo, hi) = span(&c, |c| c.snap_deg);
-                        println!(
-                            "{name}: largest joint turn outside the loading response {lo:.1}..{hi:.1}, \
-                             limit 6: not asserted: {SNAP_PENDING}"
-                        );
-                    }
                 }
                 for cycle in &c {
                     // Arms in anti-phase with the legs.
@@ -937,10 +921,8 @@ fn walks_and_runs_measured_on_the_bvh_keep_the_human_bands() {
                     // touchdown and loading response ("snap load") of every walk and run, where
                     // the core's leg shortens by up to 2-3% of its length a frame, the pelvis is
                     // raised for a knee that would fold faster than the history allows
-                    // (`PoseHistory`), the stance feet on their contacts; elsewhere on walks to
-                    // Froude 0.3 (the 0.8 m leg at 1.6 m/s, Froude 0.33, is printed with its
-                    // reason, `SNAP_PENDING`) and on every run.
-                    let froude = speed * speed / (GRAVITY_MPS2 * leg);
+                    // (`PoseHistory`), the stance feet on their contacts (a raised heel kept up);
+                    // and elsewhere, on every walk and run.
                     let limit = if walking { 6.0 } else { 12.0 };
                     if cycle.snap_loading_deg > limit {
                         bad.push(format!(
@@ -948,7 +930,7 @@ fn walks_and_runs_measured_on_the_bvh_keep_the_human_bands() {
                             cycle.snap_loading_deg
                         ));
                     }
-                    if (!walking || froude <= 0.3) && cycle.snap_deg > limit {
+                    if cycle.snap_deg > limit {
                         bad.push(format!(
                             "{name}: a joint turns {:.1} degrees in a frame",
                             cycle.snap_deg
@@ -1119,8 +1101,8 @@ fn start_turn_stop_mps(t_s: f64) -> DVec3 {
 /// no point of a stance sole on the ground skates, the swinging foot keeps above the ground
 /// (5 mm allowed: the core's first swing from a stand starts on the ground), and the pose puts
 /// every stance contact on the core's. Printed, not asserted: the largest joint turn in a frame
-/// outside the loading response and the toe's speed leaving or setting down, 13-15 degrees and
-/// 1.0-1.8 m/s: in the turn the core moves a swing foot from 0.92 to 1.00 leg lengths from
+/// outside the loading response and the toe's speed leaving or setting down, 6.0-14.2 degrees
+/// and 1.0-1.6 m/s over the three legs: in the turn the core moves a swing foot from 0.92 to 1.00 leg lengths from
 /// its hip in one frame (the step replanned); in the first steps of the start a toe sets down
 /// at 1.8 m/s, where the core's stance leg is at 0.84 of its rest length and the heel rise
 /// (the flat ankle's dorsiflexion past the allowed) begins before the toe is down.
@@ -1182,7 +1164,7 @@ fn a_start_a_turn_and_a_stop_keep_the_walking_limits() {
             lowest > -5.0e-3,
             "L{leg}: a swinging sole {lowest} m below the ground"
         );
-        // (A bound above the figures, 13-15 degrees, so a new snap source shows.)
+        // (A bound above the figures, 6.0-14.2 degrees, so a new snap source shows.)
         assert!(
             snap < 20.0,
             "L{leg}: a joint turns {snap:.1} degrees in a frame"
