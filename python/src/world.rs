@@ -464,7 +464,6 @@ impl World {
     /// removed id: `IndexError`.
     #[pyo3(signature = (id = 0))]
     fn governed<'py>(&self, py: Python<'py>, id: usize) -> PyResult<Bound<'py, PyDict>> {
-        self.ids(py, Some(id))?;
         let g = self.sim.governed(id).map_err(|e| embed_error(py, &e))?;
         let d = PyDict::new(py);
         d.set_item("speed_mps", g.speed_mps)?;

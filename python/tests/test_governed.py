@@ -60,5 +60,5 @@ def test_a_flat_walk_within_the_bodys_speed_reports_no_limit():
 def test_an_unknown_character_is_an_index_error():
     w = fw.World()
     w.add_character()
-    with pytest.raises(IndexError):
+    with pytest.raises(IndexError, match="3"):
         w.governed(3)

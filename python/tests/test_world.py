@@ -319,6 +319,7 @@ def test_a_removed_character_leaves_the_others_as_if_it_never_was():
         lambda: w.stand(1),
         lambda: w.walk((0.0, 1.0), id=1),
         lambda: w.param(1, "mass_kg"),
+        lambda: w.governed(1),
         lambda: w.remove_character(1),
     ]:
         with pytest.raises(IndexError, match="1"):

@@ -19,7 +19,13 @@ const GAIT_OFFSET = ROPE_OFFSET + ROPE_LEN;
 const SWING_FOOT_OFFSET = GAIT_OFFSET + 1;
 const CONTROLLER_OFFSET = SWING_FOOT_OFFSET + 1;
 const CONTACTS_OFFSET = CONTROLLER_OFFSET + 3;
-const GOVERNED_OFFSET = CONTACTS_OFFSET + 16;
+/** The hands' and knees' points (left hand, right hand, left knee, right knee: 3 each)... */
+const CONTACT_POINTS_LEN = 4 * 3;
+/** ...then whether each bears weight (4). */
+const CONTACTS_LEN = CONTACT_POINTS_LEN + 4;
+/** The controller's state, its detail and phase (3), then the contacts. */
+const CONTROLLER_LEN = 3 + CONTACTS_LEN;
+const GOVERNED_OFFSET = CONTROLLER_OFFSET + CONTROLLER_LEN;
 const PLANK_STRIDE = 7;
 const BOX_STRIDE = 6;
 const EVENT_STRIDE = 8;
@@ -235,7 +241,7 @@ function bearingContacts(b: Float64Array, o: number, controller: ControllerState
   const out: BearingContact[] = [];
   const c = o + CONTACTS_OFFSET;
   for (const [k, part] of [[0, "hand"], [1, "hand"], [2, "knee"], [3, "knee"]] as const) {
-    if (b[c + 12 + k] !== 0) out.push({ part, side: (k % 2) as 0 | 1, pos: v3(b, c + 3 * k) });
+    if (b[c + CONTACT_POINTS_LEN + k] !== 0) out.push({ part, side: (k % 2) as 0 | 1, pos: v3(b, c + 3 * k) });
   }
   feet.forEach((f, side) => {
     if (f.contact === "stance") out.push({ part: "foot", side: side as 0 | 1, pos: [...f.pos] as Vec3 });

@@ -71,7 +71,8 @@ use footwork_core::{CharacterFrame, FootContact, Terrain, GRAVITY_MPS2};
 use glam::DVec3;
 use std::f64::consts::PI;
 
-use crate::pose::stance_raise::{running_stance_raise_m, DOWN_RAISE_FADE_SHARE};
+use crate::gait_blend::running_weight;
+use crate::pose::stance_raise::DOWN_RAISE_FADE_SHARE;
 use crate::pose::{pose_with, Carried, Pose, PoseError, PoseStyle};
 use crate::skeleton::Skeleton;
 
@@ -272,18 +273,19 @@ impl PoseHistory {
 
     /// What the pose of `frame` takes from the history.
     fn carried(&self, frame: &CharacterFrame) -> Carried {
-        let mut carried = Carried::of(frame);
         let Some(last) = self.follows(frame) else {
-            return carried;
+            return Carried::of(frame);
         };
         let dt = frame.time_s - last.time_s;
         let time_scale_s = (frame.leg_rest_length_m.max(1.0e-6) / GRAVITY_MPS2).sqrt();
         let keep = libm::exp(-dt / (RUNNING_WEIGHT_TIME_SHARE * time_scale_s));
-        carried.running_weight =
-            carried.running_weight + keep * (last.running_weight - carried.running_weight);
+        let own_weight = running_weight(frame);
         // (A frame that is down takes the running stance's raise the fall started with, fading.)
-        carried.down_raise_m =
-            last.stance_raise_m * libm::exp(-dt / (DOWN_RAISE_FADE_SHARE * time_scale_s));
+        let mut carried = Carried::blended(
+            frame,
+            own_weight + keep * (last.running_weight - own_weight),
+            last.stance_raise_m * libm::exp(-dt / (DOWN_RAISE_FADE_SHARE * time_scale_s)),
+        );
         let ease_s = LIFT_OFF_EASE_SHARE * time_scale_s;
         // The knee's and the foot's turn rates (rad/s) of a share of `sqrt(g / L)`, raised
         // toward the running factor with the running weight; the same for both feet.
@@ -316,7 +318,7 @@ impl PoseHistory {
             let ground_y_m = self.terrain.as_ref().map_or(memory.ground_y_m, |t| {
                 t.height(foot.pos_world.x, foot.pos_world.z)
             });
-            let descent_mps = (memory.core_pos_world_m.y - foot.pos_world.y) / dt;
+            let descent_mps = core_descent_mps(last, frame, s);
             let landing_in_s = time_to_touchdown_s(
                 foot.pos_world.y - ground_y_m,
                 descent_mps,
@@ -387,10 +389,7 @@ impl PoseHistory {
             toe_shift_m: pose.legs[s].toe_shift_m,
             in_stance: frame.feet[s].contact == FootContact::Stance,
             core_pos_world_m: frame.feet[s].pos_world,
-            core_descent_mps: before.map_or(0.0, |last| {
-                (last.feet[s].core_pos_world_m.y - frame.feet[s].pos_world.y)
-                    / (frame.time_s - last.time_s)
-            }),
+            core_descent_mps: before.map_or(0.0, |last| core_descent_mps(&last, frame, s)),
             posed_pos_world_m: frame.feet[s].pos_world + carried.foot_offset_m[s],
             lift: carried.lift[s],
         };
@@ -401,14 +400,16 @@ impl PoseHistory {
             time_s: frame.time_s,
             leg_rest_length_m: frame.leg_rest_length_m,
             running_weight: carried.running_weight,
-            stance_raise_m: running_stance_raise_m(
-                frame,
-                carried.running_weight,
-                carried.down_raise_m,
-            ),
+            stance_raise_m: carried.stance_raise_m,
             feet: [foot(0), foot(1)],
         });
     }
+}
+
+/// How fast the core's contact point of foot `s` came down from the `last` frame to `frame`,
+/// m/s (< 0 going up).
+fn core_descent_mps(last: &LastFrame, frame: &CharacterFrame, s: usize) -> f64 {
+    (last.feet[s].core_pos_world_m.y - frame.feet[s].pos_world.y) / (frame.time_s - last.time_s)
 }
 
 /// How much lower than the core's a swinging foot `s` of `frame` is posed, m (see the

@@ -500,9 +500,53 @@ fn print(name: &str, cycles: &[Cycle]) {
     println!("{line}");
 }
 
+/// Which figure a band bounds: the bands are matched by it (a typo or a renamed band is a
+/// compile error, never a band silently left out of a list).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum BandId {
+    SwingKneePeak,
+    SwingClearance,
+    ToeSpeedAtSetDown,
+    PitchAtTouchdown,
+    ShareUntilFlat,
+    PitchAtLiftOff,
+    TrunkLean,
+    SmallestElbow,
+    LargestElbow,
+    Skate,
+    PlantarflexionAtToeOff,
+    LoadingKneePeak,
+    KneeAtHeelStrike,
+    ThighFlexionPeak,
+    ThighExtensionPeak,
+}
+
+impl BandId {
+    /// The band's name in the printed rows.
+    fn name(self) -> &'static str {
+        match self {
+            BandId::PlantarflexionAtToeOff => "ankle plantarflexion at toe-off",
+            BandId::PitchAtLiftOff => "foot pitch at lift-off",
+            BandId::PitchAtTouchdown => "foot pitch at touchdown",
+            BandId::KneeAtHeelStrike => "knee flexion at heel strike",
+            BandId::LoadingKneePeak => "knee flexion peak in the first half of the stance",
+            BandId::LargestElbow => "largest elbow flexion",
+            BandId::SwingClearance => "lowest point of the sole in the swing, mm",
+            BandId::ShareUntilFlat => "share of the stance until flat",
+            BandId::Skate => "skate, mm per frame",
+            BandId::SmallestElbow => "smallest elbow flexion",
+            BandId::SwingKneePeak => "swing knee peak",
+            BandId::ThighExtensionPeak => "thigh extension peak",
+            BandId::ThighFlexionPeak => "thigh flexion peak",
+            BandId::ToeSpeedAtSetDown => "toe speed at set-down, m/s",
+            BandId::TrunkLean => "trunk lean",
+        }
+    }
+}
+
 /// A band a figure must keep, degrees (or the figure's unit), with where it comes from.
 struct Band {
-    name: &'static str,
+    id: BandId,
     figure: fn(&Cycle) -> f64,
     range: (f64, f64),
 }
@@ -511,64 +555,64 @@ struct Band {
 const WALKING_BANDS: [Band; 10] = [
     // Swing knee peak 55-70 degrees (Perry & Burnfield: 60).
     Band {
-        name: "swing knee peak",
+        id: BandId::SwingKneePeak,
         figure: |c| c.swing_knee_peak,
         range: (55.0, 70.0),
     },
     // The swinging foot does not dip below the ground (2 mm allowed for rounding).
     Band {
-        name: "lowest point of the sole in the swing, mm",
+        id: BandId::SwingClearance,
         figure: |c| c.swing_clearance_m * 1e3,
         range: (-2.0, 1.0e3),
     },
     // The toe sets down with a vertical speed under 1 m/s (the issue's limit: no slap).
     Band {
-        name: "toe speed at set-down, m/s",
+        id: BandId::ToeSpeedAtSetDown,
         figure: |c| c.toe_speed_mps,
         range: (0.0, 1.0),
     },
     // Heel strike 5-20 degrees toe-up (Perry & Burnfield: the foot meets the floor at about
     // 20-25 degrees to the shank, 10-20 toe-up to the floor).
     Band {
-        name: "foot pitch at touchdown",
+        id: BandId::PitchAtTouchdown,
         figure: |c| c.pitch_at_touchdown,
         range: (5.0, 20.0),
     },
     // Flat within the loading response (the first 10-15% of the stance; up to 22% allowed:
     // the fastest walk on the shortest leg lands farthest ahead and takes 20%).
     Band {
-        name: "share of the stance until flat",
+        id: BandId::ShareUntilFlat,
         figure: |c| c.flat_after,
         range: (0.0, 0.22),
     },
     // The foot leaves the ground from the toe, heel well up (Winter: the foot segment at
     // about 50-60 degrees at toe-off).
     Band {
-        name: "foot pitch at lift-off",
+        id: BandId::PitchAtLiftOff,
         figure: |c| c.pitch_at_lift_off,
         range: (-90.0, -30.0),
     },
     // Trunk 0-5 degrees forward (Perry & Burnfield; Winter).
     Band {
-        name: "trunk lean",
+        id: BandId::TrunkLean,
         figure: |c| c.trunk,
         range: (0.0, 5.0),
     },
     // Elbows 15-45 degrees (Perry & Burnfield: about 20 at the back of the swing, 45 in
     // front).
     Band {
-        name: "smallest elbow flexion",
+        id: BandId::SmallestElbow,
         figure: |c| c.elbow_min,
         range: (15.0, 45.0),
     },
     Band {
-        name: "largest elbow flexion",
+        id: BandId::LargestElbow,
         figure: |c| c.elbow_max,
         range: (15.0, 45.0),
     },
     // No skate: a point of the sole on the ground stays put (1 mm per frame at most).
     Band {
-        name: "skate, mm per frame",
+        id: BandId::Skate,
         figure: |c| c.skate_m * 1e3,
         range: (0.0, 1.0),
     },
@@ -578,60 +622,60 @@ const WALKING_BANDS: [Band; 10] = [
 const RUNNING_BANDS: [Band; 11] = [
     // The swinging foot does not dip below the ground (2 mm allowed for rounding).
     Band {
-        name: "lowest point of the sole in the swing, mm",
+        id: BandId::SwingClearance,
         figure: |c| c.swing_clearance_m * 1e3,
         range: (-2.0, 1.0e3),
     },
     // The toe sets down with a vertical speed under 1 m/s (the issue's limit: no slap).
     Band {
-        name: "toe speed at set-down, m/s",
+        id: BandId::ToeSpeedAtSetDown,
         figure: |c| c.toe_speed_mps,
         range: (0.0, 1.0),
     },
     // Runners hold the elbows at 70-110 degrees (Novacheck 1998).
     Band {
-        name: "smallest elbow flexion",
+        id: BandId::SmallestElbow,
         figure: |c| c.elbow_min,
         range: (70.0, 110.0),
     },
     Band {
-        name: "largest elbow flexion",
+        id: BandId::LargestElbow,
         figure: |c| c.elbow_max,
         range: (70.0, 110.0),
     },
     // Trunk 5-15 degrees forward (Novacheck 1998).
     Band {
-        name: "trunk lean",
+        id: BandId::TrunkLean,
         figure: |c| c.trunk,
         range: (5.0, 15.0),
     },
     // Swing knee peak 90-130 degrees (Novacheck 1998: about 90 jogging, 105-130 running).
     Band {
-        name: "swing knee peak",
+        id: BandId::SwingKneePeak,
         figure: |c| c.swing_knee_peak,
         range: (90.0, 130.0),
     },
     // A midfoot or heel landing: 0-15 degrees toe-up (rearfoot strikers land about 10-15
     // degrees toe-up, midfoot strikers about flat; Lieberman et al., Nature 2010).
     Band {
-        name: "foot pitch at touchdown",
+        id: BandId::PitchAtTouchdown,
         figure: |c| c.pitch_at_touchdown,
         range: (0.0, 15.0),
     },
     // Plantarflexed at toe-off (Novacheck 1998: about 20 running, more sprinting; the runs
     // at 3-4 m/s on the 0.8 m leg, Froude 1.1-2, are sprints for that leg and take 26.6).
     Band {
-        name: "ankle plantarflexion at toe-off",
+        id: BandId::PlantarflexionAtToeOff,
         figure: |c| c.plantarflexion_at_toe_off,
         range: (10.0, 27.0),
     },
     Band {
-        name: "foot pitch at lift-off",
+        id: BandId::PitchAtLiftOff,
         figure: |c| c.pitch_at_lift_off,
         range: (-90.0, -30.0),
     },
     Band {
-        name: "skate, mm per frame",
+        id: BandId::Skate,
         figure: |c| c.skate_m * 1e3,
         range: (0.0, 1.0),
     },
@@ -640,7 +684,7 @@ const RUNNING_BANDS: [Band; 11] = [
     // of that eased in and lets the ankle dorsiflex to 23 degrees under the hip
     // (`stance_raise.rs`, `foot_roll.rs`).
     Band {
-        name: "knee flexion peak in the first half of the stance",
+        id: BandId::LoadingKneePeak,
         figure: |c| c.loading_knee_peak,
         range: (30.0, 50.0),
     },
@@ -659,15 +703,15 @@ const WALKING_PENDING: [Pending; 4] = [
     // Knee 0-10 degrees at heel strike (Perry & Burnfield: about 5).
     Pending {
         band: Band {
-            name: "knee flexion at heel strike",
+            id: BandId::KneeAtHeelStrike,
             figure: |c| c.knee_at_strike,
             range: (0.0, 10.0),
         },
         reason: "the pose puts the flat foot's sole under the ankle on the core's contact, so a \
-                 heel strike's heel is 0.05 leg lengths behind it: the hip joint is 0.014-0.020 \
-                 rest lengths nearer the heel than the core's leg is long (but on the 0.8 m leg \
-                 at 1.6 m/s, its pelvis raised for the knee's fold) and the toe-up about \
-                 the heel lifts the ankle, which ends 1.6-4.5% short of the skeleton's reach \
+                 heel strike's heel is 0.05 leg lengths behind it: the hip joint is 0.014-0.016 \
+                 rest lengths nearer the heel than the core's leg is long (but where its pelvis \
+                 is raised for the knee's fold) and the toe-up about the heel lifts the \
+                 ankle, which ends 1.6-3.3% short of the skeleton's reach \
                  (the `heel strike parts` rows); a core leg of 1.015 of its rest length at \
                  touchdown lands with the knee at 7 and the foot 19 toe-up \
                  (tests/knee_geometry.rs), the core's is 0.946-0.998. The heel on the core's \
@@ -679,7 +723,7 @@ const WALKING_PENDING: [Pending; 4] = [
     // The loading response's knee peak 10-25 degrees (Perry & Burnfield: 15-20).
     Pending {
         band: Band {
-            name: "knee flexion peak in the first half of the stance",
+            id: BandId::LoadingKneePeak,
             figure: |c| c.loading_knee_peak,
             range: (10.0, 25.0),
         },
@@ -694,7 +738,7 @@ const WALKING_PENDING: [Pending; 4] = [
     // Thigh 20-32 degrees in flexion (Perry & Burnfield: 25 at initial contact).
     Pending {
         band: Band {
-            name: "thigh flexion peak",
+            id: BandId::ThighFlexionPeak,
             figure: |c| c.thigh_flexion,
             range: (20.0, 32.0),
         },
@@ -706,7 +750,7 @@ const WALKING_PENDING: [Pending; 4] = [
     // Thigh 8-20 degrees in extension (Perry & Burnfield: 10-20 at terminal stance).
     Pending {
         band: Band {
-            name: "thigh extension peak",
+            id: BandId::ThighExtensionPeak,
             figure: |c| c.thigh_extension,
             range: (8.0, 20.0),
         },
@@ -779,17 +823,18 @@ fn print_loading_knee_bound(name: &str, cycles: &[Cycle]) {
     );
 }
 
-/// The pending bands (band name, leg m, speed m/s) that a case keeps: asserted there.
-const KEPT_PENDING: &[(&str, f64, f64)] = &[
-    ("thigh flexion peak", 0.8, 1.0),
-    ("thigh flexion peak", 1.0, 1.0),
-    ("thigh extension peak", 0.8, 1.0),
-    ("thigh extension peak", 0.8, 1.3),
-    ("thigh extension peak", 0.8, 1.6),
-    ("thigh extension peak", 1.0, 1.3),
-    ("thigh extension peak", 1.0, 1.6),
-    ("thigh extension peak", 1.2, 1.3),
-    ("thigh extension peak", 1.2, 1.6),
+/// The pending bands (band, leg m, speed m/s) that a case keeps: asserted there (and checked
+/// to name a band of [`WALKING_PENDING`] and a case of the walks, so none drops out).
+const KEPT_PENDING: &[(BandId, f64, f64)] = &[
+    (BandId::ThighFlexionPeak, 0.8, 1.0),
+    (BandId::ThighFlexionPeak, 1.0, 1.0),
+    (BandId::ThighExtensionPeak, 0.8, 1.0),
+    (BandId::ThighExtensionPeak, 0.8, 1.3),
+    (BandId::ThighExtensionPeak, 0.8, 1.6),
+    (BandId::ThighExtensionPeak, 1.0, 1.3),
+    (BandId::ThighExtensionPeak, 1.0, 1.6),
+    (BandId::ThighExtensionPeak, 1.2, 1.3),
+    (BandId::ThighExtensionPeak, 1.2, 1.6),
 ];
 
 /// Prints each pending band's figures over the `cycles` of the case `name` (leg `leg` m,
@@ -806,11 +851,11 @@ fn print_pending(
         let (lo, hi) = span(cycles, p.band.figure);
         let (a, b) = p.band.range;
         let kept = lo >= a && hi <= b;
-        let listed = KEPT_PENDING.contains(&(p.band.name, leg, speed));
+        let listed = KEPT_PENDING.contains(&(p.band.id, leg, speed));
         if listed && !kept {
             bad.push(format!(
                 "{name}: {} {lo:.1}..{hi:.1} outside {a}..{b}",
-                p.band.name
+                p.band.id.name()
             ));
         }
         let status = match (kept, listed) {
@@ -820,7 +865,8 @@ fn print_pending(
         };
         println!(
             "{name}: {} {lo:.1}..{hi:.1}, band {a}..{b}: {status}: {}",
-            p.band.name, p.reason
+            p.band.id.name(),
+            p.reason
         );
     }
 }
@@ -838,19 +884,38 @@ const LIMPING_WALKS: &[(f64, f64)] = &[(1.2, 1.0)];
 fn check_bands(name: &str, cycles: &[Cycle], bands: &[Band], limping: bool, bad: &mut Vec<String>) {
     for band in bands {
         let (lo, hi) = span(cycles, band.figure);
-        if limping && band.name == "share of the stance until flat" {
+        if limping && band.id == BandId::ShareUntilFlat {
             println!(
                 "{name}: not asserted (the core limps): {} {lo:.2}..{hi:.2}",
-                band.name
+                band.id.name()
             );
             continue;
         }
         if lo < band.range.0 || hi > band.range.1 {
             bad.push(format!(
                 "{name}: {} {lo:.1}..{hi:.1} outside {:?}",
-                band.name, band.range
+                band.id.name(),
+                band.range
             ));
         }
+    }
+}
+
+/// Every entry of the lists that single out cases names a case the tests run and, for
+/// [`KEPT_PENDING`], a band of [`WALKING_PENDING`]: an entry that matched nothing would leave
+/// its band unasserted without a word.
+#[test]
+fn the_kept_bands_and_the_limping_walks_name_bands_and_cases_that_exist() {
+    let walk = |(leg, speed): (f64, f64)| LEGS_M.contains(&leg) && WALKS_MPS.contains(&speed);
+    for &(id, leg, speed) in KEPT_PENDING {
+        assert!(
+            WALKING_PENDING.iter().any(|p| p.band.id == id),
+            "{id:?} is not a pending walking band"
+        );
+        assert!(walk((leg, speed)), "no walk L{leg} v{speed}");
+    }
+    for &case in LIMPING_WALKS {
+        assert!(walk(case), "no walk {case:?}");
     }
 }
 

@@ -6,7 +6,8 @@
 //! the foot is flat) gives a knee within 0-10 degrees (the IK's soft straightening leaves 4.4;
 //! people's knee in mid stance is 0-5 degrees, Perry & Burnfield), the knee bends more as the
 //! core's leg shortens, and a heel strike is on the heel. Printed, not asserted: the knee at a
-//! heel strike on a straight core leg, 22 degrees (band 0-10): the flat foot's sole under the
+//! heel strike on a straight core leg, 20.0-21.8 degrees at 0.30-0.38 legs ahead (band 0-10;
+//! the second table's row 1.000): the flat foot's sole under the
 //! ankle is on the core's contact, so the heel the foot strikes with is 0.05 leg lengths
 //! behind the contact, nearer the hip; and the loading response's knee at a core leg of 0.96,
 //! 33-38 degrees (band 10-25). A second table: the knee at heel strike for core legs of 1.000

@@ -258,16 +258,28 @@ pub(crate) struct Carried {
     /// The move back along its toe a swinging foot may take this frame, m (lowest, highest):
     /// within a step of the last frame's (`terrain_feet.rs`).
     pub swing_toe_shift_bounds_m: [Option<(f64, f64)>; 2],
-    /// The pelvis's raise over a running stance a frame that is down (falling, lying, getting
-    /// up) takes, m: what is left of the last frame's, fading out (`stance_raise.rs`).
-    pub down_raise_m: f64,
+    /// The pelvis's raise over a running stance, m (`stance_raise.rs`): of the frame's stance
+    /// leg and the walk-run weight, or while down (falling, lying, getting up) what is left of
+    /// the last frame's, fading out.
+    pub stance_raise_m: f64,
 }
 
 impl Carried {
-    /// A frame on its own: its own walk-run weight, no offsets.
+    /// A frame on its own: its own walk-run weight, no offsets, no raise carried into a fall.
     pub(crate) fn of(frame: &CharacterFrame) -> Self {
+        Self::blended(frame, running_weight(frame), 0.0)
+    }
+
+    /// A frame with the walk-run weight `running_weight` (0-1) and, if it is down, the
+    /// running stance's raise `down_raise_m` (m, what is left of the last frame's); no offsets.
+    pub(crate) fn blended(frame: &CharacterFrame, running_weight: f64, down_raise_m: f64) -> Self {
         Self {
-            running_weight: running_weight(frame),
+            running_weight,
+            stance_raise_m: stance_raise::running_stance_raise_m(
+                frame,
+                running_weight,
+                down_raise_m,
+            ),
             ..Self::default()
         }
     }
@@ -316,7 +328,7 @@ fn pose_into_buffers(
     let trunk = trunk::lean_trunk(core_body, style, running);
     // Over a running stance the pelvis rises by a share of the stance leg's compression, the
     // swinging foot with it (`stance_raise.rs`).
-    let stance_raise_m = stance_raise::running_stance_raise_m(frame, running, carried.down_raise_m);
+    let stance_raise_m = carried.stance_raise_m;
     let com = com + DVec3::Y * stance_raise_m;
     let mut legs = legs::pose_legs(
         plan,
