@@ -41,8 +41,9 @@
 //!   brisk walk's touchdown and in the loading response after it, and a run's loading
 //!   response), the pelvis, and the body with it, is raised until the knee keeps within the
 //!   step (by at most `MAX_PELVIS_RAISE_SHARE` of the leg), unless a stance leg would then
-//!   fall short of its foot; the raise undoes itself as
-//!   the knee catches up with the core's leg;
+//!   fall short of its foot, a stance foot's raised heel kept up (the raised hip straightens
+//!   the leg the heel's roll follows: `pose/legs.rs`, `heels_kept_rad`); the raise undoes
+//!   itself as the knee catches up with the core's leg;
 //!
 //! - **the running stance's raise after a fall**: over a running stance the pelvis is raised by
 //!   a share of the stance leg's compression (`pose/stance_raise.rs`), by up to about 0.11 leg

@@ -273,6 +273,16 @@ struct Cycle {
     thigh_flexion_posed_leg: f64,
     thigh_extension_core_leg: f64,
     thigh_extension_posed_leg: f64,
+    /// Where the thigh's flexion peak comes and where the foot lifts off, shares of the cycle
+    /// (0 touchdown, 1 the next), and the knee's flexion at the peak, degrees.
+    thigh_flexion_cycle_share: f64,
+    lift_off_cycle_share: f64,
+    thigh_flexion_knee: f64,
+    /// The thigh's flexion peak over the cycle were every swing frame's ankle lowered until
+    /// the lowest point of the sole is [`LOWERED_CLEARANCE_M`] above the ground (the knee
+    /// unfolded by the IK, the hip joint where it is), degrees: the most a pose that keeps the
+    /// core's swing foot's place along the ground can take off the peak by the knee's fold.
+    thigh_flexion_lowered: f64,
     /// At touchdown: the posed hip joint to the heel per rest length, and to the ankle per the
     /// skeleton's reach (thigh and shin).
     hs_hip_heel: f64,
@@ -393,6 +403,25 @@ fn cycles(run: &Run) -> Vec<Cycle> {
             let loading_peak = (td..mid)
                 .max_by(|&a, &b| f[a].knee[s].total_cmp(&f[b].knee[s]))
                 .unwrap_or(td);
+            // The thigh's angle from the downward vertical for an ankle at `ankle` from the hip
+            // joint `hip` (the knee bent toward the toes, forward, in the walking plane).
+            let thigh_for = |hip: DVec3, ankle: DVec3| {
+                let d = (ankle - hip).length().min(u + l);
+                let alpha = ((u * u + d * d - l * l) / (2.0 * u * d))
+                    .clamp(-1.0, 1.0)
+                    .acos()
+                    .to_degrees();
+                from_down_deg(ankle - hip) + alpha
+            };
+            let lowered = |i: usize| {
+                let lowest = f[i].sole[s].iter().map(|p| p.y).fold(f64::MAX, f64::min);
+                let drop = (lowest - LOWERED_CLEARANCE_M).max(0.0);
+                thigh_for(f[i].hip[s], f[i].ankle[s] - DVec3::Y * drop)
+            };
+            let thigh_flexion_lowered = (td..lo)
+                .map(|i| f[i].thigh[s])
+                .chain((lo..next).map(lowered))
+                .fold(f64::MIN, f64::max);
             let flat_knee = {
                 let foot = &rec.frames[loading_peak].feet[s];
                 let ankle = foot.pos_world + foot.surface_normal * ankle_h;
@@ -445,6 +474,10 @@ fn cycles(run: &Run) -> Vec<Cycle> {
                 hs_hip_offset_mm: (f[td].hip[s] - rec.frames[td].feet[s].hip_pos_world).length()
                     * 1e3,
                 loading_knee_flat_foot: flat_knee,
+                thigh_flexion_cycle_share: (flexed - td) as f64 / (next - td) as f64,
+                lift_off_cycle_share: (lo - td) as f64 / (next - td) as f64,
+                thigh_flexion_knee: f[flexed].knee[s],
+                thigh_flexion_lowered,
             });
         }
     }
@@ -742,10 +775,15 @@ const WALKING_PENDING: [Pending; 4] = [
             figure: |c| c.thigh_flexion,
             range: (20.0, 32.0),
         },
-        reason: "the peak comes in mid swing, with the core's swing leg folded: of it the core's \
-                 leg (hip to contact) gives 3-20 degrees, the pose's hip and ankle placement \
-                 0.2-1.6, the knee's bend 13-29 (the `thigh parts` rows; people's peak comes in \
-                 terminal swing on a nearly straight knee)",
+        reason: "on seven of the nine walks the peak comes in the loading response, 1-6% of the \
+                 cycle after the touchdown, where the stance knee bends 27-58 degrees on the \
+                 core's shortening leg (issue 24) and the stance foot is on the core's contact; \
+                 in mid swing, on the core's folded swing leg, only on the 1 m leg at 1 m/s and \
+                 some cycles of the 1.2 m leg at 1 m/s, where a swinging foot lowered to 1 cm \
+                 over the ground would take 0.1-6 degrees off it (the `thigh flexion place` \
+                 rows); of the peak the core's leg (hip to contact) gives 3-20 degrees, the \
+                 pose's hip and ankle placement 0.2-1.6, the knee's bend 14-28 (the `thigh \
+                 parts` rows; people's peak comes in terminal swing on a nearly straight knee)",
     },
     // Thigh 8-20 degrees in extension (Perry & Burnfield: 10-20 at terminal stance).
     Pending {
@@ -754,10 +792,10 @@ const WALKING_PENDING: [Pending; 4] = [
             figure: |c| c.thigh_extension,
             range: (8.0, 20.0),
         },
-        reason: "the core's trailing leg is 24-38 degrees behind the vertical at the peak, the \
-                 pose's hip and ankle placement takes 2.3-3.4 off it and the knee's bend in late \
-                 stance 12-19 more (the `thigh parts` rows): the core's step length sets it, \
-                 6.5 on the 1 m leg at 1 m/s, 20.3 at 1.6 m/s",
+        reason: "the core's trailing leg is 24-37 degrees behind the vertical at the peak, the \
+                 pose's hip and ankle placement takes 1.0-2.9 off it and the knee's bend in late \
+                 stance 13-20 more (the `thigh parts` rows): the core's step length sets it, \
+                 5.9 on the 1 m leg at 1 m/s, 17.9 at 1.6 m/s",
     },
 ];
 
@@ -787,6 +825,26 @@ fn print_thigh_parts(name: &str, cycles: &[Cycle]) {
         flex - flex_posed,
         ext_posed - ext_core,
         ext - ext_posed,
+    );
+}
+
+/// The lowest point of a swinging sole over the ground in [`Cycle::thigh_flexion_lowered`], m.
+const LOWERED_CLEARANCE_M: f64 = 0.01;
+
+/// Prints the thigh's flexion peak and where it comes (share of the cycle from touchdown,
+/// range over `cycles`, and the lift-off's, mean), the knee's flexion there (mean), and the
+/// peak were the swinging foot lowered to [`LOWERED_CLEARANCE_M`] over the ground (range): a
+/// row of the table in `docs/formats.md`, "The pose against human bands".
+fn print_thigh_flexion_place(name: &str, cycles: &[Cycle]) {
+    let mean = |g: fn(&Cycle) -> f64| cycles.iter().map(g).sum::<f64>() / cycles.len() as f64;
+    let (peak_lo, peak_hi) = span(cycles, |c| c.thigh_flexion);
+    let (at_lo, at_hi) = span(cycles, |c| c.thigh_flexion_cycle_share);
+    let (lo, hi) = span(cycles, |c| c.thigh_flexion_lowered);
+    println!(
+        "thigh flexion place | {name} | {peak_lo:.1}-{peak_hi:.1} | {at_lo:.2}-{at_hi:.2} | \
+         {:.2} | {:.1} | {lo:.1}-{hi:.1} |",
+        mean(|c| c.lift_off_cycle_share),
+        mean(|c| c.thigh_flexion_knee),
     );
 }
 
@@ -959,6 +1017,7 @@ fn walks_and_runs_measured_on_the_bvh_keep_the_human_bands() {
                 }
                 if speeds == WALKS_MPS {
                     print_thigh_parts(&name, &c);
+                    print_thigh_flexion_place(&name, &c);
                     print_heel_strike_parts(&name, &c);
                 }
                 for cycle in &c {
