@@ -13,7 +13,9 @@ scripts/install-test-deps.sh python
 export PATH="$venv/bin:$PATH"
 
 # The package, built by maturin from the workspace's target directory (so the Rust
-# dependencies built by the cargo stages are reused) and installed into the venv.
+# dependencies built by the cargo stages are reused where this crate's features resolve as
+# theirs: python/Cargo.toml says which, and why serde and what uses it are built again) and
+# installed into the venv.
 export CARGO_TARGET_DIR="${CARGO_TARGET_DIR:-$root/target}"
 python -m pip install --quiet --no-build-isolation --no-deps --force-reinstall ./python
 
