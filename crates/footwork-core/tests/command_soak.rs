@@ -2,9 +2,9 @@
 //! give them (velocities up to 3.5 m/s in any direction, reversals, stands and paths at
 //! random times), on flat ground, stairs, slopes and hills, with random leg lengths and both
 //! leg models. Each case is drawn from its seed; it runs 20 s. The test asserts that no case
-//! errs or goes non-finite and that at most 1% fall, on any ground (issue 24 asks for none;
-//! docs/reliability.md says what still falls); it prints every fall with its seed,
-//! terrain, the command it fell under and the body's motion then:
+//! errs, goes non-finite or falls, on any ground (issue 24; docs/reliability.md says what
+//! still falls in the longer soaks); it prints every fall with its seed, terrain, the
+//! command it fell under, the controller then and the body's motion:
 //! `cargo test --release -p footwork-core --test command_soak -- --nocapture`.
 //! `FOOTWORK_COMMAND_SOAK_CASES=N` runs N cases per leg model instead of the default,
 //! `FOOTWORK_COMMAND_SOAK_FIRST_SEED=S` from seed S (docs/reliability.md, "Command soak",
@@ -21,11 +21,6 @@ use support::transitions::{hills, slope, stairs, LEG_MODELS};
 
 /// Cases per leg model in `make test`.
 const DEFAULT_CASES: u64 = 200;
-/// The most of a run's cases per leg model that may fall, any ground, as a share (rounded
-/// up): 2 of the default 200. Issue 24 asks for none; seed 186 (impulse legs, an 8.6 degree
-/// ramp) falls under the running controller kept at a walking speed (the run-to-walk
-/// handover, running.rs), docs/reliability.md, "Command soak".
-const FALL_SHARE_BOUND: f64 = 0.01;
 /// Length of a case, s.
 const DURATION_S: f64 = 20.0;
 /// The fastest commanded speed, m/s.
@@ -171,6 +166,9 @@ fn run_traced(case: &Case, leg: LegModel, trace: bool) -> Result<Option<(f64, St
     let mut previous = String::from("none");
     let mut since = 0.0;
     let mut fastest = 0.0f64;
+    // The controller before the fall and when the last running cycle ended (s).
+    let mut controller = String::from("Walking");
+    let mut run_ended_s: Option<f64> = None;
     let steps = (DURATION_S / w.dt_s()).round() as u64;
     for _ in 0..steps {
         while next < case.commands.len() && case.commands[next].0 <= w.time_s() + 1e-9 {
@@ -225,13 +223,23 @@ fn run_traced(case: &Case, leg: LegModel, trace: bool) -> Result<Option<(f64, St
             );
         }
         fastest = fastest.max(hv);
+        if s.fall_time_s.is_none() {
+            if controller == "Running" && !s.controller.is_running() {
+                run_ended_s = Some(w.time_s());
+            }
+            controller = format!("{:?}", s.controller);
+        }
         if let Some(t) = s.fall_time_s {
+            let run_ended = match run_ended_s {
+                Some(r) => format!("the last run ended {:.2} s before", t - r),
+                None => "no run before".into(),
+            };
             return Ok(Some((
                 t,
                 format!(
                     "{current} ({:.2} s after it; before it {previous}); speed {hv:.2} m/s, \
-                     fastest since the command {fastest:.2}, gait {:?}, at ({:.2}, {:.2}) \
-                     moving ({:.2}, {:.2}), asked ({:.2}, {:.2})",
+                     fastest since the command {fastest:.2}, gait {:?}, controller {controller} \
+                     ({run_ended}), at ({:.2}, {:.2}) moving ({:.2}, {:.2}), asked ({:.2}, {:.2})",
                     t - since,
                     s.gait,
                     s.body.pos.x,
@@ -323,11 +331,10 @@ fn random_command_sequences_without_pushes() {
              rises above the leg's step height), slopes {}/{}, hills {}/{}\n",
             falls[0], totals[0], falls[1], totals[1], falls[2], totals[2], falls[3], totals[3]
         );
-        // At most the share's falls, on any ground, the stairs included.
+        // No fall, on any ground, the stairs included (issue 24).
         let fell: usize = falls.iter().sum();
-        let bound = (FALL_SHARE_BOUND * cases.len() as f64).ceil() as usize;
-        if fell > bound {
-            errors.push(format!("{leg_name} legs: {fell} falls (at most {bound})"));
+        if fell > 0 {
+            errors.push(format!("{leg_name} legs: {fell} falls (none allowed)"));
         }
         for l in lines {
             log += &format!("{l}\n");
@@ -335,4 +342,37 @@ fn random_command_sequences_without_pushes() {
     }
     println!("{n} command sequences per leg model, {DURATION_S} s each, no pushes\n{log}");
     assert!(errors.is_empty(), "{errors:#?}\n{log}");
+}
+
+/// The traced falls each rule of docs/reliability.md ("Command soak") was made on, both
+/// outside the default seeds but for 186: a run slowed to a walk hands over to walking with
+/// the swing foot's foothold out of reach (186, 808 and 3712, impulse legs: they fell under
+/// the running controller kept at a walking speed, or just after it), and a foot carrying
+/// most of the body stays down when the capture point is inside the stance (1083 and 2735,
+/// spring legs on the hills, 7306 on a 7.5 degree ramp: the turning steps lifted the loaded
+/// foot and spread the feet until the body fell). Each must stand to the end.
+#[test]
+fn the_traced_falls_stand() {
+    let cases = [
+        (186, "impulse"),
+        (808, "impulse"),
+        (3712, "impulse"),
+        (1083, "spring"),
+        (2735, "spring"),
+        (7306, "spring"),
+    ];
+    let fell: Vec<String> = cases
+        .par_iter()
+        .filter_map(|&(seed, leg_name)| {
+            let leg = LEG_MODELS.iter().find(|(n, _)| *n == leg_name).unwrap().1;
+            match run(&Case::from_seed(seed), leg) {
+                Ok(None) => None,
+                Ok(Some((t, cmd))) => Some(format!(
+                    "seed {seed} ({leg_name}): fell at {t:.2} s under {cmd}"
+                )),
+                Err(e) => Some(e),
+            }
+        })
+        .collect();
+    assert!(fell.is_empty(), "{fell:#?}");
 }
