@@ -30,9 +30,7 @@ mod support;
 
 use footwork_anim::{to_bvh, BvhOptions, PoseStyle, Recorder, Recording};
 use footwork_core::glam::DVec3;
-use footwork_core::{
-    CharacterInit, CharacterParams, Command, FootContact, World, WorldParams, GRAVITY_MPS2,
-};
+use footwork_core::{CharacterInit, CharacterParams, Command, FootContact, World, WorldParams};
 use support::bvh_reader::{apply, forward_kinematics, parse_bvh, M3};
 
 /// Seconds simulated before the figures (the gait has settled by then).
@@ -275,6 +273,16 @@ struct Cycle {
     thigh_flexion_posed_leg: f64,
     thigh_extension_core_leg: f64,
     thigh_extension_posed_leg: f64,
+    /// Where the thigh's flexion peak comes and where the foot lifts off, shares of the cycle
+    /// (0 touchdown, 1 the next), and the knee's flexion at the peak, degrees.
+    thigh_flexion_cycle_share: f64,
+    lift_off_cycle_share: f64,
+    thigh_flexion_knee: f64,
+    /// The thigh's flexion peak over the cycle were every swing frame's ankle lowered until
+    /// the lowest point of the sole is [`LOWERED_CLEARANCE_M`] above the ground (the knee
+    /// unfolded by the IK, the hip joint where it is), degrees: the most a pose that keeps the
+    /// core's swing foot's place along the ground can take off the peak by the knee's fold.
+    thigh_flexion_lowered: f64,
     /// At touchdown: the posed hip joint to the heel per rest length, and to the ankle per the
     /// skeleton's reach (thigh and shin).
     hs_hip_heel: f64,
@@ -395,6 +403,25 @@ fn cycles(run: &Run) -> Vec<Cycle> {
             let loading_peak = (td..mid)
                 .max_by(|&a, &b| f[a].knee[s].total_cmp(&f[b].knee[s]))
                 .unwrap_or(td);
+            // The thigh's angle from the downward vertical for an ankle at `ankle` from the hip
+            // joint `hip` (the knee bent toward the toes, forward, in the walking plane).
+            let thigh_for = |hip: DVec3, ankle: DVec3| {
+                let d = (ankle - hip).length().min(u + l);
+                let alpha = ((u * u + d * d - l * l) / (2.0 * u * d))
+                    .clamp(-1.0, 1.0)
+                    .acos()
+                    .to_degrees();
+                from_down_deg(ankle - hip) + alpha
+            };
+            let lowered = |i: usize| {
+                let lowest = f[i].sole[s].iter().map(|p| p.y).fold(f64::MAX, f64::min);
+                let drop = (lowest - LOWERED_CLEARANCE_M).max(0.0);
+                thigh_for(f[i].hip[s], f[i].ankle[s] - DVec3::Y * drop)
+            };
+            let thigh_flexion_lowered = (td..lo)
+                .map(|i| f[i].thigh[s])
+                .chain((lo..next).map(lowered))
+                .fold(f64::MIN, f64::max);
             let flat_knee = {
                 let foot = &rec.frames[loading_peak].feet[s];
                 let ankle = foot.pos_world + foot.surface_normal * ankle_h;
@@ -447,6 +474,10 @@ fn cycles(run: &Run) -> Vec<Cycle> {
                 hs_hip_offset_mm: (f[td].hip[s] - rec.frames[td].feet[s].hip_pos_world).length()
                     * 1e3,
                 loading_knee_flat_foot: flat_knee,
+                thigh_flexion_cycle_share: (flexed - td) as f64 / (next - td) as f64,
+                lift_off_cycle_share: (lo - td) as f64 / (next - td) as f64,
+                thigh_flexion_knee: f[flexed].knee[s],
+                thigh_flexion_lowered,
             });
         }
     }
@@ -502,9 +533,53 @@ fn print(name: &str, cycles: &[Cycle]) {
     println!("{line}");
 }
 
+/// Which figure a band bounds: the bands are matched by it (a typo or a renamed band is a
+/// compile error, never a band silently left out of a list).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum BandId {
+    SwingKneePeak,
+    SwingClearance,
+    ToeSpeedAtSetDown,
+    PitchAtTouchdown,
+    ShareUntilFlat,
+    PitchAtLiftOff,
+    TrunkLean,
+    SmallestElbow,
+    LargestElbow,
+    Skate,
+    PlantarflexionAtToeOff,
+    LoadingKneePeak,
+    KneeAtHeelStrike,
+    ThighFlexionPeak,
+    ThighExtensionPeak,
+}
+
+impl BandId {
+    /// The band's name in the printed rows.
+    fn name(self) -> &'static str {
+        match self {
+            BandId::PlantarflexionAtToeOff => "ankle plantarflexion at toe-off",
+            BandId::PitchAtLiftOff => "foot pitch at lift-off",
+            BandId::PitchAtTouchdown => "foot pitch at touchdown",
+            BandId::KneeAtHeelStrike => "knee flexion at heel strike",
+            BandId::LoadingKneePeak => "knee flexion peak in the first half of the stance",
+            BandId::LargestElbow => "largest elbow flexion",
+            BandId::SwingClearance => "lowest point of the sole in the swing, mm",
+            BandId::ShareUntilFlat => "share of the stance until flat",
+            BandId::Skate => "skate, mm per frame",
+            BandId::SmallestElbow => "smallest elbow flexion",
+            BandId::SwingKneePeak => "swing knee peak",
+            BandId::ThighExtensionPeak => "thigh extension peak",
+            BandId::ThighFlexionPeak => "thigh flexion peak",
+            BandId::ToeSpeedAtSetDown => "toe speed at set-down, m/s",
+            BandId::TrunkLean => "trunk lean",
+        }
+    }
+}
+
 /// A band a figure must keep, degrees (or the figure's unit), with where it comes from.
 struct Band {
-    name: &'static str,
+    id: BandId,
     figure: fn(&Cycle) -> f64,
     range: (f64, f64),
 }
@@ -513,64 +588,64 @@ struct Band {
 const WALKING_BANDS: [Band; 10] = [
     // Swing knee peak 55-70 degrees (Perry & Burnfield: 60).
     Band {
-        name: "swing knee peak",
+        id: BandId::SwingKneePeak,
         figure: |c| c.swing_knee_peak,
         range: (55.0, 70.0),
     },
     // The swinging foot does not dip below the ground (2 mm allowed for rounding).
     Band {
-        name: "lowest point of the sole in the swing, mm",
+        id: BandId::SwingClearance,
         figure: |c| c.swing_clearance_m * 1e3,
         range: (-2.0, 1.0e3),
     },
     // The toe sets down with a vertical speed under 1 m/s (the issue's limit: no slap).
     Band {
-        name: "toe speed at set-down, m/s",
+        id: BandId::ToeSpeedAtSetDown,
         figure: |c| c.toe_speed_mps,
         range: (0.0, 1.0),
     },
     // Heel strike 5-20 degrees toe-up (Perry & Burnfield: the foot meets the floor at about
     // 20-25 degrees to the shank, 10-20 toe-up to the floor).
     Band {
-        name: "foot pitch at touchdown",
+        id: BandId::PitchAtTouchdown,
         figure: |c| c.pitch_at_touchdown,
         range: (5.0, 20.0),
     },
     // Flat within the loading response (the first 10-15% of the stance; up to 22% allowed:
     // the fastest walk on the shortest leg lands farthest ahead and takes 20%).
     Band {
-        name: "share of the stance until flat",
+        id: BandId::ShareUntilFlat,
         figure: |c| c.flat_after,
         range: (0.0, 0.22),
     },
     // The foot leaves the ground from the toe, heel well up (Winter: the foot segment at
     // about 50-60 degrees at toe-off).
     Band {
-        name: "foot pitch at lift-off",
+        id: BandId::PitchAtLiftOff,
         figure: |c| c.pitch_at_lift_off,
         range: (-90.0, -30.0),
     },
     // Trunk 0-5 degrees forward (Perry & Burnfield; Winter).
     Band {
-        name: "trunk lean",
+        id: BandId::TrunkLean,
         figure: |c| c.trunk,
         range: (0.0, 5.0),
     },
     // Elbows 15-45 degrees (Perry & Burnfield: about 20 at the back of the swing, 45 in
     // front).
     Band {
-        name: "smallest elbow flexion",
+        id: BandId::SmallestElbow,
         figure: |c| c.elbow_min,
         range: (15.0, 45.0),
     },
     Band {
-        name: "largest elbow flexion",
+        id: BandId::LargestElbow,
         figure: |c| c.elbow_max,
         range: (15.0, 45.0),
     },
     // No skate: a point of the sole on the ground stays put (1 mm per frame at most).
     Band {
-        name: "skate, mm per frame",
+        id: BandId::Skate,
         figure: |c| c.skate_m * 1e3,
         range: (0.0, 1.0),
     },
@@ -580,60 +655,60 @@ const WALKING_BANDS: [Band; 10] = [
 const RUNNING_BANDS: [Band; 11] = [
     // The swinging foot does not dip below the ground (2 mm allowed for rounding).
     Band {
-        name: "lowest point of the sole in the swing, mm",
+        id: BandId::SwingClearance,
         figure: |c| c.swing_clearance_m * 1e3,
         range: (-2.0, 1.0e3),
     },
     // The toe sets down with a vertical speed under 1 m/s (the issue's limit: no slap).
     Band {
-        name: "toe speed at set-down, m/s",
+        id: BandId::ToeSpeedAtSetDown,
         figure: |c| c.toe_speed_mps,
         range: (0.0, 1.0),
     },
     // Runners hold the elbows at 70-110 degrees (Novacheck 1998).
     Band {
-        name: "smallest elbow flexion",
+        id: BandId::SmallestElbow,
         figure: |c| c.elbow_min,
         range: (70.0, 110.0),
     },
     Band {
-        name: "largest elbow flexion",
+        id: BandId::LargestElbow,
         figure: |c| c.elbow_max,
         range: (70.0, 110.0),
     },
     // Trunk 5-15 degrees forward (Novacheck 1998).
     Band {
-        name: "trunk lean",
+        id: BandId::TrunkLean,
         figure: |c| c.trunk,
         range: (5.0, 15.0),
     },
     // Swing knee peak 90-130 degrees (Novacheck 1998: about 90 jogging, 105-130 running).
     Band {
-        name: "swing knee peak",
+        id: BandId::SwingKneePeak,
         figure: |c| c.swing_knee_peak,
         range: (90.0, 130.0),
     },
     // A midfoot or heel landing: 0-15 degrees toe-up (rearfoot strikers land about 10-15
     // degrees toe-up, midfoot strikers about flat; Lieberman et al., Nature 2010).
     Band {
-        name: "foot pitch at touchdown",
+        id: BandId::PitchAtTouchdown,
         figure: |c| c.pitch_at_touchdown,
         range: (0.0, 15.0),
     },
     // Plantarflexed at toe-off (Novacheck 1998: about 20 running, more sprinting; the runs
     // at 3-4 m/s on the 0.8 m leg, Froude 1.1-2, are sprints for that leg and take 26.6).
     Band {
-        name: "ankle plantarflexion at toe-off",
+        id: BandId::PlantarflexionAtToeOff,
         figure: |c| c.plantarflexion_at_toe_off,
         range: (10.0, 27.0),
     },
     Band {
-        name: "foot pitch at lift-off",
+        id: BandId::PitchAtLiftOff,
         figure: |c| c.pitch_at_lift_off,
         range: (-90.0, -30.0),
     },
     Band {
-        name: "skate, mm per frame",
+        id: BandId::Skate,
         figure: |c| c.skate_m * 1e3,
         range: (0.0, 1.0),
     },
@@ -642,7 +717,7 @@ const RUNNING_BANDS: [Band; 11] = [
     // of that eased in and lets the ankle dorsiflex to 23 degrees under the hip
     // (`stance_raise.rs`, `foot_roll.rs`).
     Band {
-        name: "knee flexion peak in the first half of the stance",
+        id: BandId::LoadingKneePeak,
         figure: |c| c.loading_knee_peak,
         range: (30.0, 50.0),
     },
@@ -661,15 +736,15 @@ const WALKING_PENDING: [Pending; 4] = [
     // Knee 0-10 degrees at heel strike (Perry & Burnfield: about 5).
     Pending {
         band: Band {
-            name: "knee flexion at heel strike",
+            id: BandId::KneeAtHeelStrike,
             figure: |c| c.knee_at_strike,
             range: (0.0, 10.0),
         },
         reason: "the pose puts the flat foot's sole under the ankle on the core's contact, so a \
-                 heel strike's heel is 0.05 leg lengths behind it: the hip joint is 0.014-0.020 \
-                 rest lengths nearer the heel than the core's leg is long (but on the 0.8 m leg \
-                 at 1.6 m/s, its pelvis raised for the knee's fold) and the toe-up about \
-                 the heel lifts the ankle, which ends 1.6-4.5% short of the skeleton's reach \
+                 heel strike's heel is 0.05 leg lengths behind it: the hip joint is 0.014-0.016 \
+                 rest lengths nearer the heel than the core's leg is long (but where its pelvis \
+                 is raised for the knee's fold) and the toe-up about the heel lifts the \
+                 ankle, which ends 1.6-3.3% short of the skeleton's reach \
                  (the `heel strike parts` rows); a core leg of 1.015 of its rest length at \
                  touchdown lands with the knee at 7 and the foot 19 toe-up \
                  (tests/knee_geometry.rs), the core's is 0.946-0.998. The heel on the core's \
@@ -681,7 +756,7 @@ const WALKING_PENDING: [Pending; 4] = [
     // The loading response's knee peak 10-25 degrees (Perry & Burnfield: 15-20).
     Pending {
         band: Band {
-            name: "knee flexion peak in the first half of the stance",
+            id: BandId::LoadingKneePeak,
             figure: |c| c.loading_knee_peak,
             range: (10.0, 25.0),
         },
@@ -696,39 +771,37 @@ const WALKING_PENDING: [Pending; 4] = [
     // Thigh 20-32 degrees in flexion (Perry & Burnfield: 25 at initial contact).
     Pending {
         band: Band {
-            name: "thigh flexion peak",
+            id: BandId::ThighFlexionPeak,
             figure: |c| c.thigh_flexion,
             range: (20.0, 32.0),
         },
-        reason: "the peak comes in mid swing, with the core's swing leg folded: of it the core's \
-                 leg (hip to contact) gives 3-20 degrees, the pose's hip and ankle placement \
-                 0.2-1.6, the knee's bend 13-29 (the `thigh parts` rows; people's peak comes in \
-                 terminal swing on a nearly straight knee)",
+        reason: "on seven of the nine walks the peak comes in the loading response, 1-6% of the \
+                 cycle after the touchdown, where the stance knee bends 27-58 degrees on the \
+                 core's shortening leg (issue 24) and the stance foot is on the core's contact; \
+                 in mid swing, on the core's folded swing leg, only on the 1 m leg at 1 m/s and \
+                 some cycles of the 1.2 m leg at 1 m/s, where a swinging foot lowered to 1 cm \
+                 over the ground would take 0.1-6 degrees off it (the `thigh flexion place` \
+                 rows); of the peak the core's leg (hip to contact) gives 3-20 degrees, the \
+                 pose's hip and ankle placement 0.2-1.6, the knee's bend 14-28 (the `thigh \
+                 parts` rows; people's peak comes in terminal swing on a nearly straight knee)",
     },
     // Thigh 8-20 degrees in extension (Perry & Burnfield: 10-20 at terminal stance).
     Pending {
         band: Band {
-            name: "thigh extension peak",
+            id: BandId::ThighExtensionPeak,
             figure: |c| c.thigh_extension,
             range: (8.0, 20.0),
         },
-        reason: "the core's trailing leg is 24-38 degrees behind the vertical at the peak, the \
-                 pose's hip and ankle placement takes 2.3-3.4 off it and the knee's bend in late \
-                 stance 12-19 more (the `thigh parts` rows): the core's step length sets it, \
-                 6.5 on the 1 m leg at 1 m/s, 20.3 at 1.6 m/s",
+        reason: "the core's trailing leg is 24-37 degrees behind the vertical at the peak, the \
+                 pose's hip and ankle placement takes 1.0-2.9 off it and the knee's bend in late \
+                 stance 13-20 more (the `thigh parts` rows): the core's step length sets it, \
+                 5.9 on the 1 m leg at 1 m/s, 17.9 at 1.6 m/s",
     },
 ];
 
 /// The running bands printed, not asserted: none (the stance knee's peak is kept, asserted in
 /// [`RUNNING_BANDS`]).
 const RUNNING_PENDING: [Pending; 0] = [];
-
-/// Why the walking snap limit outside the loading response is printed, not asserted, past
-/// Froude 0.3.
-const SNAP_PENDING: &str = "the stance foot's ankle and toes turn by that much about 11 \
-     frames before its lift-off, as the heel rises behind the hip (with the swing foot that \
-     leaves moving with the body; the cause is not found yet: before it, the trailing knee \
-     straightened by 6.1-6.2 degrees in the last frame of its stance)";
 
 /// Prints the thigh's flexion and extension peaks (means over `cycles`) as the core's leg's
 /// angle (hip to contact), what the pose's placement of the hip and ankle adds, and the knee's
@@ -752,6 +825,26 @@ fn print_thigh_parts(name: &str, cycles: &[Cycle]) {
         flex - flex_posed,
         ext_posed - ext_core,
         ext - ext_posed,
+    );
+}
+
+/// The lowest point of a swinging sole over the ground in [`Cycle::thigh_flexion_lowered`], m.
+const LOWERED_CLEARANCE_M: f64 = 0.01;
+
+/// Prints the thigh's flexion peak and where it comes (share of the cycle from touchdown,
+/// range over `cycles`, and the lift-off's, mean), the knee's flexion there (mean), and the
+/// peak were the swinging foot lowered to [`LOWERED_CLEARANCE_M`] over the ground (range): a
+/// row of the table in `docs/formats.md`, "The pose against human bands".
+fn print_thigh_flexion_place(name: &str, cycles: &[Cycle]) {
+    let mean = |g: fn(&Cycle) -> f64| cycles.iter().map(g).sum::<f64>() / cycles.len() as f64;
+    let (peak_lo, peak_hi) = span(cycles, |c| c.thigh_flexion);
+    let (at_lo, at_hi) = span(cycles, |c| c.thigh_flexion_cycle_share);
+    let (lo, hi) = span(cycles, |c| c.thigh_flexion_lowered);
+    println!(
+        "thigh flexion place | {name} | {peak_lo:.1}-{peak_hi:.1} | {at_lo:.2}-{at_hi:.2} | \
+         {:.2} | {:.1} | {lo:.1}-{hi:.1} |",
+        mean(|c| c.lift_off_cycle_share),
+        mean(|c| c.thigh_flexion_knee),
     );
 }
 
@@ -788,17 +881,18 @@ fn print_loading_knee_bound(name: &str, cycles: &[Cycle]) {
     );
 }
 
-/// The pending bands (band name, leg m, speed m/s) that a case keeps: asserted there.
-const KEPT_PENDING: &[(&str, f64, f64)] = &[
-    ("thigh flexion peak", 0.8, 1.0),
-    ("thigh flexion peak", 1.0, 1.0),
-    ("thigh extension peak", 0.8, 1.0),
-    ("thigh extension peak", 0.8, 1.3),
-    ("thigh extension peak", 0.8, 1.6),
-    ("thigh extension peak", 1.0, 1.3),
-    ("thigh extension peak", 1.0, 1.6),
-    ("thigh extension peak", 1.2, 1.3),
-    ("thigh extension peak", 1.2, 1.6),
+/// The pending bands (band, leg m, speed m/s) that a case keeps: asserted there (and checked
+/// to name a band of [`WALKING_PENDING`] and a case of the walks, so none drops out).
+const KEPT_PENDING: &[(BandId, f64, f64)] = &[
+    (BandId::ThighFlexionPeak, 0.8, 1.0),
+    (BandId::ThighFlexionPeak, 1.0, 1.0),
+    (BandId::ThighExtensionPeak, 0.8, 1.0),
+    (BandId::ThighExtensionPeak, 0.8, 1.3),
+    (BandId::ThighExtensionPeak, 0.8, 1.6),
+    (BandId::ThighExtensionPeak, 1.0, 1.3),
+    (BandId::ThighExtensionPeak, 1.0, 1.6),
+    (BandId::ThighExtensionPeak, 1.2, 1.3),
+    (BandId::ThighExtensionPeak, 1.2, 1.6),
 ];
 
 /// Prints each pending band's figures over the `cycles` of the case `name` (leg `leg` m,
@@ -815,11 +909,11 @@ fn print_pending(
         let (lo, hi) = span(cycles, p.band.figure);
         let (a, b) = p.band.range;
         let kept = lo >= a && hi <= b;
-        let listed = KEPT_PENDING.contains(&(p.band.name, leg, speed));
+        let listed = KEPT_PENDING.contains(&(p.band.id, leg, speed));
         if listed && !kept {
             bad.push(format!(
                 "{name}: {} {lo:.1}..{hi:.1} outside {a}..{b}",
-                p.band.name
+                p.band.id.name()
             ));
         }
         let status = match (kept, listed) {
@@ -829,7 +923,8 @@ fn print_pending(
         };
         println!(
             "{name}: {} {lo:.1}..{hi:.1}, band {a}..{b}: {status}: {}",
-            p.band.name, p.reason
+            p.band.id.name(),
+            p.reason
         );
     }
 }
@@ -847,19 +942,38 @@ const LIMPING_WALKS: &[(f64, f64)] = &[(1.2, 1.0)];
 fn check_bands(name: &str, cycles: &[Cycle], bands: &[Band], limping: bool, bad: &mut Vec<String>) {
     for band in bands {
         let (lo, hi) = span(cycles, band.figure);
-        if limping && band.name == "share of the stance until flat" {
+        if limping && band.id == BandId::ShareUntilFlat {
             println!(
                 "{name}: not asserted (the core limps): {} {lo:.2}..{hi:.2}",
-                band.name
+                band.id.name()
             );
             continue;
         }
         if lo < band.range.0 || hi > band.range.1 {
             bad.push(format!(
                 "{name}: {} {lo:.1}..{hi:.1} outside {:?}",
-                band.name, band.range
+                band.id.name(),
+                band.range
             ));
         }
+    }
+}
+
+/// Every entry of the lists that single out cases names a case the tests run and, for
+/// [`KEPT_PENDING`], a band of [`WALKING_PENDING`]: an entry that matched nothing would leave
+/// its band unasserted without a word.
+#[test]
+fn the_kept_bands_and_the_limping_walks_name_bands_and_cases_that_exist() {
+    let walk = |(leg, speed): (f64, f64)| LEGS_M.contains(&leg) && WALKS_MPS.contains(&speed);
+    for &(id, leg, speed) in KEPT_PENDING {
+        assert!(
+            WALKING_PENDING.iter().any(|p| p.band.id == id),
+            "{id:?} is not a pending walking band"
+        );
+        assert!(walk((leg, speed)), "no walk L{leg} v{speed}");
+    }
+    for &case in LIMPING_WALKS {
+        assert!(walk(case), "no walk {case:?}");
     }
 }
 
@@ -903,14 +1017,8 @@ fn walks_and_runs_measured_on_the_bvh_keep_the_human_bands() {
                 }
                 if speeds == WALKS_MPS {
                     print_thigh_parts(&name, &c);
+                    print_thigh_flexion_place(&name, &c);
                     print_heel_strike_parts(&name, &c);
-                    if speed * speed / (GRAVITY_MPS2 * leg) > 0.3 {
-                        let (lo, hi) = span(&c, |c| c.snap_deg);
-                        println!(
-                            "{name}: largest joint turn outside the loading response {lo:.1}..{hi:.1}, \
-                             limit 6: not asserted: {SNAP_PENDING}"
-                        );
-                    }
                 }
                 for cycle in &c {
                     // Arms in anti-phase with the legs.
@@ -937,10 +1045,8 @@ fn walks_and_runs_measured_on_the_bvh_keep_the_human_bands() {
                     // touchdown and loading response ("snap load") of every walk and run, where
                     // the core's leg shortens by up to 2-3% of its length a frame, the pelvis is
                     // raised for a knee that would fold faster than the history allows
-                    // (`PoseHistory`), the stance feet on their contacts; elsewhere on walks to
-                    // Froude 0.3 (the 0.8 m leg at 1.6 m/s, Froude 0.33, is printed with its
-                    // reason, `SNAP_PENDING`) and on every run.
-                    let froude = speed * speed / (GRAVITY_MPS2 * leg);
+                    // (`PoseHistory`), the stance feet on their contacts (a raised heel kept up);
+                    // and elsewhere, on every walk and run.
                     let limit = if walking { 6.0 } else { 12.0 };
                     if cycle.snap_loading_deg > limit {
                         bad.push(format!(
@@ -948,7 +1054,7 @@ fn walks_and_runs_measured_on_the_bvh_keep_the_human_bands() {
                             cycle.snap_loading_deg
                         ));
                     }
-                    if (!walking || froude <= 0.3) && cycle.snap_deg > limit {
+                    if cycle.snap_deg > limit {
                         bad.push(format!(
                             "{name}: a joint turns {:.1} degrees in a frame",
                             cycle.snap_deg
@@ -1119,8 +1225,8 @@ fn start_turn_stop_mps(t_s: f64) -> DVec3 {
 /// no point of a stance sole on the ground skates, the swinging foot keeps above the ground
 /// (5 mm allowed: the core's first swing from a stand starts on the ground), and the pose puts
 /// every stance contact on the core's. Printed, not asserted: the largest joint turn in a frame
-/// outside the loading response and the toe's speed leaving or setting down, 13-15 degrees and
-/// 1.0-1.8 m/s: in the turn the core moves a swing foot from 0.92 to 1.00 leg lengths from
+/// outside the loading response and the toe's speed leaving or setting down, 6.0-14.2 degrees
+/// and 1.0-1.6 m/s over the three legs: in the turn the core moves a swing foot from 0.92 to 1.00 leg lengths from
 /// its hip in one frame (the step replanned); in the first steps of the start a toe sets down
 /// at 1.8 m/s, where the core's stance leg is at 0.84 of its rest length and the heel rise
 /// (the flat ankle's dorsiflexion past the allowed) begins before the toe is down.
@@ -1182,7 +1288,7 @@ fn a_start_a_turn_and_a_stop_keep_the_walking_limits() {
             lowest > -5.0e-3,
             "L{leg}: a swinging sole {lowest} m below the ground"
         );
-        // (A bound above the figures, 13-15 degrees, so a new snap source shows.)
+        // (A bound above the figures, 6.0-14.2 degrees, so a new snap source shows.)
         assert!(
             snap < 20.0,
             "L{leg}: a joint turns {snap:.1} degrees in a frame"
