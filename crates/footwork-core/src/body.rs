@@ -190,19 +190,23 @@ impl RigidBody {
     /// [`Self::integrate_rotation_in`] for a body whose world angular momentum `l_world`
     /// (kg m^2/s, `I_world w` of its angular velocity `w`) the caller carries, as a
     /// sub-stepped integrator does (the rotation step keeps `L`, its impulses add their
-    /// moments to it): the same step without working `L` out from `w` first.
+    /// moments to it), with the midpoint's gyroscopic term `gyro_accel` (rad/s^2, world;
+    /// [`gyroscopic_accel`]) given by the caller: evaluated once at the start of a step's
+    /// sub-steps and lagged over them, as [`Self::integrate_rotation_lagged`] lags it over
+    /// a step's impulses (the term only carries `w` to the half sub-step, so the lag moves
+    /// the orientation by `O(h dt |d(gyro)/dt|)`, and `L` is kept exactly).
     #[inline(always)]
     pub fn integrate_rotation_with_momentum(
         &mut self,
         dt_s: f64,
         frame: &mut BodyFrame,
         l_world: DVec3,
+        gyro_accel: DVec3,
     ) {
         if self.inv_inertia_body == DVec3::ZERO {
             return;
         }
-        let gyro = gyroscopic_accel(frame, self.ang_vel, l_world);
-        self.advance_rotation(dt_s, frame, l_world, gyro);
+        self.advance_rotation(dt_s, frame, l_world, gyro_accel);
     }
 
     /// [`Self::integrate_rotation_in`] with the midpoint's gyroscopic term `gyro_accel`

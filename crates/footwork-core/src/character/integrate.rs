@@ -186,10 +186,15 @@ impl Character {
         // sub-step to the next rather than worked out from the angular velocity at each.
         let mut l_world = self.cache.body_frame.apply_inertia(self.state.body.ang_vel);
         self.kick(ctx, kick, 0.5 * h, supports, out, &mut total, &mut l_world);
+        // The rotation's gyroscopic term at the first drift, lagged over the step's
+        // sub-steps (their kicks change `w` by a step's leg impulses, as the rigid legs'
+        // lagged term sees them): one evaluation per step rather than one per sub-step.
+        // (A body without inertia does not rotate: the term is then unused.)
+        let gyro = gyroscopic_accel(&self.cache.body_frame, self.state.body.ang_vel, l_world);
         for i in 0..SUBSTEPS {
             let b = &mut self.state.body;
             b.pos += b.vel * h;
-            b.integrate_rotation_with_momentum(h, &mut self.cache.body_frame, l_world);
+            b.integrate_rotation_with_momentum(h, &mut self.cache.body_frame, l_world, gyro);
             let kick_s = if i + 1 == SUBSTEPS { 0.5 * h } else { h };
             self.kick(ctx, kick, kick_s, supports, out, &mut total, &mut l_world);
         }
