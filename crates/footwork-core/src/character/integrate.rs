@@ -215,7 +215,8 @@ impl Character {
     /// state now (legs.rs: gains and load cap of `kick`, after the cone; with whether the
     /// foot slips) and the step's forces per unit mass `kick.accel_mps2`, on the body and
     /// supports, the impulses added to `total` and their moments about the CoM to the
-    /// body's angular momentum `l_world`; a slipping foot slides with the hip.
+    /// body's angular momentum `l_world`; a slipping foot slides by the one slip law
+    /// (`Character::slide_slipping_foot`).
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
     fn kick(
@@ -273,7 +274,7 @@ impl Character {
     ) {
         let SpringForce {
             force_n,
-            slipping,
+            slip,
             hip,
             slot,
         } = force;
@@ -296,15 +297,10 @@ impl Character {
         if let Some(s) = slot {
             record_plank_impulse(out, supports.ids[s], -j, foot_pos, DVec3::ZERO);
         }
-        self.note_slip(side, slipping);
-        if slipping {
-            // A slipping spring foot slides with the hip's velocity along its surface.
-            let v_hip = self.state.body.velocity_at(hip);
-            let f = &mut self.state.feet[side.index()];
-            let n = f.surface_normal;
-            let delta = (v_hip - n * v_hip.dot(n)) * h;
-            f.pos_world += delta;
-            f.slip_distance_m += delta.length();
+        self.note_slip(side, slip.is_some());
+        if let Some(slip) = &slip {
+            // The one slip law of both leg models, over the sub-step.
+            self.slide_slipping_foot(side, slip, h, supports);
         }
     }
 }

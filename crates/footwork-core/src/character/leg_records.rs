@@ -1,6 +1,7 @@
 //! Stage 6's bookkeeping, apart from the solve: what the rigid legs' impulses did is
 //! recorded (the impulse each foot took, zero for the others, the peak leg force, the slips counted as a foot
-//! starts slipping), and a slipping rigid foot slides by what the solve worked out for it.
+//! starts slipping), and the one slip law of both leg models: a slipping foot slides by what
+//! the solve (rigid legs) or the sub-step's kick (spring legs) worked out for it.
 
 use glam::DVec3;
 
@@ -47,13 +48,17 @@ impl Character {
         }
     }
 
-    /// A rigid leg's slipping foot on `side` slides along its surface in the direction the
-    /// leg pushes it (`slip.dir`), at the rate that holds the leg's length rate at its
-    /// constraint target `slip.target_mps` given the body's velocity now (after the legs'
-    /// impulses), at most [`MAX_SLIDE_MPS`], for `dt_s` seconds; a leg that is not
-    /// shortening faster than its target does not slide its foot.
+    /// The one slip law, for either leg model: a stance foot on `side` outside the Coulomb
+    /// cone (Eq 3-4 of docs/model.md: the ground gives the tangential part clamped to
+    /// `|F_t| = mu F_n`, friction opposing the slide) slides along its surface in the
+    /// direction the leg pushes it (`slip.dir`, against the friction the ground gives), at
+    /// the speed `v_s` (m/s) that holds the leg's length rate at `slip.target_mps` (m/s)
+    /// given the body's velocity now (after the leg's impulse or the sub-step's kick):
+    /// `(v_hip - v_support) . n - v_s (dir . n) = target`, at most [`MAX_SLIDE_MPS`], for
+    /// `dt_s` seconds (a step, or a spring leg's sub-step). A leg that is not shortening
+    /// faster than its target, or a push across the leg, slides nothing.
     #[inline(always)]
-    fn slide_slipping_foot(&mut self, side: Side, slip: &Slip, dt_s: f64, supports: &Supports) {
+    pub(super) fn slide_slipping_foot(&mut self, side: Side, slip: &Slip, dt_s: f64, supports: &Supports) {
         let f = &mut self.state.feet[side.index()];
         let v_support = supports.body(slip.slot).velocity_at(f.pos_world);
         let rate =
@@ -77,7 +82,7 @@ impl Character {
     }
 }
 
-/// The fastest a slipping rigid foot slides, m/s.
+/// The fastest a slipping foot slides, m/s.
 const MAX_SLIDE_MPS: f64 = 5.0;
 
 /// The least component of the slide's direction along the leg (against it) for which a

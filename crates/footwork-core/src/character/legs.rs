@@ -60,9 +60,9 @@ pub(super) struct LegOutcome {
     pub slip: Option<Slip>,
 }
 
-/// What a slipping rigid foot's slide follows (`Character::record_leg_outcomes`): the foot
-/// slides along its surface in the direction the leg pushes it, at the rate that holds the
-/// leg's length rate at `target_mps`.
+/// What a slipping foot's slide follows, for either leg model (the one slip law,
+/// `Character::slide_slipping_foot`): the foot slides along its surface in the direction the
+/// leg pushes it, at the rate that holds the leg's length rate at `target_mps`.
 #[derive(Clone, Copy)]
 pub(super) struct Slip {
     /// The unit direction the foot is pushed along the surface, world.
@@ -71,7 +71,8 @@ pub(super) struct Slip {
     pub hip: DVec3,
     /// The unit leg, foot to hip, world.
     pub leg_n: DVec3,
-    /// The leg's length rate the slide holds (the constraint's target), m/s.
+    /// The leg's length rate the slide holds, m/s: a rigid leg's constraint target (Eq 2
+    /// with Eq 5's bias); a spring leg's rate at the sub-step's start.
     pub target_mps: f64,
     /// The support body's slot (`None`: the static ground).
     pub slot: Option<usize>,
@@ -691,14 +692,15 @@ impl Character {
                 .knee_yield_m
                 .max(f.leg_target_length_m - target.max(floor));
         }
-        let (force, slipping) = coulomb_clamp(
-            g.n * capped,
-            surface_normal,
-            self.params.friction_coefficient,
-        );
+        let wanted = g.n * capped;
+        let (force, slipping) =
+            coulomb_clamp(wanted, surface_normal, self.params.friction_coefficient);
         SpringForce {
             force_n: force,
-            slipping,
+            // A spring leg's length changes by its own law (Eq 1): the slide holds the length
+            // rate the leg had at the kick's start, taking up only what the kick's clamped
+            // force fails to hold.
+            slip: slipping.then(|| Slip::of(wanted, surface_normal, g.hip, g.n, v_rel, slot)),
             hip: g.hip,
             slot,
         }
@@ -724,8 +726,8 @@ pub(super) struct SpringLegState {
 pub(super) struct SpringForce {
     /// The force on the body at the hip, N, world (zero: no stance leg).
     pub force_n: DVec3,
-    /// Whether the foot is outside the friction cone.
-    pub slipping: bool,
+    /// For a foot outside the friction cone, what its slide follows (see [`Slip`]).
+    pub slip: Option<Slip>,
     /// The hip, m, world.
     pub hip: DVec3,
     /// The support body's slot (`None`: the static ground).
@@ -736,7 +738,7 @@ impl SpringForce {
     /// No force (a foot off the ground).
     const NONE: Self = Self {
         force_n: DVec3::ZERO,
-        slipping: false,
+        slip: None,
         hip: DVec3::ZERO,
         slot: None,
     };
