@@ -119,12 +119,11 @@ fn walker_on_ice(leg_model: LegModel, mu: f64, speed_mps: f64) -> (World, usize)
 /// cone at every stance foot in every frame (ratio at most 1 + 1e-9, rounding), a slipping
 /// rigid foot's is on the edge (ratio 1 within 1e-9: the clamp itself); a spring foot's
 /// frame total sums eight sub-steps' impulses, each inside the cone, so it is inside too.
-/// Every slide lies along the flat surface (normal part below 1e-12 m), against the
-/// friction the ground gave in that frame (cosine below -0.99 for a rigid foot, whose one
-/// slide is along its one impulse's tangent, exactly -1 to rounding; a spring foot's eight
-/// sub-step slides each oppose their own sub-step's friction, whose direction turns a little
-/// over the frame, so its sum against the frame's total below -0.9), no faster than the law's
-/// cap, and the slide distance the state keeps is the foot's motion.
+/// Every slide lies along the flat surface (normal part below 1e-12 m) and against the
+/// friction the ground gave in that frame (cosine below -0.99: a rigid foot's one slide is
+/// along its one impulse's tangent, -1 to rounding; a spring foot's eight sub-step slides
+/// each oppose their own sub-step's friction, which turns little within a frame), no faster
+/// than the law's cap, and the slide distance the state keeps is the foot's motion.
 #[test]
 fn a_slipping_foot_slides_against_its_friction_on_the_cone_edge_for_both_leg_models() {
     for (name, leg) in LEG_MODELS {
@@ -138,10 +137,8 @@ fn a_slipping_foot_slides_against_its_friction_on_the_cone_edge_for_both_leg_mod
             assert!(fig.max_cone_ratio <= 1.0 + 1e-9, "{what}");
             if name == "impulse" {
                 assert!((fig.min_slipping_ratio - 1.0).abs() < 1e-9, "{what}");
-                assert!(fig.max_slide_friction_cos < -0.99, "{what}");
-            } else {
-                assert!(fig.max_slide_friction_cos < -0.9, "{what}");
             }
+            assert!(fig.max_slide_friction_cos < -0.99, "{what}");
             assert!(fig.max_slide_off_surface_m < 1e-12, "{what}");
             assert!(fig.max_slide_speed_mps <= MAX_SLIDE_MPS + 1e-9, "{what}");
             assert!(fig.max_slide_bookkeeping_error_m < 1e-9, "{what}");
@@ -151,13 +148,19 @@ fn a_slipping_foot_slides_against_its_friction_on_the_cone_edge_for_both_leg_mod
 
 /// A standing character on a ramp steeper than the friction angle `atan(mu)` slips and
 /// slides downhill, along the ramp; on one shallower it holds without a slip (Coulomb's
-/// threshold, `tan(angle) = mu` for a vertical load), both leg models.
+/// threshold, `tan(angle) = mu` for a vertical load), both leg models. The hold is tested 2
+/// degrees below the threshold: a spring leg's force is along the leg, and as the body
+/// settles onto its springs the leg tilts past the cone by a fraction of a degree (at 1 degree
+/// below, 2 slips of a micrometre). The slide is the leg's length-rate shortfall of each
+/// impulse (the one slip law): a rigid leg's landing impulse slides its foot millimetres in
+/// the first 30 steps, a spring leg's sub-step impulses, 8 per step and smooth, a tenth of a
+/// millimetre and more.
 #[test]
 fn both_leg_models_hold_below_the_friction_angle_and_slide_downhill_above_it() {
     let mu: f64 = 0.3;
     let friction_angle = mu.atan();
     for (name, leg) in LEG_MODELS {
-        for (delta_deg, should_slip) in [(-1.0, false), (1.0, true)] {
+        for (delta_deg, should_slip) in [(-2.0, false), (1.0, true), (3.0, true)] {
             let angle = friction_angle + f64::to_radians(delta_deg);
             let mut w = World::new(WorldParams {
                 terrain: Terrain {
@@ -180,22 +183,34 @@ fn both_leg_models_hold_below_the_friction_angle_and_slide_downhill_above_it() {
                 ..Default::default()
             };
             let id = w.add_character(params, CharacterInit::default()).unwrap();
-            let start = w.state(id).unwrap().feet.map(|f| f.pos_world);
-            w.step_n(30).unwrap();
-            let s = w.state(id).unwrap();
-            let slid: f64 = s.feet.iter().map(|f| f.slip_distance_m).sum();
-            let what = format!("{name}, {delta_deg:+} deg: {} slips, slid {slid} m", s.slips);
-            if should_slip {
-                assert!(s.slips >= 1 && slid > 1e-3, "{what}");
-                // The ramp rises along +Z: downhill is -Z, along the surface (dy/dz = tan).
-                for (a, f) in start.iter().zip(&s.feet) {
-                    let moved = f.pos_world - *a;
-                    if f.slip_distance_m > 0.0 {
-                        assert!(moved.z < 0.0, "{what}: a foot moved {moved}");
-                        let off_ramp = moved.y - moved.z * angle.tan();
-                        assert!(off_ramp.abs() < 1e-6, "{what}: off the ramp by {off_ramp}");
+            let least_slide_m = if name == "impulse" { 1e-3 } else { 1e-5 };
+            // Each frame a stance foot slides in: along the ramp, downhill (the ramp rises
+            // along +Z).
+            let mut slides = 0;
+            for _ in 0..30 {
+                let before = w.state(id).unwrap().feet;
+                w.step().unwrap();
+                for (b, f) in before.iter().zip(&w.state(id).unwrap().feet) {
+                    let both_stance =
+                        b.contact == FootContact::Stance && f.contact == FootContact::Stance;
+                    if both_stance && f.slip_distance_m > b.slip_distance_m {
+                        slides += 1;
+                        let moved = f.pos_world - b.pos_world;
+                        let off_ramp = moved.dot(f.surface_normal);
+                        assert!(moved.z < 0.0, "{name}: a foot slid {moved} (uphill)");
+                        assert!(off_ramp.abs() < 1e-12, "{name}: off the ramp by {off_ramp}");
                     }
                 }
+            }
+            let s = w.state(id).unwrap();
+            let slid: f64 = s.feet.iter().map(|f| f.slip_distance_m).sum();
+            let what = format!(
+                "{name}, {delta_deg:+} deg: {} slips, {slides} sliding frames, slid {slid} m",
+                s.slips
+            );
+            println!("{what}");
+            if should_slip {
+                assert!(s.slips >= 1 && slid > least_slide_m, "{what}");
             } else {
                 assert!(s.slips == 0 && slid == 0.0, "{what}");
             }

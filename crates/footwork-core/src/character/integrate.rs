@@ -10,7 +10,7 @@
 use glam::DVec3;
 
 use super::context::record_plank_impulse;
-use super::legs::{LegLoadCap, LegSolve, SpringForce};
+use super::legs::{LegLoadCap, LegSolve, Slip, SpringForce};
 use super::loads::ExternalLoads;
 use super::model::SpringLeg;
 use super::state::{GyroLag, Side};
@@ -274,7 +274,8 @@ impl Character {
     ) {
         let SpringForce {
             force_n,
-            slip,
+            shortfall_n,
+            leg_n,
             hip,
             slot,
         } = force;
@@ -297,10 +298,23 @@ impl Character {
         if let Some(s) = slot {
             record_plank_impulse(out, supports.ids[s], -j, foot_pos, DVec3::ZERO);
         }
-        self.note_slip(side, slip.is_some());
-        if let Some(slip) = &slip {
-            // The one slip law of both leg models, over the sub-step.
-            self.slide_slipping_foot(side, slip, h, supports);
+        self.note_slip(side, shortfall_n.is_some());
+        if let Some(shortfall_n) = shortfall_n {
+            // The one slip law of both leg models, over the sub-step: the slide holds the
+            // leg's length rate where a held foot would have left it, the body's velocity
+            // at the hip along the leg now plus what the cone's shortfall impulse would have
+            // added to it (Eq 3 at the hip), as a rigid leg's slide holds its constraint's
+            // target.
+            let body = &self.state.body;
+            let r = hip - body.pos;
+            let dp = shortfall_n * h;
+            let dv_hip = dp * body.inv_mass
+                + (self.cache.body_frame.inv_inertia_world * r.cross(dp)).cross(r);
+            let v_support = supports.body(slot).velocity_at(foot_pos);
+            let held_rate = (body.velocity_at(hip) - v_support + dv_hip).dot(leg_n);
+            let surface_normal = self.state.feet[side.index()].surface_normal;
+            let slip = Slip::of(shortfall_n, surface_normal, hip, leg_n, held_rate, slot);
+            self.slide_slipping_foot(side, &slip, h, supports);
         }
     }
 }

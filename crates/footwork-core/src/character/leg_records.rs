@@ -58,7 +58,13 @@ impl Character {
     /// `dt_s` seconds (a step, or a spring leg's sub-step). A leg that is not shortening
     /// faster than its target, or a push across the leg, slides nothing.
     #[inline(always)]
-    pub(super) fn slide_slipping_foot(&mut self, side: Side, slip: &Slip, dt_s: f64, supports: &Supports) {
+    pub(super) fn slide_slipping_foot(
+        &mut self,
+        side: Side,
+        slip: &Slip,
+        dt_s: f64,
+        supports: &Supports,
+    ) {
         let f = &mut self.state.feet[side.index()];
         let v_support = supports.body(slip.slot).velocity_at(f.pos_world);
         let rate =

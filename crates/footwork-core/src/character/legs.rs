@@ -71,8 +71,10 @@ pub(super) struct Slip {
     pub hip: DVec3,
     /// The unit leg, foot to hip, world.
     pub leg_n: DVec3,
-    /// The leg's length rate the slide holds, m/s: a rigid leg's constraint target (Eq 2
-    /// with Eq 5's bias); a spring leg's rate at the sub-step's start.
+    /// The leg's length rate the slide holds, m/s: the rate a held foot would have left
+    /// it after the leg's impulse: a rigid leg's constraint target (Eq 2 with Eq 5's bias),
+    /// a spring leg's rate after its sub-step's kick plus what the cone's shortfall took off
+    /// it (`Character::kick_leg`).
     pub target_mps: f64,
     /// The support body's slot (`None`: the static ground).
     pub slot: Option<usize>,
@@ -697,10 +699,8 @@ impl Character {
             coulomb_clamp(wanted, surface_normal, self.params.friction_coefficient);
         SpringForce {
             force_n: force,
-            // A spring leg's length changes by its own law (Eq 1): the slide holds the length
-            // rate the leg had at the kick's start, taking up only what the kick's clamped
-            // force fails to hold.
-            slip: slipping.then(|| Slip::of(wanted, surface_normal, g.hip, g.n, v_rel, slot)),
+            shortfall_n: slipping.then(|| wanted - force),
+            leg_n: g.n,
             hip: g.hip,
             slot,
         }
@@ -726,8 +726,11 @@ pub(super) struct SpringLegState {
 pub(super) struct SpringForce {
     /// The force on the body at the hip, N, world (zero: no stance leg).
     pub force_n: DVec3,
-    /// For a foot outside the friction cone, what its slide follows (see [`Slip`]).
-    pub slip: Option<Slip>,
+    /// For a foot outside the friction cone, the force the cone takes off what the leg asks
+    /// of the ground (asked less given, tangential), N, world: what its slide follows.
+    pub shortfall_n: Option<DVec3>,
+    /// The unit leg, foot to hip, world.
+    pub leg_n: DVec3,
     /// The hip, m, world.
     pub hip: DVec3,
     /// The support body's slot (`None`: the static ground).
@@ -738,7 +741,8 @@ impl SpringForce {
     /// No force (a foot off the ground).
     const NONE: Self = Self {
         force_n: DVec3::ZERO,
-        slip: None,
+        shortfall_n: None,
+        leg_n: DVec3::Y,
         hip: DVec3::ZERO,
         slot: None,
     };
