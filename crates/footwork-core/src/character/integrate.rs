@@ -31,6 +31,21 @@ struct SpringKick {
     accel_mps2: DVec3,
 }
 
+/// A slipping spring foot's kick, for [`Character::slide_spring_foot`].
+#[derive(Clone, Copy)]
+struct SpringSlip {
+    /// What the cone took off the leg's force, N, world.
+    shortfall_n: DVec3,
+    /// The unit leg, foot to hip, world.
+    leg_n: DVec3,
+    /// The hip, m, world.
+    hip: DVec3,
+    /// The foot, m, world.
+    foot_pos: DVec3,
+    /// The support body's slot (`None`: the static ground).
+    slot: Option<usize>,
+}
+
 /// How the upright torque changes the body's angular velocity (see
 /// [`Character::apply_control_rotation`]).
 #[derive(Clone, Copy, Debug)]
@@ -300,21 +315,41 @@ impl Character {
         }
         self.note_slip(side, shortfall_n.is_some());
         if let Some(shortfall_n) = shortfall_n {
-            // The one slip law of both leg models, over the sub-step: the slide holds the
-            // leg's length rate where a held foot would have left it, the body's velocity
-            // at the hip along the leg now plus what the cone's shortfall impulse would have
-            // added to it (Eq 3 at the hip), as a rigid leg's slide holds its constraint's
-            // target.
-            let body = &self.state.body;
-            let r = hip - body.pos;
-            let dp = shortfall_n * h;
-            let dv_hip = dp * body.inv_mass
-                + (self.cache.body_frame.inv_inertia_world * r.cross(dp)).cross(r);
-            let v_support = supports.body(slot).velocity_at(foot_pos);
-            let held_rate = (body.velocity_at(hip) - v_support + dv_hip).dot(leg_n);
-            let surface_normal = self.state.feet[side.index()].surface_normal;
-            let slip = Slip::of(shortfall_n, surface_normal, hip, leg_n, held_rate, slot);
-            self.slide_slipping_foot(side, &slip, h, supports);
+            let spring_slip = SpringSlip {
+                shortfall_n,
+                leg_n,
+                hip,
+                foot_pos,
+                slot,
+            };
+            self.slide_spring_foot(side, spring_slip, h, supports);
         }
+    }
+
+    /// The one slip law of both leg models (`Character::slide_slipping_foot`) for a spring
+    /// foot on `side` over a sub-step of `h` seconds, after its kick: the slide holds the
+    /// leg's length rate where a held foot would have left it, the body's velocity at the hip
+    /// along the leg now plus what the cone's shortfall impulse would have added to it (Eq 3
+    /// at the hip), as a rigid leg's slide holds its constraint's target. Out of line: most
+    /// kicks have no slipping foot, and the kick stays small.
+    #[inline(never)]
+    fn slide_spring_foot(&mut self, side: Side, slip: SpringSlip, h: f64, supports: &Supports) {
+        let body = &self.state.body;
+        let r = slip.hip - body.pos;
+        let dp = slip.shortfall_n * h;
+        let dv_hip =
+            dp * body.inv_mass + (self.cache.body_frame.inv_inertia_world * r.cross(dp)).cross(r);
+        let v_support = supports.body(slip.slot).velocity_at(slip.foot_pos);
+        let held_rate = (body.velocity_at(slip.hip) - v_support + dv_hip).dot(slip.leg_n);
+        let surface_normal = self.state.feet[side.index()].surface_normal;
+        let slide = Slip::of(
+            slip.shortfall_n,
+            surface_normal,
+            slip.hip,
+            slip.leg_n,
+            held_rate,
+            slip.slot,
+        );
+        self.slide_slipping_foot(side, &slide, h, supports);
     }
 }
