@@ -659,8 +659,9 @@ impl Character {
     }
 
     /// The force (N, world, along the leg, on the body) of the spring leg `leg` on `side`
-    /// under the cap `cap`, its load capped to `capped` (N), after the cone, with whether the
-    /// foot slips, its hip and its support (zero force off the ground).
+    /// under the cap `cap`, its load capped to `capped` (N), after the cone, with what the
+    /// cone took off it when the foot slips (its slide's input), the unit leg, its hip and
+    /// its support (zero force off the ground).
     #[inline(always)]
     pub(super) fn spring_leg_force(
         &mut self,
