@@ -32,9 +32,10 @@
 //! 7. `apply_leg_impulses` (integrate.rs): the rigid legs' impulses into the velocity;
 //!    `record_leg_outcomes` (leg_records.rs) keeps their books apart from the solve (each
 //!    foot's impulse, the peak leg force, the slips counted) and slides a slipping foot by
-//!    the one slip law of both leg models; `integrate_body` (integrate.rs): the body's
-//!    position and orientation over the step (sub-stepped with the step's forces and the
-//!    spring legs' for spring-damper legs).
+//!    the one slip law of both leg models (`slide_slipping_foot`); `integrate_body`
+//!    (integrate.rs): the body's position and orientation over the step (sub-stepped with the
+//!    step's forces and the spring legs' for spring-damper legs, whose slipping feet slide by
+//!    the same law at each sub-step).
 //! 8. `move_foot` (swing.rs), left then right: the swing foot's path toward the foothold
 //!    that `planner::plan_foothold` re-plans every step (Eq 7, Eq 8), a cubic Hermite segment
 //!    from the foot's position and velocity (swing_path.rs), beside the reference arc the
