@@ -176,4 +176,4 @@ const GOLDEN_WALK: u64 = 0x32f7_e32d_b8b0_f629;
 const GOLDEN_BRIDGE: u64 = 0x77b9_af60_644e_4518;
 const GOLDEN_CROWD: u64 = 0xb35e_8028_56b4_85c7;
 const GOLDEN_RUN_IMPULSE: u64 = 0x2a98_1b1f_ed6b_d2c2;
-const GOLDEN_RUN_SPRING: u64 = 0xd883_451c_2146_92ed;
+const GOLDEN_RUN_SPRING: u64 = 0xe6a1_bfb5_ee42_52b8;

@@ -10,7 +10,7 @@
 use glam::DVec3;
 
 use super::context::record_plank_impulse;
-use super::legs::{LegLoadCap, LegSolve, SpringForce};
+use super::legs::{LegLoadCap, LegSolve, Slip, SpringForce};
 use super::loads::ExternalLoads;
 use super::model::SpringLeg;
 use super::state::{GyroLag, Side};
@@ -29,6 +29,21 @@ struct SpringKick {
     k_d: f64,
     cap: LegLoadCap,
     accel_mps2: DVec3,
+}
+
+/// A slipping spring foot's kick, for [`Character::slide_spring_foot`].
+#[derive(Clone, Copy)]
+struct SpringSlip {
+    /// What the cone took off the leg's force, N, world.
+    shortfall_n: DVec3,
+    /// The unit leg, foot to hip, world.
+    leg_n: DVec3,
+    /// The hip, m, world.
+    hip: DVec3,
+    /// The foot, m, world.
+    foot_pos: DVec3,
+    /// The support body's slot (`None`: the static ground).
+    slot: Option<usize>,
 }
 
 /// How the upright torque changes the body's angular velocity (see
@@ -186,10 +201,15 @@ impl Character {
         // sub-step to the next rather than worked out from the angular velocity at each.
         let mut l_world = self.cache.body_frame.apply_inertia(self.state.body.ang_vel);
         self.kick(ctx, kick, 0.5 * h, supports, out, &mut total, &mut l_world);
+        // The rotation's gyroscopic term at the first drift, lagged over the step's
+        // sub-steps (their kicks change `w` by a step's leg impulses, as the rigid legs'
+        // lagged term sees them): one evaluation per step rather than one per sub-step.
+        // (A body without inertia does not rotate: the term is then unused.)
+        let gyro = gyroscopic_accel(&self.cache.body_frame, self.state.body.ang_vel, l_world);
         for i in 0..SUBSTEPS {
             let b = &mut self.state.body;
             b.pos += b.vel * h;
-            b.integrate_rotation_with_momentum(h, &mut self.cache.body_frame, l_world);
+            b.integrate_rotation_with_momentum(h, &mut self.cache.body_frame, l_world, gyro);
             let kick_s = if i + 1 == SUBSTEPS { 0.5 * h } else { h };
             self.kick(ctx, kick, kick_s, supports, out, &mut total, &mut l_world);
         }
@@ -210,7 +230,8 @@ impl Character {
     /// state now (legs.rs: gains and load cap of `kick`, after the cone; with whether the
     /// foot slips) and the step's forces per unit mass `kick.accel_mps2`, on the body and
     /// supports, the impulses added to `total` and their moments about the CoM to the
-    /// body's angular momentum `l_world`; a slipping foot slides with the hip.
+    /// body's angular momentum `l_world`; a slipping foot slides by the one slip law
+    /// (`Character::slide_slipping_foot`).
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
     fn kick(
@@ -268,7 +289,8 @@ impl Character {
     ) {
         let SpringForce {
             force_n,
-            slipping,
+            shortfall_n,
+            leg_n,
             hip,
             slot,
         } = force;
@@ -291,15 +313,43 @@ impl Character {
         if let Some(s) = slot {
             record_plank_impulse(out, supports.ids[s], -j, foot_pos, DVec3::ZERO);
         }
-        self.note_slip(side, slipping);
-        if slipping {
-            // A slipping spring foot slides with the hip's velocity along its surface.
-            let v_hip = self.state.body.velocity_at(hip);
-            let f = &mut self.state.feet[side.index()];
-            let n = f.surface_normal;
-            let delta = (v_hip - n * v_hip.dot(n)) * h;
-            f.pos_world += delta;
-            f.slip_distance_m += delta.length();
+        self.note_slip(side, shortfall_n.is_some());
+        if let Some(shortfall_n) = shortfall_n {
+            let spring_slip = SpringSlip {
+                shortfall_n,
+                leg_n,
+                hip,
+                foot_pos,
+                slot,
+            };
+            self.slide_spring_foot(side, spring_slip, h, supports);
         }
+    }
+
+    /// The one slip law of both leg models (`Character::slide_slipping_foot`) for a spring
+    /// foot on `side` over a sub-step of `h` seconds, after its kick: the slide holds the
+    /// leg's length rate where a held foot would have left it, the body's velocity at the hip
+    /// along the leg now plus what the cone's shortfall impulse would have added to it (Eq 3
+    /// at the hip), as a rigid leg's slide holds its constraint's target. Out of line: most
+    /// kicks have no slipping foot, and the kick stays small.
+    #[inline(never)]
+    fn slide_spring_foot(&mut self, side: Side, slip: SpringSlip, h: f64, supports: &Supports) {
+        let body = &self.state.body;
+        let r = slip.hip - body.pos;
+        let dp = slip.shortfall_n * h;
+        let dv_hip =
+            dp * body.inv_mass + (self.cache.body_frame.inv_inertia_world * r.cross(dp)).cross(r);
+        let v_support = supports.body(slip.slot).velocity_at(slip.foot_pos);
+        let held_rate = (body.velocity_at(slip.hip) - v_support + dv_hip).dot(slip.leg_n);
+        let surface_normal = self.state.feet[side.index()].surface_normal;
+        let slide = Slip::of(
+            slip.shortfall_n,
+            surface_normal,
+            slip.hip,
+            slip.leg_n,
+            held_rate,
+            slip.slot,
+        );
+        self.slide_slipping_foot(side, &slide, h, supports);
     }
 }
