@@ -456,7 +456,7 @@ fn walk_run_walk_at_several_speeds_and_legs() {
     let mut bad = Vec::new();
     // The start rule for a run started from standing: the first step lifts within
     // 0.3 s and the commanded speed (within 10%) is reached in three steps or fewer (the
-    // governor's `MAX_RUNNING_ACCELERATION_G`; at 0.1 g the starts to 3 m/s took four).
+    // governor's `MAX_RUNNING_ACCELERATION_G`; at 0.1 g a start to 3 m/s takes four).
     for f in figures
         .iter()
         .filter(|f| f.name.starts_with("stand -> run"))

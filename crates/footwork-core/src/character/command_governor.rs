@@ -59,7 +59,7 @@ pub const MAX_WALKING_ACCELERATION_G: f64 = 0.1;
 /// m/s^2: from 1.47 to 3 m/s in 0.78 s for a 1 m leg). A person accelerates to a jog in two
 /// or three steps (sprint starts reach 3-4 m/s in two); at this rate every run start from
 /// standing to the leg's top speed (3 m/s of a 1 m leg, Froude 0.92) reaches it in three
-/// steps or fewer, at 0.1 g one to 3 m/s took four (`tests/transitions.rs`, "steps to
+/// steps or fewer (at 0.1 g a start to 3 m/s takes four; `tests/transitions.rs`, "steps to
 /// speed"). A faster rate gains no step up to the top speed.
 pub const MAX_RUNNING_ACCELERATION_G: f64 = 0.2;
 
