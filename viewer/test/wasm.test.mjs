@@ -50,8 +50,9 @@ test("the state's phase and swing foot follow a walk's steps", () => {
 test("a character pushed over gets up by default, its controller state read from the buffer", () => {
   const s = ff.builtin("stand");
   s.step(100);
-  // 300 N s forward on 70 kg while standing: issue 22's push that ends in a fall.
-  s.push(0, [0, 0, 3000], 0.1);
+  // 450 N s forward on 70 kg while standing (the core's tests/fall.rs standing push): a fall
+  // (300 N s, issue 22's push, is now run out by recovery steps).
+  s.push(0, [0, 0, 4500], 0.1);
   const seen = [];
   for (let i = 0; i < 1500; i++) {
     s.step(1);
@@ -67,7 +68,7 @@ test("a character pushed over gets up by default, its controller state read from
   // A scenario that sets get_up = false keeps its character down.
   const off = ff.fromToml('schema_version = 1\nduration_s = 20.0\n[[characters]]\nget_up = false\n');
   off.step(100);
-  off.push(0, [0, 0, 3000], 0.1);
+  off.push(0, [0, 0, 4500], 0.1);
   off.step(1400);
   assert.equal(off.state().characters[0].controller.state, "lying");
   off.free();

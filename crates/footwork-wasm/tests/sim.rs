@@ -343,10 +343,12 @@ fn controller_record(sim: &mut Sim) -> (i32, i32, f64) {
 #[test]
 fn a_character_pushed_over_in_the_viewer_falls_lies_gets_up_and_stands() {
     use footwork_embed::codes;
-    // 300 N s forward on 70 kg while standing (issue 22's push): far past a recovery step.
+    // 450 N s forward on 70 kg while standing (6.4 m/s, the standing push of the core's
+    // tests/fall.rs): far past what recovery steps catch (300 N s, issue 22's push, is now
+    // run out in seven steps).
     let mut sim = Sim::builtin("stand").unwrap();
     sim.step(100);
-    sim.push(0, DVec3::new(0.0, 0.0, 3000.0), 0.1, DVec3::ZERO)
+    sim.push(0, DVec3::new(0.0, 0.0, 4500.0), 0.1, DVec3::ZERO)
         .unwrap();
     let mut states = Vec::new();
     let mut bearing_seen = false;
