@@ -172,8 +172,8 @@ fn setting_the_body_velocity_it_already_has_changes_no_bit() {
     assert_ne!(world_digest(&plain), world_digest(&touched));
 }
 
-const GOLDEN_WALK: u64 = 0x32f7_e32d_b8b0_f629;
-const GOLDEN_BRIDGE: u64 = 0x77b9_af60_644e_4518;
-const GOLDEN_CROWD: u64 = 0xb35e_8028_56b4_85c7;
-const GOLDEN_RUN_IMPULSE: u64 = 0x5c72_e305_f737_3f64;
+const GOLDEN_WALK: u64 = 0x3eb4_e926_ced4_ef85;
+const GOLDEN_BRIDGE: u64 = 0xc30a_b0c1_0843_7c3a;
+const GOLDEN_CROWD: u64 = 0x0cec_9740_6da5_8dc4;
+const GOLDEN_RUN_IMPULSE: u64 = 0x5649_3e18_7d40_898f;
 const GOLDEN_RUN_SPRING: u64 = 0x9ded_215b_1151_9dfd;

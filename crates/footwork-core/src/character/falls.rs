@@ -19,7 +19,15 @@ impl Character {
             // stance leg push off on the toe: they reach farther by the heel's rise.
             let on_toe = self.running()
                 || matches!(self.state.phase, GaitPhase::Stepping { swing } if swing == side);
-            let reach = if on_toe { self.toe_reach_m() } else { l };
+            // So may a walking single support's stance leg by its heel's rise late in the
+            // stance (`Character::heel_rise_rate`), also once the rise has ended.
+            let reach = if on_toe {
+                self.toe_reach_m()
+            } else if self.heel_may_stay_risen(side) {
+                self.heel_rise_reach_m()
+            } else {
+                l
+            };
             f.contact == FootContact::Stance && f.leg_length_m > reach * 1.01
         });
         // A foot that leaves the ground this step does not land again in this step's landing

@@ -161,8 +161,12 @@ impl Character {
         let share = s.push_off_left_n_s / steps_left;
         s.push_off_left_n_s -= share;
         s.double_support_left_s -= ctx.dt_s;
+        // A trailing leg at its toe's reach lifts (stage 9 would lift it a step later,
+        // stretched past it).
+        let on_tiptoe = s.feet[trailing.index()].leg_length_m >= toe_reach;
         let done = (s.double_support_left_s <= 1e-9 && leading_carries)
-            || s.double_support_left_s <= -MAX_LANDING_WAIT_S;
+            || s.double_support_left_s <= -MAX_LANDING_WAIT_S
+            || on_tiptoe;
         if share > 0.0 {
             self.push_along_trailing_leg(trailing, v_cmd, share, supports, ctx, out);
         }
@@ -608,7 +612,7 @@ const MAX_PUSH_OFF_ACCELERATION_MPS2: f64 = 20.0;
 /// The share of a steady walking swing from which the foot lands as soon as its leg reaches
 /// the foothold (the step lands on a straight leg); the time saved goes to the double support,
 /// so the step keeps the steady gait's duration.
-const STRAIGHT_LEG_LANDING_SHARE: f64 = 0.9;
+pub(super) const STRAIGHT_LEG_LANDING_SHARE: f64 = 0.9;
 
 /// The share of such a swing its foothold is planned for (`planner::plan_foothold`'s swing
 /// time): between the earliest landing and the swing's full time, where the steps land.

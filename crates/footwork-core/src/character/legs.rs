@@ -6,9 +6,10 @@ use glam::DVec3;
 
 use super::context::record_plank_impulse;
 use super::controller::StanceTargets;
+use super::gait::STRAIGHT_LEG_LANDING_SHARE;
 use super::model::SpringLeg;
 use super::running::RUNNING_LEG_FORCE_BODY_WEIGHTS;
-use super::shared::{horizontal, Desired, LegGeometry};
+use super::shared::{horizontal, Desired, LegGeometry, LEVEL_NORMAL_Y};
 use super::state::{FootContact, Gait, Side, SupportBody};
 use super::supports::Supports;
 use super::{Character, StepContext, StepOutput};
@@ -516,6 +517,19 @@ impl Character {
         if restitution > 0.0 && v < -RESTITUTION_THRESHOLD_MPS {
             t = t.max(-restitution * v);
         }
+        // Late in a walking single support the stance leg lengthens (its heel rises) so the
+        // hip comes down no faster than it closes on the height at which the swing leg
+        // lands straight.
+        // A leg whose heel has risen carries up to that reach, also once the rise has ended
+        // (a stop, a push, a change of speed): it comes back to its rest length at Eq 5's
+        // bias rate as the body comes down, rather than leaving the body to fall.
+        let mut reach = l_rest.max(l_target);
+        if self.heel_may_stay_risen(side) {
+            reach = self.heel_rise_reach_m();
+            if let Some(rate) = self.heel_rise_rate(ctx, side, &geo, v) {
+                t = t.max(rate);
+            }
+        }
         let (k, body_ang_per_impulse) = self.leg_denominator(&geo, slot, foot.pos_world, supports);
         LegConstraint {
             geo,
@@ -523,10 +537,114 @@ impl Character {
             v,
             target: t,
             // A trailing leg in double support carries load up to its heel's rise.
-            active: geo.length <= l_rest.max(l_target) * 1.001,
+            active: geo.length <= reach * 1.001,
             k,
             body_ang_per_impulse,
         }
+    }
+
+    /// Whether a walking single support's stance leg on `side`, on a step whose heel may
+    /// stay risen ([`Self::heel_may_stay_risen`]), may lengthen by the heel's rise
+    /// ([`Self::heel_rise_rate`]): a steady walk's step that lands on a straight leg
+    /// (`Character::lands_on_a_straight_leg`: a soft landing, no pull), the other foot in a
+    /// full swing toward level ground, at Froude numbers up to [`HEEL_RISE_MAX_FROUDE`], the
+    /// governed speed at its target (not speeding up or slowing down) and the body near the
+    /// commanded velocity.
+    #[inline(always)]
+    fn heel_may_rise(&self, ctx: &StepContext, side: Side) -> bool {
+        let speed = self.cache.timing.desired_speed_mps;
+        let governed = &self.state.governed;
+        let steady = (governed.speed_mps - governed.target_speed_mps).abs()
+            <= HEEL_RISE_STEADY_FROUDE_SPEED * self.model.natural_speed_mps;
+        let vel = horizontal(self.state.desired_velocity_mps);
+        let off_sq = (horizontal(self.state.body.vel) - vel).length_squared();
+        let off_max = HEEL_RISE_OFF_COMMAND_FROUDE_SPEED * self.model.natural_speed_mps;
+        let v_cmd = Desired {
+            vel,
+            dir: vel.normalize_or_zero(),
+            speed,
+        };
+        let swing = &self.state.feet[side.other().index()];
+        steady
+            && off_sq <= off_max * off_max
+            && speed * speed <= HEEL_RISE_MAX_FROUDE * self.model.gravity_times_leg_m2ps2
+            && self.lands_on_a_straight_leg(ctx, v_cmd)
+            && !self.swing_cut_short(side.other())
+            && ctx
+                .surface
+                .at(swing.swing_target.x, swing.swing_target.z)
+                .normal
+                .y
+                > LEVEL_NORMAL_Y
+    }
+
+    /// Whether a stance leg on `side` may be longer than its rest length by the heel's rise,
+    /// up to [`Self::heel_rise_reach_m`], carrying load (the solve) and keeping its foot
+    /// down (stage 9): a walking single support (not running, the other foot in its swing,
+    /// not bracing after a shove) on a level step of the static ground, the stance leg's
+    /// target its rest length. Whether the heel rises is [`Self::heel_may_rise`]'s; once it
+    /// has risen the leg keeps this reach whatever the command does (a stop, a change of
+    /// speed, a small push), coming back to its rest length as the body comes down rather
+    /// than lifting its foot with no other foot down.
+    #[inline(always)]
+    pub(super) fn heel_may_stay_risen(&self, side: Side) -> bool {
+        let foot = &self.state.feet[side.index()];
+        self.state.feet[side.other().index()].contact == FootContact::Swing
+            && !self.running()
+            && self.state.brace_left_s <= 0.0
+            && foot.leg_target_length_m >= self.params.leg_rest_length_m
+            && self.on_a_level_step(side)
+    }
+
+    /// The longest a walking single support's stance leg gets by its heel's rise, m:
+    /// [`HEEL_RISE_MAX_SHARE`] of the rest length, at most the toe's reach.
+    #[inline(always)]
+    pub(super) fn heel_rise_reach_m(&self) -> f64 {
+        (self.params.leg_rest_length_m * HEEL_RISE_MAX_SHARE).min(self.toe_reach_m())
+    }
+
+    /// The length rate (m/s) the stance leg on `side` (geometry `geo`, length rate now
+    /// `v`) needs so that the hip, over the swing leg's foothold, comes down no faster than
+    /// [`HEEL_RISE_BRAKE_RATE`] `sqrt(g / l)` times its height over the landing height: the
+    /// height at which the swing leg of rest length reaches its foothold at the landing
+    /// (the foothold's horizontal distance from the swing hip less the body's travel until
+    /// then), for a leg whose heel may stay risen ([`Self::heel_may_stay_risen`]). `None`
+    /// where the heel may not rise ([`Self::heel_may_rise`]) or the hip comes
+    /// down slower than that already. At most what takes the leg to its toe's reach in a
+    /// step.
+    #[inline(always)]
+    fn heel_rise_rate(
+        &self,
+        ctx: &StepContext,
+        side: Side,
+        geo: &LegGeometry,
+        v: f64,
+    ) -> Option<f64> {
+        if !self.heel_may_rise(ctx, side) || geo.n.y <= 0.1 {
+            return None;
+        }
+        let l = self.params.leg_rest_length_m;
+        let swing = &self.state.feet[side.other().index()];
+        let body = &self.state.body;
+        let hip = self.hip(side.other());
+        let landing_s = STRAIGHT_LEG_LANDING_SHARE * swing.swing_duration_s;
+        let left_s = (landing_s - swing.swing_time_s).max(0.0);
+        let ahead = horizontal(swing.swing_target - hip)
+            - horizontal(self.state.desired_velocity_mps) * left_s;
+        let reach_sq = l * l - ahead.length_squared();
+        let land_y = swing.swing_target.y + reach_sq.max(0.0).sqrt();
+        let rate = HEEL_RISE_BRAKE_RATE / self.model.natural_time_s;
+        let above_m = hip.y - land_y;
+        if above_m <= 0.0 {
+            return None;
+        }
+        let vy_min = -rate * above_m;
+        let vy = body.velocity_at(geo.hip).y;
+        if vy >= vy_min {
+            return None;
+        }
+        let needed = v + (vy_min - vy) / geo.n.y;
+        Some(needed.min((self.heel_rise_reach_m() - geo.length) / ctx.dt_s))
     }
 
     /// A stance leg's impulse `lam` (N s, along the leg, capped) with the ankle's share
@@ -704,6 +822,29 @@ impl Character {
         }
     }
 }
+
+/// How fast a walking stance leg lets the hip close on the height at which the swing leg
+/// lands straight, in `sqrt(g / l)` (`Character::heel_rise_rate`).
+const HEEL_RISE_BRAKE_RATE: f64 = 3.0;
+
+/// The longest a walking single support's stance leg gets by its heel's rise, a share of its
+/// rest length.
+const HEEL_RISE_MAX_SHARE: f64 = 1.03;
+
+/// The fastest walk, as a Froude number `v^2 / (g l)`, whose stance heel rises (1.4 m/s for
+/// a 1 m leg): faster, the braked fall's push sped the body up, the steps grew longer and
+/// the collisions harder (the stance leg's shortest 0.939 of its rest length at 1.6 m/s,
+/// the CoM's excursion 9.2 cm against 8.7 without it).
+const HEEL_RISE_MAX_FROUDE: f64 = 0.2;
+
+/// How near its target the governed speed is for the heel to rise, in `sqrt(g l)`: a walk
+/// speeding up or slowing down keeps its former stance.
+const HEEL_RISE_STEADY_FROUDE_SPEED: f64 = 0.01;
+
+/// How far off the commanded velocity the body may be for the heel to rise, in `sqrt(g l)`
+/// (0.63 m/s for a 1 m leg, four times the steady gait's own swing of the speed at 1 m/s): a body
+/// a push has set off its command recovers with its former stance.
+const HEEL_RISE_OFF_COMMAND_FROUDE_SPEED: f64 = 0.2;
 
 /// A stance spring leg at a sub-step before the load cap.
 #[derive(Clone, Copy)]
