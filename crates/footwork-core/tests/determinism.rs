@@ -172,8 +172,8 @@ fn setting_the_body_velocity_it_already_has_changes_no_bit() {
     assert_ne!(world_digest(&plain), world_digest(&touched));
 }
 
-const GOLDEN_WALK: u64 = 0x3eb4_e926_ced4_ef85;
-const GOLDEN_BRIDGE: u64 = 0xc30a_b0c1_0843_7c3a;
-const GOLDEN_CROWD: u64 = 0x0cec_9740_6da5_8dc4;
-const GOLDEN_RUN_IMPULSE: u64 = 0x5649_3e18_7d40_898f;
+const GOLDEN_WALK: u64 = 0xb2fe_bae6_7802_a9a8;
+const GOLDEN_BRIDGE: u64 = 0x2469_9253_2101_e3ee;
+const GOLDEN_CROWD: u64 = 0x2918_fd60_fed2_70b0;
+const GOLDEN_RUN_IMPULSE: u64 = 0xe260_e9a3_9f95_38e6;
 const GOLDEN_RUN_SPRING: u64 = 0x9ded_215b_1151_9dfd;

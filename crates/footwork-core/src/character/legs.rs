@@ -632,7 +632,7 @@ impl Character {
         let ahead = horizontal(swing.swing_target - hip)
             - horizontal(self.state.desired_velocity_mps) * left_s;
         let reach_sq = l * l - ahead.length_squared();
-        let land_y = swing.swing_target.y + reach_sq.max(0.0).sqrt();
+        let land_y = swing.swing_target.y + reach_sq.max(0.0).sqrt() - HEEL_RISE_LANDING_MARGIN * l;
         let rate = HEEL_RISE_BRAKE_RATE / self.model.natural_time_s;
         let above_m = hip.y - land_y;
         if above_m <= 0.0 {
@@ -831,11 +831,16 @@ const HEEL_RISE_BRAKE_RATE: f64 = 3.0;
 /// rest length.
 const HEEL_RISE_MAX_SHARE: f64 = 1.03;
 
-/// The fastest walk, as a Froude number `v^2 / (g l)`, whose stance heel rises (1.4 m/s for
-/// a 1 m leg): faster, the braked fall's push sped the body up, the steps grew longer and
-/// the collisions harder (the stance leg's shortest 0.939 of its rest length at 1.6 m/s,
-/// the CoM's excursion 9.2 cm against 8.7 without it).
-const HEEL_RISE_MAX_FROUDE: f64 = 0.2;
+/// How far below the height at which the swing leg lands straight the heel's rise lets the
+/// hip come down, a share of the leg: the hip closes on that height at a rate, and would
+/// reach it only in the limit, the swing foot hovering over its foothold.
+const HEEL_RISE_LANDING_MARGIN: f64 = 0.01;
+
+/// The fastest walk, as a Froude number `v^2 / (g l)`, whose stance heel rises (1.63 m/s
+/// for a 1 m leg, just above issue 24's 1.6 m/s): faster walks do not land on a straight
+/// leg (`gait::STRAIGHT_LEG_LANDING_FROUDE`), and with a landing of the swing's full time a
+/// held-up hip only delays the touchdown.
+const HEEL_RISE_MAX_FROUDE: f64 = 0.27;
 
 /// How near its target the governed speed is for the heel to rise, in `sqrt(g l)`: a walk
 /// speeding up or slowing down keeps its former stance.
