@@ -1,20 +1,28 @@
 //! Issue 24's crouch figures: straight walking on flat ground with both leg models, after
 //! 4 s, the stance leg's length at touchdown and its shortest through the stance (shares of
-//! the rest length) and the CoM's vertical excursion (highest less lowest over the window),
-//! for the 1 m leg and, at the same Froude numbers, for legs of 0.8 and 1.2 m (the issue
-//! asks for the bounds at any leg length; lengths scale with the leg, speeds with its root).
-//! The issue asks, at 1.0-1.6 m/s, for at least 0.985 at touchdown, at least 0.96 through
-//! the stance and an excursion of 3-7 cm; up to 2.0 m/s above 0.94 and under 8 cm. The test
-//! prints the figures (`cargo test --release -p footwork-core --test crouch -- --nocapture`)
-//! and asserts what holds now: no walk falls; the excursion of 3-7 cm of a 1 m leg at
-//! 1.0 m/s (Froude 0.10) for every leg and both leg models; and with impulse legs all three
-//! bounds at Froude 0.10 for every leg and at 1.3 m/s for the 1 m leg (the steps land on a
-//! straight leg, `Character::lands_on_a_straight_leg`). Faster walks and the spring legs
-//! (whose spring gives 2.8 cm under the body's weight) still crouch.
+//! the rest length), the CoM's vertical excursion (highest less lowest over the window), the
+//! largest change of the CoM velocity in one 10 ms frame and the peak leg force (the ground's
+//! force on the body, or one foot's, in body weights), for the 1 m leg and, at the same
+//! Froude numbers, for legs of 0.8 and 1.2 m (the issue asks for the bounds at any leg
+//! length; lengths scale with the leg, speeds with its root). The issue asks, at 1.0-1.6 m/s,
+//! for at least 0.985 at touchdown, at least 0.96 through the stance and an excursion of
+//! 3-7 cm; up to 2.0 m/s above 0.94 and under 8 cm; all within 0.2 m/s per frame and 2.5 body
+//! weights. The test prints the figures (`cargo test --release -p footwork-core --test crouch
+//! -- --nocapture`) and asserts what holds now: no walk falls; the walks at 1.0-1.6 m/s keep
+//! the force and smoothness limits; the excursion of 3-7 cm of a 1 m leg at 1.0 m/s (Froude 0.10) for every
+//! leg and both leg models; and with impulse legs all three bounds at Froude 0.10, 0.17 and
+//! 0.26 (the 1 m leg's 1.0, 1.3 and 1.6 m/s) for every leg but the 1.2 m leg at 0.26 (the
+//! stance heel rises late in a steady walk's single support, `Character::heel_rise_rate`).
+//! What is not met is printed with its reason: the 1.2 m leg at Froude 0.26 limps a little
+//! and its leading leg yields to 0.95; at Froude 0.41 (2.0 m/s) the steps land at the swing's
+//! full time on a bent knee, the double support's capped load bends it further and the cap,
+//! risen toward the running one, passes 3.5 body weights (0.26 m/s in a frame); the spring
+//! legs have no heel rise yet and their spring gives 2.8 cm under the body's weight.
 
 mod support;
 
 use footwork_core::*;
+use glam::DVec3;
 use support::scenes::walk_along_z;
 use support::transitions::LEG_MODELS;
 
@@ -22,16 +30,40 @@ use support::transitions::LEG_MODELS;
 /// of the rest length.
 const TOUCHDOWN_SHARE: f64 = 0.985;
 const STANCE_SHARE: f64 = 0.96;
+/// The issue's least stance leg up to 2.0 m/s.
+const FAST_STANCE_SHARE: f64 = 0.94;
 
-/// One straight walk's crouch figures: (stance leg at touchdown, shortest stance leg, both
-/// as shares of the rest length; CoM vertical excursion, m; whether it fell; the mean length
-/// of the steps landing on the left and on the right foot, m).
-fn crouch(leg_model: LegModel, leg_m: f64, speed_mps: f64) -> (f64, f64, f64, bool, [f64; 2]) {
+/// The walking limits of issue 24: the CoM's velocity change in one 10 ms frame, m/s, and
+/// the peak leg force, body weights.
+const WALK_DV_LIMIT_MPS: f64 = 0.2;
+const WALK_FORCE_LIMIT_BW: f64 = 2.5;
+
+/// One straight walk's crouch figures.
+struct Crouch {
+    /// The shortest stance leg at touchdown, a share of the rest length.
+    touchdown: f64,
+    /// The shortest stance leg through the stance, a share of the rest length.
+    shortest: f64,
+    /// The CoM's vertical excursion, m.
+    excursion_m: f64,
+    /// The largest change of the CoM velocity in one frame, m/s.
+    dv_mps: f64,
+    /// The peak leg force, body weights.
+    force_bw: f64,
+    /// Whether it fell.
+    fell: bool,
+    /// The mean length of the steps landing on the left and on the right foot, m.
+    steps_m: [f64; 2],
+}
+
+/// One straight walk's crouch figures.
+fn crouch(leg_model: LegModel, leg_m: f64, speed_mps: f64) -> Crouch {
     let params = CharacterParams {
         leg_model: leg_model.for_leg_length(leg_m),
         ..CharacterParams::for_leg_length(leg_m)
     };
     let l = params.leg_rest_length_m;
+    let weight_impulse = params.mass_kg * 9.8 * 0.01;
     let mut w = World::new(WorldParams::default()).unwrap();
     let id = w.add_character(params, CharacterInit::default()).unwrap();
     w.set_command(id, walk_along_z(speed_mps)).unwrap();
@@ -40,9 +72,21 @@ fn crouch(leg_model: LegModel, leg_m: f64, speed_mps: f64) -> (f64, f64, f64, bo
     let (mut low, mut high) = (f64::INFINITY, f64::NEG_INFINITY);
     let mut steps: [Vec<f64>; 2] = [Vec::new(), Vec::new()];
     let mut last_z = None;
+    let (mut dv_mps, mut force_bw) = (0.0f64, 0.0f64);
+    let mut last_vel = w.frame(id).unwrap().com_vel_world;
     for _ in 0..600 {
         w.step().unwrap();
         let f = w.frame(id).unwrap();
+        let dv = f.com_vel_world - last_vel;
+        last_vel = f.com_vel_world;
+        dv_mps = dv_mps.max(dv.length());
+        // The ground's force on the body (its momentum change against gravity), or one
+        // foot's impulse, whichever is larger.
+        let mass = w.state(id).unwrap().body.inv_mass.recip();
+        let ground = (mass * dv + DVec3::Y * weight_impulse).length() / weight_impulse;
+        for ft in &f.feet {
+            force_bw = force_bw.max(ground.max(ft.impulse_n_s.length() / weight_impulse));
+        }
         for e in w.events() {
             if e.kind == FootstepKind::Touchdown {
                 touchdown = touchdown.min(f.feet[e.foot.index()].leg_length_m / l);
@@ -62,51 +106,97 @@ fn crouch(leg_model: LegModel, leg_m: f64, speed_mps: f64) -> (f64, f64, f64, bo
     }
     let fell = w.state(id).unwrap().fall_time_s.is_some();
     let mean = |v: &Vec<f64>| v.iter().sum::<f64>() / v.len().max(1) as f64;
-    (
+    Crouch {
         touchdown,
         shortest,
-        high - low,
+        excursion_m: high - low,
+        dv_mps,
+        force_bw,
         fell,
-        [mean(&steps[0]), mean(&steps[1])],
-    )
+        steps_m: [mean(&steps[0]), mean(&steps[1])],
+    }
 }
 
 #[test]
 fn crouch_figures_of_straight_walking() {
     let mut log = String::from(
-        "| leg (m) | speed (m/s) | leg model | stance leg at touchdown | shortest stance leg | CoM excursion (m) | steps onto left / right foot (m) |\n",
+        "| leg (m) | speed (m/s) | leg model | stance leg at touchdown | shortest stance leg | CoM excursion (m) | dv/frame (m/s) | peak force (BW) | steps onto left / right foot (m) |\n",
     );
     let mut bad = Vec::new();
+    let mut missed = Vec::new();
     for leg_m in [1.0, 0.8, 1.2] {
         // The 1 m leg's speeds at the same Froude numbers.
         let scale = f64::sqrt(leg_m);
         for speed_1m in [1.0, 1.3, 1.6, 2.0] {
             let speed = speed_1m * scale;
             for (name, leg) in LEG_MODELS {
-                let (td, short, exc, fell, [left, right]) = crouch(leg, leg_m, speed);
+                let c = crouch(leg, leg_m, speed);
+                let (td, short, exc) = (c.touchdown, c.shortest, c.excursion_m);
+                let [left, right] = c.steps_m;
                 log += &format!(
-                    "| {leg_m} | {speed:.2} | {name} | {td:.3} | {short:.3} | {exc:.3} | {left:.3} / {right:.3} |\n"
+                    "| {leg_m} | {speed:.2} | {name} | {td:.3} | {short:.3} | {exc:.3} | {:.3} | {:.2} | {left:.3} / {right:.3} |\n",
+                    c.dv_mps, c.force_bw
                 );
                 let run = format!("{name}, {leg_m} m leg at {speed:.2} m/s");
-                if fell {
+                if c.fell {
                     bad.push(format!("{run} fell"));
                 }
-                // The excursion scales with the leg: 3-7 cm of a 1 m leg.
-                if speed_1m == 1.0 && !(0.03 * leg_m..=0.07 * leg_m).contains(&exc) {
-                    bad.push(format!("{run}: CoM excursion {exc:.3} m"));
+                // The limits, asserted at 1.0-1.6 m/s; at Froude 0.41 (2.0 m/s) the walking
+                // load cap has risen toward the running one (a walker that fast under the
+                // lower cap sank into its knees and fell).
+                let limits = c.dv_mps <= WALK_DV_LIMIT_MPS && c.force_bw <= WALK_FORCE_LIMIT_BW;
+                if !limits {
+                    let figures = format!(
+                        "{run}: {:.3} m/s in a frame, {:.2} body weights",
+                        c.dv_mps, c.force_bw
+                    );
+                    if speed_1m <= 1.6 {
+                        bad.push(figures);
+                    } else {
+                        missed.push(format!(
+                            "{figures} (the walking load cap rises toward the running one)"
+                        ));
+                    }
                 }
-                // The impulse legs land straight and stay nearly straight at Froude 0.10 for
-                // every leg, and at 1.3 m/s (0.17) for the 1 m leg.
+                // The excursion scales with the leg: 3-7 cm of a 1 m leg at 1.0-1.6 m/s,
+                // under 8 cm at 2.0 m/s.
+                let (stance, excursion) = if speed_1m <= 1.6 {
+                    (STANCE_SHARE, 0.03 * leg_m..=0.07 * leg_m)
+                } else {
+                    (FAST_STANCE_SHARE, 0.0..=0.08 * leg_m)
+                };
+                let touchdown_ok = speed_1m > 1.6 || td >= TOUCHDOWN_SHARE;
+                let met = touchdown_ok && short >= stance && excursion.contains(&exc);
                 let impulse = matches!(leg, LegModel::Impulse { .. });
-                let met = impulse && (speed_1m == 1.0 || (speed_1m == 1.3 && leg_m == 1.0));
-                if met && (td < TOUCHDOWN_SHARE || short < STANCE_SHARE) {
+                // Asserted: the excursion at Froude 0.10, both leg models; all three bounds
+                // with impulse legs at Froude 0.10-0.26, but the 1.2 m leg at 0.26.
+                let asserted = if impulse {
+                    speed_1m <= 1.3 || (speed_1m == 1.6 && leg_m < 1.2)
+                } else {
+                    false
+                };
+                if asserted && !met {
                     bad.push(format!(
-                        "{run}: stance leg {td:.3} at touchdown, {short:.3} at its shortest"
+                        "{run}: stance leg {td:.3} at touchdown, {short:.3} at its shortest, excursion {exc:.3} m"
+                    ));
+                } else if speed_1m == 1.0 && !excursion.contains(&exc) {
+                    bad.push(format!("{run}: CoM excursion {exc:.3} m"));
+                } else if !met {
+                    let why = if !impulse {
+                        "spring legs: no heel rise yet, the spring gives under the weight"
+                    } else if speed_1m > 1.6 {
+                        "the steps land at the swing's full time, the double support's capped load bends the knee"
+                    } else {
+                        "the 1.2 m leg at Froude 0.26 limps a little, its leading leg yields"
+                    };
+                    missed.push(format!(
+                        "{run}: stance leg {td:.3} at touchdown, {short:.3} at its shortest, excursion {exc:.3} m ({why})"
                     ));
                 }
             }
         }
     }
     println!("{log}");
+    println!("Not met yet:\n{}", missed.join("\n"));
     assert!(bad.is_empty(), "{bad:#?}");
 }
