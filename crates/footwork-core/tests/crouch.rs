@@ -9,15 +9,15 @@
 //! 3-7 cm; up to 2.0 m/s above 0.94 and under 8 cm; all within 0.2 m/s per frame and 2.5 body
 //! weights. The test prints the figures (`cargo test --release -p footwork-core --test crouch
 //! -- --nocapture`) and asserts what holds now: no walk falls; the walks at 1.0-1.6 m/s keep
-//! the force and smoothness limits; the excursion of 3-7 cm of a 1 m leg at 1.0 m/s (Froude 0.10) for every
-//! leg and both leg models; and with impulse legs all three bounds at Froude 0.10, 0.17 and
-//! 0.26 (the 1 m leg's 1.0, 1.3 and 1.6 m/s) for every leg but the 1.2 m leg at 0.26 (the
-//! stance heel rises late in a steady walk's single support, `Character::heel_rise_rate`).
-//! What is not met is printed with its reason: the 1.2 m leg at Froude 0.26 limps a little
-//! and its leading leg yields to 0.95; at Froude 0.41 (2.0 m/s) the steps land at the swing's
-//! full time on a bent knee, the double support's capped load bends it further and the cap,
-//! risen toward the running one, passes 3.5 body weights (0.26 m/s in a frame); the spring
-//! legs have no heel rise yet and their spring gives 2.8 cm under the body's weight.
+//! the force and smoothness limits; all three bounds at Froude 0.10 and 0.17 (the 1 m leg's
+//! 1.0 and 1.3 m/s) for every leg and both leg models (the stance heel rises late in a steady
+//! walk's single support, `Character::heel_rise_rate`); the excursion at Froude 0.10. What
+//! is not met is printed with its reason: at Froude 0.26 (1.6 m/s) the heel does not rise
+//! (with it the impulse legs met the bounds, 0.998 / 0.964 / 6.9 cm on the 1 m leg, but the
+//! pose of footwork-anim turned a joint 20.7 degrees in a frame) and the double support's
+//! capped load bends the leading knee (the spring's give too); at Froude 0.41 (2.0 m/s) the
+//! steps land at the swing's full time on a bent knee, the capped load bends it further and
+//! the cap, risen toward the running one, passes 3.5 body weights (0.26 m/s in a frame).
 
 mod support;
 
@@ -168,13 +168,8 @@ fn crouch_figures_of_straight_walking() {
                 let touchdown_ok = speed_1m > 1.6 || td >= TOUCHDOWN_SHARE;
                 let met = touchdown_ok && short >= stance && excursion.contains(&exc);
                 let impulse = matches!(leg, LegModel::Impulse { .. });
-                // Asserted: the excursion at Froude 0.10, both leg models; all three bounds
-                // with impulse legs at Froude 0.10-0.26, but the 1.2 m leg at 0.26.
-                let asserted = if impulse {
-                    speed_1m <= 1.3 || (speed_1m == 1.6 && leg_m < 1.2)
-                } else {
-                    false
-                };
+                // Asserted: all three bounds at Froude 0.10 and 0.17, both leg models.
+                let asserted = speed_1m <= 1.3;
                 if asserted && !met {
                     bad.push(format!(
                         "{run}: stance leg {td:.3} at touchdown, {short:.3} at its shortest, excursion {exc:.3} m"
@@ -182,12 +177,12 @@ fn crouch_figures_of_straight_walking() {
                 } else if speed_1m == 1.0 && !excursion.contains(&exc) {
                     bad.push(format!("{run}: CoM excursion {exc:.3} m"));
                 } else if !met {
-                    let why = if !impulse {
-                        "spring legs: no heel rise yet, the spring gives under the weight"
-                    } else if speed_1m > 1.6 {
+                    let why = if speed_1m > 1.6 {
                         "the steps land at the swing's full time, the double support's capped load bends the knee"
+                    } else if impulse {
+                        "no heel rise above Froude 0.2: the double support's capped load bends the leading knee"
                     } else {
-                        "the 1.2 m leg at Froude 0.26 limps a little, its leading leg yields"
+                        "no heel rise above Froude 0.2: the spring gives under the weight and the collision"
                     };
                     missed.push(format!(
                         "{run}: stance leg {td:.3} at touchdown, {short:.3} at its shortest, excursion {exc:.3} m ({why})"

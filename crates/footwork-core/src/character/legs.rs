@@ -603,15 +603,45 @@ impl Character {
         (self.params.leg_rest_length_m * HEEL_RISE_MAX_SHARE).min(self.toe_reach_m())
     }
 
-    /// The length rate (m/s) the stance leg on `side` (geometry `geo`, length rate now
-    /// `v`) needs so that the hip, over the swing leg's foothold, comes down no faster than
-    /// [`HEEL_RISE_BRAKE_RATE`] `sqrt(g / l)` times its height over the landing height: the
-    /// height at which the swing leg of rest length reaches its foothold at the landing
-    /// (the foothold's horizontal distance from the swing hip less the body's travel until
-    /// then), for a leg whose heel may stay risen ([`Self::heel_may_stay_risen`]). `None`
-    /// where the heel may not rise ([`Self::heel_may_rise`]) or the hip comes
-    /// down slower than that already. At most what takes the leg to its toe's reach in a
-    /// step.
+    /// The hip's vertical velocity the heel's rise holds the stance leg on `side` (geometry
+    /// `geo`) to, and the hip's vertical velocity now (m/s, both): the hip, over the swing
+    /// leg's foothold, comes down no faster than [`HEEL_RISE_BRAKE_RATE`] `sqrt(g / l)` times
+    /// its height over the landing height, the height at which the swing leg of rest length
+    /// reaches its foothold at the landing (the foothold's horizontal distance from the swing
+    /// hip less the travel until then) less [`HEEL_RISE_LANDING_MARGIN`]. `None` where the
+    /// heel may not rise ([`Self::heel_may_rise`]), the hip is below that height, or it
+    /// comes down slower than that already.
+    #[inline(always)]
+    fn heel_rise_brake(
+        &self,
+        ctx: &StepContext,
+        side: Side,
+        geo: &LegGeometry,
+    ) -> Option<(f64, f64)> {
+        if !self.heel_may_rise(ctx, side) || geo.n.y <= 0.1 {
+            return None;
+        }
+        let l = self.params.leg_rest_length_m;
+        let swing = &self.state.feet[side.other().index()];
+        let hip = self.hip(side.other());
+        let landing_s = STRAIGHT_LEG_LANDING_SHARE * swing.swing_duration_s;
+        let left_s = (landing_s - swing.swing_time_s).max(0.0);
+        let ahead = horizontal(swing.swing_target - hip)
+            - horizontal(self.state.desired_velocity_mps) * left_s;
+        let reach_sq = l * l - ahead.length_squared();
+        let land_y = swing.swing_target.y + reach_sq.max(0.0).sqrt() - HEEL_RISE_LANDING_MARGIN * l;
+        let above_m = hip.y - land_y;
+        if above_m <= 0.0 {
+            return None;
+        }
+        let vy_min = -HEEL_RISE_BRAKE_RATE / self.model.natural_time_s * above_m;
+        let vy = self.state.body.velocity_at(geo.hip).y;
+        (vy < vy_min).then_some((vy_min, vy))
+    }
+
+    /// The length rate (m/s) the rigid stance leg on `side` (geometry `geo`, length rate
+    /// now `v`) needs for the heel's rise ([`Self::heel_rise_brake`]), at most what takes the
+    /// leg to [`Self::heel_rise_reach_m`] in a step.
     #[inline(always)]
     fn heel_rise_rate(
         &self,
@@ -620,31 +650,27 @@ impl Character {
         geo: &LegGeometry,
         v: f64,
     ) -> Option<f64> {
-        if !self.heel_may_rise(ctx, side) || geo.n.y <= 0.1 {
-            return None;
-        }
-        let l = self.params.leg_rest_length_m;
-        let swing = &self.state.feet[side.other().index()];
-        let body = &self.state.body;
-        let hip = self.hip(side.other());
-        let landing_s = STRAIGHT_LEG_LANDING_SHARE * swing.swing_duration_s;
-        let left_s = (landing_s - swing.swing_time_s).max(0.0);
-        let ahead = horizontal(swing.swing_target - hip)
-            - horizontal(self.state.desired_velocity_mps) * left_s;
-        let reach_sq = l * l - ahead.length_squared();
-        let land_y = swing.swing_target.y + reach_sq.max(0.0).sqrt() - HEEL_RISE_LANDING_MARGIN * l;
-        let rate = HEEL_RISE_BRAKE_RATE / self.model.natural_time_s;
-        let above_m = hip.y - land_y;
-        if above_m <= 0.0 {
-            return None;
-        }
-        let vy_min = -rate * above_m;
-        let vy = body.velocity_at(geo.hip).y;
-        if vy >= vy_min {
-            return None;
-        }
+        let (vy_min, vy) = self.heel_rise_brake(ctx, side, geo)?;
         let needed = v + (vy_min - vy) / geo.n.y;
         Some(needed.min((self.heel_rise_reach_m() - geo.length) / ctx.dt_s))
+    }
+
+    /// The least force (N) of the spring stance leg on `side` (geometry `geo`) under the
+    /// heel's rise ([`Self::heel_rise_brake`]): what carries the weight along the leg and
+    /// takes the hip's vertical velocity to the brake's over [`HEEL_RISE_SPRING_TIME_S`];
+    /// zero where the heel does not rise or the leg is at [`Self::heel_rise_reach_m`].
+    #[inline(always)]
+    fn heel_rise_spring_force(&self, ctx: &StepContext, side: Side, geo: &LegGeometry) -> f64 {
+        if !self.heel_may_stay_risen(side) || geo.length >= self.heel_rise_reach_m() {
+            return 0.0;
+        }
+        match self.heel_rise_brake(ctx, side, geo) {
+            Some((vy_min, vy)) => {
+                let m = self.params.mass_kg;
+                m * (ctx.g + (vy_min - vy) / HEEL_RISE_SPRING_TIME_S) / geo.n.y
+            }
+            None => 0.0,
+        }
     }
 
     /// A stance leg's impulse `lam` (N s, along the leg, capped) with the ankle's share
@@ -756,7 +782,8 @@ impl Character {
             None => v_hip.dot(geo.n),
         };
         let target = foot.leg_target_length_m - foot.knee_yield_m;
-        let mut load_n = spring_damper_leg_force(geo.length, target, v_rel, k_s, k_d);
+        let mut load_n = spring_damper_leg_force(geo.length, target, v_rel, k_s, k_d)
+            .max(self.heel_rise_spring_force(ctx, side, &geo));
         // A knee yielding down a step (a target shorter than rest, not yet reached) lowers
         // the body with its weight less MAX_YIELD_ACCELERATION_MPS2, as the rigid leg's
         // bias does, rather than letting it drop until the spring is compressed again.
@@ -831,16 +858,21 @@ const HEEL_RISE_BRAKE_RATE: f64 = 3.0;
 /// rest length.
 const HEEL_RISE_MAX_SHARE: f64 = 1.03;
 
+/// The time over which a spring stance leg under the heel's rise takes the hip's vertical
+/// velocity to the brake's, s (four of the spring legs' sub-steps of a 10 ms step).
+const HEEL_RISE_SPRING_TIME_S: f64 = 0.005;
+
 /// How far below the height at which the swing leg lands straight the heel's rise lets the
 /// hip come down, a share of the leg: the hip closes on that height at a rate, and would
 /// reach it only in the limit, the swing foot hovering over its foothold.
 const HEEL_RISE_LANDING_MARGIN: f64 = 0.01;
 
-/// The fastest walk, as a Froude number `v^2 / (g l)`, whose stance heel rises (1.63 m/s
-/// for a 1 m leg, just above issue 24's 1.6 m/s): faster walks do not land on a straight
-/// leg (`gait::STRAIGHT_LEG_LANDING_FROUDE`), and with a landing of the swing's full time a
-/// held-up hip only delays the touchdown.
-const HEEL_RISE_MAX_FROUDE: f64 = 0.27;
+/// The fastest walk, as a Froude number `v^2 / (g l)`, whose stance heel rises (1.4 m/s for
+/// a 1 m leg). Up to 0.27 (1.63 m/s) the impulse legs met issue 24's crouch bounds at 1.6 m/s
+/// too (0.998 of the rest length at touchdown, 0.964 at the shortest, 6.9 cm of excursion),
+/// but footwork-anim's pose of that walk turned a joint 20.7 degrees in a frame and lifted
+/// its toe at 1.06 m/s (`tests/gait_pose.rs`, limits 6 and 1).
+const HEEL_RISE_MAX_FROUDE: f64 = 0.2;
 
 /// How near its target the governed speed is for the heel to rise, in `sqrt(g l)`: a walk
 /// speeding up or slowing down keeps its former stance.
