@@ -21,14 +21,14 @@ impl Character {
                 || matches!(self.state.phase, GaitPhase::Stepping { swing } if swing == side);
             // So may a walking single support's stance leg by its heel's rise late in the
             // stance (`Character::heel_rise_rate`), also once the rise has ended.
-            let reach = if on_toe {
-                self.toe_reach_m()
-            } else if self.heel_may_stay_risen(side) {
-                self.heel_rise_reach_m()
-            } else {
-                l
-            };
-            f.contact == FootContact::Stance && f.leg_length_m > reach * 1.01
+            let past = |reach: f64| f.leg_length_m > reach * 1.01;
+            f.contact == FootContact::Stance
+                && past(l)
+                && if on_toe {
+                    past(self.toe_reach_m())
+                } else {
+                    !self.heel_may_stay_risen(side) || past(self.heel_rise_reach_m())
+                }
         });
         // A foot that leaves the ground this step does not land again in this step's landing
         // test below (it stands where it lifted: every step would lift and land it again).

@@ -618,7 +618,7 @@ impl Character {
         side: Side,
         geo: &LegGeometry,
     ) -> Option<(f64, f64)> {
-        if !self.heel_may_rise(ctx, side) || geo.n.y <= 0.1 {
+        if geo.n.y <= 0.1 {
             return None;
         }
         let l = self.params.leg_rest_length_m;
@@ -636,7 +636,8 @@ impl Character {
         }
         let vy_min = -HEEL_RISE_BRAKE_RATE / self.model.natural_time_s * above_m;
         let vy = self.state.body.velocity_at(geo.hip).y;
-        (vy < vy_min).then_some((vy_min, vy))
+        // The heel's own tests last: they sample the surface.
+        (vy < vy_min && self.heel_may_rise(ctx, side)).then_some((vy_min, vy))
     }
 
     /// The length rate (m/s) the rigid stance leg on `side` (geometry `geo`, length rate
