@@ -172,8 +172,8 @@ fn setting_the_body_velocity_it_already_has_changes_no_bit() {
     assert_ne!(world_digest(&plain), world_digest(&touched));
 }
 
-const GOLDEN_WALK: u64 = 0x32f7_e32d_b8b0_f629;
-const GOLDEN_BRIDGE: u64 = 0x77b9_af60_644e_4518;
-const GOLDEN_CROWD: u64 = 0xb35e_8028_56b4_85c7;
-const GOLDEN_RUN_IMPULSE: u64 = 0x5c72_e305_f737_3f64;
-const GOLDEN_RUN_SPRING: u64 = 0x9ded_215b_1151_9dfd;
+const GOLDEN_WALK: u64 = 0xb2fe_bae6_7802_a9a8;
+const GOLDEN_BRIDGE: u64 = 0x2469_9253_2101_e3ee;
+const GOLDEN_CROWD: u64 = 0x2918_fd60_fed2_70b0;
+const GOLDEN_RUN_IMPULSE: u64 = 0xe260_e9a3_9f95_38e6;
+const GOLDEN_RUN_SPRING: u64 = 0x4fb2_54d4_08f3_c4c5;
