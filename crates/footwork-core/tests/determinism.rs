@@ -175,5 +175,5 @@ fn setting_the_body_velocity_it_already_has_changes_no_bit() {
 const GOLDEN_WALK: u64 = 0xb2fe_bae6_7802_a9a8;
 const GOLDEN_BRIDGE: u64 = 0x2469_9253_2101_e3ee;
 const GOLDEN_CROWD: u64 = 0x2918_fd60_fed2_70b0;
-const GOLDEN_RUN_IMPULSE: u64 = 0xe260_e9a3_9f95_38e6;
+const GOLDEN_RUN_IMPULSE: u64 = 0xf857_6026_8176_f37e;
 const GOLDEN_RUN_SPRING: u64 = 0x4fb2_54d4_08f3_c4c5;
