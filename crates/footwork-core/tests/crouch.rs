@@ -9,7 +9,9 @@
 //! 3-7 cm; up to 2.0 m/s above 0.94 and under 8 cm; all within 0.2 m/s per frame and 2.5 body
 //! weights. The test prints the figures (`cargo test --release -p footwork-core --test crouch
 //! -- --nocapture`) and asserts what holds now: no walk falls; the walks at 1.0-1.6 m/s keep
-//! the force and smoothness limits; all three bounds at Froude 0.10 and 0.17 (the 1 m leg's
+//! the force and smoothness limits and step equally onto either foot (no limp: the mean
+//! steps onto the left and the right foot within 4% of each other, or an alternation left by
+//! the start that is dying out, printed); all three bounds at Froude 0.10 and 0.17 (the 1 m leg's
 //! 1.0 and 1.3 m/s) for every leg and both leg models (the stance heel rises late in a steady
 //! walk's single support, `Character::heel_rise_rate`); the excursion at Froude 0.10. What
 //! is not met is printed with its reason: at Froude 0.26 (1.6 m/s) the heel does not rise
@@ -33,6 +35,16 @@ const STANCE_SHARE: f64 = 0.96;
 /// The issue's least stance leg up to 2.0 m/s.
 const FAST_STANCE_SHARE: f64 = 0.94;
 
+/// How far apart the mean steps onto the left and onto the right foot may be, a share of
+/// their mean: an able-bodied person's steps are equal within a few per cent; a limp
+/// alternates long and short steps.
+const STEP_ASYMMETRY_SHARE: f64 = 0.04;
+
+/// A walk whose steps are further apart than [`STEP_ASYMMETRY_SHARE`] passes only if the
+/// alternation is dying out: over the window's second half its asymmetry is less than this
+/// share of its first half's (a limp that lasts keeps the same alternation).
+const STEP_ASYMMETRY_DECAY: f64 = 0.7;
+
 /// The walking limits of issue 24: the CoM's velocity change in one 10 ms frame, m/s, and
 /// the peak leg force, body weights.
 const WALK_DV_LIMIT_MPS: f64 = 0.2;
@@ -54,6 +66,13 @@ struct Crouch {
     fell: bool,
     /// The mean length of the steps landing on the left and on the right foot, m.
     steps_m: [f64; 2],
+    /// Their asymmetry ([`asymmetry`]) over the first and over the second half of the window.
+    halves_asymmetry: [f64; 2],
+}
+
+/// How far apart two mean step lengths are, a share of their mean.
+fn asymmetry([left, right]: [f64; 2]) -> f64 {
+    (left - right).abs() / (0.5 * (left + right))
 }
 
 /// One straight walk's crouch figures.
@@ -105,7 +124,13 @@ fn crouch(leg_model: LegModel, leg_m: f64, speed_mps: f64) -> Crouch {
         high = high.max(f.com_pos_world.y);
     }
     let fell = w.state(id).unwrap().fall_time_s.is_some();
-    let mean = |v: &Vec<f64>| v.iter().sum::<f64>() / v.len().max(1) as f64;
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
+    let half = |k: usize| {
+        steps.clone().map(|v| {
+            let n = v.len() / 2;
+            mean(if k == 0 { &v[..n] } else { &v[n..] })
+        })
+    };
     Crouch {
         touchdown,
         shortest,
@@ -114,6 +139,7 @@ fn crouch(leg_model: LegModel, leg_m: f64, speed_mps: f64) -> Crouch {
         force_bw,
         fell,
         steps_m: [mean(&steps[0]), mean(&steps[1])],
+        halves_asymmetry: [asymmetry(half(0)), asymmetry(half(1))],
     }
 }
 
@@ -155,6 +181,33 @@ fn crouch_figures_of_straight_walking() {
                     } else {
                         missed.push(format!(
                             "{figures} (the walking load cap rises toward the running one)"
+                        ));
+                    }
+                }
+                // Equal steps onto either foot (no limp), asserted at 1.0-1.6 m/s: within
+                // STEP_ASYMMETRY_SHARE, or else an alternation left by the start that is
+                // dying out (smaller over the window's second half than over its first by
+                // STEP_ASYMMETRY_DECAY), printed; at Froude 0.41 (2.0 m/s) the steps land at the
+                // swing's full time on a bent knee.
+                let step_asymmetry = asymmetry(c.steps_m);
+                let [first, second] = c.halves_asymmetry;
+                if step_asymmetry > STEP_ASYMMETRY_SHARE {
+                    let figures = format!(
+                        "{run}: steps onto the left / right foot {left:.3} / {right:.3} m ({:.1}% apart; {:.1}% then {:.1}% over the window's halves)",
+                        100.0 * step_asymmetry,
+                        100.0 * first,
+                        100.0 * second
+                    );
+                    let dying_out = second < STEP_ASYMMETRY_DECAY * first;
+                    if speed_1m <= 1.6 && !dying_out {
+                        bad.push(figures);
+                    } else if speed_1m <= 1.6 {
+                        missed.push(format!(
+                            "{figures} (the start's alternation of long and short steps, dying out)"
+                        ));
+                    } else {
+                        missed.push(format!(
+                            "{figures} (cause not yet studied: the walk near the run's speed, its steps landing at the swing's full time on a bent knee)"
                         ));
                     }
                 }

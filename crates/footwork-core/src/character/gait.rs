@@ -230,6 +230,23 @@ impl Character {
         }
     }
 
+    /// Whether the walk is a steady one (velocity command `v_cmd`): the governed speed at
+    /// its target (within [`STEADY_COMMAND_FROUDE_SPEED`] `sqrt(g l)`: not speeding up or
+    /// slowing down), the body within [`STEADY_WALK_OFF_COMMAND_FROUDE_SPEED`] `sqrt(g l)`
+    /// of the commanded velocity (not set off it by a push) and its steps landing on a
+    /// straight leg (`lands_on_a_straight_leg`: a soft landing, no pull).
+    #[inline(always)]
+    pub(super) fn walk_is_steady(&self, ctx: &StepContext, v_cmd: Desired) -> bool {
+        let governed = &self.state.governed;
+        let natural = self.model.natural_speed_mps;
+        let off_sq = (horizontal(self.state.body.vel) - horizontal(v_cmd.vel)).length_squared();
+        let off_max = STEADY_WALK_OFF_COMMAND_FROUDE_SPEED * natural;
+        (governed.speed_mps - governed.target_speed_mps).abs()
+            <= STEADY_COMMAND_FROUDE_SPEED * natural
+            && off_sq <= off_max * off_max
+            && self.lands_on_a_straight_leg(ctx, v_cmd)
+    }
+
     /// Whether the swing of the foot on `side` was cut short of the steady gait's
     /// ([`Self::nominal_swing_s`]): a quick step.
     pub(super) fn swing_cut_short(&self, side: Side) -> bool {
@@ -590,7 +607,17 @@ impl Character {
         // Replace the collision loss (keep the speed through the swap), plus a share of the
         // error to the command.
         let speed_before = c.dot(v);
-        let speed_target = speed_before + PUSH_OFF_ERROR_SHARE * (speed_cmd - speed_before);
+        // In a steady walk on level steps the speed at touchdown is off the command by the
+        // gait's own swing within the step and by what the capture point's foothold already
+        // takes out: corrected here as well, the two overshoot and the gait limps (the spring
+        // legs at Froude 0.10 alternated steps of 0.78 and 0.39 m). There only a small share.
+        let level = self.on_a_level_step(trailing) && self.on_a_level_step(leading);
+        let share = if level && self.walk_is_steady(ctx, v_cmd) {
+            STEADY_PUSH_OFF_ERROR_SHARE
+        } else {
+            PUSH_OFF_ERROR_SHARE
+        };
+        let speed_target = speed_before + share * (speed_cmd - speed_before);
         (m * (speed_target - speed_after_collision) / gain).clamp(0.0, cap)
     }
 
@@ -621,6 +648,23 @@ impl Character {
 /// The longest swing as a share of a walking step, the rest of the step being double support
 /// (people: about 0.8 at a brisk walk, less when slower).
 const MAX_SWING_SHARE_OF_STEP: f64 = 0.8;
+
+/// How near its target the governed speed is, in `sqrt(g l)`, for a walk to be steady
+/// ([`Character::walk_is_steady`]): a walk speeding up or slowing down is not.
+const STEADY_COMMAND_FROUDE_SPEED: f64 = 0.01;
+
+/// How far off the commanded velocity the body may be, in `sqrt(g l)`, for a walk to be
+/// steady ([`Character::walk_is_steady`]): 0.63 m/s for a 1 m leg, four times the steady
+/// gait's own swing of the speed at 1 m/s; a body a push has set off its command is not.
+const STEADY_WALK_OFF_COMMAND_FROUDE_SPEED: f64 = 0.2;
+
+/// Share of the speed error to the command that one push-off corrects in a steady walk on
+/// level steps ([`Character::walk_is_steady`]), where the foothold corrects it too. Measured
+/// on the spring legs at Froude 0.10 (the 1 m leg at 1.0 m/s, steps onto the left / right
+/// foot): 0.3 limped 0.776 / 0.392 m, 0.2 0.665 / 0.500 m, 0.1 0.596 / 0.570 m; with none
+/// (and with 0.05) the spring legs passed a walking limit on the stairs, the 10 degree slope
+/// or under hard pushes (`tests/transitions.rs`, `tests/swing_path.rs`, `tests/human_gait.rs`).
+const STEADY_PUSH_OFF_ERROR_SHARE: f64 = 0.1;
 
 /// Share of the speed error to the command that one push-off corrects (the rest is left to
 /// later steps: correcting it all at once makes the gait limp, alternating long and short

@@ -545,30 +545,22 @@ impl Character {
 
     /// Whether a walking single support's stance leg on `side`, on a step whose heel may
     /// stay risen ([`Self::heel_may_stay_risen`]), may lengthen by the heel's rise
-    /// ([`Self::heel_rise_rate`]): a steady walk's step that lands on a straight leg
-    /// (`Character::lands_on_a_straight_leg`: a soft landing, no pull), the other foot in a
-    /// full swing toward level ground, at Froude numbers up to [`HEEL_RISE_MAX_FROUDE`], the
-    /// governed speed at its target (not speeding up or slowing down) and the body near the
-    /// commanded velocity.
+    /// ([`Self::heel_rise_rate`]): a steady walk (`Character::walk_is_steady`: the governed
+    /// speed at its target, the body near the commanded velocity, steps that land on a
+    /// straight leg), the other foot in a full swing toward level ground, at Froude numbers
+    /// up to [`HEEL_RISE_MAX_FROUDE`].
     #[inline(always)]
     fn heel_may_rise(&self, ctx: &StepContext, side: Side) -> bool {
         let speed = self.cache.timing.desired_speed_mps;
-        let governed = &self.state.governed;
-        let steady = (governed.speed_mps - governed.target_speed_mps).abs()
-            <= HEEL_RISE_STEADY_FROUDE_SPEED * self.model.natural_speed_mps;
         let vel = horizontal(self.state.desired_velocity_mps);
-        let off_sq = (horizontal(self.state.body.vel) - vel).length_squared();
-        let off_max = HEEL_RISE_OFF_COMMAND_FROUDE_SPEED * self.model.natural_speed_mps;
         let v_cmd = Desired {
             vel,
             dir: vel.normalize_or_zero(),
             speed,
         };
         let swing = &self.state.feet[side.other().index()];
-        steady
-            && off_sq <= off_max * off_max
-            && speed * speed <= HEEL_RISE_MAX_FROUDE * self.model.gravity_times_leg_m2ps2
-            && self.lands_on_a_straight_leg(ctx, v_cmd)
+        speed * speed <= HEEL_RISE_MAX_FROUDE * self.model.gravity_times_leg_m2ps2
+            && self.walk_is_steady(ctx, v_cmd)
             && !self.swing_cut_short(side.other())
             && ctx
                 .surface
@@ -874,15 +866,6 @@ const HEEL_RISE_LANDING_MARGIN: f64 = 0.01;
 /// but footwork-anim's pose of that walk turned a joint 20.7 degrees in a frame and lifted
 /// its toe at 1.06 m/s (`tests/gait_pose.rs`, limits 6 and 1).
 const HEEL_RISE_MAX_FROUDE: f64 = 0.2;
-
-/// How near its target the governed speed is for the heel to rise, in `sqrt(g l)`: a walk
-/// speeding up or slowing down keeps its former stance.
-const HEEL_RISE_STEADY_FROUDE_SPEED: f64 = 0.01;
-
-/// How far off the commanded velocity the body may be for the heel to rise, in `sqrt(g l)`
-/// (0.63 m/s for a 1 m leg, four times the steady gait's own swing of the speed at 1 m/s): a body
-/// a push has set off its command recovers with its former stance.
-const HEEL_RISE_OFF_COMMAND_FROUDE_SPEED: f64 = 0.2;
 
 /// A stance spring leg at a sub-step before the load cap.
 #[derive(Clone, Copy)]
