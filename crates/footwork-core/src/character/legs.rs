@@ -61,9 +61,9 @@ pub(super) struct LegOutcome {
     pub slip: Option<Slip>,
 }
 
-/// What a slipping rigid foot's slide follows (`Character::record_leg_outcomes`): the foot
-/// slides along its surface in the direction the leg pushes it, at the rate that holds the
-/// leg's length rate at `target_mps`.
+/// What a slipping foot's slide follows, for either leg model (the one slip law,
+/// `Character::slide_slipping_foot`): the foot slides along its surface in the direction the
+/// leg pushes it, at the rate that holds the leg's length rate at `target_mps`.
 #[derive(Clone, Copy)]
 pub(super) struct Slip {
     /// The unit direction the foot is pushed along the surface, world.
@@ -72,7 +72,10 @@ pub(super) struct Slip {
     pub hip: DVec3,
     /// The unit leg, foot to hip, world.
     pub leg_n: DVec3,
-    /// The leg's length rate the slide holds (the constraint's target), m/s.
+    /// The leg's length rate the slide holds, m/s: the rate a held foot would have left
+    /// it after the leg's impulse: a rigid leg's constraint target (Eq 2 with Eq 5's bias),
+    /// a spring leg's rate after its sub-step's kick plus what the cone's shortfall took off
+    /// it (`Character::kick_leg`).
     pub target_mps: f64,
     /// The support body's slot (`None`: the static ground).
     pub slot: Option<usize>,
@@ -794,8 +797,9 @@ impl Character {
     }
 
     /// The force (N, world, along the leg, on the body) of the spring leg `leg` on `side`
-    /// under the cap `cap`, its load capped to `capped` (N), after the cone, with whether the
-    /// foot slips, its hip and its support (zero force off the ground).
+    /// under the cap `cap`, its load capped to `capped` (N), after the cone, with what the
+    /// cone took off it when the foot slips (its slide's input), the unit leg, its hip and
+    /// its support (zero force off the ground).
     #[inline(always)]
     pub(super) fn spring_leg_force(
         &mut self,
@@ -829,14 +833,13 @@ impl Character {
                 .knee_yield_m
                 .max(f.leg_target_length_m - target.max(floor));
         }
-        let (force, slipping) = coulomb_clamp(
-            g.n * capped,
-            surface_normal,
-            self.params.friction_coefficient,
-        );
+        let wanted = g.n * capped;
+        let (force, slipping) =
+            coulomb_clamp(wanted, surface_normal, self.params.friction_coefficient);
         SpringForce {
             force_n: force,
-            slipping,
+            shortfall_n: slipping.then(|| wanted - force),
+            leg_n: g.n,
             hip: g.hip,
             slot,
         }
@@ -886,8 +889,11 @@ pub(super) struct SpringLegState {
 pub(super) struct SpringForce {
     /// The force on the body at the hip, N, world (zero: no stance leg).
     pub force_n: DVec3,
-    /// Whether the foot is outside the friction cone.
-    pub slipping: bool,
+    /// For a foot outside the friction cone, the force the cone takes off what the leg asks
+    /// of the ground (asked less given, tangential), N, world: what its slide follows.
+    pub shortfall_n: Option<DVec3>,
+    /// The unit leg, foot to hip, world.
+    pub leg_n: DVec3,
     /// The hip, m, world.
     pub hip: DVec3,
     /// The support body's slot (`None`: the static ground).
@@ -898,7 +904,8 @@ impl SpringForce {
     /// No force (a foot off the ground).
     const NONE: Self = Self {
         force_n: DVec3::ZERO,
-        slipping: false,
+        shortfall_n: None,
+        leg_n: DVec3::Y,
         hip: DVec3::ZERO,
         slot: None,
     };
