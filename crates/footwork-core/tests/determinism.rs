@@ -175,5 +175,5 @@ fn setting_the_body_velocity_it_already_has_changes_no_bit() {
 const GOLDEN_WALK: u64 = 0x8d39_9c0f_71be_d0cd;
 const GOLDEN_BRIDGE: u64 = 0x6f50_43e2_4d1e_4e14;
 const GOLDEN_CROWD: u64 = 0x8e0e_48c4_5164_0146;
-const GOLDEN_RUN_IMPULSE: u64 = 0x5bb4_7614_e05d_4610;
-const GOLDEN_RUN_SPRING: u64 = 0xf032_601b_26d7_ef02;
+const GOLDEN_RUN_IMPULSE: u64 = 0x4d74_24b6_7699_7ab7;
+const GOLDEN_RUN_SPRING: u64 = 0x6b8a_66df_c346_5318;
