@@ -172,8 +172,8 @@ fn setting_the_body_velocity_it_already_has_changes_no_bit() {
     assert_ne!(world_digest(&plain), world_digest(&touched));
 }
 
-const GOLDEN_WALK: u64 = 0x8d39_9c0f_71be_d0cd;
-const GOLDEN_BRIDGE: u64 = 0x6f50_43e2_4d1e_4e14;
-const GOLDEN_CROWD: u64 = 0x8e0e_48c4_5164_0146;
-const GOLDEN_RUN_IMPULSE: u64 = 0x4d74_24b6_7699_7ab7;
+const GOLDEN_WALK: u64 = 0xb2fe_bae6_7802_a9a8;
+const GOLDEN_BRIDGE: u64 = 0x2469_9253_2101_e3ee;
+const GOLDEN_CROWD: u64 = 0x2918_fd60_fed2_70b0;
+const GOLDEN_RUN_IMPULSE: u64 = 0x90c0_7b80_e2d5_cc27;
 const GOLDEN_RUN_SPRING: u64 = 0x6b8a_66df_c346_5318;

@@ -10,6 +10,7 @@ use super::state::{FootContact, FootstepKind, Gait, GaitPhase, Side, SupportBody
 use super::supports::Supports;
 use super::{Character, StepContext, StepOutput};
 use crate::planner::{pendulum_frequency, steady_step_duration_s, urgent_speed_error_mps};
+use crate::LegModel;
 
 impl Character {
     /// Stage 4: touchdown, push-off, lift-off, and whether to start a step. Returns the
@@ -609,10 +610,13 @@ impl Character {
         let speed_before = c.dot(v);
         // In a steady walk on level steps the speed at touchdown is off the command by the
         // gait's own swing within the step and by what the capture point's foothold already
-        // takes out: corrected here as well, the two overshoot and the gait limps (the spring
-        // legs at Froude 0.10 alternated steps of 0.78 and 0.39 m). There only a small share.
+        // takes out: the spring legs, whose collision is spread over the double support,
+        // overshot with both corrections and limped (steps of 0.78 and 0.39 m at Froude
+        // 0.10). There they take only a small share; the rigid legs' steps are equal with
+        // the full one.
         let level = self.on_a_level_step(trailing) && self.on_a_level_step(leading);
-        let share = if level && self.walk_is_steady(ctx, v_cmd) {
+        let spring = matches!(self.params.leg_model, LegModel::SpringDamper { .. });
+        let share = if spring && level && self.walk_is_steady(ctx, v_cmd) {
             STEADY_PUSH_OFF_ERROR_SHARE
         } else {
             PUSH_OFF_ERROR_SHARE
@@ -658,12 +662,15 @@ const STEADY_COMMAND_FROUDE_SPEED: f64 = 0.01;
 /// gait's own swing of the speed at 1 m/s; a body a push has set off its command is not.
 const STEADY_WALK_OFF_COMMAND_FROUDE_SPEED: f64 = 0.2;
 
-/// Share of the speed error to the command that one push-off corrects in a steady walk on
-/// level steps ([`Character::walk_is_steady`]), where the foothold corrects it too. Measured
-/// on the spring legs at Froude 0.10 (the 1 m leg at 1.0 m/s, steps onto the left / right
-/// foot): 0.3 limped 0.776 / 0.392 m, 0.2 0.665 / 0.500 m, 0.1 0.596 / 0.570 m; with none
-/// (and with 0.05) the spring legs passed a walking limit on the stairs, the 10 degree slope
-/// or under hard pushes (`tests/transitions.rs`, `tests/swing_path.rs`, `tests/human_gait.rs`).
+/// Share of the speed error to the command that one push-off of the spring legs corrects in
+/// a steady walk on level steps ([`Character::walk_is_steady`]), where the foothold corrects
+/// it too. Measured at Froude 0.10 (the 1 m leg at 1.0 m/s, steps onto the left / right
+/// foot): [`PUSH_OFF_ERROR_SHARE`] limped 0.776 / 0.392 m, 0.2 0.665 / 0.500 m, 0.1 0.596 /
+/// 0.570 m; with none (and with 0.05) the spring legs passed a walking limit on the stairs,
+/// the 10 degree slope or under hard pushes (`tests/transitions.rs`, `tests/swing_path.rs`,
+/// `tests/human_gait.rs`). The rigid legs keep [`PUSH_OFF_ERROR_SHARE`]: their steps are
+/// equal with it (0.583 / 0.583 m), and with 0.1 footwork-anim's pose of their walks left
+/// its thigh-extension band (`tests/gait_pose.rs`, the 1 m leg at 1.3 m/s: 7.7 degrees).
 const STEADY_PUSH_OFF_ERROR_SHARE: f64 = 0.1;
 
 /// Share of the speed error to the command that one push-off corrects (the rest is left to
