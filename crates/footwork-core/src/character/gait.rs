@@ -10,6 +10,7 @@ use super::state::{FootContact, FootstepKind, Gait, GaitPhase, Side, SupportBody
 use super::supports::Supports;
 use super::{Character, StepContext, StepOutput};
 use crate::planner::{pendulum_frequency, steady_step_duration_s, urgent_speed_error_mps};
+use crate::LegModel;
 
 impl Character {
     /// Stage 4: touchdown, push-off, lift-off, and whether to start a step. Returns the
@@ -161,8 +162,12 @@ impl Character {
         let share = s.push_off_left_n_s / steps_left;
         s.push_off_left_n_s -= share;
         s.double_support_left_s -= ctx.dt_s;
+        // A trailing leg at its toe's reach lifts (stage 9 would lift it a step later,
+        // stretched past it).
+        let on_tiptoe = s.feet[trailing.index()].leg_length_m >= toe_reach;
         let done = (s.double_support_left_s <= 1e-9 && leading_carries)
-            || s.double_support_left_s <= -MAX_LANDING_WAIT_S;
+            || s.double_support_left_s <= -MAX_LANDING_WAIT_S
+            || on_tiptoe;
         if share > 0.0 {
             self.push_along_trailing_leg(trailing, v_cmd, share, supports, ctx, out);
         }
@@ -224,6 +229,23 @@ impl Character {
         } else {
             1.0
         }
+    }
+
+    /// Whether the walk is a steady one (velocity command `v_cmd`): the governed speed at
+    /// its target (within [`STEADY_COMMAND_FROUDE_SPEED`] `sqrt(g l)`: not speeding up or
+    /// slowing down), the body within [`STEADY_WALK_OFF_COMMAND_FROUDE_SPEED`] `sqrt(g l)`
+    /// of the commanded velocity (not set off it by a push) and its steps landing on a
+    /// straight leg (`lands_on_a_straight_leg`: a soft landing, no pull).
+    #[inline(always)]
+    pub(super) fn walk_is_steady(&self, ctx: &StepContext, v_cmd: Desired) -> bool {
+        let governed = &self.state.governed;
+        let natural = self.model.natural_speed_mps;
+        let off_sq = (horizontal(self.state.body.vel) - horizontal(v_cmd.vel)).length_squared();
+        let off_max = STEADY_WALK_OFF_COMMAND_FROUDE_SPEED * natural;
+        (governed.speed_mps - governed.target_speed_mps).abs()
+            <= STEADY_COMMAND_FROUDE_SPEED * natural
+            && off_sq <= off_max * off_max
+            && self.lands_on_a_straight_leg(ctx, v_cmd)
     }
 
     /// Whether the swing of the foot on `side` was cut short of the steady gait's
@@ -586,7 +608,20 @@ impl Character {
         // Replace the collision loss (keep the speed through the swap), plus a share of the
         // error to the command.
         let speed_before = c.dot(v);
-        let speed_target = speed_before + PUSH_OFF_ERROR_SHARE * (speed_cmd - speed_before);
+        // In a steady walk on level steps the speed at touchdown is off the command by the
+        // gait's own swing within the step and by what the capture point's foothold already
+        // takes out: the spring legs, whose collision is spread over the double support,
+        // overshot with both corrections and limped (steps of 0.78 and 0.39 m at Froude
+        // 0.10). There they take only a small share; the rigid legs' steps are equal with
+        // the full one.
+        let level = self.on_a_level_step(trailing) && self.on_a_level_step(leading);
+        let spring = matches!(self.params.leg_model, LegModel::SpringDamper { .. });
+        let share = if spring && level && self.walk_is_steady(ctx, v_cmd) {
+            STEADY_PUSH_OFF_ERROR_SHARE
+        } else {
+            PUSH_OFF_ERROR_SHARE
+        };
+        let speed_target = speed_before + share * (speed_cmd - speed_before);
         (m * (speed_target - speed_after_collision) / gain).clamp(0.0, cap)
     }
 
@@ -618,6 +653,26 @@ impl Character {
 /// (people: about 0.8 at a brisk walk, less when slower).
 const MAX_SWING_SHARE_OF_STEP: f64 = 0.8;
 
+/// How near its target the governed speed is, in `sqrt(g l)`, for a walk to be steady
+/// ([`Character::walk_is_steady`]): a walk speeding up or slowing down is not.
+const STEADY_COMMAND_FROUDE_SPEED: f64 = 0.01;
+
+/// How far off the commanded velocity the body may be, in `sqrt(g l)`, for a walk to be
+/// steady ([`Character::walk_is_steady`]): 0.63 m/s for a 1 m leg, four times the steady
+/// gait's own swing of the speed at 1 m/s; a body a push has set off its command is not.
+const STEADY_WALK_OFF_COMMAND_FROUDE_SPEED: f64 = 0.2;
+
+/// Share of the speed error to the command that one push-off of the spring legs corrects in
+/// a steady walk on level steps ([`Character::walk_is_steady`]), where the foothold corrects
+/// it too. Measured at Froude 0.10 (the 1 m leg at 1.0 m/s, steps onto the left / right
+/// foot): [`PUSH_OFF_ERROR_SHARE`] limped 0.776 / 0.392 m, 0.2 0.665 / 0.500 m, 0.1 0.596 /
+/// 0.570 m; with none (and with 0.05) the spring legs passed a walking limit on the stairs,
+/// the 10 degree slope or under hard pushes (`tests/transitions.rs`, `tests/swing_path.rs`,
+/// `tests/human_gait.rs`). The rigid legs keep [`PUSH_OFF_ERROR_SHARE`]: their steps are
+/// equal with it (0.583 / 0.583 m), and with 0.1 footwork-anim's pose of their walks left
+/// its thigh-extension band (`tests/gait_pose.rs`, the 1 m leg at 1.3 m/s: 7.7 degrees).
+const STEADY_PUSH_OFF_ERROR_SHARE: f64 = 0.1;
+
 /// Share of the speed error to the command that one push-off corrects (the rest is left to
 /// later steps: correcting it all at once makes the gait limp, alternating long and short
 /// steps).
@@ -633,7 +688,7 @@ const MAX_PUSH_OFF_ACCELERATION_MPS2: f64 = 20.0;
 /// The share of a steady walking swing from which the foot lands as soon as its leg reaches
 /// the foothold (the step lands on a straight leg); the time saved goes to the double support,
 /// so the step keeps the steady gait's duration.
-const STRAIGHT_LEG_LANDING_SHARE: f64 = 0.9;
+pub(super) const STRAIGHT_LEG_LANDING_SHARE: f64 = 0.9;
 
 /// The share of such a swing its foothold is planned for (`planner::plan_foothold`'s swing
 /// time): between the earliest landing and the swing's full time, where the steps land.

@@ -6,9 +6,10 @@ use glam::DVec3;
 
 use super::context::record_plank_impulse;
 use super::controller::StanceTargets;
+use super::gait::STRAIGHT_LEG_LANDING_SHARE;
 use super::model::SpringLeg;
 use super::running::RUNNING_LEG_FORCE_BODY_WEIGHTS;
-use super::shared::{horizontal, Desired, LegGeometry};
+use super::shared::{horizontal, Desired, LegGeometry, LEVEL_NORMAL_Y};
 use super::state::{FootContact, Gait, Side, SupportBody};
 use super::supports::Supports;
 use super::{Character, StepContext, StepOutput};
@@ -519,6 +520,19 @@ impl Character {
         if restitution > 0.0 && v < -RESTITUTION_THRESHOLD_MPS {
             t = t.max(-restitution * v);
         }
+        // Late in a walking single support the stance leg lengthens (its heel rises) so the
+        // hip comes down no faster than it closes on the height at which the swing leg
+        // lands straight.
+        // A leg whose heel has risen carries up to that reach, also once the rise has ended
+        // (a stop, a push, a change of speed): it comes back to its rest length at Eq 5's
+        // bias rate as the body comes down, rather than leaving the body to fall.
+        let mut reach = l_rest.max(l_target);
+        if self.heel_may_stay_risen(side) {
+            reach = self.heel_rise_reach_m();
+            if let Some(rate) = self.heel_rise_rate(ctx, side, &geo, v) {
+                t = t.max(rate);
+            }
+        }
         let (k, body_ang_per_impulse) = self.leg_denominator(&geo, slot, foot.pos_world, supports);
         LegConstraint {
             geo,
@@ -526,9 +540,132 @@ impl Character {
             v,
             target: t,
             // A trailing leg in double support carries load up to its heel's rise.
-            active: geo.length <= l_rest.max(l_target) * 1.001,
+            active: geo.length <= reach * 1.001,
             k,
             body_ang_per_impulse,
+        }
+    }
+
+    /// Whether a walking single support's stance leg on `side`, on a step whose heel may
+    /// stay risen ([`Self::heel_may_stay_risen`]), may lengthen by the heel's rise
+    /// ([`Self::heel_rise_rate`]): a steady walk (`Character::walk_is_steady`: the governed
+    /// speed at its target, the body near the commanded velocity, steps that land on a
+    /// straight leg), the other foot in a full swing toward level ground, at Froude numbers
+    /// up to [`HEEL_RISE_MAX_FROUDE`].
+    #[inline(always)]
+    fn heel_may_rise(&self, ctx: &StepContext, side: Side) -> bool {
+        let speed = self.cache.timing.desired_speed_mps;
+        let vel = horizontal(self.state.desired_velocity_mps);
+        let v_cmd = Desired {
+            vel,
+            dir: vel.normalize_or_zero(),
+            speed,
+        };
+        let swing = &self.state.feet[side.other().index()];
+        speed * speed <= HEEL_RISE_MAX_FROUDE * self.model.gravity_times_leg_m2ps2
+            && self.walk_is_steady(ctx, v_cmd)
+            && !self.swing_cut_short(side.other())
+            && ctx
+                .surface
+                .at(swing.swing_target.x, swing.swing_target.z)
+                .normal
+                .y
+                > LEVEL_NORMAL_Y
+    }
+
+    /// Whether a stance leg on `side` may be longer than its rest length by the heel's rise,
+    /// up to [`Self::heel_rise_reach_m`], carrying load (the solve) and keeping its foot
+    /// down (stage 9): a walking single support (not running, the other foot in its swing,
+    /// not bracing after a shove) on a level step of the static ground, the stance leg's
+    /// target its rest length. Whether the heel rises is [`Self::heel_may_rise`]'s; once it
+    /// has risen the leg keeps this reach whatever the command does (a stop, a change of
+    /// speed, a small push), coming back to its rest length as the body comes down rather
+    /// than lifting its foot with no other foot down.
+    #[inline(always)]
+    pub(super) fn heel_may_stay_risen(&self, side: Side) -> bool {
+        let foot = &self.state.feet[side.index()];
+        self.state.feet[side.other().index()].contact == FootContact::Swing
+            && !self.running()
+            && self.state.brace_left_s <= 0.0
+            && foot.leg_target_length_m >= self.params.leg_rest_length_m
+            && self.on_a_level_step(side)
+    }
+
+    /// The longest a walking single support's stance leg gets by its heel's rise, m:
+    /// [`HEEL_RISE_MAX_SHARE`] of the rest length, at most the toe's reach.
+    #[inline(always)]
+    pub(super) fn heel_rise_reach_m(&self) -> f64 {
+        (self.params.leg_rest_length_m * HEEL_RISE_MAX_SHARE).min(self.toe_reach_m())
+    }
+
+    /// The hip's vertical velocity the heel's rise holds the stance leg on `side` (geometry
+    /// `geo`) to, and the hip's vertical velocity now (m/s, both): the hip, over the swing
+    /// leg's foothold, comes down no faster than [`HEEL_RISE_BRAKE_RATE`] `sqrt(g / l)` times
+    /// its height over the landing height, the height at which the swing leg of rest length
+    /// reaches its foothold at the landing (the foothold's horizontal distance from the swing
+    /// hip less the travel until then) less [`HEEL_RISE_LANDING_MARGIN`]. `None` where the
+    /// heel may not rise ([`Self::heel_may_rise`]), the hip is below that height, or it
+    /// comes down slower than that already.
+    #[inline(always)]
+    fn heel_rise_brake(
+        &self,
+        ctx: &StepContext,
+        side: Side,
+        geo: &LegGeometry,
+    ) -> Option<(f64, f64)> {
+        if geo.n.y <= 0.1 {
+            return None;
+        }
+        let l = self.params.leg_rest_length_m;
+        let swing = &self.state.feet[side.other().index()];
+        let hip = self.hip(side.other());
+        let landing_s = STRAIGHT_LEG_LANDING_SHARE * swing.swing_duration_s;
+        let left_s = (landing_s - swing.swing_time_s).max(0.0);
+        let ahead = horizontal(swing.swing_target - hip)
+            - horizontal(self.state.desired_velocity_mps) * left_s;
+        let reach_sq = l * l - ahead.length_squared();
+        let land_y = swing.swing_target.y + reach_sq.max(0.0).sqrt() - HEEL_RISE_LANDING_MARGIN * l;
+        let above_m = hip.y - land_y;
+        if above_m <= 0.0 {
+            return None;
+        }
+        let vy_min = -HEEL_RISE_BRAKE_RATE / self.model.natural_time_s * above_m;
+        let vy = self.state.body.velocity_at(geo.hip).y;
+        // The heel's own tests last: they sample the surface.
+        (vy < vy_min && self.heel_may_rise(ctx, side)).then_some((vy_min, vy))
+    }
+
+    /// The length rate (m/s) the rigid stance leg on `side` (geometry `geo`, length rate
+    /// now `v`) needs for the heel's rise ([`Self::heel_rise_brake`]), at most what takes the
+    /// leg to [`Self::heel_rise_reach_m`] in a step.
+    #[inline(always)]
+    fn heel_rise_rate(
+        &self,
+        ctx: &StepContext,
+        side: Side,
+        geo: &LegGeometry,
+        v: f64,
+    ) -> Option<f64> {
+        let (vy_min, vy) = self.heel_rise_brake(ctx, side, geo)?;
+        let needed = v + (vy_min - vy) / geo.n.y;
+        Some(needed.min((self.heel_rise_reach_m() - geo.length) / ctx.dt_s))
+    }
+
+    /// The least force (N) of the spring stance leg on `side` (geometry `geo`) under the
+    /// heel's rise ([`Self::heel_rise_brake`]): what carries the weight along the leg and
+    /// takes the hip's vertical velocity to the brake's over [`HEEL_RISE_SPRING_TIME_S`];
+    /// zero where the heel does not rise or the leg is at [`Self::heel_rise_reach_m`].
+    #[inline(always)]
+    fn heel_rise_spring_force(&self, ctx: &StepContext, side: Side, geo: &LegGeometry) -> f64 {
+        if !self.heel_may_stay_risen(side) || geo.length >= self.heel_rise_reach_m() {
+            return 0.0;
+        }
+        match self.heel_rise_brake(ctx, side, geo) {
+            Some((vy_min, vy)) => {
+                let m = self.params.mass_kg;
+                m * (ctx.g + (vy_min - vy) / HEEL_RISE_SPRING_TIME_S) / geo.n.y
+            }
+            None => 0.0,
         }
     }
 
@@ -641,7 +778,8 @@ impl Character {
             None => v_hip.dot(geo.n),
         };
         let target = foot.leg_target_length_m - foot.knee_yield_m;
-        let mut load_n = spring_damper_leg_force(geo.length, target, v_rel, k_s, k_d);
+        let mut load_n = spring_damper_leg_force(geo.length, target, v_rel, k_s, k_d)
+            .max(self.heel_rise_spring_force(ctx, side, &geo));
         // A knee yielding down a step (a target shorter than rest, not yet reached) lowers
         // the body with its weight less MAX_YIELD_ACCELERATION_MPS2, as the rigid leg's
         // bias does, rather than letting it drop until the spring is compressed again.
@@ -707,6 +845,30 @@ impl Character {
         }
     }
 }
+
+/// How fast a walking stance leg lets the hip close on the height at which the swing leg
+/// lands straight, in `sqrt(g / l)` (`Character::heel_rise_rate`).
+const HEEL_RISE_BRAKE_RATE: f64 = 3.0;
+
+/// The longest a walking single support's stance leg gets by its heel's rise, a share of its
+/// rest length.
+const HEEL_RISE_MAX_SHARE: f64 = 1.03;
+
+/// The time over which a spring stance leg under the heel's rise takes the hip's vertical
+/// velocity to the brake's, s (four of the spring legs' sub-steps of a 10 ms step).
+const HEEL_RISE_SPRING_TIME_S: f64 = 0.005;
+
+/// How far below the height at which the swing leg lands straight the heel's rise lets the
+/// hip come down, a share of the leg: the hip closes on that height at a rate, and would
+/// reach it only in the limit, the swing foot hovering over its foothold.
+const HEEL_RISE_LANDING_MARGIN: f64 = 0.01;
+
+/// The fastest walk, as a Froude number `v^2 / (g l)`, whose stance heel rises (1.4 m/s for
+/// a 1 m leg). Up to 0.27 (1.63 m/s) the impulse legs met issue 24's crouch bounds at 1.6 m/s
+/// too (0.998 of the rest length at touchdown, 0.964 at the shortest, 6.9 cm of excursion),
+/// but footwork-anim's pose of that walk turned a joint 20.7 degrees in a frame and lifted
+/// its toe at 1.06 m/s (`tests/gait_pose.rs`, limits 6 and 1).
+const HEEL_RISE_MAX_FROUDE: f64 = 0.2;
 
 /// A stance spring leg at a sub-step before the load cap.
 #[derive(Clone, Copy)]
