@@ -105,10 +105,13 @@ const RUNNING_DORSIFLEXION_FADE_FROM_SHARE: f64 = -0.45;
 const RUNNING_EXTRA_MAX_DORSIFLEXION_RAD: f64 = 0.14;
 /// The most plantarflexion the roll asks for, rad (25 degrees).
 const MAX_PLANTARFLEXION_RAD: f64 = 0.44;
-/// The most plantarflexion a raised heel takes in stance, walking, rad (22 degrees; people
+/// The most plantarflexion a raised heel takes in stance, walking, rad (20.6 degrees; people
 /// leave the ground at 10-25): the roll lowers a heel whose ankle would plantarflex more, as
-/// far as the leg still reaches the foot.
-const MAX_HEEL_UP_PLANTARFLEXION_RAD: f64 = 0.38;
+/// far as the leg still reaches the foot. The lower the heel at the push-off, the straighter
+/// the trailing knee and the more the thigh extends: at 0.38 (21.8 degrees) the 0.8 m leg at
+/// 1 m/s, whose core lifts the foot 0.467 leg lengths behind the hip, extended its thigh by
+/// only 7.9-8.4 degrees (band 8-20, `tests/gait_pose.rs`).
+const MAX_HEEL_UP_PLANTARFLEXION_RAD: f64 = 0.36;
 /// The extra plantarflexion a raised heel takes in stance while running, rad (4 degrees: a
 /// running push-off's cap of 26 degrees, within people's 10-27 at a running toe-off; Novacheck
 /// 1998: about 20, more sprinting).
@@ -117,7 +120,7 @@ const RUNNING_EXTRA_HEEL_UP_PLANTARFLEXION_RAD: f64 = 0.07;
 /// bracket of at most 69 degrees halved 24 times: within 1e-5 degrees).
 const PLANTARFLEXION_CAP_STEPS: u32 = 24;
 /// The largest heel rise, rad (69 degrees).
-const MAX_HEEL_UP_RAD: f64 = 1.2;
+pub(crate) const MAX_HEEL_UP_RAD: f64 = 1.2;
 /// The heel rise that lets the leg reach its foot fades in over this share of the leg behind
 /// the hip.
 const REACH_RISE_FADE_SHARE: f64 = 0.05;

@@ -64,6 +64,22 @@ pub(crate) fn toe_rise_to_reach(
     Some(angle_rad)
 }
 
+/// The heel rise, rad, about the ball at `ball_foot_local_m` of a foot with axes `foot_m` whose
+/// flat ankle would be at `ankle_flat`, that brings the ankle to `reach_m` from `hip` (world,
+/// m): [`heel_rise_to_reach`]'s closed form with no cap on the pitch (the caller bounds it);
+/// `None` when the flat foot's ankle is within that reach or no pitch brings it there.
+pub(crate) fn heel_rise_to_distance_rad(
+    reach_m: f64,
+    ball_foot_local_m: DVec3,
+    hip: DVec3,
+    ankle_flat: DVec3,
+    foot_m: &DMat3,
+) -> Option<f64> {
+    let (phi, half_angle) =
+        pivot_to_reach(reach_m, 0.0, ball_foot_local_m, hip, ankle_flat, foot_m)?;
+    Some(phi + half_angle)
+}
+
 /// The closed form both rises share, for a foot pivoting about `pivot_foot_local_m` (its ball
 /// or heel, m, the foot's frame): `(phi, acos(C / rho))` of [`heel_rise_to_reach`]'s comment,
 /// the two pitches that bring the ankle to the leg's reach being `phi +- acos(C / rho)`; `None`

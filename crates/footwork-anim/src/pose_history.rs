@@ -307,6 +307,11 @@ impl PoseHistory {
                 // (A toe raised about the heel comes down as a swinging foot turns.)
                 carried.stance_toe_down_most_rad[s] =
                     (memory.pitch_rad < 0.0).then_some(memory.pitch_rad + pitch_rate * dt);
+                // (A knee over a raised heel straightens no faster than a swinging one: the
+                // core's trailing leg lengthens fastest at the end of the double support.)
+                carried.stance_knee_most_interior_rad[s] = (memory.in_stance
+                    && memory.pitch_rad > 0.0)
+                    .then_some(memory.knee_interior_rad + knee_rate(SWING_KNEE_RATE_SHARE) * dt);
                 continue;
             }
             carried.swing_pitch_bounds_rad[s] = Some((

@@ -15,7 +15,8 @@ use super::terrain_feet::{
     terrain_share, toes_onto_terrain,
 };
 use super::{Carried, LegIkReport, PoseError};
-use crate::foot_roll::{foot_roll, rolled_ankle, swing_fold};
+use crate::foot_roll::{foot_roll, rolled_ankle, swing_fold, MAX_HEEL_UP_RAD};
+use crate::heel_rise::heel_rise_to_distance_rad;
 use crate::ik::{
     perpendicular_toward_unit, soften_reach, solve_two_bone, IkError, TwoBoneSolution,
 };
@@ -74,7 +75,9 @@ struct RolledFeet {
 /// brings from the frames before, on `terrain` if given (`terrain_feet.rs`), each swinging
 /// foot raised by `swing_raise_m` (with the pelvis over a running stance, `stance_raise.rs`),
 /// each foot's heel kept raised by at least `heel_kept_rad` where given (rad, see
-/// [`heels_kept_rad`]); writes each leg's IK report into `reports`.
+/// [`heels_kept_rad`]), a knee over a raised heel straightening no faster than the history
+/// allows where `knee_bounded` (not with the pelvis raised for a knee's fold, which straightens
+/// the stance knee with the heel kept); writes each leg's IK report into `reports`.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn pose_legs(
     plan: &PosePlan,
@@ -87,6 +90,7 @@ pub(super) fn pose_legs(
     moving: f64,
     swing_raise_m: f64,
     heel_kept_rad: [Option<f64>; 2],
+    knee_bounded: bool,
     reports: &mut [LegIkReport; 2],
 ) -> Result<Legs, PoseError> {
     let mut feet = place_feet(plan, frame, carried, terrain, com, body_m, swing_raise_m)?;
@@ -97,6 +101,7 @@ pub(super) fn pose_legs(
         running,
         moving,
         heel_kept_rad,
+        knee_bounded,
         &mut feet,
     );
     Ok(solve_legs(plan, carried, terrain, feet, rolled, reports))
@@ -209,7 +214,9 @@ fn place_feet(
 /// behind it (the toes stay level under a raised heel, turn with a raised toe); a swinging
 /// foot turns no faster than the history allows, one whose lift-off is being eased out
 /// keeps its ball and heel above the ground it left, and a heel is raised by at least
-/// `heel_kept_rad` where given.
+/// `heel_kept_rad` where given; where `knee_bounded`, a knee over a heel raised last frame
+/// straightens no faster than the history allows.
+#[allow(clippy::too_many_arguments)]
 fn roll_feet(
     plan: &PosePlan,
     frame: &CharacterFrame,
@@ -217,6 +224,7 @@ fn roll_feet(
     running: f64,
     moving: f64,
     heel_kept_rad: [Option<f64>; 2],
+    knee_bounded: bool,
     feet: &mut FlatFeet,
 ) -> RolledFeet {
     let FlatFeet {
@@ -269,6 +277,27 @@ fn roll_feet(
                 roll.pitch_rad = most;
                 roll.ankle_world_m =
                     rolled_ankle(leg, ankle_target[s], &foot_m[s], most, running, fold);
+            }
+        }
+        // A knee over a raised heel straightens no faster than the history allows: the heel is
+        // raised further about the ball, the ankle brought to the bounded knee's reach.
+        if let Some(most) = carried.stance_knee_most_interior_rad[s].filter(|_| knee_bounded) {
+            let (u, l) = (plan.legs[s].thigh_m, plan.legs[s].shin_m);
+            let reach = (u * u + l * l - 2.0 * u * l * libm::cos(most.min(PI))).sqrt();
+            let rise = heel_rise_to_distance_rad(
+                reach,
+                leg.ball_foot_local_m,
+                hip[s],
+                ankle_target[s],
+                &foot_m[s],
+            );
+            if let Some(rise) = rise {
+                let pitch = rise.min(MAX_HEEL_UP_RAD);
+                if pitch > roll.pitch_rad {
+                    roll.pitch_rad = pitch;
+                    roll.ankle_world_m =
+                        rolled_ankle(leg, ankle_target[s], &foot_m[s], pitch, running, fold);
+                }
             }
         }
         // A heel kept up (raised further about the ball, the ankle nearer the hip: the leg

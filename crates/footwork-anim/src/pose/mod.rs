@@ -243,6 +243,10 @@ pub(crate) struct Carried {
     /// The highest pitch a stance foot whose toe was up last frame may take this frame, rad
     /// (toe up < 0): its toe comes down about the heel within a step of the last frame's.
     pub stance_toe_down_most_rad: [Option<f64>; 2],
+    /// The largest interior knee angle a stance leg whose heel was up last frame may take this
+    /// frame, rad (within a swinging knee's straightening step of the last frame's): the heel
+    /// is raised further about the ball for it (`legs.rs`).
+    pub stance_knee_most_interior_rad: [Option<f64>; 2],
     /// The largest interior knee angle a swinging leg may take this frame, rad (within a step
     /// of the last frame's).
     pub swing_knee_most_interior_rad: [Option<f64>; 2],
@@ -341,6 +345,7 @@ fn pose_into_buffers(
         moving,
         stance_raise_m,
         [None; 2],
+        true,
         &mut pose.legs,
     )?;
     // A knee that would fold faster than the history allows, its foot held (on its contact,
@@ -363,6 +368,7 @@ fn pose_into_buffers(
             moving,
             stance_raise_m,
             heel_kept_rad,
+            false,
             &mut reports,
         )?;
         let short = (0..2).any(|s| {
