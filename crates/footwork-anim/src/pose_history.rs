@@ -35,6 +35,11 @@
 //!   a swinging foot turns (`SWING_PITCH_RATE_SHARE`), the heel on the core's contact: raised
 //!   further, the ankle is nearer the hip, so the leg still reaches it;
 //!
+//! - **a stance knee over a raised heel**: a stance foot whose heel was up last frame keeps
+//!   its knee straightening no faster than a swinging one (`SWING_KNEE_RATE_SHARE`), its heel
+//!   raised further about the ball for it (the core's trailing leg lengthens fastest at the
+//!   end of the double support, to 1.10 of its rest length on the 1 m leg at 1.3 m/s);
+//!
 //! - **the knees' fold**: every knee, stance or swing, folds no faster than a swinging one
 //!   (`SWING_KNEE_FOLD_RATE_SHARE`): where the core's leg shortens faster with its foot held
 //!   (a stance foot on its contact; a swinging one by the ground, in the last frames before a

@@ -41,7 +41,11 @@
 //!   ankle's dorsiflexion allowed 0.22 rad more from 0.15 of a leg ahead of the hip, fading out
 //!   to none at 0.45 behind it, up to 0.40 rad rather than 0.26 (the core's running stance leg
 //!   compresses to 0.84-0.90 of its rest length, and a posed hip joint on the core's hip bent
-//!   the knee by 63-80 degrees at mid stance, runners' by 40-45).
+//!   the knee by 63-80 degrees at mid stance, runners' by 40-45);
+//! - a walking stance's heel-up cap 0.36 rad rather than 0.38 (with the core's heel rise the
+//!   0.8 m leg at 1 m/s lifts its foot 0.467 leg lengths behind the hip, and the higher heel's
+//!   bent knee left its thigh extended 7.9-8.4 degrees, under the band's 8). (A knee over a
+//!   raised heel straightening no faster than a swinging one is the history's, not here.)
 //!
 //! The reference poses each frame on its own, as `pose_into` does; what a `PoseHistory`
 //! carries from frame to frame (the walk-run weight's filter, the lift-off's ease) is checked
@@ -349,7 +353,7 @@ mod reference {
             }
         }
         // A raised heel behind the hip plantarflexes the ankle (90 degrees less the angle
-        // between the shank and the pitched foot's toe) by at most 0.38 rad (+0.07 running),
+        // between the shank and the pitched foot's toe) by at most 0.36 rad (+0.07 running),
         // lowered toward the full reach's heel rise (found by halving 24 times), the cap
         // fading in behind the hip and out with the fold.
         let pivot_at = |p: f64| {
@@ -363,7 +367,7 @@ mod reference {
             }
         };
         if pitch > 0.0 && fold < 1.0 && behind > 0.0 {
-            let most = 0.38 + 0.07 * w;
+            let most = 0.36 + 0.07 * w;
             let pf = |p: f64| {
                 let pivot = pivot_at(p);
                 let ankle = ankle_flat + flat * pivot + flat * (DQuat::from_rotation_x(p) * -pivot);
