@@ -570,6 +570,56 @@ mod tests {
     }
 
     #[test]
+    fn a_knee_over_a_raised_heel_straightens_no_faster_than_a_swinging_one() {
+        let skeleton = Skeleton::humanoid(1.0).unwrap();
+        let style = PoseStyle::default();
+        let dt = 0.01;
+        // (The walking rate on a 1 m leg, and the rounding of the IK's reports.)
+        let knee_step_rad = SWING_KNEE_RATE_SHARE * GRAVITY_MPS2.sqrt() * dt + 1.0e-9;
+        for speed_mps in [1.0, 1.3, 1.6] {
+            let frames = walk(speed_mps, 800);
+            let mut history = PoseHistory::new();
+            let poses: Vec<Pose> = frames
+                .iter()
+                .map(|f| history.pose(&skeleton, f, &style).unwrap())
+                .collect();
+            let (mut raised, mut near_limit) = (0, 0);
+            for k in 1..frames.len() {
+                // (A frame whose pelvis is raised for a knee's fold straightens the stance
+                // knee with its heel kept: the root above the core's CoM.)
+                if poses[k].root_translation_world_m.y > frames[k].com_pos_world.y + 1.0e-9 {
+                    continue;
+                }
+                for s in 0..2 {
+                    let (was, now) = (&poses[k - 1].legs[s], &poses[k].legs[s]);
+                    let stance = |i: usize| frames[i].feet[s].contact == FootContact::Stance;
+                    if stance(k) && stance(k - 1) && was.heel_rise_rad > 0.0 {
+                        raised += 1;
+                        let step = now.knee_interior_angle_rad - was.knee_interior_angle_rad;
+                        // (Unless the heel is at its largest rise: the first steps of a start
+                        // leave the foot up to 0.62 leg lengths behind the hip.)
+                        if now.heel_rise_rad >= crate::foot_roll::MAX_HEEL_UP_RAD - 1.0e-9 {
+                            continue;
+                        }
+                        assert!(
+                            step <= knee_step_rad,
+                            "{speed_mps} m/s, frame {k}: knee straightened {:.2} deg",
+                            step.to_degrees()
+                        );
+                        near_limit += usize::from(step > 0.8 * knee_step_rad);
+                    }
+                }
+            }
+            // (The bound is met where it binds: the last frames of the double support.)
+            assert!(
+                raised >= 100,
+                "{speed_mps} m/s: {raised} frames on a raised heel"
+            );
+            println!("{speed_mps} m/s: {near_limit} of {raised} frames near the bound");
+        }
+    }
+
+    #[test]
     fn a_landing_knee_is_straight_by_its_touchdown_and_a_raised_toe_comes_down_at_the_swing_rate() {
         let skeleton = Skeleton::humanoid(1.0).unwrap();
         let style = PoseStyle::default();
