@@ -782,7 +782,7 @@ const WALKING_PENDING: [Pending; 4] = [
                  some cycles of the 1.2 m leg at 1 m/s, where a swinging foot lowered to 1 cm \
                  over the ground would take 0.1-6 degrees off it (the `thigh flexion place` \
                  rows); of the peak the core's leg (hip to contact) gives 3-20 degrees, the \
-                 pose's hip and ankle placement 0.2-1.6, the knee's bend 14-28 (the `thigh \
+                 pose's hip and ankle placement 0.2-1.7, the knee's bend 13-28 (the `thigh \
                  parts` rows; people's peak comes in terminal swing on a nearly straight knee)",
     },
     // Thigh 8-20 degrees in extension (Perry & Burnfield: 10-20 at terminal stance).
@@ -793,9 +793,9 @@ const WALKING_PENDING: [Pending; 4] = [
             range: (8.0, 20.0),
         },
         reason: "the core's trailing leg is 24-37 degrees behind the vertical at the peak, the \
-                 pose's hip and ankle placement takes 1.0-2.9 off it and the knee's bend in late \
-                 stance 13-20 more (the `thigh parts` rows): the core's step length sets it, \
-                 5.9 on the 1 m leg at 1 m/s, 17.9 at 1.6 m/s",
+                 pose's hip and ankle placement takes 1.0-2.7 off it and the knee's bend in late \
+                 stance 9-20 more (the `thigh parts` rows): the core's step length sets it, \
+                 6.6 on the 1 m leg at 1 m/s, 18.5 at 1.6 m/s",
     },
 ];
 
