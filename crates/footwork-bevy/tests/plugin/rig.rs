@@ -228,9 +228,12 @@ pub fn assert_bones_follow(
         let w = &want.world[b];
         let want_t = w.translation * unit;
         let dt = (fw(translation) - want_t).length();
-        // f32 transforms a few metres from the origin through ~10 levels: 1e-5 m is ~100 ulp.
+        // f32 transforms through ~10 levels, each rounding at the bone's distance from the
+        // origin: 200 ulp of that distance (at least of 1 m), 2.4e-5 m at 1 m and 5e-5 m at
+        // 2.1 m, where a walk takes the rig's twist bones after 50 steps.
+        let tolerance_m = 200.0 * f64::from(f32::EPSILON) * want_t.length().max(1.0);
         assert!(
-            dt < 2e-5,
+            dt < tolerance_m,
             "{}: {} m from the retargeted pose ({translation} vs {want_t})",
             bone.name,
             dt
