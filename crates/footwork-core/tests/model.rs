@@ -6,7 +6,7 @@ mod support;
 use footwork_core::*;
 use glam::{DVec2, DVec3};
 use support::mean_and_sd;
-use support::scenes::{bridge_world, cross_bridge, stairs_terrain, walk_along_z};
+use support::scenes::{bridge_world, cross_bridge, ramp_world, stairs_terrain, walk_along_z};
 
 fn flat() -> World {
     World::new(WorldParams::default()).unwrap()
@@ -452,20 +452,7 @@ fn a_loaded_foot_on_a_slope_sticks_below_the_friction_angle_and_slips_above() {
     let friction_angle = mu.atan();
     for (delta_deg, should_slip) in [(-1.0, false), (1.0, true)] {
         let angle = friction_angle + f64::to_radians(delta_deg);
-        let mut w = World::new(WorldParams {
-            terrain: Terrain {
-                pieces: vec![TerrainPiece::Ramp {
-                    start_xz: DVec2::new(0.0, -5.0),
-                    heading_rad: 0.0,
-                    angle_rad: angle,
-                    up_length_m: 10.0,
-                    top_length_m: 0.0,
-                    down_length_m: 0.0,
-                }],
-            },
-            ..Default::default()
-        })
-        .unwrap();
+        let mut w = ramp_world(angle);
         let params = CharacterParams {
             friction_coefficient: mu,
             oriented_body: false,

@@ -3,13 +3,12 @@
 //! slides along its surface against the friction it gets (friction opposes the slide),
 //! whichever leg model carries it.
 
-use footwork_core::*;
-use glam::{DVec2, DVec3};
+mod support;
 
-const LEG_MODELS: [(&str, LegModel); 2] = [
-    ("impulse", LegModel::IMPULSE_DEFAULT),
-    ("spring", LegModel::SPRING_DEFAULT),
-];
+use footwork_core::*;
+use glam::DVec3;
+use support::scenes::ramp_world;
+use support::transitions::LEG_MODELS;
 
 /// The fastest a slipping foot slides (the slip law's cap), m/s.
 const MAX_SLIDE_MPS: f64 = 5.0;
@@ -162,20 +161,7 @@ fn both_leg_models_hold_below_the_friction_angle_and_slide_downhill_above_it() {
     for (name, leg) in LEG_MODELS {
         for (delta_deg, should_slip) in [(-2.0, false), (1.0, true), (3.0, true)] {
             let angle = friction_angle + f64::to_radians(delta_deg);
-            let mut w = World::new(WorldParams {
-                terrain: Terrain {
-                    pieces: vec![TerrainPiece::Ramp {
-                        start_xz: DVec2::new(0.0, -5.0),
-                        heading_rad: 0.0,
-                        angle_rad: angle,
-                        up_length_m: 10.0,
-                        top_length_m: 0.0,
-                        down_length_m: 0.0,
-                    }],
-                },
-                ..Default::default()
-            })
-            .unwrap();
+            let mut w = ramp_world(angle);
             let params = CharacterParams {
                 leg_model: leg,
                 friction_coefficient: mu,

@@ -31,6 +31,29 @@ fn params(leg_model: LegModel) -> CharacterParams {
     }
 }
 
+/// Issue 24's start rule: the first step lifts within this long of the command, s.
+const START_FIRST_LIFT_S: f64 = 0.3;
+
+/// Issue 24's start rule: the commanded speed (within 10%) is reached in this many steps or
+/// fewer.
+const START_STEPS_TO_SPEED: u32 = 3;
+
+/// Adds to `bad` what a start from standing of the run `f` breaks of the start rule
+/// ([`START_FIRST_LIFT_S`], [`START_STEPS_TO_SPEED`]).
+fn check_start_rule(f: &RunFigures, bad: &mut Vec<String>) {
+    match f.first_lift_after_start_s {
+        Some(t) if t <= START_FIRST_LIFT_S => {}
+        t => bad.push(format!(
+            "{}: first lift-off {t:?} s after the start",
+            f.name
+        )),
+    }
+    match f.steps_to_speed {
+        Some(n) if n <= START_STEPS_TO_SPEED => {}
+        n => bad.push(format!("{}: speed reached after {n:?} steps", f.name)),
+    }
+}
+
 /// Runs `make(leg)` for both leg models, prints the table, asserts no fall and every path's
 /// goal, and returns the figures.
 fn run_all(kind: &str, make: impl Fn(&str, LegModel) -> Vec<Run>) -> Vec<RunFigures> {
@@ -118,19 +141,7 @@ fn start_from_standing_and_stop() {
             "{}: feet at the end {:.3} m apart sideways, {:.3} m fore-aft",
             f.name, f.final_feet_xz_m.x, f.final_feet_xz_m.y
         );
-        // The issue's start rule: the first step lifts within 0.3 s of the command, and the
-        // commanded speed (within 10%) is reached in three steps or fewer.
-        match f.first_lift_after_start_s {
-            Some(t) if t <= 0.3 => {}
-            t => bad.push(format!(
-                "{}: first lift-off {t:?} s after the start",
-                f.name
-            )),
-        }
-        match f.steps_to_speed {
-            Some(n) if n <= 3 => {}
-            n => bad.push(format!("{}: speed reached after {n:?} steps", f.name)),
-        }
+        check_start_rule(f, &mut bad);
     }
     assert!(bad.is_empty(), "{bad:#?}");
 }
@@ -461,17 +472,7 @@ fn walk_run_walk_at_several_speeds_and_legs() {
         .iter()
         .filter(|f| f.name.starts_with("stand -> run"))
     {
-        match f.first_lift_after_start_s {
-            Some(t) if t <= 0.3 => {}
-            t => bad.push(format!(
-                "{}: first lift-off {t:?} s after the start",
-                f.name
-            )),
-        }
-        match f.steps_to_speed {
-            Some(n) if n <= 3 => {}
-            n => bad.push(format!("{}: speed reached after {n:?} steps", f.name)),
-        }
+        check_start_rule(f, &mut bad);
         println!(
             "{}: first lift-off after {:?} s, speed reached after {:?} steps",
             f.name, f.first_lift_after_start_s, f.steps_to_speed

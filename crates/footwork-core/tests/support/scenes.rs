@@ -1,5 +1,5 @@
-//! Scenes several test files build alike: the walk along +Z, the five-stair flight, the
-//! bridge over its ravine and the walk that crosses it.
+//! Scenes several test files build alike: the walk along +Z, the five-stair flight, a
+//! ramp, the bridge over its ravine and the walk that crosses it.
 
 use footwork_core::*;
 use glam::{DVec2, DVec3};
@@ -28,6 +28,25 @@ pub fn stairs_terrain() -> Terrain {
             },
         ],
     }
+}
+
+/// A world whose ground is one ramp rising at `angle_rad` along +Z, 10 m long from z = -5 m
+/// (a body standing at the origin stands on it halfway up), and no character yet.
+pub fn ramp_world(angle_rad: f64) -> World {
+    World::new(WorldParams {
+        terrain: Terrain {
+            pieces: vec![TerrainPiece::Ramp {
+                start_xz: DVec2::new(0.0, -5.0),
+                heading_rad: 0.0,
+                angle_rad,
+                up_length_m: 10.0,
+                top_length_m: 0.0,
+                down_length_m: 0.0,
+            }],
+        },
+        ..Default::default()
+    })
+    .unwrap()
 }
 
 /// A world with the default bridge over a ravine 2 m deep, 6 m platforms at both ends, 10 m
