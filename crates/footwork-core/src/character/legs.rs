@@ -577,10 +577,14 @@ impl Character {
     /// up to [`Self::heel_rise_reach_m`], carrying load (the solve) and keeping its foot
     /// down (stage 9): a walking single support (not running, the other foot in its swing,
     /// not bracing after a shove) on a level step of the static ground, the stance leg's
-    /// target its rest length. Whether the heel rises is [`Self::heel_may_rise`]'s; once it
-    /// has risen the leg keeps this reach whatever the command does (a stop, a change of
+    /// target its rest length, the governed speed no faster than the heel's rise allows
+    /// ([`HEEL_RISE_MAX_FROUDE`]). Whether the heel rises is [`Self::heel_may_rise`]'s; once
+    /// it has risen the leg keeps this reach whatever the command does (a stop, a slower
     /// speed, a small push), coming back to its rest length as the body comes down rather
-    /// than lifting its foot with no other foot down.
+    /// than lifting its foot with no other foot down. A faster walk's stance leg, whose heel
+    /// does not rise, is lifted at its rest length as before: let past it, a 2 m/s walk's
+    /// body vaulted to 1.03 of the leg, both feet off the ground, and sank through the next
+    /// stance (tests/command_soak.rs, seed 532).
     #[inline(always)]
     pub(super) fn heel_may_stay_risen(&self, side: Side) -> bool {
         let foot = &self.state.feet[side.index()];
@@ -588,6 +592,8 @@ impl Character {
             && !self.running()
             && self.state.brace_left_s <= 0.0
             && foot.leg_target_length_m >= self.params.leg_rest_length_m
+            && self.cache.timing.desired_speed_mps * self.cache.timing.desired_speed_mps
+                <= HEEL_RISE_MAX_FROUDE * self.model.gravity_times_leg_m2ps2
             && self.on_a_level_step(side)
     }
 
