@@ -486,6 +486,15 @@ mod tests {
             .collect()
     }
 
+    /// `frames` posed in order by one history.
+    fn pose_all(skeleton: &Skeleton, frames: &[CharacterFrame], style: &PoseStyle) -> Vec<Pose> {
+        let mut history = PoseHistory::new();
+        frames
+            .iter()
+            .map(|f| history.pose(skeleton, f, style).unwrap())
+            .collect()
+    }
+
     #[test]
     fn a_frame_alone_is_posed_as_pose_into_and_again_as_the_first_time() {
         let skeleton = Skeleton::humanoid(1.0).unwrap();
@@ -514,11 +523,7 @@ mod tests {
         let skeleton = Skeleton::humanoid(1.0).unwrap();
         let style = PoseStyle::default();
         let frames = walk(1.3, 600);
-        let mut history = PoseHistory::new();
-        let poses: Vec<Pose> = frames
-            .iter()
-            .map(|f| history.pose(&skeleton, f, &style).unwrap())
-            .collect();
+        let poses = pose_all(&skeleton, &frames, &style);
         let ease_s = LIFT_OFF_EASE_SHARE * (1.0 / GRAVITY_MPS2).sqrt();
         let mut lifts = 0;
         for (k, (f, p)) in frames.iter().zip(&poses).enumerate().skip(1) {
@@ -578,11 +583,7 @@ mod tests {
         let knee_step_rad = SWING_KNEE_RATE_SHARE * GRAVITY_MPS2.sqrt() * dt + 1.0e-9;
         for speed_mps in [1.0, 1.3, 1.6] {
             let frames = walk(speed_mps, 800);
-            let mut history = PoseHistory::new();
-            let poses: Vec<Pose> = frames
-                .iter()
-                .map(|f| history.pose(&skeleton, f, &style).unwrap())
-                .collect();
+            let poses = pose_all(&skeleton, &frames, &style);
             let (mut raised, mut near_limit) = (0, 0);
             for k in 1..frames.len() {
                 // (A frame whose pelvis is raised for a knee's fold straightens the stance
@@ -628,11 +629,7 @@ mod tests {
         let toe_step_rad = SWING_PITCH_RATE_SHARE * GRAVITY_MPS2.sqrt() * dt + 1.0e-9;
         for speed_mps in [1.0, 1.3, 1.6] {
             let frames = walk(speed_mps, 800);
-            let mut history = PoseHistory::new();
-            let poses: Vec<Pose> = frames
-                .iter()
-                .map(|f| history.pose(&skeleton, f, &style).unwrap())
-                .collect();
+            let poses = pose_all(&skeleton, &frames, &style);
             let mut touchdowns = 0;
             for k in 1..frames.len() {
                 for s in 0..2 {

@@ -550,8 +550,9 @@ impl Character {
     /// stay risen ([`Self::heel_may_stay_risen`]), may lengthen by the heel's rise
     /// ([`Self::heel_rise_rate`]): a steady walk (`Character::walk_is_steady`: the governed
     /// speed at its target, the body near the commanded velocity, steps that land on a
-    /// straight leg), the other foot in a full swing toward level ground, at Froude numbers
-    /// up to [`HEEL_RISE_MAX_FROUDE`].
+    /// straight leg), the other foot in a full swing toward level ground. The Froude bound,
+    /// [`HEEL_RISE_MAX_FROUDE`], is [`Self::heel_may_stay_risen`]'s, under which alone this
+    /// is asked.
     #[inline(always)]
     fn heel_may_rise(&self, ctx: &StepContext, side: Side) -> bool {
         let speed = self.cache.timing.desired_speed_mps;
@@ -562,8 +563,7 @@ impl Character {
             speed,
         };
         let swing = &self.state.feet[side.other().index()];
-        speed * speed <= HEEL_RISE_MAX_FROUDE * self.model.gravity_times_leg_m2ps2
-            && self.walk_is_steady(ctx, v_cmd)
+        self.walk_is_steady(ctx, v_cmd)
             && !self.swing_cut_short(side.other())
             && ctx
                 .surface
